@@ -1,0 +1,105 @@
+"""Binding semantics: what ``: POSITION``, ``: TEXCOORD1`` or ``: COLOR`` means on each stage.
+
+One place decides the canonical name of a semantic, the vertex-attribute index NVIDIA's aliasing
+gives it, and the GLSL name a varying gets, so that any vertex program links with any fragment
+program reading the same semantics.  Every varying travels as a ``vec4`` named after its
+semantic (``cg_TEXCOORD1``); components a program does not write arrive as (0, 0, 0, 1).
+"""
+
+from __future__ import annotations
+
+import re
+
+from cgpy.ir.nodes import Direction, Stage
+
+#: NVIDIA's attribute aliasing (Cg Users Manual, "arbvp1" / "vp40" attribute table).
+ATTRIBUTE_ALIASES: dict[str, int] = {
+    "POSITION": 0,
+    "BLENDWEIGHT": 1,
+    "NORMAL": 2,
+    "COLOR0": 3,
+    "COLOR1": 4,
+    "TESSFACTOR": 5,
+    "FOGCOORD": 5,
+    "PSIZE": 6,
+    "BLENDINDICES": 7,
+    **{f"TEXCOORD{i}": 8 + i for i in range(8)},
+    "TANGENT": 14,
+    "BINORMAL": 15,
+}
+
+_ALIASES = {
+    "COLOR": "COLOR0",
+    "COL0": "COLOR0",
+    "COL1": "COLOR1",
+    "DIFFUSE": "COLOR0",
+    "SPECULAR": "COLOR1",
+    "TEXCOORD": "TEXCOORD0",
+    "HPOS": "POSITION",
+    "FOG": "FOGCOORD",
+    "FOGC": "FOGCOORD",
+    "DEPR": "DEPTH",
+    "PSIZ": "PSIZE",
+    "VFACE": "FACE",
+    "WEIGHT": "BLENDWEIGHT",
+}
+_TEX = re.compile(r"^TEX(\d)$")
+_ATTR = re.compile(r"^ATTR(\d{1,2})$")
+_NUMBERED = re.compile(r"^(TEXCOORD|COLOR|ATTR)(\d{1,2})$")
+
+
+def canonical(semantic: str) -> str:
+    """``color`` → ``COLOR0``, ``TEX3`` → ``TEXCOORD3``, ``hpos`` → ``POSITION``."""
+    s = semantic.strip().upper()
+    if s in _ALIASES:
+        return _ALIASES[s]
+    m = _TEX.match(s)
+    if m:
+        return f"TEXCOORD{m.group(1)}"
+    return s
+
+
+def is_state_semantic(semantic: str) -> bool:
+    """``state.matrix.mvp`` and friends: uniforms bound to OpenGL state."""
+    return semantic.strip().lower().startswith("state.")
+
+
+def attribute_location(binding: str) -> int | None:
+    """The generic attribute a vertex input with this canonical semantic reads."""
+    m = _ATTR.match(binding)
+    if m:
+        return int(m.group(1))
+    return ATTRIBUTE_ALIASES.get(binding)
+
+
+def varying_name(binding: str) -> str:
+    """The GLSL name of the varying that carries ``binding`` from vertex to fragment stage."""
+    return f"cg_{binding}"
+
+
+VERTEX_OUTPUTS = {"POSITION", "PSIZE", "FOGCOORD", "CLP0", "CLP1", "CLP2", "CLP3", "CLP4", "CLP5"}
+FRAGMENT_INPUT_BUILTINS = {"WPOS", "FACE"}
+FRAGMENT_OUTPUTS = {"COLOR0", "COLOR1", "COLOR2", "COLOR3", "DEPTH"}
+
+
+def is_valid(binding: str, stage: Stage, direction: Direction) -> bool:
+    """Whether cgc's GLSL/ARB profiles accept this semantic here."""
+    numbered = _NUMBERED.match(binding)
+    if stage is Stage.VERTEX and direction is Direction.IN:
+        return attribute_location(binding) is not None
+    if stage is Stage.VERTEX:
+        if binding in VERTEX_OUTPUTS or binding in ("COLOR0", "COLOR1", "BCOL0", "BCOL1"):
+            return True
+        return bool(numbered and numbered.group(1) == "TEXCOORD" and int(numbered.group(2)) < 8)
+    if direction is Direction.IN:
+        if binding in FRAGMENT_INPUT_BUILTINS or binding in ("COLOR0", "COLOR1", "FOGCOORD"):
+            return True
+        return bool(numbered and numbered.group(1) == "TEXCOORD" and int(numbered.group(2)) < 8)
+    return binding in FRAGMENT_OUTPUTS
+
+
+def fragment_output_location(binding: str) -> int | None:
+    """COLORn → draw buffer n; DEPTH has none (it is ``gl_FragDepth``)."""
+    if binding.startswith("COLOR"):
+        return int(binding[5:])
+    return None

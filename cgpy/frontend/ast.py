@@ -1,0 +1,273 @@
+"""The syntax tree: what the Cg source says, before names and types are resolved.
+
+One small dataclass per construct, each with the ``span`` of the text it came from.  Types are
+still written names here (``TypeRef``); the checker turns them into ``cgpy.ir.types``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from cgpy.source import Span
+
+
+@dataclass
+class Node:
+    span: Span
+
+
+@dataclass
+class TypeRef(Node):
+    name: str  # "float3", "sampler2D", "Light"
+    struct_keyword: bool = False
+
+
+@dataclass
+class Semantic(Node):
+    text: str  # "POSITION", "TEXCOORD0", "state.matrix.mvp", "register(c0)"
+    is_register: bool = False
+
+
+# ----------------------------------------------------------------------------- expressions
+
+
+@dataclass
+class Expr(Node):
+    pass
+
+
+@dataclass
+class Name(Expr):
+    name: str
+
+
+@dataclass
+class IntLit(Expr):
+    value: int
+    text: str
+
+
+@dataclass
+class FloatLit(Expr):
+    value: float
+    text: str
+    suffix: str  # "", "f", "h", "x"
+
+
+@dataclass
+class BoolLit(Expr):
+    value: bool
+
+
+@dataclass
+class UnaryOp(Expr):
+    op: str  # "-", "+", "!", "~"
+    operand: Expr
+
+
+@dataclass
+class BinaryOp(Expr):
+    op: str
+    left: Expr
+    right: Expr
+
+
+@dataclass
+class Ternary(Expr):
+    cond: Expr
+    if_true: Expr
+    if_false: Expr
+
+
+@dataclass
+class Assignment(Expr):
+    op: str  # "=", "+=", ...
+    target: Expr
+    value: Expr
+
+
+@dataclass
+class IncDec(Expr):
+    op: str  # "++" or "--"
+    prefix: bool
+    target: Expr
+
+
+@dataclass
+class CallExpr(Expr):
+    name: str
+    name_span: Span
+    args: list[Expr]
+
+
+@dataclass
+class ConstructorExpr(Expr):
+    type: TypeRef
+    args: list[Expr]
+
+
+@dataclass
+class CastExpr(Expr):
+    type: TypeRef
+    dims: list[Expr | None]
+    operand: Expr
+
+
+@dataclass
+class IndexExpr(Expr):
+    base: Expr
+    index: Expr
+
+
+@dataclass
+class MemberExpr(Expr):
+    base: Expr
+    member: str
+    member_span: Span
+
+
+@dataclass
+class CommaExpr(Expr):
+    exprs: list[Expr]
+
+
+@dataclass
+class InitList(Expr):
+    elements: list[Expr]
+
+
+# ----------------------------------------------------------------------------- declarations
+
+
+@dataclass
+class Declarator(Node):
+    name: str
+    dims: list[Expr | None] = field(default_factory=list)
+    semantic: Semantic | None = None
+    init: Expr | None = None
+
+
+@dataclass
+class VarDecl(Node):
+    qualifiers: list[str]
+    type: TypeRef
+    declarators: list[Declarator]
+
+
+@dataclass
+class StructMember(Node):
+    type: TypeRef
+    name: str
+    dims: list[Expr | None]
+    semantic: Semantic | None
+
+
+@dataclass
+class StructDecl(Node):
+    name: str
+    members: list[StructMember]
+    declarators: list[Declarator] = field(default_factory=list)
+
+
+@dataclass
+class TypedefDecl(Node):
+    type: TypeRef
+    name: str
+    dims: list[Expr | None]
+    struct: StructDecl | None = None  # typedef struct { ... } Name;
+
+
+@dataclass
+class ParamDecl(Node):
+    qualifiers: list[str]
+    type: TypeRef
+    name: str | None
+    dims: list[Expr | None]
+    semantic: Semantic | None
+    default: Expr | None
+
+
+@dataclass
+class FunctionDecl(Node):
+    qualifiers: list[str]
+    return_type: TypeRef
+    name: str
+    name_span: Span
+    params: list[ParamDecl]
+    semantic: Semantic | None
+    body: Block | None  # None for a prototype
+
+
+# ----------------------------------------------------------------------------- statements
+
+
+@dataclass
+class Stmt(Node):
+    pass
+
+
+@dataclass
+class Block(Stmt):
+    body: list[Node]
+
+
+@dataclass
+class DeclStmt(Stmt):
+    decl: Node  # VarDecl, StructDecl or TypedefDecl
+
+
+@dataclass
+class ExprStmt(Stmt):
+    expr: Expr | None
+
+
+@dataclass
+class IfStmt(Stmt):
+    cond: Expr
+    then: Stmt
+    otherwise: Stmt | None
+
+
+@dataclass
+class ForStmt(Stmt):
+    init: Stmt | None
+    cond: Expr | None
+    step: list[Expr]
+    body: Stmt
+
+
+@dataclass
+class WhileStmt(Stmt):
+    cond: Expr
+    body: Stmt
+
+
+@dataclass
+class DoStmt(Stmt):
+    body: Stmt
+    cond: Expr
+
+
+@dataclass
+class BreakStmt(Stmt):
+    pass
+
+
+@dataclass
+class ContinueStmt(Stmt):
+    pass
+
+
+@dataclass
+class ReturnStmt(Stmt):
+    value: Expr | None
+
+
+@dataclass
+class DiscardStmt(Stmt):
+    pass
+
+
+@dataclass
+class TranslationUnit(Node):
+    decls: list[Node]

@@ -1,0 +1,472 @@
+"""Parsing preprocessed Cg text into the syntax tree, with friendly syntax errors.
+
+The grammar (``grammar/cg.lark``, shipped inside the wheel as ``cgpy/grammar/cg.lark``) is
+compiled once by Lark's LALR generator and cached on disk.  User type names (structs, typedefs)
+are found by a scan before parsing and lexed as ``TYPE_NAME`` (the lexer hack C parsers use).
+CgFX constructs get one "not supported yet" diagnostic instead of a syntax-error dump.
+"""
+
+from __future__ import annotations
+
+import re
+from functools import cache
+from pathlib import Path
+
+from cgpy.diagnostics import DiagnosticBag
+from cgpy.frontend import ast
+from cgpy.frontend.preprocess import PreprocessedText
+from cgpy.source import Span
+
+_CGFX = re.compile(r"\b(technique|technique10|technique11|sampler_state|pass|compile)\b")
+_STRUCT_NAME = re.compile(r"\bstruct\s+([A-Za-z_]\w*)")
+_TYPEDEF = re.compile(r"\btypedef\b[^;{}]*?([A-Za-z_]\w*)\s*(\[[^;]*\])?\s*;")
+_COMMENTLESS_STRINGS = re.compile(r'"[^"\n]*"')
+
+
+def grammar_path() -> Path:
+    here = Path(__file__).resolve().parent.parent
+    installed = here / "grammar" / "cg.lark"
+    if installed.is_file():
+        return installed
+    return here.parent / "grammar" / "cg.lark"
+
+
+#: user type names of the text being parsed (parsing is not re-entrant; see ``parse``)
+_type_names: set[str] = set()
+
+
+def _retype(tok):  # type: ignore[no-untyped-def]
+    if tok.value in _type_names:
+        tok.type = "TYPE_NAME"
+    return tok
+
+
+@cache
+def _parser():  # type: ignore[no-untyped-def]
+    from lark import Lark
+
+    return Lark(
+        grammar_path().read_text(),
+        parser="lalr",
+        lexer="basic",
+        propagate_positions=True,
+        lexer_callbacks={"NAME": _retype},
+        cache=True,
+    )
+
+
+_TYPEDEF_STRUCT = re.compile(r"\btypedef\s+struct\b[^{;]*\{")
+
+
+def find_type_names(text: str) -> set[str]:
+    names = set(_STRUCT_NAME.findall(text))
+    for m in _TYPEDEF.finditer(text):
+        names.add(m.group(1))
+    for m in _TYPEDEF_STRUCT.finditer(text):
+        depth, i = 1, m.end()
+        while i < len(text) and depth:
+            depth += {"{": 1, "}": -1}.get(text[i], 0)
+            i += 1
+        after = re.match(r"\s*([A-Za-z_]\w*)", text[i:])
+        if after:
+            names.add(after.group(1))
+    return names
+
+
+def parse(pre: PreprocessedText, diags: DiagnosticBag) -> ast.TranslationUnit | None:
+    """Parse; on a syntax error add a diagnostic and return None."""
+    from lark.exceptions import UnexpectedCharacters, UnexpectedInput, UnexpectedToken
+
+    text = pre.text
+    scan = _COMMENTLESS_STRINGS.sub('""', text)
+    m = _CGFX.search(scan)
+    if m and _looks_like_cgfx(scan, m):
+        diags.error(
+            "E0100",
+            f"CgFX '{m.group(1)}' is not supported yet: cgpy compiles vertex and fragment "
+            "programs (.cg), not effect files (.cgfx)",
+            pre.span_at(m.start(), m.end()),
+        )
+        return None
+    _type_names.clear()
+    _type_names.update(find_type_names(scan))
+    parser = _parser()
+    try:
+        tree = parser.parse(text)
+    except UnexpectedCharacters as e:
+        diags.error(
+            "E0010",
+            f"unexpected character {text[e.pos_in_stream]!r}",
+            pre.span_at(e.pos_in_stream, e.pos_in_stream + 1),
+        )
+        return None
+    except UnexpectedToken as e:
+        tok = e.token
+        if tok.type == "$END":
+            where = pre.span_at(max(0, len(text.rstrip()) - 1))
+            diags.error("E0011", "unexpected end of file (a '}' or ';' missing?)", where)
+            return None
+        expected = _describe_expected(e.expected)
+        start = tok.start_pos or 0
+        span = pre.span_at(start, start + len(tok.value))
+        if ";" in expected or "SEMICOLON" in e.expected:
+            prev_end = _previous_token_end(text, start)
+            if prev_end is not None and pre.span_at(prev_end).line != span.line:
+                diags.error(
+                    "E0012",
+                    f"syntax error: expected ';' after this (before {tok.value!r})",
+                    pre.span_at(prev_end),
+                )
+                return None
+        diags.error("E0013", f"syntax error at {tok.value!r}{expected_suffix(expected)}", span)
+        return None
+    except UnexpectedInput as e:  # pragma: no cover - other lark errors
+        diags.error("E0014", f"syntax error: {e}", pre.span_at(getattr(e, "pos_in_stream", 0)))
+        return None
+    return _Builder(pre).transform(tree)
+
+
+def _looks_like_cgfx(text: str, m: re.Match[str]) -> bool:
+    # `pass` and `compile` are CgFX keywords, but only `technique`/`sampler_state` followed by
+    # a name or a brace really start effect syntax.
+    word = m.group(1)
+    rest = text[m.end() : m.end() + 80].lstrip()
+    if word.startswith("technique"):
+        return bool(rest) and (rest[0] == "{" or rest[0].isalpha() or rest[0] == "_")
+    if word == "sampler_state":
+        return rest.startswith("{")
+    follow = _CGFX.search(text, m.end())
+    return bool(follow) and _looks_like_cgfx(text, follow)
+
+
+def _previous_token_end(text: str, pos: int) -> int | None:
+    i = pos - 1
+    while i >= 0 and text[i].isspace():
+        i -= 1
+    return i if i >= 0 else None
+
+
+_TOKEN_WORDS = {
+    "SEMICOLON": "';'",
+    "RPAR": "')'",
+    "LPAR": "'('",
+    "RBRACE": "'}'",
+    "LBRACE": "'{'",
+    "RSQB": "']'",
+    "COMMA": "','",
+    "NAME": "a name",
+    "BUILTIN_TYPE": "a type",
+    "TYPE_NAME": "a type",
+    "COLON": "':'",
+    "EQUAL": "'='",
+}
+
+
+def _describe_expected(expected: set[str]) -> list[str]:
+    words = sorted({_TOKEN_WORDS[t] for t in expected if t in _TOKEN_WORDS})
+    if "SEMICOLON" in expected:
+        words = ["';'"] + [w for w in words if w != "';'"]
+    return words
+
+
+def expected_suffix(words: list[str]) -> str:
+    if not words:
+        return ""
+    return f": expected {', '.join(words[:4])}"
+
+
+def _span(pre: PreprocessedText, meta) -> Span:  # type: ignore[no-untyped-def]
+    if getattr(meta, "empty", True):
+        return Span(pre.main_file, 1, 1)
+    return pre.span_at(meta.start_pos, meta.end_pos)
+
+
+def _tspan(pre: PreprocessedText, tok) -> Span:  # type: ignore[no-untyped-def]
+    return pre.span_at(tok.start_pos, tok.end_pos)
+
+
+class _Builder:
+    """Lark tree → syntax AST."""
+
+    def __init__(self, pre: PreprocessedText):
+        self.pre = pre
+
+    def transform(self, tree) -> ast.TranslationUnit:  # type: ignore[no-untyped-def]
+        decls = []
+        for child in tree.children:
+            node = self.build(child)
+            if node is not None:
+                decls.append(node)
+        return ast.TranslationUnit(Span(self.pre.main_file, 1, 1), decls)
+
+    def build(self, node):  # type: ignore[no-untyped-def]
+        from lark import Token
+
+        if isinstance(node, Token):
+            if node.type == "NAME":
+                return ast.Name(_tspan(self.pre, node), str(node))
+            if node.type == "INT":
+                return self._int(node)
+            if node.type == "FLOAT":
+                return self._float(node)
+            raise AssertionError(f"unexpected token {node.type}")
+        return getattr(self, f"b_{node.data}")(node, _span(self.pre, node.meta))
+
+    # --------------------------------------------------------------------- helpers
+
+    def _tokens(self, node, type_: str):  # type: ignore[no-untyped-def]
+        from lark import Token
+
+        return [c for c in node.children if isinstance(c, Token) and c.type == type_]
+
+    def _trees(self, node, data: str):  # type: ignore[no-untyped-def]
+        from lark import Tree
+
+        return [c for c in node.children if isinstance(c, Tree) and c.data == data]
+
+    def _one(self, node, data: str):  # type: ignore[no-untyped-def]
+        found = self._trees(node, data)
+        return found[0] if found else None
+
+    def _type(self, node) -> ast.TypeRef:  # type: ignore[no-untyped-def]
+        from lark import Tree
+
+        for c in node.children:
+            if isinstance(c, Tree) and c.data in ("builtin_type", "named_type"):
+                return ast.TypeRef(_span(self.pre, c.meta), str(c.children[0]))
+        raise AssertionError("no type")
+
+    def _qualifiers(self, node) -> list[str]:  # type: ignore[no-untyped-def]
+        return [str(q.children[0]) for q in self._trees(node, "qualifier")]
+
+    def _dims(self, node) -> list[ast.Expr | None]:  # type: ignore[no-untyped-def]
+        d = self._one(node, "array_dims")
+        if d is None:
+            return []
+        return [self.build(c) for c in d.children] or [None]
+
+    def _semantic(self, node) -> ast.Semantic | None:  # type: ignore[no-untyped-def]
+        s = self._one(node, "semantic")
+        if s is not None:
+            value = s.children[0]
+            parts = [str(value.children[0])]
+            for part in value.children[1:]:
+                p = str(part.children[0])
+                if len(part.children) > 1:
+                    p += f"[{part.children[1]}]"
+                parts.append(p)
+            return ast.Semantic(_span(self.pre, s.meta), ".".join(parts))
+        r = self._one(node, "register_binding")
+        if r is not None:
+            return ast.Semantic(_span(self.pre, r.meta), f"register({r.children[0]})", True)
+        return None
+
+    def _int(self, tok) -> ast.IntLit:  # type: ignore[no-untyped-def]
+        text = str(tok).rstrip("uU")
+        value = int(text, 16) if text.lower().startswith("0x") else int(text)
+        return ast.IntLit(_tspan(self.pre, tok), value, str(tok))
+
+    def _float(self, tok) -> ast.FloatLit:  # type: ignore[no-untyped-def]
+        text = str(tok)
+        suffix = ""
+        if text[-1] in "fFhHxX":
+            suffix = text[-1].lower()
+            text = text[:-1]
+        return ast.FloatLit(_tspan(self.pre, tok), float(text), str(tok), suffix)
+
+    def _init(self, node):  # type: ignore[no-untyped-def]
+        if node.data == "init_list":
+            return ast.InitList(
+                _span(self.pre, node.meta), [self._init(c) for c in node.children]
+            )
+        return self.build(node.children[0])
+
+    # --------------------------------------------------------------------- declarations
+
+    def b_struct_decl(self, node, span, name=None):  # type: ignore[no-untyped-def]
+        name = name or str(node.children[0])
+        members = []
+        for m in self._trees(node, "member_decl"):
+            t = self._type(m)
+            for d in self._trees(m, "member_declarator"):
+                members.append(
+                    ast.StructMember(
+                        _span(self.pre, d.meta), t, str(d.children[0]), self._dims(d),
+                        self._semantic(d),
+                    )  # fmt: skip
+                )
+        decls = []
+        dl = self._one(node, "declarator_list")
+        if dl is not None:
+            decls = [self._declarator(d) for d in dl.children]
+        return ast.StructDecl(span, name, members, decls)
+
+    def b_typedef_struct(self, node, span):  # type: ignore[no-untyped-def]
+        alias = str(self._one(node, "typedef_name").children[0])
+        tag = [c for c in node.children if hasattr(c, "type") and c.type in ("NAME", "TYPE_NAME")]
+        struct_name = str(tag[0]) if tag else alias
+        struct = self.b_struct_decl(node, span, struct_name)
+        return ast.TypedefDecl(span, ast.TypeRef(span, struct_name), alias, [], struct)
+
+    def b_typedef_decl(self, node, span):  # type: ignore[no-untyped-def]
+        name_node = self._one(node, "typedef_name")
+        return ast.TypedefDecl(span, self._type(node), str(name_node.children[0]), self._dims(node))
+
+    def _declarator(self, d) -> ast.Declarator:  # type: ignore[no-untyped-def]
+        init = self._one(d, "initializer") or self._one(d, "init_list")
+        return ast.Declarator(
+            _span(self.pre, d.meta),
+            str(d.children[0]),
+            self._dims(d),
+            self._semantic(d),
+            self._init(init) if init is not None else None,
+        )
+
+    def b_var_decl(self, node, span):  # type: ignore[no-untyped-def]
+        dl = self._one(node, "declarator_list")
+        return ast.VarDecl(
+            span, self._qualifiers(node), self._type(node),
+            [self._declarator(d) for d in dl.children],
+        )  # fmt: skip
+
+    def _function(self, node, span, body):  # type: ignore[no-untyped-def]
+        name = self._tokens(node, "NAME")[0]
+        params = []
+        p = self._one(node, "params")
+        if p is not None:
+            for param in p.children:
+                names = self._tokens(param, "NAME")
+                init = self._one(param, "initializer") or self._one(param, "init_list")
+                params.append(
+                    ast.ParamDecl(
+                        _span(self.pre, param.meta),
+                        self._qualifiers(param),
+                        self._type(param),
+                        str(names[0]) if names else None,
+                        self._dims(param),
+                        self._semantic(param),
+                        self._init(init) if init is not None else None,
+                    )
+                )
+        return ast.FunctionDecl(
+            span, self._qualifiers(node), self._type(node), str(name),
+            _tspan(self.pre, name), params, self._semantic(node), body,
+        )  # fmt: skip
+
+    def b_function_decl(self, node, span):  # type: ignore[no-untyped-def]
+        return self._function(node, span, None)
+
+    def b_function_def(self, node, span):  # type: ignore[no-untyped-def]
+        return self._function(node, span, self.b_block(self._one(node, "block"), span))
+
+    # --------------------------------------------------------------------- statements
+
+    def b_block(self, node, span):  # type: ignore[no-untyped-def]
+        return ast.Block(_span(self.pre, node.meta), [self._stmt(c) for c in node.children])
+
+    def _stmt(self, node):  # type: ignore[no-untyped-def]
+        built = self.build(node)
+        if isinstance(built, (ast.VarDecl, ast.StructDecl, ast.TypedefDecl)):
+            return ast.DeclStmt(built.span, built)
+        return built
+
+    def b_expr_stmt(self, node, span):  # type: ignore[no-untyped-def]
+        return ast.ExprStmt(span, self.build(node.children[0]) if node.children else None)
+
+    def b_if_stmt(self, node, span):  # type: ignore[no-untyped-def]
+        cond = self.build(node.children[0])
+        then = self._stmt(node.children[1])
+        other = self._stmt(node.children[2]) if len(node.children) > 2 else None
+        return ast.IfStmt(span, cond, then, other)
+
+    def b_for_stmt(self, node, span):  # type: ignore[no-untyped-def]
+        init_node, cond_node, step_node, body = node.children
+        init = self._stmt(init_node.children[0]) if init_node.children else None
+        if isinstance(init, ast.ExprStmt) and init.expr is None:
+            init = None
+        cond = self.build(cond_node.children[0]) if cond_node.children else None
+        step = [self.build(c) for c in step_node.children]
+        return ast.ForStmt(span, init, cond, step, self._stmt(body))
+
+    def b_while_stmt(self, node, span):  # type: ignore[no-untyped-def]
+        return ast.WhileStmt(span, self.build(node.children[0]), self._stmt(node.children[1]))
+
+    def b_do_stmt(self, node, span):  # type: ignore[no-untyped-def]
+        return ast.DoStmt(span, self._stmt(node.children[0]), self.build(node.children[1]))
+
+    def b_break_stmt(self, node, span):  # type: ignore[no-untyped-def]
+        return ast.BreakStmt(span)
+
+    def b_continue_stmt(self, node, span):  # type: ignore[no-untyped-def]
+        return ast.ContinueStmt(span)
+
+    def b_return_stmt(self, node, span):  # type: ignore[no-untyped-def]
+        return ast.ReturnStmt(span, self.build(node.children[0]) if node.children else None)
+
+    def b_discard_stmt(self, node, span):  # type: ignore[no-untyped-def]
+        return ast.DiscardStmt(span)
+
+    # --------------------------------------------------------------------- expressions
+
+    def b_comma(self, node, span):  # type: ignore[no-untyped-def]
+        left = self.build(node.children[0])
+        right = self.build(node.children[1])
+        exprs = left.exprs if isinstance(left, ast.CommaExpr) else [left]
+        return ast.CommaExpr(span, [*exprs, right])
+
+    def b_assignment(self, node, span):  # type: ignore[no-untyped-def]
+        target, op, value = node.children
+        return ast.Assignment(span, str(op), self.build(target), self.build(value))
+
+    def b_ternary(self, node, span):  # type: ignore[no-untyped-def]
+        c, a, b = node.children
+        return ast.Ternary(span, self.build(c), self.build(a), self.build(b))
+
+    def b_binary(self, node, span):  # type: ignore[no-untyped-def]
+        left, op, right = node.children
+        return ast.BinaryOp(span, str(op), self.build(left), self.build(right))
+
+    def b_pre_incdec(self, node, span):  # type: ignore[no-untyped-def]
+        op, target = node.children
+        return ast.IncDec(span, str(op), True, self.build(target))
+
+    def b_post_incdec(self, node, span):  # type: ignore[no-untyped-def]
+        target, op = node.children
+        return ast.IncDec(span, str(op), False, self.build(target))
+
+    def b_unary_op(self, node, span):  # type: ignore[no-untyped-def]
+        op, operand = node.children
+        return ast.UnaryOp(span, str(op), self.build(operand))
+
+    def b_cast(self, node, span):  # type: ignore[no-untyped-def]
+        return ast.CastExpr(span, self._type(node), self._dims(node), self.build(node.children[-1]))
+
+    def b_index(self, node, span):  # type: ignore[no-untyped-def]
+        return ast.IndexExpr(span, self.build(node.children[0]), self.build(node.children[1]))
+
+    def b_member(self, node, span):  # type: ignore[no-untyped-def]
+        base, name = node.children
+        return ast.MemberExpr(span, self.build(base), str(name), _tspan(self.pre, name))
+
+    def b_name(self, node, span):  # type: ignore[no-untyped-def]
+        return ast.Name(span, str(node.children[0]))
+
+    def b_int_lit(self, node, span):  # type: ignore[no-untyped-def]
+        return self._int(node.children[0])
+
+    def b_float_lit(self, node, span):  # type: ignore[no-untyped-def]
+        return self._float(node.children[0])
+
+    def b_bool_lit(self, node, span):  # type: ignore[no-untyped-def]
+        return ast.BoolLit(span, str(node.children[0]) == "true")
+
+    def _args(self, node) -> list:  # type: ignore[no-untyped-def]
+        a = self._one(node, "args")
+        return [self.build(c) for c in a.children] if a is not None else []
+
+    def b_call(self, node, span):  # type: ignore[no-untyped-def]
+        name = node.children[0]
+        return ast.CallExpr(span, str(name), _tspan(self.pre, name), self._args(node))
+
+    def b_constructor(self, node, span):  # type: ignore[no-untyped-def]
+        return ast.ConstructorExpr(span, self._type(node), self._args(node))

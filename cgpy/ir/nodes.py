@@ -1,0 +1,470 @@
+"""The typed IR: what the checker produces and every backend consumes.
+
+Invariants the checker guarantees (backends may rely on them and need not re-check):
+
+* Every expression has a concrete ``type`` and, where it came from source, a ``span``.
+* Implicit conversions are explicit ``Convert`` nodes.  The operands of a ``Binary`` have the
+  same type (scalars are smeared with ``Convert``, matrices included), except the shift
+  operators whose right side may be a scalar ``int``.  Comparisons yield ``bool`` of the operands'
+  shape, component-wise; ``&&``/``||``/``!`` are component-wise on bool shapes.
+* ``Select`` is Cg's ``?:``: ``cond`` is a bool scalar or a bool vector as wide as the result,
+  selecting per component; both arms have the result type.
+* Compound assignment (``a += b``) is lowered to ``Assign(a, Binary(ADD, a, b))``; ``++``/``--``
+  whose value is unused (statements, ``for`` steps) are lowered to ``Assign`` too.  ``IncDec`` is
+  left only where its value is used.
+* The arguments of ``Call``/``IntrinsicCall`` already have the parameter types of the chosen
+  overload; arguments of ``out``/``inout`` parameters are l-values.
+* Matrices are in Cg's terms: ``Index(M, i)`` is row ``i``; ``MatrixSwizzle`` elements are
+  ``(row, col)`` pairs, 0-based; ``Construct`` arguments for a matrix fill it row by row.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from enum import Enum
+
+from cgpy.ir.types import Type, VOID, BOOL
+from cgpy.source import Span
+
+
+class Stage(Enum):
+    VERTEX = "vertex"
+    FRAGMENT = "fragment"
+
+
+class Storage(Enum):
+    LOCAL = "local"
+    PARAM = "param"
+    GLOBAL = "global"  # a non-uniform global (``static`` or a plain global initialised once)
+    UNIFORM = "uniform"  # a global uniform (or a non-static global, which Cg treats as uniform)
+
+
+class Direction(Enum):
+    IN = "in"
+    OUT = "out"
+    INOUT = "inout"
+
+
+class Variability(Enum):
+    UNIFORM = "uniform"
+    VARYING = "varying"
+
+
+_ids = iter(range(1, 1 << 62))
+
+
+@dataclass(eq=False)
+class Variable:
+    """A named storage location.  Identity matters (two locals may share a name)."""
+
+    name: str
+    type: Type
+    storage: Storage
+    span: Span | None = None
+    const: bool = False
+    #: unique within its function (locals/params) or program (globals); safe to emit as is
+    #: in any backend except for that backend's reserved words.
+    unique_name: str = ""
+    #: the components of a const variable's initial value, where it is a constant expression
+    const_value: tuple[float, ...] | None = None
+    id: int = field(default_factory=lambda: next(_ids))
+
+    def __post_init__(self) -> None:
+        if not self.unique_name:
+            self.unique_name = self.name
+
+    def __hash__(self) -> int:
+        return self.id
+
+
+# ----------------------------------------------------------------------------- expressions
+
+
+class Expr:
+    type: Type
+    span: Span | None
+
+
+class UnaryOp(Enum):
+    NEG = "-"
+    NOT = "!"
+    BITNOT = "~"
+
+
+class BinaryOp(Enum):
+    ADD = "+"
+    SUB = "-"
+    MUL = "*"  # component-wise, also for matrices (Cg's ``*`` is never a matrix product)
+    DIV = "/"
+    MOD = "%"
+    LT = "<"
+    LE = "<="
+    GT = ">"
+    GE = ">="
+    EQ = "=="
+    NE = "!="
+    AND = "&&"
+    OR = "||"
+    BITAND = "&"
+    BITOR = "|"
+    BITXOR = "^"
+    SHL = "<<"
+    SHR = ">>"
+
+    @property
+    def is_comparison(self) -> bool:
+        return self in (BinaryOp.LT, BinaryOp.LE, BinaryOp.GT, BinaryOp.GE, BinaryOp.EQ, BinaryOp.NE)
+
+    @property
+    def is_logical(self) -> bool:
+        return self in (BinaryOp.AND, BinaryOp.OR)
+
+
+@dataclass(eq=False)
+class Constant(Expr):
+    """A scalar literal.  ``value`` is a Python bool, int or float matching ``type``."""
+
+    type: Type
+    value: bool | int | float
+    span: Span | None = None
+
+
+@dataclass(eq=False)
+class VarRef(Expr):
+    var: Variable
+    span: Span | None = None
+
+    @property
+    def type(self) -> Type:  # type: ignore[override]
+        return self.var.type
+
+
+@dataclass(eq=False)
+class Swizzle(Expr):
+    """``v.xzy`` on a vector or a scalar (a scalar is one component ``x``).
+    A single component yields a scalar; more yield a vector."""
+
+    type: Type
+    base: Expr
+    components: tuple[int, ...]
+    span: Span | None = None
+
+
+@dataclass(eq=False)
+class MatrixSwizzle(Expr):
+    """``M._m00_m12`` / ``M._11_23``: elements as 0-based ``(row, col)`` pairs."""
+
+    type: Type
+    base: Expr
+    elements: tuple[tuple[int, int], ...]
+    span: Span | None = None
+
+
+@dataclass(eq=False)
+class Index(Expr):
+    """``a[i]``: array element, vector component, or matrix row."""
+
+    type: Type
+    base: Expr
+    index: Expr
+    span: Span | None = None
+
+
+@dataclass(eq=False)
+class Member(Expr):
+    type: Type
+    base: Expr
+    field: str
+    span: Span | None = None
+
+
+@dataclass(eq=False)
+class Unary(Expr):
+    type: Type
+    op: UnaryOp
+    operand: Expr
+    span: Span | None = None
+
+
+@dataclass(eq=False)
+class Binary(Expr):
+    type: Type
+    op: BinaryOp
+    left: Expr
+    right: Expr
+    span: Span | None = None
+
+
+@dataclass(eq=False)
+class Select(Expr):
+    type: Type
+    cond: Expr
+    if_true: Expr
+    if_false: Expr
+    span: Span | None = None
+
+
+class ConvertKind(Enum):
+    """What a ``Convert`` does, so backends need not re-derive it from the two types."""
+
+    KIND = "kind"  # same shape, another base kind (int3 → float3)
+    SMEAR = "smear"  # scalar or 1-vector → vector or matrix (every component the same)
+    TRUNCATE = "truncate"  # vector → shorter vector or scalar: the leading components
+    MATRIX_BLOCK = "matrix_block"  # matrix → smaller matrix: the upper-left block
+    RESHAPE = "reshape"  # float1 ↔ float, or a same-count vector ↔ matrix (row by row)
+
+
+@dataclass(eq=False)
+class Convert(Expr):
+    """Conversion of ``operand`` to ``type``; may change the base kind at the same time."""
+
+    type: Type
+    operand: Expr
+    kind: ConvertKind
+    implicit: bool = True
+    span: Span | None = None
+
+
+@dataclass(eq=False)
+class Construct(Expr):
+    """``float4(v.xyz, 1)``, ``float3x3(r0, r1, r2)``: scalars and vectors (already of the
+    result's base kind) whose components, in order, fill the vector or the matrix row by row."""
+
+    type: Type
+    args: list[Expr]
+    span: Span | None = None
+
+
+@dataclass(eq=False)
+class InitList(Expr):
+    """A brace initialiser ``{a, b, c}`` for an array, a struct, a vector or a matrix: one
+    element per array element / struct field / component (already converted)."""
+
+    type: Type
+    elements: list[Expr]
+    span: Span | None = None
+
+
+@dataclass(eq=False)
+class Call(Expr):
+    """A call of a user function (overload already resolved)."""
+
+    type: Type
+    function: Function
+    args: list[Expr]
+    span: Span | None = None
+
+
+@dataclass(eq=False)
+class IntrinsicCall(Expr):
+    """A call of a Cg standard-library function; ``overload`` names the chosen signature in
+    ``cgpy.intrinsics``."""
+
+    type: Type
+    name: str
+    param_types: tuple[Type, ...]
+    args: list[Expr]
+    span: Span | None = None
+
+
+@dataclass(eq=False)
+class Assign(Expr):
+    """``target = value``; its value is the assigned value (so ``a = b = c`` nests)."""
+
+    target: Expr
+    value: Expr
+    span: Span | None = None
+
+    @property
+    def type(self) -> Type:  # type: ignore[override]
+        return self.target.type
+
+
+@dataclass(eq=False)
+class IncDec(Expr):
+    """``++x``/``x++``/``--x``/``x--`` whose value is used.  ``delta`` is +1 or -1."""
+
+    target: Expr
+    delta: int
+    prefix: bool
+    span: Span | None = None
+
+    @property
+    def type(self) -> Type:  # type: ignore[override]
+        return self.target.type
+
+
+# ----------------------------------------------------------------------------- statements
+
+
+class Stmt:
+    span: Span | None
+
+
+@dataclass(eq=False)
+class Block(Stmt):
+    body: list[Stmt]
+    span: Span | None = None
+
+
+@dataclass(eq=False)
+class VarDecl(Stmt):
+    var: Variable
+    init: Expr | None = None
+    span: Span | None = None
+
+
+@dataclass(eq=False)
+class ExprStmt(Stmt):
+    expr: Expr
+    span: Span | None = None
+
+
+@dataclass(eq=False)
+class If(Stmt):
+    cond: Expr  # bool scalar
+    then: Stmt
+    otherwise: Stmt | None = None
+    span: Span | None = None
+
+
+@dataclass(eq=False)
+class For(Stmt):
+    init: list[Stmt]
+    cond: Expr | None  # bool scalar; None means forever
+    step: list[Expr]
+    body: Stmt
+    span: Span | None = None
+
+
+@dataclass(eq=False)
+class While(Stmt):
+    cond: Expr
+    body: Stmt
+    span: Span | None = None
+
+
+@dataclass(eq=False)
+class DoWhile(Stmt):
+    body: Stmt
+    cond: Expr
+    span: Span | None = None
+
+
+@dataclass(eq=False)
+class Break(Stmt):
+    span: Span | None = None
+
+
+@dataclass(eq=False)
+class Continue(Stmt):
+    span: Span | None = None
+
+
+@dataclass(eq=False)
+class Return(Stmt):
+    value: Expr | None = None
+    span: Span | None = None
+
+
+@dataclass(eq=False)
+class Discard(Stmt):
+    span: Span | None = None
+
+
+# ----------------------------------------------------------------------------- functions
+
+
+@dataclass(eq=False)
+class Param:
+    var: Variable
+    direction: Direction = Direction.IN
+    uniform: bool = False
+    semantic: str | None = None
+    default: Expr | None = None
+
+
+@dataclass(eq=False)
+class Function:
+    name: str
+    params: list[Param]
+    return_type: Type = VOID
+    return_semantic: str | None = None
+    body: Block | None = None
+    span: Span | None = None
+    #: unique across the program (overloads get distinct names); safe to emit.
+    unique_name: str = ""
+
+    def __post_init__(self) -> None:
+        if not self.unique_name:
+            self.unique_name = self.name
+
+
+@dataclass(eq=False)
+class GlobalVar:
+    var: Variable
+    init: Expr | None = None
+    semantic: str | None = None
+
+
+# ----------------------------------------------------------------------------- the interface
+
+
+@dataclass(frozen=True)
+class Access:
+    """One step from an interface root to a leaf: a struct member or an array element."""
+
+    member: str | None = None
+    index: int | None = None
+
+
+@dataclass(eq=False)
+class InterfaceVar:
+    """One leaf of the entry point's interface: a uniform, a varying input or an output.
+
+    ``root`` is the entry parameter or global variable the leaf lives in (None: the entry's
+    return value); ``path`` leads from it to the leaf.  Leaves are numeric (scalar, vector,
+    matrix), samplers, or arrays of those (uniform arrays stay arrays so they can be indexed).
+    """
+
+    cg_name: str  # as reflection shows it: "lights[0].color", "IN.position", "modelViewProj"
+    type: Type
+    direction: Direction  # IN or OUT
+    variability: Variability
+    semantic: str | None  # as written (upper-cased), e.g. "TEXCOORD0", "state.matrix.mvp"
+    binding: str | None  # canonical: "POSITION", "ATTR2", "TEXCOORD0", "COLOR0", "DEPTH", ...
+    root: Variable | None
+    path: tuple[Access, ...] = ()
+    default: tuple[float, ...] | None = None  # flat, row by row for matrices
+    glsl_name: str = ""  # the uniform / attribute / varying / output name in emitted GLSL
+    location: int | None = None  # attribute or fragment-output location where GLSL has one
+    span: Span | None = None
+
+
+@dataclass(eq=False)
+class Program:
+    """One entry point, checked, with everything it reaches."""
+
+    stage: Stage
+    entry: Function
+    functions: list[Function]  # callees before callers; the entry last
+    structs: list[Type]  # StructTypes in declaration order
+    globals: list[GlobalVar]
+    interface: list[InterfaceVar]
+    source_name: str = "<string>"
+
+    def inputs(self) -> list[InterfaceVar]:
+        return [
+            v
+            for v in self.interface
+            if v.direction is Direction.IN and v.variability is Variability.VARYING
+        ]
+
+    def outputs(self) -> list[InterfaceVar]:
+        return [v for v in self.interface if v.direction is Direction.OUT]
+
+    def uniforms(self) -> list[InterfaceVar]:
+        return [v for v in self.interface if v.variability is Variability.UNIFORM]
+
+
+TRUE = Constant(BOOL, True)

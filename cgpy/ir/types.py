@@ -1,0 +1,225 @@
+"""Cg's type system as immutable values shared by the checker and every backend.
+
+Cg matrices are described the way Cg writes them: ``float3x4`` has 3 rows and 4 columns and
+``M[i]`` is row ``i`` (a ``float4``).  Backends decide how to store them; the IR never does.
+``float1`` is a vector of one component, distinct from the scalar ``float``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from enum import Enum
+
+
+class ScalarKind(Enum):
+    """The base of every numeric type.  ``half`` and ``fixed`` are kept so a backend can choose."""
+
+    FLOAT = "float"
+    HALF = "half"
+    FIXED = "fixed"
+    INT = "int"
+    BOOL = "bool"
+
+    @property
+    def is_floating(self) -> bool:
+        return self in (ScalarKind.FLOAT, ScalarKind.HALF, ScalarKind.FIXED)
+
+
+class Type:
+    """Base of all types.  Concrete types are frozen dataclasses, so they compare by value."""
+
+    @property
+    def cg_name(self) -> str:
+        raise NotImplementedError
+
+    def __str__(self) -> str:
+        return self.cg_name
+
+
+@dataclass(frozen=True)
+class VoidType(Type):
+    @property
+    def cg_name(self) -> str:
+        return "void"
+
+
+@dataclass(frozen=True)
+class ScalarType(Type):
+    kind: ScalarKind
+
+    @property
+    def cg_name(self) -> str:
+        return self.kind.value
+
+
+@dataclass(frozen=True)
+class VectorType(Type):
+    kind: ScalarKind
+    size: int  # 1..4
+
+    @property
+    def cg_name(self) -> str:
+        return f"{self.kind.value}{self.size}"
+
+    @property
+    def element(self) -> ScalarType:
+        return ScalarType(self.kind)
+
+
+@dataclass(frozen=True)
+class MatrixType(Type):
+    kind: ScalarKind
+    rows: int  # 1..4
+    cols: int  # 1..4
+
+    @property
+    def cg_name(self) -> str:
+        return f"{self.kind.value}{self.rows}x{self.cols}"
+
+    @property
+    def row_type(self) -> VectorType:
+        return VectorType(self.kind, self.cols)
+
+    @property
+    def element(self) -> ScalarType:
+        return ScalarType(self.kind)
+
+
+@dataclass(frozen=True)
+class ArrayType(Type):
+    element: Type
+    size: int
+
+    @property
+    def cg_name(self) -> str:
+        dims = ""
+        t: Type = self
+        while isinstance(t, ArrayType):
+            dims += f"[{t.size}]"
+            t = t.element
+        return f"{t.cg_name}{dims}"
+
+
+@dataclass(frozen=True)
+class StructField:
+    name: str
+    type: Type
+    semantic: str | None = None
+
+
+@dataclass(frozen=True)
+class StructType(Type):
+    name: str
+    fields: tuple[StructField, ...]
+
+    @property
+    def cg_name(self) -> str:
+        return self.name
+
+    def field(self, name: str) -> StructField | None:
+        for f in self.fields:
+            if f.name == name:
+                return f
+        return None
+
+
+class SamplerKind(Enum):
+    S1D = "1D"
+    S2D = "2D"
+    S3D = "3D"
+    CUBE = "CUBE"
+    RECT = "RECT"
+
+
+@dataclass(frozen=True)
+class SamplerType(Type):
+    kind: SamplerKind
+
+    @property
+    def cg_name(self) -> str:
+        return f"sampler{self.kind.value}"
+
+
+VOID = VoidType()
+FLOAT = ScalarType(ScalarKind.FLOAT)
+HALF = ScalarType(ScalarKind.HALF)
+FIXED = ScalarType(ScalarKind.FIXED)
+INT = ScalarType(ScalarKind.INT)
+BOOL = ScalarType(ScalarKind.BOOL)
+
+NumericType = ScalarType | VectorType | MatrixType
+
+
+def vec(kind: ScalarKind, size: int) -> VectorType:
+    return VectorType(kind, size)
+
+
+def float_vec(size: int) -> VectorType:
+    return VectorType(ScalarKind.FLOAT, size)
+
+
+def mat(kind: ScalarKind, rows: int, cols: int) -> MatrixType:
+    return MatrixType(kind, rows, cols)
+
+
+def scalar_kind(t: Type) -> ScalarKind | None:
+    """The base kind of a scalar, vector or matrix type; None for anything else."""
+    if isinstance(t, (ScalarType, VectorType, MatrixType)):
+        return t.kind
+    return None
+
+
+def component_count(t: Type) -> int:
+    """How many scalars a numeric type holds (a matrix counts rows × cols); 0 otherwise."""
+    if isinstance(t, ScalarType):
+        return 1
+    if isinstance(t, VectorType):
+        return t.size
+    if isinstance(t, MatrixType):
+        return t.rows * t.cols
+    return 0
+
+
+def with_kind(t: Type, kind: ScalarKind) -> Type:
+    """The same shape with another base kind (float3 → bool3)."""
+    if isinstance(t, ScalarType):
+        return ScalarType(kind)
+    if isinstance(t, VectorType):
+        return VectorType(kind, t.size)
+    if isinstance(t, MatrixType):
+        return MatrixType(kind, t.rows, t.cols)
+    raise TypeError(f"{t} has no scalar kind")
+
+
+def is_numeric(t: Type) -> bool:
+    return isinstance(t, (ScalarType, VectorType, MatrixType))
+
+
+def is_scalar_like(t: Type) -> bool:
+    """A scalar or a one-component vector (both smear and both truncate to)."""
+    return isinstance(t, ScalarType) or (isinstance(t, VectorType) and t.size == 1)
+
+
+SCALAR_NAMES = {k.value: k for k in ScalarKind}
+
+
+def parse_type_name(name: str) -> Type | None:
+    """``float`` → FLOAT, ``half3`` → half vector of 3, ``float3x4`` → 3-row 4-column matrix."""
+    if name == "void":
+        return VOID
+    if name.startswith("sampler"):
+        for k in SamplerKind:
+            if name == f"sampler{k.value}":
+                return SamplerType(k)
+        return None
+    for base, kind in SCALAR_NAMES.items():
+        if not name.startswith(base):
+            continue
+        rest = name[len(base) :]
+        if rest == "":
+            return ScalarType(kind)
+        if len(rest) == 1 and rest in "1234":
+            return VectorType(kind, int(rest))
+        if len(rest) == 3 and rest[0] in "1234" and rest[1] == "x" and rest[2] in "1234":
+            return MatrixType(kind, int(rest[0]), int(rest[2]))
+    return None

@@ -1,0 +1,378 @@
+"""Type checking of a translation unit: declarations, functions and statements into the IR.
+
+Every function body is checked (as cgc does), so errors in functions the entry does not call
+are still reported; the program keeps only what the entry reaches.  Several errors are reported
+at once: a wrong expression poisons its statement, and checking goes on with the next one.
+"""
+
+from __future__ import annotations
+
+from cgpy.diagnostics import DiagnosticBag
+from cgpy.frontend import ast
+from cgpy.intrinsics import Overload, overloads as intrinsic_overloads
+from cgpy.ir import nodes as ir
+from cgpy.ir.types import (
+    INT,
+    VOID,
+    ArrayType,
+    ScalarKind,
+    ScalarType,
+    StructField,
+    StructType,
+    Type,
+    VoidType,
+    parse_type_name,
+)
+from cgpy.sema.constant import fold, fold_int
+from cgpy.sema.expressions import ExpressionChecker, Poison
+from cgpy.sema.scope import Scope, UniqueNames
+from cgpy.source import Span
+
+_DIRECTIONS = {"in": ir.Direction.IN, "out": ir.Direction.OUT, "inout": ir.Direction.INOUT}
+
+
+class Checker:
+    def __init__(self, diags: DiagnosticBag):
+        self.diags = diags
+        self.globals_scope = Scope()
+        self.scope = self.globals_scope
+        self.types: dict[str, Type] = {}
+        self.structs: list[StructType] = []
+        self.functions: dict[str, list[ir.Function]] = {}
+        self.globals: list[ir.GlobalVar] = []
+        self.global_names = UniqueNames()
+        self.exprs = ExpressionChecker(self)
+        self.current: ir.Function | None = None
+        self.loop_depth = 0
+        self.local_names = UniqueNames()
+        #: per function: the functions and globals it uses, intrinsics it calls, and whether
+        #: it discards (for reachability and the stage rules)
+        self.calls: dict[ir.Function, list[tuple[ir.Function, Span]]] = {}
+        self.uses: dict[ir.Function | None, set[ir.Variable]] = {}
+        self.intrinsic_uses: dict[ir.Function | None, list[tuple[str, Span]]] = {}
+        self.discards: dict[ir.Function, list[Span]] = {}
+        self.bodies: dict[ir.Function, ast.FunctionDecl] = {}
+        self.global_inits: dict[ir.Variable, ir.GlobalVar] = {}
+
+    # ------------------------------------------------------------------ bookkeeping
+
+    def note_use(self, var: ir.Variable) -> None:
+        self.uses.setdefault(self.current, set()).add(var)
+
+    def note_call(self, fn: ir.Function, span: Span) -> None:
+        if self.current is not None:
+            self.calls.setdefault(self.current, []).append((fn, span))
+
+    def note_intrinsic(self, name: str, span: Span) -> None:
+        self.intrinsic_uses.setdefault(self.current, []).append((name, span))
+
+    def intrinsic_overloads(self, name: str) -> tuple[Overload, ...]:
+        return intrinsic_overloads(name)
+
+    # ------------------------------------------------------------------ types
+
+    def resolve_type(self, ref: ast.TypeRef, dims: list[ast.Expr | None] | None = None) -> Type:
+        t = parse_type_name(ref.name)
+        if t is None:
+            if ref.name.startswith("cfloat") or ref.name.startswith("cint"):
+                t = parse_type_name(ref.name[1:])
+            else:
+                t = self.types.get(ref.name)
+        if t is None:
+            self.diags.error("E1030", f"unknown type '{ref.name}'", ref.span)
+            raise Poison()
+        return self.array_of(t, dims or [], ref.span)
+
+    def array_of(self, t: Type, dims: list[ast.Expr | None], span: Span, init: ast.Expr | None = None) -> Type:
+        for i, d in reversed(list(enumerate(dims))):
+            if d is None:
+                if i == 0 and isinstance(init, ast.InitList):
+                    size = len(init.elements)
+                else:
+                    self.diags.error("E1031", "an array needs a size", span)
+                    raise Poison()
+            else:
+                size = fold_int(self.exprs.check(d))
+                if size is None or size <= 0:
+                    self.diags.error("E1031", "an array size must be a positive constant", d.span)
+                    raise Poison()
+            t = ArrayType(t, size)
+        return t
+
+    # ------------------------------------------------------------------ top level
+
+    def check_unit(self, unit: ast.TranslationUnit) -> None:
+        for decl in unit.decls:
+            try:
+                if isinstance(decl, ast.StructDecl):
+                    self.declare_struct(decl)
+                elif isinstance(decl, ast.TypedefDecl):
+                    self.declare_typedef(decl)
+                elif isinstance(decl, ast.VarDecl):
+                    self.declare_globals(decl)
+                elif isinstance(decl, ast.FunctionDecl):
+                    self.declare_function(decl)
+            except Poison:
+                pass
+        for fn, decl in list(self.bodies.items()):
+            self.check_body(fn, decl)
+
+    def declare_struct(self, decl: ast.StructDecl) -> StructType:
+        fields: list[StructField] = []
+        seen: set[str] = set()
+        for m in decl.members:
+            t = self.resolve_type(m.type, m.dims)
+            if m.name in seen:
+                self.diags.error("E1032", f"'{decl.name}' already has a member '{m.name}'", m.span)
+            seen.add(m.name)
+            fields.append(StructField(m.name, t, m.semantic.text if m.semantic else None))
+        st = StructType(decl.name, tuple(fields))
+        self.types[decl.name] = st
+        self.structs.append(st)
+        if decl.declarators:
+            self.declare_globals(ast.VarDecl(decl.span, [], ast.TypeRef(decl.span, decl.name),
+                                             decl.declarators))  # fmt: skip
+        return st
+
+    def declare_typedef(self, decl: ast.TypedefDecl) -> None:
+        if decl.struct is not None:
+            st = self.declare_struct(decl.struct)
+            self.types[decl.name] = st
+            return
+        self.types[decl.name] = self.resolve_type(decl.type, decl.dims)
+
+    def declare_globals(self, decl: ast.VarDecl) -> None:
+        quals = set(decl.qualifiers)
+        base = self.resolve_type(decl.type)
+        for d in decl.declarators:
+            try:
+                t = self.array_of(base, d.dims, d.span, d.init)
+                const = "const" in quals
+                if "static" in quals or (const and "uniform" not in quals):
+                    storage = ir.Storage.GLOBAL
+                else:
+                    storage = ir.Storage.UNIFORM  # Cg: non-static globals are uniforms
+                var = ir.Variable(d.name, t, storage, d.span, const=const and storage is ir.Storage.GLOBAL,
+                                  unique_name=self.global_names.claim(d.name))  # fmt: skip
+                init = self.exprs.initializer(d.init, t) if d.init is not None else None
+                if var.const and init is not None:
+                    folded = fold(init)
+                    var.const_value = tuple(folded) if folded is not None else None
+                if storage is ir.Storage.GLOBAL and const and init is None:
+                    self.diags.error("E1033", f"const '{d.name}' needs an initial value", d.span)
+                clash = self.globals_scope.declare(var)
+                if clash is not None:
+                    self.diags.error("E1034", f"'{d.name}' is already declared", d.span,
+                                     f"first declared at {clash.span}")  # fmt: skip
+                g = ir.GlobalVar(var, init, d.semantic.text if d.semantic else None)
+                self.globals.append(g)
+                self.global_inits[var] = g
+            except Poison:
+                continue
+
+    def declare_function(self, decl: ast.FunctionDecl) -> None:
+        ret = self.resolve_type(decl.return_type)
+        params: list[ir.Param] = []
+        names = UniqueNames()
+        for p in decl.params:
+            t = self.resolve_type(p.type, p.dims)
+            if isinstance(t, VoidType):
+                if p.name is None and len(decl.params) == 1:
+                    break
+                self.diags.error("E1035", "a parameter cannot be void", p.span)
+                raise Poison()
+            if p.name is None:
+                self.diags.error("E1036", "a parameter needs a name", p.span)
+                raise Poison()
+            quals = set(p.qualifiers)
+            direction = ir.Direction.IN
+            for q in ("inout", "out", "in"):
+                if q in quals:
+                    direction = _DIRECTIONS[q]
+                    break
+            var = ir.Variable(p.name, t, ir.Storage.PARAM, p.span, const="const" in quals,
+                              unique_name=names.claim(p.name))  # fmt: skip
+            params.append(ir.Param(var, direction, "uniform" in quals,
+                                   p.semantic.text if p.semantic else None))  # fmt: skip
+            if p.default is not None:
+                params[-1].default = self.exprs.initializer(p.default, t)
+        fn = ir.Function(decl.name, params, ret, decl.semantic.text if decl.semantic else None,
+                         None, decl.name_span)  # fmt: skip
+        same = self.functions.setdefault(decl.name, [])
+        for other in same:
+            if [p.var.type for p in other.params] == [p.var.type for p in params]:
+                if other.return_type != ret:
+                    self.diags.error("E1037", f"'{decl.name}' redeclared with another return type",
+                                     decl.name_span)  # fmt: skip
+                    return
+                if decl.body is not None and other in self.bodies:
+                    self.diags.error("E1038", f"'{decl.name}' is defined twice", decl.name_span,
+                                     f"first defined at {other.span}")  # fmt: skip
+                    return
+                if decl.body is not None:
+                    # the definition replaces the prototype but keeps its identity
+                    other.params, other.span, other.return_semantic = params, fn.span, fn.return_semantic
+                    self.bodies[other] = decl
+                return
+        same.append(fn)
+        if len(same) > 1:
+            for i, f in enumerate(same):
+                f.unique_name = f"{decl.name}_{i}" if i else decl.name
+        if decl.body is not None:
+            self.bodies[fn] = decl
+
+    # ------------------------------------------------------------------ function bodies
+
+    def check_body(self, fn: ir.Function, decl: ast.FunctionDecl) -> None:
+        self.current = fn
+        self.scope = Scope(self.globals_scope)
+        self.local_names = UniqueNames({p.var.unique_name for p in fn.params})
+        for p in fn.params:
+            clash = self.scope.declare(p.var)
+            if clash is not None:
+                self.diags.error("E1034", f"parameter '{p.var.name}' declared twice", p.var.span)
+        assert decl.body is not None
+        fn.body = ir.Block(self.block_body(decl.body.body), decl.body.span)
+        self.current = None
+        self.scope = self.globals_scope
+
+    def block_body(self, stmts: list[ast.Node]) -> list[ir.Stmt]:
+        out: list[ir.Stmt] = []
+        for s in stmts:
+            try:
+                out.extend(self.statement(s))
+            except Poison:
+                continue
+        return out
+
+    def nested(self, stmt: ast.Node) -> ir.Stmt:
+        parent = self.scope
+        self.scope = Scope(parent)
+        try:
+            body = self.statement(stmt)
+        finally:
+            self.scope = parent
+        return body[0] if len(body) == 1 else ir.Block(body, stmt.span)
+
+    def statement(self, s: ast.Node) -> list[ir.Stmt]:
+        x = self.exprs
+        if isinstance(s, ast.Block):
+            parent = self.scope
+            self.scope = Scope(parent)
+            try:
+                return [ir.Block(self.block_body(s.body), s.span)]
+            finally:
+                self.scope = parent
+        if isinstance(s, ast.DeclStmt):
+            return self.local_declaration(s.decl)
+        if isinstance(s, ast.ExprStmt):
+            if s.expr is None:
+                return []
+            parts = s.expr.exprs if isinstance(s.expr, ast.CommaExpr) else [s.expr]
+            return [ir.ExprStmt(self.statement_expr(p), p.span) for p in parts]
+        if isinstance(s, ast.IfStmt):
+            cond = x.condition(s.cond)
+            then = self.nested(s.then)
+            other = self.nested(s.otherwise) if s.otherwise is not None else None
+            return [ir.If(cond, then, other, s.span)]
+        if isinstance(s, ast.ForStmt):
+            parent = self.scope
+            self.scope = Scope(parent)
+            try:
+                init = self.statement(s.init) if s.init is not None else []
+                cond = x.condition(s.cond) if s.cond is not None else None
+                step = [self.statement_expr(e) for e in s.step]
+                self.loop_depth += 1
+                try:
+                    body = self.nested(s.body)
+                finally:
+                    self.loop_depth -= 1
+            finally:
+                self.scope = parent
+            return [ir.For(init, cond, step, body, s.span)]
+        if isinstance(s, ast.WhileStmt):
+            cond = x.condition(s.cond)
+            self.loop_depth += 1
+            try:
+                body = self.nested(s.body)
+            finally:
+                self.loop_depth -= 1
+            return [ir.While(cond, body, s.span)]
+        if isinstance(s, ast.DoStmt):
+            self.loop_depth += 1
+            try:
+                body = self.nested(s.body)
+            finally:
+                self.loop_depth -= 1
+            return [ir.DoWhile(body, x.condition(s.cond), s.span)]
+        if isinstance(s, ast.BreakStmt):
+            if not self.loop_depth:
+                raise x.fail("E1040", "'break' outside a loop", s.span)
+            return [ir.Break(s.span)]
+        if isinstance(s, ast.ContinueStmt):
+            if not self.loop_depth:
+                raise x.fail("E1041", "'continue' outside a loop", s.span)
+            return [ir.Continue(s.span)]
+        if isinstance(s, ast.ReturnStmt):
+            assert self.current is not None
+            rt = self.current.return_type
+            if s.value is None:
+                if rt != VOID:
+                    raise x.fail("E1042", f"'{self.current.name}' must return a '{rt}'", s.span)
+                return [ir.Return(None, s.span)]
+            if rt == VOID:
+                raise x.fail("E1043", f"void function '{self.current.name}' returns a value", s.span)
+            value = x.coerce(x.check(s.value), rt, s.value.span, "return")
+            return [ir.Return(value, s.span)]
+        if isinstance(s, ast.DiscardStmt):
+            assert self.current is not None
+            self.discards.setdefault(self.current, []).append(s.span)
+            return [ir.Discard(s.span)]
+        raise x.fail("E1099", f"unsupported statement {type(s).__name__}", s.span)
+
+    def statement_expr(self, node: ast.Expr) -> ir.Expr:
+        e = self.exprs.check(node)
+        if isinstance(e, ir.IncDec):
+            return self.exprs.lower_incdec(e)
+        return e
+
+    def local_declaration(self, decl: ast.Node) -> list[ir.Stmt]:
+        if isinstance(decl, ast.StructDecl):
+            self.declare_struct(decl)
+            return []
+        if isinstance(decl, ast.TypedefDecl):
+            self.declare_typedef(decl)
+            return []
+        assert isinstance(decl, ast.VarDecl)
+        quals = set(decl.qualifiers)
+        if "uniform" in quals:
+            raise self.exprs.fail("E1044", "a local variable cannot be uniform", decl.span)
+        base = self.resolve_type(decl.type)
+        out: list[ir.Stmt] = []
+        for d in decl.declarators:
+            try:
+                t = self.array_of(base, d.dims, d.span, d.init)
+                init = self.exprs.initializer(d.init, t) if d.init is not None else None
+                const = "const" in quals
+                if const and init is None:
+                    raise self.exprs.fail("E1033", f"const '{d.name}' needs an initial value", d.span)
+                var = ir.Variable(d.name, t, ir.Storage.LOCAL, d.span, const=const,
+                                  unique_name=self.local_names.claim(d.name))  # fmt: skip
+                if const and init is not None:
+                    folded = fold(init)
+                    var.const_value = tuple(folded) if folded is not None else None
+                clash = self.scope.declare(var)
+                if clash is not None and clash.storage is not ir.Storage.PARAM:
+                    self.diags.error("E1034", f"'{d.name}' is already declared in this scope",
+                                     d.span, f"first declared at {clash.span}")  # fmt: skip
+                out.append(ir.VarDecl(var, init, d.span))
+            except Poison:
+                continue
+        return out
+
+
+def int_constant(value: int) -> ir.Constant:
+    return ir.Constant(INT, value)
+
+
+__all__ = ["Checker", "ScalarKind", "ScalarType", "int_constant"]

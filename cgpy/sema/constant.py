@@ -1,0 +1,78 @@
+"""Compile-time evaluation of the constant expressions Cg needs: array sizes and default values."""
+
+from __future__ import annotations
+
+import math
+
+from cgpy.ir import nodes as ir
+from cgpy.ir.types import MatrixType, ScalarKind, VectorType, component_count
+
+
+def fold(e: ir.Expr) -> list[float] | None:
+    """The components of a constant expression (row by row for matrices), or None."""
+    if isinstance(e, ir.Constant):
+        return [float(e.value)]
+    if isinstance(e, ir.VarRef):
+        v = e.var
+        return list(v.const_value) if v.const and v.const_value is not None else None
+    if isinstance(e, ir.Unary):
+        inner = fold(e.operand)
+        if inner is None:
+            return None
+        if e.op is ir.UnaryOp.NEG:
+            return [-x for x in inner]
+        if e.op is ir.UnaryOp.NOT:
+            return [float(not x) for x in inner]
+        return None
+    if isinstance(e, ir.Convert):
+        inner = fold(e.operand)
+        if inner is None:
+            return None
+        n = component_count(e.type)
+        if e.kind is ir.ConvertKind.SMEAR:
+            inner = inner[:1] * n
+        elif e.kind is ir.ConvertKind.TRUNCATE:
+            inner = inner[:n]
+        elif e.kind is ir.ConvertKind.MATRIX_BLOCK:
+            src = e.operand.type
+            assert isinstance(src, MatrixType) and isinstance(e.type, MatrixType)
+            inner = [inner[r * src.cols + c] for r in range(e.type.rows) for c in range(e.type.cols)]
+        kind = getattr(e.type, "kind", None)
+        if kind is ScalarKind.INT:
+            inner = [float(math.trunc(x)) for x in inner]
+        elif kind is ScalarKind.BOOL:
+            inner = [float(x != 0) for x in inner]
+        return inner
+    if isinstance(e, (ir.Construct, ir.InitList)):
+        parts = e.args if isinstance(e, ir.Construct) else e.elements
+        out: list[float] = []
+        for a in parts:
+            f = fold(a)
+            if f is None:
+                return None
+            out.extend(f)
+        return out
+    if isinstance(e, ir.Binary) and isinstance(e.type, (VectorType,)) is False:
+        a, b = fold(e.left), fold(e.right)
+        if a is None or b is None or len(a) != 1 or len(b) != 1:
+            return None
+        x, y = a[0], b[0]
+        integral = getattr(e.type, "kind", None) is ScalarKind.INT
+        ops = {
+            ir.BinaryOp.ADD: lambda: x + y,
+            ir.BinaryOp.SUB: lambda: x - y,
+            ir.BinaryOp.MUL: lambda: x * y,
+            ir.BinaryOp.DIV: lambda: (math.trunc(x / y) if integral else x / y) if y else None,
+            ir.BinaryOp.MOD: lambda: math.fmod(x, y) if y else None,
+        }
+        f = ops.get(e.op)
+        r = f() if f else None
+        return None if r is None else [float(r)]
+    return None
+
+
+def fold_int(e: ir.Expr) -> int | None:
+    values = fold(e)
+    if values is None or len(values) != 1 or values[0] != int(values[0]):
+        return None
+    return int(values[0])

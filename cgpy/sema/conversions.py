@@ -1,0 +1,149 @@
+"""Cg's implicit and explicit conversions, and the costs overload resolution ranks them by.
+
+What cgc accepts (checked against cgc 3.1): any numeric base kind converts to any other
+(``bool b = 1.5`` and ``int i = 2.7`` pass silently); a scalar smears to a vector or matrix; a
+longer vector truncates to a shorter one or to a scalar, and a matrix to a smaller matrix, with
+warning C7011; ``float1`` is a vector of one (it does not smear: ``float1 + float3`` truncates
+the ``float3``).  A matrix never converts implicitly to a vector or back.
+"""
+
+from __future__ import annotations
+
+from cgpy.ir import nodes as ir
+from cgpy.ir.types import (
+    ArrayType,
+    MatrixType,
+    ScalarKind,
+    ScalarType,
+    StructType,
+    Type,
+    VectorType,
+    with_kind,
+)
+
+#: cost of converting one base kind to another in overload resolution
+_KIND_COST = {
+    (ScalarKind.HALF, ScalarKind.FLOAT): 1,
+    (ScalarKind.FIXED, ScalarKind.FLOAT): 1,
+    (ScalarKind.FIXED, ScalarKind.HALF): 1,
+    (ScalarKind.INT, ScalarKind.FLOAT): 2,
+    (ScalarKind.INT, ScalarKind.HALF): 3,
+    (ScalarKind.INT, ScalarKind.FIXED): 4,
+    (ScalarKind.FLOAT, ScalarKind.HALF): 3,
+    (ScalarKind.FLOAT, ScalarKind.FIXED): 4,
+    (ScalarKind.HALF, ScalarKind.FIXED): 3,
+    (ScalarKind.BOOL, ScalarKind.INT): 3,
+    (ScalarKind.BOOL, ScalarKind.FLOAT): 4,
+}
+_DOMINANCE = [ScalarKind.BOOL, ScalarKind.INT, ScalarKind.FIXED, ScalarKind.HALF, ScalarKind.FLOAT]
+
+SMEAR_COST = 10
+TRUNCATE_COST = 40
+NOT_CONVERTIBLE = None
+
+
+def kind_cost(src: ScalarKind, dst: ScalarKind) -> int:
+    if src is dst:
+        return 0
+    return _KIND_COST.get((src, dst), 6)
+
+
+def dominant(a: ScalarKind, b: ScalarKind) -> ScalarKind:
+    return a if _DOMINANCE.index(a) >= _DOMINANCE.index(b) else b
+
+
+def _shape(t: Type) -> tuple[str, int, int]:
+    if isinstance(t, ScalarType):
+        return ("s", 1, 1)
+    if isinstance(t, VectorType):
+        return ("v", t.size, 1)
+    if isinstance(t, MatrixType):
+        return ("m", t.rows, t.cols)
+    return ("?", 0, 0)
+
+
+def implicit_cost(src: Type, dst: Type) -> int | None:
+    """The cost of converting ``src`` to ``dst`` implicitly; None if Cg does not allow it."""
+    if src == dst:
+        return 0
+    if isinstance(src, (StructType, ArrayType)) or isinstance(dst, (StructType, ArrayType)):
+        return None
+    sk = getattr(src, "kind", None)
+    dk = getattr(dst, "kind", None)
+    if not isinstance(sk, ScalarKind) or not isinstance(dk, ScalarKind):
+        return None
+    kc = kind_cost(sk, dk)
+    (s, sn, sm), (d, dn, dm) = _shape(src), _shape(dst)
+    if (s, sn, sm) == (d, dn, dm):
+        return kc
+    if s == "s":
+        return kc + SMEAR_COST  # scalar → vector or matrix
+    if s == "v" and d == "s":
+        return kc + (1 if sn == 1 else TRUNCATE_COST)
+    if s == "v" and d == "v":
+        return kc + TRUNCATE_COST if dn < sn else None
+    if s == "m" and d == "m":
+        return kc + TRUNCATE_COST if dn <= sn and dm <= sm else None
+    return None
+
+
+def is_truncation(src: Type, dst: Type) -> bool:
+    (s, sn, sm), (d, dn, dm) = _shape(src), _shape(dst)
+    if s == "v" and d in ("v", "s"):
+        return dn < sn and not (d == "s" and sn == 1)
+    return s == "m" and d == "m" and (dn, dm) != (sn, sm)
+
+
+def explicit_allowed(src: Type, dst: Type) -> bool:
+    """What a cast ``(T)e`` accepts: any implicit conversion, and same-count reshapes."""
+    if implicit_cost(src, dst) is not None:
+        return True
+    (s, sn, sm), (d, dn, dm) = _shape(src), _shape(dst)
+    if "?" in (s, d):
+        return False
+    return sn * sm == dn * dm
+
+
+def convert(expr: ir.Expr, dst: Type, implicit: bool = True) -> ir.Expr:
+    """Wrap ``expr`` in the ``Convert`` that turns it into ``dst`` (no checks; see above)."""
+    src = expr.type
+    if src == dst:
+        return expr
+    (s, sn, sm), (d, dn, dm) = _shape(src), _shape(dst)
+    span = expr.span
+    if (s, sn, sm) == (d, dn, dm):
+        kind = ir.ConvertKind.KIND
+    elif s == "s" or (s == "v" and sn == 1 and d != "s"):
+        if s == "v" and d == "v" and dn == 1:
+            kind = ir.ConvertKind.KIND
+        else:
+            if s == "v":  # a float1 smears through its one component
+                expr = ir.Convert(with_kind(src, src.kind).element, expr,  # type: ignore[attr-defined]
+                                  ir.ConvertKind.RESHAPE, implicit, span)  # fmt: skip
+            kind = ir.ConvertKind.SMEAR
+    elif s == "v" and d == "s" and sn == 1:
+        kind = ir.ConvertKind.RESHAPE
+    elif s == "v" and d in ("v", "s") and dn < sn:
+        kind = ir.ConvertKind.TRUNCATE
+    elif s == "m" and d == "m" and dn <= sn and dm <= sm:
+        kind = ir.ConvertKind.MATRIX_BLOCK
+    else:
+        kind = ir.ConvertKind.RESHAPE
+    return ir.Convert(dst, expr, kind, implicit, span)
+
+
+def unify_operands(a: Type, b: Type) -> Type | None:
+    """The common shape of a binary operation's operands (kinds are chosen by the caller)."""
+    (s1, n1, m1), (s2, n2, m2) = _shape(a), _shape(b)
+    if "?" in (s1, s2):
+        return None
+    kind = a.kind  # type: ignore[attr-defined]
+    if s1 == "s":
+        return with_kind(b, kind)
+    if s2 == "s":
+        return a
+    if s1 == "v" and s2 == "v":
+        return VectorType(kind, min(n1, n2))
+    if s1 == "m" and s2 == "m" and (n1, m1) == (n2, m2):
+        return a
+    return None

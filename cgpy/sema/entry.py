@@ -1,0 +1,309 @@
+"""The entry point: which function, which stage, what it reaches, and its interface.
+
+The interface flattens the entry's parameters, its return value and the global uniforms it uses
+into leaves (``InterfaceVar``): each uniform leaf with its Cg name as reflection shows it
+(``lights[0].color``), each varying with its semantic.  The stage rules are checked here: a
+vertex program writes POSITION, a fragment program writes COLOR or DEPTH, every varying has a
+semantic valid for its stage and direction, and stage-only features stay in their stage.
+"""
+
+from __future__ import annotations
+
+from cgpy import binding
+from cgpy.diagnostics import DiagnosticBag
+from cgpy.intrinsics import lookup as lookup_intrinsic
+from cgpy.ir import nodes as ir
+from cgpy.ir.types import ArrayType, SamplerType, StructType, Type, VoidType
+from cgpy.ir.walk import walk
+from cgpy.sema.checker import Checker
+from cgpy.sema.constant import fold
+from cgpy.source import Span
+
+def build_program(
+    checker: Checker, entry: str, stage: ir.Stage | None, diags: DiagnosticBag, source_name: str
+) -> ir.Program | None:
+    fn = _find_entry(checker, entry, diags)
+    if fn is None:
+        return None
+    order = _reachable(checker, fn, diags)
+    if order is None:
+        return None
+    stage = _stage(fn, stage, diags)
+    if stage is None:
+        return None
+    _stage_rules(checker, fn, order, stage, diags)
+    used_globals = _used_globals(checker, order)
+    interface = _interface(fn, used_globals, stage, diags)
+    if stage is ir.Stage.FRAGMENT:
+        _invisible_reads(fn, interface, diags)
+    if diags.has_errors:
+        return None
+    return ir.Program(
+        stage=stage,
+        entry=fn,
+        functions=order,
+        structs=[s for s in checker.structs],
+        globals=used_globals,
+        interface=interface,
+        source_name=source_name,
+    )
+
+
+def _find_entry(checker: Checker, entry: str, diags: DiagnosticBag) -> ir.Function | None:
+    candidates = [f for f in checker.functions.get(entry, []) if f in checker.bodies]
+    if not candidates:
+        defined = sorted(f.name for fs in checker.functions.values() for f in fs if f in checker.bodies)
+        diags.error(
+            "E2001",
+            f"no entry function named '{entry}'",
+            None,
+            f"functions defined: {', '.join(defined) or 'none'}; choose one with --entry",
+        )
+        return None
+    if len(candidates) > 1:
+        diags.error("E2002", f"the entry '{entry}' is overloaded; cgc needs one definition",
+                    candidates[1].span)  # fmt: skip
+        return None
+    return candidates[0]
+
+
+def _reachable(checker: Checker, entry: ir.Function, diags: DiagnosticBag) -> list[ir.Function] | None:
+    order: list[ir.Function] = []
+    state: dict[ir.Function, int] = {}
+
+    def visit(fn: ir.Function, span: Span | None) -> bool:
+        s = state.get(fn)
+        if s == 2:
+            return True
+        if s == 1:
+            diags.error("E2003", f"'{fn.name}' calls itself: Cg does not allow recursion", span)
+            return False
+        if fn not in checker.bodies:
+            diags.error("E2004", f"'{fn.name}' is declared but never defined", span)
+            return False
+        state[fn] = 1
+        for callee, call_span in checker.calls.get(fn, []):
+            if not visit(callee, call_span):
+                return False
+        state[fn] = 2
+        order.append(fn)
+        return True
+
+    return order if visit(entry, entry.span) else None
+
+
+def _leaf_bindings(fn: ir.Function) -> tuple[set[str], set[str]]:
+    """Canonical semantics of the entry's varying inputs and of its outputs."""
+    ins: set[str] = set()
+    outs: set[str] = set()
+    for p in fn.params:
+        if p.uniform:
+            continue
+        sems = _semantics_of(p.var.type, p.semantic)
+        if p.direction in (ir.Direction.IN, ir.Direction.INOUT):
+            ins |= sems
+        if p.direction in (ir.Direction.OUT, ir.Direction.INOUT):
+            outs |= sems
+    outs |= _semantics_of(fn.return_type, fn.return_semantic)
+    return ins, outs
+
+
+def _semantics_of(t: Type, semantic: str | None) -> set[str]:
+    if semantic:
+        return {binding.canonical(semantic)}
+    if isinstance(t, StructType):
+        out: set[str] = set()
+        for f in t.fields:
+            out |= _semantics_of(f.type, f.semantic)
+        return out
+    return set()
+
+
+def _stage(fn: ir.Function, stage: ir.Stage | None, diags: DiagnosticBag) -> ir.Stage | None:
+    if stage is not None:
+        return stage
+    ins, outs = _leaf_bindings(fn)
+    if "POSITION" in outs:
+        return ir.Stage.VERTEX
+    if outs & {"COLOR0", "COLOR1", "COLOR2", "COLOR3", "DEPTH"}:
+        return ir.Stage.FRAGMENT
+    if ins & {"WPOS", "FACE"}:
+        return ir.Stage.FRAGMENT
+    if ins & {"NORMAL", "TANGENT", "BINORMAL", "BLENDWEIGHT"} or any(s.startswith("ATTR") for s in ins):
+        return ir.Stage.VERTEX
+    diags.error(
+        "E2005",
+        f"cannot tell whether '{fn.name}' is a vertex or a fragment program",
+        fn.span,
+        "its outputs name neither POSITION nor COLOR/DEPTH; pass --stage vertex|fragment",
+    )
+    return None
+
+
+def _stage_rules(checker: Checker, entry: ir.Function, order: list[ir.Function], stage: ir.Stage,
+                 diags: DiagnosticBag) -> None:  # fmt: skip
+    _, outs = _leaf_bindings(entry)
+    if stage is ir.Stage.VERTEX and "POSITION" not in outs:
+        diags.error("E2006", f"vertex program '{entry.name}' never writes a POSITION output", entry.span,
+                    "declare an output with the POSITION semantic (out float4 p : POSITION)")  # fmt: skip
+    if stage is ir.Stage.FRAGMENT and not outs & {"COLOR0", "COLOR1", "COLOR2", "COLOR3", "DEPTH"}:
+        diags.error("E2007", f"fragment program '{entry.name}' writes neither COLOR nor DEPTH",
+                    entry.span)  # fmt: skip
+    for fn in order:
+        if stage is ir.Stage.VERTEX:
+            for span in checker.discards.get(fn, []):
+                diags.error("E2008", "'discard' is only allowed in fragment programs", span)
+        for name, span in checker.intrinsic_uses.get(fn, []):
+            info = lookup_intrinsic(name)
+            if info is not None and stage not in info.stages:
+                diags.error("E2009", f"'{name}' is not available in {stage.value} programs", span)
+
+
+def _used_globals(checker: Checker, order: list[ir.Function]) -> list[ir.GlobalVar]:
+    used: set[ir.Variable] = set()
+    for fn in order:
+        assert fn.body is not None
+        for n in walk(fn.body):
+            if isinstance(n, ir.VarRef) and n.var.storage in (ir.Storage.GLOBAL, ir.Storage.UNIFORM):
+                used.add(n.var)
+    # initialisers of used globals may use further globals
+    changed = True
+    while changed:
+        changed = False
+        for g in checker.globals:
+            if g.var in used and g.init is not None:
+                for n in walk(g.init):
+                    if isinstance(n, ir.VarRef) and n.var not in used:
+                        used.add(n.var)
+                        changed = True
+    return [g for g in checker.globals if g.var in used]
+
+
+# ----------------------------------------------------------------------------- the interface
+
+
+def _interface(fn: ir.Function, globals_: list[ir.GlobalVar], stage: ir.Stage,
+               diags: DiagnosticBag) -> list[ir.InterfaceVar]:  # fmt: skip
+    leaves: list[ir.InterfaceVar] = []
+    for p in fn.params:
+        if p.uniform:
+            _uniform_leaves(p.var.name, p.var.type, p.semantic, p.var, (), p.default, leaves,
+                            p.var.span)  # fmt: skip
+            continue
+        dirs = {
+            ir.Direction.IN: [ir.Direction.IN],
+            ir.Direction.OUT: [ir.Direction.OUT],
+            ir.Direction.INOUT: [ir.Direction.IN, ir.Direction.OUT],
+        }[p.direction]
+        for d in dirs:
+            _varying_leaves(p.var.name, p.var.type, p.semantic, p.var, (), d, stage, leaves, diags,
+                            p.var.span)  # fmt: skip
+    if not isinstance(fn.return_type, VoidType):
+        _varying_leaves("return", fn.return_type, fn.return_semantic, None, (), ir.Direction.OUT,
+                        stage, leaves, diags, fn.span)  # fmt: skip
+    for g in globals_:
+        if g.var.storage is ir.Storage.UNIFORM:
+            _uniform_leaves(g.var.name, g.var.type, g.semantic, g.var, (), g.init, leaves, g.var.span)
+    seen: dict[tuple[str, ir.Direction], ir.InterfaceVar] = {}
+    for leaf in leaves:
+        if leaf.variability is ir.Variability.VARYING and leaf.binding:
+            key = (leaf.binding, leaf.direction)
+            if key in seen:
+                diags.error(
+                    "E2011",
+                    f"'{leaf.cg_name}' and '{seen[key].cg_name}' both use semantic {leaf.binding}",
+                    leaf.span,
+                )
+            seen[key] = leaf
+    return leaves
+
+
+def _uniform_leaves(name: str, t: Type, semantic: str | None, root: ir.Variable,
+                    path: tuple[ir.Access, ...], init: ir.Expr | None,
+                    out: list[ir.InterfaceVar], span: Span | None) -> None:  # fmt: skip
+    if isinstance(t, StructType):
+        for i, f in enumerate(t.fields):
+            sub = init.elements[i] if isinstance(init, ir.InitList) else None
+            _uniform_leaves(f"{name}.{f.name}", f.type, f.semantic or None, root,
+                            (*path, ir.Access(member=f.name)), sub, out, span)  # fmt: skip
+        return
+    if isinstance(t, ArrayType) and _contains_struct(t):
+        for i in range(t.size):
+            sub = init.elements[i] if isinstance(init, ir.InitList) else None
+            _uniform_leaves(f"{name}[{i}]", t.element, semantic, root,
+                            (*path, ir.Access(index=i)), sub, out, span)  # fmt: skip
+        return
+    bind = None
+    if semantic and binding.is_state_semantic(semantic):
+        bind = semantic.strip().lower()
+    default = None
+    if init is not None:
+        values = fold(init)
+        default = tuple(values) if values is not None else None
+    out.append(
+        ir.InterfaceVar(
+            cg_name=name, type=t, direction=ir.Direction.IN, variability=ir.Variability.UNIFORM,
+            semantic=semantic, binding=bind, root=root, path=path, default=default, span=span,
+        )  # fmt: skip
+    )
+
+
+def _contains_struct(t: Type) -> bool:
+    while isinstance(t, ArrayType):
+        t = t.element
+    return isinstance(t, StructType)
+
+
+def _varying_leaves(name: str, t: Type, semantic: str | None, root: ir.Variable | None,
+                    path: tuple[ir.Access, ...], direction: ir.Direction, stage: ir.Stage,
+                    out: list[ir.InterfaceVar], diags: DiagnosticBag,
+                    span: Span | None) -> None:  # fmt: skip
+    if isinstance(t, StructType) and not semantic:
+        for f in t.fields:
+            _varying_leaves(f"{name}.{f.name}", f.type, f.semantic, root,
+                            (*path, ir.Access(member=f.name)), direction, stage, out, diags, span)  # fmt: skip
+        return
+    where = f"{stage.value} program {'input' if direction is ir.Direction.IN else 'output'}"
+    if isinstance(t, (ArrayType, StructType, SamplerType)):
+        diags.error("E2012", f"'{name}' of type '{t}' cannot be a {where}", span)
+        return
+    if not semantic:
+        diags.error("E2013", f"varying '{name}' has no semantic", span,
+                    "give it one, e.g. ': TEXCOORD0', or make it uniform")  # fmt: skip
+        return
+    bind: str | None = binding.canonical(semantic)
+    if stage is ir.Stage.FRAGMENT and direction is ir.Direction.IN and bind == "POSITION":
+        bind = None  # cgc accepts it and fails only where it is read (C5119)
+    elif not binding.is_valid(bind, stage, direction):
+        diags.error("E2010", f"semantic '{semantic}' is not valid for a {where} ('{name}')", span)
+        return
+    out.append(
+        ir.InterfaceVar(
+            cg_name=name, type=t, direction=direction, variability=ir.Variability.VARYING,
+            semantic=semantic.upper(), binding=bind, root=root, path=path, span=span,
+        )  # fmt: skip
+    )
+
+
+def _invisible_reads(fn: ir.Function, interface: list[ir.InterfaceVar], diags: DiagnosticBag) -> None:
+    """A fragment input with semantic POSITION may be declared (shared structs) but not read."""
+    hidden = [v for v in interface if v.direction is ir.Direction.IN and v.variability is
+              ir.Variability.VARYING and v.binding is None]  # fmt: skip
+    if not hidden or fn.body is None:
+        return
+    for n in walk(fn.body):
+        for v in hidden:
+            if _reads_path(n, v):
+                diags.error("E2014", f"'{v.cg_name}' has semantic POSITION, which fragment "
+                            "programs cannot read (use WPOS)", n.span)  # fmt: skip
+
+
+def _reads_path(n: ir.Expr | ir.Stmt, v: ir.InterfaceVar) -> bool:
+    steps: list[str] = []
+    e = n
+    while isinstance(e, ir.Member):
+        steps.append(e.field)
+        e = e.base
+    if not isinstance(e, ir.VarRef) or e.var is not v.root or not steps:
+        return False
+    return tuple(reversed(steps)) == tuple(a.member for a in v.path)

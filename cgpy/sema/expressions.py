@@ -1,0 +1,532 @@
+"""Type checking of Cg expressions: syntax AST expressions → typed IR expressions.
+
+Implicit conversions are made explicit here (see ``conversions``), operators get their Cg
+meaning (component-wise everything, ``*`` included), swizzles and matrix swizzles are resolved,
+and calls are resolved against user overloads first and the standard library second.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
+
+from cgpy.frontend import ast
+from cgpy.ir import nodes as ir
+from cgpy.ir.types import (
+    BOOL,
+    FLOAT,
+    FIXED,
+    HALF,
+    INT,
+    ArrayType,
+    MatrixType,
+    SamplerType,
+    ScalarKind,
+    ScalarType,
+    StructType,
+    Type,
+    VectorType,
+    component_count,
+    is_numeric,
+    with_kind,
+)
+from cgpy.sema import conversions as conv
+from cgpy.source import Span
+
+if TYPE_CHECKING:
+    from cgpy.sema.checker import Checker
+
+_SWIZZLE_SETS = ("xyzw", "rgba")
+_BINARY = {op.value: op for op in ir.BinaryOp}
+_ARITH = {"+", "-", "*", "/", "%"}
+_COMPARE = {"<", "<=", ">", ">=", "==", "!="}
+_BITWISE = {"&", "|", "^", "<<", ">>"}
+
+
+class Poison(Exception):
+    """An expression already reported as wrong; unwinds to the enclosing statement."""
+
+
+def is_literal(e: ir.Expr) -> bool:
+    if isinstance(e, ir.Constant):
+        return True
+    return isinstance(e, ir.Unary) and e.op is ir.UnaryOp.NEG and is_literal(e.operand)
+
+
+def is_lvalue(e: ir.Expr) -> bool:
+    if isinstance(e, ir.VarRef):
+        return True
+    if isinstance(e, ir.Swizzle):
+        return len(set(e.components)) == len(e.components) and is_lvalue(e.base)
+    if isinstance(e, ir.MatrixSwizzle):
+        return len(set(e.elements)) == len(e.elements) and is_lvalue(e.base)
+    if isinstance(e, (ir.Index, ir.Member)):
+        return is_lvalue(e.base)
+    return False
+
+
+def root_variable(e: ir.Expr) -> ir.Variable | None:
+    while isinstance(e, (ir.Swizzle, ir.MatrixSwizzle, ir.Index, ir.Member)):
+        e = e.base
+    return e.var if isinstance(e, ir.VarRef) else None
+
+
+class ExpressionChecker:
+    def __init__(self, checker: Checker):
+        self.c = checker
+
+    @property
+    def diags(self):  # type: ignore[no-untyped-def]
+        return self.c.diags
+
+    def fail(self, code: str, message: str, span: Span | None, *notes: str) -> Poison:
+        self.diags.error(code, message, span, *notes)
+        return Poison()
+
+    # ------------------------------------------------------------------ conversions
+
+    def coerce(self, e: ir.Expr, dst: Type, span: Span | None, what: str = "assignment") -> ir.Expr:
+        """Implicit conversion of ``e`` to ``dst`` with cgc's warnings and errors."""
+        if e.type == dst:
+            return e
+        cost = conv.implicit_cost(e.type, dst)
+        if cost is None:
+            raise self.fail(
+                "E1002",
+                f"cannot convert '{e.type}' to '{dst}' in {what}",
+                span or e.span,
+            )
+        if conv.is_truncation(e.type, dst):
+            self.diags.warning(
+                "W1011",
+                f"implicit cast from '{e.type}' to '{dst}' drops components (cgc C7011)",
+                span or e.span,
+            )
+        if is_literal(e) and isinstance(dst, ScalarType) and isinstance(e, ir.Constant):
+            return self.constant(dst, e.value, e.span)
+        return conv.convert(e, dst)
+
+    def constant(self, t: ScalarType, value: bool | int | float, span: Span | None) -> ir.Constant:
+        if t.kind is ScalarKind.BOOL:
+            return ir.Constant(t, bool(value), span)
+        if t.kind is ScalarKind.INT:
+            return ir.Constant(t, int(value), span)
+        return ir.Constant(t, float(value), span)
+
+    def to_bool(self, e: ir.Expr, span: Span | None) -> ir.Expr:
+        if not is_numeric(e.type):
+            raise self.fail("E1003", f"'{e.type}' cannot be used as a condition", span)
+        return self.coerce(e, with_kind(e.type, ScalarKind.BOOL), span)
+
+    def condition(self, node: ast.Expr) -> ir.Expr:
+        e = self.check(node)
+        if not isinstance(e.type, ScalarType) and not (
+            isinstance(e.type, VectorType) and e.type.size == 1
+        ):
+            raise self.fail(
+                "E1004",
+                f"a condition must be a scalar, not '{e.type}' (use any() or all())",
+                node.span,
+            )
+        return self.coerce(e, BOOL, node.span)
+
+    # ------------------------------------------------------------------ dispatch
+
+    def check(self, node: ast.Expr) -> ir.Expr:
+        method = getattr(self, f"x_{type(node).__name__}", None)
+        if method is None:
+            raise self.fail("E1099", f"unsupported expression {type(node).__name__}", node.span)
+        return method(node)
+
+    def x_Name(self, node: ast.Name) -> ir.Expr:
+        var = self.c.scope.lookup(node.name)
+        if var is None:
+            if node.name in self.c.functions:
+                raise self.fail("E1005", f"'{node.name}' is a function, not a value", node.span)
+            raise self.fail("E1001", f"undeclared identifier '{node.name}'", node.span)
+        self.c.note_use(var)
+        return ir.VarRef(var, node.span)
+
+    def x_IntLit(self, node: ast.IntLit) -> ir.Expr:
+        return ir.Constant(INT, node.value, node.span)
+
+    def x_FloatLit(self, node: ast.FloatLit) -> ir.Expr:
+        t = {"h": HALF, "x": FIXED}.get(node.suffix, FLOAT)
+        return ir.Constant(t, node.value, node.span)
+
+    def x_BoolLit(self, node: ast.BoolLit) -> ir.Expr:
+        return ir.Constant(BOOL, node.value, node.span)
+
+    def x_UnaryOp(self, node: ast.UnaryOp) -> ir.Expr:
+        e = self.check(node.operand)
+        if not is_numeric(e.type):
+            raise self.fail("E1006", f"operator '{node.op}' needs a number, not '{e.type}'", node.span)
+        if node.op == "+":
+            return e
+        if node.op == "-":
+            t = e.type
+            if t.kind is ScalarKind.BOOL:  # type: ignore[union-attr]
+                e = self.coerce(e, with_kind(t, ScalarKind.INT), node.span)
+            if isinstance(e, ir.Constant) and not isinstance(e.value, bool):
+                return ir.Constant(e.type, -e.value, node.span)
+            return ir.Unary(e.type, ir.UnaryOp.NEG, e, node.span)
+        if node.op == "!":
+            b = self.coerce(e, with_kind(e.type, ScalarKind.BOOL), node.span)
+            return ir.Unary(b.type, ir.UnaryOp.NOT, b, node.span)
+        if e.type.kind is not ScalarKind.INT:  # type: ignore[union-attr]
+            raise self.fail("E1007", f"operator '~' needs an integer, not '{e.type}'", node.span)
+        return ir.Unary(e.type, ir.UnaryOp.BITNOT, e, node.span)
+
+    def _operand_kind(self, a: ir.Expr, b: ir.Expr) -> ScalarKind:
+        ka, kb = a.type.kind, b.type.kind  # type: ignore[union-attr]
+        if is_literal(a) and not is_literal(b) and (kb.is_floating or ka is not ScalarKind.FLOAT):
+            return kb if kb is not ScalarKind.BOOL else ka
+        if is_literal(b) and not is_literal(a) and (ka.is_floating or kb is not ScalarKind.FLOAT):
+            return ka if ka is not ScalarKind.BOOL else kb
+        return conv.dominant(ka, kb)
+
+    def _unify(self, a: ir.Expr, b: ir.Expr, kind: ScalarKind, span: Span) -> tuple[ir.Expr, ir.Expr]:
+        shape = conv.unify_operands(with_kind(a.type, kind), with_kind(b.type, kind))
+        if shape is None:
+            raise self.fail(
+                "E1008", f"incompatible operand types '{a.type}' and '{b.type}'", span
+            )
+        return self.coerce(a, shape, span, "an expression"), self.coerce(b, shape, span, "an expression")
+
+    def binary(self, op: str, a: ir.Expr, b: ir.Expr, span: Span) -> ir.Expr:
+        for e in (a, b):
+            if not is_numeric(e.type):
+                raise self.fail("E1006", f"operator '{op}' cannot take '{e.type}'", span)
+        if op in ("&&", "||"):
+            a, b = self._unify(a, b, ScalarKind.BOOL, span)
+            return ir.Binary(a.type, _BINARY[op], a, b, span)
+        if op in _BITWISE or op == "%":
+            for e in (a, b):
+                if e.type.kind not in (ScalarKind.INT, ScalarKind.BOOL):  # type: ignore[union-attr]
+                    raise self.fail("E1009", f"operands to '{op}' must be integral", span)
+            if op in ("<<", ">>"):
+                a = self.coerce(a, with_kind(a.type, ScalarKind.INT), span)
+                b = self.coerce(b, with_kind(b.type, ScalarKind.INT), span)
+                if not isinstance(b.type, ScalarType):
+                    a, b = self._unify(a, b, ScalarKind.INT, span)
+                return ir.Binary(a.type, _BINARY[op], a, b, span)
+            a, b = self._unify(a, b, ScalarKind.INT, span)
+            return ir.Binary(a.type, _BINARY[op], a, b, span)
+        kind = self._operand_kind(a, b)
+        if op in _ARITH and kind is ScalarKind.BOOL:
+            kind = ScalarKind.INT
+        a, b = self._unify(a, b, kind, span)
+        if op in _COMPARE:
+            return ir.Binary(with_kind(a.type, ScalarKind.BOOL), _BINARY[op], a, b, span)
+        return ir.Binary(a.type, _BINARY[op], a, b, span)
+
+    def x_BinaryOp(self, node: ast.BinaryOp) -> ir.Expr:
+        return self.binary(node.op, self.check(node.left), self.check(node.right), node.span)
+
+    def x_Ternary(self, node: ast.Ternary) -> ir.Expr:
+        cond = self.check(node.cond)
+        a = self.check(node.if_true)
+        b = self.check(node.if_false)
+        if not is_numeric(a.type) or not is_numeric(b.type):
+            if a.type != b.type:
+                raise self.fail("E1008", f"'?:' arms differ: '{a.type}' and '{b.type}'", node.span)
+            return ir.Select(a.type, self.to_bool(cond, node.cond.span), a, b, node.span)
+        kind = self._operand_kind(a, b)
+        a, b = self._unify(a, b, kind, node.span)
+        if isinstance(cond.type, VectorType) and cond.type.size > 1:
+            t = a.type
+            if isinstance(t, ScalarType):
+                t = VectorType(t.kind, cond.type.size)
+            if not isinstance(t, VectorType):
+                raise self.fail("E1008", "a vector condition needs vector arms", node.span)
+            n = min(t.size, cond.type.size)
+            t = VectorType(t.kind, n)
+            a, b = self.coerce(a, t, node.span), self.coerce(b, t, node.span)
+            c = self.coerce(cond, VectorType(ScalarKind.BOOL, n), node.cond.span)
+            return ir.Select(t, c, a, b, node.span)
+        return ir.Select(a.type, self.to_bool(cond, node.cond.span), a, b, node.span)
+
+    def check_lvalue(self, node: ast.Expr, what: str) -> ir.Expr:
+        target = self.check(node)
+        if not is_lvalue(target):
+            raise self.fail("E1010", f"the left side of {what} cannot be assigned to", node.span)
+        var = root_variable(target)
+        if var is not None and var.const:
+            raise self.fail("E1011", f"'{var.name}' is const and cannot be assigned to", node.span)
+        return target
+
+    def x_Assignment(self, node: ast.Assignment) -> ir.Expr:
+        target = self.check_lvalue(node.target, f"'{node.op}'")
+        value = self.check(node.value)
+        if node.op != "=":
+            value = self.binary(node.op[:-1], target, value, node.span)
+        return ir.Assign(target, self.coerce(value, target.type, node.value.span), node.span)
+
+    def x_IncDec(self, node: ast.IncDec) -> ir.Expr:
+        target = self.check_lvalue(node.target, f"'{node.op}'")
+        if not is_numeric(target.type):
+            raise self.fail("E1006", f"'{node.op}' needs a number", node.span)
+        return ir.IncDec(target, 1 if node.op == "++" else -1, node.prefix, node.span)
+
+    def lower_incdec(self, e: ir.IncDec) -> ir.Assign:
+        """``x++`` whose value is unused: ``x = x + 1``."""
+        one = self.constant(ScalarType(e.target.type.kind), e.delta, e.span)  # type: ignore[union-attr]
+        step = conv.convert(ir.Constant(one.type, abs(e.delta), e.span), e.target.type)
+        op = ir.BinaryOp.ADD if e.delta > 0 else ir.BinaryOp.SUB
+        return ir.Assign(e.target, ir.Binary(e.target.type, op, e.target, step, e.span), e.span)
+
+    def x_CommaExpr(self, node: ast.CommaExpr) -> ir.Expr:
+        raise self.fail("E1098", "the comma operator is only supported in statements and for-steps",
+                        node.span)  # fmt: skip
+
+    # ------------------------------------------------------------------ access
+
+    def x_IndexExpr(self, node: ast.IndexExpr) -> ir.Expr:
+        base = self.check(node.base)
+        index = self.check(node.index)
+        if not is_numeric(index.type) or component_count(index.type) != 1:
+            raise self.fail("E1012", f"an index must be a scalar, not '{index.type}'", node.index.span)
+        index = self.coerce(index, INT, node.index.span)
+        t = base.type
+        if isinstance(t, ArrayType):
+            elem, size = t.element, t.size
+        elif isinstance(t, VectorType):
+            elem, size = t.element, t.size
+        elif isinstance(t, MatrixType):
+            elem, size = t.row_type, t.rows
+        else:
+            raise self.fail("E1013", f"'{t}' cannot be indexed", node.span)
+        if isinstance(index, ir.Constant) and not 0 <= int(index.value) < size:
+            raise self.fail("E1014", f"index {index.value} is out of range for '{t}'", node.index.span)
+        return ir.Index(elem, base, index, node.span)
+
+    def x_MemberExpr(self, node: ast.MemberExpr) -> ir.Expr:
+        base = self.check(node.base)
+        t = base.type
+        name = node.member
+        if isinstance(t, StructType):
+            field = t.field(name)
+            if field is None:
+                raise self.fail(
+                    "E1015", f"'{t.name}' has no member '{name}'", node.member_span,
+                    f"its members: {', '.join(f.name for f in t.fields)}",
+                )  # fmt: skip
+            return ir.Member(field.type, base, name, node.span)
+        if isinstance(t, MatrixType):
+            return self._matrix_swizzle(base, t, name, node)
+        if isinstance(t, (ScalarType, VectorType)):
+            size = 1 if isinstance(t, ScalarType) else t.size
+            for letters in _SWIZZLE_SETS:
+                if all(ch in letters for ch in name) and 1 <= len(name) <= 4:
+                    comps = tuple(letters.index(ch) for ch in name)
+                    if max(comps) >= size:
+                        raise self.fail("E1016", f"swizzle '.{name}' reaches past '{t}'", node.member_span)
+                    rt: Type = ScalarType(t.kind) if len(comps) == 1 else VectorType(t.kind, len(comps))
+                    return ir.Swizzle(rt, base, comps, node.span)
+            raise self.fail("E1016", f"invalid swizzle '.{name}' on '{t}'", node.member_span)
+        raise self.fail("E1015", f"'{t}' has no members", node.member_span)
+
+    def _matrix_swizzle(self, base: ir.Expr, t: MatrixType, name: str, node: ast.MemberExpr) -> ir.Expr:
+        elements: list[tuple[int, int]] = []
+        i = 0
+        while i < len(name):
+            if name[i] != "_":
+                break
+            if name[i + 1 : i + 2] == "m" and len(name) >= i + 4:
+                r, c = name[i + 2], name[i + 3]
+                if not (r.isdigit() and c.isdigit()):
+                    break
+                elements.append((int(r), int(c)))
+                i += 4
+            elif len(name) >= i + 3 and name[i + 1].isdigit() and name[i + 2].isdigit():
+                elements.append((int(name[i + 1]) - 1, int(name[i + 2]) - 1))
+                i += 3
+            else:
+                break
+        if i != len(name) or not elements or len(elements) > 4:
+            raise self.fail("E1016", f"invalid matrix swizzle '.{name}' on '{t}'", node.member_span)
+        for r, c in elements:
+            if not (0 <= r < t.rows and 0 <= c < t.cols):
+                raise self.fail("E1016", f"matrix swizzle '.{name}' reaches past '{t}'", node.member_span)
+        rt: Type = ScalarType(t.kind) if len(elements) == 1 else VectorType(t.kind, len(elements))
+        return ir.MatrixSwizzle(rt, base, tuple(elements), node.span)
+
+    # ------------------------------------------------------------------ constructors and casts
+
+    def x_ConstructorExpr(self, node: ast.ConstructorExpr) -> ir.Expr:
+        t = self.c.resolve_type(node.type)
+        args = [self.check(a) for a in node.args]
+        return self.construct(t, args, node.span)
+
+    def construct(self, t: Type, args: Sequence[ir.Expr], span: Span) -> ir.Expr:
+        if isinstance(t, ScalarType):
+            if len(args) != 1 or component_count(args[0].type) < 1:
+                raise self.fail("E1017", f"'{t}(...)' takes one value", span)
+            a = args[0]
+            if isinstance(a, ir.Constant):
+                return self.constant(t, a.value, span)
+            if not isinstance(a.type, ScalarType):
+                a = conv.convert(a, ScalarType(a.type.kind), implicit=False)  # type: ignore[union-attr]
+            return conv.convert(a, t, implicit=False)
+        if not isinstance(t, (VectorType, MatrixType)):
+            raise self.fail("E1017", f"'{t}' has no constructor", span)
+        for a in args:
+            if not is_numeric(a.type):
+                raise self.fail("E1017", f"cannot build '{t}' from '{a.type}'", a.span or span)
+        total = sum(component_count(a.type) for a in args)
+        want = component_count(t)
+        if len(args) == 1 and component_count(args[0].type) == 1:
+            return conv.convert(self.coerce(args[0], ScalarType(t.kind), span), t, implicit=False)
+        if total != want:
+            raise self.fail(
+                "E1018",
+                f"'{t}' needs {want} components, got {total}",
+                span,
+            )
+        parts: list[ir.Expr] = []
+        for a in args:
+            if isinstance(a.type, MatrixType):
+                for r in range(a.type.rows):
+                    row = ir.Index(a.type.row_type, a, ir.Constant(INT, r), a.span)
+                    parts.append(conv.convert(row, VectorType(t.kind, a.type.cols), implicit=False))
+            else:
+                parts.append(conv.convert(a, with_kind(a.type, t.kind), implicit=False))
+        return ir.Construct(t, parts, span)
+
+    def x_CastExpr(self, node: ast.CastExpr) -> ir.Expr:
+        t = self.c.resolve_type(node.type, node.dims)
+        e = self.check(node.operand)
+        if e.type == t:
+            return e
+        if not conv.explicit_allowed(e.type, t):
+            raise self.fail("E1019", f"cannot cast '{e.type}' to '{t}'", node.span)
+        if isinstance(e, ir.Constant) and isinstance(t, ScalarType):
+            return self.constant(t, e.value, node.span)
+        return conv.convert(e, t, implicit=False)
+
+    def x_InitList(self, node: ast.InitList) -> ir.Expr:
+        raise self.fail("E1020", "a brace initialiser is only allowed in a declaration", node.span)
+
+    def initializer(self, node: ast.Expr, t: Type) -> ir.Expr:
+        """An initialiser for a declaration of type ``t`` (brace lists allowed)."""
+        if not isinstance(node, ast.InitList):
+            return self.coerce(self.check(node), t, node.span, "initialization")
+        if isinstance(t, ArrayType):
+            if len(node.elements) > t.size:
+                raise self.fail("E1021", f"too many initialisers for '{t}'", node.span)
+            if len(node.elements) < t.size:
+                raise self.fail("E1021", f"too few initialisers for '{t}'", node.span)
+            elems = [self.initializer(e, t.element) for e in node.elements]
+            return ir.InitList(t, elems, node.span)
+        if isinstance(t, StructType):
+            if len(node.elements) != len(t.fields):
+                raise self.fail("E1021", f"'{t}' has {len(t.fields)} members", node.span)
+            elems = [self.initializer(e, f.type) for e, f in zip(node.elements, t.fields, strict=True)]
+            return ir.InitList(t, elems, node.span)
+        if isinstance(t, (VectorType, MatrixType, ScalarType)):
+            flat = [self.check(e) for e in _flatten(node)]
+            total = sum(component_count(e.type) for e in flat)
+            if total > component_count(t):
+                raise self.fail("E1021", f"too much data in initialization of '{t}'", node.span)
+            if total < component_count(t):
+                raise self.fail("E1021", f"too little data in initialization of '{t}'", node.span)
+            if isinstance(t, ScalarType):
+                return self.coerce(flat[0], t, node.span, "initialization")
+            return self.construct(t, flat, node.span)
+        raise self.fail("E1021", f"'{t}' cannot be brace-initialised", node.span)
+
+    # ------------------------------------------------------------------ calls
+
+    def x_CallExpr(self, node: ast.CallExpr) -> ir.Expr:
+        args = [self.check(a) for a in node.args]
+        user = self.c.functions.get(node.name)
+        if user:
+            return self._call_user(node, user, args)
+        overloads = self.c.intrinsic_overloads(node.name)
+        if overloads:
+            return self._call_intrinsic(node, overloads, args)
+        if self.c.scope.lookup(node.name) is not None:
+            raise self.fail("E1022", f"'{node.name}' is not a function", node.name_span)
+        raise self.fail("E1023", f"call to undeclared function '{node.name}'", node.name_span)
+
+    def _rank(
+        self, params: Sequence[tuple[Type, bool]], args: Sequence[ir.Expr]
+    ) -> int | None:
+        if len(params) != len(args):
+            return None
+        total = 0
+        for (pt, is_out), a in zip(params, args, strict=True):
+            if is_out:
+                if a.type != pt or not is_lvalue(a):
+                    if a.type != pt:
+                        return None
+                continue
+            cost = conv.implicit_cost(a.type, pt)
+            if cost is None:
+                return None
+            total += cost
+        return total
+
+    def _choose(self, node: ast.CallExpr, candidates: list, args: list[ir.Expr]):  # type: ignore[no-untyped-def]
+        ranked = []
+        for cand, params in candidates:
+            cost = self._rank(params, args)
+            if cost is not None:
+                ranked.append((cost, cand, params))
+        arg_types = ", ".join(str(a.type) for a in args)
+        if not ranked:
+            sigs = sorted({f"{node.name}({', '.join(str(t) for t, _ in p)})" for _, p in candidates})
+            shown = sigs[:6] + (["..."] if len(sigs) > 6 else [])
+            raise self.fail(
+                "E1024",
+                f"no overload of '{node.name}' takes ({arg_types})",
+                node.span,
+                "candidates: " + "; ".join(shown),
+            )
+        ranked.sort(key=lambda r: r[0])
+        if len(ranked) > 1 and ranked[0][0] == ranked[1][0] and ranked[0][2] != ranked[1][2]:
+            raise self.fail("E1025", f"ambiguous call to '{node.name}' with ({arg_types})", node.span)
+        return ranked[0][1], ranked[0][2]
+
+    def _convert_args(self, node: ast.CallExpr, params, args: list[ir.Expr]) -> list[ir.Expr]:  # type: ignore[no-untyped-def]
+        out = []
+        for (pt, is_out), a, src in zip(params, args, node.args, strict=True):
+            if is_out:
+                if not is_lvalue(a):
+                    raise self.fail("E1026", "an out argument must be assignable", src.span)
+                var = root_variable(a)
+                if var is not None and var.const:
+                    raise self.fail("E1011", f"'{var.name}' is const and cannot be assigned to", src.span)
+                out.append(a)
+            else:
+                out.append(self.coerce(a, pt, src.span, "a call"))
+        return out
+
+    def _call_user(self, node: ast.CallExpr, overloads: list, args: list[ir.Expr]) -> ir.Expr:
+        candidates = [
+            (fn, [(p.var.type, p.direction is not ir.Direction.IN) for p in fn.params])
+            for fn in overloads
+        ]
+        fn, params = self._choose(node, candidates, args)
+        self.c.note_call(fn, node.span)
+        return ir.Call(fn.return_type, fn, self._convert_args(node, params, args), node.span)
+
+    def _call_intrinsic(self, node: ast.CallExpr, overloads: Sequence, args: list[ir.Expr]) -> ir.Expr:
+        candidates = [
+            (ov, [(t, i in ov.out_params) for i, t in enumerate(ov.params)]) for ov in overloads
+        ]
+        ov, params = self._choose(node, candidates, args)
+        self.c.note_intrinsic(node.name, node.span)
+        return ir.IntrinsicCall(
+            ov.result, node.name, tuple(ov.params), self._convert_args(node, params, args), node.span
+        )
+
+
+def _flatten(node: ast.InitList) -> list[ast.Expr]:
+    out: list[ast.Expr] = []
+    for e in node.elements:
+        out.extend(_flatten(e) if isinstance(e, ast.InitList) else [e])
+    return out
+
+
+__all__ = ["ExpressionChecker", "Poison", "is_lvalue", "is_literal", "root_variable", "SamplerType"]

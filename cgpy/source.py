@@ -1,0 +1,71 @@
+"""Source files and positions: where every token, node and diagnostic came from.
+
+A ``Span`` always names an *original* file position (after the preprocessor's line map has been
+applied), so a diagnostic inside an included file or a macro expansion points at the text the
+user wrote.  Lines and columns are 1-based, as editors and cgc print them.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+
+@dataclass(frozen=True)
+class Span:
+    file: str
+    line: int
+    col: int
+    end_line: int | None = None
+    end_col: int | None = None
+
+    def __str__(self) -> str:
+        return f"{self.file}:{self.line}:{self.col}"
+
+
+@dataclass
+class SourceFile:
+    """The text of one file as the user wrote it, for quoting lines under diagnostics."""
+
+    name: str
+    text: str
+    lines: list[str] = field(init=False)
+
+    def __post_init__(self) -> None:
+        self.lines = self.text.splitlines()
+
+    def line(self, number: int) -> str | None:
+        if 1 <= number <= len(self.lines):
+            return self.lines[number - 1]
+        return None
+
+    @classmethod
+    def read(cls, path: str | Path) -> SourceFile:
+        p = Path(path)
+        return cls(str(path), p.read_text(encoding="utf-8", errors="replace"))
+
+
+class SourceRegistry:
+    """Every file a compilation read (the main file and its includes), by the name spans use."""
+
+    def __init__(self) -> None:
+        self._files: dict[str, SourceFile] = {}
+
+    def add(self, source: SourceFile) -> None:
+        self._files[source.name] = source
+
+    def get(self, name: str) -> SourceFile | None:
+        src = self._files.get(name)
+        if src is None:
+            p = Path(name)
+            if p.is_file():
+                try:
+                    src = SourceFile.read(p)
+                except OSError:
+                    return None
+                self._files[name] = src
+        return src
+
+    def line(self, span: Span) -> str | None:
+        src = self.get(span.file)
+        return src.line(span.line) if src else None
