@@ -1,0 +1,25 @@
+"""cgpy: run NVIDIA Cg shaders today.
+
+``cgpy.compile(path_or_text, entry="main", stage=None)`` checks a Cg program and returns a
+``CompiledProgram`` with ``.glsl``, ``.parameters``, ``.diagnostics`` and ``.stage``.
+Imports are lazy so that ``cgpy`` on the command line starts quickly.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
+__version__ = "0.1.0"
+
+if TYPE_CHECKING:
+    from cgpy.program import CompiledProgram, compile
+
+__all__ = ["compile", "CompiledProgram", "__version__"]
+
+
+def __getattr__(name: str) -> Any:
+    if name in ("compile", "CompiledProgram"):
+        from cgpy import program
+
+        return getattr(program, name)
+    raise AttributeError(name)

@@ -39,12 +39,12 @@ class Diagnostic:
         if self.span and sources is not None:
             text = sources.line(self.span)
             if text is not None:
-                text = text.expandtabs(4) if "\t" not in text[: self.span.col] else text
                 out.append(f"    {text}")
                 width = 1
                 if self.span.end_line == self.span.line and self.span.end_col:
                     width = max(1, self.span.end_col - self.span.col)
-                out.append("    " + " " * (self.span.col - 1) + "^" + "~" * (width - 1))
+                lead = "".join("\t" if ch == "\t" else " " for ch in text[: self.span.col - 1])
+                out.append("    " + lead + "^" + "~" * (width - 1))
         out.extend(f"    note: {n}" for n in self.notes)
         return "\n".join(out)
 

@@ -109,16 +109,15 @@ def parse(pre: PreprocessedText, diags: DiagnosticBag) -> ast.TranslationUnit | 
         expected = _describe_expected(e.expected)
         start = tok.start_pos or 0
         span = pre.span_at(start, start + len(tok.value))
-        if ";" in expected or "SEMICOLON" in e.expected:
+        notes = []
+        if "';'" in expected:
             prev_end = _previous_token_end(text, start)
-            if prev_end is not None and pre.span_at(prev_end).line != span.line:
-                diags.error(
-                    "E0012",
-                    f"syntax error: expected ';' after this (before {tok.value!r})",
-                    pre.span_at(prev_end),
-                )
-                return None
-        diags.error("E0013", f"syntax error at {tok.value!r}{expected_suffix(expected)}", span)
+            if prev_end is not None:
+                prev = pre.span_at(prev_end)
+                if prev.line != span.line:
+                    notes.append(f"is a ';' missing at the end of line {prev.line}?")
+        diags.error("E0013", f"syntax error at {tok.value!r}{expected_suffix(expected)}", span,
+                    *notes)  # fmt: skip
         return None
     except UnexpectedInput as e:  # pragma: no cover - other lark errors
         diags.error("E0014", f"syntax error: {e}", pre.span_at(getattr(e, "pos_in_stream", 0)))
@@ -172,6 +171,8 @@ def _describe_expected(expected: set[str]) -> list[str]:
 def expected_suffix(words: list[str]) -> str:
     if not words:
         return ""
+    if "';'" in words:
+        return ": expected ';'"
     return f": expected {', '.join(words[:4])}"
 
 

@@ -67,7 +67,10 @@ class Checker:
         self.intrinsic_uses.setdefault(self.current, []).append((name, span))
 
     def intrinsic_overloads(self, name: str) -> tuple[Overload, ...]:
-        return intrinsic_overloads(name)
+        try:
+            return intrinsic_overloads(name)
+        except NotImplementedError:  # the table is still being filled in
+            return ()
 
     # ------------------------------------------------------------------ types
 

@@ -1,0 +1,30 @@
+"""Shared fixtures: one GL context for all tests, and helpers to find the optional tools."""
+
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+TOOLKIT_EXAMPLES = Path("/usr/share/doc/nvidia-cg-doc/examples/OpenGL")
+
+
+@pytest.fixture(scope="session")
+def gl_context():
+    """A headless moderngl context (EGL); skips with the reason when none can be made."""
+    try:
+        import moderngl
+
+        ctx = moderngl.create_standalone_context(backend="egl")
+    except Exception as e:  # noqa: BLE001
+        pytest.skip(f"no headless OpenGL context (moderngl EGL): {e}")
+    yield ctx
+
+
+def require_tool(name: str) -> str:
+    path = shutil.which(name)
+    if path is None:
+        pytest.skip(f"{name} is not installed (CI installs it; see .ci/run)")
+    return path
