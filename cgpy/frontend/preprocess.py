@@ -53,7 +53,8 @@ class PreprocessedText:
 class _Preprocessor:
     """pcpp's Preprocessor with its errors turned into diagnostics."""
 
-    def __new__(cls, diags: DiagnosticBag, sources: SourceRegistry):  # noqa: D102
+    def __new__(cls, diags: DiagnosticBag, sources: SourceRegistry,
+                line_directives: dict[str, list[tuple[int, int, str]]]):  # fmt: skip
         from pcpp import Preprocessor, OutputDirective, Action  # lazy: pcpp imports ply
 
         class Impl(Preprocessor):
@@ -83,6 +84,14 @@ class _Preprocessor:
             def on_directive_unknown(self, directive, toks, ifpassthru, precedingtoks):  # type: ignore[override]
                 if directive.value == "pragma":
                     return None
+                if directive.value == "line":
+                    words = [t.value for t in toks if t.type != "CPP_WS"]
+                    if words and words[0].isdigit():
+                        name = words[1].strip('"') if len(words) > 1 else None
+                        source = str(directive.source)
+                        entries = line_directives.setdefault(source, [])
+                        entries.append((int(directive.lineno), int(words[0]), name or ""))
+                        raise OutputDirective(Action.IgnoreAndRemove)
                 diags.warning(
                     "W0003",
                     f"unknown preprocessor directive '#{directive.value}' ignored",
@@ -109,7 +118,8 @@ def preprocess(
     defines: dict[str, str] | None = None,
     include_dirs: list[str] | None = None,
 ) -> PreprocessedText:
-    pp = _Preprocessor(diags, sources)
+    line_directives: dict[str, list[tuple[int, int, str]]] = {}
+    pp = _Preprocessor(diags, sources, line_directives)
     pp.line_directive = None
     for key, value in (defines or {}).items():
         pp.define(f"{key} {value}")
@@ -161,7 +171,7 @@ def preprocess(
                 i = k
                 continue
         at_line_start = False
-        origin = _origin(tok, prev, tokens, i, file_texts)
+        origin = _apply_line_directives(_origin(tok, prev, tokens, i, file_texts), line_directives)
         if prev is not None and _needs_space(prev, tok):
             out.write(" ")
             pos += 1
@@ -175,6 +185,18 @@ def preprocess(
     result._offsets = offsets
     result._origins = origins
     return result
+
+
+def _apply_line_directives(
+    origin: tuple[str, int, int], directives: dict[str, list[tuple[int, int, str]]]
+) -> tuple[str, int, int]:
+    """``#line N "file"`` renames and renumbers the lines after it."""
+    file, line, col = origin
+    applies = [d for d in directives.get(file, []) if d[0] < line]
+    if not applies:
+        return origin
+    at, number, name = applies[-1]
+    return (name or file, number + (line - at - 1), col)
 
 
 def _tokens(pp):  # type: ignore[no-untyped-def]
