@@ -1,0 +1,351 @@
+/* The lab's host program, as a test oracle: NVIDIA's Cg runtime (libCg, libCgGL) on OpenGL
+ * with GLUT, ARB profiles arbvp1/arbfp1, rendering one frame and writing it as a PPM.
+ *
+ * It does what the lab's main.c did: cgCreateProgramFromFile, cgGLLoadProgram,
+ * cgGLBindProgram, cgGLEnableProfile; gluPerspective and gluLookAt/glRotatef for the camera;
+ * cgGLSetStateMatrixParameter for state matrices, cgSetParameterValuefr for uniforms,
+ * cgGLSetTextureParameter/cgGLEnableTextureParameter for samplers; glutSolidTeapot(1.0) or
+ * the task-6 square in immediate mode.  Run it under xvfb-run; tests/oracle/cg_runtime.py
+ * drives it from a scene file.
+ *
+ * usage: cg_runtime_host [options] -o OUT.ppm
+ *   -vp FILE ENTRY        vertex program          -fp FILE ENTRY        fragment program
+ *   -size W H             image size (512 512)    -clear R G B          clear colour
+ *   -camera FOV NEAR FAR EX EY EZ ROTY ROTX       gluPerspective, gluLookAt, glRotatef
+ *   -mesh teapot|quad     what to draw            -state NAME MATRIX XFORM
+ *   -uniform NAME N v1 .. vN                      -texture NAME FILE.ppm FILTER
+ *   -attribute SEMANTIC SOURCE  (quad only: SOURCE tangent|bitangent|normal|texcoord into
+ *                                TEXCOORDn, TANGENT or BINORMAL)
+ * MATRIX: MODELVIEW PROJECTION MODELVIEW_PROJECTION TEXTURE;
+ * XFORM: IDENTITY TRANSPOSE INVERSE INVERSE_TRANSPOSE; FILTER: nearest linear mipmap.
+ * Exit status 0 on success, 1 on a Cg or GL failure (the compiler listing on stderr), 2 on
+ * bad usage.
+ */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#define GL_GLEXT_PROTOTYPES 1
+#include <GL/glut.h>
+#include <GL/glu.h>
+#include <GL/glext.h>
+#include <Cg/cg.h>
+#include <Cg/cgGL.h>
+
+#define MAX_ITEMS 32
+
+typedef struct { const char *name, *matrix, *xform; } StateArg;
+typedef struct { const char *name; int n; float v[16]; } UniformArg;
+typedef struct { const char *name, *file, *filter; } TextureArg;
+typedef struct { const char *semantic, *source; } AttributeArg;
+
+static CGcontext context;
+
+static void fail(const char *what, const char *detail)
+{
+    fprintf(stderr, "cg_runtime_host: %s%s%s\n", what, detail ? ": " : "", detail ? detail : "");
+    exit(1);
+}
+
+static void usage(const char *why)
+{
+    fprintf(stderr, "cg_runtime_host: %s (see the comment at the top of the source)\n", why);
+    exit(2);
+}
+
+static void check_cg(const char *situation)
+{
+    CGerror error;
+    const char *text = cgGetLastErrorString(&error);
+    if (error != CG_NO_ERROR) {
+        const char *listing = cgGetLastListing(context);
+        fprintf(stderr, "cg_runtime_host: %s: %s\n", situation, text);
+        if (listing)
+            fprintf(stderr, "%s\n", listing);
+        exit(1);
+    }
+}
+
+static CGprogram load_program(const char *file, const char *entry, CGprofile profile)
+{
+    CGprogram program = cgCreateProgramFromFile(context, CG_SOURCE, file, profile, entry, NULL);
+    check_cg(file);
+    cgGLLoadProgram(program);
+    check_cg(file);
+    return program;
+}
+
+/* A parameter by name in either program (NULL if neither has it). */
+static CGparameter find(CGprogram vp, CGprogram fp, const char *name, CGparameter *other)
+{
+    CGparameter a = cgGetNamedParameter(vp, name);
+    CGparameter b = cgGetNamedParameter(fp, name);
+    *other = (a && b) ? b : NULL;
+    return a ? a : b;
+}
+
+static CGGLenum matrix_enum(const char *s)
+{
+    if (!strcmp(s, "MODELVIEW")) return CG_GL_MODELVIEW_MATRIX;
+    if (!strcmp(s, "PROJECTION")) return CG_GL_PROJECTION_MATRIX;
+    if (!strcmp(s, "MODELVIEW_PROJECTION")) return CG_GL_MODELVIEW_PROJECTION_MATRIX;
+    if (!strcmp(s, "TEXTURE")) return CG_GL_TEXTURE_MATRIX;
+    usage("unknown state matrix");
+    return CG_GL_MODELVIEW_MATRIX;
+}
+
+static CGGLenum xform_enum(const char *s)
+{
+    if (!strcmp(s, "IDENTITY")) return CG_GL_MATRIX_IDENTITY;
+    if (!strcmp(s, "TRANSPOSE")) return CG_GL_MATRIX_TRANSPOSE;
+    if (!strcmp(s, "INVERSE")) return CG_GL_MATRIX_INVERSE;
+    if (!strcmp(s, "INVERSE_TRANSPOSE")) return CG_GL_MATRIX_INVERSE_TRANSPOSE;
+    usage("unknown state matrix transform");
+    return CG_GL_MATRIX_IDENTITY;
+}
+
+static unsigned char *read_ppm(const char *file, int *w, int *h)
+{
+    FILE *f = fopen(file, "rb");
+    int maxval;
+    unsigned char *pixels;
+    if (!f)
+        fail("cannot open texture", file);
+    if (fscanf(f, "P6 %d %d %d", w, h, &maxval) != 3 || maxval != 255 || fgetc(f) == EOF)
+        fail("not a binary 8-bit PPM", file);
+    pixels = malloc((size_t)(*w) * (*h) * 3);
+    if (fread(pixels, 3, (size_t)(*w) * (*h), f) != (size_t)(*w) * (*h))
+        fail("short PPM", file);
+    fclose(f);
+    return pixels;
+}
+
+/* The image's top row is at t = 1: OpenGL's first row is t = 0, so rows go in bottom-up. */
+static GLuint make_texture(const char *file, const char *filter)
+{
+    int w, h, row;
+    unsigned char *top_down = read_ppm(file, &w, &h);
+    unsigned char *bottom_up = malloc((size_t)w * h * 3);
+    GLuint tex;
+    for (row = 0; row < h; row++)
+        memcpy(bottom_up + (size_t)row * w * 3, top_down + (size_t)(h - 1 - row) * w * 3,
+               (size_t)w * 3);
+    glGenTextures(1, &tex);
+    glBindTexture(GL_TEXTURE_2D, tex);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
+    if (!strcmp(filter, "mipmap")) {
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+        gluBuild2DMipmaps(GL_TEXTURE_2D, GL_RGB8, w, h, GL_RGB, GL_UNSIGNED_BYTE, bottom_up);
+    } else {
+        GLint f = !strcmp(filter, "nearest") ? GL_NEAREST : GL_LINEAR;
+        if (strcmp(filter, "nearest") && strcmp(filter, "linear"))
+            usage("unknown texture filter");
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, f);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, f);
+        glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB8, w, h, 0, GL_RGB, GL_UNSIGNED_BYTE, bottom_up);
+    }
+    free(top_down);
+    free(bottom_up);
+    return tex;
+}
+
+/* One vertex attribute of the quad sent where the vertex program reads `semantic`. */
+static void send_attribute(const char *semantic, const float *v)
+{
+    if (!strncmp(semantic, "TEXCOORD", 8))
+        glMultiTexCoord3fv(GL_TEXTURE0 + atoi(semantic + 8), v);
+    else if (!strcmp(semantic, "TANGENT"))
+        glVertexAttrib3fvARB(14, v);
+    else if (!strcmp(semantic, "BINORMAL"))
+        glVertexAttrib3fvARB(15, v);
+    else if (!strncmp(semantic, "ATTR", 4))
+        glVertexAttrib3fvARB(atoi(semantic + 4), v);
+    else
+        usage("attribute semantic must be TEXCOORDn, TANGENT, BINORMAL or ATTRn");
+}
+
+/* Task 6's square, centred on the origin, as two triangles (0,1,2) and (0,2,3). */
+static void draw_quad(const AttributeArg *attributes, int n_attributes)
+{
+    static const float corner[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+    static const int order[6] = {0, 1, 2, 0, 2, 3};
+    static const float normal[3] = {0, 0, 1}, tangent[3] = {1, 0, 0}, bitangent[3] = {0, 1, 0};
+    int i, a;
+    glBegin(GL_TRIANGLES);
+    for (i = 0; i < 6; i++) {
+        const float *c = corner[order[i]];
+        float texcoord[3] = {c[0], c[1], 0};
+        for (a = 0; a < n_attributes; a++) {
+            const char *s = attributes[a].source;
+            const float *v = !strcmp(s, "tangent") ? tangent
+                           : !strcmp(s, "bitangent") ? bitangent
+                           : !strcmp(s, "normal") ? normal
+                           : !strcmp(s, "texcoord") ? texcoord : NULL;
+            if (!v)
+                usage("attribute source must be tangent, bitangent, normal or texcoord");
+            send_attribute(attributes[a].semantic, v);
+        }
+        glNormal3fv(normal);
+        glMultiTexCoord2f(GL_TEXTURE0, c[0], c[1]);
+        glVertex3f(c[0] - 0.5f, c[1] - 0.5f, 0.0f);
+    }
+    glEnd();
+}
+
+static void write_ppm(const char *file, int w, int h)
+{
+    unsigned char *pixels = malloc((size_t)w * h * 3);
+    FILE *f;
+    int row;
+    glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    glReadBuffer(GL_BACK);
+    glReadPixels(0, 0, w, h, GL_RGB, GL_UNSIGNED_BYTE, pixels);
+    f = fopen(file, "wb");
+    if (!f)
+        fail("cannot write", file);
+    fprintf(f, "P6\n%d %d\n255\n", w, h);
+    for (row = h - 1; row >= 0; row--)
+        fwrite(pixels + (size_t)row * w * 3, 3, (size_t)w, f);
+    fclose(f);
+    free(pixels);
+}
+
+int main(int argc, char **argv)
+{
+    const char *vp_file = NULL, *vp_entry = "main", *fp_file = NULL, *fp_entry = "main";
+    const char *mesh = "teapot", *out = NULL;
+    int width = 512, height = 512, i, n_state = 0, n_uniform = 0, n_texture = 0, n_attribute = 0;
+    float clear[3] = {0.0f, 0.0f, 0.3f};
+    double fov = 45, znear = 1, zfar = 100, eye[3] = {0, 0, 4}, rot_y = 0, rot_x = 0;
+    StateArg state[MAX_ITEMS];
+    UniformArg uniform[MAX_ITEMS];
+    TextureArg texture[MAX_ITEMS];
+    GLuint texture_id[MAX_ITEMS];
+    AttributeArg attribute[MAX_ITEMS];
+    CGprogram vp, fp;
+    CGparameter p, q;
+    int glut_argc = 1;
+    char *glut_argv[] = {"cg_runtime_host", NULL};
+    GLenum gl_error;
+
+#define NEED(k) if (i + (k) >= argc) usage("missing value after an option")
+    for (i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        if (!strcmp(a, "-vp")) { NEED(2); vp_file = argv[++i]; vp_entry = argv[++i]; }
+        else if (!strcmp(a, "-fp")) { NEED(2); fp_file = argv[++i]; fp_entry = argv[++i]; }
+        else if (!strcmp(a, "-size")) { NEED(2); width = atoi(argv[++i]); height = atoi(argv[++i]); }
+        else if (!strcmp(a, "-clear")) {
+            NEED(3);
+            clear[0] = atof(argv[++i]); clear[1] = atof(argv[++i]); clear[2] = atof(argv[++i]);
+        } else if (!strcmp(a, "-camera")) {
+            NEED(8);
+            fov = atof(argv[++i]); znear = atof(argv[++i]); zfar = atof(argv[++i]);
+            eye[0] = atof(argv[++i]); eye[1] = atof(argv[++i]); eye[2] = atof(argv[++i]);
+            rot_y = atof(argv[++i]); rot_x = atof(argv[++i]);
+        } else if (!strcmp(a, "-mesh")) { NEED(1); mesh = argv[++i]; }
+        else if (!strcmp(a, "-o")) { NEED(1); out = argv[++i]; }
+        else if (!strcmp(a, "-state") && n_state < MAX_ITEMS) {
+            NEED(3);
+            state[n_state].name = argv[++i]; state[n_state].matrix = argv[++i];
+            state[n_state++].xform = argv[++i];
+        } else if (!strcmp(a, "-uniform") && n_uniform < MAX_ITEMS) {
+            int k, n;
+            NEED(2);
+            uniform[n_uniform].name = argv[++i];
+            n = atoi(argv[++i]);
+            if (n < 1 || n > 16) usage("a uniform has 1 to 16 values");
+            NEED(n);
+            for (k = 0; k < n; k++) uniform[n_uniform].v[k] = (float)atof(argv[++i]);
+            uniform[n_uniform++].n = n;
+        } else if (!strcmp(a, "-texture") && n_texture < MAX_ITEMS) {
+            NEED(3);
+            texture[n_texture].name = argv[++i]; texture[n_texture].file = argv[++i];
+            texture[n_texture++].filter = argv[++i];
+        } else if (!strcmp(a, "-attribute") && n_attribute < MAX_ITEMS) {
+            NEED(2);
+            attribute[n_attribute].semantic = argv[++i];
+            attribute[n_attribute++].source = argv[++i];
+        } else usage("unknown option");
+    }
+    if (!vp_file || !fp_file || !out)
+        usage("-vp, -fp and -o are required");
+    if (n_attribute && strcmp(mesh, "quad"))
+        usage("-attribute works with the quad only");
+
+    glutInit(&glut_argc, glut_argv);
+    glutInitDisplayMode(GLUT_RGB | GLUT_DOUBLE | GLUT_DEPTH);
+    glutInitWindowSize(width, height);
+    glutCreateWindow("cg_runtime_host");
+
+    context = cgCreateContext();
+    check_cg("creating the Cg context");
+    cgGLSetManageTextureParameters(context, CG_FALSE);
+    vp = load_program(vp_file, vp_entry, CG_PROFILE_ARBVP1);
+    fp = load_program(fp_file, fp_entry, CG_PROFILE_ARBFP1);
+
+    glViewport(0, 0, width, height);
+    glMatrixMode(GL_PROJECTION);
+    glLoadIdentity();
+    gluPerspective(fov, (double)width / height, znear, zfar);
+    glMatrixMode(GL_MODELVIEW);
+    glLoadIdentity();
+    gluLookAt(eye[0], eye[1], eye[2], 0, 0, 0, 0, 1, 0);
+    glRotatef((float)rot_y, 0, 1, 0);
+    glRotatef((float)rot_x, 1, 0, 0);
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LESS);
+    glDisable(GL_CULL_FACE);
+    glClearColor(clear[0], clear[1], clear[2], 1.0f);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+
+    cgGLBindProgram(vp);
+    cgGLEnableProfile(CG_PROFILE_ARBVP1);
+    cgGLBindProgram(fp);
+    cgGLEnableProfile(CG_PROFILE_ARBFP1);
+    check_cg("binding the programs");
+
+    for (i = 0; i < n_state; i++) {
+        p = find(vp, fp, state[i].name, &q);
+        if (!p) fail("no such state matrix parameter", state[i].name);
+        cgGLSetStateMatrixParameter(p, matrix_enum(state[i].matrix), xform_enum(state[i].xform));
+        if (q) cgGLSetStateMatrixParameter(q, matrix_enum(state[i].matrix), xform_enum(state[i].xform));
+        check_cg(state[i].name);
+    }
+    for (i = 0; i < n_uniform; i++) {
+        p = find(vp, fp, uniform[i].name, &q);
+        if (!p) fail("no such uniform", uniform[i].name);
+        cgSetParameterValuefr(p, uniform[i].n, uniform[i].v);
+        if (q) cgSetParameterValuefr(q, uniform[i].n, uniform[i].v);
+        check_cg(uniform[i].name);
+    }
+    /* Make every texture first: creating one binds it to the active unit, which would undo
+     * the binding cgGLEnableTextureParameter made for an earlier sampler. */
+    for (i = 0; i < n_texture; i++)
+        texture_id[i] = make_texture(texture[i].file, texture[i].filter);
+    for (i = 0; i < n_texture; i++) {
+        p = find(vp, fp, texture[i].name, &q);
+        if (!p) fail("no such sampler", texture[i].name);
+        cgGLSetTextureParameter(p, texture_id[i]);
+        cgGLEnableTextureParameter(p);
+        check_cg(texture[i].name);
+    }
+    cgUpdateProgramParameters(vp);
+    cgUpdateProgramParameters(fp);
+    check_cg("updating parameters");
+
+    if (!strcmp(mesh, "teapot"))
+        glutSolidTeapot(1.0);
+    else if (!strcmp(mesh, "quad"))
+        draw_quad(attribute, n_attribute);
+    else
+        usage("mesh must be teapot or quad");
+    glFinish();
+    gl_error = glGetError();
+    if (gl_error != GL_NO_ERROR)
+        fail("OpenGL error", (const char *)gluErrorString(gl_error));
+    write_ppm(out, width, height);
+    cgDestroyContext(context);
+    return 0;
+}
