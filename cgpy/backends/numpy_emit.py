@@ -1,0 +1,1068 @@
+"""The typed IR → Python source over NumPy lanes (the NumPy backend's code generator).
+
+One Python function per Cg function.  Each IR expression becomes one NumPy expression over
+lane arrays (see ``numpy_runtime`` for the value layout); constant subtrees are hoisted to
+module level and computed once at load.  Control flow diverges per lane under execution masks:
+every block of the Cg program has a mask variable (``None`` while every lane is active, which
+the emitter knows statically at the top of the entry function), writes merge with ``np.where``
+only under a mask, and a branch no lane takes is skipped at run time.
+
+``return``, ``break``, ``continue`` and ``discard`` remove lanes from the current block's mask;
+an ``if`` whose branches can do that joins the masks its branches end with.  Loops run while
+any lane is active (``for _it in range(LOOP_LIMIT)``) with per-lane loop, continue and exit
+masks.  A user function takes the caller's mask and returns its value (with ``out``/``inout``
+parameters: a tuple whose rest the caller copies back under its own mask); ``discard`` in a
+callee reaches the caller through ``ctx.discarded``.
+
+Names in the generated source: Cg variables keep their names (renamed ``v_<name>`` where they
+would meet Python keywords or the backend's names); functions are ``fn_<name>``; the backend's
+own names start with ``_`` (``_m1`` masks, ``_t1`` temporaries, ``_k1`` constants, ``_rv``);
+``rt`` is ``cgpy.backends.numpy_runtime``, ``cg`` the intrinsics' NumPy implementations,
+``dt`` the dtypes of the chosen precision, ``g`` the program's globals, ``ctx`` the
+``LaneContext``.
+"""
+
+from __future__ import annotations
+
+import keyword
+import math
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from cgpy.diagnostics import error
+from cgpy.ir import nodes as ir
+from cgpy.ir.types import (
+    ArrayType,
+    MatrixType,
+    SamplerType,
+    ScalarKind,
+    ScalarType,
+    StructType,
+    Type,
+    VectorType,
+    scalar_kind,
+)
+from cgpy.source import SourceRegistry, Span
+
+_RESERVED = (
+    set(keyword.kwlist)
+    | set(keyword.softkwlist)
+    | {"ctx", "g", "rt", "np", "cg", "dt", "LOOP_LIMIT", "init_globals", "print"}
+)
+
+_DT = {
+    ScalarKind.FLOAT: "dt.float",
+    ScalarKind.HALF: "dt.half",
+    ScalarKind.FIXED: "dt.fixed",
+    ScalarKind.INT: "dt.int",
+    ScalarKind.BOOL: "dt.bool",
+}
+
+_ARITH = {ir.BinaryOp.ADD, ir.BinaryOp.SUB, ir.BinaryOp.MUL, ir.BinaryOp.DIV}
+_PY_OPS = {
+    ir.BinaryOp.ADD: "+",
+    ir.BinaryOp.SUB: "-",
+    ir.BinaryOp.MUL: "*",
+    ir.BinaryOp.DIV: "/",
+    ir.BinaryOp.LT: "<",
+    ir.BinaryOp.LE: "<=",
+    ir.BinaryOp.GT: ">",
+    ir.BinaryOp.GE: ">=",
+    ir.BinaryOp.EQ: "==",
+    ir.BinaryOp.NE: "!=",
+    ir.BinaryOp.AND: "&",
+    ir.BinaryOp.OR: "|",
+    ir.BinaryOp.BITAND: "&",
+    ir.BinaryOp.BITOR: "|",
+    ir.BinaryOp.BITXOR: "^",
+    ir.BinaryOp.SHL: "<<",
+    ir.BinaryOp.SHR: ">>",
+}
+
+
+def unsupported(what: str, span: Span | None) -> Exception:
+    return error("E3303", f"the NumPy backend does not support {what}", span)
+
+
+# ----------------------------------------------------------------------------- types
+
+
+def value_shape(t: Type) -> tuple[int, ...]:
+    """The per-lane shape of a numeric value or an array of numerics."""
+    if isinstance(t, ScalarType):
+        return ()
+    if isinstance(t, VectorType):
+        return (t.size,)
+    if isinstance(t, MatrixType):
+        return (t.rows, t.cols)
+    if isinstance(t, ArrayType):
+        return (t.size,) + value_shape(t.element)
+    raise TypeError(f"{t} has no array shape")
+
+
+def base_element(t: Type) -> Type:
+    while isinstance(t, ArrayType):
+        t = t.element
+    return t
+
+
+def is_ndarray(t: Type) -> bool:
+    """Whether values of ``t`` are one ndarray (numerics and arrays of numerics)."""
+    return isinstance(base_element(t), (ScalarType, VectorType, MatrixType))
+
+
+def is_floating(t: Type) -> bool:
+    k = scalar_kind(t)
+    return k is not None and k.is_floating
+
+
+def dt_code(t: Type) -> str:
+    k = scalar_kind(base_element(t))
+    if k is None:
+        raise TypeError(f"{t} has no dtype")
+    return _DT[k]
+
+
+def zero_code(t: Type) -> str:
+    """Code for the zero value of ``t`` (lane-uniform)."""
+    if is_ndarray(t):
+        return f"rt.zeros({dt_code(t)}, {value_shape(t)!r})"
+    if isinstance(t, StructType):
+        inner = ", ".join(f"{f.name!r}: {zero_code(f.type)}" for f in t.fields)
+        return "{" + inner + "}"
+    if isinstance(t, SamplerType):
+        return "None"
+    if isinstance(t, ArrayType):
+        el = base_element(t)
+        if isinstance(el, StructType):  # an array of structs is a struct of arrays
+            inner = ", ".join(f"{f.name!r}: {zero_code(_rewrap(t, f.type))}" for f in el.fields)
+            return "{" + inner + "}"
+        return "[" + ", ".join([zero_code(t.element)] * t.size) + "]"
+    raise unsupported(f"values of type {t}", None)
+
+
+def _rewrap(array: Type, inner: Type) -> Type:
+    """``inner`` inside the array dimensions of ``array`` (``S[2][3]``, ``f`` → ``f[2][3]``)."""
+    if isinstance(array, ArrayType):
+        return ArrayType(_rewrap(array.element, inner), array.size)
+    return inner
+
+
+def const_index(e: ir.Expr) -> int | None:
+    """The value of an index expression that is a literal (possibly converted)."""
+    while isinstance(e, ir.Convert):
+        e = e.operand
+    if isinstance(e, ir.Constant) and not isinstance(e.value, bool):
+        return int(e.value)
+    return None
+
+
+def is_const(e: ir.Expr) -> bool:
+    """Whether ``e`` is built from literals only (no variables, calls or side effects)."""
+    if isinstance(e, ir.Constant):
+        return True
+    if isinstance(e, ir.Convert | ir.Unary):
+        return is_const(e.operand)
+    if isinstance(e, ir.Swizzle | ir.MatrixSwizzle):
+        return is_const(e.base)
+    if isinstance(e, ir.Binary):
+        return is_const(e.left) and is_const(e.right)
+    if isinstance(e, ir.Select):
+        return is_const(e.cond) and is_const(e.if_true) and is_const(e.if_false)
+    if isinstance(e, ir.Construct):
+        return all(is_const(a) for a in e.args)
+    if isinstance(e, ir.InitList):
+        return all(is_const(a) for a in e.elements)
+    if isinstance(e, ir.Index):
+        return is_const(e.base) and is_const(e.index)
+    if isinstance(e, ir.Member):
+        return is_const(e.base)
+    return False
+
+
+# ----------------------------------------------------------------------------- analyses
+
+
+def _children(e: ir.Expr) -> Iterator[ir.Expr]:
+    for name in ("operand", "base", "index", "left", "right", "cond", "if_true", "if_false"):
+        c = getattr(e, name, None)
+        if isinstance(c, ir.Expr):
+            yield c
+    if isinstance(e, ir.Assign):
+        yield e.target
+        yield e.value
+    if isinstance(e, ir.IncDec):
+        yield e.target
+    for name in ("args", "elements"):
+        yield from getattr(e, name, ())
+
+
+def walk_expr(e: ir.Expr) -> Iterator[ir.Expr]:
+    yield e
+    for c in _children(e):
+        yield from walk_expr(c)
+
+
+def stmt_exprs(s: ir.Stmt) -> Iterator[ir.Expr]:
+    """Expressions directly in ``s`` (not in nested statements)."""
+    if isinstance(s, ir.VarDecl) and s.init is not None:
+        yield s.init
+    elif isinstance(s, ir.ExprStmt):
+        yield s.expr
+    elif isinstance(s, ir.If | ir.While | ir.DoWhile):
+        yield s.cond
+    elif isinstance(s, ir.For):
+        if s.cond is not None:
+            yield s.cond
+        yield from s.step
+    elif isinstance(s, ir.Return) and s.value is not None:
+        yield s.value
+
+
+def sub_stmts(s: ir.Stmt) -> list[ir.Stmt]:
+    if isinstance(s, ir.Block):
+        return list(s.body)
+    if isinstance(s, ir.If):
+        return [s.then] + ([s.otherwise] if s.otherwise is not None else [])
+    if isinstance(s, ir.For):
+        return list(s.init) + [s.body]
+    if isinstance(s, ir.While | ir.DoWhile):
+        return [s.body]
+    return []
+
+
+def walk_stmt(s: ir.Stmt) -> Iterator[ir.Stmt]:
+    yield s
+    for c in sub_stmts(s):
+        yield from walk_stmt(c)
+
+
+@dataclass
+class _Exits:
+    """What can take lanes out of a statement before its end."""
+
+    ret: bool = False  # return or discard: lanes leave the function
+    brk: bool = False  # break of an enclosing loop
+    cont: bool = False  # continue of an enclosing loop
+
+    @property
+    def any(self) -> bool:
+        return self.ret or self.brk or self.cont
+
+
+# ----------------------------------------------------------------------------- the module
+
+
+@dataclass
+class EmitResult:
+    source: str
+    entry_name: str
+    #: Python attribute name on ``g`` of every global variable
+    global_names: dict[ir.Variable, str]
+    #: check mode: site index → the span of the operation
+    sites: list[Span | None]
+    #: intrinsic names the source calls through ``cg.<name>``
+    intrinsics: set[str]
+
+
+class ModuleEmitter:
+    def __init__(
+        self,
+        program: ir.Program,
+        *,
+        check: bool = False,
+        strict: bool = False,
+        sources: SourceRegistry | None = None,
+    ):
+        self.program = program
+        self.check = check
+        self.strict = strict
+        self.consts: dict[str, str] = {}
+        self.const_lines: list[str] = []
+        self.sites: list[Span | None] = []
+        self.intrinsics: set[str] = set()
+        self.fn_names: dict[ir.Function, str] = {}
+        self.global_names: dict[ir.Variable, str] = {}
+        self.sources = sources if sources is not None else SourceRegistry()
+        used: set[str] = set()
+        for fn in program.functions:
+            self.fn_names[fn] = _unique(f"fn_{_safe(fn.unique_name)}", used)
+        gused: set[str] = set()
+        for gv in program.globals:
+            self.global_names[gv.var] = _unique(_py_name(gv.var.unique_name), gused)
+        self.discards: dict[ir.Function, bool] = {}
+        for fn in program.functions:  # callees come first
+            self.discards[fn] = fn.body is not None and any(
+                isinstance(s, ir.Discard) or any(self.expr_discards(e) for e in stmt_exprs(s))
+                for s in walk_stmt(fn.body)
+            )
+
+    def expr_discards(self, e: ir.Expr) -> bool:
+        for x in walk_expr(e):
+            if isinstance(x, ir.Call) and self.discards.get(x.function, False):
+                return True
+            if isinstance(x, ir.IntrinsicCall) and intrinsic_discards(x.name):
+                return True
+        return False
+
+    def const(self, code: str, comment: str = "") -> str:
+        name = self.consts.get(code)
+        if name is None:
+            name = f"_k{len(self.consts)}"
+            self.consts[code] = name
+            self.const_lines.append(f"{name} = {code}" + (f"  # {comment}" if comment else ""))
+        return name
+
+    def site(self, span: Span | None) -> int:
+        self.sites.append(span)
+        return len(self.sites) - 1
+
+    def source_line(self, span: Span) -> str | None:
+        text = self.sources.line(span)
+        return text.strip() if text else None
+
+    def emit(self) -> EmitResult:
+        p = self.program
+        bodies: list[str] = []
+        for fn in p.functions:
+            bodies.append(FunctionEmitter(self, fn, entry=fn is p.entry).emit())
+        bodies.append(self.emit_globals())
+        header = [
+            f'"""{p.stage.value} program {p.entry.name!r} from {p.source_name}, emitted by '
+            "cgpy's NumPy backend.",
+            "",
+            "One lane per "
+            + ("vertex" if p.stage is ir.Stage.VERTEX else "fragment")
+            + ": scalars are (L,), floatK (L, K), floatRxC (L, R, C) in Cg's row order;",
+            "L is the lane count, or 1 for values that are the same on every lane.",
+            '"""',
+            "",
+        ]
+        consts = ["# constants", *self.const_lines, ""] if self.const_lines else []
+        text = "\n".join(header + consts + ["", "\n\n".join(bodies)]) + "\n"
+        return EmitResult(
+            text, self.fn_names[p.entry], dict(self.global_names), self.sites, self.intrinsics
+        )
+
+    def emit_globals(self) -> str:
+        fe = FunctionEmitter(self, None, entry=True)
+        fe.line("def init_globals(ctx, g):")
+        fe.indent += 1
+        fe.out.append(
+            '    """Initialise the non-uniform globals (uniforms are set by the caller)."""'
+        )
+        for gv in self.program.globals:
+            if gv.var.storage is ir.Storage.UNIFORM:
+                continue
+            name = self.global_names[gv.var]
+            value = fe.e(gv.init) if gv.init is not None else fe.zero(gv.var.type)
+            fe.line(f"g.{name} = {value}")
+        fe.line("return None")
+        return "\n".join(fe.out)
+
+
+def intrinsic_discards(name: str) -> bool:
+    """Whether an intrinsic may discard lanes (``clip``; or marked ``extra['discards']``)."""
+    from cgpy.intrinsics import INTRINSICS
+
+    entry = INTRINSICS.get(name)
+    if entry is not None and "discards" in entry.extra:
+        return bool(entry.extra["discards"])
+    return name == "clip"
+
+
+def intrinsic_out_params(call: ir.IntrinsicCall) -> frozenset[int]:
+    """Indices of the out parameters of the overload an intrinsic call chose."""
+    from cgpy import intrinsics
+
+    try:
+        for ov in intrinsics.overloads(call.name):
+            if tuple(ov.params) == tuple(call.param_types):
+                return ov.out_params
+    except NotImplementedError:
+        pass
+    return frozenset()
+
+
+def _safe(name: str) -> str:
+    return name if name.isidentifier() else "".join(c if c.isalnum() else "_" for c in name)
+
+
+def _py_name(name: str) -> str:
+    name = _safe(name)
+    if name.startswith("_") or name.startswith("fn_") or name in _RESERVED:
+        return f"v_{name}"
+    return name
+
+
+def _unique(name: str, used: set[str]) -> str:
+    out, k = name, 2
+    while out in used:
+        out = f"{name}_{k}"
+        k += 1
+    used.add(out)
+    return out
+
+
+# ----------------------------------------------------------------------------- l-values
+
+
+@dataclass
+class LValue:
+    """A place that can be read (``load``: code) and written (``store``: emits a statement)."""
+
+    load: str
+    store: Callable[[str, str | None], None]
+    type: Type
+
+
+# ----------------------------------------------------------------------------- functions
+
+
+@dataclass
+class _Loop:
+    exit_var: str | None  # lanes that left the loop normally (needed if lanes can return)
+    cont_var: str | None  # lanes that continued in this iteration
+
+
+@dataclass
+class FunctionEmitter:
+    mod: ModuleEmitter
+    fn: ir.Function | None
+    entry: bool
+    out: list[str] = field(default_factory=list)
+    indent: int = 0
+    #: the current block's mask variable; None while every lane is statically active
+    m: str | None = None
+    dead: bool = False
+    synced: bool = True  # ctx.mask == current mask
+    names: dict[ir.Variable, str] = field(default_factory=dict)
+    used: set[str] = field(default_factory=set)
+    counter: int = 0
+    loops: list[_Loop] = field(default_factory=list)
+    accumulate_rv: bool = False
+    pending_discard: bool = False
+    returned: bool = False  # the function's final Python return has been emitted
+    outs: list[ir.Param] = field(default_factory=list)
+    const_mode: bool = False
+    last_line: tuple[str, int] | None = None
+
+    # -- output helpers
+    def line(self, text: str) -> None:
+        self.out.append("    " * self.indent + text)
+
+    def tmp(self, prefix: str = "_t") -> str:
+        self.counter += 1
+        return f"{prefix}{self.counter}"
+
+    def mcode(self) -> str:
+        return "None" if self.m is None else self.m
+
+    def set_mask(self, code: str) -> None:
+        if self.m is None:
+            self.m = self.tmp("_m")
+        self.line(f"{self.m} = {code}")
+        self.synced = False
+
+    def comment(self, span: Span | None) -> None:
+        if span is None:
+            return
+        key = (span.file, span.line)
+        if key == self.last_line:
+            return
+        self.last_line = key
+        where = (
+            f"line {span.line}"
+            if span.file == self.mod.program.source_name
+            else f"{Path(span.file).name}:{span.line}"
+        )
+        text = self.mod.source_line(span)
+        self.line(f"# {where}: {text}" if text else f"# {where}")
+
+    # -- the function
+    def emit(self) -> str:
+        fn = self.fn
+        assert fn is not None
+        if fn.body is None:
+            raise unsupported(f"the function {fn.name} without a body", fn.span)
+        params = []
+        for p in fn.params:
+            params.append(self.declare(p.var))
+        self.outs = [p for p in fn.params if p.direction is not ir.Direction.IN]
+        head = ["ctx", "g"] + ([] if self.entry else ["_m"]) + params
+        self.line(f"def {self.mod.fn_names[fn]}({', '.join(head)}):")
+        self.indent += 1
+        sig = ", ".join(
+            f"{'' if p.direction is ir.Direction.IN else p.direction.value + ' '}"
+            f"{p.var.type} {p.var.name}"
+            for p in fn.params
+        )
+        self.line(f'"""Cg: {fn.return_type} {fn.name}({sig})"""')
+        self.m = None if self.entry else "_m"
+        self.synced = self.entry
+        body = list(fn.body.body)
+        returns = [s for s in walk_stmt(fn.body) if isinstance(s, ir.Return)]
+        direct_last = bool(body) and isinstance(body[-1], ir.Return) and len(returns) == 1
+        self.accumulate_rv = fn.return_type != ir.VOID and not direct_last
+        if self.accumulate_rv:
+            self.line("_rv = None")
+        self.block_stmts(body)
+        if not self.returned:
+            if self.accumulate_rv:
+                self.line("if _rv is None:")
+                self.line(f"    _rv = {self.zero(fn.return_type)}")
+            self.line(f"return {self.result_code('_rv' if self.accumulate_rv else 'None')}")
+        return "\n".join(self.out)
+
+    def result_code(self, rv: str) -> str:
+        if not self.outs:
+            return rv
+        return "(" + ", ".join([rv] + [self.names[p.var] for p in self.outs]) + ")"
+
+    def declare(self, var: ir.Variable) -> str:
+        name = _unique(_py_name(var.unique_name), self.used)
+        self.names[var] = name
+        return name
+
+    def var_code(self, var: ir.Variable) -> str:
+        if var.storage in (ir.Storage.GLOBAL, ir.Storage.UNIFORM):
+            return f"g.{self.mod.global_names[var]}"
+        name = self.names.get(var)
+        if name is None:
+            raise unsupported(f"the variable {var.name} used before its declaration", var.span)
+        return name
+
+    def zero(self, t: Type) -> str:
+        return self.mod.const(zero_code(t), f"zero {t}")
+
+    # -- statements
+    def block_stmts(self, stmts: list[ir.Stmt]) -> None:
+        for s in stmts:
+            if self.dead:
+                return
+            self.stmt(s)
+            if self.pending_discard and not self.dead:
+                self.pending_discard = False
+                self.set_mask(f"rt.andnot({self.mcode()}, ctx.discarded)")
+
+    def stmt(self, s: ir.Stmt) -> None:
+        handler = getattr(self, f"s_{type(s).__name__}", None)
+        if handler is None:
+            raise unsupported(f"the statement {type(s).__name__}", s.span)
+        if not isinstance(s, ir.Block):
+            self.comment(s.span)
+        handler(s)
+
+    def nested(self, stmt: ir.Stmt | list[ir.Stmt], mask: str) -> bool:
+        """Emit a nested block under ``mask`` (indented one level); whether it ended dead."""
+        saved = (self.m, self.dead, self.synced)
+        self.m, self.dead, self.synced = mask, False, False
+        self.indent += 1
+        start = len(self.out)
+        self.block_stmts(stmt if isinstance(stmt, list) else [stmt])
+        if len(self.out) == start or all(line.strip().startswith("#") for line in self.out[start:]):
+            self.line("pass")
+        self.indent -= 1
+        dead = self.dead
+        self.m, self.dead = saved[0], saved[1]
+        self.synced = False
+        return dead
+
+    def guarded(self, stmt: ir.Stmt, mask: str) -> bool:
+        """``if rt.live(mask):`` and the block under it (nothing if the block is empty)."""
+        start = len(self.out)
+        self.line(f"if rt.live({mask}):")
+        dead = self.nested(stmt, mask)
+        if self.out[-1].strip() == "pass" and len(self.out) == start + 2:
+            del self.out[start:]
+        return dead
+
+    def exits(self, s: ir.Stmt | None) -> _Exits:
+        out = _Exits()
+        if s is None:
+            return out
+        for x in self._walk_exits(s, 0):
+            kind, depth = x
+            if kind == "ret":
+                out.ret = True
+            elif depth == 0 and kind == "brk":
+                out.brk = True
+            elif depth == 0 and kind == "cont":
+                out.cont = True
+        return out
+
+    def _walk_exits(self, s: ir.Stmt, depth: int) -> Iterator[tuple[str, int]]:
+        if isinstance(s, ir.Return | ir.Discard):
+            yield ("ret", depth)
+        elif isinstance(s, ir.Break):
+            yield ("brk", depth)
+        elif isinstance(s, ir.Continue):
+            yield ("cont", depth)
+        if any(self.mod.expr_discards(e) for e in stmt_exprs(s)):
+            yield ("ret", depth)
+        inner = depth + 1 if isinstance(s, ir.For | ir.While | ir.DoWhile) else depth
+        for c in sub_stmts(s):
+            if isinstance(s, ir.For) and c in s.init:
+                yield from self._walk_exits(c, depth)
+            else:
+                yield from self._walk_exits(c, inner)
+
+    def s_Block(self, s: ir.Block) -> None:
+        self.block_stmts(list(s.body))
+
+    def s_VarDecl(self, s: ir.VarDecl) -> None:
+        value = self.e(s.init) if s.init is not None else self.zero(s.var.type)
+        self.line(f"{self.declare(s.var)} = {value}")
+
+    def s_ExprStmt(self, s: ir.ExprStmt) -> None:
+        e = s.expr
+        if isinstance(e, ir.Assign):
+            self.lvalue(e.target).store(self.e(e.value), self.m)
+        elif isinstance(e, ir.IncDec):
+            self.e(e)
+        elif isinstance(e, ir.Call | ir.IntrinsicCall):
+            code = self.e(e)
+            if not code.startswith("_t"):
+                self.line(code)
+        elif any(isinstance(x, ir.Call | ir.IntrinsicCall) for x in walk_expr(e)):
+            self.line(f"_ = {self.e(e)}")
+
+    def s_If(self, s: ir.If) -> None:
+        c = self.e(s.cond)
+        t, f = self.tmp("_m"), self.tmp("_m")
+        self.line(f"{t}, {f} = rt.split({self.mcode()}, {c})")
+        t_dead = self.guarded(s.then, t)
+        f_dead = self.guarded(s.otherwise, f) if s.otherwise is not None else False
+        if self.exits(s.then).any or self.exits(s.otherwise).any:
+            alive = [name for name, d in ((t, t_dead), (f, f_dead)) if not d]
+            if not alive:
+                self.dead = True
+            elif len(alive) == 1:
+                self.set_mask(alive[0])
+            else:
+                self.set_mask(f"rt.or_({t}, {f})")
+        self.synced = False
+
+    def s_For(self, s: ir.For) -> None:
+        for init in s.init:
+            self.stmt(init)
+        self.loop(s.cond, s.body, s.step, s.span, cond_first=True)
+
+    def s_While(self, s: ir.While) -> None:
+        self.loop(s.cond, s.body, [], s.span, cond_first=True)
+
+    def s_DoWhile(self, s: ir.DoWhile) -> None:
+        self.loop(s.cond, s.body, [], s.span, cond_first=False)
+
+    def loop(
+        self,
+        cond: ir.Expr | None,
+        body: ir.Stmt,
+        step: list[ir.Expr],
+        span: Span | None,
+        *,
+        cond_first: bool,
+    ) -> None:
+        ex = self.exits(body)
+        lm = self.tmp("_m")
+        lx = self.tmp("_m") if ex.ret else None
+        cont = self.tmp("_m") if ex.cont else None
+        self.line(f"{lm} = {self.mcode()}")
+        if lx:
+            self.line(f"{lx} = False")
+        self.line("for _it in range(LOOP_LIMIT):")
+        self.indent += 1
+        saved = (self.m, self.synced)
+        self.m, self.synced = lm, False
+
+        def test() -> None:
+            if cond is None:
+                return
+            c = self.e(cond)
+            if lx:
+                self.line(f"{lx} = rt.or_({lx}, rt.andnot({lm}, {c}))")
+            self.line(f"{lm} = rt.and_({lm}, {c})")
+            self.synced = False
+
+        if cond_first:
+            test()
+            self.line(f"if not rt.live({lm}):")
+            self.line("    break")
+        b = self.tmp("_m")
+        self.line(f"{b} = {lm}")
+        if cont:
+            self.line(f"{cont} = False")
+        self.loops.append(_Loop(lx, cont))
+        dead = self.nested_inline(body, b)
+        self.loops.pop()
+        if ex.any:
+            ends = ([] if dead else [b]) + ([cont] if cont else [])
+            if not ends:
+                self.line(f"{lm} = False")
+            elif len(ends) == 1:
+                self.line(f"{lm} = {ends[0]}")
+            else:
+                self.line(f"{lm} = rt.or_({b}, {cont})")
+        self.m, self.synced = lm, False
+        for e in step:
+            self.expr_stmt(e)
+        if not cond_first:
+            test()
+        if not cond_first:
+            self.line(f"if not rt.live({lm}):")
+            self.line("    break")
+        self.indent -= 1
+        self.line("else:")
+        where = str(span) if span else self.mod.program.source_name
+        self.line(f"    rt.loop_limit({where!r}, LOOP_LIMIT)")
+        self.m, self.synced = saved[0], False
+        if lx:
+            self.set_mask(lx)
+        self.last_line = None
+
+    def nested_inline(self, stmt: ir.Stmt, mask: str) -> bool:
+        """Like ``nested`` but at the current indentation (a loop body)."""
+        saved = (self.m, self.dead)
+        self.m, self.dead, self.synced = mask, False, False
+        self.block_stmts([stmt])
+        dead = self.dead
+        self.m, self.dead = saved
+        self.synced = False
+        return dead
+
+    def expr_stmt(self, e: ir.Expr) -> None:
+        self.s_ExprStmt(ir.ExprStmt(e, getattr(e, "span", None)))
+
+    def s_Break(self, s: ir.Break) -> None:
+        loop = self.loops[-1]
+        if loop.exit_var:
+            self.line(f"{loop.exit_var} = rt.or_({loop.exit_var}, {self.mcode()})")
+        self.dead = True
+
+    def s_Continue(self, s: ir.Continue) -> None:
+        loop = self.loops[-1]
+        assert loop.cont_var is not None
+        self.line(f"{loop.cont_var} = rt.or_({loop.cont_var}, {self.mcode()})")
+        self.dead = True
+
+    def s_Return(self, s: ir.Return) -> None:
+        value = self.e(s.value) if s.value is not None else None
+        if not self.accumulate_rv or (self.m is None and not self.loops):
+            # the last lanes return here: every lane (entry, top level) or the only return
+            self.line(f"return {self.result_code(value or 'None')}")
+            self.dead = self.returned = True
+            return
+        if value is not None:
+            self.line(f"_rv = {self.merge(value, '_rv')}")
+        self.dead = True
+
+    def s_Discard(self, s: ir.Discard) -> None:
+        self.line(f"ctx.discarded = rt.or_(ctx.discarded, {self.mcode()})")
+        self.dead = True
+
+    def merge(self, new: str, old: str) -> str:
+        return new if self.m is None else f"rt.merge({self.m}, {new}, {old})"
+
+    # -- l-values
+    def lvalue(self, t: ir.Expr) -> LValue:
+        if isinstance(t, ir.VarRef):
+            name = self.var_code(t.var)
+
+            def store_var(v: str, m: str | None) -> None:
+                self.line(f"{name} = {v if m is None else f'rt.merge({m}, {v}, {name})'}")
+
+            return LValue(name, store_var, t.type)
+        if isinstance(t, ir.Swizzle):
+            base = self.lvalue(t.base)
+            load = self.swizzle_code(base.load, t.base.type, t.components)
+            if not isinstance(t.base.type, VectorType):
+
+                def store_scalar(v: str, m: str | None) -> None:
+                    base.store(v, m)
+
+                return LValue(load, store_scalar, t.type)
+
+            def store_swz(v: str, m: str | None) -> None:
+                comps = t.components
+                if m is None and comps == tuple(range(t.base.type.size)):  # type: ignore[union-attr]
+                    base.store(v, None)
+                else:
+                    base.store(f"rt.set_swz({base.load}, {comps!r}, {v}, {m})", None)
+
+            return LValue(load, store_swz, t.type)
+        if isinstance(t, ir.MatrixSwizzle):
+            base = self.lvalue(t.base)
+            load = self.mswizzle_code(base.load, t.elements)
+
+            def store_mswz(v: str, m: str | None) -> None:
+                base.store(f"rt.set_mswz({base.load}, {t.elements!r}, {v}, {m})", None)
+
+            return LValue(load, store_mswz, t.type)
+        if isinstance(t, ir.Index):
+            base = self.lvalue(t.base)
+            k = const_index(t.index)
+            if k is not None:
+                load = self.index_code(base.load, t.base.type, k)
+
+                def store_at(v: str, m: str | None) -> None:
+                    base.store(f"rt.set_at({base.load}, {k}, {v}, {m})", None)
+
+                return LValue(load, store_at, t.type)
+            i = self.e(t.index)
+            if not i.isidentifier():
+                name = self.tmp()
+                self.line(f"{name} = {i}")
+                i = name
+            load = f"rt.index({base.load}, {i})"
+
+            def store_index(v: str, m: str | None) -> None:
+                base.store(f"rt.set_index({base.load}, {i}, {v}, {m})", None)
+
+            return LValue(load, store_index, t.type)
+        if isinstance(t, ir.Member):
+            base = self.lvalue(t.base)
+            load = f"{base.load}[{t.field!r}]"
+
+            def store_member(v: str, m: str | None) -> None:
+                base.store(f"rt.set_member({base.load}, {t.field!r}, {v}, {m})", None)
+
+            return LValue(load, store_member, t.type)
+        raise unsupported(f"assignment to {type(t).__name__}", getattr(t, "span", None))
+
+    # -- expressions
+    def e(self, x: ir.Expr) -> str:
+        if not self.const_mode and not isinstance(x, ir.Constant | ir.VarRef) and is_const(x):
+            saved = self.const_mode
+            self.const_mode = True
+            try:
+                code = self.e(x)
+            finally:
+                self.const_mode = saved
+            return self.mod.const(code, str(x.type))
+        handler = getattr(self, f"x_{type(x).__name__}", None)
+        if handler is None:
+            raise unsupported(f"the expression {type(x).__name__}", getattr(x, "span", None))
+        return handler(x)
+
+    def checked(self, code: str, x: ir.Expr) -> str:
+        if not self.mod.check or self.const_mode or not is_floating(x.type):
+            return code
+        return f"rt.chk(ctx, {self.mcode()}, {code}, {self.mod.site(x.span)})"
+
+    def x_Constant(self, x: ir.Constant) -> str:
+        v = x.value
+        if isinstance(v, float) and not math.isfinite(v):
+            lit = f"float({str(v)!r})"
+        else:
+            lit = repr(v)
+        code = f"rt.const({dt_code(x.type)}, {lit})"
+        return code if self.const_mode else self.mod.const(code)
+
+    def x_VarRef(self, x: ir.VarRef) -> str:
+        return self.var_code(x.var)
+
+    def swizzle_code(self, b: str, base_t: Type, comps: tuple[int, ...]) -> str:
+        n = len(comps)
+        if not isinstance(base_t, VectorType):  # a scalar: every component is x
+            return b if n == 1 else f"rt.smear({b}, ({n},))"
+        if n == 1:
+            return f"{b}[:, {comps[0]}]"
+        if comps == tuple(range(base_t.size)):
+            return b
+        if comps == tuple(range(comps[0], comps[0] + n)):
+            return f"{b}[:, {comps[0]}:{comps[0] + n}]"
+        if len(set(comps)) == 1:
+            return f"rt.smear({b}[:, {comps[0]}], ({n},))"
+        return f"{b}[:, {list(comps)!r}]"
+
+    def x_Swizzle(self, x: ir.Swizzle) -> str:
+        return self.swizzle_code(self.e(x.base), x.base.type, x.components)
+
+    def mswizzle_code(self, b: str, elements: tuple[tuple[int, int], ...]) -> str:
+        if len(elements) == 1:
+            return f"{b}[:, {elements[0][0]}, {elements[0][1]}]"
+        rows = [r for r, _ in elements]
+        cols = [c for _, c in elements]
+        return f"{b}[:, {rows!r}, {cols!r}]"
+
+    def x_MatrixSwizzle(self, x: ir.MatrixSwizzle) -> str:
+        return self.mswizzle_code(self.e(x.base), x.elements)
+
+    def index_code(self, b: str, base_t: Type, k: int) -> str:
+        if is_ndarray(base_t):
+            return f"{b}[:, {k}]"
+        return f"rt.at({b}, {k})"
+
+    def x_Index(self, x: ir.Index) -> str:
+        b = self.e(x.base)
+        k = const_index(x.index)
+        if k is not None:
+            return self.index_code(b, x.base.type, k)
+        return f"rt.index({b}, {self.e(x.index)})"
+
+    def x_Member(self, x: ir.Member) -> str:
+        return f"{self.e(x.base)}[{x.field!r}]"
+
+    def x_Unary(self, x: ir.Unary) -> str:
+        o = self.e(x.operand)
+        if x.op is ir.UnaryOp.NEG:
+            return f"(-{o})"
+        return f"(~{o})"
+
+    def x_Binary(self, x: ir.Binary) -> str:
+        a, b = self.e(x.left), self.e(x.right)
+        op = x.op
+        kind = scalar_kind(x.left.type)
+        integral = kind is ScalarKind.INT
+        if op is ir.BinaryOp.DIV and integral:
+            return f"rt.idiv({a}, {b})"
+        if op is ir.BinaryOp.MOD:
+            return f"rt.imod({a}, {b})" if integral else self.checked(f"np.fmod({a}, {b})", x)
+        if op in (ir.BinaryOp.SHL, ir.BinaryOp.SHR):
+            rt_ = x.right.type
+            if isinstance(rt_, ScalarType) and not isinstance(x.left.type, ScalarType):
+                b = f"{b}[:, None]"
+        code = f"({a} {_PY_OPS[op]} {b})"
+        if op in _ARITH:
+            return self.checked(code, x)
+        return code
+
+    def x_Select(self, x: ir.Select) -> str:
+        c, a, b = self.e(x.cond), self.e(x.if_true), self.e(x.if_false)
+        if not is_ndarray(x.type):
+            return f"rt.select({c}, {a}, {b})"
+        rank = len(value_shape(x.type)) - len(value_shape(x.cond.type))
+        if rank > 0:
+            c = f"{c}[:{', None' * rank}]"
+        return f"np.where({c}, {a}, {b})"
+
+    def x_Convert(self, x: ir.Convert) -> str:
+        o = self.e(x.operand)
+        src, dst = x.operand.type, x.type
+        kind = x.kind
+        if kind is ir.ConvertKind.SMEAR:
+            o = f"rt.smear({o}, {value_shape(dst)!r})"
+        elif kind is ir.ConvertKind.TRUNCATE:
+            if isinstance(dst, ScalarType):
+                o = f"{o}[:, 0]"
+            elif isinstance(dst, VectorType):
+                o = f"{o}[:, :{dst.size}]"
+            else:
+                raise unsupported(f"truncating {src} to {dst}", x.span)
+        elif kind is ir.ConvertKind.MATRIX_BLOCK:
+            if not isinstance(dst, MatrixType):
+                raise unsupported(f"a matrix block of type {dst}", x.span)
+            o = f"{o}[:, :{dst.rows}, :{dst.cols}]"
+        elif kind is ir.ConvertKind.RESHAPE:
+            if isinstance(dst, ScalarType):
+                o = f"{o}.reshape(-1)" if isinstance(src, MatrixType) else f"{o}[:, 0]"
+            elif isinstance(src, ScalarType):
+                o = f"rt.reshape({o}, {value_shape(dst)!r})"
+            elif value_shape(src) != value_shape(dst):
+                o = f"rt.reshape({o}, {value_shape(dst)!r})"
+        sk, dk = scalar_kind(src), scalar_kind(dst)
+        if sk is not dk and dk is not None:
+            if dk is ScalarKind.BOOL:
+                o = f"rt.to_bool({o})"
+            else:
+                o = f"rt.cast({o}, {_DT[dk]})"
+        return o
+
+    def x_Construct(self, x: ir.Construct) -> str:
+        parts = [self.e(a) for a in x.args]
+        if len(parts) == 1 and value_shape(x.args[0].type) == value_shape(x.type):
+            return parts[0]
+        inner = ", ".join(parts) + ("," if len(parts) == 1 else "")
+        return f"rt.cons({dt_code(x.type)}, {value_shape(x.type)!r}, ({inner}))"
+
+    def x_InitList(self, x: ir.InitList) -> str:
+        t = x.type
+        parts = [self.e(a) for a in x.elements]
+        if isinstance(t, StructType):
+            pairs = zip(t.fields, parts, strict=True)
+            return "{" + ", ".join(f"{f.name!r}: {p}" for f, p in pairs) + "}"
+        if isinstance(t, ArrayType):
+            return f"rt.stack(({', '.join(parts)},))"
+        inner = ", ".join(parts) + ("," if len(parts) == 1 else "")
+        return f"rt.cons({dt_code(t)}, {value_shape(t)!r}, ({inner}))"
+
+    def x_Call(self, x: ir.Call) -> str:
+        fn = x.function
+        args: list[str] = []
+        outs: list[tuple[int, LValue]] = []
+        for i, p in enumerate(fn.params):
+            if i < len(x.args):
+                a = x.args[i]
+            elif p.default is not None:
+                a = p.default
+            else:
+                raise unsupported(f"a call of {fn.name} without argument {i + 1}", x.span)
+            if p.direction is ir.Direction.IN:
+                args.append(self.e(a))
+            else:
+                lv = self.lvalue(a)
+                args.append(lv.load)
+                outs.append((i, lv))
+        code = f"{self.mod.fn_names[fn]}(ctx, g, {self.mcode()}{''.join(', ' + a for a in args)})"
+        if self.mod.discards.get(fn):
+            self.pending_discard = True
+        # a callee sets ctx.mask for its own intrinsics: call it before anything that reads it
+        t = self.tmp()
+        self.line(f"{t} = {code}")
+        self.synced = False
+        if not outs:
+            return t
+        for k, (_, lv) in enumerate(outs, start=1):
+            lv.store(f"{t}[{k}]", self.m)
+        return f"{t}[0]"
+
+    def x_IntrinsicCall(self, x: ir.IntrinsicCall) -> str:
+        self.mod.intrinsics.add(x.name)
+        out_params = intrinsic_out_params(x)
+        args: list[str] = []
+        outs: list[LValue] = []
+        for i, a in enumerate(x.args):
+            if i in out_params:
+                lv = self.lvalue(a)
+                args.append(lv.load)
+                outs.append(lv)
+            else:
+                args.append(self.e(a))
+        if not self.synced:
+            self.line(f"ctx.mask = {self.mcode()}")
+            self.synced = True
+        code = f"cg.{x.name}(ctx{''.join(', ' + a for a in args)})"
+        if intrinsic_discards(x.name):
+            self.pending_discard = True
+        if outs:
+            t = self.tmp()
+            self.line(f"{t} = {code}")
+            for k, lv in enumerate(outs, start=1):
+                lv.store(f"{t}[{k}]", self.m)
+            code = f"{t}[0]"
+            if x.type == ir.VOID:
+                return code
+        if x.type == ir.VOID:
+            return code
+        if self.mod.strict and is_ndarray(x.type):
+            code = f"rt.expect({code}, {dt_code(x.type)}, {value_shape(x.type)!r}, {x.name!r})"
+        return self.checked(code, x)
+
+    def x_Assign(self, x: ir.Assign) -> str:
+        v = self.e(x.value)
+        if not v.isidentifier():
+            t = self.tmp()
+            self.line(f"{t} = {v}")
+            v = t
+        self.lvalue(x.target).store(v, self.m)
+        return v
+
+    def x_IncDec(self, x: ir.IncDec) -> str:
+        lv = self.lvalue(x.target)
+        old, new = self.tmp(), self.tmp()
+        one = self.mod.const(f"rt.const({dt_code(x.type)}, 1)")
+        self.line(f"{old} = {lv.load}")
+        self.line(f"{new} = ({old} {'+' if x.delta > 0 else '-'} {one})")
+        lv.store(new, self.m)
+        return new if x.prefix else old
