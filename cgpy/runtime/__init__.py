@@ -1,0 +1,1 @@
+"""Runtimes that run compiled programs: the GL host (moderngl) and a NumPy model of the pipeline."""
