@@ -1,0 +1,261 @@
+"""OpenGL's fixed-function matrix state and what the Cg runtime makes of it.
+
+Matrices here are NumPy (4, 4) float64 arrays in mathematical order: ``M @ v`` transforms a
+column vector, ``M[i]`` is row i.  (OpenGL stores the same matrix column by column; the Cg
+runtime reads it back and hands the program the matrix such that ``mul(M, v)`` works, so a Cg
+uniform's row i is row i here.)
+
+* ``perspective``, ``look_at``, ``rotate``, ``translate``, ``scale``: the published formulas
+  of ``gluPerspective``, ``gluLookAt``, ``glRotatef``, ``glTranslatef``, ``glScalef``.
+* ``Camera`` and ``GLState``: the lab's ``main.c`` set-up (PROJECTION = gluPerspective,
+  MODELVIEW = gluLookAt · glRotatef(rotate_y, 0,1,0) · glRotatef(rotate_x, 1,0,0)).
+* ``state_matrix``: ``cgGLSetStateMatrixParameter(p, MATRIX, XFORM)``.
+* ``state_semantic_value``: uniforms bound by ARB_vertex_program state names
+  (``state.matrix.mvp``, ``state.matrix.modelview.invtrans``, ``state.matrix.projection.row[1]``).
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import dataclass, field, replace
+from enum import Enum
+
+import numpy as np
+
+Matrix = np.ndarray
+
+
+def identity() -> Matrix:
+    return np.eye(4)
+
+
+def perspective(fovy: float, aspect: float, near: float, far: float) -> Matrix:
+    """``gluPerspective(fovy, aspect, near, far)``; fovy in degrees."""
+    f = 1.0 / math.tan(math.radians(fovy) / 2.0)
+    m = np.zeros((4, 4))
+    m[0, 0] = f / aspect
+    m[1, 1] = f
+    m[2, 2] = (far + near) / (near - far)
+    m[2, 3] = 2.0 * far * near / (near - far)
+    m[3, 2] = -1.0
+    return m
+
+
+def look_at(eye: tuple[float, ...], center: tuple[float, ...], up: tuple[float, ...]) -> Matrix:
+    """``gluLookAt``: the camera at ``eye`` looking at ``center``, ``up`` roughly up."""
+    e = np.asarray(eye, dtype=np.float64)
+    f = np.asarray(center, dtype=np.float64) - e
+    f /= np.linalg.norm(f)
+    s = np.cross(f, np.asarray(up, dtype=np.float64))
+    s /= np.linalg.norm(s)
+    u = np.cross(s, f)
+    m = np.eye(4)
+    m[0, :3], m[1, :3], m[2, :3] = s, u, -f
+    return m @ translate(-e[0], -e[1], -e[2])
+
+
+def rotate(angle: float, x: float, y: float, z: float) -> Matrix:
+    """``glRotatef(angle, x, y, z)``: angle in degrees, counter-clockwise about the axis."""
+    axis = np.array([x, y, z], dtype=np.float64)
+    n = np.linalg.norm(axis)
+    if n == 0.0:
+        return np.eye(4)
+    x, y, z = axis / n
+    c, s = math.cos(math.radians(angle)), math.sin(math.radians(angle))
+    k = 1.0 - c
+    m = np.eye(4)
+    m[:3, :3] = [
+        [x * x * k + c, x * y * k - z * s, x * z * k + y * s],
+        [y * x * k + z * s, y * y * k + c, y * z * k - x * s],
+        [x * z * k - y * s, y * z * k + x * s, z * z * k + c],
+    ]
+    return m
+
+
+def translate(x: float, y: float, z: float) -> Matrix:
+    m = np.eye(4)
+    m[:3, 3] = (x, y, z)
+    return m
+
+
+def scale(x: float, y: float, z: float) -> Matrix:
+    return np.diag([x, y, z, 1.0])
+
+
+@dataclass(frozen=True)
+class Camera:
+    """The lab's camera: where it stands, its lens, and how the object is turned."""
+
+    eye: tuple[float, float, float] = (0.0, 0.0, 4.0)
+    center: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    up: tuple[float, float, float] = (0.0, 1.0, 0.0)
+    fov: float = 45.0
+    near: float = 1.0
+    far: float = 100.0
+    rotate_y: float = 0.0
+    rotate_x: float = 0.0
+
+    def spun(self, degrees: float) -> Camera:
+        """The same camera with the object turned a further ``degrees`` about y (``idle()``)."""
+        return replace(self, rotate_y=self.rotate_y + degrees)
+
+
+@dataclass(frozen=True)
+class GLState:
+    """The matrices a fixed-function OpenGL context holds when the program is drawn."""
+
+    modelview: Matrix = field(default_factory=identity)
+    projection: Matrix = field(default_factory=identity)
+    texture: tuple[Matrix, ...] = field(default_factory=lambda: tuple(identity() for _ in range(8)))
+
+    @classmethod
+    def from_camera(cls, camera: Camera, width: int, height: int) -> GLState:
+        projection = perspective(camera.fov, width / height, camera.near, camera.far)
+        modelview = (
+            look_at(camera.eye, camera.center, camera.up)
+            @ rotate(camera.rotate_y, 0.0, 1.0, 0.0)
+            @ rotate(camera.rotate_x, 1.0, 0.0, 0.0)
+        )
+        return cls(modelview=modelview, projection=projection)
+
+    @property
+    def modelview_projection(self) -> Matrix:
+        return self.projection @ self.modelview
+
+
+class StateMatrix(Enum):
+    """``CG_GL_*_MATRIX``."""
+
+    MODELVIEW = "MODELVIEW"
+    PROJECTION = "PROJECTION"
+    TEXTURE = "TEXTURE"
+    MODELVIEW_PROJECTION = "MODELVIEW_PROJECTION"
+
+
+class StateTransform(Enum):
+    """``CG_GL_MATRIX_*``."""
+
+    IDENTITY = "IDENTITY"
+    TRANSPOSE = "TRANSPOSE"
+    INVERSE = "INVERSE"
+    INVERSE_TRANSPOSE = "INVERSE_TRANSPOSE"
+
+
+def _base_matrix(state: GLState, which: StateMatrix, unit: int = 0) -> Matrix:
+    if which is StateMatrix.MODELVIEW:
+        return state.modelview
+    if which is StateMatrix.PROJECTION:
+        return state.projection
+    if which is StateMatrix.TEXTURE:
+        return state.texture[unit]
+    return state.modelview_projection
+
+
+def _apply(m: Matrix, xform: StateTransform) -> Matrix:
+    if xform is StateTransform.TRANSPOSE:
+        return m.T.copy()
+    if xform is StateTransform.INVERSE:
+        return np.linalg.inv(m)
+    if xform is StateTransform.INVERSE_TRANSPOSE:
+        return np.linalg.inv(m).T.copy()
+    return m.copy()
+
+
+def state_matrix(state: GLState, which: StateMatrix, xform: StateTransform) -> Matrix:
+    """What ``cgGLSetStateMatrixParameter(p, which, xform)`` gives a ``float4x4`` uniform, row
+    i of the result being the uniform's row ``M[i]``."""
+    return _apply(_base_matrix(state, which), xform)
+
+
+def parse_state_binding(text: str) -> tuple[StateMatrix, StateTransform]:
+    """``"MODELVIEW:INVERSE_TRANSPOSE"`` → (MODELVIEW, INVERSE_TRANSPOSE).
+
+    Names are case-insensitive; the Cg spellings ``CG_GL_MODELVIEW_MATRIX`` and
+    ``CG_GL_MATRIX_INVERSE_TRANSPOSE`` are accepted too.  Raises ``ValueError`` with the valid
+    names when the text names neither.
+    """
+    matrix_text, _, xform_text = text.strip().partition(":")
+    m = matrix_text.strip().upper()
+    m = m.removeprefix("CG_GL_").removesuffix("_MATRIX")
+    x = xform_text.strip().upper() or "IDENTITY"
+    x = x.removeprefix("CG_GL_MATRIX_")
+    try:
+        matrix = StateMatrix(m)
+    except ValueError:
+        names = ", ".join(s.value for s in StateMatrix)
+        raise ValueError(f"unknown state matrix '{matrix_text.strip()}' (one of {names})") from None
+    try:
+        xform = StateTransform(x)
+    except ValueError:
+        names = ", ".join(s.value for s in StateTransform)
+        raise ValueError(
+            f"unknown matrix transform '{xform_text.strip()}' (one of {names})"
+        ) from None
+    return matrix, xform
+
+
+# ----------------------------------------------------------------------------- state.matrix.*
+
+_STATE_RE = re.compile(
+    r"^state\.matrix\."
+    r"(?P<name>modelview|projection|mvp|texture|palette|program)"
+    r"(?:\[(?P<unit>\d+)\])?"
+    r"(?:\.(?P<mod>inverse|transpose|invtrans))?"
+    r"(?:\.row\[(?P<r0>\d+)(?:\.\.(?P<r1>\d+))?\])?$"
+)
+
+
+@dataclass(frozen=True)
+class StateReference:
+    """A parsed ``state.matrix.*`` binding: which matrix, how it is transformed, which rows."""
+
+    matrix: StateMatrix
+    unit: int
+    xform: StateTransform
+    rows: tuple[int, int]  # first and last row, inclusive
+
+
+def parse_state_semantic(semantic: str) -> StateReference:
+    """``state.matrix.modelview[0].invtrans.row[0..2]`` and the other ARB_vertex_program matrix
+    state names.  Raises ``ValueError`` for names cgpy cannot bind (palette and program
+    matrices have no meaning without the Cg runtime's matrix stack)."""
+    m = _STATE_RE.match(semantic.strip().lower())
+    if not m:
+        raise ValueError(f"'{semantic}' is not an OpenGL matrix state name")
+    name = m.group("name")
+    if name in ("palette", "program"):
+        raise ValueError(f"'{semantic}': {name} matrices are not supported")
+    matrix = {
+        "modelview": StateMatrix.MODELVIEW,
+        "projection": StateMatrix.PROJECTION,
+        "mvp": StateMatrix.MODELVIEW_PROJECTION,
+        "texture": StateMatrix.TEXTURE,
+    }[name]
+    unit = int(m.group("unit") or 0)
+    if matrix is StateMatrix.TEXTURE and unit > 7:
+        raise ValueError(f"'{semantic}': texture unit {unit} out of range (0..7)")
+    if matrix in (StateMatrix.MODELVIEW, StateMatrix.PROJECTION, StateMatrix.MODELVIEW_PROJECTION):
+        if unit != 0:
+            raise ValueError(f"'{semantic}': only {name}[0] exists")
+    xform = {
+        None: StateTransform.IDENTITY,
+        "inverse": StateTransform.INVERSE,
+        "transpose": StateTransform.TRANSPOSE,
+        "invtrans": StateTransform.INVERSE_TRANSPOSE,
+    }[m.group("mod")]
+    if m.group("r0") is None:
+        rows = (0, 3)
+    else:
+        r0 = int(m.group("r0"))
+        r1 = int(m.group("r1")) if m.group("r1") is not None else r0
+        if not 0 <= r0 <= r1 <= 3:
+            raise ValueError(f"'{semantic}': rows must lie in 0..3")
+        rows = (r0, r1)
+    return StateReference(matrix, unit, xform, rows)
+
+
+def state_semantic_value(state: GLState, ref: StateReference) -> Matrix:
+    """The rows ``ref`` selects, as a (rows, 4) array (row i of the matrix first)."""
+    full = _apply(_base_matrix(state, ref.matrix, ref.unit), ref.xform)
+    return full[ref.rows[0] : ref.rows[1] + 1]
