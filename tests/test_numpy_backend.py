@@ -9,19 +9,21 @@ on its own.  Tests of real stdlib functions (``mul``) skip while the table lacks
 from __future__ import annotations
 
 import inspect
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 import cgpy
 from cgpy import intrinsics
-from cgpy.backends import numpy_emit
+from cgpy.backends import numpy_emit, numpy_values
 from cgpy.backends.numpy import emit, load
 from cgpy.backends.numpy_runtime import LaneContext, dtypes_for
 from cgpy.diagnostics import CgError
 from cgpy.intrinsics import Intrinsic, Overload
 from cgpy.ir import nodes as ir
 from cgpy.ir.types import FLOAT, VOID, SamplerKind, SamplerType, float_vec
+from cgpy.ir.walk import walk
 from cgpy.sema import checker
 
 RNG = np.random.default_rng(1234)
@@ -743,3 +745,142 @@ def test_lane_context_outside_fragments_has_zero_derivatives():
     np.testing.assert_array_equal(ctx.ddy(v), np.zeros(8))
     frag_ctx = LaneContext(8, ir.Stage.FRAGMENT, dtypes_for("float32"))
     assert frag_ctx.ddx(v)[0] == v[1] - v[0]
+
+
+def test_nested_loops_with_break_continue_and_return():
+    src = """float f(float x) {
+        float s = 0;
+        for (int i = 0; i < 4; i++) {
+            for (int j = 0; j < 4; j++) {
+                if (j > i) break;
+                if (i + j == 3) continue;
+                s += i * 10 + j;
+                if (s > x * 100) return s;
+            }
+            s += 0.5;
+        }
+        return -s;
+    }
+    float4 main(float4 c : COLOR0) : COLOR { return float4(f(c.x), 0, 0, 1); }"""
+    c = rand()
+
+    def f(x):
+        s = np.float32(0)
+        for i in range(4):
+            for j in range(4):
+                if j > i:
+                    break
+                if i + j == 3:
+                    continue
+                s += np.float32(i * 10 + j)
+                if s > np.float32(x) * np.float32(100):
+                    return s
+            s += np.float32(0.5)
+        return -s
+
+    want = np.array([f(x) for x in c[:, 0]], np.float32)
+    assert len(set(want.tolist())) > 3
+    np.testing.assert_array_equal(frag(src, {"COLOR0": c})["COLOR0"][:, 0], want)
+
+
+def test_wpos_face_and_depth():
+    src = """float4 main(float4 wpos : WPOS, float face : FACE, out float depth : DEPTH) : COLOR {
+        depth = wpos.z * 0.5;
+        return float4(wpos.xy, face, 1);
+    }"""
+    wpos, face = rand(), np.where(RNG.random(N) > 0.5, 1.0, -1.0).astype(np.float32)
+    out = frag(src, {"WPOS": wpos, "FACE": face})
+    np.testing.assert_array_equal(out["DEPTH"], wpos[:, 2] * np.float32(0.5))
+    np.testing.assert_array_equal(out["COLOR0"][:, :3], np.column_stack([wpos[:, :2], face]))
+
+
+def test_masks_stay_none_while_every_lane_is_active(monkeypatch):
+    src = """float4 main(float4 c : COLOR0, uniform float k) : COLOR {
+        float4 r = c;
+        if (k > 0.5) r.x = 1; else r.x = 2;
+        for (int i = 0; i < 3; i++) r.y += 1;
+        if (c.w >= 0) r.z = 3;
+        if (c.x > 0.5) r.w = 4;
+        return r;
+    }"""
+    prog = load(cgpy.compile(src).ir)
+    calls = []
+    real_where = np.where
+
+    def counting_where(*args):
+        calls.append(args[0].shape)
+        return real_where(*args)
+
+    monkeypatch.setattr(np, "where", counting_where)
+    c = rand()
+    out = prog.run_fragment({"COLOR0": c}, {"k": 1.0})["COLOR0"]
+    # only the last if diverges (c.w >= 0 holds on every lane): one masked write
+    assert len(calls) == 1
+    np.testing.assert_array_equal(
+        out[:, :3], np.column_stack([np.ones(N), c[:, 1] + 1 + 1 + 1, 3 * np.ones(N)])
+    )
+    np.testing.assert_array_equal(out[:, 3], np.where(c[:, 0] > 0.5, 4, c[:, 3]))
+
+
+def test_a_branch_no_lane_takes_is_skipped(fakes):
+    src = """float4 main(float4 c : COLOR0) : COLOR {
+        float r = 0;
+        if (c.x > 2) r = fk_probe(c.y);
+        else r = fk_probe(c.z);
+        return float4(r, 0, 0, 1);
+    }"""
+    c = rand()
+    out = frag(src, {"COLOR0": c})["COLOR0"]
+    assert len(fakes["probe"]) == 1  # the then-branch never ran
+    np.testing.assert_array_equal(out[:, 0], c[:, 2])
+
+
+# ----------------------------------------------------------------------------- the lab's shaders
+
+_SHADERS = sorted((Path(__file__).resolve().parent.parent / "shaders_cg").glob("*/*.cg"), key=str)
+
+
+def _random_uniform(iv, rng):
+    from cgpy.ir.types import SamplerType as _S
+    from cgpy.runtime.texture import Texture
+
+    if isinstance(iv.type, _S):
+        image = rng.integers(0, 256, (16, 16, 4), dtype=np.uint8)
+        return Texture.from_image(image, filter="mipmap")
+    shape = numpy_values.value_shape(iv.type)
+    return rng.uniform(0.1, 1.0, shape).astype(np.float32)
+
+
+@pytest.mark.parametrize("path", _SHADERS, ids=lambda p: f"{p.parent.name}/{p.name}")
+def test_lab_shaders_run_on_the_numpy_backend(path):
+    try:
+        compiled = cgpy.compile(path)
+    except CgError as e:  # the stdlib table may still lack a function these use
+        pytest.skip(f"{path.name} does not compile yet: {e.render().splitlines()[0]}")
+    program = compiled.ir
+    missing = {
+        x.name
+        for fn in program.functions
+        for x in walk(fn.body)
+        if isinstance(x, ir.IntrinsicCall) and x.name not in intrinsics.INTRINSICS
+    }
+    if missing:
+        pytest.skip(f"the stdlib table has no NumPy implementation of {sorted(missing)}")
+    prog = load(program, strict=True)
+    rng = np.random.default_rng(7)
+    uniforms = {iv.cg_name: _random_uniform(iv, rng) for iv in program.uniforms()}
+    n = 64
+    if program.stage is ir.Stage.VERTEX:
+        attrs = {f"ATTR{i}": rng.uniform(-1, 1, (n, 4)).astype(np.float32) for i in range(16)}
+        out = prog.run_vertex(attrs, uniforms)
+    else:
+        inputs = {iv.binding: rng.uniform(-1, 1, (n, 4)).astype(np.float32)
+                  for iv in program.inputs()}  # fmt: skip
+        out = prog.run_fragment(inputs, uniforms, count=n)
+        assert out["discard"].shape == (n,)
+    bindings = {iv.binding for iv in program.outputs()}
+    assert bindings and bindings <= set(out)
+    for b in bindings:
+        assert out[b].dtype == np.float32 and out[b].shape[0] == n
+        if path.parent.name == "lab5":
+            assert np.isfinite(out[b]).all(), f"{b} of {path.name} is not finite"

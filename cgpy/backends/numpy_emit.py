@@ -25,24 +25,17 @@ own names start with ``_`` (``_m1`` masks, ``_t1`` temporaries, ``_k1`` constant
 from __future__ import annotations
 
 import keyword
-import math
-from collections.abc import Callable, Iterator
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from cgpy.diagnostics import error
+from cgpy.backends.numpy_expr import ExprEmitter, intrinsic_discards
+from cgpy.backends.numpy_values import unsupported, zero_code
 from cgpy.ir import nodes as ir
 from cgpy.ir.types import (
-    ArrayType,
-    MatrixType,
-    SamplerType,
-    ScalarKind,
-    ScalarType,
-    StructType,
     Type,
-    VectorType,
-    scalar_kind,
 )
+from cgpy.ir.walk import children, walk
 from cgpy.source import SourceRegistry, Span
 
 _RESERVED = (
@@ -51,173 +44,15 @@ _RESERVED = (
     | {"ctx", "g", "rt", "np", "cg", "dt", "LOOP_LIMIT", "init_globals", "print"}
 )
 
-_DT = {
-    ScalarKind.FLOAT: "dt.float",
-    ScalarKind.HALF: "dt.half",
-    ScalarKind.FIXED: "dt.fixed",
-    ScalarKind.INT: "dt.int",
-    ScalarKind.BOOL: "dt.bool",
-}
-
-_ARITH = {ir.BinaryOp.ADD, ir.BinaryOp.SUB, ir.BinaryOp.MUL, ir.BinaryOp.DIV}
-_PY_OPS = {
-    ir.BinaryOp.ADD: "+",
-    ir.BinaryOp.SUB: "-",
-    ir.BinaryOp.MUL: "*",
-    ir.BinaryOp.DIV: "/",
-    ir.BinaryOp.LT: "<",
-    ir.BinaryOp.LE: "<=",
-    ir.BinaryOp.GT: ">",
-    ir.BinaryOp.GE: ">=",
-    ir.BinaryOp.EQ: "==",
-    ir.BinaryOp.NE: "!=",
-    ir.BinaryOp.AND: "&",
-    ir.BinaryOp.OR: "|",
-    ir.BinaryOp.BITAND: "&",
-    ir.BinaryOp.BITOR: "|",
-    ir.BinaryOp.BITXOR: "^",
-    ir.BinaryOp.SHL: "<<",
-    ir.BinaryOp.SHR: ">>",
-}
-
-
-def unsupported(what: str, span: Span | None) -> Exception:
-    return error("E3303", f"the NumPy backend does not support {what}", span)
-
-
-# ----------------------------------------------------------------------------- types
-
-
-def value_shape(t: Type) -> tuple[int, ...]:
-    """The per-lane shape of a numeric value or an array of numerics."""
-    if isinstance(t, ScalarType):
-        return ()
-    if isinstance(t, VectorType):
-        return (t.size,)
-    if isinstance(t, MatrixType):
-        return (t.rows, t.cols)
-    if isinstance(t, ArrayType):
-        return (t.size,) + value_shape(t.element)
-    raise TypeError(f"{t} has no array shape")
-
-
-def base_element(t: Type) -> Type:
-    while isinstance(t, ArrayType):
-        t = t.element
-    return t
-
-
-def is_ndarray(t: Type) -> bool:
-    """Whether values of ``t`` are one ndarray (numerics and arrays of numerics)."""
-    return isinstance(base_element(t), (ScalarType, VectorType, MatrixType))
-
-
-def is_floating(t: Type) -> bool:
-    k = scalar_kind(t)
-    return k is not None and k.is_floating
-
-
-def dt_code(t: Type) -> str:
-    k = scalar_kind(base_element(t))
-    if k is None:
-        raise TypeError(f"{t} has no dtype")
-    return _DT[k]
-
-
-def zero_code(t: Type) -> str:
-    """Code for the zero value of ``t`` (lane-uniform)."""
-    if is_ndarray(t):
-        return f"rt.zeros({dt_code(t)}, {value_shape(t)!r})"
-    if isinstance(t, StructType):
-        inner = ", ".join(f"{f.name!r}: {zero_code(f.type)}" for f in t.fields)
-        return "{" + inner + "}"
-    if isinstance(t, SamplerType):
-        return "None"
-    if isinstance(t, ArrayType):
-        el = base_element(t)
-        if isinstance(el, StructType):  # an array of structs is a struct of arrays
-            inner = ", ".join(f"{f.name!r}: {zero_code(_rewrap(t, f.type))}" for f in el.fields)
-            return "{" + inner + "}"
-        return "[" + ", ".join([zero_code(t.element)] * t.size) + "]"
-    raise unsupported(f"values of type {t}", None)
-
-
-def _rewrap(array: Type, inner: Type) -> Type:
-    """``inner`` inside the array dimensions of ``array`` (``S[2][3]``, ``f`` → ``f[2][3]``)."""
-    if isinstance(array, ArrayType):
-        return ArrayType(_rewrap(array.element, inner), array.size)
-    return inner
-
-
-def const_index(e: ir.Expr) -> int | None:
-    """The value of an index expression that is a literal (possibly converted)."""
-    while isinstance(e, ir.Convert):
-        e = e.operand
-    if isinstance(e, ir.Constant) and not isinstance(e.value, bool):
-        return int(e.value)
-    return None
-
-
-def is_const(e: ir.Expr) -> bool:
-    """Whether ``e`` is built from literals only (no variables, calls or side effects)."""
-    if isinstance(e, ir.Constant):
-        return True
-    if isinstance(e, ir.Convert | ir.Unary):
-        return is_const(e.operand)
-    if isinstance(e, ir.Swizzle | ir.MatrixSwizzle):
-        return is_const(e.base)
-    if isinstance(e, ir.Binary):
-        return is_const(e.left) and is_const(e.right)
-    if isinstance(e, ir.Select):
-        return is_const(e.cond) and is_const(e.if_true) and is_const(e.if_false)
-    if isinstance(e, ir.Construct):
-        return all(is_const(a) for a in e.args)
-    if isinstance(e, ir.InitList):
-        return all(is_const(a) for a in e.elements)
-    if isinstance(e, ir.Index):
-        return is_const(e.base) and is_const(e.index)
-    if isinstance(e, ir.Member):
-        return is_const(e.base)
-    return False
-
 
 # ----------------------------------------------------------------------------- analyses
 
 
-def _children(e: ir.Expr) -> Iterator[ir.Expr]:
-    for name in ("operand", "base", "index", "left", "right", "cond", "if_true", "if_false"):
-        c = getattr(e, name, None)
+def stmt_exprs(s: ir.Stmt) -> Iterator[ir.Expr]:
+    """Expressions directly in ``s`` (not those of nested statements)."""
+    for c in children(s):
         if isinstance(c, ir.Expr):
             yield c
-    if isinstance(e, ir.Assign):
-        yield e.target
-        yield e.value
-    if isinstance(e, ir.IncDec):
-        yield e.target
-    for name in ("args", "elements"):
-        yield from getattr(e, name, ())
-
-
-def walk_expr(e: ir.Expr) -> Iterator[ir.Expr]:
-    yield e
-    for c in _children(e):
-        yield from walk_expr(c)
-
-
-def stmt_exprs(s: ir.Stmt) -> Iterator[ir.Expr]:
-    """Expressions directly in ``s`` (not in nested statements)."""
-    if isinstance(s, ir.VarDecl) and s.init is not None:
-        yield s.init
-    elif isinstance(s, ir.ExprStmt):
-        yield s.expr
-    elif isinstance(s, ir.If | ir.While | ir.DoWhile):
-        yield s.cond
-    elif isinstance(s, ir.For):
-        if s.cond is not None:
-            yield s.cond
-        yield from s.step
-    elif isinstance(s, ir.Return) and s.value is not None:
-        yield s.value
 
 
 def sub_stmts(s: ir.Stmt) -> list[ir.Stmt]:
@@ -230,12 +65,6 @@ def sub_stmts(s: ir.Stmt) -> list[ir.Stmt]:
     if isinstance(s, ir.While | ir.DoWhile):
         return [s.body]
     return []
-
-
-def walk_stmt(s: ir.Stmt) -> Iterator[ir.Stmt]:
-    yield s
-    for c in sub_stmts(s):
-        yield from walk_stmt(c)
 
 
 @dataclass
@@ -293,13 +122,13 @@ class ModuleEmitter:
             self.global_names[gv.var] = _unique(_py_name(gv.var.unique_name), gused)
         self.discards: dict[ir.Function, bool] = {}
         for fn in program.functions:  # callees come first
-            self.discards[fn] = fn.body is not None and any(
-                isinstance(s, ir.Discard) or any(self.expr_discards(e) for e in stmt_exprs(s))
-                for s in walk_stmt(fn.body)
-            )
+            self.discards[fn] = fn.body is not None and self.discards_in(fn.body)
 
-    def expr_discards(self, e: ir.Expr) -> bool:
-        for x in walk_expr(e):
+    def discards_in(self, node: ir.Expr | ir.Stmt) -> bool:
+        """Whether ``node`` may discard lanes (itself, or through a call)."""
+        for x in walk(node):
+            if isinstance(x, ir.Discard):
+                return True
             if isinstance(x, ir.Call) and self.discards.get(x.function, False):
                 return True
             if isinstance(x, ir.IntrinsicCall) and intrinsic_discards(x.name):
@@ -362,29 +191,6 @@ class ModuleEmitter:
         return "\n".join(fe.out)
 
 
-def intrinsic_discards(name: str) -> bool:
-    """Whether an intrinsic may discard lanes (``clip``; or marked ``extra['discards']``)."""
-    from cgpy.intrinsics import INTRINSICS
-
-    entry = INTRINSICS.get(name)
-    if entry is not None and "discards" in entry.extra:
-        return bool(entry.extra["discards"])
-    return name == "clip"
-
-
-def intrinsic_out_params(call: ir.IntrinsicCall) -> frozenset[int]:
-    """Indices of the out parameters of the overload an intrinsic call chose."""
-    from cgpy import intrinsics
-
-    try:
-        for ov in intrinsics.overloads(call.name):
-            if tuple(ov.params) == tuple(call.param_types):
-                return ov.out_params
-    except NotImplementedError:
-        pass
-    return frozenset()
-
-
 def _safe(name: str) -> str:
     return name if name.isidentifier() else "".join(c if c.isalnum() else "_" for c in name)
 
@@ -405,18 +211,6 @@ def _unique(name: str, used: set[str]) -> str:
     return out
 
 
-# ----------------------------------------------------------------------------- l-values
-
-
-@dataclass
-class LValue:
-    """A place that can be read (``load``: code) and written (``store``: emits a statement)."""
-
-    load: str
-    store: Callable[[str, str | None], None]
-    type: Type
-
-
 # ----------------------------------------------------------------------------- functions
 
 
@@ -427,7 +221,7 @@ class _Loop:
 
 
 @dataclass
-class FunctionEmitter:
+class FunctionEmitter(ExprEmitter):
     mod: ModuleEmitter
     fn: ir.Function | None
     entry: bool
@@ -446,6 +240,7 @@ class FunctionEmitter:
     returned: bool = False  # the function's final Python return has been emitted
     outs: list[ir.Param] = field(default_factory=list)
     const_mode: bool = False
+    single_use: set[str] = field(default_factory=set)
     last_line: tuple[str, int] | None = None
 
     # -- output helpers
@@ -502,7 +297,7 @@ class FunctionEmitter:
         self.m = None if self.entry else "_m"
         self.synced = self.entry
         body = list(fn.body.body)
-        returns = [s for s in walk_stmt(fn.body) if isinstance(s, ir.Return)]
+        returns = [s for s in walk(fn.body) if isinstance(s, ir.Return)]
         direct_last = bool(body) and isinstance(body[-1], ir.Return) and len(returns) == 1
         self.accumulate_rv = fn.return_type != ir.VOID and not direct_last
         if self.accumulate_rv:
@@ -599,7 +394,7 @@ class FunctionEmitter:
             yield ("brk", depth)
         elif isinstance(s, ir.Continue):
             yield ("cont", depth)
-        if any(self.mod.expr_discards(e) for e in stmt_exprs(s)):
+        if any(self.mod.discards_in(e) for e in stmt_exprs(s)):
             yield ("ret", depth)
         inner = depth + 1 if isinstance(s, ir.For | ir.While | ir.DoWhile) else depth
         for c in sub_stmts(s):
@@ -613,7 +408,7 @@ class FunctionEmitter:
 
     def s_VarDecl(self, s: ir.VarDecl) -> None:
         value = self.e(s.init) if s.init is not None else self.zero(s.var.type)
-        self.line(f"{self.declare(s.var)} = {value}")
+        self.bind(self.declare(s.var), value)
 
     def s_ExprStmt(self, s: ir.ExprStmt) -> None:
         e = s.expr
@@ -625,7 +420,7 @@ class FunctionEmitter:
             code = self.e(e)
             if not code.startswith("_t"):
                 self.line(code)
-        elif any(isinstance(x, ir.Call | ir.IntrinsicCall) for x in walk_expr(e)):
+        elif any(isinstance(x, ir.Call | ir.IntrinsicCall) for x in walk(e)):
             self.line(f"_ = {self.e(e)}")
 
     def s_If(self, s: ir.If) -> None:
@@ -763,306 +558,3 @@ class FunctionEmitter:
 
     def merge(self, new: str, old: str) -> str:
         return new if self.m is None else f"rt.merge({self.m}, {new}, {old})"
-
-    # -- l-values
-    def lvalue(self, t: ir.Expr) -> LValue:
-        if isinstance(t, ir.VarRef):
-            name = self.var_code(t.var)
-
-            def store_var(v: str, m: str | None) -> None:
-                self.line(f"{name} = {v if m is None else f'rt.merge({m}, {v}, {name})'}")
-
-            return LValue(name, store_var, t.type)
-        if isinstance(t, ir.Swizzle):
-            base = self.lvalue(t.base)
-            load = self.swizzle_code(base.load, t.base.type, t.components)
-            if not isinstance(t.base.type, VectorType):
-
-                def store_scalar(v: str, m: str | None) -> None:
-                    base.store(v, m)
-
-                return LValue(load, store_scalar, t.type)
-
-            def store_swz(v: str, m: str | None) -> None:
-                comps = t.components
-                if m is None and comps == tuple(range(t.base.type.size)):  # type: ignore[union-attr]
-                    base.store(v, None)
-                else:
-                    base.store(f"rt.set_swz({base.load}, {comps!r}, {v}, {m})", None)
-
-            return LValue(load, store_swz, t.type)
-        if isinstance(t, ir.MatrixSwizzle):
-            base = self.lvalue(t.base)
-            load = self.mswizzle_code(base.load, t.elements)
-
-            def store_mswz(v: str, m: str | None) -> None:
-                base.store(f"rt.set_mswz({base.load}, {t.elements!r}, {v}, {m})", None)
-
-            return LValue(load, store_mswz, t.type)
-        if isinstance(t, ir.Index):
-            base = self.lvalue(t.base)
-            k = const_index(t.index)
-            if k is not None:
-                load = self.index_code(base.load, t.base.type, k)
-
-                def store_at(v: str, m: str | None) -> None:
-                    base.store(f"rt.set_at({base.load}, {k}, {v}, {m})", None)
-
-                return LValue(load, store_at, t.type)
-            i = self.e(t.index)
-            if not i.isidentifier():
-                name = self.tmp()
-                self.line(f"{name} = {i}")
-                i = name
-            load = f"rt.index({base.load}, {i})"
-
-            def store_index(v: str, m: str | None) -> None:
-                base.store(f"rt.set_index({base.load}, {i}, {v}, {m})", None)
-
-            return LValue(load, store_index, t.type)
-        if isinstance(t, ir.Member):
-            base = self.lvalue(t.base)
-            load = f"{base.load}[{t.field!r}]"
-
-            def store_member(v: str, m: str | None) -> None:
-                base.store(f"rt.set_member({base.load}, {t.field!r}, {v}, {m})", None)
-
-            return LValue(load, store_member, t.type)
-        raise unsupported(f"assignment to {type(t).__name__}", getattr(t, "span", None))
-
-    # -- expressions
-    def e(self, x: ir.Expr) -> str:
-        if not self.const_mode and not isinstance(x, ir.Constant | ir.VarRef) and is_const(x):
-            saved = self.const_mode
-            self.const_mode = True
-            try:
-                code = self.e(x)
-            finally:
-                self.const_mode = saved
-            return self.mod.const(code, str(x.type))
-        handler = getattr(self, f"x_{type(x).__name__}", None)
-        if handler is None:
-            raise unsupported(f"the expression {type(x).__name__}", getattr(x, "span", None))
-        return handler(x)
-
-    def checked(self, code: str, x: ir.Expr) -> str:
-        if not self.mod.check or self.const_mode or not is_floating(x.type):
-            return code
-        return f"rt.chk(ctx, {self.mcode()}, {code}, {self.mod.site(x.span)})"
-
-    def x_Constant(self, x: ir.Constant) -> str:
-        v = x.value
-        if isinstance(v, float) and not math.isfinite(v):
-            lit = f"float({str(v)!r})"
-        else:
-            lit = repr(v)
-        code = f"rt.const({dt_code(x.type)}, {lit})"
-        return code if self.const_mode else self.mod.const(code)
-
-    def x_VarRef(self, x: ir.VarRef) -> str:
-        return self.var_code(x.var)
-
-    def swizzle_code(self, b: str, base_t: Type, comps: tuple[int, ...]) -> str:
-        n = len(comps)
-        if not isinstance(base_t, VectorType):  # a scalar: every component is x
-            return b if n == 1 else f"rt.smear({b}, ({n},))"
-        if n == 1:
-            return f"{b}[:, {comps[0]}]"
-        if comps == tuple(range(base_t.size)):
-            return b
-        if comps == tuple(range(comps[0], comps[0] + n)):
-            return f"{b}[:, {comps[0]}:{comps[0] + n}]"
-        if len(set(comps)) == 1:
-            return f"rt.smear({b}[:, {comps[0]}], ({n},))"
-        return f"{b}[:, {list(comps)!r}]"
-
-    def x_Swizzle(self, x: ir.Swizzle) -> str:
-        return self.swizzle_code(self.e(x.base), x.base.type, x.components)
-
-    def mswizzle_code(self, b: str, elements: tuple[tuple[int, int], ...]) -> str:
-        if len(elements) == 1:
-            return f"{b}[:, {elements[0][0]}, {elements[0][1]}]"
-        rows = [r for r, _ in elements]
-        cols = [c for _, c in elements]
-        return f"{b}[:, {rows!r}, {cols!r}]"
-
-    def x_MatrixSwizzle(self, x: ir.MatrixSwizzle) -> str:
-        return self.mswizzle_code(self.e(x.base), x.elements)
-
-    def index_code(self, b: str, base_t: Type, k: int) -> str:
-        if is_ndarray(base_t):
-            return f"{b}[:, {k}]"
-        return f"rt.at({b}, {k})"
-
-    def x_Index(self, x: ir.Index) -> str:
-        b = self.e(x.base)
-        k = const_index(x.index)
-        if k is not None:
-            return self.index_code(b, x.base.type, k)
-        return f"rt.index({b}, {self.e(x.index)})"
-
-    def x_Member(self, x: ir.Member) -> str:
-        return f"{self.e(x.base)}[{x.field!r}]"
-
-    def x_Unary(self, x: ir.Unary) -> str:
-        o = self.e(x.operand)
-        if x.op is ir.UnaryOp.NEG:
-            return f"(-{o})"
-        return f"(~{o})"
-
-    def x_Binary(self, x: ir.Binary) -> str:
-        a, b = self.e(x.left), self.e(x.right)
-        op = x.op
-        kind = scalar_kind(x.left.type)
-        integral = kind is ScalarKind.INT
-        if op is ir.BinaryOp.DIV and integral:
-            return f"rt.idiv({a}, {b})"
-        if op is ir.BinaryOp.MOD:
-            return f"rt.imod({a}, {b})" if integral else self.checked(f"np.fmod({a}, {b})", x)
-        if op in (ir.BinaryOp.SHL, ir.BinaryOp.SHR):
-            rt_ = x.right.type
-            if isinstance(rt_, ScalarType) and not isinstance(x.left.type, ScalarType):
-                b = f"{b}[:, None]"
-        code = f"({a} {_PY_OPS[op]} {b})"
-        if op in _ARITH:
-            return self.checked(code, x)
-        return code
-
-    def x_Select(self, x: ir.Select) -> str:
-        c, a, b = self.e(x.cond), self.e(x.if_true), self.e(x.if_false)
-        if not is_ndarray(x.type):
-            return f"rt.select({c}, {a}, {b})"
-        rank = len(value_shape(x.type)) - len(value_shape(x.cond.type))
-        if rank > 0:
-            c = f"{c}[:{', None' * rank}]"
-        return f"np.where({c}, {a}, {b})"
-
-    def x_Convert(self, x: ir.Convert) -> str:
-        o = self.e(x.operand)
-        src, dst = x.operand.type, x.type
-        kind = x.kind
-        if kind is ir.ConvertKind.SMEAR:
-            o = f"rt.smear({o}, {value_shape(dst)!r})"
-        elif kind is ir.ConvertKind.TRUNCATE:
-            if isinstance(dst, ScalarType):
-                o = f"{o}[:, 0]"
-            elif isinstance(dst, VectorType):
-                o = f"{o}[:, :{dst.size}]"
-            else:
-                raise unsupported(f"truncating {src} to {dst}", x.span)
-        elif kind is ir.ConvertKind.MATRIX_BLOCK:
-            if not isinstance(dst, MatrixType):
-                raise unsupported(f"a matrix block of type {dst}", x.span)
-            o = f"{o}[:, :{dst.rows}, :{dst.cols}]"
-        elif kind is ir.ConvertKind.RESHAPE:
-            if isinstance(dst, ScalarType):
-                o = f"{o}.reshape(-1)" if isinstance(src, MatrixType) else f"{o}[:, 0]"
-            elif isinstance(src, ScalarType):
-                o = f"rt.reshape({o}, {value_shape(dst)!r})"
-            elif value_shape(src) != value_shape(dst):
-                o = f"rt.reshape({o}, {value_shape(dst)!r})"
-        sk, dk = scalar_kind(src), scalar_kind(dst)
-        if sk is not dk and dk is not None:
-            if dk is ScalarKind.BOOL:
-                o = f"rt.to_bool({o})"
-            else:
-                o = f"rt.cast({o}, {_DT[dk]})"
-        return o
-
-    def x_Construct(self, x: ir.Construct) -> str:
-        parts = [self.e(a) for a in x.args]
-        if len(parts) == 1 and value_shape(x.args[0].type) == value_shape(x.type):
-            return parts[0]
-        inner = ", ".join(parts) + ("," if len(parts) == 1 else "")
-        return f"rt.cons({dt_code(x.type)}, {value_shape(x.type)!r}, ({inner}))"
-
-    def x_InitList(self, x: ir.InitList) -> str:
-        t = x.type
-        parts = [self.e(a) for a in x.elements]
-        if isinstance(t, StructType):
-            pairs = zip(t.fields, parts, strict=True)
-            return "{" + ", ".join(f"{f.name!r}: {p}" for f, p in pairs) + "}"
-        if isinstance(t, ArrayType):
-            return f"rt.stack(({', '.join(parts)},))"
-        inner = ", ".join(parts) + ("," if len(parts) == 1 else "")
-        return f"rt.cons({dt_code(t)}, {value_shape(t)!r}, ({inner}))"
-
-    def x_Call(self, x: ir.Call) -> str:
-        fn = x.function
-        args: list[str] = []
-        outs: list[tuple[int, LValue]] = []
-        for i, p in enumerate(fn.params):
-            if i < len(x.args):
-                a = x.args[i]
-            elif p.default is not None:
-                a = p.default
-            else:
-                raise unsupported(f"a call of {fn.name} without argument {i + 1}", x.span)
-            if p.direction is ir.Direction.IN:
-                args.append(self.e(a))
-            else:
-                lv = self.lvalue(a)
-                args.append(lv.load)
-                outs.append((i, lv))
-        code = f"{self.mod.fn_names[fn]}(ctx, g, {self.mcode()}{''.join(', ' + a for a in args)})"
-        if self.mod.discards.get(fn):
-            self.pending_discard = True
-        # a callee sets ctx.mask for its own intrinsics: call it before anything that reads it
-        t = self.tmp()
-        self.line(f"{t} = {code}")
-        self.synced = False
-        if not outs:
-            return t
-        for k, (_, lv) in enumerate(outs, start=1):
-            lv.store(f"{t}[{k}]", self.m)
-        return f"{t}[0]"
-
-    def x_IntrinsicCall(self, x: ir.IntrinsicCall) -> str:
-        self.mod.intrinsics.add(x.name)
-        out_params = intrinsic_out_params(x)
-        args: list[str] = []
-        outs: list[LValue] = []
-        for i, a in enumerate(x.args):
-            if i in out_params:
-                lv = self.lvalue(a)
-                args.append(lv.load)
-                outs.append(lv)
-            else:
-                args.append(self.e(a))
-        if not self.synced:
-            self.line(f"ctx.mask = {self.mcode()}")
-            self.synced = True
-        code = f"cg.{x.name}(ctx{''.join(', ' + a for a in args)})"
-        if intrinsic_discards(x.name):
-            self.pending_discard = True
-        if outs:
-            t = self.tmp()
-            self.line(f"{t} = {code}")
-            for k, lv in enumerate(outs, start=1):
-                lv.store(f"{t}[{k}]", self.m)
-            code = f"{t}[0]"
-            if x.type == ir.VOID:
-                return code
-        if x.type == ir.VOID:
-            return code
-        if self.mod.strict and is_ndarray(x.type):
-            code = f"rt.expect({code}, {dt_code(x.type)}, {value_shape(x.type)!r}, {x.name!r})"
-        return self.checked(code, x)
-
-    def x_Assign(self, x: ir.Assign) -> str:
-        v = self.e(x.value)
-        if not v.isidentifier():
-            t = self.tmp()
-            self.line(f"{t} = {v}")
-            v = t
-        self.lvalue(x.target).store(v, self.m)
-        return v
-
-    def x_IncDec(self, x: ir.IncDec) -> str:
-        lv = self.lvalue(x.target)
-        old, new = self.tmp(), self.tmp()
-        one = self.mod.const(f"rt.const({dt_code(x.type)}, 1)")
-        self.line(f"{old} = {lv.load}")
-        self.line(f"{new} = ({old} {'+' if x.delta > 0 else '-'} {one})")
-        lv.store(new, self.m)
-        return new if x.prefix else old

@@ -18,7 +18,8 @@ from typing import Any
 import numpy as np
 
 from cgpy.backends import numpy_runtime as rt
-from cgpy.backends.numpy_emit import EmitResult, value_shape, zero_code
+from cgpy.backends.numpy_emit import EmitResult
+from cgpy.backends.numpy_values import value_shape, zero_code
 from cgpy.binding import attribute_location
 from cgpy.diagnostics import error
 from cgpy.ir import nodes as ir
