@@ -36,7 +36,7 @@ class PreprocessedText:
         file, line, col = self._origin(offset)
         if end_offset is not None and end_offset > offset:
             efile, eline, ecol = self._origin(end_offset - 1)
-            if efile == file and eline == line:
+            if efile == file and eline >= line:
                 return Span(file, line, col, eline, ecol + 1)
         return Span(file, line, col)
 

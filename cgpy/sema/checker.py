@@ -52,6 +52,11 @@ class Checker:
         self.intrinsic_uses: dict[ir.Function | None, list[tuple[str, Span]]] = {}
         self.discards: dict[ir.Function, list[Span]] = {}
         self.bodies: dict[ir.Function, ast.FunctionDecl] = {}
+        #: where each global and function was first declared, and where checking is now:
+        #: Cg, like C, sees only what was declared above
+        self.declared_at: dict[object, int] = {}
+        self.position = 0
+        self.body_positions: dict[ir.Function, int] = {}
         self.global_inits: dict[ir.Variable, ir.GlobalVar] = {}
 
     # ------------------------------------------------------------------ bookkeeping
@@ -104,8 +109,12 @@ class Checker:
 
     # ------------------------------------------------------------------ top level
 
+    def visible(self, thing: object) -> bool:
+        return self.declared_at.get(thing, -1) <= self.position
+
     def check_unit(self, unit: ast.TranslationUnit) -> None:
-        for decl in unit.decls:
+        for index, decl in enumerate(unit.decls):
+            self.position = index
             try:
                 if isinstance(decl, ast.StructDecl):
                     self.declare_struct(decl)
@@ -118,6 +127,7 @@ class Checker:
             except Poison:
                 pass
         for fn, decl in list(self.bodies.items()):
+            self.position = self.body_positions[fn]
             self.check_body(fn, decl)
 
     def declare_struct(self, decl: ast.StructDecl) -> StructType:
@@ -163,6 +173,7 @@ class Checker:
                     var.const_value = tuple(folded) if folded is not None else None
                 if storage is ir.Storage.GLOBAL and const and init is None:
                     self.diags.error("E1033", f"const '{d.name}' needs an initial value", d.span)
+                self.declared_at[var] = self.position
                 clash = self.globals_scope.declare(var)
                 if clash is not None:
                     self.diags.error("E1034", f"'{d.name}' is already declared", d.span,
@@ -216,13 +227,16 @@ class Checker:
                     # the definition replaces the prototype but keeps its identity
                     other.params, other.span, other.return_semantic = params, fn.span, fn.return_semantic
                     self.bodies[other] = decl
+                    self.body_positions[other] = self.position
                 return
         same.append(fn)
+        self.declared_at[fn] = self.position
         if len(same) > 1:
             for i, f in enumerate(same):
                 f.unique_name = f"{decl.name}_{i}" if i else decl.name
         if decl.body is not None:
             self.bodies[fn] = decl
+            self.body_positions[fn] = self.position
 
     # ------------------------------------------------------------------ function bodies
 
@@ -355,7 +369,12 @@ class Checker:
         for d in decl.declarators:
             try:
                 t = self.array_of(base, d.dims, d.span, d.init)
-                init = self.exprs.initializer(d.init, t) if d.init is not None else None
+                try:
+                    init = self.exprs.initializer(d.init, t) if d.init is not None else None
+                except Poison:
+                    # declare it anyway, so that its uses do not report it again as undeclared
+                    self.scope.declare(ir.Variable(d.name, t, ir.Storage.LOCAL, d.span))
+                    raise
                 const = "const" in quals
                 if const and init is None:
                     raise self.exprs.fail("E1033", f"const '{d.name}' needs an initial value", d.span)

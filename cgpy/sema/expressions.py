@@ -36,7 +36,7 @@ from cgpy.source import Span
 if TYPE_CHECKING:
     from cgpy.sema.checker import Checker
 
-_SWIZZLE_SETS = ("xyzw", "rgba")
+_SWIZZLE_INDEX = {ch: i for letters in ("xyzw", "rgba") for i, ch in enumerate(letters)}
 _BINARY = {op.value: op for op in ir.BinaryOp}
 _ARITH = {"+", "-", "*", "/", "%"}
 _COMPARE = {"<", "<=", ">", ">=", "==", "!="}
@@ -140,6 +140,9 @@ class ExpressionChecker:
 
     def x_Name(self, node: ast.Name) -> ir.Expr:
         var = self.c.scope.lookup(node.name)
+        if var is not None and not self.c.visible(var):
+            raise self.fail("E1001", f"'{node.name}' is used before its declaration", node.span,
+                            f"declared at {var.span}")  # fmt: skip
         if var is None:
             if node.name in self.c.functions:
                 raise self.fail("E1005", f"'{node.name}' is a function, not a value", node.span)
@@ -316,13 +319,13 @@ class ExpressionChecker:
             return self._matrix_swizzle(base, t, name, node)
         if isinstance(t, (ScalarType, VectorType)):
             size = 1 if isinstance(t, ScalarType) else t.size
-            for letters in _SWIZZLE_SETS:
-                if all(ch in letters for ch in name) and 1 <= len(name) <= 4:
-                    comps = tuple(letters.index(ch) for ch in name)
-                    if max(comps) >= size:
-                        raise self.fail("E1016", f"swizzle '.{name}' reaches past '{t}'", node.member_span)
-                    rt: Type = ScalarType(t.kind) if len(comps) == 1 else VectorType(t.kind, len(comps))
-                    return ir.Swizzle(rt, base, comps, node.span)
+            if 1 <= len(name) <= 4 and all(ch in _SWIZZLE_INDEX for ch in name):
+                # cgc accepts mixing the two sets (.xgb)
+                comps = tuple(_SWIZZLE_INDEX[ch] for ch in name)
+                if max(comps) >= size:
+                    raise self.fail("E1016", f"swizzle '.{name}' reaches past '{t}'", node.member_span)
+                rt: Type = ScalarType(t.kind) if len(comps) == 1 else VectorType(t.kind, len(comps))
+                return ir.Swizzle(rt, base, comps, node.span)
             raise self.fail("E1016", f"invalid swizzle '.{name}' on '{t}'", node.member_span)
         raise self.fail("E1015", f"'{t}' has no members", node.member_span)
 
@@ -439,9 +442,13 @@ class ExpressionChecker:
 
     def x_CallExpr(self, node: ast.CallExpr) -> ir.Expr:
         args = [self.check(a) for a in node.args]
-        user = self.c.functions.get(node.name)
+        declared = self.c.functions.get(node.name, [])
+        user = [f for f in declared if self.c.visible(f)]
         if user:
             return self._call_user(node, user, args)
+        if declared:
+            raise self.fail("E1023", f"'{node.name}' is called before its declaration",
+                            node.name_span, f"declared at {declared[0].span}")  # fmt: skip
         overloads = self.c.intrinsic_overloads(node.name)
         if overloads:
             return self._call_intrinsic(node, overloads, args)
@@ -450,8 +457,10 @@ class ExpressionChecker:
         raise self.fail("E1023", f"call to undeclared function '{node.name}'", node.name_span)
 
     def _rank(
-        self, params: Sequence[tuple[Type, bool]], args: Sequence[ir.Expr]
+        self, params: Sequence[tuple[Type, bool]], args: Sequence[ir.Expr], single: bool
     ) -> int | None:
+        """The cost of a call with these arguments; None if not viable.  Like cgc, a vector
+        argument truncates to a shorter parameter only when the name has a single overload."""
         if len(params) != len(args):
             return None
         total = 0
@@ -462,7 +471,7 @@ class ExpressionChecker:
                         return None
                 continue
             cost = conv.implicit_cost(a.type, pt)
-            if cost is None:
+            if cost is None or (not single and conv.is_truncation(a.type, pt)):
                 return None
             total += cost
         return total
@@ -470,7 +479,7 @@ class ExpressionChecker:
     def _choose(self, node: ast.CallExpr, candidates: list, args: list[ir.Expr]):  # type: ignore[no-untyped-def]
         ranked = []
         for cand, params in candidates:
-            cost = self._rank(params, args)
+            cost = self._rank(params, args, len(candidates) == 1)
             if cost is not None:
                 ranked.append((cost, cand, params))
         arg_types = ", ".join(str(a.type) for a in args)
@@ -480,7 +489,7 @@ class ExpressionChecker:
             raise self.fail(
                 "E1024",
                 f"no overload of '{node.name}' takes ({arg_types})",
-                node.span,
+                _last_line(node.span),
                 "candidates: " + "; ".join(shown),
             )
         ranked.sort(key=lambda r: r[0])
@@ -520,6 +529,13 @@ class ExpressionChecker:
         return ir.IntrinsicCall(
             ov.result, node.name, tuple(ov.params), self._convert_args(node, params, args), node.span
         )
+
+
+def _last_line(span: Span) -> Span:
+    """cgc reports a call spanning several lines at its last line; so do we (at its ')')."""
+    if span.end_line is None or span.end_line == span.line or span.end_col is None:
+        return span
+    return Span(span.file, span.end_line, max(1, span.end_col - 1))
 
 
 def _flatten(node: ast.InitList) -> list[ast.Expr]:
