@@ -1,0 +1,205 @@
+"""How Cg types and literals are spelled in GLSL 330.
+
+Storage (the team contract): a Cg ``floatRxC`` with R, C ≥ 2 is a GLSL ``matRxC`` whose R
+columns are Cg's rows, so ``M_glsl[i]`` is Cg's row ``M[i]`` and ``M_glsl[r][c]`` is ``M[r][c]``.
+GLSL has no matrix with one row or one column and no integer or bool matrix: those are stored
+as an array of their Cg rows (``int3x3`` → ``ivec3[3]``, ``float4x1`` → ``float[4]``), which
+indexes the same way.  ``float1`` is GLSL ``float``; ``half`` and ``fixed`` are ``float``.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+
+import numpy as np
+
+from cgpy.ir.types import (
+    ArrayType,
+    MatrixType,
+    SamplerKind,
+    SamplerType,
+    ScalarKind,
+    ScalarType,
+    StructType,
+    Type,
+    VectorType,
+    VoidType,
+)
+
+SAMPLERS = {
+    SamplerKind.S1D: "sampler1D",
+    SamplerKind.S2D: "sampler2D",
+    SamplerKind.S3D: "sampler3D",
+    SamplerKind.CUBE: "samplerCube",
+    SamplerKind.RECT: "sampler2DRect",
+}
+
+
+def glsl_kind(kind: ScalarKind) -> str:
+    """``f``, ``i`` or ``b``: the GLSL base a Cg scalar kind becomes."""
+    if kind.is_floating:
+        return "f"
+    return "i" if kind is ScalarKind.INT else "b"
+
+
+def same_glsl_kind(a: ScalarKind, b: ScalarKind) -> bool:
+    return glsl_kind(a) == glsl_kind(b)
+
+
+def scalar_name(kind: ScalarKind) -> str:
+    return {"f": "float", "i": "int", "b": "bool"}[glsl_kind(kind)]
+
+
+def vector_name(kind: ScalarKind, size: int) -> str:
+    """GLSL type of a Cg vector (size 1 is a scalar)."""
+    if size == 1:
+        return scalar_name(kind)
+    return {"f": "vec", "i": "ivec", "b": "bvec"}[glsl_kind(kind)] + str(size)
+
+
+def is_native_matrix(t: Type) -> bool:
+    """A Cg matrix that is a GLSL ``mat``; other matrices are arrays of rows."""
+    return isinstance(t, MatrixType) and t.kind.is_floating and t.rows >= 2 and t.cols >= 2
+
+
+def is_array_matrix(t: Type) -> bool:
+    return isinstance(t, MatrixType) and not is_native_matrix(t)
+
+
+def is_glsl_scalar(t: Type) -> bool:
+    """A Cg scalar or one-component vector (both a GLSL scalar)."""
+    return isinstance(t, ScalarType) or (isinstance(t, VectorType) and t.size == 1)
+
+
+def contains_sampler(t: Type) -> bool:
+    if isinstance(t, SamplerType):
+        return True
+    if isinstance(t, ArrayType):
+        return contains_sampler(t.element)
+    if isinstance(t, StructType):
+        return any(contains_sampler(f.type) for f in t.fields)
+    return False
+
+
+def tag(t: Type, struct_name: Callable[[StructType], str]) -> str:
+    """A short name for a type inside generated helper names: ``f3``, ``i3x3``, ``f4a2``."""
+    if isinstance(t, ScalarType):
+        return glsl_kind(t.kind)
+    if isinstance(t, VectorType):
+        return glsl_kind(t.kind) + (str(t.size) if t.size > 1 else "")
+    if isinstance(t, MatrixType):
+        return f"{glsl_kind(t.kind)}{t.rows}x{t.cols}"
+    if isinstance(t, ArrayType):
+        return f"{tag(t.element, struct_name)}a{t.size}"
+    if isinstance(t, StructType):
+        return "s" + struct_name(t)
+    if isinstance(t, SamplerType):
+        return "smp" + t.kind.value.lower()
+    return "v"
+
+
+class GlslTypes:
+    """Spells types; knows the GLSL names chosen for the program's structs."""
+
+    def __init__(self, struct_name: Callable[[StructType], str]) -> None:
+        self.struct_name = struct_name
+        #: set when a type needs arrays of arrays (GL_ARB_arrays_of_arrays)
+        self.needs_arrays_of_arrays = False
+
+    def base_and_dims(self, t: Type) -> tuple[str, list[int]]:
+        if isinstance(t, ScalarType):
+            return scalar_name(t.kind), []
+        if isinstance(t, VectorType):
+            return vector_name(t.kind, t.size), []
+        if isinstance(t, MatrixType):
+            if is_native_matrix(t):
+                return (f"mat{t.rows}" if t.rows == t.cols else f"mat{t.rows}x{t.cols}"), []
+            return vector_name(t.kind, t.cols), [t.rows]
+        if isinstance(t, ArrayType):
+            base, dims = self.base_and_dims(t.element)
+            dims = [t.size, *dims]
+            if len(dims) > 1:
+                self.needs_arrays_of_arrays = True
+            return base, dims
+        if isinstance(t, StructType):
+            return self.struct_name(t), []
+        if isinstance(t, SamplerType):
+            return SAMPLERS[t.kind], []
+        if isinstance(t, VoidType):
+            return "void", []
+        raise TypeError(f"no GLSL spelling for type {t}")
+
+    def name(self, t: Type) -> str:
+        """The type as a constructor or return type: ``vec3``, ``float[3]``, ``ivec2[2]``."""
+        base, dims = self.base_and_dims(t)
+        return base + "".join(f"[{d}]" for d in dims)
+
+    def decl(self, t: Type, name: str) -> str:
+        """A declarator: ``vec4 colors[4]``."""
+        base, dims = self.base_and_dims(t)
+        return f"{base} {name}" + "".join(f"[{d}]" for d in dims)
+
+    def row_type(self, t: MatrixType) -> VectorType:
+        return VectorType(t.kind, t.cols)
+
+    def from_rows(self, t: MatrixType, rows: list[str]) -> str:
+        """A matrix built from its Cg rows (GLSL columns, or array elements)."""
+        return f"{self.name(t)}({', '.join(rows)})"
+
+    def zero(self, t: Type) -> str:
+        """A constant of type ``t`` with every component 0 / false."""
+        if isinstance(t, (ScalarType, VectorType)):
+            lit = literal(t.kind, 0)
+            return lit if is_glsl_scalar(t) else f"{self.name(t)}({lit})"
+        if isinstance(t, MatrixType):
+            if is_native_matrix(t):
+                return f"{self.name(t)}(0.0)"
+            row = self.zero(self.row_type(t))
+            return self.from_rows(t, [row] * t.rows)
+        if isinstance(t, ArrayType):
+            return f"{self.name(t)}({', '.join([self.zero(t.element)] * t.size)})"
+        if isinstance(t, StructType):
+            parts = [self.zero(f.type) for f in glsl_fields(t)] or ["false"]
+            return f"{self.name(t)}({', '.join(parts)})"
+        raise TypeError(f"no zero value for type {t}")
+
+
+def glsl_fields(t: StructType) -> list:
+    """The fields a GLSL struct keeps: samplers cannot live in a non-uniform struct."""
+    return [f for f in t.fields if not contains_sampler(f.type)]
+
+
+def float_literal(value: float) -> str:
+    """A GLSL float literal that rounds to the same float32 (inf/nan via bit patterns)."""
+    f = np.float32(value)
+    if math.isnan(f):
+        return "uintBitsToFloat(0x7FC00000u)"
+    if math.isinf(f):
+        return "uintBitsToFloat(0x7F800000u)" if f > 0 else "uintBitsToFloat(0xFF800000u)"
+    a = abs(float(f))
+    if a != 0.0 and (a >= 1e7 or a < 1e-4):
+        text = np.format_float_scientific(f, unique=True, trim="0")
+    else:
+        text = np.format_float_positional(f, unique=True, trim="0")
+    if text.startswith("-") or (f == 0 and math.copysign(1.0, float(f)) < 0):
+        text = text if text.startswith("-") else "-" + text
+        return f"({text})"
+    return text
+
+
+def int_literal(value: int) -> str:
+    """A GLSL int literal, wrapped to 32 bits as GLSL's int is."""
+    v = ((int(value) + (1 << 31)) % (1 << 32)) - (1 << 31)
+    if v == -(1 << 31):
+        return "(-2147483647 - 1)"
+    return f"({v})" if v < 0 else str(v)
+
+
+def literal(kind: ScalarKind, value: bool | int | float) -> str:
+    g = glsl_kind(kind)
+    if g == "f":
+        return float_literal(float(value))
+    if g == "i":
+        return int_literal(int(value))
+    return "true" if value else "false"
