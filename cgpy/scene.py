@@ -19,6 +19,7 @@ over it (options win).  The schema::
 
 from __future__ import annotations
 
+import os
 import re
 import tomllib
 from dataclasses import dataclass, field, replace
@@ -165,8 +166,9 @@ def _table(path: str, data: dict[str, Any], key: str) -> dict[str, Any]:
 
 
 def resolve_path(base: Path, value: str) -> str:
+    """``value`` as written in a scene file in ``base``: absolute, or relative to the file."""
     p = Path(value).expanduser()
-    return str(p if p.is_absolute() else base / p)
+    return os.path.normpath(p if p.is_absolute() else base / p)
 
 
 def load_scene(path: str | Path) -> Scene:

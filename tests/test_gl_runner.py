@@ -14,6 +14,7 @@ Programs are hand-written GLSL following the naming contract (``helpers/glsl_pro
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -28,6 +29,7 @@ from cgpy.runtime.state import Camera, GLState
 
 pytestmark = pytest.mark.gl
 
+ROOT = Path(__file__).resolve().parent.parent
 CLEAR = (0.0, 0.0, 0.3)
 MVP = {"modelViewProj": "MODELVIEW_PROJECTION"}
 
@@ -318,6 +320,16 @@ def test_glsl_compile_failure_is_reported_as_a_cgpy_bug(gl_context):
     assert any("undefined_thing" in n for n in d.notes)
 
 
+def test_fragment_input_without_vertex_output_is_caught_before_gl(gl_context):
+    """Mesa links such a pair without complaint (the input reads garbage); cgpy refuses it."""
+    frag = progs.lambert_fragment()
+    frag.parameters.append(progs.fin("eye", progs.FLOAT3, "TEXCOORD1"))
+    with pytest.raises(CgError) as info:
+        GLRunner(progs.passthrough_vertex(), frag, (4, 4), gl_context)
+    d = info.value.diagnostics[0]
+    assert d.code == "E3030" and "TEXCOORD1" in d.message and "lambert_fragment.cg" in d.message
+
+
 def test_no_gl_context_says_what_to_install(monkeypatch):
     import moderngl
 
@@ -331,3 +343,123 @@ def test_no_gl_context_says_what_to_install(monkeypatch):
     d = info.value.diagnostics[0]
     assert d.code == "E3010" and "eglGetDisplay failed" in d.message
     assert any("libegl" in n for n in d.notes)
+
+
+# ----------------------------------------------------------------------------- the lab's programs
+
+LAB = ROOT / "examples" / "lab5"
+
+
+def _lab_renderer(gl_context, scene_name, mesh, size, **overrides):
+    pytest.importorskip("cgpy.backends.glsl", reason="the GLSL backend has not landed yet")
+    from cgpy.runtime.gl import SceneRenderer
+    from cgpy.runtime.params import compile_programs
+    from cgpy.scene import load_scene
+
+    scene = load_scene(LAB / f"{scene_name}.toml").with_overrides(size=size, **overrides)
+    v, f, _ = compile_programs(scene.vertex, scene.fragment)
+    return scene, SceneRenderer(scene, v, f, ctx=gl_context, mesh=mesh)
+
+
+def _phong(n, e, light, kd, ks, shininess):
+    h = light + e
+    h /= np.linalg.norm(h, axis=-1, keepdims=True)
+    return kd * np.clip(n @ light, 0, 1) + ks * np.maximum(np.sum(n * h, -1), 0) ** shininess
+
+
+def _cook_torrance(n, e, light, kd, ks, m, ior):
+    h = light + e
+    h /= np.linalg.norm(h, axis=-1, keepdims=True)
+    n_l = np.clip(n @ light, 0, 1)
+    n_e = np.clip(np.sum(n * e, -1), 1e-4, 1.0)
+    n_h = np.maximum(np.sum(n * h, -1), 1e-4)
+    e_h = np.maximum(np.sum(e * h, -1), 1e-4)
+    d = np.exp(-(1 - n_h**2) / (m**2 * n_h**2)) / (m**2 * n_h**4)  # Beckmann
+    f = ior + (1 - ior) * (1 - n_e) ** 5  # Schlick
+    g = np.minimum(2 * n_h * n_e / e_h, 2 * n_h * n_l / e_h)  # the handout's G
+    return kd * n_l + ks * d * g * f / n_e
+
+
+@pytest.mark.parametrize("task", ["task2_lambert", "task3_phong", "task4_cook_torrance",
+                                  "task4_light_above"])  # fmt: skip
+def test_lab_lighting_on_a_sphere_matches_the_formulas(gl_context, task):
+    w, h = 160, 120
+    scene, r = _lab_renderer(gl_context, task, sphere(1.0, slices=384, stacks=192), (w, h))
+    img = r.render(next(iter(r.frames())))[..., 0].astype(float)
+    r.release()
+    eye_dist = scene.camera.eye[2]
+    hit, n, approach = _ray_sphere(w, h, scene.camera.fov, eye_dist, 1.0)
+    # the eye-space hit point P = (n r + centre); E = -P / |P|
+    p = n + np.array([0.0, 0.0, -eye_dist])
+    e = -p / np.linalg.norm(p, axis=-1, keepdims=True)
+    u = scene.uniforms
+    light = np.asarray(u["lightDir"]) / np.linalg.norm(u["lightDir"])
+    if task == "task2_lambert":
+        value = np.clip(n @ light, 0, 1)
+    elif task == "task3_phong":
+        value = _phong(n, e, light, u["kd"][0], u["ks"][0], u["shininess"][0])
+    else:
+        value = _cook_torrance(n, e, light, u["kd"][0], u["ks"][0], u["m"][0], u["n"][0])
+    expected = np.round(np.clip(value, 0, 1) * 255)
+    inside = hit & (approach < 0.9)
+    diff = np.abs(img - expected)[inside]
+    assert inside.sum() > 2000
+    assert diff.max() <= 3 and diff.mean() < 0.5, (diff.max(), diff.mean())
+
+
+def _quad_texcoords(scene, w, h):
+    """(s, t) of the lab's square under every pixel centre: the eye ray taken back to object
+    space and met with the plane z = 0.  NaN where the ray misses the square."""
+    state = GLState.from_camera(scene.camera, w, h)
+    inv = np.linalg.inv(state.modelview)
+    t = math.tan(math.radians(scene.camera.fov) / 2)
+    x = ((np.arange(w) + 0.5) / w * 2 - 1) * t * (w / h)
+    y = ((np.arange(h) + 0.5) / h * 2 - 1) * t
+    d = np.stack(np.broadcast_arrays(x[None, :], y[:, None], -1.0, 0.0), axis=-1) @ inv.T
+    o = inv @ [0.0, 0.0, 0.0, 1.0]
+    k = -o[2] / d[..., 2]
+    hit = o[None, None, :3] + k[..., None] * d[..., :3]
+    st = hit[..., :2] + 0.5
+    st[np.any((st < 0) | (st > 1), axis=-1)] = np.nan
+    return st
+
+
+def test_lab_task5_colours_are_the_texture_coordinates(gl_context):
+    w, h = 120, 90
+    # the scene's camera (rotate_x = 15 included), moved closer so the square fills the view
+    scene, r = _lab_renderer(gl_context, "task5_texcoords", quad(), (w, h),
+                             camera={"eye": (0.0, 0.0, 2.0)})  # fmt: skip
+    img = r.render(next(iter(r.frames())))[..., :3].astype(float)
+    r.release()
+    st = _quad_texcoords(scene, w, h)
+    on = ~np.isnan(st[..., 0])
+    inner = on & np.all((st > 0.02) & (st < 0.98), axis=-1)
+    assert inner.sum() > 1000
+    assert np.abs(img[..., 0] - st[..., 0] * 255)[inner].max() <= 1.5
+    assert np.abs(img[..., 1] - st[..., 1] * 255)[inner].max() <= 1.5
+    assert np.all(img[inner][:, 2] == 0)
+
+
+def test_lab_task6_is_tangent_space_lambert_of_the_normal_map(gl_context):
+    from PIL import Image
+
+    w, h = 160, 160
+    scene, r = _lab_renderer(gl_context, "task6_normal_map", quad(), (w, h), filter="nearest")
+    img = r.render(next(iter(r.frames())))[..., 0].astype(float)
+    r.release()
+    texels = np.asarray(Image.open(scene.textures["normalMap"].path).convert("RGB"), float)
+    th, tw = texels.shape[:2]
+    st = _quad_texcoords(scene, w, h)
+    on = ~np.isnan(st[..., 0])
+    fx, fy = st[..., 0] * tw, st[..., 1] * th
+    # away from texel borders, where the nearest texel is not in doubt
+    sure = on & (np.abs(fx - np.round(fx)) > 0.05) & (np.abs(fy - np.round(fy)) > 0.05)
+    col = np.clip(np.floor(np.nan_to_num(fx)), 0, tw - 1).astype(int)
+    row = th - 1 - np.clip(np.floor(np.nan_to_num(fy)), 0, th - 1).astype(int)  # t = 1: top row
+    nm = 2.0 * texels[row, col] / 255.0 - 1.0
+    nm /= np.linalg.norm(nm, axis=-1, keepdims=True)
+    # the camera looks straight at the square: T, B, N are x, y, z in eye space too
+    light = np.asarray(scene.uniforms["lightDir"]) / np.linalg.norm(scene.uniforms["lightDir"])
+    expected = np.round(np.clip(nm @ light, 0, 1) * 255)
+    assert sure.sum() > 5000
+    assert np.abs(img - expected)[sure].max() <= 2

@@ -26,7 +26,14 @@ from cgpy.ir.types import ScalarKind
 from cgpy.runtime.animation import Frame, frames
 from cgpy.runtime.images import load_texture
 from cgpy.runtime.meshes import MESH_ATTRIBUTES, Mesh, load_mesh
-from cgpy.runtime.params import Bindings, HostProgram, TextureSpec, base_kind, bind_parameters
+from cgpy.runtime.params import (
+    Bindings,
+    HostProgram,
+    TextureSpec,
+    base_kind,
+    bind_parameters,
+    missing_varyings,
+)
 from cgpy.runtime.state import GLState
 from cgpy.scene import Scene
 
@@ -198,6 +205,9 @@ class GLRunner:
         self._vao: Any = None
         self._buffers: list[Any] = []
         self.warnings: list[Diagnostic] = []
+        unmatched = missing_varyings(vertex, fragment)
+        if unmatched:
+            raise CgError([d for e in unmatched for d in e.diagnostics])
         try:
             self.program = self.ctx.program(
                 vertex_shader=vertex.glsl, fragment_shader=fragment.glsl
@@ -336,6 +346,13 @@ class GLRunner:
 
     def render(self, bindings: Bindings, clear: Sequence[float] = (0.0, 0.0, 0.3)) -> np.ndarray:
         """Draw the mesh once; (h, w, 4) uint8 RGBA, bottom row first."""
+        self.draw(bindings, clear)
+        w, h = self.size
+        data = self.fbo.read(components=4, alignment=1)
+        return np.frombuffer(data, dtype=np.uint8).reshape(h, w, 4).copy()
+
+    def draw(self, bindings: Bindings, clear: Sequence[float] = (0.0, 0.0, 0.3)) -> None:
+        """Draw the mesh once into the framebuffer, without reading it back."""
         import moderngl
 
         if self._vao is None:
@@ -350,8 +367,6 @@ class GLRunner:
         r, g, b = (float(c) for c in clear[:3])
         self.fbo.clear(r, g, b, 1.0, depth=1.0)
         self._vao.render(moderngl.TRIANGLES, vertices=self._vertex_count)
-        data = self.fbo.read(components=4, alignment=1)
-        return np.frombuffer(data, dtype=np.uint8).reshape(h, w, 4).copy()
 
     def release(self) -> None:
         for obj in [
