@@ -110,10 +110,9 @@ class _Primitives:
 
     setup: raster.Setup
     source: np.ndarray
-    planes: np.ndarray  # (K,3,3) barycentric planes
-    zplane: np.ndarray  # (K,3) window z as a plane
-    inv_w: np.ndarray  # (K,3)
-    varyings: np.ndarray  # (K,3,4V)
+    #: (K, 3, 2 + 4V): screen-space planes (value = [0]·x + [1]·y + [2]) of 1/w, window z and
+    #: each varying component times 1/w — dividing the last by the first is perspective-correct
+    coef: np.ndarray
     names: list[str]
 
 
@@ -165,17 +164,21 @@ class Framebuffer:
         depth_test: bool = True,
         float_dtype: type[np.floating] = np.float32,
         fragment_inputs: Iterable[str] | None = None,
-        max_lanes: int = 1 << 18,
+        max_lanes: int = 1 << 16,
     ) -> None:
         """Draw indexed triangles (``indices`` (T,3)) into this framebuffer."""
         prims = self._primitives(attributes, indices, vertex, fragment_inputs)
-        frags = raster.rasterize(prims.setup)
+        zplane = np.moveaxis(prims.coef[:, :, 1:2], 1, 2)
+        frags = raster.rasterize(prims.setup, zplane)
         pix = frags.y * self.width + frags.x
-        np.add.at(self.coverage.reshape(-1), pix, 1)
+        self.coverage += (
+            np.bincount(pix, minlength=self.width * self.height)
+            .reshape(self.coverage.shape)
+            .astype(np.int32)
+        )
         if len(frags) == 0:
             return
-        z = _eval_plane(prims.zplane, frags.triangle, frags.x, frags.y)
-        z24 = to_depth24(z)
+        z24 = to_depth24(frags.values[:, 0])
         shade = _Shader(self, prims, frags, fragment, float_dtype, max_lanes)
 
         alive = np.ones(len(frags), dtype=bool)
@@ -229,7 +232,7 @@ class Framebuffer:
     def _write(self, pix: np.ndarray, color: np.ndarray, z24: np.ndarray, depth_test: bool) -> None:
         if not len(pix):
             return
-        self.nonfinite += int((~np.isfinite(color)).any(axis=1).sum())
+        self.nonfinite += int(np.count_nonzero(~np.isfinite(color.sum(axis=1, dtype=np.float64))))
         self.color.reshape(-1, 4)[pix] = color
         self.color8.reshape(-1, 4)[pix] = to_unorm8(color)
         self.written.reshape(-1)[pix] = True
@@ -275,18 +278,12 @@ class Framebuffer:
         def ordered(a: np.ndarray) -> np.ndarray:
             return np.take_along_axis(a, perm.reshape(perm.shape + (1,) * (a.ndim - 2)), axis=1)
 
-        xw, yw, zw, inv_w = (ordered(a) for a in (xw, yw, zw, inv_w))
-        planes = raster.barycentric_planes(xw, yw)
-        zplane = np.einsum("kij,ki->kj", planes, zw.astype(np.float64))
-        return _Primitives(
-            setup=s,
-            source=clipped.source,
-            planes=planes,
-            zplane=zplane,
-            inv_w=inv_w.astype(np.float64),
-            varyings=ordered(v[..., 4:]),
-            names=names,
+        xw, yw, zw, inv_w = (ordered(a).astype(np.float64) for a in (xw, yw, zw, inv_w))
+        per_vertex = np.concatenate(
+            [inv_w[..., None], zw[..., None], ordered(v[..., 4:]) * inv_w[..., None]], axis=2
         )
+        coef = np.einsum("kic,kid->kcd", raster.barycentric_planes(xw, yw), per_vertex)
+        return _Primitives(setup=s, source=clipped.source, coef=coef, names=names)
 
 
 @dataclass
@@ -320,19 +317,22 @@ class _Shader:
         f = self.frags
         tri, x, y = f.triangle[chosen], f.x[chosen], f.y[chosen]
         key = tri * self.quads + (y >> 1) * self.quads_x + (x >> 1)
-        groups, group = np.unique(key, return_inverse=True)
-        lane = group * LANES + (x & 1) + 2 * (y & 1)
+        order = np.argsort(key, kind="stable")
+        sorted_key = key[order]
+        first = np.flatnonzero(np.r_[True, sorted_key[1:] != sorted_key[:-1]])
+        groups = sorted_key[first]
+        group_of_sorted = np.repeat(np.arange(len(groups)), np.diff(np.r_[first, len(key)]))
+        lane_of_sorted = group_of_sorted * LANES + ((x & 1) + 2 * (y & 1))[order]
         n = len(chosen)
         color = np.zeros((n, 4), dtype=np.float32)
         depth: np.ndarray | None = None
         discard = np.zeros(n, dtype=bool)
-        order = np.argsort(lane)
-        sorted_lanes = lane[order]
-        for first in range(0, len(groups), self.max_quads):
-            part = groups[first : first + self.max_quads]
-            lo, hi = np.searchsorted(sorted_lanes, [first * LANES, (first + len(part)) * LANES])
+        bounds = np.r_[first, n]
+        for g0 in range(0, len(groups), self.max_quads):
+            g1 = min(g0 + self.max_quads, len(groups))
+            lo, hi = bounds[g0], bounds[g1]
             sel = order[lo:hi]
-            out = self._run(part, lane[sel] - first * LANES)
+            out = self._run(groups[g0:g1], lane_of_sorted[lo:hi] - g0 * LANES)
             color[sel] = out.color
             discard[sel] = out.discard
             if out.depth is not None:
@@ -343,47 +343,55 @@ class _Shader:
 
     def _run(self, groups: np.ndarray, live_lanes: np.ndarray) -> _Outputs:
         p = self.prims
-        tri = np.repeat(groups // self.quads, LANES)
-        quad = np.repeat(groups % self.quads, LANES)
-        x = (quad % self.quads_x) * 2 + np.tile(OFFSETS[:, 0], len(groups))
-        y = (quad // self.quads_x) * 2 + np.tile(OFFSETS[:, 1], len(groups))
+        tri_q = groups // self.quads
+        quad = groups % self.quads
+        qx = (quad % self.quads_x) * 2
+        qy = (quad // self.quads_x) * 2
+        coef = p.coef[tri_q]
+        # the four lanes: the value at the quad's first centre, then one step in x and/or y
+        vals = np.empty((len(groups), LANES, coef.shape[2]))
+        vals[:, 0] = (
+            coef[:, 0] * (qx + 0.5)[:, None] + coef[:, 1] * (qy + 0.5)[:, None] + coef[:, 2]
+        )
+        vals[:, 1] = vals[:, 0] + coef[:, 0]
+        vals[:, 2] = vals[:, 0] + coef[:, 1]
+        vals[:, 3] = vals[:, 1] + coef[:, 1]
+        vals = vals.reshape(-1, coef.shape[2])
+        tri = np.repeat(tri_q, LANES)
+        x = np.repeat(qx, LANES) + np.tile(OFFSETS[:, 0], len(groups))
+        y = np.repeat(qy, LANES) + np.tile(OFFSETS[:, 1], len(groups))
         helper = np.ones(len(tri), dtype=bool)
         helper[live_lanes] = False
 
-        cx = x + 0.5
-        cy = y + 0.5
-        pl = p.planes[tri]
-        lam = pl[..., 0] * cx[:, None] + pl[..., 1] * cy[:, None] + pl[..., 2]
-        q = lam * p.inv_w[tri]
-        one_over_w = q.sum(axis=1)
+        one_over_w = vals[:, 0]
         with np.errstate(divide="ignore", invalid="ignore"):
-            b = q / one_over_w[:, None]
-        values = np.einsum("li,lij->lj", b, p.varyings[tri])
-        z = _eval_plane(p.zplane, tri, x, y)
+            varyings = vals[:, 2:] / one_over_w[:, None]
         dt = self.dtype
-        inputs = {name: values[:, 4 * i : 4 * i + 4].astype(dt) for i, name in enumerate(p.names)}
-        inputs["WPOS"] = np.stack([cx, cy, z, one_over_w], axis=1).astype(dt)
+        inputs = {name: varyings[:, 4 * i : 4 * i + 4].astype(dt) for i, name in enumerate(p.names)}
+        inputs["WPOS"] = np.stack([x + 0.5, y + 0.5, vals[:, 1], one_over_w], axis=1).astype(dt)
         inputs["FACE"] = np.where(p.setup.front[tri], 1.0, -1.0).astype(dt)
         batch = FragmentBatch(inputs, helper, x, y, p.source[tri])
         out = self.fragment(batch)
-        n = len(tri)
         if "COLOR0" not in out:
             raise ValueError("the fragment stage wrote no COLOR0")
-        color = pad4(out["COLOR0"], n, "COLOR0").astype(np.float32)
-        if color.shape[0] == 1:
-            color = np.broadcast_to(color, (n, 4))
-        discard = np.broadcast_to(np.asarray(out.get("discard", False), dtype=bool), (n,))
+        color = _lanes4(out["COLOR0"], len(tri))[live_lanes]
+        discard = np.asarray(out.get("discard", False), dtype=bool)
+        discard = np.broadcast_to(discard.reshape(-1), (len(tri),))[live_lanes]
         depth = None
         if "DEPTH" in out:
-            depth = np.broadcast_to(np.asarray(out["DEPTH"], dtype=np.float64).reshape(-1), (n,))
-            depth = depth[live_lanes]
-        return _Outputs(color[live_lanes], depth, discard[live_lanes])
+            d = np.asarray(out["DEPTH"], dtype=np.float64).reshape(-1)
+            depth = np.broadcast_to(d, (len(tri),))[live_lanes]
+        return _Outputs(color, depth, discard)
 
 
-def _eval_plane(plane: np.ndarray, tri: np.ndarray, x: np.ndarray, y: np.ndarray) -> np.ndarray:
-    """A per-triangle screen-space plane (K,3) at pixel centres."""
-    pl = plane[tri]
-    return pl[:, 0] * (x + 0.5) + pl[:, 1] * (y + 0.5) + pl[:, 2]
+def _lanes4(a: np.ndarray, n: int) -> np.ndarray:
+    """A fragment output as (n, 4) float32 (a uniform row broadcast; short vectors padded)."""
+    a = np.asarray(a)
+    if a.ndim == 2 and a.shape[1] == 4:
+        a = a.astype(np.float32, copy=False)
+    else:
+        a = pad4(a, a.shape[0] if a.ndim else 1, "COLOR0").astype(np.float32)
+    return np.broadcast_to(a, (n, 4))
 
 
 def to_depth24(z: np.ndarray) -> np.ndarray:
@@ -394,8 +402,11 @@ def to_depth24(z: np.ndarray) -> np.ndarray:
 
 def to_unorm8(c: np.ndarray) -> np.ndarray:
     """Fragment colour → RGBA8 as llvmpipe writes it: NaN → 0, clamp, rint(c·255)."""
-    cf = np.nan_to_num(np.asarray(c, dtype=np.float32), nan=0.0, posinf=1.0, neginf=0.0)
-    return np.rint(np.clip(cf, 0.0, 1.0) * _F32(255)).astype(np.uint8)
+    scaled = np.asarray(c, dtype=np.float32) * _F32(255)
+    np.maximum(scaled, 0, out=scaled)
+    np.minimum(scaled, 255, out=scaled)
+    scaled[np.isnan(scaled)] = 0
+    return np.rint(scaled, out=scaled).astype(np.uint8)
 
 
 def render(
@@ -410,7 +421,7 @@ def render(
     depth_test: bool = True,
     float_dtype: type[np.floating] = np.float32,
     fragment_inputs: Iterable[str] | None = None,
-    max_lanes: int = 1 << 18,
+    max_lanes: int = 1 << 16,
 ) -> np.ndarray:
     """Draw one mesh into a cleared framebuffer; the RGBA8 image (H, W, 4), row 0 at the top."""
     fb = Framebuffer(width, height, clear_color)

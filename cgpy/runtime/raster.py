@@ -57,11 +57,13 @@ class Setup:
 
 @dataclass(frozen=True)
 class Fragments:
-    """Covered pixels in rasterization order: by triangle, then row, then column."""
+    """Covered pixels in rasterization order: by triangle, then row, then column.  ``values``
+    (F, P) holds the screen-space planes handed to ``rasterize`` at the pixel centres."""
 
     triangle: np.ndarray
     x: np.ndarray
     y: np.ndarray
+    values: np.ndarray
 
     def __len__(self) -> int:
         return len(self.triangle)
@@ -98,8 +100,11 @@ def setup(xw: np.ndarray, yw: np.ndarray, width: int, height: int) -> Setup:
     return Setup(x, y, perm, neg, live, dcdx, dcdy, c, x0, x1, y0, y1)
 
 
-def rasterize(s: Setup, *, max_rows: int = 1 << 20) -> Fragments:
-    """Every covered pixel of every live triangle, in triangle order."""
+def rasterize(s: Setup, planes: np.ndarray | None = None, *, max_rows: int = 1 << 20) -> Fragments:
+    """Every covered pixel of every live triangle, in triangle order, with the planes
+    (K, P, 3) — value = a·x + b·y + c per triangle — evaluated at each pixel centre."""
+    if planes is None:
+        planes = np.zeros((len(s.live), 0, 3))
     tris = np.nonzero(s.live)[0]
     rows_per_tri = s.y1[tris] - s.y0[tris] + 1
     parts: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []
@@ -108,17 +113,17 @@ def rasterize(s: Setup, *, max_rows: int = 1 << 20) -> Fragments:
     while start < len(tris):
         base = cum[start - 1] if start else 0
         stop = max(int(np.searchsorted(cum, base + max_rows, side="right")), start + 1)
-        parts.append(_rasterize_rows(s, tris[start:stop], rows_per_tri[start:stop]))
+        parts.append(_rasterize_rows(s, planes, tris[start:stop], rows_per_tri[start:stop]))
         start = stop
     if not parts:
         empty = np.zeros(0, dtype=np.int64)
-        return Fragments(empty, empty, empty)
+        return Fragments(empty, empty, empty, np.zeros((0, planes.shape[1])))
     return Fragments(*(np.concatenate(p) for p in zip(*parts, strict=True)))
 
 
 def _rasterize_rows(
-    s: Setup, tris: np.ndarray, nrows: np.ndarray
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    s: Setup, planes: np.ndarray, tris: np.ndarray, nrows: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     row_tri = np.repeat(tris, nrows)
     first = np.cumsum(nrows) - nrows
     py = s.y0[row_tri] + (np.arange(len(row_tri)) - np.repeat(first, nrows))
@@ -138,10 +143,18 @@ def _rasterize_rows(
     total = int(length.sum())
     starts = np.cumsum(length) - length
     offset = np.arange(total) - np.repeat(starts, length)
+    # planes: evaluated at each run's first centre, then stepped along the run
+    pl = planes[row_tri]
+    first_value = pl[..., 0] * (lo + 0.5)[:, None] + pl[..., 1] * (py + 0.5)[:, None] + pl[..., 2]
+    values = (
+        np.repeat(first_value, length, axis=0)
+        + np.repeat(pl[..., 0], length, axis=0) * (offset[:, None])
+    )
     return (
         np.repeat(row_tri, length),
         np.repeat(lo, length) + offset,
         np.repeat(py, length),
+        values,
     )
 
 
