@@ -22,6 +22,7 @@ from cgpy import binding, intrinsics
 from cgpy.backends import glsl, glsl_expr, glsl_intrinsics
 from cgpy.backends.glsl_helpers import GlslBackendError
 from cgpy.backends.glsl_names import is_internal_safe, safe
+from cgpy.diagnostics import CgError
 from cgpy.ir import nodes as N
 from cgpy.ir import types as T
 
@@ -356,7 +357,7 @@ def fake_intrinsic(
     name: str,
     spelling: intrinsics.GlslSpelling,
     out_params: frozenset[int] = frozenset(),
-    helpers: Callable[[intrinsics.Overload], dict[str, str]] | None = None,
+    helpers: Callable[[intrinsics.Overload, list[str]], dict[str, str]] | None = None,
 ) -> None:
     """Install a table entry for a test (the real table is written in parallel)."""
     entry = intrinsics.Intrinsic(name, (), spelling, lambda ctx, *a: None, glsl_helpers=helpers)
@@ -956,7 +957,10 @@ def test_intrinsic_spellings_helpers_out_params_and_single_evaluation(gl, monkey
     fake_intrinsic(monkeypatch, "sq", "({0} * {0})")
     helper = "float cg_mylerp(float a, float b, float t)\n{\n    return a + (b - a) * t;\n}"
     fake_intrinsic(
-        monkeypatch, "mylerp", "cg_mylerp({0}, {1}, {2})", helpers=lambda ov: {"mylerp": helper}
+        monkeypatch,
+        "mylerp",
+        "cg_mylerp({0}, {1}, {2})",
+        helpers=lambda ov, args: {"mylerp": helper},
     )
     fake_intrinsic(monkeypatch, "mymodf", "modf({0}, {1})", out_params=frozenset({1}))
     e = Entry()
@@ -1041,7 +1045,7 @@ def test_intrinsic_helper_names_stay_clear_of_user_names(gl):
         if info.glsl_helpers is None:
             continue
         for ov in intrinsics.overloads(name)[:4]:
-            for text in info.glsl_helpers(ov).values():
+            for text in info.glsl_helpers(ov, [f"a{i}" for i in range(len(ov.params))]).values():
                 for fn in defined_functions(text):
                     assert fn.startswith("cg_") and "__" not in fn, (name, fn)
     e = Entry()
@@ -1205,3 +1209,114 @@ def test_matrix_array_and_struct_varyings_use_consecutive_semantics(gl):
     np.testing.assert_allclose(got[0], [3, 4, 5, 1])
     np.testing.assert_allclose(got[1], mv[3])
     np.testing.assert_allclose(got[2], [1, 2, 6, 7])
+
+
+# ----------------------------------------------------------------------------- Cg Toolkit examples
+
+
+MANIFEST = Path(__file__).resolve().parent / "corpus" / "toolkit_manifest.json"
+#: toolkit programs cgc accepts that cgpy's front end does not (yet): no IR type for them
+FRONT_END_GAPS = {"advanced/texture_array/texture_array.cg": "sampler2DARRAY"}
+
+
+def toolkit_folders() -> dict[str, list[dict]]:
+    import json
+
+    if not MANIFEST.is_file():
+        return {}
+    manifest = json.loads(MANIFEST.read_text())
+    folders: dict[str, list[dict]] = {}
+    for p in manifest["programs"]:
+        folder = p["file"].rsplit("/", 1)[0]
+        if not folder.startswith(("basic/", "advanced/")) or p["file"].endswith(".cgfx"):
+            continue
+        profiles = ("glslv", "arbvp1") if p["stage"] == "vertex" else ("glslf", "arbfp1")
+        if any(p["cgc"].get(prof, {}).get("accepted") for prof in profiles):
+            folders.setdefault(folder, []).append({**p, "root": manifest["root"]})
+    return folders
+
+
+TOOLKIT = toolkit_folders()
+
+
+@pytest.mark.gl
+@pytest.mark.parametrize("folder", sorted(TOOLKIT) or ["<none>"])
+def test_toolkit_examples_validate_and_every_pair_links(gl, folder):
+    """Every example program cgc accepts compiles, passes glslangValidator, and every vertex
+    program of its folder links with every fragment program there (moderngl, Mesa)."""
+    import cgpy
+
+    if folder == "<none>":
+        pytest.skip("no Cg Toolkit manifest (tests/corpus/toolkit_manifest.json)")
+    root = Path(TOOLKIT[folder][0]["root"])
+    if not root.is_dir():
+        pytest.skip(f"Cg Toolkit examples not installed at {root}")
+    shaders: dict[str, list[str]] = {"vertex": [], "fragment": []}
+    for p in TOOLKIT[folder]:
+        if p["file"] in FRONT_END_GAPS:
+            with pytest.raises(CgError):
+                cgpy.compile(root / p["file"], entry=p["entry"], stage=p["stage"])
+            continue
+        compiled = cgpy.compile(root / p["file"], entry=p["entry"], stage=p["stage"])
+        src = compiled.glsl
+        validate(src, "vert" if p["stage"] == "vertex" else "frag")
+        for leaf in compiled.parameters:
+            assert leaf.glsl_name, f"{p['file']}: {leaf.cg_name} got no GLSL name"
+        shaders[p["stage"]].append(src)
+    if not shaders["vertex"] and not shaders["fragment"]:
+        pytest.skip(f"{folder}: only programs the front end cannot take yet ({FRONT_END_GAPS})")
+    for vs in shaders["vertex"] or [FULLSCREEN]:
+        for fs in shaders["fragment"] or [None]:
+            prog = gl.program(vertex_shader=vs, fragment_shader=fs)
+            prog.release()
+
+
+@pytest.mark.gl
+def test_compiled_cg_matrix_code_matches_numpy(gl):
+    """End to end through the front end and the real intrinsics table."""
+    import cgpy
+
+    source = """
+    void main(float4 v : POSITION, uniform float3x4 M, uniform float4x4 A,
+              out float4 o0 : TEXCOORD0, out float4 o1 : TEXCOORD1,
+              out float4 o2 : TEXCOORD2, out float4 o3 : TEXCOORD3,
+              out float4 hpos : POSITION)
+    {
+        hpos = v;
+        o0 = float4(mul(M, v), 1);
+        o1 = mul(v.xyz, M);
+        float3x3 B = (float3x3)A;
+        o2 = float4(mul(B, v.xyz), fmod(v.x, 0.75));
+        o3 = A[2] + M._m01_m12_m20_m23 * 2;
+    }
+    """
+    compiled = cgpy.compile(source, stage="vertex")
+    mv = RNG.normal(size=(3, 4)).astype(np.float32)
+    av = RNG.normal(size=(4, 4)).astype(np.float32)
+    vv = np.array([-2.125, 0.5, 1.5, 1.0], np.float32)
+    got = run_vertex(
+        gl, compiled.ir, [f"TEXCOORD{k}" for k in range(4)], {"POSITION": vv}, {"M": mv, "A": av}
+    )[0]
+    np.testing.assert_allclose(got[0], [*(mv @ vv), 1.0], rtol=1e-5, atol=1e-6)
+    np.testing.assert_allclose(got[1], vv[:3] @ mv, rtol=1e-5, atol=1e-6)
+    np.testing.assert_allclose(got[2, :3], av[:3, :3] @ vv[:3], rtol=1e-5, atol=1e-6)
+    assert got[2, 3] == pytest.approx(math.fmod(-2.125, 0.75))  # truncating: -0.625
+    sw = np.array([mv[0, 1], mv[1, 2], mv[2, 0], mv[2, 3]], np.float32)
+    np.testing.assert_allclose(got[3], av[2] + sw * 2, rtol=1e-6)
+
+
+@pytest.mark.gl
+def test_lab_shaders_validate_and_link(gl):
+    import cgpy
+
+    lab = Path(__file__).resolve().parent.parent / "shaders_cg" / "lab5"
+    files = sorted(lab.glob("*_vertex.cg"))
+    if not files:
+        pytest.skip(f"no lab shaders at {lab}")
+    for vertex_file in files:
+        fragment_file = vertex_file.with_name(vertex_file.name.replace("_vertex", "_fragment"))
+        vs = cgpy.compile(vertex_file, stage="vertex").glsl
+        fs = cgpy.compile(fragment_file, stage="fragment").glsl
+        validate(vs, "vert")
+        validate(fs, "frag")
+        gl.program(vertex_shader=vs, fragment_shader=fs).release()

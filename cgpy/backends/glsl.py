@@ -16,7 +16,7 @@ from cgpy.backends.glsl_context import Context, unsupported
 from cgpy.backends.glsl_expr import ExprWriter, is_atomic, normalize_target
 from cgpy.backends.glsl_helpers import GlslBackendError, Helpers, defined_functions
 from cgpy.backends.glsl_interface import InterfaceBuilder
-from cgpy.backends.glsl_intrinsics import helper_texts
+from cgpy.backends.glsl_intrinsics import helper_texts, probe_args
 from cgpy.backends.glsl_names import Namer
 from cgpy.backends.glsl_types import GlslTypes, contains_sampler, glsl_fields
 from cgpy.ir import nodes as N
@@ -60,6 +60,23 @@ def root_var(e: N.Expr) -> N.Variable | None:
     while isinstance(e, (N.Member, N.Index, N.Swizzle, N.MatrixSwizzle)):
         e = e.base
     return e.var if isinstance(e, N.VarRef) else None
+
+
+def access_path(e: N.Expr) -> tuple[N.Variable, tuple[N.Access, ...]] | None:
+    """The variable and constant struct path a sampler expression reads (``m.maps[2]`` →
+    ``(m, (.maps,))``: indices into sampler arrays stay inside the leaf)."""
+    path: list[N.Access] = []
+    while isinstance(e, (N.Member, N.Index)):
+        if isinstance(e, N.Member):
+            path.append(N.Access(member=e.field))
+        elif isinstance(e.type, StructType) or isinstance(e.type, ArrayType):
+            if not isinstance(e.index, N.Constant):
+                return None
+            path.append(N.Access(index=int(e.index.value)))
+        e = e.base
+    if not isinstance(e, N.VarRef):
+        return None
+    return e.var, tuple(reversed(path))
 
 
 def struct_deps(t: Type) -> Iterator[StructType]:
@@ -239,6 +256,7 @@ class ProgramWriter:
                 structs.setdefault(s, None)
             if g.init is not None:
                 nodes.extend(walk_expr(g.init))
+        self.find_shadow_samplers(nodes)
         for node in nodes:
             if isinstance(node, N.VarDecl):
                 for s in struct_deps(node.var.type):
@@ -253,6 +271,31 @@ class ProgramWriter:
                 self.scan_out_args(node)
         return list(structs)
 
+    def find_shadow_samplers(self, nodes: list[N.Stmt | N.Expr]) -> None:
+        """Samplers that depth-compare lookups read must be ``*Shadow`` in GLSL; a sampler
+        parameter of a user function passes that on to its callers' arguments."""
+        from cgpy.backends.glsl_intrinsics import find_overload
+
+        calls = [n for n in nodes if isinstance(n, N.Call)]
+        params: dict[int, tuple[N.Function, int]] = {}
+        for fn in self.program.functions:
+            for k, p in enumerate(fn.params):
+                params[p.var.id] = (fn, k)
+        todo: list[N.Expr] = []
+        for n in nodes:
+            if isinstance(n, N.IntrinsicCall) and getattr(find_overload(n), "shadow", False):
+                todo.extend(a for a in n.args if isinstance(a.type, SamplerType))
+        shadow = self.ctx.shadow
+        while todo:
+            found = access_path(todo.pop())
+            if found is None or (found[0].id, found[1]) in shadow:
+                continue
+            var, path = found
+            shadow.add((var.id, path))
+            if var.id in params and params[var.id][0] is not self.program.entry:
+                fn, k = params[var.id]
+                todo.extend(c.args[k] for c in calls if c.function is fn)
+
     def scan_out_args(self, node: N.Call | N.IntrinsicCall) -> None:
         if isinstance(node, N.Call):
             outs = [
@@ -261,8 +304,10 @@ class ProgramWriter:
         else:
             from cgpy.backends.glsl_intrinsics import find_overload
 
-            outs = sorted(find_overload(node).out_params)
-            for text in helper_texts(node).values():
+            ov = find_overload(node)
+            outs = sorted(ov.out_params)
+            # reserve the table's helper names before any user name is given out
+            for text in helper_texts(ov, probe_args(self.exprs, node, "cg_ph{}_")).values():
                 for name in defined_functions(text):
                     self.ctx.namer.reserve(name)
         for i in outs:
@@ -335,7 +380,8 @@ class ProgramWriter:
             qual = "" if p.direction is N.Direction.IN else p.direction.value + " "
             if is_entry and p.direction is N.Direction.OUT:
                 qual = "inout "  # main passes zeros: unwritten components come out as 0
-            params.append(qual + ctx.types.decl(p.var.type, name))
+            shadow = (p.var.id, ()) in ctx.shadow
+            params.append(qual + ctx.types.decl(p.var.type, name, shadow))
         writer = StmtWriter(ctx, self.exprs, names)
         assert fn.body is not None
         body = writer.body(fn.body, 0)

@@ -38,6 +38,8 @@ class Context:
     written: set[int] = field(default_factory=set)
     #: GLSL names of user functions
     functions: dict[Function, str] = field(default_factory=dict)
+    #: (variable id, access path) of samplers that depth-compare lookups read
+    shadow: set[tuple[int, tuple[Access, ...]]] = field(default_factory=set)
     #: functions to emit just before the function being written (call wrappers)
     pending: list[str] = field(default_factory=list)
 

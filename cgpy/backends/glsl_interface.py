@@ -224,7 +224,8 @@ class InterfaceBuilder:
                 continue
             written = var.id in ctx.written
             for leaf in leaves:
-                decl = ctx.types.decl(leaf.type, leaf.glsl_name)
+                shadow = (var.id, leaf.path) in ctx.shadow
+                decl = ctx.types.decl(leaf.type, leaf.glsl_name, shadow)
                 init = None
                 if leaf.default is not None and not contains_sampler(leaf.type):
                     init = default_value(ctx, leaf.type, leaf.default)

@@ -1,8 +1,10 @@
-"""Cg standard-library calls in GLSL, spelled by ``cgpy.intrinsics.INTRINSICS[name].glsl``.
+"""Cg standard-library calls in GLSL, spelled by the intrinsics table (``cgpy.intrinsics``).
 
-The table gives a format string over the argument texts or a function of (texts, overload).
-If a spelling uses an argument more than once and that argument is not a cheap pure
+The table spells a call from its argument texts and names the helper functions the spelling
+needs.  If a spelling uses an argument more than once and that argument is not a cheap pure
 expression, the call is wrapped in a generated function so the argument is evaluated once.
+Arguments made of constants only keep their literal text everywhere (GLSL wants texel offsets
+constant).
 """
 
 from __future__ import annotations
@@ -13,7 +15,6 @@ from typing import TYPE_CHECKING
 from cgpy import intrinsics
 from cgpy.backends import glsl_helpers as H
 from cgpy.backends.glsl_helpers import GlslBackendError
-from cgpy.backends.glsl_names import safe
 from cgpy.ir import nodes as N
 from cgpy.ir.types import VOID
 
@@ -39,41 +40,54 @@ def entry_of(name: str) -> intrinsics.Intrinsic:
     return entry
 
 
-def spell(entry: intrinsics.Intrinsic, args: list[str], ov: intrinsics.Overload) -> str:
-    if callable(entry.glsl):
-        return entry.glsl(args, ov)
-    return entry.glsl.format(*args)
+def spell(ov: intrinsics.Overload, args: list[str]) -> str:
+    glsl = entry_of(ov.name).glsl
+    return glsl.format(*args) if isinstance(glsl, str) else glsl(args, ov)
 
 
-def helper_texts(e: N.IntrinsicCall) -> dict[str, str]:
-    entry = entry_of(e.name)
-    if entry.glsl_helpers is None:
-        return {}
-    return entry.glsl_helpers(find_overload(e))
+def helper_texts(ov: intrinsics.Overload, args: list[str]) -> dict[str, str]:
+    helpers = entry_of(ov.name).glsl_helpers
+    return helpers(ov, args) if helpers is not None else {}
+
+
+def is_constant(e: N.Expr) -> bool:
+    """Built from literals only (no variable, call or assignment inside)."""
+    from cgpy.backends.glsl_expr import children
+
+    if isinstance(e, (N.VarRef, N.Call, N.Assign, N.IncDec, N.IntrinsicCall)):
+        return False
+    return all(is_constant(c) for c in children(e))
+
+
+def probe_args(w: ExprWriter, e: N.IntrinsicCall, stand_in: str) -> list[str]:
+    """Argument texts with ``stand_in.format(i)`` for every non-constant argument."""
+    return [w.expr(a) if is_constant(a) else stand_in.format(i) for i, a in enumerate(e.args)]
 
 
 def intrinsic_call(w: ExprWriter, e: N.IntrinsicCall) -> str:
     from cgpy.backends.glsl_expr import atomic, is_simple
 
-    entry = entry_of(e.name)
+    entry_of(e.name)
     ov = find_overload(e)
-    for key, text in helper_texts(e).items():
-        w.helpers.add_keyed(key, text)
     outs = ov.out_params
     args = [w.out_arg(a) if i in outs else w.expr(a) for i, a in enumerate(e.args)]
-    probe = spell(entry, [f"cg_ph{i}_" for i in range(len(args))], ov)
+    probe = spell(ov, probe_args(w, e, "cg_ph{}_"))
     repeated = [i for i in range(len(args)) if len(re.findall(rf"\bcg_ph{i}_\b", probe)) > 1]
     if all(is_simple(e.args[i]) for i in repeated):
-        return atomic(spell(entry, args, ov))
+        for key, text in helper_texts(ov, args).items():
+            w.helpers.add_keyed(key, text)
+        return atomic(spell(ov, args))
     tags = "_".join(w.tag(t) for t in e.param_types)
-    name = safe(f"intr_{e.name}_{tags}")
-    name = name if name.startswith("cg_") else "cg_" + name
+    name = f"cg_intr_{e.name}_{tags}"
+    inner_args = probe_args(w, e, "a{}")
+    for key, text in helper_texts(ov, inner_args).items():
+        w.helpers.add_keyed(key, text)
     if not w.helpers.has(name):
         params = [
             ("out " if i in outs else "") + w.types.decl(t, f"a{i}")
             for i, t in enumerate(e.param_types)
         ]
-        inner = spell(entry, [f"a{i}" for i in range(len(args))], ov)
+        inner = spell(ov, inner_args)
         body = [f"{inner};"] if e.type == VOID else [f"return {inner};"]
         w.helpers.add(name, H.function(w.types, e.type, name, params, body))
     return f"{name}({', '.join(args)})"

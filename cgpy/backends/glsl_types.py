@@ -27,13 +27,13 @@ from cgpy.ir.types import (
     VoidType,
 )
 
-SAMPLERS = {
-    SamplerKind.S1D: "sampler1D",
-    SamplerKind.S2D: "sampler2D",
-    SamplerKind.S3D: "sampler3D",
-    SamplerKind.CUBE: "samplerCube",
-    SamplerKind.RECT: "sampler2DRect",
-}
+
+def sampler_name(kind: SamplerKind, shadow: bool = False) -> str:
+    """The GLSL type of a Cg sampler, as the intrinsics table's texture spellings expect it
+    (``samplerRECT`` is a ``sampler2D``; ``shadow``: used by depth-compare lookups)."""
+    from cgpy.intrinsics import glsl_sampler_type
+
+    return glsl_sampler_type(kind, shadow)
 
 
 def glsl_kind(kind: ScalarKind) -> str:
@@ -107,7 +107,7 @@ class GlslTypes:
         #: set when a type needs arrays of arrays (GL_ARB_arrays_of_arrays)
         self.needs_arrays_of_arrays = False
 
-    def base_and_dims(self, t: Type) -> tuple[str, list[int]]:
+    def base_and_dims(self, t: Type, shadow: bool = False) -> tuple[str, list[int]]:
         if isinstance(t, ScalarType):
             return scalar_name(t.kind), []
         if isinstance(t, VectorType):
@@ -117,7 +117,7 @@ class GlslTypes:
                 return (f"mat{t.rows}" if t.rows == t.cols else f"mat{t.rows}x{t.cols}"), []
             return vector_name(t.kind, t.cols), [t.rows]
         if isinstance(t, ArrayType):
-            base, dims = self.base_and_dims(t.element)
+            base, dims = self.base_and_dims(t.element, shadow)
             dims = [t.size, *dims]
             if len(dims) > 1:
                 self.needs_arrays_of_arrays = True
@@ -125,7 +125,7 @@ class GlslTypes:
         if isinstance(t, StructType):
             return self.struct_name(t), []
         if isinstance(t, SamplerType):
-            return SAMPLERS[t.kind], []
+            return sampler_name(t.kind, shadow), []
         if isinstance(t, VoidType):
             return "void", []
         raise TypeError(f"no GLSL spelling for type {t}")
@@ -135,9 +135,9 @@ class GlslTypes:
         base, dims = self.base_and_dims(t)
         return base + "".join(f"[{d}]" for d in dims)
 
-    def decl(self, t: Type, name: str) -> str:
-        """A declarator: ``vec4 colors[4]``."""
-        base, dims = self.base_and_dims(t)
+    def decl(self, t: Type, name: str, shadow: bool = False) -> str:
+        """A declarator: ``vec4 colors[4]`` (``shadow``: samplers of depth-compare lookups)."""
+        base, dims = self.base_and_dims(t, shadow)
         return f"{base} {name}" + "".join(f"[{d}]" for d in dims)
 
     def row_type(self, t: MatrixType) -> VectorType:
