@@ -884,3 +884,50 @@ def test_lab_shaders_run_on_the_numpy_backend(path):
         assert out[b].dtype == np.float32 and out[b].shape[0] == n
         if path.parent.name == "lab5":
             assert np.isfinite(out[b]).all(), f"{b} of {path.name} is not finite"
+
+
+def test_return_inside_a_loop_of_the_entry_and_uniform_defaults():
+    src = """uniform float k = 0.25;
+    uniform float4 defaults = {1, 2, 3, 4};
+    float4 main(float4 c : COLOR0) : COLOR {
+        for (int i = 0; i < 8; i++) { if (c.x * 8 < i) return float4(i, k, defaults.y, 0); }
+        return float4(-1, k, 0, 0);
+    }"""
+    c = rand()
+    c[0, 0] = 0.99  # never below i: falls through to the last return
+    out = frag(src, {"COLOR0": c})["COLOR0"]
+    x8 = c[:, 0] * np.float32(8)
+    first = np.array([next((i for i in range(8) if x < i), -1) for x in x8], np.float32)
+    want = np.column_stack([first, np.full(N, 0.25), np.where(first >= 0, 2, 0), np.zeros(N)])
+    assert first[0] == -1
+    np.testing.assert_array_equal(out, want.astype(np.float32))
+    out = frag(src, {"COLOR0": c}, {"k": 3.0})["COLOR0"]
+    np.testing.assert_array_equal(out[:, 1], 3)
+
+
+def test_matrix_vertex_input_reads_one_attribute_per_row():
+    src = """float dot4(float4 a, float4 b) { return a.x*b.x + a.y*b.y + a.z*b.z + a.w*b.w; }
+    void main(float4 p : POSITION, float4x4 m : ATTR8, out float4 o : POSITION) {
+        o = float4(dot4(m[0], p), dot4(m[1], p), dot4(m[2], p), m[3].w);
+    }"""
+    attrs = {f"ATTR{i}": rand() for i in (0, 8, 9, 10, 11)}
+    out = load(cgpy.compile(src).ir).run_vertex(attrs, {})["POSITION"]
+    rows = [attrs[f"ATTR{8 + r}"] for r in range(4)]
+    p = attrs["ATTR0"]
+    dots = [((r * p)[:, 0] + (r * p)[:, 1] + (r * p)[:, 2] + (r * p)[:, 3]) for r in rows[:3]]
+    np.testing.assert_allclose(out, np.column_stack(dots + [rows[3][:, 3]]), rtol=1e-6)
+
+
+def test_lane_context_fetch_and_texture_size_with_a_real_texture():
+    from cgpy.runtime.texture import Texture
+
+    image = RNG.integers(0, 256, (8, 16, 4), dtype=np.uint8)
+    tex = Texture.from_image(image, filter="mipmap", top_first=False)
+    ctx = LaneContext(4, ir.Stage.FRAGMENT, dtypes_for("float32"))
+    size = ctx.texture_size(tex, np.array([0, 1, 3, 9]))
+    np.testing.assert_array_equal(size, [[16, 8], [8, 4], [2, 1], [1, 1]])
+    texel = np.array([[0, 0], [15, 7], [3, 5], [16, 0]])
+    got = ctx.fetch(tex, texel, np.zeros(4, np.int32))
+    want = image[[0, 7, 5, 0], [0, 15, 3, 0]] / np.float32(255)
+    want[3] = 0  # outside the texture
+    np.testing.assert_allclose(got, want, rtol=1e-6)

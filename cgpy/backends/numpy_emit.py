@@ -302,7 +302,7 @@ class FunctionEmitter(ExprEmitter):
         self.accumulate_rv = fn.return_type != ir.VOID and not direct_last
         if self.accumulate_rv:
             self.line("_rv = None")
-        self.block_stmts(body)
+        self.block_stmts(body, frees=self.last_uses(fn, body))
         if not self.returned:
             if self.accumulate_rv:
                 self.line("if _rv is None:")
@@ -332,14 +332,38 @@ class FunctionEmitter(ExprEmitter):
         return self.mod.const(zero_code(t), f"zero {t}")
 
     # -- statements
-    def block_stmts(self, stmts: list[ir.Stmt]) -> None:
-        for s in stmts:
+    def block_stmts(
+        self, stmts: list[ir.Stmt], frees: dict[int, list[ir.Variable]] | None = None
+    ) -> None:
+        for i, s in enumerate(stmts):
             if self.dead:
                 return
             self.stmt(s)
             if self.pending_discard and not self.dead:
                 self.pending_discard = False
                 self.set_mask(f"rt.andnot({self.mcode()}, ctx.discarded)")
+            if frees and i in frees and not self.dead:
+                self.line(f"del {', '.join(self.names[v] for v in frees[i])}")
+
+    def last_uses(self, fn: ir.Function, body: list[ir.Stmt]) -> dict[int, list[ir.Variable]]:
+        """Top-level statement index → the variables it uses last, to ``del`` after it (a
+        fragment-wide array is freed as soon as it is dead).  Only parameters and variables
+        declared at the top level qualify: they are bound whatever the lanes do."""
+        keep = {p.var for p in fn.params if p.direction is not ir.Direction.IN}
+        owned = {p.var for p in fn.params} - keep
+        last: dict[ir.Variable, int] = {}
+        for i, s in enumerate(body):
+            for d in [s] + (list(s.init) if isinstance(s, ir.For) else []):
+                if isinstance(d, ir.VarDecl):
+                    owned.add(d.var)
+            for x in walk(s):
+                if isinstance(x, ir.VarRef | ir.VarDecl):
+                    last[x.var] = i
+        out: dict[int, list[ir.Variable]] = {}
+        for var, i in last.items():
+            if var in owned and i < len(body) - 1:
+                out.setdefault(i, []).append(var)
+        return out
 
     def stmt(self, s: ir.Stmt) -> None:
         handler = getattr(self, f"s_{type(s).__name__}", None)
