@@ -462,6 +462,26 @@ def test_nan_and_inf_colours_are_written_like_llvmpipe(gl):
     assert tuple(fb.image()[0, 0]) == (0, 255, 0, 255)
 
 
+@pytest.mark.gl
+def test_triangles_with_nonfinite_vertices_vanish(gl):
+    good = [[-1, -1, 0, 1], [1, -1, 0, 1], [-1, 1, 0, 1]]
+    pos = np.array(
+        good
+        + [[-1, -1, 0, 1], [1, 1, 0, 1], [0.5, np.nan, 0, 1]]
+        + [[-1, -1, 0, 1], [1, 1, 0, 1], [np.inf, 0.5, 0, 1]]
+        + [[-1, -1, 0, 1], [1, 1, 0, 1], [0.2, 0.5, -np.inf, 1]]
+        # w = +inf needs no clipping here: the vertex lands on the centre, and is drawn
+        + [[1, 1, 0, 1], [1, -1, 0, 1], [-1, 1, 0, np.inf]],
+        F32,
+    )
+    idx = np.arange(15).reshape(5, 3)
+    counts = gl_draw(gl, VS_PASS, FS_COUNT, {"ATTR0": pos}, idx, (W, H), count=True)[..., 0]
+    fb = cpu.Framebuffer(W, H, CLEAR)
+    fb.draw({"ATTR0": pos}, idx, passthrough, white)
+    assert np.array_equal(counts, fb.coverage[::-1])
+    assert fb.coverage.max() == 1 and fb.coverage.sum() > W * H // 3
+
+
 DISCARD_FS = """#version 330
 in vec4 cg_TEXCOORD1; out vec4 o;
 void main() {

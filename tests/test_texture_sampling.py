@@ -355,3 +355,83 @@ def test_textured_floor_through_the_whole_pipeline(gl, filter):
     assert (covered != (c[..., 3] > 0)).sum() <= 0.001 * covered.sum()
     diff = np.abs(g - c).max(axis=-1)
     assert (diff <= 1).mean() >= 0.999, f"{(diff > 1).mean():.3%} pixels off by more than 1"
+
+
+CUBE_FS = """#version 330
+uniform samplerCube tex; out vec4 o;
+void main() {
+    vec2 p = (gl_FragCoord.xy - 0.5) / 64.0 - 1.0;
+    o = texture(tex, vec3(p.x * 1.5, 0.75 - p.y, p.y * 2.0 - 0.25 * p.x));
+}
+"""
+VOLUME_FS = """#version 330
+uniform sampler3D tex; out vec4 o;
+void main() {
+    vec2 p = (gl_FragCoord.xy - 0.5) / 128.0;
+    o = texture(tex, vec3(p.x * 1.5 - 0.2, p.y, p.x * 0.75 + p.y * 0.5));
+}
+"""
+
+
+def gl_fullscreen(ctx, fs: str, tex, size: int = 128) -> np.ndarray:
+    prog = ctx.program(vertex_shader=PROBE_VS, fragment_shader=fs)
+    vb = ctx.buffer(np.array([-1, -1, 3, -1, -1, 3], "f4").tobytes())
+    vao = ctx.vertex_array(prog, [(vb, "2f", "pos")])
+    color = ctx.texture((size, size), 4)
+    fbo = ctx.framebuffer([color])
+    fbo.use()
+    ctx.viewport = (0, 0, size, size)
+    fbo.clear()
+    tex.use(0)
+    prog["tex"].value = 0
+    vao.render()
+    img = np.frombuffer(fbo.read(components=4), np.uint8).reshape(size, size, 4).astype(int)
+    for o in (vao, vb, color, fbo, prog):
+        o.release()
+    return img
+
+
+@pytest.mark.gl
+def test_cube_map_nearest_matches_llvmpipe(gl):
+    import moderngl
+
+    faces = np.random.default_rng(1).integers(0, 256, (6, 8, 8, 4)).astype(np.uint8)
+    tex = gl.texture_cube((8, 8), 4, faces.tobytes())
+    tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
+    g = gl_fullscreen(gl, CUBE_FS, tex)
+    tex.release()
+    y, x = np.mgrid[0:128, 0:128].astype(F32)
+    px, py = x / F32(64) - F32(1), y / F32(64) - F32(1)
+    d = np.stack([px * F32(1.5), F32(0.75) - py, py * F32(2) - F32(0.25) * px], -1)
+    # the probe crosses five faces and hits |y| = |z| ties along a diagonal
+    mine = Texture.cube(list(faces), filter="nearest").sample(d.reshape(-1, 3))
+    assert np.array_equal(to8(mine).reshape(128, 128, 4), g)
+
+
+@pytest.mark.gl
+@pytest.mark.parametrize("filter", ["nearest", "linear"])
+def test_3d_texture_matches_llvmpipe(gl, filter):
+    import moderngl
+
+    vol = np.random.default_rng(2).integers(0, 256, (4, 8, 16, 4)).astype(np.uint8)
+    tex = gl.texture3d((16, 8, 4), 4, vol.tobytes())
+    f = moderngl.NEAREST if filter == "nearest" else moderngl.LINEAR
+    tex.filter = (f, f)
+    g = gl_fullscreen(gl, VOLUME_FS, tex)
+    tex.release()
+    y, x = np.mgrid[0:128, 0:128].astype(F32)
+    px, py = x / F32(128), y / F32(128)
+    d = np.stack([px * F32(1.5) - F32(0.2), py, px * F32(0.75) + py * F32(0.5)], -1)
+    mine = Texture.from_image(vol, kind="3D", filter=filter, top_first=False)
+    assert np.array_equal(to8(mine.sample(d.reshape(-1, 3))).reshape(128, 128, 4), g)
+
+
+def test_1d_and_rect_textures():
+    line = np.array([[0, 0, 0, 255], [100, 0, 0, 255], [200, 0, 0, 255], [250, 0, 0, 255]])
+    t = Texture.from_image(line.astype(np.uint8), kind="1D", filter="linear", wrap="clamp")
+    # s = 0.25 is halfway between texels 0 and 1 → 50; s = 0.5 halfway between 1 and 2 → 150
+    assert red(t, [(0.25, 0.0), (0.5, 0.0)]) == [50, 150]
+    img = np.arange(12, dtype=np.uint8).reshape(3, 4, 1).repeat(4, -1) * 20
+    r = Texture.from_image(img, kind="RECT", filter="nearest", top_first=False)
+    # RECT takes texel coordinates: (2.5, 1.5) is texel (2, 1) = 20·(4·1 + 2)
+    assert red(r, [(2.5, 1.5), (9.0, -3.0)]) == [120, 60]

@@ -57,27 +57,36 @@ def outcodes(position: np.ndarray) -> np.ndarray:
 def clip_triangles(vertices: np.ndarray) -> ClippedTriangles:
     """Clip triangles (T, 3, D), clip position first, against the view volume.
 
-    Triangles wholly inside pass unchanged; those wholly outside one plane vanish; the rest are
-    clipped and fanned.  The result keeps the input order (sub-triangles replace their source).
+    Triangles wholly inside pass unchanged; those wholly outside one plane vanish, and so do
+    those with a NaN in a position, or whose clipping creates one from an infinity (llvmpipe
+    draws nothing for them, measured); the rest
+    are clipped and fanned.  The result keeps the input order (sub-triangles replace their
+    source).
     """
     vertices = np.asarray(vertices, dtype=np.float64)
     count = vertices.shape[0]
-    codes = outcodes(vertices[..., :4].reshape(-1, 4)).reshape(count, 3)
+    finite = ~np.isnan(vertices[..., :4]).any(axis=(1, 2))
+    with np.errstate(invalid="ignore"):
+        codes = outcodes(vertices[..., :4].reshape(-1, 4)).reshape(count, 3)
     union = codes[:, 0] | codes[:, 1] | codes[:, 2]
     common = codes[:, 0] & codes[:, 1] & codes[:, 2]
-    inside = union == 0
-    partial = (union != 0) & (common == 0)
+    inside = (union == 0) & finite
+    partial = (union != 0) & (common == 0) & finite
 
     kept = np.nonzero(inside)[0]
     parts = [(vertices[kept], kept, np.zeros(len(kept), dtype=np.int64))]
     crossing = np.nonzero(partial)[0]
     if len(crossing):
-        fans, source, sub = _clip_and_fan(vertices[crossing], union[crossing])
+        with np.errstate(invalid="ignore", over="ignore"):
+            fans, source, sub = _clip_and_fan(vertices[crossing], union[crossing])
         parts.append((fans, crossing[source], sub))
 
     tris = np.concatenate([p[0] for p in parts])
     src = np.concatenate([p[1] for p in parts])
     sub = np.concatenate([p[2] for p in parts])
+    # an infinite coordinate makes the clipper's new vertices NaN: llvmpipe then draws nothing
+    ok = ~np.isnan(tris[..., :4]).any(axis=(1, 2))
+    tris, src, sub = tris[ok], src[ok], sub[ok]
     order = np.lexsort((sub, src))
     return ClippedTriangles(vertices=tris[order], source=src[order])
 

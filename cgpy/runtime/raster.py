@@ -76,9 +76,12 @@ def snap(window: np.ndarray) -> np.ndarray:
 
 
 def setup(xw: np.ndarray, yw: np.ndarray, width: int, height: int) -> Setup:
-    """Set up triangles given their window coordinates (T, 3) (GL's, y up)."""
-    x = snap(xw)
-    y = snap(yw)
+    """Set up triangles given their window coordinates (T, 3) (GL's, y up).  Triangles with a
+    non-finite window coordinate are not live."""
+    finite = np.isfinite(xw).all(axis=1) & np.isfinite(yw).all(axis=1)
+    with np.errstate(invalid="ignore"):
+        x = np.where(finite[:, None], snap(xw), 0)
+        y = np.where(finite[:, None], snap(yw), 0)
     area = (x[:, 0] - x[:, 1]) * (y[:, 2] - y[:, 0]) - (x[:, 2] - x[:, 0]) * (y[:, 0] - y[:, 1])
     perm = np.tile(np.arange(3), (len(x), 1))
     neg = area < 0
@@ -96,7 +99,7 @@ def setup(xw: np.ndarray, yw: np.ndarray, width: int, height: int) -> Setup:
     x1 = np.minimum((x.max(axis=1) - 1) >> SUBPIXEL_BITS, width - 1)
     y0 = np.maximum(y.min(axis=1) >> SUBPIXEL_BITS, 0)
     y1 = np.minimum((y.max(axis=1) - 1) >> SUBPIXEL_BITS, height - 1)
-    live = (area != 0) & (x0 <= x1) & (y0 <= y1)
+    live = finite & (area != 0) & (x0 <= x1) & (y0 <= y1)
     return Setup(x, y, perm, neg, live, dcdx, dcdy, c, x0, x1, y0, y1)
 
 

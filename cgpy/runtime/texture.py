@@ -178,7 +178,14 @@ class Texture:
 
     @property
     def fixed_point(self) -> bool:
+        """Texels stored as RGBA8 (0..255)."""
         return self.levels[0].dtype == np.uint8
+
+    @property
+    def _aos(self) -> bool:
+        """Filtered in llvmpipe's 8-bit fixed point (RGBA8, not a cube map: cube maps take its
+        float path, measured)."""
+        return self.fixed_point and self.kind != "CUBE"
 
     @property
     def size(self) -> tuple[int, int, int]:
@@ -279,6 +286,10 @@ class Texture:
     def sample(self, coords: np.ndarray, lod: np.ndarray | float | None = None) -> np.ndarray:
         """Texels (L, 4) float32 at coordinates (L, 1..3).  ``lod`` None samples level 0 with the
         magnification filter (λ = 0, as in a vertex program)."""
+        with np.errstate(invalid="ignore", over="ignore"):
+            return self._sample(coords, lod)
+
+    def _sample(self, coords: np.ndarray, lod: np.ndarray | float | None) -> np.ndarray:
         coords = np.asarray(coords, dtype=np.float32)
         coords = coords.reshape(len(coords), -1) if coords.ndim != 1 else coords[:, None]
         n = len(coords)
@@ -300,7 +311,7 @@ class Texture:
         if minify.any():
             idx = np.nonzero(minify)[0]
             last = len(self.levels) - 1
-            lm = lam[idx]
+            lm = np.minimum(lam[idx], float(last))
             level0 = np.floor(lm)
             frac = lm - level0
             level0 = level0.astype(np.int64)
@@ -341,7 +352,7 @@ class Texture:
         t: np.ndarray,
         r: np.ndarray,
     ) -> np.ndarray:
-        a = np.empty((len(s), 4), dtype=np.int64 if self.fixed_point else np.float64)
+        a = np.empty((len(s), 4), dtype=np.int64 if self._aos else np.float64)
         b = np.empty_like(a)
         for lv in np.unique(np.concatenate([level0, level1])):
             m0 = level0 == lv
@@ -350,7 +361,7 @@ class Texture:
             m1 = level1 == lv
             if m1.any():
                 b[m1] = self._sample_level(int(lv), face[m1], s[m1], t[m1], r[m1], True)
-        if self.fixed_point:
+        if self._aos:
             w = np.floor(frac * 256).astype(np.int64)[:, None]
             return lerp8(a, b, w)
         return a + frac[:, None] * (b - a)
@@ -367,7 +378,7 @@ class Texture:
         """Filtered texels of one level: int64 (0..255) for RGBA8, float64 otherwise."""
         store = self.levels[level]
         w, h, d = self._sizes[level]
-        wide = np.int64 if self.fixed_point else np.float64
+        wide = np.int64 if self._aos else np.float64
 
         def data(f: np.ndarray, k: np.ndarray, j: np.ndarray, i: np.ndarray) -> np.ndarray:
             return store[f, k, j, i].astype(wide)
@@ -376,10 +387,8 @@ class Texture:
         if not linear:
             i, j, k = (_nearest(c, n, m) for c, n, m in axes)
             return data(face, k, j, i)
-        (i0, i1, fi), (j0, j1, fj), (k0, k1, fk) = (
-            _linear(c, n, m, self.fixed_point) for c, n, m in axes
-        )
-        mix = lerp8 if self.fixed_point else _lerpf
+        (i0, i1, fi), (j0, j1, fj), (k0, k1, fk) = (_linear(c, n, m, self._aos) for c, n, m in axes)
+        mix = lerp8 if self._aos else _lerpf
         row0 = mix(data(face, k0, j0, i0), data(face, k0, j0, i1), fi)
         row1 = mix(data(face, k0, j1, i0), data(face, k0, j1, i1), fi)
         out = mix(row0, row1, fj)
@@ -453,12 +462,13 @@ def mipmap_chain(level0: np.ndarray) -> list[np.ndarray]:
 
 
 def cube_face(direction: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """GL's cube-map face selection: (face, s, t) for directions (L, 3).  Ties go to x, then y."""
+    """GL's cube-map face selection: (face, s, t) for directions (L, 3).  On ties the major axis
+    is z, then y (llvmpipe's choice, measured)."""
     rx, ry, rz = (direction[:, i].astype(np.float32) for i in range(3))
     ax, ay, az = np.abs(rx), np.abs(ry), np.abs(rz)
-    use_x = (ax >= ay) & (ax >= az)
-    use_y = ~use_x & (ay >= az)
-    use_z = ~use_x & ~use_y
+    use_z = (az >= ax) & (az >= ay)
+    use_y = ~use_z & (ay >= ax)
+    use_x = ~use_z & ~use_y
     face = np.where(use_x, np.where(rx >= 0, 0, 1), np.where(use_y, np.where(ry >= 0, 2, 3), 0))
     face = np.where(use_z, np.where(rz >= 0, 4, 5), face)
     table = {
@@ -478,6 +488,7 @@ def cube_face(direction: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray
         tc = np.where(sel, b, tc)
         ma = np.where(sel, m, ma)
     with np.errstate(divide="ignore", invalid="ignore"):
-        s = _F32(0.5) * (sc / ma + _F32(1))
-        t = _F32(0.5) * (tc / ma + _F32(1))
+        half_over_ma = _F32(0.5) / ma
+        s = sc * half_over_ma + _F32(0.5)
+        t = tc * half_over_ma + _F32(0.5)
     return face.astype(np.int64), s.astype(np.float32), t.astype(np.float32)
