@@ -138,10 +138,12 @@ def test_emitted_source_is_readable_python_with_cg_lines():
 
 def test_python_keywords_and_backend_names_are_renamed():
     src = """float4 main(float4 c : COLOR0) : COLOR {
-        float lambda = c.x; float g = c.y; float _t1 = c.z; float fn_main = c.w;
-        return float4(lambda, g, _t1, fn_main);
+        float lambda = c.x; float g = c.y; float _t1 = c.z; float range = c.w;
+        for (int i = 0; i < 2; i++) range += 1;
+        return float4(lambda, g, _t1, range - 2);
     }"""
     c = rand()
+    c[:, 3] = 0.5  # exact in float32 after +1 +1 -2
     out = frag(src, {"COLOR0": c})
     np.testing.assert_array_equal(out["COLOR0"], c)
 
@@ -931,3 +933,15 @@ def test_lane_context_fetch_and_texture_size_with_a_real_texture():
     want = image[[0, 7, 5, 0], [0, 15, 3, 0]] / np.float32(255)
     want[3] = 0  # outside the texture
     np.testing.assert_allclose(got, want, rtol=1e-6)
+
+
+def test_early_return_from_a_void_function_only_stops_its_lanes():
+    src = """void clampit(inout float x) { if (x > 0.5) return; x = 0; }
+    float4 main(float4 c : COLOR0) : COLOR {
+        float a = c.x;
+        clampit(a);
+        return float4(a, 0, 0, 1);
+    }"""
+    c = rand()
+    out = frag(src, {"COLOR0": c})["COLOR0"]
+    np.testing.assert_array_equal(out[:, 0], np.where(c[:, 0] > 0.5, c[:, 0], 0))

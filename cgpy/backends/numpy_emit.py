@@ -24,6 +24,7 @@ own names start with ``_`` (``_m1`` masks, ``_t1`` temporaries, ``_k1`` constant
 
 from __future__ import annotations
 
+import builtins
 import keyword
 from collections.abc import Iterator
 from dataclasses import dataclass, field
@@ -38,10 +39,13 @@ from cgpy.ir.types import (
 from cgpy.ir.walk import children, walk
 from cgpy.source import SourceRegistry, Span
 
+#: names a Cg identifier may not keep: Python's keywords and builtins (the generated code calls
+#: ``range``; a local ``max`` would shadow nothing today, but stays safe), and the namespace's
 _RESERVED = (
     set(keyword.kwlist)
     | set(keyword.softkwlist)
-    | {"ctx", "g", "rt", "np", "cg", "dt", "LOOP_LIMIT", "init_globals", "print"}
+    | set(dir(builtins))
+    | {"ctx", "g", "rt", "np", "cg", "dt", "LOOP_LIMIT", "init_globals"}
 )
 
 
@@ -236,6 +240,7 @@ class FunctionEmitter(ExprEmitter):
     counter: int = 0
     loops: list[_Loop] = field(default_factory=list)
     accumulate_rv: bool = False
+    direct_last: bool = False  # the function's only return is its last top-level statement
     pending_discard: bool = False
     returned: bool = False  # the function's final Python return has been emitted
     outs: list[ir.Param] = field(default_factory=list)
@@ -298,8 +303,8 @@ class FunctionEmitter(ExprEmitter):
         self.synced = self.entry
         body = list(fn.body.body)
         returns = [s for s in walk(fn.body) if isinstance(s, ir.Return)]
-        direct_last = bool(body) and isinstance(body[-1], ir.Return) and len(returns) == 1
-        self.accumulate_rv = fn.return_type != ir.VOID and not direct_last
+        self.direct_last = bool(body) and isinstance(body[-1], ir.Return) and len(returns) == 1
+        self.accumulate_rv = fn.return_type != ir.VOID and not self.direct_last
         if self.accumulate_rv:
             self.line("_rv = None")
         self.block_stmts(body, frees=self.last_uses(fn, body))
@@ -567,8 +572,8 @@ class FunctionEmitter(ExprEmitter):
 
     def s_Return(self, s: ir.Return) -> None:
         value = self.e(s.value) if s.value is not None else None
-        if not self.accumulate_rv or (self.m is None and not self.loops):
-            # the last lanes return here: every lane (entry, top level) or the only return
+        if self.direct_last or (self.m is None and not self.loops):
+            # every lane still running returns here: a Python return ends the function
             self.line(f"return {self.result_code(value or 'None')}")
             self.dead = self.returned = True
             return
