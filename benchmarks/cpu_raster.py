@@ -11,6 +11,7 @@ from __future__ import annotations
 import argparse
 import time
 from collections.abc import Callable
+from functools import partial
 
 import numpy as np
 
@@ -93,10 +94,9 @@ def main() -> None:
         vertex, fragment = lambert_stages(distance)
         attrs = {"ATTR0": pos, "ATTR2": nrm}
         for size in (512, 2048):
-
-            def frame(size: int = size) -> np.ndarray:
-                return cpu.render(attrs, idx, vertex, fragment, size, size, clear_color=(0, 0, 0.3))
-
+            frame = partial(
+                cpu.render, attrs, idx, vertex, fragment, size, size, clear_color=(0, 0, 0.3)
+            )
             t = best_of(args.repeat, frame)
             lit = int((frame()[..., 2] != 76).sum())
             print(

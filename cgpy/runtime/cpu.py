@@ -12,7 +12,8 @@ The pipeline, and what was measured on Mesa 22.3 llvmpipe to decide each step:
    (N,4) clip coordinates and the varyings by binding (``"TEXCOORD0"``, ``"COLOR0"``, ...),
    each (N,k) and padded to 4 with (0, 0, 0, 1).
 2. **Clipping** against all six planes of the view volume by splitting triangles
-   (``cgpy.runtime.clip``; llvmpipe uses no guard band when a depth buffer is bound).
+   (``cgpy.runtime.clip``; llvmpipe uses no guard band here, measured).  Triangles with a NaN
+   position, or an infinite x, y or z, draw nothing (measured).
 3. **Viewport**: window x = (x/w + 1)·W/2, y = (y/w + 1)·H/2 (GL, y up), z = (z/w + 1)/2,
    in float32; 1/w kept per vertex.
 4. **Rasterization** with llvmpipe's 8-bit sub-pixel snapping and fill rule
