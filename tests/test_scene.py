@@ -300,3 +300,28 @@ def test_usage_errors_exit_2(tmp_path, capsys):
         with pytest.raises(SystemExit) as info:
             _cli(["v.cg", "f.cg", *bad])
         assert info.value.code == 2
+
+
+def test_outputs_are_written_atomically(tmp_path, monkeypatch):
+    from cgpy.runtime import images
+
+    img = np.zeros((4, 6, 4), np.uint8)
+    img[0] = (255, 0, 0, 255)  # bottom row red
+    target = tmp_path / "a.png"
+    images.write_png(target, img)
+    from PIL import Image
+
+    with Image.open(target) as im:
+        assert im.mode == "RGB" and im.getpixel((0, 3)) == (255, 0, 0)  # the bottom row
+    before = target.read_bytes()
+
+    def broken(self, fp, *args, **kwargs):
+        fp.write(b"half a PNG")
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(Image.Image, "save", broken)
+    with pytest.raises(CgError, match="No space left"):
+        images.write_png(target, np.ones((4, 6, 4), np.uint8))
+    assert target.read_bytes() == before and sorted(tmp_path.iterdir()) == [target]
+    with pytest.raises(CgError, match="does not exist"):
+        images.write_png(tmp_path / "no" / "b.png", img)

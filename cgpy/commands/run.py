@@ -20,7 +20,9 @@ defaults (the lab's main.c): PROJECTION = gluPerspective(45, w/h, 1, 100);
 MODELVIEW = gluLookAt(eye (0,0,4), centre (0,0,0), up (0,1,0)) * glRotatef(rotate-y, 0,1,0)
 * glRotatef(rotate-x, 1,0,0); depth test LESS, no culling; clear 0,0,0.3 (dark blue).
 Mesh attributes reach the programs by NVIDIA's aliasing: POSITION=ATTR0, NORMAL=ATTR2,
-COLOR=ATTR3, TEXCOORD0=ATTR8, TANGENT=ATTR14, BINORMAL=ATTR15.
+COLOR=ATTR3, TEXCOORD0=ATTR8, TANGENT=ATTR14, BINORMAL=ATTR15.  teapot is freeglut's
+glutSolidTeapot(1.0); quad is the handout's task-6 square moved to (-0.5,-0.5,0)..(0.5,0.5,0).
+Uniforms with state.matrix.* semantics (state.matrix.mvp, ...) bind themselves.
 """
 
 
