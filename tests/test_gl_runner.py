@@ -8,7 +8,7 @@
 * Failures: GLSL that does not compile (a cgpy bug, said so), no GL context.
 
 Programs are hand-written GLSL following the naming contract (``helpers/glsl_programs.py``);
-``test_lab_*`` run the lab's own Cg files through cgpy.compile once the GLSL backend exists.
+``test_lab_*`` run the lab's own Cg files through cgpy.compile and the GLSL backend.
 """
 
 from __future__ import annotations
@@ -351,7 +351,6 @@ LAB = ROOT / "examples" / "lab5"
 
 
 def _lab_renderer(gl_context, scene_name, mesh, size, **overrides):
-    pytest.importorskip("cgpy.backends.glsl", reason="the GLSL backend has not landed yet")
     from cgpy.runtime.gl import SceneRenderer
     from cgpy.runtime.params import compile_programs
     from cgpy.scene import load_scene
