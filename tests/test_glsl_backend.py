@@ -1320,3 +1320,226 @@ def test_lab_shaders_validate_and_link(gl):
         validate(vs, "vert")
         validate(fs, "frag")
         gl.program(vertex_shader=vs, fragment_shader=fs).release()
+
+
+# ----------------------------------------------------------------------------- matrices GLSL lacks
+
+
+def im(r: int, c: int) -> T.MatrixType:
+    return T.MatrixType(I, r, c)
+
+
+@pytest.mark.gl
+def test_integer_and_bool_matrices_are_arrays_of_rows(gl):
+    e = Entry()
+    a, b = e.uniform("A", im(2, 3)), e.uniform("B", im(2, 3))
+    flag = e.uniform("flag", BOOL)
+    o = [out4(e, k) for k in range(6)]
+    s, x, p = local("S", im(2, 3)), local("X", im(2, 3)), local("P", im(2, 3))
+
+    def row(m: N.Expr, r: int) -> N.Expr:
+        return ctor(fv(4), kind(index(m, r), fv(3)), c(0.0))
+
+    eq = binop(Op.EQ, ref(a), ref(b))
+    e.body = [
+        N.VarDecl(s, binop(Op.ADD, binop(Op.MUL, ref(a), ref(b)), smear(c(10), im(2, 3)))),
+        N.VarDecl(x, ctor(im(2, 3), ctor(iv(3), c(1), c(2), c(3)), c(4), ctor(iv(2), c(5), c(6)))),
+        N.VarDecl(p, N.IncDec(ref(x), 1, prefix=False)),  # x++ on an int matrix: p is the old x
+        assign(ref(o[0]), row(ref(s), 0)),
+        assign(ref(o[1]), row(N.Unary(im(2, 3), N.UnaryOp.NEG, ref(s)), 1)),
+        assign(
+            ref(o[2]),
+            ctor(fv(4), kind(index(ref(p), 1), fv(3)), kind(index(index(ref(x), 1), 2), FLOAT)),
+        ),
+        assign(ref(o[3]), row(sel(ref(flag), ref(a), ref(b)), 1)),
+        assign(ref(o[4]), ctor(fv(4), kind(index(eq, 0), fv(3)), c(0.0))),
+        assign(ref(o[5]), row(kind(cvt(ref(a), fm(2, 3), N.ConvertKind.KIND), im(2, 3)), 0)),
+    ]
+    av = np.array([[1, -2, 3], [4, 5, -6]], np.int32)
+    bv_ = np.array([[1, 2, 3], [0, 5, 1]], np.int32)
+    prog = e.program()
+    got = run_vertex(
+        gl, prog, [f"TEXCOORD{k}" for k in range(6)], {}, {"A": av, "B": bv_, "flag": 0}
+    )[0]
+    sv = av * bv_ + 10
+    assert list(got[0, :3]) == list(sv[0])
+    assert list(got[1, :3]) == list(-sv[1])
+    assert list(got[2]) == [4, 5, 6, 7]
+    assert list(got[3, :3]) == list(bv_[1])
+    assert list(got[4, :3]) == list((av == bv_)[0].astype(float))
+    assert list(got[5, :3]) == list(av[0])
+    assert "uniform ivec3 A[2];" in glsl.emit(prog)
+
+
+@pytest.mark.gl
+def test_one_row_and_one_column_matrices(gl):
+    e = Entry()
+    r = e.uniform("R", fm(1, 4))
+    col = e.uniform("C", fm(4, 1))
+    m = e.uniform("M", fm(4, 4))
+    o = [out4(e, k) for k in range(4)]
+    blk = local("blk", fm(1, 3))
+    v1234 = local("v", fv(4))
+    e.body = [
+        N.VarDecl(v1234, ctor(fv(4), c(1.0), c(2.0), c(3.0), c(4.0))),
+        assign(ref(o[0]), index(binop(Op.ADD, ref(r), ref(r)), 0)),
+        assign(ref(o[1]), cvt(ref(col), fv(4), N.ConvertKind.RESHAPE)),
+        N.VarDecl(blk, cvt(ref(m), fm(1, 3), N.ConvertKind.MATRIX_BLOCK)),
+        assign(ref(o[2]), ctor(fv(4), index(ref(blk), 0), index(index(ref(col), 2), 0))),
+        assign(
+            ref(o[3]),
+            ctor(
+                fv(4),
+                index(cvt(ref(v1234), fm(4, 1), N.ConvertKind.RESHAPE), 3),
+                N.MatrixSwizzle(fv(2), ref(r), ((0, 3), (0, 1))),
+                binop(Op.MUL, index(ref(col), 1), c(2.0, fv(1))),
+            ),
+        ),
+    ]
+    rv = np.array([[1, 2, 3, 4]], np.float32)
+    cv = np.array([[5], [6], [7], [8]], np.float32)
+    mv = np.arange(16, dtype=np.float32).reshape(4, 4)
+    got = run_vertex(
+        gl, e.program(), [f"TEXCOORD{k}" for k in range(4)], {}, {"R": rv, "C": cv, "M": mv}
+    )[0]
+    assert list(got[0]) == [2, 4, 6, 8]
+    assert list(got[1]) == [5, 6, 7, 8]
+    assert list(got[2]) == [0, 1, 2, 7]
+    assert list(got[3]) == [4, 4, 2, 12]
+
+
+@pytest.mark.gl
+def test_arrays_of_arrays_select_of_aggregates_and_scalar_swizzles(gl):
+    e = Entry()
+    flag = e.uniform("flag", BOOL)
+    o = [out4(e, k) for k in range(3)]
+    row_t = T.ArrayType(FLOAT, 3)
+    grid_t = T.ArrayType(row_t, 2)
+    g = local("g", grid_t)
+    s = local("s", FLOAT)
+    one = local("one", fv(1))
+    la, lb = local("la", LIGHT), local("lb", LIGHT)
+    e.structs = [LIGHT]
+    init = N.InitList(
+        grid_t,
+        [N.InitList(row_t, [c(1.0), c(2.0), c(3.0)]), N.InitList(row_t, [c(4.0), c(5.0), c(6.0)])],
+    )
+    e.body = [
+        N.VarDecl(g, init),
+        assign(index(index(ref(g), 1), 2), c(60.0)),
+        N.VarDecl(s, c(0.5)),
+        N.VarDecl(one, c(7.0, fv(1))),
+        N.VarDecl(la, None),
+        N.VarDecl(lb, None),
+        assign(member(ref(la), "power"), c(1.0)),
+        assign(member(ref(lb), "power"), c(2.0)),
+        assign(
+            ref(o[0]),
+            ctor(
+                fv(4),
+                index(index(ref(g), 0), 1),
+                index(index(ref(g), 1), 2),
+                member(sel(ref(flag), ref(la), ref(lb)), "power"),
+                index(sel(ref(flag), index(ref(g), 0), index(ref(g), 1)), 0),
+            ),
+        ),
+        assign(ref(o[1]), ctor(fv(4), swz(ref(s), "xxx"), swz(ref(one), "x"))),
+        assign(ref(o[2]), ctor(fv(4), index(ref(one), 0), swz(ref(one), "xx"), c(0.0))),
+    ]
+    prog = e.program()
+    src = emit_checked(prog)
+    assert "struct cg_arr_fa3\n{\n    float a[3];\n};" in src and "#extension" not in src
+    got = run_vertex(gl, prog, ["TEXCOORD0", "TEXCOORD1", "TEXCOORD2"], {}, {"flag": 0})[0]
+    assert list(got[0]) == [2.0, 60.0, 2.0, 4.0]
+    assert list(got[1]) == [0.5, 0.5, 0.5, 7.0]
+    assert list(got[2]) == [7.0, 7.0, 7.0, 0.0]
+
+
+@pytest.mark.gl
+def test_written_uniform_parameters_get_a_copy(gl):
+    """Cg passes uniform parameters by value, so the entry may change them; GLSL uniforms
+    are read-only."""
+    e = Entry()
+    k = e.uniform("k", fv(4))
+    o = out4(e, 0)
+    e.body = [
+        assign(swz(ref(k), "x"), binop(Op.MUL, swz(ref(k), "x"), c(2.0))),
+        N.ExprStmt(N.IncDec(swz(ref(k), "y"), 1, prefix=False)),
+        assign(ref(o), ref(k)),
+    ]
+    prog = e.program()
+    got = run_vertex(gl, prog, ["TEXCOORD0"], {}, {"k": [1, 2, 3, 4]})[0, 0]
+    assert list(got) == [2, 3, 3, 4]
+    assert prog.uniforms()[0].glsl_name == "k"
+
+
+def test_what_glsl_cannot_express_is_a_user_error():
+    e = Entry()
+    e.uniform("tex", T.SamplerType(T.SamplerKind.S2D))
+    o = out4(e, 0)
+    alias = local("alias", T.SamplerType(T.SamplerKind.S2D))
+    e.body = [N.VarDecl(alias, ref(e.params[0].var)), assign(ref(o), smear(c(0.0), fv(4)))]
+    with pytest.raises(CgError) as err:
+        glsl.emit(e.program())
+    assert "E2901" in err.value.render() and "alias" in err.value.render()
+    e = Entry()
+    e.body = [N.Discard()]
+    with pytest.raises(CgError, match="discard"):
+        glsl.emit(e.program())
+
+
+@pytest.mark.gl
+def test_samplers_in_uniform_structs_and_shadow_lookups(gl):
+    import cgpy
+
+    source = """
+    struct Material { float4 tint; sampler2D tex; };
+    float4 look(sampler2D s, float4 c) { return tex2Dproj(s, c); }
+    void main(float2 uv : TEXCOORD0, float4 pc : TEXCOORD1, uniform Material mat,
+              uniform sampler2D depthMap, out float4 color : COLOR)
+    {
+        color = tex2D(mat.tex, uv) * mat.tint + look(depthMap, pc);
+    }
+    """
+    compiled = cgpy.compile(source, stage="fragment")
+    src = compiled.glsl
+    validate(src, "frag")
+    names = {leaf.cg_name: leaf.glsl_name for leaf in compiled.parameters}
+    assert names["mat.tex"] == "mat_tex" and names["mat.tint"] == "mat_tint"
+    # a float4 tex2Dproj is a depth-compare lookup (the table's shadow overload), so the
+    # sampler and the parameter it reaches through are sampler2DShadow
+    assert "uniform sampler2DShadow depthMap;" in src
+    assert "sampler2DShadow s" in src
+    assert "uniform sampler2D mat_tex;" in src
+    vs = """#version 330 core
+    layout(location = 0) in vec2 pos;
+    out vec4 cg_TEXCOORD0;
+    out vec4 cg_TEXCOORD1;
+    void main()
+    {
+        gl_Position = vec4(pos, 0.0, 1.0);
+        cg_TEXCOORD0 = vec4(0.5, 0.5, 0.0, 1.0);
+        cg_TEXCOORD1 = vec4(1.0, 1.0, 0.5, 2.0);  // projected: (0.5, 0.5), reference 0.25
+    }
+    """
+    f = gl.program(vertex_shader=vs, fragment_shader=src)
+    tex = gl.texture((1, 1), 4, bytes([255, 128, 0, 255]))
+    tex.use(0)
+    f["mat_tex"].value = 0
+    f["mat_tint"].value = (1.0, 0.5, 2.0, 1.0)
+    depth = gl.depth_texture((1, 1), np.array([0.5], np.float32).tobytes())
+    depth.compare_func = "<="  # passes (1.0) where the reference <= the stored depth
+    depth.use(1)
+    f["depthMap"].value = 1
+    vbo = gl.buffer(np.array([-1, -1, 3, -1, -1, 3], np.float32).tobytes())
+    vao = gl.vertex_array(f, [(vbo, "2f", "pos")])
+    target = gl.texture((1, 1), 4, dtype="f4")
+    fbo = gl.framebuffer([target])
+    fbo.use()
+    vao.render()
+    img = np.frombuffer(fbo.read(components=4, dtype="f4"), np.float32)
+    gl.extra.use()
+    expected = np.array([1.0, 128 / 255 * 0.5, 0.0, 1.0]) + 1.0
+    np.testing.assert_allclose(img, expected, atol=1e-6)
+    for obj in (vao, vbo, fbo, target, depth, tex, f):
+        obj.release()

@@ -12,13 +12,14 @@ from __future__ import annotations
 
 from collections.abc import Iterator
 
+from cgpy.backends.glsl_analysis import children, is_atomic, normalize_target
 from cgpy.backends.glsl_context import Context, unsupported
-from cgpy.backends.glsl_expr import ExprWriter, is_atomic, normalize_target
+from cgpy.backends.glsl_expr import ExprWriter
 from cgpy.backends.glsl_helpers import GlslBackendError, Helpers, defined_functions
 from cgpy.backends.glsl_interface import InterfaceBuilder
 from cgpy.backends.glsl_intrinsics import helper_texts, probe_args
 from cgpy.backends.glsl_names import Namer
-from cgpy.backends.glsl_types import GlslTypes, contains_sampler, glsl_fields
+from cgpy.backends.glsl_types import GlslTypes, contains_sampler
 from cgpy.ir import nodes as N
 from cgpy.ir.types import ArrayType, SamplerType, ScalarKind, ScalarType, StructType, Type
 
@@ -48,8 +49,6 @@ def walk_stmt(s: N.Stmt) -> Iterator[N.Stmt | N.Expr]:
 
 
 def walk_expr(e: N.Expr) -> Iterator[N.Stmt | N.Expr]:
-    from cgpy.backends.glsl_expr import children
-
     yield e
     for c in children(e):
         yield from walk_expr(c)
@@ -224,17 +223,10 @@ class ProgramWriter:
     def __init__(self, program: N.Program) -> None:
         self.program = program
         namer = Namer()
-        self.struct_names: dict[StructType, str] = {}
-        types = GlslTypes(self._struct_name)
-        self.ctx = Context(program.stage, namer, types, Helpers(namer))
+        types = GlslTypes(namer)
+        self.ctx = Context(program.stage, namer, types, Helpers(namer), fields=types.fields)
         self.exprs = ExprWriter(self.ctx)
         self.referenced: set[int] = set()
-
-    def _struct_name(self, t: StructType) -> str:
-        name = self.struct_names.get(t)
-        if name is None:
-            raise GlslBackendError(f"struct {t.name} is not declared")
-        return name
 
     def scan(self) -> list[StructType]:
         """Find written and referenced variables, intrinsic helper names and every struct."""
@@ -315,27 +307,13 @@ class ProgramWriter:
             if v is not None:
                 self.ctx.written.add(v.id)
 
-    def declare_structs(self, structs: list[StructType]) -> list[str]:
-        out = []
-        for t in structs:
-            self.struct_names[t] = self.ctx.namer.user(t.name)
-        for t in structs:
-            field_names = Namer()
-            names = {f.name: field_names.user(f.name) for f in t.fields}
-            self.ctx.fields[t] = names
-            kept = glsl_fields(t)
-            lines = [f"{INDENT}{self.ctx.types.decl(f.type, names[f.name])};" for f in kept]
-            if not kept:
-                lines = [f"{INDENT}bool cg_unused;"]
-            out.append(f"struct {self.struct_names[t]}\n{{\n" + "\n".join(lines) + "\n};")
-        return out
-
     def write(self) -> str:
         program, ctx = self.program, self.ctx
         structs = self.scan()
         builder = InterfaceBuilder(ctx, program, self.referenced)
         uniform_ids = builder.name_uniforms()
-        struct_text = self.declare_structs(structs)
+        for t in structs:  # declared in the program's order (each after what it uses)
+            ctx.types.struct_name(t)
         builder.declare_uniforms()
         plain_globals = [g for g in program.globals if g.var.id not in uniform_ids]
         for g in plain_globals:
@@ -350,12 +328,9 @@ class ProgramWriter:
         main = self.main(iface, plain_globals)
         globals_ = [f"{ctx.types.decl(g.var.type, ctx.globals[g.var.id])};" for g in plain_globals]
 
-        header = [VERSION]
-        if ctx.types.needs_arrays_of_arrays:
-            header.append("#extension GL_ARB_arrays_of_arrays : require")
         sections = [
-            "\n".join(header),
-            "\n\n".join(struct_text),
+            VERSION,
+            "\n\n".join(ctx.types.declarations),
             "\n".join(iface.uniforms),
             "\n".join(iface.inputs),
             "\n".join(iface.outputs),

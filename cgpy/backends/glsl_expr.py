@@ -11,10 +11,17 @@ operand has side effects.
 
 from __future__ import annotations
 
-import re
-
 from cgpy.backends import glsl_helpers as H
+from cgpy.backends.glsl_analysis import (
+    element,
+    elements_tag,
+    is_pure,
+    is_simple,
+    row_or_self,
+)
+from cgpy.backends.glsl_assign import AssignmentWriter
 from cgpy.backends.glsl_context import Context, unsupported
+from cgpy.backends.glsl_convert import ConversionWriter
 from cgpy.backends.glsl_helpers import SWIZZLE, GlslBackendError
 from cgpy.backends.glsl_intrinsics import intrinsic_call
 from cgpy.backends.glsl_types import (
@@ -24,7 +31,6 @@ from cgpy.backends.glsl_types import (
     is_glsl_scalar,
     is_native_matrix,
     literal,
-    same_glsl_kind,
     tag,
     vector_name,
 )
@@ -38,7 +44,6 @@ from cgpy.ir.types import (
     StructType,
     Type,
     VectorType,
-    component_count,
     with_kind,
 )
 
@@ -72,96 +77,9 @@ _VECTOR_COMPARE = {
 }
 _ARITH = (N.BinaryOp.ADD, N.BinaryOp.SUB, N.BinaryOp.MUL, N.BinaryOp.DIV)
 _BITWISE = (N.BinaryOp.BITAND, N.BinaryOp.BITOR, N.BinaryOp.BITXOR, N.BinaryOp.SHL, N.BinaryOp.SHR)
-_IDENT = re.compile(r"^[A-Za-z_]\w*$")
-_NUMBER = re.compile(r"^[0-9][0-9.eE+\-]*u?$")
 
 
-def is_atomic(text: str) -> bool:
-    """Whether GLSL text needs no parentheses as an operand: a name, literal, call or (...)."""
-    text = text.strip()
-    if _IDENT.match(text) or _NUMBER.match(text) or text in ("true", "false"):
-        return True
-    m = re.match(r"^[A-Za-z_][\w\[\]]*\s*\(", text)
-    start = m.end() - 1 if m else (0 if text.startswith("(") else -1)
-    if start < 0:
-        return False
-    depth = 0
-    for i in range(start, len(text)):
-        ch = text[i]
-        if ch == "(":
-            depth += 1
-        elif ch == ")":
-            depth -= 1
-            if depth == 0:
-                return i == len(text) - 1
-    return False
-
-
-def atomic(text: str) -> str:
-    return text if is_atomic(text) else f"({text})"
-
-
-def children(e: N.Expr) -> list[N.Expr]:
-    out: list[N.Expr] = []
-    for value in vars(e).values():
-        if isinstance(value, N.Expr):
-            out.append(value)
-        elif isinstance(value, list):
-            out.extend(v for v in value if isinstance(v, N.Expr))
-    return out
-
-
-def is_pure(e: N.Expr) -> bool:
-    """No side effects: no assignment, ++/--, user call or intrinsic with out parameters."""
-    if isinstance(e, (N.Assign, N.IncDec, N.Call)):
-        return False
-    if isinstance(e, N.IntrinsicCall) and _has_out_args(e):
-        return False
-    return all(is_pure(c) for c in children(e))
-
-
-def _has_out_args(e: N.IntrinsicCall) -> bool:
-    from cgpy.backends.glsl_intrinsics import find_overload
-
-    return bool(find_overload(e).out_params)
-
-
-def is_simple(e: N.Expr) -> bool:
-    """Cheap and pure enough to write twice."""
-    if isinstance(e, (N.VarRef, N.Constant)):
-        return True
-    if isinstance(e, (N.Member, N.Swizzle, N.MatrixSwizzle)):
-        return is_simple(e.base)
-    if isinstance(e, N.Index):
-        return is_simple(e.base) and isinstance(e.index, (N.Constant, N.VarRef))
-    return False
-
-
-def row_or_self(t: Type) -> Type:
-    return VectorType(t.kind, t.cols) if isinstance(t, MatrixType) else t
-
-
-def normalize_target(e: N.Expr) -> N.Expr:
-    """Fold swizzles of swizzles (and of matrix swizzles) so l-values are GLSL-writable."""
-    if isinstance(e, N.Swizzle):
-        base = normalize_target(e.base)
-        if isinstance(base, N.Swizzle):
-            comps = tuple(base.components[c] for c in e.components)
-            return N.Swizzle(e.type, base.base, comps, e.span)
-        if isinstance(base, N.MatrixSwizzle):
-            elems = tuple(base.elements[c] for c in e.components)
-            return N.MatrixSwizzle(e.type, base.base, elems, e.span)
-        if is_glsl_scalar(base.type) and len(e.components) == 1:
-            return base
-        return N.Swizzle(e.type, base, e.components, e.span)
-    return e
-
-
-def elements_tag(elements: tuple[tuple[int, int], ...]) -> str:
-    return "_".join(f"m{r}{c}" for r, c in elements)
-
-
-class ExprWriter:
+class ExprWriter(ConversionWriter, AssignmentWriter):
     def __init__(self, ctx: Context) -> None:
         self.ctx = ctx
         self.types = ctx.types
@@ -176,7 +94,7 @@ class ExprWriter:
         return getattr(self, method)(e)
 
     def tag(self, t: Type) -> str:
-        return tag(t, self.ctx.types.struct_name)
+        return tag(t, self.types.struct_name)
 
     # ------------------------------------------------------------------ leaves
 
@@ -233,7 +151,7 @@ class ExprWriter:
             if is_pure(e.index):
                 return base
             return f"({self.expr(e.index)}, {base})"
-        return f"{base}[{self.index_value(e.index)}]"
+        return f"{base}[{self.index_value(e.index)}]{self.types.element_suffix(e.base.type)}"
 
     def index_value(self, i: N.Expr) -> str:
         text = self.expr(i)
@@ -257,10 +175,10 @@ class ExprWriter:
     def matrix_swizzle(self, e: N.MatrixSwizzle) -> str:
         if len(e.elements) == 1:
             r, c = e.elements[0]
-            return self.element(self.expr(e.base), e.base.type, r, c)
+            return element(self.expr(e.base), e.base.type, r, c)
         if is_simple(e.base):
             base = self.expr(e.base)
-            parts = [self.element(base, e.base.type, r, c) for r, c in e.elements]
+            parts = [element(base, e.base.type, r, c) for r, c in e.elements]
             return f"{self.types.name(e.type)}({', '.join(parts)})"
         mt = e.base.type
         name = f"cg_mswz_{self.tag(mt)}_{elements_tag(e.elements)}"
@@ -272,17 +190,11 @@ class ExprWriter:
             [mt],
             lambda a: (
                 f"{self.types.name(e.type)}("
-                + ", ".join(self.element(a[0], mt, r, c) for r, c in e.elements)
+                + ", ".join(element(a[0], mt, r, c) for r, c in e.elements)
                 + ")"
             ),
         )
         return f"{name}({self.expr(e.base)})"
-
-    @staticmethod
-    def element(base: str, mt: Type, r: int, c: int) -> str:
-        if isinstance(mt, MatrixType) and mt.cols == 1:
-            return f"{base}[{r}]"
-        return f"{base}[{r}][{c}]"
 
     # ------------------------------------------------------------------ operators
 
@@ -441,135 +353,6 @@ class ExprWriter:
         )
         return f"{name}({c}, {a}, {b})"
 
-    # ------------------------------------------------------------ conversions and constructors
-
-    def convert(self, e: N.Convert) -> str:
-        return self.conversion(self.expr(e.operand), e.operand.type, e.type, is_simple(e.operand))
-
-    def conversion(self, src: str, f: Type, t: Type, simple: bool) -> str:
-        if self.types.name(f) == self.types.name(t):
-            return src
-        if isinstance(t, (ScalarType, VectorType)) and isinstance(f, (ScalarType, VectorType)):
-            return self.vector_conversion(src, f, t)
-        if isinstance(t, MatrixType) and is_glsl_scalar(f):
-            row_t = self.types.row_type(t)
-            row = self.vector_conversion("a0" if not simple else src, f, row_t)
-            if simple:
-                return self.types.from_rows(t, [row] * t.rows)
-            name = f"cg_smear_{self.tag(f)}_{self.tag(t)}"
-            H.simple_function(
-                self.types,
-                self.helpers,
-                name,
-                t,
-                [f],
-                lambda x: self.types.from_rows(t, [row] * t.rows),
-            )
-            return f"{name}({src})"
-        same = isinstance(f, (VectorType, MatrixType)) and same_glsl_kind(f.kind, t.kind)
-        if same and glsl_kind(f.kind) == "f":
-            nf, nt = component_count(f), component_count(t)
-            if isinstance(f, VectorType) and is_native_matrix(t) and nf == nt:
-                return f"{self.types.name(t)}({src})"
-            if is_native_matrix(f) and isinstance(t, VectorType) and nf == nt and nt > 1:
-                return f"{self.types.name(t)}({src})"
-            if (
-                is_native_matrix(f)
-                and is_native_matrix(t)
-                and t.rows <= f.rows
-                and t.cols <= f.cols
-            ):
-                return f"{self.types.name(t)}({src})"
-        if isinstance(f, MatrixType) and is_glsl_scalar(t):
-            first = H.components(self.types, src, f)[0]
-            return self.vector_conversion(first, ScalarType(f.kind), t)
-        return self.generic_conversion(src, f, t)
-
-    def vector_conversion(self, src: str, f: Type, t: Type) -> str:
-        """Scalars and vectors: smear, truncate, change kind."""
-        nf, nt = component_count(f), component_count(t)
-        same = same_glsl_kind(f.kind, t.kind)
-        if is_glsl_scalar(f):
-            if nt == 1:
-                return src if same else f"{self.types.name(t)}({src})"
-            return f"{self.types.name(t)}({src})"
-        if nt < nf:
-            src = f"{src}.{SWIZZLE[:nt]}"
-        elif nt > nf:
-            raise GlslBackendError(f"conversion of {f} to the longer {t}")
-        return src if same else f"{self.types.name(t)}({src})"
-
-    def generic_conversion(self, src: str, f: Type, t: Type) -> str:
-        nf, nt = component_count(f), component_count(t)
-        if nt > nf and nf != 1:
-            raise GlslBackendError(f"conversion of {f} to the larger {t}")
-        name = f"cg_cvt_{self.tag(f)}_{self.tag(t)}"
-
-        def body(x: list[str]) -> str:
-            comps = H.components(self.types, x[0], f)
-            if len(comps) == 1:
-                comps = comps * nt
-            if isinstance(t, MatrixType) and isinstance(f, MatrixType) and nf != nt:
-                comps = [  # the upper-left block
-                    H.components(self.types, x[0], f)[r * f.cols + c]
-                    for r in range(t.rows)
-                    for c in range(t.cols)
-                ]
-            return H.build(self.types, t, comps)
-
-        H.simple_function(self.types, self.helpers, name, t, [f], body)
-        return f"{name}({src})"
-
-    def construct(self, e: N.Construct) -> str:
-        return self.build_from(e.type, e.args, e.span)
-
-    def build_from(self, t: Type, args: list[N.Expr], span: object) -> str:
-        texts = [self.expr(a) for a in args]
-        if is_glsl_scalar(t):
-            return self.vector_conversion(texts[0], args[0].type, t) if args else self.types.zero(t)
-        if isinstance(t, VectorType):
-            return f"{self.types.name(t)}({', '.join(texts)})"
-        if not isinstance(t, MatrixType):
-            raise GlslBackendError(f"constructor of {t}")
-        if len(args) == 1 and is_glsl_scalar(args[0].type):
-            return self.conversion(texts[0], args[0].type, t, is_simple(args[0]))
-        if is_native_matrix(t):
-            return f"{self.types.name(t)}({', '.join(texts)})"
-        arg_types = [a.type for a in args]
-        if all(is_simple(a) for a in args):
-            comps = [
-                c
-                for x, at in zip(texts, arg_types, strict=True)
-                for c in H.components(self.types, x, at)
-            ]
-            return H.build(self.types, t, comps)
-        name = f"cg_ctor_{self.tag(t)}_" + "_".join(self.tag(at) for at in arg_types)
-
-        def body(x: list[str]) -> str:
-            comps = [
-                c
-                for xi, at in zip(x, arg_types, strict=True)
-                for c in H.components(self.types, xi, at)
-            ]
-            return H.build(self.types, t, comps)
-
-        H.simple_function(self.types, self.helpers, name, t, arg_types, body)
-        return f"{name}({', '.join(texts)})"
-
-    def init_list(self, e: N.InitList) -> str:
-        t = e.type
-        if isinstance(t, ArrayType):
-            parts = [self.expr(x) for x in e.elements]
-            return f"{self.types.name(t)}({', '.join(parts)})"
-        if isinstance(t, StructType):
-            parts = []
-            for fld, x in zip(t.fields, e.elements, strict=True):
-                if contains_sampler(fld.type):
-                    raise unsupported(f"initialiser of struct {t.name} with a sampler", e.span)
-                parts.append(self.expr(x))
-            return f"{self.types.name(t)}({', '.join(parts)})"
-        return self.build_from(t, e.elements, e.span)
-
     # ------------------------------------------------------------------ calls
 
     def call(self, e: N.Call) -> str:
@@ -582,92 +365,8 @@ class ExprWriter:
                 args.append(self.out_arg(a))
         return f"{name}({', '.join(args)})"
 
-    def out_arg(self, a: N.Expr) -> str:
-        target = normalize_target(a)
-        if isinstance(target, N.MatrixSwizzle) and len(target.elements) > 1:
-            raise unsupported("a matrix swizzle of several elements as an out argument", a.span)
-        return self.lvalue(target)
-
     def intrinsic(self, e: N.IntrinsicCall) -> str:
         return intrinsic_call(self, e)
-
-    # ------------------------------------------------------------------ assignment
-
-    def lvalue(self, e: N.Expr) -> str:
-        e = normalize_target(e)
-        if isinstance(e, N.VarRef):
-            return self.ctx.var_name(e.var)
-        if isinstance(e, N.Member):
-            struct = e.base.type
-            if not isinstance(struct, StructType):
-                raise GlslBackendError(f"member .{e.field} of non-struct {struct}")
-            return f"{self.lvalue(e.base)}.{self.ctx.field_name(struct, e.field)}"
-        if isinstance(e, N.Index):
-            base = self.lvalue(e.base)
-            if is_glsl_scalar(e.base.type):
-                return base
-            return f"{base}[{self.index_value(e.index)}]"
-        if isinstance(e, N.Swizzle):
-            return f"{self.lvalue(e.base)}.{''.join(SWIZZLE[c] for c in e.components)}"
-        if isinstance(e, N.MatrixSwizzle) and len(e.elements) == 1:
-            r, c = e.elements[0]
-            return self.element(self.lvalue(e.base), e.base.type, r, c)
-        raise GlslBackendError(f"{type(e).__name__} is not an l-value")
-
-    def assign(self, e: N.Assign) -> str:
-        target = normalize_target(e.target)
-        value = self.expr(e.value)
-        if isinstance(target, N.MatrixSwizzle) and len(target.elements) > 1:
-            mt = target.base.type
-            name = f"cg_mswz_set_{self.tag(mt)}_{elements_tag(target.elements)}"
-            if not self.helpers.has(name):
-                lines = [
-                    f"{self.element('m', mt, r, c)} = v.{SWIZZLE[k]};"
-                    for k, (r, c) in enumerate(target.elements)
-                ]
-                params = [f"inout {self.types.decl(mt, 'm')}", self.types.decl(target.type, "v")]
-                text = H.function(self.types, target.type, name, params, [*lines, "return v;"])
-                self.helpers.add(name, text)
-            return f"{name}({self.lvalue(target.base)}, {value})"
-        return f"({self.lvalue(target)} = {value})"
-
-    def inc_dec(self, e: N.IncDec) -> str:
-        target = normalize_target(e.target)
-        t = target.type
-        op = "++" if e.delta > 0 else "--"
-        multi = isinstance(target, N.MatrixSwizzle) and len(target.elements) > 1
-        if not multi and not is_array_matrix(t):
-            lv = self.lvalue(target)
-            return f"({op}{lv})" if e.prefix else f"({lv}{op})"
-        base = target.base if multi else target
-        bt = base.type
-        when = "pre" if e.prefix else "post"
-        kind = "inc" if e.delta > 0 else "dec"
-        name = f"cg_{when}{kind}_{self.tag(bt)}"
-        if multi:
-            name += "_" + elements_tag(target.elements)
-        if not self.helpers.has(name):
-            one = literal(t.kind, 1) if isinstance(t, (VectorType, MatrixType)) else "1"
-            sign = "+" if e.delta > 0 else "-"
-            if multi:
-                cells = [self.element("m", bt, r, c) for r, c in target.elements]
-                value = f"{self.types.name(t)}({', '.join(cells)})"
-                steps = [f"{cell} = {cell} {sign} {one};" for cell in cells]
-            else:
-                value = "m"
-                steps = [
-                    f"{self.element('m', bt, r, c)} = {self.element('m', bt, r, c)} {sign} {one};"
-                    for r in range(bt.rows)
-                    for c in range(bt.cols)
-                ]
-            body = (
-                [*steps, f"return {value};"]
-                if e.prefix
-                else [f"{self.types.decl(t, 'old')} = {value};", *steps, "return old;"]
-            )
-            params = [f"inout {self.types.decl(bt, 'm')}"]
-            self.helpers.add(name, H.function(self.types, t, name, params, body))
-        return f"{name}({self.lvalue(base)})"
 
 
 #: IR expression class → ExprWriter method

@@ -28,6 +28,7 @@ from cgpy.backends.glsl_helpers import SWIZZLE, GlslBackendError
 from cgpy.backends.glsl_types import (
     contains_sampler,
     glsl_kind,
+    is_array_like,
     is_glsl_scalar,
     literal,
 )
@@ -88,7 +89,7 @@ def access_text(ctx: Context, t: Type, path: tuple[N.Access, ...]) -> str:
         else:
             if not isinstance(t, ArrayType):
                 raise GlslBackendError(f"interface path index on {t}")
-            out.append(f"[{a.index}]")
+            out.append(f"[{a.index}]{ctx.types.element_suffix(t)}")
             t = t.element
     return "".join(out)
 
@@ -121,8 +122,9 @@ def units(t: Type, suffix: str = "") -> list[tuple[str, Type]]:
         return [(f"{suffix}[{r}]", VectorType(t.kind, t.cols)) for r in range(t.rows)]
     if isinstance(t, ArrayType):
         out: list[tuple[str, Type]] = []
+        wrapped = ".a" if is_array_like(t.element) else ""
         for i in range(t.size):
-            out.extend(units(t.element, f"{suffix}[{i}]"))
+            out.extend(units(t.element, f"{suffix}[{i}]{wrapped}"))
         return out
     raise GlslBackendError(f"varying of type {t}")
 
@@ -224,6 +226,12 @@ class InterfaceBuilder:
                 continue
             written = var.id in ctx.written
             for leaf in leaves:
+                if isinstance(leaf.type, ArrayType) and is_array_like(leaf.type.element):
+                    raise unsupported(
+                        f"uniform {leaf.cg_name}: an array of arrays or of int/bool matrices "
+                        "(GLSL 330 has no arrays of arrays)",
+                        leaf.span or var.span,
+                    )
                 shadow = (var.id, leaf.path) in ctx.shadow
                 decl = ctx.types.decl(leaf.type, leaf.glsl_name, shadow)
                 init = None

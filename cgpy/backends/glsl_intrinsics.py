@@ -14,6 +14,7 @@ from typing import TYPE_CHECKING
 
 from cgpy import intrinsics
 from cgpy.backends import glsl_helpers as H
+from cgpy.backends.glsl_analysis import atomic, children, is_simple
 from cgpy.backends.glsl_helpers import GlslBackendError
 from cgpy.ir import nodes as N
 from cgpy.ir.types import VOID
@@ -52,8 +53,6 @@ def helper_texts(ov: intrinsics.Overload, args: list[str]) -> dict[str, str]:
 
 def is_constant(e: N.Expr) -> bool:
     """Built from literals only (no variable, call or assignment inside)."""
-    from cgpy.backends.glsl_expr import children
-
     if isinstance(e, (N.VarRef, N.Call, N.Assign, N.IncDec, N.IntrinsicCall)):
         return False
     return all(is_constant(c) for c in children(e))
@@ -65,8 +64,6 @@ def probe_args(w: ExprWriter, e: N.IntrinsicCall, stand_in: str) -> list[str]:
 
 
 def intrinsic_call(w: ExprWriter, e: N.IntrinsicCall) -> str:
-    from cgpy.backends.glsl_expr import atomic, is_simple
-
     entry_of(e.name)
     ov = find_overload(e)
     outs = ov.out_params

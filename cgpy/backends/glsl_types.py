@@ -14,6 +14,7 @@ from collections.abc import Callable
 
 import numpy as np
 
+from cgpy.backends.glsl_names import Namer
 from cgpy.ir.types import (
     ArrayType,
     MatrixType,
@@ -99,13 +100,47 @@ def tag(t: Type, struct_name: Callable[[StructType], str]) -> str:
     return "v"
 
 
-class GlslTypes:
-    """Spells types; knows the GLSL names chosen for the program's structs."""
+def is_array_like(t: Type) -> bool:
+    """Stored as a GLSL array (a Cg array or a matrix GLSL lacks)."""
+    return isinstance(t, ArrayType) or is_array_matrix(t)
 
-    def __init__(self, struct_name: Callable[[StructType], str]) -> None:
-        self.struct_name = struct_name
-        #: set when a type needs arrays of arrays (GL_ARB_arrays_of_arrays)
-        self.needs_arrays_of_arrays = False
+
+class GlslTypes:
+    """Spells types, and declares the structs they need in dependency order.
+
+    GLSL 330 has no arrays of arrays, so an array whose elements are arrays (``float a[2][3]``,
+    ``int2x2 m[4]``) is an array of wrapper structs ``cg_arr_<tag> { <inner> a; }``:
+    element ``i`` is ``a[i].a``.
+    """
+
+    def __init__(self, namer: Namer) -> None:
+        self.namer = namer
+        self.struct_names: dict[StructType, str] = {}
+        #: struct → {Cg field name: GLSL field name}
+        self.fields: dict[StructType, dict[str, str]] = {}
+        self.wrappers: dict[Type, str] = {}
+        #: struct declarations, each after the structs it uses
+        self.declarations: list[str] = []
+
+    def struct_name(self, t: StructType) -> str:
+        if t not in self.struct_names:
+            self.struct_names[t] = self.namer.user(t.name)
+            field_names = Namer()
+            self.fields[t] = {f.name: field_names.user(f.name) for f in t.fields}
+            kept = glsl_fields(t)
+            lines = [f"    {self.decl(f.type, self.fields[t][f.name])};" for f in kept]
+            if not kept:
+                lines = ["    bool cg_unused;"]
+            body = "\n".join(lines)
+            self.declarations.append(f"struct {self.struct_names[t]}\n{{\n{body}\n}};")
+        return self.struct_names[t]
+
+    def wrapper(self, inner: Type) -> str:
+        if inner not in self.wrappers:
+            name = self.namer.reserve(f"cg_arr_{tag(inner, self.struct_name)}")
+            self.wrappers[inner] = name
+            self.declarations.append(f"struct {name}\n{{\n    {self.decl(inner, 'a')};\n}};")
+        return self.wrappers[inner]
 
     def base_and_dims(self, t: Type, shadow: bool = False) -> tuple[str, list[int]]:
         if isinstance(t, ScalarType):
@@ -117,11 +152,10 @@ class GlslTypes:
                 return (f"mat{t.rows}" if t.rows == t.cols else f"mat{t.rows}x{t.cols}"), []
             return vector_name(t.kind, t.cols), [t.rows]
         if isinstance(t, ArrayType):
-            base, dims = self.base_and_dims(t.element, shadow)
-            dims = [t.size, *dims]
-            if len(dims) > 1:
-                self.needs_arrays_of_arrays = True
-            return base, dims
+            if is_array_like(t.element):
+                return self.wrapper(t.element), [t.size]
+            base, _ = self.base_and_dims(t.element, shadow)
+            return base, [t.size]
         if isinstance(t, StructType):
             return self.struct_name(t), []
         if isinstance(t, SamplerType):
@@ -129,6 +163,17 @@ class GlslTypes:
         if isinstance(t, VoidType):
             return "void", []
         raise TypeError(f"no GLSL spelling for type {t}")
+
+    def element_suffix(self, array: Type) -> str:
+        """What follows ``[i]`` to reach an element of ``array`` (``.a`` past a wrapper)."""
+        if isinstance(array, ArrayType) and is_array_like(array.element):
+            return ".a"
+        return ""
+
+    def wrap_element(self, array: ArrayType, element: str) -> str:
+        if is_array_like(array.element):
+            return f"{self.wrapper(array.element)}({element})"
+        return element
 
     def name(self, t: Type) -> str:
         """The type as a constructor or return type: ``vec3``, ``float[3]``, ``ivec2[2]``."""
@@ -158,7 +203,8 @@ class GlslTypes:
             row = self.zero(self.row_type(t))
             return self.from_rows(t, [row] * t.rows)
         if isinstance(t, ArrayType):
-            return f"{self.name(t)}({', '.join([self.zero(t.element)] * t.size)})"
+            element = self.wrap_element(t, self.zero(t.element))
+            return f"{self.name(t)}({', '.join([element] * t.size)})"
         if isinstance(t, StructType):
             parts = [self.zero(f.type) for f in glsl_fields(t)] or ["false"]
             return f"{self.name(t)}({', '.join(parts)})"
