@@ -59,7 +59,7 @@ def _clip(ctx, x):
 _FAKES = {
     "fk_sincos": (
         Overload("fk_sincos", (FLOAT, FLOAT, FLOAT), VOID, frozenset({1, 2})),
-        lambda ctx, a, s, c: (None, np.sin(a), np.cos(a)),
+        lambda ctx, a: (None, np.sin(a), np.cos(a)),
         {},
     ),
     "fk_clip": (Overload("fk_clip", (FLOAT,), VOID), _clip, {"discards": True}),
@@ -945,3 +945,46 @@ def test_early_return_from_a_void_function_only_stops_its_lanes():
     c = rand()
     out = frag(src, {"COLOR0": c})["COLOR0"]
     np.testing.assert_array_equal(out[:, 0], np.where(c[:, 0] > 0.5, c[:, 0], 0))
+
+
+_MANIFEST = Path(__file__).resolve().parent / "corpus" / "toolkit_manifest.json"
+
+
+def _toolkit_programs() -> list:
+    import json
+
+    if not _MANIFEST.is_file():
+        return []
+    manifest = json.loads(_MANIFEST.read_text())
+    root = Path(manifest["root"])
+    return [(root / e["file"], e["entry"], e["stage"]) for e in manifest["programs"]]
+
+
+@pytest.mark.parametrize(
+    ("path", "entry", "stage"), _toolkit_programs(), ids=lambda x: getattr(x, "name", str(x))
+)
+def test_cg_toolkit_examples_run_on_the_numpy_backend(path, entry, stage):
+    if not path.is_file():
+        pytest.skip(f"the Cg Toolkit examples are not installed ({path})")
+    try:
+        compiled = cgpy.compile(path, entry=entry, stage=stage)
+    except CgError as e:
+        pytest.skip(f"the front end rejects it: {e.render().splitlines()[0]}")
+    program = compiled.ir
+    prog = load(program, strict=True)  # every intrinsic result's dtype and shape checked
+    rng = np.random.default_rng(3)
+    uniforms = {
+        iv.cg_name: rng.uniform(0.1, 1.0, numpy_values.value_shape(iv.type))
+        for iv in program.uniforms()
+        if numpy_values.is_ndarray(iv.type)
+    }
+    n = 16
+    if program.stage is ir.Stage.VERTEX:
+        attrs = {f"ATTR{i}": rng.uniform(-1, 1, (n, 4)).astype(np.float32) for i in range(16)}
+        out = prog.run_vertex(attrs, uniforms)
+    else:
+        inputs = {iv.binding: rng.uniform(-1, 1, (n, 4)).astype(np.float32)
+                  for iv in program.inputs()}  # fmt: skip
+        out = prog.run_fragment(inputs, uniforms, count=n)
+    for iv in program.outputs():
+        assert out[iv.binding].shape[0] == n

@@ -394,10 +394,8 @@ class ExprEmitter:
         args: list[str] = []
         outs: list[LValue] = []
         for i, a in enumerate(x.args):
-            if i in out_params:
-                lv = self.lvalue(a)
-                args.append(lv.load)
-                outs.append(lv)
+            if i in out_params:  # outputs only: the implementation returns them
+                outs.append(self.lvalue(a))
             else:
                 args.append(self.e(a))
         if not self.synced:
