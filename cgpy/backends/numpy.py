@@ -3,8 +3,9 @@
 ``emit(program)`` gives the source (``cgpy compile FILE --target numpy`` prints it);
 ``load(program)`` compiles it into a ``NumpyProgram`` whose ``run_vertex`` / ``run_fragment``
 run the program on every vertex or fragment at once, diverging per lane under execution masks
-as a GPU does.  The code generator is ``numpy_emit``, the helpers the source calls
-``numpy_runtime``, the interface binding ``numpy_program``.
+as a GPU does.  The code generator is ``numpy_emit`` (statements and control flow),
+``numpy_expr`` (expressions, l-values) and ``numpy_values`` (types as lane values); the helpers
+the source calls are ``numpy_runtime``; the interface binding is ``numpy_program``.
 
 Precision (``load(..., precision=...)``): ``"float32"`` (default, as the GPU), ``"float64"``,
 ``"float16"`` (every floating value in half precision) or ``"half"`` (``half``/``fixed``-typed
