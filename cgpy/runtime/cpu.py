@@ -3,8 +3,10 @@
 ``render(attributes, indices, vertex, fragment, width, height, ...)`` draws indexed triangles
 through a vertex stage and a fragment stage given as Python callables (the NumPy backend's
 compiled programs, or hand-written NumPy in tests) and returns the RGBA8 image, **row 0 at the
-top** (like a PNG; GL's row 0 is the bottom).  ``Framebuffer`` does the same in steps and keeps
-the float colour, the depth buffer and coverage for inspection.
+top** (like a PNG; GL's row 0 is the bottom).  ``Framebuffer`` does the same in steps (several
+draws may share it) and keeps the raw float colour, the 24-bit depth buffer, per-pixel fragment
+counts and the written mask for inspection; its arrays are in GL order (row 0 at the bottom,
+as ``cgpy.runtime.images`` keeps images), ``Framebuffer.image()`` flips.
 
 The pipeline, and what was measured on Mesa 22.3 llvmpipe to decide each step:
 
