@@ -40,14 +40,19 @@ Semantics pinned on cgc's output (glslf/arbfp1 profiles) and on llvmpipe:
   even; llvmpipe's GLSL ``round`` rounds half to even, so it is not used).
 * ``ldexp(x, n)`` is ``x·exp2(trunc(n))`` (cgc converts ``n`` to int first).
 * ``clamp(x, a, b)`` is Cg's ``max(a, min(b, x))`` (GLSL's ``clamp`` is undefined for a > b);
-  ``saturate`` is GLSL ``clamp(x, 0, 1)`` (NaN → 0, like NVIDIA's saturate modifier).
-* ``step(a, x)`` is ``float(x >= a)`` (0 for NaN, as cgc; GLSL ``step`` gives 1 for NaN).
+  ``saturate`` is GLSL ``clamp(x, 0, 1)`` (NaN → 0 on llvmpipe).  ``min``/``max`` drop a NaN
+  operand on llvmpipe (either order), and so does NumPy (``fmin``/``fmax``).
+* ``step(a, x)`` is ``float(x >= a)``: 0 for NaN, as cgc expands it (GLSL specifies ``step`` as
+  ``x < edge ? 0 : 1``, 1 for NaN, though llvmpipe returns 0).
 * ``smoothstep(a, b, x)`` is the manual's formula in a helper (GLSL's is undefined for a ≥ b).
 * ``log10`` is ``log2(x)·0.30103`` (GLSL has none; cgc does the same); ``lerp`` is ``mix``.
 * ``lit`` is cgc's ``(1, max(0,N·L), N·L > 0 ? pow(max(0,N·H), m) : 0, 1)``; with llvmpipe's
   ``pow(0, 0) = 0`` the specular term at N·H ≤ 0, m = 0 is 0.
 * ``noise`` is 0: cgc 3.1 folds every ``noise()`` call to 0 in glslv, glslf, arbvp1 and
   arbfp1, so it is supported only in that sense.
+* ``normalize(0)`` is NaN (0 · inversesqrt(0) = 0 · inf), on llvmpipe and in NumPy.  For a
+  scalar, llvmpipe's GLSL ``normalize`` is ``sign(x)`` (0 at 0), so the scalar form is spelled
+  ``x * inversesqrt(x * x)``, cgc's expansion.
 * ``clip(x)`` discards when any component is negative (a helper with ``discard``: GLSL allows
   ``discard`` in any fragment-shader function; glslangValidator accepts it).
 * ``mul`` follows the storage contract: ``mul(M, v)`` → ``(v * M)``, ``mul(v, M)`` →

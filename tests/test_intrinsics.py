@@ -817,6 +817,10 @@ def _flatten_glsl(t: Type, v: str) -> list[str]:
     return [v] if n == 1 else [f"{v}.{'xyzw'[k]}" for k in range(n)]
 
 
+def _is_lanes(ov: Overload, i: int) -> bool:
+    return not isinstance(ov.params[i], SamplerType)
+
+
 class Llvmpipe:
     """Evaluates intrinsic calls in a vertex shader, read back with transform feedback."""
 
@@ -827,13 +831,24 @@ class Llvmpipe:
         self.moderngl = moderngl
         self.fbo = ctx.simple_framebuffer((1, 1))  # transform feedback wants a framebuffer
 
-    def eval(self, ov: Overload, args: list[np.ndarray]) -> list[np.ndarray]:
-        n = max(np.shape(a)[0] for a in args)
-        cols, refs, decls = [], [], []
+    def eval(
+        self, ov: Overload, args: list, constants: dict[int, str] | None = None
+    ) -> list[np.ndarray]:
+        """``args``: lane arrays, moderngl textures for samplers; ``constants``: GLSL literal
+        text for arguments GLSL wants constant (texel offsets)."""
+        constants = constants or {}
+        n = max(np.shape(a)[0] for i, a in enumerate(args) if _is_lanes(ov, i))
+        cols, refs, decls, uniforms, textures = [], [], [], [], {}
         k = 0
         for i, (t, a) in enumerate(zip(ov.params, args, strict=True)):
             if i in ov.out_params:
                 decls.append(f"{G.glsl_decl(t, f'p{i}')};")
+                continue
+            if isinstance(t, SamplerType):
+                uniforms.append(f"uniform {G.glsl_decl(t, f'p{i}', ov.shadow)};")
+                textures[f"p{i}"] = a
+                continue
+            if i in constants:
                 continue
             flat = np.broadcast_to(np.asarray(a).reshape(np.shape(a)[0], -1), (n, _components(t)))
             comps = []
@@ -852,7 +867,7 @@ class Llvmpipe:
                 k += 1
             refs.append(comps)
             decls.append(f"{G.glsl_decl(t, f'p{i}')} = {_build_glsl(t, comps)};")
-        names = [f"p{i}" for i in range(len(ov.params))]
+        names = [constants.get(i, f"p{i}") for i in range(len(ov.params))]
         call = I.glsl_call(ov, names)
         helpers = I.glsl_helper_definitions(ov, names)
         results: list[tuple[Type, str]] = []
@@ -877,6 +892,7 @@ class Llvmpipe:
             ["#version 330 core"]
             + [f"in vec4 in{j};" for j in range(n_in)]
             + [f"out vec4 o{j};" for j in range(len(outs) // 4)]
+            + uniforms
             + list(helpers.values())
             + ["void main() {"]
             + decls
@@ -894,6 +910,9 @@ class Llvmpipe:
             vao = self.ctx.vertex_array(prog, [(buf, fmt, *present)] if present else [])
         else:
             vao = self.ctx.vertex_array(prog, [])
+        for unit, (name, tex) in enumerate(textures.items()):
+            prog[name] = unit
+            tex.use(unit)
         out = self.ctx.buffer(reserve=n * len(outs) * 4)
         prev = self.ctx.fbo
         self.fbo.use()
@@ -1085,3 +1104,103 @@ def test_special_values_on_llvmpipe_match_numpy(llvmpipe: Llvmpipe) -> None:
     ov = _pick("normalize", f(3))
     bad += _agree(ov, llvmpipe.eval(ov, [v]), _numpy_values(ov, [v]), [v])
     assert not bad, "\n".join(bad)
+
+
+class NearestCtx(FakeCtx):
+    """A nearest-filtering, clamp-to-edge sampler over ``(H, W, 4)`` texels (row 0 at t = 0),
+    or an ``(H, W)`` depth image for shadow lookups (GL_LEQUAL: 1 where ref <= depth)."""
+
+    def sample(self, sampler, coords, lod=None, bias=None, dx=None, dy=None, offset=None,
+               compare=None):  # noqa: ANN001  # fmt: skip
+        h, w = sampler.shape[:2]
+        x = np.floor(coords[:, 0] * w).astype(int)
+        y = np.floor(coords[:, 1] * h).astype(int)
+        if offset is not None:
+            x, y = x + offset[:, 0], y + offset[:, 1]
+        texel = sampler[np.clip(y, 0, h - 1), np.clip(x, 0, w - 1)]
+        if compare is None:
+            return texel.astype(np.float32)
+        out = np.zeros((len(texel), 4), np.float32)
+        out[:, 0] = compare <= texel
+        return out
+
+    def fetch(self, sampler, texel, lod, offset=None):  # noqa: ANN001
+        if offset is not None:
+            texel = texel + offset
+        return sampler[texel[:, 1], texel[:, 0]].astype(np.float32)
+
+    def texture_size(self, sampler, lod):  # noqa: ANN001
+        return np.array([[sampler.shape[1], sampler.shape[0]]], np.int32)
+
+
+@pytest.mark.gl
+def test_texture_spellings_on_llvmpipe(llvmpipe: Llvmpipe) -> None:
+    gl = llvmpipe.ctx
+    rng = np.random.default_rng(4)
+    w, h = 8, 4
+    texels = rng.integers(0, 256, (h, w, 4), dtype=np.uint8)
+    color = gl.texture((w, h), 4, texels.tobytes())
+    depth_values = rng.uniform(0, 1, (h, w)).astype(np.float32)
+    depth = gl.depth_texture((w, h), depth_values.tobytes())
+    for t in (color, depth):
+        t.filter = (llvmpipe.moderngl.NEAREST, llvmpipe.moderngl.NEAREST)
+        t.repeat_x = t.repeat_y = False
+    depth.compare_func = "<="
+    data = texels.astype(np.float32) / 255
+    # texel centres, unnormalised (RECT) and normalised
+    ix, iy = rng.integers(0, w, 64), rng.integers(0, h, 64)
+    cx, cy = (ix + 0.5).astype(np.float32), (iy + 0.5).astype(np.float32)
+    u, v = cx / w, cy / h
+    q = rng.uniform(0.5, 2, 64).astype(np.float32)
+    ref = rng.uniform(0, 1, 64).astype(np.float32)
+    s2, rect = sampler(SamplerKind.S2D), sampler(SamplerKind.RECT)
+    i4 = f(4, ScalarKind.INT)
+    texel4 = np.stack([ix, iy, np.zeros(64), np.zeros(64)], axis=1).astype(np.int32)
+    cases = [
+        (("tex2D", (s2, f(2))), [color, np.stack([u, v], 1)], {}),
+        (
+            ("tex2D", (s2, f(2), f(2, ScalarKind.INT))),
+            [color, np.stack([u, v], 1), np.array([[1, -1]], np.int32)],
+            {2: "ivec2(1, -1)"},
+        ),  # fmt: skip
+        (("tex2Dproj", (s2, f(3))), [color, np.stack([u * q, v * q, q], 1)], {}),
+        (("tex2Dlod", (s2, f(4))), [color, np.stack([u, v, q, 0 * q], 1)], {}),
+        (("tex2Dfetch", (s2, i4)), [color, texel4], {}),
+        (("tex2Dsize", (s2, INT)), [color, np.zeros(64, np.int32)], {}),
+        (("texRECT", (rect, f(2))), [color, np.stack([cx, cy], 1)], {}),
+        (("texRECTproj", (rect, f(3))), [color, np.stack([cx * q, cy * q, q], 1)], {}),
+        (
+            ("texRECTlod", (rect, f(4), INT)),
+            [color, np.stack([cx, cy, q, q], 1), np.array([2], np.int32)],
+            {2: "2"},
+        ),  # fmt: skip
+        (("texRECTfetch", (rect, i4)), [color, texel4], {}),
+        (("tex2D", (s2, f(3))), [depth, np.stack([u, v, ref], 1)], {}),
+        (("tex2Dproj", (s2, f(4))), [depth, np.stack([u * q, v * q, ref * q, q], 1)], {}),
+        (("tex2Dcmplod", (s2, f(4))), [depth, np.stack([u, v, ref, 0 * q], 1)], {}),
+    ]
+    bad = []
+    for (name, params), args, constants in cases:
+        ov = I.find_overload(name, params)
+        got = llvmpipe.eval(ov, args, constants)
+        np_args = [depth_values if a is depth else data if a is color else a for a in args]
+        want = INTRINSICS[name].numpy(NearestCtx(), *np_args)
+        if name.endswith("size"):
+            ok = np.array_equal(got[0], np.broadcast_to(want, got[0].shape))
+        else:
+            ok = np.allclose(got[0], want, atol=1e-6)
+        if not ok:
+            bad.append(f"{ov}: gl {got[0][:2].tolist()} numpy {np.asarray(want)[:2].tolist()}")
+    for t in (color, depth):
+        t.release()
+    assert not bad, "\n".join(bad)
+
+
+@pytest.mark.gl
+def test_the_llvmpipe_comparison_can_fail(llvmpipe: Llvmpipe) -> None:
+    """The harness reports a wrong implementation: sin on llvmpipe is not NumPy's cos."""
+    ov = _pick("sin", FLOAT)
+    x = [np.linspace(0.1, 3, 16, dtype=np.float32)]
+    cos = _numpy_values(_pick("cos", FLOAT), x)
+    assert _agree(ov, llvmpipe.eval(ov, x), cos, x)
+    assert not _agree(ov, llvmpipe.eval(ov, x), _numpy_values(ov, x), x)
