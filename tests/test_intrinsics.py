@@ -972,7 +972,7 @@ def _agree(ov: Overload, gl: list[np.ndarray], ref: list[np.ndarray], args) -> l
     return bad
 
 
-LANES = 256
+LANES = 1024
 
 #: per function, the range of each floating parameter (default (-10, 10))
 DOMAINS: dict[str, tuple[tuple[float, float], ...]] = {
