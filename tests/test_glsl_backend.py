@@ -1543,3 +1543,46 @@ def test_samplers_in_uniform_structs_and_shadow_lookups(gl):
     np.testing.assert_allclose(img, expected, atol=1e-6)
     for obj in (vao, vbo, fbo, target, depth, tex, f):
         obj.release()
+
+
+@pytest.mark.gl
+def test_matrix_swizzles_as_out_arguments_are_written_back(gl, monkeypatch):
+    fake_intrinsic(monkeypatch, "mymodf", "modf({0}, {1})", out_params=frozenset({1}))
+    e = Entry()
+    o = [out4(e, k) for k in range(2)]
+    pin, pio = param("a", fv(2)), param("b", fv(2))
+    # void f(float2 a, inout float2 b) { b = b * 10 + a; }
+    f = function(
+        "f",
+        T.VOID,
+        [N.Param(pin), N.Param(pio, N.Direction.INOUT)],
+        [
+            assign(
+                ref(pio), binop(Op.ADD, binop(Op.MUL, ref(pio), smear(c(10.0), fv(2))), ref(pin))
+            ),
+        ],
+    )
+    e.functions = [f]
+    m = local("m", fm(2, 2))
+    frac = local("frac", fv(2))
+    e.body = [
+        N.VarDecl(m, ctor(fm(2, 2), c(1.0), c(2.0), c(3.0), c(4.0))),
+        N.ExprStmt(
+            call(f, ctor(fv(2), c(5.0), c(6.0)), N.MatrixSwizzle(fv(2), ref(m), ((0, 1), (1, 0))))
+        ),
+        N.VarDecl(
+            frac,
+            intr(
+                "mymodf",
+                fv(2),
+                ctor(fv(2), c(7.25), c(8.5)),
+                N.MatrixSwizzle(fv(2), ref(m), ((1, 1), (0, 0))),
+            ),
+        ),
+        assign(ref(o[0]), ctor(fv(4), index(ref(m), 0), index(ref(m), 1))),
+        assign(ref(o[1]), ctor(fv(4), ref(frac), c(0.0), c(0.0))),
+    ]
+    got = run_vertex(gl, e.program(), ["TEXCOORD0", "TEXCOORD1"])[0]
+    # m01 = 2*10 + 5, m10 = 3*10 + 6; then modf writes whole parts into m11 and m00
+    assert list(got[0]) == [8.0, 25.0, 36.0, 7.0]
+    assert list(got[1]) == [0.25, 0.5, 0.0, 0.0]

@@ -326,6 +326,9 @@ class ProgramWriter:
 
         functions = [self.function(fn, uniform_ids) for fn in program.functions if fn.body]
         main = self.main(iface, plain_globals)
+        if ctx.pending:  # call wrappers made while writing main
+            main = "\n\n".join([*ctx.pending, main])
+            ctx.pending.clear()
         globals_ = [f"{ctx.types.decl(g.var.type, ctx.globals[g.var.id])};" for g in plain_globals]
 
         sections = [

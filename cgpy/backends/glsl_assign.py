@@ -7,13 +7,19 @@ helper taking the matrix ``inout``; so do ``++``/``--`` on matrices stored as ar
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 from cgpy.backends import glsl_helpers as H
 from cgpy.backends.glsl_analysis import element, elements_tag, normalize_target
-from cgpy.backends.glsl_context import Context, unsupported
+from cgpy.backends.glsl_context import Context
 from cgpy.backends.glsl_helpers import SWIZZLE, GlslBackendError, Helpers
 from cgpy.backends.glsl_types import GlslTypes, is_array_matrix, is_glsl_scalar, literal
 from cgpy.ir import nodes as N
-from cgpy.ir.types import MatrixType, StructType, Type, VectorType
+from cgpy.ir.types import VOID, MatrixType, StructType, Type, VectorType
+
+
+def is_multi_swizzle(e: N.Expr) -> bool:
+    return isinstance(e, N.MatrixSwizzle) and len(e.elements) > 1
 
 
 class AssignmentWriter:
@@ -34,9 +40,66 @@ class AssignmentWriter:
 
     def out_arg(self, a: N.Expr) -> str:
         target = normalize_target(a)
-        if isinstance(target, N.MatrixSwizzle) and len(target.elements) > 1:
-            raise unsupported("a matrix swizzle of several elements as an out argument", a.span)
+        if is_multi_swizzle(target):
+            raise GlslBackendError("matrix swizzle out argument outside a write-back call")
         return self.lvalue(target)
+
+    def needs_write_back(self, directions: list[N.Direction], args: list[N.Expr]) -> bool:
+        return any(
+            d is not N.Direction.IN and is_multi_swizzle(normalize_target(a))
+            for d, a in zip(directions, args, strict=True)
+        )
+
+    def write_back_call(
+        self,
+        directions: list[N.Direction],
+        types: list[Type],
+        result: Type,
+        args: list[N.Expr],
+        spell: Callable[[list[str]], str],
+    ) -> str:
+        """A call whose out arguments include matrix swizzles of several elements: a wrapper
+        takes each such matrix ``inout``, passes the callee a vector and stores it back."""
+        from cgpy.backends.glsl_intrinsics import is_constant
+
+        name = self.ctx.namer.fresh("cg_write_back")
+        params: list[str] = []
+        before: list[str] = []
+        after: list[str] = []
+        inner: list[str] = []
+        outer: list[str] = []
+        for k, (d, t, a) in enumerate(zip(directions, types, args, strict=True)):
+            target = normalize_target(a)
+            if d is not N.Direction.IN and is_multi_swizzle(target):
+                assert isinstance(target, N.MatrixSwizzle)
+                mt = target.base.type
+                params.append(f"inout {self.types.decl(mt, f'm{k}')}")
+                outer.append(self.lvalue(target.base))
+                cells = [element(f"m{k}", mt, r, c) for r, c in target.elements]
+                init = self.types.zero(t)
+                if d is N.Direction.INOUT:
+                    init = f"{self.types.name(t)}({', '.join(cells)})"
+                before.append(f"{self.types.decl(t, f't{k}')} = {init};")
+                after.extend(f"{cell} = t{k}.{SWIZZLE[i]};" for i, cell in enumerate(cells))
+                inner.append(f"t{k}")
+            elif d is N.Direction.IN and is_constant(a):
+                inner.append(self.expr(a))  # constants stay literal (texel offsets)
+            else:
+                qual = "" if d is N.Direction.IN else d.value + " "
+                params.append(qual + self.types.decl(t, f"a{k}"))
+                outer.append(self.expr(a) if d is N.Direction.IN else self.out_arg(a))
+                inner.append(f"a{k}")
+        if result == VOID:
+            body = [*before, f"{spell(inner)};", *after]
+        else:
+            body = [
+                *before,
+                f"{self.types.decl(result, 'r')} = {spell(inner)};",
+                *after,
+                "return r;",
+            ]
+        self.ctx.pending.append(H.function(self.types, result, name, params, body))
+        return f"{name}({', '.join(outer)})"
 
     def lvalue(self, e: N.Expr) -> str:
         e = normalize_target(e)

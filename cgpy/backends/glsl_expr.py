@@ -357,6 +357,12 @@ class ExprWriter(ConversionWriter, AssignmentWriter):
 
     def call(self, e: N.Call) -> str:
         name = self.ctx.function_name(e.function)
+        directions = [p.direction for p in e.function.params]
+        if self.needs_write_back(directions, e.args):
+            types = [p.var.type for p in e.function.params]
+            return self.write_back_call(
+                directions, types, e.type, e.args, lambda xs: f"{name}({', '.join(xs)})"
+            )
         args = []
         for p, a in zip(e.function.params, e.args, strict=True):
             if p.direction is N.Direction.IN:

@@ -67,6 +67,15 @@ def intrinsic_call(w: ExprWriter, e: N.IntrinsicCall) -> str:
     entry_of(e.name)
     ov = find_overload(e)
     outs = ov.out_params
+    directions = [N.Direction.OUT if i in outs else N.Direction.IN for i in range(len(e.args))]
+    if w.needs_write_back(directions, e.args):
+
+        def spell_inner(xs: list[str]) -> str:
+            for key, text in helper_texts(ov, xs).items():
+                w.helpers.add_keyed(key, text)
+            return spell(ov, xs)
+
+        return w.write_back_call(directions, list(e.param_types), e.type, e.args, spell_inner)
     args = [w.out_arg(a) if i in outs else w.expr(a) for i, a in enumerate(e.args)]
     probe = spell(ov, probe_args(w, e, "cg_ph{}_"))
     repeated = [i for i in range(len(args)) if len(re.findall(rf"\bcg_ph{i}_\b", probe)) > 1]
