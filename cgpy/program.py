@@ -44,7 +44,7 @@ class CompiledProgram:
     def numpy_source(self) -> str:
         from cgpy.backends.numpy import emit
 
-        return emit(self.ir)
+        return emit(self.ir, sources=self.sources)
 
     def uniform(self, cg_name: str) -> ir.InterfaceVar | None:
         for v in self.ir.uniforms():
