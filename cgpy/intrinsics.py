@@ -556,9 +556,9 @@ def within_tolerance(
     name: str, got: np.ndarray, ref: np.ndarray, args: tuple[np.ndarray, ...]
 ) -> np.ndarray:
     """Whether ``got`` agrees with ``ref``: equal non-finite values, or within ``allowed_error``."""
-    got = np.asarray(got, np.float64)
-    ref64 = np.asarray(ref, np.float64)
-    same = (got == ref64) | (np.isnan(got) & np.isnan(ref64))
-    with np.errstate(all="ignore"):
+    with np.errstate(all="ignore"):  # widening a signalling NaN raises "invalid"
+        got = np.asarray(got, np.float64)
+        ref64 = np.asarray(ref, np.float64)
+        same = (got == ref64) | (np.isnan(got) & np.isnan(ref64))
         close = np.abs(got - ref64) <= allowed_error(name, args, ref)
     return same | (close & np.isfinite(got) & np.isfinite(ref64))
