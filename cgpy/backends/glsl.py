@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from collections.abc import Iterator
 
-from cgpy.backends.glsl_analysis import children, is_atomic, normalize_target
+from cgpy.backends.glsl_analysis import bare, children, normalize_target
 from cgpy.backends.glsl_context import Context, unsupported
 from cgpy.backends.glsl_expr import ExprWriter
 from cgpy.backends.glsl_helpers import GlslBackendError, Helpers, defined_functions
@@ -113,10 +113,7 @@ class StmtWriter:
 
     def expr_text(self, e: N.Expr) -> str:
         """An expression as a statement or for-clause: outer parentheses dropped."""
-        text = self.exprs.expr(e)
-        if text.startswith("(") and is_atomic(text):
-            return text[1:-1]
-        return text
+        return bare(self.exprs.expr(e))
 
     def cond(self, e: N.Expr) -> str:
         text = self.expr_text(e)
@@ -131,7 +128,7 @@ class StmtWriter:
         var = s.var
         if isinstance(var.type, SamplerType) or contains_sampler(var.type):
             raise unsupported(f"local variable {var.name} holding a sampler", s.span)
-        init = self.exprs.expr(s.init) if s.init is not None else self.ctx.types.zero(var.type)
+        init = self.expr_text(s.init) if s.init is not None else self.ctx.types.zero(var.type)
         name = self.names.user(var.unique_name)
         self.ctx.locals[var.id] = name
         return f"{self.ctx.types.decl(var.type, name)} = {init}"
@@ -375,7 +372,7 @@ class ProgramWriter:
         ctx.locals = {}
         lines: list[str] = [*iface.uniform_copies, *iface.global_inputs]
         for g in plain_globals:
-            value = self.exprs.expr(g.init) if g.init is not None else ctx.types.zero(g.var.type)
+            value = bare(self.exprs.expr(g.init)) if g.init else ctx.types.zero(g.var.type)
             lines.append(f"{ctx.globals[g.var.id]} = {value};")
         args = []
         for p in entry.params:

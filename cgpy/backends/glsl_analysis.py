@@ -38,6 +38,26 @@ def atomic(text: str) -> str:
     return text if is_atomic(text) else f"({text})"
 
 
+def bare(text: str) -> str:
+    """``(a + b)`` → ``a + b`` where the text stands alone (an argument, a statement)."""
+    if not (text.startswith("(") and is_atomic(text)):
+        return text
+    depth = 0
+    for ch in text[1:-1]:
+        if ch in "([":
+            depth += 1
+        elif ch in ")]":
+            depth -= 1
+        elif ch == "," and depth == 0:
+            return text  # a comma expression keeps its parentheses
+    return text[1:-1]
+
+
+def call_text(name: str, args: list[str]) -> str:
+    """``name(arg, ...)`` without redundant parentheses around the arguments."""
+    return f"{name}({', '.join(bare(a) for a in args)})"
+
+
 def children(e: N.Expr) -> list[N.Expr]:
     out: list[N.Expr] = []
     for value in vars(e).values():

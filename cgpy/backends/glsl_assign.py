@@ -10,7 +10,7 @@ from __future__ import annotations
 from collections.abc import Callable
 
 from cgpy.backends import glsl_helpers as H
-from cgpy.backends.glsl_analysis import element, elements_tag, normalize_target
+from cgpy.backends.glsl_analysis import bare, call_text, element, elements_tag, normalize_target
 from cgpy.backends.glsl_context import Context
 from cgpy.backends.glsl_helpers import SWIZZLE, GlslBackendError, Helpers
 from cgpy.backends.glsl_types import GlslTypes, is_array_matrix, is_glsl_scalar, literal
@@ -99,7 +99,7 @@ class AssignmentWriter:
                 "return r;",
             ]
         self.ctx.pending.append(H.function(self.types, result, name, params, body))
-        return f"{name}({', '.join(outer)})"
+        return call_text(name, outer)
 
     def lvalue(self, e: N.Expr) -> str:
         e = normalize_target(e)
@@ -136,8 +136,8 @@ class AssignmentWriter:
                 params = [f"inout {self.types.decl(mt, 'm')}", self.types.decl(target.type, "v")]
                 text = H.function(self.types, target.type, name, params, [*lines, "return v;"])
                 self.helpers.add(name, text)
-            return f"{name}({self.lvalue(target.base)}, {value})"
-        return f"({self.lvalue(target)} = {value})"
+            return call_text(name, [self.lvalue(target.base), value])
+        return f"({self.lvalue(target)} = {bare(value)})"
 
     def inc_dec(self, e: N.IncDec) -> str:
         target = normalize_target(e.target)
@@ -175,4 +175,4 @@ class AssignmentWriter:
             )
             params = [f"inout {self.types.decl(bt, 'm')}"]
             self.helpers.add(name, H.function(self.types, t, name, params, body))
-        return f"{name}({self.lvalue(base)})"
+        return call_text(name, [self.lvalue(base)])

@@ -10,7 +10,7 @@ generated helpers that list the components.
 from __future__ import annotations
 
 from cgpy.backends import glsl_helpers as H
-from cgpy.backends.glsl_analysis import is_simple
+from cgpy.backends.glsl_analysis import call_text, is_simple
 from cgpy.backends.glsl_context import unsupported
 from cgpy.backends.glsl_helpers import SWIZZLE, GlslBackendError, Helpers
 from cgpy.backends.glsl_types import (
@@ -67,7 +67,7 @@ class ConversionWriter:
                 [f],
                 lambda x: self.types.from_rows(t, [row] * t.rows),
             )
-            return f"{name}({src})"
+            return call_text(name, [src])
         same = isinstance(f, (VectorType, MatrixType)) and same_glsl_kind(f.kind, t.kind)
         if same and glsl_kind(f.kind) == "f":
             nf, nt = component_count(f), component_count(t)
@@ -120,7 +120,7 @@ class ConversionWriter:
             return H.build(self.types, t, comps)
 
         H.simple_function(self.types, self.helpers, name, t, [f], body)
-        return f"{name}({src})"
+        return call_text(name, [src])
 
     def construct(self, e: N.Construct) -> str:
         return self.build_from(e.type, e.args, e.span)
@@ -130,13 +130,13 @@ class ConversionWriter:
         if is_glsl_scalar(t):
             return self.vector_conversion(texts[0], args[0].type, t) if args else self.types.zero(t)
         if isinstance(t, VectorType):
-            return f"{self.types.name(t)}({', '.join(texts)})"
+            return call_text(self.types.name(t), texts)
         if not isinstance(t, MatrixType):
             raise GlslBackendError(f"constructor of {t}")
         if len(args) == 1 and is_glsl_scalar(args[0].type):
             return self.conversion(texts[0], args[0].type, t, is_simple(args[0]))
         if is_native_matrix(t):
-            return f"{self.types.name(t)}({', '.join(texts)})"
+            return call_text(self.types.name(t), texts)
         arg_types = [a.type for a in args]
         if all(is_simple(a) for a in args):
             comps = [
@@ -156,18 +156,18 @@ class ConversionWriter:
             return H.build(self.types, t, comps)
 
         H.simple_function(self.types, self.helpers, name, t, arg_types, body)
-        return f"{name}({', '.join(texts)})"
+        return call_text(name, texts)
 
     def init_list(self, e: N.InitList) -> str:
         t = e.type
         if isinstance(t, ArrayType):
             parts = [self.types.wrap_element(t, self.expr(x)) for x in e.elements]
-            return f"{self.types.name(t)}({', '.join(parts)})"
+            return call_text(self.types.name(t), parts)
         if isinstance(t, StructType):
             parts = []
             for fld, x in zip(t.fields, e.elements, strict=True):
                 if contains_sampler(fld.type):
                     raise unsupported(f"initialiser of struct {t.name} with a sampler", e.span)
                 parts.append(self.expr(x))
-            return f"{self.types.name(t)}({', '.join(parts)})"
+            return call_text(self.types.name(t), parts)
         return self.build_from(t, e.elements, e.span)

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 from cgpy.backends import glsl_helpers as H
 from cgpy.backends.glsl_analysis import (
+    call_text,
     element,
     elements_tag,
     is_pure,
@@ -179,7 +180,7 @@ class ExprWriter(ConversionWriter, AssignmentWriter):
         if is_simple(e.base):
             base = self.expr(e.base)
             parts = [element(base, e.base.type, r, c) for r, c in e.elements]
-            return f"{self.types.name(e.type)}({', '.join(parts)})"
+            return call_text(self.types.name(e.type), parts)
         mt = e.base.type
         name = f"cg_mswz_{self.tag(mt)}_{elements_tag(e.elements)}"
         H.simple_function(
@@ -194,7 +195,7 @@ class ExprWriter(ConversionWriter, AssignmentWriter):
                 + ")"
             ),
         )
-        return f"{name}({self.expr(e.base)})"
+        return call_text(name, [self.expr(e.base)])
 
     # ------------------------------------------------------------------ operators
 
@@ -210,7 +211,7 @@ class ExprWriter(ConversionWriter, AssignmentWriter):
             H.rowwise(
                 self.types, self.helpers, name, result, [t], lambda r: self.unop(op, row_t, r[0])
             )
-            return f"{name}({a})"
+            return call_text(name, [a])
         g = glsl_kind(t.kind) if isinstance(t, (ScalarType, VectorType, MatrixType)) else "f"
         if op is N.UnaryOp.NEG:
             return f"(-{a})"
@@ -260,7 +261,7 @@ class ExprWriter(ConversionWriter, AssignmentWriter):
                 [lt, rt],
                 lambda r: self.binop(op, lrow, rrow, r[0], r[1], False),
             )
-            return f"{name}({a}, {b})"
+            return call_text(name, [a, b])
         if not isinstance(lt, (ScalarType, VectorType)):
             raise GlslBackendError(f"operator {op.value} on {lt}")
         g = glsl_kind(lt.kind)
@@ -281,7 +282,7 @@ class ExprWriter(ConversionWriter, AssignmentWriter):
                 [lt, lt],
                 lambda x: spell.format(*x),
             )
-            return f"{name}({a}, {b})"
+            return call_text(name, [a, b])
         if op.is_comparison:
             if g == "b" and op not in (N.BinaryOp.EQ, N.BinaryOp.NE):
                 as_int = self.types.name(with_kind(lt, ScalarKind.INT))
@@ -315,7 +316,7 @@ class ExprWriter(ConversionWriter, AssignmentWriter):
                 [bool_t, bool_t],
                 both,
             )
-            return f"{name}({a}, {b})"
+            return call_text(name, [a, b])
         if op is N.BinaryOp.BITXOR and g == "b":
             return f"({a} != {b})" if scalar else f"notEqual({a}, {b})"
         if op in _BITWISE:
@@ -337,7 +338,7 @@ class ExprWriter(ConversionWriter, AssignmentWriter):
                 [BOOL, t, t],
                 lambda x: f"{x[0]} ? {x[1]} : {x[2]}",
             )
-            return f"{name}({c}, {a}, {b})"
+            return call_text(name, [c, a, b])
         if not isinstance(t, VectorType):
             raise GlslBackendError(f"component-wise ?: yielding {t}")
         if glsl_kind(t.kind) == "f":
@@ -346,12 +347,12 @@ class ExprWriter(ConversionWriter, AssignmentWriter):
 
         def pick(x: list[str]) -> str:
             parts = [f"{x[0]}.{s} ? {x[1]}.{s} : {x[2]}.{s}" for s in SWIZZLE[:n]]
-            return f"{self.types.name(t)}({', '.join(parts)})"
+            return call_text(self.types.name(t), parts)
 
         name = H.simple_function(
             self.types, self.helpers, f"cg_vselect_{self.tag(t)}", t, [e.cond.type, t, t], pick
         )
-        return f"{name}({c}, {a}, {b})"
+        return call_text(name, [c, a, b])
 
     # ------------------------------------------------------------------ calls
 
@@ -361,7 +362,7 @@ class ExprWriter(ConversionWriter, AssignmentWriter):
         if self.needs_write_back(directions, e.args):
             types = [p.var.type for p in e.function.params]
             return self.write_back_call(
-                directions, types, e.type, e.args, lambda xs: f"{name}({', '.join(xs)})"
+                directions, types, e.type, e.args, lambda xs: call_text(name, xs)
             )
         args = []
         for p, a in zip(e.function.params, e.args, strict=True):
@@ -369,7 +370,7 @@ class ExprWriter(ConversionWriter, AssignmentWriter):
                 args.append(self.expr(a))
             else:
                 args.append(self.out_arg(a))
-        return f"{name}({', '.join(args)})"
+        return call_text(name, args)
 
     def intrinsic(self, e: N.IntrinsicCall) -> str:
         return intrinsic_call(self, e)

@@ -14,7 +14,7 @@ from typing import TYPE_CHECKING
 
 from cgpy import intrinsics
 from cgpy.backends import glsl_helpers as H
-from cgpy.backends.glsl_analysis import atomic, children, is_simple
+from cgpy.backends.glsl_analysis import atomic, call_text, children, is_simple
 from cgpy.backends.glsl_helpers import GlslBackendError
 from cgpy.ir import nodes as N
 from cgpy.ir.types import VOID
@@ -96,4 +96,4 @@ def intrinsic_call(w: ExprWriter, e: N.IntrinsicCall) -> str:
         inner = spell(ov, inner_args)
         body = [f"{inner};"] if e.type == VOID else [f"return {inner};"]
         w.helpers.add(name, H.function(w.types, e.type, name, params, body))
-    return f"{name}({', '.join(args)})"
+    return call_text(name, args)
