@@ -61,11 +61,16 @@ Semantics pinned on cgc's output (glslf/arbfp1 profiles) and on llvmpipe:
   stored transpose.
 * Texture lookups: ``tex*proj`` divides the coordinates (and the shadow reference) by the last
   component, also for ``texCUBEproj`` (GLSL has no projective cube lookup).  Shadow forms (one
-  more coordinate than the sampler's dimension; ``tex*proj`` two more; ``*cmpbias``/
+  more coordinate than the sampler's dimension; ``tex1Dproj`` two more; ``*cmpbias``/
   ``*cmplod``) compare against the next-to-last (proj) or last coordinate and return
   (r, r, r, 1).  ``texRECT*`` keeps unnormalised coordinates; GLSL samples a ``sampler2D`` at
   ``c / textureSize(s, 0)``.  Bias forms are fragment-only (GLSL allows bias only there).
   ``tex*size`` returns (width, height, depth) with unused components 0.
+  ``tex2Dproj(sampler2D, float4)`` and ``texRECTproj(samplerRECT, float4)`` are projective
+  colour lookups (x/w, y/w; z ignored), as arbfp1's TXP gives on a colour texture and as The
+  Cg Tutorial's projective texturing uses them; cgc's glslf spells them ``shadow2DProj``,
+  which is undefined on the colour textures cgpy binds.  Shadow compares use the plain form
+  with one more coordinate (``tex2D(s, float3)``).
 
 Tolerances
 ----------
@@ -408,8 +413,12 @@ def _texture_signatures(kind: str, variant: str) -> tuple[str, ...]:
             add([_f(d + 1), _f(d), _f(d)], shadow=True)
     elif variant == "proj":
         add([_f(d + 1)])
-        if kind in ("1D", "2D", "RECT"):
+        if kind == "1D":
             add([_f(d + 2)], shadow=True)
+        elif kind in ("2D", "RECT"):
+            # a projective colour lookup that ignores z, as arbfp1's TXP on a colour texture
+            # and as The Cg Tutorial's projective texturing uses it (not cgc glslf's shadow2DProj)
+            add([_f(d + 2)])
     elif variant in ("lod", "bias"):
         add(["float4"])
     elif variant in ("cmplod", "cmpbias"):

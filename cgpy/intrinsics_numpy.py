@@ -489,7 +489,7 @@ def texture(kind: str, variant: str) -> Callable[..., Array]:
                 kw["dx"], kw["dy"] = _cols(extra.pop(0)), _cols(extra.pop(0))
         elif variant == "proj":
             q = c[:, -1:]
-            if c.shape[1] == d + 2:
+            if c.shape[1] == d + 2 and kind == "1D":  # only tex1Dproj's float3 form compares
                 ref = c[:, d] / q[:, 0]
             c = c[:, :d] / q
         elif variant in ("lod", "bias"):

@@ -14,12 +14,13 @@ TOOLKIT_EXAMPLES = Path("/usr/share/doc/nvidia-cg-doc/examples/OpenGL")
 @pytest.fixture(scope="session")
 def gl_context():
     """A headless moderngl context (EGL); skips with the reason when none can be made."""
-    try:
-        import moderngl
+    from cgpy.diagnostics import CgError
+    from cgpy.runtime.gl import create_context
 
-        ctx = moderngl.create_standalone_context(backend="egl")
-    except Exception as e:  # noqa: BLE001
-        pytest.skip(f"no headless OpenGL context (moderngl EGL): {e}")
+    try:
+        ctx = create_context()
+    except CgError as e:
+        pytest.skip(f"no headless OpenGL context (moderngl EGL): {e.render()}")
     yield ctx
 
 

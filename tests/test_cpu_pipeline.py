@@ -23,14 +23,8 @@ CLEAR = (0.0, 0.0, 0.3, 0.0)
 
 
 @pytest.fixture(scope="module")
-def gl():
-    moderngl = pytest.importorskip("moderngl")
-    try:
-        ctx = moderngl.create_standalone_context(backend="egl")
-    except Exception as e:  # no EGL/GPU/llvmpipe on this machine
-        pytest.skip(f"no headless OpenGL context (moderngl EGL): {e}")
-    yield ctx
-    ctx.release()
+def gl(gl_context):
+    return gl_context
 
 
 def gl_draw(

@@ -339,7 +339,7 @@ def test_no_gl_context_says_what_to_install(monkeypatch):
     monkeypatch.setattr(moderngl, "create_standalone_context", fail)
     monkeypatch.delenv("DISPLAY", raising=False)
     with pytest.raises(CgError) as info:
-        gl.create_context()
+        gl._new_context()  # create_context() would hand back the process's shared context
     d = info.value.diagnostics[0]
     assert d.code == "E3010" and "eglGetDisplay failed" in d.message
     assert any("libegl" in n for n in d.notes)

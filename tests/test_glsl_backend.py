@@ -245,18 +245,13 @@ def numbered(src: str) -> str:
 
 
 @pytest.fixture(scope="module")
-def gl():
-    moderngl = pytest.importorskip("moderngl")
-    try:
-        ctx = moderngl.create_standalone_context(backend="egl")
-    except Exception as exc:  # noqa: BLE001 - any failure means: no headless GL here
-        pytest.skip(f"no headless OpenGL context (EGL): {exc}")
+def gl(gl_context):
+    ctx = gl_context
     fbo = ctx.simple_framebuffer((1, 1))  # Mesa refuses draws, even transform feedback,
     fbo.use()  # while no complete framebuffer is bound
     ctx.extra = fbo
     yield ctx
     fbo.release()
-    ctx.release()
 
 
 def emit_checked(program: N.Program) -> str:
@@ -1494,7 +1489,7 @@ def test_samplers_in_uniform_structs_and_shadow_lookups(gl):
 
     source = """
     struct Material { float4 tint; sampler2D tex; };
-    float4 look(sampler2D s, float4 c) { return tex2Dproj(s, c); }
+    float4 look(sampler2D s, float4 c) { return tex2D(s, c.xyz); }
     void main(float2 uv : TEXCOORD0, float4 pc : TEXCOORD1, uniform Material mat,
               uniform sampler2D depthMap, out float4 color : COLOR)
     {
@@ -1506,7 +1501,7 @@ def test_samplers_in_uniform_structs_and_shadow_lookups(gl):
     validate(src, "frag")
     names = {leaf.cg_name: leaf.glsl_name for leaf in compiled.parameters}
     assert names["mat.tex"] == "mat_tex" and names["mat.tint"] == "mat_tint"
-    # a float4 tex2Dproj is a depth-compare lookup (the table's shadow overload), so the
+    # a float3 tex2D is a depth-compare lookup (the table's shadow overload), so the
     # sampler and the parameter it reaches through are sampler2DShadow
     assert "uniform sampler2DShadow depthMap;" in src
     assert "sampler2DShadow s" in src

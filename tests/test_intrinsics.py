@@ -746,9 +746,12 @@ def test_texture_functions_call_the_context() -> None:
     out = run("tex2Dproj", "s", c4[:, :3], ctx=ctx)
     kind, (s, coords), kw = ctx.calls[-1]
     assert coords.tolist() == [[2 / 0.5, 4 / 0.5]] and kw == {} and out[0, 0] == 0.25
-    out = run("tex2Dproj", "s", c4, ctx=ctx)  # shadow: s.z / s.w is the reference
+    out = run("tex2Dproj", "s", c4, ctx=ctx)  # a projective colour lookup: z is ignored
     _, (_, coords), kw = ctx.calls[-1]
-    assert _close(coords, [[2 / 3, 4 / 3]]) and _close(kw["compare"], [0.5 / 3])
+    assert _close(coords, [[2 / 3, 4 / 3]]) and "compare" not in kw
+    out = run("tex2D", "s", c4[:, :3], ctx=ctx)  # shadow: the third coordinate is the reference
+    _, (_, coords), kw = ctx.calls[-1]
+    assert _close(coords, [[2, 4]]) and _close(kw["compare"], [0.5])
     assert out.tolist() == [[0.25, 0.25, 0.25, 1.0]]
     run("tex2Dlod", "s", c4, np.array([[1, -2]], np.int32), ctx=ctx)
     _, (_, coords), kw = ctx.calls[-1]
@@ -914,11 +917,8 @@ class Llvmpipe:
             prog[name] = unit
             tex.use(unit)
         out = self.ctx.buffer(reserve=n * len(outs) * 4)
-        prev = self.ctx.fbo
         self.fbo.use()
         vao.transform(out, mode=self.moderngl.POINTS, vertices=n)
-        if prev is not None:
-            prev.use()
         flat = np.frombuffer(out.read(), np.float32).reshape(n, len(outs))
         for obj in (out, vao, buf, prog):
             obj.release()
@@ -1176,7 +1176,7 @@ def test_texture_spellings_on_llvmpipe(llvmpipe: Llvmpipe) -> None:
         ),  # fmt: skip
         (("texRECTfetch", (rect, i4)), [color, texel4], {}),
         (("tex2D", (s2, f(3))), [depth, np.stack([u, v, ref], 1)], {}),
-        (("tex2Dproj", (s2, f(4))), [depth, np.stack([u * q, v * q, ref * q, q], 1)], {}),
+        (("tex2Dproj", (s2, f(4))), [color, np.stack([u * q, v * q, ref * q, q], 1)], {}),
         (("tex2Dcmplod", (s2, f(4))), [depth, np.stack([u, v, ref, 0 * q], 1)], {}),
     ]
     bad = []

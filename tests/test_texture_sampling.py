@@ -120,14 +120,8 @@ def test_cube_face_selection():
 
 
 @pytest.fixture(scope="module")
-def gl():
-    moderngl = pytest.importorskip("moderngl")
-    try:
-        ctx = moderngl.create_standalone_context(backend="egl")
-    except Exception as e:
-        pytest.skip(f"no headless OpenGL context (moderngl EGL): {e}")
-    yield ctx
-    ctx.release()
+def gl(gl_context):
+    return gl_context
 
 
 PROBE_VS = """#version 330

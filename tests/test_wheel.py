@@ -56,4 +56,4 @@ def test_wheel_installs_and_compiles_in_a_fresh_venv(wheel: Path, tmp_path: Path
     done = subprocess.run([str(cli), "compile", str(src)], cwd=tmp_path, capture_output=True,
                           text=True)  # fmt: skip
     assert done.returncode == 0, done.stderr
-    assert "#version 330" in done.stdout and ".bgra" in done.stdout
+    assert "#version 330" in done.stdout and ".zyxw" in done.stdout

@@ -61,8 +61,20 @@ INSTALL_HINT = (
 )
 
 
+_shared_context: Any = None
+
+
 def create_context() -> Any:
-    """A headless OpenGL 3.3+ core context (EGL), or a CgError saying why there is none."""
+    """The process's headless OpenGL 3.3+ core context (EGL), made once and shared, or a
+    CgError saying why there is none.  One context per process: releasing one of several
+    standalone contexts leaves none current, and the others then fail."""
+    global _shared_context
+    if _shared_context is None:
+        _shared_context = _new_context()
+    return _shared_context
+
+
+def _new_context() -> Any:
     try:
         import moderngl
     except ImportError as e:
@@ -196,7 +208,6 @@ class GLRunner:
         import moderngl
 
         self.ctx = ctx if ctx is not None else create_context()
-        self._owns_ctx = ctx is None
         self.vertex = vertex
         self.fragment = fragment
         self.size = (int(size[0]), int(size[1]))
@@ -382,8 +393,6 @@ class GLRunner:
             if obj is not None:
                 obj.release()
         self._buffers, self._textures = [], {}
-        if self._owns_ctx:
-            self.ctx.release()
 
 
 class SceneRenderer:
