@@ -468,6 +468,22 @@ for _kind, _variants in _TEXTURES.items():
             stages=FRAGMENT if _variant.endswith("bias") else BOTH,
         )
 
+for _kind, _coords in (("1DARRAY", "float2"), ("2DARRAY", "float3")):
+    _add(
+        f"tex{_kind}",
+        f"float4(sampler{_kind}, {_coords})",
+        "texture({0}, {1})",
+        N.texture_array,
+        f"{_kind[:2]} array texture: the last coordinate picks the layer (rounded)",
+        tol=TEXTURE_TOL,
+    )
+
+#: functions of which only some of the manual's overloads are supported, and why
+PARTIAL: dict[str, str] = {
+    "tex1DARRAY": "only the plain lookup (no offsets, derivatives or shadow compare)",
+    "tex2DARRAY": "only the plain lookup (no offsets, derivatives or shadow compare)",
+}
+
 SKIPPED: dict[str, str] = {
     **{
         n: "buffer texture (no buffer sampler in the IR)"
@@ -476,7 +492,7 @@ SKIPPED: dict[str, str] = {
     **{
         f"tex{k}{v}": "array or multisample sampler (no such sampler type in the IR)"
         for k in ("1DARRAY", "2DARRAY")
-        for v in ("", "bias", "lod", "proj", "fetch", "size")
+        for v in ("bias", "lod", "proj", "fetch", "size")
     },
     "tex1DARRAYcmpbias": "array sampler",
     "tex1DARRAYcmplod": "array sampler",

@@ -47,6 +47,8 @@ SAMPLER_TYPES: dict[tuple[SamplerKind, bool], str] = {
     (SamplerKind.S3D, False): "sampler3D",
     (SamplerKind.CUBE, False): "samplerCube",
     (SamplerKind.RECT, False): "sampler2D",
+    (SamplerKind.ARRAY1D, False): "sampler1DArray",
+    (SamplerKind.ARRAY2D, False): "sampler2DArray",
     (SamplerKind.S1D, True): "sampler1DShadow",
     (SamplerKind.S2D, True): "sampler2DShadow",
     (SamplerKind.CUBE, True): "samplerCubeShadow",

@@ -514,6 +514,14 @@ def texture(kind: str, variant: str) -> Callable[..., Array]:
     return impl
 
 
+def texture_array(ctx: Any, sampler: Any, c: Array) -> Array:
+    """Array textures run on the GPU backend only (the CPU pipeline has no array textures)."""
+    from cgpy.diagnostics import error
+
+    raise error("E3303", "texture arrays (tex1DARRAY/tex2DARRAY) are not supported by the NumPy "
+                "backend yet; render with --backend gpu")  # fmt: skip
+
+
 def texture_fetch(kind: str) -> Callable[..., Array]:
     d = TEXTURE_DIMS[kind]
 

@@ -124,3 +124,20 @@ def test_only_reachable_functions_and_used_globals_are_kept():
     p = cgpy.compile(src)
     assert [f.name for f in p.ir.functions] == ["helper", "main"]
     assert sorted(g.var.name for g in p.ir.globals) == ["s", "used"]
+
+
+def test_uniform_blocks_and_the_buffer_semantic():
+    src = """struct M { float4 diffuse; };
+    uniform Lights { float4 color; float gain; } lights : BUFFER[2];
+    uniform Loose { float4 tint; };
+    float4 main() : COLOR { return lights.color * lights.gain * tint; }"""
+    names = [v.cg_name for v in cgpy.compile(src).parameters]
+    assert names == ["lights.color", "lights.gain", "tint"]
+    bad = "struct M { float4 d; };\nfloat4 main(uniform M m : BUFFER[0]) : COLOR { return m.d; }"
+    (e,) = errors(bad)
+    assert e.code == "E2015" and e.span.line == 2
+
+
+def test_texture_arrays_compile_to_glsl_array_samplers():
+    src = "float4 main(float3 t : TEXCOORD0, uniform sampler2DARRAY a) : COLOR { return tex2DARRAY(a, t); }"
+    assert "uniform sampler2DArray a;" in cgpy.compile(src).glsl

@@ -103,9 +103,9 @@ def test_every_overload_spells_to_glsl_text() -> None:
 
 
 def test_unknown_names_have_no_overloads() -> None:
-    assert overloads("tex2DARRAY") == ()
+    assert overloads("tex2DARRAYlod") == ()
     assert overloads("no_such_function") == ()
-    assert I.lookup("tex2DARRAY") is None and "tex2DARRAY" in I.SKIPPED
+    assert I.lookup("tex2DARRAYlod") is None and "tex2DARRAYlod" in I.SKIPPED
 
 
 def test_find_overload_by_parameter_types() -> None:
@@ -270,7 +270,8 @@ def test_overloads_match_the_reference_manual() -> None:
     # cgc, not the manual: frexp's exponent is out int, normalize returns the vector
     frexp_manual = {k for k in kept if k[0] == "frexp"}
     only_manual = set(kept) - set(ours) - frexp_manual
-    assert not only_manual
+    assert {k for k in only_manual if k[0] not in I.PARTIAL} == set()
+    assert {k[0] for k in only_manual} <= set(I.PARTIAL)
     differing = {k for k in kept if k in ours and kept[k] != ours[k]}
     assert differing == {k for k in kept if k[0] == "normalize" and k[1][0][-1] in "1234"}
     extra = set(ours) - set(kept)

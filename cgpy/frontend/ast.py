@@ -170,6 +170,16 @@ class StructDecl(Node):
 
 
 @dataclass
+class UniformBlock(Node):
+    """``uniform Name { members } instance : BUFFER[n];`` (Cg 3.1 uniform buffers)."""
+
+    name: str
+    members: list[StructMember]
+    instance: str | None
+    semantic: Semantic | None
+
+
+@dataclass
 class TypedefDecl(Node):
     type: TypeRef
     name: str

@@ -251,7 +251,11 @@ class _Builder:
         if s is not None:
             value = s.children[0]
             parts = [str(value.children[0])]
-            for part in value.children[1:]:
+            rest = value.children[1:]
+            if rest and getattr(rest[0], "type", None) == "INT":
+                parts[0] += f"[{rest[0]}]"
+                rest = rest[1:]
+            for part in rest:
                 p = str(part.children[0])
                 if len(part.children) > 1:
                     p += f"[{part.children[1]}]"
@@ -301,6 +305,12 @@ class _Builder:
         if dl is not None:
             decls = [self._declarator(d) for d in dl.children]
         return ast.StructDecl(span, name, members, decls)
+
+    def b_uniform_block(self, node, span):  # type: ignore[no-untyped-def]
+        names = self._tokens(node, "NAME")
+        struct = self.b_struct_decl(node, span, str(names[0]))
+        instance = str(names[1]) if len(names) > 1 else None
+        return ast.UniformBlock(span, struct.name, struct.members, instance, self._semantic(node))
 
     def b_typedef_struct(self, node, span):  # type: ignore[no-untyped-def]
         alias = str(self._one(node, "typedef_name").children[0])

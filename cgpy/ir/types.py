@@ -129,6 +129,8 @@ class SamplerKind(Enum):
     S3D = "3D"
     CUBE = "CUBE"
     RECT = "RECT"
+    ARRAY1D = "1DARRAY"
+    ARRAY2D = "2DARRAY"
 
 
 @dataclass(frozen=True)

@@ -122,6 +122,8 @@ class Checker:
                     self.declare_typedef(decl)
                 elif isinstance(decl, ast.VarDecl):
                     self.declare_globals(decl)
+                elif isinstance(decl, ast.UniformBlock):
+                    self.declare_uniform_block(decl)
                 elif isinstance(decl, ast.FunctionDecl):
                     self.declare_function(decl)
             except Poison:
@@ -146,6 +148,20 @@ class Checker:
             self.declare_globals(ast.VarDecl(decl.span, [], ast.TypeRef(decl.span, decl.name),
                                              decl.declarators))  # fmt: skip
         return st
+
+    def declare_uniform_block(self, decl: ast.UniformBlock) -> None:
+        """A uniform buffer block: its instance is a struct uniform; without an instance name
+        its members are global uniforms."""
+        struct = ast.StructDecl(decl.span, decl.name, decl.members)
+        self.declare_struct(struct)
+        if decl.instance is not None:
+            declarator = ast.Declarator(decl.span, decl.instance)
+            self.declare_globals(ast.VarDecl(decl.span, ["uniform"],
+                                             ast.TypeRef(decl.span, decl.name), [declarator]))  # fmt: skip
+            return
+        for m in decl.members:
+            declarator = ast.Declarator(m.span, m.name, m.dims)
+            self.declare_globals(ast.VarDecl(m.span, ["uniform"], m.type, [declarator]))
 
     def declare_typedef(self, decl: ast.TypedefDecl) -> None:
         if decl.struct is not None:

@@ -186,6 +186,11 @@ def _interface(fn: ir.Function, globals_: list[ir.GlobalVar], stage: ir.Stage,
                diags: DiagnosticBag) -> list[ir.InterfaceVar]:  # fmt: skip
     leaves: list[ir.InterfaceVar] = []
     for p in fn.params:
+        if p.uniform and p.semantic and isinstance(p.var.type, StructType) and \
+                p.semantic.upper().startswith("BUFFER"):  # fmt: skip
+            diags.error("E2015", f"BUFFER semantic not allowed on struct variable '{p.var.name}'; "
+                        "use a uniform block instead (cgc C6512)", p.var.span)  # fmt: skip
+            continue
         if p.uniform:
             _uniform_leaves(p.var.name, p.var.type, p.semantic, p.var, (), p.default, leaves,
                             p.var.span)  # fmt: skip

@@ -378,6 +378,11 @@ class ExpressionChecker:
                 raise self.fail("E1017", f"cannot build '{t}' from '{a.type}'", a.span or span)
         total = sum(component_count(a.type) for a in args)
         want = component_count(t)
+        if len(args) == 1 and isinstance(t, MatrixType) and isinstance(args[0].type, MatrixType):
+            src = args[0].type
+            if src.rows >= t.rows and src.cols >= t.cols:  # float3x3(M): the upper-left block
+                a = conv.convert(args[0], MatrixType(t.kind, src.rows, src.cols), implicit=False)
+                return conv.convert(a, t, implicit=False)
         if len(args) == 1 and component_count(args[0].type) == 1:
             return conv.convert(self.coerce(args[0], ScalarType(t.kind), span), t, implicit=False)
         if total != want:
