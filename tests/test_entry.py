@@ -131,7 +131,7 @@ def test_uniform_blocks_and_the_buffer_semantic():
     uniform Lights { float4 color; float gain; } lights : BUFFER[2];
     uniform Loose { float4 tint; };
     float4 main() : COLOR { return lights.color * lights.gain * tint; }"""
-    names = [v.cg_name for v in cgpy.compile(src).parameters]
+    names = [v.cg_name for v in cgpy.compile(src).ir.uniforms()]
     assert names == ["lights.color", "lights.gain", "tint"]
     bad = "struct M { float4 d; };\nfloat4 main(uniform M m : BUFFER[0]) : COLOR { return m.d; }"
     (e,) = errors(bad)
