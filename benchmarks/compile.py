@@ -50,7 +50,7 @@ def main() -> int:
         for _ in range(args.repeats):
             t0 = time.perf_counter()
             try:
-                cgpy.compile(path, entry=entry, stage=stage).glsl
+                _ = cgpy.compile(path, entry=entry, stage=stage).glsl
             except Exception:  # noqa: BLE001 - a benchmark reports, it does not stop
                 failures += 1
                 break
@@ -59,9 +59,11 @@ def main() -> int:
             per_program.append(statistics.median(times))
     print(f"corpus: {len(items)} programs, {failures} failed to compile")
     if per_program:
-        print(f"in-process compile (parse+check+GLSL), median per program: "
-              f"{statistics.median(per_program) * 1e3:.2f} ms (max {max(per_program) * 1e3:.2f} ms)"
-              "   target <= 5 ms")  # fmt: skip
+        print(
+            f"in-process compile (parse+check+GLSL), median per program: "
+            f"{statistics.median(per_program) * 1e3:.2f} ms (max {max(per_program) * 1e3:.2f} ms)"
+            "   target <= 5 ms"
+        )
 
     cgc = shutil.which("cgc")
     sample = items[: args.process_files]
@@ -80,8 +82,16 @@ def main() -> int:
     ours = whole(lambda p, e, s: [*cgpy_cmd, str(p), "--entry", e, "--stage", s])
     print(f"whole-process cgpy compile, median: {ours * 1e3:.1f} ms")
     if cgc:
-        theirs = whole(lambda p, e, s: [cgc, "-profile", "glslv" if s == "vertex" else "glslf",
-                                        "-entry", e, str(p)])  # fmt: skip
+        theirs = whole(
+            lambda p, e, s: [
+                cgc,
+                "-profile",
+                "glslv" if s == "vertex" else "glslf",
+                "-entry",
+                e,
+                str(p),
+            ]
+        )
         print(f"whole-process cgc,          median: {theirs * 1e3:.1f} ms")
         print(f"ratio cgpy / cgc: {ours / theirs:.2f}x   target <= 2x")
     else:

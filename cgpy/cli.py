@@ -26,8 +26,11 @@ class _Parser(argparse.ArgumentParser):
 def build_parser() -> argparse.ArgumentParser:
     from cgpy import __version__
 
-    parser = _Parser(prog="cgpy", description="Run NVIDIA Cg shaders: compile to GLSL, run on "
-                     "the GPU (moderngl) or the CPU (NumPy).")  # fmt: skip
+    parser = _Parser(
+        prog="cgpy",
+        description="Run NVIDIA Cg shaders: compile to GLSL, run on "
+        "the GPU (moderngl) or the CPU (NumPy).",
+    )
     parser.add_argument("--version", action="version", version=f"cgpy {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     for name in COMMANDS:

@@ -25,13 +25,37 @@ class Metrics:
     within_2: float  # share with every channel within 2 levels
     psnr: float  # over RGB of the compared pixels, dB (inf when identical)
     histogram: dict[str, list[int]]  # per channel: counts of |Δ| = 0, 1, 2, 3, 4-7, 8-15, 16+
+    #: counts of compared pixels by their worst channel's |Δ|, one entry per level 0..255
+    worst: tuple[int, ...] = ()
 
     @property
     def coverage_mismatch_share(self) -> float:
         return self.coverage_mismatches / self.covered if self.covered else 0.0
 
-    def passes(self, max_coverage_share: float = 0.001, min_within_1: float = 0.999) -> bool:
-        return self.coverage_mismatch_share <= max_coverage_share and self.within_1 >= min_within_1
+    def share_over(self, levels: int) -> float:
+        """Share of compared pixels with some channel off by more than ``levels``."""
+        if not self.pixels:
+            return 0.0
+        if not self.worst:
+            if levels == 1:
+                return self.share_over_1
+            raise ValueError("these metrics carry no per-level counts")
+        return sum(self.worst[levels + 1 :]) / self.pixels
+
+    def passes(
+        self,
+        max_coverage_share: float = 0.001,
+        min_within_1: float = 0.999,
+        *,
+        levels: int = 1,
+        max_delta: int | None = None,
+    ) -> bool:
+        """Coverage mismatches at most ``max_coverage_share`` of the covered pixels, and at
+        least ``min_within_1`` of the compared pixels within ``levels`` on every channel (and
+        none beyond ``max_delta`` when given)."""
+        within = 1.0 - self.share_over(levels)
+        ok = self.coverage_mismatch_share <= max_coverage_share and within >= min_within_1
+        return ok and (max_delta is None or self.max_delta <= max_delta)
 
     def summary(self) -> str:
         return (
@@ -72,6 +96,7 @@ def compare(
     psnr = math.inf if mse == 0 else 10 * math.log10(255.0**2 / mse)
     over1 = float(np.count_nonzero(worst > 1)) / n if n else 0.0
     within2 = float(np.count_nonzero(worst <= 2)) / n if n else 1.0
+    by_level = np.bincount(worst.astype(np.int64), minlength=256) if n else np.zeros(256, int)
     return Metrics(
         pixels=n,
         covered=int(np.count_nonzero(either)),
@@ -82,6 +107,7 @@ def compare(
         within_2=within2,
         psnr=psnr,
         histogram=hist,
+        worst=tuple(int(c) for c in by_level),
     )
 
 

@@ -122,14 +122,13 @@ from dataclasses import dataclass, field
 from functools import cache
 from typing import Any
 
-import numpy as np
-
 from cgpy import intrinsics_glsl as G
 from cgpy import intrinsics_numpy as N
 from cgpy.intrinsics_glsl import Expr, Func, Mul, Spelling, glsl_sampler_type
 from cgpy.intrinsics_patterns import Overload, expand
 from cgpy.ir.nodes import Stage
 from cgpy.ir.types import Type
+from cgpy.lazy import numpy as np
 
 __all__ = [
     "INTRINSICS",
@@ -147,7 +146,7 @@ __all__ = [
 ]
 
 GlslSpelling = str | Callable[[list[str], Overload], str]
-ErrorScale = Callable[[tuple[np.ndarray, ...], np.ndarray], np.ndarray]
+ErrorScale = Callable[..., Any]  # (args, ref) -> the magnitude errors are relative to
 
 BOTH = frozenset({Stage.VERTEX, Stage.FRAGMENT})
 FRAGMENT = frozenset({Stage.FRAGMENT})
@@ -213,14 +212,14 @@ F3 = "F(F, F, F)"
 # ----------------------------------------------------------------------------- the table
 # name, signatures, GLSL, NumPy, doc, tolerance
 
-_add("abs", F1, "abs({0})", U(np.abs), "absolute value", tol=EXACT)
-_add("acos", F1, "acos({0})", U(np.arccos), "arccosine in [0, π]", tol=(4, 5e-4))
-_add("asin", F1, "asin({0})", U(np.arcsin), "arcsine in [-π/2, π/2]", tol=(4, 5e-4))
-_add("atan", F1, "atan({0})", U(np.arctan), "arctangent in [-π/2, π/2]", tol=(4, 4e-6))
+_add("abs", F1, "abs({0})", U("abs"), "absolute value", tol=EXACT)
+_add("acos", F1, "acos({0})", U("arccos"), "arccosine in [0, π]", tol=(4, 5e-4))
+_add("asin", F1, "asin({0})", U("arcsin"), "arcsine in [-π/2, π/2]", tol=(4, 5e-4))
+_add("atan", F1, "atan({0})", U("arctan"), "arctangent in [-π/2, π/2]", tol=(4, 4e-6))
 _add("atan2", F2, "atan({0}, {1})", N.atan2, "atan2(y, x): angle of (x, y)", tol=(4, 4e-6))
-_add("ceil", F1, "ceil({0})", U(np.ceil), "smallest integer not less than x", tol=EXACT)
-_add("floor", F1, "floor({0})", U(np.floor), "largest integer not greater than x", tol=EXACT)
-_add("trunc", F1, "trunc({0})", U(np.trunc), "integer part, toward zero", tol=EXACT)
+_add("ceil", F1, "ceil({0})", U("ceil"), "smallest integer not less than x", tol=EXACT)
+_add("floor", F1, "floor({0})", U("floor"), "largest integer not greater than x", tol=EXACT)
+_add("trunc", F1, "trunc({0})", U("trunc"), "integer part, toward zero", tol=EXACT)
 _add("round", F1, "floor({0} + 0.5)", N.round_, "nearest integer, halves up", tol=EXACT)
 _add("frac", F1, "fract({0})", N.frac, "x - floor(x)", tol=(1, 0), scale=N.scale_one)
 _add(
@@ -271,9 +270,9 @@ _add("radians", F1, "radians({0})", N.radians, "degrees to radians", tol=(1, 0))
 _TRIG = (4, 2.0**-22)
 #: exp2-based functions: GPUs flush results below float32's smallest normal to 0
 _EXP = (4, 2.0**-126)
-_add("sin", F1, "sin({0})", U(np.sin), "sine", tol=_TRIG)
-_add("cos", F1, "cos({0})", U(np.cos), "cosine", tol=_TRIG)
-_add("tan", F1, "tan({0})", U(np.tan), "tangent", tol=_TRIG)
+_add("sin", F1, "sin({0})", U("sin"), "sine", tol=_TRIG)
+_add("cos", F1, "cos({0})", U("cos"), "cosine", tol=_TRIG)
+_add("tan", F1, "tan({0})", U("tan"), "tangent", tol=_TRIG)
 _add(
     "sincos",
     "void(F, out F, out F)",
@@ -282,18 +281,18 @@ _add(
     "sine and cosine into out parameters",
     tol=_TRIG,
 )
-_add("sinh", F1, "sinh({0})", U(np.sinh), "hyperbolic sine", tol=_TRIG, scale=N.scale_exp)
-_add("cosh", F1, "cosh({0})", U(np.cosh), "hyperbolic cosine", tol=_EXP, scale=N.scale_exp)
-_add("tanh", F1, "tanh({0})", U(np.tanh), "hyperbolic tangent", tol=_TRIG, scale=N.scale_exp)
-_add("exp", F1, "exp({0})", U(np.exp), "e^x", tol=_EXP, scale=N.scale_exp)
-_add("exp2", F1, "exp2({0})", U(np.exp2), "2^x", tol=_EXP)
+_add("sinh", F1, "sinh({0})", U("sinh"), "hyperbolic sine", tol=_TRIG, scale=N.scale_exp)
+_add("cosh", F1, "cosh({0})", U("cosh"), "hyperbolic cosine", tol=_EXP, scale=N.scale_exp)
+_add("tanh", F1, "tanh({0})", U("tanh"), "hyperbolic tangent", tol=_TRIG, scale=N.scale_exp)
+_add("exp", F1, "exp({0})", U("exp"), "e^x", tol=_EXP, scale=N.scale_exp)
+_add("exp2", F1, "exp2({0})", U("exp2"), "2^x", tol=_EXP)
 _LOG = (4, 2e-6)
-_add("log", F1, "log({0})", U(np.log), "natural logarithm", tol=_LOG)
-_add("log2", F1, "log2({0})", U(np.log2), "base-2 logarithm", tol=_LOG)
+_add("log", F1, "log({0})", U("log"), "natural logarithm", tol=_LOG)
+_add("log2", F1, "log2({0})", U("log2"), "base-2 logarithm", tol=_LOG)
 _add("log10", F1, "(log2({0}) * 0.30102999566398120)", N.log10, "base-10 logarithm", tol=_LOG)
 _add("pow", F2, "pow({0}, {1})", N.pow_, "x^y (exp2(y*log2 x) on GPUs)", tol=_EXP,
      scale=N.scale_pow)  # fmt: skip
-_add("sqrt", F1, "sqrt({0})", U(np.sqrt), "square root", tol=(2, 0))
+_add("sqrt", F1, "sqrt({0})", U("sqrt"), "square root", tol=(2, 0))
 _add("rsqrt", F1, "inversesqrt({0})", N.rsqrt, "1/sqrt(x)", tol=(2, 0))
 
 _add("isfinite", "B(F)", _e("isfinite", G.isfinite_template), N.isfinite,

@@ -31,11 +31,11 @@ import math
 from collections.abc import Callable
 from typing import Any
 
-import numpy as np
+from cgpy.lazy import numpy as np
 
-Array = np.ndarray
+Array = Any  # numpy.ndarray; numpy is imported on first use so `cgpy compile` needs none
 
-NAN_BITS = np.int32(0x7FC00000)
+NAN_BITS = 0x7FC00000
 
 
 def _quiet(fn: Callable[..., Any]) -> Callable[..., Any]:
@@ -84,12 +84,14 @@ def _dot(a: Array, b: Array) -> Array:
 # ----------------------------------------------------------------------------- elementwise
 
 
-def unary(ufunc: Callable[[Array], Array]) -> Callable[..., Array]:
+def unary(ufunc: str) -> Callable[..., Array]:
+    """The element-wise NumPy function named ``ufunc`` (looked up when first called)."""
+
     @_quiet
     def impl(ctx: Any, x: Array) -> Array:
-        return ufunc(np.asarray(x))
+        return getattr(np, ufunc)(np.asarray(x))
 
-    impl.__name__ = getattr(ufunc, "__name__", "unary")
+    impl.__name__ = ufunc
     return impl
 
 
@@ -258,7 +260,7 @@ def float_to_raw_int_bits(ctx: Any, x: Array) -> Array:
 
 
 def float_to_int_bits(ctx: Any, x: Array) -> Array:
-    return np.where(np.isnan(x), NAN_BITS, _as_f32_bits(x))
+    return np.where(np.isnan(x), np.int32(NAN_BITS), _as_f32_bits(x))
 
 
 def int_bits_to_float(ctx: Any, x: Array) -> Array:

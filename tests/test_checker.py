@@ -194,8 +194,11 @@ def test_recursion_is_rejected():
 
 def test_array_sizes_from_constants():
     p = vertex("const int N = 2 + 1; float a[N]; float b[] = {1, 2}; a[0] = b[1];")
-    sizes = [n.var.type.size for n in walk(p.ir.entry.body) if isinstance(n, ir.VarDecl)
-             and n.var.name in "ab"]  # fmt: skip
+    sizes = [
+        n.var.type.size
+        for n in walk(p.ir.entry.body)
+        if isinstance(n, ir.VarDecl) and n.var.name in "ab"
+    ]
     assert sizes == [3, 2]
 
 

@@ -9,13 +9,17 @@ from pathlib import Path
 
 import pytest
 
-GOOD = "float4 main(float4 c : COLOR0, uniform float4 tint = {1, 0.5, 0.25, 1}) : COLOR { return c * tint; }\n"
+GOOD = (
+    "float4 main(float4 c : COLOR0, uniform float4 tint = {1, 0.5, 0.25, 1}) : COLOR\n"
+    "{ return c * tint; }\n"
+)
 BAD = "float4 main(float4 c : COLOR0) : COLOR\n{\n    return c * gain;\n}\n"
 
 
 def cgpy(*args: str, cwd: Path) -> subprocess.CompletedProcess[str]:
-    return subprocess.run([sys.executable, "-m", "cgpy.cli", *args], cwd=cwd, capture_output=True,
-                          text=True)  # fmt: skip
+    return subprocess.run(
+        [sys.executable, "-m", "cgpy.cli", *args], cwd=cwd, capture_output=True, text=True
+    )
 
 
 def test_compile_prints_glsl(tmp_path: Path):
@@ -57,7 +61,9 @@ def test_missing_file(tmp_path: Path):
 
 
 def test_werror_turns_warnings_into_errors(tmp_path: Path):
-    (tmp_path / "w.cg").write_text("float4 main(float4 c : COLOR0) : COLOR { float3 v = c; return v.xyzz; }\n")
+    (tmp_path / "w.cg").write_text(
+        "float4 main(float4 c : COLOR0) : COLOR { float3 v = c; return v.xyzz; }\n"
+    )
     assert cgpy("compile", "w.cg", cwd=tmp_path).returncode == 0
     done = cgpy("compile", "w.cg", "--werror", cwd=tmp_path)
     assert done.returncode == 1 and "W1011" in done.stderr

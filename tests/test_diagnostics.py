@@ -29,7 +29,8 @@ CASES = {
     ),
     "truncation_warning_then_error": (
         "float4 main(float4 c : COLOR0) : COLOR\n{\n\tfloat3 v = c;\n\treturn v.xyzw;\n}\n",
-        "t.cg:3:13: warning W1011: implicit cast from 'float4' to 'float3' drops components (cgc C7011)\n"
+        "t.cg:3:13: warning W1011: implicit cast from 'float4' to 'float3' drops components "
+        "(cgc C7011)\n"
         "    \tfloat3 v = c;\n"
         "    \t           ^\n"
         "t.cg:4:11: error E1016: swizzle '.xyzw' reaches past 'float3'\n"

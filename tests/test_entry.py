@@ -113,7 +113,10 @@ def test_fragment_position_input_may_be_declared_but_not_read():
 
 
 def test_duplicate_output_semantics():
-    src = "void main(float4 p : POSITION, out float4 a : POSITION, out float4 b : POSITION) { a = b = p; }"
+    src = (
+        "void main(float4 p : POSITION, out float4 a : POSITION, out float4 b : POSITION)"
+        " { a = b = p; }"
+    )
     assert errors(src)[0].code == "E2011"
 
 
@@ -139,5 +142,8 @@ def test_uniform_blocks_and_the_buffer_semantic():
 
 
 def test_texture_arrays_compile_to_glsl_array_samplers():
-    src = "float4 main(float3 t : TEXCOORD0, uniform sampler2DARRAY a) : COLOR { return tex2DARRAY(a, t); }"
+    src = (
+        "float4 main(float3 t : TEXCOORD0, uniform sampler2DARRAY a) : COLOR"
+        " { return tex2DARRAY(a, t); }"
+    )
     assert "uniform sampler2DArray a;" in cgpy.compile(src).glsl

@@ -1211,7 +1211,8 @@ def test_matrix_array_and_struct_varyings_use_consecutive_semantics(gl):
 
 MANIFEST = Path(__file__).resolve().parent / "corpus" / "toolkit_manifest.json"
 #: toolkit programs cgc accepts that cgpy's front end does not (yet): no IR type for them
-FRONT_END_GAPS = {"advanced/texture_array/texture_array.cg": "sampler2DARRAY"}
+#: toolkit programs cgc accepts that cgpy's front end does not take yet (none, at present)
+FRONT_END_GAPS: dict[str, str] = {}
 
 
 def toolkit_folders() -> dict[str, list[dict]]:

@@ -957,21 +957,35 @@ def _toolkit_programs() -> list:
         return []
     manifest = json.loads(_MANIFEST.read_text())
     root = Path(manifest["root"])
-    return [(root / e["file"], e["entry"], e["stage"]) for e in manifest["programs"]]
+
+    def accepted(e: dict) -> bool:
+        profile = "glslv" if e["stage"] == "vertex" else "glslf"
+        return bool(e["cgc"].get(profile, {}).get("accepted"))
+
+    return [(root / e["file"], e["entry"], e["stage"], accepted(e)) for e in manifest["programs"]]
 
 
 @pytest.mark.parametrize(
-    ("path", "entry", "stage"), _toolkit_programs(), ids=lambda x: getattr(x, "name", str(x))
+    ("path", "entry", "stage", "cgc_accepts"),
+    _toolkit_programs(),
+    ids=lambda x: getattr(x, "name", str(x)),
 )
-def test_cg_toolkit_examples_run_on_the_numpy_backend(path, entry, stage):
+def test_cg_toolkit_examples_run_on_the_numpy_backend(path, entry, stage, cgc_accepts):
     if not path.is_file():
         pytest.skip(f"the Cg Toolkit examples are not installed ({path})")
-    try:
-        compiled = cgpy.compile(path, entry=entry, stage=stage)
-    except CgError as e:
-        pytest.skip(f"the front end rejects it: {e.render().splitlines()[0]}")
-    program = compiled.ir
+    if not cgc_accepts:  # the front end agrees with cgc (tests/test_cgc_corpus.py)
+        with pytest.raises(CgError):
+            cgpy.compile(path, entry=entry, stage=stage)
+        return
+    program = cgpy.compile(path, entry=entry, stage=stage).ir
     prog = load(program, strict=True)  # every intrinsic result's dtype and shape checked
+    array_samplers = [iv for iv in program.uniforms() if isinstance(iv.type, SamplerType)
+                      and iv.type.kind in (SamplerKind.ARRAY1D, SamplerKind.ARRAY2D)]  # fmt: skip
+    if array_samplers:  # texture arrays run on the GPU backend only, and say so
+        inputs = {iv.binding: np.zeros((4, 4), np.float32) for iv in program.inputs()}
+        with pytest.raises(CgError, match="E3303"):
+            prog.run_fragment(inputs, {}, count=4)
+        return
     rng = np.random.default_rng(3)
     uniforms = {
         iv.cg_name: rng.uniform(0.1, 1.0, numpy_values.value_shape(iv.type))

@@ -9,7 +9,6 @@ import zipfile
 from pathlib import Path
 
 import pytest
-
 from conftest import ROOT
 
 pytestmark = pytest.mark.slow
@@ -23,8 +22,11 @@ def wheel(tmp_path_factory: pytest.TempPathFactory) -> Path:
     try:
         subprocess.run(
             [sys.executable, "-m", "build", "--wheel", "--no-isolation", "--outdir", str(out)],
-            cwd=ROOT, check=True, capture_output=True, text=True,
-        )  # fmt: skip
+            cwd=ROOT,
+            check=True,
+            capture_output=True,
+            text=True,
+        )
     except subprocess.CalledProcessError as e:
         pytest.fail(f"building the wheel failed:\n{e.stdout}\n{e.stderr}")
     (whl,) = out.glob("cgpy-*.whl")
@@ -43,17 +45,24 @@ def test_wheel_installs_and_compiles_in_a_fresh_venv(wheel: Path, tmp_path: Path
     # from the wheel, and the source tree is not on the path
     venv.create(env_dir, with_pip=True, system_site_packages=True)
     py = env_dir / "bin" / "python"
-    subprocess.run([str(py), "-m", "pip", "install", "-q", "--no-deps", "--force-reinstall",
-                    str(wheel)], check=True, capture_output=True)  # fmt: skip
+    subprocess.run(
+        [str(py), "-m", "pip", "install", "-q", "--no-deps", "--force-reinstall", str(wheel)],
+        check=True,
+        capture_output=True,
+    )
     src = tmp_path / "swap.cg"
     src.write_text(PROGRAM)
     where = subprocess.run(
         [str(py), "-c", "import cgpy, pathlib; print(pathlib.Path(cgpy.__file__).parent)"],
-        cwd=tmp_path, check=True, capture_output=True, text=True,
-    ).stdout.strip()  # fmt: skip
+        cwd=tmp_path,
+        check=True,
+        capture_output=True,
+        text=True,
+    ).stdout.strip()
     assert Path(where).is_relative_to(env_dir), where
     cli = env_dir / "bin" / "cgpy"
-    done = subprocess.run([str(cli), "compile", str(src)], cwd=tmp_path, capture_output=True,
-                          text=True)  # fmt: skip
+    done = subprocess.run(
+        [str(cli), "compile", str(src)], cwd=tmp_path, capture_output=True, text=True
+    )
     assert done.returncode == 0, done.stderr
     assert "#version 330" in done.stdout and ".zyxw" in done.stdout

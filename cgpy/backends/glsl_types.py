@@ -10,9 +10,8 @@ indexes the same way.  ``float1`` is GLSL ``float``; ``half`` and ``fixed`` are 
 from __future__ import annotations
 
 import math
+import struct
 from collections.abc import Callable
-
-import numpy as np
 
 from cgpy.backends.glsl_names import Namer
 from cgpy.ir.types import (
@@ -216,19 +215,38 @@ def glsl_fields(t: StructType) -> list:
     return [f for f in t.fields if not contains_sampler(f.type)]
 
 
+def _float32(value: float) -> float:
+    try:
+        return struct.unpack("<f", struct.pack("<f", value))[0]
+    except OverflowError:
+        return math.copysign(math.inf, value)
+
+
+def _shortest_float32(f: float) -> str:
+    """The shortest decimal that reads back as the float32 ``f`` (positional where short)."""
+    for digits in range(1, 10):
+        text = f"{f:.{digits}g}"
+        if _float32(float(text)) == f:
+            break
+    if "e" in text:
+        mantissa, exp = text.split("e")
+        e = int(exp)
+        if -5 < e < 7:
+            text = f"{float(text):.{max(0, digits - 1 - e)}f}"
+        else:
+            return f"{mantissa}e{e}" if "." in mantissa else f"{mantissa}.0e{e}"
+    return text if "." in text else text + ".0"
+
+
 def float_literal(value: float) -> str:
     """A GLSL float literal that rounds to the same float32 (inf/nan via bit patterns)."""
-    f = np.float32(value)
+    f = _float32(value)
     if math.isnan(f):
         return "uintBitsToFloat(0x7FC00000u)"
     if math.isinf(f):
         return "uintBitsToFloat(0x7F800000u)" if f > 0 else "uintBitsToFloat(0xFF800000u)"
-    a = abs(float(f))
-    if a != 0.0 and (a >= 1e7 or a < 1e-4):
-        text = np.format_float_scientific(f, unique=True, trim="0")
-    else:
-        text = np.format_float_positional(f, unique=True, trim="0")
-    if text.startswith("-") or (f == 0 and math.copysign(1.0, float(f)) < 0):
+    text = _shortest_float32(f)
+    if text.startswith("-") or (f == 0 and math.copysign(1.0, f) < 0):
         text = text if text.startswith("-") else "-" + text
         return f"({text})"
     return text

@@ -12,10 +12,14 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("compile", help="compile a Cg program to GLSL (or NumPy source)")
     p.add_argument("file", help="the .cg file")
     p.add_argument("--entry", default="main", help="entry function (default: main)")
-    p.add_argument("--stage", choices=["vertex", "fragment"],
-                   help="vertex or fragment (inferred from the entry's outputs when clear)")  # fmt: skip
-    p.add_argument("--target", choices=["glsl", "numpy"], default="glsl",
-                   help="what to emit (default: glsl)")  # fmt: skip
+    p.add_argument(
+        "--stage",
+        choices=["vertex", "fragment"],
+        help="vertex or fragment (inferred from the entry's outputs when clear)",
+    )
+    p.add_argument(
+        "--target", choices=["glsl", "numpy"], default="glsl", help="what to emit (default: glsl)"
+    )
     p.add_argument("-o", "--output", metavar="OUT", help="write here instead of standard output")
     p.add_argument("--werror", action="store_true", help="treat warnings as errors")
     add_compiler_options(p)

@@ -35,15 +35,24 @@ def describe(program) -> dict:  # type: ignore[no-untyped-def]
                 "location": v.location,
             }
         )
-    return {"file": program.path, "entry": program.entry, "stage": program.stage.value,
-            "parameters": params}  # fmt: skip
+    return {
+        "file": program.path,
+        "entry": program.entry,
+        "stage": program.stage.value,
+        "parameters": params,
+    }
 
 
 def run(args: argparse.Namespace) -> int:
     import cgpy
 
-    program = cgpy.compile(args.file, entry=args.entry, stage=args.stage, defines=defines(args),
-                           include_dirs=args.include_dirs)  # fmt: skip
+    program = cgpy.compile(
+        args.file,
+        entry=args.entry,
+        stage=args.stage,
+        defines=defines(args),
+        include_dirs=args.include_dirs,
+    )
     if program.diagnostics:
         print(program.render_diagnostics(), file=sys.stderr)
     info = describe(program)
@@ -56,8 +65,18 @@ def run(args: argparse.Namespace) -> int:
     rows = [head]
     for p in info["parameters"]:
         default = ",".join(f"{x:g}" for x in p["default"]) if p["default"] else ""
-        rows.append((p["name"], p["type"], p["direction"], p["variability"], p["semantic"] or "",
-                     default, p["glsl_name"] or "", "" if p["location"] is None else str(p["location"])))  # fmt: skip
+        rows.append(
+            (
+                p["name"],
+                p["type"],
+                p["direction"],
+                p["variability"],
+                p["semantic"] or "",
+                default,
+                p["glsl_name"] or "",
+                "" if p["location"] is None else str(p["location"]),
+            )
+        )
     widths = [max(len(r[i]) for r in rows) for i in range(len(head))]
     for r in rows:
         print("  ".join(c.ljust(w) for c, w in zip(r, widths, strict=True)).rstrip())

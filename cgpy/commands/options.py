@@ -9,10 +9,22 @@ from pathlib import Path
 
 
 def add_compiler_options(p: argparse.ArgumentParser) -> None:
-    p.add_argument("-D", dest="defines", action="append", default=[], metavar="NAME[=VALUE]",
-                   help="define a preprocessor macro")  # fmt: skip
-    p.add_argument("-I", dest="include_dirs", action="append", default=[], metavar="DIR",
-                   help="add a folder to the #include search path")  # fmt: skip
+    p.add_argument(
+        "-D",
+        dest="defines",
+        action="append",
+        default=[],
+        metavar="NAME[=VALUE]",
+        help="define a preprocessor macro",
+    )
+    p.add_argument(
+        "-I",
+        dest="include_dirs",
+        action="append",
+        default=[],
+        metavar="DIR",
+        help="add a folder to the #include search path",
+    )
 
 
 def defines(args: argparse.Namespace) -> dict[str, str]:

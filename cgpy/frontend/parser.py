@@ -116,8 +116,9 @@ def parse(pre: PreprocessedText, diags: DiagnosticBag) -> ast.TranslationUnit | 
                 prev = pre.span_at(prev_end)
                 if prev.line != span.line:
                     notes.append(f"is a ';' missing at the end of line {prev.line}?")
-        diags.error("E0013", f"syntax error at {tok.value!r}{expected_suffix(expected)}", span,
-                    *notes)  # fmt: skip
+        diags.error(
+            "E0013", f"syntax error at {tok.value!r}{expected_suffix(expected)}", span, *notes
+        )
         return None
     except UnexpectedInput as e:  # pragma: no cover - other lark errors
         diags.error("E0014", f"syntax error: {e}", pre.span_at(getattr(e, "pos_in_stream", 0)))
@@ -281,9 +282,7 @@ class _Builder:
 
     def _init(self, node):  # type: ignore[no-untyped-def]
         if node.data == "init_list":
-            return ast.InitList(
-                _span(self.pre, node.meta), [self._init(c) for c in node.children]
-            )
+            return ast.InitList(_span(self.pre, node.meta), [self._init(c) for c in node.children])
         return self.build(node.children[0])
 
     # --------------------------------------------------------------------- declarations
@@ -296,9 +295,12 @@ class _Builder:
             for d in self._trees(m, "member_declarator"):
                 members.append(
                     ast.StructMember(
-                        _span(self.pre, d.meta), t, str(d.children[0]), self._dims(d),
+                        _span(self.pre, d.meta),
+                        t,
+                        str(d.children[0]),
+                        self._dims(d),
                         self._semantic(d),
-                    )  # fmt: skip
+                    )
                 )
         decls = []
         dl = self._one(node, "declarator_list")
@@ -336,9 +338,11 @@ class _Builder:
     def b_var_decl(self, node, span):  # type: ignore[no-untyped-def]
         dl = self._one(node, "declarator_list")
         return ast.VarDecl(
-            span, self._qualifiers(node), self._type(node),
+            span,
+            self._qualifiers(node),
+            self._type(node),
             [self._declarator(d) for d in dl.children],
-        )  # fmt: skip
+        )
 
     def _function(self, node, span, body):  # type: ignore[no-untyped-def]
         name = self._tokens(node, "NAME")[0]
@@ -360,9 +364,15 @@ class _Builder:
                     )
                 )
         return ast.FunctionDecl(
-            span, self._qualifiers(node), self._type(node), str(name),
-            _tspan(self.pre, name), params, self._semantic(node), body,
-        )  # fmt: skip
+            span,
+            self._qualifiers(node),
+            self._type(node),
+            str(name),
+            _tspan(self.pre, name),
+            params,
+            self._semantic(node),
+            body,
+        )
 
     def b_function_decl(self, node, span):  # type: ignore[no-untyped-def]
         return self._function(node, span, None)

@@ -53,9 +53,13 @@ class PreprocessedText:
 class _Preprocessor:
     """pcpp's Preprocessor with its errors turned into diagnostics."""
 
-    def __new__(cls, diags: DiagnosticBag, sources: SourceRegistry,
-                line_directives: dict[str, list[tuple[int, int, str]]]):  # fmt: skip
-        from pcpp import Preprocessor, OutputDirective, Action  # lazy: pcpp imports ply
+    def __new__(
+        cls,
+        diags: DiagnosticBag,
+        sources: SourceRegistry,
+        line_directives: dict[str, list[tuple[int, int, str]]],
+    ):
+        from pcpp import Action, OutputDirective, Preprocessor  # lazy: pcpp imports ply
 
         class Impl(Preprocessor):
             def on_error(self, file, line, msg):  # type: ignore[override]

@@ -23,7 +23,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from enum import Enum
 
-from cgpy.ir.types import Type, VOID, BOOL
+from cgpy.ir.types import BOOL, VOID, Type
 from cgpy.source import Span
 
 
@@ -113,7 +113,14 @@ class BinaryOp(Enum):
 
     @property
     def is_comparison(self) -> bool:
-        return self in (BinaryOp.LT, BinaryOp.LE, BinaryOp.GT, BinaryOp.GE, BinaryOp.EQ, BinaryOp.NE)
+        return self in (
+            BinaryOp.LT,
+            BinaryOp.LE,
+            BinaryOp.GT,
+            BinaryOp.GE,
+            BinaryOp.EQ,
+            BinaryOp.NE,
+        )
 
     @property
     def is_logical(self) -> bool:

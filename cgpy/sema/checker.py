@@ -9,7 +9,8 @@ from __future__ import annotations
 
 from cgpy.diagnostics import DiagnosticBag
 from cgpy.frontend import ast
-from cgpy.intrinsics import Overload, overloads as intrinsic_overloads
+from cgpy.intrinsics import Overload
+from cgpy.intrinsics import overloads as intrinsic_overloads
 from cgpy.ir import nodes as ir
 from cgpy.ir.types import (
     INT,
@@ -91,7 +92,9 @@ class Checker:
             raise Poison()
         return self.array_of(t, dims or [], ref.span)
 
-    def array_of(self, t: Type, dims: list[ast.Expr | None], span: Span, init: ast.Expr | None = None) -> Type:
+    def array_of(
+        self, t: Type, dims: list[ast.Expr | None], span: Span, init: ast.Expr | None = None
+    ) -> Type:
         for i, d in reversed(list(enumerate(dims))):
             if d is None:
                 if i == 0 and isinstance(init, ast.InitList):
@@ -145,8 +148,9 @@ class Checker:
         self.types[decl.name] = st
         self.structs.append(st)
         if decl.declarators:
-            self.declare_globals(ast.VarDecl(decl.span, [], ast.TypeRef(decl.span, decl.name),
-                                             decl.declarators))  # fmt: skip
+            self.declare_globals(
+                ast.VarDecl(decl.span, [], ast.TypeRef(decl.span, decl.name), decl.declarators)
+            )
         return st
 
     def declare_uniform_block(self, decl: ast.UniformBlock) -> None:
@@ -156,8 +160,9 @@ class Checker:
         self.declare_struct(struct)
         if decl.instance is not None:
             declarator = ast.Declarator(decl.span, decl.instance)
-            self.declare_globals(ast.VarDecl(decl.span, ["uniform"],
-                                             ast.TypeRef(decl.span, decl.name), [declarator]))  # fmt: skip
+            self.declare_globals(
+                ast.VarDecl(decl.span, ["uniform"], ast.TypeRef(decl.span, decl.name), [declarator])
+            )
             return
         for m in decl.members:
             declarator = ast.Declarator(m.span, m.name, m.dims)
@@ -181,8 +186,14 @@ class Checker:
                     storage = ir.Storage.GLOBAL
                 else:
                     storage = ir.Storage.UNIFORM  # Cg: non-static globals are uniforms
-                var = ir.Variable(d.name, t, storage, d.span, const=const and storage is ir.Storage.GLOBAL,
-                                  unique_name=self.global_names.claim(d.name))  # fmt: skip
+                var = ir.Variable(
+                    d.name,
+                    t,
+                    storage,
+                    d.span,
+                    const=const and storage is ir.Storage.GLOBAL,
+                    unique_name=self.global_names.claim(d.name),
+                )
                 init = self.exprs.initializer(d.init, t) if d.init is not None else None
                 if var.const and init is not None:
                     folded = fold(init)
@@ -192,8 +203,12 @@ class Checker:
                 self.declared_at[var] = self.position
                 clash = self.globals_scope.declare(var)
                 if clash is not None:
-                    self.diags.error("E1034", f"'{d.name}' is already declared", d.span,
-                                     f"first declared at {clash.span}")  # fmt: skip
+                    self.diags.error(
+                        "E1034",
+                        f"'{d.name}' is already declared",
+                        d.span,
+                        f"first declared at {clash.span}",
+                    )
                 g = ir.GlobalVar(var, init, d.semantic.text if d.semantic else None)
                 self.globals.append(g)
                 self.global_inits[var] = g
@@ -220,28 +235,54 @@ class Checker:
                 if q in quals:
                     direction = _DIRECTIONS[q]
                     break
-            var = ir.Variable(p.name, t, ir.Storage.PARAM, p.span, const="const" in quals,
-                              unique_name=names.claim(p.name))  # fmt: skip
-            params.append(ir.Param(var, direction, "uniform" in quals,
-                                   p.semantic.text if p.semantic else None))  # fmt: skip
+            var = ir.Variable(
+                p.name,
+                t,
+                ir.Storage.PARAM,
+                p.span,
+                const="const" in quals,
+                unique_name=names.claim(p.name),
+            )
+            params.append(
+                ir.Param(
+                    var, direction, "uniform" in quals, p.semantic.text if p.semantic else None
+                )
+            )
             if p.default is not None:
                 params[-1].default = self.exprs.initializer(p.default, t)
-        fn = ir.Function(decl.name, params, ret, decl.semantic.text if decl.semantic else None,
-                         None, decl.name_span)  # fmt: skip
+        fn = ir.Function(
+            decl.name,
+            params,
+            ret,
+            decl.semantic.text if decl.semantic else None,
+            None,
+            decl.name_span,
+        )
         same = self.functions.setdefault(decl.name, [])
         for other in same:
             if [p.var.type for p in other.params] == [p.var.type for p in params]:
                 if other.return_type != ret:
-                    self.diags.error("E1037", f"'{decl.name}' redeclared with another return type",
-                                     decl.name_span)  # fmt: skip
+                    self.diags.error(
+                        "E1037",
+                        f"'{decl.name}' redeclared with another return type",
+                        decl.name_span,
+                    )
                     return
                 if decl.body is not None and other in self.bodies:
-                    self.diags.error("E1038", f"'{decl.name}' is defined twice", decl.name_span,
-                                     f"first defined at {other.span}")  # fmt: skip
+                    self.diags.error(
+                        "E1038",
+                        f"'{decl.name}' is defined twice",
+                        decl.name_span,
+                        f"first defined at {other.span}",
+                    )
                     return
                 if decl.body is not None:
                     # the definition replaces the prototype but keeps its identity
-                    other.params, other.span, other.return_semantic = params, fn.span, fn.return_semantic
+                    other.params, other.span, other.return_semantic = (
+                        params,
+                        fn.span,
+                        fn.return_semantic,
+                    )
                     self.bodies[other] = decl
                     self.body_positions[other] = self.position
                 return
@@ -354,7 +395,9 @@ class Checker:
                     raise x.fail("E1042", f"'{self.current.name}' must return a '{rt}'", s.span)
                 return [ir.Return(None, s.span)]
             if rt == VOID:
-                raise x.fail("E1043", f"void function '{self.current.name}' returns a value", s.span)
+                raise x.fail(
+                    "E1043", f"void function '{self.current.name}' returns a value", s.span
+                )
             value = x.coerce(x.check(s.value), rt, s.value.span, "return")
             return [ir.Return(value, s.span)]
         if isinstance(s, ast.DiscardStmt):
@@ -393,16 +436,28 @@ class Checker:
                     raise
                 const = "const" in quals
                 if const and init is None:
-                    raise self.exprs.fail("E1033", f"const '{d.name}' needs an initial value", d.span)
-                var = ir.Variable(d.name, t, ir.Storage.LOCAL, d.span, const=const,
-                                  unique_name=self.local_names.claim(d.name))  # fmt: skip
+                    raise self.exprs.fail(
+                        "E1033", f"const '{d.name}' needs an initial value", d.span
+                    )
+                var = ir.Variable(
+                    d.name,
+                    t,
+                    ir.Storage.LOCAL,
+                    d.span,
+                    const=const,
+                    unique_name=self.local_names.claim(d.name),
+                )
                 if const and init is not None:
                     folded = fold(init)
                     var.const_value = tuple(folded) if folded is not None else None
                 clash = self.scope.declare(var)
                 if clash is not None and clash.storage is not ir.Storage.PARAM:
-                    self.diags.error("E1034", f"'{d.name}' is already declared in this scope",
-                                     d.span, f"first declared at {clash.span}")  # fmt: skip
+                    self.diags.error(
+                        "E1034",
+                        f"'{d.name}' is already declared in this scope",
+                        d.span,
+                        f"first declared at {clash.span}",
+                    )
                 out.append(ir.VarDecl(var, init, d.span))
             except Poison:
                 continue

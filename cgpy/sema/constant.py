@@ -36,7 +36,9 @@ def fold(e: ir.Expr) -> list[float] | None:
         elif e.kind is ir.ConvertKind.MATRIX_BLOCK:
             src = e.operand.type
             assert isinstance(src, MatrixType) and isinstance(e.type, MatrixType)
-            inner = [inner[r * src.cols + c] for r in range(e.type.rows) for c in range(e.type.cols)]
+            inner = [
+                inner[r * src.cols + c] for r in range(e.type.rows) for c in range(e.type.cols)
+            ]
         kind = getattr(e.type, "kind", None)
         if kind is ScalarKind.INT:
             inner = [float(math.trunc(x)) for x in inner]

@@ -118,8 +118,13 @@ def convert(expr: ir.Expr, dst: Type, implicit: bool = True) -> ir.Expr:
             kind = ir.ConvertKind.KIND
         else:
             if s == "v":  # a float1 smears through its one component
-                expr = ir.Convert(with_kind(src, src.kind).element, expr,  # type: ignore[attr-defined]
-                                  ir.ConvertKind.RESHAPE, implicit, span)  # fmt: skip
+                expr = ir.Convert(
+                    with_kind(src, src.kind).element,
+                    expr,  # type: ignore[attr-defined]
+                    ir.ConvertKind.RESHAPE,
+                    implicit,
+                    span,
+                )
             kind = ir.ConvertKind.SMEAR
     elif s == "v" and d == "s" and sn == 1:
         kind = ir.ConvertKind.RESHAPE

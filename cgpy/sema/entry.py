@@ -19,6 +19,7 @@ from cgpy.sema.checker import Checker
 from cgpy.sema.constant import fold
 from cgpy.source import Span
 
+
 def build_program(
     checker: Checker, entry: str, stage: ir.Stage | None, diags: DiagnosticBag, source_name: str
 ) -> ir.Program | None:
@@ -52,7 +53,9 @@ def build_program(
 def _find_entry(checker: Checker, entry: str, diags: DiagnosticBag) -> ir.Function | None:
     candidates = [f for f in checker.functions.get(entry, []) if f in checker.bodies]
     if not candidates:
-        defined = sorted(f.name for fs in checker.functions.values() for f in fs if f in checker.bodies)
+        defined = sorted(
+            f.name for fs in checker.functions.values() for f in fs if f in checker.bodies
+        )
         diags.error(
             "E2001",
             f"no entry function named '{entry}'",
@@ -61,13 +64,18 @@ def _find_entry(checker: Checker, entry: str, diags: DiagnosticBag) -> ir.Functi
         )
         return None
     if len(candidates) > 1:
-        diags.error("E2002", f"the entry '{entry}' is overloaded; cgc needs one definition",
-                    candidates[1].span)  # fmt: skip
+        diags.error(
+            "E2002",
+            f"the entry '{entry}' is overloaded; cgc needs one definition",
+            candidates[1].span,
+        )
         return None
     return candidates[0]
 
 
-def _reachable(checker: Checker, entry: ir.Function, diags: DiagnosticBag) -> list[ir.Function] | None:
+def _reachable(
+    checker: Checker, entry: ir.Function, diags: DiagnosticBag
+) -> list[ir.Function] | None:
     order: list[ir.Function] = []
     state: dict[ir.Function, int] = {}
 
@@ -129,7 +137,9 @@ def _stage(fn: ir.Function, stage: ir.Stage | None, diags: DiagnosticBag) -> ir.
         return ir.Stage.FRAGMENT
     if ins & {"WPOS", "FACE"}:
         return ir.Stage.FRAGMENT
-    if ins & {"NORMAL", "TANGENT", "BINORMAL", "BLENDWEIGHT"} or any(s.startswith("ATTR") for s in ins):
+    if ins & {"NORMAL", "TANGENT", "BINORMAL", "BLENDWEIGHT"} or any(
+        s.startswith("ATTR") for s in ins
+    ):
         return ir.Stage.VERTEX
     diags.error(
         "E2005",
@@ -140,15 +150,25 @@ def _stage(fn: ir.Function, stage: ir.Stage | None, diags: DiagnosticBag) -> ir.
     return None
 
 
-def _stage_rules(checker: Checker, entry: ir.Function, order: list[ir.Function], stage: ir.Stage,
-                 diags: DiagnosticBag) -> None:  # fmt: skip
+def _stage_rules(
+    checker: Checker,
+    entry: ir.Function,
+    order: list[ir.Function],
+    stage: ir.Stage,
+    diags: DiagnosticBag,
+) -> None:
     _, outs = _leaf_bindings(entry)
     if stage is ir.Stage.VERTEX and "POSITION" not in outs:
-        diags.error("E2006", f"vertex program '{entry.name}' never writes a POSITION output", entry.span,
-                    "declare an output with the POSITION semantic (out float4 p : POSITION)")  # fmt: skip
+        diags.error(
+            "E2006",
+            f"vertex program '{entry.name}' never writes a POSITION output",
+            entry.span,
+            "declare an output with the POSITION semantic (out float4 p : POSITION)",
+        )
     if stage is ir.Stage.FRAGMENT and not outs & {"COLOR0", "COLOR1", "COLOR2", "COLOR3", "DEPTH"}:
-        diags.error("E2007", f"fragment program '{entry.name}' writes neither COLOR nor DEPTH",
-                    entry.span)  # fmt: skip
+        diags.error(
+            "E2007", f"fragment program '{entry.name}' writes neither COLOR nor DEPTH", entry.span
+        )
     for fn in order:
         if stage is ir.Stage.VERTEX:
             for span in checker.discards.get(fn, []):
@@ -164,7 +184,10 @@ def _used_globals(checker: Checker, order: list[ir.Function]) -> list[ir.GlobalV
     for fn in order:
         assert fn.body is not None
         for n in walk(fn.body):
-            if isinstance(n, ir.VarRef) and n.var.storage in (ir.Storage.GLOBAL, ir.Storage.UNIFORM):
+            if isinstance(n, ir.VarRef) and n.var.storage in (
+                ir.Storage.GLOBAL,
+                ir.Storage.UNIFORM,
+            ):
                 used.add(n.var)
     # initialisers of used globals may use further globals
     changed = True
@@ -182,18 +205,28 @@ def _used_globals(checker: Checker, order: list[ir.Function]) -> list[ir.GlobalV
 # ----------------------------------------------------------------------------- the interface
 
 
-def _interface(fn: ir.Function, globals_: list[ir.GlobalVar], stage: ir.Stage,
-               diags: DiagnosticBag) -> list[ir.InterfaceVar]:  # fmt: skip
+def _interface(
+    fn: ir.Function, globals_: list[ir.GlobalVar], stage: ir.Stage, diags: DiagnosticBag
+) -> list[ir.InterfaceVar]:
     leaves: list[ir.InterfaceVar] = []
     for p in fn.params:
-        if p.uniform and p.semantic and isinstance(p.var.type, StructType) and \
-                p.semantic.upper().startswith("BUFFER"):  # fmt: skip
-            diags.error("E2015", f"BUFFER semantic not allowed on struct variable '{p.var.name}'; "
-                        "use a uniform block instead (cgc C6512)", p.var.span)  # fmt: skip
+        if (
+            p.uniform
+            and p.semantic
+            and isinstance(p.var.type, StructType)
+            and p.semantic.upper().startswith("BUFFER")
+        ):
+            diags.error(
+                "E2015",
+                f"BUFFER semantic not allowed on struct variable '{p.var.name}'; "
+                "use a uniform block instead (cgc C6512)",
+                p.var.span,
+            )
             continue
         if p.uniform:
-            _uniform_leaves(p.var.name, p.var.type, p.semantic, p.var, (), p.default, leaves,
-                            p.var.span)  # fmt: skip
+            _uniform_leaves(
+                p.var.name, p.var.type, p.semantic, p.var, (), p.default, leaves, p.var.span
+            )
             continue
         dirs = {
             ir.Direction.IN: [ir.Direction.IN],
@@ -201,14 +234,27 @@ def _interface(fn: ir.Function, globals_: list[ir.GlobalVar], stage: ir.Stage,
             ir.Direction.INOUT: [ir.Direction.IN, ir.Direction.OUT],
         }[p.direction]
         for d in dirs:
-            _varying_leaves(p.var.name, p.var.type, p.semantic, p.var, (), d, stage, leaves, diags,
-                            p.var.span)  # fmt: skip
+            _varying_leaves(
+                p.var.name, p.var.type, p.semantic, p.var, (), d, stage, leaves, diags, p.var.span
+            )
     if not isinstance(fn.return_type, VoidType):
-        _varying_leaves("return", fn.return_type, fn.return_semantic, None, (), ir.Direction.OUT,
-                        stage, leaves, diags, fn.span)  # fmt: skip
+        _varying_leaves(
+            "return",
+            fn.return_type,
+            fn.return_semantic,
+            None,
+            (),
+            ir.Direction.OUT,
+            stage,
+            leaves,
+            diags,
+            fn.span,
+        )
     for g in globals_:
         if g.var.storage is ir.Storage.UNIFORM:
-            _uniform_leaves(g.var.name, g.var.type, g.semantic, g.var, (), g.init, leaves, g.var.span)
+            _uniform_leaves(
+                g.var.name, g.var.type, g.semantic, g.var, (), g.init, leaves, g.var.span
+            )
     seen: dict[tuple[str, ir.Direction], ir.InterfaceVar] = {}
     for leaf in leaves:
         if leaf.variability is ir.Variability.VARYING and leaf.binding:
@@ -223,20 +269,43 @@ def _interface(fn: ir.Function, globals_: list[ir.GlobalVar], stage: ir.Stage,
     return leaves
 
 
-def _uniform_leaves(name: str, t: Type, semantic: str | None, root: ir.Variable,
-                    path: tuple[ir.Access, ...], init: ir.Expr | None,
-                    out: list[ir.InterfaceVar], span: Span | None) -> None:  # fmt: skip
+def _uniform_leaves(
+    name: str,
+    t: Type,
+    semantic: str | None,
+    root: ir.Variable,
+    path: tuple[ir.Access, ...],
+    init: ir.Expr | None,
+    out: list[ir.InterfaceVar],
+    span: Span | None,
+) -> None:
     if isinstance(t, StructType):
         for i, f in enumerate(t.fields):
             sub = init.elements[i] if isinstance(init, ir.InitList) else None
-            _uniform_leaves(f"{name}.{f.name}", f.type, f.semantic or None, root,
-                            (*path, ir.Access(member=f.name)), sub, out, span)  # fmt: skip
+            _uniform_leaves(
+                f"{name}.{f.name}",
+                f.type,
+                f.semantic or None,
+                root,
+                (*path, ir.Access(member=f.name)),
+                sub,
+                out,
+                span,
+            )
         return
     if isinstance(t, ArrayType) and _contains_struct(t):
         for i in range(t.size):
             sub = init.elements[i] if isinstance(init, ir.InitList) else None
-            _uniform_leaves(f"{name}[{i}]", t.element, semantic, root,
-                            (*path, ir.Access(index=i)), sub, out, span)  # fmt: skip
+            _uniform_leaves(
+                f"{name}[{i}]",
+                t.element,
+                semantic,
+                root,
+                (*path, ir.Access(index=i)),
+                sub,
+                out,
+                span,
+            )
         return
     bind = None
     if semantic and binding.is_state_semantic(semantic):
@@ -247,9 +316,17 @@ def _uniform_leaves(name: str, t: Type, semantic: str | None, root: ir.Variable,
         default = tuple(values) if values is not None else None
     out.append(
         ir.InterfaceVar(
-            cg_name=name, type=t, direction=ir.Direction.IN, variability=ir.Variability.UNIFORM,
-            semantic=semantic, binding=bind, root=root, path=path, default=default, span=span,
-        )  # fmt: skip
+            cg_name=name,
+            type=t,
+            direction=ir.Direction.IN,
+            variability=ir.Variability.UNIFORM,
+            semantic=semantic,
+            binding=bind,
+            root=root,
+            path=path,
+            default=default,
+            span=span,
+        )
     )
 
 
@@ -259,22 +336,44 @@ def _contains_struct(t: Type) -> bool:
     return isinstance(t, StructType)
 
 
-def _varying_leaves(name: str, t: Type, semantic: str | None, root: ir.Variable | None,
-                    path: tuple[ir.Access, ...], direction: ir.Direction, stage: ir.Stage,
-                    out: list[ir.InterfaceVar], diags: DiagnosticBag,
-                    span: Span | None) -> None:  # fmt: skip
+def _varying_leaves(
+    name: str,
+    t: Type,
+    semantic: str | None,
+    root: ir.Variable | None,
+    path: tuple[ir.Access, ...],
+    direction: ir.Direction,
+    stage: ir.Stage,
+    out: list[ir.InterfaceVar],
+    diags: DiagnosticBag,
+    span: Span | None,
+) -> None:
     if isinstance(t, StructType) and not semantic:
         for f in t.fields:
-            _varying_leaves(f"{name}.{f.name}", f.type, f.semantic, root,
-                            (*path, ir.Access(member=f.name)), direction, stage, out, diags, span)  # fmt: skip
+            _varying_leaves(
+                f"{name}.{f.name}",
+                f.type,
+                f.semantic,
+                root,
+                (*path, ir.Access(member=f.name)),
+                direction,
+                stage,
+                out,
+                diags,
+                span,
+            )
         return
     where = f"{stage.value} program {'input' if direction is ir.Direction.IN else 'output'}"
     if isinstance(t, (ArrayType, StructType, SamplerType)):
         diags.error("E2012", f"'{name}' of type '{t}' cannot be a {where}", span)
         return
     if not semantic:
-        diags.error("E2013", f"varying '{name}' has no semantic", span,
-                    "give it one, e.g. ': TEXCOORD0', or make it uniform")  # fmt: skip
+        diags.error(
+            "E2013",
+            f"varying '{name}' has no semantic",
+            span,
+            "give it one, e.g. ': TEXCOORD0', or make it uniform",
+        )
         return
     bind: str | None = binding.canonical(semantic)
     if stage is ir.Stage.FRAGMENT and direction is ir.Direction.IN and bind == "POSITION":
@@ -284,23 +383,41 @@ def _varying_leaves(name: str, t: Type, semantic: str | None, root: ir.Variable 
         return
     out.append(
         ir.InterfaceVar(
-            cg_name=name, type=t, direction=direction, variability=ir.Variability.VARYING,
-            semantic=semantic.upper(), binding=bind, root=root, path=path, span=span,
-        )  # fmt: skip
+            cg_name=name,
+            type=t,
+            direction=direction,
+            variability=ir.Variability.VARYING,
+            semantic=semantic.upper(),
+            binding=bind,
+            root=root,
+            path=path,
+            span=span,
+        )
     )
 
 
-def _invisible_reads(fn: ir.Function, interface: list[ir.InterfaceVar], diags: DiagnosticBag) -> None:
+def _invisible_reads(
+    fn: ir.Function, interface: list[ir.InterfaceVar], diags: DiagnosticBag
+) -> None:
     """A fragment input with semantic POSITION may be declared (shared structs) but not read."""
-    hidden = [v for v in interface if v.direction is ir.Direction.IN and v.variability is
-              ir.Variability.VARYING and v.binding is None]  # fmt: skip
+    hidden = [
+        v
+        for v in interface
+        if v.direction is ir.Direction.IN
+        and v.variability is ir.Variability.VARYING
+        and v.binding is None
+    ]
     if not hidden or fn.body is None:
         return
     for n in walk(fn.body):
         for v in hidden:
             if _reads_path(n, v):
-                diags.error("E2014", f"'{v.cg_name}' has semantic POSITION, which fragment "
-                            "programs cannot read (use WPOS)", n.span)  # fmt: skip
+                diags.error(
+                    "E2014",
+                    f"'{v.cg_name}' has semantic POSITION, which fragment "
+                    "programs cannot read (use WPOS)",
+                    n.span,
+                )
 
 
 def _reads_path(n: ir.Expr | ir.Stmt, v: ir.InterfaceVar) -> bool:

@@ -14,8 +14,8 @@ from cgpy.frontend import ast
 from cgpy.ir import nodes as ir
 from cgpy.ir.types import (
     BOOL,
-    FLOAT,
     FIXED,
+    FLOAT,
     HALF,
     INT,
     ArrayType,
@@ -141,8 +141,12 @@ class ExpressionChecker:
     def x_Name(self, node: ast.Name) -> ir.Expr:
         var = self.c.scope.lookup(node.name)
         if var is not None and not self.c.visible(var):
-            raise self.fail("E1001", f"'{node.name}' is used before its declaration", node.span,
-                            f"declared at {var.span}")  # fmt: skip
+            raise self.fail(
+                "E1001",
+                f"'{node.name}' is used before its declaration",
+                node.span,
+                f"declared at {var.span}",
+            )
         if var is None:
             if node.name in self.c.functions:
                 raise self.fail("E1005", f"'{node.name}' is a function, not a value", node.span)
@@ -163,7 +167,9 @@ class ExpressionChecker:
     def x_UnaryOp(self, node: ast.UnaryOp) -> ir.Expr:
         e = self.check(node.operand)
         if not is_numeric(e.type):
-            raise self.fail("E1006", f"operator '{node.op}' needs a number, not '{e.type}'", node.span)
+            raise self.fail(
+                "E1006", f"operator '{node.op}' needs a number, not '{e.type}'", node.span
+            )
         if node.op == "+":
             return e
         if node.op == "-":
@@ -188,13 +194,15 @@ class ExpressionChecker:
             return ka if ka is not ScalarKind.BOOL else kb
         return conv.dominant(ka, kb)
 
-    def _unify(self, a: ir.Expr, b: ir.Expr, kind: ScalarKind, span: Span) -> tuple[ir.Expr, ir.Expr]:
+    def _unify(
+        self, a: ir.Expr, b: ir.Expr, kind: ScalarKind, span: Span
+    ) -> tuple[ir.Expr, ir.Expr]:
         shape = conv.unify_operands(with_kind(a.type, kind), with_kind(b.type, kind))
         if shape is None:
-            raise self.fail(
-                "E1008", f"incompatible operand types '{a.type}' and '{b.type}'", span
-            )
-        return self.coerce(a, shape, span, "an expression"), self.coerce(b, shape, span, "an expression")
+            raise self.fail("E1008", f"incompatible operand types '{a.type}' and '{b.type}'", span)
+        return self.coerce(a, shape, span, "an expression"), self.coerce(
+            b, shape, span, "an expression"
+        )
 
     def binary(self, op: str, a: ir.Expr, b: ir.Expr, span: Span) -> ir.Expr:
         for e in (a, b):
@@ -279,8 +287,9 @@ class ExpressionChecker:
         return ir.Assign(e.target, ir.Binary(e.target.type, op, e.target, step, e.span), e.span)
 
     def x_CommaExpr(self, node: ast.CommaExpr) -> ir.Expr:
-        raise self.fail("E1098", "the comma operator is only supported in statements and for-steps",
-                        node.span)  # fmt: skip
+        raise self.fail(
+            "E1098", "the comma operator is only supported in statements and for-steps", node.span
+        )
 
     # ------------------------------------------------------------------ access
 
@@ -288,7 +297,9 @@ class ExpressionChecker:
         base = self.check(node.base)
         index = self.check(node.index)
         if not is_numeric(index.type) or component_count(index.type) != 1:
-            raise self.fail("E1012", f"an index must be a scalar, not '{index.type}'", node.index.span)
+            raise self.fail(
+                "E1012", f"an index must be a scalar, not '{index.type}'", node.index.span
+            )
         index = self.coerce(index, INT, node.index.span)
         t = base.type
         if isinstance(t, ArrayType):
@@ -300,7 +311,9 @@ class ExpressionChecker:
         else:
             raise self.fail("E1013", f"'{t}' cannot be indexed", node.span)
         if isinstance(index, ir.Constant) and not 0 <= int(index.value) < size:
-            raise self.fail("E1014", f"index {index.value} is out of range for '{t}'", node.index.span)
+            raise self.fail(
+                "E1014", f"index {index.value} is out of range for '{t}'", node.index.span
+            )
         return ir.Index(elem, base, index, node.span)
 
     def x_MemberExpr(self, node: ast.MemberExpr) -> ir.Expr:
@@ -311,9 +324,11 @@ class ExpressionChecker:
             field = t.field(name)
             if field is None:
                 raise self.fail(
-                    "E1015", f"'{t.name}' has no member '{name}'", node.member_span,
+                    "E1015",
+                    f"'{t.name}' has no member '{name}'",
+                    node.member_span,
                     f"its members: {', '.join(f.name for f in t.fields)}",
-                )  # fmt: skip
+                )
             return ir.Member(field.type, base, name, node.span)
         if isinstance(t, MatrixType):
             return self._matrix_swizzle(base, t, name, node)
@@ -323,13 +338,17 @@ class ExpressionChecker:
                 # cgc accepts mixing the two sets (.xgb)
                 comps = tuple(_SWIZZLE_INDEX[ch] for ch in name)
                 if max(comps) >= size:
-                    raise self.fail("E1016", f"swizzle '.{name}' reaches past '{t}'", node.member_span)
+                    raise self.fail(
+                        "E1016", f"swizzle '.{name}' reaches past '{t}'", node.member_span
+                    )
                 rt: Type = ScalarType(t.kind) if len(comps) == 1 else VectorType(t.kind, len(comps))
                 return ir.Swizzle(rt, base, comps, node.span)
             raise self.fail("E1016", f"invalid swizzle '.{name}' on '{t}'", node.member_span)
         raise self.fail("E1015", f"'{t}' has no members", node.member_span)
 
-    def _matrix_swizzle(self, base: ir.Expr, t: MatrixType, name: str, node: ast.MemberExpr) -> ir.Expr:
+    def _matrix_swizzle(
+        self, base: ir.Expr, t: MatrixType, name: str, node: ast.MemberExpr
+    ) -> ir.Expr:
         elements: list[tuple[int, int]] = []
         i = 0
         while i < len(name):
@@ -350,7 +369,9 @@ class ExpressionChecker:
             raise self.fail("E1016", f"invalid matrix swizzle '.{name}' on '{t}'", node.member_span)
         for r, c in elements:
             if not (0 <= r < t.rows and 0 <= c < t.cols):
-                raise self.fail("E1016", f"matrix swizzle '.{name}' reaches past '{t}'", node.member_span)
+                raise self.fail(
+                    "E1016", f"matrix swizzle '.{name}' reaches past '{t}'", node.member_span
+                )
         rt: Type = ScalarType(t.kind) if len(elements) == 1 else VectorType(t.kind, len(elements))
         return ir.MatrixSwizzle(rt, base, tuple(elements), node.span)
 
@@ -429,7 +450,9 @@ class ExpressionChecker:
         if isinstance(t, StructType):
             if len(node.elements) != len(t.fields):
                 raise self.fail("E1021", f"'{t}' has {len(t.fields)} members", node.span)
-            elems = [self.initializer(e, f.type) for e, f in zip(node.elements, t.fields, strict=True)]
+            elems = [
+                self.initializer(e, f.type) for e, f in zip(node.elements, t.fields, strict=True)
+            ]
             return ir.InitList(t, elems, node.span)
         if isinstance(t, (VectorType, MatrixType, ScalarType)):
             flat = [self.check(e) for e in _flatten(node)]
@@ -452,8 +475,12 @@ class ExpressionChecker:
         if user:
             return self._call_user(node, user, args)
         if declared:
-            raise self.fail("E1023", f"'{node.name}' is called before its declaration",
-                            node.name_span, f"declared at {declared[0].span}")  # fmt: skip
+            raise self.fail(
+                "E1023",
+                f"'{node.name}' is called before its declaration",
+                node.name_span,
+                f"declared at {declared[0].span}",
+            )
         overloads = self.c.intrinsic_overloads(node.name)
         if overloads:
             return self._call_intrinsic(node, overloads, args)
@@ -489,7 +516,9 @@ class ExpressionChecker:
                 ranked.append((cost, cand, params))
         arg_types = ", ".join(str(a.type) for a in args)
         if not ranked:
-            sigs = sorted({f"{node.name}({', '.join(str(t) for t, _ in p)})" for _, p in candidates})
+            sigs = sorted(
+                {f"{node.name}({', '.join(str(t) for t, _ in p)})" for _, p in candidates}
+            )
             shown = sigs[:6] + (["..."] if len(sigs) > 6 else [])
             raise self.fail(
                 "E1024",
@@ -499,7 +528,9 @@ class ExpressionChecker:
             )
         ranked.sort(key=lambda r: r[0])
         if len(ranked) > 1 and ranked[0][0] == ranked[1][0] and ranked[0][2] != ranked[1][2]:
-            raise self.fail("E1025", f"ambiguous call to '{node.name}' with ({arg_types})", node.span)
+            raise self.fail(
+                "E1025", f"ambiguous call to '{node.name}' with ({arg_types})", node.span
+            )
         return ranked[0][1], ranked[0][2]
 
     def _convert_args(self, node: ast.CallExpr, params, args: list[ir.Expr]) -> list[ir.Expr]:  # type: ignore[no-untyped-def]
@@ -510,7 +541,9 @@ class ExpressionChecker:
                     raise self.fail("E1026", "an out argument must be assignable", src.span)
                 var = root_variable(a)
                 if var is not None and var.const:
-                    raise self.fail("E1011", f"'{var.name}' is const and cannot be assigned to", src.span)
+                    raise self.fail(
+                        "E1011", f"'{var.name}' is const and cannot be assigned to", src.span
+                    )
                 out.append(a)
             else:
                 out.append(self.coerce(a, pt, src.span, "a call"))
@@ -525,14 +558,20 @@ class ExpressionChecker:
         self.c.note_call(fn, node.span)
         return ir.Call(fn.return_type, fn, self._convert_args(node, params, args), node.span)
 
-    def _call_intrinsic(self, node: ast.CallExpr, overloads: Sequence, args: list[ir.Expr]) -> ir.Expr:
+    def _call_intrinsic(
+        self, node: ast.CallExpr, overloads: Sequence, args: list[ir.Expr]
+    ) -> ir.Expr:
         candidates = [
             (ov, [(t, i in ov.out_params) for i, t in enumerate(ov.params)]) for ov in overloads
         ]
         ov, params = self._choose(node, candidates, args)
         self.c.note_intrinsic(node.name, node.span)
         return ir.IntrinsicCall(
-            ov.result, node.name, tuple(ov.params), self._convert_args(node, params, args), node.span
+            ov.result,
+            node.name,
+            tuple(ov.params),
+            self._convert_args(node, params, args),
+            node.span,
         )
 
 
