@@ -9,7 +9,9 @@ median whole-process time of `cgpy compile` and of `cgc` on the same files (targ
 from __future__ import annotations
 
 import argparse
+import compileall
 import json
+import os
 import shutil
 import statistics
 import subprocess
@@ -68,6 +70,11 @@ def main() -> int:
     cgc = shutil.which("cgc")
     sample = items[: args.process_files]
     cgpy_cmd = [sys.executable, "-m", "cgpy.cli", "compile"]
+    # an installed package has its bytecode compiled; PYTHONDONTWRITEBYTECODE (set in some
+    # sandboxes) would make every run recompile cgpy's sources, so compile them once here
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+    compileall.compile_dir(str(ROOT / "cgpy"), quiet=1)
+    python_alone = [sys.executable, "-c", "pass"]
 
     def whole(cmd_for) -> float:  # type: ignore[no-untyped-def]
         runs = []
@@ -75,9 +82,14 @@ def main() -> int:
             cmd = cmd_for(path, entry, stage)
             for _ in range(args.repeats):
                 t0 = time.perf_counter()
-                subprocess.run(cmd, capture_output=True)
+                subprocess.run(cmd, capture_output=True, env=env)
                 runs.append(time.perf_counter() - t0)
         return statistics.median(runs)
+
+    bare = whole(lambda p, e, s: python_alone)
+    print(
+        f"whole-process python -c pass, median: {bare * 1e3:.1f} ms (the floor for any Python CLI)"
+    )
 
     ours = whole(lambda p, e, s: [*cgpy_cmd, str(p), "--entry", e, "--stage", s])
     print(f"whole-process cgpy compile, median: {ours * 1e3:.1f} ms")
