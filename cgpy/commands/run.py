@@ -189,6 +189,9 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         help="turn the vector uniform NAME once about the view axis over the frames",
     )
     g.add_argument("--fps", type=float, help="GIF frame rate (25)")
+    from cgpy.runtime.backend import add_backend_options
+
+    add_backend_options(p)
     p.set_defaults(handler=run)
     return p
 
@@ -248,7 +251,7 @@ def default_output(args: argparse.Namespace, scene: Any) -> str:
 def run(args: argparse.Namespace) -> int:
     from cgpy.commands.options import defines
     from cgpy.runtime.animation import output_kind, progress, write_frames
-    from cgpy.runtime.gl import SceneRenderer
+    from cgpy.runtime.backend import open_renderer, report_check, usage_problem
     from cgpy.runtime.params import compile_programs, render_warnings
 
     try:
@@ -259,6 +262,10 @@ def run(args: argparse.Namespace) -> int:
     except CgError as e:
         print(e.render(), file=sys.stderr)
         return 1
+    problem = usage_problem(args)
+    if problem:
+        print(f"cgpy run: error: {problem}", file=sys.stderr)
+        return 2
     output = args.output or default_output(args, scene)
     renderer = None
     try:
@@ -273,7 +280,7 @@ def run(args: argparse.Namespace) -> int:
         )
         for w in compile_warnings:
             print(w, file=sys.stderr)
-        renderer = SceneRenderer(scene, vertex, fragment)
+        renderer = open_renderer(args, scene, vertex, fragment)
         if renderer.warnings:
             print(render_warnings((vertex, fragment), renderer.warnings), file=sys.stderr)
         images = [
@@ -281,6 +288,7 @@ def run(args: argparse.Namespace) -> int:
             for frame in progress(renderer.frames(), scene.frames, "rendering", True)
         ]
         written = write_frames(output, images, scene.fps)
+        report_check(renderer, output)
     except CgError as e:
         print(e.render(), file=sys.stderr)
         return 1
