@@ -1,30 +1,31 @@
 """Issue 5's runtime oracle: NVIDIA's Cg runtime (ARB profiles, Mesa, Xvfb, GLUT's teapot).
 
-First the oracle is checked against values computed here from the camera formulas
-(gluPerspective, gluLookAt, glRotatef) and the shaders' maths, so it is known to render what
-the lab's host rendered.  Then every lab scene is rendered by the oracle and by cgpy, and the
-two must agree: coverage mismatches at most 0.1% of the covered pixels, at least 99% of the
-pixels within 2 levels.  Images and diffs are written to ``out/oracle/`` for inspection.
+First the oracle (``cgpy.oracle.cg_runtime`` and its C host) is checked against values computed
+here from the camera formulas (gluPerspective, gluLookAt, glRotatef) and the shaders' maths, so
+it is known to render what the lab's host rendered.  Then every lab scene and the Cg Tutorial's
+pairs are rendered by the oracle and by cgpy (GPU and NumPy backends), and they must agree:
+coverage mismatches at most 0.1% of the covered pixels, at least 99% of the pixels within 2
+levels.  Images and diffs are written to ``out/oracle/`` for inspection.
 """
 
 from __future__ import annotations
 
-import argparse
 import math
 from pathlib import Path
 
 import numpy as np
+import oracle_cases as cases
 import pytest
-from cg_runtime import OracleFailed, render_scene, run_host, scene_arguments, unavailable_reason
-from PIL import Image
+
+from cgpy.diagnostics import CgError
+from cgpy.oracle import cg_runtime
+from cgpy.oracle.cg_runtime import host_arguments, run_host, unavailable_reason
+from cgpy.scene import Scene
 
 ROOT = Path(__file__).resolve().parents[2]
 LAB = ROOT / "shaders_cg" / "lab5"
-SCENES = sorted((ROOT / "examples" / "lab5").glob("*.toml"))
-DIFFS = ROOT / "out" / "oracle"
-MAGENTA = np.array([255, 0, 255], np.uint8)
 
-pytestmark = pytest.mark.skipif(
+needs_runtime = pytest.mark.skipif(
     unavailable_reason() is not None, reason=f"Cg runtime oracle: {unavailable_reason()}"
 )
 
@@ -76,15 +77,18 @@ QUAD = np.array([[-0.5, -0.5, 0.0], [0.5, -0.5, 0.0], [0.5, 0.5, 0.0], [-0.5, 0.
 
 def host(
     vertex: str, fragment: str, size: int, eye_z: float, roty: float, *extra: str
-) -> np.ndarray:
-    return run_host(
+) -> tuple[np.ndarray, np.ndarray]:
+    """The host on the square; RGB and depth, row 0 at the top."""
+    image, depth = run_host(
         [
             "-vp", str(LAB / vertex), "main", "-fp", str(LAB / fragment), "main",
             "-mesh", "quad", "-size", str(size), str(size),
             "-camera", "45", "1", "100", "0", "0", str(eye_z), str(roty), "0",
             "-state", "modelViewProj", "MODELVIEW_PROJECTION", "IDENTITY", *extra,
-        ]
+        ],
+        (size, size),
     )  # fmt: skip
+    return image[::-1, :, :3], depth[::-1]
 
 
 def mvp_for(eye_z: float, roty: float = 0.0) -> np.ndarray:
@@ -96,9 +100,10 @@ def mvp_for(eye_z: float, roty: float = 0.0) -> np.ndarray:
 # --- the oracle against independent expectations ---------------------------------------------
 
 
-def test_task1_square_covers_its_projection() -> None:
+@needs_runtime
+def test_task1_square_covers_its_projection_and_depth_says_where() -> None:
     size, eye_z = 256, 2.0
-    img = host("task1_vertex.cg", "task1_fragment.cg", size, eye_z, 0.0)
+    img, depth = host("task1_vertex.cg", "task1_fragment.cg", size, eye_z, 0.0)
     corners = window(QUAD, mvp_for(eye_z), size)
     inner = inside_convex(corners, size, 1.0)
     outer = ~inside_convex(corners, size, -1.0)
@@ -107,11 +112,17 @@ def test_task1_square_covers_its_projection() -> None:
     background = img[outer]
     assert (background[:, :2] == 0).all()
     assert np.isin(background[:, 2], (76, 77)).all(), "clear colour 0.3 in 8 bits"
+    # the square lies in z = 0, seen from z = eye_z: window depth from the projection
+    p = perspective(45.0, 1.0, 1.0, 100.0)
+    ndc_z = (p[2, 2] * -eye_z + p[2, 3]) / eye_z
+    assert np.allclose(depth[inner], (ndc_z + 1) / 2, atol=1e-6)
+    assert (depth[outer] == 1.0).all()
 
 
+@needs_runtime
 def test_task5_colours_are_the_texture_coordinates() -> None:
     size, eye_z = 256, 2.0
-    img = host("task5_texcoord_vertex.cg", "task5_texcoord_fragment.cg", size, eye_z, 0.0)
+    img, _ = host("task5_texcoord_vertex.cg", "task5_texcoord_fragment.cg", size, eye_z, 0.0)
     corners = window(QUAD, mvp_for(eye_z), size)
     inner = inside_convex(corners, size, 1.0)
     # face-on, so s and t are affine in window x and y between the projected corners
@@ -125,11 +136,12 @@ def test_task5_colours_are_the_texture_coordinates() -> None:
     assert (img[..., 2][inner] == 0).all()
 
 
+@needs_runtime
 @pytest.mark.parametrize(("roty", "light"), [(30.0, (0.0, 0.0, 1.0)), (-50.0, (1.0, 0.0, 1.0))])
 def test_task2_lambert_turns_with_the_object(roty: float, light: tuple[float, ...]) -> None:
     size, eye_z = 256, 2.0
     L = np.array(light) / np.linalg.norm(light)
-    img = host(
+    img, _ = host(
         "task2_vertex.cg", "task2_fragment.cg", size, eye_z, roty,
         "-state", "modelViewIT", "MODELVIEW", "INVERSE_TRANSPOSE",
         "-uniform", "lightDir", "3", *(repr(float(v)) for v in L),
@@ -141,91 +153,130 @@ def test_task2_lambert_turns_with_the_object(roty: float, light: tuple[float, ..
     assert np.abs(img[inner].astype(int) - want).max() <= 1
 
 
-def test_scene_arguments_follow_the_scene_file(tmp_path: Path) -> None:
-    scene = tmp_path / "s.toml"
-    scene.write_text(
-        'vertex = "v.cg"\nfragment = "f.cg"\nnormalize = ["L"]\n[uniforms]\nL = [3.0, 0.0, 4.0]\n'
-        "k = 2\n[camera]\nrotate_y = 10.0\n[animation]\nframes = 4\nspin = 5.0\n"
+@needs_runtime
+def test_a_stream_draws_the_triangles_it_is_given(tmp_path: Path) -> None:
+    # one triangle covering the lower-left half of the view, sent as a vertex stream, with a
+    # colour per vertex through COLOR0: the C2E2f passthrough shows the interpolated colour
+    size = 64
+    corners = np.array([[-1, -1, 0, 1], [1, -1, 0, 1], [-1, 1, 0, 1]])
+    red = np.tile([1, 0, 0, 1], (3, 1))
+    stream = np.ascontiguousarray(np.hstack([red, corners]), np.float32)
+    (tmp_path / "tri.f32").write_bytes(stream.tobytes())
+    (tmp_path / "v.cg").write_text(
+        "void main(float4 p : POSITION, float4 c : COLOR0, out float4 o : POSITION,"
+        " out float4 oc : COLOR0) { o = p; oc = c; }\n"
     )
-    args = scene_arguments(scene, frame=2, workdir=tmp_path)
+    (tmp_path / "f.cg").write_text("float4 main(float4 c : COLOR0) : COLOR { return c; }\n")
+    image, depth = run_host(
+        ["-vp", str(tmp_path / "v.cg"), "main", "-fp", str(tmp_path / "f.cg"), "main",
+         "-size", str(size), str(size), "-stream", str(tmp_path / "tri.f32"), "3",
+         "COLOR0:4", "POSITION:4"],
+        (size, size),
+    )  # fmt: skip
+    x, y = np.meshgrid(np.arange(size) + 0.5, np.arange(size) + 0.5)  # bottom row first
+    below = x + y < size - 1
+    above = x + y > size + 1
+    assert (image[below][:, :3] == (255, 0, 0)).all()
+    assert (depth[below] == 0.5).all() and (depth[above] == 1.0).all()
+
+
+@needs_runtime
+def test_host_arguments_follow_the_scene(tmp_path: Path) -> None:
+    from cgpy.runtime.animation import frames
+    from cgpy.runtime.state import Camera
+
+    scene = Scene(
+        vertex=str(tmp_path / "v.cg"),
+        fragment=str(tmp_path / "f.cg"),
+        mesh="quad",
+        normalize=("L",),
+        uniforms={"L": (3.0, 0.0, 4.0), "k": (2.0,)},
+        camera=Camera(rotate_y=10.0, center=(0.0, 1.0, 0.0)),
+        frames=4,
+        spin=5.0,
+        state={"mvp": "MODELVIEW:INVERSE"},
+        attributes={"TEXCOORD1": "tangent"},
+    )
+    frame = list(frames(scene.camera, scene.uniforms, scene.frames, scene.spin))[2]
+    args = host_arguments(scene, frame, tmp_path)
     joined = " ".join(args)
     assert f"-vp {tmp_path / 'v.cg'} main" in joined
     assert "-uniform L 3 0.6 0.0 0.8" in joined
     assert "-uniform k 1 2.0" in joined
+    assert "-state mvp MODELVIEW INVERSE" in joined
     cam = args.index("-camera")
     assert args[cam + 7] == "20.0"  # rotate_y 10 plus 2 frames of 5 degrees
+    assert args[args.index("-lookat") + 1 : args.index("-lookat") + 7] == [
+        "0.0", "1.0", "0.0", "0.0", "1.0", "0.0",
+    ]  # fmt: skip
+    # TEXCOORD1 is generic attribute 9 under NVIDIA's aliasing: both names are sent
+    assert "-attribute TEXCOORD1 tangent -attribute ATTR9 tangent" in joined
 
 
-@pytest.mark.parametrize("scene", SCENES, ids=lambda p: p.stem)
-def test_cg_runtime_renders_every_lab_scene(scene: Path) -> None:
-    img = render_scene(scene)
-    covered = (img != np.array([0, 0, img[0, 0, 2]])).any(axis=-1)
-    assert 0.02 < covered.mean() < 0.9, "the object should fill part of the picture"
+def test_a_missing_toolkit_says_what_to_install(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr(cg_runtime, "HEADERS", {Path("/nonexistent/Cg/cgGL.h"): "the Cg Toolkit"})
+    monkeypatch.setattr(cg_runtime.shutil, "which", lambda name: "/usr/bin/" + name)
+    with pytest.raises(CgError) as e:
+        cg_runtime.require()
+    text = e.value.render()
+    assert "E3501" in text and "cgGL.h" in text and "nvidia-cg-dev" in text
 
 
+@needs_runtime
 def test_a_compile_error_is_reported(tmp_path: Path) -> None:
     bad = tmp_path / "bad_fragment.cg"
     bad.write_text("float4 main() : COLOR { return undefined_name; }\n")
-    with pytest.raises(OracleFailed, match="undefined_name"):
-        run_host(["-vp", str(LAB / "task1_vertex.cg"), "main", "-fp", str(bad), "main"])
+    with pytest.raises(CgError, match="undefined_name") as e:
+        run_host(["-vp", str(LAB / "task1_vertex.cg"), "main", "-fp", str(bad), "main"],
+                 (8, 8))  # fmt: skip
+    assert "E3502" in e.value.render()
 
 
 # --- cgpy against the oracle -----------------------------------------------------------------
 
 
-def _cgpy_backends() -> list[str]:
-    try:
-        from cgpy.commands.run import add_parser
-    except ImportError:
-        return []
-    parser = argparse.ArgumentParser()
-    add_parser(parser.add_subparsers())
-    actions = {a for p in parser._subparsers._group_actions for a in p.choices.values()}  # type: ignore[union-attr]
-    options = {o for sub in actions for a in sub._actions for o in a.option_strings}
-    return ["gpu", "numpy"] if "--backend" in options else ["gpu"]
+def _check(name: str, scene: Scene, gl_context: object, backends: tuple[str, ...]) -> None:
+    from cgpy.oracle import open_oracle
+
+    ours = cases.cgpy_results(scene, gl_context, backends)
+    oracle = open_oracle("cg-runtime", scene, mesh=ours["mesh"])
+    result = oracle.render_result(cases.first_frame(scene))
+    assert 0.01 < cases.covered_share(result) < 1.0, "the object should fill part of the view"
+    failures = []
+    for backend in backends:
+        m = cases.metrics(result, ours[backend])
+        diff = cases.save(name, "cg-runtime", result, ours[backend], backend)
+        if not cases.passes(m):
+            failures.append(f"{backend}: {cases.describe(m)} (see {diff})")
+    assert not failures, f"{name} differs from the Cg runtime: " + "; ".join(failures)
 
 
-def _cgpy_render(scene: Path, backend: str, out: Path) -> np.ndarray:
-    from cgpy.commands.run import main
-
-    argv = ["run", str(scene), "-o", str(out), "--clear", "1,0,1", "--frames", "1"]
-    if backend != "gpu":
-        argv += ["--backend", backend]
-    rc = main(argv)
-    assert rc == 0, f"cgpy run {scene.name} failed (exit {rc}); see the captured stderr"
-    return np.asarray(Image.open(out).convert("RGB"))
-
-
-def _oracle_render(scene: Path) -> np.ndarray:
-    args = scene_arguments(scene)
-    at = args.index("-clear")
-    args[at + 1 : at + 4] = ["1.0", "0.0", "1.0"]
-    return run_host(args)
-
-
-def _write_diff(name: str, oracle: np.ndarray, ours: np.ndarray) -> None:
-    DIFFS.mkdir(parents=True, exist_ok=True)
-    delta = np.abs(oracle.astype(int) - ours.astype(int)).max(axis=-1)
-    heat = np.clip(delta * 16, 0, 255).astype(np.uint8)
-    Image.fromarray(oracle).save(DIFFS / f"{name}-cg-runtime.png")
-    Image.fromarray(ours).save(DIFFS / f"{name}-cgpy.png")
-    Image.fromarray(heat).save(DIFFS / f"{name}-diff.png")
-
-
+@needs_runtime
 @pytest.mark.gl
-@pytest.mark.parametrize("backend", ["gpu", "numpy"])
-@pytest.mark.parametrize("scene", SCENES, ids=lambda p: p.stem)
-def test_cgpy_matches_cg_runtime(scene: Path, backend: str, tmp_path: Path) -> None:
-    if backend not in _cgpy_backends():
-        pytest.skip(f"cgpy run has no '{backend}' backend yet")
-    oracle = _oracle_render(scene)
-    ours = _cgpy_render(scene, backend, tmp_path / "cgpy.png")
-    _write_diff(f"{scene.stem}-{backend}", oracle, ours)
-    cov_o = (oracle != MAGENTA).any(axis=-1)
-    cov_c = (ours != MAGENTA).any(axis=-1)
-    mismatched = int((cov_o ^ cov_c).sum())
-    covered = int((cov_o | cov_c).sum())
-    both = cov_o & cov_c
-    within_2 = float((np.abs(oracle.astype(int) - ours.astype(int)).max(axis=-1) <= 2)[both].mean())
-    assert mismatched <= 0.001 * covered, f"coverage differs on {mismatched} of {covered} pixels"
-    assert within_2 >= 0.99, f"only {100 * within_2:.2f}% of covered pixels within 2 levels"
+@pytest.mark.parametrize("path", cases.LAB_SCENES, ids=lambda p: p.stem)
+def test_cgpy_matches_cg_runtime_on_lab_scenes(path: Path, gl_context: object) -> None:
+    _check(path.stem, cases.lab_scene(path), gl_context, ("gpu", "numpy"))
+
+
+@needs_runtime
+@pytest.mark.gl
+@pytest.mark.parametrize("pair", cases.TUTORIAL, ids=lambda p: p.name)
+def test_cgpy_matches_cg_runtime_on_the_tutorial(pair: cases.Pair, gl_context: object) -> None:
+    if not cases.TOOLKIT.is_dir():
+        pytest.skip(f"the Cg Toolkit examples are not installed ({cases.TOOLKIT})")
+    _check(f"tutorial_{pair.name}", cases.tutorial_scene(pair), gl_context, ("gpu", "numpy"))
+
+
+@needs_runtime
+@pytest.mark.gl
+def test_cgpy_conform_with_the_runtime_oracle(tmp_path: Path, capsys: pytest.CaptureFixture):
+    from cgpy.cli import main
+
+    scene = ROOT / "examples" / "lab5" / "task3_phong.toml"
+    rc = main(["conform", str(scene), "--oracle", "cg-runtime", "--size", "128x128",
+               "-o", str(tmp_path)])  # fmt: skip
+    out = capsys.readouterr().out
+    assert rc == 0, out
+    assert "cg-runtime" in out and "within tolerance" in out
+    for kind in ("gpu", "cg-runtime", "diff"):
+        assert (tmp_path / f"task3_phong.{kind}.png").is_file()

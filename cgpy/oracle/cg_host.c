@@ -1,23 +1,30 @@
-/* The lab's host program, as a test oracle: NVIDIA's Cg runtime (libCg, libCgGL) on OpenGL
- * with GLUT, ARB profiles arbvp1/arbfp1, rendering one frame and writing it as a PPM.
+/* cgpy's runtime oracle: the lab's host program, driven from the command line.
  *
- * It does what the lab's main.c did: cgCreateProgramFromFile, cgGLLoadProgram,
- * cgGLBindProgram, cgGLEnableProfile; gluPerspective and gluLookAt/glRotatef for the camera;
+ * NVIDIA's Cg runtime (libCg, libCgGL) on OpenGL with GLUT, profiles arbvp1/arbfp1, renders one
+ * frame the way the lab's main.c did: cgCreateProgramFromFile, cgGLLoadProgram,
+ * cgGLBindProgram, cgGLEnableProfile; gluPerspective, gluLookAt and glRotatef for the camera;
  * cgGLSetStateMatrixParameter for state matrices, cgSetParameterValuefr for uniforms,
- * cgGLSetTextureParameter/cgGLEnableTextureParameter for samplers; glutSolidTeapot(1.0) or
- * the task-6 square in immediate mode.  Run it under xvfb-run; tests/oracle/cg_runtime.py
- * drives it from a scene file.
+ * cgGLSetTextureParameter/cgGLEnableTextureParameter for samplers; glutSolidTeapot(1.0), the
+ * task-6 square in immediate mode, or any triangle stream.  It writes the colour buffer as a
+ * PPM (top row first) and, when asked, the depth buffer as raw float32 (bottom row first).
+ * Run it under xvfb-run; cgpy/oracle/cg_runtime.py builds it with gcc and drives it.
  *
- * usage: cg_runtime_host [options] -o OUT.ppm
+ * usage: cg_host [options] -o OUT.ppm
  *   -vp FILE ENTRY        vertex program          -fp FILE ENTRY        fragment program
  *   -size W H             image size (512 512)    -clear R G B          clear colour
  *   -camera FOV NEAR FAR EX EY EZ ROTY ROTX       gluPerspective, gluLookAt, glRotatef
+ *   -lookat CX CY CZ UX UY UZ                     gluLookAt's centre and up (0 0 0, 0 1 0)
  *   -mesh teapot|quad     what to draw            -state NAME MATRIX XFORM
- *   -uniform NAME N v1 .. vN                      -texture NAME FILE.ppm FILTER
- *   -attribute SEMANTIC SOURCE  (quad only: SOURCE tangent|bitangent|normal|texcoord into
- *                                TEXCOORDn, TANGENT or BINORMAL)
+ *   -uniform NAME N v1 .. vN                      -texture NAME FILE.pam FILTER
+ *   -attribute SEMANTIC SOURCE  (quad only: SOURCE tangent|bitangent|normal|texcoord)
+ *   -stream FILE N SEMANTIC:K ...   draw N vertices (triangles) read from FILE: per vertex the
+ *                                   K floats of each SEMANTIC in order, POSITION last
+ *   -depth FILE           also write the depth buffer
+ *   -cgarg ARG            a compiler option for both programs (-DNAME=VALUE, -I DIR)
  * MATRIX: MODELVIEW PROJECTION MODELVIEW_PROJECTION TEXTURE;
- * XFORM: IDENTITY TRANSPOSE INVERSE INVERSE_TRANSPOSE; FILTER: nearest linear mipmap.
+ * XFORM: IDENTITY TRANSPOSE INVERSE INVERSE_TRANSPOSE; FILTER: nearest linear mipmap;
+ * SEMANTIC: POSITION NORMAL COLOR0 COLOR1 TEXCOORD0-7 TANGENT BINORMAL ATTR0-15.
+ * Textures are PAM files (P7, RGB_ALPHA, top row first).
  * Exit status 0 on success, 1 on a Cg or GL failure (the compiler listing on stderr), 2 on
  * bad usage.
  */
@@ -31,24 +38,29 @@
 #include <Cg/cg.h>
 #include <Cg/cgGL.h>
 
-#define MAX_ITEMS 32
+#define MAX_ITEMS 64
+#define MAX_VALUES 256
+#define MAX_SLOTS 16
 
 typedef struct { const char *name, *matrix, *xform; } StateArg;
-typedef struct { const char *name; int n; float v[16]; } UniformArg;
+typedef struct { const char *name; int n; float v[MAX_VALUES]; } UniformArg;
 typedef struct { const char *name, *file, *filter; } TextureArg;
 typedef struct { const char *semantic, *source; } AttributeArg;
+typedef struct { char semantic[32]; int k; } Slot;
 
 static CGcontext context;
+static const char *compiler_args[MAX_ITEMS + 1];
+static int n_compiler_args;
 
 static void fail(const char *what, const char *detail)
 {
-    fprintf(stderr, "cg_runtime_host: %s%s%s\n", what, detail ? ": " : "", detail ? detail : "");
+    fprintf(stderr, "cg_host: %s%s%s\n", what, detail ? ": " : "", detail ? detail : "");
     exit(1);
 }
 
 static void usage(const char *why)
 {
-    fprintf(stderr, "cg_runtime_host: %s (see the comment at the top of the source)\n", why);
+    fprintf(stderr, "cg_host: %s (see the comment at the top of cg_host.c)\n", why);
     exit(2);
 }
 
@@ -58,7 +70,7 @@ static void check_cg(const char *situation)
     const char *text = cgGetLastErrorString(&error);
     if (error != CG_NO_ERROR) {
         const char *listing = cgGetLastListing(context);
-        fprintf(stderr, "cg_runtime_host: %s: %s\n", situation, text);
+        fprintf(stderr, "cg_host: %s: %s\n", situation, text);
         if (listing)
             fprintf(stderr, "%s\n", listing);
         exit(1);
@@ -67,7 +79,8 @@ static void check_cg(const char *situation)
 
 static CGprogram load_program(const char *file, const char *entry, CGprofile profile)
 {
-    CGprogram program = cgCreateProgramFromFile(context, CG_SOURCE, file, profile, entry, NULL);
+    CGprogram program = cgCreateProgramFromFile(context, CG_SOURCE, file, profile, entry,
+                                                 compiler_args);
     check_cg(file);
     cgGLLoadProgram(program);
     check_cg(file);
@@ -103,18 +116,31 @@ static CGGLenum xform_enum(const char *s)
     return CG_GL_MATRIX_IDENTITY;
 }
 
-static unsigned char *read_ppm(const char *file, int *w, int *h)
+/* A PAM image (P7, DEPTH 4, MAXVAL 255), top row first as the file has it. */
+static unsigned char *read_pam(const char *file, int *w, int *h)
 {
     FILE *f = fopen(file, "rb");
-    int maxval;
+    char key[64];
+    int depth = 0, maxval = 0;
     unsigned char *pixels;
+    *w = *h = 0;
     if (!f)
         fail("cannot open texture", file);
-    if (fscanf(f, "P6 %d %d %d", w, h, &maxval) != 3 || maxval != 255 || fgetc(f) == EOF)
-        fail("not a binary 8-bit PPM", file);
-    pixels = malloc((size_t)(*w) * (*h) * 3);
-    if (fread(pixels, 3, (size_t)(*w) * (*h), f) != (size_t)(*w) * (*h))
-        fail("short PPM", file);
+    if (fscanf(f, "P7 ") != 0)
+        fail("not a PAM file", file);
+    while (fscanf(f, "%63s", key) == 1 && strcmp(key, "ENDHDR")) {
+        if (!strcmp(key, "WIDTH")) { if (fscanf(f, "%d", w) != 1) fail("bad PAM", file); }
+        else if (!strcmp(key, "HEIGHT")) { if (fscanf(f, "%d", h) != 1) fail("bad PAM", file); }
+        else if (!strcmp(key, "DEPTH")) { if (fscanf(f, "%d", &depth) != 1) fail("bad PAM", file); }
+        else if (!strcmp(key, "MAXVAL")) { if (fscanf(f, "%d", &maxval) != 1) fail("bad PAM", file); }
+        else if (!strcmp(key, "TUPLTYPE")) { if (fscanf(f, "%63s", key) != 1) fail("bad PAM", file); }
+        else fail("unknown PAM header field", key);
+    }
+    if (fgetc(f) != '\n' || depth != 4 || maxval != 255 || *w < 1 || *h < 1)
+        fail("not an 8-bit RGBA PAM", file);
+    pixels = malloc((size_t)(*w) * (*h) * 4);
+    if (fread(pixels, 4, (size_t)(*w) * (*h), f) != (size_t)(*w) * (*h))
+        fail("short PAM", file);
     fclose(f);
     return pixels;
 }
@@ -123,12 +149,12 @@ static unsigned char *read_ppm(const char *file, int *w, int *h)
 static GLuint make_texture(const char *file, const char *filter)
 {
     int w, h, row;
-    unsigned char *top_down = read_ppm(file, &w, &h);
-    unsigned char *bottom_up = malloc((size_t)w * h * 3);
+    unsigned char *top_down = read_pam(file, &w, &h);
+    unsigned char *bottom_up = malloc((size_t)w * h * 4);
     GLuint tex;
     for (row = 0; row < h; row++)
-        memcpy(bottom_up + (size_t)row * w * 3, top_down + (size_t)(h - 1 - row) * w * 3,
-               (size_t)w * 3);
+        memcpy(bottom_up + (size_t)row * w * 4, top_down + (size_t)(h - 1 - row) * w * 4,
+               (size_t)w * 4);
     glGenTextures(1, &tex);
     glBindTexture(GL_TEXTURE_2D, tex);
     glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
@@ -137,33 +163,44 @@ static GLuint make_texture(const char *file, const char *filter)
     if (!strcmp(filter, "mipmap")) {
         glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
         glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-        gluBuild2DMipmaps(GL_TEXTURE_2D, GL_RGB8, w, h, GL_RGB, GL_UNSIGNED_BYTE, bottom_up);
+        gluBuild2DMipmaps(GL_TEXTURE_2D, GL_RGBA8, w, h, GL_RGBA, GL_UNSIGNED_BYTE, bottom_up);
     } else {
         GLint f = !strcmp(filter, "nearest") ? GL_NEAREST : GL_LINEAR;
         if (strcmp(filter, "nearest") && strcmp(filter, "linear"))
             usage("unknown texture filter");
         glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, f);
         glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, f);
-        glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB8, w, h, 0, GL_RGB, GL_UNSIGNED_BYTE, bottom_up);
+        glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, w, h, 0, GL_RGBA, GL_UNSIGNED_BYTE, bottom_up);
     }
     free(top_down);
     free(bottom_up);
     return tex;
 }
 
-/* One vertex attribute of the quad sent where the vertex program reads `semantic`. */
-static void send_attribute(const char *semantic, const float *v)
+/* One vertex attribute sent where an arbvp1 program reads `semantic` (k of v's components;
+ * the rest as OpenGL fills them: y, z = 0, w = 1). */
+static void send_attribute(const char *semantic, const float *v, int k)
 {
+    float a[4] = {0, 0, 0, 1};
+    int i;
+    for (i = 0; i < k && i < 4; i++)
+        a[i] = v[i];
     if (!strncmp(semantic, "TEXCOORD", 8))
-        glMultiTexCoord3fv(GL_TEXTURE0 + atoi(semantic + 8), v);
+        glMultiTexCoord4fv(GL_TEXTURE0 + atoi(semantic + 8), a);
+    else if (!strcmp(semantic, "NORMAL"))
+        glNormal3fv(a);
+    else if (!strcmp(semantic, "COLOR0"))
+        glColor4fv(a);
+    else if (!strcmp(semantic, "COLOR1"))
+        glSecondaryColor3fv(a);
     else if (!strcmp(semantic, "TANGENT"))
-        glVertexAttrib3fvARB(14, v);
+        glVertexAttrib4fvARB(14, a);
     else if (!strcmp(semantic, "BINORMAL"))
-        glVertexAttrib3fvARB(15, v);
+        glVertexAttrib4fvARB(15, a);
     else if (!strncmp(semantic, "ATTR", 4))
-        glVertexAttrib3fvARB(atoi(semantic + 4), v);
+        glVertexAttrib4fvARB(atoi(semantic + 4), a);
     else
-        usage("attribute semantic must be TEXCOORDn, TANGENT, BINORMAL or ATTRn");
+        usage("attribute semantic must be NORMAL, COLOR0/1, TEXCOORDn, TANGENT, BINORMAL or ATTRn");
 }
 
 /* Task 6's square, centred on the origin, as two triangles (0,1,2) and (0,2,3). */
@@ -176,7 +213,9 @@ static void draw_quad(const AttributeArg *attributes, int n_attributes)
     glBegin(GL_TRIANGLES);
     for (i = 0; i < 6; i++) {
         const float *c = corner[order[i]];
-        float texcoord[3] = {c[0], c[1], 0};
+        float texcoord[2] = {c[0], c[1]};
+        glNormal3fv(normal);
+        glMultiTexCoord2f(GL_TEXTURE0, c[0], c[1]);
         for (a = 0; a < n_attributes; a++) {
             const char *s = attributes[a].source;
             const float *v = !strcmp(s, "tangent") ? tangent
@@ -185,13 +224,43 @@ static void draw_quad(const AttributeArg *attributes, int n_attributes)
                            : !strcmp(s, "texcoord") ? texcoord : NULL;
             if (!v)
                 usage("attribute source must be tangent, bitangent, normal or texcoord");
-            send_attribute(attributes[a].semantic, v);
+            send_attribute(attributes[a].semantic, v, !strcmp(s, "texcoord") ? 2 : 3);
         }
-        glNormal3fv(normal);
-        glMultiTexCoord2f(GL_TEXTURE0, c[0], c[1]);
         glVertex3f(c[0] - 0.5f, c[1] - 0.5f, 0.0f);
     }
     glEnd();
+}
+
+/* Triangles from a file of float32 vertices, each slot's components in order. */
+static void draw_stream(const char *file, long n, const Slot *slots, int n_slots)
+{
+    FILE *f = fopen(file, "rb");
+    int stride = 0, s, off;
+    long i;
+    float *data;
+    for (s = 0; s < n_slots; s++)
+        stride += slots[s].k;
+    if (!f)
+        fail("cannot open the vertex stream", file);
+    data = malloc(sizeof(float) * stride * (n > 0 ? n : 1));
+    if (fread(data, sizeof(float) * stride, (size_t)n, f) != (size_t)n)
+        fail("short vertex stream", file);
+    fclose(f);
+    glBegin(GL_TRIANGLES);
+    for (i = 0; i < n; i++) {
+        const float *v = data + i * stride;
+        for (s = 0, off = 0; s < n_slots; off += slots[s].k, s++) {
+            if (!strcmp(slots[s].semantic, "POSITION")) {
+                float p[4] = {0, 0, 0, 1};
+                memcpy(p, v + off, sizeof(float) * (slots[s].k < 4 ? slots[s].k : 4));
+                glVertex4fv(p);
+            } else {
+                send_attribute(slots[s].semantic, v + off, slots[s].k);
+            }
+        }
+    }
+    glEnd();
+    free(data);
 }
 
 static void write_ppm(const char *file, int w, int h)
@@ -212,22 +281,40 @@ static void write_ppm(const char *file, int w, int h)
     free(pixels);
 }
 
+static void write_depth(const char *file, int w, int h)
+{
+    float *depth = malloc(sizeof(float) * w * h);
+    FILE *f;
+    glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    glReadPixels(0, 0, w, h, GL_DEPTH_COMPONENT, GL_FLOAT, depth);
+    f = fopen(file, "wb");
+    if (!f)
+        fail("cannot write", file);
+    fwrite(depth, sizeof(float), (size_t)w * h, f);
+    fclose(f);
+    free(depth);
+}
+
 int main(int argc, char **argv)
 {
     const char *vp_file = NULL, *vp_entry = "main", *fp_file = NULL, *fp_entry = "main";
-    const char *mesh = "teapot", *out = NULL;
+    const char *mesh = "teapot", *out = NULL, *depth_out = NULL, *stream = NULL;
     int width = 512, height = 512, i, n_state = 0, n_uniform = 0, n_texture = 0, n_attribute = 0;
+    int n_slots = 0;
+    long stream_n = 0;
     float clear[3] = {0.0f, 0.0f, 0.3f};
     double fov = 45, znear = 1, zfar = 100, eye[3] = {0, 0, 4}, rot_y = 0, rot_x = 0;
-    StateArg state[MAX_ITEMS];
-    UniformArg uniform[MAX_ITEMS];
-    TextureArg texture[MAX_ITEMS];
-    GLuint texture_id[MAX_ITEMS];
-    AttributeArg attribute[MAX_ITEMS];
+    double center[3] = {0, 0, 0}, up[3] = {0, 1, 0};
+    static StateArg state[MAX_ITEMS];
+    static UniformArg uniform[MAX_ITEMS];
+    static TextureArg texture[MAX_ITEMS];
+    static GLuint texture_id[MAX_ITEMS];
+    static AttributeArg attribute[MAX_ITEMS];
+    static Slot slots[MAX_SLOTS];
     CGprogram vp, fp;
     CGparameter p, q;
     int glut_argc = 1;
-    char *glut_argv[] = {"cg_runtime_host", NULL};
+    char *glut_argv[] = {"cg_host", NULL};
     GLenum gl_error;
 
 #define NEED(k) if (i + (k) >= argc) usage("missing value after an option")
@@ -244,29 +331,62 @@ int main(int argc, char **argv)
             fov = atof(argv[++i]); znear = atof(argv[++i]); zfar = atof(argv[++i]);
             eye[0] = atof(argv[++i]); eye[1] = atof(argv[++i]); eye[2] = atof(argv[++i]);
             rot_y = atof(argv[++i]); rot_x = atof(argv[++i]);
+        } else if (!strcmp(a, "-lookat")) {
+            int k;
+            NEED(6);
+            for (k = 0; k < 3; k++) center[k] = atof(argv[++i]);
+            for (k = 0; k < 3; k++) up[k] = atof(argv[++i]);
         } else if (!strcmp(a, "-mesh")) { NEED(1); mesh = argv[++i]; }
         else if (!strcmp(a, "-o")) { NEED(1); out = argv[++i]; }
-        else if (!strcmp(a, "-state") && n_state < MAX_ITEMS) {
+        else if (!strcmp(a, "-depth")) { NEED(1); depth_out = argv[++i]; }
+        else if (!strcmp(a, "-cgarg")) {
+            NEED(1);
+            if (n_compiler_args == MAX_ITEMS) usage("too many -cgarg options");
+            compiler_args[n_compiler_args++] = argv[++i];
+        }
+        else if (!strcmp(a, "-state")) {
             NEED(3);
+            if (n_state == MAX_ITEMS) usage("too many -state options");
             state[n_state].name = argv[++i]; state[n_state].matrix = argv[++i];
             state[n_state++].xform = argv[++i];
-        } else if (!strcmp(a, "-uniform") && n_uniform < MAX_ITEMS) {
+        } else if (!strcmp(a, "-uniform")) {
             int k, n;
             NEED(2);
+            if (n_uniform == MAX_ITEMS) usage("too many -uniform options");
             uniform[n_uniform].name = argv[++i];
             n = atoi(argv[++i]);
-            if (n < 1 || n > 16) usage("a uniform has 1 to 16 values");
+            if (n < 1 || n > MAX_VALUES) usage("a uniform has 1 to 256 values");
             NEED(n);
             for (k = 0; k < n; k++) uniform[n_uniform].v[k] = (float)atof(argv[++i]);
             uniform[n_uniform++].n = n;
-        } else if (!strcmp(a, "-texture") && n_texture < MAX_ITEMS) {
+        } else if (!strcmp(a, "-texture")) {
             NEED(3);
+            if (n_texture == MAX_ITEMS) usage("too many -texture options");
             texture[n_texture].name = argv[++i]; texture[n_texture].file = argv[++i];
             texture[n_texture++].filter = argv[++i];
-        } else if (!strcmp(a, "-attribute") && n_attribute < MAX_ITEMS) {
+        } else if (!strcmp(a, "-attribute")) {
             NEED(2);
+            if (n_attribute == MAX_ITEMS) usage("too many -attribute options");
             attribute[n_attribute].semantic = argv[++i];
             attribute[n_attribute++].source = argv[++i];
+        } else if (!strcmp(a, "-stream")) {
+            NEED(2);
+            stream = argv[++i];
+            stream_n = atol(argv[++i]);
+            while (i + 1 < argc && argv[i + 1][0] != '-') {
+                const char *colon = strchr(argv[++i], ':');
+                size_t len = colon ? (size_t)(colon - argv[i]) : 0;
+                if (!colon || len == 0 || len >= sizeof slots[0].semantic || n_slots == MAX_SLOTS)
+                    usage("-stream slots are SEMANTIC:K");
+                memcpy(slots[n_slots].semantic, argv[i], len);
+                slots[n_slots].semantic[len] = 0;
+                slots[n_slots].k = atoi(colon + 1);
+                if (slots[n_slots].k < 1 || slots[n_slots].k > 4) usage("K is 1 to 4");
+                n_slots++;
+            }
+            if (n_slots == 0 || strcmp(slots[n_slots - 1].semantic, "POSITION"))
+                usage("the last -stream slot must be POSITION");
+            mesh = "stream";
         } else usage("unknown option");
     }
     if (!vp_file || !fp_file || !out)
@@ -277,7 +397,7 @@ int main(int argc, char **argv)
     glutInit(&glut_argc, glut_argv);
     glutInitDisplayMode(GLUT_RGB | GLUT_DOUBLE | GLUT_DEPTH);
     glutInitWindowSize(width, height);
-    glutCreateWindow("cg_runtime_host");
+    glutCreateWindow("cg_host");
 
     context = cgCreateContext();
     check_cg("creating the Cg context");
@@ -291,13 +411,14 @@ int main(int argc, char **argv)
     gluPerspective(fov, (double)width / height, znear, zfar);
     glMatrixMode(GL_MODELVIEW);
     glLoadIdentity();
-    gluLookAt(eye[0], eye[1], eye[2], 0, 0, 0, 0, 1, 0);
+    gluLookAt(eye[0], eye[1], eye[2], center[0], center[1], center[2], up[0], up[1], up[2]);
     glRotatef((float)rot_y, 0, 1, 0);
     glRotatef((float)rot_x, 1, 0, 0);
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_LESS);
     glDisable(GL_CULL_FACE);
     glClearColor(clear[0], clear[1], clear[2], 1.0f);
+    glClearDepth(1.0);
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
 
     cgGLBindProgram(vp);
@@ -339,13 +460,17 @@ int main(int argc, char **argv)
         glutSolidTeapot(1.0);
     else if (!strcmp(mesh, "quad"))
         draw_quad(attribute, n_attribute);
+    else if (!strcmp(mesh, "stream"))
+        draw_stream(stream, stream_n, slots, n_slots);
     else
-        usage("mesh must be teapot or quad");
+        usage("mesh must be teapot or quad (or use -stream)");
     glFinish();
     gl_error = glGetError();
     if (gl_error != GL_NO_ERROR)
         fail("OpenGL error", (const char *)gluErrorString(gl_error));
     write_ppm(out, width, height);
+    if (depth_out)
+        write_depth(depth_out, width, height);
     cgDestroyContext(context);
     return 0;
 }
