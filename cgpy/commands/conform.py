@@ -11,6 +11,11 @@ and the largest depth difference.  ``DIR`` receives ``NAME.gpu.png``, ``NAME.num
 cyan where only one backend drew).  ``cgpy run``'s options all apply (``--precision`` and
 ``--check`` to the NumPy side).  Exit status: 0 within tolerance, 1 over it or on a compile or
 runtime error, 2 usage.
+
+``--oracle cg-runtime|cgc-glsl`` compares the GPU backend with NVIDIA's Cg Toolkit instead of
+the NumPy backend (``cgpy.oracle``): the real Cg runtime (arbvp1/arbfp1 under Xvfb) or cgc's
+own GLSL translation; the files are then ``NAME.gpu.png``, ``NAME.<oracle>.png`` and
+``NAME.diff.png``, and the tolerance defaults to issue 5's: 2 levels, 99% of the pixels.
 """
 
 from __future__ import annotations
@@ -25,7 +30,8 @@ from cgpy.diagnostics import CgError
 _EPILOG = """\
 tolerance (defaults as the conformance tests): coverage mismatches at most 0.1% of the pixels
 either backend covered, and at least 99.9% of the pixels both covered within 1 level on every
-channel.  Colour is compared where both backends drew.
+channel.  Colour is compared where both backends drew.  With --oracle: at least 99% of the
+pixels within 2 levels (the Cg runtime's ARB programs round differently from GLSL).
 """
 
 
@@ -72,11 +78,16 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         help="folder for NAME.gpu.png, NAME.numpy.png, NAME.diff.png (default: current folder)",
     )
     p.add_argument("--backend", help=argparse.SUPPRESS)
+    p.add_argument("--oracle", choices=("cg-runtime", "cgc-glsl"),
+                   help="compare the GPU backend with NVIDIA's Cg Toolkit instead: the Cg "
+                   "runtime (libCg, arbvp1/arbfp1, Xvfb) or cgc's GLSL translation")  # fmt: skip
     g = p.add_argument_group("tolerance")
-    g.add_argument("--tolerance", type=_levels, default=1, metavar="LEVELS",
-                   help="a pixel matches when every channel is within LEVELS (1)")  # fmt: skip
-    g.add_argument("--max-over", type=_percent, default=0.1, metavar="PCT",
-                   help="compared pixels allowed beyond the tolerance (0.1%%)")  # fmt: skip
+    g.add_argument("--tolerance", type=_levels, default=None, metavar="LEVELS",
+                   help="a pixel matches when every channel is within LEVELS (1; 2 with "
+                   "--oracle)")  # fmt: skip
+    g.add_argument("--max-over", type=_percent, default=None, metavar="PCT",
+                   help="compared pixels allowed beyond the tolerance (0.1%%; 1%% with "
+                   "--oracle)")  # fmt: skip
     g.add_argument("--max-coverage", type=_percent, default=0.1, metavar="PCT",
                    help="coverage mismatches allowed, of the covered pixels (0.1%%)")  # fmt: skip
     g.add_argument("--max-delta", type=_levels, default=None, metavar="LEVELS",
@@ -85,7 +96,7 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     return p
 
 
-def format_report(metrics: Any, gpu: Any, cpu: Any, tolerance: int) -> str:
+def format_report(metrics: Any, gpu: Any, cpu: Any, tolerance: int, other: str = "numpy") -> str:
     """The numbers of one frame, as ``cgpy conform`` prints them."""
     import numpy as np
 
@@ -94,7 +105,7 @@ def format_report(metrics: Any, gpu: Any, cpu: Any, tolerance: int) -> str:
 
     m = metrics
     lines = [
-        f"  coverage: gpu {int(gpu.coverage.sum())}, numpy {int(cpu.coverage.sum())} pixels; "
+        f"  coverage: gpu {int(gpu.coverage.sum())}, {other} {int(cpu.coverage.sum())} pixels; "
         f"{m.coverage_mismatches} mismatches ({100 * m.coverage_mismatch_share:.3f}% of "
         f"{m.covered} covered)",
         "  |Δ| in 8-bit levels " + "".join(f"{label:>9}" for label in BIN_LABELS),
@@ -112,7 +123,7 @@ def format_report(metrics: Any, gpu: Any, cpu: Any, tolerance: int) -> str:
     if both.any():
         dz = np.abs(np.rint(gpu.depth[both] * DEPTH_MAX) - np.rint(cpu.depth[both] * DEPTH_MAX))
         lines.append(f"  depth: max |Δ| {int(dz.max())} of 2^24-1")
-    lines.append(f"  time: gpu {gpu.seconds:.3f} s, numpy {cpu.seconds:.3f} s")
+    lines.append(f"  time: gpu {gpu.seconds:.3f} s, {other} {cpu.seconds:.3f} s")
     return "\n".join(lines)
 
 
@@ -123,6 +134,14 @@ def run(args: argparse.Namespace) -> int:
     if args.backend is not None:
         print("cgpy conform: error: --backend: conform draws with both backends", file=sys.stderr)
         return 2
+    if args.oracle and (args.check or args.precision):
+        print("cgpy conform: error: --precision and --check are for the NumPy backend, which "
+              "--oracle replaces", file=sys.stderr)  # fmt: skip
+        return 2
+    if args.tolerance is None:
+        args.tolerance = 2 if args.oracle else 1
+    if args.max_over is None:
+        args.max_over = 1.0 if args.oracle else 0.1
     try:
         scene = build_scene(args)
     except _UsageError as e:
@@ -146,6 +165,8 @@ def _conform(args: argparse.Namespace, scene: Any, macros: dict[str, str]) -> in
     from cgpy.runtime.images import write_png
     from cgpy.runtime.params import compile_programs, render_warnings
 
+    other = args.oracle or "numpy"
+
     out_dir = Path(args.output or ".")
     try:
         out_dir.mkdir(parents=True, exist_ok=True)
@@ -166,23 +187,32 @@ def _conform(args: argparse.Namespace, scene: Any, macros: dict[str, str]) -> in
     gpu = cpu = None
     try:
         gpu = GPUSceneRenderer(scene, vertex, fragment, ctx=ctx)
-        cpu = CPUSceneRenderer(
-            scene,
-            vertex,
-            fragment,
-            mesh=gpu.inner.mesh,
-            precision=args.precision or "float32",
-            check=args.check,
-        )
+        if args.oracle:
+            from cgpy.oracle import open_oracle
+
+            cpu = open_oracle(args.oracle, scene, ctx=ctx, mesh=gpu.inner.mesh, defines=macros,
+                              include_dirs=args.include_dirs)  # fmt: skip
+        else:
+            cpu = CPUSceneRenderer(
+                scene,
+                vertex,
+                fragment,
+                mesh=gpu.inner.mesh,
+                precision=args.precision or "float32",
+                check=args.check,
+            )
         if gpu.warnings:
             print(render_warnings((vertex, fragment), gpu.warnings), file=sys.stderr)
         stem = Path(scene.source).stem if scene.source else Path(scene.fragment).stem
+        precision = args.precision or "float32"
         w, h = scene.size
         print(
             f"conform {scene.source or f'{scene.vertex} {scene.fragment}'} ({w}x{h}, "
             f"{scene.frames} frame{'s' if scene.frames != 1 else ''}; gpu: "
-            f"{_renderer(gpu)}; numpy: {args.precision or 'float32'})"
+            f"{_renderer(gpu)}; {other}: {'NVIDIA Cg Toolkit' if args.oracle else precision})"
         )
+        for note in getattr(cpu, "notes", []):
+            print(f"  {other}: {note}")
         failed = []
         for frame in gpu.frames():
             g = gpu.render_result(frame)
@@ -197,8 +227,8 @@ def _conform(args: argparse.Namespace, scene: Any, macros: dict[str, str]) -> in
             name = stem if scene.frames == 1 else f"{stem}_{frame.index:03d}"
             if scene.frames > 1:
                 print(f"frame {frame.index}: {'ok' if ok else 'OVER TOLERANCE'}")
-            print(format_report(m, g, c, args.tolerance))
-            files = [out_dir / f"{name}.{kind}.png" for kind in ("gpu", "numpy", "diff")]
+            print(format_report(m, g, c, args.tolerance, other))
+            files = [out_dir / f"{name}.{kind}.png" for kind in ("gpu", other, "diff")]
             write_png(files[0], g.image)
             write_png(files[1], c.image)
             write_png(files[2], diff_image(g.image, c.image, g.coverage, c.coverage))
