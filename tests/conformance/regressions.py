@@ -1,0 +1,319 @@
+"""Pinned cases of the differential tests: constructs that must be covered whatever hypothesis
+draws, and cases that once failed (kept as they were found, with their seeds).
+
+A failing generated case prints its ``repr`` (a ``Case(...)`` constructor call): paste it into
+``FOUND`` with a line saying what went wrong and what fixed it.
+"""
+
+from __future__ import annotations
+
+from cgdiff_ast import (
+    Asg,
+    Bin,
+    Break,
+    Call,
+    CallStmt,
+    Case,
+    Cast,
+    Continue,
+    Ctor,
+    Decl,
+    Expr,
+    For,
+    Idx,
+    If,
+    Input,
+    Lit,
+    MSwz,
+    Output,
+    Sel,
+    Stmt,
+    Swz,
+    Un,
+    Var,
+    While,
+)
+from cgdiff_types import Ty
+
+F, F1, F2, F3, F4 = (Ty("float", s) for s in ((), (1,), (2,), (3,), (4,)))
+H3 = Ty("half", (3,))
+I, I2, I3 = (Ty("int", s) for s in ((), (2,), (3,)))
+B, B2, B3 = (Ty("bool", s) for s in ((), (2,), (3,)))
+M22, M23, M32, M33, M44 = (Ty("float", s) for s in ((2, 2), (2, 3), (3, 2), (3, 3), (4, 4)))
+
+
+def _lit(x: float | int | bool) -> Lit:
+    ty = B if isinstance(x, bool) else I if isinstance(x, int) else F
+    return Lit(x, ty)
+
+
+def _case(inputs: list[tuple[str, Ty, str]], outputs: list[Expr], seed: int) -> Case:
+    """Inputs as (name, type, distribution); names starting with ``u`` are uniforms."""
+    ins, slot = [], 0
+    for name, ty, dist in inputs:
+        uniform = name.startswith("u")
+        ins.append(Input(name, ty, uniform, -1 if uniform else slot, dist))
+        if not uniform:
+            slot += ty.shape[0] if ty.is_matrix else 1
+    outs = tuple(Output(f"o{k}", e.ty, f"TEXCOORD{k}") for k, e in enumerate(outputs))
+    body = tuple(Asg(Var(o.name, o.ty), "=", e) for o, e in zip(outs, outputs, strict=True))
+    return Case(tuple(ins), body, outs, seed)
+
+
+def _v(name: str, ty: Ty) -> Var:
+    return Var(name, ty)
+
+
+a, b, c = _v("a", F3), _v("b", F3), _v("c", F4)
+s, t = _v("s", F), _v("t", F)
+k, k2 = _v("k", I), _v("k2", I3)
+m4, m3, m23, m32, m22 = _v("u4", M44), _v("u3", M33), _v("u23", M23), _v("u32", M32), _v("m22", M22)
+g = _v("g", F4)
+
+EXPRESSION_CASES: list[Case] = [
+    # matrix block casts, products in both orders, non-square shapes, rows and elements
+    _case(
+        [("a", F3, "mid"), ("u4", M44, "unit"), ("u23", M23, "mid"), ("c", F4, "unit"),
+         ("u32", M32, "angle")],  # fmt: skip
+        [
+            Call("mul", (Cast(M33, m4), a), F3),
+            Call("mul", (a, Cast(M33, m4)), F3),
+            Call("mul", (m23, a), F2),
+            Call("mul", (Swz(a, "xy", F2), m23), F3),
+            Idx(m4, _lit(2), F4),
+            Idx(Idx(m23, _lit(1), F3), _lit(2), F),
+            Call("mul", (Call("mul", (m23, m32), M22), Swz(c, "wz", F2)), F2),
+            Idx(Call("transpose", (m23,), M32), _lit(2), F2),
+        ],
+        seed=1,
+    ),
+    # matrix swizzles, 0- and 1-based, of one and of several elements
+    _case(
+        [("u4", M44, "mid"), ("u32", M32, "grid")],
+        [
+            MSwz(m4, ((0, 1), (1, 0), (3, 3)), False, F3),
+            MSwz(m4, ((0, 1), (1, 2)), True, F2),
+            MSwz(m32, ((2, 1),), False, F),
+            Bin("*", MSwz(m32, ((0, 0), (2, 1), (1, 1), (0, 1)), True, F4), _lit(0.5), F4),
+        ],
+        seed=2,
+    ),
+    # swizzles of scalars and of float1, rgba sets, repeated components
+    _case(
+        [("s", F, "mid"), ("c", F4, "mid"), ("f1", F1, "unit")],
+        [
+            Swz(s, "xxx", F3),
+            Swz(s, "rrrr", F4),
+            Swz(c, "abgr", F4),
+            Swz(c, "wwx", F3),
+            Bin("+", Swz(_v("f1", F1), "xx", F2), Swz(s, "x", F), F2),
+            Cast(F1, Swz(c, "z", F)),
+        ],
+        seed=3,
+    ),
+    # ?: with vector conditions, vector comparisons against scalars, logical operators
+    _case(
+        [("a", F3, "grid"), ("b", F3, "grid"), ("s", F, "grid"), ("bb", B3, "bool")],
+        [
+            Sel(Bin("<", a, b, B3), a, b, F3),
+            Sel(Bin(">=", a, s, B3), Un("-", a, F3), Bin("*", b, s, F3), F3),
+            Bin("&&", Bin("!=", a, b, B3), _v("bb", B3), B3),
+            Bin("||", Un("!", _v("bb", B3), B3), Bin("==", a, s, B3), B3),
+            Call("any", (Bin("<", a, b, B3),), B),
+            Call("all", (Bin("<=", a, Call("max", (a, b), F3), B3),), B),
+            Sel(Bin("<", s, _lit(0.0), B), a, b, F3),
+        ],
+        seed=4,
+    ),
+    # integers: C division and remainder, truncating casts, conversions in arithmetic
+    _case(
+        [("k", I, "int"), ("k2", I3, "count"), ("a", F3, "mid")],
+        [
+            Bin("/", k, _lit(3), I),
+            Bin("%", k2, _lit(4), I3),
+            Cast(I3, a),
+            Bin("+", a, k2, F3),
+            Bin("*", Cast(F, k), Swz(a, "x", F), F),
+            Cast(B3, k2),
+            Cast(F3, Cast(B3, a)),
+        ],
+        seed=5,
+    ),
+    # constructors: vectors from scalars, vectors and ints; matrices from rows and scalars
+    _case(
+        [("a", F3, "mid"), ("k", I, "int"), ("s", F, "unit"), ("c", F4, "pos")],
+        [
+            Ctor(F4, (Swz(a, "xy", F2), k, s)),
+            Ctor(F3, (Ctor(F2, (s, k)), Swz(c, "w", F))),
+            Call("mul", (Ctor(M22, (Swz(c, "xy", F2), Swz(c, "zw", F2))), Swz(a, "yz", F2)), F2),
+            Call("determinant", (Ctor(M33, (a, Swz(c, "xyz", F3), Swz(a, "zxy", F3))),), F),
+            Cast(F4, Ctor(M22, (s, k, Swz(c, "x", F), _lit(2.0)))),
+        ],
+        seed=6,
+    ),
+    # exact ties at discontinuities: grid inputs make floor/frac/round/step exact
+    _case(
+        [("g", F4, "grid"), ("a", F3, "grid")],
+        [
+            Call("floor", (g,), F4),
+            Call("frac", (g,), F4),
+            Call("round", (g,), F4),
+            Call("step", (Swz(a, "xyz", F3), Swz(g, "xyz", F3)), F3),
+            Call("fmod", (g, Swz(a, "xxxx", F4)), F4),
+            Call("sign", (g,), F4),
+            Call("trunc", (Bin("*", g, _lit(0.5), F4),), F4),
+        ],
+        seed=7,
+    ),
+    # geometric functions and lighting
+    _case(
+        [("a", F3, "unit"), ("b", F3, "unit"), ("s", F, "unit"), ("t", F, "pos")],
+        [
+            Call("reflect", (a, Call("normalize", (b,), F3)), F3),
+            Call("refract", (Call("normalize", (a,), F3), Call("normalize", (b,), F3),
+                             Bin("+", _lit(0.75), Bin("*", s, _lit(0.25), F), F)), F3),  # fmt: skip
+            Call("faceforward", (a, b, Call("cross", (a, b), F3)), F3),
+            Call("lit", (s, Swz(a, "x", F), Bin("*", t, _lit(4.0), F)), F4),
+            Call("distance", (a, b), F),
+            Call("length", (Call("cross", (a, b), F3),), F),
+        ],
+        seed=8,
+    ),
+    # lerp / clamp with scalar arguments, smoothstep, saturate, half vectors
+    _case(
+        [("a", F3, "mid"), ("b", F3, "mid"), ("s", F, "unit"), ("h", H3, "unit")],
+        [
+            Call("lerp", (a, b, s), F3),
+            Call("clamp", (a, Un("-", Call("abs", (s,), F), F), _lit(1.5)), F3),
+            Call("smoothstep", (Lit(-1.0, F), Lit(2.0, F), s), F),
+            Call("saturate", (Bin("*", _v("h", H3), _lit(2.0), H3),), H3),
+            Bin("+", _v("h", H3), a, F3),
+        ],
+        seed=9,
+    ),
+    # inverse and determinant of uniform matrices; sums a compiler may reassociate
+    _case(
+        [("u3", M33, "mid"), ("a", F3, "unit"), ("s", F, "mid"), ("m22", M22, "unit")],
+        [
+            Call("mul", (Call("inverse", (m3,), M33), a), F3),
+            Call("determinant", (m3,), F),
+            # found: llvmpipe evaluates s + (p - q) of an inlined determinant as (s + p) - q,
+            # 1 ULP outside a per-node rounding bound; sums are now bounded for any order
+            Bin("+", s, Call("determinant", (m22,), F), F),
+            Bin("-", Bin("+", s, Call("dot", (a, a), F), F), Idx(a, _lit(0), F), F),
+        ],
+        seed=10,
+    ),
+    # exponentials, logarithms, trigonometry in their domains
+    _case(
+        [("a", F3, "mid"), ("p", F3, "pos"), ("w", F3, "angle")],
+        [
+            Call("exp", (Bin("*", a, _lit(2.0), F3),), F3),
+            Call("log2", (_v("p", F3),), F3),
+            Call("pow", (_v("p", F3), a), F3),
+            Call("atan2", (Call("sin", (_v("w", F3),), F3), Call("cos", (_v("w", F3),), F3)), F3),
+            Call("asin", (Call("clamp", (Bin("/", a, _lit(8.0), F3), Lit(-1.0, F), Lit(1.0, F)),
+                               F3),), F3),
+            Call("tanh", (a,), F3),
+            Call("rsqrt", (_v("p", F3),), F3),
+            Call("ldexp", (a, Swz(a, "zyx", F3)), F3),
+        ],
+        seed=11,
+    ),
+    # bit casts: exact integers through a float varying, and neighbouring floats
+    _case(
+        [("s", F, "mid"), ("t", F, "unit")],
+        [
+            Call("floatToRawIntBits", (s,), I),
+            Bin("-", Call("floatToIntBits", (s,), I), Call("floatToIntBits", (t,), I), I),
+            Call("intBitsToFloat", (Bin("+", Call("floatToRawIntBits", (s,), I), _lit(1), I),), F),
+        ],
+        seed=12,
+    ),
+]  # fmt: skip
+
+#: generated cases that once failed, verbatim (the first ones, found while the bounds were
+#: designed, were lost with a generator change; what they exercised is pinned above by hand)
+FOUND: list[Case] = []
+
+
+def _program(inputs: list[tuple[str, Ty, str]], locals_: list[tuple[str, Expr]],
+             body: list[Stmt], seed: int) -> Case:  # fmt: skip
+    """Locals declared first, then ``body``; every local but a matrix is an output."""
+    base = _case(inputs, [], seed)
+    decls = [Decl(name, e.ty, e) for name, e in locals_]
+    shown = [(name, e) for name, e in locals_ if not e.ty.is_matrix]
+    outs = tuple(Output(f"o{k}", e.ty, f"TEXCOORD{k}") for k, (_, e) in enumerate(shown))
+    copies = [
+        Asg(Var(o.name, o.ty), "=", Var(n, o.ty)) for o, (n, _) in zip(outs, shown, strict=True)
+    ]
+    return Case(base.inputs, tuple(decls + body + copies), outs, seed)
+
+
+n, x, y, m = _v("n", I), _v("x", F3), _v("y", F), _v("m", M33)
+i = _v("i", I)
+
+PROGRAM_CASES: list[Case] = [
+    # a for loop with a per-lane trip count, a per-lane break and continue
+    _program(
+        [("n", I, "count"), ("a", F3, "unit"), ("s", F, "unit")],
+        [("x", Bin("*", a, _lit(0.5), F3)), ("y", Lit(0.0, F))],
+        [
+            For(
+                "i",
+                n,
+                (
+                    If(Bin(">", Idx(x, _lit(0), F), _lit(0.75), B), (Break(),)),
+                    Asg(y, "+=", Bin("*", s, Cast(F, i), F)),
+                    If(Bin("==", Bin("%", i, _lit(2), I), _lit(1), B), (Continue(),)),
+                    Asg(x, "+=", Swz(a, "zxy", F3)),
+                ),
+            ),
+        ],
+        seed=21,
+    ),
+    # while and do-while (the body runs once with a zero bound), nested branches
+    _program(
+        [("n", I, "count"), ("a", F3, "mid"), ("s", F, "grid")],
+        [("x", a), ("y", s)],
+        [
+            While("j", n, (Asg(Swz(x, "zx", F2), "*=", Lit(0.5, F)),)),
+            While(
+                "k",
+                n,
+                (
+                    If(
+                        Bin("<", y, _lit(0.0), B),
+                        (Asg(y, "=", Un("-", y, F)),),
+                        (If(Bin(">", y, _lit(1.0), B), (Asg(y, "-=", _lit(1.0)),), None),),
+                    ),
+                ),
+                do_while=True,
+            ),
+        ],
+        seed=22,
+    ),
+    # writes to matrix rows, matrix swizzles and vector components; out parameters
+    _program(
+        [("u3", M33, "mid"), ("a", F3, "mid"), ("k", I, "index3")],
+        [
+            ("m", m3),
+            ("x", a),
+            ("y", _lit(0.0)),
+            ("w", _lit(0.0)),
+            ("z", Ctor(F3, (_lit(0.0), _lit(0.0), _lit(0.0)))),
+            ("y3", Ctor(F3, (_lit(0.0), _lit(0.0), _lit(0.0)))),
+            ("e", Ctor(I3, (_lit(0), _lit(0), _lit(0)))),
+        ],
+        [
+            Asg(Idx(m, _lit(1), F3), "=", Swz(a, "yzx", F3)),
+            Asg(MSwz(m, ((0, 2), (2, 0)), False, F2), "+=", Swz(a, "xy", F2)),
+            Asg(Idx(x, _lit(2), F), "=", Idx(Idx(m, _lit(2), F3), _lit(1), F)),
+            Asg(x, "=", Call("mul", (m, x), F3)),
+            CallStmt(_v("z", F3), Call("modf", (Bin("*", x, _lit(0.25), F3), _v("y3", F3)), F3)),
+            CallStmt(_v("z", F3), Call("frexp", (x, _v("e", I3)), F3)),
+            CallStmt(None, Call("sincos", (Swz(a, "x", F), y, _v("w", F)), Ty("void"))),
+        ],
+        seed=23,
+    ),
+]
