@@ -59,6 +59,7 @@ _VAR = re.compile(
 )
 _DEFAULT = re.compile(r"^//default (?P<name>\S+) = (?P<values>.*?)\s*$")
 _NUMERIC = re.compile(r"^(float|half|fixed|int|bool)([1-4])?(?:x([1-4]))?$")
+_UNIFORM_BLOCK = re.compile(r"^uniform\s+(\w+)\s*\{", re.M)
 _INDEXED = re.compile(r"^(?P<base>.*)\[(?P<index>\d+)\]$")
 _OUT_VEC4 = re.compile(r"^out vec4 (cg_\w+);\s*$", re.M)
 _COLOR_VARYINGS = (
@@ -257,8 +258,12 @@ class _Values:
             self._known(key, names, "state")
         for key in scene.normalize:
             self._known(key, names, "normalize")
+        samplers = {v.name for p in programs for v in p.uniforms() if v.type.startswith("sampler")}
         for key in scene.textures:
             self._known(key, names, "texture")
+            if key not in samplers:
+                raise error("E3025", f"texture {key}: sampler arrays are not supported (neither "
+                            "by cgpy's runners nor by this oracle)")  # fmt: skip
 
     @staticmethod
     def _known(key: str, names: Sequence[str], what: str) -> None:
@@ -339,7 +344,8 @@ def input_semantic(glsl_name: str) -> str:
 
 
 class CgcGlslOracle:
-    """A scene's programs translated by cgc and drawn with moderngl, frame by frame."""
+    """A scene's programs translated by cgc and drawn with moderngl, frame by frame.
+    ``fix_ups=False`` draws cgc's GLSL exactly as written (to see what a fix-up changes)."""
 
     name = "cgc-glsl"
 
@@ -351,6 +357,7 @@ class CgcGlslOracle:
         mesh: Any = None,
         defines: Mapping[str, str] | None = None,
         include_dirs: Sequence[str] | None = None,
+        fix_ups: bool = True,
     ) -> None:
         import moderngl
 
@@ -364,7 +371,8 @@ class CgcGlslOracle:
         self.fragment = translate(
             scene.fragment, scene.fragment_entry, "fragment", defines, include_dirs
         )
-        fix_up(self.vertex, self.fragment)
+        if fix_ups:
+            fix_up(self.vertex, self.fragment)
         self.notes = [
             f"{p.path}: patched {n}" for p in (self.vertex, self.fragment) for n in p.notes
         ]
@@ -378,6 +386,12 @@ class CgcGlslOracle:
             raise error(
                 "E3502", "cgc's GLSL does not compile or link on this OpenGL", None, *lines[:20]
             ) from None
+        for prog in (self.vertex, self.fragment):
+            block = _UNIFORM_BLOCK.search(prog.glsl)
+            if block:
+                raise error("E3504", f"{prog.path}: cgc's GLSL keeps uniform block "
+                            f"'{block.group(1)}' as a GLSL interface block, which the cgc-glsl "
+                            "oracle does not fill (it sets plain uniforms only)")  # fmt: skip
         self.mesh = mesh if mesh is not None else load_mesh(scene.mesh)
         self._objects: list[Any] = []
         self._textures: dict[tuple[str, str], Any] = {}

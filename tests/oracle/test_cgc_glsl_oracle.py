@@ -263,3 +263,30 @@ def test_cgpy_conform_with_the_translation_oracle(tmp_path: Path, capsys: pytest
     assert "cgc-glsl" in out and "within tolerance" in out and "patched" in out
     for kind in ("gpu", "cgc-glsl", "diff"):
         assert (tmp_path / f"extra_b_normal_map_detail.{kind}.png").is_file()
+
+
+@needs_cgc
+@pytest.mark.gl
+@pytest.mark.parametrize(
+    ("fragment", "textures", "code"),
+    [
+        ("uniform P { float3 tint; } p : BUFFER[0];\n"
+         "float4 main(float4 c : TEXCOORD0) : COLOR { return float4(p.tint, 1); }\n", {}, "E3504"),
+        ("sampler2D maps[2];\n"
+         "float4 main(float4 c : TEXCOORD0) : COLOR { return tex2D(maps[1], c.xy); }\n",
+         {"maps": cases.WOOD}, "E3025"),
+    ],
+    ids=["uniform-block", "sampler-array"],
+)  # fmt: skip
+def test_what_the_oracle_cannot_bind_is_an_error(
+    tmp_path: Path, gl_context: object, fragment: str, textures: dict[str, str], code: str
+) -> None:
+    from cgpy.runtime.params import TextureSpec
+
+    (tmp_path / "f.cg").write_text(fragment)
+    scene = Scene(vertex=str(LAB / "task5_texcoord_vertex.cg"), fragment=str(tmp_path / "f.cg"),
+                  mesh="quad", size=(16, 16), state={"modelViewProj": "MODELVIEW_PROJECTION"},
+                  textures={k: TextureSpec(v) for k, v in textures.items()})  # fmt: skip
+    with pytest.raises(CgError) as e:
+        render_with_oracle("cgc-glsl", scene, ctx=gl_context)
+    assert code in e.value.render()
