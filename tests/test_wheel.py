@@ -36,6 +36,7 @@ def wheel(tmp_path_factory: pytest.TempPathFactory) -> Path:
 def test_wheel_ships_the_grammar(wheel: Path):
     names = zipfile.ZipFile(wheel).namelist()
     assert "cgpy/grammar/cg.lark" in names
+    assert "cgpy/oracle/cg_host.c" in names  # the Cg-runtime oracle's C host, built on demand
     assert not any(n.startswith("tests/") for n in names)
 
 
