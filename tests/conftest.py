@@ -3,12 +3,8 @@
 from __future__ import annotations
 
 import shutil
-from pathlib import Path
 
 import pytest
-
-ROOT = Path(__file__).resolve().parent.parent
-TOOLKIT_EXAMPLES = Path("/usr/share/doc/nvidia-cg-doc/examples/OpenGL")
 
 
 @pytest.fixture(scope="session")

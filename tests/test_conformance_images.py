@@ -22,7 +22,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from conftest import TOOLKIT_EXAMPLES
+from project_paths import TOOLKIT_EXAMPLES
 
 from cgpy.compare import compare, diff_image
 from cgpy.runtime.backend import GPUSceneRenderer

@@ -9,7 +9,7 @@ import zipfile
 from pathlib import Path
 
 import pytest
-from conftest import ROOT
+from project_paths import ROOT
 
 pytestmark = pytest.mark.slow
 
