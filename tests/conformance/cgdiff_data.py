@@ -19,7 +19,7 @@ from cgdiff_bounds import Val
 UNUSED = 77.0
 
 
-def _draw(rng: np.random.Generator, dist: str, shape: tuple[int, ...]) -> np.ndarray:
+def draw_values(rng: np.random.Generator, dist: str, shape: tuple[int, ...]) -> np.ndarray:
     if dist == "mid":
         x = rng.uniform(-8, 8, shape)
     elif dist == "unit":
@@ -52,7 +52,7 @@ def input_values(case: Case) -> dict[str, np.ndarray]:
     out = {}
     for i in case.inputs:
         n = 1 if i.uniform else case.lanes
-        out[i.name] = _draw(rng, i.dist, (n, *i.ty.shape))
+        out[i.name] = draw_values(rng, i.dist, (n, *i.ty.shape))
     return out
 
 

@@ -49,10 +49,12 @@ def _expand(x: Val, shape: tuple[int, ...]) -> Val:
     if x.v.ndim - 1 == len(shape):
         return x
     idx = (slice(None),) + (None,) * len(shape)
-    lanes = x.v.shape[0]
-    return Val(
-        np.broadcast_to(x.v[idx], (lanes, *shape)), np.broadcast_to(x.e[idx], (lanes, *shape))
-    )
+    full = (x.v.shape[0], *shape)
+
+    def spread(a: np.ndarray | None) -> np.ndarray | None:
+        return None if a is None else np.broadcast_to(a[idx], full)
+
+    return Val(spread(x.v), spread(x.e), spread(x.mass), spread(x.terms))
 
 
 def convert_to(x: Val, src: Ty, dst: Ty) -> Val:
@@ -76,7 +78,11 @@ def convert_to(x: Val, src: Ty, dst: Ty) -> Val:
 
 def _flat(x: Val, ty: Ty) -> Val:
     lanes = x.v.shape[0]
-    return Val(x.v.reshape(lanes, ty.size), x.e.reshape(lanes, ty.size))
+
+    def flat(a: np.ndarray | None) -> np.ndarray | None:
+        return None if a is None else np.broadcast_to(a, x.v.shape).reshape(lanes, ty.size)
+
+    return Val(flat(x.v), flat(x.e), flat(x.mass), flat(x.terms))
 
 
 class Evaluator:
@@ -138,10 +144,16 @@ class Evaluator:
                     _flat(convert_to(self.expr(a), a.ty, a.ty.with_kind(x.ty.kind)), a.ty)
                     for a in x.args
                 ]
-                v = np.concatenate([p.v for p in parts], axis=1)
-                e = np.concatenate([p.e for p in parts], axis=1)
                 shape = (self.lanes, *x.ty.shape) if x.ty.shape else (self.lanes,)
-                return Val(v.reshape(shape), e.reshape(shape))
+
+                def joined(key: str) -> np.ndarray:
+                    return np.concatenate([getattr(p, key)() for p in parts], axis=1).reshape(shape)
+
+                v = np.concatenate([p.v for p in parts], axis=1).reshape(shape)
+                e = np.concatenate([p.e for p in parts], axis=1).reshape(shape)
+                if any(p.mass is not None for p in parts):
+                    return Val(v, e, joined("sum_mass"), joined("sum_terms"))
+                return Val(v, e)
             case Cast():
                 return convert_to(self.expr(x.x), x.x.ty, x.ty)
             case Call():
@@ -161,7 +173,7 @@ class Evaluator:
         out = base[lanes, i]
         bad = (index.e > 0) | (index.v < 0) | (index.v >= n)
         e = np.where(bad.reshape((-1,) + (1,) * (out.e.ndim - 1)), INF, out.e)
-        return Val(out.v, e)
+        return Val(out.v, e, out.mass, out.terms)
 
     def _binary(self, x: Bin) -> Val:
         if x.op in ("+", "-") and x.ty.is_float:

@@ -49,7 +49,7 @@ OUTPUT_BINDINGS = tuple(f"TEXCOORD{i}" for i in range(8)) + ("COLOR0", "COLOR1")
 UNARY_FLOAT = (
     "abs", "floor", "ceil", "trunc", "round", "frac", "saturate", "sign", "sin", "cos",
     "degrees", "radians", "atan", "tanh", "exp", "exp2", "sqrt", "log", "log2", "log10",
-    "rsqrt", "asin", "acos", "tan", "sinh", "cosh", "noise_free",
+    "rsqrt", "asin", "acos", "tan", "sinh", "cosh", "noise_free", "neighbour",
 )  # fmt: skip
 POSITIVE_ARG = ("sqrt", "log", "log2", "log10", "rsqrt")
 UNIT_ARG = ("asin", "acos")
@@ -98,10 +98,10 @@ class Gen:
         self.inputs.append(Input(name, ty, uniform, slot, dist))
         return Var(name, ty)
 
-    def var_of(self, ty: Ty, dist: str | None = None) -> Var:
-        """An existing input or local of exactly ``ty`` (``dist``: of that distribution), or a
-        new input."""
-        pool = [v for v in self.locals if v.ty == ty and dist is None]
+    def var_of(self, ty: Ty, dist: str | None = None, *, inputs_only: bool = False) -> Var:
+        """An existing input or local of exactly ``ty`` (``dist``: of that distribution, an
+        input), or a new input."""
+        pool = [v for v in self.locals if v.ty == ty and dist is None and not inputs_only]
         pool += [Var(i.name, i.ty) for i in self.inputs if i.ty == ty and dist in (None, i.dist)]
         if pool and self.draw(st.integers(0, 3)) > 0:
             return self.draw(st.sampled_from(pool))
@@ -312,8 +312,10 @@ class Gen:
         fty = ty
         if arity == 1:
             name = draw(st.sampled_from(UNARY_FLOAT))
-            if name == "abs" and ty == Ty("float") and draw(st.booleans()):
-                return self.neighbour_float()
+            if name == "neighbour":  # bit casts: the float k ULPs from an input
+                if ty == Ty("float"):
+                    return self.neighbour_float()
+                name = "abs"
             if name == "noise_free":  # noise() is constant 0 in every GL profile
                 return Bin(
                     "+", Call("noise", (self.expr(fty, d),), Ty(ty.kind)), self.expr(ty, d), ty
@@ -462,15 +464,16 @@ class Gen:
         """floatToRawIntBits / floatToIntBits of an exact input; intBitsToFloat of bits a few
         ULPs away (a neighbouring float, exactly)."""
         draw = self.draw
-        x = self.var_of(Ty("float"))
+        # bit patterns are meaningful only for exact values: inputs, not computed locals
+        x = self.var_of(Ty("float"), inputs_only=True)
         name = draw(st.sampled_from(("floatToRawIntBits", "floatToIntBits")))
         bits = Call(name, (x,), Ty("int"))
-        other = self.var_of(Ty("float"))
+        other = self.var_of(Ty("float"), inputs_only=True)
         return Bin("-", bits, Call(name, (other,), Ty("int")), ty)
 
     def neighbour_float(self) -> Expr:
         """``intBitsToFloat(floatToRawIntBits(x) + k)``: the float k ULPs from x, exactly."""
-        bits = Call("floatToRawIntBits", (self.var_of(Ty("float")),), Ty("int"))
+        bits = Call("floatToRawIntBits", (self.var_of(Ty("float"), inputs_only=True),), Ty("int"))
         k = Lit(self.draw(st.integers(-3, 3)), Ty("int"))
         return Call("intBitsToFloat", (Bin("+", bits, k, Ty("int")),), Ty("float"))
 
@@ -491,6 +494,9 @@ class Gen:
             name = draw(st.sampled_from(("all", "any")))
             src = Ty("bool", (draw(st.integers(1, 4)),))
             return Call(name, (self.boolean(src, d),), ty)
+        if choice == 5:
+            name = draw(st.sampled_from(("isnan", "isinf", "isfinite")))
+            return Call(name, (self.floating(ty.with_kind("float"), d),), ty)
         if choice == 6:
             src = Ty(draw(st.sampled_from(("float", "int"))), ty.shape)
             return Cast(ty, self.expr(src, d))

@@ -27,7 +27,14 @@ def _last(x: Val, i: int) -> Val:
 
 
 def _stack(parts: list[Val], axis: int = -1) -> Val:
-    return Val(np.stack([p.v for p in parts], axis), np.stack([p.e for p in parts], axis))
+    """Components into a vector; a component that is a sum keeps its mass and term count."""
+    sums = any(p.mass is not None for p in parts)
+    return Val(
+        np.stack([p.v for p in parts], axis),
+        np.stack([p.e for p in parts], axis),
+        np.stack([p.sum_mass() for p in parts], axis) if sums else None,
+        np.stack([p.sum_terms() for p in parts], axis) if sums else None,
+    )
 
 
 def _dot(a: Val, b: Val, vector: bool) -> Val:

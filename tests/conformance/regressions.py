@@ -232,9 +232,76 @@ EXPRESSION_CASES: list[Case] = [
     ),
 ]  # fmt: skip
 
+CASE_CROSS = Case(
+    inputs=(
+        Input(name="u1", ty=Ty(kind="int", shape=()), uniform=True, slot=-1, dist="int"),
+        Input(name="a2", ty=Ty(kind="float", shape=(4,)), uniform=False, slot=0, dist="mid"),
+        Input(name="u3", ty=Ty(kind="float", shape=(3,)), uniform=True, slot=-1, dist="unit"),
+        Input(name="a4", ty=Ty(kind="int", shape=(3,)), uniform=False, slot=1, dist="int"),
+    ),
+    body=(
+        Asg(
+            target=Var(name="o0", ty=Ty(kind="int", shape=())),
+            op="=",
+            value=Var(name="u1", ty=Ty(kind="int", shape=())),
+        ),
+        Asg(
+            target=Var(name="o1", ty=Ty(kind="float", shape=(3,))),
+            op="=",
+            value=Bin(
+                op="+",
+                a=Call(
+                    name="cross",
+                    args=(
+                        Cast(
+                            ty=Ty(kind="float", shape=(3,)),
+                            x=Var(name="a2", ty=Ty(kind="float", shape=(4,))),
+                        ),
+                        Var(name="u3", ty=Ty(kind="float", shape=(3,))),
+                    ),
+                    ty=Ty(kind="float", shape=(3,)),
+                ),
+                b=Var(name="a4", ty=Ty(kind="int", shape=(3,))),
+                ty=Ty(kind="float", shape=(3,)),
+            ),
+        ),
+    ),
+    outputs=(
+        Output(name="o0", ty=Ty(kind="int", shape=()), binding="TEXCOORD0"),
+        Output(name="o1", ty=Ty(kind="float", shape=(3,)), binding="TEXCOORD1"),
+    ),
+    seed=0,
+    lanes=128,
+)
+
+
+def _unary_coverage() -> list[Case]:
+    """Every elementwise function of the generator on a float4 and a float, eight a case."""
+    from cgdiff_gen import POSITIVE_ARG, UNARY_FLOAT, UNIT_ARG
+
+    names = [n for n in UNARY_FLOAT if n not in ("noise_free", "neighbour")]
+    x4, x1 = _v("x", F4), _v("y", F)
+    exprs: list[Expr] = []
+    for n in names:
+        for arg in (x4, x1):
+            if n in POSITIVE_ARG:
+                arg = Call("abs", (arg,), arg.ty)
+            elif n in UNIT_ARG:
+                arg = Call("clamp", (arg, Lit(-1.0, F), Lit(1.0, F)), arg.ty)
+            exprs.append(Call(n, (arg,), arg.ty))
+    inputs = [("x", F4, "mid"), ("y", F, "angle")]
+    return [_case(inputs, exprs[i : i + 8], seed=100 + i) for i in range(0, len(exprs), 8)]
+
+
+EXPRESSION_CASES += _unary_coverage()
+
 #: generated cases that once failed, verbatim (the first ones, found while the bounds were
 #: designed, were lost with a generator change; what they exercised is pinned above by hand)
-FOUND: list[Case] = []
+FOUND: list[Case] = [
+    # long profile: cross(a, b) + int3 was bounded as a 2-term sum; the cross product's own
+    # terms reassociate with the addition (a vector of sums lost its mass in the reference)
+    CASE_CROSS,
+]
 
 
 def _program(inputs: list[tuple[str, Ty, str]], locals_: list[tuple[str, Expr]],

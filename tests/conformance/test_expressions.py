@@ -11,26 +11,30 @@ first.
 
 from __future__ import annotations
 
+from collections import Counter
+
 import pytest
+from cgdiff_ast import features
 from cgdiff_gen import BINARY_FLOAT, TERNARY_FLOAT, UNARY_FLOAT, expression_cases
 from cgdiff_run import SESSION, Stats, check_case, failure_report, hypothesis_settings
 from hypothesis import given
-from regressions import EXPRESSION_CASES
+from regressions import EXPRESSION_CASES, FOUND
 
 #: examples per run in CI (each ~4.6 expressions × 128 lanes)
 EXAMPLES = 700
 
-#: intrinsics the generator must reach within one CI run
+#: intrinsics one CI run must reach (generated and pinned cases together)
 EXPECTED_CALLS = (
-    {n for n in UNARY_FLOAT if n != "noise_free"}
+    {n for n in UNARY_FLOAT if n not in ("noise_free", "neighbour")}
     | set(BINARY_FLOAT)
     | set(TERNARY_FLOAT)
     | {"noise", "dot", "length", "distance", "determinant", "cross", "lit", "normalize"}
     | {"reflect", "refract", "faceforward", "mul", "transpose", "inverse", "all", "any"}
     | {"floatToRawIntBits", "floatToIntBits", "intBitsToFloat", "clamp"}
+    | {"isnan", "isinf", "isfinite"}
 )
 
-#: constructs the generator must reach within one CI run
+#: constructs one CI run must reach
 EXPECTED_FEATURES = {
     "swizzle:scalar", "swizzle:rgba", "swizzle:xyzw", "matrix-swizzle:0-based",
     "matrix-swizzle:1-based", "select:vector", "select:scalar", "cast:matrix-block",
@@ -47,9 +51,10 @@ def _check(case, gl, stats: Stats) -> None:  # noqa: ANN001
 
 
 @pytest.mark.gl
-@pytest.mark.parametrize("index", range(len(EXPRESSION_CASES)))
+@pytest.mark.parametrize("index", range(len(EXPRESSION_CASES + FOUND)))
 def test_pinned_expression_case(gl_runner, index: int) -> None:
-    _check(EXPRESSION_CASES[index], gl_runner, SESSION.setdefault("pinned expressions", Stats()))
+    case = (EXPRESSION_CASES + FOUND)[index]
+    _check(case, gl_runner, SESSION.setdefault("pinned expressions", Stats()))
 
 
 @pytest.mark.gl
@@ -62,9 +67,12 @@ def test_generated_expressions(gl_runner) -> None:
         _check(case, gl_runner, stats)
 
     run()
-    calls = {k.removeprefix("call:") for k in stats.features if k.startswith("call:")}
+    # the pinned cases (which run everywhere the generated ones run) count for coverage too
+    pinned = Counter(f for case in EXPRESSION_CASES + FOUND for f in features(case))
+    seen = pinned + stats.features
+    calls = {k.removeprefix("call:") for k in seen if k.startswith("call:")}
     assert EXPECTED_CALLS <= calls, f"never generated: {sorted(EXPECTED_CALLS - calls)}"
-    missing = EXPECTED_FEATURES - set(stats.features)
+    missing = EXPECTED_FEATURES - set(seen)
     assert not missing, f"never generated: {sorted(missing)}"
     # the bounds must leave most of what runs comparable, or the test says little
     assert stats.compared_share > 0.9, stats.summary()

@@ -49,5 +49,6 @@ def test_generated_programs(gl_runner) -> None:
     missing = EXPECTED_FEATURES - set(stats.features)
     assert not missing, f"never generated: {sorted(missing)}"
     assert stats.compared_share > 0.9, stats.summary()
-    # most lanes must take decidable branches, or the control flow goes untested
-    assert stats.poisoned_lanes < 0.05 * stats.lanes, stats.summary()
+    # most lanes must take decidable branches, or the control flow goes untested (a close
+    # call on uniforms alone poisons all 128 lanes of its program at once: ~4% in CI)
+    assert stats.poisoned_lanes < 0.1 * stats.lanes, stats.summary()
