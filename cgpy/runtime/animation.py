@@ -15,7 +15,7 @@ import sys
 from collections.abc import Iterable, Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TypeVar
+from typing import Any, TypeVar
 
 import numpy as np
 
@@ -121,3 +121,8 @@ def progress(items: Iterable[T], total: int, label: str, enabled: bool) -> Itera
         for item in items:
             yield item
             bar.advance(task)
+
+
+def scene_frames(scene: Any) -> Iterator[Frame]:
+    """The frames a scene's animation settings ask for (one frame without animation)."""
+    return frames(scene.camera, scene.uniforms, scene.frames, scene.spin, scene.orbit_light)

@@ -33,7 +33,7 @@ from cgpy.binding import attribute_location
 from cgpy.diagnostics import CgError, Diagnostic, Severity
 from cgpy.ir.types import MatrixType, SamplerKind, SamplerType
 from cgpy.runtime import cpu
-from cgpy.runtime.animation import Frame, frames
+from cgpy.runtime.animation import Frame, scene_frames
 from cgpy.runtime.gl import _CURRENT_VALUES, parse_routing
 from cgpy.runtime.images import load_texture
 from cgpy.runtime.meshes import Mesh, load_mesh
@@ -42,10 +42,9 @@ from cgpy.runtime.params import (
     Bindings,
     HostProgram,
     TextureSpec,
-    bind_parameters,
     missing_varyings,
+    scene_bindings,
 )
-from cgpy.runtime.state import GLState
 from cgpy.runtime.texture import Texture
 from cgpy.scene import Scene
 
@@ -286,20 +285,10 @@ class CPUSceneRenderer:
         self.warnings.extend(self.bindings(first).warnings)
 
     def frames(self) -> Iterator[Frame]:
-        s = self.scene
-        return frames(s.camera, s.uniforms, s.frames, s.spin, s.orbit_light)
+        return scene_frames(self.scene)
 
     def bindings(self, frame: Frame) -> Bindings:
-        s = self.scene
-        state = GLState.from_camera(frame.camera, *s.size)
-        return bind_parameters(
-            self.programs,
-            state,
-            uniforms=frame.uniforms,
-            state_bindings=s.state,
-            normalize=s.normalize,
-            textures=s.textures,
-        )
+        return scene_bindings(self.scene, self.programs, frame)
 
     def render(self, frame: Frame) -> np.ndarray:
         """One frame: (h, w, 4) uint8 RGBA, bottom row first."""

@@ -23,7 +23,7 @@ import numpy as np
 from cgpy.binding import ATTRIBUTE_ALIASES, attribute_location, canonical
 from cgpy.diagnostics import CgError, Diagnostic, Severity, error
 from cgpy.ir.types import ScalarKind
-from cgpy.runtime.animation import Frame, frames
+from cgpy.runtime.animation import Frame, scene_frames
 from cgpy.runtime.images import load_texture
 from cgpy.runtime.meshes import MESH_ATTRIBUTES, Mesh, load_mesh
 from cgpy.runtime.params import (
@@ -31,10 +31,9 @@ from cgpy.runtime.params import (
     HostProgram,
     TextureSpec,
     base_kind,
-    bind_parameters,
     missing_varyings,
+    scene_bindings,
 )
-from cgpy.runtime.state import GLState
 from cgpy.scene import Scene
 
 #: which mesh attribute feeds which generic attribute unless ``--attribute`` says otherwise
@@ -417,20 +416,10 @@ class SceneRenderer:
         self.warnings.extend(self.bindings(first).warnings)
 
     def frames(self) -> Iterator[Frame]:
-        s = self.scene
-        return frames(s.camera, s.uniforms, s.frames, s.spin, s.orbit_light)
+        return scene_frames(self.scene)
 
     def bindings(self, frame: Frame) -> Bindings:
-        s = self.scene
-        state = GLState.from_camera(frame.camera, *s.size)
-        return bind_parameters(
-            self.programs,
-            state,
-            uniforms=frame.uniforms,
-            state_bindings=s.state,
-            normalize=s.normalize,
-            textures=s.textures,
-        )
+        return scene_bindings(self.scene, self.programs, frame)
 
     def render(self, frame: Frame) -> np.ndarray:
         """One frame: (h, w, 4) uint8 RGBA, bottom row first."""

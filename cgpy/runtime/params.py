@@ -476,3 +476,19 @@ def render_warnings(programs: Sequence[HostProgram], warnings: Sequence[Diagnost
                 if f is not None:
                     registry.add(f)
     return "\n".join(w.render(registry) for w in warnings)
+
+
+def scene_bindings(scene: Any, programs: Sequence[HostProgram], frame: Any) -> Bindings:
+    """Every parameter value of ``programs`` for one frame of ``scene``: its camera's state
+    matrices, its uniforms (the frame's, for animated lights), normalisations and textures."""
+    from cgpy.runtime.state import GLState
+
+    state = GLState.from_camera(frame.camera, *scene.size)
+    return bind_parameters(
+        programs,
+        state,
+        uniforms=frame.uniforms,
+        state_bindings=scene.state,
+        normalize=scene.normalize,
+        textures=scene.textures,
+    )
