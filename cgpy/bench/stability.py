@@ -428,16 +428,23 @@ def case_poles(backends: Sequence[str], ctx: Any = None, size: int = 96) -> Case
     for which in ("top", "bottom"):
         scene = pole_scene(which, size)
         pair = programs(scene.vertex, scene.fragment)
-        for label, mesh in (("fixed", teapot(8)), ("raw", unfixed_teapot(8))):
-            for backend, prec in _backends(backends):
-                if prec != "float32":
-                    continue
-                r = render(scene, pair, backend, precision=prec, check=True, mesh=mesh, ctx=ctx)
-                x, y = pole_pixel(scene, 0.7875 if which == "top" else -0.7875)
-                px = r.image[y, x, :3].tolist()
-                case.outcomes.append(Outcome(
-                    f"{_name(backend, prec)}, {which}, {label} normals",
-                    f"pole pixel ({x}, {y}) = {px}", check_line(r)))  # fmt: skip
+        x, y = pole_pixel(scene, 0.7875 if which == "top" else -0.7875)
+        near = (slice(max(0, y - 8), y + 8), slice(max(0, x - 8), x + 8))
+        for backend, prec in _backends(backends):
+            if prec != "float32":
+                continue
+            good = render(scene, pair, backend, precision=prec, check=True, mesh=teapot(8),
+                          ctx=ctx)  # fmt: skip
+            bad = render(scene, pair, backend, precision=prec, check=True,
+                         mesh=unfixed_teapot(8), ctx=ctx)  # fmt: skip
+            off = np.abs(bad.image[near][..., :3].astype(int) - good.image[near][..., :3])
+            case.outcomes.append(Outcome(
+                f"{_name(backend, prec)}, {which}, freeglut's normals",
+                f"pole pixel ({x}, {y}) = {good.image[y, x, 0]}", check_line(good)))  # fmt: skip
+            case.outcomes.append(Outcome(
+                f"{_name(backend, prec)}, {which}, raw normals",
+                f"pole pixel {bad.image[y, x, 0]}; {int((off.max(axis=-1) > 16).sum())} pixels "
+                "within 8 of the pole off by more than 16 levels", check_line(bad)))  # fmt: skip
     case.finding = (
         "The bottom's first row is one point and the lid's a ring 0.002 wide: ∂/∂v vanishes "
         "there, so ∂/∂v × ∂/∂u is 0 (normalised: NaN) or, where rounding leaves a residue, "
@@ -598,7 +605,7 @@ def case_subpixel(backends: Sequence[str], ctx: Any = None, size: int = 32) -> C
         worst = int(np.abs(a.image.astype(int) - b.image).max())
         case.outcomes.append(Outcome("gpu vs numpy float32",
                                      f"{int((a.coverage != b.coverage).sum())} coverage "
-                                     f"differences, max |Δ| {worst}"))  # fmt: skip
+                                     f"differences, largest difference {worst}"))  # fmt: skip
     case.finding = (
         "With most triangles smaller than a pixel and covering no pixel centre, coverage is "
         "decided by the few that do: the covered pixels are the pixel centres inside some "
