@@ -88,7 +88,7 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
                    "fewer (at least 2) (default 30)")  # fmt: skip
     p.add_argument("--reference", choices=("numpy", "gpu"), default="numpy",
                    help="numpy (default): float64 on the NumPy backend; gpu: the GPU's own "
-                   "32 subdivisions at 16 samples (no NumPy render at all)")  # fmt: skip
+                   "32 subdivisions at 16 samples (no NumPy render in the grid)")  # fmt: skip
     g = p.add_mutually_exclusive_group()
     g.add_argument("--throughput", type=_positive, default=None, metavar="N",
                    help="measure the GPU's fragment throughput at NxN (default 2048; "
