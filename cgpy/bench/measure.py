@@ -68,6 +68,7 @@ class Measurement:
     gpu_times: list[float] = field(default_factory=list)  # GL timer seconds per draw
     first: float = 0.0  # the discarded first frame's wall seconds
     covered: int = 0  # pixels of the (supersampled) drawing covered by the mesh
+    unstable: int = 0  # pixels that differed between two draws of the same frame (expect 0)
     score: Score | None = None
     reference: str = ""  # the label of the reference it was scored against
     pareto: bool = False
@@ -150,11 +151,10 @@ class Bench:
                 t0 = time.perf_counter()
                 again = renderer.render(frame)
                 times.append(time.perf_counter() - t0)
-            if not np.array_equal(again, image):
-                raise RuntimeError(f"{config.label}: two draws of the same frame differ")
+            unstable = int(np.count_nonzero(np.any(again != image, axis=-1)))
             gpu_times = gpu_draw_times(renderer, frame, n) if config.backend == "gpu" else []
             return Measurement(config, self.mesh(config.subdivisions).triangle_count, image,
-                               times, gpu_times, first, covered)  # fmt: skip
+                               times, gpu_times, first, covered, unstable=unstable)  # fmt: skip
         finally:
             renderer.release()
 

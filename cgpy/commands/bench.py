@@ -156,7 +156,8 @@ def _line(m: Any) -> str:
         if s is None
         else f"  RMSE {s.rmse:7.3f}  max {s.max_abs:3d}  ≤1: {100 * s.within_1:6.2f}%"
     )
-    return f"{m.config.label:<34} {when}{err}"
+    shaky = f"  (warning: {m.unstable} pixels differ between draws)" if m.unstable else ""
+    return f"{m.config.label:<34} {when}{err}{shaky}"
 
 
 def run(args: argparse.Namespace) -> int:
