@@ -122,18 +122,25 @@ def _fmod(x: Val, y: Val) -> Val:
 
 
 def _ldexp(x: Val, n: Val) -> Val:
+    """x · exp2(trunc(n)): the power of two itself must be a float32 (2^128 is inf)."""
     k = B.step_fn(np.trunc, n)
     with np.errstate(all="ignore"):
         p = np.exp2(k.v)
-    return B.mul(x, Val(p, k.e))
+    return B.mul(x, Val(p, np.where(p > B.FMAX, INF, k.e)))
 
 
 def _pow(x: Val, y: Val) -> Val:
     return B.pow_(x, y)
 
 
-def _exp_like(f: Callable[[np.ndarray], np.ndarray], critical: tuple[float, ...] = ()) -> Rule:
-    return lambda x: B.smooth(f, x, critical=critical)
+#: exp(x) overflows float32 beyond this; sinh and cosh are (e^x ∓ e^-x)/2 on GPUs
+EXP_LIMIT = math.log(B.FMAX)
+
+
+def _exp_like(
+    f: Callable[[np.ndarray], np.ndarray], critical: tuple[float, ...] = (), limit: float = INF
+) -> Rule:
+    return lambda x: B.smooth(f, x, -limit, limit, critical=critical)
 
 
 def _isx(kind: str) -> Rule:
@@ -145,10 +152,21 @@ def _isx(kind: str) -> Rule:
     return rule
 
 
+def _squares_fit(x: Val, vector: bool) -> np.ndarray:
+    """GPUs evaluate length and normalize through dot(v, v): lanes where that sum of squares
+    overflows float32 or sinks toward its denormals (flushed) are left out."""
+    if not vector:
+        return np.ones(x.shape, bool)
+    with np.errstate(all="ignore"):
+        hi = ((np.abs(x.v) + x.e) ** 2).sum(axis=-1)
+        lo = (np.maximum(np.abs(x.v) - x.e, 0.0) ** 2).sum(axis=-1)
+    return (hi * (1 + 2.0**-20) < B.FMAX) & ((lo > 2.0**-100) | (hi == 0))
+
+
 def _length(x: Val, vector: bool) -> Val:
     with np.errstate(all="ignore"):
         v = np.sqrt((x.v * x.v).sum(axis=-1)) if vector else np.abs(x.v)
-    return Val(v, _norm_e(x, vector))
+    return Val(v, np.where(_squares_fit(x, vector), _norm_e(x, vector), INF))
 
 
 def _normalize(x: Val, vector: bool) -> Val:
@@ -159,6 +177,7 @@ def _normalize(x: Val, vector: bool) -> Val:
         v = x.v / n.v[..., None]
         e = 2 * n.e / (n.v - 2 * n.e)
     e = np.where((n.e == 0), 0.0, np.where(n.v <= 2 * n.e, INF, e))
+    e = np.where(_squares_fit(x, True), e, INF)
     return Val(v, np.broadcast_to(e[..., None], v.shape))
 
 
@@ -166,7 +185,9 @@ def _distance(a: Val, b: Val, vector: bool) -> Val:
     with np.errstate(all="ignore"):
         d = a.v - b.v
         v = np.sqrt((d * d).sum(axis=-1)) if vector else np.abs(d)
-    return Val(v, _norm_e(a, vector) + _norm_e(b, vector))
+    e = _norm_e(a, vector) + _norm_e(b, vector)
+    diff = Val(d, np.broadcast_to(a.e, d.shape) + b.e)
+    return Val(v, np.where(_squares_fit(diff, vector), e, INF))
 
 
 def _cross(a: Val, b: Val) -> Val:
@@ -256,8 +277,11 @@ def _det(m: Val) -> Val:
 
 
 def _inverse(m: Val) -> Val:
-    """|δ(A⁻¹)| ≤ |A⁻¹| E |A⁻¹| / (1 - ρ), ρ = ‖ |A⁻¹| E ‖∞ < 1 (E: A's bounds)."""
+    """|δ(A⁻¹)| ≤ |A⁻¹| E |A⁻¹| / (1 - ρ), ρ = ‖ |A⁻¹| E ‖∞ < 1 (E: A's bounds).  The
+    cofactors are products of n - 1 entries and det of n: left out where those overflow."""
+    n = m.shape[1]
     with np.errstate(all="ignore"):
+        big = (np.abs(m.v) + m.e).max(axis=(1, 2)) ** n * math.factorial(n) > B.FMAX
         det = np.linalg.det(m.v)
         ok = np.abs(det) > 1e-30
         safe = np.where(ok[:, None, None], m.v, np.eye(m.shape[1]))
@@ -266,7 +290,7 @@ def _inverse(m: Val) -> Val:
         ae = ai @ m.e
         rho = ae.sum(axis=2).max(axis=1)
         e = (ae @ ai) / (1 - rho)[:, None, None]
-        bad = ~ok | (rho >= 0.5) | ~np.isfinite(e).all(axis=(1, 2))
+        bad = ~ok | (rho >= 0.5) | ~np.isfinite(e).all(axis=(1, 2)) | big
     return Val(inv, np.where(bad[:, None, None], INF, e))
 
 
@@ -327,8 +351,8 @@ UNARY: dict[str, Rule] = {
     "sin": lambda x: _lipschitz(np.sin, x, 1.0, 100.0),
     "cos": lambda x: _lipschitz(np.cos, x, 1.0, 100.0),
     "tan": _tan,
-    "sinh": _exp_like(np.sinh),
-    "cosh": _exp_like(np.cosh, (0.0,)),
+    "sinh": _exp_like(np.sinh, limit=EXP_LIMIT),
+    "cosh": _exp_like(np.cosh, (0.0,), limit=EXP_LIMIT),
     "tanh": _exp_like(np.tanh),
     "exp": _exp_like(np.exp),
     "exp2": _exp_like(np.exp2),

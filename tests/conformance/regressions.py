@@ -295,12 +295,205 @@ def _unary_coverage() -> list[Case]:
 
 EXPRESSION_CASES += _unary_coverage()
 
+CASE_NORMALIZE_OVERFLOW = Case(
+    inputs=(
+        Input(name="u1", ty=Ty(kind="float", shape=()), uniform=True, slot=-1, dist="mid"),
+        Input(name="u2", ty=Ty(kind="float", shape=()), uniform=True, slot=-1, dist="mid"),
+        Input(name="u3", ty=Ty(kind="float", shape=(4,)), uniform=True, slot=-1, dist="unit"),
+        Input(name="a4", ty=Ty(kind="float", shape=(4,)), uniform=False, slot=0, dist="big"),
+    ),
+    body=(
+        Asg(
+            target=Var(name="o0", ty=Ty(kind="float", shape=(4,))),
+            op="=",
+            value=Call(
+                name="normalize",
+                args=(
+                    Ctor(
+                        ty=Ty(kind="float", shape=(4,)),
+                        args=(
+                            Bin(
+                                op="+",
+                                a=Sel(
+                                    c=Bin(
+                                        op="<",
+                                        a=Var(name="u1", ty=Ty(kind="float", shape=())),
+                                        b=Var(name="u2", ty=Ty(kind="float", shape=())),
+                                        ty=Ty(kind="bool", shape=()),
+                                    ),
+                                    a=Var(name="u3", ty=Ty(kind="float", shape=(4,))),
+                                    b=Var(name="u3", ty=Ty(kind="float", shape=(4,))),
+                                    ty=Ty(kind="float", shape=(4,)),
+                                ),
+                                b=Call(
+                                    name="pow",
+                                    args=(
+                                        Call(
+                                            name="abs",
+                                            args=(Var(name="u3", ty=Ty(kind="float", shape=(4,))),),
+                                            ty=Ty(kind="float", shape=(4,)),
+                                        ),
+                                        Var(name="a4", ty=Ty(kind="float", shape=(4,))),
+                                    ),
+                                    ty=Ty(kind="float", shape=(4,)),
+                                ),
+                                ty=Ty(kind="float", shape=(4,)),
+                            ),
+                        ),
+                    ),
+                ),
+                ty=Ty(kind="float", shape=(4,)),
+            ),
+        ),
+    ),
+    outputs=(Output(name="o0", ty=Ty(kind="float", shape=(4,)), binding="TEXCOORD0"),),
+    seed=0,
+    lanes=128,
+)
+
+CASE_LDEXP_OVERFLOW = Case(
+    inputs=(
+        Input(name="u2", ty=Ty(kind="float", shape=(4,)), uniform=True, slot=-1, dist="unit"),
+        Input(name="a3", ty=Ty(kind="float", shape=(3,)), uniform=False, slot=0, dist="big"),
+        Input(name="u6", ty=Ty(kind="float", shape=()), uniform=True, slot=-1, dist="mid"),
+        Input(name="u8", ty=Ty(kind="float", shape=()), uniform=True, slot=-1, dist="mid"),
+        Input(name="u10", ty=Ty(kind="int", shape=(3,)), uniform=True, slot=-1, dist="int"),
+        Input(name="u12", ty=Ty(kind="float", shape=(2,)), uniform=True, slot=-1, dist="mid"),
+        Input(name="u14", ty=Ty(kind="float", shape=(2,)), uniform=True, slot=-1, dist="mid"),
+        Input(name="u16", ty=Ty(kind="int", shape=()), uniform=True, slot=-1, dist="int"),
+        Input(name="u17", ty=Ty(kind="float", shape=(3,)), uniform=True, slot=-1, dist="mid"),
+    ),
+    body=(
+        Decl(
+            name="v1",
+            ty=Ty(kind="float", shape=(3,)),
+            init=Call(
+                name="ldexp",
+                args=(
+                    Cast(
+                        ty=Ty(kind="float", shape=(3,)),
+                        x=Var(name="u2", ty=Ty(kind="float", shape=(4,))),
+                    ),
+                    Un(
+                        op="-",
+                        x=Var(name="a3", ty=Ty(kind="float", shape=(3,))),
+                        ty=Ty(kind="float", shape=(3,)),
+                    ),
+                ),
+                ty=Ty(kind="float", shape=(3,)),
+            ),
+        ),
+        Decl(
+            name="v4",
+            ty=Ty(kind="float", shape=(3,)),
+            init=Var(name="v1", ty=Ty(kind="float", shape=(3,))),
+        ),
+        Decl(
+            name="v5",
+            ty=Ty(kind="float", shape=()),
+            init=Var(name="u6", ty=Ty(kind="float", shape=())),
+        ),
+        Decl(
+            name="v7",
+            ty=Ty(kind="float", shape=()),
+            init=Var(name="u8", ty=Ty(kind="float", shape=())),
+        ),
+        Decl(
+            name="v9",
+            ty=Ty(kind="int", shape=(3,)),
+            init=Var(name="u10", ty=Ty(kind="int", shape=(3,))),
+        ),
+        Decl(
+            name="v11",
+            ty=Ty(kind="float", shape=(2,)),
+            init=Var(name="u12", ty=Ty(kind="float", shape=(2,))),
+        ),
+        Decl(
+            name="v13",
+            ty=Ty(kind="float", shape=(2,)),
+            init=Var(name="u14", ty=Ty(kind="float", shape=(2,))),
+        ),
+        Decl(
+            name="v15",
+            ty=Ty(kind="int", shape=()),
+            init=Var(name="u16", ty=Ty(kind="int", shape=())),
+        ),
+        Asg(
+            target=Var(name="v1", ty=Ty(kind="float", shape=(3,))),
+            op="=",
+            value=Var(name="u17", ty=Ty(kind="float", shape=(3,))),
+        ),
+        Asg(
+            target=Var(name="o0", ty=Ty(kind="float", shape=(3,))),
+            op="=",
+            value=Var(name="v1", ty=Ty(kind="float", shape=(3,))),
+        ),
+        Asg(
+            target=Var(name="o1", ty=Ty(kind="float", shape=(3,))),
+            op="=",
+            value=Var(name="v4", ty=Ty(kind="float", shape=(3,))),
+        ),
+        Asg(
+            target=Var(name="o2", ty=Ty(kind="float", shape=())),
+            op="=",
+            value=Var(name="v5", ty=Ty(kind="float", shape=())),
+        ),
+        Asg(
+            target=Var(name="o3", ty=Ty(kind="float", shape=())),
+            op="=",
+            value=Var(name="v7", ty=Ty(kind="float", shape=())),
+        ),
+        Asg(
+            target=Var(name="o4", ty=Ty(kind="int", shape=(3,))),
+            op="=",
+            value=Var(name="v9", ty=Ty(kind="int", shape=(3,))),
+        ),
+        Asg(
+            target=Var(name="o5", ty=Ty(kind="float", shape=(2,))),
+            op="=",
+            value=Var(name="v11", ty=Ty(kind="float", shape=(2,))),
+        ),
+        Asg(
+            target=Var(name="o6", ty=Ty(kind="float", shape=(2,))),
+            op="=",
+            value=Var(name="v13", ty=Ty(kind="float", shape=(2,))),
+        ),
+        Asg(
+            target=Var(name="o7", ty=Ty(kind="int", shape=())),
+            op="=",
+            value=Var(name="v15", ty=Ty(kind="int", shape=())),
+        ),
+    ),
+    outputs=(
+        Output(name="o0", ty=Ty(kind="float", shape=(3,)), binding="TEXCOORD0"),
+        Output(name="o1", ty=Ty(kind="float", shape=(3,)), binding="TEXCOORD1"),
+        Output(name="o2", ty=Ty(kind="float", shape=()), binding="TEXCOORD2"),
+        Output(name="o3", ty=Ty(kind="float", shape=()), binding="TEXCOORD3"),
+        Output(name="o4", ty=Ty(kind="int", shape=(3,)), binding="TEXCOORD4"),
+        Output(name="o5", ty=Ty(kind="float", shape=(2,)), binding="TEXCOORD5"),
+        Output(name="o6", ty=Ty(kind="float", shape=(2,)), binding="TEXCOORD6"),
+        Output(name="o7", ty=Ty(kind="int", shape=()), binding="TEXCOORD7"),
+    ),
+    seed=2,
+    lanes=128,
+)
+
 #: generated cases that once failed, verbatim (the first ones, found while the bounds were
 #: designed, were lost with a generator change; what they exercised is pinned above by hand)
 FOUND: list[Case] = [
     # long profile: cross(a, b) + int3 was bounded as a 2-term sum; the cross product's own
     # terms reassociate with the addition (a vector of sums lost its mass in the reference)
     CASE_CROSS,
+    # long profile: normalize(v) with |v| ≈ 2.7e31: GPUs square v (dot overflows, rsqrt(inf) =
+    # 0), the reference normalized exactly; now lanes whose dot(v, v) leaves float32 are out
+    CASE_NORMALIZE_OVERFLOW,
+]
+
+#: program cases that once failed, verbatim
+FOUND_PROGRAMS: list[Case] = [
+    # long profile: ldexp(x, 128) with |x| < 1 is finite, but GPUs compute x · exp2(128) =
+    # x · inf; the reference now leaves lanes whose power of two overflows
+    CASE_LDEXP_OVERFLOW,
 ]
 
 

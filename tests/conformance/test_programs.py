@@ -14,7 +14,7 @@ import pytest
 from cgdiff_gen import program_cases
 from cgdiff_run import SESSION, Stats, check_case, failure_report, hypothesis_settings
 from hypothesis import given
-from regressions import PROGRAM_CASES
+from regressions import FOUND_PROGRAMS, PROGRAM_CASES
 
 EXAMPLES = 300
 
@@ -31,9 +31,10 @@ def _check(case, gl, stats: Stats) -> None:  # noqa: ANN001
 
 
 @pytest.mark.gl
-@pytest.mark.parametrize("index", range(len(PROGRAM_CASES)))
+@pytest.mark.parametrize("index", range(len(PROGRAM_CASES + FOUND_PROGRAMS)))
 def test_pinned_program(gl_runner, index: int) -> None:
-    _check(PROGRAM_CASES[index], gl_runner, SESSION.setdefault("pinned programs", Stats()))
+    case = (PROGRAM_CASES + FOUND_PROGRAMS)[index]
+    _check(case, gl_runner, SESSION.setdefault("pinned programs", Stats()))
 
 
 @pytest.mark.gl
