@@ -256,3 +256,25 @@ def test_usage_errors(tmp_path, capsys):
     with pytest.raises(SystemExit) as e:
         main(["bench", str(SCENE), "--backends", "cuda"])
     assert e.value.code == 2
+
+
+def test_run_quality_presets_from_the_command_line(tmp_path: Path) -> None:
+    """`cgpy run --quality` applies the presets: reference moves to NumPy float64 and says so."""
+    import subprocess
+    import sys
+
+    scene = ROOT / "examples" / "lab5" / "task4_cook_torrance.toml"
+    out = tmp_path / "ref.png"
+    done = subprocess.run(
+        [sys.executable, "-m", "cgpy.cli", "run", str(scene), "--quality", "reference",
+         "--size", "32x32", "-o", str(out)],
+        capture_output=True, text=True,
+    )  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    assert out.is_file() and "backend numpy" in done.stderr and "float64" in done.stderr
+    bad = subprocess.run(
+        [sys.executable, "-m", "cgpy.cli", "run", str(scene), "--quality", "best", "-o",
+         str(tmp_path / "x.png")],
+        capture_output=True, text=True,
+    )  # fmt: skip
+    assert bad.returncode == 2 and not (tmp_path / "x.png").exists()

@@ -192,6 +192,9 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     from cgpy.runtime.backend import add_backend_options
 
     add_backend_options(p)
+    from cgpy.bench.quality import add_quality_option
+
+    add_quality_option(p)
     p.set_defaults(handler=run)
     return p
 
@@ -249,9 +252,10 @@ def default_output(args: argparse.Namespace, scene: Any) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
+    from cgpy.bench.quality import open_quality_renderer
     from cgpy.commands.options import defines
     from cgpy.runtime.animation import output_kind, progress, write_frames
-    from cgpy.runtime.backend import open_renderer, report_check, usage_problem
+    from cgpy.runtime.backend import report_check, usage_problem
     from cgpy.runtime.params import compile_programs, render_warnings
 
     try:
@@ -280,7 +284,7 @@ def run(args: argparse.Namespace) -> int:
         )
         for w in compile_warnings:
             print(w, file=sys.stderr)
-        renderer = open_renderer(args, scene, vertex, fragment)
+        renderer = open_quality_renderer(args, scene, vertex, fragment)
         if renderer.warnings:
             print(render_warnings((vertex, fragment), renderer.warnings), file=sys.stderr)
         images = [
