@@ -13,11 +13,8 @@ from cgpy.intrinsics import Overload
 from cgpy.intrinsics import overloads as intrinsic_overloads
 from cgpy.ir import nodes as ir
 from cgpy.ir.types import (
-    INT,
     VOID,
     ArrayType,
-    ScalarKind,
-    ScalarType,
     StructField,
     StructType,
     Type,
@@ -462,10 +459,3 @@ class Checker:
             except Poison:
                 continue
         return out
-
-
-def int_constant(value: int) -> ir.Constant:
-    return ir.Constant(INT, value)
-
-
-__all__ = ["Checker", "ScalarKind", "ScalarType", "int_constant"]

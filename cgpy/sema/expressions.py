@@ -20,7 +20,6 @@ from cgpy.ir.types import (
     INT,
     ArrayType,
     MatrixType,
-    SamplerType,
     ScalarKind,
     ScalarType,
     StructType,
@@ -587,6 +586,3 @@ def _flatten(node: ast.InitList) -> list[ast.Expr]:
     for e in node.elements:
         out.extend(_flatten(e) if isinstance(e, ast.InitList) else [e])
     return out
-
-
-__all__ = ["ExpressionChecker", "Poison", "is_lvalue", "is_literal", "root_variable", "SamplerType"]
