@@ -176,6 +176,8 @@ def div(a: Val, b: Val) -> Val:
         e = (np.abs(a.v) * b.e + bb * a.e) / (bb * (bb - b.e))
         e = np.where(bb <= b.e, INF, e)
         e = np.where((a.e == 0) & (a.v == 0) & (bb > b.e), 0.0, e)
+        # GPUs divide as a · rcp(b): beyond 2^126, rcp(b) is a denormal they may flush to 0
+        e = np.where(bb + b.e >= 2.0**126, e + np.abs(v), e)
         return _finish(v, e, _exact_in(a, b), "div")
 
 

@@ -122,11 +122,13 @@ def _fmod(x: Val, y: Val) -> Val:
 
 
 def _ldexp(x: Val, n: Val) -> Val:
-    """x · exp2(trunc(n)): the power of two itself must be a float32 (2^128 is inf)."""
+    """x · exp2(trunc(n)): the power of two itself must be a float32 (2^128 is inf; below
+    2^-126 it is a denormal that GPUs flush to 0, an error of p itself)."""
     k = B.step_fn(np.trunc, n)
     with np.errstate(all="ignore"):
         p = np.exp2(k.v)
-    return B.mul(x, Val(p, np.where(p > B.FMAX, INF, k.e)))
+    e = np.where(p > B.FMAX, INF, np.where(p < B.TINY, np.maximum(k.e, p), k.e))
+    return B.mul(x, Val(p, e))
 
 
 def _pow(x: Val, y: Val) -> Val:
@@ -463,6 +465,14 @@ def evaluate(name: str, args: list[Val], arg_tys: tuple[Ty, ...]) -> Val:
         rounded = rule(*args)
         with B.propagation_only():
             exact = rule(*args)
+        # an unknown argument makes the result unknown (pow(1, y) is 1 for every real y,
+        # but exp2(y · log2 1) is NaN for y = inf): per component where the shapes match
+        for a in args:
+            unknown = np.isinf(a.e)
+            if unknown.shape != exact.v.shape:
+                unknown = unknown.reshape(unknown.shape[0], -1).any(axis=1)
+                unknown = unknown.reshape((-1,) + (1,) * (exact.v.ndim - 1))
+            rounded = Val(rounded.v, np.where(unknown, INF, rounded.e), rounded.mass, rounded.terms)
         tol = _table_tolerance(name, args, exact.v)
         # the table's tolerance, or the defining formula's own float32 rounding bound
         e = np.where(np.isinf(rounded.e), INF, np.maximum(exact.e + tol, rounded.e))

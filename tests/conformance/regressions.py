@@ -478,6 +478,187 @@ CASE_LDEXP_OVERFLOW = Case(
     lanes=128,
 )
 
+CASE_POW_ONE_INF = Case(
+    inputs=(
+        Input(name="a1", ty=Ty(kind="float", shape=(4,)), uniform=False, slot=0, dist="mid"),
+        Input(name="u2", ty=Ty(kind="float", shape=()), uniform=True, slot=-1, dist="mid"),
+        Input(name="u3", ty=Ty(kind="float", shape=(2,)), uniform=True, slot=-1, dist="mid"),
+        Input(name="u4", ty=Ty(kind="int", shape=()), uniform=True, slot=-1, dist="int"),
+        Input(name="a5", ty=Ty(kind="float", shape=(4,)), uniform=False, slot=1, dist="big"),
+    ),
+    body=(
+        Asg(
+            target=Var(name="o0", ty=Ty(kind="float", shape=())),
+            op="=",
+            value=Swz(
+                base=Var(name="a1", ty=Ty(kind="float", shape=(4,))),
+                comps="x",
+                ty=Ty(kind="float", shape=()),
+            ),
+        ),
+        Asg(
+            target=Var(name="o1", ty=Ty(kind="float", shape=(4,))),
+            op="=",
+            value=Call(
+                name="pow",
+                args=(
+                    Call(
+                        name="abs",
+                        args=(
+                            Ctor(
+                                ty=Ty(kind="float", shape=(4,)),
+                                args=(
+                                    Var(name="u2", ty=Ty(kind="float", shape=())),
+                                    Var(name="u3", ty=Ty(kind="float", shape=(2,))),
+                                    Var(name="u4", ty=Ty(kind="int", shape=())),
+                                ),
+                            ),
+                        ),
+                        ty=Ty(kind="float", shape=(4,)),
+                    ),
+                    Call(
+                        name="exp",
+                        args=(Var(name="a5", ty=Ty(kind="float", shape=(4,))),),
+                        ty=Ty(kind="float", shape=(4,)),
+                    ),
+                ),
+                ty=Ty(kind="float", shape=(4,)),
+            ),
+        ),
+    ),
+    outputs=(
+        Output(name="o0", ty=Ty(kind="float", shape=()), binding="TEXCOORD0"),
+        Output(name="o1", ty=Ty(kind="float", shape=(4,)), binding="TEXCOORD1"),
+    ),
+    seed=0,
+    lanes=128,
+)
+
+CASE_LDEXP_DENORMAL = Case(
+    inputs=(
+        Input(name="u2", ty=Ty(kind="float", shape=(3,)), uniform=True, slot=-1, dist="mid"),
+        Input(name="u3", ty=Ty(kind="float", shape=(3,)), uniform=True, slot=-1, dist="big"),
+        Input(name="u5", ty=Ty(kind="float", shape=(3,)), uniform=True, slot=-1, dist="mid"),
+        Input(name="u7", ty=Ty(kind="float", shape=()), uniform=True, slot=-1, dist="mid"),
+        Input(name="u9", ty=Ty(kind="float", shape=()), uniform=True, slot=-1, dist="mid"),
+        Input(name="u11", ty=Ty(kind="int", shape=(3,)), uniform=True, slot=-1, dist="int"),
+        Input(name="u13", ty=Ty(kind="float", shape=(2,)), uniform=True, slot=-1, dist="mid"),
+        Input(name="u15", ty=Ty(kind="float", shape=(2,)), uniform=True, slot=-1, dist="mid"),
+        Input(name="u17", ty=Ty(kind="int", shape=()), uniform=True, slot=-1, dist="int"),
+        Input(name="u18", ty=Ty(kind="float", shape=(3,)), uniform=True, slot=-1, dist="mid"),
+    ),
+    body=(
+        Decl(
+            name="v1",
+            ty=Ty(kind="float", shape=(3,)),
+            init=Call(
+                name="ldexp",
+                args=(
+                    Var(name="u2", ty=Ty(kind="float", shape=(3,))),
+                    Un(
+                        op="-",
+                        x=Var(name="u3", ty=Ty(kind="float", shape=(3,))),
+                        ty=Ty(kind="float", shape=(3,)),
+                    ),
+                ),
+                ty=Ty(kind="float", shape=(3,)),
+            ),
+        ),
+        Decl(
+            name="v4",
+            ty=Ty(kind="float", shape=(3,)),
+            init=Var(name="u5", ty=Ty(kind="float", shape=(3,))),
+        ),
+        Decl(
+            name="v6",
+            ty=Ty(kind="float", shape=()),
+            init=Var(name="u7", ty=Ty(kind="float", shape=())),
+        ),
+        Decl(
+            name="v8",
+            ty=Ty(kind="float", shape=()),
+            init=Var(name="u9", ty=Ty(kind="float", shape=())),
+        ),
+        Decl(
+            name="v10",
+            ty=Ty(kind="int", shape=(3,)),
+            init=Var(name="u11", ty=Ty(kind="int", shape=(3,))),
+        ),
+        Decl(
+            name="v12",
+            ty=Ty(kind="float", shape=(2,)),
+            init=Var(name="u13", ty=Ty(kind="float", shape=(2,))),
+        ),
+        Decl(
+            name="v14",
+            ty=Ty(kind="float", shape=(2,)),
+            init=Var(name="u15", ty=Ty(kind="float", shape=(2,))),
+        ),
+        Decl(
+            name="v16",
+            ty=Ty(kind="int", shape=()),
+            init=Var(name="u17", ty=Ty(kind="int", shape=())),
+        ),
+        Asg(
+            target=Var(name="v4", ty=Ty(kind="float", shape=(3,))),
+            op="=",
+            value=Var(name="u18", ty=Ty(kind="float", shape=(3,))),
+        ),
+        Asg(
+            target=Var(name="o0", ty=Ty(kind="float", shape=(3,))),
+            op="=",
+            value=Var(name="v1", ty=Ty(kind="float", shape=(3,))),
+        ),
+        Asg(
+            target=Var(name="o1", ty=Ty(kind="float", shape=(3,))),
+            op="=",
+            value=Var(name="v4", ty=Ty(kind="float", shape=(3,))),
+        ),
+        Asg(
+            target=Var(name="o2", ty=Ty(kind="float", shape=())),
+            op="=",
+            value=Var(name="v6", ty=Ty(kind="float", shape=())),
+        ),
+        Asg(
+            target=Var(name="o3", ty=Ty(kind="float", shape=())),
+            op="=",
+            value=Var(name="v8", ty=Ty(kind="float", shape=())),
+        ),
+        Asg(
+            target=Var(name="o4", ty=Ty(kind="int", shape=(3,))),
+            op="=",
+            value=Var(name="v10", ty=Ty(kind="int", shape=(3,))),
+        ),
+        Asg(
+            target=Var(name="o5", ty=Ty(kind="float", shape=(2,))),
+            op="=",
+            value=Var(name="v12", ty=Ty(kind="float", shape=(2,))),
+        ),
+        Asg(
+            target=Var(name="o6", ty=Ty(kind="float", shape=(2,))),
+            op="=",
+            value=Var(name="v14", ty=Ty(kind="float", shape=(2,))),
+        ),
+        Asg(
+            target=Var(name="o7", ty=Ty(kind="int", shape=())),
+            op="=",
+            value=Var(name="v16", ty=Ty(kind="int", shape=())),
+        ),
+    ),
+    outputs=(
+        Output(name="o0", ty=Ty(kind="float", shape=(3,)), binding="TEXCOORD0"),
+        Output(name="o1", ty=Ty(kind="float", shape=(3,)), binding="TEXCOORD1"),
+        Output(name="o2", ty=Ty(kind="float", shape=()), binding="TEXCOORD2"),
+        Output(name="o3", ty=Ty(kind="float", shape=()), binding="TEXCOORD3"),
+        Output(name="o4", ty=Ty(kind="int", shape=(3,)), binding="TEXCOORD4"),
+        Output(name="o5", ty=Ty(kind="float", shape=(2,)), binding="TEXCOORD5"),
+        Output(name="o6", ty=Ty(kind="float", shape=(2,)), binding="TEXCOORD6"),
+        Output(name="o7", ty=Ty(kind="int", shape=()), binding="TEXCOORD7"),
+    ),
+    seed=96,
+    lanes=128,
+)
+
 #: generated cases that once failed, verbatim (the first ones, found while the bounds were
 #: designed, were lost with a generator change; what they exercised is pinned above by hand)
 FOUND: list[Case] = [
@@ -487,6 +668,9 @@ FOUND: list[Case] = [
     # long profile: normalize(v) with |v| ≈ 2.7e31: GPUs square v (dot overflows, rsqrt(inf) =
     # 0), the reference normalized exactly; now lanes whose dot(v, v) leaves float32 are out
     CASE_NORMALIZE_OVERFLOW,
+    # long profile: pow(1, exp(big)) is 1 in exact arithmetic; GPUs give exp2(inf · 0) = NaN.
+    # An intrinsic of an unknown (overflowed) argument is now unknown
+    CASE_POW_ONE_INF,
 ]
 
 #: program cases that once failed, verbatim
@@ -494,6 +678,9 @@ FOUND_PROGRAMS: list[Case] = [
     # long profile: ldexp(x, 128) with |x| < 1 is finite, but GPUs compute x · exp2(128) =
     # x · inf; the reference now leaves lanes whose power of two overflows
     CASE_LDEXP_OVERFLOW,
+    # long profile: ldexp(x, -127): llvmpipe flushes the denormal exp2(-127) to 0, NumPy keeps
+    # it (x · 2^-127 is a normal float for |x| > 2); the flushed power's error is now bounded
+    CASE_LDEXP_DENORMAL,
 ]
 
 
