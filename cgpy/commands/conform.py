@@ -129,7 +129,7 @@ def format_report(metrics: Any, gpu: Any, cpu: Any, tolerance: int, other: str =
 
 def run(args: argparse.Namespace) -> int:
     from cgpy.commands.options import defines
-    from cgpy.commands.run import _UsageError, build_scene
+    from cgpy.commands.run import UsageError, build_scene
 
     if args.backend is not None:
         print("cgpy conform: error: --backend: conform draws with both backends", file=sys.stderr)
@@ -144,7 +144,7 @@ def run(args: argparse.Namespace) -> int:
         args.max_over = 1.0 if args.oracle else 0.1
     try:
         scene = build_scene(args)
-    except _UsageError as e:
+    except UsageError as e:
         print(f"cgpy conform: error: {e}", file=sys.stderr)
         return 2
     except CgError as e:

@@ -199,7 +199,7 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     return p
 
 
-class _UsageError(Exception):
+class UsageError(Exception):
     pass
 
 
@@ -214,7 +214,7 @@ def build_scene(args: argparse.Namespace) -> Any:
     elif len(inputs) == 2 and not any(i.lower().endswith(".toml") for i in inputs):
         scene = Scene(vertex=inputs[0], fragment=inputs[1])
     else:
-        raise _UsageError("give either SCENE.toml or VERTEX.cg FRAGMENT.cg")
+        raise UsageError("give either SCENE.toml or VERTEX.cg FRAGMENT.cg")
     filt = args.filter
     textures = {k: TextureSpec(v, filt or "linear") for k, v in args.texture}
     camera = {
@@ -222,7 +222,7 @@ def build_scene(args: argparse.Namespace) -> Any:
         "rotate_y": args.rotate_y, "rotate_x": args.rotate_x,
     }  # fmt: skip
     if args.fps is not None and args.fps <= 0:
-        raise _UsageError("--fps must be positive")
+        raise UsageError("--fps must be positive")
     scene = scene.with_overrides(
         vertex_entry=args.vertex_entry,
         fragment_entry=args.fragment_entry,
@@ -242,7 +242,7 @@ def build_scene(args: argparse.Namespace) -> Any:
         filter=filt,
     )
     if scene.vertex is None or scene.fragment is None:
-        raise _UsageError(f"{scene.source}: the scene names no 'vertex' and 'fragment' programs")
+        raise UsageError(f"{scene.source}: the scene names no 'vertex' and 'fragment' programs")
     return scene
 
 
@@ -260,7 +260,7 @@ def run(args: argparse.Namespace) -> int:
 
     try:
         scene = build_scene(args)
-    except _UsageError as e:
+    except UsageError as e:
         print(f"cgpy run: error: {e}", file=sys.stderr)
         return 2
     except CgError as e:

@@ -34,7 +34,7 @@ from cgpy.diagnostics import CgError, Diagnostic, Severity
 from cgpy.ir.types import MatrixType, SamplerKind, SamplerType
 from cgpy.runtime import cpu
 from cgpy.runtime.animation import Frame, scene_frames
-from cgpy.runtime.gl import _CURRENT_VALUES, parse_routing
+from cgpy.runtime.gl import CURRENT_VALUES, parse_routing
 from cgpy.runtime.images import load_texture
 from cgpy.runtime.meshes import Mesh, load_mesh
 from cgpy.runtime.nonfinite import NonFiniteReport, Recorder
@@ -130,7 +130,7 @@ class CPURunner:
             if data is not None:
                 attributes[f"ATTR{location}"] = np.asarray(data, dtype=np.float32)
                 continue
-            value = _CURRENT_VALUES.get(location, _DEFAULT_ATTRIBUTE)
+            value = CURRENT_VALUES.get(location, _DEFAULT_ATTRIBUTE)
             attributes[f"ATTR{location}"] = np.broadcast_to(np.asarray(value, np.float32), (n, 4))
             why = (
                 f"the mesh '{mesh.name}' has no {source}"

@@ -48,7 +48,7 @@ DEFAULT_ROUTING: dict[str, str] = {
 
 #: what an attribute the mesh does not supply reads: OpenGL's current values (the lab's
 #: fixed-function arrays alias them: colour (1,1,1,1), normal (0,0,1)), else (0,0,0,1)
-_CURRENT_VALUES: dict[int, tuple[float, float, float, float]] = {
+CURRENT_VALUES: dict[int, tuple[float, float, float, float]] = {
     ATTRIBUTE_ALIASES["COLOR0"]: (1.0, 1.0, 1.0, 1.0),
     ATTRIBUTE_ALIASES["NORMAL"]: (0.0, 0.0, 1.0, 1.0),
 }
@@ -263,7 +263,7 @@ class GLRunner:
                 buf = self.ctx.buffer(data.tobytes())
                 content.append((buf, f"{data.shape[1]}f", attr.name))
             else:
-                value = _CURRENT_VALUES.get(attr.location, (0.0, 0.0, 0.0, 1.0))
+                value = CURRENT_VALUES.get(attr.location, (0.0, 0.0, 0.0, 1.0))
                 buf = self.ctx.buffer(np.asarray(value, dtype=np.float32).tobytes())
                 content.append((buf, "4f/i", attr.name))
                 why = (
