@@ -37,6 +37,7 @@ from cgpy.diagnostics import error
 from cgpy.ir.nodes import Stage
 from cgpy.ir.types import ScalarKind
 from cgpy.runtime import quads
+from cgpy.runtime.texture import Texture
 
 Mask = Any  # None | False | np.ndarray of bool, shape (N,)
 
@@ -145,7 +146,9 @@ class LaneContext:
         (plus ``bias``).  ``dx``/``dy`` given: the LOD of those derivatives, per lane.  Otherwise
         in the fragment stage the implicit LOD of GL's ``texture()``, per quad from the
         coordinates' coarse derivatives (plus ``bias``); in the vertex stage level 0.
-        ``offset`` (texels) is applied at level 0's size; ``compare`` (shadow lookups) compares
+        ``offset`` (texels) is added in the texels of each level sampled (GL's
+        ``textureOffset``; a sampler without that support gets it at level 0's size);
+        ``compare`` (shadow lookups) compares
         ``compare <= texel.r`` after filtering (GL compares before: exact for nearest filtering).
         Textures are ``cgpy.runtime.texture.Texture``s (``sample``, ``sample_quads``,
         ``sample_grad``); an object with only ``sample(coords, lod)`` works too.
@@ -159,7 +162,10 @@ class LaneContext:
             coords = coords[:, None]
         scale = _texel_scale(sampler, coords.shape[1])
         size = _texel_scale(sampler, coords.shape[1], always=True)
-        if offset is not None and size is not None:
+        kw: dict[str, Any] = {}
+        if offset is not None and isinstance(sampler, Texture):
+            kw["offset"] = np.atleast_2d(np.asarray(offset))
+        elif offset is not None and size is not None:
             coords = coords + np.asarray(offset, coords.dtype) / size
         if scale is not None:  # RECT textures take texel coordinates
             coords = coords * scale
@@ -167,23 +173,23 @@ class LaneContext:
             dy = None if dy is None else np.asarray(dy) * scale
         if lod is not None:
             lam = _lanes1(lod) if bias is None else _lanes1(lod) + _lanes1(bias)
-            out = sampler.sample(coords, lam)
+            out = sampler.sample(coords, lam, **kw)
         elif dx is not None and dy is not None:
             grad = getattr(sampler, "sample_grad", None)
             if grad is not None:
-                out = grad(coords, dx, dy)
+                out = grad(coords, dx, dy, **kw)
             else:
                 out = sampler.sample(coords, texture_lod(sampler, dx, dy))
         elif self.stage is Stage.FRAGMENT and coords.shape[0] > 1:
             implicit = getattr(sampler, "sample_quads", None)
             if implicit is not None:
-                out = implicit(coords, None if bias is None else _lanes1(bias))
+                out = implicit(coords, None if bias is None else _lanes1(bias), **kw)
             else:
                 ddx_, ddy_ = self.coarse_derivatives(coords)
                 lam = texture_lod(sampler, ddx_, ddy_)
                 out = sampler.sample(coords, lam if bias is None else lam + _lanes1(bias))
         else:
-            out = sampler.sample(coords, None if bias is None else _lanes1(bias))
+            out = sampler.sample(coords, None if bias is None else _lanes1(bias), **kw)
         out = np.asarray(out)
         if compare is not None:
             hit = (_lanes1(compare) <= out[:, 0]).astype(self.float_dtype)

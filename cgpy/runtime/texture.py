@@ -258,15 +258,24 @@ class Texture:
     # -- sampling -----------------------------------------------------------------------------
 
     def sample_quads(
-        self, coords: np.ndarray, bias: np.ndarray | float | None = None
+        self,
+        coords: np.ndarray,
+        bias: np.ndarray | float | None = None,
+        offset: np.ndarray | None = None,
     ) -> np.ndarray:
         """Sample with implicit derivatives (``tex2D`` in a fragment program): λ per quad."""
         lod = self.quad_lod(coords)
         if bias is not None:
             lod = lod + per_quad(np.broadcast_to(np.asarray(bias, dtype=np.float64), lod.shape))
-        return self.sample(coords, lod)
+        return self.sample(coords, lod, offset)
 
-    def sample_grad(self, coords: np.ndarray, dx: np.ndarray, dy: np.ndarray) -> np.ndarray:
+    def sample_grad(
+        self,
+        coords: np.ndarray,
+        dx: np.ndarray,
+        dy: np.ndarray,
+        offset: np.ndarray | None = None,
+    ) -> np.ndarray:
         """Sample with explicit derivatives (``tex2D(s, uv, dx, dy)``): λ per lane."""
         dx = np.asarray(dx, dtype=np.float32).reshape(len(dx), -1)
         dy = np.asarray(dy, dtype=np.float32).reshape(len(dy), -1)
@@ -281,15 +290,23 @@ class Texture:
 
         lod = self.lod(col(dx, 0), col(dx, 1), col(dy, 0), col(dy, 1), col(dx, 2), col(dy, 2))
         n = max(len(np.asarray(coords)), len(lod))
-        return self.sample(coords, np.broadcast_to(lod, (n,)))
+        return self.sample(coords, np.broadcast_to(lod, (n,)), offset)
 
-    def sample(self, coords: np.ndarray, lod: np.ndarray | float | None = None) -> np.ndarray:
+    def sample(
+        self,
+        coords: np.ndarray,
+        lod: np.ndarray | float | None = None,
+        offset: np.ndarray | None = None,
+    ) -> np.ndarray:
         """Texels (L, 4) float32 at coordinates (L, 1..3).  ``lod`` None samples level 0 with the
-        magnification filter (λ = 0, as in a vertex program)."""
+        magnification filter (λ = 0, as in a vertex program).  ``offset`` (L or 1, D) integer
+        texels is added in the texels of each level sampled, as GL's ``textureOffset`` does."""
         with np.errstate(invalid="ignore", over="ignore"):
-            return self._sample(coords, lod)
+            return self._sample(coords, lod, offset)
 
-    def _sample(self, coords: np.ndarray, lod: np.ndarray | float | None) -> np.ndarray:
+    def _sample(
+        self, coords: np.ndarray, lod: np.ndarray | float | None, offset: np.ndarray | None
+    ) -> np.ndarray:
         coords = np.asarray(coords, dtype=np.float32)
         coords = coords.reshape(len(coords), -1) if coords.ndim != 1 else coords[:, None]
         n = len(coords)
@@ -300,14 +317,19 @@ class Texture:
         if self.lod_bias:
             lam = lam + self.lod_bias
         face, s, t, r = self._coords(coords)
+        off = (
+            None
+            if offset is None
+            else np.broadcast_to(np.asarray(offset), (n, np.shape(offset)[-1]))
+        )
 
         if self.filter != "mipmap" or len(self.levels) == 1:
             linear = self.filter != "nearest"
-            out = self._sample_level(0, face, s, t, r, linear)
+            out = self._sample_level(0, face, s, t, r, linear, off)
             return self._normalise(out)
 
         minify = lam > 0
-        out = self._sample_level(0, face, s, t, r, True)
+        out = self._sample_level(0, face, s, t, r, True, off)
         if minify.any():
             idx = np.nonzero(minify)[0]
             last = len(self.levels) - 1
@@ -319,7 +341,8 @@ class Texture:
             level0 = np.minimum(level0, last)
             level1 = np.minimum(level0 + 1, last)
             frac = np.where(at_end, 0.0, frac)
-            out[idx] = self._trilinear(level0, level1, frac, face[idx], s[idx], t[idx], r[idx])
+            sub = None if off is None else off[idx]
+            out[idx] = self._trilinear(level0, level1, frac, face[idx], s[idx], t[idx], r[idx], sub)
         return self._normalise(out)
 
     def _normalise(self, texels: np.ndarray) -> np.ndarray:
@@ -351,16 +374,15 @@ class Texture:
         s: np.ndarray,
         t: np.ndarray,
         r: np.ndarray,
+        offset: np.ndarray | None = None,
     ) -> np.ndarray:
         a = np.empty((len(s), 4), dtype=np.int64 if self._aos else np.float64)
         b = np.empty_like(a)
         for lv in np.unique(np.concatenate([level0, level1])):
-            m0 = level0 == lv
-            if m0.any():
-                a[m0] = self._sample_level(int(lv), face[m0], s[m0], t[m0], r[m0], True)
-            m1 = level1 == lv
-            if m1.any():
-                b[m1] = self._sample_level(int(lv), face[m1], s[m1], t[m1], r[m1], True)
+            for m, dest in ((level0 == lv, a), (level1 == lv, b)):
+                if m.any():
+                    off = None if offset is None else offset[m]
+                    dest[m] = self._sample_level(int(lv), face[m], s[m], t[m], r[m], True, off)
         if self._aos:
             w = np.floor(frac * 256).astype(np.int64)[:, None]
             return lerp8(a, b, w)
@@ -374,10 +396,17 @@ class Texture:
         t: np.ndarray,
         r: np.ndarray,
         linear: bool,
+        offset: np.ndarray | None = None,
     ) -> np.ndarray:
-        """Filtered texels of one level: int64 (0..255) for RGBA8, float64 otherwise."""
+        """Filtered texels of one level: int64 (0..255) for RGBA8, float64 otherwise; ``offset``
+        in this level's texels."""
         store = self.levels[level]
         w, h, d = self._sizes[level]
+        if offset is not None:
+            shifted = [s, t, r]
+            for axis, n in enumerate((w, h, d)[: offset.shape[1]]):
+                shifted[axis] = (shifted[axis] + offset[:, axis] / _F32(n)).astype(np.float32)
+            s, t, r = shifted
         wide = np.int64 if self._aos else np.float64
 
         def data(f: np.ndarray, k: np.ndarray, j: np.ndarray, i: np.ndarray) -> np.ndarray:

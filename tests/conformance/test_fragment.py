@@ -182,11 +182,6 @@ def test_texture_lookups(frag, gl_context) -> None:
 
 
 @pytest.mark.gl
-@pytest.mark.xfail(
-    strict=True,
-    reason="NumPy backend applies texel offsets in level 0's texels; GL (and llvmpipe) in the "
-    "sampled mip level's (LaneContext.sample, cgpy/backends/numpy_runtime.py)",
-)
 def test_texel_offsets_at_mipmap_levels(frag, gl_context) -> None:
     """textureOffset under minification: GL 4.5 §8.14.2 adds the offset to the texel
     coordinates of each level sampled, so at level 2 of an 8×8 texture (1, -2) moves by
