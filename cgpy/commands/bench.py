@@ -47,18 +47,8 @@ def _backends(text: str) -> tuple[str, ...]:
     return names
 
 
-def _positive(text: str) -> int:
-    try:
-        n = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a whole number, got '{text}'") from None
-    if n < 1:
-        raise argparse.ArgumentTypeError("must be at least 1")
-    return n
-
-
 def add_parser(subparsers: Any) -> argparse.ArgumentParser:
-    from cgpy.commands.options import add_compiler_options
+    from cgpy.commands.options import add_compiler_options, positive_int
 
     p = subparsers.add_parser(
         "bench",
@@ -81,7 +71,7 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
                    help="the same as --backends gpu (the reference is still NumPy float64 "
                    "unless --reference gpu)")  # fmt: skip
     p.add_argument("--size", type=_size, metavar="WxH", help="override the scene's size")
-    p.add_argument("--repeats", type=_positive, default=None, metavar="N",
+    p.add_argument("--repeats", type=positive_int, default=None, metavar="N",
                    help="timed frames per configuration (default 5; 2 with --quick)")  # fmt: skip
     p.add_argument("--budget", type=float, default=30.0, metavar="SECONDS",
                    help="time allowed for one configuration's timed frames; slower ones get "
@@ -90,7 +80,7 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
                    help="numpy (default): float64 on the NumPy backend; gpu: the GPU's own "
                    "32 subdivisions at 16 samples (no NumPy render in the grid)")  # fmt: skip
     g = p.add_mutually_exclusive_group()
-    g.add_argument("--throughput", type=_positive, default=None, metavar="N",
+    g.add_argument("--throughput", type=positive_int, default=None, metavar="N",
                    help="measure the GPU's fragment throughput at NxN (default 2048; "
                    f"{QUICK_THROUGHPUT} with --quick)")  # fmt: skip
     g.add_argument("--no-throughput", action="store_true", help="skip the throughput figure")

@@ -27,6 +27,17 @@ def add_compiler_options(p: argparse.ArgumentParser) -> None:
     )
 
 
+def positive_int(text: str) -> int:
+    """An argparse type: a whole number of at least 1."""
+    try:
+        n = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, got '{text}'") from None
+    if n < 1:
+        raise argparse.ArgumentTypeError("must be at least 1")
+    return n
+
+
 def defines(args: argparse.Namespace) -> dict[str, str]:
     out: dict[str, str] = {}
     for d in args.defines:

@@ -89,18 +89,8 @@ def _attribute(text: str) -> tuple[str, str]:
     return name.upper(), value
 
 
-def _positive_int(text: str) -> int:
-    try:
-        n = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a whole number, got '{text}'") from None
-    if n < 1:
-        raise argparse.ArgumentTypeError("must be at least 1")
-    return n
-
-
 def add_parser(subparsers: Any) -> argparse.ArgumentParser:
-    from cgpy.commands.options import add_compiler_options
+    from cgpy.commands.options import add_compiler_options, positive_int
 
     p = subparsers.add_parser(
         "run",
@@ -181,7 +171,7 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         "bitangent, color) to another semantic, e.g. TEXCOORD1=tangent",
     )
     g = p.add_argument_group("animation")
-    g.add_argument("--frames", type=_positive_int, metavar="N", help="number of frames")
+    g.add_argument("--frames", type=positive_int, metavar="N", help="number of frames")
     g.add_argument("--spin", type=float, metavar="DEG", help="turn the object DEG per frame")
     g.add_argument(
         "--orbit-light",
