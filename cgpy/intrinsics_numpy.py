@@ -180,9 +180,14 @@ def fmod(ctx: Any, x: Array, y: Array) -> Array:
 
 @_quiet
 def ldexp(ctx: Any, x: Array, n: Array) -> Array:
-    """cgc converts the exponent to int first: ``x * exp2(trunc(n))``."""
+    """cgc converts the exponent to int first: ``x * exp2(trunc(n))``.  The power of two is
+    built exactly (``np.exp2`` of float32 127 is 1 ULP high; GPUs give 2^127), with GPU
+    exp2's inf from 2^128 on and NaN for a NaN exponent."""
     x, n = _bc(x, n)
-    return x * np.exp2(np.trunc(n))
+    k = np.trunc(n)
+    one = np.ones_like(k)
+    p = np.ldexp(one, np.clip(np.nan_to_num(k), -1000, 1000).astype(np.int32))
+    return x * np.where(np.isnan(k), _c(k, np.nan), p)
 
 
 @_quiet

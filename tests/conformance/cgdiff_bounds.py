@@ -207,7 +207,8 @@ def _low_bit_exponent(t: np.ndarray) -> np.ndarray:
 def total(xs: Sequence[Val]) -> Val:
     """A sum of terms, bounded for *any* order of the additions: compilers reassociate
     (Mesa's NIR does, without ``precise``), also with the sums inside a term (a lowered
-    ``determinant``), so n terms of L1 mass M get (n - 1)·U·M of rounding.  The sum is exact
+    ``determinant``), so n terms of L1 mass M get (n - 1)·U·M of rounding, and one U·M more
+    for a factored product (NIR rewrites a·b + a·c as a·(b + c)).  The sum is exact
     when every term is, and all are multiples of one power of two 2^k with Σ|terms| <
     2^(24+k): then every partial sum, in any order, is a float32."""
     if len(xs) == 1:
@@ -221,7 +222,9 @@ def total(xs: Sequence[Val]) -> Val:
         if not rounding():
             out = _finish(v, prop, np.zeros(v.shape, bool), "add")
             return Val(out.v, out.e, mass, terms)
-        own = (terms - 1) * ROUND_ULPS["add"] * U * mass + TINY
+        # n - 1 additions, plus one rounding for a product the compiler may factor out of two
+        # terms (a·b + a·c → a·(b + c): the inner sum's rounding, scaled by |a|, is ≤ U·M)
+        own = terms * ROUND_ULPS["add"] * U * mass + TINY
         k = np.min([_low_bit_exponent(x.v) for x in xs], axis=0)
         exact_in = np.all([x.e == 0 for x in xs], axis=0)
         exact_sum = exact_in & (mass < np.exp2(np.minimum(24 + k, 1000).astype(np.float64)))

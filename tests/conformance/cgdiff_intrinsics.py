@@ -155,13 +155,14 @@ def _isx(kind: str) -> Rule:
 
 
 def _squares_fit(x: Val, vector: bool) -> np.ndarray:
-    """GPUs evaluate length and normalize through dot(v, v): lanes where that sum of squares
-    overflows float32 or sinks toward its denormals (flushed) are left out."""
-    if not vector:
-        return np.ones(x.shape, bool)
+    """GPUs evaluate length and normalize through dot(v, v) (a scalar's length too: sqrt(x·x)):
+    lanes where that sum of squares overflows float32 or sinks toward its denormals (flushed)
+    are left out."""
     with np.errstate(all="ignore"):
-        hi = ((np.abs(x.v) + x.e) ** 2).sum(axis=-1)
-        lo = (np.maximum(np.abs(x.v) - x.e, 0.0) ** 2).sum(axis=-1)
+        hi = (np.abs(x.v) + x.e) ** 2
+        lo = np.maximum(np.abs(x.v) - x.e, 0.0) ** 2
+        if vector:
+            hi, lo = hi.sum(axis=-1), lo.sum(axis=-1)
     return (hi * (1 + 2.0**-20) < B.FMAX) & ((lo > 2.0**-100) | (hi == 0))
 
 
@@ -173,7 +174,8 @@ def _length(x: Val, vector: bool) -> Val:
 
 def _normalize(x: Val, vector: bool) -> Val:
     if not vector:  # cgc's x * rsqrt(x * x): the sign, undefined at 0
-        return _sign(x)
+        s = _sign(x)
+        return Val(s.v, np.where(_squares_fit(x, False), s.e, INF))
     n = _length(x, True)
     with np.errstate(all="ignore"):
         v = x.v / n.v[..., None]

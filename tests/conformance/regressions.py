@@ -33,6 +33,7 @@ from cgdiff_ast import (
     Var,
     While,
 )
+from cgdiff_fragment import DerivativeCase
 from cgdiff_types import Ty
 
 F, F1, F2, F3, F4 = (Ty("float", s) for s in ((), (1,), (2,), (3,), (4,)))
@@ -659,6 +660,243 @@ CASE_LDEXP_DENORMAL = Case(
     lanes=128,
 )
 
+CASE_SCALAR_LENGTH_OVERFLOW = Case(
+    inputs=(
+        Input(name="u1", ty=Ty(kind="float", shape=(2,)), uniform=True, slot=-1, dist="mid"),
+        Input(name="u2", ty=Ty(kind="float", shape=(3,)), uniform=True, slot=-1, dist="mid"),
+        Input(name="a3", ty=Ty(kind="float", shape=(1,)), uniform=False, slot=0, dist="mid"),
+        Input(name="u4", ty=Ty(kind="float", shape=(1,)), uniform=True, slot=-1, dist="mid"),
+        Input(name="u5", ty=Ty(kind="float", shape=(2,)), uniform=True, slot=-1, dist="mid"),
+        Input(name="u6", ty=Ty(kind="float", shape=(2, 2)), uniform=True, slot=-1, dist="mid"),
+        Input(name="a7", ty=Ty(kind="float", shape=()), uniform=False, slot=1, dist="big"),
+    ),
+    body=(
+        Asg(
+            target=Var(name="o0", ty=Ty(kind="float", shape=())),
+            op="=",
+            value=Bin(
+                op="+",
+                a=Swz(
+                    base=Var(name="u1", ty=Ty(kind="float", shape=(2,))),
+                    comps="x",
+                    ty=Ty(kind="float", shape=()),
+                ),
+                b=Swz(
+                    base=Var(name="u2", ty=Ty(kind="float", shape=(3,))),
+                    comps="x",
+                    ty=Ty(kind="float", shape=()),
+                ),
+                ty=Ty(kind="float", shape=()),
+            ),
+        ),
+        Asg(
+            target=Var(name="o1", ty=Ty(kind="float", shape=())),
+            op="=",
+            value=Lit(value=1.0, ty=Ty(kind="float", shape=())),
+        ),
+        Asg(
+            target=Var(name="o2", ty=Ty(kind="float", shape=(1,))),
+            op="=",
+            value=Var(name="a3", ty=Ty(kind="float", shape=(1,))),
+        ),
+        Asg(
+            target=Var(name="o3", ty=Ty(kind="float", shape=(1,))),
+            op="=",
+            value=Var(name="u4", ty=Ty(kind="float", shape=(1,))),
+        ),
+        Asg(
+            target=Var(name="o4", ty=Ty(kind="float", shape=())),
+            op="=",
+            value=Bin(
+                op="+",
+                a=Bin(
+                    op="+",
+                    a=Swz(
+                        base=Var(name="u5", ty=Ty(kind="float", shape=(2,))),
+                        comps="x",
+                        ty=Ty(kind="float", shape=()),
+                    ),
+                    b=Call(
+                        name="length",
+                        args=(
+                            Call(
+                                name="pow",
+                                args=(
+                                    Call(
+                                        name="abs",
+                                        args=(
+                                            MSwz(
+                                                base=Var(
+                                                    name="u6", ty=Ty(kind="float", shape=(2, 2))
+                                                ),
+                                                elems=((0, 0),),
+                                                one_based=False,
+                                                ty=Ty(kind="float", shape=()),
+                                            ),
+                                        ),
+                                        ty=Ty(kind="float", shape=()),
+                                    ),
+                                    Var(name="a7", ty=Ty(kind="float", shape=())),
+                                ),
+                                ty=Ty(kind="float", shape=()),
+                            ),
+                        ),
+                        ty=Ty(kind="float", shape=()),
+                    ),
+                    ty=Ty(kind="float", shape=()),
+                ),
+                b=Var(name="a7", ty=Ty(kind="float", shape=())),
+                ty=Ty(kind="float", shape=()),
+            ),
+        ),
+    ),
+    outputs=(
+        Output(name="o0", ty=Ty(kind="float", shape=()), binding="TEXCOORD0"),
+        Output(name="o1", ty=Ty(kind="float", shape=()), binding="TEXCOORD1"),
+        Output(name="o2", ty=Ty(kind="float", shape=(1,)), binding="TEXCOORD2"),
+        Output(name="o3", ty=Ty(kind="float", shape=(1,)), binding="TEXCOORD3"),
+        Output(name="o4", ty=Ty(kind="float", shape=()), binding="TEXCOORD4"),
+    ),
+    seed=0,
+    lanes=128,
+)
+
+CASE_LDEXP_127 = Case(
+    inputs=(
+        Input(name="u2", ty=Ty(kind="float", shape=(3,)), uniform=True, slot=-1, dist="mid"),
+        Input(name="a3", ty=Ty(kind="float", shape=(3,)), uniform=False, slot=0, dist="big"),
+        Input(name="u5", ty=Ty(kind="float", shape=(3,)), uniform=True, slot=-1, dist="mid"),
+        Input(name="u7", ty=Ty(kind="float", shape=()), uniform=True, slot=-1, dist="mid"),
+        Input(name="u9", ty=Ty(kind="float", shape=()), uniform=True, slot=-1, dist="mid"),
+        Input(name="u11", ty=Ty(kind="int", shape=(3,)), uniform=True, slot=-1, dist="int"),
+        Input(name="u13", ty=Ty(kind="float", shape=(2,)), uniform=True, slot=-1, dist="mid"),
+        Input(name="u15", ty=Ty(kind="float", shape=(2,)), uniform=True, slot=-1, dist="mid"),
+        Input(name="u17", ty=Ty(kind="float", shape=(4,)), uniform=True, slot=-1, dist="mid"),
+    ),
+    body=(
+        Decl(
+            name="v1",
+            ty=Ty(kind="float", shape=(3,)),
+            init=Call(
+                name="ldexp",
+                args=(
+                    Var(name="u2", ty=Ty(kind="float", shape=(3,))),
+                    Un(
+                        op="-",
+                        x=Var(name="a3", ty=Ty(kind="float", shape=(3,))),
+                        ty=Ty(kind="float", shape=(3,)),
+                    ),
+                ),
+                ty=Ty(kind="float", shape=(3,)),
+            ),
+        ),
+        Decl(
+            name="v4",
+            ty=Ty(kind="float", shape=(3,)),
+            init=Var(name="u5", ty=Ty(kind="float", shape=(3,))),
+        ),
+        Decl(
+            name="v6",
+            ty=Ty(kind="float", shape=()),
+            init=Var(name="u7", ty=Ty(kind="float", shape=())),
+        ),
+        Decl(
+            name="v8",
+            ty=Ty(kind="float", shape=()),
+            init=Var(name="u9", ty=Ty(kind="float", shape=())),
+        ),
+        Decl(
+            name="v10",
+            ty=Ty(kind="int", shape=(3,)),
+            init=Var(name="u11", ty=Ty(kind="int", shape=(3,))),
+        ),
+        Decl(
+            name="v12",
+            ty=Ty(kind="float", shape=(2,)),
+            init=Var(name="u13", ty=Ty(kind="float", shape=(2,))),
+        ),
+        Decl(
+            name="v14",
+            ty=Ty(kind="float", shape=(2,)),
+            init=Var(name="u15", ty=Ty(kind="float", shape=(2,))),
+        ),
+        Decl(
+            name="v16",
+            ty=Ty(kind="float", shape=(4,)),
+            init=Var(name="u17", ty=Ty(kind="float", shape=(4,))),
+        ),
+        Asg(
+            target=Var(name="v1", ty=Ty(kind="float", shape=(3,))),
+            op="=",
+            value=Var(name="v1", ty=Ty(kind="float", shape=(3,))),
+        ),
+        Asg(
+            target=Var(name="o0", ty=Ty(kind="float", shape=(3,))),
+            op="=",
+            value=Var(name="v1", ty=Ty(kind="float", shape=(3,))),
+        ),
+        Asg(
+            target=Var(name="o1", ty=Ty(kind="float", shape=(3,))),
+            op="=",
+            value=Var(name="v4", ty=Ty(kind="float", shape=(3,))),
+        ),
+        Asg(
+            target=Var(name="o2", ty=Ty(kind="float", shape=())),
+            op="=",
+            value=Var(name="v6", ty=Ty(kind="float", shape=())),
+        ),
+        Asg(
+            target=Var(name="o3", ty=Ty(kind="float", shape=())),
+            op="=",
+            value=Var(name="v8", ty=Ty(kind="float", shape=())),
+        ),
+        Asg(
+            target=Var(name="o4", ty=Ty(kind="int", shape=(3,))),
+            op="=",
+            value=Var(name="v10", ty=Ty(kind="int", shape=(3,))),
+        ),
+        Asg(
+            target=Var(name="o5", ty=Ty(kind="float", shape=(2,))),
+            op="=",
+            value=Var(name="v12", ty=Ty(kind="float", shape=(2,))),
+        ),
+        Asg(
+            target=Var(name="o6", ty=Ty(kind="float", shape=(2,))),
+            op="=",
+            value=Var(name="v14", ty=Ty(kind="float", shape=(2,))),
+        ),
+        Asg(
+            target=Var(name="o7", ty=Ty(kind="float", shape=(4,))),
+            op="=",
+            value=Var(name="v16", ty=Ty(kind="float", shape=(4,))),
+        ),
+    ),
+    outputs=(
+        Output(name="o0", ty=Ty(kind="float", shape=(3,)), binding="TEXCOORD0"),
+        Output(name="o1", ty=Ty(kind="float", shape=(3,)), binding="TEXCOORD1"),
+        Output(name="o2", ty=Ty(kind="float", shape=()), binding="TEXCOORD2"),
+        Output(name="o3", ty=Ty(kind="float", shape=()), binding="TEXCOORD3"),
+        Output(name="o4", ty=Ty(kind="int", shape=(3,)), binding="TEXCOORD4"),
+        Output(name="o5", ty=Ty(kind="float", shape=(2,)), binding="TEXCOORD5"),
+        Output(name="o6", ty=Ty(kind="float", shape=(2,)), binding="TEXCOORD6"),
+        Output(name="o7", ty=Ty(kind="float", shape=(4,)), binding="TEXCOORD7"),
+    ),
+    seed=33,
+    lanes=128,
+)
+
+#: fragment derivatives that once failed
+FOUND_DERIVATIVES = [
+    # long profile: p.x·u + p.x·p.y: Mesa factors it as p.x·(u + p.y), one rounding more
+    # than the per-term bound; sums now carry one U·M for a factored product
+    DerivativeCase(
+        uniforms=(Input("u1", F, uniform=True, slot=-1, dist="unit"),),
+        f=Bin("+", Bin("*", Swz(Var("p", F2), "x", F), Swz(Var("u1", F), "x", F), F),
+              Swz(Var("q", F3), "z", F), F),
+        seed=0,
+    ),
+]  # fmt: skip
+
 #: generated cases that once failed, verbatim (the first ones, found while the bounds were
 #: designed, were lost with a generator change; what they exercised is pinned above by hand)
 FOUND: list[Case] = [
@@ -671,6 +909,8 @@ FOUND: list[Case] = [
     # long profile: pow(1, exp(big)) is 1 in exact arithmetic; GPUs give exp2(inf · 0) = NaN.
     # An intrinsic of an unknown (overflowed) argument is now unknown
     CASE_POW_ONE_INF,
+    # long profile: length(x) of a scalar of 1.8e30 is |x|, but GPUs take sqrt(x · x) = inf
+    CASE_SCALAR_LENGTH_OVERFLOW,
 ]
 
 #: program cases that once failed, verbatim
@@ -681,6 +921,9 @@ FOUND_PROGRAMS: list[Case] = [
     # long profile: ldexp(x, -127): llvmpipe flushes the denormal exp2(-127) to 0, NumPy keeps
     # it (x · 2^-127 is a normal float for |x| > 2); the flushed power's error is now bounded
     CASE_LDEXP_DENORMAL,
+    # long profile: ldexp(x, 127): NumPy's float32 exp2(127) is 1 ULP above 2^127, llvmpipe's
+    # exact; fixed in cgpy/intrinsics_numpy.py (the power built with np.ldexp)
+    CASE_LDEXP_127,
 ]
 
 

@@ -20,8 +20,9 @@ from cgdiff_fragment import (
     wpos_lanes,
 )
 from cgdiff_run import SESSION, Stats, hypothesis_settings
-from hypothesis import given
+from hypothesis import example, given
 from hypothesis import strategies as st
+from regressions import FOUND_DERIVATIVES
 
 import cgpy
 from cgpy.backends import numpy as numpy_backend
@@ -51,6 +52,7 @@ def test_derivatives(frag) -> None:
 
     @hypothesis_settings(150)
     @given(case=derivative_cases())
+    @example(case=FOUND_DERIVATIVES[0])
     def run(case) -> None:  # noqa: ANN001
         source = derivative_program(case)
         compiled = cgpy.compile(source, stage="fragment", name="<derivatives>")
@@ -132,8 +134,6 @@ def test_texture_lookups(frag, gl_context) -> None:
     @hypothesis_settings(150)
     @given(case=texture_cases())
     def run(case: dict) -> None:
-        if case["lookup"] == "tex2D-offset" and case["filter"] == "mipmap":
-            return  # a known discrepancy: test_texel_offsets_at_mipmap_levels
         lookup = TEXTURE_LOOKUPS[case["lookup"]]
         source = (
             "float4 main(float4 wpos : WPOS, uniform sampler2D t, uniform samplerRECT r, "

@@ -100,6 +100,14 @@ CASES = [
                 _r(9.99994610111476e-41, 1.999989220222952e-40, 9.99994610111476e-41, 0))),
     Stab("exp-underflow", "float", "float2", "float2(exp(x), exp2(x * 1.27))", (_r(-100),),
          gl=(_r(0, 0),), numpy=(_r(3.783505853677006e-44, 5.877471754111438e-39),)),
+    # ldexp(x, n) = x · exp2(trunc(n)) as cgc spells it: exact up to 2^127 (NumPy's float32
+    # exp2(127) is 1 ULP high: its ldexp builds the power exactly), 2^128 is inf (so 0 · inf
+    # = NaN), a denormal power is flushed on llvmpipe only (see the denormals case)
+    Stab("ldexp-range", "float2", "float", "ldexp(x.x, x.y)",
+         (_r(-0.9017242, 127), _r(1.5, 127.9), _r(0.5, 128), _r(0, 128), _r(3, -127)),
+         gl=(_r(-0.9017242 * 2.0**127), _r(1.5 * 2.0**127), _r(INF), _r(NAN), _r(0)),
+         numpy=(_r(-0.9017242 * 2.0**127), _r(1.5 * 2.0**127), _r(INF), _r(NAN),
+                _r(3 * 2.0**-127)), rtol=2.0**-24),
     # x - x and x · 0 for x = ±inf or NaN: IEEE says NaN; Mesa's compiler folds both to 0
     Stab("fold-x-minus-x", "float2", "float2", "float2(x.x - x.x, x.y * 0)",
          (_r(INF, INF), _r(NAN, NAN)),
