@@ -176,9 +176,12 @@ class StmtWriter:
         return [INDENT * depth + f"while ({self.cond(s.cond)})", *self.body(s.body, depth)]
 
     def do_while(self, s: N.DoWhile, depth: int) -> list[str]:
-        out = [INDENT * depth + "do", *self.body(s.body, depth)]
-        out.append(INDENT * depth + f"while ({self.cond(s.cond)});")
-        return out
+        # Not GLSL's do-while: Mesa llvmpipe (22.3) lets lanes that leave a do-while early
+        # see later iterations' writes when the exit varies per lane; a loop whose test is
+        # at the top runs correctly, and `continue` still goes to the test
+        first = f"cg_first{depth}"
+        head = f"for (bool {first} = true; {first} || ({self.cond(s.cond)}); {first} = false)"
+        return [INDENT * depth + head, *self.body(s.body, depth)]
 
     def break_(self, s: N.Break, depth: int) -> list[str]:
         return [INDENT * depth + "break;"]

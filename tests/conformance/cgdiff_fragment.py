@@ -128,8 +128,18 @@ def derivative_reference(
     w, h = size
     x, y = quad_lanes(w, h)
     lanes = x.size
-    p = np.stack([(x + 0.5) * 0.125 - 1.0, (y + 0.5) * 0.125 - 1.0], axis=1)
-    env = {"p": Val(p, 0.0), "q": Val(np.stack([p[:, 0], p[:, 1], p[:, 0] * p[:, 1]], 1), 0.0)}
+    w = np.stack([x + 0.5, y + 0.5], axis=1)
+    p = w * 0.125 - 1.0
+    # p is exact, but a sum the compiler may reassociate with the sums it is a term of
+    # (0.1 + p.x becomes (0.1 - 1.0) + wpos.x·0.125): its terms' mass comes along
+    mass = np.abs(w * 0.125) + 1.0
+    qv = np.stack([p[:, 0], p[:, 1], p[:, 0] * p[:, 1]], 1)
+    qmass = np.stack([mass[:, 0], mass[:, 1], np.abs(qv[:, 2])], 1)
+    qterms = np.array([2.0, 2.0, 1.0]) * np.ones_like(qv)
+    env = {
+        "p": Val(p, 0.0, mass, np.full(p.shape, 2.0)),
+        "q": Val(qv, 0.0, qmass, qterms),
+    }
     for u in case.uniforms:
         env[u.name] = Val(np.broadcast_to(values[u.name], (lanes, *u.ty.shape)).copy(), 0.0)
     ev = Evaluator(lanes, env, {})

@@ -761,6 +761,299 @@ CASE_SCALAR_LENGTH_OVERFLOW = Case(
     lanes=128,
 )
 
+CASE_DO_WHILE_LLVMPIPE = Case(
+    inputs=(
+        Input(name="a2", ty=Ty(kind="float", shape=(3, 4)), uniform=False, slot=0, dist="mid"),
+        Input(name="a3", ty=Ty(kind="float", shape=(3,)), uniform=False, slot=3, dist="mid"),
+        Input(name="a4", ty=Ty(kind="float", shape=(4,)), uniform=False, slot=4, dist="mid"),
+        Input(name="a6", ty=Ty(kind="bool", shape=()), uniform=False, slot=5, dist="bool"),
+        Input(name="u8", ty=Ty(kind="float", shape=(2, 2)), uniform=True, slot=-1, dist="mid"),
+        Input(name="a9", ty=Ty(kind="float", shape=()), uniform=False, slot=6, dist="mid"),
+        Input(name="u11", ty=Ty(kind="float", shape=()), uniform=True, slot=-1, dist="mid"),
+        Input(name="a12", ty=Ty(kind="float", shape=(3, 3)), uniform=False, slot=7, dist="mid"),
+        Input(name="u14", ty=Ty(kind="int", shape=(2,)), uniform=True, slot=-1, dist="int"),
+        Input(name="a15", ty=Ty(kind="int", shape=()), uniform=False, slot=10, dist="int"),
+        Input(name="a16", ty=Ty(kind="int", shape=(2,)), uniform=False, slot=11, dist="int"),
+        Input(name="u17", ty=Ty(kind="int", shape=()), uniform=True, slot=-1, dist="int"),
+        Input(name="a19", ty=Ty(kind="int", shape=()), uniform=False, slot=12, dist="index4"),
+        Input(name="a20", ty=Ty(kind="float", shape=(1,)), uniform=False, slot=13, dist="mid"),
+        Input(name="u21", ty=Ty(kind="float", shape=()), uniform=True, slot=-1, dist="mid"),
+        Input(name="u22", ty=Ty(kind="float", shape=()), uniform=True, slot=-1, dist="mid"),
+        Input(name="u23", ty=Ty(kind="float", shape=(2, 4)), uniform=True, slot=-1, dist="mid"),
+        Input(name="u24", ty=Ty(kind="float", shape=()), uniform=True, slot=-1, dist="mid"),
+        Input(name="u26", ty=Ty(kind="float", shape=(3, 3)), uniform=True, slot=-1, dist="mid"),
+        Input(name="a28", ty=Ty(kind="int", shape=()), uniform=False, slot=14, dist="count"),
+        Input(name="u30", ty=Ty(kind="float", shape=(2,)), uniform=True, slot=-1, dist="mid"),
+        Input(name="a31", ty=Ty(kind="float", shape=()), uniform=False, slot=15, dist="mid"),
+        Input(name="u32", ty=Ty(kind="float", shape=()), uniform=True, slot=-1, dist="mid"),
+        Input(name="u33", ty=Ty(kind="float", shape=()), uniform=True, slot=-1, dist="mid"),
+        Input(name="u34", ty=Ty(kind="float", shape=(3,)), uniform=True, slot=-1, dist="mid"),
+    ),
+    body=(
+        Decl(
+            name="v1",
+            ty=Ty(kind="float", shape=(3,)),
+            init=Call(
+                name="mul",
+                args=(
+                    Bin(
+                        op="+",
+                        a=Var(name="a2", ty=Ty(kind="float", shape=(3, 4))),
+                        b=Swz(
+                            base=Var(name="a3", ty=Ty(kind="float", shape=(3,))),
+                            comps="x",
+                            ty=Ty(kind="float", shape=()),
+                        ),
+                        ty=Ty(kind="float", shape=(3, 4)),
+                    ),
+                    Var(name="a4", ty=Ty(kind="float", shape=(4,))),
+                ),
+                ty=Ty(kind="float", shape=(3,)),
+            ),
+        ),
+        Decl(
+            name="v5",
+            ty=Ty(kind="float", shape=(3,)),
+            init=Un(
+                op="-",
+                x=Sel(
+                    c=Var(name="a6", ty=Ty(kind="bool", shape=())),
+                    a=Var(name="v1", ty=Ty(kind="float", shape=(3,))),
+                    b=Var(name="v1", ty=Ty(kind="float", shape=(3,))),
+                    ty=Ty(kind="float", shape=(3,)),
+                ),
+                ty=Ty(kind="float", shape=(3,)),
+            ),
+        ),
+        Decl(
+            name="v7",
+            ty=Ty(kind="float", shape=()),
+            init=Call(
+                name="clamp",
+                args=(
+                    Bin(
+                        op="+",
+                        a=Idx(
+                            base=Idx(
+                                base=Var(name="u8", ty=Ty(kind="float", shape=(2, 2))),
+                                index=Lit(value=0, ty=Ty(kind="int", shape=())),
+                                ty=Ty(kind="float", shape=(2,)),
+                            ),
+                            index=Lit(value=0, ty=Ty(kind="int", shape=())),
+                            ty=Ty(kind="float", shape=()),
+                        ),
+                        b=Lit(value=1.0, ty=Ty(kind="float", shape=())),
+                        ty=Ty(kind="float", shape=()),
+                    ),
+                    MSwz(
+                        base=Var(name="u8", ty=Ty(kind="float", shape=(2, 2))),
+                        elems=((0, 0),),
+                        one_based=False,
+                        ty=Ty(kind="float", shape=()),
+                    ),
+                    Var(name="a9", ty=Ty(kind="float", shape=())),
+                ),
+                ty=Ty(kind="float", shape=()),
+            ),
+        ),
+        Decl(
+            name="v10",
+            ty=Ty(kind="float", shape=()),
+            init=Bin(
+                op="+",
+                a=Bin(
+                    op="+",
+                    a=Var(name="u11", ty=Ty(kind="float", shape=())),
+                    b=MSwz(
+                        base=Var(name="a12", ty=Ty(kind="float", shape=(3, 3))),
+                        elems=((0, 0),),
+                        one_based=False,
+                        ty=Ty(kind="float", shape=()),
+                    ),
+                    ty=Ty(kind="float", shape=()),
+                ),
+                b=Lit(value=1.0, ty=Ty(kind="float", shape=())),
+                ty=Ty(kind="float", shape=()),
+            ),
+        ),
+        Decl(
+            name="v13",
+            ty=Ty(kind="int", shape=(3,)),
+            init=Ctor(
+                ty=Ty(kind="int", shape=(3,)),
+                args=(
+                    Bin(
+                        op="+",
+                        a=Swz(
+                            base=Var(name="u14", ty=Ty(kind="int", shape=(2,))),
+                            comps="x",
+                            ty=Ty(kind="int", shape=()),
+                        ),
+                        b=Var(name="a15", ty=Ty(kind="int", shape=())),
+                        ty=Ty(kind="int", shape=()),
+                    ),
+                    Swz(
+                        base=Var(name="a16", ty=Ty(kind="int", shape=(2,))),
+                        comps="x",
+                        ty=Ty(kind="int", shape=()),
+                    ),
+                    Var(name="u17", ty=Ty(kind="int", shape=())),
+                ),
+            ),
+        ),
+        Decl(
+            name="v18",
+            ty=Ty(kind="float", shape=(2, 3)),
+            init=Ctor(
+                ty=Ty(kind="float", shape=(2, 3)),
+                args=(
+                    Idx(
+                        base=Var(name="a4", ty=Ty(kind="float", shape=(4,))),
+                        index=Var(name="a19", ty=Ty(kind="int", shape=())),
+                        ty=Ty(kind="float", shape=()),
+                    ),
+                    Swz(
+                        base=Var(name="a20", ty=Ty(kind="float", shape=(1,))),
+                        comps="x",
+                        ty=Ty(kind="float", shape=()),
+                    ),
+                    Var(name="u21", ty=Ty(kind="float", shape=())),
+                    Var(name="u22", ty=Ty(kind="float", shape=())),
+                    MSwz(
+                        base=Var(name="u23", ty=Ty(kind="float", shape=(2, 4))),
+                        elems=((0, 3),),
+                        one_based=False,
+                        ty=Ty(kind="float", shape=()),
+                    ),
+                    Var(name="u24", ty=Ty(kind="float", shape=())),
+                ),
+            ),
+        ),
+        Decl(
+            name="v25",
+            ty=Ty(kind="float", shape=(4,)),
+            init=Bin(
+                op="+",
+                a=MSwz(
+                    base=Var(name="u26", ty=Ty(kind="float", shape=(3, 3))),
+                    elems=((0, 0),),
+                    one_based=True,
+                    ty=Ty(kind="float", shape=()),
+                ),
+                b=Call(
+                    name="refract",
+                    args=(
+                        Swz(
+                            base=Var(name="v7", ty=Ty(kind="float", shape=())),
+                            comps="xxxx",
+                            ty=Ty(kind="float", shape=(4,)),
+                        ),
+                        Var(name="a4", ty=Ty(kind="float", shape=(4,))),
+                        Var(name="v7", ty=Ty(kind="float", shape=())),
+                    ),
+                    ty=Ty(kind="float", shape=(4,)),
+                ),
+                ty=Ty(kind="float", shape=(4,)),
+            ),
+        ),
+        While(
+            var="i27",
+            bound=Var(name="a28", ty=Ty(kind="int", shape=())),
+            body=(
+                For(
+                    var="i29",
+                    bound=Lit(value=1, ty=Ty(kind="int", shape=())),
+                    body=(
+                        Asg(
+                            target=Idx(
+                                base=Var(name="v1", ty=Ty(kind="float", shape=(3,))),
+                                index=Lit(value=0, ty=Ty(kind="int", shape=())),
+                                ty=Ty(kind="float", shape=()),
+                            ),
+                            op="=",
+                            value=Sel(
+                                c=Bin(
+                                    op="&&",
+                                    a=Var(name="a6", ty=Ty(kind="bool", shape=())),
+                                    b=Bin(
+                                        op="<",
+                                        a=Swz(
+                                            base=Var(name="u30", ty=Ty(kind="float", shape=(2,))),
+                                            comps="x",
+                                            ty=Ty(kind="float", shape=()),
+                                        ),
+                                        b=Swz(
+                                            base=Var(name="v10", ty=Ty(kind="float", shape=())),
+                                            comps="x",
+                                            ty=Ty(kind="float", shape=()),
+                                        ),
+                                        ty=Ty(kind="bool", shape=()),
+                                    ),
+                                    ty=Ty(kind="bool", shape=()),
+                                ),
+                                a=Var(name="a31", ty=Ty(kind="float", shape=())),
+                                b=Var(name="u32", ty=Ty(kind="float", shape=())),
+                                ty=Ty(kind="float", shape=()),
+                            ),
+                        ),
+                    ),
+                ),
+                Asg(
+                    target=Var(name="v10", ty=Ty(kind="float", shape=())),
+                    op="=",
+                    value=Var(name="u33", ty=Ty(kind="float", shape=())),
+                ),
+                Asg(
+                    target=Var(name="v5", ty=Ty(kind="float", shape=(3,))),
+                    op="=",
+                    value=Var(name="u34", ty=Ty(kind="float", shape=(3,))),
+                ),
+            ),
+            do_while=True,
+        ),
+        Asg(
+            target=Var(name="o0", ty=Ty(kind="float", shape=(3,))),
+            op="=",
+            value=Var(name="v1", ty=Ty(kind="float", shape=(3,))),
+        ),
+        Asg(
+            target=Var(name="o1", ty=Ty(kind="float", shape=(3,))),
+            op="=",
+            value=Var(name="v5", ty=Ty(kind="float", shape=(3,))),
+        ),
+        Asg(
+            target=Var(name="o2", ty=Ty(kind="float", shape=())),
+            op="=",
+            value=Var(name="v7", ty=Ty(kind="float", shape=())),
+        ),
+        Asg(
+            target=Var(name="o3", ty=Ty(kind="float", shape=())),
+            op="=",
+            value=Var(name="v10", ty=Ty(kind="float", shape=())),
+        ),
+        Asg(
+            target=Var(name="o4", ty=Ty(kind="int", shape=(3,))),
+            op="=",
+            value=Var(name="v13", ty=Ty(kind="int", shape=(3,))),
+        ),
+        Asg(
+            target=Var(name="o5", ty=Ty(kind="float", shape=(4,))),
+            op="=",
+            value=Var(name="v25", ty=Ty(kind="float", shape=(4,))),
+        ),
+    ),
+    outputs=(
+        Output(name="o0", ty=Ty(kind="float", shape=(3,)), binding="TEXCOORD0"),
+        Output(name="o1", ty=Ty(kind="float", shape=(3,)), binding="TEXCOORD1"),
+        Output(name="o2", ty=Ty(kind="float", shape=()), binding="TEXCOORD2"),
+        Output(name="o3", ty=Ty(kind="float", shape=()), binding="TEXCOORD3"),
+        Output(name="o4", ty=Ty(kind="int", shape=(3,)), binding="TEXCOORD4"),
+        Output(name="o5", ty=Ty(kind="float", shape=(4,)), binding="TEXCOORD5"),
+    ),
+    seed=0,
+    lanes=128,
+)
+
 CASE_LDEXP_127 = Case(
     inputs=(
         Input(name="u2", ty=Ty(kind="float", shape=(3,)), uniform=True, slot=-1, dist="mid"),
@@ -895,6 +1188,13 @@ FOUND_DERIVATIVES = [
               Swz(Var("q", F3), "z", F), F),
         seed=0,
     ),
+    # long profile: 0.1 + p.x with p = wpos.xy·0.125 - 1: Mesa folds (0.1 - 1.0) across the
+    # statements; p now brings its own terms into the sum
+    DerivativeCase(
+        uniforms=(),
+        f=Bin("+", Lit(0.1, F), Swz(Var("p", F2), "x", F), F),
+        seed=0,
+    ),
 ]  # fmt: skip
 
 #: generated cases that once failed, verbatim (the first ones, found while the bounds were
@@ -924,6 +1224,9 @@ FOUND_PROGRAMS: list[Case] = [
     # long profile: ldexp(x, 127): NumPy's float32 exp2(127) is 1 ULP above 2^127, llvmpipe's
     # exact; fixed in cgpy/intrinsics_numpy.py (the power built with np.ldexp)
     CASE_LDEXP_127,
+    # long profile: a do-while with a per-lane trip count and a nested for loop: llvmpipe
+    # selected with the loop-carried value of a later iteration (GLSL backend workaround)
+    CASE_DO_WHILE_LLVMPIPE,
 ]
 
 
@@ -944,6 +1247,25 @@ n, x, y, m = _v("n", I), _v("x", F3), _v("y", F), _v("m", M33)
 i = _v("i", I)
 
 PROGRAM_CASES: list[Case] = [
+    # a do-while whose exit varies per lane, values computed before the loop-carried update:
+    # Mesa llvmpipe 22.3 gave lanes that left early the later iterations' y (found by the long
+    # profile; the GLSL backend now writes do-while as a for loop with a first-pass flag)
+    _program(
+        [("n", I, "count"), ("s", F, "mid")],
+        [("y", _lit(0.0)), ("x", Ctor(F3, (s, s, s)))],
+        [
+            While(
+                "j",
+                n,
+                (
+                    Asg(y, "=", Bin("*", Idx(x, _lit(0), F), _lit(2.0), F)),
+                    Asg(Idx(x, _lit(0), F), "+=", _lit(1.0)),
+                ),
+                do_while=True,
+            ),
+        ],
+        seed=24,
+    ),
     # a for loop with a per-lane trip count, a per-lane break and continue
     _program(
         [("n", I, "count"), ("a", F3, "unit"), ("s", F, "unit")],

@@ -53,6 +53,7 @@ def test_derivatives(frag) -> None:
     @hypothesis_settings(150)
     @given(case=derivative_cases())
     @example(case=FOUND_DERIVATIVES[0])
+    @example(case=FOUND_DERIVATIVES[1])
     def run(case) -> None:  # noqa: ANN001
         source = derivative_program(case)
         compiled = cgpy.compile(source, stage="fragment", name="<derivatives>")
