@@ -493,11 +493,12 @@ def evaluate_out(name: str, args: list[Val]) -> tuple[Val | None, ...]:
     tolerance on each floating result."""
     with np.errstate(all="ignore"):
         parts = OUT_PARAMS[name](*args)
+        unknown = np.isinf(args[0].e)  # e.g. frexp(NaN): unknown in, unknown out
         out: list[Val | None] = []
         for p in parts:
             if p is None:
                 out.append(None)
                 continue
             tol = _table_tolerance(name, args, p.v)
-            out.append(Val(p.v, p.e + tol))
+            out.append(Val(p.v, np.where(unknown, INF, p.e + tol)))
     return tuple(out)

@@ -1054,6 +1054,413 @@ CASE_DO_WHILE_LLVMPIPE = Case(
     lanes=128,
 )
 
+CASE_FREXP_NAN = Case(
+    inputs=(
+        Input(name="u2", ty=Ty(kind="float", shape=(1,)), uniform=True, slot=-1, dist="mid"),
+        Input(name="u3", ty=Ty(kind="float", shape=(4,)), uniform=True, slot=-1, dist="mid"),
+        Input(name="a4", ty=Ty(kind="float", shape=(4, 3)), uniform=False, slot=0, dist="mid"),
+        Input(name="a5", ty=Ty(kind="float", shape=(3,)), uniform=False, slot=4, dist="mid"),
+        Input(name="u7", ty=Ty(kind="int", shape=()), uniform=True, slot=-1, dist="int"),
+        Input(name="u8", ty=Ty(kind="int", shape=(2,)), uniform=True, slot=-1, dist="int"),
+        Input(name="u9", ty=Ty(kind="float", shape=(3, 4)), uniform=True, slot=-1, dist="mid"),
+        Input(name="u11", ty=Ty(kind="bool", shape=()), uniform=True, slot=-1, dist="bool"),
+        Input(name="u12", ty=Ty(kind="float", shape=(4, 4)), uniform=True, slot=-1, dist="mid"),
+        Input(name="u13", ty=Ty(kind="float", shape=()), uniform=True, slot=-1, dist="mid"),
+        Input(name="u14", ty=Ty(kind="float", shape=()), uniform=True, slot=-1, dist="mid"),
+        Input(name="a15", ty=Ty(kind="float", shape=(2,)), uniform=False, slot=5, dist="mid"),
+        Input(name="u17", ty=Ty(kind="int", shape=()), uniform=True, slot=-1, dist="int"),
+        Input(name="a19", ty=Ty(kind="int", shape=(3,)), uniform=False, slot=6, dist="int"),
+        Input(name="a21", ty=Ty(kind="float", shape=(3, 2)), uniform=False, slot=7, dist="mid"),
+        Input(name="u23", ty=Ty(kind="float", shape=(2, 2)), uniform=True, slot=-1, dist="mid"),
+        Input(name="u24", ty=Ty(kind="float", shape=(3, 3)), uniform=True, slot=-1, dist="angle"),
+        Input(name="a25", ty=Ty(kind="bool", shape=(2,)), uniform=False, slot=10, dist="bool"),
+        Input(name="u26", ty=Ty(kind="int", shape=(3,)), uniform=True, slot=-1, dist="int"),
+    ),
+    body=(
+        Decl(
+            name="v1",
+            ty=Ty(kind="float", shape=(3,)),
+            init=Bin(
+                op="+",
+                a=Call(
+                    name="clamp",
+                    args=(
+                        Swz(
+                            base=Var(name="u2", ty=Ty(kind="float", shape=(1,))),
+                            comps="xxx",
+                            ty=Ty(kind="float", shape=(3,)),
+                        ),
+                        Swz(
+                            base=Var(name="u3", ty=Ty(kind="float", shape=(4,))),
+                            comps="xxx",
+                            ty=Ty(kind="float", shape=(3,)),
+                        ),
+                        Idx(
+                            base=Var(name="a4", ty=Ty(kind="float", shape=(4, 3))),
+                            index=Lit(value=0, ty=Ty(kind="int", shape=())),
+                            ty=Ty(kind="float", shape=(3,)),
+                        ),
+                    ),
+                    ty=Ty(kind="float", shape=(3,)),
+                ),
+                b=Var(name="a5", ty=Ty(kind="float", shape=(3,))),
+                ty=Ty(kind="float", shape=(3,)),
+            ),
+        ),
+        Decl(
+            name="v6",
+            ty=Ty(kind="float", shape=(3,)),
+            init=Bin(
+                op="/",
+                a=Bin(
+                    op="+",
+                    a=Swz(
+                        base=Var(name="u3", ty=Ty(kind="float", shape=(4,))),
+                        comps="x",
+                        ty=Ty(kind="float", shape=()),
+                    ),
+                    b=Lit(value=1.0, ty=Ty(kind="float", shape=())),
+                    ty=Ty(kind="float", shape=()),
+                ),
+                b=Ctor(
+                    ty=Ty(kind="float", shape=(3,)),
+                    args=(
+                        Var(name="u7", ty=Ty(kind="int", shape=())),
+                        Swz(
+                            base=Var(name="u8", ty=Ty(kind="int", shape=(2,))),
+                            comps="x",
+                            ty=Ty(kind="int", shape=()),
+                        ),
+                        MSwz(
+                            base=Var(name="u9", ty=Ty(kind="float", shape=(3, 4))),
+                            elems=((0, 0),),
+                            one_based=True,
+                            ty=Ty(kind="float", shape=()),
+                        ),
+                    ),
+                ),
+                ty=Ty(kind="float", shape=(3,)),
+            ),
+        ),
+        Decl(
+            name="v10",
+            ty=Ty(kind="float", shape=()),
+            init=Bin(
+                op="+",
+                a=Sel(
+                    c=Var(name="u11", ty=Ty(kind="bool", shape=())),
+                    a=MSwz(
+                        base=Var(name="u12", ty=Ty(kind="float", shape=(4, 4))),
+                        elems=((0, 0),),
+                        one_based=False,
+                        ty=Ty(kind="float", shape=()),
+                    ),
+                    b=Var(name="u13", ty=Ty(kind="float", shape=())),
+                    ty=Ty(kind="float", shape=()),
+                ),
+                b=Bin(
+                    op="+",
+                    a=Var(name="u14", ty=Ty(kind="float", shape=())),
+                    b=Swz(
+                        base=Var(name="a15", ty=Ty(kind="float", shape=(2,))),
+                        comps="x",
+                        ty=Ty(kind="float", shape=()),
+                    ),
+                    ty=Ty(kind="float", shape=()),
+                ),
+                ty=Ty(kind="float", shape=()),
+            ),
+        ),
+        Decl(
+            name="v16",
+            ty=Ty(kind="float", shape=()),
+            init=Cast(
+                ty=Ty(kind="float", shape=()),
+                x=Bin(
+                    op="+",
+                    a=Var(name="u7", ty=Ty(kind="int", shape=())),
+                    b=Var(name="u17", ty=Ty(kind="int", shape=())),
+                    ty=Ty(kind="int", shape=()),
+                ),
+            ),
+        ),
+        Decl(
+            name="v18",
+            ty=Ty(kind="int", shape=(3,)),
+            init=Bin(
+                op="+",
+                a=Var(name="a19", ty=Ty(kind="int", shape=(3,))),
+                b=Var(name="a19", ty=Ty(kind="int", shape=(3,))),
+                ty=Ty(kind="int", shape=(3,)),
+            ),
+        ),
+        Decl(
+            name="v20",
+            ty=Ty(kind="float", shape=(2, 3)),
+            init=Call(
+                name="transpose",
+                args=(Var(name="a21", ty=Ty(kind="float", shape=(3, 2))),),
+                ty=Ty(kind="float", shape=(2, 3)),
+            ),
+        ),
+        While(
+            var="i22",
+            bound=Lit(value=2, ty=Ty(kind="int", shape=())),
+            body=(
+                If(
+                    cond=Cast(
+                        ty=Ty(kind="bool", shape=()),
+                        x=Call(
+                            name="length",
+                            args=(Var(name="a15", ty=Ty(kind="float", shape=(2,))),),
+                            ty=Ty(kind="float", shape=()),
+                        ),
+                    ),
+                    then=(
+                        CallStmt(
+                            result=Var(name="v1", ty=Ty(kind="float", shape=(3,))),
+                            call=Call(
+                                name="modf",
+                                args=(
+                                    Call(
+                                        name="sqrt",
+                                        args=(
+                                            Call(
+                                                name="abs",
+                                                args=(
+                                                    Call(
+                                                        name="normalize",
+                                                        args=(
+                                                            Var(
+                                                                name="v1",
+                                                                ty=Ty(kind="float", shape=(3,)),
+                                                            ),
+                                                        ),
+                                                        ty=Ty(kind="float", shape=(3,)),
+                                                    ),
+                                                ),
+                                                ty=Ty(kind="float", shape=(3,)),
+                                            ),
+                                        ),
+                                        ty=Ty(kind="float", shape=(3,)),
+                                    ),
+                                    Var(name="v6", ty=Ty(kind="float", shape=(3,))),
+                                ),
+                                ty=Ty(kind="float", shape=(3,)),
+                            ),
+                        ),
+                        CallStmt(
+                            result=Var(name="v6", ty=Ty(kind="float", shape=(3,))),
+                            call=Call(
+                                name="modf",
+                                args=(
+                                    Call(
+                                        name="refract",
+                                        args=(
+                                            Bin(
+                                                op="+",
+                                                a=Var(name="v1", ty=Ty(kind="float", shape=(3,))),
+                                                b=Var(name="v1", ty=Ty(kind="float", shape=(3,))),
+                                                ty=Ty(kind="float", shape=(3,)),
+                                            ),
+                                            Call(
+                                                name="faceforward",
+                                                args=(
+                                                    Var(name="a5", ty=Ty(kind="float", shape=(3,))),
+                                                    Var(name="a5", ty=Ty(kind="float", shape=(3,))),
+                                                    Swz(
+                                                        base=Var(
+                                                            name="a15",
+                                                            ty=Ty(kind="float", shape=(2,)),
+                                                        ),
+                                                        comps="ggr",
+                                                        ty=Ty(kind="float", shape=(3,)),
+                                                    ),
+                                                ),
+                                                ty=Ty(kind="float", shape=(3,)),
+                                            ),
+                                            Bin(
+                                                op="+",
+                                                a=Var(name="v10", ty=Ty(kind="float", shape=())),
+                                                b=MSwz(
+                                                    base=Var(
+                                                        name="u23",
+                                                        ty=Ty(kind="float", shape=(2, 2)),
+                                                    ),
+                                                    elems=((0, 0),),
+                                                    one_based=False,
+                                                    ty=Ty(kind="float", shape=()),
+                                                ),
+                                                ty=Ty(kind="float", shape=()),
+                                            ),
+                                        ),
+                                        ty=Ty(kind="float", shape=(3,)),
+                                    ),
+                                    Var(name="v1", ty=Ty(kind="float", shape=(3,))),
+                                ),
+                                ty=Ty(kind="float", shape=(3,)),
+                            ),
+                        ),
+                        Asg(
+                            target=Idx(
+                                base=Var(name="v20", ty=Ty(kind="float", shape=(2, 3))),
+                                index=Lit(value=1, ty=Ty(kind="int", shape=())),
+                                ty=Ty(kind="float", shape=(3,)),
+                            ),
+                            op="=",
+                            value=Call(
+                                name="reflect",
+                                args=(
+                                    Idx(
+                                        base=Var(name="u24", ty=Ty(kind="float", shape=(3, 3))),
+                                        index=Lit(value=1, ty=Ty(kind="int", shape=())),
+                                        ty=Ty(kind="float", shape=(3,)),
+                                    ),
+                                    Call(
+                                        name="faceforward",
+                                        args=(
+                                            Var(name="a5", ty=Ty(kind="float", shape=(3,))),
+                                            Var(name="a5", ty=Ty(kind="float", shape=(3,))),
+                                            Var(name="v6", ty=Ty(kind="float", shape=(3,))),
+                                        ),
+                                        ty=Ty(kind="float", shape=(3,)),
+                                    ),
+                                ),
+                                ty=Ty(kind="float", shape=(3,)),
+                            ),
+                        ),
+                    ),
+                    els=(
+                        CallStmt(
+                            result=None,
+                            call=Call(
+                                name="sincos",
+                                args=(
+                                    Cast(
+                                        ty=Ty(kind="float", shape=(3,)),
+                                        x=Sel(
+                                            c=Swz(
+                                                base=Var(
+                                                    name="a25", ty=Ty(kind="bool", shape=(2,))
+                                                ),
+                                                comps="rgg",
+                                                ty=Ty(kind="bool", shape=(3,)),
+                                            ),
+                                            a=Var(name="v18", ty=Ty(kind="int", shape=(3,))),
+                                            b=Var(name="u26", ty=Ty(kind="int", shape=(3,))),
+                                            ty=Ty(kind="int", shape=(3,)),
+                                        ),
+                                    ),
+                                    Var(name="v1", ty=Ty(kind="float", shape=(3,))),
+                                    Var(name="v6", ty=Ty(kind="float", shape=(3,))),
+                                ),
+                                ty=Ty(kind="void", shape=()),
+                            ),
+                        ),
+                    ),
+                ),
+                CallStmt(
+                    result=Var(name="v1", ty=Ty(kind="float", shape=(3,))),
+                    call=Call(
+                        name="frexp",
+                        args=(
+                            Call(
+                                name="asin",
+                                args=(
+                                    Call(
+                                        name="clamp",
+                                        args=(
+                                            Call(
+                                                name="sinh",
+                                                args=(
+                                                    Var(name="v6", ty=Ty(kind="float", shape=(3,))),
+                                                ),
+                                                ty=Ty(kind="float", shape=(3,)),
+                                            ),
+                                            Un(
+                                                op="-",
+                                                x=Lit(value=1.0, ty=Ty(kind="float", shape=())),
+                                                ty=Ty(kind="float", shape=()),
+                                            ),
+                                            Lit(value=1.0, ty=Ty(kind="float", shape=())),
+                                        ),
+                                        ty=Ty(kind="float", shape=(3,)),
+                                    ),
+                                ),
+                                ty=Ty(kind="float", shape=(3,)),
+                            ),
+                            Var(name="v18", ty=Ty(kind="int", shape=(3,))),
+                        ),
+                        ty=Ty(kind="float", shape=(3,)),
+                    ),
+                ),
+            ),
+            do_while=True,
+        ),
+        CallStmt(
+            result=None,
+            call=Call(
+                name="sincos",
+                args=(
+                    Call(
+                        name="intBitsToFloat",
+                        args=(
+                            Bin(
+                                op="+",
+                                a=Call(
+                                    name="floatToRawIntBits",
+                                    args=(Var(name="u14", ty=Ty(kind="float", shape=())),),
+                                    ty=Ty(kind="int", shape=()),
+                                ),
+                                b=Lit(value=3, ty=Ty(kind="int", shape=())),
+                                ty=Ty(kind="int", shape=()),
+                            ),
+                        ),
+                        ty=Ty(kind="float", shape=()),
+                    ),
+                    Var(name="v16", ty=Ty(kind="float", shape=())),
+                    Var(name="v10", ty=Ty(kind="float", shape=())),
+                ),
+                ty=Ty(kind="void", shape=()),
+            ),
+        ),
+        Asg(
+            target=Var(name="o0", ty=Ty(kind="float", shape=(3,))),
+            op="=",
+            value=Var(name="v1", ty=Ty(kind="float", shape=(3,))),
+        ),
+        Asg(
+            target=Var(name="o1", ty=Ty(kind="float", shape=(3,))),
+            op="=",
+            value=Var(name="v6", ty=Ty(kind="float", shape=(3,))),
+        ),
+        Asg(
+            target=Var(name="o2", ty=Ty(kind="float", shape=())),
+            op="=",
+            value=Var(name="v10", ty=Ty(kind="float", shape=())),
+        ),
+        Asg(
+            target=Var(name="o3", ty=Ty(kind="float", shape=())),
+            op="=",
+            value=Var(name="v16", ty=Ty(kind="float", shape=())),
+        ),
+        Asg(
+            target=Var(name="o4", ty=Ty(kind="int", shape=(3,))),
+            op="=",
+            value=Var(name="v18", ty=Ty(kind="int", shape=(3,))),
+        ),
+    ),
+    outputs=(
+        Output(name="o0", ty=Ty(kind="float", shape=(3,)), binding="TEXCOORD0"),
+        Output(name="o1", ty=Ty(kind="float", shape=(3,)), binding="TEXCOORD1"),
+        Output(name="o2", ty=Ty(kind="float", shape=()), binding="TEXCOORD2"),
+        Output(name="o3", ty=Ty(kind="float", shape=()), binding="TEXCOORD3"),
+        Output(name="o4", ty=Ty(kind="int", shape=(3,)), binding="TEXCOORD4"),
+    ),
+    seed=7596,
+    lanes=128,
+)
+
 CASE_LDEXP_127 = Case(
     inputs=(
         Input(name="u2", ty=Ty(kind="float", shape=(3,)), uniform=True, slot=-1, dist="mid"),
@@ -1227,6 +1634,9 @@ FOUND_PROGRAMS: list[Case] = [
     # long profile: a do-while with a per-lane trip count and a nested for loop: llvmpipe
     # selected with the loop-carried value of a later iteration (GLSL backend workaround)
     CASE_DO_WHILE_LLVMPIPE,
+    # long profile: frexp of an unknown (NaN) value was taken as exact exponent 0 by the
+    # reference; out-parameter results of unknown arguments are now unknown
+    CASE_FREXP_NAN,
 ]
 
 
