@@ -69,7 +69,7 @@ def main() -> int:
 
     cgc = shutil.which("cgc")
     sample = items[: args.process_files]
-    cgpy_cmd = [sys.executable, "-m", "cgpy.cli", "compile"]
+    cgpy_cmd = [sys.executable, "-m", "cgpy.cli.main", "compile"]
     # an installed package has its bytecode compiled; PYTHONDONTWRITEBYTECODE (set in some
     # sandboxes) would make every run recompile cgpy's sources, so compile them once here
     env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}

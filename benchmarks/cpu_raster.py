@@ -1,4 +1,4 @@
-"""Time the NumPy pipeline (cgpy.runtime.cpu) on lit sphere frames and the lab's teapot.
+"""Time the NumPy pipeline (cgpy.runtime.cpu.pipeline) on lit sphere frames and the lab's teapot.
 
 Run: ``python benchmarks/cpu_raster.py [--repeat N]``.  Each frame is a perspective view with
 per-pixel Lambert shading of interpolated normals (normalise, dot, clamp), written as NumPy
@@ -15,7 +15,7 @@ from functools import partial
 
 import numpy as np
 
-from cgpy.runtime import cpu
+from cgpy.runtime.cpu import pipeline as cpu
 
 F32 = np.float32
 
@@ -32,7 +32,7 @@ def sphere(nu: int, nv: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 def teapot() -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
     try:
-        from cgpy.runtime import meshes
+        from cgpy.runtime.assets import meshes
     except ImportError:
         return None
     m = meshes.teapot()

@@ -83,12 +83,12 @@ def scene_pair(name: str, size: int, frames: int, ctx) -> dict:  # type: ignore[
     import moderngl
 
     from cgpy.oracle import cgc_glsl
-    from cgpy.runtime.params import compile_programs
-    from cgpy.scene import load_scene
+    from cgpy.runtime.host.params import compile_programs
+    from cgpy.runtime.host.scene import load_scene
 
     path = Path(name) if name.endswith(".toml") else ROOT / "examples" / "lab5" / f"{name}.toml"
     scene = load_scene(path).with_overrides(size=(size, size))
-    from cgpy.runtime.gl import SceneRenderer
+    from cgpy.runtime.gpu.gl import SceneRenderer
 
     vertex, fragment, _ = compile_programs(
         str(scene.vertex), str(scene.fragment), scene.vertex_entry, scene.fragment_entry
@@ -176,7 +176,7 @@ def main() -> int:
     ap.add_argument("--size", type=int, default=2048)
     ap.add_argument("--frames", type=int, default=50)
     args = ap.parse_args()
-    from cgpy.runtime.gl import create_context
+    from cgpy.runtime.gpu.gl import create_context
 
     ctx = create_context()
     print(f"GL: {ctx.info['GL_RENDERER']} ({ctx.info['GL_VERSION']}); frames {args.size}²")

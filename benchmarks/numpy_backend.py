@@ -44,9 +44,9 @@ F32 = np.float32
 
 
 def _setup(size: int) -> tuple[Any, Any, Any, Any]:
-    from cgpy.runtime.cpu_runner import CPUSceneRenderer
-    from cgpy.runtime.params import compile_programs
-    from cgpy.scene import load_scene
+    from cgpy.runtime.cpu.runner import CPUSceneRenderer
+    from cgpy.runtime.host.params import compile_programs
+    from cgpy.runtime.host.scene import load_scene
 
     scene = load_scene(SCENE).with_overrides(size=(size, size))
     vertex, fragment, _ = compile_programs(scene.vertex, scene.fragment)
@@ -143,8 +143,8 @@ def numpy_side(size: int, repeat: int) -> dict[str, float]:
 
 
 def gpu_side(size: int, repeat: int) -> dict[str, float] | None:
-    from cgpy.diagnostics import CgError
-    from cgpy.runtime.gl import SceneRenderer, create_context
+    from cgpy.core.diagnostics import CgError
+    from cgpy.runtime.gpu.gl import SceneRenderer, create_context
 
     try:
         ctx = create_context()

@@ -3,7 +3,7 @@
 Run: python benchmarks/run.py [--repeats N] [--frames N] [--json FILE] [--no-cgc]
 
 Measures, for the lab's task-4 scene (Cook-Torrance on GLUT's teapot):
-  * whole process: `python -m cgpy.cli run examples/lab5/task4_cook_torrance.toml -o x.png` at
+  * whole process: `python -m cgpy.cli.main run examples/lab5/task4_cook_torrance.toml -o x.png` at
     512x512, median of N runs (and Python's own start-up for comparison);
   * in process: frames per second at 512x512 and 2048x2048, drawing with read-back to NumPy
     (what `render` returns) and drawing alone (GPU finished with ctx.finish());
@@ -34,7 +34,7 @@ SCENE = ROOT / "examples" / "lab5" / "task4_cook_torrance.toml"
 def whole_process(repeats: int) -> dict[str, float]:
     with tempfile.TemporaryDirectory() as tmp:
         out = Path(tmp) / "teapot.png"
-        cmd = [sys.executable, "-m", "cgpy.cli", "run", str(SCENE), "-o", str(out)]
+        cmd = [sys.executable, "-m", "cgpy.cli.main", "run", str(SCENE), "-o", str(out)]
         times = []
         for _ in range(repeats):
             t0 = time.perf_counter()
@@ -50,9 +50,9 @@ def whole_process(repeats: int) -> dict[str, float]:
 
 
 def _renderer(ctx, size, vertex=None, fragment=None, routing=None):
-    from cgpy.runtime.gl import SceneRenderer
-    from cgpy.runtime.params import compile_programs
-    from cgpy.scene import load_scene
+    from cgpy.runtime.gpu.gl import SceneRenderer
+    from cgpy.runtime.host.params import compile_programs
+    from cgpy.runtime.host.scene import load_scene
 
     scene = load_scene(SCENE).with_overrides(size=size)
     if vertex is None:
@@ -92,7 +92,7 @@ def cgc_programs(vertex_path: str, fragment_path: str):
     """cgc's GLSL 1.50 for the pair, as HostPrograms whose uniforms carry cgc's names."""
     from cgpy.ir.nodes import Direction, InterfaceVar, Stage, Variability
     from cgpy.ir.types import parse_type_name
-    from cgpy.runtime.params import HostProgram
+    from cgpy.runtime.host.params import HostProgram
 
     progs = []
     for path, profile, stage in ((vertex_path, "glslv", Stage.VERTEX),
@@ -156,8 +156,8 @@ def main() -> int:
 
     import numpy as np
 
-    from cgpy.runtime.gl import create_context
-    from cgpy.scene import load_scene
+    from cgpy.runtime.gpu.gl import create_context
+    from cgpy.runtime.host.scene import load_scene
 
     ctx = create_context()
     info = ctx.info

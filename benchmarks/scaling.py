@@ -7,7 +7,7 @@ For lab 5's task-4 scene (Cook–Torrance on GLUT's teapot), per backend:
   * pixels: 256², 512², 1024², 2048², 4096² with GLUT's 8 subdivisions;
   * triangles: the teapot at 4, 8, 16, 32 and 64 subdivisions per patch (576 … 254 016
     triangles) at 512².
-Each point is the median wall time of warm frames in process (``cgpy.bench.measure``; on a
+Each point is the median wall time of warm frames in process (``cgpy.tools.bench.measure``; on a
 hardware GPU also the GL timer).  The fitted slope is the least-squares line through
 (log N, log t): t ∝ N^slope.  A slope near 1 is cost proportional to the work; below 1 a fixed
 cost per frame (binding, read-back, the vertex stage at low resolution) still matters.
@@ -43,8 +43,8 @@ def fit(x: list[float], y: list[float]) -> tuple[float, float]:
 
 
 def measure(bench, backend: str, size: int, subdivisions: int, repeats: int) -> dict:
-    from cgpy.bench.grid import Config
-    from cgpy.runtime.meshes import teapot
+    from cgpy.runtime.assets.meshes import teapot
+    from cgpy.tools.bench.grid import Config
 
     if subdivisions not in bench._meshes:
         bench._meshes[subdivisions] = teapot(subdivisions)
@@ -99,10 +99,10 @@ def main() -> int:
     ap.add_argument("--max-numpy-seconds", type=float, default=20.0)
     args = ap.parse_args()
 
-    from cgpy.bench.measure import Bench
     from cgpy.runtime.backend import choose, renderer_name
-    from cgpy.runtime.params import compile_programs
-    from cgpy.scene import load_scene
+    from cgpy.runtime.host.params import compile_programs
+    from cgpy.runtime.host.scene import load_scene
+    from cgpy.tools.bench.measure import Bench
 
     backends = [b.strip() for b in args.backends.split(",") if b.strip()]
     sizes = (64, 128, 256) if args.quick else SIZES

@@ -12,14 +12,14 @@ from typing import TYPE_CHECKING, Any
 __version__ = "0.1.0"
 
 if TYPE_CHECKING:
-    from cgpy.program import CompiledProgram, compile
+    from cgpy.api import CompiledProgram, compile
 
 __all__ = ["compile", "CompiledProgram", "__version__"]
 
 
 def __getattr__(name: str) -> Any:
     if name in ("compile", "CompiledProgram"):
-        from cgpy import program
+        from cgpy import api
 
-        return getattr(program, name)
+        return getattr(api, name)
     raise AttributeError(name)

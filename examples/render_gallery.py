@@ -32,7 +32,7 @@ def main() -> int:
     tiles = []
     for scene in scenes:
         target = out / f"{scene.stem}.png"
-        cmd = [sys.executable, "-m", "cgpy.cli", "run", str(scene), "--size",
+        cmd = [sys.executable, "-m", "cgpy.cli.main", "run", str(scene), "--size",
                f"{args.size}x{args.size}", "--frames", "1", "--backend", args.backend,
                "-o", str(target)]  # fmt: skip
         done = subprocess.run(cmd, capture_output=True, text=True)

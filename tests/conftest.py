@@ -10,8 +10,8 @@ import pytest
 @pytest.fixture(scope="session")
 def gl_context():
     """A headless moderngl context (EGL); skips with the reason when none can be made."""
-    from cgpy.diagnostics import CgError
-    from cgpy.runtime.gl import create_context
+    from cgpy.core.diagnostics import CgError
+    from cgpy.runtime.gpu.gl import create_context
 
     try:
         ctx = create_context()

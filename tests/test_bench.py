@@ -13,11 +13,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from cgpy.bench import quality
-from cgpy.bench.grid import REFERENCE_SPP, REFERENCE_SUBDIVISIONS, Config, build_grid
-from cgpy.bench.measure import Measurement, Score, mark_pareto, score
-from cgpy.bench.render import supersample
-from cgpy.bench.report import CSV_COLUMNS
+from cgpy.tools.bench import quality
+from cgpy.tools.bench.grid import REFERENCE_SPP, REFERENCE_SUBDIVISIONS, Config, build_grid
+from cgpy.tools.bench.measure import Measurement, Score, mark_pareto, score
+from cgpy.tools.bench.render import supersample
+from cgpy.tools.bench.report import CSV_COLUMNS
 
 ROOT = Path(__file__).resolve().parent.parent
 SCENE = ROOT / "examples" / "lab5" / "task4_cook_torrance.toml"
@@ -25,7 +25,7 @@ SCENE = ROOT / "examples" / "lab5" / "task4_cook_torrance.toml"
 
 @pytest.fixture(scope="module")
 def quick(tmp_path_factory) -> tuple[Path, list[dict[str, str]], str]:
-    from cgpy.cli import main
+    from cgpy.cli.main import main
 
     out = tmp_path_factory.mktemp("bench")
     assert main(["bench", str(SCENE), "--quick", "-o", str(out), "--images"]) == 0
@@ -104,7 +104,7 @@ def test_pareto_front_is_non_empty_and_consistent(quick):
 
 
 def test_rmse_recomputed_from_the_pictures(quick):
-    from cgpy.runtime.images import load_texture
+    from cgpy.runtime.assets.images import load_texture
 
     out, rows, _ = quick
     for r in numpy_rows(rows, subdivisions=8, spp=1, width=48):
@@ -207,8 +207,8 @@ def test_presets_are_scene_overrides():
 
 
 def test_open_quality_renderer_draws_the_preset(capsys):
-    from cgpy.runtime.params import compile_programs
-    from cgpy.scene import load_scene
+    from cgpy.runtime.host.params import compile_programs
+    from cgpy.runtime.host.scene import load_scene
 
     scene = load_scene(SCENE).with_overrides(size=(16, 16))
     v, f, _ = compile_programs(scene.vertex, scene.fragment)
@@ -234,8 +234,8 @@ def test_open_quality_renderer_draws_the_preset(capsys):
 
 
 def test_missing_matplotlib_still_writes_the_csv(tmp_path, monkeypatch, capsys):
-    from cgpy.bench import chart
-    from cgpy.cli import main
+    from cgpy.cli.main import main
+    from cgpy.tools.bench import chart
 
     def no_matplotlib():
         raise chart.ChartUnavailable("the chart needs matplotlib (test)")
@@ -249,7 +249,7 @@ def test_missing_matplotlib_still_writes_the_csv(tmp_path, monkeypatch, capsys):
 
 
 def test_usage_errors(tmp_path, capsys):
-    from cgpy.cli import main
+    from cgpy.cli.main import main
 
     assert main(["bench", str(ROOT / "shaders_cg/lab5/task4_fragment.cg")]) == 2
     assert main(["bench", str(SCENE), "--gpu-only", "--backends", "numpy"]) == 2
@@ -266,14 +266,14 @@ def test_run_quality_presets_from_the_command_line(tmp_path: Path) -> None:
     scene = ROOT / "examples" / "lab5" / "task4_cook_torrance.toml"
     out = tmp_path / "ref.png"
     done = subprocess.run(
-        [sys.executable, "-m", "cgpy.cli", "run", str(scene), "--quality", "reference",
+        [sys.executable, "-m", "cgpy.cli.main", "run", str(scene), "--quality", "reference",
          "--size", "32x32", "-o", str(out)],
         capture_output=True, text=True,
     )  # fmt: skip
     assert done.returncode == 0, done.stderr
     assert out.is_file() and "backend numpy" in done.stderr and "float64" in done.stderr
     bad = subprocess.run(
-        [sys.executable, "-m", "cgpy.cli", "run", str(scene), "--quality", "best", "-o",
+        [sys.executable, "-m", "cgpy.cli.main", "run", str(scene), "--quality", "best", "-o",
          str(tmp_path / "x.png")],
         capture_output=True, text=True,
     )  # fmt: skip

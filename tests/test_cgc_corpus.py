@@ -149,7 +149,7 @@ def _first_error_line(error: Exception) -> int | None:
 @pytest.mark.parametrize("case", [p for p in REJECTING if p.values[0].cgpy == "reject"])
 def test_cgpy_rejects_at_cgc_line(case: CorpusCase) -> None:
     _cgpy()
-    from cgpy.diagnostics import CgError
+    from cgpy.core.diagnostics import CgError
 
     with pytest.raises(CgError) as caught:
         _compile(case)
@@ -184,7 +184,7 @@ def test_cgpy_accepts_what_cgc_accepts(program: dict[str, Any]) -> None:
 @pytest.mark.parametrize("program", _toolkit_cases(accepted=False))
 def test_cgpy_rejects_what_cgc_rejects(program: dict[str, Any]) -> None:
     compile_ = _cgpy()
-    from cgpy.diagnostics import CgError
+    from cgpy.core.diagnostics import CgError
 
     path = Path(MANIFEST["root"]) / program["file"]
     with pytest.raises(CgError) as caught:

@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 import cgpy
-from cgpy.diagnostics import CgError
+from cgpy.core.diagnostics import CgError
 from cgpy.ir import nodes as ir
 from cgpy.ir.types import BOOL, FLOAT, INT, MatrixType, ScalarKind, VectorType
 from cgpy.ir.walk import walk

@@ -18,7 +18,7 @@ BAD = "float4 main(float4 c : COLOR0) : COLOR\n{\n    return c * gain;\n}\n"
 
 def cgpy(*args: str, cwd: Path) -> subprocess.CompletedProcess[str]:
     return subprocess.run(
-        [sys.executable, "-m", "cgpy.cli", *args], cwd=cwd, capture_output=True, text=True
+        [sys.executable, "-m", "cgpy.cli.main", *args], cwd=cwd, capture_output=True, text=True
     )
 
 

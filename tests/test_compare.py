@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-from cgpy.compare import compare, diff_image
+from cgpy.tools.compare import compare, diff_image
 
 
 def image(value: int, h: int = 4, w: int = 5) -> np.ndarray:

@@ -24,7 +24,7 @@ STABILITY = ROOT / "examples" / "stability"
 
 def cgpy(*args: str, cwd: Path) -> subprocess.CompletedProcess[str]:
     env = {**os.environ, "PYTHONPATH": str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", "")}
-    return subprocess.run([sys.executable, "-m", "cgpy.cli", *args], cwd=cwd,
+    return subprocess.run([sys.executable, "-m", "cgpy.cli.main", *args], cwd=cwd,
                           capture_output=True, text=True, env=env)  # fmt: skip
 
 
@@ -117,7 +117,7 @@ def test_conform_check_reports_the_numpy_sides_nans(gl_context, tmp_path):
 
 
 def test_share_over_counts_pixels_by_their_worst_channel():
-    from cgpy.compare import compare
+    from cgpy.tools.compare import compare
 
     a = np.zeros((2, 5, 4), np.uint8)
     b = a.copy()

@@ -24,12 +24,12 @@ import numpy as np
 import pytest
 from project_paths import TOOLKIT_EXAMPLES
 
-from cgpy.compare import compare, diff_image
+from cgpy.runtime.assets.images import write_png
 from cgpy.runtime.backend import GPUSceneRenderer
-from cgpy.runtime.cpu_runner import CPUSceneRenderer
-from cgpy.runtime.images import write_png
-from cgpy.runtime.params import TextureSpec, compile_programs
-from cgpy.scene import Scene, load_scene
+from cgpy.runtime.cpu.runner import CPUSceneRenderer
+from cgpy.runtime.host.params import TextureSpec, compile_programs
+from cgpy.runtime.host.scene import Scene, load_scene
+from cgpy.tools.compare import compare, diff_image
 
 pytestmark = pytest.mark.gl
 

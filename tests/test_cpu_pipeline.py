@@ -1,4 +1,4 @@
-"""The NumPy pipeline (cgpy.runtime.cpu) against Mesa's llvmpipe, scene by scene.
+"""The NumPy pipeline (cgpy.runtime.cpu.pipeline) against Mesa's llvmpipe, scene by scene.
 
 Each GL scene is drawn twice: by moderngl with hand-written GLSL, and by ``cpu.render`` with
 NumPy stages that compute the same thing.  Coverage is compared through alpha (shaders write
@@ -13,7 +13,9 @@ from collections.abc import Mapping
 import numpy as np
 import pytest
 
-from cgpy.runtime import clip, cpu, quads, raster
+from cgpy.backends.numpy import quads
+from cgpy.runtime.cpu import clip, raster
+from cgpy.runtime.cpu import pipeline as cpu
 
 F32 = np.float32
 CLEAR = (0.0, 0.0, 0.3, 0.0)

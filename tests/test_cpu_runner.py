@@ -18,15 +18,15 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from cgpy.diagnostics import CgError
+from cgpy.core.diagnostics import CgError
 from cgpy.runtime import backend
-from cgpy.runtime.cpu_runner import CPURunner, CPUSceneRenderer
-from cgpy.runtime.gl import parse_routing
-from cgpy.runtime.meshes import Mesh, quad
+from cgpy.runtime.assets.meshes import Mesh, quad
+from cgpy.runtime.cpu.runner import CPURunner, CPUSceneRenderer
+from cgpy.runtime.gpu.gl import parse_routing
+from cgpy.runtime.host.params import TextureSpec, bind_parameters, compile_programs
+from cgpy.runtime.host.scene import Scene
+from cgpy.runtime.host.state import Camera, GLState
 from cgpy.runtime.nonfinite import NAN, NEG_INF, POS_INF, mask_path
-from cgpy.runtime.params import TextureSpec, bind_parameters, compile_programs
-from cgpy.runtime.state import Camera, GLState
-from cgpy.scene import Scene
 
 ROOT = Path(__file__).resolve().parent.parent
 LAB = ROOT / "shaders_cg" / "lab5"
@@ -235,7 +235,7 @@ def test_uniform_kinds_arrive_as_written(tmp_path):
 def test_fragment_input_the_vertex_program_lacks_is_an_error(tmp_path):
     import cgpy
     from cgpy.ir.nodes import Stage
-    from cgpy.runtime.params import HostProgram
+    from cgpy.runtime.host.params import HostProgram
 
     frag = "float4 main(float4 c : TEXCOORD5) : COLOR { return c; }\n"
     v = HostProgram.from_compiled(
@@ -328,7 +328,7 @@ def test_mask_path_sits_beside_the_output():
 
 
 def _failing(message="eglGetDisplay failed"):
-    from cgpy.diagnostics import error
+    from cgpy.core.diagnostics import error
 
     def create():
         raise error("E3010", f"cannot create an OpenGL 3.3 context ({message})")
@@ -372,7 +372,7 @@ def test_gpu_with_numpy_only_options_is_a_usage_problem():
 def _cgpy(*args: str, cwd: Path, env: dict[str, str] | None = None):
     full = {**os.environ, **(env or {})}
     full["PYTHONPATH"] = str(ROOT) + os.pathsep + full.get("PYTHONPATH", "")
-    return subprocess.run([sys.executable, "-m", "cgpy.cli", *args], cwd=cwd,
+    return subprocess.run([sys.executable, "-m", "cgpy.cli.main", *args], cwd=cwd,
                           capture_output=True, text=True, env=full)  # fmt: skip
 
 

@@ -11,7 +11,7 @@ from pathlib import Path
 import pytest
 
 import cgpy
-from cgpy.diagnostics import CgError
+from cgpy.core.diagnostics import CgError
 
 CASES = {
     "missing_semicolon": (

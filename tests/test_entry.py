@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 import cgpy
-from cgpy.diagnostics import CgError
+from cgpy.core.diagnostics import CgError
 from cgpy.ir.nodes import Direction, Stage, Variability
 
 

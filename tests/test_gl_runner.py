@@ -20,12 +20,12 @@ import numpy as np
 import pytest
 from helpers import glsl_programs as progs
 
-from cgpy.diagnostics import CgError
-from cgpy.runtime import gl
-from cgpy.runtime.gl import GLRunner, parse_routing
-from cgpy.runtime.meshes import Mesh, quad, sphere
-from cgpy.runtime.params import TextureSpec, bind_parameters
-from cgpy.runtime.state import Camera, GLState
+from cgpy.core.diagnostics import CgError
+from cgpy.runtime.assets.meshes import Mesh, quad, sphere
+from cgpy.runtime.gpu import gl
+from cgpy.runtime.gpu.gl import GLRunner, parse_routing
+from cgpy.runtime.host.params import TextureSpec, bind_parameters
+from cgpy.runtime.host.state import Camera, GLState
 
 pytestmark = pytest.mark.gl
 
@@ -351,9 +351,9 @@ LAB = ROOT / "examples" / "lab5"
 
 
 def _lab_renderer(gl_context, scene_name, mesh, size, **overrides):
-    from cgpy.runtime.gl import SceneRenderer
-    from cgpy.runtime.params import compile_programs
-    from cgpy.scene import load_scene
+    from cgpy.runtime.gpu.gl import SceneRenderer
+    from cgpy.runtime.host.params import compile_programs
+    from cgpy.runtime.host.scene import load_scene
 
     scene = load_scene(LAB / f"{scene_name}.toml").with_overrides(size=size, **overrides)
     v, f, _ = compile_programs(scene.vertex, scene.fragment)

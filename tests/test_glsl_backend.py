@@ -18,13 +18,16 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from cgpy import binding, intrinsics
-from cgpy.backends import glsl, glsl_expr, glsl_intrinsics
-from cgpy.backends.glsl_helpers import GlslBackendError
-from cgpy.backends.glsl_names import is_internal_safe, safe
-from cgpy.diagnostics import CgError
+from cgpy.backends.glsl import expr as glsl_expr
+from cgpy.backends.glsl import intrinsics as glsl_intrinsics
+from cgpy.backends.glsl import writer as glsl
+from cgpy.backends.glsl.helpers import GlslBackendError
+from cgpy.backends.glsl.names import is_internal_safe, safe
+from cgpy.core.diagnostics import CgError
+from cgpy.ir import binding
 from cgpy.ir import nodes as N
 from cgpy.ir import types as T
+from cgpy.stdlib import table as intrinsics
 
 F = T.ScalarKind.FLOAT
 I = T.ScalarKind.INT
@@ -1031,7 +1034,7 @@ def test_every_ir_node_class_has_a_handler():
 def test_intrinsic_helper_names_stay_clear_of_user_names(gl):
     """The table's helpers live in the cg_ namespace; a user function named like one (Cg lets
     a program define its own ``smoothstep``) is renamed around it."""
-    from cgpy.backends.glsl_helpers import defined_functions
+    from cgpy.backends.glsl.helpers import defined_functions
 
     entry = intrinsics.INTRINSICS.get("smoothstep")
     if entry is None:

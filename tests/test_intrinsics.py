@@ -17,10 +17,6 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from cgpy import intrinsics as I
-from cgpy import intrinsics_glsl as G
-from cgpy.intrinsics import INTRINSICS, Overload, overloads
-from cgpy.intrinsics_patterns import PatternError, expand, parse_pattern
 from cgpy.ir.nodes import Stage
 from cgpy.ir.types import (
     FLOAT,
@@ -35,6 +31,10 @@ from cgpy.ir.types import (
     VectorType,
     VoidType,
 )
+from cgpy.stdlib import glsl_spelling as G
+from cgpy.stdlib import table as I
+from cgpy.stdlib.patterns import PatternError, expand, parse_pattern
+from cgpy.stdlib.table import INTRINSICS, Overload, overloads
 
 MANUAL = Path("/usr/share/doc/nvidia-cg-doc/html")
 FK = (ScalarKind.FLOAT, ScalarKind.HALF, ScalarKind.FIXED)

@@ -6,8 +6,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from cgpy.diagnostics import CgError
-from cgpy.runtime.meshes import load_mesh, load_obj, quad, sphere, teapot, torus
+from cgpy.core.diagnostics import CgError
+from cgpy.runtime.assets.meshes import load_mesh, load_obj, quad, sphere, teapot, torus
 
 
 def _face_normals(mesh):

@@ -15,16 +15,17 @@ import numpy as np
 import pytest
 
 import cgpy
-from cgpy import intrinsics
-from cgpy.backends import numpy_emit, numpy_values
-from cgpy.backends.numpy import emit, load
-from cgpy.backends.numpy_runtime import LaneContext, dtypes_for
-from cgpy.diagnostics import CgError
-from cgpy.intrinsics import Intrinsic, Overload
+from cgpy.backends.numpy import emit as numpy_emit
+from cgpy.backends.numpy import values as numpy_values
+from cgpy.backends.numpy.backend import emit, load
+from cgpy.backends.numpy.runtime import LaneContext, dtypes_for
+from cgpy.core.diagnostics import CgError
 from cgpy.ir import nodes as ir
 from cgpy.ir.types import FLOAT, VOID, SamplerKind, SamplerType, float_vec
 from cgpy.ir.walk import walk
 from cgpy.sema import checker
+from cgpy.stdlib import table as intrinsics
+from cgpy.stdlib.table import Intrinsic, Overload
 
 RNG = np.random.default_rng(1234)
 N = 64
@@ -843,8 +844,8 @@ _SHADERS = sorted((Path(__file__).resolve().parent.parent / "shaders_cg").glob("
 
 
 def _random_uniform(iv, rng):
+    from cgpy.backends.numpy.texture import Texture
     from cgpy.ir.types import SamplerType as _S
-    from cgpy.runtime.texture import Texture
 
     if isinstance(iv.type, _S):
         image = rng.integers(0, 256, (16, 16, 4), dtype=np.uint8)
@@ -921,7 +922,7 @@ def test_matrix_vertex_input_reads_one_attribute_per_row():
 
 
 def test_lane_context_fetch_and_texture_size_with_a_real_texture():
-    from cgpy.runtime.texture import Texture
+    from cgpy.backends.numpy.texture import Texture
 
     image = RNG.integers(0, 256, (8, 16, 4), dtype=np.uint8)
     tex = Texture.from_image(image, filter="mipmap", top_first=False)

@@ -6,16 +6,16 @@ import numpy as np
 import pytest
 from helpers import glsl_programs as progs
 
-from cgpy.diagnostics import CgError
+from cgpy.core.diagnostics import CgError
 from cgpy.ir.types import ArrayType, MatrixType, ScalarKind, ScalarType, VectorType
-from cgpy.runtime.params import (
+from cgpy.runtime.host.params import (
     HostProgram,
     TextureSpec,
     bind_parameters,
     missing_varyings,
     parse_values,
 )
-from cgpy.runtime.state import Camera, GLState, look_at, perspective
+from cgpy.runtime.host.state import Camera, GLState, look_at, perspective
 
 F = ScalarKind.FLOAT
 

@@ -7,9 +7,9 @@ from pathlib import Path
 import pytest
 
 import cgpy
-from cgpy.diagnostics import CgError, DiagnosticBag
+from cgpy.core.diagnostics import CgError, DiagnosticBag
+from cgpy.core.source import SourceRegistry
 from cgpy.frontend.preprocess import preprocess
-from cgpy.source import SourceRegistry
 
 
 def run(text: str, name: str = "t.cg", **kw):

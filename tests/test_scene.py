@@ -13,12 +13,12 @@ import numpy as np
 import pytest
 from helpers import glsl_programs as progs
 
-from cgpy.commands import run as run_cmd
-from cgpy.diagnostics import CgError
-from cgpy.runtime.animation import frames, orbit, output_kind
-from cgpy.runtime.params import TextureSpec
-from cgpy.runtime.state import Camera
-from cgpy.scene import DEFAULT_CLEAR, Scene, load_scene
+from cgpy.cli import run as run_cmd
+from cgpy.core.diagnostics import CgError
+from cgpy.runtime.host.animation import frames, orbit, output_kind
+from cgpy.runtime.host.params import TextureSpec
+from cgpy.runtime.host.scene import DEFAULT_CLEAR, Scene, load_scene
+from cgpy.runtime.host.state import Camera
 
 ROOT = Path(__file__).resolve().parent.parent
 EXAMPLES = sorted((ROOT / "examples" / "lab5").glob("*.toml"))
@@ -189,7 +189,7 @@ def test_output_kinds_that_cannot_hold_the_frames(path, count):
 @pytest.fixture
 def fake_compile(monkeypatch):
     """cgpy.compile replaced by hand-written GLSL of the lab's task-2 interface."""
-    import cgpy.runtime.params as params
+    import cgpy.runtime.host.params as params
 
     calls = []
 
@@ -303,7 +303,7 @@ def test_usage_errors_exit_2(tmp_path, capsys):
 
 
 def test_outputs_are_written_atomically(tmp_path, monkeypatch):
-    from cgpy.runtime import images
+    from cgpy.runtime.assets import images
 
     img = np.zeros((4, 6, 4), np.uint8)
     img[0] = (255, 0, 0, 255)  # bottom row red

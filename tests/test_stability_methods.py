@@ -1,7 +1,7 @@
 """Where methods break down, asserted: each case's values are computed here independently
 (float16 arithmetic step by step, the handout's formulas in float64, a ray cast, a
 point-in-triangle rasteriser of our own) and compared with what the backends produce and what
-``--check`` reports.  The cases and their wording are ``cgpy.bench.stability``'s.
+``--check`` reports.  The cases and their wording are ``cgpy.tools.bench.stability``'s.
 """
 
 from __future__ import annotations
@@ -12,9 +12,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from cgpy.bench import stability as st
-from cgpy.compare import compare
-from cgpy.runtime.state import GLState
+from cgpy.runtime.host.state import GLState
+from cgpy.tools.bench import stability as st
+from cgpy.tools.compare import compare
 
 ROOT = Path(__file__).resolve().parent.parent
 LAB4_FRAGMENT = ROOT / "shaders_cg/lab5/task4_fragment.cg"
@@ -199,7 +199,7 @@ def test_unguarded_teapot_gpu_matches_numpy_and_check_is_clean(gl_context):
 def bezier_normals(patch: int, n: int) -> tuple[np.ndarray, np.ndarray]:
     """Positions and ∂/∂v × ∂/∂u (not normalised) of one teapot patch on an n×n grid, in the
     upright frame (x, z − 1.575, −y) / 2, computed here from the control points."""
-    from cgpy.runtime import teapot_data as td
+    from cgpy.runtime.assets import teapot_data as td
 
     cp = np.asarray(td.CONTROL_POINTS, np.float64)
     cp = np.stack([cp[:, 0], cp[:, 2] - td.Z_OFFSET, -cp[:, 1]], axis=1) / 2
@@ -216,7 +216,7 @@ def bezier_normals(patch: int, n: int) -> tuple[np.ndarray, np.ndarray]:
 
 @pytest.mark.parametrize("n", [4, 8, 16])
 def test_pole_rows_are_degenerate_and_get_the_axis_normal(n):
-    from cgpy.runtime.meshes import teapot
+    from cgpy.runtime.assets.meshes import teapot
 
     mesh = teapot(n)
     normals = mesh.normals.astype(np.float64)
@@ -251,7 +251,7 @@ def pole_expected() -> float:
 
 
 def test_bottom_pole_shading_with_and_without_freeglut_fix():
-    from cgpy.runtime.meshes import teapot
+    from cgpy.runtime.assets.meshes import teapot
 
     scene = st.pole_scene("bottom", 64)
     pair = st.programs(scene.vertex, scene.fragment)
@@ -357,7 +357,7 @@ def centres_inside(scene, mesh) -> tuple[np.ndarray, np.ndarray]:
 
 
 def test_subpixel_triangles_leave_no_cracks():
-    from cgpy.runtime.meshes import teapot
+    from cgpy.runtime.assets.meshes import teapot
 
     scene = st.task4_scene(LAB4_FRAGMENT, 32)
     mesh = teapot(32)
@@ -371,7 +371,7 @@ def test_subpixel_triangles_leave_no_cracks():
 
 @pytest.mark.gl
 def test_subpixel_triangles_agree_on_the_gpu(gl_context):
-    from cgpy.runtime.meshes import teapot
+    from cgpy.runtime.assets.meshes import teapot
 
     scene = st.task4_scene(LAB4_FRAGMENT, 32)
     mesh = teapot(32)

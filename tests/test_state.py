@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from cgpy.runtime.state import (
+from cgpy.runtime.host.state import (
     Camera,
     GLState,
     StateMatrix,

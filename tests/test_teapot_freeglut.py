@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from cgpy.runtime.meshes import teapot
+from cgpy.runtime.assets.meshes import teapot
 
 HELPER_SRC = Path(__file__).parent / "helpers" / "teapot_capture.c"
 

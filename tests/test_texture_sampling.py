@@ -1,4 +1,4 @@
-"""Texture sampling (cgpy.runtime.texture) against hand-worked cases and against llvmpipe.
+"""Texture sampling (cgpy.backends.numpy.texture) against hand-worked cases and against llvmpipe.
 
 The GL probes draw a full-screen triangle whose fragment shader computes texture coordinates
 from gl_FragCoord with operations that are exact in float32 (power-of-two scales, small
@@ -13,8 +13,8 @@ from collections.abc import Mapping
 import numpy as np
 import pytest
 
-from cgpy.runtime import cpu
-from cgpy.runtime.texture import Texture, fast_log2, mipmap_chain
+from cgpy.backends.numpy.texture import Texture, fast_log2, mipmap_chain
+from cgpy.runtime.cpu import pipeline as cpu
 
 F32 = np.float32
 

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from cgpy.source import Span
+from cgpy.core.source import Span
 
 
 @dataclass

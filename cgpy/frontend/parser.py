@@ -12,10 +12,10 @@ import re
 from functools import cache
 from pathlib import Path
 
-from cgpy.diagnostics import DiagnosticBag
+from cgpy.core.diagnostics import DiagnosticBag
+from cgpy.core.source import Span
 from cgpy.frontend import ast
 from cgpy.frontend.preprocess import PreprocessedText
-from cgpy.source import Span
 
 _CGFX = re.compile(r"\b(technique|technique10|technique11|sampler_state|pass|compile)\b")
 _STRUCT_NAME = re.compile(r"\bstruct\s+([A-Za-z_]\w*)")

@@ -16,8 +16,8 @@ import os
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from cgpy.diagnostics import DiagnosticBag
-from cgpy.source import SourceFile, SourceRegistry, Span
+from cgpy.core.diagnostics import DiagnosticBag
+from cgpy.core.source import SourceFile, SourceRegistry, Span
 
 _WORD = set("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_.")
 _OPS = set("+-*/%<>=!&|^~")

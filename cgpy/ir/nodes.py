@@ -23,8 +23,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from enum import Enum
 
+from cgpy.core.source import Span
 from cgpy.ir.types import BOOL, VOID, Type
-from cgpy.source import Span
 
 
 class Stage(Enum):
@@ -265,7 +265,7 @@ class Call(Expr):
 @dataclass(eq=False)
 class IntrinsicCall(Expr):
     """A call of a Cg standard-library function; ``overload`` names the chosen signature in
-    ``cgpy.intrinsics``."""
+    ``cgpy.stdlib.table``."""
 
     type: Type
     name: str

@@ -8,7 +8,7 @@
     from the same inputs cgpy's GPU runner uses (``cgpy.oracle.cgc_glsl``).
 
 ``open_oracle(name, scene)`` gives a renderer with ``render_result(frame)`` (a
-``cgpy.runtime.cpu_runner.RenderResult``: image, coverage, depth, bottom row first),
+``cgpy.runtime.cpu.runner.RenderResult``: image, coverage, depth, bottom row first),
 ``notes`` and ``release()``; ``render_with_oracle(name, scene)`` draws one frame.  Both raise
 ``CgError`` E3501 saying what to install when the toolkit, gcc or Xvfb is missing.
 """
@@ -18,7 +18,7 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 from typing import Any, Protocol
 
-from cgpy.diagnostics import error
+from cgpy.core.diagnostics import error
 
 ORACLES = ("cg-runtime", "cgc-glsl")
 
@@ -51,8 +51,8 @@ def open_oracle(
     defines: Mapping[str, str] | None = None,
     include_dirs: Sequence[str] | None = None,
 ) -> Oracle:
-    """The oracle ``name`` made ready to draw ``scene`` (a ``cgpy.scene.Scene``).  ``ctx`` is
-    the moderngl context for ``cgc-glsl`` (the shared one by default); ``mesh`` a loaded
+    """The oracle ``name`` made ready to draw ``scene`` (a ``cgpy.runtime.host.scene.Scene``).
+    ``ctx`` is the moderngl context for ``cgc-glsl`` (the shared one by default); ``mesh`` a loaded
     ``Mesh`` to reuse.  ``defines``/``include_dirs`` are the compiler's ``-D``/``-I``."""
     if name == "cg-runtime":
         from cgpy.oracle.cg_runtime import CgRuntimeOracle
@@ -69,7 +69,7 @@ def render_with_oracle(name: str, scene: Any, frame: Any = None, **options: Any)
     """One frame of ``scene`` (its first by default) drawn by oracle ``name``: a
     ``RenderResult`` with ``image`` (h, w, 4) uint8, ``coverage`` and ``depth``, bottom row
     first."""
-    from cgpy.runtime.animation import frames
+    from cgpy.runtime.host.animation import frames
 
     if frame is None:
         frame = next(

@@ -27,7 +27,7 @@ from typing import Any
 
 import numpy as np
 
-from cgpy.diagnostics import CgError, error
+from cgpy.core.diagnostics import CgError, error
 
 SOURCE = Path(__file__).resolve().parent / "cg_host.c"
 LIBS = ["-lCgGL", "-lCg", "-lglut", "-lGLU", "-lGL", "-lm"]
@@ -136,7 +136,7 @@ def uses_glut_teapot(scene: Any) -> bool:
 
 
 def _mesh_arguments(scene: Any, workdir: Path, mesh: Any = None) -> list[str]:
-    from cgpy.runtime.gl import parse_routing
+    from cgpy.runtime.gpu.gl import parse_routing
 
     routing = parse_routing(scene.attributes)  # generic attribute location -> mesh attribute
     if scene.mesh == "teapot" and uses_glut_teapot(scene):
@@ -148,7 +148,7 @@ def _mesh_arguments(scene: Any, workdir: Path, mesh: Any = None) -> list[str]:
                 for sem in host_semantics(loc):
                     args += ["-attribute", sem, attr]
         return args
-    from cgpy.runtime.meshes import load_mesh
+    from cgpy.runtime.assets.meshes import load_mesh
 
     mesh = mesh if mesh is not None else load_mesh(scene.mesh)
     slots: list[tuple[str, np.ndarray]] = []
@@ -176,7 +176,7 @@ def host_arguments(
     """The host's command line (less ``-o``/``-depth``) for one ``Frame`` of a ``Scene``;
     textures and the vertex stream are written into ``workdir``; ``defines`` and
     ``include_dirs`` become compiler options of ``cgCreateProgramFromFile``."""
-    from cgpy.runtime.images import load_texture
+    from cgpy.runtime.assets.images import load_texture
 
     cam = frame.camera
     w, h = scene.size
@@ -202,7 +202,7 @@ def host_arguments(
     for d in include_dirs or ():
         args += ["-cgarg", f"-I{Path(d).resolve()}"]
     for name, spec in scene.state.items():
-        from cgpy.runtime.state import parse_state_binding
+        from cgpy.runtime.host.state import parse_state_binding
 
         try:
             matrix, xform = parse_state_binding(spec)
@@ -286,7 +286,7 @@ class CgRuntimeOracle:
         ]
 
     def render_result(self, frame: Any) -> Any:
-        from cgpy.runtime.cpu_runner import RenderResult
+        from cgpy.runtime.cpu.runner import RenderResult
 
         t0 = time.perf_counter()
         with tempfile.TemporaryDirectory(prefix="cgpy-cg-runtime-") as tmp:

@@ -33,7 +33,7 @@ from typing import Any
 
 import numpy as np
 
-from cgpy.diagnostics import error
+from cgpy.core.diagnostics import error
 
 PROFILES = {"vertex": "glslv", "fragment": "glslf"}
 INSTALL = (
@@ -246,7 +246,7 @@ class _Values:
     semantic, then the program's default, else zero."""
 
     def __init__(self, scene: Any, frame: Any, programs: Sequence[CgcProgram]) -> None:
-        from cgpy.runtime.state import GLState
+        from cgpy.runtime.host.state import GLState
 
         self.scene = scene
         self.uniforms = {k: _numbers(v) for k, v in frame.uniforms.items()}
@@ -275,7 +275,7 @@ class _Values:
             )
 
     def value(self, var: CgcVar, defaults: Mapping[str, tuple[float, ...]]) -> np.ndarray:
-        from cgpy.runtime.state import (
+        from cgpy.runtime.host.state import (
             parse_state_binding,
             parse_state_semantic,
             state_matrix,
@@ -338,7 +338,7 @@ class _Values:
 
 def input_semantic(glsl_name: str) -> str:
     """cgc's GLSL name of a vertex input → its canonical Cg semantic."""
-    from cgpy.binding import canonical
+    from cgpy.ir.binding import canonical
 
     return _INPUT_NAMES.get(glsl_name, canonical(glsl_name))
 
@@ -361,8 +361,8 @@ class CgcGlslOracle:
     ) -> None:
         import moderngl
 
-        from cgpy.runtime.gl import create_context
-        from cgpy.runtime.meshes import load_mesh
+        from cgpy.runtime.assets.meshes import load_mesh
+        from cgpy.runtime.gpu.gl import create_context
 
         if scene.vertex is None or scene.fragment is None:
             raise error("E3504", "the cgc-glsl oracle needs a vertex and a fragment program")
@@ -406,8 +406,8 @@ class CgcGlslOracle:
     def _vertex_array(self) -> Any:
         import moderngl
 
-        from cgpy.binding import attribute_location
-        from cgpy.runtime.gl import parse_routing
+        from cgpy.ir.binding import attribute_location
+        from cgpy.runtime.gpu.gl import parse_routing
 
         routing = parse_routing(self.scene.attributes)
         content = []
@@ -439,7 +439,7 @@ class CgcGlslOracle:
     def _texture(self, spec: Any) -> Any:
         import moderngl
 
-        from cgpy.runtime.images import load_texture
+        from cgpy.runtime.assets.images import load_texture
 
         key = (str(spec.path), spec.filter)
         if key not in self._textures:
@@ -499,7 +499,7 @@ class CgcGlslOracle:
         """One frame as a ``RenderResult`` (image, coverage, depth; bottom row first)."""
         import moderngl
 
-        from cgpy.runtime.cpu_runner import RenderResult
+        from cgpy.runtime.cpu.runner import RenderResult
 
         t0 = time.perf_counter()
         self.apply(frame)

@@ -1,7 +1,7 @@
 """Choosing the backend that draws a scene: ``--backend auto|gpu|numpy``.
 
-``gpu`` is the GLSL backend on OpenGL (``cgpy.runtime.gl``), ``numpy`` the NumPy backend in the
-CPU pipeline (``cgpy.runtime.cpu_runner``); both give the same pixels (``cgpy conform``
+``gpu`` is the GLSL backend on OpenGL (``cgpy.runtime.gpu.gl``), ``numpy`` the NumPy backend in the
+CPU pipeline (``cgpy.runtime.cpu.runner``); both give the same pixels (``cgpy conform``
 measures how nearly).  ``auto``, the default, takes the GPU where an OpenGL context can be
 made and the NumPy backend otherwise, and says on stderr which one it used and why.  The NumPy
 backend alone runs at another ``--precision`` than the GPU's float32 and records NaN/Inf
@@ -24,18 +24,18 @@ from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 from typing import IO, TYPE_CHECKING, Any, Protocol
 
-from cgpy.diagnostics import CgError
+from cgpy.core.diagnostics import CgError
 
 if TYPE_CHECKING:  # the command line imports this module: keep it light
     import numpy as np
 
-    from cgpy.diagnostics import Diagnostic
-    from cgpy.runtime.animation import Frame
-    from cgpy.runtime.cpu_runner import RenderResult
-    from cgpy.runtime.meshes import Mesh
+    from cgpy.core.diagnostics import Diagnostic
+    from cgpy.runtime.assets.meshes import Mesh
+    from cgpy.runtime.cpu.runner import RenderResult
+    from cgpy.runtime.host.animation import Frame
+    from cgpy.runtime.host.params import Bindings, HostProgram
+    from cgpy.runtime.host.scene import Scene
     from cgpy.runtime.nonfinite import NonFiniteReport
-    from cgpy.runtime.params import Bindings, HostProgram
-    from cgpy.scene import Scene
 
 BACKENDS = ("auto", "gpu", "numpy")
 PRECISION_CHOICES = ("float32", "float64", "float16", "half")
@@ -111,7 +111,7 @@ def choose(
 ) -> Choice:
     """Decide the backend.  ``gpu`` without an OpenGL context raises the context's CgError."""
     if create_context is None:
-        from cgpy.runtime.gl import create_context
+        from cgpy.runtime.gpu.gl import create_context
     if requested not in BACKENDS:
         raise ValueError(f"unknown backend {requested!r} ({', '.join(BACKENDS)})")
     if requested == "numpy":
@@ -153,7 +153,7 @@ class GPUSceneRenderer:
         ctx: Any = None,
         mesh: Mesh | None = None,
     ) -> None:
-        from cgpy.runtime.gl import SceneRenderer
+        from cgpy.runtime.gpu.gl import SceneRenderer
 
         self.inner = SceneRenderer(scene, vertex, fragment, ctx=ctx, mesh=mesh)
         self.scene = scene
@@ -182,7 +182,7 @@ def gpu_result(runner: Any, bindings: Bindings, clear: Sequence[float]) -> Rende
     depth buffer (cleared to 1, test LESS) was written."""
     import numpy as np
 
-    from cgpy.runtime.cpu_runner import RenderResult
+    from cgpy.runtime.cpu.runner import RenderResult
 
     t0 = time.perf_counter()
     image = runner.render(bindings, clear)
@@ -205,7 +205,7 @@ def open_scene(
     mesh: Mesh | None = None,
 ) -> SceneBackend:
     """The renderer ``choice`` names, ready to draw ``scene``'s frames."""
-    from cgpy.runtime.cpu_runner import CPUSceneRenderer
+    from cgpy.runtime.cpu.runner import CPUSceneRenderer
 
     if choice.name == "gpu":
         return GPUSceneRenderer(scene, vertex, fragment, ctx=choice.ctx, mesh=mesh)
@@ -237,7 +237,7 @@ def report_check(
     renderer: SceneBackend, output: str, *, stream: IO[str] | None = None
 ) -> NonFiniteReport | None:
     """After ``cgpy run --check``: print the report and write the mask beside ``output``."""
-    from cgpy.runtime.images import write_png
+    from cgpy.runtime.assets.images import write_png
     from cgpy.runtime.nonfinite import mask_path, merge
 
     report = merge(renderer.reports)

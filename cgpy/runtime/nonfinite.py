@@ -31,7 +31,7 @@ from typing import Any
 
 import numpy as np
 
-from cgpy.source import SourceRegistry, Span
+from cgpy.core.source import SourceRegistry, Span
 
 FINITE, NAN, POS_INF, NEG_INF = 0, 1, 2, 3
 KIND_NAMES = {NAN: "NaN", POS_INF: "+Inf", NEG_INF: "-Inf"}
@@ -93,7 +93,7 @@ class NonFiniteReport:
         return {name: int(np.count_nonzero(self.kind == k)) for k, name in KIND_NAMES.items()}
 
     def mask_image(self) -> np.ndarray:
-        """(h, w, 4) uint8 RGBA, bottom row first (``cgpy.runtime.images`` order)."""
+        """(h, w, 4) uint8 RGBA, bottom row first (``cgpy.runtime.assets.images`` order)."""
         h, w = self.kind.shape
         out = np.zeros((h, w, 4), np.uint8)
         out[..., 3] = 255

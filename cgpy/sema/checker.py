@@ -7,24 +7,16 @@ at once: a wrong expression poisons its statement, and checking goes on with the
 
 from __future__ import annotations
 
-from cgpy.diagnostics import DiagnosticBag
+from cgpy.core.diagnostics import DiagnosticBag
+from cgpy.core.source import Span
 from cgpy.frontend import ast
-from cgpy.intrinsics import Overload
-from cgpy.intrinsics import overloads as intrinsic_overloads
 from cgpy.ir import nodes as ir
-from cgpy.ir.types import (
-    VOID,
-    ArrayType,
-    StructField,
-    StructType,
-    Type,
-    VoidType,
-    parse_type_name,
-)
+from cgpy.ir.types import VOID, ArrayType, StructField, StructType, Type, VoidType, parse_type_name
 from cgpy.sema.constant import fold, fold_int
 from cgpy.sema.expressions import ExpressionChecker, Poison
 from cgpy.sema.scope import Scope, UniqueNames
-from cgpy.source import Span
+from cgpy.stdlib.table import Overload
+from cgpy.stdlib.table import overloads as intrinsic_overloads
 
 _DIRECTIONS = {"in": ir.Direction.IN, "out": ir.Direction.OUT, "inout": ir.Direction.INOUT}
 

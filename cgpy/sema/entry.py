@@ -9,15 +9,15 @@ semantic valid for its stage and direction, and stage-only features stay in thei
 
 from __future__ import annotations
 
-from cgpy import binding
-from cgpy.diagnostics import DiagnosticBag
-from cgpy.intrinsics import lookup as lookup_intrinsic
+from cgpy.core.diagnostics import DiagnosticBag
+from cgpy.core.source import Span
+from cgpy.ir import binding
 from cgpy.ir import nodes as ir
 from cgpy.ir.types import ArrayType, SamplerType, StructType, Type, VoidType
 from cgpy.ir.walk import walk
 from cgpy.sema.checker import Checker
 from cgpy.sema.constant import fold
-from cgpy.source import Span
+from cgpy.stdlib.table import lookup as lookup_intrinsic
 
 
 def build_program(

@@ -10,6 +10,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import TYPE_CHECKING
 
+from cgpy.core.source import Span
 from cgpy.frontend import ast
 from cgpy.ir import nodes as ir
 from cgpy.ir.types import (
@@ -30,7 +31,6 @@ from cgpy.ir.types import (
     with_kind,
 )
 from cgpy.sema import conversions as conv
-from cgpy.source import Span
 
 if TYPE_CHECKING:
     from cgpy.sema.checker import Checker

@@ -5,7 +5,7 @@ backends see bit-identical inputs without any interpolation.  ``GlFragmentRunner
 full-screen triangle into an RGBA32F target (no clamping, no 8-bit rounding) and hands the
 pixels back in the NumPy backend's lane order: quads of (x, y), (x+1, y), (x, y+1),
 (x+1, y+1).  The reference derivative of a lane is the difference of the reference values of
-its quad neighbours (llvmpipe's *fine* ``dFdx``/``dFdy``, as ``cgpy.runtime.quads`` models).
+its quad neighbours (llvmpipe's *fine* ``dFdx``/``dFdy``, as ``cgpy.backends.numpy.quads`` models).
 """
 
 from __future__ import annotations

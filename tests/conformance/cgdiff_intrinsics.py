@@ -6,7 +6,7 @@ runs a rule twice: with rounding on, to find the lanes where the implementation'
 roundings may cross a discontinuity (``floor(x + 0.5)`` at a half, ``frac(|x/y|)`` at an
 integer, the sign of a dot product in ``faceforward``); then as pure propagation of the
 arguments' bounds, to which it adds the intrinsics table's own tolerance
-(``cgpy.intrinsics.allowed_error``) for the function's float32 evaluation.
+(``cgpy.stdlib.table.allowed_error``) for the function's float32 evaluation.
 """
 
 from __future__ import annotations
@@ -437,7 +437,7 @@ def _rule(name: str, arg_tys: tuple[Ty, ...]) -> Rule:
 
 
 def _table_tolerance(name: str, args: list[Val], ref: np.ndarray) -> np.ndarray:
-    from cgpy.intrinsics import allowed_error
+    from cgpy.stdlib.table import allowed_error
 
     if ref.dtype.kind != "f":
         return np.zeros(ref.shape)
@@ -451,7 +451,7 @@ SUMS = frozenset({"lerp", "dot", "mul", "cross", "determinant", "reflect"})
 
 
 def _table_scale(name: str, args: list[Val], ref: np.ndarray) -> np.ndarray | None:
-    from cgpy.intrinsics import INTRINSICS
+    from cgpy.stdlib.table import INTRINSICS
 
     scale = INTRINSICS[name].error_scale
     if scale is None or name not in SUMS:

@@ -22,7 +22,7 @@ from cgdiff_types import Ty
 from hypothesis import HealthCheck, settings
 
 import cgpy
-from cgpy.backends import numpy as numpy_backend
+from cgpy.backends.numpy import backend as numpy_backend
 from cgpy.ir import nodes as ir
 from cgpy.ir.types import ArrayType, ScalarKind, scalar_kind
 

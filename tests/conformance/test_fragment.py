@@ -25,9 +25,9 @@ from hypothesis import strategies as st
 from regressions import FOUND_DERIVATIVES
 
 import cgpy
-from cgpy.backends import numpy as numpy_backend
-from cgpy.intrinsics import INTRINSICS
-from cgpy.runtime.texture import Texture
+from cgpy.backends.numpy import backend as numpy_backend
+from cgpy.backends.numpy.texture import Texture
+from cgpy.stdlib.table import INTRINSICS
 
 SIZE = (16, 16)
 

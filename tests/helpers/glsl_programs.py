@@ -10,7 +10,7 @@ Each ``HostProgram`` says in a comment the Cg program it stands for.
 
 from __future__ import annotations
 
-from cgpy.binding import attribute_location, canonical, varying_name
+from cgpy.ir.binding import attribute_location, canonical, varying_name
 from cgpy.ir.nodes import Direction, InterfaceVar, Stage, Variability
 from cgpy.ir.types import (
     ArrayType,
@@ -22,7 +22,7 @@ from cgpy.ir.types import (
     Type,
     VectorType,
 )
-from cgpy.runtime.params import HostProgram
+from cgpy.runtime.host.params import HostProgram
 
 F = ScalarKind.FLOAT
 FLOAT = ScalarType(F)

@@ -17,10 +17,10 @@ from typing import Any
 
 import numpy as np
 
-from cgpy.compare import Metrics, compare, diff_image
-from cgpy.runtime.images import write_png
-from cgpy.runtime.params import TextureSpec, compile_programs
-from cgpy.scene import Scene, load_scene
+from cgpy.runtime.assets.images import write_png
+from cgpy.runtime.host.params import TextureSpec, compile_programs
+from cgpy.runtime.host.scene import Scene, load_scene
+from cgpy.tools.compare import Metrics, compare, diff_image
 
 ROOT = Path(__file__).resolve().parents[2]
 LAB_SCENES = sorted((ROOT / "examples" / "lab5").glob("*.toml"))
@@ -193,7 +193,7 @@ def tutorial_scene(pair: Pair, size: int = 128) -> Scene:
 
 
 def first_frame(scene: Scene) -> Any:
-    from cgpy.runtime.animation import frames
+    from cgpy.runtime.host.animation import frames
 
     return next(iter(frames(scene.camera, scene.uniforms, scene.frames, scene.spin,
                             scene.orbit_light)))  # fmt: skip
@@ -202,7 +202,7 @@ def first_frame(scene: Scene) -> Any:
 def cgpy_results(scene: Scene, ctx: Any, backends: tuple[str, ...] = ("gpu", "numpy")) -> dict:
     """cgpy's first frame of ``scene`` by each backend (``RenderResult``s), and the mesh."""
     from cgpy.runtime.backend import GPUSceneRenderer
-    from cgpy.runtime.cpu_runner import CPUSceneRenderer
+    from cgpy.runtime.cpu.runner import CPUSceneRenderer
 
     v, f, _ = compile_programs(scene.vertex, scene.fragment, scene.vertex_entry,
                                scene.fragment_entry)  # fmt: skip

@@ -29,10 +29,10 @@ from cgc_oracle import (  # noqa: E402
     run_cgc_text,
 )
 
-from cgpy.compare import diff_image  # noqa: E402
-from cgpy.diagnostics import CgError  # noqa: E402
+from cgpy.core.diagnostics import CgError  # noqa: E402
 from cgpy.oracle import open_oracle  # noqa: E402
-from cgpy.runtime.gl import create_context  # noqa: E402
+from cgpy.runtime.gpu.gl import create_context  # noqa: E402
+from cgpy.tools.compare import diff_image  # noqa: E402
 
 IMAGES = cases.ROOT / "docs" / "images"
 

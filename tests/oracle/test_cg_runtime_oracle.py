@@ -17,10 +17,10 @@ import numpy as np
 import oracle_cases as cases
 import pytest
 
-from cgpy.diagnostics import CgError
+from cgpy.core.diagnostics import CgError
 from cgpy.oracle import cg_runtime
 from cgpy.oracle.cg_runtime import host_arguments, run_host, unavailable_reason
-from cgpy.scene import Scene
+from cgpy.runtime.host.scene import Scene
 
 ROOT = Path(__file__).resolve().parents[2]
 LAB = ROOT / "shaders_cg" / "lab5"
@@ -182,8 +182,8 @@ def test_a_stream_draws_the_triangles_it_is_given(tmp_path: Path) -> None:
 
 @needs_runtime
 def test_host_arguments_follow_the_scene(tmp_path: Path) -> None:
-    from cgpy.runtime.animation import frames
-    from cgpy.runtime.state import Camera
+    from cgpy.runtime.host.animation import frames
+    from cgpy.runtime.host.state import Camera
 
     scene = Scene(
         vertex=str(tmp_path / "v.cg"),
@@ -270,7 +270,7 @@ def test_cgpy_matches_cg_runtime_on_the_tutorial(pair: cases.Pair, gl_context: o
 @needs_runtime
 @pytest.mark.gl
 def test_cgpy_conform_with_the_runtime_oracle(tmp_path: Path, capsys: pytest.CaptureFixture):
-    from cgpy.cli import main
+    from cgpy.cli.main import main
 
     scene = ROOT / "examples" / "lab5" / "task3_phong.toml"
     rc = main(["conform", str(scene), "--oracle", "cg-runtime", "--size", "128x128",

@@ -15,11 +15,11 @@ import numpy as np
 import oracle_cases as cases
 import pytest
 
-from cgpy.diagnostics import CgError
+from cgpy.core.diagnostics import CgError
 from cgpy.oracle import cgc_glsl, open_oracle, render_with_oracle
 from cgpy.oracle.cgc_glsl import CgcProgram, fix_up, parse_header, translate
-from cgpy.runtime.state import Camera
-from cgpy.scene import Scene
+from cgpy.runtime.host.scene import Scene
+from cgpy.runtime.host.state import Camera
 
 ROOT = Path(__file__).resolve().parents[2]
 LAB = ROOT / "shaders_cg" / "lab5"
@@ -253,7 +253,7 @@ def test_cgpy_matches_cgc_glsl_on_the_tutorial(pair: cases.Pair, gl_context: obj
 @needs_cgc
 @pytest.mark.gl
 def test_cgpy_conform_with_the_translation_oracle(tmp_path: Path, capsys: pytest.CaptureFixture):
-    from cgpy.cli import main
+    from cgpy.cli.main import main
 
     scene = ROOT / "examples" / "lab5" / "extra_b_normal_map_detail.toml"
     rc = main(["conform", str(scene), "--oracle", "cgc-glsl", "--size", "128x128",
@@ -281,7 +281,7 @@ def test_cgpy_conform_with_the_translation_oracle(tmp_path: Path, capsys: pytest
 def test_what_the_oracle_cannot_bind_is_an_error(
     tmp_path: Path, gl_context: object, fragment: str, textures: dict[str, str], code: str
 ) -> None:
-    from cgpy.runtime.params import TextureSpec
+    from cgpy.runtime.host.params import TextureSpec
 
     (tmp_path / "f.cg").write_text(fragment)
     scene = Scene(vertex=str(LAB / "task5_texcoord_vertex.cg"), fragment=str(tmp_path / "f.cg"),

@@ -1,0 +1,124 @@
+"""``cgpy.compile``: Cg source in, a checked program with its GLSL and its parameters out."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import cached_property
+from pathlib import Path
+
+from cgpy.core.diagnostics import CgError, Diagnostic, DiagnosticBag
+from cgpy.core.source import SourceRegistry
+from cgpy.ir import nodes as ir
+
+
+@dataclass
+class CompiledProgram:
+    """One entry point of a Cg file, checked, with its backends' output on demand."""
+
+    ir: ir.Program
+    diagnostics: list[Diagnostic]
+    sources: SourceRegistry
+    path: str
+    entry: str
+    _glsl: str | None = field(default=None, repr=False)
+
+    @property
+    def stage(self) -> ir.Stage:
+        return self.ir.stage
+
+    @property
+    def parameters(self) -> list[ir.InterfaceVar]:
+        if self._glsl is None:
+            _ = self.glsl  # the GLSL backend fills in names and locations
+        return self.ir.interface
+
+    @property
+    def glsl(self) -> str:
+        if self._glsl is None:
+            from cgpy.backends.glsl.writer import emit
+
+            self._glsl = emit(self.ir)
+        return self._glsl
+
+    @cached_property
+    def numpy_source(self) -> str:
+        from cgpy.backends.numpy.backend import emit
+
+        return emit(self.ir, sources=self.sources)
+
+    def uniform(self, cg_name: str) -> ir.InterfaceVar | None:
+        for v in self.ir.uniforms():
+            if v.cg_name == cg_name:
+                return v
+        return None
+
+    def render_diagnostics(self) -> str:
+        return "\n".join(d.render(self.sources) for d in self.diagnostics)
+
+
+def _looks_like_path(text: str | Path) -> bool:
+    if isinstance(text, Path):
+        return True
+    return "\n" not in text and "{" not in text and len(text) < 4096
+
+
+def compile(  # noqa: A001 - the public name the API promises
+    source: str | Path,
+    entry: str = "main",
+    stage: str | ir.Stage | None = None,
+    defines: dict[str, str] | None = None,
+    include_dirs: list[str] | None = None,
+    werror: bool = False,
+    name: str | None = None,
+) -> CompiledProgram:
+    """Compile ``source`` (a path, or Cg text) for one entry point.
+
+    Raises ``CgError`` (with every diagnostic) if the program has errors; warnings are on the
+    returned program's ``diagnostics``.
+    """
+    from cgpy.frontend.parser import parse
+    from cgpy.frontend.preprocess import preprocess
+    from cgpy.sema.checker import Checker
+    from cgpy.sema.entry import build_program
+
+    diags = DiagnosticBag(werror=werror)
+    sources = SourceRegistry()
+    if _looks_like_path(source):
+        path = str(source)
+        try:
+            text = Path(path).read_text(encoding="utf-8", errors="replace")
+        except FileNotFoundError:
+            diags.error("E3001", f"no such file: {path}")
+            raise CgError(diags.items, sources) from None
+        except OSError as e:
+            diags.error("E3002", f"cannot read {path}: {e.strerror or e}")
+            raise CgError(diags.items, sources) from None
+    else:
+        text = str(source)
+        path = name or "<string>"
+    if isinstance(stage, str):
+        try:
+            stage = ir.Stage(stage)
+        except ValueError:
+            diags.error("E3003", f"unknown stage '{stage}' (vertex or fragment)")
+            raise CgError(diags.items, sources) from None
+    pre = preprocess(text, path, diags, sources, defines, include_dirs)
+    program = None
+    if not diags.has_errors:
+        unit = parse(pre, diags)
+        if unit is not None:
+            checker = Checker(diags)
+            checker.check_unit(unit)
+            program = build_program(checker, entry, stage, diags, path)
+    if diags.has_errors or program is None:
+        raise CgError(_ordered(diags.items), sources)
+    return CompiledProgram(program, _ordered(diags.items), sources, path, entry)
+
+
+def _ordered(items: list[Diagnostic]) -> list[Diagnostic]:
+    def key(d: Diagnostic) -> tuple[str, int, int]:
+        if d.span is None:
+            return ("~", 0, 0)
+        return (d.span.file, d.span.line, d.span.col)
+
+    return sorted(items, key=key)

@@ -1,0 +1,1 @@
+"""The GLSL backend: typed IR in, GLSL text (per target) out."""

@@ -1,0 +1,125 @@
+"""Facts about IR expressions the GLSL writers need: purity, cheapness, children, and
+whether a GLSL text needs parentheses."""
+
+from __future__ import annotations
+
+import re
+
+from cgpy.backends.glsl.types import is_glsl_scalar
+from cgpy.ir import nodes as N
+from cgpy.ir.types import MatrixType, Type, VectorType
+
+_IDENT = re.compile(r"^[A-Za-z_]\w*$")
+_NUMBER = re.compile(r"^[0-9][0-9.eE+\-]*u?$")
+
+
+def is_atomic(text: str) -> bool:
+    """Whether GLSL text needs no parentheses as an operand: a name, literal, call or (...)."""
+    text = text.strip()
+    if _IDENT.match(text) or _NUMBER.match(text) or text in ("true", "false"):
+        return True
+    m = re.match(r"^[A-Za-z_][\w\[\]]*\s*\(", text)
+    start = m.end() - 1 if m else (0 if text.startswith("(") else -1)
+    if start < 0:
+        return False
+    depth = 0
+    for i in range(start, len(text)):
+        ch = text[i]
+        if ch == "(":
+            depth += 1
+        elif ch == ")":
+            depth -= 1
+            if depth == 0:
+                return i == len(text) - 1
+    return False
+
+
+def atomic(text: str) -> str:
+    return text if is_atomic(text) else f"({text})"
+
+
+def bare(text: str) -> str:
+    """``(a + b)`` → ``a + b`` where the text stands alone (an argument, a statement)."""
+    if not (text.startswith("(") and is_atomic(text)):
+        return text
+    depth = 0
+    for ch in text[1:-1]:
+        if ch in "([":
+            depth += 1
+        elif ch in ")]":
+            depth -= 1
+        elif ch == "," and depth == 0:
+            return text  # a comma expression keeps its parentheses
+    return text[1:-1]
+
+
+def call_text(name: str, args: list[str]) -> str:
+    """``name(arg, ...)`` without redundant parentheses around the arguments."""
+    return f"{name}({', '.join(bare(a) for a in args)})"
+
+
+def children(e: N.Expr) -> list[N.Expr]:
+    out: list[N.Expr] = []
+    for value in vars(e).values():
+        if isinstance(value, N.Expr):
+            out.append(value)
+        elif isinstance(value, list):
+            out.extend(v for v in value if isinstance(v, N.Expr))
+    return out
+
+
+def is_pure(e: N.Expr) -> bool:
+    """No side effects: no assignment, ++/--, user call or intrinsic with out parameters."""
+    if isinstance(e, (N.Assign, N.IncDec, N.Call)):
+        return False
+    if isinstance(e, N.IntrinsicCall) and _has_out_args(e):
+        return False
+    return all(is_pure(c) for c in children(e))
+
+
+def _has_out_args(e: N.IntrinsicCall) -> bool:
+    from cgpy.backends.glsl.intrinsics import find_overload
+
+    return bool(find_overload(e).out_params)
+
+
+def is_simple(e: N.Expr) -> bool:
+    """Cheap and pure enough to write twice."""
+    if isinstance(e, (N.VarRef, N.Constant)):
+        return True
+    if isinstance(e, (N.Member, N.Swizzle, N.MatrixSwizzle)):
+        return is_simple(e.base)
+    if isinstance(e, N.Index):
+        return is_simple(e.base) and isinstance(e.index, (N.Constant, N.VarRef))
+    return False
+
+
+def row_or_self(t: Type) -> Type:
+    return VectorType(t.kind, t.cols) if isinstance(t, MatrixType) else t
+
+
+def normalize_target(e: N.Expr) -> N.Expr:
+    """Fold swizzles of swizzles (and of matrix swizzles) so l-values are GLSL-writable."""
+    if isinstance(e, N.Swizzle):
+        base = normalize_target(e.base)
+        if isinstance(base, N.Swizzle):
+            comps = tuple(base.components[c] for c in e.components)
+            return N.Swizzle(e.type, base.base, comps, e.span)
+        if isinstance(base, N.MatrixSwizzle):
+            elems = tuple(base.elements[c] for c in e.components)
+            return N.MatrixSwizzle(e.type, base.base, elems, e.span)
+        if is_glsl_scalar(base.type) and len(e.components) == 1:
+            return base
+        return N.Swizzle(e.type, base, e.components, e.span)
+    return e
+
+
+def elements_tag(elements: tuple[tuple[int, int], ...]) -> str:
+    return "_".join(f"m{r}{c}" for r, c in elements)
+
+
+def element(base: str, mt: Type, r: int, c: int) -> str:
+    """Element (r, c) of a Cg matrix stored with its rows as GLSL columns or array elements."""
+    if isinstance(mt, MatrixType) and mt.cols == 1:
+        return f"{base}[{r}]"
+    return f"{base}[{r}][{c}]"

@@ -1,0 +1,65 @@
+"""What the GLSL expression and statement writers share while one program is emitted."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from cgpy.backends.glsl.helpers import GlslBackendError, Helpers
+from cgpy.backends.glsl.names import Namer
+from cgpy.backends.glsl.types import GlslTypes
+from cgpy.core.diagnostics import CgError, error
+from cgpy.core.source import Span
+from cgpy.ir.nodes import Access, Function, Stage, Variable
+from cgpy.ir.types import StructType
+
+#: code of the error raised where a valid Cg program uses something GLSL 330 cannot express
+UNSUPPORTED = "E2901"
+
+
+def unsupported(message: str, span: Span | None) -> CgError:
+    return error(UNSUPPORTED, f"not supported by the GLSL backend: {message}", span)
+
+
+@dataclass
+class Context:
+    stage: Stage
+    namer: Namer
+    types: GlslTypes
+    helpers: Helpers
+    #: GLSL names of program-level variables (globals, uniform roots) by Variable id
+    globals: dict[int, str] = field(default_factory=dict)
+    #: GLSL names of the current function's locals and parameters
+    locals: dict[int, str] = field(default_factory=dict)
+    #: (uniform root id, path) → GLSL uniform, for roots read straight from their leaves
+    uniform_leaves: dict[tuple[int, tuple[Access, ...]], str] = field(default_factory=dict)
+    #: struct → {Cg field name: GLSL field name}
+    fields: dict[StructType, dict[str, str]] = field(default_factory=dict)
+    #: variables some expression writes (assignment, ++/--, out argument)
+    written: set[int] = field(default_factory=set)
+    #: GLSL names of user functions
+    functions: dict[Function, str] = field(default_factory=dict)
+    #: (variable id, access path) of samplers that depth-compare lookups read
+    shadow: set[tuple[int, tuple[Access, ...]]] = field(default_factory=set)
+    #: functions to emit just before the function being written (call wrappers)
+    pending: list[str] = field(default_factory=list)
+
+    def var_name(self, var: Variable) -> str:
+        name = self.locals.get(var.id) or self.globals.get(var.id)
+        if name is None:
+            raise GlslBackendError(f"variable {var.name!r} ({var.storage.value}) has no GLSL name")
+        return name
+
+    def function_name(self, fn: Function) -> str:
+        name = self.functions.get(fn)
+        if name is None:
+            raise GlslBackendError(f"call of function {fn.name!r} that the program does not list")
+        return name
+
+    def field_name(self, struct: StructType, name: str) -> str:
+        try:
+            return self.fields[struct][name]
+        except KeyError:
+            raise GlslBackendError(f"struct {struct.name} has no field {name!r}") from None
+
+    def uniform_leaf(self, var: Variable, path: tuple[Access, ...]) -> str | None:
+        return self.uniform_leaves.get((var.id, path))

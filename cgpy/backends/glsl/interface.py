@@ -1,0 +1,374 @@
+"""The program interface in GLSL: uniform, attribute, varying and output declarations, and the
+``void main()`` that feeds the Cg entry function its inputs and stores its outputs.
+
+Names and locations follow the team contract (see ``cgpy/binding.py``): a uniform keeps its Cg
+name, struct and array-of-struct leaves are flattened (``lights[0].color`` → ``lights_0_color``);
+vertex inputs are ``layout(location = attribute_location(B)) in vec4 cg_B``; every varying is a
+``vec4`` named ``binding.varying_name(B)``, padded with (0, 0, 0, 1) where the Cg type is
+shorter; POSITION is ``gl_Position``, fragment ``COLORn`` is ``layout(location = n) out vec4
+cg_COLORn``, DEPTH is ``gl_FragDepth``, WPOS ``gl_FragCoord`` and FACE ``gl_FrontFacing``.
+An array or matrix varying takes consecutive semantics, one per element or row (TEXCOORD4,
+TEXCOORD5, ...), as cgc assigns them.
+
+Vertex outputs COLOR0/COLOR1 (and the back colours BCOL0/BCOL1) are clamped to [0, 1]: the
+ARB vertex-program profiles the lab ran on clamp result.color (GL's CLAMP_VERTEX_COLOR, on by
+default), and cgc's glslv output writes gl_FrontColor, which the compatibility pipeline clamps.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import dataclass, field
+
+from cgpy.backends.glsl import helpers as H
+from cgpy.backends.glsl.context import Context, unsupported
+from cgpy.backends.glsl.helpers import SWIZZLE, GlslBackendError
+from cgpy.backends.glsl.types import (
+    contains_sampler,
+    glsl_kind,
+    is_array_like,
+    is_glsl_scalar,
+    literal,
+)
+from cgpy.ir import binding
+from cgpy.ir import nodes as N
+from cgpy.ir.types import (
+    ArrayType,
+    MatrixType,
+    ScalarType,
+    StructType,
+    Type,
+    VectorType,
+    component_count,
+)
+
+_NUMBERED = re.compile(r"^(TEXCOORD|COLOR|ATTR|BCOL|CLP)(\d+)$")
+_CLAMPED = {"COLOR0", "COLOR1", "BCOL0", "BCOL1"}
+
+
+@dataclass
+class Interface:
+    """Declarations and ``main`` pieces for one program."""
+
+    uniforms: list[str] = field(default_factory=list)
+    inputs: list[str] = field(default_factory=list)
+    outputs: list[str] = field(default_factory=list)
+    #: GLSL globals (declared without initialiser; main fills them)
+    globals: list[str] = field(default_factory=list)
+    #: main: copies of uniform leaves into their roots' GLSL globals
+    uniform_copies: list[str] = field(default_factory=list)
+    #: main: input leaves stored into globals (Cg globals bound to a semantic)
+    global_inputs: list[str] = field(default_factory=list)
+    #: Variable id → main's local holding that entry parameter
+    param_locals: dict[int, str] = field(default_factory=dict)
+    param_inputs: list[str] = field(default_factory=list)
+    output_writes: list[str] = field(default_factory=list)
+
+
+def leaf_name(root: N.Variable, path: tuple[N.Access, ...]) -> str:
+    """``lights[0].color`` → ``lights_0_color`` (before GLSL-reserved renaming)."""
+    parts = [root.name]
+    for a in path:
+        parts.append(a.member if a.member is not None else str(a.index))
+    return "_".join(parts)
+
+
+def access_text(ctx: Context, t: Type, path: tuple[N.Access, ...]) -> str:
+    """The GLSL suffix (``[0].color``) that walks ``path`` from a value of type ``t``."""
+    out = []
+    for a in path:
+        if a.member is not None:
+            if not isinstance(t, StructType):
+                raise GlslBackendError(f"interface path member {a.member} on {t}")
+            out.append("." + ctx.field_name(t, a.member))
+            fld = t.field(a.member)
+            if fld is None:
+                raise GlslBackendError(f"struct {t.name} has no field {a.member}")
+            t = fld.type
+        else:
+            if not isinstance(t, ArrayType):
+                raise GlslBackendError(f"interface path index on {t}")
+            out.append(f"[{a.index}]{ctx.types.element_suffix(t)}")
+            t = t.element
+    return "".join(out)
+
+
+def default_value(ctx: Context, t: Type, values: tuple[float, ...]) -> str | None:
+    """A GLSL constant for a uniform default (flat, row by row), or None if it cannot be one."""
+    if not values or not all(math.isfinite(v) for v in values):
+        return None
+    if isinstance(t, ArrayType):
+        n = component_count(t.element)
+        if n == 0 or len(values) != n * t.size:
+            return None
+        parts = [default_value(ctx, t.element, values[i * n : (i + 1) * n]) for i in range(t.size)]
+        if any(p is None for p in parts):
+            return None
+        return f"{ctx.types.name(t)}({', '.join(p for p in parts if p)})"
+    if not isinstance(t, (ScalarType, VectorType, MatrixType)) or len(values) != component_count(t):
+        return None
+    lits = [literal(t.kind, v if glsl_kind(t.kind) == "f" else int(v)) for v in values]
+    if is_glsl_scalar(t):
+        return lits[0]
+    return H.build(ctx.types, t, lits)
+
+
+def units(t: Type, suffix: str = "") -> list[tuple[str, Type]]:
+    """The vec4 slots a varying of type ``t`` occupies: (access suffix, scalar/vector type)."""
+    if isinstance(t, (ScalarType, VectorType)):
+        return [(suffix, t)]
+    if isinstance(t, MatrixType):
+        return [(f"{suffix}[{r}]", VectorType(t.kind, t.cols)) for r in range(t.rows)]
+    if isinstance(t, ArrayType):
+        out: list[tuple[str, Type]] = []
+        wrapped = ".a" if is_array_like(t.element) else ""
+        for i in range(t.size):
+            out.extend(units(t.element, f"{suffix}[{i}]{wrapped}"))
+        return out
+    raise GlslBackendError(f"varying of type {t}")
+
+
+def binding_at(b: str, k: int, stage: N.Stage, direction: N.Direction) -> str:
+    """The semantic of slot ``k`` of a varying bound at ``b``."""
+    if k == 0:
+        return b
+    m = _NUMBERED.match(b)
+    if m:
+        return f"{m.group(1)}{int(m.group(2)) + k}"
+    if stage is N.Stage.VERTEX and direction is N.Direction.IN:
+        loc = binding.attribute_location(b)
+        if loc is not None:
+            return f"ATTR{loc + k}"
+    raise GlslBackendError(f"semantic {b} cannot hold a varying of several slots")
+
+
+def from_vec4(src: str, t: Type) -> str:
+    """The leading components of a vec4 as Cg type ``t``."""
+    n = component_count(t)
+    comps = src if n == 4 else f"{src}.{SWIZZLE[:n]}"
+    if glsl_kind(t.kind) == "f":
+        return comps
+    return f"{_name(t)}({comps})"
+
+
+def to_vec4(src: str, t: Type) -> str:
+    """A scalar/vector padded to vec4 with (0, 0, 0, 1)."""
+    n = component_count(t)
+    if n == 4:
+        return src if glsl_kind(t.kind) == "f" else f"vec4({src})"
+    pad = ["0.0", "0.0", "1.0"][n - 1 :]
+    return f"vec4({', '.join([src, *pad])})"
+
+
+def to_float(src: str, t: Type) -> str:
+    first = src if is_glsl_scalar(t) else f"{src}.x"
+    return first if glsl_kind(t.kind) == "f" else f"float({first})"
+
+
+def _name(t: Type) -> str:
+    from cgpy.backends.glsl.types import vector_name
+
+    assert isinstance(t, (ScalarType, VectorType))
+    return vector_name(t.kind, 1 if isinstance(t, ScalarType) else t.size)
+
+
+class InterfaceBuilder:
+    def __init__(self, ctx: Context, program: N.Program, referenced: set[int]) -> None:
+        self.ctx = ctx
+        self.program = program
+        self.referenced = referenced
+        self.out = Interface()
+        self._attributes: dict[int, str] = {}
+        self._varyings_in: dict[str, str] = {}
+        self._varyings_out: dict[str, str] = {}
+
+    # ------------------------------------------------------------------ uniforms
+
+    def uniform_roots(self) -> list[N.Variable]:
+        """Every variable that holds a uniform: uniform globals and uniform entry parameters."""
+        roots: dict[int, N.Variable] = {}
+        for leaf in self.program.uniforms():
+            if leaf.root is None:
+                raise GlslBackendError(f"uniform {leaf.cg_name} has no root variable")
+            roots.setdefault(leaf.root.id, leaf.root)
+        for g in self.program.globals:
+            if g.var.storage is N.Storage.UNIFORM:
+                roots.setdefault(g.var.id, g.var)
+        for p in self.program.entry.params:
+            if p.uniform:
+                roots.setdefault(p.var.id, p.var)
+        return list(roots.values())
+
+    def name_uniforms(self) -> set[int]:
+        """Give every uniform leaf its contract name (first, so user names cannot take it)."""
+        ctx = self.ctx
+        self._leaves_of: dict[int, list[N.InterfaceVar]] = {}
+        for leaf in self.program.uniforms():
+            assert leaf.root is not None
+            self._leaves_of.setdefault(leaf.root.id, []).append(leaf)
+        self._roots = self.uniform_roots()
+        for var in self._roots:
+            leaves = self._leaves_of.get(var.id, [])
+            if not leaves and var.id in self.referenced:
+                raise GlslBackendError(f"uniform {var.name} is used but not in the interface")
+            for leaf in leaves:
+                leaf.glsl_name = ctx.namer.user(leaf_name(var, leaf.path))
+                leaf.location = None
+        return {v.id for v in self._roots}
+
+    def declare_uniforms(self) -> None:
+        """Uniform declarations, and GLSL globals for roots not read straight from a uniform."""
+        ctx = self.ctx
+        for var in self._roots:
+            leaves = self._leaves_of.get(var.id, [])
+            if not leaves:
+                continue
+            written = var.id in ctx.written
+            for leaf in leaves:
+                if isinstance(leaf.type, ArrayType) and is_array_like(leaf.type.element):
+                    raise unsupported(
+                        f"uniform {leaf.cg_name}: an array of arrays or of int/bool matrices "
+                        "(GLSL 330 has no arrays of arrays)",
+                        leaf.span or var.span,
+                    )
+                shadow = (var.id, leaf.path) in ctx.shadow
+                decl = ctx.types.decl(leaf.type, leaf.glsl_name, shadow)
+                init = None
+                if leaf.default is not None and not contains_sampler(leaf.type):
+                    init = default_value(ctx, leaf.type, leaf.default)
+                self.out.uniforms.append(f"uniform {decl}" + (f" = {init};" if init else ";"))
+            if len(leaves) == 1 and leaves[0].path == () and not written:
+                ctx.globals[var.id] = leaves[0].glsl_name
+                continue
+            copy = ctx.namer.user(var.name)
+            ctx.globals[var.id] = copy
+            self.out.globals.append(f"{ctx.types.decl(var.type, copy)};")
+            for leaf in leaves:
+                if contains_sampler(leaf.type):
+                    if written:
+                        raise unsupported(
+                            f"writing to uniform {var.name}, which holds samplers", var.span
+                        )
+                    continue
+                target = copy + access_text(ctx, var.type, leaf.path)
+                self.out.uniform_copies.append(f"{target} = {leaf.glsl_name};")
+            if not written:
+                for leaf in leaves:
+                    ctx.uniform_leaves[(var.id, leaf.path)] = leaf.glsl_name
+
+    # ------------------------------------------------------------------ varyings
+
+    def source(self, b: str) -> str:
+        """The vec4 GLSL expression an input slot bound at ``b`` reads."""
+        stage = self.ctx.stage
+        if stage is N.Stage.VERTEX:
+            loc = binding.attribute_location(b)
+            if loc is None:
+                raise GlslBackendError(f"vertex input semantic {b} has no attribute")
+            if loc not in self._attributes:
+                name = binding.varying_name(b)
+                if self.ctx.namer.is_taken(name):  # also a varying output (TEXCOORD0 → TEXCOORD0)
+                    name = "cg_in_" + b
+                name = self.ctx.namer.reserve(name)
+                self._attributes[loc] = name
+                self.out.inputs.append(f"layout(location = {loc}) in vec4 {name};")
+            return self._attributes[loc]
+        if b == "WPOS":
+            return "gl_FragCoord"
+        if b == "FACE":
+            return "vec4(gl_FrontFacing ? 1.0 : -1.0)"
+        return self.varying(b, "in")
+
+    def varying(self, b: str, direction: str) -> str:
+        table = self._varyings_in if direction == "in" else self._varyings_out
+        if b not in table:
+            name = self.ctx.namer.reserve(binding.varying_name(b))
+            table[b] = name
+            target = self.out.inputs if direction == "in" else self.out.outputs
+            target.append(f"{direction} vec4 {name};")
+        return table[b]
+
+    def sink(self, b: str, src: str, t: Type) -> str:
+        """The statement storing output slot ``src`` (Cg type ``t``) to semantic ``b``."""
+        if self.ctx.stage is N.Stage.VERTEX:
+            if b == "POSITION":
+                return f"gl_Position = {to_vec4(src, t)};"
+            if b == "PSIZE":
+                return f"gl_PointSize = {to_float(src, t)};"
+            if b.startswith("CLP"):
+                return f"gl_ClipDistance[{int(b[3:])}] = {to_float(src, t)};"
+            value = to_vec4(src, t)
+            if b in _CLAMPED:
+                value = f"clamp({value}, 0.0, 1.0)"
+            return f"{self.varying(b, 'out')} = {value};"
+        if b == "DEPTH":
+            return f"gl_FragDepth = {to_float(src, t)};"
+        loc = binding.fragment_output_location(b)
+        if loc is None:
+            raise GlslBackendError(f"fragment output semantic {b}")
+        if b not in self._varyings_out:
+            name = binding.varying_name(b)
+            if b in self._varyings_in:  # the program also reads varying COLORn
+                name = "cg_out_" + b
+            self._varyings_out[b] = self.ctx.namer.reserve(name)
+            self.out.outputs.append(f"layout(location = {loc}) out vec4 {self._varyings_out[b]};")
+        return f"{self._varyings_out[b]} = {to_vec4(src, t)};"
+
+    def glsl_name_of(self, b: str, direction: N.Direction) -> tuple[str, int | None]:
+        stage = self.ctx.stage
+        if stage is N.Stage.VERTEX and direction is N.Direction.IN:
+            loc = binding.attribute_location(b)
+            return self._attributes[loc] if loc is not None else "", loc
+        if direction is N.Direction.IN:
+            special = {"WPOS": "gl_FragCoord", "FACE": "gl_FrontFacing"}
+            return special.get(b) or self._varyings_in[b], None
+        if stage is N.Stage.VERTEX:
+            special = {"POSITION": "gl_Position", "PSIZE": "gl_PointSize"}
+            if b.startswith("CLP"):
+                return f"gl_ClipDistance[{int(b[3:])}]", None
+            return special.get(b) or self._varyings_out[b], None
+        if b == "DEPTH":
+            return "gl_FragDepth", None
+        return self._varyings_out[b], binding.fragment_output_location(b)
+
+    def plan_varyings(self, uniform_ids: set[int]) -> None:
+        ctx = self.ctx
+        entry = self.program.entry
+        for k, p in enumerate(entry.params):
+            if p.var.id in uniform_ids:
+                continue
+            if contains_sampler(p.var.type):
+                raise unsupported(f"varying parameter {p.var.name} holds a sampler", p.var.span)
+            name = ctx.namer.reserve(f"cg_arg_{k}")
+            self.out.param_locals[p.var.id] = name
+        varyings = [v for v in self.program.interface if v.variability is N.Variability.VARYING]
+        # varyings between the stages keep their names (so any pair links); where a vertex
+        # attribute or a fragment output would meet one, that one gives way
+        first = N.Direction.OUT if ctx.stage is N.Stage.VERTEX else N.Direction.IN
+        varyings.sort(key=lambda v: v.direction is not first)
+        for leaf in varyings:
+            if leaf.binding is None:
+                raise GlslBackendError(f"varying {leaf.cg_name} has no semantic")
+            root = self.root_text(leaf)
+            is_in = leaf.direction is N.Direction.IN
+            for k, (suffix, ut) in enumerate(units(leaf.type)):
+                b = binding_at(leaf.binding, k, ctx.stage, leaf.direction)
+                if is_in:
+                    stmt = f"{root}{suffix} = {from_vec4(self.source(b), ut)};"
+                    into_global = (
+                        leaf.root is not None and leaf.root.id not in self.out.param_locals
+                    )
+                    (self.out.global_inputs if into_global else self.out.param_inputs).append(stmt)
+                else:
+                    self.out.output_writes.append(self.sink(b, root + suffix, ut))
+            leaf.glsl_name, leaf.location = self.glsl_name_of(leaf.binding, leaf.direction)
+
+    def root_text(self, leaf: N.InterfaceVar) -> str:
+        if leaf.root is None:
+            base, t = "cg_ret", self.program.entry.return_type
+        elif leaf.root.id in self.out.param_locals:
+            base, t = self.out.param_locals[leaf.root.id], leaf.root.type
+        else:
+            base, t = self.ctx.var_name(leaf.root), leaf.root.type
+        return base + access_text(self.ctx, t, leaf.path)

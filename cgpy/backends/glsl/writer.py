@@ -1,0 +1,395 @@
+"""The GLSL 330 core backend: ``emit(program)`` turns one checked Cg entry point into a vertex
+or fragment shader that moderngl can run, and fills in each interface leaf's ``glsl_name`` and
+``location`` (the contract is in ``glsl_interface``; matrix storage in ``glsl_types``).
+
+Layout of the output: structs, uniforms, inputs and outputs, globals, helper functions, every
+user function (the Cg entry among them, as an ordinary function whose uniform parameters are
+read from the uniforms directly), then ``void main()``, which fills globals, builds the entry's
+varying arguments, calls it and stores its outputs.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+
+from cgpy.backends.glsl.analysis import bare, children, normalize_target
+from cgpy.backends.glsl.context import Context, unsupported
+from cgpy.backends.glsl.expr import ExprWriter
+from cgpy.backends.glsl.helpers import GlslBackendError, Helpers, defined_functions
+from cgpy.backends.glsl.interface import InterfaceBuilder
+from cgpy.backends.glsl.intrinsics import helper_texts, probe_args
+from cgpy.backends.glsl.names import Namer
+from cgpy.backends.glsl.types import GlslTypes, contains_sampler
+from cgpy.ir import nodes as N
+from cgpy.ir.types import ArrayType, SamplerType, ScalarKind, ScalarType, StructType, Type
+
+VERSION = "#version 330 core"
+INDENT = "    "
+
+__all__ = ["GlslBackendError", "emit", "STMT_HANDLERS"]
+
+
+def emit(program: N.Program) -> str:
+    """GLSL source for ``program``; sets ``glsl_name``/``location`` on its interface leaves."""
+    return ProgramWriter(program).write()
+
+
+# ----------------------------------------------------------------------------- IR walking
+
+
+def walk_stmt(s: N.Stmt) -> Iterator[N.Stmt | N.Expr]:
+    yield s
+    for value in vars(s).values():
+        items = value if isinstance(value, list) else [value]
+        for item in items:
+            if isinstance(item, N.Stmt):
+                yield from walk_stmt(item)
+            elif isinstance(item, N.Expr):
+                yield from walk_expr(item)
+
+
+def walk_expr(e: N.Expr) -> Iterator[N.Stmt | N.Expr]:
+    yield e
+    for c in children(e):
+        yield from walk_expr(c)
+
+
+def root_var(e: N.Expr) -> N.Variable | None:
+    e = normalize_target(e)
+    while isinstance(e, (N.Member, N.Index, N.Swizzle, N.MatrixSwizzle)):
+        e = e.base
+    return e.var if isinstance(e, N.VarRef) else None
+
+
+def access_path(e: N.Expr) -> tuple[N.Variable, tuple[N.Access, ...]] | None:
+    """The variable and constant struct path a sampler expression reads (``m.maps[2]`` →
+    ``(m, (.maps,))``: indices into sampler arrays stay inside the leaf)."""
+    path: list[N.Access] = []
+    while isinstance(e, (N.Member, N.Index)):
+        if isinstance(e, N.Member):
+            path.append(N.Access(member=e.field))
+        elif isinstance(e.type, StructType) or isinstance(e.type, ArrayType):
+            if not isinstance(e.index, N.Constant):
+                return None
+            path.append(N.Access(index=int(e.index.value)))
+        e = e.base
+    if not isinstance(e, N.VarRef):
+        return None
+    return e.var, tuple(reversed(path))
+
+
+def struct_deps(t: Type) -> Iterator[StructType]:
+    if isinstance(t, ArrayType):
+        yield from struct_deps(t.element)
+    elif isinstance(t, StructType):
+        for f in t.fields:
+            yield from struct_deps(f.type)
+        yield t
+
+
+# ----------------------------------------------------------------------------- statements
+
+
+class StmtWriter:
+    def __init__(self, ctx: Context, exprs: ExprWriter, local_names: Namer) -> None:
+        self.ctx = ctx
+        self.exprs = exprs
+        self.names = local_names
+
+    def lines(self, s: N.Stmt, depth: int) -> list[str]:
+        method = STMT_HANDLERS.get(type(s))
+        if method is None:
+            raise GlslBackendError(f"GLSL backend has no handler for IR node {type(s).__name__}")
+        return getattr(self, method)(s, depth)
+
+    def body(self, s: N.Stmt, depth: int) -> list[str]:
+        """Lines of a statement used as a loop or if body, always braced."""
+        stmts = s.body if isinstance(s, N.Block) else [s]
+        out = [INDENT * depth + "{"]
+        for inner in stmts:
+            out.extend(self.lines(inner, depth + 1))
+        out.append(INDENT * depth + "}")
+        return out
+
+    def expr_text(self, e: N.Expr) -> str:
+        """An expression as a statement or for-clause: outer parentheses dropped."""
+        return bare(self.exprs.expr(e))
+
+    def cond(self, e: N.Expr) -> str:
+        text = self.expr_text(e)
+        if e.type != ScalarType(ScalarKind.BOOL):
+            text = f"bool({text})"
+        return text
+
+    def block(self, s: N.Block, depth: int) -> list[str]:
+        return self.body(s, depth)
+
+    def var_decl_text(self, s: N.VarDecl) -> str:
+        var = s.var
+        if isinstance(var.type, SamplerType) or contains_sampler(var.type):
+            raise unsupported(f"local variable {var.name} holding a sampler", s.span)
+        init = self.expr_text(s.init) if s.init is not None else self.ctx.types.zero(var.type)
+        name = self.names.user(var.unique_name)
+        self.ctx.locals[var.id] = name
+        return f"{self.ctx.types.decl(var.type, name)} = {init}"
+
+    def var_decl(self, s: N.VarDecl, depth: int) -> list[str]:
+        return [INDENT * depth + self.var_decl_text(s) + ";"]
+
+    def expr_stmt(self, s: N.ExprStmt, depth: int) -> list[str]:
+        return [INDENT * depth + self.expr_text(s.expr) + ";"]
+
+    def if_(self, s: N.If, depth: int) -> list[str]:
+        out = [INDENT * depth + f"if ({self.cond(s.cond)})"]
+        out.extend(self.body(s.then, depth))
+        if s.otherwise is not None:
+            out.append(INDENT * depth + "else")
+            out.extend(self.body(s.otherwise, depth))
+        return out
+
+    def for_(self, s: N.For, depth: int) -> list[str]:
+        inline = len(s.init) <= 1 and all(isinstance(i, (N.VarDecl, N.ExprStmt)) for i in s.init)
+        out: list[str] = []
+        inner = depth
+        init_text = ""
+        if inline and s.init:
+            first = s.init[0]
+            if isinstance(first, N.VarDecl):
+                init_text = self.var_decl_text(first)
+            else:
+                assert isinstance(first, N.ExprStmt)
+                init_text = self.expr_text(first.expr)
+        elif s.init:
+            out.append(INDENT * depth + "{")
+            inner = depth + 1
+            for i in s.init:
+                out.extend(self.lines(i, inner))
+        cond = self.cond(s.cond) if s.cond is not None else ""
+        steps = ", ".join(self.expr_text(x) for x in s.step)
+        out.append(INDENT * inner + f"for ({init_text}; {cond}; {steps})")
+        out.extend(self.body(s.body, inner))
+        if inner != depth:
+            out.append(INDENT * depth + "}")
+        return out
+
+    def while_(self, s: N.While, depth: int) -> list[str]:
+        return [INDENT * depth + f"while ({self.cond(s.cond)})", *self.body(s.body, depth)]
+
+    def do_while(self, s: N.DoWhile, depth: int) -> list[str]:
+        # Not GLSL's do-while: Mesa llvmpipe (22.3) lets lanes that leave a do-while early
+        # see later iterations' writes when the exit varies per lane; a loop whose test is
+        # at the top runs correctly, and `continue` still goes to the test
+        first = f"cg_first{depth}"
+        head = f"for (bool {first} = true; {first} || ({self.cond(s.cond)}); {first} = false)"
+        return [INDENT * depth + head, *self.body(s.body, depth)]
+
+    def break_(self, s: N.Break, depth: int) -> list[str]:
+        return [INDENT * depth + "break;"]
+
+    def continue_(self, s: N.Continue, depth: int) -> list[str]:
+        return [INDENT * depth + "continue;"]
+
+    def return_(self, s: N.Return, depth: int) -> list[str]:
+        if s.value is None:
+            return [INDENT * depth + "return;"]
+        return [INDENT * depth + f"return {self.expr_text(s.value)};"]
+
+    def discard(self, s: N.Discard, depth: int) -> list[str]:
+        if self.ctx.stage is not N.Stage.FRAGMENT:
+            raise unsupported("discard outside a fragment program", s.span)
+        return [INDENT * depth + "discard;"]
+
+
+#: IR statement class → StmtWriter method
+STMT_HANDLERS: dict[type, str] = {
+    N.Block: "block",
+    N.VarDecl: "var_decl",
+    N.ExprStmt: "expr_stmt",
+    N.If: "if_",
+    N.For: "for_",
+    N.While: "while_",
+    N.DoWhile: "do_while",
+    N.Break: "break_",
+    N.Continue: "continue_",
+    N.Return: "return_",
+    N.Discard: "discard",
+}
+
+
+# ----------------------------------------------------------------------------- the program
+
+
+class ProgramWriter:
+    def __init__(self, program: N.Program) -> None:
+        self.program = program
+        namer = Namer()
+        types = GlslTypes(namer)
+        self.ctx = Context(program.stage, namer, types, Helpers(namer), fields=types.fields)
+        self.exprs = ExprWriter(self.ctx)
+        self.referenced: set[int] = set()
+
+    def scan(self) -> list[StructType]:
+        """Find written and referenced variables, intrinsic helper names and every struct."""
+        structs: dict[StructType, None] = {}
+        for t in self.program.structs:
+            for s in struct_deps(t):
+                structs.setdefault(s, None)
+        nodes: list[N.Stmt | N.Expr] = []
+        for fn in self.program.functions:
+            for p in fn.params:
+                for s in struct_deps(p.var.type):
+                    structs.setdefault(s, None)
+            for s in struct_deps(fn.return_type):
+                structs.setdefault(s, None)
+            if fn.body is not None:
+                nodes.extend(walk_stmt(fn.body))
+        for g in self.program.globals:
+            for s in struct_deps(g.var.type):
+                structs.setdefault(s, None)
+            if g.init is not None:
+                nodes.extend(walk_expr(g.init))
+        self.find_shadow_samplers(nodes)
+        for node in nodes:
+            if isinstance(node, N.VarDecl):
+                for s in struct_deps(node.var.type):
+                    structs.setdefault(s, None)
+            elif isinstance(node, N.VarRef):
+                self.referenced.add(node.var.id)
+            elif isinstance(node, (N.Assign, N.IncDec)):
+                v = root_var(node.target)
+                if v is not None:
+                    self.ctx.written.add(v.id)
+            elif isinstance(node, (N.Call, N.IntrinsicCall)):
+                self.scan_out_args(node)
+        return list(structs)
+
+    def find_shadow_samplers(self, nodes: list[N.Stmt | N.Expr]) -> None:
+        """Samplers that depth-compare lookups read must be ``*Shadow`` in GLSL; a sampler
+        parameter of a user function passes that on to its callers' arguments."""
+        from cgpy.backends.glsl.intrinsics import find_overload
+
+        calls = [n for n in nodes if isinstance(n, N.Call)]
+        params: dict[int, tuple[N.Function, int]] = {}
+        for fn in self.program.functions:
+            for k, p in enumerate(fn.params):
+                params[p.var.id] = (fn, k)
+        todo: list[N.Expr] = []
+        for n in nodes:
+            if isinstance(n, N.IntrinsicCall) and getattr(find_overload(n), "shadow", False):
+                todo.extend(a for a in n.args if isinstance(a.type, SamplerType))
+        shadow = self.ctx.shadow
+        while todo:
+            found = access_path(todo.pop())
+            if found is None or (found[0].id, found[1]) in shadow:
+                continue
+            var, path = found
+            shadow.add((var.id, path))
+            if var.id in params and params[var.id][0] is not self.program.entry:
+                fn, k = params[var.id]
+                todo.extend(c.args[k] for c in calls if c.function is fn)
+
+    def scan_out_args(self, node: N.Call | N.IntrinsicCall) -> None:
+        if isinstance(node, N.Call):
+            outs = [
+                i for i, p in enumerate(node.function.params) if p.direction is not N.Direction.IN
+            ]
+        else:
+            from cgpy.backends.glsl.intrinsics import find_overload
+
+            ov = find_overload(node)
+            outs = sorted(ov.out_params)
+            # reserve the table's helper names before any user name is given out
+            for text in helper_texts(ov, probe_args(self.exprs, node, "cg_ph{}_")).values():
+                for name in defined_functions(text):
+                    self.ctx.namer.reserve(name)
+        for i in outs:
+            v = root_var(node.args[i])
+            if v is not None:
+                self.ctx.written.add(v.id)
+
+    def write(self) -> str:
+        program, ctx = self.program, self.ctx
+        structs = self.scan()
+        builder = InterfaceBuilder(ctx, program, self.referenced)
+        uniform_ids = builder.name_uniforms()
+        for t in structs:  # declared in the program's order (each after what it uses)
+            ctx.types.struct_name(t)
+        builder.declare_uniforms()
+        plain_globals = [g for g in program.globals if g.var.id not in uniform_ids]
+        for g in plain_globals:
+            ctx.globals[g.var.id] = ctx.namer.user(g.var.unique_name)
+        for fn in program.functions:
+            if fn.body is not None:
+                ctx.functions[fn] = ctx.namer.user(fn.unique_name)
+        builder.plan_varyings(uniform_ids)
+        iface = builder.out
+
+        functions = [self.function(fn, uniform_ids) for fn in program.functions if fn.body]
+        main = self.main(iface, plain_globals)
+        if ctx.pending:  # call wrappers made while writing main
+            main = "\n\n".join([*ctx.pending, main])
+            ctx.pending.clear()
+        globals_ = [f"{ctx.types.decl(g.var.type, ctx.globals[g.var.id])};" for g in plain_globals]
+
+        sections = [
+            VERSION,
+            "\n\n".join(ctx.types.declarations),
+            "\n".join(iface.uniforms),
+            "\n".join(iface.inputs),
+            "\n".join(iface.outputs),
+            "\n".join(iface.globals + globals_),
+            ctx.helpers.render().rstrip(),
+            "\n\n".join(functions),
+            main,
+        ]
+        return "\n\n".join(s for s in sections if s) + "\n"
+
+    def function(self, fn: N.Function, uniform_ids: set[int]) -> str:
+        ctx = self.ctx
+        ctx.locals = {}
+        names = Namer(ctx.namer)
+        params = []
+        is_entry = fn is self.program.entry
+        for p in fn.params:
+            if is_entry and p.var.id in uniform_ids:
+                continue
+            name = names.user(p.var.unique_name)
+            ctx.locals[p.var.id] = name
+            qual = "" if p.direction is N.Direction.IN else p.direction.value + " "
+            if is_entry and p.direction is N.Direction.OUT:
+                qual = "inout "  # main passes zeros: unwritten components come out as 0
+            shadow = (p.var.id, ()) in ctx.shadow
+            params.append(qual + ctx.types.decl(p.var.type, name, shadow))
+        writer = StmtWriter(ctx, self.exprs, names)
+        assert fn.body is not None
+        body = writer.body(fn.body, 0)
+        head = f"{ctx.types.name(fn.return_type)} {ctx.functions[fn]}({', '.join(params)})"
+        text = "\n".join([head, *body])
+        if ctx.pending:
+            text = "\n\n".join([*ctx.pending, text])
+            ctx.pending.clear()
+        return text
+
+    def main(self, iface, plain_globals: list[N.GlobalVar]) -> str:
+        ctx, entry = self.ctx, self.program.entry
+        ctx.locals = {}
+        lines: list[str] = [*iface.uniform_copies, *iface.global_inputs]
+        for g in plain_globals:
+            value = bare(self.exprs.expr(g.init)) if g.init else ctx.types.zero(g.var.type)
+            lines.append(f"{ctx.globals[g.var.id]} = {value};")
+        args = []
+        for p in entry.params:
+            local = iface.param_locals.get(p.var.id)
+            if local is None:
+                continue
+            lines.append(f"{ctx.types.decl(p.var.type, local)} = {ctx.types.zero(p.var.type)};")
+            args.append(local)
+        lines.extend(iface.param_inputs)
+        call = f"{ctx.functions[entry]}({', '.join(args)})"
+        if entry.return_type == N.VOID:
+            lines.append(call + ";")
+        else:
+            ctx.namer.reserve("cg_ret")
+            lines.append(f"{ctx.types.decl(entry.return_type, 'cg_ret')} = {call};")
+        lines.extend(iface.output_writes)
+        return "void main()\n{\n" + "\n".join(INDENT + line for line in lines) + "\n}"

@@ -1,0 +1,523 @@
+"""Texture objects and sampling that give llvmpipe's texels, bit for bit where we could measure.
+
+Storage follows GL: level 0 row 0 is t = 0.  ``Texture.from_image`` takes an image top row
+first (as a PNG is) and flips it, so the image's top row lands at t = 1 — what a host that
+flips on upload gets; pass ``top_first=False`` for arrays already in GL order
+(``cgpy.runtime.assets.images.load_texture`` returns those).
+
+Measured on Mesa 22.3 llvmpipe with RGBA8 textures (its "AoS" 8-bit path, used for REPEAT and
+CLAMP_TO_EDGE), every rule reproducing llvmpipe's output exactly in our probes:
+
+* **nearest**: texel ``floor(s·w)`` in float32, wrapped (REPEAT on a non-power-of-two size
+  takes ``fract(s)`` first);
+* **linear**: ``u = s·w − 0.5`` in float32, rounded to 8 fraction bits; texel ``u >> 8``,
+  weight ``u & 255``; lerp ``a + (((b − a)·w + 128) >> 8)`` along s, then t (then r);
+* **mipmaps** (``glGenerateMipmap``): each level is the previous one sampled with that linear
+  filter (clamped) at the new level's texel centres — for even sizes the rounded 2×2 average
+  ``((a+b+1)>>1 + (c+d+1)>>1 + 1) >> 1``, not ``(a+b+c+d+2)>>2``;
+* **LOD**: ρ² = max((∂s/∂x·w)² + (∂t/∂x·h)², (∂s/∂y·w)² + (∂t/∂y·h)²) (GL's exact ρ, squared),
+  λ = ½·fast_log2(ρ²) where fast_log2 is Mesa's piecewise-linear ``e − 1 + m`` (x = m·2^e,
+  m ∈ [1, 2)) — exact at powers of two, up to 0.086 low between them; magnified when λ ≤ 0;
+* implicit derivatives are **per quad** from lane 0 (see ``cgpy.backends.numpy.quads``);
+  explicit LOD and explicit derivatives are per lane;
+* **trilinear** (LINEAR_MIPMAP_LINEAR): levels ⌊λ⌋ and ⌊λ⌋+1 (clamped to the last level with
+  weight 0), weight ``⌊fract(λ)·256⌋``, the same 8-bit lerp.
+
+Float textures (``format="float"``) are filtered in float arithmetic (llvmpipe's SoA path,
+not measured bit for bit).  CUBE (non-seamless, faces clamped to edge, approximate LOD), 1D, 3D
+and RECT (unnormalised coordinates, level 0) are supported at that fidelity.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Literal
+
+import numpy as np
+
+from cgpy.backends.numpy.quads import coarse_derivatives, per_quad
+
+Kind = Literal["1D", "2D", "3D", "CUBE", "RECT"]
+Filter = Literal["nearest", "linear", "mipmap"]
+Wrap = Literal["repeat", "clamp"]
+Format = Literal["rgba8", "float"]
+
+_F32 = np.float32
+_FRACTION_BITS = 8
+
+
+def fast_log2(x: np.ndarray) -> np.ndarray:
+    """Mesa's ``lp_build_fast_log2``: exponent plus mantissa − 1, exact at powers of two."""
+    x = np.asarray(x, dtype=np.float64)
+    m, e = np.frexp(x)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        out = (e - 1) + (2.0 * m - 1.0)
+    out = np.where(x > 0, out, -np.inf)
+    return np.where(np.isposinf(x), np.inf, out)
+
+
+def lerp8(a: np.ndarray, b: np.ndarray, w: np.ndarray) -> np.ndarray:
+    """llvmpipe's 8-bit lerp with weight w ∈ [0, 255] (in 1/256 units)."""
+    return a + (((b - a) * w + 128) >> 8)
+
+
+def to_rgba(image: np.ndarray) -> np.ndarray:
+    """Expand (…, C) channels to RGBA as GL does for RED, RG, RGB (missing → 0, alpha → 1)."""
+    image = np.asarray(image)
+    if image.ndim < 2:
+        raise ValueError("a texture image needs at least one spatial axis and a channel axis")
+    c = image.shape[-1]
+    if c == 4:
+        return image
+    if c not in (1, 2, 3):
+        raise ValueError(f"texture images have 1 to 4 channels, not {c}")
+    one = 255 if image.dtype == np.uint8 else 1.0
+    out = np.zeros((*image.shape[:-1], 4), dtype=image.dtype)
+    out[..., :c] = image
+    out[..., 3] = one
+    return out
+
+
+def quantize_rgba8(image: np.ndarray) -> np.ndarray:
+    """Float texels in [0, 1] → RGBA8 as a GL upload converts them (round to nearest)."""
+    if image.dtype == np.uint8:
+        return image
+    f = np.nan_to_num(np.asarray(image, dtype=np.float32), nan=0.0)
+    return np.rint(np.clip(f, 0.0, 1.0) * _F32(255)).astype(np.uint8)
+
+
+@dataclass
+class Texture:
+    """A texture: ``levels[l]`` is (faces, depth, height, width, 4), uint8 (RGBA8) or float32.
+
+    ``faces`` is 6 for CUBE (GL order +X −X +Y −Y +Z −Z) and 1 otherwise; ``depth`` is 1 except
+    for 3D; ``height`` is 1 for 1D.
+    """
+
+    levels: list[np.ndarray]
+    kind: Kind = "2D"
+    filter: Filter = "linear"
+    wrap: tuple[Wrap, Wrap, Wrap] = ("repeat", "repeat", "repeat")
+    lod_bias: float = 0.0
+    _sizes: list[tuple[int, int, int]] = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        if self.kind in ("CUBE", "RECT"):
+            self.wrap = ("clamp", "clamp", "clamp")
+        self._sizes = [(lv.shape[3], lv.shape[2], lv.shape[1]) for lv in self.levels]
+
+    # -- construction -------------------------------------------------------------------------
+
+    @classmethod
+    def from_image(
+        cls,
+        image: np.ndarray,
+        *,
+        kind: Kind = "2D",
+        filter: Filter = "linear",
+        wrap: Wrap | Sequence[Wrap] = "repeat",
+        top_first: bool = True,
+        format: Format = "rgba8",
+    ) -> Texture:
+        """A texture from an image array: (W, C) for 1D, (H, W, C) for 2D/RECT, (D, H, W, C) for
+        3D; uint8 or float in [0, 1].  With ``top_first`` row 0 of the image is t = 1."""
+        if kind == "CUBE":
+            raise ValueError("use Texture.cube for cube maps")
+        img = to_rgba(np.asarray(image))
+        if kind == "1D":
+            img = img[None, None, None]
+        elif kind == "3D":
+            img = img[None]
+            if top_first:
+                img = img[:, :, ::-1]
+        else:
+            img = img[None, None]
+            if top_first:
+                img = img[:, :, ::-1]
+        return cls._build(img, kind, filter, wrap, format)
+
+    @classmethod
+    def cube(
+        cls,
+        faces: Sequence[np.ndarray],
+        *,
+        filter: Filter = "linear",
+        top_first: bool = False,
+        format: Format = "rgba8",
+    ) -> Texture:
+        """A cube map from six square (H, W, C) faces in GL order +X −X +Y −Y +Z −Z.  Faces are
+        taken in GL memory order (row 0 at t = 0) unless ``top_first``."""
+        if len(faces) != 6:
+            raise ValueError("a cube map has six faces")
+        arr = np.stack([to_rgba(np.asarray(f)) for f in faces])[:, None]
+        if top_first:
+            arr = arr[:, :, ::-1]
+        return cls._build(arr, "CUBE", filter, "clamp", format)
+
+    @classmethod
+    def _build(
+        cls,
+        level0: np.ndarray,
+        kind: Kind,
+        filter: Filter,
+        wrap: Wrap | Sequence[Wrap],
+        format: Format,
+    ) -> Texture:
+        if format == "rgba8":
+            level0 = quantize_rgba8(level0)
+        else:
+            level0 = level0.astype(np.float32) / (255 if level0.dtype == np.uint8 else 1)
+        wraps = (wrap,) * 3 if isinstance(wrap, str) else tuple(wrap) + ("repeat",) * 3
+        levels = [np.ascontiguousarray(level0)]
+        if filter == "mipmap" and kind != "RECT":
+            levels = mipmap_chain(levels[0])
+        return cls(levels, kind, filter, (wraps[0], wraps[1], wraps[2]))
+
+    # -- properties ---------------------------------------------------------------------------
+
+    @property
+    def fixed_point(self) -> bool:
+        """Texels stored as RGBA8 (0..255)."""
+        return self.levels[0].dtype == np.uint8
+
+    @property
+    def _aos(self) -> bool:
+        """Filtered in llvmpipe's 8-bit fixed point (RGBA8, not a cube map: cube maps take its
+        float path, measured)."""
+        return self.fixed_point and self.kind != "CUBE"
+
+    @property
+    def size(self) -> tuple[int, int, int]:
+        """(width, height, depth) of level 0."""
+        return self._sizes[0]
+
+    @property
+    def dims(self) -> int:
+        return {"1D": 1, "2D": 2, "RECT": 2, "3D": 3, "CUBE": 2}[self.kind]
+
+    # -- LOD ----------------------------------------------------------------------------------
+
+    def lod(
+        self,
+        dsdx: np.ndarray,
+        dtdx: np.ndarray,
+        dsdy: np.ndarray,
+        dtdy: np.ndarray,
+        drdx: np.ndarray | None = None,
+        drdy: np.ndarray | None = None,
+    ) -> np.ndarray:
+        """λ from the derivatives of the (normalised) coordinates, as llvmpipe computes it."""
+        w, h, d = (_F32(v) for v in self.size)
+        rx = np.square(_F32(dsdx) * w)
+        ry = np.square(_F32(dsdy) * w)
+        if self.dims >= 2:
+            rx = rx + np.square(_F32(dtdx) * h)
+            ry = ry + np.square(_F32(dtdy) * h)
+        if self.dims >= 3 and drdx is not None and drdy is not None:
+            rx = rx + np.square(_F32(drdx) * d)
+            ry = ry + np.square(_F32(drdy) * d)
+        return 0.5 * fast_log2(np.maximum(rx, ry))
+
+    def exact_lod(
+        self, dsdx: np.ndarray, dtdx: np.ndarray, dsdy: np.ndarray, dtdy: np.ndarray
+    ) -> np.ndarray:
+        """GL's λ = log2 ρ with the exact logarithm (the spec's formula), for comparison."""
+        w, h, _ = self.size
+        rx = np.hypot(np.asarray(dsdx) * w, np.asarray(dtdx) * h)
+        ry = np.hypot(np.asarray(dsdy) * w, np.asarray(dtdy) * h)
+        with np.errstate(divide="ignore"):
+            return np.log2(np.maximum(rx, ry))
+
+    def quad_lod(self, coords: np.ndarray) -> np.ndarray:
+        """Implicit λ per lane for coordinates laid out in 2×2 quads (one value per quad)."""
+        c = self._lod_coords(np.asarray(coords, dtype=np.float32))
+        dx, dy = coarse_derivatives(c)
+        zeros = np.zeros(len(c), dtype=np.float32)
+        cols = [c.shape[1] > i for i in range(3)]
+        return self.lod(
+            dx[:, 0],
+            dx[:, 1] if cols[1] else zeros,
+            dy[:, 0],
+            dy[:, 1] if cols[1] else zeros,
+            dx[:, 2] if cols[2] else None,
+            dy[:, 2] if cols[2] else None,
+        )
+
+    def _lod_coords(self, coords: np.ndarray) -> np.ndarray:
+        coords = coords.reshape(len(coords), -1)
+        if self.kind == "CUBE":
+            face, s, t = cube_face(coords[:, :3])
+            # llvmpipe picks the face per lane; derivatives across a face seam are meaningless
+            return np.stack([s, t], axis=1)
+        if self.kind == "RECT":
+            w, h, _ = self.size
+            return coords[:, :2] / np.array([w, h], dtype=np.float32)
+        return coords[:, : self.dims]
+
+    # -- sampling -----------------------------------------------------------------------------
+
+    def sample_quads(
+        self,
+        coords: np.ndarray,
+        bias: np.ndarray | float | None = None,
+        offset: np.ndarray | None = None,
+    ) -> np.ndarray:
+        """Sample with implicit derivatives (``tex2D`` in a fragment program): λ per quad."""
+        lod = self.quad_lod(coords)
+        if bias is not None:
+            lod = lod + per_quad(np.broadcast_to(np.asarray(bias, dtype=np.float64), lod.shape))
+        return self.sample(coords, lod, offset)
+
+    def sample_grad(
+        self,
+        coords: np.ndarray,
+        dx: np.ndarray,
+        dy: np.ndarray,
+        offset: np.ndarray | None = None,
+    ) -> np.ndarray:
+        """Sample with explicit derivatives (``tex2D(s, uv, dx, dy)``): λ per lane."""
+        dx = np.asarray(dx, dtype=np.float32).reshape(len(dx), -1)
+        dy = np.asarray(dy, dtype=np.float32).reshape(len(dy), -1)
+        if self.kind == "RECT":
+            w, h, _ = self.size
+            scale = np.array([w, h], dtype=np.float32)[: dx.shape[1]]
+            dx, dy = dx / scale, dy / scale
+        zeros = np.zeros(len(dx), dtype=np.float32)
+
+        def col(a: np.ndarray, i: int) -> np.ndarray:
+            return a[:, i] if a.shape[1] > i else zeros
+
+        lod = self.lod(col(dx, 0), col(dx, 1), col(dy, 0), col(dy, 1), col(dx, 2), col(dy, 2))
+        n = max(len(np.asarray(coords)), len(lod))
+        return self.sample(coords, np.broadcast_to(lod, (n,)), offset)
+
+    def sample(
+        self,
+        coords: np.ndarray,
+        lod: np.ndarray | float | None = None,
+        offset: np.ndarray | None = None,
+    ) -> np.ndarray:
+        """Texels (L, 4) float32 at coordinates (L, 1..3).  ``lod`` None samples level 0 with the
+        magnification filter (λ = 0, as in a vertex program).  ``offset`` (L or 1, D) integer
+        texels is added in the texels of each level sampled, as GL's ``textureOffset`` does."""
+        with np.errstate(invalid="ignore", over="ignore"):
+            return self._sample(coords, lod, offset)
+
+    def _sample(
+        self, coords: np.ndarray, lod: np.ndarray | float | None, offset: np.ndarray | None
+    ) -> np.ndarray:
+        coords = np.asarray(coords, dtype=np.float32)
+        coords = coords.reshape(len(coords), -1) if coords.ndim != 1 else coords[:, None]
+        n = len(coords)
+        if lod is None:
+            lam = np.zeros(n)
+        else:
+            lam = np.broadcast_to(np.asarray(lod, dtype=np.float64), (n,))
+        if self.lod_bias:
+            lam = lam + self.lod_bias
+        face, s, t, r = self._coords(coords)
+        off = (
+            None
+            if offset is None
+            else np.broadcast_to(np.asarray(offset), (n, np.shape(offset)[-1]))
+        )
+
+        if self.filter != "mipmap" or len(self.levels) == 1:
+            linear = self.filter != "nearest"
+            out = self._sample_level(0, face, s, t, r, linear, off)
+            return self._normalise(out)
+
+        minify = lam > 0
+        out = self._sample_level(0, face, s, t, r, True, off)
+        if minify.any():
+            idx = np.nonzero(minify)[0]
+            last = len(self.levels) - 1
+            lm = np.minimum(lam[idx], float(last))
+            level0 = np.floor(lm)
+            frac = lm - level0
+            level0 = level0.astype(np.int64)
+            at_end = level0 >= last
+            level0 = np.minimum(level0, last)
+            level1 = np.minimum(level0 + 1, last)
+            frac = np.where(at_end, 0.0, frac)
+            sub = None if off is None else off[idx]
+            out[idx] = self._trilinear(level0, level1, frac, face[idx], s[idx], t[idx], r[idx], sub)
+        return self._normalise(out)
+
+    def _normalise(self, texels: np.ndarray) -> np.ndarray:
+        if self.fixed_point:
+            return (texels.astype(np.float32) / _F32(255)).astype(np.float32)
+        return texels.astype(np.float32)
+
+    def _coords(self, coords: np.ndarray) -> tuple[np.ndarray, ...]:
+        n = len(coords)
+        zero = np.full(n, 0.5, dtype=np.float32)
+        face = np.zeros(n, dtype=np.int64)
+        if self.kind == "CUBE":
+            face, s, t = cube_face(coords[:, :3])
+            return face, s, t, zero
+        if self.kind == "RECT":
+            w, h, _ = self.size
+            return face, coords[:, 0] / _F32(w), coords[:, 1] / _F32(h), zero
+        s = coords[:, 0]
+        t = coords[:, 1] if coords.shape[1] > 1 and self.dims >= 2 else zero
+        r = coords[:, 2] if coords.shape[1] > 2 and self.dims >= 3 else zero
+        return face, s, t, r
+
+    def _trilinear(
+        self,
+        level0: np.ndarray,
+        level1: np.ndarray,
+        frac: np.ndarray,
+        face: np.ndarray,
+        s: np.ndarray,
+        t: np.ndarray,
+        r: np.ndarray,
+        offset: np.ndarray | None = None,
+    ) -> np.ndarray:
+        a = np.empty((len(s), 4), dtype=np.int64 if self._aos else np.float64)
+        b = np.empty_like(a)
+        for lv in np.unique(np.concatenate([level0, level1])):
+            for m, dest in ((level0 == lv, a), (level1 == lv, b)):
+                if m.any():
+                    off = None if offset is None else offset[m]
+                    dest[m] = self._sample_level(int(lv), face[m], s[m], t[m], r[m], True, off)
+        if self._aos:
+            w = np.floor(frac * 256).astype(np.int64)[:, None]
+            return lerp8(a, b, w)
+        return a + frac[:, None] * (b - a)
+
+    def _sample_level(
+        self,
+        level: int,
+        face: np.ndarray,
+        s: np.ndarray,
+        t: np.ndarray,
+        r: np.ndarray,
+        linear: bool,
+        offset: np.ndarray | None = None,
+    ) -> np.ndarray:
+        """Filtered texels of one level: int64 (0..255) for RGBA8, float64 otherwise; ``offset``
+        in this level's texels."""
+        store = self.levels[level]
+        w, h, d = self._sizes[level]
+        if offset is not None:
+            shifted = [s, t, r]
+            for axis, n in enumerate((w, h, d)[: offset.shape[1]]):
+                shifted[axis] = (shifted[axis] + offset[:, axis] / _F32(n)).astype(np.float32)
+            s, t, r = shifted
+        wide = np.int64 if self._aos else np.float64
+
+        def data(f: np.ndarray, k: np.ndarray, j: np.ndarray, i: np.ndarray) -> np.ndarray:
+            return store[f, k, j, i].astype(wide)
+
+        axes = [(s, w, self.wrap[0]), (t, h, self.wrap[1]), (r, d, self.wrap[2])]
+        if not linear:
+            i, j, k = (_nearest(c, n, m) for c, n, m in axes)
+            return data(face, k, j, i)
+        (i0, i1, fi), (j0, j1, fj), (k0, k1, fk) = (_linear(c, n, m, self._aos) for c, n, m in axes)
+        mix = lerp8 if self._aos else _lerpf
+        row0 = mix(data(face, k0, j0, i0), data(face, k0, j0, i1), fi)
+        row1 = mix(data(face, k0, j1, i0), data(face, k0, j1, i1), fi)
+        out = mix(row0, row1, fj)
+        if d > 1:
+            row0 = mix(data(face, k1, j0, i0), data(face, k1, j0, i1), fi)
+            row1 = mix(data(face, k1, j1, i0), data(face, k1, j1, i1), fi)
+            out = mix(out, mix(row0, row1, fj), fk)
+        return out
+
+
+def _lerpf(a: np.ndarray, b: np.ndarray, w: np.ndarray) -> np.ndarray:
+    return a + w * (b - a)
+
+
+def _is_pot(n: int) -> bool:
+    return n & (n - 1) == 0
+
+
+def _wrap(i: np.ndarray, n: int, mode: Wrap) -> np.ndarray:
+    return np.mod(i, n) if mode == "repeat" else np.clip(i, 0, n - 1)
+
+
+def _prewrap(c: np.ndarray, n: int, mode: Wrap) -> np.ndarray:
+    if mode == "repeat" and not _is_pot(n):
+        return (c - np.floor(c)).astype(np.float32)
+    return c
+
+
+def _nearest(c: np.ndarray, n: int, mode: Wrap) -> np.ndarray:
+    c = _prewrap(np.asarray(c, dtype=np.float32), n, mode)
+    return _wrap(np.floor(c * _F32(n)).astype(np.int64), n, mode)
+
+
+def _linear(
+    c: np.ndarray, n: int, mode: Wrap, fixed: bool
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    c = _prewrap(np.asarray(c, dtype=np.float32), n, mode)
+    u = c * _F32(n) - _F32(0.5)
+    if fixed:
+        fx = np.rint(u.astype(np.float64) * (1 << _FRACTION_BITS)).astype(np.int64)
+        i0 = fx >> _FRACTION_BITS
+        weight = (fx & ((1 << _FRACTION_BITS) - 1))[:, None]
+    else:
+        fl = np.floor(u)
+        i0 = fl.astype(np.int64)
+        weight = (u - fl).astype(np.float64)[:, None]
+    return _wrap(i0, n, mode), _wrap(i0 + 1, n, mode), weight
+
+
+def mipmap_chain(level0: np.ndarray) -> list[np.ndarray]:
+    """The levels ``glGenerateMipmap`` gives on llvmpipe: each level samples the previous one
+    with the linear filter (clamped) at its own texel centres."""
+    levels = [level0]
+    while True:
+        prev = levels[-1]
+        _, d, h, w, _ = prev.shape
+        if w == 1 and h == 1 and d == 1:
+            return levels
+        nw, nh, nd = max(w // 2, 1), max(h // 2, 1), max(d // 2, 1)
+        src = Texture([prev], "3D" if d > 1 else "2D", "linear", ("clamp", "clamp", "clamp"))
+        s = (np.arange(nw, dtype=np.float32) + _F32(0.5)) / _F32(nw)
+        t = (np.arange(nh, dtype=np.float32) + _F32(0.5)) / _F32(nh)
+        r = (np.arange(nd, dtype=np.float32) + _F32(0.5)) / _F32(nd)
+        rr, tt, ss = np.meshgrid(r, t, s, indexing="ij")
+        faces = []
+        for f in range(prev.shape[0]):
+            face = np.full(ss.size, f, dtype=np.int64)
+            texels = src._sample_level(0, face, ss.ravel(), tt.ravel(), rr.ravel(), True)
+            faces.append(texels.reshape(nd, nh, nw, 4).astype(prev.dtype))
+        levels.append(np.stack(faces))
+
+
+def cube_face(direction: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """GL's cube-map face selection: (face, s, t) for directions (L, 3).  On ties the major axis
+    is z, then y (llvmpipe's choice, measured)."""
+    rx, ry, rz = (direction[:, i].astype(np.float32) for i in range(3))
+    ax, ay, az = np.abs(rx), np.abs(ry), np.abs(rz)
+    use_z = (az >= ax) & (az >= ay)
+    use_y = ~use_z & (ay >= ax)
+    use_x = ~use_z & ~use_y
+    face = np.where(use_x, np.where(rx >= 0, 0, 1), np.where(use_y, np.where(ry >= 0, 2, 3), 0))
+    face = np.where(use_z, np.where(rz >= 0, 4, 5), face)
+    table = {
+        0: (-rz, -ry, ax),
+        1: (rz, -ry, ax),
+        2: (rx, rz, ay),
+        3: (rx, -rz, ay),
+        4: (rx, -ry, az),
+        5: (-rx, -ry, az),
+    }
+    sc = np.zeros_like(rx)
+    tc = np.zeros_like(rx)
+    ma = np.ones_like(rx)
+    for f, (a, b, m) in table.items():
+        sel = face == f
+        sc = np.where(sel, a, sc)
+        tc = np.where(sel, b, tc)
+        ma = np.where(sel, m, ma)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        half_over_ma = _F32(0.5) / ma
+        s = sc * half_over_ma + _F32(0.5)
+        t = tc * half_over_ma + _F32(0.5)
+    return face.astype(np.int64), s.astype(np.float32), t.astype(np.float32)

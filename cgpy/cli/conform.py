@@ -1,0 +1,261 @@
+"""``cgpy conform``: draw a scene with both backends and measure how far apart the pictures are.
+
+    cgpy conform SCENE.toml [run options] [-o DIR] [--tolerance N] [--max-over PCT]
+    cgpy conform VERTEX.cg FRAGMENT.cg [run options] [-o DIR] ...
+
+The GPU backend (GLSL on OpenGL) and the NumPy backend (the CPU pipeline) draw every frame
+from the same inputs; the report gives the coverage mismatches, the per-channel |Δ| histogram
+in 8-bit levels, the largest |Δ|, the share of pixels off by more than the tolerance, the PSNR
+and the largest depth difference.  ``DIR`` receives ``NAME.gpu.png``, ``NAME.numpy.png`` and
+``NAME.diff.png`` (``cgpy.tools.compare.diff_image``: black equal, red to white for 1 to 16+ levels,
+cyan where only one backend drew).  ``cgpy run``'s options all apply (``--precision`` and
+``--check`` to the NumPy side).  Exit status: 0 within tolerance, 1 over it or on a compile or
+runtime error, 2 usage.
+
+``--oracle cg-runtime|cgc-glsl`` compares the GPU backend with NVIDIA's Cg Toolkit instead of
+the NumPy backend (``cgpy.oracle``): the real Cg runtime (arbvp1/arbfp1 under Xvfb) or cgc's
+own GLSL translation; the files are then ``NAME.gpu.png``, ``NAME.<oracle>.png`` and
+``NAME.diff.png``, and the tolerance defaults to issue 5's: 2 levels, 99% of the pixels.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import Any
+
+from cgpy.core.diagnostics import CgError
+
+_EPILOG = """\
+tolerance (defaults as the conformance tests): coverage mismatches at most 0.1% of the pixels
+either backend covered, and at least 99.9% of the pixels both covered within 1 level on every
+channel.  Colour is compared where both backends drew.  With --oracle: at least 99% of the
+pixels within 2 levels (the Cg runtime's ARB programs round differently from GLSL).
+"""
+
+
+def _percent(text: str) -> float:
+    try:
+        v = float(text.rstrip("%"))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a percentage, got '{text}'") from None
+    if not 0.0 <= v <= 100.0:
+        raise argparse.ArgumentTypeError("a percentage is between 0 and 100")
+    return v
+
+
+def _levels(text: str) -> int:
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, got '{text}'") from None
+    if not 0 <= v <= 255:
+        raise argparse.ArgumentTypeError("8-bit levels are 0..255")
+    return v
+
+
+def add_parser(subparsers: Any) -> argparse.ArgumentParser:
+    from cgpy.cli import run as run_command
+
+    # every option of `cgpy run`, taken from its own parser so that the two never drift apart
+    scratch = argparse.ArgumentParser(add_help=False)
+    run_parser = run_command.add_parser(scratch.add_subparsers())
+    p = subparsers.add_parser(
+        "conform",
+        parents=[run_parser],
+        conflict_handler="resolve",
+        help="draw a scene with the GPU and the NumPy backend and compare the pictures",
+        description="Draw a scene (or a vertex/fragment pair) with both backends, report how "
+        "far apart the images are, and write both images and a diff heat map.",
+        epilog=_EPILOG,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    p.add_argument(
+        "-o",
+        "--output",
+        metavar="DIR",
+        help="folder for NAME.gpu.png, NAME.numpy.png, NAME.diff.png (default: current folder)",
+    )
+    p.add_argument("--backend", help=argparse.SUPPRESS)
+    p.add_argument("--oracle", choices=("cg-runtime", "cgc-glsl"),
+                   help="compare the GPU backend with NVIDIA's Cg Toolkit instead: the Cg "
+                   "runtime (libCg, arbvp1/arbfp1, Xvfb) or cgc's GLSL translation")  # fmt: skip
+    g = p.add_argument_group("tolerance")
+    g.add_argument("--tolerance", type=_levels, default=None, metavar="LEVELS",
+                   help="a pixel matches when every channel is within LEVELS (1; 2 with "
+                   "--oracle)")  # fmt: skip
+    g.add_argument("--max-over", type=_percent, default=None, metavar="PCT",
+                   help="compared pixels allowed beyond the tolerance (0.1%%; 1%% with "
+                   "--oracle)")  # fmt: skip
+    g.add_argument("--max-coverage", type=_percent, default=0.1, metavar="PCT",
+                   help="coverage mismatches allowed, of the covered pixels (0.1%%)")  # fmt: skip
+    g.add_argument("--max-delta", type=_levels, default=None, metavar="LEVELS",
+                   help="fail when any channel is off by more than LEVELS")  # fmt: skip
+    p.set_defaults(handler=run)
+    return p
+
+
+def format_report(metrics: Any, gpu: Any, cpu: Any, tolerance: int, other: str = "numpy") -> str:
+    """The numbers of one frame, as ``cgpy conform`` prints them."""
+    import numpy as np
+
+    from cgpy.runtime.cpu.pipeline import DEPTH_MAX
+    from cgpy.tools.compare import BIN_LABELS
+
+    m = metrics
+    lines = [
+        f"  coverage: gpu {int(gpu.coverage.sum())}, {other} {int(cpu.coverage.sum())} pixels; "
+        f"{m.coverage_mismatches} mismatches ({100 * m.coverage_mismatch_share:.3f}% of "
+        f"{m.covered} covered)",
+        "  |Δ| in 8-bit levels " + "".join(f"{label:>9}" for label in BIN_LABELS),
+    ]
+    for ch in "rgb":
+        lines.append(f"    {ch.upper():<18}" + "".join(f"{c:>9}" for c in m.histogram[ch]))
+    over = m.share_over(tolerance)
+    n_over = round(over * m.pixels)
+    psnr = "inf" if m.psnr == float("inf") else f"{m.psnr:.1f}"
+    lines.append(
+        f"  max |Δ| {m.max_delta}; pixels over {tolerance} level{'s' if tolerance != 1 else ''}: "
+        f"{n_over} of {m.pixels} ({100 * over:.3f}%); PSNR {psnr} dB"
+    )
+    both = gpu.coverage & cpu.coverage
+    if both.any():
+        dz = np.abs(np.rint(gpu.depth[both] * DEPTH_MAX) - np.rint(cpu.depth[both] * DEPTH_MAX))
+        lines.append(f"  depth: max |Δ| {int(dz.max())} of 2^24-1")
+    lines.append(f"  time: gpu {gpu.seconds:.3f} s, {other} {cpu.seconds:.3f} s")
+    return "\n".join(lines)
+
+
+def run(args: argparse.Namespace) -> int:
+    from cgpy.cli.options import defines
+    from cgpy.cli.run import UsageError, build_scene
+
+    if args.backend is not None:
+        print("cgpy conform: error: --backend: conform draws with both backends", file=sys.stderr)
+        return 2
+    if args.oracle and (args.check or args.precision):
+        print("cgpy conform: error: --precision and --check are for the NumPy backend, which "
+              "--oracle replaces", file=sys.stderr)  # fmt: skip
+        return 2
+    if args.tolerance is None:
+        args.tolerance = 2 if args.oracle else 1
+    if args.max_over is None:
+        args.max_over = 1.0 if args.oracle else 0.1
+    try:
+        scene = build_scene(args)
+    except UsageError as e:
+        print(f"cgpy conform: error: {e}", file=sys.stderr)
+        return 2
+    except CgError as e:
+        print(e.render(), file=sys.stderr)
+        return 1
+    try:
+        return _conform(args, scene, defines(args))
+    except CgError as e:
+        print(e.render(), file=sys.stderr)
+        return 1
+
+
+def _conform(args: argparse.Namespace, scene: Any, macros: dict[str, str]) -> int:
+    from cgpy.runtime.assets.images import write_png
+    from cgpy.runtime.backend import GPUSceneRenderer
+    from cgpy.runtime.cpu.runner import CPUSceneRenderer
+    from cgpy.runtime.gpu.gl import create_context
+    from cgpy.runtime.host.params import compile_programs, render_warnings
+    from cgpy.tools.compare import compare, diff_image
+
+    other = args.oracle or "numpy"
+
+    out_dir = Path(args.output or ".")
+    try:
+        out_dir.mkdir(parents=True, exist_ok=True)
+    except OSError as e:
+        print(f"cgpy conform: error: cannot create '{out_dir}': {e.strerror}", file=sys.stderr)
+        return 1
+    vertex, fragment, compile_warnings = compile_programs(
+        scene.vertex,
+        scene.fragment,
+        scene.vertex_entry,
+        scene.fragment_entry,
+        defines=macros,
+        include_dirs=args.include_dirs,
+    )
+    for w in compile_warnings:
+        print(w, file=sys.stderr)
+    ctx = create_context()
+    gpu = cpu = None
+    try:
+        gpu = GPUSceneRenderer(scene, vertex, fragment, ctx=ctx)
+        if args.oracle:
+            from cgpy.oracle import open_oracle
+
+            cpu = open_oracle(args.oracle, scene, ctx=ctx, mesh=gpu.inner.mesh, defines=macros,
+                              include_dirs=args.include_dirs)  # fmt: skip
+        else:
+            cpu = CPUSceneRenderer(
+                scene,
+                vertex,
+                fragment,
+                mesh=gpu.inner.mesh,
+                precision=args.precision or "float32",
+                check=args.check,
+            )
+        if gpu.warnings:
+            print(render_warnings((vertex, fragment), gpu.warnings), file=sys.stderr)
+        stem = Path(scene.source).stem if scene.source else Path(scene.fragment).stem
+        precision = args.precision or "float32"
+        w, h = scene.size
+        print(
+            f"conform {scene.source or f'{scene.vertex} {scene.fragment}'} ({w}x{h}, "
+            f"{scene.frames} frame{'s' if scene.frames != 1 else ''}; gpu: "
+            f"{_renderer(gpu)}; {other}: {'NVIDIA Cg Toolkit' if args.oracle else precision})"
+        )
+        for note in getattr(cpu, "notes", []):
+            print(f"  {other}: {note}")
+        failed = []
+        for frame in gpu.frames():
+            g = gpu.render_result(frame)
+            c = cpu.render_result(frame)
+            m = compare(g.image[::-1], c.image[::-1], g.coverage[::-1], c.coverage[::-1])
+            ok = m.passes(
+                args.max_coverage / 100,
+                1 - args.max_over / 100,
+                levels=args.tolerance,
+                max_delta=args.max_delta,
+            )
+            name = stem if scene.frames == 1 else f"{stem}_{frame.index:03d}"
+            if scene.frames > 1:
+                print(f"frame {frame.index}: {'ok' if ok else 'OVER TOLERANCE'}")
+            print(format_report(m, g, c, args.tolerance, other))
+            files = [out_dir / f"{name}.{kind}.png" for kind in ("gpu", other, "diff")]
+            write_png(files[0], g.image)
+            write_png(files[1], c.image)
+            write_png(files[2], diff_image(g.image, c.image, g.coverage, c.coverage))
+            print("  wrote " + ", ".join(str(f) for f in files))
+            if c.nonfinite is not None:
+                print("  numpy " + c.nonfinite.summary().replace("\n", "\n  "))
+            if not ok:
+                failed.append(frame.index)
+    finally:
+        if cpu is not None:
+            cpu.release()
+        if gpu is not None:
+            gpu.release()
+    limits = (
+        f"coverage <= {args.max_coverage:g}%, >= {100 - args.max_over:g}% within "
+        f"{args.tolerance} level{'s' if args.tolerance != 1 else ''}"
+        + (f", max |Δ| <= {args.max_delta}" if args.max_delta is not None else "")
+    )
+    if failed:
+        which = "" if scene.frames == 1 else f" (frames {', '.join(map(str, failed))})"
+        print(f"OVER TOLERANCE{which}: {limits}")
+        return 1
+    print(f"within tolerance: {limits}")
+    return 0
+
+
+def _renderer(gpu: Any) -> str:
+    from cgpy.runtime.backend import renderer_name
+
+    return renderer_name(gpu.runner.ctx)

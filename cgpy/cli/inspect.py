@@ -1,0 +1,83 @@
+"""``cgpy inspect FILE``: the entry's parameters, as the Cg runtime's reflection would list them."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+
+from cgpy.cli.options import add_compiler_options, defines
+
+
+def add_parser(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("inspect", help="list a Cg program's parameters")
+    p.add_argument("file", help="the .cg file")
+    p.add_argument("--entry", default="main", help="entry function (default: main)")
+    p.add_argument("--stage", choices=["vertex", "fragment"])
+    p.add_argument("--json", action="store_true", help="print JSON instead of a table")
+    add_compiler_options(p)
+    p.set_defaults(handler=run)
+
+
+def describe(program) -> dict:  # type: ignore[no-untyped-def]
+    params = []
+    for v in program.parameters:
+        params.append(
+            {
+                "name": v.cg_name,
+                "type": str(v.type),
+                "direction": v.direction.value,
+                "variability": v.variability.value,
+                "semantic": v.semantic,
+                "binding": v.binding,
+                "default": list(v.default) if v.default is not None else None,
+                "glsl_name": v.glsl_name or None,
+                "location": v.location,
+            }
+        )
+    return {
+        "file": program.path,
+        "entry": program.entry,
+        "stage": program.stage.value,
+        "parameters": params,
+    }
+
+
+def run(args: argparse.Namespace) -> int:
+    import cgpy
+
+    program = cgpy.compile(
+        args.file,
+        entry=args.entry,
+        stage=args.stage,
+        defines=defines(args),
+        include_dirs=args.include_dirs,
+    )
+    if program.diagnostics:
+        print(program.render_diagnostics(), file=sys.stderr)
+    info = describe(program)
+    if args.json:
+        json.dump(info, sys.stdout, indent=2)
+        sys.stdout.write("\n")
+        return 0
+    print(f"{info['file']}: {info['stage']} program '{info['entry']}'")
+    head = ("name", "type", "dir", "variability", "semantic", "default", "glsl", "loc")
+    rows = [head]
+    for p in info["parameters"]:
+        default = ",".join(f"{x:g}" for x in p["default"]) if p["default"] else ""
+        rows.append(
+            (
+                p["name"],
+                p["type"],
+                p["direction"],
+                p["variability"],
+                p["semantic"] or "",
+                default,
+                p["glsl_name"] or "",
+                "" if p["location"] is None else str(p["location"]),
+            )
+        )
+    widths = [max(len(r[i]) for r in rows) for i in range(len(head))]
+    for r in rows:
+        print("  ".join(c.ljust(w) for c, w in zip(r, widths, strict=True)).rstrip())
+    return 0

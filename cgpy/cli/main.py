@@ -1,0 +1,77 @@
+"""The ``cgpy`` command: a thin dispatcher over ``cgpy.cli.<name>``.
+
+Each subcommand module exposes ``add_parser(subparsers)`` and ``run(args) -> int``.  Exit codes:
+0 success, 1 compile or runtime errors, 2 usage errors.  A ``CgError`` prints its rendered
+diagnostics; any other exception is reported as a bug in cgpy, without a traceback unless
+``CGPY_DEBUG`` is set.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import os
+import sys
+
+COMMANDS = ("compile", "inspect", "run", "conform", "bench")
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str) -> None:  # type: ignore[override]
+        self.print_usage(sys.stderr)
+        print(f"{self.prog}: error: {message}", file=sys.stderr)
+        raise SystemExit(2)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    from cgpy import __version__
+
+    parser = _Parser(
+        prog="cgpy",
+        description="Run NVIDIA Cg shaders: compile to GLSL, run on "
+        "the GPU (moderngl) or the CPU (NumPy).",
+    )
+    parser.add_argument("--version", action="version", version=f"cgpy {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    for name in COMMANDS:
+        try:
+            module = importlib.import_module(f"cgpy.cli.{name}")
+        except ModuleNotFoundError as e:
+            if e.name == f"cgpy.cli.{name}":
+                continue
+            raise
+        module.add_parser(sub)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    from cgpy.core.diagnostics import CgError
+
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if not getattr(args, "command", None):
+        parser.print_help(sys.stderr)
+        return 2
+    try:
+        return int(args.handler(args) or 0)
+    except CgError as e:
+        print(e.render(), file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        print("cgpy: interrupted", file=sys.stderr)
+        return 130
+    except BrokenPipeError:
+        return 0
+    except Exception as e:  # noqa: BLE001 - the last line of defence against tracebacks
+        if os.environ.get("CGPY_DEBUG"):
+            raise
+        print(
+            f"cgpy: internal error: {type(e).__name__}: {e}\n"
+            "This is a bug in cgpy; please report it (set CGPY_DEBUG=1 for the traceback).",
+            file=sys.stderr,
+        )
+        return 70
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,308 @@
+"""``cgpy run``: draw a Cg vertex/fragment pair the way the lab's OpenGL/GLUT/Cg host did.
+
+    cgpy run VERTEX.cg FRAGMENT.cg [options] -o OUT.png
+    cgpy run SCENE.toml [options] [-o OUT.png|OUT.gif|frame%03d.png]
+
+Options override the scene file.  Exit status: 0 done, 1 compile or runtime error, 2 usage.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import Any
+
+from cgpy.core.diagnostics import CgError
+
+_EPILOG = """\
+defaults (the lab's main.c): PROJECTION = gluPerspective(45, w/h, 1, 100);
+MODELVIEW = gluLookAt(eye (0,0,4), centre (0,0,0), up (0,1,0)) * glRotatef(rotate-y, 0,1,0)
+* glRotatef(rotate-x, 1,0,0); depth test LESS, no culling; clear 0,0,0.3 (dark blue).
+Mesh attributes reach the programs by NVIDIA's aliasing: POSITION=ATTR0, NORMAL=ATTR2,
+COLOR=ATTR3, TEXCOORD0=ATTR8, TANGENT=ATTR14, BINORMAL=ATTR15.  teapot is freeglut's
+glutSolidTeapot(1.0); quad is the handout's task-6 square moved to (-0.5,-0.5,0)..(0.5,0.5,0).
+Uniforms with state.matrix.* semantics (state.matrix.mvp, ...) bind themselves.
+"""
+
+
+def _pair(text: str, sep: str = "=") -> tuple[str, str]:
+    name, eq, value = text.partition(sep)
+    if not eq or not name.strip() or not value.strip():
+        raise argparse.ArgumentTypeError(f"expected NAME{sep}VALUE, got '{text}'")
+    return name.strip(), value.strip()
+
+
+def _size(text: str) -> tuple[int, int]:
+    parts = text.lower().split("x")
+    try:
+        w, h = (int(p) for p in parts)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected WIDTHxHEIGHT, got '{text}'") from None
+    if w < 1 or h < 1 or w > 16384 or h > 16384:
+        raise argparse.ArgumentTypeError(f"size {w}x{h} out of range (1..16384)")
+    return w, h
+
+
+def _vector(count: int):
+    def parse(text: str) -> tuple[float, ...]:
+        from cgpy.runtime.host.params import parse_values
+
+        try:
+            values = parse_values(text)
+        except ValueError as e:
+            raise argparse.ArgumentTypeError(str(e)) from None
+        if len(values) != count:
+            raise argparse.ArgumentTypeError(f"expected {count} comma-separated numbers")
+        return values
+
+    return parse
+
+
+def _uniform(text: str) -> tuple[str, tuple[float, ...]]:
+    from cgpy.runtime.host.params import parse_values
+
+    name, value = _pair(text)
+    try:
+        return name, parse_values(value)
+    except ValueError as e:
+        raise argparse.ArgumentTypeError(f"--uniform {name}: {e}") from None
+
+
+def _state(text: str) -> tuple[str, str]:
+    from cgpy.runtime.host.state import parse_state_binding
+
+    name, value = _pair(text)
+    try:
+        parse_state_binding(value)
+    except ValueError as e:
+        raise argparse.ArgumentTypeError(str(e)) from None
+    return name, value
+
+
+def _attribute(text: str) -> tuple[str, str]:
+    from cgpy.runtime.assets.meshes import MESH_ATTRIBUTES
+
+    name, value = _pair(text)
+    if value not in MESH_ATTRIBUTES:
+        raise argparse.ArgumentTypeError(f"'{value}' is not one of {', '.join(MESH_ATTRIBUTES)}")
+    return name.upper(), value
+
+
+def add_parser(subparsers: Any) -> argparse.ArgumentParser:
+    from cgpy.cli.options import add_compiler_options, positive_int
+
+    p = subparsers.add_parser(
+        "run",
+        help="draw a Cg vertex/fragment pair on the GPU (OpenGL, headless)",
+        description="Draw a Cg vertex/fragment pair, or a scene file, into an image.",
+        epilog=_EPILOG,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    p.add_argument("inputs", nargs="+", metavar="FILE", help="SCENE.toml, or VERTEX.cg FRAGMENT.cg")
+    p.add_argument(
+        "-o",
+        "--output",
+        metavar="OUT",
+        help="OUT.png, OUT.gif, or a pattern such as frame%%03d.png "
+        "(default: the scene's name, .png or .gif, in the current directory)",
+    )
+    g = p.add_argument_group("programs")
+    g.add_argument("--vertex-entry", metavar="NAME", help="vertex entry function (main)")
+    g.add_argument("--fragment-entry", metavar="NAME", help="fragment entry function (main)")
+    add_compiler_options(g)  # type: ignore[arg-type]
+    g = p.add_argument_group("camera and image")
+    g.add_argument("--size", type=_size, metavar="WxH", help="image size (512x512)")
+    g.add_argument("--fov", type=float, metavar="DEG", help="vertical field of view (45)")
+    g.add_argument("--near", type=float, help="near plane (1)")
+    g.add_argument("--far", type=float, help="far plane (100)")
+    g.add_argument("--eye", type=_vector(3), metavar="X,Y,Z", help="camera position (0,0,4)")
+    g.add_argument("--rotate-y", type=float, metavar="DEG", help="turn the object about y")
+    g.add_argument("--rotate-x", type=float, metavar="DEG", help="then about x")
+    g.add_argument("--clear", type=_vector(3), metavar="R,G,B", help="background (0,0,0.3)")
+    g = p.add_argument_group("parameters")
+    g.add_argument(
+        "--state",
+        action="append",
+        type=_state,
+        default=[],
+        metavar="NAME=MATRIX[:XFORM]",
+        help="bind a float4x4 as cgGLSetStateMatrixParameter: MATRIX is MODELVIEW, "
+        "PROJECTION, MODELVIEW_PROJECTION or TEXTURE; XFORM IDENTITY, "
+        "TRANSPOSE, INVERSE or INVERSE_TRANSPOSE",
+    )
+    g.add_argument(
+        "--uniform",
+        action="append",
+        type=_uniform,
+        default=[],
+        metavar="NAME=V[,V...]",
+        help="set a uniform (matrices row by row)",
+    )
+    g.add_argument(
+        "--normalize",
+        action="append",
+        default=[],
+        metavar="NAME",
+        help="normalise a vector uniform before upload",
+    )
+    g.add_argument(
+        "--texture",
+        action="append",
+        type=_pair,
+        default=[],
+        metavar="NAME=IMAGE",
+        help="bind a sampler to a PNG/JPEG image",
+    )
+    g.add_argument(
+        "--filter",
+        choices=("linear", "nearest", "mipmap"),
+        help="texture filtering (linear: bilinear, no mipmaps)",
+    )
+    g = p.add_argument_group("geometry")
+    g.add_argument("--mesh", metavar="MESH", help="teapot, quad, sphere, torus or FILE.obj")
+    g.add_argument(
+        "--attribute",
+        action="append",
+        type=_attribute,
+        default=[],
+        metavar="SEMANTIC=ATTR",
+        help="feed a mesh attribute (position, normal, texcoord, tangent, "
+        "bitangent, color) to another semantic, e.g. TEXCOORD1=tangent",
+    )
+    g = p.add_argument_group("animation")
+    g.add_argument("--frames", type=positive_int, metavar="N", help="number of frames")
+    g.add_argument("--spin", type=float, metavar="DEG", help="turn the object DEG per frame")
+    g.add_argument(
+        "--orbit-light",
+        metavar="NAME",
+        help="turn the vector uniform NAME once about the view axis over the frames",
+    )
+    g.add_argument("--fps", type=float, help="GIF frame rate (25)")
+    from cgpy.runtime.backend import add_backend_options
+
+    add_backend_options(p)
+    from cgpy.tools.bench.quality import add_quality_option
+
+    add_quality_option(p)
+    p.set_defaults(handler=run)
+    return p
+
+
+class UsageError(Exception):
+    pass
+
+
+def build_scene(args: argparse.Namespace) -> Any:
+    """The scene the inputs and the options describe."""
+    from cgpy.runtime.host.params import TextureSpec
+    from cgpy.runtime.host.scene import Scene, load_scene
+
+    inputs = [str(i) for i in args.inputs]
+    if len(inputs) == 1 and inputs[0].lower().endswith(".toml"):
+        scene = load_scene(inputs[0])
+    elif len(inputs) == 2 and not any(i.lower().endswith(".toml") for i in inputs):
+        scene = Scene(vertex=inputs[0], fragment=inputs[1])
+    else:
+        raise UsageError("give either SCENE.toml or VERTEX.cg FRAGMENT.cg")
+    filt = args.filter
+    textures = {k: TextureSpec(v, filt or "linear") for k, v in args.texture}
+    camera = {
+        "fov": args.fov, "near": args.near, "far": args.far, "eye": args.eye,
+        "rotate_y": args.rotate_y, "rotate_x": args.rotate_x,
+    }  # fmt: skip
+    if args.fps is not None and args.fps <= 0:
+        raise UsageError("--fps must be positive")
+    scene = scene.with_overrides(
+        vertex_entry=args.vertex_entry,
+        fragment_entry=args.fragment_entry,
+        mesh=args.mesh,
+        size=args.size,
+        clear=args.clear,
+        camera=camera,
+        state=dict(args.state),
+        uniforms=dict(args.uniform),
+        normalize=tuple(args.normalize),
+        textures=textures,
+        attributes=dict(args.attribute),
+        frames=args.frames,
+        spin=args.spin,
+        orbit_light=args.orbit_light,
+        fps=args.fps,
+        filter=filt,
+    )
+    if scene.vertex is None or scene.fragment is None:
+        raise UsageError(f"{scene.source}: the scene names no 'vertex' and 'fragment' programs")
+    return scene
+
+
+def default_output(args: argparse.Namespace, scene: Any) -> str:
+    stem = Path(scene.source).stem if scene.source else Path(scene.fragment).stem
+    return f"{stem}.gif" if scene.frames > 1 else f"{stem}.png"
+
+
+def run(args: argparse.Namespace) -> int:
+    from cgpy.cli.options import defines
+    from cgpy.runtime.backend import report_check, usage_problem
+    from cgpy.runtime.host.animation import output_kind, progress, write_frames
+    from cgpy.runtime.host.params import compile_programs, render_warnings
+    from cgpy.tools.bench.quality import open_quality_renderer
+
+    try:
+        scene = build_scene(args)
+    except UsageError as e:
+        print(f"cgpy run: error: {e}", file=sys.stderr)
+        return 2
+    except CgError as e:
+        print(e.render(), file=sys.stderr)
+        return 1
+    problem = usage_problem(args)
+    if problem:
+        print(f"cgpy run: error: {problem}", file=sys.stderr)
+        return 2
+    output = args.output or default_output(args, scene)
+    renderer = None
+    try:
+        output_kind(output, scene.frames)
+        vertex, fragment, compile_warnings = compile_programs(
+            scene.vertex,
+            scene.fragment,
+            scene.vertex_entry,
+            scene.fragment_entry,
+            defines=defines(args),
+            include_dirs=args.include_dirs,
+        )
+        for w in compile_warnings:
+            print(w, file=sys.stderr)
+        renderer = open_quality_renderer(args, scene, vertex, fragment)
+        if renderer.warnings:
+            print(render_warnings((vertex, fragment), renderer.warnings), file=sys.stderr)
+        images = [
+            renderer.render(frame)
+            for frame in progress(renderer.frames(), scene.frames, "rendering", True)
+        ]
+        written = write_frames(output, images, scene.fps)
+        report_check(renderer, output)
+    except CgError as e:
+        print(e.render(), file=sys.stderr)
+        return 1
+    finally:
+        if renderer is not None:
+            renderer.release()
+    w, h = scene.size
+    what = written[0] if len(written) == 1 else f"{written[0]} ... {written[-1]}"
+    print(f"wrote {what} ({w}x{h}, {scene.frames} frame{'s' if scene.frames != 1 else ''})")
+    return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    """``python -m cgpy.cli.run``: the subcommand on its own (for tests and benchmarks)."""
+    parser = argparse.ArgumentParser(prog="cgpy")
+    sub = parser.add_subparsers(dest="command", required=True)
+    add_parser(sub)
+    args = parser.parse_args(argv)
+    return run(args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

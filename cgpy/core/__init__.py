@@ -1,0 +1,1 @@
+"""The bottom layer: source text and spans, diagnostics, and the registry of codes."""

@@ -1,0 +1,1 @@
+"""Meshes and images a scene loads."""

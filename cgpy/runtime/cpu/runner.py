@@ -1,0 +1,333 @@
+"""The CPU runner: a vertex/fragment pair run by the NumPy backend inside the CPU pipeline.
+
+It mirrors the GPU runner (``cgpy.runtime.gpu.gl``) so that callers can switch backends: the same
+inputs — the mesh's attributes routed to generic attribute locations by NVIDIA's aliasing
+(``gl.parse_routing``), OpenGL's current values for attributes the mesh lacks, the uniforms
+``cgpy.runtime.host.params.bind_parameters`` decided, every sampler's image as a
+``cgpy.backends.numpy.texture.Texture`` with the scene's filter and REPEAT wrap, the clear colour,
+depth test LESS, no culling, no blending — and the same results: ``render`` gives (h, w, 4)
+uint8 RGBA, bottom row first.  ``render_result`` adds what conformance and ``--check`` need:
+the covered pixels, the depth buffer, the raw float colour and, in check mode, the
+``NonFiniteReport``.
+
+``CPURunner`` is the twin of ``gl.GLRunner`` (programs, ``set_mesh``, ``render``, ``release``),
+``CPUSceneRenderer`` of ``gl.SceneRenderer`` (a scene's frames and their bindings).  As on the
+GPU, only 2D textures are bound: a sampler of another kind reads (0, 0, 0, 1), as GL's
+unbound texture targets do.
+
+Precision (``precision=``): the NumPy backend's ``float32`` (the GPU's), ``float64``,
+``float16`` or ``half``; the pipeline's own fixed-function arithmetic stays as measured on
+llvmpipe.  ``check=True`` runs the programs in the backend's check mode.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Iterator, Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from cgpy.backends.numpy.texture import Texture
+from cgpy.core.diagnostics import CgError, Diagnostic, Severity
+from cgpy.ir.binding import attribute_location
+from cgpy.ir.types import MatrixType, SamplerKind, SamplerType
+from cgpy.runtime.assets.images import load_texture
+from cgpy.runtime.assets.meshes import Mesh, load_mesh
+from cgpy.runtime.cpu import pipeline as cpu
+from cgpy.runtime.gpu.gl import CURRENT_VALUES, parse_routing
+from cgpy.runtime.host.animation import Frame, scene_frames
+from cgpy.runtime.host.params import (
+    Bindings,
+    HostProgram,
+    TextureSpec,
+    missing_varyings,
+    scene_bindings,
+)
+from cgpy.runtime.host.scene import Scene
+from cgpy.runtime.nonfinite import NonFiniteReport, Recorder
+
+_DEFAULT_ATTRIBUTE = (0.0, 0.0, 0.0, 1.0)
+
+
+@dataclass
+class RenderResult:
+    """One frame and what a comparison of backends looks at (all arrays GL order: row 0 at
+    the bottom)."""
+
+    image: np.ndarray  # (h, w, 4) uint8 RGBA
+    coverage: np.ndarray  # (h, w) bool: a fragment was written there
+    depth: np.ndarray  # (h, w) float64 window z, 1.0 where nothing was drawn
+    backend: str  # "gpu" or "numpy"
+    seconds: float  # wall time of the draw (and read-back)
+    color: np.ndarray | None = None  # (h, w, 4) float32 colour before the 8-bit write (CPU)
+    nonfinite: NonFiniteReport | None = None  # check mode only
+
+
+def _sampler_texture_ok(var_type: Any) -> bool:
+    return isinstance(var_type, SamplerType) and var_type.kind is SamplerKind.S2D
+
+
+class CPURunner:
+    """One vertex/fragment pair on the NumPy backend, a mesh, and a CPU framebuffer."""
+
+    backend = "numpy"
+
+    def __init__(
+        self,
+        vertex: HostProgram,
+        fragment: HostProgram,
+        size: tuple[int, int],
+        *,
+        precision: str = "float32",
+        check: bool = False,
+        max_lanes: int = 1 << 16,
+    ) -> None:
+        from cgpy.backends.numpy.backend import load
+
+        unmatched = missing_varyings(vertex, fragment)
+        if unmatched:
+            raise CgError([d for e in unmatched for d in e.diagnostics])
+        self.vertex = vertex
+        self.fragment = fragment
+        self.size = (int(size[0]), int(size[1]))
+        self.precision = precision
+        self.check = check
+        self.max_lanes = max_lanes
+        self.programs = tuple(
+            load(
+                _ir(p),
+                precision,
+                check=check,
+                sources=getattr(p.compiled, "sources", None),
+            )
+            for p in (vertex, fragment)
+        )
+        self.fragment_inputs = sorted(
+            {v.binding for v in fragment.inputs() if v.binding is not None}
+        )
+        self.warnings: list[Diagnostic] = []
+        self.framebuffer: cpu.Framebuffer | None = None
+        self.last_report: NonFiniteReport | None = None
+        self._attributes: dict[str, np.ndarray] = {}
+        self._indices: np.ndarray | None = None
+        self._textures: dict[tuple[str, str], Texture] = {}
+
+    # ------------------------------------------------------------------ mesh
+
+    def set_mesh(self, mesh: Mesh, routing: Mapping[int, str] | None = None) -> list[Diagnostic]:
+        """Take ``mesh``'s attributes as the vertex program's inputs; ``routing`` maps attribute
+        locations to mesh attribute names (``gl.parse_routing``).  Returns warnings for
+        attributes the mesh cannot supply, worded as the GPU runner words them."""
+        route = dict(routing) if routing is not None else parse_routing({})
+        n = mesh.vertex_count
+        attributes: dict[str, np.ndarray] = {}
+        warnings: list[Diagnostic] = []
+        for location, name in self._input_locations():
+            source = route.get(location)
+            data = mesh.attribute(source) if source else None
+            if data is not None:
+                attributes[f"ATTR{location}"] = np.asarray(data, dtype=np.float32)
+                continue
+            value = CURRENT_VALUES.get(location, _DEFAULT_ATTRIBUTE)
+            attributes[f"ATTR{location}"] = np.broadcast_to(np.asarray(value, np.float32), (n, 4))
+            why = (
+                f"the mesh '{mesh.name}' has no {source}"
+                if source
+                else "no mesh attribute is routed there (see --attribute)"
+            )
+            warnings.append(
+                Diagnostic(
+                    Severity.WARNING,
+                    "W3003",
+                    f"vertex input at attribute {location} ({name}) of "
+                    f"{self.vertex.label}: {why}; it reads {value}",
+                )
+            )
+        self._attributes = attributes
+        self._indices = np.asarray(mesh.indices, dtype=np.int64).reshape(-1, 3)
+        self._vertex_count = n
+        self.warnings.extend(warnings)
+        return warnings
+
+    def _input_locations(self) -> list[tuple[int, str]]:
+        """(attribute location, GLSL name) of every vertex input; a matrix takes one location
+        per row."""
+        out: dict[int, str] = {}
+        for v in self.vertex.inputs():
+            loc = attribute_location(v.binding) if v.binding else None
+            if loc is None:
+                continue
+            rows = v.type.rows if isinstance(v.type, MatrixType) else 1
+            for r in range(rows):
+                out.setdefault(loc + r, v.glsl_name or v.cg_name)
+        return sorted(out.items())
+
+    # ------------------------------------------------------------------ parameters
+
+    def _texture(self, spec: TextureSpec) -> Texture:
+        key = (str(spec.path), spec.filter)
+        tex = self._textures.get(key)
+        if tex is None:
+            img = load_texture(spec.path)
+            filt: Any = spec.filter
+            tex = Texture.from_image(img, filter=filt, wrap="repeat", top_first=False)
+            self._textures[key] = tex
+        return tex
+
+    def inputs(self, bindings: Bindings) -> tuple[list[dict[str, Any]], list[dict[str, Any]]]:
+        """Per program (vertex, fragment): uniforms by Cg name, and textures by sampler name."""
+        uniforms: list[dict[str, Any]] = [{}, {}]
+        textures: list[dict[str, Any]] = [{}, {}]
+        for b in bindings.uniforms:
+            uniforms[b.program][b.var.cg_name] = b.value
+        for s in bindings.samplers:
+            ok = s.texture is not None and _sampler_texture_ok(s.var.type)
+            textures[s.program][s.var.cg_name] = self._texture(s.texture) if ok else None
+        return uniforms, textures
+
+    # ------------------------------------------------------------------ drawing
+
+    def draw(self, bindings: Bindings, clear: Sequence[float] = (0.0, 0.0, 0.3)) -> cpu.Framebuffer:
+        """Draw the mesh once into a fresh framebuffer (kept as ``self.framebuffer``)."""
+        if self._indices is None:
+            raise RuntimeError("set_mesh() first")
+        (vu, fu), (vt, ft) = self.inputs(bindings)
+        vp, fp = self.programs
+        w, h = self.size
+        recorder = (
+            Recorder(w, h, vp, fp, _sources(self.vertex), _sources(self.fragment))
+            if self.check
+            else None
+        )
+        count = self._vertex_count
+
+        def vertex_stage(attrs: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+            out = vp.run_vertex(attrs, vu, textures=vt, count=count)
+            if recorder is not None:
+                recorder.vertex(out)
+            return clamp_vertex_colors(out)
+
+        def fragment_stage(batch: cpu.FragmentBatch) -> dict[str, np.ndarray]:
+            out = fp.run_fragment(
+                batch.inputs, fu, helper=batch.helper, textures=ft, count=len(batch)
+            )
+            if recorder is not None:
+                recorder.fragment(batch, out)
+            return out
+
+        r, g, b = (float(c) for c in clear[:3])
+        fb = cpu.Framebuffer(w, h, clear_color=(r, g, b, 1.0))
+        fb.draw(
+            self._attributes,
+            self._indices,
+            vertex_stage,
+            fragment_stage,
+            float_dtype=fp.float_dtype,
+            fragment_inputs=self.fragment_inputs,
+            max_lanes=self.max_lanes,
+        )
+        self.framebuffer = fb
+        self.last_report = recorder.finish(fb) if recorder is not None else None
+        return fb
+
+    def render(self, bindings: Bindings, clear: Sequence[float] = (0.0, 0.0, 0.3)) -> np.ndarray:
+        """Draw the mesh once; (h, w, 4) uint8 RGBA, bottom row first."""
+        return self.draw(bindings, clear).color8.copy()
+
+    def render_result(
+        self, bindings: Bindings, clear: Sequence[float] = (0.0, 0.0, 0.3)
+    ) -> RenderResult:
+        t0 = time.perf_counter()
+        fb = self.draw(bindings, clear)
+        seconds = time.perf_counter() - t0
+        return RenderResult(
+            image=fb.color8.copy(),
+            coverage=fb.written.copy(),
+            depth=fb.depth,
+            backend=self.backend,
+            seconds=seconds,
+            color=fb.color.copy(),
+            nonfinite=self.last_report,
+        )
+
+    def release(self) -> None:
+        self._textures = {}
+        self.framebuffer = None
+
+
+class CPUSceneRenderer:
+    """A scene made ready on the CPU once (programs loaded, mesh routed); frames on demand.
+    The twin of ``gl.SceneRenderer``: the same frames, the same bindings."""
+
+    backend = "numpy"
+
+    def __init__(
+        self,
+        scene: Scene,
+        vertex: HostProgram,
+        fragment: HostProgram,
+        *,
+        mesh: Mesh | None = None,
+        precision: str = "float32",
+        check: bool = False,
+    ) -> None:
+        self.scene = scene
+        self.programs = (vertex, fragment)
+        self.mesh = mesh if mesh is not None else load_mesh(scene.mesh)
+        routing = parse_routing(scene.attributes)
+        self.runner = CPURunner(vertex, fragment, scene.size, precision=precision, check=check)
+        self.warnings: list[Diagnostic] = list(self.runner.set_mesh(self.mesh, routing))
+        #: check mode: one report per frame rendered, in order
+        self.reports: list[NonFiniteReport] = []
+        first = next(iter(self.frames()))
+        self.warnings.extend(self.bindings(first).warnings)
+
+    def frames(self) -> Iterator[Frame]:
+        return scene_frames(self.scene)
+
+    def bindings(self, frame: Frame) -> Bindings:
+        return scene_bindings(self.scene, self.programs, frame)
+
+    def render(self, frame: Frame) -> np.ndarray:
+        """One frame: (h, w, 4) uint8 RGBA, bottom row first."""
+        return self.render_result(frame).image
+
+    def render_result(self, frame: Frame) -> RenderResult:
+        result = self.runner.render_result(self.bindings(frame), self.scene.clear)
+        if result.nonfinite is not None:
+            self.reports.append(result.nonfinite)
+        return result
+
+    def release(self) -> None:
+        self.runner.release()
+
+
+#: vertex outputs clamped to [0, 1] before interpolation (see ``clamp_vertex_colors``)
+CLAMPED_VERTEX_OUTPUTS = ("COLOR0", "COLOR1", "BCOL0", "BCOL1")
+
+
+def clamp_vertex_colors(outputs: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+    """GL's CLAMP_VERTEX_COLOR, as the GLSL backend writes it (``glsl_interface``: the ARB
+    profiles clamp ``result.color``, and cgc's glslv writes ``gl_FrontColor``, which the
+    compatibility pipeline clamps).  NaN becomes 0, as llvmpipe's ``clamp(x, 0.0, 1.0)``
+    (the intrinsics table's ``saturate``) makes it."""
+    for key in CLAMPED_VERTEX_OUTPUTS:
+        if key in outputs:
+            v = outputs[key]
+            outputs[key] = np.fmin(np.fmax(v, v.dtype.type(0)), v.dtype.type(1))
+    return outputs
+
+
+def _ir(program: HostProgram) -> Any:
+    compiled = program.compiled
+    if compiled is None or getattr(compiled, "ir", None) is None:
+        raise ValueError(f"{program.label}: the NumPy backend needs the compiled program's IR")
+    if compiled.ir.stage is not program.stage:
+        raise ValueError(f"{program.label}: stage mismatch")
+    return compiled.ir
+
+
+def _sources(program: HostProgram) -> Any:
+    return getattr(program.compiled, "sources", None)

@@ -1,0 +1,1 @@
+"""The GPU runner: moderngl (EGL headless), uniform upload, draw, read-back."""

@@ -1,0 +1,429 @@
+"""The GPU runner: a vertex/fragment pair of cgpy's GLSL drawn with moderngl, offscreen.
+
+It plays the part of the lab's C host after the Cg runtime has done its work: one linked
+program, the mesh's attributes routed to generic attribute locations by NVIDIA's aliasing
+(``cgpy.ir.binding``), the uniforms ``cgpy.runtime.host.params`` decided, textures on their units, a
+framebuffer the size of the image with a depth buffer (test LESS), no culling, no blending, the
+viewport the whole image.  ``render`` returns (h, w, 4) uint8 RGBA, bottom row first.
+
+GLSL that fails to compile or link is cgpy's own output, so the error says it is a cgpy bug and
+points at the Cg line the failing GLSL line came from where the GLSL says so (``#line``).
+"""
+
+from __future__ import annotations
+
+import os
+import re
+from collections.abc import Iterator, Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from cgpy.core.diagnostics import CgError, Diagnostic, Severity, error
+from cgpy.ir.binding import ATTRIBUTE_ALIASES, attribute_location, canonical
+from cgpy.ir.types import ScalarKind
+from cgpy.runtime.assets.images import load_texture
+from cgpy.runtime.assets.meshes import MESH_ATTRIBUTES, Mesh, load_mesh
+from cgpy.runtime.host.animation import Frame, scene_frames
+from cgpy.runtime.host.params import (
+    Bindings,
+    HostProgram,
+    TextureSpec,
+    base_kind,
+    missing_varyings,
+    scene_bindings,
+)
+from cgpy.runtime.host.scene import Scene
+
+#: which mesh attribute feeds which generic attribute unless ``--attribute`` says otherwise
+DEFAULT_ROUTING: dict[str, str] = {
+    "POSITION": "position",
+    "NORMAL": "normal",
+    "COLOR0": "color",
+    "TEXCOORD0": "texcoord",
+    "TANGENT": "tangent",
+    "BINORMAL": "bitangent",
+}
+
+#: what an attribute the mesh does not supply reads: OpenGL's current values (the lab's
+#: fixed-function arrays alias them: colour (1,1,1,1), normal (0,0,1)), else (0,0,0,1)
+CURRENT_VALUES: dict[int, tuple[float, float, float, float]] = {
+    ATTRIBUTE_ALIASES["COLOR0"]: (1.0, 1.0, 1.0, 1.0),
+    ATTRIBUTE_ALIASES["NORMAL"]: (0.0, 0.0, 1.0, 1.0),
+}
+
+INSTALL_HINT = (
+    "cgpy draws offscreen through EGL: install Mesa's EGL and OpenGL drivers "
+    "(Debian/Ubuntu: apt install libegl1 libegl-mesa0 libgl1-mesa-dri; they run on the CPU "
+    "with llvmpipe when there is no GPU) or your GPU vendor's driver"
+)
+
+
+_shared_context: Any = None
+
+
+def create_context() -> Any:
+    """The process's headless OpenGL 3.3+ core context (EGL), made once and shared, or a
+    CgError saying why there is none.  One context per process: releasing one of several
+    standalone contexts leaves none current, and the others then fail."""
+    global _shared_context
+    if _shared_context is None:
+        _shared_context = _new_context()
+    return _shared_context
+
+
+def _new_context() -> Any:
+    try:
+        import moderngl
+    except ImportError as e:
+        raise error(
+            "E3010",
+            f"no OpenGL: the moderngl package is missing ({e})",
+            None,
+            "pip install moderngl",
+        ) from None
+    backend = os.environ.get("CGPY_GL_BACKEND", "egl")
+    reasons = []
+    try:
+        return moderngl.create_standalone_context(require=330, backend=backend)
+    except Exception as e:  # moderngl/glcontext raise plain Exceptions
+        reasons.append(f"{backend}: {str(e).strip().splitlines()[0] if str(e).strip() else e}")
+    if os.environ.get("DISPLAY"):
+        try:
+            return moderngl.create_standalone_context(require=330)
+        except Exception as e:
+            reasons.append(f"x11: {str(e).strip().splitlines()[0] if str(e).strip() else e}")
+    raise error(
+        "E3010",
+        "cannot create an OpenGL 3.3 context (" + "; ".join(reasons) + ")",
+        None,
+        INSTALL_HINT,
+    )
+
+
+def parse_routing(specs: Mapping[str, str]) -> dict[int, str]:
+    """``{"TEXCOORD1": "tangent"}`` on top of ``DEFAULT_ROUTING``, keyed by attribute location."""
+    routing: dict[int, str] = {}
+    for semantic, attr in {**DEFAULT_ROUTING, **dict(specs)}.items():
+        loc = attribute_location(canonical(semantic))
+        if loc is None:
+            raise error(
+                "E3027",
+                f"--attribute {semantic}={attr}: '{semantic}' is no vertex attribute semantic "
+                "(POSITION, NORMAL, COLOR0, TEXCOORD0-7, TANGENT, BINORMAL, ATTR0-15, ...)",
+            )
+        if attr not in MESH_ATTRIBUTES:
+            raise error(
+                "E3027",
+                f"--attribute {semantic}={attr}: no mesh attribute '{attr}' "
+                f"(one of {', '.join(MESH_ATTRIBUTES)})",
+            )
+        routing[loc] = attr
+    return routing
+
+
+_MESA_MSG = re.compile(r"^(\d+):(\d+)\((\d+)\): (error|warning): (.*)$")
+_LINE_DIRECTIVE = re.compile(r"^\s*#\s*line\s+(\d+)(?:\s+(\d+))?")
+
+
+def _logical_lines(glsl: str) -> tuple[list[int], bool]:
+    """The line number the GLSL compiler reports for each physical line (``#line N`` makes the
+    next line N), and whether there was any ``#line`` at all (then numbers are Cg lines)."""
+    numbers = []
+    current = 1
+    seen = False
+    for text in glsl.splitlines():
+        numbers.append(current)
+        m = _LINE_DIRECTIVE.match(text)
+        if m:
+            current = int(m.group(1))
+            seen = True
+        else:
+            current += 1
+    return numbers, seen
+
+
+def _glsl_failure(program: HostProgram | None, log: str, what: str) -> CgError:
+    """A CgError for GLSL that Mesa rejected: a cgpy bug, with Mesa's messages and the lines."""
+    from cgpy.core.source import Span
+
+    diags = []
+    head = (
+        f"internal error: the GLSL cgpy generated for {program.label if program else 'the pair'} "
+        f"does not {what}; this is a bug in cgpy, please report it with the .cg files"
+    )
+    notes: list[str] = []
+    span = None
+    glsl_lines = program.glsl.splitlines() if program else []
+    logical, mapped = _logical_lines(program.glsl) if program else ([], False)
+    for raw in log.splitlines():
+        m = _MESA_MSG.match(raw.strip())
+        if not m:
+            if raw.strip() and not set(raw.strip()) <= {"="}:
+                notes.append(raw.strip())
+            continue
+        line = int(m.group(2))
+        physical = [k for k, n in enumerate(logical) if n == line]
+        where = f"Cg line {line}" if mapped else f"GLSL line {line}"
+        notes.append(f"{where}: {m.group(4)}: {m.group(5)}")
+        if physical:
+            notes.append(f"    GLSL: {glsl_lines[physical[0]].strip()}")
+        if span is None and program is not None and mapped:
+            span = Span(program.label, line, 1)
+    diags.append(Diagnostic(Severity.ERROR, "E3040", head, span, tuple(notes)))
+    return CgError(diags)
+
+
+def _split_log(log: str) -> dict[str, str]:
+    """moderngl's message is 'GLSL Compiler failed\\n\\nvertex_shader\\n===...\\n<log>'."""
+    parts: dict[str, str] = {}
+    current = None
+    for line in log.splitlines():
+        if line.strip() in ("vertex_shader", "fragment_shader"):
+            current = line.strip()
+            parts[current] = ""
+        elif current is not None:
+            parts[current] += line + "\n"
+    return parts
+
+
+@dataclass
+class _Attribute:
+    name: str
+    location: int
+
+
+class GLRunner:
+    """One linked vertex/fragment pair, a mesh, and an offscreen framebuffer."""
+
+    def __init__(
+        self,
+        vertex: HostProgram,
+        fragment: HostProgram,
+        size: tuple[int, int],
+        ctx: Any = None,
+    ) -> None:
+        import moderngl
+
+        self.ctx = ctx if ctx is not None else create_context()
+        self.vertex = vertex
+        self.fragment = fragment
+        self.size = (int(size[0]), int(size[1]))
+        self._textures: dict[tuple[str, str], Any] = {}
+        self._black: Any = None
+        self._vao: Any = None
+        self._buffers: list[Any] = []
+        self.warnings: list[Diagnostic] = []
+        unmatched = missing_varyings(vertex, fragment)
+        if unmatched:
+            raise CgError([d for e in unmatched for d in e.diagnostics])
+        try:
+            self.program = self.ctx.program(
+                vertex_shader=vertex.glsl, fragment_shader=fragment.glsl
+            )
+        except moderngl.Error as e:
+            log = str(e)
+            parts = _split_log(log)
+            if "vertex_shader" in parts:
+                raise _glsl_failure(vertex, parts["vertex_shader"], "compile") from None
+            if "fragment_shader" in parts:
+                raise _glsl_failure(fragment, parts["fragment_shader"], "compile") from None
+            raise _glsl_failure(None, log, "link") from None
+        self.attributes = [
+            _Attribute(name, self.program[name].location)
+            for name in self.program
+            if isinstance(self.program[name], moderngl.Attribute)
+        ]
+        w, h = self.size
+        self._color = self.ctx.renderbuffer((w, h), 4)
+        self._depth = self.ctx.depth_renderbuffer((w, h))
+        self.fbo = self.ctx.framebuffer(
+            color_attachments=[self._color], depth_attachment=self._depth
+        )
+
+    # ------------------------------------------------------------------ mesh
+
+    def set_mesh(self, mesh: Mesh, routing: Mapping[int, str] | None = None) -> list[Diagnostic]:
+        """Upload ``mesh``; ``routing`` maps attribute locations to mesh attribute names
+        (``parse_routing``).  Returns warnings for attributes the mesh cannot supply."""
+        route = dict(routing) if routing is not None else parse_routing({})
+        for b in self._buffers:
+            b.release()
+        self._buffers = []
+        if self._vao is not None:
+            self._vao.release()
+        warnings: list[Diagnostic] = []
+        content = []
+        for attr in self.attributes:
+            source = route.get(attr.location)
+            data = mesh.attribute(source) if source else None
+            if data is not None:
+                data = np.ascontiguousarray(data, dtype=np.float32)
+                buf = self.ctx.buffer(data.tobytes())
+                content.append((buf, f"{data.shape[1]}f", attr.name))
+            else:
+                value = CURRENT_VALUES.get(attr.location, (0.0, 0.0, 0.0, 1.0))
+                buf = self.ctx.buffer(np.asarray(value, dtype=np.float32).tobytes())
+                content.append((buf, "4f/i", attr.name))
+                why = (
+                    f"the mesh '{mesh.name}' has no {source}"
+                    if source
+                    else "no mesh attribute is routed there (see --attribute)"
+                )
+                warnings.append(
+                    Diagnostic(
+                        Severity.WARNING,
+                        "W3003",
+                        f"vertex input at attribute {attr.location} ({attr.name}) of "
+                        f"{self.vertex.label}: {why}; it reads {value}",
+                    )
+                )
+            self._buffers.append(buf)
+        index = self.ctx.buffer(np.ascontiguousarray(mesh.indices, dtype=np.uint32).tobytes())
+        self._buffers.append(index)
+        self._vao = self.ctx.vertex_array(
+            self.program, content, index_buffer=index, index_element_size=4
+        )
+        self._vertex_count = int(mesh.indices.size)
+        self.warnings.extend(warnings)
+        return warnings
+
+    # ------------------------------------------------------------------ parameters
+
+    def _texture(self, spec: TextureSpec) -> Any:
+        import moderngl
+
+        key = (str(spec.path), spec.filter)
+        tex = self._textures.get(key)
+        if tex is None:
+            img = load_texture(spec.path)
+            h, w = img.shape[:2]
+            tex = self.ctx.texture((w, h), 4, img.tobytes(), alignment=1)
+            tex.repeat_x = tex.repeat_y = True
+            if spec.filter == "nearest":
+                tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
+            elif spec.filter == "mipmap":
+                tex.build_mipmaps()
+                tex.filter = (moderngl.LINEAR_MIPMAP_LINEAR, moderngl.LINEAR)
+            else:
+                tex.filter = (moderngl.LINEAR, moderngl.LINEAR)
+            self._textures[key] = tex
+        return tex
+
+    def _black_texture(self) -> Any:
+        if self._black is None:
+            self._black = self.ctx.texture((1, 1), 4, bytes([0, 0, 0, 255]))
+        return self._black
+
+    def apply(self, bindings: Bindings) -> None:
+        """Write every bound uniform and put every sampler's texture on a unit."""
+        written: dict[str, tuple[np.ndarray, str]] = {}
+        programs = (self.vertex, self.fragment)
+        for b in bindings.uniforms:
+            name = b.var.glsl_name or b.var.cg_name
+            label = programs[b.program].label
+            if name in written:
+                prev, prev_label = written[name]
+                if prev.shape != b.value.shape or not np.array_equal(prev, b.value):
+                    raise error(
+                        "E3031",
+                        f"uniform '{b.var.cg_name}' has different values in {prev_label} and "
+                        f"{label}; cgpy's GLSL links both stages into one program, where "
+                        "same-named uniforms are one",
+                    )
+                continue
+            written[name] = (b.value, label)
+            if name not in self.program:
+                continue  # optimised away by the GLSL compiler
+            uni = self.program[name]
+            kind = base_kind(b.var.type)
+            dtype = np.int32 if kind in (ScalarKind.INT, ScalarKind.BOOL) else np.float32
+            data = np.asarray(b.value, dtype=dtype)
+            want = uni.array_length * uni.dimension
+            uni.write(data[:want].tobytes())
+        unit = 0
+        for s in bindings.samplers:
+            name = s.var.glsl_name or s.var.cg_name
+            if name not in self.program:
+                continue
+            tex = self._texture(s.texture) if s.texture else self._black_texture()
+            tex.use(location=unit)
+            self.program[name].write(np.array([unit], dtype=np.int32).tobytes())
+            unit += 1
+
+    # ------------------------------------------------------------------ drawing
+
+    def render(self, bindings: Bindings, clear: Sequence[float] = (0.0, 0.0, 0.3)) -> np.ndarray:
+        """Draw the mesh once; (h, w, 4) uint8 RGBA, bottom row first."""
+        self.draw(bindings, clear)
+        w, h = self.size
+        data = self.fbo.read(components=4, alignment=1)
+        return np.frombuffer(data, dtype=np.uint8).reshape(h, w, 4).copy()
+
+    def draw(self, bindings: Bindings, clear: Sequence[float] = (0.0, 0.0, 0.3)) -> None:
+        """Draw the mesh once into the framebuffer, without reading it back."""
+        import moderngl
+
+        if self._vao is None:
+            raise RuntimeError("set_mesh() first")
+        self.apply(bindings)
+        self.fbo.use()
+        w, h = self.size
+        self.ctx.viewport = (0, 0, w, h)
+        self.ctx.disable(moderngl.CULL_FACE | moderngl.BLEND)
+        self.ctx.enable(moderngl.DEPTH_TEST)
+        self.ctx.depth_func = "<"
+        r, g, b = (float(c) for c in clear[:3])
+        self.fbo.clear(r, g, b, 1.0, depth=1.0)
+        self._vao.render(moderngl.TRIANGLES, vertices=self._vertex_count)
+
+    def release(self) -> None:
+        for obj in [
+            *self._buffers,
+            *self._textures.values(),
+            self._black,
+            self._vao,
+            self.fbo,
+            self._color,
+            self._depth,
+            self.program,
+        ]:
+            if obj is not None:
+                obj.release()
+        self._buffers, self._textures = [], {}
+
+
+class SceneRenderer:
+    """A scene made ready on the GPU once (programs linked, mesh uploaded); frames on demand."""
+
+    def __init__(
+        self,
+        scene: Scene,
+        vertex: HostProgram,
+        fragment: HostProgram,
+        *,
+        ctx: Any = None,
+        mesh: Mesh | None = None,
+    ) -> None:
+        self.scene = scene
+        self.programs = (vertex, fragment)
+        self.mesh = mesh if mesh is not None else load_mesh(scene.mesh)
+        routing = parse_routing(scene.attributes)
+        self.runner = GLRunner(vertex, fragment, scene.size, ctx)
+        self.warnings: list[Diagnostic] = list(self.runner.set_mesh(self.mesh, routing))
+        first = next(iter(self.frames()))
+        self.warnings.extend(self.bindings(first).warnings)
+
+    def frames(self) -> Iterator[Frame]:
+        return scene_frames(self.scene)
+
+    def bindings(self, frame: Frame) -> Bindings:
+        return scene_bindings(self.scene, self.programs, frame)
+
+    def render(self, frame: Frame) -> np.ndarray:
+        """One frame: (h, w, 4) uint8 RGBA, bottom row first."""
+        return self.runner.render(self.bindings(frame), self.scene.clear)
+
+    def release(self) -> None:
+        self.runner.release()

@@ -1,0 +1,494 @@
+"""What every uniform of a vertex/fragment program pair receives, as the lab's host gave it.
+
+The host side of the Cg runtime, independent of any backend: ``bind_parameters`` takes the
+programs' interfaces, the OpenGL matrix state and the user's settings (``--uniform``,
+``--state``, ``--normalize``, ``--texture``) and decides, for every uniform leaf of both
+programs, its value and where it came from.  Unknown names, wrong component counts and
+matrices bound to non-matrices are errors naming what the programs do have; uniforms left unset
+are warnings saying the default they keep.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from cgpy.core.diagnostics import CgError, Diagnostic, Severity, error
+from cgpy.ir.binding import is_state_semantic
+from cgpy.ir.nodes import Direction, InterfaceVar, Stage, Variability
+from cgpy.ir.types import (
+    ArrayType,
+    MatrixType,
+    SamplerType,
+    ScalarKind,
+    ScalarType,
+    Type,
+    VectorType,
+    component_count,
+    scalar_kind,
+)
+from cgpy.runtime.host.state import (
+    GLState,
+    parse_state_binding,
+    parse_state_semantic,
+    state_matrix,
+    state_semantic_value,
+)
+
+
+@dataclass
+class HostProgram:
+    """One compiled stage as the host sees it: a label for messages (its file), its stage, its
+    interface (``InterfaceVar``s, with ``glsl_name`` filled in by the GLSL backend) and, for the
+    GPU, its GLSL text."""
+
+    label: str
+    stage: Stage
+    parameters: list[InterfaceVar]
+    glsl: str = ""
+    compiled: Any = None  # the cgpy.api.CompiledProgram, when there is one
+
+    @classmethod
+    def from_compiled(cls, compiled: Any, label: str | None = None) -> HostProgram:
+        name = label or getattr(compiled, "path", None) or "<program>"
+        return cls(
+            label=str(name),
+            stage=compiled.stage,
+            parameters=list(compiled.parameters),
+            glsl=getattr(compiled, "glsl", "") or "",
+            compiled=compiled,
+        )
+
+    def uniforms(self) -> list[InterfaceVar]:
+        return [
+            v
+            for v in self.parameters
+            if v.variability is Variability.UNIFORM and v.direction is Direction.IN
+        ]
+
+    def inputs(self) -> list[InterfaceVar]:
+        return [
+            v
+            for v in self.parameters
+            if v.variability is Variability.VARYING and v.direction is Direction.IN
+        ]
+
+    def outputs(self) -> list[InterfaceVar]:
+        return [v for v in self.parameters if v.direction is Direction.OUT]
+
+
+@dataclass(frozen=True)
+class TextureSpec:
+    """An image bound to a sampler, with its filter (``linear``, ``nearest`` or ``mipmap``)."""
+
+    path: str
+    filter: str = "linear"
+
+
+FILTERS = ("linear", "nearest", "mipmap")
+
+
+@dataclass
+class BoundUniform:
+    """One numeric uniform leaf of one program and the value it gets (flat, row by row)."""
+
+    program: int  # index into the programs passed to bind_parameters
+    var: InterfaceVar
+    value: np.ndarray  # float64 for floating kinds, int64 for int and bool
+    source: str  # "user", "state", "semantic" or "default"
+
+
+@dataclass
+class BoundSampler:
+    program: int
+    var: InterfaceVar
+    texture: TextureSpec | None
+
+
+@dataclass
+class Bindings:
+    uniforms: list[BoundUniform] = field(default_factory=list)
+    samplers: list[BoundSampler] = field(default_factory=list)
+    warnings: list[Diagnostic] = field(default_factory=list)
+
+
+# ----------------------------------------------------------------------------- parsing values
+
+_TRUE = {"true": 1.0, "false": 0.0}
+
+
+def parse_values(text: str) -> tuple[float, ...]:
+    """``"1,1,1"`` → (1.0, 1.0, 1.0); ``true``/``false`` are 1 and 0.  ``ValueError`` on junk."""
+    out: list[float] = []
+    for part in text.split(","):
+        p = part.strip()
+        if not p:
+            raise ValueError(f"empty component in '{text}'")
+        if p.lower() in _TRUE:
+            out.append(_TRUE[p.lower()])
+            continue
+        try:
+            out.append(float(p))
+        except ValueError:
+            raise ValueError(f"'{p}' is not a number") from None
+    return tuple(out)
+
+
+def flatten_value(value: Any) -> tuple[float, ...]:
+    """A TOML value (number, bool, or nested lists of them) as flat floats, row by row."""
+    if isinstance(value, bool):
+        return (1.0 if value else 0.0,)
+    if isinstance(value, (int, float)):
+        return (float(value),)
+    if isinstance(value, (list, tuple)):
+        out: list[float] = []
+        for v in value:
+            out.extend(flatten_value(v))
+        return tuple(out)
+    raise ValueError(f"{value!r} is not a number or a list of numbers")
+
+
+# ----------------------------------------------------------------------------- binding
+
+
+def describe_type(t: Type) -> str:
+    n = component_count(t)
+    if isinstance(t, ArrayType):
+        n = component_count(t.element) * t.size if component_count(t.element) else 0
+    if isinstance(t, SamplerType) or n == 0:
+        return t.cg_name
+    return f"{t.cg_name}, {n} value{'s' if n != 1 else ''}"
+
+
+def _leaf_count(t: Type) -> int:
+    if isinstance(t, ArrayType):
+        return _leaf_count(t.element) * t.size
+    return component_count(t)
+
+
+def base_kind(t: Type) -> ScalarKind | None:
+    while isinstance(t, ArrayType):
+        t = t.element
+    return scalar_kind(t)
+
+
+def _listing(programs: Sequence[HostProgram], want_samplers: bool | None) -> str:
+    lines = []
+    for prog in programs:
+        for v in prog.uniforms():
+            is_sampler = isinstance(v.type, SamplerType)
+            if want_samplers is not None and is_sampler != want_samplers:
+                continue
+            sem = f" : {v.semantic}" if v.semantic else ""
+            lines.append(f"{v.cg_name} ({describe_type(v.type)}{sem}) in {prog.label}")
+    return "; ".join(lines) if lines else "none"
+
+
+def _split_element(name: str) -> tuple[str, int | None]:
+    m = re.match(r"^(.*)\[(\d+)\]$", name)
+    if m:
+        return m.group(1), int(m.group(2))
+    return name, None
+
+
+def _default_of(var: InterfaceVar) -> np.ndarray:
+    n = _leaf_count(var.type)
+    if var.default is not None and len(var.default) == n:
+        return np.asarray(var.default, dtype=np.float64)
+    return np.zeros(n)
+
+
+def _check_kind(values: np.ndarray, var: InterfaceVar, where: str) -> np.ndarray:
+    kind = base_kind(var.type)
+    if kind in (ScalarKind.INT, ScalarKind.BOOL):
+        if not np.all(np.isfinite(values)) or np.any(values != np.round(values)):
+            raise error("E3021", f"{where}: '{var.cg_name}' is {var.type.cg_name}: whole numbers")
+        if kind is ScalarKind.BOOL:
+            return (values != 0).astype(np.int64)
+        return values.astype(np.int64)
+    return values.astype(np.float64)
+
+
+def _normalized(values: np.ndarray, var: InterfaceVar) -> np.ndarray:
+    if not isinstance(var.type, VectorType) or not var.type.kind.is_floating:
+        raise error(
+            "E3023",
+            f"--normalize {var.cg_name}: it is {var.type.cg_name}; only float vectors normalise",
+        )
+    length = math.sqrt(float(np.dot(values, values)))
+    if length == 0.0:
+        raise error("E3023", f"--normalize {var.cg_name}: the vector is zero")
+    return values / length
+
+
+def _state_value(state: GLState, var: InterfaceVar, text: str, label: str) -> np.ndarray:
+    try:
+        which, xform = parse_state_binding(text)
+    except ValueError as e:
+        raise error("E3022", f"--state {var.cg_name}={text}: {e}") from None
+    t = var.type
+    if not (isinstance(t, MatrixType) and t.rows == 4 and t.cols == 4 and t.kind.is_floating):
+        raise error(
+            "E3022",
+            f"--state {var.cg_name}: cgGLSetStateMatrixParameter needs a float4x4, "
+            f"but '{var.cg_name}' in {label} is {t.cg_name}",
+        )
+    return state_matrix(state, which, xform).ravel()
+
+
+def _semantic_value(state: GLState, var: InterfaceVar) -> np.ndarray:
+    ref = parse_state_semantic(var.semantic or "")
+    rows = state_semantic_value(state, ref)
+    t = var.type
+    if isinstance(t, MatrixType) and t.rows <= rows.shape[0]:
+        return rows[: t.rows, : t.cols].ravel()
+    if isinstance(t, VectorType) and rows.shape[0] == 1:
+        return rows[0, : t.size].copy()
+    if isinstance(t, ArrayType) and isinstance(t.element, VectorType):
+        if t.size <= rows.shape[0]:
+            return rows[: t.size, : t.element.size].ravel()
+    raise ValueError(f"{rows.shape[0]} row(s) of 4 do not fit {t.cg_name}")
+
+
+def bind_parameters(
+    programs: Sequence[HostProgram],
+    state: GLState,
+    *,
+    uniforms: Mapping[str, Sequence[float]] | None = None,
+    state_bindings: Mapping[str, str] | None = None,
+    normalize: Sequence[str] = (),
+    textures: Mapping[str, TextureSpec] | None = None,
+) -> Bindings:
+    """Every uniform leaf of ``programs`` with its value; raises ``CgError`` on bad settings.
+
+    Precedence for a leaf: a ``--state`` binding, then a ``--uniform`` value, then a
+    ``state.matrix.*`` semantic, then its default (with a warning).  A name may match a
+    uniform in both programs; it sets both.
+    """
+    uniforms = dict(uniforms or {})
+    state_bindings = dict(state_bindings or {})
+    textures = dict(textures or {})
+    out = Bindings()
+
+    # every name the user gave must exist in at least one program
+    def check_known(names: Sequence[str], what: str, samplers: bool) -> None:
+        for name in names:
+            root, _ = _split_element(name)
+            found = False
+            for prog in programs:
+                for v in prog.uniforms():
+                    if isinstance(v.type, SamplerType) != samplers:
+                        continue
+                    if v.cg_name == name or (v.cg_name == root and isinstance(v.type, ArrayType)):
+                        found = True
+            if not found:
+                kind = "sampler" if samplers else "uniform"
+                raise error(
+                    "E3020",
+                    f"{what} {name}: no {kind} of that name; the programs have: "
+                    + _listing(programs, samplers),
+                )
+
+    check_known(list(uniforms), "--uniform", False)
+    check_known(list(state_bindings), "--state", False)
+    check_known(list(normalize), "--normalize", False)
+    check_known(list(textures), "--texture", True)
+    for name, spec in textures.items():
+        if spec.filter not in FILTERS:
+            raise error(
+                "E3024", f"--texture {name}: unknown filter '{spec.filter}' ({', '.join(FILTERS)})"
+            )
+
+    for index, prog in enumerate(programs):
+        for var in prog.uniforms():
+            if isinstance(var.type, SamplerType):
+                tex = textures.get(var.cg_name)
+                if tex is None:
+                    out.warnings.append(
+                        Diagnostic(
+                            Severity.WARNING,
+                            "W3002",
+                            f"sampler '{var.cg_name}' of {prog.label} has no texture "
+                            "(use --texture); it reads (0, 0, 0, 1)",
+                            var.span,
+                        )
+                    )
+                out.samplers.append(BoundSampler(index, var, tex))
+                continue
+            if isinstance(var.type, ArrayType) and isinstance(var.type.element, SamplerType):
+                raise error("E3025", f"sampler arrays ('{var.cg_name}') are not supported")
+            out.uniforms.append(
+                BoundUniform(index, var, *_value_for(prog, var, state, uniforms, state_bindings))
+            )
+            if var.cg_name in normalize:
+                bound = out.uniforms[-1]
+                bound.value = _normalized(bound.value, var)
+            if out.uniforms[-1].source == "default":
+                value = out.uniforms[-1].value
+                shown = ", ".join(f"{x:g}" for x in value[:16])
+                has_default = var.default is not None
+                out.warnings.append(
+                    Diagnostic(
+                        Severity.WARNING,
+                        "W3001",
+                        f"uniform '{var.cg_name}' of {prog.label} is never set; it keeps "
+                        + (f"its default ({shown})" if has_default else f"the value 0 ({shown})"),
+                        var.span,
+                    )
+                )
+    return out
+
+
+def _value_for(
+    prog: HostProgram,
+    var: InterfaceVar,
+    state: GLState,
+    uniforms: Mapping[str, Sequence[float]],
+    state_bindings: Mapping[str, str],
+) -> tuple[np.ndarray, str]:
+    n = _leaf_count(var.type)
+    if var.cg_name in state_bindings:
+        return _state_value(state, var, state_bindings[var.cg_name], prog.label), "state"
+    if var.cg_name in uniforms:
+        vals = np.asarray(uniforms[var.cg_name], dtype=np.float64)
+        if vals.size != n:
+            raise error(
+                "E3021",
+                f"--uniform {var.cg_name}: {var.type.cg_name} in {prog.label} takes {n} "
+                f"value{'s' if n != 1 else ''}, got {vals.size}",
+            )
+        return _check_kind(vals, var, "--uniform"), "user"
+    elements = {
+        idx: vals
+        for name, vals in uniforms.items()
+        for root, idx in [_split_element(name)]
+        if root == var.cg_name and idx is not None
+    }
+    if elements and isinstance(var.type, ArrayType):
+        base = _default_of(var)
+        per = _leaf_count(var.type.element)
+        for idx, vals in elements.items():
+            arr = np.asarray(vals, dtype=np.float64)
+            if idx >= var.type.size:
+                raise error(
+                    "E3021", f"--uniform {var.cg_name}[{idx}]: the array has {var.type.size}"
+                )
+            if arr.size != per:
+                raise error(
+                    "E3021",
+                    f"--uniform {var.cg_name}[{idx}]: {var.type.element.cg_name} takes {per} "
+                    f"value{'s' if per != 1 else ''}, got {arr.size}",
+                )
+            base[idx * per : (idx + 1) * per] = arr
+        return _check_kind(base, var, "--uniform"), "user"
+    if var.semantic and is_state_semantic(var.semantic):
+        try:
+            return _semantic_value(state, var), "semantic"
+        except ValueError as e:
+            raise error(
+                "E3026", f"uniform '{var.cg_name}' of {prog.label} : {var.semantic}: {e}", var.span
+            ) from None
+    return _check_kind(_default_of(var), var, "default"), "default"
+
+
+def missing_varyings(vertex: HostProgram, fragment: HostProgram) -> list[CgError]:
+    """One error per fragment input that no vertex output provides (WPOS and FACE come from
+    the rasteriser, not from the vertex program)."""
+    provided = {v.binding for v in vertex.outputs() if v.binding}
+    errors = []
+    for v in fragment.inputs():
+        if v.binding in (None, "WPOS", "FACE"):
+            continue
+        if v.binding not in provided:
+            offered = ", ".join(sorted(b for b in provided if b != "POSITION")) or "none"
+            errors.append(
+                error(
+                    "E3030",
+                    f"fragment program {fragment.label} reads '{v.cg_name}' : {v.binding}, "
+                    f"but vertex program {vertex.label} writes no {v.binding} "
+                    f"(it writes: {offered})",
+                    v.span,
+                )
+            )
+    return errors
+
+
+def scalar_type_of(var: InterfaceVar) -> ScalarType | None:
+    kind = base_kind(var.type)
+    return ScalarType(kind) if kind else None
+
+
+def compile_programs(
+    vertex_path: str,
+    fragment_path: str,
+    vertex_entry: str = "main",
+    fragment_entry: str = "main",
+    defines: Mapping[str, str] | None = None,
+    include_dirs: Sequence[str] | None = None,
+) -> tuple[HostProgram, HostProgram, list[str]]:
+    """Compile the pair with ``cgpy.compile``; returns both and their rendered warnings.
+    Raises CgError for compile errors and for fragment inputs the vertex program lacks."""
+    import cgpy
+    from cgpy.ir.nodes import Stage as _Stage
+
+    progs = []
+    warnings: list[str] = []
+    for path, entry, stage in (
+        (vertex_path, vertex_entry, _Stage.VERTEX),
+        (fragment_path, fragment_entry, _Stage.FRAGMENT),
+    ):
+        compiled = cgpy.compile(
+            path,
+            entry=entry,
+            stage=stage,
+            defines=dict(defines) if defines else None,
+            include_dirs=list(include_dirs) if include_dirs else None,
+        )
+        if compiled.diagnostics:
+            warnings.append(compiled.render_diagnostics())
+        progs.append(HostProgram.from_compiled(compiled, path))
+    vertex, fragment = progs
+    errors = missing_varyings(vertex, fragment)
+    if errors:
+        raise CgError([d for e in errors for d in e.diagnostics], _sources(fragment))
+    return vertex, fragment, warnings
+
+
+def _sources(prog: HostProgram) -> Any:
+    return getattr(prog.compiled, "sources", None)
+
+
+def render_warnings(programs: Sequence[HostProgram], warnings: Sequence[Diagnostic]) -> str:
+    """Warnings with their source lines quoted (each file from the program that owns it)."""
+    from cgpy.core.source import SourceRegistry
+
+    registry = SourceRegistry()
+    for p in programs:
+        src = _sources(p)
+        if src is not None:
+            for name in (p.label,):
+                f = src.get(name)
+                if f is not None:
+                    registry.add(f)
+    return "\n".join(w.render(registry) for w in warnings)
+
+
+def scene_bindings(scene: Any, programs: Sequence[HostProgram], frame: Any) -> Bindings:
+    """Every parameter value of ``programs`` for one frame of ``scene``: its camera's state
+    matrices, its uniforms (the frame's, for animated lights), normalisations and textures."""
+    from cgpy.runtime.host.state import GLState
+
+    state = GLState.from_camera(frame.camera, *scene.size)
+    return bind_parameters(
+        programs,
+        state,
+        uniforms=frame.uniforms,
+        state_bindings=scene.state,
+        normalize=scene.normalize,
+        textures=scene.textures,
+    )

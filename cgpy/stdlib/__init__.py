@@ -1,0 +1,2 @@
+"""Cg's standard library: one table of intrinsics: signatures, stages,
+tolerances, and each backend's spelling."""

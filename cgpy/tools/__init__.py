@@ -1,0 +1,1 @@
+"""Tools on top of the runners: comparison metrics, benchmarks."""
