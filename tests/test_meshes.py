@@ -186,5 +186,6 @@ def test_load_mesh_names_and_files(tmp_path):
     assert load_mesh("t.obj", tmp_path).triangle_count == 1
     with pytest.raises(CgError, match="not found"):
         load_mesh("missing.obj", tmp_path)
-    with pytest.raises(CgError, match="unknown mesh 'cube'"):
+    with pytest.raises(CgError, match="unknown mesh 'cube'") as info:
         load_mesh("cube")
+    assert info.value.diagnostics[0].code == "E3006"  # E3003 is the unknown stage

@@ -1,23 +1,20 @@
 """Errors and warnings with stable codes, a source position, the quoted line and a caret.
 
-Codes are stable so tests and users can refer to them: ``E0xxx`` preprocessor and syntax,
-``E1xxx`` names and types, ``E2xxx`` entry points and semantics, ``E3xxx`` runtime and host
-errors (files, uniforms, GL), ``W...`` warnings with the same numbering.  Where cgc has a warning
-for the same thing its code is named in the message (for example C7011 for implicit truncation).
+Codes are stable so tests and users can refer to them; each is registered, with its severity,
+meaning and an example, in ``cgpy.core.codes`` (docs/diagnostics.md is generated from it), and a
+``Diagnostic`` with an unregistered code, or an error under a warning's code, is refused.  Where
+cgc has a warning for the same thing its code is named in the message (for example C7011 for
+implicit truncation).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from enum import Enum
 
+from cgpy.core.codes import CODES, Severity
 from cgpy.core.source import SourceRegistry, Span
 
-
-class Severity(Enum):
-    ERROR = "error"
-    WARNING = "warning"
-    NOTE = "note"
+__all__ = ["CgError", "Diagnostic", "DiagnosticBag", "Severity", "error"]
 
 
 @dataclass(frozen=True)
@@ -27,6 +24,14 @@ class Diagnostic:
     message: str
     span: Span | None = None
     notes: tuple[str, ...] = ()
+
+    def __post_init__(self) -> None:
+        registered = CODES.get(self.code)
+        if registered is None:
+            raise ValueError(f"diagnostic code {self.code} is not registered in cgpy/core/codes.py")
+        # a warning's code may carry an error (--werror), an error's code never a warning
+        if registered.severity is Severity.ERROR and self.severity is not Severity.ERROR:
+            raise ValueError(f"diagnostic code {self.code} is an error, not a {self.severity}")
 
     @property
     def is_error(self) -> bool:

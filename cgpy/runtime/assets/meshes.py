@@ -426,7 +426,7 @@ def load_mesh(spec: str, base_dir: str | Path | None = None, *, subdivisions: in
         path = Path(base_dir) / path
     if path.suffix.lower() != ".obj":
         raise error(
-            "E3003",
+            "E3006",
             f"unknown mesh '{spec}': expected one of {', '.join(BUILTIN_MESHES)} or a .obj file",
         )
     if not path.is_file():

@@ -1,0 +1,349 @@
+"""The registry of diagnostic codes: every code cgpy reports, with its severity, meaning and an
+example that triggers it.
+
+Call sites keep the literal code (``diags.error("E1001", ...)``) so that they read on their own;
+``Diagnostic`` refuses a code that is not registered here, and tests/test_codes.py checks every
+code literal in cgpy/ against this table (registered once, raised somewhere, with the severity
+given here) and runs the Cg and Python examples.  docs/diagnostics.md is generated from it::
+
+    python -m cgpy.core.codes --markdown > docs/diagnostics.md
+
+Numbering: ``E0xxx`` preprocessor and syntax, ``E1xxx`` names and types, ``E2xxx`` entry points
+and semantics (``E29xx`` backends), ``E3xxx`` host and runtime (files, parameters, OpenGL,
+NumPy runs, oracles), ``W...`` warnings numbered alike.  A code keeps its meaning for good: a new
+meaning gets a new code.
+"""
+
+from __future__ import annotations
+
+import sys
+from dataclasses import dataclass
+from enum import Enum
+
+
+class Severity(Enum):
+    ERROR = "error"
+    WARNING = "warning"
+    NOTE = "note"
+
+
+#: how an example is meant: ``cg`` a Cg program that ``cgpy.compile`` rejects (or warns about),
+#: ``glsl`` a Cg program whose GLSL emission fails, ``python`` Python that raises it, ``cmd`` a
+#: command line (``v.cg``/``f.cg`` stand for a vertex and a fragment program), ``text`` words.
+EXAMPLE_KINDS = ("cg", "glsl", "python", "cmd", "text")
+
+
+@dataclass(frozen=True)
+class Code:
+    code: str
+    severity: Severity
+    #: one line: what is wrong
+    meaning: str
+    example: str
+    kind: str = "cg"
+    #: ``cgpy.compile``'s ``stage`` for a ``cg``/``glsl`` example (None: from the semantics)
+    stage: str | None = None
+    #: cgc's code for the same complaint, where it has one
+    cgc: str | None = None
+    #: what raises it where that is not cgpy/ (such a code needs no call site in cgpy/)
+    raised_by: str | None = None
+
+
+E, W = Severity.ERROR, Severity.WARNING
+_FRAG = "float4 main(float4 c : COLOR0) : COLOR\n{\n"
+
+TABLE = (
+    # -- E0xxx: preprocessor and syntax ------------------------------------------------------
+    Code("E0001", E, "the preprocessor rejects a directive (pcpp's message follows)",
+         "#if 1 +\n#endif\nfloat4 main() : COLOR { return 1; }"),
+    Code("E0002", E, "an #include file is not found in the file's folder or the -I folders",
+         '#include "missing.cgh"\nfloat4 main() : COLOR { return 1; }'),
+    Code("E0010", E, "a character that no Cg token starts with",
+         "float4 main() : COLOR { return 1 @ 2; }"),
+    Code("E0011", E, "the file ends inside a declaration or a block",
+         "float4 main() : COLOR { return 1;"),
+    Code("E0013", E, "a token where the grammar expects another (a note names a missing ';')",
+         _FRAG + "    float4 x = c\n    return x;\n}"),
+    Code("E0014", E, "a syntax error the parser reports in no other way",
+         "(no known input; kept for parser errors other than the ones above)", "text"),
+    Code("E0100", E, "a CgFX effect (technique, pass, sampler_state): cgpy compiles only .cg "
+         "programs", "float4 f() : COLOR { return 1; }\ntechnique T { pass P { } }"),
+    # -- E1xxx: names and types --------------------------------------------------------------
+    Code("E1001", E, "an identifier that is not declared (or not yet, at that point)",
+         _FRAG + "    return c * gain;\n}", cgc="C1008"),
+    Code("E1002", E, "a value of one type where another is needed and no conversion exists",
+         "struct S { float a; };\nfloat4 main() : COLOR { S s; s.a = 1; return s; }"),
+    Code("E1003", E, "a ?: condition of a type that cannot be true or false (a sampler, a struct)",
+         "float4 main(uniform sampler2D s) : COLOR { return s ? 1 : 0; }", cgc="C1018"),
+    Code("E1004", E, "an if, while or for condition that is not a scalar (use any() or all())",
+         _FRAG + "    if (c) return 1;\n    return 0;\n}", cgc="C1019"),
+    Code("E1005", E, "a function name used as a value",
+         "float f() { return 1; }\nfloat4 main() : COLOR { return f; }"),
+    Code("E1006", E, "an arithmetic operator applied to something that is not a number",
+         "float4 main(uniform sampler2D s) : COLOR { return -s; }", cgc="C1020"),
+    Code("E1007", E, "'~' applied to something that is not an integer",
+         "float4 main() : COLOR { return ~1.5; }", cgc="C1021"),
+    Code("E1008", E, "operands (or ?: arms) whose types do not combine",
+         "float4 main(float4 a : TEXCOORD0, uniform float2x2 m) : COLOR { return a + m; }",
+         cgc="C1020"),
+    Code("E1009", E, "a bitwise or shift operator on operands that are not integral",
+         "float4 main() : COLOR { return 1.5 & 2; }", cgc="C1021"),
+    Code("E1010", E, "an assignment, ++ or -- whose left side is not a variable or a part of one",
+         "float4 main() : COLOR { 1 = 2; return 1; }", cgc="C1034"),
+    Code("E1011", E, "an assignment to a const variable (or passing it as an out argument)",
+         "float4 main() : COLOR { const float k = 1; k = 2; return k; }", cgc="C1036"),
+    Code("E1012", E, "an array index that is not a scalar",
+         _FRAG + "    float a[2] = {1, 2};\n    return a[c.xy];\n}"),
+    Code("E1013", E, "indexing a value that is not an array, vector or matrix",
+         "float4 main() : COLOR { float x = 1; return x[0]; }", cgc="C1011"),
+    Code("E1014", E, "a constant index outside the vector or matrix",
+         _FRAG + "    return c[4];\n}", cgc="C1068"),
+    Code("E1015", E, "a member that the struct does not have (or a member of a non-struct)",
+         "struct S { float a; };\nfloat4 main() : COLOR { S s; s.a = 1; return s.b; }",
+         cgc="C1009"),
+    Code("E1016", E, "a swizzle with letters the vector or matrix does not have",
+         "float4 main(float3 v : COLOR0) : COLOR { return v.xyzw; }", cgc="C1031"),
+    Code("E1017", E, "a constructor call that cannot build its type from those arguments",
+         "float4 main(uniform sampler2D s) : COLOR { return float4(s); }"),
+    Code("E1018", E, "a constructor given too many or too few components",
+         "float4 main() : COLOR { return float4(1, 2); }", cgc="C1067"),
+    Code("E1019", E, "a cast between types that do not convert",
+         "float4 main(uniform sampler2D s) : COLOR { return (float4)s; }", cgc="C1033"),
+    Code("E1020", E, "a brace initialiser outside a declaration",
+         "(no known input: the grammar takes brace lists only as initialisers)", "text"),
+    Code("E1021", E, "a brace initialiser that does not fit the declared type",
+         "float4 main() : COLOR { float2 v = {1, 2, 3}; return v.xyxy; }", cgc="C1058"),
+    Code("E1022", E, "a call of something that is not a function",
+         "float4 main() : COLOR { float x = 1; return x(); }", cgc="C1105"),
+    Code("E1023", E, "a call of a function that is not declared (or not yet)",
+         "float4 main() : COLOR { return shade(1); }", cgc="C1008"),
+    Code("E1024", E, "no overload of the function takes the argument types",
+         "float4 main() : COLOR { return dot(1); }", cgc="C1115"),
+    Code("E1025", E, "several overloads fit the arguments equally well",
+         "float f(float2 a) { return 1; }\nfloat f(float3 a) { return 2; }\n"
+         "float4 main() : COLOR { return f(1); }", cgc="C1101"),
+    Code("E1026", E, "an out or inout argument that is not assignable",
+         "void f(out float x) { x = 1; }\n"
+         "float4 main(float4 c : COLOR0) : COLOR { f(c.x + c.y); return c; }", cgc="C1111"),
+    Code("E1030", E, "a type name that is not declared",
+         "(no known input: the parser takes as types only names declared as types)", "text"),
+    Code("E1031", E, "an array without a size, or whose size is not a positive constant",
+         "float4 main() : COLOR { float a[0]; return 1; }", cgc="C1043"),
+    Code("E1032", E, "a struct with two members of one name",
+         "struct S { float a; float a; };\nfloat4 main() : COLOR { return 1; }", cgc="C1038"),
+    Code("E1033", E, "a const variable without an initial value",
+         "float4 main() : COLOR { const float k; return k; }"),
+    Code("E1034", E, "a name declared twice in one scope",
+         "float4 main() : COLOR { float x = 1; float x = 2; return x; }", cgc="C1038"),
+    Code("E1035", E, "a parameter of type void", "float f(float a, void b) { return a; }\n"
+         "float4 main() : COLOR { return 1; }", cgc="C1003"),
+    Code("E1036", E, "a parameter without a name in a function definition",
+         "float f(float) { return 1; }\nfloat4 main() : COLOR { return f(1); }", cgc="C1012"),
+    Code("E1037", E, "a function redeclared with another return type",
+         "float f();\nint f() { return 1; }\nfloat4 main() : COLOR { return f(); }", cgc="C1107"),
+    Code("E1038", E, "a function defined twice with the same parameters",
+         "float f() { return 1; }\nfloat f() { return 2; }\n"
+         "float4 main() : COLOR { return f(); }", cgc="C1013"),
+    Code("E1040", E, "'break' outside a loop",
+         "float4 main() : COLOR { break; return 1; }", cgc="C1118"),
+    Code("E1041", E, "'continue' outside a loop",
+         "float4 main() : COLOR { continue; return 1; }", cgc="C1119"),
+    Code("E1042", E, "a 'return' without a value in a function that returns one",
+         "float4 main() : COLOR { return; }"),
+    Code("E1043", E, "a 'return' with a value in a void function",
+         "void f() { return 1; }\nfloat4 main() : COLOR { f(); return 1; }", cgc="C1015"),
+    Code("E1044", E, "a local variable declared uniform",
+         "float4 main() : COLOR { uniform float x = 1; return x; }", cgc="C5056"),
+    Code("E1098", E, "the comma operator outside a statement or a for-step",
+         "float4 main() : COLOR { float x = (1, 2); return x; }"),
+    Code("E1099", E, "a statement or an expression the checker does not know (a cgpy bug)",
+         "(no known input: the parser builds only nodes the checker handles)", "text"),
+    # -- E2xxx: entry points, semantics, backends --------------------------------------------
+    Code("E2001", E, "no function has the entry name (main, or -entry / --vertex-entry)",
+         "float4 shade() : COLOR { return 1; }"),
+    Code("E2002", E, "the entry function is overloaded",
+         "float4 main() : COLOR { return 1; }\n"
+         "float4 main(float4 c : COLOR0) : COLOR { return c; }", cgc="C5019"),
+    Code("E2003", E, "a function that calls itself, directly or through others",
+         "float f(float x) { return f(x); }\nfloat4 main() : COLOR { return f(1); }", cgc="C5005"),
+    Code("E2004", E, "a function the entry point calls is declared but never defined",
+         "float f(float x);\nfloat4 main() : COLOR { return f(1); }", cgc="C3002"),
+    Code("E2005", E, "the entry's outputs say neither vertex (POSITION) nor fragment (COLOR, "
+         "DEPTH) and no stage is given", "float4 main() : TEXCOORD0 { return 1; }"),
+    Code("E2006", E, "a vertex program that never writes POSITION",
+         "void main(float4 p : POSITION, out float4 c : COLOR0) { c = p; }", stage="vertex"),
+    Code("E2007", E, "a fragment program that writes neither COLOR nor DEPTH",
+         "void main(float4 c : COLOR0) { }", stage="fragment"),
+    Code("E2008", E, "'discard' in a vertex program",
+         "float4 main(float4 p : POSITION) : POSITION { discard; return p; }", stage="vertex"),
+    Code("E2009", E, "an intrinsic the program's stage does not have (ddx in a vertex program)",
+         "float4 main(float4 p : POSITION) : POSITION { return p + ddx(p); }", stage="vertex"),
+    Code("E2010", E, "a semantic that is not valid for that input or output of the stage",
+         "float4 main(float4 c : BLENDWEIGHT) : COLOR { return c; }", cgc="C5108"),
+    Code("E2011", E, "two inputs or two outputs bound to the same semantic",
+         "float4 main(float4 a : TEXCOORD0, float4 b : TEXCOORD0) : COLOR { return a + b; }"),
+    Code("E2012", E, "a varying of a type that cannot cross stages (array, struct, sampler)",
+         "float4 main(uniform sampler2D s, sampler2D t : TEXCOORD0) : COLOR { return 1; }"),
+    Code("E2013", E, "a varying input or output without a semantic",
+         "float4 main(float4 c) : COLOR { return c; }"),
+    Code("E2014", E, "a fragment program reads POSITION (WPOS is the window position)",
+         "struct V { float4 p : POSITION; float4 c : COLOR0; };\n"
+         "float4 main(V v) : COLOR { return v.p; }", stage="fragment", cgc="C5119"),
+    Code("E2015", E, "a BUFFER semantic on a struct parameter",
+         "struct S { float4 a; };\n"
+         "float4 main(uniform S s : BUFFER[0]) : COLOR { return s.a; }", cgc="C6512"),
+    Code("E2901", E, "a valid Cg program uses something the GLSL backend cannot express",
+         "float4 main(uniform sampler2D s, float2 uv : TEXCOORD0) : COLOR\n"
+         "{\n    sampler2D t = s;\n    return tex2D(t, uv);\n}", "glsl"),
+    # -- E3xxx: files, host parameters, OpenGL, NumPy runs, oracles -------------------------
+    Code("E3001", E, "an input file (program, mesh, image, scene) does not exist or cannot be "
+         "opened", 'cgpy.compile("no_such_file.cg")', "python"),
+    Code("E3002", E, "an input file cannot be read or is malformed (an OBJ without faces, a "
+         "file that is no image)", "cgpy run v.cg f.cg --mesh empty.obj", "cmd"),
+    Code("E3003", E, "an unknown stage name (vertex or fragment)",
+         'cgpy.compile("float4 main() : COLOR { return 1; }", stage="geometry")', "python"),
+    Code("E3004", E, "an output image cannot be written",
+         "cgpy run v.cg f.cg -o no/such/folder/out.png", "cmd"),
+    Code("E3005", E, "an output name that cannot hold the frames (.png, .gif, frame%03d.png)",
+         "cgpy run v.cg f.cg -o out.jpg", "cmd"),
+    Code("E3006", E, "an unknown mesh name (teapot, quad, sphere, torus or a .obj file)",
+         'from cgpy.runtime.assets.meshes import load_mesh\nload_mesh("cube")', "python"),
+    Code("E3010", E, "no OpenGL 3.3 context (moderngl missing, no EGL or X display)",
+         "cgpy run v.cg f.cg --backend gpu   # on a machine without OpenGL", "cmd"),
+    Code("E3020", E, "a --uniform, --state, --normalize or --texture name that no program has",
+         "cgpy run v.cg f.cg --uniform gian=2", "cmd"),
+    Code("E3021", E, "uniform values that do not fit the uniform's type",
+         "cgpy run v.cg f.cg --uniform gain=1,2   # uniform float gain", "cmd"),
+    Code("E3022", E, "a --state binding that is malformed or not on a float4x4",
+         "cgpy run v.cg f.cg --state gain=MODELVIEW   # uniform float gain", "cmd"),
+    Code("E3023", E, "a --normalize of a zero vector or of something that is no float vector",
+         "cgpy run v.cg f.cg --normalize light --uniform light=0,0,0", "cmd"),
+    Code("E3024", E, "an unknown texture filter",
+         "bind_parameters(..., textures={'tex': TextureSpec('a.png', filter='cubic')})",
+         "text"),
+    Code("E3025", E, "a sampler array, which the runners and oracles cannot bind",
+         "cgpy run v.cg f.cg   # f.cg: uniform sampler2D maps[2]", "cmd"),
+    Code("E3026", E, "a uniform whose GL state semantic gives a value its type cannot hold",
+         "cgpy run v.cg f.cg   # v.cg: uniform float m : state.matrix.mvp", "cmd"),
+    Code("E3027", E, "an --attribute routing with an unknown semantic or mesh attribute",
+         "cgpy run v.cg f.cg --attribute TEXCOORD1=velocity", "cmd"),
+    Code("E3028", E, "--orbit-light on a uniform whose start the command line does not set",
+         "cgpy run v.cg f.cg --frames 8 --orbit-light light", "cmd"),
+    Code("E3030", E, "a fragment input that the vertex program does not write",
+         "cgpy run v.cg f.cg   # f.cg reads TEXCOORD1, v.cg writes only TEXCOORD0", "cmd"),
+    Code("E3031", E, "a uniform of one name with different values in the two programs, which "
+         "one linked GLSL program cannot hold",
+         "cgpy run v.cg f.cg   # uniform float k = 1 in v.cg, = 2 in f.cg", "cmd"),
+    Code("E3040", E, "the OpenGL driver rejects cgpy's GLSL (a cgpy bug or a driver limit); "
+         "notes give the driver's log mapped to Cg lines",
+         "cgpy run v.cg f.cg --backend gpu   # a program past the driver's limits", "cmd"),
+    Code("E3100", E, "a scene file (.toml) that is malformed or has a wrong key or value",
+         "cgpy run scene.toml   # [animation] fps = 0", "cmd"),
+    Code("E3301", E, "a loop of the NumPy backend still runs after max_loop_iterations",
+         "cgpy run v.cg f.cg --backend numpy   # f.cg: while (true) { }", "cmd"),
+    Code("E3302", E, "the program calls an intrinsic the NumPy backend does not implement "
+         "(a cgpy bug: the stdlib table has one for each)",
+         "(no known input: every intrinsic of the table has a NumPy implementation)", "text"),
+    Code("E3303", E, "something the NumPy backend does not support (texture arrays, sampler "
+         "arrays indexed per lane)",
+         "cgpy run v.cg f.cg --backend numpy   # f.cg calls tex2DARRAY", "cmd"),
+    Code("E3304", E, "the NumPy program's Python API was given a value or a stage it cannot use",
+         "NumpyProgram(fragment_ir).run_vertex(...)", "text"),
+    Code("E3305", E, "an unknown NumPy precision (float32, float64, float16, half)",
+         'from cgpy.backends.numpy.runtime import dtypes_for\ndtypes_for("float8")', "python"),
+    Code("E3306", E, "an intrinsic's NumPy result has the wrong dtype or shape (strict checks; "
+         "a cgpy bug)", "(no known input: found by the test suite's strict mode)", "text"),
+    Code("E3501", E, "an oracle cannot run here (cgc or the Cg runtime is not installed, or its "
+         "host does not build)", "cgpy conform scene.toml --oracle cgc-glsl   # without cgc",
+         "cmd"),
+    Code("E3502", E, "an oracle ran and failed (cgc rejects the program, the host crashed or "
+         "timed out, cgc's GLSL does not link)",
+         "cgpy conform scene.toml --oracle cg-runtime   # a program arbfp1 cannot hold", "cmd"),
+    Code("E3503", E, "an unknown oracle name (cg-runtime, cgc-glsl)",
+         'from cgpy.oracle import open_oracle\nopen_oracle("nvidia", None)', "python"),
+    Code("E3504", E, "an oracle cannot take these programs (it needs a vertex and a fragment "
+         "program; uniform blocks; inputs without semantics)",
+         "cgpy conform scene.toml --oracle cgc-glsl   # a scene with one program", "cmd"),
+    # -- warnings ----------------------------------------------------------------------------
+    Code("W0003", W, "an unknown preprocessor directive, ignored",
+         "#frobnicate\nfloat4 main() : COLOR { return 1; }", cgc="C0104"),
+    Code("W0004", W, "a #pragma, ignored (cgpy has no pragmas)",
+         "#pragma optimize(off)\nfloat4 main() : COLOR { return 1; }"),
+    Code("W1011", W, "an implicit conversion drops vector components", _FRAG
+         + "    float3 v = c;\n    return v.xyzz;\n}", cgc="C7011"),
+    Code("W3001", W, "a uniform that nothing sets keeps its default (or 0)",
+         "cgpy run v.cg f.cg   # f.cg: uniform float gain; no --uniform gain=...", "cmd"),
+    Code("W3002", W, "a sampler without a texture reads (0, 0, 0, 1)",
+         "cgpy run v.cg f.cg   # f.cg: uniform sampler2D tex; no --texture tex=...", "cmd"),
+    Code("W3003", W, "a vertex input that no mesh attribute feeds reads a constant",
+         "cgpy run v.cg f.cg   # v.cg reads TEXCOORD3, which the teapot does not have", "cmd"),
+)
+
+CODES: dict[str, Code] = {c.code: c for c in TABLE}
+
+
+def lookup(code: str) -> Code | None:
+    return CODES.get(code)
+
+
+def _cell(text: str) -> str:
+    return text.replace("|", "\\|")
+
+
+def markdown() -> str:
+    """docs/diagnostics.md: a table of every code, then each code with its example."""
+    out = [
+        "# Diagnostic codes",
+        "",
+        "<!-- generated by `python -m cgpy.core.codes --markdown > docs/diagnostics.md`;",
+        "     edit cgpy/core/codes.py, not this file -->",
+        "",
+        "Every error and warning cgpy reports has a stable code.  `E0xxx` are preprocessor and",
+        "syntax errors, `E1xxx` names and types, `E2xxx` entry points and semantics (`E29xx` the",
+        "backends), `E3xxx` files, host parameters, OpenGL, NumPy runs and oracles; `W` codes are",
+        "warnings, numbered alike (`--werror` makes them errors).  Where cgc has a code for the",
+        "same complaint it is named.",
+        "",
+        "A new diagnostic gets a new code: a row in `cgpy/core/codes.py` (severity, meaning, an",
+        "example; tests/test_codes.py runs the Cg and Python ones), then this file regenerated.",
+        "",
+        "| code | severity | meaning | cgc |",
+        "|---|---|---|---|",
+    ]
+    for c in TABLE:
+        anchor = c.code.lower()
+        out.append(
+            f"| [{c.code}](#{anchor}) | {c.severity.value} | {_cell(c.meaning)} | {c.cgc or ''} |"
+        )
+    for c in TABLE:
+        out += ["", f"## {c.code}", "", f"{c.severity.value}: {c.meaning}."]
+        if c.cgc:
+            out += ["", f"cgc's code for the same program: {c.cgc}."]
+        if c.raised_by:
+            out += ["", f"Raised by {c.raised_by}."]
+        out.append("")
+        if c.kind == "text":
+            out.append(f"Example: {c.example}")
+        else:
+            lang = {"cg": "c", "glsl": "c", "python": "python", "cmd": "sh"}[c.kind]
+            if c.kind == "glsl":
+                out.append("Compiles, but the GLSL backend rejects it:")
+                out.append("")
+            elif c.stage:
+                out.append(f"As a {c.stage} program:")
+                out.append("")
+            out += [f"```{lang}", c.example, "```"]
+    return "\n".join(out) + "\n"
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = sys.argv[1:] if argv is None else argv
+    if args != ["--markdown"]:
+        print("usage: python -m cgpy.core.codes --markdown > docs/diagnostics.md", file=sys.stderr)
+        return 2
+    sys.stdout.write(markdown())
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
