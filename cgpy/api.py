@@ -9,6 +9,7 @@ from pathlib import Path
 from cgpy.core.diagnostics import CgError, Diagnostic, DiagnosticBag
 from cgpy.core.source import SourceRegistry
 from cgpy.ir import nodes as ir
+from cgpy.ir.nodes import InterfaceVar, Stage  # the field `ir` hides the module in the class
 
 
 @dataclass
@@ -23,11 +24,11 @@ class CompiledProgram:
     _glsl: str | None = field(default=None, repr=False)
 
     @property
-    def stage(self) -> ir.Stage:
+    def stage(self) -> Stage:
         return self.ir.stage
 
     @property
-    def parameters(self) -> list[ir.InterfaceVar]:
+    def parameters(self) -> list[InterfaceVar]:
         if self._glsl is None:
             _ = self.glsl  # the GLSL backend fills in names and locations
         return self.ir.interface
@@ -46,7 +47,7 @@ class CompiledProgram:
 
         return emit(self.ir, sources=self.sources)
 
-    def uniform(self, cg_name: str) -> ir.InterfaceVar | None:
+    def uniform(self, cg_name: str) -> InterfaceVar | None:
         for v in self.ir.uniforms():
             if v.cg_name == cg_name:
                 return v

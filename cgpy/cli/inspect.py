@@ -19,7 +19,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(handler=run)
 
 
-def describe(program) -> dict:  # type: ignore[no-untyped-def]
+def describe(program) -> dict:
     params = []
     for v in program.parameters:
         params.append(

@@ -110,7 +110,7 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     g = p.add_argument_group("programs")
     g.add_argument("--vertex-entry", metavar="NAME", help="vertex entry function (main)")
     g.add_argument("--fragment-entry", metavar="NAME", help="fragment entry function (main)")
-    add_compiler_options(g)  # type: ignore[arg-type]
+    add_compiler_options(g)
     g = p.add_argument_group("camera and image")
     g.add_argument("--size", type=_size, metavar="WxH", help="image size (512x512)")
     g.add_argument("--fov", type=float, metavar="DEG", help="vertical field of view (45)")

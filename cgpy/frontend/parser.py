@@ -35,14 +35,14 @@ def grammar_path() -> Path:
 _type_names: set[str] = set()
 
 
-def _retype(tok):  # type: ignore[no-untyped-def]
+def _retype(tok):
     if tok.value in _type_names:
         tok.type = "TYPE_NAME"
     return tok
 
 
 @cache
-def _parser():  # type: ignore[no-untyped-def]
+def _parser():
     from lark import Lark
 
     return Lark(
@@ -94,11 +94,8 @@ def parse(pre: PreprocessedText, diags: DiagnosticBag) -> ast.TranslationUnit | 
     try:
         tree = parser.parse(text)
     except UnexpectedCharacters as e:
-        diags.error(
-            "E0010",
-            f"unexpected character {text[e.pos_in_stream]!r}",
-            pre.span_at(e.pos_in_stream, e.pos_in_stream + 1),
-        )
+        pos = e.pos_in_stream or 0
+        diags.error("E0010", f"unexpected character {text[pos]!r}", pre.span_at(pos, pos + 1))
         return None
     except UnexpectedToken as e:
         tok = e.token
@@ -136,7 +133,7 @@ def _looks_like_cgfx(text: str, m: re.Match[str]) -> bool:
     if word == "sampler_state":
         return rest.startswith("{")
     follow = _CGFX.search(text, m.end())
-    return bool(follow) and _looks_like_cgfx(text, follow)
+    return follow is not None and _looks_like_cgfx(text, follow)
 
 
 def _previous_token_end(text: str, pos: int) -> int | None:
@@ -177,13 +174,13 @@ def expected_suffix(words: list[str]) -> str:
     return f": expected {', '.join(words[:4])}"
 
 
-def _span(pre: PreprocessedText, meta) -> Span:  # type: ignore[no-untyped-def]
+def _span(pre: PreprocessedText, meta) -> Span:
     if getattr(meta, "empty", True):
         return Span(pre.main_file, 1, 1)
     return pre.span_at(meta.start_pos, meta.end_pos)
 
 
-def _tspan(pre: PreprocessedText, tok) -> Span:  # type: ignore[no-untyped-def]
+def _tspan(pre: PreprocessedText, tok) -> Span:
     return pre.span_at(tok.start_pos, tok.end_pos)
 
 
@@ -193,7 +190,7 @@ class _Builder:
     def __init__(self, pre: PreprocessedText):
         self.pre = pre
 
-    def transform(self, tree) -> ast.TranslationUnit:  # type: ignore[no-untyped-def]
+    def transform(self, tree) -> ast.TranslationUnit:
         decls = []
         for child in tree.children:
             node = self.build(child)
@@ -201,7 +198,7 @@ class _Builder:
                 decls.append(node)
         return ast.TranslationUnit(Span(self.pre.main_file, 1, 1), decls)
 
-    def build(self, node):  # type: ignore[no-untyped-def]
+    def build(self, node):
         from lark import Token
 
         if isinstance(node, Token):
@@ -216,21 +213,21 @@ class _Builder:
 
     # --------------------------------------------------------------------- helpers
 
-    def _tokens(self, node, type_: str):  # type: ignore[no-untyped-def]
+    def _tokens(self, node, type_: str):
         from lark import Token
 
         return [c for c in node.children if isinstance(c, Token) and c.type == type_]
 
-    def _trees(self, node, data: str):  # type: ignore[no-untyped-def]
+    def _trees(self, node, data: str):
         from lark import Tree
 
         return [c for c in node.children if isinstance(c, Tree) and c.data == data]
 
-    def _one(self, node, data: str):  # type: ignore[no-untyped-def]
+    def _one(self, node, data: str):
         found = self._trees(node, data)
         return found[0] if found else None
 
-    def _type(self, node) -> ast.TypeRef:  # type: ignore[no-untyped-def]
+    def _type(self, node) -> ast.TypeRef:
         from lark import Tree
 
         for c in node.children:
@@ -238,16 +235,16 @@ class _Builder:
                 return ast.TypeRef(_span(self.pre, c.meta), str(c.children[0]))
         raise AssertionError("no type")
 
-    def _qualifiers(self, node) -> list[str]:  # type: ignore[no-untyped-def]
+    def _qualifiers(self, node) -> list[str]:
         return [str(q.children[0]) for q in self._trees(node, "qualifier")]
 
-    def _dims(self, node) -> list[ast.Expr | None]:  # type: ignore[no-untyped-def]
+    def _dims(self, node) -> list[ast.Expr | None]:
         d = self._one(node, "array_dims")
         if d is None:
             return []
         return [self.build(c) for c in d.children] or [None]
 
-    def _semantic(self, node) -> ast.Semantic | None:  # type: ignore[no-untyped-def]
+    def _semantic(self, node) -> ast.Semantic | None:
         s = self._one(node, "semantic")
         if s is not None:
             value = s.children[0]
@@ -267,12 +264,12 @@ class _Builder:
             return ast.Semantic(_span(self.pre, r.meta), f"register({r.children[0]})", True)
         return None
 
-    def _int(self, tok) -> ast.IntLit:  # type: ignore[no-untyped-def]
+    def _int(self, tok) -> ast.IntLit:
         text = str(tok).rstrip("uU")
         value = int(text, 16) if text.lower().startswith("0x") else int(text)
         return ast.IntLit(_tspan(self.pre, tok), value, str(tok))
 
-    def _float(self, tok) -> ast.FloatLit:  # type: ignore[no-untyped-def]
+    def _float(self, tok) -> ast.FloatLit:
         text = str(tok)
         suffix = ""
         if text[-1] in "fFhHxX":
@@ -280,14 +277,14 @@ class _Builder:
             text = text[:-1]
         return ast.FloatLit(_tspan(self.pre, tok), float(text), str(tok), suffix)
 
-    def _init(self, node):  # type: ignore[no-untyped-def]
+    def _init(self, node):
         if node.data == "init_list":
             return ast.InitList(_span(self.pre, node.meta), [self._init(c) for c in node.children])
         return self.build(node.children[0])
 
     # --------------------------------------------------------------------- declarations
 
-    def b_struct_decl(self, node, span, name=None):  # type: ignore[no-untyped-def]
+    def b_struct_decl(self, node, span, name=None):
         name = name or str(node.children[0])
         members = []
         for m in self._trees(node, "member_decl"):
@@ -308,24 +305,24 @@ class _Builder:
             decls = [self._declarator(d) for d in dl.children]
         return ast.StructDecl(span, name, members, decls)
 
-    def b_uniform_block(self, node, span):  # type: ignore[no-untyped-def]
+    def b_uniform_block(self, node, span):
         names = self._tokens(node, "NAME")
         struct = self.b_struct_decl(node, span, str(names[0]))
         instance = str(names[1]) if len(names) > 1 else None
         return ast.UniformBlock(span, struct.name, struct.members, instance, self._semantic(node))
 
-    def b_typedef_struct(self, node, span):  # type: ignore[no-untyped-def]
+    def b_typedef_struct(self, node, span):
         alias = str(self._one(node, "typedef_name").children[0])
         tag = [c for c in node.children if hasattr(c, "type") and c.type in ("NAME", "TYPE_NAME")]
         struct_name = str(tag[0]) if tag else alias
         struct = self.b_struct_decl(node, span, struct_name)
         return ast.TypedefDecl(span, ast.TypeRef(span, struct_name), alias, [], struct)
 
-    def b_typedef_decl(self, node, span):  # type: ignore[no-untyped-def]
+    def b_typedef_decl(self, node, span):
         name_node = self._one(node, "typedef_name")
         return ast.TypedefDecl(span, self._type(node), str(name_node.children[0]), self._dims(node))
 
-    def _declarator(self, d) -> ast.Declarator:  # type: ignore[no-untyped-def]
+    def _declarator(self, d) -> ast.Declarator:
         init = self._one(d, "initializer") or self._one(d, "init_list")
         return ast.Declarator(
             _span(self.pre, d.meta),
@@ -335,7 +332,7 @@ class _Builder:
             self._init(init) if init is not None else None,
         )
 
-    def b_var_decl(self, node, span):  # type: ignore[no-untyped-def]
+    def b_var_decl(self, node, span):
         dl = self._one(node, "declarator_list")
         return ast.VarDecl(
             span,
@@ -344,7 +341,7 @@ class _Builder:
             [self._declarator(d) for d in dl.children],
         )
 
-    def _function(self, node, span, body):  # type: ignore[no-untyped-def]
+    def _function(self, node, span, body):
         name = self._tokens(node, "NAME")[0]
         params = []
         p = self._one(node, "params")
@@ -374,33 +371,33 @@ class _Builder:
             body,
         )
 
-    def b_function_decl(self, node, span):  # type: ignore[no-untyped-def]
+    def b_function_decl(self, node, span):
         return self._function(node, span, None)
 
-    def b_function_def(self, node, span):  # type: ignore[no-untyped-def]
+    def b_function_def(self, node, span):
         return self._function(node, span, self.b_block(self._one(node, "block"), span))
 
     # --------------------------------------------------------------------- statements
 
-    def b_block(self, node, span):  # type: ignore[no-untyped-def]
+    def b_block(self, node, span):
         return ast.Block(_span(self.pre, node.meta), [self._stmt(c) for c in node.children])
 
-    def _stmt(self, node):  # type: ignore[no-untyped-def]
+    def _stmt(self, node):
         built = self.build(node)
         if isinstance(built, (ast.VarDecl, ast.StructDecl, ast.TypedefDecl)):
             return ast.DeclStmt(built.span, built)
         return built
 
-    def b_expr_stmt(self, node, span):  # type: ignore[no-untyped-def]
+    def b_expr_stmt(self, node, span):
         return ast.ExprStmt(span, self.build(node.children[0]) if node.children else None)
 
-    def b_if_stmt(self, node, span):  # type: ignore[no-untyped-def]
+    def b_if_stmt(self, node, span):
         cond = self.build(node.children[0])
         then = self._stmt(node.children[1])
         other = self._stmt(node.children[2]) if len(node.children) > 2 else None
         return ast.IfStmt(span, cond, then, other)
 
-    def b_for_stmt(self, node, span):  # type: ignore[no-untyped-def]
+    def b_for_stmt(self, node, span):
         init_node, cond_node, step_node, body = node.children
         init = self._stmt(init_node.children[0]) if init_node.children else None
         if isinstance(init, ast.ExprStmt) and init.expr is None:
@@ -409,85 +406,85 @@ class _Builder:
         step = [self.build(c) for c in step_node.children]
         return ast.ForStmt(span, init, cond, step, self._stmt(body))
 
-    def b_while_stmt(self, node, span):  # type: ignore[no-untyped-def]
+    def b_while_stmt(self, node, span):
         return ast.WhileStmt(span, self.build(node.children[0]), self._stmt(node.children[1]))
 
-    def b_do_stmt(self, node, span):  # type: ignore[no-untyped-def]
+    def b_do_stmt(self, node, span):
         return ast.DoStmt(span, self._stmt(node.children[0]), self.build(node.children[1]))
 
-    def b_break_stmt(self, node, span):  # type: ignore[no-untyped-def]
+    def b_break_stmt(self, node, span):
         return ast.BreakStmt(span)
 
-    def b_continue_stmt(self, node, span):  # type: ignore[no-untyped-def]
+    def b_continue_stmt(self, node, span):
         return ast.ContinueStmt(span)
 
-    def b_return_stmt(self, node, span):  # type: ignore[no-untyped-def]
+    def b_return_stmt(self, node, span):
         return ast.ReturnStmt(span, self.build(node.children[0]) if node.children else None)
 
-    def b_discard_stmt(self, node, span):  # type: ignore[no-untyped-def]
+    def b_discard_stmt(self, node, span):
         return ast.DiscardStmt(span)
 
     # --------------------------------------------------------------------- expressions
 
-    def b_comma(self, node, span):  # type: ignore[no-untyped-def]
+    def b_comma(self, node, span):
         left = self.build(node.children[0])
         right = self.build(node.children[1])
         exprs = left.exprs if isinstance(left, ast.CommaExpr) else [left]
         return ast.CommaExpr(span, [*exprs, right])
 
-    def b_assignment(self, node, span):  # type: ignore[no-untyped-def]
+    def b_assignment(self, node, span):
         target, op, value = node.children
         return ast.Assignment(span, str(op), self.build(target), self.build(value))
 
-    def b_ternary(self, node, span):  # type: ignore[no-untyped-def]
+    def b_ternary(self, node, span):
         c, a, b = node.children
         return ast.Ternary(span, self.build(c), self.build(a), self.build(b))
 
-    def b_binary(self, node, span):  # type: ignore[no-untyped-def]
+    def b_binary(self, node, span):
         left, op, right = node.children
         return ast.BinaryOp(span, str(op), self.build(left), self.build(right))
 
-    def b_pre_incdec(self, node, span):  # type: ignore[no-untyped-def]
+    def b_pre_incdec(self, node, span):
         op, target = node.children
         return ast.IncDec(span, str(op), True, self.build(target))
 
-    def b_post_incdec(self, node, span):  # type: ignore[no-untyped-def]
+    def b_post_incdec(self, node, span):
         target, op = node.children
         return ast.IncDec(span, str(op), False, self.build(target))
 
-    def b_unary_op(self, node, span):  # type: ignore[no-untyped-def]
+    def b_unary_op(self, node, span):
         op, operand = node.children
         return ast.UnaryOp(span, str(op), self.build(operand))
 
-    def b_cast(self, node, span):  # type: ignore[no-untyped-def]
+    def b_cast(self, node, span):
         return ast.CastExpr(span, self._type(node), self._dims(node), self.build(node.children[-1]))
 
-    def b_index(self, node, span):  # type: ignore[no-untyped-def]
+    def b_index(self, node, span):
         return ast.IndexExpr(span, self.build(node.children[0]), self.build(node.children[1]))
 
-    def b_member(self, node, span):  # type: ignore[no-untyped-def]
+    def b_member(self, node, span):
         base, name = node.children
         return ast.MemberExpr(span, self.build(base), str(name), _tspan(self.pre, name))
 
-    def b_name(self, node, span):  # type: ignore[no-untyped-def]
+    def b_name(self, node, span):
         return ast.Name(span, str(node.children[0]))
 
-    def b_int_lit(self, node, span):  # type: ignore[no-untyped-def]
+    def b_int_lit(self, node, span):
         return self._int(node.children[0])
 
-    def b_float_lit(self, node, span):  # type: ignore[no-untyped-def]
+    def b_float_lit(self, node, span):
         return self._float(node.children[0])
 
-    def b_bool_lit(self, node, span):  # type: ignore[no-untyped-def]
+    def b_bool_lit(self, node, span):
         return ast.BoolLit(span, str(node.children[0]) == "true")
 
-    def _args(self, node) -> list:  # type: ignore[no-untyped-def]
+    def _args(self, node) -> list:
         a = self._one(node, "args")
         return [self.build(c) for c in a.children] if a is not None else []
 
-    def b_call(self, node, span):  # type: ignore[no-untyped-def]
+    def b_call(self, node, span):
         name = node.children[0]
         return ast.CallExpr(span, str(name), _tspan(self.pre, name), self._args(node))
 
-    def b_constructor(self, node, span):  # type: ignore[no-untyped-def]
+    def b_constructor(self, node, span):
         return ast.ConstructorExpr(span, self._type(node), self._args(node))

@@ -15,6 +15,7 @@ import io
 import os
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 from cgpy.core.diagnostics import DiagnosticBag
 from cgpy.core.source import SourceFile, SourceRegistry, Span
@@ -58,15 +59,15 @@ class _Preprocessor:
         diags: DiagnosticBag,
         sources: SourceRegistry,
         line_directives: dict[str, list[tuple[int, int, str]]],
-    ):
+    ) -> Any:  # an instance of a pcpp.Preprocessor subclass (pcpp has no type information)
         from pcpp import Action, OutputDirective, Preprocessor  # lazy: pcpp imports ply
 
         class Impl(Preprocessor):
-            def on_error(self, file, line, msg):  # type: ignore[override]
+            def on_error(self, file, line, msg):
                 diags.error("E0001", f"preprocessor: {msg}", Span(str(file), int(line), 1))
                 self.return_code += 1
 
-            def on_include_not_found(  # type: ignore[override]
+            def on_include_not_found(
                 self, is_malformed, is_system_include, curdir, includepath
             ):
                 line = self.lastdirective.lineno if self.lastdirective else 1
@@ -79,13 +80,13 @@ class _Preprocessor:
                 )
                 raise OutputDirective(Action.IgnoreAndRemove)
 
-            def on_unknown_macro_in_defined_expr(self, tok):  # type: ignore[override]
+            def on_unknown_macro_in_defined_expr(self, tok):
                 return False
 
-            def on_unknown_macro_in_expr(self, ident):  # type: ignore[override]
+            def on_unknown_macro_in_expr(self, ident):
                 return 0
 
-            def on_directive_unknown(self, directive, toks, ifpassthru, precedingtoks):  # type: ignore[override]
+            def on_directive_unknown(self, directive, toks, ifpassthru, precedingtoks):
                 if directive.value == "pragma":
                     return None
                 if directive.value == "line":
@@ -103,7 +104,7 @@ class _Preprocessor:
                 )
                 raise OutputDirective(Action.IgnoreAndRemove)
 
-            def on_file_open(self, is_system_include, includepath):  # type: ignore[override]
+            def on_file_open(self, is_system_include, includepath):
                 handle = super().on_file_open(is_system_include, includepath)
                 try:
                     sources.add(SourceFile(includepath, Path(includepath).read_text()))
@@ -203,7 +204,7 @@ def _apply_line_directives(
     return (name or file, number + (line - at - 1), col)
 
 
-def _tokens(pp):  # type: ignore[no-untyped-def]
+def _tokens(pp):
     while True:
         tok = pp.token()
         if tok is None:
@@ -225,7 +226,7 @@ def _column(source: str, lexpos: int, file_texts: dict[str, str]) -> int:
     return lexpos - (text.rfind("\n", 0, lexpos) + 1) + 1
 
 
-def _source_name(tok, file_texts: dict[str, str]) -> str:  # type: ignore[no-untyped-def]
+def _source_name(tok, file_texts: dict[str, str]) -> str:
     """pcpp names files relative to the working folder; the main file keeps the caller's name."""
     source = str(tok.source)
     main = file_texts.get("\0main")
@@ -234,12 +235,12 @@ def _source_name(tok, file_texts: dict[str, str]) -> str:  # type: ignore[no-unt
     return source
 
 
-def _token_span(tok, file_texts: dict[str, str]) -> Span:  # type: ignore[no-untyped-def]
+def _token_span(tok, file_texts: dict[str, str]) -> Span:
     source = _source_name(tok, file_texts)
     return Span(source, int(tok.lineno), _column(source, int(tok.lexpos), file_texts))
 
 
-def _origin(tok, prev, tokens, i, file_texts) -> tuple[str, int, int]:  # type: ignore[no-untyped-def]
+def _origin(tok, prev, tokens, i, file_texts) -> tuple[str, int, int]:
     source = _source_name(tok, file_texts)
     if not getattr(tok, "expanded_from", None):
         return (source, int(tok.lineno), _column(source, int(tok.lexpos), file_texts))
@@ -269,7 +270,7 @@ def _origin(tok, prev, tokens, i, file_texts) -> tuple[str, int, int]:  # type: 
     return (source, line, col0 + 1)
 
 
-def _needs_space(prev, tok) -> bool:  # type: ignore[no-untyped-def]
+def _needs_space(prev, tok) -> bool:
     if (
         str(prev.source) == str(tok.source)
         and int(prev.lexpos) + len(prev.value) == int(tok.lexpos)

@@ -171,6 +171,14 @@ def scalar_kind(t: Type) -> ScalarKind | None:
     return None
 
 
+def numeric_kind(t: Type) -> ScalarKind:
+    """The base kind of a type the caller knows is a number (scalar, vector or matrix)."""
+    kind = scalar_kind(t)
+    if kind is None:
+        raise TypeError(f"{t} has no scalar kind")
+    return kind
+
+
 def component_count(t: Type) -> int:
     """How many scalars a numeric type holds (a matrix counts rows × cols); 0 otherwise."""
     if isinstance(t, ScalarType):

@@ -92,10 +92,11 @@ class Checker:
                     self.diags.error("E1031", "an array needs a size", span)
                     raise Poison()
             else:
-                size = fold_int(self.exprs.check(d))
-                if size is None or size <= 0:
+                folded = fold_int(self.exprs.check(d))
+                if folded is None or folded <= 0:
                     self.diags.error("E1031", "an array size must be a positive constant", d.span)
                     raise Poison()
+                size = folded
             t = ArrayType(t, size)
         return t
 
@@ -343,7 +344,7 @@ class Checker:
             self.scope = Scope(parent)
             try:
                 init = self.statement(s.init) if s.init is not None else []
-                cond = x.condition(s.cond) if s.cond is not None else None
+                test = x.condition(s.cond) if s.cond is not None else None
                 step = [self.statement_expr(e) for e in s.step]
                 self.loop_depth += 1
                 try:
@@ -352,7 +353,7 @@ class Checker:
                     self.loop_depth -= 1
             finally:
                 self.scope = parent
-            return [ir.For(init, cond, step, body, s.span)]
+            return [ir.For(init, test, step, body, s.span)]
         if isinstance(s, ast.WhileStmt):
             cond = x.condition(s.cond)
             self.loop_depth += 1

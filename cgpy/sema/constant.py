@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 
 from cgpy.ir import nodes as ir
 from cgpy.ir.types import MatrixType, ScalarKind, VectorType, component_count
@@ -55,20 +56,20 @@ def fold(e: ir.Expr) -> list[float] | None:
             out.extend(f)
         return out
     if isinstance(e, ir.Binary) and isinstance(e.type, (VectorType,)) is False:
-        a, b = fold(e.left), fold(e.right)
-        if a is None or b is None or len(a) != 1 or len(b) != 1:
+        left, right = fold(e.left), fold(e.right)
+        if left is None or right is None or len(left) != 1 or len(right) != 1:
             return None
-        x, y = a[0], b[0]
+        x, y = left[0], right[0]
         integral = getattr(e.type, "kind", None) is ScalarKind.INT
-        ops = {
+        ops: dict[ir.BinaryOp, Callable[[], float | None]] = {
             ir.BinaryOp.ADD: lambda: x + y,
             ir.BinaryOp.SUB: lambda: x - y,
             ir.BinaryOp.MUL: lambda: x * y,
             ir.BinaryOp.DIV: lambda: (math.trunc(x / y) if integral else x / y) if y else None,
             ir.BinaryOp.MOD: lambda: math.fmod(x, y) if y else None,
         }
-        f = ops.get(e.op)
-        r = f() if f else None
+        op = ops.get(e.op)
+        r = op() if op else None
         return None if r is None else [float(r)]
     return None
 

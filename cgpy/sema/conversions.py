@@ -18,6 +18,7 @@ from cgpy.ir.types import (
     StructType,
     Type,
     VectorType,
+    numeric_kind,
     with_kind,
 )
 
@@ -119,8 +120,8 @@ def convert(expr: ir.Expr, dst: Type, implicit: bool = True) -> ir.Expr:
         else:
             if s == "v":  # a float1 smears through its one component
                 expr = ir.Convert(
-                    with_kind(src, src.kind).element,
-                    expr,  # type: ignore[attr-defined]
+                    ScalarType(numeric_kind(src)),
+                    expr,
                     ir.ConvertKind.RESHAPE,
                     implicit,
                     span,
@@ -142,7 +143,7 @@ def unify_operands(a: Type, b: Type) -> Type | None:
     (s1, n1, m1), (s2, n2, m2) = _shape(a), _shape(b)
     if "?" in (s1, s2):
         return None
-    kind = a.kind  # type: ignore[attr-defined]
+    kind = numeric_kind(a)
     if s1 == "s":
         return with_kind(b, kind)
     if s2 == "s":

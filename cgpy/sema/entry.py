@@ -375,10 +375,11 @@ def _varying_leaves(
             "give it one, e.g. ': TEXCOORD0', or make it uniform",
         )
         return
-    bind: str | None = binding.canonical(semantic)
+    canonical = binding.canonical(semantic)
+    bind: str | None = canonical
     if stage is ir.Stage.FRAGMENT and direction is ir.Direction.IN and bind == "POSITION":
         bind = None  # cgc accepts it and fails only where it is read (C5119)
-    elif not binding.is_valid(bind, stage, direction):
+    elif not binding.is_valid(canonical, stage, direction):
         diags.error("E2010", f"semantic '{semantic}' is not valid for a {where} ('{name}')", span)
         return
     out.append(

@@ -8,8 +8,9 @@ and calls are resolved against user overloads first and the standard library sec
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, TypeVar
 
+from cgpy.core.diagnostics import DiagnosticBag
 from cgpy.core.source import Span
 from cgpy.frontend import ast
 from cgpy.ir import nodes as ir
@@ -28,9 +29,11 @@ from cgpy.ir.types import (
     VectorType,
     component_count,
     is_numeric,
+    numeric_kind,
     with_kind,
 )
 from cgpy.sema import conversions as conv
+from cgpy.stdlib.patterns import Overload
 
 if TYPE_CHECKING:
     from cgpy.sema.checker import Checker
@@ -40,6 +43,10 @@ _BINARY = {op.value: op for op in ir.BinaryOp}
 _ARITH = {"+", "-", "*", "/", "%"}
 _COMPARE = {"<", "<=", ">", ">=", "==", "!="}
 _BITWISE = {"&", "|", "^", "<<", ">>"}
+
+#: a call's candidate (a user function or a stdlib overload) and its parameters (type, is out)
+C = TypeVar("C")
+Params = list[tuple[Type, bool]]
 
 
 class Poison(Exception):
@@ -75,7 +82,7 @@ class ExpressionChecker:
         self.c = checker
 
     @property
-    def diags(self):  # type: ignore[no-untyped-def]
+    def diags(self) -> DiagnosticBag:
         return self.c.diags
 
     def fail(self, code: str, message: str, span: Span | None, *notes: str) -> Poison:
@@ -135,7 +142,8 @@ class ExpressionChecker:
         method = getattr(self, f"x_{type(node).__name__}", None)
         if method is None:
             raise self.fail("E1099", f"unsupported expression {type(node).__name__}", node.span)
-        return method(node)
+        result: ir.Expr = method(node)
+        return result
 
     def x_Name(self, node: ast.Name) -> ir.Expr:
         var = self.c.scope.lookup(node.name)
@@ -173,7 +181,7 @@ class ExpressionChecker:
             return e
         if node.op == "-":
             t = e.type
-            if t.kind is ScalarKind.BOOL:  # type: ignore[union-attr]
+            if numeric_kind(t) is ScalarKind.BOOL:
                 e = self.coerce(e, with_kind(t, ScalarKind.INT), node.span)
             if isinstance(e, ir.Constant) and not isinstance(e.value, bool):
                 return ir.Constant(e.type, -e.value, node.span)
@@ -181,12 +189,12 @@ class ExpressionChecker:
         if node.op == "!":
             b = self.coerce(e, with_kind(e.type, ScalarKind.BOOL), node.span)
             return ir.Unary(b.type, ir.UnaryOp.NOT, b, node.span)
-        if e.type.kind is not ScalarKind.INT:  # type: ignore[union-attr]
+        if numeric_kind(e.type) is not ScalarKind.INT:
             raise self.fail("E1007", f"operator '~' needs an integer, not '{e.type}'", node.span)
         return ir.Unary(e.type, ir.UnaryOp.BITNOT, e, node.span)
 
     def _operand_kind(self, a: ir.Expr, b: ir.Expr) -> ScalarKind:
-        ka, kb = a.type.kind, b.type.kind  # type: ignore[union-attr]
+        ka, kb = numeric_kind(a.type), numeric_kind(b.type)
         if is_literal(a) and not is_literal(b) and (kb.is_floating or ka is not ScalarKind.FLOAT):
             return kb if kb is not ScalarKind.BOOL else ka
         if is_literal(b) and not is_literal(a) and (ka.is_floating or kb is not ScalarKind.FLOAT):
@@ -212,7 +220,7 @@ class ExpressionChecker:
             return ir.Binary(a.type, _BINARY[op], a, b, span)
         if op in _BITWISE or op == "%":
             for e in (a, b):
-                if e.type.kind not in (ScalarKind.INT, ScalarKind.BOOL):  # type: ignore[union-attr]
+                if numeric_kind(e.type) not in (ScalarKind.INT, ScalarKind.BOOL):
                     raise self.fail("E1009", f"operands to '{op}' must be integral", span)
             if op in ("<<", ">>"):
                 a = self.coerce(a, with_kind(a.type, ScalarKind.INT), span)
@@ -280,7 +288,7 @@ class ExpressionChecker:
 
     def lower_incdec(self, e: ir.IncDec) -> ir.Assign:
         """``x++`` whose value is unused: ``x = x + 1``."""
-        one = self.constant(ScalarType(e.target.type.kind), e.delta, e.span)  # type: ignore[union-attr]
+        one = self.constant(ScalarType(numeric_kind(e.target.type)), e.delta, e.span)
         step = conv.convert(ir.Constant(one.type, abs(e.delta), e.span), e.target.type)
         op = ir.BinaryOp.ADD if e.delta > 0 else ir.BinaryOp.SUB
         return ir.Assign(e.target, ir.Binary(e.target.type, op, e.target, step, e.span), e.span)
@@ -366,8 +374,8 @@ class ExpressionChecker:
                 break
         if i != len(name) or not elements or len(elements) > 4:
             raise self.fail("E1016", f"invalid matrix swizzle '.{name}' on '{t}'", node.member_span)
-        for r, c in elements:
-            if not (0 <= r < t.rows and 0 <= c < t.cols):
+        for row, col in elements:
+            if not (0 <= row < t.rows and 0 <= col < t.cols):
                 raise self.fail(
                     "E1016", f"matrix swizzle '.{name}' reaches past '{t}'", node.member_span
                 )
@@ -389,7 +397,7 @@ class ExpressionChecker:
             if isinstance(a, ir.Constant):
                 return self.constant(t, a.value, span)
             if not isinstance(a.type, ScalarType):
-                a = conv.convert(a, ScalarType(a.type.kind), implicit=False)  # type: ignore[union-attr]
+                a = conv.convert(a, ScalarType(numeric_kind(a.type)), implicit=False)
             return conv.convert(a, t, implicit=False)
         if not isinstance(t, (VectorType, MatrixType)):
             raise self.fail("E1017", f"'{t}' has no constructor", span)
@@ -507,8 +515,10 @@ class ExpressionChecker:
             total += cost
         return total
 
-    def _choose(self, node: ast.CallExpr, candidates: list, args: list[ir.Expr]):  # type: ignore[no-untyped-def]
-        ranked = []
+    def _choose(
+        self, node: ast.CallExpr, candidates: list[tuple[C, Params]], args: list[ir.Expr]
+    ) -> tuple[C, Params]:
+        ranked: list[tuple[int, C, Params]] = []
         for cand, params in candidates:
             cost = self._rank(params, args, len(candidates) == 1)
             if cost is not None:
@@ -532,7 +542,9 @@ class ExpressionChecker:
             )
         return ranked[0][1], ranked[0][2]
 
-    def _convert_args(self, node: ast.CallExpr, params, args: list[ir.Expr]) -> list[ir.Expr]:  # type: ignore[no-untyped-def]
+    def _convert_args(
+        self, node: ast.CallExpr, params: Params, args: list[ir.Expr]
+    ) -> list[ir.Expr]:
         out = []
         for (pt, is_out), a, src in zip(params, args, node.args, strict=True):
             if is_out:
@@ -548,7 +560,9 @@ class ExpressionChecker:
                 out.append(self.coerce(a, pt, src.span, "a call"))
         return out
 
-    def _call_user(self, node: ast.CallExpr, overloads: list, args: list[ir.Expr]) -> ir.Expr:
+    def _call_user(
+        self, node: ast.CallExpr, overloads: list[ir.Function], args: list[ir.Expr]
+    ) -> ir.Expr:
         candidates = [
             (fn, [(p.var.type, p.direction is not ir.Direction.IN) for p in fn.params])
             for fn in overloads
@@ -558,7 +572,7 @@ class ExpressionChecker:
         return ir.Call(fn.return_type, fn, self._convert_args(node, params, args), node.span)
 
     def _call_intrinsic(
-        self, node: ast.CallExpr, overloads: Sequence, args: list[ir.Expr]
+        self, node: ast.CallExpr, overloads: Sequence[Overload], args: list[ir.Expr]
     ) -> ir.Expr:
         candidates = [
             (ov, [(t, i in ov.out_params) for i, t in enumerate(ov.params)]) for ov in overloads

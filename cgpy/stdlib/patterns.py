@@ -104,15 +104,22 @@ class _TypeTerm:
             kind = {"F": env.get("T"), "B": ScalarKind.BOOL, "I": ScalarKind.INT}[self.text]
             assert isinstance(kind, ScalarKind)
             shape = env["F"]
-            return ScalarType(kind) if shape == 0 else VectorType(kind, int(shape))  # type: ignore[arg-type]
+            assert isinstance(shape, int)
+            return ScalarType(kind) if shape == 0 else VectorType(kind, shape)
         kind = self.kind if self.kind is not None else env["T"]
         assert isinstance(kind, ScalarKind)
-        sizes = [int(d) if d.isdigit() else int(env[d]) for d in self.dims]  # type: ignore[call-overload]
+        sizes = [int(d) if d.isdigit() else _size(env, d) for d in self.dims]
         if not sizes:
             return ScalarType(kind)
         if len(sizes) == 1:
             return VectorType(kind, sizes[0])
         return MatrixType(kind, sizes[0], sizes[1])
+
+
+def _size(env: dict[str, object], var: str) -> int:
+    value = env[var]
+    assert isinstance(value, int), f"dimension {var} is {value!r}"
+    return value
 
 
 def _term(text: str) -> _TypeTerm:

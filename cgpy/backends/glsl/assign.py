@@ -143,22 +143,23 @@ class AssignmentWriter:
         target = normalize_target(e.target)
         t = target.type
         op = "++" if e.delta > 0 else "--"
-        multi = isinstance(target, N.MatrixSwizzle) and len(target.elements) > 1
-        if not multi and not is_array_matrix(t):
+        swz = target if isinstance(target, N.MatrixSwizzle) and len(target.elements) > 1 else None
+        if swz is None and not is_array_matrix(t):
             lv = self.lvalue(target)
             return f"({op}{lv})" if e.prefix else f"({lv}{op})"
-        base = target.base if multi else target
+        base = swz.base if swz is not None else target
         bt = base.type
+        assert isinstance(bt, MatrixType)  # a swizzled matrix, or a matrix kept as rows
         when = "pre" if e.prefix else "post"
         kind = "inc" if e.delta > 0 else "dec"
         name = f"cg_{when}{kind}_{self.tag(bt)}"
-        if multi:
-            name += "_" + elements_tag(target.elements)
+        if swz is not None:
+            name += "_" + elements_tag(swz.elements)
         if not self.helpers.has(name):
             one = literal(t.kind, 1) if isinstance(t, (VectorType, MatrixType)) else "1"
             sign = "+" if e.delta > 0 else "-"
-            if multi:
-                cells = [element("m", bt, r, c) for r, c in target.elements]
+            if swz is not None:
+                cells = [element("m", bt, r, c) for r, c in swz.elements]
                 value = f"{self.types.name(t)}({', '.join(cells)})"
                 steps = [f"{cell} = {cell} {sign} {one};" for cell in cells]
             else:

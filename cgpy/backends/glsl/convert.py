@@ -30,6 +30,7 @@ from cgpy.ir.types import (
     Type,
     VectorType,
     component_count,
+    numeric_kind,
 )
 
 
@@ -68,8 +69,8 @@ class ConversionWriter:
                 lambda x: self.types.from_rows(t, [row] * t.rows),
             )
             return call_text(name, [src])
-        same = isinstance(f, (VectorType, MatrixType)) and same_glsl_kind(f.kind, t.kind)
-        if same and glsl_kind(f.kind) == "f":
+        same = isinstance(f, (VectorType, MatrixType)) and same_glsl_kind(f.kind, numeric_kind(t))
+        if same and glsl_kind(numeric_kind(f)) == "f":
             nf, nt = component_count(f), component_count(t)
             if isinstance(f, VectorType) and is_native_matrix(t) and nf == nt:
                 return f"{self.types.name(t)}({src})"
@@ -90,7 +91,7 @@ class ConversionWriter:
     def vector_conversion(self, src: str, f: Type, t: Type) -> str:
         """Scalars and vectors: smear, truncate, change kind."""
         nf, nt = component_count(f), component_count(t)
-        same = same_glsl_kind(f.kind, t.kind)
+        same = same_glsl_kind(numeric_kind(f), numeric_kind(t))
         if is_glsl_scalar(f):
             if nt == 1:
                 return src if same else f"{self.types.name(t)}({src})"

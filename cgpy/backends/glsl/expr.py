@@ -45,6 +45,8 @@ from cgpy.ir.types import (
     StructType,
     Type,
     VectorType,
+    component_count,
+    numeric_kind,
     with_kind,
 )
 
@@ -92,7 +94,8 @@ class ExprWriter(ConversionWriter, AssignmentWriter):
         method = HANDLERS.get(type(e))
         if method is None:
             raise GlslBackendError(f"GLSL backend has no handler for IR node {type(e).__name__}")
-        return getattr(self, method)(e)
+        result: str = getattr(self, method)(e)
+        return result
 
     def tag(self, t: Type) -> str:
         return tag(t, self.types.struct_name)
@@ -233,7 +236,7 @@ class ExprWriter(ConversionWriter, AssignmentWriter):
                     and is_native_matrix(mat_side.type)
                 ):
                     s = self.expr(other.operand)
-                    if glsl_kind(other.operand.type.kind) != "f":
+                    if glsl_kind(numeric_kind(other.operand.type)) != "f":
                         s = f"float({s})"
                     m = self.expr(mat_side)
                     a, b = (m, s) if mat_side is left else (s, m)
@@ -299,7 +302,7 @@ class ExprWriter(ConversionWriter, AssignmentWriter):
             if scalar and not impure:
                 return f"({a} {op.value} {b})"
             bool_t = with_kind(lt, ScalarKind.BOOL)
-            n = 1 if scalar else lt.size
+            n = 1 if scalar else component_count(lt)
             gl_op = op.value
 
             def both(x: list[str]) -> str:

@@ -41,6 +41,7 @@ from cgpy.ir.types import (
     Type,
     VectorType,
     component_count,
+    numeric_kind,
 )
 
 _NUMBERED = re.compile(r"^(TEXCOORD|COLOR|ATTR|BCOL|CLP)(\d+)$")
@@ -147,7 +148,7 @@ def from_vec4(src: str, t: Type) -> str:
     """The leading components of a vec4 as Cg type ``t``."""
     n = component_count(t)
     comps = src if n == 4 else f"{src}.{SWIZZLE[:n]}"
-    if glsl_kind(t.kind) == "f":
+    if glsl_kind(numeric_kind(t)) == "f":
         return comps
     return f"{_name(t)}({comps})"
 
@@ -156,14 +157,14 @@ def to_vec4(src: str, t: Type) -> str:
     """A scalar/vector padded to vec4 with (0, 0, 0, 1)."""
     n = component_count(t)
     if n == 4:
-        return src if glsl_kind(t.kind) == "f" else f"vec4({src})"
+        return src if glsl_kind(numeric_kind(t)) == "f" else f"vec4({src})"
     pad = ["0.0", "0.0", "1.0"][n - 1 :]
     return f"vec4({', '.join([src, *pad])})"
 
 
 def to_float(src: str, t: Type) -> str:
     first = src if is_glsl_scalar(t) else f"{src}.x"
-    return first if glsl_kind(t.kind) == "f" else f"float({first})"
+    return first if glsl_kind(numeric_kind(t)) == "f" else f"float({first})"
 
 
 def _name(t: Type) -> str:

@@ -28,7 +28,8 @@ def find_overload(e: N.IntrinsicCall) -> intrinsics.Overload:
     finder = getattr(intrinsics, "find_overload", None)
     if finder is not None:
         try:
-            return finder(e.name, tuple(e.param_types))
+            result: intrinsics.Overload = finder(e.name, tuple(e.param_types))
+            return result
         except KeyError:
             pass
     return intrinsics.Overload(e.name, tuple(e.param_types), e.type)

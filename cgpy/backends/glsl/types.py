@@ -12,6 +12,7 @@ from __future__ import annotations
 import math
 import struct
 from collections.abc import Callable
+from typing import TypeGuard
 
 from cgpy.backends.glsl.names import Namer
 from cgpy.ir.types import (
@@ -21,6 +22,7 @@ from cgpy.ir.types import (
     SamplerType,
     ScalarKind,
     ScalarType,
+    StructField,
     StructType,
     Type,
     VectorType,
@@ -58,12 +60,12 @@ def vector_name(kind: ScalarKind, size: int) -> str:
     return {"f": "vec", "i": "ivec", "b": "bvec"}[glsl_kind(kind)] + str(size)
 
 
-def is_native_matrix(t: Type) -> bool:
+def is_native_matrix(t: Type) -> TypeGuard[MatrixType]:
     """A Cg matrix that is a GLSL ``mat``; other matrices are arrays of rows."""
     return isinstance(t, MatrixType) and t.kind.is_floating and t.rows >= 2 and t.cols >= 2
 
 
-def is_array_matrix(t: Type) -> bool:
+def is_array_matrix(t: Type) -> TypeGuard[MatrixType]:
     return isinstance(t, MatrixType) and not is_native_matrix(t)
 
 
@@ -210,14 +212,15 @@ class GlslTypes:
         raise TypeError(f"no zero value for type {t}")
 
 
-def glsl_fields(t: StructType) -> list:
+def glsl_fields(t: StructType) -> list[StructField]:
     """The fields a GLSL struct keeps: samplers cannot live in a non-uniform struct."""
     return [f for f in t.fields if not contains_sampler(f.type)]
 
 
 def _float32(value: float) -> float:
     try:
-        return struct.unpack("<f", struct.pack("<f", value))[0]
+        result: float = struct.unpack("<f", struct.pack("<f", value))[0]
+        return result
     except OverflowError:
         return math.copysign(math.inf, value)
 

@@ -16,12 +16,12 @@ from cgpy.backends.glsl.analysis import bare, children, normalize_target
 from cgpy.backends.glsl.context import Context, unsupported
 from cgpy.backends.glsl.expr import ExprWriter
 from cgpy.backends.glsl.helpers import GlslBackendError, Helpers, defined_functions
-from cgpy.backends.glsl.interface import InterfaceBuilder
+from cgpy.backends.glsl.interface import Interface, InterfaceBuilder
 from cgpy.backends.glsl.intrinsics import helper_texts, probe_args
 from cgpy.backends.glsl.names import Namer
 from cgpy.backends.glsl.types import GlslTypes, contains_sampler
 from cgpy.ir import nodes as N
-from cgpy.ir.types import ArrayType, SamplerType, ScalarKind, ScalarType, StructType, Type
+from cgpy.ir.types import VOID, ArrayType, SamplerType, ScalarKind, ScalarType, StructType, Type
 
 VERSION = "#version 330 core"
 INDENT = "    "
@@ -100,7 +100,8 @@ class StmtWriter:
         method = STMT_HANDLERS.get(type(s))
         if method is None:
             raise GlslBackendError(f"GLSL backend has no handler for IR node {type(s).__name__}")
-        return getattr(self, method)(s, depth)
+        result: list[str] = getattr(self, method)(s, depth)
+        return result
 
     def body(self, s: N.Stmt, depth: int) -> list[str]:
         """Lines of a statement used as a loop or if body, always braced."""
@@ -370,7 +371,7 @@ class ProgramWriter:
             ctx.pending.clear()
         return text
 
-    def main(self, iface, plain_globals: list[N.GlobalVar]) -> str:
+    def main(self, iface: Interface, plain_globals: list[N.GlobalVar]) -> str:
         ctx, entry = self.ctx, self.program.entry
         ctx.locals = {}
         lines: list[str] = [*iface.uniform_copies, *iface.global_inputs]
@@ -386,7 +387,7 @@ class ProgramWriter:
             args.append(local)
         lines.extend(iface.param_inputs)
         call = f"{ctx.functions[entry]}({', '.join(args)})"
-        if entry.return_type == N.VOID:
+        if entry.return_type == VOID:
             lines.append(call + ";")
         else:
             ctx.namer.reserve("cg_ret")

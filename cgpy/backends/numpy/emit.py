@@ -34,7 +34,7 @@ from cgpy.backends.numpy.expr import ExprEmitter, intrinsic_discards
 from cgpy.backends.numpy.values import unsupported, zero_code
 from cgpy.core.source import SourceRegistry, Span
 from cgpy.ir import nodes as ir
-from cgpy.ir.types import Type
+from cgpy.ir.types import VOID, Type
 from cgpy.ir.walk import children, walk
 
 #: names a Cg identifier may not keep: Python's keywords and builtins (the generated code calls
@@ -302,7 +302,7 @@ class FunctionEmitter(ExprEmitter):
         body = list(fn.body.body)
         returns = [s for s in walk(fn.body) if isinstance(s, ir.Return)]
         self.direct_last = bool(body) and isinstance(body[-1], ir.Return) and len(returns) == 1
-        self.accumulate_rv = fn.return_type != ir.VOID and not self.direct_last
+        self.accumulate_rv = fn.return_type != VOID and not self.direct_last
         if self.accumulate_rv:
             self.line("_rv = None")
         self.block_stmts(body, frees=self.last_uses(fn, body))

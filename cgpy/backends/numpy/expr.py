@@ -26,6 +26,7 @@ from cgpy.backends.numpy.values import (
 )
 from cgpy.ir import nodes as ir
 from cgpy.ir.types import (
+    VOID,
     ArrayType,
     MatrixType,
     ScalarKind,
@@ -33,6 +34,7 @@ from cgpy.ir.types import (
     StructType,
     Type,
     VectorType,
+    component_count,
     scalar_kind,
 )
 
@@ -155,7 +157,7 @@ class ExprEmitter:
 
             def store_swz(v: str, m: str | None) -> None:
                 comps = t.components
-                if m is None and comps == tuple(range(t.base.type.size)):  # type: ignore[union-attr]
+                if m is None and comps == tuple(range(component_count(t.base.type))):
                     base.store(v, None)
                 else:
                     base.store(f"rt.set_swz({base.load}, {comps!r}, {v}, {m})", None)
@@ -213,7 +215,8 @@ class ExprEmitter:
         handler = getattr(self, f"x_{type(x).__name__}", None)
         if handler is None:
             raise unsupported(f"the expression {type(x).__name__}", getattr(x, "span", None))
-        return handler(x)
+        result: str = handler(x)
+        return result
 
     def checked(self, code: str, x: ir.Expr) -> str:
         if not self.mod.check or self.const_mode or not is_floating(x.type):
@@ -410,9 +413,9 @@ class ExprEmitter:
             for k, lv in enumerate(outs, start=1):
                 lv.store(f"{t}[{k}]", self.m)
             code = f"{t}[0]"
-            if x.type == ir.VOID:
+            if x.type == VOID:
                 return code
-        if x.type == ir.VOID:
+        if x.type == VOID:
             return code
         if self.mod.strict and is_ndarray(x.type):
             code = f"rt.expect({code}, {dt_code(x.type)}, {value_shape(x.type)!r}, {x.name!r})"

@@ -217,7 +217,8 @@ def _lane_count(arrays: Mapping[str, Any], count: int | None) -> int:
     for v in arrays.values():
         shape = np.shape(v)
         if shape:
-            return shape[0]
+            result: int = shape[0]
+            return result
     return 1
 
 

@@ -44,7 +44,7 @@ Mask = Any  # None | False | np.ndarray of bool, shape (N,)
 #: precision name → dtype of each scalar kind.  ``half`` honours Cg's declared precisions (half
 #: and fixed in float16, float in float32, as NV3x-class hardware did); ``float16`` runs every
 #: floating value in float16.
-PRECISIONS: dict[str, dict[ScalarKind, np.dtype]] = {
+PRECISIONS: dict[str, dict[ScalarKind, type[np.floating[Any]]]] = {
     "float32": {ScalarKind.FLOAT: np.float32, ScalarKind.HALF: np.float32},
     "float64": {ScalarKind.FLOAT: np.float64, ScalarKind.HALF: np.float64},
     "float16": {ScalarKind.FLOAT: np.float16, ScalarKind.HALF: np.float16},
@@ -206,7 +206,8 @@ class LaneContext:
         base = np.array([w, h, d][:k], np.int64)
         levels = len(getattr(sampler, "levels", [None]))
         lod = np.clip(lod, 0, max(levels - 1, 0))
-        return np.maximum(base[None, :] >> lod[:, None], 1).astype(np.int32)
+        result: np.ndarray = np.maximum(base[None, :] >> lod[:, None], 1).astype(np.int32)
+        return result
 
     def fetch(
         self, sampler: Any, texel: np.ndarray, lod: np.ndarray, offset: np.ndarray | None = None
@@ -281,7 +282,8 @@ def texture_lod(texture: Any, dx: np.ndarray, dy: np.ndarray) -> np.ndarray:
     rx = np.sqrt(((dx2[:, :k] * size[:k]) ** 2).sum(axis=1))
     ry = np.sqrt(((dy2[:, :k] * size[:k]) ** 2).sum(axis=1))
     with np.errstate(divide="ignore"):
-        return np.log2(np.maximum(rx, ry))
+        result: np.ndarray = np.log2(np.maximum(rx, ry))
+        return result
 
 
 # ----------------------------------------------------------------------------- masks
@@ -293,7 +295,8 @@ def as_array(m: Mask, n: int) -> np.ndarray:
         return np.ones(n, bool)
     if m is False:
         return np.zeros(n, bool)
-    return m
+    result: np.ndarray = m
+    return result
 
 
 def live(m: Mask) -> bool:
@@ -395,7 +398,8 @@ def lanes(v: Any) -> int:
     if type(v) is dict:
         return max((lanes(x) for x in v.values()), default=1)
     if isinstance(v, np.ndarray):
-        return v.shape[0]
+        result: int = v.shape[0]
+        return result
     return 1
 
 
@@ -404,7 +408,8 @@ def cast(x: np.ndarray, dtype: np.dtype) -> np.ndarray:
 
 
 def to_bool(x: np.ndarray) -> np.ndarray:
-    return x != 0
+    result: np.ndarray = x != 0
+    return result
 
 
 def smear(x: np.ndarray, shape: tuple[int, ...]) -> np.ndarray:
@@ -504,9 +509,9 @@ def set_at(b: Any, k: int, v: Any, m: Mask) -> Any:
     if type(b) is dict:
         return {f: set_at(b[f], k, v[f], m) for f in b}
     if type(b) is list:
-        out = list(b)
-        out[k] = v
-        return out
+        items = list(b)
+        items[k] = v
+        return items
     out = _widen(b, max(lanes(v), _mask_lanes(m)))
     out[:, k] = v if m is None else merge(m, v, out[:, k])
     return out
@@ -558,7 +563,7 @@ def set_mswz(
     return out
 
 
-def set_member(b: dict, field: str, v: Any, m: Mask) -> dict:
+def set_member(b: dict[str, Any], field: str, v: Any, m: Mask) -> dict[str, Any]:
     out = dict(b)
     out[field] = merge(m, v, b[field])
     return out
@@ -571,12 +576,14 @@ def idiv(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """C integer division (truncates toward zero), as Cg specifies and cgc's GLSL emits."""
     q = np.floor_divide(a, b)
     fix = (a - q * b != 0) & ((a < 0) != (b < 0))
-    return q + fix.astype(q.dtype)
+    result: np.ndarray = q + fix.astype(q.dtype)
+    return result
 
 
 def imod(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """C remainder (takes the sign of the dividend)."""
-    return np.fmod(a, b)
+    result: np.ndarray = np.fmod(a, b)
+    return result
 
 
 # ----------------------------------------------------------------------------- checks and errors

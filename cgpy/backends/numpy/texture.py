@@ -59,7 +59,8 @@ def fast_log2(x: np.ndarray) -> np.ndarray:
 
 def lerp8(a: np.ndarray, b: np.ndarray, w: np.ndarray) -> np.ndarray:
     """llvmpipe's 8-bit lerp with weight w ∈ [0, 255] (in 1/256 units)."""
-    return a + (((b - a) * w + 128) >> 8)
+    result: np.ndarray = a + (((b - a) * w + 128) >> 8)
+    return result
 
 
 def to_rgba(image: np.ndarray) -> np.ndarray:
@@ -84,7 +85,8 @@ def quantize_rgba8(image: np.ndarray) -> np.ndarray:
     if image.dtype == np.uint8:
         return image
     f = np.nan_to_num(np.asarray(image, dtype=np.float32), nan=0.0)
-    return np.rint(np.clip(f, 0.0, 1.0) * _F32(255)).astype(np.uint8)
+    result: np.ndarray = np.rint(np.clip(f, 0.0, 1.0) * _F32(255)).astype(np.uint8)
+    return result
 
 
 @dataclass
@@ -227,7 +229,8 @@ class Texture:
         rx = np.hypot(np.asarray(dsdx) * w, np.asarray(dtdx) * h)
         ry = np.hypot(np.asarray(dsdy) * w, np.asarray(dtdy) * h)
         with np.errstate(divide="ignore"):
-            return np.log2(np.maximum(rx, ry))
+            result: np.ndarray = np.log2(np.maximum(rx, ry))
+            return result
 
     def quad_lod(self, coords: np.ndarray) -> np.ndarray:
         """Implicit λ per lane for coordinates laid out in 2×2 quads (one value per quad)."""
@@ -386,7 +389,8 @@ class Texture:
         if self._aos:
             w = np.floor(frac * 256).astype(np.int64)[:, None]
             return lerp8(a, b, w)
-        return a + frac[:, None] * (b - a)
+        result: np.ndarray = a + frac[:, None] * (b - a)
+        return result
 
     def _sample_level(
         self,
@@ -410,7 +414,8 @@ class Texture:
         wide = np.int64 if self._aos else np.float64
 
         def data(f: np.ndarray, k: np.ndarray, j: np.ndarray, i: np.ndarray) -> np.ndarray:
-            return store[f, k, j, i].astype(wide)
+            result: np.ndarray = store[f, k, j, i].astype(wide)
+            return result
 
         axes = [(s, w, self.wrap[0]), (t, h, self.wrap[1]), (r, d, self.wrap[2])]
         if not linear:
@@ -429,7 +434,8 @@ class Texture:
 
 
 def _lerpf(a: np.ndarray, b: np.ndarray, w: np.ndarray) -> np.ndarray:
-    return a + w * (b - a)
+    result: np.ndarray = a + w * (b - a)
+    return result
 
 
 def _is_pot(n: int) -> bool:
@@ -437,12 +443,14 @@ def _is_pot(n: int) -> bool:
 
 
 def _wrap(i: np.ndarray, n: int, mode: Wrap) -> np.ndarray:
-    return np.mod(i, n) if mode == "repeat" else np.clip(i, 0, n - 1)
+    result: np.ndarray = np.mod(i, n) if mode == "repeat" else np.clip(i, 0, n - 1)
+    return result
 
 
 def _prewrap(c: np.ndarray, n: int, mode: Wrap) -> np.ndarray:
     if mode == "repeat" and not _is_pot(n):
-        return (c - np.floor(c)).astype(np.float32)
+        result: np.ndarray = (c - np.floor(c)).astype(np.float32)
+        return result
     return c
 
 
