@@ -177,6 +177,7 @@ def _run(args: argparse.Namespace) -> int:
         print(f"{prog}: error: {args.scene}: the scene names no 'vertex' and 'fragment' programs",
               file=sys.stderr)  # fmt: skip
         return 2
+    vertex_path, fragment_path = scene.vertex, scene.fragment
     size = args.size or (QUICK_SIZE if args.quick else scene.size)
     scene = scene.with_overrides(size=size, frames=1)
     repeats = args.repeats or (2 if args.quick else 5)
@@ -196,7 +197,7 @@ def _run(args: argparse.Namespace) -> int:
                   f"({e.diagnostics[0].message})", file=sys.stderr)  # fmt: skip
             backends = tuple(b for b in backends if b != "gpu")
     vertex, fragment, warnings = compile_programs(
-        scene.vertex, scene.fragment, scene.vertex_entry, scene.fragment_entry,
+        vertex_path, fragment_path, scene.vertex_entry, scene.fragment_entry,
         defines=defines(args), include_dirs=args.include_dirs,
     )  # fmt: skip
     for w in warnings:

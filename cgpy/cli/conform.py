@@ -184,7 +184,8 @@ def _conform(args: argparse.Namespace, scene: Any, macros: dict[str, str]) -> in
     for w in compile_warnings:
         print(w, file=sys.stderr)
     ctx = create_context()
-    gpu = cpu = None
+    gpu: GPUSceneRenderer | None = None
+    cpu: Any = None  # an oracle, or the NumPy renderer: both draw render_result(frame)
     try:
         gpu = GPUSceneRenderer(scene, vertex, fragment, ctx=ctx)
         if args.oracle:

@@ -304,9 +304,9 @@ class _Values:
             return self._count(var, rows[:, : self._cols(var)].ravel()[:n], n)
         if var.name in defaults:
             return self._count(var, _numbers(defaults[var.name]), n)
-        rows = [defaults.get(f"{var.name}[{r}]") for r in range(4)]
-        if rows[0] is not None:
-            return self._count(var, _numbers([x for r in rows if r for x in r]), n)
+        elements = [defaults.get(f"{var.name}[{r}]") for r in range(4)]
+        if elements[0] is not None:
+            return self._count(var, _numbers([x for r in elements if r for x in r]), n)
         return np.zeros(n)
 
     @staticmethod

@@ -29,8 +29,9 @@ def load_texture(path: str | Path) -> np.ndarray:
     if not p.is_file():
         raise error("E3001", f"texture image '{path}' not found")
     try:
-        with Image.open(p) as im:
-            im.load()
+        with Image.open(p) as opened:
+            opened.load()
+            im: Image.Image = opened
             if im.mode in ("I;16", "I;16B", "I;16L", "I"):
                 arr = np.asarray(im, dtype=np.float64)
                 im = Image.fromarray(np.clip(arr / 257.0 + 0.5, 0, 255).astype(np.uint8))

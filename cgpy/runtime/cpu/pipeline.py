@@ -56,6 +56,7 @@ from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
+from numpy.typing import DTypeLike
 
 from cgpy.backends.numpy.quads import LANES, OFFSETS
 from cgpy.runtime.cpu import clip, raster
@@ -165,7 +166,7 @@ class Framebuffer:
         fragment: FragmentStage,
         *,
         depth_test: bool = True,
-        float_dtype: type[np.floating] = np.float32,
+        float_dtype: DTypeLike = np.float32,
         fragment_inputs: Iterable[str] | None = None,
         max_lanes: int = 1 << 16,
     ) -> None:
@@ -305,7 +306,7 @@ class _Shader:
         prims: _Primitives,
         frags: raster.Fragments,
         fragment: FragmentStage,
-        float_dtype: type[np.floating],
+        float_dtype: DTypeLike,
         max_lanes: int,
     ) -> None:
         self.prims = prims
@@ -422,7 +423,7 @@ def render(
     *,
     clear_color: Sequence[float] = (0.0, 0.0, 0.0, 1.0),
     depth_test: bool = True,
-    float_dtype: type[np.floating] = np.float32,
+    float_dtype: DTypeLike = np.float32,
     fragment_inputs: Iterable[str] | None = None,
     max_lanes: int = 1 << 16,
 ) -> np.ndarray:

@@ -110,7 +110,7 @@ def rasterize(s: Setup, planes: np.ndarray | None = None, *, max_rows: int = 1 <
         planes = np.zeros((len(s.live), 0, 3))
     tris = np.nonzero(s.live)[0]
     rows_per_tri = s.y1[tris] - s.y0[tris] + 1
-    parts: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []
+    parts: list[tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]] = []
     start = 0
     cum = np.cumsum(rows_per_tri)
     while start < len(tris):

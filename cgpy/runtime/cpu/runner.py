@@ -183,8 +183,8 @@ class CPURunner:
         for b in bindings.uniforms:
             uniforms[b.program][b.var.cg_name] = b.value
         for s in bindings.samplers:
-            ok = s.texture is not None and _sampler_texture_ok(s.var.type)
-            textures[s.program][s.var.cg_name] = self._texture(s.texture) if ok else None
+            tex = s.texture if _sampler_texture_ok(s.var.type) else None
+            textures[s.program][s.var.cg_name] = self._texture(tex) if tex is not None else None
         return uniforms, textures
 
     # ------------------------------------------------------------------ drawing

@@ -86,7 +86,8 @@ def _new_context() -> Any:
     backend = os.environ.get("CGPY_GL_BACKEND", "egl")
     reasons = []
     try:
-        return moderngl.create_standalone_context(require=330, backend=backend)
+        # moderngl's stub types each **settings value as a dict; backend is a string
+        return moderngl.create_standalone_context(require=330, backend=backend)  # type: ignore[arg-type]
     except Exception as e:  # moderngl/glcontext raise plain Exceptions
         reasons.append(f"{backend}: {str(e).strip().splitlines()[0] if str(e).strip() else e}")
     if os.environ.get("DISPLAY"):

@@ -87,6 +87,11 @@ def output_kind(path: str, count: int) -> str:
     raise error("E3005", f"-o {path}: the output must be .png, .gif or a pattern like f%03d.png")
 
 
+def _numbered(path: str, k: int) -> str:
+    """``frame%03d.png`` with frame ``k``'s number in it."""
+    return _PATTERN.sub(lambda m: m.group(0) % k, path, count=1)
+
+
 def write_frames(path: str, images: Sequence[np.ndarray], fps: float) -> list[str]:
     """Write the frames where ``path`` says; returns the files written."""
     kind = output_kind(path, len(images))
@@ -98,7 +103,7 @@ def write_frames(path: str, images: Sequence[np.ndarray], fps: float) -> list[st
         return [path]
     written = []
     for k, image in enumerate(images):
-        name = _PATTERN.sub(lambda m, k=k: m.group(0) % k, path, count=1)
+        name = _numbered(path, k)
         write_png(name, image)
         written.append(name)
     return written

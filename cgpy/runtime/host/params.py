@@ -372,8 +372,8 @@ def _value_for(
     if elements and isinstance(var.type, ArrayType):
         base = _default_of(var)
         per = _leaf_count(var.type.element)
-        for idx, vals in elements.items():
-            arr = np.asarray(vals, dtype=np.float64)
+        for idx, element_vals in elements.items():
+            arr = np.asarray(element_vals, dtype=np.float64)
             if idx >= var.type.size:
                 raise error(
                     "E3021", f"--uniform {var.cg_name}[{idx}]: the array has {var.type.size}"

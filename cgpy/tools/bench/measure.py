@@ -170,7 +170,7 @@ def gpu_draw_times(renderer: Any, frame: Any, repeats: int) -> list[float]:
     next; empty where the context has no timer queries."""
     runner = getattr(renderer, "runner", None)
     ctx = getattr(runner, "ctx", None)
-    if ctx is None or is_software(ctx):
+    if runner is None or ctx is None or is_software(ctx):
         return []
     bindings = renderer.bindings(frame)
     try:

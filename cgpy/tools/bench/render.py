@@ -85,7 +85,7 @@ class Supersampled:
         if k == 1:
             return r
         h, w = r.coverage.shape[0] // k, r.coverage.shape[1] // k
-        coverage = r.coverage.reshape(h, k, w, k).any(axis=(1, 3))
+        coverage = np.asarray(r.coverage.reshape(h, k, w, k).any(axis=(1, 3)))
         depth = r.depth.reshape(h, k, w, k).min(axis=(1, 3))
         color = None
         if r.color is not None:

@@ -94,16 +94,17 @@ def lanes(
     precision: str,
     *,
     check: bool = False,
-) -> dict[str, np.ndarray]:
+) -> dict[str, Any]:
     """Run a fragment program on chosen lanes with the NumPy backend (no rasteriser)."""
     from cgpy.backends.numpy.backend import load
 
     compiled = compile_fragment(path)
     program = load(compiled.ir, precision, check=check, sources=compiled.sources)
     n = len(next(iter(inputs.values())))
-    out = program.run_fragment(inputs, {k: np.atleast_1d(np.asarray(v, np.float64))
-                                        for k, v in uniforms.items()}, count=n)  # fmt: skip
-    out["_program"] = program  # type: ignore[assignment]
+    out: dict[str, Any] = program.run_fragment(
+        inputs, {k: np.atleast_1d(np.asarray(v, np.float64)) for k, v in uniforms.items()}, count=n
+    )
+    out["_program"] = program  # the caller maps nonfinite sites back to source
     return out
 
 
@@ -114,9 +115,10 @@ def _tc(x: np.ndarray) -> np.ndarray:
     return v
 
 
-def programs(vertex: str | Path, fragment: str | Path) -> tuple[Any, Any]:
+def programs(vertex: str | Path | None, fragment: str | Path | None) -> tuple[Any, Any]:
     from cgpy.runtime.host.params import compile_programs
 
+    assert vertex is not None and fragment is not None, "the lab scenes name both programs"
     v, f, _ = compile_programs(str(vertex), str(fragment))
     return v, f
 
@@ -385,6 +387,7 @@ def unfixed_teapot(n: int) -> Any:
     from cgpy.runtime.assets.meshes import teapot
 
     mesh = teapot(n)
+    assert mesh.normals is not None
     normals = mesh.normals.copy()
     raw = raw_pole_normals(n)
     for key, idx in pole_rows(n).items():
@@ -417,6 +420,7 @@ def case_poles(backends: Sequence[str], ctx: Any = None, size: int = 96) -> Case
     case = Case("poles", "the teapot's degenerate pole normals", "")
     raw = raw_pole_normals(8)
     fixed = teapot(8)
+    assert fixed.normals is not None
     rows = pole_rows(8)
     case.outcomes.append(Outcome(
         "mesh (8 subdivisions)",
