@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import ast
 import re
+import shlex
 from collections import Counter
 from dataclasses import dataclass
 from pathlib import Path
@@ -208,6 +209,20 @@ def test_most_examples_are_checked() -> None:
     assert {c.code for c in TABLE if c.kind == "text"} <= {
         "E0014", "E1020", "E1030", "E1099", "E3024", "E3302", "E3304", "E3306",
     }  # fmt: skip
+
+
+COMMANDS = [c for c in TABLE if c.kind == "cmd"]
+
+
+@pytest.mark.parametrize("entry", COMMANDS, ids=lambda c: c.code)
+def test_command_example_is_a_cgpy_command_line(entry: codes.Code) -> None:
+    # what follows '#' is a remark on the files; the rest must be a command line cgpy takes
+    from cgpy.cli.main import build_parser
+
+    words = shlex.split(entry.example.split("#")[0])
+    assert words[0] == "cgpy"
+    args = build_parser().parse_args(words[1:])
+    assert args.command in ("run", "conform", "compile", "inspect", "bench")
 
 
 WITH_CGC = [c for c in TABLE if c.cgc and c.kind == "cg"]

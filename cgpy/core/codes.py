@@ -226,7 +226,7 @@ TABLE = (
     Code("E3026", E, "a uniform whose GL state semantic gives a value its type cannot hold",
          "cgpy run v.cg f.cg   # v.cg: uniform float m : state.matrix.mvp", "cmd"),
     Code("E3027", E, "an --attribute routing with an unknown semantic or mesh attribute",
-         "cgpy run v.cg f.cg --attribute TEXCOORD1=velocity", "cmd"),
+         "cgpy run v.cg f.cg --attribute TEXCOORD9=tangent", "cmd"),
     Code("E3028", E, "--orbit-light on a uniform whose start the command line does not set",
          "cgpy run v.cg f.cg --frames 8 --orbit-light light", "cmd"),
     Code("E3030", E, "a fragment input that the vertex program does not write",
