@@ -33,7 +33,7 @@ from cgpy.ir.types import (
     with_kind,
 )
 from cgpy.sema import conversions as conv
-from cgpy.stdlib.patterns import Overload
+from cgpy.stdlib.table import Overload
 
 if TYPE_CHECKING:
     from cgpy.sema.checker import Checker
