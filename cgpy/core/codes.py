@@ -4,7 +4,8 @@ example that triggers it.
 Call sites keep the literal code (``diags.error("E1001", ...)``) so that they read on their own;
 ``Diagnostic`` refuses a code that is not registered here, and tests/test_codes.py checks every
 code literal in cgpy/ against this table (registered once, raised somewhere, with the severity
-given here) and runs the Cg and Python examples.  docs/diagnostics.md is generated from it::
+given here), runs the Cg and Python examples, parses the command-line ones and asks cgc for the
+cgc codes recorded.  docs/diagnostics.md is generated from it::
 
     python -m cgpy.core.codes --markdown > docs/diagnostics.md
 
@@ -19,6 +20,7 @@ from __future__ import annotations
 import sys
 from dataclasses import dataclass
 from enum import Enum
+from typing import Literal, get_args
 
 
 class Severity(Enum):
@@ -30,7 +32,8 @@ class Severity(Enum):
 #: how an example is meant: ``cg`` a Cg program that ``cgpy.compile`` rejects (or warns about),
 #: ``glsl`` a Cg program whose GLSL emission fails, ``python`` Python that raises it, ``cmd`` a
 #: command line (``v.cg``/``f.cg`` stand for a vertex and a fragment program), ``text`` words.
-EXAMPLE_KINDS = ("cg", "glsl", "python", "cmd", "text")
+ExampleKind = Literal["cg", "glsl", "python", "cmd", "text"]
+EXAMPLE_KINDS: tuple[str, ...] = get_args(ExampleKind)
 
 
 @dataclass(frozen=True)
@@ -40,7 +43,7 @@ class Code:
     #: one line: what is wrong
     meaning: str
     example: str
-    kind: str = "cg"
+    kind: ExampleKind = "cg"
     #: ``cgpy.compile``'s ``stage`` for a ``cg``/``glsl`` example (None: from the semantics)
     stage: str | None = None
     #: cgc's code for the same complaint, where it has one
@@ -280,10 +283,6 @@ TABLE = (
 )
 
 CODES: dict[str, Code] = {c.code: c for c in TABLE}
-
-
-def lookup(code: str) -> Code | None:
-    return CODES.get(code)
 
 
 def _cell(text: str) -> str:
