@@ -88,12 +88,12 @@ def scene_pair(name: str, size: int, frames: int, ctx) -> dict:  # type: ignore[
 
     path = Path(name) if name.endswith(".toml") else ROOT / "examples" / "lab5" / f"{name}.toml"
     scene = load_scene(path).with_overrides(size=(size, size))
-    from cgpy.runtime.gpu.gl import SceneRenderer
+    from cgpy.runtime.gpu.gl import GPUSceneRenderer
 
     vertex, fragment, _ = compile_programs(
         str(scene.vertex), str(scene.fragment), scene.vertex_entry, scene.fragment_entry
     )
-    ours = SceneRenderer(scene, vertex, fragment, ctx=ctx)
+    ours = GPUSceneRenderer(scene, vertex, fragment, ctx=ctx)
     frame = next(iter(ours.frames()))
     bindings = ours.bindings(frame)
     ours.runner.apply(bindings)

@@ -144,7 +144,7 @@ def numpy_side(size: int, repeat: int) -> dict[str, float]:
 
 def gpu_side(size: int, repeat: int) -> dict[str, float] | None:
     from cgpy.core.diagnostics import CgError
-    from cgpy.runtime.gpu.gl import SceneRenderer, create_context
+    from cgpy.runtime.gpu.gl import GPUSceneRenderer, create_context
 
     try:
         ctx = create_context()
@@ -152,7 +152,7 @@ def gpu_side(size: int, repeat: int) -> dict[str, float] | None:
         print(f"no GPU numbers: {e.diagnostics[0].message}", file=sys.stderr)
         return None
     scene, vertex, fragment, _ = _setup(size)
-    r = SceneRenderer(scene, vertex, fragment, ctx=ctx)
+    r = GPUSceneRenderer(scene, vertex, fragment, ctx=ctx)
     b = r.bindings(next(iter(r.frames())))
     r.runner.render(b, scene.clear)  # warm up: shader compilation, first upload
 

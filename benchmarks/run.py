@@ -50,14 +50,14 @@ def whole_process(repeats: int) -> dict[str, float]:
 
 
 def _renderer(ctx, size, vertex=None, fragment=None, routing=None):
-    from cgpy.runtime.gpu.gl import SceneRenderer
+    from cgpy.runtime.gpu.gl import GPUSceneRenderer
     from cgpy.runtime.host.params import compile_programs
     from cgpy.runtime.host.scene import load_scene
 
     scene = load_scene(SCENE).with_overrides(size=size)
     if vertex is None:
         vertex, fragment, _ = compile_programs(scene.vertex, scene.fragment)
-    r = SceneRenderer(scene, vertex, fragment, ctx=ctx)
+    r = GPUSceneRenderer(scene, vertex, fragment, ctx=ctx)
     if routing is not None:
         r.runner.set_mesh(r.mesh, routing(r.runner))
     return r

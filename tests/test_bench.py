@@ -13,10 +13,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from cgpy.runtime import quality as presets
+from cgpy.runtime.refine import supersample
 from cgpy.tools.bench import quality
 from cgpy.tools.bench.grid import REFERENCE_SPP, REFERENCE_SUBDIVISIONS, Config, build_grid
 from cgpy.tools.bench.measure import Measurement, Score, mark_pareto, score
-from cgpy.tools.bench.render import supersample
 from cgpy.tools.bench.report import CSV_COLUMNS
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -198,27 +199,27 @@ def test_quality_pick_takes_the_cheapest_passing():
 
 
 def test_presets_are_scene_overrides():
-    assert set(quality.QUALITY_OVERRIDES) == {"draft", "default", "reference"}
-    ref = quality.QUALITY_OVERRIDES["reference"]
+    assert set(presets.QUALITY_OVERRIDES) == {"draft", "default", "reference"}
+    ref = presets.QUALITY_OVERRIDES["reference"]
     assert ref == {"subdivisions": REFERENCE_SUBDIVISIONS, "spp": REFERENCE_SPP,
                    "precision": "float64"}  # fmt: skip
-    for o in quality.QUALITY_OVERRIDES.values():
+    for o in presets.QUALITY_OVERRIDES.values():
         assert o["subdivisions"] in (4, 8, 16, 32) and math.isqrt(o["spp"]) ** 2 == o["spp"]
 
 
-def test_open_quality_renderer_draws_the_preset(capsys):
+def test_open_renderer_draws_the_quality_preset(capsys):
+    from cgpy.cli.options import add_backend_options, add_quality_option, render_options
+    from cgpy.runtime.backend import open_renderer
     from cgpy.runtime.host.params import compile_programs
     from cgpy.runtime.host.scene import load_scene
 
     scene = load_scene(SCENE).with_overrides(size=(16, 16))
     v, f, _ = compile_programs(scene.vertex, scene.fragment)
     p = argparse.ArgumentParser()
-    quality.add_quality_option(p)
-    p.add_argument("--backend", default="numpy")
-    p.add_argument("--precision", default=None)
-    p.add_argument("--check", action="store_true")
-    args = p.parse_args(["--quality", "reference"])
-    r = quality.open_quality_renderer(args, scene, v, f)
+    add_quality_option(p)
+    add_backend_options(p)
+    args = p.parse_args(["--quality", "reference", "--backend", "numpy"])
+    r = open_renderer(render_options(args), scene, v, f)
     try:
         img = r.render(next(iter(r.frames())))
         assert img.shape == (16, 16, 4)
@@ -226,7 +227,7 @@ def test_open_quality_renderer_draws_the_preset(capsys):
         assert r.inner.mesh.triangle_count == 61504  # 32 subdivisions
     finally:
         r.release()
-    plain = quality.open_quality_renderer(p.parse_args([]), scene, v, f)
+    plain = open_renderer(render_options(p.parse_args(["--backend", "numpy"])), scene, v, f)
     try:
         assert plain.mesh.triangle_count == 3136 and plain.runner.size == (16, 16)
     finally:

@@ -25,8 +25,8 @@ import pytest
 from project_paths import TOOLKIT_EXAMPLES
 
 from cgpy.runtime.assets.images import write_png
-from cgpy.runtime.backend import GPUSceneRenderer
 from cgpy.runtime.cpu.runner import CPUSceneRenderer
+from cgpy.runtime.gpu.gl import GPUSceneRenderer
 from cgpy.runtime.host.params import TextureSpec, compile_programs
 from cgpy.runtime.host.scene import Scene, load_scene
 from cgpy.tools.compare import compare, diff_image
@@ -49,7 +49,7 @@ def _conform(gl_context, name: str, scene: Scene, frame_picks: tuple[int, ...] =
         scene.vertex, scene.fragment, scene.vertex_entry, scene.fragment_entry
     )
     gpu = GPUSceneRenderer(scene, vertex, fragment, ctx=gl_context)
-    cpu = CPUSceneRenderer(scene, vertex, fragment, mesh=gpu.inner.mesh)
+    cpu = CPUSceneRenderer(scene, vertex, fragment, mesh=gpu.mesh)
     try:
         all_frames = list(gpu.frames())
         for k in frame_picks:

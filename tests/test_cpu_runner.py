@@ -357,13 +357,11 @@ def test_check_and_precision_choose_numpy_under_auto():
 
 
 def test_gpu_with_numpy_only_options_is_a_usage_problem():
-    import argparse
-
-    ns = argparse.Namespace
-    assert backend.usage_problem(ns(backend="gpu", precision="float64", check=False))
-    assert backend.usage_problem(ns(backend="gpu", precision=None, check=True))
-    assert backend.usage_problem(ns(backend="gpu", precision="float32", check=False)) is None
-    assert backend.usage_problem(ns(backend="auto", precision="float16", check=True)) is None
+    opts = backend.RenderOptions
+    assert opts(backend="gpu", precision="float64", check=False).conflict()
+    assert opts(backend="gpu", precision=None, check=True).conflict()
+    assert opts(backend="gpu", precision="float32", check=False).conflict() is None
+    assert opts(backend="auto", precision="float16", check=True).conflict() is None
 
 
 # ----------------------------------------------------------------------------- cgpy run

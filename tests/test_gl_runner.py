@@ -351,13 +351,13 @@ LAB = ROOT / "examples" / "lab5"
 
 
 def _lab_renderer(gl_context, scene_name, mesh, size, **overrides):
-    from cgpy.runtime.gpu.gl import SceneRenderer
+    from cgpy.runtime.gpu.gl import GPUSceneRenderer
     from cgpy.runtime.host.params import compile_programs
     from cgpy.runtime.host.scene import load_scene
 
     scene = load_scene(LAB / f"{scene_name}.toml").with_overrides(size=size, **overrides)
     v, f, _ = compile_programs(scene.vertex, scene.fragment)
-    return scene, SceneRenderer(scene, v, f, ctx=gl_context, mesh=mesh)
+    return scene, GPUSceneRenderer(scene, v, f, ctx=gl_context, mesh=mesh)
 
 
 def _phong(n, e, light, kd, ks, shininess):

@@ -71,7 +71,7 @@ def test_unknown_uniform_lists_what_the_programs_have():
         ({"normalize": ["modelViewIT"]}, "E3023", "only float vectors"),
         ({"uniforms": {"lightDir": (0, 0, 0)}, "normalize": ["lightDir"]}, "E3023", "zero"),
         ({"textures": {"lightDir": TextureSpec("x.png")}}, "E3020", "no sampler"),
-        ({"normalize": ["nothing"]}, "E3020", "--normalize nothing"),
+        ({"normalize": ["nothing"]}, "E3020", "normalize nothing: no uniform"),
     ],
 )
 def test_user_errors(kwargs, code, text):
@@ -79,6 +79,27 @@ def test_user_errors(kwargs, code, text):
         bind_parameters(_pair(), _state(), **kwargs)
     assert info.value.diagnostics[0].code == code
     assert text in info.value.diagnostics[0].message
+
+
+@pytest.mark.parametrize(
+    "kwargs, runtime, command_line",
+    [
+        ({"normalize": ["nothing"]}, "normalize nothing: no uniform", "--normalize nothing: no"),
+        ({"uniforms": {"lightDir": (1, 0)}}, "uniform lightDir: float3", "--uniform lightDir: "),
+        ({"state_bindings": {"lightDir": "MODELVIEW"}}, "state lightDir: cgGL", "--state lightDir"),
+        ({"textures": {"x": TextureSpec("x.png")}}, "texture x: no sampler", "--texture x: no"),
+    ],
+)
+def test_the_command_line_names_its_flags(kwargs, runtime, command_line):
+    """The runtime words a setting in its own names; ``cgpy run`` says the same as its flags."""
+    from cgpy.cli.options import render_error
+
+    with pytest.raises(CgError) as info:
+        bind_parameters(_pair(), _state(), **kwargs)
+    assert info.value.diagnostics[0].message.startswith(runtime)
+    assert "--" not in info.value.diagnostics[0].message
+    assert render_error(info.value).startswith(f"error {info.value.diagnostics[0].code}: ")
+    assert render_error(info.value).split(": ", 1)[1].startswith(command_line)
 
 
 def test_unset_uniforms_warn_with_their_default():

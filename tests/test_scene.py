@@ -164,8 +164,13 @@ def test_spin_and_orbit_frames():
     np.testing.assert_allclose(fs[1].uniforms["L"], (0.0, 1.0, 0.5), atol=1e-12)
     np.testing.assert_allclose(fs[2].uniforms["L"], (-1.0, 0.0, 0.5), atol=1e-12)
     np.testing.assert_allclose(orbit((1.0, 2.0), 90.0), (-2.0, 1.0), atol=1e-12)
-    with pytest.raises(CgError, match="--uniform L2"):
+    with pytest.raises(CgError, match="orbit light L2: .* with uniform L2=x,y,z") as info:
         list(frames(cam, {}, 2, orbit_light="L2"))
+    from cgpy.cli.options import render_error
+
+    assert "--orbit-light L2: set the light's starting direction with --uniform L2=x,y,z" in (
+        render_error(info.value)
+    )
 
 
 @pytest.mark.parametrize(
@@ -273,6 +278,7 @@ def test_run_reports_user_errors(tmp_path, fake_compile, capsys):
     rc = _cli(["v.cg", "f.cg", "--uniform", "lightDri=1,0,0", "-o", str(tmp_path / "x.png")])
     err = capsys.readouterr().err
     assert rc == 1 and "E3020" in err and "lightDir (float3" in err and "Traceback" not in err
+    assert "--uniform lightDri: no uniform of that name" in err  # the runtime's words, as flags
     rc = _cli(["v.cg", "f.cg", *TASK2_ARGS, "--frames", "3", "-o", str(tmp_path / "x.png")])
     assert rc == 1 and "E3005" in capsys.readouterr().err
     assert not (tmp_path / "x.png").exists()

@@ -6,8 +6,9 @@
 
 Writes ``DIR/results.csv`` (one row per configuration), ``DIR/speed_accuracy.png`` (when
 matplotlib is installed) and ``DIR/report.md``.  The grid and the measurements are described
-in ``cgpy.tools.bench.grid`` and ``cgpy.tools.bench.measure``; the quality presets the results
-justify in ``cgpy.tools.bench.quality``.  Exit status: 0 done, 1 compile or runtime error, 2 usage.
+in ``cgpy.tools.bench.grid`` and ``cgpy.tools.bench.measure``; the quality presets
+(``cgpy.runtime.quality``) are checked against the results by ``cgpy.tools.bench.quality``.
+Exit status: 0 done, 1 compile or runtime error, 2 usage.
 """
 
 from __future__ import annotations
@@ -24,17 +25,6 @@ QUICK_SIZE = (48, 48)
 QUICK_THROUGHPUT = 256
 
 
-def _size(text: str) -> tuple[int, int]:
-    parts = text.lower().split("x")
-    try:
-        w, h = (int(p) for p in parts)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected WIDTHxHEIGHT, got '{text}'") from None
-    if w < 8 or h < 8 or w > 8192 or h > 8192:
-        raise argparse.ArgumentTypeError(f"size {w}x{h} out of range (8..8192)")
-    return w, h
-
-
 def _backends(text: str) -> tuple[str, ...]:
     from cgpy.tools.bench.grid import BACKENDS
 
@@ -48,7 +38,7 @@ def _backends(text: str) -> tuple[str, ...]:
 
 
 def add_parser(subparsers: Any) -> argparse.ArgumentParser:
-    from cgpy.cli.options import add_compiler_options, positive_int
+    from cgpy.cli.options import add_compiler_options, positive_int, size_type
 
     p = subparsers.add_parser(
         "bench",
@@ -70,7 +60,8 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     p.add_argument("--gpu-only", action="store_true",
                    help="the same as --backends gpu (the reference is still NumPy float64 "
                    "unless --reference gpu)")  # fmt: skip
-    p.add_argument("--size", type=_size, metavar="WxH", help="override the scene's size")
+    p.add_argument("--size", type=size_type(8, 8192), metavar="WxH",
+                   help="override the scene's size")  # fmt: skip
     p.add_argument("--repeats", type=positive_int, default=None, metavar="N",
                    help="timed frames per configuration (default 5; 2 with --quick)")  # fmt: skip
     p.add_argument("--budget", type=float, default=30.0, metavar="SECONDS",
@@ -154,7 +145,9 @@ def run(args: argparse.Namespace) -> int:
     try:
         return _run(args)
     except CgError as e:
-        print(e.render(), file=sys.stderr)
+        from cgpy.cli.options import render_error
+
+        print(render_error(e), file=sys.stderr)
         return 1
 
 

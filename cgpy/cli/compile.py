@@ -5,7 +5,8 @@ from __future__ import annotations
 import argparse
 import sys
 
-from cgpy.cli.options import add_compiler_options, defines, write_atomically
+from cgpy.cli.options import add_compiler_options, defines
+from cgpy.core.files import write_atomically
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:

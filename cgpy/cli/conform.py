@@ -128,7 +128,7 @@ def format_report(metrics: Any, gpu: Any, cpu: Any, tolerance: int, other: str =
 
 
 def run(args: argparse.Namespace) -> int:
-    from cgpy.cli.options import defines
+    from cgpy.cli.options import defines, render_error
     from cgpy.cli.run import UsageError, build_scene
 
     if args.backend is not None:
@@ -148,20 +148,20 @@ def run(args: argparse.Namespace) -> int:
         print(f"cgpy conform: error: {e}", file=sys.stderr)
         return 2
     except CgError as e:
-        print(e.render(), file=sys.stderr)
+        print(render_error(e), file=sys.stderr)
         return 1
     try:
         return _conform(args, scene, defines(args))
     except CgError as e:
-        print(e.render(), file=sys.stderr)
+        print(render_error(e), file=sys.stderr)
         return 1
 
 
 def _conform(args: argparse.Namespace, scene: Any, macros: dict[str, str]) -> int:
+    from cgpy.cli.options import flag_diagnostics
     from cgpy.runtime.assets.images import write_png
-    from cgpy.runtime.backend import GPUSceneRenderer
     from cgpy.runtime.cpu.runner import CPUSceneRenderer
-    from cgpy.runtime.gpu.gl import create_context
+    from cgpy.runtime.gpu.gl import GPUSceneRenderer, create_context
     from cgpy.runtime.host.params import compile_programs, render_warnings
     from cgpy.tools.compare import compare, diff_image
 
@@ -191,19 +191,20 @@ def _conform(args: argparse.Namespace, scene: Any, macros: dict[str, str]) -> in
         if args.oracle:
             from cgpy.oracle import open_oracle
 
-            cpu = open_oracle(args.oracle, scene, ctx=ctx, mesh=gpu.inner.mesh, defines=macros,
+            cpu = open_oracle(args.oracle, scene, ctx=ctx, mesh=gpu.mesh, defines=macros,
                               include_dirs=args.include_dirs)  # fmt: skip
         else:
             cpu = CPUSceneRenderer(
                 scene,
                 vertex,
                 fragment,
-                mesh=gpu.inner.mesh,
+                mesh=gpu.mesh,
                 precision=args.precision or "float32",
                 check=args.check,
             )
         if gpu.warnings:
-            print(render_warnings((vertex, fragment), gpu.warnings), file=sys.stderr)
+            warnings = flag_diagnostics(gpu.warnings)
+            print(render_warnings((vertex, fragment), warnings), file=sys.stderr)
         stem = Path(scene.source).stem if scene.source else Path(scene.fragment).stem
         precision = args.precision or "float32"
         w, h = scene.size

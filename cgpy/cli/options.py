@@ -1,11 +1,21 @@
-"""Command-line options shared by several subcommands (compiler flags, atomic output)."""
+"""Command-line options shared by several subcommands, and how the runtime's messages read here.
+
+Compiler flags (``-D``, ``-I``), ``WIDTHxHEIGHT`` sizes, and the drawing options (``--backend``,
+``--precision``, ``--check``, ``--quality``) mapped onto the runtime's ``RenderOptions``.  The
+runtime names the settings a user gives in its own words (``cgpy.runtime.options.Worded``);
+``flag_words``, ``flag_diagnostics`` and ``render_error`` say them as this command line's
+flags (``FLAG_NAMES``), as every subcommand prints them.
+"""
 
 from __future__ import annotations
 
 import argparse
-import os
-import tempfile
-from pathlib import Path
+from collections.abc import Callable, Sequence
+from dataclasses import replace
+
+from cgpy.core.diagnostics import CgError, Diagnostic
+from cgpy.runtime.options import BACKENDS, PRECISION_CHOICES, RenderOptions, reword
+from cgpy.runtime.quality import QUALITIES
 
 
 def add_compiler_options(p: argparse.ArgumentParser) -> None:
@@ -46,18 +56,102 @@ def defines(args: argparse.Namespace) -> dict[str, str]:
     return out
 
 
-def write_atomically(path: str | Path, data: str | bytes) -> None:
-    """Write ``data`` to ``path`` so that a failure leaves any earlier file untouched."""
-    target = Path(path)
-    target.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", dir=target.parent)
-    try:
-        with os.fdopen(fd, "wb") as f:
-            f.write(data.encode() if isinstance(data, str) else data)
-        os.replace(tmp, target)
-    except BaseException:
+def size_type(lo: int, hi: int) -> Callable[[str], tuple[int, int]]:
+    """An argparse type for ``WIDTHxHEIGHT`` with each side in ``lo..hi``."""
+
+    def parse(text: str) -> tuple[int, int]:
+        parts = text.lower().split("x")
         try:
-            os.unlink(tmp)
-        except OSError:
-            pass
-        raise
+            w, h = (int(p) for p in parts)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected WIDTHxHEIGHT, got '{text}'") from None
+        if w < lo or h < lo or w > hi or h > hi:
+            raise argparse.ArgumentTypeError(f"size {w}x{h} out of range ({lo}..{hi})")
+        return w, h
+
+    return parse
+
+
+# ----------------------------------------------------------------------------- drawing options
+
+
+def add_backend_options(p: argparse.ArgumentParser) -> None:
+    """``--backend``, ``--precision`` and ``--check`` (``cgpy run``)."""
+    g = p.add_argument_group("backend")
+    g.add_argument(
+        "--backend",
+        choices=BACKENDS,
+        default="auto",
+        help="gpu: GLSL on OpenGL; numpy: the NumPy backend on the CPU, the same pixels on any "
+        "machine; auto (default): the GPU where an OpenGL context can be made, else NumPy",
+    )
+    g.add_argument(
+        "--precision",
+        choices=PRECISION_CHOICES,
+        default=None,
+        help="NumPy backend arithmetic: float32 (default, as the GPU), float64, float16 "
+        "(everything in half), half (Cg's half/fixed in float16, float in float32)",
+    )
+    g.add_argument(
+        "--check",
+        action="store_true",
+        help="NumPy backend: count the NaN/Inf fragments, print the Cg lines that produced "
+        "them first, and write a mask image beside the output (NAME.nonfinite.png)",
+    )
+
+
+def add_quality_option(p: argparse.ArgumentParser) -> None:
+    """``--quality draft|default|reference`` (``cgpy.runtime.quality``)."""
+    p.add_argument(
+        "--quality",
+        choices=QUALITIES,
+        default=None,
+        help="refine the picture: draft (teapot 16 subdivisions), default (32 subdivisions, "
+        "16 samples per pixel), reference (that in float64 on the NumPy backend); without it, "
+        "GLUT's teapot and one sample, as the lab drew",
+    )
+
+
+def render_options(args: argparse.Namespace) -> RenderOptions:
+    """The drawing options the flags ask for (absent flags: the defaults)."""
+    return RenderOptions(
+        backend=getattr(args, "backend", None) or "auto",
+        precision=getattr(args, "precision", None),
+        check=bool(getattr(args, "check", False)),
+        quality=getattr(args, "quality", None),
+    )
+
+
+# ----------------------------------------------------------------------------- messages
+
+#: how the runtime's settings are spelled on the command line (``cgpy.runtime.options``)
+FLAG_NAMES: dict[str, str] = {
+    "uniform": "--uniform",
+    "state": "--state",
+    "normalize": "--normalize",
+    "texture": "--texture",
+    "attribute": "--attribute",
+    "orbit_light": "--orbit-light",
+    "output": "-o",
+    "backend": "--backend",
+    "precision": "--precision",
+    "check": "--check",
+    "quality": "--quality",
+}
+
+
+def flag_words(text: str) -> str:
+    """A runtime message with its settings named as the command line's flags."""
+    return reword(text, FLAG_NAMES)
+
+
+def flag_diagnostics(diagnostics: Sequence[Diagnostic]) -> list[Diagnostic]:
+    return [
+        replace(d, message=flag_words(d.message), notes=tuple(flag_words(n) for n in d.notes))
+        for d in diagnostics
+    ]
+
+
+def render_error(e: CgError) -> str:
+    """``e`` rendered as the command line prints it: settings named as flags."""
+    return CgError(flag_diagnostics(e.diagnostics), e.sources).render()

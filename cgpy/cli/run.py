@@ -33,17 +33,6 @@ def _pair(text: str, sep: str = "=") -> tuple[str, str]:
     return name.strip(), value.strip()
 
 
-def _size(text: str) -> tuple[int, int]:
-    parts = text.lower().split("x")
-    try:
-        w, h = (int(p) for p in parts)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected WIDTHxHEIGHT, got '{text}'") from None
-    if w < 1 or h < 1 or w > 16384 or h > 16384:
-        raise argparse.ArgumentTypeError(f"size {w}x{h} out of range (1..16384)")
-    return w, h
-
-
 def _vector(count: int):
     def parse(text: str) -> tuple[float, ...]:
         from cgpy.runtime.host.params import parse_values
@@ -90,7 +79,13 @@ def _attribute(text: str) -> tuple[str, str]:
 
 
 def add_parser(subparsers: Any) -> argparse.ArgumentParser:
-    from cgpy.cli.options import add_compiler_options, positive_int
+    from cgpy.cli.options import (
+        add_backend_options,
+        add_compiler_options,
+        add_quality_option,
+        positive_int,
+        size_type,
+    )
 
     p = subparsers.add_parser(
         "run",
@@ -112,7 +107,7 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     g.add_argument("--fragment-entry", metavar="NAME", help="fragment entry function (main)")
     add_compiler_options(g)
     g = p.add_argument_group("camera and image")
-    g.add_argument("--size", type=_size, metavar="WxH", help="image size (512x512)")
+    g.add_argument("--size", type=size_type(1, 16384), metavar="WxH", help="image size (512x512)")
     g.add_argument("--fov", type=float, metavar="DEG", help="vertical field of view (45)")
     g.add_argument("--near", type=float, help="near plane (1)")
     g.add_argument("--far", type=float, help="far plane (100)")
@@ -179,11 +174,7 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         help="turn the vector uniform NAME once about the view axis over the frames",
     )
     g.add_argument("--fps", type=float, help="GIF frame rate (25)")
-    from cgpy.runtime.backend import add_backend_options
-
     add_backend_options(p)
-    from cgpy.tools.bench.quality import add_quality_option
-
     add_quality_option(p)
     p.set_defaults(handler=run)
     return p
@@ -241,12 +232,32 @@ def default_output(args: argparse.Namespace, scene: Any) -> str:
     return f"{stem}.gif" if scene.frames > 1 else f"{stem}.png"
 
 
+def report_check(renderer: Any, output: str) -> Any:
+    """After ``cgpy run --check``: print the report and write the mask beside ``output``."""
+    from cgpy.runtime.assets.images import write_png
+    from cgpy.runtime.nonfinite import mask_path, merge
+
+    report = merge(renderer.reports)
+    if report is None:
+        return None
+    path = mask_path(output)
+    write_png(path, report.mask_image())
+    print(report.summary())
+    print(f"wrote {path} (NaN red, +Inf yellow, -Inf blue, finite grey)")
+    return report
+
+
 def run(args: argparse.Namespace) -> int:
-    from cgpy.cli.options import defines
-    from cgpy.runtime.backend import report_check, usage_problem
+    from cgpy.cli.options import (
+        defines,
+        flag_diagnostics,
+        flag_words,
+        render_error,
+        render_options,
+    )
+    from cgpy.runtime.backend import open_renderer
     from cgpy.runtime.host.animation import output_kind, progress, write_frames
     from cgpy.runtime.host.params import compile_programs, render_warnings
-    from cgpy.tools.bench.quality import open_quality_renderer
 
     try:
         scene = build_scene(args)
@@ -254,11 +265,12 @@ def run(args: argparse.Namespace) -> int:
         print(f"cgpy run: error: {e}", file=sys.stderr)
         return 2
     except CgError as e:
-        print(e.render(), file=sys.stderr)
+        print(render_error(e), file=sys.stderr)
         return 1
-    problem = usage_problem(args)
+    options = render_options(args)
+    problem = options.conflict()
     if problem:
-        print(f"cgpy run: error: {problem}", file=sys.stderr)
+        print(f"cgpy run: error: {flag_words(problem)}", file=sys.stderr)
         return 2
     output = args.output or default_output(args, scene)
     renderer = None
@@ -274,9 +286,16 @@ def run(args: argparse.Namespace) -> int:
         )
         for w in compile_warnings:
             print(w, file=sys.stderr)
-        renderer = open_quality_renderer(args, scene, vertex, fragment)
+        renderer = open_renderer(
+            options,
+            scene,
+            vertex,
+            fragment,
+            tell=lambda message: print(f"cgpy run: {flag_words(message)}", file=sys.stderr),
+        )
         if renderer.warnings:
-            print(render_warnings((vertex, fragment), renderer.warnings), file=sys.stderr)
+            warnings = flag_diagnostics(renderer.warnings)
+            print(render_warnings((vertex, fragment), warnings), file=sys.stderr)
         images = [
             renderer.render(frame)
             for frame in progress(renderer.frames(), scene.frames, "rendering", True)
@@ -284,7 +303,7 @@ def run(args: argparse.Namespace) -> int:
         written = write_frames(output, images, scene.fps)
         report_check(renderer, output)
     except CgError as e:
-        print(e.render(), file=sys.stderr)
+        print(render_error(e), file=sys.stderr)
         return 1
     finally:
         if renderer is not None:

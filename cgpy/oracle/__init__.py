@@ -8,7 +8,7 @@
     from the same inputs cgpy's GPU runner uses (``cgpy.oracle.cgc_glsl``).
 
 ``open_oracle(name, scene)`` gives a renderer with ``render_result(frame)`` (a
-``cgpy.runtime.cpu.runner.RenderResult``: image, coverage, depth, bottom row first),
+``cgpy.runtime.host.renderer.RenderResult``: image, coverage, depth, bottom row first),
 ``notes`` and ``release()``; ``render_with_oracle(name, scene)`` draws one frame.  Both raise
 ``CgError`` E3501 saying what to install when the toolkit, gcc or Xvfb is missing.
 """

@@ -136,7 +136,7 @@ def uses_glut_teapot(scene: Any) -> bool:
 
 
 def _mesh_arguments(scene: Any, workdir: Path, mesh: Any = None) -> list[str]:
-    from cgpy.runtime.gpu.gl import parse_routing
+    from cgpy.runtime.host.renderer import parse_routing
 
     routing = parse_routing(scene.attributes)  # generic attribute location -> mesh attribute
     if scene.mesh == "teapot" and uses_glut_teapot(scene):
@@ -286,7 +286,7 @@ class CgRuntimeOracle:
         ]
 
     def render_result(self, frame: Any) -> Any:
-        from cgpy.runtime.cpu.runner import RenderResult
+        from cgpy.runtime.host.renderer import RenderResult
 
         t0 = time.perf_counter()
         with tempfile.TemporaryDirectory(prefix="cgpy-cg-runtime-") as tmp:

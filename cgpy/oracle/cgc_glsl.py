@@ -69,8 +69,6 @@ _COLOR_VARYINGS = (
     "cg_BackSecondaryColor",
 )
 _INPUT_NAMES = {"cg_Vertex": "POSITION", "COLOR": "COLOR0", "SPECULAR": "COLOR1"}
-#: OpenGL's current values for attributes the mesh does not supply (as cgpy's runners)
-_CURRENT = {"COLOR0": (1.0, 1.0, 1.0, 1.0), "NORMAL": (0.0, 0.0, 1.0, 1.0)}
 
 
 @dataclass(frozen=True)
@@ -407,7 +405,7 @@ class CgcGlslOracle:
         import moderngl
 
         from cgpy.ir.binding import attribute_location
-        from cgpy.runtime.gpu.gl import parse_routing
+        from cgpy.runtime.host.renderer import CURRENT_VALUES, DEFAULT_ATTRIBUTE, parse_routing
 
         routing = parse_routing(self.scene.attributes)
         content = []
@@ -425,7 +423,7 @@ class CgcGlslOracle:
                 buf = self.ctx.buffer(data.tobytes())
                 content.append((buf, f"{data.shape[1]}f", name))
             else:
-                value = _CURRENT.get(semantic, (0.0, 0.0, 0.0, 1.0))
+                value = CURRENT_VALUES.get(location, DEFAULT_ATTRIBUTE)
                 buf = self.ctx.buffer(np.asarray(value, np.float32).tobytes())
                 content.append((buf, "4f/i", name))
             self._objects.append(buf)
@@ -437,24 +435,11 @@ class CgcGlslOracle:
         )
 
     def _texture(self, spec: Any) -> Any:
-        import moderngl
-
-        from cgpy.runtime.assets.images import load_texture
+        from cgpy.runtime.gpu.gl import upload_texture
 
         key = (str(spec.path), spec.filter)
         if key not in self._textures:
-            img = load_texture(spec.path)
-            h, w = img.shape[:2]
-            tex = self.ctx.texture((w, h), 4, img.tobytes(), alignment=1)
-            tex.repeat_x = tex.repeat_y = True
-            if spec.filter == "nearest":
-                tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
-            elif spec.filter == "mipmap":
-                tex.build_mipmaps()
-                tex.filter = (moderngl.LINEAR_MIPMAP_LINEAR, moderngl.LINEAR)
-            else:
-                tex.filter = (moderngl.LINEAR, moderngl.LINEAR)
-            self._textures[key] = tex
+            self._textures[key] = upload_texture(self.ctx, spec)
         return self._textures[key]
 
     def _slot(self, glsl: str) -> tuple[Any, int] | None:
@@ -499,7 +484,8 @@ class CgcGlslOracle:
         """One frame as a ``RenderResult`` (image, coverage, depth; bottom row first)."""
         import moderngl
 
-        from cgpy.runtime.cpu.runner import RenderResult
+        from cgpy.runtime.gpu.gl import read_depth
+        from cgpy.runtime.host.renderer import RenderResult
 
         t0 = time.perf_counter()
         self.apply(frame)
@@ -513,8 +499,7 @@ class CgcGlslOracle:
         self.fbo.clear(r, g, b, 1.0, depth=1.0)
         self._vao.render(moderngl.TRIANGLES, vertices=self._count)
         image = np.frombuffer(self.fbo.read(components=4, alignment=1), np.uint8)
-        raw = self.fbo.read(attachment=-1, components=1, dtype="f4", alignment=1)
-        depth = np.frombuffer(raw, np.float32).reshape(h, w).astype(np.float64)
+        depth = read_depth(self.fbo, (w, h))
         return RenderResult(
             image=image.reshape(h, w, 4).copy(),
             coverage=depth < 1.0,

@@ -1,45 +1,49 @@
-"""Choosing the backend that draws a scene: ``--backend auto|gpu|numpy``.
+"""Choosing the backend that draws a scene, and opening its renderer.
 
 ``gpu`` is the GLSL backend on OpenGL (``cgpy.runtime.gpu.gl``), ``numpy`` the NumPy backend in the
 CPU pipeline (``cgpy.runtime.cpu.runner``); both give the same pixels (``cgpy conform``
 measures how nearly).  ``auto``, the default, takes the GPU where an OpenGL context can be
-made and the NumPy backend otherwise, and says on stderr which one it used and why.  The NumPy
-backend alone runs at another ``--precision`` than the GPU's float32 and records NaN/Inf
-sources (``--check``), so under ``auto`` those options choose it; with ``--backend gpu`` they
-are usage errors.
+made and the NumPy backend otherwise.  The NumPy backend alone runs at another precision than
+the GPU's float32 and records NaN/Inf sources (check mode), so under ``auto`` those options
+choose it; with ``gpu`` they contradict each other (``RenderOptions.conflict``).
 
-``open_renderer(args, scene, vertex, fragment)`` and ``report_check(renderer, output)`` are
-what ``cgpy run`` calls; ``choose`` and ``open_scene`` are the same steps for Python callers.
-Both renderers offer ``frames()``, ``bindings(frame)``, ``render(frame)`` (bottom row first),
-``render_result(frame)`` (a ``cpu_runner.RenderResult`` with coverage and depth),
-``warnings``, ``reports`` (check mode) and ``release()``.
+``open_renderer(options, scene, vertex, fragment)`` is what ``cgpy run`` calls: the options
+are a ``cgpy.runtime.options.RenderOptions``, quality preset included; what it has to say
+(which backend ``auto`` chose, and why) goes to ``tell`` as ``Worded`` messages, for the
+caller to word and print.  ``choose``, ``open_scene`` and ``open_config`` are the steps.
+Every renderer (``cgpy.runtime.host.renderer.SceneRenderer``, or ``refine.Supersampled`` over
+one) offers ``frames()``, ``bindings(frame)``, ``render(frame)`` (bottom row first),
+``render_result(frame)`` (a ``RenderResult`` with coverage and depth), ``warnings``,
+``reports`` (check mode) and ``release()``.
 """
 
 from __future__ import annotations
 
-import argparse
-import sys
-import time
-from collections.abc import Iterator, Sequence
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
-from typing import IO, TYPE_CHECKING, Any, Protocol
+from typing import TYPE_CHECKING, Any, Protocol
 
 from cgpy.core.diagnostics import CgError
+from cgpy.runtime.options import (
+    BACKENDS,
+    GPU_PRECISION,
+    PRECISION_CHOICES,
+    RenderOptions,
+    Worded,
+)
 
 if TYPE_CHECKING:  # the command line imports this module: keep it light
     import numpy as np
 
     from cgpy.core.diagnostics import Diagnostic
     from cgpy.runtime.assets.meshes import Mesh
-    from cgpy.runtime.cpu.runner import RenderResult
     from cgpy.runtime.host.animation import Frame
     from cgpy.runtime.host.params import Bindings, HostProgram
+    from cgpy.runtime.host.renderer import RenderResult
     from cgpy.runtime.host.scene import Scene
     from cgpy.runtime.nonfinite import NonFiniteReport
 
-BACKENDS = ("auto", "gpu", "numpy")
-PRECISION_CHOICES = ("float32", "float64", "float16", "half")
-GPU_PRECISION = "float32"
+__all__ = ["BACKENDS", "GPU_PRECISION", "PRECISION_CHOICES", "RenderOptions"]
 
 
 class SceneBackend(Protocol):
@@ -59,47 +63,11 @@ class Choice:
     """The backend to use, why, and (for the GPU) the context already made."""
 
     name: str  # "gpu" or "numpy"
-    why: str
+    why: str  # a Worded message where it names options
     ctx: Any = None
 
-    def describe(self) -> str:
-        return f"backend {self.name} ({self.why})"
-
-
-def add_backend_options(p: argparse.ArgumentParser) -> None:
-    """``--backend``, ``--precision`` and ``--check`` (``cgpy run``)."""
-    g = p.add_argument_group("backend")
-    g.add_argument(
-        "--backend",
-        choices=BACKENDS,
-        default="auto",
-        help="gpu: GLSL on OpenGL; numpy: the NumPy backend on the CPU, the same pixels on any "
-        "machine; auto (default): the GPU where an OpenGL context can be made, else NumPy",
-    )
-    g.add_argument(
-        "--precision",
-        choices=PRECISION_CHOICES,
-        default=None,
-        help="NumPy backend arithmetic: float32 (default, as the GPU), float64, float16 "
-        "(everything in half), half (Cg's half/fixed in float16, float in float32)",
-    )
-    g.add_argument(
-        "--check",
-        action="store_true",
-        help="NumPy backend: count the NaN/Inf fragments, print the Cg lines that produced "
-        "them first, and write a mask image beside the output (NAME.nonfinite.png)",
-    )
-
-
-def usage_problem(args: argparse.Namespace) -> str | None:
-    """Why the backend options contradict each other, or None."""
-    backend = getattr(args, "backend", "auto") or "auto"
-    precision = getattr(args, "precision", None)
-    if backend == "gpu" and precision not in (None, GPU_PRECISION):
-        return f"--precision {precision} needs --backend numpy (the GPU computes in float32)"
-    if backend == "gpu" and getattr(args, "check", False):
-        return "--check needs --backend numpy (the GPU cannot say where a NaN came from)"
-    return None
+    def describe(self) -> Worded:
+        return Worded("backend {choice} ({why})", choice=self.name, why=self.why)
 
 
 def choose(
@@ -118,9 +86,11 @@ def choose(
         return Choice("numpy", "as asked")
     if requested == "auto":
         if check:
-            return Choice("numpy", "--check needs the NumPy backend")
+            return Choice("numpy", Worded("{check} needs the NumPy backend"))
         if precision not in (None, GPU_PRECISION):
-            return Choice("numpy", f"--precision {precision} needs the NumPy backend")
+            return Choice(
+                "numpy", Worded("{precision} {value} needs the NumPy backend", value=precision)
+            )
         try:
             ctx = create_context()
         except CgError as e:
@@ -137,63 +107,6 @@ def renderer_name(ctx: Any) -> str:
         return "unknown renderer"
 
 
-class GPUSceneRenderer:
-    """``gl.SceneRenderer`` with ``render_result`` (colour, coverage and depth read back).  The
-    context is the process's shared one (``gl.create_context``) unless one is given; neither is
-    released here."""
-
-    backend = "gpu"
-
-    def __init__(
-        self,
-        scene: Scene,
-        vertex: HostProgram,
-        fragment: HostProgram,
-        *,
-        ctx: Any = None,
-        mesh: Mesh | None = None,
-    ) -> None:
-        from cgpy.runtime.gpu.gl import SceneRenderer
-
-        self.inner = SceneRenderer(scene, vertex, fragment, ctx=ctx, mesh=mesh)
-        self.scene = scene
-        self.runner = self.inner.runner
-        self.warnings = self.inner.warnings
-        self.reports: list[NonFiniteReport] = []
-
-    def frames(self) -> Iterator[Frame]:
-        return self.inner.frames()
-
-    def bindings(self, frame: Frame) -> Bindings:
-        return self.inner.bindings(frame)
-
-    def render(self, frame: Frame) -> np.ndarray:
-        return self.inner.render(frame)
-
-    def render_result(self, frame: Frame) -> RenderResult:
-        return gpu_result(self.runner, self.bindings(frame), self.scene.clear)
-
-    def release(self) -> None:
-        self.inner.release()
-
-
-def gpu_result(runner: Any, bindings: Bindings, clear: Sequence[float]) -> RenderResult:
-    """Draw with a ``gl.GLRunner`` and read back colour and depth.  Coverage is where the
-    depth buffer (cleared to 1, test LESS) was written."""
-    import numpy as np
-
-    from cgpy.runtime.cpu.runner import RenderResult
-
-    t0 = time.perf_counter()
-    image = runner.render(bindings, clear)
-    w, h = runner.size
-    raw = runner.fbo.read(attachment=-1, components=1, dtype="f4", alignment=1)
-    depth = np.frombuffer(raw, dtype=np.float32).reshape(h, w).astype(np.float64)
-    seconds = time.perf_counter() - t0
-    return RenderResult(image=image, coverage=depth < 1.0, depth=depth, backend="gpu",
-                        seconds=seconds)  # fmt: skip
-
-
 def open_scene(
     scene: Scene,
     vertex: HostProgram,
@@ -205,47 +118,80 @@ def open_scene(
     mesh: Mesh | None = None,
 ) -> SceneBackend:
     """The renderer ``choice`` names, ready to draw ``scene``'s frames."""
+    if choice.name == "gpu":
+        from cgpy.runtime.gpu.gl import GPUSceneRenderer
+
+        return GPUSceneRenderer(scene, vertex, fragment, ctx=choice.ctx, mesh=mesh)
     from cgpy.runtime.cpu.runner import CPUSceneRenderer
 
-    if choice.name == "gpu":
-        return GPUSceneRenderer(scene, vertex, fragment, ctx=choice.ctx, mesh=mesh)
     return CPUSceneRenderer(
         scene, vertex, fragment, mesh=mesh, precision=precision or GPU_PRECISION, check=check
     )
 
 
+def open_config(
+    scene: Scene,
+    vertex: HostProgram,
+    fragment: HostProgram,
+    choice: Choice,
+    *,
+    subdivisions: int | None = None,
+    spp: int = 1,
+    precision: str | None = None,
+    check: bool = False,
+    mesh: Mesh | None = None,
+) -> SceneBackend:
+    """A renderer for ``scene`` on the backend ``choice`` names, at the given refinement:
+    the teapot at ``subdivisions`` per patch, ``spp`` = k² samples per pixel (drawn at k× the
+    size, box-filtered back: ``refine.Supersampled``).  ``mesh`` (already built) wins over
+    ``subdivisions``."""
+    from cgpy.runtime.refine import Supersampled, samples_factor, teapot_mesh
+
+    k = samples_factor(spp)
+    w, h = scene.size
+    large = scene.with_overrides(size=(w * k, h * k)) if k > 1 else scene
+    if mesh is None:
+        mesh = teapot_mesh(scene, subdivisions)
+    inner = open_scene(large, vertex, fragment, choice, precision=precision, check=check,
+                       mesh=mesh)  # fmt: skip
+    return Supersampled(inner, k, scene) if k > 1 else inner
+
+
 def open_renderer(
-    args: argparse.Namespace,
+    options: RenderOptions,
     scene: Scene,
     vertex: HostProgram,
     fragment: HostProgram,
     *,
-    prog: str = "cgpy run",
-    stream: IO[str] | None = None,
+    tell: Callable[[Worded], None] | None = None,
+    create_context: Any = None,
 ) -> SceneBackend:
-    """``cgpy run``'s renderer from its options; under ``auto`` says on stderr which it is."""
-    requested = getattr(args, "backend", "auto") or "auto"
-    precision = getattr(args, "precision", None)
-    check = bool(getattr(args, "check", False))
-    choice = choose(requested, precision=precision, check=check)
-    if requested == "auto":
-        print(f"{prog}: {choice.describe()}", file=stream or sys.stderr)
-    return open_scene(scene, vertex, fragment, choice, precision=precision, check=check)
+    """The renderer ``options`` ask for.  Under ``auto`` it tells which backend it chose and
+    why.  A quality preset (``cgpy.runtime.quality``) sets the teapot's subdivisions, the
+    samples per pixel and, on the NumPy backend, its precision unless ``options.precision``
+    says otherwise (under ``auto`` a float64 preset so chooses the NumPy backend)."""
+    from cgpy.runtime.quality import PRESETS
 
-
-def report_check(
-    renderer: SceneBackend, output: str, *, stream: IO[str] | None = None
-) -> NonFiniteReport | None:
-    """After ``cgpy run --check``: print the report and write the mask beside ``output``."""
-    from cgpy.runtime.assets.images import write_png
-    from cgpy.runtime.nonfinite import mask_path, merge
-
-    report = merge(renderer.reports)
-    if report is None:
-        return None
-    path = mask_path(output)
-    write_png(path, report.mask_image())
-    out = stream or sys.stdout
-    print(report.summary(), file=out)
-    print(f"wrote {path} (NaN red, +Inf yellow, -Inf blue, finite grey)", file=out)
-    return report
+    say = tell or (lambda message: None)
+    preset = PRESETS[options.quality] if options.quality is not None else None
+    precision = options.precision
+    if (
+        preset is not None
+        and precision is None
+        and preset.precision != GPU_PRECISION
+        and options.backend != "gpu"
+    ):
+        precision = preset.precision
+    choice = choose(
+        options.backend, precision=precision, check=options.check, create_context=create_context
+    )
+    if options.backend == "auto":
+        say(choice.describe())
+    if preset is None:
+        return open_scene(scene, vertex, fragment, choice, precision=precision,
+                          check=options.check)  # fmt: skip
+    if choice.name == "gpu" and preset.precision != GPU_PRECISION:
+        say(Worded("{quality} {value}: the GPU computes in float32, not {wanted}",
+                   value=preset.name, wanted=preset.precision))  # fmt: skip
+    return open_config(scene, vertex, fragment, choice, subdivisions=preset.subdivisions,
+                       spp=preset.spp, precision=precision, check=options.check)  # fmt: skip

@@ -201,19 +201,19 @@ def first_frame(scene: Scene) -> Any:
 
 def cgpy_results(scene: Scene, ctx: Any, backends: tuple[str, ...] = ("gpu", "numpy")) -> dict:
     """cgpy's first frame of ``scene`` by each backend (``RenderResult``s), and the mesh."""
-    from cgpy.runtime.backend import GPUSceneRenderer
     from cgpy.runtime.cpu.runner import CPUSceneRenderer
+    from cgpy.runtime.gpu.gl import GPUSceneRenderer
 
     v, f, _ = compile_programs(scene.vertex, scene.fragment, scene.vertex_entry,
                                scene.fragment_entry)  # fmt: skip
     gpu = GPUSceneRenderer(scene, v, f, ctx=ctx)
-    out: dict[str, Any] = {"mesh": gpu.inner.mesh}
+    out: dict[str, Any] = {"mesh": gpu.mesh}
     try:
         frame = first_frame(scene)
         if "gpu" in backends:
             out["gpu"] = gpu.render_result(frame)
         if "numpy" in backends:
-            cpu = CPUSceneRenderer(scene, v, f, mesh=gpu.inner.mesh)
+            cpu = CPUSceneRenderer(scene, v, f, mesh=gpu.mesh)
             try:
                 out["numpy"] = cpu.render_result(frame)
             finally:

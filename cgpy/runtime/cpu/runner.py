@@ -2,16 +2,17 @@
 
 It mirrors the GPU runner (``cgpy.runtime.gpu.gl``) so that callers can switch backends: the same
 inputs — the mesh's attributes routed to generic attribute locations by NVIDIA's aliasing
-(``gl.parse_routing``), OpenGL's current values for attributes the mesh lacks, the uniforms
-``cgpy.runtime.host.params.bind_parameters`` decided, every sampler's image as a
+(``host.renderer.parse_routing``), OpenGL's current values for attributes the mesh lacks, the
+uniforms ``cgpy.runtime.host.params.bind_parameters`` decided, every sampler's image as a
 ``cgpy.backends.numpy.texture.Texture`` with the scene's filter and REPEAT wrap, the clear colour,
 depth test LESS, no culling, no blending — and the same results: ``render`` gives (h, w, 4)
 uint8 RGBA, bottom row first.  ``render_result`` adds what conformance and ``--check`` need:
 the covered pixels, the depth buffer, the raw float colour and, in check mode, the
 ``NonFiniteReport``.
 
-``CPURunner`` is the twin of ``gl.GLRunner`` (programs, ``set_mesh``, ``render``, ``release``),
-``CPUSceneRenderer`` of ``gl.SceneRenderer`` (a scene's frames and their bindings).  As on the
+``CPURunner`` is the twin of ``gl.GLRunner`` (programs, ``set_mesh``, ``render``,
+``render_result``, ``release``); ``CPUSceneRenderer`` is the scene renderer
+(``cgpy.runtime.host.renderer.SceneRenderer``) over it.  As on the
 GPU, only 2D textures are bound: a sampler of another kind reads (0, 0, 0, 1), as GL's
 unbound texture targets do.
 
@@ -23,46 +24,28 @@ llvmpipe.  ``check=True`` runs the programs in the backend's check mode.
 from __future__ import annotations
 
 import time
-from collections.abc import Iterator, Mapping, Sequence
-from dataclasses import dataclass
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 import numpy as np
 
 from cgpy.backends.numpy.texture import Texture
-from cgpy.core.diagnostics import CgError, Diagnostic, Severity
+from cgpy.core.diagnostics import CgError, Diagnostic
 from cgpy.ir.binding import attribute_location
 from cgpy.ir.types import MatrixType, SamplerKind, SamplerType
 from cgpy.runtime.assets.images import load_texture
-from cgpy.runtime.assets.meshes import Mesh, load_mesh
+from cgpy.runtime.assets.meshes import Mesh
 from cgpy.runtime.cpu import pipeline as cpu
-from cgpy.runtime.gpu.gl import CURRENT_VALUES, parse_routing
-from cgpy.runtime.host.animation import Frame, scene_frames
-from cgpy.runtime.host.params import (
-    Bindings,
-    HostProgram,
-    TextureSpec,
-    missing_varyings,
-    scene_bindings,
+from cgpy.runtime.host.params import Bindings, HostProgram, TextureSpec, missing_varyings
+from cgpy.runtime.host.renderer import (
+    RenderResult,
+    SceneRenderer,
+    missing_attribute,
+    parse_routing,
 )
-from cgpy.runtime.host.scene import Scene
 from cgpy.runtime.nonfinite import NonFiniteReport, Recorder
 
-_DEFAULT_ATTRIBUTE = (0.0, 0.0, 0.0, 1.0)
-
-
-@dataclass
-class RenderResult:
-    """One frame and what a comparison of backends looks at (all arrays GL order: row 0 at
-    the bottom)."""
-
-    image: np.ndarray  # (h, w, 4) uint8 RGBA
-    coverage: np.ndarray  # (h, w) bool: a fragment was written there
-    depth: np.ndarray  # (h, w) float64 window z, 1.0 where nothing was drawn
-    backend: str  # "gpu" or "numpy"
-    seconds: float  # wall time of the draw (and read-back)
-    color: np.ndarray | None = None  # (h, w, 4) float32 colour before the 8-bit write (CPU)
-    nonfinite: NonFiniteReport | None = None  # check mode only
+__all__ = ["CPURunner", "CPUSceneRenderer", "RenderResult", "clamp_vertex_colors"]
 
 
 def _sampler_texture_ok(var_type: Any) -> bool:
@@ -118,7 +101,7 @@ class CPURunner:
 
     def set_mesh(self, mesh: Mesh, routing: Mapping[int, str] | None = None) -> list[Diagnostic]:
         """Take ``mesh``'s attributes as the vertex program's inputs; ``routing`` maps attribute
-        locations to mesh attribute names (``gl.parse_routing``).  Returns warnings for
+        locations to mesh attribute names (``host.renderer.parse_routing``).  Returns warnings for
         attributes the mesh cannot supply, worded as the GPU runner words them."""
         route = dict(routing) if routing is not None else parse_routing({})
         n = mesh.vertex_count
@@ -130,21 +113,9 @@ class CPURunner:
             if data is not None:
                 attributes[f"ATTR{location}"] = np.asarray(data, dtype=np.float32)
                 continue
-            value = CURRENT_VALUES.get(location, _DEFAULT_ATTRIBUTE)
+            value, warning = missing_attribute(location, name, self.vertex.label, mesh.name, source)
             attributes[f"ATTR{location}"] = np.broadcast_to(np.asarray(value, np.float32), (n, 4))
-            why = (
-                f"the mesh '{mesh.name}' has no {source}"
-                if source
-                else "no mesh attribute is routed there (see --attribute)"
-            )
-            warnings.append(
-                Diagnostic(
-                    Severity.WARNING,
-                    "W3003",
-                    f"vertex input at attribute {location} ({name}) of "
-                    f"{self.vertex.label}: {why}; it reads {value}",
-                )
-            )
+            warnings.append(warning)
         self._attributes = attributes
         self._indices = np.asarray(mesh.indices, dtype=np.int64).reshape(-1, 3)
         self._vertex_count = n
@@ -257,15 +228,15 @@ class CPURunner:
         self.framebuffer = None
 
 
-class CPUSceneRenderer:
-    """A scene made ready on the CPU once (programs loaded, mesh routed); frames on demand.
-    The twin of ``gl.SceneRenderer``: the same frames, the same bindings."""
+class CPUSceneRenderer(SceneRenderer):
+    """A scene made ready on the CPU once (programs loaded, mesh routed); frames on demand,
+    at the NumPy backend's ``precision``, in check mode when asked."""
 
     backend = "numpy"
 
     def __init__(
         self,
-        scene: Scene,
+        scene: Any,
         vertex: HostProgram,
         fragment: HostProgram,
         *,
@@ -273,35 +244,18 @@ class CPUSceneRenderer:
         precision: str = "float32",
         check: bool = False,
     ) -> None:
-        self.scene = scene
-        self.programs = (vertex, fragment)
-        self.mesh = mesh if mesh is not None else load_mesh(scene.mesh)
-        routing = parse_routing(scene.attributes)
-        self.runner = CPURunner(vertex, fragment, scene.size, precision=precision, check=check)
-        self.warnings: list[Diagnostic] = list(self.runner.set_mesh(self.mesh, routing))
-        #: check mode: one report per frame rendered, in order
-        self.reports: list[NonFiniteReport] = []
-        first = next(iter(self.frames()))
-        self.warnings.extend(self.bindings(first).warnings)
+        self.precision = precision
+        self.check = check
+        super().__init__(scene, vertex, fragment, mesh=mesh)
 
-    def frames(self) -> Iterator[Frame]:
-        return scene_frames(self.scene)
+    def make_runner(self, vertex: HostProgram, fragment: HostProgram, size: Sequence[int]) -> Any:
+        return CPURunner(vertex, fragment, (size[0], size[1]), precision=self.precision,
+                         check=self.check)  # fmt: skip
 
-    def bindings(self, frame: Frame) -> Bindings:
-        return scene_bindings(self.scene, self.programs, frame)
-
-    def render(self, frame: Frame) -> np.ndarray:
-        """One frame: (h, w, 4) uint8 RGBA, bottom row first."""
+    def render(self, frame: Any) -> np.ndarray:
+        """One frame: (h, w, 4) uint8 RGBA, bottom row first (in check mode its report is
+        kept, as ``render_result`` keeps it)."""
         return self.render_result(frame).image
-
-    def render_result(self, frame: Frame) -> RenderResult:
-        result = self.runner.render_result(self.bindings(frame), self.scene.clear)
-        if result.nonfinite is not None:
-            self.reports.append(result.nonfinite)
-        return result
-
-    def release(self) -> None:
-        self.runner.release()
 
 
 #: vertex outputs clamped to [0, 1] before interpolation (see ``clamp_vertex_colors``)

@@ -14,44 +14,24 @@ from __future__ import annotations
 
 import os
 import re
-from collections.abc import Iterator, Mapping, Sequence
+import time
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from cgpy.core.diagnostics import CgError, Diagnostic, Severity, error
-from cgpy.ir.binding import ATTRIBUTE_ALIASES, attribute_location, canonical
 from cgpy.ir.types import ScalarKind
 from cgpy.runtime.assets.images import load_texture
-from cgpy.runtime.assets.meshes import MESH_ATTRIBUTES, Mesh, load_mesh
-from cgpy.runtime.host.animation import Frame, scene_frames
-from cgpy.runtime.host.params import (
-    Bindings,
-    HostProgram,
-    TextureSpec,
-    base_kind,
-    missing_varyings,
-    scene_bindings,
+from cgpy.runtime.assets.meshes import Mesh
+from cgpy.runtime.host.params import Bindings, HostProgram, TextureSpec, base_kind, missing_varyings
+from cgpy.runtime.host.renderer import (
+    RenderResult,
+    SceneRenderer,
+    missing_attribute,
+    parse_routing,
 )
-from cgpy.runtime.host.scene import Scene
-
-#: which mesh attribute feeds which generic attribute unless ``--attribute`` says otherwise
-DEFAULT_ROUTING: dict[str, str] = {
-    "POSITION": "position",
-    "NORMAL": "normal",
-    "COLOR0": "color",
-    "TEXCOORD0": "texcoord",
-    "TANGENT": "tangent",
-    "BINORMAL": "bitangent",
-}
-
-#: what an attribute the mesh does not supply reads: OpenGL's current values (the lab's
-#: fixed-function arrays alias them: colour (1,1,1,1), normal (0,0,1)), else (0,0,0,1)
-CURRENT_VALUES: dict[int, tuple[float, float, float, float]] = {
-    ATTRIBUTE_ALIASES["COLOR0"]: (1.0, 1.0, 1.0, 1.0),
-    ATTRIBUTE_ALIASES["NORMAL"]: (0.0, 0.0, 1.0, 1.0),
-}
 
 INSTALL_HINT = (
     "cgpy draws offscreen through EGL: install Mesa's EGL and OpenGL drivers "
@@ -101,27 +81,6 @@ def _new_context() -> Any:
         None,
         INSTALL_HINT,
     )
-
-
-def parse_routing(specs: Mapping[str, str]) -> dict[int, str]:
-    """``{"TEXCOORD1": "tangent"}`` on top of ``DEFAULT_ROUTING``, keyed by attribute location."""
-    routing: dict[int, str] = {}
-    for semantic, attr in {**DEFAULT_ROUTING, **dict(specs)}.items():
-        loc = attribute_location(canonical(semantic))
-        if loc is None:
-            raise error(
-                "E3027",
-                f"--attribute {semantic}={attr}: '{semantic}' is no vertex attribute semantic "
-                "(POSITION, NORMAL, COLOR0, TEXCOORD0-7, TANGENT, BINORMAL, ATTR0-15, ...)",
-            )
-        if attr not in MESH_ATTRIBUTES:
-            raise error(
-                "E3027",
-                f"--attribute {semantic}={attr}: no mesh attribute '{attr}' "
-                f"(one of {', '.join(MESH_ATTRIBUTES)})",
-            )
-        routing[loc] = attr
-    return routing
 
 
 _MESA_MSG = re.compile(r"^(\d+):(\d+)\((\d+)\): (error|warning): (.*)$")
@@ -187,6 +146,32 @@ def _split_log(log: str) -> dict[str, str]:
         elif current is not None:
             parts[current] += line + "\n"
     return parts
+
+
+def upload_texture(ctx: Any, spec: TextureSpec) -> Any:
+    """``spec``'s image as a moderngl texture: RGBA8, REPEAT, filtered as ``spec.filter`` says
+    (``linear``: bilinear, no mipmaps; ``nearest``; ``mipmap``: trilinear over built mipmaps)."""
+    import moderngl
+
+    img = load_texture(spec.path)
+    h, w = img.shape[:2]
+    tex = ctx.texture((w, h), 4, img.tobytes(), alignment=1)
+    tex.repeat_x = tex.repeat_y = True
+    if spec.filter == "nearest":
+        tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
+    elif spec.filter == "mipmap":
+        tex.build_mipmaps()
+        tex.filter = (moderngl.LINEAR_MIPMAP_LINEAR, moderngl.LINEAR)
+    else:
+        tex.filter = (moderngl.LINEAR, moderngl.LINEAR)
+    return tex
+
+
+def read_depth(fbo: Any, size: tuple[int, int]) -> np.ndarray:
+    """The framebuffer's depth attachment as (h, w) float64 window z, bottom row first."""
+    w, h = size
+    raw = fbo.read(attachment=-1, components=1, dtype="f4", alignment=1)
+    return np.frombuffer(raw, dtype=np.float32).reshape(h, w).astype(np.float64)
 
 
 @dataclass
@@ -264,22 +249,12 @@ class GLRunner:
                 buf = self.ctx.buffer(data.tobytes())
                 content.append((buf, f"{data.shape[1]}f", attr.name))
             else:
-                value = CURRENT_VALUES.get(attr.location, (0.0, 0.0, 0.0, 1.0))
+                value, warning = missing_attribute(
+                    attr.location, attr.name, self.vertex.label, mesh.name, source
+                )
                 buf = self.ctx.buffer(np.asarray(value, dtype=np.float32).tobytes())
                 content.append((buf, "4f/i", attr.name))
-                why = (
-                    f"the mesh '{mesh.name}' has no {source}"
-                    if source
-                    else "no mesh attribute is routed there (see --attribute)"
-                )
-                warnings.append(
-                    Diagnostic(
-                        Severity.WARNING,
-                        "W3003",
-                        f"vertex input at attribute {attr.location} ({attr.name}) of "
-                        f"{self.vertex.label}: {why}; it reads {value}",
-                    )
-                )
+                warnings.append(warning)
             self._buffers.append(buf)
         index = self.ctx.buffer(np.ascontiguousarray(mesh.indices, dtype=np.uint32).tobytes())
         self._buffers.append(index)
@@ -293,23 +268,10 @@ class GLRunner:
     # ------------------------------------------------------------------ parameters
 
     def _texture(self, spec: TextureSpec) -> Any:
-        import moderngl
-
         key = (str(spec.path), spec.filter)
         tex = self._textures.get(key)
         if tex is None:
-            img = load_texture(spec.path)
-            h, w = img.shape[:2]
-            tex = self.ctx.texture((w, h), 4, img.tobytes(), alignment=1)
-            tex.repeat_x = tex.repeat_y = True
-            if spec.filter == "nearest":
-                tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
-            elif spec.filter == "mipmap":
-                tex.build_mipmaps()
-                tex.filter = (moderngl.LINEAR_MIPMAP_LINEAR, moderngl.LINEAR)
-            else:
-                tex.filter = (moderngl.LINEAR, moderngl.LINEAR)
-            self._textures[key] = tex
+            tex = self._textures[key] = upload_texture(self.ctx, spec)
         return tex
 
     def _black_texture(self) -> Any:
@@ -362,6 +324,17 @@ class GLRunner:
         data = self.fbo.read(components=4, alignment=1)
         return np.frombuffer(data, dtype=np.uint8).reshape(h, w, 4).copy()
 
+    def render_result(
+        self, bindings: Bindings, clear: Sequence[float] = (0.0, 0.0, 0.3)
+    ) -> RenderResult:
+        """Draw the mesh once and read back colour and depth.  Coverage is where the depth
+        buffer (cleared to 1, test LESS) was written."""
+        t0 = time.perf_counter()
+        image = self.render(bindings, clear)
+        depth = read_depth(self.fbo, self.size)
+        return RenderResult(image=image, coverage=depth < 1.0, depth=depth, backend="gpu",
+                            seconds=time.perf_counter() - t0)  # fmt: skip
+
     def draw(self, bindings: Bindings, clear: Sequence[float] = (0.0, 0.0, 0.3)) -> None:
         """Draw the mesh once into the framebuffer, without reading it back."""
         import moderngl
@@ -395,36 +368,24 @@ class GLRunner:
         self._buffers, self._textures = [], {}
 
 
-class SceneRenderer:
-    """A scene made ready on the GPU once (programs linked, mesh uploaded); frames on demand."""
+class GPUSceneRenderer(SceneRenderer):
+    """A scene made ready on the GPU once (programs linked, mesh uploaded); frames on demand.
+    The context is the process's shared one (``create_context``) unless one is given; neither
+    is released here."""
+
+    backend = "gpu"
 
     def __init__(
         self,
-        scene: Scene,
+        scene: Any,
         vertex: HostProgram,
         fragment: HostProgram,
         *,
         ctx: Any = None,
         mesh: Mesh | None = None,
     ) -> None:
-        self.scene = scene
-        self.programs = (vertex, fragment)
-        self.mesh = mesh if mesh is not None else load_mesh(scene.mesh)
-        routing = parse_routing(scene.attributes)
-        self.runner = GLRunner(vertex, fragment, scene.size, ctx)
-        self.warnings: list[Diagnostic] = list(self.runner.set_mesh(self.mesh, routing))
-        first = next(iter(self.frames()))
-        self.warnings.extend(self.bindings(first).warnings)
+        self.ctx = ctx
+        super().__init__(scene, vertex, fragment, mesh=mesh)
 
-    def frames(self) -> Iterator[Frame]:
-        return scene_frames(self.scene)
-
-    def bindings(self, frame: Frame) -> Bindings:
-        return scene_bindings(self.scene, self.programs, frame)
-
-    def render(self, frame: Frame) -> np.ndarray:
-        """One frame: (h, w, 4) uint8 RGBA, bottom row first."""
-        return self.runner.render(self.bindings(frame), self.scene.clear)
-
-    def release(self) -> None:
-        self.runner.release()
+    def make_runner(self, vertex: HostProgram, fragment: HostProgram, size: Sequence[int]) -> Any:
+        return GLRunner(vertex, fragment, (size[0], size[1]), self.ctx)

@@ -22,6 +22,7 @@ import numpy as np
 from cgpy.core.diagnostics import error
 from cgpy.runtime.assets.images import write_gif, write_png
 from cgpy.runtime.host.state import Camera
+from cgpy.runtime.options import Worded
 
 _PATTERN = re.compile(r"%0?\d*d")
 T = TypeVar("T")
@@ -59,8 +60,11 @@ def frames(
             if orbit_light not in values:
                 raise error(
                     "E3028",
-                    f"--orbit-light {orbit_light}: set the light's starting direction with "
-                    f"--uniform {orbit_light}=x,y,z",
+                    Worded(
+                        "{orbit_light} {name}: set the light's starting direction with "
+                        "{uniform} {name}=x,y,z",
+                        name=orbit_light,
+                    ),
                 )
             values[orbit_light] = orbit(values[orbit_light], 360.0 * k / count)
         yield Frame(k, camera.spun(spin * k), values)
@@ -72,7 +76,9 @@ def output_kind(path: str, count: int) -> str:
     suffix = Path(path).suffix.lower()
     if _PATTERN.search(Path(path).name):
         if suffix != ".png":
-            raise error("E3005", f"-o {path}: numbered frames are written as .png")
+            raise error(
+                "E3005", Worded("{output} {path}: numbered frames are written as .png", path=path)
+            )
         return "sequence"
     if suffix == ".gif":
         return "gif"
@@ -80,11 +86,20 @@ def output_kind(path: str, count: int) -> str:
         if count > 1:
             raise error(
                 "E3005",
-                f"-o {path}: {count} frames need an animated .gif or a numbered pattern "
-                "such as frame%03d.png",
+                Worded(
+                    "{output} {path}: {count} frames need an animated .gif or a numbered "
+                    "pattern such as frame%03d.png",
+                    path=path,
+                    count=count,
+                ),
             )
         return "png"
-    raise error("E3005", f"-o {path}: the output must be .png, .gif or a pattern like f%03d.png")
+    raise error(
+        "E3005",
+        Worded(
+            "{output} {path}: the output must be .png, .gif or a pattern like f%03d.png", path=path
+        ),
+    )
 
 
 def _numbered(path: str, k: int) -> str:

@@ -1,11 +1,12 @@
 """What every uniform of a vertex/fragment program pair receives, as the lab's host gave it.
 
 The host side of the Cg runtime, independent of any backend: ``bind_parameters`` takes the
-programs' interfaces, the OpenGL matrix state and the user's settings (``--uniform``,
-``--state``, ``--normalize``, ``--texture``) and decides, for every uniform leaf of both
+programs' interfaces, the OpenGL matrix state and the user's settings (uniform values, state
+matrix bindings, vectors to normalise, textures) and decides, for every uniform leaf of both
 programs, its value and where it came from.  Unknown names, wrong component counts and
 matrices bound to non-matrices are errors naming what the programs do have; uniforms left unset
-are warnings saying the default they keep.
+are warnings saying the default they keep.  Messages name the settings in the runtime's words
+(``cgpy.runtime.options.Worded``); ``cgpy run`` says them as its flags.
 """
 
 from __future__ import annotations
@@ -39,6 +40,7 @@ from cgpy.runtime.host.state import (
     state_matrix,
     state_semantic_value,
 )
+from cgpy.runtime.options import Worded
 
 
 @dataclass
@@ -207,7 +209,15 @@ def _check_kind(values: np.ndarray, var: InterfaceVar, where: str) -> np.ndarray
     kind = base_kind(var.type)
     if kind in (ScalarKind.INT, ScalarKind.BOOL):
         if not np.all(np.isfinite(values)) or np.any(values != np.round(values)):
-            raise error("E3021", f"{where}: '{var.cg_name}' is {var.type.cg_name}: whole numbers")
+            raise error(
+                "E3021",
+                Worded(
+                    "{where}: '{var}' is {type}: whole numbers",
+                    where=where,
+                    var=var.cg_name,
+                    type=var.type.cg_name,
+                ),
+            )
         if kind is ScalarKind.BOOL:
             return (values != 0).astype(np.int64)
         return values.astype(np.int64)
@@ -218,11 +228,15 @@ def _normalized(values: np.ndarray, var: InterfaceVar) -> np.ndarray:
     if not isinstance(var.type, VectorType) or not var.type.kind.is_floating:
         raise error(
             "E3023",
-            f"--normalize {var.cg_name}: it is {var.type.cg_name}; only float vectors normalise",
+            Worded(
+                "{normalize} {var}: it is {type}; only float vectors normalise",
+                var=var.cg_name,
+                type=var.type.cg_name,
+            ),
         )
     length = math.sqrt(float(np.dot(values, values)))
     if length == 0.0:
-        raise error("E3023", f"--normalize {var.cg_name}: the vector is zero")
+        raise error("E3023", Worded("{normalize} {var}: the vector is zero", var=var.cg_name))
     return values / length
 
 
@@ -230,13 +244,20 @@ def _state_value(state: GLState, var: InterfaceVar, text: str, label: str) -> np
     try:
         which, xform = parse_state_binding(text)
     except ValueError as e:
-        raise error("E3022", f"--state {var.cg_name}={text}: {e}") from None
+        raise error(
+            "E3022", Worded("{state} {var}={text}: {why}", var=var.cg_name, text=text, why=str(e))
+        ) from None
     t = var.type
     if not (isinstance(t, MatrixType) and t.rows == 4 and t.cols == 4 and t.kind.is_floating):
         raise error(
             "E3022",
-            f"--state {var.cg_name}: cgGLSetStateMatrixParameter needs a float4x4, "
-            f"but '{var.cg_name}' in {label} is {t.cg_name}",
+            Worded(
+                "{state} {var}: cgGLSetStateMatrixParameter needs a float4x4, "
+                "but '{var}' in {label} is {type}",
+                var=var.cg_name,
+                label=label,
+                type=t.cg_name,
+            ),
         )
     return state_matrix(state, which, xform).ravel()
 
@@ -266,7 +287,7 @@ def bind_parameters(
 ) -> Bindings:
     """Every uniform leaf of ``programs`` with its value; raises ``CgError`` on bad settings.
 
-    Precedence for a leaf: a ``--state`` binding, then a ``--uniform`` value, then a
+    Precedence for a leaf: a state matrix binding, then a uniform value, then a
     ``state.matrix.*`` semantic, then its default (with a warning).  A name may match a
     uniform in both programs; it sets both.
     """
@@ -290,18 +311,29 @@ def bind_parameters(
                 kind = "sampler" if samplers else "uniform"
                 raise error(
                     "E3020",
-                    f"{what} {name}: no {kind} of that name; the programs have: "
-                    + _listing(programs, samplers),
+                    Worded(
+                        "{" + what + "} {name}: no {kind} of that name; the programs have: "
+                        "{listing}",
+                        name=name,
+                        kind=kind,
+                        listing=_listing(programs, samplers),
+                    ),
                 )
 
-    check_known(list(uniforms), "--uniform", False)
-    check_known(list(state_bindings), "--state", False)
-    check_known(list(normalize), "--normalize", False)
-    check_known(list(textures), "--texture", True)
+    check_known(list(uniforms), "uniform", False)
+    check_known(list(state_bindings), "state", False)
+    check_known(list(normalize), "normalize", False)
+    check_known(list(textures), "texture", True)
     for name, spec in textures.items():
         if spec.filter not in FILTERS:
             raise error(
-                "E3024", f"--texture {name}: unknown filter '{spec.filter}' ({', '.join(FILTERS)})"
+                "E3024",
+                Worded(
+                    "{texture} {name}: unknown filter '{filter}' ({known})",
+                    name=name,
+                    filter=spec.filter,
+                    known=", ".join(FILTERS),
+                ),
             )
 
     for index, prog in enumerate(programs):
@@ -313,8 +345,12 @@ def bind_parameters(
                         Diagnostic(
                             Severity.WARNING,
                             "W3002",
-                            f"sampler '{var.cg_name}' of {prog.label} has no texture "
-                            "(use --texture); it reads (0, 0, 0, 1)",
+                            Worded(
+                                "sampler '{var}' of {label} has no texture (use {texture}); "
+                                "it reads (0, 0, 0, 1)",
+                                var=var.cg_name,
+                                label=prog.label,
+                            ),
                             var.span,
                         )
                     )
@@ -359,10 +395,17 @@ def _value_for(
         if vals.size != n:
             raise error(
                 "E3021",
-                f"--uniform {var.cg_name}: {var.type.cg_name} in {prog.label} takes {n} "
-                f"value{'s' if n != 1 else ''}, got {vals.size}",
+                Worded(
+                    "{uniform} {var}: {type} in {label} takes {n} value{s}, got {got}",
+                    var=var.cg_name,
+                    type=var.type.cg_name,
+                    label=prog.label,
+                    n=n,
+                    s="s" if n != 1 else "",
+                    got=vals.size,
+                ),
             )
-        return _check_kind(vals, var, "--uniform"), "user"
+        return _check_kind(vals, var, Worded("{uniform}")), "user"
     elements = {
         idx: vals
         for name, vals in uniforms.items()
@@ -376,16 +419,29 @@ def _value_for(
             arr = np.asarray(element_vals, dtype=np.float64)
             if idx >= var.type.size:
                 raise error(
-                    "E3021", f"--uniform {var.cg_name}[{idx}]: the array has {var.type.size}"
+                    "E3021",
+                    Worded(
+                        "{uniform} {var}[{idx}]: the array has {size}",
+                        var=var.cg_name,
+                        idx=idx,
+                        size=var.type.size,
+                    ),
                 )
             if arr.size != per:
                 raise error(
                     "E3021",
-                    f"--uniform {var.cg_name}[{idx}]: {var.type.element.cg_name} takes {per} "
-                    f"value{'s' if per != 1 else ''}, got {arr.size}",
+                    Worded(
+                        "{uniform} {var}[{idx}]: {type} takes {n} value{s}, got {got}",
+                        var=var.cg_name,
+                        idx=idx,
+                        type=var.type.element.cg_name,
+                        n=per,
+                        s="s" if per != 1 else "",
+                        got=arr.size,
+                    ),
                 )
             base[idx * per : (idx + 1) * per] = arr
-        return _check_kind(base, var, "--uniform"), "user"
+        return _check_kind(base, var, Worded("{uniform}")), "user"
     if var.semantic and is_state_semantic(var.semantic):
         try:
             return _semantic_value(state, var), "semantic"

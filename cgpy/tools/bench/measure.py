@@ -25,10 +25,10 @@ from typing import Any
 import numpy as np
 
 from cgpy.runtime.assets.meshes import Mesh, load_mesh
+from cgpy.runtime.backend import open_config
 from cgpy.runtime.host.params import HostProgram
 from cgpy.runtime.host.scene import Scene
 from cgpy.tools.bench.grid import Config
-from cgpy.tools.bench.render import open_config
 
 
 @dataclass(frozen=True)
@@ -296,7 +296,7 @@ def gpu_throughput(
 ) -> Throughput:
     """Time ``frames`` draws of the scene (GLUT's teapot) and of a full-screen pass of the same
     programs at ``size`` on the GPU: GL timer per draw and wall time with ``ctx.finish``."""
-    from cgpy.runtime.backend import GPUSceneRenderer
+    from cgpy.runtime.gpu.gl import GPUSceneRenderer
 
     if bench.gpu is None:
         raise RuntimeError("no GPU backend in this bench")

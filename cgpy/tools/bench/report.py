@@ -18,9 +18,10 @@ from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
-from cgpy.cli.options import write_atomically
+from cgpy.core.files import write_atomically
+from cgpy.runtime.quality import PRESETS, QUALITIES
 from cgpy.tools.bench.measure import Measurement, Throughput
-from cgpy.tools.bench.quality import PRESETS, QUALITIES, pick
+from cgpy.tools.bench.quality import pick
 
 COLUMN_DOCS: dict[str, str] = {
     "label": "short name: backend, precision, subdivisions, size, samples per pixel",

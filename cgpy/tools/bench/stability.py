@@ -135,8 +135,7 @@ def render(
     spp: int = 1,
 ) -> Any:
     """One frame as a ``RenderResult`` (image, coverage, depth, nonfinite report)."""
-    from cgpy.runtime.backend import Choice, choose
-    from cgpy.tools.bench.render import open_config
+    from cgpy.runtime.backend import Choice, choose, open_config
 
     choice = (Choice("gpu", "stability", ctx) if ctx is not None else choose("gpu")) \
         if backend == "gpu" else Choice("numpy", "stability")  # fmt: skip

@@ -1,10 +1,10 @@
-"""Drawing a scene at a chosen refinement: mesh subdivisions, samples per pixel, precision.
+"""Drawing a scene refined: the teapot's subdivisions, and k² samples per pixel.
 
-``open_config`` gives a renderer (the ``cgpy.runtime.backend.SceneBackend`` protocol) for a
-scene drawn with the teapot at ``subdivisions`` per patch, ``spp`` = k² samples per pixel and,
-on the NumPy backend, the arithmetic ``precision``.  With k > 1 the inner renderer draws at k×
-the size in each direction and ``Supersampled`` box-filters every picture down: the mean of
-each k×k block of 8-bit samples in linear float, rounded once (``supersample``).  The camera's
+``cgpy.runtime.backend.open_config`` opens a renderer for a scene drawn with the teapot at
+``subdivisions`` per patch (``teapot_mesh``) and ``spp`` = k² samples per pixel
+(``samples_factor``).  With k > 1 the inner renderer draws at k× the size in each direction
+and ``Supersampled`` box-filters every picture down: the mean of each k×k block of 8-bit
+samples in linear float, rounded once (``supersample``).  The camera's
 aspect ratio, and so every projected position, is the same at both sizes, so the k² samples of
 an output pixel sit at the centres of a regular k×k grid inside it.
 """
@@ -19,10 +19,9 @@ import numpy as np
 
 if TYPE_CHECKING:
     from cgpy.runtime.assets.meshes import Mesh
-    from cgpy.runtime.backend import Choice, SceneBackend
-    from cgpy.runtime.cpu.runner import RenderResult
     from cgpy.runtime.host.animation import Frame
-    from cgpy.runtime.host.params import Bindings, HostProgram
+    from cgpy.runtime.host.params import Bindings
+    from cgpy.runtime.host.renderer import RenderResult, SceneBackend
     from cgpy.runtime.host.scene import Scene
 
 
@@ -106,29 +105,3 @@ def teapot_mesh(scene: Scene, subdivisions: int | None) -> Mesh | None:
     if subdivisions is None or scene.mesh != "teapot":
         return None
     return load_mesh("teapot", subdivisions=subdivisions)
-
-
-def open_config(
-    scene: Scene,
-    vertex: HostProgram,
-    fragment: HostProgram,
-    choice: Choice,
-    *,
-    subdivisions: int | None = None,
-    spp: int = 1,
-    precision: str | None = None,
-    check: bool = False,
-    mesh: Mesh | None = None,
-) -> SceneBackend:
-    """A renderer for ``scene`` on the backend ``choice`` names (``backend.choose``), at the
-    given refinement.  ``mesh`` (already built) wins over ``subdivisions``."""
-    from cgpy.runtime.backend import open_scene
-
-    k = samples_factor(spp)
-    w, h = scene.size
-    large = scene.with_overrides(size=(w * k, h * k)) if k > 1 else scene
-    if mesh is None:
-        mesh = teapot_mesh(scene, subdivisions)
-    inner = open_scene(large, vertex, fragment, choice, precision=precision, check=check,
-                       mesh=mesh)  # fmt: skip
-    return Supersampled(inner, k, scene) if k > 1 else inner
