@@ -28,6 +28,10 @@ from typing import Any
 import numpy as np
 
 from cgpy.core.diagnostics import CgError, error
+from cgpy.runtime.assets.images import load_texture
+from cgpy.runtime.assets.meshes import load_mesh
+from cgpy.runtime.host.renderer import RenderResult, parse_routing
+from cgpy.runtime.host.state import parse_state_binding
 
 SOURCE = Path(__file__).resolve().parent / "cg_host.c"
 LIBS = ["-lCgGL", "-lCg", "-lglut", "-lGLU", "-lGL", "-lm"]
@@ -136,8 +140,6 @@ def uses_glut_teapot(scene: Any) -> bool:
 
 
 def _mesh_arguments(scene: Any, workdir: Path, mesh: Any = None) -> list[str]:
-    from cgpy.runtime.host.renderer import parse_routing
-
     routing = parse_routing(scene.attributes)  # generic attribute location -> mesh attribute
     if scene.mesh == "teapot" and uses_glut_teapot(scene):
         return ["-mesh", "teapot"]
@@ -148,7 +150,6 @@ def _mesh_arguments(scene: Any, workdir: Path, mesh: Any = None) -> list[str]:
                 for sem in host_semantics(loc):
                     args += ["-attribute", sem, attr]
         return args
-    from cgpy.runtime.assets.meshes import load_mesh
 
     mesh = mesh if mesh is not None else load_mesh(scene.mesh)
     slots: list[tuple[str, np.ndarray]] = []
@@ -176,7 +177,6 @@ def host_arguments(
     """The host's command line (less ``-o``/``-depth``) for one ``Frame`` of a ``Scene``;
     textures and the vertex stream are written into ``workdir``; ``defines`` and
     ``include_dirs`` become compiler options of ``cgCreateProgramFromFile``."""
-    from cgpy.runtime.assets.images import load_texture
 
     cam = frame.camera
     w, h = scene.size
@@ -202,8 +202,6 @@ def host_arguments(
     for d in include_dirs or ():
         args += ["-cgarg", f"-I{Path(d).resolve()}"]
     for name, spec in scene.state.items():
-        from cgpy.runtime.host.state import parse_state_binding
-
         try:
             matrix, xform = parse_state_binding(spec)
         except ValueError as e:
@@ -286,8 +284,6 @@ class CgRuntimeOracle:
         ]
 
     def render_result(self, frame: Any) -> Any:
-        from cgpy.runtime.host.renderer import RenderResult
-
         t0 = time.perf_counter()
         with tempfile.TemporaryDirectory(prefix="cgpy-cg-runtime-") as tmp:
             args = host_arguments(

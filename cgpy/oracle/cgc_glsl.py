@@ -34,6 +34,22 @@ from typing import Any
 import numpy as np
 
 from cgpy.core.diagnostics import error
+from cgpy.ir.binding import attribute_location, canonical
+from cgpy.runtime.assets.meshes import load_mesh
+from cgpy.runtime.gpu.gl import create_context, read_depth, upload_texture
+from cgpy.runtime.host.renderer import (
+    CURRENT_VALUES,
+    DEFAULT_ATTRIBUTE,
+    RenderResult,
+    parse_routing,
+)
+from cgpy.runtime.host.state import (
+    GLState,
+    parse_state_binding,
+    parse_state_semantic,
+    state_matrix,
+    state_semantic_value,
+)
 
 PROFILES = {"vertex": "glslv", "fragment": "glslf"}
 INSTALL = (
@@ -244,8 +260,6 @@ class _Values:
     semantic, then the program's default, else zero."""
 
     def __init__(self, scene: Any, frame: Any, programs: Sequence[CgcProgram]) -> None:
-        from cgpy.runtime.host.state import GLState
-
         self.scene = scene
         self.uniforms = {k: _numbers(v) for k, v in frame.uniforms.items()}
         self.state = GLState.from_camera(frame.camera, *scene.size)
@@ -273,13 +287,6 @@ class _Values:
             )
 
     def value(self, var: CgcVar, defaults: Mapping[str, tuple[float, ...]]) -> np.ndarray:
-        from cgpy.runtime.host.state import (
-            parse_state_binding,
-            parse_state_semantic,
-            state_matrix,
-            state_semantic_value,
-        )
-
         n = var.leaf_count() or 0
         if var.name in self.scene.state:
             if var.type != "float4x4":
@@ -336,7 +343,6 @@ class _Values:
 
 def input_semantic(glsl_name: str) -> str:
     """cgc's GLSL name of a vertex input → its canonical Cg semantic."""
-    from cgpy.ir.binding import canonical
 
     return _INPUT_NAMES.get(glsl_name, canonical(glsl_name))
 
@@ -358,9 +364,6 @@ class CgcGlslOracle:
         fix_ups: bool = True,
     ) -> None:
         import moderngl
-
-        from cgpy.runtime.assets.meshes import load_mesh
-        from cgpy.runtime.gpu.gl import create_context
 
         if scene.vertex is None or scene.fragment is None:
             raise error("E3504", "the cgc-glsl oracle needs a vertex and a fragment program")
@@ -404,9 +407,6 @@ class CgcGlslOracle:
     def _vertex_array(self) -> Any:
         import moderngl
 
-        from cgpy.ir.binding import attribute_location
-        from cgpy.runtime.host.renderer import CURRENT_VALUES, DEFAULT_ATTRIBUTE, parse_routing
-
         routing = parse_routing(self.scene.attributes)
         content = []
         for name in self.program:
@@ -435,8 +435,6 @@ class CgcGlslOracle:
         )
 
     def _texture(self, spec: Any) -> Any:
-        from cgpy.runtime.gpu.gl import upload_texture
-
         key = (str(spec.path), spec.filter)
         if key not in self._textures:
             self._textures[key] = upload_texture(self.ctx, spec)
@@ -483,9 +481,6 @@ class CgcGlslOracle:
     def render_result(self, frame: Any) -> Any:
         """One frame as a ``RenderResult`` (image, coverage, depth; bottom row first)."""
         import moderngl
-
-        from cgpy.runtime.gpu.gl import read_depth
-        from cgpy.runtime.host.renderer import RenderResult
 
         t0 = time.perf_counter()
         self.apply(frame)

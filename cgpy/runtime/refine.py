@@ -17,6 +17,8 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from cgpy.runtime.assets.meshes import load_mesh
+
 if TYPE_CHECKING:
     from cgpy.runtime.assets.meshes import Mesh
     from cgpy.runtime.host.animation import Frame
@@ -100,7 +102,6 @@ class Supersampled:
 def teapot_mesh(scene: Scene, subdivisions: int | None) -> Mesh | None:
     """The scene's mesh at ``subdivisions`` per patch when it is the teapot; None otherwise
     (the renderer then loads the scene's own mesh)."""
-    from cgpy.runtime.assets.meshes import load_mesh
 
     if subdivisions is None or scene.mesh != "teapot":
         return None

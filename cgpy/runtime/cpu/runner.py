@@ -29,6 +29,7 @@ from typing import Any
 
 import numpy as np
 
+from cgpy.backends.numpy.backend import load
 from cgpy.backends.numpy.texture import Texture
 from cgpy.core.diagnostics import CgError, Diagnostic
 from cgpy.ir.binding import attribute_location
@@ -67,8 +68,6 @@ class CPURunner:
         check: bool = False,
         max_lanes: int = 1 << 16,
     ) -> None:
-        from cgpy.backends.numpy.backend import load
-
         unmatched = missing_varyings(vertex, fragment)
         if unmatched:
             raise CgError([d for e in unmatched for d in e.diagnostics])

@@ -22,6 +22,7 @@ from typing import Any
 import numpy as np
 
 from cgpy.core.diagnostics import CgError, Diagnostic, Severity, error
+from cgpy.core.source import Span
 from cgpy.ir.types import ScalarKind
 from cgpy.runtime.assets.images import load_texture
 from cgpy.runtime.assets.meshes import Mesh
@@ -106,7 +107,6 @@ def _logical_lines(glsl: str) -> tuple[list[int], bool]:
 
 def _glsl_failure(program: HostProgram | None, log: str, what: str) -> CgError:
     """A CgError for GLSL that Mesa rejected: a cgpy bug, with Mesa's messages and the lines."""
-    from cgpy.core.source import Span
 
     diags = []
     head = (

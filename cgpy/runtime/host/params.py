@@ -19,7 +19,9 @@ from typing import Any
 
 import numpy as np
 
+import cgpy
 from cgpy.core.diagnostics import CgError, Diagnostic, Severity, error
+from cgpy.core.source import SourceRegistry
 from cgpy.ir.binding import is_state_semantic
 from cgpy.ir.nodes import Direction, InterfaceVar, Stage, Variability
 from cgpy.ir.types import (
@@ -489,14 +491,12 @@ def compile_programs(
 ) -> tuple[HostProgram, HostProgram, list[str]]:
     """Compile the pair with ``cgpy.compile``; returns both and their rendered warnings.
     Raises CgError for compile errors and for fragment inputs the vertex program lacks."""
-    import cgpy
-    from cgpy.ir.nodes import Stage as _Stage
 
     progs = []
     warnings: list[str] = []
     for path, entry, stage in (
-        (vertex_path, vertex_entry, _Stage.VERTEX),
-        (fragment_path, fragment_entry, _Stage.FRAGMENT),
+        (vertex_path, vertex_entry, Stage.VERTEX),
+        (fragment_path, fragment_entry, Stage.FRAGMENT),
     ):
         compiled = cgpy.compile(
             path,
@@ -521,7 +521,6 @@ def _sources(prog: HostProgram) -> Any:
 
 def render_warnings(programs: Sequence[HostProgram], warnings: Sequence[Diagnostic]) -> str:
     """Warnings with their source lines quoted (each file from the program that owns it)."""
-    from cgpy.core.source import SourceRegistry
 
     registry = SourceRegistry()
     for p in programs:
@@ -537,7 +536,6 @@ def render_warnings(programs: Sequence[HostProgram], warnings: Sequence[Diagnost
 def scene_bindings(scene: Any, programs: Sequence[HostProgram], frame: Any) -> Bindings:
     """Every parameter value of ``programs`` for one frame of ``scene``: its camera's state
     matrices, its uniforms (the frame's, for animated lights), normalisations and textures."""
-    from cgpy.runtime.host.state import GLState
 
     state = GLState.from_camera(frame.camera, *scene.size)
     return bind_parameters(

@@ -17,6 +17,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+from cgpy.runtime.assets.images import atomic_write
 from cgpy.tools.bench.measure import Measurement
 
 MARKERS = {"gpu": "o", "numpy": "s"}
@@ -105,7 +106,6 @@ def draw(
 ) -> None:
     """Write the chart as a PNG (atomically)."""
     plt = _pyplot()
-    from cgpy.runtime.assets.images import atomic_write
 
     scored = [m for m in measurements if m.score is not None]
     if not scored:

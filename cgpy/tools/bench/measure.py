@@ -25,9 +25,11 @@ from typing import Any
 import numpy as np
 
 from cgpy.runtime.assets.meshes import Mesh, load_mesh
-from cgpy.runtime.backend import open_config
+from cgpy.runtime.backend import Choice, open_config, renderer_name
+from cgpy.runtime.gpu.gl import GPUSceneRenderer
 from cgpy.runtime.host.params import HostProgram
 from cgpy.runtime.host.scene import Scene
+from cgpy.runtime.host.state import GLState
 from cgpy.tools.bench.grid import Config
 
 
@@ -118,7 +120,6 @@ class Bench:
     def open(self, config: Config, *, check: bool = False) -> Any:
         """A renderer (``cgpy.runtime.backend.SceneBackend``) for ``config``; its pictures come
         back at ``config.size``, box-filtered from the render size."""
-        from cgpy.runtime.backend import Choice
 
         if config.backend == "gpu":
             if self.gpu is None:
@@ -189,7 +190,6 @@ def gpu_draw_times(renderer: Any, frame: Any, repeats: int) -> list[float]:
 def is_software(ctx: Any) -> bool:
     """Mesa's llvmpipe/softpipe: their timer queries do not time the deferred rasterisation
     (they report microseconds for frames that take milliseconds), so only wall time counts."""
-    from cgpy.runtime.backend import renderer_name
 
     name = renderer_name(ctx).lower()
     return any(s in name for s in ("llvmpipe", "softpipe", "swrast"))
@@ -268,7 +268,6 @@ class Throughput:
 def fullscreen_mesh(scene: Scene) -> Mesh:
     """A square facing the camera through the scene's centre, wide enough to cover the whole
     view, its normal towards the eye (every fragment runs the whole shading)."""
-    from cgpy.runtime.host.state import GLState
 
     w, h = scene.size
     modelview = np.asarray(GLState.from_camera(scene.camera, w, h).modelview, np.float64)
@@ -296,7 +295,6 @@ def gpu_throughput(
 ) -> Throughput:
     """Time ``frames`` draws of the scene (GLUT's teapot) and of a full-screen pass of the same
     programs at ``size`` on the GPU: GL timer per draw and wall time with ``ctx.finish``."""
-    from cgpy.runtime.gpu.gl import GPUSceneRenderer
 
     if bench.gpu is None:
         raise RuntimeError("no GPU backend in this bench")

@@ -42,8 +42,17 @@ from typing import Any
 
 import numpy as np
 
+import cgpy
+from cgpy.backends.numpy.backend import load
+from cgpy.ir.nodes import Stage
+from cgpy.runtime.assets import teapot_data as td
+from cgpy.runtime.assets.images import write_png
+from cgpy.runtime.assets.meshes import _bernstein, _quadrant_copies, teapot
+from cgpy.runtime.backend import Choice, choose, open_config
+from cgpy.runtime.host.params import TextureSpec, compile_programs
 from cgpy.runtime.host.scene import Scene
 from cgpy.runtime.host.state import Camera, GLState
+from cgpy.tools.bench.measure import score
 
 ROOT = Path(__file__).resolve().parents[3]
 PROBES = Path(__file__).resolve().parent / "probes"
@@ -81,9 +90,6 @@ class Case:
 
 
 def compile_fragment(path: str | Path) -> Any:
-    import cgpy
-    from cgpy.ir.nodes import Stage
-
     return cgpy.compile(str(path), stage=Stage.FRAGMENT)
 
 
@@ -96,7 +102,6 @@ def lanes(
     check: bool = False,
 ) -> dict[str, Any]:
     """Run a fragment program on chosen lanes with the NumPy backend (no rasteriser)."""
-    from cgpy.backends.numpy.backend import load
 
     compiled = compile_fragment(path)
     program = load(compiled.ir, precision, check=check, sources=compiled.sources)
@@ -116,8 +121,6 @@ def _tc(x: np.ndarray) -> np.ndarray:
 
 
 def programs(vertex: str | Path | None, fragment: str | Path | None) -> tuple[Any, Any]:
-    from cgpy.runtime.host.params import compile_programs
-
     assert vertex is not None and fragment is not None, "the lab scenes name both programs"
     v, f, _ = compile_programs(str(vertex), str(fragment))
     return v, f
@@ -135,7 +138,6 @@ def render(
     spp: int = 1,
 ) -> Any:
     """One frame as a ``RenderResult`` (image, coverage, depth, nonfinite report)."""
-    from cgpy.runtime.backend import Choice, choose, open_config
 
     choice = (Choice("gpu", "stability", ctx) if ctx is not None else choose("gpu")) \
         if backend == "gpu" else Choice("numpy", "stability")  # fmt: skip
@@ -349,7 +351,6 @@ def case_grazing(backends: Sequence[str], ctx: Any = None, size: int = 96) -> Ca
 def pole_rows(n: int) -> dict[str, np.ndarray]:
     """Vertex indices of the collapsed first rows in ``meshes.teapot(n)``: the lid's knob
     (``up``) and the bottom's centre (``down``), all four rotated copies."""
-    from cgpy.runtime.assets import teapot_data as td
 
     per = n * n
     out = {}
@@ -362,8 +363,6 @@ def pole_rows(n: int) -> dict[str, np.ndarray]:
 def raw_pole_normals(n: int) -> dict[str, np.ndarray]:
     """∂/∂v × ∂/∂u, normalised, on those rows (what the normals are without freeglut's fix),
     in the upright frame of ``meshes.teapot``; NaN where the cross product is 0."""
-    from cgpy.runtime.assets import teapot_data as td
-    from cgpy.runtime.assets.meshes import _bernstein, _quadrant_copies
 
     cp = np.asarray(td.CONTROL_POINTS, np.float64)
     up = np.stack([cp[:, 0] * 0.5, (cp[:, 2] - td.Z_OFFSET) * 0.5, -cp[:, 1] * 0.5], axis=1)
@@ -383,7 +382,6 @@ def raw_pole_normals(n: int) -> dict[str, np.ndarray]:
 
 def unfixed_teapot(n: int) -> Any:
     """GLUT's teapot without freeglut's pole fix: the raw normals on the collapsed rows."""
-    from cgpy.runtime.assets.meshes import teapot
 
     mesh = teapot(n)
     assert mesh.normals is not None
@@ -414,8 +412,6 @@ def pole_pixel(scene: Scene, y: float) -> tuple[int, int]:
 
 
 def case_poles(backends: Sequence[str], ctx: Any = None, size: int = 96) -> Case:
-    from cgpy.runtime.assets.meshes import teapot
-
     case = Case("poles", "the teapot's degenerate pole normals", "")
     raw = raw_pole_normals(8)
     fixed = teapot(8)
@@ -576,9 +572,6 @@ def _inside(tri: np.ndarray, p: np.ndarray) -> np.ndarray:
 
 
 def case_subpixel(backends: Sequence[str], ctx: Any = None, size: int = 32) -> Case:
-    from cgpy.runtime.assets.meshes import teapot
-    from cgpy.tools.bench.measure import score
-
     case = Case("subpixel", "sub-pixel triangles (32 subdivisions at 32²)", "")
     scene = task4_scene(LAB / "task4_fragment.cg", size)
     pair = programs(scene.vertex, scene.fragment)
@@ -625,7 +618,6 @@ def case_subpixel(backends: Sequence[str], ctx: Any = None, size: int = 32) -> C
 
 def checkerboard(path: Path, size: int = 64, square: int = 2) -> Path:
     """A black-and-white checkerboard PNG of ``size``² with ``square``-texel squares."""
-    from cgpy.runtime.assets.images import write_png
 
     i = np.arange(size) // square
     on = ((i[:, None] + i[None, :]) % 2).astype(np.uint8) * 255
@@ -637,7 +629,6 @@ def checkerboard(path: Path, size: int = 64, square: int = 2) -> Path:
 def floor_scene(texture: Path, size: int, filt: str) -> Scene:
     """A floor (the lab's square ×40, the texture repeated 40 times) seen at a grazing angle
     from 0.5 above it: texels shrink far below a pixel towards the horizon."""
-    from cgpy.runtime.host.params import TextureSpec
 
     return Scene(vertex=str(PROBES / "texture_vertex.cg"),
                  fragment=str(PROBES / "texture_fragment.cg"), mesh="quad", size=(size, size),
@@ -649,7 +640,6 @@ def floor_scene(texture: Path, size: int, filt: str) -> Scene:
 
 def case_minification(backends: Sequence[str], ctx: Any = None, size: int = 96,
                       folder: Path | None = None) -> Case:  # fmt: skip
-    from cgpy.tools.bench.measure import score
 
     case = Case("minification", "texture minification without mipmaps (aliasing)", "")
     with tempfile.TemporaryDirectory() as tmp:
