@@ -309,3 +309,18 @@ def test_cycles_are_found_through_other_modules():
     assert cycle_report(imports)[0] == "cycle: a <-> b <-> c"
     assert unranked("cgpy.nowhere.x") is not None and unranked("cgpy.runtime.nowhere") is not None
     assert unranked("cgpy.backends.glsl.writer") is None
+
+
+def test_the_diagram_draws_from_the_rule(tmp_path):
+    pytest.importorskip("matplotlib", reason="the diagram needs matplotlib (the test extra)")
+    import subprocess
+    import sys
+
+    out = tmp_path / "architecture.png"
+    script = ROOT / "docs" / "make_architecture_diagram.py"
+    done = subprocess.run([sys.executable, str(script), str(out)], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    from PIL import Image
+
+    with Image.open(out) as image:
+        assert image.size == (1600, 900)
