@@ -22,8 +22,8 @@ from cgpy.core.diagnostics import CgError
 from cgpy.runtime import backend
 from cgpy.runtime.assets.meshes import Mesh, quad
 from cgpy.runtime.cpu.runner import CPURunner, CPUSceneRenderer
-from cgpy.runtime.gpu.gl import parse_routing
 from cgpy.runtime.host.params import TextureSpec, bind_parameters, compile_programs
+from cgpy.runtime.host.renderer import parse_routing
 from cgpy.runtime.host.scene import Scene
 from cgpy.runtime.host.state import Camera, GLState
 from cgpy.runtime.nonfinite import NAN, NEG_INF, POS_INF, mask_path

@@ -23,8 +23,9 @@ from helpers import glsl_programs as progs
 from cgpy.core.diagnostics import CgError
 from cgpy.runtime.assets.meshes import Mesh, quad, sphere
 from cgpy.runtime.gpu import gl
-from cgpy.runtime.gpu.gl import GLRunner, parse_routing
+from cgpy.runtime.gpu.gl import GLRunner
 from cgpy.runtime.host.params import TextureSpec, bind_parameters
+from cgpy.runtime.host.renderer import parse_routing
 from cgpy.runtime.host.state import Camera, GLState
 
 pytestmark = pytest.mark.gl

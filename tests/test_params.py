@@ -197,3 +197,18 @@ def test_defaults_are_kept_exactly():
         progs.uniform("kd", ScalarType(F), default=(0.5,))])  # fmt: skip
     b = bind_parameters([prog], _state())
     assert b.uniforms[0].value.tolist() == [0.5] and b.uniforms[0].source == "default"
+
+
+def test_worded_messages_keep_their_template():
+    import pickle
+
+    from cgpy.cli.options import flag_words
+    from cgpy.runtime.options import Worded
+
+    inner = Worded("see {attribute}")
+    w = Worded("{uniform} {name}: {why}", name="k{d}", why=inner)
+    assert w == "uniform k{d}: see attribute"
+    assert flag_words(w) == "--uniform k{d}: see --attribute"
+    assert flag_words("a plain --message") == "a plain --message"
+    again = pickle.loads(pickle.dumps(w))
+    assert again == w and flag_words(again) == flag_words(w)

@@ -46,6 +46,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
+    from cgpy.cli.options import render_error
     from cgpy.core.diagnostics import CgError
 
     parser = build_parser()
@@ -56,7 +57,7 @@ def main(argv: list[str] | None = None) -> int:
     try:
         return int(args.handler(args) or 0)
     except CgError as e:
-        print(e.render(), file=sys.stderr)
+        print(render_error(e), file=sys.stderr)
         return 1
     except KeyboardInterrupt:
         print("cgpy: interrupted", file=sys.stderr)

@@ -51,6 +51,9 @@ class Worded(str):
         text.fields = fields
         return text
 
+    def __getnewargs_ex__(self) -> tuple[tuple[str], dict[str, Any]]:  # pickle, copy
+        return (self.template,), self.fields
+
     def reword(self, names: Mapping[str, str]) -> str:
         fields = {k: reword(v, names) if isinstance(v, str) else v for k, v in self.fields.items()}
         return self.template.format(**{**SETTING_NAMES, **names}, **fields)
