@@ -19,43 +19,18 @@ one) offers ``frames()``, ``bindings(frame)``, ``render(frame)`` (bottom row fir
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterator
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any, Protocol
+from typing import TYPE_CHECKING, Any
 
 from cgpy.core.diagnostics import CgError
-from cgpy.runtime.options import (
-    BACKENDS,
-    GPU_PRECISION,
-    PRECISION_CHOICES,
-    RenderOptions,
-    Worded,
-)
+from cgpy.runtime.options import BACKENDS, GPU_PRECISION, RenderOptions, Worded
 
 if TYPE_CHECKING:  # the command line imports this module: keep it light
-    import numpy as np
-
-    from cgpy.core.diagnostics import Diagnostic
     from cgpy.runtime.assets.meshes import Mesh
-    from cgpy.runtime.host.animation import Frame
-    from cgpy.runtime.host.params import Bindings, HostProgram
-    from cgpy.runtime.host.renderer import RenderResult
+    from cgpy.runtime.host.params import HostProgram
+    from cgpy.runtime.host.renderer import SceneBackend
     from cgpy.runtime.host.scene import Scene
-    from cgpy.runtime.nonfinite import NonFiniteReport
-
-__all__ = ["BACKENDS", "GPU_PRECISION", "PRECISION_CHOICES", "RenderOptions"]
-
-
-class SceneBackend(Protocol):
-    backend: str
-    warnings: list[Diagnostic]
-    reports: list[NonFiniteReport]
-
-    def frames(self) -> Iterator[Frame]: ...
-    def bindings(self, frame: Frame) -> Bindings: ...
-    def render(self, frame: Frame) -> np.ndarray: ...
-    def render_result(self, frame: Frame) -> RenderResult: ...
-    def release(self) -> None: ...
 
 
 @dataclass

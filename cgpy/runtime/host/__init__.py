@@ -1,1 +1,2 @@
-"""What a host program does around the shaders: parameters, state matrices, scenes, animation."""
+"""What a host program does around the shaders: parameters, state matrices, scenes, animation,
+and the scene renderer both runners share (``renderer``)."""

@@ -118,8 +118,8 @@ class Bench:
         return self._meshes[subdivisions]
 
     def open(self, config: Config, *, check: bool = False) -> Any:
-        """A renderer (``cgpy.runtime.backend.SceneBackend``) for ``config``; its pictures come
-        back at ``config.size``, box-filtered from the render size."""
+        """A renderer (``cgpy.runtime.host.renderer.SceneBackend``) for ``config``; its
+        pictures come back at ``config.size``, box-filtered from the render size."""
 
         if config.backend == "gpu":
             if self.gpu is None:
