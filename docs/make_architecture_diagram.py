@@ -39,7 +39,7 @@ JOBS = {
     "stdlib": "the intrinsics table",
     "frontend": "preprocess, parse, AST",
     "ir": "nodes, types, walk",
-    "core": "sources, spans, diagnostics",
+    "core": "sources, spans, diagnostics, codes",
 }
 #: a colour per package, from the top of the stack (warm) to the bottom (cool)
 COLOURS = {
