@@ -90,6 +90,7 @@ _CGC_ATTRIBUTES = {"cg_Vertex": "position", "NORMAL": "normal", "cg_Normal": "no
 
 def cgc_programs(vertex_path: str, fragment_path: str):
     """cgc's GLSL 1.50 for the pair, as HostPrograms whose uniforms carry cgc's names."""
+    from cgpy.backends.glsl.reflection import Reflection, Slot
     from cgpy.ir.nodes import Direction, InterfaceVar, Stage, Variability
     from cgpy.ir.types import parse_type_name
     from cgpy.runtime.host.params import HostProgram
@@ -102,6 +103,7 @@ def cgc_programs(vertex_path: str, fragment_path: str):
         if res.returncode != 0:
             raise RuntimeError(res.stderr)
         params = []
+        slots = {}
         for line in res.stdout.splitlines():
             m = _VAR.match(line)
             if not m or m.group(6) != "1":
@@ -111,9 +113,11 @@ def cgc_programs(vertex_path: str, fragment_path: str):
                 continue  # varyings: matched by cgc's own names
             glsl = resource.strip().split("[")[0].split(",")[0]
             t = parse_type_name(ctype)
-            params.append(InterfaceVar(name, t, Direction.IN, Variability.UNIFORM, None, None,
-                                       None, glsl_name=glsl))  # fmt: skip
-        progs.append(HostProgram(f"{path} (cgc)", stage, params, glsl=res.stdout))
+            var = InterfaceVar(name, t, Direction.IN, Variability.UNIFORM, None, None, None)
+            params.append(var)
+            slots[var] = Slot(glsl)
+        progs.append(HostProgram(f"{path} (cgc)", stage, params, glsl=res.stdout,
+                                 reflection=Reflection("cgc", slots)))  # fmt: skip
     return progs
 
 

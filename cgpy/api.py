@@ -5,11 +5,16 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from functools import cached_property
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from cgpy.core.diagnostics import CgError, Diagnostic, DiagnosticBag
 from cgpy.core.source import SourceRegistry
 from cgpy.ir import nodes as ir
 from cgpy.ir.nodes import InterfaceVar, Stage  # the field `ir` hides the module in the class
+
+if TYPE_CHECKING:
+    from cgpy.backends.glsl.reflection import GlslOutput, Reflection
+    from cgpy.backends.glsl.targets import Target
 
 
 @dataclass
@@ -21,7 +26,7 @@ class CompiledProgram:
     sources: SourceRegistry
     path: str
     entry: str
-    _glsl: str | None = field(default=None, repr=False)
+    _glsl: dict[str, GlslOutput] = field(default_factory=dict, repr=False)
 
     @property
     def stage(self) -> Stage:
@@ -29,17 +34,29 @@ class CompiledProgram:
 
     @property
     def parameters(self) -> list[InterfaceVar]:
-        if self._glsl is None:
-            _ = self.glsl  # the GLSL backend fills in names and locations
+        """The interface leaves, as the Cg runtime's reflection lists them (no backend runs)."""
         return self.ir.interface
+
+    def glsl_output(self, target: str | Target | None = None) -> GlslOutput:
+        """GLSL text and reflection for ``target`` (``glsl``, ``glsl-es``, ...; None: ``glsl``),
+        made once per target.  Raises ``CgError`` where the target cannot express the program."""
+        from cgpy.backends.glsl.targets import get_target
+        from cgpy.backends.glsl.writer import emit
+
+        t = get_target(target)
+        if t.name not in self._glsl:
+            self._glsl[t.name] = emit(self.ir, t)
+        return self._glsl[t.name]
 
     @property
     def glsl(self) -> str:
-        if self._glsl is None:
-            from cgpy.backends.glsl.writer import emit
+        """GLSL 330 core text (the default target)."""
+        return self.glsl_output().text
 
-            self._glsl = emit(self.ir)
-        return self._glsl
+    @property
+    def reflection(self) -> Reflection:
+        """Names and locations of the interface leaves in ``glsl``."""
+        return self.glsl_output().reflection
 
     @cached_property
     def numpy_source(self) -> str:

@@ -257,8 +257,20 @@ def gl(gl_context):
     fbo.release()
 
 
+#: the reflection of each program emit_checked wrote (the IR holds no GLSL names)
+REFLECTIONS: dict[N.Program, glsl.Reflection] = {}
+
+
+def gname(program: N.Program, leaf: N.InterfaceVar) -> str:
+    return REFLECTIONS[program].name(leaf)
+
+
+def gloc(program: N.Program, leaf: N.InterfaceVar) -> int | None:
+    return REFLECTIONS[program].location(leaf)
+
+
 def emit_checked(program: N.Program) -> str:
-    src = glsl.emit(program)
+    src, REFLECTIONS[program] = glsl.emit(program)
     validate(src, "vert" if program.stage is N.Stage.VERTEX else "frag")
     return src
 
@@ -270,8 +282,8 @@ def set_uniforms(prog, program: N.Program, values: dict[str, object]) -> None:
         leaf = by_cg[cg_name]
         kind = T.scalar_kind(leaf.type.element if isinstance(leaf.type, T.ArrayType) else leaf.type)
         dtype = np.int32 if kind in (I, B) else np.float32
-        if leaf.glsl_name in prog:
-            u = prog[leaf.glsl_name]
+        if gname(program, leaf) in prog:
+            u = prog[gname(program, leaf)]
             data = np.asarray(value, dtype).tobytes()
             u.write(data[: u.array_length * u.dimension * 4])  # GL may trim unused elements
 
@@ -297,8 +309,8 @@ def run_vertex(
         data = np.asarray((attributes or {})[leaf.binding], np.float32).reshape(n, 4)
         buf = gl.buffer(data.tobytes())
         bufs.append(buf)
-        if leaf.glsl_name in prog:
-            content.append((buf, "4f", leaf.glsl_name))
+        if gname(program, leaf) in prog:
+            content.append((buf, "4f", gname(program, leaf)))
     vao = gl.vertex_array(prog, content)
     out = gl.buffer(reserve=n * 16 * len(names))
     vao.transform(out, mode=moderngl.POINTS, vertices=n)
@@ -413,7 +425,7 @@ def test_mul_over_transposed_storage_matches_numpy(gl, monkeypatch):
     assert got[0, 3] == 0.0  # an unwritten component of an out parameter
     np.testing.assert_allclose(got[1], vv[:3] @ mv, rtol=1e-5, atol=1e-6)
     np.testing.assert_allclose(got[2:4], av @ mv, rtol=1e-5, atol=1e-6)
-    src = glsl.emit(prog)
+    src = glsl.emit(prog).text
     assert "uniform mat3x4 M;" in src and "uniform mat2x3 A;" in src
 
 
@@ -464,7 +476,7 @@ def test_matrix_rows_elements_blocks_reshapes_and_smears(gl):
     np.testing.assert_allclose(got[5], [1.5] * 4)
     np.testing.assert_allclose(got[6], mv[1] * mv[1], rtol=1e-6)
     np.testing.assert_allclose(got[7], vv)
-    src = glsl.emit(prog)
+    src = glsl.emit(prog).text
     assert "matrixCompMult" in src
     assert "mat4(s)" not in src  # GLSL's mat4(s) is diagonal; a Cg smear fills every element
 
@@ -754,7 +766,7 @@ def test_struct_uniforms_are_flattened_and_read_statically_and_dynamically(gl):
     ]
     prog = e.program()
     src = emit_checked(prog)
-    names = {leaf.cg_name: leaf.glsl_name for leaf in prog.uniforms()}
+    names = {leaf.cg_name: gname(prog, leaf) for leaf in prog.uniforms()}
     assert names["lights[0].color"] == "lights_0_color"
     assert names["lights[1].weights"] == "lights_1_weights"
     assert names["sun.power"] == "sun_power"
@@ -787,7 +799,7 @@ def test_reserved_uniform_names_get_the_prefix_and_defaults_become_initialisers(
     e.body = [assign(ref(o), ctor(fv(4), ref(tex), index(ref(mat), 1)))]
     prog = e.program()
     src = emit_checked(prog)
-    names = {leaf.cg_name: leaf.glsl_name for leaf in prog.uniforms()}
+    names = {leaf.cg_name: gname(prog, leaf) for leaf in prog.uniforms()}
     assert names == {"texture": "cg_texture", "sample": "cg_sample"}
     assert "uniform vec2 cg_texture = vec2(1.5, (-2.0));" in src
     # row by row in Cg, so the GLSL columns (Cg rows) are (1, 2) and (3, 4)
@@ -865,7 +877,7 @@ def test_user_functions_with_out_inout_and_reserved_names(gl):
     got = run_vertex(gl, prog, ["TEXCOORD0", "TEXCOORD1"])[0]
     assert list(got[0]) == [3.0 - 30.0, 4.0, 30.0, 2.5]
     assert list(got[1]) == [3.0, 6.0, 4.5, 9.0]
-    src = glsl.emit(prog)
+    src = glsl.emit(prog).text
     assert "float cg_reflect(float cg_input, out float cg_output, inout float cg_sample)" in src
     assert "float cg_texture = " in src
     assert "float cg_main_1 = cg_reflect(" in src  # a local 'main' meets the entry's cg_main
@@ -980,7 +992,7 @@ def test_intrinsic_spellings_helpers_out_params_and_single_evaluation(gl, monkey
             ),
         ),
     ]
-    src = glsl.emit(e.program())
+    src = glsl.emit(e.program()).text
     assert src.count("float cg_mylerp(") == 1
     got = run_vertex(gl, e.program(), ["TEXCOORD0"])[0, 0]
     assert list(got) == [9.0, 3.0, 1.5, 7.75]
@@ -991,7 +1003,7 @@ def test_unknown_intrinsic_and_unknown_node_are_internal_errors():
     o = out4(e, 0)
     e.body = [assign(ref(o), intr("no_such_function", fv(4)))]
     with pytest.raises(GlslBackendError, match="no_such_function"):
-        glsl.emit(e.program())
+        glsl.emit(e.program()).text
 
     class Mystery(N.Expr):
         type = FLOAT
@@ -1001,7 +1013,7 @@ def test_unknown_intrinsic_and_unknown_node_are_internal_errors():
     o = out4(e, 0)
     e.body = [assign(ref(o), smear(Mystery(), fv(4)))]
     with pytest.raises(GlslBackendError, match="Mystery"):
-        glsl.emit(e.program())
+        glsl.emit(e.program()).text
 
     class Odd(N.Stmt):
         span = None
@@ -1009,7 +1021,7 @@ def test_unknown_intrinsic_and_unknown_node_are_internal_errors():
     e = Entry()
     e.body = [Odd()]
     with pytest.raises(GlslBackendError, match="Odd"):
-        glsl.emit(e.program())
+        glsl.emit(e.program()).text
 
 
 def test_every_ir_node_class_has_a_handler():
@@ -1083,14 +1095,15 @@ def test_vertex_varyings_link_with_a_fragment_program_reading_other_widths(gl):
     ]
     vertex = v.program()
     vsrc = emit_checked(vertex)
-    assert [leaf.glsl_name for leaf in vertex.outputs()] == [
+    assert [gname(vertex, leaf) for leaf in vertex.outputs()] == [
         "gl_Position",
         "cg_TEXCOORD1",
         "cg_TEXCOORD2",
         "cg_TEXCOORD3",
         "cg_COLOR0",
     ]
-    assert vertex.inputs()[0].location == 0 and vertex.inputs()[0].glsl_name == "cg_POSITION"
+    first = vertex.inputs()[0]
+    assert gloc(vertex, first) == 0 and gname(vertex, first) == "cg_POSITION"
 
     f = fragment_entry()
     r1 = f.input("r1", fv(4), "TEXCOORD1")
@@ -1106,9 +1119,9 @@ def test_vertex_varyings_link_with_a_fragment_program_reading_other_widths(gl):
     ]
     fragment = f.program()
     images = run_fragment(gl, fragment, vertex_src=vsrc, attachments=4, attribute="cg_POSITION")
-    assert [leaf.location for leaf in fragment.outputs()] == [0, 1, 2, 3]
+    assert [gloc(fragment, leaf) for leaf in fragment.outputs()] == [0, 1, 2, 3]
     # the fragment reads varying COLOR0, so its COLOR0 output gives way
-    assert [leaf.glsl_name for leaf in fragment.outputs()] == [
+    assert [gname(fragment, leaf) for leaf in fragment.outputs()] == [
         "cg_out_COLOR0",
         "cg_COLOR1",
         "cg_COLOR2",
@@ -1134,7 +1147,7 @@ def test_fragment_builtins_discard_depth_wpos_face(gl):
     ]
     prog = f.program()
     img = run_fragment(gl, prog, size=(3, 2))[0]
-    assert {leaf.cg_name: leaf.glsl_name for leaf in prog.interface} == {
+    assert {leaf.cg_name: gname(prog, leaf) for leaf in prog.interface} == {
         "wpos": "gl_FragCoord",
         "face": "gl_FrontFacing",
         "color": "cg_COLOR0",
@@ -1188,7 +1201,7 @@ def test_matrix_array_and_struct_varyings_use_consecutive_semantics(gl):
     # attributes give way where a varying output has the name (TEXCOORD0 in and out)
     assert "layout(location = 8) in vec4 cg_in_TEXCOORD0;" in src
     assert "layout(location = 9) in vec4 cg_in_TEXCOORD1;" in src
-    assert {leaf.cg_name: (leaf.glsl_name, leaf.location) for leaf in prog.inputs()} == {
+    assert {leaf.cg_name: (gname(prog, leaf), gloc(prog, leaf)) for leaf in prog.inputs()} == {
         "m": ("cg_TEXCOORD4", 12),
         "t": ("cg_in_TEXCOORD0", 8),
     }
@@ -1260,7 +1273,8 @@ def test_toolkit_examples_validate_and_every_pair_links(gl, folder):
         src = compiled.glsl
         validate(src, "vert" if p["stage"] == "vertex" else "frag")
         for leaf in compiled.parameters:
-            assert leaf.glsl_name, f"{p['file']}: {leaf.cg_name} got no GLSL name"
+            slot = compiled.reflection.slot(leaf)
+            assert slot and slot.glsl_name, f"{p['file']}: {leaf.cg_name} got no GLSL name"
         shaders[p["stage"]].append(src)
     if not shaders["vertex"] and not shaders["fragment"]:
         pytest.skip(f"{folder}: only programs the front end cannot take yet ({FRONT_END_GAPS})")
@@ -1367,7 +1381,7 @@ def test_integer_and_bool_matrices_are_arrays_of_rows(gl):
     assert list(got[3, :3]) == list(bv_[1])
     assert list(got[4, :3]) == list((av == bv_)[0].astype(float))
     assert list(got[5, :3]) == list(av[0])
-    assert "uniform ivec3 A[2];" in glsl.emit(prog)
+    assert "uniform ivec3 A[2];" in glsl.emit(prog).text
 
 
 @pytest.mark.gl
@@ -1469,7 +1483,7 @@ def test_written_uniform_parameters_get_a_copy(gl):
     prog = e.program()
     got = run_vertex(gl, prog, ["TEXCOORD0"], {}, {"k": [1, 2, 3, 4]})[0, 0]
     assert list(got) == [2, 3, 3, 4]
-    assert prog.uniforms()[0].glsl_name == "k"
+    assert gname(prog, prog.uniforms()[0]) == "k"
 
 
 def test_what_glsl_cannot_express_is_a_user_error():
@@ -1479,12 +1493,12 @@ def test_what_glsl_cannot_express_is_a_user_error():
     alias = local("alias", T.SamplerType(T.SamplerKind.S2D))
     e.body = [N.VarDecl(alias, ref(e.params[0].var)), assign(ref(o), smear(c(0.0), fv(4)))]
     with pytest.raises(CgError) as err:
-        glsl.emit(e.program())
+        glsl.emit(e.program()).text
     assert "E2901" in err.value.render() and "alias" in err.value.render()
     e = Entry()
     e.body = [N.Discard()]
     with pytest.raises(CgError, match="discard"):
-        glsl.emit(e.program())
+        glsl.emit(e.program()).text
 
 
 @pytest.mark.gl
@@ -1503,7 +1517,7 @@ def test_samplers_in_uniform_structs_and_shadow_lookups(gl):
     compiled = cgpy.compile(source, stage="fragment")
     src = compiled.glsl
     validate(src, "frag")
-    names = {leaf.cg_name: leaf.glsl_name for leaf in compiled.parameters}
+    names = {leaf.cg_name: compiled.reflection.name(leaf) for leaf in compiled.parameters}
     assert names["mat.tex"] == "mat_tex" and names["mat.tint"] == "mat_tint"
     # a float3 tex2D is a depth-compare lookup (the table's shadow overload), so the
     # sampler and the parameter it reaches through are sampler2DShadow

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
+from cgpy.backends.glsl.targets import TARGETS
 from cgpy.cli.options import add_compiler_options, defines
 from cgpy.core.files import write_atomically
 
@@ -19,7 +20,12 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         help="vertex or fragment (inferred from the entry's outputs when clear)",
     )
     p.add_argument(
-        "--target", choices=["glsl", "numpy"], default="glsl", help="what to emit (default: glsl)"
+        "--target",
+        choices=[*TARGETS, "numpy"],
+        default="glsl",
+        help="what to emit: glsl (GLSL 330 core, the default), glsl-es (GLSL ES 3.00, WebGL2), "
+        "glsl-compat (GLSL 1.20: attribute/varying, gl_FragColor), glsl-vulkan (Vulkan GLSL "
+        "450), or numpy (the CPU backend's Python source)",
     )
     p.add_argument("-o", "--output", metavar="OUT", help="write here instead of standard output")
     p.add_argument("--werror", action="store_true", help="treat warnings as errors")
@@ -40,7 +46,10 @@ def run(args: argparse.Namespace) -> int:
     )
     if program.diagnostics:
         print(program.render_diagnostics(), file=sys.stderr)
-    text = program.glsl if args.target == "glsl" else program.numpy_source
+    if args.target == "numpy":
+        text = program.numpy_source
+    else:
+        text = program.glsl_output(args.target).text
     if args.output:
         write_atomically(args.output, text)
     else:

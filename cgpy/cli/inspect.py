@@ -21,7 +21,9 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 
 def describe(program) -> dict:
     params = []
+    reflection = program.reflection  # names and locations in the default target's GLSL
     for v in program.parameters:
+        slot = reflection.slot(v)
         params.append(
             {
                 "name": v.cg_name,
@@ -31,8 +33,8 @@ def describe(program) -> dict:
                 "semantic": v.semantic,
                 "binding": v.binding,
                 "default": list(v.default) if v.default is not None else None,
-                "glsl_name": v.glsl_name or None,
-                "location": v.location,
+                "glsl_name": slot.glsl_name if slot is not None and slot.glsl_name else None,
+                "location": slot.location if slot is not None else None,
             }
         )
     return {

@@ -443,8 +443,6 @@ class InterfaceVar:
     root: Variable | None
     path: tuple[Access, ...] = ()
     default: tuple[float, ...] | None = None  # flat, row by row for matrices
-    glsl_name: str = ""  # the uniform / attribute / varying / output name in emitted GLSL
-    location: int | None = None  # attribute or fragment-output location where GLSL has one
     span: Span | None = None
 
 

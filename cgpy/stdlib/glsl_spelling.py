@@ -466,6 +466,23 @@ _DIMS = {
 _SWZ = {1: "x", 2: "xy", 3: "xyz"}
 
 
+class TextureCalls:
+    """How a texture lookup is written: GLSL 1.30+'s overloaded functions (``texture``,
+    ``textureLod``, ``textureSize``, ...).  A GLSL target with other spellings (GLSL 1.20's
+    ``texture2D``/``shadow2D``) passes a subclass to ``texture_template``."""
+
+    def call(self, fn: str, kind: SamplerKind, shadow: bool, args: str) -> str:
+        """The call of GLSL 1.30 function ``fn`` on a ``kind`` sampler with argument text."""
+        return f"{fn}({args})"
+
+    def shadow_value(self, call: str) -> str:
+        """A depth-compare lookup's result as a float."""
+        return call
+
+
+MODERN_TEXTURES = TextureCalls()
+
+
 def _ivec(n: int) -> str:
     return "int" if n == 1 else f"ivec{n}"
 
@@ -491,18 +508,26 @@ def texel_offset(ov: Overload) -> frozenset[int]:
     return frozenset({last}) if is_int else frozenset()
 
 
-def texture_template(variant: str) -> Callable[[Overload], str]:
-    """The GLSL expression of one texture function variant, over ``{0}`` (sampler), ``{1}``..."""
+def texture_template(variant: str, calls: TextureCalls | None = None) -> Callable[[Overload], str]:
+    """The GLSL expression of one texture function variant, over ``{0}`` (sampler), ``{1}``...
+    (``calls`` spells the lookup functions; GLSL 1.30+'s overloaded names by default)."""
+    spelled = calls or MODERN_TEXTURES
 
     def template(ov: Overload) -> str:
         kind = _sampler(ov)
         d = _DIMS[kind]
         rect = kind is SamplerKind.RECT
-        scale = "vec2(textureSize({0}, 0))"
+        scale = f"vec2({spelled.call('textureSize', kind, False, '{0}, 0')})"
         n_args = len(ov.params)
         c = ov.params[1]
         nc = size_of(c)
         shadow = ov.shadow
+
+        def fn(name: str, args: str) -> str:
+            return spelled.call(name, kind, shadow, args)
+
+        def wrap(call: str) -> str:
+            return _shadow_wrap(spelled.shadow_value(call)) if shadow else call
 
         def norm(e: str) -> str:
             return f"({e}) / {scale}" if rect else e
@@ -528,59 +553,68 @@ def texture_template(variant: str) -> Callable[[Overload], str]:
             else:
                 p = norm("{1}")
             if not grad:
-                call = f"textureOffset({{0}}, {p}, {off(2)})" if has_off else f"texture({{0}}, {p})"
+                call = (
+                    fn("textureOffset", f"{{0}}, {p}, {off(2)}")
+                    if has_off
+                    else fn("texture", f"{{0}}, {p}")
+                )
             else:
                 dx, dy = norm("{2}"), norm("{3}")
                 call = (
-                    f"textureGradOffset({{0}}, {p}, {dx}, {dy}, {off(4)})"
+                    fn("textureGradOffset", f"{{0}}, {p}, {dx}, {dy}, {off(4)}")
                     if has_off
-                    else f"textureGrad({{0}}, {p}, {dx}, {dy})"
+                    else fn("textureGrad", f"{{0}}, {p}, {dx}, {dy}")
                 )
-            return _shadow_wrap(call) if shadow else call
+            return wrap(call)
         if variant == "proj":
             has_off = n_args == 3
             q = "{1}." + "xyzw"[nc - 1]
             if kind is SamplerKind.CUBE:
-                call = "texture({0}, {1}.xyz / {1}.w)"
+                call = fn("texture", "{0}, {1}.xyz / {1}.w")
             elif rect:
                 xy = f"{{1}}.xy / {q} / {scale}"
                 if shadow:
                     p = f"vec3({xy}, {{1}}.z / {q})"
                 else:
                     p = xy
-                call = f"textureOffset({{0}}, {p}, {off(2)})" if has_off else f"texture({{0}}, {p})"
+                call = (
+                    fn("textureOffset", f"{{0}}, {p}, {off(2)}")
+                    if has_off
+                    else fn("texture", f"{{0}}, {p}")
+                )
             else:
                 p = "{1}.xxyz" if shadow and kind is SamplerKind.S1D else "{1}"
                 call = (
-                    f"textureProjOffset({{0}}, {p}, {off(2)})"
+                    fn("textureProjOffset", f"{{0}}, {p}, {off(2)}")
                     if has_off
-                    else f"textureProj({{0}}, {p})"
+                    else fn("textureProj", f"{{0}}, {p}")
                 )
-            return _shadow_wrap(call) if shadow else call
+            return wrap(call)
         if variant in ("lod", "bias", "cmplod", "cmpbias"):
             has_off = n_args == 3
             if variant.startswith("cmp"):
                 p = "{1}.xyy" if kind is SamplerKind.S1D else "{1}.xyz"
             else:
                 p = norm(coord(_SWZ[d]))
-            fn = "textureLod" if variant.endswith("lod") else "texture"
+            lod = variant.endswith("lod")
             if has_off:
-                if fn == "textureLod":
-                    call = f"textureLodOffset({{0}}, {p}, {{1}}.w, {off(2)})"
+                if lod:
+                    call = fn("textureLodOffset", f"{{0}}, {p}, {{1}}.w, {off(2)}")
                 else:
-                    call = f"textureOffset({{0}}, {p}, {off(2)}, {{1}}.w)"
+                    call = fn("textureOffset", f"{{0}}, {p}, {off(2)}, {{1}}.w")
             else:
-                call = f"{fn}({{0}}, {p}, {{1}}.w)"
-            return _shadow_wrap(call) if shadow else call
+                call = fn("textureLod" if lod else "texture", f"{{0}}, {p}, {{1}}.w")
+            return wrap(call)
         if variant == "fetch":
             p = coord(_SWZ[d])
             if n_args == 3:
-                return f"texelFetchOffset({{0}}, {p}, {{1}}.w, {off(2)})"
-            return f"texelFetch({{0}}, {p}, {{1}}.w)"
+                return fn("texelFetchOffset", f"{{0}}, {p}, {{1}}.w, {off(2)}")
+            return fn("texelFetch", f"{{0}}, {p}, {{1}}.w")
         if variant == "size":
-            pad = {1: "ivec3(textureSize({0}, {1}), 0, 0)", 2: "ivec3(textureSize({0}, {1}), 0)"}
+            size = fn("textureSize", "{0}, {1}")
+            pad = {1: f"ivec3({size}, 0, 0)", 2: f"ivec3({size}, 0)"}
             n = 2 if kind is SamplerKind.CUBE else d
-            return pad.get(n, "textureSize({0}, {1})")
+            return pad.get(n, size)
         raise ValueError(f"unknown texture variant {variant!r}")
 
     return template

@@ -3,13 +3,15 @@ the Cg front end would give them, so the GPU runner can be tested without the co
 
 Vertex inputs are named ``cg_in_<BINDING>`` here: a vertex program that reads TEXCOORD0 and
 writes TEXCOORD0 cannot call both ``cg_TEXCOORD0``.  The runner finds attributes by location,
-so the names do not matter to it.
+so the names do not matter to it.  The GLSL names come to the runner as a ``Reflection``, as
+the GLSL backend gives them.
 
 Each ``HostProgram`` says in a comment the Cg program it stands for.
 """
 
 from __future__ import annotations
 
+from cgpy.backends.glsl.reflection import Reflection, Slot
 from cgpy.ir.binding import attribute_location, canonical, varying_name
 from cgpy.ir.nodes import Direction, InterfaceVar, Stage, Variability
 from cgpy.ir.types import (
@@ -31,35 +33,49 @@ FLOAT4X4 = MatrixType(F, 4, 4)
 SAMPLER2D = SamplerType(SamplerKind.S2D)
 
 
+#: the GLSL name and location each hand-made leaf has in its program's text
+_SLOTS: dict[InterfaceVar, Slot] = {}
+
+
+def _leaf(var: InterfaceVar, glsl: str, location: int | None = None) -> InterfaceVar:
+    _SLOTS[var] = Slot(glsl, location)
+    return var
+
+
+def _program(label: str, stage: Stage, parameters: list[InterfaceVar], glsl: str) -> HostProgram:
+    reflection = Reflection("glsl", {v: _SLOTS[v] for v in parameters})
+    return HostProgram(label, stage, parameters, glsl=glsl, reflection=reflection)
+
+
 def uniform(name: str, t: Type, semantic: str | None = None, default=None) -> InterfaceVar:
     glsl = name.replace("[", "_").replace("]", "").replace(".", "_")
-    return InterfaceVar(name, t, Direction.IN, Variability.UNIFORM, semantic, None, None,
-                        default=default, glsl_name=glsl)  # fmt: skip
+    return _leaf(InterfaceVar(name, t, Direction.IN, Variability.UNIFORM, semantic, None, None,
+                              default=default), glsl)  # fmt: skip
 
 
 def vin(name: str, t: Type, semantic: str) -> InterfaceVar:
     b = canonical(semantic)
-    return InterfaceVar(name, t, Direction.IN, Variability.VARYING, semantic, b, None,
-                        glsl_name=f"cg_in_{b}", location=attribute_location(b))  # fmt: skip
+    return _leaf(InterfaceVar(name, t, Direction.IN, Variability.VARYING, semantic, b, None),
+                 f"cg_in_{b}", attribute_location(b))  # fmt: skip
 
 
 def fin(name: str, t: Type, semantic: str) -> InterfaceVar:
     b = canonical(semantic)
-    return InterfaceVar(name, t, Direction.IN, Variability.VARYING, semantic, b, None,
-                        glsl_name=varying_name(b))  # fmt: skip
+    return _leaf(InterfaceVar(name, t, Direction.IN, Variability.VARYING, semantic, b, None),
+                 varying_name(b))  # fmt: skip
 
 
 def out(name: str, t: Type, semantic: str) -> InterfaceVar:
     b = canonical(semantic)
     glsl = "gl_Position" if b == "POSITION" else varying_name(b)
-    return InterfaceVar(name, t, Direction.OUT, Variability.VARYING, semantic, b, None,
-                        glsl_name=glsl)  # fmt: skip
+    return _leaf(InterfaceVar(name, t, Direction.OUT, Variability.VARYING, semantic, b, None),
+                 glsl)  # fmt: skip
 
 
 def lambert_vertex(mvp_semantic: str | None = None) -> HostProgram:
     """OUT.position = mul(modelViewProj, position);
     OUT.normal = mul(modelViewIT, float4(normal, 0)).xyz  -> TEXCOORD0"""
-    return HostProgram(
+    return _program(
         "lambert_vertex.cg",
         Stage.VERTEX,
         [
@@ -86,7 +102,7 @@ void main() {
 
 def lambert_fragment() -> HostProgram:
     """color = saturate(dot(normalize(normal), lightDir)) with normal : TEXCOORD0"""
-    return HostProgram(
+    return _program(
         "lambert_fragment.cg",
         Stage.FRAGMENT,
         [
@@ -110,7 +126,7 @@ def passthrough_vertex(semantic: str = "TEXCOORD0", mvp_semantic: str | None = N
     """oPosition = mul(modelViewProj, position); oValue = value (value : SEMANTIC) -> TEXCOORD0"""
     b = canonical(semantic)
     loc = attribute_location(b)
-    return HostProgram(
+    return _program(
         f"passthrough_{b.lower()}_vertex.cg",
         Stage.VERTEX,
         [
@@ -136,7 +152,7 @@ void main() {{
 def value_fragment(encode: bool = False) -> HostProgram:
     """color = value (or value * 0.5 + 0.5 to show signed vectors) with value : TEXCOORD0"""
     expr = "cg_TEXCOORD0 * 0.5 + 0.5" if encode else "cg_TEXCOORD0"
-    return HostProgram(
+    return _program(
         "value_fragment.cg",
         Stage.FRAGMENT,
         [fin("value", FLOAT4, "TEXCOORD0"), out("color", FLOAT4, "COLOR")],
@@ -150,7 +166,7 @@ void main() {{ cg_COLOR0 = vec4(({expr}).xyz, 1.0); }}
 
 def texture_fragment() -> HostProgram:
     """color = tex2D(decal, uv * tiling) with uv : TEXCOORD0"""
-    return HostProgram(
+    return _program(
         "texture_fragment.cg",
         Stage.FRAGMENT,
         [
@@ -173,7 +189,7 @@ def uniforms_fragment() -> HostProgram:
     """Uniform kinds: float2x3 M, int k, bool flag, float4 colors[3] ->
     color = float4(mul(M, v) / 10, k / 10 + (flag ? 0.5 : 0), 1) + colors[2] - colors[0]
     with v = float3(1, 2, 3)"""
-    return HostProgram(
+    return _program(
         "uniforms_fragment.cg",
         Stage.FRAGMENT,
         [

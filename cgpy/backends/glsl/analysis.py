@@ -58,6 +58,13 @@ def call_text(name: str, args: list[str]) -> str:
     return f"{name}({', '.join(bare(a) for a in args)})"
 
 
+def is_constant(e: N.Expr) -> bool:
+    """Built from literals only (no variable, call or assignment inside)."""
+    if isinstance(e, (N.VarRef, N.Call, N.Assign, N.IncDec, N.IntrinsicCall)):
+        return False
+    return all(is_constant(c) for c in children(e))
+
+
 def children(e: N.Expr) -> list[N.Expr]:
     out: list[N.Expr] = []
     for value in vars(e).values():
@@ -66,21 +73,6 @@ def children(e: N.Expr) -> list[N.Expr]:
         elif isinstance(value, list):
             out.extend(v for v in value if isinstance(v, N.Expr))
     return out
-
-
-def is_pure(e: N.Expr) -> bool:
-    """No side effects: no assignment, ++/--, user call or intrinsic with out parameters."""
-    if isinstance(e, (N.Assign, N.IncDec, N.Call)):
-        return False
-    if isinstance(e, N.IntrinsicCall) and _has_out_args(e):
-        return False
-    return all(is_pure(c) for c in children(e))
-
-
-def _has_out_args(e: N.IntrinsicCall) -> bool:
-    from cgpy.backends.glsl.intrinsics import find_overload
-
-    return bool(find_overload(e).out_params)
 
 
 def is_simple(e: N.Expr) -> bool:

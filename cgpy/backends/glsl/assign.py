@@ -10,7 +10,14 @@ from __future__ import annotations
 from collections.abc import Callable
 
 from cgpy.backends.glsl import helpers as H
-from cgpy.backends.glsl.analysis import bare, call_text, element, elements_tag, normalize_target
+from cgpy.backends.glsl.analysis import (
+    bare,
+    call_text,
+    element,
+    elements_tag,
+    is_constant,
+    normalize_target,
+)
 from cgpy.backends.glsl.context import Context
 from cgpy.backends.glsl.helpers import SWIZZLE, GlslBackendError, Helpers
 from cgpy.backends.glsl.types import GlslTypes, is_array_matrix, is_glsl_scalar, literal
@@ -60,8 +67,6 @@ class AssignmentWriter:
     ) -> str:
         """A call whose out arguments include matrix swizzles of several elements: a wrapper
         takes each such matrix ``inout``, passes the callee a vector and stores it back."""
-        from cgpy.backends.glsl.intrinsics import is_constant
-
         name = self.ctx.namer.fresh("cg_write_back")
         params: list[str] = []
         before: list[str] = []

@@ -1,23 +1,36 @@
-"""What the GLSL expression and statement writers share while one program is emitted."""
+"""What the GLSL expression and statement writers share while one program is emitted.
+
+``ExprWriting`` is the part of the expression writer (``expr.ExprWriter``) that the modules
+below it call back into (``intrinsics``), so that none of them imports the writer itself.
+"""
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import Protocol
 
 from cgpy.backends.glsl.helpers import GlslBackendError, Helpers
 from cgpy.backends.glsl.names import Namer
+from cgpy.backends.glsl.targets import DEFAULT, Target
 from cgpy.backends.glsl.types import GlslTypes
 from cgpy.core.diagnostics import CgError, error
 from cgpy.core.source import Span
+from cgpy.ir import nodes as N
 from cgpy.ir.nodes import Access, Function, Stage, Variable
-from cgpy.ir.types import StructType
+from cgpy.ir.types import StructType, Type
 
-#: code of the error raised where a valid Cg program uses something GLSL 330 cannot express
+#: code of the error raised where a valid Cg program uses something the target cannot express
 UNSUPPORTED = "E2901"
 
 
-def unsupported(message: str, span: Span | None) -> CgError:
-    return error(UNSUPPORTED, f"not supported by the GLSL backend: {message}", span)
+def unsupported(message: str, span: Span | None, target: Target | None = None) -> CgError:
+    """E2901 at ``span``; with a target other than the default, the message names it."""
+    if target is None or target is DEFAULT:
+        return error(UNSUPPORTED, f"not supported by the GLSL backend: {message}", span)
+    return error(
+        UNSUPPORTED, f"not supported by target {target.name} ({target.title}): {message}", span
+    )
 
 
 @dataclass
@@ -26,6 +39,8 @@ class Context:
     namer: Namer
     types: GlslTypes
     helpers: Helpers
+    #: the GLSL dialect being written
+    target: Target = DEFAULT
     #: GLSL names of program-level variables (globals, uniform roots) by Variable id
     globals: dict[int, str] = field(default_factory=dict)
     #: GLSL names of the current function's locals and parameters
@@ -63,3 +78,28 @@ class Context:
 
     def uniform_leaf(self, var: Variable, path: tuple[Access, ...]) -> str | None:
         return self.uniform_leaves.get((var.id, path))
+
+
+class ExprWriting(Protocol):
+    """What ``intrinsics`` needs of the expression writer (``expr.ExprWriter`` provides it)."""
+
+    ctx: Context
+    types: GlslTypes
+    helpers: Helpers
+
+    def expr(self, e: N.Expr) -> str: ...
+
+    def out_arg(self, e: N.Expr) -> str: ...
+
+    def tag(self, t: Type) -> str: ...
+
+    def needs_write_back(self, directions: list[N.Direction], args: list[N.Expr]) -> bool: ...
+
+    def write_back_call(
+        self,
+        directions: list[N.Direction],
+        types: list[Type],
+        result: Type,
+        args: list[N.Expr],
+        spell: Callable[[list[str]], str],
+    ) -> str: ...

@@ -16,7 +16,6 @@ from cgpy.backends.glsl.analysis import (
     call_text,
     element,
     elements_tag,
-    is_pure,
     is_simple,
     row_or_self,
 )
@@ -24,7 +23,7 @@ from cgpy.backends.glsl.assign import AssignmentWriter
 from cgpy.backends.glsl.context import Context, unsupported
 from cgpy.backends.glsl.convert import ConversionWriter
 from cgpy.backends.glsl.helpers import SWIZZLE, GlslBackendError
-from cgpy.backends.glsl.intrinsics import intrinsic_call
+from cgpy.backends.glsl.intrinsics import intrinsic_call, is_pure
 from cgpy.backends.glsl.types import (
     contains_sampler,
     glsl_kind,

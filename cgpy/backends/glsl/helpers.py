@@ -44,7 +44,7 @@ class Helpers:
     def add(self, name: str, text: str) -> str:
         """Register a backend helper named ``name`` (a ``cg_`` name clear of user names)."""
         if name not in self._texts:
-            if not is_internal_safe(name):
+            if not is_internal_safe(name, self.namer.reserved):
                 raise GlslBackendError(f"helper name {name!r} could collide with user names")
             if self.namer.is_taken(name):
                 raise GlslBackendError(f"helper name {name!r} is already a user name")

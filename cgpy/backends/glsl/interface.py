@@ -24,18 +24,23 @@ from dataclasses import dataclass, field
 from cgpy.backends.glsl import helpers as H
 from cgpy.backends.glsl.context import Context, unsupported
 from cgpy.backends.glsl.helpers import SWIZZLE, GlslBackendError
+from cgpy.backends.glsl.reflection import Slot
+from cgpy.backends.glsl.targets import varying_location
 from cgpy.backends.glsl.types import (
     contains_sampler,
     glsl_kind,
     is_array_like,
     is_glsl_scalar,
     literal,
+    vector_name,
 )
+from cgpy.core.source import Span
 from cgpy.ir import binding
 from cgpy.ir import nodes as N
 from cgpy.ir.types import (
     ArrayType,
     MatrixType,
+    SamplerType,
     ScalarType,
     StructType,
     Type,
@@ -115,6 +120,11 @@ def default_value(ctx: Context, t: Type, values: tuple[float, ...]) -> str | Non
     return H.build(ctx.types, t, lits)
 
 
+def _slots(t: Type) -> int:
+    """Bindings a sampler (array) takes."""
+    return t.size * _slots(t.element) if isinstance(t, ArrayType) else 1
+
+
 def units(t: Type, suffix: str = "") -> list[tuple[str, Type]]:
     """The vec4 slots a varying of type ``t`` occupies: (access suffix, scalar/vector type)."""
     if isinstance(t, (ScalarType, VectorType)):
@@ -168,8 +178,6 @@ def to_float(src: str, t: Type) -> str:
 
 
 def _name(t: Type) -> str:
-    from cgpy.backends.glsl.types import vector_name
-
     assert isinstance(t, (ScalarType, VectorType))
     return vector_name(t.kind, 1 if isinstance(t, ScalarType) else t.size)
 
@@ -183,6 +191,18 @@ class InterfaceBuilder:
         self._attributes: dict[int, str] = {}
         self._varyings_in: dict[str, str] = {}
         self._varyings_out: dict[str, str] = {}
+        self.target = ctx.target
+        #: where each interface leaf lives in the text (the reflection)
+        self.slots: dict[N.InterfaceVar, Slot] = {}
+        #: GLSL 1.20 writes gl_FragData[n] where a program has several colour outputs
+        self._frag_data = program.stage is N.Stage.FRAGMENT and any(
+            v.direction is N.Direction.OUT
+            and v.binding is not None
+            and v.binding.startswith("COLOR")
+            and (v.binding != "COLOR0" or len(units(v.type)) > 1)
+            for v in program.interface
+        )
+        self._span: Span | None = None  # the leaf being planned, for located errors
 
     # ------------------------------------------------------------------ uniforms
 
@@ -214,13 +234,14 @@ class InterfaceBuilder:
             if not leaves and var.id in self.referenced:
                 raise GlslBackendError(f"uniform {var.name} is used but not in the interface")
             for leaf in leaves:
-                leaf.glsl_name = ctx.namer.user(leaf_name(var, leaf.path))
-                leaf.location = None
+                self.slots[leaf] = Slot(ctx.namer.user(leaf_name(var, leaf.path)))
         return {v.id for v in self._roots}
 
     def declare_uniforms(self) -> None:
         """Uniform declarations, and GLSL globals for roots not read straight from a uniform."""
-        ctx = self.ctx
+        ctx, target = self.ctx, self.target
+        block: list[str] = []
+        samplers = 1 if target.uniform_block else 0
         for var in self._roots:
             leaves = self._leaves_of.get(var.id, [])
             if not leaves:
@@ -233,14 +254,30 @@ class InterfaceBuilder:
                         "(GLSL 330 has no arrays of arrays)",
                         leaf.span or var.span,
                     )
+                name = self.slots[leaf].glsl_name
                 shadow = (var.id, leaf.path) in ctx.shadow
-                decl = ctx.types.decl(leaf.type, leaf.glsl_name, shadow)
+                self.check_sampler(leaf)
+                decl = ctx.types.decl(leaf.type, name, shadow)
+                if target.uniform_block and not contains_sampler(leaf.type):
+                    block.append(f"    {decl};")
+                    self.slots[leaf] = Slot(name, set=0, binding=0, block=target.uniform_block)
+                    continue
+                if target.sampler_bindings and contains_sampler(leaf.type):
+                    self.slots[leaf] = Slot(name, set=0, binding=samplers)
+                    layout = f"layout(set = 0, binding = {samplers}) "
+                    samplers += _slots(leaf.type)
+                    self.out.uniforms.append(f"{layout}uniform {decl};")
+                    continue
                 init = None
-                if leaf.default is not None and not contains_sampler(leaf.type):
+                if (
+                    leaf.default is not None
+                    and not contains_sampler(leaf.type)
+                    and target.uniform_initializers
+                ):
                     init = default_value(ctx, leaf.type, leaf.default)
                 self.out.uniforms.append(f"uniform {decl}" + (f" = {init};" if init else ";"))
             if len(leaves) == 1 and leaves[0].path == () and not written:
-                ctx.globals[var.id] = leaves[0].glsl_name
+                ctx.globals[var.id] = self.slots[leaves[0]].glsl_name
                 continue
             copy = ctx.namer.user(var.name)
             ctx.globals[var.id] = copy
@@ -252,11 +289,26 @@ class InterfaceBuilder:
                             f"writing to uniform {var.name}, which holds samplers", var.span
                         )
                     continue
-                target = copy + access_text(ctx, var.type, leaf.path)
-                self.out.uniform_copies.append(f"{target} = {leaf.glsl_name};")
+                dest = copy + access_text(ctx, var.type, leaf.path)
+                self.out.uniform_copies.append(f"{dest} = {self.slots[leaf].glsl_name};")
             if not written:
                 for leaf in leaves:
-                    ctx.uniform_leaves[(var.id, leaf.path)] = leaf.glsl_name
+                    ctx.uniform_leaves[(var.id, leaf.path)] = self.slots[leaf].glsl_name
+        if block:
+            head = f"layout(std140, set = 0, binding = 0) uniform {target.uniform_block}"
+            self.out.uniforms.insert(0, "\n".join([head, "{", *block, "};"]))
+
+    def check_sampler(self, leaf: N.InterfaceVar) -> None:
+        """A sampler kind the target lacks is an error at the uniform."""
+        t = leaf.type
+        while isinstance(t, ArrayType):
+            t = t.element
+        if isinstance(t, SamplerType) and t.kind not in self.target.samplers:
+            raise unsupported(
+                f"uniform {leaf.cg_name}: {self.target.title} has no {t} textures",
+                leaf.span,
+                self.target,
+            )
 
     # ------------------------------------------------------------------ varyings
 
@@ -273,7 +325,13 @@ class InterfaceBuilder:
                     name = "cg_in_" + b
                 name = self.ctx.namer.reserve(name)
                 self._attributes[loc] = name
-                self.out.inputs.append(f"layout(location = {loc}) in vec4 {name};")
+                if self.target.legacy_io:
+                    decl = f"attribute vec4 {name};"
+                elif self.target.attribute_locations:
+                    decl = f"layout(location = {loc}) in vec4 {name};"
+                else:
+                    decl = f"in vec4 {name};"
+                self.out.inputs.append(decl)
             return self._attributes[loc]
         if b == "WPOS":
             return "gl_FragCoord"
@@ -286,8 +344,16 @@ class InterfaceBuilder:
         if b not in table:
             name = self.ctx.namer.reserve(binding.varying_name(b))
             table[b] = name
-            target = self.out.inputs if direction == "in" else self.out.outputs
-            target.append(f"{direction} vec4 {name};")
+            decls = self.out.inputs if direction == "in" else self.out.outputs
+            if self.target.legacy_io:
+                decls.append(f"varying vec4 {name};")
+            elif self.target.varying_locations:
+                loc = varying_location(b)
+                if loc is None:
+                    raise GlslBackendError(f"varying semantic {b} has no location")
+                decls.append(f"layout(location = {loc}) {direction} vec4 {name};")
+            else:
+                decls.append(f"{direction} vec4 {name};")
         return table[b]
 
     def sink(self, b: str, src: str, t: Type) -> str:
@@ -298,6 +364,12 @@ class InterfaceBuilder:
             if b == "PSIZE":
                 return f"gl_PointSize = {to_float(src, t)};"
             if b.startswith("CLP"):
+                if not self.target.clip_distance:
+                    raise unsupported(
+                        f"clip-plane output {b} ({self.target.title} has no gl_ClipDistance)",
+                        self._span,
+                        self.target,
+                    )
                 return f"gl_ClipDistance[{int(b[3:])}] = {to_float(src, t)};"
             value = to_vec4(src, t)
             if b in _CLAMPED:
@@ -308,12 +380,17 @@ class InterfaceBuilder:
         loc = binding.fragment_output_location(b)
         if loc is None:
             raise GlslBackendError(f"fragment output semantic {b}")
+        if self.target.legacy_io:
+            dest = f"gl_FragData[{loc}]" if self._frag_data else "gl_FragColor"
+            self._varyings_out.setdefault(b, dest)
+            return f"{dest} = {to_vec4(src, t)};"
         if b not in self._varyings_out:
             name = binding.varying_name(b)
             if b in self._varyings_in:  # the program also reads varying COLORn
                 name = "cg_out_" + b
             self._varyings_out[b] = self.ctx.namer.reserve(name)
-            self.out.outputs.append(f"layout(location = {loc}) out vec4 {self._varyings_out[b]};")
+            layout = f"layout(location = {loc}) " if self.target.output_locations else ""
+            self.out.outputs.append(f"{layout}out vec4 {self._varyings_out[b]};")
         return f"{self._varyings_out[b]} = {to_vec4(src, t)};"
 
     def glsl_name_of(self, b: str, direction: N.Direction) -> tuple[str, int | None]:
@@ -323,15 +400,22 @@ class InterfaceBuilder:
             return self._attributes[loc] if loc is not None else "", loc
         if direction is N.Direction.IN:
             special = {"WPOS": "gl_FragCoord", "FACE": "gl_FrontFacing"}
-            return special.get(b) or self._varyings_in[b], None
+            if b in special:
+                return special[b], None
+            return self._varyings_in[b], self.varying_location(b)
         if stage is N.Stage.VERTEX:
             special = {"POSITION": "gl_Position", "PSIZE": "gl_PointSize"}
             if b.startswith("CLP"):
                 return f"gl_ClipDistance[{int(b[3:])}]", None
-            return special.get(b) or self._varyings_out[b], None
+            if b in special:
+                return special[b], None
+            return self._varyings_out[b], self.varying_location(b)
         if b == "DEPTH":
             return "gl_FragDepth", None
         return self._varyings_out[b], binding.fragment_output_location(b)
+
+    def varying_location(self, b: str) -> int | None:
+        return varying_location(b) if self.target.varying_locations else None
 
     def plan_varyings(self, uniform_ids: set[int]) -> None:
         ctx = self.ctx
@@ -349,6 +433,7 @@ class InterfaceBuilder:
         first = N.Direction.OUT if ctx.stage is N.Stage.VERTEX else N.Direction.IN
         varyings.sort(key=lambda v: v.direction is not first)
         for leaf in varyings:
+            self._span = leaf.span
             if leaf.binding is None:
                 raise GlslBackendError(f"varying {leaf.cg_name} has no semantic")
             root = self.root_text(leaf)
@@ -363,7 +448,8 @@ class InterfaceBuilder:
                     (self.out.global_inputs if into_global else self.out.param_inputs).append(stmt)
                 else:
                     self.out.output_writes.append(self.sink(b, root + suffix, ut))
-            leaf.glsl_name, leaf.location = self.glsl_name_of(leaf.binding, leaf.direction)
+            name, location = self.glsl_name_of(leaf.binding, leaf.direction)
+            self.slots[leaf] = Slot(name, location)
 
     def root_text(self, leaf: N.InterfaceVar) -> str:
         if leaf.root is None:

@@ -4,23 +4,24 @@ The table spells a call from its argument texts and names the helper functions t
 needs.  If a spelling uses an argument more than once and that argument is not a cheap pure
 expression, the call is wrapped in a generated function so the argument is evaluated once.
 Arguments made of constants only keep their literal text everywhere (GLSL wants texel offsets
-constant).
+constant).  A target may replace an intrinsic's spelling (``Target.spellings``); a spelling that
+calls a GLSL function the target lacks is an E2901 error at the call.
 """
 
 from __future__ import annotations
 
 import re
-from typing import TYPE_CHECKING
 
 from cgpy.backends.glsl import helpers as H
-from cgpy.backends.glsl.analysis import atomic, call_text, children, is_simple
+from cgpy.backends.glsl.analysis import atomic, call_text, children, is_constant, is_simple
+from cgpy.backends.glsl.context import ExprWriting, unsupported
 from cgpy.backends.glsl.helpers import GlslBackendError
+from cgpy.backends.glsl.targets import DEFAULT, Target
 from cgpy.ir import nodes as N
 from cgpy.ir.types import VOID
 from cgpy.stdlib import table as intrinsics
 
-if TYPE_CHECKING:
-    from cgpy.backends.glsl.expr import ExprWriter
+_CALLED = re.compile(r"\b([A-Za-z_]\w*)\s*\(")
 
 
 def find_overload(e: N.IntrinsicCall) -> intrinsics.Overload:
@@ -42,59 +43,88 @@ def entry_of(name: str) -> intrinsics.Intrinsic:
     return entry
 
 
-def spell(ov: intrinsics.Overload, args: list[str]) -> str:
+def spell(ov: intrinsics.Overload, args: list[str], target: Target = DEFAULT) -> str:
+    own = target.spelling(ov.name)
+    if own is not None:
+        return own.spell(args, ov)
     glsl = entry_of(ov.name).glsl
     return glsl.format(*args) if isinstance(glsl, str) else glsl(args, ov)
 
 
-def helper_texts(ov: intrinsics.Overload, args: list[str]) -> dict[str, str]:
+def helper_texts(
+    ov: intrinsics.Overload, args: list[str], target: Target = DEFAULT
+) -> dict[str, str]:
+    own = target.spelling(ov.name)
+    if own is not None:
+        return own.helpers(ov, args)
     helpers = entry_of(ov.name).glsl_helpers
     return helpers(ov, args) if helpers is not None else {}
 
 
-def is_constant(e: N.Expr) -> bool:
-    """Built from literals only (no variable, call or assignment inside)."""
-    if isinstance(e, (N.VarRef, N.Call, N.Assign, N.IncDec, N.IntrinsicCall)):
+def check_target(w: ExprWriting, e: N.IntrinsicCall, texts: list[str]) -> None:
+    """An error at the call if its GLSL calls a function the target does not have."""
+    target, stage = w.ctx.target, w.ctx.stage
+    for text in texts:
+        for m in _CALLED.finditer(text):
+            if target.lacks(m.group(1), stage):
+                raise unsupported(
+                    f"{e.name} is written with {m.group(1)}(), which {target.title} "
+                    f"lacks in {stage.value} programs",
+                    e.span,
+                    target,
+                )
+
+
+def is_pure(e: N.Expr) -> bool:
+    """No side effects: no assignment, ++/--, user call or intrinsic with out parameters."""
+    if isinstance(e, (N.Assign, N.IncDec, N.Call)):
         return False
-    return all(is_constant(c) for c in children(e))
+    if isinstance(e, N.IntrinsicCall) and find_overload(e).out_params:
+        return False
+    return all(is_pure(c) for c in children(e))
 
 
-def probe_args(w: ExprWriter, e: N.IntrinsicCall, stand_in: str) -> list[str]:
+def probe_args(w: ExprWriting, e: N.IntrinsicCall, stand_in: str) -> list[str]:
     """Argument texts with ``stand_in.format(i)`` for every non-constant argument."""
     return [w.expr(a) if is_constant(a) else stand_in.format(i) for i, a in enumerate(e.args)]
 
 
-def intrinsic_call(w: ExprWriter, e: N.IntrinsicCall) -> str:
+def intrinsic_call(w: ExprWriting, e: N.IntrinsicCall) -> str:
     entry_of(e.name)
     ov = find_overload(e)
+    target = w.ctx.target
     outs = ov.out_params
     directions = [N.Direction.OUT if i in outs else N.Direction.IN for i in range(len(e.args))]
+    if target is not DEFAULT:
+        stand_ins = probe_args(w, e, "a{}")
+        texts = [spell(ov, stand_ins, target), *helper_texts(ov, stand_ins, target).values()]
+        check_target(w, e, texts)
     if w.needs_write_back(directions, e.args):
 
         def spell_inner(xs: list[str]) -> str:
-            for key, text in helper_texts(ov, xs).items():
+            for key, text in helper_texts(ov, xs, target).items():
                 w.helpers.add_keyed(key, text)
-            return spell(ov, xs)
+            return spell(ov, xs, target)
 
         return w.write_back_call(directions, list(e.param_types), e.type, e.args, spell_inner)
     args = [w.out_arg(a) if i in outs else w.expr(a) for i, a in enumerate(e.args)]
-    probe = spell(ov, probe_args(w, e, "cg_ph{}_"))
+    probe = spell(ov, probe_args(w, e, "cg_ph{}_"), target)
     repeated = [i for i in range(len(args)) if len(re.findall(rf"\bcg_ph{i}_\b", probe)) > 1]
     if all(is_simple(e.args[i]) for i in repeated):
-        for key, text in helper_texts(ov, args).items():
+        for key, text in helper_texts(ov, args, target).items():
             w.helpers.add_keyed(key, text)
-        return atomic(spell(ov, args))
+        return atomic(spell(ov, args, target))
     tags = "_".join(w.tag(t) for t in e.param_types)
     name = f"cg_intr_{e.name}_{tags}"
     inner_args = probe_args(w, e, "a{}")
-    for key, text in helper_texts(ov, inner_args).items():
+    for key, text in helper_texts(ov, inner_args, target).items():
         w.helpers.add_keyed(key, text)
     if not w.helpers.has(name):
         params = [
             ("out " if i in outs else "") + w.types.decl(t, f"a{i}")
             for i, t in enumerate(e.param_types)
         ]
-        inner = spell(ov, inner_args)
+        inner = spell(ov, inner_args, target)
         body = [f"{inner};"] if e.type == VOID else [f"return {inner};"]
         w.helpers.add(name, H.function(w.types, e.type, name, params, body))
     return call_text(name, args)

@@ -76,10 +76,10 @@ PREFIX = "cg_"
 _UNDERSCORES = re.compile(r"__+")
 
 
-def is_reserved(name: str) -> bool:
-    """Whether a Cg identifier cannot be emitted unchanged."""
+def is_reserved(name: str, reserved: frozenset[str] = RESERVED) -> bool:
+    """Whether a Cg identifier cannot be emitted unchanged (``reserved``: the target's words)."""
     return (
-        name in RESERVED
+        name in reserved
         or name.startswith("gl_")
         or name.startswith(PREFIX)
         or "__" in name
@@ -92,25 +92,29 @@ def _squash(name: str) -> str:
     return _UNDERSCORES.sub(lambda m: "_" + "u" * (len(m.group()) - 1) + "_", name)
 
 
-def safe(name: str) -> str:
+def safe(name: str, reserved: frozenset[str] = RESERVED) -> str:
     """The GLSL spelling of a Cg identifier: unchanged, or ``cg_``-prefixed when reserved."""
-    if not is_reserved(name):
+    if not is_reserved(name, reserved):
         return name
     return _squash(PREFIX + name) if name else PREFIX + "anon"
 
 
-def is_internal_safe(name: str) -> bool:
+def is_internal_safe(name: str, reserved: frozenset[str] = RESERVED) -> bool:
     """Whether an invented name (``cg_xxx``) stays clear of every renamed user name."""
     rest = name[len(PREFIX) :]
-    return name.startswith(PREFIX) and not is_reserved(rest) and "__" not in name
+    return name.startswith(PREFIX) and not is_reserved(rest, reserved) and "__" not in name
 
 
 class Namer:
-    """Hands out unique names in one scope (a parent scope's names are avoided too)."""
+    """Hands out unique names in one scope (a parent scope's names are avoided too); Cg names
+    in ``reserved`` (the target's reserved words, the parent's by default) are renamed."""
 
-    def __init__(self, parent: Namer | None = None) -> None:
+    def __init__(self, parent: Namer | None = None, reserved: frozenset[str] | None = None) -> None:
         self.parent = parent
         self.taken: set[str] = set()
+        if reserved is None:
+            reserved = parent.reserved if parent is not None else RESERVED
+        self.reserved = reserved
 
     def is_taken(self, name: str) -> bool:
         return name in self.taken or (self.parent is not None and self.parent.is_taken(name))
@@ -132,4 +136,4 @@ class Namer:
 
     def user(self, cg_name: str) -> str:
         """A unique GLSL name for a Cg identifier."""
-        return self.fresh(safe(cg_name))
+        return self.fresh(safe(cg_name, self.reserved))

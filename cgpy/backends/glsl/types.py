@@ -28,13 +28,12 @@ from cgpy.ir.types import (
     VectorType,
     VoidType,
 )
+from cgpy.stdlib.glsl_spelling import glsl_sampler_type
 
 
 def sampler_name(kind: SamplerKind, shadow: bool = False) -> str:
     """The GLSL type of a Cg sampler, as the intrinsics table's texture spellings expect it
     (``samplerRECT`` is a ``sampler2D``; ``shadow``: used by depth-compare lookups)."""
-    from cgpy.stdlib.table import glsl_sampler_type
-
     return glsl_sampler_type(kind, shadow)
 
 
@@ -126,7 +125,7 @@ class GlslTypes:
     def struct_name(self, t: StructType) -> str:
         if t not in self.struct_names:
             self.struct_names[t] = self.namer.user(t.name)
-            field_names = Namer()
+            field_names = Namer(reserved=self.namer.reserved)
             self.fields[t] = {f.name: field_names.user(f.name) for f in t.fields}
             kept = glsl_fields(t)
             lines = [f"    {self.decl(f.type, self.fields[t][f.name])};" for f in kept]

@@ -1,6 +1,7 @@
-"""The GLSL 330 core backend: ``emit(program)`` turns one checked Cg entry point into a vertex
-or fragment shader that moderngl can run, and fills in each interface leaf's ``glsl_name`` and
-``location`` (the contract is in ``glsl_interface``; matrix storage in ``glsl_types``).
+"""The GLSL backend: ``emit(program, target)`` turns one checked Cg entry point into a vertex
+or fragment shader in one GLSL dialect (``targets``: GLSL 330 core for moderngl by default) and
+returns it with its ``Reflection``, the name and location of each interface leaf (the contract
+is in ``interface``; matrix storage in ``types``).  The IR is not changed.
 
 Layout of the output: structs, uniforms, inputs and outputs, globals, helper functions, every
 user function (the Cg entry among them, as an ordinary function whose uniform parameters are
@@ -12,26 +13,28 @@ from __future__ import annotations
 
 from collections.abc import Iterator
 
+from cgpy.backends.glsl import intrinsics as I
 from cgpy.backends.glsl.analysis import bare, children, normalize_target
 from cgpy.backends.glsl.context import Context, unsupported
 from cgpy.backends.glsl.expr import ExprWriter
 from cgpy.backends.glsl.helpers import GlslBackendError, Helpers, defined_functions
 from cgpy.backends.glsl.interface import Interface, InterfaceBuilder
-from cgpy.backends.glsl.intrinsics import helper_texts, probe_args
 from cgpy.backends.glsl.names import Namer
+from cgpy.backends.glsl.reflection import GlslOutput, Reflection
+from cgpy.backends.glsl.targets import Target, get_target
 from cgpy.backends.glsl.types import GlslTypes, contains_sampler
 from cgpy.ir import nodes as N
 from cgpy.ir.types import VOID, ArrayType, SamplerType, ScalarKind, ScalarType, StructType, Type
 
-VERSION = "#version 330 core"
 INDENT = "    "
 
-__all__ = ["GlslBackendError", "emit", "STMT_HANDLERS"]
+__all__ = ["GlslBackendError", "GlslOutput", "Reflection", "emit", "STMT_HANDLERS"]
 
 
-def emit(program: N.Program) -> str:
-    """GLSL source for ``program``; sets ``glsl_name``/``location`` on its interface leaves."""
-    return ProgramWriter(program).write()
+def emit(program: N.Program, target: str | Target | None = None) -> GlslOutput:
+    """GLSL source for ``program`` in ``target`` (a name or a ``Target``; None: ``glsl``) and
+    its reflection.  Raises ``CgError`` (E2901) where the target cannot express the program."""
+    return ProgramWriter(program, get_target(target)).write()
 
 
 # ----------------------------------------------------------------------------- IR walking
@@ -221,11 +224,14 @@ STMT_HANDLERS: dict[type, str] = {
 
 
 class ProgramWriter:
-    def __init__(self, program: N.Program) -> None:
+    def __init__(self, program: N.Program, target: Target) -> None:
         self.program = program
-        namer = Namer()
+        self.target = target
+        namer = Namer(reserved=target.reserved)
         types = GlslTypes(namer)
-        self.ctx = Context(program.stage, namer, types, Helpers(namer), fields=types.fields)
+        self.ctx = Context(
+            program.stage, namer, types, Helpers(namer), target=target, fields=types.fields
+        )
         self.exprs = ExprWriter(self.ctx)
         self.referenced: set[int] = set()
 
@@ -267,8 +273,6 @@ class ProgramWriter:
     def find_shadow_samplers(self, nodes: list[N.Stmt | N.Expr]) -> None:
         """Samplers that depth-compare lookups read must be ``*Shadow`` in GLSL; a sampler
         parameter of a user function passes that on to its callers' arguments."""
-        from cgpy.backends.glsl.intrinsics import find_overload
-
         calls = [n for n in nodes if isinstance(n, N.Call)]
         params: dict[int, tuple[N.Function, int]] = {}
         for fn in self.program.functions:
@@ -276,7 +280,7 @@ class ProgramWriter:
                 params[p.var.id] = (fn, k)
         todo: list[N.Expr] = []
         for n in nodes:
-            if isinstance(n, N.IntrinsicCall) and getattr(find_overload(n), "shadow", False):
+            if isinstance(n, N.IntrinsicCall) and getattr(I.find_overload(n), "shadow", False):
                 todo.extend(a for a in n.args if isinstance(a.type, SamplerType))
         shadow = self.ctx.shadow
         while todo:
@@ -295,12 +299,11 @@ class ProgramWriter:
                 i for i, p in enumerate(node.function.params) if p.direction is not N.Direction.IN
             ]
         else:
-            from cgpy.backends.glsl.intrinsics import find_overload
-
-            ov = find_overload(node)
+            ov = I.find_overload(node)  # by module: tests install entries
             outs = sorted(ov.out_params)
             # reserve the table's helper names before any user name is given out
-            for text in helper_texts(ov, probe_args(self.exprs, node, "cg_ph{}_")).values():
+            stand_ins = I.probe_args(self.exprs, node, "cg_ph{}_")
+            for text in I.helper_texts(ov, stand_ins, self.target).values():
                 for name in defined_functions(text):
                     self.ctx.namer.reserve(name)
         for i in outs:
@@ -308,7 +311,7 @@ class ProgramWriter:
             if v is not None:
                 self.ctx.written.add(v.id)
 
-    def write(self) -> str:
+    def write(self) -> GlslOutput:
         program, ctx = self.program, self.ctx
         structs = self.scan()
         builder = InterfaceBuilder(ctx, program, self.referenced)
@@ -333,7 +336,7 @@ class ProgramWriter:
         globals_ = [f"{ctx.types.decl(g.var.type, ctx.globals[g.var.id])};" for g in plain_globals]
 
         sections = [
-            VERSION,
+            "\n".join([self.target.version, *self.target.preamble]),
             "\n\n".join(ctx.types.declarations),
             "\n".join(iface.uniforms),
             "\n".join(iface.inputs),
@@ -343,7 +346,12 @@ class ProgramWriter:
             "\n\n".join(functions),
             main,
         ]
-        return "\n\n".join(s for s in sections if s) + "\n"
+        text = "\n\n".join(s for s in sections if s) + "\n"
+        slots = builder.slots
+        reflection = Reflection(
+            self.target.name, {v: slots[v] for v in program.interface if v in slots}
+        )
+        return GlslOutput(text, reflection)
 
     def function(self, fn: N.Function, uniform_ids: set[int]) -> str:
         ctx = self.ctx

@@ -32,7 +32,8 @@ import numpy as np
 from cgpy.backends.numpy.backend import load
 from cgpy.backends.numpy.texture import Texture
 from cgpy.core.diagnostics import CgError, Diagnostic
-from cgpy.ir.binding import attribute_location
+from cgpy.ir.binding import attribute_location, varying_name
+from cgpy.ir.nodes import InterfaceVar
 from cgpy.ir.types import MatrixType, SamplerKind, SamplerType
 from cgpy.runtime.assets.images import load_texture
 from cgpy.runtime.assets.meshes import Mesh
@@ -131,8 +132,15 @@ class CPURunner:
                 continue
             rows = v.type.rows if isinstance(v.type, MatrixType) else 1
             for r in range(rows):
-                out.setdefault(loc + r, v.glsl_name or v.cg_name)
+                out.setdefault(loc + r, self._input_name(v))
         return sorted(out.items())
+
+    def _input_name(self, v: InterfaceVar) -> str:
+        """The input as warnings name it: its GLSL attribute where the GPU has written the
+        program, else the contract's name for its semantic (the CPU runs no GLSL backend)."""
+        if self.vertex.reflection is not None:
+            return self.vertex.glsl_name(v)
+        return varying_name(v.binding) if v.binding else v.cg_name
 
     # ------------------------------------------------------------------ parameters
 

@@ -193,6 +193,8 @@ class GLRunner:
         import moderngl
 
         self.ctx = ctx if ctx is not None else create_context()
+        vertex.gpu()
+        fragment.gpu()
         self.vertex = vertex
         self.fragment = fragment
         self.size = (int(size[0]), int(size[1]))
@@ -216,8 +218,16 @@ class GLRunner:
             if "fragment_shader" in parts:
                 raise _glsl_failure(fragment, parts["fragment_shader"], "compile") from None
             raise _glsl_failure(None, log, "link") from None
+        # where the GLSL has no layout(location) (GLSL 1.20), the reflection says where each
+        # attribute belongs; the driver's own numbering is only where moderngl binds it
+        intended = {}
+        if vertex.reflection is not None:
+            for v in vertex.inputs():
+                slot = vertex.reflection.slot(v)
+                if slot is not None and slot.location is not None:
+                    intended.setdefault(slot.glsl_name, slot.location)
         self.attributes = [
-            _Attribute(name, self.program[name].location)
+            _Attribute(name, intended.get(name, self.program[name].location))
             for name in self.program
             if isinstance(self.program[name], moderngl.Attribute)
         ]
@@ -284,7 +294,7 @@ class GLRunner:
         written: dict[str, tuple[np.ndarray, str]] = {}
         programs = (self.vertex, self.fragment)
         for b in bindings.uniforms:
-            name = b.var.glsl_name or b.var.cg_name
+            name = programs[b.program].glsl_name(b.var)
             label = programs[b.program].label
             if name in written:
                 prev, prev_label = written[name]
@@ -307,7 +317,7 @@ class GLRunner:
             uni.write(data[:want].tobytes())
         unit = 0
         for s in bindings.samplers:
-            name = s.var.glsl_name or s.var.cg_name
+            name = programs[s.program].glsl_name(s.var)
             if name not in self.program:
                 continue
             tex = self._texture(s.texture) if s.texture else self._black_texture()

@@ -20,6 +20,7 @@ from typing import Any
 import numpy as np
 
 import cgpy
+from cgpy.backends.glsl.reflection import Reflection
 from cgpy.core.diagnostics import CgError, Diagnostic, Severity, error
 from cgpy.core.source import SourceRegistry
 from cgpy.ir.binding import is_state_semantic
@@ -48,14 +49,16 @@ from cgpy.runtime.options import Worded
 @dataclass
 class HostProgram:
     """One compiled stage as the host sees it: a label for messages (its file), its stage, its
-    interface (``InterfaceVar``s, with ``glsl_name`` filled in by the GLSL backend) and, for the
-    GPU, its GLSL text."""
+    interface (``InterfaceVar``s) and, for the GPU, its GLSL text and the ``Reflection`` that
+    names the interface in it.  A program from ``cgpy.compile`` gets those only when the GPU
+    asks (``gpu``), so the CPU path never runs the GLSL backend."""
 
     label: str
     stage: Stage
     parameters: list[InterfaceVar]
     glsl: str = ""
     compiled: Any = None  # the cgpy.api.CompiledProgram, when there is one
+    reflection: Reflection | None = None
 
     @classmethod
     def from_compiled(cls, compiled: Any, label: str | None = None) -> HostProgram:
@@ -64,9 +67,20 @@ class HostProgram:
             label=str(name),
             stage=compiled.stage,
             parameters=list(compiled.parameters),
-            glsl=getattr(compiled, "glsl", "") or "",
             compiled=compiled,
         )
+
+    def gpu(self, target: str | None = None) -> HostProgram:
+        """Fill in ``glsl`` and ``reflection`` from the compiled program for ``target`` (None:
+        the default GLSL, unless text is there already); returns the program."""
+        if self.compiled is not None and (target is not None or not self.glsl):
+            out = self.compiled.glsl_output(target)
+            self.glsl, self.reflection = out.text, out.reflection
+        return self
+
+    def glsl_name(self, var: InterfaceVar) -> str:
+        """The leaf's name in ``glsl`` (its Cg name where there is no reflection)."""
+        return self.reflection.name(var) if self.reflection is not None else var.cg_name
 
     def uniforms(self) -> list[InterfaceVar]:
         return [

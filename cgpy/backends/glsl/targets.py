@@ -1,0 +1,280 @@
+"""GLSL dialects the backend writes: a ``Target`` says everything that differs between them.
+
+The writer asks its target, never a version number: the ``#version`` line and the statements
+after it (precision), how inputs and outputs are declared (``in``/``out`` with or without
+``layout(location)``, or ``attribute``/``varying`` and ``gl_FragColor``/``gl_FragData``), where
+uniforms live (plain ``uniform``s, or one block with a set and binding), the sampler kinds it has
+and how texture lookups are spelled, which intrinsics the Cg table spells differently for it
+(``spellings``: the table's entry is replaced, not its output text), which GLSL functions it
+lacks (a call that needs one is an E2901 error at the call), and its reserved words.
+
+Four targets ship (``cgpy compile --target NAME``):
+
+``glsl``         GLSL 330 core, for moderngl; the default (its output is the reference).
+``glsl-es``      GLSL ES 3.00 (WebGL2): precision statements, no uniform initialisers, no
+                 locations on varyings, no 1D textures, no ``gl_ClipDistance``.
+``glsl-compat``  GLSL 1.20: ``attribute``/``varying``, ``gl_FragColor``/``gl_FragData``,
+                 ``texture2D``/``shadow2D``-style lookups, what RetroArch's GL (and, with a
+                 ``#version 100`` line, GLES 2) drivers load; functions 1.20 lacks (``trunc``,
+                 ``sinh``, ``isnan``) are emulated where a formula exists and rejected otherwise.
+``glsl-vulkan``  Vulkan GLSL 450 (``glslangValidator -V``): a location on every input and
+                 output, non-opaque uniforms in one ``std140`` block at set 0, binding 0, each
+                 sampler a combined image sampler at set 0, binding 1, 2, ...
+
+A new target is a ``Target(...)`` (usually ``dataclasses.replace`` of one of these) added to
+``TARGETS``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+
+from cgpy.backends.glsl.names import RESERVED
+from cgpy.ir.nodes import Stage
+from cgpy.ir.types import SamplerKind
+from cgpy.stdlib import glsl_spelling as G
+from cgpy.stdlib.patterns import Overload
+
+#: every sampler kind the IR has
+ALL_SAMPLERS = frozenset(SamplerKind)
+
+
+@dataclass(frozen=True)
+class Target:
+    """One GLSL dialect (see the module docstring)."""
+
+    name: str
+    #: what the target is, for messages (``GLSL ES 3.00``)
+    title: str
+    #: the first line of every shader
+    version: str
+    #: lines after the version line (precision statements, extensions)
+    preamble: tuple[str, ...] = ()
+    #: ``attribute``/``varying`` and ``gl_FragColor``/``gl_FragData`` instead of ``in``/``out``
+    legacy_io: bool = False
+    #: ``layout(location = n)`` on vertex inputs / on varyings / on fragment outputs
+    attribute_locations: bool = True
+    varying_locations: bool = False
+    output_locations: bool = True
+    #: whether a uniform may have an initialiser (its Cg default)
+    uniform_initializers: bool = True
+    #: non-opaque uniforms go into one block of this name (set 0, binding 0); None: plain
+    uniform_block: str | None = None
+    #: samplers get ``layout(set = 0, binding = n)``, n from 1 (or 0 without a uniform block)
+    sampler_bindings: bool = False
+    #: whether ``gl_ClipDistance`` exists (Cg's CLPn outputs)
+    clip_distance: bool = True
+    #: sampler kinds the target has
+    samplers: frozenset[SamplerKind] = ALL_SAMPLERS
+    #: how texture lookups are spelled
+    textures: G.TextureCalls = G.MODERN_TEXTURES
+    #: Cg intrinsic name → the spelling used instead of the table's
+    spellings: Mapping[str, G.Spelling] = field(default_factory=dict)
+    #: GLSL functions the target lacks in every stage, and in one stage only
+    missing: frozenset[str] = frozenset()
+    missing_in: Mapping[Stage, frozenset[str]] = field(default_factory=dict)
+    #: identifiers a Cg name may not keep (``names.Namer`` renames them ``cg_<name>``)
+    reserved: frozenset[str] = RESERVED
+
+    def lacks(self, function: str, stage: Stage) -> bool:
+        """Whether GLSL function ``function`` does not exist in ``stage`` of this target."""
+        return function in self.missing or function in self.missing_in.get(stage, frozenset())
+
+    def spelling(self, intrinsic: str) -> G.Spelling | None:
+        """The target's own spelling of a Cg intrinsic, or None for the table's."""
+        return self.spellings.get(intrinsic)
+
+
+#: where each varying lives where a target gives varyings locations (both stages agree)
+VARYING_LOCATIONS: dict[str, int] = {
+    **{f"TEXCOORD{i}": i for i in range(8)},
+    "COLOR0": 8,
+    "COLOR1": 9,
+    "BCOL0": 10,
+    "BCOL1": 11,
+    "FOGCOORD": 12,
+}
+
+
+def varying_location(binding: str) -> int | None:
+    return VARYING_LOCATIONS.get(binding)
+
+
+# ----------------------------------------------------------------------------- GLSL 330 core
+
+GLSL = Target("glsl", "GLSL 330 core", "#version 330 core")
+
+# ----------------------------------------------------------------------------- GLSL ES 3.00
+
+#: ES 3.00 has no default precision for floats in fragment shaders, nor for these samplers
+_ES_PRECISION = (
+    "precision highp float;",
+    "precision highp int;",
+    "precision highp sampler3D;",
+    "precision highp sampler2DShadow;",
+    "precision highp samplerCubeShadow;",
+    "precision highp sampler2DArray;",
+)
+
+_ES_RESERVED = frozenset({"packed", "superp", "input", "output", "samplerExternalOES"})
+
+GLSL_ES = Target(
+    "glsl-es",
+    "GLSL ES 3.00",
+    "#version 300 es",
+    preamble=_ES_PRECISION,
+    varying_locations=False,
+    uniform_initializers=False,
+    clip_distance=False,
+    samplers=ALL_SAMPLERS - {SamplerKind.S1D, SamplerKind.ARRAY1D},
+    reserved=RESERVED | _ES_RESERVED,
+)
+
+# ----------------------------------------------------------------------------- GLSL 1.20
+
+_LEGACY_DIM = {
+    SamplerKind.S1D: "1D",
+    SamplerKind.S2D: "2D",
+    SamplerKind.RECT: "2D",
+    SamplerKind.S3D: "3D",
+    SamplerKind.CUBE: "Cube",
+}
+
+
+class LegacyTextureCalls(G.TextureCalls):
+    """GLSL 1.20's lookups: ``texture2D``, ``texture2DProj``, ``texture2DLod``, ``shadow2D``
+    (a vec4).  Functions 1.20 lacks keep their 1.30 names, which the target lists as missing."""
+
+    _NAMES = {"texture": "", "textureProj": "Proj", "textureLod": "Lod"}
+
+    def call(self, fn: str, kind: SamplerKind, shadow: bool, args: str) -> str:
+        suffix = self._NAMES.get(fn)
+        dim = _LEGACY_DIM.get(kind)
+        if suffix is None or dim is None or (shadow and kind is SamplerKind.CUBE):
+            return f"{fn}({args})"
+        base = "shadow" if shadow else "texture"
+        return f"{base}{dim}{suffix}({args})"
+
+    def shadow_value(self, call: str) -> str:
+        return f"{call}.r"
+
+
+_LEGACY_TEXTURES = LegacyTextureCalls()
+
+
+def _texture_spellings(calls: G.TextureCalls) -> dict[str, G.Spelling]:
+    out: dict[str, G.Spelling] = {}
+    for kind, variants in {
+        "1D": ("plain", "proj", "lod", "bias", "cmplod", "cmpbias", "fetch", "size"),
+        "2D": ("plain", "proj", "lod", "bias", "cmplod", "cmpbias", "fetch", "size"),
+        "3D": ("plain", "proj", "lod", "bias", "fetch", "size"),
+        "CUBE": ("plain", "proj", "lod", "bias", "size"),
+        "RECT": ("plain", "proj", "lod", "bias", "fetch", "size"),
+    }.items():
+        for variant in variants:
+            name = f"tex{kind}" + ("" if variant == "plain" else variant)
+            out[name] = G.Expr(name, G.texture_template(variant, calls), G.texel_offset)
+    return out
+
+
+def _by_shape(scalar: str, vector: str) -> G.Expr:
+    """An expression for scalars and another for vectors (``{n}``: the GLSL vector type)."""
+
+    def template(ov: Overload) -> str:
+        t = ov.params[0]
+        if G.size_of(t) == 1:
+            return scalar
+        return vector.replace("{n}", G.glsl_type(t)).replace("{b}", f"bvec{G.size_of(t)}")
+
+    return template  # type: ignore[return-value]
+
+
+_LEGACY_SPELLINGS: dict[str, G.Spelling] = {
+    **_texture_spellings(_LEGACY_TEXTURES),
+    # toward zero, from floor; sinh/cosh/tanh from exp (GLSL 1.30 has them)
+    "trunc": G.Expr("trunc", "(sign({0}) * floor(abs({0})))"),
+    "ldexp": G.Expr("ldexp", "({0} * exp2(sign({1}) * floor(abs({1}))))"),
+    "sinh": G.Expr("sinh", "((exp({0}) - exp(-({0}))) * 0.5)"),
+    "cosh": G.Expr("cosh", "((exp({0}) + exp(-({0}))) * 0.5)"),
+    "tanh": G.Expr("tanh", "(1.0 - 2.0 / (exp(2.0 * {0}) + 1.0))"),
+    "isnan": G.Expr("isnan", _by_shape("({0} != {0})", "notEqual({0}, {0})")),
+    "isinf": G.Expr(
+        "isinf",
+        _by_shape(
+            f"(abs({{0}}) > {G.FLOAT_MAX})",
+            f"greaterThan(abs({{0}}), {{n}}({G.FLOAT_MAX}))",
+        ),
+    ),
+}
+
+#: GLSL 1.30+ functions (and the 1.30 names of lookups) that GLSL 1.20 does not have
+_MISSING_120 = frozenset(
+    """
+    trunc round roundEven isnan isinf sinh cosh tanh asinh acosh atanh modf fma frexp ldexp
+    floatBitsToInt floatBitsToUint intBitsToFloat uintBitsToFloat inverse determinant
+    texture textureProj textureLod textureSize texelFetch texelFetchOffset textureOffset
+    textureProjOffset textureLodOffset textureGrad textureGradOffset textureProjLod
+    textureProjGrad packHalf2x16 unpackHalf2x16
+    """.split()
+)
+
+#: GLSL 1.20 has explicit-level lookups in vertex shaders only
+_VERTEX_ONLY_120 = frozenset(
+    f"{base}{dim}Lod" for base in ("texture", "shadow") for dim in ("1D", "2D", "3D", "Cube")
+) | frozenset({"texture1DProjLod", "texture2DProjLod", "texture3DProjLod"})
+
+GLSL_COMPAT = Target(
+    "glsl-compat",
+    "GLSL 1.20",
+    "#version 120",
+    legacy_io=True,
+    attribute_locations=False,
+    output_locations=False,
+    clip_distance=False,
+    samplers=ALL_SAMPLERS - {SamplerKind.ARRAY1D, SamplerKind.ARRAY2D},
+    textures=_LEGACY_TEXTURES,
+    spellings=_LEGACY_SPELLINGS,
+    missing=_MISSING_120,
+    missing_in={Stage.FRAGMENT: _VERTEX_ONLY_120},
+    reserved=RESERVED | frozenset({"packed"}),
+)
+
+# ----------------------------------------------------------------------------- Vulkan GLSL
+
+_VULKAN_RESERVED = frozenset(
+    """
+    sampler samplerShadow subpassInput isubpassInput usubpassInput subpassInputMS
+    isubpassInputMS usubpassInputMS texture1D texture2D texture3D textureCube texture2DRect
+    texture1DArray texture2DArray textureBuffer texture2DMS texture2DMSArray textureCubeArray
+    itexture1D itexture2D itexture3D itextureCube utexture1D utexture2D utexture3D
+    utextureCube subpassLoad gl_VertexIndex gl_InstanceIndex
+    """.split()
+)
+
+GLSL_VULKAN = Target(
+    "glsl-vulkan",
+    "Vulkan GLSL 450",
+    "#version 450",
+    varying_locations=True,
+    uniform_initializers=False,
+    uniform_block="cg_Uniforms",
+    sampler_bindings=True,
+    reserved=RESERVED | _VULKAN_RESERVED,
+)
+
+TARGETS: dict[str, Target] = {t.name: t for t in (GLSL, GLSL_ES, GLSL_COMPAT, GLSL_VULKAN)}
+
+DEFAULT = GLSL
+
+
+def get_target(target: str | Target | None) -> Target:
+    """A target by name (``glsl``, ``glsl-es``, ...), or the default for None."""
+    if target is None:
+        return DEFAULT
+    if isinstance(target, Target):
+        return target
+    try:
+        return TARGETS[target]
+    except KeyError:
+        raise ValueError(f"unknown GLSL target {target!r} (one of {', '.join(TARGETS)})") from None
