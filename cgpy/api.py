@@ -45,7 +45,12 @@ class CompiledProgram:
 
         t = get_target(target)
         if t.name not in self._glsl:
-            self._glsl[t.name] = emit(self.ir, t)
+            try:
+                self._glsl[t.name] = emit(self.ir, t)
+            except CgError as e:
+                if e.sources is not None:
+                    raise
+                raise CgError(e.diagnostics, self.sources) from None  # quote the source line
         return self._glsl[t.name]
 
     @property

@@ -57,6 +57,8 @@ class Context:
     shadow: set[tuple[int, tuple[Access, ...]]] = field(default_factory=set)
     #: functions to emit just before the function being written (call wrappers)
     pending: list[str] = field(default_factory=list)
+    #: ``#extension``s the output needs (in the order first needed)
+    extensions: dict[str, None] = field(default_factory=dict)
 
     def var_name(self, var: Variable) -> str:
         name = self.locals.get(var.id) or self.globals.get(var.id)

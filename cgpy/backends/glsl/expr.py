@@ -34,6 +34,7 @@ from cgpy.backends.glsl.types import (
     tag,
     vector_name,
 )
+from cgpy.core.source import Span
 from cgpy.ir import nodes as N
 from cgpy.ir.types import (
     BOOL,
@@ -202,7 +203,16 @@ class ExprWriter(ConversionWriter, AssignmentWriter):
     # ------------------------------------------------------------------ operators
 
     def unary(self, e: N.Unary) -> str:
+        if e.op is N.UnaryOp.BITNOT and not self.ctx.target.integer_ops:
+            self.integer_op(e.op, e.operand.type, e.span)
         return self.unop(e.op, e.operand.type, self.expr(e.operand))
+
+    def integer_op(self, op: N.UnaryOp | N.BinaryOp, t: Type, span: Span | None) -> None:
+        """An error where the target has no integer operator ``op`` and ``t`` is integer."""
+        base = t.element if isinstance(t, ArrayType) else t
+        if isinstance(base, (ScalarType, VectorType, MatrixType)) and glsl_kind(base.kind) == "i":
+            target = self.ctx.target
+            raise unsupported(f"operator {op.value} on integers ({target.title})", span, target)
 
     def unop(self, op: N.UnaryOp, t: Type, a: str) -> str:
         if isinstance(t, MatrixType) and (is_array_matrix(t) or op is not N.UnaryOp.NEG):
@@ -226,6 +236,8 @@ class ExprWriter(ConversionWriter, AssignmentWriter):
 
     def binary(self, e: N.Binary) -> str:
         left, right = e.left, e.right
+        if not self.ctx.target.integer_ops and (e.op in _BITWISE or e.op is N.BinaryOp.MOD):
+            self.integer_op(e.op, left.type, e.span)
         # matrix ∘ smeared scalar: GLSL's own matrix-scalar operators are component-wise
         if e.op in _ARITH and is_native_matrix(e.type):
             for mat_side, other in ((left, right), (right, left)):
@@ -274,6 +286,8 @@ class ExprWriter(ConversionWriter, AssignmentWriter):
             # C's remainder takes the dividend's sign; GLSL leaves % of negatives undefined
             if g == "i":
                 spell = "sign({0}) * (abs({0}) % abs({1}))"
+            elif self.ctx.target.lacks("trunc", self.ctx.stage):
+                spell = "{0} - {1} * (sign({0} / {1}) * floor(abs({0} / {1})))"
             else:
                 spell = "{0} - {1} * trunc({0} / {1})"
             name = H.simple_function(
@@ -343,7 +357,7 @@ class ExprWriter(ConversionWriter, AssignmentWriter):
             return call_text(name, [c, a, b])
         if not isinstance(t, VectorType):
             raise GlslBackendError(f"component-wise ?: yielding {t}")
-        if glsl_kind(t.kind) == "f":
+        if glsl_kind(t.kind) == "f" and self.ctx.target.bool_mix:
             return f"mix({b}, {a}, {c})"
         n = t.size
 

@@ -62,10 +62,14 @@ def helper_texts(
 
 
 def check_target(w: ExprWriting, e: N.IntrinsicCall, texts: list[str]) -> None:
-    """An error at the call if its GLSL calls a function the target does not have."""
+    """An error at the call if its GLSL calls a function the target does not have; notes the
+    extensions the functions it calls need."""
     target, stage = w.ctx.target, w.ctx.stage
     for text in texts:
         for m in _CALLED.finditer(text):
+            extension = target.extension(m.group(1), stage)
+            if extension is not None:
+                w.ctx.extensions.setdefault(extension, None)
             if target.lacks(m.group(1), stage):
                 raise unsupported(
                     f"{e.name} is written with {m.group(1)}(), which {target.title} "

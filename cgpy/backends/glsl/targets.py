@@ -65,6 +65,10 @@ class Target:
     sampler_bindings: bool = False
     #: whether ``gl_ClipDistance`` exists (Cg's CLPn outputs)
     clip_distance: bool = True
+    #: ``%``, ``~``, ``&``, ``|``, ``^``, ``<<``, ``>>`` on integers (GLSL 1.30 and later)
+    integer_ops: bool = True
+    #: ``mix(x, y, bvecN)`` selects per component (GLSL 1.30 and later)
+    bool_mix: bool = True
     #: sampler kinds the target has
     samplers: frozenset[SamplerKind] = ALL_SAMPLERS
     #: how texture lookups are spelled
@@ -74,12 +78,18 @@ class Target:
     #: GLSL functions the target lacks in every stage, and in one stage only
     missing: frozenset[str] = frozenset()
     missing_in: Mapping[Stage, frozenset[str]] = field(default_factory=dict)
+    #: GLSL function → the ``#extension`` a stage needs for it (enabled where it is called)
+    extensions: Mapping[Stage, Mapping[str, str]] = field(default_factory=dict)
     #: identifiers a Cg name may not keep (``names.Namer`` renames them ``cg_<name>``)
     reserved: frozenset[str] = RESERVED
 
     def lacks(self, function: str, stage: Stage) -> bool:
         """Whether GLSL function ``function`` does not exist in ``stage`` of this target."""
         return function in self.missing or function in self.missing_in.get(stage, frozenset())
+
+    def extension(self, function: str, stage: Stage) -> str | None:
+        """The extension calling ``function`` in ``stage`` needs, or None."""
+        return self.extensions.get(stage, {}).get(function)
 
     def spelling(self, intrinsic: str) -> G.Spelling | None:
         """The target's own spelling of a Cg intrinsic, or None for the table's."""
@@ -192,9 +202,12 @@ def _by_shape(scalar: str, vector: str) -> G.Expr:
 
 _LEGACY_SPELLINGS: dict[str, G.Spelling] = {
     **_texture_spellings(_LEGACY_TEXTURES),
+    # the table's vector form selects with mix(x, y, bvec), which GLSL 1.20 lacks
+    "fmod": G.Func("fmod", G.fmod_lines, componentwise=True),
     # toward zero, from floor; sinh/cosh/tanh from exp (GLSL 1.30 has them)
     "trunc": G.Expr("trunc", "(sign({0}) * floor(abs({0})))"),
     "ldexp": G.Expr("ldexp", "({0} * exp2(sign({1}) * floor(abs({1}))))"),
+    "modf": G.Func("modf", lambda ov: ["a1 = sign(a0) * floor(abs(a0));", "return a0 - a1;"]),
     "sinh": G.Expr("sinh", "((exp({0}) - exp(-({0}))) * 0.5)"),
     "cosh": G.Expr("cosh", "((exp({0}) + exp(-({0}))) * 0.5)"),
     "tanh": G.Expr("tanh", "(1.0 - 2.0 / (exp(2.0 * {0}) + 1.0))"),
@@ -219,7 +232,8 @@ _MISSING_120 = frozenset(
     """.split()
 )
 
-#: GLSL 1.20 has explicit-level lookups in vertex shaders only
+#: GLSL 1.20 has explicit-level lookups in vertex shaders only (glslang wants
+#: GL_ARB_shader_texture_lod enabled for them there; drivers take the line either way)
 _VERTEX_ONLY_120 = frozenset(
     f"{base}{dim}Lod" for base in ("texture", "shadow") for dim in ("1D", "2D", "3D", "Cube")
 ) | frozenset({"texture1DProjLod", "texture2DProjLod", "texture3DProjLod"})
@@ -237,6 +251,9 @@ GLSL_COMPAT = Target(
     spellings=_LEGACY_SPELLINGS,
     missing=_MISSING_120,
     missing_in={Stage.FRAGMENT: _VERTEX_ONLY_120},
+    extensions={Stage.VERTEX: dict.fromkeys(_VERTEX_ONLY_120, "GL_ARB_shader_texture_lod")},
+    integer_ops=False,
+    bool_mix=False,
     reserved=RESERVED | frozenset({"packed"}),
 )
 

@@ -336,7 +336,13 @@ class ProgramWriter:
         globals_ = [f"{ctx.types.decl(g.var.type, ctx.globals[g.var.id])};" for g in plain_globals]
 
         sections = [
-            "\n".join([self.target.version, *self.target.preamble]),
+            "\n".join(
+                [
+                    self.target.version,
+                    *(f"#extension {x} : enable" for x in ctx.extensions),
+                    *self.target.preamble,
+                ]
+            ),
             "\n\n".join(ctx.types.declarations),
             "\n".join(iface.uniforms),
             "\n".join(iface.inputs),
