@@ -1003,7 +1003,7 @@ def test_unknown_intrinsic_and_unknown_node_are_internal_errors():
     o = out4(e, 0)
     e.body = [assign(ref(o), intr("no_such_function", fv(4)))]
     with pytest.raises(GlslBackendError, match="no_such_function"):
-        glsl.emit(e.program()).text
+        glsl.emit(e.program())
 
     class Mystery(N.Expr):
         type = FLOAT
@@ -1013,7 +1013,7 @@ def test_unknown_intrinsic_and_unknown_node_are_internal_errors():
     o = out4(e, 0)
     e.body = [assign(ref(o), smear(Mystery(), fv(4)))]
     with pytest.raises(GlslBackendError, match="Mystery"):
-        glsl.emit(e.program()).text
+        glsl.emit(e.program())
 
     class Odd(N.Stmt):
         span = None
@@ -1021,7 +1021,7 @@ def test_unknown_intrinsic_and_unknown_node_are_internal_errors():
     e = Entry()
     e.body = [Odd()]
     with pytest.raises(GlslBackendError, match="Odd"):
-        glsl.emit(e.program()).text
+        glsl.emit(e.program())
 
 
 def test_every_ir_node_class_has_a_handler():
@@ -1493,12 +1493,12 @@ def test_what_glsl_cannot_express_is_a_user_error():
     alias = local("alias", T.SamplerType(T.SamplerKind.S2D))
     e.body = [N.VarDecl(alias, ref(e.params[0].var)), assign(ref(o), smear(c(0.0), fv(4)))]
     with pytest.raises(CgError) as err:
-        glsl.emit(e.program()).text
+        glsl.emit(e.program())
     assert "E2901" in err.value.render() and "alias" in err.value.render()
     e = Entry()
     e.body = [N.Discard()]
     with pytest.raises(CgError, match="discard"):
-        glsl.emit(e.program()).text
+        glsl.emit(e.program())
 
 
 @pytest.mark.gl

@@ -1,0 +1,27 @@
+#version 120
+
+uniform sampler2D normalMap;
+uniform sampler2D detailMap;
+uniform float detailScale;
+
+varying vec4 cg_TEXCOORD0;
+varying vec4 cg_TEXCOORD1;
+
+vec4 cg_main(vec2 texCoord, vec3 light)
+{
+    vec3 N = normalize((((vec3(2.0) * texture2D(normalMap, texCoord).xyz) - vec3(1.0))));
+    vec3 L = normalize(light);
+    vec3 detail = texture2D(detailMap, ((texCoord * vec2(detailScale)))).xyz;
+    float intensity = clamp(dot(N, L), 0.0, 1.0);
+    return vec4(detail * vec3(intensity), 1.0);
+}
+
+void main()
+{
+    vec2 cg_arg_0 = vec2(0.0);
+    vec3 cg_arg_1 = vec3(0.0);
+    cg_arg_0 = cg_TEXCOORD0.xy;
+    cg_arg_1 = cg_TEXCOORD1.xyz;
+    vec4 cg_ret = cg_main(cg_arg_0, cg_arg_1);
+    gl_FragColor = cg_ret;
+}

@@ -1,0 +1,27 @@
+#version 120
+
+uniform mat4 modelViewProj;
+
+attribute vec4 cg_POSITION;
+attribute vec4 cg_in_TEXCOORD0;
+
+varying vec4 cg_TEXCOORD0;
+
+void cg_main(vec4 position, vec4 texCoord, inout vec4 oPosition, inout vec4 oTexCoord)
+{
+    oPosition = position * modelViewProj;
+    oTexCoord = texCoord;
+}
+
+void main()
+{
+    vec4 cg_arg_0 = vec4(0.0);
+    vec4 cg_arg_1 = vec4(0.0);
+    vec4 cg_arg_2 = vec4(0.0);
+    vec4 cg_arg_3 = vec4(0.0);
+    cg_arg_0 = cg_POSITION;
+    cg_arg_1 = cg_in_TEXCOORD0;
+    cg_main(cg_arg_0, cg_arg_1, cg_arg_2, cg_arg_3);
+    gl_Position = cg_arg_2;
+    cg_TEXCOORD0 = cg_arg_3;
+}

@@ -1,0 +1,26 @@
+#version 120
+
+uniform float transmittance;
+uniform sampler2D decalMap;
+uniform samplerCube environmentMap;
+
+varying vec4 cg_TEXCOORD0;
+varying vec4 cg_TEXCOORD1;
+
+void C7E4f_refraction(vec2 texCoord, vec3 T, inout vec4 color)
+{
+    vec4 decalColor = texture2D(decalMap, texCoord);
+    vec4 refractedColor = textureCube(environmentMap, T);
+    color = mix(decalColor, refractedColor, transmittance);
+}
+
+void main()
+{
+    vec2 cg_arg_0 = vec2(0.0);
+    vec3 cg_arg_1 = vec3(0.0);
+    vec4 cg_arg_2 = vec4(0.0);
+    cg_arg_0 = cg_TEXCOORD0.xy;
+    cg_arg_1 = cg_TEXCOORD1.xyz;
+    C7E4f_refraction(cg_arg_0, cg_arg_1, cg_arg_2);
+    gl_FragColor = cg_arg_2;
+}

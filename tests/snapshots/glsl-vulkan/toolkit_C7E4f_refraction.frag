@@ -1,0 +1,31 @@
+#version 450
+
+layout(std140, set = 0, binding = 0) uniform cg_Uniforms
+{
+    float transmittance;
+};
+layout(set = 0, binding = 1) uniform sampler2D decalMap;
+layout(set = 0, binding = 2) uniform samplerCube environmentMap;
+
+layout(location = 0) in vec4 cg_TEXCOORD0;
+layout(location = 1) in vec4 cg_TEXCOORD1;
+
+layout(location = 0) out vec4 cg_COLOR0;
+
+void C7E4f_refraction(vec2 texCoord, vec3 T, inout vec4 color)
+{
+    vec4 decalColor = texture(decalMap, texCoord);
+    vec4 refractedColor = texture(environmentMap, T);
+    color = mix(decalColor, refractedColor, transmittance);
+}
+
+void main()
+{
+    vec2 cg_arg_0 = vec2(0.0);
+    vec3 cg_arg_1 = vec3(0.0);
+    vec4 cg_arg_2 = vec4(0.0);
+    cg_arg_0 = cg_TEXCOORD0.xy;
+    cg_arg_1 = cg_TEXCOORD1.xyz;
+    C7E4f_refraction(cg_arg_0, cg_arg_1, cg_arg_2);
+    cg_COLOR0 = cg_arg_2;
+}
