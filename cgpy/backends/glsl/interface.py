@@ -1,7 +1,7 @@
 """The program interface in GLSL: uniform, attribute, varying and output declarations, and the
 ``void main()`` that feeds the Cg entry function its inputs and stores its outputs.
 
-Names and locations follow the team contract (see ``cgpy/binding.py``): a uniform keeps its Cg
+Names and locations follow the team contract (see ``cgpy/ir/binding.py``): a uniform keeps its Cg
 name, struct and array-of-struct leaves are flattened (``lights[0].color`` → ``lights_0_color``);
 vertex inputs are ``layout(location = attribute_location(B)) in vec4 cg_B``; every varying is a
 ``vec4`` named ``binding.varying_name(B)``, padded with (0, 0, 0, 1) where the Cg type is
@@ -9,6 +9,11 @@ shorter; POSITION is ``gl_Position``, fragment ``COLORn`` is ``layout(location =
 cg_COLORn``, DEPTH is ``gl_FragDepth``, WPOS ``gl_FragCoord`` and FACE ``gl_FrontFacing``.
 An array or matrix varying takes consecutive semantics, one per element or row (TEXCOORD4,
 TEXCOORD5, ...), as cgc assigns them.
+
+That is the ``glsl`` target; others (``targets.Target``) change the declarations, not the names:
+``attribute``/``varying`` and ``gl_FragColor``/``gl_FragData[n]`` (GLSL 1.20), locations on
+varyings and uniforms in a block with samplers at bindings (Vulkan).  Where each leaf went is
+returned as ``reflection.Slot``s (``InterfaceBuilder.slots``); the IR is not written.
 
 Vertex outputs COLOR0/COLOR1 (and the back colours BCOL0/BCOL1) are clamped to [0, 1]: the
 ARB vertex-program profiles the lab ran on clamp result.color (GL's CLAMP_VERTEX_COLOR, on by

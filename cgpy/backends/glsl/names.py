@@ -5,7 +5,8 @@ starting with ``gl_`` or containing ``__``) or that starts with the backend's ow
 is emitted as ``cg_<name>``.  The backend's own names (``cg_POSITION``, ``cg_ret``, helper
 functions ``cg_smear_f3x3``) are ``cg_`` followed by a name that is neither reserved nor starts
 with ``cg_``, so they can never equal a renamed user name.  ``Namer`` hands out names within one
-scope and appends ``_<n>`` where two names would still meet.
+scope and appends ``_<n>`` where two names would still meet.  ``RESERVED`` is GLSL 330's list;
+a target (``targets.Target.reserved``) may add its own words, which its ``Namer`` avoids too.
 """
 
 from __future__ import annotations
@@ -114,7 +115,7 @@ class Namer:
         self.taken: set[str] = set()
         if reserved is None:
             reserved = parent.reserved if parent is not None else RESERVED
-        self.reserved = reserved
+        self.reserved: frozenset[str] = reserved
 
     def is_taken(self, name: str) -> bool:
         return name in self.taken or (self.parent is not None and self.parent.is_taken(name))

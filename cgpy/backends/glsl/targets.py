@@ -27,7 +27,7 @@ A new target is a ``Target(...)`` (usually ``dataclasses.replace`` of one of the
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 
 from cgpy.backends.glsl.names import RESERVED
@@ -188,7 +188,7 @@ def _texture_spellings(calls: G.TextureCalls) -> dict[str, G.Spelling]:
     return out
 
 
-def _by_shape(scalar: str, vector: str) -> G.Expr:
+def _by_shape(scalar: str, vector: str) -> Callable[[Overload], str]:
     """An expression for scalars and another for vectors (``{n}``: the GLSL vector type)."""
 
     def template(ov: Overload) -> str:
@@ -197,7 +197,7 @@ def _by_shape(scalar: str, vector: str) -> G.Expr:
             return scalar
         return vector.replace("{n}", G.glsl_type(t)).replace("{b}", f"bvec{G.size_of(t)}")
 
-    return template  # type: ignore[return-value]
+    return template
 
 
 _LEGACY_SPELLINGS: dict[str, G.Spelling] = {
