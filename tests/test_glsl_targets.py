@@ -491,3 +491,26 @@ def test_every_intrinsic_spelling_is_valid_or_refused_on_every_target(target):
         assert {r.split()[1][:5] for r in refused} == {"tex1D"}, refused
     else:
         assert not refused, refused
+
+
+# ----------------------------------------------------------------------------- the command line
+
+
+def test_cgpy_compile_target_option(capsys, tmp_path):
+    from cgpy.cli.main import main
+
+    src = str(LAB / "task5_wood_fragment.cg")
+    for target in GL_TARGETS:
+        assert main(["compile", src, "--target", target]) == 0
+        out = capsys.readouterr().out
+        assert out == cgpy.compile(src).glsl_output(target).text
+        assert out.startswith(get_target(target).version + "\n")
+    bad = tmp_path / "lod.cg"
+    bad.write_text("uniform sampler2D s;\nfloat4 main(float4 u : TEXCOORD0) : COLOR"
+                   " { return tex2Dlod(s, u); }\n")  # fmt: skip
+    assert main(["compile", str(bad), "--target", "glsl-compat"]) == 1
+    err = capsys.readouterr().err
+    assert f"{bad}:2:52: error E2901" in err and "tex2Dlod(s, u)" in err and "^~~~" in err
+    with pytest.raises(SystemExit) as info:
+        main(["compile", src, "--target", "glsl-2"])
+    assert info.value.code == 2
