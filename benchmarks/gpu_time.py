@@ -141,7 +141,8 @@ def fullscreen(size: int, frames: int, ctx) -> dict:  # type: ignore[no-untyped-
 
     out["hand_ms"] = gpu_ms(ctx, draw_hand, frames)
     frag = cgpy.compile(ROOT / "shaders_cg" / "lab5" / "task4_fragment.cg", stage="fragment")
-    names = {v.binding: v.glsl_name for v in frag.ir.inputs()}
+    reflection = frag.reflection
+    names = {v.binding: reflection.name(v) for v in frag.ir.inputs()}
     varyings = "\n".join(f"out vec4 {n};" for n in names.values() if n)
     assign = "\n".join(
         f"    {n} = vec4(normalize(vec3(pos, 1.0)), 1.0);" if b == "TEXCOORD0" else
@@ -155,8 +156,8 @@ def fullscreen(size: int, frames: int, ctx) -> dict:  # type: ignore[no-untyped-
     prog = ctx.program(vertex_shader=vs, fragment_shader=frag.glsl)
     for v in frag.ir.uniforms():
         value = {"lightDir": (0.577, 0.577, 0.577), "kd": 0.5, "ks": 0.5, "m": 0.3, "n": 0.4}
-        if v.glsl_name in prog and v.cg_name in value:
-            prog[v.glsl_name].value = value[v.cg_name]
+        if reflection.name(v) in prog and v.cg_name in value:
+            prog[reflection.name(v)].value = value[v.cg_name]
     vao2 = ctx.vertex_array(prog, [(quad, "2f", "pos")])
 
     def draw_cgpy() -> None:

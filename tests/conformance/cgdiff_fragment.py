@@ -63,18 +63,20 @@ class GlFragmentRunner:
         from cgdiff_run import _uniform_bytes
 
         ctx = self.ctx
-        prog = ctx.program(vertex_shader=FULLSCREEN_VS, fragment_shader=compiled.glsl)  # type: ignore[attr-defined]
+        glsl, reflection = compiled.glsl_output()
+        prog = ctx.program(vertex_shader=FULLSCREEN_VS, fragment_shader=glsl)  # type: ignore[attr-defined]
         vao = ctx.vertex_array(prog, [])  # type: ignore[attr-defined]
         try:
             for iv in compiled.ir.uniforms():
-                if iv.glsl_name not in prog:
+                name = reflection.name(iv)
+                if name not in prog:
                     continue
                 if textures and iv.cg_name in textures:
                     unit = list(textures).index(iv.cg_name)
                     textures[iv.cg_name].use(unit)  # type: ignore[attr-defined]
-                    prog[iv.glsl_name].value = unit
+                    prog[name].value = unit
                 elif iv.cg_name in uniforms:
-                    prog[iv.glsl_name].write(_uniform_bytes(iv, uniforms[iv.cg_name]))
+                    prog[name].write(_uniform_bytes(iv, uniforms[iv.cg_name]))
             self.fbo.use()
             ctx.viewport = (0, 0, *self.size)  # type: ignore[attr-defined]
             self.fbo.clear(UNUSED, UNUSED, UNUSED, UNUSED)

@@ -75,22 +75,25 @@ class GlVertexRunner:
         lanes: int,
     ) -> dict[str, np.ndarray]:
         ctx = self.ctx
-        glsl = compiled.glsl
+        glsl, reflection = compiled.glsl_output()
         program = compiled.ir
         outs = [iv for iv in program.outputs() if iv.binding != "POSITION"]
-        names = [iv.glsl_name for iv in outs]
+        names = [reflection.name(iv) for iv in outs]
         prog = ctx.program(vertex_shader=glsl, varyings=names)  # type: ignore[attr-defined]
         objects: list[object] = [prog]
         try:
             for iv in program.uniforms():
-                if iv.glsl_name in prog and iv.cg_name in uniforms:
-                    prog[iv.glsl_name].write(_uniform_bytes(iv, uniforms[iv.cg_name]))
+                name = reflection.name(iv)
+                if name in prog and iv.cg_name in uniforms:
+                    prog[name].write(_uniform_bytes(iv, uniforms[iv.cg_name]))
             content = []
             for iv in program.inputs():
                 rows = iv.type.rows if hasattr(iv.type, "rows") else 1
+                location = reflection.location(iv)
+                assert location is not None, iv.cg_name
                 for r in range(rows):
-                    slot = f"ATTR{iv.location + r}"
-                    name = f"cg_ATTR{iv.location + r}"
+                    slot = f"ATTR{location + r}"
+                    name = f"cg_ATTR{location + r}"
                     if name not in prog:
                         continue
                     buf = ctx.buffer(attributes[slot].astype(np.float32).tobytes())  # type: ignore[attr-defined]
