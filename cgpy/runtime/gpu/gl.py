@@ -220,7 +220,7 @@ class GLRunner:
             raise _glsl_failure(None, log, "link") from None
         # where the GLSL has no layout(location) (GLSL 1.20), the reflection says where each
         # attribute belongs; the driver's own numbering is only where moderngl binds it
-        intended = {}
+        intended: dict[str, int] = {}
         if vertex.reflection is not None:
             for v in vertex.inputs():
                 slot = vertex.reflection.slot(v)
