@@ -379,7 +379,7 @@ def test_lab_scenes_render_the_same_on_es_and_compat(gl_context, target, scene_n
     equal GLSL 330's (GLSL 1.20 has no layout(location): the runner routes attributes by the
     reflection's locations)."""
     from cgpy.runtime.assets.meshes import sphere
-    from cgpy.runtime.gpu.gl import SceneRenderer
+    from cgpy.runtime.gpu.gl import GPUSceneRenderer
     from cgpy.runtime.host.params import compile_programs
     from cgpy.runtime.host.scene import load_scene
 
@@ -392,7 +392,7 @@ def test_lab_scenes_render_the_same_on_es_and_compat(gl_context, target, scene_n
         v.gpu(t)
         f.gpu(t)
         assert v.glsl.startswith(get_target(t).version)
-        r = SceneRenderer(scene, v, f, ctx=gl_context, mesh=mesh)
+        r = GPUSceneRenderer(scene, v, f, ctx=gl_context, mesh=mesh)
         images[t] = r.render(next(iter(r.frames()))).astype(int)
         r.release()
     assert images["glsl"][..., :3].max() > 50  # something was drawn
