@@ -7,7 +7,7 @@ import pytest
 import cgpy
 from cgpy.core.diagnostics import CgError
 from cgpy.ir import nodes as ir
-from cgpy.ir.types import BOOL, FLOAT, INT, MatrixType, ScalarKind, VectorType
+from cgpy.ir.types import BOOL, FLOAT, INT, MatrixType, ScalarKind, ScalarType, VectorType
 from cgpy.ir.walk import walk
 
 VS = "void main(float4 p : POSITION, out float4 o : POSITION{params}) {{ {body} o = p; }}"
@@ -205,3 +205,55 @@ def test_array_sizes_from_constants():
 def test_uniform_parameter_can_be_assigned_like_cgc_allows():
     p = vertex("c = p;", ", uniform float4 c")
     assert not [d for d in p.diagnostics if d.is_error]
+
+
+def _intrinsic_calls(program: cgpy.CompiledProgram) -> list[ir.IntrinsicCall]:
+    return [n for n in walk(program.ir.entry.body) if isinstance(n, ir.IntrinsicCall)]
+
+
+def test_intrinsic_calls_carry_the_overload_sema_chose():
+    """The IR records the chosen overload, bound to its table entry, so no backend resolves it
+    again: dot on float3, on float4 and on half2 are three overloads; tex2D's plain,
+    shadow-compare and derivative forms are three more."""
+    from cgpy.stdlib import table as stdlib
+
+    f2, f3, f4 = (VectorType(ScalarKind.FLOAT, n) for n in (2, 3, 4))
+    h2 = VectorType(ScalarKind.HALF, 2)
+    p = cgpy.compile(
+        """float4 main(float4 uv : TEXCOORD0, uniform sampler2D s, uniform half2 h) : COLOR {
+            float a = dot(uv.xyz, uv.xyz);
+            float b = dot(uv, uv);
+            float c = dot(h, h);
+            float4 t = tex2D(s, uv.xy);
+            float4 z = tex2D(s, uv.xyz);
+            float4 d = tex2D(s, uv.xy, uv.zw, uv.wz);
+            return float4(a, b, c, 0) + t + z + d;
+        }""",
+        name="t.cg",
+    )
+    calls = _intrinsic_calls(p)
+    sampler = p.ir.uniforms()[0].type
+    expected = [
+        stdlib.find_overload("dot", (f3, f3)),
+        stdlib.find_overload("dot", (f4, f4)),
+        stdlib.find_overload("dot", (h2, h2)),
+        stdlib.find_overload("tex2D", (sampler, f2)),
+        stdlib.find_overload("tex2D", (sampler, f3)),
+        stdlib.find_overload("tex2D", (sampler, f2, f2, f2)),
+    ]
+    assert [c.overload for c in calls] == expected
+    # the very records of the table, each leading to its entry
+    assert all(c.overload is ov for c, ov in zip(calls, expected, strict=True))
+    assert {c.overload.entry.name for c in calls} == {"dot", "tex2D"}
+    assert calls[0].overload.entry is stdlib.INTRINSICS["dot"]
+    assert [c.overload.result for c in calls] == [FLOAT, FLOAT, ScalarType(ScalarKind.HALF)] + [
+        f4
+    ] * 3
+    assert [c.overload.shadow for c in calls[3:]] == [False, True, False]
+    assert [c.param_types for c in calls] == [ov.params for ov in expected]
+
+
+def test_out_parameters_come_from_the_recorded_overload():
+    p = vertex("float w; float f = modf(p.x, w); float s, c; sincos(p.y, s, c);")
+    modf, sincos = _intrinsic_calls(p)
+    assert modf.overload.out_params == {1} and sincos.overload.out_params == {1, 2}

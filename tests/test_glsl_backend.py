@@ -13,13 +13,13 @@ import struct
 import subprocess
 import tempfile
 from collections.abc import Callable, Iterator
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 import pytest
 
 from cgpy.backends.glsl import expr as glsl_expr
-from cgpy.backends.glsl import intrinsics as glsl_intrinsics
 from cgpy.backends.glsl import writer as glsl
 from cgpy.backends.glsl.helpers import GlslBackendError
 from cgpy.backends.glsl.names import is_internal_safe, safe
@@ -119,8 +119,21 @@ def call(fn: N.Function, *args: N.Expr) -> N.Call:
     return N.Call(fn.return_type, fn, list(args))
 
 
+#: test doubles of intrinsics by name (``fake_intrinsic``): the overload a call should carry
+_FAKE_OVERLOADS: dict[str, intrinsics.Overload] = {}
+
+
 def intr(name: str, result: T.Type, *args: N.Expr) -> N.IntrinsicCall:
-    return N.IntrinsicCall(result, name, tuple(a.type for a in args), list(args))
+    """A call as sema records it: with the overload it chose (a double's, the real table's, or
+    for a name of neither an overload that belongs to no entry)."""
+    params = tuple(a.type for a in args)
+    if name in _FAKE_OVERLOADS:
+        ov = replace(_FAKE_OVERLOADS[name], params=params, result=result)
+    elif intrinsics.overloads(name):
+        ov = intrinsics.find_overload(name, params)
+    else:
+        ov = intrinsics.Overload(name, params, result)
+    return N.IntrinsicCall(result, ov, list(args))
 
 
 def local(name: str, t: T.Type) -> N.Variable:
@@ -357,17 +370,12 @@ def fake_intrinsic(
     out_params: frozenset[int] = frozenset(),
     helpers: Callable[[intrinsics.Overload, list[str]], dict[str, str]] | None = None,
 ) -> None:
-    """Install a table entry for a test (the real table is written in parallel)."""
+    """A test double of an intrinsic: ``intr(name, ...)`` calls carry an overload bound to this
+    entry.  The stdlib table is left alone: the backend reaches the double only through the
+    overload on the call."""
     entry = intrinsics.Intrinsic(name, (), spelling, lambda ctx, *a: None, glsl_helpers=helpers)
-    monkeypatch.setitem(intrinsics.INTRINSICS, name, entry)
-    original = glsl_intrinsics.find_overload
-
-    def find(e: N.IntrinsicCall) -> intrinsics.Overload:
-        if e.name == name:
-            return intrinsics.Overload(name, tuple(e.param_types), e.type, out_params)
-        return original(e)
-
-    monkeypatch.setattr(glsl_intrinsics, "find_overload", find)
+    ov = intrinsics.Overload(name, (), T.VOID, out_params, intrinsic=entry)
+    monkeypatch.setitem(_FAKE_OVERLOADS, name, ov)
 
 
 MUL = "({1} * {0})"  # the contract's spelling of mul(A, B) over the transposed storage

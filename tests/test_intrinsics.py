@@ -89,6 +89,48 @@ def test_every_entry_has_glsl_numpy_doc_and_tolerance() -> None:
     assert not problems
 
 
+def _calling_program(ov: Overload) -> str:
+    """A fragment program that calls ``ov`` once as a statement, uniforms as its inputs."""
+    uniforms = [
+        f"uniform {t.cg_name} p{i}" for i, t in enumerate(ov.params) if i not in ov.out_params
+    ]
+    outs = "".join(f"{ov.params[i].cg_name} p{i}; " for i in sorted(ov.out_params))
+    args = ", ".join(f"p{i}" for i in range(len(ov.params)))
+    return (
+        f"float4 main({', '.join(uniforms)}) : COLOR {{ {outs}{ov.name}({args}); "
+        "return float4(0, 0, 0, 0); }\n"
+    )
+
+
+def test_every_entry_goes_through_both_backends() -> None:
+    """Compiled from Cg, a call of each entry reaches its GLSL spelling and its NumPy
+    implementation through the overload sema recorded: a backend without a handler for an
+    entry fails here, not in a user's program."""
+    import cgpy
+    from cgpy.backends.glsl import writer as glsl
+    from cgpy.backends.numpy.backend import load
+
+    problems = []
+    for name, info in INTRINSICS.items():
+        ov = next(o for o in overloads(name) if not G.texel_offset(o))
+        program = cgpy.compile(_calling_program(ov), name=f"{name}.cg").ir
+        try:
+            text = glsl.emit(program)
+        except Exception as e:  # any failure is the finding
+            problems.append(f"{ov}: GLSL backend: {e}")
+        else:
+            if not text.strip():
+                problems.append(f"{ov}: no GLSL text")
+        try:
+            impl = getattr(load(program).namespace["cg"], name, None)
+        except Exception as e:
+            problems.append(f"{ov}: NumPy backend: {e}")
+        else:
+            if impl is not info.numpy:
+                problems.append(f"{ov}: the NumPy program calls {impl!r}, not the entry's")
+    assert not problems, "\n".join(problems)
+
+
 def test_every_overload_spells_to_glsl_text() -> None:
     for name in INTRINSICS:
         for ov in overloads(name):

@@ -2,13 +2,15 @@
 expectations computed independently (plain per-lane Python or vectorised NumPy formulas).
 
 Programs come from Cg text through ``cgpy.compile``; the few intrinsics these tests need are
-test doubles (``fk_*``) installed into the stdlib table for the test, so the backend is tested
-on its own.  Tests of real stdlib functions (``mul``) skip while the table lacks them.
+test doubles (``fk_*``) offered to sema for the test (the stdlib table stays as it is), so the
+backend is tested on its own.  Tests of real stdlib functions (``mul``) skip while the table
+lacks them.
 """
 
 from __future__ import annotations
 
 import inspect
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -82,24 +84,18 @@ _FAKES = {
 
 @pytest.fixture
 def fakes(monkeypatch):
+    """Sema is offered the doubles, each overload bound to its own entry; the stdlib table is
+    left alone, so the backend can reach a double only through the overload sema recorded."""
     real = checker.intrinsic_overloads
-    real_public = intrinsics.overloads
+    bound = {
+        name: (replace(ov, intrinsic=Intrinsic(name, (), glsl="", numpy=fn, **extra)),)
+        for name, (ov, fn, extra) in _FAKES.items()
+    }
 
     def fake_overloads(name):
-        if name in _FAKES:
-            return (_FAKES[name][0],)
-        return real(name)
-
-    def fake_public(name):
-        if name in _FAKES:
-            return (_FAKES[name][0],)
-        return real_public(name)
+        return bound[name] if name in bound else real(name)
 
     monkeypatch.setattr(checker, "intrinsic_overloads", fake_overloads)
-    monkeypatch.setattr(intrinsics, "overloads", fake_public)
-    for name, (_, fn, extra) in _FAKES.items():
-        entry = Intrinsic(name, (), glsl="", numpy=fn, extra=extra)
-        monkeypatch.setitem(intrinsics.INTRINSICS, name, entry)
     SEEN.clear()
     return SEEN
 

@@ -13,7 +13,8 @@ Invariants the checker guarantees (backends may rely on them and need not re-che
   whose value is unused (statements, ``for`` steps) are lowered to ``Assign`` too.  ``IncDec`` is
   left only where its value is used.
 * The arguments of ``Call``/``IntrinsicCall`` already have the parameter types of the chosen
-  overload; arguments of ``out``/``inout`` parameters are l-values.
+  overload; arguments of ``out``/``inout`` parameters are l-values.  An ``IntrinsicCall``
+  carries the overload itself (``overload``, a stdlib table record), resolved once, by sema.
 * Matrices are in Cg's terms: ``Index(M, i)`` is row ``i``; ``MatrixSwizzle`` elements are
   ``(row, col)`` pairs, 0-based; ``Construct`` arguments for a matrix fill it row by row.
 """
@@ -22,6 +23,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from enum import Enum
+from typing import Protocol
 
 from cgpy.core.source import Span
 from cgpy.ir.types import BOOL, VOID, Type
@@ -262,16 +264,44 @@ class Call(Expr):
     span: Span | None = None
 
 
+class IntrinsicOverload(Protocol):
+    """What the IR itself reads of a standard-library overload.
+
+    The record sema puts here is a ``cgpy.stdlib.records.Overload``: its ``entry`` is the
+    table entry (GLSL spelling, NumPy implementation, tolerance).  The IR names only this
+    protocol, so it depends on no stdlib module (the stdlib depends on the IR's types).
+    """
+
+    @property
+    def name(self) -> str: ...
+
+    @property
+    def params(self) -> tuple[Type, ...]: ...
+
+    @property
+    def result(self) -> Type: ...
+
+    @property
+    def out_params(self) -> frozenset[int]: ...
+
+
 @dataclass(eq=False)
 class IntrinsicCall(Expr):
-    """A call of a Cg standard-library function; ``overload`` names the chosen signature in
-    ``cgpy.stdlib.table``."""
+    """A call of a Cg standard-library function; ``overload`` is the signature sema chose, a
+    record of ``cgpy.stdlib.table`` that leads to its entry (backends read it, never a name)."""
 
     type: Type
-    name: str
-    param_types: tuple[Type, ...]
+    overload: IntrinsicOverload
     args: list[Expr]
     span: Span | None = None
+
+    @property
+    def name(self) -> str:
+        return self.overload.name
+
+    @property
+    def param_types(self) -> tuple[Type, ...]:
+        return self.overload.params
 
 
 @dataclass(eq=False)

@@ -7,7 +7,7 @@ from collections.abc import Iterator
 
 from cgpy.ir import nodes as ir
 
-_SKIP = {"type", "span", "var", "function", "param_types"}
+_SKIP = {"type", "span", "var", "function", "overload"}
 
 
 def children(node: object) -> Iterator[ir.Expr | ir.Stmt]:

@@ -39,7 +39,7 @@ class Checker:
         #: it discards (for reachability and the stage rules)
         self.calls: dict[ir.Function, list[tuple[ir.Function, Span]]] = {}
         self.uses: dict[ir.Function | None, set[ir.Variable]] = {}
-        self.intrinsic_uses: dict[ir.Function | None, list[tuple[str, Span]]] = {}
+        self.intrinsic_uses: dict[ir.Function | None, list[tuple[Overload, Span]]] = {}
         self.discards: dict[ir.Function, list[Span]] = {}
         self.bodies: dict[ir.Function, ast.FunctionDecl] = {}
         #: where each global and function was first declared, and where checking is now:
@@ -58,8 +58,8 @@ class Checker:
         if self.current is not None:
             self.calls.setdefault(self.current, []).append((fn, span))
 
-    def note_intrinsic(self, name: str, span: Span) -> None:
-        self.intrinsic_uses.setdefault(self.current, []).append((name, span))
+    def note_intrinsic(self, overload: Overload, span: Span) -> None:
+        self.intrinsic_uses.setdefault(self.current, []).append((overload, span))
 
     def intrinsic_overloads(self, name: str) -> tuple[Overload, ...]:
         try:

@@ -17,7 +17,6 @@ from cgpy.ir.types import ArrayType, SamplerType, StructType, Type, VoidType
 from cgpy.ir.walk import walk
 from cgpy.sema.checker import Checker
 from cgpy.sema.constant import fold
-from cgpy.stdlib.table import lookup as lookup_intrinsic
 
 
 def build_program(
@@ -173,9 +172,9 @@ def _stage_rules(
         if stage is ir.Stage.VERTEX:
             for span in checker.discards.get(fn, []):
                 diags.error("E2008", "'discard' is only allowed in fragment programs", span)
-        for name, span in checker.intrinsic_uses.get(fn, []):
-            info = lookup_intrinsic(name)
-            if info is not None and stage not in info.stages:
+        for ov, span in checker.intrinsic_uses.get(fn, []):
+            name, info = ov.name, ov.entry  # the entry of the overload sema chose
+            if stage not in info.stages:
                 diags.error("E2009", f"'{name}' is not available in {stage.value} programs", span)
 
 

@@ -8,7 +8,7 @@ and calls are resolved against user overloads first and the standard library sec
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import TYPE_CHECKING, TypeVar
+from typing import Protocol, TypeVar
 
 from cgpy.core.diagnostics import DiagnosticBag
 from cgpy.core.source import Span
@@ -33,10 +33,8 @@ from cgpy.ir.types import (
     with_kind,
 )
 from cgpy.sema import conversions as conv
-from cgpy.stdlib.table import Overload
-
-if TYPE_CHECKING:
-    from cgpy.sema.checker import Checker
+from cgpy.sema.scope import Scope
+from cgpy.stdlib.records import Overload
 
 _SWIZZLE_INDEX = {ch: i for letters in ("xyzw", "rgba") for i, ch in enumerate(letters)}
 _BINARY = {op.value: op for op in ir.BinaryOp}
@@ -77,8 +75,29 @@ def root_variable(e: ir.Expr) -> ir.Variable | None:
     return e.var if isinstance(e, ir.VarRef) else None
 
 
+class CheckerContext(Protocol):
+    """What expression checking needs of the statement checker (``cgpy.sema.checker.Checker``,
+    which owns the scopes and the bookkeeping and creates the ``ExpressionChecker``)."""
+
+    diags: DiagnosticBag
+    scope: Scope
+    functions: dict[str, list[ir.Function]]
+
+    def visible(self, thing: object) -> bool: ...
+
+    def note_use(self, var: ir.Variable) -> None: ...
+
+    def note_call(self, fn: ir.Function, span: Span) -> None: ...
+
+    def note_intrinsic(self, overload: Overload, span: Span) -> None: ...
+
+    def intrinsic_overloads(self, name: str) -> tuple[Overload, ...]: ...
+
+    def resolve_type(self, ref: ast.TypeRef, dims: list[ast.Expr | None] | None = None) -> Type: ...
+
+
 class ExpressionChecker:
-    def __init__(self, checker: Checker):
+    def __init__(self, checker: CheckerContext):
         self.c = checker
 
     @property
@@ -578,14 +597,8 @@ class ExpressionChecker:
             (ov, [(t, i in ov.out_params) for i, t in enumerate(ov.params)]) for ov in overloads
         ]
         ov, params = self._choose(node, candidates, args)
-        self.c.note_intrinsic(node.name, node.span)
-        return ir.IntrinsicCall(
-            ov.result,
-            node.name,
-            tuple(ov.params),
-            self._convert_args(node, params, args),
-            node.span,
-        )
+        self.c.note_intrinsic(ov, node.span)
+        return ir.IntrinsicCall(ov.result, ov, self._convert_args(node, params, args), node.span)
 
 
 def _last_line(span: Span) -> Span:

@@ -39,7 +39,7 @@ from cgpy.ir.types import (
     VectorType,
     VoidType,
 )
-from cgpy.stdlib.patterns import Overload
+from cgpy.stdlib.records import Overload
 
 SAMPLER_TYPES: dict[tuple[SamplerKind, bool], str] = {
     (SamplerKind.S1D, False): "sampler1D",
@@ -260,6 +260,7 @@ class Func(Spelling):
             element(ov.result),
             ov.out_params,
             ov.tags,
+            ov.intrinsic,
         )
         lines: list[str] = []
         void = isinstance(ov.result, VoidType)

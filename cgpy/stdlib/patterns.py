@@ -25,16 +25,18 @@ A parameter may be prefixed by ``out`` or ``inout`` (its index goes to ``out_par
 
 A constraint ``VAR=v1|v2|...`` keeps the expansions where the variable's value, spelled as Cg
 spells it (``T=half|fixed``, ``F=float2|float3``) or as a digit (``n=2|3|4``), is listed.
-Tags (``#shadow``) travel to ``Overload.tags`` for the backends.
+Tags (``#shadow``) travel to ``Overload.tags`` for the backends.  ``expand`` gives unbound
+overloads (``Overload.intrinsic`` None); the table binds them to their entry.
 """
 
 from __future__ import annotations
 
 import itertools
 import re
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 from cgpy.ir.types import MatrixType, ScalarKind, ScalarType, Type, VectorType, parse_type_name
+from cgpy.stdlib.records import Overload
 
 FLOAT_KINDS = (ScalarKind.FLOAT, ScalarKind.HALF, ScalarKind.FIXED)
 #: the shape variable's values: 0 is the scalar, 1..4 vectors
@@ -49,28 +51,6 @@ _PATTERN = re.compile(
 
 class PatternError(ValueError):
     """A malformed signature pattern (a bug in the table, caught by its tests)."""
-
-
-@dataclass(frozen=True)
-class Overload:
-    """One concrete signature of an intrinsic."""
-
-    name: str
-    params: tuple[Type, ...]
-    result: Type
-    out_params: frozenset[int] = frozenset()
-    #: markers from the pattern (``shadow``: a depth-compare texture lookup)
-    tags: frozenset[str] = field(default=frozenset(), compare=False)
-
-    @property
-    def shadow(self) -> bool:
-        return "shadow" in self.tags
-
-    def __str__(self) -> str:
-        params = ", ".join(
-            ("out " if i in self.out_params else "") + p.cg_name for i, p in enumerate(self.params)
-        )
-        return f"{self.result.cg_name} {self.name}({params})"
 
 
 @dataclass(frozen=True)

@@ -6,9 +6,12 @@ tests allow it.  A backend never special-cases a stdlib function anywhere else.
 
 API
 ---
-``overloads(name)``            every concrete ``Overload`` (``()`` for a name outside the stdlib)
+``overloads(name)``            every concrete ``Overload`` (``()`` for a name outside the stdlib),
+                               each bound to its entry (``Overload.entry``; see ``records``)
 ``lookup(name)``               the ``Intrinsic`` or None;  ``INTRINSICS`` the table itself
-``find_overload(name, params)`` the ``Overload`` an ``IntrinsicCall`` names (by parameter types)
+``find_overload(name, params)`` the ``Overload`` with these parameter types (for tests and tools:
+                               sema records the overload it chose in ``IntrinsicCall.overload``,
+                               and backends read the entry from that record, never by name)
 ``glsl_call(ov, args)``        GLSL expression text for a call, ``args`` the argument texts
                                (out arguments as l-value texts)
 ``glsl_helper_definitions(ov, args)`` ``{key: GLSL function text}`` the call needs, dependencies
@@ -16,9 +19,9 @@ API
 ``glsl_sampler_type(kind, shadow)`` a sampler uniform's GLSL type; ``Overload.shadow`` marks
                                calls that need the ``*Shadow`` type
 ``allowed_error(name, args, ref)`` / ``within_tolerance(name, got, ref, args)`` the tolerances
-NumPy: ``INTRINSICS[name].numpy(ctx, *args)``; out parameters come back as a tuple
-``(result, out1, ...)`` (``result`` None for void functions); ``clip`` calls
-``ctx.discard_lanes``; texture calls are listed in ``cgpy.stdlib.numpy_impl``.
+NumPy: ``ov.entry.numpy(ctx, *args)``; out parameters come back as a tuple
+``(result, out1, ...)`` (``result`` None for void functions); an entry marked ``discards``
+(``clip``) calls ``ctx.discard_lanes``; texture calls are listed in ``cgpy.stdlib.numpy_impl``.
 
 Signature patterns: see ``cgpy.stdlib.patterns`` (``F``: floating scalar or vector,
 ``T``: the kind variable, ``Trxc``: matrices with dimension variables, ``[VAR=a|b]``
@@ -118,7 +121,7 @@ NV_gpu_program5), and pack_*/unpack_* (NV fp30+ only; GLSL 330 lacks the half pa
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import replace
 from functools import cache
 from typing import Any
 
@@ -128,11 +131,20 @@ from cgpy.ir.types import Type
 from cgpy.stdlib import glsl_spelling as G
 from cgpy.stdlib import numpy_impl as N
 from cgpy.stdlib.glsl_spelling import Expr, Func, Mul, Spelling, glsl_sampler_type
-from cgpy.stdlib.patterns import Overload, expand
+from cgpy.stdlib.patterns import expand
+from cgpy.stdlib.records import (
+    BOTH,
+    FRAGMENT,
+    ErrorScale,
+    GlslSpelling,
+    Intrinsic,
+    Overload,
+)
 
 __all__ = [
     "INTRINSICS",
     "SKIPPED",
+    "GlslSpelling",
     "Intrinsic",
     "Overload",
     "allowed_error",
@@ -144,33 +156,6 @@ __all__ = [
     "overloads",
     "within_tolerance",
 ]
-
-GlslSpelling = str | Callable[[list[str], Overload], str]
-ErrorScale = Callable[..., Any]  # (args, ref) -> the magnitude errors are relative to
-
-BOTH = frozenset({Stage.VERTEX, Stage.FRAGMENT})
-FRAGMENT = frozenset({Stage.FRAGMENT})
-
-
-@dataclass(frozen=True)
-class Intrinsic:
-    name: str
-    signatures: tuple[str, ...]
-    #: a format string over the argument expressions (``"inversesqrt({0})"``), or a function of
-    #: (argument strings, overload) → GLSL expression text
-    glsl: GlslSpelling
-    numpy: Callable[..., Any]
-    #: GLSL helper functions a call needs, keyed by a name used once per program; called with
-    #: (overload, argument texts): texel-offset helpers are specialised by the offset's text
-    glsl_helpers: Callable[[Overload, list[str]], dict[str, str]] | None = None
-    stages: frozenset[Stage] = BOTH
-    #: allowed error in conformance tests: (relative ulps of float32, absolute)
-    tolerance: tuple[float, float] = (4.0, 0.0)
-    doc: str = ""
-    extra: dict[str, Any] = field(default_factory=dict)
-    #: (args, reference result) → the magnitude rounding errors are relative to (see above)
-    error_scale: ErrorScale | None = None
-
 
 INTRINSICS: dict[str, Intrinsic] = {}
 
@@ -188,6 +173,7 @@ def _add(
     tol: tuple[float, float] = (4.0, 0.0),
     scale: ErrorScale | None = None,
     stages: frozenset[Stage] = BOTH,
+    discards: bool = False,
 ) -> None:
     sigs = (signatures,) if isinstance(signatures, str) else signatures
     if isinstance(glsl, Spelling):
@@ -197,7 +183,9 @@ def _add(
         spell, helpers = glsl, None
     if name in INTRINSICS:
         raise ValueError(f"intrinsic {name} defined twice")
-    INTRINSICS[name] = Intrinsic(name, sigs, spell, numpy, helpers, stages, tol, doc, {}, scale)
+    INTRINSICS[name] = Intrinsic(
+        name, sigs, spell, numpy, helpers, stages, tol, doc, scale, discards
+    )
 
 
 def _e(name: str, template: str | Callable[[Overload], str]) -> Expr:
@@ -375,7 +363,7 @@ _add("fwidth", F1, "fwidth({0})", N.fwidth, "abs(ddx(x)) + abs(ddy(x))", tol=(2,
      scale=N.scale_first, stages=FRAGMENT)  # fmt: skip
 _add("clip", "void(F) [T=float]", Func("clip", G.clip_lines), N.clip,
      "discard the fragment if any component is negative", tol=EXACT,
-     stages=FRAGMENT)  # fmt: skip
+     stages=FRAGMENT, discards=True)  # fmt: skip
 
 # ----------------------------------------------------------------------------- textures
 # Sampler kind → coordinate count D.  Texel offsets: int, or intD where D > 1 (not for CUBE).
@@ -526,9 +514,11 @@ def lookup(name: str) -> Intrinsic | None:
 
 @cache
 def overloads(name: str) -> tuple[Overload, ...]:
-    """Every concrete overload of ``name`` (empty if it is no stdlib function)."""
+    """Every concrete overload of ``name``, bound to its entry (empty for no stdlib function)."""
     info = INTRINSICS.get(name)
-    return expand(name, info.signatures) if info else ()
+    if info is None:
+        return ()
+    return tuple(replace(ov, intrinsic=info) for ov in expand(name, info.signatures))
 
 
 @cache
@@ -546,7 +536,7 @@ def find_overload(name: str, params: tuple[Type, ...]) -> Overload:
 
 def glsl_call(ov: Overload, args: list[str]) -> str:
     """The GLSL expression for a call of ``ov`` with argument texts ``args``."""
-    spell = INTRINSICS[ov.name].glsl
+    spell = ov.entry.glsl
     return spell.format(*args) if isinstance(spell, str) else spell(args, ov)
 
 
@@ -556,7 +546,7 @@ def glsl_helper_definitions(ov: Overload, args: list[str]) -> dict[str, str]:
     ``args`` are the same argument texts as ``glsl_call`` gets (a texel offset, which GLSL
     wants constant, is written into its helper).
     """
-    helpers = INTRINSICS[ov.name].glsl_helpers
+    helpers = ov.entry.glsl_helpers
     return helpers(ov, args) if helpers else {}
 
 

@@ -1,5 +1,7 @@
 """Cg standard-library calls in GLSL, spelled by the intrinsics table (``cgpy.stdlib.table``).
 
+The spelling comes from the entry of the overload sema recorded on the call (``overload``).
+
 The table spells a call from its argument texts and names the helper functions the spelling
 needs.  If a spelling uses an argument more than once and that argument is not a cheap pure
 expression, the call is wrapped in a generated function so the argument is evaluated once.
@@ -17,38 +19,30 @@ from cgpy.backends.glsl.analysis import atomic, call_text, children, is_simple
 from cgpy.backends.glsl.helpers import GlslBackendError
 from cgpy.ir import nodes as N
 from cgpy.ir.types import VOID
-from cgpy.stdlib import table as intrinsics
+from cgpy.stdlib.records import Intrinsic, Overload, overload_of
 
 if TYPE_CHECKING:
     from cgpy.backends.glsl.expr import ExprWriter
 
 
-def find_overload(e: N.IntrinsicCall) -> intrinsics.Overload:
-    """The table's overload with the call's parameter types (or one made from the call)."""
-    finder = getattr(intrinsics, "find_overload", None)
-    if finder is not None:
-        try:
-            result: intrinsics.Overload = finder(e.name, tuple(e.param_types))
-            return result
-        except KeyError:
-            pass
-    return intrinsics.Overload(e.name, tuple(e.param_types), e.type)
+def find_overload(e: N.IntrinsicCall) -> Overload:
+    """The overload sema chose for the call, as it recorded it in the IR (no lookup)."""
+    return overload_of(e)
 
 
-def entry_of(name: str) -> intrinsics.Intrinsic:
-    entry = intrinsics.INTRINSICS.get(name)
-    if entry is None:
-        raise GlslBackendError(f"intrinsic {name!r} has no entry in cgpy.stdlib.table.INTRINSICS")
-    return entry
+def entry_of(ov: Overload) -> Intrinsic:
+    if ov.intrinsic is None:
+        raise GlslBackendError(f"intrinsic {ov} has no entry in cgpy.stdlib.table.INTRINSICS")
+    return ov.intrinsic
 
 
-def spell(ov: intrinsics.Overload, args: list[str]) -> str:
-    glsl = entry_of(ov.name).glsl
+def spell(ov: Overload, args: list[str]) -> str:
+    glsl = entry_of(ov).glsl
     return glsl.format(*args) if isinstance(glsl, str) else glsl(args, ov)
 
 
-def helper_texts(ov: intrinsics.Overload, args: list[str]) -> dict[str, str]:
-    helpers = entry_of(ov.name).glsl_helpers
+def helper_texts(ov: Overload, args: list[str]) -> dict[str, str]:
+    helpers = entry_of(ov).glsl_helpers
     return helpers(ov, args) if helpers is not None else {}
 
 
@@ -65,8 +59,8 @@ def probe_args(w: ExprWriter, e: N.IntrinsicCall, stand_in: str) -> list[str]:
 
 
 def intrinsic_call(w: ExprWriter, e: N.IntrinsicCall) -> str:
-    entry_of(e.name)
     ov = find_overload(e)
+    entry_of(ov)
     outs = ov.out_params
     directions = [N.Direction.OUT if i in outs else N.Direction.IN for i in range(len(e.args))]
     if w.needs_write_back(directions, e.args):

@@ -276,7 +276,7 @@ class ProgramWriter:
                 params[p.var.id] = (fn, k)
         todo: list[N.Expr] = []
         for n in nodes:
-            if isinstance(n, N.IntrinsicCall) and getattr(find_overload(n), "shadow", False):
+            if isinstance(n, N.IntrinsicCall) and find_overload(n).shadow:
                 todo.extend(a for a in n.args if isinstance(a.type, SamplerType))
         shadow = self.ctx.shadow
         while todo:

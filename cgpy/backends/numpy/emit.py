@@ -26,9 +26,10 @@ from __future__ import annotations
 
 import builtins
 import keyword
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 from cgpy.backends.numpy.expr import ExprEmitter, intrinsic_discards
 from cgpy.backends.numpy.values import unsupported, zero_code
@@ -93,8 +94,9 @@ class EmitResult:
     global_names: dict[ir.Variable, str]
     #: check mode: site index → the span of the operation
     sites: list[Span | None]
-    #: intrinsic names the source calls through ``cg.<name>``
-    intrinsics: set[str]
+    #: the intrinsics the source calls through ``cg.<name>``: their NumPy implementations, from
+    #: the overloads sema chose (None: an overload that belongs to no table entry)
+    intrinsics: dict[str, Callable[..., Any] | None]
 
 
 class ModuleEmitter:
@@ -112,7 +114,7 @@ class ModuleEmitter:
         self.consts: dict[str, str] = {}
         self.const_lines: list[str] = []
         self.sites: list[Span | None] = []
-        self.intrinsics: set[str] = set()
+        self.intrinsics: dict[str, Callable[..., Any] | None] = {}
         self.fn_names: dict[ir.Function, str] = {}
         self.global_names: dict[ir.Variable, str] = {}
         self.sources = sources if sources is not None else SourceRegistry()
@@ -133,7 +135,7 @@ class ModuleEmitter:
                 return True
             if isinstance(x, ir.Call) and self.discards.get(x.function, False):
                 return True
-            if isinstance(x, ir.IntrinsicCall) and intrinsic_discards(x.name):
+            if isinstance(x, ir.IntrinsicCall) and intrinsic_discards(x):
                 return True
         return False
 

@@ -12,7 +12,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import Any, Protocol
 
 from cgpy.backends.numpy.values import (
     DT,
@@ -24,6 +24,7 @@ from cgpy.backends.numpy.values import (
     unsupported,
     value_shape,
 )
+from cgpy.core.source import Span
 from cgpy.ir import nodes as ir
 from cgpy.ir.types import (
     VOID,
@@ -37,9 +38,7 @@ from cgpy.ir.types import (
     component_count,
     scalar_kind,
 )
-
-if TYPE_CHECKING:
-    from cgpy.backends.numpy.emit import ModuleEmitter
+from cgpy.stdlib.records import overload_of
 
 _ARITH = {ir.BinaryOp.ADD, ir.BinaryOp.SUB, ir.BinaryOp.MUL, ir.BinaryOp.DIV}
 _PY_OPS = {
@@ -63,27 +62,28 @@ _PY_OPS = {
 }
 
 
-def intrinsic_discards(name: str) -> bool:
-    """Whether an intrinsic may discard lanes (``clip``; or marked ``extra['discards']``)."""
-    from cgpy.stdlib.table import INTRINSICS
-
-    entry = INTRINSICS.get(name)
-    if entry is not None and "discards" in entry.extra:
-        return bool(entry.extra["discards"])
-    return name == "clip"
+def intrinsic_discards(call: ir.IntrinsicCall) -> bool:
+    """Whether the intrinsic sema chose for ``call`` may discard lanes (its entry says so)."""
+    ov = overload_of(call)
+    return ov.intrinsic is not None and ov.intrinsic.discards
 
 
-def intrinsic_out_params(call: ir.IntrinsicCall) -> frozenset[int]:
-    """Indices of the out parameters of the overload an intrinsic call chose."""
-    from cgpy.stdlib import table as intrinsics
+class ModuleState(Protocol):
+    """What expression emission needs of the module being emitted (``emit.ModuleEmitter``)."""
 
-    try:
-        for ov in intrinsics.overloads(call.name):
-            if tuple(ov.params) == tuple(call.param_types):
-                return ov.out_params
-    except NotImplementedError:
-        pass
-    return frozenset()
+    check: bool
+    strict: bool
+    #: each user function's name in the generated module
+    fn_names: dict[ir.Function, str]
+    #: per user function: whether it may discard lanes
+    discards: dict[ir.Function, bool]
+    #: the NumPy implementations the source calls as ``cg.<name>`` (None: the overload sema
+    #: chose belongs to no table entry, an internal error the program reports)
+    intrinsics: dict[str, Callable[..., Any] | None]
+
+    def const(self, code: str, comment: str = "") -> str: ...
+
+    def site(self, span: Span | None) -> int: ...
 
 
 # ----------------------------------------------------------------------------- l-values
@@ -101,7 +101,7 @@ class LValue:
 class ExprEmitter:
     """Expression and l-value emission for ``FunctionEmitter`` (which provides the state)."""
 
-    mod: ModuleEmitter
+    mod: ModuleState
     m: str | None
     synced: bool
     pending_discard: bool
@@ -392,8 +392,9 @@ class ExprEmitter:
         return f"{t}[0]"
 
     def x_IntrinsicCall(self, x: ir.IntrinsicCall) -> str:
-        self.mod.intrinsics.add(x.name)
-        out_params = intrinsic_out_params(x)
+        ov = overload_of(x)  # as sema chose it: the table entry comes with it
+        self.mod.intrinsics[x.name] = ov.intrinsic.numpy if ov.intrinsic is not None else None
+        out_params = ov.out_params
         args: list[str] = []
         outs: list[LValue] = []
         for i, a in enumerate(x.args):
@@ -405,7 +406,7 @@ class ExprEmitter:
             self.line(f"ctx.mask = {self.mcode()}")
             self.synced = True
         code = f"cg.{x.name}(ctx{''.join(', ' + a for a in args)})"
-        if intrinsic_discards(x.name):
+        if intrinsic_discards(x):
             self.pending_discard = True
         if outs:
             t = self.tmp()

@@ -51,8 +51,6 @@ class NumpyProgram:
         check: bool = False,
         max_loop_iterations: int = 1 << 16,
     ):
-        from cgpy.stdlib.table import INTRINSICS
-
         self.program = program
         self.source = emitted.source
         self.precision = precision
@@ -61,13 +59,13 @@ class NumpyProgram:
         self.sites: list[Span | None] = list(emitted.sites)
         self.dtypes = rt.dtypes_for(precision)
         self.float_dtype = self.dtypes[ScalarKind.FLOAT]
-        missing = sorted(n for n in emitted.intrinsics if n not in INTRINSICS)
+        missing = sorted(n for n, impl in emitted.intrinsics.items() if impl is None)
         if missing:
             raise error(
                 "E3302",
                 "the NumPy backend has no implementation of " + ", ".join(missing),
             )
-        cg = SimpleNamespace(**{n: INTRINSICS[n].numpy for n in emitted.intrinsics})
+        cg = SimpleNamespace(**emitted.intrinsics)
         self.namespace: dict[str, Any] = {
             "np": np,
             "rt": rt,
