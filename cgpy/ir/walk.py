@@ -1,20 +1,43 @@
-"""Generic traversal of IR trees: every nested expression and statement, in source order."""
+"""The one generic traversal of IR trees: every nested expression and statement, in source order.
+
+``children(node)`` is defined once for every node class, from its dataclass fields: the fields
+that hold nodes or lists of nodes, in declaration order (which is source order: ``For``'s
+``init``, ``cond``, ``step``, ``body``).  Everything that visits "every node" or "every
+statement" goes through here; code emitters, which handle each node kind in their own way, keep
+their per-node dispatch and use these helpers for the generic parts.
+
+``walk(node)``               ``node`` and everything beneath it, parents before children
+``statements(stmt)``         the statements directly inside ``stmt`` (a block's body, an ``if``'s
+                             branches, a ``for``'s init and body, a loop's body)
+``expressions(stmt)``        the expressions directly in ``stmt`` (not in nested statements)
+``referenced_variables``, ``called_functions``  what a tree reads and calls
+"""
 
 from __future__ import annotations
 
 import dataclasses
 from collections.abc import Iterator
+from functools import cache
 
 from cgpy.ir import nodes as ir
 
+#: fields that never hold a child node (types, spans, variables, callees, overload records)
 _SKIP = {"type", "span", "var", "function", "overload"}
 
 
-def children(node: object) -> Iterator[ir.Expr | ir.Stmt]:
-    for f in dataclasses.fields(node):  # type: ignore[arg-type]
-        if f.name in _SKIP:
-            continue
-        value = getattr(node, f.name)
+@cache
+def _child_fields(cls: type) -> tuple[str, ...]:
+    """The fields of ``cls`` that may hold child nodes (none for a non-dataclass node class,
+    which a backend then reports as unknown when it meets it)."""
+    if not dataclasses.is_dataclass(cls):
+        return ()
+    return tuple(f.name for f in dataclasses.fields(cls) if f.name not in _SKIP)
+
+
+def children(node: ir.Expr | ir.Stmt) -> Iterator[ir.Expr | ir.Stmt]:
+    """The nodes directly beneath ``node``, in source order."""
+    for name in _child_fields(type(node)):
+        value = getattr(node, name)
         items = value if isinstance(value, list) else [value]
         for item in items:
             if isinstance(item, (ir.Expr, ir.Stmt)):
@@ -28,6 +51,16 @@ def walk(node: ir.Expr | ir.Stmt) -> Iterator[ir.Expr | ir.Stmt]:
         n = stack.pop()
         yield n
         stack.extend(reversed(list(children(n))))
+
+
+def statements(stmt: ir.Stmt) -> list[ir.Stmt]:
+    """The statements directly inside ``stmt``, in source order."""
+    return [c for c in children(stmt) if isinstance(c, ir.Stmt)]
+
+
+def expressions(stmt: ir.Stmt) -> list[ir.Expr]:
+    """The expressions directly in ``stmt`` (not those of nested statements)."""
+    return [c for c in children(stmt) if isinstance(c, ir.Expr)]
 
 
 def referenced_variables(node: ir.Expr | ir.Stmt) -> set[ir.Variable]:

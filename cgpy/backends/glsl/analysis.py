@@ -7,6 +7,7 @@ import re
 
 from cgpy.backends.glsl.types import is_glsl_scalar
 from cgpy.ir import nodes as N
+from cgpy.ir import walk
 from cgpy.ir.types import MatrixType, Type, VectorType
 
 _IDENT = re.compile(r"^[A-Za-z_]\w*$")
@@ -59,13 +60,8 @@ def call_text(name: str, args: list[str]) -> str:
 
 
 def children(e: N.Expr) -> list[N.Expr]:
-    out: list[N.Expr] = []
-    for value in vars(e).values():
-        if isinstance(value, N.Expr):
-            out.append(value)
-        elif isinstance(value, list):
-            out.extend(v for v in value if isinstance(v, N.Expr))
-    return out
+    """The expressions directly beneath ``e`` (from the IR's one walker)."""
+    return [c for c in walk.children(e) if isinstance(c, N.Expr)]
 
 
 def is_pure(e: N.Expr) -> bool:

@@ -15,10 +15,11 @@ import re
 from typing import TYPE_CHECKING
 
 from cgpy.backends.glsl import helpers as H
-from cgpy.backends.glsl.analysis import atomic, call_text, children, is_simple
+from cgpy.backends.glsl.analysis import atomic, call_text, is_simple
 from cgpy.backends.glsl.helpers import GlslBackendError
 from cgpy.ir import nodes as N
 from cgpy.ir.types import VOID
+from cgpy.ir.walk import walk
 from cgpy.stdlib.records import Intrinsic, Overload, overload_of
 
 if TYPE_CHECKING:
@@ -48,9 +49,9 @@ def helper_texts(ov: Overload, args: list[str]) -> dict[str, str]:
 
 def is_constant(e: N.Expr) -> bool:
     """Built from literals only (no variable, call or assignment inside)."""
-    if isinstance(e, (N.VarRef, N.Call, N.Assign, N.IncDec, N.IntrinsicCall)):
-        return False
-    return all(is_constant(c) for c in children(e))
+    return not any(
+        isinstance(n, (N.VarRef, N.Call, N.Assign, N.IncDec, N.IntrinsicCall)) for n in walk(e)
+    )
 
 
 def probe_args(w: ExprWriter, e: N.IntrinsicCall, stand_in: str) -> list[str]:

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from collections.abc import Iterator
 
-from cgpy.backends.glsl.analysis import bare, children, normalize_target
+from cgpy.backends.glsl.analysis import bare, normalize_target
 from cgpy.backends.glsl.context import Context, unsupported
 from cgpy.backends.glsl.expr import ExprWriter
 from cgpy.backends.glsl.helpers import GlslBackendError, Helpers, defined_functions
@@ -22,6 +22,7 @@ from cgpy.backends.glsl.names import Namer
 from cgpy.backends.glsl.types import GlslTypes, contains_sampler
 from cgpy.ir import nodes as N
 from cgpy.ir.types import VOID, ArrayType, SamplerType, ScalarKind, ScalarType, StructType, Type
+from cgpy.ir.walk import walk
 
 VERSION = "#version 330 core"
 INDENT = "    "
@@ -38,20 +39,11 @@ def emit(program: N.Program) -> str:
 
 
 def walk_stmt(s: N.Stmt) -> Iterator[N.Stmt | N.Expr]:
-    yield s
-    for value in vars(s).values():
-        items = value if isinstance(value, list) else [value]
-        for item in items:
-            if isinstance(item, N.Stmt):
-                yield from walk_stmt(item)
-            elif isinstance(item, N.Expr):
-                yield from walk_expr(item)
+    return walk(s)  # the IR's one walker
 
 
 def walk_expr(e: N.Expr) -> Iterator[N.Stmt | N.Expr]:
-    yield e
-    for c in children(e):
-        yield from walk_expr(c)
+    return walk(e)
 
 
 def root_var(e: N.Expr) -> N.Variable | None:

@@ -36,7 +36,7 @@ from cgpy.backends.numpy.values import unsupported, zero_code
 from cgpy.core.source import SourceRegistry, Span
 from cgpy.ir import nodes as ir
 from cgpy.ir.types import VOID, Type
-from cgpy.ir.walk import children, walk
+from cgpy.ir.walk import expressions, statements, walk
 
 #: names a Cg identifier may not keep: Python's keywords and builtins (the generated code calls
 #: ``range``; a local ``max`` would shadow nothing today, but stays safe), and the namespace's
@@ -49,25 +49,6 @@ _RESERVED = (
 
 
 # ----------------------------------------------------------------------------- analyses
-
-
-def stmt_exprs(s: ir.Stmt) -> Iterator[ir.Expr]:
-    """Expressions directly in ``s`` (not those of nested statements)."""
-    for c in children(s):
-        if isinstance(c, ir.Expr):
-            yield c
-
-
-def sub_stmts(s: ir.Stmt) -> list[ir.Stmt]:
-    if isinstance(s, ir.Block):
-        return list(s.body)
-    if isinstance(s, ir.If):
-        return [s.then] + ([s.otherwise] if s.otherwise is not None else [])
-    if isinstance(s, ir.For):
-        return list(s.init) + [s.body]
-    if isinstance(s, ir.While | ir.DoWhile):
-        return [s.body]
-    return []
 
 
 @dataclass
@@ -423,10 +404,10 @@ class FunctionEmitter(ExprEmitter):
             yield ("brk", depth)
         elif isinstance(s, ir.Continue):
             yield ("cont", depth)
-        if any(self.mod.discards_in(e) for e in stmt_exprs(s)):
+        if any(self.mod.discards_in(e) for e in expressions(s)):
             yield ("ret", depth)
         inner = depth + 1 if isinstance(s, ir.For | ir.While | ir.DoWhile) else depth
-        for c in sub_stmts(s):
+        for c in statements(s):
             if isinstance(s, ir.For) and c in s.init:
                 yield from self._walk_exits(c, depth)
             else:

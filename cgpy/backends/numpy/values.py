@@ -21,6 +21,7 @@ from cgpy.ir.types import (
     VectorType,
     scalar_kind,
 )
+from cgpy.ir.walk import walk
 
 #: the generated code's name for the dtype of each scalar kind
 DT = {
@@ -106,24 +107,22 @@ def const_index(e: ir.Expr) -> int | None:
     return None
 
 
+#: the node kinds a literal-only expression is built of (its leaves are ``Constant``s)
+_CONST_NODES = (
+    ir.Constant,
+    ir.Convert,
+    ir.Unary,
+    ir.Swizzle,
+    ir.MatrixSwizzle,
+    ir.Binary,
+    ir.Select,
+    ir.Construct,
+    ir.InitList,
+    ir.Index,
+    ir.Member,
+)
+
+
 def is_const(e: ir.Expr) -> bool:
     """Whether ``e`` is built from literals only (no variables, calls or side effects)."""
-    if isinstance(e, ir.Constant):
-        return True
-    if isinstance(e, ir.Convert | ir.Unary):
-        return is_const(e.operand)
-    if isinstance(e, ir.Swizzle | ir.MatrixSwizzle):
-        return is_const(e.base)
-    if isinstance(e, ir.Binary):
-        return is_const(e.left) and is_const(e.right)
-    if isinstance(e, ir.Select):
-        return is_const(e.cond) and is_const(e.if_true) and is_const(e.if_false)
-    if isinstance(e, ir.Construct):
-        return all(is_const(a) for a in e.args)
-    if isinstance(e, ir.InitList):
-        return all(is_const(a) for a in e.elements)
-    if isinstance(e, ir.Index):
-        return is_const(e.base) and is_const(e.index)
-    if isinstance(e, ir.Member):
-        return is_const(e.base)
-    return False
+    return all(isinstance(n, _CONST_NODES) for n in walk(e))
