@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import dataclasses
 from collections.abc import Iterator
-from functools import cache
 
 from cgpy.ir import nodes as ir
 
@@ -25,13 +24,20 @@ from cgpy.ir import nodes as ir
 _SKIP = {"type", "span", "var", "function", "overload"}
 
 
-@cache
+#: per node class, the fields that may hold child nodes (filled on first use)
+_CHILD_FIELDS: dict[type, tuple[str, ...]] = {}
+
+
 def _child_fields(cls: type) -> tuple[str, ...]:
     """The fields of ``cls`` that may hold child nodes (none for a non-dataclass node class,
     which a backend then reports as unknown when it meets it)."""
-    if not dataclasses.is_dataclass(cls):
-        return ()
-    return tuple(f.name for f in dataclasses.fields(cls) if f.name not in _SKIP)
+    fields = _CHILD_FIELDS.get(cls)
+    if fields is None:
+        fields = ()
+        if dataclasses.is_dataclass(cls):
+            fields = tuple(f.name for f in dataclasses.fields(cls) if f.name not in _SKIP)
+        _CHILD_FIELDS[cls] = fields
+    return fields
 
 
 def children(node: ir.Expr | ir.Stmt) -> Iterator[ir.Expr | ir.Stmt]:
