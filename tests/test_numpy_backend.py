@@ -118,6 +118,20 @@ def test_every_ir_node_has_a_handler():
     assert not missing, f"the NumPy emitter has no handler for {missing}"
 
 
+def test_the_implementation_comes_from_the_recorded_overload(fakes):
+    """The program calls the implementation of the overload on the IR call; one that belongs to
+    no table entry is reported (E3302), not looked up by its name."""
+    src = """float4 main(float4 c : COLOR0) : COLOR { return float4(fk_probe(c.x), abs(c.yzw)); }"""
+    program = cgpy.compile(src).ir
+    probe, absolute = [x for x in walk(program.entry.body) if isinstance(x, ir.IntrinsicCall)]
+    ns = load(program).namespace["cg"]
+    assert ns.fk_probe is _probe and ns.abs is intrinsics.INTRINSICS["abs"].numpy
+    absolute.overload = replace(absolute.overload, intrinsic=None)
+    with pytest.raises(CgError) as e:
+        load(program)
+    assert e.value.diagnostics[0].code == "E3302" and "abs" in e.value.diagnostics[0].message
+
+
 def test_emitted_source_is_readable_python_with_cg_lines():
     src = """float4 main(float4 c : COLOR0, uniform float k) : COLOR {
         float4 r = c * k;
