@@ -2,13 +2,15 @@
 expectations computed independently (plain per-lane Python or vectorised NumPy formulas).
 
 Programs come from Cg text through ``cgpy.compile``; the few intrinsics these tests need are
-test doubles (``fk_*``) installed into the stdlib table for the test, so the backend is tested
-on its own.  Tests of real stdlib functions (``mul``) skip while the table lacks them.
+test doubles (``fk_*``) offered to sema for the test (the stdlib table stays as it is), so the
+backend is tested on its own.  Tests of real stdlib functions (``mul``) skip while the table
+lacks them.
 """
 
 from __future__ import annotations
 
 import inspect
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -82,24 +84,18 @@ _FAKES = {
 
 @pytest.fixture
 def fakes(monkeypatch):
+    """Sema is offered the doubles, each overload bound to its own entry; the stdlib table is
+    left alone, so the backend can reach a double only through the overload sema recorded."""
     real = checker.intrinsic_overloads
-    real_public = intrinsics.overloads
+    bound = {
+        name: (replace(ov, intrinsic=Intrinsic(name, (), glsl="", numpy=fn, **extra)),)
+        for name, (ov, fn, extra) in _FAKES.items()
+    }
 
     def fake_overloads(name):
-        if name in _FAKES:
-            return (_FAKES[name][0],)
-        return real(name)
-
-    def fake_public(name):
-        if name in _FAKES:
-            return (_FAKES[name][0],)
-        return real_public(name)
+        return bound[name] if name in bound else real(name)
 
     monkeypatch.setattr(checker, "intrinsic_overloads", fake_overloads)
-    monkeypatch.setattr(intrinsics, "overloads", fake_public)
-    for name, (_, fn, extra) in _FAKES.items():
-        entry = Intrinsic(name, (), glsl="", numpy=fn, extra=extra)
-        monkeypatch.setitem(intrinsics.INTRINSICS, name, entry)
     SEEN.clear()
     return SEEN
 
@@ -120,6 +116,20 @@ def test_every_ir_node_has_a_handler():
     missing = [c.__name__ for c in exprs if not hasattr(fe, f"x_{c.__name__}")]
     missing += [c.__name__ for c in stmts if not hasattr(fe, f"s_{c.__name__}")]
     assert not missing, f"the NumPy emitter has no handler for {missing}"
+
+
+def test_the_implementation_comes_from_the_recorded_overload(fakes):
+    """The program calls the implementation of the overload on the IR call; one that belongs to
+    no table entry is reported (E3302), not looked up by its name."""
+    src = """float4 main(float4 c : COLOR0) : COLOR { return float4(fk_probe(c.x), abs(c.yzw)); }"""
+    program = cgpy.compile(src).ir
+    probe, absolute = [x for x in walk(program.entry.body) if isinstance(x, ir.IntrinsicCall)]
+    ns = load(program).namespace["cg"]
+    assert ns.fk_probe is _probe and ns.abs is intrinsics.INTRINSICS["abs"].numpy
+    absolute.overload = replace(absolute.overload, intrinsic=None)
+    with pytest.raises(CgError) as e:
+        load(program)
+    assert e.value.diagnostics[0].code == "E3302" and "abs" in e.value.diagnostics[0].message
 
 
 def test_emitted_source_is_readable_python_with_cg_lines():

@@ -7,6 +7,7 @@ import re
 
 from cgpy.backends.glsl.types import is_glsl_scalar
 from cgpy.ir import nodes as N
+from cgpy.ir import walk
 from cgpy.ir.types import MatrixType, Type, VectorType
 
 _IDENT = re.compile(r"^[A-Za-z_]\w*$")
@@ -60,19 +61,14 @@ def call_text(name: str, args: list[str]) -> str:
 
 def is_constant(e: N.Expr) -> bool:
     """Built from literals only (no variable, call or assignment inside)."""
-    if isinstance(e, (N.VarRef, N.Call, N.Assign, N.IncDec, N.IntrinsicCall)):
-        return False
-    return all(is_constant(c) for c in children(e))
+    return not any(
+        isinstance(n, (N.VarRef, N.Call, N.Assign, N.IncDec, N.IntrinsicCall)) for n in walk.walk(e)
+    )
 
 
 def children(e: N.Expr) -> list[N.Expr]:
-    out: list[N.Expr] = []
-    for value in vars(e).values():
-        if isinstance(value, N.Expr):
-            out.append(value)
-        elif isinstance(value, list):
-            out.extend(v for v in value if isinstance(v, N.Expr))
-    return out
+    """The expressions directly beneath ``e`` (from the IR's one walker)."""
+    return [c for c in walk.children(e) if isinstance(c, N.Expr)]
 
 
 def is_simple(e: N.Expr) -> bool:

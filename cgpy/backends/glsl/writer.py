@@ -14,7 +14,7 @@ from __future__ import annotations
 from collections.abc import Iterator
 
 from cgpy.backends.glsl import intrinsics as I
-from cgpy.backends.glsl.analysis import bare, children, normalize_target
+from cgpy.backends.glsl.analysis import bare, normalize_target
 from cgpy.backends.glsl.context import Context, unsupported
 from cgpy.backends.glsl.expr import ExprWriter
 from cgpy.backends.glsl.helpers import GlslBackendError, Helpers, defined_functions
@@ -25,6 +25,7 @@ from cgpy.backends.glsl.targets import Target, get_target
 from cgpy.backends.glsl.types import GlslTypes, contains_sampler
 from cgpy.ir import nodes as N
 from cgpy.ir.types import VOID, ArrayType, SamplerType, ScalarKind, ScalarType, StructType, Type
+from cgpy.ir.walk import walk
 
 INDENT = "    "
 
@@ -41,20 +42,11 @@ def emit(program: N.Program, target: str | Target | None = None) -> GlslOutput:
 
 
 def walk_stmt(s: N.Stmt) -> Iterator[N.Stmt | N.Expr]:
-    yield s
-    for value in vars(s).values():
-        items = value if isinstance(value, list) else [value]
-        for item in items:
-            if isinstance(item, N.Stmt):
-                yield from walk_stmt(item)
-            elif isinstance(item, N.Expr):
-                yield from walk_expr(item)
+    return walk(s)  # the IR's one walker
 
 
 def walk_expr(e: N.Expr) -> Iterator[N.Stmt | N.Expr]:
-    yield e
-    for c in children(e):
-        yield from walk_expr(c)
+    return walk(e)
 
 
 def root_var(e: N.Expr) -> N.Variable | None:
@@ -280,7 +272,7 @@ class ProgramWriter:
                 params[p.var.id] = (fn, k)
         todo: list[N.Expr] = []
         for n in nodes:
-            if isinstance(n, N.IntrinsicCall) and getattr(I.find_overload(n), "shadow", False):
+            if isinstance(n, N.IntrinsicCall) and I.find_overload(n).shadow:
                 todo.extend(a for a in n.args if isinstance(a.type, SamplerType))
         shadow = self.ctx.shadow
         while todo:
@@ -299,7 +291,7 @@ class ProgramWriter:
                 i for i, p in enumerate(node.function.params) if p.direction is not N.Direction.IN
             ]
         else:
-            ov = I.find_overload(node)  # by module: tests install entries
+            ov = I.find_overload(node)
             outs = sorted(ov.out_params)
             # reserve the table's helper names before any user name is given out
             stand_ins = I.probe_args(self.exprs, node, "cg_ph{}_")

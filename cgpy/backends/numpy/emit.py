@@ -26,16 +26,17 @@ from __future__ import annotations
 
 import builtins
 import keyword
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 from cgpy.backends.numpy.expr import ExprEmitter, intrinsic_discards
 from cgpy.backends.numpy.values import unsupported, zero_code
 from cgpy.core.source import SourceRegistry, Span
 from cgpy.ir import nodes as ir
 from cgpy.ir.types import VOID, Type
-from cgpy.ir.walk import children, walk
+from cgpy.ir.walk import expressions, statements, walk
 
 #: names a Cg identifier may not keep: Python's keywords and builtins (the generated code calls
 #: ``range``; a local ``max`` would shadow nothing today, but stays safe), and the namespace's
@@ -48,25 +49,6 @@ _RESERVED = (
 
 
 # ----------------------------------------------------------------------------- analyses
-
-
-def stmt_exprs(s: ir.Stmt) -> Iterator[ir.Expr]:
-    """Expressions directly in ``s`` (not those of nested statements)."""
-    for c in children(s):
-        if isinstance(c, ir.Expr):
-            yield c
-
-
-def sub_stmts(s: ir.Stmt) -> list[ir.Stmt]:
-    if isinstance(s, ir.Block):
-        return list(s.body)
-    if isinstance(s, ir.If):
-        return [s.then] + ([s.otherwise] if s.otherwise is not None else [])
-    if isinstance(s, ir.For):
-        return list(s.init) + [s.body]
-    if isinstance(s, ir.While | ir.DoWhile):
-        return [s.body]
-    return []
 
 
 @dataclass
@@ -93,8 +75,9 @@ class EmitResult:
     global_names: dict[ir.Variable, str]
     #: check mode: site index → the span of the operation
     sites: list[Span | None]
-    #: intrinsic names the source calls through ``cg.<name>``
-    intrinsics: set[str]
+    #: the intrinsics the source calls through ``cg.<name>``: their NumPy implementations, from
+    #: the overloads sema chose (None: an overload that belongs to no table entry)
+    intrinsics: dict[str, Callable[..., Any] | None]
 
 
 class ModuleEmitter:
@@ -112,7 +95,7 @@ class ModuleEmitter:
         self.consts: dict[str, str] = {}
         self.const_lines: list[str] = []
         self.sites: list[Span | None] = []
-        self.intrinsics: set[str] = set()
+        self.intrinsics: dict[str, Callable[..., Any] | None] = {}
         self.fn_names: dict[ir.Function, str] = {}
         self.global_names: dict[ir.Variable, str] = {}
         self.sources = sources if sources is not None else SourceRegistry()
@@ -133,7 +116,7 @@ class ModuleEmitter:
                 return True
             if isinstance(x, ir.Call) and self.discards.get(x.function, False):
                 return True
-            if isinstance(x, ir.IntrinsicCall) and intrinsic_discards(x.name):
+            if isinstance(x, ir.IntrinsicCall) and intrinsic_discards(x):
                 return True
         return False
 
@@ -421,10 +404,10 @@ class FunctionEmitter(ExprEmitter):
             yield ("brk", depth)
         elif isinstance(s, ir.Continue):
             yield ("cont", depth)
-        if any(self.mod.discards_in(e) for e in stmt_exprs(s)):
+        if any(self.mod.discards_in(e) for e in expressions(s)):
             yield ("ret", depth)
         inner = depth + 1 if isinstance(s, ir.For | ir.While | ir.DoWhile) else depth
-        for c in sub_stmts(s):
+        for c in statements(s):
             if isinstance(s, ir.For) and c in s.init:
                 yield from self._walk_exits(c, depth)
             else:
