@@ -251,7 +251,7 @@ void main() {
                 f"o = vec4({', '.join(exprs)}); }}\n"
             )
             out = self.fullscreen(fs, (256, 256), textures={"a": t1, "b": t2})
-            for c, e in enumerate(exprs):
+            for c in range(len(exprs)):
                 self.arrays[f"fn_{key}{c}"] = out[..., c]
             self.report[f"fn_{key}"] = list(exprs)
         t1.release()
@@ -421,7 +421,8 @@ out vec4 o; void main() { o = vec4(1.0); }
         res: dict[str, float] = {}
         prog = self.ctx.program(
             vertex_shader=VS_FULL,
-            fragment_shader="#version 330\nout vec4 o; void main() { o = vec4(0.2, 0.4, 0.6, 1); }\n",
+            fragment_shader="#version 330\nout vec4 o;\n"
+            "void main() { o = vec4(0.2, 0.4, 0.6, 1); }\n",
         )
         vao = self.ctx.vertex_array(prog, [(self.tri, "2f", "p")])
         for n in (2048, 8192):
@@ -453,7 +454,7 @@ out vec4 o; void main() { o = vec4(1.0); }
 
             def clear_depth(fb: Any = fb_cd) -> None:
                 fb.use()
-                self.ctx.clear(depth=1.0, color=None) if False else fb.clear(depth=1.0, color=None)
+                fb.clear(depth=1.0, color=None)
 
             try:
                 res[f"{n}_clear_depth"] = timed(clear_depth)
@@ -482,7 +483,8 @@ def main(argv: list[str]) -> int:
     out.mkdir(parents=True, exist_ok=True)
     p = Probe()
     renderer = p.info.get("GL_RENDERER", "")
-    tag = "nvidia" if "NVIDIA" in renderer.upper() else "llvmpipe" if "llvmpipe" in renderer else "gl"
+    upper = renderer.upper()
+    tag = "nvidia" if "NVIDIA" in upper else "llvmpipe" if "LLVMPIPE" in upper else "gl"
     steps = ["compile_logs", "bilinear", "lod", "mipmaps", "functions", "denormals", "unorm8",
              "derivatives", "coverage"]
     if "--speed" in argv:

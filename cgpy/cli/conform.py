@@ -25,6 +25,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from cgpy.backends.numpy.driver_models import MODEL_NAMES
 from cgpy.core.diagnostics import CgError
 
 _EPILOG = """\
@@ -78,6 +79,11 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         help="folder for NAME.gpu.png, NAME.numpy.png, NAME.diff.png (default: current folder)",
     )
     p.add_argument("--backend", help=argparse.SUPPRESS)
+    p.add_argument("--gpu-model", choices=("auto", *MODEL_NAMES), default="auto",
+                   help="the NumPy backend's driver model: whose free choices in texture "
+                   "filtering, mipmap level selection and colour rounding it copies "
+                   "(cgpy.backends.numpy.driver_models); auto (default): the GL renderer's, "
+                   "llvmpipe's for a driver not measured")  # fmt: skip
     p.add_argument("--oracle", choices=("cg-runtime", "cgc-glsl"),
                    help="compare the GPU backend with NVIDIA's Cg Toolkit instead: the Cg "
                    "runtime (libCg, arbvp1/arbfp1, Xvfb) or cgc's GLSL translation")  # fmt: skip
@@ -194,6 +200,11 @@ def _conform(args: argparse.Namespace, scene: Any, macros: dict[str, str]) -> in
             cpu = open_oracle(args.oracle, scene, ctx=ctx, mesh=gpu.mesh, defines=macros,
                               include_dirs=args.include_dirs)  # fmt: skip
         else:
+            from cgpy.backends.numpy.driver_models import model_for_renderer
+
+            model = getattr(args, "gpu_model", None) or "auto"
+            if model == "auto":
+                model = model_for_renderer(_renderer(gpu))
             cpu = CPUSceneRenderer(
                 scene,
                 vertex,
@@ -201,17 +212,20 @@ def _conform(args: argparse.Namespace, scene: Any, macros: dict[str, str]) -> in
                 mesh=gpu.mesh,
                 precision=args.precision or "float32",
                 check=args.check,
+                gpu_model=model,
             )
         if gpu.warnings:
             warnings = flag_diagnostics(gpu.warnings)
             print(render_warnings((vertex, fragment), warnings), file=sys.stderr)
+        model = getattr(cpu, "gpu_model", None)
         stem = Path(scene.source).stem if scene.source else Path(scene.fragment).stem
         precision = args.precision or "float32"
         w, h = scene.size
         print(
             f"conform {scene.source or f'{scene.vertex} {scene.fragment}'} ({w}x{h}, "
             f"{scene.frames} frame{'s' if scene.frames != 1 else ''}; gpu: "
-            f"{_renderer(gpu)}; {other}: {'NVIDIA Cg Toolkit' if args.oracle else precision})"
+            f"{_renderer(gpu)}; {other}: "
+            f"{'NVIDIA Cg Toolkit' if args.oracle else f'{precision}, {model} model'})"
         )
         for note in getattr(cpu, "notes", []):
             print(f"  {other}: {note}")

@@ -91,16 +91,25 @@ def open_scene(
     precision: str | None = None,
     check: bool = False,
     mesh: Mesh | None = None,
+    gpu_model: str | None = None,
 ) -> SceneBackend:
-    """The renderer ``choice`` names, ready to draw ``scene``'s frames."""
+    """The renderer ``choice`` names, ready to draw ``scene``'s frames; ``gpu_model``: the
+    NumPy backend's driver model (``cgpy.backends.numpy.driver_models``; None: llvmpipe's)."""
     if choice.name == "gpu":
         from cgpy.runtime.gpu.gl import GPUSceneRenderer
 
         return GPUSceneRenderer(scene, vertex, fragment, ctx=choice.ctx, mesh=mesh)
     from cgpy.runtime.cpu.runner import CPUSceneRenderer
 
+    model = gpu_model if gpu_model not in (None, "auto") else "llvmpipe"
     return CPUSceneRenderer(
-        scene, vertex, fragment, mesh=mesh, precision=precision or GPU_PRECISION, check=check
+        scene,
+        vertex,
+        fragment,
+        mesh=mesh,
+        precision=precision or GPU_PRECISION,
+        check=check,
+        gpu_model=model,
     )
 
 
@@ -115,6 +124,7 @@ def open_config(
     precision: str | None = None,
     check: bool = False,
     mesh: Mesh | None = None,
+    gpu_model: str | None = None,
 ) -> SceneBackend:
     """A renderer for ``scene`` on the backend ``choice`` names, at the given refinement:
     the teapot at ``subdivisions`` per patch, ``spp`` = k² samples per pixel (drawn at k× the
@@ -128,7 +138,7 @@ def open_config(
     if mesh is None:
         mesh = teapot_mesh(scene, subdivisions)
     inner = open_scene(large, vertex, fragment, choice, precision=precision, check=check,
-                       mesh=mesh)  # fmt: skip
+                       mesh=mesh, gpu_model=gpu_model)  # fmt: skip
     return Supersampled(inner, k, scene) if k > 1 else inner
 
 
@@ -141,11 +151,6 @@ def open_renderer(
     tell: Callable[[Worded], None] | None = None,
     create_context: Any = None,
 ) -> SceneBackend:
-    """The renderer ``options`` ask for.  Under ``auto`` it tells which backend it chose and
-    why.  A quality preset (``cgpy.runtime.quality``) sets the teapot's subdivisions, the
-    samples per pixel and, on the NumPy backend, its precision unless ``options.precision``
-    says otherwise (under ``auto`` a float64 preset so chooses the NumPy backend)."""
-    from cgpy.runtime.quality import PRESETS
 
     say = tell or (lambda message: None)
     preset = PRESETS[options.quality] if options.quality is not None else None

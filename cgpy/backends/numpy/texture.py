@@ -23,6 +23,10 @@ CLAMP_TO_EDGE), every rule reproducing llvmpipe's output exactly in our probes:
 * **trilinear** (LINEAR_MIPMAP_LINEAR): levels ⌊λ⌋ and ⌊λ⌋+1 (clamped to the last level with
   weight 0), weight ``⌊fract(λ)·256⌋``, the same 8-bit lerp.
 
+Those are the ``llvmpipe`` driver model; ``model="nvidia"`` and ``model="exact"`` take the
+rules of ``cgpy.backends.numpy.driver_models`` instead (8-bit weights with an exact lerp stored
+in 16 bits, NVIDIA's approximate λ, box-filtered mipmaps; or the spec's exact formulas).
+
 Float textures (``format="float"``) are filtered in float arithmetic (llvmpipe's SoA path,
 not measured bit for bit).  CUBE (non-seamless, faces clamped to edge, approximate LOD), 1D, 3D
 and RECT (unnormalised coordinates, level 0) are supported at that fidelity.
@@ -36,6 +40,7 @@ from typing import Literal
 
 import numpy as np
 
+from cgpy.backends.numpy import driver_models
 from cgpy.backends.numpy.quads import coarse_derivatives, per_quad
 
 Kind = Literal["1D", "2D", "3D", "CUBE", "RECT"]
@@ -102,6 +107,8 @@ class Texture:
     filter: Filter = "linear"
     wrap: tuple[Wrap, Wrap, Wrap] = ("repeat", "repeat", "repeat")
     lod_bias: float = 0.0
+    #: the driver model (``driver_models.MODEL_NAMES``): whose filtering this texture copies
+    model: str = "llvmpipe"
     _sizes: list[tuple[int, int, int]] = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
@@ -121,6 +128,7 @@ class Texture:
         wrap: Wrap | Sequence[Wrap] = "repeat",
         top_first: bool = True,
         format: Format = "rgba8",
+        model: str = "llvmpipe",
     ) -> Texture:
         """A texture from an image array: (W, C) for 1D, (H, W, C) for 2D/RECT, (D, H, W, C) for
         3D; uint8 or float in [0, 1].  With ``top_first`` row 0 of the image is t = 1."""
@@ -137,7 +145,7 @@ class Texture:
             img = img[None, None]
             if top_first:
                 img = img[:, :, ::-1]
-        return cls._build(img, kind, filter, wrap, format)
+        return cls._build(img, kind, filter, wrap, format, model)
 
     @classmethod
     def cube(
@@ -147,6 +155,7 @@ class Texture:
         filter: Filter = "linear",
         top_first: bool = False,
         format: Format = "rgba8",
+        model: str = "llvmpipe",
     ) -> Texture:
         """A cube map from six square (H, W, C) faces in GL order +X −X +Y −Y +Z −Z.  Faces are
         taken in GL memory order (row 0 at t = 0) unless ``top_first``."""
@@ -155,7 +164,7 @@ class Texture:
         arr = np.stack([to_rgba(np.asarray(f)) for f in faces])[:, None]
         if top_first:
             arr = arr[:, :, ::-1]
-        return cls._build(arr, "CUBE", filter, "clamp", format)
+        return cls._build(arr, "CUBE", filter, "clamp", format, model)
 
     @classmethod
     def _build(
@@ -165,6 +174,7 @@ class Texture:
         filter: Filter,
         wrap: Wrap | Sequence[Wrap],
         format: Format,
+        model: str = "llvmpipe",
     ) -> Texture:
         if format == "rgba8":
             level0 = quantize_rgba8(level0)
@@ -173,8 +183,8 @@ class Texture:
         wraps = (wrap,) * 3 if isinstance(wrap, str) else tuple(wrap) + ("repeat",) * 3
         levels = [np.ascontiguousarray(level0)]
         if filter == "mipmap" and kind != "RECT":
-            levels = mipmap_chain(levels[0])
-        return cls(levels, kind, filter, (wraps[0], wraps[1], wraps[2]))
+            levels = mipmap_chain(levels[0], model)
+        return cls(levels, kind, filter, (wraps[0], wraps[1], wraps[2]), model=model)
 
     # -- properties ---------------------------------------------------------------------------
 
@@ -187,7 +197,16 @@ class Texture:
     def _aos(self) -> bool:
         """Filtered in llvmpipe's 8-bit fixed point (RGBA8, not a cube map: cube maps take its
         float path, measured)."""
-        return self.fixed_point and self.kind != "CUBE"
+        return self.fixed_point and self.kind != "CUBE" and self._driver.lerp == "fixed8"
+
+    @property
+    def _driver(self) -> driver_models.DriverModel:
+        return driver_models.get(self.model)
+
+    @property
+    def _fixed_weights(self) -> bool:
+        """Bilinear weights on the 8-bit sub-texel grid (llvmpipe's RGBA8 path, NVIDIA always)."""
+        return self._aos or (self.fixed_point and self._driver.lerp == "unorm16")
 
     @property
     def size(self) -> tuple[int, int, int]:
@@ -209,8 +228,22 @@ class Texture:
         drdx: np.ndarray | None = None,
         drdy: np.ndarray | None = None,
     ) -> np.ndarray:
-        """λ from the derivatives of the (normalised) coordinates, as llvmpipe computes it."""
+        """λ from the derivatives of the (normalised) coordinates, as the driver model's driver
+        computes it (llvmpipe's by default)."""
         w, h, d = (_F32(v) for v in self.size)
+        rule = self._driver.lod
+        if rule != "mesa":
+            gx = [_F32(dsdx) * w]
+            gy = [_F32(dsdy) * w]
+            if self.dims >= 2:
+                gx.append(_F32(dtdx) * h)
+                gy.append(_F32(dtdy) * h)
+            if self.dims >= 3 and drdx is not None and drdy is not None:
+                gx.append(_F32(drdx) * d)
+                gy.append(_F32(drdy) * d)
+            if rule == "nvidia":
+                return driver_models.nvidia_lod(gx, gy)
+            return driver_models.exact_lod(gx, gy)
         rx = np.square(_F32(dsdx) * w)
         ry = np.square(_F32(dsdy) * w)
         if self.dims >= 2:
@@ -349,6 +382,8 @@ class Texture:
         return self._normalise(out)
 
     def _normalise(self, texels: np.ndarray) -> np.ndarray:
+        if self.fixed_point and self._driver.lerp == "unorm16" and self.kind != "CUBE":
+            texels = driver_models.quantize_unorm16(texels)
         if self.fixed_point:
             return (texels.astype(np.float32) / _F32(255)).astype(np.float32)
         return texels.astype(np.float32)
@@ -389,6 +424,8 @@ class Texture:
         if self._aos:
             w = np.floor(frac * 256).astype(np.int64)[:, None]
             return lerp8(a, b, w)
+        if self._fixed_weights:  # NVIDIA: the level weight on the same 1/256 grid
+            frac = np.floor(frac * 256 + 0.5) / 256
         result: np.ndarray = a + frac[:, None] * (b - a)
         return result
 
@@ -421,7 +458,12 @@ class Texture:
         if not linear:
             i, j, k = (_nearest(c, n, m) for c, n, m in axes)
             return data(face, k, j, i)
-        (i0, i1, fi), (j0, j1, fj), (k0, k1, fk) = (_linear(c, n, m, self._aos) for c, n, m in axes)
+        fixed = self._fixed_weights
+        (i0, i1, fi), (j0, j1, fj), (k0, k1, fk) = (
+            _linear(c, n, m, fixed, half_up=not self._aos) for c, n, m in axes
+        )
+        if fixed and not self._aos:  # NVIDIA: 8-bit weights, exact lerp
+            fi, fj, fk = (f / float(1 << _FRACTION_BITS) for f in (fi, fj, fk))
         mix = lerp8 if self._aos else _lerpf
         row0 = mix(data(face, k0, j0, i0), data(face, k0, j0, i1), fi)
         row1 = mix(data(face, k0, j1, i0), data(face, k0, j1, i1), fi)
@@ -460,12 +502,14 @@ def _nearest(c: np.ndarray, n: int, mode: Wrap) -> np.ndarray:
 
 
 def _linear(
-    c: np.ndarray, n: int, mode: Wrap, fixed: bool
+    c: np.ndarray, n: int, mode: Wrap, fixed: bool, half_up: bool = False
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     c = _prewrap(np.asarray(c, dtype=np.float32), n, mode)
     u = c * _F32(n) - _F32(0.5)
     if fixed:
-        fx = np.rint(u.astype(np.float64) * (1 << _FRACTION_BITS)).astype(np.int64)
+        scaled = u.astype(np.float64) * (1 << _FRACTION_BITS)
+        # llvmpipe rounds ties to even, NVIDIA up (measured: 4096 positions between centres)
+        fx = (np.floor(scaled + 0.5) if half_up else np.rint(scaled)).astype(np.int64)
         i0 = fx >> _FRACTION_BITS
         weight = (fx & ((1 << _FRACTION_BITS) - 1))[:, None]
     else:
@@ -475,15 +519,22 @@ def _linear(
     return _wrap(i0, n, mode), _wrap(i0 + 1, n, mode), weight
 
 
-def mipmap_chain(level0: np.ndarray) -> list[np.ndarray]:
+def mipmap_chain(level0: np.ndarray, model: str = "llvmpipe") -> list[np.ndarray]:
     """The levels ``glGenerateMipmap`` gives on llvmpipe: each level samples the previous one
-    with the linear filter (clamped) at its own texel centres."""
+    with the linear filter (clamped) at its own texel centres.  Other driver models box-filter
+    even sizes (``driver_models.box_mipmap``)."""
+    rule = driver_models.get(model).mipmaps
     levels = [level0]
     while True:
         prev = levels[-1]
         _, d, h, w, _ = prev.shape
         if w == 1 and h == 1 and d == 1:
             return levels
+        if rule != "linear" and prev.dtype == np.uint8:
+            box = driver_models.box_mipmap(prev, half_down=rule == "box_half_down")
+            if box is not None:
+                levels.append(box)
+                continue
         nw, nh, nd = max(w // 2, 1), max(h // 2, 1), max(d // 2, 1)
         src = Texture([prev], "3D" if d > 1 else "2D", "linear", ("clamp", "clamp", "clamp"))
         s = (np.arange(nw, dtype=np.float32) + _F32(0.5)) / _F32(nw)

@@ -128,6 +128,8 @@ class Framebuffer:
     height: int
     clear_color: Sequence[float] = (0.0, 0.0, 0.0, 1.0)
     clear_depth: float = 1.0
+    #: whose float → RGBA8 conversion the colour write copies (``driver_models``)
+    gpu_model: str = "llvmpipe"
     color8: np.ndarray = field(init=False)
     color: np.ndarray = field(init=False)
     depth24: np.ndarray = field(init=False)
@@ -142,12 +144,19 @@ class Framebuffer:
         rgba = list(self.clear_color) + [1.0] * (4 - len(self.clear_color))
         c = np.asarray(rgba[:4], dtype=np.float32)
         self.color = np.broadcast_to(c, (self.height, self.width, 4)).copy()
-        self.color8 = np.broadcast_to(to_unorm8(c), (self.height, self.width, 4)).copy()
+        self.color8 = np.broadcast_to(self._unorm8(c), (self.height, self.width, 4)).copy()
         d = np.rint(_F32(np.clip(self.clear_depth, 0.0, 1.0)) * _F32(DEPTH_MAX))
         self.depth24 = np.full((self.height, self.width), int(d), dtype=np.int64)
         self.coverage = np.zeros((self.height, self.width), dtype=np.int32)
         self.written = np.zeros((self.height, self.width), dtype=bool)
         self.nonfinite = 0
+
+    def _unorm8(self, c: np.ndarray) -> np.ndarray:
+        if self.gpu_model == "llvmpipe":
+            return to_unorm8(c)
+        from cgpy.backends.numpy import driver_models
+
+        return driver_models.to_unorm8(c, driver_models.get(self.gpu_model))
 
     @property
     def depth(self) -> np.ndarray:
@@ -238,7 +247,7 @@ class Framebuffer:
             return
         self.nonfinite += int(np.count_nonzero(~np.isfinite(color.sum(axis=1, dtype=np.float64))))
         self.color.reshape(-1, 4)[pix] = color
-        self.color8.reshape(-1, 4)[pix] = to_unorm8(color)
+        self.color8.reshape(-1, 4)[pix] = self._unorm8(color)
         self.written.reshape(-1)[pix] = True
         if depth_test:
             self.depth24.reshape(-1)[pix] = z24

@@ -68,6 +68,7 @@ class CPURunner:
         precision: str = "float32",
         check: bool = False,
         max_lanes: int = 1 << 16,
+        gpu_model: str = "llvmpipe",
     ) -> None:
         unmatched = missing_varyings(vertex, fragment)
         if unmatched:
@@ -78,6 +79,8 @@ class CPURunner:
         self.precision = precision
         self.check = check
         self.max_lanes = max_lanes
+        #: whose free choices (filtering, λ, mipmaps, colour write) the pictures copy
+        self.gpu_model = gpu_model
         self.programs = tuple(
             load(
                 _ir(p),
@@ -150,7 +153,9 @@ class CPURunner:
         if tex is None:
             img = load_texture(spec.path)
             filt: Any = spec.filter
-            tex = Texture.from_image(img, filter=filt, wrap="repeat", top_first=False)
+            tex = Texture.from_image(
+                img, filter=filt, wrap="repeat", top_first=False, model=self.gpu_model
+            )
             self._textures[key] = tex
         return tex
 
@@ -196,7 +201,7 @@ class CPURunner:
             return out
 
         r, g, b = (float(c) for c in clear[:3])
-        fb = cpu.Framebuffer(w, h, clear_color=(r, g, b, 1.0))
+        fb = cpu.Framebuffer(w, h, clear_color=(r, g, b, 1.0), gpu_model=self.gpu_model)
         fb.draw(
             self._attributes,
             self._indices,
@@ -250,14 +255,16 @@ class CPUSceneRenderer(SceneRenderer):
         mesh: Mesh | None = None,
         precision: str = "float32",
         check: bool = False,
+        gpu_model: str = "llvmpipe",
     ) -> None:
         self.precision = precision
         self.check = check
+        self.gpu_model = gpu_model
         super().__init__(scene, vertex, fragment, mesh=mesh)
 
     def make_runner(self, vertex: HostProgram, fragment: HostProgram, size: Sequence[int]) -> Any:
         return CPURunner(vertex, fragment, (size[0], size[1]), precision=self.precision,
-                         check=self.check)  # fmt: skip
+                         check=self.check, gpu_model=self.gpu_model)  # fmt: skip
 
     def render(self, frame: Any) -> np.ndarray:
         """One frame: (h, w, 4) uint8 RGBA, bottom row first (in check mode its report is
