@@ -84,7 +84,29 @@ def _new_context() -> Any:
     )
 
 
-_MESA_MSG = re.compile(r"^(\d+):(\d+)\((\d+)\): (error|warning): (.*)$")
+#: one message of a GLSL compiler's log: (source string, line, severity, text) from each driver
+#: measured (issue 14): Mesa ``0:7(12): error: `x' undeclared``, NVIDIA ``0(7) : error C1503:
+#: undefined variable "x"``, and the ``ERROR: 0:7: ...`` form of AMD's and Intel's Windows
+#: drivers (and glslang) for good measure
+_LOG_FORMATS = (
+    re.compile(r"^(?P<src>\d+):(?P<line>\d+)\(\d+\): (?P<sev>error|warning): (?P<msg>.*)$"),
+    re.compile(
+        r"^(?P<src>\d+)\((?P<line>\d+)\) : (?P<sev>error|warning) (?P<code>C\d+): (?P<msg>.*)$"
+    ),
+    re.compile(r"^(?P<sev>ERROR|WARNING): (?P<src>\d+):(?P<line>\d+): (?P<msg>.*)$"),
+)
+
+
+def parse_log_line(raw: str) -> tuple[int, str, str] | None:
+    """(line, "error"/"warning", message) of one compiler log line in any known driver's
+    format; NVIDIA's message keeps its code (``C1503: ...``).  None for other lines."""
+    for fmt in _LOG_FORMATS:
+        m = fmt.match(raw.strip())
+        if m:
+            code = m.groupdict().get("code")
+            msg = f"{code}: {m.group('msg')}" if code else m.group("msg")
+            return int(m.group("line")), m.group("sev").lower(), msg
+    return None
 _LINE_DIRECTIVE = re.compile(r"^\s*#\s*line\s+(\d+)(?:\s+(\d+))?")
 
 
@@ -106,7 +128,8 @@ def _logical_lines(glsl: str) -> tuple[list[int], bool]:
 
 
 def _glsl_failure(program: HostProgram | None, log: str, what: str) -> CgError:
-    """A CgError for GLSL that Mesa rejected: a cgpy bug, with Mesa's messages and the lines."""
+    """A CgError for GLSL that the driver rejected: a cgpy bug, with the driver's messages and
+    the lines (Cg lines where the GLSL carries ``#line``), whichever driver's log format."""
 
     diags = []
     head = (
@@ -118,15 +141,15 @@ def _glsl_failure(program: HostProgram | None, log: str, what: str) -> CgError:
     glsl_lines = program.glsl.splitlines() if program else []
     logical, mapped = _logical_lines(program.glsl) if program else ([], False)
     for raw in log.splitlines():
-        m = _MESA_MSG.match(raw.strip())
-        if not m:
+        parsed = parse_log_line(raw)
+        if parsed is None:
             if raw.strip() and not set(raw.strip()) <= {"="}:
                 notes.append(raw.strip())
             continue
-        line = int(m.group(2))
+        line, severity, message = parsed
         physical = [k for k, n in enumerate(logical) if n == line]
         where = f"Cg line {line}" if mapped else f"GLSL line {line}"
-        notes.append(f"{where}: {m.group(4)}: {m.group(5)}")
+        notes.append(f"{where}: {severity}: {message}")
         if physical:
             notes.append(f"    GLSL: {glsl_lines[physical[0]].strip()}")
         if span is None and program is not None and mapped:
