@@ -20,6 +20,7 @@ import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import gpu_drivers
 import numpy as np
 import pytest
 from project_paths import TOOLKIT_EXAMPLES
@@ -49,7 +50,8 @@ def _conform(gl_context, name: str, scene: Scene, frame_picks: tuple[int, ...] =
         scene.vertex, scene.fragment, scene.vertex_entry, scene.fragment_entry
     )
     gpu = GPUSceneRenderer(scene, vertex, fragment, ctx=gl_context)
-    cpu = CPUSceneRenderer(scene, vertex, fragment, mesh=gpu.mesh)
+    model = gpu_drivers.for_context(gl_context).name  # the NumPy model of the driver compared
+    cpu = CPUSceneRenderer(scene, vertex, fragment, mesh=gpu.mesh, gpu_model=model)
     try:
         all_frames = list(gpu.frames())
         for k in frame_picks:

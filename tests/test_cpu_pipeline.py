@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 
+import gpu_drivers
 import numpy as np
 import pytest
 
@@ -217,7 +218,7 @@ MVP = perspective(45, W / H, 1, 100) @ MV
 
 
 @pytest.mark.gl
-def test_rotated_cube_matches_llvmpipe(gl):
+def test_rotated_cube_matches_the_driver(gl):
     pos, col, idx = cube()
     fs = """#version 330
     in vec4 cg_COLOR0; out vec4 o;
@@ -227,10 +228,15 @@ def test_rotated_cube_matches_llvmpipe(gl):
     def fragment(b: cpu.FragmentBatch) -> dict[str, np.ndarray]:
         return {"COLOR0": np.concatenate([b["COLOR0"][:, :3], np.ones((len(b), 1), F32)], 1)}
 
+    driver = gpu_drivers.for_context(gl)
     c = cpu.render(
-        {"ATTR0": pos, "ATTR3": col}, idx, vertex_mvp(MVP, MV), fragment, W, H, clear_color=CLEAR
+        {"ATTR0": pos, "ATTR3": col}, idx, vertex_mvp(MVP, MV), fragment, W, H, clear_color=CLEAR,
+        gpu_model=driver.name,
     )
-    assert np.array_equal(g[..., 3] > 0, c[..., 3] > 0)
+    # llvmpipe: the same coverage; other drivers: edge pixels of the 12 triangles within the
+    # driver's sub-pixel allowance
+    mismatched = int(((g[..., 3] > 0) != (c[..., 3] > 0)).sum())
+    assert mismatched <= driver.coverage_pixels_per_triangle * len(idx), mismatched
     assert_close(g, c, min_covered=3000)
 
 
@@ -330,7 +336,12 @@ def test_random_triangles_coverage_is_exact(gl):
     fb = cpu.Framebuffer(W, H, CLEAR)
     fb.draw({"ATTR0": pos}, idx, passthrough, white)
     assert counts.sum() > 10000
-    assert np.array_equal(counts, np.minimum(fb.coverage[::-1], 255))
+    # llvmpipe: equal counts everywhere.  A driver with another sub-pixel precision (NVIDIA:
+    # 9 edge pixels in 200 triangles, driver_probe) may differ by one hit on edge pixels only
+    driver = gpu_drivers.for_context(gl)
+    diff = np.abs(counts.astype(int) - np.minimum(fb.coverage[::-1], 255))
+    assert diff.max() <= (0 if driver.coverage_pixels_per_triangle == 0 else 1), diff.max()
+    assert (diff > 0).sum() <= driver.coverage_pixels_per_triangle * n, int((diff > 0).sum())
 
 
 @pytest.mark.gl
@@ -355,7 +366,18 @@ def test_near_plane_clipping_of_a_ground_plane(gl):
         check = ((f[:, 0] < 0.5) != (f[:, 1] < 0.5)).astype(F32)
         return {"COLOR0": np.c_[f, check, np.ones(len(b), F32)]}
 
-    c = cpu.render(attrs, idx, vertex_mvp(mvp, mv), fragment, W, H, clear_color=CLEAR)
+    driver = gpu_drivers.for_context(gl)
+    c = cpu.render(
+        attrs, idx, vertex_mvp(mvp, mv), fragment, W, H, clear_color=CLEAR, gpu_model=driver.name
+    )
+    if not driver.interpolation_exact:
+        # another interpolation precision (NVIDIA) flips fract and the checker where the
+        # texcoord is at a jump: allowed only within 2 levels of one (f near 0, ½ or 1)
+        off = np.abs(g.astype(int) - c.astype(int)).max(-1) > 1
+        rg = c[..., :2].astype(int)
+        at_jump = ((rg <= 2) | (rg >= 253) | (np.abs(rg - 127.5) <= 2.5)).any(-1)
+        assert not (off & ~at_jump).any(), f"{int((off & ~at_jump).sum())} pixels off"
+        g = np.where((off & at_jump)[..., None], c, g)
     assert_close(g, c, min_covered=W * H // 3)
 
 

@@ -14,6 +14,7 @@ import subprocess
 import tempfile
 from pathlib import Path
 
+import gpu_drivers
 import numpy as np
 import pytest
 
@@ -986,7 +987,13 @@ class Llvmpipe:
 
 @pytest.fixture(scope="module")
 def llvmpipe(gl_context) -> Llvmpipe:  # noqa: ANN001
+    """The GL side (llvmpipe in CI); the comparisons follow its driver (``gpu_drivers``)."""
+    _DRIVER[0] = gpu_drivers.for_context(gl_context)
     return Llvmpipe(gl_context)
+
+
+#: the driver under test, set by the ``llvmpipe`` fixture (None: llvmpipe's rules)
+_DRIVER: list = [None]
 
 
 def _numpy_values(ov: Overload, args: list[np.ndarray]) -> list[np.ndarray]:
@@ -1005,6 +1012,11 @@ def _agree(ov: Overload, gl: list[np.ndarray], ref: list[np.ndarray], args) -> l
             ok = g == r
         else:
             ok = I.within_tolerance(ov.name, g, r, ins)
+            extra = gpu_drivers.trig_error(_DRIVER[0], ov.name, ins[0], r) if ins else 0.0
+            if not np.all(np.asarray(extra) == 0):  # the driver's own law (NVIDIA's sin/cos)
+                with np.errstate(invalid="ignore"):
+                    d = np.abs(np.asarray(g, np.float64) - r)
+                    ok = ok | (d <= I.allowed_error(ov.name, ins, r) + extra)
         if not ok.all():
             where = np.argwhere(~ok)[:3]
             lanes_ = sorted({int(w[0]) for w in where})
@@ -1146,7 +1158,10 @@ def test_special_values_on_llvmpipe_match_numpy(llvmpipe: Llvmpipe) -> None:
     v = np.array([[0, 0, 0], [3, 4, 0], [np.inf, 0, 0], [1e-30, 0, 0]], np.float32)
     ov = _pick("normalize", f(3))
     bad += _agree(ov, llvmpipe.eval(ov, [v]), _numpy_values(ov, [v]), [v])
-    assert not bad, "\n".join(bad)
+    # llvmpipe: none; another driver: only its recorded differences (tests/gpu_drivers.py)
+    known = _DRIVER[0].special_value_differences if _DRIVER[0] is not None else ()
+    unexpected = [b for b in bad if not b.startswith(known)] if known else bad
+    assert not unexpected, "\n".join(unexpected)
 
 
 class NearestCtx(FakeCtx):

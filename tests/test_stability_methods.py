@@ -9,6 +9,7 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
+import gpu_drivers
 import numpy as np
 import pytest
 
@@ -187,7 +188,8 @@ def test_unguarded_teapot_gpu_matches_numpy_and_check_is_clean(gl_context):
     scene = st.task4_scene(UNGUARDED, 64)
     pair = st.programs(scene.vertex, scene.fragment)
     gpu = st.render(scene, pair, "gpu", ctx=gl_context)
-    cpu = st.render(scene, pair, "numpy", precision="float32", check=True)
+    cpu = st.render(scene, pair, "numpy", precision="float32", check=True,
+                    gpu_model=gpu_drivers.for_context(gl_context).name)  # fmt: skip
     m = compare(gpu.image, cpu.image, gpu.coverage, cpu.coverage)
     assert m.passes(), m.summary()
     assert cpu.nonfinite.count == 0
@@ -278,7 +280,8 @@ def test_pole_views_agree_on_the_gpu(gl_context):
         pair = st.programs(scene.vertex, scene.fragment)
         for mesh in (None, st.unfixed_teapot(8)):
             gpu = st.render(scene, pair, "gpu", mesh=mesh, ctx=gl_context)
-            cpu = st.render(scene, pair, "numpy", mesh=mesh)
+            cpu = st.render(scene, pair, "numpy", mesh=mesh,
+                            gpu_model=gpu_drivers.for_context(gl_context).name)  # fmt: skip
             m = compare(gpu.image, cpu.image, gpu.coverage, cpu.coverage)
             assert m.passes(), (which, m.summary())
 
@@ -377,7 +380,8 @@ def test_subpixel_triangles_agree_on_the_gpu(gl_context):
     mesh = teapot(32)
     pair = st.programs(scene.vertex, scene.fragment)
     gpu = st.render(scene, pair, "gpu", mesh=mesh, ctx=gl_context)
-    cpu = st.render(scene, pair, "numpy", mesh=mesh)
+    cpu = st.render(scene, pair, "numpy", mesh=mesh,
+                    gpu_model=gpu_drivers.for_context(gl_context).name)  # fmt: skip
     assert np.array_equal(gpu.coverage, cpu.coverage)
     assert compare(gpu.image, cpu.image).max_delta <= 1
 

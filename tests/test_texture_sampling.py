@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 
+import gpu_drivers
 import numpy as np
 import pytest
 
@@ -124,6 +125,23 @@ def gl(gl_context):
     return gl_context
 
 
+@pytest.fixture(scope="module")
+def driver(gl):
+    """The expectations of the GL driver under test (``tests/gpu_drivers.py``): llvmpipe's
+    are bit-exact; other drivers are compared with their NumPy driver model."""
+    return gpu_drivers.for_context(gl)
+
+
+def assert_texels(mine: np.ndarray, theirs: np.ndarray, driver, what: str = "") -> None:
+    """The NumPy model's texels (float) against the driver's RGBA8 read-back: within the
+    driver's level bound, and equal on its share of texels (llvmpipe: every texel)."""
+    diff = np.abs(gpu_drivers.to8(mine, driver) - theirs.astype(int))
+    share = (diff == 0).mean()
+    assert diff.max() <= driver.texture_levels and share >= driver.texture_exact_share, (
+        f"{what}: {driver.name}: {(diff > 0).mean():.2%} texels differ, max {diff.max()}"
+    )
+
+
 PROBE_VS = """#version 330
 layout(location = 0) in vec2 pos;
 void main() { gl_Position = vec4(pos, 0.0, 1.0); }
@@ -216,11 +234,14 @@ CASES = [
 @pytest.mark.gl
 @pytest.mark.parametrize("filter", ["nearest", "linear", "mipmap"])
 @pytest.mark.parametrize(("tex_size", "wrap"), CASES)
-def test_probe_matches_llvmpipe_bit_for_bit(gl, filter, tex_size, wrap):
+def test_probe_matches_the_driver(gl, driver, filter, tex_size, wrap):
+    """llvmpipe bit for bit; other drivers through their model, within their bound."""
     rng = np.random.default_rng(sum(tex_size))
     img = rng.integers(0, 256, (tex_size[1], tex_size[0], 4)).astype(np.uint8)
+    if filter == "mipmap" and not driver.odd_mipmaps_modelled and any(n % 2 for n in tex_size):
+        pytest.skip(f"{driver.name}'s glGenerateMipmap of odd sizes is not modelled")
     tex = gl_texture(gl, img, filter, wrap)
-    mine = Texture.from_image(img, filter=filter, wrap=wrap, top_first=False)
+    mine = Texture.from_image(img, filter=filter, wrap=wrap, top_first=False, model=driver.name)
     size = (128, 64)
     for scale, offset in [((1 / 64, 1 / 32), (-0.25, -0.5)), ((3 / 256, 5 / 512), (0.3, 0.07))]:
         for mode in (0, 1, 2) if filter == "mipmap" else (0,):
@@ -236,24 +257,27 @@ def test_probe_matches_llvmpipe_bit_for_bit(gl, filter, tex_size, wrap):
                 dx = np.stack([F32(scale[0]) * (x / F32(8)), zero], 1)
                 dy = np.stack([zero, np.full_like(x, F32(scale[1]) * F32(3))], 1)
                 out = mine.sample_grad(st, dx, dy)
-            expected = g.reshape(-1, 4)[pix].astype(int)
-            diff = np.abs(to8(out) - expected)
-            assert diff.max() == 0, f"mode {mode}: {(diff > 0).mean():.2%} texels differ"
+            assert_texels(out, g.reshape(-1, 4)[pix], driver, f"mode {mode}")
     tex.release()
 
 
 @pytest.mark.gl
-def test_mipmap_chain_equals_glGenerateMipmap(gl):
+def test_mipmap_chain_equals_glGenerateMipmap(gl, driver):
+    """llvmpipe: every level bit for bit.  NVIDIA (even sizes only; its odd-size filter is
+    not modelled): the box average, all but the exact halves it rounds up (0.7 % measured)."""
     rng = np.random.default_rng(5)
-    for w, h in [(16, 16), (20, 6), (7, 13)]:
+    sizes = [(16, 16), (20, 6), (7, 13)] if driver.odd_mipmaps_modelled else [(16, 16), (64, 32)]
+    for w, h in sizes:
         img = rng.integers(0, 256, (h, w, 4)).astype(np.uint8)
         tex = gl.texture((w, h), 4, img.tobytes(), alignment=1)
         tex.build_mipmaps()
-        chain = mipmap_chain(img[None, None])
+        chain = mipmap_chain(img[None, None], driver.name)
         for level, mine in enumerate(chain):
             lh, lw = mine.shape[2:4]
             theirs = np.frombuffer(tex.read(level=level, alignment=1), np.uint8)
-            assert np.array_equal(mine[0, 0], theirs.reshape(lh, lw, 4)), (w, h, level)
+            diff = np.abs(mine[0, 0].astype(int) - theirs.reshape(lh, lw, 4))
+            assert diff.max() <= driver.texture_levels, (w, h, level)
+            assert (diff == 0).mean() >= driver.texture_exact_share, (w, h, level)
         tex.release()
 
 
@@ -293,7 +317,7 @@ def textured_floor() -> tuple[dict[str, np.ndarray], np.ndarray, np.ndarray]:
     return {"ATTR0": pos, "ATTR8": uv}, idx, perspective(50, 4 / 3, 0.5, 60) @ view
 
 
-def floor_images(gl, filter: str) -> tuple[np.ndarray, np.ndarray]:
+def floor_images(gl, filter: str, model: str = "llvmpipe") -> tuple[np.ndarray, np.ndarray]:
     """The textured floor drawn by llvmpipe and by the CPU pipeline (top row first, int)."""
     rng = np.random.default_rng(9)
     img = rng.integers(0, 256, (64, 64, 4)).astype(np.uint8)
@@ -325,7 +349,7 @@ def floor_images(gl, filter: str) -> tuple[np.ndarray, np.ndarray]:
     for o in (vao, ib, color, zbuf, fbo, prog, tex, *bufs):
         o.release()
 
-    mine = Texture.from_image(img, filter=filter, wrap="repeat")
+    mine = Texture.from_image(img, filter=filter, wrap="repeat", model=model)
     mvp32 = mvp.astype(F32)
 
     def vertex(a: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
@@ -335,20 +359,24 @@ def floor_images(gl, filter: str) -> tuple[np.ndarray, np.ndarray]:
         rgb = mine.sample_quads(b["TEXCOORD0"][:, :2])[:, :3]
         return {"COLOR0": np.c_[rgb, np.ones(len(b), F32)]}
 
-    c = cpu.render(attrs, idx, vertex, fragment, w, h, clear_color=(0, 0, 0, 0)).astype(int)
+    c = cpu.render(
+        attrs, idx, vertex, fragment, w, h, clear_color=(0, 0, 0, 0), gpu_model=model
+    ).astype(int)
     return g, c
 
 
 @pytest.mark.gl
 @pytest.mark.parametrize("filter", ["nearest", "linear", "mipmap"])
-def test_textured_floor_through_the_whole_pipeline(gl, filter):
-    g, c = floor_images(gl, filter)
+def test_textured_floor_through_the_whole_pipeline(gl, driver, filter):
+    g, c = floor_images(gl, filter, driver.name)
     w, h = g.shape[1], g.shape[0]
     covered = g[..., 3] > 0
     assert covered.sum() > w * h // 3
     assert (covered != (c[..., 3] > 0)).sum() <= 0.001 * covered.sum()
     diff = np.abs(g - c).max(axis=-1)
-    assert (diff <= 1).mean() >= 0.999, f"{(diff > 1).mean():.3%} pixels off by more than 1"
+    assert (diff <= 1).mean() >= 1 - driver.over_one_level, (
+        f"{driver.name}: {(diff > 1).mean():.3%} pixels off by more than 1"
+    )
 
 
 CUBE_FS = """#version 330
@@ -386,7 +414,7 @@ def gl_fullscreen(ctx, fs: str, tex, size: int = 128) -> np.ndarray:
 
 
 @pytest.mark.gl
-def test_cube_map_nearest_matches_llvmpipe(gl):
+def test_cube_map_nearest_matches_the_driver(gl, driver):
     import moderngl
 
     faces = np.random.default_rng(1).integers(0, 256, (6, 8, 8, 4)).astype(np.uint8)
@@ -398,13 +426,13 @@ def test_cube_map_nearest_matches_llvmpipe(gl):
     px, py = x / F32(64) - F32(1), y / F32(64) - F32(1)
     d = np.stack([px * F32(1.5), F32(0.75) - py, py * F32(2) - F32(0.25) * px], -1)
     # the probe crosses five faces and hits |y| = |z| ties along a diagonal
-    mine = Texture.cube(list(faces), filter="nearest").sample(d.reshape(-1, 3))
-    assert np.array_equal(to8(mine).reshape(128, 128, 4), g)
+    mine = Texture.cube(list(faces), filter="nearest", model=driver.name).sample(d.reshape(-1, 3))
+    assert_texels(mine, g.reshape(-1, 4), driver, "cube")
 
 
 @pytest.mark.gl
 @pytest.mark.parametrize("filter", ["nearest", "linear"])
-def test_3d_texture_matches_llvmpipe(gl, filter):
+def test_3d_texture_matches_the_driver(gl, driver, filter):
     import moderngl
 
     vol = np.random.default_rng(2).integers(0, 256, (4, 8, 16, 4)).astype(np.uint8)
@@ -416,8 +444,8 @@ def test_3d_texture_matches_llvmpipe(gl, filter):
     y, x = np.mgrid[0:128, 0:128].astype(F32)
     px, py = x / F32(128), y / F32(128)
     d = np.stack([px * F32(1.5) - F32(0.2), py, px * F32(0.75) + py * F32(0.5)], -1)
-    mine = Texture.from_image(vol, kind="3D", filter=filter, top_first=False)
-    assert np.array_equal(to8(mine.sample(d.reshape(-1, 3))).reshape(128, 128, 4), g)
+    mine = Texture.from_image(vol, kind="3D", filter=filter, top_first=False, model=driver.name)
+    assert_texels(mine.sample(d.reshape(-1, 3)), g.reshape(-1, 4), driver, "3D")
 
 
 def test_1d_and_rect_textures():

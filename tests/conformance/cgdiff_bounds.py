@@ -34,6 +34,19 @@ SLACK64 = 2.0**-44
 
 _rounding = [True]
 
+#: the GL driver under test (``tests/gpu_drivers.py``'s expectations), set by the
+#: ``gl_runner`` fixture; None (NumPy-only runs) keeps llvmpipe's rules, the strictest
+_driver: list = [None]
+
+
+def set_driver(expectations: object) -> None:
+    """Bound the GL side by what this driver was measured to do (and the spec allows)."""
+    _driver[0] = expectations
+
+
+def driver() -> object | None:
+    return _driver[0]
+
 
 @contextlib.contextmanager
 def propagation_only() -> Iterator[None]:
@@ -114,6 +127,9 @@ def _finish(v: np.ndarray, e: np.ndarray, exact_inputs: np.ndarray, op: str) -> 
             representable = (v.astype(np.float32).astype(np.float64) == v) & (
                 (np.abs(v) >= TINY) | (v == 0)
             )
+            if op == "div" and not getattr(driver(), "exact_representable_quotients", True):
+                # a·rcp(b): x/x is 1 − 2^-24 on NVIDIA (GLSL allows 2.5 ULP even then)
+                representable = np.zeros_like(representable)
             own = np.where(exact_inputs & representable, 0.0, own)
             e = e + own
         e = np.where(_mag(v, e) * (1 + 4 * U) > FMAX, INF, e)

@@ -442,7 +442,15 @@ def _table_tolerance(name: str, args: list[Val], ref: np.ndarray) -> np.ndarray:
     if ref.dtype.kind != "f":
         return np.zeros(ref.shape)
     with np.errstate(all="ignore"):
-        return allowed_error(name, tuple(a.v for a in args), ref)
+        return allowed_error(name, tuple(a.v for a in args), ref) + _driver_error(name, args, ref)
+
+
+def _driver_error(name: str, args: list[Val], ref: np.ndarray) -> np.ndarray | float:
+    """What the GL driver under test loses beyond the table (``gpu_drivers.trig_error``:
+    NVIDIA's sin/cos range reduction, and tan through it); 0 on llvmpipe."""
+    import gpu_drivers
+
+    return gpu_drivers.trig_error(B.driver(), name, args[0].v, ref)  # type: ignore[arg-type]
 
 
 #: intrinsics that are sums: their terms may be reassociated with an enclosing sum, and the

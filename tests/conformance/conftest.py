@@ -13,7 +13,12 @@ from cgdiff_run import LONG, SESSION, GlVertexRunner
 
 @pytest.fixture(scope="session")
 def gl_runner(gl_context):
-    """Transform-feedback runner on the session's EGL context (skips without one)."""
+    """Transform-feedback runner on the session's EGL context (skips without one); the
+    bounds follow the driver behind it (``tests/gpu_drivers.py``)."""
+    import gpu_drivers
+    from cgdiff_bounds import set_driver
+
+    set_driver(gpu_drivers.for_context(gl_context))
     runner = GlVertexRunner(gl_context)
     yield runner
     runner.fbo.release()

@@ -8,6 +8,7 @@ agree within the intrinsics table's texture tolerance (2/255: filtering of 8-bit
 
 from __future__ import annotations
 
+import gpu_drivers
 import numpy as np
 import pytest
 from cgdiff_bounds import SLACK64
@@ -131,6 +132,7 @@ def _gl_texture(ctx, image: np.ndarray, filter_: str, wrap: str):  # noqa: ANN00
 def test_texture_lookups(frag, gl_context) -> None:
     stats = SESSION.setdefault("fragment texture lookups", Stats())
     tol = INTRINSICS["tex2D"].tolerance[1]
+    driver = gpu_drivers.for_context(gl_context)
 
     @hypothesis_settings(150)
     @given(case=texture_cases())
@@ -145,19 +147,22 @@ def test_texture_lookups(frag, gl_context) -> None:
         compiled = cgpy.compile(source, stage="fragment", name="<texture>")
         rng = np.random.default_rng(case["seed"])
         w, h = case["tex_size"]
+        if case["filter"] == "mipmap" and not driver.odd_mipmaps_modelled and (w % 2 or h % 2):
+            return  # this driver's odd-size glGenerateMipmap is not modelled (gpu_drivers)
         image = rng.integers(0, 256, (h, w, 4)).astype(np.uint8)
         gl_tex = _gl_texture(gl_context, image, case["filter"], case["wrap"])
         gl_rect = _gl_texture(
             gl_context, image, "nearest" if case["filter"] == "nearest" else "linear", "clamp"
         )
         np_tex = Texture.from_image(
-            image, filter=case["filter"], wrap=case["wrap"], top_first=False
+            image, filter=case["filter"], wrap=case["wrap"], top_first=False, model=driver.name
         )
         np_rect = Texture.from_image(
             image,
             kind="RECT",
             filter="nearest" if case["filter"] == "nearest" else "linear",
             top_first=False,
+            model=driver.name,
         )
         unis = {
             "k": np.array([*case["scale"], *case["offset"]], np.float32),
@@ -198,6 +203,7 @@ def test_texel_offsets_at_mipmap_levels(frag, gl_context) -> None:
         got_gl = frag.run(compiled, {}, {"t": gl_tex})
     finally:
         gl_tex.release()
-    np_tex = Texture.from_image(image, filter="mipmap", wrap="repeat", top_first=False)
+    model = gpu_drivers.for_context(gl_context).name
+    np_tex = Texture.from_image(image, filter="mipmap", wrap="repeat", top_first=False, model=model)
     got_np = _numpy_fragment(compiled, {}, {"t": np_tex})
     assert np.abs(got_gl - got_np).max() <= INTRINSICS["tex2Dlod"].tolerance[1] + 1e-7

@@ -435,9 +435,11 @@ def render(
     float_dtype: DTypeLike = np.float32,
     fragment_inputs: Iterable[str] | None = None,
     max_lanes: int = 1 << 16,
+    gpu_model: str = "llvmpipe",
 ) -> np.ndarray:
-    """Draw one mesh into a cleared framebuffer; the RGBA8 image (H, W, 4), row 0 at the top."""
-    fb = Framebuffer(width, height, clear_color)
+    """Draw one mesh into a cleared framebuffer; the RGBA8 image (H, W, 4), row 0 at the top.
+    ``gpu_model``: whose colour write to copy (``cgpy.backends.numpy.driver_models``)."""
+    fb = Framebuffer(width, height, clear_color, gpu_model=gpu_model)
     fb.draw(
         attributes,
         indices,

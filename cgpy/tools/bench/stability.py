@@ -136,14 +136,15 @@ def render(
     mesh: Any = None,
     ctx: Any = None,
     spp: int = 1,
+    gpu_model: str | None = None,
 ) -> Any:
-    """One frame as a ``RenderResult`` (image, coverage, depth, nonfinite report)."""
-
+    """One frame as a ``RenderResult`` (image, coverage, depth, nonfinite report);
+    ``gpu_model``: the NumPy backend's driver model."""
     choice = (Choice("gpu", "stability", ctx) if ctx is not None else choose("gpu")) \
         if backend == "gpu" else Choice("numpy", "stability")  # fmt: skip
     r = open_config(scene, pair[0], pair[1], choice, spp=spp, mesh=mesh,
                     precision=None if backend == "gpu" else precision,
-                    check=check and backend != "gpu")  # fmt: skip
+                    check=check and backend != "gpu", gpu_model=gpu_model)  # fmt: skip
     try:
         frame = next(iter(r.frames()))
         return r.render_result(frame)
