@@ -123,6 +123,65 @@ void main() { vec4 c = texelFetch(crd, ivec2(gl_FragCoord.xy), 0); o = texture(t
             tex.release()
         ct.release()
 
+    def bilinear2d(self) -> None:
+        """2D/3D filtering of random RGBA8 textures at random coordinates (read with texelFetch,
+        so the coordinates are exactly the inputs), into RGBA32F and RGBA8 targets; a nearest
+        cube map along a sweep that crosses faces and ties."""
+        rng = np.random.default_rng(21)
+        n = 128
+        coords = np.zeros((n, n, 4), np.float32)
+        coords[..., :3] = rng.uniform(-0.3, 1.3, (n, n, 3)).astype(np.float32)
+        ct = self.data_texture(coords)
+        img = rng.integers(0, 256, (16, 16, 4), dtype=np.uint8)
+        self.arrays["bl2_img"] = img
+        self.arrays["bl2_coords"] = coords
+        fs = """#version 330
+uniform sampler2D tex; uniform sampler2D crd; out vec4 o;
+void main() { vec4 c = texelFetch(crd, ivec2(gl_FragCoord.xy), 0); o = texture(tex, c.xy); }
+"""
+        for wrap in ("repeat", "clamp"):
+            tex = self.ctx.texture((16, 16), 4, img.tobytes(), alignment=1)
+            tex.filter = (moderngl.LINEAR, moderngl.LINEAR)
+            tex.repeat_x = tex.repeat_y = wrap == "repeat"
+            for dt in ("f4", "f1"):
+                out = self.fullscreen(fs, (n, n), dtype=dt, textures={"tex": tex, "crd": ct})
+                self.arrays[f"bl2_{wrap}_{dt}"] = out
+            tex.release()
+        vol = rng.integers(0, 256, (4, 8, 16, 4), dtype=np.uint8)
+        self.arrays["vol_img"] = vol
+        fs3 = """#version 330
+uniform sampler3D tex; uniform sampler2D crd; out vec4 o;
+void main() { vec4 c = texelFetch(crd, ivec2(gl_FragCoord.xy), 0); o = texture(tex, c.xyz); }
+"""
+        tex = self.ctx.texture3d((16, 8, 4), 4, vol.tobytes())
+        tex.filter = (moderngl.LINEAR, moderngl.LINEAR)
+        for dt in ("f4", "f1"):
+            self.arrays[f"vol_{dt}"] = self.fullscreen(
+                fs3, (n, n), dtype=dt, textures={"tex": tex, "crd": ct}
+            )
+        tex.release()
+        faces = rng.integers(0, 256, (6, 8, 8, 4), dtype=np.uint8)
+        self.arrays["cube_img"] = faces
+        dirs = np.zeros((n, n, 4), np.float32)
+        dirs[..., :3] = rng.uniform(-1, 1, (n, n, 3)).astype(np.float32)
+        # a share of exact ties |x| = |y|, |y| = |z|, |x| = |z|
+        k = rng.random((n, n)) < 0.2
+        dirs[..., 1] = np.where(k, np.abs(dirs[..., 2]) * np.sign(dirs[..., 1]), dirs[..., 1])
+        self.arrays["cube_dirs"] = dirs
+        dt_ = self.data_texture(dirs)
+        fsc = """#version 330
+uniform samplerCube tex; uniform sampler2D crd; out vec4 o;
+void main() { vec4 c = texelFetch(crd, ivec2(gl_FragCoord.xy), 0); o = texture(tex, c.xyz); }
+"""
+        tex = self.ctx.texture_cube((8, 8), 4, faces.tobytes())
+        tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
+        self.arrays["cube_f4"] = self.fullscreen(
+            fsc, (n, n), dtype="f4", textures={"tex": tex, "crd": dt_}
+        )
+        tex.release()
+        dt_.release()
+        ct.release()
+
     def lod(self) -> None:
         """λ from per-quad Jacobians: uv = J · (fragcoord − quad origin) + offset; a mip chain
         whose level i holds i (R32F) or 20·i (RGBA8), trilinear, read into RGBA32F."""
@@ -479,14 +538,17 @@ out vec4 o; void main() { o = vec4(1.0); }
 
 
 def main(argv: list[str]) -> int:
-    out = Path(argv[1] if len(argv) > 1 else ".")
+    out = Path(argv[1] if len(argv) > 1 and not argv[1].startswith("-") else ".")
     out.mkdir(parents=True, exist_ok=True)
     p = Probe()
     renderer = p.info.get("GL_RENDERER", "")
     upper = renderer.upper()
     tag = "nvidia" if "NVIDIA" in upper else "llvmpipe" if "LLVMPIPE" in upper else "gl"
-    steps = ["compile_logs", "bilinear", "lod", "mipmaps", "functions", "denormals", "unorm8",
-             "derivatives", "coverage"]
+    steps = ["compile_logs", "bilinear", "bilinear2d", "lod", "mipmaps", "functions",
+             "denormals", "unorm8", "derivatives", "coverage"]
+    only = [a.split("=", 1)[1] for a in argv if a.startswith("--only=")]
+    if only:
+        steps = only[0].split(",")
     if "--speed" in argv:
         steps.append("speed")
     for step in steps:
