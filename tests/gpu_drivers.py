@@ -40,8 +40,12 @@ class Expectations:
     #: coverage of random triangles: pixels that may differ from the CPU rasteriser per
     #: triangle edge (the spec allows any sub-pixel precision; llvmpipe matches exactly)
     coverage_pixels_per_triangle: float
-    #: lab scenes and whole-pipeline pictures: share of pixels allowed over 1 level
+    #: lab scenes and whole-pipeline pictures: share of pixels allowed over 1 level (NVIDIA:
+    #: its transcendentals and a·rcp(b) division, amplified by specular powers and by the
+    #: wood rings' discontinuities: 0.27 % at most, measured, of 64² to 256² pictures)
     over_one_level: float
+    #: the largest |Δ| of smooth shading (no texture, no discontinuity), in levels
+    max_delta_smooth: int
     #: varyings interpolated as the CPU pipeline does (llvmpipe: bit for bit); otherwise a
     #: discontinuous function of a varying (fract, a checker) may flip at its jumps
     interpolation_exact: bool = True
@@ -59,6 +63,7 @@ LLVMPIPE = Expectations(
     trig_abs=(0.0, 0.0),
     coverage_pixels_per_triangle=0.0,
     over_one_level=0.001,
+    max_delta_smooth=1,
 )
 
 NVIDIA = Expectations(
@@ -73,7 +78,8 @@ NVIDIA = Expectations(
     # 9 pixels of 108 006 over 200 random triangles (driver_probe coverage), each one edge
     # pixel: at most 1 per 4 triangles is far above what was seen and far below a real bug
     coverage_pixels_per_triangle=0.25,
-    over_one_level=0.001,
+    over_one_level=0.003,
+    max_delta_smooth=2,
     interpolation_exact=False,
     special_value_differences=(
         # pow(0, 0) = pow(0, −0) = NaN (exp2(0 · log2 0)), pow(0, −1) = inf

@@ -92,8 +92,12 @@ def test_conform_a_vertex_fragment_pair_with_run_options(gl_context, tmp_path):
 
 @pytest.mark.gl
 def test_conform_every_frame_of_an_animation(gl_context, tmp_path):
+    import gpu_drivers
+
+    over = max(0.1, 100 * gpu_drivers.for_context(gl_context).over_one_level)  # percent
     done = cgpy("conform", str(LAB / "task2_lambert_spin.toml"), "--size", "48x48",
-                "--frames", "2", "-o", "anim", cwd=tmp_path)  # fmt: skip
+                "--frames", "2", "-o", "anim", "--max-over", f"{over:g}",
+                cwd=tmp_path)  # fmt: skip
     assert done.returncode == 0, done.stdout + done.stderr
     assert "frame 0: ok" in done.stdout and "frame 1: ok" in done.stdout
     for k in range(2):

@@ -50,7 +50,9 @@ def _conform(gl_context, name: str, scene: Scene, frame_picks: tuple[int, ...] =
         scene.vertex, scene.fragment, scene.vertex_entry, scene.fragment_entry
     )
     gpu = GPUSceneRenderer(scene, vertex, fragment, ctx=gl_context)
-    model = gpu_drivers.for_context(gl_context).name  # the NumPy model of the driver compared
+    driver = gpu_drivers.for_context(gl_context)
+    model = driver.name  # the NumPy model of the driver compared
+    min_within = min(MIN_WITHIN_1, 1 - driver.over_one_level)
     cpu = CPUSceneRenderer(scene, vertex, fragment, mesh=gpu.mesh, gpu_model=model)
     try:
         all_frames = list(gpu.frames())
@@ -60,7 +62,7 @@ def _conform(gl_context, name: str, scene: Scene, frame_picks: tuple[int, ...] =
             c = cpu.render_result(frame)
             assert g.coverage.any(), f"{name}: the GPU drew nothing; the scene tests nothing"
             m = compare(g.image[::-1], c.image[::-1], g.coverage[::-1], c.coverage[::-1])
-            if not m.passes(MAX_COVERAGE_SHARE, MIN_WITHIN_1):
+            if not m.passes(MAX_COVERAGE_SHARE, min_within):
                 OUT.mkdir(parents=True, exist_ok=True)
                 stem = f"{name}_{k:03d}"
                 write_png(OUT / f"{stem}.gpu.png", g.image)

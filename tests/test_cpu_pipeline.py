@@ -371,13 +371,25 @@ def test_near_plane_clipping_of_a_ground_plane(gl):
         attrs, idx, vertex_mvp(mvp, mv), fragment, W, H, clear_color=CLEAR, gpu_model=driver.name
     )
     if not driver.interpolation_exact:
-        # another interpolation precision (NVIDIA) flips fract and the checker where the
-        # texcoord is at a jump: allowed only within 2 levels of one (f near 0, ½ or 1)
+        # another interpolation precision (NVIDIA) moves fract, and flips the checker, where
+        # the texcoords are at a jump or change fast across pixels (the far rows, where a
+        # pixel spans much of a tile): allowed there only, and on at most 2 % of the pixels
         off = np.abs(g.astype(int) - c.astype(int)).max(-1) > 1
         rg = c[..., :2].astype(int)
         at_jump = ((rg <= 2) | (rg >= 253) | (np.abs(rg - 127.5) <= 2.5)).any(-1)
-        assert not (off & ~at_jump).any(), f"{int((off & ~at_jump).sum())} pixels off"
-        g = np.where((off & at_jump)[..., None], c, g)
+        step = np.zeros(rg.shape[:2], int)
+        for axis in (0, 1):
+            d = np.abs(np.diff(rg, axis=axis)).max(-1)
+            d = np.minimum(d, 255 - d)  # fract wraps
+            pad = [(0, 0), (0, 0)]
+            pad[axis] = (0, 1)
+            step = np.maximum(step, np.pad(d, pad))
+            pad[axis] = (1, 0)
+            step = np.maximum(step, np.pad(d, pad))
+        allowed = at_jump | (step >= 16)
+        assert not (off & ~allowed).any(), f"{int((off & ~allowed).sum())} pixels off"
+        assert off.mean() <= 0.02, f"{off.mean():.2%} pixels off"
+        g = np.where((off & allowed)[..., None], c, g)
     assert_close(g, c, min_covered=W * H // 3)
 
 

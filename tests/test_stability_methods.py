@@ -191,7 +191,9 @@ def test_unguarded_teapot_gpu_matches_numpy_and_check_is_clean(gl_context):
     cpu = st.render(scene, pair, "numpy", precision="float32", check=True,
                     gpu_model=gpu_drivers.for_context(gl_context).name)  # fmt: skip
     m = compare(gpu.image, cpu.image, gpu.coverage, cpu.coverage)
-    assert m.passes(), m.summary()
+    assert m.passes(min_within_1=1 - gpu_drivers.for_context(gl_context).over_one_level), (
+        m.summary()
+    )
     assert cpu.nonfinite.count == 0
 
 
@@ -283,7 +285,8 @@ def test_pole_views_agree_on_the_gpu(gl_context):
             cpu = st.render(scene, pair, "numpy", mesh=mesh,
                             gpu_model=gpu_drivers.for_context(gl_context).name)  # fmt: skip
             m = compare(gpu.image, cpu.image, gpu.coverage, cpu.coverage)
-            assert m.passes(), (which, m.summary())
+            over = gpu_drivers.for_context(gl_context).over_one_level
+            assert m.passes(min_within_1=1 - over), (which, m.summary())
 
 
 # ----------------------------------------------------------------------------- near plane
@@ -383,7 +386,10 @@ def test_subpixel_triangles_agree_on_the_gpu(gl_context):
     cpu = st.render(scene, pair, "numpy", mesh=mesh,
                     gpu_model=gpu_drivers.for_context(gl_context).name)  # fmt: skip
     assert np.array_equal(gpu.coverage, cpu.coverage)
-    assert compare(gpu.image, cpu.image).max_delta <= 1
+    assert (
+        compare(gpu.image, cpu.image).max_delta
+        <= gpu_drivers.for_context(gl_context).max_delta_smooth
+    )
 
 
 # ----------------------------------------------------------------------------- minification

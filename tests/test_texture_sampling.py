@@ -275,9 +275,17 @@ def test_mipmap_chain_equals_glGenerateMipmap(gl, driver):
         for level, mine in enumerate(chain):
             lh, lw = mine.shape[2:4]
             theirs = np.frombuffer(tex.read(level=level, alignment=1), np.uint8)
-            diff = np.abs(mine[0, 0].astype(int) - theirs.reshape(lh, lw, 4))
-            assert diff.max() <= driver.texture_levels, (w, h, level)
-            assert (diff == 0).mean() >= driver.texture_exact_share, (w, h, level)
+            diff = theirs.reshape(lh, lw, 4).astype(int) - mine[0, 0]
+            if driver.odd_mipmaps_modelled:
+                assert not diff.any(), (w, h, level)
+                continue
+            # the box average with halves rounded down, except that the driver rounds some
+            # exact halves up: differences are +1 and only at halves of the previous level
+            prev = chain[level - 1][0, 0].astype(int) if level else None
+            assert diff.min() >= 0 and diff.max() <= 1, (w, h, level)
+            if prev is not None and diff.any():
+                total = sum(prev[i::2, j::2] for i in (0, 1) for j in (0, 1))
+                assert ((total % 4 == 2) | (diff == 0)).all(), (w, h, level)
         tex.release()
 
 
@@ -427,7 +435,10 @@ def test_cube_map_nearest_matches_the_driver(gl, driver):
     d = np.stack([px * F32(1.5), F32(0.75) - py, py * F32(2) - F32(0.25) * px], -1)
     # the probe crosses five faces and hits |y| = |z| ties along a diagonal
     mine = Texture.cube(list(faces), filter="nearest", model=driver.name).sample(d.reshape(-1, 3))
-    assert_texels(mine, g.reshape(-1, 4), driver, "cube")
+    # nearest: a texel is right or another one; llvmpipe: every texel; other drivers pick
+    # another face or texel on ties and seams (NVIDIA: 0.07 % of this sweep)
+    wrong = (gpu_drivers.to8(mine, driver) != g.reshape(-1, 4)).any(-1)
+    assert wrong.mean() <= 1 - driver.texture_exact_share, f"{wrong.mean():.3%} texels differ"
 
 
 @pytest.mark.gl
