@@ -151,6 +151,11 @@ def open_renderer(
     tell: Callable[[Worded], None] | None = None,
     create_context: Any = None,
 ) -> SceneBackend:
+    """The renderer ``options`` ask for.  Under ``auto`` it tells which backend it chose and
+    why.  A quality preset (``cgpy.runtime.quality``) sets the teapot's subdivisions, the
+    samples per pixel and, on the NumPy backend, its precision unless ``options.precision``
+    says otherwise (under ``auto`` a float64 preset so chooses the NumPy backend)."""
+    from cgpy.runtime.quality import PRESETS
 
     say = tell or (lambda message: None)
     preset = PRESETS[options.quality] if options.quality is not None else None
