@@ -51,7 +51,7 @@ class Probe:
     def fullscreen(
         self, fs: str, size: tuple[int, int], dtype: str = "f4", comps: int = 4,
         textures: dict[str, Any] | None = None, uniforms: dict[str, Any] | None = None,
-        vs: str = VS_FULL,
+        vs: str = VS_FULL, raw: dict[str, bytes] | None = None,
     ) -> np.ndarray:
         """Draw one full-screen triangle with ``fs``; the target read back, (h, w, comps)."""
         prog = self.ctx.program(vertex_shader=vs, fragment_shader=fs)
@@ -68,6 +68,9 @@ class Probe:
         for name, v in (uniforms or {}).items():
             if name in prog:
                 prog[name].value = v
+        for name, data in (raw or {}).items():
+            if name in prog:
+                prog[name].write(data)
         vao.render(moderngl.TRIANGLES, vertices=3)
         np_dtype = {"f4": np.float32, "f1": np.uint8, "u4": np.uint32}[dtype]
         out = np.frombuffer(fbo.read(components=comps, dtype=dtype), dtype=np_dtype)
@@ -181,6 +184,40 @@ void main() { vec4 c = texelFetch(crd, ivec2(gl_FragCoord.xy), 0); o = texture(t
         tex.release()
         dt_.release()
         ct.release()
+
+    def matrix_select(self) -> None:
+        """``(-(c ? mat3x2 : transpose(mat2x3)))[0]`` and variants: NVIDIA returned 0 for the
+        matrix part in a generated conformance case (``test_derivatives``); the right answer of
+        every variant but ``no_neg`` is (−0.5, −1.5), ``no_neg`` (1.5, 2.5)."""
+        head = (
+            "#version 330 core\nuniform bool u1; uniform bool u2; uniform mat3x2 u3;\n"
+            "uniform mat2x3 u4; uniform float u5; out vec4 o;\n"
+        )
+        variants = {
+            "as_cgpy": "vec2 f = (-((u1 && u2) ? u3 : transpose(u4)))[0] + vec2(u5);",
+            "temp": "mat3x2 m = (u1 && u2) ? u3 : transpose(u4); vec2 f = (-m)[0] + vec2(u5);",
+            "no_neg": "vec2 f = ((u1 && u2) ? u3 : transpose(u4))[0] + vec2(u5);",
+            "if": "mat3x2 m; if (u1 && u2) m = u3; else m = transpose(u4);"
+            " vec2 f = (-m)[0] + vec2(u5);",
+            "neg_inside": "vec2 f = ((u1 && u2) ? -u3 : -transpose(u4))[0] + vec2(u5);",
+            "plain": "vec2 f = (-u3)[0] + vec2(u5);",
+            "true_literal": "vec2 f = (-(true ? u3 : transpose(u4)))[0] + vec2(u5);",
+            "column_then_negate": "vec2 f = -(((u1 && u2) ? u3 : transpose(u4))[0]) + vec2(u5);",
+        }
+        u3 = np.array([[1, 2], [3, 4], [5, 6]], "f4")  # three columns of vec2
+        u4 = np.array([[7, 8, 9], [10, 11, 12]], "f4")  # two columns of vec3
+        res: dict[str, Any] = {}
+        for name, body in variants.items():
+            fs = head + "void main() { " + body + " o = vec4(f, 0.0, 1.0); }\n"
+            try:
+                out = self.fullscreen(
+                    fs, (2, 2), uniforms={"u1": True, "u2": True, "u5": 0.5},
+                    raw={"u3": u3.tobytes(), "u4": u4.tobytes()},
+                )
+                res[name] = out[0, 0, :2].tolist()
+            except moderngl.Error as e:
+                res[name] = f"compile error: {e}"
+        self.report["matrix_select"] = res
 
     def lod(self) -> None:
         """λ from per-quad Jacobians: uv = J · (fragcoord − quad origin) + offset; a mip chain
@@ -545,7 +582,7 @@ def main(argv: list[str]) -> int:
     upper = renderer.upper()
     tag = "nvidia" if "NVIDIA" in upper else "llvmpipe" if "LLVMPIPE" in upper else "gl"
     steps = ["compile_logs", "bilinear", "bilinear2d", "lod", "mipmaps", "functions",
-             "denormals", "unorm8", "derivatives", "coverage"]
+             "denormals", "unorm8", "derivatives", "coverage", "matrix_select"]
     only = [a.split("=", 1)[1] for a in argv if a.startswith("--only=")]
     if only:
         steps = only[0].split(",")
