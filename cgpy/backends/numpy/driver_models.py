@@ -44,8 +44,9 @@ polynomial), the NumPy backend stays correctly rounded and the conformance bound
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 
@@ -103,29 +104,31 @@ def get(name: str | None) -> DriverModel:
 # -- the rules that are not llvmpipe's ------------------------------------------------------
 
 
-def approx_length(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+def approx_length(a: Any, b: Any) -> np.ndarray:
     """NVIDIA's approximate length of (a, b) in its λ computation (see the module docstring)."""
     a, b = np.abs(np.asarray(a, np.float64)), np.abs(np.asarray(b, np.float64))
     big, small = np.maximum(a, b), np.minimum(a, b)
     with np.errstate(invalid="ignore", divide="ignore"):
         t = np.where(big > 0, small / np.where(big > 0, big, 1.0), 0.0)
-    return big * np.polyval(NVIDIA_LENGTH_FIT, t)
+    out: np.ndarray = big * np.polyval(NVIDIA_LENGTH_FIT, t)
+    return out
 
 
-def nvidia_lod(rx: list[np.ndarray], ry: list[np.ndarray]) -> np.ndarray:
+def nvidia_lod(rx: Sequence[Any], ry: Sequence[Any]) -> np.ndarray:
     """λ from the scaled derivatives along x (``rx``: ∂s/∂x·w, ∂t/∂x·h[, ∂r/∂x·d]) and y."""
 
-    def length(parts: list[np.ndarray]) -> np.ndarray:
+    def length(parts: Sequence[Any]) -> np.ndarray:
         out = np.abs(np.asarray(parts[0], np.float64))
         for p in parts[1:]:
             out = approx_length(out, p)
         return out
 
     with np.errstate(divide="ignore"):
-        return np.log2(np.maximum(length(rx), length(ry)))
+        lam: np.ndarray = np.log2(np.maximum(length(rx), length(ry)))
+    return lam
 
 
-def exact_lod(rx: list[np.ndarray], ry: list[np.ndarray]) -> np.ndarray:
+def exact_lod(rx: Sequence[Any], ry: Sequence[Any]) -> np.ndarray:
     """GL's λ = log2 max(|∂/∂x|, |∂/∂y|) with exact lengths and logarithm."""
     lx = np.sqrt(sum(np.square(np.asarray(p, np.float64)) for p in rx))
     ly = np.sqrt(sum(np.square(np.asarray(p, np.float64)) for p in ry))
@@ -159,11 +162,13 @@ def box_mipmap(prev: np.ndarray, half_down: bool) -> np.ndarray | None:
                 hi[axis] = slice(1, None, 2)
                 nxt += [q[tuple(lo)], q[tuple(hi)]]
             parts = nxt
-    total = sum(parts)
+    total = np.sum(np.stack(parts), axis=0)
     count = len(parts)
     if half_down:  # (sum + count/2 − 1) // count: halves go down (NVIDIA: 4 texels, +1)
-        return ((total + count // 2 - 1) // count).astype(prev.dtype)
-    return np.floor(total / count + 0.5).astype(prev.dtype)
+        out: np.ndarray = ((total + count // 2 - 1) // count).astype(prev.dtype)
+    else:
+        out = np.floor(total / count + 0.5).astype(prev.dtype)
+    return out
 
 
 def to_unorm8(c: np.ndarray, model: DriverModel) -> np.ndarray:
@@ -173,7 +178,9 @@ def to_unorm8(c: np.ndarray, model: DriverModel) -> np.ndarray:
         scaled = f * np.float32(255)
         scaled = np.clip(scaled, 0, 255)
         scaled[np.isnan(scaled)] = 0
-        return np.rint(scaled).astype(np.uint8)
+        written: np.ndarray = np.rint(scaled).astype(np.uint8)
+        return written
     g = np.clip(np.nan_to_num(f.astype(np.float64), nan=0.0), 0.0, 1.0)
     t = np.floor(g * 4096.0) / 4096.0
-    return np.ceil(t * 255.0 - 0.5).astype(np.uint8)
+    out: np.ndarray = np.ceil(t * 255.0 - 0.5).astype(np.uint8)
+    return out
