@@ -103,6 +103,7 @@ def compile(  # noqa: A001 - the public name the API promises
     from cgpy.frontend.preprocess import preprocess
     from cgpy.sema.checker import Checker
     from cgpy.sema.entry import build_program
+    from cgpy.sema.reachability import relax_uncalled
 
     diags = DiagnosticBag(werror=werror)
     sources = SourceRegistry()
@@ -132,6 +133,7 @@ def compile(  # noqa: A001 - the public name the API promises
         if unit is not None:
             checker = Checker(diags)
             checker.check_unit(unit)
+            relax_uncalled(checker, entry)
             program = build_program(checker, entry, stage, diags, path)
     if diags.has_errors or program is None:
         raise CgError(_ordered(diags.items), sources)

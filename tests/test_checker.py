@@ -193,7 +193,8 @@ def test_recursion_is_rejected():
 
 
 def test_array_sizes_from_constants():
-    p = vertex("const int N = 2 + 1; float a[N]; float b[] = {1, 2}; a[0] = b[1];")
+    # static: cgc takes a plain const local for a variable here (tests/test_cgc_verdict.py)
+    p = vertex("static const int N = 2 + 1; float a[N]; float b[] = {1, 2}; a[0] = b[1];")
     sizes = [
         n.var.type.size
         for n in walk(p.ir.entry.body)

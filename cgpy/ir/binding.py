@@ -98,6 +98,24 @@ def is_valid(binding: str, stage: Stage, direction: Direction) -> bool:
     return binding in FRAGMENT_OUTPUTS
 
 
+#: spellings cgc (glslv/glslf) rejects on one side although their canonical semantic is valid
+#: there: the short ARB register names are vertex outputs and fragment inputs only, and the D3D
+#: names DIFFUSE/SPECULAR are vertex inputs only (C5108/C5109; asked of cgc 3.1 one by one)
+_SPELLING_REJECTED: dict[tuple[Stage, Direction], re.Pattern[str]] = {
+    (Stage.VERTEX, Direction.IN): re.compile(
+        r"HPOS|COL[01]|TEX\d+|FOGC?|PSIZ|WEIGHT|ATTR(1[6-9]|[2-9]\d)"
+    ),
+    (Stage.VERTEX, Direction.OUT): re.compile(r"DIFFUSE|SPECULAR|FOGCOORD"),
+    (Stage.FRAGMENT, Direction.IN): re.compile(r"DIFFUSE|SPECULAR|FOGCOORD"),
+    (Stage.FRAGMENT, Direction.OUT): re.compile(r"DIFFUSE|SPECULAR"),
+}
+
+
+def spelling_is_valid(semantic: str, stage: Stage, direction: Direction) -> bool:
+    """Whether cgc takes this spelling of a semantic here (``is_valid`` judges its meaning)."""
+    return _SPELLING_REJECTED[(stage, direction)].fullmatch(semantic.strip().upper()) is None
+
+
 def fragment_output_location(binding: str) -> int | None:
     """COLORn → draw buffer n; DEPTH has none (it is ``gl_FragDepth``)."""
     if binding.startswith("COLOR"):

@@ -1,8 +1,10 @@
 """Type checking of a translation unit: declarations, functions and statements into the IR.
 
-Every function body is checked (as cgc does), so errors in functions the entry does not call
-are still reported; the program keeps only what the entry reaches.  Several errors are reported
-at once: a wrong expression poisons its statement, and checking goes on with the next one.
+Every function body is checked strictly here; ``sema.reachability`` then re-checks the bodies
+the entry does not reach as cgc does (it leaves names and library calls unresolved there) and
+keeps the strict findings as warnings.  The program keeps only what the entry reaches.
+Several errors are reported at once: a wrong expression poisons its statement, and checking
+goes on with the next one.
 """
 
 from __future__ import annotations
@@ -12,7 +14,8 @@ from cgpy.core.source import Span
 from cgpy.frontend import ast
 from cgpy.ir import nodes as ir
 from cgpy.ir.types import VOID, ArrayType, StructField, StructType, Type, VoidType, parse_type_name
-from cgpy.sema.constant import fold, fold_int
+from cgpy.sema.array_size import array_size
+from cgpy.sema.constant import fold
 from cgpy.sema.expressions import ExpressionChecker, Poison
 from cgpy.sema.scope import Scope, UniqueNames
 from cgpy.stdlib.table import Overload
@@ -36,8 +39,9 @@ class Checker:
         self.loop_depth = 0
         self.local_names = UniqueNames()
         #: per function: the functions and globals it uses, intrinsics it calls, and whether
-        #: it discards (for reachability and the stage rules)
-        self.calls: dict[ir.Function, list[tuple[ir.Function, Span]]] = {}
+        #: it discards (for reachability and the stage rules); calls made by global
+        #: initialisers are under None
+        self.calls: dict[ir.Function | None, list[tuple[ir.Function, Span]]] = {}
         self.uses: dict[ir.Function | None, set[ir.Variable]] = {}
         self.intrinsic_uses: dict[ir.Function | None, list[tuple[Overload, Span]]] = {}
         self.discards: dict[ir.Function, list[Span]] = {}
@@ -48,6 +52,10 @@ class Checker:
         self.position = 0
         self.body_positions: dict[ir.Function, int] = {}
         self.global_inits: dict[ir.Variable, ir.GlobalVar] = {}
+        #: where each body's diagnostics lie in ``diags.items`` (first, end)
+        self.body_diagnostics: dict[ir.Function, tuple[int, int]] = {}
+        #: ``static const`` globals: the only variables an array size may name (cgc)
+        self.static_consts: set[ir.Variable] = set()
 
     # ------------------------------------------------------------------ bookkeeping
 
@@ -55,8 +63,7 @@ class Checker:
         self.uses.setdefault(self.current, set()).add(var)
 
     def note_call(self, fn: ir.Function, span: Span) -> None:
-        if self.current is not None:
-            self.calls.setdefault(self.current, []).append((fn, span))
+        self.calls.setdefault(self.current, []).append((fn, span))
 
     def note_intrinsic(self, overload: Overload, span: Span) -> None:
         self.intrinsic_uses.setdefault(self.current, []).append((overload, span))
@@ -92,7 +99,7 @@ class Checker:
                     self.diags.error("E1031", "an array needs a size", span)
                     raise Poison()
             else:
-                folded = fold_int(self.exprs.check(d))
+                folded = array_size(self, d)
                 if folded is None or folded <= 0:
                     self.diags.error("E1031", "an array size must be a positive constant", d.span)
                     raise Poison()
@@ -123,7 +130,9 @@ class Checker:
                 pass
         for fn, decl in list(self.bodies.items()):
             self.position = self.body_positions[fn]
+            first = len(self.diags.items)
             self.check_body(fn, decl)
+            self.body_diagnostics[fn] = (first, len(self.diags.items))
 
     def declare_struct(self, decl: ast.StructDecl) -> StructType:
         fields: list[StructField] = []
@@ -188,6 +197,8 @@ class Checker:
                 if var.const and init is not None:
                     folded = fold(init)
                     var.const_value = tuple(folded) if folded is not None else None
+                if var.const and "static" in quals:
+                    self.static_consts.add(var)
                 if storage is ir.Storage.GLOBAL and const and init is None:
                     self.diags.error("E1033", f"const '{d.name}' needs an initial value", d.span)
                 self.declared_at[var] = self.position
@@ -440,6 +451,8 @@ class Checker:
                 if const and init is not None:
                     folded = fold(init)
                     var.const_value = tuple(folded) if folded is not None else None
+                    if "static" in quals:
+                        self.static_consts.add(var)
                 clash = self.scope.declare(var)
                 if clash is not None and clash.storage is not ir.Storage.PARAM:
                     self.diags.error(

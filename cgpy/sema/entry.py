@@ -378,7 +378,9 @@ def _varying_leaves(
     bind: str | None = canonical
     if stage is ir.Stage.FRAGMENT and direction is ir.Direction.IN and bind == "POSITION":
         bind = None  # cgc accepts it and fails only where it is read (C5119)
-    elif not binding.is_valid(canonical, stage, direction):
+    elif not binding.is_valid(canonical, stage, direction) or not binding.spelling_is_valid(
+        semantic, stage, direction
+    ):
         diags.error("E2010", f"semantic '{semantic}' is not valid for a {where} ('{name}')", span)
         return
     out.append(

@@ -1,0 +1,328 @@
+"""What cgc checks in functions the entry never calls (sema/reachability.py).
+
+Each case is a tiny program with the verdict cgc 3.1 gave it in the GLSL profile of its stage
+(recorded from a real run); the tests marked ``cgc`` ask cgc again when it is installed.  Where
+cgc accepts a program that cgpy's strict check rejects, the strict finding must stay visible as
+warning W1100 with its original message.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import pytest
+
+import cgpy
+from cgpy.core.diagnostics import CgError, Diagnostic
+from tests.cgc_oracle import GLSL_PROFILE, find_cgc, run_cgc_text
+
+MAIN_V = "float4 main(float4 p : POSITION) : POSITION { return p; }\n"
+CALLS_HELPER = "float4 main(float4 p : POSITION) : POSITION { return p * helper(1.0); }\n"
+
+
+@dataclass(frozen=True)
+class Case:
+    id: str
+    source: str
+    cgc_accepts: bool
+    #: cgpy's first error code where cgc rejects; where it accepts, the W1100 warnings' message
+    #: starts (None: no W1100 expected)
+    expect: str | None = None
+    stage: str = "vertex"
+
+
+CASES = [
+    # unresolved names in an unreached body: no error
+    Case(
+        "undeclared-variable",
+        "float helper(float x) { return undefined_name + 1; }\n" + MAIN_V,
+        True,
+        "undeclared identifier 'undefined_name'",
+    ),
+    Case(
+        "undeclared-function",
+        "struct S { float a; };\n"
+        "float helper(float x) { S s; return nofunc(s, s) + s.a; }\n" + MAIN_V,
+        True,
+        "call to undeclared function 'nofunc'",
+    ),
+    Case(
+        "declared-further-down",
+        "float helper(float x) { return x + later + after(x); }\n"
+        "static float later = 2;\nfloat after(float y) { return y; }\n" + MAIN_V,
+        True,
+        "'later' is used before its declaration",
+    ),
+    Case(
+        "undeclared-then-member",
+        "float helper(float x) { zz = 1; zz.x = 2; return zz.a.b.c; }\n" + MAIN_V,
+        True,
+        "undeclared identifier 'zz'",
+    ),
+    # standard-library calls are not resolved there, and their result fits anywhere
+    Case(
+        "intrinsic-no-overload",
+        "struct S { float a; };\nfloat helper(float x) { S s; return sin(s); }\n" + MAIN_V,
+        True,
+        "no overload of 'sin' takes (S)",
+    ),
+    Case(
+        "intrinsic-result-anywhere",
+        "struct S { float a; };\nfloat g(S s) { return s.a; }\n"
+        "float helper(float x) { S s = sin(x); return sin(x).q + g(cos(x)) + dot(x, x).yy; }\n"
+        + MAIN_V,
+        True,
+        "cannot convert 'float' to 'S'",
+    ),
+    Case(
+        "unknown-condition-body-checked",
+        "struct S { float a; };\n"
+        "float helper(float x) { S s; if (zz) x = s; return x; }\n" + MAIN_V,
+        False,
+        "E1002",
+    ),
+    Case(
+        "uncalled-overload",
+        "float helper(float x) { return x; }\n"
+        "float helper(float2 x) { return zz + x.x; }\n" + CALLS_HELPER,
+        True,
+        "undeclared identifier 'zz'",
+    ),
+    Case(
+        "called-only-by-uncalled",
+        "float g(float x) { return zz; }\nfloat helper(float x) { return g(x); }\n" + MAIN_V,
+        True,
+        "undeclared identifier 'zz'",
+    ),
+    # everything else is checked in an unreached body too
+    Case(
+        "intrinsic-arguments-checked",
+        "struct S { float a; };\nfloat helper(float x) { S s; return sin(s.b); }\n" + MAIN_V,
+        False,
+        "E1015",
+    ),
+    Case(
+        "other-operand-checked",
+        "struct S { float a; };\nfloat helper(float x) { S s; return zz + s.b; }\n" + MAIN_V,
+        False,
+        "E1015",
+    ),
+    Case(
+        "swizzle-on-known-type",
+        "float helper(float x) { float3 a = x; int q = a.xyzw; return q; }\n" + MAIN_V,
+        False,
+        "E1016",
+    ),
+    Case(
+        "uncalled-overload-swizzle",
+        "float helper(float x) { return x; }\n"
+        "float helper(float2 x) { float3 a; float4 b = a.xyzw; return x.x; }\n" + CALLS_HELPER,
+        False,
+        "E1016",
+    ),
+    Case(
+        "struct-operands",
+        "struct S { float a; };\nfloat helper(float x) { S s; return x + s; }\n" + MAIN_V,
+        False,
+        "E1006",
+    ),
+    Case(
+        "user-call-arguments",
+        "float g(float x) { return x; }\nfloat helper(float x) { return g(x, x); }\n" + MAIN_V,
+        False,
+        "E1024",
+    ),
+    Case(
+        "return-type",
+        "struct S { float a; };\nfloat helper(float x) { S s; s.a = x; return s; }\n" + MAIN_V,
+        False,
+        "E1002",
+    ),
+    Case(
+        "constructor-too-much",
+        "float4 helper(float2 x) { return float4(x, x, x); }\n" + MAIN_V,
+        False,
+        "E1018",
+    ),
+    Case(
+        "break-outside-loop",
+        "float helper(float x) { break; return x; }\n" + MAIN_V,
+        False,
+        "E1040",
+    ),
+    Case(
+        "not-an-lvalue",
+        "float g(float x) { return x; }\nfloat helper(float x) { g(x) = 3; return x; }\n" + MAIN_V,
+        False,
+        "E1010",
+    ),
+    # a function a global initialiser calls is checked fully, even if the global is unused
+    Case(
+        "called-by-global-initialiser",
+        "float g(float x) { return zz; }\nstatic float k = g(1);\n" + MAIN_V,
+        False,
+        "E1001",
+    ),
+    Case(
+        "global-initialiser",
+        "static float g = zz;\n" + MAIN_V,
+        False,
+        "E1001",
+    ),
+    # array sizes: a scalar int from literals and static const globals (C1307, C1309, C1310)
+    Case(
+        "array-size-float",
+        "uniform float a[2.0];\nfloat4 main(float4 p : POSITION) : POSITION { return p * a[0]; }\n",
+        False,
+        "E1031",
+    ),
+    Case(
+        "array-size-bool",
+        "float4 main(float4 p : POSITION) : POSITION { float a[true]; a[0] = 1; return p; }\n",
+        False,
+        "E1031",
+    ),
+    Case(
+        "array-size-vector",
+        "float4 main(float4 p : POSITION) : POSITION { float a[int1(2)]; a[0] = 1; return p; }\n",
+        False,
+        "E1031",
+    ),
+    Case(
+        "array-size-const-global",
+        "const int N = 2;\nfloat4 main(float4 p : POSITION) : POSITION { float a[N]; return p; }\n",
+        False,
+        "E1031",
+    ),
+    Case(
+        "array-size-const-local",
+        "float4 main(float4 p : POSITION) : POSITION { const int N = 2; float a[N]; return p; }\n",
+        False,
+        "E1031",
+    ),
+    Case(
+        "array-size-static-const",
+        "static const int N = 2;\n"
+        "float4 main(float4 p : POSITION) : POSITION { float a[N + 1]; return p * a[0]; }\n",
+        True,
+    ),
+    Case(
+        "array-size-cast",
+        "float4 main(float4 p : POSITION) : POSITION { float a[(int)2.5]; return p * a[0]; }\n",
+        True,
+    ),
+    # spellings of semantics cgc takes only on one side (C5108, C5109, C5102)
+    Case(
+        "vertex-input-fog",
+        "float4 main(float4 p : POSITION, float2 t : FOG) : POSITION { return p * t.x; }\n",
+        False,
+        "E2010",
+    ),
+    Case(
+        "vertex-input-tex0",
+        "float4 main(float4 p : POSITION, float2 t : TEX0) : POSITION { return p * t.x; }\n",
+        False,
+        "E2010",
+    ),
+    Case(
+        "vertex-input-attr16",
+        "float4 main(float4 p : POSITION, float2 t : ATTR16) : POSITION { return p * t.x; }\n",
+        False,
+        "E2010",
+    ),
+    Case(
+        "vertex-output-fog",
+        "void main(float4 p : POSITION, out float4 o : POSITION, out float t : FOG) "
+        "{ o = p; t = p.x; }\n",
+        True,
+    ),
+    Case(
+        "vertex-output-fogcoord",
+        "void main(float4 p : POSITION, out float4 o : POSITION, out float t : FOGCOORD) "
+        "{ o = p; t = p.x; }\n",
+        False,
+        "E2010",
+    ),
+    Case(
+        "fragment-input-diffuse",
+        "float4 main(float4 c : DIFFUSE) : COLOR { return c; }\n",
+        False,
+        "E2010",
+        "fragment",
+    ),
+    Case(
+        "fragment-output-specular",
+        "float4 main(float4 c : COLOR0) : SPECULAR { return c; }\n",
+        False,
+        "E2010",
+        "fragment",
+    ),
+    Case(
+        "fragment-input-fog",
+        "float4 main(float4 c : COLOR0, float f : FOG) : COLOR { return c * f; }\n",
+        True,
+        None,
+        "fragment",
+    ),
+    # the reached body is strict
+    Case(
+        "reached-intrinsic",
+        "struct S { float a; };\nfloat helper(float x) { S s; return sin(s); }\n" + CALLS_HELPER,
+        False,
+        "E1024",
+    ),
+    Case(
+        "reached-declared-further-down",
+        "float helper(float x) { return later(x); }\nfloat later(float y) { return y; }\n"
+        + CALLS_HELPER,
+        False,
+        "E1023",
+    ),
+]
+
+
+def _cgpy(case: Case) -> tuple[bool, list[Diagnostic] | None, str | None]:
+    try:
+        prog = cgpy.compile(case.source, stage=case.stage)
+    except CgError as e:
+        first = next(d for d in e.diagnostics if d.is_error)
+        return False, None, first.code
+    return True, prog.diagnostics, None
+
+
+@pytest.mark.parametrize("case", CASES, ids=lambda c: c.id)
+def test_cgpy_gives_cgcs_verdict(case: Case) -> None:
+    accepted, diagnostics, code = _cgpy(case)
+    assert accepted == case.cgc_accepts, code
+    if not case.cgc_accepts:
+        assert code == case.expect
+        return
+    assert diagnostics is not None
+    relaxed = [d for d in diagnostics if d.code == "W1100"]
+    if case.expect is None:
+        assert relaxed == []
+    else:
+        assert relaxed and relaxed[0].message.startswith(case.expect)
+        assert any("not called from 'main'" in n for n in relaxed[0].notes)
+
+
+def test_strict_warning_is_an_error_with_werror() -> None:
+    src = CASES[0].source
+    with pytest.raises(CgError) as e:
+        cgpy.compile(src, stage="vertex", werror=True)
+    assert [d.code for d in e.value.diagnostics if d.is_error] == ["W1100"]
+
+
+def test_program_keeps_only_reached_functions() -> None:
+    prog = cgpy.compile(CASES[0].source, stage="vertex")
+    assert [f.name for f in prog.ir.functions] == ["main"]
+    assert "undefined_name" not in prog.glsl
+
+
+@pytest.mark.cgc
+@pytest.mark.parametrize("case", CASES, ids=lambda c: c.id)
+def test_recorded_verdict_is_cgcs(case: Case) -> None:
+    if find_cgc() is None:
+        pytest.skip("cgc (NVIDIA Cg Toolkit) is not installed")
+    result = run_cgc_text(case.source, GLSL_PROFILE[case.stage])
+    assert result.accepted == case.cgc_accepts, result.summary()
