@@ -388,6 +388,11 @@ def main() -> int:
     )
     ap.add_argument("--show", type=int, default=2, help="examples printed per disagreement group")
     ap.add_argument("--dump", type=Path, help="write every disagreement here as JSON lines")
+    ap.add_argument(
+        "--recheck",
+        type=Path,
+        help="judge again, with cgpy only, the disagreements an earlier --dump wrote",
+    )
     args = ap.parse_args()
     if shutil.which("cgc") is None:
         print("cgc (NVIDIA Cg Toolkit) is not installed", file=sys.stderr)
@@ -396,6 +401,8 @@ def main() -> int:
     args.work.mkdir(parents=True, exist_ok=True)
     cgc = Cgc(args.work / "cgc_cache.json")
     t0 = time.perf_counter()
+    if args.recheck:
+        return recheck(args, cgc)
     seeds: list[Seed] = []
     cgpy_rejects = 0
     for path, entry, stage, dargs in prepare_corpus(args.work, args.libretro_git):
@@ -420,44 +427,54 @@ def main() -> int:
             continue
         text, kind, line = m
         done += 1
-        ok, cgc_first, (verdict, code, message) = judge(cgc, seed, text)
-        if verdict == "accept":
-            cell = "both accept" if ok else "cgpy accepts, cgc rejects"
-        elif verdict == "reject":
-            cell = "cgpy rejects, cgc accepts" if ok else "both reject"
-        else:
-            cell = f"cgpy {verdict}"
-        results[cell] += 1
-        if cell not in ("both accept", "both reject"):
-            key = (
-                cell,
-                code
-                if cell != "cgpy accepts, cgc rejects"
-                else re.sub(r".*error (C\d+).*", r"\1", cgc_first),
-            )
-            groups[key].append(
-                {
-                    "seed": seed.label,
-                    "kind": kind,
-                    "line": line,
-                    "cgc": cgc_first,
-                    "cgpy": message,
-                    "cgpy_code": code,
-                    "text": text,
-                }
-            )
+        ok, cgc_first, mine = judge(cgc, seed, text)
+        tally(results, groups, seed, kind, line, text, ok, cgc_first, mine)
         if done % 250 == 0:
             cgc.save()
     cgc.save()
     for s in seeds:
         s.path.unlink(missing_ok=True)
-    agree = results["both accept"] + results["both reject"]
     which = "cgc and cgpy accept" if args.seeds == "agreed" else "cgc accepts"
     print(
         f"seeds: {len(seeds)} programs {which} (cgpy rejects {cgpy_rejects} that cgc accepts); "
         f"mutants: {done} (--seed {args.seed}); {cgc.calls} cgc calls, "
         f"{time.perf_counter() - t0:.0f} s"
     )
+    report(results, groups, done, args.show, args.dump)
+    return 0
+
+
+def tally(results, groups, seed, kind, line, text, ok, cgc_first, mine) -> None:  # type: ignore[no-untyped-def]
+    """Count one verdict pair; keep a disagreement with what is needed to judge it again."""
+    verdict, code, message = mine
+    if verdict == "accept":
+        cell = "both accept" if ok else "cgpy accepts, cgc rejects"
+    elif verdict == "reject":
+        cell = "cgpy rejects, cgc accepts" if ok else "both reject"
+    else:
+        cell = f"cgpy {verdict}"
+    results[cell] += 1
+    if cell in ("both accept", "both reject"):
+        return
+    group = code
+    if cell == "cgpy accepts, cgc rejects":
+        group = re.sub(r".*error (C\d+).*", r"\1", cgc_first)
+    groups[(cell, group)].append(
+        {
+            "seed": seed.label,
+            "kind": kind,
+            "line": line,
+            "cgc_ok": ok,
+            "cgc": cgc_first,
+            "cgpy": message,
+            "cgpy_code": code,
+            "text": text,
+        }
+    )
+
+
+def report(results, groups, done, show, dump) -> None:  # type: ignore[no-untyped-def]
+    agree = results["both accept"] + results["both reject"]
     for cell in (
         "both accept",
         "both reject",
@@ -467,20 +484,39 @@ def main() -> int:
         "cgpy timeout",
     ):
         print(f"  {cell:28} {results[cell]:6}")
-    print(f"  {'agreement':28} {100.0 * agree / max(done, 1):6.2f} %")
+    print(f"  {'agreement':28} {100.0 * agree / max(done, 1):6.2f} %  ({agree} of {done})")
     print("\ndisagreements by cgpy's first diagnostic (cgc's first error where cgpy accepts):")
     for (cell, code), items in sorted(groups.items(), key=lambda kv: -len(kv[1])):
         print(f"\n[{len(items)}] {cell}: {code}")
-        for it in items[: args.show]:
+        for it in items[:show]:
             print(f"    {it['seed']} ({it['kind']}, line {it['line']})")
             print(f"      cgc : {it['cgc'] or 'accepted'}")
             first = str(it["cgpy"]).split("\n")
             print(f"      cgpy: {first[0][:160]}")
-    if args.dump:
-        with args.dump.open("w") as f:
+    if dump:
+        with dump.open("w") as f:
             for (cell, code), items in groups.items():
                 for it in items:
                     f.write(json.dumps({"cell": cell, "code": code, **it}) + "\n")
+
+
+def recheck(args: argparse.Namespace, cgc: Cgc) -> int:
+    """cgpy's verdict again on the disagreements of an earlier run (cgc's is in the dump)."""
+    programs = {
+        f"{path}:{entry}": (path, entry, stage, dargs)
+        for path, entry, stage, dargs in prepare_corpus(args.work, args.libretro_git)
+    }
+    results: Counter[str] = Counter()
+    groups: dict[tuple[str, str], list[dict[str, object]]] = defaultdict(list)
+    items = [json.loads(ln) for ln in args.recheck.read_text().splitlines() if ln.strip()]
+    for it in items:
+        path, entry, stage, dargs = programs[it["seed"]]
+        seed = Seed(path.with_name(f".cgcv_mutant_{path.name}"), entry, stage, dargs, it["seed"])
+        ok, first, mine = judge(cgc, seed, it["text"])
+        tally(results, groups, seed, it["kind"], it["line"], it["text"], ok, first, mine)
+        seed.path.unlink(missing_ok=True)
+    print(f"rechecked {len(items)} earlier disagreements ({args.recheck}):")
+    report(results, groups, len(items), args.show, args.dump)
     return 0
 
 

@@ -264,6 +264,49 @@ CASES = [
         None,
         "fragment",
     ),
+    Case(
+        "fragment-input-texcoord9",
+        "float4 main(float4 c : TEXCOORD8, float4 d : TEX9) : COLOR { return c + d; }\n",
+        True,
+        None,
+        "fragment",
+    ),
+    Case(
+        "fragment-input-texcoord10",
+        "float4 main(float4 c : TEXCOORD10) : COLOR { return c; }\n",
+        False,
+        "E2010",
+        "fragment",
+    ),
+    # what glslv and glslf require of an entry's parameters and outputs
+    Case(
+        "sampler-parameter-without-uniform",
+        "struct T { sampler2D s; float k; };\n"
+        "float4 main(float2 uv : TEXCOORD0, in sampler2D s, T t) : COLOR "
+        "{ return tex2D(s, uv) * tex2D(t.s, uv) * t.k; }\n",
+        True,
+        None,
+        "fragment",
+    ),
+    Case(
+        "sampler-out-parameter",
+        "float4 main(float2 uv : TEXCOORD0, out sampler2D s) : COLOR { return 1; }\n",
+        False,
+        "E2012",
+        "fragment",
+    ),
+    Case(
+        "vertex-without-position",
+        "void main(float4 p : POSITION, out float4 c : COLOR) { c = p; }\n",
+        True,
+    ),
+    Case(
+        "fragment-without-color",
+        "void main(float4 t : TEXCOORD0) { }\n",
+        True,
+        None,
+        "fragment",
+    ),
     # the reached body is strict
     Case(
         "reached-intrinsic",

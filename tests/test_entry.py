@@ -66,14 +66,15 @@ def test_stage_is_inferred_from_outputs_and_inputs():
     assert cgpy.compile(given, stage="fragment").stage is Stage.FRAGMENT
 
 
-def test_vertex_program_must_write_position():
-    (e,) = errors("void main(float4 p : POSITION, out float4 c : COLOR) { c = p; }", stage="vertex")
-    assert e.code == "E2006"
+# glslv and glslf accept these (arbvp1 rejects the first): a warning, no longer an error
+def test_vertex_program_should_write_position():
+    src = "void main(float4 p : POSITION, out float4 c : COLOR) { c = p; }"
+    assert [d.code for d in cgpy.compile(src, stage="vertex").diagnostics] == ["W2006"]
 
 
-def test_fragment_program_must_write_color_or_depth():
-    (e,) = errors("void main(float4 t : TEXCOORD0) { }", stage="fragment")
-    assert e.code == "E2007"
+def test_fragment_program_should_write_color_or_depth():
+    src = "void main(float4 t : TEXCOORD0) { }"
+    assert [d.code for d in cgpy.compile(src, stage="fragment").diagnostics] == ["W2007"]
 
 
 def test_invalid_semantic_for_the_stage():

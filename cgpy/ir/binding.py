@@ -94,7 +94,8 @@ def is_valid(binding: str, stage: Stage, direction: Direction) -> bool:
     if direction is Direction.IN:
         if binding in FRAGMENT_INPUT_BUILTINS or binding in ("COLOR0", "COLOR1", "FOGCOORD"):
             return True
-        return bool(numbered and numbered.group(1) == "TEXCOORD" and int(numbered.group(2)) < 8)
+        # glslf takes TEXCOORD8 and TEXCOORD9 as inputs too, though no vertex program writes them
+        return bool(numbered and numbered.group(1) == "TEXCOORD" and int(numbered.group(2)) < 10)
     return binding in FRAGMENT_OUTPUTS
 
 

@@ -3,8 +3,9 @@
 The interface flattens the entry's parameters, its return value and the global uniforms it uses
 into leaves (``InterfaceVar``): each uniform leaf with its Cg name as reflection shows it
 (``lights[0].color``), each varying with its semantic.  The stage rules are checked here: a
-vertex program writes POSITION, a fragment program writes COLOR or DEPTH, every varying has a
-semantic valid for its stage and direction, and stage-only features stay in their stage.
+vertex program should write POSITION and a fragment program COLOR or DEPTH (warnings: glslv and
+glslf accept programs that do not), every varying has a semantic valid for its stage and
+direction, and stage-only features stay in their stage.
 """
 
 from __future__ import annotations
@@ -28,6 +29,7 @@ def build_program(
     order = _reachable(checker, fn, diags)
     if order is None:
         return None
+    _samplers_are_uniform(fn)
     stage = _stage(fn, stage, diags)
     if stage is None:
         return None
@@ -99,6 +101,22 @@ def _reachable(
     return order if visit(entry, entry.span) else None
 
 
+def _samplers_are_uniform(fn: ir.Function) -> None:
+    """cgc takes an entry's sampler parameter (or a struct holding one) for a uniform whatever
+    its qualifier says; ``out`` and ``inout`` stay wrong (they fail as varyings, like C5110)."""
+    for p in fn.params:
+        if not p.uniform and p.direction is ir.Direction.IN and _holds_sampler(p.var.type):
+            p.uniform = True
+
+
+def _holds_sampler(t: Type) -> bool:
+    while isinstance(t, ArrayType):
+        t = t.element
+    if isinstance(t, StructType):
+        return any(_holds_sampler(f.type) for f in t.fields)
+    return isinstance(t, SamplerType)
+
+
 def _leaf_bindings(fn: ir.Function) -> tuple[set[str], set[str]]:
     """Canonical semantics of the entry's varying inputs and of its outputs."""
     ins: set[str] = set()
@@ -156,17 +174,18 @@ def _stage_rules(
     stage: ir.Stage,
     diags: DiagnosticBag,
 ) -> None:
+    # glslv and glslf accept these programs (arbvp1 rejects the first, C6014): warnings
     _, outs = _leaf_bindings(entry)
     if stage is ir.Stage.VERTEX and "POSITION" not in outs:
-        diags.error(
-            "E2006",
+        diags.warning(
+            "W2006",
             f"vertex program '{entry.name}' never writes a POSITION output",
             entry.span,
             "declare an output with the POSITION semantic (out float4 p : POSITION)",
         )
     if stage is ir.Stage.FRAGMENT and not outs & {"COLOR0", "COLOR1", "COLOR2", "COLOR3", "DEPTH"}:
-        diags.error(
-            "E2007", f"fragment program '{entry.name}' writes neither COLOR nor DEPTH", entry.span
+        diags.warning(
+            "W2007", f"fragment program '{entry.name}' writes neither COLOR nor DEPTH", entry.span
         )
     for fn in order:
         if stage is ir.Stage.VERTEX:
