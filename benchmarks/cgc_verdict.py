@@ -240,7 +240,7 @@ def cgpy_verdict(path: Path, entry: str, stage: str, args: tuple[str, ...]):
     from cgpy.core.diagnostics import CgError
 
     signal.signal(signal.SIGALRM, _alarm)
-    signal.alarm(20)
+    signal.alarm(10)
     try:
         prog = cgpy.compile(path, entry=entry, stage=stage, defines={a: "1" for a in args})
         _ = prog.glsl
@@ -386,6 +386,16 @@ def main() -> int:
         default="agreed",
         help="seeds: programs both cgc and cgpy accept (default), or all cgc accepts",
     )
+    ap.add_argument(
+        "--max-programs", type=int, default=400, help="corpus programs drawn as seed candidates"
+    )
+    ap.add_argument(
+        "--seed-cpu",
+        type=float,
+        default=0.5,
+        help="leave out seeds cgpy takes longer than this to compile (CPU seconds)",
+    )
+    ap.add_argument("--seeds-file", type=Path, help="read (or write) the chosen seeds here")
     ap.add_argument("--show", type=int, default=2, help="examples printed per disagreement group")
     ap.add_argument("--dump", type=Path, help="write every disagreement here as JSON lines")
     ap.add_argument(
@@ -403,17 +413,7 @@ def main() -> int:
     t0 = time.perf_counter()
     if args.recheck:
         return recheck(args, cgc)
-    seeds: list[Seed] = []
-    cgpy_rejects = 0
-    for path, entry, stage, dargs in prepare_corpus(args.work, args.libretro_git):
-        text = path.read_text(errors="replace")
-        seed = Seed(
-            path.with_name(f".cgcv_mutant_{path.name}"), entry, stage, dargs, f"{path}:{entry}"
-        )
-        ok, _, mine = judge(cgc, seed, text)
-        if ok and (args.seeds == "cgc" or mine[0] == "accept"):
-            seeds.append(seed)
-        cgpy_rejects += ok and mine[0] != "accept"
+    seeds, note = choose_seeds(args, cgc)
     cgc.save()
     rng = random.Random(args.seed)
     results: Counter[str] = Counter()
@@ -434,14 +434,58 @@ def main() -> int:
     cgc.save()
     for s in seeds:
         s.path.unlink(missing_ok=True)
-    which = "cgc and cgpy accept" if args.seeds == "agreed" else "cgc accepts"
     print(
-        f"seeds: {len(seeds)} programs {which} (cgpy rejects {cgpy_rejects} that cgc accepts); "
+        f"seeds: {len(seeds)} programs ({note}); "
         f"mutants: {done} (--seed {args.seed}); {cgc.calls} cgc calls, "
         f"{time.perf_counter() - t0:.0f} s"
     )
     report(results, groups, done, args.show, args.dump)
     return 0
+
+
+def choose_seeds(args: argparse.Namespace, cgc: Cgc) -> tuple[list[Seed], str]:
+    """The seed programs: --max-programs of the corpus drawn with --seed, kept where cgc
+    accepts them (and, with --seeds agreed, cgpy too, within --seed-cpu seconds).  With
+    --seeds-file the choice is read from that file, or written there when it does not exist,
+    so that a later run (after a change to cgpy) mutates the same seeds."""
+    programs = prepare_corpus(args.work, args.libretro_git)
+    by_label = {f"{p}:{e}": (p, e, st, d) for p, e, st, d in programs}
+    if args.seeds_file and args.seeds_file.is_file():
+        saved = json.loads(args.seeds_file.read_text())
+        chosen = [by_label[label] for label in saved["seeds"]]
+        note = f"from {args.seeds_file}: {saved['note']}"
+        return [_seed(*c) for c in chosen], note
+    pool = list(programs)
+    random.Random(args.seed).shuffle(pool)
+    pool = pool[: args.max_programs]
+    seeds: list[Seed] = []
+    counts: Counter[str] = Counter()
+    for path, entry, stage, dargs in pool:
+        seed = _seed(path, entry, stage, dargs)
+        text = path.read_text(errors="replace")
+        t0 = time.process_time()
+        ok, _, mine = judge(cgc, seed, text)
+        slow = time.process_time() - t0 > args.seed_cpu
+        seed.path.unlink(missing_ok=True)
+        if not ok:
+            counts["cgc rejects"] += 1
+        elif args.seeds == "agreed" and mine[0] != "accept":
+            counts["cgpy rejects"] += 1
+        elif args.seeds == "agreed" and slow:
+            counts["cgpy slow"] += 1
+        else:
+            seeds.append(seed)
+    left = ", ".join(f"{n} {why}" for why, n in sorted(counts.items()))
+    note = f"of {len(pool)} drawn from {len(programs)}, left out: {left or 'none'}"
+    if args.seeds_file:
+        args.seeds_file.write_text(
+            json.dumps({"note": note, "seeds": [s.label for s in seeds]}, indent=1)
+        )
+    return seeds, note
+
+
+def _seed(path: Path, entry: str, stage: str, dargs: tuple[str, ...]) -> Seed:
+    return Seed(path.with_name(f".cgcv_mutant_{path.name}"), entry, stage, dargs, f"{path}:{entry}")
 
 
 def tally(results, groups, seed, kind, line, text, ok, cgc_first, mine) -> None:  # type: ignore[no-untyped-def]
@@ -510,8 +554,7 @@ def recheck(args: argparse.Namespace, cgc: Cgc) -> int:
     groups: dict[tuple[str, str], list[dict[str, object]]] = defaultdict(list)
     items = [json.loads(ln) for ln in args.recheck.read_text().splitlines() if ln.strip()]
     for it in items:
-        path, entry, stage, dargs = programs[it["seed"]]
-        seed = Seed(path.with_name(f".cgcv_mutant_{path.name}"), entry, stage, dargs, it["seed"])
+        seed = _seed(*programs[it["seed"]])
         ok, first, mine = judge(cgc, seed, it["text"])
         tally(results, groups, seed, it["kind"], it["line"], it["text"], ok, first, mine)
         seed.path.unlink(missing_ok=True)

@@ -14,6 +14,7 @@ import pytest
 
 import cgpy
 from cgpy.core.diagnostics import CgError, Diagnostic
+from cgpy.ir import nodes as ir
 from tests.cgc_oracle import GLSL_PROFILE, find_cgc, run_cgc_text
 
 MAIN_V = "float4 main(float4 p : POSITION) : POSITION { return p; }\n"
@@ -307,6 +308,13 @@ CASES = [
         None,
         "fragment",
     ),
+    # the comma operator inside an expression
+    Case(
+        "comma-without-effects",
+        "float4 main(float4 p : POSITION) : POSITION "
+        "{ float a = 1, b = 2; float c = (a, b); return p * c + (a + 1, sin(b)); }\n",
+        True,
+    ),
     # the reached body is strict
     Case(
         "reached-intrinsic",
@@ -347,6 +355,19 @@ def test_cgpy_gives_cgcs_verdict(case: Case) -> None:
     else:
         assert relaxed and relaxed[0].message.startswith(case.expect)
         assert any("not called from 'main'" in n for n in relaxed[0].notes)
+
+
+def test_comma_value_is_its_last_operand() -> None:
+    src = "float4 main(float4 p : POSITION) : POSITION { return (p.x, p.y, p); }\n"
+    ret = cgpy.compile(src, stage="vertex").ir.entry.body.body[0]
+    assert isinstance(ret.value, ir.VarRef) and ret.value.var.name == "p"
+
+
+def test_comma_with_an_effect_is_still_refused() -> None:
+    src = "float4 main(float4 p : POSITION) : POSITION { float a; return p + (a = 3, 1); }\n"
+    with pytest.raises(CgError) as e:
+        cgpy.compile(src, stage="vertex")
+    assert [d.code for d in e.value.diagnostics if d.is_error] == ["E1098"]
 
 
 def test_strict_warning_is_an_error_with_werror() -> None:

@@ -313,9 +313,18 @@ class ExpressionChecker:
         return ir.Assign(e.target, ir.Binary(e.target.type, op, e.target, step, e.span), e.span)
 
     def x_CommaExpr(self, node: ast.CommaExpr) -> ir.Expr:
-        raise self.fail(
-            "E1098", "the comma operator is only supported in statements and for-steps", node.span
-        )
+        """``(a, b)`` is ``b`` where ``a`` has no effect (cgc takes both, without a warning);
+        an operand with an effect needs the IR to sequence it, which it cannot yet."""
+        parts = [self.check(e) for e in node.exprs]
+        for e in parts[:-1]:
+            if not _pure(e):
+                raise self.fail(
+                    "E1098",
+                    "the comma operator is only supported in statements and for-steps "
+                    "where its left operands have effects",
+                    e.span or node.span,
+                )
+        return parts[-1]
 
     # ------------------------------------------------------------------ access
 
@@ -599,6 +608,23 @@ class ExpressionChecker:
         ov, params = self._choose(node, candidates, args)
         self.c.note_intrinsic(ov, node.span)
         return ir.IntrinsicCall(ov.result, ov, self._convert_args(node, params, args), node.span)
+
+
+def _pure(e: ir.Expr) -> bool:
+    """Whether dropping ``e`` changes nothing: no assignment, no call that could write."""
+    from cgpy.ir.walk import walk
+    from cgpy.stdlib.table import overloads
+
+    for n in walk(e):
+        if isinstance(n, (ir.Assign, ir.IncDec, ir.Call)):
+            return False
+        if isinstance(n, ir.IntrinsicCall):
+            try:
+                if any(ov.out_params for ov in overloads(n.name)):
+                    return False
+            except NotImplementedError:
+                return False
+    return True
 
 
 def _last_line(span: Span) -> Span:
