@@ -308,6 +308,50 @@ CASES = [
         None,
         "fragment",
     ),
+    # qualifiers where cgc does not take them (C5060, C1004, C5110), and a const with no value
+    Case("global-out", "out float k;\n" + MAIN_V, False, "E1045"),
+    Case(
+        "global-inout-used",
+        "inout float k;\nfloat4 main(float4 p : POSITION) : POSITION { return p * k; }\n",
+        False,
+        "E1045",
+    ),
+    Case(
+        "local-in",
+        "float4 main(float4 p : POSITION) : POSITION { in float k = 2; return p * k; }\n",
+        False,
+        "E1046",
+    ),
+    Case(
+        "unreached-local-inout",
+        "float h(float x) { inout float k = 2; return x; }\n" + MAIN_V,
+        False,
+        "E1046",
+    ),
+    Case(
+        "entry-uniform-out",
+        "float4 main(float4 p : POSITION, uniform inout float k) : POSITION { return p * k; }\n",
+        False,
+        "E2020",
+    ),
+    Case(
+        "helper-uniform-out",
+        "float h(uniform out float x) { x = 1; return x; }\n"
+        "float4 main(float4 p : POSITION) : POSITION { float y; return p * h(y); }\n",
+        True,
+    ),
+    Case(
+        "const-without-value",
+        "static const float g;\n"
+        "float4 main(float4 p : POSITION) : POSITION { const float k; return p * k * g; }\n",
+        True,
+    ),
+    Case(
+        "const-without-value-assigned",
+        "float4 main(float4 p : POSITION) : POSITION { const float k; k = 2; return p * k; }\n",
+        False,
+        "E1011",
+    ),
     # the comma operator inside an expression
     Case(
         "comma-without-effects",

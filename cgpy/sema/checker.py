@@ -21,6 +21,9 @@ from cgpy.sema.scope import Scope, UniqueNames
 from cgpy.stdlib.table import Overload
 from cgpy.stdlib.table import overloads as intrinsic_overloads
 
+#: cgc takes a const without a value, and warns where it is read (C7050)
+_NO_INITIAL_VALUE = "const '{}' has no initial value: reading it gives an undefined value"
+
 _DIRECTIONS = {"in": ir.Direction.IN, "out": ir.Direction.OUT, "inout": ir.Direction.INOUT}
 
 
@@ -176,6 +179,12 @@ class Checker:
 
     def declare_globals(self, decl: ast.VarDecl) -> None:
         quals = set(decl.qualifiers)
+        for q in sorted(quals & {"out", "inout"}):
+            self.diags.error(
+                "E1045",
+                f"'{q}' cannot be used on a global: only parameters vary (cgc C5060)",
+                decl.span,
+            )
         base = self.resolve_type(decl.type)
         for d in decl.declarators:
             try:
@@ -200,7 +209,7 @@ class Checker:
                 if var.const and "static" in quals:
                     self.static_consts.add(var)
                 if storage is ir.Storage.GLOBAL and const and init is None:
-                    self.diags.error("E1033", f"const '{d.name}' needs an initial value", d.span)
+                    self.diags.warning("W1033", _NO_INITIAL_VALUE.format(d.name), d.span)
                 self.declared_at[var] = self.position
                 clash = self.globals_scope.declare(var)
                 if clash is not None:
@@ -424,6 +433,10 @@ class Checker:
         quals = set(decl.qualifiers)
         if "uniform" in quals:
             raise self.exprs.fail("E1044", "a local variable cannot be uniform", decl.span)
+        if quals & {"in", "out", "inout"}:
+            raise self.exprs.fail(
+                "E1046", "'in' and 'out' cannot be used on a local variable (cgc C1004)", decl.span
+            )
         base = self.resolve_type(decl.type)
         out: list[ir.Stmt] = []
         for d in decl.declarators:
@@ -437,9 +450,7 @@ class Checker:
                     raise
                 const = "const" in quals
                 if const and init is None:
-                    raise self.exprs.fail(
-                        "E1033", f"const '{d.name}' needs an initial value", d.span
-                    )
+                    self.diags.warning("W1033", _NO_INITIAL_VALUE.format(d.name), d.span)
                 var = ir.Variable(
                     d.name,
                     t,

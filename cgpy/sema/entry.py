@@ -29,6 +29,7 @@ def build_program(
     order = _reachable(checker, fn, diags)
     if order is None:
         return None
+    _uniform_outputs(fn, diags)
     _samplers_are_uniform(fn)
     stage = _stage(fn, stage, diags)
     if stage is None:
@@ -99,6 +100,17 @@ def _reachable(
         return True
 
     return order if visit(entry, entry.span) else None
+
+
+def _uniform_outputs(fn: ir.Function, diags: DiagnosticBag) -> None:
+    """An entry's uniform parameter is an input (cgc C5110; a helper's may be ``out``)."""
+    for p in fn.params:
+        if p.uniform and p.direction is not ir.Direction.IN:
+            diags.error(
+                "E2020",
+                f"the uniform parameter '{p.var.name}' cannot be an output (cgc C5110)",
+                p.var.span,
+            )
 
 
 def _samplers_are_uniform(fn: ir.Function) -> None:
