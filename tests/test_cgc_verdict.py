@@ -308,6 +308,19 @@ CASES = [
         None,
         "fragment",
     ),
+    Case(
+        "duplicate-input-semantic",
+        "float4 main(float4 p : POSITION, float4 c : COLOR, float4 d : COLOR0) : POSITION "
+        "{ return p + c + d; }\n",
+        True,
+    ),
+    Case(
+        "duplicate-fragment-input-semantic",
+        "float4 main(float4 c : TEXCOORD0, float2 d : TEXCOORD0) : COLOR { return c + d.x; }\n",
+        True,
+        None,
+        "fragment",
+    ),
     # qualifiers where cgc does not take them (C5060, C1004, C5110), and a const with no value
     Case("global-out", "out float k;\n" + MAIN_V, False, "E1045"),
     Case(

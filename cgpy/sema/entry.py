@@ -285,9 +285,12 @@ def _interface(
             _uniform_leaves(
                 g.var.name, g.var.type, g.semantic, g.var, (), g.init, leaves, g.var.span
             )
+    # two inputs may read one semantic (cgc's profiles all take it); two outputs may not
+    # (arbvp1 and arbfp1 reject it; glslv/glslf let the last write win)
     seen: dict[tuple[str, ir.Direction], ir.InterfaceVar] = {}
     for leaf in leaves:
-        if leaf.variability is ir.Variability.VARYING and leaf.binding:
+        outgoing = leaf.direction is ir.Direction.OUT
+        if leaf.variability is ir.Variability.VARYING and leaf.binding and outgoing:
             key = (leaf.binding, leaf.direction)
             if key in seen:
                 diags.error(
