@@ -212,6 +212,49 @@ CASES = [
         "float4 main(float4 p : POSITION) : POSITION { float a[(int)2.5]; return p * a[0]; }\n",
         True,
     ),
+    # initial values of globals: constant unless the global is static and not const (C1059)
+    Case(
+        "uniform-from-uniform",
+        "uniform float3 c = float3(1, 2, 3);\nuniform float b = c.x;\n"
+        "float4 main(float4 p : POSITION) : POSITION { return p * b; }\n",
+        False,
+        "E1047",
+    ),
+    Case(
+        "static-const-from-static",
+        "static float a = 1;\nstatic const float b = a;\n"
+        "float4 main(float4 p : POSITION) : POSITION { return p * b; }\n",
+        False,
+        "E1047",
+    ),
+    Case(
+        "const-from-call",
+        "float g(float x) { return x; }\nconst float b = g(1);\n" + MAIN_V,
+        False,
+        "E1047",
+    ),
+    Case(
+        "static-from-anything",
+        "float g(float x) { return x; }\nuniform float u;\n"
+        "static float a = u * 2 + g(1);\nstatic const float k = 2;\n"
+        "uniform float b = sin(1.0) + k + float3(1, 2, 3).y;\n"
+        "float4 main(float4 p : POSITION) : POSITION { return p * a * b; }\n",
+        True,
+    ),
+    # a constructor's last argument may run past the end; one that starts past it may not
+    Case(
+        "constructor-last-argument-overflows",
+        "float4 main(float4 p : POSITION) : POSITION "
+        "{ float4 m = float4(p.xyz, p); float4x3 q = float4x3(p.xyz, p.xyz, p.xyz, p); "
+        "return m + q[3].xyzz; }\n",
+        True,
+    ),
+    Case(
+        "constructor-argument-past-the-end",
+        "float4 main(float4 p : POSITION) : POSITION { return float4(p.xyz, p.x, p.y); }\n",
+        False,
+        "E1018",
+    ),
     # spellings of semantics cgc takes only on one side (C5108, C5109, C5102)
     Case(
         "vertex-input-fog",

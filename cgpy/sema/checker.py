@@ -14,8 +14,8 @@ from cgpy.core.source import Span
 from cgpy.frontend import ast
 from cgpy.ir import nodes as ir
 from cgpy.ir.types import VOID, ArrayType, StructField, StructType, Type, VoidType, parse_type_name
-from cgpy.sema.array_size import array_size
 from cgpy.sema.constant import fold
+from cgpy.sema.constness import array_size, is_constant
 from cgpy.sema.expressions import ExpressionChecker, Poison
 from cgpy.sema.scope import Scope, UniqueNames
 from cgpy.stdlib.table import Overload
@@ -203,6 +203,14 @@ class Checker:
                     unique_name=self.global_names.claim(d.name),
                 )
                 init = self.exprs.initializer(d.init, t) if d.init is not None else None
+                needs_constant = const or "static" not in quals
+                if init is not None and needs_constant and not is_constant(self, init):
+                    self.diags.error(
+                        "E1047",
+                        f"the initial value of '{d.name}' must be a constant expression "
+                        "(cgc C1059); only a static non-const global may start from anything",
+                        d.init.span if d.init is not None else d.span,
+                    )
                 if var.const and init is not None:
                     folded = fold(init)
                     var.const_value = tuple(folded) if folded is not None else None

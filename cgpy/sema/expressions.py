@@ -415,7 +415,7 @@ class ExpressionChecker:
     def x_ConstructorExpr(self, node: ast.ConstructorExpr) -> ir.Expr:
         t = self.c.resolve_type(node.type)
         args = [self.check(a) for a in node.args]
-        return self.construct(t, args, node.span)
+        return self.construct(t, _fit_last(t, args), node.span)
 
     def construct(self, t: Type, args: Sequence[ir.Expr], span: Span) -> ir.Expr:
         if isinstance(t, ScalarType):
@@ -608,6 +608,24 @@ class ExpressionChecker:
         ov, params = self._choose(node, candidates, args)
         self.c.note_intrinsic(ov, node.span)
         return ir.IntrinsicCall(ov.result, ov, self._convert_args(node, params, args), node.span)
+
+
+def _fit_last(t: Type, args: list[ir.Expr]) -> list[ir.Expr]:
+    """cgc lets a constructor's last vector argument run past the end (``float4(v3, v4)`` is
+    ``float4(v3, v4.x)``, no warning); an argument that starts past the end is still C1068."""
+    if len(args) < 2 or not isinstance(t, (VectorType, MatrixType)):
+        return args
+    if not all(is_numeric(a.type) for a in args) or not isinstance(args[-1].type, VectorType):
+        return args
+    want = component_count(t)
+    before = sum(component_count(a.type) for a in args[:-1])
+    last = args[-1]
+    if not before < want < before + component_count(last.type):
+        return args
+    keep = want - before
+    kind = last.type.kind
+    typ: Type = ScalarType(kind) if keep == 1 else VectorType(kind, keep)
+    return [*args[:-1], ir.Swizzle(typ, last, tuple(range(keep)), last.span)]
 
 
 def _pure(e: ir.Expr) -> bool:

@@ -1,8 +1,12 @@
-"""The size of an array dimension, by cgc's rules.
+"""What cgc counts as constant: array sizes and the initial values of globals.
 
-cgc wants a scalar integer (C1310 for a vector, C1309 for a float or bool, even ``2.0``) built
-from literals and ``static const`` globals: a plain ``const`` global is a uniform that the host
-may set, and a local ``const`` is a variable, so both are "non constant" there (C1307).
+A constant is built from literals, standard-library calls and ``static const`` globals: a plain
+``const`` global is a uniform that the host may set, and a local ``const`` is a variable, so
+neither is constant.  An array size must moreover be a scalar integer (C1310 for a vector,
+C1309 for a float or bool, even ``2.0``; C1307 where it is not constant).  The initial value of
+a uniform, of a plain or ``const`` global and of a ``static const`` one must be constant
+(C1059); only a ``static`` non-const global may start from anything, uniforms and calls
+included.
 """
 
 from __future__ import annotations
@@ -32,7 +36,16 @@ def array_size(checker: Checker, node: ast.Expr) -> int | None:
         raise checker.exprs.fail(
             "E1031", f"an array size must be an integer, not '{e.type}' (cgc C1309)", node.span
         )
+    if not is_constant(checker, e):
+        return None
+    return fold_int(e)
+
+
+def is_constant(checker: Checker, e: ir.Expr) -> bool:
+    """Whether ``e`` is a constant expression in cgc's sense (see the module doc)."""
     for n in walk(e):
         if isinstance(n, ir.VarRef) and n.var not in checker.static_consts:
-            return None
-    return fold_int(e)
+            return False
+        if isinstance(n, (ir.Call, ir.Assign, ir.IncDec)):
+            return False
+    return True
