@@ -408,6 +408,23 @@ CASES = [
         False,
         "E1011",
     ),
+    Case("storage-class-twice", "static static float k = 1;\n" + MAIN_V, False, "E1048"),
+    Case("static-extern", "static extern float k;\n" + MAIN_V, False, "E1048"),
+    Case("extern-with-value", "extern float k = 1;\n" + MAIN_V, False, "E1048"),
+    Case(
+        "qualifiers-twice-are-warnings",
+        "const const float k = 1;\nuniform static float u = 2;\n"
+        "float4 main(float4 p : POSITION, in in float4 t : TEXCOORD0) : POSITION "
+        "{ return p * k * u + t; }\n",
+        True,
+    ),
+    # swizzles: xyzw, rgba and stpq, mixed as cgc takes them
+    Case(
+        "stpq-swizzles",
+        "float4 main(float4 p : POSITION) : POSITION "
+        "{ float2 x = p.ps + p.xq + p.sg; return p.stpq * x.s; }\n",
+        True,
+    ),
     # the comma operator inside an expression
     Case(
         "comma-without-effects",

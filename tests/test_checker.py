@@ -92,7 +92,8 @@ def test_swizzles_on_scalars_and_rgba():
 
 
 def test_bad_swizzles():
-    errs = errors(VS.format(body="float2 z = p.xq; float3 a = 1; float b = a.w;", params=""))
+    # p.xq is valid (stpq is a swizzle set in cgc 3.1, tests/test_cgc_verdict.py); k is not
+    errs = errors(VS.format(body="float2 z = p.xk; float3 a = 1; float b = a.w;", params=""))
     assert [e.code for e in errs] == ["E1016", "E1016"]
 
 
@@ -164,7 +165,7 @@ def test_no_matching_overload_lists_candidates():
 def test_several_errors_at_once():
     src = """void main(float4 p : POSITION, out float4 o : POSITION) {
         y = 3;
-        float2 z = p.xq;
+        float2 z = p.xk;
         o = undefined_fn(p);
     }"""
     errs = errors(src)

@@ -177,7 +177,29 @@ class Checker:
             return
         self.types[decl.name] = self.resolve_type(decl.type, decl.dims)
 
+    def storage_classes(self, decl: ast.VarDecl) -> None:
+        """cgc's rules on a variable's storage class: one of ``static``/``extern``, once
+        (C1062/C1063), an ``extern`` without a value (C1061), ``inline`` only on functions
+        (C1005).  Other repeated qualifiers are only warnings there (C7001/C7002)."""
+        storage = [q for q in decl.qualifiers if q in ("static", "extern")]
+        if len(storage) > 1:
+            twice = storage[0] == storage[1]
+            self.diags.error(
+                "E1048",
+                "storage class specified twice (cgc C1062)"
+                if twice
+                else "'static' and 'extern' conflict (cgc C1063)",
+                decl.span,
+            )
+        if "extern" in storage and any(d.init is not None for d in decl.declarators):
+            self.diags.error(
+                "E1048", "an extern variable cannot have an initial value (cgc C1061)", decl.span
+            )
+        if "inline" in decl.qualifiers:
+            self.diags.error("E1048", "'inline' is only for functions (cgc C1005)", decl.span)
+
     def declare_globals(self, decl: ast.VarDecl) -> None:
+        self.storage_classes(decl)
         quals = set(decl.qualifiers)
         for q in sorted(quals & {"out", "inout"}):
             self.diags.error(
@@ -438,6 +460,7 @@ class Checker:
             self.declare_typedef(decl)
             return []
         assert isinstance(decl, ast.VarDecl)
+        self.storage_classes(decl)
         quals = set(decl.qualifiers)
         if "uniform" in quals:
             raise self.exprs.fail("E1044", "a local variable cannot be uniform", decl.span)

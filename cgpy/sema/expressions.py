@@ -36,7 +36,7 @@ from cgpy.sema import conversions as conv
 from cgpy.sema.scope import Scope
 from cgpy.stdlib.records import Overload
 
-_SWIZZLE_INDEX = {ch: i for letters in ("xyzw", "rgba") for i, ch in enumerate(letters)}
+_SWIZZLE_INDEX = {ch: i for letters in ("xyzw", "rgba", "stpq") for i, ch in enumerate(letters)}
 _BINARY = {op.value: op for op in ir.BinaryOp}
 _ARITH = {"+", "-", "*", "/", "%"}
 _COMPARE = {"<", "<=", ">", ">=", "==", "!="}
