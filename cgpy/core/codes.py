@@ -134,8 +134,6 @@ TABLE = (
          "float4 main() : COLOR { float a[0]; return 1; }", cgc="C1043"),
     Code("E1032", E, "a struct with two members of one name",
          "struct S { float a; float a; };\nfloat4 main() : COLOR { return 1; }", cgc="C1038"),
-    Code("E1033", E, "a const variable without an initial value",
-         "float4 main() : COLOR { const float k; return k; }"),
     Code("E1034", E, "a name declared twice in one scope",
          "float4 main() : COLOR { float x = 1; float x = 2; return x; }", cgc="C1038"),
     Code("E1035", E, "a parameter of type void", "float f(float a, void b) { return a; }\n"
@@ -157,8 +155,20 @@ TABLE = (
          "void f() { return 1; }\nfloat4 main() : COLOR { f(); return 1; }", cgc="C1015"),
     Code("E1044", E, "a local variable declared uniform",
          "float4 main() : COLOR { uniform float x = 1; return x; }", cgc="C5056"),
-    Code("E1098", E, "the comma operator outside a statement or a for-step",
-         "float4 main() : COLOR { float x = (1, 2); return x; }"),
+    Code("E1045", E, "'out' or 'inout' on a global variable (only parameters vary)",
+         "inout float k;\nfloat4 main() : COLOR { return k; }", cgc="C5060"),
+    Code("E1046", E, "'in' or 'out' on a local variable",
+         "float4 main() : COLOR { in float k = 1; return k; }", cgc="C1004"),
+    Code("E1047", E, "the initial value of a uniform, const or static const global is not "
+         "constant (only a static non-const global may start from anything)",
+         "uniform float a;\nuniform float b = a;\nfloat4 main() : COLOR { return b; }",
+         cgc="C1059"),
+    Code("E1048", E, "a variable's storage class given twice or conflicting (static, extern), "
+         "an initialised extern, or an inline variable",
+         "static static float k = 1;\nfloat4 main() : COLOR { return k; }", cgc="C1062"),
+    Code("E1098", E, "the comma operator, outside a statement or a for-step, with a left "
+         "operand that has an effect",
+         "float4 main() : COLOR { float y; float x = (y = 1, 2); return x; }"),
     Code("E1099", E, "a statement or an expression the checker does not know (a cgpy bug)",
          "(no known input: the parser builds only nodes the checker handles)", "text"),
     # -- E2xxx: entry points, semantics, backends --------------------------------------------
@@ -173,20 +183,18 @@ TABLE = (
          "float f(float x);\nfloat4 main() : COLOR { return f(1); }", cgc="C3002"),
     Code("E2005", E, "the entry's outputs say neither vertex (POSITION) nor fragment (COLOR, "
          "DEPTH) and no stage is given", "float4 main() : TEXCOORD0 { return 1; }"),
-    Code("E2006", E, "a vertex program that never writes POSITION",
-         "void main(float4 p : POSITION, out float4 c : COLOR0) { c = p; }", stage="vertex"),
-    Code("E2007", E, "a fragment program that writes neither COLOR nor DEPTH",
-         "void main(float4 c : COLOR0) { }", stage="fragment"),
     Code("E2008", E, "'discard' in a vertex program",
          "float4 main(float4 p : POSITION) : POSITION { discard; return p; }", stage="vertex"),
     Code("E2009", E, "an intrinsic the program's stage does not have (ddx in a vertex program)",
          "float4 main(float4 p : POSITION) : POSITION { return p + ddx(p); }", stage="vertex"),
     Code("E2010", E, "a semantic that is not valid for that input or output of the stage",
          "float4 main(float4 c : BLENDWEIGHT) : COLOR { return c; }", cgc="C5108"),
-    Code("E2011", E, "two inputs or two outputs bound to the same semantic",
-         "float4 main(float4 a : TEXCOORD0, float4 b : TEXCOORD0) : COLOR { return a + b; }"),
+    Code("E2011", E, "two outputs bound to the same semantic (two inputs may share one)",
+         "void main(float4 a : TEXCOORD0, out float4 c : COLOR, out float4 d : COLOR) "
+         "{ c = a; d = a; }"),
     Code("E2012", E, "a varying of a type that cannot cross stages (array, struct, sampler)",
-         "float4 main(uniform sampler2D s, sampler2D t : TEXCOORD0) : COLOR { return 1; }"),
+         "float4 main(float2 uv : TEXCOORD0, out sampler2D t : TEXCOORD1) : COLOR { return 1; }",
+         stage="fragment"),
     Code("E2013", E, "a varying input or output without a semantic",
          "float4 main(float4 c) : COLOR { return c; }"),
     Code("E2014", E, "a fragment program reads POSITION (WPOS is the window position)",
@@ -195,6 +203,8 @@ TABLE = (
     Code("E2015", E, "a BUFFER semantic on a struct parameter",
          "struct S { float4 a; };\n"
          "float4 main(uniform S s : BUFFER[0]) : COLOR { return s.a; }", cgc="C6512"),
+    Code("E2020", E, "a uniform parameter of the entry declared out or inout",
+         "float4 main(uniform inout float k) : COLOR { return k; }", cgc="C5110"),
     Code("E2901", E, "a valid Cg program uses something the GLSL backend cannot express",
          "float4 main(uniform sampler2D s, float2 uv : TEXCOORD0) : COLOR\n"
          "{\n    sampler2D t = s;\n    return tex2D(t, uv);\n}", "glsl"),
@@ -274,6 +284,17 @@ TABLE = (
          "#pragma optimize(off)\nfloat4 main() : COLOR { return 1; }"),
     Code("W1011", W, "an implicit conversion drops vector components", _FRAG
          + "    float3 v = c;\n    return v.xyzz;\n}", cgc="C7011"),
+    Code("W1033", W, "a const variable without an initial value (cgc takes it; reading it gives "
+         "an undefined value)",
+         "float4 main() : COLOR { const float k; return k; }", cgc="C7050"),
+    Code("W1100", W, "an error of cgpy's strict check in a function the entry does not reach, "
+         "where cgc leaves undeclared names and library calls unresolved",
+         "float f(float x) { return undefined_name + x; }\nfloat4 main() : COLOR { return 1; }"),
+    Code("W2006", W, "a vertex program that never writes POSITION (glslv accepts it, arbvp1 "
+         "does not)",
+         "void main(float4 p : POSITION, out float4 c : COLOR0) { c = p; }", stage="vertex"),
+    Code("W2007", W, "a fragment program that writes neither COLOR nor DEPTH",
+         "void main(float4 c : COLOR0) { }", stage="fragment"),
     Code("W3001", W, "a uniform that nothing sets keeps its default (or 0)",
          "cgpy run v.cg f.cg   # f.cg: uniform float gain; no --uniform gain=...", "cmd"),
     Code("W3002", W, "a sampler without a texture reads (0, 0, 0, 1)",

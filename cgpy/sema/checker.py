@@ -15,7 +15,7 @@ from cgpy.frontend import ast
 from cgpy.ir import nodes as ir
 from cgpy.ir.types import VOID, ArrayType, StructField, StructType, Type, VoidType, parse_type_name
 from cgpy.sema.constant import fold
-from cgpy.sema.constness import array_size, is_constant
+from cgpy.sema.constness import array_size, array_size_problem, is_constant
 from cgpy.sema.expressions import ExpressionChecker, Poison
 from cgpy.sema.scope import Scope, UniqueNames
 from cgpy.stdlib.table import Overload
@@ -102,7 +102,11 @@ class Checker:
                     self.diags.error("E1031", "an array needs a size", span)
                     raise Poison()
             else:
-                folded = array_size(self, d)
+                e = self.exprs.check(d)
+                problem = array_size_problem(e)
+                if problem is not None:
+                    raise self.exprs.fail("E1031", problem, d.span)
+                folded = array_size(e, self.static_consts)
                 if folded is None or folded <= 0:
                     self.diags.error("E1031", "an array size must be a positive constant", d.span)
                     raise Poison()
@@ -226,7 +230,8 @@ class Checker:
                 )
                 init = self.exprs.initializer(d.init, t) if d.init is not None else None
                 needs_constant = const or "static" not in quals
-                if init is not None and needs_constant and not is_constant(self, init):
+                constant = init is None or is_constant(init, self.static_consts)
+                if needs_constant and not constant:
                     self.diags.error(
                         "E1047",
                         f"the initial value of '{d.name}' must be a constant expression "

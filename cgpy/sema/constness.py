@@ -11,40 +11,30 @@ included.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
-from cgpy.frontend import ast
 from cgpy.ir import nodes as ir
 from cgpy.ir.types import ScalarKind, ScalarType
 from cgpy.ir.walk import walk
 from cgpy.sema.constant import fold_int
 
-if TYPE_CHECKING:
-    from cgpy.sema.checker import Checker
 
-
-def array_size(checker: Checker, node: ast.Expr) -> int | None:
-    """The folded size of ``node``; None when it is no constant (the caller reports that)."""
-    e = checker.exprs.check(node)
+def array_size_problem(e: ir.Expr) -> str | None:
+    """What is wrong with the type of an array size (the checker reports it as E1031)."""
     if not isinstance(e.type, ScalarType):
-        raise checker.exprs.fail(
-            "E1031",
-            f"an array size must be a scalar integer, not '{e.type}' (cgc C1310)",
-            node.span,
-        )
+        return f"an array size must be a scalar integer, not '{e.type}' (cgc C1310)"
     if e.type.kind is not ScalarKind.INT:
-        raise checker.exprs.fail(
-            "E1031", f"an array size must be an integer, not '{e.type}' (cgc C1309)", node.span
-        )
-    if not is_constant(checker, e):
-        return None
-    return fold_int(e)
+        return f"an array size must be an integer, not '{e.type}' (cgc C1309)"
+    return None
 
 
-def is_constant(checker: Checker, e: ir.Expr) -> bool:
+def array_size(e: ir.Expr, static_consts: set[ir.Variable]) -> int | None:
+    """The folded size; None when ``e`` is no constant (the caller reports that)."""
+    return fold_int(e) if is_constant(e, static_consts) else None
+
+
+def is_constant(e: ir.Expr, static_consts: set[ir.Variable]) -> bool:
     """Whether ``e`` is a constant expression in cgc's sense (see the module doc)."""
     for n in walk(e):
-        if isinstance(n, ir.VarRef) and n.var not in checker.static_consts:
+        if isinstance(n, ir.VarRef) and n.var not in static_consts:
             return False
         if isinstance(n, (ir.Call, ir.Assign, ir.IncDec)):
             return False

@@ -615,12 +615,12 @@ def _fit_last(t: Type, args: list[ir.Expr]) -> list[ir.Expr]:
     ``float4(v3, v4.x)``, no warning); an argument that starts past the end is still C1068."""
     if len(args) < 2 or not isinstance(t, (VectorType, MatrixType)):
         return args
-    if not all(is_numeric(a.type) for a in args) or not isinstance(args[-1].type, VectorType):
+    last = args[-1]
+    if not all(is_numeric(a.type) for a in args) or not isinstance(last.type, VectorType):
         return args
     want = component_count(t)
     before = sum(component_count(a.type) for a in args[:-1])
-    last = args[-1]
-    if not before < want < before + component_count(last.type):
+    if not before < want < before + last.type.size:
         return args
     keep = want - before
     kind = last.type.kind

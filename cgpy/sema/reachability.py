@@ -19,19 +19,14 @@ code, so the stricter check stays visible.
 
 from __future__ import annotations
 
-from cgpy.core.diagnostics import Diagnostic, DiagnosticBag, Severity
-from cgpy.core.source import Span
+from typing import TypeVar
+
+from cgpy.core.diagnostics import Diagnostic, DiagnosticBag
 from cgpy.frontend import ast
 from cgpy.ir import nodes as ir
 from cgpy.ir.types import BOOL
 from cgpy.sema.checker import Checker
 from cgpy.sema.expressions import ExpressionChecker, Poison
-
-#: the warning that carries a strict error from a body cgc does not fully check
-UNCHECKED = "W1100"
-
-#: strict errors that are, in cgc's terms, an unresolved name: undeclared or declared later
-_UNRESOLVED = {"E1001", "E1023"}
 
 
 class Unknown(Poison):
@@ -42,12 +37,29 @@ class CgcLenientExpressions(ExpressionChecker):
     """Expression checking of an unreached body: unresolved names and standard-library calls
     are ``Unknown`` (no diagnostic); every other error is reported as usual."""
 
-    def fail(self, code: str, message: str, span: Span | None, *notes: str) -> Poison:
-        if code in _UNRESOLVED:
-            return Unknown()
-        return super().fail(code, message, span, *notes)
+    def x_Name(self, node: ast.Name) -> ir.Expr:
+        var = self.c.scope.lookup(node.name)
+        if var is None and node.name not in self.c.functions:
+            raise Unknown()  # undeclared
+        if var is not None and not self.c.visible(var):
+            raise Unknown()  # declared further down
+        return super().x_Name(node)
 
-    def _call_intrinsic(self, node: ast.CallExpr, overloads, args):  # type: ignore[no-untyped-def]
+    def x_CallExpr(self, node: ast.CallExpr) -> ir.Expr:
+        declared = self.c.functions.get(node.name, [])
+        if any(self.c.visible(f) for f in declared):
+            try:  # a user function: resolved as in a reached body
+                return super().x_CallExpr(node)
+            except Unknown:
+                for a in node.args:  # every argument is checked, also after the unknown one
+                    self._rest(a)
+                raise
+        library = bool(self.c.intrinsic_overloads(node.name))
+        if not declared and not library and self.c.scope.lookup(node.name) is not None:
+            return super().x_CallExpr(node)  # a variable called: an error there too
+        # a library call, or a function cgc cannot find: the arguments are checked, not the call
+        for a in node.args:
+            self._rest(a)
         raise Unknown()
 
     def condition(self, node: ast.Expr) -> ir.Expr:
@@ -70,14 +82,6 @@ class CgcLenientExpressions(ExpressionChecker):
             self._rest(node.value)
             raise
 
-    def x_CallExpr(self, node: ast.CallExpr) -> ir.Expr:
-        try:
-            return super().x_CallExpr(node)
-        except Unknown:
-            for a in node.args:  # every argument is checked, before and after the unknown one
-                self._rest(a)
-            raise
-
     def _rest(self, node: ast.Expr) -> None:
         try:
             self.check(node)
@@ -89,7 +93,7 @@ def reached(checker: Checker, entry: str) -> set[ir.Function]:
     """The functions cgc checks fully: the entry's overloads, functions that global
     initialisers call, and everything they call in turn."""
     todo = [f for f in checker.functions.get(entry, []) if f in checker.bodies]
-    todo += [fn for fn, _ in checker.calls.get(None, [])]  # type: ignore[call-overload]
+    todo += [fn for fn, _ in checker.calls.get(None, [])]
     seen: set[ir.Function] = set()
     while todo:
         fn = todo.pop()
@@ -127,29 +131,44 @@ def _lenient_errors(checker: Checker, fn: ir.Function) -> list[Diagnostic]:
     """The errors of ``fn``'s body checked as cgc checks an unreached body; the checker's state
     (the body, the structs it declares, what it calls) is left as the strict check made it."""
     body, structs, types = fn.body, list(checker.structs), dict(checker.types)
-    saved = [
-        (table, _copy(table.get(fn)))  # type: ignore[attr-defined]
-        for table in (checker.calls, checker.uses, checker.intrinsic_uses, checker.discards)
-    ]
+    calls = _copied(checker.calls.get(fn))
+    uses = set(checker.uses[fn]) if fn in checker.uses else None
+    intrinsics = _copied(checker.intrinsic_uses.get(fn))
+    discards = _copied(checker.discards.get(fn))
     diags, exprs, position = checker.diags, checker.exprs, checker.position
     checker.diags = DiagnosticBag(werror=False)
     checker.exprs = CgcLenientExpressions(checker)
     checker.position = checker.body_positions[fn]
     try:
         checker.check_body(fn, checker.bodies[fn])
-        return [d for d in checker.diags.items if d.is_error]
+        errors: dict[tuple[str, object, str], Diagnostic] = {}
+        for d in checker.diags.items:  # an operand checked again may repeat its errors
+            if d.is_error:
+                errors.setdefault((d.code, d.span, d.message), d)
+        return list(errors.values())
     finally:
         checker.diags, checker.exprs, checker.position = diags, exprs, position
         fn.body, checker.structs, checker.types = body, structs, types
-        for table, before in saved:
-            if before is None:
-                table.pop(fn, None)  # type: ignore[attr-defined]
-            else:
-                table[fn] = before  # type: ignore[index]
+        _restore(checker.calls, fn, calls)
+        _restore(checker.uses, fn, uses)
+        _restore(checker.intrinsic_uses, fn, intrinsics)
+        _restore(checker.discards, fn, discards)
 
 
-def _copy(value: list | set | None) -> list | set | None:  # type: ignore[type-arg]
-    return None if value is None else type(value)(value)
+_T = TypeVar("_T")
+_K = TypeVar("_K")
+_V = TypeVar("_V")
+
+
+def _copied(items: list[_T] | None) -> list[_T] | None:
+    return None if items is None else list(items)
+
+
+def _restore(table: dict[_K, _V], key: _K, value: _V | None) -> None:
+    if value is None:
+        table.pop(key, None)
+    else:
+        table[key] = value
 
 
 def _as_warning(d: Diagnostic, fn: ir.Function, entry: str, werror: bool) -> Diagnostic:
@@ -157,5 +176,6 @@ def _as_warning(d: Diagnostic, fn: ir.Function, entry: str, werror: bool) -> Dia
         f"{d.code} under a strict check; '{fn.name}' is not called from '{entry}', and cgc "
         "leaves undeclared names and standard-library calls unresolved there"
     )
-    severity = Severity.ERROR if werror else Severity.WARNING
-    return Diagnostic(severity, UNCHECKED, d.message, d.span, (*d.notes, note))
+    one = DiagnosticBag(werror=werror)
+    one.warning("W1100", d.message, d.span, *d.notes, note)
+    return one.items[0]
