@@ -60,6 +60,18 @@ CASES = [
         True,
         "undeclared identifier 'zz'",
     ),
+    Case(
+        "redeclared-with-unknown-value",
+        "float h(float x) { float4 e = sin(x); float4 e = sin(x); return x; }\n" + MAIN_V,
+        False,
+        "E1034",
+    ),
+    Case(
+        "library-function-as-value",
+        "float h(float x) { float4 a = float4(1.0, -max, 1.0, 1.0); return x; }\n" + MAIN_V,
+        False,
+        "E1001",
+    ),
     # standard-library calls are not resolved there, and their result fits anywhere
     Case(
         "intrinsic-no-overload",

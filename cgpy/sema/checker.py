@@ -482,7 +482,8 @@ class Checker:
                     init = self.exprs.initializer(d.init, t) if d.init is not None else None
                 except Poison:
                     # declare it anyway, so that its uses do not report it again as undeclared
-                    self.scope.declare(ir.Variable(d.name, t, ir.Storage.LOCAL, d.span))
+                    # (a name declared twice is still an error, as cgc's C1038)
+                    self.declare_local(ir.Variable(d.name, t, ir.Storage.LOCAL, d.span), d)
                     raise
                 const = "const" in quals
                 if const and init is None:
@@ -500,15 +501,18 @@ class Checker:
                     var.const_value = tuple(folded) if folded is not None else None
                     if "static" in quals:
                         self.static_consts.add(var)
-                clash = self.scope.declare(var)
-                if clash is not None and clash.storage is not ir.Storage.PARAM:
-                    self.diags.error(
-                        "E1034",
-                        f"'{d.name}' is already declared in this scope",
-                        d.span,
-                        f"first declared at {clash.span}",
-                    )
+                self.declare_local(var, d)
                 out.append(ir.VarDecl(var, init, d.span))
             except Poison:
                 continue
         return out
+
+    def declare_local(self, var: ir.Variable, d: ast.Declarator) -> None:
+        clash = self.scope.declare(var)
+        if clash is not None and clash.storage is not ir.Storage.PARAM:
+            self.diags.error(
+                "E1034",
+                f"'{d.name}' is already declared in this scope",
+                d.span,
+                f"first declared at {clash.span}",
+            )

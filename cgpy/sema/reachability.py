@@ -39,8 +39,9 @@ class CgcLenientExpressions(ExpressionChecker):
 
     def x_Name(self, node: ast.Name) -> ir.Expr:
         var = self.c.scope.lookup(node.name)
-        if var is None and node.name not in self.c.functions:
-            raise Unknown()  # undeclared
+        known = node.name in self.c.functions or bool(self.c.intrinsic_overloads(node.name))
+        if var is None and not known:
+            raise Unknown()  # undeclared (a function's name as a value is an error there too)
         if var is not None and not self.c.visible(var):
             raise Unknown()  # declared further down
         return super().x_Name(node)
