@@ -12,7 +12,9 @@ disagreements grouped by cgpy's first diagnostic code, with a few examples of ea
 
 The corpus is copied into --work (outside the repository) so that mutants sit beside the files
 they include; cgc's verdicts are cached there too (keyed by the mutant's text), so a second run
-only pays for cgpy.
+only pays for cgpy.  --seeds-file keeps the chosen seeds, so that a run after a change to cgpy
+mutates the same programs the same way (the before/after figures of docs/compatibility.md);
+--dump writes the disagreements and --recheck judges a dump again with the current cgpy.
 """
 
 from __future__ import annotations
