@@ -222,7 +222,7 @@ def test_command_example_is_a_cgpy_command_line(entry: codes.Code) -> None:
     words = shlex.split(entry.example.split("#")[0])
     assert words[0] == "cgpy"
     args = build_parser().parse_args(words[1:])
-    assert args.command in ("run", "conform", "compile", "inspect", "bench")
+    assert args.command in ("run", "export", "conform", "compile", "inspect", "bench")
 
 
 WITH_CGC = [c for c in TABLE if c.cgc and c.kind == "cg"]

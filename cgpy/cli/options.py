@@ -18,7 +18,8 @@ from cgpy.runtime.options import BACKENDS, PRECISION_CHOICES, RenderOptions, rew
 from cgpy.runtime.quality import QUALITIES
 
 
-def add_compiler_options(p: argparse.ArgumentParser) -> None:
+def add_compiler_options(p: argparse._ActionsContainer) -> None:
+    """``-D`` and ``-I`` on a parser or on one of its argument groups."""
     p.add_argument(
         "-D",
         dest="defines",

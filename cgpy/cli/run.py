@@ -78,30 +78,11 @@ def _attribute(text: str) -> tuple[str, str]:
     return name.upper(), value
 
 
-def add_parser(subparsers: Any) -> argparse.ArgumentParser:
-    from cgpy.cli.options import (
-        add_backend_options,
-        add_compiler_options,
-        add_quality_option,
-        positive_int,
-        size_type,
-    )
+def add_scene_options(p: argparse.ArgumentParser) -> None:
+    """The options that describe the scene (programs, camera, parameters, geometry,
+    animation): ``cgpy run``'s, and ``cgpy export``'s, which draws the same scene."""
+    from cgpy.cli.options import add_compiler_options, positive_int, size_type
 
-    p = subparsers.add_parser(
-        "run",
-        help="draw a Cg vertex/fragment pair on the GPU (OpenGL, headless)",
-        description="Draw a Cg vertex/fragment pair, or a scene file, into an image.",
-        epilog=_EPILOG,
-        formatter_class=argparse.RawDescriptionHelpFormatter,
-    )
-    p.add_argument("inputs", nargs="+", metavar="FILE", help="SCENE.toml, or VERTEX.cg FRAGMENT.cg")
-    p.add_argument(
-        "-o",
-        "--output",
-        metavar="OUT",
-        help="OUT.png, OUT.gif, or a pattern such as frame%%03d.png "
-        "(default: the scene's name, .png or .gif, in the current directory)",
-    )
     g = p.add_argument_group("programs")
     g.add_argument("--vertex-entry", metavar="NAME", help="vertex entry function (main)")
     g.add_argument("--fragment-entry", metavar="NAME", help="fragment entry function (main)")
@@ -174,6 +155,27 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         help="turn the vector uniform NAME once about the view axis over the frames",
     )
     g.add_argument("--fps", type=float, help="GIF frame rate (25)")
+
+
+def add_parser(subparsers: Any) -> argparse.ArgumentParser:
+    from cgpy.cli.options import add_backend_options, add_quality_option
+
+    p = subparsers.add_parser(
+        "run",
+        help="draw a Cg vertex/fragment pair on the GPU (OpenGL, headless)",
+        description="Draw a Cg vertex/fragment pair, or a scene file, into an image.",
+        epilog=_EPILOG,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    p.add_argument("inputs", nargs="+", metavar="FILE", help="SCENE.toml, or VERTEX.cg FRAGMENT.cg")
+    p.add_argument(
+        "-o",
+        "--output",
+        metavar="OUT",
+        help="OUT.png, OUT.gif, or a pattern such as frame%%03d.png "
+        "(default: the scene's name, .png or .gif, in the current directory)",
+    )
+    add_scene_options(p)
     add_backend_options(p)
     add_quality_option(p)
     p.set_defaults(handler=run)

@@ -250,6 +250,10 @@ TABLE = (
     Code("E3040", E, "the OpenGL driver rejects cgpy's GLSL (a cgpy bug or a driver limit); "
          "notes give the driver's log mapped to Cg lines",
          "cgpy run v.cg f.cg --backend gpu   # a program past the driver's limits", "cmd"),
+    Code("E3050", E, "cgpy export on an input it cannot export yet (a RetroArch preset .cgp, "
+         "a CgFX effect .cgfx)", "cgpy export shader.cgp --html out.html", "cmd"),
+    Code("E3051", E, "the exported web page cannot be written",
+         "cgpy export v.cg f.cg --html no/such/folder/out.html", "cmd"),
     Code("E3100", E, "a scene file (.toml) that is malformed or has a wrong key or value",
          "cgpy run scene.toml   # [animation] fps = 0", "cmd"),
     Code("E3301", E, "a loop of the NumPy backend still runs after max_loop_iterations",
