@@ -116,7 +116,8 @@ def test_slider_ranges_come_from_annotations_pragmas_or_the_value(source, name, 
 def test_controls_for_colours_directions_and_ints():
     assert control_for("diffuseColor", "float", [0.8, 0.2, 0.1], sources=[])["type"] == "colour"
     assert hints(["uniform float3 c <string UIWidget = \"Color\";>;"], "c").colour
-    assert default_range([1.0, 1.0, 1.0], signed=True) == (-1.0, 1.0)
+    assert default_range([1.0, 1.0, 1.0], signed=True) == (-2.0, 2.0)
+    assert default_range([0.5, -0.25], signed=False) == (-1.0, 1.0)
     assert default_range([3.0], signed=False) == (0.0, 10.0)
     assert control_for("count", "int", [3.0], sources=[])["step"] == 1
     assert control_for("m", "float", [0.0] * 16, sources=[]) is None  # matrices stay fixed
@@ -295,3 +296,27 @@ def test_chromium_without_webgl_shows_the_message(tmp_path: Path):
     with open_browser(("--disable-webgl",)) as b:
         page = open_page(b, tmp_path / "page.html")
         assert "needs WebGL2" in page.locator("#error").inner_text()
+
+
+@pytest.mark.parametrize("scene_name", ["task2_lambert_spin", "task6_orbit"])
+def test_animation_frames_match_cgpy_run(browser, tmp_path: Path, scene_name: str):
+    """Frame k of the page (Play steps through them) is ``cgpy run``'s frame k: the object
+    spun (task 2) or the light turned about the view axis (task 6)."""
+    from cgpy.runtime.backend import open_renderer
+    from cgpy.runtime.options import RenderOptions
+
+    scene, document = _export(LAB / f"{scene_name}.toml", tmp_path / "page.html")
+    assert document["animation"]["frames"] > 3
+    page = open_page(browser, tmp_path / "page.html", "?embed")
+    renderer = open_renderer(RenderOptions(), scene, *_programs(scene))
+    try:
+        frames = list(renderer.frames())
+        for k in (1, 3):
+            page.evaluate(f"window.cgpyPage.frame = {k}")
+            share = _agreement(canvas_pixels(page), renderer.render(frames[k]))
+            assert share >= 0.99, f"{scene_name} frame {k}: only {share:.2%} within 2 levels"
+        page.evaluate("window.cgpyPage.frame = 0")
+        assert _agreement(canvas_pixels(page), renderer.render(frames[1])) < 0.99
+    finally:
+        renderer.release()
+        page.close()

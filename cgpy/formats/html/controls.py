@@ -96,12 +96,14 @@ def _nice(x: float) -> float:
 
 def default_range(values: Sequence[float], signed: bool) -> tuple[float, float]:
     """A slider range that holds every value with room to move: 0..1 for values in 0..1,
-    else 0..(a round number past twice the largest); -m..m where a value is negative or the
-    uniform is a direction (``signed``)."""
+    else 0..(a round number past twice the largest); -m..m where a value is negative; for a
+    direction (``signed``: normalised or orbiting) -m..m with m past twice the largest."""
     biggest = max((abs(v) for v in values), default=0.0)
-    negative = signed or any(v < 0 for v in values)
+    if signed:  # a direction: room to turn it every way, the value well inside
+        top = _nice(2.0 * biggest) if biggest > 0.0 else 1.0
+        return -top, top
     top = 1.0 if biggest <= 1.0 else _nice(2.0 * biggest)
-    return (-top, top) if negative else (0.0, top)
+    return (-top, top) if any(v < 0 for v in values) else (0.0, top)
 
 
 def control_for(

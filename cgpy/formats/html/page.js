@@ -625,15 +625,43 @@
       empty.textContent = "The programs have no uniforms to change (the state matrices follow the camera).";
       box.append(empty);
     }
+    for (const smp of pass.samplers) {
+      const name = document.createElement("div");
+      name.className = "name";
+      name.textContent = smp.cg;
+      const note = document.createElement("small");
+      note.textContent = "sampler";
+      name.append(note);
+      const cell = document.createElement("div");
+      cell.className = "fixed texture";
+      if (smp.texture === null) {
+        cell.textContent = "no texture: reads (0, 0, 0, 1), as cgpy run";
+      } else {
+        const t = doc.textures[smp.texture];
+        const img = document.createElement("img");
+        img.src = "data:image/png;base64," + t.png;
+        img.alt = t.name;
+        cell.append(img, document.createTextNode(
+          t.name + " · " + t.width + "×" + t.height + " · " + t.filter));
+      }
+      box.append(name, cell);
+    }
     const states = pass.uniforms.filter((u) => u.state);
     if (states.length) {
       const name = document.createElement("div");
       name.className = "name";
       name.textContent = "camera";
       const cell = document.createElement("div");
+      const note = document.createElement("small");
+      note.textContent = "follows the view";
+      name.append(note);
       cell.className = "fixed";
-      cell.textContent = states.map((u) => u.cg + " = " + u.state.matrix.toLowerCase() +
-        (u.state.xform === "IDENTITY" ? "" : " " + u.state.xform.toLowerCase().replace("_", " "))).join("; ");
+      for (const u of states) {
+        const line = document.createElement("div");
+        const xform = u.state.xform === "IDENTITY" ? "" : ":" + u.state.xform;
+        line.textContent = u.cg + " = " + u.state.matrix + xform;
+        cell.append(line);
+      }
       box.append(name, cell);
     }
     document.getElementById("reset-values").addEventListener("click", () => {
