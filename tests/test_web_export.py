@@ -320,3 +320,32 @@ def test_animation_frames_match_cgpy_run(browser, tmp_path: Path, scene_name: st
     finally:
         renderer.release()
         page.close()
+
+
+def test_values_that_are_not_finite_survive_json(browser, tmp_path: Path):
+    out = tmp_path / "page.html"
+    rc = cgpy_main(["export", str(LAB / "task4_cook_torrance.toml"), "--html", str(out),
+                    "--uniform", "ks=inf"])  # fmt: skip
+    assert rc == 0
+    page = open_page(browser, out)
+    try:
+        ks = page.evaluate(
+            "String(window.cgpyPage.doc.passes[0].uniforms.find(u => u.cg === 'ks').current)"
+        )
+        assert ks == "Infinity" and page.evaluate("window.cgpyPage.error") is None
+        assert page.locator('input[data-uniform="ks"]').count() == 0  # no slider to infinity
+    finally:
+        page.close()
+
+
+def test_the_example_page_in_docs_draws():
+    """docs/examples/ keeps an exported page (linked from the README); it still opens and
+    draws the teapot (re-export it when the page changes: docs/web_export.md)."""
+    html = ROOT / "docs" / "examples" / "task4_cook_torrance.html"
+    assert html.stat().st_size < 3_000_000
+    with open_browser() as b:
+        page = open_page(b, html, "?embed")
+        assert page.evaluate("window.cgpyPage.error") is None and page.cgpy_errors == []
+        pixels = canvas_pixels(page)
+        # the clear colour (0, 0, 0.3) has no red; the grey teapot covers a good part
+        assert np.mean(pixels[..., 0] > 0) > 0.1

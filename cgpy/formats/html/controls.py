@@ -115,8 +115,9 @@ def control_for(
     direction: bool = False,
 ) -> dict[str, Any] | None:
     """The control of a uniform of ``kind`` (``float``, ``int``, ``bool``) holding ``values``
-    (1 to 4 components), or None where it gets none (matrices, arrays)."""
-    if not 1 <= len(values) <= 4:
+    (1 to 4 components), or None where it gets none (matrices, arrays, values that are not
+    finite)."""
+    if not 1 <= len(values) <= 4 or not all(math.isfinite(v) for v in values):
         return None
     h = hints(sources, name)
     label = h.label or name

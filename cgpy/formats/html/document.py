@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import base64
 import io
+import math
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -71,6 +72,19 @@ def unsupported_input(path: str) -> Diagnostic | None:
         f"cannot export {what} yet: '{path}'; cgpy export writes lab scenes "
         "(SCENE.toml, or VERTEX.cg FRAGMENT.cg)",
     ).diagnostics[0]
+
+
+def _numbers(values: Any) -> list[float | str]:
+    """Values for JSON, which has no NaN or infinity: those as the strings JavaScript's
+    ``Number()`` reads back (``"NaN"``, ``"Infinity"``, ``"-Infinity"``)."""
+    out: list[float | str] = []
+    for v in values:
+        f = float(v)
+        if math.isfinite(f):
+            out.append(f)
+        else:
+            out.append("NaN" if math.isnan(f) else "Infinity" if f > 0 else "-Infinity")
+    return out
 
 
 def _b64(data: bytes) -> str:
@@ -133,7 +147,7 @@ def _uniforms(
     for b in bindings.uniforms:
         name = names[b.program].get(b.var, b.var.cg_name)
         if name in out:
-            prev = np.asarray(out[name]["value"])
+            prev = np.asarray([float(v) for v in out[name]["value"]])
             if prev.shape != b.value.shape or not np.array_equal(prev, b.value):
                 raise error(
                     "E3031",
@@ -150,7 +164,7 @@ def _uniforms(
             "kind": kind,
             "type": b.var.type.cg_name,
             "source": b.source,
-            "value": [float(v) for v in b.value],
+            "value": _numbers(b.value),
             "normalize": b.var.cg_name in scene.normalize,
             "orbit": b.var.cg_name == scene.orbit_light,
         }
@@ -159,8 +173,8 @@ def _uniforms(
             entry["state"] = state
         else:
             # the control starts where the user's value was, before --normalize
-            start = [float(v) for v in user.get(b.var.cg_name, entry["value"])]
-            entry["start"] = start
+            start = [float(v) for v in user.get(b.var.cg_name, b.value)]
+            entry["start"] = _numbers(start)
             control = control_for(
                 b.var.cg_name, kind, start, sources=sources,
                 direction=bool(entry["normalize"] or entry["orbit"]),

@@ -185,7 +185,12 @@
   window.cgpyPage = page;
   const pass = doc.passes[0];
   for (const p of doc.passes) {
-    for (const u of p.uniforms) u.current = (u.start || u.value).slice();
+    for (const u of p.uniforms) {
+      // JSON has no NaN or infinity: cgpy writes those as strings, Number() reads them back
+      u.value = u.value.map(Number);
+      if (u.start) u.start = u.start.map(Number);
+      u.current = (u.start || u.value).slice();
+    }
   }
 
   function frameCamera() {
@@ -709,8 +714,8 @@
       "This page needs WebGL2, and this browser does not offer it.",
       "The Cg programs are translated to GLSL ES 3.00, which only WebGL2 runs. Try a current " +
       "Firefox, Chrome, Edge or Safari, and check that hardware acceleration (or WebGL) is not " +
-      "turned off. The sources and uniforms are still shown here; `cgpy run` draws the same " +
-      "scene on the command line.",
+      "turned off. The sources and uniforms are still shown here, and \"cgpy run\" draws the " +
+      "same scene on the command line.",
     );
     page.ready = Promise.resolve(false);
   } else {
