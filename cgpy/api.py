@@ -9,6 +9,7 @@ from typing import TYPE_CHECKING
 
 from cgpy.core.diagnostics import CgError, Diagnostic, DiagnosticBag
 from cgpy.core.source import SourceRegistry
+from cgpy.core.stack import run_deep
 from cgpy.ir import nodes as ir
 from cgpy.ir.nodes import InterfaceVar, Stage  # the field `ir` hides the module in the class
 
@@ -46,7 +47,7 @@ class CompiledProgram:
         t = get_target(target)
         if t.name not in self._glsl:
             try:
-                self._glsl[t.name] = emit(self.ir, t)
+                self._glsl[t.name] = run_deep(emit, self.ir, t)
             except CgError as e:
                 if e.sources is not None:
                     raise
@@ -67,7 +68,7 @@ class CompiledProgram:
     def numpy_source(self) -> str:
         from cgpy.backends.numpy.backend import emit
 
-        return emit(self.ir, sources=self.sources)
+        return run_deep(emit, self.ir, sources=self.sources)
 
     def uniform(self, cg_name: str) -> InterfaceVar | None:
         for v in self.ir.uniforms():
@@ -97,10 +98,25 @@ def compile(  # noqa: A001 - the public name the API promises
     """Compile ``source`` (a path, or Cg text) for one entry point.
 
     Raises ``CgError`` (with every diagnostic) if the program has errors; warnings are on the
-    returned program's ``diagnostics``.
+    returned program's ``diagnostics``.  The passes run on a thread with a large stack
+    (``core/stack.py``), so that the deepest program ``frontend/limits.py`` allows fits.
     """
+    return run_deep(_compile, source, entry, stage, defines, include_dirs, werror, name)
+
+
+def _compile(
+    source: str | Path,
+    entry: str,
+    stage: str | ir.Stage | None,
+    defines: dict[str, str] | None,
+    include_dirs: list[str] | None,
+    werror: bool,
+    name: str | None,
+) -> CompiledProgram:
+    from cgpy.frontend.limits import MAX_SOURCE_BYTES
     from cgpy.frontend.parser import parse
     from cgpy.frontend.preprocess import preprocess
+    from cgpy.frontend.reading import SourceTooLarge, read_source
     from cgpy.sema.checker import Checker
     from cgpy.sema.entry import build_program
     from cgpy.sema.reachability import relax_uncalled
@@ -110,9 +126,19 @@ def compile(  # noqa: A001 - the public name the API promises
     if _looks_like_path(source):
         path = str(source)
         try:
-            text = Path(path).read_text(encoding="utf-8", errors="replace")
+            if Path(path).is_dir():
+                raise IsADirectoryError(21, "it is a folder, not a file")
+            text = read_source(path)
         except FileNotFoundError:
             diags.error("E3001", f"no such file: {path}")
+            raise CgError(diags.items, sources) from None
+        except SourceTooLarge:
+            diags.error(
+                "E0005", f"{path} is too large: more than {MAX_SOURCE_BYTES} bytes of source"
+            )
+            raise CgError(diags.items, sources) from None
+        except ValueError as e:  # a NUL byte in the name
+            diags.error("E3002", f"cannot read {path!r}: {e}")
             raise CgError(diags.items, sources) from None
         except OSError as e:
             diags.error("E3002", f"cannot read {path}: {e.strerror or e}")

@@ -61,6 +61,14 @@ TABLE = (
          "#if 1 +\n#endif\nfloat4 main() : COLOR { return 1; }"),
     Code("E0002", E, "an #include file is not found in the file's folder or the -I folders",
          '#include "missing.cgh"\nfloat4 main() : COLOR { return 1; }'),
+    Code("E0003", E, "#include nested more than 64 files deep (a file that includes itself, an "
+         "include cycle) or more than 10,000 #include directives",
+         "open('self.cg', 'w').write('#include \"self.cg\"\\n')\ncgpy.compile('self.cg')",
+         "python"),
+    Code("E0005", E, "a source file (the main file or an include) over 4 MiB; /dev/zero stops here",
+         "import os\nos.symlink('/dev/zero', 'zero.cg')\ncgpy.compile('zero.cg')", "python"),
+    Code("E0006", E, "more than 1,000,000 tokens after macro expansion (in all, or from one line)",
+         "cgpy compile doubling.cg  # 20 macros, each defined as the one before it twice", "cmd"),
     Code("E0010", E, "a character that no Cg token starts with",
          "float4 main() : COLOR { return 1 @ 2; }"),
     Code("E0011", E, "the file ends inside a declaration or a block",
@@ -69,6 +77,10 @@ TABLE = (
          _FRAG + "    float4 x = c\n    return x;\n}"),
     Code("E0014", E, "a syntax error the parser reports in no other way",
          "(no known input; kept for parser errors other than the ones above)", "text"),
+    Code("E0020", E, "statements or expressions nested more than 1,000 levels deep "
+         "(frontend/limits.py)",
+         'cgpy.compile("float4 main() : COLOR {" + "{" * 1000 + "}" * 1000 + "return 1; }")',
+         "python"),
     Code("E0100", E, "a CgFX effect (technique, pass, sampler_state): cgpy compiles only .cg "
          "programs", "float4 f() : COLOR { return 1; }\ntechnique T { pass P { } }"),
     # -- E1xxx: names and types --------------------------------------------------------------

@@ -15,12 +15,15 @@ from pathlib import Path
 from cgpy.core.diagnostics import DiagnosticBag
 from cgpy.core.source import Span
 from cgpy.frontend import ast
+from cgpy.frontend.limits import MAX_NESTING
 from cgpy.frontend.preprocess import PreprocessedText
 
 _CGFX = re.compile(r"\b(technique|technique10|technique11|sampler_state|pass|compile)\b")
 _STRUCT_NAME = re.compile(r"\bstruct\s+([A-Za-z_]\w*)")
 _TYPEDEF = re.compile(r"\btypedef\b[^;{}]*?([A-Za-z_]\w*)\s*(\[[^;]*\])?\s*;")
 _COMMENTLESS_STRINGS = re.compile(r'"[^"\n]*"')
+#: decimal literals longer than this keep a stand-in value (see ``_Builder._int``)
+_INT_DIGITS = 100
 
 
 def grammar_path() -> Path:
@@ -120,7 +123,16 @@ def parse(pre: PreprocessedText, diags: DiagnosticBag) -> ast.TranslationUnit | 
     except UnexpectedInput as e:  # pragma: no cover - other lark errors
         diags.error("E0014", f"syntax error: {e}", pre.span_at(getattr(e, "pos_in_stream", 0)))
         return None
-    return _Builder(pre).transform(tree)
+    try:
+        return _Builder(pre).transform(tree)
+    except TooDeep as e:
+        diags.error(
+            "E0020",
+            f"statements or expressions nested more than {MAX_NESTING} levels deep",
+            e.span,
+            "cgpy's limit on nesting (cgc's parser stops at about 5,000 nested brackets)",
+        )
+        return None
 
 
 def _looks_like_cgfx(text: str, m: re.Match[str]) -> bool:
@@ -184,13 +196,23 @@ def _tspan(pre: PreprocessedText, tok) -> Span:
     return pre.span_at(tok.start_pos, tok.end_pos)
 
 
+class TooDeep(Exception):
+    """The syntax tree nests deeper than ``MAX_NESTING``; ``span`` is the node that did."""
+
+    def __init__(self, span: Span):
+        super().__init__(str(span))
+        self.span = span
+
+
 class _Builder:
     """Lark tree → syntax AST."""
 
     def __init__(self, pre: PreprocessedText):
         self.pre = pre
+        self._built: dict[int, object] = {}  # id(lark node) -> its syntax node
 
     def transform(self, tree) -> ast.TranslationUnit:
+        self._build_bottom_up(tree)
         decls = []
         for child in tree.children:
             node = self.build(child)
@@ -198,9 +220,40 @@ class _Builder:
                 decls.append(node)
         return ast.TranslationUnit(Span(self.pre.main_file, 1, 1), decls)
 
+    def _build_bottom_up(self, tree) -> None:
+        """Build every node that has a ``b_`` method, children first, with an explicit stack.
+
+        Each ``b_`` method builds its children with ``build``, which then finds them in
+        ``_built``: nesting costs no Python stack here, however deep the tree is.  The depth of
+        built nodes is counted on the way down; the first node past ``MAX_NESTING`` levels is
+        ``TooDeep`` (so the error points where the nesting goes past the limit).
+        """
+        from lark import Tree
+
+        built = self._built
+        stack = [(tree, False, 0)]
+        while stack:
+            node, children_done, level = stack.pop()
+            method = getattr(self, f"b_{node.data}", None) if node is not tree else None
+            if children_done:
+                if method is not None:
+                    built[id(node)] = method(node, _span(self.pre, node.meta))
+                continue
+            if method is not None:
+                level += 1
+                if level > MAX_NESTING:
+                    raise TooDeep(_span(self.pre, node.meta))
+            stack.append((node, True, level))
+            for child in node.children:
+                if isinstance(child, Tree):
+                    stack.append((child, False, level))
+
     def build(self, node):
         from lark import Token
 
+        done = self._built.get(id(node))
+        if done is not None:
+            return done
         if isinstance(node, Token):
             if node.type == "NAME":
                 return ast.Name(_tspan(self.pre, node), str(node))
@@ -266,7 +319,14 @@ class _Builder:
 
     def _int(self, tok) -> ast.IntLit:
         text = str(tok).rstrip("uU")
-        value = int(text, 16) if text.lower().startswith("0x") else int(text)
+        if text.lower().startswith("0x"):
+            value = int(text, 16)
+        elif len(text) > _INT_DIGITS:
+            # Python refuses to convert more than 4,300 digits; any such number overflows
+            # every Cg integer type alike, so a stand-in of the same size class will do
+            value = 10**_INT_DIGITS
+        else:
+            value = int(text)
         return ast.IntLit(_tspan(self.pre, tok), value, str(tok))
 
     def _float(self, tok) -> ast.FloatLit:
@@ -375,7 +435,7 @@ class _Builder:
         return self._function(node, span, None)
 
     def b_function_def(self, node, span):
-        return self._function(node, span, self.b_block(self._one(node, "block"), span))
+        return self._function(node, span, self.build(self._one(node, "block")))
 
     # --------------------------------------------------------------------- statements
 

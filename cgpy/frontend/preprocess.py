@@ -6,19 +6,27 @@ pcpp does the work (``#define`` object- and function-like, ``#undef``, ``#if``/`
 the original file, line and column; a token produced by a macro expansion maps to the place
 where the macro was used.  ``#pragma`` lines are dropped with a warning (cgc's profile pragmas
 have no meaning for cgpy).
+
+Limits (``frontend/limits.py``): an include nested deeper than ``MAX_INCLUDE_DEPTH`` (a file that
+includes itself, an include cycle) or more than ``MAX_INCLUDES`` includes is E0003, a file over
+``MAX_SOURCE_BYTES`` E0005, more than ``MAX_TOKENS`` tokens after macro expansion E0006; each stops
+the preprocessor at once.  pcpp fails on some malformed directives (``#define`` cut short at the
+end of the file, ``#pragma`` alone); they are completed here so that pcpp reports them.
 """
 
 from __future__ import annotations
 
 import bisect
+import copy
 import io
 import os
 from dataclasses import dataclass, field
-from pathlib import Path
 from typing import Any
 
 from cgpy.core.diagnostics import DiagnosticBag
 from cgpy.core.source import SourceFile, SourceRegistry, Span
+from cgpy.frontend.limits import MAX_INCLUDE_DEPTH, MAX_INCLUDES, MAX_SOURCE_BYTES, MAX_TOKENS
+from cgpy.frontend.reading import SourceTooLarge, read_source, strip_bom, unix_newlines
 
 _WORD = set("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_.")
 _OPS = set("+-*/%<>=!&|^~")
@@ -51,6 +59,19 @@ class PreprocessedText:
         return (file, line, col + (offset - self._offsets[i]))
 
 
+def _shown(name: str) -> str:
+    """A file name as written, with unprintable characters (a NUL) escaped."""
+    return name if name.isprintable() else name.encode("unicode_escape").decode("ascii")
+
+
+class _Stop(Exception):
+    """A limit was reached (its diagnostic is in the bag): preprocessing ends here."""
+
+
+#: directives whose arguments pcpp indexes without checking that there are any
+_NEEDS_ARGS = ("define", "undef", "ifdef", "ifndef", "if", "elif", "pragma")
+
+
 class _Preprocessor:
     """pcpp's Preprocessor with its errors turned into diagnostics."""
 
@@ -59,22 +80,62 @@ class _Preprocessor:
         diags: DiagnosticBag,
         sources: SourceRegistry,
         line_directives: dict[str, list[tuple[int, int, str]]],
+        file_texts: dict[str, str],
     ) -> Any:  # an instance of a pcpp.Preprocessor subclass (pcpp has no type information)
         from pcpp import Action, OutputDirective, Preprocessor  # lazy: pcpp imports ply
 
         class Impl(Preprocessor):
+            includes = 0
+            directive = None  # the directive being handled: where errors without a line are
+
             def on_error(self, file, line, msg):
-                diags.error("E0001", f"preprocessor: {msg}", Span(str(file), int(line), 1))
+                if (not file or not line) and self.directive is not None:
+                    file, line = self.directive.source, self.directive.lineno
+                span = Span(str(file or "<input>"), max(1, int(line or 1)), 1)
+                diags.error("E0001", f"preprocessor: {msg}", span)
                 self.return_code += 1
+
+            def on_directive_handle(self, directive, toks, ifpassthru, precedingtoks):
+                self.directive = directive
+                name = directive.value
+                if name in _NEEDS_ARGS and len(toks) < 4:
+                    # pcpp reads args[0] (#define, #pragma) up to args[3] (#if !defined X)
+                    # unchecked; blank padding makes it report a missing name or expression.
+                    pad = copy.copy(directive)
+                    pad.type, pad.value = "CPP_WS", " "
+                    if name in ("define", "undef", "ifdef", "ifndef", "pragma") and not toks:
+                        if name == "pragma":
+                            pad.type, pad.value = "CPP_ID", "_"
+                        else:
+                            self.on_error(
+                                directive.source, directive.lineno, f"#{name} needs a macro name"
+                            )
+                            raise OutputDirective(Action.IgnoreAndRemove)
+                    toks.extend(copy.copy(pad) for _ in range(4 - len(toks)))
+                if name == "include":
+                    where = Span(str(directive.source), int(directive.lineno), 1)
+                    if self.include_depth >= MAX_INCLUDE_DEPTH:
+                        diags.error(
+                            "E0003",
+                            f"#include nested more than {MAX_INCLUDE_DEPTH} files deep",
+                            where,
+                            "does a file include itself, or two files each other?",
+                        )
+                        raise _Stop
+                    self.includes += 1
+                    if self.includes > MAX_INCLUDES:
+                        diags.error("E0003", f"more than {MAX_INCLUDES} #include directives", where)
+                        raise _Stop
+                return True
 
             def on_include_not_found(
                 self, is_malformed, is_system_include, curdir, includepath
             ):
-                line = self.lastdirective.lineno if self.lastdirective else 1
-                source = self.lastdirective.source if self.lastdirective else None
+                line = self.directive.lineno if self.directive is not None else 1
+                source = self.directive.source if self.directive is not None else None
                 diags.error(
                     "E0002",
-                    f"cannot open include file '{includepath}'",
+                    f"cannot open include file '{_shown(includepath)}'",
                     Span(str(source or "<input>"), int(line), 1),
                     "searched the including file's folder and the -I folders",
                 )
@@ -91,11 +152,12 @@ class _Preprocessor:
                     return None
                 if directive.value == "line":
                     words = [t.value for t in toks if t.type != "CPP_WS"]
-                    if words and words[0].isdigit():
+                    if words and words[0].isascii() and words[0].isdigit():
                         name = words[1].strip('"') if len(words) > 1 else None
                         source = str(directive.source)
                         entries = line_directives.setdefault(source, [])
-                        entries.append((int(directive.lineno), int(words[0]), name or ""))
+                        entry = (int(directive.lineno), int(words[0]), name or "")
+                        bisect.insort(entries, entry)
                         raise OutputDirective(Action.IgnoreAndRemove)
                 diags.warning(
                     "W0003",
@@ -104,13 +166,52 @@ class _Preprocessor:
                 )
                 raise OutputDirective(Action.IgnoreAndRemove)
 
-            def on_file_open(self, is_system_include, includepath):
-                handle = super().on_file_open(is_system_include, includepath)
+            expansion_site: Span | None = None  # where the line being expanded is
+
+            def expand_macros(self, tokens, expanding_from=None):
+                # pcpp expands a whole line before it yields a token: the cap must be here
+                # (it recurses through this method, so each partial expansion is checked)
+                outermost = self.expansion_site is None
+                if outermost:
+                    first = next((t for t in tokens if t.type != "CPP_WS"), None)
+                    line = int(first.lineno or 1) if first is not None else 1
+                    self.expansion_site = Span(str(getattr(first, "source", "<input>")), line, 1)
                 try:
-                    sources.add(SourceFile(includepath, Path(includepath).read_text()))
-                except OSError:
-                    pass
-                return handle
+                    out = super().expand_macros(tokens, expanding_from or [])
+                    if len(out) > MAX_TOKENS:
+                        diags.error(
+                            "E0006",
+                            f"a macro expands to more than {MAX_TOKENS} tokens",
+                            self.expansion_site,
+                        )
+                        raise _Stop
+                finally:
+                    if outermost:
+                        self.expansion_site = None
+                return out
+
+            def on_file_open(self, is_system_include, includepath):
+                # pcpp probes every folder with this; an OSError means "not here"
+                if "\0" in includepath:
+                    raise OSError("a NUL byte in the file name")
+                if os.path.isdir(includepath):
+                    raise IsADirectoryError(includepath)
+                try:
+                    text = read_source(includepath)
+                except SourceTooLarge:
+                    line = self.directive.lineno if self.directive is not None else 1
+                    source = self.directive.source if self.directive is not None else None
+                    diags.error(
+                        "E0005",
+                        f"include file '{includepath}' is too large (more than "
+                        f"{MAX_SOURCE_BYTES} bytes)",
+                        Span(str(source or "<input>"), int(line), 1),
+                    )
+                    raise _Stop from None
+                text = unix_newlines(text)
+                sources.add(SourceFile(includepath, text))
+                file_texts[includepath] = text
+                return io.StringIO(text)
 
         return Impl()
 
@@ -123,8 +224,10 @@ def preprocess(
     defines: dict[str, str] | None = None,
     include_dirs: list[str] | None = None,
 ) -> PreprocessedText:
+    text = unix_newlines(strip_bom(text))
     line_directives: dict[str, list[tuple[int, int, str]]] = {}
-    pp = _Preprocessor(diags, sources, line_directives)
+    file_texts: dict[str, str] = {name: text, "\0main": name}
+    pp = _Preprocessor(diags, sources, line_directives, file_texts)
     pp.line_directive = None
     for key, value in (defines or {}).items():
         pp.define(f"{key} {value}")
@@ -132,7 +235,6 @@ def preprocess(
     pp.add_path(base or ".")
     for d in include_dirs or []:
         pp.add_path(d)
-    file_texts: dict[str, str] = {name: text, "\0main": name}
     sources.add(SourceFile(name, text))
     pp.parse(text, name)
 
@@ -141,7 +243,10 @@ def preprocess(
     origins: list[tuple[str, int, int]] = []
     pos = 0
     prev = None  # the previous emitted non-whitespace token
-    tokens = list(_tokens(pp))
+    tokens = _tokens(pp, diags)
+    lines = _Lines(file_texts)
+    plain_end: tuple[str, int, int] | None = None  # (source, line, end lexpos) of the last
+    # token not from a macro expansion: an expansion's tokens map to the text after it
     i = 0
     at_line_start = True
     while i < len(tokens):
@@ -171,12 +276,18 @@ def preprocess(
                 diags.warning(
                     "W0004",
                     f"'#{' '.join(words)}' ignored: cgpy has no use for pragmas",
-                    _token_span(tok, file_texts),
+                    _token_span(tok, lines, file_texts),
                 )
                 i = k
                 continue
         at_line_start = False
-        origin = _apply_line_directives(_origin(tok, prev, tokens, i, file_texts), line_directives)
+        source = _source_name(tok, file_texts)
+        if getattr(tok, "expanded_from", None):
+            origin = _expansion_origin(source, int(tok.lineno), plain_end, lines)
+        else:
+            origin = (source, int(tok.lineno), lines.column(source, int(tok.lexpos)))
+            plain_end = (str(tok.source), int(tok.lineno), int(tok.lexpos) + len(tok.value))
+        origin = _apply_line_directives(origin, line_directives)
         if prev is not None and _needs_space(prev, tok):
             out.write(" ")
             pos += 1
@@ -197,33 +308,80 @@ def _apply_line_directives(
 ) -> tuple[str, int, int]:
     """``#line N "file"`` renames and renumbers the lines after it."""
     file, line, col = origin
-    applies = [d for d in directives.get(file, []) if d[0] < line]
-    if not applies:
+    entries = directives.get(file)
+    if not entries:
         return origin
-    at, number, name = applies[-1]
+    # entries are in file order: the last one before this line applies
+    k = bisect.bisect_left(entries, (line,)) - 1
+    if k < 0:
+        return origin
+    at, number, name = entries[k]
     return (name or file, number + (line - at - 1), col)
 
 
-def _tokens(pp):
-    while True:
-        tok = pp.token()
-        if tok is None:
-            return
-        yield tok
+def _tokens(pp, diags: DiagnosticBag) -> list:
+    """pcpp's output tokens, at most ``MAX_TOKENS`` of them that are not blanks."""
+    out = []
+    count = 0
+    try:
+        while True:
+            tok = pp.token()
+            if tok is None:
+                break
+            out.append(tok)
+            if tok.type != "CPP_WS":
+                count += 1
+                if count > MAX_TOKENS:
+                    diags.error(
+                        "E0006",
+                        f"the program is more than {MAX_TOKENS} tokens long after macro expansion",
+                        Span(str(tok.source), max(1, int(tok.lineno)), 1),
+                    )
+                    break
+    except _Stop:
+        pass
+    return out
 
 
-def _file_text(source: str, file_texts: dict[str, str]) -> str | None:
-    if source not in file_texts:
-        try:
-            file_texts[source] = Path(source).read_text(errors="replace")
-        except OSError:
-            file_texts[source] = ""
-    return file_texts[source]
+class _Lines:
+    """Line starts of every file, found once, so that a column costs a binary search."""
 
+    def __init__(self, file_texts: dict[str, str]):
+        self.file_texts = file_texts
+        self._starts: dict[str, list[int]] = {}
 
-def _column(source: str, lexpos: int, file_texts: dict[str, str]) -> int:
-    text = _file_text(source, file_texts) or ""
-    return lexpos - (text.rfind("\n", 0, lexpos) + 1) + 1
+    def text(self, source: str) -> str:
+        if source not in self.file_texts:
+            try:
+                self.file_texts[source] = read_source(source)
+            except (OSError, ValueError):
+                self.file_texts[source] = ""
+        return self.file_texts[source]
+
+    def starts(self, source: str) -> list[int]:
+        found = self._starts.get(source)
+        if found is None:
+            text = self.text(source)
+            found = [0]
+            at = text.find("\n")
+            while at >= 0:
+                found.append(at + 1)
+                at = text.find("\n", at + 1)
+            self._starts[source] = found
+        return found
+
+    def column(self, source: str, lexpos: int) -> int:
+        starts = self.starts(source)
+        return lexpos - starts[bisect.bisect_right(starts, lexpos) - 1] + 1
+
+    def line_text(self, source: str, line: int) -> str | None:
+        starts = self.starts(source)
+        if not 1 <= line <= len(starts):
+            return None
+        text = self.text(source)
+        start = starts[line - 1]
+        end = text.find("\n", start)
+        return text[start : end if end >= 0 else len(text)]
 
 
 def _source_name(tok, file_texts: dict[str, str]) -> str:
@@ -235,39 +393,32 @@ def _source_name(tok, file_texts: dict[str, str]) -> str:
     return source
 
 
-def _token_span(tok, file_texts: dict[str, str]) -> Span:
+def _token_span(tok, lines: _Lines, file_texts: dict[str, str]) -> Span:
     source = _source_name(tok, file_texts)
-    return Span(source, int(tok.lineno), _column(source, int(tok.lexpos), file_texts))
+    return Span(source, int(tok.lineno), lines.column(source, int(tok.lexpos)))
 
 
-def _origin(tok, prev, tokens, i, file_texts) -> tuple[str, int, int]:
-    source = _source_name(tok, file_texts)
-    if not getattr(tok, "expanded_from", None):
-        return (source, int(tok.lineno), _column(source, int(tok.lexpos), file_texts))
-    # A macro expansion: point at the macro's use, the first non-blank after the previous
-    # unexpanded token on this line (or the line's first non-blank).
-    text = _file_text(source, file_texts) or ""
-    line = int(tok.lineno)
-    start = 0
-    for _ in range(line - 1):
-        start = text.find("\n", start) + 1
-        if start == 0:
-            return (source, line, 1)
+def _expansion_origin(
+    source: str, line: int, plain_end: tuple[str, int, int] | None, lines: _Lines
+) -> tuple[str, int, int]:
+    """A macro expansion points at the macro's use: the first non-blank after the previous
+    unexpanded token on this line (or the line's first non-blank)."""
+    line_text = lines.line_text(source, line)
+    if line_text is None:
+        return (source, line, 1)
     col0 = 0
-    j = i - 1
-    while j >= 0:
-        t = tokens[j]
-        if t.type != "CPP_WS" and not getattr(t, "expanded_from", None):
-            if str(t.source) == source and int(t.lineno) == line:
-                col0 = int(t.lexpos) + len(t.value) - start
-            break
-        j -= 1
-    end = text.find("\n", start)
-    line_text = text[start : end if end >= 0 else len(text)]
+    if plain_end is not None and plain_end[1] == line:
+        plain_source = plain_end[0]
+        if plain_source == source or _same_file(plain_source, source):
+            col0 = plain_end[2] - lines.starts(source)[line - 1]
     col0 = min(max(col0, 0), len(line_text))
     while col0 < len(line_text) and line_text[col0] in " \t":
         col0 += 1
     return (source, line, col0 + 1)
+
+
+def _same_file(a: str, b: str) -> bool:
+    return os.path.abspath(a) == os.path.abspath(b)
 
 
 def _needs_space(prev, tok) -> bool:

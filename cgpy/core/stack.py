@@ -1,0 +1,88 @@
+"""Running the compiler's passes on a thread with a large stack, with the cyclic GC paused.
+
+The syntax-tree builder is iterative, but the checker and the backends recurse over the tree, a
+few Python frames per level.  ``MAX_NESTING`` (frontend/limits.py) bounds the depth of the tree;
+``run_deep`` gives those passes a stack and a recursion limit that the deepest allowed tree fits
+in, whatever the caller's thread has.  Python's recursion limit is one number for all threads:
+it is raised while any deep call runs and put back when the last one ends.
+
+The cyclic garbage collector is paused for the same time: a compile allocates millions of small
+objects that live until it ends, and the collector's full passes over them made a 1 MB source
+four to five times slower (50 s against 11 s CPU on the 2-core VM); reference counting still
+frees everything that is not in a cycle.
+"""
+
+from __future__ import annotations
+
+import gc
+import sys
+import threading
+from collections.abc import Callable
+from typing import TypeVar
+
+T = TypeVar("T")
+
+#: the worker thread's stack (reserved address space, mostly never touched)
+STACK_BYTES = 256 * 1024 * 1024
+#: the recursion limit while a deep call runs: ample for MAX_NESTING levels of every pass
+RECURSION_LIMIT = 60_000
+
+_local = threading.local()
+_lock = threading.Lock()
+_active = 0
+_saved_limit = 0
+_gc_was_enabled = False
+
+
+def _raise_limit() -> None:
+    global _active, _saved_limit, _gc_was_enabled
+    with _lock:
+        if _active == 0:
+            _saved_limit = sys.getrecursionlimit()
+            if _saved_limit < RECURSION_LIMIT:
+                sys.setrecursionlimit(RECURSION_LIMIT)
+            _gc_was_enabled = gc.isenabled()
+            gc.disable()
+        _active += 1
+
+
+def _restore_limit() -> None:
+    global _active
+    with _lock:
+        _active -= 1
+        if _active == 0:
+            if _saved_limit:
+                sys.setrecursionlimit(_saved_limit)
+            if _gc_was_enabled:
+                gc.enable()
+
+
+def run_deep(fn: Callable[..., T], *args: object, **kwargs: object) -> T:
+    """``fn(*args, **kwargs)`` on a thread with a large stack; its result or its exception."""
+    if getattr(_local, "deep", False):
+        return fn(*args, **kwargs)
+    outcome: dict[str, object] = {}
+
+    def work() -> None:
+        _local.deep = True
+        try:
+            outcome["value"] = fn(*args, **kwargs)
+        except BaseException as e:  # handed to the caller's thread below
+            outcome["error"] = e
+
+    _raise_limit()
+    try:
+        with _lock:
+            old = threading.stack_size()
+            threading.stack_size(STACK_BYTES)
+            try:  # the size applies to threads started while it is set
+                thread = threading.Thread(target=work, name="cgpy-deep", daemon=True)
+                thread.start()
+            finally:
+                threading.stack_size(old)
+        thread.join()
+    finally:
+        _restore_limit()
+    if "error" in outcome:
+        raise outcome["error"]  # type: ignore[misc]
+    return outcome["value"]  # type: ignore[return-value]

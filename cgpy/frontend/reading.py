@@ -1,0 +1,49 @@
+"""Reading Cg source files as cgc does: bytes are bytes, whatever the encoding.
+
+A file is UTF-8 when it decodes as UTF-8, and otherwise Latin-1 (every byte one character, so a
+byte outside comments and strings is then an unexpected character, as in cgc).  A leading UTF-8
+byte-order mark is dropped (cgc accepts it), and the preprocessor takes CRLF and CR line ends
+as LF (``unix_newlines``).  A file is read with a size cap, so that a device
+(``/dev/zero`` through a ``.cg`` link) or a huge file ends in an error, not in a full memory.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from cgpy.frontend.limits import MAX_SOURCE_BYTES
+
+
+class SourceTooLarge(OSError):
+    """The file has more than ``MAX_SOURCE_BYTES`` bytes."""
+
+
+def decode(data: bytes) -> str:
+    """UTF-8 when it is valid UTF-8, else Latin-1; without a leading byte-order mark."""
+    if data.startswith(b"\xef\xbb\xbf"):
+        data = data[3:]
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError:
+        return data.decode("latin-1")
+
+
+def unix_newlines(text: str) -> str:
+    """CRLF and lone CR line ends as LF: pcpp counts positions in text it normalises so, and
+    the origin map counts lines by LF."""
+    if "\r" not in text:
+        return text
+    return text.replace("\r\n", "\n").replace("\r", "\n")
+
+
+def strip_bom(text: str) -> str:
+    return text[1:] if text.startswith("\ufeff") else text
+
+
+def read_source(path: str | Path, limit: int = MAX_SOURCE_BYTES) -> str:
+    """The decoded text of ``path``; ``SourceTooLarge`` past ``limit`` bytes (read no further)."""
+    with open(path, "rb") as f:
+        data = f.read(limit + 1)
+    if len(data) > limit:
+        raise SourceTooLarge(f"more than {limit} bytes")
+    return decode(data)
