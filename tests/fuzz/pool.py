@@ -1,5 +1,9 @@
 """A pool of forked worker processes, each input under a time cap and a memory cap.
 
+The time cap counts the worker's CPU seconds on the job (from /proc), so that a loaded machine
+does not turn slow inputs into hangs; ten times the cap in wall-clock time also ends a job that
+sleeps or waits.
+
 Each worker is forked from the parent (cgpy and Lark already imported, so an input costs only
 its compile), sets ``RLIMIT_AS`` on itself and judges one job at a time.  The parent waits on
 all workers' pipes: a job past its time cap gets its worker killed (HANG) and a fresh worker
@@ -31,6 +35,20 @@ class _Worker:
     conn: Connection
     job_id: int | None = None
     started: float = 0.0
+    cpu_at_start: float = 0.0
+
+
+_TICK = os.sysconf("SC_CLK_TCK")
+
+
+def _cpu_seconds(pid: int) -> float:
+    """User and system CPU seconds of ``pid`` (0 where /proc cannot tell)."""
+    try:
+        with open(f"/proc/{pid}/stat") as f:
+            fields = f.read().rsplit(")", 1)[1].split()
+        return (int(fields[11]) + int(fields[12])) / _TICK
+    except (OSError, IndexError, ValueError):
+        return 0.0
 
 
 def _serve(conn: Connection, memory_bytes: int) -> None:
@@ -97,6 +115,7 @@ class Pool:
                         job_id, (fn, args) = nxt
                         w.conn.send((job_id, fn, args))
                         w.job_id, w.started = job_id, time.monotonic()
+                        w.cpu_at_start = _cpu_seconds(w.process.pid)
                         busy += 1
                 if busy == 0 and exhausted:
                     return
@@ -115,7 +134,10 @@ class Pool:
                             code = w.process.exitcode
                             result = Verdict(INTERNAL, f"worker died (exit {code})")
                             replace = True
-                    elif now - w.started > self.time_cap:
+                    elif now - w.started > self.time_cap and (
+                        _cpu_seconds(w.process.pid) - w.cpu_at_start > self.time_cap
+                        or now - w.started > 10 * self.time_cap
+                    ):
                         result = Verdict(HANG, f"over {self.time_cap:g} s")
                         replace = True
                     if result is None:
