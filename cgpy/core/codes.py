@@ -66,7 +66,8 @@ TABLE = (
          "open('self.cg', 'w').write('#include \"self.cg\"\\n')\ncgpy.compile('self.cg')",
          "python"),
     Code("E0005", E, "a source file (the main file or an include) over 4 MiB; /dev/zero stops here",
-         "import os\nos.symlink('/dev/zero', 'zero.cg')\ncgpy.compile('zero.cg')", "python"),
+         "import os\nif not os.path.lexists('zero.cg'):\n    os.symlink('/dev/zero', 'zero.cg')\n"
+         "cgpy.compile('zero.cg')", "python"),
     Code("E0006", E, "more than 1,000,000 tokens after macro expansion (in all, or from one line)",
          "cgpy compile doubling.cg  # 20 macros, each defined as the one before it twice", "cmd"),
     Code("E0010", E, "a character that no Cg token starts with",
