@@ -1,12 +1,14 @@
 """The CI slice: a fixed seed's mutants of the toolkit examples and shaders_cg/ (common-shaders
 too where it is present), every one judged under the pool's caps.
 
-``CGPY_FUZZ_INPUTS`` sets the slice's size (default 1,500: about two minutes on 2 cores).
+``CGPY_FUZZ_INPUTS`` sets the slice's size (default 1,500); ``CGPY_FUZZ_TABLE=path`` writes the
+verdict table there.
 """
 
 from __future__ import annotations
 
 import os
+from pathlib import Path
 
 import pytest
 
@@ -33,7 +35,10 @@ def report() -> campaign.Report:
     if not seeds:
         pytest.skip("no seed programs: the Cg Toolkit examples are installed by .ci/install")
     pool = Pool(workers=2, time_cap=20.0, memory_cap=3 << 30)
-    return campaign.mutants(seeds, SEED, 0, INPUTS, pool, glsl=True)
+    report = campaign.mutants(seeds, SEED, 0, INPUTS, pool, glsl=True)
+    if os.environ.get("CGPY_FUZZ_TABLE"):  # for CI's artefacts and docs/reliability.md
+        Path(os.environ["CGPY_FUZZ_TABLE"]).write_text(report.table() + "\n")
+    return report
 
 
 def test_every_mutant_gets_a_verdict(report: campaign.Report) -> None:
