@@ -128,12 +128,21 @@ def add_scene_options(p: argparse.ArgumentParser) -> None:
         type=_pair,
         default=[],
         metavar="NAME=IMAGE",
-        help="bind a sampler to a PNG/JPEG image",
+        help="bind a sampler to an image; by the sampler's type: sampler1D the image's top "
+        "row, sampler3D a .npy, a folder or A.png,B.png,... (slices), samplerCUBE six faces "
+        "+x,-x,+y,-y,+z,-z (A.png,...,F.png or a folder of posx.png...negz.png) or one cross "
+        "image (4:3 or 3:4), samplerRECT in texels; NAME[i]=... for an element of a sampler "
+        "array",
     )
     g.add_argument(
         "--filter",
         choices=("linear", "nearest", "mipmap"),
         help="texture filtering (linear: bilinear, no mipmaps)",
+    )
+    g.add_argument(
+        "--wrap",
+        choices=("repeat", "clamp"),
+        help="texture wrap mode (repeat; cube maps and RECT textures always clamp to the edge)",
     )
     g = p.add_argument_group("geometry")
     g.add_argument("--mesh", metavar="MESH", help="teapot, quad, sphere, torus or FILE.obj")
@@ -199,7 +208,8 @@ def build_scene(args: argparse.Namespace) -> Any:
     else:
         raise UsageError("give either SCENE.toml or VERTEX.cg FRAGMENT.cg")
     filt = args.filter
-    textures = {k: TextureSpec(v, filt or "linear") for k, v in args.texture}
+    wrap = getattr(args, "wrap", None)
+    textures = {k: TextureSpec(v, filt or "linear", wrap or "repeat") for k, v in args.texture}
     camera = {
         "fov": args.fov, "near": args.near, "far": args.far, "eye": args.eye,
         "rotate_y": args.rotate_y, "rotate_x": args.rotate_x,
@@ -223,6 +233,7 @@ def build_scene(args: argparse.Namespace) -> Any:
         orbit_light=args.orbit_light,
         fps=args.fps,
         filter=filt,
+        wrap=wrap,
     )
     if scene.vertex is None or scene.fragment is None:
         raise UsageError(f"{scene.source}: the scene names no 'vertex' and 'fragment' programs")

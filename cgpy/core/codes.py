@@ -260,6 +260,10 @@ TABLE = (
     Code("E3031", E, "a uniform of one name with different values in the two programs, which "
          "one linked GLSL program cannot hold",
          "cgpy run v.cg f.cg   # uniform float k = 1 in v.cg, = 2 in f.cg", "cmd"),
+    Code("E3032", E, "a texture whose files do not fit its sampler's kind: a cube map's faces "
+         "not six squares of one size or no cross, 3D slices of different sizes, several "
+         "images for a 2D sampler",
+         "cgpy run v.cg f.cg --texture env=wood.png   # f.cg: uniform samplerCUBE env", "cmd"),
     Code("E3040", E, "the OpenGL driver rejects cgpy's GLSL (a cgpy bug or a driver limit); "
          "notes give the driver's log mapped to Cg lines",
          "cgpy run v.cg f.cg --backend gpu   # a program past the driver's limits", "cmd"),

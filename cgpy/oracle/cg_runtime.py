@@ -213,7 +213,7 @@ def host_arguments(
         args += ["-uniform", name, str(len(v)), *_floats(v)]
     for k, (name, spec) in enumerate(scene.textures.items()):
         pam = workdir / f"texture{k}.pam"
-        write_pam(pam, load_texture(spec.path))
+        write_pam(pam, load_texture(spec.paths[0]))
         args += ["-texture", name, str(pam), spec.filter]
     return args + _mesh_arguments(scene, workdir, mesh)
 

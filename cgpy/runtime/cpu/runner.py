@@ -35,8 +35,8 @@ from cgpy.core.diagnostics import CgError, Diagnostic
 from cgpy.ir.binding import attribute_location, varying_name
 from cgpy.ir.nodes import InterfaceVar
 from cgpy.ir.types import MatrixType, SamplerKind, SamplerType
-from cgpy.runtime.assets.images import load_texture
 from cgpy.runtime.assets.meshes import Mesh
+from cgpy.runtime.assets.textures import BOUND_KINDS, load_for_sampler
 from cgpy.runtime.cpu import pipeline as cpu
 from cgpy.runtime.host.params import Bindings, HostProgram, TextureSpec, missing_varyings
 from cgpy.runtime.host.renderer import (
@@ -51,7 +51,27 @@ __all__ = ["CPURunner", "CPUSceneRenderer", "RenderResult", "clamp_vertex_colors
 
 
 def _sampler_texture_ok(var_type: Any) -> bool:
-    return isinstance(var_type, SamplerType) and var_type.kind is SamplerKind.S2D
+    return isinstance(var_type, SamplerType) and var_type.kind in BOUND_KINDS
+
+
+def make_texture(
+    spec: TextureSpec, kind: SamplerKind, name: str, model: str = "llvmpipe"
+) -> Texture:
+    """The NumPy backend's texture for ``spec`` bound to a sampler of ``kind``: the files as
+    ``cgpy.runtime.assets.textures`` reads them, filtered and wrapped as the GPU runner sets
+    them (cube maps and RECT textures clamp; RECT has no mipmaps), as ``model``'s driver
+    filters them."""
+    data = load_for_sampler(spec.paths, kind, name)
+    filt: Any = spec.filter
+    wrap: Any = "clamp" if spec.wrap == "clamp" else "repeat"
+    if data.kind == "CUBE":
+        return Texture.cube(list(data.texels[:, 0]), filter=filt, model=model)
+    if data.kind == "RECT" and filt == "mipmap":
+        filt = "linear"
+    level0 = data.texels[0]  # (depth, height, width, 4)
+    image = {"1D": level0[0, 0], "3D": level0}.get(data.kind, level0[0])
+    return Texture.from_image(image, kind=data.kind, filter=filt, wrap=wrap,  # type: ignore[arg-type]
+                              top_first=False, model=model)  # fmt: skip
 
 
 class CPURunner:
@@ -98,7 +118,7 @@ class CPURunner:
         self.last_report: NonFiniteReport | None = None
         self._attributes: dict[str, np.ndarray] = {}
         self._indices: np.ndarray | None = None
-        self._textures: dict[tuple[str, str], Texture] = {}
+        self._textures: dict[tuple[TextureSpec, SamplerKind], Texture] = {}
 
     # ------------------------------------------------------------------ mesh
 
@@ -147,16 +167,11 @@ class CPURunner:
 
     # ------------------------------------------------------------------ parameters
 
-    def _texture(self, spec: TextureSpec) -> Texture:
-        key = (str(spec.path), spec.filter)
+    def _texture(self, spec: TextureSpec, kind: SamplerKind, name: str) -> Texture:
+        key = (spec, kind)
         tex = self._textures.get(key)
         if tex is None:
-            img = load_texture(spec.path)
-            filt: Any = spec.filter
-            tex = Texture.from_image(
-                img, filter=filt, wrap="repeat", top_first=False, model=self.gpu_model
-            )
-            self._textures[key] = tex
+            tex = self._textures[key] = make_texture(spec, kind, name, self.gpu_model)
         return tex
 
     def inputs(self, bindings: Bindings) -> tuple[list[dict[str, Any]], list[dict[str, Any]]]:
@@ -167,7 +182,10 @@ class CPURunner:
             uniforms[b.program][b.var.cg_name] = b.value
         for s in bindings.samplers:
             tex = s.texture if _sampler_texture_ok(s.var.type) else None
-            textures[s.program][s.var.cg_name] = self._texture(tex) if tex is not None else None
+            skind = s.var.type.kind if isinstance(s.var.type, SamplerType) else SamplerKind.S2D
+            textures[s.program][s.var.cg_name] = (
+                self._texture(tex, skind, s.var.cg_name) if tex is not None else None
+            )
         return uniforms, textures
 
     # ------------------------------------------------------------------ drawing

@@ -23,9 +23,10 @@ import numpy as np
 
 from cgpy.core.diagnostics import CgError, Diagnostic, Severity, error
 from cgpy.core.source import Span
-from cgpy.ir.types import ScalarKind
-from cgpy.runtime.assets.images import load_texture
+from cgpy.ir.types import SamplerKind, SamplerType, ScalarKind
 from cgpy.runtime.assets.meshes import Mesh
+from cgpy.runtime.assets.textures import load_for_sampler
+from cgpy.runtime.gpu.texture1d import Texture1D
 from cgpy.runtime.host.params import Bindings, HostProgram, TextureSpec, base_kind, missing_varyings
 from cgpy.runtime.host.renderer import (
     RenderResult,
@@ -42,6 +43,7 @@ INSTALL_HINT = (
 
 
 _shared_context: Any = None
+_TEXTURE_CUBE_MAP_SEAMLESS = 0x884F
 
 
 def create_context() -> Any:
@@ -171,23 +173,46 @@ def _split_log(log: str) -> dict[str, str]:
     return parts
 
 
-def upload_texture(ctx: Any, spec: TextureSpec) -> Any:
-    """``spec``'s image as a moderngl texture: RGBA8, REPEAT, filtered as ``spec.filter`` says
-    (``linear``: bilinear, no mipmaps; ``nearest``; ``mipmap``: trilinear over built mipmaps)."""
+def upload_texture(
+    ctx: Any, spec: TextureSpec, kind: SamplerKind = SamplerKind.S2D, name: str = ""
+) -> Any:
+    """``spec``'s file(s) as a moderngl texture for a sampler of ``kind`` (named ``name`` in
+    messages): RGBA8, filtered as ``spec.filter`` says (``linear``: bilinear, no mipmaps;
+    ``nearest``; ``mipmap``: trilinear over built mipmaps), wrapped as ``spec.wrap`` says.
+    1D textures are GL_TEXTURE_1D objects (``Texture1D``: moderngl makes none); RECT textures
+    are 2D textures that the GLSL addresses with ``texCoord / textureSize`` (the GLSL backend
+    writes it), clamped and never mipmapped; cube maps are clamped to each face's edge, not
+    seamless (``GLRunner.draw``)."""
+    data = load_for_sampler(spec.paths, kind, name or "sampler")
+    if data.kind == "1D":
+        return Texture1D(data.texels.reshape(-1, 4), spec.filter, spec.wrap == "clamp")
+    w, h, d = data.size
+    if data.kind == "CUBE":
+        tex = ctx.texture_cube((w, h), 4, data.texels.tobytes(), alignment=1)
+    elif data.kind == "3D":
+        tex = ctx.texture3d((w, h, d), 4, data.texels.tobytes(), alignment=1)
+    else:
+        tex = ctx.texture((w, h), 4, data.texels.tobytes(), alignment=1)
+    clamp = data.kind in ("CUBE", "RECT") or spec.wrap == "clamp"
+    mipmap = spec.filter == "mipmap" and data.kind != "RECT"
+    filt = "linear" if spec.filter == "mipmap" and not mipmap else spec.filter
+    _set_sampling(tex, filt, clamp)
+    return tex
+
+
+def _set_sampling(tex: Any, filt: str, clamp: bool) -> None:
     import moderngl
 
-    img = load_texture(spec.path)
-    h, w = img.shape[:2]
-    tex = ctx.texture((w, h), 4, img.tobytes(), alignment=1)
-    tex.repeat_x = tex.repeat_y = True
-    if spec.filter == "nearest":
+    tex.repeat_x = tex.repeat_y = not clamp
+    if hasattr(tex, "repeat_z"):
+        tex.repeat_z = not clamp
+    if filt == "nearest":
         tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
-    elif spec.filter == "mipmap":
+    elif filt == "mipmap":
         tex.build_mipmaps()
         tex.filter = (moderngl.LINEAR_MIPMAP_LINEAR, moderngl.LINEAR)
     else:
         tex.filter = (moderngl.LINEAR, moderngl.LINEAR)
-    return tex
 
 
 def read_depth(fbo: Any, size: tuple[int, int]) -> np.ndarray:
@@ -221,7 +246,7 @@ class GLRunner:
         self.vertex = vertex
         self.fragment = fragment
         self.size = (int(size[0]), int(size[1]))
-        self._textures: dict[tuple[str, str], Any] = {}
+        self._textures: dict[tuple[TextureSpec, SamplerKind], Any] = {}
         self._black: Any = None
         self._vao: Any = None
         self._buffers: list[Any] = []
@@ -300,11 +325,11 @@ class GLRunner:
 
     # ------------------------------------------------------------------ parameters
 
-    def _texture(self, spec: TextureSpec) -> Any:
-        key = (str(spec.path), spec.filter)
+    def _texture(self, spec: TextureSpec, kind: SamplerKind, name: str) -> Any:
+        key = (spec, kind)
         tex = self._textures.get(key)
         if tex is None:
-            tex = self._textures[key] = upload_texture(self.ctx, spec)
+            tex = self._textures[key] = upload_texture(self.ctx, spec, kind, name)
         return tex
 
     def _black_texture(self) -> Any:
@@ -343,7 +368,12 @@ class GLRunner:
             name = programs[s.program].glsl_name(s.var)
             if name not in self.program:
                 continue
-            tex = self._texture(s.texture) if s.texture else self._black_texture()
+            skind = s.var.type.kind if isinstance(s.var.type, SamplerType) else SamplerKind.S2D
+            tex = (
+                self._texture(s.texture, skind, s.var.cg_name)
+                if s.texture
+                else self._black_texture()
+            )
             tex.use(location=unit)
             self.program[name].write(np.array([unit], dtype=np.int32).tobytes())
             unit += 1
@@ -381,6 +411,9 @@ class GLRunner:
         self.ctx.disable(moderngl.CULL_FACE | moderngl.BLEND)
         self.ctx.enable(moderngl.DEPTH_TEST)
         self.ctx.depth_func = "<"
+        # moderngl turns seamless cube-map filtering on; GL's default (and the Cg runtime's
+        # context, and the NumPy backend) filter each face alone, clamped to its edge
+        self.ctx.disable_direct(_TEXTURE_CUBE_MAP_SEAMLESS)
         r, g, b = (float(c) for c in clear[:3])
         self.fbo.clear(r, g, b, 1.0, depth=1.0)
         self._vao.render(moderngl.TRIANGLES, vertices=self._vertex_count)

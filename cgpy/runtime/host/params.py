@@ -102,13 +102,26 @@ class HostProgram:
 
 @dataclass(frozen=True)
 class TextureSpec:
-    """An image bound to a sampler, with its filter (``linear``, ``nearest`` or ``mipmap``)."""
+    """The file(s) bound to a sampler, with its filter (``linear``, ``nearest`` or ``mipmap``)
+    and wrap mode (``repeat`` or ``clamp``; cube maps and RECT textures always clamp).
 
-    path: str
+    ``path`` is one file or folder, or several (a cube map's six faces, a 3D texture's slices):
+    a tuple, or one string of comma-separated names.  What each sampler kind takes is in
+    ``cgpy.runtime.assets.textures``."""
+
+    path: str | tuple[str, ...]
     filter: str = "linear"
+    wrap: str = "repeat"
+
+    @property
+    def paths(self) -> tuple[str, ...]:
+        if isinstance(self.path, tuple):
+            return self.path
+        return tuple(p.strip() for p in self.path.split(",")) if "," in self.path else (self.path,)
 
 
 FILTERS = ("linear", "nearest", "mipmap")
+WRAPS = ("repeat", "clamp")
 
 
 @dataclass

@@ -12,7 +12,8 @@ over it (options win).  The schema::
     [camera]      eye, center, up, fov, near, far, rotate_y, rotate_x
     [state]       uniform = "MATRIX[:XFORM]"
     [uniforms]    uniform = number | [numbers] | [[row], [row], ...]
-    [textures]    sampler = "image.png" | { image = "image.png", filter = "mipmap" }
+    [textures]    sampler = "image.png" | ["face.png", ...] | { image = ..., filter = "mipmap",
+                  wrap = "repeat|clamp" }   # cube maps, 3D, 1D, RECT: cgpy.runtime.assets.textures
     [attributes]  SEMANTIC = "position|normal|texcoord|tangent|bitangent|color"
     [animation]   frames, spin, orbit_light, fps
 """
@@ -29,7 +30,7 @@ from typing import Any
 from cgpy.core.diagnostics import CgError, Diagnostic, Severity, error
 from cgpy.core.source import Span
 from cgpy.runtime.assets.meshes import BUILTIN_MESHES, MESH_ATTRIBUTES
-from cgpy.runtime.host.params import FILTERS, TextureSpec, flatten_value
+from cgpy.runtime.host.params import FILTERS, WRAPS, TextureSpec, flatten_value
 from cgpy.runtime.host.state import Camera
 
 #: The lab's window: "ett blått, tomt fönster" (a blue, empty window).  The handout gives no
@@ -72,7 +73,7 @@ class Scene:
     def with_overrides(self, **changes: Any) -> Scene:
         """A copy with ``changes`` applied: ``None`` values are ignored; the dictionaries
         (``state``, ``uniforms``, ``textures``, ``attributes``) are merged key by key and
-        ``normalize`` is extended; ``filter`` re-filters every texture."""
+        ``normalize`` is extended; ``filter`` re-filters and ``wrap`` re-wraps every texture."""
         kw: dict[str, Any] = {}
         for key, value in changes.items():
             if value is None:
@@ -83,16 +84,17 @@ class Scene:
                 kw[key] = tuple(dict.fromkeys((*self.normalize, *value)))
             elif key == "camera":
                 kw[key] = replace(self.camera, **{k: v for k, v in value.items() if v is not None})
-            elif key == "filter":
+            elif key in ("filter", "wrap"):
                 continue
             else:
                 kw[key] = value
         scene = replace(self, **kw)
-        if changes.get("filter") is not None:
-            f = changes["filter"]
-            scene = replace(
-                scene, textures={k: replace(t, filter=f) for k, t in scene.textures.items()}
-            )
+        for key in ("filter", "wrap"):
+            if changes.get(key) is not None:
+                setting = {key: changes[key]}
+                scene = replace(
+                    scene, textures={k: replace(t, **setting) for k, t in scene.textures.items()}
+                )
         return scene
 
 
@@ -169,6 +171,16 @@ def resolve_path(base: Path, value: str) -> str:
     """``value`` as written in a scene file in ``base``: absolute, or relative to the file."""
     p = Path(value).expanduser()
     return os.path.normpath(p if p.is_absolute() else base / p)
+
+
+def _images(name: str, base: Path, where: str, value: Any) -> str | tuple[str, ...]:
+    """A texture's file (a string) or files (a list: a cube map's faces, a 3D texture's
+    slices), resolved against the scene file's folder."""
+    if isinstance(value, str):
+        return resolve_path(base, value)
+    if isinstance(value, list) and value and all(isinstance(v, str) for v in value):
+        return tuple(resolve_path(base, v) for v in value)
+    raise _fail(name, f"{where}: an image path or a list of image paths", key=where)
 
 
 def load_scene(path: str | Path) -> Scene:
@@ -256,24 +268,25 @@ def _load(name: str, base: Path, text: str) -> Scene:
 
     textures: dict[str, TextureSpec] = {}
     for key, value in _table(name, data, "textures").items():
-        if isinstance(value, str):
-            textures[key] = TextureSpec(resolve_path(base, value), default_filter)
+        where = f"textures.{key}"
+        if isinstance(value, (str, list)):
+            textures[key] = TextureSpec(_images(name, base, where, value), default_filter)
         elif isinstance(value, dict):
-            _check_keys(name, value, {"image", "filter"}, f"in textures.{key}", "textures")
+            _check_keys(name, value, {"image", "filter", "wrap"}, f"in {where}", "textures")
             if "image" not in value:
-                raise _fail(name, f"textures.{key} needs an 'image'", key=f"textures.{key}")
-            filt = _string(name, f"textures.{key}.filter", value.get("filter", default_filter))
+                raise _fail(name, f"{where} needs an 'image'", key=where)
+            filt = _string(name, f"{where}.filter", value.get("filter", default_filter))
             if filt not in FILTERS:
-                raise _fail(
-                    name,
-                    f"textures.{key}.filter must be one of {', '.join(FILTERS)}",
-                    key=f"textures.{key}",
-                )
-            image = resolve_path(base, _string(name, f"textures.{key}.image", value["image"]))
-            textures[key] = TextureSpec(image, filt)
+                raise _fail(name, f"{where}.filter must be one of {', '.join(FILTERS)}", key=where)
+            wrap = _string(name, f"{where}.wrap", value.get("wrap", "repeat"))
+            if wrap not in WRAPS:
+                raise _fail(name, f"{where}.wrap must be one of {', '.join(WRAPS)}", key=where)
+            textures[key] = TextureSpec(_images(name, base, where, value["image"]), filt, wrap)
         else:
             raise _fail(
-                name, f"textures.{key} must be an image path or a table", key=f"textures.{key}"
+                name,
+                f"{where} must be an image path, a list of them or a table",
+                key=where,
             )
     kw["textures"] = textures
 
