@@ -9,8 +9,10 @@ the folder).  Also measured here: what each backend writes for NaN and infinite 
 
 The Cg Tutorial's programs (``nvidia-cg-doc``'s ``examples/OpenGL/basic``) get the default
 camera, one of cgpy's meshes and plausible uniforms; entries come from the toolkit manifest.
-Programs that need what cgpy's runners do not bind (cube maps, 1D textures) or what the example
-got from fixed-function OpenGL are listed with the reason they are skipped.
+Cube maps and 1D ramps (which the examples load from .dds files or compute) are made by
+``texture_assets.tutorial_textures``.  Programs that need what the example got from
+fixed-function OpenGL, or a normalisation cube map with a normal map, are listed with the reason
+they are skipped.
 """
 
 from __future__ import annotations
@@ -24,6 +26,7 @@ import gpu_drivers
 import numpy as np
 import pytest
 from project_paths import TOOLKIT_EXAMPLES
+from texture_assets import tutorial_textures
 
 from cgpy.runtime.assets.images import write_png
 from cgpy.runtime.cpu.runner import CPUSceneRenderer
@@ -122,13 +125,16 @@ class Pair:
     textures: dict[str, str] = field(default_factory=dict)
     attributes: dict[str, str] = field(default_factory=dict)
     skip: str | None = None
+    wrap: str = "repeat"
 
     @property
     def name(self) -> str:
         return self.folder
 
 
-CUBE = "samplerCUBE: cgpy's runners bind 2D images only (GL runner and CPU runner alike)"
+CUBE = ("samplerCUBE normalisation map with a normal map: the example computes both; not made "
+        "here yet")
+IDENTITY = (1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0)
 TUTORIAL = [
     Pair("01_vertex_program", "C2E1v_green.cg", "",
          skip="one vertex program drawn with fixed-function fragments: 02 pairs the same "
@@ -189,9 +195,19 @@ TUTORIAL = [
                    "light.lightColor": (0.8, 0.7, 0.6, 1.0), "light.specularExponent": (20.0,),
                    "light.ambient": (0.1,)},
          attributes={"TEXCOORD1": "tangent", "TEXCOORD2": "bitangent"}),
-    Pair("18_cube_map_reflection", "C7E1v_reflection.cg", "C7E2f_reflection.cg", skip=CUBE),
-    Pair("19_cube_map_refraction", "C7E3v_refraction.cg", "C7E4f_refraction.cg", skip=CUBE),
-    Pair("20_chromatic_dispersion", "C7E5v_dispersion.cg", "C7E6f_dispersion.cg", skip=CUBE),
+    Pair("18_cube_map_reflection", "C7E1v_reflection.cg", "C7E2f_reflection.cg", state=MVP,
+         textures={"decalMap": WOOD, "environmentMap": "@environment"},
+         uniforms={"eyePositionW": (0.0, 0.0, 4.0), "modelToWorld": IDENTITY,
+                   "reflectivity": (0.6,)}),
+    Pair("19_cube_map_refraction", "C7E3v_refraction.cg", "C7E4f_refraction.cg", state=MVP,
+         textures={"decalMap": WOOD, "environmentMap": "@environment"},
+         uniforms={"eyePositionW": (0.0, 0.0, 4.0), "modelToWorld": IDENTITY,
+                   "etaRatio": (1.0 / 1.5,), "transmittance": (0.7,)}),
+    Pair("20_chromatic_dispersion", "C7E5v_dispersion.cg", "C7E6f_dispersion.cg", state=MVP,
+         textures={f"environmentMap{k}": "@environment" for k in range(4)},
+         uniforms={"eyePositionW": (0.0, 0.0, 4.0), "modelToWorld": IDENTITY,
+                   "fresnelBias": (0.1,), "fresnelScale": (1.0,), "fresnelPower": (2.0,),
+                   "etaRatio": (0.65, 0.67, 0.69)}),
     Pair("21_bump_map_wall", "C8E1v_bumpWall.cg", "C8E2f_bumpSurf.cg", skip=CUBE),
     Pair("22_specular_bump_map", "C8E3v_specWall.cg", "C8E4f_specSurf.cg", skip=CUBE),
     Pair("23_bump_map_floor", "C8E5v_bumpAny.cg", "C8E2f_bumpSurf.cg", skip=CUBE),
@@ -200,8 +216,11 @@ TUTORIAL = [
          state={**MVP, "modelView": "MODELVIEW"},
          uniforms={"fogDensity": (0.35,), "fogColor": (0.5, 0.5, 0.6)},
          attributes={"COLOR0": "normal"}),
-    Pair("26_toon_shading", "C9E3v_toonShading.cg", "C9E4f_toonShading.cg",
-         skip="sampler1D ramps: cgpy's runners bind 2D images only"),
+    Pair("26_toon_shading", "C9E3v_toonShading.cg", "C9E4f_toonShading.cg", state=MVP,
+         textures={k: "@" + k for k in ("diffuseRamp", "specularRamp", "edgeRamp")},
+         wrap="clamp",
+         uniforms={"lightPosition": (3.0, 4.0, 5.0), "eyePosition": (0.0, 0.0, 4.0),
+                   "shininess": (8.9,), "Kd": (0.8, 0.6, 0.2, 1.0), "Ks": (0.3, 0.3, 4.0, 0.0)}),
     Pair("27_projective_texturing", "C9E5v_projTex.cg", "C9E6f_projTex.cg", state=MVP,
          textures={"projectiveMap": WOOD},
          uniforms={"Kd": (1.0,), "lightPosition": (3.0, 4.0, 5.0),
@@ -239,8 +258,13 @@ def _tutorial_params():
     return out
 
 
+@pytest.fixture(scope="module")
+def made_textures(tmp_path_factory) -> dict[str, Path]:
+    return tutorial_textures(tmp_path_factory.mktemp("tutorial_textures"))
+
+
 @pytest.mark.parametrize("pair", _tutorial_params())
-def test_cg_tutorial_program_matches_across_backends(gl_context, pair: Pair):
+def test_cg_tutorial_program_matches_across_backends(gl_context, made_textures, pair: Pair):
     if not TOOLKIT_EXAMPLES.is_dir():
         pytest.skip(f"the Cg Toolkit examples are not installed ({TOOLKIT_EXAMPLES}; "
                     "Debian: apt install nvidia-cg-doc)")  # fmt: skip
@@ -257,7 +281,8 @@ def test_cg_tutorial_program_matches_across_backends(gl_context, pair: Pair):
         size=(128, 128),
         uniforms=dict(pair.uniforms),
         state=dict(pair.state),
-        textures={k: TextureSpec(v, "linear") for k, v in pair.textures.items()},
+        textures={k: TextureSpec(str(made_textures.get(v, v)), "linear", pair.wrap)
+                  for k, v in pair.textures.items()},  # fmt: skip
         attributes=dict(pair.attributes),
     )
     ident = pair.name + ("_lit" if pair.vertex == "C6E4v_litKeyFrame.cg" else "")

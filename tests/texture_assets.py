@@ -95,3 +95,28 @@ def make_all(folder: Path) -> dict[str, Path]:
         "slices": vol["slices"],
         "rect": write_image(folder / "rect.png", (37, 23)),
     }
+
+
+def write_function_ramp(path: Path, func, size: int = 256) -> Path:
+    """A 1-pixel-high grey ramp of ``func`` over [0, 1], as the Cg Tutorial's ``loadRamp``
+    evaluates it (x = i / (size − 1)), rounded to 8 bits."""
+    x = np.arange(size) / (size - 1)
+    row = np.rint(np.clip([func(v) for v in x], 0.0, 1.0) * 255).astype(np.uint8)
+    Image.fromarray(row[None, :], "L").save(path)
+    return path
+
+
+def tutorial_textures(folder: Path) -> dict[str, Path]:
+    """What the Cg Tutorial's cube-map and toon programs bind, made here: an environment cube
+    map (a folder of faces, 32×32) and the three ramps of 26_toon_shading.c."""
+    cube = write_cube(folder / "environment", cube_faces(32, seed=11))
+    return {
+        "@environment": cube["faces"],
+        "@diffuseRamp": write_function_ramp(
+            folder / "diffuse.png", lambda x: x * x * (3 - 2 * x) if x > 0.5 else 0.5
+        ),
+        "@specularRamp": write_function_ramp(
+            folder / "specular.png", lambda x: x if x > 0.2 else 0.0
+        ),
+        "@edgeRamp": write_function_ramp(folder / "edge.png", lambda x: 1.0 if x < 0.2 else 0.85),
+    }

@@ -363,7 +363,9 @@ class GLRunner:
             data = np.asarray(b.value, dtype=dtype)
             want = uni.array_length * uni.dimension
             uni.write(data[:want].tobytes())
-        unit = 0
+        # every texture is made before any is put on a unit: making one binds it (moderngl
+        # binds a new texture to a unit of its own; a 1D texture binds unit 0's 1D target)
+        placed = []
         for s in bindings.samplers:
             name = programs[s.program].glsl_name(s.var)
             if name not in self.program:
@@ -374,9 +376,10 @@ class GLRunner:
                 if s.texture
                 else self._black_texture()
             )
+            placed.append((name, tex))
+        for unit, (name, tex) in enumerate(placed):
             tex.use(location=unit)
             self.program[name].write(np.array([unit], dtype=np.int32).tobytes())
-            unit += 1
 
     # ------------------------------------------------------------------ drawing
 
