@@ -238,3 +238,51 @@ def test_seamless_filtering_is_off_as_in_gl_default(gl_context, tmp_path, assets
     both = g.coverage & c.coverage
     diff = np.abs(g.image.astype(int) - c.image.astype(int)).max(-1)[both]
     assert (diff <= 1).mean() >= 0.995
+
+
+# -- sampler arrays ---------------------------------------------------------------------------
+
+ARRAY_FRAGMENT = """\
+float4 main(float2 tc : TEXCOORD0, float3 dir : TEXCOORD1,
+            uniform sampler2D maps[2], uniform samplerCUBE envs[2]) : COLOR
+{
+    return tex2D(maps[0], tc) * 0.25 + tex2D(maps[1], tc.yx * 2.0) * 0.25
+         + texCUBE(envs[1], dir) * 0.5;
+}
+"""
+
+
+@pytest.mark.gl
+def test_sampler_arrays_bind_each_element(gl_context, tmp_path, assets):
+    textures = {
+        "maps[0]": TextureSpec(str(assets["rect"])),
+        "maps[1]": TextureSpec(str(assets["hcross"])),
+        "envs[1]": TextureSpec(str(assets["vcross"])),
+    }
+    g, c = draw_both(gl_context, tmp_path, ARRAY_FRAGMENT, textures)
+    m = compare(g.image[::-1], c.image[::-1], g.coverage[::-1], c.coverage[::-1])
+    assert m.passes(0.001, 0.999), m.summary()
+    # each element reaches its own unit: without envs[1] the picture changes
+    g2, _ = draw_both(gl_context, tmp_path, ARRAY_FRAGMENT,
+                      {k: v for k, v in textures.items() if k != "envs[1]"})  # fmt: skip
+    assert not np.array_equal(g.image, g2.image)
+
+
+def test_sampler_array_binding_warns_and_refuses(tmp_path):
+    from cgpy.runtime.host.params import bind_parameters
+    from cgpy.runtime.host.state import GLState
+
+    (tmp_path / "v.cg").write_text(VERTEX)
+    (tmp_path / "f.cg").write_text(ARRAY_FRAGMENT)
+    v, f, _ = compile_programs(str(tmp_path / "v.cg"), str(tmp_path / "f.cg"))
+    spec = TextureSpec("a.png")
+    b = bind_parameters([v, f], GLState(), state_bindings={"mvp": "MODELVIEW_PROJECTION"},
+                        textures={"maps[1]": spec})  # fmt: skip
+    maps = next(s for s in b.samplers if s.var.cg_name == "maps")
+    assert maps.elements == [None, spec] and maps.kind is SamplerKind.S2D
+    unbound = [str(w.message) for w in b.warnings if w.code == "W3002"]
+    assert any("'maps[0]'" in w for w in unbound) and any("'envs[0]'" in w for w in unbound)
+    with pytest.raises(CgError) as e:
+        bind_parameters([v, f], GLState(), textures={"maps[2]": spec})
+    assert e.value.diagnostics[0].code == "E3021"
+    assert "maps[0] to maps[1]" in e.value.diagnostics[0].message

@@ -247,8 +247,10 @@ TABLE = (
     Code("E3024", E, "an unknown texture filter",
          "bind_parameters(..., textures={'tex': TextureSpec('a.png', filter='cubic')})",
          "text"),
-    Code("E3025", E, "a sampler array, which the runners and oracles cannot bind",
-         "cgpy run v.cg f.cg   # f.cg: uniform sampler2D maps[2]", "cmd"),
+    Code("E3025", E, "a sampler array given to the cgc-glsl oracle, which cannot bind it (cgpy's "
+         "runners bind NAME[i])",
+         "cgpy conform v.cg f.cg --oracle cgc-glsl --texture maps[0]=a.png   # f.cg: uniform "
+         "sampler2D maps[2]", "cmd"),
     Code("E3026", E, "a uniform whose GL state semantic gives a value its type cannot hold",
          "cgpy run v.cg f.cg   # v.cg: uniform float m : state.matrix.mvp", "cmd"),
     Code("E3027", E, "an --attribute routing with an unknown semantic or mesh attribute",

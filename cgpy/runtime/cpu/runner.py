@@ -34,7 +34,7 @@ from cgpy.backends.numpy.texture import Texture
 from cgpy.core.diagnostics import CgError, Diagnostic
 from cgpy.ir.binding import attribute_location, varying_name
 from cgpy.ir.nodes import InterfaceVar
-from cgpy.ir.types import MatrixType, SamplerKind, SamplerType
+from cgpy.ir.types import ArrayType, MatrixType, SamplerKind, SamplerType
 from cgpy.runtime.assets.meshes import Mesh
 from cgpy.runtime.assets.textures import BOUND_KINDS, load_for_sampler
 from cgpy.runtime.cpu import pipeline as cpu
@@ -51,6 +51,8 @@ __all__ = ["CPURunner", "CPUSceneRenderer", "RenderResult", "clamp_vertex_colors
 
 
 def _sampler_texture_ok(var_type: Any) -> bool:
+    if isinstance(var_type, ArrayType):
+        var_type = var_type.element
     return isinstance(var_type, SamplerType) and var_type.kind in BOUND_KINDS
 
 
@@ -181,11 +183,12 @@ class CPURunner:
         for b in bindings.uniforms:
             uniforms[b.program][b.var.cg_name] = b.value
         for s in bindings.samplers:
-            tex = s.texture if _sampler_texture_ok(s.var.type) else None
-            skind = s.var.type.kind if isinstance(s.var.type, SamplerType) else SamplerKind.S2D
-            textures[s.program][s.var.cg_name] = (
-                self._texture(tex, skind, s.var.cg_name) if tex is not None else None
-            )
+            if not _sampler_texture_ok(s.var.type):
+                textures[s.program][s.var.cg_name] = None
+                continue
+            specs = s.elements if s.elements is not None else [s.texture]
+            made = [self._texture(t, s.kind, s.var.cg_name) if t else None for t in specs]
+            textures[s.program][s.var.cg_name] = made if s.elements is not None else made[0]
         return uniforms, textures
 
     # ------------------------------------------------------------------ drawing

@@ -23,7 +23,7 @@ import numpy as np
 
 from cgpy.core.diagnostics import CgError, Diagnostic, Severity, error
 from cgpy.core.source import Span
-from cgpy.ir.types import SamplerKind, SamplerType, ScalarKind
+from cgpy.ir.types import SamplerKind, ScalarKind
 from cgpy.runtime.assets.meshes import Mesh
 from cgpy.runtime.assets.textures import load_for_sampler
 from cgpy.runtime.gpu.texture1d import Texture1D
@@ -365,21 +365,25 @@ class GLRunner:
             uni.write(data[:want].tobytes())
         # every texture is made before any is put on a unit: making one binds it (moderngl
         # binds a new texture to a unit of its own; a 1D texture binds unit 0's 1D target)
-        placed = []
+        placed: list[tuple[str, list[Any]]] = []
         for s in bindings.samplers:
             name = programs[s.program].glsl_name(s.var)
             if name not in self.program:
                 continue
-            skind = s.var.type.kind if isinstance(s.var.type, SamplerType) else SamplerKind.S2D
-            tex = (
-                self._texture(s.texture, skind, s.var.cg_name)
-                if s.texture
-                else self._black_texture()
-            )
-            placed.append((name, tex))
-        for unit, (name, tex) in enumerate(placed):
-            tex.use(location=unit)
-            self.program[name].write(np.array([unit], dtype=np.int32).tobytes())
+            specs = s.elements if s.elements is not None else [s.texture]
+            made = [
+                self._texture(spec, s.kind, s.var.cg_name) if spec else self._black_texture()
+                for spec in specs
+            ]
+            placed.append((name, made))
+        unit = 0
+        for name, made in placed:
+            units = list(range(unit, unit + len(made)))
+            for u, tex in zip(units, made, strict=True):
+                tex.use(location=u)
+            unit += len(made)
+            uni = self.program[name]
+            uni.write(np.array(units[: max(1, uni.array_length)], dtype=np.int32).tobytes())
 
     # ------------------------------------------------------------------ drawing
 

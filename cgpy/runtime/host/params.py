@@ -28,6 +28,7 @@ from cgpy.ir.nodes import Direction, InterfaceVar, Stage, Variability
 from cgpy.ir.types import (
     ArrayType,
     MatrixType,
+    SamplerKind,
     SamplerType,
     ScalarKind,
     ScalarType,
@@ -136,9 +137,20 @@ class BoundUniform:
 
 @dataclass
 class BoundSampler:
+    """A sampler and its texture; a sampler array has one per element in ``elements`` (bound
+    as ``NAME[i]``) and ``texture`` None."""
+
     program: int
     var: InterfaceVar
     texture: TextureSpec | None
+    elements: list[TextureSpec | None] | None = None
+
+    @property
+    def kind(self) -> SamplerKind:
+        t = self.var.type
+        while isinstance(t, ArrayType):
+            t = t.element
+        return t.kind if isinstance(t, SamplerType) else SamplerKind.S2D
 
 
 @dataclass
@@ -208,11 +220,18 @@ def base_kind(t: Type) -> ScalarKind | None:
     return scalar_kind(t)
 
 
+def _is_sampler(t: Type) -> bool:
+    """A sampler or an array of them."""
+    while isinstance(t, ArrayType):
+        t = t.element
+    return isinstance(t, SamplerType)
+
+
 def _listing(programs: Sequence[HostProgram], want_samplers: bool | None) -> str:
     lines = []
     for prog in programs:
         for v in prog.uniforms():
-            is_sampler = isinstance(v.type, SamplerType)
+            is_sampler = _is_sampler(v.type)
             if want_samplers is not None and is_sampler != want_samplers:
                 continue
             sem = f" : {v.semantic}" if v.semantic else ""
@@ -332,7 +351,7 @@ def bind_parameters(
             found = False
             for prog in programs:
                 for v in prog.uniforms():
-                    if isinstance(v.type, SamplerType) != samplers:
+                    if _is_sampler(v.type) != samplers:
                         continue
                     if v.cg_name == name or (v.cg_name == root and isinstance(v.type, ArrayType)):
                         found = True
@@ -386,7 +405,8 @@ def bind_parameters(
                 out.samplers.append(BoundSampler(index, var, tex))
                 continue
             if isinstance(var.type, ArrayType) and isinstance(var.type.element, SamplerType):
-                raise error("E3025", f"sampler arrays ('{var.cg_name}') are not supported")
+                out.samplers.append(_sampler_array(index, prog, var, textures, out.warnings))
+                continue
             out.uniforms.append(
                 BoundUniform(index, var, *_value_for(prog, var, state, uniforms, state_bindings))
             )
@@ -407,6 +427,55 @@ def bind_parameters(
                     )
                 )
     return out
+
+
+def _sampler_array(
+    index: int,
+    prog: HostProgram,
+    var: InterfaceVar,
+    textures: Mapping[str, TextureSpec],
+    warnings: list[Diagnostic],
+) -> BoundSampler:
+    """A sampler array's elements, bound as ``NAME[i]``; an element past the end is E3021,
+    an element left out a warning."""
+    assert isinstance(var.type, ArrayType)
+    size = var.type.size
+    elements: list[TextureSpec | None] = [None] * size
+    for key, spec in textures.items():
+        root, element = _split_element(key)
+        if root != var.cg_name:
+            continue
+        if element is None or element >= size:
+            raise error(
+                "E3021",
+                Worded(
+                    "{texture} {key}: '{var}' in {label} is {type}: bind its elements as "
+                    "{var}[0] to {var}[{last}]",
+                    key=key,
+                    var=var.cg_name,
+                    label=prog.label,
+                    type=describe_type(var.type),
+                    last=size - 1,
+                ),
+            )
+        elements[element] = spec
+    for i, bound in enumerate(elements):
+        if bound is None:
+            warnings.append(
+                Diagnostic(
+                    Severity.WARNING,
+                    "W3002",
+                    Worded(
+                        "sampler '{var}[{i}]' of {label} has no texture (use {texture}); "
+                        "it reads (0, 0, 0, 1)",
+                        var=var.cg_name,
+                        i=i,
+                        label=prog.label,
+                    ),
+                    var.span,
+                )
+            )
+    return BoundSampler(index, var, None, elements)
 
 
 def _value_for(
