@@ -16,6 +16,11 @@
  *   -lookat CX CY CZ UX UY UZ                     gluLookAt's centre and up (0 0 0, 0 1 0)
  *   -mesh teapot|quad     what to draw            -state NAME MATRIX XFORM
  *   -uniform NAME N v1 .. vN                      -texture NAME FILE.pam FILTER
+ *   -texture-of NAME KIND LAYERS WRAP FILE.pam FILTER   a texture of any KIND (1D 2D 3D CUBE
+ *                         RECT): the PAM holds LAYERS images stacked top to bottom (a 3D
+ *                         texture's slices, a cube map's six faces +X..-Z), each in GL memory
+ *                         order (row 0 at t = 0) once the whole file is turned bottom-up;
+ *                         WRAP repeat|clamp (cube maps and RECT always clamp)
  *   -attribute SEMANTIC SOURCE  (quad only: SOURCE tangent|bitangent|normal|texcoord)
  *   -stream FILE N SEMANTIC:K ...   draw N vertices (triangles) read from FILE: per vertex the
  *                                   K floats of each SEMANTIC in order, POSITION last
@@ -44,7 +49,7 @@
 
 typedef struct { const char *name, *matrix, *xform; } StateArg;
 typedef struct { const char *name; int n; float v[MAX_VALUES]; } UniformArg;
-typedef struct { const char *name, *file, *filter; } TextureArg;
+typedef struct { const char *name, *file, *filter, *kind, *wrap; int layers; } TextureArg;
 typedef struct { const char *semantic, *source; } AttributeArg;
 typedef struct { char semantic[32]; int k; } Slot;
 
@@ -145,32 +150,69 @@ static unsigned char *read_pam(const char *file, int *w, int *h)
     return pixels;
 }
 
-/* The image's top row is at t = 1: OpenGL's first row is t = 0, so rows go in bottom-up. */
-static GLuint make_texture(const char *file, const char *filter)
+static GLenum texture_target(const char *kind)
 {
-    int w, h, row;
-    unsigned char *top_down = read_pam(file, &w, &h);
+    if (!strcmp(kind, "1D")) return GL_TEXTURE_1D;
+    if (!strcmp(kind, "2D")) return GL_TEXTURE_2D;
+    if (!strcmp(kind, "3D")) return GL_TEXTURE_3D;
+    if (!strcmp(kind, "CUBE")) return GL_TEXTURE_CUBE_MAP;
+    if (!strcmp(kind, "RECT")) return GL_TEXTURE_RECTANGLE_ARB;
+    usage("unknown texture kind");
+    return GL_TEXTURE_2D;
+}
+
+/* The image's top row is at t = 1: OpenGL's first row is t = 0, so rows go in bottom-up (for
+ * a stack of layers, the whole file turned bottom-up puts layer 0 first, in GL order). */
+static GLuint make_texture(const TextureArg *t)
+{
+    int w, h, row, f;
+    unsigned char *top_down = read_pam(t->file, &w, &h);
     unsigned char *bottom_up = malloc((size_t)w * h * 4);
+    GLenum target = texture_target(t->kind);
+    GLint wrap = (!strcmp(t->wrap, "clamp") || target == GL_TEXTURE_CUBE_MAP ||
+                  target == GL_TEXTURE_RECTANGLE_ARB) ? GL_CLAMP_TO_EDGE : GL_REPEAT;
+    int mipmap = !strcmp(t->filter, "mipmap") && target != GL_TEXTURE_RECTANGLE_ARB;
+    int lh = h / (t->layers > 0 ? t->layers : 1);
     GLuint tex;
+    if (t->layers < 1 || lh * t->layers != h)
+        usage("a texture's PAM height is not LAYERS images");
+    if (strcmp(t->filter, "nearest") && strcmp(t->filter, "linear") && strcmp(t->filter, "mipmap"))
+        usage("unknown texture filter");
     for (row = 0; row < h; row++)
         memcpy(bottom_up + (size_t)row * w * 4, top_down + (size_t)(h - 1 - row) * w * 4,
                (size_t)w * 4);
     glGenTextures(1, &tex);
-    glBindTexture(GL_TEXTURE_2D, tex);
+    glBindTexture(target, tex);
     glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
-    if (!strcmp(filter, "mipmap")) {
-        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
-        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTexParameteri(target, GL_TEXTURE_WRAP_S, wrap);
+    glTexParameteri(target, GL_TEXTURE_WRAP_T, wrap);
+    glTexParameteri(target, GL_TEXTURE_WRAP_R, wrap);
+    if (mipmap) {
+        glTexParameteri(target, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+        glTexParameteri(target, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    } else {
+        GLint filter = !strcmp(t->filter, "nearest") ? GL_NEAREST : GL_LINEAR;
+        glTexParameteri(target, GL_TEXTURE_MIN_FILTER, filter);
+        glTexParameteri(target, GL_TEXTURE_MAG_FILTER, filter);
+    }
+    if (target == GL_TEXTURE_2D && mipmap) {
+        /* the lab's host: gluBuild2DMipmaps (its chain differs from glGenerateMipmap's) */
         gluBuild2DMipmaps(GL_TEXTURE_2D, GL_RGBA8, w, h, GL_RGBA, GL_UNSIGNED_BYTE, bottom_up);
     } else {
-        GLint f = !strcmp(filter, "nearest") ? GL_NEAREST : GL_LINEAR;
-        if (strcmp(filter, "nearest") && strcmp(filter, "linear"))
-            usage("unknown texture filter");
-        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, f);
-        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, f);
-        glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, w, h, 0, GL_RGBA, GL_UNSIGNED_BYTE, bottom_up);
+        if (target == GL_TEXTURE_1D)
+            glTexImage1D(target, 0, GL_RGBA8, w, 0, GL_RGBA, GL_UNSIGNED_BYTE, bottom_up);
+        else if (target == GL_TEXTURE_3D)
+            glTexImage3D(target, 0, GL_RGBA8, w, lh, t->layers, 0, GL_RGBA, GL_UNSIGNED_BYTE,
+                         bottom_up);
+        else if (target == GL_TEXTURE_CUBE_MAP) {
+            if (t->layers != 6) usage("a cube map has six layers");
+            for (f = 0; f < 6; f++)
+                glTexImage2D(GL_TEXTURE_CUBE_MAP_POSITIVE_X + f, 0, GL_RGBA8, w, lh, 0, GL_RGBA,
+                             GL_UNSIGNED_BYTE, bottom_up + (size_t)f * w * lh * 4);
+        } else
+            glTexImage2D(target, 0, GL_RGBA8, w, h, 0, GL_RGBA, GL_UNSIGNED_BYTE, bottom_up);
+        if (mipmap)
+            glGenerateMipmap(target);
     }
     free(top_down);
     free(bottom_up);
@@ -363,6 +405,15 @@ int main(int argc, char **argv)
             NEED(3);
             if (n_texture == MAX_ITEMS) usage("too many -texture options");
             texture[n_texture].name = argv[++i]; texture[n_texture].file = argv[++i];
+            texture[n_texture].kind = "2D"; texture[n_texture].wrap = "repeat";
+            texture[n_texture].layers = 1;
+            texture[n_texture++].filter = argv[++i];
+        } else if (!strcmp(a, "-texture-of")) {
+            NEED(6);
+            if (n_texture == MAX_ITEMS) usage("too many -texture options");
+            texture[n_texture].name = argv[++i]; texture[n_texture].kind = argv[++i];
+            texture[n_texture].layers = atoi(argv[++i]); texture[n_texture].wrap = argv[++i];
+            texture[n_texture].file = argv[++i];
             texture[n_texture++].filter = argv[++i];
         } else if (!strcmp(a, "-attribute")) {
             NEED(2);
@@ -444,7 +495,7 @@ int main(int argc, char **argv)
     /* Make every texture first: creating one binds it to the active unit, which would undo
      * the binding cgGLEnableTextureParameter made for an earlier sampler. */
     for (i = 0; i < n_texture; i++)
-        texture_id[i] = make_texture(texture[i].file, texture[i].filter);
+        texture_id[i] = make_texture(&texture[i]);
     for (i = 0; i < n_texture; i++) {
         p = find(vp, fp, texture[i].name, &q);
         if (!p) fail("no such sampler", texture[i].name);

@@ -28,8 +28,10 @@ from typing import Any
 import numpy as np
 
 from cgpy.core.diagnostics import CgError, error
+from cgpy.ir.types import ArrayType, SamplerKind, SamplerType
 from cgpy.runtime.assets.images import load_texture
 from cgpy.runtime.assets.meshes import load_mesh
+from cgpy.runtime.assets.textures import load_for_sampler
 from cgpy.runtime.host.renderer import RenderResult, parse_routing
 from cgpy.runtime.host.state import parse_state_binding
 
@@ -166,6 +168,30 @@ def _mesh_arguments(scene: Any, workdir: Path, mesh: Any = None) -> list[str]:
     return ["-stream", str(path), str(len(order)), *(f"{s}:{d.shape[1]}" for s, d in slots)]
 
 
+def sampler_kinds(
+    scene: Any,
+    defines: Mapping[str, str] | None = None,
+    include_dirs: Sequence[str] | None = None,
+) -> dict[str, SamplerKind]:
+    """The kind of every sampler (or sampler array) of the scene's programs, by Cg name; {}
+    where the scene binds no texture."""
+    if not scene.textures:
+        return {}
+    from cgpy.runtime.host.params import compile_programs
+
+    progs = compile_programs(str(scene.vertex), str(scene.fragment), scene.vertex_entry,
+                             scene.fragment_entry, defines, include_dirs)[:2]  # fmt: skip
+    out: dict[str, SamplerKind] = {}
+    for prog in progs:
+        for v in prog.uniforms():
+            t = v.type
+            while isinstance(t, ArrayType):
+                t = t.element
+            if isinstance(t, SamplerType):
+                out.setdefault(v.cg_name, t.kind)
+    return out
+
+
 def host_arguments(
     scene: Any,
     frame: Any,
@@ -173,10 +199,13 @@ def host_arguments(
     mesh: Any = None,
     defines: Mapping[str, str] | None = None,
     include_dirs: Sequence[str] | None = None,
+    kinds: Mapping[str, SamplerKind] | None = None,
 ) -> list[str]:
     """The host's command line (less ``-o``/``-depth``) for one ``Frame`` of a ``Scene``;
     textures and the vertex stream are written into ``workdir``; ``defines`` and
-    ``include_dirs`` become compiler options of ``cgCreateProgramFromFile``."""
+    ``include_dirs`` become compiler options of ``cgCreateProgramFromFile``.  ``kinds`` gives
+    each sampler's kind (None: from the scene's programs, ``sampler_kinds``); a texture that
+    is not a repeating 2D one goes as ``-texture-of`` with its layers stacked."""
 
     cam = frame.camera
     w, h = scene.size
@@ -211,10 +240,20 @@ def host_arguments(
         if not 1 <= len(v) <= 256:
             raise error("E3021", f"uniform {name}: the host takes 1 to 256 values")
         args += ["-uniform", name, str(len(v)), *_floats(v)]
+    kinds = sampler_kinds(scene) if kinds is None else kinds
     for k, (name, spec) in enumerate(scene.textures.items()):
         pam = workdir / f"texture{k}.pam"
-        write_pam(pam, load_texture(spec.paths[0]))
-        args += ["-texture", name, str(pam), spec.filter]
+        kind = kinds.get(name.split("[")[0], SamplerKind.S2D)
+        if kind is SamplerKind.S2D and spec.wrap == "repeat":
+            write_pam(pam, load_texture(spec.paths[0]))
+            args += ["-texture", name, str(pam), spec.filter]
+            continue
+        data = load_for_sampler(spec.paths, kind, name)
+        faces, depth, h, w, _ = data.texels.shape
+        # layer 0 first in GL order: write_pam turns it top-first, the host turns it back
+        write_pam(pam, data.texels.reshape(faces * depth * h, w, 4))
+        layers = str(faces * depth)
+        args += ["-texture-of", name, data.kind, layers, spec.wrap, str(pam), spec.filter]
     return args + _mesh_arguments(scene, workdir, mesh)
 
 
@@ -274,6 +313,7 @@ class CgRuntimeOracle:
         self.scene = scene
         self.mesh = mesh
         self.defines, self.include_dirs = dict(defines or {}), list(include_dirs or ())
+        self.kinds = sampler_kinds(scene, self.defines, self.include_dirs)
         self.notes: list[str] = [
             "NVIDIA Cg runtime 3.1 (libCg, libCgGL), profiles arbvp1/arbfp1, "
             + (
@@ -287,7 +327,8 @@ class CgRuntimeOracle:
         t0 = time.perf_counter()
         with tempfile.TemporaryDirectory(prefix="cgpy-cg-runtime-") as tmp:
             args = host_arguments(
-                self.scene, frame, Path(tmp), self.mesh, self.defines, self.include_dirs
+                self.scene, frame, Path(tmp), self.mesh, self.defines, self.include_dirs,
+                self.kinds,
             )
             image, depth = run_host(args, self.scene.size)
         return RenderResult(

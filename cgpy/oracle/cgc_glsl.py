@@ -35,8 +35,14 @@ import numpy as np
 
 from cgpy.core.diagnostics import error
 from cgpy.ir.binding import attribute_location, canonical
+from cgpy.ir.types import SamplerKind
 from cgpy.runtime.assets.meshes import load_mesh
-from cgpy.runtime.gpu.gl import create_context, read_depth, upload_texture
+from cgpy.runtime.gpu.gl import (
+    TEXTURE_CUBE_MAP_SEAMLESS,
+    create_context,
+    read_depth,
+    upload_texture,
+)
 from cgpy.runtime.host.renderer import (
     CURRENT_VALUES,
     DEFAULT_ATTRIBUTE,
@@ -76,6 +82,7 @@ _VAR = re.compile(
 _DEFAULT = re.compile(r"^//default (?P<name>\S+) = (?P<values>.*?)\s*$")
 _NUMERIC = re.compile(r"^(float|half|fixed|int|bool)([1-4])?(?:x([1-4]))?$")
 _UNIFORM_BLOCK = re.compile(r"^uniform\s+(\w+)\s*\{", re.M)
+_SAMPLER_KINDS = {f"sampler{k.value}": k for k in SamplerKind}
 _INDEXED = re.compile(r"^(?P<base>.*)\[(?P<index>\d+)\]$")
 _OUT_VEC4 = re.compile(r"^out vec4 (cg_\w+);\s*$", re.M)
 _COLOR_VARYINGS = (
@@ -395,7 +402,7 @@ class CgcGlslOracle:
                             "oracle does not fill (it sets plain uniforms only)")  # fmt: skip
         self.mesh = mesh if mesh is not None else load_mesh(scene.mesh)
         self._objects: list[Any] = []
-        self._textures: dict[tuple[str, str], Any] = {}
+        self._textures: dict[tuple[Any, SamplerKind], Any] = {}
         self._vao = self._vertex_array()
         w, h = scene.size
         self._color = self.ctx.renderbuffer((w, h), 4)
@@ -434,10 +441,10 @@ class CgcGlslOracle:
             self.program, content, index_buffer=index, index_element_size=4
         )
 
-    def _texture(self, spec: Any) -> Any:
-        key = (str(spec.path), spec.filter)
+    def _texture(self, spec: Any, kind: SamplerKind, name: str) -> Any:
+        key = (spec, kind)
         if key not in self._textures:
-            self._textures[key] = upload_texture(self.ctx, spec)
+            self._textures[key] = upload_texture(self.ctx, spec, kind, name)
         return self._textures[key]
 
     def _slot(self, glsl: str) -> tuple[Any, int] | None:
@@ -462,8 +469,9 @@ class CgcGlslOracle:
                 uni, start = slot
                 if var.type.startswith("sampler"):
                     spec = self.scene.textures.get(var.name)
-                    if spec is not None and var.type == "sampler2D":
-                        self._texture(spec).use(location=unit)
+                    skind = _SAMPLER_KINDS.get(var.type)
+                    if spec is not None and skind is not None:
+                        self._texture(spec, skind, var.name).use(location=unit)
                     data = np.array([unit], np.float64)  # one unit per sampler: no type clash
                     unit += 1
                 else:
@@ -490,6 +498,7 @@ class CgcGlslOracle:
         self.ctx.disable(moderngl.CULL_FACE | moderngl.BLEND)
         self.ctx.enable(moderngl.DEPTH_TEST)
         self.ctx.depth_func = "<"
+        self.ctx.disable_direct(TEXTURE_CUBE_MAP_SEAMLESS)  # GL's default, as the GPU runner
         r, g, b = (float(c) for c in self.scene.clear[:3])
         self.fbo.clear(r, g, b, 1.0, depth=1.0)
         self._vao.render(moderngl.TRIANGLES, vertices=self._count)

@@ -9,8 +9,10 @@ pixels both covered within 2 levels) and writes the three images to ``out/oracle
 
 from __future__ import annotations
 
+import functools
 import json
 import re
+import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -78,6 +80,7 @@ class Pair:
     attributes: dict[str, str] = field(default_factory=dict)
     #: why cgc's GLSL means something else here (the translation oracle must then differ)
     cgc_glsl_differs: str | None = None
+    wrap: str = "repeat"
 
 
 PASSTHRU = "../02_vertex_and_fragment_program/C2E2f_passthru.cg"
@@ -147,12 +150,44 @@ TUTORIAL = [
          "compare (sampler2DShadow, textureProj); arbfp1, the Cg runtime and the Tutorial "
          "(and cgpy) fetch the texture's colour at xy/w"),
 ]  # fmt: skip
+IDENTITY = (1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0)
+ENVIRONMENT = {"eyePositionW": (0.0, 0.0, 4.0), "modelToWorld": IDENTITY}
+#: cube maps and 1D ramps: the examples load .dds files or compute them; ours are made
+#: (``texture_assets.tutorial_textures``) and named with an '@'
+TUTORIAL += [
+    Pair("18_reflection", "18_cube_map_reflection", "C7E1v_reflection.cg",
+         "C7E2f_reflection.cg", state=MVP,
+         textures={"decalMap": WOOD, "environmentMap": "@environment"},
+         uniforms={**ENVIRONMENT, "reflectivity": (0.6,)}),
+    Pair("19_refraction", "19_cube_map_refraction", "C7E3v_refraction.cg",
+         "C7E4f_refraction.cg", state=MVP,
+         textures={"decalMap": WOOD, "environmentMap": "@environment"},
+         uniforms={**ENVIRONMENT, "etaRatio": (1.0 / 1.5,), "transmittance": (0.7,)}),
+    Pair("20_dispersion", "20_chromatic_dispersion", "C7E5v_dispersion.cg",
+         "C7E6f_dispersion.cg", state=MVP,
+         textures={f"environmentMap{k}": "@environment" for k in range(4)},
+         uniforms={**ENVIRONMENT, "fresnelBias": (0.1,), "fresnelScale": (1.0,),
+                   "fresnelPower": (2.0,), "etaRatio": (0.65, 0.67, 0.69)}),
+    Pair("26_toon", "26_toon_shading", "C9E3v_toonShading.cg", "C9E4f_toonShading.cg",
+         state=MVP, wrap="clamp",
+         textures={k: "@" + k for k in ("diffuseRamp", "specularRamp", "edgeRamp")},
+         uniforms={"lightPosition": (3.0, 4.0, 5.0), "eyePosition": (0.0, 0.0, 4.0),
+                   "shininess": (8.9,), "Kd": (0.8, 0.6, 0.2, 1.0), "Ks": (0.3, 0.3, 4.0, 0.0)}),
+]  # fmt: skip
 #: the Tutorial's pairs neither oracle comparison can use, and why
 TUTORIAL_LEFT_OUT = {
     "01, 08": "a vertex program alone, drawn with fixed-function fragments",
-    "18-24": "samplerCUBE normalisation/environment maps: cgpy's runners bind 2D images only",
-    "26": "sampler1D ramps: cgpy's runners bind 2D images only",
+    "21-24": "a samplerCUBE normalisation map with a normal map, which the examples compute; "
+    "not made here yet",
 }
+
+
+@functools.cache
+def made_textures() -> dict[str, Path]:
+    """The '@' textures, made once per test run in a temporary folder."""
+    from texture_assets import tutorial_textures
+
+    return tutorial_textures(Path(tempfile.mkdtemp(prefix="cgpy-tutorial-textures-")))
 
 
 def _entries() -> dict[tuple[str, str], list[str]]:
@@ -184,7 +219,11 @@ def tutorial_scene(pair: Pair, size: int = 128) -> Scene:
         size=(size, size),
         uniforms=dict(pair.uniforms),
         state=dict(pair.state),
-        textures={k: TextureSpec(v, "linear") for k, v in pair.textures.items()},
+        textures={
+            k: TextureSpec(str(made_textures()[v]) if v.startswith("@") else v, "linear",
+                           pair.wrap)
+            for k, v in pair.textures.items()
+        },  # fmt: skip
         attributes=dict(pair.attributes),
     )
 

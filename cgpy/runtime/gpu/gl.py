@@ -43,7 +43,7 @@ INSTALL_HINT = (
 
 
 _shared_context: Any = None
-_TEXTURE_CUBE_MAP_SEAMLESS = 0x884F
+TEXTURE_CUBE_MAP_SEAMLESS = 0x884F
 
 
 def create_context() -> Any:
@@ -420,7 +420,7 @@ class GLRunner:
         self.ctx.depth_func = "<"
         # moderngl turns seamless cube-map filtering on; GL's default (and the Cg runtime's
         # context, and the NumPy backend) filter each face alone, clamped to its edge
-        self.ctx.disable_direct(_TEXTURE_CUBE_MAP_SEAMLESS)
+        self.ctx.disable_direct(TEXTURE_CUBE_MAP_SEAMLESS)
         r, g, b = (float(c) for c in clear[:3])
         self.fbo.clear(r, g, b, 1.0, depth=1.0)
         self._vao.render(moderngl.TRIANGLES, vertices=self._vertex_count)

@@ -14,6 +14,7 @@ import numpy as np
 from cgpy.core.diagnostics import error
 
 _TEXTURE_1D = 0x0DE0
+_TEXTURE_BINDING_1D = 0x8068
 _TEXTURE0 = 0x84C0
 _RGBA8, _RGBA, _UNSIGNED_BYTE = 0x8058, 0x1908, 0x1401
 _UNPACK_ALIGNMENT = 0x0CF5
@@ -49,7 +50,10 @@ class Texture1D:
         name = ctypes.c_uint(0)
         gl.glGenTextures(1, ctypes.byref(name))
         self.glo = name.value
-        gl.glActiveTexture(_TEXTURE0)
+        # made on the active unit, whose 1D binding is put back: a sampler already placed there
+        # keeps its texture
+        previous = ctypes.c_int(0)
+        gl.glGetIntegerv(_TEXTURE_BINDING_1D, ctypes.byref(previous))
         gl.glBindTexture(_TEXTURE_1D, self.glo)
         gl.glPixelStorei(_UNPACK_ALIGNMENT, 1)
         gl.glTexImage1D(_TEXTURE_1D, 0, _RGBA8, len(data), 0, _RGBA, _UNSIGNED_BYTE,
@@ -61,7 +65,7 @@ class Texture1D:
         gl.glTexParameteri(_TEXTURE_1D, _MIN_FILTER, minify)
         gl.glTexParameteri(_TEXTURE_1D, _MAG_FILTER, magnify)
         gl.glTexParameteri(_TEXTURE_1D, _WRAP_S, _CLAMP_TO_EDGE if clamp else _REPEAT)
-        gl.glBindTexture(_TEXTURE_1D, 0)
+        gl.glBindTexture(_TEXTURE_1D, previous.value)
 
     def use(self, location: int = 0) -> None:
         gl = _library()
