@@ -220,8 +220,7 @@ def tutorial_scene(pair: Pair, size: int = 128) -> Scene:
         uniforms=dict(pair.uniforms),
         state=dict(pair.state),
         textures={
-            k: TextureSpec(str(made_textures()[v]) if v.startswith("@") else v, "linear",
-                           pair.wrap)
+            k: TextureSpec(str(made_textures()[v]) if v.startswith("@") else v, "linear", pair.wrap)
             for k, v in pair.textures.items()
         },  # fmt: skip
         attributes=dict(pair.attributes),

@@ -280,3 +280,58 @@ def test_cgpy_conform_with_the_runtime_oracle(tmp_path: Path, capsys: pytest.Cap
     assert "cg-runtime" in out and "within tolerance" in out
     for kind in ("gpu", "cg-runtime", "diff"):
         assert (tmp_path / f"task3_phong.{kind}.png").is_file()
+
+
+# --- every texture kind against the Cg runtime ------------------------------------------------
+
+KIND_CASES = [
+    ("CUBE", "hcross", "linear", "repeat"),
+    ("1D", "ramp", "linear", "clamp"),
+    ("3D", "volume", "linear", "repeat"),
+    ("3D", "slices", "nearest", "clamp"),
+    ("RECT", "rect", "linear", "repeat"),
+    ("RECT", "rect", "nearest", "repeat"),
+]
+
+
+@pytest.fixture(scope="module")
+def kind_assets(tmp_path_factory) -> dict[str, Path]:
+    from texture_assets import make_all
+
+    return make_all(tmp_path_factory.mktemp("kinds"))
+
+
+@needs_runtime
+@pytest.mark.gl
+@pytest.mark.parametrize("kind, asset, filt, wrap", KIND_CASES, ids=lambda x: str(x))
+def test_each_texture_kind_matches_the_cg_runtime(
+    tmp_path: Path, gl_context: object, kind_assets, kind: str, asset: str, filt: str, wrap: str
+) -> None:
+    from test_texture_kinds import FRAGMENTS, VERTEX
+
+    from cgpy.runtime.host.params import TextureSpec
+
+    (tmp_path / "v.cg").write_text(VERTEX)
+    (tmp_path / "f.cg").write_text(FRAGMENTS[kind])
+    scene = Scene(vertex=str(tmp_path / "v.cg"), fragment=str(tmp_path / "f.cg"), mesh="sphere",
+                  size=(96, 96), state={"mvp": "MODELVIEW_PROJECTION"},
+                  textures={"tex": TextureSpec(str(kind_assets[asset]), filt, wrap)})  # fmt: skip
+    _check(f"kind_{kind}_{asset}_{filt}", scene, gl_context, ("gpu", "numpy"))
+
+
+def test_layered_textures_go_as_texture_of(tmp_path: Path, kind_assets) -> None:
+    from cgpy.ir.types import SamplerKind
+    from cgpy.runtime.host.animation import frames
+    from cgpy.runtime.host.params import TextureSpec
+
+    scene = Scene(vertex="v.cg", fragment="f.cg", mesh="quad",
+                  textures={"env": TextureSpec(str(kind_assets["cube"]), "mipmap"),
+                            "decal": TextureSpec(str(kind_assets["rect"]))})  # fmt: skip
+    frame = next(iter(frames(scene.camera, scene.uniforms, 1, 0.0)))
+    kinds = {"env": SamplerKind.CUBE, "decal": SamplerKind.S2D}
+    args = host_arguments(scene, frame, tmp_path, kinds=kinds)
+    at = args.index("-texture-of")
+    assert args[at + 1 : at + 5] == ["env", "CUBE", "6", "repeat"] and args[at + 6] == "mipmap"
+    header = Path(args[at + 5]).read_bytes()[:64].decode("latin-1")
+    assert "WIDTH 16\nHEIGHT 96\n" in header  # six 16x16 faces stacked
+    assert args[args.index("-texture") + 1] == "decal"  # a repeating 2D texture as before
