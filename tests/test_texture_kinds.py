@@ -167,6 +167,7 @@ FRAGMENTS = {
     "2D": "float4 main(float2 tc : TEXCOORD0, uniform sampler2D tex) : COLOR\n"
     "{ return tex2D(tex, tc * 3.0); }\n",
 }
+MAX_DELTA = {"1D": 0, "RECT": 0, "3D": 1, "2D": 1}
 CASES = [
     ("CUBE", "cube", "linear", "repeat"),
     ("CUBE", "hcross", "nearest", "repeat"),
@@ -226,6 +227,9 @@ def test_each_kind_matches_across_backends(gl_context, tmp_path, assets, kind, a
     assert (covered[:, :3] != 0).any()
     m = compare(g.image[::-1], c.image[::-1], g.coverage[::-1], c.coverage[::-1])
     assert m.passes(0.001, 0.999), m.summary()
+    # measured: 1D and RECT texel for texel; 3D and 2D at most 1 level (llvmpipe's rounding);
+    # cube maps differ on a few face-edge pixels
+    assert m.max_delta <= MAX_DELTA.get(kind, 255), m.summary()
 
 
 @pytest.mark.gl
