@@ -11,8 +11,7 @@ The Cg Tutorial's programs (``nvidia-cg-doc``'s ``examples/OpenGL/basic``) get t
 camera, one of cgpy's meshes and plausible uniforms; entries come from the toolkit manifest.
 Cube maps and 1D ramps (which the examples load from .dds files or compute) are made by
 ``texture_assets.tutorial_textures``.  Programs that need what the example got from
-fixed-function OpenGL, or a normalisation cube map with a normal map, are listed with the reason
-they are skipped.
+fixed-function OpenGL are listed with the reason they are skipped.
 """
 
 from __future__ import annotations
@@ -43,6 +42,7 @@ EXAMPLES = sorted((ROOT / "examples" / "lab5").glob("*.toml")) + sorted(
     (ROOT / "examples" / "stability").glob("*.toml")
 )
 WOOD = str(ROOT / "examples" / "textures" / "wood.png")
+NORMALS = str(ROOT / "examples" / "textures" / "normalmap.png")
 MANIFEST = ROOT / "tests" / "corpus" / "toolkit_manifest.json"
 MAX_COVERAGE_SHARE = 0.001
 MIN_WITHIN_1 = 0.999
@@ -126,14 +126,18 @@ class Pair:
     attributes: dict[str, str] = field(default_factory=dict)
     skip: str | None = None
     wrap: str = "repeat"
+    #: a known difference, measured (a strict xfail: the test says when it goes away)
+    xfail: str | None = None
 
     @property
     def name(self) -> str:
         return self.folder
 
 
-CUBE = ("samplerCUBE normalisation map with a normal map: the example computes both; not made "
-        "here yet")
+BUMP_WALL = ("3 of the wall's 1444 pixels differ by 2-3 levels (all others texel for texel): "
+             "the programs expand (2x - 1) a linearly filtered normalisation cube map and dot "
+             "it with the normal map, which turns one 8-bit filter-weight step (an ulp of the "
+             "interpolated light vector) into 2-3 levels")
 IDENTITY = (1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0)
 TUTORIAL = [
     Pair("01_vertex_program", "C2E1v_green.cg", "",
@@ -208,10 +212,22 @@ TUTORIAL = [
          uniforms={"eyePositionW": (0.0, 0.0, 4.0), "modelToWorld": IDENTITY,
                    "fresnelBias": (0.1,), "fresnelScale": (1.0,), "fresnelPower": (2.0,),
                    "etaRatio": (0.65, 0.67, 0.69)}),
-    Pair("21_bump_map_wall", "C8E1v_bumpWall.cg", "C8E2f_bumpSurf.cg", skip=CUBE),
-    Pair("22_specular_bump_map", "C8E3v_specWall.cg", "C8E4f_specSurf.cg", skip=CUBE),
-    Pair("23_bump_map_floor", "C8E5v_bumpAny.cg", "C8E2f_bumpSurf.cg", skip=CUBE),
-    Pair("24_bump_map_torus", "C8E6v_torus.cg", "C8E4f_specSurf.cg", skip=CUBE),
+    Pair("21_bump_map_wall", "C8E1v_bumpWall.cg", "C8E2f_bumpSurf.cg", mesh="quad", state=MVP,
+         textures={"normalMap": NORMALS, "normalizeCube": "@normalizeCube"},
+         uniforms={"lightPosition": (0.4, 0.3, 0.8)}, xfail=BUMP_WALL),
+    Pair("22_specular_bump_map", "C8E3v_specWall.cg", "C8E4f_specSurf.cg", mesh="quad",
+         state=MVP,
+         textures={"normalMap": NORMALS, "normalizeCube": "@normalizeCube",
+                   "normalizeCube2": "@normalizeCube"},
+         uniforms={"lightPosition": (0.4, 0.3, 0.8), "eyePosition": (0.0, 0.0, 4.0),
+                   "ambient": (0.2,), "LMd": (0.8, 0.7, 0.6, 1.0), "LMs": (0.5, 0.5, 0.5, 1.0)},
+         xfail=BUMP_WALL),
+    Pair("23_bump_map_floor", "C8E5v_bumpAny.cg", "C8E2f_bumpSurf.cg",
+         mesh="sphere", state=MVP, attributes={"TEXCOORD1": "tangent"},
+         textures={"normalMap": NORMALS, "normalizeCube": "@normalizeCube"},
+         uniforms={"lightPosition": (3.0, 4.0, 5.0), "eyePosition": (0.0, 0.0, 4.0)}),
+    Pair("24_bump_map_torus", "C8E6v_torus.cg", "C8E4f_specSurf.cg",
+         skip="positions are the torus's (u, v) parameters, which no cgpy mesh sends"),
     Pair("25_uniform_fog", "C9E2v_fog.cg", "C9E1f_fog.cg", textures={"decal": WOOD},
          state={**MVP, "modelView": "MODELVIEW"},
          uniforms={"fogDensity": (0.35,), "fogColor": (0.5, 0.5, 0.6)},
@@ -253,6 +269,8 @@ def _tutorial_params():
     out = []
     for pair in TUTORIAL:
         marks = [pytest.mark.skip(reason=pair.skip)] if pair.skip else []
+        if pair.xfail:
+            marks.append(pytest.mark.xfail(strict=True, reason=pair.xfail))
         ident = pair.name if pair.vertex != "C6E4v_litKeyFrame.cg" else pair.name + "_lit"
         out.append(pytest.param(pair, id=ident, marks=marks))
     return out

@@ -228,7 +228,8 @@ def test_each_kind_matches_across_backends(gl_context, tmp_path, assets, kind, a
     m = compare(g.image[::-1], c.image[::-1], g.coverage[::-1], c.coverage[::-1])
     assert m.passes(0.001, 0.999), m.summary()
     # measured: 1D and RECT texel for texel; 3D and 2D at most 1 level (llvmpipe's rounding);
-    # cube maps differ on a few face-edge pixels
+    # cube maps texel for texel but for a pixel whose interpolated direction (an ulp apart)
+    # falls on another face
     assert m.max_delta <= MAX_DELTA.get(kind, 255), m.summary()
 
 
@@ -236,12 +237,13 @@ def test_each_kind_matches_across_backends(gl_context, tmp_path, assets, kind, a
 def test_seamless_filtering_is_off_as_in_gl_default(gl_context, tmp_path, assets):
     """moderngl enables GL_TEXTURE_CUBE_MAP_SEAMLESS; the runner turns it off, so a linear
     lookup near a face's edge clamps to that face (as the NumPy backend does) and the two agree
-    within 1 level nearly everywhere (seamless, 28% of a linear probe differ, by up to 145)."""
+    texel for texel but where the interpolated directions (an ulp apart) pick other faces
+    (seamless, 28% of a linear probe differ, by up to 145)."""
     spec = TextureSpec(str(assets["cube"]), "linear")
     g, c = draw_both(gl_context, tmp_path, FRAGMENTS["CUBE"], {"tex": spec}, size=128)
     both = g.coverage & c.coverage
     diff = np.abs(g.image.astype(int) - c.image.astype(int)).max(-1)[both]
-    assert (diff <= 1).mean() >= 0.995
+    assert (diff == 0).mean() >= 0.999
 
 
 # -- sampler arrays ---------------------------------------------------------------------------

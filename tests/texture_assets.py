@@ -106,12 +106,37 @@ def write_function_ramp(path: Path, func, size: int = 256) -> Path:
     return path
 
 
+def normalisation_faces(n: int = 32) -> np.ndarray:
+    """(6, n, n, 3) uint8: each texel the unit vector towards its centre, as colour
+    (v · 0.5 + 0.5), by GL's face table (sc, tc, ma), faces top row first (row j at t)."""
+    c = (np.arange(n) + 0.5) / n * 2.0 - 1.0
+    tc, sc = np.meshgrid(c, c, indexing="ij")  # row j is t, column i is s
+    one = np.ones_like(sc)
+    dirs = [
+        (one, -tc, -sc),
+        (-one, -tc, sc),
+        (sc, one, tc),
+        (sc, -one, -tc),
+        (sc, -tc, one),
+        (-sc, -tc, -one),
+    ]
+    faces = np.zeros((6, n, n, 3), np.uint8)
+    for k, (x, y, z) in enumerate(dirs):
+        v = np.stack([x, y, z], -1)
+        v /= np.linalg.norm(v, axis=-1, keepdims=True)
+        faces[k] = np.rint((v * 0.5 + 0.5) * 255)
+    return faces
+
+
 def tutorial_textures(folder: Path) -> dict[str, Path]:
-    """What the Cg Tutorial's cube-map and toon programs bind, made here: an environment cube
-    map (a folder of faces, 32×32) and the three ramps of 26_toon_shading.c."""
+    """What the Cg Tutorial's cube-map, bump-map and toon programs bind, made here: an
+    environment cube map (a folder of faces, 32×32), a normalisation cube map and the three
+    ramps of 26_toon_shading.c."""
     cube = write_cube(folder / "environment", cube_faces(32, seed=11))
+    normalise = write_cube(folder / "normalise", normalisation_faces())
     return {
         "@environment": cube["faces"],
+        "@normalizeCube": normalise["faces"],
         "@diffuseRamp": write_function_ramp(
             folder / "diffuse.png", lambda x: x * x * (3 - 2 * x) if x > 0.5 else 0.5
         ),

@@ -28,8 +28,9 @@ rules of ``cgpy.backends.numpy.driver_models`` instead (8-bit weights with an ex
 in 16 bits, NVIDIA's approximate λ, box-filtered mipmaps; or the spec's exact formulas).
 
 Float textures (``format="float"``) are filtered in float arithmetic (llvmpipe's SoA path,
-not measured bit for bit).  CUBE (non-seamless, faces clamped to edge, approximate LOD), 1D, 3D
-and RECT (unnormalised coordinates, level 0) are supported at that fidelity.
+not measured bit for bit).  CUBE (non-seamless, faces clamped to edge: the 8-bit path, exact in
+our probes; its LOD is approximate), 1D, 3D and RECT (unnormalised coordinates, level 0) are
+supported too.
 """
 
 from __future__ import annotations
@@ -195,9 +196,10 @@ class Texture:
 
     @property
     def _aos(self) -> bool:
-        """Filtered in llvmpipe's 8-bit fixed point (RGBA8, not a cube map: cube maps take its
-        float path, measured)."""
-        return self.fixed_point and self.kind != "CUBE" and self._driver.lerp == "fixed8"
+        """Filtered in llvmpipe's 8-bit fixed point (RGBA8).  Cube maps too, when they are not
+        seamless (GL's default, and the runners'): that matches llvmpipe texel for texel, where
+        its float path is within 1 level on half the pixels (measured)."""
+        return self.fixed_point and self._driver.lerp == "fixed8"
 
     @property
     def _driver(self) -> driver_models.DriverModel:
