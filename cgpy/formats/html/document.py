@@ -208,13 +208,14 @@ def _textures(
         seen.add(name)
         texture = None
         if s.texture is not None:
-            key = (str(s.texture.path), s.texture.filter)
+            first = s.texture.paths[0]  # a 2D image: the page binds no other kind yet
+            key = (first, s.texture.filter)
             if key not in index:
-                image = load_texture(s.texture.path)  # bottom row first, as cgpy run uploads it
+                image = load_texture(first)  # bottom row first, as cgpy run uploads it
                 # the PNG keeps the file's top row first; the page uploads it flipped (FLIP_Y)
                 index[key] = len(textures)
                 textures.append({
-                    "name": Path(s.texture.path).name,
+                    "name": Path(first).name,
                     "width": int(image.shape[1]),
                     "height": int(image.shape[0]),
                     "filter": s.texture.filter,
