@@ -43,13 +43,17 @@ def load(
     strict: bool = False,
     max_loop_iterations: int = 1 << 16,
     sources: SourceRegistry | None = None,
+    trace: bool = False,
 ) -> NumpyProgram:
     """Compile ``program`` to a runnable ``NumpyProgram``.
 
     ``strict`` verifies every intrinsic result's dtype and shape against the IR (for tests of
     the intrinsics table); ``max_loop_iterations`` bounds every loop (error E3301 beyond).
+    ``trace`` emits the tracing mode (``cgpy.backends.numpy.trace``): run it with a ``Tracer``.
     """
-    emitted = ModuleEmitter(program, check=check, strict=strict, sources=sources).emit()
+    emitted = ModuleEmitter(
+        program, check=check, strict=strict, sources=sources, trace=trace
+    ).emit()
     return NumpyProgram(
         program,
         emitted,

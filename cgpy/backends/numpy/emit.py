@@ -32,6 +32,7 @@ from pathlib import Path
 from typing import Any
 
 from cgpy.backends.numpy.expr import ExprEmitter, intrinsic_discards
+from cgpy.backends.numpy.trace import TraceSite
 from cgpy.backends.numpy.values import unsupported, zero_code
 from cgpy.core.source import SourceRegistry, Span
 from cgpy.ir import nodes as ir
@@ -78,6 +79,8 @@ class EmitResult:
     #: the intrinsics the source calls through ``cg.<name>``: their NumPy implementations, from
     #: the overloads sema chose (None: an overload that belongs to no table entry)
     intrinsics: dict[str, Callable[..., Any] | None]
+    #: trace mode: hook index → where it is and what it writes (``numpy_trace``)
+    trace_sites: list[TraceSite] = field(default_factory=list)
 
 
 class ModuleEmitter:
@@ -88,9 +91,13 @@ class ModuleEmitter:
         check: bool = False,
         strict: bool = False,
         sources: SourceRegistry | None = None,
+        trace: bool = False,
     ):
         self.program = program
         self.check = check
+        #: trace mode: ``ctx.trace`` hooks around every statement (see ``numpy_trace``)
+        self.trace = trace
+        self.trace_sites: list[TraceSite] = []
         self.strict = strict
         self.consts: dict[str, str] = {}
         self.const_lines: list[str] = []
@@ -156,7 +163,12 @@ class ModuleEmitter:
         consts = ["# constants", *self.const_lines, ""] if self.const_lines else []
         text = "\n".join(header + consts + ["", "\n\n".join(bodies)]) + "\n"
         return EmitResult(
-            text, self.fn_names[p.entry], dict(self.global_names), self.sites, self.intrinsics
+            text,
+            self.fn_names[p.entry],
+            dict(self.global_names),
+            self.sites,
+            self.intrinsics,
+            self.trace_sites,
         )
 
     def emit_globals(self) -> str:
@@ -281,6 +293,8 @@ class FunctionEmitter(ExprEmitter):
         )
         self.line(f'"""Cg: {fn.return_type} {fn.name}({sig})"""')
         self.m = None if self.entry else "_m"
+        if self.mod.trace:
+            self.trace_call(fn)
         self.synced = self.entry
         body = list(fn.body.body)
         returns = [s for s in walk(fn.body) if isinstance(s, ir.Return)]
@@ -290,6 +304,8 @@ class FunctionEmitter(ExprEmitter):
             self.line("_rv = None")
         self.block_stmts(body, frees=self.last_uses(fn, body))
         if not self.returned:
+            if self.mod.trace and self.outs and not self.dead:
+                self.trace_return(fn.span, None)
             if self.accumulate_rv:
                 self.line("if _rv is None:")
                 self.line(f"    _rv = {self.zero(fn.return_type)}")
@@ -357,7 +373,12 @@ class FunctionEmitter(ExprEmitter):
             raise unsupported(f"the statement {type(s).__name__}", s.span)
         if not isinstance(s, ir.Block):
             self.comment(s.span)
+        traced = self.mod.trace and isinstance(s, ir.VarDecl | ir.ExprStmt)
+        if traced:
+            self.trace_reads(s)
         handler(s)
+        if traced and not self.dead:
+            self.trace_step(s)
 
     def nested(self, stmt: ir.Stmt | list[ir.Stmt], mask: str) -> bool:
         """Emit a nested block under ``mask`` (indented one level); whether it ended dead."""
@@ -437,6 +458,8 @@ class FunctionEmitter(ExprEmitter):
         c = self.e(s.cond)
         t, f = self.tmp("_m"), self.tmp("_m")
         self.line(f"{t}, {f} = rt.split({self.mcode()}, {c})")
+        if self.mod.trace:
+            self.trace_branch(s, t)
         t_dead = self.guarded(s.then, t)
         f_dead = self.guarded(s.otherwise, f) if s.otherwise is not None else False
         if self.exits(s.then).any or self.exits(s.otherwise).any:
@@ -494,6 +517,9 @@ class FunctionEmitter(ExprEmitter):
             test()
             self.line(f"if not rt.live({lm}):")
             self.line("    break")
+        if self.mod.trace:
+            site = self.trace_site("loop", span)
+            self.line(f"ctx.trace.loop({site}, {lm}, _it)")
         b = self.tmp("_m")
         self.line(f"{b} = {lm}")
         if cont:
@@ -553,6 +579,11 @@ class FunctionEmitter(ExprEmitter):
 
     def s_Return(self, s: ir.Return) -> None:
         value = self.e(s.value) if s.value is not None else None
+        if self.mod.trace:
+            if value is not None:
+                self.line(f"_trv = {value}")
+                value = "_trv"
+            self.trace_return(s.span, value)
         if self.direct_last or (self.m is None and not self.loops):
             # every lane still running returns here: a Python return ends the function
             self.line(f"return {self.result_code(value or 'None')}")
@@ -563,8 +594,120 @@ class FunctionEmitter(ExprEmitter):
         self.dead = True
 
     def s_Discard(self, s: ir.Discard) -> None:
+        if self.mod.trace:
+            self.line(f"ctx.trace.discard({self.trace_site('discard', s.span)}, {self.mcode()})")
         self.line(f"ctx.discarded = rt.or_(ctx.discarded, {self.mcode()})")
         self.dead = True
 
     def merge(self, new: str, old: str) -> str:
         return new if self.m is None else f"rt.merge({self.m}, {new}, {old})"
+
+    # -- trace mode (``numpy_trace``): hooks that report the followed lanes to ``ctx.trace``
+    def trace_site(
+        self,
+        kind: str,
+        span: Span | None,
+        names: tuple[str, ...] = (),
+        types: tuple[str, ...] = (),
+        reads: tuple[str, ...] = (),
+    ) -> int:
+        fn = self.fn.name if self.fn is not None else ""
+        text = self.mod.source_line(span) if span is not None else None
+        self.mod.trace_sites.append(TraceSite(kind, span, text, fn, names, types, reads))
+        return len(self.mod.trace_sites) - 1
+
+    def _traced_vars(self, variables: list[ir.Variable]) -> list[ir.Variable]:
+        out: list[ir.Variable] = []
+        for v in variables:
+            if v in out or str(v.type).startswith("sampler"):
+                continue
+            if v.storage in (ir.Storage.GLOBAL, ir.Storage.UNIFORM) or v in self.names:
+                out.append(v)
+        return out
+
+    def _values_code(self, variables: list[ir.Variable]) -> str:
+        codes = [self.var_code(v) for v in variables]
+        return "(" + "".join(c + ", " for c in codes) + ")"
+
+    def trace_reads(self, s: ir.Stmt) -> None:
+        targets = {
+            id(x.target)
+            for x in walk(s)
+            if isinstance(x, ir.Assign) and isinstance(x.target, ir.VarRef)
+        }
+        refs = [x.var for x in walk(s) if isinstance(x, ir.VarRef) and id(x) not in targets]
+        used = self._traced_vars(refs)
+        if not used:
+            return
+        site = self.trace_site("reads", s.span, reads=tuple(v.name for v in used))
+        self.line(f"ctx.trace.reads({self.mcode()}, {self._values_code(used)}, {site})")
+
+    def trace_step(self, s: ir.Stmt) -> None:
+        written = self._traced_vars(_written(s))
+        site = self.trace_site(
+            "step",
+            s.span,
+            tuple(v.name for v in written),
+            tuple(str(v.type) for v in written),
+        )
+        self.line(f"ctx.trace.step({site}, {self.mcode()}, {self._values_code(written)})")
+
+    def trace_call(self, fn: ir.Function) -> None:
+        params = self._traced_vars(
+            [p.var for p in fn.params if p.direction is not ir.Direction.OUT]
+        )
+        site = self.trace_site(
+            "call", fn.span, tuple(v.name for v in params), tuple(str(v.type) for v in params)
+        )
+        self.line(f"ctx.trace.step({site}, {self.mcode()}, {self._values_code(params)})")
+
+    def trace_branch(self, s: ir.If, taken: str) -> None:
+        used = self._traced_vars([x.var for x in walk(s.cond) if isinstance(x, ir.VarRef)])
+        site = self.trace_site(
+            "branch", s.span, tuple(v.name for v in used), tuple(str(v.type) for v in used)
+        )
+        self.line(f"ctx.trace.branch({site}, {self.mcode()}, {taken}, {self._values_code(used)})")
+
+    def trace_return(self, span: Span | None, value: str | None) -> None:
+        assert self.fn is not None
+        outs = self._traced_vars([p.var for p in self.outs])
+        names = (("return",) if value is not None else ()) + tuple(v.name for v in outs)
+        types = ((str(self.fn.return_type),) if value is not None else ()) + tuple(
+            str(v.type) for v in outs
+        )
+        codes = ([value] if value is not None else []) + [self.var_code(v) for v in outs]
+        site = self.trace_site("return", span, names, types)
+        values = "(" + "".join(c + ", " for c in codes) + ")"
+        self.line(f"ctx.trace.step({site}, {self.mcode()}, {values})")
+
+
+def _root(x: ir.Expr) -> ir.Variable | None:
+    """The variable an l-value writes into (``a.b[i].xy`` → ``a``)."""
+    while not isinstance(x, ir.VarRef):
+        base = getattr(x, "base", None)
+        if base is None:
+            return None
+        x = base
+    return x.var
+
+
+def _written(s: ir.Stmt) -> list[ir.Variable]:
+    """The variables a declaration or expression statement writes, in order."""
+    out: list[ir.Variable] = []
+    if isinstance(s, ir.VarDecl):
+        out.append(s.var)
+    for x in walk(s):
+        targets: list[ir.Expr] = []
+        if isinstance(x, ir.Assign | ir.IncDec):
+            targets = [x.target]
+        elif isinstance(x, ir.Call):
+            targets = [
+                a
+                for p, a in zip(x.function.params, x.args, strict=False)
+                if p.direction is not ir.Direction.IN
+            ]
+        for t in targets:
+            v = _root(t)
+            if v is not None and v not in out:
+                out.append(v)
+    return out

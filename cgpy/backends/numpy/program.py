@@ -19,6 +19,7 @@ import numpy as np
 
 from cgpy.backends.numpy import runtime as rt
 from cgpy.backends.numpy.emit import EmitResult
+from cgpy.backends.numpy.trace import traced_intrinsic, wants_lookup
 from cgpy.backends.numpy.values import value_shape, zero_code
 from cgpy.core.diagnostics import error
 from cgpy.core.source import Span
@@ -65,7 +66,15 @@ class NumpyProgram:
                 "E3302",
                 "the NumPy backend has no implementation of " + ", ".join(missing),
             )
-        cg = SimpleNamespace(**emitted.intrinsics)
+        #: trace mode: hook index → site (``numpy_trace``); empty when not traced
+        self.trace_sites = list(emitted.trace_sites)
+        impls = dict(emitted.intrinsics)
+        if self.trace_sites:
+            impls = {
+                n: traced_intrinsic(n, f) if f is not None and wants_lookup(n) else f
+                for n, f in impls.items()
+            }
+        cg = SimpleNamespace(**impls)
         self.namespace: dict[str, Any] = {
             "np": np,
             "rt": rt,
@@ -105,6 +114,7 @@ class NumpyProgram:
         *,
         textures: Mapping[str, Any] | None = None,
         count: int | None = None,
+        tracer: Any = None,
     ) -> dict[str, np.ndarray]:
         """Run a vertex program over ``N`` vertices.
 
@@ -120,7 +130,7 @@ class NumpyProgram:
             loc = attribute_location(key)
             attrs[f"ATTR{loc}" if loc is not None else key] = value
         n = _lane_count(attrs, count)
-        return self._run(n, attrs, uniforms or {}, textures or {}, None)
+        return self._run(n, attrs, uniforms or {}, textures or {}, None, tracer)
 
     def run_fragment(
         self,
@@ -130,6 +140,7 @@ class NumpyProgram:
         helper: np.ndarray | None = None,
         textures: Mapping[str, Any] | None = None,
         count: int | None = None,
+        tracer: Any = None,
     ) -> dict[str, np.ndarray]:
         """Run a fragment program over ``F`` fragments laid out in 2×2 quads.
 
@@ -147,7 +158,7 @@ class NumpyProgram:
             inputs = {k: _pad_lanes(np.asarray(v), padded) for k, v in inputs.items()}
             if helper is not None:
                 helper = np.concatenate([np.asarray(helper, bool), np.ones(padded, bool)])
-        out = self._run(n + padded, inputs, uniforms or {}, textures or {}, helper)
+        out = self._run(n + padded, inputs, uniforms or {}, textures or {}, helper, tracer)
         if padded:
             out = {k: v[:n] for k, v in out.items()}
         return out
@@ -159,9 +170,11 @@ class NumpyProgram:
         uniforms: Mapping[str, Any],
         textures: Mapping[str, Any],
         helper: np.ndarray | None,
+        tracer: Any = None,
     ) -> dict[str, np.ndarray]:
         p = self.program
         ctx = rt.LaneContext(n, p.stage, self.dtypes, check=self.check)
+        ctx.trace = tracer  # trace mode: the hooks report to it (``numpy_trace``)
         bind = _Binder(self, n, varyings, uniforms, textures)
         g = SimpleNamespace()
         with np.errstate(all="ignore"):

@@ -107,6 +107,8 @@ class LaneContext:
         self.discarded: Mask = False
         #: check mode: per lane, the site index of the first non-finite result (-1: none)
         self.nan_site: np.ndarray | None = np.full(n, -1, np.int32) if check else None
+        #: trace mode: the ``numpy_trace.Tracer`` following some lanes (None: not traced)
+        self.trace: Any = None
 
     # -- derivatives over 2×2 quads (fragment stage); zero elsewhere and for uniform values
     def _flat(self, a: np.ndarray) -> bool:
