@@ -14,7 +14,7 @@ import os
 import sys
 from typing import NoReturn
 
-COMMANDS = ("compile", "inspect", "run", "export", "conform", "bench")
+COMMANDS = ("compile", "inspect", "run", "debug", "export", "conform", "bench")
 
 
 class _Parser(argparse.ArgumentParser):
