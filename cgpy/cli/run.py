@@ -234,10 +234,11 @@ def default_output(args: argparse.Namespace, scene: Any) -> str:
     return f"{stem}.gif" if scene.frames > 1 else f"{stem}.png"
 
 
-def report_check(renderer: Any, output: str) -> Any:
-    """After ``cgpy run --check``: print the report and write the mask beside ``output``."""
+def report_check(renderer: Any, output: str, inputs: list[str] | None = None) -> Any:
+    """After ``cgpy run --check``: print the report and write the mask beside ``output``;
+    with the run's ``inputs``, the ``cgpy debug`` command that traces the first NaN pixel."""
     from cgpy.runtime.assets.images import write_png
-    from cgpy.runtime.nonfinite import mask_path, merge
+    from cgpy.runtime.nonfinite import first_pixel, mask_path, merge
 
     report = merge(renderer.reports)
     if report is None:
@@ -246,6 +247,12 @@ def report_check(renderer: Any, output: str) -> Any:
     write_png(path, report.mask_image())
     print(report.summary())
     print(f"wrote {path} (NaN red, +Inf yellow, -Inf blue, finite grey)")
+    first = first_pixel(renderer.reports) if inputs else None
+    if first is not None and inputs:
+        from cgpy.cli.debug import debug_command
+
+        frame, x, y = first
+        print("trace the first one (with the same options): " + debug_command(inputs, x, y, frame))
     return report
 
 
@@ -303,7 +310,7 @@ def run(args: argparse.Namespace) -> int:
             for frame in progress(renderer.frames(), scene.frames, "rendering", True)
         ]
         written = write_frames(output, images, scene.fps)
-        report_check(renderer, output)
+        report_check(renderer, output, [str(i) for i in args.inputs])
     except CgError as e:
         print(render_error(e), file=sys.stderr)
         return 1

@@ -138,6 +138,17 @@ class NonFiniteReport:
         return "\n".join(lines)
 
 
+def first_pixel(reports: Sequence[NonFiniteReport]) -> tuple[int, int, int] | None:
+    """(frame, x, y) of the first NaN/Inf pixel, x and y from the top-left (``cgpy debug``'s
+    ``--pixel``), in frame order then row by row; None where every pixel is finite."""
+    for frame, report in enumerate(reports):
+        hits = np.argwhere(report.kind[::-1] != 0)
+        if len(hits):
+            y, x = (int(v) for v in hits[0])
+            return frame, x, y
+    return None
+
+
 def _site_lines(sites: Sequence[SiteCount], top: int, what: str) -> list[str]:
     out = []
     for s in sites[:top]:

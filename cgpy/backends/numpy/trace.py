@@ -93,7 +93,7 @@ def _finite(v: Any) -> bool:
         return all(_finite(x) for x in v.values())
     if type(v) is list:
         return all(_finite(x) for x in v)
-    if isinstance(v, np.ndarray) and v.dtype.kind == "f":
+    if isinstance(v, np.ndarray | np.generic | float) and np.asarray(v).dtype.kind == "f":
         return bool(np.isfinite(v).all())
     return True
 

@@ -172,7 +172,12 @@ def _draw(
                     primitive=int(batch.primitive[lane]),
                     inputs={name: np.asarray(v[lane]).copy() for name, v in batch.inputs.items()},
                     quad=[(int(batch.x[i]), h - 1 - int(batch.y[i])) for i in range(q, q + 4)],
-                    trace=StageTrace(fragment.label, tracer.events[0], tracer.nonfinite[0]),
+                    trace=StageTrace(
+                        fragment.label,
+                        tracer.events[0],
+                        tracer.nonfinite[0],
+                        {k: np.asarray(v)[lane - q].copy() for k, v in res.items()},
+                    ),
                     color=color.copy(),
                     discarded=gone,
                 )
