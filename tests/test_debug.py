@@ -82,3 +82,69 @@ def test_lab_trace_matches_the_gpu(path: Path, gl_context) -> None:
     [gpu] = gpu_pixels(scene, vertex, fragment, [trace.pixel])
     assert gpu is not None
     assert trace.color == gpu
+
+
+# ----------------------------------------------------------------------------- planted bugs
+
+
+def _trace_pair(tmp_path: Path, vertex: str | Path, fragment_text: str, pixel=(256, 250)):
+    frag = tmp_path / "fragment.cg"
+    frag.write_text(fragment_text)
+    scene = load_scene(ROOT / "examples" / "lab5" / "task4_cook_torrance.toml")
+    scene = scene.with_overrides(vertex=str(vertex), fragment=str(frag))
+    v, f = _programs(scene)
+    [trace] = trace_pixels(scene, v, f, [pixel], gpu=False)
+    return to_json(trace)
+
+
+def _step(data: dict, line: int) -> dict:
+    [s] = [s for s in data["fragment"]["steps"] if s["line"] == line and s["kind"] == "step"]
+    return s
+
+
+def test_a_missing_normalize_shows_on_its_line(tmp_path: Path) -> None:
+    good = (LAB / "task4_fragment.cg").read_text()
+    line = good.splitlines().index("    float3 H = normalize(L + E);") + 1
+    bad = good.replace("float3 H = normalize(L + E);", "float3 H = L + E;")
+    fixed = _trace_pair(tmp_path, LAB / "task4_vertex.cg", good)
+    planted = _trace_pair(tmp_path, LAB / "task4_vertex.cg", bad)
+    h_good = np.asarray(_step(fixed, line)["writes"]["H"])
+    h_bad = np.asarray(_step(planted, line)["writes"]["H"])
+    assert _step(planted, line)["source"] == "float3 H = L + E;"
+    assert _step(planted, line)["types"] == {"H": "float3"}
+    assert abs(np.linalg.norm(h_good) - 1) < 1e-5
+    assert np.linalg.norm(h_bad) > 1.2  # the half vector left unnormalised, on its line
+    # the lines before it agree: the bug starts here
+    for s_good, s_bad in zip(fixed["fragment"]["steps"], planted["fragment"]["steps"]):
+        if s_good["line"] == line:
+            break
+        assert s_good["writes"] == s_bad["writes"]
+    assert planted["color_float"] != fixed["color_float"]
+
+
+def test_a_nan_points_at_its_line(tmp_path: Path) -> None:
+    text = """float4 main(float3 normal : TEXCOORD0, uniform float kd, uniform float3 lightDir,
+            uniform float ks, uniform float m, uniform float n) : COLOR
+{
+    float3 N = normalize(normal);
+    float s = -abs(N.z) - 1.0;
+    float r = sqrt(s);
+    float c = saturate(r + kd);
+    return float4(c, c, c, 1.0);
+}
+"""
+    data = _trace_pair(tmp_path, LAB / "task4_vertex.cg", text)
+    nf = data["fragment"]["nonfinite"]
+    assert nf["line"] == 6 and nf["variable"] == "r" and nf["value"] == "NaN"
+    assert nf["source"] == "float r = sqrt(s);"
+    assert nf["operands"]["s"] < -1.0
+    assert data["color"][:3] == [0, 0, 0]  # saturate(NaN) is 0 on llvmpipe
+
+
+def test_stability_scene_nan_trace(tmp_path: Path) -> None:
+    scene = load_scene(ROOT / "examples" / "stability" / "pow_zero.toml")
+    v, f = _programs(scene)
+    [trace] = trace_pixels(scene, v, f, [(117, 83)], gpu=False)
+    nf = to_json(trace)["fragment"]["nonfinite"]
+    assert nf["line"] == 16 and nf["variable"] == "I"
+    assert nf["operands"]["shininess"] == 0.0
