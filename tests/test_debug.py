@@ -10,15 +10,15 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from project_paths import ROOT
 
 from cgpy.cli.main import main as cli_main
 from cgpy.runtime.cpu.pipeline import to_unorm8
 from cgpy.runtime.cpu.runner import CPUSceneRenderer
 from cgpy.runtime.host.params import compile_programs
 from cgpy.runtime.host.scene import Scene, load_scene
-from cgpy.tools.debug.driver import trace_pixels
-from cgpy.tools.debug.report import to_json, to_text
-from project_paths import ROOT
+from cgpy.tools.debug.driver import StageTrace, trace_pixels
+from cgpy.tools.debug.report import to_json, trace_text
 
 LAB_SCENES = sorted((ROOT / "examples" / "lab5").glob("*.toml"))
 LAB = ROOT / "shaders_cg" / "lab5"
@@ -53,7 +53,9 @@ def _lab(path: Path):
 
 def _final_color(data: dict) -> list[float]:
     """The colour the fragment trace's last return of main gives (COLOR0)."""
-    ret = [s for s in data["fragment"]["steps"] if s["kind"] == "return" and s["function"] == "main"]
+    ret = [
+        s for s in data["fragment"]["steps"] if s["kind"] == "return" and s["function"] == "main"
+    ]
     values = list(ret[-1]["writes"].values())
     values += [x for v in values if isinstance(v, dict) for x in v.values()]  # a struct
     colors = [v for v in values if isinstance(v, list) and len(v) == 4]
@@ -115,7 +117,9 @@ def test_a_missing_normalize_shows_on_its_line(tmp_path: Path) -> None:
     assert abs(np.linalg.norm(h_good) - 1) < 1e-5
     assert np.linalg.norm(h_bad) > 1.2  # the half vector left unnormalised, on its line
     # the lines before it agree: the bug starts here
-    for s_good, s_bad in zip(fixed["fragment"]["steps"], planted["fragment"]["steps"]):
+    for s_good, s_bad in zip(
+        fixed["fragment"]["steps"], planted["fragment"]["steps"], strict=False
+    ):
         if s_good["line"] == line:
             break
         assert s_good["writes"] == s_bad["writes"]
@@ -148,3 +152,144 @@ def test_stability_scene_nan_trace(tmp_path: Path) -> None:
     nf = to_json(trace)["fragment"]["nonfinite"]
     assert nf["line"] == 16 and nf["variable"] == "I"
     assert nf["operands"]["shininess"] == 0.0
+
+
+# ----------------------------------------------------------------------------- the tracer
+
+_CONTROL = """void split(float v, out float lo, out float hi)
+{
+    lo = floor(v);
+    hi = v - lo;
+}
+
+float4 main(float2 uv : TEXCOORD0, uniform sampler2D tex) : COLOR
+{
+    float acc = 0.0;
+    for (int i = 0; i < 3; i++) {
+        acc += uv.x;
+    }
+    float lo, hi;
+    split(acc, lo, hi);
+    if (uv.y > 0.5) {
+        discard;
+    } else {
+        acc = ddx(uv.x);
+    }
+    float4 t = tex2D(tex, uv);
+    return float4(acc, lo, hi, t.r);
+}
+"""
+
+
+def _run_control(lanes_uv: np.ndarray, lane: int):
+    from cgpy.api import compile as cg_compile
+    from cgpy.backends.numpy.backend import emit, load
+    from cgpy.backends.numpy.texture import Texture
+    from cgpy.backends.numpy.trace import Tracer
+
+    c = cg_compile(_CONTROL, stage="fragment")
+    assert "ctx.trace" not in emit(c.ir)  # the normal mode has no hooks
+    prog = load(c.ir, sources=c.sources, trace=True)
+    image = np.zeros((2, 2, 4), np.float32)
+    image[..., 0] = [[0.25, 0.5], [0.75, 1.0]]
+    tex = Texture.from_image(image, filter="nearest", wrap="repeat")
+    tracer = Tracer(prog.trace_sites, [lane])
+    uv = np.zeros((4, 4), np.float32)
+    uv[:, :2] = lanes_uv
+    out = prog.run_fragment({"TEXCOORD0": uv}, {}, textures={"tex": tex}, tracer=tracer)
+    return tracer, out
+
+
+def test_the_tracer_follows_loops_branches_calls_and_lookups() -> None:
+    uv = np.array([[0.1, 0.2], [0.3, 0.2], [0.1, 0.9], [0.3, 0.9]], np.float32)
+    tracer, out = _run_control(uv, 0)
+    events = tracer.events[0]
+    kinds = [(e.site.kind, e.site.span.line) for e in events]
+    assert [e.iteration for e in events if e.site.kind == "loop"] == [0, 1, 2]
+    accs = [e.values["acc"] for e in events if e.site.kind == "step" and e.site.span.line == 11]
+    assert np.allclose(accs, [0.1, 0.2, 0.3], atol=1e-6)
+    [call] = [e for e in events if e.site.kind == "call" and e.site.function == "split"]
+    assert np.isclose(call.values["v"], 0.3, atol=1e-6)
+    [ret] = [e for e in events if e.site.kind == "return" and e.site.function == "split"]
+    assert set(ret.values) == {"lo", "hi"} and np.isclose(ret.values["hi"], 0.3, atol=1e-6)
+    [branch] = [e for e in events if e.site.kind == "branch"]
+    assert branch.taken is False and np.allclose(branch.values["uv"], [0.1, 0.2])
+    assert ("discard", 17) not in kinds
+    [ddx] = [d for e in events for d in e.lookups if d["intrinsic"] == "ddx"]
+    assert np.allclose(ddx["quad"], [0.1, 0.3, 0.1, 0.3]) and np.isclose(ddx["result"], 0.2)
+    [tex] = [d for e in events for d in e.lookups if d["intrinsic"].startswith("tex2D")]
+    assert np.allclose(tex["coord"], [0.1, 0.2]) and tex["filter"] == "nearest"
+    assert tex["result"][0] == out["COLOR0"][0, 3]  # what the program went on with
+    assert np.isclose(out["COLOR0"][0, 0], 0.2, atol=1e-6)
+
+
+def test_the_tracer_shows_discard() -> None:
+    uv = np.array([[0.1, 0.2], [0.3, 0.2], [0.1, 0.9], [0.3, 0.9]], np.float32)
+    tracer, out = _run_control(uv, 2)
+    events = tracer.events[0]
+    assert [e.site.kind for e in events if e.site.kind in ("branch", "discard")] == [
+        "branch",
+        "discard",
+    ]
+    assert events[-1].site.kind == "discard"  # nothing runs after it
+    assert bool(out["discard"][2])
+    text = "\n".join(trace_text(StageTrace("f.cg", events, None), "fragment"))
+    assert "DISCARD" in text and "taken" in text
+
+
+# ----------------------------------------------------------------------------- the command
+
+
+TASK2 = str(ROOT / "examples" / "lab5" / "task2_lambert.toml")
+
+
+def test_cli_json_has_the_stable_fields(capsys) -> None:
+    code = cli_main(["debug", TASK2, "--pixel", "259,251", "--backend", "numpy", "--json"])
+    assert code == 0
+    data = json.loads(capsys.readouterr().out)
+    for key in ("pixel", "color", "gpu_color", "primitive", "vertex", "varyings", "fragment"):
+        assert key in data
+    assert data["pixel"] == [259, 251] and data["gpu_color"] is None  # --backend numpy
+    for step in data["fragment"]["steps"]:
+        assert {"file", "line", "source", "writes"} <= set(step)
+    assert len(data["vertex"]) == 3
+    assert data["primitive"]["triangle"] >= 0 and len(data["primitive"]["vertices"]) == 3
+
+
+def test_cli_several_pixels_give_a_list_and_text(capsys) -> None:
+    args = ["debug", TASK2, "--pixel", "259,251", "--pixel", "0,0", "--backend", "numpy"]
+    assert cli_main(args + ["--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert [d["pixel"] for d in data] == [[259, 251], [0, 0]]
+    assert data[1]["fragment"] is None and data[1]["color"] == [0, 0, 76, 255]  # the clear
+    assert cli_main(args) == 0
+    text = capsys.readouterr().out
+    assert "task2_fragment.cg:" in text and "normalize(" in text and "no fragment" in text
+
+
+def test_cli_a_malformed_pixel_is_a_usage_error(capsys) -> None:
+    with pytest.raises(SystemExit) as e:
+        cli_main(["debug", TASK2, "--pixel", "3", "--backend", "numpy"])
+    assert e.value.code == 2
+    assert "expected X,Y" in capsys.readouterr().err
+
+
+def test_cli_a_pixel_outside_the_image_is_a_usage_error(capsys) -> None:
+    assert cli_main(["debug", TASK2, "--pixel", "600,3", "--backend", "numpy"]) == 2
+    err = capsys.readouterr().err
+    assert "outside the 512x512 image" in err and "Traceback" not in err
+
+
+def test_run_check_prints_the_debug_command(capsys, tmp_path: Path) -> None:
+    scene = str(ROOT / "examples" / "stability" / "pow_zero.toml")
+    out = str(tmp_path / "pow.png")
+    assert cli_main(["run", scene, "--check", "-o", out]) == 0
+    text = capsys.readouterr().out
+    [line] = [s for s in text.splitlines() if "cgpy debug" in s]
+    command = line.split(": ", 1)[1].split()
+    assert command[:3] == ["cgpy", "debug", scene]
+    x, y = (int(v) for v in command[command.index("--pixel") + 1].split(","))
+    assert cli_main(command[1:] + ["--backend", "numpy", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["fragment"]["nonfinite"]["line"] == 16  # the pow(…, 0) line
+    assert (x, y) == tuple(data["pixel"])

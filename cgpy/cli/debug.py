@@ -60,17 +60,6 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     return p
 
 
-def debug_command(source: str | list[str], x: int, y: int, frame: int = 0) -> str:
-    """The ``cgpy debug`` command line for one pixel (``cgpy run --check`` prints it)."""
-    import shlex
-
-    files = [source] if isinstance(source, str) else list(source)
-    parts = ["cgpy", "debug", *files, "--pixel", f"{x},{y}"]
-    if frame:
-        parts += ["--frame", str(frame)]
-    return " ".join(shlex.quote(p) for p in parts)
-
-
 def run(args: argparse.Namespace) -> int:
     from cgpy.cli.options import defines, render_error
     from cgpy.cli.run import UsageError, build_scene

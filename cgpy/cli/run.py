@@ -249,7 +249,7 @@ def report_check(renderer: Any, output: str, inputs: list[str] | None = None) ->
     print(f"wrote {path} (NaN red, +Inf yellow, -Inf blue, finite grey)")
     first = first_pixel(renderer.reports) if inputs else None
     if first is not None and inputs:
-        from cgpy.cli.debug import debug_command
+        from cgpy.tools.debug.command import debug_command
 
         frame, x, y = first
         print("trace the first one (with the same options): " + debug_command(inputs, x, y, frame))

@@ -38,7 +38,7 @@ INNER: dict[str, tuple[tuple[str, ...], ...]] = {
         ("host",),  # what the lab's C host did: parameters, state, scenes, animation
         ("assets", "quality", "options", "nonfinite"),  # meshes, images; plain settings
     ),
-    "tools": (("bench",), ("compare",)),
+    "tools": (("bench",), ("compare", "debug")),
 }
 
 

@@ -228,8 +228,8 @@ def to_text(t: PixelTrace) -> str:
             if pos is not None:
                 out.append(f"  → POSITION {fmt(pos)}")
         out += ["", "varyings (perspective-correct, as the fragment program receives them):"]
-        for k, v in f.inputs.items():
-            out.append(f"  {k:<10} {fmt(v)}")
+        for k, val in f.inputs.items():
+            out.append(f"  {k:<10} {fmt(val)}")
         out.append(f"  2x2 quad: {', '.join(f'({a}, {b})' for a, b in f.quad)}")
         out += [""] + trace_text(f.trace, f"fragment program: {f.trace.label}")
     out.append("")
