@@ -165,10 +165,12 @@ def _event_text(e: Event) -> tuple[str, str, str]:
         prefix = "enter " + s.function + ": " if s.kind == "call" else ""
         if s.kind == "return" and "return" not in s.names:
             prefix = "return: "
-        note = prefix + ", ".join(
+        items = [
             f"{k}: {types[k]} = {fmt(x)}" if types.get(k) else f"{k} = {fmt(x)}"
             for k, x in e.values.items()
-        )
+        ]
+        joined = ", ".join(items)
+        note = prefix + (joined if len(joined) <= 80 else "\n".join(items))
     for d in e.lookups:
         if "quad" in d:
             note += f"  [{d['intrinsic']}: quad {fmt(d['quad'])} → {fmt(d['result'])}]"
@@ -187,7 +189,9 @@ def trace_text(t: StageTrace, title: str) -> list[str]:
     lines = [title]
     for where, src, note in rows:
         src = src if len(src) <= 60 else src[:57] + "..."
-        lines.append(f"  {where:<{wa}}  {src:<{wb}}  {note}")
+        parts = note.split("\n")
+        lines.append(f"  {where:<{wa}}  {src:<{wb}}  {parts[0]}")
+        lines += [" " * (6 + wa + wb) + p for p in parts[1:]]
     nf = t.nonfinite
     if nf is not None:
         where, src, _ = _event_text(nf.event)
