@@ -293,3 +293,60 @@ def test_run_check_prints_the_debug_command(capsys, tmp_path: Path) -> None:
     data = json.loads(capsys.readouterr().out)
     assert data["fragment"]["nonfinite"]["line"] == 16  # the pow(…, 0) line
     assert (x, y) == tuple(data["pixel"])
+
+
+# ----------------------------------------------------------------------------- the page
+
+
+def _page(tmp_path: Path) -> Path:
+    out = tmp_path / "trace.html"
+    args = ["debug", TASK2, "--pixel", "259,251", "--backend", "numpy", "--html", str(out)]
+    assert cli_main(args) == 0
+    return out
+
+
+def test_html_page_annotates_the_sources(tmp_path: Path, capsys) -> None:
+    text = _page(tmp_path).read_text()
+    capsys.readouterr()
+    assert "float3 N = normalize(normal);" in text
+    assert "N = (0.02558, 0.1671, 0.9856)" in text  # the margin, on that line's row
+    row = [r for r in text.split("<tr") if "float3 N = normalize(normal);" in r][0]
+    assert "N = (" in row and 'class="ran"' in row
+    assert text.count('class="marker"') == 2 and 'id="crop"' in text
+    import base64
+    import io
+
+    from PIL import Image
+
+    src = text.split('id="frame" src="data:image/png;base64,', 1)[1].split('"', 1)[0]
+    shown = np.asarray(Image.open(io.BytesIO(base64.b64decode(src))))
+    full = _lab(Path(TASK2))[4]
+    assert np.array_equal(shown, full)  # the whole frame, not only the traced quad
+
+
+def test_html_page_in_headless_chromium(tmp_path: Path, capsys) -> None:
+    import subprocess
+
+    from conftest import require_tool
+
+    browser = require_tool("chromium")
+    page = _page(tmp_path)
+    capsys.readouterr()
+    flags = ["--headless", "--no-sandbox", "--disable-gpu", "--hide-scrollbars"]
+    dom = subprocess.run(
+        [browser, *flags, "--dump-dom", page.as_uri()], capture_output=True, text=True, timeout=120
+    ).stdout
+    assert 'id="frame"' in dom and "intensity = 0.6803" in dom
+    shot = tmp_path / "shot.png"
+    subprocess.run(
+        [browser, *flags, f"--screenshot={shot}", "--window-size=1200,900", page.as_uri()],
+        capture_output=True,
+        timeout=120,
+    )
+    from PIL import Image
+
+    pixels = np.asarray(Image.open(shot).convert("RGB"))
+    marker = np.all(pixels == (0xFF, 0x2A, 0x6D), axis=-1)
+    assert marker.sum() > 20  # the browser drew the pixel's marker
+    navy = np.all(pixels == (0, 0, 76), axis=-1)
+    assert navy.sum() > 10000  # and the frame's background

@@ -1,7 +1,7 @@
 """``cgpy debug``: follow one pixel through the Cg source, line by line.
 
     cgpy debug SCENE.toml|VERTEX.cg FRAGMENT.cg --pixel X,Y [--pixel X,Y ...] [run options]
-               [--frame N] [--json]
+               [--frame N] [--json] [--html OUT.html]
 
 The pixel counts from the top-left of the output image.  Prints the primitive that covers it
 (vertices, barycentrics, the depth test), the vertex program traced for its three vertices, the
@@ -52,6 +52,12 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     )
     p.add_argument("--frame", type=int, default=0, metavar="N", help="the frame (0: the first)")
     p.add_argument("--json", action="store_true", help="the trace as JSON (docs/debug.md)")
+    p.add_argument(
+        "--html",
+        metavar="OUT.html",
+        help="also write one page: the sources annotated with the values, the frame with the "
+        "pixel marked, a zoomed crop",
+    )
     p.add_argument("-o", "--output", help=argparse.SUPPRESS)  # accepted as cgpy run's, unused
     add_scene_options(p)
     add_backend_options(p)
@@ -97,6 +103,7 @@ def run(args: argparse.Namespace) -> int:
             frame=args.frame,
             precision=args.precision or "float32",
             gpu=args.backend != "numpy",
+            image=bool(args.html),
         )
     except CgError as e:
         print(render_error(e), file=sys.stderr)
@@ -104,6 +111,17 @@ def run(args: argparse.Namespace) -> int:
     except ValueError as e:
         print(f"cgpy debug: error: {e}", file=sys.stderr)
         return 2
+    if args.html:
+        from pathlib import Path
+
+        from cgpy.tools.debug.html import page
+
+        try:
+            Path(args.html).write_text(page(traces, vertex, fragment), encoding="utf-8")
+        except OSError as e:
+            print(f"cgpy debug: error: cannot write {args.html}: {e.strerror}", file=sys.stderr)
+            return 1
+        print(f"wrote {args.html}", file=sys.stderr)
     if args.json:
         data = [to_json(t) for t in traces]
         print(json.dumps(data[0] if len(data) == 1 else data, indent=1))

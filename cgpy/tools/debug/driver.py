@@ -71,7 +71,7 @@ class PixelTrace:
     barycentric: list[float] = field(default_factory=list)  # screen space
     perspective: list[float] = field(default_factory=list)  # perspective-correct
     gpu_color: list[int] | None = None
-    image: np.ndarray | None = None  # the CPU frame (top row first) for pictures
+    image: np.ndarray | None = None  # the whole CPU frame (top row first), when asked
 
 
 def _ir(p: HostProgram) -> ir.Program:
@@ -99,8 +99,10 @@ def trace_pixels(
     precision: str = "float32",
     gpu: bool = True,
     renderer: CPUSceneRenderer | None = None,
+    image: bool = False,
 ) -> list[PixelTrace]:
-    """Trace ``pixels`` ((x, y) from the top-left) of frame ``frame`` of ``scene``."""
+    """Trace ``pixels`` ((x, y) from the top-left) of frame ``frame`` of ``scene``; with
+    ``image``, also draw the whole frame (``PixelTrace.image``, for pictures)."""
     own = renderer is None
     r = renderer or CPUSceneRenderer(scene, vertex, fragment, precision=precision)
     try:
@@ -109,6 +111,10 @@ def trace_pixels(
             raise ValueError(f"--frame {frame}: the scene has {len(frames)} frame(s)")
         bindings = r.bindings(frames[frame])
         traces = _draw(r, vertex, fragment, bindings, pixels, precision)
+        if image:
+            full = np.ascontiguousarray(r.render(frames[frame])[::-1])  # top row first
+            for t in traces:
+                t.image = full
     finally:
         if own:
             r.release()
@@ -209,7 +215,6 @@ def _draw(
             covered=int(fb.coverage[gy, x]),
             fragment=winner,
             shaded=shaded[k],
-            image=image,
         )
         if winner is not None:
             _vertices(t, runner, vertex, vu, vt, precision, winner.primitive, (x + 0.5, gy + 0.5))
