@@ -325,11 +325,12 @@ def test_html_page_annotates_the_sources(tmp_path: Path, capsys) -> None:
 
 
 def test_html_page_in_headless_chromium(tmp_path: Path, capsys) -> None:
+    import shutil
     import subprocess
 
-    from conftest import require_tool
-
-    browser = require_tool("chromium")
+    browser = shutil.which("chromium")
+    if browser is None:
+        pytest.skip("chromium is not installed (apt-get install -y chromium)")
     page = _page(tmp_path)
     capsys.readouterr()
     flags = ["--headless", "--no-sandbox", "--disable-gpu", "--hide-scrollbars"]
