@@ -82,9 +82,19 @@ def test_invalid_semantic_for_the_stage():
     assert e.code == "E2010" and "NORMAL" in e.message and e.span.line == 1
 
 
-def test_varying_without_semantic():
-    (e,) = errors("float4 main(float3 n) : COLOR { return n.xyzz; }")
-    assert e.code == "E2013"
+def test_varying_without_semantic_gets_a_free_slot_as_in_cgc():
+    # changed on purpose (issue 10): cgc accepts it and binds n to TEX0 (arbfp1 '#var float3 n :
+    # $vin.TEX0'); cgpy used to reject it with E2013
+    prog = cgpy.compile("float4 main(float3 n) : COLOR { return n.xyzz; }", name="t.cg")
+    (n,) = [v for v in prog.ir.interface if v.cg_name == "n"]
+    assert n.binding == "TEXCOORD0" and n.semantic is None
+
+
+def test_varying_without_semantic_and_no_slot_left():
+    params = ", ".join(f"float4 t{i} : TEXCOORD{i}" for i in range(8))
+    src = f"float4 main({params}, float4 extra) : COLOR {{ return t0 + extra; }}"
+    (e,) = errors(src)
+    assert e.code == "E2013" and "'extra'" in e.message and "TEXCOORD" in e.message
 
 
 def test_discard_only_in_fragment_programs():

@@ -117,6 +117,25 @@ def spelling_is_valid(semantic: str, stage: Stage, direction: Direction) -> bool
     return _SPELLING_REJECTED[(stage, direction)].fullmatch(semantic.strip().upper()) is None
 
 
+_SLOTTED = re.compile(r"^(TEXCOORD|COLOR|ATTR|BCOL|CLP)(\d+)$")
+
+
+def slot(binding: str, k: int, vertex_input: bool) -> str | None:
+    """The semantic of slot ``k`` of a varying of several slots (matrix rows, array elements)
+    bound at ``binding``: TEXCOORD4 → TEXCOORD5, ...; None where the semantic has no next one
+    (DEPTH, POSITION).  Vertex inputs count in generic attributes (NORMAL → ATTR3, ...)."""
+    if k == 0:
+        return binding
+    m = _SLOTTED.match(binding)
+    if m:
+        return f"{m.group(1)}{int(m.group(2)) + k}"
+    if vertex_input:
+        loc = attribute_location(binding)
+        if loc is not None:
+            return f"ATTR{loc + k}"
+    return None
+
+
 def fragment_output_location(binding: str) -> int | None:
     """COLORn → draw buffer n; DEPTH has none (it is ``gl_FragDepth``)."""
     if binding.startswith("COLOR"):

@@ -17,6 +17,7 @@ from cgpy.ir.types import VOID, ArrayType, StructField, StructType, Type, VoidTy
 from cgpy.sema.constant import fold
 from cgpy.sema.constness import array_size, array_size_problem, is_constant
 from cgpy.sema.expressions import ExpressionChecker, Poison
+from cgpy.sema.limits import MAX_ARRAY_SIZE
 from cgpy.sema.scope import Scope, UniqueNames
 from cgpy.stdlib.table import Overload
 from cgpy.stdlib.table import overloads as intrinsic_overloads
@@ -111,6 +112,13 @@ class Checker:
                     self.diags.error("E1031", "an array size must be a positive constant", d.span)
                     raise Poison()
                 size = folded
+                if size > MAX_ARRAY_SIZE:
+                    self.diags.error(
+                        "E1062",
+                        f"array size {size} is larger than cgpy's limit of {MAX_ARRAY_SIZE}",
+                        d.span,
+                    )
+                    raise Poison()
             t = ArrayType(t, size)
         return t
 

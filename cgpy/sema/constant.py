@@ -8,10 +8,27 @@ from collections.abc import Callable
 from cgpy.ir import nodes as ir
 from cgpy.ir.types import MatrixType, ScalarKind, VectorType, component_count
 
+INT_MIN = -(1 << 31)
+
+
+def wrap_int(value: int) -> int:
+    """An integer wrapped to Cg's 32-bit two's-complement int (cgc: 2147483647 * 2 is -2)."""
+    return ((value - INT_MIN) % (1 << 32)) + INT_MIN
+
+
+def float_to_int(x: float) -> int:
+    """Float to int as cgc folds it: truncation, and INT_MIN where the value does not fit
+    (cgc folds ``int k = 3e38`` and ``-3e38`` to -2147483648, as x86's cvttss2si gives)."""
+    if not math.isfinite(x) or not INT_MIN <= math.trunc(x) < -INT_MIN:
+        return INT_MIN
+    return math.trunc(x)
+
 
 def fold(e: ir.Expr) -> list[float] | None:
     """The components of a constant expression (row by row for matrices), or None."""
     if isinstance(e, ir.Constant):
+        if isinstance(e.value, int) and getattr(e.type, "kind", None) is ScalarKind.INT:
+            return [float(wrap_int(e.value))]  # 4294967295 is -1 as an int (cgc C1043 on a[-1])
         return [float(e.value)]
     if isinstance(e, ir.VarRef):
         v = e.var
@@ -42,7 +59,7 @@ def fold(e: ir.Expr) -> list[float] | None:
             ]
         kind = getattr(e.type, "kind", None)
         if kind is ScalarKind.INT:
-            inner = [float(math.trunc(x)) for x in inner]
+            inner = [float(float_to_int(x)) for x in inner]
         elif kind is ScalarKind.BOOL:
             inner = [float(x != 0) for x in inner]
         return inner
@@ -61,6 +78,8 @@ def fold(e: ir.Expr) -> list[float] | None:
             return None
         x, y = left[0], right[0]
         integral = getattr(e.type, "kind", None) is ScalarKind.INT
+        if integral and all(math.isfinite(v) and v == int(v) for v in (x, y)):
+            return _fold_int_binary(e.op, int(x), int(y))
         ops: dict[ir.BinaryOp, Callable[[], float | None]] = {
             ir.BinaryOp.ADD: lambda: x + y,
             ir.BinaryOp.SUB: lambda: x - y,
@@ -74,8 +93,28 @@ def fold(e: ir.Expr) -> list[float] | None:
     return None
 
 
+def _fold_int_binary(op: ir.BinaryOp, x: int, y: int) -> list[float] | None:
+    """Integer arithmetic done exactly, then wrapped to 32 bits (not in doubles, which would
+    round products past 2^53)."""
+    if op is ir.BinaryOp.ADD:
+        r = x + y
+    elif op is ir.BinaryOp.SUB:
+        r = x - y
+    elif op is ir.BinaryOp.MUL:
+        r = x * y
+    elif op in (ir.BinaryOp.DIV, ir.BinaryOp.MOD) and y:
+        q = abs(x) // abs(y) * (1 if (x < 0) == (y < 0) else -1)  # C: toward zero
+        r = q if op is ir.BinaryOp.DIV else x - q * y
+    else:
+        return None
+    return [float(wrap_int(r))]
+
+
 def fold_int(e: ir.Expr) -> int | None:
     values = fold(e)
-    if values is None or len(values) != 1 or values[0] != int(values[0]):
+    if values is None or len(values) != 1:
         return None
-    return int(values[0])
+    v = values[0]
+    if not math.isfinite(v) or v != int(v):
+        return None
+    return int(v)

@@ -5,19 +5,22 @@ into leaves (``InterfaceVar``): each uniform leaf with its Cg name as reflection
 (``lights[0].color``), each varying with its semantic.  The stage rules are checked here: a
 vertex program should write POSITION and a fragment program COLOR or DEPTH (warnings: glslv and
 glslf accept programs that do not), every varying has a semantic valid for its stage and
-direction, and stage-only features stay in their stage.
+direction (or gets a free one, as cgc gives it), and stage-only features stay in their stage.
 """
 
 from __future__ import annotations
+
+import functools
 
 from cgpy.core.diagnostics import DiagnosticBag
 from cgpy.core.source import Span
 from cgpy.ir import binding
 from cgpy.ir import nodes as ir
-from cgpy.ir.types import ArrayType, SamplerType, StructType, Type, VoidType
+from cgpy.ir.types import ArrayType, MatrixType, SamplerType, StructType, Type, VoidType
 from cgpy.ir.walk import walk
 from cgpy.sema.checker import Checker
 from cgpy.sema.constant import fold
+from cgpy.sema.limits import MAX_UNIFORM_LEAVES
 
 
 def build_program(
@@ -156,6 +159,22 @@ def _semantics_of(t: Type, semantic: str | None) -> set[str]:
     return set()
 
 
+def _has_unbound_output(fn: ir.Function) -> bool:
+    """Whether some output leaf of ``fn`` has no semantic (cgc binds it to a free slot)."""
+
+    def unbound(t: Type, semantic: str | None) -> bool:
+        if semantic:
+            return False
+        if isinstance(t, StructType):
+            return any(unbound(f.type, f.semantic) for f in t.fields)
+        return not isinstance(t, (VoidType, SamplerType, ArrayType))
+
+    outs = [p for p in fn.params if not p.uniform and p.direction is not ir.Direction.IN]
+    return unbound(fn.return_type, fn.return_semantic) or any(
+        unbound(p.var.type, p.semantic) for p in outs
+    )
+
+
 def _stage(fn: ir.Function, stage: ir.Stage | None, diags: DiagnosticBag) -> ir.Stage | None:
     if stage is not None:
         return stage
@@ -195,7 +214,11 @@ def _stage_rules(
             entry.span,
             "declare an output with the POSITION semantic (out float4 p : POSITION)",
         )
-    if stage is ir.Stage.FRAGMENT and not outs & {"COLOR0", "COLOR1", "COLOR2", "COLOR3", "DEPTH"}:
+    if (
+        stage is ir.Stage.FRAGMENT
+        and not outs & {"COLOR0", "COLOR1", "COLOR2", "COLOR3", "DEPTH"}
+        and not _has_unbound_output(entry)  # it will take COLOR0 (_assign_free_slots)
+    ):
         diags.warning(
             "W2007", f"fragment program '{entry.name}' writes neither COLOR nor DEPTH", entry.span
         )
@@ -239,6 +262,7 @@ def _interface(
     fn: ir.Function, globals_: list[ir.GlobalVar], stage: ir.Stage, diags: DiagnosticBag
 ) -> list[ir.InterfaceVar]:
     leaves: list[ir.InterfaceVar] = []
+    budget = [MAX_UNIFORM_LEAVES]
     for p in fn.params:
         if (
             p.uniform
@@ -254,9 +278,10 @@ def _interface(
             )
             continue
         if p.uniform:
-            _uniform_leaves(
-                p.var.name, p.var.type, p.semantic, p.var, (), p.default, leaves, p.var.span
-            )
+            if _within_budget(p.var, budget, diags):
+                _uniform_leaves(
+                    p.var.name, p.var.type, p.semantic, p.var, (), p.default, leaves, p.var.span
+                )
             continue
         dirs = {
             ir.Direction.IN: [ir.Direction.IN],
@@ -281,10 +306,12 @@ def _interface(
             fn.span,
         )
     for g in globals_:
-        if g.var.storage is ir.Storage.UNIFORM:
+        if g.var.storage is ir.Storage.UNIFORM and _within_budget(g.var, budget, diags):
             _uniform_leaves(
                 g.var.name, g.var.type, g.semantic, g.var, (), g.init, leaves, g.var.span
             )
+    _assign_free_slots(fn, leaves, stage, diags)
+    _check_slots(leaves, stage, diags)
     # two inputs may read one semantic (cgc's profiles all take it); two outputs may not
     # (arbvp1 and arbfp1 reject it; glslv/glslf let the last write win)
     seen: dict[tuple[str, ir.Direction], ir.InterfaceVar] = {}
@@ -300,6 +327,167 @@ def _interface(
                 )
             seen[key] = leaf
     return leaves
+
+
+#: the slots cgc gives varyings declared without a semantic: (family, count) by stage/direction
+_FREE_SLOTS = {
+    (ir.Stage.VERTEX, ir.Direction.IN): ("ATTR", 16),
+    (ir.Stage.VERTEX, ir.Direction.OUT): ("TEXCOORD", 8),
+    (ir.Stage.FRAGMENT, ir.Direction.IN): ("TEXCOORD", 8),
+    (ir.Stage.FRAGMENT, ir.Direction.OUT): ("COLOR", 4),
+}
+
+
+def _assign_free_slots(
+    fn: ir.Function, leaves: list[ir.InterfaceVar], stage: ir.Stage, diags: DiagnosticBag
+) -> None:
+    """Bind varyings declared without a semantic the way cgc's ARB profiles do.
+
+    cgc (arbvp1/arbfp1) gives each such leaf the first free slot of its kind once the explicit
+    semantics are placed, in declaration order: ATTRn for vertex inputs (after NVIDIA's
+    aliasing: POSITION is ATTR0, NORMAL ATTR2, ...), TEXCOORDn for vertex outputs and fragment
+    inputs, COLORn for fragment outputs.  An input the entry never reads gets no slot (cgc's
+    ``#var bool v.dummy :  :  : 0 : 0``); outputs always get one.  (cgc's GLSL profiles instead
+    leave such inputs uninitialised and drop such outputs, so the ARB reading is the one that
+    carries values from stage to stage.)
+    """
+    for direction in (ir.Direction.IN, ir.Direction.OUT):
+        group = [
+            v
+            for v in leaves
+            if v.variability is ir.Variability.VARYING and v.direction is direction
+        ]
+        if all(v.semantic is not None for v in group):
+            continue
+        family, count = _FREE_SLOTS[(stage, direction)]
+        taken: set[int] = set()
+        for v in group:
+            first = _slot_number(v.binding, family) if v.binding else None
+            if first is not None:
+                taken.update(range(first, first + _slot_count(v.type)))
+        reads = _read_paths(fn) if direction is ir.Direction.IN else None
+        for v in group:
+            if v.semantic is not None:
+                continue
+            if reads is not None and not _is_read(v, reads):
+                continue
+            need = _slot_count(v.type)
+            first = next(
+                (n for n in range(count - need + 1) if not taken.intersection(range(n, n + need))),
+                None,
+            )
+            if first is None:
+                diags.error(
+                    "E2013",
+                    f"varying '{v.cg_name}' has no semantic and no {family} slot is left for it",
+                    v.span,
+                    f"give it a semantic, e.g. ': {family}0', or make it uniform",
+                )
+                continue
+            taken.update(range(first, first + need))
+            v.binding = f"{family}{first}"
+
+
+def _check_slots(leaves: list[ir.InterfaceVar], stage: ir.Stage, diags: DiagnosticBag) -> None:
+    """A varying of several slots (a matrix, an array) needs a valid semantic for each one."""
+    for v in leaves:
+        if v.variability is not ir.Variability.VARYING or v.binding is None:
+            continue
+        vertex_input = stage is ir.Stage.VERTEX and v.direction is ir.Direction.IN
+        n = _slot_count(v.type)
+        for k in range(1, n):
+            s = binding.slot(v.binding, k, vertex_input)
+            if s is None or not binding.is_valid(s, stage, v.direction):
+                where = "input" if v.direction is ir.Direction.IN else "output"
+                diags.error(
+                    "E2016",
+                    f"'{v.cg_name}' of type '{v.type}' takes {n} semantics from {v.binding}, "
+                    f"and {v.binding} has no {_ordinal(k)} one for a {stage.value} {where} "
+                    "(cgc C5102)",
+                    v.span,
+                )
+                break
+
+
+def _ordinal(k: int) -> str:
+    return {1: "2nd", 2: "3rd"}.get(k, f"{k + 1}th")
+
+
+def _slot_number(bind: str, family: str) -> int | None:
+    if family == "ATTR":
+        return binding.attribute_location(bind)
+    if bind.startswith(family) and bind[len(family) :].isdigit():
+        return int(bind[len(family) :])
+    return None
+
+
+def _slot_count(t: Type) -> int:
+    """How many consecutive semantics (vec4 slots) a varying of type ``t`` takes."""
+    if isinstance(t, MatrixType):
+        return t.rows
+    if isinstance(t, ArrayType):
+        return t.size * _slot_count(t.element)
+    return 1
+
+
+def _read_paths(fn: ir.Function) -> dict[ir.Variable, list[tuple[str, ...]]]:
+    """For each variable the entry's body reads: the member paths it reads it through.
+
+    ``IN.a.b`` gives ``("a", "b")``; a use of the whole variable (``f(IN)``) gives ``()``.
+    """
+    out: dict[ir.Variable, list[tuple[str, ...]]] = {}
+    if fn.body is None:
+        return out
+    nodes = list(walk(fn.body))
+    inner = {id(n.base) for n in nodes if isinstance(n, ir.Member)}
+    for n in nodes:
+        if id(n) in inner:
+            continue
+        steps: list[str] = []
+        e: ir.Expr | ir.Stmt = n
+        while isinstance(e, ir.Member):
+            steps.append(e.field)
+            e = e.base
+        if isinstance(e, ir.VarRef):
+            out.setdefault(e.var, []).append(tuple(reversed(steps)))
+    return out
+
+
+def _is_read(v: ir.InterfaceVar, reads: dict[ir.Variable, list[tuple[str, ...]]]) -> bool:
+    if v.root is None:
+        return True
+    want = tuple(a.member or "" for a in v.path)
+    for got in reads.get(v.root, []):
+        n = min(len(got), len(want))
+        if got[:n] == want[:n]:
+            return True
+    return False
+
+
+def _within_budget(var: ir.Variable, budget: list[int], diags: DiagnosticBag) -> bool:
+    """Whether ``var``'s uniform leaves still fit the entry's budget (counted before they are
+    built, so a huge array of structs costs nothing)."""
+    n = _uniform_leaf_count(var.type)
+    if n > budget[0]:
+        diags.error(
+            "E2017",
+            f"uniform '{var.name}' flattens to {n} leaves (struct members and elements of "
+            f"arrays of structs); cgpy takes at most {MAX_UNIFORM_LEAVES} per program",
+            var.span,
+        )
+        budget[0] = -1  # one error is enough
+        return False
+    budget[0] -= n
+    return True
+
+
+@functools.lru_cache(maxsize=1024)
+def _uniform_leaf_count(t: Type) -> int:
+    if isinstance(t, StructType):
+        return sum(_uniform_leaf_count(f.type) for f in t.fields)
+    if isinstance(t, ArrayType) and _contains_struct(t):
+        return t.size * _uniform_leaf_count(t.element)
+    return 1
 
 
 def _uniform_leaves(
@@ -401,11 +589,19 @@ def _varying_leaves(
         diags.error("E2012", f"'{name}' of type '{t}' cannot be a {where}", span)
         return
     if not semantic:
-        diags.error(
-            "E2013",
-            f"varying '{name}' has no semantic",
-            span,
-            "give it one, e.g. ': TEXCOORD0', or make it uniform",
+        # cgc binds it itself (see _assign_free_slots); semantic None marks such a leaf
+        out.append(
+            ir.InterfaceVar(
+                cg_name=name,
+                type=t,
+                direction=direction,
+                variability=ir.Variability.VARYING,
+                semantic=None,
+                binding=None,
+                root=root,
+                path=path,
+                span=span,
+            )
         )
         return
     canonical = binding.canonical(semantic)

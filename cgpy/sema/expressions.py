@@ -7,6 +7,7 @@ and calls are resolved against user overloads first and the standard library sec
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from typing import Protocol, TypeVar
 
@@ -33,6 +34,7 @@ from cgpy.ir.types import (
     with_kind,
 )
 from cgpy.sema import conversions as conv
+from cgpy.sema.constant import float_to_int, wrap_int
 from cgpy.sema.scope import Scope
 from cgpy.stdlib.records import Overload
 
@@ -96,6 +98,12 @@ class CheckerContext(Protocol):
     def resolve_type(self, ref: ast.TypeRef, dims: list[ast.Expr | None] | None = None) -> Type: ...
 
 
+#: the largest integer literal cgc takes (larger ones are C0125)
+INT_LITERAL_MAX = 0xFFFFFFFF
+#: the smallest magnitude that rounds to infinity as a float32 (FLT_MAX plus half an ulp)
+FLOAT32_OVERFLOW = 2.0**128 - 2.0**103
+
+
 class ExpressionChecker:
     def __init__(self, checker: CheckerContext):
         self.c = checker
@@ -135,7 +143,9 @@ class ExpressionChecker:
         if t.kind is ScalarKind.BOOL:
             return ir.Constant(t, bool(value), span)
         if t.kind is ScalarKind.INT:
-            return ir.Constant(t, int(value), span)
+            if isinstance(value, float):
+                return ir.Constant(t, float_to_int(value), span)
+            return ir.Constant(t, wrap_int(int(value)), span)
         return ir.Constant(t, float(value), span)
 
     def to_bool(self, e: ir.Expr, span: Span | None) -> ir.Expr:
@@ -181,11 +191,25 @@ class ExpressionChecker:
         return ir.VarRef(var, node.span)
 
     def x_IntLit(self, node: ast.IntLit) -> ir.Expr:
-        return ir.Constant(INT, node.value, node.span)
+        value = node.value
+        if value > INT_LITERAL_MAX:
+            # cgc takes literals up to 2^32 - 1 (0xFFFFFFFF) and rejects larger ones
+            self.diags.error(
+                "E1060", f"integer constant overflow: {node.text} (cgc C0125)", node.span
+            )
+            value = wrap_int(value)
+        return ir.Constant(INT, value, node.span)
 
     def x_FloatLit(self, node: ast.FloatLit) -> ir.Expr:
         t = {"h": HALF, "x": FIXED}.get(node.suffix, FLOAT)
-        return ir.Constant(t, node.value, node.span)
+        value = node.value
+        if not abs(value) < FLOAT32_OVERFLOW:
+            # the literal rounds to infinity as a float32; cgc rejects it (1e400, 3.5e38)
+            self.diags.error(
+                "E1061", f"floating point constant overflow: {node.text} (cgc C0123)", node.span
+            )
+            value = math.copysign(math.inf, value)
+        return ir.Constant(t, value, node.span)
 
     def x_BoolLit(self, node: ast.BoolLit) -> ir.Expr:
         return ir.Constant(BOOL, node.value, node.span)
@@ -270,6 +294,15 @@ class ExpressionChecker:
             return ir.Select(a.type, self.to_bool(cond, node.cond.span), a, b, node.span)
         kind = self._operand_kind(a, b)
         a, b = self._unify(a, b, kind, node.span)
+        if isinstance(cond.type, MatrixType):
+            # cgc takes a matrix condition's first element, warning C7011 (float2x2 to bool)
+            self.diags.warning(
+                "W1011",
+                f"implicit cast from '{cond.type}' to 'bool' drops components (cgc C7011)",
+                node.cond.span,
+            )
+            row = ir.Index(cond.type.row_type, cond, ir.Constant(INT, 0), cond.span)
+            cond = ir.Index(ScalarType(cond.type.kind), row, ir.Constant(INT, 0), cond.span)
         if isinstance(cond.type, VectorType) and cond.type.size > 1:
             t = a.type
             if isinstance(t, ScalarType):

@@ -23,7 +23,6 @@ default), and cgc's glslv output writes gl_FrontColor, which the compatibility p
 from __future__ import annotations
 
 import math
-import re
 from dataclasses import dataclass, field
 
 from cgpy.backends.glsl import helpers as H
@@ -54,7 +53,6 @@ from cgpy.ir.types import (
     numeric_kind,
 )
 
-_NUMBERED = re.compile(r"^(TEXCOORD|COLOR|ATTR|BCOL|CLP)(\d+)$")
 _CLAMPED = {"COLOR0", "COLOR1", "BCOL0", "BCOL1"}
 
 
@@ -147,15 +145,9 @@ def units(t: Type, suffix: str = "") -> list[tuple[str, Type]]:
 
 def binding_at(b: str, k: int, stage: N.Stage, direction: N.Direction) -> str:
     """The semantic of slot ``k`` of a varying bound at ``b``."""
-    if k == 0:
-        return b
-    m = _NUMBERED.match(b)
-    if m:
-        return f"{m.group(1)}{int(m.group(2)) + k}"
-    if stage is N.Stage.VERTEX and direction is N.Direction.IN:
-        loc = binding.attribute_location(b)
-        if loc is not None:
-            return f"ATTR{loc + k}"
+    s = binding.slot(b, k, stage is N.Stage.VERTEX and direction is N.Direction.IN)
+    if s is not None:
+        return s
     raise GlslBackendError(f"semantic {b} cannot hold a varying of several slots")
 
 
@@ -440,7 +432,9 @@ class InterfaceBuilder:
         for leaf in varyings:
             self._span = leaf.span
             if leaf.binding is None:
-                raise GlslBackendError(f"varying {leaf.cg_name} has no semantic")
+                # bound to nothing: a fragment input on POSITION (sema rejects reading it) or
+                # an input without a semantic that the entry never reads; as in cgc, no slot
+                continue
             root = self.root_text(leaf)
             is_in = leaf.direction is N.Direction.IN
             for k, (suffix, ut) in enumerate(units(leaf.type)):

@@ -386,7 +386,9 @@ def select(c: np.ndarray, a: Any, b: Any) -> Any:
 
 
 def const(dtype: np.dtype, value: Any, shape: tuple[int, ...] = ()) -> np.ndarray:
-    """A lane-uniform constant ``(1, *shape)``."""
+    """A lane-uniform constant ``(1, *shape)``; Python ints wrap to 32 bits as Cg's int does."""
+    if type(value) is int and np.dtype(dtype).kind in "iu":
+        value = ((value + (1 << 31)) % (1 << 32)) - (1 << 31)
     return np.broadcast_to(np.asarray(value, dtype), shape).reshape((1,) + shape).copy()
 
 
