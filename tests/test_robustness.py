@@ -249,3 +249,70 @@ def test_uniform_array_of_structs_below_the_limit():
     src += "float4 main() : COLOR { return ls[999].c; }\n"
     prog = compiled(src)
     assert len(prog.ir.uniforms()) == 2000
+
+
+# ----------------------------------------------------------------------------- GLSL validity
+
+
+def test_non_void_function_without_return_is_cgc_c1110():
+    src = "float f(float x) { x = x + 1; }\nfloat4 main(float4 c : COLOR0) : COLOR"
+    src += " { return c * f(c.x); }\n"
+    (e,) = errors(src)
+    assert e.code == "E1063" and "'f'" in e.message and "C1110" in e.message
+    assert (e.span.line, e.span.col) == (1, 7)
+
+
+def test_empty_non_void_function_is_an_error_even_when_uncalled():
+    # cgc: C1108 function "g" has no statements (and C1016), though main never calls g
+    (e,) = errors("float g(float x) { }\nfloat4 main(float4 c : COLOR0) : COLOR { return c; }")
+    assert e.code == "E1063" and "C1108" in e.message
+
+
+def test_a_return_on_some_paths_is_enough_as_in_cgc():
+    src = (
+        "float f(float x) { if (x > 0) return 1; }\n"
+        "float h(float x) { for (;;) { return x; } }\n"
+        "float4 main(float4 c : COLOR0) : COLOR { return c * f(c.x) * h(c.y); }\n"
+    )
+    compiled(src)
+
+
+def test_identifiers_longer_than_glsl_takes_are_shortened():
+    # glslang: "name too long" past 1024 characters; cgc takes 5,000
+    long = "x" * 5000
+    src = (
+        f"struct S{long} {{ float4 {long} : TEXCOORD1; }};\n"
+        f"struct K {{ float4 {long}; float {long}2; }};\n"
+        f"uniform K u__{long}[2];\nuniform float4 {long}u;\n"
+        f"float4 f{long}(S{long} {long}) {{ return {long}.{long}; }}\n"
+        f"float4 f{long}(float4 {long}) {{ return {long}; }}\n"
+        f"float4 main(S{long} {long}, float4 {long}3 : TEXCOORD0) : COLOR {{\n"
+        f"  return f{long}({long}) + u__{long}[1].{long} + {long}u + f{long}({long}3); }}\n"
+    )
+    prog = compiled(src)
+    names = [v.glsl_name for v in prog.parameters if v.variability is Variability.UNIFORM]
+    assert len(names) == len(set(names)) == 5
+    assert all(len(n) <= 1000 for n in names)
+
+
+@pytest.mark.parametrize(
+    "text",
+    [
+        "1e-45",
+        "3.4028234e38",
+        "1.17549435e-38",
+        "0x7FFFFFFF",
+        "0xFFFFFFFF",
+        "2147483648",
+        "0x80000000",
+        "65504.0h",
+        "-0.0",
+        "6e-8",
+        "1e30x",
+    ],
+)
+def test_literals_are_written_in_a_form_glsl_takes(text: str):
+    compiled(
+        f"float4 main(float4 c : COLOR0) : COLOR {{ int4 k = int4(c); return c * {text}"
+        f" + k * int({text}); }}"
+    )

@@ -9,6 +9,8 @@ goes on with the next one.
 
 from __future__ import annotations
 
+import dataclasses
+
 from cgpy.core.diagnostics import DiagnosticBag
 from cgpy.core.source import Span
 from cgpy.frontend import ast
@@ -359,6 +361,12 @@ class Checker:
             if clash is not None:
                 self.diags.error("E1034", f"parameter '{p.var.name}' declared twice", p.var.span)
         assert decl.body is not None
+        if not isinstance(fn.return_type, VoidType) and not _has_return(decl.body):
+            # GLSL rejects such a function ("function does not return a value"); so does cgc
+            cgc = "C1108: no statements" if not decl.body.body else "C1110"
+            self.diags.error(
+                "E1063", f"function '{fn.name}' has no return statement (cgc {cgc})", fn.span
+            )
         fn.body = ir.Block(self.block_body(decl.body.body), decl.body.span)
         self.current = None
         self.scope = self.globals_scope
@@ -524,3 +532,16 @@ class Checker:
                 d.span,
                 f"first declared at {clash.span}",
             )
+
+def _has_return(body: ast.Node) -> bool:
+    """Whether a return statement appears anywhere in ``body`` (walked without recursion)."""
+    stack: list[object] = [body]
+    while stack:
+        n = stack.pop()
+        if isinstance(n, ast.ReturnStmt):
+            return True
+        if isinstance(n, list):
+            stack.extend(n)
+        elif isinstance(n, ast.Stmt):
+            stack.extend(getattr(n, f.name) for f in dataclasses.fields(n))
+    return False

@@ -11,6 +11,7 @@ a target (``targets.Target.reserved``) may add its own words, which its ``Namer`
 
 from __future__ import annotations
 
+import hashlib
 import re
 
 _KEYWORDS = """
@@ -71,6 +72,10 @@ atomicCompSwap anyInvocation allInvocations allInvocationsEqual
 
 RESERVED: frozenset[str] = frozenset(_KEYWORDS) | frozenset(_TYPES) | frozenset(_BUILTIN_FUNCTIONS)
 
+#: the longest identifier cgpy emits: glslang rejects names over 1024 characters ("name too
+#: long"), and Namer.fresh may still append ``_<n>``
+MAX_NAME = 1000
+
 #: the prefix of every name the backend invents, and of every renamed user name
 PREFIX = "cg_"
 
@@ -94,10 +99,19 @@ def _squash(name: str) -> str:
 
 
 def safe(name: str, reserved: frozenset[str] = RESERVED) -> str:
-    """The GLSL spelling of a Cg identifier: unchanged, or ``cg_``-prefixed when reserved."""
+    """The GLSL spelling of a Cg identifier: unchanged, or ``cg_``-prefixed when reserved, or
+    shortened (``cg_<head>_<hash>``) when longer than GLSL compilers take."""
     if not is_reserved(name, reserved):
-        return name
-    return _squash(PREFIX + name) if name else PREFIX + "anon"
+        out = name
+    else:
+        out = _squash(PREFIX + name) if name else PREFIX + "anon"
+    if len(out) > MAX_NAME:
+        # a cg_ name, so no user name can be spelled the same; the hash keeps long names that
+        # share their head apart (Namer.fresh makes any remaining clash unique)
+        digest = hashlib.sha256(name.encode()).hexdigest()[:16]
+        head = _squash(PREFIX + name)[: MAX_NAME - len(digest) - 1].rstrip("_")
+        out = f"{head}_{digest}"
+    return out
 
 
 def is_internal_safe(name: str, reserved: frozenset[str] = RESERVED) -> bool:
