@@ -3,7 +3,8 @@
 Each subcommand module exposes ``add_parser(subparsers)`` and ``run(args) -> int``.  Exit codes:
 0 success, 1 compile or runtime errors, 2 usage errors.  A ``CgError`` prints its rendered
 diagnostics; any other exception is reported as a bug in cgpy, without a traceback unless
-``CGPY_DEBUG`` is set.
+``CGPY_DEBUG`` is set.  Python warnings (NumPy's, Pillow's) are shown as one ``cgpy: warning:``
+line each, not with Python's source excerpt.
 """
 
 from __future__ import annotations
@@ -13,6 +14,7 @@ import importlib
 import os
 import sys
 from typing import NoReturn
+import warnings
 
 COMMANDS = ("compile", "inspect", "run", "export", "conform", "bench")
 
@@ -45,10 +47,29 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _show_warning(
+    message: Warning | str,
+    category: type[Warning],
+    filename: str,
+    lineno: int,
+    file: object = None,
+    line: str | None = None,
+) -> None:
+    """Python warnings (NumPy's RuntimeWarning, Pillow's) as one cgpy line, not raw: cgpy
+    reports what a user should know as its own diagnostics, so one reaching here is a bug."""
+    where = f"{os.path.basename(filename)}:{lineno}"
+    print(
+        f"cgpy: warning: {category.__name__}: {message} ({where}; please report it)",
+        file=sys.stderr,
+    )
+
+
 def main(argv: list[str] | None = None) -> int:
     from cgpy.cli.options import render_error
     from cgpy.core.diagnostics import CgError
 
+    if not os.environ.get("CGPY_DEBUG"):
+        warnings.showwarning = _show_warning
     parser = build_parser()
     args = parser.parse_args(argv)
     if not getattr(args, "command", None):

@@ -235,6 +235,9 @@ def build_scene(args: argparse.Namespace) -> Any:
         filter=filt,
         wrap=wrap,
     )
+    for key, value, reason in scene.camera.problems():
+        option = f"--{key.replace('_', '-')}" if key != "center" else "camera.center ="
+        raise UsageError(f"{option} {value}: {reason}")
     if scene.vertex is None or scene.fragment is None:
         raise UsageError(f"{scene.source}: the scene names no 'vertex' and 'fragment' programs")
     return scene

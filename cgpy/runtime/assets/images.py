@@ -2,21 +2,44 @@
 
 Arrays handed around by the runtime are (height, width, 4) uint8 RGBA with row 0 at the
 *bottom* (OpenGL's order: a texture's row 0 is t = 0, a framebuffer's row 0 is window y = 0).
-Files are top row first, so both directions flip.  Every file is written atomically: into a
-temporary file beside the target, then ``os.replace``.
+Files are top row first, so both directions flip.  Every file is written atomically
+(``cgpy.core.files.atomic_write``: a temporary file beside the target, then ``os.replace``).
 """
 
 from __future__ import annotations
 
 import os
-import tempfile
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from pathlib import Path
 from typing import IO
 
 import numpy as np
 
 from cgpy.core.diagnostics import error
+from cgpy.core.files import atomic_write
+
+#: the environment variable that sets the largest texture image (in pixels) cgpy reads
+MAX_PIXELS_ENV = "CGPY_MAX_IMAGE_PIXELS"
+#: its default: 8192 x 8192 pixels (256 MiB as RGBA), OpenGL's usual GL_MAX_TEXTURE_SIZE is
+#: 16384 but a texture that size takes 1 GiB before mipmaps
+DEFAULT_MAX_IMAGE_PIXELS = 8192 * 8192
+
+
+def max_image_pixels() -> int:
+    """The largest image ``load_texture`` reads: ``$CGPY_MAX_IMAGE_PIXELS`` (0 for no limit)
+    or 8192 x 8192."""
+    text = os.environ.get(MAX_PIXELS_ENV, "").strip().replace("_", "")
+    if not text:
+        return DEFAULT_MAX_IMAGE_PIXELS
+    try:
+        value = int(text)
+    except ValueError:
+        raise error(
+            "E3006", f"{MAX_PIXELS_ENV}={text!r}: expected a whole number of pixels (0: no limit)"
+        ) from None
+    if value < 0:
+        raise error("E3006", f"{MAX_PIXELS_ENV}={value}: must be 0 (no limit) or more")
+    return value
 
 
 def load_texture(path: str | Path) -> np.ndarray:
@@ -28,8 +51,21 @@ def load_texture(path: str | Path) -> np.ndarray:
     p = Path(path)
     if not p.is_file():
         raise error("E3001", f"texture image '{path}' not found")
+    limit = max_image_pixels()
+    saved = Image.MAX_IMAGE_PIXELS
+    Image.MAX_IMAGE_PIXELS = None  # cgpy's own limit below, instead of Pillow's bomb warning
     try:
         with Image.open(p) as opened:
+            w, h = opened.size
+            if limit and w * h > limit:
+                raise error(
+                    "E3006",
+                    f"texture image '{path}' is {w}x{h} ({w * h:,} pixels, "
+                    f"{w * h * 4 / 2**20:,.0f} MiB as RGBA), more than the {limit:,} pixels "
+                    "cgpy reads",
+                    None,
+                    f"raise the limit with {MAX_PIXELS_ENV}=<pixels> (0: no limit)",
+                )
             opened.load()
             im: Image.Image = opened
             if im.mode in ("I;16", "I;16B", "I;16L", "I"):
@@ -38,26 +74,9 @@ def load_texture(path: str | Path) -> np.ndarray:
             rgba = im.convert("RGBA")
     except (UnidentifiedImageError, OSError, ValueError) as e:
         raise error("E3002", f"cannot read texture image '{path}': {e}") from None
+    finally:
+        Image.MAX_IMAGE_PIXELS = saved
     return np.ascontiguousarray(np.asarray(rgba, dtype=np.uint8)[::-1])
-
-
-def atomic_write(path: str | Path, write: Callable[[IO[bytes]], None]) -> None:
-    """Call ``write`` on a temporary file in the target's directory, then move it into place."""
-    target = Path(path)
-    directory = target.parent if str(target.parent) else Path(".")
-    if not directory.is_dir():
-        raise error("E3004", f"cannot write '{path}': directory '{directory}' does not exist")
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=directory)
-    try:
-        with os.fdopen(fd, "wb") as f:
-            write(f)
-        os.replace(tmp, target)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
-        raise
 
 
 def to_pil(image: np.ndarray):  # -> PIL.Image.Image
@@ -73,10 +92,7 @@ def write_png(path: str | Path, image: np.ndarray, *, alpha: bool = False) -> No
     pil = to_pil(image)
     if not alpha:
         pil = pil.convert("RGB")
-    try:
-        atomic_write(path, lambda f: pil.save(f, format="PNG"))
-    except OSError as e:
-        raise error("E3004", f"cannot write '{path}': {e.strerror or e}") from None
+    atomic_write(path, lambda f: pil.save(f, format="PNG"))
 
 
 def write_gif(path: str | Path, frames: Sequence[np.ndarray], fps: float = 25.0) -> None:
@@ -98,7 +114,4 @@ def write_gif(path: str | Path, frames: Sequence[np.ndarray], fps: float = 25.0)
             disposal=1,
         )
 
-    try:
-        atomic_write(path, save)
-    except OSError as e:
-        raise error("E3004", f"cannot write '{path}': {e.strerror or e}") from None
+    atomic_write(path, save)

@@ -339,6 +339,11 @@ def _obj_index(token: str, count: int, where: str) -> int:
     return k
 
 
+#: how many numbers a ``v`` line may have: x y z, x y z w (w is a curve weight, unused here) or
+#: x y z r g b (the vertex-colour extension)
+_V_COUNTS = (3, 4, 6)
+
+
 def load_obj(path: str | Path) -> Mesh:
     """A Wavefront OBJ file: ``v`` (optionally with r g b), ``vt``, ``vn`` and ``f`` (polygons
     are fanned into triangles; negative indices count from the end).  Missing normals are
@@ -362,11 +367,25 @@ def load_obj(path: str | Path) -> Mesh:
             where = f"{path}:{lineno}"
             tag, args = line[0], line[1:]
             if tag == "v":
-                vs.append([float(a) for a in args[:7]])
+                if len(args) not in _V_COUNTS:
+                    raise ValueError(
+                        f"{where}: a vertex has x y z, x y z w or x y z r g b "
+                        f"(3, 4 or 6 numbers); this one has {len(args)}"
+                    )
+                vs.append([float(a) for a in args])
             elif tag == "vt":
+                if not 1 <= len(args) <= 3:
+                    raise ValueError(
+                        f"{where}: a texture coordinate has u [v [w]] (1 to 3 numbers); "
+                        f"this one has {len(args)}"
+                    )
                 vts.append([float(a) for a in args[:2]] + [0.0] * (2 - len(args[:2])))
             elif tag == "vn":
-                vns.append([float(a) for a in args[:3]])
+                if len(args) != 3:
+                    raise ValueError(
+                        f"{where}: a normal has x y z (3 numbers); this one has {len(args)}"
+                    )
+                vns.append([float(a) for a in args])
             elif tag == "f":
                 face: list[int] = []
                 for a in args:

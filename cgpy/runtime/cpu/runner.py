@@ -38,6 +38,7 @@ from cgpy.ir.types import ArrayType, MatrixType, SamplerKind, SamplerType
 from cgpy.runtime.assets.meshes import Mesh
 from cgpy.runtime.assets.textures import BOUND_KINDS, load_for_sampler
 from cgpy.runtime.cpu import pipeline as cpu
+from cgpy.runtime.cpu.memory import frame_problem
 from cgpy.runtime.host.params import Bindings, HostProgram, TextureSpec, missing_varyings
 from cgpy.runtime.host.renderer import (
     RenderResult,
@@ -92,6 +93,9 @@ class CPURunner:
         max_lanes: int = 1 << 16,
         gpu_model: str = "llvmpipe",
     ) -> None:
+        too_large = frame_problem(int(size[0]), int(size[1]))
+        if too_large is not None:
+            raise too_large
         unmatched = missing_varyings(vertex, fragment)
         if unmatched:
             raise CgError([d for e in unmatched for d in e.diagnostics])

@@ -272,7 +272,7 @@ def _check_kind(values: np.ndarray, var: InterfaceVar, where: str) -> np.ndarray
     return values.astype(np.float64)
 
 
-def _normalized(values: np.ndarray, var: InterfaceVar) -> np.ndarray:
+def _normalized(values: np.ndarray, var: InterfaceVar) -> tuple[np.ndarray, Diagnostic | None]:
     if not isinstance(var.type, VectorType) or not var.type.kind.is_floating:
         raise error(
             "E3023",
@@ -282,10 +282,31 @@ def _normalized(values: np.ndarray, var: InterfaceVar) -> np.ndarray:
                 type=var.type.cg_name,
             ),
         )
-    length = math.sqrt(float(np.dot(values, values)))
+    if not np.all(np.isfinite(values)):
+        # as the C host's normalisation gives it: inf/inf and nan are NaN; said once, not by
+        # NumPy's RuntimeWarning
+        shown = ", ".join(f"{x:g}" for x in values)
+        warning = Diagnostic(
+            Severity.WARNING,
+            "W3004",
+            Worded(
+                "{normalize} {var}: ({shown}) is not finite; normalised it is NaN",
+                var=var.cg_name,
+                shown=shown,
+            ),
+            var.span,
+        )
+        return np.full_like(values, np.nan), warning
+    with np.errstate(over="ignore", under="ignore"):
+        length = math.sqrt(float(np.dot(values, values)))
+    if length == 0.0 and np.any(values):  # squares too small for float64: scale up first
+        length = math.inf
     if length == 0.0:
         raise error("E3023", Worded("{normalize} {var}: the vector is zero", var=var.cg_name))
-    return values / length
+    if not math.isfinite(length):  # finite components whose squares overflow: scale first
+        values = values / np.max(np.abs(values))
+        length = math.sqrt(float(np.dot(values, values)))
+    return values / length, None
 
 
 def _state_value(state: GLState, var: InterfaceVar, text: str, label: str) -> np.ndarray:
@@ -412,7 +433,9 @@ def bind_parameters(
             )
             if var.cg_name in normalize:
                 bound = out.uniforms[-1]
-                bound.value = _normalized(bound.value, var)
+                bound.value, warning = _normalized(bound.value, var)
+                if warning is not None:
+                    out.warnings.append(warning)
             if out.uniforms[-1].source == "default":
                 value = out.uniforms[-1].value
                 shown = ", ".join(f"{x:g}" for x in value[:16])

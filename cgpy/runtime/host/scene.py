@@ -260,6 +260,8 @@ def _load(name: str, base: Path, text: str) -> Scene:
         if key in cam:
             cam_kw[key] = _numbers(name, f"camera.{key}", cam[key], 1)[0]
     kw["camera"] = Camera(**cam_kw)
+    for key, value, reason in kw["camera"].problems():
+        raise _fail(name, f"camera.{key} = {value}: {reason}", key=f"camera.{key}")
 
     state = _table(name, data, "state")
     kw["state"] = {k: _string(name, f"state.{k}", v) for k, v in state.items()}

@@ -96,9 +96,51 @@ class Camera:
     rotate_y: float = 0.0
     rotate_x: float = 0.0
 
+    def problems(self) -> list[tuple[str, str, str]]:
+        """(key, value, reason) for each setting gluPerspective/gluLookAt cannot use: a field
+        of view outside (0, 180) degrees, a near plane not in front of the camera, a far plane
+        not beyond it, the eye on the centre, ``up`` along the view, a number not finite."""
+        out: list[tuple[str, str, str]] = []
+        numbers = {"fov": self.fov, "near": self.near, "far": self.far,
+                   "rotate_y": self.rotate_y, "rotate_x": self.rotate_x}  # fmt: skip
+        vectors = {"eye": self.eye, "center": self.center, "up": self.up}
+        for key, value in numbers.items():
+            if not math.isfinite(value):
+                out.append((key, f"{value:g}", "not a finite number"))
+        for key, vec in vectors.items():
+            if not all(math.isfinite(v) for v in vec):
+                out.append((key, _fmt(vec), "not finite"))
+        if out:
+            return out
+        if not 0.0 < self.fov < 180.0:
+            out.append((
+                "fov", f"{self.fov:g}",
+                "the field of view must be between 0 and 180 degrees (both excluded)",
+            ))  # fmt: skip
+        if self.near <= 0.0:
+            out.append((
+                "near", f"{self.near:g}",
+                "the near plane must be in front of the camera (greater than 0)",
+            ))  # fmt: skip
+        if self.far <= self.near:
+            out.append((
+                "far", f"{self.far:g}",
+                f"the far plane must be farther than the near plane ({self.near:g})",
+            ))  # fmt: skip
+        view = np.subtract(self.center, self.eye)
+        if not np.any(view):
+            out.append(("eye", _fmt(self.eye), "the eye is on the centre: it looks nowhere"))
+        elif not np.any(np.cross(view, self.up)):
+            out.append(("up", _fmt(self.up), "up points along the view direction"))
+        return out
+
     def spun(self, degrees: float) -> Camera:
         """The same camera with the object turned a further ``degrees`` about y (``idle()``)."""
         return replace(self, rotate_y=self.rotate_y + degrees)
+
+
+def _fmt(vec: tuple[float, ...]) -> str:
+    return ",".join(f"{v:g}" for v in vec)
 
 
 @dataclass(frozen=True)
