@@ -121,13 +121,13 @@ def test_a_16k_texture_is_refused_with_the_way_to_raise_the_limit(pair: Path, ca
     args = ("run", "v.cg", "t.cg", "--mesh", "quad", "--size", "8x8", "--backend", "numpy",
             "--texture", "decal=big.png", "-o", "out.png")  # fmt: skip
     code, err = run_main(capsys, *args)
-    assert code == 1 and "error E3006: texture image 'big.png' is 16384x16384" in err
+    assert code == 1 and "error E3008: texture image 'big.png' is 16384x16384" in err
     assert "1,024 MiB" in err and "CGPY_MAX_IMAGE_PIXELS" in err
     assert unchanged(pair / "out.png")
     # with the limit lifted the same file is read, and turns out to be truncated
     monkeypatch.setenv("CGPY_MAX_IMAGE_PIXELS", "0")
     code, err = run_main(capsys, *args)
-    assert code == 1 and "E3002" in err and "E3006" not in err
+    assert code == 1 and "E3002" in err and "E3008" not in err
 
 
 def test_a_bad_image_limit_setting(pair: Path, capsys, monkeypatch):

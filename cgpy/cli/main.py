@@ -13,8 +13,8 @@ import argparse
 import importlib
 import os
 import sys
-from typing import NoReturn
 import warnings
+from typing import NoReturn
 
 COMMANDS = ("compile", "inspect", "run", "export", "conform", "bench")
 

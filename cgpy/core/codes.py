@@ -179,6 +179,15 @@ TABLE = (
     Code("E1048", E, "a variable's storage class given twice or conflicting (static, extern), "
          "an initialised extern, or an inline variable",
          "static static float k = 1;\nfloat4 main() : COLOR { return k; }", cgc="C1062"),
+    Code("E1060", E, "an integer literal larger than 0xFFFFFFFF (integer constant overflow)",
+         _FRAG + "    return c * 4294967296;\n}", cgc="C0125"),
+    Code("E1061", E, "a float literal that rounds to infinity as a float32 (1e400, 3.5e38)",
+         _FRAG + "    return c * 1e400;\n}", cgc="C0123"),
+    Code("E1062", E, "an array dimension larger than cgpy's limit of 65,536 elements",
+         "uniform float a[100000];\nfloat4 main() : COLOR { return a[0]; }"),
+    Code("E1063", E, "a non-void function without any return statement",
+         "float f(float x) { x = x + 1; }\n"
+         "float4 main(float4 c : COLOR0) : COLOR { return c * f(c.x); }", cgc="C1110"),
     Code("E1098", E, "the comma operator, outside a statement or a for-step, with a left "
          "operand that has an effect",
          "float4 main() : COLOR { float y; float x = (y = 1, 2); return x; }"),
@@ -208,14 +217,26 @@ TABLE = (
     Code("E2012", E, "a varying of a type that cannot cross stages (array, struct, sampler)",
          "float4 main(float2 uv : TEXCOORD0, out sampler2D t : TEXCOORD1) : COLOR { return 1; }",
          stage="fragment"),
-    Code("E2013", E, "a varying input or output without a semantic",
-         "float4 main(float4 c) : COLOR { return c; }"),
+    Code("E2013", E, "a varying without a semantic and no free slot left for it (cgc binds "
+         "such a varying to the first free TEXCOORD, ATTR or COLOR)",
+         "float4 main(float4 t0 : TEXCOORD0, float4 t1 : TEXCOORD1, float4 t2 : TEXCOORD2,\n"
+         "            float4 t3 : TEXCOORD3, float4 t4 : TEXCOORD4, float4 t5 : TEXCOORD5,\n"
+         "            float4 t6 : TEXCOORD6, float4 t7 : TEXCOORD7, float4 extra) : COLOR\n"
+         "{ return t0 + extra; }"),
     Code("E2014", E, "a fragment program reads POSITION (WPOS is the window position)",
          "struct V { float4 p : POSITION; float4 c : COLOR0; };\n"
          "float4 main(V v) : COLOR { return v.p; }", stage="fragment", cgc="C5119"),
     Code("E2015", E, "a BUFFER semantic on a struct parameter",
          "struct S { float4 a; };\n"
          "float4 main(uniform S s : BUFFER[0]) : COLOR { return s.a; }", cgc="C6512"),
+    Code("E2016", E, "a matrix or array varying whose semantic has no next one for a later row "
+         "or element (a float2x2 on DEPTH)",
+         "void main(float4 t : TEXCOORD0, out float4 c : COLOR, out float2x2 d : DEPTH)\n"
+         "{ c = t; d = float2x2(t); }", cgc="C5102"),
+    Code("E2017", E, "the uniforms of a program flatten to more than 16,384 leaves (struct "
+         "members, elements of arrays of structs)",
+         "struct L { float4 c; float4 d; };\nuniform L ls[10000];\n"
+         "float4 main() : COLOR { return ls[1].c; }"),
     Code("E2020", E, "a uniform parameter of the entry declared out or inout",
          "float4 main(uniform inout float k) : COLOR { return k; }", cgc="C5110"),
     Code("E2901", E, "a valid Cg program uses something the GLSL backend cannot express",
@@ -228,12 +249,19 @@ TABLE = (
          "file that is no image)", "cgpy run v.cg f.cg --mesh empty.obj", "cmd"),
     Code("E3003", E, "an unknown stage name (vertex or fragment)",
          'cgpy.compile("float4 main() : COLOR { return 1; }", stage="geometry")', "python"),
-    Code("E3004", E, "an output image cannot be written",
+    Code("E3004", E, "an output file cannot be written (no such folder, a parent that is a "
+         "file, a directory in its place, no permission)",
          "cgpy run v.cg f.cg -o no/such/folder/out.png", "cmd"),
     Code("E3005", E, "an output name that cannot hold the frames (.png, .gif, frame%03d.png)",
          "cgpy run v.cg f.cg -o out.jpg", "cmd"),
     Code("E3006", E, "an unknown mesh name (teapot, quad, sphere, torus or a .obj file)",
          'from cgpy.runtime.assets.meshes import load_mesh\nload_mesh("cube")', "python"),
+    Code("E3007", E, "a NumPy-backend frame that would not fit in the memory available "
+         "(estimated at 200 bytes a pixel)",
+         "cgpy run v.cg f.cg --backend numpy --size 16384x16384", "cmd"),
+    Code("E3008", E, "a texture image with more pixels than cgpy reads (8192x8192 unless "
+         "CGPY_MAX_IMAGE_PIXELS says otherwise), or a bad CGPY_MAX_IMAGE_PIXELS",
+         "cgpy run v.cg f.cg --texture tex=huge_16384x16384.png", "cmd"),
     Code("E3010", E, "no OpenGL 3.3 context (moderngl missing, no EGL or X display)",
          "cgpy run v.cg f.cg --backend gpu   # on a machine without OpenGL", "cmd"),
     Code("E3020", E, "a --uniform, --state, --normalize or --texture name that no program has",
@@ -324,6 +352,8 @@ TABLE = (
          "cgpy run v.cg f.cg   # f.cg: uniform sampler2D tex; no --texture tex=...", "cmd"),
     Code("W3003", W, "a vertex input that no mesh attribute feeds reads a constant",
          "cgpy run v.cg f.cg   # v.cg reads TEXCOORD3, which the teapot does not have", "cmd"),
+    Code("W3004", W, "--normalize of a vector that is not finite: it becomes NaN",
+         "cgpy run v.cg f.cg --uniform lightDir=inf,0,0 --normalize lightDir", "cmd"),
 )
 
 CODES: dict[str, Code] = {c.code: c for c in TABLE}

@@ -55,7 +55,7 @@ def write_error(path: str | Path, e: OSError) -> CgError:
 
 
 def atomic_write(
-    path: str | Path, write: Callable[[IO[bytes]], None], *, make_parents: bool = False
+    path: str | Path, write: Callable[[IO[bytes]], object], *, make_parents: bool = False
 ) -> None:
     """Call ``write`` on a temporary file beside ``path``, then move it into place.
 

@@ -35,10 +35,10 @@ def max_image_pixels() -> int:
         value = int(text)
     except ValueError:
         raise error(
-            "E3006", f"{MAX_PIXELS_ENV}={text!r}: expected a whole number of pixels (0: no limit)"
+            "E3008", f"{MAX_PIXELS_ENV}={text!r}: expected a whole number of pixels (0: no limit)"
         ) from None
     if value < 0:
-        raise error("E3006", f"{MAX_PIXELS_ENV}={value}: must be 0 (no limit) or more")
+        raise error("E3008", f"{MAX_PIXELS_ENV}={value}: must be 0 (no limit) or more")
     return value
 
 
@@ -59,7 +59,7 @@ def load_texture(path: str | Path) -> np.ndarray:
             w, h = opened.size
             if limit and w * h > limit:
                 raise error(
-                    "E3006",
+                    "E3008",
                     f"texture image '{path}' is {w}x{h} ({w * h:,} pixels, "
                     f"{w * h * 4 / 2**20:,.0f} MiB as RGBA), more than the {limit:,} pixels "
                     "cgpy reads",
