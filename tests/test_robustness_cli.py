@@ -278,3 +278,28 @@ def test_cli_outputs_follow_the_umask(pair: Path, umask: int, mode: int):
     assert done.returncode == 0, done.stderr
     for name in ("f.glsl", "new.png"):
         assert stat.S_IMODE((pair / name).stat().st_mode) == mode, name
+
+
+# ----------------------------------------------------------------------------- semantic-less pair
+
+V2F = "struct V2F { float4 pos : POSITION; float2 uv; float4 tint; };\n"
+
+
+def test_a_pair_sharing_a_struct_without_semantics_links(pair: Path):
+    # libretro's pattern: the fragment input repeats the vertex output struct, POSITION and all;
+    # both sides bind uv and tint to TEXCOORD0 and TEXCOORD1, as cgc's ARB profiles do
+    (pair / "sv.cg").write_text(
+        V2F + "V2F main(float4 p : POSITION) { V2F o; o.pos = float4(p.xy * 2.0, 0.0, 1.0);\n"
+        "  o.uv = float2(0.25, 0.5); o.tint = float4(0, 0, 1, 1); return o; }\n"
+    )
+    (pair / "sf.cg").write_text(
+        V2F + "float4 main(V2F i) : COLOR { return float4(i.uv, 0, 1) + i.tint * 0.5; }\n"
+    )
+    done = cgpy("run", "sv.cg", "sf.cg", "--mesh", "quad", "--size", "4x4", "--backend", "numpy",
+                "-o", "s.png", cwd=pair)  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    import numpy as np
+    from PIL import Image
+
+    rgb = np.asarray(Image.open(pair / "s.png").convert("RGB")).reshape(-1, 3)
+    assert {tuple(int(v) for v in px) for px in rgb} == {(64, 128, 128)}
