@@ -91,10 +91,12 @@ def test_varying_without_semantic_gets_a_free_slot_as_in_cgc():
 
 
 def test_varying_without_semantic_and_no_slot_left():
+    # cgc (glslf) accepts it and leaves it uninitialised; cgpy warns and reads (0, 0, 0, 1)
     params = ", ".join(f"float4 t{i} : TEXCOORD{i}" for i in range(8))
     src = f"float4 main({params}, float4 extra) : COLOR {{ return t0 + extra; }}"
-    (e,) = errors(src)
-    assert e.code == "E2013" and "'extra'" in e.message and "TEXCOORD" in e.message
+    prog = cgpy.compile(src, name="t.cg")
+    (w,) = prog.diagnostics
+    assert w.code == "W2013" and "'extra'" in w.message and "TEXCOORD" in w.message
 
 
 def test_discard_only_in_fragment_programs():

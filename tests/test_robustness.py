@@ -147,9 +147,20 @@ def test_matrix_vertex_input_on_color_runs_out_of_colors():
 
 
 def test_no_slot_left_for_a_varying_without_semantic():
-    params = ", ".join(f"float4 t{i} : TEXCOORD{i}" for i in range(8))
-    (e,) = errors(f"float4 main({params}, float4 extra) : COLOR {{ return t0 + extra; }}")
-    assert e.code == "E2013" and "'extra'" in e.message
+    # libretro's bicubic-fast: TEXCOORD0-7 taken and one more member without a semantic; cgc's
+    # glslv drops it as an output, glslf leaves it uninitialised as an input (W2013 for both)
+    members = "".join(f"float4 t{i} : TEXCOORD{i}; " for i in range(8))
+    src = f"struct V {{ float4 p : POSITION; {members}float2 t8; }};\n"
+    writes = "".join(f"o.t{i} = q; " for i in range(8))
+    vert = compiled(src + f"V main(float4 q : POSITION) {{ V o; o.p = q; {writes}o.t8 = q.xy;"
+                    " return o; }", stage="vertex")  # fmt: skip
+    assert [d.code for d in vert.diagnostics] == ["W2013"]
+    assert varyings(vert)[("return.t8", "out")] is None
+    frag_src = src + "float4 main(V i) : COLOR { return i.t0 + i.t8.xyxy; }"
+    prog = compiled(frag_src, stage="fragment")
+    assert [d.code for d in prog.diagnostics] == ["W2013"]
+    t0 = np.array([[0.25, 0.25, 0.25, 0.25]], np.float32)
+    assert frag(prog, {"TEXCOORD0": t0}).tolist() == [[0.25, 0.25, 0.25, 0.25]]
 
 
 # ----------------------------------------------------------------------------- ?: on a matrix

@@ -217,12 +217,6 @@ TABLE = (
     Code("E2012", E, "a varying of a type that cannot cross stages (array, struct, sampler)",
          "float4 main(float2 uv : TEXCOORD0, out sampler2D t : TEXCOORD1) : COLOR { return 1; }",
          stage="fragment"),
-    Code("E2013", E, "a varying without a semantic and no free slot left for it (cgc binds "
-         "such a varying to the first free TEXCOORD, ATTR or COLOR)",
-         "float4 main(float4 t0 : TEXCOORD0, float4 t1 : TEXCOORD1, float4 t2 : TEXCOORD2,\n"
-         "            float4 t3 : TEXCOORD3, float4 t4 : TEXCOORD4, float4 t5 : TEXCOORD5,\n"
-         "            float4 t6 : TEXCOORD6, float4 t7 : TEXCOORD7, float4 extra) : COLOR\n"
-         "{ return t0 + extra; }"),
     Code("E2014", E, "a fragment program reads POSITION (WPOS is the window position)",
          "struct V { float4 p : POSITION; float4 c : COLOR0; };\n"
          "float4 main(V v) : COLOR { return v.p; }", stage="fragment", cgc="C5119"),
@@ -346,6 +340,13 @@ TABLE = (
          "void main(float4 p : POSITION, out float4 c : COLOR0) { c = p; }", stage="vertex"),
     Code("W2007", W, "a fragment program that writes neither COLOR nor DEPTH",
          "void main(float4 c : COLOR0) { }", stage="fragment"),
+    Code("W2013", W, "a varying without a semantic and no free slot left for it: an input "
+         "reads (0, 0, 0, 1), an output is dropped (cgc binds such a varying to the first free "
+         "TEXCOORD, ATTR or COLOR)",
+         "float4 main(float4 t0 : TEXCOORD0, float4 t1 : TEXCOORD1, float4 t2 : TEXCOORD2,\n"
+         "            float4 t3 : TEXCOORD3, float4 t4 : TEXCOORD4, float4 t5 : TEXCOORD5,\n"
+         "            float4 t6 : TEXCOORD6, float4 t7 : TEXCOORD7, float4 extra) : COLOR\n"
+         "{ return t0 + extra; }"),
     Code("W3001", W, "a uniform that nothing sets keeps its default (or 0)",
          "cgpy run v.cg f.cg   # f.cg: uniform float gain; no --uniform gain=...", "cmd"),
     Code("W3002", W, "a sampler without a texture reads (0, 0, 0, 1)",

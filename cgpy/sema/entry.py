@@ -347,7 +347,8 @@ def _assign_free_slots(
     semantics are placed, in declaration order: ATTRn for vertex inputs (after NVIDIA's
     aliasing: POSITION is ATTR0, NORMAL ATTR2, ...), TEXCOORDn for vertex outputs and fragment
     inputs, COLORn for fragment outputs.  An input the entry never reads gets no slot (cgc's
-    ``#var bool v.dummy :  :  : 0 : 0``); outputs always get one.  (cgc's GLSL profiles instead
+    ``#var bool v.dummy :  :  : 0 : 0``); outputs always get one where one is free (W2013
+    where none is).  (cgc's GLSL profiles instead
     leave such inputs uninitialised and drop such outputs, so the ARB reading is the one that
     carries values from stage to stage.)
     """
@@ -377,9 +378,17 @@ def _assign_free_slots(
                 None,
             )
             if first is None:
-                diags.error(
-                    "E2013",
-                    f"varying '{v.cg_name}' has no semantic and no {family} slot is left for it",
+                # cgc's GLSL profiles accept it: an input stays uninitialised, an output is
+                # dropped (arbvp1 even reuses TEX0); cgpy reads (0, 0, 0, 1) and drops
+                what = (
+                    "it reads (0, 0, 0, 1)"
+                    if direction is ir.Direction.IN
+                    else "it is not passed on"
+                )
+                diags.warning(
+                    "W2013",
+                    f"varying '{v.cg_name}' has no semantic and no {family} slot is left for "
+                    f"it: {what}",
                     v.span,
                     f"give it a semantic, e.g. ': {family}0', or make it uniform",
                 )
@@ -638,6 +647,7 @@ def _invisible_reads(
         if v.direction is ir.Direction.IN
         and v.variability is ir.Variability.VARYING
         and v.binding is None
+        and v.semantic is not None  # not a leaf without a semantic that found no free slot
     ]
     if not hidden or fn.body is None:
         return

@@ -54,6 +54,8 @@ from cgpy.ir.types import (
 )
 
 _CLAMPED = {"COLOR0", "COLOR1", "BCOL0", "BCOL1"}
+#: what a varying slot nobody writes holds
+UNWRITTEN = "vec4(0.0, 0.0, 0.0, 1.0)"
 
 
 @dataclass
@@ -432,8 +434,19 @@ class InterfaceBuilder:
         for leaf in varyings:
             self._span = leaf.span
             if leaf.binding is None:
-                # bound to nothing: a fragment input on POSITION (sema rejects reading it) or
-                # an input without a semantic that the entry never reads; as in cgc, no slot
+                # bound to nothing (a fragment input on POSITION, which sema does not let be
+                # read, or one without a semantic and no free slot, W2013): an input reads
+                # what a varying nobody writes reads, an output goes nowhere
+                if leaf.direction is N.Direction.IN:
+                    root = self.root_text(leaf)
+                    for suffix, ut in units(leaf.type):
+                        stmt = f"{root}{suffix} = {from_vec4(UNWRITTEN, ut)};"
+                        into_global = (
+                            leaf.root is not None and leaf.root.id not in self.out.param_locals
+                        )
+                        (self.out.global_inputs if into_global else self.out.param_inputs).append(
+                            stmt
+                        )
                 continue
             root = self.root_text(leaf)
             is_in = leaf.direction is N.Direction.IN
