@@ -301,7 +301,9 @@ def test_identifiers_longer_than_glsl_takes_are_shortened():
         f"  return f{long}({long}) + u__{long}[1].{long} + {long}u + f{long}({long}3); }}\n"
     )
     prog = compiled(src)
-    names = [v.glsl_name for v in prog.parameters if v.variability is Variability.UNIFORM]
+    names = [
+        prog.reflection.name(v) for v in prog.parameters if v.variability is Variability.UNIFORM
+    ]
     assert len(names) == len(set(names)) == 5
     assert all(len(n) <= 1000 for n in names)
 
