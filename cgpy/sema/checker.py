@@ -533,6 +533,7 @@ class Checker:
                 f"first declared at {clash.span}",
             )
 
+
 def _has_return(body: ast.Node) -> bool:
     """Whether a return statement appears anywhere in ``body`` (walked without recursion)."""
     stack: list[object] = [body]
