@@ -9,6 +9,8 @@ goes on with the next one.
 
 from __future__ import annotations
 
+import dataclasses
+
 from cgpy.core.diagnostics import DiagnosticBag
 from cgpy.core.source import Span
 from cgpy.frontend import ast
@@ -17,6 +19,7 @@ from cgpy.ir.types import VOID, ArrayType, StructField, StructType, Type, VoidTy
 from cgpy.sema.constant import fold
 from cgpy.sema.constness import array_size, array_size_problem, is_constant
 from cgpy.sema.expressions import ExpressionChecker, Poison
+from cgpy.sema.limits import MAX_ARRAY_SIZE
 from cgpy.sema.scope import Scope, UniqueNames
 from cgpy.stdlib.table import Overload
 from cgpy.stdlib.table import overloads as intrinsic_overloads
@@ -111,6 +114,13 @@ class Checker:
                     self.diags.error("E1031", "an array size must be a positive constant", d.span)
                     raise Poison()
                 size = folded
+                if size > MAX_ARRAY_SIZE:
+                    self.diags.error(
+                        "E1062",
+                        f"array size {size} is larger than cgpy's limit of {MAX_ARRAY_SIZE}",
+                        d.span,
+                    )
+                    raise Poison()
             t = ArrayType(t, size)
         return t
 
@@ -351,6 +361,12 @@ class Checker:
             if clash is not None:
                 self.diags.error("E1034", f"parameter '{p.var.name}' declared twice", p.var.span)
         assert decl.body is not None
+        if not isinstance(fn.return_type, VoidType) and not _has_return(decl.body):
+            # GLSL rejects such a function ("function does not return a value"); so does cgc
+            cgc = "C1108: no statements" if not decl.body.body else "C1110"
+            self.diags.error(
+                "E1063", f"function '{fn.name}' has no return statement (cgc {cgc})", fn.span
+            )
         fn.body = ir.Block(self.block_body(decl.body.body), decl.body.span)
         self.current = None
         self.scope = self.globals_scope
@@ -516,3 +532,17 @@ class Checker:
                 d.span,
                 f"first declared at {clash.span}",
             )
+
+
+def _has_return(body: ast.Node) -> bool:
+    """Whether a return statement appears anywhere in ``body`` (walked without recursion)."""
+    stack: list[object] = [body]
+    while stack:
+        n = stack.pop()
+        if isinstance(n, ast.ReturnStmt):
+            return True
+        if isinstance(n, list):
+            stack.extend(n)
+        elif isinstance(n, ast.Stmt):
+            stack.extend(getattr(n, f.name) for f in dataclasses.fields(n))
+    return False
