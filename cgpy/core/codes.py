@@ -183,8 +183,8 @@ TABLE = (
          _FRAG + "    return c * 4294967296;\n}", cgc="C0125"),
     Code("E1061", E, "a float literal that rounds to infinity as a float32 (1e400, 3.5e38)",
          _FRAG + "    return c * 1e400;\n}", cgc="C0123"),
-    Code("E1062", E, "an array dimension larger than cgpy's limit of 65,536 elements",
-         "uniform float a[100000];\nfloat4 main() : COLOR { return a[0]; }"),
+    Code("E1062", E, "an array dimension larger than cgpy's limit of 1,048,576 elements",
+         "uniform float a[2000000];\nfloat4 main() : COLOR { return a[0]; }"),
     Code("E1063", E, "a non-void function without any return statement",
          "float f(float x) { x = x + 1; }\n"
          "float4 main(float4 c : COLOR0) : COLOR { return c * f(c.x); }", cgc="C1110"),
