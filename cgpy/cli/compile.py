@@ -1,18 +1,30 @@
-"""``cgpy compile FILE``: check a Cg program and print (or write) its GLSL or NumPy source."""
+"""``cgpy compile FILE...``: check Cg programs and print (or write) their GLSL or NumPy source.
+
+One file prints to standard output (or ``-o OUT``); several files, or ``-`` for a list of paths
+on standard input, are compiled in one process into ``--out-dir DIR`` (``cgpy.cli.batch``).
+"""
 
 from __future__ import annotations
 
 import argparse
 import sys
+from pathlib import Path
 
 from cgpy.backends.glsl.targets import TARGETS
-from cgpy.cli.options import add_compiler_options, defines
+from cgpy.cli.batch import STAGE_SUFFIX, compile_batch, expand_inputs
+from cgpy.cli.options import add_compiler_options, defines, render_error
 from cgpy.core.files import write_atomically
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("compile", help="compile a Cg program to GLSL (or NumPy source)")
-    p.add_argument("file", help="the .cg file")
+    p = sub.add_parser("compile", help="compile Cg programs to GLSL (or NumPy source)")
+    p.add_argument(
+        "files",
+        nargs="+",
+        metavar="FILE",
+        help="the .cg file; several files (or '-': a list of paths on standard input, one a "
+        "line) are compiled in one process into --out-dir",
+    )
     p.add_argument("--entry", default="main", help="entry function (default: main)")
     p.add_argument(
         "--stage",
@@ -28,30 +40,64 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         "450), or numpy (the CPU backend's Python source)",
     )
     p.add_argument("-o", "--output", metavar="OUT", help="write here instead of standard output")
+    p.add_argument(
+        "--out-dir",
+        metavar="DIR",
+        help="write each program's output here: DIR/NAME.vert or DIR/NAME.frag by stage "
+        "for every GLSL target (DIR/NAME.py for --target numpy), NAME being the file's name without .cg",
+    )
     p.add_argument("--werror", action="store_true", help="treat warnings as errors")
     add_compiler_options(p)
-    p.set_defaults(handler=run)
+    p.set_defaults(handler=run, parser=p)
 
 
-def run(args: argparse.Namespace) -> int:
+def _compile(args: argparse.Namespace, path: str) -> tuple[str, str, str]:
+    """The output text, the stage and the rendered warnings of one program."""
     import cgpy
 
     program = cgpy.compile(
-        args.file,
+        path,
         entry=args.entry,
         stage=args.stage,
         defines=defines(args),
         include_dirs=args.include_dirs,
         werror=args.werror,
     )
-    if program.diagnostics:
-        print(program.render_diagnostics(), file=sys.stderr)
     if args.target == "numpy":
         text = program.numpy_source
     else:
         text = program.glsl_output(args.target).text
+    return text, program.stage.value, program.render_diagnostics()
+
+
+def _suffix(args: argparse.Namespace, stage: str) -> str:
+    return ".py" if args.target == "numpy" else STAGE_SUFFIX[stage]
+
+
+def run(args: argparse.Namespace) -> int:
+    batch = args.out_dir is not None or len(args.files) > 1 or args.files == ["-"]
+    if not batch:
+        text, _, warnings = _compile(args, args.files[0])
+        if warnings:
+            print(warnings, file=sys.stderr)
+        if args.output:
+            write_atomically(args.output, text)
+        else:
+            sys.stdout.write(text)
+        return 0
     if args.output:
-        write_atomically(args.output, text)
-    else:
-        sys.stdout.write(text)
-    return 0
+        args.parser.error("-o names one output; with several files use --out-dir DIR")
+    if args.out_dir is None:
+        args.parser.error("several files need --out-dir DIR for their outputs")
+    paths = expand_inputs(args.files)
+    if not paths:
+        args.parser.error("no files to compile (the list on standard input is empty)")
+    result = compile_batch(
+        paths,
+        Path(args.out_dir),
+        lambda path: _compile(args, path),
+        lambda text: print(text, file=sys.stderr),
+        lambda stage: _suffix(args, stage),
+        render_error,
+    )
+    return result.exit_code
