@@ -52,6 +52,9 @@ def test_all_good_is_silent_and_exit_0(tmp_path: Path):
     assert done.returncode == 0, done.stderr
     assert done.stderr == "" and done.stdout == ""
     assert sorted(p.name for p in (tmp_path / "o").iterdir()) == ["a.frag", "b.frag"]
+    es = cgpy("compile", "a.cg", "b.cg", "--out-dir", "es", "--target", "glsl-es", cwd=tmp_path)
+    assert es.returncode == 0, es.stderr
+    assert (tmp_path / "es" / "b.frag").read_text().startswith("#version 300 es")
 
 
 def test_list_on_stdin_and_shared_names(tmp_path: Path):
