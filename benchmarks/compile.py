@@ -1,9 +1,17 @@
-"""Compile speed: in-process time per program, and whole-process `cgpy compile` against `cgc`.
+"""Compile speed: in process, first against second compile, whole process and batch against cgc.
 
-Run: python benchmarks/compile.py [--repeats N]
-Prints, side by side in one run over the corpus (the Cg Toolkit examples cgc accepts and the
-lab's programs): the median in-process compile time per program (targets: <= 5 ms), and the
-median whole-process time of `cgpy compile` and of `cgc` on the same files (target <= 2x cgc).
+Run: python benchmarks/compile.py [--repeats N] [--process-files N] [--libretro N]
+Prints, side by side in one run (the machine may be loaded: read the ratios):
+  * in-process compile time per program (preprocess, parse, check, GLSL) over the Cg Toolkit
+    examples cgc accepts, the lab's programs and libretro's common-shaders (both entries,
+    -DPARAMETER_UNIFORM as RetroArch compiles them): median and max (targets <= 3 ms, <= 50 ms);
+  * the first and the second compile in a fresh process (import included in the first);
+  * whole-process `cgpy compile` against `cgc` on the same files (target <= 2x cgc's median);
+  * the libretro corpus compiled in one `cgpy compile - --out-dir` process per stage against a
+    loop of one `cgc` per program (target <= 1/3 of the loop's time);
+  * peak memory (maximum resident set) of the processes above.
+The libretro corpus is read from the bare mirror at $CGPY_LIBRETRO_MIRROR (default
+/work/.mirror/libretro+common-shaders/repo); it is skipped where the mirror is missing.
 """
 
 from __future__ import annotations
@@ -16,85 +24,193 @@ import shutil
 import statistics
 import subprocess
 import sys
+import tarfile
+import tempfile
 import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 MANIFEST = ROOT / "tests" / "corpus" / "toolkit_manifest.json"
+MIRROR = Path(os.environ.get("CGPY_LIBRETRO_MIRROR", "/work/.mirror/libretro+common-shaders/repo"))
+#: (path, entry, stage, defines)
+Item = tuple[Path, str, str, dict[str, str]]
+RETROARCH = {"PARAMETER_UNIFORM": "1"}
 
 
-def corpus() -> list[tuple[Path, str, str]]:
-    items: list[tuple[Path, str, str]] = []
+def corpus() -> list[Item]:
+    items: list[Item] = []
     if MANIFEST.is_file():
         data = json.loads(MANIFEST.read_text())
         root = Path(data["root"])
         for prog in data["programs"]:
             profile = "glslv" if prog["stage"] == "vertex" else "glslf"
             if prog["cgc"].get(profile, {}).get("accepted") and (root / prog["file"]).is_file():
-                items.append((root / prog["file"], prog["entry"], prog["stage"]))
+                items.append((root / prog["file"], prog["entry"], prog["stage"], {}))
     for f in sorted((ROOT / "shaders_cg" / "lab5").glob("*.cg")):
-        items.append((f, "main", "vertex" if "vertex" in f.name else "fragment"))
+        items.append((f, "main", "vertex" if "vertex" in f.name else "fragment", {}))
     return items
+
+
+def libretro(dest: Path, limit: int) -> list[Item]:
+    """libretro's programs (files with main_vertex and main_fragment), both entries each."""
+    if not MIRROR.is_dir() or limit == 0:
+        return []
+    archive = subprocess.run(
+        ["git", "--git-dir", str(MIRROR), "archive", "HEAD"], capture_output=True, check=True
+    ).stdout
+    tar = dest / "libretro.tar"
+    tar.write_bytes(archive)
+    with tarfile.open(tar) as t:
+        t.extractall(dest / "libretro", filter="data")
+    items: list[Item] = []
+    files = sorted((dest / "libretro").rglob("*.cg"))
+    for f in files:
+        text = f.read_text(errors="replace")
+        if "main_vertex" in text and "main_fragment" in text:
+            items.append((f, "main_vertex", "vertex", RETROARCH))
+            items.append((f, "main_fragment", "fragment", RETROARCH))
+        if limit > 0 and len(items) >= 2 * limit:
+            break
+    return items
+
+
+def in_process(items: list[Item], repeats: int) -> tuple[list[float], int]:
+    """The best of ``repeats`` compile times of each program that compiles, and the failures."""
+    import cgpy
+    from cgpy.core.diagnostics import CgError
+
+    times: list[float] = []
+    failures = 0
+    for path, entry, stage, defines in items:
+        best = float("inf")
+        for _ in range(repeats):
+            t0 = time.perf_counter()
+            try:
+                _ = cgpy.compile(path, entry=entry, stage=stage, defines=defines).glsl
+            except CgError:
+                failures += 1
+                break
+            except Exception:  # noqa: BLE001 - a benchmark reports, it does not stop
+                failures += 1
+                break
+            best = min(best, time.perf_counter() - t0)
+        if best < float("inf"):
+            times.append(best)
+    return times, failures
+
+
+FIRST_SECOND = """
+import sys, time
+t0 = time.perf_counter()
+import cgpy
+t1 = time.perf_counter()
+cgpy.compile(sys.argv[1], entry=sys.argv[2], stage=sys.argv[3]).glsl
+t2 = time.perf_counter()
+cgpy.compile(sys.argv[1], entry=sys.argv[2], stage=sys.argv[3]).glsl
+t3 = time.perf_counter()
+print(t1 - t0, t2 - t1, t3 - t2)
+"""
+
+#: runs a command and prints its wall time and its peak resident set (KiB)
+MEASURE = """
+import resource, subprocess, sys, time
+t0 = time.perf_counter()
+subprocess.run(sys.argv[2:], stdin=open(sys.argv[1]) if sys.argv[1] else None,
+               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+print(time.perf_counter() - t0, resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss)
+"""
+
+
+def measure(cmd: list[str], env: dict[str, str], stdin: str = "") -> tuple[float, int]:
+    out = subprocess.run(
+        [sys.executable, "-c", MEASURE, stdin, *cmd], capture_output=True, text=True, env=env
+    ).stdout.split()
+    return float(out[0]), int(out[1])
+
+
+def ms(t: float) -> str:
+    return f"{t * 1e3:8.1f} ms"
 
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--repeats", type=int, default=5)
     ap.add_argument("--process-files", type=int, default=8, help="files for the whole-process runs")
+    ap.add_argument(
+        "--libretro", type=int, default=-1, help="libretro files to use (-1: all, 0: none)"
+    )
     args = ap.parse_args()
-    import cgpy
-
-    items = corpus()
-    per_program = []
-    failures = 0
-    for path, entry, stage in items:
-        times = []
-        for _ in range(args.repeats):
-            t0 = time.perf_counter()
-            try:
-                _ = cgpy.compile(path, entry=entry, stage=stage).glsl
-            except Exception:  # noqa: BLE001 - a benchmark reports, it does not stop
-                failures += 1
-                break
-            times.append(time.perf_counter() - t0)
-        if times:
-            per_program.append(statistics.median(times))
-    print(f"corpus: {len(items)} programs, {failures} failed to compile")
-    if per_program:
-        print(
-            f"in-process compile (parse+check+GLSL), median per program: "
-            f"{statistics.median(per_program) * 1e3:.2f} ms (max {max(per_program) * 1e3:.2f} ms)"
-            "   target <= 5 ms"
-        )
-
-    cgc = shutil.which("cgc")
-    sample = items[: args.process_files]
-    cgpy_cmd = [sys.executable, "-m", "cgpy.cli.main", "compile"]
+    sys.path.insert(0, str(ROOT))
     # an installed package has its bytecode compiled; PYTHONDONTWRITEBYTECODE (set in some
     # sandboxes) would make every run recompile cgpy's sources, so compile them once here
     env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+    env["PYTHONPATH"] = os.pathsep.join(filter(None, [str(ROOT), env.get("PYTHONPATH")]))
     compileall.compile_dir(str(ROOT / "cgpy"), quiet=1)
-    python_alone = [sys.executable, "-c", "pass"]
+    tmp = Path(tempfile.mkdtemp(prefix="cgpy-bench-"))
+    try:
+        return run(args, env, tmp)
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
 
-    def whole(cmd_for) -> float:  # type: ignore[no-untyped-def]
-        runs = []
-        for path, entry, stage in sample:
-            cmd = cmd_for(path, entry, stage)
+
+def run(args: argparse.Namespace, env: dict[str, str], tmp: Path) -> int:
+    load = os.getloadavg()[0]
+    print(f"load average at the start: {load:.2f} on {os.cpu_count()} CPUs")
+    items = corpus()
+    retro = libretro(tmp, args.libretro)
+
+    # ---------------------------------------------------------------- in process
+    for label, group in (("toolkit + lab", items), ("libretro", retro)):
+        if not group:
+            continue
+        times, failures = in_process(group, args.repeats)
+        print(
+            f"in-process, {label}: {len(group)} programs, {failures} rejected; "
+            + (
+                f"median {statistics.median(times) * 1e3:.2f} ms, max {max(times) * 1e3:.1f} ms"
+                "   targets <= 3 ms, <= 50 ms"
+                if times
+                else "none compiled"
+            )
+        )
+
+    # ---------------------------------------------------------------- first vs second
+    first: list[tuple[float, float, float]] = []
+    for path, entry, stage, _ in items[: args.process_files]:
+        out = subprocess.run(
+            [sys.executable, "-c", FIRST_SECOND, str(path), entry, stage],
+            capture_output=True,
+            text=True,
+            env=env,
+        ).stdout.split()
+        if len(out) == 3:
+            first.append((float(out[0]), float(out[1]), float(out[2])))
+    if first:
+        imp, one, two = (statistics.median(x) for x in zip(*first, strict=True))
+        print(
+            f"in a fresh process: import cgpy {ms(imp)}, first compile {ms(one)}, "
+            f"second {ms(two)}  (first/second {one / two:.1f}x)"
+        )
+
+    # ---------------------------------------------------------------- whole process
+    cgc = shutil.which("cgc")
+    sample = items[: args.process_files]
+    cgpy_cmd = [sys.executable, "-m", "cgpy.cli.main", "compile"]
+
+    def whole(cmd_for) -> tuple[float, int]:  # type: ignore[no-untyped-def]
+        runs, peak = [], 0
+        for path, entry, stage, _ in sample:
             for _ in range(args.repeats):
-                t0 = time.perf_counter()
-                subprocess.run(cmd, capture_output=True, env=env)
-                runs.append(time.perf_counter() - t0)
-        return statistics.median(runs)
+                t, rss = measure(cmd_for(path, entry, stage), env)
+                runs.append(t)
+                peak = max(peak, rss)
+        return statistics.median(runs), peak
 
-    bare = whole(lambda p, e, s: python_alone)
-    print(
-        f"whole-process python -c pass, median: {bare * 1e3:.1f} ms (the floor for any Python CLI)"
-    )
-
-    ours = whole(lambda p, e, s: [*cgpy_cmd, str(p), "--entry", e, "--stage", s])
-    print(f"whole-process cgpy compile, median: {ours * 1e3:.1f} ms")
+    bare, _ = whole(lambda p, e, s: [sys.executable, "-c", "pass"])
+    ours, our_rss = whole(lambda p, e, s: [*cgpy_cmd, str(p), "--entry", e, "--stage", s])
+    print(f"whole process, median: python -c pass {ms(bare)}; cgpy compile {ms(ours)}", end="")
     if cgc:
-        theirs = whole(
+        theirs, their_rss = whole(
             lambda p, e, s: [
                 cgc,
                 "-profile",
@@ -104,10 +220,44 @@ def main() -> int:
                 str(p),
             ]
         )
-        print(f"whole-process cgc,          median: {theirs * 1e3:.1f} ms")
-        print(f"ratio cgpy / cgc: {ours / theirs:.2f}x   target <= 2x")
+        print(f"; cgc {ms(theirs)};  cgpy/cgc {ours / theirs:.2f}x   target <= 2x")
+        print(
+            f"peak memory, one compile: cgpy {our_rss / 1024:.1f} MiB, "
+            f"cgc {their_rss / 1024:.1f} MiB"
+        )
     else:
-        print("cgc not installed: no whole-process comparison")
+        print("; cgc not installed")
+
+    # ---------------------------------------------------------------- batch vs a cgc loop
+    if retro:
+        files = sorted({str(p) for p, _, _, _ in retro})
+        listing = tmp / "list.txt"
+        listing.write_text("\n".join(files) + "\n")
+        batch_t, batch_rss = 0.0, 0
+        for entry, stage in (("main_vertex", "vertex"), ("main_fragment", "fragment")):
+            cmd = [*cgpy_cmd, "-", "--out-dir", str(tmp / "out"), "--entry", entry]
+            cmd += ["--stage", stage, "-DPARAMETER_UNIFORM"]
+            t, rss = measure(cmd, env, str(listing))
+            batch_t += t
+            batch_rss = max(batch_rss, rss)
+        line = (
+            f"batch, libretro ({len(files)} files, {len(retro)} programs): one cgpy compile "
+            f"process per stage {batch_t:.2f} s (peak {batch_rss / 1024:.1f} MiB)"
+        )
+        if cgc:
+            loop_t = 0.0
+            for path, entry, stage, _ in retro:
+                profile = "glslv" if stage == "vertex" else "glslf"
+                t0 = time.perf_counter()
+                subprocess.run(
+                    [cgc, "-profile", profile, "-entry", entry, "-DPARAMETER_UNIFORM", str(path)],
+                    capture_output=True,
+                )
+                loop_t += time.perf_counter() - t0
+            line += (
+                f"; cgc loop {loop_t:.2f} s;  batch/loop {batch_t / loop_t:.2f}   target <= 0.33"
+            )
+        print(line)
     return 0
 
 
