@@ -31,6 +31,26 @@ def data() -> dict[str, Any]:
     return tables.build(GRAMMAR)
 
 
+@pytest.fixture(scope="module")
+def lark_parser() -> Any:
+    """Lark's own parser of the grammar, with the options cgpy's tables are built with."""
+    from lark import Lark
+
+    def retype(tok: Any) -> Any:
+        if tok.value in P._type_names:
+            tok.type = "TYPE_NAME"
+        return tok
+
+    return Lark(
+        GRAMMAR,
+        parser="lalr",
+        lexer="basic",
+        propagate_positions=True,
+        lexer_callbacks={"NAME": retype},
+        cache=True,
+    )
+
+
 def _names(text: str) -> None:
     P._type_names.clear()
     P._type_names.update(P.find_type_names(P._COMMENTLESS_STRINGS.sub('""', text)))
@@ -64,12 +84,12 @@ def _preprocessed(path: Path) -> str | None:
     return None if diags.has_errors else pre.text
 
 
-def _check(data: dict[str, Any], text: str) -> None:
+def _check(data: dict[str, Any], text: str, lark_parser: Any) -> None:
     from lark.exceptions import UnexpectedCharacters, UnexpectedToken
 
     _names(text)
     try:
-        theirs = P._parser().parse(text)
+        theirs = lark_parser.parse(text)
     except UnexpectedToken as e:
         with pytest.raises(lalr.ParseError) as mine:
             _ours(data).parse(text)
@@ -89,21 +109,21 @@ SLICE = sorted(TOOLKIT.rglob("*.cg"))[::6] if TOOLKIT.is_dir() else []
 
 
 @pytest.mark.parametrize("path", LAB + SLICE, ids=lambda p: p.name)
-def test_same_trees_as_lark(data: dict[str, Any], path: Path):
+def test_same_trees_as_lark(data: dict[str, Any], path: Path, lark_parser: Any):
     text = _preprocessed(path)
     if text is None:
         pytest.skip("does not preprocess")
-    _check(data, text)
+    _check(data, text, lark_parser)
 
 
 @pytest.mark.slow
-def test_same_trees_as_lark_over_the_toolkit(data: dict[str, Any]):
+def test_same_trees_as_lark_over_the_toolkit(data: dict[str, Any], lark_parser: Any):
     if not TOOLKIT.is_dir():
         pytest.skip("the Cg Toolkit examples are not installed")
     for path in sorted(TOOLKIT.rglob("*.cg")):
         text = _preprocessed(path)
         if text is not None:
-            _check(data, text)
+            _check(data, text, lark_parser)
 
 
 @pytest.mark.parametrize(
@@ -116,8 +136,8 @@ def test_same_trees_as_lark_over_the_toolkit(data: dict[str, Any]):
         "float x[] = { 1, 2, }; void main(out float4 c : COLOR) { c = x[0].xxxx; }",
     ],
 )
-def test_errors_and_edge_cases_agree(data: dict[str, Any], text: str):
-    _check(data, text)
+def test_errors_and_edge_cases_agree(data: dict[str, Any], text: str, lark_parser: Any):
+    _check(data, text, lark_parser)
 
 
 # ----------------------------------------------------------------------------- the cache

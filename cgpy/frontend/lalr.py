@@ -120,6 +120,13 @@ class Parser:
             (name, origin, size, tuple((i, bool(x), n) for i, x, n in keep), tail, bool(expand1))
             for name, origin, size, keep, tail, expand1 in data["rules"]
         ]
+        # a unit rule that keeps its one child and inlines (`?rule: other`) changes nothing:
+        # Lark's position propagation gives the child back its own offsets.  Most reductions
+        # of an expression are such links of the precedence chain, so they skip _reduce.
+        self._links: list[bool] = [
+            size == 1 and keep == ((0, False, 0),) and not tail and expand1
+            for _, _, size, keep, tail, expand1 in self._rules
+        ]
         self._start: int = data["start"]
         self._end: int = data["end"]
         self._retype = retype
@@ -157,6 +164,7 @@ class Parser:
         tokens.append(Token("$END", "", *at))  # where the last token is, as Lark's
         states = self._states
         rules = self._rules
+        links = self._links
         end_state = self._end
         state_stack = [self._start]
         value_stack: list[Any] = []
@@ -172,16 +180,19 @@ class Parser:
                     state_stack.append(action)
                     value_stack.append(token)
                     break
-                name, origin, size, keep, tail, expand1 = rules[-action - 1]
-                if size:
-                    children = value_stack[-size:]
-                    del state_stack[-size:]
-                    del value_stack[-size:]
+                rule = -action - 1
+                name, origin, size, keep, tail, expand1 = rules[rule]
+                if links[rule]:  # the value on the stack stays as it is
+                    del state_stack[-1]
                 else:
-                    children = []
-                value = _reduce(name, children, keep, tail, expand1)
+                    if size:
+                        children = value_stack[-size:]
+                        del state_stack[-size:]
+                        del value_stack[-size:]
+                    else:
+                        children = []
+                    value_stack.append(_reduce(name, children, keep, tail, expand1))
                 state_stack.append(states[state_stack[-1]][origin])
-                value_stack.append(value)
                 if is_end and state_stack[-1] == end_state:
                     return value_stack[-1]
         raise AssertionError("the parse table never accepted")  # pragma: no cover
