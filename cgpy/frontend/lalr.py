@@ -73,7 +73,13 @@ class Tree:
         return f"Tree({self.data!r}, {self.children!r})"
 
 
-class LexError(Exception):
+class UnexpectedInput(Exception):
+    """A syntax error at offset ``pos_in_stream`` of the parsed text."""
+
+    pos_in_stream: int
+
+
+class LexError(UnexpectedInput):
     """No terminal matches at ``pos_in_stream``."""
 
     def __init__(self, text: str, pos: int) -> None:
@@ -81,13 +87,14 @@ class LexError(Exception):
         self.pos_in_stream = pos
 
 
-class ParseError(Exception):
+class ParseError(UnexpectedInput):
     """``token`` cannot follow what came before; ``expected`` names the terminals that could."""
 
     def __init__(self, token: Token, expected: set[str]) -> None:
         super().__init__(f"unexpected {token.type} {str(token)!r}")
         self.token = token
         self.expected = expected
+        self.pos_in_stream = token.start_pos
 
 
 #: a rule as the runtime uses it: (tree name, the rule's own name (the goto's symbol; the
