@@ -26,7 +26,8 @@ class _Parser(argparse.ArgumentParser):
         raise SystemExit(2)
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(only: str | None = None) -> argparse.ArgumentParser:
+    """The parser of every subcommand, or of ``only`` (the others are not imported)."""
     from cgpy import __version__
 
     parser = _Parser(
@@ -36,7 +37,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--version", action="version", version=f"cgpy {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
-    for name in COMMANDS:
+    for name in (only,) if only in COMMANDS else COMMANDS:
         try:
             module = importlib.import_module(f"cgpy.cli.{name}")
         except ModuleNotFoundError as e:
@@ -70,8 +71,11 @@ def main(argv: list[str] | None = None) -> int:
 
     if not os.environ.get("CGPY_DEBUG"):
         warnings.showwarning = _show_warning
-    parser = build_parser()
-    args = parser.parse_args(argv)
+    words = sys.argv[1:] if argv is None else argv
+    # `cgpy compile ...` imports the compile subcommand alone: the others' modules (the
+    # runtime, the oracles) would cost a compile their start-up for nothing
+    parser = build_parser(words[0] if words else None)
+    args = parser.parse_args(words)
     if not getattr(args, "command", None):
         parser.print_help(sys.stderr)
         return 2
