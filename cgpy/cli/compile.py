@@ -44,7 +44,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         "--out-dir",
         metavar="DIR",
         help="write each program's output here: DIR/NAME.vert or DIR/NAME.frag by stage "
-        "for every GLSL target (DIR/NAME.py for --target numpy), NAME being the file's name without .cg",
+        "for every GLSL target (DIR/NAME.py for --target numpy), NAME being the file's name "
+        "without .cg",
     )
     p.add_argument("--werror", action="store_true", help="treat warnings as errors")
     add_compiler_options(p)
