@@ -1,8 +1,10 @@
 """Parsing preprocessed Cg text into the syntax tree, with friendly syntax errors.
 
 The grammar (``grammar/cg.lark``, shipped inside the wheel as ``cgpy/grammar/cg.lark``) is
-compiled once by Lark's LALR generator and cached on disk.  User type names (structs, typedefs)
-are found by a scan before parsing and lexed as ``TYPE_NAME`` (the lexer hack C parsers use).
+compiled once by Lark's LALR generator; its tables are cached on disk (``frontend/tables.py``)
+and run by ``frontend/lalr.py``, so that a compile neither imports nor builds Lark.  User type
+names (structs, typedefs) are found by a scan before parsing and lexed as ``TYPE_NAME`` (the
+lexer hack C parsers use).
 CgFX constructs get one "not supported yet" diagnostic instead of a syntax-error dump.
 """
 
@@ -38,24 +40,15 @@ def grammar_path() -> Path:
 _type_names: set[str] = set()
 
 
-def _retype(tok):
-    if tok.value in _type_names:
-        tok.type = "TYPE_NAME"
-    return tok
+def _user_type(name: str) -> str | None:
+    return "TYPE_NAME" if name in _type_names else None
 
 
 @cache
 def _parser():
-    from lark import Lark
+    from cgpy.frontend import lalr, tables
 
-    return Lark(
-        grammar_path().read_text(),
-        parser="lalr",
-        lexer="basic",
-        propagate_positions=True,
-        lexer_callbacks={"NAME": _retype},
-        cache=True,
-    )
+    return lalr.Parser(tables.load(grammar_path().read_text()), _user_type)
 
 
 _TYPEDEF_STRUCT = re.compile(r"\btypedef\s+struct\b[^{;]*\{")
@@ -78,7 +71,9 @@ def find_type_names(text: str) -> set[str]:
 
 def parse(pre: PreprocessedText, diags: DiagnosticBag) -> ast.TranslationUnit | None:
     """Parse; on a syntax error add a diagnostic and return None."""
-    from lark.exceptions import UnexpectedCharacters, UnexpectedInput, UnexpectedToken
+    from cgpy.frontend.lalr import LexError as UnexpectedCharacters
+    from cgpy.frontend.lalr import ParseError as UnexpectedToken
+    from cgpy.frontend.lalr import UnexpectedInput
 
     text = pre.text
     scan = _COMMENTLESS_STRINGS.sub('""', text)
@@ -249,7 +244,7 @@ class _Builder:
                     stack.append((child, False, level))
 
     def build(self, node):
-        from lark import Token
+        from cgpy.frontend.lalr import Token
 
         done = self._built.get(id(node))
         if done is not None:
@@ -267,12 +262,12 @@ class _Builder:
     # --------------------------------------------------------------------- helpers
 
     def _tokens(self, node, type_: str):
-        from lark import Token
+        from cgpy.frontend.lalr import Token
 
         return [c for c in node.children if isinstance(c, Token) and c.type == type_]
 
     def _trees(self, node, data: str):
-        from lark import Tree
+        from cgpy.frontend.lalr import Tree
 
         return [c for c in node.children if isinstance(c, Tree) and c.data == data]
 
@@ -281,7 +276,7 @@ class _Builder:
         return found[0] if found else None
 
     def _type(self, node) -> ast.TypeRef:
-        from lark import Tree
+        from cgpy.frontend.lalr import Tree
 
         for c in node.children:
             if isinstance(c, Tree) and c.data in ("builtin_type", "named_type"):
