@@ -223,7 +223,7 @@ class _Builder:
         built nodes is counted on the way down; the first node past ``MAX_NESTING`` levels is
         ``TooDeep`` (so the error points where the nesting goes past the limit).
         """
-        from lark import Tree
+        from cgpy.frontend.lalr import Tree
 
         built = self._built
         stack = [(tree, False, 0)]
