@@ -115,3 +115,14 @@ def test_expand_inputs_and_names():
     assert output_stems(["d/a.cg", "e/b.x.cg"]) == {"d/a.cg": Path("a"), "e/b.x.cg": Path("b.x")}
     shared = output_stems(["r/d/a.cg", "r/e/a.cg"])
     assert shared == {"r/d/a.cg": Path("d/a"), "r/e/a.cg": Path("e/a")}
+
+
+def test_an_output_that_cannot_be_written(tmp_path: Path):
+    (tmp_path / "a.cg").write_text(GOOD)
+    (tmp_path / "b.cg").write_text(GOOD)
+    (tmp_path / "o").mkdir()
+    (tmp_path / "o" / "a.frag").mkdir()  # a folder where a's output would go
+    done = cgpy("compile", "a.cg", "b.cg", "--out-dir", "o", cwd=tmp_path)
+    assert done.returncode == 1 and "E3004" in done.stderr and "Traceback" not in done.stderr
+    assert "compiled 1 of 2 programs; 1 failed" in done.stderr
+    assert (tmp_path / "o" / "b.frag").read_text().startswith("#version 330")

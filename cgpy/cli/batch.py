@@ -108,7 +108,12 @@ def compile_batch(
             report(warnings)
         stem = stems[path]
         target = out_dir / stem.parent / (stem.name + suffix_for(stage))  # a.b.cg: a.b.frag
-        write_atomically(target, text)
+        try:
+            write_atomically(target, text)
+        except CgError as e:  # E3004: this output cannot be written; the others still can
+            failed.append(path)
+            report(describe_error(e))
+            continue
         written.append(target)
     if failed:  # success is silent, as for one program
         n = len(paths)

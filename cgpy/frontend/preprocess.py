@@ -128,9 +128,7 @@ class _Preprocessor:
                         raise _Stop
                 return True
 
-            def on_include_not_found(
-                self, is_malformed, is_system_include, curdir, includepath
-            ):
+            def on_include_not_found(self, is_malformed, is_system_include, curdir, includepath):
                 line = self.directive.lineno if self.directive is not None else 1
                 source = self.directive.source if self.directive is not None else None
                 diags.error(

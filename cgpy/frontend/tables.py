@@ -17,6 +17,7 @@ import os
 from pathlib import Path
 from typing import Any
 
+from cgpy.core.diagnostics import CgError
 from cgpy.core.files import write_atomically
 from cgpy.frontend.lalr import FORMAT
 
@@ -90,8 +91,8 @@ def load(grammar_text: str, folder: Path | None = None) -> dict[str, Any]:
     if path is not None:
         try:
             write_atomically(path, encode(key, data))
-        except OSError:
-            pass  # a read-only or missing cache folder: this process keeps them in memory
+        except (OSError, CgError):  # E3004: the folder cannot be made or written
+            pass  # this process keeps the tables in memory
     return data
 
 
