@@ -218,7 +218,10 @@ def _reduce(
         if nones:
             kept += [None] * nones
         if splice:
-            kept += children[i].children
+            if kept:
+                kept += children[i].children
+            else:  # take the list over: a left-recursive `_list: _list "," x` stays linear
+                kept = children[i].children
         else:
             kept.append(children[i])
     if tail:
