@@ -351,3 +351,163 @@ def test_html_page_in_headless_chromium(tmp_path: Path, capsys) -> None:
     assert marker.sum() > 20  # the browser drew the pixel's marker
     navy = np.all(pixels == (0, 0, 76), axis=-1)
     assert navy.sum() > 10000  # and the frame's background
+
+
+# ----------------------------------------------------------------------------- texels and weights
+#
+# The sampler's report path lists the texels a traced lookup blended and the weights it used.
+# Σ weight·value is the filter without its roundings: exact to float32 rounding for float
+# arithmetic; llvmpipe's 8-bit lerp rounds each lerp to the nearest 1/255 (≤ 0.5 LSB a stage:
+# 1D 1, 2D 2, 3D 3 stages, a level blend one more), NVIDIA's result is stored in 16 bits.
+
+
+def _stages(texels: list[dict], level_weight) -> int:
+    axes = max(sum(k in t for k in ("i", "j", "k")) for t in texels)
+    return (0 if len(texels) == 1 else axes) + (level_weight is not None)
+
+
+def _blend_error_bound(arithmetic: str, texels: list[dict], level_weight) -> float:
+    if arithmetic == "lerp8":
+        return 0.5 * _stages(texels, level_weight) / 255 + 1e-6
+    if arithmetic == "unorm16":
+        return 0.5 / 65535 + 1e-6
+    return 2e-7  # float32 rounding of values in [0, 1]
+
+
+def _check_blend(record: dict) -> None:
+    texels = record["texels"]
+    weights = np.array([t["weight"] for t in texels], np.float64)
+    values = np.array([t["value"] for t in texels], np.float64)
+    assert abs(weights.sum() - 1.0) < 1e-12 and (weights >= 0).all()
+    blended = weights @ values
+    bound = _blend_error_bound(record["arithmetic"], texels, record["level_weight"])
+    err = np.abs(blended - np.asarray(record["result"], np.float64)).max()
+    assert err <= bound, (err, bound, record)
+
+
+def _lookups(data: dict) -> list[dict]:
+    return [d for s in data["fragment"]["steps"] for d in s.get("lookups", []) if "texels" in d]
+
+
+@pytest.mark.parametrize("name", ["task5_wood", "task6_normal_map", "extra_b_normal_map_detail"])
+def test_a_traced_lookup_lists_its_texels_and_weights(name: str) -> None:
+    scene, _, _, trace, _ = _lab(ROOT / "examples" / "lab5" / f"{name}.toml")
+    data = json.loads(json.dumps(to_json(trace)))
+    lookups = _lookups(data)
+    assert lookups, f"{name}: no traced lookup reported its texels"
+    for d in lookups:
+        _check_blend(d)
+        assert d["arithmetic"] == "lerp8"  # RGBA8 on the llvmpipe model
+        if d["filter"] == "linear":
+            assert len(d["texels"]) == 4 and {t["level"] for t in d["texels"]} == {0}
+            w, h, _ = d["size"]
+            for axis, n in (("i", w), ("j", h)):  # two neighbouring texels on each axis
+                a, b = sorted({x[axis] for x in d["texels"]})
+                assert b - a == 1 or (a, b) == (0, n - 1), d
+            # llvmpipe's weights are on the 1/256 grid per axis
+            assert all(float(x["weight"] * 65536).is_integer() for x in d["texels"])
+    if name == "extra_b_normal_map_detail":
+        [mip] = [d for d in lookups if d["filter"] == "mipmap"]
+        levels = sorted({t["level"] for t in mip["texels"]})
+        assert levels == [math.floor(mip["level"]), math.floor(mip["level"]) + 1]
+        assert len(mip["texels"]) == 8 and float(mip["level_weight"] * 256).is_integer()
+        assert mip["level_weight"] == math.floor((mip["level"] % 1) * 256) / 256
+    text = "\n".join(trace_text(trace.fragment.trace, "fragment"))
+    assert "texels (lerp8 blend" in text and "level 0 (" in text
+
+
+def _sampled(tex, coords, lod=None) -> list[dict]:
+    from cgpy.backends.numpy.trace import _texels
+
+    traced = tex.reporting()
+    out = traced.sample(coords, lod)
+    assert tex.report is None  # the texture itself stays on the normal path
+    assert np.array_equal(out, tex.sample(coords, lod))  # the report path samples the same
+    records = []
+    for lane in range(len(coords)):
+        record = _texels(tex, traced.report[-1], lane)
+        record["result"] = out[lane]
+        records.append(record)
+    return records
+
+
+@pytest.mark.parametrize("model", ["llvmpipe", "nvidia", "exact"])
+def test_texel_weights_reproduce_the_lookup(model: str) -> None:
+    from cgpy.backends.numpy.texture import Texture
+
+    rng = np.random.default_rng(16)
+    img = rng.integers(0, 256, (16, 16, 4), dtype=np.uint8)
+    uv = rng.random((6, 2), dtype=np.float32) * 3 - 1
+    lods = np.array([-0.5, 0.3, 1.7, 2.5, 3.99, 9.0])
+    cases = {
+        "2D linear": (Texture.from_image(img, model=model), uv, None, 4),
+        "2D mipmap": (Texture.from_image(img, filter="mipmap", model=model), uv, lods, None),
+        "2D nearest": (Texture.from_image(img, filter="nearest", model=model), uv, None, 1),
+        "cube": (
+            Texture.cube(
+                [rng.integers(0, 256, (8, 8, 4), dtype=np.uint8) for _ in range(6)], model=model
+            ),
+            rng.standard_normal((6, 3)).astype(np.float32),
+            None,
+            4,
+        ),
+        "3D": (
+            Texture.from_image(
+                rng.integers(0, 256, (4, 8, 8, 4), dtype=np.uint8), kind="3D", model=model
+            ),
+            rng.random((6, 3), dtype=np.float32),
+            None,
+            8,
+        ),
+        "1D": (
+            Texture.from_image(
+                rng.integers(0, 256, (8, 4), dtype=np.uint8), kind="1D", model=model
+            ),
+            rng.random((6, 1), dtype=np.float32),
+            None,
+            2,
+        ),
+        "float 2D": (
+            Texture.from_image(rng.random((8, 8, 4)), format="float", model=model),
+            uv,
+            None,
+            4,
+        ),
+    }
+    for name, (tex, coords, lod, count) in cases.items():
+        for record in _sampled(tex, coords, lod):
+            _check_blend(record)
+            if count is not None:
+                assert len(record["texels"]) == count, name
+            if name == "cube":
+                assert all("face" in t for t in record["texels"])
+            if name == "2D mipmap":
+                assert len(record["texels"]) in (4, 8)  # magnified: level 0 alone
+
+
+def test_texel_weights_of_the_8bit_path_are_its_weights() -> None:
+    """A lookup half-way between two texels of values 0 and 1: llvmpipe blends with the weight
+    128/256 and rounds the 8-bit lerp up; the report says so."""
+    from cgpy.backends.numpy.texture import Texture
+
+    img = np.zeros((1, 2, 4), np.uint8)
+    img[0, 1] = 1
+    img[..., 3] = 255
+    tex = Texture.from_image(img, wrap="clamp")
+    [record] = _sampled(tex, np.array([[0.5, 0.5]], np.float32))
+    taps = [t for t in record["texels"] if t["weight"] > 0]
+    assert sorted((t["i"], t["weight"]) for t in taps) == [(0, 0.5), (1, 0.5)]
+    assert record["result"][0] == np.float32(1 / 255)  # (1·128 + 128) >> 8 = 1
+
+
+def test_html_page_lists_the_blended_texels(tmp_path: Path, capsys) -> None:
+    out = tmp_path / "wood.html"
+    scene = str(ROOT / "examples" / "lab5" / "task6_normal_map.toml")
+    args = ["debug", scene, "--pixel", "259,251", "--backend", "numpy", "--html", str(out)]
+    assert cli_main(args) == 0
+    capsys.readouterr()
+    text = out.read_text()
+    assert "<h2>texture lookups</h2>" in text and "lerp8 blend" in text
+    table = text.split('<table class="kv texels">', 1)[1].split("</table>", 1)[0]
+    assert table.count("<tr>") == 5  # the header and the four texels of a bilinear lookup
+    assert table.count('class="swatch"') == 4 and "level 0 (" in table

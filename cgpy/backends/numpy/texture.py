@@ -27,6 +27,10 @@ Those are the ``llvmpipe`` driver model; ``model="nvidia"`` and ``model="exact"`
 rules of ``cgpy.backends.numpy.driver_models`` instead (8-bit weights with an exact lerp stored
 in 16 bits, NVIDIA's approximate λ, box-filtered mipmaps; or the spec's exact formulas).
 
+In trace mode (``Texture.reporting()``, used by ``cgpy debug``) every lookup also records, per
+lane, the texels it blended and the weights it used (``TexelReport``); the normal path does
+none of that work.
+
 Float textures (``format="float"``) are filtered in float arithmetic (llvmpipe's SoA path,
 not measured bit for bit).  CUBE (non-seamless, faces clamped to edge: the 8-bit path, exact in
 our probes; its LOD is approximate), 1D, 3D and RECT (unnormalised coordinates, level 0) are
@@ -35,6 +39,7 @@ supported too.
 
 from __future__ import annotations
 
+import copy
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Literal
@@ -51,6 +56,31 @@ Format = Literal["rgba8", "float"]
 
 _F32 = np.float32
 _FRACTION_BITS = 8
+
+
+class TexelReport:
+    """What one sampling call blended, per lane: ``taps[lane]`` is a list of
+    ``{level, face, i, j, k, value, weight}`` (indices by the texture's dimensions, ``face`` for
+    cube maps, ``value`` the stored RGBA as the lookup returns it, ``weight`` the product of the
+    filter weights the sampler used), ``level_weight[lane]`` the weight of the second mip level
+    of a trilinear lookup (None otherwise).  A view (``sub``) maps a subset's rows to lanes."""
+
+    def __init__(self, n: int) -> None:
+        self.taps: list[list[dict[str, object]]] = [[] for _ in range(n)]
+        self.level_weight: list[float | None] = [None] * n
+        self.lanes = np.arange(n)
+        self.tag = 0
+
+    def sub(self, sel: np.ndarray, tag: int | None = None) -> TexelReport:
+        view = object.__new__(TexelReport)
+        view.taps, view.level_weight = self.taps, self.level_weight
+        view.lanes = self.lanes[sel]
+        view.tag = self.tag if tag is None else tag
+        return view
+
+    def clear(self) -> None:
+        for lane in self.lanes:
+            self.taps[lane] = []
 
 
 def fast_log2(x: np.ndarray) -> np.ndarray:
@@ -110,6 +140,8 @@ class Texture:
     lod_bias: float = 0.0
     #: the driver model (``driver_models.MODEL_NAMES``): whose filtering this texture copies
     model: str = "llvmpipe"
+    #: trace mode only (``reporting``): one ``TexelReport`` per sampling call, else None
+    report: list[TexelReport] | None = field(default=None, repr=False, compare=False)
     _sizes: list[tuple[int, int, int]] = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
@@ -186,6 +218,13 @@ class Texture:
         if filter == "mipmap" and kind != "RECT":
             levels = mipmap_chain(levels[0], model)
         return cls(levels, kind, filter, (wraps[0], wraps[1], wraps[2]), model=model)
+
+    def reporting(self) -> Texture:
+        """A shallow copy (same texels) whose lookups append a ``TexelReport`` to ``report``:
+        the trace mode's path; the texture itself stays on the normal one."""
+        other = copy.copy(self)
+        other.report = []
+        return other
 
     # -- properties ---------------------------------------------------------------------------
 
@@ -340,7 +379,12 @@ class Texture:
         magnification filter (λ = 0, as in a vertex program).  ``offset`` (L or 1, D) integer
         texels is added in the texels of each level sampled, as GL's ``textureOffset`` does."""
         with np.errstate(invalid="ignore", over="ignore"):
-            return self._sample(coords, lod, offset)
+            out = self._sample(coords, lod, offset)
+        if self.report:  # trace mode: the level tags were only needed inside
+            for taps in self.report[-1].taps:
+                for tap in taps:
+                    tap.pop("_set", None)
+        return out
 
     def _sample(
         self, coords: np.ndarray, lod: np.ndarray | float | None, offset: np.ndarray | None
@@ -355,6 +399,10 @@ class Texture:
         if self.lod_bias:
             lam = lam + self.lod_bias
         face, s, t, r = self._coords(coords)
+        rep = None
+        if self.report is not None:
+            rep = TexelReport(n)
+            self.report.append(rep)
         off = (
             None
             if offset is None
@@ -363,11 +411,11 @@ class Texture:
 
         if self.filter != "mipmap" or len(self.levels) == 1:
             linear = self.filter != "nearest"
-            out = self._sample_level(0, face, s, t, r, linear, off)
+            out = self._sample_level(0, face, s, t, r, linear, off, rep)
             return self._normalise(out)
 
         minify = lam > 0
-        out = self._sample_level(0, face, s, t, r, True, off)
+        out = self._sample_level(0, face, s, t, r, True, off, rep)
         if minify.any():
             idx = np.nonzero(minify)[0]
             last = len(self.levels) - 1
@@ -380,7 +428,13 @@ class Texture:
             level1 = np.minimum(level0 + 1, last)
             frac = np.where(at_end, 0.0, frac)
             sub = None if off is None else off[idx]
-            out[idx] = self._trilinear(level0, level1, frac, face[idx], s[idx], t[idx], r[idx], sub)
+            subrep = None
+            if rep is not None:
+                subrep = rep.sub(idx)
+                subrep.clear()
+            out[idx] = self._trilinear(
+                level0, level1, frac, face[idx], s[idx], t[idx], r[idx], sub, subrep
+            )
         return self._normalise(out)
 
     def _normalise(self, texels: np.ndarray) -> np.ndarray:
@@ -415,19 +469,25 @@ class Texture:
         t: np.ndarray,
         r: np.ndarray,
         offset: np.ndarray | None = None,
+        report: TexelReport | None = None,
     ) -> np.ndarray:
         a = np.empty((len(s), 4), dtype=np.int64 if self._aos else np.float64)
         b = np.empty_like(a)
         for lv in np.unique(np.concatenate([level0, level1])):
-            for m, dest in ((level0 == lv, a), (level1 == lv, b)):
+            for tag, (m, dest) in enumerate(((level0 == lv, a), (level1 == lv, b))):
                 if m.any():
                     off = None if offset is None else offset[m]
-                    dest[m] = self._sample_level(int(lv), face[m], s[m], t[m], r[m], True, off)
+                    rep = None if report is None else report.sub(m, tag)
+                    dest[m] = self._sample_level(int(lv), face[m], s[m], t[m], r[m], True, off, rep)
         if self._aos:
             w = np.floor(frac * 256).astype(np.int64)[:, None]
+            if report is not None:
+                _level_weights(report, w[:, 0] / 256.0)
             return lerp8(a, b, w)
         if self._fixed_weights:  # NVIDIA: the level weight on the same 1/256 grid
             frac = np.floor(frac * 256 + 0.5) / 256
+        if report is not None:
+            _level_weights(report, frac)
         result: np.ndarray = a + frac[:, None] * (b - a)
         return result
 
@@ -440,9 +500,10 @@ class Texture:
         r: np.ndarray,
         linear: bool,
         offset: np.ndarray | None = None,
+        report: TexelReport | None = None,
     ) -> np.ndarray:
         """Filtered texels of one level: int64 (0..255) for RGBA8, float64 otherwise; ``offset``
-        in this level's texels."""
+        in this level's texels; ``report`` (trace mode) gets the texels and weights."""
         store = self.levels[level]
         w, h, d = self._sizes[level]
         if offset is not None:
@@ -459,6 +520,9 @@ class Texture:
         axes = [(s, w, self.wrap[0]), (t, h, self.wrap[1]), (r, d, self.wrap[2])]
         if not linear:
             i, j, k = (_nearest(c, n, m) for c, n, m in axes)
+            if report is not None:
+                one = np.ones(len(i))
+                self._report_taps(report, level, face, [(i, one)], [(j, one)], [(k, one)])
             return data(face, k, j, i)
         fixed = self._fixed_weights
         (i0, i1, fi), (j0, j1, fj), (k0, k1, fk) = (
@@ -466,6 +530,17 @@ class Texture:
         )
         if fixed and not self._aos:  # NVIDIA: 8-bit weights, exact lerp
             fi, fj, fk = (f / float(1 << _FRACTION_BITS) for f in (fi, fj, fk))
+        if report is not None:
+            unit = float(1 << _FRACTION_BITS) if self._aos else 1.0
+            wi, wj, wk = (f[:, 0] / unit for f in (fi, fj, fk))
+            self._report_taps(
+                report,
+                level,
+                face,
+                [(i0, 1 - wi), (i1, wi)],
+                [(j0, 1 - wj), (j1, wj)],
+                [(k0, 1 - wk), (k1, wk)] if d > 1 else [(k0, np.ones(len(k0)))],
+            )
         mix = lerp8 if self._aos else _lerpf
         row0 = mix(data(face, k0, j0, i0), data(face, k0, j0, i1), fi)
         row1 = mix(data(face, k0, j1, i0), data(face, k0, j1, i1), fi)
@@ -475,6 +550,51 @@ class Texture:
             row1 = mix(data(face, k1, j1, i0), data(face, k1, j1, i1), fi)
             out = mix(out, mix(row0, row1, fj), fk)
         return out
+
+    def _report_taps(
+        self,
+        report: TexelReport,
+        level: int,
+        face: np.ndarray,
+        ii: list[tuple[np.ndarray, np.ndarray]],
+        jj: list[tuple[np.ndarray, np.ndarray]],
+        kk: list[tuple[np.ndarray, np.ndarray]],
+    ) -> None:
+        """Trace mode: every texel a lane's filter reads at ``level``, with its weight (the
+        product of the per-axis weights; the axes the kind does not have are left out)."""
+        store = self.levels[level]
+        scale = 255.0 if self.fixed_point else 1.0
+        dims = self.dims
+        jj = jj if dims >= 2 else jj[:1]
+        kk = kk if dims >= 3 else kk[:1]
+        for row, lane in enumerate(report.lanes):
+            f = int(face[row])
+            for k, wk in kk:
+                for j, wj in jj:
+                    for i, wi in ii:
+                        tap: dict[str, object] = {"level": level}
+                        if self.kind == "CUBE":
+                            tap["face"] = f
+                        tap["i"] = int(i[row])
+                        if dims >= 2:
+                            tap["j"] = int(j[row])
+                        if dims >= 3:
+                            tap["k"] = int(k[row])
+                        value = store[f, k[row], j[row], i[row]].astype(np.float64) / scale
+                        tap["value"] = value.astype(np.float32)
+                        tap["weight"] = float(wi[row] * wj[row] * wk[row])
+                        tap["_set"] = report.tag
+                        report.taps[lane].append(tap)
+
+
+def _level_weights(report: TexelReport, frac: np.ndarray) -> None:
+    """Trace mode: a trilinear lookup's texels weighted by their level's share."""
+    for row, lane in enumerate(report.lanes):
+        w = float(frac[row])
+        report.level_weight[lane] = w
+        for tap in report.taps[lane]:
+            share = w if tap.pop("_set") == 1 else 1.0 - w
+            tap["weight"] = float(tap["weight"]) * share  # type: ignore[arg-type]
 
 
 def _lerpf(a: np.ndarray, b: np.ndarray, w: np.ndarray) -> np.ndarray:

@@ -12,7 +12,8 @@ Cg source the hook is and which variables it writes; a ``Tracer`` keeps, per fol
 (a user function entered, its parameters), ``branch`` (an ``if``: which way), ``loop`` (an
 iteration begins), ``return`` (the value and the ``out`` parameters), ``discard``, and the
 intrinsics that look at other lanes or at textures (``ddx``/``ddy``: the quad's four values;
-texture lookups: coordinate, level, result), attached to the statement that called them.  The
+texture lookups: coordinate, level, result, and the texels blended with their weights, from
+the sampler's report path ``Texture.reporting``), attached to the statement that called them.  The
 first non-finite value a lane writes is kept with the values the statement read.
 """
 
@@ -25,6 +26,7 @@ from typing import Any
 
 import numpy as np
 
+from cgpy.backends.numpy import driver_models
 from cgpy.core.source import Span
 
 #: intrinsics whose arguments and result the trace shows on the statement that calls them
@@ -152,8 +154,16 @@ class Tracer:
         for i in self._active(mask):
             self._add(i, Event(s))
 
-    def lookup(self, name: str, args: Sequence[Any], result: Any, mask: Any) -> None:
-        """An intrinsic that reads a texture or the quad: its inputs and result per lane."""
+    def lookup(
+        self,
+        name: str,
+        args: Sequence[Any],
+        result: Any,
+        mask: Any,
+        reports: Sequence[Any] | None = None,
+    ) -> None:
+        """An intrinsic that reads a texture or the quad: its inputs and result per lane;
+        ``reports`` the sampler's ``TexelReport``s of the call (texels and weights)."""
         for i in self._active(mask):
             lane = self.lanes[i]
             record: dict[str, Any] = {"intrinsic": name}
@@ -173,8 +183,25 @@ class Tracer:
                 record["level"] = _level(sampler, coords, lane) if sampler is not None else None
                 if sampler is None:
                     record["unbound"] = True
+                if reports:
+                    record.update(_texels(sampler, reports[-1], lane))
             record["result"] = lane_value(result, lane)
             self._lookups[i].append(record)
+
+
+def _texels(sampler: Any, report: Any, lane: int) -> dict[str, Any]:
+    """The texels lane ``lane``'s lookup blended, their weights, the level blend weight, and
+    the arithmetic that rounds the blend (so a reader knows how close Σ weight·value is)."""
+    row = min(lane, len(report.taps) - 1)
+    fixed = getattr(sampler, "fixed_point", False)
+    model = getattr(sampler, "model", "llvmpipe")
+    lerp = driver_models.get(model).lerp if fixed else "float"
+    arithmetic = {"fixed8": "lerp8", "unorm16": "unorm16"}.get(lerp, "float")
+    return {
+        "texels": [dict(t) for t in report.taps[row]],
+        "level_weight": report.level_weight[row],
+        "arithmetic": arithmetic,
+    }
 
 
 def _level(sampler: Any, coords: Any, lane: int) -> Any:
@@ -197,10 +224,17 @@ def traced_intrinsic(name: str, impl: Callable[..., Any]) -> Callable[..., Any]:
 
     @functools.wraps(impl)
     def call(ctx: Any, *args: Any) -> Any:
-        result = impl(ctx, *args)
         tracer = getattr(ctx, "trace", None)
-        if tracer is not None:
-            tracer.lookup(name, args, result, ctx.mask)
+        if tracer is None:
+            return impl(ctx, *args)
+        reporting = getattr(args[0], "reporting", None) if args else None
+        if reporting is not None:  # the sampler's report path: texels and weights per lane
+            sampler = reporting()
+            result = impl(ctx, sampler, *args[1:])
+            tracer.lookup(name, args, result, ctx.mask, sampler.report)
+            return result
+        result = impl(ctx, *args)
+        tracer.lookup(name, args, result, ctx.mask)
         return result
 
     return call

@@ -18,7 +18,7 @@ import numpy as np
 
 from cgpy.backends.numpy.trace import Event
 from cgpy.tools.debug.driver import PixelTrace, StageTrace
-from cgpy.tools.debug.report import fmt
+from cgpy.tools.debug.report import fmt, texel_where
 
 #: the crop's half size in pixels, and its magnification
 CROP, ZOOM = 8, 16
@@ -129,6 +129,44 @@ def _source_table(trace: StageTrace, program: Any) -> str:
     return "".join(parts)
 
 
+def _texel_swatch(value: Any) -> str:
+    r, g, b = (int(round(min(max(float(c), 0.0), 1.0) * 255)) for c in list(value)[:3])
+    return f'<span class="swatch" style="background: rgb({r},{g},{b})"></span>'
+
+
+def _lookups(trace: StageTrace) -> str:
+    """The fragment's texture lookups: coordinate, level, and the texels blended with their
+    weights (a swatch each), where the sampler reported them."""
+    parts = []
+    for e in trace.events:
+        for d in e.lookups:
+            taps = d.get("texels")
+            if not taps:
+                continue
+            span = e.site.span
+            where = f"{span.file}:{span.line}" if span is not None else "?"
+            blend = d.get("level_weight")
+            head = (
+                f"{d['intrinsic']} at {where}: coord {fmt(d.get('coord'))}, level "
+                f"{fmt(d.get('level'))}, filter {d.get('filter')}, {d.get('arithmetic')} blend"
+                + (f", level weight {fmt(blend)}" if blend is not None else "")
+                + f" → {fmt(d['result'])}"
+            )
+            rows = "".join(
+                f"<tr><td>{_texel_swatch(tap['value'])}{html.escape(texel_where(tap))}</td>"
+                f"<td>{html.escape(fmt(tap['value']))}</td>"
+                f"<td>× {html.escape(fmt(tap['weight']))}</td></tr>"
+                for tap in taps
+            )
+            parts.append(
+                f'<p>{html.escape(head)}</p><table class="kv texels">'
+                f"<tr><th>texel</th><th>value</th><th>weight</th></tr>{rows}</table>"
+            )
+    if not parts:
+        return ""
+    return '<h2>texture lookups</h2><div class="lookups">' + "".join(parts) + "</div>"
+
+
 def _pixel_section(t: PixelTrace, vertex: Any, fragment: Any) -> str:
     x, y = t.pixel
     w, h = t.size
@@ -187,6 +225,7 @@ def _pixel_section(t: PixelTrace, vertex: Any, fragment: Any) -> str:
         out.append("</div>")
     if f is not None:
         out.append("<h2>fragment program</h2>" + _source_table(f.trace, fragment))
+        out.append(_lookups(f.trace))
         for j, v in enumerate(t.vertex):
             out.append(f"<h2>vertex program, vertex {j} (#{t.vertices[j]})</h2>")
             out.append(_source_table(v, vertex))

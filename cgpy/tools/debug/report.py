@@ -179,7 +179,29 @@ def _event_text(e: Event) -> tuple[str, str, str]:
                 f"  [{d['intrinsic']}: coord {fmt(d.get('coord'))}, level {fmt(d.get('level'))}"
                 f", filter {d.get('filter')} → {fmt(d['result'])}]"
             )
+            note += "".join("\n" + line for line in texel_lines(d))
     return where, src, note
+
+
+def texel_where(tap: dict[str, Any]) -> str:
+    """``level 1 (3, 4)`` / ``level 0 face 2 (0, 7)``: where a blended texel is."""
+    ijk = ", ".join(str(tap[k]) for k in ("i", "j", "k") if k in tap)
+    face = f" face {tap['face']}" if "face" in tap else ""
+    return f"level {tap['level']}{face} ({ijk})"
+
+
+def texel_lines(d: dict[str, Any]) -> list[str]:
+    """The texels a traced lookup blended, one a line with its weight (empty when the sampler
+    did not report them)."""
+    taps = d.get("texels")
+    if not taps:
+        return []
+    blend = d.get("level_weight")
+    head = f"    texels ({d.get('arithmetic')} blend"
+    head += f", level weight {fmt(blend)})" if blend is not None else ")"
+    return [head] + [
+        f"      {texel_where(t)} = {fmt(t['value'])} × {fmt(t['weight'])}" for t in taps
+    ]
 
 
 def trace_text(t: StageTrace, title: str) -> list[str]:
