@@ -359,6 +359,7 @@ def test_html_page_in_headless_chromium(tmp_path: Path, capsys) -> None:
 # Σ weight·value is the filter without its roundings: exact to float32 rounding for float
 # arithmetic; llvmpipe's 8-bit lerp rounds each lerp to the nearest 1/255 (≤ 0.5 LSB a stage:
 # 1D 1, 2D 2, 3D 3 stages, a level blend one more), NVIDIA's result is stored in 16 bits.
+# For the 8-bit path the replay of its lerps from the reported weights is exact.
 
 
 def _stages(texels: list[dict], level_weight) -> int:
@@ -385,6 +386,39 @@ def _check_blend(record: dict) -> None:
     assert err <= bound, (err, bound, record)
 
 
+def _replay_lerp8(texels: list[dict], level_weight) -> np.ndarray:
+    """llvmpipe's 8-bit filter replayed from the report alone: the per-axis weights recovered
+    from the products (exact: they are on the 1/256 grid), then ``lerp8`` along i, j, k and
+    between the levels — the reported weights are the ones used iff this gives the result."""
+    from cgpy.backends.numpy.texture import lerp8
+
+    sets = (
+        [texels]
+        if level_weight is None
+        else [texels[: len(texels) // 2], texels[len(texels) // 2 :]]
+    )
+    shares = [1.0] if level_weight is None else [1.0 - level_weight, level_weight]
+    blended = []
+    for taps, share in zip(sets, shares, strict=True):
+        axes = [k for k in ("i", "j", "k") if k in taps[0]]
+        shape = (2,) * len(axes) if len(taps) > 1 else (1,)
+        values = np.rint(np.array([t["value"] for t in taps], np.float64) * 255).astype(np.int64)
+        values = values.reshape(*shape[::-1], 4)  # k outer, then j, then i
+        if share == 0 or len(taps) == 1:
+            weights = np.full(shape[::-1], 1.0 / values[..., 0].size)
+        else:
+            weights = np.array([t["weight"] for t in taps]).reshape(shape[::-1]) / share
+        for _ in axes if len(taps) > 1 else []:  # the innermost axis first: i, then j, then k
+            w = np.rint(weights[..., 1].sum(axis=tuple(range(weights.ndim - 1))) * 256)
+            w = np.int64(w)
+            values = lerp8(values[..., 0, :], values[..., 1, :], w)
+            weights = weights.sum(axis=-1)
+        blended.append(values.reshape(4))
+    if level_weight is None:
+        return blended[0]
+    return lerp8(blended[0], blended[1], np.int64(round(level_weight * 256)))
+
+
 def _lookups(data: dict) -> list[dict]:
     return [d for s in data["fragment"]["steps"] for d in s.get("lookups", []) if "texels" in d]
 
@@ -398,6 +432,8 @@ def test_a_traced_lookup_lists_its_texels_and_weights(name: str) -> None:
     for d in lookups:
         _check_blend(d)
         assert d["arithmetic"] == "lerp8"  # RGBA8 on the llvmpipe model
+        replay = _replay_lerp8(d["texels"], d["level_weight"])
+        assert list(replay) == list(np.rint(np.array(d["result"]) * 255)), d
         if d["filter"] == "linear":
             assert len(d["texels"]) == 4 and {t["level"] for t in d["texels"]} == {0}
             w, h, _ = d["size"]
@@ -477,6 +513,9 @@ def test_texel_weights_reproduce_the_lookup(model: str) -> None:
     for name, (tex, coords, lod, count) in cases.items():
         for record in _sampled(tex, coords, lod):
             _check_blend(record)
+            if record["arithmetic"] == "lerp8":
+                replay = _replay_lerp8(record["texels"], record["level_weight"])
+                assert list(replay) == list(np.rint(record["result"] * 255)), (name, record)
             if count is not None:
                 assert len(record["texels"]) == count, name
             if name == "cube":
