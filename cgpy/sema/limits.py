@@ -4,8 +4,9 @@ cgc has no such limits (it takes ``uniform float a[1000000]`` in 10 s and 1.6 GB
 array of a million structs runs for minutes); cgpy states its own so that a compile stays
 bounded in time and memory.  The array limit sits above what real programs and cgc's own
 examples use (a 100,000-element lookup table compiles, as with cgc); the struct flattening
-limit is what keeps a uniform array of structs from hanging.  Both are far beyond what OpenGL takes (llvmpipe allows 16,384
-uniform components per stage), so no program that could run is refused.
+limit is what keeps a uniform array of structs from hanging.  Both are far beyond what OpenGL
+takes (llvmpipe allows 16,384 uniform components per stage), so no program that could run is
+refused.
 """
 
 from __future__ import annotations
