@@ -519,3 +519,55 @@ def test_recorded_verdict_is_cgcs(case: Case) -> None:
         pytest.skip("cgc (NVIDIA Cg Toolkit) is not installed")
     result = run_cgc_text(case.source, GLSL_PROFILE[case.stage])
     assert result.accepted == case.cgc_accepts, result.summary()
+
+
+# The preprocessor's verdicts, recorded from cgc 3.1 (`cgc -profile glslf -entry main x.cg`):
+# (id, source, cgc accepts, cgpy's code: the first error where cgc rejects, else a warning)
+MAIN_F = "float4 main() : COLOR { return float4(1, 0, 0, 1); }\n"
+PREPROCESSOR_CASES = [
+    ("error-directive", "#error boom\n" + MAIN_F, False, "E0007"),  # C0000: boom
+    ("error-directive-empty", "#error\n" + MAIN_F, False, "E0007"),  # C0000
+    ("warning-directive", "#warning careful\n" + MAIN_F, True, "W0005"),  # warning C0000
+    ("unknown-directive", "#ele\n" + MAIN_F, False, "E0004"),  # C0104
+    ("unmatched-if", "#if 1\n" + MAIN_F, True, "W0006"),  # warning C7102
+    ("unmatched-else", MAIN_F + "#else\n", True, "W0006"),  # warning C7102
+    ("unmatched-elif", MAIN_F + "#elif 1\n", True, "W0006"),  # warning C7102
+    ("unmatched-endif", MAIN_F + "#endif\n", True, "W0006"),  # warning C7102
+    ("missing-include", '#include "nope.h"\n' + MAIN_F, True, "W0002"),  # silent
+    ("include-of-a-folder", '#include "."\n' + MAIN_F, True, "W0002"),  # silent
+    ("if-not-defined-alone", "#if !defined\n#endif\n" + MAIN_F, False, "E0001"),  # C0105
+    ("if-defined-paren-alone", "#if defined(\n#endif\n" + MAIN_F, False, "E0001"),  # C0105
+    ("line-without-a-number", "#line x\n" + MAIN_F, True, None),  # silent
+    ("skipped-error-and-unknown", "#if 0\n#error x\n#ele\n#endif\n" + MAIN_F, True, None),
+]
+
+
+@pytest.mark.parametrize(
+    ("source", "cgc_accepts", "code"),
+    [c[1:] for c in PREPROCESSOR_CASES],
+    ids=[c[0] for c in PREPROCESSOR_CASES],
+)
+def test_preprocessor_gives_cgcs_verdict(source: str, cgc_accepts: bool, code: str | None) -> None:
+    try:
+        prog = cgpy.compile(source, stage="fragment", name="x.cg")
+    except CgError as e:
+        assert not cgc_accepts, [str(d) for d in e.diagnostics]
+        first = next(d for d in e.diagnostics if d.is_error)
+        assert first.code == code and first.span is not None and first.span.line >= 1
+        return
+    assert cgc_accepts, code
+    assert [d.code for d in prog.diagnostics] == ([code] if code else [])
+    assert all(d.span is not None for d in prog.diagnostics)
+
+
+@pytest.mark.cgc
+@pytest.mark.parametrize(
+    ("source", "cgc_accepts"),
+    [c[1:3] for c in PREPROCESSOR_CASES],
+    ids=[c[0] for c in PREPROCESSOR_CASES],
+)
+def test_recorded_preprocessor_verdict_is_cgcs(source: str, cgc_accepts: bool) -> None:
+    if find_cgc() is None:
+        pytest.skip("cgc (NVIDIA Cg Toolkit) is not installed")
+    result = run_cgc_text(source, GLSL_PROFILE["fragment"])
+    assert result.accepted == cgc_accepts, result.summary()

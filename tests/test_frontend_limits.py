@@ -92,10 +92,16 @@ def test_deep_parentheses_add_no_nesting() -> None:
 # -- the preprocessor
 
 
-@pytest.mark.parametrize("directive", ["define", "undef", "ifdef", "ifndef", "if", "elif"])
+@pytest.mark.parametrize("directive", ["define", "undef", "ifdef", "ifndef", "if"])
 def test_a_directive_cut_short_at_the_end_is_located(directive: str) -> None:
     d = error(MAIN + f"#{directive}", name="cut.cg")
     assert d.code == "E0001" and d.span.file == "cut.cg" and d.span.line == 2
+
+
+def test_an_elif_cut_short_at_the_end_is_only_unmatched() -> None:
+    # cgc: "warning C7102: unmatched #elif" and no error (the #elif is never evaluated)
+    (d,) = cgpy.compile(MAIN + "#elif", name="cut.cg").diagnostics
+    assert d.code == "W0006" and d.span.file == "cut.cg" and d.span.line == 2
 
 
 def test_a_lone_pragma_at_the_end_is_a_warning() -> None:
@@ -106,8 +112,9 @@ def test_a_lone_pragma_at_the_end_is_a_warning() -> None:
 def test_a_nul_in_an_include_name_cannot_be_opened(tmp_path: Path) -> None:
     main = tmp_path / "main.cg"
     main.write_bytes(b'\n#include "a\x00b.h"\n' + MAIN.encode())
-    d = error(main)
-    assert d.code == "E0002" and d.span.line == 2 and "\\x00" in d.message
+    # not found, so ignored with a warning, as cgc ignores it
+    (d,) = cgpy.compile(main).diagnostics
+    assert d.code == "W0002" and d.span.line == 2 and "\\x00" in d.message
 
 
 def test_a_self_include_is_e0003_at_the_directive(tmp_path: Path) -> None:

@@ -66,10 +66,12 @@ def test_include_dirs_from_the_command_line(tmp_path: Path):
     assert program.stage.value == "fragment"
 
 
-def test_missing_include_is_an_error_at_the_directive():
+def test_missing_include_is_a_warning_at_the_directive():
+    # cgc skips an #include it cannot open without a word; cgpy warns where it is
     out, diags = run('\n#include "nowhere.h"\n')
     (d,) = diags.items
-    assert d.code == "E0002" and d.span.line == 2 and "nowhere.h" in d.message
+    assert d.code == "W0002" and not d.is_error
+    assert d.span.line == 2 and "nowhere.h" in d.message
 
 
 def test_pragmas_are_dropped_with_a_warning():

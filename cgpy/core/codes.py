@@ -59,17 +59,19 @@ TABLE = (
     # -- E0xxx: preprocessor and syntax ------------------------------------------------------
     Code("E0001", E, "the preprocessor rejects a directive (pcpp's message follows)",
          "#if 1 +\n#endif\nfloat4 main() : COLOR { return 1; }"),
-    Code("E0002", E, "an #include file is not found in the file's folder or the -I folders",
-         '#include "missing.cgh"\nfloat4 main() : COLOR { return 1; }'),
     Code("E0003", E, "#include nested more than 64 files deep (a file that includes itself, an "
          "include cycle) or more than 10,000 #include directives",
          "open('self.cg', 'w').write('#include \"self.cg\"\\n')\ncgpy.compile('self.cg')",
          "python"),
+    Code("E0004", E, "an unknown preprocessor directive",
+         "#frobnicate\nfloat4 main() : COLOR { return 1; }", cgc="C0104"),
     Code("E0005", E, "a source file (the main file or an include) over 4 MiB; /dev/zero stops here",
          "import os\nif not os.path.lexists('zero.cg'):\n    os.symlink('/dev/zero', 'zero.cg')\n"
          "cgpy.compile('zero.cg')", "python"),
     Code("E0006", E, "more than 1,000,000 tokens after macro expansion (in all, or from one line)",
          "cgpy compile doubling.cg  # 20 macros, each defined as the one before it twice", "cmd"),
+    Code("E0007", E, "an #error directive (its text is the message)",
+         "#error not for this profile\nfloat4 main() : COLOR { return 1; }", cgc="C0000"),
     Code("E0010", E, "a character that no Cg token starts with",
          "float4 main() : COLOR { return 1 @ 2; }"),
     Code("E0011", E, "the file ends inside a declaration or a block",
@@ -323,10 +325,15 @@ TABLE = (
          "program; uniform blocks; inputs without semantics)",
          "cgpy conform scene.toml --oracle cgc-glsl   # a scene with one program", "cmd"),
     # -- warnings ----------------------------------------------------------------------------
-    Code("W0003", W, "an unknown preprocessor directive, ignored",
-         "#frobnicate\nfloat4 main() : COLOR { return 1; }", cgc="C0104"),
+    Code("W0002", W, "an #include file is not found in the file's folder or the -I folders; "
+         "the directive is ignored, as cgc ignores it", '#include "missing.cgh"\n'
+         "float4 main() : COLOR { return 1; }"),
     Code("W0004", W, "a #pragma, ignored (cgpy has no pragmas)",
          "#pragma optimize(off)\nfloat4 main() : COLOR { return 1; }"),
+    Code("W0005", W, "a #warning directive (its text is the message)",
+         "#warning slow path\nfloat4 main() : COLOR { return 1; }", cgc="C0000"),
+    Code("W0006", W, "an unmatched #if, #elif, #else or #endif",
+         "float4 main() : COLOR { return 1; }\n#endif", cgc="C7102"),
     Code("W1011", W, "an implicit conversion drops vector components", _FRAG
          + "    float3 v = c;\n    return v.xyzz;\n}", cgc="C7011"),
     Code("W1033", W, "a const variable without an initial value (cgc takes it; reading it gives "

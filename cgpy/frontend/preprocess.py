@@ -69,6 +69,34 @@ class _Stop(Exception):
 
 
 #: directives whose arguments pcpp indexes without checking that there are any
+#: the starts of pcpp's messages about an unmatched conditional directive
+_UNMATCHED = ("Misplaced #", "Unterminated #")
+
+
+def _unmatched_name(msg: str) -> str:
+    """The directive an unmatched-conditional message of pcpp names (``if`` for "#if 1")."""
+    word = msg.split("#", 1)[1].split()[0] if "#" in msg else "if"
+    return word if word in ("if", "ifdef", "ifndef", "elif", "else", "endif") else "if"
+
+
+def _defined_without_name(toks: list[Any]) -> bool:
+    """Whether an #if expression has a ``defined`` with no macro name after it."""
+    words = [t.value for t in toks if t.type != "CPP_WS"]
+    for i, word in enumerate(words):
+        if word != "defined":
+            continue
+        rest = words[i + 1 : i + 3]
+        if not rest or (rest[0] == "(" and (len(rest) < 2 or not _is_name(rest[1]))):
+            return True
+        if rest[0] != "(" and not _is_name(rest[0]):
+            return True
+    return False
+
+
+def _is_name(word: str) -> bool:
+    return word.isidentifier()
+
+
 _NEEDS_ARGS = ("define", "undef", "ifdef", "ifndef", "if", "elif", "pragma")
 
 
@@ -92,6 +120,10 @@ class _Preprocessor:
                 if (not file or not line) and self.directive is not None:
                     file, line = self.directive.source, self.directive.lineno
                 span = Span(str(file or "<input>"), max(1, int(line or 1)), 1)
+                if msg.startswith(_UNMATCHED):
+                    # cgc only warns (C7102) about an unmatched #if, #elif, #else or #endif
+                    diags.warning("W0006", f"unmatched #{_unmatched_name(msg)}", span)
+                    return
                 diags.error("E0001", f"preprocessor: {msg}", span)
                 self.return_code += 1
 
@@ -112,6 +144,10 @@ class _Preprocessor:
                             )
                             raise OutputDirective(Action.IgnoreAndRemove)
                     toks.extend(copy.copy(pad) for _ in range(4 - len(toks)))
+                if name in ("if", "elif") and _defined_without_name(toks):
+                    # pcpp takes a bare `defined` as false; cgc rejects it (C0105)
+                    message = f"'defined' in #{name} needs a macro name"
+                    self.on_error(directive.source, directive.lineno, message)
                 if name == "include":
                     where = Span(str(directive.source), int(directive.lineno), 1)
                     if self.include_depth >= MAX_INCLUDE_DEPTH:
@@ -131,9 +167,11 @@ class _Preprocessor:
             def on_include_not_found(self, is_malformed, is_system_include, curdir, includepath):
                 line = self.directive.lineno if self.directive is not None else 1
                 source = self.directive.source if self.directive is not None else None
-                diags.error(
-                    "E0002",
-                    f"cannot open include file '{_shown(includepath)}'",
+                # cgc skips an #include it cannot open without a word; cgpy follows its verdict
+                # but says so, since the names it would have declared are then missing
+                diags.warning(
+                    "W0002",
+                    f"cannot open include file '{_shown(includepath)}': ignored",
                     Span(str(source or "<input>"), int(line), 1),
                     "searched the including file's folder and the -I folders",
                 )
@@ -157,11 +195,21 @@ class _Preprocessor:
                         entry = (int(directive.lineno), int(words[0]), name or "")
                         bisect.insort(entries, entry)
                         raise OutputDirective(Action.IgnoreAndRemove)
-                diags.warning(
-                    "W0003",
-                    f"unknown preprocessor directive '#{directive.value}' ignored",
-                    Span(str(directive.source), int(directive.lineno), 1),
+                    # cgc drops a #line it cannot read without a word
+                    raise OutputDirective(Action.IgnoreAndRemove)
+                where = Span(str(directive.source), int(directive.lineno), 1)
+                if directive.value in ("error", "warning"):
+                    text = "".join(t.value for t in toks).strip()
+                    if directive.value == "error":  # cgc: error C0000 with the text
+                        diags.error("E0007", f"#error {text}".rstrip(), where)
+                        self.return_code += 1
+                    else:  # cgc: warning C0000 with the text
+                        diags.warning("W0005", f"#warning {text}".rstrip(), where)
+                    raise OutputDirective(Action.IgnoreAndRemove)
+                diags.error(  # cgc C0104
+                    "E0004", f"unknown preprocessor directive '#{directive.value}'", where
                 )
+                self.return_code += 1
                 raise OutputDirective(Action.IgnoreAndRemove)
 
             expansion_site: Span | None = None  # where the line being expanded is

@@ -186,8 +186,9 @@ def cases() -> list[Case]:
         # preprocessor directives cut short at the end of the file
         *[
             Case(f"#{d} cut short at the end", _text(f"cut_{d}.cg", MAIN + f"#{d}"), "diagnostic")
-            for d in ("define", "undef", "ifdef", "ifndef", "if", "elif")
+            for d in ("define", "undef", "ifdef", "ifndef", "if")
         ],
+        Case("#elif cut short at the end", _text("cut_elif.cg", MAIN + "#elif"), "ok"),
         Case("#pragma alone at the end", _text("cut_pragma.cg", MAIN + "#pragma"), "ok"),
         Case("#include alone at the end", _text("cut_include.cg", MAIN + "#include"), "ok"),
         Case("#line alone", _text("cut_line.cg", MAIN + "#line"), "ok"),
@@ -201,7 +202,8 @@ def cases() -> list[Case]:
         Case(
             "#if !defined at the front",
             _text("if_defined.cg", "#if !defined\n#endif\n" + MAIN),
-            "any",
+            "diagnostic",  # cgc C0105
+            "E0001",
         ),
         # macros and includes that loop
         Case(
@@ -284,15 +286,13 @@ def cases() -> list[Case]:
         Case(
             "an include of a folder",
             _files("inc_dir.cg", {"inc_dir.cg": '#include "."\n' + MAIN}),
-            "diagnostic",
-            "E0002",
+            "ok",  # cgc ignores an #include it cannot open; cgpy warns (W0002)
         ),
         # bytes: NULs, encodings, line ends
         Case(
             "a NUL byte in an #include name",
             _text("nul_include.cg", b'#include "a\x00b.h"\n' + MAIN.encode()),
-            "diagnostic",
-            "E0002",
+            "ok",  # cannot be opened: ignored with W0002, as cgc ignores it
         ),
         Case(
             "a NUL byte in the code",
