@@ -59,6 +59,9 @@ class Context:
     pending: list[str] = field(default_factory=list)
     #: ``#extension``s the output needs (in the order first needed)
     extensions: dict[str, None] = field(default_factory=dict)
+    #: ``intrinsics.is_pure``'s answers by node id (the node is kept so that its id stays its):
+    #: a nested ``?:`` or sum asks again of every subtree, which is quadratic unremembered
+    pure: dict[int, tuple[object, bool]] = field(default_factory=dict)
 
     def var_name(self, var: Variable) -> str:
         name = self.locals.get(var.id) or self.globals.get(var.id)

@@ -152,7 +152,7 @@ class ExprWriter(ConversionWriter, AssignmentWriter):
             return leaf
         base = self.expr(e.base)
         if is_glsl_scalar(e.base.type):
-            if is_pure(e.index):
+            if is_pure(e.index, self.ctx.pure):
                 return base
             return f"({self.expr(e.index)}, {base})"
         return f"{base}[{self.index_value(e.index)}]{self.types.element_suffix(e.base.type)}"
@@ -252,7 +252,7 @@ class ExprWriter(ConversionWriter, AssignmentWriter):
                     m = self.expr(mat_side)
                     a, b = (m, s) if mat_side is left else (s, m)
                     return f"({a} {e.op.value} {b})"
-        impure = not (is_pure(left) and is_pure(right))
+        impure = not (is_pure(left, self.ctx.pure) and is_pure(right, self.ctx.pure))
         return self.binop(e.op, left.type, right.type, self.expr(left), self.expr(right), impure)
 
     def binop(self, op: N.BinaryOp, lt: Type, rt: Type, a: str, b: str, impure: bool) -> str:
@@ -343,7 +343,7 @@ class ExprWriter(ConversionWriter, AssignmentWriter):
         t = e.type
         c, a, b = self.expr(e.cond), self.expr(e.if_true), self.expr(e.if_false)
         if is_glsl_scalar(e.cond.type):
-            arms_pure = is_pure(e.if_true) and is_pure(e.if_false)
+            arms_pure = is_pure(e.if_true, self.ctx.pure) and is_pure(e.if_false, self.ctx.pure)
             if arms_pure and not isinstance(t, ArrayType):
                 return f"({c} ? {a} : {b})"
             name = H.simple_function(

@@ -73,13 +73,24 @@ def check_target(w: ExprWriting, e: N.IntrinsicCall, texts: list[str]) -> None:
                 )
 
 
-def is_pure(e: N.Expr) -> bool:
-    """No side effects: no assignment, ++/--, user call or intrinsic with out parameters."""
+def is_pure(e: N.Expr, memo: dict[int, tuple[object, bool]] | None = None) -> bool:
+    """No side effects: no assignment, ++/--, user call or intrinsic with out parameters.
+
+    With ``memo`` (``Context.pure``) each node is looked at once per program, so that asking
+    at every level of a deep tree stays linear."""
+    if memo is not None:
+        known = memo.get(id(e))
+        if known is not None:
+            return known[1]
     if isinstance(e, (N.Assign, N.IncDec, N.Call)):
-        return False
-    if isinstance(e, N.IntrinsicCall) and find_overload(e).out_params:
-        return False
-    return all(is_pure(c) for c in children(e))
+        pure = False
+    elif isinstance(e, N.IntrinsicCall) and find_overload(e).out_params:
+        pure = False
+    else:
+        pure = all(is_pure(c, memo) for c in children(e))
+    if memo is not None:
+        memo[id(e)] = (e, pure)
+    return pure
 
 
 def probe_args(w: ExprWriting, e: N.IntrinsicCall, stand_in: str) -> list[str]:
