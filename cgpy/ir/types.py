@@ -112,6 +112,19 @@ class StructType(Type):
     name: str
     fields: tuple[StructField, ...]
 
+    # A struct's hash is its fields' hashes, and so on down: 1,000 nested struct types cost
+    # 1,000 steps a hash.  It is worked out once and kept (out of pickles and copies: a string's
+    # hash differs between processes).
+    def __hash__(self) -> int:
+        known = self.__dict__.get("_hash")
+        if known is None:
+            known = hash((self.name, self.fields))
+            object.__setattr__(self, "_hash", known)
+        return known
+
+    def __getstate__(self) -> dict[str, object]:
+        return {k: v for k, v in self.__dict__.items() if k != "_hash"}
+
     @property
     def cg_name(self) -> str:
         return self.name

@@ -12,6 +12,7 @@ from __future__ import annotations
 import math
 import struct
 from collections.abc import Callable
+from functools import lru_cache
 from typing import TypeGuard
 
 from cgpy.backends.glsl.names import Namer
@@ -73,6 +74,7 @@ def is_glsl_scalar(t: Type) -> bool:
     return isinstance(t, ScalarType) or (isinstance(t, VectorType) and t.size == 1)
 
 
+@lru_cache(maxsize=4096)  # asked of every struct, and again of its fields: linear, not quadratic
 def contains_sampler(t: Type) -> bool:
     if isinstance(t, SamplerType):
         return True

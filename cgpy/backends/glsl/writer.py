@@ -73,13 +73,16 @@ def access_path(e: N.Expr) -> tuple[N.Variable, tuple[N.Access, ...]] | None:
     return e.var, tuple(reversed(path))
 
 
-def struct_deps(t: Type) -> Iterator[StructType]:
-    if isinstance(t, ArrayType):
-        yield from struct_deps(t.element)
-    elif isinstance(t, StructType):
+def struct_deps(t: Type, seen: dict[StructType, None]) -> None:
+    """Add the structs ``t`` needs to ``seen``, each after the ones its fields need.  A struct
+    already there is not entered again (its dependencies are there before it), which keeps a
+    chain of nested struct types linear."""
+    while isinstance(t, ArrayType):
+        t = t.element
+    if isinstance(t, StructType) and t not in seen:
         for f in t.fields:
-            yield from struct_deps(f.type)
-        yield t
+            struct_deps(f.type, seen)
+        seen.setdefault(t, None)
 
 
 # ----------------------------------------------------------------------------- statements
@@ -231,27 +234,22 @@ class ProgramWriter:
         """Find written and referenced variables, intrinsic helper names and every struct."""
         structs: dict[StructType, None] = {}
         for t in self.program.structs:
-            for s in struct_deps(t):
-                structs.setdefault(s, None)
+            struct_deps(t, structs)
         nodes: list[N.Stmt | N.Expr] = []
         for fn in self.program.functions:
             for p in fn.params:
-                for s in struct_deps(p.var.type):
-                    structs.setdefault(s, None)
-            for s in struct_deps(fn.return_type):
-                structs.setdefault(s, None)
+                struct_deps(p.var.type, structs)
+            struct_deps(fn.return_type, structs)
             if fn.body is not None:
                 nodes.extend(walk_stmt(fn.body))
         for g in self.program.globals:
-            for s in struct_deps(g.var.type):
-                structs.setdefault(s, None)
+            struct_deps(g.var.type, structs)
             if g.init is not None:
                 nodes.extend(walk_expr(g.init))
         self.find_shadow_samplers(nodes)
         for node in nodes:
             if isinstance(node, N.VarDecl):
-                for s in struct_deps(node.var.type):
-                    structs.setdefault(s, None)
+                struct_deps(node.var.type, structs)
             elif isinstance(node, N.VarRef):
                 self.referenced.add(node.var.id)
             elif isinstance(node, (N.Assign, N.IncDec)):
