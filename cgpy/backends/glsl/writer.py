@@ -28,6 +28,8 @@ from cgpy.ir.types import VOID, ArrayType, SamplerType, ScalarKind, ScalarType, 
 from cgpy.ir.walk import walk
 
 INDENT = "    "
+#: statement depth past which lines are not indented further (keeps the output linear in size)
+MAX_INDENT = 32
 
 __all__ = ["GlslBackendError", "GlslOutput", "Reflection", "emit", "STMT_HANDLERS"]
 
@@ -95,6 +97,9 @@ class StmtWriter:
         self.names = local_names
 
     def lines(self, s: N.Stmt, depth: int) -> list[str]:
+        # past MAX_INDENT levels the lines are no further indented: 1,000 nested blocks would
+        # otherwise be 2 MB of spaces (the output quadratic in the depth)
+        depth = min(depth, MAX_INDENT)
         method = STMT_HANDLERS.get(type(s))
         if method is None:
             raise GlslBackendError(f"GLSL backend has no handler for IR node {type(s).__name__}")
@@ -141,9 +146,20 @@ class StmtWriter:
     def if_(self, s: N.If, depth: int) -> list[str]:
         out = [INDENT * depth + f"if ({self.cond(s.cond)})"]
         out.extend(self.body(s.then, depth))
-        if s.otherwise is not None:
-            out.append(INDENT * depth + "else")
-            out.extend(self.body(s.otherwise, depth))
+        other = s.otherwise
+        while other is not None:
+            if isinstance(other, N.Block) and len(other.body) == 1:
+                other = other.body[0] if isinstance(other.body[0], N.If) else other
+            if isinstance(other, N.If):
+                # an else-if chain is written flat, as it was most likely written: nested, a
+                # 1,000-link chain would be 1,000 levels deep
+                out.append(INDENT * depth + f"else if ({self.cond(other.cond)})")
+                out.extend(self.body(other.then, depth))
+                other = other.otherwise
+            else:
+                out.append(INDENT * depth + "else")
+                out.extend(self.body(other, depth))
+                other = None
         return out
 
     def for_(self, s: N.For, depth: int) -> list[str]:

@@ -1,0 +1,55 @@
+"""Backends stay linear on deep trees (issue 10): checked by size and by counting, never by time.
+
+The fuzz harness's pathological cases (tests/fuzz/pathological.py) are the timed regression.
+"""
+
+from __future__ import annotations
+
+import pickle
+
+import cgpy
+from cgpy.backends.glsl import intrinsics
+from cgpy.ir.types import FLOAT, StructField, StructType
+from tests.fuzz import pathological as P
+
+
+def _glsl_size(build, n: int) -> int:
+    return len(cgpy.compile(build(n), stage="fragment").glsl)
+
+
+def test_nested_blocks_and_else_ifs_give_glsl_linear_in_the_depth() -> None:
+    for build in (P._blocks, P._else_ifs):
+        small, large = _glsl_size(build, 300), _glsl_size(build, 900)
+        # three times the depth: three times the lines (quadratic indentation would be 9x)
+        assert large < 3.5 * small, (build.__name__, small, large)
+
+
+def test_else_if_chain_is_written_flat() -> None:
+    glsl = cgpy.compile(P._else_ifs(3), stage="fragment").glsl
+    assert glsl.count("else if (") == 3 and "else\n" not in glsl
+
+
+def test_is_pure_looks_at_each_node_once(monkeypatch) -> None:
+    calls = 0
+    real = intrinsics.children
+
+    def counting(e):
+        nonlocal calls
+        calls += 1
+        return real(e)
+
+    monkeypatch.setattr(intrinsics, "children", counting)
+    n = 400
+    cgpy.compile(P._ternaries(n), stage="fragment").glsl
+    # each ?: has 3 operands below it; re-walking every subtree would be ~n*n/2 calls
+    assert calls < 10 * n, calls
+
+
+def test_a_struct_keeps_its_hash_but_not_in_a_pickle() -> None:
+    s: StructType = StructType("S0", (StructField("a", FLOAT),))
+    for i in range(1, 50):
+        s = StructType(f"S{i}", (StructField("a", s),))
+    h = hash(s)
+    assert s.__dict__.get("_hash") == h
+    copy = pickle.loads(pickle.dumps(s))
+    assert "_hash" not in copy.__dict__ and copy == s and hash(copy) == h
