@@ -40,7 +40,7 @@ def test_is_pure_looks_at_each_node_once(monkeypatch) -> None:
 
     monkeypatch.setattr(intrinsics, "children", counting)
     n = 400
-    cgpy.compile(P._ternaries(n), stage="fragment").glsl
+    assert "cg_main" in cgpy.compile(P._ternaries(n), stage="fragment").glsl
     # each ?: has 3 operands below it; re-walking every subtree would be ~n*n/2 calls
     assert calls < 10 * n, calls
 
