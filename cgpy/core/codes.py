@@ -313,6 +313,9 @@ TABLE = (
          'from cgpy.backends.numpy.runtime import dtypes_for\ndtypes_for("float8")', "python"),
     Code("E3306", E, "an intrinsic's NumPy result has the wrong dtype or shape (strict checks; "
          "a cgpy bug)", "(no known input: found by the test suite's strict mode)", "text"),
+    Code("E3307", E, "statements nested deeper than the Python the NumPy backend writes can "
+         "nest (100 levels of indentation, 20 nested loops)",
+         "cgpy run v.cg f.cg --backend numpy   # f.cg: 200 nested if statements", "cmd"),
     Code("E3501", E, "an oracle cannot run here (cgc or the Cg runtime is not installed, or its "
          "host does not build)", "cgpy conform scene.toml --oracle cgc-glsl   # without cgc",
          "cmd"),

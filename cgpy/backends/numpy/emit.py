@@ -26,7 +26,7 @@ from __future__ import annotations
 
 import builtins
 import keyword
-from collections.abc import Callable, Iterator
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -240,6 +240,8 @@ class FunctionEmitter(ExprEmitter):
     const_mode: bool = False
     single_use: set[str] = field(default_factory=set)
     last_line: tuple[str, int] | None = None
+    #: ``exits``' answers by statement id (with the statement, so that the id stays its)
+    _exits: dict[int, tuple[ir.Stmt, _Exits]] = field(default_factory=dict)
 
     # -- output helpers
     def line(self, text: str) -> None:
@@ -405,34 +407,32 @@ class FunctionEmitter(ExprEmitter):
         return dead
 
     def exits(self, s: ir.Stmt | None) -> _Exits:
-        out = _Exits()
+        """What can leave ``s`` early, worked out bottom-up once per statement (each if and loop
+        asks of its bodies, so a fresh walk at every level of a deep chain is quadratic)."""
         if s is None:
-            return out
-        for x in self._walk_exits(s, 0):
-            kind, depth = x
-            if kind == "ret":
-                out.ret = True
-            elif depth == 0 and kind == "brk":
-                out.brk = True
-            elif depth == 0 and kind == "cont":
-                out.cont = True
-        return out
-
-    def _walk_exits(self, s: ir.Stmt, depth: int) -> Iterator[tuple[str, int]]:
+            return _Exits()
+        known = self._exits.get(id(s))
+        if known is not None:
+            return known[1]
+        out = _Exits()
         if isinstance(s, ir.Return | ir.Discard):
-            yield ("ret", depth)
+            out.ret = True
         elif isinstance(s, ir.Break):
-            yield ("brk", depth)
+            out.brk = True
         elif isinstance(s, ir.Continue):
-            yield ("cont", depth)
+            out.cont = True
         if any(self.mod.discards_in(e) for e in expressions(s)):
-            yield ("ret", depth)
-        inner = depth + 1 if isinstance(s, ir.For | ir.While | ir.DoWhile) else depth
+            out.ret = True
+        loop = isinstance(s, ir.For | ir.While | ir.DoWhile)
         for c in statements(s):
-            if isinstance(s, ir.For) and c in s.init:
-                yield from self._walk_exits(c, depth)
-            else:
-                yield from self._walk_exits(c, inner)
+            inner = self.exits(c)
+            out.ret = out.ret or inner.ret
+            # a loop's own break/continue stay inside it (a for's init is outside the loop)
+            if not loop or (isinstance(s, ir.For) and c in s.init):
+                out.brk = out.brk or inner.brk
+                out.cont = out.cont or inner.cont
+        self._exits[id(s)] = (s, out)  # the statement is kept so that its id stays its
+        return out
 
     def s_Block(self, s: ir.Block) -> None:
         self.block_stmts(list(s.body))

@@ -89,8 +89,19 @@ class NumpyProgram:
             self.source.splitlines(keepends=True),
             filename,
         )
+        try:
+            code = compile(self.source, filename, "exec")
+        except (SyntaxError, RecursionError, MemoryError) as e:
+            # Python's own limits: 100 levels of indentation, 20 nested loops
+            raise error(
+                "E3307",
+                f"'{program.entry.name}' nests statements too deeply for the NumPy backend "
+                f"({type(e).__name__}: {getattr(e, 'msg', e)})",
+                program.entry.span,
+                "the GLSL backend takes it; the NumPy backend writes one Python block a level",
+            ) from None
         with np.errstate(all="ignore"):
-            exec(compile(self.source, filename, "exec"), self.namespace)
+            exec(code, self.namespace)
         self._entry = self.namespace[emitted.entry_name]
         self._init_globals = self.namespace["init_globals"]
         self._global_names = emitted.global_names
