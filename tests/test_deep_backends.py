@@ -13,6 +13,10 @@ from cgpy.ir.types import FLOAT, StructField, StructType
 from tests.fuzz import pathological as P
 
 
+def _nested_ifs(n: int) -> str:
+    return P.FRAG + "float x = 0;\n" + "if (a < 1) {" * n + "x = 1;" + "}" * n + "return x; }\n"
+
+
 def _glsl_size(build, n: int) -> int:
     return len(cgpy.compile(build(n), stage="fragment").glsl)
 
@@ -53,3 +57,36 @@ def test_a_struct_keeps_its_hash_but_not_in_a_pickle() -> None:
     assert s.__dict__.get("_hash") == h
     copy = pickle.loads(pickle.dumps(s))
     assert "_hash" not in copy.__dict__ and copy == s and hash(copy) == h
+
+
+def test_numpy_backend_refuses_nesting_python_cannot_hold() -> None:
+    from cgpy.backends.numpy.backend import load
+    from cgpy.core.diagnostics import CgError
+
+    for build in (P._else_ifs, _nested_ifs):
+        program = cgpy.compile(build(200), stage="fragment")
+        try:
+            load(program.ir)
+        except CgError as e:
+            assert [d.code for d in e.diagnostics] == ["E3307"], str(e)
+        else:
+            raise AssertionError(f"{build.__name__}(200) loaded")
+    assert load(cgpy.compile(P._else_ifs(40), stage="fragment").ir) is not None
+
+
+def test_numpy_exits_looks_at_each_statement_once(monkeypatch) -> None:
+    from cgpy.backends.numpy import emit
+
+    calls = 0
+    real = emit.statements
+
+    def counting(s):
+        nonlocal calls
+        calls += 1
+        return real(s)
+
+    monkeypatch.setattr(emit, "statements", counting)
+    n = 60
+    assert "def fn_main" in cgpy.compile(P._else_ifs(n), stage="fragment").numpy_source
+    # re-walking each else branch at every level would be ~n*n/2 calls
+    assert calls < 20 * n, calls

@@ -23,6 +23,7 @@ from cgpy.backends.numpy.emit import ModuleEmitter
 from cgpy.backends.numpy.program import NumpyProgram
 from cgpy.backends.numpy.runtime import PRECISIONS, LaneContext
 from cgpy.core.source import SourceRegistry
+from cgpy.core.stack import run_deep
 from cgpy.ir.nodes import Program
 
 __all__ = ["emit", "load", "NumpyProgram", "LaneContext", "PRECISIONS"]
@@ -51,9 +52,8 @@ def load(
     the intrinsics table); ``max_loop_iterations`` bounds every loop (error E3301 beyond).
     ``trace`` emits the tracing mode (``cgpy.backends.numpy.trace``): run it with a ``Tracer``.
     """
-    emitted = ModuleEmitter(
-        program, check=check, strict=strict, sources=sources, trace=trace
-    ).emit()
+    emitter = ModuleEmitter(program, check=check, strict=strict, sources=sources, trace=trace)
+    emitted = run_deep(emitter.emit)  # the emitter recurses once per nesting level
     return NumpyProgram(
         program,
         emitted,
