@@ -378,7 +378,8 @@ def cases() -> list[Case]:
         Case(
             "1e400",
             _text("inf_float.cg", "float4 main() : COLOR { return 1e400; }\n"),
-            "ok",
+            "diagnostic",  # cgc: C0123 floating point constant overflow
+            "E1061",
             owner="sema/backends",
         ),
         Case(

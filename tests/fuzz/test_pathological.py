@@ -11,10 +11,10 @@ from .verdict import BAD
 CASES = pathological.cases()
 
 
-def _check(cases: list[pathological.Case], time_cap: float) -> list[str]:
+def _check(cases: list[pathological.Case], time_cap: float, glsl: bool = False) -> list[str]:
     pool = Pool(workers=2, time_cap=time_cap, memory_cap=3 << 30)
     wrong = []
-    for case, v in campaign.pathological(cases, pool, glsl=False):
+    for case, v in campaign.pathological(cases, pool, glsl=glsl):
         good = v.verdict not in BAD and (case.expect == "any" or v.verdict == case.expect)
         if case.code is not None and case.code not in v.codes:
             good = False
@@ -39,9 +39,17 @@ def test_slow_front_end_cases() -> None:
     assert not _check(cases, time_cap=300.0)
 
 
-@pytest.mark.xfail(
-    reason="sema/backend cases of issue 10 are fixed on another branch", strict=False
-)
 def test_other_cases() -> None:
+    """Sema and backends, each accepted one's GLSL written and validated (1,000 nested struct
+    types took 79 s in the GLSL backend before its hashing was made linear)."""
     cases = [c for c in CASES if c.owner != "frontend"]
-    assert not _check(cases, time_cap=60.0)
+    assert not _check(cases, time_cap=60.0, glsl=True)
+
+
+@pytest.mark.slow
+def test_nesting_cases_through_the_glsl_backend() -> None:
+    """The nesting limit's programs written as GLSL and validated (a 1,000-term sum, 1,000
+    ternaries, else-ifs and blocks were quadratic in the GLSL backend)."""
+    cases = [c for c in CASES if c.name.startswith("nesting ") and c.expect == "ok"]
+    assert len(cases) == 5
+    assert not _check(cases, time_cap=60.0, glsl=True)
