@@ -537,6 +537,8 @@ PREPROCESSOR_CASES = [
     ("include-of-a-folder", '#include "."\n' + MAIN_F, True, "W0002"),  # silent
     ("if-not-defined-alone", "#if !defined\n#endif\n" + MAIN_F, False, "E0001"),  # C0105
     ("if-defined-paren-alone", "#if defined(\n#endif\n" + MAIN_F, False, "E0001"),  # C0105
+    ("pragma-string-cut", '#pragma parameter X " blur\n' + MAIN_F, False, "E0008"),  # C0101
+    ("include-string-cut", '#include "abc\n' + MAIN_F, False, "E0008"),  # C0101/C9999
     ("line-without-a-number", "#line x\n" + MAIN_F, True, None),  # silent
     ("skipped-error-and-unknown", "#if 0\n#error x\n#ele\n#endif\n" + MAIN_F, True, None),
 ]

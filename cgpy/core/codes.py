@@ -72,6 +72,8 @@ TABLE = (
          "cgpy compile doubling.cg  # 20 macros, each defined as the one before it twice", "cmd"),
     Code("E0007", E, "an #error directive (its text is the message)",
          "#error not for this profile\nfloat4 main() : COLOR { return 1; }", cgc="C0000"),
+    Code("E0008", E, "a directive's line ends inside a string (an #include or #pragma)",
+         '#pragma parameter X "blur\nfloat4 main() : COLOR { return 1; }', cgc="C0101"),
     Code("E0010", E, "a character that no Cg token starts with",
          "float4 main() : COLOR { return 1 @ 2; }"),
     Code("E0011", E, "the file ends inside a declaration or a block",

@@ -167,6 +167,10 @@ class _Preprocessor:
             def on_include_not_found(self, is_malformed, is_system_include, curdir, includepath):
                 line = self.directive.lineno if self.directive is not None else 1
                 source = self.directive.source if self.directive is not None else None
+                where = Span(str(source or "<input>"), int(line), 1)
+                if includepath.startswith('"') and (len(includepath) < 2 or includepath[-1] != '"'):
+                    diags.error("E0008", "the line ends inside the #include's string", where)
+                    raise OutputDirective(Action.IgnoreAndRemove)
                 # cgc skips an #include it cannot open without a word; cgpy follows its verdict
                 # but says so, since the names it would have declared are then missing
                 diags.warning(
@@ -319,11 +323,18 @@ def preprocess(
                     if tokens[k].type != "CPP_WS":
                         words.append(tokens[k].value)
                     k += 1
-                diags.warning(
-                    "W0004",
-                    f"'#{' '.join(words)}' ignored: cgpy has no use for pragmas",
-                    _token_span(tok, lines, file_texts),
-                )
+                text = " ".join(words)
+                if text.count('"') % 2:  # cgc: C0101 EOF/EOL inside preprocessor string
+                    diags.error(
+                        "E0008", "the line ends inside the #pragma's string",
+                        _token_span(tok, lines, file_texts),
+                    )
+                else:
+                    diags.warning(
+                        "W0004",
+                        f"'#{text}' ignored: cgpy has no use for pragmas",
+                        _token_span(tok, lines, file_texts),
+                    )
                 i = k
                 continue
         at_line_start = False
