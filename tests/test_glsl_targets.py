@@ -514,3 +514,20 @@ def test_cgpy_compile_target_option(capsys, tmp_path):
     with pytest.raises(SystemExit) as info:
         main(["compile", src, "--target", "glsl-2"])
     assert info.value.code == 2
+
+
+def test_a_varying_without_a_location_is_a_located_error() -> None:
+    # found by the fuzz slice: TEXCOORD8 as a fragment input has no location in glsl-vulkan
+    import cgpy as _cgpy
+    from cgpy.core.diagnostics import CgError as _CgError
+
+    src = "float4 main(float4 t : TEXCOORD8) : COLOR { return t; }\n"
+    prog = _cgpy.compile(src, stage="fragment")
+    assert "void main()" in prog.glsl  # the default target has a slot for it
+    try:
+        prog.glsl_output("glsl-vulkan")
+    except _CgError as e:
+        (d,) = e.diagnostics
+        assert d.code == "E2901" and "TEXCOORD8" in d.message and d.span is not None
+    else:
+        raise AssertionError("glsl-vulkan wrote a location for TEXCOORD8")

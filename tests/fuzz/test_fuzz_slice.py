@@ -51,8 +51,5 @@ def test_no_front_end_failure(report: campaign.Report) -> None:
     assert not mine, report.table()
 
 
-@pytest.mark.xfail(
-    reason="sema/backend crashes of issue 10 are fixed on another branch (robust)", strict=False
-)
 def test_no_failure_at_all(report: campaign.Report) -> None:
     assert not report.failures, report.table()

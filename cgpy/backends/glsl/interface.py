@@ -349,7 +349,11 @@ class InterfaceBuilder:
             elif self.target.varying_locations:
                 loc = varying_location(b)
                 if loc is None:
-                    raise GlslBackendError(f"varying semantic {b} has no location")
+                    # a semantic the other targets take (TEXCOORD8, TEXCOORD9) but that has
+                    # no slot of this target's location table
+                    raise unsupported(
+                        f"varying semantic {b} has no location", self._span, self.target
+                    )
                 decls.append(f"layout(location = {loc}) {direction} vec4 {name};")
             else:
                 decls.append(f"{direction} vec4 {name};")
