@@ -67,10 +67,9 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
 
 
 def run(args: argparse.Namespace) -> int:
-    from cgpy.cli.options import defines, render_error
-    from cgpy.cli.run import UsageError, build_scene
+    from cgpy.cli.options import render_error
+    from cgpy.cli.run import UsageError, build_scene, compile_scene
     from cgpy.core.diagnostics import CgError
-    from cgpy.runtime.host.params import compile_programs
     from cgpy.tools.debug.driver import trace_pixels
     from cgpy.tools.debug.report import to_json, to_text
 
@@ -85,16 +84,7 @@ def run(args: argparse.Namespace) -> int:
     if getattr(args, "quality", None) not in (None, "draft", "default"):
         print("cgpy debug: note: traces one sample per pixel (--quality ignored)", file=sys.stderr)
     try:
-        vertex, fragment, warnings = compile_programs(
-            scene.vertex,
-            scene.fragment,
-            scene.vertex_entry,
-            scene.fragment_entry,
-            defines=defines(args),
-            include_dirs=args.include_dirs,
-        )
-        for w in warnings:
-            print(w, file=sys.stderr)
+        vertex, fragment = compile_scene(scene, args)
         traces = trace_pixels(
             scene,
             vertex,

@@ -39,10 +39,10 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
 
 
 def run(args: argparse.Namespace) -> int:
-    from cgpy.cli.options import defines, flag_diagnostics, render_error
-    from cgpy.cli.run import UsageError, build_scene
+    from cgpy.cli.options import flag_diagnostics, render_error
+    from cgpy.cli.run import UsageError, build_scene, compile_scene
     from cgpy.formats.html import page_document, unsupported_input, write_page
-    from cgpy.runtime.host.params import compile_programs, render_warnings
+    from cgpy.runtime.host.params import render_warnings
 
     for name in args.inputs:
         problem = unsupported_input(str(name))
@@ -58,16 +58,7 @@ def run(args: argparse.Namespace) -> int:
         print(render_error(e), file=sys.stderr)
         return 1
     try:
-        vertex, fragment, compile_warnings = compile_programs(
-            scene.vertex,
-            scene.fragment,
-            scene.vertex_entry,
-            scene.fragment_entry,
-            defines=defines(args),
-            include_dirs=args.include_dirs,
-        )
-        for w in compile_warnings:
-            print(w, file=sys.stderr)
+        vertex, fragment = compile_scene(scene, args)
         document, warnings = page_document(scene, vertex, fragment, title=args.title)
         if warnings:
             print(render_warnings((vertex, fragment), flag_diagnostics(warnings)), file=sys.stderr)

@@ -243,6 +243,25 @@ def build_scene(args: argparse.Namespace) -> Any:
     return scene
 
 
+def compile_scene(scene: Any, args: argparse.Namespace) -> tuple[Any, Any]:
+    """The scene's vertex and fragment programs, compiled with the command line's ``-D``/``-I``;
+    their warnings go to stderr (``cgpy run``, ``debug`` and ``export`` share this)."""
+    from cgpy.cli.options import defines
+    from cgpy.runtime.host.params import compile_programs
+
+    vertex, fragment, warnings = compile_programs(
+        scene.vertex,
+        scene.fragment,
+        scene.vertex_entry,
+        scene.fragment_entry,
+        defines=defines(args),
+        include_dirs=args.include_dirs,
+    )
+    for w in warnings:
+        print(w, file=sys.stderr)
+    return vertex, fragment
+
+
 def default_output(args: argparse.Namespace, scene: Any) -> str:
     stem = Path(scene.source).stem if scene.source else Path(scene.fragment).stem
     return f"{stem}.gif" if scene.frames > 1 else f"{stem}.png"
@@ -272,7 +291,6 @@ def report_check(renderer: Any, output: str, inputs: list[str] | None = None) ->
 
 def run(args: argparse.Namespace) -> int:
     from cgpy.cli.options import (
-        defines,
         flag_diagnostics,
         flag_words,
         render_error,
@@ -280,7 +298,7 @@ def run(args: argparse.Namespace) -> int:
     )
     from cgpy.runtime.backend import open_renderer
     from cgpy.runtime.host.animation import output_kind, progress, write_frames
-    from cgpy.runtime.host.params import compile_programs, render_warnings
+    from cgpy.runtime.host.params import render_warnings
 
     try:
         scene = build_scene(args)
@@ -299,16 +317,7 @@ def run(args: argparse.Namespace) -> int:
     renderer = None
     try:
         output_kind(output, scene.frames)
-        vertex, fragment, compile_warnings = compile_programs(
-            scene.vertex,
-            scene.fragment,
-            scene.vertex_entry,
-            scene.fragment_entry,
-            defines=defines(args),
-            include_dirs=args.include_dirs,
-        )
-        for w in compile_warnings:
-            print(w, file=sys.stderr)
+        vertex, fragment = compile_scene(scene, args)
         renderer = open_renderer(
             options,
             scene,
