@@ -329,3 +329,11 @@ def test_literals_are_written_in_a_form_glsl_takes(text: str):
         f"float4 main(float4 c : COLOR0) : COLOR {{ int4 k = int4(c); return c * {text}"
         f" + k * int({text}); }}"
     )
+
+
+def test_a_leading_zero_makes_an_integer_octal():
+    # cgc reads 017 as 15 (its glslf output draws the a == 15 branch) and rejects 019 (C0128)
+    glsl = cgpy.compile("float4 main() : COLOR { int a = 017; return float4(a, 0, 0, 1); }").glsl
+    assert "int a = 15;" in glsl
+    e = errors("float4 main() : COLOR { int a = 019; return float4(a, 0, 0, 1); }")[0]
+    assert e.code == "E0015" and "'9'" in e.message and (e.span.line, e.span.col) == (1, 33)

@@ -82,6 +82,8 @@ TABLE = (
          _FRAG + "    float4 x = c\n    return x;\n}"),
     Code("E0014", E, "a syntax error the parser reports in no other way",
          "(no known input; kept for parser errors other than the ones above)", "text"),
+    Code("E0015", E, "an octal constant (a leading 0) with the digit 8 or 9",
+         "float4 main() : COLOR { int a = 019; return float4(a, 0, 0, 1); }", cgc="C0128"),
     Code("E0020", E, "statements or expressions nested more than 1,000 levels deep "
          "(frontend/limits.py)",
          'cgpy.compile("float4 main() : COLOR {" + "{" * 1000 + "}" * 1000 + "return 1; }")',

@@ -120,6 +120,9 @@ def parse(pre: PreprocessedText, diags: DiagnosticBag) -> ast.TranslationUnit | 
         return None
     try:
         return _Builder(pre).transform(tree)
+    except BadLiteral as e:
+        diags.error("E0015", e.message, e.span)
+        return None
     except TooDeep as e:
         diags.error(
             "E0020",
@@ -197,6 +200,15 @@ class TooDeep(Exception):
     def __init__(self, span: Span):
         super().__init__(str(span))
         self.span = span
+
+
+class BadLiteral(Exception):
+    """A literal the language does not have (an octal constant with a digit 8 or 9)."""
+
+    def __init__(self, span: Span, message: str):
+        super().__init__(message)
+        self.span = span
+        self.message = message
 
 
 class _Builder:
@@ -316,6 +328,12 @@ class _Builder:
         text = str(tok).rstrip("uU")
         if text.lower().startswith("0x"):
             value = int(text, 16)
+        elif len(text) > 1 and text[0] == "0":
+            # C's rule, and cgc's: a leading zero makes the constant octal (017 is 15)
+            bad = next((c for c in text if c in "89"), None)
+            if bad is not None:
+                raise BadLiteral(_tspan(self.pre, tok), f"invalid digit '{bad}' in octal constant")
+            value = int(text, 8) if len(text) <= _INT_DIGITS else 10**_INT_DIGITS
         elif len(text) > _INT_DIGITS:
             # Python refuses to convert more than 4,300 digits; any such number overflows
             # every Cg integer type alike, so a stand-in of the same size class will do
