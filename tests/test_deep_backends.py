@@ -22,14 +22,14 @@ def _glsl_size(build, n: int) -> int:
 
 
 def test_nested_blocks_and_else_ifs_give_glsl_linear_in_the_depth() -> None:
-    for build in (P._blocks, P._else_ifs):
+    for build in (P.blocks, P.else_ifs):
         small, large = _glsl_size(build, 300), _glsl_size(build, 900)
         # three times the depth: three times the lines (quadratic indentation would be 9x)
         assert large < 3.5 * small, (build.__name__, small, large)
 
 
 def test_else_if_chain_is_written_flat() -> None:
-    glsl = cgpy.compile(P._else_ifs(3), stage="fragment").glsl
+    glsl = cgpy.compile(P.else_ifs(3), stage="fragment").glsl
     assert glsl.count("else if (") == 3 and "else\n" not in glsl
 
 
@@ -44,7 +44,7 @@ def test_is_pure_looks_at_each_node_once(monkeypatch) -> None:
 
     monkeypatch.setattr(intrinsics, "children", counting)
     n = 400
-    assert "cg_main" in cgpy.compile(P._ternaries(n), stage="fragment").glsl
+    assert "cg_main" in cgpy.compile(P.ternaries(n), stage="fragment").glsl
     # each ?: has 3 operands below it; re-walking every subtree would be ~n*n/2 calls
     assert calls < 10 * n, calls
 
@@ -63,7 +63,7 @@ def test_numpy_backend_refuses_nesting_python_cannot_hold() -> None:
     from cgpy.backends.numpy.backend import load
     from cgpy.core.diagnostics import CgError
 
-    for build in (P._else_ifs, _nested_ifs):
+    for build in (P.else_ifs, _nested_ifs):
         program = cgpy.compile(build(200), stage="fragment")
         try:
             load(program.ir)
@@ -71,7 +71,7 @@ def test_numpy_backend_refuses_nesting_python_cannot_hold() -> None:
             assert [d.code for d in e.diagnostics] == ["E3307"], str(e)
         else:
             raise AssertionError(f"{build.__name__}(200) loaded")
-    assert load(cgpy.compile(P._else_ifs(40), stage="fragment").ir) is not None
+    assert load(cgpy.compile(P.else_ifs(40), stage="fragment").ir) is not None
 
 
 def test_numpy_exits_looks_at_each_statement_once(monkeypatch) -> None:
@@ -87,6 +87,6 @@ def test_numpy_exits_looks_at_each_statement_once(monkeypatch) -> None:
 
     monkeypatch.setattr(emit, "statements", counting)
     n = 60
-    assert "def fn_main" in cgpy.compile(P._else_ifs(n), stage="fragment").numpy_source
+    assert "def fn_main" in cgpy.compile(P.else_ifs(n), stage="fragment").numpy_source
     # re-walking each else branch at every level would be ~n*n/2 calls
     assert calls < 20 * n, calls

@@ -11,8 +11,8 @@ import pytest
 import cgpy
 from cgpy.core.diagnostics import CgError
 from cgpy.frontend.limits import MAX_INCLUDE_DEPTH, MAX_NESTING, MAX_TOKENS
+from tests.fuzz.pathological import FRAG, blocks, calls, else_ifs, sums
 
-FRAG = "float4 main(float a : TEXCOORD0) : COLOR {\n"
 MAIN = "float4 main() : COLOR { return float4(1, 1, 1, 1); }\n"
 
 
@@ -31,35 +31,6 @@ def error(source: str | Path, **kw):
 
 
 # -- nesting: the tree builder is iterative; the checker and the GLSL backend get a deep stack
-
-
-def blocks(n: int) -> str:
-    return FRAG + "{" * n + "}" * n + "\nreturn float4(a, 1, 1, 1); }\n"
-
-
-def calls(n: int) -> str:
-    return (
-        "float f(float x) { return x; }\n"
-        + FRAG
-        + "float x = "
-        + "f(" * n
-        + "a"
-        + ")" * n
-        + (";\nreturn float4(x, x, x, x); }\n")
-    )
-
-
-def else_ifs(n: int) -> str:
-    return (
-        FRAG
-        + "float x = 0;\nif (a < 0) x = 1;\n"
-        + "else if (a < 1) x = 2;\n" * n
-        + ("return float4(x, x, x, x); }\n")
-    )
-
-
-def sums(n: int) -> str:
-    return FRAG + "float x = 1" + "+a" * n + ";\nreturn float4(x, x, x, x); }\n"
 
 
 #: levels around the nested part: function, block, statement or declaration, ...

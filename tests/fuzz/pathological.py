@@ -57,15 +57,15 @@ def _files(main: str, files: dict[str, bytes | str]) -> Callable[[Path], Path]:
 
 # Each nesting builder gives a program whose syntax tree is ``levels`` deep plus a fixed frame
 # (function, block, statement: measured by tests/fuzz/test_pathological.py at the limit).
-def _sum(n: int) -> str:
+def sums(n: int) -> str:
     return FRAG + "float x = 1" + "+a" * n + ";\nreturn float4(x, x, x, x); }\n"
 
 
-def _blocks(n: int) -> str:
+def blocks(n: int) -> str:
     return FRAG + "{" * n + "}" * n + "\nreturn float4(a, 1, 1, 1); }\n"
 
 
-def _calls(n: int) -> str:
+def calls(n: int) -> str:
     return (
         "float f(float x) { return x; }\n"
         + FRAG
@@ -77,20 +77,20 @@ def _calls(n: int) -> str:
     )
 
 
-def _else_ifs(n: int) -> str:
+def else_ifs(n: int) -> str:
     body = "float x = 0;\nif (a < 0) x = 1;\n" + "else if (a < 1) x = 2;\n" * n
     return FRAG + body + "return float4(x, x, x, x); }\n"
 
 
-def _ternaries(n: int) -> str:
+def ternaries(n: int) -> str:
     return FRAG + "float x = " + "a < 1 ? 1 : " * n + "0;\nreturn float4(x, x, x, x); }\n"
 
 
-def _parens(n: int) -> str:
+def parens(n: int) -> str:
     return FRAG + "float x = " + "(" * n + "a" + ")" * n + ";\nreturn float4(x, x, x, x); }\n"
 
 
-def _structs(n: int) -> str:
+def structs(n: int) -> str:
     chain = "struct S0 { float a; };\n" + "".join(
         f"struct S{i} {{ S{i - 1} a; }};\n" for i in range(1, n)
     )
@@ -110,11 +110,11 @@ FRAME = 4
 def _nesting_cases() -> list[Case]:
     out = []
     builders = {
-        "sum": _sum,
-        "blocks": _blocks,
-        "calls": _calls,
-        "else-ifs": _else_ifs,
-        "ternaries": _ternaries,
+        "sum": sums,
+        "blocks": blocks,
+        "calls": calls,
+        "else-ifs": else_ifs,
+        "ternaries": ternaries,
     }
     for kind, build in builders.items():
         out.append(
@@ -132,11 +132,11 @@ def _nesting_cases() -> list[Case]:
                 "E0020",
             )
         )
-    out.append(Case("5000 nested parentheses", _text("parens.cg", _parens(5000)), "ok"))
+    out.append(Case("5000 nested parentheses", _text("parens.cg", parens(5000)), "ok"))
     out.append(
         Case(
             "1000 nested struct types",
-            _text("structs.cg", _structs(1000)),
+            _text("structs.cg", structs(1000)),
             "ok",
             owner="sema/backends",
         )
