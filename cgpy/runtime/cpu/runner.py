@@ -24,7 +24,7 @@ llvmpipe.  ``check=True`` runs the programs in the backend's check mode.
 from __future__ import annotations
 
 import time
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
 import numpy as np
@@ -197,6 +197,30 @@ class CPURunner:
 
     # ------------------------------------------------------------------ drawing
 
+    def rasterize(
+        self,
+        vertex_stage: Callable[[dict[str, np.ndarray]], dict[str, np.ndarray]],
+        fragment_stage: Callable[[cpu.FragmentBatch], dict[str, np.ndarray]],
+        clear: Sequence[float],
+    ) -> cpu.Framebuffer:
+        """The mesh through GL's pipeline with the given stages, into a fresh framebuffer
+        (``draw`` runs the programs; ``cgpy debug`` passes stages that trace)."""
+        if self._indices is None:
+            raise RuntimeError("set_mesh() first")
+        w, h = self.size
+        r, g, b = (float(c) for c in clear[:3])
+        fb = cpu.Framebuffer(w, h, clear_color=(r, g, b, 1.0), gpu_model=self.gpu_model)
+        fb.draw(
+            self._attributes,
+            self._indices,
+            vertex_stage,
+            fragment_stage,
+            float_dtype=self.programs[1].float_dtype,
+            fragment_inputs=self.fragment_inputs,
+            max_lanes=self.max_lanes,
+        )
+        return fb
+
     def draw(self, bindings: Bindings, clear: Sequence[float] = (0.0, 0.0, 0.3)) -> cpu.Framebuffer:
         """Draw the mesh once into a fresh framebuffer (kept as ``self.framebuffer``)."""
         if self._indices is None:
@@ -225,17 +249,7 @@ class CPURunner:
                 recorder.fragment(batch, out)
             return out
 
-        r, g, b = (float(c) for c in clear[:3])
-        fb = cpu.Framebuffer(w, h, clear_color=(r, g, b, 1.0), gpu_model=self.gpu_model)
-        fb.draw(
-            self._attributes,
-            self._indices,
-            vertex_stage,
-            fragment_stage,
-            float_dtype=fp.float_dtype,
-            fragment_inputs=self.fragment_inputs,
-            max_lanes=self.max_lanes,
-        )
+        fb = self.rasterize(vertex_stage, fragment_stage, clear)
         self.framebuffer = fb
         self.last_report = recorder.finish(fb) if recorder is not None else None
         return fb

@@ -190,17 +190,7 @@ def _draw(
             )
         return out
 
-    clear = r.scene.clear
-    fb = cpu.Framebuffer(w, h, clear_color=(*(float(c) for c in clear[:3]), 1.0))
-    fb.draw(
-        runner._attributes,
-        runner._indices,
-        vertex_stage,
-        fragment_stage,
-        float_dtype=fp.float_dtype,
-        fragment_inputs=runner.fragment_inputs,
-        max_lanes=runner.max_lanes,
-    )
+    fb = runner.rasterize(vertex_stage, fragment_stage, r.scene.clear)
     image = fb.image()
     out: list[PixelTrace] = []
     for k, (x, y) in enumerate(pixels):
