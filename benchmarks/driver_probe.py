@@ -219,6 +219,70 @@ void main() { vec4 c = texelFetch(crd, ivec2(gl_FragCoord.xy), 0); o = texture(t
                 res[name] = f"compile error: {e}"
         self.report["matrix_select"] = res
 
+    def matrix_inout(self) -> None:
+        """A matrix written through an ``inout`` helper whose result is used as a value, after
+        an element store (``test_assignment_expressions...``: NVIDIA read m[2][2] as 0); the
+        right answer of every variant is (8, 0, 9, 7)."""
+        head = (
+            "#version 330 core\nout vec4 o;\n"
+            "vec2 set_m10_m12(inout mat3 m, vec2 v) { m[1][0] = v.x; m[1][2] = v.y; return v; }\n"
+            "void set_void(inout mat3 m, vec2 v) { m[1][0] = v.x; m[1][2] = v.y; }\n"
+        )
+        pre = "mat3 m = mat3(vec3(0.0), vec3(0.0), vec3(0.0)); m[2][2] = 7.0; float w = 0.0; "
+        variants = {
+            "as_cgpy": pre + "w = set_m10_m12(m, vec2(8.0, 9.0)).y;",
+            "statement": pre + "set_m10_m12(m, vec2(8.0, 9.0)); w = 9.0;",
+            "void_helper": pre + "set_void(m, vec2(8.0, 9.0)); w = 9.0;",
+            "temp_result": pre + "vec2 t = set_m10_m12(m, vec2(8.0, 9.0)); w = t.y;",
+            "inline": pre + "m[1][0] = 8.0; m[1][2] = 9.0; w = 9.0;",
+            "column_store": pre + "vec3 c = m[1]; c.x = 8.0; c.z = 9.0; m[1] = c; w = 9.0;",
+        }
+        res: dict[str, Any] = {}
+        for name, body in variants.items():
+            fs = head + "void main() { " + body + " o = vec4(m[1].x, m[1].y, m[1].z, m[2][2]);"
+            fs += " if (w != 9.0) o = vec4(-1.0); }\n"
+            try:
+                res[name] = self.fullscreen(fs, (2, 2))[0, 0].tolist()
+            except moderngl.Error as e:
+                res[name] = f"compile error: {e}"
+        self.report["matrix_inout"] = res
+
+    def cube_seamless(self) -> None:
+        """A linear RGBA8 cube map of random 8×8 faces sampled at random directions (many near
+        edges and corners), with GL_TEXTURE_CUBE_MAP_SEAMLESS off (GL's default) and on."""
+        rng = np.random.default_rng(5)
+        size = 8
+        faces = rng.integers(0, 256, (6, size, size, 4), dtype=np.uint8)
+        n = 128
+        d = rng.normal(size=(n * n, 3))
+        major = rng.integers(0, 3, n * n)
+        # push half of them close to an edge or a corner of their face
+        for k in range(n * n // 2):
+            a = major[k]
+            d[k, a] = np.sign(d[k, a]) * (abs(d[k, a]) + 1e-3)
+            for b in range(3):
+                if b != a and rng.random() < 0.6:
+                    d[k, b] = np.sign(d[k, b]) * abs(d[k, a]) * rng.uniform(0.9, 1.0)
+        coords = np.zeros((n, n, 4), np.float32)
+        coords[..., :3] = d.reshape(n, n, 3)
+        fs = """#version 330
+uniform samplerCube tex; uniform sampler2D crd; out vec4 o;
+void main() { vec4 c = texelFetch(crd, ivec2(gl_FragCoord.xy), 0); o = texture(tex, c.xyz); }
+"""
+        ct = self.data_texture(coords)
+        tex = self.ctx.texture_cube((size, size), 4, faces.tobytes())
+        tex.filter = (moderngl.LINEAR, moderngl.LINEAR)
+        self.arrays["cube_faces"] = faces
+        self.arrays["cube_dirs"] = coords
+        for mode, flag in (("off", False), ("on", True)):
+            # GL_TEXTURE_CUBE_MAP_SEAMLESS (moderngl turns it on at context creation)
+            (self.ctx.enable_direct if flag else self.ctx.disable_direct)(0x884F)
+            self.arrays[f"cube_linear_{mode}"] = self.fullscreen(
+                fs, (n, n), textures={"tex": tex, "crd": ct}
+            )
+        tex.release()
+        ct.release()
+
     def lod(self) -> None:
         """λ from per-quad Jacobians: uv = J · (fragcoord − quad origin) + offset; a mip chain
         whose level i holds i (R32F) or 20·i (RGBA8), trilinear, read into RGBA32F."""
@@ -582,7 +646,8 @@ def main(argv: list[str]) -> int:
     upper = renderer.upper()
     tag = "nvidia" if "NVIDIA" in upper else "llvmpipe" if "LLVMPIPE" in upper else "gl"
     steps = ["compile_logs", "bilinear", "bilinear2d", "lod", "mipmaps", "functions",
-             "denormals", "unorm8", "derivatives", "coverage", "matrix_select"]
+             "denormals", "unorm8", "derivatives", "coverage", "matrix_select",
+             "matrix_inout", "cube_seamless"]
     only = [a.split("=", 1)[1] for a in argv if a.startswith("--only=")]
     if only:
         steps = only[0].split(",")

@@ -194,6 +194,9 @@ TABLE = (
     Code("E1063", E, "a non-void function without any return statement",
          "float f(float x) { x = x + 1; }\n"
          "float4 main(float4 c : COLOR0) : COLOR { return c * f(c.x); }", cgc="C1110"),
+    Code("E1064", E, "a variable or struct member of type void",
+         "struct S { void t; float4 c : COLOR; };\n"
+         "float4 main() : COLOR { S s; s.c = 1; return s.c; }", cgc="C1003"),
     Code("E1098", E, "the comma operator, outside a statement or a for-step, with a left "
          "operand that has an effect",
          "float4 main() : COLOR { float y; float x = (y = 1, 2); return x; }"),

@@ -156,6 +156,8 @@ class Checker:
         seen: set[str] = set()
         for m in decl.members:
             t = self.resolve_type(m.type, m.dims)
+            if _is_void(t):
+                self.diags.error("E1064", _VOID_OBJECT.format(m.name), m.span)
             if m.name in seen:
                 self.diags.error("E1032", f"'{decl.name}' already has a member '{m.name}'", m.span)
             seen.add(m.name)
@@ -225,6 +227,9 @@ class Checker:
         for d in decl.declarators:
             try:
                 t = self.array_of(base, d.dims, d.span, d.init)
+                if _is_void(t):
+                    self.diags.error("E1064", _VOID_OBJECT.format(d.name), d.span)
+                    continue
                 const = "const" in quals
                 if "static" in quals or (const and "uniform" not in quals):
                     storage = ir.Storage.GLOBAL
@@ -494,6 +499,8 @@ class Checker:
         for d in decl.declarators:
             try:
                 t = self.array_of(base, d.dims, d.span, d.init)
+                if _is_void(t):
+                    raise self.exprs.fail("E1064", _VOID_OBJECT.format(d.name), d.span)
                 try:
                     init = self.exprs.initializer(d.init, t) if d.init is not None else None
                 except Poison:
@@ -546,3 +553,13 @@ def _has_return(body: ast.Node) -> bool:
         elif isinstance(n, ast.Stmt):
             stack.extend(getattr(n, f.name) for f in dataclasses.fields(n))
     return False
+
+
+_VOID_OBJECT = "'{}' cannot be void: only a function returns nothing (cgc C1003)"
+
+
+def _is_void(t: Type) -> bool:
+    """A variable or member of type void (or an array of void), which cgc refuses."""
+    while isinstance(t, ArrayType):
+        t = t.element
+    return isinstance(t, VoidType)
