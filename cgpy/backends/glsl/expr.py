@@ -205,6 +205,26 @@ class ExprWriter(ConversionWriter, AssignmentWriter):
     def unary(self, e: N.Unary) -> str:
         if e.op is N.UnaryOp.BITNOT and not self.ctx.target.integer_ops:
             self.integer_op(e.op, e.operand.type, e.span)
+        x = e.operand
+        if (
+            e.op is N.UnaryOp.NEG
+            and isinstance(x, N.Select)
+            and isinstance(x.type, MatrixType)
+            and is_glsl_scalar(x.cond.type)
+        ):
+            # -(c ? A : B) on a matrix is written (c ? -A : -B): NVIDIA's GLSL compiler (driver
+            # 580) drops the matrix when such a negated select is then indexed, and gives 0
+            # (benchmarks/driver_probe.py matrix_select); the arms are negated alike
+            arm_t = x.type
+            return self.select(
+                N.Select(
+                    arm_t,
+                    x.cond,
+                    N.Unary(arm_t, N.UnaryOp.NEG, x.if_true, x.span),
+                    N.Unary(arm_t, N.UnaryOp.NEG, x.if_false, x.span),
+                    x.span,
+                )
+            )
         return self.unop(e.op, e.operand.type, self.expr(e.operand))
 
     def integer_op(self, op: N.UnaryOp | N.BinaryOp, t: Type, span: Span | None) -> None:
