@@ -234,6 +234,28 @@ def test_each_kind_matches_across_backends(gl_context, tmp_path, assets, kind, a
 
 
 @pytest.mark.gl
+def test_the_gpu_runner_clamps_cube_maps_to_each_face(gl_context, assets):
+    """moderngl's cube maps have no wrap properties and start at GL's REPEAT, which NVIDIA
+    applies inside a face (llvmpipe clamps regardless): the runner sets CLAMP_TO_EDGE itself,
+    as the NumPy backend's cube maps clamp."""
+    import ctypes
+
+    from cgpy.runtime.gpu.gl import upload_texture
+    from cgpy.runtime.gpu.texture1d import _library
+
+    tex = upload_texture(gl_context, TextureSpec(str(assets["cube"]), "linear", "repeat"),
+                         SamplerKind.CUBE)  # fmt: skip
+    gl = _library()
+    gl.glBindTexture(0x8513, tex.glo)  # GL_TEXTURE_CUBE_MAP
+    for axis in (0x2802, 0x2803, 0x8072):  # WRAP_S, WRAP_T, WRAP_R
+        value = ctypes.c_int(0)
+        gl.glGetTexParameteriv(0x8513, axis, ctypes.byref(value))
+        assert value.value == 0x812F, hex(value.value)  # CLAMP_TO_EDGE
+    gl.glBindTexture(0x8513, 0)
+    tex.release()
+
+
+@pytest.mark.gl
 def test_seamless_filtering_is_off_as_in_gl_default(gl_context, tmp_path, assets):
     """moderngl enables GL_TEXTURE_CUBE_MAP_SEAMLESS; the runner turns it off, so a linear
     lookup near a face's edge clamps to that face (as the NumPy backend does) and the two agree

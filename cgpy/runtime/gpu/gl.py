@@ -26,7 +26,7 @@ from cgpy.core.source import Span
 from cgpy.ir.types import SamplerKind, ScalarKind
 from cgpy.runtime.assets.meshes import Mesh
 from cgpy.runtime.assets.textures import load_for_sampler
-from cgpy.runtime.gpu.texture1d import Texture1D
+from cgpy.runtime.gpu.texture1d import Texture1D, clamp_cube_map
 from cgpy.runtime.host.params import Bindings, HostProgram, TextureSpec, base_kind, missing_varyings
 from cgpy.runtime.host.renderer import (
     RenderResult,
@@ -189,6 +189,7 @@ def upload_texture(
     w, h, d = data.size
     if data.kind == "CUBE":
         tex = ctx.texture_cube((w, h), 4, data.texels.tobytes(), alignment=1)
+        clamp_cube_map(tex)
     elif data.kind == "3D":
         tex = ctx.texture3d((w, h, d), 4, data.texels.tobytes(), alignment=1)
     else:

@@ -2,6 +2,7 @@
 with the driver's own GL entry points (GLVND's libOpenGL, or libGL) on the current context.
 
 It offers what the runner uses of a moderngl texture: ``use(location)`` and ``release()``.
+``clamp_cube_map`` sets the wrap modes of a moderngl cube map, which has no ``repeat_x``.
 """
 
 from __future__ import annotations
@@ -18,7 +19,8 @@ _TEXTURE_BINDING_1D = 0x8068
 _TEXTURE0 = 0x84C0
 _RGBA8, _RGBA, _UNSIGNED_BYTE = 0x8058, 0x1908, 0x1401
 _UNPACK_ALIGNMENT = 0x0CF5
-_MIN_FILTER, _MAG_FILTER, _WRAP_S = 0x2801, 0x2800, 0x2802
+_MIN_FILTER, _MAG_FILTER, _WRAP_S, _WRAP_T, _WRAP_R = 0x2801, 0x2800, 0x2802, 0x2803, 0x8072
+_TEXTURE_CUBE_MAP, _TEXTURE_BINDING_CUBE_MAP = 0x8513, 0x8514
 _NEAREST, _LINEAR, _LINEAR_MIPMAP_LINEAR = 0x2600, 0x2601, 0x2703
 _REPEAT, _CLAMP_TO_EDGE = 0x2901, 0x812F
 
@@ -77,3 +79,17 @@ class Texture1D:
             name = ctypes.c_uint(self.glo)
             _library().glDeleteTextures(1, ctypes.byref(name))
             self.glo = 0
+
+
+def clamp_cube_map(tex: Any) -> None:
+    """Clamp a moderngl cube map to each face's edge (S, T and R).  moderngl's TextureCube has
+    no wrap properties, so GL's default REPEAT stayed: llvmpipe clamps cube maps anyway, but
+    NVIDIA applies REPEAT inside each face when seamless filtering is off, as the GL spec says
+    (probe ``cube_seamless``), and a linear lookup near an edge then blends the far side."""
+    gl = _library()
+    previous = ctypes.c_int(0)
+    gl.glGetIntegerv(_TEXTURE_BINDING_CUBE_MAP, ctypes.byref(previous))
+    gl.glBindTexture(_TEXTURE_CUBE_MAP, tex.glo)
+    for axis in (_WRAP_S, _WRAP_T, _WRAP_R):
+        gl.glTexParameteri(_TEXTURE_CUBE_MAP, axis, _CLAMP_TO_EDGE)
+    gl.glBindTexture(_TEXTURE_CUBE_MAP, previous.value)
