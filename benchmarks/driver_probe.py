@@ -273,7 +273,7 @@ void main() { vec4 c = texelFetch(crd, ivec2(gl_FragCoord.xy), 0); o = texture(t
         tex = self.ctx.texture_cube((size, size), 4, faces.tobytes())
         tex.filter = (moderngl.LINEAR, moderngl.LINEAR)
         self.arrays["cube_faces"] = faces
-        self.arrays["cube_dirs"] = coords
+        self.arrays["cube_seamless_dirs"] = coords
         for mode, flag in (("off", False), ("on", True)):
             # GL_TEXTURE_CUBE_MAP_SEAMLESS (moderngl turns it on at context creation)
             (self.ctx.enable_direct if flag else self.ctx.disable_direct)(0x884F)
