@@ -94,3 +94,42 @@ def test_nvidia_mipmaps_box_filter_with_halves_down():
     # an odd size keeps llvmpipe's rule (NVIDIA's odd-size filter is not modelled)
     odd = np.random.default_rng(1).integers(0, 256, (1, 1, 3, 5, 4)).astype(np.uint8)
     assert np.array_equal(mipmap_chain(odd, "nvidia")[1], mipmap_chain(odd)[1])
+
+
+def test_the_run_options_name_every_model():
+    from cgpy.runtime.options import GPU_MODELS
+
+    assert GPU_MODELS == ("auto", *dm.MODEL_NAMES)
+
+
+def test_cgpy_run_takes_a_gpu_model_for_the_numpy_backend(tmp_path):
+    """``--gpu-model`` reaches the NumPy backend's textures: the normal-mapped lab scene under
+    NVIDIA's model differs from llvmpipe's (bilinear rounding, mipmaps), and asking it of the
+    GPU backend is an error."""
+    import subprocess
+    import sys
+
+    from PIL import Image
+    from project_paths import ROOT as REPO
+
+    scene = REPO / "examples" / "lab5" / "task6_normal_map.toml"
+    images = {}
+    for model in ("llvmpipe", "nvidia"):
+        out = tmp_path / f"{model}.png"
+        done = subprocess.run(
+            [sys.executable, "-m", "cgpy.cli.main", "run", str(scene), "--backend", "numpy",
+             "--gpu-model", model, "--size", "96x96", "-o", str(out)],
+            capture_output=True, text=True, cwd=REPO,
+        )  # fmt: skip
+        assert done.returncode == 0, done.stderr
+        images[model] = np.asarray(Image.open(out))
+    assert not np.array_equal(images["llvmpipe"], images["nvidia"])
+    done = subprocess.run(
+        [sys.executable, "-m", "cgpy.cli.main", "run", str(scene), "--backend", "gpu",
+         "--gpu-model", "nvidia", "-o", str(tmp_path / "x.png")],
+        capture_output=True, text=True, cwd=REPO,
+    )  # fmt: skip
+    assert done.returncode != 0
+    assert "--gpu-model nvidia needs --backend numpy" in done.stderr
+    assert "Traceback" not in done.stderr
+    assert not (tmp_path / "x.png").exists()

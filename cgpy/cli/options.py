@@ -14,7 +14,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import replace
 
 from cgpy.core.diagnostics import CgError, Diagnostic
-from cgpy.runtime.options import BACKENDS, PRECISION_CHOICES, RenderOptions, reword
+from cgpy.runtime.options import BACKENDS, GPU_MODELS, PRECISION_CHOICES, RenderOptions, reword
 from cgpy.runtime.quality import QUALITIES
 
 
@@ -94,6 +94,14 @@ def add_backend_options(p: argparse.ArgumentParser) -> None:
         "(everything in half), half (Cg's half/fixed in float16, float in float32)",
     )
     g.add_argument(
+        "--gpu-model",
+        choices=GPU_MODELS,
+        default="auto",
+        help="NumPy backend: whose free choices in texture filtering, mipmap level selection "
+        "and colour rounding it copies: llvmpipe (Mesa's software GL), nvidia (measured on an "
+        "H100), exact (float64-correct, rounded to float32); auto (default): llvmpipe's",
+    )
+    g.add_argument(
         "--check",
         action="store_true",
         help="NumPy backend: count the NaN/Inf fragments, print the Cg lines that produced "
@@ -120,6 +128,7 @@ def render_options(args: argparse.Namespace) -> RenderOptions:
         precision=getattr(args, "precision", None),
         check=bool(getattr(args, "check", False)),
         quality=getattr(args, "quality", None),
+        gpu_model=getattr(args, "gpu_model", None) or "auto",
     )
 
 
@@ -138,6 +147,7 @@ FLAG_NAMES: dict[str, str] = {
     "precision": "--precision",
     "check": "--check",
     "quality": "--quality",
+    "gpu_model": "--gpu-model",
 }
 
 

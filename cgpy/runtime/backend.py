@@ -172,11 +172,17 @@ def open_renderer(
     )
     if options.backend == "auto":
         say(choice.describe())
+    model = options.gpu_model
+    if model == "auto" and choice.ctx is not None:
+        from cgpy.backends.numpy.driver_models import model_for_renderer
+
+        model = model_for_renderer(renderer_name(choice.ctx))
     if preset is None:
         return open_scene(scene, vertex, fragment, choice, precision=precision,
-                          check=options.check)  # fmt: skip
+                          check=options.check, gpu_model=model)  # fmt: skip
     if choice.name == "gpu" and preset.precision != GPU_PRECISION:
         say(Worded("{quality} {value}: the GPU computes in float32, not {wanted}",
                    value=preset.name, wanted=preset.precision))  # fmt: skip
     return open_config(scene, vertex, fragment, choice, subdivisions=preset.subdivisions,
-                       spp=preset.spp, precision=precision, check=options.check)  # fmt: skip
+                       spp=preset.spp, precision=precision, check=options.check,
+                       gpu_model=model)  # fmt: skip

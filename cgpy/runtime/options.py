@@ -17,6 +17,9 @@ from dataclasses import dataclass
 from typing import Any
 
 BACKENDS = ("auto", "gpu", "numpy")
+#: the NumPy backend's driver models (``cgpy.backends.numpy.driver_models.MODEL_NAMES``), and
+#: ``auto``: the GL renderer's where one is known, else llvmpipe's
+GPU_MODELS = ("auto", "llvmpipe", "nvidia", "exact")
 PRECISION_CHOICES = ("float32", "float64", "float16", "half")
 GPU_PRECISION = "float32"
 
@@ -33,6 +36,7 @@ SETTING_NAMES: dict[str, str] = {
     "precision": "precision",
     "check": "check mode",
     "quality": "quality",
+    "gpu_model": "GPU model",
 }
 
 
@@ -69,12 +73,14 @@ class RenderOptions:
     """How to draw: ``backend`` ``auto`` (the GPU where an OpenGL context can be made, else the
     NumPy backend), ``gpu`` or ``numpy``; ``precision`` the NumPy backend's arithmetic (None:
     float32, as the GPU); ``check`` records NaN/Inf sources (NumPy backend); ``quality`` a
-    preset of ``cgpy.runtime.quality`` (None: the lab's picture)."""
+    preset of ``cgpy.runtime.quality`` (None: the lab's picture); ``gpu_model`` the driver
+    whose texture filtering and colour rounding the NumPy backend copies (``GPU_MODELS``)."""
 
     backend: str = "auto"
     precision: str | None = None
     check: bool = False
     quality: str | None = None
+    gpu_model: str = "auto"
 
     def conflict(self) -> Worded | None:
         """Why these options contradict each other, or None."""
@@ -82,6 +88,11 @@ class RenderOptions:
             return Worded(
                 "{precision} {value} needs {backend} numpy (the GPU computes in float32)",
                 value=self.precision,
+            )
+        if self.backend == "gpu" and self.gpu_model != "auto":
+            return Worded(
+                "{gpu_model} {value} needs {backend} numpy (the GPU is its own driver)",
+                value=self.gpu_model,
             )
         if self.backend == "gpu" and self.check:
             return Worded(
