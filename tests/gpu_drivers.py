@@ -69,9 +69,12 @@ LLVMPIPE = Expectations(
 NVIDIA = Expectations(
     name="nvidia",
     # 8-bit weights on both; the lerp's 16-bit storage and the colour write's 12-bit
-    # truncation are modelled, λ's length approximation only as a fit
+    # truncation are modelled, λ's length approximation only as a fit.  1D filtering is
+    # reproduced exactly; 2D is not bit for bit: fitting free weights to 16 384 probe texels
+    # (driver_probe bilinear2d, H200, driver 580) leaves 19/65535 rms, so 5-12 % of a probe's
+    # texels land one level off (87.7 % equal at worst, 2026-12-16); never two
     texture_levels=1,
-    texture_exact_share=0.99,
+    texture_exact_share=0.85,
     odd_mipmaps_modelled=False,
     exact_representable_quotients=False,
     trig_abs=(2.0**-21, 2.0**-22),

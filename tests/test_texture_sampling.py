@@ -231,6 +231,48 @@ CASES = [
 ]
 
 
+def _has_odd_level(w: int, h: int) -> bool:
+    """Whether glGenerateMipmap meets an odd size (other than 1) anywhere in the chain: 12×10
+    is even, but its level 1 is 6×5."""
+    while w > 1 or h > 1:
+        if (w > 1 and w % 2) or (h > 1 and h % 2):
+            return True
+        w, h = max(1, w // 2), max(1, h // 2)
+    return False
+
+
+def test_odd_levels_are_found_below_the_base():
+    assert not _has_odd_level(16, 16) and not _has_odd_level(32, 8)
+    assert _has_odd_level(12, 10) and _has_odd_level(5, 7) and _has_odd_level(6, 1)
+
+
+@pytest.mark.parametrize("name", sorted(gpu_drivers.DRIVERS))
+def test_each_drivers_texture_bound_still_catches_planted_errors(name):
+    """The texel bound of every driver, NVIDIA's looser share included, against its own model
+    with an error planted: a half-texel shift, the other wrap mode, nearest for linear, the
+    wrong mipmap level.  Each must fail the bound; the model itself must pass it."""
+    driver = gpu_drivers.DRIVERS[name]
+    rng = np.random.default_rng(3)
+    img = rng.integers(0, 256, (16, 16, 4)).astype(np.uint8)
+    st, lod, _ = probe_lanes((128, 64), (1 / 64, 1 / 32), (-0.25, -0.5))
+    def texture(**kw):  # noqa: ANN003, ANN202
+        args = {"filter": "linear", "wrap": "repeat", "top_first": False, "model": name} | kw
+        return Texture.from_image(img, **args)
+
+    truth = gpu_drivers.to8(texture().sample(st), driver)
+    assert_texels(texture().sample(st), truth, driver, "the model itself")
+    half = st + np.array([0.5 / 16, 0], np.float32)
+    planted = {
+        "half-texel shift": texture().sample(half),
+        "clamp for repeat": texture(wrap="clamp").sample(st),
+        "nearest for linear": texture(filter="nearest").sample(st),
+        "one level off": texture(filter="mipmap").sample(st, np.full(len(st), 1, np.float32)),
+    }
+    for what, texels in planted.items():
+        with pytest.raises(AssertionError):
+            assert_texels(texels, truth, driver, what)
+
+
 @pytest.mark.gl
 @pytest.mark.parametrize("filter", ["nearest", "linear", "mipmap"])
 @pytest.mark.parametrize(("tex_size", "wrap"), CASES)
@@ -238,7 +280,7 @@ def test_probe_matches_the_driver(gl, driver, filter, tex_size, wrap):
     """llvmpipe bit for bit; other drivers through their model, within their bound."""
     rng = np.random.default_rng(sum(tex_size))
     img = rng.integers(0, 256, (tex_size[1], tex_size[0], 4)).astype(np.uint8)
-    if filter == "mipmap" and not driver.odd_mipmaps_modelled and any(n % 2 for n in tex_size):
+    if filter == "mipmap" and not driver.odd_mipmaps_modelled and _has_odd_level(*tex_size):
         pytest.skip(f"{driver.name}'s glGenerateMipmap of odd sizes is not modelled")
     tex = gl_texture(gl, img, filter, wrap)
     mine = Texture.from_image(img, filter=filter, wrap=wrap, top_first=False, model=driver.name)
