@@ -1,6 +1,6 @@
 """GPU time per frame: cgpy's GLSL against cgc's own GLSL, and fragment throughput.
 
-Run: python benchmarks/gpu_time.py [--size 2048] [--frames 50] [SCENE.toml ...]
+Run: python benchmarks/gpu_time.py [--size 2048] [--frames 50] [--overdraw 64] [SCENE.toml ...]
 (default: the lab's scenes).  Needs an OpenGL context (EGL) and, for the comparison, NVIDIA's
 cgc (``$CGC`` or on the PATH).  For each scene, side by side in one run, interleaved: the GPU
 time of one draw (GL timer queries around clear + draw, no read-back) with cgpy's programs and
@@ -9,6 +9,12 @@ the ratio cgpy / cgc (target <= 1.0), and the fragment throughput of cgpy's draw
 pixels per second.  A full-screen pass of the task-4 Cook-Torrance fragment program (cgpy's
 GLSL, and a hand-written GLSL version of the same formulas) gives the throughput of the
 fragment stage alone, in Gpix/s.
+
+``--overdraw N`` draws each scene's mesh N times per frame with the depth test at ``<=`` (every
+layer shaded, the framebuffer cleared once), so that the shading, not the clear and the
+framebuffer writes of one layer, is what the timer sees (issue 14).  The ``host ms`` column is
+the CPU time of one call of the runner's draw (uniforms, textures, state, clear and draw
+issued; the GPU not waited for), the runner's per-frame overhead.
 """
 
 from __future__ import annotations
@@ -79,7 +85,17 @@ def gpu_ms(ctx, draw, frames: int) -> float:  # type: ignore[no-untyped-def]
     )
 
 
-def scene_pair(name: str, size: int, frames: int, ctx) -> dict:  # type: ignore[no-untyped-def]
+def host_ms(draw, frames: int) -> float:  # type: ignore[no-untyped-def]
+    """CPU time of one ``draw()`` call, the GPU not waited for: the median over ``frames``."""
+    times = []
+    for _ in range(frames):
+        t0 = time.perf_counter()
+        draw()
+        times.append((time.perf_counter() - t0) * 1e3)
+    return statistics.median(times)
+
+
+def scene_pair(name: str, size: int, frames: int, ctx, overdraw: int = 1) -> dict:  # type: ignore[no-untyped-def]
     import moderngl
 
     from cgpy.oracle import cgc_glsl
@@ -98,12 +114,23 @@ def scene_pair(name: str, size: int, frames: int, ctx) -> dict:  # type: ignore[
     bindings = ours.bindings(frame)
     ours.runner.apply(bindings)
     result: dict = {"scene": path.stem}
-    result["cgpy_ms"] = gpu_ms(ctx, lambda: ours.runner.draw(bindings, scene.clear), frames)
+    runner = ours.runner
+
+    def draw_ours() -> None:
+        runner.draw(bindings, scene.clear)
+        if overdraw > 1:
+            ctx.depth_func = "<="
+            for _ in range(overdraw - 1):
+                runner._vao.render(moderngl.TRIANGLES, vertices=runner._vertex_count)
+
+    result["cgpy_ms"] = gpu_ms(ctx, draw_ours, frames)
+    result["host_ms"] = host_ms(lambda: runner.draw(bindings, scene.clear), frames)
+    ctx.finish()
     image = ours.render(frame)
     depth = np.frombuffer(ours.runner.fbo.read(attachment=-1, components=1, dtype="f4"), "f4")
     covered = int(np.count_nonzero(depth < 1.0))
     result["covered"] = covered
-    result["cgpy_gpix_s"] = covered / (result["cgpy_ms"] / 1e3) / 1e9
+    result["cgpy_gpix_s"] = covered * overdraw / (result["cgpy_ms"] / 1e3) / 1e9
     if cgc_glsl.unavailable_reason() is None:
         theirs = cgc_glsl.CgcGlslOracle(scene, ctx=ctx)
 
@@ -114,6 +141,11 @@ def scene_pair(name: str, size: int, frames: int, ctx) -> dict:  # type: ignore[
             ctx.enable(moderngl.DEPTH_TEST)
             theirs.fbo.clear(0, 0, 0.3, 1.0, depth=1.0)
             theirs._vao.render(moderngl.TRIANGLES, vertices=theirs._count)
+            if overdraw > 1:
+                ctx.depth_func = "<="
+                for _ in range(overdraw - 1):
+                    theirs._vao.render(moderngl.TRIANGLES, vertices=theirs._count)
+            ctx.depth_func = "<"
 
         result["cgc_ms"] = gpu_ms(ctx, draw_cgc, frames)
         result["ratio"] = result["cgpy_ms"] / result["cgc_ms"]
@@ -176,22 +208,25 @@ def main() -> int:
     ap.add_argument("scenes", nargs="*", default=DEFAULT_SCENES)
     ap.add_argument("--size", type=int, default=2048)
     ap.add_argument("--frames", type=int, default=50)
+    ap.add_argument("--overdraw", type=int, default=1, help="draw each mesh N times per frame")
     args = ap.parse_args()
     from cgpy.runtime.gpu.gl import create_context
 
     ctx = create_context()
-    print(f"GL: {ctx.info['GL_RENDERER']} ({ctx.info['GL_VERSION']}); frames {args.size}²")
-    print(f"{'scene':28} {'cgpy ms':>9} {'cgc ms':>9} {'cgpy/cgc':>9} {'covered':>9} {'Gpix/s':>8}")
+    print(f"GL: {ctx.info['GL_RENDERER']} ({ctx.info['GL_VERSION']}); frames {args.size}², "
+          f"overdraw {args.overdraw}")  # fmt: skip
+    print(f"{'scene':28} {'cgpy ms':>9} {'cgc ms':>9} {'cgpy/cgc':>9} {'covered':>9} {'Gpix/s':>8}"
+          f" {'host ms':>8}")  # fmt: skip
     for name in args.scenes:
         try:
-            r = scene_pair(name, args.size, args.frames, ctx)
+            r = scene_pair(name, args.size, args.frames, ctx, args.overdraw)
         except Exception as e:  # noqa: BLE001 - report and go on with the next scene
             print(f"{name:28} failed: {type(e).__name__}: {str(e).splitlines()[0]}")
             continue
         cgc_ms = f"{r['cgc_ms']:9.3f}" if "cgc_ms" in r else f"{'-':>9}"
         ratio = f"{r['ratio']:9.2f}" if "ratio" in r else f"{'-':>9}"
         print(f"{r['scene']:28} {r['cgpy_ms']:9.3f} {cgc_ms} {ratio} {r['covered']:9d} "
-              f"{r['cgpy_gpix_s']:8.2f}")  # fmt: skip
+              f"{r['cgpy_gpix_s']:8.2f} {r['host_ms']:8.3f}")  # fmt: skip
     f = fullscreen(args.size, args.frames, ctx)
     print(
         f"full-screen task-4 fragment pass at {args.size}²: cgpy {f['cgpy_ms']:.3f} ms "
