@@ -54,6 +54,12 @@ class Code:
 
 E, W = Severity.ERROR, Severity.WARNING
 _FRAG = "float4 main(float4 c : COLOR0) : COLOR\n{\n"
+#: the start of a preset example: write p.cgp, then read it
+_PRESET = "from cgpy.formats.retroarch.preset import load_preset\nopen('p.cgp', 'w').write("
+#: a warning's preset example: the warnings are raised to be seen
+_PRESET_W = ("from cgpy.core.diagnostics import CgError, DiagnosticBag\n" + _PRESET.replace(
+    "open('p.cgp'", "open('a.cg', 'w')\nopen('p.cgp'"))
+_WARN = "bag = DiagnosticBag()\nload_preset('p.cgp', bag)\nraise CgError(bag.items)"
 
 TABLE = (
     # -- E0xxx: preprocessor and syntax ------------------------------------------------------
@@ -334,6 +340,32 @@ TABLE = (
     Code("E3504", E, "an oracle cannot take these programs (it needs a vertex and a fragment "
          "program; uniform blocks; inputs without semantics)",
          "cgpy conform scene.toml --oracle cgc-glsl   # a scene with one program", "cmd"),
+    # -- E36xx: RetroArch presets and chains -------------------------------------------------
+    Code("E3600", E, "a RetroArch preset (.cgp) cannot be read (missing, a folder, too big)",
+         "from cgpy.formats.retroarch.preset import load_preset\nload_preset('missing.cgp')",
+         "python"),
+    Code("E3601", E, "a preset has no usable 'shaders = N' (missing, 0 or not a number)",
+         _PRESET + "'shaders = none\\n')\nload_preset('p.cgp')", "python"),
+    Code("E3602", E, "a preset's pass count names a pass that has no shaderN line",
+         _PRESET + "'shaders = 2\\nshader0 = a.cg\\n')\nopen('a.cg', 'w')\n"
+         "load_preset('p.cgp')", "python"),
+    Code("E3603", E, "a preset's shaderN names a file that does not exist",
+         _PRESET + "'shaders = 1\\nshader0 = missing.cg\\n')\nload_preset('p.cgp')",
+         "python"),
+    Code("E3604", E, "a scale type other than source, viewport or absolute",
+         _PRESET + "'shaders = 1\\nshader0 = a.cg\\nscale_type0 = screen\\n')\n"
+         "open('a.cg', 'w')\nload_preset('p.cgp')", "python"),
+    Code("E3605", E, "a preset value that must be a number is not one (scale, frame_count_mod, "
+         "a parameter)", _PRESET + "'shaders = 1\\nshader0 = a.cg\\nscale_type0 = source"
+         "\\nscale0 = big\\n')\nopen('a.cg', 'w')\nload_preset('p.cgp')", "python"),
+    Code("E3606", E, "a name in a preset's textures list has no path line",
+         _PRESET + "'shaders = 1\\nshader0 = a.cg\\ntextures = LUT\\n')\n"
+         "open('a.cg', 'w')\nload_preset('p.cgp')", "python"),
+    Code("E3607", E, "a preset's texture (LUT) file does not exist",
+         _PRESET + "'shaders = 1\\nshader0 = a.cg\\ntextures = LUT\\nLUT = no.png\\n')\n"
+         "open('a.cg', 'w')\nload_preset('p.cgp')", "python"),
+    Code("E3608", E, "a preset's #reference is missing, loops back or is over 16 deep",
+         _PRESET + "'#reference \"p.cgp\"\\n')\nload_preset('p.cgp')", "python"),
     # -- warnings ----------------------------------------------------------------------------
     Code("W0002", W, "an #include file is not found in the file's folder or the -I folders; "
          "the directive is ignored, as cgc ignores it", '#include "missing.cgh"\n'
@@ -372,6 +404,33 @@ TABLE = (
          "cgpy run v.cg f.cg   # v.cg reads TEXCOORD3, which the teapot does not have", "cmd"),
     Code("W3004", W, "--normalize of a vector that is not finite: it becomes NaN",
          "cgpy run v.cg f.cg --uniform lightDir=inf,0,0 --normalize lightDir", "cmd"),
+    Code("W3600", W, "a preset line 'key=value' without spaces: RetroArch reads 'key=value' as "
+         "the key and ignores the line",
+         _PRESET_W + "'shaders = 1\\nshader0=a.cg\\nshader0 = a.cg\\n')\n" + _WARN, "python"),
+    Code("W3601", W, "an unknown wrap mode; RetroArch uses clamp_to_border",
+         _PRESET_W + "'shaders = 1\\nshader0 = a.cg\\nwrap_mode0 = clamp\\n')\n" + _WARN,
+         "python"),
+    Code("W3602", W, "a preset boolean that is not true, false, 1 or 0; RetroArch leaves it unset",
+         _PRESET_W + "'shaders = 1\\nshader0 = a.cg\\nfilter_linear0 = yes\\n')\n" + _WARN,
+         "python"),
+    Code("W3603", W, "a preset number followed by other text; RetroArch reads the number",
+         _PRESET_W + "'shaders = 1\\nshader0 = a.cg\\nscale_type0 = source\\n"
+         "scale0 = 2x\\n')\n" + _WARN, "python"),
+    Code("W3604", W, "a preset key for a pass beyond the 'shaders' count; RetroArch ignores it",
+         _PRESET_W + "'shaders = 1\\nshader0 = a.cg\\nshader1 = a.cg\\n')\n" + _WARN,
+         "python"),
+    Code("W3605", W, "more passes (or textures) than RetroArch holds (64); the rest are ignored",
+         _PRESET_W + "'shaders = 65\\n' + ''.join(f'shader{i} = a.cg\\n' for i in range(65)))"
+         "\n" + _WARN, "python"),
+    Code("W3606", W, "a name in a preset's parameters list with no value line",
+         _PRESET_W + "'shaders = 1\\nshader0 = a.cg\\nparameters = GAIN\\n')\n" + _WARN,
+         "python"),
+    Code("W3607", W, "a preset's #include cannot be read (or is over 16 deep); RetroArch skips it",
+         _PRESET_W + "'#include \"no.cfg\"\\nshaders = 1\\nshader0 = a.cg\\n')\n" + _WARN,
+         "python"),
+    Code("W3608", W, "a preset key set twice; RetroArch keeps the first value",
+         _PRESET_W + "'shaders = 1\\nshaders = 2\\nshader0 = a.cg\\n')\n" + _WARN,
+         "python"),
 )
 
 CODES: dict[str, Code] = {c.code: c for c in TABLE}

@@ -32,6 +32,7 @@ LAYERS: tuple[tuple[str, ...], ...] = (
 INNER: dict[str, tuple[tuple[str, ...], ...]] = {
     "backends": (("glsl", "numpy"),),
     "runtime": (
+        ("chain",),  # RetroArch shader chains (spec: plain data) over either runner
         ("backend",),  # choosing and opening a renderer
         ("refine",),  # supersampling and mesh refinement over either renderer
         ("gpu", "cpu"),  # the two runners
