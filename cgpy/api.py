@@ -16,6 +16,7 @@ from cgpy.ir.nodes import InterfaceVar, Stage  # the field `ir` hides the module
 if TYPE_CHECKING:
     from cgpy.backends.glsl.reflection import GlslOutput, Reflection
     from cgpy.backends.glsl.targets import Target
+    from cgpy.frontend.pragmas import PragmaParameter
 
 
 @dataclass
@@ -27,6 +28,8 @@ class CompiledProgram:
     sources: SourceRegistry
     path: str
     entry: str
+    #: the program's ``#pragma parameter`` lines (RetroArch's tunable values), in order
+    pragma_parameters: list[PragmaParameter] = field(default_factory=list)
     _glsl: dict[str, GlslOutput] = field(default_factory=dict, repr=False)
 
     @property
@@ -163,7 +166,9 @@ def _compile(
             program = build_program(checker, entry, stage, diags, path)
     if diags.has_errors or program is None:
         raise CgError(_ordered(diags.items), sources)
-    return CompiledProgram(program, _ordered(diags.items), sources, path, entry)
+    return CompiledProgram(
+        program, _ordered(diags.items), sources, path, entry, list(pre.parameters)
+    )
 
 
 def _ordered(items: list[Diagnostic]) -> list[Diagnostic]:

@@ -37,11 +37,17 @@ def describe(program) -> dict:
                 "location": slot.location if slot is not None else None,
             }
         )
+    pragmas = [
+        {"name": p.name, "label": p.label, "default": p.default, "minimum": p.minimum,
+         "maximum": p.maximum, "step": p.step}
+        for p in program.pragma_parameters
+    ]  # fmt: skip
     return {
         "file": program.path,
         "entry": program.entry,
         "stage": program.stage.value,
         "parameters": params,
+        "pragma_parameters": pragmas,
     }
 
 
@@ -82,4 +88,16 @@ def run(args: argparse.Namespace) -> int:
     widths = [max(len(r[i]) for r in rows) for i in range(len(head))]
     for r in rows:
         print("  ".join(c.ljust(w) for c, w in zip(r, widths, strict=True)).rstrip())
+    if info["pragma_parameters"]:
+        # RetroArch's '#pragma parameter' lines: the uniform of that name starts at the default
+        print("#pragma parameter (RetroArch):")
+        pragma_head = ("name", "label", "default", "min", "max", "step")
+        pragma_rows: list[tuple[str, ...]] = [pragma_head] + [
+            (p["name"], p["label"], *(f"{p[k]:g}" for k in ("default", "minimum", "maximum",
+                                                            "step")))
+            for p in info["pragma_parameters"]
+        ]
+        widths = [max(len(r[i]) for r in pragma_rows) for i in range(len(pragma_head))]
+        for row in pragma_rows:
+            print("  " + "  ".join(c.ljust(w) for c, w in zip(row, widths, strict=True)).rstrip())
     return 0

@@ -176,7 +176,13 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         epilog=_EPILOG,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    p.add_argument("inputs", nargs="+", metavar="FILE", help="SCENE.toml, or VERTEX.cg FRAGMENT.cg")
+    p.add_argument(
+        "inputs",
+        nargs="+",
+        metavar="FILE",
+        help="SCENE.toml, VERTEX.cg FRAGMENT.cg, or a RetroArch PRESET.cgp (or SHADER.cg) "
+        "with --input",
+    )
     p.add_argument(
         "-o",
         "--output",
@@ -187,6 +193,9 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     add_scene_options(p)
     add_backend_options(p)
     add_quality_option(p)
+    from cgpy.cli.retroarch import add_chain_options
+
+    add_chain_options(p)
     p.set_defaults(handler=run)
     return p
 
@@ -296,10 +305,17 @@ def run(args: argparse.Namespace) -> int:
         render_error,
         render_options,
     )
+    from cgpy.cli.retroarch import is_chain, run_chain
     from cgpy.runtime.backend import open_renderer
     from cgpy.runtime.host.animation import output_kind, progress, write_frames
     from cgpy.runtime.host.params import render_warnings
 
+    if is_chain(args):
+        return run_chain(args)
+    if getattr(args, "input", None) is not None:
+        print("cgpy run: error: --input is for a RetroArch preset (.cgp) or shader (.cg)",
+              file=sys.stderr)
+        return 2
     try:
         scene = build_scene(args)
     except UsageError as e:

@@ -366,6 +366,18 @@ TABLE = (
          "open('a.cg', 'w')\nload_preset('p.cgp')", "python"),
     Code("E3608", E, "a preset's #reference is missing, loops back or is over 16 deep",
          _PRESET + "'#reference \"p.cgp\"\\n')\nload_preset('p.cgp')", "python"),
+    Code("E3610", E, "a pass's shader does not compile (at the preset line that names it; the "
+         "compiler's diagnostics follow)", "cgpy run p.cgp --input frame.png  # shader0: a .cg "
+         "with no main_fragment", "cmd"),
+    Code("E3611", E, "the input frames of a chain cannot be read (no image, an empty folder, "
+         "frames of different sizes)", "cgpy run p.cgp --input empty_folder/", "cmd"),
+    Code("E3612", E, "a preset's texture (LUT) image does not load",
+         "cgpy run p.cgp --input frame.png  # LUT = notes.txt", "cmd"),
+    Code("E3613", E, "--param names a parameter no pass declares with #pragma parameter",
+         "cgpy run p.cgp --input frame.png --param NOSUCH=1", "cmd"),
+    Code("E3614", E, "a chain's sizes cannot be used (a texture smaller than the frame, a "
+         "viewport or FBO over 16384 pixels a side)",
+         "cgpy run p.cgp --input frame.png --texture-size 8x8", "cmd"),
     # -- warnings ----------------------------------------------------------------------------
     Code("W0002", W, "an #include file is not found in the file's folder or the -I folders; "
          "the directive is ignored, as cgc ignores it", '#include "missing.cgh"\n'
@@ -431,6 +443,12 @@ TABLE = (
     Code("W3608", W, "a preset key set twice; RetroArch keeps the first value",
          _PRESET_W + "'shaders = 1\\nshaders = 2\\nshader0 = a.cg\\n')\n" + _WARN,
          "python"),
+    Code("W3609", W, "a '#pragma parameter' line RetroArch cannot read (it needs NAME \"label\" "
+         "default minimum maximum); ignored",
+         '#pragma parameter GAIN "gain"\nfloat4 main() : COLOR { return 1; }'),
+    Code("W3610", W, "a preset sets a parameter that no pass declares; it is not used",
+         "cgpy run p.cgp --input frame.png  # parameters = \"GAIN\", no #pragma parameter GAIN",
+         "cmd"),
 )
 
 CODES: dict[str, Code] = {c.code: c for c in TABLE}

@@ -26,6 +26,7 @@ from typing import Any
 from cgpy.core.diagnostics import DiagnosticBag
 from cgpy.core.source import SourceFile, SourceRegistry, Span
 from cgpy.frontend.limits import MAX_INCLUDE_DEPTH, MAX_INCLUDES, MAX_SOURCE_BYTES, MAX_TOKENS
+from cgpy.frontend.pragmas import PragmaParameter, is_parameter_pragma, parse_parameter
 from cgpy.frontend.reading import SourceTooLarge, read_source, strip_bom, unix_newlines
 
 _WORD = set("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_.")
@@ -38,6 +39,8 @@ class PreprocessedText:
 
     text: str
     main_file: str
+    #: the ``#pragma parameter`` lines read, in order (``cgpy.frontend.pragmas``)
+    parameters: list[PragmaParameter] = field(default_factory=list)
     _offsets: list[int] = field(default_factory=list)
     _origins: list[tuple[str, int, int]] = field(default_factory=list)
 
@@ -289,6 +292,7 @@ def preprocess(
     pp.parse(text, name)
 
     out = io.StringIO()
+    parameters: list[PragmaParameter] = []
     offsets: list[int] = []
     origins: list[tuple[str, int, int]] = []
     pos = 0
@@ -324,17 +328,27 @@ def preprocess(
                         words.append(tokens[k].value)
                     k += 1
                 text = " ".join(words)
+                span = _token_span(tok, lines, file_texts)
+                # the line as written, for the message (the tokens lose its spacing: 4.0 1.0
+                # came out as '4 . 0 1 . 0')
+                written = (lines.line_text(span.file, span.line) or "").strip() or f"#{text}"
+                body = written.split("pragma", 1)[1] if "pragma" in written else text
                 if text.count('"') % 2:  # cgc: C0101 EOF/EOL inside preprocessor string
-                    diags.error(
-                        "E0008", "the line ends inside the #pragma's string",
-                        _token_span(tok, lines, file_texts),
-                    )
+                    diags.error("E0008", "the line ends inside the #pragma's string", span)
+                elif is_parameter_pragma(body):
+                    param = parse_parameter(body, span)
+                    if param is None:
+                        diags.warning(
+                            "W3609",
+                            f"'{written}' is not a parameter RetroArch can read (#pragma "
+                            'parameter NAME "label" default minimum maximum [step]); ignored',
+                            span,
+                        )
+                    else:
+                        parameters.append(param)
                 else:
-                    diags.warning(
-                        "W0004",
-                        f"'#{text}' ignored: cgpy has no use for pragmas",
-                        _token_span(tok, lines, file_texts),
-                    )
+                    diags.warning("W0004", f"'{written}' ignored: cgpy has no use for pragmas",
+                                  span)
                 i = k
                 continue
         at_line_start = False
@@ -355,6 +369,7 @@ def preprocess(
         prev = tok
         i += 1
     result = PreprocessedText(out.getvalue(), name)
+    result.parameters = parameters
     result._offsets = offsets
     result._origins = origins
     return result

@@ -51,7 +51,9 @@ from cgpy.backends.numpy.quads import coarse_derivatives, per_quad
 
 Kind = Literal["1D", "2D", "3D", "CUBE", "RECT"]
 Filter = Literal["nearest", "linear", "mipmap"]
-Wrap = Literal["repeat", "clamp"]
+#: GL's wrap modes: REPEAT, CLAMP_TO_EDGE, CLAMP_TO_BORDER (border colour (0, 0, 0, 0), GL's
+#: default) and MIRRORED_REPEAT; the last two applied to texel indices as the GL spec says
+Wrap = Literal["repeat", "clamp", "border", "mirror"]
 Format = Literal["rgba8", "float"]
 
 _F32 = np.float32
@@ -513,7 +515,15 @@ class Texture:
             s, t, r = shifted
         wide = np.int64 if self._aos else np.float64
 
+        border = "border" in self.wrap
+
         def data(f: np.ndarray, k: np.ndarray, j: np.ndarray, i: np.ndarray) -> np.ndarray:
+            if border:  # indices outside the texture read the border colour, (0, 0, 0, 0)
+                outside = (i < 0) | (i >= w) | (j < 0) | (j >= h) | (k < 0) | (k >= d)
+                i, j, k = np.clip(i, 0, w - 1), np.clip(j, 0, h - 1), np.clip(k, 0, d - 1)
+                picked: np.ndarray = store[f, k, j, i].astype(wide)
+                picked[outside] = 0
+                return picked
             result: np.ndarray = store[f, k, j, i].astype(wide)
             return result
 
@@ -607,6 +617,13 @@ def _is_pot(n: int) -> bool:
 
 
 def _wrap(i: np.ndarray, n: int, mode: Wrap) -> np.ndarray:
+    if mode == "border":  # -1 and n stand for the border (see _sample_level)
+        clipped: np.ndarray = np.clip(i, -1, n)
+        return clipped
+    if mode == "mirror":  # GL: (size - 1) - mirror((i mod 2 size) - size)
+        m = np.mod(i, 2 * n)
+        mirrored: np.ndarray = np.where(m < n, m, 2 * n - 1 - m)
+        return mirrored
     result: np.ndarray = np.mod(i, n) if mode == "repeat" else np.clip(i, 0, n - 1)
     return result
 

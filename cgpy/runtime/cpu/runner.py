@@ -187,6 +187,9 @@ class CPURunner:
         for b in bindings.uniforms:
             uniforms[b.program][b.var.cg_name] = b.value
         for s in bindings.samplers:
+            if s.image is not None:
+                textures[s.program][s.var.cg_name] = s.image
+                continue
             if not _sampler_texture_ok(s.var.type):
                 textures[s.program][s.var.cg_name] = None
                 continue

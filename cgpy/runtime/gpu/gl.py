@@ -216,6 +216,24 @@ def _set_sampling(tex: Any, filt: str, clamp: bool) -> None:
         tex.filter = (moderngl.LINEAR, moderngl.LINEAR)
 
 
+#: GL wrap modes by RetroArch's names (gl_wrap_type_to_enum)
+_GL_WRAP = {"clamp_to_border": 0x812D, "clamp_to_edge": 0x812F, "repeat": 0x2901,
+            "mirrored_repeat": 0x8370}  # fmt: skip
+_TEXTURE_2D, _WRAP_S, _WRAP_T = 0x0DE1, 0x2802, 0x2803
+
+
+def set_wrap(tex: Any, mode: str) -> None:
+    """Set a 2D moderngl texture's wrap mode to one of GL's four (moderngl itself sets only
+    REPEAT and CLAMP_TO_EDGE); the border colour stays GL's default (0, 0, 0, 0).  The texture
+    is left bound on unit 0."""
+    from cgpy.runtime.gpu.texture1d import _library
+
+    gl = _library()
+    tex.use(location=0)
+    gl.glTexParameteri(_TEXTURE_2D, _WRAP_S, _GL_WRAP[mode])
+    gl.glTexParameteri(_TEXTURE_2D, _WRAP_T, _GL_WRAP[mode])
+
+
 def read_depth(fbo: Any, size: tuple[int, int]) -> np.ndarray:
     """The framebuffer's depth attachment as (h, w) float64 window z, bottom row first."""
     w, h = size
@@ -375,7 +393,7 @@ class GLRunner:
             made = [
                 self._texture(spec, s.kind, s.var.cg_name) if spec else self._black_texture()
                 for spec in specs
-            ]
+            ] if s.image is None else [s.image]
             placed.append((name, made))
         unit = 0
         for name, made in placed:
@@ -406,15 +424,22 @@ class GLRunner:
         return RenderResult(image=image, coverage=depth < 1.0, depth=depth, backend="gpu",
                             seconds=time.perf_counter() - t0)  # fmt: skip
 
-    def draw(self, bindings: Bindings, clear: Sequence[float] = (0.0, 0.0, 0.3)) -> None:
-        """Draw the mesh once into the framebuffer, without reading it back."""
+    def draw(
+        self,
+        bindings: Bindings,
+        clear: Sequence[float] = (0.0, 0.0, 0.3),
+        target: tuple[Any, tuple[int, int]] | None = None,
+    ) -> None:
+        """Draw the mesh once into the framebuffer, without reading it back; ``target`` is
+        another framebuffer and the viewport (from its corner) to draw into instead (a
+        RetroArch chain's pass: a texture larger than the image it holds)."""
         import moderngl
 
         if self._vao is None:
             raise RuntimeError("set_mesh() first")
         self.apply(bindings)
-        self.fbo.use()
-        w, h = self.size
+        fbo, (w, h) = target if target is not None else (self.fbo, self.size)
+        fbo.use()
         self.ctx.viewport = (0, 0, w, h)
         self.ctx.disable(moderngl.CULL_FACE | moderngl.BLEND)
         self.ctx.enable(moderngl.DEPTH_TEST)
@@ -423,7 +448,7 @@ class GLRunner:
         # context, and the NumPy backend) filter each face alone, clamped to its edge
         self.ctx.disable_direct(TEXTURE_CUBE_MAP_SEAMLESS)
         r, g, b = (float(c) for c in clear[:3])
-        self.fbo.clear(r, g, b, 1.0, depth=1.0)
+        fbo.clear(r, g, b, 1.0, depth=1.0, viewport=None)
         self._vao.render(moderngl.TRIANGLES, vertices=self._vertex_count)
 
     def release(self) -> None:

@@ -144,6 +144,10 @@ class BoundSampler:
     var: InterfaceVar
     texture: TextureSpec | None
     elements: list[TextureSpec | None] | None = None
+    #: a texture the runner already holds, in its own kind (a moderngl texture for the GPU
+    #: runner, a NumPy ``Texture`` for the CPU runner): what a RetroArch chain binds, a pass's
+    #: output or the frame; it wins over ``texture``
+    image: Any = None
 
     @property
     def kind(self) -> SamplerKind:
@@ -244,6 +248,11 @@ def _split_element(name: str) -> tuple[str, int | None]:
     if m:
         return m.group(1), int(m.group(2))
     return name, None
+
+
+def default_value(var: InterfaceVar) -> np.ndarray:
+    """The value a uniform nobody sets has: its initialiser, else zeros (flat, row by row)."""
+    return _default_of(var)
 
 
 def _default_of(var: InterfaceVar) -> np.ndarray:
@@ -570,7 +579,23 @@ def _value_for(
             raise error(
                 "E3026", f"uniform '{var.cg_name}' of {prog.label} : {var.semantic}: {e}", var.span
             ) from None
+    pragma = pragma_default(prog, var)
+    if pragma is not None:
+        return pragma, "pragma"
     return _check_kind(_default_of(var), var, "default"), "default"
+
+
+def pragma_default(prog: HostProgram, var: InterfaceVar) -> np.ndarray | None:
+    """The default of a ``#pragma parameter`` of ``var``'s name (RetroArch's convention), for a
+    float uniform of one component; None where there is none."""
+    if _leaf_count(var.type) != 1 or base_kind(var.type) not in (
+        ScalarKind.FLOAT, ScalarKind.HALF, ScalarKind.FIXED,
+    ):  # fmt: skip
+        return None
+    for param in getattr(prog.compiled, "pragma_parameters", None) or ():
+        if param.name == var.cg_name:
+            return np.asarray([param.default], dtype=np.float64)
+    return None
 
 
 def missing_varyings(vertex: HostProgram, fragment: HostProgram) -> list[CgError]:

@@ -1,0 +1,179 @@
+"""``cgpy run PRESET.cgp --input FRAME`` (and ``cgpy run SHADER.cg --input FRAME``, a bare
+shader being a one-pass chain): a RetroArch shader chain drawn as RetroArch draws it.
+
+    cgpy run PRESET.cgp --input FRAME.png|DIR|ANIM.gif [-o OUT.png|OUT.gif|frame%03d.png]
+        [--output-size WxH | --scale N] [--texture-size WxH] [--frame-count N] [--frames N]
+        [--param NAME=V ...] [--smooth] [--backend gpu|numpy]
+
+A .png output holds the last frame; a .gif or a numbered pattern every frame.  Nothing is
+written unless every frame was drawn.  Exit status: 0 done, 1 a bad preset, shader or input,
+2 usage.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import Any
+
+from cgpy.core.diagnostics import CgError, DiagnosticBag, error
+
+#: the longest side of a viewport, a texture or an FBO (a GL driver's usual maximum)
+MAX_SIDE = 16384
+
+
+def add_chain_options(p: argparse.ArgumentParser) -> None:
+    """The options of a RetroArch chain (``cgpy run PRESET.cgp``)."""
+    from cgpy.cli.options import size_type
+
+    g = p.add_argument_group("RetroArch presets (.cgp) and shaders (.cg with --input)")
+    g.add_argument("--input", metavar="FRAME",
+                   help="the frame(s) a preset runs on: an image, a folder of images (name "
+                   "order) or an animated GIF")  # fmt: skip
+    size = g.add_mutually_exclusive_group()
+    size.add_argument("--output-size", type=size_type(1, MAX_SIDE), metavar="WxH",
+                      help="the viewport (default: the size the chain's scales give the frame)")
+    size.add_argument("--scale", type=_positive_float, metavar="N",
+                      help="the viewport as N times the frame")
+    g.add_argument("--texture-size", type=size_type(1, MAX_SIDE), metavar="WxH",
+                   help="the texture the frame is uploaded into (default: RetroArch's GL "
+                   "driver's, 256 x 2^k square)")  # fmt: skip
+    g.add_argument("--frame-count", type=_count, default=0, metavar="N",
+                   help="IN.frame_count of the first frame (0)")
+    g.add_argument("--param", action="append", type=_param, default=[], metavar="NAME=V",
+                   help="set a #pragma parameter (over the preset's value)")
+    g.add_argument("--smooth", action="store_true",
+                   help="RetroArch's video_smooth: passes without filter_linearN filter linearly")
+
+
+def _positive_float(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got '{text}'") from None
+    if not 0 < value <= 64:
+        raise argparse.ArgumentTypeError(f"--scale {text}: expected a number in (0, 64]")
+    return value
+
+
+def _count(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, got '{text}'") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError("expected 0 or more")
+    return value
+
+
+def _param(text: str) -> tuple[str, float]:
+    name, eq, value = text.partition("=")
+    if not eq or not name.strip():
+        raise argparse.ArgumentTypeError(f"expected NAME=VALUE, got '{text}'")
+    try:
+        return name.strip(), float(value)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"--param {name}: '{value}' is not a number") from None
+
+
+def is_chain(args: argparse.Namespace) -> bool:
+    """Whether ``cgpy run``'s inputs are a RetroArch chain: a .cgp, or one .cg with --input."""
+    inputs = [str(i) for i in args.inputs]
+    if len(inputs) != 1:
+        return False
+    suffix = Path(inputs[0]).suffix.lower()
+    return suffix == ".cgp" or (suffix == ".cg" and getattr(args, "input", None) is not None)
+
+
+def _viewport(args: argparse.Namespace, chain: Any, frame: tuple[int, int]) -> tuple[int, int]:
+    from cgpy.runtime.chain.plan import natural_viewport
+
+    if args.output_size is not None:
+        return tuple(args.output_size)
+    if args.scale is not None:
+        return max(1, round(frame[0] * args.scale)), max(1, round(frame[1] * args.scale))
+    return natural_viewport(chain, frame)
+
+
+def _check_sizes(plans: list[Any], frame: tuple[int, int], viewport: tuple[int, int]) -> None:
+    tex = plans[0].input_texture
+    if tex[0] < frame[0] or tex[1] < frame[1]:
+        raise error("E3614", f"--texture-size {tex[0]}x{tex[1]} is smaller than the frame "
+                    f"({frame[0]}x{frame[1]})")
+    if max(viewport) > MAX_SIDE:
+        raise error("E3614", f"the viewport {viewport[0]}x{viewport[1]} is over {MAX_SIDE} "
+                    "pixels a side")
+    for plan in plans:
+        if plan.fbo_size is not None and max(plan.fbo_size) > MAX_SIDE:
+            w, h = plan.fbo_size
+            raise error("E3614", f"pass {plan.number - 1} needs a {w}x{h} framebuffer, over "
+                        f"{MAX_SIDE} pixels a side", plan.spec.span("scale_type")
+                        if plan.spec is not None else None)  # fmt: skip
+
+
+def run_chain(args: argparse.Namespace) -> int:
+    from cgpy.cli.options import render_error
+    from cgpy.core.source import SourceRegistry
+    from cgpy.formats.retroarch.preset import load_preset
+    from cgpy.runtime.backend import choose
+    from cgpy.runtime.chain.frames import read_frames
+    from cgpy.runtime.chain.plan import plan_chain
+    from cgpy.runtime.chain.runner import ChainRunner
+    from cgpy.runtime.chain.spec import ChainSpec
+    from cgpy.runtime.host.animation import output_kind, write_frames
+
+    path = str(args.inputs[0])
+    if args.input is None:
+        print(f"cgpy run: error: {path} is a RetroArch preset: give the frame with --input "
+              "FRAME.png (or a folder, or a GIF)", file=sys.stderr)
+        return 2
+    bag = DiagnosticBag()
+    sources = SourceRegistry()
+    runner = None
+    try:
+        if path.lower().endswith(".cgp"):
+            chain = load_preset(path, bag, sources)
+        else:
+            if not Path(path).is_file():
+                raise error("E3001", f"no such file: {path}")
+            chain = ChainSpec.single(path)
+        if bag.items:
+            print(CgError(bag.items, sources).render(), file=sys.stderr)
+        frames = read_frames(args.input)
+        count = args.frames or len(frames)
+        frame = (frames[0].shape[1], frames[0].shape[0])
+        output = args.output or f"{Path(path).stem}.{'gif' if count > 1 else 'png'}"
+        kind = output_kind(output, 1 if output.lower().endswith(".png") else count)
+        viewport = _viewport(args, chain, frame)
+        texture = tuple(args.texture_size) if args.texture_size else None
+        _check_sizes(plan_chain(chain, frame, viewport, texture), frame, viewport)
+        choice = choose(args.backend, precision=args.precision)
+        params = dict(args.param)
+        for name, values in args.uniform:
+            if len(values) != 1:
+                raise error("E3613", f"--uniform {name}: a chain's parameters take one value")
+            params[name] = float(values[0])
+        runner = ChainRunner(
+            chain, frame, viewport, backend=choice.name, texture_size=texture,
+            parameters=params, video_smooth=args.smooth, include_dirs=args.include_dirs,
+            precision=args.precision or "float32",
+        )  # fmt: skip
+        for w in runner.warnings:
+            if w.code.startswith("W36"):
+                print(CgError([w], sources).render(), file=sys.stderr)
+        sequence = [frames[k % len(frames)] for k in range(count)]
+        images = list(runner.render(sequence, args.frame_count))
+        written = write_frames(output, images[-1:] if kind == "png" else images, args.fps or 25.0)
+    except CgError as e:
+        print(render_error(e if e.sources is not None else CgError(e.diagnostics, sources)),
+              file=sys.stderr)  # fmt: skip
+        return 1
+    finally:
+        if runner is not None:
+            runner.release()
+    what = written[0] if len(written) == 1 else f"{written[0]} ... {written[-1]}"
+    passes = len(chain.passes)
+    print(f"wrote {what} ({viewport[0]}x{viewport[1]}, {passes} pass{'es' if passes > 1 else ''}"
+          f", {count} frame{'s' if count != 1 else ''}, {choice.name})")
+    return 0

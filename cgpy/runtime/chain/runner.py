@@ -1,0 +1,327 @@
+"""Running a RetroArch chain on either backend, frame by frame, the way RetroArch's Cg driver
+(``gfx/drivers_shader/shader_gl_cg.c``) and GL driver (``gfx/drivers/gl.c``) do.
+
+What each pass's programs receive (``gl_cg_set_program_attributes``, ``gl_cg_set_params``):
+
+- ``IN.video_size``, ``IN.texture_size``: the image the pass reads and its texture;
+  ``IN.output_size``: the pass's own output; ``IN.frame_count`` (modulo ``frame_count_modN``),
+  ``IN.frame_direction`` (1: cgpy never rewinds); in both programs;
+- ``modelViewProj`` (or ``IN.mvp_matrix``): ortho(0, 1, 0, 1, -1, 1);
+- the input texture on the sampler bound to ``TEXUNIT0`` (or ``IN.texture``);
+- ``ORIG.*`` (and ``PASSPREVn`` of pass n): the frame; ``PREV``, ``PREV1`` .. ``PREV6``: the
+  frames before it (``texture``, ``video_size``, ``texture_size``); before the first frames
+  they are the first frame's texture with its texture's size, as the driver initialises them;
+- ``PASSn.*``, ``PASSPREVk.*`` and each pass's alias: the output of pass n (1-based);
+- the LUT samplers by name; every ``#pragma parameter`` uniform its current value (the
+  ``#pragma`` default, then the preset, then ``--param``);
+- the vertex attributes by semantic: POSITION the quad, TEXCOORD0 its texture coordinates,
+  COLOR white, TEXCOORD1 the LUT coordinates (0, 0) .. (1, 1).
+
+Uniforms nothing here sets keep their default, silently, as the Cg runtime leaves them.  The
+geometry is ``cgpy.runtime.chain.plan``'s; the textures and targets ``surfaces``'.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator, Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from cgpy.core.diagnostics import CgError, Diagnostic, Severity, error
+from cgpy.ir.binding import attribute_location
+from cgpy.ir.types import ArrayType, SamplerType
+from cgpy.runtime.assets.meshes import Mesh
+from cgpy.runtime.chain.plan import (
+    FBO_VERTICES,
+    MVP,
+    SCREEN_VERTICES,
+    PassPlan,
+    Sampling,
+    history_depth,
+    plan_chain,
+    tex_coords,
+)
+from cgpy.runtime.chain.programs import PassPrograms, chain_defines, compile_pass
+from cgpy.runtime.chain.spec import ChainSpec, LutSpec
+from cgpy.runtime.chain.surfaces import CpuSurfaces, GpuSurfaces, Target
+from cgpy.runtime.host.params import (
+    Bindings,
+    BoundSampler,
+    BoundUniform,
+    HostProgram,
+    default_value,
+    pragma_default,
+)
+
+PREV_NAMES = ("PREV", "PREV1", "PREV2", "PREV3", "PREV4", "PREV5", "PREV6")
+
+
+@dataclass
+class TexInfo:
+    """What the driver knows of one texture a pass may read (``struct video_tex_info``)."""
+
+    texture: Any
+    video_size: tuple[int, int]
+    texture_size: tuple[int, int]
+
+
+@dataclass
+class _Pass:
+    plan: PassPlan
+    programs: PassPrograms
+    runner: Any
+    target: Target | None
+    names: set[str] = field(default_factory=set)
+
+
+def _quad(plan: PassPlan) -> Mesh:
+    xamt, yamt = tex_coords(plan.input_size, plan.input_texture)
+    vertices = SCREEN_VERTICES if plan.to_screen else FBO_VERTICES
+    positions = np.array([(x, y, 0.0) for x, y in vertices], dtype=np.float32)
+    tex = np.array([(0, 0), (xamt, 0), (0, yamt), (xamt, yamt)], dtype=np.float32)
+    lut = np.array([(0, 0, 0), (1, 0, 0), (0, 1, 0), (1, 1, 0)], dtype=np.float32)
+    # the strip 0 1 2 3 as GL draws it: (0 1 2) and (2 1 3)
+    return Mesh("retroarch quad", positions, np.array([[0, 1, 2], [2, 1, 3]], dtype=np.uint32),
+                texcoords=tex, tangents=lut, colors=np.ones((4, 4), dtype=np.float32))
+
+
+#: where the quad's attributes go (gl_cg_set_program_base_attrib): the LUT coordinates travel
+#: as the mesh's "tangent" array, the only spare one
+ROUTING: dict[int, str] = {
+    loc: attr
+    for sem, attr in (("POSITION", "position"), ("TEXCOORD0", "texcoord"), ("COLOR0", "color"),
+                      ("TEXCOORD1", "tangent"))
+    if (loc := attribute_location(sem)) is not None
+}  # fmt: skip
+
+
+def _is_sampler(var: Any) -> bool:
+    t = var.type
+    while isinstance(t, ArrayType):
+        t = t.element
+    return isinstance(t, SamplerType)
+
+
+class ChainRunner:
+    """A chain made ready on one backend: every pass compiled, its runner and FBO made.
+
+    ``render(frames)`` draws one output per frame (the frames (h, w, 4) uint8, bottom row first
+    as ``assets.images.load_texture`` gives them); each output is the viewport, bottom row
+    first."""
+
+    def __init__(
+        self,
+        chain: ChainSpec,
+        frame_size: tuple[int, int],
+        viewport: tuple[int, int],
+        *,
+        backend: str = "gpu",
+        texture_size: tuple[int, int] | None = None,
+        parameters: Mapping[str, float] | None = None,
+        video_smooth: bool = False,
+        include_dirs: list[str] | None = None,
+        precision: str = "float32",
+    ) -> None:
+        self.chain = chain
+        self.frame_size = frame_size
+        self.viewport = viewport
+        self.plans = plan_chain(chain, frame_size, viewport, texture_size, video_smooth)
+        self.texture_size = self.plans[0].input_texture
+        self.warnings: list[Diagnostic] = []
+        self.surfaces: Any = (
+            GpuSurfaces() if backend == "gpu" else CpuSurfaces(precision=precision)
+        )
+        defines = chain_defines(chain)
+        compiled: list[PassPrograms] = []
+        for plan in self.plans:
+            programs = compile_pass(plan.spec, defines, include_dirs, plan.number - 1)
+            compiled.append(programs)
+            self.warnings.extend(programs.warnings)
+        self.parameters = self._parameters(compiled, parameters or {})
+        self.passes: list[_Pass] = []
+        try:
+            for k, (plan, programs) in enumerate(zip(self.plans, compiled, strict=True)):
+                reader = (self.plans[k + 1].input_sampling if k + 1 < len(self.plans)
+                          else plan.input_sampling)  # fmt: skip
+                target = None if plan.to_screen else self.surfaces.target(plan, reader)
+                runner = self.surfaces.runner(programs.vertex, programs.fragment,
+                                              plan.output_size)  # fmt: skip
+                runner.set_mesh(_quad(plan), ROUTING)
+                runner.warnings.clear()  # inputs the quad has no data for read GL's defaults
+                names = {v.cg_name for p in (programs.vertex, programs.fragment)
+                         for v in p.uniforms()}  # fmt: skip
+                self.passes.append(_Pass(plan, programs, runner, target, names))
+            self.luts = {lut.name: self._lut(lut) for lut in chain.luts}
+        except BaseException:
+            self.release()
+            raise
+        used = set().union(*(p.names for p in self.passes))
+        self.history = history_depth(used)
+        self.slots: list[Any] = [None] * (self.history + 1)
+        self.frame_index = 0
+        self.prev: list[TexInfo] = []
+
+    # ------------------------------------------------------------------ setup
+
+    def _parameters(self, compiled: list[PassPrograms], given: Mapping[str, float]) -> dict:
+        """Each ``#pragma parameter``'s value: its default, the preset's, then ``given``."""
+        declared: dict[str, float] = {}
+        for programs in compiled:
+            for p in programs.pragma_parameters:
+                declared.setdefault(p.name, p.default)
+        values = dict(declared)
+        for p in self.chain.parameters:
+            if p.name in declared:
+                values[p.name] = p.value
+            elif p.listed:
+                self.warnings.append(Diagnostic(
+                    Severity.WARNING, "W3610",
+                    f"the preset sets parameter '{p.name}', which no pass declares with "
+                    "#pragma parameter; it is not used",
+                    None if self.chain.source is None or p.line is None
+                    else _span(self.chain.source, p.line),
+                ))  # fmt: skip
+        for name, value in given.items():
+            if name not in declared:
+                known = ", ".join(sorted(declared)) or "none"
+                raise error("E3613", f"--param {name}: no pass declares a parameter of that name "
+                            f"with #pragma parameter (the chain has: {known})")
+            values[name] = float(value)
+        return values
+
+    def _lut(self, lut: LutSpec) -> Any:
+        from cgpy.runtime.assets.images import load_texture
+
+        try:
+            image = load_texture(lut.path)[::-1]  # top row first: uploaded row 0 at t = 0
+        except CgError as e:
+            reason = e.diagnostics[0].message if e.diagnostics else str(e)
+            raise CgError([Diagnostic(Severity.ERROR, "E3612",
+                                      f"texture {lut.name} does not load: {reason}",
+                                      lut.span())]) from None  # fmt: skip
+        sampling = Sampling(True if lut.linear is None else lut.linear, lut.wrap_mode, lut.mipmap)
+        return self.surfaces.texture(np.ascontiguousarray(image), sampling)
+
+    # ------------------------------------------------------------------ frames
+
+    def _upload(self, frame: np.ndarray) -> TexInfo:
+        """The frame into its history slot's texture (the frame's top row at t = 0)."""
+        from cgpy.runtime.chain.surfaces import embed
+
+        h, w = frame.shape[:2]
+        if (w, h) != self.frame_size:
+            raise error("E3611", f"frame {self.frame_index} is {w}x{h}; the first was "
+                        f"{self.frame_size[0]}x{self.frame_size[1]}")
+        data = embed(np.ascontiguousarray(frame[::-1]), self.texture_size, (0, 0, 0, 0))
+        slot = self.frame_index % len(self.slots)
+        self.slots[slot] = self.surfaces.texture(data, self.plans[0].input_sampling,
+                                                 self.slots[slot])  # fmt: skip
+        return TexInfo(self.slots[slot], self.frame_size, self.texture_size)
+
+    def render_frame(self, frame: np.ndarray, frame_count: int) -> np.ndarray:
+        """One frame through the chain; the viewport, bottom row first."""
+        orig = self._upload(frame)
+        if not self.prev:  # gl2_init_textures_data: every PREV is texture 0, full size
+            self.prev = [TexInfo(orig.texture, self.texture_size, self.texture_size)
+                         for _ in PREV_NAMES]  # fmt: skip
+        outputs: list[TexInfo] = []
+        source = orig
+        for p in self.passes:
+            bindings = self._bindings(p, source, orig, outputs, frame_count)
+            self.surfaces.draw(p.runner, bindings, p.target)
+            if p.target is not None:
+                source = TexInfo(p.target.texture, p.plan.output_size, p.target.size)
+                outputs.append(source)
+        image = self.surfaces.screen(self.passes[-1].runner)
+        # gl_renderchain_bind_prev_texture: this frame becomes PREV
+        self.prev = [orig, *self.prev[:-1]]
+        self.frame_index += 1
+        return image
+
+    def render(self, frames: Sequence[np.ndarray], frame_count: int = 0) -> Iterator[np.ndarray]:
+        for k, frame in enumerate(frames):
+            yield self.render_frame(frame, frame_count + k)
+
+    # ------------------------------------------------------------------ uniforms
+
+    def _values(self, p: _Pass, source: TexInfo, orig: TexInfo, outputs: list[TexInfo],
+                frame_count: int) -> tuple[dict[str, tuple[float, ...]], dict[str, Any]]:
+        """Every uniform value and sampler texture the driver sets for pass ``p``, by Cg name."""
+        plan = p.plan
+        mod = plan.spec.frame_count_mod if plan.spec is not None else 0
+        count = frame_count % mod if mod else frame_count
+        values: dict[str, tuple[float, ...]] = {
+            "IN.video_size": tuple(map(float, plan.input_size)),
+            "IN.texture_size": tuple(map(float, plan.input_texture)),
+            "IN.output_size": tuple(map(float, plan.output_size)),
+            "IN.frame_count": (float(count),),
+            "IN.frame_direction": (1.0,),
+            "modelViewProj": MVP,
+            "IN.mvp_matrix": MVP,
+        }
+        textures: dict[str, Any] = {"IN.texture": source.texture}
+
+        def info(prefix: str, t: TexInfo) -> None:
+            values[f"{prefix}.video_size"] = tuple(map(float, t.video_size))
+            values[f"{prefix}.texture_size"] = tuple(map(float, t.texture_size))
+            textures[f"{prefix}.texture"] = t.texture
+
+        number = plan.number if plan.index is not None else len(self.chain.passes) + 1
+        # later names win, as the driver looks each handle up only while it is unset: set the
+        # ones it finds first last
+        for k in range(len(self.prev) - 1, -1, -1):
+            info(PREV_NAMES[k], self.prev[k])
+        for j in range(len(outputs) - 1, -1, -1):
+            alias = self.chain.passes[j].alias if j < len(self.chain.passes) else ""
+            if alias:
+                info(alias, outputs[j])
+            info(f"PASSPREV{number - (j + 1)}", outputs[j])
+            info(f"PASS{j + 1}", outputs[j])
+        if number > 1:
+            info(f"PASSPREV{number}", orig)
+        info("ORIG", orig)
+        for name, tex in self.luts.items():
+            textures[name] = tex
+        for name, value in self.parameters.items():
+            values.setdefault(name, (float(value),))
+        return values, textures
+
+    def _bindings(self, p: _Pass, source: TexInfo, orig: TexInfo, outputs: list[TexInfo],
+                  frame_count: int) -> Bindings:
+        values, textures = self._values(p, source, orig, outputs, frame_count)
+        out = Bindings()
+        programs: tuple[HostProgram, HostProgram] = (p.programs.vertex, p.programs.fragment)
+        for index, prog in enumerate(programs):
+            samplers = [v for v in prog.uniforms() if _is_sampler(v)]
+            for var in prog.uniforms():
+                if var in samplers:
+                    continue
+                if var.cg_name in values:
+                    value = np.asarray(values[var.cg_name], dtype=np.float64)
+                    if value.size != default_value(var).size:
+                        value = default_value(var)
+                else:
+                    found = pragma_default(prog, var)
+                    value = found if found is not None else default_value(var)
+                out.uniforms.append(BoundUniform(index, var, value, "chain"))
+            for var in samplers:
+                tex = textures.get(var.cg_name)
+                if tex is None and (var.semantic or "").upper() in ("TEXUNIT0", "TEX0"):
+                    tex = source.texture
+                if tex is None and len(samplers) == 1:
+                    tex = source.texture  # the one sampler: the Cg runtime gives it unit 0
+                out.samplers.append(BoundSampler(index, var, None, image=tex))
+        return out
+
+    def release(self) -> None:
+        for p in getattr(self, "passes", []):
+            p.runner.release()
+        self.surfaces.release()
+
+
+def _span(file: str, line: int) -> Any:
+    from cgpy.core.source import Span
+
+    return Span(file, line, 1)

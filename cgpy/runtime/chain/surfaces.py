@@ -1,0 +1,218 @@
+"""Textures and render targets of a chain on each backend: the frame's texture, the FBOs, the
+LUTs, and drawing one pass with the existing runners (``gpu.gl.GLRunner``, ``cpu.runner.
+CPURunner``).
+
+Both keep RetroArch's memory layout: a texture's row 0 is t = 0 and holds the image's top row
+(the frame is uploaded so, and FBO passes draw the quad unflipped, so every FBO holds its image
+the same way up); an image sits in the corner of a larger power-of-two texture whose other texels
+are the clear colour (FBOs) or zero (the frame's texture).  The last pass draws the quad flipped
+into the viewport, so what is read back from it, bottom row first, is the picture upright.
+
+sRGB framebuffers encode on write and decode on read (``GL_FRAMEBUFFER_SRGB`` on while drawing
+into FBOs, as RetroArch has it); float framebuffers keep the fragment colour unclamped.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from cgpy.runtime.chain.plan import CLEAR_COLOR, PassPlan, Sampling
+from cgpy.runtime.host.params import Bindings, HostProgram
+
+#: RetroArch's wrap names → the NumPy backend's
+_CPU_WRAP = {"clamp_to_border": "border", "clamp_to_edge": "clamp", "repeat": "repeat",
+             "mirrored_repeat": "mirror"}  # fmt: skip
+_FRAMEBUFFER_SRGB = 0x8DB9
+_SRGB8_ALPHA8 = 0x8C43
+
+
+def filter_name(s: Sampling) -> str:
+    """The runners' filter for a sampling: ``mipmap`` (trilinear) for a linear, mipmapped input;
+    a nearest, mipmapped one is sampled nearest from level 0 (the runners have no
+    NEAREST_MIPMAP_NEAREST)."""
+    if s.mipmap and s.linear:
+        return "mipmap"
+    return "linear" if s.linear else "nearest"
+
+
+def srgb_encode(c: np.ndarray) -> np.ndarray:
+    """Linear [0, 1] → sRGB (the GL spec's formula)."""
+    c = np.clip(np.nan_to_num(c.astype(np.float64)), 0.0, 1.0)
+    result: np.ndarray = np.where(c < 0.0031308, 12.92 * c, 1.055 * c ** (1 / 2.4) - 0.055)
+    return result
+
+
+def srgb_decode(c: np.ndarray) -> np.ndarray:
+    """sRGB [0, 1] → linear."""
+    result: np.ndarray = np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4)
+    return result
+
+
+def embed(image: np.ndarray, texture: tuple[int, int], fill: tuple[float, ...]) -> np.ndarray:
+    """``image`` (h, w, 4) in the corner of a (th, tw, 4) array filled with ``fill`` (values in
+    the image's own scale)."""
+    tw, th = texture
+    h, w = image.shape[:2]
+    out = np.empty((th, tw, 4), dtype=image.dtype)
+    out[...] = np.asarray(fill, dtype=image.dtype)
+    out[: min(h, th), : min(w, tw)] = image[:th, :tw]
+    return out
+
+
+@dataclass
+class Target:
+    """One FBO: its texture size, format and the sampling its reader uses; ``texture`` is what
+    samplers bind (the backend's own kind)."""
+
+    size: tuple[int, int]
+    image: tuple[int, int]
+    sampling: Sampling
+    float_fbo: bool = False
+    srgb_fbo: bool = False
+    texture: Any = None
+    framebuffer: Any = None
+
+
+class GpuSurfaces:
+    """The chain on the GPU runner: moderngl textures and framebuffers."""
+
+    backend = "gpu"
+
+    def __init__(self, ctx: Any = None) -> None:
+        from cgpy.runtime.gpu.gl import create_context
+
+        self.ctx = ctx if ctx is not None else create_context()
+        self._made: list[Any] = []
+
+    def _sample(self, tex: Any, s: Sampling) -> None:
+        import moderngl
+
+        from cgpy.runtime.gpu.gl import set_wrap
+
+        filt = filter_name(s)
+        if filt == "mipmap":
+            tex.build_mipmaps()
+            tex.filter = (moderngl.LINEAR_MIPMAP_LINEAR, moderngl.LINEAR)
+        elif filt == "nearest":
+            tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
+        else:
+            tex.filter = (moderngl.LINEAR, moderngl.LINEAR)
+        set_wrap(tex, s.wrap)
+
+    def texture(self, data: np.ndarray, s: Sampling, old: Any = None) -> Any:
+        """A texture of ``data`` (th, tw, 4) uint8, row 0 at t = 0; ``old`` is rewritten when it
+        has that size."""
+        th, tw = data.shape[:2]
+        raw = np.ascontiguousarray(data, dtype=np.uint8).tobytes()
+        if old is not None and old.size == (tw, th):
+            old.write(raw)
+            if filter_name(s) == "mipmap":
+                old.build_mipmaps()
+            return old
+        tex = self.ctx.texture((tw, th), 4, raw, alignment=1)
+        self._made.append(tex)
+        self._sample(tex, s)
+        return tex
+
+    def target(self, plan: PassPlan, reader: Sampling) -> Target:
+        assert plan.fbo_size is not None
+        tw, th = plan.fbo_size
+        t = Target(plan.fbo_size, plan.output_size, reader, plan.float_fbo, plan.srgb_fbo)
+        if plan.float_fbo:
+            tex = self.ctx.texture((tw, th), 4, dtype="f4")
+        elif plan.srgb_fbo:
+            tex = self.ctx.texture((tw, th), 4, internal_format=_SRGB8_ALPHA8)
+        else:
+            tex = self.ctx.texture((tw, th), 4)
+        self._sample(tex, reader)
+        t.texture = tex
+        t.framebuffer = self.ctx.framebuffer(color_attachments=[tex])
+        self._made += [tex, t.framebuffer]
+        return t
+
+    def runner(self, vertex: HostProgram, fragment: HostProgram, size: tuple[int, int]) -> Any:
+        from cgpy.runtime.gpu.gl import GLRunner
+
+        return GLRunner(vertex, fragment, size, self.ctx)
+
+    def draw(self, runner: Any, bindings: Bindings, target: Target | None) -> None:
+        if target is None:
+            self.ctx.disable_direct(_FRAMEBUFFER_SRGB)
+            runner.draw(bindings, CLEAR_COLOR[:3])
+            return
+        self.ctx.enable_direct(_FRAMEBUFFER_SRGB)
+        try:
+            runner.draw(bindings, CLEAR_COLOR[:3], target=(target.framebuffer, target.image))
+        finally:
+            self.ctx.disable_direct(_FRAMEBUFFER_SRGB)
+        if filter_name(target.sampling) == "mipmap":
+            target.texture.build_mipmaps()
+
+    def screen(self, runner: Any) -> np.ndarray:
+        """The viewport as (h, w, 4) uint8, bottom row first (the picture upright)."""
+        w, h = runner.size
+        data = runner.fbo.read(components=4, alignment=1)
+        return np.frombuffer(data, dtype=np.uint8).reshape(h, w, 4).copy()
+
+    def release(self) -> None:
+        for obj in reversed(self._made):
+            obj.release()
+        self._made = []
+
+
+class CpuSurfaces:
+    """The chain on the CPU runner: NumPy ``Texture`` objects made from each pass's
+    framebuffer."""
+
+    backend = "numpy"
+
+    def __init__(self, precision: str = "float32", gpu_model: str = "llvmpipe") -> None:
+        self.precision = precision
+        self.gpu_model = gpu_model
+
+    def texture(self, data: np.ndarray, s: Sampling, old: Any = None,
+                fmt: str = "rgba8") -> Any:  # fmt: skip
+        from cgpy.backends.numpy.texture import Texture
+
+        return Texture.from_image(data, filter=filter_name(s),  # type: ignore[arg-type]
+                                  wrap=_CPU_WRAP[s.wrap], top_first=False,  # type: ignore[arg-type]
+                                  format=fmt, model=self.gpu_model)  # type: ignore[arg-type]
+
+    def target(self, plan: PassPlan, reader: Sampling) -> Target:
+        assert plan.fbo_size is not None
+        return Target(plan.fbo_size, plan.output_size, reader, plan.float_fbo, plan.srgb_fbo)
+
+    def runner(self, vertex: HostProgram, fragment: HostProgram, size: tuple[int, int]) -> Any:
+        from cgpy.runtime.cpu.runner import CPURunner
+
+        return CPURunner(vertex, fragment, size, precision=self.precision,
+                         gpu_model=self.gpu_model)  # fmt: skip
+
+    def draw(self, runner: Any, bindings: Bindings, target: Target | None) -> None:
+        fb = runner.draw(bindings, CLEAR_COLOR[:3])
+        if target is None:
+            return
+        clear = CLEAR_COLOR
+        if target.float_fbo:
+            data = embed(fb.color.astype(np.float32), target.size, clear)
+            target.texture = self.texture(data, target.sampling, fmt="float")
+        elif target.srgb_fbo:
+            stored = np.rint(srgb_encode(fb.color) * 255.0) / 255.0
+            stored[..., 3] = fb.color8[..., 3] / 255.0  # alpha is not encoded
+            linear = srgb_decode(stored)
+            linear[..., 3] = stored[..., 3]
+            data = embed(linear.astype(np.float32), target.size, clear)
+            target.texture = self.texture(data, target.sampling, fmt="float")
+        else:
+            fill = tuple(round(c * 255) for c in clear)
+            data = embed(fb.color8, target.size, fill)
+            target.texture = self.texture(data, target.sampling)
+
+    def screen(self, runner: Any) -> np.ndarray:
+        return np.ascontiguousarray(runner.framebuffer.color8).copy()
+
+    def release(self) -> None:
+        pass
