@@ -7,7 +7,8 @@ What each pass's programs receive (``gl_cg_set_program_attributes``, ``gl_cg_set
   ``IN.output_size``: the pass's own output; ``IN.frame_count`` (modulo ``frame_count_modN``),
   ``IN.frame_direction`` (1: cgpy never rewinds); in both programs;
 - ``modelViewProj`` (or ``IN.mvp_matrix``): ortho(0, 1, 0, 1, -1, 1);
-- the input texture on the sampler bound to ``TEXUNIT0`` (or ``IN.texture``);
+- the input texture on ``IN.texture`` and on every sampler no other name binds (``decal :
+  TEXUNIT0``: the driver binds the input on unit 0, where an unset sampler reads);
 - ``ORIG.*`` (and ``PASSPREVn`` of pass n): the frame; ``PREV``, ``PREV1`` .. ``PREV6``: the
   frames before it (``texture``, ``video_size``, ``texture_size``); before the first frames
   they are the first frame's texture with its texture's size, as the driver initialises them;
@@ -307,11 +308,9 @@ class ChainRunner:
                     value = found if found is not None else default_value(var)
                 out.uniforms.append(BoundUniform(index, var, value, "chain"))
             for var in samplers:
-                tex = textures.get(var.cg_name)
-                if tex is None and (var.semantic or "").upper() in ("TEXUNIT0", "TEX0"):
-                    tex = source.texture
-                if tex is None and len(samplers) == 1:
-                    tex = source.texture  # the one sampler: the Cg runtime gives it unit 0
+                # a sampler the driver sets by no name reads texture unit 0 (a GLSL sampler's
+                # unit is 0 until set), where the driver binds the pass's input
+                tex = textures.get(var.cg_name, source.texture)
                 out.samplers.append(BoundSampler(index, var, None, image=tex))
         return out
 
