@@ -72,6 +72,12 @@ def test_frames_gif_and_numbered_outputs(folder: Path) -> None:
     assert main(["run", "copy.cgp", "--input", "seq", "-o", "s%d.png", "--backend",
                  "numpy"]) == 0  # fmt: skip
     assert int(_pixels(folder / "s1.png")[0, 0, 0]) == 40
+    # an animated GIF
+    frames = [Image.fromarray(np.full((4, 4, 3), v, np.uint8)) for v in (0, 100, 200)]
+    frames[0].save(folder / "in.gif", save_all=True, append_images=frames[1:])
+    assert main(["run", "copy.cgp", "--input", "in.gif", "-o", "g%d.png", "--backend",
+                 "numpy"]) == 0  # fmt: skip
+    assert [int(_pixels(folder / f"g{k}.png")[0, 0, 0]) for k in range(3)] == [0, 100, 200]
 
 
 @pytest.mark.parametrize(

@@ -297,3 +297,13 @@ def test_corpus_presets_agree_across_backends(name: str, gl_context: object) -> 
     diff = np.abs(gpu.astype(int) - cpu.astype(int))
     assert gpu[..., :3].max() > 0, "the GPU drew nothing"
     assert (diff > TOLERANCE).mean() < 0.001, f"{int((diff > TOLERANCE).sum())} components differ"
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_an_unset_filter_is_video_smooth(tmp_path: Path, backend: str) -> None:
+    spec = _preset(tmp_path, "shaders = 1\nshader0 = copy.cg\n", {"copy.cg": COPY})
+    frame = _frame(5, (4, 4))
+    (sharp,) = _run(spec, [frame], (8, 8), backend)
+    assert np.array_equal(sharp[::2, ::2], frame) and np.array_equal(sharp[1::2, 1::2], frame)
+    (smooth,) = _run(spec, [frame], (8, 8), backend, video_smooth=True)
+    assert not np.array_equal(smooth[1::2, 1::2], frame)  # bilinear between texels
