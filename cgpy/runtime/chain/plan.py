@@ -12,9 +12,10 @@ Each rule names the RetroArch code it comes from (``gfx/drivers/gl.c`` of the Cg
   previous pass's image size (the frame for pass 0) and, for the texture, the previous pass's
   largest size (the frame texture for pass 0); ``viewport`` multiplies the viewport; ``absolute``
   is the number.  Float products are truncated (stored into ``unsigned``).
-- **FBO textures** (``gl_renderchain_init``, ``gl_check_fbo_dimension``): next_pow2 of the image
-  size per axis, and a square next_pow2 of the largest size where that is bigger (what a
-  ``source`` scale gives: its largest size follows the frame texture).
+- **FBO textures** (``gl_renderchain_init``): next_pow2 of the image size, per axis.  (Only when
+  the window is resized does ``gl_check_fbo_dimension`` remake an FBO whose largest size —
+  for a ``source`` scale, the frame texture's scaled — is bigger, as a square; cgpy has no
+  window, so it never does.)
 - **Which passes draw into FBOs** (``gl_renderchain_init``): all but the last; the last too when
   it has a scale, and then the driver's stock pass-through draws the last FBO to the viewport.
   A single pass without a scale draws straight to the viewport.  An earlier pass without a scale
@@ -154,9 +155,6 @@ def plan_chain(
         h, mh = _axis(ky or "source", sy, size[1], max_size[1], viewport[1])
         w, h = max(1, w), max(1, h)
         fbo = (next_pow2(w), next_pow2(h))
-        if mw > fbo[0] or mh > fbo[1]:
-            side = next_pow2(max(mw, mh))
-            fbo = (side, side)
         plans.append(PassPlan(i, spec, size, in_tex, sampling, (w, h), fbo,
                               spec.float_framebuffer, spec.srgb_framebuffer and
                               not spec.float_framebuffer))  # fmt: skip
