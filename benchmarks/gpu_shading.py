@@ -180,7 +180,7 @@ def main() -> int:
         draw = surfaces.draw
         timer = Timer(surfaces.ctx)
 
-        def timed(*a: Any, draw: Any = draw, timer: Timer = timer) -> None:
+        def timed(*a: Any, draw: Any = draw, timer: Timer = timer, spent: list = spent) -> None:
             spent.append(timer.ms(draw, *a))
 
         surfaces.draw = timed
@@ -197,7 +197,8 @@ def main() -> int:
         a, b = statistics.median(cgpy_ms), statistics.median(cgc_ms)
         gpix = output[0] * output[1] / (a / 1e3) / 1e9
         # the mean colours say both drew the picture (cgc's differs where it dropped varyings)
-        means = f"{np.asarray(mine)[..., :3].mean():6.1f} {cgc_image.reshape(-1, 4)[:, :3].mean():6.1f}"
+        ours_mean = np.asarray(mine)[..., :3].mean()
+        means = f"{ours_mean:6.1f} {cgc_image.reshape(-1, 4)[:, :3].mean():6.1f}"
         print(f"{name:34} {a:9.3f} {b:9.3f} {a / b:9.2f} {gpix:8.2f}  {means}")
         ours.release()
         theirs.release()
