@@ -125,3 +125,12 @@ def test_failure_leaves_an_earlier_output_alone(folder: Path) -> None:
     (folder / "p.cgp").write_text("shaders = 1\nshader0 = copy.cg\nscale_type0 = huge\n")
     assert main(["run", "p.cgp", "--input", "frame.png", "-o", "out.png"]) == 1
     assert (folder / "out.png").read_bytes() == b"earlier"
+
+
+def test_gpu_model_reaches_the_numpy_backend(folder: Path) -> None:
+    for model in ("nvidia", "exact"):
+        assert main(["run", "copy.cgp", "--input", "frame.png", "-o", f"{model}.png",
+                     "--backend", "numpy", "--gpu-model", model]) == 0  # fmt: skip
+        assert np.array_equal(_pixels(folder / f"{model}.png"), _pixels(folder / "frame.png"))
+    assert main(["run", "copy.cgp", "--input", "frame.png", "--backend", "gpu",
+                 "--gpu-model", "nvidia"]) == 2  # fmt: skip

@@ -113,7 +113,7 @@ def _check_sizes(plans: list[Any], frame: tuple[int, int], viewport: tuple[int, 
 
 
 def run_chain(args: argparse.Namespace) -> int:
-    from cgpy.cli.options import render_error
+    from cgpy.cli.options import flag_words, render_error, render_options
     from cgpy.core.source import SourceRegistry
     from cgpy.formats.retroarch.preset import load_preset
     from cgpy.runtime.backend import choose
@@ -124,6 +124,10 @@ def run_chain(args: argparse.Namespace) -> int:
     from cgpy.runtime.host.animation import output_kind, write_frames
 
     path = str(args.inputs[0])
+    problem = render_options(args).conflict()
+    if problem:
+        print(f"cgpy run: error: {flag_words(problem)}", file=sys.stderr)
+        return 2
     if args.input is None:
         print(f"cgpy run: error: {path} is a RetroArch preset: give the frame with --input "
               "FRAME.png (or a folder, or a GIF)", file=sys.stderr)
@@ -158,6 +162,8 @@ def run_chain(args: argparse.Namespace) -> int:
             chain, frame, viewport, backend=choice.name, texture_size=texture,
             parameters=params, video_smooth=args.smooth, include_dirs=args.include_dirs,
             precision=args.precision or "float32",
+            gpu_model=model if (model := getattr(args, "gpu_model", "auto")) != "auto"
+            else "llvmpipe",
         )  # fmt: skip
         for w in runner.warnings:
             if w.code.startswith("W36"):

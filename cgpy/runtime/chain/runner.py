@@ -124,6 +124,7 @@ class ChainRunner:
         video_smooth: bool = False,
         include_dirs: list[str] | None = None,
         precision: str = "float32",
+        gpu_model: str = "llvmpipe",
     ) -> None:
         self.chain = chain
         self.frame_size = frame_size
@@ -132,7 +133,8 @@ class ChainRunner:
         self.texture_size = self.plans[0].input_texture
         self.warnings: list[Diagnostic] = []
         self.surfaces: Any = (
-            GpuSurfaces() if backend == "gpu" else CpuSurfaces(precision=precision)
+            GpuSurfaces() if backend == "gpu"
+            else CpuSurfaces(precision=precision, gpu_model=gpu_model)
         )
         defines = chain_defines(chain)
         compiled: list[PassPrograms] = []
