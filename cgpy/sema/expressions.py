@@ -640,7 +640,12 @@ class ExpressionChecker:
         ]
         ov, params = self._choose(node, candidates, args)
         self.c.note_intrinsic(ov, node.span)
-        return ir.IntrinsicCall(ov.result, ov, self._convert_args(node, params, args), node.span)
+        call = ir.IntrinsicCall(ov.result, ov, self._convert_args(node, params, args), node.span)
+        if ov.name == "pow":
+            from cgpy.sema.pow_lowering import lower_pow
+
+            return lower_pow(call, _pure(call.args[0]))
+        return call
 
 
 def _fit_last(t: Type, args: list[ir.Expr]) -> list[ir.Expr]:
