@@ -38,12 +38,12 @@ def _pixel(scene: Scene) -> tuple[int, int]:
 
 
 @functools.cache
-def _lab(path: Path):
+def _lab(path: Path, model: str = "llvmpipe"):
     scene = load_scene(path)
     vertex, fragment = _programs(scene)
     x, y = _pixel(scene)
-    [trace] = trace_pixels(scene, vertex, fragment, [(x, y)], gpu=False)
-    renderer = CPUSceneRenderer(scene, vertex, fragment)
+    [trace] = trace_pixels(scene, vertex, fragment, [(x, y)], gpu=False, gpu_model=model)
+    renderer = CPUSceneRenderer(scene, vertex, fragment, gpu_model=model)
     try:
         full = renderer.render(next(iter(renderer.frames())))[::-1]  # top row first
     finally:
@@ -78,9 +78,12 @@ def test_lab_trace_matches_the_cpu_frame(path: Path) -> None:
 
 @pytest.mark.parametrize("path", LAB_SCENES, ids=lambda p: p.stem)
 def test_lab_trace_matches_the_gpu(path: Path, gl_context) -> None:
+    from cgpy.backends.numpy.driver_models import model_for_renderer
     from cgpy.tools.debug.driver import gpu_pixels
 
-    scene, vertex, fragment, trace, _ = _lab(path)
+    # the trace as the NumPy backend draws for this GPU's driver (llvmpipe in CI)
+    model = model_for_renderer(str(gl_context.info["GL_RENDERER"]))
+    scene, vertex, fragment, trace, _ = _lab(path, model)
     [gpu] = gpu_pixels(scene, vertex, fragment, [trace.pixel])
     assert gpu is not None
     assert trace.color == gpu

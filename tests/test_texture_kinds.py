@@ -205,8 +205,12 @@ def draw_both(gl_context, tmp_path: Path, fragment: str, textures: dict[str, Tex
                   size=(size, size), state={"mvp": "MODELVIEW_PROJECTION"},
                   textures=textures)  # fmt: skip
     v, f, _ = compile_programs(scene.vertex, scene.fragment)
+    from cgpy.backends.numpy.driver_models import model_for_renderer
+
     gpu = GPUSceneRenderer(scene, v, f, ctx=gl_context)
-    cpu = CPUSceneRenderer(scene, v, f, mesh=gpu.mesh)
+    # the NumPy backend filters as the driver it is compared with (llvmpipe in CI)
+    model = model_for_renderer(str(gl_context.info["GL_RENDERER"]))
+    cpu = CPUSceneRenderer(scene, v, f, mesh=gpu.mesh, gpu_model=model)
     try:
         frame = next(iter(gpu.frames()))
         return gpu.render_result(frame), cpu.render_result(frame)

@@ -251,7 +251,11 @@ def cgpy_results(scene: Scene, ctx: Any, backends: tuple[str, ...] = ("gpu", "nu
         if "gpu" in backends:
             out["gpu"] = gpu.render_result(frame)
         if "numpy" in backends:
-            cpu = CPUSceneRenderer(scene, v, f, mesh=gpu.mesh)
+            from cgpy.backends.numpy.driver_models import model_for_renderer
+
+            # filtered as the driver that draws the oracle's GLSL (llvmpipe in CI)
+            model = model_for_renderer(str(gpu.runner.ctx.info["GL_RENDERER"]))
+            cpu = CPUSceneRenderer(scene, v, f, mesh=gpu.mesh, gpu_model=model)
             try:
                 out["numpy"] = cpu.render_result(frame)
             finally:

@@ -100,11 +100,17 @@ def trace_pixels(
     gpu: bool = True,
     renderer: CPUSceneRenderer | None = None,
     image: bool = False,
+    gpu_model: str = "auto",
 ) -> list[PixelTrace]:
     """Trace ``pixels`` ((x, y) from the top-left) of frame ``frame`` of ``scene``; with
-    ``image``, also draw the whole frame (``PixelTrace.image``, for pictures)."""
+    ``image``, also draw the whole frame (``PixelTrace.image``, for pictures).  ``gpu_model``
+    is the NumPy backend's driver model; ``auto``: that of the GPU the trace is compared with
+    (``gpu``), else llvmpipe's."""
     own = renderer is None
-    r = renderer or CPUSceneRenderer(scene, vertex, fragment, precision=precision)
+    if gpu_model == "auto":
+        gpu_model = _gpu_model() if gpu else "llvmpipe"
+    r = renderer or CPUSceneRenderer(scene, vertex, fragment, precision=precision,
+                                     gpu_model=gpu_model)  # fmt: skip
     try:
         frames = list(r.frames())
         if not 0 <= frame < len(frames):
@@ -266,6 +272,20 @@ def _vertices(
         persp = persp / persp.sum()
     t.barycentric = [float(v) for v in lam]
     t.perspective = [float(v) for v in persp]
+
+
+def _gpu_model() -> str:
+    """The driver model of the GL renderer ``gpu_pixels`` draws with (llvmpipe's without GL)."""
+    from cgpy.backends.numpy.driver_models import model_for_renderer
+    from cgpy.core.diagnostics import CgError
+
+    try:
+        from cgpy.runtime.backend import renderer_name
+        from cgpy.runtime.gpu.gl import create_context
+
+        return model_for_renderer(renderer_name(create_context()))
+    except (CgError, ImportError, OSError):
+        return "llvmpipe"
 
 
 def gpu_pixels(
