@@ -10,12 +10,15 @@ from typing import TYPE_CHECKING
 from cgpy.core.diagnostics import CgError, Diagnostic, DiagnosticBag
 from cgpy.core.source import SourceRegistry
 from cgpy.core.stack import run_deep
+from cgpy.ir import effect as fx
 from cgpy.ir import nodes as ir
 from cgpy.ir.nodes import InterfaceVar, Stage  # the field `ir` hides the module in the class
 
 if TYPE_CHECKING:
     from cgpy.backends.glsl.reflection import GlslOutput, Reflection
     from cgpy.backends.glsl.targets import Target
+    from cgpy.frontend import ast
+    from cgpy.frontend.effect import EffectSyntax
 
 
 @dataclass
@@ -113,16 +116,38 @@ def _compile(
     werror: bool,
     name: str | None,
 ) -> CompiledProgram:
-    from cgpy.frontend.limits import MAX_SOURCE_BYTES
-    from cgpy.frontend.parser import parse
-    from cgpy.frontend.preprocess import preprocess
-    from cgpy.frontend.reading import SourceTooLarge, read_source
-    from cgpy.sema.checker import Checker
-    from cgpy.sema.entry import build_program
-    from cgpy.sema.reachability import relax_uncalled
-
     diags = DiagnosticBag(werror=werror)
     sources = SourceRegistry()
+    path, text = _read(source, name, diags, sources)
+    stage = _stage_of(stage, diags, sources)
+    unit, _ = _parse(text, path, defines, include_dirs, diags, sources)
+    program = None
+    if unit is not None and not diags.has_errors:
+        program = _program(unit, entry, stage, diags, path)
+    if diags.has_errors or program is None:
+        raise CgError(_ordered(diags.items), sources)
+    return CompiledProgram(program, _ordered(diags.items), sources, path, entry)
+
+
+def _stage_of(
+    stage: str | ir.Stage | None, diags: DiagnosticBag, sources: SourceRegistry
+) -> ir.Stage | None:
+    if isinstance(stage, str):
+        try:
+            return ir.Stage(stage)
+        except ValueError:
+            diags.error("E3003", f"unknown stage '{stage}' (vertex or fragment)")
+            raise CgError(diags.items, sources) from None
+    return stage
+
+
+def _read(
+    source: str | Path, name: str | None, diags: DiagnosticBag, sources: SourceRegistry
+) -> tuple[str, str]:
+    """The name and the text of ``source``; raises ``CgError`` where it cannot be read."""
+    from cgpy.frontend.limits import MAX_SOURCE_BYTES
+    from cgpy.frontend.reading import SourceTooLarge, read_source
+
     if _looks_like_path(source):
         path = str(source)
         try:
@@ -146,24 +171,50 @@ def _compile(
     else:
         text = str(source)
         path = name or "<string>"
-    if isinstance(stage, str):
-        try:
-            stage = ir.Stage(stage)
-        except ValueError:
-            diags.error("E3003", f"unknown stage '{stage}' (vertex or fragment)")
-            raise CgError(diags.items, sources) from None
+    return path, text
+
+
+def _parse(
+    text: str,
+    path: str,
+    defines: dict[str, str] | None,
+    include_dirs: list[str] | None,
+    diags: DiagnosticBag,
+    sources: SourceRegistry,
+) -> tuple[ast.TranslationUnit | None, EffectSyntax | None]:
+    """Preprocess and parse; the program part of the file and its effect part (None, None on
+    errors, which are left in ``diags``)."""
+    from cgpy.frontend.effect import split_effect
+    from cgpy.frontend.parser import parse
+    from cgpy.frontend.preprocess import preprocess
+
     pre = preprocess(text, path, diags, sources, defines, include_dirs)
-    program = None
-    if not diags.has_errors:
-        unit = parse(pre, diags)
-        if unit is not None:
-            checker = Checker(diags)
-            checker.check_unit(unit)
-            relax_uncalled(checker, entry)
-            program = build_program(checker, entry, stage, diags, path)
-    if diags.has_errors or program is None:
-        raise CgError(_ordered(diags.items), sources)
-    return CompiledProgram(program, _ordered(diags.items), sources, path, entry)
+    if diags.has_errors:
+        return None, None
+    unit = parse(pre, diags)
+    if unit is None:
+        return None, None
+    unit, syntax = split_effect(unit, diags)
+    if diags.has_errors:
+        return None, None
+    return unit, syntax
+
+
+def _program(
+    unit: ast.TranslationUnit,
+    entry: str,
+    stage: ir.Stage | None,
+    diags: DiagnosticBag,
+    path: str,
+) -> ir.Program | None:
+    from cgpy.sema.checker import Checker
+    from cgpy.sema.entry import build_program
+    from cgpy.sema.reachability import relax_uncalled
+
+    checker = Checker(diags)
+    checker.check_unit(unit)
+    relax_uncalled(checker, entry)
+    return build_program(checker, entry, stage, diags, path)
 
 
 def _ordered(items: list[Diagnostic]) -> list[Diagnostic]:
@@ -173,3 +224,161 @@ def _ordered(items: list[Diagnostic]) -> list[Diagnostic]:
         return (d.span.file, d.span.line, d.span.col)
 
     return sorted(items, key=key)
+
+
+# ----------------------------------------------------------------------------- CgFX effects
+
+
+@dataclass
+class CompiledEffect:
+    """A CgFX effect: its model (techniques, passes, states, parameters) and its programs.
+
+    ``programs`` holds each (entry, stage) that a compile statement names and cgpy compiled;
+    ``program_errors`` the diagnostics of those that failed.  Every technique's ``valid`` and
+    ``problems`` are set as cgValidateTechnique would find them on a Mesa host.
+    """
+
+    effect: fx.Effect
+    diagnostics: list[Diagnostic]
+    sources: SourceRegistry
+    path: str
+    programs: dict[tuple[str, str], CompiledProgram] = field(default_factory=dict)
+    program_errors: dict[tuple[str, str], list[Diagnostic]] = field(default_factory=dict)
+
+    def program(self, statement: fx.CompileStatement) -> CompiledProgram | None:
+        """The program ``statement`` compiles (None where cgpy could not compile it)."""
+        return self.programs.get((statement.entry, statement.stage.value))
+
+    def pass_programs(self, p: fx.Pass) -> dict[fx.EffectStage, CompiledProgram]:
+        """The programs of pass ``p`` by stage (program-array states resolved with the
+        defaults of their index parameters)."""
+        out: dict[fx.EffectStage, CompiledProgram] = {}
+        for statement in pass_statements(self.effect, p):
+            compiled = self.program(statement)
+            if compiled is not None:
+                out[statement.stage] = compiled
+        return out
+
+    def render_diagnostics(self) -> str:
+        return "\n".join(d.render(self.sources) for d in self.diagnostics)
+
+
+def pass_statements(effect: fx.Effect, p: fx.Pass) -> list[fx.CompileStatement]:
+    """The compile statements pass ``p`` runs, a program array's element picked by its index
+    parameter's default (``VertexProgram = (Torus[select]);``)."""
+    out = []
+    for s in p.states:
+        if s.value.program is not None:
+            out.append(s.value.program)
+        elif s.value.program_ref is not None:
+            choices = effect.program_arrays.get(s.value.program_ref, [])
+            index = 0
+            if s.value.parameters:
+                param = effect.parameter(s.value.parameters[0])
+                if param is not None and isinstance(param.default, int):
+                    index = param.default
+            if 0 <= index < len(choices):
+                out.append(choices[index])
+    return out
+
+
+def compile_effect(
+    source: str | Path,
+    defines: dict[str, str] | None = None,
+    include_dirs: list[str] | None = None,
+    werror: bool = False,
+    name: str | None = None,
+) -> CompiledEffect:
+    """Read a CgFX effect: its model, each program its compile statements name, compiled
+    once, and each technique's verdict.  Raises ``CgError`` where the effect itself is wrong
+    (a syntax error, an unknown state, a value that does not fit its state), as
+    cgCreateEffect fails there; a program that does not compile only makes its techniques
+    invalid."""
+    return run_deep(_compile_effect, source, defines, include_dirs, werror, name)
+
+
+def _compile_effect(
+    source: str | Path,
+    defines: dict[str, str] | None,
+    include_dirs: list[str] | None,
+    werror: bool,
+    name: str | None,
+) -> CompiledEffect:
+    from cgpy.sema.effect import PROFILE_STAGES, EffectBuilder
+
+    diags = DiagnosticBag(werror=werror)
+    sources = SourceRegistry()
+    path, text = _read(source, name, diags, sources)
+    unit, syntax = _parse(text, path, defines, include_dirs, diags, sources)
+    if unit is None or syntax is None:
+        raise CgError(_ordered(diags.items), sources)
+    effect = EffectBuilder(path, sources, diags).build(syntax)
+    if diags.has_errors:
+        raise CgError(_ordered(diags.items), sources)
+    result = CompiledEffect(effect, _ordered(diags.items), sources, path)
+    statements = [
+        s for t in effect.techniques for p in t.passes for s in pass_statements(effect, p)
+    ]
+    for statement in statements:
+        key = (statement.entry, statement.stage.value)
+        if key in result.programs or key in result.program_errors:
+            continue
+        try:
+            stage = ir.Stage(statement.stage.value)
+        except ValueError:
+            result.program_errors[key] = []  # a stage cgpy does not compile yet
+            continue
+        program_diags = DiagnosticBag(werror=werror)
+        program = _program(unit, statement.entry, stage, program_diags, path)
+        if program is None or program_diags.has_errors:
+            result.program_errors[key] = _ordered(program_diags.items)
+        else:
+            result.programs[key] = CompiledProgram(
+                program, _ordered(program_diags.items), sources, path, statement.entry
+            )
+    for t in effect.techniques:
+        t.problems = _technique_problems(result, t, PROFILE_STAGES)
+        t.valid = not t.problems
+    return result
+
+
+def _technique_problems(
+    result: CompiledEffect, t: fx.Technique, profile_stages: dict[str, str]
+) -> list[str]:
+    problems: list[str] = []
+    for p in t.passes:
+        for statement in pass_statements(result.effect, p):
+            where = f"{statement.stage.value} program '{statement.entry}'"
+            expected = profile_stages.get(statement.profile)
+            if statement.profile != "latest" and expected is None:
+                problems.append(f"{where}: unknown profile '{statement.profile}'")
+                continue
+            if expected is not None and expected != statement.stage.value:
+                problems.append(f"{where}: '{statement.profile}' is a {expected} profile")
+                continue
+            if statement.resolved_profile is None:
+                problems.append(
+                    f"{where}: the Cg runtime on Mesa has no profile '{statement.profile}'"
+                    + (
+                        f" for {statement.stage.value} programs"
+                        if statement.profile == "latest"
+                        else ""
+                    )
+                )
+                continue
+            key = (statement.entry, statement.stage.value)
+            compiled = result.programs.get(key)
+            if compiled is None:
+                errors = result.program_errors.get(key) or []
+                first = errors[0].message if errors else "cgpy does not compile this stage yet"
+                problems.append(f"{where} does not compile: {first}")
+                continue
+            uniforms = [prm for prm in compiled.ir.entry.params if prm.uniform]
+            if len(statement.args) > len(uniforms):
+                problems.append(
+                    f"{where}: {len(statement.args)} arguments for {len(uniforms)} uniform "
+                    "parameters"
+                )
+            for arg, prm in zip(statement.args, uniforms, strict=False):
+                arg.binds = prm.var.name
+    return problems

@@ -207,7 +207,7 @@ def test_most_examples_are_checked() -> None:
     # examples in words are for codes no input is known to reach; the rest are commands
     assert len(RUNNABLE) >= 65
     assert {c.code for c in TABLE if c.kind == "text"} <= {
-        "E0014", "E1020", "E1030", "E1099", "E3024", "E3302", "E3304", "E3306",
+        "E0014", "E0100", "E1020", "E1030", "E1099", "E3024", "E3302", "E3304", "E3306",
     }  # fmt: skip
 
 

@@ -37,12 +37,13 @@ CASES = {
         "    \treturn v.xyzw;\n"
         "    \t         ^~~~",
     ),
+    # CgFX is read now (it was E0100, "not supported"); its values stand only in the effect
     "cgfx": (
-        "float4 f() : COLOR { return 1; }\ntechnique T { pass P { } }\n",
-        "t.cg:2:1: error E0100: CgFX 'technique' is not supported yet: cgpy compiles vertex and "
-        "fragment programs (.cg), not effect files (.cgfx)\n"
-        "    technique T { pass P { } }\n"
-        "    ^~~~~~~~~",
+        'float4 main() : COLOR { float x = "one"; return x; }\n',
+        "t.cg:1:35: error E0202: a string stands only in an effect's parameters, annotations "
+        "and states (CgFX)\n"
+        '    float4 main() : COLOR { float x = "one"; return x; }\n'
+        "                                      ^~~~~",
     ),
 }
 

@@ -55,6 +55,13 @@ class Code:
 E, W = Severity.ERROR, Severity.WARNING
 _FRAG = "float4 main(float4 c : COLOR0) : COLOR\n{\n"
 
+
+
+def _fx(state: str) -> str:
+    """A Python example: an effect whose one pass sets ``state``, read by compile_effect."""
+    effect = f"float4 main() : COLOR {{ return 1; }}\\ntechnique T {{ pass P {{ {state} }} }}"
+    return f'import cgpy.api\ncgpy.api.compile_effect("{effect}", name="e.cgfx")'
+
 TABLE = (
     # -- E0xxx: preprocessor and syntax ------------------------------------------------------
     Code("E0001", E, "the preprocessor rejects a directive (pcpp's message follows)",
@@ -89,7 +96,16 @@ TABLE = (
          'cgpy.compile("float4 main() : COLOR {" + "{" * 1000 + "}" * 1000 + "return 1; }")',
          "python"),
     Code("E0100", E, "a CgFX effect (technique, pass, sampler_state): cgpy compiles only .cg "
-         "programs", "float4 f() : COLOR { return 1; }\ntechnique T { pass P { } }"),
+         "programs", "(retired: cgpy reads CgFX effects now; the number is not reused)", "text",
+         raised_by="nothing since CgFX support (E0200-E1249 say what is wrong in an effect)"),
+    Code("E0200", E, "a sampler_state block as the value of something that is not a sampler",
+         "float4 s = sampler_state { MinFilter = Linear; };\n"
+         "float4 main() : COLOR { return s; }"),
+    Code("E0201", E, "an effect-only parameter (string, texture, program) with a value of "
+         "another kind", 'string s = compile arbfp1 main();\nfloat4 main() : COLOR { return 1; }'),
+    Code("E0202", E, "a CgFX value (a string, sampler_state, compile, <name>) outside an effect "
+         "parameter, an annotation or a state",
+         'float4 main() : COLOR { float x = "one"; return x; }', cgc="C1056"),
     # -- E1xxx: names and types --------------------------------------------------------------
     Code("E1001", E, "an identifier that is not declared (or not yet, at that point)",
          _FRAG + "    return c * gain;\n}", cgc="C1008"),
@@ -199,6 +215,17 @@ TABLE = (
          "float4 main() : COLOR { float y; float x = (y = 1, 2); return x; }"),
     Code("E1099", E, "a statement or an expression the checker does not know (a cgpy bug)",
          "(no known input: the parser builds only nodes the checker handles)", "text"),
+    Code("E1200", E, "a state the Cg runtime does not register (cgGLRegisterStates; the "
+         "runtime's C8001), in a pass or a sampler_state", _fx("FooState = true;"), "python"),
+    Code("E1201", E, "a state's value of the wrong kind or with too few components (a string for "
+         "a bool, a float3 for a float4; the runtime's C1056)",
+         _fx("BlendColor = float3(1, 1, 1);"), "python"),
+    Code("E1202", E, "a state's index past the end of its array (LightEnable[8]; the runtime's "
+         "C1068)", _fx("LightEnable[8] = true;"), "python"),
+    Code("E1203", E, "an array state (LightEnable, ClipPlane, ...) without its index (the "
+         "runtime's C1056)", _fx("LightEnable = true;"), "python"),
+    Code("E1204", E, "a name in a state's value that is neither one of its enumerants nor an "
+         "effect parameter (the runtime's C1008)", _fx("DepthFunc = Sometimes;"), "python"),
     # -- E2xxx: entry points, semantics, backends --------------------------------------------
     Code("E2001", E, "no function has the entry name (main, or -entry / --vertex-entry)",
          "float4 shade() : COLOR { return 1; }"),

@@ -145,6 +145,7 @@ class Declarator(Node):
     dims: list[Expr | None] = field(default_factory=list)
     semantic: Semantic | None = None
     init: Expr | None = None
+    annotations: list[Annotation] = field(default_factory=list)  # CgFX ``< ... >``
 
 
 @dataclass
@@ -281,3 +282,75 @@ class DiscardStmt(Stmt):
 @dataclass
 class TranslationUnit(Node):
     decls: list[Node]
+    #: every CgFX value the parser built (strings, sampler_state, compile, <name>), in order:
+    #: ``frontend/effect.py`` checks that each stands where the effect language allows it
+    effect_values: list[Expr] = field(default_factory=list)
+
+
+# ----------------------------------------------------------------------------- CgFX effects
+
+
+@dataclass
+class StringValue(Expr):
+    """``"text"`` (adjacent strings joined), the value of a string parameter or annotation."""
+
+    value: str
+
+
+@dataclass
+class ResourceRef(Expr):
+    """``<name>``: a sampler state's reference to a texture parameter."""
+
+    name: str
+
+
+@dataclass
+class CompileValue(Expr):
+    """``compile PROFILE "options" entry(args)``: a program a pass (or a program array) holds."""
+
+    profile: str
+    profile_span: Span
+    options: list[str]
+    entry: str
+    entry_span: Span
+    args: list[Expr]
+
+
+@dataclass
+class StateAssignment(Node):
+    """``Name[index] = value;`` in a pass or a ``sampler_state`` block."""
+
+    name: str
+    name_span: Span
+    index: Expr | None
+    value: Expr
+
+
+@dataclass
+class SamplerStateValue(Expr):
+    """``sampler_state { states }``, a sampler parameter's initializer."""
+
+    states: list[StateAssignment]
+
+
+@dataclass
+class Annotation(Node):
+    """``type name = value;`` inside ``< ... >``."""
+
+    type: TypeRef
+    name: str
+    value: Expr
+
+
+@dataclass
+class PassDecl(Node):
+    name: str | None
+    annotations: list[Annotation]
+    states: list[StateAssignment]
+
+
+@dataclass
+class TechniqueDecl(Node):
+    name: str | None
+    annotations: list[Annotation]
+    passes: list[PassDecl]

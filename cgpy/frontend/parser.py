@@ -5,7 +5,8 @@ compiled once by Lark's LALR generator; its tables are cached on disk (``fronten
 and run by ``frontend/lalr.py``, so that a compile neither imports nor builds Lark.  User type
 names (structs, typedefs) are found by a scan before parsing and lexed as ``TYPE_NAME`` (the
 lexer hack C parsers use).
-CgFX constructs get one "not supported yet" diagnostic instead of a syntax-error dump.
+CgFX effect syntax (techniques, passes, annotations, ``sampler_state``, ``compile``) is part of
+the grammar; ``frontend/effect.py`` separates it from the program declarations.
 """
 
 from __future__ import annotations
@@ -20,10 +21,19 @@ from cgpy.frontend import ast
 from cgpy.frontend.limits import MAX_NESTING
 from cgpy.frontend.preprocess import PreprocessedText
 
-_CGFX = re.compile(r"\b(technique|technique10|technique11|sampler_state|pass|compile)\b")
+#: CgFX's type names, lexed as types where a declaration uses one (``texture t``) and as names
+#: elsewhere: cgc reserves none of them (``uniform sampler2D texture`` is a sampler's name)
+_EFFECT_TYPE = re.compile(
+    r"(?<![\w.])(texture(?:1D|2D|3D|CUBE|RECT)?|program|vertexshader|pixelshader|"
+    r"geometryshader|vertexprogram|fragmentprogram|geometryprogram)(?=\s+[A-Za-z_])"
+)
 _STRUCT_NAME = re.compile(r"\bstruct\s+([A-Za-z_]\w*)")
 _TYPEDEF = re.compile(r"\btypedef\b[^;{}]*?([A-Za-z_]\w*)\s*(\[[^;]*\])?\s*;")
 _COMMENTLESS_STRINGS = re.compile(r'"[^"\n]*"')
+#: the trees an initializer (``initializer`` in the grammar) becomes
+_INITIALIZERS = frozenset(
+    {"initializer", "init_list", "string_value", "resource_ref", "sampler_state", "compile_value"}
+)
 #: decimal literals longer than this keep a stand-in value (see ``_Builder._int``)
 _INT_DIGITS = 100
 
@@ -77,17 +87,9 @@ def parse(pre: PreprocessedText, diags: DiagnosticBag) -> ast.TranslationUnit | 
 
     text = pre.text
     scan = _COMMENTLESS_STRINGS.sub('""', text)
-    m = _CGFX.search(scan)
-    if m and _looks_like_cgfx(scan, m):
-        diags.error(
-            "E0100",
-            f"CgFX '{m.group(1)}' is not supported yet: cgpy compiles vertex and fragment "
-            "programs (.cg), not effect files (.cgfx)",
-            pre.span_at(m.start(), m.end()),
-        )
-        return None
     _type_names.clear()
     _type_names.update(find_type_names(scan))
+    _type_names.update(_EFFECT_TYPE.findall(scan))
     parser = _parser()
     try:
         tree = parser.parse(text)
@@ -131,19 +133,6 @@ def parse(pre: PreprocessedText, diags: DiagnosticBag) -> ast.TranslationUnit | 
             "cgpy's limit on nesting (cgc's parser stops at about 5,000 nested brackets)",
         )
         return None
-
-
-def _looks_like_cgfx(text: str, m: re.Match[str]) -> bool:
-    # `pass` and `compile` are CgFX keywords, but only `technique`/`sampler_state` followed by
-    # a name or a brace really start effect syntax.
-    word = m.group(1)
-    rest = text[m.end() : m.end() + 80].lstrip()
-    if word.startswith("technique"):
-        return bool(rest) and (rest[0] == "{" or rest[0].isalpha() or rest[0] == "_")
-    if word == "sampler_state":
-        return rest.startswith("{")
-    follow = _CGFX.search(text, m.end())
-    return follow is not None and _looks_like_cgfx(text, follow)
 
 
 def _previous_token_end(text: str, pos: int) -> int | None:
@@ -217,6 +206,7 @@ class _Builder:
     def __init__(self, pre: PreprocessedText):
         self.pre = pre
         self._built: dict[int, object] = {}  # id(lark node) -> its syntax node
+        self._effect_values: list[ast.Expr] = []
 
     def transform(self, tree) -> ast.TranslationUnit:
         self._build_bottom_up(tree)
@@ -225,7 +215,7 @@ class _Builder:
             node = self.build(child)
             if node is not None:
                 decls.append(node)
-        return ast.TranslationUnit(Span(self.pre.main_file, 1, 1), decls)
+        return ast.TranslationUnit(Span(self.pre.main_file, 1, 1), decls, self._effect_values)
 
     def _build_bottom_up(self, tree) -> None:
         """Build every node that has a ``b_`` method, children first, with an explicit stack.
@@ -351,9 +341,83 @@ class _Builder:
         return ast.FloatLit(_tspan(self.pre, tok), float(text), str(tok), suffix)
 
     def _init(self, node):
+        span = _span(self.pre, node.meta)
         if node.data == "init_list":
-            return ast.InitList(_span(self.pre, node.meta), [self._init(c) for c in node.children])
-        return self.build(node.children[0])
+            return ast.InitList(span, [self._init(c) for c in node.children])
+        if node.data == "initializer":
+            return self.build(node.children[0])
+        value = self._effect_value(node, span)
+        self._effect_values.append(value)
+        return value
+
+    def _effect_value(self, node, span: Span) -> ast.Expr:
+        if node.data == "string_value":
+            return ast.StringValue(span, "".join(str(t)[1:-1] for t in node.children))
+        if node.data == "resource_ref":
+            return ast.ResourceRef(span, str(self._tokens(node, "NAME")[0]))
+        if node.data == "sampler_state":
+            return ast.SamplerStateValue(span, [self._state(c) for c in node.children])
+        if node.data == "compile_value":
+            names = self._tokens(node, "NAME")
+            return ast.CompileValue(
+                span,
+                str(names[0]),
+                _tspan(self.pre, names[0]),
+                [str(t)[1:-1] for t in self._tokens(node, "STRING")],
+                str(names[1]),
+                _tspan(self.pre, names[1]),
+                self._args(node),
+            )
+        raise AssertionError(f"unexpected initializer {node.data}")
+
+    # --------------------------------------------------------------------- CgFX
+
+    def _annotations(self, node) -> list[ast.Annotation]:
+        block = self._one(node, "annotations")
+        if block is None:
+            return []
+        found = []
+        for a in self._trees(block, "annotation"):
+            name = self._tokens(a, "NAME")[0]
+            found.append(
+                ast.Annotation(
+                    _span(self.pre, a.meta),
+                    self._type(a),
+                    str(name),
+                    self._init(self._initializer_of(a)),
+                )
+            )
+        return found
+
+    def _state(self, node) -> ast.StateAssignment:
+        # children: the name, the index where one is given, '=', the value
+        name = node.children[0]
+        index = self.build(node.children[1]) if len(node.children) == 4 else None
+        return ast.StateAssignment(
+            _span(self.pre, node.meta),
+            str(name),
+            _tspan(self.pre, name),
+            index,
+            self._init(self._initializer_of(node)),
+        )
+
+    def b_technique_decl(self, node, span):
+        names = self._tokens(node, "NAME")
+        return ast.TechniqueDecl(
+            span,
+            str(names[0]) if names else None,
+            self._annotations(node),
+            [self._pass(p) for p in self._trees(node, "pass_decl")],
+        )
+
+    def _pass(self, node) -> ast.PassDecl:
+        names = self._tokens(node, "NAME")
+        return ast.PassDecl(
+            _span(self.pre, node.meta),
+            str(names[0]) if names else None,
+            self._annotations(node),
+            [self._state(s) for s in self._trees(node, "state_assignment")],
+        )
 
     # --------------------------------------------------------------------- declarations
 
@@ -396,14 +460,23 @@ class _Builder:
         return ast.TypedefDecl(span, self._type(node), str(name_node.children[0]), self._dims(node))
 
     def _declarator(self, d) -> ast.Declarator:
-        init = self._one(d, "initializer") or self._one(d, "init_list")
+        init = self._initializer_of(d)
         return ast.Declarator(
             _span(self.pre, d.meta),
             str(d.children[0]),
             self._dims(d),
             self._semantic(d),
             self._init(init) if init is not None else None,
+            self._annotations(d),
         )
+
+    def _initializer_of(self, node):
+        from cgpy.frontend.lalr import Tree
+
+        for c in node.children:
+            if isinstance(c, Tree) and c.data in _INITIALIZERS:
+                return c
+        return None
 
     def b_var_decl(self, node, span):
         dl = self._one(node, "declarator_list")
@@ -421,7 +494,7 @@ class _Builder:
         if p is not None:
             for param in p.children:
                 names = self._tokens(param, "NAME")
-                init = self._one(param, "initializer") or self._one(param, "init_list")
+                init = self._initializer_of(param)
                 params.append(
                     ast.ParamDecl(
                         _span(self.pre, param.meta),
