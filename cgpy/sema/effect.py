@@ -305,7 +305,9 @@ class EffectBuilder:
                 if isinstance(item, ast.Expr):
                     self._names_in(item, out)
 
-    def _count(self, v: ast.Expr, value: tuple[Number, ...] | None, params: list[str]) -> int | None:
+    def _count(
+        self, v: ast.Expr, value: tuple[Number, ...] | None, params: list[str]
+    ) -> int | None:
         """How many numbers the value gives, where that is known."""
         if value is not None:
             return len(value)
