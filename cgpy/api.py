@@ -7,7 +7,7 @@ from functools import cached_property
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from cgpy.core.diagnostics import CgError, Diagnostic, DiagnosticBag
+from cgpy.core.diagnostics import CgError, Diagnostic, DiagnosticBag, error
 from cgpy.core.source import SourceRegistry
 from cgpy.core.stack import run_deep
 from cgpy.ir import effect as fx
@@ -262,6 +262,79 @@ class CompiledEffect:
     def render_diagnostics(self) -> str:
         return "\n".join(d.render(self.sources) for d in self.diagnostics)
 
+    def choose_technique(self, name: str | None = None) -> fx.Technique:
+        """The technique called ``name``; with no name, the first that validates (as the
+        toolkit's CgFX examples pick one).  Raises ``CgError`` E1206 for a name the effect does
+        not have, E1205 where no technique validates."""
+        effect = self.effect
+        if name is not None:
+            found = effect.technique(name)
+            if found is None:
+                names = ", ".join(t.name or "(unnamed)" for t in effect.techniques) or "none"
+                raise error(
+                    "E1206",
+                    f"the effect has no technique '{name}'",
+                    None,
+                    f"its techniques: {names}",
+                )
+            return found
+        found = effect.first_valid_technique()
+        if found is None:
+            notes = [f"{t.name or '(unnamed)'}: {t.problems[0]}" for t in effect.techniques]
+            raise error(
+                "E1205",
+                f"no technique of {self.path} validates"
+                + ("" if effect.techniques else " (it has none)"),
+                None,
+                *notes[:8],
+            )
+        return found
+
+    def choose_program(
+        self, technique: fx.Technique, pass_key: str | int | None, stage: str | None
+    ) -> tuple[fx.Pass, fx.CompileStatement, CompiledProgram]:
+        """A pass's program by stage (``pass_key`` None: the first pass; ``stage`` None: the
+        pass's only program).  Raises ``CgError``: E1206 for a pass or stage the technique does
+        not have; the program's own errors where it does not compile."""
+        label = technique.name or "(unnamed)"
+        if pass_key is None:
+            if not technique.passes:
+                raise error("E1206", f"technique '{label}' has no pass")
+            chosen = technique.passes[0]
+        else:
+            found = technique.find_pass(pass_key)
+            if found is None:
+                names = ", ".join(p.name or str(i) for i, p in enumerate(technique.passes))
+                raise error(
+                    "E1206",
+                    f"technique '{label}' has no pass '{pass_key}'",
+                    None,
+                    f"its passes: {names or 'none'} (a name or a number from 0)",
+                )
+            chosen = found
+        statements = pass_statements(self.effect, chosen)
+        if stage is None:
+            if len(statements) != 1:
+                stages = ", ".join(s.stage.value for s in statements) or "none"
+                raise error("E1206", f"choose the pass's program with --stage ({stages})")
+            statement = statements[0]
+        else:
+            picked = next((s for s in statements if s.stage.value == stage), None)
+            if picked is None:
+                raise error("E1206", f"the pass compiles no {stage} program")
+            statement = picked
+        compiled = self.program(statement)
+        if compiled is None:
+            errors = self.program_errors.get((statement.entry, statement.stage.value)) or []
+            if not errors:
+                raise error(
+                    "E1207",
+                    f"cgpy does not compile {statement.stage.value} programs yet "
+                    f"('{statement.entry}', {statement.profile})",
+                )
+            raise CgError(errors, self.sources)
+        return chosen, statement, compiled
+
 
 def pass_statements(effect: fx.Effect, p: fx.Pass) -> list[fx.CompileStatement]:
     """The compile statements pass ``p`` runs, a program array's element picked by its index
@@ -349,6 +422,7 @@ def _technique_problems(
     for p in t.passes:
         for statement in pass_statements(result.effect, p):
             where = f"{statement.stage.value} program '{statement.entry}'"
+            _bind_args(result, statement)
             expected = profile_stages.get(statement.profile)
             if statement.profile != "latest" and expected is None:
                 problems.append(f"{where}: unknown profile '{statement.profile}'")
@@ -366,19 +440,35 @@ def _technique_problems(
                     )
                 )
                 continue
-            key = (statement.entry, statement.stage.value)
-            compiled = result.programs.get(key)
-            if compiled is None:
-                errors = result.program_errors.get(key) or []
-                first = errors[0].message if errors else "cgpy does not compile this stage yet"
-                problems.append(f"{where} does not compile: {first}")
-                continue
-            uniforms = [prm for prm in compiled.ir.entry.params if prm.uniform]
-            if len(statement.args) > len(uniforms):
-                problems.append(
-                    f"{where}: {len(statement.args)} arguments for {len(uniforms)} uniform "
-                    "parameters"
-                )
-            for arg, prm in zip(statement.args, uniforms, strict=False):
-                arg.binds = prm.var.name
+            _program_problems(result, statement, where, problems)
     return problems
+
+
+def _bind_args(result: CompiledEffect, statement: fx.CompileStatement) -> None:
+    """Name the entry's uniform parameter each argument binds (in order, as the runtime does)."""
+    compiled = result.program(statement)
+    if compiled is None:
+        return
+    uniforms = [prm for prm in compiled.ir.entry.params if prm.uniform]
+    for arg, prm in zip(statement.args, uniforms, strict=False):
+        arg.binds = prm.var.name
+
+
+def _program_problems(
+    result: CompiledEffect, statement: fx.CompileStatement, where: str, problems: list[str]
+) -> bool:
+    """Add what keeps ``statement``'s program from running; True if nothing does."""
+    key = (statement.entry, statement.stage.value)
+    compiled = result.programs.get(key)
+    if compiled is None:
+        errors = result.program_errors.get(key) or []
+        first = errors[0].message if errors else "cgpy does not compile this stage yet"
+        problems.append(f"{where} does not compile: {first}")
+        return False
+    uniforms = [prm for prm in compiled.ir.entry.params if prm.uniform]
+    if len(statement.args) > len(uniforms):
+        problems.append(
+            f"{where}: {len(statement.args)} arguments for {len(uniforms)} uniform parameters"
+        )
+        return False
+    return True

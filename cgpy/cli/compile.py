@@ -1,5 +1,8 @@
 """``cgpy compile FILE...``: check Cg programs and print (or write) their GLSL or NumPy source.
 
+In a CgFX effect (``.cgfx``), ``--technique``/``--pass``/``--stage`` choose the program that
+a pass compiles (``cgpy.cli.effect``); ``--entry NAME --stage S`` compiles any function of it.
+
 One file prints to standard output (or ``-o OUT``); several files, or ``-`` for a list of paths
 on standard input, are compiled in one process into ``--out-dir DIR`` (``cgpy.cli.batch``).
 """
@@ -12,6 +15,7 @@ from pathlib import Path
 
 from cgpy.backends.glsl.targets import TARGETS
 from cgpy.cli.batch import STAGE_SUFFIX, compile_batch, expand_inputs
+from cgpy.cli.effect import add_effect_options, compile_effect_program, is_effect_request
 from cgpy.cli.options import add_compiler_options, defines, render_error
 from cgpy.core.files import write_atomically
 
@@ -25,7 +29,11 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         help="the .cg file; several files (or '-': a list of paths on standard input, one a "
         "line) are compiled in one process into --out-dir",
     )
-    p.add_argument("--entry", default="main", help="entry function (default: main)")
+    p.add_argument(
+        "--entry",
+        help="entry function (default: main; in a .cgfx effect, the program that --technique "
+        "and --pass choose)",
+    )
     p.add_argument(
         "--stage",
         choices=["vertex", "fragment"],
@@ -48,6 +56,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         "without .cg",
     )
     p.add_argument("--werror", action="store_true", help="treat warnings as errors")
+    add_effect_options(p)
     add_compiler_options(p)
     p.set_defaults(handler=run, parser=p)
 
@@ -56,19 +65,23 @@ def _compile(args: argparse.Namespace, path: str) -> tuple[str, str, str]:
     """The output text, the stage and the rendered warnings of one program."""
     import cgpy
 
-    program = cgpy.compile(
-        path,
-        entry=args.entry,
-        stage=args.stage,
-        defines=defines(args),
-        include_dirs=args.include_dirs,
-        werror=args.werror,
-    )
+    if is_effect_request(args, path):
+        program, warnings = compile_effect_program(args, path)
+    else:
+        program = cgpy.compile(
+            path,
+            entry=args.entry or "main",
+            stage=args.stage,
+            defines=defines(args),
+            include_dirs=args.include_dirs,
+            werror=args.werror,
+        )
+        warnings = program.render_diagnostics()
     if args.target == "numpy":
         text = program.numpy_source
     else:
         text = program.glsl_output(args.target).text
-    return text, program.stage.value, program.render_diagnostics()
+    return text, program.stage.value, warnings
 
 
 def _suffix(args: argparse.Namespace, stage: str) -> str:

@@ -1,4 +1,8 @@
-"""``cgpy inspect FILE``: the entry's parameters, as the Cg runtime's reflection would list them."""
+"""``cgpy inspect FILE``: the entry's parameters, as the Cg runtime's reflection would list them.
+
+A CgFX effect (``.cgfx``, unless ``--entry`` names one of its programs) lists its techniques,
+passes, programs, states and parameters instead (``cgpy.cli.effect``).
+"""
 
 from __future__ import annotations
 
@@ -6,13 +10,18 @@ import argparse
 import json
 import sys
 
+from cgpy.cli.effect import EFFECT_SUFFIXES, run_inspect
 from cgpy.cli.options import add_compiler_options, defines
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("inspect", help="list a Cg program's parameters")
-    p.add_argument("file", help="the .cg file")
-    p.add_argument("--entry", default="main", help="entry function (default: main)")
+    p.add_argument("file", help="the .cg file, or a .cgfx effect")
+    p.add_argument(
+        "--entry",
+        help="entry function (default: main; in a .cgfx effect, the effect is listed unless "
+        "--entry names one of its programs)",
+    )
     p.add_argument("--stage", choices=["vertex", "fragment"])
     p.add_argument("--json", action="store_true", help="print JSON instead of a table")
     add_compiler_options(p)
@@ -48,9 +57,11 @@ def describe(program) -> dict:
 def run(args: argparse.Namespace) -> int:
     import cgpy
 
+    if args.entry is None and args.file.lower().endswith(EFFECT_SUFFIXES):
+        return run_inspect(args)
     program = cgpy.compile(
         args.file,
-        entry=args.entry,
+        entry=args.entry or "main",
         stage=args.stage,
         defines=defines(args),
         include_dirs=args.include_dirs,

@@ -226,6 +226,15 @@ TABLE = (
          "runtime's C1056)", _fx("LightEnable = true;"), "python"),
     Code("E1204", E, "a name in a state's value that is neither one of its enumerants nor an "
          "effect parameter (the runtime's C1008)", _fx("DepthFunc = Sometimes;"), "python"),
+    Code("E1205", E, "an effect with no technique that validates, where cgpy must choose one "
+         "(cgpy compile/inspect EFFECT.cgfx with no --technique)",
+         "cgpy compile invalid.cgfx --stage fragment  # no technique of it validates", "cmd"),
+    Code("E1206", E, "a technique, pass or program the effect does not have (--technique, --pass, "
+         "--stage)", "cgpy compile e.cgfx --technique Nope --stage fragment", "cmd"),
+    Code("E1207", E, "a program of an effect in a stage cgpy does not compile yet (geometry, "
+         "tessellation)",
+         "cgpy compile gs.cgfx --technique T  # its pass compiles only a geometry program",
+         "cmd"),
     # -- E2xxx: entry points, semantics, backends --------------------------------------------
     Code("E2001", E, "no function has the entry name (main, or -entry / --vertex-entry)",
          "float4 shade() : COLOR { return 1; }"),

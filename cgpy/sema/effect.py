@@ -68,6 +68,10 @@ class EffectBuilder:
         elif init is not None:
             default_text = self.text(init.span)
             default = self._const(init)
+            if isinstance(default, tuple):
+                default = _convert(default, decl.type.name)
+            elif isinstance(default, int | float) and not isinstance(default, str):
+                default = _convert((default,), decl.type.name)[0]
         return fx.EffectParameter(
             name=d.name,
             type=decl.type.name,
