@@ -12,6 +12,7 @@ import sys
 from typing import Any
 
 from cgpy.cli.options import defines
+from cgpy.core.diagnostics import CgError, DiagnosticBag
 
 EFFECT_SUFFIXES = (".cgfx", ".fx")
 
@@ -50,10 +51,17 @@ def compile_effect_program(args: argparse.Namespace, path: str):
     _, statement, program = effect.choose_program(technique, args.pass_, args.stage)
     warnings = [effect.render_diagnostics()] if effect.diagnostics else []
     if not technique.valid:
-        warnings.append(
-            f"{path}: note: technique '{technique.name}' does not validate on the Cg runtime "
-            f"(Mesa): {technique.problems[0]}; cgpy compiles '{statement.entry}' anyway"
+        bag = DiagnosticBag(werror=args.werror)
+        bag.warning(
+            "W1200",
+            f"technique '{technique.name}' does not validate on the Cg runtime (Mesa); "
+            f"cgpy compiles '{statement.entry}' anyway",
+            technique.span,
+            *technique.problems[:4],
         )
+        if bag.has_errors:
+            raise CgError(bag.items, effect.sources)
+        warnings.extend(d.render(effect.sources) for d in bag.items)
     if program.diagnostics:
         warnings.append(program.render_diagnostics())
     return program, "\n".join(w for w in warnings if w)

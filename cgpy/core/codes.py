@@ -385,6 +385,9 @@ TABLE = (
     Code("W1100", W, "an error of cgpy's strict check in a function the entry does not reach, "
          "where cgc leaves undeclared names and library calls unresolved",
          "float f(float x) { return undefined_name + x; }\nfloat4 main() : COLOR { return 1; }"),
+    Code("W1200", W, "cgpy compile takes a program from a technique that does not validate on "
+         "the Cg runtime (Mesa: a profile such as fp40 it lacks); the notes say why",
+         "cgpy compile bumpdemo.cgfx --technique bumpdemo_nv40 --stage fragment", "cmd"),
     Code("W2006", W, "a vertex program that never writes POSITION (glslv accepts it, arbvp1 "
          "does not)",
          "void main(float4 p : POSITION, out float4 c : COLOR0) { c = p; }", stage="vertex"),
