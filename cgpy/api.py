@@ -458,6 +458,8 @@ def _program_problems(
     result: CompiledEffect, statement: fx.CompileStatement, where: str, problems: list[str]
 ) -> bool:
     """Add what keeps ``statement``'s program from running; True if nothing does."""
+    from cgpy.sema.arb_limits import ARB_PROFILES, unrollable_loop_problems
+
     key = (statement.entry, statement.stage.value)
     compiled = result.programs.get(key)
     if compiled is None:
@@ -471,4 +473,8 @@ def _program_problems(
             f"{where}: {len(statement.args)} arguments for {len(uniforms)} uniform parameters"
         )
         return False
+    if statement.resolved_profile in ARB_PROFILES:
+        found = unrollable_loop_problems(compiled.ir)
+        problems.extend(f"{where} ({statement.resolved_profile}): {p}" for p in found)
+        return not found
     return True

@@ -75,7 +75,9 @@ def test_passes_states_and_programs(compiled):
     assert p is main.find_pass(0)
     vertex = p.program(EffectStage.VERTEX)
     assert (vertex.profile, vertex.entry, [a.text for a in vertex.args]) == (
-        "arbvp1", "vs", ["WorldViewProj"],
+        "arbvp1",
+        "vs",
+        ["WorldViewProj"],
     )
     assert vertex.args[0].binds == "mvp"
     fragment = p.program("fragment")
@@ -121,5 +123,24 @@ def test_bad_states_are_located_errors(state: str, code: str, column: int):
 def test_programs_of_an_effect_compile_alone():
     program = cgpy.compile(EFFECT, entry="fs", stage="fragment", name="test.cgfx")
     assert [p.cg_name for p in program.parameters if p.variability.value == "uniform"] == [
-        "s", "g",
+        "s",
+        "g",
     ]
+
+
+def test_arb_profiles_cannot_unroll_a_loop_bounded_by_a_uniform():
+    # the Cg runtime (tests/cgfx/effect_probe.c): C5013 for both arbfp1 techniques, even with a
+    # constant argument; glslf has loops
+    source = """
+float Count = 3;
+float4 f(uniform float n) : COLOR { float4 s = 0; for (int i = 0; i < n; i++) s += 0.1; return s; }
+float4 g() : COLOR { float4 s = 0; for (int i = 0; i < 4; i++) s += 0.1; return s; }
+technique Constant { pass { FragmentProgram = compile arbfp1 f(4); } }
+technique Uniform { pass { FragmentProgram = compile arbfp1 f(Count); } }
+technique Glsl { pass { FragmentProgram = compile glslf f(Count); } }
+technique Fixed { pass { FragmentProgram = compile arbfp1 g(); } }
+"""
+    effect = cgpy.api.compile_effect(source, name="loop.cgfx").effect
+    verdicts = {t.name: t.valid for t in effect.techniques}
+    assert verdicts == {"Constant": False, "Uniform": False, "Glsl": True, "Fixed": True}
+    assert "line 3" in effect.technique("Uniform").problems[0]

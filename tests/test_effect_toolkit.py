@@ -44,9 +44,6 @@ PENDING = {
 
 #: where cgpy's verdict differs from the runtime's, and why (docs/compatibility.md lists them)
 DISAGREE = {
-    ("OpenGL/advanced/cgfx_boxfilter/cgfx_boxfilter.cgfx", "boxfilter"): "arbfp1 cannot "
-    "unroll a loop bounded by a uniform (cgc's C5013); cgpy has no ARB profile limits",
-    ("OpenGL/advanced/cgfx_boxfilter/cgfx_boxfilter.cgfx", "boxfilter_bilinear"): "the same",
     ("OpenGL/buffers/cgfx_buffer_lighting/buffer_lighting.cgfx", None): "the runtime compiles "
     "the effect's uniform blocks for a profile without them (C5222); cgpy takes them",
 }
