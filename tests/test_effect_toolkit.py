@@ -30,7 +30,7 @@ EFFECTS = sorted(RECORDED) if TOOLKIT.is_dir() else []
 
 #: the runtime's codes for the effect errors and cgpy's for the same complaint
 RUNTIME_CODES = {"C8001": {"E1200"}, "C1008": {"E1204"}, "C1056": {"E1201", "E1203"},
-                 "C1068": {"E1202"}}  # fmt: skip
+                 "C1068": {"E1202"}, "C5222": {"E1208"}}  # fmt: skip
 
 #: files cgpy cannot read yet, for language that other work brings (issue 11)
 PENDING = {
@@ -42,11 +42,9 @@ PENDING = {
     "OpenGL/tessellation/terrain_tess/terrain_tess.cgfx": "tessellation programs (precise)",
 }
 
-#: where cgpy's verdict differs from the runtime's, and why (docs/compatibility.md lists them)
-DISAGREE = {
-    ("OpenGL/buffers/cgfx_buffer_lighting/buffer_lighting.cgfx", None): "the runtime compiles "
-    "the effect's uniform blocks for a profile without them (C5222); cgpy takes them",
-}
+#: where cgpy's verdict differs from the runtime's, and why (docs/compatibility.md lists them):
+#: (effect, technique) or (effect, None) for the file; none among the effects cgpy reads now
+DISAGREE: dict[tuple[str, str | None], str] = {}
 
 
 def _case(name: str):

@@ -235,6 +235,10 @@ TABLE = (
          "tessellation)",
          "cgpy compile gs.cgfx --technique T  # its pass compiles only a geometry program",
          "cmd"),
+    Code("E1208", E, "a uniform block in an effect (the Cg runtime's effect compiler has none: "
+         "its C5222)",
+         'import cgpy.api\ncgpy.api.compile_effect("uniform B { float4 c; } b : BUFFER[0];\\n'
+         'float4 f() : COLOR { return b.c; }", name="e.cgfx")', "python"),
     # -- E2xxx: entry points, semantics, backends --------------------------------------------
     Code("E2001", E, "no function has the entry name (main, or -entry / --vertex-entry)",
          "float4 shade() : COLOR { return 1; }"),

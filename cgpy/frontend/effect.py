@@ -41,6 +41,8 @@ class EffectSyntax:
     techniques: list[ast.TechniqueDecl] = field(default_factory=list)
     #: every global declaration, in order, as written (annotations and sampler_state kept)
     declarations: list[ast.VarDecl] = field(default_factory=list)
+    #: ``uniform B { ... } b : BUFFER[n];`` blocks (the programs keep them too)
+    uniform_blocks: list[ast.UniformBlock] = field(default_factory=list)
 
     @property
     def is_effect(self) -> bool:
@@ -81,6 +83,8 @@ def split_effect(
             if kept is not None:
                 decls.append(kept)
             continue
+        if isinstance(d, ast.UniformBlock):
+            syntax.uniform_blocks.append(d)
         decls.append(d)
     for value in unit.effect_values:
         if id(value) not in allowed:

@@ -40,6 +40,15 @@ class EffectBuilder:
     # ------------------------------------------------------------------ the whole effect
 
     def build(self, syntax: EffectSyntax) -> fx.Effect:
+        for block in syntax.uniform_blocks:
+            self.diags.error(
+                "E1208",
+                f"uniform block '{block.name}' in an effect: the Cg runtime's effect compiler "
+                "has no uniform blocks",
+                block.span,
+                "cgCreateEffect rejects them (C5222 \"uniform storage blocks not allowed\"); "
+                "the programs of the file compile alone (cgpy compile --entry)",
+            )
         for decl in syntax.declarations:
             if "static" in decl.qualifiers:
                 continue
