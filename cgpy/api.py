@@ -377,7 +377,9 @@ def _compile_effect(
     werror: bool,
     name: str | None,
 ) -> CompiledEffect:
+    from cgpy.sema.checker import Checker
     from cgpy.sema.effect import PROFILE_STAGES, EffectBuilder
+    from cgpy.sema.reachability import errors_without_entry
 
     diags = DiagnosticBag(werror=werror)
     sources = SourceRegistry()
@@ -386,6 +388,13 @@ def _compile_effect(
     if unit is None or syntax is None:
         raise CgError(_ordered(diags.items), sources)
     effect = EffectBuilder(path, sources, diags).build(syntax)
+    if not diags.has_errors:
+        # cgCreateEffect compiles the file as a whole first: errors cgc reports with no entry
+        # (a type error in any body; not an unknown name, which only an entry's use resolves)
+        # fail the effect, not only the techniques that use the function
+        checker = Checker(DiagnosticBag(werror=False))
+        checker.check_unit(unit)
+        diags.items.extend(errors_without_entry(checker))
     if diags.has_errors:
         raise CgError(_ordered(diags.items), sources)
     result = CompiledEffect(effect, _ordered(diags.items), sources, path)
@@ -419,16 +428,14 @@ def _technique_problems(
     result: CompiledEffect, t: fx.Technique, profile_stages: dict[str, str]
 ) -> list[str]:
     problems: list[str] = []
+    if not t.passes:
+        problems.append("it has no pass")  # cgValidateTechnique fails such a technique
     for p in t.passes:
         for statement in pass_statements(result.effect, p):
             where = f"{statement.stage.value} program '{statement.entry}'"
             _bind_args(result, statement)
-            expected = profile_stages.get(statement.profile)
-            if statement.profile != "latest" and expected is None:
+            if statement.profile != "latest" and statement.profile not in profile_stages:
                 problems.append(f"{where}: unknown profile '{statement.profile}'")
-                continue
-            if expected is not None and expected != statement.stage.value:
-                problems.append(f"{where}: '{statement.profile}' is a {expected} profile")
                 continue
             if statement.resolved_profile is None:
                 problems.append(

@@ -38,7 +38,7 @@ technique Main < string Script = "Pass=p0;"; > {
         BlendFunc = int2(SrcAlpha, OneMinusSrcAlpha);
         DepthFunc = LEqual;
         LightEnable[3] = false;
-        PointSize = Gain * 2;
+        PointSize = (Gain * 2);
     }
 }
 technique Nv40 {

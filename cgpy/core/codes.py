@@ -215,8 +215,8 @@ TABLE = (
          "float4 main() : COLOR { float y; float x = (y = 1, 2); return x; }"),
     Code("E1099", E, "a statement or an expression the checker does not know (a cgpy bug)",
          "(no known input: the parser builds only nodes the checker handles)", "text"),
-    Code("E1200", E, "a state the Cg runtime does not register (cgGLRegisterStates; the "
-         "runtime's C8001), in a pass or a sampler_state", _fx("FooState = true;"), "python"),
+    Code("E1200", E, "a pass state the Cg runtime does not register (cgGLRegisterStates; the "
+         "runtime's C8001)", _fx("FooState = true;"), "python"),
     Code("E1201", E, "a state's value of the wrong kind or with too few components (a string for "
          "a bool, a float3 for a float4; the runtime's C1056)",
          _fx("BlendColor = float3(1, 1, 1);"), "python"),
@@ -239,6 +239,11 @@ TABLE = (
          "its C5222)",
          'import cgpy.api\ncgpy.api.compile_effect("uniform B { float4 c; } b : BUFFER[0];\\n'
          'float4 f() : COLOR { return b.c; }", name="e.cgfx")', "python"),
+    Code("E1209", E, "a compile statement's entry that is not a function of the effect (the "
+         "runtime's C1008)", _fx("FragmentProgram = compile arbfp1 nosuch();"), "python"),
+    Code("E1210", E, "a compile statement with more arguments than its entry has uniform "
+         "parameters (the runtime's C1104)", _fx("FragmentProgram = compile arbfp1 main(1);"),
+         "python"),
     # -- E2xxx: entry points, semantics, backends --------------------------------------------
     Code("E2001", E, "no function has the entry name (main, or -entry / --vertex-entry)",
          "float4 shade() : COLOR { return 1; }"),
@@ -392,6 +397,9 @@ TABLE = (
     Code("W1200", W, "cgpy compile takes a program from a technique that does not validate on "
          "the Cg runtime (Mesa: a profile such as fp40 it lacks); the notes say why",
          "cgpy compile bumpdemo.cgfx --technique bumpdemo_nv40 --stage fragment", "cmd"),
+    Code("W1201", W, "a sampler_state state the Cg runtime does not register: it ignores it "
+         "(a pass state of that kind is E1200)",
+         "cgpy inspect e.cgfx  # sampler2D s = sampler_state { Blurriness = 3; };", "cmd"),
     Code("W2006", W, "a vertex program that never writes POSITION (glslv accepts it, arbvp1 "
          "does not)",
          "void main(float4 p : POSITION, out float4 c : COLOR0) { c = p; }", stage="vertex"),

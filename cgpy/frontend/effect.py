@@ -20,17 +20,9 @@ STRING_TYPES = frozenset({"string"})
 TEXTURE_TYPES = frozenset(
     {"texture", "texture1D", "texture2D", "texture3D", "textureCUBE", "textureRECT"}
 )
-PROGRAM_TYPES = frozenset(
-    {
-        "program",
-        "vertexshader",
-        "pixelshader",
-        "geometryshader",
-        "vertexprogram",
-        "fragmentprogram",
-        "geometryprogram",
-    }
-)
+#: the types of program arrays (``vertexshader Torus[6] = { compile ..., ... };``): the Cg
+#: runtime knows these two, no others (``fragmentprogram``, ``program``: a syntax error there)
+PROGRAM_TYPES = frozenset({"vertexshader", "pixelshader"})
 EFFECT_TYPES = STRING_TYPES | TEXTURE_TYPES | PROGRAM_TYPES
 
 
@@ -41,6 +33,8 @@ class EffectSyntax:
     techniques: list[ast.TechniqueDecl] = field(default_factory=list)
     #: every global declaration, in order, as written (annotations and sampler_state kept)
     declarations: list[ast.VarDecl] = field(default_factory=list)
+    #: the functions, as the programs see them (compile statements name their entries)
+    functions: list[ast.FunctionDecl] = field(default_factory=list)
     #: ``uniform B { ... } b : BUFFER[n];`` blocks (the programs keep them too)
     uniform_blocks: list[ast.UniformBlock] = field(default_factory=list)
 
@@ -85,6 +79,8 @@ def split_effect(
             continue
         if isinstance(d, ast.UniformBlock):
             syntax.uniform_blocks.append(d)
+        elif isinstance(d, ast.FunctionDecl):
+            syntax.functions.append(d)
         decls.append(d)
     for value in unit.effect_values:
         if id(value) not in allowed:

@@ -24,8 +24,7 @@ from cgpy.frontend.preprocess import PreprocessedText
 #: CgFX's type names, lexed as types where a declaration uses one (``texture t``) and as names
 #: elsewhere: cgc reserves none of them (``uniform sampler2D texture`` is a sampler's name)
 _EFFECT_TYPE = re.compile(
-    r"(?<![\w.])(texture(?:1D|2D|3D|CUBE|RECT)?|program|vertexshader|pixelshader|"
-    r"geometryshader|vertexprogram|fragmentprogram|geometryprogram)(?=\s+[A-Za-z_])"
+    r"(?<![\w.])(texture(?:1D|2D|3D|CUBE|RECT)?|vertexshader|pixelshader)(?=\s+[A-Za-z_])"
 )
 _STRUCT_NAME = re.compile(r"\bstruct\s+([A-Za-z_]\w*)")
 _TYPEDEF = re.compile(r"\btypedef\b[^;{}]*?([A-Za-z_]\w*)\s*(\[[^;]*\])?\s*;")

@@ -58,6 +58,8 @@ class ProgramArg:
 class CompileStatement:
     """``VertexProgram = compile arbvp1 "-options" main(args);``."""
 
+    #: the profile's stage where it has one (the runtime binds a program by its profile:
+    #: ``VertexProgram = compile arbfp1 f()`` sets the fragment program), else the state's
     stage: EffectStage
     profile: str  # as written: "arbvp1", "glslf", "latest", "fp40"
     entry: str

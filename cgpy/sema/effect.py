@@ -35,18 +35,20 @@ class EffectBuilder:
         self.sources = sources
         self.diags = diags
         self.parameters: dict[str, fx.EffectParameter] = {}
+        self.functions: list[ast.FunctionDecl] = []
         self.program_arrays: dict[str, list[fx.CompileStatement]] = {}
 
     # ------------------------------------------------------------------ the whole effect
 
     def build(self, syntax: EffectSyntax) -> fx.Effect:
+        self.functions = syntax.functions
         for block in syntax.uniform_blocks:
             self.diags.error(
                 "E1208",
                 f"uniform block '{block.name}' in an effect: the Cg runtime's effect compiler "
                 "has no uniform blocks",
                 block.span,
-                "cgCreateEffect rejects them (C5222 \"uniform storage blocks not allowed\"); "
+                'cgCreateEffect rejects them (C5222 "uniform storage blocks not allowed"); '
                 "the programs of the file compile alone (cgpy compile --entry)",
             )
         for decl in syntax.declarations:
@@ -120,6 +122,14 @@ class EffectBuilder:
         index = self._const(s.index) if s.index is not None else None
         if isinstance(index, bool) or not isinstance(index, int | None):
             index = None
+        if info is None and table is SAMPLER_STATES:
+            self.diags.warning(
+                "W1201",
+                f"unknown sampler state '{s.name}': the Cg runtime ignores it",
+                s.name_span,
+                _close_names(s.name, table),
+            )
+            return fx.StateAssignment(s.name, index, fx.StateValue(self.text(s.value.span)), s.span)
         if info is None:
             self.diags.error(
                 "E1200", f"unknown {what} '{s.name}'", s.name_span, _close_names(s.name, table)
@@ -217,6 +227,12 @@ class EffectBuilder:
             used: list[str] = []
             self._names_in(a, used)
             args.append(fx.ProgramArg(self.text(a.span), tuple(used), self._const(a), a.span))
+        self._check_entry(c)
+        # the runtime binds a program by its profile: `VertexProgram = compile arbfp1 f()`
+        # sets the fragment program (and validates)
+        by_profile = PROFILE_STAGES.get(c.profile)
+        if by_profile is not None:
+            stage = fx.EffectStage(by_profile)
         return fx.CompileStatement(
             stage,
             c.profile,
@@ -226,6 +242,23 @@ class EffectBuilder:
             list(c.options),
             resolve_profile(c.profile, stage),
         )
+
+    def _check_entry(self, c: ast.CompileValue) -> None:
+        """The entry must be a function of the effect that takes the arguments as uniforms
+        (cgCreateEffect: C1008 for an unknown name, C1104 for too many arguments)."""
+        found = [f for f in self.functions if f.name == c.entry and f.body is not None]
+        if not found:
+            self.diags.error("E1209", f"'{c.entry}' is not a function of the effect", c.entry_span)
+            return
+        most = max(sum("uniform" in p.qualifiers for p in f.params) for f in found)
+        if len(c.args) > most:
+            self.diags.error(
+                "E1210",
+                f"{len(c.args)} arguments for '{c.entry}', which has {most} uniform "
+                "parameter" + ("" if most == 1 else "s"),
+                c.args[most].span,
+                "a compile statement's arguments bind the entry's uniform parameters in order",
+            )
 
     # ------------------------------------------------------------------ values
 
@@ -413,11 +446,7 @@ def resolve_profile(profile: str, stage: fx.EffectStage) -> str | None:
 
 
 def _program_type_stage(type_name: str) -> fx.EffectStage:
-    if type_name in ("pixelshader", "fragmentprogram"):
-        return fx.EffectStage.FRAGMENT
-    if type_name in ("geometryshader", "geometryprogram"):
-        return fx.EffectStage.GEOMETRY
-    return fx.EffectStage.VERTEX
+    return fx.EffectStage.FRAGMENT if type_name == "pixelshader" else fx.EffectStage.VERTEX
 
 
 def _convert(values: tuple[Number, ...], type_name: str) -> tuple[Number, ...]:

@@ -180,3 +180,17 @@ def _as_warning(d: Diagnostic, fn: ir.Function, entry: str, werror: bool) -> Dia
     one = DiagnosticBag(werror=werror)
     one.warning("W1100", d.message, d.span, *d.notes, note)
     return one.items[0]
+
+
+def errors_without_entry(checker: Checker) -> list[Diagnostic]:
+    """The errors cgc reports on the file as a whole, with no entry (cgCreateEffect compiles
+    an effect so): every body checked as an unreached one, and the errors outside bodies."""
+    bag = checker.diags
+    inside: set[int] = set()
+    out: list[Diagnostic] = []
+    for fn, (first, last) in checker.body_diagnostics.items():
+        inside.update(range(first, last))
+        if any(d.is_error for d in bag.items[first:last]):
+            out += _lenient_errors(checker, fn)
+    out += [d for i, d in enumerate(bag.items) if i not in inside and d.is_error]
+    return out

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import json
 
-from runtime import TOOLKIT, VERDICTS
+from runtime import VERDICTS, effect_path
 
 import cgpy.api
 from cgpy.core.diagnostics import CgError
@@ -28,10 +28,10 @@ def _short(problem: str) -> str:
 def rows() -> list[str]:
     recorded = json.loads(VERDICTS.read_text())
     out = []
-    for name in sorted(recorded):
+    for name in sorted(k for k in recorded if not k.startswith("cases/")):
         expected = recorded[name]
         try:
-            effect = cgpy.api.compile_effect(TOOLKIT / name).effect
+            effect = cgpy.api.compile_effect(effect_path(name)).effect
         except CgError as e:
             first = next(d for d in e.diagnostics if d.severity.value == "error")
             theirs = (

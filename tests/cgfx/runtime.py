@@ -1,7 +1,8 @@
 """NVIDIA's Cg runtime as the judge of CgFX effects: builds ``effect_probe.c`` and reads its
 verdicts (does cgCreateEffectFromFile take the file; which techniques cgValidateTechnique
 passes).  ``record_verdicts.py`` writes them for the toolkit's effects to
-``runtime_verdicts.json``, the facts ``tests/test_effect_toolkit.py`` compares cgpy with."""
+``runtime_verdicts.json``, the facts ``tests/test_effect_toolkit.py`` compares cgpy with; and
+for the small effects of ``cases/``."""
 
 from __future__ import annotations
 
@@ -17,6 +18,19 @@ HERE = Path(__file__).resolve().parent
 PROBE = HERE / "effect_probe.c"
 VERDICTS = HERE / "runtime_verdicts.json"
 TOOLKIT = Path("/usr/share/doc/nvidia-cg-doc/examples")
+#: small effects written for the edges the toolkit does not show (bad states, program arrays)
+CASES = HERE / "cases"
+
+
+def effect_path(key: str) -> Path:
+    """The file a verdict's key names: ``cases/NAME.cgfx`` here, else a toolkit example."""
+    return HERE / key if key.startswith("cases/") else TOOLKIT / key
+
+
+def recorded_paths() -> list[Path]:
+    """Every effect the verdicts cover: the toolkit's (where installed) and the cases."""
+    toolkit = sorted(TOOLKIT.rglob("*.cgfx")) if TOOLKIT.is_dir() else []
+    return toolkit + sorted(CASES.glob("*.cgfx"))
 
 
 def probe_binary() -> Path:
@@ -32,7 +46,7 @@ def probe_binary() -> Path:
 
 
 def verdicts(paths: list[Path]) -> dict[str, dict]:
-    """Per file (its path relative to the toolkit's examples where it lies there): ``effect``
+    """Per file (its path relative to the toolkit's examples, or ``cases/NAME``): ``effect``
     ok or fail, ``error`` the first error code of a failure (C8001), ``techniques`` name ->
     valid."""
     out = subprocess.run(
@@ -47,7 +61,8 @@ def verdicts(paths: list[Path]) -> dict[str, dict]:
         fields = line.split("\t")
         if fields[0] == "FILE":
             path = Path(fields[1])
-            key = str(path.relative_to(TOOLKIT)) if path.is_relative_to(TOOLKIT) else str(path)
+            base = TOOLKIT if path.is_relative_to(TOOLKIT) else HERE
+            key = str(path.relative_to(base))
             error = re.search(r"error (C\d{4})", fields[3]) if len(fields) > 3 else None
             current = {
                 "effect": fields[2],
