@@ -126,3 +126,15 @@ def test_recorded_verdicts_are_the_runtime_s():
     from runtime import verdicts
 
     assert verdicts(recorded_paths()) == RECORDED
+
+
+def test_the_compatibility_table_is_current():
+    if not TOOLKIT_EFFECTS:
+        pytest.skip(f"the Cg Toolkit's examples are not installed ({TOOLKIT})")
+    from compat_table import table
+
+    doc = (Path(__file__).resolve().parents[1] / "docs" / "compatibility.md").read_text()
+    assert table() in doc, (
+        "docs/compatibility.md's CgFX table is stale: "
+        "PYTHONPATH=$PWD:tests/cgfx python3 tests/cgfx/compat_table.py"
+    )
