@@ -38,14 +38,6 @@ class EffectSyntax:
     #: ``uniform B { ... } b : BUFFER[n];`` blocks (the programs keep them too)
     uniform_blocks: list[ast.UniformBlock] = field(default_factory=list)
 
-    @property
-    def is_effect(self) -> bool:
-        return bool(self.techniques) or any(
-            d.type.name in EFFECT_TYPES
-            or any(x.annotations or _is_effect_value(x.init) for x in d.declarators)
-            for d in self.declarations
-        )
-
 
 def _is_effect_value(e: ast.Expr | None) -> bool:
     return isinstance(
@@ -151,16 +143,19 @@ def _check_effect_init(
         return
     leaves = init.elements if isinstance(init, ast.InitList) and d.dims else [init]
     for leaf in leaves:
-        ok = (
-            (type_name in STRING_TYPES and isinstance(leaf, ast.StringValue))
-            or (type_name in PROGRAM_TYPES and isinstance(leaf, ast.CompileValue))
-            or (type_name in TEXTURE_TYPES and not _is_effect_value(leaf))
+        ok = (type_name in STRING_TYPES and isinstance(leaf, ast.StringValue)) or (
+            type_name in PROGRAM_TYPES and isinstance(leaf, ast.CompileValue)
         )
         if ok:
             allowed.add(id(leaf))
         else:
-            what = _describe(leaf) if _is_effect_value(leaf) else "a number"
-            diags.error(
-                "E0201", f"'{type_name} {d.name}' cannot be initialized with {what}", leaf.span
-            )
+            what = _describe(leaf) if _is_effect_value(leaf) else "a number or an expression"
+            if type_name in TEXTURE_TYPES:
+                message = f"'{type_name} {d.name}' takes no initializer (a texture's image comes "
+                message += "from the application or its ResourceName annotation)"
+            elif type_name in STRING_TYPES:
+                message = f"'string {d.name}' takes a string, not {what}"
+            else:
+                message = f"'{type_name} {d.name}' takes compile statements, not {what}"
+            diags.error("E0201", message, leaf.span)
             allowed.add(id(leaf))
