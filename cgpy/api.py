@@ -19,6 +19,7 @@ if TYPE_CHECKING:
     from cgpy.backends.glsl.targets import Target
     from cgpy.frontend import ast
     from cgpy.frontend.effect import EffectSyntax
+    from cgpy.frontend.pragmas import PragmaParameter
 
 
 @dataclass
@@ -30,6 +31,8 @@ class CompiledProgram:
     sources: SourceRegistry
     path: str
     entry: str
+    #: the program's ``#pragma parameter`` lines (RetroArch's tunable values), in order
+    pragma_parameters: list[PragmaParameter] = field(default_factory=list)
     _glsl: dict[str, GlslOutput] = field(default_factory=dict, repr=False)
 
     @property
@@ -120,13 +123,13 @@ def _compile(
     sources = SourceRegistry()
     path, text = _read(source, name, diags, sources)
     stage = _stage_of(stage, diags, sources)
-    unit, _ = _parse(text, path, defines, include_dirs, diags, sources)
+    unit, _, pragmas = _parse(text, path, defines, include_dirs, diags, sources)
     program = None
     if unit is not None and not diags.has_errors:
         program = _program(unit, entry, stage, diags, path)
     if diags.has_errors or program is None:
         raise CgError(_ordered(diags.items), sources)
-    return CompiledProgram(program, _ordered(diags.items), sources, path, entry)
+    return CompiledProgram(program, _ordered(diags.items), sources, path, entry, pragmas)
 
 
 def _stage_of(
@@ -181,23 +184,24 @@ def _parse(
     include_dirs: list[str] | None,
     diags: DiagnosticBag,
     sources: SourceRegistry,
-) -> tuple[ast.TranslationUnit | None, EffectSyntax | None]:
-    """Preprocess and parse; the program part of the file and its effect part (None, None on
-    errors, which are left in ``diags``)."""
+) -> tuple[ast.TranslationUnit | None, EffectSyntax | None, list[PragmaParameter]]:
+    """Preprocess and parse; the program part of the file, its effect part (None, None on
+    errors, which are left in ``diags``) and its ``#pragma parameter`` lines."""
     from cgpy.frontend.effect import split_effect
     from cgpy.frontend.parser import parse
     from cgpy.frontend.preprocess import preprocess
 
     pre = preprocess(text, path, diags, sources, defines, include_dirs)
+    pragmas = list(pre.parameters)
     if diags.has_errors:
-        return None, None
+        return None, None, pragmas
     unit = parse(pre, diags)
     if unit is None:
-        return None, None
+        return None, None, pragmas
     unit, syntax = split_effect(unit, diags)
     if diags.has_errors:
-        return None, None
-    return unit, syntax
+        return None, None, pragmas
+    return unit, syntax, pragmas
 
 
 def _program(
@@ -384,7 +388,7 @@ def _compile_effect(
     diags = DiagnosticBag(werror=werror)
     sources = SourceRegistry()
     path, text = _read(source, name, diags, sources)
-    unit, syntax = _parse(text, path, defines, include_dirs, diags, sources)
+    unit, syntax, pragmas = _parse(text, path, defines, include_dirs, diags, sources)
     if unit is None or syntax is None:
         raise CgError(_ordered(diags.items), sources)
     effect = EffectBuilder(path, sources, diags).build(syntax)
@@ -416,7 +420,7 @@ def _compile_effect(
             result.program_errors[key] = _ordered(program_diags.items)
         else:
             result.programs[key] = CompiledProgram(
-                program, _ordered(program_diags.items), sources, path, statement.entry
+                program, _ordered(program_diags.items), sources, path, statement.entry, pragmas
             )
     for t in effect.techniques:
         t.problems = _technique_problems(result, t, PROFILE_STAGES)
