@@ -50,7 +50,8 @@ def _campaign(seed: int, count: int) -> dict[str, int]:
         try:
             verdicts[_judge(m.data)] += 1
         except Exception as e:  # noqa: BLE001 - an internal error is what this test looks for
-            raise AssertionError(f"mutant ({seed}, {index}) [{m.how}]: {type(e).__name__}: {e}")
+            where = f"mutant ({seed}, {index}) [{m.how}]"
+            raise AssertionError(f"{where}: {type(e).__name__}: {e}") from e
     return verdicts
 
 
