@@ -7,15 +7,18 @@ from functools import cached_property
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from cgpy.core.diagnostics import CgError, Diagnostic, DiagnosticBag
+from cgpy.core.diagnostics import CgError, Diagnostic, DiagnosticBag, error
 from cgpy.core.source import SourceRegistry
 from cgpy.core.stack import run_deep
+from cgpy.ir import effect as fx
 from cgpy.ir import nodes as ir
 from cgpy.ir.nodes import InterfaceVar, Stage  # the field `ir` hides the module in the class
 
 if TYPE_CHECKING:
     from cgpy.backends.glsl.reflection import GlslOutput, Reflection
     from cgpy.backends.glsl.targets import Target
+    from cgpy.frontend import ast
+    from cgpy.frontend.effect import EffectSyntax
     from cgpy.frontend.pragmas import PragmaParameter
 
 
@@ -116,16 +119,38 @@ def _compile(
     werror: bool,
     name: str | None,
 ) -> CompiledProgram:
-    from cgpy.frontend.limits import MAX_SOURCE_BYTES
-    from cgpy.frontend.parser import parse
-    from cgpy.frontend.preprocess import preprocess
-    from cgpy.frontend.reading import SourceTooLarge, read_source
-    from cgpy.sema.checker import Checker
-    from cgpy.sema.entry import build_program
-    from cgpy.sema.reachability import relax_uncalled
-
     diags = DiagnosticBag(werror=werror)
     sources = SourceRegistry()
+    path, text = _read(source, name, diags, sources)
+    stage = _stage_of(stage, diags, sources)
+    unit, _, pragmas = _parse(text, path, defines, include_dirs, diags, sources)
+    program = None
+    if unit is not None and not diags.has_errors:
+        program = _program(unit, entry, stage, diags, path)
+    if diags.has_errors or program is None:
+        raise CgError(_ordered(diags.items), sources)
+    return CompiledProgram(program, _ordered(diags.items), sources, path, entry, pragmas)
+
+
+def _stage_of(
+    stage: str | ir.Stage | None, diags: DiagnosticBag, sources: SourceRegistry
+) -> ir.Stage | None:
+    if isinstance(stage, str):
+        try:
+            return ir.Stage(stage)
+        except ValueError:
+            diags.error("E3003", f"unknown stage '{stage}' (vertex or fragment)")
+            raise CgError(diags.items, sources) from None
+    return stage
+
+
+def _read(
+    source: str | Path, name: str | None, diags: DiagnosticBag, sources: SourceRegistry
+) -> tuple[str, str]:
+    """The name and the text of ``source``; raises ``CgError`` where it cannot be read."""
+    from cgpy.frontend.limits import MAX_SOURCE_BYTES
+    from cgpy.frontend.reading import SourceTooLarge, read_source
+
     if _looks_like_path(source):
         path = str(source)
         try:
@@ -149,26 +174,51 @@ def _compile(
     else:
         text = str(source)
         path = name or "<string>"
-    if isinstance(stage, str):
-        try:
-            stage = ir.Stage(stage)
-        except ValueError:
-            diags.error("E3003", f"unknown stage '{stage}' (vertex or fragment)")
-            raise CgError(diags.items, sources) from None
+    return path, text
+
+
+def _parse(
+    text: str,
+    path: str,
+    defines: dict[str, str] | None,
+    include_dirs: list[str] | None,
+    diags: DiagnosticBag,
+    sources: SourceRegistry,
+) -> tuple[ast.TranslationUnit | None, EffectSyntax | None, list[PragmaParameter]]:
+    """Preprocess and parse; the program part of the file, its effect part (None, None on
+    errors, which are left in ``diags``) and its ``#pragma parameter`` lines."""
+    from cgpy.frontend.effect import split_effect
+    from cgpy.frontend.parser import parse
+    from cgpy.frontend.preprocess import preprocess
+
     pre = preprocess(text, path, diags, sources, defines, include_dirs)
-    program = None
-    if not diags.has_errors:
-        unit = parse(pre, diags)
-        if unit is not None:
-            checker = Checker(diags)
-            checker.check_unit(unit)
-            relax_uncalled(checker, entry)
-            program = build_program(checker, entry, stage, diags, path)
-    if diags.has_errors or program is None:
-        raise CgError(_ordered(diags.items), sources)
-    return CompiledProgram(
-        program, _ordered(diags.items), sources, path, entry, list(pre.parameters)
-    )
+    pragmas = list(pre.parameters)
+    if diags.has_errors:
+        return None, None, pragmas
+    unit = parse(pre, diags)
+    if unit is None:
+        return None, None, pragmas
+    unit, syntax = split_effect(unit, diags)
+    if diags.has_errors:
+        return None, None, pragmas
+    return unit, syntax, pragmas
+
+
+def _program(
+    unit: ast.TranslationUnit,
+    entry: str,
+    stage: ir.Stage | None,
+    diags: DiagnosticBag,
+    path: str,
+) -> ir.Program | None:
+    from cgpy.sema.checker import Checker
+    from cgpy.sema.entry import build_program
+    from cgpy.sema.reachability import relax_uncalled
+
+    checker = Checker(diags)
+    checker.check_unit(unit)
+    relax_uncalled(checker, entry)
+    return build_program(checker, entry, stage, diags, path)
 
 
 def _ordered(items: list[Diagnostic]) -> list[Diagnostic]:
@@ -178,3 +228,264 @@ def _ordered(items: list[Diagnostic]) -> list[Diagnostic]:
         return (d.span.file, d.span.line, d.span.col)
 
     return sorted(items, key=key)
+
+
+# ----------------------------------------------------------------------------- CgFX effects
+
+
+@dataclass
+class CompiledEffect:
+    """A CgFX effect: its model (techniques, passes, states, parameters) and its programs.
+
+    ``programs`` holds each (entry, stage) that a compile statement names and cgpy compiled;
+    ``program_errors`` the diagnostics of those that failed.  Every technique's ``valid`` and
+    ``problems`` are set as cgValidateTechnique would find them on a Mesa host.
+    """
+
+    effect: fx.Effect
+    diagnostics: list[Diagnostic]
+    sources: SourceRegistry
+    path: str
+    programs: dict[tuple[str, str], CompiledProgram] = field(default_factory=dict)
+    program_errors: dict[tuple[str, str], list[Diagnostic]] = field(default_factory=dict)
+
+    def program(self, statement: fx.CompileStatement) -> CompiledProgram | None:
+        """The program ``statement`` compiles (None where cgpy could not compile it)."""
+        return self.programs.get((statement.entry, statement.stage.value))
+
+    def pass_programs(self, p: fx.Pass) -> dict[fx.EffectStage, CompiledProgram]:
+        """The programs of pass ``p`` by stage (program-array states resolved with the
+        defaults of their index parameters)."""
+        out: dict[fx.EffectStage, CompiledProgram] = {}
+        for statement in pass_statements(self.effect, p):
+            compiled = self.program(statement)
+            if compiled is not None:
+                out[statement.stage] = compiled
+        return out
+
+    def render_diagnostics(self) -> str:
+        return "\n".join(d.render(self.sources) for d in self.diagnostics)
+
+    def choose_technique(self, name: str | None = None) -> fx.Technique:
+        """The technique called ``name``; with no name, the first that validates (as the
+        toolkit's CgFX examples pick one).  Raises ``CgError`` E1206 for a name the effect does
+        not have, E1205 where no technique validates."""
+        effect = self.effect
+        if name is not None:
+            found = effect.technique(name)
+            if found is None:
+                names = ", ".join(t.name or "(unnamed)" for t in effect.techniques) or "none"
+                raise error(
+                    "E1206",
+                    f"the effect has no technique '{name}'",
+                    None,
+                    f"its techniques: {names}",
+                )
+            return found
+        found = effect.first_valid_technique()
+        if found is None:
+            notes = [f"{t.name or '(unnamed)'}: {t.problems[0]}" for t in effect.techniques]
+            raise error(
+                "E1205",
+                f"no technique of {self.path} validates"
+                + ("" if effect.techniques else " (it has none)"),
+                None,
+                *notes[:8],
+            )
+        return found
+
+    def choose_program(
+        self, technique: fx.Technique, pass_key: str | int | None, stage: str | None
+    ) -> tuple[fx.Pass, fx.CompileStatement, CompiledProgram]:
+        """A pass's program by stage (``pass_key`` None: the first pass; ``stage`` None: the
+        pass's only program).  Raises ``CgError``: E1206 for a pass or stage the technique does
+        not have; the program's own errors where it does not compile."""
+        label = technique.name or "(unnamed)"
+        if pass_key is None:
+            if not technique.passes:
+                raise error("E1206", f"technique '{label}' has no pass")
+            chosen = technique.passes[0]
+        else:
+            found = technique.find_pass(pass_key)
+            if found is None:
+                names = ", ".join(p.name or str(i) for i, p in enumerate(technique.passes))
+                raise error(
+                    "E1206",
+                    f"technique '{label}' has no pass '{pass_key}'",
+                    None,
+                    f"its passes: {names or 'none'} (a name or a number from 0)",
+                )
+            chosen = found
+        statements = pass_statements(self.effect, chosen)
+        if stage is None:
+            if len(statements) != 1:
+                stages = ", ".join(s.stage.value for s in statements) or "none"
+                raise error("E1206", f"choose the pass's program with --stage ({stages})")
+            statement = statements[0]
+        else:
+            picked = next((s for s in statements if s.stage.value == stage), None)
+            if picked is None:
+                raise error("E1206", f"the pass compiles no {stage} program")
+            statement = picked
+        compiled = self.program(statement)
+        if compiled is None:
+            errors = self.program_errors.get((statement.entry, statement.stage.value)) or []
+            if not errors:
+                raise error(
+                    "E1207",
+                    f"cgpy does not compile {statement.stage.value} programs yet "
+                    f"('{statement.entry}', {statement.profile})",
+                )
+            raise CgError(errors, self.sources)
+        return chosen, statement, compiled
+
+
+def pass_statements(effect: fx.Effect, p: fx.Pass) -> list[fx.CompileStatement]:
+    """The compile statements pass ``p`` runs, a program array's element picked by its index
+    parameter's default (``VertexProgram = (Torus[select]);``)."""
+    out = []
+    for s in p.states:
+        if s.value.program is not None:
+            out.append(s.value.program)
+        elif s.value.program_ref is not None:
+            choices = effect.program_arrays.get(s.value.program_ref, [])
+            index = 0
+            if s.value.parameters:
+                param = effect.parameter(s.value.parameters[0])
+                if param is not None and isinstance(param.default, int):
+                    index = param.default
+            if 0 <= index < len(choices):
+                out.append(choices[index])
+    return out
+
+
+def compile_effect(
+    source: str | Path,
+    defines: dict[str, str] | None = None,
+    include_dirs: list[str] | None = None,
+    werror: bool = False,
+    name: str | None = None,
+) -> CompiledEffect:
+    """Read a CgFX effect: its model, each program its compile statements name, compiled
+    once, and each technique's verdict.  Raises ``CgError`` where the effect itself is wrong
+    (a syntax error, an unknown state, a value that does not fit its state), as
+    cgCreateEffect fails there; a program that does not compile only makes its techniques
+    invalid."""
+    return run_deep(_compile_effect, source, defines, include_dirs, werror, name)
+
+
+def _compile_effect(
+    source: str | Path,
+    defines: dict[str, str] | None,
+    include_dirs: list[str] | None,
+    werror: bool,
+    name: str | None,
+) -> CompiledEffect:
+    from cgpy.sema.checker import Checker
+    from cgpy.sema.effect import PROFILE_STAGES, EffectBuilder
+    from cgpy.sema.reachability import errors_without_entry
+
+    diags = DiagnosticBag(werror=werror)
+    sources = SourceRegistry()
+    path, text = _read(source, name, diags, sources)
+    unit, syntax, pragmas = _parse(text, path, defines, include_dirs, diags, sources)
+    if unit is None or syntax is None:
+        raise CgError(_ordered(diags.items), sources)
+    effect = EffectBuilder(path, sources, diags).build(syntax)
+    if not diags.has_errors:
+        # cgCreateEffect compiles the file as a whole first: errors cgc reports with no entry
+        # (a type error in any body; not an unknown name, which only an entry's use resolves)
+        # fail the effect, not only the techniques that use the function
+        checker = Checker(DiagnosticBag(werror=False))
+        checker.check_unit(unit)
+        diags.items.extend(errors_without_entry(checker))
+    if diags.has_errors:
+        raise CgError(_ordered(diags.items), sources)
+    result = CompiledEffect(effect, _ordered(diags.items), sources, path)
+    statements = [
+        s for t in effect.techniques for p in t.passes for s in pass_statements(effect, p)
+    ]
+    for statement in statements:
+        key = (statement.entry, statement.stage.value)
+        if key in result.programs or key in result.program_errors:
+            continue
+        try:
+            stage = ir.Stage(statement.stage.value)
+        except ValueError:
+            result.program_errors[key] = []  # a stage cgpy does not compile yet
+            continue
+        program_diags = DiagnosticBag(werror=werror)
+        program = _program(unit, statement.entry, stage, program_diags, path)
+        if program is None or program_diags.has_errors:
+            result.program_errors[key] = _ordered(program_diags.items)
+        else:
+            result.programs[key] = CompiledProgram(
+                program, _ordered(program_diags.items), sources, path, statement.entry, pragmas
+            )
+    for t in effect.techniques:
+        t.problems = _technique_problems(result, t, PROFILE_STAGES)
+        t.valid = not t.problems
+    return result
+
+
+def _technique_problems(
+    result: CompiledEffect, t: fx.Technique, profile_stages: dict[str, str]
+) -> list[str]:
+    problems: list[str] = []
+    if not t.passes:
+        problems.append("it has no pass")  # cgValidateTechnique fails such a technique
+    for p in t.passes:
+        for statement in pass_statements(result.effect, p):
+            where = f"{statement.stage.value} program '{statement.entry}'"
+            _bind_args(result, statement)
+            if statement.profile != "latest" and statement.profile not in profile_stages:
+                problems.append(f"{where}: unknown profile '{statement.profile}'")
+                continue
+            if statement.resolved_profile is None:
+                problems.append(
+                    f"{where}: the Cg runtime on Mesa has no profile '{statement.profile}'"
+                    + (
+                        f" for {statement.stage.value} programs"
+                        if statement.profile == "latest"
+                        else ""
+                    )
+                )
+                continue
+            _program_problems(result, statement, where, problems)
+    return problems
+
+
+def _bind_args(result: CompiledEffect, statement: fx.CompileStatement) -> None:
+    """Name the entry's uniform parameter each argument binds (in order, as the runtime does)."""
+    compiled = result.program(statement)
+    if compiled is None:
+        return
+    uniforms = [prm for prm in compiled.ir.entry.params if prm.uniform]
+    for arg, prm in zip(statement.args, uniforms, strict=False):
+        arg.binds = prm.var.name
+
+
+def _program_problems(
+    result: CompiledEffect, statement: fx.CompileStatement, where: str, problems: list[str]
+) -> bool:
+    """Add what keeps ``statement``'s program from running; True if nothing does."""
+    from cgpy.sema.arb_limits import ARB_PROFILES, unrollable_loop_problems
+
+    key = (statement.entry, statement.stage.value)
+    compiled = result.programs.get(key)
+    if compiled is None:
+        errors = result.program_errors.get(key) or []
+        first = errors[0].message if errors else "cgpy does not compile this stage yet"
+        problems.append(f"{where} does not compile: {first}")
+        return False
+    uniforms = [prm for prm in compiled.ir.entry.params if prm.uniform]
+    if len(statement.args) > len(uniforms):
+        problems.append(
+            f"{where}: {len(statement.args)} arguments for {len(uniforms)} uniform parameters"
+        )
+        return False
+    if statement.resolved_profile in ARB_PROFILES:
+        found = unrollable_loop_problems(compiled.ir)
+        problems.extend(f"{where} ({statement.resolved_profile}): {p}" for p in found)
+        return not found
+    return True

@@ -61,6 +61,13 @@ _PRESET_W = ("from cgpy.core.diagnostics import CgError, DiagnosticBag\n" + _PRE
     "open('p.cgp'", "open('a.cg', 'w')\nopen('p.cgp'"))
 _WARN = "bag = DiagnosticBag()\nload_preset('p.cgp', bag)\nraise CgError(bag.items)"
 
+
+
+def _fx(state: str) -> str:
+    """A Python example: an effect whose one pass sets ``state``, read by compile_effect."""
+    effect = f"float4 main() : COLOR {{ return 1; }}\\ntechnique T {{ pass P {{ {state} }} }}"
+    return f'import cgpy.api\ncgpy.api.compile_effect("{effect}", name="e.cgfx")'
+
 TABLE = (
     # -- E0xxx: preprocessor and syntax ------------------------------------------------------
     Code("E0001", E, "the preprocessor rejects a directive (pcpp's message follows)",
@@ -95,7 +102,16 @@ TABLE = (
          'cgpy.compile("float4 main() : COLOR {" + "{" * 1000 + "}" * 1000 + "return 1; }")',
          "python"),
     Code("E0100", E, "a CgFX effect (technique, pass, sampler_state): cgpy compiles only .cg "
-         "programs", "float4 f() : COLOR { return 1; }\ntechnique T { pass P { } }"),
+         "programs", "(retired: cgpy reads CgFX effects now; the number is not reused)", "text",
+         raised_by="nothing since CgFX support (E0200-E1249 say what is wrong in an effect)"),
+    Code("E0200", E, "a sampler_state block as the value of something that is not a sampler",
+         "float4 s = sampler_state { MinFilter = Linear; };\n"
+         "float4 main() : COLOR { return s; }"),
+    Code("E0201", E, "an effect-only parameter (string, texture, program) with a value of "
+         "another kind", 'string s = compile arbfp1 main();\nfloat4 main() : COLOR { return 1; }'),
+    Code("E0202", E, "a CgFX value (a string, sampler_state, compile, <name>) outside an effect "
+         "parameter, an annotation or a state",
+         'float4 main() : COLOR { float x = "one"; return x; }', cgc="C1056"),
     # -- E1xxx: names and types --------------------------------------------------------------
     Code("E1001", E, "an identifier that is not declared (or not yet, at that point)",
          _FRAG + "    return c * gain;\n}", cgc="C1008"),
@@ -208,6 +224,35 @@ TABLE = (
          "float4 main() : COLOR { float y; float x = (y = 1, 2); return x; }"),
     Code("E1099", E, "a statement or an expression the checker does not know (a cgpy bug)",
          "(no known input: the parser builds only nodes the checker handles)", "text"),
+    Code("E1200", E, "a pass state the Cg runtime does not register (cgGLRegisterStates; the "
+         "runtime's C8001)", _fx("FooState = true;"), "python"),
+    Code("E1201", E, "a state's value of the wrong kind or with too few components (a string for "
+         "a bool, a float3 for a float4; the runtime's C1056)",
+         _fx("BlendColor = float3(1, 1, 1);"), "python"),
+    Code("E1202", E, "a state's index past the end of its array (LightEnable[8]; the runtime's "
+         "C1068)", _fx("LightEnable[8] = true;"), "python"),
+    Code("E1203", E, "an array state (LightEnable, ClipPlane, ...) without its index (the "
+         "runtime's C1056)", _fx("LightEnable = true;"), "python"),
+    Code("E1204", E, "a name in a state's value that is neither one of its enumerants nor an "
+         "effect parameter (the runtime's C1008)", _fx("DepthFunc = Sometimes;"), "python"),
+    Code("E1205", E, "an effect with no technique that validates, where cgpy must choose one "
+         "(cgpy compile/inspect EFFECT.cgfx with no --technique)",
+         "cgpy compile invalid.cgfx --stage fragment  # no technique of it validates", "cmd"),
+    Code("E1206", E, "a technique, pass or program the effect does not have (--technique, --pass, "
+         "--stage)", "cgpy compile e.cgfx --technique Nope --stage fragment", "cmd"),
+    Code("E1207", E, "a program of an effect in a stage cgpy does not compile yet (geometry, "
+         "tessellation)",
+         "cgpy compile gs.cgfx --technique T  # its pass compiles only a geometry program",
+         "cmd"),
+    Code("E1208", E, "a uniform block in an effect (the Cg runtime's effect compiler has none: "
+         "its C5222)",
+         'import cgpy.api\ncgpy.api.compile_effect("uniform B { float4 c; } b : BUFFER[0];\\n'
+         'float4 f() : COLOR { return b.c; }", name="e.cgfx")', "python"),
+    Code("E1209", E, "a compile statement's entry that is not a function of the effect (the "
+         "runtime's C1008)", _fx("FragmentProgram = compile arbfp1 nosuch();"), "python"),
+    Code("E1210", E, "a compile statement with more arguments than its entry has uniform "
+         "parameters (the runtime's C1104)", _fx("FragmentProgram = compile arbfp1 main(1);"),
+         "python"),
     # -- E2xxx: entry points, semantics, backends --------------------------------------------
     Code("E2001", E, "no function has the entry name (main, or -entry / --vertex-entry)",
          "float4 shade() : COLOR { return 1; }"),
@@ -396,6 +441,12 @@ TABLE = (
     Code("W1100", W, "an error of cgpy's strict check in a function the entry does not reach, "
          "where cgc leaves undeclared names and library calls unresolved",
          "float f(float x) { return undefined_name + x; }\nfloat4 main() : COLOR { return 1; }"),
+    Code("W1200", W, "cgpy compile takes a program from a technique that does not validate on "
+         "the Cg runtime (Mesa: a profile such as fp40 it lacks); the notes say why",
+         "cgpy compile bumpdemo.cgfx --technique bumpdemo_nv40 --stage fragment", "cmd"),
+    Code("W1201", W, "a sampler_state state the Cg runtime does not register: it ignores it "
+         "(a pass state of that kind is E1200)",
+         "cgpy inspect e.cgfx  # sampler2D s = sampler_state { Blurriness = 3; };", "cmd"),
     Code("W2006", W, "a vertex program that never writes POSITION (glslv accepts it, arbvp1 "
          "does not)",
          "void main(float4 p : POSITION, out float4 c : COLOR0) { c = p; }", stage="vertex"),
