@@ -423,6 +423,11 @@ TABLE = (
     Code("E3614", E, "a chain's sizes cannot be used (a texture smaller than the frame, a "
          "viewport or FBO over 16384 pixels a side)",
          "cgpy run p.cgp --input frame.png --texture-size 8x8", "cmd"),
+    Code("E3720", E, "a render state the NumPy backend cannot draw (polygon mode LINE or POINT)",
+         "from cgpy.runtime.host.render_state import RenderState, PolygonMode\n"
+         "from cgpy.runtime.cpu.runner import CPURunner\n"
+         "CPURunner(None, None, (8, 8), state=RenderState(polygon_mode=PolygonMode.LINE))",
+         "python"),
     # -- warnings ----------------------------------------------------------------------------
     Code("W0002", W, "an #include file is not found in the file's folder or the -I folders; "
          "the directive is ignored, as cgc ignores it", '#include "missing.cgh"\n'

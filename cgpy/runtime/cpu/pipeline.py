@@ -53,13 +53,21 @@ each varying (F,4) in ``float_dtype``, ``"WPOS"`` (F,4) and ``"FACE"`` (F,); ``b
 from __future__ import annotations
 
 from collections.abc import Callable, Iterable, Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 from numpy.typing import DTypeLike
 
 from cgpy.backends.numpy.quads import LANES, OFFSETS
-from cgpy.runtime.cpu import clip, raster
+from cgpy.runtime.cpu import clip, fragment_ops, raster
+from cgpy.runtime.host.render_state import (
+    Face,
+    RenderState,
+    StencilFace,
+    Winding,
+    alpha_passes,
+    compare,
+)
 
 DEPTH_BITS = 24
 DEPTH_MAX = (1 << DEPTH_BITS) - 1
@@ -128,11 +136,13 @@ class Framebuffer:
     height: int
     clear_color: Sequence[float] = (0.0, 0.0, 0.0, 1.0)
     clear_depth: float = 1.0
+    clear_stencil: int = 0
     #: whose float → RGBA8 conversion the colour write copies (``driver_models``)
     gpu_model: str = "llvmpipe"
     color8: np.ndarray = field(init=False)
     color: np.ndarray = field(init=False)
     depth24: np.ndarray = field(init=False)
+    stencil8: np.ndarray = field(init=False)
     coverage: np.ndarray = field(init=False)
     written: np.ndarray = field(init=False)
     nonfinite: int = field(init=False, default=0)
@@ -147,6 +157,8 @@ class Framebuffer:
         self.color8 = np.broadcast_to(self._unorm8(c), (self.height, self.width, 4)).copy()
         d = np.rint(_F32(np.clip(self.clear_depth, 0.0, 1.0)) * _F32(DEPTH_MAX))
         self.depth24 = np.full((self.height, self.width), int(d), dtype=np.int64)
+        st = int(self.clear_stencil) & fragment_ops.STENCIL_MAX
+        self.stencil8 = np.full((self.height, self.width), st, dtype=np.int64)
         self.coverage = np.zeros((self.height, self.width), dtype=np.int32)
         self.written = np.zeros((self.height, self.width), dtype=bool)
         self.nonfinite = 0
@@ -178,8 +190,14 @@ class Framebuffer:
         float_dtype: DTypeLike = np.float32,
         fragment_inputs: Iterable[str] | None = None,
         max_lanes: int = 1 << 16,
+        state: RenderState | None = None,
     ) -> None:
-        """Draw indexed triangles (``indices`` (T,3)) into this framebuffer."""
+        """Draw indexed triangles (``indices`` (T,3)) into this framebuffer under ``state``
+        (None: ``RenderState()``, depth test LESS; ``depth_test=False`` turns that test off)."""
+        if state is not None and not state.is_default:
+            self._draw_with_state(attributes, indices, vertex, fragment, state,
+                                  float_dtype, fragment_inputs, max_lanes)  # fmt: skip
+            return
         prims = self._primitives(attributes, indices, vertex, fragment_inputs)
         zplane = np.moveaxis(prims.coef[:, :, 1:2], 1, 2)
         frags = raster.rasterize(prims.setup, zplane)
@@ -212,6 +230,89 @@ class Framebuffer:
                 return
             winners = self._resolve(pix, z24, retry, depth_test)
             outputs = shade(winners)
+
+    def _draw_with_state(
+        self,
+        attributes: Mapping[str, np.ndarray],
+        indices: np.ndarray,
+        vertex: VertexStage,
+        fragment: FragmentStage,
+        state: RenderState,
+        float_dtype: DTypeLike,
+        fragment_inputs: Iterable[str] | None,
+        max_lanes: int,
+    ) -> None:
+        """GL's per-fragment operations in submission order: every covered fragment is shaded,
+        then the k-th surviving fragment of every pixel goes through the alpha, stencil and
+        depth tests, blending and the colour mask at once, k = 0, 1, ... (the fragments of
+        one layer touch distinct pixels, so each layer is one vectorised step)."""
+        prims = self._primitives(attributes, indices, vertex, fragment_inputs, state)
+        zplane = np.moveaxis(prims.coef[:, :, 1:2], 1, 2)
+        frags = raster.rasterize(prims.setup, zplane)
+        pix = frags.y * self.width + frags.x
+        self.coverage += (
+            np.bincount(pix, minlength=self.width * self.height)
+            .reshape(self.coverage.shape)
+            .astype(np.int32)
+        )
+        if len(frags) == 0:
+            return
+        shade = _Shader(self, prims, frags, fragment, float_dtype, max_lanes)
+        out = shade(np.arange(len(frags)))
+        z24 = to_depth24(frags.values[:, 0] if out.depth is None else out.depth)
+        alive = ~out.discard
+        if state.alpha_test:
+            alive &= alpha_passes(state, out.color[:, 3])
+        front = prims.setup.front[frags.triangle]
+        idx = np.nonzero(alive)[0]
+        order = idx[np.lexsort((idx, pix[idx]))]
+        p = pix[order]
+        starts = np.r_[True, p[1:] != p[:-1]] if len(p) else np.zeros(0, dtype=bool)
+        first = np.maximum.accumulate(np.where(starts, np.arange(len(p)), 0))
+        rank = np.arange(len(p)) - first
+        by_rank = order[np.argsort(rank, kind="stable")]
+        bounds = np.searchsorted(np.sort(rank), np.arange(1, rank.max() + 1)) if len(p) else []
+        for layer in np.split(by_rank, bounds):
+            self._fragment_ops(pix[layer], out.color[layer], z24[layer], front[layer], state)
+
+    def _fragment_ops(self, pix: np.ndarray, color: np.ndarray, z24: np.ndarray,
+                      front: np.ndarray, state: RenderState) -> None:  # fmt: skip
+        """Stencil test, depth test, stencil update, depth write, blending and colour mask
+        for fragments at distinct pixels."""
+        depth = self.depth24.reshape(-1)
+        ok = np.ones(len(pix), dtype=bool)
+        if state.depth_test:
+            z_pass = compare(state.depth_func, z24, depth[pix])
+        else:
+            z_pass = ok
+        if state.stencil_test:
+            stencil = self.stencil8.reshape(-1)
+            old = stencil[pix]
+            new = old.copy()
+            s_pass = np.zeros(len(pix), dtype=bool)
+            for face, where in ((state.stencil_front, front), (state.stencil_back, ~front)):
+                s_pass[where], new[where] = _stencil(face, old[where], z_pass[where])
+            stencil[pix] = new
+            ok = s_pass & z_pass
+        else:
+            ok = z_pass.copy()
+        pix, color, z24 = pix[ok], color[ok], z24[ok]
+        if not len(pix):
+            return
+        if state.depth_test and state.depth_mask:
+            depth[pix] = z24
+        self.nonfinite += int(np.count_nonzero(~np.isfinite(color.sum(axis=1, dtype=np.float64))))
+        old8 = self.color8.reshape(-1, 4)[pix]
+        if state.blend:
+            new8 = fragment_ops.blend(state, color, old8)
+            value = new8.astype(np.float32) / np.float32(255)
+        else:
+            new8 = self._unorm8(color)
+            value = color
+        mask = np.asarray(state.color_mask, dtype=bool)
+        self.color8.reshape(-1, 4)[pix] = fragment_ops.masked(state, new8, old8)
+        self.color.reshape(-1, 4)[pix] = np.where(mask, value, self.color.reshape(-1, 4)[pix])
+        self.written.reshape(-1)[pix] = True
 
     def _draw_with_shader_depth(
         self, pix: np.ndarray, alive: np.ndarray, depth_test: bool, shade: _Shader
@@ -258,6 +359,7 @@ class Framebuffer:
         indices: np.ndarray,
         vertex: VertexStage,
         fragment_inputs: Iterable[str] | None,
+        state: RenderState | None = None,
     ) -> _Primitives:
         indices = np.asarray(indices, dtype=np.int64).reshape(-1, 3)
         n = max((len(np.asarray(a)) for a in attributes.values()), default=0)
@@ -286,6 +388,8 @@ class Framebuffer:
         zw = ndc[..., 2] * _F32(0.5) + _F32(0.5)
 
         s = raster.setup(xw, yw, self.width, self.height)
+        if state is not None:
+            s = _faces(s, state)
         perm = s.perm
 
         def ordered(a: np.ndarray) -> np.ndarray:
@@ -296,7 +400,51 @@ class Framebuffer:
             [inv_w[..., None], zw[..., None], ordered(v[..., 4:]) * inv_w[..., None]], axis=2
         )
         coef = np.einsum("kic,kid->kcd", raster.barycentric_planes(xw, yw), per_vertex)
+        if state is not None and state.polygon_offset_fill:
+            coef[:, 2, 1] += polygon_offset(coef[:, 0, 1], coef[:, 1, 1], *state.polygon_offset)
         return _Primitives(setup=s, source=clipped.source, coef=coef, names=names)
+
+
+def _faces(s: raster.Setup, state: RenderState) -> raster.Setup:
+    """The setup with GL's facing under ``glFrontFace`` (which ``FACE`` reads too) and the
+    culled triangles no longer live."""
+    front = s.front if state.front_face is Winding.CCW else ~s.front
+    live = s.live
+    if state.cull_face:
+        keep = {Face.BACK: front, Face.FRONT: ~front, Face.FRONT_AND_BACK: np.zeros_like(front)}
+        live = live & keep[state.cull_mode]
+    return replace(s, front=front, live=live)
+
+
+#: llvmpipe's minimum resolvable depth difference for a 24-bit depth buffer
+#: (``util_get_depth_format_mrd``)
+DEPTH_MRD = 1.0 / DEPTH_MAX
+
+
+def polygon_offset(dzdx: np.ndarray, dzdy: np.ndarray, factor: float, units: float) -> np.ndarray:
+    """``glPolygonOffset(factor, units)`` per triangle: factor · max |dz/dx|, |dz/dy| + units ·
+    the depth buffer's resolvable difference."""
+    slope = np.maximum(np.abs(dzdx), np.abs(dzdy))
+    return np.float32(factor) * slope + np.float32(units) * DEPTH_MRD
+
+
+def _stencil(
+    face: StencilFace, old: np.ndarray, z_pass: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """(stencil test passed, the stencil values after the face's operations)."""
+    ref = face.ref & fragment_ops.STENCIL_MAX
+    mask = face.value_mask
+    passed = compare(face.func, np.full(len(old), ref & mask), old & mask)
+    new = np.where(
+        ~passed,
+        fragment_ops.stencil_update(face.fail, old, ref, face.write_mask),
+        np.where(
+            z_pass,
+            fragment_ops.stencil_update(face.depth_pass, old, ref, face.write_mask),
+            fragment_ops.stencil_update(face.depth_fail, old, ref, face.write_mask),
+        ),
+    )
+    return passed, new
 
 
 @dataclass
@@ -436,6 +584,7 @@ def render(
     fragment_inputs: Iterable[str] | None = None,
     max_lanes: int = 1 << 16,
     gpu_model: str = "llvmpipe",
+    state: RenderState | None = None,
 ) -> np.ndarray:
     """Draw one mesh into a cleared framebuffer; the RGBA8 image (H, W, 4), row 0 at the top.
     ``gpu_model``: whose colour write to copy (``cgpy.backends.numpy.driver_models``)."""
@@ -449,5 +598,6 @@ def render(
         float_dtype=float_dtype,
         fragment_inputs=fragment_inputs,
         max_lanes=max_lanes,
+        state=state,
     )
     return fb.image()

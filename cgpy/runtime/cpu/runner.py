@@ -31,7 +31,7 @@ import numpy as np
 
 from cgpy.backends.numpy.backend import load
 from cgpy.backends.numpy.texture import Texture
-from cgpy.core.diagnostics import CgError, Diagnostic
+from cgpy.core.diagnostics import CgError, Diagnostic, error
 from cgpy.ir.binding import attribute_location, varying_name
 from cgpy.ir.nodes import InterfaceVar
 from cgpy.ir.types import ArrayType, MatrixType, SamplerKind, SamplerType
@@ -40,6 +40,7 @@ from cgpy.runtime.assets.textures import BOUND_KINDS, load_for_sampler
 from cgpy.runtime.cpu import pipeline as cpu
 from cgpy.runtime.cpu.memory import frame_problem
 from cgpy.runtime.host.params import Bindings, HostProgram, TextureSpec, missing_varyings
+from cgpy.runtime.host.render_state import PolygonMode, RenderState
 from cgpy.runtime.host.renderer import (
     RenderResult,
     SceneRenderer,
@@ -92,7 +93,17 @@ class CPURunner:
         check: bool = False,
         max_lanes: int = 1 << 16,
         gpu_model: str = "llvmpipe",
+        state: RenderState | None = None,
     ) -> None:
+        self.state = state if state is not None else RenderState()
+        if self.state.polygon_mode is not PolygonMode.FILL:
+            raise error(
+                "E3720",
+                f"polygon mode {self.state.polygon_mode.name}: the NumPy backend draws filled "
+                "polygons only",
+                None,
+                "draw it with the GPU backend (--backend gpu)",
+            )
         too_large = frame_problem(int(size[0]), int(size[1]))
         if too_large is not None:
             raise too_large
@@ -205,14 +216,14 @@ class CPURunner:
         vertex_stage: Callable[[dict[str, np.ndarray]], dict[str, np.ndarray]],
         fragment_stage: Callable[[cpu.FragmentBatch], dict[str, np.ndarray]],
         clear: Sequence[float],
+        target: cpu.Framebuffer | None = None,
     ) -> cpu.Framebuffer:
-        """The mesh through GL's pipeline with the given stages, into a fresh framebuffer
-        (``draw`` runs the programs; ``cgpy debug`` passes stages that trace)."""
+        """The mesh through GL's pipeline with the given stages, under the runner's render
+        state, into ``target`` (a pass after another) or a fresh framebuffer cleared to
+        ``clear`` (``draw`` runs the programs; ``cgpy debug`` passes stages that trace)."""
         if self._indices is None:
             raise RuntimeError("set_mesh() first")
-        w, h = self.size
-        r, g, b = (float(c) for c in clear[:3])
-        fb = cpu.Framebuffer(w, h, clear_color=(r, g, b, 1.0), gpu_model=self.gpu_model)
+        fb = target if target is not None else self.new_framebuffer(clear)
         fb.draw(
             self._attributes,
             self._indices,
@@ -221,11 +232,24 @@ class CPURunner:
             float_dtype=self.programs[1].float_dtype,
             fragment_inputs=self.fragment_inputs,
             max_lanes=self.max_lanes,
+            state=self.state,
         )
         return fb
 
-    def draw(self, bindings: Bindings, clear: Sequence[float] = (0.0, 0.0, 0.3)) -> cpu.Framebuffer:
-        """Draw the mesh once into a fresh framebuffer (kept as ``self.framebuffer``)."""
+    def new_framebuffer(self, clear: Sequence[float]) -> cpu.Framebuffer:
+        """A framebuffer of the runner's size cleared to ``clear`` (depth 1, stencil 0)."""
+        w, h = self.size
+        r, g, b = (float(c) for c in clear[:3])
+        return cpu.Framebuffer(w, h, clear_color=(r, g, b, 1.0), gpu_model=self.gpu_model)
+
+    def draw(
+        self,
+        bindings: Bindings,
+        clear: Sequence[float] = (0.0, 0.0, 0.3),
+        target: cpu.Framebuffer | None = None,
+    ) -> cpu.Framebuffer:
+        """Draw the mesh once into ``target`` or a fresh framebuffer (kept as
+        ``self.framebuffer``)."""
         if self._indices is None:
             raise RuntimeError("set_mesh() first")
         (vu, fu), (vt, ft) = self.inputs(bindings)
@@ -252,7 +276,7 @@ class CPURunner:
                 recorder.fragment(batch, out)
             return out
 
-        fb = self.rasterize(vertex_stage, fragment_stage, clear)
+        fb = self.rasterize(vertex_stage, fragment_stage, clear, target)
         self.framebuffer = fb
         self.last_report = recorder.finish(fb) if recorder is not None else None
         return fb
@@ -298,15 +322,17 @@ class CPUSceneRenderer(SceneRenderer):
         precision: str = "float32",
         check: bool = False,
         gpu_model: str = "llvmpipe",
+        state: RenderState | None = None,
     ) -> None:
         self.precision = precision
         self.check = check
         self.gpu_model = gpu_model
-        super().__init__(scene, vertex, fragment, mesh=mesh)
+        super().__init__(scene, vertex, fragment, mesh=mesh, state=state)
 
     def make_runner(self, vertex: HostProgram, fragment: HostProgram, size: Sequence[int]) -> Any:
         return CPURunner(vertex, fragment, (size[0], size[1]), precision=self.precision,
-                         check=self.check, gpu_model=self.gpu_model)  # fmt: skip
+                         check=self.check, gpu_model=self.gpu_model,
+                         state=self.state)  # fmt: skip
 
     def render(self, frame: Any) -> np.ndarray:
         """One frame: (h, w, 4) uint8 RGBA, bottom row first (in check mode its report is

@@ -26,8 +26,10 @@ from cgpy.core.source import Span
 from cgpy.ir.types import SamplerKind, ScalarKind
 from cgpy.runtime.assets.meshes import Mesh
 from cgpy.runtime.assets.textures import load_for_sampler
+from cgpy.runtime.gpu import glstate
 from cgpy.runtime.gpu.texture1d import Texture1D, clamp_cube_map
 from cgpy.runtime.host.params import Bindings, HostProgram, TextureSpec, base_kind, missing_varyings
+from cgpy.runtime.host.render_state import RenderState
 from cgpy.runtime.host.renderer import (
     RenderResult,
     SceneRenderer,
@@ -247,6 +249,43 @@ class _Attribute:
     location: int
 
 
+class GLTarget:
+    """An offscreen RGBA8 framebuffer with a 24-bit depth buffer, and an 8-bit stencil buffer
+    beside it when ``stencil`` is asked for (then a DEPTH24_STENCIL8 renderbuffer)."""
+
+    def __init__(self, ctx: Any, size: tuple[int, int], *, stencil: bool = False) -> None:
+        self.ctx = ctx
+        self.size = (int(size[0]), int(size[1]))
+        w, h = self.size
+        self.stencil = stencil
+        self._color = ctx.renderbuffer((w, h), 4)
+        self._depth = ctx.depth_renderbuffer((w, h))
+        self.fbo = ctx.framebuffer(color_attachments=[self._color], depth_attachment=self._depth)
+        self._depth_stencil = (
+            glstate.attach_depth_stencil(self.fbo.glo, self.size) if stencil else 0
+        )
+
+    def clear(self, clear: Sequence[float]) -> None:
+        """Colour ``clear`` (alpha 1), depth 1, stencil 0."""
+        r, g, b = (float(c) for c in clear[:3])
+        self.fbo.clear(r, g, b, 1.0, depth=1.0)
+        if self.stencil:
+            self.fbo.use()
+            glstate.clear_stencil(0)
+
+    def read(self) -> np.ndarray:
+        w, h = self.size
+        data = self.fbo.read(components=4, alignment=1)
+        return np.frombuffer(data, dtype=np.uint8).reshape(h, w, 4).copy()
+
+    def release(self) -> None:
+        if self._depth_stencil:
+            glstate.delete_renderbuffer(self._depth_stencil)
+            self._depth_stencil = 0
+        for obj in (self.fbo, self._color, self._depth):
+            obj.release()
+
+
 class GLRunner:
     """One linked vertex/fragment pair, a mesh, and an offscreen framebuffer."""
 
@@ -256,10 +295,14 @@ class GLRunner:
         fragment: HostProgram,
         size: tuple[int, int],
         ctx: Any = None,
+        *,
+        state: RenderState | None = None,
+        target: GLTarget | None = None,
     ) -> None:
         import moderngl
 
         self.ctx = ctx if ctx is not None else create_context()
+        self.state = state if state is not None else RenderState()
         vertex.gpu()
         fragment.gpu()
         self.vertex = vertex
@@ -275,7 +318,7 @@ class GLRunner:
             raise CgError([d for e in unmatched for d in e.diagnostics])
         try:
             self.program = self.ctx.program(
-                vertex_shader=vertex.glsl, fragment_shader=fragment.glsl
+                vertex_shader=vertex.glsl, fragment_shader=_with_state(fragment, self.state)
             )
         except moderngl.Error as e:
             log = str(e)
@@ -298,12 +341,13 @@ class GLRunner:
             for name in self.program
             if isinstance(self.program[name], moderngl.Attribute)
         ]
-        w, h = self.size
-        self._color = self.ctx.renderbuffer((w, h), 4)
-        self._depth = self.ctx.depth_renderbuffer((w, h))
-        self.fbo = self.ctx.framebuffer(
-            color_attachments=[self._color], depth_attachment=self._depth
+        self._own_target = target is None
+        self.target = (
+            target
+            if target is not None
+            else GLTarget(self.ctx, self.size, stencil=self.state.stencil_test)
         )
+        self.fbo = self.target.fbo
 
     # ------------------------------------------------------------------ mesh
 
@@ -409,9 +453,7 @@ class GLRunner:
     def render(self, bindings: Bindings, clear: Sequence[float] = (0.0, 0.0, 0.3)) -> np.ndarray:
         """Draw the mesh once; (h, w, 4) uint8 RGBA, bottom row first."""
         self.draw(bindings, clear)
-        w, h = self.size
-        data = self.fbo.read(components=4, alignment=1)
-        return np.frombuffer(data, dtype=np.uint8).reshape(h, w, 4).copy()
+        return self.target.read()
 
     def render_result(
         self, bindings: Bindings, clear: Sequence[float] = (0.0, 0.0, 0.3)
@@ -429,27 +471,36 @@ class GLRunner:
         bindings: Bindings,
         clear: Sequence[float] = (0.0, 0.0, 0.3),
         target: tuple[Any, tuple[int, int]] | None = None,
+        *,
+        clear_first: bool = True,
     ) -> None:
-        """Draw the mesh once into the framebuffer, without reading it back; ``target`` is
-        another framebuffer and the viewport (from its corner) to draw into instead (a
-        RetroArch chain's pass: a texture larger than the image it holds)."""
+        """Draw the mesh once under the runner's render state, without reading it back:
+        into the runner's ``GLTarget``, or into ``target``, another framebuffer and the
+        viewport (from its corner) to draw into (a RetroArch chain's pass: a texture larger
+        than the image it holds); ``clear_first=False`` draws over what earlier passes left."""
         import moderngl
 
         if self._vao is None:
             raise RuntimeError("set_mesh() first")
         self.apply(bindings)
         fbo, (w, h) = target if target is not None else (self.fbo, self.size)
-        fbo.use()
-        self.ctx.viewport = (0, 0, w, h)
-        self.ctx.disable(moderngl.CULL_FACE | moderngl.BLEND)
-        self.ctx.enable(moderngl.DEPTH_TEST)
-        self.ctx.depth_func = "<"
         # moderngl turns seamless cube-map filtering on; GL's default (and the Cg runtime's
         # context, and the NumPy backend) filter each face alone, clamped to its edge
         self.ctx.disable_direct(TEXTURE_CUBE_MAP_SEAMLESS)
-        r, g, b = (float(c) for c in clear[:3])
-        fbo.clear(r, g, b, 1.0, depth=1.0, viewport=None)
-        self._vao.render(moderngl.TRIANGLES, vertices=self._vertex_count)
+        if clear_first:
+            glstate.reset()  # a clear obeys the masks
+            if target is None:
+                self.target.clear(clear)
+            else:
+                r, g, b = (float(c) for c in clear[:3])
+                fbo.clear(r, g, b, 1.0, depth=1.0, viewport=None)
+        fbo.use()
+        self.ctx.viewport = (0, 0, w, h)
+        glstate.apply(self.state)
+        try:
+            self._vao.render(moderngl.TRIANGLES, vertices=self._vertex_count)
+        finally:
+            glstate.reset()
 
     def release(self) -> None:
         for obj in [
@@ -457,14 +508,23 @@ class GLRunner:
             *self._textures.values(),
             self._black,
             self._vao,
-            self.fbo,
-            self._color,
-            self._depth,
             self.program,
         ]:
             if obj is not None:
                 obj.release()
+        if self._own_target:
+            self.target.release()
         self._buffers, self._textures = [], {}
+
+
+def _with_state(fragment: HostProgram, state: RenderState) -> str:
+    """The fragment GLSL to link: the program's, with the alpha test where ``state`` asks."""
+    if not state.alpha_test_active:
+        return fragment.glsl
+    color = [v for v in fragment.outputs() if v.binding in ("COLOR0", "COLOR")]
+    if not color:
+        return fragment.glsl  # nothing written to test; GL's alpha would be undefined
+    return glstate.with_alpha_test(fragment.glsl, fragment.glsl_name(color[0]), state)
 
 
 class GPUSceneRenderer(SceneRenderer):
@@ -482,9 +542,10 @@ class GPUSceneRenderer(SceneRenderer):
         *,
         ctx: Any = None,
         mesh: Mesh | None = None,
+        state: RenderState | None = None,
     ) -> None:
         self.ctx = ctx
-        super().__init__(scene, vertex, fragment, mesh=mesh)
+        super().__init__(scene, vertex, fragment, mesh=mesh, state=state)
 
     def make_runner(self, vertex: HostProgram, fragment: HostProgram, size: Sequence[int]) -> Any:
-        return GLRunner(vertex, fragment, (size[0], size[1]), self.ctx)
+        return GLRunner(vertex, fragment, (size[0], size[1]), self.ctx, state=self.state)

@@ -31,6 +31,7 @@ if TYPE_CHECKING:
     from cgpy.runtime.assets.meshes import Mesh
     from cgpy.runtime.host.animation import Frame
     from cgpy.runtime.host.params import Bindings, HostProgram
+    from cgpy.runtime.host.render_state import RenderState
     from cgpy.runtime.host.scene import Scene
     from cgpy.runtime.nonfinite import NonFiniteReport
 
@@ -146,8 +147,11 @@ class SceneRenderer:
         fragment: HostProgram,
         *,
         mesh: Mesh | None = None,
+        state: RenderState | None = None,
     ) -> None:
         self.scene = scene
+        #: the render state every frame is drawn under (None: ``RenderState()``)
+        self.state = state
         self.programs = (vertex, fragment)
         self.mesh = mesh if mesh is not None else load_mesh(scene.mesh)
         routing = parse_routing(scene.attributes)
