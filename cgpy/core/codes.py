@@ -428,6 +428,9 @@ TABLE = (
          "from cgpy.runtime.cpu.runner import CPURunner\n"
          "CPURunner(None, None, (8, 8), state=RenderState(polygon_mode=PolygonMode.LINE))",
          "python"),
+    Code("E3721", E, "a uniform with an SAS semantic (WorldViewProjection, Time, ...) whose "
+         "type is not the semantic's (float4x4, float, float2)",
+         "cgpy run v.cg f.cg   # v.cg: uniform float3x3 m : WorldViewProjection", "cmd"),
     # -- warnings ----------------------------------------------------------------------------
     Code("W0002", W, "an #include file is not found in the file's folder or the -I folders; "
          "the directive is ignored, as cgc ignores it", '#include "missing.cgh"\n'

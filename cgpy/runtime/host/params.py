@@ -37,6 +37,7 @@ from cgpy.ir.types import (
     component_count,
     scalar_kind,
 )
+from cgpy.runtime.host.sas import SasEntry, SasFrame, sas_entry, sas_value
 from cgpy.runtime.host.state import (
     GLState,
     parse_state_binding,
@@ -362,12 +363,14 @@ def bind_parameters(
     state_bindings: Mapping[str, str] | None = None,
     normalize: Sequence[str] = (),
     textures: Mapping[str, TextureSpec] | None = None,
+    sas: SasFrame | None = None,
 ) -> Bindings:
     """Every uniform leaf of ``programs`` with its value; raises ``CgError`` on bad settings.
 
     Precedence for a leaf: a state matrix binding, then a uniform value, then a
-    ``state.matrix.*`` semantic, then its default (with a warning).  A name may match a
-    uniform in both programs; it sets both.
+    ``state.matrix.*`` semantic, then (given ``sas``, the frame's camera and size) an SAS
+    semantic (``cgpy.runtime.host.sas``), then its default (with a warning).  A name may match
+    a uniform in both programs; it sets both.
     """
     uniforms = dict(uniforms or {})
     state_bindings = dict(state_bindings or {})
@@ -438,7 +441,9 @@ def bind_parameters(
                 out.samplers.append(_sampler_array(index, prog, var, textures, out.warnings))
                 continue
             out.uniforms.append(
-                BoundUniform(index, var, *_value_for(prog, var, state, uniforms, state_bindings))
+                BoundUniform(
+                    index, var, *_value_for(prog, var, state, uniforms, state_bindings, sas)
+                )
             )
             if var.cg_name in normalize:
                 bound = out.uniforms[-1]
@@ -516,6 +521,7 @@ def _value_for(
     state: GLState,
     uniforms: Mapping[str, Sequence[float]],
     state_bindings: Mapping[str, str],
+    sas: SasFrame | None = None,
 ) -> tuple[np.ndarray, str]:
     n = _leaf_count(var.type)
     if var.cg_name in state_bindings:
@@ -579,6 +585,9 @@ def _value_for(
             raise error(
                 "E3026", f"uniform '{var.cg_name}' of {prog.label} : {var.semantic}: {e}", var.span
             ) from None
+    entry = sas_entry(var.semantic) if sas is not None else None
+    if entry is not None and sas is not None:
+        return _sas_value(prog, var, entry, sas), "semantic"
     pragma = pragma_default(prog, var)
     if pragma is not None:
         return pragma, "pragma"
@@ -596,6 +605,31 @@ def pragma_default(prog: HostProgram, var: InterfaceVar) -> np.ndarray | None:
         if param.name == var.cg_name:
             return np.asarray([param.default], dtype=np.float64)
     return None
+
+
+#: what each SAS type needs of a uniform: (rows, columns) of a float type, (1, n) a vector
+_SAS_SHAPES = {"float4x4": (4, 4), "float": (0, 1), "float2": (1, 2)}
+
+
+def _sas_value(prog: HostProgram, var: InterfaceVar, entry: SasEntry, sas: SasFrame) -> np.ndarray:
+    t = var.type
+    if isinstance(t, MatrixType):
+        shape = (t.rows, t.cols)
+    elif isinstance(t, VectorType):
+        shape = (1, t.size)
+    elif isinstance(t, ScalarType):
+        shape = (0, 1)
+    else:
+        shape = (-1, -1)
+    kind = base_kind(t)
+    if shape != _SAS_SHAPES[entry.cg_type] or kind is None or not kind.is_floating:
+        raise error(
+            "E3721",
+            f"uniform '{var.cg_name}' of {prog.label} : {var.semantic}: the SAS semantic "
+            f"{entry.name} is a {entry.cg_type}, but '{var.cg_name}' is {t.cg_name}",
+            var.span,
+        )
+    return sas_value(entry, sas)
 
 
 def missing_varyings(vertex: HostProgram, fragment: HostProgram) -> list[CgError]:
@@ -682,6 +716,7 @@ def scene_bindings(scene: Any, programs: Sequence[HostProgram], frame: Any) -> B
     matrices, its uniforms (the frame's, for animated lights), normalisations and textures."""
 
     state = GLState.from_camera(frame.camera, *scene.size)
+    width, height = scene.size
     return bind_parameters(
         programs,
         state,
@@ -689,4 +724,5 @@ def scene_bindings(scene: Any, programs: Sequence[HostProgram], frame: Any) -> B
         state_bindings=scene.state,
         normalize=scene.normalize,
         textures=scene.textures,
+        sas=SasFrame(frame.camera, width, height, time=frame.index / scene.fps),
     )
