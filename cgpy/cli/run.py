@@ -2,6 +2,7 @@
 
     cgpy run VERTEX.cg FRAGMENT.cg [options] -o OUT.png
     cgpy run SCENE.toml [options] [-o OUT.png|OUT.gif|frame%03d.png]
+    cgpy run EFFECT.cgfx [--technique NAME] [options] -o OUT.png
 
 Options override the scene file.  Exit status: 0 done, 1 compile or runtime error, 2 usage.
 """
@@ -22,8 +23,13 @@ MODELVIEW = gluLookAt(eye (0,0,4), centre (0,0,0), up (0,1,0)) * glRotatef(rotat
 Mesh attributes reach the programs by NVIDIA's aliasing: POSITION=ATTR0, NORMAL=ATTR2,
 COLOR=ATTR3, TEXCOORD0=ATTR8, TANGENT=ATTR14, BINORMAL=ATTR15.  teapot is freeglut's
 glutSolidTeapot(1.0); quad is the handout's task-6 square moved to (-0.5,-0.5,0)..(0.5,0.5,0).
-Uniforms with state.matrix.* semantics (state.matrix.mvp, ...) bind themselves.
+Uniforms with state.matrix.* semantics (state.matrix.mvp, ...) bind themselves, and so do
+SAS / FX Composer ones (WorldViewProjection, ViewInverse, Time, ...; docs/cgfx.md).
+An effect (.cgfx, .fx) draws every pass of its technique in order, with the pass's render
+states; --uniform and --texture name the effect's parameters.
 """
+
+EFFECT_SUFFIXES = (".cgfx", ".fx")
 
 
 def _pair(text: str, sep: str = "=") -> tuple[str, str]:
@@ -180,9 +186,13 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         "inputs",
         nargs="+",
         metavar="FILE",
-        help="SCENE.toml, VERTEX.cg FRAGMENT.cg, or a RetroArch PRESET.cgp (or SHADER.cg) "
-        "with --input",
+        help="SCENE.toml, VERTEX.cg FRAGMENT.cg, EFFECT.cgfx, or a RetroArch PRESET.cgp (or "
+        "SHADER.cg) with --input",
     )
+    p.add_argument(
+        "--technique", metavar="NAME",
+        help="the effect's technique to draw (default: the first that validates)",
+    )  # fmt: skip
     p.add_argument(
         "-o",
         "--output",
@@ -210,12 +220,17 @@ def build_scene(args: argparse.Namespace) -> Any:
     from cgpy.runtime.host.scene import Scene, load_scene
 
     inputs = [str(i) for i in args.inputs]
+    effect = is_effect(args)
     if len(inputs) == 1 and inputs[0].lower().endswith(".toml"):
         scene = load_scene(inputs[0])
+    elif effect:
+        scene = Scene(source=inputs[0])
     elif len(inputs) == 2 and not any(i.lower().endswith(".toml") for i in inputs):
         scene = Scene(vertex=inputs[0], fragment=inputs[1])
     else:
-        raise UsageError("give either SCENE.toml or VERTEX.cg FRAGMENT.cg")
+        raise UsageError("give either SCENE.toml, VERTEX.cg FRAGMENT.cg or EFFECT.cgfx")
+    if getattr(args, "technique", None) is not None and not effect:
+        raise UsageError("--technique names a technique of an effect (EFFECT.cgfx)")
     filt = args.filter
     wrap = getattr(args, "wrap", None)
     textures = {k: TextureSpec(v, filt or "linear", wrap or "repeat") for k, v in args.texture}
@@ -247,9 +262,32 @@ def build_scene(args: argparse.Namespace) -> Any:
     for key, value, reason in scene.camera.problems():
         option = f"--{key.replace('_', '-')}" if key != "center" else "camera.center ="
         raise UsageError(f"{option} {value}: {reason}")
-    if scene.vertex is None or scene.fragment is None:
+    if not effect and (scene.vertex is None or scene.fragment is None):
         raise UsageError(f"{scene.source}: the scene names no 'vertex' and 'fragment' programs")
     return scene
+
+
+def is_effect(args: argparse.Namespace) -> bool:
+    inputs = [str(i) for i in args.inputs]
+    return len(inputs) == 1 and inputs[0].lower().endswith(EFFECT_SUFFIXES)
+
+
+def compile_effect_plan(args: argparse.Namespace) -> Any:
+    """The effect's technique, ready to draw (``cgpy.runtime.host.effect.plan_effect``); the
+    effect's warnings go to stderr.  Errors carry the effect's sources, for the caret."""
+    from cgpy.api import compile_effect
+    from cgpy.cli.options import defines
+    from cgpy.runtime.host.effect import plan_effect
+
+    compiled = compile_effect(
+        str(args.inputs[0]), defines=defines(args), include_dirs=args.include_dirs
+    )
+    if compiled.diagnostics:
+        print(compiled.render_diagnostics(), file=sys.stderr)
+    try:
+        return plan_effect(compiled, args.technique)
+    except CgError as e:
+        raise CgError(e.diagnostics, e.sources or compiled.sources) from None
 
 
 def compile_scene(scene: Any, args: argparse.Namespace) -> tuple[Any, Any]:
@@ -331,19 +369,29 @@ def run(args: argparse.Namespace) -> int:
         return 2
     output = args.output or default_output(args, scene)
     renderer = None
+    plan = None
     try:
         output_kind(output, scene.frames)
-        vertex, fragment = compile_scene(scene, args)
+        if is_effect(args):
+            plan = compile_effect_plan(args)
+            vertex = fragment = None
+        else:
+            vertex, fragment = compile_scene(scene, args)
         renderer = open_renderer(
             options,
             scene,
             vertex,
             fragment,
             tell=lambda message: print(f"cgpy run: {flag_words(message)}", file=sys.stderr),
+            effect=plan,
         )
         if renderer.warnings:
             warnings = flag_diagnostics(renderer.warnings)
-            print(render_warnings((vertex, fragment), warnings), file=sys.stderr)
+            if plan is not None:
+                shown = "\n".join(w.render(plan.compiled.sources) for w in warnings)
+            else:
+                shown = render_warnings((vertex, fragment), warnings)
+            print(shown, file=sys.stderr)
         images = [
             renderer.render(frame)
             for frame in progress(renderer.frames(), scene.frames, "rendering", True)
@@ -351,6 +399,8 @@ def run(args: argparse.Namespace) -> int:
         written = write_frames(output, images, scene.fps)
         report_check(renderer, output, [str(i) for i in args.inputs])
     except CgError as e:
+        if plan is not None and e.sources is None:
+            e = CgError(e.diagnostics, plan.compiled.sources)
         print(render_error(e), file=sys.stderr)
         return 1
     finally:

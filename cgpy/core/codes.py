@@ -431,6 +431,21 @@ TABLE = (
     Code("E3721", E, "a uniform with an SAS semantic (WorldViewProjection, Time, ...) whose "
          "type is not the semantic's (float4x4, float, float2)",
          "cgpy run v.cg f.cg   # v.cg: uniform float3x3 m : WorldViewProjection", "cmd"),
+    Code("E3722", E, "a CgFX compile argument or state value cgpy cannot evaluate on the host, "
+         "or whose size does not fit the uniform it binds",
+         "cgpy run effect.cgfx   # compile glslv main(float3(1, 2)) for a float3 uniform", "cmd"),
+    Code("E3723", E, "a CgFX texture's ResourceName names no file (relative to the effect)",
+         "cgpy run effect.cgfx   # texture t < string ResourceName = \"gone.png\"; >", "cmd"),
+    Code("E3724", E, "--technique names no technique of the effect",
+         "cgpy run effect.cgfx --technique nosuch", "cmd"),
+    Code("E3725", E, "no technique of the effect validates (or the one named does not)",
+         "cgpy run effect.cgfx   # every technique compiles fp40 programs", "cmd"),
+    Code("E3726", E, "a pass cgpy's runners cannot draw: no vertex or fragment program, or a "
+         "geometry or tessellation program",
+         "cgpy run effect.cgfx   # a pass with only a FragmentProgram", "cmd"),
+    Code("E3727", E, "a pass state whose value the runners cannot use (no such function, "
+         "factor or operation; one face's polygon mode; a point size of 0)",
+         "cgpy run effect.cgfx   # PolygonMode = int2(Front, Line);", "cmd"),
     # -- warnings ----------------------------------------------------------------------------
     Code("W0002", W, "an #include file is not found in the file's folder or the -I folders; "
          "the directive is ignored, as cgc ignores it", '#include "missing.cgh"\n'
@@ -508,6 +523,12 @@ TABLE = (
     Code("W3610", W, "a preset sets a parameter that no pass declares; it is not used",
          "cgpy run p.cgp --input frame.png  # parameters = \"GAIN\", no #pragma parameter GAIN",
          "cmd"),
+    Code("W3720", W, "a fixed-function CgFX state (lighting, fog, texture environment, "
+         "fixed-function matrices): core OpenGL has no notion of it; ignored, once per state",
+         "cgpy run effect.cgfx   # pass { LightingEnable = true; ... }", "cmd"),
+    Code("W3721", W, "a CgFX state cgpy's runners do not apply (line width, scissor, clear "
+         "values, ...): ignored, once per state",
+         "cgpy run effect.cgfx   # pass { LineWidth = 2; ... }", "cmd"),
 )
 
 CODES: dict[str, Code] = {c.code: c for c in TABLE}

@@ -28,6 +28,7 @@ from cgpy.runtime.options import BACKENDS, GPU_PRECISION, RenderOptions, Worded
 
 if TYPE_CHECKING:  # the command line imports this module: keep it light
     from cgpy.runtime.assets.meshes import Mesh
+    from cgpy.runtime.host.effect import EffectPlan
     from cgpy.runtime.host.params import HostProgram
     from cgpy.runtime.host.renderer import SceneBackend
     from cgpy.runtime.host.scene import Scene
@@ -84,24 +85,29 @@ def renderer_name(ctx: Any) -> str:
 
 def open_scene(
     scene: Scene,
-    vertex: HostProgram,
-    fragment: HostProgram,
+    vertex: HostProgram | None,
+    fragment: HostProgram | None,
     choice: Choice,
     *,
     precision: str | None = None,
     check: bool = False,
     mesh: Mesh | None = None,
     gpu_model: str | None = None,
+    effect: EffectPlan | None = None,
 ) -> SceneBackend:
     """The renderer ``choice`` names, ready to draw ``scene``'s frames; ``gpu_model``: the
-    NumPy backend's driver model (``cgpy.backends.numpy.driver_models``; None: llvmpipe's)."""
+    NumPy backend's driver model (``cgpy.backends.numpy.driver_models``; None: llvmpipe's).
+    With ``effect`` it draws the technique's passes (``vertex`` and ``fragment`` unused)."""
+    model = gpu_model if gpu_model not in (None, "auto") else "llvmpipe"
+    if effect is not None:
+        return _open_effect(scene, effect, choice, precision, check, mesh, model)
+    assert vertex is not None and fragment is not None
     if choice.name == "gpu":
         from cgpy.runtime.gpu.gl import GPUSceneRenderer
 
         return GPUSceneRenderer(scene, vertex, fragment, ctx=choice.ctx, mesh=mesh)
     from cgpy.runtime.cpu.runner import CPUSceneRenderer
 
-    model = gpu_model if gpu_model not in (None, "auto") else "llvmpipe"
     return CPUSceneRenderer(
         scene,
         vertex,
@@ -113,10 +119,29 @@ def open_scene(
     )
 
 
+def _open_effect(
+    scene: Scene,
+    effect: EffectPlan,
+    choice: Choice,
+    precision: str | None,
+    check: bool,
+    mesh: Mesh | None,
+    model: str,
+) -> SceneBackend:
+    if choice.name == "gpu":
+        from cgpy.runtime.gpu.gl import GPUEffectRenderer
+
+        return GPUEffectRenderer(scene, effect, ctx=choice.ctx, mesh=mesh)
+    from cgpy.runtime.cpu.runner import CPUEffectRenderer
+
+    return CPUEffectRenderer(scene, effect, mesh=mesh, precision=precision or GPU_PRECISION,
+                             check=check, gpu_model=model)  # fmt: skip
+
+
 def open_config(
     scene: Scene,
-    vertex: HostProgram,
-    fragment: HostProgram,
+    vertex: HostProgram | None,
+    fragment: HostProgram | None,
     choice: Choice,
     *,
     subdivisions: int | None = None,
@@ -125,6 +150,7 @@ def open_config(
     check: bool = False,
     mesh: Mesh | None = None,
     gpu_model: str | None = None,
+    effect: EffectPlan | None = None,
 ) -> SceneBackend:
     """A renderer for ``scene`` on the backend ``choice`` names, at the given refinement:
     the teapot at ``subdivisions`` per patch, ``spp`` = k² samples per pixel (drawn at k× the
@@ -138,18 +164,19 @@ def open_config(
     if mesh is None:
         mesh = teapot_mesh(scene, subdivisions)
     inner = open_scene(large, vertex, fragment, choice, precision=precision, check=check,
-                       mesh=mesh, gpu_model=gpu_model)  # fmt: skip
+                       mesh=mesh, gpu_model=gpu_model, effect=effect)  # fmt: skip
     return Supersampled(inner, k, scene) if k > 1 else inner
 
 
 def open_renderer(
     options: RenderOptions,
     scene: Scene,
-    vertex: HostProgram,
-    fragment: HostProgram,
+    vertex: HostProgram | None,
+    fragment: HostProgram | None,
     *,
     tell: Callable[[Worded], None] | None = None,
     create_context: Any = None,
+    effect: EffectPlan | None = None,
 ) -> SceneBackend:
     """The renderer ``options`` ask for.  Under ``auto`` it tells which backend it chose and
     why.  A quality preset (``cgpy.runtime.quality``) sets the teapot's subdivisions, the
@@ -179,10 +206,11 @@ def open_renderer(
         model = model_for_renderer(renderer_name(choice.ctx))
     if preset is None:
         return open_scene(scene, vertex, fragment, choice, precision=precision,
-                          check=options.check, gpu_model=model)  # fmt: skip
+                          check=options.check, gpu_model=model,
+                          effect=effect)  # fmt: skip
     if choice.name == "gpu" and preset.precision != GPU_PRECISION:
         say(Worded("{quality} {value}: the GPU computes in float32, not {wanted}",
                    value=preset.name, wanted=preset.precision))  # fmt: skip
     return open_config(scene, vertex, fragment, choice, subdivisions=preset.subdivisions,
                        spp=preset.spp, precision=precision, check=options.check,
-                       gpu_model=model)  # fmt: skip
+                       gpu_model=model, effect=effect)  # fmt: skip

@@ -39,6 +39,8 @@ from cgpy.runtime.assets.meshes import Mesh
 from cgpy.runtime.assets.textures import BOUND_KINDS, load_for_sampler
 from cgpy.runtime.cpu import pipeline as cpu
 from cgpy.runtime.cpu.memory import frame_problem
+from cgpy.runtime.host.effect import EffectPass, EffectPlan
+from cgpy.runtime.host.effect_renderer import EffectRenderer
 from cgpy.runtime.host.params import Bindings, HostProgram, TextureSpec, missing_varyings
 from cgpy.runtime.host.render_state import PolygonMode, RenderState
 from cgpy.runtime.host.renderer import (
@@ -367,3 +369,51 @@ def _ir(program: HostProgram) -> Any:
 
 def _sources(program: HostProgram) -> Any:
     return getattr(program.compiled, "sources", None)
+
+
+class CPUEffectRenderer(EffectRenderer):
+    """A technique's passes on the CPU: one ``CPURunner`` per pass, all drawing into the
+    framebuffer the first pass makes."""
+
+    backend = "numpy"
+
+    def __init__(
+        self,
+        scene: Any,
+        plan: EffectPlan,
+        *,
+        mesh: Mesh | None = None,
+        precision: str = "float32",
+        check: bool = False,
+        gpu_model: str = "llvmpipe",
+    ) -> None:
+        self.precision = precision
+        self.check = check
+        self.gpu_model = gpu_model
+        super().__init__(scene, plan, mesh=mesh)
+
+    def make_runner(self, p: EffectPass) -> CPURunner:
+        w, h = self.scene.size
+        return CPURunner(p.vertex, p.fragment, (w, h), precision=self.precision,
+                         check=self.check, gpu_model=self.gpu_model, state=p.state)  # fmt: skip
+
+    def render_result(self, frame: Any) -> RenderResult:
+        t0 = time.perf_counter()
+        fb: cpu.Framebuffer | None = None
+        reports = []
+        for k, runner in enumerate(self.runners):
+            fb = runner.draw(self.pass_bindings(k, frame), self.scene.clear, target=fb)
+            if runner.last_report is not None:
+                reports.append(runner.last_report)
+        assert fb is not None
+        from dataclasses import replace
+
+        from cgpy.runtime.nonfinite import merge
+
+        report = merge(reports)
+        if report is not None:
+            report = replace(report, frames=1)  # the passes of one frame
+            self.reports.append(report)
+        return RenderResult(image=fb.color8.copy(), coverage=fb.written.copy(), depth=fb.depth,
+                            backend=self.backend, seconds=time.perf_counter() - t0,
+                            color=fb.color.copy(), nonfinite=report)  # fmt: skip

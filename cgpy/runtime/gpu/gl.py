@@ -28,6 +28,8 @@ from cgpy.runtime.assets.meshes import Mesh
 from cgpy.runtime.assets.textures import load_for_sampler
 from cgpy.runtime.gpu import glstate
 from cgpy.runtime.gpu.texture1d import Texture1D, clamp_cube_map
+from cgpy.runtime.host.effect import EffectPass, EffectPlan
+from cgpy.runtime.host.effect_renderer import EffectRenderer
 from cgpy.runtime.host.params import Bindings, HostProgram, TextureSpec, base_kind, missing_varyings
 from cgpy.runtime.host.render_state import RenderState
 from cgpy.runtime.host.renderer import (
@@ -549,3 +551,41 @@ class GPUSceneRenderer(SceneRenderer):
 
     def make_runner(self, vertex: HostProgram, fragment: HostProgram, size: Sequence[int]) -> Any:
         return GLRunner(vertex, fragment, (size[0], size[1]), self.ctx, state=self.state)
+
+
+class GPUEffectRenderer(EffectRenderer):
+    """A technique's passes on the GPU: one ``GLRunner`` per pass, all drawing into one
+    ``GLTarget`` (with a stencil buffer where a pass tests stencil)."""
+
+    backend = "gpu"
+
+    def __init__(
+        self, scene: Any, plan: EffectPlan, *, ctx: Any = None, mesh: Mesh | None = None
+    ) -> None:
+        self.ctx = ctx if ctx is not None else create_context()
+        stencil = any(p.state.stencil_test for p in plan.passes)
+        self.target: GLTarget | None = GLTarget(self.ctx, scene.size, stencil=stencil)
+        super().__init__(scene, plan, mesh=mesh)
+
+    def make_runner(self, p: EffectPass) -> GLRunner:
+        w, h = self.scene.size
+        return GLRunner(p.vertex, p.fragment, (w, h), self.ctx, state=p.state,
+                        target=self.target)  # fmt: skip
+
+    def render_result(self, frame: Any) -> RenderResult:
+        """Every pass in order, then colour and depth read back; coverage is where the depth
+        buffer was written (as for one pass)."""
+        assert self.target is not None
+        t0 = time.perf_counter()
+        for k, runner in enumerate(self.runners):
+            runner.draw(self.pass_bindings(k, frame), self.scene.clear, clear_first=k == 0)
+        image = self.target.read()
+        depth = read_depth(self.target.fbo, self.target.size)
+        return RenderResult(image=image, coverage=depth < 1.0, depth=depth, backend="gpu",
+                            seconds=time.perf_counter() - t0)  # fmt: skip
+
+    def release(self) -> None:
+        super().release()
+        if self.target is not None:
+            self.target.release()
+            self.target = None

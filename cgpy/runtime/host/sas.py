@@ -14,8 +14,10 @@ column vector as in GL.  ``...Inverse``, ``...Transpose`` and ``...InverseTransp
 ``CG_GL_MATRIX_INVERSE`` and the others applied to it.  ``Time`` is the frame's time in seconds
 (frame index / fps, 0 for a still picture); ``ViewportPixelSize`` the image's (width, height).
 
-Names match case-insensitively, as FX Composer matches them; ``WorldViewProj``, ``ViewProj``
-and the ``...IT`` spellings (``WorldIT``, ``WorldViewIT``, ``ViewIT``) are aliases.
+Names match case-insensitively, as FX Composer matches them; ``WorldViewProj``, ``ViewProj``,
+the ``...IT`` spellings (``WorldIT``, ``WorldViewIT``, ``ViewIT``) and the Cg Toolkit's GL
+names (``ModelView``, ``ModelViewProjection`` and their Inverse/Transpose/InverseTranspose,
+``ModelViewProj``) are aliases (``SAS_ALIASES``).
 """
 
 from __future__ import annotations
@@ -133,6 +135,18 @@ SAS_ALIASES: dict[str, str] = {
     "ViewIT": "ViewInverseTranspose",
     "WorldViewProjInverse": "WorldViewProjectionInverse",
     "ViewProjInverse": "ViewProjectionInverse",
+    # the Cg Toolkit's effects name GL's matrices (their hosts bind them with
+    # cgGLSetStateMatrixParameter, found by these semantics)
+    "ModelView": "WorldView",
+    "ModelViewInverse": "WorldViewInverse",
+    "ModelViewTranspose": "WorldViewTranspose",
+    "ModelViewInverseTranspose": "WorldViewInverseTranspose",
+    "ModelViewIT": "WorldViewInverseTranspose",
+    "ModelViewProjection": "WorldViewProjection",
+    "ModelViewProjectionInverse": "WorldViewProjectionInverse",
+    "ModelViewProjectionTranspose": "WorldViewProjectionTranspose",
+    "ModelViewProjectionInverseTranspose": "WorldViewProjectionInverseTranspose",
+    "ModelViewProj": "WorldViewProjection",
 }
 
 _BY_KEY: dict[str, SasEntry] = {e.name.lower(): e for e in SAS_TABLE}
