@@ -390,6 +390,7 @@ def run(args: argparse.Namespace) -> int:
             if plan is not None:
                 shown = "\n".join(w.render(plan.compiled.sources) for w in warnings)
             else:
+                assert vertex is not None and fragment is not None
                 shown = render_warnings((vertex, fragment), warnings)
             print(shown, file=sys.stderr)
         images = [

@@ -271,7 +271,9 @@ class Framebuffer:
         first = np.maximum.accumulate(np.where(starts, np.arange(len(p)), 0))
         rank = np.arange(len(p)) - first
         by_rank = order[np.argsort(rank, kind="stable")]
-        bounds = np.searchsorted(np.sort(rank), np.arange(1, rank.max() + 1)) if len(p) else []
+        bounds: np.ndarray | list[int] = (
+            np.searchsorted(np.sort(rank), np.arange(1, rank.max() + 1)) if len(p) else []
+        )
         for layer in np.split(by_rank, bounds):
             self._fragment_ops(pix[layer], out.color[layer], z24[layer], front[layer], state)
 

@@ -77,7 +77,7 @@ def _loader() -> Callable[[bytes], int | None]:
             continue
         get.restype = ctypes.c_void_p
         get.argtypes = [ctypes.c_char_p]
-        return get  # type: ignore[no-any-return]
+        return get
     raise error("E3010", "no OpenGL entry points: neither libEGL nor libGL can be loaded")
 
 

@@ -449,13 +449,16 @@ def pass_states(
                 if s.type in ("texture", "program") or name in warned:
                     continue
                 warned.add(name)
-                code, why = (
-                    ("W3720", "a fixed-function state, which core OpenGL has no notion of")
-                    if name.startswith(FIXED_FUNCTION_PREFIXES)
-                    else ("W3721", "cgpy's runners do not apply it")
-                )
-                warnings.append(Diagnostic(Severity.WARNING, code,
-                                           f"state '{s.name}' ignored: {why}", s.span))  # fmt: skip
+                if name.startswith(FIXED_FUNCTION_PREFIXES):
+                    warnings.append(Diagnostic(
+                        Severity.WARNING, "W3720", f"state '{s.name}' ignored: a fixed-function "
+                        "state, which core OpenGL has no notion of", s.span,
+                    ))  # fmt: skip
+                else:
+                    warnings.append(Diagnostic(
+                        Severity.WARNING, "W3721",
+                        f"state '{s.name}' ignored: cgpy's runners do not apply it", s.span,
+                    ))  # fmt: skip
                 continue
             try:
                 setter(_state_value(s, values), changes, replace(current, **changes))

@@ -184,9 +184,9 @@ class RenderState:
         return self.alpha_test and self.alpha_func is not CompareFunc.ALWAYS
 
     @property
-    def alpha_ref_f32(self) -> np.float32:
-        """The reference value as GL keeps it: clamped to [0, 1], in float32."""
-        return np.float32(min(max(float(self.alpha_ref), 0.0), 1.0))
+    def alpha_ref_f32(self) -> float:
+        """The reference value as GL keeps it: clamped to [0, 1], rounded to float32."""
+        return float(np.float32(min(max(float(self.alpha_ref), 0.0), 1.0)))
 
     def problems(self) -> list[str]:
         """What this state holds that OpenGL would refuse (``GL_INVALID_VALUE``)."""
@@ -200,7 +200,9 @@ class RenderState:
         return out
 
 
-def compare(func: CompareFunc, incoming: np.ndarray, stored: np.ndarray | float) -> np.ndarray:
+def compare(
+    func: CompareFunc, incoming: np.ndarray, stored: np.ndarray | np.generic | float
+) -> np.ndarray:
     """GL's comparison ``incoming FUNC stored``, elementwise (False for NaN except NOTEQUAL
     and ALWAYS, as IEEE comparisons give it)."""
     a = np.asarray(incoming)
@@ -228,4 +230,4 @@ def alpha_passes(state: RenderState, alpha: np.ndarray) -> np.ndarray:
     a = np.fmin(np.fmax(a, np.float32(0)), np.float32(1))
     if not state.alpha_test:
         return np.ones(a.shape, dtype=bool)
-    return compare(state.alpha_func, a, state.alpha_ref_f32)
+    return compare(state.alpha_func, a, np.float32(state.alpha_ref_f32))
