@@ -271,3 +271,27 @@ def test_a_missing_resource_is_located(tmp_path, capsys):
 def test_technique_needs_an_effect(tmp_path, capsys):
     code, text = _run(capsys, "v.cg", "f.cg", "--technique", "T")
     assert code == 2 and "--technique" in text
+
+
+def test_an_argument_calling_an_effect_function(tmp_path, capsys):
+    """A "dependent uniform" (toolkit's cgfx_boxfilter): the effect's own function, run by the
+    NumPy backend over the parameters."""
+    path = _effect(tmp_path, """
+        float Width;
+        float half_scale() { return Scale * 0.5 + Width; }
+        float4 tinted() { return Tint.wzyx * float4(1, 2, 3, 4); }
+        technique T { pass {
+            VertexProgram = compile glslv vmain(WVP, half_scale());
+            FragmentProgram = compile glslf fmain(tinted()); } }""")
+    plan = plan_effect(compile_effect(path))
+    from cgpy.runtime.host.animation import Frame
+    from cgpy.runtime.host.scene import Scene
+    from cgpy.runtime.host.state import Camera
+
+    frame = Frame(0, Camera(), {})
+    b = plan.bindings(0, Scene(size=(8, 8)), frame, {"Scale": (3.0,), "Width": (0.25,)})
+    values = {u.var.cg_name: u.value.tolist() for u in b.uniforms}
+    assert values["s"] == [1.75] and values["c"] == [0.5, 0.5, 1.5, 4.0]
+    code, text = _run(capsys, str(path), "--backend", "numpy", "-o", str(tmp_path / "x.png"))
+    assert code == 1 and "E3722" in text and "'Width', which has no value" in text
+    assert f"e.cgfx:{BODY + 5}:" in text

@@ -78,3 +78,17 @@ def test_pragmas_are_dropped_with_a_warning():
     out, diags = run("#pragma profileoption foo\nfloat x;\n")
     assert "pragma" not in out.text and "float x" in out.text
     assert [d.code for d in diags.items] == ["W0004"]
+
+
+@pytest.mark.parametrize("blank", [" ", "\t  ", " // note   "])
+def test_columns_after_lines_with_trailing_whitespace(blank):
+    """pcpp lexes lines right-stripped: a line's trailing blanks must not shift the columns of
+    the lines after it (they did by one per blank: carets and CgFX argument texts were off)."""
+    source = f"float x;{blank}\n{blank}\nfloat4 main(uniform float Q) : COLOR {{ return Q; }}\n"
+    program = cgpy.compile(source, stage="fragment")
+    q = next(v for v in program.parameters if v.cg_name == "Q")
+    assert (q.span.line, q.span.col) == (3, 13)
+    with pytest.raises(CgError) as e:
+        cgpy.compile(f"float x;{blank}\n{blank}\nfloat4 main() : COLOR {{ return nope; }}\n")
+    d = e.value.diagnostics[0]
+    assert (d.span.line, d.span.col) == (3, 32)

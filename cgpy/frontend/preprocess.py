@@ -416,11 +416,16 @@ def _tokens(pp, diags: DiagnosticBag) -> list:
 
 
 class _Lines:
-    """Line starts of every file, found once, so that a column costs a binary search."""
+    """Line starts of every file, found once, so that a column costs a binary search.
+
+    pcpp lexes each file with every line's trailing whitespace removed (``group_lines``), so
+    a token's ``lexpos`` counts in that text: columns are found from its line starts
+    (``starts``), the lines themselves from the file's own (``line_text``)."""
 
     def __init__(self, file_texts: dict[str, str]):
         self.file_texts = file_texts
         self._starts: dict[str, list[int]] = {}
+        self._raw_starts: dict[str, list[int]] = {}
 
     def text(self, source: str) -> str:
         if source not in self.file_texts:
@@ -430,16 +435,21 @@ class _Lines:
                 self.file_texts[source] = ""
         return self.file_texts[source]
 
+    @staticmethod
+    def _line_starts(text: str) -> list[int]:
+        found = [0]
+        at = text.find("\n")
+        while at >= 0:
+            found.append(at + 1)
+            at = text.find("\n", at + 1)
+        return found
+
     def starts(self, source: str) -> list[int]:
+        """Line starts in the text pcpp lexes (lines right-stripped, as ``group_lines`` does)."""
         found = self._starts.get(source)
         if found is None:
-            text = self.text(source)
-            found = [0]
-            at = text.find("\n")
-            while at >= 0:
-                found.append(at + 1)
-                at = text.find("\n", at + 1)
-            self._starts[source] = found
+            lexed = "\n".join(x.rstrip() for x in self.text(source).splitlines())
+            found = self._starts[source] = self._line_starts(lexed)
         return found
 
     def column(self, source: str, lexpos: int) -> int:
@@ -447,7 +457,9 @@ class _Lines:
         return lexpos - starts[bisect.bisect_right(starts, lexpos) - 1] + 1
 
     def line_text(self, source: str, line: int) -> str | None:
-        starts = self.starts(source)
+        starts = self._raw_starts.get(source)
+        if starts is None:
+            starts = self._raw_starts[source] = self._line_starts(self.text(source))
         if not 1 <= line <= len(starts):
             return None
         text = self.text(source)

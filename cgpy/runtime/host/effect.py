@@ -39,7 +39,7 @@ from cgpy.api import pass_statements
 from cgpy.core.diagnostics import CgError, Diagnostic, Severity, error
 from cgpy.ir.effect import EffectStage
 from cgpy.ir.types import ArrayType, SamplerType, component_count
-from cgpy.runtime.host.effect_args import evaluate
+from cgpy.runtime.host.effect_args import evaluate, evaluate_in_effect
 from cgpy.runtime.host.params import Bindings, HostProgram, TextureSpec, bind_parameters
 from cgpy.runtime.host.render_state import (
     BlendEquation,
@@ -334,9 +334,8 @@ class EffectPlan:
         else:
             try:
                 value = evaluate(arg.text, values)
-            except ValueError as e:
-                raise error("E3722", f"compile argument for '{var.cg_name}': {e}",
-                            arg.span) from None  # fmt: skip
+            except ValueError as simple:
+                value = self._in_effect(arg, var, values, simple)
         assert value is not None
         want = None if isinstance(var.type, ArrayType) else component_count(var.type)
         if want is not None and want and value.size != want:
@@ -348,6 +347,19 @@ class EffectPlan:
                 arg.span,
             )
         return tuple(float(x) for x in value)
+
+    def _in_effect(
+        self, arg: fx.ProgramArg, var: Any, values: Mapping[str, np.ndarray], why: ValueError
+    ) -> np.ndarray:
+        """An argument the plain evaluator cannot take (a call of one of the effect's
+        functions), run by the NumPy backend inside the effect's source."""
+        try:
+            return evaluate_in_effect(self.compiled.path, arg.text, var.type.cg_name, values)
+        except ValueError as e:
+            detail = str(e)
+        except CgError as e:  # not Cg either: the simple evaluator's reason is the clearer
+            detail = f"{why} ({e.diagnostics[0].message})"
+        raise error("E3722", f"compile argument for '{var.cg_name}': {detail}", arg.span)
 
     def _texture(self, var_name: str, sampler: str | None, scene: Scene) -> TextureSpec | None:
         """The texture of a program's sampler: an override, else the effect's resource."""

@@ -8,6 +8,12 @@ vector constructors (``float4(v3, 1)``, any of ``float``/``half``/``fixed``/``in
 swizzles, unary minus, ``+ - * /`` componentwise (a scalar spreads over a vector) and
 parentheses.  Values are flat float64 arrays, row by row.  Anything else raises
 ``ValueError`` saying what, for the caller to locate (E3722).
+
+``evaluate_in_effect(path, text, type_name, values)`` covers the rest, calls of the effect's
+own functions included (``compile latest boxfilter(sampleCount(), ...)``): the expression
+becomes the body of a small fragment program appended to the effect's source, compiled by
+cgpy and run once by the NumPy backend in float32 (as the Cg runtime evaluates such
+"dependent uniforms" on the CPU in float), the effect's parameters as its uniforms.
 """
 
 from __future__ import annotations
@@ -15,6 +21,9 @@ from __future__ import annotations
 import ast
 import re
 from collections.abc import Mapping
+from functools import lru_cache
+from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -84,3 +93,64 @@ def _eval(node: ast.AST, values: Mapping[str, np.ndarray], text: str) -> np.ndar
             return flat
     shown = ast.unparse(node)
     raise ValueError(f"'{shown}' is not an expression cgpy evaluates on the host (in '{text}')")
+
+
+_ENTRY = "cgpy_host_eval"
+_TYPE = re.compile(r"^(float|half|fixed|int|bool)([1-4])?(?:x([1-4]))?$")
+
+
+@lru_cache(maxsize=256)
+def _host_program(path: str, text: str, type_name: str, mtime: float) -> Any:
+    import cgpy
+    from cgpy.backends.numpy.backend import load
+
+    m = _TYPE.match(type_name)
+    if m is None:
+        raise ValueError(f"a {type_name} argument is not evaluated on the host")
+    rows, cols = int(m.group(2) or 1), int(m.group(3) or 0)
+    if cols:  # a matrix: one output row each
+        outs = ", ".join(f"out float4 r{i} : COLOR{i}" for i in range(rows))
+        body = f"{type_name} v = {text};\n" + "".join(
+            f"    r{i} = float4(v[{i}]{', 0' * (4 - cols)});\n" for i in range(rows)
+        )
+        wrapper = f"void {_ENTRY}({outs})\n{{\n    {body}}}\n"
+    else:
+        pad = ", 0" * (4 - rows)
+        value = f"({type_name})({text})"
+        wrapper = f"float4 {_ENTRY}() : COLOR0\n{{\n    return float4({value}{pad});\n}}\n"
+    source = Path(path).read_text(encoding="utf-8", errors="replace") + "\n" + wrapper
+    compiled = cgpy.compile(source, entry=_ENTRY, stage="fragment", name=path)
+    return compiled, load(compiled.ir, "float32"), rows, cols
+
+
+def evaluate_in_effect(
+    path: str, text: str, type_name: str, values: Mapping[str, np.ndarray]
+) -> np.ndarray:
+    """``text`` (of Cg type ``type_name``) evaluated in the effect at ``path`` by the NumPy
+    backend, reading the effect's parameters from ``values``.  Raises ``CgError`` where cgpy
+    cannot compile it, ``ValueError`` for a type it does not evaluate."""
+    mtime = Path(path).stat().st_mtime
+    compiled, program, rows, cols = _host_program(path, text, type_name, mtime)
+    uniforms = {
+        v.cg_name: np.asarray(values[v.cg_name], dtype=np.float32)
+        for v in compiled.parameters
+        if v.cg_name in values
+    }
+    missing = [v.cg_name for v in program_uniforms(compiled) if v.cg_name not in values]
+    if missing:
+        raise ValueError(f"'{text}' reads '{missing[0]}', which has no value")
+    out = program.run_fragment({}, uniforms, helper=np.zeros(4, dtype=bool), count=4)
+    if not cols:  # a scalar or a vector: the first output's first components
+        return np.asarray(out["COLOR0"], dtype=np.float64)[0, :rows]
+    parts = [np.asarray(out[f"COLOR{i}"], dtype=np.float64)[0, :cols] for i in range(rows)]
+    return np.concatenate(parts)
+
+
+def program_uniforms(compiled: Any) -> list[Any]:
+    from cgpy.ir.nodes import Direction, Variability
+
+    return [
+        v
+        for v in compiled.parameters
+        if v.variability is Variability.UNIFORM and v.direction is Direction.IN
+    ]
