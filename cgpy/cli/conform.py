@@ -2,6 +2,7 @@
 
     cgpy conform SCENE.toml [run options] [-o DIR] [--tolerance N] [--max-over PCT]
     cgpy conform VERTEX.cg FRAGMENT.cg [run options] [-o DIR] ...
+    cgpy conform EFFECT.cgfx [--technique NAME] [run options] [-o DIR] ...
 
 The GPU backend (GLSL on OpenGL) and the NumPy backend (the CPU pipeline) draw every frame
 from the same inputs; the report gives the coverage mismatches, the per-channel |Δ| histogram
@@ -165,13 +166,9 @@ def run(args: argparse.Namespace) -> int:
 
 def _conform(args: argparse.Namespace, scene: Any, macros: dict[str, str]) -> int:
     from cgpy.cli.options import flag_diagnostics
-    from cgpy.runtime.assets.images import write_png
     from cgpy.runtime.cpu.runner import CPUSceneRenderer
     from cgpy.runtime.gpu.gl import GPUSceneRenderer, create_context
     from cgpy.runtime.host.params import compile_programs, render_warnings
-    from cgpy.tools.compare import compare, diff_image
-
-    other = args.oracle or "numpy"
 
     out_dir = Path(args.output or ".")
     try:
@@ -179,20 +176,26 @@ def _conform(args: argparse.Namespace, scene: Any, macros: dict[str, str]) -> in
     except OSError as e:
         print(f"cgpy conform: error: cannot create '{out_dir}': {e.strerror}", file=sys.stderr)
         return 1
-    vertex, fragment, compile_warnings = compile_programs(
-        scene.vertex,
-        scene.fragment,
-        scene.vertex_entry,
-        scene.fragment_entry,
-        defines=macros,
-        include_dirs=args.include_dirs,
-    )
-    for w in compile_warnings:
-        print(w, file=sys.stderr)
+    from cgpy.cli.run import compile_effect_plan, is_effect
+
+    plan = compile_effect_plan(args) if is_effect(args) else None
+    if plan is None:
+        vertex, fragment, compile_warnings = compile_programs(
+            scene.vertex,
+            scene.fragment,
+            scene.vertex_entry,
+            scene.fragment_entry,
+            defines=macros,
+            include_dirs=args.include_dirs,
+        )
+        for w in compile_warnings:
+            print(w, file=sys.stderr)
     ctx = create_context()
-    gpu: GPUSceneRenderer | None = None
+    gpu: Any = None
     cpu: Any = None  # an oracle, or the NumPy renderer: both draw render_result(frame)
     try:
+        if plan is not None:
+            return _conform_effect(args, scene, plan, ctx, macros, out_dir)
         gpu = GPUSceneRenderer(scene, vertex, fragment, ctx=ctx)
         if args.oracle:
             from cgpy.oracle import open_oracle
@@ -217,47 +220,96 @@ def _conform(args: argparse.Namespace, scene: Any, macros: dict[str, str]) -> in
         if gpu.warnings:
             warnings = flag_diagnostics(gpu.warnings)
             print(render_warnings((vertex, fragment), warnings), file=sys.stderr)
-        model = getattr(cpu, "gpu_model", None)
-        stem = Path(scene.source).stem if scene.source else Path(scene.fragment).stem
-        precision = args.precision or "float32"
-        w, h = scene.size
-        print(
-            f"conform {scene.source or f'{scene.vertex} {scene.fragment}'} ({w}x{h}, "
-            f"{scene.frames} frame{'s' if scene.frames != 1 else ''}; gpu: "
-            f"{_renderer(gpu)}; {other}: "
-            f"{'NVIDIA Cg Toolkit' if args.oracle else f'{precision}, {model} model'})"
-        )
-        for note in getattr(cpu, "notes", []):
-            print(f"  {other}: {note}")
-        failed = []
-        for frame in gpu.frames():
-            g = gpu.render_result(frame)
-            c = cpu.render_result(frame)
-            m = compare(g.image[::-1], c.image[::-1], g.coverage[::-1], c.coverage[::-1])
-            ok = m.passes(
-                args.max_coverage / 100,
-                1 - args.max_over / 100,
-                levels=args.tolerance,
-                max_delta=args.max_delta,
-            )
-            name = stem if scene.frames == 1 else f"{stem}_{frame.index:03d}"
-            if scene.frames > 1:
-                print(f"frame {frame.index}: {'ok' if ok else 'OVER TOLERANCE'}")
-            print(format_report(m, g, c, args.tolerance, other))
-            files = [out_dir / f"{name}.{kind}.png" for kind in ("gpu", other, "diff")]
-            write_png(files[0], g.image)
-            write_png(files[1], c.image)
-            write_png(files[2], diff_image(g.image, c.image, g.coverage, c.coverage))
-            print("  wrote " + ", ".join(str(f) for f in files))
-            if c.nonfinite is not None:
-                print("  numpy " + c.nonfinite.summary().replace("\n", "\n  "))
-            if not ok:
-                failed.append(frame.index)
+        return _compare_frames(args, scene, gpu, cpu, out_dir)
     finally:
         if cpu is not None:
             cpu.release()
         if gpu is not None:
             gpu.release()
+
+
+def _conform_effect(
+    args: argparse.Namespace, scene: Any, plan: Any, ctx: Any, macros: dict[str, str],
+    out_dir: Path,
+) -> int:  # fmt: skip
+    """An effect's technique on the GPU against the NumPy backend or the Cg runtime's effect
+    API (``cgpy.oracle.cg_effect``)."""
+    from cgpy.cli.options import flag_diagnostics
+    from cgpy.runtime.cpu.runner import CPUEffectRenderer
+    from cgpy.runtime.gpu.gl import GPUEffectRenderer
+
+    gpu: Any = None
+    cpu: Any = None
+    try:
+        gpu = GPUEffectRenderer(scene, plan, ctx=ctx)
+        if args.oracle:
+            from cgpy.oracle import open_oracle
+
+            cpu = open_oracle(args.oracle, scene, ctx=ctx, mesh=gpu.mesh, defines=macros,
+                              include_dirs=args.include_dirs, effect=plan)  # fmt: skip
+        else:
+            from cgpy.backends.numpy.driver_models import model_for_renderer
+
+            model = getattr(args, "gpu_model", None) or "auto"
+            if model == "auto":
+                model = model_for_renderer(_renderer(gpu))
+            cpu = CPUEffectRenderer(scene, plan, mesh=gpu.mesh,
+                                    precision=args.precision or "float32", check=args.check,
+                                    gpu_model=model)  # fmt: skip
+        if gpu.warnings:
+            shown = flag_diagnostics(gpu.warnings)
+            print("\n".join(w.render(plan.compiled.sources) for w in shown), file=sys.stderr)
+        return _compare_frames(args, scene, gpu, cpu, out_dir)
+    finally:
+        if cpu is not None:
+            cpu.release()
+        if gpu is not None:
+            gpu.release()
+
+
+def _compare_frames(args: argparse.Namespace, scene: Any, gpu: Any, cpu: Any,
+                    out_dir: Path) -> int:  # fmt: skip
+    """Every frame drawn by both, compared; the report printed, the images written."""
+    from cgpy.runtime.assets.images import write_png
+    from cgpy.tools.compare import compare, diff_image
+
+    other = args.oracle or "numpy"
+    model = getattr(cpu, "gpu_model", None)
+    stem = Path(scene.source).stem if scene.source else Path(scene.fragment).stem
+    precision = args.precision or "float32"
+    w, h = scene.size
+    print(
+        f"conform {scene.source or f'{scene.vertex} {scene.fragment}'} ({w}x{h}, "
+        f"{scene.frames} frame{'s' if scene.frames != 1 else ''}; gpu: "
+        f"{_renderer(gpu)}; {other}: "
+        f"{'NVIDIA Cg Toolkit' if args.oracle else f'{precision}, {model} model'})"
+    )
+    for note in getattr(cpu, "notes", []):
+        print(f"  {other}: {note}")
+    failed = []
+    for frame in gpu.frames():
+        g = gpu.render_result(frame)
+        c = cpu.render_result(frame)
+        m = compare(g.image[::-1], c.image[::-1], g.coverage[::-1], c.coverage[::-1])
+        ok = m.passes(
+            args.max_coverage / 100,
+            1 - args.max_over / 100,
+            levels=args.tolerance,
+            max_delta=args.max_delta,
+        )
+        name = stem if scene.frames == 1 else f"{stem}_{frame.index:03d}"
+        if scene.frames > 1:
+            print(f"frame {frame.index}: {'ok' if ok else 'OVER TOLERANCE'}")
+        print(format_report(m, g, c, args.tolerance, other))
+        files = [out_dir / f"{name}.{kind}.png" for kind in ("gpu", other, "diff")]
+        write_png(files[0], g.image)
+        write_png(files[1], c.image)
+        write_png(files[2], diff_image(g.image, c.image, g.coverage, c.coverage))
+        print("  wrote " + ", ".join(str(f) for f in files))
+        if c.nonfinite is not None:
+            print("  numpy " + c.nonfinite.summary().replace("\n", "\n  "))
+        if not ok:
+            failed.append(frame.index)
     limits = (
         f"coverage <= {args.max_coverage:g}%, >= {100 - args.max_over:g}% within "
         f"{args.tolerance} level{'s' if args.tolerance != 1 else ''}"

@@ -50,10 +50,21 @@ def open_oracle(
     mesh: Any = None,
     defines: Mapping[str, str] | None = None,
     include_dirs: Sequence[str] | None = None,
+    effect: Any = None,
 ) -> Oracle:
     """The oracle ``name`` made ready to draw ``scene`` (a ``cgpy.runtime.host.scene.Scene``).
     ``ctx`` is the moderngl context for ``cgc-glsl`` (the shared one by default); ``mesh`` a loaded
-    ``Mesh`` to reuse.  ``defines``/``include_dirs`` are the compiler's ``-D``/``-I``."""
+    ``Mesh`` to reuse.  ``defines``/``include_dirs`` are the compiler's ``-D``/``-I``.  With
+    ``effect`` (a ``cgpy.runtime.host.effect.EffectPlan``) the Cg runtime draws the technique
+    through its effect API (``cgpy.oracle.cg_effect``)."""
+    if effect is not None:
+        if name != "cg-runtime":
+            raise error("E3504", f"the {name} oracle draws a vertex/fragment pair, not an "
+                        "effect: use --oracle cg-runtime")  # fmt: skip
+        from cgpy.oracle.cg_effect import CgEffectOracle
+
+        return CgEffectOracle(scene, effect, mesh=mesh, defines=dict(defines or {}),
+                              include_dirs=list(include_dirs or ()))  # fmt: skip
     if name == "cg-runtime":
         from cgpy.oracle.cg_runtime import CgRuntimeOracle
 

@@ -301,7 +301,7 @@ class EffectPlan:
                 arg = by_name.get(var.cg_name)
                 if _is_sampler(var.type):
                     sampler = _bare_name(arg) if arg is not None else var.cg_name
-                    spec = self._texture(var.cg_name, sampler, scene)
+                    spec = self.texture_for(var.cg_name, sampler, scene)
                     if spec is not None:
                         textures[var.cg_name] = spec
                     continue
@@ -361,7 +361,9 @@ class EffectPlan:
             detail = f"{why} ({e.diagnostics[0].message})"
         raise error("E3722", f"compile argument for '{var.cg_name}': {detail}", arg.span)
 
-    def _texture(self, var_name: str, sampler: str | None, scene: Scene) -> TextureSpec | None:
+    def texture_for(
+        self, var_name: str, sampler: str | None, scene: Scene
+    ) -> TextureSpec | None:
         """The texture of a program's sampler: an override, else the effect's resource."""
         prm = self.effect.parameter(sampler) if sampler else None
         texture_name = prm.sampler_state.texture if prm and prm.sampler_state else None
