@@ -242,14 +242,18 @@ def test_stencil_operations():
     assert up(StencilOp.REPLACE, old, 0x1A7, 0xFF).tolist() == [0xA7] * 4
 
 
-def test_alpha_test_clamps_and_compares_in_float32():
+def test_alpha_test_compares_what_the_buffer_stores():
+    """Clamped, then both sides as 8-bit values, as llvmpipe compares them (measured against
+    the Cg runtime on Mesa: tests/oracle/test_cg_effect_oracle.py)."""
     state = RenderState(alpha_test=True, alpha_func=C.GEQUAL, alpha_ref=1.5)
     a = np.array([np.nan, 0.99, 1.0, 7.0], dtype=np.float32)
     assert alpha_passes(state, a).tolist() == [False, False, True, True]
-    eq = RenderState(alpha_test=True, alpha_func=C.EQUAL, alpha_ref=0.1)
-    assert alpha_passes(eq, np.array([0.1], dtype=np.float32)).tolist() == [True]
-    assert alpha_passes(eq, np.array([0.1 + 1e-9], dtype=np.float64)).tolist() == [True]
-    assert alpha_passes(eq, np.array([0.1000001], dtype=np.float32)).tolist() == [False]
+    greater = RenderState(alpha_test=True, alpha_func=C.GREATER, alpha_ref=0.5)  # 128
+    a = np.array([0.5, 0.5017, 0.503, 0.5041], dtype=np.float32)
+    assert alpha_passes(greater, a).tolist() == [False, False, False, True]
+    eq = RenderState(alpha_test=True, alpha_func=C.EQUAL, alpha_ref=0.1)  # rint(25.5) = 26
+    a = np.array([0.1, 0.1000001, 0.098, 0.104], dtype=np.float32)
+    assert alpha_passes(eq, a).tolist() == [True, True, False, False]
 
 
 def test_enum_spellings():

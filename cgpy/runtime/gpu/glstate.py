@@ -8,9 +8,10 @@ back as the runner always left it (depth test LESS, no culling, no blending, all
 
 ``with_alpha_test`` rewrites a fragment program's GLSL for the alpha test, which core GLSL
 has no fixed-function stage for: the program's ``main`` becomes ``cg_alpha_main``, and a new
-``main`` calls it and discards the fragment whose colour alpha, clamped to [0, 1], fails the
-comparison with the reference (written with the digits that give back its float32).  The NumPy
-runner makes the same comparison (``cgpy.runtime.host.render_state.alpha_passes``).
+``main`` calls it and discards the fragment whose colour alpha fails the comparison with the
+reference, both as the RGBA8 buffer stores them (``roundEven(clamp(a, 0, 1) * 255)``), as
+llvmpipe's alpha test compares them.  The NumPy runner makes the same comparison
+(``cgpy.runtime.host.render_state.alpha_passes``).
 """
 
 from __future__ import annotations
@@ -165,13 +166,6 @@ _GLSL_OPS = {
 }
 
 
-def float32_literal(value: float) -> str:
-    """A GLSL literal that reads back as exactly the float32 ``value`` (9 significant digits
-    name every float32; every GLSL version parses them)."""
-    text = f"{float(value):.9g}"
-    return text if any(c in text for c in ".e") else text + ".0"
-
-
 _MAIN = re.compile(r"^void main\(\)$", re.MULTILINE)
 
 
@@ -183,11 +177,11 @@ def with_alpha_test(glsl: str, output: str, state: RenderState) -> str:
     if len(_MAIN.findall(glsl)) != 1:
         raise error("E3040", "internal error: the fragment GLSL has no single main() to wrap "
                     "for the alpha test; this is a bug in cgpy")  # fmt: skip
-    alpha = f"clamp({output}.a, 0.0, 1.0)"
+    alpha = f"roundEven(clamp({output}.a, 0.0, 1.0) * 255.0)"
     if state.alpha_func is CompareFunc.NEVER:
         test = "false"
     else:
-        test = f"{alpha} {_GLSL_OPS[state.alpha_func]} {float32_literal(state.alpha_ref_f32)}"
+        test = f"{alpha} {_GLSL_OPS[state.alpha_func]} {state.alpha_ref_unorm8}.0"
     wrapper = (
         "\n// the alpha test (OpenGL's fixed-function stage, which core GLSL lacks)\n"
         "void main()\n{\n    cg_alpha_main();\n"

@@ -4,7 +4,8 @@
 function and mask; face culling and the front face; blending (factors, separate factors,
 equations, the constant colour); the colour mask; polygon offset; the stencil test and its
 operations (front and back); polygon mode (the GPU runner only); the alpha test (which GLSL's
-core profile lacks, so both runners emulate it: ``alpha_passes``); the point size.
+core profile lacks, so both runners emulate it, on 8-bit values as llvmpipe tests it:
+``alpha_passes``); the point size.
 
 ``RenderState()`` is what the runners have always drawn with (the lab's ``main.c``: depth test
 LESS, everything else as OpenGL starts), so ``state.is_default`` picks their fast path.  An
@@ -188,6 +189,11 @@ class RenderState:
         """The reference value as GL keeps it: clamped to [0, 1], rounded to float32."""
         return float(np.float32(min(max(float(self.alpha_ref), 0.0), 1.0)))
 
+    @property
+    def alpha_ref_unorm8(self) -> int:
+        """The reference as the alpha test compares it on an RGBA8 buffer: ``rint(ref·255)``."""
+        return int(np.rint(np.float32(self.alpha_ref_f32) * np.float32(255)))
+
     def problems(self) -> list[str]:
         """What this state holds that OpenGL would refuse (``GL_INVALID_VALUE``)."""
         out = []
@@ -223,11 +229,15 @@ def compare(
 
 
 def alpha_passes(state: RenderState, alpha: np.ndarray) -> np.ndarray:
-    """The alpha test on fragment alphas, as the GPU runner's GLSL does it: the alpha clamped
-    to [0, 1] (NaN becomes 0, as llvmpipe's ``clamp`` gives it) against the clamped reference,
-    both float32."""
+    """The alpha test on fragment alphas, as the GPU runner's GLSL does it and as Mesa's
+    llvmpipe does it for an RGBA8 buffer: the alpha clamped to [0, 1] (NaN becomes 0, as
+    llvmpipe's ``clamp`` gives it) and the reference, both quantised as the buffer stores them
+    (``rint(x·255)`` in float32), compared.  (Compared in float instead, 14 of 914 pixels of
+    an alpha-tested teapot differ from the Cg runtime's on Mesa: those with alpha in
+    (0.5, 0.502) against a reference of 0.5.)"""
     a = np.asarray(alpha, dtype=np.float32)
     a = np.fmin(np.fmax(a, np.float32(0)), np.float32(1))
     if not state.alpha_test:
         return np.ones(a.shape, dtype=bool)
-    return compare(state.alpha_func, a, np.float32(state.alpha_ref_f32))
+    a8 = np.rint(a * np.float32(255))
+    return compare(state.alpha_func, a8, np.float32(state.alpha_ref_unorm8))
