@@ -77,7 +77,7 @@ def fn_C5E4v_twoLights(ctx, g, position, normal, oPosition, color, modelViewProj
         specularSum = rt.merge(_m2, (specularSum + specularLight), specularSum)
         i = rt.merge(_m1, (i + _k5), i)
     else:
-        rt.loop_limit('basic/11_two_lights_with_structs/C5E4v_twoLights.cg:67:26', LOOP_LIMIT)
+        rt.loop_limit('basic/11_two_lights_with_structs/C5E4v_twoLights.cg:67:3', LOOP_LIMIT)
     del position, diffuseLight, specularLight, i, lights, normal, eyePosition
     # line 76: float3 diffuse = material.Kd * diffuseSum;
     diffuse = (material['Kd'] * diffuseSum)
