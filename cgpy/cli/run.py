@@ -228,7 +228,7 @@ def build_scene(args: argparse.Namespace) -> Any:
     elif len(inputs) == 2 and not any(i.lower().endswith(".toml") for i in inputs):
         scene = Scene(vertex=inputs[0], fragment=inputs[1])
     else:
-        raise UsageError("give either SCENE.toml, VERTEX.cg FRAGMENT.cg or EFFECT.cgfx")
+        raise UsageError("give either SCENE.toml or VERTEX.cg FRAGMENT.cg (or EFFECT.cgfx)")
     if getattr(args, "technique", None) is not None and not effect:
         raise UsageError("--technique names a technique of an effect (EFFECT.cgfx)")
     filt = args.filter
