@@ -40,8 +40,7 @@ float4 fmain(uniform float4 c) : COLOR { return c; }
 BODY = PROGRAMS.count("\n") + 1
 #: ``$PASS`` in an effect's body: both programs of a plain pass
 PASS = (
-    "VertexProgram = compile glslv vmain(WVP, Scale); "
-    "FragmentProgram = compile glslf fmain(Tint);"
+    "VertexProgram = compile glslv vmain(WVP, Scale); FragmentProgram = compile glslf fmain(Tint);"
 )
 
 
@@ -147,9 +146,12 @@ def test_first_valid_technique_and_named_ones(tmp_path, capsys):
 
 
 def test_no_valid_technique_is_located(tmp_path, capsys):
-    path = _effect(tmp_path, """technique old {
+    path = _effect(
+        tmp_path,
+        """technique old {
         pass { VertexProgram = compile vp40 vmain(WVP, Scale);
-               FragmentProgram = compile fp40 fmain(Tint); } }""")
+               FragmentProgram = compile fp40 fmain(Tint); } }""",
+    )
     out = tmp_path / "x.png"
     code, text = _run(capsys, str(path), "--backend", "numpy", "-o", str(out))
     assert code == 1 and "E3725" in text and "no technique validates" in text
@@ -187,9 +189,12 @@ def test_uniform_defaults_and_overrides_by_name(tmp_path, capsys):
 
 
 def test_an_argument_expression_is_evaluated(tmp_path, capsys):
-    path = _effect(tmp_path, """technique T { pass {
+    path = _effect(
+        tmp_path,
+        """technique T { pass {
         VertexProgram = compile glslv vmain(WVP, Scale * 0.5);
-        FragmentProgram = compile glslf fmain(float4(Tint.zyx * 2, 1)); } }""")
+        FragmentProgram = compile glslf fmain(float4(Tint.zyx * 2, 1)); } }""",
+    )
     plan = plan_effect(compile_effect(path))
     from cgpy.runtime.host.animation import Frame
     from cgpy.runtime.host.scene import Scene
@@ -201,9 +206,12 @@ def test_an_argument_expression_is_evaluated(tmp_path, capsys):
 
 
 def test_a_bad_argument_is_located(tmp_path, capsys):
-    path = _effect(tmp_path, """technique T { pass {
+    path = _effect(
+        tmp_path,
+        """technique T { pass {
         VertexProgram = compile glslv vmain(WVP, float2(Scale, 1));
-        FragmentProgram = compile glslf fmain(Tint); } }""")
+        FragmentProgram = compile glslf fmain(Tint); } }""",
+    )
     code, text = _run(capsys, str(path), "--backend", "numpy", "-o", str(tmp_path / "x.png"))
     assert code == 1 and "E3722" in text and f"e.cgfx:{BODY + 1}:" in text and "^" in text
 
@@ -276,13 +284,16 @@ def test_technique_needs_an_effect(tmp_path, capsys):
 def test_an_argument_calling_an_effect_function(tmp_path, capsys):
     """A "dependent uniform" (toolkit's cgfx_boxfilter): the effect's own function, run by the
     NumPy backend over the parameters."""
-    path = _effect(tmp_path, """
+    path = _effect(
+        tmp_path,
+        """
         float Width;
         float half_scale() { return Scale * 0.5 + Width; }
         float4 tinted() { return Tint.wzyx * float4(1, 2, 3, 4); }
         technique T { pass {
             VertexProgram = compile glslv vmain(WVP, half_scale());
-            FragmentProgram = compile glslf fmain(tinted()); } }""")
+            FragmentProgram = compile glslf fmain(tinted()); } }""",
+    )
     plan = plan_effect(compile_effect(path))
     from cgpy.runtime.host.animation import Frame
     from cgpy.runtime.host.scene import Scene

@@ -229,6 +229,7 @@ SETTERS: dict[str, Setter] = {
     "pointsize": _set("point_size", float),
 }
 
+
 @dataclass
 class EffectPass:
     """One pass ready to draw."""
@@ -361,9 +362,7 @@ class EffectPlan:
             detail = f"{why} ({e.diagnostics[0].message})"
         raise error("E3722", f"compile argument for '{var.cg_name}': {detail}", arg.span)
 
-    def texture_for(
-        self, var_name: str, sampler: str | None, scene: Scene
-    ) -> TextureSpec | None:
+    def texture_for(self, var_name: str, sampler: str | None, scene: Scene) -> TextureSpec | None:
         """The texture of a program's sampler: an override, else the effect's resource."""
         prm = self.effect.parameter(sampler) if sampler else None
         texture_name = prm.sampler_state.texture if prm and prm.sampler_state else None
