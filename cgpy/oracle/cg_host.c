@@ -32,6 +32,9 @@
  * Textures are PAM files (P7, RGB_ALPHA, top row first).
  * Exit status 0 on success, 1 on a Cg or GL failure (the compiler listing on stderr), 2 on
  * bad usage.
+ *
+ * cg_host -chain DESCRIPTION draws a RetroArch shader chain instead (cg_chain.c, built into the
+ * same program).
  */
 #include <stdio.h>
 #include <stdlib.h>
@@ -52,6 +55,8 @@ typedef struct { const char *name; int n; float v[MAX_VALUES]; } UniformArg;
 typedef struct { const char *name, *file, *filter, *kind, *wrap; int layers; } TextureArg;
 typedef struct { const char *semantic, *source; } AttributeArg;
 typedef struct { char semantic[32]; int k; } Slot;
+
+int run_chain(const char *description); /* cg_chain.c */
 
 static CGcontext context;
 static const char *compiler_args[MAX_ITEMS + 1];
@@ -359,6 +364,8 @@ int main(int argc, char **argv)
     char *glut_argv[] = {"cg_host", NULL};
     GLenum gl_error;
 
+    if (argc == 3 && !strcmp(argv[1], "-chain"))
+        return run_chain(argv[2]);
 #define NEED(k) if (i + (k) >= argc) usage("missing value after an option")
     for (i = 1; i < argc; i++) {
         const char *a = argv[i];

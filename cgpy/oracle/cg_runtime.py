@@ -36,6 +36,8 @@ from cgpy.runtime.host.renderer import RenderResult, parse_routing
 from cgpy.runtime.host.state import parse_state_binding
 
 SOURCE = Path(__file__).resolve().parent / "cg_host.c"
+#: the host's sources: the scene host and its chain mode (RetroArch presets, cg_chain.c)
+SOURCES = (SOURCE, SOURCE.with_name("cg_chain.c"))
 LIBS = ["-lCgGL", "-lCg", "-lglut", "-lGLU", "-lGL", "-lm"]
 HEADERS = {
     Path("/usr/include/Cg/cgGL.h"): "the Cg Toolkit (Debian non-free: nvidia-cg-dev)",
@@ -75,21 +77,21 @@ def require() -> None:
 def host_binary() -> Path:
     """The compiled host, built once per version of its source into the temp directory."""
     require()
-    digest = hashlib.sha256(SOURCE.read_bytes()).hexdigest()[:16]
+    digest = hashlib.sha256(b"".join(f.read_bytes() for f in SOURCES)).hexdigest()[:16]
     binary = Path(tempfile.gettempdir()) / f"cgpy-cg-host-{digest}" / "cg_host"
     if binary.is_file():
         return binary
     binary.parent.mkdir(parents=True, exist_ok=True)
     tmp = binary.with_name(f"cg_host.{os.getpid()}.tmp")
     proc = subprocess.run(
-        ["gcc", "-O1", "-Wall", "-o", str(tmp), str(SOURCE), *LIBS],
+        ["gcc", "-O1", "-Wall", "-o", str(tmp), *map(str, SOURCES), *LIBS],
         capture_output=True,
         text=True,
     )
     if proc.returncode != 0:
         raise error(
             "E3501",
-            "building the Cg runtime host (cg_host.c) failed",
+            "building the Cg runtime host (cg_host.c, cg_chain.c) failed",
             None,
             *proc.stderr.strip().splitlines()[:20],
             INSTALL,
