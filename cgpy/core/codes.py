@@ -423,6 +423,19 @@ TABLE = (
     Code("E3614", E, "a chain's sizes cannot be used (a texture smaller than the frame, a "
          "viewport or FBO over 16384 pixels a side)",
          "cgpy run p.cgp --input frame.png --texture-size 8x8", "cmd"),
+    Code("E3700", E, "the Cg runtime rejects a pass of a RetroArch chain (compiled as "
+         "RetroArch's Cg driver compiles it: cgGLGetLatestProfile, -DPARAMETER_UNIFORM); "
+         "located at the preset's shaderN line", "cgpy conform preset.cgp --oracle cg-runtime"
+         "   # a pass with a loop arbfp1 cannot unroll", "cmd"),
+    Code("E3701", E, "the Cg runtime chain host failed (an OpenGL error, a crash or a time-out "
+         "while drawing a RetroArch chain)", "cgpy conform preset.cgp --oracle cg-runtime"
+         "   # the host crashes in the GL driver", "cmd"),
+    Code("E3702", E, "the cg-runtime oracle cannot take this chain (more passes than "
+         "RetroArch's Cg driver runs, a frame larger than the frame texture, a LUT it cannot "
+         "load, a name with blanks)",
+         "from cgpy.oracle.cg_chain import CgChainOracle\n"
+         "from cgpy.runtime.chain.spec import ChainSpec\nCgChainOracle(ChainSpec(()))",
+         "python"),
     Code("E3720", E, "a render state the NumPy backend cannot draw (polygon mode LINE or POINT)",
          "from cgpy.runtime.host.render_state import RenderState, PolygonMode\n"
          "from cgpy.runtime.cpu.runner import CPURunner\n"

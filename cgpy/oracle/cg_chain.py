@@ -31,7 +31,9 @@ import numpy as np
 
 from cgpy.core.diagnostics import CgError, error
 from cgpy.core.source import Span
-from cgpy.oracle.cg_runtime import host_binary, require
+from cgpy.oracle.cg_runtime import host_binary, require, unavailable_reason
+
+__all__ = ["CgChainOracle", "ChainRun", "chain_layout", "resolve_parameters", "unavailable_reason"]
 
 #: GFX_MAX_SHADERS - 3: RetroArch's Cg backend caps a preset at this many passes
 MAX_PASSES = 26 - 3
@@ -202,13 +204,13 @@ class CgChainOracle:
         parameters: Mapping[str, float] | None = None,
         smooth: bool = DEFAULT_SMOOTH,
     ) -> None:
-        require()
-        host_binary()
         if not chain.passes:
             raise error("E3702", "the chain has no passes", None)
         if len(chain.passes) > MAX_PASSES:
             raise error("E3702", f"the chain has {len(chain.passes)} passes; RetroArch's Cg "
                         f"backend takes at most {MAX_PASSES}", None)  # fmt: skip
+        require()
+        host_binary()
         self.chain = chain
         self.parameters = dict(resolve_parameters(chain) if parameters is None else parameters)
         self.smooth = smooth
