@@ -17,6 +17,10 @@ runtime error, 2 usage.
 the NumPy backend (``cgpy.oracle``): the real Cg runtime (arbvp1/arbfp1 under Xvfb) or cgc's
 own GLSL translation; the files are then ``NAME.gpu.png``, ``NAME.<oracle>.png`` and
 ``NAME.diff.png``, and the tolerance defaults to issue 5's: 2 levels, 99% of the pixels.
+
+``cgpy conform PRESET.cgp --input F.png [--oracle cg-runtime]`` compares RetroArch chains
+instead (``cgpy.cli.conform_chain``): cgpy's chain runner on both backends, with each other or
+with the Cg runtime driven as RetroArch's Cg driver drives it.
 """
 
 from __future__ import annotations
@@ -99,6 +103,9 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
                    help="coverage mismatches allowed, of the covered pixels (0.1%%)")  # fmt: skip
     g.add_argument("--max-delta", type=_levels, default=None, metavar="LEVELS",
                    help="fail when any channel is off by more than LEVELS")  # fmt: skip
+    from cgpy.cli.conform_chain import add_chain_options
+
+    add_chain_options(p)
     p.set_defaults(handler=run)
     return p
 
@@ -149,6 +156,10 @@ def run(args: argparse.Namespace) -> int:
         args.tolerance = 2 if args.oracle else 1
     if args.max_over is None:
         args.max_over = 1.0 if args.oracle else 0.1
+    from cgpy.cli import conform_chain
+
+    if conform_chain.is_chain(args):
+        return conform_chain.run(args)
     try:
         scene = build_scene(args)
     except UsageError as e:
