@@ -174,24 +174,29 @@ def sweep_one(corpus: Path, name: str, frames: list[np.ndarray]) -> Row:
 def compare_with_cgpy(chain, frames, oracle_image) -> dict[str, str] | None:  # noqa: ANN001
     """cgpy's chain runner (both backends) against the oracle's picture: share of pixels within
     2 levels and the largest difference.  None while cgpy has no chain runner."""
-    try:
-        from cgpy.cli.conform_chain import run_cgpy_chain  # the glue, once the runner is in
-    except ImportError:
+    import importlib.util
+
+    if importlib.util.find_spec("cgpy.runtime.chain.runner") is None:
         return None
-    from cgpy.tools.compare import image_metrics
+    from cgpy.cli.conform_chain import run_cgpy_chain
+    from cgpy.core.diagnostics import CgError
+    from cgpy.tools.compare import compare
 
     out: dict[str, str] = {}
     for backend in ("gpu", "numpy"):
         try:
             image = run_cgpy_chain(chain, frames, backend, retroarch_texture_size(FRAME),
-                                   VIEWPORT)  # fmt: skip
+                                   VIEWPORT)[-1]  # fmt: skip
+        except CgError as e:
+            out[backend] = f"error {e.diagnostics[0].code}"
+            continue
         except Exception as e:  # noqa: BLE001 - a row of the table, whatever went wrong
-            out[backend] = f"error: {type(e).__name__}"
+            out[backend] = f"crash: {type(e).__name__}"
             continue
         if oracle_image is None:
             out[backend] = "ran"
             continue
-        m = image_metrics(image, oracle_image)
+        m = compare(image, oracle_image)
         out[backend] = f"{100 * (1 - m.share_over(2)):.1f}% ≤2, max {m.max_delta}"
     return out
 

@@ -1,0 +1,109 @@
+"""Presets of libretro/common-shaders against the judge (issue 12, item 3).
+
+``tools/retroarch_sweep.py`` draws each preset with NVIDIA's Cg runtime as RetroArch drives it
+and with cgpy's chain runner on both backends.  By default a slice runs: one preset for each
+kind of chain (single pass, LUT and stock pass, float framebuffers with absolute scales and
+frame_count_mod, history, sRGB with viewport scales, aliases); ``-m slow`` runs the whole sweep.
+A preset the Cg runtime rejects must be one of those it is known to reject (RetroArch on this
+machine would reject it too); every preset it draws must match cgpy within 2 levels on 99% of
+the pixels, except the known differences listed here with what causes them.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import sys
+from pathlib import Path
+
+import pytest
+
+from cgpy.oracle.cg_chain import unavailable_reason
+
+ROOT = Path(__file__).resolve().parents[2]
+CORPUS = Path.home() / ".cache" / "cgpy" / "common-shaders"
+
+
+def _sweep():  # noqa: ANN202 - the script's module
+    script = ROOT / "tools" / "retroarch_sweep.py"
+    spec = importlib.util.spec_from_file_location("retroarch_sweep", script)
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = module  # dataclasses look their module up
+    spec.loader.exec_module(module)
+    return module
+
+
+sweep = _sweep()
+
+needs_corpus = pytest.mark.skipif(
+    unavailable_reason() is not None or not (CORPUS / "stock.cg").is_file(),
+    reason=f"needs the Cg runtime ({unavailable_reason() or 'present'}) and the common-shaders "
+    f"export in {CORPUS}",
+)
+
+#: presets arbfp1 cannot hold (RetroArch's profile on Mesa): E3700 with cgc's complaint
+REJECTED = {
+    "blurs/quality-test-presets/test-blur10x10shared-mipmap-srgb.cgp": "ddx",
+    "blurs/large-input-quality-test-presets/"
+    "test-large-input-blur10x10shared-mipmap-gamma-encode-every-fbo.cgp": "ddx",
+}
+
+#: presets where cgpy and the judge are known to differ today, and why
+KNOWN_DIFFERENCES: dict[str, str] = {}
+
+SLICE = (
+    "nearest.cgp",
+    "crt/crt-geom.cgp",
+    "hqx/hq2x.cgp",
+    "ntsc/ntsc-256px.cgp",
+    "motionblur/motionblur-simple.cgp",
+    "crt/crt-hyllian-multipass.cgp",
+    "pal/pal-r57shell.cgp",
+)
+
+
+def _check(name: str) -> None:
+    row = sweep.sweep_one(CORPUS, name, sweep.sprite_frames())
+    if name in REJECTED:
+        assert row.verdict.startswith("E3700") and REJECTED[name] in row.verdict, row.verdict
+        return
+    assert row.verdict == "drawn", row.verdict
+    if row.cgpy is None:
+        return  # no chain runner in this tree: the judge alone is checked
+    for backend, figure in row.cgpy.items():
+        assert "≤2" in figure, f"{backend}: {figure}"
+        share = float(figure.split("%")[0])
+        if share < 99.0 and name in KNOWN_DIFFERENCES:
+            pytest.xfail(KNOWN_DIFFERENCES[name])
+        assert share >= 99.0, f"{name} {backend}: {figure}"
+
+
+def test_the_slice_covers_every_kind_of_chain() -> None:
+    if not (CORPUS / "stock.cg").is_file():
+        pytest.skip(f"needs the common-shaders export in {CORPUS}")
+    kinds: set[str] = set()
+    for name in SLICE:
+        chain = sweep.load_chain(CORPUS / name)
+        kinds |= set(sweep.features(chain))
+        if len(chain.passes) == 1 and not chain.passes[0].has_scale:
+            kinds.add("single")
+    assert {"single", "source", "viewport", "absolute", "stock", "lut", "history", "float",
+            "srgb", "fcmod", "alias"} <= kinds  # fmt: skip
+
+
+def test_the_sweep_has_forty_presets_of_every_kind() -> None:
+    assert len(sweep.PRESETS) >= 40
+    assert set(SLICE) <= set(sweep.PRESETS)
+
+
+@needs_corpus
+@pytest.mark.parametrize("name", SLICE)
+def test_slice(name: str) -> None:
+    _check(name)
+
+
+@needs_corpus
+@pytest.mark.slow
+@pytest.mark.parametrize("name", [p for p in sweep.PRESETS if p not in SLICE])
+def test_sweep(name: str) -> None:
+    _check(name)
