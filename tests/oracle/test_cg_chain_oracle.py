@@ -238,3 +238,19 @@ def test_a_program_the_runtime_rejects_is_e3700_at_the_preset_line(tmp_path: Pat
     d = info.value.diagnostics[0]
     assert d.code == "E3700" and d.span is not None and d.span.line == 3
     assert "undefined_thing" in "\n".join(d.notes)
+
+
+@needs_runtime
+def test_the_source_stays_on_unit_0_beside_orig_over_frames() -> None:
+    # the driver binds each pass's input with glBindTexture on the active unit (0) after the
+    # Cg runtime bound ORIG to another unit in the frame before
+    frames = [random_frame(8, 4, seed=s) for s in (11, 12)]
+    chain = ChainSpec((
+        PassSpec(shader("gain.cg"), "source", "source", 1, 1),
+        PassSpec(shader("source_and_orig.cg")),
+    ), parameters=(ParameterValue("SCALE", 0.5),))  # fmt: skip
+    run = CgChainOracle(chain).render(frames, texture_size=(8, 8), output_size=(8, 4))
+    for frame, got in zip(frames, run.frames, strict=True):
+        half = np.rint(frame[..., :3].astype(float) * 0.5)  # 8-bit FBO: rounded on write
+        assert np.all(np.abs(got[:, :4, :3] - half[:, :4]) <= 1)
+        assert np.array_equal(got[:, 4:, :3], frame[:, 4:, :3])
