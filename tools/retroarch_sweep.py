@@ -146,9 +146,12 @@ def load_chain(path: Path):  # noqa: ANN201 - a ChainSpec
 
 
 def sweep_one(corpus: Path, name: str, frames: list[np.ndarray]) -> Row:
+    """One preset over ``frames``, to a viewport three times the frame."""
     from cgpy.core.diagnostics import CgError
     from cgpy.oracle.cg_chain import CgChainOracle
 
+    h, w = frames[0].shape[:2]
+    viewport, texture = (3 * w, 3 * h), retroarch_texture_size((w, h))
     t0 = time.perf_counter()
     try:
         chain = load_chain(corpus / name)
@@ -156,9 +159,7 @@ def sweep_one(corpus: Path, name: str, frames: list[np.ndarray]) -> Row:
         return Row(name, 0, [], f"preset rejected: {e.diagnostics[0].code}", 0.0)
     row = Row(name, len(chain.passes), features(chain), "", 0.0)
     try:
-        run = CgChainOracle(chain).render(
-            frames, texture_size=retroarch_texture_size(FRAME), output_size=VIEWPORT
-        )
+        run = CgChainOracle(chain).render(frames, texture_size=texture, output_size=viewport)
     except CgError as e:
         d = e.diagnostics[0]
         why = next((n for n in d.notes if "error C" in n), d.message)
@@ -167,11 +168,11 @@ def sweep_one(corpus: Path, name: str, frames: list[np.ndarray]) -> Row:
         row.image = run.frames[-1]
         row.verdict = "drawn"
     row.seconds = time.perf_counter() - t0
-    row.cgpy = compare_with_cgpy(chain, frames, row.image)
+    row.cgpy = compare_with_cgpy(chain, frames, row.image, texture, viewport)
     return row
 
 
-def compare_with_cgpy(chain, frames, oracle_image) -> dict[str, str] | None:  # noqa: ANN001
+def compare_with_cgpy(chain, frames, oracle_image, texture, viewport) -> dict[str, str] | None:  # noqa: ANN001, E501
     """cgpy's chain runner (both backends) against the oracle's picture: share of pixels within
     2 levels and the largest difference.  None while cgpy has no chain runner."""
     import importlib.util
@@ -185,8 +186,7 @@ def compare_with_cgpy(chain, frames, oracle_image) -> dict[str, str] | None:  # 
     out: dict[str, str] = {}
     for backend in ("gpu", "numpy"):
         try:
-            image = run_cgpy_chain(chain, frames, backend, retroarch_texture_size(FRAME),
-                                   VIEWPORT)[-1]  # fmt: skip
+            image = run_cgpy_chain(chain, frames, backend, texture, viewport)[-1]
         except CgError as e:
             out[backend] = f"error {e.diagnostics[0].code}"
             continue

@@ -63,7 +63,8 @@ SLICE = (
 
 
 def _check(name: str) -> None:
-    row = sweep.sweep_one(CORPUS, name, sweep.sprite_frames())
+    # small frames: 32x24, drawn to 96x72 (the docs' sweep uses 64x48)
+    row = sweep.sweep_one(CORPUS, name, sweep.sprite_frames(size=(32, 24)))
     if name in REJECTED:
         assert row.verdict.startswith("E3700") and REJECTED[name] in row.verdict, row.verdict
         return
