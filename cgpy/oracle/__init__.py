@@ -7,6 +7,10 @@
     NVIDIA's own translation: ``cgc -profile glslv/glslf -po version=150`` drawn with moderngl
     from the same inputs cgpy's GPU runner uses (``cgpy.oracle.cgc_glsl``).
 
+``cg-runtime`` also judges RetroArch shader chains: ``cgpy.oracle.cg_chain.CgChainOracle``
+draws a ``ChainSpec`` with the Cg runtime as RetroArch's Cg and GL drivers do (``cgpy conform
+PRESET.cgp --input F.png --oracle cg-runtime``; docs/retroarch.md).
+
 ``open_oracle(name, scene)`` gives a renderer with ``render_result(frame)`` (a
 ``cgpy.runtime.host.renderer.RenderResult``: image, coverage, depth, bottom row first),
 ``notes`` and ``release()``; ``render_with_oracle(name, scene)`` draws one frame.  Both raise
