@@ -103,9 +103,6 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
                    help="coverage mismatches allowed, of the covered pixels (0.1%%)")  # fmt: skip
     g.add_argument("--max-delta", type=_levels, default=None, metavar="LEVELS",
                    help="fail when any channel is off by more than LEVELS")  # fmt: skip
-    from cgpy.cli.conform_chain import add_chain_options
-
-    add_chain_options(p)
     p.set_defaults(handler=run)
     return p
 
@@ -157,8 +154,9 @@ def run(args: argparse.Namespace) -> int:
     if args.max_over is None:
         args.max_over = 1.0 if args.oracle else 0.1
     from cgpy.cli import conform_chain
+    from cgpy.cli.retroarch import is_chain
 
-    if conform_chain.is_chain(args):
+    if is_chain(args):
         return conform_chain.run(args)
     try:
         scene = build_scene(args)

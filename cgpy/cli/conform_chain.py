@@ -4,11 +4,11 @@ cgpy's chain runner and compared.
 Without ``--oracle`` the GPU backend is compared with the NumPy backend; with ``--oracle
 cg-runtime`` both backends are compared with NVIDIA's Cg runtime driven as RetroArch drives it
 (``cgpy.oracle.cg_chain``).  A bare ``SHADER.cg`` with ``--input`` is one pass, as RetroArch
-loads it.  The options are ``cgpy run``'s for presets (``--input``, ``--output-size`` or
-``--scale``, ``--texture-size``, ``--frame-count``, ``--frames``, ``--param``); the pictures
-compared are the last frame's.  This module is the glue between the preset reader
-(``cgpy.formats.retroarch``), the runner (``cgpy.runtime.chain``) and the oracle, which do not
-import each other.
+loads it.  The options are ``cgpy run``'s for presets (``cgpy.cli.retroarch``: ``--input``,
+``--output-size`` or ``--scale``, ``--texture-size``, ``--frame-count``, ``--frames``,
+``--param``, ``--smooth``); the pictures compared are the last frame's.  This module is the
+glue between the preset reader (``cgpy.formats.retroarch``), the runner
+(``cgpy.runtime.chain``) and the oracle, which do not import each other.
 """
 
 from __future__ import annotations
@@ -23,80 +23,6 @@ import numpy as np
 
 from cgpy.core.diagnostics import CgError
 
-CHAIN_SUFFIXES = (".cgp",)
-
-
-def _size(text: str) -> tuple[int, int]:
-    w, x, h = text.lower().partition("x")
-    try:
-        size = (int(w), int(h))
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected WxH, got '{text}'") from None
-    if not x or min(size) < 1 or max(size) > 16384:
-        raise argparse.ArgumentTypeError(f"expected WxH (1 to 16384), got '{text}'")
-    return size
-
-
-def _param(text: str) -> tuple[str, float]:
-    name, eq, value = text.partition("=")
-    try:
-        return name.strip(), float(value)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected NAME=VALUE, got '{text}'") from None
-
-
-def add_chain_options(p: argparse.ArgumentParser) -> None:
-    """The preset options, where ``cgpy run``'s parser (inherited) does not have them yet."""
-    have = set(p._option_string_actions)  # noqa: SLF001 - argparse keeps no public list
-    g = p.add_argument_group("RetroArch presets")
-    if "--input" not in have:
-        g.add_argument("--input", metavar="FRAME", help="the frame(s) a preset draws: a PNG, "
-                       "a folder of PNGs or a GIF")  # fmt: skip
-    if "--output-size" not in have:
-        g.add_argument("--output-size", type=_size, metavar="WxH",
-                       help="the viewport (default: the frame times --scale)")  # fmt: skip
-    if "--scale" not in have:
-        g.add_argument("--scale", type=float, metavar="N", help="viewport = frame x N (1)")
-    if "--texture-size" not in have:
-        g.add_argument("--texture-size", type=_size, metavar="WxH",
-                       help="the frame texture (default: RetroArch's GL driver's)")  # fmt: skip
-    if "--frame-count" not in have:
-        g.add_argument("--frame-count", type=int, default=0, metavar="N",
-                       help="IN.frame_count of the first frame (0)")  # fmt: skip
-    if "--param" not in have:
-        g.add_argument("--param", type=_param, action="append", default=[],
-                       metavar="NAME=V", help="a #pragma parameter's value")  # fmt: skip
-
-
-def is_chain(args: argparse.Namespace) -> bool:
-    """Whether ``cgpy conform``'s inputs are a preset (or a bare shader with ``--input``)."""
-    inputs = list(getattr(args, "inputs", []) or [])
-    if len(inputs) != 1:
-        return False
-    suffix = Path(inputs[0]).suffix.lower()
-    return suffix in CHAIN_SUFFIXES or (suffix == ".cg" and getattr(args, "input", None))
-
-
-def load_frames(spec: str, count: int | None) -> list[np.ndarray]:
-    """(h, w, 4) uint8 RGBA frames, top row first: a PNG (repeated ``count`` times), a folder
-    of images in name order, or a GIF's frames; ``count`` takes the first N (cycling)."""
-    from PIL import Image, ImageSequence
-
-    path = Path(spec)
-    frames: list[np.ndarray] = []
-    if path.is_dir():
-        files = sorted(f for f in path.iterdir() if f.suffix.lower() in (".png", ".gif", ".bmp"))
-        for f in files:
-            with Image.open(f) as im:
-                frames.append(np.asarray(im.convert("RGBA")))
-    else:
-        with Image.open(path) as im:
-            frames = [np.asarray(f.convert("RGBA")) for f in ImageSequence.Iterator(im)]
-    if not frames:
-        raise ValueError(f"no frames in '{spec}'")
-    n = count or len(frames)
-    return [frames[k % len(frames)] for k in range(n)]
-
 
 def run_cgpy_chain(
     chain: Any,
@@ -107,14 +33,17 @@ def run_cgpy_chain(
     *,
     frame_count: int = 0,
     parameters: dict[str, float] | None = None,
+    smooth: bool = False,
+    precision: str = "float32",
 ) -> list[np.ndarray]:
     """cgpy's chain runner on ``backend`` ("gpu" or "numpy"): one picture per frame, (h, w, 4)
     uint8, top row first, like the frames."""
     from cgpy.runtime.chain.runner import ChainRunner
 
     h, w = frames[0].shape[:2]
-    runner = ChainRunner(chain, (w, h), viewport, backend="gpu" if backend == "gpu" else "numpy",
-                         texture_size=texture_size, parameters=parameters)  # fmt: skip
+    runner = ChainRunner(chain, (w, h), viewport, backend=backend, texture_size=texture_size,
+                         parameters=parameters, video_smooth=smooth,
+                         precision=precision)  # fmt: skip
     try:
         bottom_up = [np.ascontiguousarray(f[::-1]) for f in frames]
         return [np.ascontiguousarray(np.asarray(im)[::-1]) for im in
@@ -123,17 +52,23 @@ def run_cgpy_chain(
         runner.release()
 
 
-def _viewport(args: argparse.Namespace, frame: np.ndarray) -> tuple[int, int]:
+def _viewport(args: argparse.Namespace, chain: Any, frame: np.ndarray) -> tuple[int, int]:
+    """--output-size, --scale N, else the size the chain's scales give the frame (as ``cgpy
+    run``)."""
+    from cgpy.runtime.chain.plan import natural_viewport
+
+    h, w = frame.shape[:2]
     if getattr(args, "output_size", None):
         return tuple(args.output_size)  # type: ignore[return-value]
-    scale = getattr(args, "scale", None) or 1.0
-    h, w = frame.shape[:2]
-    return max(1, int(w * scale)), max(1, int(h * scale))
+    if getattr(args, "scale", None):
+        return max(1, round(w * args.scale)), max(1, round(h * args.scale))
+    return natural_viewport(chain, (w, h))
 
 
 def _texture_size(args: argparse.Namespace, frame: np.ndarray) -> tuple[int, int]:
     """--texture-size, else what RetroArch's GL driver allocates: 256 x next_pow2(max side)
-    / 256 (video_driver.c's input_scale), square."""
+    / 256 (video_driver.c's input_scale), square; worked out here, apart from the runner's
+    own default, so that the judge does not inherit it."""
     from cgpy.oracle.cg_chain import next_pow2
 
     if getattr(args, "texture_size", None):
@@ -164,32 +99,33 @@ def run(args: argparse.Namespace) -> int:
 def _conform(args: argparse.Namespace) -> int:
     from cgpy.formats.retroarch.preset import load_preset
     from cgpy.runtime.assets.images import write_png
+    from cgpy.runtime.chain.frames import read_frames
     from cgpy.runtime.chain.spec import ChainSpec
     from cgpy.tools.compare import compare, diff_image
 
-    source = args.inputs[0]
+    source = str(args.inputs[0])
     chain = ChainSpec.single(source) if source.lower().endswith(".cg") else load_preset(source)
-    try:
-        frames = load_frames(args.input, getattr(args, "frames", None))
-    except (OSError, ValueError) as e:
-        print(f"cgpy conform: error: --input {args.input}: {e}", file=sys.stderr)
-        return 1
-    viewport, texture = _viewport(args, frames[0]), _texture_size(args, frames[0])
+    frames = [np.ascontiguousarray(f[::-1]) for f in read_frames(args.input)]  # top row first
+    count = getattr(args, "frames", None) or len(frames)
+    frames = [frames[k % len(frames)] for k in range(count)]
+    viewport, texture = _viewport(args, chain, frames[0]), _texture_size(args, frames[0])
     given = dict(getattr(args, "param", []) or [])
+    smooth = bool(getattr(args, "smooth", False))
     out_dir = Path(args.output or ".")
     out_dir.mkdir(parents=True, exist_ok=True)
     stem = Path(source).stem
     pictures: dict[str, np.ndarray] = {}
     for backend in ("gpu", "numpy"):
         pictures[backend] = run_cgpy_chain(chain, frames, backend, texture, viewport,
-                                           frame_count=args.frame_count,
-                                           parameters=given)[-1]  # fmt: skip
+                                           frame_count=args.frame_count, parameters=given,
+                                           smooth=smooth,
+                                           precision=args.precision or "float32")[-1]  # fmt: skip
     pairs = [("gpu", "numpy")]
     if args.oracle:
         from cgpy.oracle.cg_chain import CgChainOracle, resolve_parameters
 
         values = {**resolve_parameters(chain), **given}
-        oracle = CgChainOracle(chain, parameters=values)
+        oracle = CgChainOracle(chain, parameters=values, smooth=smooth)
         pictures[args.oracle] = oracle.render(frames, texture_size=texture, output_size=viewport,
                                               frame_count=args.frame_count).frames[-1]  # fmt: skip
         pairs = [("gpu", args.oracle), ("numpy", args.oracle)]
