@@ -59,7 +59,8 @@ def _viewport(args: argparse.Namespace, chain: Any, frame: np.ndarray) -> tuple[
 
     h, w = frame.shape[:2]
     if getattr(args, "output_size", None):
-        return tuple(args.output_size)  # type: ignore[return-value]
+        w, h = args.output_size
+        return int(w), int(h)
     if getattr(args, "scale", None):
         return max(1, round(w * args.scale)), max(1, round(h * args.scale))
     return natural_viewport(chain, (w, h))
@@ -72,7 +73,8 @@ def _texture_size(args: argparse.Namespace, frame: np.ndarray) -> tuple[int, int
     from cgpy.oracle.cg_chain import next_pow2
 
     if getattr(args, "texture_size", None):
-        return tuple(args.texture_size)  # type: ignore[return-value]
+        w, h = args.texture_size
+        return int(w), int(h)
     side = 256 * max(1, next_pow2(max(frame.shape[:2])) // 256)
     return side, side
 
