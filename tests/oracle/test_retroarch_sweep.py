@@ -48,7 +48,8 @@ REJECTED = {
     "test-large-input-blur10x10shared-mipmap-gamma-encode-every-fbo.cgp": "ddx",
 }
 
-#: presets where cgpy and the judge are known to differ today, and why
+#: presets where cgpy and the judge are known to differ today, and why (docs/retroarch.md,
+#: "What the judge found"); a preset listed here that matches fails, to be taken off the list
 KNOWN_DIFFERENCES: dict[str, str] = {}
 
 SLICE = (
@@ -57,6 +58,7 @@ SLICE = (
     "hqx/hq2x.cgp",
     "ntsc/ntsc-256px.cgp",
     "motionblur/motionblur-simple.cgp",
+    "motionblur/braid-rewind.cgp",
     "crt/crt-hyllian-multipass.cgp",
     "pal/pal-r57shell.cgp",
 )
@@ -71,12 +73,15 @@ def _check(name: str) -> None:
     assert row.verdict == "drawn", row.verdict
     if row.cgpy is None:
         return  # no chain runner in this tree: the judge alone is checked
+    wrong = []
     for backend, figure in row.cgpy.items():
-        assert "≤2" in figure, f"{backend}: {figure}"
-        share = float(figure.split("%")[0])
-        if share < 99.0 and name in KNOWN_DIFFERENCES:
-            pytest.xfail(KNOWN_DIFFERENCES[name])
-        assert share >= 99.0, f"{name} {backend}: {figure}"
+        if "≤2" not in figure or float(figure.split("%")[0]) < 99.0:
+            wrong.append(f"{backend}: {figure}")
+    if name in KNOWN_DIFFERENCES:
+        if wrong:
+            pytest.xfail(f"{KNOWN_DIFFERENCES[name]} ({'; '.join(wrong)})")
+        pytest.fail(f"{name} now matches the judge: take it off KNOWN_DIFFERENCES")
+    assert not wrong, f"{name} against the Cg runtime: {'; '.join(wrong)}"
 
 
 def test_the_slice_covers_every_kind_of_chain() -> None:
