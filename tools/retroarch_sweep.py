@@ -56,7 +56,7 @@ PRESETS: tuple[str, ...] = (
 
 #: the presets whose pictures go into the docs
 PICTURED = ("crt/crt-geom.cgp", "xbr/xbr-lv2.cgp", "ntsc/ntsc-320px-svideo.cgp",
-            "motionblur/motionblur-simple.cgp")  # fmt: skip
+            "motionblur/motionblur-simple.cgp", "scalefx/scalefx.cgp")  # fmt: skip
 
 
 def sprite_frames(n: int = N_FRAMES, size: tuple[int, int] = FRAME) -> list[np.ndarray]:
@@ -134,6 +134,7 @@ class Row:
     seconds: float
     image: np.ndarray | None = None
     cgpy: dict[str, str] | None = None
+    cgpy_images: dict[str, np.ndarray] | None = None
 
 
 def load_chain(path: Path):  # noqa: ANN201 - a ChainSpec
@@ -168,13 +169,16 @@ def sweep_one(corpus: Path, name: str, frames: list[np.ndarray]) -> Row:
         row.image = run.frames[-1]
         row.verdict = "drawn"
     row.seconds = time.perf_counter() - t0
-    row.cgpy = compare_with_cgpy(chain, frames, row.image, texture, viewport)
+    row.cgpy_images = {}
+    row.cgpy = compare_with_cgpy(chain, frames, row.image, texture, viewport, row.cgpy_images)
     return row
 
 
-def compare_with_cgpy(chain, frames, oracle_image, texture, viewport) -> dict[str, str] | None:  # noqa: ANN001, E501
+def compare_with_cgpy(chain, frames, oracle_image, texture, viewport,  # noqa: ANN001
+                      images: dict[str, np.ndarray]) -> dict[str, str] | None:  # fmt: skip
     """cgpy's chain runner (both backends) against the oracle's picture: share of pixels within
-    2 levels and the largest difference.  None while cgpy has no chain runner."""
+    2 levels and the largest difference (cgpy's pictures go into ``images``).  None while cgpy
+    has no chain runner."""
     import importlib.util
 
     if importlib.util.find_spec("cgpy.runtime.chain.runner") is None:
@@ -187,6 +191,7 @@ def compare_with_cgpy(chain, frames, oracle_image, texture, viewport) -> dict[st
     for backend in ("gpu", "numpy"):
         try:
             image = run_cgpy_chain(chain, frames, backend, texture, viewport)[-1]
+            images[backend] = image
         except CgError as e:
             out[backend] = f"error {e.diagnostics[0].code}"
             continue
@@ -201,6 +206,12 @@ def compare_with_cgpy(chain, frames, oracle_image, texture, viewport) -> dict[st
     return out
 
 
+def _matches(r: Row) -> bool:
+    figures = list((r.cgpy or {}).values())
+    return len(figures) == 2 and all("≤2" in f and float(f.split("%")[0]) >= 99.0
+                                     for f in figures)  # fmt: skip
+
+
 def table(rows: list[Row]) -> str:
     lines = [
         "| preset | passes | features | Cg runtime | cgpy GPU vs oracle | cgpy NumPy vs oracle |",
@@ -211,11 +222,12 @@ def table(rows: list[Row]) -> str:
         cpu = (r.cgpy or {}).get("numpy", "—")
         lines.append(f"| `{r.preset}` | {r.passes} | {', '.join(r.features) or '—'} | "
                      f"{r.verdict} | {gpu} | {cpu} |")  # fmt: skip
-    drawn = sum(r.verdict == "drawn" for r in rows)
+    drawn = [r for r in rows if r.verdict == "drawn"]
     lines.append("")
-    lines.append(f"{len(rows)} presets; the Cg runtime draws {drawn}, rejects "
-                 f"{len(rows) - drawn} (arbvp1/arbfp1 on Mesa, as RetroArch would on this "
-                 "machine).")  # fmt: skip
+    lines.append(f"{len(rows)} presets; the Cg runtime draws {len(drawn)} and rejects "
+                 f"{len(rows) - len(drawn)} (arbvp1/arbfp1 on Mesa, as RetroArch would on this "
+                 f"machine). Of the {len(drawn)}, cgpy matches it (99% of the pixels within 2 "
+                 f"levels) on both backends for {sum(_matches(r) for r in drawn)}.")  # fmt: skip
     return "\n".join(lines)
 
 
@@ -231,16 +243,27 @@ def write_doc(text: str) -> None:
 
 
 def save_pictures(rows: list[Row], frames: list[np.ndarray]) -> None:
+    """The input, the oracle's picture of each PICTURED preset, and for those cgpy does not
+    match, cgpy's GPU picture and the diff heat map beside it."""
     from PIL import Image
 
+    from cgpy.tools.compare import diff_image
+
     PICTURES.mkdir(parents=True, exist_ok=True)
-    Image.fromarray(frames[-1][..., :3]).resize(VIEWPORT, Image.NEAREST).save(
+    h, w = frames[-1].shape[:2]
+    Image.fromarray(frames[-1][..., :3]).resize((3 * w, 3 * h), Image.NEAREST).save(
         PICTURES / "input.png", optimize=True
     )
     for r in rows:
-        if r.preset in PICTURED and r.image is not None:
-            stem = r.preset.replace("/", "_").removesuffix(".cgp")
-            Image.fromarray(r.image[..., :3]).save(PICTURES / f"oracle_{stem}.png", optimize=True)
+        if r.preset not in PICTURED or r.image is None:
+            continue
+        stem = r.preset.replace("/", "_").removesuffix(".cgp")
+        Image.fromarray(r.image[..., :3]).save(PICTURES / f"oracle_{stem}.png", optimize=True)
+        gpu = (r.cgpy_images or {}).get("gpu")
+        if gpu is not None and not _matches(r):
+            Image.fromarray(gpu[..., :3]).save(PICTURES / f"cgpy_{stem}.png", optimize=True)
+            Image.fromarray(diff_image(gpu, r.image)).save(PICTURES / f"diff_{stem}.png",
+                                                           optimize=True)  # fmt: skip
 
 
 def main(argv: list[str] | None = None) -> int:
