@@ -18,7 +18,6 @@ docs/retroarch.md ("The oracle") lists each rule with its source.
 
 from __future__ import annotations
 
-import os
 import shutil
 import subprocess
 import tempfile
@@ -340,7 +339,8 @@ class CgChainOracle:
 
 def _run(binary: Path, desc: Path, size: tuple[int, int], timeout: float) -> Any:
     command = [str(binary), "-chain", str(desc)]
-    if shutil.which("xvfb-run") and not os.environ.get("CGPY_ORACLE_DISPLAY"):
+    if shutil.which("xvfb-run"):  # else the X display the environment names
+        # a screen as large as the window: GLX's pixel ownership would drop the rest
         w, h = max(size[0], 64), max(size[1], 64)
         command = ["xvfb-run", "-a", "-s", f"-screen 0 {w}x{h}x24", *command]
     try:
