@@ -50,7 +50,37 @@ REJECTED = {
 
 #: presets where cgpy and the judge are known to differ today, and why (docs/retroarch.md,
 #: "What the judge found"); a preset listed here that matches fails, to be taken off the list
-KNOWN_DIFFERENCES: dict[str, str] = {}
+_GLSL_NAMES = "cgpy does not know GLSL's names that cgc accepts in Cg"
+_CONSTRUCTORS = "cgpy has no struct constructors (E1017)"
+_FBO_SIZE = ("cgpy sizes FBO textures from the frame, RetroArch from the frame texture "
+             "(IN.texture_size of the next pass)")  # fmt: skip
+KNOWN_DIFFERENCES: dict[str, str] = {
+    "crt/zfast-crt.cgp": f"{_GLSL_NAMES} (vec2)",
+    "crt/crt-lottes-multipass.cgp": f"{_GLSL_NAMES} (fract)",
+    "crt/crt-easymode-halation.cgp": f"{_GLSL_NAMES} (mod)",
+    "pal/pal-r57shell-moire-only.cgp": f"{_GLSL_NAMES} (mod)",
+    "borders/imgborder.cgp": f"{_GLSL_NAMES} (mix)",
+    "pal/pal-r57shell-nes-svideo.cgp": f"{_GLSL_NAMES} (vec3)",
+    "pal/pal-r57shell.cgp": "cgpy's parser rejects a static const double",
+    "crt/phosphor-trails.cgp": "cgpy's parser rejects a variable named input",
+    "motionblur/motionblur-simple.cgp": _CONSTRUCTORS,
+    "motionblur/motionblur-blue.cgp": _CONSTRUCTORS,
+    "motionblur/feedback.cgp": _CONSTRUCTORS,
+    "handheld/lcd-cgwg.cgp": _CONSTRUCTORS,
+    "crt/crt-royale.cgp": "the GPU backend: a local variable holding a sampler (E2901)",
+    "crt/crt-royale-fake-bloom.cgp": "the GPU backend: a local variable holding a sampler "
+    "(E2901)",
+    "hqx/hq2x.cgp": _FBO_SIZE,
+    "hqx/hq4x.cgp": _FBO_SIZE,
+    "xbr/super-xbr-2p.cgp": _FBO_SIZE,
+    "ntsc/ntsc-320px.cgp": _FBO_SIZE,
+    "scalefx/scalefx.cgp": "cgpy's picture is wrong on both backends (mostly the sky colour)",
+    "bicubic/bicubic-normal.cgp": "the NumPy backend's picture is wrong (GPU matches)",
+    "windowed/lanczos12.cgp": "not explained yet: both backends agree, the Cg runtime is up to "
+    "18 levels brighter on 1.4% of the pixels",
+    "borders/sgb/sgb.cgp": "nearest sampling ties: pixel centres exactly on texel edges where "
+    "the stock pass draws a 256x224 FBO to the viewport",
+}
 
 SLICE = (
     "nearest.cgp",
