@@ -91,9 +91,10 @@ def test_pass_sizes_fbos_and_the_stock_pass() -> None:
         PassSpec("c.cg", "source", "source", 1.0, 1.0),
     ))  # fmt: skip
     p0, p1, p2, stock = plan_chain(chain, (320, 240), (1000, 800))
-    # source 2x of 320x240, in next_pow2 of each side (gl_renderchain_init)
-    assert (p0.output_size, p0.fbo_size) == ((640, 480), (1024, 512))
-    assert (p1.input_size, p1.input_texture) == ((640, 480), (1024, 512))
+    # source 2x of 320x240 drawn; its FBO is next_pow2 of 2x the 512x512 frame texture, each
+    # side (gl2_renderchain_init sizes the FBOs from the frame texture, gl_init_fbo(tex_w, tex_h))
+    assert (p0.output_size, p0.fbo_size) == ((640, 480), (1024, 1024))
+    assert (p1.input_size, p1.input_texture) == ((640, 480), (1024, 1024))
     assert (p1.output_size, p1.fbo_size) == ((500, 100), (512, 128))
     assert (p2.output_size, p2.fbo_size) == ((500, 100), (512, 128))
     # a scaled last pass: the stock pass draws its FBO to the viewport
@@ -113,8 +114,9 @@ def test_in_uniforms(tmp_path: Path, backend: str) -> None:
     spec = _preset(tmp_path, "shaders = 2\nshader0 = probe.cg\nscale_type0 = source\n"
                    "scale0 = 2\nshader1 = probe.cg\n", {"probe.cg": probe})  # fmt: skip
     (out,) = _run(spec, [_frame(size=(32, 24))], (200, 160), backend)
-    # pass 1 reads pass 0's 64x48 image in a 64x64 FBO and writes the 200x160 viewport
-    assert tuple(out[0, 0]) == (64, 48, 16, 50)
+    # pass 1 reads pass 0's 64x48 image in a 512x512 FBO (2x the 256x256 frame texture) and
+    # writes the 200x160 viewport
+    assert tuple(out[0, 0]) == (64, 48, 128, 50)
     assert out.shape == (160, 200, 4) and (out == out[0, 0]).all()
 
 
@@ -152,11 +154,13 @@ def test_history_orig_passes_and_aliases(tmp_path: Path, backend: str) -> None:
         "tex2D(ORIG.texture, tex).r, 0.5);",
         ", uniform tex_info PREV, uniform tex_info PREV1, uniform tex_info ORIG",
     )
-    # pass 1 reads pass 0 by its alias; PASS1 and PASSPREV1 are pass 0, PASSPREV2 the frame
+    # pass 1 reads pass 0 by its alias; PASS1 and PASSPREV1 are pass 0 (its FBO: 1x the
+    # 256x256 frame texture), PASSPREV2 the frame
     probe = _shader(
         "float4 c = tex2D(HIST.texture, tex);\n"
-        "return float4(c.rgb, c.a * (PASS1.texture_size.x == 16) * (PASSPREV1.texture_size.x "
-        "== 16) * (PASSPREV2.texture_size.x == 256) * (ORIG.video_size.x == 16));",
+        "return float4(c.rgb, c.a * (PASS1.texture_size.x == 256) * (PASSPREV1.texture_size.x "
+        "== 256) * (PASSPREV2.texture_size.x == 256) * (PASS1.video_size.x == 16) * "
+        "(ORIG.video_size.x == 16));",
         ", uniform tex_info HIST, uniform tex_info PASS1, uniform tex_info PASSPREV1, "
         "uniform tex_info PASSPREV2, uniform tex_info ORIG",
     )

@@ -52,8 +52,8 @@ REJECTED = {
 #: "What the judge found"); a preset listed here that matches fails, to be taken off the list
 _GLSL_NAMES = "cgpy does not know GLSL's names that cgc accepts in Cg"
 _CONSTRUCTORS = "cgpy has no struct constructors (E1017)"
-_FBO_SIZE = ("cgpy sizes FBO textures from the frame, RetroArch from the frame texture "
-             "(IN.texture_size of the next pass)")  # fmt: skip
+_FBO_SIZE = ("not explained yet: the FBO-size rule now follows gl2_renderchain_init (hq2x and "
+             "hq4x match since), these still differ")  # fmt: skip
 KNOWN_DIFFERENCES: dict[str, str] = {
     "crt/zfast-crt.cgp": f"{_GLSL_NAMES} (vec2)",
     "crt/crt-lottes-multipass.cgp": f"{_GLSL_NAMES} (fract)",
@@ -70,8 +70,6 @@ KNOWN_DIFFERENCES: dict[str, str] = {
     "crt/crt-royale.cgp": "the GPU backend: a local variable holding a sampler (E2901)",
     "crt/crt-royale-fake-bloom.cgp": "the GPU backend: a local variable holding a sampler "
     "(E2901)",
-    "hqx/hq2x.cgp": _FBO_SIZE,
-    "hqx/hq4x.cgp": _FBO_SIZE,
     "xbr/super-xbr-2p.cgp": _FBO_SIZE,
     "ntsc/ntsc-320px.cgp": _FBO_SIZE,
     "scalefx/scalefx.cgp": "cgpy's picture is wrong on both backends (mostly the sky colour)",

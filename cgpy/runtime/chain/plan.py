@@ -12,10 +12,12 @@ Each rule names the RetroArch code it comes from (``gfx/drivers/gl.c`` of the Cg
   previous pass's image size (the frame for pass 0) and, for the texture, the previous pass's
   largest size (the frame texture for pass 0); ``viewport`` multiplies the viewport; ``absolute``
   is the number.  Float products are truncated (stored into ``unsigned``).
-- **FBO textures** (``gl_renderchain_init``): next_pow2 of the image size, per axis.  (Only when
-  the window is resized does ``gl_check_fbo_dimension`` remake an FBO whose largest size —
-  for a ``source`` scale, the frame texture's scaled — is bigger, as a square; cgpy has no
-  window, so it never does.)
+- **FBO textures** (``gl2_renderchain_init``, called as ``gl_init_fbo(gl, tex_w, tex_h)``):
+  made once, from the pass sizes computed with the *frame texture's* size as the image
+  (``recompute_pass_sizes(fbo_width = tex_w, ...)``), next_pow2 of each side: a ``source``
+  scale multiplies the previous texture, not the previous image.  The drawn region is then
+  recomputed from the frame's size every frame.  (The square remake of
+  ``gl_check_fbo_dimension`` happens only when the window is resized; cgpy has no window.)
 - **Which passes draw into FBOs** (``gl_renderchain_init``): all but the last; the last too when
   it has a scale, and then the driver's stock pass-through draws the last FBO to the viewport.
   A single pass without a scale draws straight to the viewport.  An earlier pass without a scale
@@ -154,7 +156,7 @@ def plan_chain(
         w, mw = _axis(kx or "source", sx, size[0], max_size[0], viewport[0])
         h, mh = _axis(ky or "source", sy, size[1], max_size[1], viewport[1])
         w, h = max(1, w), max(1, h)
-        fbo = (next_pow2(w), next_pow2(h))
+        fbo = (next_pow2(max(w, mw)), next_pow2(max(h, mh)))
         plans.append(PassPlan(i, spec, size, in_tex, sampling, (w, h), fbo,
                               spec.float_framebuffer, spec.srgb_framebuffer and
                               not spec.float_framebuffer))  # fmt: skip
