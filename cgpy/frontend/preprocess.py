@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import bisect
 import copy
+import functools
 import io
 import os
 from dataclasses import dataclass, field
@@ -103,170 +104,200 @@ def _is_name(word: str) -> bool:
 _NEEDS_ARGS = ("define", "undef", "ifdef", "ifndef", "if", "elif", "pragma")
 
 
-class _Preprocessor:
-    """pcpp's Preprocessor with its errors turned into diagnostics."""
+class _Hooks:
+    """What pcpp's hooks report into: one compile's diagnostics, sources and ``#line`` table."""
 
-    def __new__(
-        cls,
+    def __init__(
+        self,
         diags: DiagnosticBag,
         sources: SourceRegistry,
         line_directives: dict[str, list[tuple[int, int, str]]],
         file_texts: dict[str, str],
-    ) -> Any:  # an instance of a pcpp.Preprocessor subclass (pcpp has no type information)
-        from pcpp import Action, OutputDirective, Preprocessor  # lazy: pcpp imports ply
+    ):
+        self.diags = diags
+        self.sources = sources
+        self.line_directives = line_directives
+        self.file_texts = file_texts
 
-        class Impl(Preprocessor):
-            includes = 0
-            directive = None  # the directive being handled: where errors without a line are
 
-            def on_error(self, file, line, msg):
-                if (not file or not line) and self.directive is not None:
-                    file, line = self.directive.source, self.directive.lineno
-                span = Span(str(file or "<input>"), max(1, int(line or 1)), 1)
-                if msg.startswith(_UNMATCHED):
-                    # cgc only warns (C7102) about an unmatched #if, #elif, #else or #endif
-                    diags.warning("W0006", f"unmatched #{_unmatched_name(msg)}", span)
-                    return
-                diags.error("E0001", f"preprocessor: {msg}", span)
-                self.return_code += 1
+def _Preprocessor(
+    diags: DiagnosticBag,
+    sources: SourceRegistry,
+    line_directives: dict[str, list[tuple[int, int, str]]],
+    file_texts: dict[str, str],
+) -> Any:  # an instance of a pcpp.Preprocessor subclass (pcpp has no type information)
+    """pcpp's Preprocessor with its errors turned into diagnostics.  The subclass and pcpp's
+    lexer are made once per process (building the lexer's master pattern cost ~1 ms a compile);
+    each compile gets a clone of the lexer and its own hooks."""
+    cls, lexer = _impl()
+    return cls(_Hooks(diags, sources, line_directives, file_texts), lexer.clone())
 
-            def on_directive_handle(self, directive, toks, ifpassthru, precedingtoks):
-                self.directive = directive
-                name = directive.value
-                if name in _NEEDS_ARGS and len(toks) < 4:
-                    # pcpp reads args[0] (#define, #pragma) up to args[3] (#if !defined X)
-                    # unchecked; blank padding makes it report a missing name or expression.
-                    pad = copy.copy(directive)
-                    pad.type, pad.value = "CPP_WS", " "
-                    if name in ("define", "undef", "ifdef", "ifndef", "pragma") and not toks:
-                        if name == "pragma":
-                            pad.type, pad.value = "CPP_ID", "_"
-                        else:
-                            self.on_error(
-                                directive.source, directive.lineno, f"#{name} needs a macro name"
-                            )
-                            raise OutputDirective(Action.IgnoreAndRemove)
-                    toks.extend(copy.copy(pad) for _ in range(4 - len(toks)))
-                if name in ("if", "elif") and _defined_without_name(toks):
-                    # pcpp takes a bare `defined` as false; cgc rejects it (C0105)
-                    message = f"'defined' in #{name} needs a macro name"
-                    self.on_error(directive.source, directive.lineno, message)
-                if name == "include":
-                    where = Span(str(directive.source), int(directive.lineno), 1)
-                    if self.include_depth >= MAX_INCLUDE_DEPTH:
-                        diags.error(
-                            "E0003",
-                            f"#include nested more than {MAX_INCLUDE_DEPTH} files deep",
-                            where,
-                            "does a file include itself, or two files each other?",
+
+@functools.cache
+def _impl() -> tuple[type, Any]:
+    from pcpp import Action, OutputDirective, Preprocessor  # lazy: pcpp imports ply
+    from pcpp.parser import default_lexer
+
+    class Impl(Preprocessor):
+        includes = 0
+        directive = None  # the directive being handled: where errors without a line are
+
+        def __init__(self, hooks: _Hooks, lexer: Any):
+            self.hooks = hooks
+            super().__init__(lexer)
+
+        def on_error(self, file, line, msg):
+            diags = self.hooks.diags
+            if (not file or not line) and self.directive is not None:
+                file, line = self.directive.source, self.directive.lineno
+            span = Span(str(file or "<input>"), max(1, int(line or 1)), 1)
+            if msg.startswith(_UNMATCHED):
+                # cgc only warns (C7102) about an unmatched #if, #elif, #else or #endif
+                diags.warning("W0006", f"unmatched #{_unmatched_name(msg)}", span)
+                return
+            diags.error("E0001", f"preprocessor: {msg}", span)
+            self.return_code += 1
+
+        def on_directive_handle(self, directive, toks, ifpassthru, precedingtoks):
+            diags = self.hooks.diags
+            self.directive = directive
+            name = directive.value
+            if name in _NEEDS_ARGS and len(toks) < 4:
+                # pcpp reads args[0] (#define, #pragma) up to args[3] (#if !defined X)
+                # unchecked; blank padding makes it report a missing name or expression.
+                pad = copy.copy(directive)
+                pad.type, pad.value = "CPP_WS", " "
+                if name in ("define", "undef", "ifdef", "ifndef", "pragma") and not toks:
+                    if name == "pragma":
+                        pad.type, pad.value = "CPP_ID", "_"
+                    else:
+                        self.on_error(
+                            directive.source, directive.lineno, f"#{name} needs a macro name"
                         )
-                        raise _Stop
-                    self.includes += 1
-                    if self.includes > MAX_INCLUDES:
-                        diags.error("E0003", f"more than {MAX_INCLUDES} #include directives", where)
-                        raise _Stop
-                return True
+                        raise OutputDirective(Action.IgnoreAndRemove)
+                toks.extend(copy.copy(pad) for _ in range(4 - len(toks)))
+            if name in ("if", "elif") and _defined_without_name(toks):
+                # pcpp takes a bare `defined` as false; cgc rejects it (C0105)
+                message = f"'defined' in #{name} needs a macro name"
+                self.on_error(directive.source, directive.lineno, message)
+            if name == "include":
+                where = Span(str(directive.source), int(directive.lineno), 1)
+                if self.include_depth >= MAX_INCLUDE_DEPTH:
+                    diags.error(
+                        "E0003",
+                        f"#include nested more than {MAX_INCLUDE_DEPTH} files deep",
+                        where,
+                        "does a file include itself, or two files each other?",
+                    )
+                    raise _Stop
+                self.includes += 1
+                if self.includes > MAX_INCLUDES:
+                    diags.error("E0003", f"more than {MAX_INCLUDES} #include directives", where)
+                    raise _Stop
+            return True
 
-            def on_include_not_found(self, is_malformed, is_system_include, curdir, includepath):
+        def on_include_not_found(self, is_malformed, is_system_include, curdir, includepath):
+            diags = self.hooks.diags
+            line = self.directive.lineno if self.directive is not None else 1
+            source = self.directive.source if self.directive is not None else None
+            where = Span(str(source or "<input>"), int(line), 1)
+            if includepath.startswith('"') and (len(includepath) < 2 or includepath[-1] != '"'):
+                diags.error("E0008", "the line ends inside the #include's string", where)
+                raise OutputDirective(Action.IgnoreAndRemove)
+            # cgc skips an #include it cannot open without a word; cgpy follows its verdict
+            # but says so, since the names it would have declared are then missing
+            diags.warning(
+                "W0002",
+                f"cannot open include file '{_shown(includepath)}': ignored",
+                Span(str(source or "<input>"), int(line), 1),
+                "searched the including file's folder and the -I folders",
+            )
+            raise OutputDirective(Action.IgnoreAndRemove)
+
+        def on_unknown_macro_in_defined_expr(self, tok):
+            return False
+
+        def on_unknown_macro_in_expr(self, ident):
+            return 0
+
+        def on_directive_unknown(self, directive, toks, ifpassthru, precedingtoks):
+            diags = self.hooks.diags
+            if directive.value == "pragma":
+                return None
+            if directive.value == "line":
+                words = [t.value for t in toks if t.type != "CPP_WS"]
+                if words and words[0].isascii() and words[0].isdigit():
+                    name = words[1].strip('"') if len(words) > 1 else None
+                    source = str(directive.source)
+                    entries = self.hooks.line_directives.setdefault(source, [])
+                    entry = (int(directive.lineno), int(words[0]), name or "")
+                    bisect.insort(entries, entry)
+                    raise OutputDirective(Action.IgnoreAndRemove)
+                # cgc drops a #line it cannot read without a word
+                raise OutputDirective(Action.IgnoreAndRemove)
+            where = Span(str(directive.source), int(directive.lineno), 1)
+            if directive.value in ("error", "warning"):
+                text = "".join(t.value for t in toks).strip()
+                if directive.value == "error":  # cgc: error C0000 with the text
+                    diags.error("E0007", f"#error {text}".rstrip(), where)
+                    self.return_code += 1
+                else:  # cgc: warning C0000 with the text
+                    diags.warning("W0005", f"#warning {text}".rstrip(), where)
+                raise OutputDirective(Action.IgnoreAndRemove)
+            diags.error(  # cgc C0104
+                "E0004", f"unknown preprocessor directive '#{directive.value}'", where
+            )
+            self.return_code += 1
+            raise OutputDirective(Action.IgnoreAndRemove)
+
+        expansion_site: Span | None = None  # where the line being expanded is
+
+        def expand_macros(self, tokens, expanding_from=None):
+            # pcpp expands a whole line before it yields a token: the cap must be here
+            # (it recurses through this method, so each partial expansion is checked)
+            outermost = self.expansion_site is None
+            if outermost:
+                first = next((t for t in tokens if t.type != "CPP_WS"), None)
+                line = int(first.lineno or 1) if first is not None else 1
+                self.expansion_site = Span(str(getattr(first, "source", "<input>")), line, 1)
+            try:
+                out = super().expand_macros(tokens, expanding_from or [])
+                if len(out) > MAX_TOKENS:
+                    self.hooks.diags.error(
+                        "E0006",
+                        f"a macro expands to more than {MAX_TOKENS} tokens",
+                        self.expansion_site,
+                    )
+                    raise _Stop
+            finally:
+                if outermost:
+                    self.expansion_site = None
+            return out
+
+        def on_file_open(self, is_system_include, includepath):
+            # pcpp probes every folder with this; an OSError means "not here"
+            if "\0" in includepath:
+                raise OSError("a NUL byte in the file name")
+            if os.path.isdir(includepath):
+                raise IsADirectoryError(includepath)
+            try:
+                text = read_source(includepath)
+            except SourceTooLarge:
                 line = self.directive.lineno if self.directive is not None else 1
                 source = self.directive.source if self.directive is not None else None
-                where = Span(str(source or "<input>"), int(line), 1)
-                if includepath.startswith('"') and (len(includepath) < 2 or includepath[-1] != '"'):
-                    diags.error("E0008", "the line ends inside the #include's string", where)
-                    raise OutputDirective(Action.IgnoreAndRemove)
-                # cgc skips an #include it cannot open without a word; cgpy follows its verdict
-                # but says so, since the names it would have declared are then missing
-                diags.warning(
-                    "W0002",
-                    f"cannot open include file '{_shown(includepath)}': ignored",
+                self.hooks.diags.error(
+                    "E0005",
+                    f"include file '{includepath}' is too large (more than "
+                    f"{MAX_SOURCE_BYTES} bytes)",
                     Span(str(source or "<input>"), int(line), 1),
-                    "searched the including file's folder and the -I folders",
                 )
-                raise OutputDirective(Action.IgnoreAndRemove)
+                raise _Stop from None
+            text = unix_newlines(text)
+            self.hooks.sources.add(SourceFile(includepath, text))
+            self.hooks.file_texts[includepath] = text
+            return io.StringIO(text)
 
-            def on_unknown_macro_in_defined_expr(self, tok):
-                return False
-
-            def on_unknown_macro_in_expr(self, ident):
-                return 0
-
-            def on_directive_unknown(self, directive, toks, ifpassthru, precedingtoks):
-                if directive.value == "pragma":
-                    return None
-                if directive.value == "line":
-                    words = [t.value for t in toks if t.type != "CPP_WS"]
-                    if words and words[0].isascii() and words[0].isdigit():
-                        name = words[1].strip('"') if len(words) > 1 else None
-                        source = str(directive.source)
-                        entries = line_directives.setdefault(source, [])
-                        entry = (int(directive.lineno), int(words[0]), name or "")
-                        bisect.insort(entries, entry)
-                        raise OutputDirective(Action.IgnoreAndRemove)
-                    # cgc drops a #line it cannot read without a word
-                    raise OutputDirective(Action.IgnoreAndRemove)
-                where = Span(str(directive.source), int(directive.lineno), 1)
-                if directive.value in ("error", "warning"):
-                    text = "".join(t.value for t in toks).strip()
-                    if directive.value == "error":  # cgc: error C0000 with the text
-                        diags.error("E0007", f"#error {text}".rstrip(), where)
-                        self.return_code += 1
-                    else:  # cgc: warning C0000 with the text
-                        diags.warning("W0005", f"#warning {text}".rstrip(), where)
-                    raise OutputDirective(Action.IgnoreAndRemove)
-                diags.error(  # cgc C0104
-                    "E0004", f"unknown preprocessor directive '#{directive.value}'", where
-                )
-                self.return_code += 1
-                raise OutputDirective(Action.IgnoreAndRemove)
-
-            expansion_site: Span | None = None  # where the line being expanded is
-
-            def expand_macros(self, tokens, expanding_from=None):
-                # pcpp expands a whole line before it yields a token: the cap must be here
-                # (it recurses through this method, so each partial expansion is checked)
-                outermost = self.expansion_site is None
-                if outermost:
-                    first = next((t for t in tokens if t.type != "CPP_WS"), None)
-                    line = int(first.lineno or 1) if first is not None else 1
-                    self.expansion_site = Span(str(getattr(first, "source", "<input>")), line, 1)
-                try:
-                    out = super().expand_macros(tokens, expanding_from or [])
-                    if len(out) > MAX_TOKENS:
-                        diags.error(
-                            "E0006",
-                            f"a macro expands to more than {MAX_TOKENS} tokens",
-                            self.expansion_site,
-                        )
-                        raise _Stop
-                finally:
-                    if outermost:
-                        self.expansion_site = None
-                return out
-
-            def on_file_open(self, is_system_include, includepath):
-                # pcpp probes every folder with this; an OSError means "not here"
-                if "\0" in includepath:
-                    raise OSError("a NUL byte in the file name")
-                if os.path.isdir(includepath):
-                    raise IsADirectoryError(includepath)
-                try:
-                    text = read_source(includepath)
-                except SourceTooLarge:
-                    line = self.directive.lineno if self.directive is not None else 1
-                    source = self.directive.source if self.directive is not None else None
-                    diags.error(
-                        "E0005",
-                        f"include file '{includepath}' is too large (more than "
-                        f"{MAX_SOURCE_BYTES} bytes)",
-                        Span(str(source or "<input>"), int(line), 1),
-                    )
-                    raise _Stop from None
-                text = unix_newlines(text)
-                sources.add(SourceFile(includepath, text))
-                file_texts[includepath] = text
-                return io.StringIO(text)
-
-        return Impl()
+    return Impl, default_lexer()
 
 
 def preprocess(
@@ -291,7 +322,7 @@ def preprocess(
     sources.add(SourceFile(name, text))
     pp.parse(text, name)
 
-    out = io.StringIO()
+    parts: list[str] = []
     parameters: list[PragmaParameter] = []
     offsets: list[int] = []
     origins: list[tuple[str, int, int]] = []
@@ -299,36 +330,40 @@ def preprocess(
     prev = None  # the previous emitted non-whitespace token
     tokens = _tokens(pp, diags)
     lines = _Lines(file_texts)
+    column = lines.column
+    names = _Names(file_texts)
     plain_end: tuple[str, int, int] | None = None  # (source, line, end lexpos) of the last
     # token not from a macro expansion: an expansion's tokens map to the text after it
     i = 0
+    n = len(tokens)
     at_line_start = True
-    while i < len(tokens):
+    while i < n:
         tok = tokens[i]
-        if tok.type in ("CPP_WS", "CPP_LINECONT", "CPP_COMMENT1", "CPP_COMMENT2"):
-            ws = "\n" * tok.value.count("\n") or " "
-            out.write(ws)
+        kind = tok.type
+        value = tok.value
+        if kind in _BLANKS:
+            newlines = value.count("\n")
+            ws = "\n" * newlines or " "
+            parts.append(ws)
             pos += len(ws)
             prev = None
-            if "\n" in tok.value:
+            if newlines:
                 at_line_start = True
             i += 1
             continue
-        if at_line_start and tok.type == "CPP_POUND":
+        if at_line_start and kind == "CPP_POUND":
             j = i + 1
-            while j < len(tokens) and tokens[j].type == "CPP_WS" and "\n" not in tokens[j].value:
+            while j < n and tokens[j].type == "CPP_WS" and "\n" not in tokens[j].value:
                 j += 1
-            if j < len(tokens) and tokens[j].value == "pragma":
+            if j < n and tokens[j].value == "pragma":
                 k = j
                 words = []
-                while k < len(tokens) and not (
-                    tokens[k].type == "CPP_WS" and "\n" in tokens[k].value
-                ):
+                while k < n and not (tokens[k].type == "CPP_WS" and "\n" in tokens[k].value):
                     if tokens[k].type != "CPP_WS":
                         words.append(tokens[k].value)
                     k += 1
                 text = " ".join(words)
-                span = _token_span(tok, lines, file_texts)
+                span = _token_span(tok, lines, names)
                 # the line as written, for the message (the tokens lose its spacing: 4.0 1.0
                 # came out as '4 . 0 1 . 0')
                 written = (lines.line_text(span.file, span.line) or "").strip() or f"#{text}"
@@ -352,27 +387,35 @@ def preprocess(
                 i = k
                 continue
         at_line_start = False
-        source = _source_name(tok, file_texts)
+        raw = str(tok.source)
+        source = names(raw)
+        line = int(tok.lineno)
         if getattr(tok, "expanded_from", None):
-            origin = _expansion_origin(source, int(tok.lineno), plain_end, lines)
+            origin = _expansion_origin(source, line, plain_end, lines)
         else:
-            origin = (source, int(tok.lineno), lines.column(source, int(tok.lexpos)))
-            plain_end = (str(tok.source), int(tok.lineno), int(tok.lexpos) + len(tok.value))
-        origin = _apply_line_directives(origin, line_directives)
+            lexpos = int(tok.lexpos)
+            origin = (source, line, column(source, lexpos))
+            plain_end = (raw, line, lexpos + len(value))
+        if line_directives:
+            origin = _apply_line_directives(origin, line_directives)
         if prev is not None and _needs_space(prev, tok):
-            out.write(" ")
+            parts.append(" ")
             pos += 1
         offsets.append(pos)
         origins.append(origin)
-        out.write(tok.value)
-        pos += len(tok.value)
+        parts.append(value)
+        pos += len(value)
         prev = tok
         i += 1
-    result = PreprocessedText(out.getvalue(), name)
+    result = PreprocessedText("".join(parts), name)
     result.parameters = parameters
     result._offsets = offsets
     result._origins = origins
     return result
+
+
+#: pcpp's token types that the output keeps only as a blank or its newlines
+_BLANKS = frozenset(("CPP_WS", "CPP_LINECONT", "CPP_COMMENT1", "CPP_COMMENT2"))
 
 
 def _apply_line_directives(
@@ -456,17 +499,29 @@ class _Lines:
         return text[start : end if end >= 0 else len(text)]
 
 
-def _source_name(tok, file_texts: dict[str, str]) -> str:
-    """pcpp names files relative to the working folder; the main file keeps the caller's name."""
-    source = str(tok.source)
-    main = file_texts.get("\0main")
-    if main is not None and source != main and os.path.abspath(source) == os.path.abspath(main):
-        return main
-    return source
+class _Names:
+    """pcpp names files relative to the working folder; the main file keeps the caller's name.
+    Each name pcpp uses is looked at once (an ``os.path.abspath`` per token was a tenth of a
+    compile)."""
+
+    def __init__(self, file_texts: dict[str, str]):
+        self.main = file_texts.get("\0main")
+        self.known: dict[str, str] = {}
+
+    def __call__(self, source: str) -> str:
+        found = self.known.get(source)
+        if found is None:
+            main = self.main
+            if main is not None and source != main and _same_file(source, main):
+                found = main
+            else:
+                found = source
+            self.known[source] = found
+        return found
 
 
-def _token_span(tok, lines: _Lines, file_texts: dict[str, str]) -> Span:
-    source = _source_name(tok, file_texts)
+def _token_span(tok, lines: _Lines, names: _Names) -> Span:
+    source = names(str(tok.source))
     return Span(source, int(tok.lineno), lines.column(source, int(tok.lexpos)))
 
 

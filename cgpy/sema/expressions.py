@@ -635,10 +635,29 @@ class ExpressionChecker:
     def _call_intrinsic(
         self, node: ast.CallExpr, overloads: Sequence[Overload], args: list[ir.Expr]
     ) -> ir.Expr:
-        candidates = [
-            (ov, [(t, i in ov.out_params) for i, t in enumerate(ov.params)]) for ov in overloads
-        ]
-        ov, params = self._choose(node, candidates, args)
+        # the winner depends only on the overloads and the argument types (``_rank``): a
+        # program calls few distinct signatures, so each is ranked once per process (ranking
+        # every overload was a sixth of a compile); a call with no winner is never cached,
+        # it takes the full path for its diagnostic
+        key = (node.name, id(overloads), tuple(a.type for a in args))
+        cacheable = True
+        try:
+            hit = _INTRINSIC_CHOICE.get(key)
+            if hit is not None and hit[0] is not overloads:  # an id used again
+                hit = None
+        except TypeError:  # a type that cannot be hashed: rank it every time
+            hit, cacheable = None, False
+        if hit is None:
+            candidates = [
+                (ov, [(t, i in ov.out_params) for i, t in enumerate(ov.params)])
+                for ov in overloads
+            ]
+            hit = (overloads, *self._choose(node, candidates, args))
+            if cacheable:
+                if len(_INTRINSIC_CHOICE) >= _CHOICE_CACHE_SIZE:
+                    _INTRINSIC_CHOICE.clear()
+                _INTRINSIC_CHOICE[key] = hit
+        _, ov, params = hit
         self.c.note_intrinsic(ov, node.span)
         call = ir.IntrinsicCall(ov.result, ov, self._convert_args(node, params, args), node.span)
         if ov.name == "pow":
@@ -646,6 +665,14 @@ class ExpressionChecker:
 
             return lower_pow(call, _pure(call.args[0]))
         return call
+
+
+#: (name, id of its overloads, argument types) -> those overloads (the id is trusted only while
+#: they are the same object), the chosen one and its parameters
+_INTRINSIC_CHOICE: dict[
+    tuple[object, ...], tuple[Sequence[Overload], Overload, list[tuple[Type, bool]]]
+] = {}
+_CHOICE_CACHE_SIZE = 4096
 
 
 def _fit_last(t: Type, args: list[ir.Expr]) -> list[ir.Expr]:
