@@ -11,6 +11,7 @@ and function), so that one bug counts once however many inputs hit it.
 from __future__ import annotations
 
 import argparse
+import functools
 import os
 import shutil
 import subprocess
@@ -66,8 +67,10 @@ def innermost(exc: BaseException) -> str:
     return f"{type(exc).__name__} at {where}"
 
 
+@functools.cache
 def glsl_targets() -> list[str]:
-    """The GLSL targets ``cgpy compile --target`` offers (found at run time: the list grows)."""
+    """The GLSL targets ``cgpy compile --target`` offers (found at run time: the list grows;
+    once per process, since building the CLI's parser imports every subcommand)."""
     from cgpy.cli.main import build_parser
 
     parser = build_parser()
@@ -82,21 +85,45 @@ def glsl_targets() -> list[str]:
 
 def validate_glsl(text: str, stage: str, target: str) -> str:
     """glslangValidator's verdict on ``text``: "valid" or "invalid: its first error"."""
+    return validate_many({target: text}, stage)[target]
+
+
+def validate_many(texts: dict[str, str], stage: str) -> dict[str, str]:
+    """glslangValidator's verdict on each target's text.  It compiles the files named on one
+    command line separately (no linking without ``-l``), so the targets that take the same
+    options share one run; only where that run fails is each file asked about alone, for its
+    own first error (one process per target was most of a fuzz input's time)."""
     tool = shutil.which("glslangValidator")
     if tool is None:
-        return "unchecked (no glslangValidator)"
+        return {t: "unchecked (no glslangValidator)" for t in texts}
     ext = "vert" if stage == "vertex" else "frag"
+    verdicts: dict[str, str] = {}
     with tempfile.TemporaryDirectory() as d:
-        path = Path(d) / f"shader.{ext}"
-        path.write_text(text)
-        cmd = [tool, str(path)]
-        if "vulkan" in target:
-            cmd = [tool, "-V", "-o", str(Path(d) / "out.spv"), str(path)]
-        r = subprocess.run(cmd, capture_output=True, text=True, timeout=30)
-    if r.returncode == 0:
-        return "valid"
-    errors = [ln for ln in r.stdout.splitlines() if "ERROR" in ln]
-    return "invalid: " + (errors[0] if errors else r.stdout.strip()[:200])
+        groups: dict[bool, list[tuple[str, Path]]] = {}
+        for i, (target, text) in enumerate(texts.items()):
+            path = Path(d) / f"shader{i}.{ext}"
+            path.write_text(text)
+            groups.setdefault("vulkan" in target, []).append((target, path))
+        for vulkan, members in groups.items():
+            if len(members) > 1 and _glslang(tool, [p for _, p in members], vulkan, d)[0] == 0:
+                verdicts.update((target, "valid") for target, _ in members)
+                continue
+            for target, path in members:
+                rc, stdout = _glslang(tool, [path], vulkan, d)
+                if rc == 0:
+                    verdicts[target] = "valid"
+                else:
+                    errors = [ln for ln in stdout.splitlines() if "ERROR" in ln]
+                    verdicts[target] = "invalid: " + (errors[0] if errors else stdout.strip()[:200])
+    return {t: verdicts[t] for t in texts}
+
+
+def _glslang(tool: str, paths: list[Path], vulkan: bool, folder: str) -> tuple[int, str]:
+    cmd = [tool, *map(str, paths)]
+    if vulkan:
+        cmd = [tool, "-V", "-o", str(Path(folder) / "out.spv"), *map(str, paths)]
+    r = subprocess.run(cmd, capture_output=True, text=True, timeout=30)
+    return r.returncode, r.stdout
 
 
 def judge(path: str, entry: str, include_dirs: list[str], glsl: bool = True) -> Verdict:
@@ -124,52 +151,28 @@ def judge(path: str, entry: str, include_dirs: list[str], glsl: bool = True) -> 
     stage = program.stage.value
     result = Verdict(OK, stage=stage)
     if glsl:
+        texts: dict[str, str] = {}
         for target in glsl_targets():
-            result.glsl[target] = _target_verdict(program, path, entry, include_dirs, target)
+            text, verdict = _target_text(program, target)
+            if text is not None:
+                texts[target] = text
+            else:
+                result.glsl[target] = verdict
+        result.glsl.update(validate_many(texts, stage) if texts else {})
+        result.glsl = {t: result.glsl[t] for t in glsl_targets()}
     return result
 
 
-def _target_verdict(program, path: str, entry: str, include_dirs: list[str], target: str) -> str:  # type: ignore[no-untyped-def]
+def _target_text(program, target: str) -> tuple[str | None, str]:  # type: ignore[no-untyped-def]
+    """The program's GLSL for ``target`` (``CompiledProgram.glsl_output``, what ``cgpy compile
+    --target`` writes), or None and the verdict where there is none."""
     from cgpy.core.diagnostics import CgError
 
     try:
-        if target == "glsl":
-            text = program.glsl
-        else:  # other targets through the CLI, the only interface every target has
-            text = _cli_glsl(path, entry, include_dirs, target)
+        return program.glsl_output(target).text, ""
     except CgError as e:
-        return f"diagnostic {e.diagnostics[0].code if e.diagnostics else '?'}"
+        return None, f"diagnostic {e.diagnostics[0].code if e.diagnostics else '?'}"
     except MemoryError:
-        return f"{INTERNAL} MemoryError"
+        return None, f"{INTERNAL} MemoryError"
     except Exception as e:  # noqa: BLE001
-        return f"{INTERNAL} {innermost(e)}"
-    return validate_glsl(text, program.stage.value, target)
-
-
-def _cli_glsl(path: str, entry: str, include_dirs: list[str], target: str) -> str:
-    import contextlib
-    import io
-
-    from cgpy.cli.main import main
-
-    with tempfile.TemporaryDirectory() as d:
-        out = Path(d) / "out.glsl"
-        argv = ["compile", path, "--entry", entry, "--target", target, "-o", str(out)]
-        for inc in include_dirs:
-            argv += ["-I", inc]
-        old = os.environ.get("CGPY_DEBUG")
-        os.environ["CGPY_DEBUG"] = "1"  # internal errors raise, so that they are seen here
-        err = io.StringIO()
-        try:
-            with contextlib.redirect_stderr(err):
-                rc = main(argv)
-        finally:
-            if old is None:
-                os.environ.pop("CGPY_DEBUG", None)
-            else:
-                os.environ["CGPY_DEBUG"] = old
-        if rc != 0 or not out.is_file():
-            from cgpy.core.diagnostics import error
-
-            raise error("E3002", f"cgpy compile --target {target} failed: {err.getvalue()[:200]}")
-        return out.read_text()
+        return None, f"{INTERNAL} {innermost(e)}"
