@@ -78,3 +78,103 @@ def test_pragmas_are_dropped_with_a_warning():
     out, diags = run("#pragma profileoption foo\nfloat x;\n")
     assert "pragma" not in out.text and "float x" in out.text
     assert [d.code for d in diags.items] == ["W0004"]
+
+
+# ---------------------------------------------------------------- the fast path (frontend/plain)
+
+_SOUP = list("abcxyz019_ \t\n+-*/%<>=!&|^~?()[]{}.,;:") + [
+    "/*",
+    "*/",
+    "//",
+    "0x1F",
+    "0xg",
+    "12uL",
+    "1.5e3",
+    "\n\n",
+    "   \n",
+    "float",
+    " \t\n",
+    "==",
+    "// it's \u00e9 #x \\\n",
+    '/* "q" # \\ */',
+    "'",
+    "#",
+    "\\",
+]
+
+
+def _both_paths(text: str, name: str, monkeypatch: pytest.MonkeyPatch):
+    """(fast path, pcpp) results: text, offsets, origins and diagnostics."""
+    import cgpy.frontend.preprocess as pp
+
+    def result():
+        out, diags = run(text, name)
+        seen = [(d.code, d.message, d.span) for d in diags.items]
+        return out.text, out._offsets, out._origins, seen
+
+    fast = result()
+    with monkeypatch.context() as m:
+        m.setattr(pp, "is_plain", lambda text, defines: False)
+        slow = result()
+    return fast, slow
+
+
+def _plain_texts() -> list[tuple[str, str]]:
+    import random
+
+    from cgpy.frontend.plain import is_plain, plain_tokens
+
+    root = Path(__file__).resolve().parent.parent
+    texts = [(str(p), p.read_text()) for p in sorted((root / "shaders_cg").rglob("*.cg"))]
+    toolkit = Path("/usr/share/doc/nvidia-cg-doc/examples")
+    texts += [(str(p), p.read_text(errors="replace")) for p in sorted(toolkit.rglob("*.cg"))]
+    rng = random.Random(5)
+    for i in range(400):
+        soup = "".join(rng.choice(_SOUP) for _ in range(rng.randint(0, 80)))
+        texts.append((f"soup{i}.cg", soup))
+    return [
+        (name, text)
+        for name, text in texts
+        if is_plain(text, None) and plain_tokens(text, name) is not None
+    ]
+
+
+def test_the_fast_path_gives_pcpps_tokens(monkeypatch: pytest.MonkeyPatch):
+    texts = _plain_texts()
+    assert len([n for n, _ in texts if n.endswith(".cg") and "soup" not in n]) >= 18
+    for name, text in texts:
+        fast, slow = _both_paths(text, name, monkeypatch)
+        assert fast == slow, name
+
+
+def test_what_the_fast_path_leaves_to_pcpp():
+    from cgpy.frontend.plain import is_plain, plain_tokens
+
+    def fast(text: str) -> bool:
+        return is_plain(text, None) and plain_tokens(text, "t.cg") is not None
+
+    assert fast("float4 main() : COLOR { return 1; } // it's 'quoted' # \\ caf\u00e9\n")
+    assert fast('/* "a" #define X */ float x;')
+    for text in (
+        "#define A\n",
+        "a \\\nb",
+        'string s = "x";',
+        "char c = 'x';",
+        "a ??= b",
+        "// ??/\n",
+        "__LINE__",
+        "a @ b",
+        "caf\u00e9",
+        "a\rb",
+        "a\x0cb",
+    ):
+        assert not fast(text), text
+    assert not is_plain("float x;", {"N": "1"})
+
+
+def test_the_fast_path_keeps_the_token_limit(monkeypatch: pytest.MonkeyPatch):
+    import cgpy.frontend.preprocess as pp
+
+    monkeypatch.setattr(pp, "MAX_TOKENS", 5)
+    fast, slow = _both_paths("a b c d e f g h\n", "t.cg", monkeypatch)
+    assert fast == slow and [c for c, _, _ in fast[3]] == ["E0006"]

@@ -5,7 +5,8 @@ pcpp does the work (``#define`` object- and function-like, ``#undef``, ``#if``/`
 ``#line``).  This module rebuilds the output text from pcpp's tokens and records, for each token,
 the original file, line and column; a token produced by a macro expansion maps to the place
 where the macro was used.  ``#pragma`` lines are dropped with a warning (cgc's profile pragmas
-have no meaning for cgpy).
+have no meaning for cgpy).  A text with nothing to preprocess (no directive, nothing
+``frontend/plain.py`` cannot vouch for) skips pcpp: that module gives the tokens pcpp would.
 
 Limits (``frontend/limits.py``): an include nested deeper than ``MAX_INCLUDE_DEPTH`` (a file that
 includes itself, an include cycle) or more than ``MAX_INCLUDES`` includes is E0003, a file over
@@ -21,12 +22,14 @@ import copy
 import functools
 import io
 import os
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 from typing import Any
 
 from cgpy.core.diagnostics import DiagnosticBag
 from cgpy.core.source import SourceFile, SourceRegistry, Span
 from cgpy.frontend.limits import MAX_INCLUDE_DEPTH, MAX_INCLUDES, MAX_SOURCE_BYTES, MAX_TOKENS
+from cgpy.frontend.plain import is_plain, pcpp_source_name, plain_tokens
 from cgpy.frontend.pragmas import PragmaParameter, is_parameter_pragma, parse_parameter
 from cgpy.frontend.reading import SourceTooLarge, read_source, strip_bom, unix_newlines
 
@@ -311,16 +314,29 @@ def preprocess(
     text = unix_newlines(strip_bom(text))
     line_directives: dict[str, list[tuple[int, int, str]]] = {}
     file_texts: dict[str, str] = {name: text, "\0main": name}
-    pp = _Preprocessor(diags, sources, line_directives, file_texts)
-    pp.line_directive = None
-    for key, value in (defines or {}).items():
-        pp.define(f"{key} {value}")
-    base = os.path.dirname(name) if name and not name.startswith("<") else "."
-    pp.add_path(base or ".")
-    for d in include_dirs or []:
-        pp.add_path(d)
-    sources.add(SourceFile(name, text))
-    pp.parse(text, name)
+    plain = plain_tokens(text, pcpp_source_name(name)) if is_plain(text, defines) else None
+    if plain is not None:  # nothing to preprocess: pcpp's tokens without pcpp
+        sources.add(SourceFile(name, text))
+        tokens = plain
+        if len(tokens) > MAX_TOKENS:
+            # pcpp expands a text without directives as one piece, blanks counted, and
+            # stops at its cap on an expansion (Impl.expand_macros) before any output
+            first = next((t for t in tokens if t.type != "CPP_WS"), None)
+            site = Span(first.source, first.lineno, 1) if first else Span("<input>", 1, 1)
+            diags.error("E0006", f"a macro expands to more than {MAX_TOKENS} tokens", site)
+            tokens = []
+    else:
+        pp = _Preprocessor(diags, sources, line_directives, file_texts)
+        pp.line_directive = None
+        for key, value in (defines or {}).items():
+            pp.define(f"{key} {value}")
+        base = os.path.dirname(name) if name and not name.startswith("<") else "."
+        pp.add_path(base or ".")
+        for d in include_dirs or []:
+            pp.add_path(d)
+        sources.add(SourceFile(name, text))
+        pp.parse(text, name)
+        tokens = _tokens(iter(pp.token, None), diags)
 
     parts: list[str] = []
     parameters: list[PragmaParameter] = []
@@ -328,7 +344,6 @@ def preprocess(
     origins: list[tuple[str, int, int]] = []
     pos = 0
     prev = None  # the previous emitted non-whitespace token
-    tokens = _tokens(pp, diags)
     lines = _Lines(file_texts)
     column = lines.column
     names = _Names(file_texts)
@@ -434,15 +449,13 @@ def _apply_line_directives(
     return (name or file, number + (line - at - 1), col)
 
 
-def _tokens(pp, diags: DiagnosticBag) -> list:
-    """pcpp's output tokens, at most ``MAX_TOKENS`` of them that are not blanks."""
+def _tokens(stream: Iterable[Any], diags: DiagnosticBag) -> list[Any]:
+    """The output tokens (pcpp's, or the fast path's), at most ``MAX_TOKENS`` that are not
+    blanks."""
     out = []
     count = 0
     try:
-        while True:
-            tok = pp.token()
-            if tok is None:
-                break
+        for tok in stream:
             out.append(tok)
             if tok.type != "CPP_WS":
                 count += 1
