@@ -20,7 +20,7 @@ from pathlib import Path
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
-from tests.fuzz import campaign, corpus, pathological  # noqa: E402
+from tests.fuzz import campaign, corpus, pathological, verdict  # noqa: E402
 from tests.fuzz.pool import Pool  # noqa: E402
 
 
@@ -45,6 +45,7 @@ def main(argv: list[str] | None = None) -> int:
     if not seeds:
         print("no seed programs found (see benchmarks/get_corpus.sh)", file=sys.stderr)
         return 2
+    verdict.warm()  # the workers are forked from this process: each starts warm
     pool = Pool(args.workers, args.time_cap, int(args.memory_cap * (1 << 30)))
     glsl = not args.no_glsl
     t0 = time.monotonic()

@@ -83,6 +83,15 @@ def glsl_targets() -> list[str]:
     return ["glsl"]
 
 
+def warm() -> None:
+    """Import what judging needs and compile once, so that workers forked after this start
+    with it all in place (the parser's tables, the lazy imports, the target list)."""
+    import cgpy
+
+    cgpy.compile("float4 main() : COLOR { return 1; }").glsl  # noqa: B018 - made for its cost
+    glsl_targets()
+
+
 def validate_glsl(text: str, stage: str, target: str) -> str:
     """glslangValidator's verdict on ``text``: "valid" or "invalid: its first error"."""
     return validate_many({target: text}, stage)[target]
@@ -92,15 +101,23 @@ def validate_many(texts: dict[str, str], stage: str) -> dict[str, str]:
     """glslangValidator's verdict on each target's text.  It compiles the files named on one
     command line separately (no linking without ``-l``), so the targets that take the same
     options share one run; only where that run fails is each file asked about alone, for its
-    own first error (one process per target was most of a fuzz input's time)."""
+    own first error (one process per target was most of a fuzz input's time).  A text asked
+    about before gets its earlier verdict."""
     tool = shutil.which("glslangValidator")
     if tool is None:
         return {t: "unchecked (no glslangValidator)" for t in texts}
     ext = "vert" if stage == "vertex" else "frag"
     verdicts: dict[str, str] = {}
+    asked: dict[str, tuple[str, bool, str]] = {}  # target -> its key in _VALIDATED
     with tempfile.TemporaryDirectory() as d:
         groups: dict[bool, list[tuple[str, Path]]] = {}
         for i, (target, text) in enumerate(texts.items()):
+            key = (ext, "vulkan" in target, text)
+            known = _VALIDATED.get(key)
+            if known is not None:
+                verdicts[target] = known
+                continue
+            asked[target] = key
             path = Path(d) / f"shader{i}.{ext}"
             path.write_text(text)
             groups.setdefault("vulkan" in target, []).append((target, path))
@@ -115,7 +132,17 @@ def validate_many(texts: dict[str, str], stage: str) -> dict[str, str]:
                 else:
                     errors = [ln for ln in stdout.splitlines() if "ERROR" in ln]
                     verdicts[target] = "invalid: " + (errors[0] if errors else stdout.strip()[:200])
+    if len(_VALIDATED) > _VALIDATED_SIZE:
+        _VALIDATED.clear()
+    _VALIDATED.update((key, verdicts[target]) for target, key in asked.items())
     return {t: verdicts[t] for t in texts}
+
+
+#: glslangValidator's verdict by (file suffix, Vulkan or not, text), per process: mutants of
+#: one seed often compile to the same GLSL (a mutation in a comment or in a function the entry
+#: never calls), and a glslangValidator run costs more than a compile
+_VALIDATED: dict[tuple[str, bool, str], str] = {}
+_VALIDATED_SIZE = 5_000
 
 
 def _glslang(tool: str, paths: list[Path], vulkan: bool, folder: str) -> tuple[int, str]:
