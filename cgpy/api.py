@@ -122,6 +122,7 @@ def _compile(
     from cgpy.frontend.reading import SourceTooLarge, read_source
     from cgpy.sema.checker import Checker
     from cgpy.sema.entry import build_program
+    from cgpy.sema.primitives import attrib_array_size
     from cgpy.sema.reachability import relax_uncalled
 
     diags = DiagnosticBag(werror=werror)
@@ -153,7 +154,8 @@ def _compile(
         try:
             stage = ir.Stage(stage)
         except ValueError:
-            diags.error("E3003", f"unknown stage '{stage}' (vertex or fragment)")
+            names = ", ".join(s.value for s in ir.Stage)
+            diags.error("E3003", f"unknown stage '{stage}' (one of {names})")
             raise CgError(diags.items, sources) from None
     pre = preprocess(text, path, diags, sources, defines, include_dirs)
     program = None
@@ -161,6 +163,7 @@ def _compile(
         unit = parse(pre, diags)
         if unit is not None:
             checker = Checker(diags)
+            checker.attrib_array_size = attrib_array_size(unit, entry, stage)
             checker.check_unit(unit)
             relax_uncalled(checker, entry)
             program = build_program(checker, entry, stage, diags, path)

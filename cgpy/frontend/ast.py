@@ -18,8 +18,11 @@ class Node:
 
 @dataclass
 class TypeRef(Node):
-    name: str  # "float3", "sampler2D", "Light"
+    name: str  # "float3", "sampler2D", "Light"; "AttribArray" for a template
     struct_keyword: bool = False
+    #: ``AttribArray<float4>``, ``OutputPatch<T, 4>``: the element type and the written size
+    element: TypeRef | None = None
+    size: int | None = None
 
 
 @dataclass
@@ -98,6 +101,14 @@ class CallExpr(Expr):
     name: str
     name_span: Span
     args: list[Expr]
+
+
+@dataclass
+class SemanticArg(Expr):
+    """``p : POSITION`` as an argument (only ``emitVertex`` takes one)."""
+
+    value: Expr
+    semantic: Semantic
 
 
 @dataclass
@@ -206,6 +217,9 @@ class FunctionDecl(Node):
     params: list[ParamDecl]
     semantic: Semantic | None
     body: Block | None  # None for a prototype
+    #: words before the return type: a geometry program's primitives (``TRIANGLE``,
+    #: ``LINE_OUT``), a tessellation program's profile and patch (``gp5tcp``, ``PATCH_4``)
+    tags: list[Name] = field(default_factory=list)
 
 
 # ----------------------------------------------------------------------------- statements

@@ -293,6 +293,14 @@ class _Builder:
         for c in node.children:
             if isinstance(c, Tree) and c.data in ("builtin_type", "named_type"):
                 return ast.TypeRef(_span(self.pre, c.meta), str(c.children[0]))
+            if isinstance(c, Tree) and c.data == "template_type":
+                ints = self._tokens(c, "INT")
+                return ast.TypeRef(
+                    _span(self.pre, c.meta),
+                    str(c.children[0]),
+                    element=self._type(c),
+                    size=self._int(ints[0]).value if ints else None,
+                )
         raise AssertionError("no type")
 
     def _qualifiers(self, node) -> list[str]:
@@ -433,6 +441,10 @@ class _Builder:
                         self._init(init) if init is not None else None,
                     )
                 )
+        tags = [
+            ast.Name(_tspan(self.pre, t.children[0]), str(t.children[0]))
+            for t in self._trees(node, "fn_tag")
+        ]
         return ast.FunctionDecl(
             span,
             self._qualifiers(node),
@@ -442,6 +454,7 @@ class _Builder:
             params,
             self._semantic(node),
             body,
+            tags,
         )
 
     def b_function_decl(self, node, span):
@@ -558,6 +571,15 @@ class _Builder:
     def b_call(self, node, span):
         name = node.children[0]
         return ast.CallExpr(span, str(name), _tspan(self.pre, name), self._args(node))
+
+    def b_semantic_arg(self, node, span):
+        value, sem = node.children
+        parts = [str(sem.children[0])]
+        rest = sem.children[1:]
+        if rest and getattr(rest[0], "type", None) == "INT":
+            parts[0] += f"[{rest[0]}]"
+        semantic = ast.Semantic(_span(self.pre, sem.meta), "".join(parts))
+        return ast.SemanticArg(span, self.build(value), semantic)
 
     def b_constructor(self, node, span):
         return ast.ConstructorExpr(span, self._type(node), self._args(node))

@@ -82,9 +82,35 @@ FRAGMENT_INPUT_BUILTINS = {"WPOS", "FACE"}
 FRAGMENT_OUTPUTS = {"COLOR0", "COLOR1", "COLOR2", "COLOR3", "DEPTH"}
 
 
+#: what a geometry or tessellation stage passes per vertex (a vertex program's outputs)
+_PER_VERTEX = {"POSITION", "PSIZE", "FOGCOORD", "COLOR0", "COLOR1", "BCOL0", "BCOL1"} | {
+    f"CLP{i}" for i in range(6)
+}
+#: per-primitive inputs of geometry programs (gp4gp) and tessellation programs (gp5tcp/gp5tep)
+GEOMETRY_INPUT_BUILTINS = {"PRIMITIVEID", "INSTANCEID"}
+TESS_INPUT_BUILTINS = {"PRIMITIVEID", "CONTROLPOINT_ID", "UV", "EDGETESS", "INNERTESS"}
+TESS_OUTPUTS = {"EDGETESS", "INNERTESS"}
+
+
+def _is_valid_between(binding: str, stage: Stage, direction: Direction) -> bool:
+    """Semantics of the stages between vertex and fragment (gp4gp, gp5tcp, gp5tep)."""
+    numbered = _NUMBERED.match(binding)
+    if binding in _PER_VERTEX or (
+        numbered and numbered.group(1) == "TEXCOORD" and int(numbered.group(2)) < 8
+    ):
+        return True
+    if direction is Direction.IN:
+        if stage is Stage.GEOMETRY:
+            return binding in GEOMETRY_INPUT_BUILTINS
+        return binding in TESS_INPUT_BUILTINS
+    return stage is Stage.TESS_CONTROL and binding in TESS_OUTPUTS
+
+
 def is_valid(binding: str, stage: Stage, direction: Direction) -> bool:
     """Whether cgc's GLSL/ARB profiles accept this semantic here."""
     numbered = _NUMBERED.match(binding)
+    if stage not in (Stage.VERTEX, Stage.FRAGMENT):
+        return _is_valid_between(binding, stage, direction)
     if stage is Stage.VERTEX and direction is Direction.IN:
         return attribute_location(binding) is not None
     if stage is Stage.VERTEX:
@@ -114,7 +140,8 @@ _SPELLING_REJECTED: dict[tuple[Stage, Direction], re.Pattern[str]] = {
 
 def spelling_is_valid(semantic: str, stage: Stage, direction: Direction) -> bool:
     """Whether cgc takes this spelling of a semantic here (``is_valid`` judges its meaning)."""
-    return _SPELLING_REJECTED[(stage, direction)].fullmatch(semantic.strip().upper()) is None
+    rejected = _SPELLING_REJECTED.get((stage, direction))
+    return rejected is None or rejected.fullmatch(semantic.strip().upper()) is None
 
 
 _SLOTTED = re.compile(r"^(TEXCOORD|COLOR|ATTR|BCOL|CLP)(\d+)$")

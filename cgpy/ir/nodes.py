@@ -32,6 +32,9 @@ from cgpy.ir.types import BOOL, VOID, Type
 class Stage(Enum):
     VERTEX = "vertex"
     FRAGMENT = "fragment"
+    GEOMETRY = "geometry"
+    TESS_CONTROL = "tess-control"
+    TESS_EVAL = "tess-eval"
 
 
 class Storage(Enum):
@@ -331,6 +334,31 @@ class IncDec(Expr):
         return self.target.type
 
 
+@dataclass(eq=False)
+class EmitVertex(Expr):
+    """A geometry program's ``emitVertex(a : POSITION, b : COLOR, ...)``: one output vertex.
+    ``bindings`` holds each value's canonical semantic (written or inferred by sema)."""
+
+    values: list[Expr]
+    bindings: tuple[str, ...]
+    span: Span | None = None
+
+    @property
+    def type(self) -> Type:  # type: ignore[override]
+        return VOID
+
+
+@dataclass(eq=False)
+class RestartStrip(Expr):
+    """``restartStrip()``: the next emitted vertex starts a new strip."""
+
+    span: Span | None = None
+
+    @property
+    def type(self) -> Type:  # type: ignore[override]
+        return VOID
+
+
 # ----------------------------------------------------------------------------- statements
 
 
@@ -431,6 +459,8 @@ class Function:
     span: Span | None = None
     #: unique across the program (overloads get distinct names); safe to emit.
     unique_name: str = ""
+    #: the words written before the return type (``TRIANGLE``, ``LINE_OUT``, ``gp5tcp``)
+    tags: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
         if not self.unique_name:
@@ -474,6 +504,31 @@ class InterfaceVar:
     path: tuple[Access, ...] = ()
     default: tuple[float, ...] | None = None  # flat, row by row for matrices
     span: Span | None = None
+    #: a geometry or tessellation input declared ``AttribArray<T>``: one value of ``type``
+    #: per vertex of the primitive (the root holds an array of this many); 0 otherwise
+    per_vertex: int = 0
+
+
+@dataclass(frozen=True)
+class Primitives:
+    """What a geometry or tessellation program takes and makes.
+
+    Geometry: ``input`` is POINT, LINE, LINE_ADJ, TRIANGLE or TRIANGLE_ADJ (``vertices`` of
+    them per primitive), ``output`` POINT_OUT, LINE_OUT or TRIANGLE_OUT (strips), and
+    ``max_vertices`` bounds the vertices one invocation emits.  Tessellation: ``vertices`` is
+    the patch size (``PATCH_N``), ``output_vertices`` the control program's output patch,
+    ``domain`` TRIANGLES, QUADS or ISOLINES, ``partitioning`` and ``winding`` the evaluation
+    program's layout (GLSL's words: ``equal_spacing``, ``ccw``).
+    """
+
+    input: str = ""
+    output: str = ""
+    vertices: int = 1
+    max_vertices: int = 0
+    output_vertices: int = 0
+    domain: str = ""
+    partitioning: str = "equal_spacing"
+    winding: str = "ccw"
 
 
 @dataclass(eq=False)
@@ -487,6 +542,8 @@ class Program:
     globals: list[GlobalVar]
     interface: list[InterfaceVar]
     source_name: str = "<string>"
+    #: geometry and tessellation programs' primitives; None for vertex and fragment programs
+    primitives: Primitives | None = None
 
     def inputs(self) -> list[InterfaceVar]:
         return [

@@ -62,6 +62,14 @@ class Checker:
         self.body_diagnostics: dict[ir.Function, tuple[int, int]] = {}
         #: ``static const`` globals: the only variables an array size may name (cgc)
         self.static_consts: set[ir.Variable] = set()
+        #: elements of ``AttribArray<T>``: the entry's primitive or patch size
+        #: (``sema.primitives.attrib_array_size``, set before checking)
+        self.attrib_array_size = 1
+        #: the semantics of locals declared with one (``float3 v : TEXCOORD1 = ...``) and of
+        #: varying parameters: what an ``emitVertex`` argument naming them is bound to
+        self.semantics: dict[ir.Variable, str] = {}
+        #: per function: where it calls emitVertex or restartStrip (geometry programs only)
+        self.emissions: dict[ir.Function | None, list[Span]] = {}
 
     # ------------------------------------------------------------------ bookkeeping
 
@@ -74,6 +82,12 @@ class Checker:
     def note_intrinsic(self, overload: Overload, span: Span) -> None:
         self.intrinsic_uses.setdefault(self.current, []).append((overload, span))
 
+    def note_emission(self, span: Span) -> None:
+        self.emissions.setdefault(self.current, []).append(span)
+
+    def semantic_of(self, var: ir.Variable) -> str | None:
+        return self.semantics.get(var)
+
     def intrinsic_overloads(self, name: str) -> tuple[Overload, ...]:
         try:
             return intrinsic_overloads(name)
@@ -83,6 +97,8 @@ class Checker:
     # ------------------------------------------------------------------ types
 
     def resolve_type(self, ref: ast.TypeRef, dims: list[ast.Expr | None] | None = None) -> Type:
+        if ref.element is not None:
+            return self.array_of(self.template_type(ref), dims or [], ref.span)
         t = parse_type_name(ref.name)
         if t is None:
             if ref.name.startswith("cfloat") or ref.name.startswith("cint"):
@@ -93,6 +109,33 @@ class Checker:
             self.diags.error("E1030", f"unknown type '{ref.name}'", ref.span)
             raise Poison()
         return self.array_of(t, dims or [], ref.span)
+
+    def template_type(self, ref: ast.TypeRef) -> Type:
+        """``AttribArray<T>`` (one T per vertex of the primitive, or per control point),
+        ``InputPatch<T, N>`` and ``OutputPatch<T, N>``: arrays of T."""
+        assert ref.element is not None
+        element = self.resolve_type(ref.element)
+        if ref.name == "AttribArray":
+            if ref.size is not None:
+                self.diags.error("E1105", "AttribArray takes one type, and no size", ref.span)
+                raise Poison()
+            return ArrayType(element, self.attrib_array_size)
+        if ref.name in ("InputPatch", "OutputPatch"):
+            if ref.size is None or not 1 <= ref.size <= 32:
+                self.diags.error(
+                    "E1105",
+                    f"{ref.name} needs a type and a patch size from 1 to 32 "
+                    f"({ref.name}<float4, 4>)",
+                    ref.span,
+                )
+                raise Poison()
+            return ArrayType(element, ref.size)
+        self.diags.error(
+            "E1105",
+            f"unknown template type '{ref.name}' (AttribArray, InputPatch or OutputPatch)",
+            ref.span,
+        )
+        raise Poison()
 
     def array_of(
         self, t: Type, dims: list[ast.Expr | None], span: Span, init: ast.Expr | None = None
@@ -317,7 +360,11 @@ class Checker:
             decl.semantic.text if decl.semantic else None,
             None,
             decl.name_span,
+            tags=self.function_tags(decl),
         )
+        for p in params:
+            if p.semantic and not p.uniform:
+                self.semantics[p.var] = p.semantic
         same = self.functions.setdefault(decl.name, [])
         for other in same:
             if [p.var.type for p in other.params] == [p.var.type for p in params]:
@@ -338,10 +385,11 @@ class Checker:
                     return
                 if decl.body is not None:
                     # the definition replaces the prototype but keeps its identity
-                    other.params, other.span, other.return_semantic = (
+                    other.params, other.span, other.return_semantic, other.tags = (
                         params,
                         fn.span,
                         fn.return_semantic,
+                        fn.tags or other.tags,
                     )
                     self.bodies[other] = decl
                     self.body_positions[other] = self.position
@@ -354,6 +402,17 @@ class Checker:
         if decl.body is not None:
             self.bodies[fn] = decl
             self.body_positions[fn] = self.position
+
+    def function_tags(self, decl: ast.FunctionDecl) -> tuple[str, ...]:
+        """The words before the return type; cgc warns of one it does not know (C7022)."""
+        from cgpy.sema.primitives import is_known
+
+        for t in decl.tags:
+            if not is_known(t.name):
+                self.diags.warning(
+                    "W2100", f"unrecognized profile specifier '{t.name}' (cgc C7022)", t.span
+                )
+        return tuple(t.name for t in decl.tags)
 
     # ------------------------------------------------------------------ function bodies
 
@@ -525,6 +584,8 @@ class Checker:
                     if "static" in quals:
                         self.static_consts.add(var)
                 self.declare_local(var, d)
+                if d.semantic is not None and not d.semantic.is_register:
+                    self.semantics[var] = d.semantic.text
                 out.append(ir.VarDecl(var, init, d.span))
             except Poison:
                 continue

@@ -21,12 +21,14 @@ from cgpy.ir.walk import walk
 from cgpy.sema.checker import Checker
 from cgpy.sema.constant import fold
 from cgpy.sema.limits import MAX_UNIFORM_LEAVES
+from cgpy.sema.primitives import PER_PRIMITIVE, PRIMITIVE_STAGES, primitives_of, tag_stage
+from cgpy.sema.stage_interface import stage_interface
 
 
 def build_program(
     checker: Checker, entry: str, stage: ir.Stage | None, diags: DiagnosticBag, source_name: str
 ) -> ir.Program | None:
-    fn = _find_entry(checker, entry, diags)
+    fn = _find_entry(checker, entry, stage, diags)
     if fn is None:
         return None
     order = _reachable(checker, fn, diags)
@@ -37,9 +39,16 @@ def build_program(
     stage = _stage(fn, stage, diags)
     if stage is None:
         return None
+    prims = None
+    if stage in PRIMITIVE_STAGES:
+        prims = primitives_of(fn, stage, order, diags)
+        if prims is None:
+            return None
     _stage_rules(checker, fn, order, stage, diags)
     used_globals = _used_globals(checker, order)
     interface = _interface(fn, used_globals, stage, diags)
+    if prims is not None:
+        interface = stage_interface(fn, order, interface, stage, prims, diags)
     if stage is ir.Stage.FRAGMENT:
         _invisible_reads(fn, interface, diags)
     if diags.has_errors:
@@ -52,11 +61,20 @@ def build_program(
         globals=used_globals,
         interface=interface,
         source_name=source_name,
+        primitives=prims,
     )
 
 
-def _find_entry(checker: Checker, entry: str, diags: DiagnosticBag) -> ir.Function | None:
+def _find_entry(
+    checker: Checker, entry: str, stage: ir.Stage | None, diags: DiagnosticBag
+) -> ir.Function | None:
     candidates = [f for f in checker.functions.get(entry, []) if f in checker.bodies]
+    if len(candidates) > 1:
+        # one file may define `main` for each stage, told apart by their profile words
+        # (tess_simple.cg: `gp5tcp PATCH_4 void main(...)` and `gp5tep QUADS PATCH_4 ...`)
+        tagged = [f for f in candidates if stage is not None and tag_stage(f.tags) is stage]
+        if len(tagged) == 1:
+            candidates = tagged
     if not candidates:
         defined = sorted(
             f.name for fs in checker.functions.values() for f in fs if f in checker.bodies
@@ -178,6 +196,9 @@ def _has_unbound_output(fn: ir.Function) -> bool:
 def _stage(fn: ir.Function, stage: ir.Stage | None, diags: DiagnosticBag) -> ir.Stage | None:
     if stage is not None:
         return stage
+    tagged = tag_stage(fn.tags)
+    if tagged is not None:
+        return tagged
     ins, outs = _leaf_bindings(fn)
     if "POSITION" in outs:
         return ir.Stage.VERTEX
@@ -193,7 +214,8 @@ def _stage(fn: ir.Function, stage: ir.Stage | None, diags: DiagnosticBag) -> ir.
         "E2005",
         f"cannot tell whether '{fn.name}' is a vertex or a fragment program",
         fn.span,
-        "its outputs name neither POSITION nor COLOR/DEPTH; pass --stage vertex|fragment",
+        "its outputs name neither POSITION nor COLOR/DEPTH; pass --stage vertex|fragment "
+        "(a geometry program names its primitive: 'TRIANGLE void main(...)')",
     )
     return None
 
@@ -207,7 +229,9 @@ def _stage_rules(
 ) -> None:
     # glslv and glslf accept these programs (arbvp1 rejects the first, C6014): warnings
     _, outs = _leaf_bindings(entry)
-    if stage is ir.Stage.VERTEX and "POSITION" not in outs:
+    if stage in PRIMITIVE_STAGES:
+        pass  # geometry programs output through emitVertex; sema.primitives checks the rest
+    elif stage is ir.Stage.VERTEX and "POSITION" not in outs:
         diags.warning(
             "W2006",
             f"vertex program '{entry.name}' never writes a POSITION output",
@@ -223,7 +247,15 @@ def _stage_rules(
             "W2007", f"fragment program '{entry.name}' writes neither COLOR nor DEPTH", entry.span
         )
     for fn in order:
-        if stage is ir.Stage.VERTEX:
+        if stage is not ir.Stage.GEOMETRY:
+            for span in checker.emissions.get(fn, []):
+                diags.error(
+                    "E2101",
+                    f"emitVertex and restartStrip are only allowed in geometry programs, not in "
+                    f"{stage.value} programs (cgc C3004)",
+                    span,
+                )
+        if stage is not ir.Stage.FRAGMENT:
             for span in checker.discards.get(fn, []):
                 diags.error("E2008", "'discard' is only allowed in fragment programs", span)
         for ov, span in checker.intrinsic_uses.get(fn, []):
@@ -335,6 +367,12 @@ _FREE_SLOTS = {
     (ir.Stage.VERTEX, ir.Direction.OUT): ("TEXCOORD", 8),
     (ir.Stage.FRAGMENT, ir.Direction.IN): ("TEXCOORD", 8),
     (ir.Stage.FRAGMENT, ir.Direction.OUT): ("COLOR", 4),
+    (ir.Stage.GEOMETRY, ir.Direction.IN): ("TEXCOORD", 8),
+    (ir.Stage.GEOMETRY, ir.Direction.OUT): ("TEXCOORD", 8),
+    (ir.Stage.TESS_CONTROL, ir.Direction.IN): ("TEXCOORD", 8),
+    (ir.Stage.TESS_CONTROL, ir.Direction.OUT): ("TEXCOORD", 8),
+    (ir.Stage.TESS_EVAL, ir.Direction.IN): ("TEXCOORD", 8),
+    (ir.Stage.TESS_EVAL, ir.Direction.OUT): ("TEXCOORD", 8),
 }
 
 
@@ -594,7 +632,24 @@ def _varying_leaves(
             )
         return
     where = f"{stage.value} program {'input' if direction is ir.Direction.IN else 'output'}"
-    if isinstance(t, (ArrayType, StructType, SamplerType)):
+    per_vertex = 0
+    if (
+        stage in PRIMITIVE_STAGES
+        and isinstance(t, ArrayType)
+        and not path
+        and direction is ir.Direction.IN
+        and semantic
+        and binding.canonical(semantic) not in PER_PRIMITIVE
+    ):
+        # AttribArray<T> x : SEM: one T per vertex (per control point) of the primitive
+        per_vertex, t = t.size, t.element
+    tess_levels = (
+        semantic
+        and isinstance(t, ArrayType)
+        and binding.canonical(semantic) in binding.TESS_OUTPUTS | {"UV"}
+        and stage in PRIMITIVE_STAGES
+    )
+    if isinstance(t, (ArrayType, StructType, SamplerType)) and not tess_levels:
         diags.error("E2012", f"'{name}' of type '{t}' cannot be a {where}", span)
         return
     if not semantic:
@@ -633,6 +688,7 @@ def _varying_leaves(
             root=root,
             path=path,
             span=span,
+            per_vertex=per_vertex,
         )
     )
 

@@ -34,6 +34,7 @@ from cgpy.ir.types import (
     with_kind,
 )
 from cgpy.sema import conversions as conv
+from cgpy.sema import emission
 from cgpy.sema.constant import float_to_int, wrap_int
 from cgpy.sema.scope import Scope
 from cgpy.stdlib.records import Overload
@@ -96,6 +97,10 @@ class CheckerContext(Protocol):
     def intrinsic_overloads(self, name: str) -> tuple[Overload, ...]: ...
 
     def resolve_type(self, ref: ast.TypeRef, dims: list[ast.Expr | None] | None = None) -> Type: ...
+
+    def note_emission(self, span: Span) -> None: ...
+
+    def semantic_of(self, var: ir.Variable) -> str | None: ...
 
 
 #: the largest integer literal cgc takes (larger ones are C0125)
@@ -412,6 +417,9 @@ class ExpressionChecker:
                 rt: Type = ScalarType(t.kind) if len(comps) == 1 else VectorType(t.kind, len(comps))
                 return ir.Swizzle(rt, base, comps, node.span)
             raise self.fail("E1016", f"invalid swizzle '.{name}' on '{t}'", node.member_span)
+        if isinstance(t, ArrayType) and name == "length":
+            # cgc: every array (an AttribArray too) has a constant ``length``
+            return ir.Constant(INT, t.size, node.span)
         raise self.fail("E1015", f"'{t}' has no members", node.member_span)
 
     def _matrix_swizzle(
@@ -536,7 +544,16 @@ class ExpressionChecker:
 
     # ------------------------------------------------------------------ calls
 
+    def x_SemanticArg(self, node: ast.SemanticArg) -> ir.Expr:
+        raise self.fail(
+            "E1100",
+            f"a semantic (': {node.semantic.text}') on an argument is only allowed in emitVertex",
+            node.semantic.span,
+        )
+
     def x_CallExpr(self, node: ast.CallExpr) -> ir.Expr:
+        if emission.is_emit_call(self, node):
+            return emission.check(self, node)
         args = [self.check(a) for a in node.args]
         declared = self.c.functions.get(node.name, [])
         user = [f for f in declared if self.c.visible(f)]

@@ -19,7 +19,9 @@ from cgpy.ir.types import Type
 GlslSpelling = str | Callable[[list[str], "Overload"], str]
 ErrorScale = Callable[..., Any]  # (args, ref) -> the magnitude errors are relative to
 
-BOTH = frozenset({Stage.VERTEX, Stage.FRAGMENT})
+#: every stage (the name is from when there were two); geometry and tessellation programs
+#: take what vertex programs take
+BOTH = frozenset(Stage)
 FRAGMENT = frozenset({Stage.FRAGMENT})
 
 

@@ -1,0 +1,90 @@
+"""``emitVertex(...)`` and ``restartStrip()``: a geometry program's output, checked.
+
+Each argument of ``emitVertex`` is one attribute of the emitted vertex and needs a binding
+semantic.  It is written (``lerp(a, b, t) : POSITION``) or, as cgc infers it, taken from the
+variable the argument names: an element of an ``AttribArray`` input (``color[i]`` is COLOR),
+a varying parameter, or a local declared with one (``float3 v : TEXCOORD1 = ...``).  Anything
+else is cgc's C6021 ("No semantic for emitVertex arg #n", counted from 1 as glslg counts),
+E1101 here; a semantic a geometry program cannot output is C6027, E1102.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+from cgpy.frontend import ast
+from cgpy.ir import binding
+from cgpy.ir import nodes as ir
+from cgpy.ir.types import ArrayType, ScalarType, VectorType, MatrixType
+
+if TYPE_CHECKING:
+    from cgpy.sema.expressions import ExpressionChecker
+
+#: what one emitted vertex may carry (gp4gp's output semantics)
+GEOMETRY_OUTPUTS = frozenset(
+    {"POSITION", "PSIZE", "FOGCOORD", "COLOR0", "COLOR1", "BCOL0", "BCOL1", "PRIMITIVEID"}
+    | {f"TEXCOORD{i}" for i in range(8)}
+    | {f"CLP{i}" for i in range(6)}
+    | {"LAYER"}
+)
+
+
+def is_emit_call(x: ExpressionChecker, node: ast.CallExpr) -> bool:
+    """Whether ``node`` calls the geometry built-ins (a user function of the name wins)."""
+    return node.name in ("emitVertex", "restartStrip") and not x.c.functions.get(node.name)
+
+
+def check(x: ExpressionChecker, node: ast.CallExpr) -> ir.Expr:
+    if node.name == "restartStrip":
+        if node.args:
+            raise x.fail("E1104", "restartStrip() takes no arguments", node.span)
+        x.c.note_emission(node.span)
+        return ir.RestartStrip(node.span)
+    values: list[ir.Expr] = []
+    bindings: list[str] = []
+    for k, arg in enumerate(node.args, start=1):
+        sem_node = arg.semantic if isinstance(arg, ast.SemanticArg) else None
+        value_node = arg.value if isinstance(arg, ast.SemanticArg) else arg
+        value = x.check(value_node)
+        if not isinstance(value.type, (ScalarType, VectorType, MatrixType)) or isinstance(
+            value.type, MatrixType
+        ):
+            raise x.fail(
+                "E1103",
+                f"emitVertex argument #{k} is a '{value.type}': a vertex attribute is a "
+                "scalar or a vector",
+                value_node.span,
+            )
+        if value.type.kind.value == "bool":
+            raise x.fail(
+                "E1103", f"emitVertex argument #{k} is a '{value.type}' (not a number)",
+                value_node.span,
+            )
+        text = sem_node.text if sem_node is not None else inferred_semantic(x, value)
+        if text is None:
+            raise x.fail(
+                "E1101",
+                f"no semantic for emitVertex argument #{k} (cgc C6021)",
+                value_node.span,
+                "write one after the value (emitVertex(v : TEXCOORD0)), or pass a variable "
+                "declared with one",
+            )
+        b = binding.canonical(text)
+        if b not in GEOMETRY_OUTPUTS:
+            span = sem_node.span if sem_node is not None else value_node.span
+            raise x.fail("E1102", f"invalid semantic '{text}' in emitVertex (cgc C6027)", span)
+        values.append(value)
+        bindings.append(b)
+    x.c.note_emission(node.span)
+    return ir.EmitVertex(values, tuple(bindings), node.span)
+
+
+def inferred_semantic(x: ExpressionChecker, e: ir.Expr) -> str | None:
+    """The semantic of the variable ``e`` names (``v``, or ``a[i]`` of an AttribArray)."""
+    while isinstance(e, ir.Convert):
+        e = e.operand
+    if isinstance(e, ir.Index) and isinstance(e.base.type, ArrayType):
+        e = e.base
+    if not isinstance(e, ir.VarRef):
+        return None
+    return x.c.semantic_of(e.var)
