@@ -22,7 +22,7 @@ from cgpy.sema.checker import Checker
 from cgpy.sema.constant import fold
 from cgpy.sema.limits import MAX_UNIFORM_LEAVES
 from cgpy.sema.primitives import PER_PRIMITIVE, PRIMITIVE_STAGES, primitives_of, tag_stage
-from cgpy.sema.stage_interface import stage_interface
+from cgpy.sema.stage_interface import output_limit, stage_interface
 
 
 def build_program(
@@ -48,7 +48,9 @@ def build_program(
     used_globals = _used_globals(checker, order)
     interface = _interface(fn, used_globals, stage, diags)
     if prims is not None:
-        interface = stage_interface(fn, order, interface, stage, prims, diags)
+        interface = stage_interface(fn, order, interface, stage, diags)
+        if stage is ir.Stage.GEOMETRY:
+            prims = output_limit(prims, interface)
     if stage is ir.Stage.FRAGMENT:
         _invisible_reads(fn, interface, diags)
     if diags.has_errors:

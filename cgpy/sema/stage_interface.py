@@ -8,10 +8,25 @@ then emits without it), so they warn (W2101) and leave the interface.
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 from cgpy.core.diagnostics import DiagnosticBag
 from cgpy.ir import nodes as ir
 from cgpy.ir.types import ScalarType, Type, VectorType, component_count
 from cgpy.ir.walk import walk
+
+
+#: GL's least GL_MAX_GEOMETRY_TOTAL_OUTPUT_COMPONENTS: the vertices one invocation may emit
+#: times the components of each (a vec4 per output semantic) stays within it
+TOTAL_OUTPUT_COMPONENTS = 1024
+
+
+def output_limit(prims: ir.Primitives, leaves: list[ir.InterfaceVar]) -> ir.Primitives:
+    """``prims`` with ``max_vertices`` within what every GL implementation takes: emitting
+    past it drops the vertex on both backends, as gp4gp's VERTICES_OUT does."""
+    slots = sum(1 for v in leaves if v.direction is ir.Direction.OUT)
+    cap = TOTAL_OUTPUT_COMPONENTS // (4 * max(1, slots))
+    return replace(prims, max_vertices=max(1, min(prims.max_vertices, cap)))
 
 
 def stage_interface(
@@ -19,7 +34,6 @@ def stage_interface(
     order: list[ir.Function],
     leaves: list[ir.InterfaceVar],
     stage: ir.Stage,
-    prims: ir.Primitives,
     diags: DiagnosticBag,
 ) -> list[ir.InterfaceVar]:
     if stage is not ir.Stage.GEOMETRY:

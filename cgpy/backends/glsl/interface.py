@@ -56,6 +56,10 @@ from cgpy.ir.types import (
 _CLAMPED = {"COLOR0", "COLOR1", "BCOL0", "BCOL1"}
 #: what a varying slot nobody writes holds
 UNWRITTEN = "vec4(0.0, 0.0, 0.0, 1.0)"
+#: a geometry program's inputs: ``in vec4 cg_gs_TEXCOORD0[]``, which a vertex program written
+#: for a target that ``feeds_geometry`` writes (its fragment-side names are the geometry
+#: program's outputs)
+GEOMETRY_INPUT_PREFIX = "cg_gs_"
 
 
 @dataclass
@@ -341,9 +345,17 @@ class InterfaceBuilder:
     def varying(self, b: str, direction: str) -> str:
         table = self._varyings_in if direction == "in" else self._varyings_out
         if b not in table:
-            name = self.ctx.namer.reserve(binding.varying_name(b))
+            stage = self.ctx.stage
+            # a geometry stage reads what the vertex stage wrote under other names than it
+            # writes itself (GLSL has no way to give one shader's input and output one name)
+            between = (stage is N.Stage.VERTEX and self.target.feeds_geometry) or (
+                stage is N.Stage.GEOMETRY and direction == "in"
+            )
+            base = binding.varying_name(b)
+            name = self.ctx.namer.reserve(GEOMETRY_INPUT_PREFIX + b if between else base)
             table[b] = name
             decls = self.out.inputs if direction == "in" else self.out.outputs
+            array = "[]" if stage is N.Stage.GEOMETRY and direction == "in" else ""
             if self.target.legacy_io:
                 decls.append(f"varying vec4 {name};")
             elif self.target.varying_locations:
@@ -354,14 +366,29 @@ class InterfaceBuilder:
                     raise unsupported(
                         f"varying semantic {b} has no location", self._span, self.target
                     )
-                decls.append(f"layout(location = {loc}) {direction} vec4 {name};")
+                decls.append(f"layout(location = {loc}) {direction} vec4 {name}{array};")
             else:
-                decls.append(f"{direction} vec4 {name};")
+                decls.append(f"{direction} vec4 {name}{array};")
         return table[b]
+
+    def vertex_source(self, b: str, i: int) -> str:
+        """The vec4 a geometry program reads for semantic ``b`` of input vertex ``i``."""
+        if b == "POSITION":
+            return f"gl_in[{i}].gl_Position"
+        if b == "PSIZE":
+            return f"vec4(gl_in[{i}].gl_PointSize, 0.0, 0.0, 1.0)"
+        if b in ("PRIMITIVEID", "INSTANCEID"):
+            return "vec4(float(gl_PrimitiveIDIn), 0.0, 0.0, 1.0)"
+        return f"{self.varying(b, 'in')}[{i}]"
 
     def sink(self, b: str, src: str, t: Type) -> str:
         """The statement storing output slot ``src`` (Cg type ``t``) to semantic ``b``."""
-        if self.ctx.stage is N.Stage.VERTEX:
+        if self.ctx.stage is N.Stage.GEOMETRY:
+            if b == "PRIMITIVEID":
+                return f"gl_PrimitiveID = int({to_float(src, t)});"
+            if b == "LAYER":
+                return f"gl_Layer = int({to_float(src, t)});"
+        if self.ctx.stage in (N.Stage.VERTEX, N.Stage.GEOMETRY):
             if b == "POSITION":
                 return f"gl_Position = {to_vec4(src, t)};"
             if b == "PSIZE":
@@ -401,12 +428,19 @@ class InterfaceBuilder:
         if stage is N.Stage.VERTEX and direction is N.Direction.IN:
             loc = binding.attribute_location(b)
             return self._attributes[loc] if loc is not None else "", loc
+        if direction is N.Direction.IN and stage is N.Stage.GEOMETRY:
+            special = {"POSITION": "gl_in", "PSIZE": "gl_in", "PRIMITIVEID": "gl_PrimitiveIDIn"}
+            if b in special:
+                return special[b], None
+            return self._varyings_in[b], self.varying_location(b)
         if direction is N.Direction.IN:
             special = {"WPOS": "gl_FragCoord", "FACE": "gl_FrontFacing"}
             if b in special:
                 return special[b], None
             return self._varyings_in[b], self.varying_location(b)
-        if stage is N.Stage.VERTEX:
+        if stage is N.Stage.GEOMETRY and b in ("PRIMITIVEID", "LAYER"):
+            return {"PRIMITIVEID": "gl_PrimitiveID", "LAYER": "gl_Layer"}[b], None
+        if stage in (N.Stage.VERTEX, N.Stage.GEOMETRY):
             special = {"POSITION": "gl_Position", "PSIZE": "gl_PointSize"}
             if b.startswith("CLP"):
                 return f"gl_ClipDistance[{int(b[3:])}]", None
@@ -452,6 +486,9 @@ class InterfaceBuilder:
                             stmt
                         )
                 continue
+            if ctx.stage is N.Stage.GEOMETRY:
+                self.plan_geometry_leaf(leaf)
+                continue
             root = self.root_text(leaf)
             is_in = leaf.direction is N.Direction.IN
             for k, (suffix, ut) in enumerate(units(leaf.type)):
@@ -466,6 +503,34 @@ class InterfaceBuilder:
                     self.out.output_writes.append(self.sink(b, root + suffix, ut))
             name, location = self.glsl_name_of(leaf.binding, leaf.direction)
             self.slots[leaf] = Slot(name, location)
+
+    def plan_geometry_leaf(self, leaf: N.InterfaceVar) -> None:
+        """A geometry program's leaf: an input read once per vertex of the primitive (an
+        AttribArray) or once (PRIMITIVEID; another semantic reads vertex 0, as gp4gp does), or
+        an output that emitVertex writes (``geometry.emit_lines``) and main does not."""
+        assert leaf.binding is not None
+        if leaf.direction is N.Direction.OUT:
+            for k in range(len(units(leaf.type))):
+                b = binding_at(leaf.binding, k, N.Stage.GEOMETRY, leaf.direction)
+                if b not in ("POSITION", "PSIZE", "PRIMITIVEID", "LAYER") and not b.startswith(
+                    "CLP"
+                ):
+                    self.varying(b, "out")
+            name, location = self.glsl_name_of(leaf.binding, leaf.direction)
+            self.slots[leaf] = Slot(name, location)
+            return
+        root = self.root_text(leaf)
+        into_global = leaf.root is not None and leaf.root.id not in self.out.param_locals
+        stmts = self.out.global_inputs if into_global else self.out.param_inputs
+        vertices = range(leaf.per_vertex) if leaf.per_vertex else [None]
+        for i in vertices:
+            at = "" if i is None else f"[{i}]"
+            for k, (suffix, ut) in enumerate(units(leaf.type)):
+                b = binding_at(leaf.binding, k, N.Stage.GEOMETRY, leaf.direction)
+                src = self.vertex_source(b, 0 if i is None else i)
+                stmts.append(f"{root}{at}{suffix} = {from_vec4(src, ut)};")
+        name, location = self.glsl_name_of(leaf.binding, leaf.direction)
+        self.slots[leaf] = Slot(name, location)
 
     def root_text(self, leaf: N.InterfaceVar) -> str:
         if leaf.root is None:

@@ -82,6 +82,16 @@ class Target:
     extensions: Mapping[Stage, Mapping[str, str]] = field(default_factory=dict)
     #: identifiers a Cg name may not keep (``names.Namer`` renames them ``cg_<name>``)
     reserved: frozenset[str] = RESERVED
+    #: stages past vertex and fragment the dialect has (geometry: GLSL 1.50 and later;
+    #: tessellation: 4.00 and later), with the version line each needs where it differs
+    stages: frozenset[Stage] = frozenset({Stage.VERTEX, Stage.FRAGMENT})
+    stage_versions: Mapping[Stage, str] = field(default_factory=dict)
+    #: a vertex program written for a geometry program to read (``feeding_geometry``): its
+    #: varyings are named ``cg_gs_<SEMANTIC>``, the geometry program's inputs
+    feeds_geometry: bool = False
+
+    def version_for(self, stage: Stage) -> str:
+        return self.stage_versions.get(stage, self.version)
 
     def lacks(self, function: str, stage: Stage) -> bool:
         """Whether GLSL function ``function`` does not exist in ``stage`` of this target."""
@@ -113,7 +123,13 @@ def varying_location(binding: str) -> int | None:
 
 # ----------------------------------------------------------------------------- GLSL 330 core
 
-GLSL = Target("glsl", "GLSL 330 core", "#version 330 core")
+_ALL_STAGES = frozenset(Stage)
+#: tessellation shaders need GLSL 4.00 (a core 3.3 context has none)
+_TESS_400 = {Stage.TESS_CONTROL: "#version 400 core", Stage.TESS_EVAL: "#version 400 core"}
+
+GLSL = Target(
+    "glsl", "GLSL 330 core", "#version 330 core", stages=_ALL_STAGES, stage_versions=_TESS_400
+)
 
 # ----------------------------------------------------------------------------- GLSL ES 3.00
 
@@ -278,11 +294,26 @@ GLSL_VULKAN = Target(
     uniform_block="cg_Uniforms",
     sampler_bindings=True,
     reserved=RESERVED | _VULKAN_RESERVED,
+    stages=_ALL_STAGES,
 )
 
 TARGETS: dict[str, Target] = {t.name: t for t in (GLSL, GLSL_ES, GLSL_COMPAT, GLSL_VULKAN)}
 
 DEFAULT = GLSL
+
+
+def feeding_geometry(target: Target) -> Target:
+    """``target`` for a vertex program whose outputs a geometry program reads (its varyings
+    named as the geometry program's inputs; the fragment program meets the geometry
+    program's outputs, which have the usual names)."""
+    if target.feeds_geometry:
+        return target
+    from dataclasses import replace
+
+    return replace(
+        target, name=f"{target.name}+gs", title=f"{target.title}, before a geometry stage",
+        feeds_geometry=True,
+    )
 
 
 def get_target(target: str | Target | None) -> Target:

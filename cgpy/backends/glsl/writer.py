@@ -11,12 +11,13 @@ varying arguments, calls it and stores its outputs.
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 
 from cgpy.backends.glsl import intrinsics as I
 from cgpy.backends.glsl.analysis import bare, normalize_target
 from cgpy.backends.glsl.context import Context, unsupported
 from cgpy.backends.glsl.expr import ExprWriter
+from cgpy.backends.glsl.geometry import emit_lines, layout_lines
 from cgpy.backends.glsl.helpers import GlslBackendError, Helpers, defined_functions
 from cgpy.backends.glsl.interface import Interface, InterfaceBuilder
 from cgpy.backends.glsl.names import Namer
@@ -95,6 +96,8 @@ class StmtWriter:
         self.ctx = ctx
         self.exprs = exprs
         self.names = local_names
+        #: a geometry program's output store (``InterfaceBuilder.sink``); None elsewhere
+        self.sink: Callable[[str, str, Type], str] | None = None
 
     def lines(self, s: N.Stmt, depth: int) -> list[str]:
         # past MAX_INDENT levels the lines are no further indented: 1,000 nested blocks would
@@ -141,6 +144,10 @@ class StmtWriter:
         return [INDENT * depth + self.var_decl_text(s) + ";"]
 
     def expr_stmt(self, s: N.ExprStmt, depth: int) -> list[str]:
+        if isinstance(s.expr, (N.EmitVertex, N.RestartStrip)):
+            if self.sink is None:
+                raise unsupported("emitVertex outside a geometry program", s.span)
+            return [INDENT * depth + line for line in emit_lines(self, s.expr)]
         return [INDENT * depth + self.expr_text(s.expr) + ";"]
 
     def if_(self, s: N.If, depth: int) -> list[str]:
@@ -319,8 +326,15 @@ class ProgramWriter:
 
     def write(self) -> GlslOutput:
         program, ctx = self.program, self.ctx
+        if program.stage not in self.target.stages:
+            raise unsupported(
+                f"{program.stage.value} programs ({self.target.title} has no such stage)",
+                program.entry.span,
+                self.target,
+            )
         structs = self.scan()
         builder = InterfaceBuilder(ctx, program, self.referenced)
+        self.builder = builder
         uniform_ids = builder.name_uniforms()
         for t in structs:  # declared in the program's order (each after what it uses)
             ctx.types.struct_name(t)
@@ -344,9 +358,10 @@ class ProgramWriter:
         sections = [
             "\n".join(
                 [
-                    self.target.version,
+                    self.target.version_for(program.stage),
                     *(f"#extension {x} : enable" for x in ctx.extensions),
                     *self.target.preamble,
+                    *layout_lines(program),
                 ]
             ),
             "\n\n".join(ctx.types.declarations),
@@ -382,6 +397,8 @@ class ProgramWriter:
             shadow = (p.var.id, ()) in ctx.shadow
             params.append(qual + ctx.types.decl(p.var.type, name, shadow))
         writer = StmtWriter(ctx, self.exprs, names)
+        if self.program.stage is N.Stage.GEOMETRY:
+            writer.sink = self.builder.sink
         assert fn.body is not None
         body = writer.body(fn.body, 0)
         head = f"{ctx.types.name(fn.return_type)} {ctx.functions[fn]}({', '.join(params)})"

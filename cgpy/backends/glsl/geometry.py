@@ -1,0 +1,53 @@
+"""What a geometry program adds to a GLSL shader: the primitive layouts and ``emitVertex``.
+
+``layout(triangles) in;`` and ``layout(triangle_strip, max_vertices = N) out;`` come from the
+program's ``Primitives`` (N as sema bounded it); ``emitVertex(a : POSITION, c : COLOR0)``
+becomes a store to each output (``InterfaceBuilder.sink``: the vertex stage's stores, COLOR
+clamped the same way) and ``EmitVertex();``, ``restartStrip()`` becomes ``EndPrimitive();``.
+GLSL leaves every output undefined after ``EmitVertex``; cgc's output does the same, so a
+vertex that leaves an attribute out gets whatever the driver has there.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+from cgpy.backends.glsl.analysis import bare
+from cgpy.backends.glsl.interface import units
+from cgpy.ir import nodes as N
+
+if TYPE_CHECKING:
+    from cgpy.backends.glsl.writer import StmtWriter
+
+_INPUTS = {
+    "POINT": "points",
+    "LINE": "lines",
+    "LINE_ADJ": "lines_adjacency",
+    "TRIANGLE": "triangles",
+    "TRIANGLE_ADJ": "triangles_adjacency",
+}
+_OUTPUTS = {"POINT_OUT": "points", "LINE_OUT": "line_strip", "TRIANGLE_OUT": "triangle_strip"}
+
+
+def layout_lines(program: N.Program) -> list[str]:
+    prims = program.primitives
+    if program.stage is not N.Stage.GEOMETRY or prims is None:
+        return []
+    return [
+        f"layout({_INPUTS[prims.input]}) in;",
+        f"layout({_OUTPUTS[prims.output]}, max_vertices = {prims.max_vertices}) out;",
+    ]
+
+
+def emit_lines(w: StmtWriter, e: N.EmitVertex | N.RestartStrip) -> list[str]:
+    if isinstance(e, N.RestartStrip):
+        return ["EndPrimitive();"]
+    assert w.sink is not None
+    out: list[str] = []
+    for value, b in zip(e.values, e.bindings, strict=True):
+        text = bare(w.exprs.expr(value))
+        for suffix, ut in units(value.type):
+            src = f"({text}){suffix}" if suffix else text
+            out.append(w.sink(b, src, ut))
+    out.append("EmitVertex();")
+    return out
