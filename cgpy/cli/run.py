@@ -1,6 +1,6 @@
 """``cgpy run``: draw a Cg vertex/fragment pair the way the lab's OpenGL/GLUT/Cg host did.
 
-    cgpy run VERTEX.cg FRAGMENT.cg [options] -o OUT.png
+    cgpy run VERTEX.cg FRAGMENT.cg [--geometry G.cg] [options] -o OUT.png
     cgpy run SCENE.toml [options] [-o OUT.png|OUT.gif|frame%03d.png]
 
 Options override the scene file.  Exit status: 0 done, 1 compile or runtime error, 2 usage.
@@ -86,6 +86,14 @@ def add_scene_options(p: argparse.ArgumentParser) -> None:
     g = p.add_argument_group("programs")
     g.add_argument("--vertex-entry", metavar="NAME", help="vertex entry function (main)")
     g.add_argument("--fragment-entry", metavar="NAME", help="fragment entry function (main)")
+    g.add_argument(
+        "--geometry",
+        metavar="G.cg",
+        help="a geometry program between the two: it runs on each primitive of the mesh (the "
+        "one its entry names: POINT, LINE, LINE_ADJ, TRIANGLE, TRIANGLE_ADJ) and what it "
+        "emits is rasterised",
+    )
+    g.add_argument("--geometry-entry", metavar="NAME", help="geometry entry function (main)")
     add_compiler_options(g)
     g = p.add_argument_group("camera and image")
     g.add_argument("--size", type=size_type(1, 16384), metavar="WxH", help="image size (512x512)")
@@ -228,6 +236,8 @@ def build_scene(args: argparse.Namespace) -> Any:
     scene = scene.with_overrides(
         vertex_entry=args.vertex_entry,
         fragment_entry=args.fragment_entry,
+        geometry=getattr(args, "geometry", None),
+        geometry_entry=getattr(args, "geometry_entry", None),
         mesh=args.mesh,
         size=args.size,
         clear=args.clear,
@@ -265,6 +275,8 @@ def compile_scene(scene: Any, args: argparse.Namespace) -> tuple[Any, Any]:
         scene.fragment_entry,
         defines=defines(args),
         include_dirs=args.include_dirs,
+        geometry_path=scene.geometry,
+        geometry_entry=scene.geometry_entry,
     )
     for w in warnings:
         print(w, file=sys.stderr)

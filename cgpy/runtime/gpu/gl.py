@@ -27,7 +27,9 @@ from cgpy.ir.types import SamplerKind, ScalarKind
 from cgpy.runtime.assets.meshes import Mesh
 from cgpy.runtime.assets.textures import load_for_sampler
 from cgpy.runtime.gpu.texture1d import Texture1D, clamp_cube_map
+from cgpy.backends.glsl.targets import feeding_geometry, get_target
 from cgpy.runtime.host.params import Bindings, HostProgram, TextureSpec, base_kind, missing_varyings
+from cgpy.runtime.host.primitives import MODES, primitive_indices
 from cgpy.runtime.host.renderer import (
     RenderResult,
     SceneRenderer,
@@ -165,7 +167,7 @@ def _split_log(log: str) -> dict[str, str]:
     parts: dict[str, str] = {}
     current = None
     for line in log.splitlines():
-        if line.strip() in ("vertex_shader", "fragment_shader"):
+        if line.strip() in ("vertex_shader", "fragment_shader", "geometry_shader"):
             current = line.strip()
             parts[current] = ""
         elif current is not None:
@@ -260,28 +262,42 @@ class GLRunner:
         import moderngl
 
         self.ctx = ctx if ctx is not None else create_context()
-        vertex.gpu()
+        self.geometry = vertex.geometry
+        if self.geometry is not None:
+            # the vertex program's varyings named for the geometry program to read
+            vertex.gpu(feeding_geometry(get_target(None)))  # type: ignore[arg-type]
+            self.geometry.gpu()
+        else:
+            vertex.gpu()
         fragment.gpu()
         self.vertex = vertex
         self.fragment = fragment
+        prims = self.geometry.compiled.ir.primitives if self.geometry is not None else None
+        self.primitive = prims.input if prims is not None else "TRIANGLE"
         self.size = (int(size[0]), int(size[1]))
         self._textures: dict[tuple[TextureSpec, SamplerKind], Any] = {}
         self._black: Any = None
         self._vao: Any = None
         self._buffers: list[Any] = []
         self.warnings: list[Diagnostic] = []
-        unmatched = missing_varyings(vertex, fragment)
+        unmatched = missing_varyings(self.geometry or vertex, fragment)
+        if self.geometry is not None:
+            unmatched += missing_varyings(vertex, self.geometry)
         if unmatched:
             raise CgError([d for e in unmatched for d in e.diagnostics])
         try:
             self.program = self.ctx.program(
-                vertex_shader=vertex.glsl, fragment_shader=fragment.glsl
+                vertex_shader=vertex.glsl,
+                fragment_shader=fragment.glsl,
+                geometry_shader=self.geometry.glsl if self.geometry is not None else None,
             )
         except moderngl.Error as e:
             log = str(e)
             parts = _split_log(log)
             if "vertex_shader" in parts:
                 raise _glsl_failure(vertex, parts["vertex_shader"], "compile") from None
+            if "geometry_shader" in parts and self.geometry is not None:
+                raise _glsl_failure(self.geometry, parts["geometry_shader"], "compile") from None
             if "fragment_shader" in parts:
                 raise _glsl_failure(fragment, parts["fragment_shader"], "compile") from None
             raise _glsl_failure(None, log, "link") from None
@@ -333,12 +349,13 @@ class GLRunner:
                 content.append((buf, "4f/i", attr.name))
                 warnings.append(warning)
             self._buffers.append(buf)
-        index = self.ctx.buffer(np.ascontiguousarray(mesh.indices, dtype=np.uint32).tobytes())
+        order = primitive_indices(mesh.indices, self.primitive)
+        index = self.ctx.buffer(np.ascontiguousarray(order, dtype=np.uint32).tobytes())
         self._buffers.append(index)
         self._vao = self.ctx.vertex_array(
             self.program, content, index_buffer=index, index_element_size=4
         )
-        self._vertex_count = int(mesh.indices.size)
+        self._vertex_count = int(order.size)
         self.warnings.extend(warnings)
         return warnings
 
@@ -359,7 +376,7 @@ class GLRunner:
     def apply(self, bindings: Bindings) -> None:
         """Write every bound uniform and put every sampler's texture on a unit."""
         written: dict[str, tuple[np.ndarray, str]] = {}
-        programs = (self.vertex, self.fragment)
+        programs = (self.vertex, self.fragment, *((self.geometry,) if self.geometry else ()))
         for b in bindings.uniforms:
             name = programs[b.program].glsl_name(b.var)
             label = programs[b.program].label
@@ -449,7 +466,8 @@ class GLRunner:
         self.ctx.disable_direct(TEXTURE_CUBE_MAP_SEAMLESS)
         r, g, b = (float(c) for c in clear[:3])
         fbo.clear(r, g, b, 1.0, depth=1.0, viewport=None)
-        self._vao.render(moderngl.TRIANGLES, vertices=self._vertex_count)
+        mode = getattr(moderngl, MODES[self.primitive][0])
+        self._vao.render(mode, vertices=self._vertex_count)
 
     def release(self) -> None:
         for obj in [

@@ -60,6 +60,9 @@ class HostProgram:
     glsl: str = ""
     compiled: Any = None  # the cgpy.api.CompiledProgram, when there is one
     reflection: Reflection | None = None
+    #: a vertex program's geometry program: the runners run it on each assembled primitive
+    #: before rasterising what it emits (``compile_programs(geometry=...)``)
+    geometry: HostProgram | None = None
 
     @classmethod
     def from_compiled(cls, compiled: Any, label: str | None = None) -> HostProgram:
@@ -602,18 +605,20 @@ def missing_varyings(vertex: HostProgram, fragment: HostProgram) -> list[CgError
     """One error per fragment input that no vertex output provides (WPOS and FACE come from
     the rasteriser, not from the vertex program)."""
     provided = {v.binding for v in vertex.outputs() if v.binding}
+    if vertex.stage is not Stage.VERTEX:  # a geometry program passes on what it emits
+        provided.add("POSITION")
     errors = []
     for v in fragment.inputs():
-        if v.binding in (None, "WPOS", "FACE"):
+        if v.binding in (None, "WPOS", "FACE", "PRIMITIVEID", "INSTANCEID"):
             continue
         if v.binding not in provided:
             offered = ", ".join(sorted(b for b in provided if b != "POSITION")) or "none"
             errors.append(
                 error(
                     "E3030",
-                    f"fragment program {fragment.label} reads '{v.cg_name}' : {v.binding}, "
-                    f"but vertex program {vertex.label} writes no {v.binding} "
-                    f"(it writes: {offered})",
+                    f"{fragment.stage.value} program {fragment.label} reads '{v.cg_name}' : "
+                    f"{v.binding}, but {vertex.stage.value} program {vertex.label} writes no "
+                    f"{v.binding} (it writes: {offered})",
                     v.span,
                 )
             )
@@ -632,16 +637,23 @@ def compile_programs(
     fragment_entry: str = "main",
     defines: Mapping[str, str] | None = None,
     include_dirs: Sequence[str] | None = None,
+    geometry_path: str | None = None,
+    geometry_entry: str = "main",
 ) -> tuple[HostProgram, HostProgram, list[str]]:
     """Compile the pair with ``cgpy.compile``; returns both and their rendered warnings.
-    Raises CgError for compile errors and for fragment inputs the vertex program lacks."""
+    Raises CgError for compile errors and for fragment inputs the vertex program lacks.
+    With ``geometry_path``, the geometry program is compiled too and rides on the vertex
+    program (``HostProgram.geometry``); the fragment program then meets its outputs."""
 
     progs = []
     warnings: list[str] = []
-    for path, entry, stage in (
+    stages = [
         (vertex_path, vertex_entry, Stage.VERTEX),
         (fragment_path, fragment_entry, Stage.FRAGMENT),
-    ):
+    ]
+    if geometry_path is not None:
+        stages.append((geometry_path, geometry_entry, Stage.GEOMETRY))
+    for path, entry, stage in stages:
         compiled = cgpy.compile(
             path,
             entry=entry,
@@ -652,8 +664,10 @@ def compile_programs(
         if compiled.diagnostics:
             warnings.append(compiled.render_diagnostics())
         progs.append(HostProgram.from_compiled(compiled, path))
-    vertex, fragment = progs
-    errors = missing_varyings(vertex, fragment)
+    vertex, fragment = progs[0], progs[1]
+    if len(progs) > 2:
+        vertex.geometry = progs[2]
+    errors = missing_varyings(vertex.geometry or vertex, fragment)
     if errors:
         raise CgError([d for e in errors for d in e.diagnostics], _sources(fragment))
     return vertex, fragment, warnings

@@ -148,7 +148,8 @@ class SceneRenderer:
         mesh: Mesh | None = None,
     ) -> None:
         self.scene = scene
-        self.programs = (vertex, fragment)
+        # a geometry program's uniforms bind as a third program's (Bindings.program == 2)
+        self.programs = (vertex, fragment, *((vertex.geometry,) if vertex.geometry else ()))
         self.mesh = mesh if mesh is not None else load_mesh(scene.mesh)
         routing = parse_routing(scene.attributes)
         self.runner = self.make_runner(vertex, fragment, scene.size)

@@ -40,7 +40,8 @@ DEFAULT_SIZE = (512, 512)
 DEFAULT_FPS = 25.0
 
 _TOP_KEYS = {
-    "vertex", "fragment", "vertex_entry", "fragment_entry", "mesh", "size", "clear",
+    "vertex", "fragment", "vertex_entry", "fragment_entry", "geometry", "geometry_entry",
+    "mesh", "size", "clear",
     "normalize", "filter", "camera", "state", "uniforms", "textures", "attributes", "animation",
 }  # fmt: skip
 _CAMERA_KEYS = {"eye", "center", "up", "fov", "near", "far", "rotate_y", "rotate_x"}
@@ -55,6 +56,9 @@ class Scene:
     fragment: str | None = None
     vertex_entry: str = "main"
     fragment_entry: str = "main"
+    #: a geometry program between the two (``cgpy run V.cg F.cg --geometry G.cg``)
+    geometry: str | None = None
+    geometry_entry: str = "main"
     mesh: str = "teapot"
     size: tuple[int, int] = DEFAULT_SIZE
     clear: tuple[float, float, float] = DEFAULT_CLEAR
@@ -217,10 +221,10 @@ def _load(name: str, base: Path, text: str) -> Scene:
         raise _fail(name, f"TOML syntax: {msg}", span) from None
     _check_keys(name, data, _TOP_KEYS, "at the top level")
     kw: dict[str, Any] = {"source": name}
-    for key in ("vertex", "fragment"):
+    for key in ("vertex", "fragment", "geometry"):
         if key in data:
             kw[key] = resolve_path(base, _string(name, key, data[key]))
-    for key in ("vertex_entry", "fragment_entry"):
+    for key in ("vertex_entry", "fragment_entry", "geometry_entry"):
         if key in data:
             kw[key] = _string(name, key, data[key])
     if "mesh" in data:
