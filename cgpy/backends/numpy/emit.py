@@ -443,7 +443,14 @@ class FunctionEmitter(ExprEmitter):
 
     def s_ExprStmt(self, s: ir.ExprStmt) -> None:
         e = s.expr
-        if isinstance(e, ir.Assign):
+        if isinstance(e, ir.EmitVertex):
+            values = ", ".join(
+                f"{b!r}: {self.e(v)}" for v, b in zip(e.values, e.bindings, strict=True)
+            )
+            self.line(f"ctx.emit_vertex({self.mcode()}, {{{values}}})")
+        elif isinstance(e, ir.RestartStrip):
+            self.line(f"ctx.restart_strip({self.mcode()})")
+        elif isinstance(e, ir.Assign):
             self.lvalue(e.target).store(self.e(e.value), self.m)
         elif isinstance(e, ir.IncDec):
             self.e(e)

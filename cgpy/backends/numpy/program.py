@@ -12,10 +12,13 @@ from __future__ import annotations
 import linecache
 import math
 from collections.abc import Mapping
+from dataclasses import replace
 from types import SimpleNamespace
 from typing import Any
 
 import numpy as np
+
+from cgpy.backends.numpy.geometry import GeometryOutput, assemble
 
 from cgpy.backends.numpy import runtime as rt
 from cgpy.backends.numpy.emit import EmitResult
@@ -174,15 +177,41 @@ class NumpyProgram:
             out = {k: v[:n] for k, v in out.items()}
         return out
 
-    def _run(
+    def run_geometry(
+        self,
+        inputs: Mapping[str, Any],
+        uniforms: Mapping[str, Any] | None = None,
+        *,
+        textures: Mapping[str, Any] | None = None,
+        count: int | None = None,
+    ) -> GeometryOutput:
+        """Run a geometry program over ``P`` primitives at once (one lane each).
+
+        ``inputs``: ``"POSITION"``, ``"TEXCOORD0"`` ... → ``(P, V, 4)``, the vertex program's
+        outputs for the ``V`` vertices of each primitive, in the primitive's order;
+        ``"PRIMITIVEID"`` → ``(P,)`` (default: 0, 1, 2, ...).  Returns what the program
+        emitted, assembled into output primitives (``numpy.geometry.assemble``).
+        """
+        p = self.program
+        if p.stage is not ir.Stage.GEOMETRY or p.primitives is None:
+            raise error("E3304", "run_geometry needs a geometry program")
+        n = _lane_count(inputs, count)
+        varyings = dict(inputs)
+        varyings.setdefault("PRIMITIVEID", np.arange(n, dtype=np.float64))
+        ctx = self._execute(n, varyings, uniforms or {}, textures or {}, None, None)[0]
+        prims = p.primitives
+        return assemble(ctx.emitted, n, prims.output, prims.max_vertices, self.float_dtype)
+
+    def _execute(
         self,
         n: int,
         varyings: Mapping[str, Any],
         uniforms: Mapping[str, Any],
         textures: Mapping[str, Any],
         helper: np.ndarray | None,
-        tracer: Any = None,
-    ) -> dict[str, np.ndarray]:
+        tracer: Any,
+    ) -> tuple[rt.LaneContext, Any]:
+        """Bind the inputs, run the entry; its lane context and its result."""
         p = self.program
         ctx = rt.LaneContext(n, p.stage, self.dtypes, check=self.check)
         ctx.trace = tracer  # trace mode: the hooks report to it (``numpy_trace``)
@@ -200,6 +229,19 @@ class NumpyProgram:
                 else:
                     args.append(bind.root(param.var))
             result = self._entry(ctx, g, *args)
+        return ctx, result
+
+    def _run(
+        self,
+        n: int,
+        varyings: Mapping[str, Any],
+        uniforms: Mapping[str, Any],
+        textures: Mapping[str, Any],
+        helper: np.ndarray | None,
+        tracer: Any = None,
+    ) -> dict[str, np.ndarray]:
+        p = self.program
+        ctx, result = self._execute(n, varyings, uniforms, textures, helper, tracer)
         outs = [q for q in p.entry.params if q.direction is not ir.Direction.IN]
         roots: dict[ir.Variable | None, Any] = {}
         if outs:
@@ -337,6 +379,20 @@ class _Binder:
         )
 
     def varying(self, iv: ir.InterfaceVar, t: Type) -> Any:
+        if iv.per_vertex:  # an AttribArray: (P, V, 4) in, one element per vertex
+            assert isinstance(t, ArrayType)
+            whole = self.varyings.get(iv.binding or iv.cg_name)
+            elements = []
+            for k in range(iv.per_vertex):
+                one = _Binder(self.prog, self.n, {}, {}, {})
+                if whole is not None:
+                    one.varyings = {iv.binding or iv.cg_name: np.asarray(whole)[:, k]}
+                elements.append(one.varying(replace(iv, per_vertex=0), t.element))
+            return rt.stack(elements)
+        if self.prog.stage is ir.Stage.GEOMETRY and self.varyings.get(iv.binding or "") is not None:
+            a = np.asarray(self.varyings[iv.binding or ""])
+            if a.ndim == 3:  # a per-vertex semantic read outside an AttribArray: vertex 0
+                self.varyings = {**self.varyings, iv.binding or "": a[:, 0]}
         kind = scalar_kind(t)
         if kind is None:
             raise error("E3304", f"varying {iv.cg_name} of type {t} is not numeric", iv.span)

@@ -109,6 +109,19 @@ class LaneContext:
         self.nan_site: np.ndarray | None = np.full(n, -1, np.int32) if check else None
         #: trace mode: the ``numpy_trace.Tracer`` following some lanes (None: not traced)
         self.trace: Any = None
+        #: a geometry program's emission, in program order: (mask, {binding: values}) per
+        #: ``emitVertex``, (mask, None) per ``restartStrip`` (``numpy.geometry.assemble``)
+        self.emitted: list[tuple[Mask, dict[str, np.ndarray] | None]] = []
+
+    def emit_vertex(self, mask: Mask, values: dict[str, np.ndarray]) -> None:
+        if mask is not False:
+            self.emitted.append((mask, {b: pad4(np.broadcast_to(v, (self.n,) + np.shape(v)[1:]),
+                                                self.n, self.float_dtype)
+                                        for b, v in values.items()}))  # fmt: skip
+
+    def restart_strip(self, mask: Mask) -> None:
+        if mask is not False:
+            self.emitted.append((mask, None))
 
     # -- derivatives over 2×2 quads (fragment stage); zero elsewhere and for uniform values
     def _flat(self, a: np.ndarray) -> bool:

@@ -31,7 +31,7 @@ import numpy as np
 
 from cgpy.backends.numpy.backend import load
 from cgpy.backends.numpy.texture import Texture
-from cgpy.core.diagnostics import CgError, Diagnostic
+from cgpy.core.diagnostics import CgError, Diagnostic, error
 from cgpy.ir.binding import attribute_location, varying_name
 from cgpy.ir.nodes import InterfaceVar
 from cgpy.ir.types import ArrayType, MatrixType, SamplerKind, SamplerType
@@ -40,6 +40,7 @@ from cgpy.runtime.assets.textures import BOUND_KINDS, load_for_sampler
 from cgpy.runtime.cpu import pipeline as cpu
 from cgpy.runtime.cpu.memory import frame_problem
 from cgpy.runtime.host.params import Bindings, HostProgram, TextureSpec, missing_varyings
+from cgpy.runtime.host.primitives import primitive_indices
 from cgpy.runtime.host.renderer import (
     RenderResult,
     SceneRenderer,
@@ -96,7 +97,10 @@ class CPURunner:
         too_large = frame_problem(int(size[0]), int(size[1]))
         if too_large is not None:
             raise too_large
-        unmatched = missing_varyings(vertex, fragment)
+        self.geometry = vertex.geometry
+        unmatched = missing_varyings(self.geometry or vertex, fragment)
+        if self.geometry is not None:
+            unmatched += missing_varyings(vertex, self.geometry)
         if unmatched:
             raise CgError([d for e in unmatched for d in e.diagnostics])
         self.vertex = vertex
@@ -114,7 +118,7 @@ class CPURunner:
                 check=check,
                 sources=getattr(p.compiled, "sources", None),
             )
-            for p in (vertex, fragment)
+            for p in (vertex, fragment, *((self.geometry,) if self.geometry else ()))
         )
         self.fragment_inputs = sorted(
             {v.binding for v in fragment.inputs() if v.binding is not None}
@@ -182,8 +186,8 @@ class CPURunner:
 
     def inputs(self, bindings: Bindings) -> tuple[list[dict[str, Any]], list[dict[str, Any]]]:
         """Per program (vertex, fragment): uniforms by Cg name, and textures by sampler name."""
-        uniforms: list[dict[str, Any]] = [{}, {}]
-        textures: list[dict[str, Any]] = [{}, {}]
+        uniforms: list[dict[str, Any]] = [{} for _ in self.programs]
+        textures: list[dict[str, Any]] = [{} for _ in self.programs]
         for b in bindings.uniforms:
             uniforms[b.program][b.var.cg_name] = b.value
         for s in bindings.samplers:
@@ -213,9 +217,15 @@ class CPURunner:
         w, h = self.size
         r, g, b = (float(c) for c in clear[:3])
         fb = cpu.Framebuffer(w, h, clear_color=(r, g, b, 1.0), gpu_model=self.gpu_model)
+        attributes, indices = self._attributes, self._indices
+        if self.geometry is not None:
+            # the vertex stage, then the geometry program on the primitives it names; what it
+            # emits is drawn as a mesh whose vertex stage passes its vertices on
+            attributes, indices = self.geometry_stage(vertex_stage(dict(attributes)))
+            vertex_stage = _emitted
         fb.draw(
-            self._attributes,
-            self._indices,
+            attributes,
+            indices,
             vertex_stage,
             fragment_stage,
             float_dtype=self.programs[1].float_dtype,
@@ -224,12 +234,38 @@ class CPURunner:
         )
         return fb
 
+    def geometry_stage(
+        self, outputs: dict[str, np.ndarray]
+    ) -> tuple[dict[str, np.ndarray], np.ndarray]:
+        """The geometry program over the mesh's primitives (``host.primitives``), fed the
+        vertex stage's ``outputs``; the emitted vertices and their triangles."""
+        assert self._indices is not None and self.geometry is not None
+        gp = self.programs[2]
+        prims = gp.program.primitives
+        assert prims is not None
+        if prims.output != "TRIANGLE_OUT":
+            raise error(
+                "E2106",
+                f"geometry program {self.geometry.label} emits {prims.output} primitives; "
+                "the NumPy backend rasterises triangles only (use --backend gpu)",
+                gp.program.entry.span,
+            )
+        order = primitive_indices(self._indices, prims.input)
+        inputs = {b: np.asarray(v)[order] for b, v in outputs.items()}
+        out = gp.run_geometry(
+            inputs, self._geometry_inputs[0], textures=self._geometry_inputs[1],
+            count=len(order),
+        )  # fmt: skip
+        return clamp_vertex_colors(dict(out.vertices)), out.primitives
+
     def draw(self, bindings: Bindings, clear: Sequence[float] = (0.0, 0.0, 0.3)) -> cpu.Framebuffer:
         """Draw the mesh once into a fresh framebuffer (kept as ``self.framebuffer``)."""
         if self._indices is None:
             raise RuntimeError("set_mesh() first")
-        (vu, fu), (vt, ft) = self.inputs(bindings)
-        vp, fp = self.programs
+        us, ts = self.inputs(bindings)
+        (vu, fu), (vt, ft) = us[:2], ts[:2]
+        self._geometry_inputs = (us[2], ts[2]) if self.geometry is not None else ({}, {})
+        vp, fp = self.programs[:2]
         w, h = self.size
         recorder = (
             Recorder(w, h, vp, fp, _sources(self.vertex), _sources(self.fragment))
@@ -312,6 +348,11 @@ class CPUSceneRenderer(SceneRenderer):
         """One frame: (h, w, 4) uint8 RGBA, bottom row first (in check mode its report is
         kept, as ``render_result`` keeps it)."""
         return self.render_result(frame).image
+
+
+def _emitted(attrs: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+    """The vertex stage of a geometry program's output: its vertices as they are."""
+    return attrs
 
 
 #: vertex outputs clamped to [0, 1] before interpolation (see ``clamp_vertex_colors``)
