@@ -24,6 +24,7 @@ import cgpy
 from cgpy.core import codes
 from cgpy.core.codes import CODES, EXAMPLE_KINDS, TABLE, Severity
 from cgpy.core.diagnostics import CgError, Diagnostic
+from cgpy.ir.nodes import Stage
 
 CODE = re.compile(r"^[EW]\d{4}$")
 #: calls whose first argument is a code, and the severity they give it
@@ -166,7 +167,7 @@ def test_entry_is_well_formed(entry: codes.Code) -> None:
     assert entry.kind in EXAMPLE_KINDS
     assert entry.meaning and "\n" not in entry.meaning and not entry.meaning.endswith(".")
     assert entry.example.strip()
-    assert entry.stage in (None, "vertex", "fragment")
+    assert entry.stage in (None, *(s.value for s in Stage))
     assert entry.cgc is None or re.fullmatch(r"C\d{4}", entry.cgc)
 
 
@@ -234,7 +235,7 @@ WITH_CGC = [c for c in TABLE if c.cgc and c.kind == "cg"]
 def test_cgc_reports_the_recorded_code(entry: codes.Code, tmp_path: Path) -> None:
     path = tmp_path / "example.cg"
     path.write_text(entry.example + "\n")
-    profile = "glslv" if entry.stage == "vertex" else "glslf"
+    profile = {"vertex": "glslv", "geometry": "glslg"}.get(entry.stage or "", "glslf")
     result = run_cgc(path, profile)
     assert entry.cgc in [d.code for d in result.diagnostics], result.stderr
 

@@ -28,7 +28,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--entry", default="main", help="entry function (default: main)")
     p.add_argument(
         "--stage",
-        choices=["vertex", "fragment"],
+        choices=["vertex", "fragment", "geometry", "tess-control", "tess-eval"],
         help="vertex or fragment (inferred from the entry's outputs when clear)",
     )
     p.add_argument(

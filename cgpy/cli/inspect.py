@@ -13,7 +13,9 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("inspect", help="list a Cg program's parameters")
     p.add_argument("file", help="the .cg file")
     p.add_argument("--entry", default="main", help="entry function (default: main)")
-    p.add_argument("--stage", choices=["vertex", "fragment"])
+    p.add_argument(
+        "--stage", choices=["vertex", "fragment", "geometry", "tess-control", "tess-eval"]
+    )
     p.add_argument("--json", action="store_true", help="print JSON instead of a table")
     add_compiler_options(p)
     p.set_defaults(handler=run)

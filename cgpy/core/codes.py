@@ -208,6 +208,27 @@ TABLE = (
          "float4 main() : COLOR { float y; float x = (y = 1, 2); return x; }"),
     Code("E1099", E, "a statement or an expression the checker does not know (a cgpy bug)",
          "(no known input: the parser builds only nodes the checker handles)", "text"),
+    Code("E1100", E, "a semantic on a call argument other than emitVertex's",
+         "float f(float x) { return x; }\n"
+         "float4 main(float4 c : COLOR0) : COLOR { return f(c.x : TEXCOORD0); }"),
+    Code("E1101", E, "an emitVertex argument with no semantic, written or inferred from the "
+         "variable it names",
+         "TRIANGLE void main(AttribArray<float4> p : POSITION)\n"
+         "{ float4 c = p[1]; emitVertex(p[0], c); }", stage="geometry", cgc="C6021"),
+    Code("E1102", E, "an emitVertex argument bound to a semantic a geometry program cannot "
+         "output",
+         "TRIANGLE void main(AttribArray<float4> p : POSITION)\n"
+         "{ emitVertex(p[0], p[1] : TEXCOORD9); }", stage="geometry", cgc="C6027"),
+    Code("E1103", E, "an emitVertex argument that is no number or vector (a struct, a matrix, "
+         "a bool)",
+         "TRIANGLE void main(AttribArray<float4> p : POSITION)\n"
+         "{ emitVertex(p[0], float2x2(1, 2, 3, 4) : TEXCOORD0); }", stage="geometry"),
+    Code("E1104", E, "restartStrip() called with arguments",
+         "TRIANGLE void main(AttribArray<float4> p : POSITION)\n"
+         "{ emitVertex(p[0]); restartStrip(1); }", stage="geometry"),
+    Code("E1105", E, "a template type that is not AttribArray<T>, InputPatch<T, N> or "
+         "OutputPatch<T, N>, or one written without its size",
+         "TRIANGLE void main(Array<float4> p : POSITION) { }", stage="geometry"),
     # -- E2xxx: entry points, semantics, backends --------------------------------------------
     Code("E2001", E, "no function has the entry name (main, or -entry / --vertex-entry)",
          "float4 shade() : COLOR { return 1; }"),
@@ -248,6 +269,26 @@ TABLE = (
          "float4 main() : COLOR { return ls[1].c; }"),
     Code("E2020", E, "a uniform parameter of the entry declared out or inout",
          "float4 main(uniform inout float k) : COLOR { return k; }", cgc="C5110"),
+    Code("E2100", E, "a geometry program that names no input primitive (POINT, LINE, LINE_ADJ, "
+         "TRIANGLE, TRIANGLE_ADJ)",
+         "void main(AttribArray<float4> p : POSITION) { emitVertex(p[0]); }",
+         stage="geometry", cgc="C6022"),
+    Code("E2101", E, "emitVertex or restartStrip reached from a vertex or fragment program",
+         "float4 main(float4 p : POSITION) : POSITION { emitVertex(p : POSITION); return p; }",
+         stage="vertex", cgc="C3004"),
+    Code("E2103", E, "a geometry program that names two input or two output primitives",
+         "TRIANGLE LINE void main(AttribArray<float4> p : POSITION) { emitVertex(p[0]); }",
+         stage="geometry"),
+    Code("E2104", E, "a tessellation program without a patch size (PATCH_N)",
+         "gp5tcp void main(AttribArray<float4> p : POSITION, out float4 o : POSITION)\n"
+         "{ o = p[0]; }", stage="tess-control"),
+    Code("E2105", E, "a tessellation evaluation program without a domain (TRIANGLES, QUADS, "
+         "ISOLINES)",
+         "gp5tep PATCH_4 void main(AttribArray<float4> p : POSITION, out float4 o : POSITION)\n"
+         "{ o = p[0]; }", stage="tess-eval"),
+    Code("E2106", E, "the NumPy backend cannot run this geometry or tessellation program (it "
+         "rasterises triangles only, and runs no tessellation)",
+         "cgpy run v.cg f.cg --geometry lines.cg --backend numpy  # lines.cg: LINE_OUT", "cmd"),
     Code("E2901", E, "a valid Cg program uses something the GLSL backend cannot express",
          "float4 main(uniform sampler2D s, float2 uv : TEXCOORD0) : COLOR\n"
          "{\n    sampler2D t = s;\n    return tex2D(t, uv);\n}", "glsl"),
@@ -256,8 +297,9 @@ TABLE = (
          "opened", 'cgpy.compile("no_such_file.cg")', "python"),
     Code("E3002", E, "an input file cannot be read or is malformed (an OBJ without faces, a "
          "file that is no image)", "cgpy run v.cg f.cg --mesh empty.obj", "cmd"),
-    Code("E3003", E, "an unknown stage name (vertex or fragment)",
-         'cgpy.compile("float4 main() : COLOR { return 1; }", stage="geometry")', "python"),
+    Code("E3003", E, "an unknown stage name (vertex, fragment, geometry, tess-control, "
+         "tess-eval)",
+         'cgpy.compile("float4 main() : COLOR { return 1; }", stage="hull")', "python"),
     Code("E3004", E, "an output file cannot be written (no such folder, a parent that is a "
          "file, a directory in its place, no permission)",
          "cgpy run v.cg f.cg -o no/such/folder/out.png", "cmd"),
@@ -408,6 +450,13 @@ TABLE = (
          "            float4 t3 : TEXCOORD3, float4 t4 : TEXCOORD4, float4 t5 : TEXCOORD5,\n"
          "            float4 t6 : TEXCOORD6, float4 t7 : TEXCOORD7, float4 extra) : COLOR\n"
          "{ return t0 + extra; }"),
+    Code("W2100", W, "an unknown word before a function's return type (cgc ignores it)",
+         "FOO TRIANGLE void main(AttribArray<float4> p : POSITION) { emitVertex(p[0]); }",
+         stage="geometry", cgc="C7022"),
+    Code("W2101", W, "a geometry program's out parameter or return value, which reaches no one "
+         "(only emitVertex outputs vertices)",
+         "TRIANGLE void main(AttribArray<float4> p : POSITION, out float4 c : COLOR)\n"
+         "{ c = 1; emitVertex(p[0]); }", stage="geometry"),
     Code("W3001", W, "a uniform that nothing sets keeps its default (or 0)",
          "cgpy run v.cg f.cg   # f.cg: uniform float gain; no --uniform gain=...", "cmd"),
     Code("W3002", W, "a sampler without a texture reads (0, 0, 0, 1)",

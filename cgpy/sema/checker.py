@@ -362,9 +362,9 @@ class Checker:
             decl.name_span,
             tags=self.function_tags(decl),
         )
-        for p in params:
-            if p.semantic and not p.uniform:
-                self.semantics[p.var] = p.semantic
+        for param in params:
+            if param.semantic and not param.uniform:
+                self.semantics[param.var] = param.semantic
         same = self.functions.setdefault(decl.name, [])
         for other in same:
             if [p.var.type for p in other.params] == [p.var.type for p in params]:

@@ -10,15 +10,23 @@ E1101 here; a semantic a geometry program cannot output is C6027, E1102.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from typing import Any, Protocol
 
+from cgpy.core.source import Span
 from cgpy.frontend import ast
 from cgpy.ir import binding
 from cgpy.ir import nodes as ir
-from cgpy.ir.types import ArrayType, ScalarType, VectorType, MatrixType
+from cgpy.ir.types import ArrayType, MatrixType, ScalarType, VectorType
 
-if TYPE_CHECKING:
-    from cgpy.sema.expressions import ExpressionChecker
+
+class ExpressionChecker(Protocol):
+    """What this module needs of ``sema.expressions.ExpressionChecker`` (which calls it)."""
+
+    c: Any  # the statement checker: functions, note_emission, semantic_of
+
+    def check(self, node: ast.Expr) -> ir.Expr: ...
+
+    def fail(self, code: str, message: str, span: Span | None, *notes: str) -> Exception: ...
 
 #: what one emitted vertex may carry (gp4gp's output semantics)
 GEOMETRY_OUTPUTS = frozenset(
@@ -87,4 +95,5 @@ def inferred_semantic(x: ExpressionChecker, e: ir.Expr) -> str | None:
         e = e.base
     if not isinstance(e, ir.VarRef):
         return None
-    return x.c.semantic_of(e.var)
+    found: str | None = x.c.semantic_of(e.var)
+    return found

@@ -19,6 +19,8 @@ What cgc says, asked one case at a time (cgc 3.1, gp4gp/glslg/gp5tcp/gp5tep):
 
 from __future__ import annotations
 
+from collections.abc import Iterable, Iterator
+
 from cgpy.core.diagnostics import DiagnosticBag
 from cgpy.frontend import ast
 from cgpy.ir import nodes as ir
@@ -251,7 +253,7 @@ def count_emits(entry: ir.Function, order: list[ir.Function]) -> int:
     return MAX_VERTICES if n is None else max(1, min(n, MAX_VERTICES))
 
 
-def _sum(parts) -> int | None:
+def _sum(parts: Iterable[int | None]) -> int | None:
     total = 0
     for p in parts:
         if p is None:
@@ -260,7 +262,7 @@ def _sum(parts) -> int | None:
     return total
 
 
-def _walk_expr(e: ir.Expr):
+def _walk_expr(e: ir.Expr) -> Iterator[ir.Expr | ir.Stmt]:
     from cgpy.ir.walk import walk
 
     return walk(e)

@@ -15,7 +15,6 @@ from cgpy.ir import nodes as ir
 from cgpy.ir.types import ScalarType, Type, VectorType, component_count
 from cgpy.ir.walk import walk
 
-
 #: GL's least GL_MAX_GEOMETRY_TOTAL_OUTPUT_COMPONENTS: the vertices one invocation may emit
 #: times the components of each (a vec4 per output semantic) stays within it
 TOTAL_OUTPUT_COMPONENTS = 1024

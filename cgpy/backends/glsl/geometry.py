@@ -10,14 +10,15 @@ vertex that leaves an attribute out gets whatever the driver has there.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from collections.abc import Callable
 
 from cgpy.backends.glsl.analysis import bare
 from cgpy.backends.glsl.interface import units
 from cgpy.ir import nodes as N
+from cgpy.ir.types import Type
 
-if TYPE_CHECKING:
-    from cgpy.backends.glsl.writer import StmtWriter
+#: ``InterfaceBuilder.sink``: the statement storing a value to an output semantic
+Sink = Callable[[str, str, Type], str]
 
 _INPUTS = {
     "POINT": "points",
@@ -39,15 +40,17 @@ def layout_lines(program: N.Program) -> list[str]:
     ]
 
 
-def emit_lines(w: StmtWriter, e: N.EmitVertex | N.RestartStrip) -> list[str]:
+def emit_lines(
+    expr: Callable[[N.Expr], str], sink: Sink, e: N.EmitVertex | N.RestartStrip
+) -> list[str]:
+    """The statements of one ``emitVertex`` (``expr`` writes a value, ``sink`` stores it)."""
     if isinstance(e, N.RestartStrip):
         return ["EndPrimitive();"]
-    assert w.sink is not None
     out: list[str] = []
     for value, b in zip(e.values, e.bindings, strict=True):
-        text = bare(w.exprs.expr(value))
+        text = bare(expr(value))
         for suffix, ut in units(value.type):
             src = f"({text}){suffix}" if suffix else text
-            out.append(w.sink(b, src, ut))
+            out.append(sink(b, src, ut))
     out.append("EmitVertex();")
     return out

@@ -147,7 +147,8 @@ class StmtWriter:
         if isinstance(s.expr, (N.EmitVertex, N.RestartStrip)):
             if self.sink is None:
                 raise unsupported("emitVertex outside a geometry program", s.span)
-            return [INDENT * depth + line for line in emit_lines(self, s.expr)]
+            lines = emit_lines(self.exprs.expr, self.sink, s.expr)
+            return [INDENT * depth + line for line in lines]
         return [INDENT * depth + self.expr_text(s.expr) + ";"]
 
     def if_(self, s: N.If, depth: int) -> list[str]:

@@ -22,9 +22,10 @@ from __future__ import annotations
 from cgpy.backends.numpy.emit import ModuleEmitter
 from cgpy.backends.numpy.program import NumpyProgram
 from cgpy.backends.numpy.runtime import PRECISIONS, LaneContext
+from cgpy.core.diagnostics import error
 from cgpy.core.source import SourceRegistry
 from cgpy.core.stack import run_deep
-from cgpy.ir.nodes import Program
+from cgpy.ir.nodes import Program, Stage
 
 __all__ = ["emit", "load", "NumpyProgram", "LaneContext", "PRECISIONS"]
 
@@ -52,6 +53,13 @@ def load(
     the intrinsics table); ``max_loop_iterations`` bounds every loop (error E3301 beyond).
     ``trace`` emits the tracing mode (``cgpy.backends.numpy.trace``): run it with a ``Tracer``.
     """
+    if program.stage in (Stage.TESS_CONTROL, Stage.TESS_EVAL):
+        raise error(
+            "E2106",
+            f"the NumPy backend runs no tessellation programs ('{program.entry.name}' is a "
+            f"{program.stage.value} program); draw it with --backend gpu",
+            program.entry.span,
+        )
     emitter = ModuleEmitter(program, check=check, strict=strict, sources=sources, trace=trace)
     emitted = run_deep(emitter.emit)  # the emitter recurses once per nesting level
     return NumpyProgram(

@@ -96,8 +96,8 @@ def assemble(
             done = pos >= 2
             odd = (pos % 2) == 1
             a = np.where(odd, prev1[lanes], prev2[lanes])
-            b = np.where(odd, prev2[lanes], prev1[lanes])
-            prim = np.stack([a, b, ids], axis=1)
+            second = np.where(odd, prev2[lanes], prev1[lanes])
+            prim = np.stack([a, second, ids], axis=1)
         prims.append(prim[done])
         sources.append(lanes[done])
         order.append(np.full(int(done.sum()), r))

@@ -18,10 +18,9 @@ from typing import Any
 
 import numpy as np
 
-from cgpy.backends.numpy.geometry import GeometryOutput, assemble
-
 from cgpy.backends.numpy import runtime as rt
 from cgpy.backends.numpy.emit import EmitResult
+from cgpy.backends.numpy.geometry import GeometryOutput, assemble
 from cgpy.backends.numpy.trace import traced_intrinsic, wants_lookup
 from cgpy.backends.numpy.values import value_shape, zero_code
 from cgpy.core.diagnostics import error

@@ -21,13 +21,13 @@ from typing import Any
 
 import numpy as np
 
+from cgpy.backends.glsl.targets import feeding_geometry, get_target
 from cgpy.core.diagnostics import CgError, Diagnostic, Severity, error
 from cgpy.core.source import Span
 from cgpy.ir.types import SamplerKind, ScalarKind
 from cgpy.runtime.assets.meshes import Mesh
 from cgpy.runtime.assets.textures import load_for_sampler
 from cgpy.runtime.gpu.texture1d import Texture1D, clamp_cube_map
-from cgpy.backends.glsl.targets import feeding_geometry, get_target
 from cgpy.runtime.host.params import Bindings, HostProgram, TextureSpec, base_kind, missing_varyings
 from cgpy.runtime.host.primitives import MODES, primitive_indices
 from cgpy.runtime.host.renderer import (
