@@ -474,6 +474,11 @@ class _Builder:
             return ast.DeclStmt(built.span, built)
         return built
 
+    def b_attributed_decl(self, node, span):
+        # `[precise] float4 p = ...;` (gp5 profiles): the attribute asks the compiler to keep
+        # the arithmetic as written, which cgpy always does
+        return self.build(node.children[-1])
+
     def b_expr_stmt(self, node, span):
         return ast.ExprStmt(span, self.build(node.children[0]) if node.children else None)
 

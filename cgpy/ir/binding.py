@@ -88,7 +88,7 @@ _PER_VERTEX = {"POSITION", "PSIZE", "FOGCOORD", "COLOR0", "COLOR1", "BCOL0", "BC
 }
 #: per-primitive inputs of geometry programs (gp4gp) and tessellation programs (gp5tcp/gp5tep)
 GEOMETRY_INPUT_BUILTINS = {"PRIMITIVEID", "INSTANCEID"}
-TESS_INPUT_BUILTINS = {"PRIMITIVEID", "CONTROLPOINT_ID", "UV", "EDGETESS", "INNERTESS"}
+TESS_INPUT_BUILTINS = {"PRIMITIVEID", "CONTROLPOINT_ID", "UV", "TESSCOORD"}
 TESS_OUTPUTS = {"EDGETESS", "INNERTESS"}
 
 
@@ -99,6 +99,8 @@ def _is_valid_between(binding: str, stage: Stage, direction: Direction) -> bool:
         numbered and numbered.group(1) == "TEXCOORD" and int(numbered.group(2)) < 8
     ):
         return True
+    if numbered and numbered.group(1) == "ATTR" and stage is not Stage.GEOMETRY:
+        return int(numbered.group(2)) < 16  # gp5's generic attributes between the stages
     if direction is Direction.IN:
         if stage is Stage.GEOMETRY:
             return binding in GEOMETRY_INPUT_BUILTINS

@@ -518,7 +518,8 @@ class Primitives:
     ``max_vertices`` bounds the vertices one invocation emits.  Tessellation: ``vertices`` is
     the patch size (``PATCH_N``), ``output_vertices`` the control program's output patch,
     ``domain`` TRIANGLES, QUADS or ISOLINES, ``partitioning`` and ``winding`` the evaluation
-    program's layout (GLSL's words: ``equal_spacing``, ``ccw``).
+    program's layout (GLSL's words: ``equal_spacing``, ``cw``; cgc's defaults), ``output``
+    POINT_MODE where it emits points.
     """
 
     input: str = ""
@@ -528,7 +529,7 @@ class Primitives:
     output_vertices: int = 0
     domain: str = ""
     partitioning: str = "equal_spacing"
-    winding: str = "ccw"
+    winding: str = "cw"
 
 
 @dataclass(eq=False)

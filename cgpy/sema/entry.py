@@ -442,6 +442,8 @@ def _check_slots(leaves: list[ir.InterfaceVar], stage: ir.Stage, diags: Diagnost
     for v in leaves:
         if v.variability is not ir.Variability.VARYING or v.binding is None:
             continue
+        if v.binding in binding.TESS_OUTPUTS:
+            continue  # float[3] : EDGETESS is the one array of tessellation levels
         vertex_input = stage is ir.Stage.VERTEX and v.direction is ir.Direction.IN
         n = _slot_count(v.type)
         for k in range(1, n):

@@ -29,8 +29,8 @@ from cgpy.sema.constant import fold
 #: the stages that take primitives (or patches) rather than single vertices
 PRIMITIVE_STAGES = frozenset({ir.Stage.GEOMETRY, ir.Stage.TESS_CONTROL, ir.Stage.TESS_EVAL})
 #: semantics of one value per primitive, never an AttribArray
-PER_PRIMITIVE = frozenset({"PRIMITIVEID", "INSTANCEID", "CONTROLPOINT_ID", "UV", "EDGETESS",
-                           "INNERTESS"})
+PER_PRIMITIVE = frozenset({"PRIMITIVEID", "INSTANCEID", "CONTROLPOINT_ID", "UV", "TESSCOORD",
+                           "EDGETESS", "INNERTESS"})
 
 #: input primitive → (vertices per primitive, the output primitive it implies)
 INPUT_PRIMITIVES: dict[str, tuple[int, str]] = {
@@ -61,14 +61,13 @@ PROFILE_STAGES: dict[str, ir.Stage] = {
 
 #: tessellation domains (gp5tep) → GLSL's layout word
 DOMAINS = {"TRIANGLES": "triangles", "QUADS": "quads", "ISOLINES": "isolines"}
-#: partitioning and winding words cgc's gp5tep takes → GLSL's
+#: partitioning and winding words cgc's gp5tep takes → GLSL's (defaults: SPACE_EQUAL, ORDER_CW)
 PARTITIONING = {
-    "INTEGER": "equal_spacing",
-    "EQUAL": "equal_spacing",
-    "FRACTIONAL_ODD": "fractional_odd_spacing",
-    "FRACTIONAL_EVEN": "fractional_even_spacing",
+    "SPACE_EQUAL": "equal_spacing",
+    "SPACE_FRACTIONAL_ODD": "fractional_odd_spacing",
+    "SPACE_FRACTIONAL_EVEN": "fractional_even_spacing",
 }
-WINDING = {"CW": "cw", "CCW": "ccw"}
+WINDING = {"ORDER_CW": "cw", "ORDER_CCW": "ccw"}
 
 #: the most vertices gp4gp lets one invocation emit when it cannot count them
 MAX_VERTICES = 256
@@ -89,6 +88,7 @@ def is_known(tag: str) -> bool:
         or tag in DOMAINS
         or tag in PARTITIONING
         or tag in WINDING
+        or tag == "POINT_MODE"
         or patch_size(tag) is not None
     )
 
@@ -191,10 +191,11 @@ def primitives_of(
     winds = [WINDING[t] for t in tags if t in WINDING]
     return ir.Primitives(
         input="PATCH",
+        output="POINT_MODE" if "POINT_MODE" in tags else "",
         vertices=patch,
         domain=domains[0],
         partitioning=parts[0] if parts else "equal_spacing",
-        winding=winds[0] if winds else "ccw",
+        winding=winds[0] if winds else "cw",
     )
 
 

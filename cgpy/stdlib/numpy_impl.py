@@ -164,6 +164,11 @@ def smoothstep(ctx: Any, a: Array, b: Array, x: Array) -> Array:
 
 
 @_quiet
+def fma(ctx: Any, a: Array, b: Array, c: Array) -> Array:
+    a, b, c = _bc(a, b, c)
+    return a * b + c
+
+
 def lerp(ctx: Any, a: Array, b: Array, w: Array) -> Array:
     a, b, w = _bc(a, b, w)
     return a + w * (b - a)
@@ -582,6 +587,11 @@ def scale_one(args: Args, ref: Array) -> Array:
 
 def scale_first(args: Args, ref: Array) -> Array:
     return np.broadcast_to(_abs(args[0]), np.shape(ref))
+
+
+def scale_fma(args: Args, ref: Array) -> Array:
+    a, b, c = _bc(*[_abs(x) for x in args])
+    return a * b + c
 
 
 def scale_lerp(args: Args, ref: Array) -> Array:
