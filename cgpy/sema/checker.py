@@ -68,6 +68,8 @@ class Checker:
         #: the semantics of locals declared with one (``float3 v : TEXCOORD1 = ...``) and of
         #: varying parameters: what an ``emitVertex`` argument naming them is bound to
         self.semantics: dict[ir.Variable, str] = {}
+        #: parameters declared ``AttribArray<T>`` (their size is the entry's primitive's)
+        self.attrib_arrays: set[ir.Variable] = set()
         #: per function: where it calls emitVertex or restartStrip (geometry programs only)
         self.emissions: dict[ir.Function | None, list[Span]] = {}
 
@@ -362,9 +364,11 @@ class Checker:
             decl.name_span,
             tags=self.function_tags(decl),
         )
-        for param in params:
+        for param, p_decl in zip(params, decl.params, strict=False):
             if param.semantic and not param.uniform:
                 self.semantics[param.var] = param.semantic
+            if p_decl.type.name == "AttribArray" and p_decl.type.element is not None:
+                self.attrib_arrays.add(param.var)
         same = self.functions.setdefault(decl.name, [])
         for other in same:
             if [p.var.type for p in other.params] == [p.var.type for p in params]:

@@ -85,6 +85,7 @@ class CheckerContext(Protocol):
     diags: DiagnosticBag
     scope: Scope
     functions: dict[str, list[ir.Function]]
+    attrib_arrays: set[ir.Variable]
 
     def visible(self, thing: object) -> bool: ...
 

@@ -83,6 +83,16 @@ class CgcLenientExpressions(ExpressionChecker):
             self._rest(node.value)
             raise
 
+    def x_IndexExpr(self, node: ast.IndexExpr) -> ir.Expr:
+        if isinstance(node.base, ast.Name):
+            var = self.c.scope.lookup(node.base.name)
+            if var is not None and var in self.c.attrib_arrays:
+                # an AttribArray parameter takes its size from the call (cgc instantiates the
+                # function per caller); a function no one calls has none to check against
+                self._rest(node.index)
+                raise Unknown()
+        return super().x_IndexExpr(node)
+
     def _rest(self, node: ast.Expr) -> None:
         try:
             self.check(node)

@@ -1,4 +1,6 @@
-"""What a geometry program adds to a GLSL shader: the primitive layouts and ``emitVertex``.
+"""What a geometry program adds to a GLSL shader: the primitive layouts and ``emitVertex``;
+and a tessellation program's layout (``layout(vertices = N) out;``, ``layout(quads,
+equal_spacing, cw) in;``).
 
 ``layout(triangles) in;`` and ``layout(triangle_strip, max_vertices = N) out;`` come from the
 program's ``Primitives`` (N as sema bounded it); ``emitVertex(a : POSITION, c : COLOR0)``
@@ -32,7 +34,16 @@ _OUTPUTS = {"POINT_OUT": "points", "LINE_OUT": "line_strip", "TRIANGLE_OUT": "tr
 
 def layout_lines(program: N.Program) -> list[str]:
     prims = program.primitives
-    if program.stage is not N.Stage.GEOMETRY or prims is None:
+    if prims is None:
+        return []
+    if program.stage is N.Stage.TESS_CONTROL:
+        return [f"layout(vertices = {prims.output_vertices}) out;"]
+    if program.stage is N.Stage.TESS_EVAL:
+        words = [prims.domain, prims.partitioning, prims.winding]
+        if prims.output == "POINT_MODE":
+            words.append("point_mode")
+        return [f"layout({', '.join(words)}) in;"]
+    if program.stage is not N.Stage.GEOMETRY:
         return []
     return [
         f"layout({_INPUTS[prims.input]}) in;",

@@ -56,10 +56,13 @@ from cgpy.ir.types import (
 _CLAMPED = {"COLOR0", "COLOR1", "BCOL0", "BCOL1"}
 #: what a varying slot nobody writes holds
 UNWRITTEN = "vec4(0.0, 0.0, 0.0, 1.0)"
-#: a geometry program's inputs: ``in vec4 cg_gs_TEXCOORD0[]``, which a vertex program written
-#: for a target that ``feeds_geometry`` writes (its fragment-side names are the geometry
-#: program's outputs)
+#: a geometry (or tessellation control) program's inputs: ``in vec4 cg_gs_TEXCOORD0[]``, which
+#: a vertex program written for a target that ``feeds_geometry`` writes (its fragment-side
+#: names are the geometry program's outputs)
 GEOMETRY_INPUT_PREFIX = "cg_gs_"
+#: what a tessellation control program writes per control point and the evaluation program
+#: reads: ``cg_tc_TEXCOORD0[]``
+TESS_PREFIX = "cg_tc_"
 
 
 @dataclass
@@ -346,16 +349,27 @@ class InterfaceBuilder:
         table = self._varyings_in if direction == "in" else self._varyings_out
         if b not in table:
             stage = self.ctx.stage
-            # a geometry stage reads what the vertex stage wrote under other names than it
-            # writes itself (GLSL has no way to give one shader's input and output one name)
-            between = (stage is N.Stage.VERTEX and self.target.feeds_geometry) or (
-                stage is N.Stage.GEOMETRY and direction == "in"
-            )
+            # a geometry or tessellation stage reads what the stage before wrote under other
+            # names than it writes itself (GLSL has no way to give one shader's input and
+            # output one name): vertex → cg_gs_B → (geometry | tess control) → cg_tc_B →
+            # tess evaluation → cg_B → fragment
+            prefix = {
+                (N.Stage.VERTEX, "out"): GEOMETRY_INPUT_PREFIX if self.target.feeds_geometry
+                else "",
+                (N.Stage.GEOMETRY, "in"): GEOMETRY_INPUT_PREFIX,
+                (N.Stage.TESS_CONTROL, "in"): GEOMETRY_INPUT_PREFIX,
+                (N.Stage.TESS_CONTROL, "out"): TESS_PREFIX,
+                (N.Stage.TESS_EVAL, "in"): TESS_PREFIX,
+            }.get((stage, direction), "")
             base = binding.varying_name(b)
-            name = self.ctx.namer.reserve(GEOMETRY_INPUT_PREFIX + b if between else base)
+            name = self.ctx.namer.reserve(prefix + b if prefix else base)
             table[b] = name
             decls = self.out.inputs if direction == "in" else self.out.outputs
-            array = "[]" if stage is N.Stage.GEOMETRY and direction == "in" else ""
+            arrayed = (
+                direction == "in" and stage in (N.Stage.GEOMETRY, N.Stage.TESS_CONTROL,
+                                                 N.Stage.TESS_EVAL)
+            ) or (direction == "out" and stage is N.Stage.TESS_CONTROL)  # fmt: skip
+            array = "[]" if arrayed else ""
             if self.target.legacy_io:
                 decls.append(f"varying vec4 {name};")
             elif self.target.varying_locations:
@@ -372,14 +386,35 @@ class InterfaceBuilder:
         return table[b]
 
     def vertex_source(self, b: str, i: int) -> str:
-        """The vec4 a geometry program reads for semantic ``b`` of input vertex ``i``."""
+        """The vec4 a geometry or tessellation program reads for semantic ``b`` of input
+        vertex (control point) ``i``, or for a per-primitive semantic."""
         if b == "POSITION":
             return f"gl_in[{i}].gl_Position"
         if b == "PSIZE":
             return f"vec4(gl_in[{i}].gl_PointSize, 0.0, 0.0, 1.0)"
         if b in ("PRIMITIVEID", "INSTANCEID"):
-            return "vec4(float(gl_PrimitiveIDIn), 0.0, 0.0, 1.0)"
+            name = "gl_PrimitiveIDIn" if self.ctx.stage is N.Stage.GEOMETRY else "gl_PrimitiveID"
+            return f"vec4(float({name}), 0.0, 0.0, 1.0)"
+        if b == "CONTROLPOINT_ID":
+            return "vec4(float(gl_InvocationID), 0.0, 0.0, 1.0)"
+        if b == "TESSCOORD":
+            return "vec4(gl_TessCoord, 1.0)"
+        if b == "UV":
+            return "vec4(gl_TessCoord.xy, 0.0, 1.0)"
         return f"{self.varying(b, 'in')}[{i}]"
+
+    def tess_sink(self, b: str, src: str, t: Type, k: int) -> str:
+        """A tessellation control program's store of output slot ``k`` to ``b``: per control
+        point (``gl_out[gl_InvocationID]``, ``cg_tc_B[gl_InvocationID]``) or a level."""
+        if b == "EDGETESS":
+            return f"gl_TessLevelOuter[{k}] = {to_float(src, t)};"
+        if b == "INNERTESS":
+            return f"gl_TessLevelInner[{k}] = {to_float(src, t)};"
+        if b == "POSITION":
+            return f"gl_out[gl_InvocationID].gl_Position = {to_vec4(src, t)};"
+        if b == "PSIZE":
+            return f"gl_out[gl_InvocationID].gl_PointSize = {to_float(src, t)};"
+        return f"{self.varying(b, 'out')}[gl_InvocationID] = {to_vec4(src, t)};"
 
     def sink(self, b: str, src: str, t: Type) -> str:
         """The statement storing output slot ``src`` (Cg type ``t``) to semantic ``b``."""
@@ -388,7 +423,7 @@ class InterfaceBuilder:
                 return f"gl_PrimitiveID = int({to_float(src, t)});"
             if b == "LAYER":
                 return f"gl_Layer = int({to_float(src, t)});"
-        if self.ctx.stage in (N.Stage.VERTEX, N.Stage.GEOMETRY):
+        if self.ctx.stage in (N.Stage.VERTEX, N.Stage.GEOMETRY, N.Stage.TESS_EVAL):
             if b == "POSITION":
                 return f"gl_Position = {to_vec4(src, t)};"
             if b == "PSIZE":
@@ -428,11 +463,23 @@ class InterfaceBuilder:
         if stage is N.Stage.VERTEX and direction is N.Direction.IN:
             loc = binding.attribute_location(b)
             return self._attributes[loc] if loc is not None else "", loc
-        if direction is N.Direction.IN and stage is N.Stage.GEOMETRY:
-            special = {"POSITION": "gl_in", "PSIZE": "gl_in", "PRIMITIVEID": "gl_PrimitiveIDIn"}
+        between = (N.Stage.GEOMETRY, N.Stage.TESS_CONTROL, N.Stage.TESS_EVAL)
+        if direction is N.Direction.IN and stage in between:
+            special = {
+                "POSITION": "gl_in", "PSIZE": "gl_in", "CONTROLPOINT_ID": "gl_InvocationID",
+                "TESSCOORD": "gl_TessCoord", "UV": "gl_TessCoord",
+                "PRIMITIVEID": "gl_PrimitiveIDIn" if stage is N.Stage.GEOMETRY
+                else "gl_PrimitiveID",
+            }  # fmt: skip
             if b in special:
                 return special[b], None
             return self._varyings_in[b], self.varying_location(b)
+        if stage is N.Stage.TESS_CONTROL:
+            special = {"POSITION": "gl_out", "PSIZE": "gl_out", "EDGETESS": "gl_TessLevelOuter",
+                       "INNERTESS": "gl_TessLevelInner"}  # fmt: skip
+            if b in special:
+                return special[b], None
+            return self._varyings_out[b], self.varying_location(b)
         if direction is N.Direction.IN:
             special = {"WPOS": "gl_FragCoord", "FACE": "gl_FrontFacing"}
             if b in special:
@@ -440,7 +487,7 @@ class InterfaceBuilder:
             return self._varyings_in[b], self.varying_location(b)
         if stage is N.Stage.GEOMETRY and b in ("PRIMITIVEID", "LAYER"):
             return {"PRIMITIVEID": "gl_PrimitiveID", "LAYER": "gl_Layer"}[b], None
-        if stage in (N.Stage.VERTEX, N.Stage.GEOMETRY):
+        if stage in (N.Stage.VERTEX, N.Stage.GEOMETRY, N.Stage.TESS_EVAL):
             special = {"POSITION": "gl_Position", "PSIZE": "gl_PointSize"}
             if b.startswith("CLP"):
                 return f"gl_ClipDistance[{int(b[3:])}]", None
@@ -486,8 +533,21 @@ class InterfaceBuilder:
                             stmt
                         )
                 continue
-            if ctx.stage is N.Stage.GEOMETRY:
+            if ctx.stage is N.Stage.GEOMETRY or (
+                ctx.stage in (N.Stage.TESS_CONTROL, N.Stage.TESS_EVAL)
+                and leaf.direction is N.Direction.IN
+            ):
                 self.plan_geometry_leaf(leaf)
+                continue
+            if ctx.stage is N.Stage.TESS_CONTROL:
+                root = self.root_text(leaf)
+                for k, (suffix, ut) in enumerate(units(leaf.type)):
+                    b = leaf.binding if leaf.binding in binding.TESS_OUTPUTS else binding_at(
+                        leaf.binding, k, ctx.stage, leaf.direction
+                    )
+                    self.out.output_writes.append(self.tess_sink(b, root + suffix, ut, k))
+                name, location = self.glsl_name_of(leaf.binding, leaf.direction)
+                self.slots[leaf] = Slot(name, location)
                 continue
             root = self.root_text(leaf)
             is_in = leaf.direction is N.Direction.IN
@@ -526,7 +586,7 @@ class InterfaceBuilder:
         for i in vertices:
             at = "" if i is None else f"[{i}]"
             for k, (suffix, ut) in enumerate(units(leaf.type)):
-                b = binding_at(leaf.binding, k, N.Stage.GEOMETRY, leaf.direction)
+                b = binding_at(leaf.binding, k, self.ctx.stage, leaf.direction)
                 src = self.vertex_source(b, 0 if i is None else i)
                 stmts.append(f"{root}{at}{suffix} = {from_vec4(src, ut)};")
         name, location = self.glsl_name_of(leaf.binding, leaf.direction)

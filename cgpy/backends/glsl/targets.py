@@ -114,6 +114,8 @@ VARYING_LOCATIONS: dict[str, int] = {
     "BCOL0": 10,
     "BCOL1": 11,
     "FOGCOORD": 12,
+    # gp5's generic attributes between the vertex, tessellation and geometry stages
+    **{f"ATTR{i}": 13 + i for i in range(16)},
 }
 
 
