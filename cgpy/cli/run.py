@@ -1,6 +1,7 @@
 """``cgpy run``: draw a Cg vertex/fragment pair the way the lab's OpenGL/GLUT/Cg host did.
 
     cgpy run VERTEX.cg FRAGMENT.cg [--geometry G.cg] [options] -o OUT.png
+    cgpy run VERTEX.cg FRAGMENT.cg --tess-control TC.cg --tess-eval TE.cg [options] -o OUT.png
     cgpy run SCENE.toml [options] [-o OUT.png|OUT.gif|frame%03d.png]
 
 Options override the scene file.  Exit status: 0 done, 1 compile or runtime error, 2 usage.
@@ -94,6 +95,17 @@ def add_scene_options(p: argparse.ArgumentParser) -> None:
         "emits is rasterised",
     )
     g.add_argument("--geometry-entry", metavar="NAME", help="geometry entry function (main)")
+    g.add_argument(
+        "--tess-control",
+        metavar="TC.cg",
+        help="a tessellation control program (gp5tcp PATCH_N): the mesh's indices are drawn "
+        "as patches of N (PATCH_3: its triangles); needs --tess-eval; GPU only",
+    )
+    g.add_argument("--tess-control-entry", metavar="NAME", help="its entry function (main)")
+    g.add_argument(
+        "--tess-eval", metavar="TE.cg", help="a tessellation evaluation program (gp5tep)"
+    )
+    g.add_argument("--tess-eval-entry", metavar="NAME", help="its entry function (main)")
     add_compiler_options(g)
     g = p.add_argument_group("camera and image")
     g.add_argument("--size", type=size_type(1, 16384), metavar="WxH", help="image size (512x512)")
@@ -238,6 +250,10 @@ def build_scene(args: argparse.Namespace) -> Any:
         fragment_entry=args.fragment_entry,
         geometry=getattr(args, "geometry", None),
         geometry_entry=getattr(args, "geometry_entry", None),
+        tess_control=getattr(args, "tess_control", None),
+        tess_control_entry=getattr(args, "tess_control_entry", None),
+        tess_eval=getattr(args, "tess_eval", None),
+        tess_eval_entry=getattr(args, "tess_eval_entry", None),
         mesh=args.mesh,
         size=args.size,
         clear=args.clear,
@@ -259,6 +275,8 @@ def build_scene(args: argparse.Namespace) -> Any:
         raise UsageError(f"{option} {value}: {reason}")
     if scene.vertex is None or scene.fragment is None:
         raise UsageError(f"{scene.source}: the scene names no 'vertex' and 'fragment' programs")
+    if (scene.tess_control is None) != (scene.tess_eval is None):
+        raise UsageError("--tess-control and --tess-eval go together")
     return scene
 
 
@@ -277,10 +295,18 @@ def compile_scene(scene: Any, args: argparse.Namespace) -> tuple[Any, Any]:
         include_dirs=args.include_dirs,
         geometry_path=scene.geometry,
         geometry_entry=scene.geometry_entry,
+        tess_paths=_tess_paths(scene),
+        tess_entries=(scene.tess_control_entry, scene.tess_eval_entry),
     )
     for w in warnings:
         print(w, file=sys.stderr)
     return vertex, fragment
+
+
+def _tess_paths(scene: Any) -> tuple[str, str] | None:
+    if scene.tess_control is None or scene.tess_eval is None:
+        return None  # build_scene has refused one without the other
+    return str(scene.tess_control), str(scene.tess_eval)
 
 
 def default_output(args: argparse.Namespace, scene: Any) -> str:

@@ -289,6 +289,16 @@ TABLE = (
     Code("E2106", E, "the NumPy backend cannot run this geometry or tessellation program (it "
          "rasterises triangles only, and runs no tessellation)",
          "cgpy run v.cg f.cg --geometry lines.cg --backend numpy  # lines.cg: LINE_OUT", "cmd"),
+    Code("E2107", E, "a tessellation control program without an evaluation program, or the "
+         "other way round",
+         "from cgpy.runtime.host.params import HostProgram\n"
+         "from cgpy.runtime.host.primitives import stages_problem\n"
+         "v = HostProgram('v.cg', cgpy.ir.nodes.Stage.VERTEX, [])\n"
+         "v.tess_control = HostProgram('tc.cg', cgpy.ir.nodes.Stage.TESS_CONTROL, [])\n"
+         "stages_problem(v)", "python"),
+    Code("E2108", E, "a geometry program and tessellation programs in one draw (the runners "
+         "take one or the other)",
+         "cgpy run v.cg f.cg --geometry g.cg --tess-control tc.cg --tess-eval te.cg", "cmd"),
     Code("E2901", E, "a valid Cg program uses something the GLSL backend cannot express",
          "float4 main(uniform sampler2D s, float2 uv : TEXCOORD0) : COLOR\n"
          "{\n    sampler2D t = s;\n    return tex2D(t, uv);\n}", "glsl"),

@@ -97,6 +97,16 @@ class CPURunner:
         too_large = frame_problem(int(size[0]), int(size[1]))
         if too_large is not None:
             raise too_large
+        if vertex.tess_control is not None or vertex.tess_eval is not None:
+            tess = vertex.tess_control or vertex.tess_eval
+            assert tess is not None
+            span = tess.compiled.ir.entry.span if tess.compiled is not None else None
+            raise error(
+                "E2106",
+                f"the NumPy backend runs no tessellation programs ({tess.label}); draw them "
+                "with --backend gpu",
+                span,
+            )
         self.geometry = vertex.geometry
         unmatched = missing_varyings(self.geometry or vertex, fragment)
         if self.geometry is not None:

@@ -29,7 +29,7 @@ from cgpy.runtime.assets.meshes import Mesh
 from cgpy.runtime.assets.textures import load_for_sampler
 from cgpy.runtime.gpu.texture1d import Texture1D, clamp_cube_map
 from cgpy.runtime.host.params import Bindings, HostProgram, TextureSpec, base_kind, missing_varyings
-from cgpy.runtime.host.primitives import MODES, primitive_indices
+from cgpy.runtime.host.primitives import MODES, patch_indices, primitive_indices, stages_problem
 from cgpy.runtime.host.renderer import (
     RenderResult,
     SceneRenderer,
@@ -167,7 +167,10 @@ def _split_log(log: str) -> dict[str, str]:
     parts: dict[str, str] = {}
     current = None
     for line in log.splitlines():
-        if line.strip() in ("vertex_shader", "fragment_shader", "geometry_shader"):
+        if line.strip() in (
+            "vertex_shader", "fragment_shader", "geometry_shader", "tess_control_shader",
+            "tess_evaluation_shader",
+        ):  # fmt: skip
             current = line.strip()
             parts[current] = ""
         elif current is not None:
@@ -263,26 +266,35 @@ class GLRunner:
 
         self.ctx = ctx if ctx is not None else create_context()
         self.geometry = vertex.geometry
-        if self.geometry is not None:
-            # the vertex program's varyings named for the geometry program to read
+        self.tess = (vertex.tess_control, vertex.tess_eval)
+        between = vertex.between()
+        stages_problem(vertex)
+        if between:
+            # the vertex program's varyings named for the next program to read
             vertex.gpu(feeding_geometry(get_target(None)))  # type: ignore[arg-type]
-            self.geometry.gpu()
+            for p in between:
+                p.gpu()
         else:
             vertex.gpu()
         fragment.gpu()
         self.vertex = vertex
         self.fragment = fragment
+        self.between = between
         prims = self.geometry.compiled.ir.primitives if self.geometry is not None else None
         self.primitive = prims.input if prims is not None else "TRIANGLE"
+        tc = vertex.tess_control
+        #: control points per patch where tessellation programs run (else 0)
+        self.patch = tc.compiled.ir.primitives.vertices if tc is not None else 0
         self.size = (int(size[0]), int(size[1]))
         self._textures: dict[tuple[TextureSpec, SamplerKind], Any] = {}
         self._black: Any = None
         self._vao: Any = None
         self._buffers: list[Any] = []
         self.warnings: list[Diagnostic] = []
-        unmatched = missing_varyings(self.geometry or vertex, fragment)
-        if self.geometry is not None:
-            unmatched += missing_varyings(vertex, self.geometry)
+        chain = [vertex, *between, fragment]
+        unmatched = [
+            e for a, b in zip(chain, chain[1:], strict=False) for e in missing_varyings(a, b)
+        ]
         if unmatched:
             raise CgError([d for e in unmatched for d in e.diagnostics])
         try:
@@ -290,14 +302,21 @@ class GLRunner:
                 vertex_shader=vertex.glsl,
                 fragment_shader=fragment.glsl,
                 geometry_shader=self.geometry.glsl if self.geometry is not None else None,
+                tess_control_shader=self.tess[0].glsl if self.tess[0] is not None else None,
+                tess_evaluation_shader=self.tess[1].glsl if self.tess[1] is not None else None,
             )
         except moderngl.Error as e:
             log = str(e)
             parts = _split_log(log)
             if "vertex_shader" in parts:
                 raise _glsl_failure(vertex, parts["vertex_shader"], "compile") from None
-            if "geometry_shader" in parts and self.geometry is not None:
-                raise _glsl_failure(self.geometry, parts["geometry_shader"], "compile") from None
+            for key, prog in (
+                ("geometry_shader", self.geometry),
+                ("tess_control_shader", self.tess[0]),
+                ("tess_evaluation_shader", self.tess[1]),
+            ):
+                if key in parts and prog is not None:
+                    raise _glsl_failure(prog, parts[key], "compile") from None
             if "fragment_shader" in parts:
                 raise _glsl_failure(fragment, parts["fragment_shader"], "compile") from None
             raise _glsl_failure(None, log, "link") from None
@@ -349,7 +368,11 @@ class GLRunner:
                 content.append((buf, "4f/i", attr.name))
                 warnings.append(warning)
             self._buffers.append(buf)
-        order = primitive_indices(mesh.indices, self.primitive)
+        order = (
+            patch_indices(mesh.indices, self.patch)
+            if self.patch
+            else primitive_indices(mesh.indices, self.primitive)
+        )
         index = self.ctx.buffer(np.ascontiguousarray(order, dtype=np.uint32).tobytes())
         self._buffers.append(index)
         self._vao = self.ctx.vertex_array(
@@ -376,7 +399,7 @@ class GLRunner:
     def apply(self, bindings: Bindings) -> None:
         """Write every bound uniform and put every sampler's texture on a unit."""
         written: dict[str, tuple[np.ndarray, str]] = {}
-        programs = (self.vertex, self.fragment, *((self.geometry,) if self.geometry else ()))
+        programs = (self.vertex, self.fragment, *self.between)
         for b in bindings.uniforms:
             name = programs[b.program].glsl_name(b.var)
             label = programs[b.program].label
@@ -466,6 +489,10 @@ class GLRunner:
         self.ctx.disable_direct(TEXTURE_CUBE_MAP_SEAMLESS)
         r, g, b = (float(c) for c in clear[:3])
         fbo.clear(r, g, b, 1.0, depth=1.0, viewport=None)
+        if self.patch:
+            self.ctx.patch_vertices = self.patch
+            self._vao.render(moderngl.PATCHES, vertices=self._vertex_count)
+            return
         mode = getattr(moderngl, MODES[self.primitive][0])
         self._vao.render(mode, vertices=self._vertex_count)
 

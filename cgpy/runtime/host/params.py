@@ -63,6 +63,19 @@ class HostProgram:
     #: a vertex program's geometry program: the runners run it on each assembled primitive
     #: before rasterising what it emits (``compile_programs(geometry=...)``)
     geometry: HostProgram | None = None
+    #: a vertex program's tessellation control and evaluation programs (the GPU runs them
+    #: on patches of the mesh's indices)
+    tess_control: HostProgram | None = None
+    tess_eval: HostProgram | None = None
+
+    def between(self) -> tuple[HostProgram, ...]:
+        """The programs a vertex program's output goes through before the fragment program,
+        in the order the runners index their parameters (``Bindings.program`` 2, 3, ...)."""
+        return tuple(p for p in (self.tess_control, self.tess_eval, self.geometry) if p)
+
+    def last_before_fragment(self) -> HostProgram:
+        """The program whose outputs the fragment program reads."""
+        return self.geometry or self.tess_eval or self
 
     @classmethod
     def from_compiled(cls, compiled: Any, label: str | None = None) -> HostProgram:
@@ -601,6 +614,12 @@ def pragma_default(prog: HostProgram, var: InterfaceVar) -> np.ndarray | None:
     return None
 
 
+#: inputs the pipeline itself provides, not the program before
+_FROM_THE_PIPELINE = (
+    None, "WPOS", "FACE", "PRIMITIVEID", "INSTANCEID", "CONTROLPOINT_ID", "TESSCOORD", "UV"
+)
+
+
 def missing_varyings(vertex: HostProgram, fragment: HostProgram) -> list[CgError]:
     """One error per fragment input that no vertex output provides (WPOS and FACE come from
     the rasteriser, not from the vertex program)."""
@@ -609,7 +628,7 @@ def missing_varyings(vertex: HostProgram, fragment: HostProgram) -> list[CgError
         provided.add("POSITION")
     errors = []
     for v in fragment.inputs():
-        if v.binding in (None, "WPOS", "FACE", "PRIMITIVEID", "INSTANCEID"):
+        if v.binding in _FROM_THE_PIPELINE:
             continue
         if v.binding not in provided:
             offered = ", ".join(sorted(b for b in provided if b != "POSITION")) or "none"
@@ -639,6 +658,8 @@ def compile_programs(
     include_dirs: Sequence[str] | None = None,
     geometry_path: str | None = None,
     geometry_entry: str = "main",
+    tess_paths: tuple[str, str] | None = None,
+    tess_entries: tuple[str, str] = ("main", "main"),
 ) -> tuple[HostProgram, HostProgram, list[str]]:
     """Compile the pair with ``cgpy.compile``; returns both and their rendered warnings.
     Raises CgError for compile errors and for fragment inputs the vertex program lacks.
@@ -653,6 +674,9 @@ def compile_programs(
     ]
     if geometry_path is not None:
         stages.append((geometry_path, geometry_entry, Stage.GEOMETRY))
+    if tess_paths is not None:
+        stages.append((tess_paths[0], tess_entries[0], Stage.TESS_CONTROL))
+        stages.append((tess_paths[1], tess_entries[1], Stage.TESS_EVAL))
     for path, entry, stage in stages:
         compiled = cgpy.compile(
             path,
@@ -665,9 +689,13 @@ def compile_programs(
             warnings.append(compiled.render_diagnostics())
         progs.append(HostProgram.from_compiled(compiled, path))
     vertex, fragment = progs[0], progs[1]
-    if len(progs) > 2:
-        vertex.geometry = progs[2]
-    errors = missing_varyings(vertex.geometry or vertex, fragment)
+    rest = progs[2:]
+    if geometry_path is not None:
+        vertex.geometry = rest.pop(0)
+    if tess_paths is not None:
+        vertex.tess_control, vertex.tess_eval = rest
+    chain = [vertex, *vertex.between(), fragment]
+    errors = [e for a, b in zip(chain, chain[1:], strict=False) for e in missing_varyings(a, b)]
     if errors:
         raise CgError([d for e in errors for d in e.diagnostics], _sources(fragment))
     return vertex, fragment, warnings

@@ -1,4 +1,5 @@
-"""How a triangle mesh feeds a geometry program: the primitives it is drawn as.
+"""How a triangle mesh feeds a geometry program (the primitives it is drawn as) and
+tessellation programs (``patch_indices``: patches of N consecutive indices).
 
 The lab's meshes are indexed triangles.  A geometry program names the primitive it takes, and
 both runners assemble the same ones from the mesh's triangles (GL's vertex order for each):
@@ -14,7 +15,11 @@ both runners assemble the same ones from the mesh's triangles (GL's vertex order
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
+
+from cgpy.core.diagnostics import error
 
 #: input primitive → (moderngl mode name, vertices per primitive)
 MODES: dict[str, tuple[str, int]] = {
@@ -41,6 +46,30 @@ def primitive_indices(indices: np.ndarray, primitive: str) -> np.ndarray:
     if primitive == "TRIANGLE_ADJ":
         return _adjacency(tris)
     raise ValueError(f"unknown primitive {primitive!r}")
+
+
+def patch_indices(indices: np.ndarray, size: int) -> np.ndarray:
+    """Patches of ``size`` control points: consecutive indices of the triangle list (PATCH_3
+    patches are the mesh's triangles), the incomplete last patch dropped."""
+    flat = np.asarray(indices, dtype=np.int64).reshape(-1)
+    return flat[: len(flat) - len(flat) % size].reshape(-1, size)
+
+
+def stages_problem(vertex: Any) -> None:
+    """The stages a vertex program is followed by must make a pipeline the runners draw:
+    tessellation needs both programs, and a geometry program does not follow them here."""
+    tc, te, g = vertex.tess_control, vertex.tess_eval, vertex.geometry
+    if (tc is None) != (te is None):
+        raise error(
+            "E2107",
+            "tessellation needs a control and an evaluation program (--tess-control and "
+            "--tess-eval)",
+        )
+    if tc is not None and g is not None:
+        raise error(
+            "E2108",
+            "cgpy's runners draw a geometry program or tessellation programs, not both",
+        )
 
 
 def _adjacency(tris: np.ndarray) -> np.ndarray:

@@ -148,8 +148,9 @@ class SceneRenderer:
         mesh: Mesh | None = None,
     ) -> None:
         self.scene = scene
-        # a geometry program's uniforms bind as a third program's (Bindings.program == 2)
-        self.programs = (vertex, fragment, *((vertex.geometry,) if vertex.geometry else ()))
+        # geometry and tessellation programs' uniforms bind as further programs'
+        # (Bindings.program 2, 3, ...: HostProgram.between's order)
+        self.programs = (vertex, fragment, *vertex.between())
         self.mesh = mesh if mesh is not None else load_mesh(scene.mesh)
         routing = parse_routing(scene.attributes)
         self.runner = self.make_runner(vertex, fragment, scene.size)

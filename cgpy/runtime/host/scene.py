@@ -41,7 +41,7 @@ DEFAULT_FPS = 25.0
 
 _TOP_KEYS = {
     "vertex", "fragment", "vertex_entry", "fragment_entry", "geometry", "geometry_entry",
-    "mesh", "size", "clear",
+    "tess_control", "tess_control_entry", "tess_eval", "tess_eval_entry", "mesh", "size", "clear",
     "normalize", "filter", "camera", "state", "uniforms", "textures", "attributes", "animation",
 }  # fmt: skip
 _CAMERA_KEYS = {"eye", "center", "up", "fov", "near", "far", "rotate_y", "rotate_x"}
@@ -59,6 +59,11 @@ class Scene:
     #: a geometry program between the two (``cgpy run V.cg F.cg --geometry G.cg``)
     geometry: str | None = None
     geometry_entry: str = "main"
+    #: tessellation programs between them (``--tess-control TC.cg --tess-eval TE.cg``)
+    tess_control: str | None = None
+    tess_control_entry: str = "main"
+    tess_eval: str | None = None
+    tess_eval_entry: str = "main"
     mesh: str = "teapot"
     size: tuple[int, int] = DEFAULT_SIZE
     clear: tuple[float, float, float] = DEFAULT_CLEAR
@@ -221,10 +226,13 @@ def _load(name: str, base: Path, text: str) -> Scene:
         raise _fail(name, f"TOML syntax: {msg}", span) from None
     _check_keys(name, data, _TOP_KEYS, "at the top level")
     kw: dict[str, Any] = {"source": name}
-    for key in ("vertex", "fragment", "geometry"):
+    for key in ("vertex", "fragment", "geometry", "tess_control", "tess_eval"):
         if key in data:
             kw[key] = resolve_path(base, _string(name, key, data[key]))
-    for key in ("vertex_entry", "fragment_entry", "geometry_entry"):
+    for key in (
+        "vertex_entry", "fragment_entry", "geometry_entry", "tess_control_entry",
+        "tess_eval_entry",
+    ):  # fmt: skip
         if key in data:
             kw[key] = _string(name, key, data[key])
     if "mesh" in data:
