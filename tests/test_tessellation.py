@@ -172,3 +172,46 @@ def test_the_cpu_runner_refuses_tessellation(tmp_path: Path) -> None:
     with pytest.raises(CgError) as info:
         CPURunner(vertex, fragment, (8, 8))
     assert info.value.diagnostics[0].code == "E2106"
+
+
+#: cgc's profile for each stage
+_PROFILES = {
+    "vertex": "glslv",
+    "fragment": "glslf",
+    "geometry": "glslg",
+    "tess-control": "gp5tcp",
+    "tess-eval": "gp5tep",
+}
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(shutil.which("cgc") is None, reason="cgc (NVIDIA Cg Toolkit) is not installed")
+@pytest.mark.skipif(not TESS.is_dir(), reason="the Cg Toolkit's examples are not installed")
+def test_every_entry_cgc_accepts_in_the_toolkits_geometry_and_tessellation_files() -> None:
+    """Each (file, function, stage) of the toolkit's geometry and tessellation examples that
+    cgc compiles, cgpy compiles, and writes GLSL for."""
+    import re
+
+    examples = TESS.parent.parent
+    files = sorted(
+        [*TESS.glob("*/*.cg"), *(examples / "OpenGL/advanced").glob("gs_*/*.cg"),
+         *examples.glob("Direct3D1*/advanced/gs_*/*.cg")]
+    )  # fmt: skip
+    head = re.compile(r"^(?:\w+\s+)*?(?:void|float[34])\s*\n?\s*(\w+)\s*\(", re.M)
+    checked, failures = 0, []
+    for f in files:
+        for name in sorted(set(head.findall(f.read_text()))):
+            for stage, profile in _PROFILES.items():
+                run = subprocess.run(
+                    ["cgc", "-profile", profile, "-entry", name, str(f), "-o", "/dev/null"],
+                    capture_output=True, text=True,
+                )  # fmt: skip
+                if run.returncode != 0:
+                    continue
+                checked += 1
+                try:
+                    assert cgpy.compile(f, entry=name, stage=stage).glsl
+                except CgError as e:
+                    failures.append(f"{f.name} {name} {stage}: {e.diagnostics[0].message}")
+    assert checked >= 50
+    assert not failures, "\n".join(failures)

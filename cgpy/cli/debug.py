@@ -83,6 +83,13 @@ def run(args: argparse.Namespace) -> int:
         return 1
     if getattr(args, "quality", None) not in (None, "draft", "default"):
         print("cgpy debug: note: traces one sample per pixel (--quality ignored)", file=sys.stderr)
+    if scene.geometry or scene.tess_control or scene.tess_eval:
+        print(
+            "cgpy debug: error: --geometry, --tess-control and --tess-eval are for cgpy run "
+            "(it traces vertex and fragment programs only)",
+            file=sys.stderr,
+        )
+        return 2
     try:
         vertex, fragment = compile_scene(scene, args)
         traces = trace_pixels(

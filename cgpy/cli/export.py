@@ -57,6 +57,13 @@ def run(args: argparse.Namespace) -> int:
     except CgError as e:
         print(render_error(e), file=sys.stderr)
         return 1
+    if scene.geometry or scene.tess_control or scene.tess_eval:
+        print(
+            "cgpy export: error: --geometry, --tess-control and --tess-eval are for cgpy run "
+            "(WebGL2 has no geometry or tessellation shaders)",
+            file=sys.stderr,
+        )
+        return 2
     try:
         vertex, fragment = compile_scene(scene, args)
         document, warnings = page_document(scene, vertex, fragment, title=args.title)

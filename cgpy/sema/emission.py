@@ -16,7 +16,7 @@ from cgpy.core.source import Span
 from cgpy.frontend import ast
 from cgpy.ir import binding
 from cgpy.ir import nodes as ir
-from cgpy.ir.types import ArrayType, MatrixType, ScalarType, VectorType
+from cgpy.ir.types import ArrayType, ScalarKind, ScalarType, VectorType
 
 
 class ExpressionChecker(Protocol):
@@ -54,18 +54,12 @@ def check(x: ExpressionChecker, node: ast.CallExpr) -> ir.Expr:
         sem_node = arg.semantic if isinstance(arg, ast.SemanticArg) else None
         value_node = arg.value if isinstance(arg, ast.SemanticArg) else arg
         value = x.check(value_node)
-        if not isinstance(value.type, (ScalarType, VectorType, MatrixType)) or isinstance(
-            value.type, MatrixType
-        ):
+        t = value.type
+        if not isinstance(t, (ScalarType, VectorType)) or t.kind is ScalarKind.BOOL:
             raise x.fail(
                 "E1103",
-                f"emitVertex argument #{k} is a '{value.type}': a vertex attribute is a "
-                "scalar or a vector",
-                value_node.span,
-            )
-        if value.type.kind.value == "bool":
-            raise x.fail(
-                "E1103", f"emitVertex argument #{k} is a '{value.type}' (not a number)",
+                f"emitVertex argument #{k} is a '{t}': a vertex attribute is a number or a "
+                "vector of numbers",
                 value_node.span,
             )
         text = sem_node.text if sem_node is not None else inferred_semantic(x, value)

@@ -154,7 +154,7 @@ class ModuleEmitter:
             "cgpy's NumPy backend.",
             "",
             "One lane per "
-            + ("vertex" if p.stage is ir.Stage.VERTEX else "fragment")
+            + {ir.Stage.VERTEX: "vertex", ir.Stage.GEOMETRY: "primitive"}.get(p.stage, "fragment")
             + ": scalars are (L,), floatK (L, K), floatRxC (L, R, C) in Cg's row order;",
             "L is the lane count, or 1 for values that are the same on every lane.",
             '"""',

@@ -139,6 +139,8 @@ class CPURunner:
         self._attributes: dict[str, np.ndarray] = {}
         self._indices: np.ndarray | None = None
         self._textures: dict[tuple[TextureSpec, SamplerKind], Texture] = {}
+        #: the geometry program's uniforms and textures for the draw in progress
+        self._geometry_inputs: tuple[dict[str, Any], dict[str, Any]] = ({}, {})
 
     # ------------------------------------------------------------------ mesh
 
