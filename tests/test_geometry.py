@@ -256,3 +256,26 @@ def test_triangle_adjacency_finds_the_far_vertex() -> None:
 
 def test_lines_are_the_triangle_edges() -> None:
     assert primitive_indices(np.array([0, 1, 2]), "LINE").tolist() == [[0, 1], [1, 2], [2, 0]]
+
+
+@pytest.mark.parametrize(
+    "body",
+    [
+        "for (int i = 0; i < 3; emitVertex(p[i++])) { }",
+        "float x = 1; x = (emitVertex(p[0]), x);",
+        "emitVertex(p[0], restartStrip());",
+        "float y = 1 + emitVertex(p[0]);",
+    ],
+)
+def test_emission_is_a_statement(body: str) -> None:
+    text = f"TRIANGLE void g(AttribArray<float4> p : POSITION) {{ {body} }}"
+    assert _errors(text) == ["E1104"]
+
+
+def test_a_program_that_emits_nothing_draws_nothing() -> None:
+    from cgpy.backends.numpy.backend import load
+
+    prog = load(cgpy.compile("TRIANGLE void g(AttribArray<float4> p : POSITION) { }",
+                             entry="g").ir)  # fmt: skip
+    out = prog.run_geometry({"POSITION": np.zeros((2, 3, 4), np.float32)})
+    assert out.primitives.shape == (0, 3) and out.vertices["POSITION"].shape == (0, 4)

@@ -223,7 +223,8 @@ TABLE = (
          "a bool)",
          "TRIANGLE void main(AttribArray<float4> p : POSITION)\n"
          "{ emitVertex(p[0], float2x2(1, 2, 3, 4) : TEXCOORD0); }", stage="geometry"),
-    Code("E1104", E, "restartStrip() called with arguments",
+    Code("E1104", E, "restartStrip() called with arguments, or emitVertex/restartStrip inside "
+         "an expression (they are statements)",
          "TRIANGLE void main(AttribArray<float4> p : POSITION)\n"
          "{ emitVertex(p[0]); restartStrip(1); }", stage="geometry"),
     Code("E1105", E, "a template type that is not AttribArray<T>, InputPatch<T, N> or "

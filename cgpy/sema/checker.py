@@ -70,6 +70,9 @@ class Checker:
         self.semantics: dict[ir.Variable, str] = {}
         #: parameters declared ``AttribArray<T>`` (their size is the entry's primitive's)
         self.attrib_arrays: set[ir.Variable] = set()
+        #: whether the expression being checked is a call standing as a statement (the one
+        #: place emitVertex and restartStrip may be)
+        self.emission_allowed = False
         #: per function: where it calls emitVertex or restartStrip (geometry programs only)
         self.emissions: dict[ir.Function | None, list[Span]] = {}
 
@@ -472,7 +475,15 @@ class Checker:
             if s.expr is None:
                 return []
             parts = s.expr.exprs if isinstance(s.expr, ast.CommaExpr) else [s.expr]
-            return [ir.ExprStmt(self.statement_expr(p), p.span) for p in parts]
+            out = []
+            for p in parts:
+                # emitVertex() and restartStrip() are statements of their own
+                self.emission_allowed = isinstance(p, ast.CallExpr)
+                try:
+                    out.append(ir.ExprStmt(self.statement_expr(p), p.span))
+                finally:
+                    self.emission_allowed = False
+            return out
         if isinstance(s, ast.IfStmt):
             cond = x.condition(s.cond)
             then = self.nested(s.then)

@@ -43,6 +43,13 @@ def is_emit_call(x: ExpressionChecker, node: ast.CallExpr) -> bool:
 
 
 def check(x: ExpressionChecker, node: ast.CallExpr) -> ir.Expr:
+    if not x.c.emission_allowed:
+        raise x.fail(
+            "E1104",
+            f"{node.name}() is a statement: call it on its own, not inside an expression",
+            node.span,
+        )
+    x.c.emission_allowed = False  # not in its own arguments either
     if node.name == "restartStrip":
         if node.args:
             raise x.fail("E1104", "restartStrip() takes no arguments", node.span)

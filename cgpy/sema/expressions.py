@@ -86,6 +86,7 @@ class CheckerContext(Protocol):
     scope: Scope
     functions: dict[str, list[ir.Function]]
     attrib_arrays: set[ir.Variable]
+    emission_allowed: bool
 
     def visible(self, thing: object) -> bool: ...
 

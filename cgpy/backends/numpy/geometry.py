@@ -56,7 +56,8 @@ def assemble(
 ) -> GeometryOutput:
     """Replay the emission ``records`` of ``n`` lanes into vertices and output primitives."""
     k = OUTPUT_VERTICES[output]
-    keys = sorted({b for _, values in records if values is not None for b in values})
+    # POSITION always: a vertex emitted without one has the unwritten (0, 0, 0, 1)
+    keys = sorted({"POSITION"} | {b for _, v in records if v is not None for b in v})
     count = np.zeros(n, np.int64)  # vertices emitted so far per lane
     strip = np.zeros(n, np.int64)  # vertices in the lane's current strip
     prev1 = np.full(n, -1, np.int64)  # the lane's last two vertices (global indices)
