@@ -85,7 +85,8 @@ def validate_glsl(text: str, stage: str, target: str) -> str:
     tool = shutil.which("glslangValidator")
     if tool is None:
         return "unchecked (no glslangValidator)"
-    ext = "vert" if stage == "vertex" else "frag"
+    ext = {"vertex": "vert", "geometry": "geom", "tess-control": "tesc",
+           "tess-eval": "tese"}.get(stage, "frag")  # fmt: skip
     with tempfile.TemporaryDirectory() as d:
         path = Path(d) / f"shader.{ext}"
         path.write_text(text)
