@@ -46,7 +46,7 @@ def build_program(
             return None
     _stage_rules(checker, fn, order, stage, diags)
     used_globals = _used_globals(checker, order)
-    interface = _interface(fn, used_globals, stage, diags)
+    interface = _interface(fn, used_globals, stage, diags, checker.attrib_arrays)
     if prims is not None:
         interface = stage_interface(fn, order, interface, stage, diags)
         if stage is ir.Stage.GEOMETRY:
@@ -293,7 +293,11 @@ def _used_globals(checker: Checker, order: list[ir.Function]) -> list[ir.GlobalV
 
 
 def _interface(
-    fn: ir.Function, globals_: list[ir.GlobalVar], stage: ir.Stage, diags: DiagnosticBag
+    fn: ir.Function,
+    globals_: list[ir.GlobalVar],
+    stage: ir.Stage,
+    diags: DiagnosticBag,
+    attrib_arrays: set[ir.Variable] | None = None,
 ) -> list[ir.InterfaceVar]:
     leaves: list[ir.InterfaceVar] = []
     budget = [MAX_UNIFORM_LEAVES]
@@ -324,8 +328,9 @@ def _interface(
         }[p.direction]
         for d in dirs:
             _varying_leaves(
-                p.var.name, p.var.type, p.semantic, p.var, (), d, stage, leaves, diags, p.var.span
-            )
+                p.var.name, p.var.type, p.semantic, p.var, (), d, stage, leaves, diags, p.var.span,
+                attrib_array=attrib_arrays is not None and p.var in attrib_arrays,
+            )  # fmt: skip
     if not isinstance(fn.return_type, VoidType):
         _varying_leaves(
             "return",
@@ -619,6 +624,7 @@ def _varying_leaves(
     out: list[ir.InterfaceVar],
     diags: DiagnosticBag,
     span: Span | None,
+    attrib_array: bool = False,
 ) -> None:
     if isinstance(t, StructType) and not semantic:
         for f in t.fields:
@@ -639,8 +645,8 @@ def _varying_leaves(
     per_vertex = 0
     if (
         stage in PRIMITIVE_STAGES
+        and attrib_array
         and isinstance(t, ArrayType)
-        and not path
         and direction is ir.Direction.IN
         and semantic
         and binding.canonical(semantic) not in PER_PRIMITIVE
