@@ -279,3 +279,46 @@ def test_a_program_that_emits_nothing_draws_nothing() -> None:
                              entry="g").ir)  # fmt: skip
     out = prog.run_geometry({"POSITION": np.zeros((2, 3, 4), np.float32)})
     assert out.primitives.shape == (0, 3) and out.vertices["POSITION"].shape == (0, 4)
+
+
+# ----------------------------------------------------------------------------- the command line
+
+
+def _write(tmp_path: Path) -> dict[str, str]:
+    files = {
+        "v.cg": "void main(float4 p : POSITION, float3 n : NORMAL, uniform float4x4 mvp,\n"
+        "  out float4 o : POSITION, out float4 c : COLOR) { o = mul(mvp, p); c = float4(n, 1); }",
+        "f.cg": "float4 main(float4 c : COLOR) : COLOR { return abs(c); }",
+        "g.cg": SHRINK.replace("float2", "float4"),
+    }
+    for name, text in files.items():
+        (tmp_path / name).write_text(text)
+    return {k: str(tmp_path / k) for k in files}
+
+
+def test_cgpy_run_draws_a_geometry_program_on_the_numpy_backend(tmp_path: Path) -> None:
+    from PIL import Image
+
+    from cgpy.cli.main import main
+
+    f = _write(tmp_path)
+    out = tmp_path / "out.png"
+    common = [f["v.cg"], f["f.cg"], "--state", "mvp=MODELVIEW_PROJECTION", "--size", "48x48",
+              "--backend", "numpy"]  # fmt: skip
+    assert main(["run", *common, "--geometry", f["g.cg"], "--geometry-entry", "g",
+                 "--uniform", "k=0.5", "-o", str(out)]) == 0  # fmt: skip
+    shrunk = np.asarray(Image.open(out))
+    assert main(["run", *common, "-o", str(tmp_path / "plain.png")]) == 0
+    plain = np.asarray(Image.open(tmp_path / "plain.png"))
+    background = (shrunk[..., :3] == shrunk[0, 0, :3]).all(axis=2)
+    # every triangle shrunk to half its size about its centre: gaps open between them
+    assert background.sum() > (plain[..., :3] == plain[0, 0, :3]).all(axis=2).sum() + 48
+
+
+def test_tess_options_go_together(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    from cgpy.cli.main import main
+
+    f = _write(tmp_path)
+    assert main(["run", f["v.cg"], f["f.cg"], "--tess-control", f["g.cg"], "-o",
+                 str(tmp_path / "x.png")]) == 2  # fmt: skip
+    assert "--tess-control and --tess-eval go together" in capsys.readouterr().err

@@ -186,6 +186,8 @@ def _conform(args: argparse.Namespace, scene: Any, macros: dict[str, str]) -> in
         scene.fragment_entry,
         defines=macros,
         include_dirs=args.include_dirs,
+        geometry_path=scene.geometry,
+        geometry_entry=scene.geometry_entry,
     )
     for w in compile_warnings:
         print(w, file=sys.stderr)
