@@ -322,3 +322,15 @@ def test_tess_options_go_together(tmp_path: Path, capsys: pytest.CaptureFixture[
     assert main(["run", f["v.cg"], f["f.cg"], "--tess-control", f["g.cg"], "-o",
                  str(tmp_path / "x.png")]) == 2  # fmt: skip
     assert "--tess-control and --tess-eval go together" in capsys.readouterr().err
+
+
+def test_a_vertex_entry_beside_geometry_functions_of_other_primitives() -> None:
+    # each geometry function's AttribArrays have its own primitive's size, whichever entry
+    # is compiled (p[2] of a TRIANGLE function is no error in a file whose first is a LINE)
+    text = """
+    LINE void a(AttribArray<float4> p : POSITION) { emitVertex(p[1]); }
+    TRIANGLE void b(AttribArray<float4> p : POSITION) { emitVertex(p[2] : POSITION); }
+    float4 v(float4 p : POSITION) : POSITION { return p; }
+    """
+    assert cgpy.compile(text, entry="v").diagnostics == []
+    assert cgpy.compile(text, entry="b").ir.primitives.vertices == 3

@@ -324,6 +324,19 @@ class Checker:
                 continue
 
     def declare_function(self, decl: ast.FunctionDecl) -> None:
+        from cgpy.sema.primitives import size_of
+
+        # a geometry or tessellation function's AttribArrays are its own primitive's size;
+        # a helper's are the entry's
+        own = size_of(tuple(t.name for t in decl.tags)) if decl.tags else None
+        shared = self.attrib_array_size
+        self.attrib_array_size = own or shared
+        try:
+            self._declare_function(decl)
+        finally:
+            self.attrib_array_size = shared
+
+    def _declare_function(self, decl: ast.FunctionDecl) -> None:
         ret = self.resolve_type(decl.return_type)
         params: list[ir.Param] = []
         names = UniqueNames()

@@ -113,7 +113,7 @@ def attrib_array_size(unit: ast.TranslationUnit, entry: str, stage: ir.Stage | N
         if not isinstance(decl, ast.FunctionDecl) or not decl.tags:
             continue
         tags = tuple(t.name for t in decl.tags)
-        n = _size_of(tags)
+        n = size_of(tags)
         if n is None:
             continue
         if decl.name == entry and (stage is None or tag_stage(tags) in (stage, None)):
@@ -123,7 +123,8 @@ def attrib_array_size(unit: ast.TranslationUnit, entry: str, stage: ir.Stage | N
     return fallback if fallback is not None else 1
 
 
-def _size_of(tags: tuple[str, ...]) -> int | None:
+def size_of(tags: tuple[str, ...]) -> int | None:
+    """The AttribArray size the tags of one function give (its patch or primitive), or None."""
     for t in tags:
         n = patch_size(t)
         if n is not None:

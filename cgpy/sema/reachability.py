@@ -25,6 +25,7 @@ from cgpy.core.diagnostics import Diagnostic, DiagnosticBag
 from cgpy.frontend import ast
 from cgpy.ir import nodes as ir
 from cgpy.ir.types import BOOL
+from cgpy.sema import emission
 from cgpy.sema.checker import Checker
 from cgpy.sema.expressions import ExpressionChecker, Poison
 
@@ -47,6 +48,8 @@ class CgcLenientExpressions(ExpressionChecker):
         return super().x_Name(node)
 
     def x_CallExpr(self, node: ast.CallExpr) -> ir.Expr:
+        if emission.is_emit_call(self, node):
+            return super().x_CallExpr(node)  # emitVertex is checked as in a reached body
         declared = self.c.functions.get(node.name, [])
         if any(self.c.visible(f) for f in declared):
             try:  # a user function: resolved as in a reached body
