@@ -29,7 +29,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--stage",
         choices=["vertex", "fragment", "geometry", "tess-control", "tess-eval"],
-        help="vertex or fragment (inferred from the entry's outputs when clear)",
+        help="the entry's stage (inferred from its outputs when clear, and from the words "
+        "before its return type: TRIANGLE is a geometry program, gp5tcp/gp5tep tessellation)",
     )
     p.add_argument(
         "--target",
