@@ -235,7 +235,9 @@ WITH_CGC = [c for c in TABLE if c.cgc and c.kind == "cg"]
 def test_cgc_reports_the_recorded_code(entry: codes.Code, tmp_path: Path) -> None:
     path = tmp_path / "example.cg"
     path.write_text(entry.example + "\n")
-    profile = {"vertex": "glslv", "geometry": "glslg"}.get(entry.stage or "", "glslf")
+    profile = {
+        "vertex": "glslv", "geometry": "glslg", "tess-control": "gp5tcp", "tess-eval": "gp5tep"
+    }.get(entry.stage or "", "glslf")  # fmt: skip
     result = run_cgc(path, profile)
     assert entry.cgc in [d.code for d in result.diagnostics], result.stderr
 

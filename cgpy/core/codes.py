@@ -282,11 +282,11 @@ TABLE = (
          stage="geometry"),
     Code("E2104", E, "a tessellation program without a patch size (PATCH_N)",
          "gp5tcp void main(AttribArray<float4> p : POSITION, out float4 o : POSITION)\n"
-         "{ o = p[0]; }", stage="tess-control"),
+         "{ o = p[0]; }", stage="tess-control", cgc="C6022"),
     Code("E2105", E, "a tessellation evaluation program without a domain (TRIANGLES, QUADS, "
          "ISOLINES)",
          "gp5tep PATCH_4 void main(AttribArray<float4> p : POSITION, out float4 o : POSITION)\n"
-         "{ o = p[0]; }", stage="tess-eval"),
+         "{ o = p[0]; }", stage="tess-eval", cgc="C7005"),
     Code("E2106", E, "the NumPy backend cannot run this geometry or tessellation program (it "
          "rasterises triangles only, and runs no tessellation)",
          "cgpy run v.cg f.cg --geometry lines.cg --backend numpy  # lines.cg: LINE_OUT", "cmd"),

@@ -19,11 +19,12 @@ What cgc says, asked one case at a time (cgc 3.1, gp4gp/glslg/gp5tcp/gp5tep):
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Iterator
+from collections.abc import Iterable
 
 from cgpy.core.diagnostics import DiagnosticBag
 from cgpy.frontend import ast
 from cgpy.ir import nodes as ir
+from cgpy.ir.walk import walk
 from cgpy.sema.constant import fold
 
 #: the stages that take primitives (or patches) rather than single vertices
@@ -215,7 +216,7 @@ def count_emits(entry: ir.Function, order: list[ir.Function]) -> int:
 
     def expr(e: ir.Expr) -> int | None:
         total = 0
-        for n in _walk_expr(e):
+        for n in walk(e):
             if isinstance(n, ir.EmitVertex):
                 total += 1
             elif isinstance(n, ir.Call):
@@ -262,12 +263,6 @@ def _sum(parts: Iterable[int | None]) -> int | None:
             return None
         total += p
     return total
-
-
-def _walk_expr(e: ir.Expr) -> Iterator[ir.Expr | ir.Stmt]:
-    from cgpy.ir.walk import walk
-
-    return walk(e)
 
 
 def trip_count(loop: ir.For) -> int | None:
@@ -335,8 +330,6 @@ def _step(e: ir.Expr, var: ir.Variable) -> float | None:
 
 
 def _assigns(body: ir.Stmt, var: ir.Variable) -> bool:
-    from cgpy.ir.walk import walk
-
     for n in walk(body):
         if isinstance(n, (ir.Assign, ir.IncDec)):
             t = n.target
