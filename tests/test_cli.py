@@ -51,7 +51,7 @@ def test_failed_compile_leaves_the_old_output_alone(tmp_path: Path):
 
 def test_usage_errors_exit_2(tmp_path: Path):
     assert cgpy("compile", cwd=tmp_path).returncode == 2
-    assert cgpy("compile", "x.cg", "--stage", "geometry", cwd=tmp_path).returncode == 2
+    assert cgpy("compile", "x.cg", "--stage", "hull", cwd=tmp_path).returncode == 2
     assert cgpy("frobnicate", cwd=tmp_path).returncode == 2
 
 

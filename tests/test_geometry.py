@@ -82,9 +82,8 @@ def test_emit_semantics_come_from_the_variable_named() -> None:
       emitVertex(p[1] : POSITION, n[0] : TEXCOORD5);
     }"""
     p = cgpy.compile(text, entry="g")
-    emits = [n for n in p.ir.entry.body.body if isinstance(getattr(n, "expr", None),
-                                                            ir.EmitVertex)]  # fmt: skip
-    assert [e.expr.bindings for e in emits] == [
+    emits = [n for n in p.ir.entry.body.body if isinstance(n, ir.EmitVertex)]
+    assert [e.bindings for e in emits] == [
         ("POSITION", "COLOR0", "TEXCOORD1"),
         ("POSITION", "TEXCOORD5"),
     ]

@@ -113,6 +113,8 @@ def test_every_entry_goes_through_both_backends() -> None:
 
     problems = []
     for name, info in INTRINSICS.items():
+        if Stage.FRAGMENT not in info.stages:
+            continue  # tessellation only (fma): tests/test_tessellation.py compiles tess_bezier
         ov = next(o for o in overloads(name) if not G.texel_offset(o))
         program = cgpy.compile(_calling_program(ov), name=f"{name}.cg").ir
         try:
@@ -159,9 +161,12 @@ def test_find_overload_by_parameter_types() -> None:
 
 
 def test_fragment_only_functions() -> None:
-    fragment_only = {n for n, i in INTRINSICS.items() if Stage.VERTEX not in i.stages}
+    fragment_only = {n for n, i in INTRINSICS.items() if i.stages == {Stage.FRAGMENT}}
     expected = {"ddx", "ddy", "fwidth", "clip"} | {n for n in INTRINSICS if n.endswith("bias")}
     assert fragment_only == expected
+    # fma: gp5 profiles only (cgc's glslv/glslf/glslg reject it), so tessellation programs
+    tess_only = {n for n, i in INTRINSICS.items() if Stage.VERTEX not in i.stages} - expected
+    assert tess_only == {"fma"}
 
 
 # ----------------------------------------------------------------------------- patterns
@@ -321,7 +326,7 @@ def test_overloads_match_the_reference_manual() -> None:
     allowed = {
         k
         for k in extra
-        if k[0] in ("frexp", "noise")
+        if k[0] in ("frexp", "noise", "fma")  # fma: gp5 profiles only, not in the manual
         or (k[0] == "refract" and k[1][0] in ("float", "float2", "float4"))
         or (k[0].startswith("tex") and re.fullmatch(r"int[234]", k[1][-1]))
         or (
@@ -348,8 +353,11 @@ _KK_TYPES += [
 _MOV = re.compile(r"MOV\.F result_color(\d+)(?:\.(\w+))?, \{([^}]*)\}(?:\.(\w+))?;")
 
 
-def _cgc_result_types(cgc: str, ovs: list[Overload]) -> list[str | None] | None:
-    """The result type cgc gives each call (one gp4fp program for up to 32 calls).
+def _cgc_result_types(
+    cgc: str, ovs: list[Overload], profile: str = "gp4fp"
+) -> list[str | None] | None:
+    """The result type cgc gives each call (one gp4fp program for up to 32 calls; gp5fp for
+    the functions only gp5 profiles have).
 
     Each call is the argument of an overloaded ``kk`` returning a code per type; cgc folds
     ``kk`` to its code, which the assembly's ``MOV.F result_colorN, {...}`` shows.
@@ -375,7 +383,7 @@ def _cgc_result_types(cgc: str, ovs: list[Overload]) -> list[str | None] | None:
     with tempfile.TemporaryDirectory() as d:
         path = Path(d) / "t.cg"
         path.write_text(src)
-        p = subprocess.run([cgc, "-profile", "gp4fp", "-entry", "main", str(path)],
+        p = subprocess.run([cgc, "-profile", profile, "-entry", "main", str(path)],
                            capture_output=True, text=True, timeout=60)  # fmt: skip
     out = p.stdout + p.stderr
     if p.returncode != 0 or re.search(r"(error|warning) C\d", out):
@@ -402,12 +410,18 @@ def test_result_types_match_cgc() -> None:
         pytest.skip("cgc (NVIDIA Cg Toolkit) is not installed")
     calls = [o for n in INTRINSICS for o in overloads(n) if not isinstance(o.result, VoidType)]
     mismatches = []
-    for k in range(0, len(calls), 32):
-        chunk = calls[k : k + 32]
-        got = _cgc_result_types(cgc, chunk)
-        if got is None:  # find the call cgc rejects
-            got = [(_cgc_result_types(cgc, [o]) or [None])[0] for o in chunk]
-        mismatches += [str(o) for o, r in zip(chunk, got, strict=True) if r != o.result.cg_name]
+    for profile in ("gp4fp", "gp5fp"):
+        # the functions of gp5 profiles only (fma: tessellation programs) are asked of gp5fp
+        mine = [o for o in calls if (Stage.FRAGMENT in INTRINSICS[o.name].stages) == (
+            profile == "gp4fp")]  # fmt: skip
+        for k in range(0, len(mine), 32):
+            chunk = mine[k : k + 32]
+            got = _cgc_result_types(cgc, chunk, profile)
+            if got is None:  # find the call cgc rejects
+                got = [(_cgc_result_types(cgc, [o], profile) or [None])[0] for o in chunk]
+            mismatches += [
+                str(o) for o, r in zip(chunk, got, strict=True) if r != o.result.cg_name
+            ]
     assert set(mismatches) == CGC_QUIRKS
     # void functions: cgc accepts each call as a statement
     void = [o for n in INTRINSICS for o in overloads(n) if isinstance(o.result, VoidType)]
@@ -509,7 +523,7 @@ def test_fragment_only_spellings_do_not_compile_in_vertex_shaders() -> None:
     if tool is None:
         pytest.skip("glslangValidator is not installed (Debian glslang-tools)")
     for name, info in INTRINSICS.items():
-        if Stage.VERTEX not in info.stages:
+        if info.stages == {Stage.FRAGMENT}:
             ov = overloads(name)[0]
             assert _validate(tool, _glsl_program([ov], "vert"), "vert"), name
 

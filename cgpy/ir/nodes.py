@@ -334,31 +334,6 @@ class IncDec(Expr):
         return self.target.type
 
 
-@dataclass(eq=False)
-class EmitVertex(Expr):
-    """A geometry program's ``emitVertex(a : POSITION, b : COLOR, ...)``: one output vertex.
-    ``bindings`` holds each value's canonical semantic (written or inferred by sema)."""
-
-    values: list[Expr]
-    bindings: tuple[str, ...]
-    span: Span | None = None
-
-    @property
-    def type(self) -> Type:  # type: ignore[override]
-        return VOID
-
-
-@dataclass(eq=False)
-class RestartStrip(Expr):
-    """``restartStrip()``: the next emitted vertex starts a new strip."""
-
-    span: Span | None = None
-
-    @property
-    def type(self) -> Type:  # type: ignore[override]
-        return VOID
-
-
 # ----------------------------------------------------------------------------- statements
 
 
@@ -434,6 +409,23 @@ class Return(Stmt):
 
 @dataclass(eq=False)
 class Discard(Stmt):
+    span: Span | None = None
+
+
+@dataclass(eq=False)
+class EmitVertex(Stmt):
+    """A geometry program's ``emitVertex(a : POSITION, b : COLOR, ...)``: one output vertex.
+    ``bindings`` holds each value's canonical semantic (written or inferred by sema)."""
+
+    values: list[Expr]
+    bindings: tuple[str, ...]
+    span: Span | None = None
+
+
+@dataclass(eq=False)
+class RestartStrip(Stmt):
+    """``restartStrip()``: the next emitted vertex starts a new strip."""
+
     span: Span | None = None
 
 

@@ -16,6 +16,7 @@ from cgpy.core.source import Span
 from cgpy.frontend import ast
 from cgpy.ir import nodes as ir
 from cgpy.ir.types import VOID, ArrayType, StructField, StructType, Type, VoidType, parse_type_name
+from cgpy.sema import emission
 from cgpy.sema.constant import fold
 from cgpy.sema.constness import array_size, array_size_problem, is_constant
 from cgpy.sema.expressions import ExpressionChecker, Poison
@@ -70,9 +71,6 @@ class Checker:
         self.semantics: dict[ir.Variable, str] = {}
         #: parameters declared ``AttribArray<T>`` (their size is the entry's primitive's)
         self.attrib_arrays: set[ir.Variable] = set()
-        #: whether the expression being checked is a call standing as a statement (the one
-        #: place emitVertex and restartStrip may be)
-        self.emission_allowed = False
         #: per function: where it calls emitVertex or restartStrip (geometry programs only)
         self.emissions: dict[ir.Function | None, list[Span]] = {}
 
@@ -488,14 +486,12 @@ class Checker:
             if s.expr is None:
                 return []
             parts = s.expr.exprs if isinstance(s.expr, ast.CommaExpr) else [s.expr]
-            out = []
+            out: list[ir.Stmt] = []
             for p in parts:
-                # emitVertex() and restartStrip() are statements of their own
-                self.emission_allowed = isinstance(p, ast.CallExpr)
-                try:
+                if isinstance(p, ast.CallExpr) and emission.is_emit_call(x, p):
+                    out.append(emission.check(x, p))  # a statement of its own
+                else:
                     out.append(ir.ExprStmt(self.statement_expr(p), p.span))
-                finally:
-                    self.emission_allowed = False
             return out
         if isinstance(s, ast.IfStmt):
             cond = x.condition(s.cond)

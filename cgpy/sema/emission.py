@@ -42,14 +42,9 @@ def is_emit_call(x: ExpressionChecker, node: ast.CallExpr) -> bool:
     return node.name in ("emitVertex", "restartStrip") and not x.c.functions.get(node.name)
 
 
-def check(x: ExpressionChecker, node: ast.CallExpr) -> ir.Expr:
-    if not x.c.emission_allowed:
-        raise x.fail(
-            "E1104",
-            f"{node.name}() is a statement: call it on its own, not inside an expression",
-            node.span,
-        )
-    x.c.emission_allowed = False  # not in its own arguments either
+def check(x: ExpressionChecker, node: ast.CallExpr) -> ir.Stmt:
+    """The statement ``emitVertex(...)`` or ``restartStrip()`` standing as an expression
+    statement (anywhere else it is E1104: ``sema.expressions``)."""
     if node.name == "restartStrip":
         if node.args:
             raise x.fail("E1104", "restartStrip() takes no arguments", node.span)

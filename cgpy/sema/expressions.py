@@ -34,7 +34,7 @@ from cgpy.ir.types import (
     with_kind,
 )
 from cgpy.sema import conversions as conv
-from cgpy.sema import emission
+from cgpy.sema import emission  # what is and is not an emission call
 from cgpy.sema.constant import float_to_int, wrap_int
 from cgpy.sema.scope import Scope
 from cgpy.stdlib.records import Overload
@@ -86,7 +86,6 @@ class CheckerContext(Protocol):
     scope: Scope
     functions: dict[str, list[ir.Function]]
     attrib_arrays: set[ir.Variable]
-    emission_allowed: bool
 
     def visible(self, thing: object) -> bool: ...
 
@@ -554,8 +553,12 @@ class ExpressionChecker:
         )
 
     def x_CallExpr(self, node: ast.CallExpr) -> ir.Expr:
-        if emission.is_emit_call(self, node):
-            return emission.check(self, node)
+        if emission.is_emit_call(self, node):  # the statement checker takes them
+            raise self.fail(
+                "E1104",
+                f"{node.name}() is a statement: call it on its own, not inside an expression",
+                node.span,
+            )
         args = [self.check(a) for a in node.args]
         declared = self.c.functions.get(node.name, [])
         user = [f for f in declared if self.c.visible(f)]

@@ -217,9 +217,7 @@ def count_emits(entry: ir.Function, order: list[ir.Function]) -> int:
     def expr(e: ir.Expr) -> int | None:
         total = 0
         for n in walk(e):
-            if isinstance(n, ir.EmitVertex):
-                total += 1
-            elif isinstance(n, ir.Call):
+            if isinstance(n, ir.Call):
                 k = in_function(n.function)
                 if k is None:
                     return None
@@ -227,6 +225,9 @@ def count_emits(entry: ir.Function, order: list[ir.Function]) -> int:
         return total
 
     def stmt(s: ir.Stmt) -> int | None:
+        if isinstance(s, ir.EmitVertex):
+            inner = _sum(expr(v) for v in s.values)
+            return None if inner is None else 1 + inner
         if isinstance(s, ir.Block):
             return _sum(stmt(b) for b in s.body)
         if isinstance(s, ir.If):

@@ -24,7 +24,7 @@ from typing import TypeVar
 from cgpy.core.diagnostics import Diagnostic, DiagnosticBag
 from cgpy.frontend import ast
 from cgpy.ir import nodes as ir
-from cgpy.ir.types import BOOL
+from cgpy.ir.types import BOOL, ArrayType
 from cgpy.sema import emission
 from cgpy.sema.checker import Checker
 from cgpy.sema.expressions import ExpressionChecker, Poison
@@ -49,8 +49,15 @@ class CgcLenientExpressions(ExpressionChecker):
 
     def x_CallExpr(self, node: ast.CallExpr) -> ir.Expr:
         if emission.is_emit_call(self, node):
-            return super().x_CallExpr(node)  # emitVertex is checked as in a reached body
+            return super().x_CallExpr(node)  # inside an expression: E1104 there too
         declared = self.c.functions.get(node.name, [])
+        if self._other_attrib_array(node, declared):
+            # cgc instantiates a function taking an AttribArray for each caller's size; here
+            # the callee has the entry's, and this caller (a program of another primitive or
+            # patch, which the entry never calls) another
+            for a in node.args:
+                self._rest(a)
+            raise Unknown()
         if any(self.c.visible(f) for f in declared):
             try:  # a user function: resolved as in a reached body
                 return super().x_CallExpr(node)
@@ -95,6 +102,19 @@ class CgcLenientExpressions(ExpressionChecker):
                 self._rest(node.index)
                 raise Unknown()
         return super().x_IndexExpr(node)
+
+    def _other_attrib_array(self, node: ast.CallExpr, declared: list[ir.Function]) -> bool:
+        """Whether an argument is an array passed where a candidate takes an AttribArray of
+        another size."""
+        for fn in declared:
+            for param, arg in zip(fn.params, node.args, strict=False):
+                if param.var not in self.c.attrib_arrays or not isinstance(arg, ast.Name):
+                    continue
+                var = self.c.scope.lookup(arg.name)
+                t, want = getattr(var, "type", None), param.var.type
+                if isinstance(t, ArrayType) and isinstance(want, ArrayType) and t != want:
+                    return t.element == want.element
+        return False
 
     def _rest(self, node: ast.Expr) -> None:
         try:

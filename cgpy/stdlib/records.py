@@ -23,6 +23,8 @@ ErrorScale = Callable[..., Any]  # (args, ref) -> the magnitude errors are relat
 #: take what vertex programs take
 BOTH = frozenset(Stage)
 FRAGMENT = frozenset({Stage.FRAGMENT})
+#: gp5's tessellation profiles (functions cgc's GLSL profiles lack)
+TESSELLATION = frozenset({Stage.TESS_CONTROL, Stage.TESS_EVAL})
 
 
 @dataclass(frozen=True)

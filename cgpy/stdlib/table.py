@@ -135,6 +135,7 @@ from cgpy.stdlib.patterns import expand
 from cgpy.stdlib.records import (
     BOTH,
     FRAGMENT,
+    TESSELLATION,
     ErrorScale,
     GlslSpelling,
     Intrinsic,
@@ -240,10 +241,12 @@ _add(
     tol=(2, 0),
     scale=N.scale_lerp,
 )
-# gp5's fused multiply-add; GLSL 330 has no fma(), and a product and a sum are what every
-# target can write (a driver may still fuse them)
-_add("fma", F3, "({0} * {1} + {2})", N.fma, "a*b + c (gp5 profiles)", tol=(2, 0),
-     scale=N.scale_fma)  # fmt: skip
+# gp5's fused multiply-add (gp5 profiles only: cgc's glslv/glslf/glslg reject it, so cgpy
+# takes it in tessellation programs alone); GLSL 330 has no fma(), and a product and a sum are
+# what every target can write (a driver may still fuse them)
+_add("fma", "F(F, F, F) [F=float|float2|float3|float4]",
+     "({0} * {1} + {2})", N.fma, "a*b + c (gp5 profiles)", tol=(2, 0), scale=N.scale_fma,
+     stages=TESSELLATION)  # fmt: skip
 _add("fmod", F2, Func("fmod", G.fmod_lines), N.fmod, "remainder with the sign of x",
      tol=(2, 0), scale=N.scale_first)  # fmt: skip
 _add("ldexp", F2, "({0} * exp2(trunc({1})))", N.ldexp, "x * 2^trunc(n)", tol=EXACT)

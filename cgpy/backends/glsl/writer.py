@@ -144,11 +144,6 @@ class StmtWriter:
         return [INDENT * depth + self.var_decl_text(s) + ";"]
 
     def expr_stmt(self, s: N.ExprStmt, depth: int) -> list[str]:
-        if isinstance(s.expr, (N.EmitVertex, N.RestartStrip)):
-            if self.sink is None:
-                raise unsupported("emitVertex outside a geometry program", s.span)
-            lines = emit_lines(self.exprs.expr, self.sink, s.expr)
-            return [INDENT * depth + line for line in lines]
         return [INDENT * depth + self.expr_text(s.expr) + ";"]
 
     def if_(self, s: N.If, depth: int) -> list[str]:
@@ -217,6 +212,11 @@ class StmtWriter:
             return [INDENT * depth + "return;"]
         return [INDENT * depth + f"return {self.expr_text(s.value)};"]
 
+    def emit_vertex(self, s: N.EmitVertex | N.RestartStrip, depth: int) -> list[str]:
+        if self.sink is None:
+            raise unsupported("emitVertex outside a geometry program", s.span)
+        return [INDENT * depth + line for line in emit_lines(self.exprs.expr, self.sink, s)]
+
     def discard(self, s: N.Discard, depth: int) -> list[str]:
         if self.ctx.stage is not N.Stage.FRAGMENT:
             raise unsupported("discard outside a fragment program", s.span)
@@ -236,6 +236,8 @@ STMT_HANDLERS: dict[type, str] = {
     N.Continue: "continue_",
     N.Return: "return_",
     N.Discard: "discard",
+    N.EmitVertex: "emit_vertex",
+    N.RestartStrip: "emit_vertex",
 }
 
 

@@ -443,14 +443,7 @@ class FunctionEmitter(ExprEmitter):
 
     def s_ExprStmt(self, s: ir.ExprStmt) -> None:
         e = s.expr
-        if isinstance(e, ir.EmitVertex):
-            values = ", ".join(
-                f"{b!r}: {self.e(v)}" for v, b in zip(e.values, e.bindings, strict=True)
-            )
-            self.line(f"ctx.emit_vertex({self.mcode()}, {{{values}}})")
-        elif isinstance(e, ir.RestartStrip):
-            self.line(f"ctx.restart_strip({self.mcode()})")
-        elif isinstance(e, ir.Assign):
+        if isinstance(e, ir.Assign):
             self.lvalue(e.target).store(self.e(e.value), self.m)
         elif isinstance(e, ir.IncDec):
             self.e(e)
@@ -460,6 +453,13 @@ class FunctionEmitter(ExprEmitter):
                 self.line(code)
         elif any(isinstance(x, ir.Call | ir.IntrinsicCall) for x in walk(e)):
             self.line(f"_ = {self.e(e)}")
+
+    def s_EmitVertex(self, s: ir.EmitVertex) -> None:
+        values = ", ".join(f"{b!r}: {self.e(v)}" for v, b in zip(s.values, s.bindings, strict=True))
+        self.line(f"ctx.emit_vertex({self.mcode()}, {{{values}}})")
+
+    def s_RestartStrip(self, s: ir.RestartStrip) -> None:
+        self.line(f"ctx.restart_strip({self.mcode()})")
 
     def s_If(self, s: ir.If) -> None:
         c = self.e(s.cond)
