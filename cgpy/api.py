@@ -139,7 +139,8 @@ def _stage_of(
         try:
             return ir.Stage(stage)
         except ValueError:
-            diags.error("E3003", f"unknown stage '{stage}' (vertex or fragment)")
+            names = ", ".join(s.value for s in ir.Stage)
+            diags.error("E3003", f"unknown stage '{stage}' (one of {names})")
             raise CgError(diags.items, sources) from None
     return stage
 
@@ -213,9 +214,11 @@ def _program(
 ) -> ir.Program | None:
     from cgpy.sema.checker import Checker
     from cgpy.sema.entry import build_program
+    from cgpy.sema.primitives import attrib_array_size
     from cgpy.sema.reachability import relax_uncalled
 
     checker = Checker(diags)
+    checker.attrib_array_size = attrib_array_size(unit, entry, stage)
     checker.check_unit(unit)
     relax_uncalled(checker, entry)
     return build_program(checker, entry, stage, diags, path)

@@ -22,7 +22,9 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         help="entry function (default: main; in a .cgfx effect, the effect is listed unless "
         "--entry names one of its programs)",
     )
-    p.add_argument("--stage", choices=["vertex", "fragment"])
+    p.add_argument(
+        "--stage", choices=["vertex", "fragment", "geometry", "tess-control", "tess-eval"]
+    )
     p.add_argument("--json", action="store_true", help="print JSON instead of a table")
     add_compiler_options(p)
     p.set_defaults(handler=run)

@@ -1,6 +1,7 @@
 """``cgpy run``: draw a Cg vertex/fragment pair the way the lab's OpenGL/GLUT/Cg host did.
 
-    cgpy run VERTEX.cg FRAGMENT.cg [options] -o OUT.png
+    cgpy run VERTEX.cg FRAGMENT.cg [--geometry G.cg] [options] -o OUT.png
+    cgpy run VERTEX.cg FRAGMENT.cg --tess-control TC.cg --tess-eval TE.cg [options] -o OUT.png
     cgpy run SCENE.toml [options] [-o OUT.png|OUT.gif|frame%03d.png]
     cgpy run EFFECT.cgfx [--technique NAME] [options] -o OUT.png
 
@@ -92,6 +93,25 @@ def add_scene_options(p: argparse.ArgumentParser) -> None:
     g = p.add_argument_group("programs")
     g.add_argument("--vertex-entry", metavar="NAME", help="vertex entry function (main)")
     g.add_argument("--fragment-entry", metavar="NAME", help="fragment entry function (main)")
+    g.add_argument(
+        "--geometry",
+        metavar="G.cg",
+        help="a geometry program between the two: it runs on each primitive of the mesh (the "
+        "one its entry names: POINT, LINE, LINE_ADJ, TRIANGLE, TRIANGLE_ADJ) and what it "
+        "emits is rasterised",
+    )
+    g.add_argument("--geometry-entry", metavar="NAME", help="geometry entry function (main)")
+    g.add_argument(
+        "--tess-control",
+        metavar="TC.cg",
+        help="a tessellation control program (gp5tcp PATCH_N): the mesh's indices are drawn "
+        "as patches of N (PATCH_3: its triangles); needs --tess-eval; GPU only",
+    )
+    g.add_argument("--tess-control-entry", metavar="NAME", help="its entry function (main)")
+    g.add_argument(
+        "--tess-eval", metavar="TE.cg", help="a tessellation evaluation program (gp5tep)"
+    )
+    g.add_argument("--tess-eval-entry", metavar="NAME", help="its entry function (main)")
     add_compiler_options(g)
     g = p.add_argument_group("camera and image")
     g.add_argument("--size", type=size_type(1, 16384), metavar="WxH", help="image size (512x512)")
@@ -243,6 +263,12 @@ def build_scene(args: argparse.Namespace) -> Any:
     scene = scene.with_overrides(
         vertex_entry=args.vertex_entry,
         fragment_entry=args.fragment_entry,
+        geometry=getattr(args, "geometry", None),
+        geometry_entry=getattr(args, "geometry_entry", None),
+        tess_control=getattr(args, "tess_control", None),
+        tess_control_entry=getattr(args, "tess_control_entry", None),
+        tess_eval=getattr(args, "tess_eval", None),
+        tess_eval_entry=getattr(args, "tess_eval_entry", None),
         mesh=args.mesh,
         size=args.size,
         clear=args.clear,
@@ -264,6 +290,8 @@ def build_scene(args: argparse.Namespace) -> Any:
         raise UsageError(f"{option} {value}: {reason}")
     if not effect and (scene.vertex is None or scene.fragment is None):
         raise UsageError(f"{scene.source}: the scene names no 'vertex' and 'fragment' programs")
+    if (scene.tess_control is None) != (scene.tess_eval is None):
+        raise UsageError("--tess-control and --tess-eval go together")
     return scene
 
 
@@ -303,10 +331,20 @@ def compile_scene(scene: Any, args: argparse.Namespace) -> tuple[Any, Any]:
         scene.fragment_entry,
         defines=defines(args),
         include_dirs=args.include_dirs,
+        geometry_path=scene.geometry,
+        geometry_entry=scene.geometry_entry,
+        tess_paths=_tess_paths(scene),
+        tess_entries=(scene.tess_control_entry, scene.tess_eval_entry),
     )
     for w in warnings:
         print(w, file=sys.stderr)
     return vertex, fragment
+
+
+def _tess_paths(scene: Any) -> tuple[str, str] | None:
+    if scene.tess_control is None or scene.tess_eval is None:
+        return None  # build_scene has refused one without the other
+    return str(scene.tess_control), str(scene.tess_eval)
 
 
 def default_output(args: argparse.Namespace, scene: Any) -> str:

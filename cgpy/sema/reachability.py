@@ -24,7 +24,8 @@ from typing import TypeVar
 from cgpy.core.diagnostics import Diagnostic, DiagnosticBag
 from cgpy.frontend import ast
 from cgpy.ir import nodes as ir
-from cgpy.ir.types import BOOL
+from cgpy.ir.types import BOOL, ArrayType
+from cgpy.sema import emission
 from cgpy.sema.checker import Checker
 from cgpy.sema.expressions import ExpressionChecker, Poison
 
@@ -47,7 +48,16 @@ class CgcLenientExpressions(ExpressionChecker):
         return super().x_Name(node)
 
     def x_CallExpr(self, node: ast.CallExpr) -> ir.Expr:
+        if emission.is_emit_call(self, node):
+            return super().x_CallExpr(node)  # inside an expression: E1104 there too
         declared = self.c.functions.get(node.name, [])
+        if self._other_attrib_array(node, declared):
+            # cgc instantiates a function taking an AttribArray for each caller's size; here
+            # the callee has the entry's, and this caller (a program of another primitive or
+            # patch, which the entry never calls) another
+            for a in node.args:
+                self._rest(a)
+            raise Unknown()
         if any(self.c.visible(f) for f in declared):
             try:  # a user function: resolved as in a reached body
                 return super().x_CallExpr(node)
@@ -82,6 +92,29 @@ class CgcLenientExpressions(ExpressionChecker):
         except Unknown:
             self._rest(node.value)
             raise
+
+    def x_IndexExpr(self, node: ast.IndexExpr) -> ir.Expr:
+        if isinstance(node.base, ast.Name):
+            var = self.c.scope.lookup(node.base.name)
+            if var is not None and var in self.c.attrib_arrays:
+                # an AttribArray parameter takes its size from the call (cgc instantiates the
+                # function per caller); a function no one calls has none to check against
+                self._rest(node.index)
+                raise Unknown()
+        return super().x_IndexExpr(node)
+
+    def _other_attrib_array(self, node: ast.CallExpr, declared: list[ir.Function]) -> bool:
+        """Whether an argument is an array passed where a candidate takes an AttribArray of
+        another size."""
+        for fn in declared:
+            for param, arg in zip(fn.params, node.args, strict=False):
+                if param.var not in self.c.attrib_arrays or not isinstance(arg, ast.Name):
+                    continue
+                var = self.c.scope.lookup(arg.name)
+                t, want = getattr(var, "type", None), param.var.type
+                if isinstance(t, ArrayType) and isinstance(want, ArrayType) and t != want:
+                    return t.element == want.element
+        return False
 
     def _rest(self, node: ast.Expr) -> None:
         try:

@@ -19,8 +19,12 @@ from cgpy.ir.types import Type
 GlslSpelling = str | Callable[[list[str], "Overload"], str]
 ErrorScale = Callable[..., Any]  # (args, ref) -> the magnitude errors are relative to
 
-BOTH = frozenset({Stage.VERTEX, Stage.FRAGMENT})
+#: every stage (the name is from when there were two); geometry and tessellation programs
+#: take what vertex programs take
+BOTH = frozenset(Stage)
 FRAGMENT = frozenset({Stage.FRAGMENT})
+#: gp5's tessellation profiles (functions cgc's GLSL profiles lack)
+TESSELLATION = frozenset({Stage.TESS_CONTROL, Stage.TESS_EVAL})
 
 
 @dataclass(frozen=True)

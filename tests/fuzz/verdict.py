@@ -106,7 +106,8 @@ def validate_many(texts: dict[str, str], stage: str) -> dict[str, str]:
     tool = shutil.which("glslangValidator")
     if tool is None:
         return {t: "unchecked (no glslangValidator)" for t in texts}
-    ext = "vert" if stage == "vertex" else "frag"
+    ext = {"vertex": "vert", "geometry": "geom", "tess-control": "tesc",
+           "tess-eval": "tese"}.get(stage, "frag")  # fmt: skip
     verdicts: dict[str, str] = {}
     asked: dict[str, tuple[str, bool, str]] = {}  # target -> its key in _VALIDATED
     with tempfile.TemporaryDirectory() as d:

@@ -154,7 +154,7 @@ class ModuleEmitter:
             "cgpy's NumPy backend.",
             "",
             "One lane per "
-            + ("vertex" if p.stage is ir.Stage.VERTEX else "fragment")
+            + {ir.Stage.VERTEX: "vertex", ir.Stage.GEOMETRY: "primitive"}.get(p.stage, "fragment")
             + ": scalars are (L,), floatK (L, K), floatRxC (L, R, C) in Cg's row order;",
             "L is the lane count, or 1 for values that are the same on every lane.",
             '"""',
@@ -453,6 +453,13 @@ class FunctionEmitter(ExprEmitter):
                 self.line(code)
         elif any(isinstance(x, ir.Call | ir.IntrinsicCall) for x in walk(e)):
             self.line(f"_ = {self.e(e)}")
+
+    def s_EmitVertex(self, s: ir.EmitVertex) -> None:
+        values = ", ".join(f"{b!r}: {self.e(v)}" for v, b in zip(s.values, s.bindings, strict=True))
+        self.line(f"ctx.emit_vertex({self.mcode()}, {{{values}}})")
+
+    def s_RestartStrip(self, s: ir.RestartStrip) -> None:
+        self.line(f"ctx.restart_strip({self.mcode()})")
 
     def s_If(self, s: ir.If) -> None:
         c = self.e(s.cond)

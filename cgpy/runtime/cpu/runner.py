@@ -42,6 +42,7 @@ from cgpy.runtime.cpu.memory import frame_problem
 from cgpy.runtime.host.effect import EffectPass, EffectPlan
 from cgpy.runtime.host.effect_renderer import EffectRenderer
 from cgpy.runtime.host.params import Bindings, HostProgram, TextureSpec, missing_varyings
+from cgpy.runtime.host.primitives import primitive_indices
 from cgpy.runtime.host.render_state import PolygonMode, RenderState
 from cgpy.runtime.host.renderer import (
     RenderResult,
@@ -109,7 +110,20 @@ class CPURunner:
         too_large = frame_problem(int(size[0]), int(size[1]))
         if too_large is not None:
             raise too_large
-        unmatched = missing_varyings(vertex, fragment)
+        if vertex.tess_control is not None or vertex.tess_eval is not None:
+            tess = vertex.tess_control or vertex.tess_eval
+            assert tess is not None
+            span = tess.compiled.ir.entry.span if tess.compiled is not None else None
+            raise error(
+                "E2106",
+                f"the NumPy backend runs no tessellation programs ({tess.label}); draw them "
+                "with --backend gpu",
+                span,
+            )
+        self.geometry = vertex.geometry
+        unmatched = missing_varyings(self.geometry or vertex, fragment)
+        if self.geometry is not None:
+            unmatched += missing_varyings(vertex, self.geometry)
         if unmatched:
             raise CgError([d for e in unmatched for d in e.diagnostics])
         self.vertex = vertex
@@ -127,7 +141,7 @@ class CPURunner:
                 check=check,
                 sources=getattr(p.compiled, "sources", None),
             )
-            for p in (vertex, fragment)
+            for p in (vertex, fragment, *((self.geometry,) if self.geometry else ()))
         )
         self.fragment_inputs = sorted(
             {v.binding for v in fragment.inputs() if v.binding is not None}
@@ -138,6 +152,8 @@ class CPURunner:
         self._attributes: dict[str, np.ndarray] = {}
         self._indices: np.ndarray | None = None
         self._textures: dict[tuple[TextureSpec, SamplerKind], Texture] = {}
+        #: the geometry program's uniforms and textures for the draw in progress
+        self._geometry_inputs: tuple[dict[str, Any], dict[str, Any]] = ({}, {})
 
     # ------------------------------------------------------------------ mesh
 
@@ -195,8 +211,8 @@ class CPURunner:
 
     def inputs(self, bindings: Bindings) -> tuple[list[dict[str, Any]], list[dict[str, Any]]]:
         """Per program (vertex, fragment): uniforms by Cg name, and textures by sampler name."""
-        uniforms: list[dict[str, Any]] = [{}, {}]
-        textures: list[dict[str, Any]] = [{}, {}]
+        uniforms: list[dict[str, Any]] = [{} for _ in self.programs]
+        textures: list[dict[str, Any]] = [{} for _ in self.programs]
         for b in bindings.uniforms:
             uniforms[b.program][b.var.cg_name] = b.value
         for s in bindings.samplers:
@@ -226,9 +242,15 @@ class CPURunner:
         if self._indices is None:
             raise RuntimeError("set_mesh() first")
         fb = target if target is not None else self.new_framebuffer(clear)
+        attributes, indices = self._attributes, self._indices
+        if self.geometry is not None:
+            # the vertex stage, then the geometry program on the primitives it names; what it
+            # emits is drawn as a mesh whose vertex stage passes its vertices on
+            attributes, indices = self.geometry_stage(vertex_stage(dict(attributes)))
+            vertex_stage = _emitted
         fb.draw(
-            self._attributes,
-            self._indices,
+            attributes,
+            indices,
             vertex_stage,
             fragment_stage,
             float_dtype=self.programs[1].float_dtype,
@@ -244,6 +266,30 @@ class CPURunner:
         r, g, b = (float(c) for c in clear[:3])
         return cpu.Framebuffer(w, h, clear_color=(r, g, b, 1.0), gpu_model=self.gpu_model)
 
+    def geometry_stage(
+        self, outputs: dict[str, np.ndarray]
+    ) -> tuple[dict[str, np.ndarray], np.ndarray]:
+        """The geometry program over the mesh's primitives (``host.primitives``), fed the
+        vertex stage's ``outputs``; the emitted vertices and their triangles."""
+        assert self._indices is not None and self.geometry is not None
+        gp = self.programs[2]
+        prims = gp.program.primitives
+        assert prims is not None
+        if prims.output != "TRIANGLE_OUT":
+            raise error(
+                "E2106",
+                f"geometry program {self.geometry.label} emits {prims.output} primitives; "
+                "the NumPy backend rasterises triangles only (use --backend gpu)",
+                gp.program.entry.span,
+            )
+        order = primitive_indices(self._indices, prims.input)
+        inputs = {b: np.asarray(v)[order] for b, v in outputs.items()}
+        out = gp.run_geometry(
+            inputs, self._geometry_inputs[0], textures=self._geometry_inputs[1],
+            count=len(order),
+        )  # fmt: skip
+        return clamp_vertex_colors(dict(out.vertices)), out.primitives
+
     def draw(
         self,
         bindings: Bindings,
@@ -254,8 +300,10 @@ class CPURunner:
         ``self.framebuffer``)."""
         if self._indices is None:
             raise RuntimeError("set_mesh() first")
-        (vu, fu), (vt, ft) = self.inputs(bindings)
-        vp, fp = self.programs
+        us, ts = self.inputs(bindings)
+        (vu, fu), (vt, ft) = us[:2], ts[:2]
+        self._geometry_inputs = (us[2], ts[2]) if self.geometry is not None else ({}, {})
+        vp, fp = self.programs[:2]
         w, h = self.size
         recorder = (
             Recorder(w, h, vp, fp, _sources(self.vertex), _sources(self.fragment))
@@ -340,6 +388,11 @@ class CPUSceneRenderer(SceneRenderer):
         """One frame: (h, w, 4) uint8 RGBA, bottom row first (in check mode its report is
         kept, as ``render_result`` keeps it)."""
         return self.render_result(frame).image
+
+
+def _emitted(attrs: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+    """The vertex stage of a geometry program's output: its vertices as they are."""
+    return attrs
 
 
 #: vertex outputs clamped to [0, 1] before interpolation (see ``clamp_vertex_colors``)

@@ -21,6 +21,7 @@ from typing import Any
 
 import numpy as np
 
+from cgpy.backends.glsl.targets import feeding_geometry, get_target
 from cgpy.core.diagnostics import CgError, Diagnostic, Severity, error
 from cgpy.core.source import Span
 from cgpy.ir.types import SamplerKind, ScalarKind
@@ -31,6 +32,7 @@ from cgpy.runtime.gpu.texture1d import Texture1D, clamp_cube_map
 from cgpy.runtime.host.effect import EffectPass, EffectPlan
 from cgpy.runtime.host.effect_renderer import EffectRenderer
 from cgpy.runtime.host.params import Bindings, HostProgram, TextureSpec, base_kind, missing_varyings
+from cgpy.runtime.host.primitives import MODES, patch_indices, primitive_indices, stages_problem
 from cgpy.runtime.host.render_state import RenderState
 from cgpy.runtime.host.renderer import (
     RenderResult,
@@ -169,7 +171,10 @@ def _split_log(log: str) -> dict[str, str]:
     parts: dict[str, str] = {}
     current = None
     for line in log.splitlines():
-        if line.strip() in ("vertex_shader", "fragment_shader"):
+        if line.strip() in (
+            "vertex_shader", "fragment_shader", "geometry_shader", "tess_control_shader",
+            "tess_evaluation_shader",
+        ):  # fmt: skip
             current = line.strip()
             parts[current] = ""
         elif current is not None:
@@ -305,28 +310,58 @@ class GLRunner:
 
         self.ctx = ctx if ctx is not None else create_context()
         self.state = state if state is not None else RenderState()
-        vertex.gpu()
+        self.geometry = vertex.geometry
+        self.tess = (vertex.tess_control, vertex.tess_eval)
+        between = vertex.between()
+        stages_problem(vertex)
+        if between:
+            # the vertex program's varyings named for the next program to read
+            vertex.gpu(feeding_geometry(get_target(None)))  # type: ignore[arg-type]
+            for p in between:
+                p.gpu()
+        else:
+            vertex.gpu()
         fragment.gpu()
         self.vertex = vertex
         self.fragment = fragment
+        self.between = between
+        prims = self.geometry.compiled.ir.primitives if self.geometry is not None else None
+        self.primitive = prims.input if prims is not None else "TRIANGLE"
+        tc = vertex.tess_control
+        #: control points per patch where tessellation programs run (else 0)
+        self.patch = tc.compiled.ir.primitives.vertices if tc is not None else 0
         self.size = (int(size[0]), int(size[1]))
         self._textures: dict[tuple[TextureSpec, SamplerKind], Any] = {}
         self._black: Any = None
         self._vao: Any = None
         self._buffers: list[Any] = []
         self.warnings: list[Diagnostic] = []
-        unmatched = missing_varyings(vertex, fragment)
+        chain = [vertex, *between, fragment]
+        unmatched = [
+            e for a, b in zip(chain, chain[1:], strict=False) for e in missing_varyings(a, b)
+        ]
         if unmatched:
             raise CgError([d for e in unmatched for d in e.diagnostics])
         try:
             self.program = self.ctx.program(
-                vertex_shader=vertex.glsl, fragment_shader=_with_state(fragment, self.state)
+                vertex_shader=vertex.glsl,
+                fragment_shader=_with_state(fragment, self.state),
+                geometry_shader=self.geometry.glsl if self.geometry is not None else None,
+                tess_control_shader=self.tess[0].glsl if self.tess[0] is not None else None,
+                tess_evaluation_shader=self.tess[1].glsl if self.tess[1] is not None else None,
             )
         except moderngl.Error as e:
             log = str(e)
             parts = _split_log(log)
             if "vertex_shader" in parts:
                 raise _glsl_failure(vertex, parts["vertex_shader"], "compile") from None
+            for key, prog in (
+                ("geometry_shader", self.geometry),
+                ("tess_control_shader", self.tess[0]),
+                ("tess_evaluation_shader", self.tess[1]),
+            ):
+                if key in parts and prog is not None:
+                    raise _glsl_failure(prog, parts[key], "compile") from None
             if "fragment_shader" in parts:
                 raise _glsl_failure(fragment, parts["fragment_shader"], "compile") from None
             raise _glsl_failure(None, log, "link") from None
@@ -379,12 +414,17 @@ class GLRunner:
                 content.append((buf, "4f/i", attr.name))
                 warnings.append(warning)
             self._buffers.append(buf)
-        index = self.ctx.buffer(np.ascontiguousarray(mesh.indices, dtype=np.uint32).tobytes())
+        order = (
+            patch_indices(mesh.indices, self.patch)
+            if self.patch
+            else primitive_indices(mesh.indices, self.primitive)
+        )
+        index = self.ctx.buffer(np.ascontiguousarray(order, dtype=np.uint32).tobytes())
         self._buffers.append(index)
         self._vao = self.ctx.vertex_array(
             self.program, content, index_buffer=index, index_element_size=4
         )
-        self._vertex_count = int(mesh.indices.size)
+        self._vertex_count = int(order.size)
         self.warnings.extend(warnings)
         return warnings
 
@@ -405,7 +445,7 @@ class GLRunner:
     def apply(self, bindings: Bindings) -> None:
         """Write every bound uniform and put every sampler's texture on a unit."""
         written: dict[str, tuple[np.ndarray, str]] = {}
-        programs = (self.vertex, self.fragment)
+        programs = (self.vertex, self.fragment, *self.between)
         for b in bindings.uniforms:
             name = programs[b.program].glsl_name(b.var)
             label = programs[b.program].label
@@ -500,7 +540,12 @@ class GLRunner:
         self.ctx.viewport = (0, 0, w, h)
         glstate.apply(self.state)
         try:
-            self._vao.render(moderngl.TRIANGLES, vertices=self._vertex_count)
+            if self.patch:
+                self.ctx.patch_vertices = self.patch
+                self._vao.render(moderngl.PATCHES, vertices=self._vertex_count)
+            else:
+                mode = getattr(moderngl, MODES[self.primitive][0])
+                self._vao.render(mode, vertices=self._vertex_count)
         finally:
             glstate.reset()
 

@@ -61,6 +61,22 @@ class HostProgram:
     glsl: str = ""
     compiled: Any = None  # the cgpy.api.CompiledProgram, when there is one
     reflection: Reflection | None = None
+    #: a vertex program's geometry program: the runners run it on each assembled primitive
+    #: before rasterising what it emits (``compile_programs(geometry=...)``)
+    geometry: HostProgram | None = None
+    #: a vertex program's tessellation control and evaluation programs (the GPU runs them
+    #: on patches of the mesh's indices)
+    tess_control: HostProgram | None = None
+    tess_eval: HostProgram | None = None
+
+    def between(self) -> tuple[HostProgram, ...]:
+        """The programs a vertex program's output goes through before the fragment program,
+        in the order the runners index their parameters (``Bindings.program`` 2, 3, ...)."""
+        return tuple(p for p in (self.tess_control, self.tess_eval, self.geometry) if p)
+
+    def last_before_fragment(self) -> HostProgram:
+        """The program whose outputs the fragment program reads."""
+        return self.geometry or self.tess_eval or self
 
     @classmethod
     def from_compiled(cls, compiled: Any, label: str | None = None) -> HostProgram:
@@ -632,22 +648,30 @@ def _sas_value(prog: HostProgram, var: InterfaceVar, entry: SasEntry, sas: SasFr
     return sas_value(entry, sas)
 
 
+#: inputs the pipeline itself provides, not the program before
+_FROM_THE_PIPELINE = (
+    None, "WPOS", "FACE", "PRIMITIVEID", "INSTANCEID", "CONTROLPOINT_ID", "TESSCOORD", "UV"
+)
+
+
 def missing_varyings(vertex: HostProgram, fragment: HostProgram) -> list[CgError]:
     """One error per fragment input that no vertex output provides (WPOS and FACE come from
     the rasteriser, not from the vertex program)."""
     provided = {v.binding for v in vertex.outputs() if v.binding}
+    if vertex.stage is not Stage.VERTEX:  # a geometry program passes on what it emits
+        provided.add("POSITION")
     errors = []
     for v in fragment.inputs():
-        if v.binding in (None, "WPOS", "FACE"):
+        if v.binding in _FROM_THE_PIPELINE:
             continue
         if v.binding not in provided:
             offered = ", ".join(sorted(b for b in provided if b != "POSITION")) or "none"
             errors.append(
                 error(
                     "E3030",
-                    f"fragment program {fragment.label} reads '{v.cg_name}' : {v.binding}, "
-                    f"but vertex program {vertex.label} writes no {v.binding} "
-                    f"(it writes: {offered})",
+                    f"{fragment.stage.value} program {fragment.label} reads '{v.cg_name}' : "
+                    f"{v.binding}, but {vertex.stage.value} program {vertex.label} writes no "
+                    f"{v.binding} (it writes: {offered})",
                     v.span,
                 )
             )
@@ -666,16 +690,28 @@ def compile_programs(
     fragment_entry: str = "main",
     defines: Mapping[str, str] | None = None,
     include_dirs: Sequence[str] | None = None,
+    geometry_path: str | None = None,
+    geometry_entry: str = "main",
+    tess_paths: tuple[str, str] | None = None,
+    tess_entries: tuple[str, str] = ("main", "main"),
 ) -> tuple[HostProgram, HostProgram, list[str]]:
     """Compile the pair with ``cgpy.compile``; returns both and their rendered warnings.
-    Raises CgError for compile errors and for fragment inputs the vertex program lacks."""
+    Raises CgError for compile errors and for fragment inputs the vertex program lacks.
+    With ``geometry_path``, the geometry program is compiled too and rides on the vertex
+    program (``HostProgram.geometry``); the fragment program then meets its outputs."""
 
     progs = []
     warnings: list[str] = []
-    for path, entry, stage in (
+    stages = [
         (vertex_path, vertex_entry, Stage.VERTEX),
         (fragment_path, fragment_entry, Stage.FRAGMENT),
-    ):
+    ]
+    if geometry_path is not None:
+        stages.append((geometry_path, geometry_entry, Stage.GEOMETRY))
+    if tess_paths is not None:
+        stages.append((tess_paths[0], tess_entries[0], Stage.TESS_CONTROL))
+        stages.append((tess_paths[1], tess_entries[1], Stage.TESS_EVAL))
+    for path, entry, stage in stages:
         compiled = cgpy.compile(
             path,
             entry=entry,
@@ -686,8 +722,14 @@ def compile_programs(
         if compiled.diagnostics:
             warnings.append(compiled.render_diagnostics())
         progs.append(HostProgram.from_compiled(compiled, path))
-    vertex, fragment = progs
-    errors = missing_varyings(vertex, fragment)
+    vertex, fragment = progs[0], progs[1]
+    rest = progs[2:]
+    if geometry_path is not None:
+        vertex.geometry = rest.pop(0)
+    if tess_paths is not None:
+        vertex.tess_control, vertex.tess_eval = rest
+    chain = [vertex, *vertex.between(), fragment]
+    errors = [e for a, b in zip(chain, chain[1:], strict=False) for e in missing_varyings(a, b)]
     if errors:
         raise CgError([d for e in errors for d in e.diagnostics], _sources(fragment))
     return vertex, fragment, warnings

@@ -152,7 +152,9 @@ class SceneRenderer:
         self.scene = scene
         #: the render state every frame is drawn under (None: ``RenderState()``)
         self.state = state
-        self.programs = (vertex, fragment)
+        # geometry and tessellation programs' uniforms bind as further programs'
+        # (Bindings.program 2, 3, ...: HostProgram.between's order)
+        self.programs = (vertex, fragment, *vertex.between())
         self.mesh = mesh if mesh is not None else load_mesh(scene.mesh)
         routing = parse_routing(scene.attributes)
         self.runner = self.make_runner(vertex, fragment, scene.size)
