@@ -169,30 +169,7 @@ class ChainRunner:
     # ------------------------------------------------------------------ setup
 
     def _parameters(self, compiled: list[PassPrograms], given: Mapping[str, float]) -> dict:
-        """Each ``#pragma parameter``'s value: its default, the preset's, then ``given``."""
-        declared: dict[str, float] = {}
-        for programs in compiled:
-            for p in programs.pragma_parameters:
-                declared.setdefault(p.name, p.default)
-        values = dict(declared)
-        for p in self.chain.parameters:
-            if p.name in declared:
-                values[p.name] = p.value
-            elif p.listed:
-                self.warnings.append(Diagnostic(
-                    Severity.WARNING, "W3610",
-                    f"the preset sets parameter '{p.name}', which no pass declares with "
-                    "#pragma parameter; it is not used",
-                    None if self.chain.source is None or p.line is None
-                    else _span(self.chain.source, p.line),
-                ))  # fmt: skip
-        for name, value in given.items():
-            if name not in declared:
-                known = ", ".join(sorted(declared)) or "none"
-                raise error("E3613", f"--param {name}: no pass declares a parameter of that name "
-                            f"with #pragma parameter (the chain has: {known})")
-            values[name] = float(value)
-        return values
+        return chain_parameters(self.chain, compiled, given, self.warnings)
 
     def _lut(self, lut: LutSpec) -> Any:
         from cgpy.runtime.assets.images import load_texture
@@ -249,72 +226,11 @@ class ChainRunner:
 
     # ------------------------------------------------------------------ uniforms
 
-    def _values(self, p: _Pass, source: TexInfo, orig: TexInfo, outputs: list[TexInfo],
-                frame_count: int) -> tuple[dict[str, tuple[float, ...]], dict[str, Any]]:
-        """Every uniform value and sampler texture the driver sets for pass ``p``, by Cg name."""
-        plan = p.plan
-        mod = plan.spec.frame_count_mod if plan.spec is not None else 0
-        count = frame_count % mod if mod else frame_count
-        values: dict[str, tuple[float, ...]] = {
-            "IN.video_size": tuple(map(float, plan.input_size)),
-            "IN.texture_size": tuple(map(float, plan.input_texture)),
-            "IN.output_size": tuple(map(float, plan.output_size)),
-            "IN.frame_count": (float(count),),
-            "IN.frame_direction": (1.0,),
-            "modelViewProj": MVP,
-            "IN.mvp_matrix": MVP,
-        }
-        textures: dict[str, Any] = {"IN.texture": source.texture}
-
-        def info(prefix: str, t: TexInfo) -> None:
-            values[f"{prefix}.video_size"] = tuple(map(float, t.video_size))
-            values[f"{prefix}.texture_size"] = tuple(map(float, t.texture_size))
-            textures[f"{prefix}.texture"] = t.texture
-
-        number = plan.number if plan.index is not None else len(self.chain.passes) + 1
-        # later names win, as the driver looks each handle up only while it is unset: set the
-        # ones it finds first last
-        for k in range(len(self.prev) - 1, -1, -1):
-            info(PREV_NAMES[k], self.prev[k])
-        for j in range(len(outputs) - 1, -1, -1):
-            alias = self.chain.passes[j].alias if j < len(self.chain.passes) else ""
-            if alias:
-                info(alias, outputs[j])
-            info(f"PASSPREV{number - (j + 1)}", outputs[j])
-            info(f"PASS{j + 1}", outputs[j])
-        if number > 1:
-            info(f"PASSPREV{number}", orig)
-        info("ORIG", orig)
-        for name, tex in self.luts.items():
-            textures[name] = tex
-        for name, value in self.parameters.items():
-            values.setdefault(name, (float(value),))
-        return values, textures
-
     def _bindings(self, p: _Pass, source: TexInfo, orig: TexInfo, outputs: list[TexInfo],
                   frame_count: int) -> Bindings:
-        values, textures = self._values(p, source, orig, outputs, frame_count)
-        out = Bindings()
-        programs: tuple[HostProgram, HostProgram] = (p.programs.vertex, p.programs.fragment)
-        for index, prog in enumerate(programs):
-            samplers = [v for v in prog.uniforms() if _is_sampler(v)]
-            for var in prog.uniforms():
-                if var in samplers:
-                    continue
-                if var.cg_name in values:
-                    value = np.asarray(values[var.cg_name], dtype=np.float64)
-                    if value.size != default_value(var).size:
-                        value = default_value(var)
-                else:
-                    found = pragma_default(prog, var)
-                    value = found if found is not None else default_value(var)
-                out.uniforms.append(BoundUniform(index, var, value, "chain"))
-            for var in samplers:
-                # a sampler the driver sets by no name reads texture unit 0 (a GLSL sampler's
-                # unit is 0 until set), where the driver binds the pass's input
-                tex = textures.get(var.cg_name, source.texture)
-                out.samplers.append(BoundSampler(index, var, None, image=tex))
-        return out
+        values, textures = pass_values(p.plan, self.chain, source, orig, outputs, self.prev,
+                                       self.luts, self.parameters, frame_count)  # fmt: skip
+        return bind_pass(p.programs, values, textures, source.texture)
 
     def release(self) -> None:
         for p in getattr(self, "passes", []):
@@ -326,3 +242,113 @@ def _span(file: str, line: int) -> Any:
     from cgpy.core.source import Span
 
     return Span(file, line, 1)
+
+
+def pass_values(
+    plan: PassPlan,
+    chain: ChainSpec,
+    source: TexInfo,
+    orig: TexInfo,
+    outputs: Sequence[TexInfo],
+    prev: Sequence[TexInfo],
+    luts: Mapping[str, Any],
+    parameters: Mapping[str, float],
+    frame_count: int,
+) -> tuple[dict[str, tuple[float, ...]], dict[str, Any]]:
+    """Every uniform value and sampler texture the driver sets for the pass of ``plan``, by Cg
+    name.  Textures are whatever the caller's ``TexInfo.texture`` and ``luts`` hold (a backend's
+    objects; the web page's names for them)."""
+    mod = plan.spec.frame_count_mod if plan.spec is not None else 0
+    count = frame_count % mod if mod else frame_count
+    values: dict[str, tuple[float, ...]] = {
+        "IN.video_size": tuple(map(float, plan.input_size)),
+        "IN.texture_size": tuple(map(float, plan.input_texture)),
+        "IN.output_size": tuple(map(float, plan.output_size)),
+        "IN.frame_count": (float(count),),
+        "IN.frame_direction": (1.0,),
+        "modelViewProj": MVP,
+        "IN.mvp_matrix": MVP,
+    }
+    textures: dict[str, Any] = {"IN.texture": source.texture}
+
+    def info(prefix: str, t: TexInfo) -> None:
+        values[f"{prefix}.video_size"] = tuple(map(float, t.video_size))
+        values[f"{prefix}.texture_size"] = tuple(map(float, t.texture_size))
+        textures[f"{prefix}.texture"] = t.texture
+
+    number = plan.number if plan.index is not None else len(chain.passes) + 1
+    # later names win, as the driver looks each handle up only while it is unset: set the
+    # ones it finds first last
+    for k in range(len(prev) - 1, -1, -1):
+        info(PREV_NAMES[k], prev[k])
+    for j in range(len(outputs) - 1, -1, -1):
+        alias = chain.passes[j].alias if j < len(chain.passes) else ""
+        if alias:
+            info(alias, outputs[j])
+        info(f"PASSPREV{number - (j + 1)}", outputs[j])
+        info(f"PASS{j + 1}", outputs[j])
+    if number > 1:
+        info(f"PASSPREV{number}", orig)
+    info("ORIG", orig)
+    for name, tex in luts.items():
+        textures[name] = tex
+    for name, value in parameters.items():
+        values.setdefault(name, (float(value),))
+    return values, textures
+
+
+def bind_pass(programs: PassPrograms, values: Mapping[str, tuple[float, ...]],
+              textures: Mapping[str, Any], source: Any) -> Bindings:  # fmt: skip
+    """The bindings of one pass's two programs: ``values`` and ``textures`` (``pass_values``)
+    on the uniforms they name, the rest at their defaults, and ``source`` (the pass's input)
+    on every sampler no name binds."""
+    out = Bindings()
+    pair: tuple[HostProgram, HostProgram] = (programs.vertex, programs.fragment)
+    for index, prog in enumerate(pair):
+        samplers = [v for v in prog.uniforms() if _is_sampler(v)]
+        for var in prog.uniforms():
+            if var in samplers:
+                continue
+            if var.cg_name in values:
+                value = np.asarray(values[var.cg_name], dtype=np.float64)
+                if value.size != default_value(var).size:
+                    value = default_value(var)
+            else:
+                found = pragma_default(prog, var)
+                value = found if found is not None else default_value(var)
+            out.uniforms.append(BoundUniform(index, var, value, "chain"))
+        for var in samplers:
+            # a sampler the driver sets by no name reads texture unit 0 (a GLSL sampler's
+            # unit is 0 until set), where the driver binds the pass's input
+            tex = textures.get(var.cg_name, source)
+            out.samplers.append(BoundSampler(index, var, None, image=tex))
+    return out
+
+
+def chain_parameters(chain: ChainSpec, compiled: Sequence[PassPrograms],
+                     given: Mapping[str, float], warnings: list[Diagnostic]) -> dict[str, float]:
+    """Each ``#pragma parameter``'s value: its default, the preset's, then ``given`` (E3613 for
+    a name no pass declares); W3610 into ``warnings`` for a listed name no pass declares."""
+    declared: dict[str, float] = {}
+    for programs in compiled:
+        for p in programs.pragma_parameters:
+            declared.setdefault(p.name, p.default)
+    values = dict(declared)
+    for p in chain.parameters:
+        if p.name in declared:
+            values[p.name] = p.value
+        elif p.listed:
+            warnings.append(Diagnostic(
+                Severity.WARNING, "W3610",
+                f"the preset sets parameter '{p.name}', which no pass declares with "
+                "#pragma parameter; it is not used",
+                None if chain.source is None or p.line is None
+                else _span(chain.source, p.line),
+            ))  # fmt: skip
+    for name, value in given.items():
+        if name not in declared:
+            known = ", ".join(sorted(declared)) or "none"
+            raise error("E3613", f"--param {name}: no pass declares a parameter of that name "
+                        f"with #pragma parameter (the chain has: {known})")
+        values[name] = float(value)
+    return values
