@@ -53,11 +53,11 @@ from cgpy.runtime.host.state import (
 
 #: the GLSL target the page's programs are written in
 TARGET = "glsl-es"
-#: what ``cgpy export`` reads: a scene file, or a vertex and a fragment program
-SUPPORTED_SUFFIXES = (".toml", ".cg")
+#: what ``cgpy export`` reads: a scene file, a vertex and a fragment program, a RetroArch
+#: preset (``cgpy.formats.html.chain``)
+SUPPORTED_SUFFIXES = (".toml", ".cg", ".cgp")
 #: inputs the export knows of but cannot write yet (their issues are open)
 NOT_YET = {
-    ".cgp": "a RetroArch preset (.cgp)",
     ".cgfx": "a CgFX effect (.cgfx)",
 }
 
@@ -70,7 +70,7 @@ def unsupported_input(path: str) -> Diagnostic | None:
     return error(
         "E3050",
         f"cannot export {what} yet: '{path}'; cgpy export writes lab scenes "
-        "(SCENE.toml, or VERTEX.cg FRAGMENT.cg)",
+        "(SCENE.toml, or VERTEX.cg FRAGMENT.cg) and RetroArch presets (PRESET.cgp --input FRAME)",
     ).diagnostics[0]
 
 

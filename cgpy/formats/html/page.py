@@ -11,6 +11,8 @@ from typing import Any
 from cgpy.core.diagnostics import error
 
 _PACKAGE = "cgpy.formats.html"
+#: the page's script for each kind of document: a lab scene, a RetroArch chain
+SCRIPTS = {"scene": "page.js", "chain": "chain.js"}
 
 
 def _asset(name: str) -> str:
@@ -32,7 +34,7 @@ def render_page(document: dict[str, Any]) -> str:
     page = page.replace("CGPY_TITLE", escaped)
     for key, value in (
         ("/*CGPY_STYLE*/", _script_safe(_asset("page.css"))),
-        ("/*CGPY_SCRIPT*/", _script_safe(_asset("page.js"))),
+        ("/*CGPY_SCRIPT*/", _script_safe(_asset(SCRIPTS[str(document.get("kind", "scene"))]))),
         ("/*CGPY_DATA*/", _script_safe(data)),
     ):
         page = page.replace(key, value)
