@@ -31,6 +31,7 @@
   canvas.style.aspectRatio = W + " / " + H;
   canvas.setAttribute("aria-label", "the preset's output");
   canvas.style.cursor = "default";
+  document.getElementById("stage").style.width = "fit-content";
 
   function fail(title, detail) {
     page.error = title + (detail ? "\n" + detail : "");

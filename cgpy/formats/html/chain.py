@@ -68,7 +68,8 @@ def _png(image: np.ndarray) -> bytes:
 
 def _sampling(s: Sampling, image: tuple[int, int], texture: tuple[int, int], what: str,
               notes: list[str]) -> dict[str, Any]:  # fmt: skip
-    """The page's sampling of a texture holding ``image`` in its corner."""
+    """The page's sampling of a texture holding ``image`` in its corner; ``what`` (and the
+    axes) goes into ``notes`` where clamp_to_border becomes CLAMP_TO_EDGE."""
     wraps = []
     edge = []
     for axis, (i, t) in enumerate(zip(image, texture, strict=True)):
@@ -80,11 +81,7 @@ def _sampling(s: Sampling, image: tuple[int, int], texture: tuple[int, int], wha
             wraps.append("CLAMP_TO_EDGE")
             edge.append("xy"[axis])
     if edge:
-        notes.append(
-            f"{what}: clamp_to_border along {' and '.join(edge)}, where the image fills its "
-            "texture; WebGL2 has no border colour, so the page clamps to the edge there (a "
-            "texel read outside the image is its edge's, not transparent black)"
-        )
+        notes.append(f"{what} ({' and '.join(edge)})")
     filt = "mipmap" if s.mipmap and s.linear else "linear" if s.linear else "nearest"
     return {"filter": filt, "wrap": wraps}
 
@@ -255,6 +252,12 @@ def chain_document(
                         "min": min(p.minimum, value), "max": max(p.maximum, value),
                         "step": p.step if p.step > 0 else (p.maximum - p.minimum) / 100 or 0.01,
                         "start": value})  # fmt: skip
+    if notes:
+        notes[:] = [
+            "clamp_to_border where an image fills its texture: WebGL2 has no border colour, "
+            "so the page clamps to the edge there (a texel read outside the image is its "
+            "edge's, not transparent black): " + ", ".join(notes)
+        ]
     if any(f["format"] == "float" for f in fbos):
         notes.append("float framebuffers need WebGL2's EXT_color_buffer_float (and "
                      "OES_texture_float_linear to filter them linearly); the page says so "
