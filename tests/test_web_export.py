@@ -133,9 +133,8 @@ def test_cli_writes_the_page(tmp_path: Path, capsys):
     assert '"rotate_y":30.0' in text and '"start":[0.7]' in text
 
 
-@pytest.mark.parametrize("suffix", [".cgp", ".cgfx"])
-def test_presets_and_effects_are_not_supported_yet(tmp_path: Path, capsys, suffix):
-    source = tmp_path / f"shader{suffix}"
+def test_effects_are_not_supported_yet(tmp_path: Path, capsys):
+    source = tmp_path / "shader.cgfx"
     source.write_text("shaders = 1\n")
     rc = cgpy_main(["export", str(source), "--html", str(tmp_path / "out.html")])
     err = capsys.readouterr().err

@@ -70,7 +70,7 @@ float4 main_fragment(float2 tex : TEXCOORD0, float2 lut : TEXCOORD1, uniform inp
     float3 f = tex2D(FIRSTPASS.texture, tex).rgb / 1.5;
     float3 p = tex2D(PREV.texture, float2(0.01, 0.01)).rgb;
     float3 l = tex2D(LUT, lut).rgb;
-    float size = IN.output_size.x / 1000.0 + IN.frame_count * 0.0;
+    float size = IN.output_size.x / 1000.0 + fmod(IN.frame_count, 7.0) * 0.03;
     return float4(0.5 * a + 0.2 * o + 0.1 * f + 0.05 * p + 0.15 * l - grid + size, 1.0);
 }
 """
@@ -83,6 +83,7 @@ float_framebuffer0 = true
 alias0 = FIRSTPASS
 shader1 = second.cg
 filter_linear1 = true
+frame_count_mod1 = 5
 textures = LUT
 LUT = lut.png
 LUT_linear = false
@@ -201,6 +202,29 @@ def test_cli_preset_errors_are_readable(tmp_path: Path, capsys):
     assert not out.exists()
 
 
+def test_a_pass_webgl2_cannot_run_is_E3770(tmp_path: Path, capsys):
+    """GLSL ES 3.00 has no 1D textures: cgpy run runs the pass, the page cannot hold it."""
+    preset, frame = _write_preset(tmp_path)
+    (tmp_path / "first.cg").write_text(VERTEX + """
+float4 main_fragment(float2 tex : TEXCOORD0, uniform sampler1D s : TEXUNIT0) : COLOR
+{ return tex1D(s, tex.x); }
+""")
+    rc = cgpy_main(["export", str(preset), "--html", str(tmp_path / "p.html"),
+                    "--input", str(frame)])  # fmt: skip
+    err = capsys.readouterr().err
+    assert rc == 1 and "E3770" in err and "p.cgp:2:1" in err and "sampler1D" in err
+    assert "Traceback" not in err and not (tmp_path / "p.html").exists()
+
+
+def test_a_bare_shader_with_input_exports(tmp_path: Path, capsys):
+    _, frame = _write_preset(tmp_path)
+    out = tmp_path / "one.html"
+    rc = cgpy_main(["export", str(tmp_path / "first.cg"), "--html", str(out),
+                    "--input", str(frame)])  # fmt: skip
+    assert rc == 0, capsys.readouterr().err
+    assert '"kind":"chain"' in out.read_text(encoding="utf-8")
+
+
 # ----------------------------------------------------------------------------- in a browser
 
 
@@ -247,6 +271,22 @@ def test_a_parameter_slider_changes_the_picture(browser, tmp_path: Path):
         notes = page.locator("#notes").inner_text()
         assert "PREV" in notes and "clamp_to_border" in notes
         assert "first.cg" in page.locator("#tabs").inner_text()
+    finally:
+        page.close()
+
+
+def test_frame_count_in_the_page_is_cgpy_runs(browser, tmp_path: Path):
+    """IN.frame_count (Play steps it) with frame_count_mod1 = 5, as cgpy run --frame-count."""
+    preset, frame = _write_preset(tmp_path)
+    _export(preset, frame, tmp_path / "p.html", "--output-size", "32x24")
+    page = open_page(browser, tmp_path / "p.html", "?embed")
+    try:
+        at0 = canvas_pixels(page)
+        page.evaluate("window.cgpyPage.frameCount = 13")
+        got = canvas_pixels(page)
+        want = _cgpy_run(preset, frame, tmp_path / "p13.png", "--output-size", "32x24",
+                         "--frame-count", "13")  # fmt: skip
+        assert _agreement(got, want) >= 0.99 and _agreement(got, at0) < 0.5
     finally:
         page.close()
 

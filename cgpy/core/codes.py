@@ -404,8 +404,8 @@ TABLE = (
     Code("E3040", E, "the OpenGL driver rejects cgpy's GLSL (a cgpy bug or a driver limit); "
          "notes give the driver's log mapped to Cg lines",
          "cgpy run v.cg f.cg --backend gpu   # a program past the driver's limits", "cmd"),
-    Code("E3050", E, "cgpy export on an input it cannot export yet (a RetroArch preset .cgp, "
-         "a CgFX effect .cgfx)", "cgpy export shader.cgp --html out.html", "cmd"),
+    Code("E3050", E, "cgpy export on an input it cannot export yet (a CgFX effect .cgfx)",
+         "cgpy export shader.cgfx --html out.html", "cmd"),
     Code("E3051", E, "the exported web page cannot be written",
          "cgpy export v.cg f.cg --html no/such/folder/out.html", "cmd"),
     Code("E3100", E, "a scene file (.toml) that is malformed or has a wrong key or value",
@@ -512,6 +512,10 @@ TABLE = (
     Code("E3727", E, "a pass state whose value the runners cannot use (no such function, "
          "factor or operation; one face's polygon mode; a point size of 0)",
          "cgpy run effect.cgfx   # PolygonMode = int2(Front, Line);", "cmd"),
+    Code("E3770", E, "a pass of a preset cannot be written in GLSL ES 3.00 for the exported "
+         "web page (WebGL2 has no 1D textures, for one); at the preset line that names the "
+         "pass, the backend's diagnostics follow",
+         "cgpy export p.cgp --html out.html --input frame.png  # shader0: a sampler1D", "cmd"),
     # -- warnings ----------------------------------------------------------------------------
     Code("W0002", W, "an #include file is not found in the file's folder or the -I folders; "
          "the directive is ignored, as cgc ignores it", '#include "missing.cgh"\n'
