@@ -4,8 +4,8 @@
 text, the uniform plan with the state matrices the page computes itself, the mesh as base64
 typed arrays, textures as PNG, the controls); ``write_page`` fills the packaged template
 (``template.html`` with ``page.css`` and ``page.js``) with it.  The page draws a list of
-passes, one for a lab scene, so that multi-pass sources (RetroArch presets, CgFX techniques)
-can add theirs later.
+passes, one for a lab scene; ``chain.chain_document`` writes a RetroArch chain's passes
+(with ``chain.js`` as the page's script), CgFX techniques may add theirs later.
 """
 
 from cgpy.formats.html.document import SUPPORTED_SUFFIXES, page_document, unsupported_input

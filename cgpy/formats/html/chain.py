@@ -235,7 +235,7 @@ def chain_document(
             "input": list(plan.input_size), "input_texture": list(plan.input_texture),
             "output": list(plan.output_size), "fbo": target, "quad": _quad(plan),
         })  # fmt: skip
-        if target is not None:
+        if target is not None and plan.fbo_size is not None:
             source = TexInfo(f"fbo:{target}", plan.output_size, plan.fbo_size)
             outputs.append(source)
 
@@ -274,7 +274,8 @@ def chain_document(
         if not any(s["name"] == Path(spec.shader).name for s in sources):
             sources.append({"name": Path(spec.shader).name, "text": _read_source(spec.shader)})
     label = title or Path(chain.source or chain.passes[0].shader).stem
-    document = {
+    kept = list(dict.fromkeys(notes))
+    document: dict[str, Any] = {
         "format": "cgpy-page",
         "version": 1,
         "kind": "chain",
@@ -289,8 +290,8 @@ def chain_document(
         "luts": luts,
         "passes": passes,
         "parameters": sliders,
-        "notes": list(dict.fromkeys(notes)),
+        "notes": kept,
         "history": history,
         "sources": sources,
     }
-    return document, warnings, document["notes"]
+    return document, warnings, kept
