@@ -113,20 +113,20 @@
         constants.push([loc, a.constant]);
       }
     }
-    // the strip 0 1 2 3 as GL draws it: (0 1 2) and (2 1 3), as cgpy run's quad
+    // the quad's two triangles, as cgpy run draws them
     const indices = gl.createBuffer();
     gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, indices);
-    gl.bufferData(gl.ELEMENT_ARRAY_BUFFER, new Uint16Array([0, 1, 2, 2, 1, 3]), gl.STATIC_DRAW);
+    gl.bufferData(gl.ELEMENT_ARRAY_BUFFER, new Uint16Array(p.quad.indices), gl.STATIC_DRAW);
     gl.bindVertexArray(null);
     return { p, program, active, vao, constants };
   }
 
-  function sample(tex, s, filterable) {
+  function sample(tex, s) {
     gl.bindTexture(gl.TEXTURE_2D, tex);
     gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_S, gl[s.wrap[0]]);
     gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_T, gl[s.wrap[1]]);
     let min = gl.LINEAR, mag = gl.LINEAR;
-    if (s.filter === "nearest" || !filterable) min = mag = gl.NEAREST;
+    if (s.filter === "nearest") min = mag = gl.NEAREST;
     else if (s.filter === "mipmap") min = gl.LINEAR_MIPMAP_LINEAR;
     gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MIN_FILTER, min);
     gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MAG_FILTER, mag);
@@ -153,7 +153,7 @@
     gl.texImage2D(gl.TEXTURE_2D, 0, gl.RGBA8, texSize[0], texSize[1], 0, gl.RGBA,
                   gl.UNSIGNED_BYTE, null);
     gl.texSubImage2D(gl.TEXTURE_2D, 0, 0, 0, size[0], size[1], gl.RGBA, gl.UNSIGNED_BYTE, image);
-    sample(tex, sampling, true);
+    sample(tex, sampling);
     if (sampling.filter === "mipmap") gl.generateMipmap(gl.TEXTURE_2D);
     return tex;
   }
@@ -188,7 +188,7 @@
     const tex = gl.createTexture();
     gl.bindTexture(gl.TEXTURE_2D, tex);
     gl.texImage2D(gl.TEXTURE_2D, 0, internal, f.size[0], f.size[1], 0, gl.RGBA, type, null);
-    sample(tex, f.sampling, true);
+    sample(tex, f.sampling);
     const fb = gl.createFramebuffer();
     gl.bindFramebuffer(gl.FRAMEBUFFER, fb);
     gl.framebufferTexture2D(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.TEXTURE_2D, tex, 0);
@@ -251,7 +251,7 @@
         gl.vertexAttrib4fv(loc, value);
       }
       gl.bindVertexArray(b.vao);
-      gl.drawElements(gl.TRIANGLES, 6, gl.UNSIGNED_SHORT, 0);
+      gl.drawElements(gl.TRIANGLES, b.p.quad.indices.length, gl.UNSIGNED_SHORT, 0);
       gl.bindVertexArray(null);
       if (target && target.f.sampling.filter === "mipmap") {
         gl.bindTexture(gl.TEXTURE_2D, target.tex);

@@ -13,8 +13,8 @@ The document (``kind: "chain"``) holds:
   location, quad array or constant), ``uniforms`` (GLSL name, Cg name, value; ``param``: the
   parameter whose slider sets it; ``frame_count_mod`` for ``IN.frame_count``), ``samplers``
   (GLSL name, the texture by name: ``frame``, ``fbo:K``, ``lut:NAME``), the viewport it draws
-  (``output``) and its target (``fbo``: index into ``fbos``, or None for the canvas);
-* ``quads``: per pass, the four vertices' arrays (a triangle strip drawn as two triangles);
+  (``output``), its target (``fbo``: index into ``fbos``, or None for the canvas) and its
+  ``quad`` (the runner's: flat vertex arrays and the two triangles' indices);
 * ``frame``: the input frame as PNG (top row first, uploaded unflipped into the corner of a
   zeroed texture of ``texture_size``: its top row at t = 0, as the driver uploads it);
 * ``fbos``: each FBO's texture size, image size, format, and the sampling its reader uses;
@@ -41,7 +41,7 @@ import numpy as np
 
 from cgpy.core.diagnostics import CgError, Diagnostic, Severity
 from cgpy.formats.html.document import TARGET, _b64, _numbers, _read_source
-from cgpy.runtime.chain.plan import FBO_VERTICES, SCREEN_VERTICES, PassPlan, Sampling, tex_coords
+from cgpy.runtime.chain.plan import PassPlan, Sampling
 from cgpy.runtime.chain.programs import PassPrograms, chain_defines, compile_pass
 from cgpy.runtime.chain.runner import (
     PREV_NAMES,
@@ -49,7 +49,10 @@ from cgpy.runtime.chain.runner import (
     TexInfo,
     bind_pass,
     chain_parameters,
+    lut_image,
+    lut_sampling,
     pass_values,
+    quad_mesh,
 )
 from cgpy.runtime.chain.spec import ChainSpec
 from cgpy.runtime.host.renderer import missing_attribute
@@ -107,19 +110,16 @@ def _attributes(programs: PassPrograms, reflection: Any, plan: PassPlan) -> list
 
 
 def _quad(plan: PassPlan) -> dict[str, list[float]]:
-    """The pass's quad as ``runner._quad`` makes it (flat arrays, four vertices)."""
-    xamt, yamt = tex_coords(plan.input_size, plan.input_texture)
-    vertices = SCREEN_VERTICES if plan.to_screen else FBO_VERTICES
-    return {
-        "position": [c for x, y in vertices for c in (x, y, 0.0)],
-        "texcoord": [0.0, 0.0, xamt, 0.0, 0.0, yamt, xamt, yamt],
-        "tangent": [0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 1.0, 1.0, 0.0],
-        "color": [1.0] * 16,
-    }
-
-
-def _texture_name(token: Any) -> str:
-    return str(token)
+    """The pass's quad as the runner draws it (``runner.quad_mesh``): the arrays ``ROUTING``
+    feeds, flat, four vertices; ``indices`` its two triangles."""
+    mesh = quad_mesh(plan)
+    out: dict[str, list[float]] = {}
+    for name in sorted(set(ROUTING.values())):
+        data = mesh.attribute(name)
+        if data is not None:
+            out[name] = [float(x) for x in np.asarray(data, dtype=np.float32).ravel()]
+    out["indices"] = [int(i) for i in mesh.indices.ravel()]
+    return out
 
 
 def chain_document(
@@ -163,19 +163,11 @@ def chain_document(
     luts: list[dict[str, Any]] = []
     lut_tokens: dict[str, str] = {}
     for lut in chain.luts:
-        from cgpy.runtime.assets.images import load_texture
-
-        try:
-            image = load_texture(lut.path)[::-1]  # top row first: uploaded row 0 at t = 0
-        except CgError as e:
-            reason = e.diagnostics[0].message if e.diagnostics else str(e)
-            raise CgError([Diagnostic(Severity.ERROR, "E3612",
-                                      f"texture {lut.name} does not load: {reason}",
-                                      lut.span())]) from None  # fmt: skip
+        image = lut_image(lut)  # the runner's: top row first, row 0 at t = 0
         size = (int(image.shape[1]), int(image.shape[0]))
-        s = Sampling(True if lut.linear is None else lut.linear, lut.wrap_mode, lut.mipmap)
         luts.append({"name": lut.name, "file": Path(lut.path).name, "size": list(size),
-                     "sampling": _sampling(s, size, size, f"texture {lut.name}", notes),
+                     "sampling": _sampling(lut_sampling(lut), size, size,
+                                           f"texture {lut.name}", notes),
                      "png": _b64(_png(image))})  # fmt: skip
         lut_tokens[lut.name] = f"lut:{lut.name}"
 
@@ -221,7 +213,7 @@ def chain_document(
                 continue
             seen.add(name)
             samplers.append({"name": name, "cg": smp.var.cg_name,
-                             "texture": _texture_name(smp.image)})  # fmt: skip
+                             "texture": str(smp.image)})  # fmt: skip
         label = "stock" if plan.spec is None else Path(plan.spec.shader).name
         target = None
         if plan.fbo_size is not None:
@@ -262,9 +254,14 @@ def chain_document(
         notes.append("float framebuffers need WebGL2's EXT_color_buffer_float (and "
                      "OES_texture_float_linear to filter them linearly); the page says so "
                      "where the browser lacks them and falls back to half floats or RGBA8")
-    history = ("PREV, PREV1 .. PREV6 (history): the page runs one frame, the first of the "
-               "input; each PREVn is that frame's texture with the texture's full size, as "
-               "RetroArch sets them before it has history (cgpy run's first frame)")
+    reads_prev = any(u["cg"].split(".", 1)[0] in PREV_NAMES
+                     for p in passes for u in [*p["uniforms"], *p["samplers"]])  # fmt: skip
+    if reads_prev:
+        history = ("PREV, PREV1 .. PREV6 (history): the page runs one frame, the first of the "
+                   "input; each PREVn is that frame's texture with the texture's full size, "
+                   "as RetroArch sets them before it has history (cgpy run's first frame)")
+    else:
+        history = "the page runs one frame, the first of the input (no pass reads PREV)"
     if frames_in_input > 1:
         history += f"; the input has {frames_in_input} frames, the page holds the first"
     sources = []

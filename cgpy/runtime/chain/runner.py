@@ -77,7 +77,9 @@ class _Pass:
     names: set[str] = field(default_factory=set)
 
 
-def _quad(plan: PassPlan) -> Mesh:
+def quad_mesh(plan: PassPlan) -> Mesh:
+    """The quad a pass draws (its texture coordinates, the last pass's flip, the LUT
+    coordinates, white COLOR) as a mesh for the runners."""
     xamt, yamt = tex_coords(plan.input_size, plan.input_texture)
     vertices = SCREEN_VERTICES if plan.to_screen else FBO_VERTICES
     positions = np.array([(x, y, 0.0) for x, y in vertices], dtype=np.float32)
@@ -151,7 +153,7 @@ class ChainRunner:
                 target = None if plan.to_screen else self.surfaces.target(plan, reader)
                 runner = self.surfaces.runner(programs.vertex, programs.fragment,
                                               plan.output_size)  # fmt: skip
-                runner.set_mesh(_quad(plan), ROUTING)
+                runner.set_mesh(quad_mesh(plan), ROUTING)
                 runner.warnings.clear()  # inputs the quad has no data for read GL's defaults
                 names = {v.cg_name for p in (programs.vertex, programs.fragment)
                          for v in p.uniforms()}  # fmt: skip
@@ -172,17 +174,7 @@ class ChainRunner:
         return chain_parameters(self.chain, compiled, given, self.warnings)
 
     def _lut(self, lut: LutSpec) -> Any:
-        from cgpy.runtime.assets.images import load_texture
-
-        try:
-            image = load_texture(lut.path)[::-1]  # top row first: uploaded row 0 at t = 0
-        except CgError as e:
-            reason = e.diagnostics[0].message if e.diagnostics else str(e)
-            raise CgError([Diagnostic(Severity.ERROR, "E3612",
-                                      f"texture {lut.name} does not load: {reason}",
-                                      lut.span())]) from None  # fmt: skip
-        sampling = Sampling(True if lut.linear is None else lut.linear, lut.wrap_mode, lut.mipmap)
-        return self.surfaces.texture(np.ascontiguousarray(image), sampling)
+        return self.surfaces.texture(lut_image(lut), lut_sampling(lut))
 
     # ------------------------------------------------------------------ frames
 
@@ -352,3 +344,23 @@ def chain_parameters(chain: ChainSpec, compiled: Sequence[PassPrograms],
                         f"with #pragma parameter (the chain has: {known})")
         values[name] = float(value)
     return values
+
+
+def lut_image(lut: LutSpec) -> np.ndarray:
+    """A LUT's image as the driver uploads it: (h, w, 4) uint8, the file's top row first (row 0
+    at t = 0); E3612 at the preset's line where it does not load."""
+    from cgpy.runtime.assets.images import load_texture
+
+    try:
+        image = load_texture(lut.path)[::-1]
+    except CgError as e:
+        reason = e.diagnostics[0].message if e.diagnostics else str(e)
+        raise CgError([Diagnostic(Severity.ERROR, "E3612",
+                                  f"texture {lut.name} does not load: {reason}",
+                                  lut.span())]) from None  # fmt: skip
+    return np.ascontiguousarray(image)
+
+
+def lut_sampling(lut: LutSpec) -> Sampling:
+    """How a LUT is sampled: linear unless ``NAME_linear = false`` (gl_renderchain_add_lut)."""
+    return Sampling(True if lut.linear is None else lut.linear, lut.wrap_mode, lut.mipmap)
