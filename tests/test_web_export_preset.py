@@ -145,20 +145,24 @@ def test_document_holds_the_plan_the_values_and_the_sliders(tmp_path: Path):
     assert doc["kind"] == "chain" and doc["size"] == [32, 24]
     assert doc["frame"]["texture_size"] == [256, 256]  # RetroArch's 256 x 2^k frame texture
     assert [p["fbo"] for p in doc["passes"]] == [0, None]
-    # pass 0: 16x12 -> 32x24 in a 32x32 float FBO, read nearest (filter_linear1 is pass 1's)
+    # pass 0: 16x12 -> 32x24 in a float FBO sized from the frame texture, 2 x 256 = 512
+    # square; read linearly (filter_linear1 is pass 1's)
     (fbo,) = doc["fbos"]
-    assert fbo["size"] == [32, 32] and fbo["image"] == [32, 24] and fbo["format"] == "float"
-    assert fbo["sampling"] == {"filter": "linear", "wrap": ["CLAMP_TO_EDGE", "REPEAT"]}
+    assert fbo["size"] == [512, 512] and fbo["image"] == [32, 24] and fbo["format"] == "float"
+    assert fbo["sampling"] == {"filter": "linear", "wrap": ["REPEAT", "REPEAT"]}
     assert doc["frame"]["sampling"] == {"filter": "nearest", "wrap": ["REPEAT", "REPEAT"]}
-    assert any(n.startswith("clamp_to_border") and "the output of pass 0 (x)" in n for n in notes)
+    # the 4x4 LUT fills its texture: clamp_to_border becomes CLAMP_TO_EDGE, and a note says so
+    assert doc["luts"][0]["sampling"]["wrap"] == ["CLAMP_TO_EDGE", "CLAMP_TO_EDGE"]
+    assert any(n.startswith("clamp_to_border") and "texture LUT (x and y)" in n for n in notes)
     second = {u["cg"]: u["value"] for u in doc["passes"][1]["uniforms"]}
-    assert second["IN.texture_size"] == [32.0, 32.0] and second["IN.video_size"] == [32.0, 24.0]
+    assert second["IN.texture_size"] == [512.0, 512.0]
+    assert second["IN.video_size"] == [32.0, 24.0]
     assert second["IN.output_size"] == [32.0, 24.0]
     assert second["ORIG.video_size"] == [16.0, 12.0]
-    assert second["FIRSTPASS.texture_size"] == [32.0, 32.0]
+    assert second["FIRSTPASS.texture_size"] == [512.0, 512.0]
     assert second["PREV.video_size"] == [256.0, 256.0]  # before history: the full texture
     quad = doc["passes"][1]["quad"]
-    assert quad["texcoord"] == [0.0, 0.0, 1.0, 0.0, 0.0, 0.75, 1.0, 0.75]
+    assert quad["texcoord"] == [0.0, 0.0, 0.0625, 0.0, 0.0, 0.046875, 0.0625, 0.046875]
     assert quad["position"][:3] == [0.0, 1.0, 0.0]  # the last pass draws flipped
     samplers = {s["cg"]: s["texture"] for s in doc["passes"][1]["samplers"]}
     assert samplers == {"decal": "fbo:0", "ORIG.texture": "frame",
@@ -181,7 +185,7 @@ def test_cli_exports_a_preset(tmp_path: Path, capsys):
     captured = capsys.readouterr()
     assert rc == 0, captured.err
     assert "wrote" in captured.out and "2 passes" in captured.out and "40x30" in captured.out
-    assert "note: clamp_to_border" in captured.err and "pass 0 (x)" in captured.err
+    assert "note: clamp_to_border" in captured.err and "texture LUT" in captured.err
     text = out.read_text(encoding="utf-8")
     assert '"kind":"chain"' in text and '"start":1.2' in text and "main_fragment" in text
 
