@@ -33,7 +33,7 @@ class CompiledProgram:
     entry: str
     #: the program's ``#pragma parameter`` lines (RetroArch's tunable values), in order
     pragma_parameters: list[PragmaParameter] = field(default_factory=list)
-    _glsl: dict[str, GlslOutput] = field(default_factory=dict, repr=False)
+    _glsl: dict[tuple[object, ...], GlslOutput] = field(default_factory=dict, repr=False)
 
     @property
     def stage(self) -> Stage:
@@ -44,21 +44,26 @@ class CompiledProgram:
         """The interface leaves, as the Cg runtime's reflection lists them (no backend runs)."""
         return self.ir.interface
 
-    def glsl_output(self, target: str | Target | None = None) -> GlslOutput:
+    def glsl_output(
+        self, target: str | Target | None = None, standalone: bool = True
+    ) -> GlslOutput:
         """GLSL text and reflection for ``target`` (``glsl``, ``glsl-es``, ...; None: ``glsl``),
-        made once per target.  Raises ``CgError`` where the target cannot express the program."""
+        made once per target.  Raises ``CgError`` where the target cannot express the program.
+        ``standalone`` False: a stage for a file of two (``backends.glsl.writer.emit``)."""
         from cgpy.backends.glsl.targets import get_target
         from cgpy.backends.glsl.writer import emit
 
         t = get_target(target)
-        if t.name not in self._glsl:
+        # a target with host names is made per pass (its names differ): key on those too
+        key = (t.name, standalone, t.names)
+        if key not in self._glsl:
             try:
-                self._glsl[t.name] = run_deep(emit, self.ir, t)
+                self._glsl[key] = run_deep(emit, self.ir, t, standalone)
             except CgError as e:
                 if e.sources is not None:
                     raise
                 raise CgError(e.diagnostics, self.sources) from None  # quote the source line
-        return self._glsl[t.name]
+        return self._glsl[key]
 
     @property
     def glsl(self) -> str:

@@ -28,6 +28,8 @@ from dataclasses import dataclass, field
 from cgpy.backends.glsl import helpers as H
 from cgpy.backends.glsl.context import Context, unsupported
 from cgpy.backends.glsl.helpers import SWIZZLE, GlslBackendError
+from cgpy.backends.glsl.hostblocks import declare_host
+from cgpy.backends.glsl.hostnames import HostValue
 from cgpy.backends.glsl.reflection import Slot
 from cgpy.backends.glsl.targets import varying_location
 from cgpy.backends.glsl.types import (
@@ -209,6 +211,25 @@ class InterfaceBuilder:
             for v in program.interface
         )
         self._span: Span | None = None  # the leaf being planned, for located errors
+        #: where the target's host puts each uniform and vertex-input leaf (``hostnames``)
+        self._host_of: dict[N.InterfaceVar, HostValue] = {}
+        #: the host's uniforms and samplers the program reads, by name, in order
+        self.host_uniforms: dict[str, HostValue] = {}
+        self._host_attributes: set[str] = set()
+        names = self.target.names
+        if names is not None:
+            for leaf in program.interface:
+                if leaf.variability is N.Variability.UNIFORM:
+                    hv = names.uniform(leaf, program)
+                elif leaf.direction is N.Direction.IN:
+                    hv = names.attribute(leaf, program)
+                else:
+                    hv = None
+                if hv is not None:
+                    self._host_of[leaf] = hv
+                    if hv.name is not None:
+                        # the host's names come first: no user name may take one
+                        ctx.namer.reserve(hv.name)
 
     # ------------------------------------------------------------------ uniforms
 
@@ -240,8 +261,24 @@ class InterfaceBuilder:
             if not leaves and var.id in self.referenced:
                 raise GlslBackendError(f"uniform {var.name} is used but not in the interface")
             for leaf in leaves:
-                self.slots[leaf] = Slot(ctx.namer.user(leaf_name(var, leaf.path)))
+                hv = self._host_of.get(leaf)
+                if hv is not None:
+                    self.slots[leaf] = Slot(hv.name or "")
+                else:
+                    self.slots[leaf] = Slot(ctx.namer.user(leaf_name(var, leaf.path)))
         return {v.id for v in self._roots}
+
+    def host_read(self, leaf: N.InterfaceVar, hv: HostValue) -> str:
+        """The GLSL text a read of a host-named leaf becomes; the host's uniform is declared
+        (once) where the target declares plain uniforms."""
+        if hv.name is None:
+            text = hv.constant or default_value(self.ctx, leaf.type, leaf.default or ())
+            return text or self.ctx.types.zero(leaf.type)
+        if hv.name not in self.host_uniforms:
+            self.host_uniforms[hv.name] = hv
+            if not self.target.host_blocks:
+                self.out.uniforms.append(f"uniform {hv.type} {hv.name};")
+        return hv.text() or hv.name
 
     def declare_uniforms(self) -> None:
         """Uniform declarations, and GLSL globals for roots not read straight from a uniform."""
@@ -253,7 +290,14 @@ class InterfaceBuilder:
             if not leaves:
                 continue
             written = var.id in ctx.written
+            reads: dict[N.InterfaceVar, str] = {}
             for leaf in leaves:
+                hv = self._host_of.get(leaf)
+                if hv is not None:
+                    self.check_sampler(leaf)
+                    reads[leaf] = self.host_read(leaf, hv)
+                    continue
+                reads[leaf] = self.slots[leaf].glsl_name
                 if isinstance(leaf.type, ArrayType) and is_array_like(leaf.type.element):
                     raise unsupported(
                         f"uniform {leaf.cg_name}: an array of arrays or of int/bool matrices "
@@ -283,7 +327,7 @@ class InterfaceBuilder:
                     init = default_value(ctx, leaf.type, leaf.default)
                 self.out.uniforms.append(f"uniform {decl}" + (f" = {init};" if init else ";"))
             if len(leaves) == 1 and leaves[0].path == () and not written:
-                ctx.globals[var.id] = self.slots[leaves[0]].glsl_name
+                ctx.globals[var.id] = reads[leaves[0]]
                 continue
             copy = ctx.namer.user(var.name)
             ctx.globals[var.id] = copy
@@ -296,10 +340,10 @@ class InterfaceBuilder:
                         )
                     continue
                 dest = copy + access_text(ctx, var.type, leaf.path)
-                self.out.uniform_copies.append(f"{dest} = {self.slots[leaf].glsl_name};")
+                self.out.uniform_copies.append(f"{dest} = {reads[leaf]};")
             if not written:
                 for leaf in leaves:
-                    ctx.uniform_leaves[(var.id, leaf.path)] = self.slots[leaf].glsl_name
+                    ctx.uniform_leaves[(var.id, leaf.path)] = reads[leaf]
         if block:
             head = f"layout(std140, set = 0, binding = 0) uniform {target.uniform_block}"
             self.out.uniforms.insert(0, "\n".join([head, "{", *block, "};"]))
@@ -518,6 +562,10 @@ class InterfaceBuilder:
         varyings.sort(key=lambda v: v.direction is not first)
         for leaf in varyings:
             self._span = leaf.span
+            hv = self._host_of.get(leaf)
+            if hv is not None and len(units(leaf.type)) == 1:
+                self.host_input(leaf, hv)
+                continue
             if leaf.binding is None:
                 # bound to nothing (a fragment input on POSITION, which sema does not let be
                 # read, or one without a semantic and no free slot, W2013): an input reads
@@ -591,6 +639,31 @@ class InterfaceBuilder:
                 stmts.append(f"{root}{at}{suffix} = {from_vec4(src, ut)};")
         name, location = self.glsl_name_of(leaf.binding, leaf.direction)
         self.slots[leaf] = Slot(name, location)
+
+    def host_input(self, leaf: N.InterfaceVar, hv: HostValue) -> None:
+        """A vertex input the host feeds through its own attribute, or a constant."""
+        if hv.name is None:
+            src = hv.constant or UNWRITTEN
+        else:
+            src = hv.name
+            if src not in self._host_attributes:
+                self._host_attributes.add(src)
+                if self.target.legacy_io:
+                    decl = f"attribute vec4 {src};"
+                elif self.target.attribute_locations and hv.location is not None:
+                    decl = f"layout(location = {hv.location}) in vec4 {src};"
+                else:
+                    decl = f"in vec4 {src};"
+                self.out.inputs.append(decl)
+        ((_, ut),) = units(leaf.type)
+        stmt = f"{self.root_text(leaf)} = {from_vec4(src, ut)};"
+        into_global = leaf.root is not None and leaf.root.id not in self.out.param_locals
+        (self.out.global_inputs if into_global else self.out.param_inputs).append(stmt)
+        self.slots[leaf] = Slot(hv.name or "", hv.location)
+
+    def declare_host_blocks(self) -> None:
+        """A stage on its own declares the host's blocks and samplers itself."""
+        self.out.uniforms[:0] = declare_host(list(self.host_uniforms.values()))
 
     def root_text(self, leaf: N.InterfaceVar) -> str:
         if leaf.root is None:

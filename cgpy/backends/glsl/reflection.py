@@ -13,6 +13,7 @@ from collections.abc import Iterator
 from dataclasses import dataclass, field
 from typing import NamedTuple
 
+from cgpy.backends.glsl.hostnames import HostValue
 from cgpy.ir.nodes import InterfaceVar
 
 
@@ -38,6 +39,9 @@ class Reflection:
     #: the target's name (``glsl``, ``glsl-es``, ...)
     target: str
     slots: dict[InterfaceVar, Slot] = field(default_factory=dict)
+    #: a target with host names (``hostnames``): the host's uniforms and samplers the text
+    #: reads, by name, in order
+    host: dict[str, HostValue] = field(default_factory=dict)
 
     def __contains__(self, var: InterfaceVar) -> bool:
         return var in self.slots

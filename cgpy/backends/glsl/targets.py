@@ -27,9 +27,12 @@ A new target is a ``Target(...)`` (usually ``dataclasses.replace`` of one of the
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 
+from cgpy.backends.glsl.hostnames import HostNames
+from cgpy.backends.glsl.libretro import RetroArchNames
 from cgpy.backends.glsl.names import RESERVED
 from cgpy.ir.nodes import Stage
 from cgpy.ir.types import SamplerKind
@@ -89,6 +92,11 @@ class Target:
     #: a vertex program written for a geometry program to read (``feeding_geometry``): its
     #: varyings are named ``cg_gs_<SEMANTIC>``, the geometry program's inputs
     feeds_geometry: bool = False
+    #: the names a host binds uniforms and attributes by (``hostnames``); None: the contract's
+    names: HostNames | None = field(default=None, compare=False)
+    #: where host-named uniforms live: plain ``uniform``s, or (slang) a ``UBO`` and a ``Push``
+    #: constant block and samplers at bindings, which a file of two stages declares once
+    host_blocks: bool = False
 
     def version_for(self, stage: Stage) -> str:
         return self.stage_versions.get(stage, self.version)
@@ -300,6 +308,52 @@ GLSL_VULKAN = Target(
 )
 
 TARGETS: dict[str, Target] = {t.name: t for t in (GLSL, GLSL_ES, GLSL_COMPAT, GLSL_VULKAN)}
+
+# ----------------------------------------------------------------------------- RetroArch
+
+#: GLSL 3.30+ (and 1.40/1.50) functions that GLSL 1.30 lacks
+_MISSING_130 = frozenset(
+    """
+    floatBitsToInt floatBitsToUint intBitsToFloat uintBitsToFloat inverse determinant fma
+    frexp ldexp packHalf2x16 unpackHalf2x16 textureGather textureGatherOffset
+    textureQueryLod textureQueryLevels
+    """.split()
+)
+
+#: RetroArch's GL driver keeps a shader's ``#version 130``; its GLES driver rewrites it to
+#: ``#version 300 es`` (shader_glsl.c, gl_glsl_compile_shader), where the precision
+#: statements under GL_ES apply.  GLSL 1.30 has no layout qualifiers and ES no uniform
+#: initialisers, 1D textures or gl_ClipDistance, so the text is both.
+GLSL_RETROARCH = Target(
+    "glsl-retroarch",
+    "RetroArch GLSL (1.30, ES 3.00)",
+    "#version 130",
+    preamble=("#ifdef GL_ES", *_ES_PRECISION, "#endif"),
+    attribute_locations=False,
+    output_locations=False,
+    uniform_initializers=False,
+    clip_distance=False,
+    samplers=ALL_SAMPLERS - {SamplerKind.S1D, SamplerKind.ARRAY1D},
+    spellings={"ldexp": _LEGACY_SPELLINGS["ldexp"]},
+    missing=_MISSING_130,
+    reserved=RESERVED | _ES_RESERVED,
+    names=RetroArchNames("glsl"),
+)
+
+#: RetroArch's slang drivers (Vulkan, D3D, Metal, GL core) compile ``#version 450`` to SPIR-V;
+#: uniforms are members of one UBO (set 0, binding 0) and one push-constant block, textures
+#: combined image samplers at set 0, bindings from 1
+SLANG = dataclasses.replace(
+    GLSL_VULKAN,
+    name="slang",
+    title="RetroArch slang (Vulkan GLSL 450)",
+    names=RetroArchNames("slang"),
+    host_blocks=True,
+)
+
+#: the targets of ``cgpy convert`` (not of ``cgpy compile``: they only make sense with the
+#: names of RetroArch's drivers, a pass at a time)
+RETROARCH_TARGETS: dict[str, Target] = {t.name: t for t in (GLSL_RETROARCH, SLANG)}
 
 DEFAULT = GLSL
 

@@ -35,10 +35,15 @@ MAX_INDENT = 32
 __all__ = ["GlslBackendError", "GlslOutput", "Reflection", "emit", "STMT_HANDLERS"]
 
 
-def emit(program: N.Program, target: str | Target | None = None) -> GlslOutput:
+def emit(
+    program: N.Program, target: str | Target | None = None, standalone: bool = True
+) -> GlslOutput:
     """GLSL source for ``program`` in ``target`` (a name or a ``Target``; None: ``glsl``) and
-    its reflection.  Raises ``CgError`` (E2901) where the target cannot express the program."""
-    return ProgramWriter(program, get_target(target)).write()
+    its reflection.  Raises ``CgError`` (E2901) where the target cannot express the program.
+
+    ``standalone`` False writes a stage for a file of two (``combined``): no ``#version`` line,
+    and a target with ``host_blocks`` leaves its host's blocks and samplers to the file."""
+    return ProgramWriter(program, get_target(target), standalone).write()
 
 
 # ----------------------------------------------------------------------------- IR walking
@@ -245,9 +250,10 @@ STMT_HANDLERS: dict[type, str] = {
 
 
 class ProgramWriter:
-    def __init__(self, program: N.Program, target: Target) -> None:
+    def __init__(self, program: N.Program, target: Target, standalone: bool = True) -> None:
         self.program = program
         self.target = target
+        self.standalone = standalone
         namer = Namer(reserved=target.reserved)
         types = GlslTypes(namer)
         self.ctx = Context(
@@ -342,6 +348,8 @@ class ProgramWriter:
         for t in structs:  # declared in the program's order (each after what it uses)
             ctx.types.struct_name(t)
         builder.declare_uniforms()
+        if self.target.host_blocks and self.standalone:
+            builder.declare_host_blocks()
         plain_globals = [g for g in program.globals if g.var.id not in uniform_ids]
         for g in plain_globals:
             ctx.globals[g.var.id] = ctx.namer.user(g.var.unique_name)
@@ -361,7 +369,7 @@ class ProgramWriter:
         sections = [
             "\n".join(
                 [
-                    self.target.version_for(program.stage),
+                    *([self.target.version_for(program.stage)] if self.standalone else []),
                     *(f"#extension {x} : enable" for x in ctx.extensions),
                     *self.target.preamble,
                     *layout_lines(program),
@@ -379,7 +387,9 @@ class ProgramWriter:
         text = "\n\n".join(s for s in sections if s) + "\n"
         slots = builder.slots
         reflection = Reflection(
-            self.target.name, {v: slots[v] for v in program.interface if v in slots}
+            self.target.name,
+            {v: slots[v] for v in program.interface if v in slots},
+            host=dict(builder.host_uniforms),
         )
         return GlslOutput(text, reflection)
 
