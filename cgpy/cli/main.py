@@ -16,7 +16,7 @@ import sys
 import warnings
 from typing import NoReturn
 
-COMMANDS = ("compile", "inspect", "run", "debug", "export", "conform", "bench")
+COMMANDS = ("compile", "inspect", "run", "debug", "export", "conform", "bench", "convert")
 
 
 class _Parser(argparse.ArgumentParser):

@@ -59,6 +59,16 @@ _PRESET = "from cgpy.formats.retroarch.preset import load_preset\nopen('p.cgp', 
 #: a warning's preset example: the warnings are raised to be seen
 _PRESET_W = ("from cgpy.core.diagnostics import CgError, DiagnosticBag\n" + _PRESET.replace(
     "open('p.cgp'", "open('a.cg', 'w')\nopen('p.cgp'"))
+#: the start of a ``cgpy convert`` example
+_CONVERT = ("from cgpy.core.diagnostics import CgError, DiagnosticBag\n"
+            "from cgpy.core.source import SourceRegistry\n"
+            "from cgpy.formats.retroarch.convert import convert\n")
+#: a convert warning's example: write a.cg (the text follows), convert it, raise the warnings
+_CONVERT_W = _CONVERT + "open('a.cg', 'w').write('"
+_CG_PASS = ("void main_vertex(float4 p : POSITION, out float4 o : POSITION) { o = p; }\\n"
+            "float4 main_fragment() : COLOR { return ")
+_CONVERT_RUN = ("bag = DiagnosticBag()\nconvert('a.cg', 'slang', bag, SourceRegistry())\n"
+                "raise CgError(bag.items)")
 _WARN = "bag = DiagnosticBag()\nload_preset('p.cgp', bag)\nraise CgError(bag.items)"
 
 
@@ -476,6 +486,18 @@ TABLE = (
     Code("E3614", E, "a chain's sizes cannot be used (a texture smaller than the frame, a "
          "viewport or FBO over 16384 pixels a side)",
          "cgpy run p.cgp --input frame.png --texture-size 8x8", "cmd"),
+    Code("E3650", E, "cgpy convert: a pass's Cg does not compile or cannot be written for the "
+         "target (at the preset's shaderN line; cgpy's own errors follow)",
+         _CONVERT + "open('a.cg', 'w').write('float4 main_fragment() : COLOR { return 1 }')\n"
+         "convert('a.cg', 'slang', DiagnosticBag(), SourceRegistry())", "python"),
+    Code("E3651", E, "cgpy convert: the input is not a .cgp preset or an existing .cg shader",
+         _CONVERT + "convert('a.glsl', 'slang', DiagnosticBag(), SourceRegistry())", "python"),
+    Code("E3652", E, "cgpy convert: an unknown target (glsl-retroarch, slang)",
+         _CONVERT + "convert('a.cg', 'hlsl', DiagnosticBag(), SourceRegistry())", "python"),
+    Code("E3653", E, "cgpy convert: -o names something that is not a folder, or a LUT image "
+         "cannot be read for copying",
+         _CONVERT + "from cgpy.formats.retroarch.convert import Conversion, write_output\n"
+         "open('out', 'w')\nwrite_output(Conversion({'a.slang': ''}), 'out')", "python"),
     Code("E3700", E, "the Cg runtime rejects a pass of a RetroArch chain (compiled as "
          "RetroArch's Cg driver compiles it: cgGLGetLatestProfile, -DPARAMETER_UNIFORM); "
          "located at the preset's shaderN line", "cgpy conform preset.cgp --oracle cg-runtime"
@@ -600,6 +622,16 @@ TABLE = (
     Code("W3610", W, "a preset sets a parameter that no pass declares; it is not used",
          "cgpy run p.cgp --input frame.png  # parameters = \"GAIN\", no #pragma parameter GAIN",
          "cmd"),
+    Code("W3650", W, "cgpy convert: a uniform RetroArch sets nothing for becomes its default "
+         "(0 without one), what the Cg driver leaves it at",
+         _CONVERT_W + "uniform float gain;\\n" + _CG_PASS + "gain; }')\n" + _CONVERT_RUN,
+         "python"),
+    Code("W3651", W, "cgpy convert: a vertex input RetroArch feeds no attribute becomes "
+         "(0, 0, 0, 1), what the unfed attribute reads",
+         _CONVERT_W + "void main_vertex(float4 p : POSITION, float3 n : NORMAL, out float4 o : "
+         "POSITION, out float4 c : COLOR) { o = p; c = n.xyzz; }\\n"
+         "float4 main_fragment(float4 c : COLOR) : COLOR { return c; }')\n"
+         + _CONVERT_RUN, "python"),
     Code("W3720", W, "a fixed-function CgFX state (lighting, fog, texture environment, "
          "fixed-function matrices): core OpenGL has no notion of it; ignored, once per state",
          "cgpy run effect.cgfx   # pass { LightingEnable = true; ... }", "cmd"),

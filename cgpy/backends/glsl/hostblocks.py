@@ -56,7 +56,8 @@ def declare_host(values: Iterable[HostValue]) -> list[str]:
     out: list[str] = []
     if ubo:
         body = [f"    {hv.type} {hv.name};" for hv in ubo]
-        out.append("\n".join(["layout(std140, set = 0, binding = 0) uniform UBO", "{", *body, "};"]))
+        head = "layout(std140, set = 0, binding = 0) uniform UBO"
+        out.append("\n".join([head, "{", *body, "};"]))
     if push:
         body = [f"    {hv.type} {hv.name};" for hv in push]
         out.append("\n".join(["layout(push_constant) uniform Push", "{", *body, "};"]))

@@ -45,8 +45,8 @@ from cgpy.ir.types import SamplerType
 
 #: a frame struct of the Cg driver: ORIG, PREV, PREV3, PASS2, PASSPREV1, FEEDBACK
 _FRAME = re.compile(r"^(ORIG|FEEDBACK|PREV([1-6])?|PASS([1-9][0-9]*)|PASSPREV([1-9][0-9]*))$")
-#: how many passes a chain may have (GFX_MAX_SHADERS)
-MAX_PASSES = 64
+#: what a vertex input reads that no attribute feeds (GL's generic attribute default)
+UNFED = "vec4(0.0, 0.0, 0.0, 1.0)"
 
 
 @dataclass(frozen=True)
@@ -153,7 +153,8 @@ class RetroArchNames:
             return HostValue(glsl.get(member, "OutputSize"), "vec2")
         if kind == "float" and member in ("frame_count", "frame_direction"):
             if member == "frame_count":
-                return HostValue("FrameCount", "uint" if slang else "int", "float({})", block="Push")
+                kind = "uint" if slang else "int"
+                return HostValue("FrameCount", kind, "float({})", block="Push")
             return HostValue("FrameDirection", "int", "float({})", block="Push")
         return None
 
@@ -220,4 +221,4 @@ class RetroArchNames:
                 if not slang and glsl:
                     return HostValue(glsl + "TexCoord", "vec4")
         # an attribute RetroArch does not feed reads the generic attribute default
-        return HostValue(None, constant="vec4(0.0, 0.0, 0.0, 1.0)")
+        return HostValue(None, constant=UNFED)

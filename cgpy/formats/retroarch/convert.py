@@ -1,0 +1,281 @@
+"""``cgpy convert``: a Cg preset (or one Cg shader) as RetroArch GLSL or slang files.
+
+Each pass's ``main_vertex`` and ``main_fragment`` are compiled as RetroArch's Cg driver compiles
+them (``-DPARAMETER_UNIFORM`` and ``-D<alias>_ALIAS`` for the chain's aliases) and written by
+the GLSL backend for a target with RetroArch's names (``backends.glsl.libretro``): the target
+seam, not text patched afterwards.  The two stages go into one file the way each driver reads
+one:
+
+- ``glsl-retroarch``: ``#version 130`` (RetroArch's GLES driver makes it ``#version 300 es``),
+  the ``#pragma parameter`` lines, then ``#if defined(VERTEX)`` / ``#elif defined(FRAGMENT)``;
+- ``slang``: ``#version 450``, ``#pragma name`` (the pass's alias), ``#pragma parameter``, the
+  UBO, push constants and samplers both stages share, then ``#pragma stage vertex`` and
+  ``#pragma stage fragment``.
+
+A preset becomes a ``.glslp`` / ``.slangp`` with the same keys (``glslp``) beside a
+``shaders/`` folder, its LUT images copied into ``textures/``.  Nothing is written unless every
+pass converts (``write_output``).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from cgpy.backends.glsl.hostblocks import declare_host
+from cgpy.backends.glsl.libretro import UNFED, RetroArchNames
+from cgpy.backends.glsl.reflection import GlslOutput
+from cgpy.backends.glsl.targets import RETROARCH_TARGETS
+from cgpy.core.diagnostics import CgError, Diagnostic, DiagnosticBag, Severity
+from cgpy.core.source import SourceRegistry, Span
+from cgpy.formats.retroarch.glslp import write_preset
+from cgpy.formats.retroarch.pragmas import Parameter, read_parameters
+from cgpy.ir.nodes import Direction, Variability
+from cgpy.runtime.chain.spec import ChainSpec, PassSpec
+
+#: ``--to`` → (file suffix of a pass, of the preset)
+SUFFIXES = {"glsl-retroarch": (".glsl", ".glslp"), "slang": (".slang", ".slangp")}
+
+
+@dataclass
+class Conversion:
+    """What ``convert`` made: files by their path in the output folder."""
+
+    texts: dict[str, str] = field(default_factory=dict)
+    #: LUT images: path in the output folder → the file they are copied from
+    copies: dict[str, str] = field(default_factory=dict)
+    #: the pass files, in pass order
+    passes: list[str] = field(default_factory=list)
+    #: the preset file (None for a bare shader)
+    preset: str | None = None
+
+
+def _error(code: str, message: str, span: Span | None = None) -> Diagnostic:
+    return Diagnostic(Severity.ERROR, code, message, span)
+
+
+def _pass_file(stem: str, suffix: str, taken: set[str], preset: bool) -> str:
+    name = f"shaders/{stem}{suffix}" if preset else f"{stem}{suffix}"
+    n = 1
+    while name in taken:
+        n += 1
+        name = f"shaders/{stem}-{n}{suffix}" if preset else f"{stem}-{n}{suffix}"
+    taken.add(name)
+    return name
+
+
+def _compile(spec: PassSpec, entry: str, defines: dict[str, str]):  # noqa: ANN202 - api type
+    import cgpy
+
+    return cgpy.compile(spec.shader, entry=entry, defines=defines)
+
+
+def _unbound(
+    program: object, out: GlslOutput, names: RetroArchNames, stage: str, diags: DiagnosticBag
+) -> None:
+    """W3650/W3651 for the leaves RetroArch sets nothing for."""
+    ir = program.ir  # type: ignore[attr-defined]
+    for leaf in ir.interface:
+        if leaf.variability is Variability.UNIFORM:
+            hv = names.uniform(leaf, ir)
+            if hv is not None and hv.name is None:
+                diags.warning(
+                    "W3650",
+                    f"{stage} uniform {leaf.cg_name}: RetroArch sets nothing of this name; "
+                    "converted as its default (0 without one), which it reads there too",
+                    leaf.span,
+                )
+        elif leaf.direction is Direction.IN and (leaf.binding or leaf.semantic):
+            hv = names.attribute(leaf, ir)
+            if hv is not None and hv.name is None and hv.constant == UNFED:
+                diags.warning(
+                    "W3651",
+                    f"vertex input {leaf.cg_name}: RetroArch feeds no attribute here; "
+                    "converted as (0, 0, 0, 1), what the unfed attribute reads",
+                    leaf.span,
+                )
+
+
+def _expected(d: Diagnostic) -> bool:
+    """cgpy's W0004 for a ``#pragma parameter`` line: convert reads those itself."""
+    return d.code == "W0004" and "#pragma parameter" in d.message
+
+
+def _header(source: str, index: int, count: int, preset: bool) -> str:
+    where = f"pass {index} of {count} of a preset" if preset else "a shader"
+    return f"// Converted by cgpy from {Path(source).name} ({where}); edit the Cg, not this."
+
+
+def _glsl_file(v: GlslOutput, f: GlslOutput, params: list[Parameter], header: str) -> str:
+    lines = [RETROARCH_TARGETS["glsl-retroarch"].version, header]
+    lines += [p.text for p in params]
+    lines += ["", "#if defined(VERTEX)", "", v.text.rstrip(), "", "#elif defined(FRAGMENT)", ""]
+    lines += [f.text.rstrip(), "", "#endif"]
+    return "\n".join(lines) + "\n"
+
+
+def _slang_file(
+    v: GlslOutput, f: GlslOutput, params: list[Parameter], header: str, alias: str
+) -> str:
+    lines = [RETROARCH_TARGETS["slang"].version, header]
+    if alias:
+        lines.append(f"#pragma name {alias}")
+    lines += [p.text for p in params]
+    shared = declare_host([*v.reflection.host.values(), *f.reflection.host.values()])
+    lines += ["", *"\n\n".join(shared).splitlines()]
+    lines += ["", "#pragma stage vertex", "", v.text.rstrip(), ""]
+    lines += ["#pragma stage fragment", "", f.text.rstrip()]
+    return "\n".join(lines) + "\n"
+
+
+def convert_pass(
+    chain: ChainSpec, index: int, to: str, diags: DiagnosticBag, sources: SourceRegistry
+) -> str:
+    """The converted file of pass ``index``.  Raises CgError (E3650 at the preset line, then
+    cgpy's own errors) where the pass does not compile or convert."""
+    spec = chain.passes[index]
+    aliases = tuple(p.alias for p in chain.passes)
+    defines = {"PARAMETER_UNIFORM": "1"}
+    for alias in aliases:
+        if alias:
+            defines[f"{alias}_ALIAS"] = "1"
+    try:
+        params = read_parameters(spec.shader)
+    except OSError as e:
+        raise CgError(
+            [_error("E3650", f"pass {index}: cannot read '{spec.shader}': {e.strerror or e}",
+                    spec.span("shader"))],
+            sources,
+        ) from None
+    names = RetroArchNames(
+        "slang" if to == "slang" else "glsl",
+        pass_index=index,
+        aliases=aliases,
+        luts=frozenset(lut.name for lut in chain.luts),
+        parameters=frozenset(p.name for p in params),
+    )
+    target = dataclasses.replace(RETROARCH_TARGETS[to], names=names)
+    outputs: list[GlslOutput] = []
+    for entry, stage in (("main_vertex", "vertex"), ("main_fragment", "fragment")):
+        try:
+            program = _compile(spec, entry, defines)
+            out = program.glsl_output(target, standalone=False)
+        except CgError as e:
+            located = [
+                _error(
+                    "E3650",
+                    f"pass {index} ({Path(spec.shader).name}, {entry}) cannot be converted "
+                    f"to {to}: cgpy's errors follow",
+                    spec.span("shader"),
+                )
+            ]
+            # the registry reads the Cg files the spans name on demand
+            raise CgError(located + list(e.diagnostics), sources) from None
+        diags.items.extend(d for d in program.diagnostics if not _expected(d))
+        _unbound(program, out, names, stage, diags)
+        outputs.append(out)
+    v, f = outputs
+    header = _header(spec.shader, index, len(chain.passes), chain.source is not None)
+    if to == "slang":
+        return _slang_file(v, f, params, header, spec.alias)
+    return _glsl_file(v, f, params, header)
+
+
+def convert(
+    path: str | Path, to: str, diags: DiagnosticBag, sources: SourceRegistry
+) -> Conversion:
+    """Convert the preset (``.cgp``) or shader (``.cg``) at ``path`` to ``to``
+    (``glsl-retroarch`` or ``slang``).  Raises CgError listing what fails; writes nothing."""
+    from cgpy.formats.retroarch.preset import load_preset
+
+    if to not in SUFFIXES:
+        raise CgError([_error("E3652", f"unknown conversion target '{to}' (one of "
+                              f"{', '.join(SUFFIXES)})")])
+    path = Path(path)
+    suffix, preset_suffix = SUFFIXES[to]
+    if path.suffix.lower() == ".cgp":
+        chain = load_preset(path, diags, sources)
+        is_preset = True
+    elif path.suffix.lower() == ".cg":
+        if not path.is_file():
+            raise CgError([_error("E3651", f"'{path}' does not exist or is not a file")])
+        chain = ChainSpec.single(str(path))
+        is_preset = False
+    else:
+        raise CgError([_error("E3651", f"'{path}': cgpy convert takes a .cgp preset or a .cg "
+                              "shader")])
+    result = Conversion()
+    taken: set[str] = set()
+    failures: list[CgError] = []
+    for i, spec in enumerate(chain.passes):
+        try:
+            text = convert_pass(chain, i, to, diags, sources)
+        except CgError as e:
+            failures.append(e)
+            continue
+        name = _pass_file(Path(spec.shader).stem, suffix, taken, is_preset)
+        result.texts[name] = text
+        result.passes.append(name)
+    if failures:
+        raise CgError([d for e in failures for d in e.diagnostics], sources)
+    if is_preset:
+        luts: dict[str, str] = {}
+        for lut in chain.luts:
+            name = _pass_file(Path(lut.path).stem, Path(lut.path).suffix, taken, True)
+            name = "textures/" + name.removeprefix("shaders/")
+            luts[lut.name] = name
+            result.copies[name] = lut.path
+        result.preset = path.stem + preset_suffix
+        result.texts[result.preset] = write_preset(chain, result.passes, luts)
+    return result
+
+
+def write_output(result: Conversion, directory: str | Path) -> list[str]:
+    """Write ``result`` into ``directory``: a folder that does not exist is made whole (beside
+    it, then renamed into place); into one that exists each file is written atomically.  Every
+    LUT is read before anything is written.  Returns the paths written."""
+    import os
+    import shutil
+    import tempfile
+
+    from cgpy.core.files import write_error, write_file
+
+    out = Path(directory)
+    if out.exists() and not out.is_dir():
+        raise CgError([_error("E3653", f"-o {directory}: it exists and is not a folder")])
+    data: dict[str, bytes] = {name: text.encode() for name, text in result.texts.items()}
+    for name, src in result.copies.items():
+        try:
+            data[name] = Path(src).read_bytes()
+        except OSError as e:
+            raise CgError([_error("E3653", f"cannot read LUT image '{src}': "
+                                  f"{e.strerror or e}")]) from None
+    written = [str(out / name) for name in data]
+    if out.is_dir():
+        for name, raw in data.items():
+            write_file(out / name, raw, make_parents=True)
+        return written
+    parent = out.parent if str(out.parent) else Path(".")
+    try:
+        parent.mkdir(parents=True, exist_ok=True)
+        tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=parent))
+    except OSError as e:
+        raise write_error(out, e) from None
+    try:
+        for name, raw in data.items():
+            write_file(tmp / name, raw, make_parents=True)
+        os.chmod(tmp, 0o777 & ~_umask())
+        os.replace(tmp, out)
+    except BaseException as e:
+        shutil.rmtree(tmp, ignore_errors=True)
+        if isinstance(e, OSError):
+            raise write_error(out, e) from None
+        raise
+    return written
+
+
+def _umask() -> int:
+    from cgpy.core.files import current_umask
+
+    return current_umask()
