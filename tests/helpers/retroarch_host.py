@@ -18,6 +18,7 @@ absolute; no scale: the source size, the last pass the viewport).
 
 from __future__ import annotations
 
+import re
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
@@ -64,6 +65,8 @@ class PassState:
     frame_count: int
     parameters: dict[str, float]
     aliases: tuple[str, ...] = ()
+    #: LUT textures by their preset names
+    luts: dict[str, Any] = field(default_factory=dict)
 
 
 class Binder:
@@ -146,8 +149,10 @@ class CgBinder(Binder):
         frames = _frames(state)
         for prefix, frame in frames.items():
             frame_uniforms(prefix, frame)
+        for name, tex in state.luts.items():
+            texture(name, Frame(tex, (1, 1), (1, 1)))
         # the input on unit 0: the sampler on TEXUNIT0, else the first sampler left
-        claimed = {f"{p}.texture" for p in frames}
+        claimed = {f"{p}.texture" for p in frames} | set(state.luts)
         samplers = [
             (leaf, glsl)
             for cg, found in names.items()
@@ -264,6 +269,11 @@ class RetroArchGlslBinder(Binder):
                 unit += 1
             if prefix + "TexCoord" in prog:
                 attrs.append((vbo(frame.coords), "2f", prefix + "TexCoord"))
+        for name, tex in state.luts.items():
+            if name in prog:
+                tex.use(unit)
+                prog[name].value = unit
+                unit += 1
         quad = np.array([0, 0, 1, 0, 0, 1, 1, 1], dtype="f4")
         for name, data, fmt in (
             ("VertexCoord", quad, "2f"),
@@ -274,6 +284,79 @@ class RetroArchGlslBinder(Binder):
             if name in prog:
                 attrs.append((vbo(data), fmt, name))
         return attrs
+
+
+_BLOCK = re.compile(r"layout\([^)]*\) uniform (?:UBO|Push)\n\{\n(.*?)\n\};", re.DOTALL)
+
+
+def slang_for_gl(stage_text: str) -> str:
+    """A slang stage as GL 4.5 takes it, standing in for SPIRV-Cross in RetroArch's GL core
+    driver: the UBO and push-constant members become plain uniforms (the blocks are
+    anonymous, so the code reads them by the same names) and ``set = 0`` goes."""
+    text = _BLOCK.sub(
+        lambda m: "\n".join(
+            "uniform " + line.strip() for line in m.group(1).splitlines() if line.strip()
+        ),
+        stage_text,
+    )
+    return text.replace("set = 0, ", "")
+
+
+def _size4(size: tuple[int, int]) -> tuple[float, float, float, float]:
+    return (float(size[0]), float(size[1]), 1.0 / size[0], 1.0 / size[1])
+
+
+@dataclass
+class SlangBinder(Binder):
+    """A converted ``.slang`` file, split as RetroArch's slang preprocessor splits it and bound
+    by the slang spec's semantics (textures exactly their size: TexCoord is (0,0)-(1,1))."""
+
+    ctx: Any
+    text: str
+    program: Any = None
+
+    def __post_init__(self) -> None:
+        from cgpy.formats.retroarch.stages import slang_stages
+
+        stages = slang_stages(self.text)
+        self.program = self.ctx.program(
+            vertex_shader=slang_for_gl(stages["vertex"]),
+            fragment_shader=slang_for_gl(stages["fragment"]),
+        )
+
+    def bind(self, state: PassState, vbo: Callable[[np.ndarray], Any]) -> list[tuple]:
+        prog = self.program
+        _set(prog, "MVP", ORTHO.T.copy().tobytes())
+        _set(prog, "SourceSize", _size4(state.source.size))
+        _set(prog, "OriginalSize", _size4(state.original.size))
+        _set(prog, "OutputSize", _size4(state.output))
+        _set(prog, "FrameCount", state.frame_count)
+        _set(prog, "FrameDirection", 1)
+        for name, value in state.parameters.items():
+            _set(prog, name, value)
+        textures: dict[str, Frame] = {"Source": state.source, "Original": state.original}
+        for n in range(1, 8):
+            textures[f"OriginalHistory{n}"] = state.original  # a still image
+        for j, frame in enumerate(state.passes):
+            textures[f"PassOutput{j}"] = frame
+            if j < len(state.aliases) and state.aliases[j]:
+                textures[state.aliases[j]] = frame
+        unit = 0
+        for name, frame in textures.items():
+            _set(prog, f"{name}Size", _size4(frame.size))
+            if name in prog:
+                frame.texture.use(unit)
+                prog[name].value = unit
+                unit += 1
+        for name, tex in state.luts.items():
+            if name in prog:
+                tex.use(unit)
+                prog[name].value = unit
+                unit += 1
+        quad = np.array([0, 0, 1, 0, 0, 1, 1, 1], dtype="f4")
+        return [
+            (vbo(quad), "2f", name) for name in ("Position", "TexCoord") if name in prog
+        ]
 
 
 @dataclass
@@ -305,6 +388,7 @@ def draw_chain(
     frame_count: int = 7,
     parameters: dict[str, float] | None = None,
     aliases: tuple[str, ...] = (),
+    luts: dict[str, np.ndarray] | None = None,
 ) -> np.ndarray:
     """Draw ``image`` (h × w × 4 uint8) through the passes; the last pass's pixels (rows from
     the bottom, as GL reads them), h × w × 4 uint8."""
@@ -322,6 +406,12 @@ def draw_chain(
         buffers.append(b)
         return b
 
+    lut_textures = {}
+    for name, pixels in (luts or {}).items():
+        lut = ctx.texture((pixels.shape[1], pixels.shape[0]), 4, pixels.tobytes())
+        lut.filter = (moderngl.LINEAR, moderngl.LINEAR)
+        lut.repeat_x = lut.repeat_y = False
+        lut_textures[name] = lut
     source = original
     passes: list[Frame] = []
     result = None
@@ -336,7 +426,10 @@ def draw_chain(
         dtype = "f4" if setup.float_framebuffer and not last else "f1"
         target = ctx.texture(out, 4, dtype=dtype)
         fbo = ctx.framebuffer(color_attachments=[target])
-        state = PassState(i, source, original, passes, out, frame_count, parameters or {}, aliases)
+        state = PassState(
+            i, source, original, list(passes), out, frame_count, parameters or {}, aliases,
+            lut_textures,
+        )
         attrs = binder.bind(state, vbo)
         vao = ctx.vertex_array(binder.program, [(b, fmt, name) for b, fmt, name in attrs])
         fbo.use()
@@ -352,5 +445,7 @@ def draw_chain(
         fbo.release()
     for b in buffers:
         b.release()
+    for tex in [src, *lut_textures.values(), *(f.texture for f in passes)]:
+        tex.release()
     assert result is not None
     return result.copy()

@@ -88,8 +88,9 @@ class RetroArchNames:
                 return "", ""
             return f"Pass{n}", f"PassOutput{n - 1}"
         n = int(m.group(4))
-        # PASSPREV<pass> is ORIG; PASSPREV<k> the output of the pass k before this one
-        if n == self.pass_index + 1:
+        # PASSPREV<pass> is ORIG (from the second pass on: ``if (i > 1)``); PASSPREV<k> the
+        # output of the pass k before this one
+        if n == self.pass_index + 1 and self.pass_index >= 1:
             return f"PassPrev{n}", "Original"
         if n > self.pass_index:
             return "", ""

@@ -123,7 +123,7 @@ def _slang_file(
         lines.append(f"#pragma name {alias}")
     lines += [p.text for p in params]
     shared = declare_host([*v.reflection.host.values(), *f.reflection.host.values()])
-    lines += ["", *"\n\n".join(shared).splitlines()]
+    lines += ["", *"\n".join(shared).splitlines()]
     lines += ["", "#pragma stage vertex", "", v.text.rstrip(), ""]
     lines += ["#pragma stage fragment", "", f.text.rstrip()]
     return "\n".join(lines) + "\n"
