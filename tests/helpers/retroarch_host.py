@@ -26,9 +26,7 @@ from typing import Any
 import numpy as np
 
 #: RetroArch's default ortho projection (math matrix, row by row)
-ORTHO = np.array(
-    [[2, 0, 0, -1], [0, 2, 0, -1], [0, 0, -1, 0], [0, 0, 0, 1]], dtype="f4"
-)
+ORTHO = np.array([[2, 0, 0, -1], [0, 2, 0, -1], [0, 0, -1, 0], [0, 0, 0, 1]], dtype="f4")
 
 
 def next_pow2(n: int) -> int:
@@ -354,9 +352,7 @@ class SlangBinder(Binder):
                 prog[name].value = unit
                 unit += 1
         quad = np.array([0, 0, 1, 0, 0, 1, 1, 1], dtype="f4")
-        return [
-            (vbo(quad), "2f", name) for name in ("Position", "TexCoord") if name in prog
-        ]
+        return [(vbo(quad), "2f", name) for name in ("Position", "TexCoord") if name in prog]
 
 
 @dataclass
@@ -419,15 +415,22 @@ def draw_chain(
         last = i == len(binders) - 1
         out = _size(setup, source.video, viewport, last)
         linear = bool(setup.filter_linear)
-        source.texture.filter = (moderngl.LINEAR, moderngl.LINEAR) if linear else (
-            moderngl.NEAREST, moderngl.NEAREST
+        source.texture.filter = (
+            (moderngl.LINEAR, moderngl.LINEAR) if linear else (moderngl.NEAREST, moderngl.NEAREST)
         )
         source.texture.repeat_x = source.texture.repeat_y = False
         dtype = "f4" if setup.float_framebuffer and not last else "f1"
         target = ctx.texture(out, 4, dtype=dtype)
         fbo = ctx.framebuffer(color_attachments=[target])
         state = PassState(
-            i, source, original, list(passes), out, frame_count, parameters or {}, aliases,
+            i,
+            source,
+            original,
+            list(passes),
+            out,
+            frame_count,
+            parameters or {},
+            aliases,
             lut_textures,
         )
         attrs = binder.bind(state, vbo)

@@ -186,11 +186,11 @@ class RetroArchNames:
         if leaf.variability is not Variability.VARYING:
             return None
         slang = self.dialect == "slang"
-        position = HostValue("Position", "vec4", location=0) if slang else HostValue(
-            "VertexCoord", "vec4"
+        position = (
+            HostValue("Position", "vec4", location=0) if slang else HostValue("VertexCoord", "vec4")
         )
-        texcoord = HostValue("TexCoord", "vec4", location=1) if slang else HostValue(
-            "TexCoord", "vec4"
+        texcoord = (
+            HostValue("TexCoord", "vec4", location=1) if slang else HostValue("TexCoord", "vec4")
         )
         white = HostValue(None, constant="vec4(1.0)") if slang else HostValue("Color", "vec4")
         lut = texcoord if slang else HostValue("LUTTexCoord", "vec4")

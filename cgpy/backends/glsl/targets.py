@@ -21,6 +21,15 @@ Four targets ship (``cgpy compile --target NAME``):
                  output, non-opaque uniforms in one ``std140`` block at set 0, binding 0, each
                  sampler a combined image sampler at set 0, binding 1, 2, ...
 
+Two more are ``cgpy convert``'s (``RETROARCH_TARGETS``), for RetroArch's drivers: their
+``names`` (``hostnames.HostNames``, RetroArch's in ``libretro``) put each uniform and vertex
+input where the host binds it, under the host's name:
+
+``glsl-retroarch``  GLSL 1.30 that is also GLSL ES 3.00 (RetroArch's GLES driver rewrites the
+                    version line), MVPMatrix, InputSize, FrameCount, Texture, VertexCoord...
+``slang``           Vulkan GLSL 450 with the slang semantics (MVP, SourceSize, Source, ...) in
+                    one UBO and one push-constant block (``hostblocks``).
+
 A new target is a ``Target(...)`` (usually ``dataclasses.replace`` of one of these) added to
 ``TARGETS``.
 """

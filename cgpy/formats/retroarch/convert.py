@@ -27,13 +27,15 @@ from cgpy.backends.glsl.hostblocks import declare_host
 from cgpy.backends.glsl.libretro import UNFED, RetroArchNames
 from cgpy.backends.glsl.reflection import GlslOutput
 from cgpy.backends.glsl.targets import RETROARCH_TARGETS
-from cgpy.core.diagnostics import CgError, Diagnostic, DiagnosticBag, Severity
-from cgpy.core.source import SourceRegistry, Span
+from cgpy.core.diagnostics import CgError, Diagnostic, DiagnosticBag, Severity, error
+from cgpy.core.source import SourceRegistry
 from cgpy.formats.retroarch.glslp import write_preset
 from cgpy.formats.retroarch.pragmas import Parameter, read_parameters
 from cgpy.ir.nodes import Direction, Variability
 from cgpy.runtime.chain.spec import ChainSpec, PassSpec
 
+#: cgpy's warning for a pragma it has no use for
+_PRAGMA_IGNORED = "W0004"
 #: ``--to`` → (file suffix of a pass, of the preset)
 SUFFIXES = {"glsl-retroarch": (".glsl", ".glslp"), "slang": (".slang", ".slangp")}
 
@@ -49,10 +51,6 @@ class Conversion:
     passes: list[str] = field(default_factory=list)
     #: the preset file (None for a bare shader)
     preset: str | None = None
-
-
-def _error(code: str, message: str, span: Span | None = None) -> Diagnostic:
-    return Diagnostic(Severity.ERROR, code, message, span)
 
 
 def _pass_file(stem: str, suffix: str, taken: set[str], preset: bool) -> str:
@@ -86,6 +84,15 @@ def _unbound(
                     "converted as its default (0 without one), which it reads there too",
                     leaf.span,
                 )
+            elif (
+                hv is not None and "." in leaf.cg_name and hv.name == leaf.cg_name.replace(".", "_")
+            ):
+                diags.warning(
+                    "W3650",
+                    f"{stage} sampler {leaf.cg_name}: RetroArch binds no texture of this name "
+                    f"({names.dialect} driver); it reads whatever unit it is left on",
+                    leaf.span,
+                )
         elif leaf.direction is Direction.IN and (leaf.binding or leaf.semantic):
             hv = names.attribute(leaf, ir)
             if hv is not None and hv.name is None and hv.constant == UNFED:
@@ -99,7 +106,7 @@ def _unbound(
 
 def _expected(d: Diagnostic) -> bool:
     """cgpy's W0004 for a ``#pragma parameter`` line: convert reads those itself."""
-    return d.code == "W0004" and "#pragma parameter" in d.message
+    return d.code == _PRAGMA_IGNORED and "#pragma parameter" in d.message
 
 
 def _header(source: str, index: int, count: int, preset: bool) -> str:
@@ -144,8 +151,14 @@ def convert_pass(
         params = read_parameters(spec.shader)
     except OSError as e:
         raise CgError(
-            [_error("E3650", f"pass {index}: cannot read '{spec.shader}': {e.strerror or e}",
-                    spec.span("shader"))],
+            [
+                Diagnostic(
+                    Severity.ERROR,
+                    "E3650",
+                    f"pass {index}: cannot read '{spec.shader}': {e.strerror or e}",
+                    spec.span("shader"),
+                )
+            ],
             sources,
         ) from None
     names = RetroArchNames(
@@ -163,7 +176,8 @@ def convert_pass(
             out = program.glsl_output(target, standalone=False)
         except CgError as e:
             located = [
-                _error(
+                Diagnostic(
+                    Severity.ERROR,
                     "E3650",
                     f"pass {index} ({Path(spec.shader).name}, {entry}) cannot be converted "
                     f"to {to}: cgpy's errors follow",
@@ -182,16 +196,13 @@ def convert_pass(
     return _glsl_file(v, f, params, header)
 
 
-def convert(
-    path: str | Path, to: str, diags: DiagnosticBag, sources: SourceRegistry
-) -> Conversion:
+def convert(path: str | Path, to: str, diags: DiagnosticBag, sources: SourceRegistry) -> Conversion:
     """Convert the preset (``.cgp``) or shader (``.cg``) at ``path`` to ``to``
     (``glsl-retroarch`` or ``slang``).  Raises CgError listing what fails; writes nothing."""
     from cgpy.formats.retroarch.preset import load_preset
 
     if to not in SUFFIXES:
-        raise CgError([_error("E3652", f"unknown conversion target '{to}' (one of "
-                              f"{', '.join(SUFFIXES)})")])
+        raise error("E3652", f"unknown conversion target '{to}' (one of {', '.join(SUFFIXES)})")
     path = Path(path)
     suffix, preset_suffix = SUFFIXES[to]
     if path.suffix.lower() == ".cgp":
@@ -199,12 +210,11 @@ def convert(
         is_preset = True
     elif path.suffix.lower() == ".cg":
         if not path.is_file():
-            raise CgError([_error("E3651", f"'{path}' does not exist or is not a file")])
+            raise error("E3651", f"'{path}' does not exist or is not a file")
         chain = ChainSpec.single(str(path))
         is_preset = False
     else:
-        raise CgError([_error("E3651", f"'{path}': cgpy convert takes a .cgp preset or a .cg "
-                              "shader")])
+        raise error("E3651", f"'{path}': cgpy convert takes a .cgp preset or a .cg shader")
     result = Conversion()
     taken: set[str] = set()
     failures: list[CgError] = []
@@ -243,14 +253,13 @@ def write_output(result: Conversion, directory: str | Path) -> list[str]:
 
     out = Path(directory)
     if out.exists() and not out.is_dir():
-        raise CgError([_error("E3653", f"-o {directory}: it exists and is not a folder")])
+        raise error("E3653", f"-o {directory}: it exists and is not a folder")
     data: dict[str, bytes] = {name: text.encode() for name, text in result.texts.items()}
     for name, src in result.copies.items():
         try:
             data[name] = Path(src).read_bytes()
         except OSError as e:
-            raise CgError([_error("E3653", f"cannot read LUT image '{src}': "
-                                  f"{e.strerror or e}")]) from None
+            raise error("E3653", f"cannot read LUT image '{src}': {e.strerror or e}") from None
     written = [str(out / name) for name in data]
     if out.is_dir():
         for name, raw in data.items():

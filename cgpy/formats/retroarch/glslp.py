@@ -74,9 +74,9 @@ def write_preset(chain: ChainSpec, files: list[str], luts: dict[str, str]) -> st
                 lines.append(f"{lut.name}_mipmap = true")
         lines.append("")
     if chain.parameters:
-        names = [p.name for p in chain.parameters]
+        names = [v.name for v in chain.parameters]
         lines.append(f"parameters = {_quote(';'.join(names))}")
-        for p in chain.parameters:
-            lines.append(f"{p.name} = {_number(p.value)}")
+        for v in chain.parameters:
+            lines.append(f"{v.name} = {_number(v.value)}")
         lines.append("")
     return "\n".join(lines).rstrip("\n") + "\n"

@@ -53,8 +53,9 @@ def parse_parameters(text: str) -> list[Parameter]:
         initial, minimum, maximum = (v for v in values if v is not None)
         out.setdefault(
             m.group(1),
-            Parameter(m.group(1), m.group(2), initial, minimum, maximum, step, line.strip(),
-                      number),
+            Parameter(
+                m.group(1), m.group(2), initial, minimum, maximum, step, line.strip(), number
+            ),
         )
     return list(out.values())
 
