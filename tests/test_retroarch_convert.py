@@ -4,12 +4,14 @@ What is checked:
 
 - the names RetroArch's drivers bind (``backends/glsl/libretro``), per pass, in both dialects;
 - every converted file passes glslangValidator as RetroArch's drivers split it (desktop GLSL,
-  GLSL ES as the GLES driver rewrites the version, SPIR-V with ``-V`` for slang), over a slice
-  of libretro/common-shaders here and all of it in the slow sweep;
-- a moderngl host that binds the converted files' names as RetroArch's GLSL driver (and, with
-  the blocks made plain uniforms, the slang semantics) draws them exactly as the same host
-  draws the Cg through cgpy's own target with the Cg driver's names: one pass, and a preset
-  of three passes with an alias, a float framebuffer, a LUT, ORIG, PASS1 and PASSPREV2;
+  GLSL ES as the GLES driver rewrites the version, SPIR-V with ``-V`` for slang), over a test
+  preset and a slice of libretro/common-shaders here, all of common-shaders in the slow sweep;
+- a moderngl host that lays a chain out as ``cgpy run``'s chain runner does and binds the
+  converted files by the names RetroArch's GLSL driver binds (and, with the blocks made plain
+  uniforms, by the slang semantics) draws them exactly as the runner draws the Cg: one pass,
+  multipass presets of common-shaders, and a preset of three passes with an alias, a float
+  framebuffer, a LUT, ORIG, PASS1, PASSPREV2, PREV, parameters with preset values and the
+  stock pass;
 - the ``.glslp`` / ``.slangp`` reads back (through the ``.cgp`` reader) as the same chain;
 - bad input: located messages, a non-zero exit, nothing written.
 """
@@ -23,22 +25,14 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from helpers.retroarch_host import (
-    CgBinder,
-    PassSetup,
-    RetroArchGlslBinder,
-    SlangBinder,
-    draw_chain,
-)
+from helpers.retroarch_host import ConvertedChain, GlslBinder, SlangBinder
 from project_paths import COMMON_SHADERS
 
-import cgpy
 from cgpy.backends.glsl.libretro import RetroArchNames
 from cgpy.cli.main import main as cli_main
 from cgpy.core.diagnostics import CgError, DiagnosticBag
 from cgpy.core.source import SourceRegistry
 from cgpy.formats.retroarch.convert import Conversion, convert, write_output
-from cgpy.formats.retroarch.pragmas import parse_parameters, read_parameters
 from cgpy.formats.retroarch.preset import load_preset
 from cgpy.formats.retroarch.stages import glsl_stage, slang_stages
 from cgpy.runtime.chain.spec import ChainSpec
@@ -56,6 +50,10 @@ MIX = """
 uniform float GAIN;
 #else
 #define GAIN 0.75
+#endif
+// 1: ORIG read through ORIG.tex_coord, 0: through coordinates made from its sizes
+#ifndef ORIG_TC
+#define ORIG_TC 1.0
 #endif
 
 struct input
@@ -105,7 +103,8 @@ float4 main_fragment(out_vertex v, uniform sampler2D src : TEXUNIT0, uniform inp
 {
     float2 uv = v.tex * IN.texture_size / IN.video_size;
     float4 a = tex2D(src, v.tex);
-    float4 b = tex2D(ORIG.texture, v.orig_tex);
+    float4 b = tex2D(ORIG.texture, v.orig_tex * ORIG_TC + uv * ORIG.video_size / ORIG.texture_size
+                     * (1.0 - ORIG_TC));
     float4 c = tex2D(PASS1.texture, uv * PASS1.video_size / PASS1.texture_size);
     float4 d = tex2D(PASSPREV2.texture, uv * PASSPREV2.video_size / PASSPREV2.texture_size);
     float4 e = tex2D(FIRST.texture, uv * FIRST.video_size / FIRST.texture_size);
@@ -385,18 +384,6 @@ def test_unset_uniforms_and_inputs_warn(tmp_path: Path) -> None:
         assert "0.5" in text and "vec4(0.0, 0.0, 0.0, 1.0)" in text
 
 
-def test_pragma_parameters_read_as_retroarch_reads_them() -> None:
-    params = parse_parameters(
-        '#pragma parameter A "first" 1.0 0.0 2.0 0.5\n'
-        '  #pragma parameter B "no step" -1 -2 2\n'
-        "#pragma parameter C missing quotes 1 2 3\n"
-        '#pragma parameter A "again" 9 9 9 9\n'
-    )
-    assert [(p.name, p.initial, p.minimum, p.maximum, p.step) for p in params] == [
-        ("A", 1.0, 0.0, 2.0, 0.5), ("B", -1.0, -2.0, 2.0, None)]  # fmt: skip
-    assert params[1].text == '#pragma parameter B "no step" -1 -2 2'
-
-
 # ----------------------------------------------------------------------------- the preset
 
 
@@ -424,25 +411,6 @@ def test_the_written_preset_reads_back_as_the_same_chain(preset: Path, tmp_path:
 # ----------------------------------------------------------------------------- drawing
 
 
-def _cg_pass(path: Path, defines: dict[str, str]) -> tuple[object, object]:
-    return (cgpy.compile(path, entry="main_vertex", defines=defines),
-            cgpy.compile(path, entry="main_fragment", defines=defines))
-
-
-def _parameters(paths: list[Path], overrides: dict[str, float]) -> dict[str, float]:
-    values = {p.name: p.initial for path in paths for p in read_parameters(path)}
-    return {**values, **{k: v for k, v in overrides.items() if k in values}}
-
-
-def _setups(chain) -> list[PassSetup]:  # noqa: ANN001 - a ChainSpec
-    setups = []
-    for p in chain.passes:
-        kind = p.scale_type_x if p.has_scale else None
-        # the host scales both axes alike; the test preset's odd pass is checked for keys only
-        setups.append(PassSetup(kind, p.scale_x, p.filter_linear, p.float_framebuffer))
-    return setups
-
-
 def _frame(w: int, h: int) -> np.ndarray:
     rng = np.random.default_rng(12)
     img = rng.integers(0, 256, (h, w, 4), dtype=np.uint8)
@@ -450,35 +418,59 @@ def _frame(w: int, h: int) -> np.ndarray:
     return img
 
 
-def _draw_both(gl_context, preset_path: Path, to: str, image: np.ndarray):  # noqa: ANN001
-    if preset_path.suffix == ".cg":
-        chain = ChainSpec.single(str(preset_path))
-    else:
-        chain = load_preset(preset_path)
+def _chain(path: Path) -> ChainSpec:
+    return ChainSpec.single(str(path)) if path.suffix == ".cg" else load_preset(path)
+
+
+def _binders(gl_context, chain: ChainSpec, texts: list[str], to: str, tmp: Path) -> list:  # noqa: ANN001
+    """One binder per draw of the chain: the converted passes, and the stock pass after a
+    scaled last pass (the chain runner's stock Cg, converted too)."""
+    from cgpy.runtime.chain.programs import STOCK
+
+    texts = list(texts)
+    if chain.passes[-1].has_scale:
+        stock = tmp / "stock.cg"
+        stock.write_text(STOCK)
+        conversion, _ = _convert(stock, to)
+        texts.append(conversion.texts[conversion.passes[0]])
     aliases = tuple(p.alias for p in chain.passes)
-    defines = {"PARAMETER_UNIFORM": "1", **{f"{a}_ALIAS": "1" for a in aliases if a}}
-    conversion, _ = _convert(preset_path, to)
-    shaders = [Path(p.shader) for p in chain.passes]
-    params = _parameters(shaders, chain.parameter_values())
-    setups = _setups(chain)
-    luts = {lut.name: _lut_pixels() for lut in chain.luts}
-    cg = [CgBinder(gl_context, *_cg_pass(s, defines)) for s in shaders]
     if to == "slang":
-        converted = [SlangBinder(gl_context, conversion.texts[n]) for n in conversion.passes]
-    else:
-        converted = [RetroArchGlslBinder(gl_context, conversion.texts[n], aliases)
-                     for n in conversion.passes]
-    kw = dict(parameters=params, aliases=aliases, luts=luts)
-    a = draw_chain(gl_context, cg, setups, image, (96, 64), **kw)
-    b = draw_chain(gl_context, converted, setups, image, (96, 64), **kw)
-    return a, b
+        return [SlangBinder(gl_context, t) for t in texts]
+    return [GlslBinder(gl_context, t, aliases) for t in texts]
+
+
+def draw_both(gl_context, path: Path, to: str, image: np.ndarray, tmp: Path,  # noqa: ANN001
+              viewport: tuple[int, int] = (96, 64), frame_count: int = 7):  # fmt: skip
+    """``cgpy run``'s chain runner on the Cg, and the converted files on the host that binds
+    RetroArch's names, over the same frame: (runner image, converted image)."""
+    from cgpy.runtime.assets.images import load_texture
+    from cgpy.runtime.chain.runner import ChainRunner
+
+    chain = _chain(path)
+    h, w = image.shape[:2]
+    # slang textures are exactly their size: give the Cg side the same
+    texture = (w, h) if to == "slang" else None
+    runner = ChainRunner(chain, (w, h), viewport, backend="gpu", texture_size=texture)
+    try:
+        reference = runner.render_frame(image, frame_count)
+        parameters = dict(runner.parameters)
+    finally:
+        runner.release()
+    conversion, _ = _convert(path, to)
+    host = ConvertedChain(
+        gl_context, chain, _binders(gl_context, chain, [conversion.texts[n] for n in
+                                                         conversion.passes], to, tmp),
+        (w, h), viewport, texture, parameters,
+        {lut.name: load_texture(lut.path) for lut in chain.luts},
+    )  # fmt: skip
+    return reference, host.render_frame(image, frame_count)
 
 
 def _simple_preset(tmp_path: Path) -> Path:
-    """The test preset with its odd pass (two scale types) made a plain source scale."""
+    """The test preset with power-of-two scales (slang's textures are their images' size)."""
     from PIL import Image
 
-    (tmp_path / "mix.cg").write_text(MIX)
+    (tmp_path / "mix.cg").write_text(MIX_FOR_RUNNER)
     (tmp_path / "tint.cg").write_text(TINT)
     Image.fromarray(_lut_pixels()).save(tmp_path / "lut.png")
     text = PRESET.replace("scale_type_x1 = viewport\nscale_x1 = 0.5\nscale_type_y1 = absolute"
@@ -489,45 +481,95 @@ def _simple_preset(tmp_path: Path) -> Path:
 
 
 @pytest.mark.parametrize("to", TARGETS)
-def test_the_converted_preset_draws_as_its_cg(gl_context, tmp_path: Path, to: str) -> None:
-    path = _simple_preset(tmp_path)
-    # slang textures are exactly their size: a power-of-two frame keeps the Cg side's alike
+def test_the_converted_preset_draws_as_cgpy_runs_it(gl_context, tmp_path: Path, to: str) -> None:
+    path = _simple_preset(tmp_path) if to == "slang" else _preset_file(tmp_path)
     image = _frame(32, 16) if to == "slang" else _frame(30, 20)
-    a, b = _draw_both(gl_context, path, to, image)
+    a, b = draw_both(gl_context, path, to, image, tmp_path, viewport=(64, 32))
     assert a.std() > 10  # a picture, not a cleared target
     assert np.abs(a.astype(int) - b.astype(int)).max() == 0
 
 
+#: cgpy's chain runner feeds the quad's attributes by semantic only, not the frames'
+#: ``*.tex_coord`` inputs shader_gl_cg.c looks up by name: compared with it, ORIG is read
+#: through coordinates made from its sizes (``test_orig_tex_coord_is_fed`` checks the input)
+MIX_FOR_RUNNER = "#define ORIG_TC 0.0\n" + MIX
+
+
+def _preset_file(tmp_path: Path, mix: str = MIX_FOR_RUNNER) -> Path:
+    from PIL import Image
+
+    (tmp_path / "mix.cg").write_text(mix)
+    (tmp_path / "tint.cg").write_text(TINT)
+    Image.fromarray(_lut_pixels()).save(tmp_path / "lut.png")
+    (tmp_path / "chain.cgp").write_text(PRESET)
+    return tmp_path / "chain.cgp"
+
+
 @pytest.mark.parametrize("path", ["stock.cg", "crt/shaders/crt-geom.cg",
-                                  "crt/crt-hyllian-multipass.cgp"])
+                                  "crt/crt-hyllian-multipass.cgp",
+                                  "xbrz/xbrz-freescale-multipass.cgp"])
 @pytest.mark.parametrize("to", TARGETS)
-def test_common_shaders_draw_as_their_cg(gl_context, path: str, to: str) -> None:
+def test_common_shaders_draw_as_cgpy_runs_them(gl_context, tmp_path: Path, path: str,
+                                               to: str) -> None:  # fmt: skip
     image = _frame(32, 16) if to == "slang" else _frame(30, 20)
-    a, b = _draw_both(gl_context, _corpus(path), to, image)
+    a, b = draw_both(gl_context, _corpus(path), to, image, tmp_path, viewport=(64, 32))
     assert a.std() > 10
     assert np.abs(a.astype(int) - b.astype(int)).max() == 0
+
+
+def _host_image(gl_context, tmp_path: Path, texts: list[str]) -> np.ndarray:  # noqa: ANN001
+    from cgpy.runtime.assets.images import load_texture
+
+    chain = load_preset(tmp_path / "chain.cgp")
+    host = ConvertedChain(
+        gl_context, chain, _binders(gl_context, chain, texts, "glsl-retroarch", tmp_path),
+        (30, 20), (64, 32), None, {"GAIN": 0.9, "TINT": 0.25},
+        {"lut": load_texture(tmp_path / "lut.png")},
+    )  # fmt: skip
+    return host.render_frame(_frame(30, 20), 7)
+
+
+def test_orig_tex_coord_is_fed(gl_context, tmp_path: Path) -> None:
+    """ORIG.tex_coord becomes the OrigTexCoord attribute the GLSL driver feeds with the
+    frame's coordinates: reading ORIG through it draws what reading it through coordinates made
+    from ORIG's sizes draws (up to texels on a boundary of nearest sampling), and an attribute
+    nobody feeds draws something else."""
+
+    def texts(mix: str) -> list[str]:
+        conversion, _ = _convert(_preset_file(tmp_path, mix), "glsl-retroarch")
+        return [conversion.texts[n] for n in conversion.passes]
+
+    through_input = texts(MIX)
+    computed = _host_image(gl_context, tmp_path, texts(MIX_FOR_RUNNER))
+    fed = _host_image(gl_context, tmp_path, through_input)
+    unfed = _host_image(gl_context, tmp_path, [t.replace("OrigTexCoord", "NoTexCoord")
+                                               for t in through_input])  # fmt: skip
+    assert "in vec4 OrigTexCoord;" in through_input[2]
+    differ = (fed != computed).any(-1).mean()
+    assert differ < 0.03, differ
+    assert (unfed != computed).any(-1).mean() > 0.3
 
 
 def test_the_comparison_can_fail(gl_context, tmp_path: Path) -> None:
     """A conversion that read OrigTexture where Texture is meant draws differently: the
     equality above can fail."""
-    path = _simple_preset(tmp_path)
+    path = _preset_file(tmp_path)
     chain = load_preset(path)
-    aliases = tuple(p.alias for p in chain.passes)
     conversion, _ = _convert(path, "glsl-retroarch")
-    image = _frame(30, 20)
-    params = _parameters([Path(p.shader) for p in chain.passes], chain.parameter_values())
-    luts = {"lut": _lut_pixels()}
     texts = [conversion.texts[n] for n in conversion.passes]
-    good = [RetroArchGlslBinder(gl_context, t, aliases) for t in texts]
     swap = "uniform sampler2D Texture;\n#define Texture OrigTexture"
     wrong = texts[:2] + [texts[2].replace("uniform sampler2D Texture;", swap)]
-    bad = [RetroArchGlslBinder(gl_context, t, aliases) for t in wrong]
-    setups = _setups(chain)
-    kw = dict(parameters=params, aliases=aliases, luts=luts)
-    a = draw_chain(gl_context, good, setups, image, (96, 64), **kw)
-    b = draw_chain(gl_context, bad, setups, image, (96, 64), **kw)
-    assert np.abs(a.astype(int) - b.astype(int)).max() > 0
+    from cgpy.runtime.assets.images import load_texture
+
+    images = []
+    for variant in (texts, wrong):
+        host = ConvertedChain(
+            gl_context, chain, _binders(gl_context, chain, variant, "glsl-retroarch", tmp_path),
+            (30, 20), (64, 32), None, {"GAIN": 0.9, "TINT": 0.25},
+            {"lut": load_texture(tmp_path / "lut.png")},
+        )  # fmt: skip
+        images.append(host.render_frame(_frame(30, 20), 7))
+    assert np.abs(images[0].astype(int) - images[1].astype(int)).max() > 0
 
 
 # ----------------------------------------------------------------------------- bad input

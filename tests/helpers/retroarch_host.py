@@ -1,19 +1,29 @@
-"""A small RetroArch-like host on moderngl, for comparing a converted chain with its Cg.
+"""A RetroArch-like host on moderngl for converted shaders, to compare with ``cgpy run``.
 
-One chain runner (``draw_chain``) binds each pass through a ``Binder``: ``CgBinder`` binds the
-names RetroArch's Cg driver looks up (``gfx/drivers_shader/shader_gl_cg.c``: ``IN.video_size``,
-``modelViewProj``, ``ORIG.texture``, ``PASS1.texture``, POSITION/TEXCOORD0/COLOR inputs...)
-on the program cgpy's own GLSL target writes, reading where each leaf went from cgpy's
-reflection; ``RetroArchGlslBinder`` binds a converted ``.glsl`` file as RetroArch's GLSL driver
-does (``shader_glsl.c``: ``MVPMatrix`` with transpose GL_FALSE, ``InputSize``, ``FrameCount``
-as an int, ``Texture`` on unit 0, ``OrigTexture``, ``Pass1Texture``, ``PassPrev<n>Texture``,
-``VertexCoord``/``TexCoord``/``Color`` attributes).  Everything else (the quad, the FBO sizes,
-filtering, the frame) is the same for both, so two images that match say the names match.
+It draws a chain exactly as cgpy's chain runner (``cgpy.runtime.chain``) lays it out, the
+geometry of RetroArch's GL driver (``plan_chain``: texture and FBO sizes, the quad, the flipped
+last pass, filters and wraps, float and sRGB framebuffers, the stock pass after a scaled last
+pass) and the same textures (``GpuSurfaces``), but each pass is a converted file bound by the
+names its driver binds:
 
-The frame is uploaded into the bottom-left corner of a power-of-two texture (IN.texture_size),
-passes draw the quad (0,0)-(1,1) with texcoords (0,0)-(video/texture) through
-ortho(0, 1, 0, 1, -1, 1), each pass into an FBO of its scaled size (source, viewport or
-absolute; no scale: the source size, the last pass the viewport).
+- ``.glsl`` (``GlslBinder``) as ``gfx/drivers_shader/shader_glsl.c`` does: the source split per
+  stage as ``gl_glsl_compile_shader`` splits it, ``MVPMatrix`` uploaded with transpose
+  GL_FALSE (RetroArch's matrices are column-major), ``InputSize``/``TextureSize``/
+  ``OutputSize``, ``FrameCount``/``FrameDirection`` as ints, ``Texture`` on unit 0, ``Orig*``,
+  ``Prev*``, ``Pass<n>*``, ``PassPrev<n>*``, ``<alias>*``, LUTs by name, the parameters by
+  name, attributes ``VertexCoord``, ``TexCoord``, ``Color``, ``LUTTexCoord`` and each frame's
+  ``*TexCoord``;
+- ``.slang`` (``SlangBinder``) by the slang spec's semantics: ``MVP``, ``SourceSize``,
+  ``OriginalSize``, ``OutputSize`` (w, h, 1/w, 1/h), ``FrameCount``, ``FrameDirection``,
+  ``Source``, ``Original``, ``OriginalHistory<n>``, ``PassOutput<n>``, aliases, LUTs,
+  ``Position`` and ``TexCoord``.  GL cannot take Vulkan GLSL as it is, so the stages are made
+  GL 4.5 the way SPIRV-Cross does it for RetroArch's GL core driver: the (anonymous) UBO and
+  push-constant blocks become plain uniforms of the same names, ``set = 0`` goes.  Slang
+  textures are exactly their size: compare slang only where the chain's textures are (a
+  power-of-two frame uploaded into a texture of its own size, power-of-two scales).
+
+The chain runner's values (``_values`` there) are the reference: what shader_gl_cg.c sets for
+each Cg name; the binders set the same numbers under their driver's names.
 """
 
 from __future__ import annotations
@@ -25,51 +35,87 @@ from typing import Any
 
 import numpy as np
 
-#: RetroArch's default ortho projection (math matrix, row by row)
-ORTHO = np.array([[2, 0, 0, -1], [0, 2, 0, -1], [0, 0, -1, 0], [0, 0, 0, 1]], dtype="f4")
+from cgpy.runtime.chain.plan import (
+    FBO_VERTICES,
+    MVP,
+    SCREEN_VERTICES,
+    PassPlan,
+    plan_chain,
+    tex_coords,
+)
+from cgpy.runtime.chain.spec import ChainSpec
 
-
-def next_pow2(n: int) -> int:
-    p = 1
-    while p < n:
-        p *= 2
-    return p
+#: ortho(0, 1, 0, 1, -1, 1) as RetroArch keeps it: column-major data
+MVP_COLUMN_MAJOR = np.array(MVP, dtype="f4").reshape(4, 4).T.copy().tobytes()
+PREV_NAMES = ("PREV", "PREV1", "PREV2", "PREV3", "PREV4", "PREV5", "PREV6")
 
 
 @dataclass
 class Frame:
-    """A texture a pass can read, with the sizes RetroArch reports for it."""
+    """A texture a pass may read, with the sizes the driver reports for it."""
 
     texture: Any
     video: tuple[int, int]
     size: tuple[int, int]
 
-    @property
     def coords(self) -> np.ndarray:
-        x = self.video[0] / self.size[0]
-        y = self.video[1] / self.size[1]
+        x, y = tex_coords(self.video, self.size)
         return np.array([0, 0, x, 0, 0, y, x, y], dtype="f4")
 
 
 @dataclass
 class PassState:
-    """What a pass is drawn with (both binders read this)."""
+    """What one pass is drawn with."""
 
-    index: int
+    plan: PassPlan
+    number: int  # RetroArch's program index: PASS1 is the output of number 1
     source: Frame
     original: Frame
-    passes: list[Frame]
-    output: tuple[int, int]
+    prev: list[Frame]
+    outputs: list[Frame]
+    aliases: tuple[str, ...]
     frame_count: int
     parameters: dict[str, float]
-    aliases: tuple[str, ...] = ()
-    #: LUT textures by their preset names
-    luts: dict[str, Any] = field(default_factory=dict)
+    luts: dict[str, Any]
+
+
+def frames_by_cg_name(state: PassState) -> dict[str, Frame]:
+    """The frames the Cg driver binds for a pass, by struct name, later names first (as the
+    chain runner orders them: a handle the driver finds first is set last)."""
+    out: dict[str, Frame] = {}
+    for k in range(len(state.prev) - 1, -1, -1):
+        out[PREV_NAMES[k]] = state.prev[k]
+    for j in range(len(state.outputs) - 1, -1, -1):
+        if j < len(state.aliases) and state.aliases[j]:
+            out[state.aliases[j]] = state.outputs[j]
+        out[f"PASSPREV{state.number - (j + 1)}"] = state.outputs[j]
+        out[f"PASS{j + 1}"] = state.outputs[j]
+    if state.number > 1:
+        out[f"PASSPREV{state.number}"] = state.original
+    out["ORIG"] = state.original
+    return out
+
+
+def _set(prog: Any, name: str, value: Any) -> bool:
+    if name not in prog:
+        return False
+    if isinstance(value, bytes):
+        prog[name].write(value)
+    else:
+        prog[name].value = value
+    return True
+
+
+def _quad(plan: PassPlan) -> np.ndarray:
+    vertices = SCREEN_VERTICES if plan.to_screen else FBO_VERTICES
+    return np.array([c for v in vertices for c in v], dtype="f4")
+
+
+_LUT_COORDS = np.array([0, 0, 1, 0, 0, 1, 1, 1], dtype="f4")
 
 
 class Binder:
-    """Binds one pass's program; ``uniform``/``texture``/``attribute`` return whether the
-    program has the name."""
+    """One pass's program and how its driver binds it."""
 
     program: Any
 
@@ -77,160 +123,25 @@ class Binder:
         raise NotImplementedError
 
 
-def _set(prog: Any, name: str, value: Any) -> bool:
-    try:
-        member = prog[name]
-    except KeyError:
-        return False
-    if isinstance(value, bytes):
-        member.write(value)
-    else:
-        member.value = value
-    return True
-
-
-@dataclass
-class CgBinder(Binder):
-    """A pass compiled by cgpy (its own ``glsl`` target), bound by Cg names."""
-
-    ctx: Any
-    vertex: Any  # cgpy.CompiledProgram
-    fragment: Any
-    program: Any = None
-    _units: dict[str, int] = field(default_factory=dict)
-
-    def __post_init__(self) -> None:
-        self.program = self.ctx.program(
-            vertex_shader=self.vertex.glsl, fragment_shader=self.fragment.glsl
-        )
-
-    def _names(self) -> dict[str, list[tuple[str, Any]]]:
-        out: dict[str, list[tuple[str, Any]]] = {}
-        for compiled in (self.vertex, self.fragment):
-            refl = compiled.reflection
-            for leaf in compiled.parameters:
-                slot = refl.slot(leaf)
-                if slot is not None:
-                    out.setdefault(leaf.cg_name, []).append((slot.glsl_name, leaf))
-        return out
-
-    def bind(self, state: PassState, vbo: Callable[[np.ndarray], Any]) -> list[tuple]:
-        prog = self.program
-        names = self._names()
-        unit = [1]
-
-        def uniform(cg: str, value: Any) -> None:
-            for glsl, _ in names.get(cg, []):
-                _set(prog, glsl, value)
-
-        def texture(cg: str, frame: Frame) -> None:
-            for glsl, _ in names.get(cg, []):
-                if glsl in prog:
-                    frame.texture.use(unit[0])
-                    prog[glsl].value = unit[0]
-                    unit[0] += 1
-
-        def frame_uniforms(prefix: str, frame: Frame) -> None:
-            uniform(f"{prefix}.video_size", frame.video)
-            uniform(f"{prefix}.texture_size", frame.size)
-            texture(f"{prefix}.texture", frame)
-
-        uniform("IN.video_size", state.source.video)
-        uniform("IN.texture_size", state.source.size)
-        uniform("IN.output_size", state.output)
-        uniform("IN.frame_count", float(state.frame_count))
-        uniform("IN.frame_direction", 1.0)
-        # cgpy's storage: a float4x4 is a mat4 whose columns are Cg's rows
-        uniform("modelViewProj", ORTHO.tobytes())
-        for name, value in state.parameters.items():
-            uniform(name, value)
-        frames = _frames(state)
-        for prefix, frame in frames.items():
-            frame_uniforms(prefix, frame)
-        for name, tex in state.luts.items():
-            texture(name, Frame(tex, (1, 1), (1, 1)))
-        # the input on unit 0: the sampler on TEXUNIT0, else the first sampler left
-        claimed = {f"{p}.texture" for p in frames} | set(state.luts)
-        samplers = [
-            (leaf, glsl)
-            for cg, found in names.items()
-            for glsl, leaf in found
-            if str(leaf.type).startswith("sampler") and cg not in claimed
-        ]
-        main = next((g for leaf, g in samplers if leaf.semantic == "TEXUNIT0"), None)
-        if main is None and samplers:
-            main = samplers[0][1]
-        state.source.texture.use(0)
-        if main is not None and main in prog:
-            prog[main].value = 0
-        # attributes by semantic, then the frames' tex_coord by name
-        quad = np.array([0, 0, 1, 0, 0, 1, 1, 1], dtype="f4")
-        white = np.ones(16, dtype="f4")
-        attrs: list[tuple] = []
-        for compiled in (self.vertex,):
-            for leaf in compiled.ir.inputs():
-                slot = compiled.reflection.slot(leaf)
-                if slot is None or slot.glsl_name not in prog:
-                    continue
-                data = None
-                if leaf.semantic in ("POSITION",):
-                    data, n = quad, 2
-                elif leaf.semantic in ("TEXCOORD", "TEXCOORD0"):
-                    data, n = state.source.coords, 2
-                elif leaf.semantic in ("COLOR", "COLOR0"):
-                    data, n = white, 4
-                elif leaf.semantic == "TEXCOORD1":
-                    data, n = np.array([0, 0, 1, 0, 0, 1, 1, 1], dtype="f4"), 2
-                else:
-                    prefix, _, member = leaf.cg_name.rpartition(".")
-                    if member == "tex_coord" and prefix in frames:
-                        data, n = frames[prefix].coords, 2
-                if data is not None:
-                    attrs.append((vbo(data), f"{n}f", slot.glsl_name))
-        return attrs
-
-
-def _frames(state: PassState) -> dict[str, Frame]:
-    """The frames RetroArch's drivers bind for a pass, by their Cg struct names."""
-    i = state.index + 1  # RetroArch's program index
-    out = {"ORIG": state.original}
-    # a still image: every history frame is the same frame
-    out["PREV"] = state.original
-    for n in range(1, 7):
-        out[f"PREV{n}"] = state.original
-    if i > 1:
-        out[f"PASSPREV{i}"] = state.original
-    for j, frame in enumerate(state.passes):
-        out[f"PASS{j + 1}"] = frame
-        out[f"PASSPREV{i - (j + 1)}"] = frame
-        if j < len(state.aliases) and state.aliases[j]:
-            out[state.aliases[j]] = frame
-    return out
-
-
-_GLSL_FRAME = {"ORIG": "Orig", "PREV": "Prev"}
-
-
 def _glsl_prefix(cg: str) -> str:
-    if cg in _GLSL_FRAME:
-        return _GLSL_FRAME[cg]
-    if cg.startswith("PREV"):
-        return "Prev" + cg[4:]
+    if cg == "ORIG":
+        return "Orig"
     if cg.startswith("PASSPREV"):
         return "PassPrev" + cg[8:]
     if cg.startswith("PASS"):
         return "Pass" + cg[4:]
+    if cg.startswith("PREV"):
+        return "Prev" + cg[4:]
     return cg  # an alias
 
 
 @dataclass
-class RetroArchGlslBinder(Binder):
+class GlslBinder(Binder):
     """A converted ``.glsl`` file, compiled and bound as RetroArch's GLSL driver does."""
 
     ctx: Any
     text: str
     aliases: tuple[str, ...] = ()
-    luts: dict[str, Any] = field(default_factory=dict)
     program: Any = None
 
     def __post_init__(self) -> None:
@@ -242,23 +153,30 @@ class RetroArchGlslBinder(Binder):
         )
 
     def bind(self, state: PassState, vbo: Callable[[np.ndarray], Any]) -> list[tuple]:
-        prog = self.program
-        _set(prog, "InputSize", state.source.video)
-        _set(prog, "TextureSize", state.source.size)
-        _set(prog, "OutputSize", state.output)
+        prog, plan = self.program, state.plan
+        _set(prog, "InputSize", plan.input_size)
+        _set(prog, "TextureSize", plan.input_texture)
+        _set(prog, "OutputSize", plan.output_size)
         _set(prog, "FrameCount", state.frame_count)
         _set(prog, "FrameDirection", 1)
-        # glUniformMatrix4fv(..., GL_FALSE, data): RetroArch's data is column-major
-        _set(prog, "MVPMatrix", ORTHO.T.copy().tobytes())
+        _set(prog, "MVPMatrix", MVP_COLUMN_MAJOR)
         for name, value in state.parameters.items():
             _set(prog, name, value)
         state.source.texture.use(0)
-        if "Texture" in prog:
-            prog["Texture"].value = 0
+        _set(prog, "Texture", 0)
         unit = 1
         attrs: list[tuple] = []
-        for cg, frame in _frames(state).items():
+        for name, tex in state.luts.items():
+            if name in prog:
+                tex.use(unit)
+                prog[name].value = unit
+                unit += 1
+        done: set[str] = set()
+        for cg, frame in frames_by_cg_name(state).items():
             prefix = _glsl_prefix(cg)
+            if prefix in done:
+                continue
+            done.add(prefix)
             _set(prog, prefix + "InputSize", frame.video)
             _set(prog, prefix + "TextureSize", frame.size)
             if prefix + "Texture" in prog:
@@ -266,18 +184,12 @@ class RetroArchGlslBinder(Binder):
                 prog[prefix + "Texture"].value = unit
                 unit += 1
             if prefix + "TexCoord" in prog:
-                attrs.append((vbo(frame.coords), "2f", prefix + "TexCoord"))
-        for name, tex in state.luts.items():
-            if name in prog:
-                tex.use(unit)
-                prog[name].value = unit
-                unit += 1
-        quad = np.array([0, 0, 1, 0, 0, 1, 1, 1], dtype="f4")
+                attrs.append((vbo(frame.coords()), "2f", prefix + "TexCoord"))
         for name, data, fmt in (
-            ("VertexCoord", quad, "2f"),
-            ("TexCoord", state.source.coords, "2f"),
+            ("VertexCoord", _quad(plan), "2f"),
+            ("TexCoord", state.source.coords(), "2f"),
             ("Color", np.ones(16, dtype="f4"), "4f"),
-            ("LUTTexCoord", quad, "2f"),
+            ("LUTTexCoord", _LUT_COORDS, "2f"),
         ):
             if name in prog:
                 attrs.append((vbo(data), fmt, name))
@@ -288,9 +200,7 @@ _BLOCK = re.compile(r"layout\([^)]*\) uniform (?:UBO|Push)\n\{\n(.*?)\n\};", re.
 
 
 def slang_for_gl(stage_text: str) -> str:
-    """A slang stage as GL 4.5 takes it, standing in for SPIRV-Cross in RetroArch's GL core
-    driver: the UBO and push-constant members become plain uniforms (the blocks are
-    anonymous, so the code reads them by the same names) and ``set = 0`` goes."""
+    """A slang stage as GL 4.5 takes it (see the module docstring)."""
     text = _BLOCK.sub(
         lambda m: "\n".join(
             "uniform " + line.strip() for line in m.group(1).splitlines() if line.strip()
@@ -306,8 +216,8 @@ def _size4(size: tuple[int, int]) -> tuple[float, float, float, float]:
 
 @dataclass
 class SlangBinder(Binder):
-    """A converted ``.slang`` file, split as RetroArch's slang preprocessor splits it and bound
-    by the slang spec's semantics (textures exactly their size: TexCoord is (0,0)-(1,1))."""
+    """A converted ``.slang`` file, split as RetroArch's slang preprocessor splits it, bound by
+    the slang semantics."""
 
     ctx: Any
     text: str
@@ -323,19 +233,19 @@ class SlangBinder(Binder):
         )
 
     def bind(self, state: PassState, vbo: Callable[[np.ndarray], Any]) -> list[tuple]:
-        prog = self.program
-        _set(prog, "MVP", ORTHO.T.copy().tobytes())
-        _set(prog, "SourceSize", _size4(state.source.size))
+        prog, plan = self.program, state.plan
+        _set(prog, "MVP", MVP_COLUMN_MAJOR)
+        _set(prog, "SourceSize", _size4(plan.input_texture))
         _set(prog, "OriginalSize", _size4(state.original.size))
-        _set(prog, "OutputSize", _size4(state.output))
+        _set(prog, "OutputSize", _size4(plan.output_size))
         _set(prog, "FrameCount", state.frame_count)
         _set(prog, "FrameDirection", 1)
         for name, value in state.parameters.items():
             _set(prog, name, value)
         textures: dict[str, Frame] = {"Source": state.source, "Original": state.original}
-        for n in range(1, 8):
-            textures[f"OriginalHistory{n}"] = state.original  # a still image
-        for j, frame in enumerate(state.passes):
+        for n, frame in enumerate(state.prev, start=1):
+            textures[f"OriginalHistory{n}"] = frame
+        for j, frame in enumerate(state.outputs):
             textures[f"PassOutput{j}"] = frame
             if j < len(state.aliases) and state.aliases[j]:
                 textures[state.aliases[j]] = frame
@@ -351,104 +261,106 @@ class SlangBinder(Binder):
                 tex.use(unit)
                 prog[name].value = unit
                 unit += 1
-        quad = np.array([0, 0, 1, 0, 0, 1, 1, 1], dtype="f4")
-        return [(vbo(quad), "2f", name) for name in ("Position", "TexCoord") if name in prog]
+        attrs = [(vbo(_quad(plan)), "2f", "Position")] if "Position" in prog else []
+        if "TexCoord" in prog:
+            attrs.append((vbo(state.source.coords()), "2f", "TexCoord"))
+        return attrs
 
 
 @dataclass
-class PassSetup:
-    """How a pass's output is sized and sampled."""
+class ConvertedChain:
+    """A converted chain made ready: the plan, the binders (one per draw, the stock pass's
+    included), the LUT textures."""
 
-    scale_type: str | None = None  # source, viewport, absolute; None: no scale
-    scale: float = 1.0
-    filter_linear: bool | None = None
-    float_framebuffer: bool = False
+    ctx: Any
+    chain: ChainSpec
+    binders: list[Binder]
+    frame_size: tuple[int, int]
+    viewport: tuple[int, int]
+    texture_size: tuple[int, int] | None = None
+    parameters: dict[str, float] = field(default_factory=dict)
+    luts: dict[str, np.ndarray] = field(default_factory=dict)
 
+    def render_frame(self, frame: np.ndarray, frame_count: int = 0) -> np.ndarray:
+        """``frame`` (h, w, 4) uint8, bottom row first, through the chain; the viewport, bottom
+        row first (what ``ChainRunner.render_frame`` returns)."""
+        import moderngl
 
-def _size(setup: PassSetup, source: tuple[int, int], viewport: tuple[int, int], last: bool):
-    if setup.scale_type is None:
-        return viewport if last else source
-    if setup.scale_type == "viewport":
-        return (round(viewport[0] * setup.scale), round(viewport[1] * setup.scale))
-    if setup.scale_type == "absolute":
-        return (int(setup.scale), int(setup.scale))
-    return (round(source[0] * setup.scale), round(source[1] * setup.scale))
+        from cgpy.runtime.chain.plan import CLEAR_COLOR
+        from cgpy.runtime.chain.surfaces import GpuSurfaces, embed
 
+        ctx = self.ctx
+        plans = plan_chain(self.chain, self.frame_size, self.viewport, self.texture_size)
+        assert len(plans) == len(self.binders), "one binder per draw"
+        surfaces = GpuSurfaces(ctx)
+        buffers: list[Any] = []
 
-def draw_chain(
-    ctx: Any,
-    binders: list[Binder],
-    setups: list[PassSetup],
-    image: np.ndarray,
-    viewport: tuple[int, int],
-    frame_count: int = 7,
-    parameters: dict[str, float] | None = None,
-    aliases: tuple[str, ...] = (),
-    luts: dict[str, np.ndarray] | None = None,
-) -> np.ndarray:
-    """Draw ``image`` (h × w × 4 uint8) through the passes; the last pass's pixels (rows from
-    the bottom, as GL reads them), h × w × 4 uint8."""
-    import moderngl
+        def vbo(data: np.ndarray) -> Any:
+            b = ctx.buffer(np.ascontiguousarray(data, dtype="f4").tobytes())
+            buffers.append(b)
+            return b
 
-    h, w = image.shape[:2]
-    tex_size = (next_pow2(w), next_pow2(h))
-    src = ctx.texture(tex_size, 4)
-    src.write(image.tobytes(), viewport=(0, 0, w, h))
-    original = Frame(src, (w, h), tex_size)
-    buffers: list[Any] = []
+        try:
+            from cgpy.runtime.chain.plan import Sampling
 
-    def vbo(data: np.ndarray) -> Any:
-        b = ctx.buffer(data.astype("f4").tobytes())
-        buffers.append(b)
-        return b
-
-    lut_textures = {}
-    for name, pixels in (luts or {}).items():
-        lut = ctx.texture((pixels.shape[1], pixels.shape[0]), 4, pixels.tobytes())
-        lut.filter = (moderngl.LINEAR, moderngl.LINEAR)
-        lut.repeat_x = lut.repeat_y = False
-        lut_textures[name] = lut
-    source = original
-    passes: list[Frame] = []
-    result = None
-    for i, (binder, setup) in enumerate(zip(binders, setups, strict=True)):
-        last = i == len(binders) - 1
-        out = _size(setup, source.video, viewport, last)
-        linear = bool(setup.filter_linear)
-        source.texture.filter = (
-            (moderngl.LINEAR, moderngl.LINEAR) if linear else (moderngl.NEAREST, moderngl.NEAREST)
-        )
-        source.texture.repeat_x = source.texture.repeat_y = False
-        dtype = "f4" if setup.float_framebuffer and not last else "f1"
-        target = ctx.texture(out, 4, dtype=dtype)
-        fbo = ctx.framebuffer(color_attachments=[target])
-        state = PassState(
-            i,
-            source,
-            original,
-            list(passes),
-            out,
-            frame_count,
-            parameters or {},
-            aliases,
-            lut_textures,
-        )
-        attrs = binder.bind(state, vbo)
-        vao = ctx.vertex_array(binder.program, [(b, fmt, name) for b, fmt, name in attrs])
-        fbo.use()
-        ctx.viewport = (0, 0, *out)
-        fbo.clear(0, 0, 0, 0)
-        vao.render(moderngl.TRIANGLE_STRIP)
-        if last:
-            result = np.frombuffer(fbo.read(components=4), dtype="u1").reshape(out[1], out[0], 4)
-        frame = Frame(target, out, out)
-        passes.append(frame)
-        source = frame
-        vao.release()
-        fbo.release()
-    for b in buffers:
-        b.release()
-    for tex in [src, *lut_textures.values(), *(f.texture for f in passes)]:
-        tex.release()
-    assert result is not None
-    return result.copy()
+            tex_size = plans[0].input_texture
+            data = embed(np.ascontiguousarray(frame[::-1]), tex_size, (0, 0, 0, 0))
+            orig = Frame(surfaces.texture(data, plans[0].input_sampling), self.frame_size,
+                         tex_size)  # fmt: skip
+            luts = {}
+            for lut in self.chain.luts:
+                pixels = self.luts[lut.name][::-1]  # top row first
+                linear = True if lut.linear is None else lut.linear
+                luts[lut.name] = surfaces.texture(
+                    np.ascontiguousarray(pixels), Sampling(linear, lut.wrap_mode, lut.mipmap)
+                )
+            # gl2_init_textures_data: every PREV is the frame's texture, at the texture's size
+            prev = [Frame(orig.texture, tex_size, tex_size) for _ in PREV_NAMES]
+            outputs: list[Frame] = []
+            source = orig
+            image = None
+            for k, (plan, binder) in enumerate(zip(plans, self.binders, strict=True)):
+                reader = plans[k + 1].input_sampling if k + 1 < len(plans) else plan.input_sampling
+                mod = plan.spec.frame_count_mod if plan.spec is not None else 0
+                number = plan.number if plan.index is not None else len(self.chain.passes) + 1
+                state = PassState(
+                    plan, number, source, orig, prev, outputs,
+                    tuple(p.alias for p in self.chain.passes),
+                    frame_count % mod if mod else frame_count, self.parameters, luts,
+                )  # fmt: skip
+                # the target first: making a texture binds it (set_wrap uses unit 0)
+                if plan.to_screen:
+                    color = ctx.texture(plan.output_size, 4)
+                    fbo = ctx.framebuffer(color_attachments=[color])
+                    size = plan.output_size
+                else:
+                    target = surfaces.target(plan, reader)
+                    fbo, size = target.framebuffer, plan.output_size
+                attrs = binder.bind(state, vbo)
+                vao = ctx.vertex_array(binder.program, attrs)
+                fbo.use()
+                ctx.viewport = (0, 0, *size)
+                ctx.disable(moderngl.CULL_FACE | moderngl.BLEND | moderngl.DEPTH_TEST)
+                if not plan.to_screen:
+                    ctx.enable_direct(0x8DB9)  # GL_FRAMEBUFFER_SRGB: encodes into sRGB FBOs
+                fbo.clear(*CLEAR_COLOR[:3], 1.0, viewport=None)
+                vao.render(moderngl.TRIANGLE_STRIP)
+                ctx.disable_direct(0x8DB9)
+                vao.release()
+                if plan.to_screen:
+                    w, h = size
+                    raw = fbo.read(components=4, alignment=1)
+                    image = np.frombuffer(raw, dtype=np.uint8).reshape(h, w, 4).copy()
+                    fbo.release()
+                    color.release()
+                else:
+                    if reader.mipmap and reader.linear:
+                        target.texture.build_mipmaps()
+                    source = Frame(target.texture, plan.output_size, target.size)
+                    outputs.append(source)
+            assert image is not None
+            return image
+        finally:
+            for b in buffers:
+                b.release()
+            surfaces.release()

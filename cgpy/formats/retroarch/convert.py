@@ -30,7 +30,7 @@ from cgpy.backends.glsl.targets import RETROARCH_TARGETS
 from cgpy.core.diagnostics import CgError, Diagnostic, DiagnosticBag, Severity, error
 from cgpy.core.source import SourceRegistry
 from cgpy.formats.retroarch.glslp import write_preset
-from cgpy.formats.retroarch.pragmas import Parameter, read_parameters
+from cgpy.frontend.pragmas import PragmaParameter
 from cgpy.ir.nodes import Direction, Variability
 from cgpy.runtime.chain.spec import ChainSpec, PassSpec
 
@@ -114,26 +114,45 @@ def _header(source: str, index: int, count: int, preset: bool) -> str:
     return f"// Converted by cgpy from {Path(source).name} ({where}); edit the Cg, not this."
 
 
-def _glsl_file(v: GlslOutput, f: GlslOutput, params: list[Parameter], header: str) -> str:
+def _glsl_file(v: GlslOutput, f: GlslOutput, params: list[str], header: str) -> str:
     lines = [RETROARCH_TARGETS["glsl-retroarch"].version, header]
-    lines += [p.text for p in params]
+    lines += params
     lines += ["", "#if defined(VERTEX)", "", v.text.rstrip(), "", "#elif defined(FRAGMENT)", ""]
     lines += [f.text.rstrip(), "", "#endif"]
     return "\n".join(lines) + "\n"
 
 
-def _slang_file(
-    v: GlslOutput, f: GlslOutput, params: list[Parameter], header: str, alias: str
-) -> str:
+def _slang_file(v: GlslOutput, f: GlslOutput, params: list[str], header: str, alias: str) -> str:
     lines = [RETROARCH_TARGETS["slang"].version, header]
     if alias:
         lines.append(f"#pragma name {alias}")
-    lines += [p.text for p in params]
+    lines += params
     shared = declare_host([*v.reflection.host.values(), *f.reflection.host.values()])
     lines += ["", *"\n".join(shared).splitlines()]
     lines += ["", "#pragma stage vertex", "", v.text.rstrip(), ""]
     lines += ["#pragma stage fragment", "", f.text.rstrip()]
     return "\n".join(lines) + "\n"
+
+
+def pragma_line(p: PragmaParameter) -> str:
+    """A ``#pragma parameter`` line RetroArch reads back as ``p``."""
+    return (
+        f'#pragma parameter {p.name} "{p.label}" {p.default!r} {p.minimum!r} {p.maximum!r} '
+        f"{p.step!r}"
+    )
+
+
+def _located(index: int, spec: PassSpec, entry: str, to: str, e: CgError,
+             sources: SourceRegistry) -> CgError:  # fmt: skip
+    head = Diagnostic(
+        Severity.ERROR,
+        "E3650",
+        f"pass {index} ({Path(spec.shader).name}, {entry}) cannot be converted to {to}: "
+        "cgpy's errors follow",
+        spec.span("shader"),
+    )
+    # the registry reads the Cg files the spans name on demand
+    return CgError([head, *e.diagnostics], sources)
 
 
 def convert_pass(
@@ -147,53 +166,41 @@ def convert_pass(
     for alias in aliases:
         if alias:
             defines[f"{alias}_ALIAS"] = "1"
-    try:
-        params = read_parameters(spec.shader)
-    except OSError as e:
-        raise CgError(
-            [
-                Diagnostic(
-                    Severity.ERROR,
-                    "E3650",
-                    f"pass {index}: cannot read '{spec.shader}': {e.strerror or e}",
-                    spec.span("shader"),
-                )
-            ],
-            sources,
-        ) from None
+    entries = (("main_vertex", "vertex"), ("main_fragment", "fragment"))
+    programs: list[CompiledProgram] = []
+    for entry, _ in entries:
+        try:
+            programs.append(_compile(spec, entry, defines))
+        except CgError as e:
+            raise _located(index, spec, entry, to, e, sources) from None
+    # the #pragma parameter lines, as the compiler read them (vertex first, a name once)
+    params: dict[str, PragmaParameter] = {}
+    for program in programs:
+        for p in program.pragma_parameters:
+            params.setdefault(p.name, p)
     names = RetroArchNames(
         "slang" if to == "slang" else "glsl",
         pass_index=index,
         aliases=aliases,
         luts=frozenset(lut.name for lut in chain.luts),
-        parameters=frozenset(p.name for p in params),
+        parameters=frozenset(params),
     )
     target = dataclasses.replace(RETROARCH_TARGETS[to], names=names)
     outputs: list[GlslOutput] = []
-    for entry, stage in (("main_vertex", "vertex"), ("main_fragment", "fragment")):
+    for program, (entry, stage) in zip(programs, entries, strict=True):
         try:
-            program = _compile(spec, entry, defines)
             out = program.glsl_output(target, standalone=False)
         except CgError as e:
-            located = [
-                Diagnostic(
-                    Severity.ERROR,
-                    "E3650",
-                    f"pass {index} ({Path(spec.shader).name}, {entry}) cannot be converted "
-                    f"to {to}: cgpy's errors follow",
-                    spec.span("shader"),
-                )
-            ]
-            # the registry reads the Cg files the spans name on demand
-            raise CgError(located + list(e.diagnostics), sources) from None
+            raise _located(index, spec, entry, to, e, sources) from None
         diags.items.extend(d for d in program.diagnostics if not _expected(d))
         _unbound(program, out, names, stage, diags)
         outputs.append(out)
     v, f = outputs
     header = _header(spec.shader, index, len(chain.passes), chain.source is not None)
+    lines = [pragma_line(p) for p in params.values()]
     if to == "slang":
-        return _slang_file(v, f, params, header, spec.alias)
-    return _glsl_file(v, f, params, header)
+        return _slang_file(v, f, lines, header, spec.alias)
+    return _glsl_file(v, f, lines, header)
 
 
 def convert(path: str | Path, to: str, diags: DiagnosticBag, sources: SourceRegistry) -> Conversion:
