@@ -384,6 +384,22 @@ def test_unset_uniforms_and_inputs_warn(tmp_path: Path) -> None:
         assert "0.5" in text and "vec4(0.0, 0.0, 0.0, 1.0)" in text
 
 
+def test_pragma_parameter_lines_read_back_as_written(tmp_path: Path) -> None:
+    from cgpy.frontend.pragmas import parse_parameter
+
+    path = tmp_path / "a.cg"
+    path.write_text('#pragma parameter A "first one" 0.05 -1.5 1000 0.001\n'
+                    '#pragma parameter B "no step" 1 0 2\n' + TINT.replace("TINT", "A"))
+    for to in TARGETS:
+        conversion, _ = _convert(path, to)
+        text = conversion.texts[conversion.passes[0]]
+        lines = [ln for ln in text.splitlines() if ln.startswith("#pragma parameter")]
+        read = [parse_parameter(ln.removeprefix("#pragma ")) for ln in lines]
+        assert [(r.name, r.label, r.default, r.minimum, r.maximum, r.step) for r in read if r] \
+            == [("A", "first one", 0.05, -1.5, 1000.0, 0.001),
+                ("B", "no step", 1.0, 0.0, 2.0, 0.2)]  # fmt: skip
+
+
 # ----------------------------------------------------------------------------- the preset
 
 
