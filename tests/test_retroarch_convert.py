@@ -281,22 +281,35 @@ def test_common_shaders_slice_validates(path: str, to: str) -> None:
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("to", TARGETS)
-def test_every_common_shader_cgpy_compiles_converts_and_validates(to: str) -> None:
-    """The whole corpus, each .cg as a bare shader: a shader cgpy rejects (or whose GLSL the
-    backend cannot write) is a located E3650 answer; every one converted must validate."""
+def test_every_common_shader_cgpy_compiles_converts_and_validates(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """The whole corpus, each .cg as a bare shader, to both targets (each program compiled
+    once for the two): a shader cgpy rejects (or whose GLSL the backend cannot write) is a
+    located E3650 answer; every one converted must validate.  About 20 minutes on two cores."""
+    import functools
+
+    from cgpy.formats.retroarch import convert as convert_module
+
     if not COMMON_SHADERS.is_dir():
         pytest.skip(f"libretro/common-shaders not exported at {COMMON_SHADERS}")
-    converted, failures = 0, []
+    compiled = functools.lru_cache(maxsize=4)(
+        lambda spec, entry, items: convert_module.cgpy_compile(spec, entry, dict(items))
+    )
+    monkeypatch.setattr(
+        convert_module, "_compile", lambda spec, entry, d: compiled(spec, entry, tuple(d.items()))
+    )
+    converted, failures = dict.fromkeys(TARGETS, 0), []
     for path in sorted(COMMON_SHADERS.rglob("*.cg")):
-        try:
-            conversion, _ = _convert(path, to)
-        except CgError as e:
-            assert e.diagnostics[0].code == "E3650", e.render()
-            continue
-        converted += 1
-        failures += [f"{path}: {e}" for e in validation_errors(conversion, to)]
-    assert converted > 400
+        for to in TARGETS:
+            try:
+                conversion, _ = _convert(path, to)
+            except CgError as e:
+                assert e.diagnostics[0].code == "E3650", e.render()
+                continue
+            converted[to] += 1
+            failures += [f"{path}: {e}" for e in validation_errors(conversion, to)]
+    assert min(converted.values()) > 400, converted
     assert not failures, "\n".join(failures[:10])
 
 

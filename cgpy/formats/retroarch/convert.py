@@ -23,6 +23,7 @@ import dataclasses
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from cgpy.api import CompiledProgram
 from cgpy.backends.glsl.hostblocks import declare_host
 from cgpy.backends.glsl.libretro import UNFED, RetroArchNames
 from cgpy.backends.glsl.reflection import GlslOutput
@@ -63,17 +64,26 @@ def _pass_file(stem: str, suffix: str, taken: set[str], preset: bool) -> str:
     return name
 
 
-def _compile(spec: PassSpec, entry: str, defines: dict[str, str]):  # noqa: ANN202 - api type
+def cgpy_compile(spec: PassSpec, entry: str, defines: dict[str, str]) -> CompiledProgram:
+    """One entry of a pass's shader, compiled as RetroArch's Cg driver compiles it."""
     import cgpy
 
     return cgpy.compile(spec.shader, entry=entry, defines=defines)
 
 
+#: how ``convert_pass`` compiles (a sweep over many targets may share the programs)
+_compile = cgpy_compile
+
+
 def _unbound(
-    program: object, out: GlslOutput, names: RetroArchNames, stage: str, diags: DiagnosticBag
+    program: CompiledProgram,
+    out: GlslOutput,
+    names: RetroArchNames,
+    stage: str,
+    diags: DiagnosticBag,
 ) -> None:
     """W3650/W3651 for the leaves RetroArch sets nothing for."""
-    ir = program.ir  # type: ignore[attr-defined]
+    ir = program.ir
     for leaf in ir.interface:
         if leaf.variability is Variability.UNIFORM:
             hv = names.uniform(leaf, ir)
