@@ -37,7 +37,7 @@ reads RetroArch's white.
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 from cgpy.backends.glsl.hostnames import HostValue
 from cgpy.ir.nodes import Direction, InterfaceVar, Program, Stage, Variability
@@ -62,7 +62,6 @@ class RetroArchNames:
     luts: frozenset[str] = frozenset()
     #: the ``#pragma parameter`` names of the pass's shader
     parameters: frozenset[str] = frozenset()
-    _cache: dict[int, str | None] = field(default_factory=dict, compare=False, hash=False)
 
     # ------------------------------------------------------------------ what a name means
 
@@ -98,14 +97,11 @@ class RetroArchNames:
 
     def main_sampler(self, program: Program) -> str | None:
         """The Cg name of the sampler that reads the pass's input (unit 0)."""
-        key = id(program)
-        if key not in self._cache:
-            samplers = [v for v in program.uniforms() if isinstance(v.type, SamplerType)]
-            chosen = next((v for v in samplers if v.semantic == "TEXUNIT0"), None)
-            if chosen is None:
-                chosen = next((v for v in samplers if not self._claimed(v.cg_name)), None)
-            self._cache[key] = chosen.cg_name if chosen is not None else None
-        return self._cache[key]
+        samplers = [v for v in program.uniforms() if isinstance(v.type, SamplerType)]
+        chosen = next((v for v in samplers if v.semantic == "TEXUNIT0"), None)
+        if chosen is None:
+            chosen = next((v for v in samplers if not self._claimed(v.cg_name)), None)
+        return chosen.cg_name if chosen is not None else None
 
     def _claimed(self, cg_name: str) -> bool:
         root, _, member = cg_name.rpartition(".")
