@@ -363,6 +363,31 @@ def test_slang_names_are_the_slang_specs(preset: Path) -> None:
     assert "#pragma name FIRST" in _pass_text(preset, "slang", 0)
 
 
+def test_push_constants_keep_to_128_bytes_and_the_rest_goes_to_the_ubo(tmp_path: Path) -> None:
+    from cgpy.backends.glsl.hostblocks import PUSH_LIMIT, layout
+
+    names = [f"P{i}" for i in range(40)]
+    pragmas = "".join(f'#pragma parameter {n} "{n}" 0.5 0.0 1.0 0.1\n' for n in names)
+    uniforms = "".join(f"uniform float {n};\n" for n in names)
+    total = " + ".join(names)
+    path = tmp_path / "many.cg"
+    path.write_text(pragmas + uniforms + TINT.replace("return tex2D(s, tex)",
+                                                      f"return ({total}) * tex2D(s, tex)"))
+    conversion, bag = _convert(path, "slang")
+    assert not bag.items
+    assert not validation_errors(conversion, "slang")
+    text = conversion.texts["many.slang"]
+    ubo = text[text.index("uniform UBO"):text.index("};")]
+    push = text[text.index("uniform Push"):]
+    push = push[:push.index("};")]
+    assert "mat4 MVP;" in ubo and "float P39;" in ubo and "float P0;" in push
+    # the push block's members: 2 vec4 (SourceSize, OutputSize) and 4-byte scalars
+    size = 16 * push.count("vec4 ") + 4 * (push.count("float ") + push.count("int "))
+    assert size <= PUSH_LIMIT
+    ubo_values, push_values, _ = layout([])
+    assert ubo_values == push_values == []
+
+
 def test_frames_by_pass() -> None:
     """PASSn, PASSPREVn and aliases mean what the drivers bind in that pass."""
     third = RetroArchNames("slang", pass_index=2, aliases=("A", "", "C"))
