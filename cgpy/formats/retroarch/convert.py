@@ -35,8 +35,6 @@ from cgpy.frontend.pragmas import PragmaParameter
 from cgpy.ir.nodes import Direction, Variability
 from cgpy.runtime.chain.spec import ChainSpec, PassSpec
 
-#: cgpy's warning for a pragma it has no use for
-_PRAGMA_IGNORED = "W0004"
 #: ``--to`` → (file suffix of a pass, of the preset)
 SUFFIXES = {"glsl-retroarch": (".glsl", ".glslp"), "slang": (".slang", ".slangp")}
 
@@ -112,11 +110,6 @@ def _unbound(
                     "converted as (0, 0, 0, 1), what the unfed attribute reads",
                     leaf.span,
                 )
-
-
-def _expected(d: Diagnostic) -> bool:
-    """cgpy's W0004 for a ``#pragma parameter`` line: convert reads those itself."""
-    return d.code == _PRAGMA_IGNORED and "#pragma parameter" in d.message
 
 
 def _header(source: str, index: int, count: int, preset: bool) -> str:
@@ -202,7 +195,7 @@ def convert_pass(
             out = program.glsl_output(target, standalone=False)
         except CgError as e:
             raise _located(index, spec, entry, to, e, sources) from None
-        diags.items.extend(d for d in program.diagnostics if not _expected(d))
+        diags.items.extend(program.diagnostics)
         _unbound(program, out, names, stage, diags)
         outputs.append(out)
     v, f = outputs
