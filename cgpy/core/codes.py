@@ -219,6 +219,18 @@ TABLE = (
     Code("E1064", E, "a variable or struct member of type void",
          "struct S { void t; float4 c : COLOR; };\n"
          "float4 main() : COLOR { S s; s.c = 1; return s.c; }", cgc="C1003"),
+    Code("E1070", E, "a switch selector that is not a scalar",
+         "float4 main(uniform int2 v) : COLOR {\n    switch (v) { case 1: break; }\n"
+         "    return 1;\n}", cgc="C1211"),
+    Code("E1071", E, "a case label that is not a scalar",
+         "float4 main(uniform int i) : COLOR {\n    switch (i) { case int2(1, 2): break; }\n"
+         "    return 1;\n}"),
+    Code("E1072", E, "a case label that is not a constant expression",
+         "float4 main(uniform int i, uniform int k) : COLOR {\n"
+         "    switch (i) { case k: break; }\n    return 1;\n}", cgc="C1214"),
+    Code("E1073", E, "a case label or default given twice in one switch",
+         "float4 main(uniform int i) : COLOR {\n"
+         "    switch (i) { case 1: break; case 1: break; }\n    return 1;\n}", cgc="C1215"),
     Code("E1098", E, "the comma operator, outside a statement or a for-step, with a left "
          "operand that has an effect",
          "float4 main() : COLOR { float y; float x = (y = 1, 2); return x; }"),
@@ -477,6 +489,9 @@ TABLE = (
     Code("W1100", W, "an error of cgpy's strict check in a function the entry does not reach, "
          "where cgc leaves undeclared names and library calls unresolved",
          "float f(float x) { return undefined_name + x; }\nfloat4 main() : COLOR { return 1; }"),
+    Code("W1101", W, "statements in a switch before its first case label (they never run)",
+         "float4 main(uniform int i) : COLOR {\n    float r = 0;\n"
+         "    switch (i) { r = 5; case 1: r = 1; }\n    return r;\n}", cgc="C7024"),
     Code("W1200", W, "cgpy compile takes a program from a technique that does not validate on "
          "the Cg runtime (Mesa: a profile such as fp40 it lacks); the notes say why",
          "cgpy compile bumpdemo.cgfx --technique bumpdemo_nv40 --stage fragment", "cmd"),

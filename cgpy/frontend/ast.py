@@ -280,6 +280,23 @@ class DiscardStmt(Stmt):
 
 
 @dataclass
+class SwitchGroup(Stmt):
+    """``case 1: case 2: statements``: the labels (None for ``default``) and what follows."""
+
+    labels: list[Expr | None]
+    label_spans: list[Span]
+    body: list[Node]
+
+
+@dataclass
+class SwitchStmt(Stmt):
+    selector: Expr
+    #: statements before the first label (cgc warns C7024: never run)
+    unlabelled: list[Node]
+    groups: list[SwitchGroup]
+
+
+@dataclass
 class TranslationUnit(Node):
     decls: list[Node]
     #: every CgFX value the parser built (strings, sampler_state, compile, <name>), in order:

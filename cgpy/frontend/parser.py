@@ -569,6 +569,33 @@ class _Builder:
     def b_discard_stmt(self, node, span):
         return ast.DiscardStmt(span)
 
+    def b_switch_stmt(self, node, span):
+        selector = self.build(node.children[0])
+        unlabelled: list[ast.Node] = []
+        groups: list[ast.SwitchGroup] = []
+        for child in node.children[1:]:
+            if getattr(child, "data", None) == "switch_group":
+                groups.append(self._switch_group(child))
+            else:
+                unlabelled.append(self._stmt(child))
+        return ast.SwitchStmt(span, selector, unlabelled, groups)
+
+    def _switch_group(self, node):
+        labels: list[ast.Expr | None] = []
+        spans = []
+        body: list[ast.Node] = []
+        for child in node.children:
+            kind = getattr(child, "data", None)
+            if kind == "case_label":
+                labels.append(self.build(child.children[0]))
+                spans.append(_span(self.pre, child.meta))
+            elif kind == "default_label":
+                labels.append(None)
+                spans.append(_span(self.pre, child.meta))
+            else:
+                body.append(self._stmt(child))
+        return ast.SwitchGroup(_span(self.pre, node.meta), labels, spans, body)
+
     # --------------------------------------------------------------------- expressions
 
     def b_comma(self, node, span):

@@ -16,11 +16,13 @@ from cgpy.core.source import Span
 from cgpy.frontend import ast
 from cgpy.ir import nodes as ir
 from cgpy.ir.types import VOID, ArrayType, StructField, StructType, Type, VoidType, parse_type_name
+from cgpy.sema import switch
 from cgpy.sema.constant import fold
 from cgpy.sema.constness import array_size, array_size_problem, is_constant
 from cgpy.sema.expressions import ExpressionChecker, Poison
 from cgpy.sema.limits import MAX_ARRAY_SIZE
 from cgpy.sema.scope import Scope, UniqueNames
+from cgpy.sema.switch import SwitchContext
 from cgpy.stdlib.table import Overload
 from cgpy.stdlib.table import overloads as intrinsic_overloads
 
@@ -43,6 +45,8 @@ class Checker:
         self.exprs = ExpressionChecker(self)
         self.current: ir.Function | None = None
         self.loop_depth = 0
+        #: the innermost switch being checked (a continue inside it needs its flag)
+        self.switch_context: SwitchContext | None = None
         self.local_names = UniqueNames()
         #: per function: the functions and globals it uses, intrinsics it calls, and whether
         #: it discards (for reachability and the stage rules); calls made by global
@@ -450,9 +454,9 @@ class Checker:
                 raise x.fail("E1040", "'break' outside a loop", s.span)
             return [ir.Break(s.span)]
         if isinstance(s, ast.ContinueStmt):
-            if not self.loop_depth:
-                raise x.fail("E1041", "'continue' outside a loop", s.span)
-            return [ir.Continue(s.span)]
+            return self.continue_statement(s.span)
+        if isinstance(s, ast.SwitchStmt):
+            return switch.lower(self, s)
         if isinstance(s, ast.ReturnStmt):
             assert self.current is not None
             rt = self.current.return_type
@@ -471,6 +475,12 @@ class Checker:
             self.discards.setdefault(self.current, []).append(s.span)
             return [ir.Discard(s.span)]
         raise x.fail("E1099", f"unsupported statement {type(s).__name__}", s.span)
+
+    def continue_statement(self, span: Span) -> list[ir.Stmt]:
+        if not self.loop_depth:
+            raise self.exprs.fail("E1041", "'continue' outside a loop", span)
+        through = switch.continue_through(self, span)
+        return through if through is not None else [ir.Continue(span)]
 
     def statement_expr(self, node: ast.Expr) -> ir.Expr:
         e = self.exprs.check(node)

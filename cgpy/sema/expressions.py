@@ -258,9 +258,12 @@ class ExpressionChecker:
         for e in (a, b):
             if not is_numeric(e.type):
                 raise self.fail("E1006", f"operator '{op}' cannot take '{e.type}'", span)
-        if op in ("&&", "||"):
+        if op in ("&&", "||", "^^"):
             a, b = self._unify(a, b, ScalarKind.BOOL, span)
-            return ir.Binary(a.type, _BINARY[op], a, b, span)
+            # Cg's logical xor: both sides are evaluated, so it is != on the bools (as cgc
+            # writes it)
+            kind = ir.BinaryOp.NE if op == "^^" else _BINARY[op]
+            return ir.Binary(a.type, kind, a, b, span)
         if op in _BITWISE or op == "%":
             for e in (a, b):
                 if numeric_kind(e.type) not in (ScalarKind.INT, ScalarKind.BOOL):
