@@ -57,7 +57,8 @@ DEFAULT_CACHE = Path.home() / ".cache" / "cgpy" / "corpus-check-cgc.json"
 PROFILE = {"vertex": "glslv", "fragment": "glslf"}
 LIBRETRO_ENTRIES = {"main_vertex": "vertex", "main_fragment": "fragment"}
 LIBRETRO_DEFINES = ("PARAMETER_UNIFORM",)
-#: seconds cgpy may take on one program before it counts as a time-out
+#: CPU seconds cgpy may take on one program before it counts as a time-out (CPU time, not
+#: wall time: on a loaded machine a program waits for the processor too)
 TIME_LIMIT = 10
 
 
@@ -232,15 +233,15 @@ def cgpy_verdict(prog: Program, validate: bool = True) -> CgpyVerdict:
     import cgpy
     from cgpy.core.diagnostics import CgError
 
-    signal.signal(signal.SIGALRM, _alarm)
-    signal.alarm(TIME_LIMIT)
+    signal.signal(signal.SIGPROF, _alarm)
+    signal.setitimer(signal.ITIMER_PROF, TIME_LIMIT)
     start = time.perf_counter()
     try:
         compiled = cgpy.compile(
             prog.path, entry=prog.entry, stage=prog.stage, defines={d: "1" for d in prog.defines}
         )
         glsl = compiled.glsl
-        signal.alarm(0)
+        signal.setitimer(signal.ITIMER_PROF, 0)
         seconds = time.perf_counter() - start
         return CgpyVerdict(
             "accept", glslang=glslang_verdict(glsl, prog.stage) if validate else "",
@@ -254,13 +255,13 @@ def cgpy_verdict(prog: Program, validate: bool = True) -> CgpyVerdict:
         text = first.message.splitlines()[0] if first.message else ""
         return CgpyVerdict("reject", first.code, line, text, seconds=time.perf_counter() - start)
     except _Timeout:
-        return CgpyVerdict("timeout", "timeout", None, f"over {TIME_LIMIT} s")
+        return CgpyVerdict("timeout", "timeout", None, f"over {TIME_LIMIT} s of CPU time")
     except RecursionError:
         return CgpyVerdict("internal", "RecursionError", None, "")
     except Exception as e:  # noqa: BLE001 - an internal error is a result here
         return CgpyVerdict("internal", type(e).__name__, None, str(e).splitlines()[0][:200])
     finally:
-        signal.alarm(0)
+        signal.setitimer(signal.ITIMER_PROF, 0)
 
 
 def _judge(args: tuple[Program, bool]) -> CgpyVerdict:

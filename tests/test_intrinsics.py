@@ -322,6 +322,9 @@ def test_overloads_match_the_reference_manual() -> None:
         k
         for k in extra
         if k[0] in ("frexp", "noise")
+        # GLSL's mod and atan(y, x), which cgc takes in Cg programs but the manual leaves out
+        or k[0] == "mod"
+        or (k[0] == "atan" and len(k[1]) == 2)
         or (k[0] == "refract" and k[1][0] in ("float", "float2", "float4"))
         or (k[0].startswith("tex") and re.fullmatch(r"int[234]", k[1][-1]))
         or (

@@ -492,6 +492,10 @@ TABLE = (
     Code("W1101", W, "statements in a switch before its first case label (they never run)",
          "float4 main(uniform int i) : COLOR {\n    float r = 0;\n"
          "    switch (i) { r = 5; case 1: r = 1; }\n    return r;\n}", cgc="C7024"),
+    Code("W1102", W, "a flat brace list for an array of vectors or arrays, read element by "
+         "element (C's brace elision)",
+         "float4 main() : COLOR {\n    float2 a[2] = {1, 2, 3, 4};\n    return a[1].xyxy;\n}",
+         cgc="C1058"),
     Code("W1200", W, "cgpy compile takes a program from a technique that does not validate on "
          "the Cg runtime (Mesa: a profile such as fp40 it lacks); the notes say why",
          "cgpy compile bumpdemo.cgfx --technique bumpdemo_nv40 --stage fragment", "cmd"),

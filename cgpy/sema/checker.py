@@ -10,6 +10,7 @@ goes on with the next one.
 from __future__ import annotations
 
 import dataclasses
+import re
 
 from cgpy.core.diagnostics import DiagnosticBag
 from cgpy.core.source import Span
@@ -87,7 +88,7 @@ class Checker:
     # ------------------------------------------------------------------ types
 
     def resolve_type(self, ref: ast.TypeRef, dims: list[ast.Expr | None] | None = None) -> Type:
-        t = parse_type_name(ref.name)
+        t = parse_type_name(glsl_type_alias(ref.name) or ref.name)
         if t is None:
             if ref.name.startswith("cfloat") or ref.name.startswith("cint"):
                 t = parse_type_name(ref.name[1:])
@@ -549,6 +550,24 @@ class Checker:
                 d.span,
                 f"first declared at {clash.span}",
             )
+
+
+_GLSL_TYPE = re.compile(r"([bid]?)vec([2-4])|d?mat([2-4])(?:x([2-4]))?|double(.*)")
+_GLSL_KIND = {"": "float", "b": "bool", "i": "int", "d": "float"}
+
+
+def glsl_type_alias(name: str) -> str | None:
+    """The Cg type a GLSL type name stands for in cgc 3.1 (``vec3`` float3, ``ivec2`` int2,
+    ``mat3`` float3x3, ``mat2x3`` float2x3 with Cg's rows x columns, as cgc reads it;
+    ``double`` and ``dvecN`` are float in the GLSL profiles), or None."""
+    m = _GLSL_TYPE.fullmatch(name)
+    if m is None:
+        return None
+    if m.group(2):
+        return f"{_GLSL_KIND[m.group(1)]}{m.group(2)}"
+    if m.group(3):
+        return f"float{m.group(3)}x{m.group(4) or m.group(3)}"
+    return f"float{m.group(5)}"
 
 
 def _has_return(body: ast.Node) -> bool:

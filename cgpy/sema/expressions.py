@@ -31,6 +31,7 @@ from cgpy.ir.types import (
     component_count,
     is_numeric,
     numeric_kind,
+    scalar_kind,
     with_kind,
 )
 from cgpy.sema import conversions as conv
@@ -451,7 +452,27 @@ class ExpressionChecker:
     def x_ConstructorExpr(self, node: ast.ConstructorExpr) -> ir.Expr:
         t = self.c.resolve_type(node.type)
         args = [self.check(a) for a in node.args]
+        if isinstance(t, StructType):
+            return self._struct_constructor(t, args, node)
         return self.construct(t, _fit_last(t, args), node.span)
+
+    def _struct_constructor(
+        self, t: StructType, args: list[ir.Expr], node: ast.ConstructorExpr
+    ) -> ir.Expr:
+        """``S(a, b)``: cgc builds a struct from one value per member, each converted to its
+        member's type as an assignment converts it; one value alone is a cast (C1033)."""
+        if len(args) == 1 and len(t.fields) != 1:
+            raise self.fail("E1019", f"cannot cast '{args[0].type}' to '{t}'", node.span)
+        if len(args) != len(t.fields):
+            few = "too few" if len(args) < len(t.fields) else "too many"
+            raise self.fail(
+                "E1018", f"{few} values for '{t}': it has {len(t.fields)} members", node.span
+            )
+        elements = [
+            self.coerce(a, f.type, a.span or node.span, f"member '{f.name}' of '{t}'")
+            for a, f in zip(args, t.fields, strict=True)
+        ]
+        return ir.InitList(t, elements, node.span)
 
     def construct(self, t: Type, args: Sequence[ir.Expr], span: Span) -> ir.Expr:
         if isinstance(t, ScalarType):
@@ -498,6 +519,14 @@ class ExpressionChecker:
         e = self.check(node.operand)
         if e.type == t:
             return e
+        if (
+            isinstance(t, StructType)
+            and isinstance(node.operand, (ast.IntLit, ast.FloatLit))
+            and node.operand.value == 0
+        ):
+            zero = self._zero_struct(t, node.span)
+            if zero is not None:
+                return zero
         if not conv.explicit_allowed(e.type, t):
             raise self.fail("E1019", f"cannot cast '{e.type}' to '{t}'", node.span)
         if isinstance(e, ir.Constant) and isinstance(t, ScalarType):
@@ -512,6 +541,8 @@ class ExpressionChecker:
         if not isinstance(node, ast.InitList):
             return self.coerce(self.check(node), t, node.span, "initialization")
         if isinstance(t, ArrayType):
+            if len(node.elements) > t.size and not isinstance(t.element, (ScalarType, StructType)):
+                return self._elided(node, t)
             if len(node.elements) > t.size:
                 raise self.fail("E1021", f"too many initialisers for '{t}'", node.span)
             if len(node.elements) < t.size:
@@ -536,6 +567,71 @@ class ExpressionChecker:
                 return self.coerce(flat[0], t, node.span, "initialization")
             return self.construct(t, flat, node.span)
         raise self.fail("E1021", f"'{t}' cannot be brace-initialised", node.span)
+
+    def _elided(self, node: ast.InitList, t: ArrayType) -> ir.Expr:
+        """A flat list for an array of vectors, matrices or arrays: C's brace elision, as cgc
+        reads it (warning C1058): scalars fill each element's components in order, a nested
+        brace list or a value of the element's own shape fills one element."""
+        self.diags.warning(
+            "W1102",
+            f"a flat initialiser fills the elements of '{t}' in order (cgc C1058)",
+            node.span,
+        )
+        items = node.elements
+        pos = 0
+
+        def fill(want: Type) -> ir.Expr:
+            nonlocal pos
+            if pos >= len(items):
+                raise self.fail("E1021", f"too few initialisers for '{t}'", node.span)
+            item = items[pos]
+            if isinstance(item, ast.InitList) or isinstance(want, (ScalarType, StructType)):
+                pos += 1
+                return self.initializer(item, want)
+            if isinstance(want, ArrayType):
+                return ir.InitList(want, [fill(want.element) for _ in range(want.size)], item.span)
+            first = self.check(item)
+            if component_count(first.type) != 1:
+                pos += 1
+                return self.coerce(first, want, item.span, "initialization")
+            scalars = [first]
+            pos += 1
+            while len(scalars) < component_count(want):
+                if pos >= len(items) or isinstance(items[pos], ast.InitList):
+                    raise self.fail("E1021", f"too few initialisers for '{t}'", node.span)
+                e = self.check(items[pos])
+                if component_count(e.type) != 1:
+                    raise self.fail(
+                        "E1021", f"'{e.type}' among the scalars of a '{want}'", items[pos].span
+                    )
+                scalars.append(e)
+                pos += 1
+            return self.construct(want, scalars, item.span)
+
+        elements = [fill(t.element) for _ in range(t.size)]
+        if pos < len(items):
+            raise self.fail("E1021", f"too many initialisers for '{t}'", items[pos].span)
+        return ir.InitList(t, elements, node.span)
+
+    def _zero_struct(self, t: StructType, span: Span) -> ir.Expr | None:
+        """``(S)0``: cgc casts a literal zero to a struct of numbers (nested structs too, no
+        arrays or samplers), every member zero; None where it does not."""
+        elements: list[ir.Expr] = []
+        for f in t.fields:
+            ft = f.type
+            if isinstance(ft, StructType):
+                inner = self._zero_struct(ft, span)
+                if inner is None:
+                    return None
+                elements.append(inner)
+            elif isinstance(ft, (ScalarType, VectorType, MatrixType)):
+                zero = self.constant(ScalarType(scalar_kind(ft)), 0, span)
+                if not isinstance(ft, ScalarType):
+                    zero = self.construct(ft, [zero], span)
+                elements.append(zero)
+            else:
+                return None
+        return ir.InitList(t, elements, span)
 
     # ------------------------------------------------------------------ calls
 

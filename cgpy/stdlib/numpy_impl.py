@@ -179,6 +179,13 @@ def fmod(ctx: Any, x: Array, y: Array) -> Array:
 
 
 @_quiet
+def mod(ctx: Any, x: Array, y: Array) -> Array:
+    """GLSL's ``mod`` (cgc takes it in Cg too): ``x - y * floor(x / y)``, the sign of y."""
+    x, y = _bc(x, y)
+    return x - y * np.floor(x / y)
+
+
+@_quiet
 def ldexp(ctx: Any, x: Array, n: Array) -> Array:
     """cgc converts the exponent to int first: ``x * exp2(trunc(n))``.  The power of two is
     built exactly (``np.exp2`` of float32 127 is 1 ULP high; GPUs give 2^127), with GPU

@@ -242,6 +242,8 @@ _add(
 )
 _add("fmod", F2, Func("fmod", G.fmod_lines), N.fmod, "remainder with the sign of x",
      tol=(2, 0), scale=N.scale_first)  # fmt: skip
+_add("mod", "F(F, F) [T=float]", "mod({0}, {1})", N.mod, "x - y*floor(x/y) (GLSL's mod)",
+     tol=(2, 0), scale=N.scale_first)  # fmt: skip
 _add("ldexp", F2, "({0} * exp2(trunc({1})))", N.ldexp, "x * 2^trunc(n)", tol=EXACT)
 _add("modf", "F(F, out F)", "modf({0}, {1})", N.modf, "fraction, integer part out", tol=EXACT)
 _add(
@@ -505,6 +507,20 @@ SKIPPED: dict[str, str] = {
 }
 
 
+# ----------------------------------------------------------------------------- GLSL's names
+
+#: GLSL spellings of Cg functions that cgc 3.1 takes in Cg programs (asked of cgc: each compiles
+#: in glslv/glslf and means the Cg function; ``atan(y, x)`` is ``atan2``).  They share the Cg
+#: function's entry: the IR names the Cg function.
+GLSL_ALIASES: dict[str, tuple[str, ...]] = {
+    "fract": ("frac",),
+    "mix": ("lerp",),
+    "inversesqrt": ("rsqrt",),
+    "dFdx": ("ddx",),
+    "dFdy": ("ddy",),
+    "atan": ("atan", "atan2"),
+}
+
 # ----------------------------------------------------------------------------- API
 
 
@@ -514,7 +530,15 @@ def lookup(name: str) -> Intrinsic | None:
 
 @cache
 def overloads(name: str) -> tuple[Overload, ...]:
-    """Every concrete overload of ``name``, bound to its entry (empty for no stdlib function)."""
+    """Every concrete overload of ``name``, bound to its entry (empty for no stdlib function);
+    a GLSL alias (``GLSL_ALIASES``) has the overloads of the Cg functions it stands for."""
+    if name in GLSL_ALIASES:
+        return tuple(ov for target in GLSL_ALIASES[name] for ov in _own_overloads(target))
+    return _own_overloads(name)
+
+
+@cache
+def _own_overloads(name: str) -> tuple[Overload, ...]:
     info = INTRINSICS.get(name)
     if info is None:
         return ()
