@@ -231,6 +231,9 @@ TABLE = (
     Code("E1073", E, "a case label or default given twice in one switch",
          "float4 main(uniform int i) : COLOR {\n"
          "    switch (i) { case 1: break; case 1: break; }\n    return 1;\n}", cgc="C1215"),
+    Code("E1074", E, "an array constructor (GLSL's float[](...)) of more than one dimension, "
+         "without values, or with a size other than its number of values",
+         "float4 main() : COLOR {\n    float a[2] = float[2](1, 2, 3);\n    return a[0];\n}"),
     Code("E1098", E, "the comma operator, outside a statement or a for-step, with a left "
          "operand that has an effect",
          "float4 main() : COLOR { float y; float x = (y = 1, 2); return x; }"),

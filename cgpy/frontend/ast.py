@@ -107,6 +107,15 @@ class ConstructorExpr(Expr):
 
 
 @dataclass
+class ArrayConstructorExpr(Expr):
+    """``float[](1, 2, 3)`` or ``float[3](...)``: GLSL's array constructor, which cgc takes."""
+
+    type: TypeRef
+    dims: list[Expr | None]
+    args: list[Expr]
+
+
+@dataclass
 class CastExpr(Expr):
     type: TypeRef
     dims: list[Expr | None]

@@ -108,10 +108,16 @@ class Parser:
     """An LALR(1) parser over tables from ``cgpy.frontend.tables``.
 
     ``retype(value)`` may rename a ``NAME`` token (returning the new terminal name or None):
-    cgpy's lexer hack for user type names.
+    cgpy's lexer hack for user type names; ``refine(tokens)``, where given, may then rename
+    tokens by their neighbours (a type name used as a variable's name).
     """
 
-    def __init__(self, data: dict[str, Any], retype: Callable[[str], str | None]) -> None:
+    def __init__(
+        self,
+        data: dict[str, Any],
+        retype: Callable[[str], str | None],
+        refine: Callable[[list[Token]], None] | None = None,
+    ) -> None:
         if data.get("format") != FORMAT:
             raise ValueError("tables of another format")
         self._scanner = re.compile(data["pattern"], data["flags"])
@@ -137,6 +143,7 @@ class Parser:
         self._start: int = data["start"]
         self._end: int = data["end"]
         self._retype = retype
+        self._refine = refine
 
     def tokens(self, text: str) -> list[Token]:
         """The tokens of ``text`` (ignored terminals dropped); raises ``LexError``."""
@@ -167,6 +174,8 @@ class Parser:
     def parse(self, text: str) -> Any:
         """The tree of ``text``; raises ``LexError`` or ``ParseError``."""
         tokens = self.tokens(text)
+        if self._refine is not None:
+            self._refine(tokens)
         at = (tokens[-1].start_pos, tokens[-1].end_pos) if tokens else (0, 0)
         tokens.append(Token("$END", "", *at))  # where the last token is, as Lark's
         states = self._states

@@ -14,6 +14,7 @@ from __future__ import annotations
 import re
 from functools import cache
 from pathlib import Path
+from typing import Any
 
 from cgpy.core.diagnostics import DiagnosticBag
 from cgpy.core.source import Span
@@ -53,11 +54,40 @@ def _user_type(name: str) -> str | None:
     return "TYPE_NAME" if name in _type_names else None
 
 
+#: after a type name's token, the tokens that show it is used as a type: a declared name
+#: (``prev PREV``), a constructor's parenthesis, a struct body
+_TYPE_FOLLOWERS = {"NAME", "TYPE_NAME"}
+#: before ``(T)``, the tokens that make it a call's argument (``f(T)``), not a cast
+_CALLERS = {"NAME", "TYPE_NAME", "BUILTIN_TYPE"}
+
+
+def _names_in_name_places(tokens: list[Any]) -> None:
+    """cgc lets a struct or typedef name also name a variable, a member or a parameter
+    (``struct prev {...}; struct tex { float2 prev; };``, ``float3 input`` next to libretro's
+    ``struct input``): a type name's token becomes a ``NAME`` unless what is around it says it
+    is used as a type (a declared name or ``(`` after it, ``struct`` before it, or ``(T)`` as
+    a cast)."""
+    for i, t in enumerate(tokens):
+        if t.type != "TYPE_NAME":
+            continue
+        after = tokens[i + 1] if i + 1 < len(tokens) else None
+        before = tokens[i - 1] if i else None
+        if after is None or after.type in _TYPE_FOLLOWERS or after.value in ("(", "{", "<"):
+            continue
+        if before is not None and before.value in ("struct", "typedef"):
+            continue
+        if after.value == ")" and before is not None and before.value == "(":
+            callee = tokens[i - 2] if i >= 2 else None
+            if callee is None or callee.type not in _CALLERS:
+                continue  # (T)x: a cast
+        t.type = "NAME"
+
+
 @cache
 def _parser():
     from cgpy.frontend import lalr, tables
 
-    return lalr.Parser(tables.load(grammar_path().read_text()), _user_type)
+    return lalr.Parser(tables.load(grammar_path().read_text()), _user_type, _names_in_name_places)
 
 
 _TYPEDEF_STRUCT = re.compile(r"\btypedef\s+struct\b[^{;]*\{")
@@ -657,6 +687,9 @@ class _Builder:
     def b_call(self, node, span):
         name = node.children[0]
         return ast.CallExpr(span, str(name), _tspan(self.pre, name), self._args(node))
+
+    def b_array_constructor(self, node, span):
+        return ast.ArrayConstructorExpr(span, self._type(node), self._dims(node), self._args(node))
 
     def b_constructor(self, node, span):
         return ast.ConstructorExpr(span, self._type(node), self._args(node))

@@ -106,6 +106,8 @@ class Checker:
             if d is None:
                 if i == 0 and isinstance(init, ast.InitList):
                     size = len(init.elements)
+                elif i == 0 and isinstance(init, ast.ArrayConstructorExpr) and len(dims) == 1:
+                    size = len(init.args)
                 else:
                     self.diags.error("E1031", "an array needs a size", span)
                     raise Poison()

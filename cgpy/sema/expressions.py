@@ -456,6 +456,26 @@ class ExpressionChecker:
             return self._struct_constructor(t, args, node)
         return self.construct(t, _fit_last(t, args), node.span)
 
+    def x_ArrayConstructorExpr(self, node: ast.ArrayConstructorExpr) -> ir.Expr:
+        """``float[](a, b)``, ``float[2](a, b)``: GLSL's array constructor, which cgc takes
+        (one dimension); each value is converted to the element type as an assignment is."""
+        element = self.c.resolve_type(node.type)
+        if len(node.dims) != 1:
+            raise self.fail("E1074", "an array constructor takes one dimension", node.span)
+        t = self.c.array_of(element, [None], node.span, ast.InitList(node.span, node.args))
+        if node.dims[0] is not None:
+            sized = self.c.array_of(element, node.dims, node.span)
+            if sized != t:
+                raise self.fail(
+                    "E1074", f"'{sized}' constructed from {len(node.args)} values", node.span
+                )
+        if not node.args:
+            raise self.fail("E1074", "an array constructor needs values", node.span)
+        elements = [
+            self.coerce(self.check(a), element, a.span, "an array constructor") for a in node.args
+        ]
+        return ir.InitList(t, elements, node.span)
+
     def _struct_constructor(
         self, t: StructType, args: list[ir.Expr], node: ast.ConstructorExpr
     ) -> ir.Expr:
