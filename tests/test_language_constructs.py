@@ -9,6 +9,11 @@ transform feedback, computes the same (where a GL context exists).
   loop, one scope for the body, labels converted to int; C1211/C1214/C1215 and C7024.
 * ``^^``: logical xor, between ``&&`` and ``||`` in precedence, component-wise on vectors.
 * ``packed``: a qualifier cgc ignores.
+* what libretro's shaders lean on: struct constructors ``S(a, b)`` and ``(S)0``, flat brace
+  lists for arrays of vectors (C1058), GLSL's names that cgc knows (``vec3``, ``mat2x3`` as
+  Cg's rows x columns, ``fract``, ``mix``, ``mod``, ``inversesqrt``, ``atan(y, x)``), GLSL's
+  array constructors ``float[](...)``, a type's name naming a variable or a member, and
+  one-row matrices as vectors.
 """
 
 from __future__ import annotations
@@ -90,6 +95,28 @@ packed float3 scale(packed float3 v) { return v * 2; }
 """
 
 
+EXTRAS = """
+struct prev { float2 tex; };
+struct pair { float4 a; float2 prev; };     // a member named like a type
+struct zeros { float4 a; float2 b; bool q; float2x2 m; prev n; };
+
+float4 extras(float4 a)
+{
+    pair p = pair(a.x, a.yz);               // a struct constructor: a.x fills a float4
+    zeros z = (zeros)0;                     // cgc's zero cast
+    const float3 flat[2] = {1, 2, 3, 4, 5, 6};   // brace elision (C1058)
+    const float w[] = float[](0.25, 0.5);   // GLSL's array constructor, size from it
+    vec2 v = vec2(mix(a.z, a.w, 0.25), fract(-1.25));
+    mat2x3 m = mat2x3(1, 2, 3, 4, 5, 6);    // float2x3: two rows of three
+    float prev = m[1].z;                    // a variable named like a type
+    float3 row = float1x3(7, 8, 9);         // a one-row matrix as a vector
+    float r = mod(-1.5, 1.0) + inversesqrt(4.0) + atan(0.0, -1.0);
+    return float4(p.a.w + p.prev.y + z.a.x + z.m[1].y + z.n.tex.x,
+                  flat[1].y + w[1] + v.x, v.y + prev + row.z, r);
+}
+"""
+
+
 def _program(helpers: str, body: str) -> str:
     return VERTEX.format(helpers=helpers, body=body)
 
@@ -124,6 +151,7 @@ def _gpu(gl, src: str, a: np.ndarray) -> np.ndarray:  # noqa: ANN001
 SWITCH_SRC = _program(SWITCH, "    o = float4(pick(int(a.x)), 0, 0, 1);")
 XOR_SRC = _program(XOR, "    o = xors(a);")
 PACKED_SRC = _program(PACKED, "    o = float4(scale(a.xyz), 1);")
+EXTRAS_SRC = _program(EXTRAS, "    o = extras(a);")
 
 SWITCH_IN = np.array([[i, 0, 0, 1] for i in PICK], np.float32)
 SWITCH_OUT = np.array([[PICK[i], 0, 0, 1] for i in PICK], np.float32)
@@ -140,22 +168,28 @@ XOR_OUT = np.array(
 PACKED_IN = np.array([[1, 2, 3, 0]], np.float32)
 PACKED_OUT = np.array([[2, 4, 6, 1]], np.float32)
 
+EXTRAS_IN = np.array([[1, 2, 3, 5]], np.float32)
+EXTRAS_OUT = np.array(
+    [[1 + 3 + 0 + 0 + 0, 5 + 0.5 + (3 + 0.25 * 2), 0.75 + 6 + 9, 0.5 + 0.5 + np.pi]], np.float32
+)
+
 CASES = [
     pytest.param(SWITCH_SRC, SWITCH_IN, SWITCH_OUT, id="switch"),
     pytest.param(XOR_SRC, XOR_IN, XOR_OUT, id="xor"),
     pytest.param(PACKED_SRC, PACKED_IN, PACKED_OUT, id="packed"),
+    pytest.param(EXTRAS_SRC, EXTRAS_IN, EXTRAS_OUT, id="libretro-extras"),
 ]
 
 
 @pytest.mark.parametrize(("src", "inputs", "expected"), CASES)
 def test_numpy_backend_runs_it(src: str, inputs: np.ndarray, expected: np.ndarray) -> None:
-    np.testing.assert_array_equal(_numpy(src, inputs), expected)
+    np.testing.assert_allclose(_numpy(src, inputs), expected, rtol=2e-7)
 
 
 @pytest.mark.gl
 @pytest.mark.parametrize(("src", "inputs", "expected"), CASES)
 def test_gpu_runs_it(gpu, src: str, inputs: np.ndarray, expected: np.ndarray) -> None:  # noqa: ANN001
-    np.testing.assert_array_equal(_gpu(gpu, src, inputs), expected)
+    np.testing.assert_allclose(_gpu(gpu, src, inputs), expected, rtol=2e-7)
 
 
 def test_switch_glsl_is_structured() -> None:
@@ -193,6 +227,11 @@ VERDICTS = [
     ("switch (i) { case 1: continue; }", 5, "E1041"),
     ("r = (b ^^ (c.x > 0)) ? 1 : 0;", None, None),
     ("packed float2 p = c.xy; r = p.x;", None, None),
+    ("float2 a[2] = {1, 2, 3, 4}; r = a[1].y;", None, "W1102"),
+    ("float3 a[2] = {1, 2, 3, 4, 5}; r = a[1].y;", 5, "E1021"),
+    ("float a[2] = float[2](1, 2, 3); r = a[1];", 5, "E1074"),
+    ("vec3 w = c.xyz; mat3 m = mat3(1,0,0, 0,1,0, 0,0,1); r = mul(m, w).x;", None, None),
+    ("r = mix(c.x, c.y, 0.5) + fract(c.z) + mod(c.w, 2.0) + dFdx(c.x);", None, None),
 ]
 
 

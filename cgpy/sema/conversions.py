@@ -85,6 +85,12 @@ def implicit_cost(src: Type, dst: Type) -> int | None:
         return kc + TRUNCATE_COST if dn < sn else None
     if s == "m" and d == "m":
         return kc + TRUNCATE_COST if dn <= sn and dm <= sm else None
+    # a matrix of one row or one column is also a vector of its components, both ways, and
+    # gives its first component as a scalar (cgc, with its warning C7011)
+    if s == "m" and (sn == 1 or sm == 1) and (d == "s" or (d == "v" and dn == sn * sm)):
+        return kc + TRUNCATE_COST
+    if s == "v" and d == "m" and (dn == 1 or dm == 1) and dn * dm == sn:
+        return kc + TRUNCATE_COST
     return None
 
 

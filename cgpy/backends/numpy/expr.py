@@ -329,7 +329,10 @@ class ExprEmitter:
             o = f"{o}[:, :{dst.rows}, :{dst.cols}]"
         elif kind is ir.ConvertKind.RESHAPE:
             if isinstance(dst, ScalarType):
-                o = f"{o}.reshape(-1)" if isinstance(src, MatrixType) else f"{o}[:, 0]"
+                if isinstance(src, MatrixType):  # its first element (a 1x3 matrix as cgc)
+                    o = f"rt.reshape({o}, ({src.rows * src.cols},))[:, 0]"
+                else:
+                    o = f"{o}[:, 0]"
             elif isinstance(src, ScalarType):
                 o = f"rt.reshape({o}, {value_shape(dst)!r})"
             elif value_shape(src) != value_shape(dst):
