@@ -307,22 +307,25 @@ def _scene_for(vertex: Program, fragment: Program, picture: Path, programs: Any)
 
     uniforms: dict[str, Any] = {}
     textures: dict[str, Any] = {}
+    from cgpy.ir.types import MatrixType, SamplerType
+    from cgpy.runtime.host.params import TextureSpec, flatten_value
+
     for prog in programs:
-        for var in prog.uniforms:
-            leaf = var.name.rsplit(".", 1)[-1]
-            if var.name.endswith("]"):
-                continue
-            if getattr(var.type, "is_sampler", False) or "sampler" in str(var.type).lower():
-                textures[var.name] = str(picture)
+        for var in prog.uniforms():
+            name = var.cg_name
+            leaf = name.rsplit(".", 1)[-1]
+            if isinstance(var.type, SamplerType):
+                textures[name] = TextureSpec(str(picture), "linear", "clamp")
             elif leaf in _LIBRETRO_UNIFORMS:
-                uniforms[var.name] = _LIBRETRO_UNIFORMS[leaf]
-            elif leaf == "modelViewProj" or "float4x4" in str(var.type):
-                uniforms[var.name] = [list(r) for r in _MVP]
+                uniforms[name] = flatten_value(list(_LIBRETRO_UNIFORMS[leaf]) if isinstance(
+                    _LIBRETRO_UNIFORMS[leaf], tuple) else _LIBRETRO_UNIFORMS[leaf])
+            elif isinstance(var.type, MatrixType) and (var.type.rows, var.type.cols) == (4, 4):
+                uniforms[name] = flatten_value([list(r) for r in _MVP])
     return Scene(
         vertex=str(vertex.path), fragment=str(fragment.path),
         vertex_entry=vertex.entry, fragment_entry=fragment.entry,
         mesh="quad", size=(2 * SIZE, 2 * SIZE), clear=(0.0, 0.0, 0.0),
-        uniforms=uniforms, textures=textures, filter="linear",
+        uniforms=uniforms, textures=textures,
     )  # fmt: skip
 
 
@@ -343,36 +346,58 @@ def render_smoke(vertex: Program, fragment: Program, ctx: Any, workdir: Path) ->
                                    fragment.entry)  # fmt: skip
         scene = _scene_for(vertex, fragment, picture, (v, f))
         gpu = GPUSceneRenderer(scene, v, f, ctx=ctx)
-        try:
-            frame = next(iter(gpu.frames()))
-            mine = gpu.render_result(frame).image
-        finally:
-            gpu.release()
     except CgError as e:
         return RenderVerdict("error", e.render().splitlines()[0][:200])
     except Exception as e:  # noqa: BLE001 - reported, not raised
         return RenderVerdict("error", f"{type(e).__name__}: {str(e)[:200]}")
     cgc_draws: bool | None = None
     try:
-        oracle = open_oracle("cgc-glsl", scene, ctx=ctx)
+        frame = next(iter(gpu.frames()))
+        mine = gpu.render_result(frame).image
         try:
-            theirs = oracle.render_result(next(iter(gpu.frames()))).image
-        finally:
-            oracle.release()
-        cgc_draws = bool(np.asarray(theirs)[..., :3].max() > 0)
-    except Exception:  # noqa: BLE001 - cgc's GLSL may not draw: then black is not judged
-        cgc_draws = None
+            oracle = open_oracle("cgc-glsl", scene, ctx=ctx)
+            try:
+                theirs = oracle.render_result(frame).image
+            finally:
+                oracle.release()
+            cgc_draws = bool(np.asarray(theirs)[..., :3].max() > 0)
+        except Exception as e:  # noqa: BLE001 - cgc's GLSL may not draw: black is not judged
+            if os.environ.get("CGPY_CORPUS_DEBUG"):
+                print(f"cgc-glsl: {type(e).__name__}: {e}", file=sys.stderr)
+    except Exception as e:  # noqa: BLE001 - reported, not raised
+        return RenderVerdict("error", f"{type(e).__name__}: {str(e)[:200]}")
+    finally:
+        gpu.release()
     arr = np.asarray(mine)
-    if arr.dtype.kind == "f" and not np.isfinite(arr).all():
-        return RenderVerdict("nan", "non-finite pixels", cgc_draws)
+    try:
+        nonfinite = _nonfinite(scene, v, f)
+    except Exception as e:  # noqa: BLE001 - reported, not raised
+        return RenderVerdict("error", f"NumPy backend: {type(e).__name__}: {str(e)[:200]}")
+    if nonfinite is not None:
+        return RenderVerdict("nan", nonfinite, cgc_draws)
     if arr[..., :3].max() == 0 and cgc_draws:
         return RenderVerdict("black", "all black where cgc's GLSL draws", cgc_draws)
     return RenderVerdict("ok", "", cgc_draws)
 
 
-def _nan_check(vertex: Program, fragment: Program) -> str | None:
-    """The NumPy backend in check mode finds NaN and inf that an 8-bit frame hides."""
-    return None
+def _nonfinite(scene: Any, v: Any, f: Any) -> str | None:
+    """The NumPy backend in check mode (16x16) finds the NaN and inf that an 8-bit frame
+    hides: where a pixel's colour is not finite, what it says, else None."""
+    from dataclasses import replace
+
+    from cgpy.runtime.cpu.runner import CPUSceneRenderer
+    from cgpy.runtime.nonfinite import FINITE
+
+    small = replace(scene, size=(16, 16))
+    cpu = CPUSceneRenderer(small, v, f, check=True)
+    try:
+        report = cpu.render_result(next(iter(cpu.frames()))).nonfinite
+    finally:
+        cpu.release()
+    if report is None:
+        return None
+    bad = int(((report.kind != FINITE) & report.covered).sum())
+    return f"{bad} of 256 pixels not finite (NumPy backend, check mode)" if bad else None
 
 
 # ------------------------------------------------------------------------- the sweep
@@ -481,9 +506,14 @@ def sweep(
                 print(f"cgpy: {i + 1}/{len(jobs)}", file=sys.stderr, flush=True)
     report.rows = [Row(p, c, m) for p, c, m in zip(programs, cgc, mine, strict=True)]
     if render:
+        from cgpy.core.diagnostics import CgError
         from cgpy.runtime.gpu.gl import create_context
 
-        ctx = create_context()
+        try:
+            ctx = create_context()
+        except CgError as e:  # no OpenGL here: the rows keep render None
+            print(f"no render smoke test: {e.render()}", file=sys.stderr)
+            return report
         with tempfile.TemporaryDirectory(prefix="corpus-render-") as tmp:
             for v, f in pairs(report.rows):
                 verdict = render_smoke(v.program, f.program, ctx, Path(tmp))

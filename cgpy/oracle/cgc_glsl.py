@@ -69,6 +69,8 @@ FIXUPS = {
     "varying-init": "cgc writes only the components a program assigns (cg_TexCoord0.xyz = ...); "
     "GLSL leaves the rest undefined, so each such varying starts as vec4(0, 0, 0, 1) (the "
     "value cgpy gives unwritten components)",
+    "reserved-names": "cgc keeps a struct's Cg name in its GLSL (libretro's struct input and "
+    "output), where GLSL 1.50 reserves the word: such a struct is renamed cg_oracle_NAME",
     "color-clamp": "Cg's OpenGL profiles clamp vertex colours to [0, 1] before interpolation "
     "(arbvp1's result.color, GL_CLAMP_VERTEX_COLOR; cgc's older GLSL wrote gl_FrontColor, "
     "which the compatibility pipeline clamps), but GLSL 1.50's cg_FrontColor is a plain "
@@ -232,8 +234,29 @@ def _wrap_main(glsl: str, before: Sequence[str], after: Sequence[str]) -> str:
     return f"{renamed}\nvoid main()\n{{\n{body}}}\n"
 
 
+#: words GLSL 1.50 reserves that a Cg program may name a struct with (cgc writes struct names
+#: as they are; its variables and members all start with an underscore)
+_GLSL_RESERVED = frozenset(
+    "input output filter sizeof cast namespace using common partition active asm class union "
+    "enum typedef template this packed goto inline noinline volatile public static extern "
+    "external interface long short double half fixed unsigned superp patch sample subroutine "
+    "precision".split()
+)
+_STRUCT_NAME = re.compile(r"\bstruct\s+([A-Za-z_]\w*)")
+
+
+def _rename_reserved(program: CgcProgram) -> None:
+    names = sorted({n for n in _STRUCT_NAME.findall(program.glsl) if n in _GLSL_RESERVED})
+    for name in names:
+        program.glsl = re.sub(rf"(?<![.\w]){name}\b", f"cg_oracle_{name}", program.glsl)
+    if names:
+        program.notes.append(f"reserved-names ({', '.join(names)}): " + FIXUPS["reserved-names"])
+
+
 def fix_up(vertex: CgcProgram, fragment: CgcProgram) -> None:
     """Patch the pair in place (see ``FIXUPS``); each change is added to the program's notes."""
+    _rename_reserved(vertex)
+    _rename_reserved(fragment)
     if "float(gl_FrontFacing)" in fragment.glsl:
         fragment.glsl = fragment.glsl.replace(
             "float(gl_FrontFacing)", "(gl_FrontFacing ? 1.0 : -1.0)"
