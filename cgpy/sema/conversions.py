@@ -35,6 +35,10 @@ _KIND_COST = {
     (ScalarKind.HALF, ScalarKind.FIXED): 3,
     (ScalarKind.BOOL, ScalarKind.INT): 3,
     (ScalarKind.BOOL, ScalarKind.FLOAT): 4,
+    # dearer than to float, but below the default: lerp(half3, half3, bool) is the half
+    # overload (cgc takes the call; float would convert both half3 arguments as well)
+    (ScalarKind.BOOL, ScalarKind.HALF): 5,
+    (ScalarKind.BOOL, ScalarKind.FIXED): 5,
 }
 _DOMINANCE = [ScalarKind.BOOL, ScalarKind.INT, ScalarKind.FIXED, ScalarKind.HALF, ScalarKind.FLOAT]
 

@@ -696,11 +696,18 @@ class ExpressionChecker:
         return total
 
     def _choose(
-        self, node: ast.CallExpr, candidates: list[tuple[C, Params]], args: list[ir.Expr]
+        self,
+        node: ast.CallExpr,
+        candidates: list[tuple[C, Params]],
+        args: list[ir.Expr],
+        truncates: bool = False,
     ) -> tuple[C, Params]:
+        """The best candidate.  ``truncates``: a vector argument may truncate to a shorter
+        parameter whatever the number of overloads (cgc does so for user functions, with
+        warning C7011; for the standard library only where the name has one overload)."""
         ranked: list[tuple[int, C, Params]] = []
         for cand, params in candidates:
-            cost = self._rank(params, args, len(candidates) == 1)
+            cost = self._rank(params, args, truncates or len(candidates) == 1)
             if cost is not None:
                 ranked.append((cost, cand, params))
         arg_types = ", ".join(str(a.type) for a in args)
@@ -747,7 +754,7 @@ class ExpressionChecker:
             (fn, [(p.var.type, p.direction is not ir.Direction.IN) for p in fn.params])
             for fn in overloads
         ]
-        fn, params = self._choose(node, candidates, args)
+        fn, params = self._choose(node, candidates, args, truncates=True)
         self.c.note_call(fn, node.span)
         return ir.Call(fn.return_type, fn, self._convert_args(node, params, args), node.span)
 
