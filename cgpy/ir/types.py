@@ -7,8 +7,10 @@ Cg matrices are described the way Cg writes them: ``float3x4`` has 3 rows and 4 
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from enum import Enum
+
+from cgpy.core.source import Span
 
 
 class ScalarKind(Enum):
@@ -105,6 +107,8 @@ class StructField:
     name: str
     type: Type
     semantic: str | None = None
+    #: where the member is declared (for messages; not part of the type)
+    span: Span | None = field(default=None, compare=False, hash=False, repr=False)
 
 
 @dataclass(frozen=True)

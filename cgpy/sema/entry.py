@@ -577,7 +577,10 @@ def _varying_leaves(
     out: list[ir.InterfaceVar],
     diags: DiagnosticBag,
     span: Span | None,
+    declared: Span | None = None,
 ) -> None:
+    """``declared``: where a struct member's semantic is written (cgc reports a wrong one
+    there, not at the entry)."""
     if isinstance(t, StructType) and not semantic:
         for f in t.fields:
             _varying_leaves(
@@ -591,6 +594,7 @@ def _varying_leaves(
                 out,
                 diags,
                 span,
+                f.span,
             )
         return
     where = f"{stage.value} program {'input' if direction is ir.Direction.IN else 'output'}"
@@ -620,7 +624,11 @@ def _varying_leaves(
     elif not binding.is_valid(canonical, stage, direction) or not binding.spelling_is_valid(
         semantic, stage, direction
     ):
-        diags.error("E2010", f"semantic '{semantic}' is not valid for a {where} ('{name}')", span)
+        diags.error(
+            "E2010",
+            f"semantic '{semantic}' is not valid for a {where} ('{name}')",
+            declared or span,
+        )
         return
     out.append(
         ir.InterfaceVar(
