@@ -34,9 +34,11 @@ LIBRETRO_SLICE = (
     "crt/shaders/glow/resolve.cg",
     "nedi/shaders/nedi-pass0.cg",
     "misc/image-adjustment.cg",
-    "retro/shaders/sharp-bilinear.cg",
+    "crt/shaders/crt-hyllian-glow/resolve2.cg",
+    "mudlord/shaders/blur.cg",
+    "dithering/shaders/mdapt/passes/mdapt-pass3.cg",
 )
-TOOLKIT_SLICE = ("OpenGL/basic/", "OpenGL/advanced/cgfx_bumpdemo/")
+TOOLKIT_SLICE = tuple(f"OpenGL/basic/0{i}_" for i in range(1, 10))
 
 
 def _slice() -> list[cc.Program]:
@@ -89,7 +91,9 @@ def test_known_disagreements_give_their_reason() -> None:
 @pytest.mark.slow
 @needs_cgc
 @pytest.mark.cgc
-def test_the_whole_corpus_agrees_with_cgc() -> None:
+def test_the_whole_corpus_agrees_with_cgc(request: pytest.FixtureRequest) -> None:
+    if "slow" not in (request.config.getoption("markexpr") or ""):
+        pytest.skip("the whole sweep (about 30 minutes on 2 cores) runs under -m slow")
     programs = cc.toolkit_programs() + cc.libretro_programs()
     if not cc.libretro_programs():
         pytest.skip("common-shaders is not fetched (benchmarks/get_corpus.sh)")
