@@ -31,7 +31,6 @@ from cgpy.ir.types import (
     component_count,
     is_numeric,
     numeric_kind,
-    scalar_kind,
     with_kind,
 )
 from cgpy.sema import conversions as conv
@@ -97,6 +96,10 @@ class CheckerContext(Protocol):
     def intrinsic_overloads(self, name: str) -> tuple[Overload, ...]: ...
 
     def resolve_type(self, ref: ast.TypeRef, dims: list[ast.Expr | None] | None = None) -> Type: ...
+
+    def array_of(
+        self, t: Type, dims: list[ast.Expr | None], span: Span, init: ast.Expr | None = None
+    ) -> Type: ...
 
 
 #: the largest integer literal cgc takes (larger ones are C0125)
@@ -263,8 +266,8 @@ class ExpressionChecker:
             a, b = self._unify(a, b, ScalarKind.BOOL, span)
             # Cg's logical xor: both sides are evaluated, so it is != on the bools (as cgc
             # writes it)
-            kind = ir.BinaryOp.NE if op == "^^" else _BINARY[op]
-            return ir.Binary(a.type, kind, a, b, span)
+            logical = ir.BinaryOp.NE if op == "^^" else _BINARY[op]
+            return ir.Binary(a.type, logical, a, b, span)
         if op in _BITWISE or op == "%":
             for e in (a, b):
                 if numeric_kind(e.type) not in (ScalarKind.INT, ScalarKind.BOOL):
@@ -645,7 +648,7 @@ class ExpressionChecker:
                     return None
                 elements.append(inner)
             elif isinstance(ft, (ScalarType, VectorType, MatrixType)):
-                zero = self.constant(ScalarType(scalar_kind(ft)), 0, span)
+                zero: ir.Expr = self.constant(ScalarType(numeric_kind(ft)), 0, span)
                 if not isinstance(ft, ScalarType):
                     zero = self.construct(ft, [zero], span)
                 elements.append(zero)

@@ -84,7 +84,7 @@ def _label_value(c: Checker, node: ast.Expr) -> int:
     return float_to_int(values[0])
 
 
-def _hoist(body: list[ir.Stmt], hoisted: list[ir.Stmt]) -> list[ir.Stmt]:
+def _hoist(body: list[ir.Stmt], hoisted: list[ir.Stmt], span: Span) -> list[ir.Stmt]:
     """A group's top-level declarations move before the ``do`` (one scope for the body);
     an initial value becomes an assignment where the declaration was."""
     out: list[ir.Stmt] = []
@@ -92,7 +92,7 @@ def _hoist(body: list[ir.Stmt], hoisted: list[ir.Stmt]) -> list[ir.Stmt]:
         if isinstance(s, ir.VarDecl) and not isinstance(s.init, ir.InitList) and not s.var.const:
             hoisted.append(ir.VarDecl(s.var, None, s.span))
             if s.init is not None:
-                out.append(_set(s.var, s.init, s.span or s.var.span))
+                out.append(_set(s.var, s.init, s.span or s.var.span or span))
             continue
         out.append(s)
     return out
@@ -166,7 +166,7 @@ def lower(c: Checker, s: ast.SwitchStmt) -> list[ir.Stmt]:
     try:
         c.block_body(s.unlabelled)  # checked (cgc checks them), never run
         for group, values in zip(s.groups, labels, strict=True):
-            body = _hoist(c.block_body(group.body), hoisted)
+            body = _hoist(c.block_body(group.body), hoisted, group.span)
             arm = ir.Block([_set(fall, _true(span), span), *body], group.span)
             arms.append(ir.If(matches(values), arm, None, group.span))
     finally:
