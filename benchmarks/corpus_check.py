@@ -428,8 +428,13 @@ def render_smoke(vertex: Program, fragment: Program, ctx: Any, workdir: Path) ->
     if not picture.is_file():
         _test_picture(picture)
     try:
-        v, f, _ = compile_programs(str(vertex.path), str(fragment.path), vertex.entry,
-                                   fragment.entry)  # fmt: skip
+        try:  # the parameters' defaults as macros, as RetroArch without a preset
+            v, f, _ = compile_programs(str(vertex.path), str(fragment.path), vertex.entry,
+                                       fragment.entry)  # fmt: skip
+        except CgError:  # a pass that only compiles with its parameters as uniforms
+            macros = {d: "1" for d in vertex.defines}
+            v, f, _ = compile_programs(str(vertex.path), str(fragment.path), vertex.entry,
+                                       fragment.entry, macros)  # fmt: skip
         scene = _scene_for(vertex, fragment, picture, (v, f))
         gpu = GPUSceneRenderer(scene, v, f, ctx=ctx)
     except CgError as e:
