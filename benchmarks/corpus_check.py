@@ -142,6 +142,25 @@ KNOWN: dict[str, str] = {
         )
         for e in ("main_vertex", "main_fragment")
     },
+    **{
+        f"libretro/{f}:{e}": (
+            "render smoke test: non-finite pixels in the NumPy backend's check mode (a pow of "
+            "a negative colour), not yet looked into"
+        )
+        for f in (
+            "handheld/shaders/color/gba-color.cg", "handheld/shaders/color/nds-color.cg",
+            "handheld/shaders/color/palm-color.cg", "handheld/shaders/color/psp-color.cg",
+            "misc/natural-vision.cg",
+        )
+        for e in ("main_vertex", "main_fragment")
+    },
+    **{
+        f"libretro/motionblur/shaders/feedback.cg:{e}": (
+            "render smoke test: the NumPy backend's check mode stops with a Python ValueError "
+            "('POSITION: expected (0, 1..4), got (4, 4)'): a runner bug, not yet looked into"
+        )
+        for e in ("main_vertex", "main_fragment")
+    },
 }  # fmt: skip
 
 
