@@ -55,14 +55,9 @@ _CONSTRUCTORS = "cgpy has no struct constructors (E1017)"
 _FBO_SIZE = ("cgpy sizes FBO textures from the frame, RetroArch from the frame texture "
              "(IN.texture_size of the next pass)")  # fmt: skip
 KNOWN_DIFFERENCES: dict[str, str] = {
-    "crt/zfast-crt.cgp": f"{_GLSL_NAMES} (vec2)",
     "crt/crt-lottes-multipass.cgp": f"{_GLSL_NAMES} (fract)",
-    "crt/crt-easymode-halation.cgp": f"{_GLSL_NAMES} (mod)",
-    "pal/pal-r57shell-moire-only.cgp": f"{_GLSL_NAMES} (mod)",
-    "borders/imgborder.cgp": f"{_GLSL_NAMES} (mix)",
     "pal/pal-r57shell-nes-svideo.cgp": f"{_GLSL_NAMES} (vec3)",
     "pal/pal-r57shell.cgp": "cgpy's parser rejects a static const double",
-    "crt/phosphor-trails.cgp": "cgpy's parser rejects a variable named input",
     "motionblur/motionblur-simple.cgp": _CONSTRUCTORS,
     "motionblur/motionblur-blue.cgp": _CONSTRUCTORS,
     "motionblur/feedback.cgp": _CONSTRUCTORS,
