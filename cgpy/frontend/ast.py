@@ -118,6 +118,15 @@ class ConstructorExpr(Expr):
 
 
 @dataclass
+class ArrayConstructorExpr(Expr):
+    """``float[](1, 2, 3)`` or ``float[3](...)``: GLSL's array constructor, which cgc takes."""
+
+    type: TypeRef
+    dims: list[Expr | None]
+    args: list[Expr]
+
+
+@dataclass
 class CastExpr(Expr):
     type: TypeRef
     dims: list[Expr | None]
@@ -291,6 +300,23 @@ class ReturnStmt(Stmt):
 @dataclass
 class DiscardStmt(Stmt):
     pass
+
+
+@dataclass
+class SwitchGroup(Stmt):
+    """``case 1: case 2: statements``: the labels (None for ``default``) and what follows."""
+
+    labels: list[Expr | None]
+    label_spans: list[Span]
+    body: list[Node]
+
+
+@dataclass
+class SwitchStmt(Stmt):
+    selector: Expr
+    #: statements before the first label (cgc warns C7024: never run)
+    unlabelled: list[Node]
+    groups: list[SwitchGroup]
 
 
 @dataclass

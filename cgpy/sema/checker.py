@@ -10,18 +10,20 @@ goes on with the next one.
 from __future__ import annotations
 
 import dataclasses
+import re
 
 from cgpy.core.diagnostics import DiagnosticBag
 from cgpy.core.source import Span
 from cgpy.frontend import ast
 from cgpy.ir import nodes as ir
 from cgpy.ir.types import VOID, ArrayType, StructField, StructType, Type, VoidType, parse_type_name
-from cgpy.sema import emission
+from cgpy.sema import emission, switch
 from cgpy.sema.constant import fold
 from cgpy.sema.constness import array_size, array_size_problem, is_constant
 from cgpy.sema.expressions import ExpressionChecker, Poison
 from cgpy.sema.limits import MAX_ARRAY_SIZE
 from cgpy.sema.scope import Scope, UniqueNames
+from cgpy.sema.switch import SwitchContext
 from cgpy.stdlib.table import Overload
 from cgpy.stdlib.table import overloads as intrinsic_overloads
 
@@ -44,6 +46,8 @@ class Checker:
         self.exprs = ExpressionChecker(self)
         self.current: ir.Function | None = None
         self.loop_depth = 0
+        #: the innermost switch being checked (a continue inside it needs its flag)
+        self.switch_context: SwitchContext | None = None
         self.local_names = UniqueNames()
         #: per function: the functions and globals it uses, intrinsics it calls, and whether
         #: it discards (for reachability and the stage rules); calls made by global
@@ -102,7 +106,7 @@ class Checker:
     def resolve_type(self, ref: ast.TypeRef, dims: list[ast.Expr | None] | None = None) -> Type:
         if ref.element is not None:
             return self.array_of(self.template_type(ref), dims or [], ref.span)
-        t = parse_type_name(ref.name)
+        t = parse_type_name(glsl_type_alias(ref.name) or ref.name)
         if t is None:
             if ref.name.startswith("cfloat") or ref.name.startswith("cint"):
                 t = parse_type_name(ref.name[1:])
@@ -147,6 +151,8 @@ class Checker:
             if d is None:
                 if i == 0 and isinstance(init, ast.InitList):
                     size = len(init.elements)
+                elif i == 0 and isinstance(init, ast.ArrayConstructorExpr) and len(dims) == 1:
+                    size = len(init.args)
                 else:
                     self.diags.error("E1031", "an array needs a size", span)
                     raise Poison()
@@ -207,7 +213,9 @@ class Checker:
             if m.name in seen:
                 self.diags.error("E1032", f"'{decl.name}' already has a member '{m.name}'", m.span)
             seen.add(m.name)
-            fields.append(StructField(m.name, t, m.semantic.text if m.semantic else None))
+            fields.append(
+                StructField(m.name, t, m.semantic.text if m.semantic else None, m.span)
+            )
         st = StructType(decl.name, tuple(fields))
         self.types[decl.name] = st
         self.structs.append(st)
@@ -533,9 +541,9 @@ class Checker:
                 raise x.fail("E1040", "'break' outside a loop", s.span)
             return [ir.Break(s.span)]
         if isinstance(s, ast.ContinueStmt):
-            if not self.loop_depth:
-                raise x.fail("E1041", "'continue' outside a loop", s.span)
-            return [ir.Continue(s.span)]
+            return self.continue_statement(s.span)
+        if isinstance(s, ast.SwitchStmt):
+            return switch.lower(self, s)
         if isinstance(s, ast.ReturnStmt):
             assert self.current is not None
             rt = self.current.return_type
@@ -554,6 +562,12 @@ class Checker:
             self.discards.setdefault(self.current, []).append(s.span)
             return [ir.Discard(s.span)]
         raise x.fail("E1099", f"unsupported statement {type(s).__name__}", s.span)
+
+    def continue_statement(self, span: Span) -> list[ir.Stmt]:
+        if not self.loop_depth:
+            raise self.exprs.fail("E1041", "'continue' outside a loop", span)
+        through = switch.continue_through(self, span)
+        return through if through is not None else [ir.Continue(span)]
 
     def statement_expr(self, node: ast.Expr) -> ir.Expr:
         e = self.exprs.check(node)
@@ -624,6 +638,24 @@ class Checker:
                 d.span,
                 f"first declared at {clash.span}",
             )
+
+
+_GLSL_TYPE = re.compile(r"([bid]?)vec([2-4])|d?mat([2-4])(?:x([2-4]))?|double(.*)")
+_GLSL_KIND = {"": "float", "b": "bool", "i": "int", "d": "float"}
+
+
+def glsl_type_alias(name: str) -> str | None:
+    """The Cg type a GLSL type name stands for in cgc 3.1 (``vec3`` float3, ``ivec2`` int2,
+    ``mat3`` float3x3, ``mat2x3`` float2x3 with Cg's rows x columns, as cgc reads it;
+    ``double`` and ``dvecN`` are float in the GLSL profiles), or None."""
+    m = _GLSL_TYPE.fullmatch(name)
+    if m is None:
+        return None
+    if m.group(2):
+        return f"{_GLSL_KIND[m.group(1)]}{m.group(2)}"
+    if m.group(3):
+        return f"float{m.group(3)}x{m.group(4) or m.group(3)}"
+    return f"float{m.group(5)}"
 
 
 def _has_return(body: ast.Node) -> bool:

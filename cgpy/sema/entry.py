@@ -625,7 +625,10 @@ def _varying_leaves(
     diags: DiagnosticBag,
     span: Span | None,
     attrib_array: bool = False,
+    declared: Span | None = None,
 ) -> None:
+    """``declared``: where a struct member's semantic is written (cgc reports a wrong one
+    there, not at the entry)."""
     if isinstance(t, StructType) and not semantic:
         for f in t.fields:
             _varying_leaves(
@@ -639,6 +642,7 @@ def _varying_leaves(
                 out,
                 diags,
                 span,
+                declared=f.span,
             )
         return
     where = f"{stage.value} program {'input' if direction is ir.Direction.IN else 'output'}"
@@ -685,7 +689,11 @@ def _varying_leaves(
     elif not binding.is_valid(canonical, stage, direction) or not binding.spelling_is_valid(
         semantic, stage, direction
     ):
-        diags.error("E2010", f"semantic '{semantic}' is not valid for a {where} ('{name}')", span)
+        diags.error(
+            "E2010",
+            f"semantic '{semantic}' is not valid for a {where} ('{name}')",
+            declared or span,
+        )
         return
     out.append(
         ir.InterfaceVar(
