@@ -172,6 +172,8 @@ class StructMember(Node):
     name: str
     dims: list[Expr | None]
     semantic: Semantic | None
+    #: the member's qualifiers (``uniform float2 texture_size;``)
+    qualifiers: list[str] = field(default_factory=list)
 
 
 @dataclass

@@ -433,6 +433,7 @@ class _Builder:
         members = []
         for m in self._trees(node, "member_decl"):
             t = self._type(m)
+            qualifiers = self._qualifiers(m)
             for d in self._trees(m, "member_declarator"):
                 members.append(
                     ast.StructMember(
@@ -441,6 +442,7 @@ class _Builder:
                         str(d.children[0]),
                         self._dims(d),
                         self._semantic(d),
+                        qualifiers,
                     )
                 )
         decls = []

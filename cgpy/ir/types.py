@@ -105,6 +105,9 @@ class StructField:
     name: str
     type: Type
     semantic: str | None = None
+    #: declared ``uniform``: in an entry's varying struct parameter the member is a uniform
+    #: (libretro's ``struct orig { float2 tex_coord; uniform float2 texture_size; }``)
+    uniform: bool = False
 
 
 @dataclass(frozen=True)

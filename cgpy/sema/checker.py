@@ -207,7 +207,11 @@ class Checker:
             if m.name in seen:
                 self.diags.error("E1032", f"'{decl.name}' already has a member '{m.name}'", m.span)
             seen.add(m.name)
-            fields.append(StructField(m.name, t, m.semantic.text if m.semantic else None))
+            fields.append(
+                StructField(
+                    m.name, t, m.semantic.text if m.semantic else None, "uniform" in m.qualifiers
+                )
+            )
         st = StructType(decl.name, tuple(fields))
         self.types[decl.name] = st
         self.structs.append(st)

@@ -16,7 +16,15 @@ from cgpy.core.diagnostics import DiagnosticBag
 from cgpy.core.source import Span
 from cgpy.ir import binding
 from cgpy.ir import nodes as ir
-from cgpy.ir.types import ArrayType, MatrixType, SamplerType, StructType, Type, VoidType
+from cgpy.ir.types import (
+    ArrayType,
+    MatrixType,
+    SamplerType,
+    StructField,
+    StructType,
+    Type,
+    VoidType,
+)
 from cgpy.ir.walk import walk
 from cgpy.sema.checker import Checker
 from cgpy.sema.constant import fold
@@ -137,19 +145,30 @@ def _uniform_outputs(fn: ir.Function, diags: DiagnosticBag) -> None:
 
 
 def _samplers_are_uniform(fn: ir.Function) -> None:
-    """cgc takes an entry's sampler parameter (or a struct holding one) for a uniform whatever
-    its qualifier says; ``out`` and ``inout`` stay wrong (they fail as varyings, like C5110)."""
+    """cgc takes an entry's sampler parameter for a uniform whatever its qualifier says, and so
+    a struct parameter whose every member is a sampler or declared ``uniform``; ``out`` and
+    ``inout`` stay wrong (they fail as varyings, like C5110).  A struct parameter with other
+    members stays varying: those members are varyings, its samplers and ``uniform`` members
+    uniforms (``_member_is_uniform``)."""
     for p in fn.params:
-        if not p.uniform and p.direction is ir.Direction.IN and _holds_sampler(p.var.type):
+        if not p.uniform and p.direction is ir.Direction.IN and _all_uniform(p.var.type):
             p.uniform = True
 
 
-def _holds_sampler(t: Type) -> bool:
+def _all_uniform(t: Type) -> bool:
+    """Whether every leaf of a varying parameter of type ``t`` is a uniform."""
     while isinstance(t, ArrayType):
         t = t.element
     if isinstance(t, StructType):
-        return any(_holds_sampler(f.type) for f in t.fields)
+        return all(f.uniform or _all_uniform(f.type) for f in t.fields)
     return isinstance(t, SamplerType)
+
+
+def _member_is_uniform(f: StructField) -> bool:
+    """A member of a varying struct parameter that cgc makes a uniform all the same: one
+    declared ``uniform``, a sampler, or a struct of such (``#var sampler2D PREV.texture``,
+    ``#var float2 ORIG.texture_size : : c[5]`` beside ``ORIG.tex_coord : $vin.ATTR1``)."""
+    return f.uniform or _all_uniform(f.type)
 
 
 def _leaf_bindings(fn: ir.Function) -> tuple[set[str], set[str]]:
@@ -174,7 +193,8 @@ def _semantics_of(t: Type, semantic: str | None) -> set[str]:
     if isinstance(t, StructType):
         out: set[str] = set()
         for f in t.fields:
-            out |= _semantics_of(f.type, f.semantic)
+            if not f.uniform:
+                out |= _semantics_of(f.type, f.semantic)
         return out
     return set()
 
@@ -628,6 +648,13 @@ def _varying_leaves(
 ) -> None:
     if isinstance(t, StructType) and not semantic:
         for f in t.fields:
+            if _member_is_uniform(f) and (f.uniform or direction is ir.Direction.IN):
+                # a uniform member is a uniform input and no output (cgc: ``inout S s`` reads
+                # ``s.k`` from c[1] and passes nothing on for it); an unqualified sampler
+                # output stays an error below
+                if direction is ir.Direction.IN:
+                    _uniform_member(f"{name}.{f.name}", f, root, path, out, diags, span)
+                continue
             _varying_leaves(
                 f"{name}.{f.name}",
                 f.type,
@@ -701,6 +728,30 @@ def _varying_leaves(
             per_vertex=per_vertex,
         )
     )
+
+
+def _uniform_member(
+    name: str,
+    f: StructField,
+    root: ir.Variable | None,
+    path: tuple[ir.Access, ...],
+    out: list[ir.InterfaceVar],
+    diags: DiagnosticBag,
+    span: Span | None,
+) -> None:
+    """The uniform leaves of member ``f`` of a varying struct parameter."""
+    assert root is not None  # a return value's members are outputs, never uniforms
+    if _uniform_leaf_count(f.type) > MAX_UNIFORM_LEAVES:
+        diags.error(
+            "E2017",
+            f"uniform '{name}' flattens to {_uniform_leaf_count(f.type)} leaves (struct members "
+            f"and elements of arrays of structs); cgpy takes at most {MAX_UNIFORM_LEAVES} per "
+            "program",
+            span,
+        )
+        return
+    member = (*path, ir.Access(member=f.name))
+    _uniform_leaves(name, f.type, f.semantic or None, root, member, None, out, span)
 
 
 def _invisible_reads(

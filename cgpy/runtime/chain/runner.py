@@ -16,7 +16,9 @@ What each pass's programs receive (``gl_cg_set_program_attributes``, ``gl_cg_set
 - the LUT samplers by name; every ``#pragma parameter`` uniform its current value (the
   ``#pragma`` default, then the preset, then ``--param``);
 - the vertex attributes by semantic: POSITION the quad, TEXCOORD0 its texture coordinates,
-  COLOR white, TEXCOORD1 the LUT coordinates (0, 0) .. (1, 1).
+  COLOR white, TEXCOORD1 the LUT coordinates (0, 0) .. (1, 1); and by name, for inputs
+  declared without a semantic, ``ORIG.tex_coord``, ``PREVn.tex_coord``, ``PASSn.tex_coord``
+  (and ``PASSPREVn`` and aliases), ``IN.tex_coord`` .. (``cgpy.runtime.chain.attributes``).
 
 Uniforms nothing here sets keep their default, silently, as the Cg runtime leaves them.  The
 geometry is ``cgpy.runtime.chain.plan``'s; the textures and targets ``surfaces``'.
@@ -31,19 +33,10 @@ from typing import Any
 import numpy as np
 
 from cgpy.core.diagnostics import CgError, Diagnostic, Severity, error
-from cgpy.ir.binding import attribute_location
 from cgpy.ir.types import ArrayType, SamplerType
 from cgpy.runtime.assets.meshes import Mesh
-from cgpy.runtime.chain.plan import (
-    FBO_VERTICES,
-    MVP,
-    SCREEN_VERTICES,
-    PassPlan,
-    Sampling,
-    history_depth,
-    plan_chain,
-    tex_coords,
-)
+from cgpy.runtime.chain.attributes import PREV_NAMES, ROUTING, NamedInputs, named_inputs, quad
+from cgpy.runtime.chain.plan import MVP, PassPlan, Sampling, history_depth, plan_chain, tex_coords
 from cgpy.runtime.chain.programs import PassPrograms, chain_defines, compile_pass
 from cgpy.runtime.chain.spec import ChainSpec, LutSpec
 from cgpy.runtime.chain.surfaces import CpuSurfaces, GpuSurfaces, Target
@@ -56,7 +49,7 @@ from cgpy.runtime.host.params import (
     pragma_default,
 )
 
-PREV_NAMES = ("PREV", "PREV1", "PREV2", "PREV3", "PREV4", "PREV5", "PREV6")
+__all__ = ["PREV_NAMES", "ROUTING", "ChainRunner", "TexInfo", "quad_mesh"]
 
 
 @dataclass
@@ -67,6 +60,12 @@ class TexInfo:
     video_size: tuple[int, int]
     texture_size: tuple[int, int]
 
+    @property
+    def coord(self) -> tuple[float, float]:
+        """The far corner of its texture coordinates (``info->coord``): the image's share of
+        its texture, as ``set_texture_coords`` gives every texture the driver draws."""
+        return tex_coords(self.video_size, self.texture_size)
+
 
 @dataclass
 class _Pass:
@@ -75,29 +74,15 @@ class _Pass:
     runner: Any
     target: Target | None
     names: set[str] = field(default_factory=set)
+    #: the vertex inputs fed by name, and what their quad was last given
+    inputs: NamedInputs | None = None
+    fed: tuple[dict[str, tuple[float, float]], dict[str, tuple[float, ...]]] | None = None
 
 
 def quad_mesh(plan: PassPlan) -> Mesh:
     """The quad a pass draws (its texture coordinates, the last pass's flip, the LUT
-    coordinates, white COLOR) as a mesh for the runners."""
-    xamt, yamt = tex_coords(plan.input_size, plan.input_texture)
-    vertices = SCREEN_VERTICES if plan.to_screen else FBO_VERTICES
-    positions = np.array([(x, y, 0.0) for x, y in vertices], dtype=np.float32)
-    tex = np.array([(0, 0), (xamt, 0), (0, yamt), (xamt, yamt)], dtype=np.float32)
-    lut = np.array([(0, 0, 0), (1, 0, 0), (0, 1, 0), (1, 1, 0)], dtype=np.float32)
-    # the strip 0 1 2 3 as GL draws it: (0 1 2) and (2 1 3)
-    return Mesh("retroarch quad", positions, np.array([[0, 1, 2], [2, 1, 3]], dtype=np.uint32),
-                texcoords=tex, tangents=lut, colors=np.ones((4, 4), dtype=np.float32))
-
-
-#: where the quad's attributes go (gl_cg_set_program_base_attrib): the LUT coordinates travel
-#: as the mesh's "tangent" array, the only spare one
-ROUTING: dict[int, str] = {
-    loc: attr
-    for sem, attr in (("POSITION", "position"), ("TEXCOORD0", "texcoord"), ("COLOR0", "color"),
-                      ("TEXCOORD1", "tangent"))
-    if (loc := attribute_location(sem)) is not None
-}  # fmt: skip
+    coordinates, white COLOR) as a mesh for the runners, without the inputs fed by name."""
+    return quad(plan, {}, {})
 
 
 def _is_sampler(var: Any) -> bool:
@@ -146,6 +131,7 @@ class ChainRunner:
             self.warnings.extend(programs.warnings)
         self.parameters = self._parameters(compiled, parameters or {})
         self.passes: list[_Pass] = []
+        aliases = [p.alias for p in chain.passes]
         try:
             for k, (plan, programs) in enumerate(zip(self.plans, compiled, strict=True)):
                 reader = (self.plans[k + 1].input_sampling if k + 1 < len(self.plans)
@@ -153,11 +139,10 @@ class ChainRunner:
                 target = None if plan.to_screen else self.surfaces.target(plan, reader)
                 runner = self.surfaces.runner(programs.vertex, programs.fragment,
                                               plan.output_size)  # fmt: skip
-                runner.set_mesh(quad_mesh(plan), ROUTING)
-                runner.warnings.clear()  # inputs the quad has no data for read GL's defaults
+                inputs = named_inputs(programs.vertex, self._number(plan), aliases)
                 names = {v.cg_name for p in (programs.vertex, programs.fragment)
                          for v in p.uniforms()}  # fmt: skip
-                self.passes.append(_Pass(plan, programs, runner, target, names))
+                self.passes.append(_Pass(plan, programs, runner, target, names, inputs))
             self.luts = {lut.name: self._lut(lut) for lut in chain.luts}
         except BaseException:
             self.release()
@@ -201,7 +186,10 @@ class ChainRunner:
         outputs: list[TexInfo] = []
         source = orig
         for p in self.passes:
-            bindings = self._bindings(p, source, orig, outputs, frame_count)
+            values, textures = pass_values(p.plan, self.chain, source, orig, outputs, self.prev,
+                                           self.luts, self.parameters, frame_count)  # fmt: skip
+            self._feed(p, orig, outputs, values)
+            bindings = bind_pass(p.programs, values, textures, source.texture)
             self.surfaces.draw(p.runner, bindings, p.target)
             if p.target is not None:
                 source = TexInfo(p.target.texture, p.plan.output_size, p.target.size)
@@ -216,13 +204,35 @@ class ChainRunner:
         for k, frame in enumerate(frames):
             yield self.render_frame(frame, frame_count + k)
 
-    # ------------------------------------------------------------------ uniforms
+    # ------------------------------------------------------------------ attributes
 
-    def _bindings(self, p: _Pass, source: TexInfo, orig: TexInfo, outputs: list[TexInfo],
-                  frame_count: int) -> Bindings:
-        values, textures = pass_values(p.plan, self.chain, source, orig, outputs, self.prev,
-                                       self.luts, self.parameters, frame_count)  # fmt: skip
-        return bind_pass(p.programs, values, textures, source.texture)
+    def _number(self, plan: PassPlan) -> int:
+        """The pass's index in the driver's programs (prg[i]): the stock pass after the last."""
+        return plan.number if plan.index is not None else len(self.chain.passes) + 1
+
+    def _feed(self, p: _Pass, orig: TexInfo, outputs: list[TexInfo],
+              values: Mapping[str, tuple[float, ...]]) -> None:  # fmt: skip
+        """Give pass ``p``'s quad what its by-name inputs read now: texture coordinates (the
+        history's change over the first frames) and the values the driver sets by name; a new
+        quad only where they changed."""
+        assert p.inputs is not None
+        constants = {name: values[name] for name in p.inputs.constants
+                     if name in values and 1 <= len(values[name]) <= 4}  # fmt: skip
+        coords: dict[str, tuple[float, float]] = {}
+        for name, source in p.inputs.sources.items():
+            if source == "ORIG":
+                info = orig
+            elif isinstance(source, tuple) and source[0] == "PREV":
+                info = self.prev[source[1]]
+            else:
+                assert isinstance(source, tuple)
+                info = outputs[source[1]]
+            coords[name] = info.coord
+        key = (coords, constants)
+        if key != p.fed:
+            p.runner.set_mesh(quad(p.plan, coords, constants), p.inputs.routing)
+            p.runner.warnings.clear()  # inputs the quad has no data for read GL's defaults
+            p.fed = key
 
     def release(self) -> None:
         for p in getattr(self, "passes", []):
