@@ -84,8 +84,8 @@ TEXTURE = (64, 64)
 VIEWPORT = (40, 24)
 #: the frame's share of its 64x64 texture: ORIG.tex_coord at the far corner
 ORIG = (20 / 64, 12 / 64)
-#: pass 1's 20x12 image in its FBO, next_pow2 of each side: 32x16
-PASS1 = (20 / 32, 12 / 16)
+#: pass 1's absolute 30x20 image in its FBO, next_pow2 of each side: 32x32
+PASS1 = (30 / 32, 20 / 32)
 #: a history slot before the frames reach it: the whole texture (gl2_init_textures_data)
 FULL = (1.0, 1.0)
 
@@ -126,8 +126,8 @@ def _close(got: np.ndarray, want: np.ndarray) -> None:
     assert worst <= 1.5, f"off by {worst:.1f}/255 (got {got[0, 0]}, want {want[0, 0]})"
 
 
-CHAIN = ("shaders = 2\nshader0 = copy.cg\nscale_type0 = source\nscale0 = 1\n"
-         "shader1 = probe.cg\n")  # fmt: skip
+CHAIN = ("shaders = 2\nshader0 = copy.cg\nscale_type0 = absolute\nscale_x0 = 30\n"
+         "scale_y0 = 20\nshader1 = probe.cg\n")  # fmt: skip
 
 
 @pytest.mark.parametrize("backend", BACKENDS)
@@ -198,3 +198,18 @@ def test_upscalers_find_the_frame_where_it_is(name: str, scale: int, gl_context:
     centres = gpu[scale // 2 :: scale, scale // 2 :: scale, :3]
     off = np.abs(centres - frame[..., :3].astype(int)).max(-1)
     assert (off <= 8).mean() > 0.97, f"{(off <= 8).mean():.0%} of the blocks keep their colour"
+
+
+# -- the judge: NVIDIA's Cg runtime as RetroArch drives it --------------------------------------
+
+
+@pytest.mark.gl
+def test_xbr_multipass_matches_the_cg_runtime() -> None:
+    """xbr-lv2-pass1 reads ORIG.tex_coord: 33% of the pixels matched the Cg runtime before,
+    all of them now (the sweep's rule: within 2 levels on 99% of the pixels)."""
+    from tests.oracle.test_retroarch_sweep import CORPUS, _check, unavailable_reason
+
+    if unavailable_reason() is not None or not (CORPUS / "stock.cg").is_file():
+        pytest.skip(f"needs the Cg runtime ({unavailable_reason() or 'present'}) and the "
+                    f"common-shaders export in {CORPUS}")  # fmt: skip
+    _check("xbr/xbr-lv2-multipass.cgp")

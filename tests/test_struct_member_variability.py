@@ -168,3 +168,16 @@ def test_a_struct_of_samplers_and_uniform_members_is_a_uniform_parameter() -> No
 def test_the_expectations_are_cgcs(source: str, entry: str, profile: str,
                                    expected: dict[str, str]) -> None:  # fmt: skip
     assert _cgc(source, entry, profile) == expected
+
+
+def test_a_struct_parameter_with_a_semantic_and_a_sampler_stays_uniform() -> None:
+    # hqx's 'in orig ORIG : TEXCOORD2': cgc spreads the semantic over the varying members
+    # (TEX2, TEX3, ...), which cgpy does not do; the parameter stays uniform, as it was, so
+    # the program compiles and its sampler is bound
+    src = """
+    struct orig { float2 video_size; float2 texture_size; sampler2D texture; };
+    float4 main(in orig ORIG : TEXCOORD2, float2 uv : TEXCOORD0) : COLOR
+    { return tex2D(ORIG.texture, uv); }
+    """
+    prog = cgpy.compile(src, entry="main", stage="fragment")
+    assert prog.ir.entry.params[0].uniform

@@ -153,6 +153,24 @@ def _samplers_are_uniform(fn: ir.Function) -> None:
     for p in fn.params:
         if not p.uniform and p.direction is ir.Direction.IN and _all_uniform(p.var.type):
             p.uniform = True
+        elif (
+            not p.uniform
+            and p.direction is ir.Direction.IN
+            and p.semantic
+            and _holds_sampler(p.var.type)
+        ):
+            # cgc spreads a struct parameter's semantic over its varying members (``orig ORIG
+            # : TEXCOORD2`` gives TEX2, TEX3, ...: hqx's pass 2), which cgpy does not do yet;
+            # such a parameter stays wholly uniform, as it was
+            p.uniform = True
+
+
+def _holds_sampler(t: Type) -> bool:
+    while isinstance(t, ArrayType):
+        t = t.element
+    if isinstance(t, StructType):
+        return any(_holds_sampler(f.type) for f in t.fields)
+    return isinstance(t, SamplerType)
 
 
 def _all_uniform(t: Type) -> bool:

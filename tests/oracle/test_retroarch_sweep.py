@@ -72,7 +72,6 @@ KNOWN_DIFFERENCES: dict[str, str] = {
     "(E2901)",
     "xbr/super-xbr-2p.cgp": _FBO_SIZE,
     "ntsc/ntsc-320px.cgp": _FBO_SIZE,
-    "scalefx/scalefx.cgp": "cgpy's picture is wrong on both backends (mostly the sky colour)",
     "windowed/lanczos12.cgp": "not explained yet: both backends agree, the Cg runtime is up to "
     "18 levels brighter on 1.4% of the pixels",
     "borders/sgb/sgb.cgp": "nearest sampling ties: pixel centres exactly on texel edges where "
