@@ -156,12 +156,12 @@ def _samplers_are_uniform(fn: ir.Function) -> None:
         elif (
             not p.uniform
             and p.direction is ir.Direction.IN
-            and p.semantic
+            and (p.semantic or isinstance(p.var.type, ArrayType))
             and _holds_sampler(p.var.type)
         ):
             # cgc spreads a struct parameter's semantic over its varying members (``orig ORIG
-            # : TEXCOORD2`` gives TEX2, TEX3, ...: hqx's pass 2), which cgpy does not do yet;
-            # such a parameter stays wholly uniform, as it was
+            # : TEXCOORD2`` gives TEX2, TEX3, ...: hqx's pass 2), which cgpy does not do yet,
+            # nor varying arrays of structs; such a parameter stays wholly uniform, as it was
             p.uniform = True
 
 
@@ -178,7 +178,7 @@ def _all_uniform(t: Type) -> bool:
     while isinstance(t, ArrayType):
         t = t.element
     if isinstance(t, StructType):
-        return all(f.uniform or _all_uniform(f.type) for f in t.fields)
+        return bool(t.fields) and all(f.uniform or _all_uniform(f.type) for f in t.fields)
     return isinstance(t, SamplerType)
 
 
