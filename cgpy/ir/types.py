@@ -107,6 +107,9 @@ class StructField:
     name: str
     type: Type
     semantic: str | None = None
+    #: declared ``uniform``: in an entry's varying struct parameter the member is a uniform
+    #: (libretro's ``struct orig { float2 tex_coord; uniform float2 texture_size; }``)
+    uniform: bool = False
     #: where the member is declared (for messages; not part of the type)
     span: Span | None = field(default=None, compare=False, hash=False, repr=False)
 

@@ -214,7 +214,10 @@ class Checker:
                 self.diags.error("E1032", f"'{decl.name}' already has a member '{m.name}'", m.span)
             seen.add(m.name)
             fields.append(
-                StructField(m.name, t, m.semantic.text if m.semantic else None, m.span)
+                StructField(
+                    m.name, t, m.semantic.text if m.semantic else None,
+                    uniform="uniform" in m.qualifiers, span=m.span,
+                )
             )
         st = StructType(decl.name, tuple(fields))
         self.types[decl.name] = st
