@@ -133,12 +133,14 @@ def test_cli_writes_the_page(tmp_path: Path, capsys):
     assert '"rotate_y":30.0' in text and '"start":[0.7]' in text
 
 
-def test_effects_are_not_supported_yet(tmp_path: Path, capsys):
+def test_a_broken_effect_is_a_compile_error(tmp_path: Path, capsys):
+    # effects export since issue 17 (tests/test_web_export_effect.py); one that does not
+    # compile is located, and nothing is written
     source = tmp_path / "shader.cgfx"
     source.write_text("shaders = 1\n")
     rc = cgpy_main(["export", str(source), "--html", str(tmp_path / "out.html")])
     err = capsys.readouterr().err
-    assert rc == 1 and "E3050" in err and "not" in err and "yet" in err
+    assert rc == 1 and "shader.cgfx:1:" in err
     assert "Traceback" not in err and not (tmp_path / "out.html").exists()
 
 

@@ -9,8 +9,9 @@ mesh, the textures and the Cg sources; it computes the state matrices from the c
 ``cgpy run`` does, turns the object when dragged and has a control for every uniform.
 ``OUT.html?embed`` shows the canvas alone.  A RetroArch preset (or a bare shader with
 ``--input``) becomes a page that runs its pass chain (``cgpy.formats.html.chain``), with a
-slider per ``#pragma parameter``.  CgFX effects (.cgfx) are not exported yet (E3050).  Exit
-status: 0 written, 1 compile or export error, 2 usage.
+slider per ``#pragma parameter``.  A CgFX effect (.cgfx, .fx) becomes a page that draws its
+technique's passes in order, each with its render states (``cgpy.formats.html.effect``).
+Exit status: 0 written, 1 compile or export error, 2 usage.
 """
 
 from __future__ import annotations
@@ -38,6 +39,8 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
                    help="SCENE.toml, VERTEX.cg FRAGMENT.cg, or PRESET.cgp (with --input)")
     p.add_argument("--html", required=True, metavar="OUT.html", help="the page to write")
     p.add_argument("--title", metavar="TEXT", help="the page's title (the scene's name)")
+    p.add_argument("--technique", metavar="NAME",
+                   help="an effect's technique to draw (default: the first that validates)")
     add_scene_options(p)
     from cgpy.cli.retroarch import add_chain_options
 
@@ -49,12 +52,14 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
 def run(args: argparse.Namespace) -> int:
     from cgpy.cli.options import flag_diagnostics, render_error
     from cgpy.cli.retroarch import is_chain
-    from cgpy.cli.run import UsageError, build_scene, compile_scene
+    from cgpy.cli.run import UsageError, build_scene, compile_scene, is_effect
     from cgpy.formats.html import page_document, unsupported_input, write_page
     from cgpy.runtime.host.params import render_warnings
 
     if is_chain(args):
         return export_chain(args)
+    if is_effect(args):
+        return export_effect(args)
     if getattr(args, "input", None) is not None:
         print("cgpy export: error: --input is for a RetroArch preset (.cgp) or shader (.cg)",
               file=sys.stderr)
@@ -90,6 +95,52 @@ def run(args: argparse.Namespace) -> int:
         return 1
     w, h = scene.size
     print(f"wrote {args.html} ({size / 1e6:.1f} MB, {w}x{h}; {args.html}?embed: the canvas alone)")
+    return 0
+
+
+def export_effect(args: argparse.Namespace) -> int:
+    """``cgpy export EFFECT.cgfx --html OUT.html``: the technique as ``cgpy run`` draws it."""
+    from cgpy.cli.options import flag_diagnostics, render_error
+    from cgpy.cli.run import UsageError, build_scene, compile_effect_plan
+    from cgpy.core.diagnostics import error
+    from cgpy.formats.html import write_page
+    from cgpy.formats.html.effect import effect_document
+
+    if getattr(args, "input", None) is not None:
+        print("cgpy export: error: --input is for a RetroArch preset (.cgp) or shader (.cg)",
+              file=sys.stderr)
+        return 2
+    try:
+        scene = build_scene(args)
+    except UsageError as e:
+        print(f"cgpy export: error: {e}", file=sys.stderr)
+        return 2
+    except CgError as e:
+        print(render_error(e), file=sys.stderr)
+        return 1
+    plan = None
+    try:
+        if scene.frames > 1 or scene.geometry or scene.tess_control or scene.tess_eval:
+            raise error("E3790", f"{args.inputs[0]}: the page of an effect draws one still "
+                        "frame of its vertex and fragment programs; leave out --frames, "
+                        "--geometry, --tess-control and --tess-eval")  # fmt: skip
+        plan = compile_effect_plan(args)
+        document, warnings, notes = effect_document(scene, plan, title=args.title)
+        if warnings:
+            shown = "\n".join(w.render(plan.compiled.sources) for w in flag_diagnostics(warnings))
+            print(shown, file=sys.stderr)
+        size = write_page(args.html, document)
+    except CgError as e:
+        if e.sources is None and plan is not None:
+            e = CgError(e.diagnostics, plan.compiled.sources)
+        print(render_error(e), file=sys.stderr)
+        return 1
+    for note in notes:
+        print(f"note: {note}", file=sys.stderr)
+    w, h = scene.size
+    n = len(plan.passes)
+    print(f"wrote {args.html} ({size / 1e6:.1f} MB, {w}x{h}, {n} pass{'es' if n > 1 else ''}; "
+          f"{args.html}?embed: the canvas alone)")
     return 0
 
 

@@ -538,6 +538,9 @@ TABLE = (
          "web page (WebGL2 has no 1D textures, for one); at the preset line that names the "
          "pass, the backend's diagnostics follow",
          "cgpy export p.cgp --html out.html --input frame.png  # shader0: a sampler1D", "cmd"),
+    Code("E3790", E, "an effect's web page cannot hold what was asked: it draws one still frame "
+         "(no --frames), with no geometry or tessellation programs",
+         "cgpy export toon.cgfx --html out.html --frames 30", "cmd"),
     # -- warnings ----------------------------------------------------------------------------
     Code("W0002", W, "an #include file is not found in the file's folder or the -I folders; "
          "the directive is ignored, as cgc ignores it", '#include "missing.cgh"\n'

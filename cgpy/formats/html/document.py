@@ -54,12 +54,10 @@ from cgpy.runtime.host.state import (
 #: the GLSL target the page's programs are written in
 TARGET = "glsl-es"
 #: what ``cgpy export`` reads: a scene file, a vertex and a fragment program, a RetroArch
-#: preset (``cgpy.formats.html.chain``)
-SUPPORTED_SUFFIXES = (".toml", ".cg", ".cgp")
+#: preset (``cgpy.formats.html.chain``), a CgFX effect (``cgpy.formats.html.effect``)
+SUPPORTED_SUFFIXES = (".toml", ".cg", ".cgp", ".cgfx", ".fx")
 #: inputs the export knows of but cannot write yet (their issues are open)
-NOT_YET = {
-    ".cgfx": "a CgFX effect (.cgfx)",
-}
+NOT_YET: dict[str, str] = {}
 
 
 def unsupported_input(path: str) -> Diagnostic | None:

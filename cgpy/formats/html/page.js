@@ -128,11 +128,10 @@
   // gluLookAt(eye, center, up) * glRotatef(rotate_y, 0,1,0) * glRotatef(rotate_x, 1,0,0)
   function glState(camera, width, height) {
     const projection = perspective(camera.fov, width / height, camera.near, camera.far);
-    const modelview = multiply(
-      multiply(lookAt(camera.eye, camera.center, camera.up), rotate(camera.rotate_y, 0, 1, 0)),
-      rotate(camera.rotate_x, 1, 0, 0),
-    );
-    return { modelview, projection, texture: identity() };
+    const view = lookAt(camera.eye, camera.center, camera.up);
+    const world = multiply(rotate(camera.rotate_y, 0, 1, 0), rotate(camera.rotate_x, 1, 0, 0));
+    const modelview = multiply(view, world);
+    return { modelview, projection, texture: identity(), world, view };
   }
 
   function stateMatrix(state, plan) {
@@ -140,6 +139,12 @@
     if (plan.matrix === "MODELVIEW") m = state.modelview;
     else if (plan.matrix === "PROJECTION") m = state.projection;
     else if (plan.matrix === "TEXTURE") m = state.texture; // every unit: identity, as cgpy run
+    // an effect's SAS matrices (cgpy/runtime/host/sas.py): World, View and their products
+    else if (plan.matrix === "SAS_WORLD") m = state.world;
+    else if (plan.matrix === "SAS_VIEW") m = state.view;
+    else if (plan.matrix === "SAS_PROJECTION") m = state.projection;
+    else if (plan.matrix === "SAS_WORLDVIEW") m = state.modelview;
+    else if (plan.matrix === "SAS_VIEWPROJECTION") m = multiply(state.projection, state.view);
     else m = multiply(state.projection, state.modelview);
     if (plan.xform === "TRANSPOSE") return transpose(m);
     if (plan.xform === "INVERSE") return inverse(m);
@@ -183,7 +188,6 @@
     draws: 0,
   };
   window.cgpyPage = page;
-  const pass = doc.passes[0];
   for (const p of doc.passes) {
     for (const u of p.uniforms) {
       // JSON has no NaN or infinity: cgpy writes those as strings, Number() reads them back
@@ -191,6 +195,22 @@
       if (u.start) u.start = u.start.map(Number);
       u.current = (u.start || u.value).slice();
     }
+  }
+  // an effect's passes that read one parameter share its value (and its one control)
+  const shared = {};
+  const controlled = [];
+  for (const p of doc.passes) {
+    for (const u of p.uniforms) {
+      const key = u.param || u.name;
+      if (u.param && shared[key]) { u.current = shared[key].current; continue; }
+      if (doc.passes.length > 1 && !u.param && !u.state) continue; // a fixed compile argument
+      shared[key] = u;
+      controlled.push(u);
+    }
+  }
+  const allSamplers = [];
+  for (const p of doc.passes) {
+    for (const s of p.samplers) if (!allSamplers.some((t) => t.name === s.name)) allSamplers.push(s);
   }
 
   function frameCamera() {
@@ -246,6 +266,7 @@
     preserveDrawingBuffer: true, // screenshots and read-back see the last frame
     alpha: false, // the canvas is opaque: the picture is the colour cgpy run writes
     depth: true,
+    stencil: true, // an effect's passes may test the stencil
   });
 
   const SETTERS = {};
@@ -387,6 +408,38 @@
     }
   }
 
+  // a CgFX pass's RenderState (cgpy/runtime/host/render_state.py) with WebGL2 calls, as
+  // cgpy/runtime/gpu/glstate.py applies it; none: the scene's depth test LESS
+  const GLNAME = (name) => gl[name];
+  function applyState(s) {
+    const on = (cap, flag) => (flag ? gl.enable(cap) : gl.disable(cap));
+    if (!s) {
+      gl.disable(gl.CULL_FACE); gl.disable(gl.BLEND); gl.disable(gl.STENCIL_TEST);
+      gl.disable(gl.POLYGON_OFFSET_FILL); gl.enable(gl.DEPTH_TEST);
+      gl.depthFunc(gl.LESS); gl.depthMask(true); gl.colorMask(true, true, true, true);
+      return;
+    }
+    on(gl.DEPTH_TEST, s.depth_test);
+    gl.depthFunc(GLNAME(s.depth_func));
+    gl.depthMask(s.depth_mask);
+    on(gl.CULL_FACE, s.cull_face);
+    gl.cullFace(GLNAME(s.cull_mode));
+    gl.frontFace(GLNAME(s.front_face));
+    on(gl.BLEND, s.blend);
+    gl.blendFuncSeparate(...s.blend_func.map(GLNAME));
+    gl.blendEquationSeparate(...s.blend_equation.map((e) => GLNAME(e === "MIN" || e === "MAX" ? e : "FUNC_" + e)));
+    gl.blendColor(...s.blend_color);
+    gl.colorMask(...s.color_mask);
+    on(gl.POLYGON_OFFSET_FILL, s.polygon_offset_fill);
+    gl.polygonOffset(s.polygon_offset[0], s.polygon_offset[1]);
+    on(gl.STENCIL_TEST, s.stencil_test);
+    for (const [face, f] of [[gl.FRONT, s.stencil_front], [gl.BACK, s.stencil_back]]) {
+      gl.stencilFuncSeparate(face, GLNAME(f.func), f.ref, f.mask);
+      gl.stencilMaskSeparate(face, f.write_mask);
+      gl.stencilOpSeparate(face, GLNAME(f.fail), GLNAME(f.depth_fail), GLNAME(f.depth_pass));
+    }
+  }
+
   function draw() {
     if (!gl || page.error) return;
     const state = glState(frameCamera(), W, H);
@@ -399,7 +452,10 @@
     gl.depthMask(true);
     gl.clearColor(doc.clear[0], doc.clear[1], doc.clear[2], 1);
     gl.clearDepth(1);
-    gl.clear(gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT);
+    gl.colorMask(true, true, true, true);
+    gl.stencilMask(0xff);
+    gl.clearStencil(0);
+    gl.clear(gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT | gl.STENCIL_BUFFER_BIT);
     for (const b of built) {
       gl.useProgram(b.program);
       upload(b, state);
@@ -407,6 +463,7 @@
         gl.disableVertexAttribArray(loc);
         gl.vertexAttrib4fv(loc, value);
       }
+      applyState(b.p.state);
       gl.bindVertexArray(b.vao);
       gl.drawElements(gl.TRIANGLES, doc.mesh.count, gl.UNSIGNED_INT, 0);
       gl.bindVertexArray(null);
@@ -527,12 +584,21 @@
     if (cam.eye.some((x, k) => x !== doc.camera.eye[k])) {
       parts.push("--eye " + cam.eye.map(fmt).join(","));
     }
-    for (const u of pass.uniforms) {
+    for (const u of controlled) {
       if (u.control && u.current.some((x, k) => x !== u.start[k])) {
         parts.push("--uniform " + u.cg + "=" + u.current.map(fmt).join(","));
       }
     }
+    if (doc.effect && doc.effect.technique) parts.push("--technique " + doc.effect.technique);
     document.getElementById("command").textContent = parts.join(" ");
+    // what WebGL2 cannot draw as cgpy run does (polygon modes), under the command
+    if (doc.notes && doc.notes.length && !document.getElementById("notes")) {
+      const list = document.createElement("p");
+      list.id = "notes";
+      list.className = "command";
+      list.textContent = doc.notes.join(" · ");
+      document.getElementById("command").parentElement.after(list);
+    }
   }
 
   // ------------------------------------------------------------------ controls
@@ -579,7 +645,7 @@
   function buildControls() {
     const box = document.getElementById("controls");
     let shown = 0;
-    for (const u of pass.uniforms) {
+    for (const u of controlled) {
       if (u.state) continue;
       const name = document.createElement("div");
       name.className = "name";
@@ -630,7 +696,7 @@
       empty.textContent = "The programs have no uniforms to change (the state matrices follow the camera).";
       box.append(empty);
     }
-    for (const smp of pass.samplers) {
+    for (const smp of allSamplers) {
       const name = document.createElement("div");
       name.className = "name";
       name.textContent = smp.cg;
@@ -651,7 +717,7 @@
       }
       box.append(name, cell);
     }
-    const states = pass.uniforms.filter((u) => u.state);
+    const states = controlled.filter((u) => u.state);
     if (states.length) {
       const name = document.createElement("div");
       name.className = "name";
@@ -670,7 +736,8 @@
       box.append(name, cell);
     }
     document.getElementById("reset-values").addEventListener("click", () => {
-      for (const u of pass.uniforms) u.current = (u.start || u.value).slice();
+      // in place: an effect's passes share one array per parameter
+      for (const u of controlled) (u.start || u.value).forEach((x, k) => { u.current[k] = x; });
       for (const r of resetters) r();
       redraw();
     });
