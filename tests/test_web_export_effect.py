@@ -132,3 +132,48 @@ def test_polygon_mode_is_a_note_in_the_output_and_the_page(tmp_path: Path, capsy
     assert rc == 0, err
     assert "note: pass 'rim': PolygonMode LINE has no WebGL2 equivalent" in err
     assert "PolygonMode LINE has no WebGL2 equivalent" in out.read_text(encoding="utf-8")
+
+
+def test_dragging_turns_the_object(browser, tmp_path: Path, capsys):
+    _export(tmp_path / "page.html", capsys)
+    page = open_page(browser, tmp_path / "page.html")
+    try:
+        before = canvas_pixels(page)
+        box = page.locator("canvas").bounding_box()
+        x, y = box["x"] + box["width"] / 2, box["y"] + box["height"] / 2
+        page.mouse.move(x, y)
+        page.mouse.down()
+        page.mouse.move(x + 40, y, steps=4)
+        page.mouse.up()
+        assert page.evaluate("window.cgpyPage.camera.rotate_y") != 0
+        page.evaluate("window.cgpyPage.draw()")
+        assert np.mean(np.any(before != canvas_pixels(page), axis=2)) > 0.01
+    finally:
+        page.close()
+
+
+def test_sas_matrices_in_javascript_are_the_pythons(browser, tmp_path: Path, capsys):
+    import json
+
+    from cgpy.runtime.host.sas import SasFrame, sas_entry, sas_value
+    from cgpy.runtime.host.state import Camera
+
+    _export(tmp_path / "page.html", capsys, "--rotate-y", "30", "--rotate-x", "-20")
+    text = (tmp_path / "page.html").read_text(encoding="utf-8")
+    data = json.loads(text.split('id="cgpy-data">')[1].split("</script>")[0].replace("<\\/", "</"))
+    semantics = {"WorldViewProj": "WorldViewProjection", "WorldIT": "WorldInverseTranspose",
+                 "World": "World", "ViewInv": "ViewInverse"}  # fmt: skip
+    frame = SasFrame(Camera(rotate_y=30.0, rotate_x=-20.0), 64, 64)
+    page = open_page(browser, tmp_path / "page.html")
+    try:
+        got = page.evaluate("window.cgpyPage.stateValues()")
+        checked = 0
+        for p in data["passes"]:
+            for u in p["uniforms"]:
+                if "state" in u:
+                    want = sas_value(sas_entry(semantics[u["cg"]]), frame)
+                    np.testing.assert_allclose(got[u["name"]], want, atol=1e-9)
+                    checked += 1
+        assert checked == 7
+    finally:
+        page.close()

@@ -717,7 +717,9 @@
       }
       box.append(name, cell);
     }
-    const states = controlled.filter((u) => u.state);
+    // each state uniform once (an effect's passes read the same SAS parameter)
+    const states = controlled.filter((u, k) => u.state &&
+      controlled.findIndex((v) => v.state && v.cg === u.cg) === k);
     if (states.length) {
       const name = document.createElement("div");
       name.className = "name";
@@ -749,9 +751,11 @@
     const tabs = document.getElementById("tabs");
     const pre = document.getElementById("source");
     const items = doc.sources.map((s) => ({ label: s.name || s.stage, text: s.text }));
+    const named = doc.passes.length > 1; // an effect's passes: say which
     for (const p of doc.passes) {
-      items.push({ label: "vertex · GLSL ES", text: p.vertex });
-      items.push({ label: "fragment · GLSL ES", text: p.fragment });
+      const prefix = named ? p.name + ": " : "";
+      items.push({ label: prefix + "vertex · GLSL ES", text: p.vertex });
+      items.push({ label: prefix + "fragment · GLSL ES", text: p.fragment });
     }
     const buttons = items.map((item, k) => {
       const b = document.createElement("button");
@@ -767,7 +771,8 @@
       pre.textContent = items[k].text;
       pre.scrollTop = 0;
     }
-    show(items.length > 1 ? 1 : 0); // the fragment program: where the lab's work is
+    // the fragment program: where the lab's work is; an effect's one file
+    show(doc.effect ? 0 : items.length > 1 ? 1 : 0);
   }
 
   // ------------------------------------------------------------------ start
