@@ -59,7 +59,6 @@ KNOWN_DIFFERENCES: dict[str, str] = {
     "pal/pal-r57shell-nes-svideo.cgp": f"{_GLSL_NAMES} (vec3)",
     "pal/pal-r57shell.cgp": "cgpy's parser rejects a static const double",
     "motionblur/motionblur-simple.cgp": _CONSTRUCTORS,
-    "motionblur/motionblur-blue.cgp": _CONSTRUCTORS,
     "motionblur/feedback.cgp": _CONSTRUCTORS,
     "handheld/lcd-cgwg.cgp": _CONSTRUCTORS,
     "crt/crt-royale.cgp": "the GPU backend: a local variable holding a sampler (E2901)",
