@@ -226,22 +226,28 @@ def test_vulkan_varyings_meet_by_semantic_across_stages():
 
 
 def test_reserved_words_are_the_targets():
+    # samplerExternalOES: a GLSL ES type, a plain name in Cg and GL GLSL (packed is a Cg qualifier)
     source = """
     uniform float4 subpassInput;
-    uniform float4 packed;
-    float4 main() : COLOR { return subpassInput + packed; }
+    uniform float4 samplerExternalOES;
+    float4 main() : COLOR { return subpassInput + samplerExternalOES; }
     """
     c = cgpy.compile(source, stage="fragment")
 
     def names(target):
         refl = c.glsl_output(target).reflection
         return {
-            v.cg_name: refl.name(v) for v in c.parameters if v.cg_name in ("subpassInput", "packed")
+            v.cg_name: refl.name(v)
+            for v in c.parameters
+            if v.cg_name in ("subpassInput", "samplerExternalOES")
         }
 
-    assert names("glsl") == {"subpassInput": "subpassInput", "packed": "packed"}
+    assert names("glsl") == {
+        "subpassInput": "subpassInput",
+        "samplerExternalOES": "samplerExternalOES",
+    }
     assert names("glsl-vulkan")["subpassInput"] == "cg_subpassInput"  # a Vulkan GLSL type
-    assert names("glsl-es")["packed"] == "cg_packed"  # reserved in GLSL ES
+    assert names("glsl-es")["samplerExternalOES"] == "cg_samplerExternalOES"  # reserved in GLSL ES
     for target in GL_TARGETS:
         out = c.glsl_output(target)
         assert not glslang_errors(out.text, "fragment", vulkan=target == "glsl-vulkan"), target
