@@ -148,15 +148,13 @@ def export_chain(args: argparse.Namespace) -> int:
     """``cgpy export PRESET.cgp --html OUT.html --input FRAME``: the chain as ``cgpy run``
     would run it on the first frame of ``--input``, as one page."""
     from cgpy.cli.options import render_error
-    from cgpy.cli.retroarch import _check_sizes, _viewport
+    from cgpy.cli.retroarch import _check_sizes, _viewport, load_chain
     from cgpy.core.diagnostics import DiagnosticBag, error
     from cgpy.core.source import SourceRegistry
     from cgpy.formats.html import write_page
     from cgpy.formats.html.chain import chain_document
-    from cgpy.formats.retroarch.preset import load_preset
     from cgpy.runtime.chain.frames import read_frames
     from cgpy.runtime.chain.plan import plan_chain
-    from cgpy.runtime.chain.spec import ChainSpec
 
     path = str(args.inputs[0])
     if args.input is None:
@@ -166,14 +164,7 @@ def export_chain(args: argparse.Namespace) -> int:
     bag = DiagnosticBag()
     sources = SourceRegistry()
     try:
-        if path.lower().endswith(".cgp"):
-            chain = load_preset(path, bag, sources)
-        else:
-            if not Path(path).is_file():
-                raise error("E3001", f"no such file: {path}")
-            chain = ChainSpec.single(path)
-        if bag.items:
-            print(CgError(bag.items, sources).render(), file=sys.stderr)
+        chain = load_chain(path, bag, sources)
         frames = read_frames(args.input)
         frame = (frames[0].shape[1], frames[0].shape[0])
         viewport = _viewport(args, chain, frame)

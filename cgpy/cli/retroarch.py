@@ -112,15 +112,30 @@ def _check_sizes(plans: list[Any], frame: tuple[int, int], viewport: tuple[int, 
                         if plan.spec is not None else None)  # fmt: skip
 
 
+def load_chain(path: str, bag: DiagnosticBag, sources: Any) -> Any:
+    """The chain ``path`` names: a .cgp preset, or a bare shader as one pass (as RetroArch
+    loads one); the preset's warnings printed, its errors raised (CgError)."""
+    from cgpy.formats.retroarch.preset import load_preset
+    from cgpy.runtime.chain.spec import ChainSpec
+
+    if path.lower().endswith(".cgp"):
+        chain = load_preset(path, bag, sources)
+    else:
+        if not Path(path).is_file():
+            raise error("E3001", f"no such file: {path}")
+        chain = ChainSpec.single(path)
+    if bag.items:
+        print(CgError(bag.items, sources).render(), file=sys.stderr)
+    return chain
+
+
 def run_chain(args: argparse.Namespace) -> int:
     from cgpy.cli.options import flag_words, render_error, render_options
     from cgpy.core.source import SourceRegistry
-    from cgpy.formats.retroarch.preset import load_preset
     from cgpy.runtime.backend import choose
     from cgpy.runtime.chain.frames import read_frames
     from cgpy.runtime.chain.plan import plan_chain
     from cgpy.runtime.chain.runner import ChainRunner
-    from cgpy.runtime.chain.spec import ChainSpec
     from cgpy.runtime.host.animation import output_kind, write_frames
 
     path = str(args.inputs[0])
@@ -136,14 +151,7 @@ def run_chain(args: argparse.Namespace) -> int:
     sources = SourceRegistry()
     runner = None
     try:
-        if path.lower().endswith(".cgp"):
-            chain = load_preset(path, bag, sources)
-        else:
-            if not Path(path).is_file():
-                raise error("E3001", f"no such file: {path}")
-            chain = ChainSpec.single(path)
-        if bag.items:
-            print(CgError(bag.items, sources).render(), file=sys.stderr)
+        chain = load_chain(path, bag, sources)
         frames = read_frames(args.input)
         count = args.frames or len(frames)
         frame = (frames[0].shape[1], frames[0].shape[0])
