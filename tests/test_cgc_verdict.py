@@ -458,6 +458,25 @@ CASES = [
         False,
         "E1023",
     ),
+    # the parameters and the body's outermost locals share one scope (C1038), also unreached;
+    # a nested scope may shadow a parameter
+    Case(
+        "local-redeclares-parameter",
+        "float4 main(float4 p : POSITION) : POSITION { float4 p = 1; return p; }\n",
+        False,
+        "E1034",
+    ),
+    Case(
+        "unreached-local-redeclares-parameter",
+        "float helper(float a) { float a = 2; return a; }\n" + MAIN_V,
+        False,
+        "E1034",
+    ),
+    Case(
+        "loop-variable-shadows-parameter",
+        "float helper(float a) { for (int a = 0; a < 2; a++) {} return a; }\n" + CALLS_HELPER,
+        True,
+    ),
 ]
 
 

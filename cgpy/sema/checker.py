@@ -633,11 +633,18 @@ class Checker:
         return out
 
     def declare_local(self, var: ir.Variable, d: ast.Declarator) -> None:
+        # The parameters and the body's outermost locals share one scope, as in cgc (C1038);
+        # a nested block may shadow a parameter.
         clash = self.scope.declare(var)
-        if clash is not None and clash.storage is not ir.Storage.PARAM:
+        if clash is not None:
+            what = (
+                "redeclares a parameter of this function"
+                if clash.storage is ir.Storage.PARAM
+                else "is already declared in this scope"
+            )
             self.diags.error(
                 "E1034",
-                f"'{d.name}' is already declared in this scope",
+                f"'{d.name}' {what} (cgc C1038)",
                 d.span,
                 f"first declared at {clash.span}",
             )
