@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
 import venv
@@ -48,10 +49,14 @@ def test_wheel_installs_and_compiles_in_a_fresh_venv(wheel: Path, tmp_path: Path
     # from the wheel, and the source tree is not on the path
     venv.create(env_dir, with_pip=True, system_site_packages=True)
     py = env_dir / "bin" / "python"
+    # a PYTHONPATH naming a source tree (a developer's shell, the GPU recipe) would win over
+    # the venv's site-packages: the venv sees none
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
     subprocess.run(
         [str(py), "-m", "pip", "install", "-q", "--no-deps", "--force-reinstall", str(wheel)],
         check=True,
         capture_output=True,
+        env=env,
     )
     src = tmp_path / "swap.cg"
     src.write_text(PROGRAM)
@@ -61,11 +66,12 @@ def test_wheel_installs_and_compiles_in_a_fresh_venv(wheel: Path, tmp_path: Path
         check=True,
         capture_output=True,
         text=True,
+        env=env,
     ).stdout.strip()
     assert Path(where).is_relative_to(env_dir), where
     cli = env_dir / "bin" / "cgpy"
     done = subprocess.run(
-        [str(cli), "compile", str(src)], cwd=tmp_path, capture_output=True, text=True
+        [str(cli), "compile", str(src)], cwd=tmp_path, capture_output=True, text=True, env=env
     )
     assert done.returncode == 0, done.stderr
     assert "#version 330" in done.stdout and ".zyxw" in done.stdout
