@@ -15,9 +15,9 @@ from __future__ import annotations
 import os
 import sys
 from collections.abc import Callable, Iterable
-from dataclasses import dataclass
 from pathlib import Path
 
+from cgpy.core.dataclass import dataclass
 from cgpy.core.diagnostics import CgError
 from cgpy.core.files import write_atomically
 

@@ -18,9 +18,10 @@ meaning gets a new code.
 from __future__ import annotations
 
 import sys
-from dataclasses import dataclass
 from enum import Enum
 from typing import Literal, get_args
+
+from cgpy.core.dataclass import dataclass
 
 
 class Severity(Enum):

@@ -9,9 +9,8 @@ implicit truncation).
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-
 from cgpy.core.codes import CODES, Severity
+from cgpy.core.dataclass import dataclass, field
 from cgpy.core.source import SourceRegistry, Span
 
 __all__ = ["CgError", "Diagnostic", "DiagnosticBag", "Severity", "error"]

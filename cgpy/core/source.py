@@ -7,8 +7,9 @@ user wrote.  Lines and columns are 1-based, as editors and cgc print them.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
 from pathlib import Path
+
+from cgpy.core.dataclass import dataclass, field
 
 
 @dataclass(frozen=True)

@@ -6,8 +6,7 @@ still written names here (``TypeRef``); the checker turns them into ``cgpy.ir.ty
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-
+from cgpy.core.dataclass import dataclass, field
 from cgpy.core.source import Span
 
 

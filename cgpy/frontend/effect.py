@@ -10,8 +10,9 @@ float's initializer) is an error here, located.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, replace
+from dataclasses import replace
 
+from cgpy.core.dataclass import dataclass, field
 from cgpy.core.diagnostics import DiagnosticBag
 from cgpy.frontend import ast
 

@@ -13,8 +13,8 @@ runners use its default for a uniform nothing else sets.
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass
 
+from cgpy.core.dataclass import dataclass
 from cgpy.core.source import Span
 
 #: the sscanf of RetroArch: a name (up to 63 non-space characters), a quoted label (up to 63),

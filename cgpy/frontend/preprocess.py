@@ -23,9 +23,9 @@ import functools
 import io
 import os
 from collections.abc import Iterable
-from dataclasses import dataclass, field
 from typing import Any
 
+from cgpy.core.dataclass import dataclass, field
 from cgpy.core.diagnostics import DiagnosticBag
 from cgpy.core.source import SourceFile, SourceRegistry, Span
 from cgpy.frontend.limits import MAX_INCLUDE_DEPTH, MAX_INCLUDES, MAX_SOURCE_BYTES, MAX_TOKENS

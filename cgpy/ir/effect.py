@@ -12,9 +12,9 @@ case-insensitive.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
 from enum import Enum
 
+from cgpy.core.dataclass import dataclass, field
 from cgpy.core.source import Span
 
 #: a constant value: a bool, an int, a float, a string, or a flat tuple of numbers

@@ -21,10 +21,10 @@ Invariants the checker guarantees (backends may rely on them and need not re-che
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
 from enum import Enum
 from typing import Protocol
 
+from cgpy.core.dataclass import dataclass, field
 from cgpy.core.source import Span
 from cgpy.ir.types import BOOL, VOID, Type
 

@@ -7,9 +7,9 @@ Cg matrices are described the way Cg writes them: ``float3x4`` has 3 rows and 4 
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
 from enum import Enum
 
+from cgpy.core.dataclass import dataclass, field
 from cgpy.core.source import Span
 
 

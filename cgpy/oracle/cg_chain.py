@@ -22,12 +22,12 @@ import shutil
 import subprocess
 import tempfile
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from cgpy.core.dataclass import dataclass
 from cgpy.core.diagnostics import CgError, error
 from cgpy.core.source import Span
 from cgpy.oracle.cg_runtime import host_binary, require, unavailable_reason

@@ -27,12 +27,12 @@ import subprocess
 import tempfile
 import time
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from cgpy.core.dataclass import dataclass, field
 from cgpy.core.diagnostics import error
 from cgpy.ir.binding import attribute_location, canonical
 from cgpy.ir.types import SamplerKind

@@ -20,9 +20,9 @@ one) offers ``frames()``, ``bindings(frame)``, ``render(frame)`` (bottom row fir
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
+from cgpy.core.dataclass import dataclass
 from cgpy.core.diagnostics import CgError
 from cgpy.runtime.options import BACKENDS, GPU_PRECISION, RenderOptions, Worded
 

@@ -25,12 +25,12 @@ from __future__ import annotations
 import re
 from collections import Counter
 from collections.abc import Sequence
-from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from cgpy.core.dataclass import dataclass, field
 from cgpy.core.source import SourceRegistry, Span
 
 FINITE, NAN, POS_INF, NEG_INF = 0, 1, 2, 3

@@ -13,8 +13,9 @@ can say the same in its own words: ``cgpy run`` names its flags there ("--unifor
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass
 from typing import Any
+
+from cgpy.core.dataclass import dataclass
 
 BACKENDS = ("auto", "gpu", "numpy")
 #: the NumPy backend's driver models (``cgpy.backends.numpy.driver_models.MODEL_NAMES``), and

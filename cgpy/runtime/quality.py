@@ -22,8 +22,9 @@ sample, float32.  Other meshes ignore ``subdivisions``.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from typing import Any
+
+from cgpy.core.dataclass import dataclass
 
 QUALITIES = ("draft", "default", "reference")
 

@@ -25,9 +25,9 @@ they were declared, which keeps the one scope.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
 from typing import Any
 
+from cgpy.core.dataclass import dataclass, field
 from cgpy.core.source import Span
 from cgpy.frontend import ast
 from cgpy.ir import nodes as ir

@@ -12,7 +12,7 @@ tests/cgfx/effect_probe.c prints them again (``effect_probe -states`` under xvfb
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from cgpy.core.dataclass import dataclass
 
 # fmt: off
 ROWS: tuple[tuple[str, str, str, bool, int | None, tuple[tuple[str, int], ...]], ...] = (

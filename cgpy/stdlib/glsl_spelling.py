@@ -27,8 +27,8 @@ from __future__ import annotations
 
 import re
 from collections.abc import Callable
-from dataclasses import dataclass
 
+from cgpy.core.dataclass import dataclass
 from cgpy.ir.types import (
     MatrixType,
     SamplerKind,

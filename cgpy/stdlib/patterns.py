@@ -33,8 +33,8 @@ from __future__ import annotations
 
 import itertools
 import re
-from dataclasses import dataclass
 
+from cgpy.core.dataclass import dataclass
 from cgpy.ir.types import MatrixType, ScalarKind, ScalarType, Type, VectorType, parse_type_name
 from cgpy.stdlib.records import Overload
 

@@ -10,9 +10,9 @@ implementation, tolerance, ``discards``) and never looks a function up by name a
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass, field
 from typing import Any
 
+from cgpy.core.dataclass import dataclass, field
 from cgpy.ir.nodes import IntrinsicCall, Stage
 from cgpy.ir.types import Type
 

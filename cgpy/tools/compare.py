@@ -9,9 +9,10 @@ coverage mismatches are counted separately, against the pixels either renderer c
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import numpy as np
+
+from cgpy.core.dataclass import dataclass
 
 
 @dataclass(frozen=True)

@@ -7,13 +7,13 @@ below it call back into (``intrinsics``), so that none of them imports the write
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass, field
 from typing import Protocol
 
 from cgpy.backends.glsl.helpers import GlslBackendError, Helpers
 from cgpy.backends.glsl.names import Namer
 from cgpy.backends.glsl.targets import DEFAULT, Target
 from cgpy.backends.glsl.types import GlslTypes
+from cgpy.core.dataclass import dataclass, field
 from cgpy.core.diagnostics import CgError, error
 from cgpy.core.source import Span
 from cgpy.ir import nodes as N

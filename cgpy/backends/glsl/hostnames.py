@@ -13,9 +13,9 @@ leaf through the expression; the IR is not changed.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from typing import Protocol
 
+from cgpy.core.dataclass import dataclass
 from cgpy.ir.nodes import InterfaceVar, Program
 
 

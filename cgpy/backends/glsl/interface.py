@@ -23,7 +23,6 @@ default), and cgc's glslv output writes gl_FrontColor, which the compatibility p
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
 
 from cgpy.backends.glsl import helpers as H
 from cgpy.backends.glsl.context import Context, unsupported
@@ -40,6 +39,7 @@ from cgpy.backends.glsl.types import (
     literal,
     vector_name,
 )
+from cgpy.core.dataclass import dataclass, field
 from cgpy.core.source import Span
 from cgpy.ir import binding
 from cgpy.ir import nodes as N

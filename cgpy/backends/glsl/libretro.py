@@ -37,9 +37,9 @@ reads RetroArch's white.
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass
 
 from cgpy.backends.glsl.hostnames import HostValue
+from cgpy.core.dataclass import dataclass
 from cgpy.ir.nodes import Direction, InterfaceVar, Program, Stage, Variability
 from cgpy.ir.types import SamplerType
 

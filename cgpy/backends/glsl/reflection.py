@@ -10,10 +10,10 @@ the backend's; hosts (the GPU runner, the cgc oracle, ``cgpy inspect``) read nam
 from __future__ import annotations
 
 from collections.abc import Iterator
-from dataclasses import dataclass, field
 from typing import NamedTuple
 
 from cgpy.backends.glsl.hostnames import HostValue
+from cgpy.core.dataclass import dataclass, field
 from cgpy.ir.nodes import InterfaceVar
 
 

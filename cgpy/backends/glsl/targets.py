@@ -38,11 +38,11 @@ from __future__ import annotations
 
 import dataclasses
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass, field
 
 from cgpy.backends.glsl.hostnames import HostNames
 from cgpy.backends.glsl.libretro import RetroArchNames
 from cgpy.backends.glsl.names import RESERVED
+from cgpy.core.dataclass import dataclass, field
 from cgpy.ir.nodes import Stage
 from cgpy.ir.types import SamplerKind
 from cgpy.stdlib import glsl_spelling as G

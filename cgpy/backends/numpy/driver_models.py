@@ -45,10 +45,11 @@ polynomial), the NumPy backend stays correctly rounded and the conformance bound
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
 from typing import Any, Literal
 
 import numpy as np
+
+from cgpy.core.dataclass import dataclass
 
 ModelName = Literal["llvmpipe", "nvidia", "exact"]
 MODEL_NAMES: tuple[str, ...] = ("llvmpipe", "nvidia", "exact")

@@ -27,13 +27,13 @@ from __future__ import annotations
 import builtins
 import keyword
 from collections.abc import Callable
-from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from cgpy.backends.numpy.expr import ExprEmitter, intrinsic_discards
 from cgpy.backends.numpy.trace import TraceSite
 from cgpy.backends.numpy.values import unsupported, zero_code
+from cgpy.core.dataclass import dataclass, field
 from cgpy.core.source import SourceRegistry, Span
 from cgpy.ir import nodes as ir
 from cgpy.ir.types import VOID, Type

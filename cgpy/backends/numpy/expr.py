@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass
 from typing import Any, Protocol
 
 from cgpy.backends.numpy.values import (
@@ -24,6 +23,7 @@ from cgpy.backends.numpy.values import (
     unsupported,
     value_shape,
 )
+from cgpy.core.dataclass import dataclass
 from cgpy.core.source import Span
 from cgpy.ir import nodes as ir
 from cgpy.ir.types import (

@@ -17,11 +17,10 @@ the GPU rasterises them in.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 
 from cgpy.backends.numpy.runtime import Mask
+from cgpy.core.dataclass import dataclass
 
 #: vertices per output primitive
 OUTPUT_VERTICES = {"POINT_OUT": 1, "LINE_OUT": 2, "TRIANGLE_OUT": 3}

@@ -41,13 +41,13 @@ from __future__ import annotations
 
 import copy
 from collections.abc import Sequence
-from dataclasses import dataclass, field
 from typing import Literal
 
 import numpy as np
 
 from cgpy.backends.numpy import driver_models
 from cgpy.backends.numpy.quads import coarse_derivatives, per_quad
+from cgpy.core.dataclass import dataclass, field
 
 Kind = Literal["1D", "2D", "3D", "CUBE", "RECT"]
 Filter = Literal["nearest", "linear", "mipmap"]

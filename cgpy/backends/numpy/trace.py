@@ -21,12 +21,12 @@ from __future__ import annotations
 
 import functools
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
 from cgpy.backends.numpy import driver_models
+from cgpy.core.dataclass import dataclass, field
 from cgpy.core.source import Span
 
 #: intrinsics whose arguments and result the trace shows on the statement that calls them

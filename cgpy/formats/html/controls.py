@@ -12,8 +12,9 @@ from __future__ import annotations
 import math
 import re
 from collections.abc import Sequence
-from dataclasses import dataclass
 from typing import Any
+
+from cgpy.core.dataclass import dataclass
 
 #: a name that says "colour" (a float3/float4 with every component in 0..1 gets a picker)
 _COLOUR_NAME = re.compile(r"colou?r|diffuse|ambient|specular|emissi|tint|albedo", re.IGNORECASE)

@@ -14,9 +14,9 @@ What RetroArch ignores silently is a warning here (W3600, W3607, W3608), located
 from __future__ import annotations
 
 import os
-from dataclasses import dataclass, field
 from pathlib import Path
 
+from cgpy.core.dataclass import dataclass, field
 from cgpy.core.diagnostics import DiagnosticBag, error
 from cgpy.core.source import Span
 

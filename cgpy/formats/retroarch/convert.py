@@ -20,7 +20,6 @@ pass converts (``write_output``).
 from __future__ import annotations
 
 import dataclasses
-from dataclasses import dataclass, field
 from pathlib import Path
 
 from cgpy.api import CompiledProgram
@@ -28,6 +27,7 @@ from cgpy.backends.glsl.hostblocks import declare_host
 from cgpy.backends.glsl.libretro import UNFED, RetroArchNames
 from cgpy.backends.glsl.reflection import GlslOutput
 from cgpy.backends.glsl.targets import RETROARCH_TARGETS
+from cgpy.core.dataclass import dataclass, field
 from cgpy.core.diagnostics import CgError, Diagnostic, DiagnosticBag, Severity, error
 from cgpy.core.source import SourceRegistry
 from cgpy.formats.retroarch.glslp import write_preset

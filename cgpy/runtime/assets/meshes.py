@@ -12,11 +12,11 @@ so that it points the way t increases.  On the lab's square that is T = (1,0,0),
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
+from cgpy.core.dataclass import dataclass, field
 from cgpy.core.diagnostics import error
 from cgpy.runtime.assets import teapot_data
 

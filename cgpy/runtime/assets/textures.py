@@ -28,11 +28,11 @@ does not fit the kind is ``E3032`` naming the sampler and what it takes.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
+from cgpy.core.dataclass import dataclass
 from cgpy.core.diagnostics import CgError, error
 from cgpy.ir.types import SamplerKind
 from cgpy.runtime.assets.images import load_texture

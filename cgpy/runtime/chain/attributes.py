@@ -34,10 +34,10 @@ the attribute's current value (``host.renderer.CURRENT_VALUES``), as a disabled 
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
 
 import numpy as np
 
+from cgpy.core.dataclass import dataclass, field
 from cgpy.ir.binding import attribute_location
 from cgpy.ir.nodes import InterfaceVar
 from cgpy.runtime.assets.meshes import MESH_ATTRIBUTES, Mesh

@@ -37,8 +37,7 @@ Each rule names the RetroArch code it comes from (``gfx/drivers/gl.c`` of the Cg
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
+from cgpy.core.dataclass import dataclass
 from cgpy.runtime.chain.spec import ChainSpec, PassSpec
 
 #: RARCH_SCALE_BASE (gfx/video_driver.h)

@@ -9,10 +9,10 @@ diagnostics after it.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from pathlib import Path
 
 import cgpy
+from cgpy.core.dataclass import dataclass
 from cgpy.core.diagnostics import CgError, Diagnostic, Severity
 from cgpy.runtime.chain.spec import ChainSpec, PassSpec
 from cgpy.runtime.host.params import HostProgram

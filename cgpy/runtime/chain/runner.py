@@ -27,11 +27,11 @@ geometry is ``cgpy.runtime.chain.plan``'s; the textures and targets ``surfaces``
 from __future__ import annotations
 
 from collections.abc import Iterator, Mapping, Sequence
-from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
+from cgpy.core.dataclass import dataclass, field
 from cgpy.core.diagnostics import CgError, Diagnostic, Severity, error
 from cgpy.ir.types import ArrayType, SamplerType
 from cgpy.runtime.assets.meshes import Mesh

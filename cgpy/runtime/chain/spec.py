@@ -24,9 +24,9 @@ does not load) can be reported at the preset line that named it.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from typing import Literal
 
+from cgpy.core.dataclass import dataclass
 from cgpy.core.source import Span
 
 ScaleType = Literal["source", "viewport", "absolute"]

@@ -14,11 +14,11 @@ into FBOs, as RetroArch has it); float framebuffers keep the fragment colour unc
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
+from cgpy.core.dataclass import dataclass
 from cgpy.runtime.chain.plan import CLEAR_COLOR, PassPlan, Sampling
 from cgpy.runtime.host.params import Bindings, HostProgram
 

@@ -16,9 +16,9 @@ interpolated linearly in clip space, which is what makes the varyings perspectiv
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
+
+from cgpy.core.dataclass import dataclass
 
 #: (a, b, c, d): a point is inside when a·x + b·y + c·z + d·w ≥ 0.  Mesa's plane order.
 PLANES = np.array(

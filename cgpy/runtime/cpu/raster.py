@@ -27,9 +27,9 @@ runs unrolled.  The integer arithmetic is exactly llvmpipe's, so there is no tol
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
+
+from cgpy.core.dataclass import dataclass
 
 SUBPIXEL_BITS = 8
 SUBPIXEL_ONE = 1 << SUBPIXEL_BITS

@@ -16,12 +16,12 @@ import os
 import re
 import time
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from cgpy.backends.glsl.targets import feeding_geometry, get_target
+from cgpy.core.dataclass import dataclass
 from cgpy.core.diagnostics import CgError, Diagnostic, Severity, error
 from cgpy.core.source import Span
 from cgpy.ir.types import SamplerKind, ScalarKind

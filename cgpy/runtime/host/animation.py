@@ -13,12 +13,12 @@ import math
 import re
 import sys
 from collections.abc import Iterable, Iterator, Sequence
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, TypeVar
 
 import numpy as np
 
+from cgpy.core.dataclass import dataclass
 from cgpy.core.diagnostics import error
 from cgpy.runtime.assets.images import write_gif, write_png
 from cgpy.runtime.host.state import Camera

@@ -14,13 +14,13 @@ from __future__ import annotations
 import math
 import re
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
 import cgpy
 from cgpy.backends.glsl.reflection import Reflection
+from cgpy.core.dataclass import dataclass, field
 from cgpy.core.diagnostics import CgError, Diagnostic, Severity, error
 from cgpy.core.source import SourceRegistry
 from cgpy.ir.binding import is_state_semantic

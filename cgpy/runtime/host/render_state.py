@@ -17,11 +17,12 @@ effect's pass (or any other caller) starts from it and replaces what it sets
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
 from enum import Enum
 from typing import TypeVar
 
 import numpy as np
+
+from cgpy.core.dataclass import dataclass, field
 
 
 class CompareFunc(Enum):

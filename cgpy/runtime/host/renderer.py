@@ -15,9 +15,9 @@ bottom row first), ``render_result(bindings, clear)`` (a ``RenderResult``) and `
 from __future__ import annotations
 
 from collections.abc import Iterator, Mapping, Sequence
-from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, Protocol
 
+from cgpy.core.dataclass import dataclass
 from cgpy.core.diagnostics import Diagnostic, Severity, error
 from cgpy.ir.binding import ATTRIBUTE_ALIASES, attribute_location, canonical
 from cgpy.runtime.assets.meshes import MESH_ATTRIBUTES, load_mesh

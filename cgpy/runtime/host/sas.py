@@ -23,10 +23,10 @@ names (``ModelView``, ``ModelViewProjection`` and their Inverse/Transpose/Invers
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
 
 import numpy as np
 
+from cgpy.core.dataclass import dataclass
 from cgpy.runtime.host.state import (
     Camera,
     Matrix,

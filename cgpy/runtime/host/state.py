@@ -18,10 +18,12 @@ from __future__ import annotations
 
 import math
 import re
-from dataclasses import dataclass, field, replace
+from dataclasses import replace
 from enum import Enum
 
 import numpy as np
+
+from cgpy.core.dataclass import dataclass, field
 
 Matrix = np.ndarray
 

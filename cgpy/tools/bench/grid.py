@@ -18,7 +18,9 @@ at the same size as the configuration it scores.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import replace
+
+from cgpy.core.dataclass import dataclass
 
 BACKENDS = ("gpu", "numpy")
 PRECISIONS = ("float16", "float32", "float64")

@@ -19,11 +19,11 @@ import math
 import statistics
 import time
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
+from cgpy.core.dataclass import dataclass, field
 from cgpy.runtime.assets.meshes import Mesh, load_mesh
 from cgpy.runtime.backend import Choice, open_config, renderer_name
 from cgpy.runtime.gpu.gl import GPUSceneRenderer

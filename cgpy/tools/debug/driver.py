@@ -16,7 +16,6 @@ The result per pixel is a ``PixelTrace``; ``report`` turns it into text and JSON
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -24,6 +23,7 @@ import numpy as np
 from cgpy.backends.numpy.backend import load
 from cgpy.backends.numpy.program import NumpyProgram
 from cgpy.backends.numpy.trace import NonFinite, Tracer
+from cgpy.core.dataclass import dataclass, field
 from cgpy.ir import nodes as ir
 from cgpy.ir.binding import attribute_location
 from cgpy.runtime.cpu import pipeline as cpu

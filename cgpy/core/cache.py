@@ -1,0 +1,85 @@
+"""cgpy's on-disk cache: where it lives, and blobs that are checked before they are trusted.
+
+Things a process would otherwise build at start-up (the parser's tables, the methods of the
+syntax tree's and the IR's dataclasses) are kept in ``$CGPY_CACHE_DIR``, else
+``$XDG_CACHE_HOME/cgpy``, else ``~/.cache/cgpy``.  A blob holds its key and a SHA-256 of its
+payload, so a file for another key (another Python, an older cgpy), cut short or damaged is
+noticed and ignored; the caller then builds what it needs and writes the blob again.  Where the
+folder cannot be made or written (a read-only home, a sandbox) nothing is written, and every
+process builds in memory: a cache never decides whether cgpy works, only how fast it starts.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+from pathlib import Path
+
+MAGIC = b"cgpy-cache\n"
+
+
+def cache_dir() -> Path | None:
+    """The folder for cached data, or None if no candidate is set."""
+    explicit = os.environ.get("CGPY_CACHE_DIR")
+    if explicit:
+        return Path(explicit)
+    xdg = os.environ.get("XDG_CACHE_HOME")
+    if xdg:
+        return Path(xdg) / "cgpy"
+    home = os.environ.get("HOME")
+    return Path(home) / ".cache" / "cgpy" if home else None
+
+
+def encode(key: str, payload: bytes) -> bytes:
+    header = f"{key}\n{hashlib.sha256(payload).hexdigest()}\n".encode()
+    return MAGIC + header + payload
+
+
+def decode(key: str, blob: bytes) -> bytes | None:
+    """The payload of ``blob`` if it is a whole, undamaged blob for ``key``; else None."""
+    if not blob.startswith(MAGIC):
+        return None
+    parts = blob[len(MAGIC) :].split(b"\n", 2)
+    if len(parts) != 3 or parts[0] != key.encode():
+        return None
+    payload = parts[2]
+    if hashlib.sha256(payload).hexdigest().encode() != parts[1]:
+        return None
+    return payload
+
+
+def read(path: Path | None, key: str) -> bytes | None:
+    """The payload cached at ``path`` for ``key``, or None (no file, unreadable, stale, damaged)."""
+    if path is None:
+        return None
+    try:
+        blob = path.read_bytes()
+    except OSError:
+        return None
+    return decode(key, blob)
+
+
+def write(path: Path | None, key: str, payload: bytes) -> bool:
+    """Store ``payload`` for ``key`` at ``path``; False where that cannot be done.
+
+    The blob goes to a temporary file beside ``path`` and is moved into place, so a reader in
+    another process sees the old blob or the new one, never half of one."""
+    if path is None:
+        return False
+    import tempfile
+
+    tmp = None
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+        with os.fdopen(fd, "wb") as f:
+            f.write(encode(key, payload))
+        os.replace(tmp, path)
+    except OSError:
+        if tmp is not None:
+            try:
+                os.unlink(tmp)
+            except OSError:
+                pass
+        return False
+    return True
