@@ -11,8 +11,8 @@ from __future__ import annotations
 
 import argparse
 from collections.abc import Callable, Sequence
-from dataclasses import replace
 
+from cgpy.core.dataclass import replace
 from cgpy.core.diagnostics import CgError, Diagnostic
 from cgpy.runtime.options import BACKENDS, GPU_MODELS, PRECISION_CHOICES, RenderOptions, reword
 from cgpy.runtime.quality import QUALITIES

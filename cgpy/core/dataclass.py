@@ -1,35 +1,39 @@
-"""Dataclasses whose generated methods are compiled once per machine, not once per process.
+"""Dataclasses that cost almost nothing to define: cgpy's replacement for ``dataclasses``.
 
 ``dataclasses.dataclass`` writes each class's ``__init__``, ``__repr__`` and ``__eq__`` (and,
-when frozen, ``__setattr__``, ``__delattr__`` and ``__hash__``) as source text and compiles
-every one of them in every process: about 0.4 ms a class on the 2-core VM, and a ``cgpy
-compile`` defines some 140 classes (the syntax tree, the IR, the intrinsics table), which made
-their creation the largest part of its start-up.  ``dataclass`` here asks the standard decorator
-for the fields only (``init``, ``repr`` and ``eq`` off, so ``dataclasses.fields``, ``replace`` and
-``is_dataclass`` see an ordinary dataclass) and writes the same methods from the same kind of
-text, with the same behaviour and speed; but each text is compiled once, its code object kept in
-cgpy's cache (``core/cache.py``, keyed by the text itself and the interpreter's version), and a
-later process only runs it.  Where the cache cannot be read or written, texts are compiled as
-the standard decorator would compile them.
+when frozen, ``__setattr__``, ``__delattr__`` and ``__hash__``) as source text and compiles it
+in every process, and importing ``dataclasses`` imports ``inspect`` (with ``ast``, ``dis`` and
+``tokenize``).  A ``cgpy compile`` defines some 140 dataclasses (the syntax tree, the IR, the
+intrinsics table); on the 2-core VM their creation was the largest part of its start-up.
 
-Only the options cgpy uses are taken over (``eq``, ``frozen``); a class that asks for anything
-else, or uses ``InitVar`` or ``KW_ONLY``, goes to the standard decorator unchanged.  The type
-checker sees ``dataclasses.dataclass`` itself.  One difference is kept on purpose: the standard
-decorator is told ``frozen=False`` (so it writes no methods), which means a *standard* frozen
-dataclass cannot subclass a frozen class made here; within cgpy every class uses this module,
-which checks that frozen and non-frozen classes are not mixed in one hierarchy.
+``dataclass`` here writes the same methods from the same kind of text, so instances behave and
+run exactly as the standard decorator's would; but each text is compiled once per machine: its
+code object is kept in cgpy's cache (``core/cache.py``), keyed by the text itself and the
+interpreter's version, and later processes only run it.  Where the cache cannot be read or
+written, the texts are compiled in memory as the standard decorator would compile them.
+
+``fields``, ``replace`` and ``is_dataclass`` work on these classes and on standard ones.  The
+standard library sees ordinary dataclasses too: ``__dataclass_fields__`` and
+``__dataclass_params__`` are made (importing ``dataclasses``) the first time something asks for
+them, so ``dataclasses.fields``, ``replace``, ``asdict`` and standard subclasses work.
+
+Only what cgpy uses is taken over: ``eq``, ``frozen``, fields with ``default``,
+``default_factory``, ``init``, ``repr``, ``hash``, ``compare`` and ``metadata``, ``ClassVar``
+annotations and ``__post_init__``.  A class that asks for more (another option, ``InitVar``,
+``KW_ONLY``, ``kw_only``) goes to the standard decorator unchanged.  The type checker sees the
+standard names themselves.
 """
 
 from __future__ import annotations
 
+import abc
 import atexit
 import builtins
-import dataclasses
 import marshal
 import reprlib
 import sys
-from dataclasses import MISSING, FrozenInstanceError
-from dataclasses import field as field
+import types
+import typing
 from pathlib import Path
 from types import CodeType
 from typing import TYPE_CHECKING, Any
@@ -40,8 +44,16 @@ from cgpy.core import cache
 FORMAT = 1
 #: past this many texts in the cache file, it keeps only those the writing process used
 MAX_ENTRIES = 4096
-#: what this module's own classes carry, with their frozenness
-_MARK = "__cgpy_frozen__"
+
+
+class _Missing:
+    def __repr__(self) -> str:
+        return "MISSING"
+
+
+#: no default given (this module's own sentinel; ``dataclasses.MISSING`` is not imported)
+MISSING: Any = _Missing()
+
 
 class _Factory:
     """The default of a parameter whose field has a ``default_factory``."""
@@ -51,6 +63,66 @@ class _Factory:
 
 
 _HAS_FACTORY = _Factory()
+
+
+class Field:
+    """One field: what ``dataclasses.Field`` records, for the options taken over here."""
+
+    __slots__ = (
+        "name", "type", "default", "default_factory", "init", "repr", "hash", "compare",
+        "metadata", "kw_only",
+    )  # fmt: skip
+
+    def __init__(
+        self,
+        default: Any = MISSING,
+        default_factory: Any = MISSING,
+        init: bool = True,
+        repr: bool = True,
+        hash: bool | None = None,
+        compare: bool = True,
+        metadata: Any = None,
+        kw_only: Any = MISSING,
+    ) -> None:
+        if default is not MISSING and default_factory is not MISSING:
+            raise ValueError("cannot specify both default and default_factory")
+        self.name: str = ""
+        self.type: Any = None
+        self.default = default
+        self.default_factory = default_factory
+        self.init = init
+        self.repr = repr
+        self.hash = hash
+        self.compare = compare
+        self.metadata = types.MappingProxyType(metadata if metadata is not None else {})
+        self.kw_only = kw_only
+
+    def options(self) -> dict[str, Any]:
+        """The arguments of ``field()`` that make this field (for the standard library)."""
+        given: dict[str, Any] = {
+            "init": self.init,
+            "repr": self.repr,
+            "hash": self.hash,
+            "compare": self.compare,
+            "metadata": dict(self.metadata) or None,
+        }
+        if self.default is not MISSING:
+            given["default"] = self.default
+        if self.default_factory is not MISSING:
+            given["default_factory"] = self.default_factory
+        if self.kw_only is not MISSING:
+            given["kw_only"] = self.kw_only
+        return given
+
+    def __repr__(self) -> str:
+        return (
+            f"Field(name={self.name!r},type={self.type!r},default={self.default!r},"
+            f"default_factory={self.default_factory!r},init={self.init!r},repr={self.repr!r},"
+            f"hash={self.hash!r},compare={self.compare!r},metadata={self.metadata!r})"
+        )
+
+
+# ----------------------------------------------------------------------------- compiled texts
 
 
 class _CodeCache:
@@ -115,7 +187,111 @@ class _CodeCache:
 CODES = _CodeCache()
 
 
-def _doc(cls: type, fields: tuple[dataclasses.Field[Any], ...]) -> str:
+# ----------------------------------------------------------------------------- fields
+
+
+def _is_classvar(cls: type, annotation: object) -> bool:
+    """Whether a class's annotation is ``ClassVar[...]`` (written as text, or an object)."""
+    if not isinstance(annotation, str):
+        return annotation is typing.ClassVar or typing.get_origin(annotation) is typing.ClassVar
+    if "ClassVar" not in annotation:
+        return False
+    head = annotation.split("[", 1)[0].strip()
+    module = sys.modules.get(cls.__module__)
+    names = vars(module) if module is not None else {}
+    if "." in head:
+        prefix, _, name = head.rpartition(".")
+        return name == "ClassVar" and names.get(prefix.strip()) is typing
+    return names.get(head) is typing.ClassVar
+
+
+def _needs_standard(cls: type) -> bool:
+    """Whether the class uses what only the standard decorator does (InitVar, KW_ONLY)."""
+    notes = cls.__dict__.get("__annotations__", {})
+    return any(
+        "InitVar" in text or "KW_ONLY" in text
+        for text in (n if isinstance(n, str) else repr(n) for n in notes.values())
+    ) or any(isinstance(v, Field) and v.kw_only is not MISSING for v in cls.__dict__.values())
+
+
+def _collect(cls: type, frozen: bool) -> dict[str, Field]:
+    """The fields of ``cls``, its bases' first, as the standard decorator orders them."""
+    found: dict[str, Field] = {}
+    frozen_bases: list[bool] = []
+    for base in cls.__mro__[-1:0:-1]:
+        own: tuple[Field, ...] | None = base.__dict__.get("__cgpy_fields__")
+        if own is not None:
+            frozen_bases.append(base.__dict__["__cgpy_frozen__"])
+        elif "__dataclass_fields__" in base.__dict__:  # a standard dataclass
+            import dataclasses
+
+            own = tuple(_from_standard(f) for f in dataclasses.fields(base))
+            frozen_bases.append(bool(base.__dict__["__dataclass_params__"].frozen))
+        for f in own or ():
+            found[f.name] = f
+    if frozen_bases:
+        if any(frozen_bases) and not frozen:
+            raise TypeError("cannot inherit non-frozen dataclass from a frozen one")
+        if not any(frozen_bases) and frozen:
+            raise TypeError("cannot inherit frozen dataclass from a non-frozen one")
+    notes: dict[str, Any] = cls.__dict__.get("__annotations__", {})
+    for name, annotation in notes.items():
+        if _is_classvar(cls, annotation):
+            if isinstance(cls.__dict__.get(name), Field):
+                raise TypeError(f"field {name} cannot be a ClassVar with field()")
+            continue
+        default = getattr(cls, name, MISSING)
+        if isinstance(default, Field):
+            f = default
+        else:
+            if isinstance(default, types.MemberDescriptorType):
+                default = MISSING  # a slot, not a default
+            f = Field(default=default)
+        f.name, f.type = name, annotation
+        if f.default is not MISSING and f.default.__class__.__hash__ is None:
+            raise ValueError(
+                f"mutable default {type(f.default)} for field {name} is not allowed: "
+                "use default_factory"
+            )
+        found[name] = f
+        if isinstance(cls.__dict__.get(name), Field):
+            if f.default is MISSING:
+                delattr(cls, name)
+            else:
+                setattr(cls, name, f.default)
+    for name, value in cls.__dict__.items():
+        if isinstance(value, Field) and name not in notes:
+            raise TypeError(f"{name!r} is a field but has no type annotation")
+    return found
+
+
+def _from_standard(f: Any) -> Field:
+    """This module's record of a ``dataclasses.Field`` (from a standard base class)."""
+    mine = Field(
+        default=f.default if f.default is not _std_missing() else MISSING,
+        default_factory=(
+            f.default_factory if f.default_factory is not _std_missing() else MISSING
+        ),
+        init=f.init,
+        repr=f.repr,
+        hash=f.hash,
+        compare=f.compare,
+        metadata=f.metadata,
+    )
+    mine.name, mine.type = f.name, f.type
+    return mine
+
+
+def _std_missing() -> Any:
+    import dataclasses
+
+    return dataclasses.MISSING
+
+
+# ----------------------------------------------------------------------------- methods
+
+
+def _doc(cls: type, fields: tuple[Field, ...]) -> str:
     """A doc string like the standard decorator's: the class and its ``__init__``'s parameters."""
     words = []
     for f in fields:
@@ -131,11 +307,7 @@ def _doc(cls: type, fields: tuple[dataclasses.Field[Any], ...]) -> str:
 
 
 def _methods(
-    cls: type,
-    fields: tuple[dataclasses.Field[Any], ...],
-    eq: bool,
-    frozen: bool,
-    implicit_hash: bool,
+    cls: type, fields: tuple[Field, ...], eq: bool, frozen: bool, implicit_hash: bool
 ) -> tuple[str, dict[str, Any], list[str]]:
     """The text of ``__create_fn__``, which returns the methods ``cls`` lacks; the values of its
     parameters; the methods' names.  The text names fields, never values, so classes of one
@@ -188,8 +360,8 @@ def _methods(
         body.append("def __repr__(self):")
         body.append(f'    return self.__class__.__qualname__ + f"({shown})"')
         names.append("__repr__")
-    compared = [f.name for f in fields if f.compare]
     if eq and "__eq__" not in own:
+        compared = [f.name for f in fields if f.compare]
         mine = "".join(f"self.{n}," for n in compared)
         theirs = "".join(f"other.{n}," for n in compared)
         body.append("def __eq__(self, other):")
@@ -198,16 +370,16 @@ def _methods(
         body.append("    return NotImplemented")
         names.append("__eq__")
     if frozen:
+        listed = "{" + ", ".join(repr(f.name) for f in fields) + "}" if fields else "()"
+        env["__dataclass_error__"] = _frozen_error
         for method, verb, args in (
             ("__setattr__", "assign to", "name, value"),
             ("__delattr__", "delete", "name"),
         ):
             if method in own:
                 raise TypeError(f"Cannot overwrite attribute {method} in class {cls.__name__}")
-            listed = "{" + ", ".join(repr(f.name) for f in fields) + "}" if fields else "()"
             body.append(f"def {method}(self, {args}):")
             body.append(f"    if type(self) is __dataclass_cls__ or name in {listed}:")
-            env["__dataclass_error__"] = FrozenInstanceError
             body.append(f'        raise __dataclass_error__(f"cannot {verb} field {{name!r}}")')
             body.append(f"    super(__dataclass_cls__, self).{method}({args})")
             names.append(method)
@@ -229,63 +401,156 @@ def _hash_is_implicit(cls: type) -> bool:
     return class_hash is MISSING or (class_hash is None and "__eq__" in cls.__dict__)
 
 
-def _uses_standard_only(cls: type) -> bool:
-    """Whether the class needs what only the standard decorator does (InitVar, KW_ONLY)."""
-    notes = cls.__dict__.get("__annotations__", {})
-    return any(
-        "InitVar" in text or "KW_ONLY" in text
-        for text in (n if isinstance(n, str) else repr(n) for n in notes.values())
-    )
+# ----------------------------------------------------------------------------- the standard view
+
+
+class _StandardView:
+    """``__dataclass_fields__`` or ``__dataclass_params__`` (``which``) of a class made here,
+    made by the standard library (from a stand-in class with the same fields) when first asked
+    for; both then replace their views in the class."""
+
+    def __init__(self, owner: type, which: str) -> None:
+        self.owner = owner
+        self.which = which
+
+    def __get__(self, obj: object, objtype: type | None = None) -> Any:
+        import dataclasses
+
+        owner = self.owner
+        notes: dict[str, Any] = {}
+        space: dict[str, Any] = {"__annotations__": notes, "__module__": owner.__module__}
+        for f in owner.__dict__["__cgpy_fields__"]:
+            notes[f.name] = f.type
+            space[f.name] = dataclasses.field(**f.options())
+        stand_in: Any = dataclasses.dataclass(
+            type(owner.__name__, (), space), init=False, repr=False, eq=False
+        )
+        params = stand_in.__dataclass_params__
+        params.init = params.repr = True
+        params.eq = owner.__dict__["__cgpy_eq__"]
+        params.frozen = owner.__dict__["__cgpy_frozen__"]
+        made = {"__dataclass_fields__": dict(stand_in.__dataclass_fields__),
+                "__dataclass_params__": params}  # fmt: skip
+        for name, value in made.items():
+            type.__setattr__(owner, name, value)
+        return made[self.which]
+
+
+def _frozen_error(message: str) -> AttributeError:
+    """The standard library's FrozenInstanceError (``except dataclasses.FrozenInstanceError``
+    catches it), imported only when an assignment to a frozen field is refused."""
+    import dataclasses
+
+    return dataclasses.FrozenInstanceError(message)
+
+
+# ----------------------------------------------------------------------------- the decorator
 
 
 def _process(cls: type, eq: bool, frozen: bool) -> type:
-    for base in cls.__mro__[1:]:
-        base_frozen = base.__dict__.get(_MARK)
-        if base_frozen is not None and base_frozen != frozen:
-            which = "frozen" if frozen else "non-frozen"
-            raise TypeError(f"cannot inherit {which} dataclass {cls.__name__} from a "
-                            f"{'frozen' if base_frozen else 'non-frozen'} one")  # fmt: skip
     implicit_hash = _hash_is_implicit(cls)
+    fields = tuple(_collect(cls, frozen).values())
+    made: dict[str, Any] = {"__cgpy_fields__": fields, "__cgpy_frozen__": frozen, "__cgpy_eq__": eq}
+    for which in ("__dataclass_fields__", "__dataclass_params__"):
+        made[which] = _StandardView(cls, which)
+    if "__match_args__" not in cls.__dict__:
+        made["__match_args__"] = tuple(f.name for f in fields if f.init)
     if not cls.__doc__:
-        cls.__doc__ = cls.__name__  # the real one below; this spares the standard decorator
-        # its inspect.signature() of the class
-        documented = False
-    else:
-        documented = True
-    dataclasses.dataclass(cls, init=False, repr=False, eq=False)
-    fields = dataclasses.fields(cls)  # type: ignore[arg-type]
-    if any(f.kw_only is True for f in fields):
-        raise TypeError(f"{cls.__name__}: keyword-only fields need dataclasses.dataclass")
-    if not documented:
         cls.__doc__ = _doc(cls, fields)
     text, env, names = _methods(cls, fields, eq, frozen, implicit_hash)
     scope: dict[str, Any] = {"__builtins__": builtins}
     exec(CODES.code(text), scope)
-    made = scope["__create_fn__"](**env)
-    for name, fn in zip(names, made, strict=True):
+    for name, fn in zip(names, scope["__create_fn__"](**env), strict=True):
         fn.__qualname__ = f"{cls.__qualname__}.{name}"
-        if name == "__repr__":
-            fn = reprlib.recursive_repr("...")(fn)
-        setattr(cls, name, fn)
+        made[name] = reprlib.recursive_repr("...")(fn) if name == "__repr__" else fn
     if eq and not frozen and implicit_hash:
-        cls.__hash__ = None  # type: ignore[assignment]
-    setattr(cls, _MARK, frozen)
+        made["__hash__"] = None
+    for name, value in made.items():
+        setattr(cls, name, value)
+    abc.update_abstractmethods(cls)
     return cls
+
+
+def _standard(cls: type, options: dict[str, Any]) -> type:
+    """The standard decorator on ``cls`` (fields made with this module's ``field`` first
+    turned into standard ones)."""
+    import dataclasses
+
+    for name, value in list(cls.__dict__.items()):
+        if isinstance(value, Field):
+            setattr(cls, name, dataclasses.field(**value.options()))
+    made: type = dataclasses.dataclass(cls, **options)
+    return made
 
 
 if TYPE_CHECKING:
     from dataclasses import dataclass as dataclass
+    from dataclasses import field as field
+    from dataclasses import fields as fields
+    from dataclasses import is_dataclass as is_dataclass
+    from dataclasses import replace as replace
 else:
 
     def dataclass(cls=None, /, *, eq=True, frozen=False, **options):
-        """``dataclasses.dataclass`` with its methods' code cached (see the module's doc)."""
+        """``dataclasses.dataclass``, its methods' code cached (see the module's doc)."""
 
         def wrap(c):
-            if options or _uses_standard_only(c):
-                return dataclasses.dataclass(c, eq=eq, frozen=frozen, **options)
+            if options or _needs_standard(c):
+                return _standard(c, {"eq": eq, "frozen": frozen, **options})
             return _process(c, eq, frozen)
 
         return wrap if cls is None else wrap(cls)
 
+    def field(**options):
+        """``dataclasses.field``: a field's default, factory and options."""
+        return Field(**options)
 
-__all__ = ["dataclass", "field"]
+    def _own(cls):
+        """The class in ``cls``'s MRO that holds its fields: (it, made here?), or None."""
+        for c in cls.__mro__:
+            if "__cgpy_fields__" in c.__dict__:
+                return c, True
+            if "__dataclass_fields__" in c.__dict__:
+                return c, False
+        return None
+
+    def is_dataclass(obj):
+        """``dataclasses.is_dataclass``."""
+        cls = obj if isinstance(obj, type) else type(obj)
+        return _own(cls) is not None
+
+    def fields(class_or_instance):
+        """``dataclasses.fields``: the fields of a dataclass or of an instance of one."""
+        cls = class_or_instance if isinstance(class_or_instance, type) else type(class_or_instance)
+        found = _own(cls)
+        if found is None:
+            raise TypeError("must be called with a dataclass type or instance")
+        if found[1]:
+            return found[0].__dict__["__cgpy_fields__"]
+        import dataclasses
+
+        return dataclasses.fields(class_or_instance)
+
+    def replace(obj, /, **changes):
+        """``dataclasses.replace``: a copy of ``obj`` with ``changes``."""
+        found = None if isinstance(obj, type) else _own(type(obj))
+        if found is None:
+            raise TypeError("replace() should be called on dataclass instances")
+        if not found[1]:
+            import dataclasses
+
+            return dataclasses.replace(obj, **changes)
+        for f in found[0].__dict__["__cgpy_fields__"]:
+            if not f.init:
+                if f.name in changes:
+                    raise ValueError(
+                        f"field {f.name} is declared with init=False, it cannot be specified "
+                        "with replace()"
+                    )
+                continue
+            if f.name not in changes:
+                changes[f.name] = getattr(obj, f.name)
+        return obj.__class__(**changes)
+
+
+__all__ = ["dataclass", "field", "fields", "is_dataclass", "replace"]

@@ -10,9 +10,7 @@ float's initializer) is an error here, located.
 
 from __future__ import annotations
 
-from dataclasses import replace
-
-from cgpy.core.dataclass import dataclass, field
+from cgpy.core.dataclass import dataclass, field, replace
 from cgpy.core.diagnostics import DiagnosticBag
 from cgpy.frontend import ast
 

@@ -15,9 +15,9 @@ their per-node dispatch and use these helpers for the generic parts.
 
 from __future__ import annotations
 
-import dataclasses
 from collections.abc import Iterator
 
+from cgpy.core import dataclass as dc
 from cgpy.ir import nodes as ir
 
 #: fields that never hold a child node (types, spans, variables, callees, overload records)
@@ -34,8 +34,8 @@ def _child_fields(cls: type) -> tuple[str, ...]:
     fields = _CHILD_FIELDS.get(cls)
     if fields is None:
         fields = ()
-        if dataclasses.is_dataclass(cls):
-            fields = tuple(f.name for f in dataclasses.fields(cls) if f.name not in _SKIP)
+        if dc.is_dataclass(cls):
+            fields = tuple(f.name for f in dc.fields(cls) if f.name not in _SKIP)
         _CHILD_FIELDS[cls] = fields
     return fields
 

@@ -79,7 +79,7 @@ class Supersampled:
     def render_result(self, frame: Frame) -> RenderResult:
         """The inner result filtered down: colour averaged, a pixel covered where any of its
         samples is, depth the nearest sample's."""
-        from dataclasses import replace
+        from cgpy.core.dataclass import replace
 
         r = self.inner.render_result(frame)
         k = self.k

@@ -9,9 +9,9 @@ goes on with the next one.
 
 from __future__ import annotations
 
-import dataclasses
 import re
 
+from cgpy.core import dataclass as dc
 from cgpy.core.diagnostics import DiagnosticBag
 from cgpy.core.source import Span
 from cgpy.frontend import ast
@@ -678,7 +678,7 @@ def _has_return(body: ast.Node) -> bool:
         if isinstance(n, list):
             stack.extend(n)
         elif isinstance(n, ast.Stmt):
-            stack.extend(getattr(n, f.name) for f in dataclasses.fields(n))
+            stack.extend(getattr(n, f.name) for f in dc.fields(n))
     return False
 
 

@@ -8,8 +8,7 @@ then emits without it), so they warn (W2101) and leave the interface.
 
 from __future__ import annotations
 
-from dataclasses import replace
-
+from cgpy.core.dataclass import replace
 from cgpy.core.diagnostics import DiagnosticBag
 from cgpy.ir import nodes as ir
 from cgpy.ir.types import ScalarType, Type, VectorType, component_count

@@ -121,10 +121,10 @@ NV_gpu_program5), and pack_*/unpack_* (NV fp30+ only; GLSL 330 lacks the half pa
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import replace
 from functools import cache
 from typing import Any
 
+from cgpy.core.dataclass import replace
 from cgpy.core.lazy import numpy as np
 from cgpy.ir.nodes import Stage
 from cgpy.ir.types import Type

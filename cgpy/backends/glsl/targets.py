@@ -36,12 +36,12 @@ A new target is a ``Target(...)`` (usually ``dataclasses.replace`` of one of the
 
 from __future__ import annotations
 
-import dataclasses
 from collections.abc import Callable, Mapping
 
 from cgpy.backends.glsl.hostnames import HostNames
 from cgpy.backends.glsl.libretro import RetroArchNames
 from cgpy.backends.glsl.names import RESERVED
+from cgpy.core import dataclass as dc
 from cgpy.core.dataclass import dataclass, field
 from cgpy.ir.nodes import Stage
 from cgpy.ir.types import SamplerKind
@@ -352,7 +352,7 @@ GLSL_RETROARCH = Target(
 #: RetroArch's slang drivers (Vulkan, D3D, Metal, GL core) compile ``#version 450`` to SPIR-V;
 #: uniforms are members of one UBO (set 0, binding 0) and one push-constant block, textures
 #: combined image samplers at set 0, bindings from 1
-SLANG = dataclasses.replace(
+SLANG = dc.replace(
     GLSL_VULKAN,
     name="slang",
     title="RetroArch slang (Vulkan GLSL 450)",
@@ -373,7 +373,7 @@ def feeding_geometry(target: Target) -> Target:
     program's outputs, which have the usual names)."""
     if target.feeds_geometry:
         return target
-    from dataclasses import replace
+    from cgpy.core.dataclass import replace
 
     return replace(
         target, name=f"{target.name}+gs", title=f"{target.title}, before a geometry stage",

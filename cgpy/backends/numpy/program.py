@@ -12,7 +12,6 @@ from __future__ import annotations
 import linecache
 import math
 from collections.abc import Mapping
-from dataclasses import replace
 from types import SimpleNamespace
 from typing import Any
 
@@ -23,6 +22,7 @@ from cgpy.backends.numpy.emit import EmitResult
 from cgpy.backends.numpy.geometry import GeometryOutput, assemble
 from cgpy.backends.numpy.trace import traced_intrinsic, wants_lookup
 from cgpy.backends.numpy.values import value_shape, zero_code
+from cgpy.core.dataclass import replace
 from cgpy.core.diagnostics import error
 from cgpy.core.source import Span
 from cgpy.ir import nodes as ir

@@ -19,7 +19,6 @@ pass converts (``write_output``).
 
 from __future__ import annotations
 
-import dataclasses
 from pathlib import Path
 
 from cgpy.api import CompiledProgram
@@ -27,6 +26,7 @@ from cgpy.backends.glsl.hostblocks import declare_host
 from cgpy.backends.glsl.libretro import UNFED, RetroArchNames
 from cgpy.backends.glsl.reflection import GlslOutput
 from cgpy.backends.glsl.targets import RETROARCH_TARGETS
+from cgpy.core import dataclass as dc
 from cgpy.core.dataclass import dataclass, field
 from cgpy.core.diagnostics import CgError, Diagnostic, DiagnosticBag, Severity, error
 from cgpy.core.source import SourceRegistry
@@ -188,7 +188,7 @@ def convert_pass(
         luts=frozenset(lut.name for lut in chain.luts),
         parameters=frozenset(params),
     )
-    target = dataclasses.replace(RETROARCH_TARGETS[to], names=names)
+    target = dc.replace(RETROARCH_TARGETS[to], names=names)
     outputs: list[GlslOutput] = []
     for program, (entry, stage) in zip(programs, entries, strict=True):
         try:

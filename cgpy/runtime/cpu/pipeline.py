@@ -53,13 +53,12 @@ each varying (F,4) in ``float_dtype``, ``"WPOS"`` (F,4) and ``"FACE"`` (F,); ``b
 from __future__ import annotations
 
 from collections.abc import Callable, Iterable, Mapping, Sequence
-from dataclasses import replace
 
 import numpy as np
 from numpy.typing import DTypeLike
 
 from cgpy.backends.numpy.quads import LANES, OFFSETS
-from cgpy.core.dataclass import dataclass, field
+from cgpy.core.dataclass import dataclass, field, replace
 from cgpy.runtime.cpu import clip, fragment_ops, raster
 from cgpy.runtime.host.render_state import (
     Face,

@@ -459,8 +459,7 @@ class CPUEffectRenderer(EffectRenderer):
             if runner.last_report is not None:
                 reports.append(runner.last_report)
         assert fb is not None
-        from dataclasses import replace
-
+        from cgpy.core.dataclass import replace
         from cgpy.runtime.nonfinite import merge
 
         report = merge(reports)

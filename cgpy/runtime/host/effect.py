@@ -29,14 +29,13 @@ runner that draws:
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping
-from dataclasses import replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from cgpy.api import pass_statements
-from cgpy.core.dataclass import dataclass, field
+from cgpy.core.dataclass import dataclass, field, replace
 from cgpy.core.diagnostics import CgError, Diagnostic, Severity, error
 from cgpy.ir.effect import EffectStage
 from cgpy.ir.types import ArrayType, SamplerType, component_count

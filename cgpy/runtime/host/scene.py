@@ -23,11 +23,10 @@ from __future__ import annotations
 import os
 import re
 import tomllib
-from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-from cgpy.core.dataclass import dataclass, field
+from cgpy.core.dataclass import dataclass, field, replace
 from cgpy.core.diagnostics import CgError, Diagnostic, Severity, error
 from cgpy.core.source import Span
 from cgpy.runtime.assets.meshes import BUILTIN_MESHES, MESH_ATTRIBUTES

@@ -18,12 +18,11 @@ from __future__ import annotations
 
 import math
 import re
-from dataclasses import replace
 from enum import Enum
 
 import numpy as np
 
-from cgpy.core.dataclass import dataclass, field
+from cgpy.core.dataclass import dataclass, field, replace
 
 Matrix = np.ndarray
 

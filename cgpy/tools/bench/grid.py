@@ -18,9 +18,8 @@ at the same size as the configuration it scores.
 from __future__ import annotations
 
 import math
-from dataclasses import replace
 
-from cgpy.core.dataclass import dataclass
+from cgpy.core.dataclass import dataclass, replace
 
 BACKENDS = ("gpu", "numpy")
 PRECISIONS = ("float16", "float32", "float64")

@@ -36,7 +36,6 @@ from __future__ import annotations
 import math
 import tempfile
 from collections.abc import Sequence
-from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -44,7 +43,7 @@ import numpy as np
 
 import cgpy
 from cgpy.backends.numpy.backend import load
-from cgpy.core.dataclass import dataclass, field
+from cgpy.core.dataclass import dataclass, field, replace
 from cgpy.ir.nodes import Stage
 from cgpy.runtime.assets import teapot_data as td
 from cgpy.runtime.assets.images import write_png
