@@ -10,7 +10,6 @@ from cgpy.core.dataclass import dataclass, field
 from cgpy.core.diagnostics import CgError, Diagnostic, DiagnosticBag, error
 from cgpy.core.source import SourceRegistry
 from cgpy.core.stack import run_deep
-from cgpy.ir import effect as fx
 from cgpy.ir import nodes as ir
 from cgpy.ir.nodes import InterfaceVar, Stage  # the field `ir` hides the module in the class
 
@@ -20,6 +19,7 @@ if TYPE_CHECKING:
     from cgpy.frontend import ast
     from cgpy.frontend.effect import EffectSyntax
     from cgpy.frontend.pragmas import PragmaParameter
+    from cgpy.ir import effect as fx
 
 
 @dataclass

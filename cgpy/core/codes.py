@@ -18,17 +18,10 @@ meaning gets a new code.
 from __future__ import annotations
 
 import sys
-from enum import Enum
 from typing import Literal, get_args
 
 from cgpy.core.dataclass import dataclass
-
-
-class Severity(Enum):
-    ERROR = "error"
-    WARNING = "warning"
-    NOTE = "note"
-
+from cgpy.core.severity import Severity as Severity
 
 #: how an example is meant: ``cg`` a Cg program that ``cgpy.compile`` rejects (or warns about),
 #: ``glsl`` a Cg program whose GLSL emission fails, ``python`` Python that raises it, ``cmd`` a

@@ -9,8 +9,8 @@ implicit truncation).
 
 from __future__ import annotations
 
-from cgpy.core.codes import CODES, Severity
 from cgpy.core.dataclass import dataclass, field
+from cgpy.core.severity import Severity
 from cgpy.core.source import SourceRegistry, Span
 
 __all__ = ["CgError", "Diagnostic", "DiagnosticBag", "Severity", "error"]
@@ -25,6 +25,9 @@ class Diagnostic:
     notes: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
+        # the registry is read with the first diagnostic: a clean compile never loads it
+        from cgpy.core.codes import CODES
+
         registered = CODES.get(self.code)
         if registered is None:
             raise ValueError(f"diagnostic code {self.code} is not registered in cgpy/core/codes.py")
