@@ -11,11 +11,28 @@ process builds in memory: a cache never decides whether cgpy works, only how fas
 
 from __future__ import annotations
 
-import hashlib
 import os
 from pathlib import Path
+from typing import Any
 
 MAGIC = b"cgpy-cache\n"
+
+
+def _sha256_type() -> Any:
+    """SHA-256 from CPython's built-in module where it has one: ``hashlib`` would load OpenSSL
+    first (3 ms of CPU and 10-20 ms of wall time on the 2-core VM, in every process), for the
+    same digest."""
+    try:
+        from _sha2 import sha256  # type: ignore[import-not-found]  # CPython 3.12+
+    except ImportError:
+        try:
+            from _sha256 import sha256  # type: ignore[import-not-found]  # CPython 3.11
+        except ImportError:
+            from hashlib import sha256
+    return sha256
+
+
+sha256 = _sha256_type()
 
 
 def cache_dir() -> Path | None:
@@ -31,7 +48,7 @@ def cache_dir() -> Path | None:
 
 
 def encode(key: str, payload: bytes) -> bytes:
-    header = f"{key}\n{hashlib.sha256(payload).hexdigest()}\n".encode()
+    header = f"{key}\n{sha256(payload).hexdigest()}\n".encode()
     return MAGIC + header + payload
 
 
@@ -43,7 +60,7 @@ def decode(key: str, blob: bytes) -> bytes | None:
     if len(parts) != 3 or parts[0] != key.encode():
         return None
     payload = parts[2]
-    if hashlib.sha256(payload).hexdigest().encode() != parts[1]:
+    if sha256(payload).hexdigest().encode() != parts[1]:
         return None
     return payload
 

@@ -11,12 +11,12 @@ process and nothing is written.  Building imports Lark; loading a good cache doe
 
 from __future__ import annotations
 
-import hashlib
 import marshal
-import os
 from pathlib import Path
 from typing import Any
 
+from cgpy.core.cache import cache_dir as cache_dir
+from cgpy.core.cache import sha256
 from cgpy.core.diagnostics import CgError
 from cgpy.core.files import write_atomically
 from cgpy.frontend.lalr import FORMAT
@@ -26,20 +26,8 @@ MAGIC = b"cgpy-lalr\n"
 
 def grammar_key(grammar_text: str) -> str:
     """What a cache must have been built from: the grammar's hash and the tables' format."""
-    digest = hashlib.sha256(grammar_text.encode()).hexdigest()
+    digest = sha256(grammar_text.encode()).hexdigest()
     return f"{digest}-f{FORMAT}"
-
-
-def cache_dir() -> Path | None:
-    """The folder for cached tables, or None if no candidate is set."""
-    explicit = os.environ.get("CGPY_CACHE_DIR")
-    if explicit:
-        return Path(explicit)
-    xdg = os.environ.get("XDG_CACHE_HOME")
-    if xdg:
-        return Path(xdg) / "cgpy"
-    home = os.environ.get("HOME")
-    return Path(home) / ".cache" / "cgpy" if home else None
 
 
 def cache_file(grammar_text: str, folder: Path | None = None) -> Path | None:
@@ -51,7 +39,7 @@ def cache_file(grammar_text: str, folder: Path | None = None) -> Path | None:
 
 def encode(key: str, data: dict[str, Any]) -> bytes:
     payload = marshal.dumps(data)
-    header = f"{key}\n{hashlib.sha256(payload).hexdigest()}\n".encode()
+    header = f"{key}\n{sha256(payload).hexdigest()}\n".encode()
     return MAGIC + header + payload
 
 
@@ -63,7 +51,7 @@ def decode(key: str, blob: bytes) -> dict[str, Any] | None:
     if len(lines) != 3 or lines[0].decode(errors="replace") != key:
         return None
     payload = lines[2]
-    if hashlib.sha256(payload).hexdigest().encode() != lines[1]:
+    if sha256(payload).hexdigest().encode() != lines[1]:
         return None
     try:
         data = marshal.loads(payload)

@@ -11,7 +11,6 @@ a target (``targets.Target.reserved``) may add its own words, which its ``Namer`
 
 from __future__ import annotations
 
-import hashlib
 import re
 
 _KEYWORDS = """
@@ -107,7 +106,10 @@ def safe(name: str, reserved: frozenset[str] = RESERVED) -> str:
         out = _squash(PREFIX + name) if name else PREFIX + "anon"
     if len(out) > MAX_NAME:
         # a cg_ name, so no user name can be spelled the same; the hash keeps long names that
-        # share their head apart (Namer.fresh makes any remaining clash unique)
+        # share their head apart (Namer.fresh makes any remaining clash unique); hashlib
+        # (OpenSSL) is loaded here, the rare case, not by every compile
+        import hashlib
+
         digest = hashlib.sha256(name.encode()).hexdigest()[:16]
         head = _squash(PREFIX + name)[: MAX_NAME - len(digest) - 1].rstrip("_")
         out = f"{head}_{digest}"
