@@ -1,0 +1,357 @@
+"""Start-up: what a ``cgpy compile`` process imports, and the caches that make it start fast.
+
+Structural, not timed (the speed itself is measured by benchmarks/compile.py):
+
+* a fresh ``cgpy compile`` of a plain program imports none of the modules it does not use
+  (NumPy, moderngl, Pillow, Lark and pcpp, ``dataclasses`` and ``inspect``, OpenSSL's
+  ``hashlib``, the diagnostics registry, the effect, runtime, NumPy-backend, oracle and format
+  packages), once its caches exist; with no caches it still writes the same GLSL;
+* ``cgpy.core.dataclass`` makes classes that behave as the standard decorator's (methods,
+  errors, ``dataclasses.fields``/``replace``/``asdict``, standard subclasses);
+* its code cache, and ``cgpy.core.cache`` under it, fall back safely: an unwritable folder, a
+  damaged, cut, foreign or stale file are ignored, the texts compiled in memory.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+from typing import Any, ClassVar
+
+import pytest
+from project_paths import ROOT
+
+from cgpy.core import cache
+from cgpy.core import dataclass as dc
+
+PROGRAM = ROOT / "shaders_cg" / "lab5" / "task4_fragment.cg"
+
+#: modules (and packages, with everything under them) a plain compile must not import
+NOT_ON_THE_COMPILE_PATH = (
+    "numpy", "moderngl", "PIL", "lark", "pcpp", "ply", "dataclasses", "inspect", "hashlib",
+    "_hashlib", "cgpy.core.codes", "cgpy.ir.effect", "cgpy.sema.effect",
+    "cgpy.stdlib.effect_states", "cgpy.runtime.host", "cgpy.runtime.gpu", "cgpy.runtime.cpu",
+    "cgpy.runtime.chain", "cgpy.runtime.assets", "cgpy.backends.numpy", "cgpy.oracle",
+    "cgpy.formats", "cgpy.tools",
+)  # fmt: skip
+
+#: runs ``cgpy compile`` in this process and prints the modules it imported, as JSON
+_COMPILE_AND_LIST = """
+import json, sys
+before = set(sys.modules)
+from cgpy.cli.main import main
+code = main(["compile", sys.argv[1], "-o", sys.argv[2]])
+print(json.dumps({"code": code, "modules": sorted(set(sys.modules) - before)}))
+"""
+
+
+def _compile_in_fresh_process(cache_dir: Path, out: Path) -> dict[str, Any]:
+    env = {k: v for k, v in os.environ.items() if not k.startswith("CGPY_")}
+    env["CGPY_CACHE_DIR"] = str(cache_dir)
+    env["PYTHONPATH"] = os.pathsep.join(filter(None, [str(ROOT), env.get("PYTHONPATH")]))
+    proc = subprocess.run(
+        [sys.executable, "-c", _COMPILE_AND_LIST, str(PROGRAM), str(out)],
+        capture_output=True,
+        text=True,
+        env=env,
+        cwd=ROOT,
+        timeout=300,
+    )
+    assert proc.returncode == 0, proc.stderr
+    result: dict[str, Any] = json.loads(proc.stdout.splitlines()[-1])
+    return result
+
+
+def _unwanted(modules: list[str], allowed: tuple[str, ...] = ()) -> list[str]:
+    return [
+        m
+        for m in modules
+        for banned in NOT_ON_THE_COMPILE_PATH
+        if banned not in allowed and (m == banned or m.startswith(banned + "."))
+    ]
+
+
+def test_a_compile_imports_only_what_it_uses(tmp_path: Path) -> None:
+    # the first process builds the caches (the parser's tables need Lark), the second loads them
+    cold = _compile_in_fresh_process(tmp_path / "cache", tmp_path / "cold.glsl")
+    assert cold["code"] == 0
+    # Lark builds the tables (and imports what it needs: inspect, hashlib, ...)
+    kept_out = ("numpy", "moderngl", "PIL")
+    lark_and_its_imports = tuple(
+        n for n in NOT_ON_THE_COMPILE_PATH if not n.startswith("cgpy") and n not in kept_out
+    )
+    assert _unwanted(cold["modules"], lark_and_its_imports) == []
+    written = sorted(p.name for p in (tmp_path / "cache").iterdir())
+    assert any(n.startswith("cg-lalr-") for n in written), written
+    assert any(n.startswith("dataclass-") for n in written), written
+    warm = _compile_in_fresh_process(tmp_path / "cache", tmp_path / "warm.glsl")
+    assert warm["code"] == 0
+    assert _unwanted(warm["modules"]) == []
+    assert "cgpy.frontend.parser" in warm["modules"]  # the check itself sees imports
+    assert (tmp_path / "warm.glsl").read_text() == (tmp_path / "cold.glsl").read_text()
+    assert "void main()" in (tmp_path / "warm.glsl").read_text()
+
+
+def test_an_unwritable_cache_folder_still_compiles(tmp_path: Path) -> None:
+    blocker = tmp_path / "file"
+    blocker.write_text("not a folder")
+    first = _compile_in_fresh_process(blocker / "cache", tmp_path / "a.glsl")
+    again = _compile_in_fresh_process(blocker / "cache", tmp_path / "b.glsl")
+    assert first["code"] == again["code"] == 0
+    assert (tmp_path / "a.glsl").read_text() == (tmp_path / "b.glsl").read_text()
+    assert blocker.read_text() == "not a folder"
+
+
+# ----------------------------------------------------------------------------- the decorator
+
+
+def _classes(deco: Any, make_field: Any, **options: Any) -> tuple[type, type]:
+    class Base:
+        pass
+
+    @deco(**options)
+    class A(Base):
+        span: int
+        K: ClassVar[int] = 5
+        name: str = "x"
+        items: list[int] = make_field(default_factory=list)
+        tag: int = make_field(default=3, compare=False, repr=False)
+        hidden: int = make_field(init=False, default=7)
+
+    @deco(**options)
+    class B(A):
+        extra: dict[str, int] = make_field(default_factory=dict)
+
+        def __post_init__(self) -> None:
+            object.__setattr__(self, "post", True)
+
+    return A, B
+
+
+def _outcome(fn: Any, *args: Any) -> str:
+    try:
+        fn(*args)
+    except Exception as e:  # noqa: BLE001 - the kind and text of the error are compared
+        return f"{type(e).__name__}: {e}".replace("A.", "").replace("B.", "")
+    return "ok"
+
+
+OPTIONS = [{}, {"eq": False}, {"frozen": True}]
+
+
+@pytest.mark.parametrize("options", OPTIONS, ids=["plain", "eq=False", "frozen"])
+def test_classes_behave_as_the_standard_decorators(options: dict[str, Any]) -> None:
+    standard = _classes(dataclasses.dataclass, dataclasses.field, **options)
+    ours = _classes(dc.dataclass, dc.field, **options)
+    for theirs, mine in zip(standard, ours, strict=True):
+        a, b = theirs(1), mine(1)
+        assert repr(a).split("<locals>.")[1] == repr(b).split("<locals>.")[1]
+        assert theirs.__doc__ == mine.__doc__
+        assert vars(a) == vars(b)
+        assert theirs.__match_args__ == mine.__match_args__
+        assert [f.name for f in dataclasses.fields(theirs)] == [f.name for f in dc.fields(mine)]
+        assert [f.name for f in dataclasses.fields(mine)] == [f.name for f in dc.fields(mine)]
+        assert (theirs(1) == theirs(1)) is (mine(1) == mine(1))
+        assert (theirs(1, tag=9) == theirs(1)) is (mine(1, tag=9) == mine(1))
+        assert (theirs.__hash__ is None) is (mine.__hash__ is None)
+        x, y = theirs(1, items=()), mine(1, items=())
+        assert _outcome(hash, x) == _outcome(hash, y)  # B's dict field: unhashable in both
+        if options.get("frozen") and _outcome(hash, x) == "ok":
+            assert hash(x) == hash(y)
+        for act in (
+            lambda c: setattr(c(1), "name", "y"),
+            lambda c: delattr(c(1), "name"),
+            lambda c: setattr(c(1), "other", 1),
+            lambda c: c(),
+            lambda c: c(1, "n", [], 3, 4, 5, 6),
+            lambda c: dc.replace(c(1), hidden=3),
+            lambda c: dataclasses.replace(c(1), hidden=3),
+        ):
+            assert _outcome(act, theirs) == _outcome(act, mine)
+        copy = dc.replace(b, name="q")
+        assert (copy.name, copy.span, copy.hidden) == ("q", 1, 7)
+        assert dataclasses.replace(b, name="z").name == "z"
+        assert dataclasses.asdict(a) == dataclasses.asdict(b)
+        assert dataclasses.is_dataclass(b) and dc.is_dataclass(mine) and dc.is_dataclass(b)
+        assert mine.__dataclass_params__.frozen is bool(options.get("frozen"))
+    if options.get("frozen"):
+        with pytest.raises(dataclasses.FrozenInstanceError):
+            ours[0](1).name = "z"
+
+
+@pytest.mark.parametrize("frozen", [False, True])
+def test_standard_and_cgpy_dataclasses_subclass_each_other(frozen: bool) -> None:
+    _, mine = _classes(dc.dataclass, dc.field, frozen=frozen)
+
+    @dataclasses.dataclass(frozen=frozen)
+    class Standard(mine):  # type: ignore[misc, valid-type]
+        more: int = 1
+
+    @dc.dataclass(frozen=frozen)
+    class Again(Standard):
+        last: int = 2
+
+    names = [f.name for f in dc.fields(Again)]
+    assert names == ["span", "name", "items", "tag", "hidden", "extra", "more", "last"]
+    assert Again(1, last=5) == Again(1, last=5) and Again(1).more == 1
+    assert dataclasses.fields(Again)[-1].name == "last"
+
+
+def test_mixing_frozen_and_not_is_refused() -> None:
+    frozen, _ = _classes(dc.dataclass, dc.field, frozen=True)
+    with pytest.raises(TypeError, match="non-frozen dataclass from a frozen one"):
+
+        @dc.dataclass
+        class Thawed(frozen):  # type: ignore[misc, valid-type]
+            x: int = 0
+
+
+def test_what_the_standard_decorator_rejects_is_rejected() -> None:
+    with pytest.raises(ValueError, match="mutable default"):
+
+        @dc.dataclass
+        class Shared:
+            items: list[int] = []  # noqa: RUF012 - the mistake under test
+
+    with pytest.raises(TypeError, match="non-default argument 'b' follows default argument"):
+
+        @dc.dataclass
+        class Order:
+            a: int = 0
+            b: int  # type: ignore[misc]
+
+    with pytest.raises(TypeError, match="'x' is a field but has no type annotation"):
+
+        @dc.dataclass
+        class Unannotated:
+            x = dc.field(default=1)
+
+
+def test_unusual_options_go_to_the_standard_decorator() -> None:
+    @dc.dataclass(order=True)  # type: ignore[call-overload, misc]
+    class Ordered:
+        n: int
+        tags: list[str] = dc.field(default_factory=list)
+
+    assert Ordered(1) < Ordered(2)
+    assert "__cgpy_fields__" not in Ordered.__dict__
+    assert Ordered(1).tags == []
+
+
+def test_every_compile_path_class_agrees_with_the_standard_view() -> None:
+    from cgpy.frontend import ast
+    from cgpy.ir import nodes, types
+
+    checked = 0
+    for module in (ast, nodes, types):
+        for value in vars(module).values():
+            if isinstance(value, type) and "__cgpy_fields__" in value.__dict__:
+                mine = [(f.name, f.init, f.compare) for f in dc.fields(value)]
+                std = [(f.name, f.init, f.compare) for f in dataclasses.fields(value)]
+                assert mine == std, value
+                checked += 1
+    assert checked > 80
+
+
+# ----------------------------------------------------------------------------- the code cache
+
+
+def _fresh_cache(monkeypatch: pytest.MonkeyPatch, folder: Path) -> Any:
+    monkeypatch.setenv("CGPY_CACHE_DIR", str(folder))
+    return dc._CodeCache()
+
+
+TEXT = "def __create_fn__():\n    def f(self):\n        return 41 + 1\n    return (f,)\n"
+
+
+def test_the_code_cache_round_trips(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    codes = _fresh_cache(monkeypatch, tmp_path)
+    code = codes.code(TEXT)
+    assert codes.grown and codes.save()
+    again = _fresh_cache(monkeypatch, tmp_path)
+    assert again.read()[TEXT].co_consts == code.co_consts
+    scope: dict[str, Any] = {}
+    exec(again.code(TEXT), scope)
+    assert scope["__create_fn__"]()[0](None) == 42
+    assert not again.grown  # nothing new to write
+
+
+@pytest.mark.parametrize("damage", ["garbage", "cut", "flipped", "foreign", "not a dict"])
+def test_a_damaged_code_cache_is_ignored(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, damage: str
+) -> None:
+    import marshal
+
+    codes = _fresh_cache(monkeypatch, tmp_path)
+    codes.code(TEXT)
+    codes.save()
+    path = codes.path()
+    blob = bytearray(path.read_bytes())
+    if damage == "garbage":
+        blob = bytearray(b"\x00\xff" * 50)
+    elif damage == "cut":
+        blob = blob[: len(blob) // 2]
+    elif damage == "flipped":
+        blob[-20] ^= 0x40
+    elif damage == "foreign":  # another interpreter's key
+        blob = bytearray(cache.encode("cpython-399-0-f1", bytes(blob).split(b"\n", 3)[3]))
+    else:
+        blob = bytearray(cache.encode(codes.key(), marshal.dumps([1, 2, 3])))
+    path.write_bytes(bytes(blob))
+    again = _fresh_cache(monkeypatch, tmp_path)
+    assert again.read() == {}
+    again.code(TEXT)  # compiled in memory
+    assert again.grown and again.save()
+    assert TEXT in _fresh_cache(monkeypatch, tmp_path).read()  # written whole again
+
+
+def test_an_unwritable_code_cache_compiles_in_memory(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    blocker = tmp_path / "file"
+    blocker.write_text("x")
+    codes = _fresh_cache(monkeypatch, blocker / "cgpy")
+    scope: dict[str, Any] = {}
+    exec(codes.code(TEXT), scope)
+    assert scope["__create_fn__"]()[0](None) == 42
+    assert codes.save() is False
+    monkeypatch.delenv("CGPY_CACHE_DIR")
+    monkeypatch.delenv("XDG_CACHE_HOME", raising=False)
+    monkeypatch.delenv("HOME", raising=False)
+    homeless = dc._CodeCache()
+    assert homeless.path() is None and homeless.read() == {} and homeless.save() is False
+
+
+def test_a_full_code_cache_keeps_what_the_process_used(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.setattr(dc, "MAX_ENTRIES", 3)
+    codes = _fresh_cache(monkeypatch, tmp_path)
+    for n in range(5):
+        codes.code(TEXT.replace("41", str(n)))
+    codes.save()
+    again = _fresh_cache(monkeypatch, tmp_path)
+    again.code(TEXT)
+    again.save()
+    assert list(_fresh_cache(monkeypatch, tmp_path).read()) == [TEXT]
+
+
+def test_cache_blobs_are_checked(tmp_path: Path) -> None:
+    import hashlib
+
+    payload = b"tables\n" * 100
+    blob = cache.encode("k1", payload)
+    assert cache.decode("k1", blob) == payload
+    assert cache.decode("k2", blob) is None
+    assert cache.decode("k1", blob[:-1]) is None
+    assert cache.decode("k1", b"other" + blob) is None
+    assert cache.sha256(payload).hexdigest() == hashlib.sha256(payload).hexdigest()
+    assert cache.write(tmp_path / "deep" / "x.bin", "k1", payload)
+    assert cache.read(tmp_path / "deep" / "x.bin", "k1") == payload
+    assert cache.read(tmp_path / "missing.bin", "k1") is None
+    assert cache.read(None, "k1") is None and cache.write(None, "k1", payload) is False
+    assert [p.name for p in (tmp_path / "deep").iterdir()] == ["x.bin"]  # no temporary left
