@@ -20,7 +20,7 @@ from collections.abc import Callable, Collection
 from typing import Any
 
 #: the format of the tables this runtime reads; ``tables.FORMAT`` writes the same number
-FORMAT = 1
+FORMAT = 2
 
 
 class Token(str):
@@ -124,11 +124,8 @@ class Parser:
         self._ignore: frozenset[str] = frozenset(data["ignore"])
         self._keywords: dict[str, dict[str, str]] = data["keywords"]
         self._terminals: Collection[str] = data["terminals"]
-        names: list[str] = data["symbols"]
         # actions: state -> {symbol: n}; n >= 0 shifts to state n, n < 0 reduces rule -n - 1
-        self._states: list[dict[str, int]] = [
-            {names[s]: a for s, a in row.items()} for row in data["states"]
-        ]
+        self._states: list[dict[str, int]] = data["states"]
         self._rules: list[Rule] = [
             (name, origin, size, tuple((i, bool(x), n) for i, x, n in keep), tail, bool(expand1))
             for name, origin, size, keep, tail, expand1 in data["rules"]

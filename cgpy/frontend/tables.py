@@ -12,6 +12,7 @@ process and nothing is written.  Building imports Lark; loading a good cache doe
 from __future__ import annotations
 
 import marshal
+import sys
 from pathlib import Path
 from typing import Any
 
@@ -34,7 +35,9 @@ def cache_file(grammar_text: str, folder: Path | None = None) -> Path | None:
     folder = folder if folder is not None else cache_dir()
     if folder is None:
         return None
-    return folder / f"cg-lalr-{grammar_key(grammar_text)[:16]}.bin"
+    # the format in the name too: cgpy versions that read other formats keep their own files
+    # (sharing one, each would rebuild it whenever the other had written it)
+    return folder / f"cg-lalr-{grammar_key(grammar_text)[:16]}-f{FORMAT}.bin"
 
 
 def encode(key: str, data: dict[str, Any]) -> bytes:
@@ -134,7 +137,7 @@ def build(grammar_text: str) -> dict[str, Any]:
     rules: list[tuple[str, str, int, list[tuple[int, int, int]], int, int]] = []
 
     def sym(name: str) -> int:
-        name = str(name)  # Lark's names are Tokens; marshal takes only plain types
+        name = sys.intern(str(name))  # Lark's names are Tokens; marshal takes plain types
         if name not in index:
             index[name] = len(symbols)
             symbols.append(name)
@@ -168,11 +171,13 @@ def build(grammar_text: str) -> dict[str, Any]:
             raise ValueError(f"rule {rule} builds something other than a tree")
         return str(name), str(rule.origin.name), len(rule.expansion), keep, tail, expand1
 
-    states: list[dict[int, int]] = []
+    # rows keyed by the symbols' names, as the runtime reads them (one string object per name,
+    # which marshal writes once and refers back to: loading needs no conversion)
+    states: list[dict[str, int]] = []
     for state in range(len(table.states)):
-        row: dict[int, int] = {}
+        row: dict[str, int] = {}
         for symbol, (action, arg) in table.states[state].items():
-            row[sym(symbol)] = arg if action is Shift else -rule_of(arg) - 1
+            row[symbols[sym(symbol)]] = arg if action is Shift else -rule_of(arg) - 1
         states.append(row)
     if sorted(table.states) != list(range(len(table.states))):
         raise ValueError("parse states are not numbered 0..n-1")
