@@ -1,15 +1,21 @@
 """Compile speed: in process, first against second compile, whole process and batch against cgc.
 
-Run: python benchmarks/compile.py [--repeats N] [--process-files N] [--libretro N]
+Run: python benchmarks/compile.py [--repeats N] [--process-files N] [--libretro N] [--startup]
 Prints, side by side in one run (the machine may be loaded: read the ratios):
   * in-process compile time per program (preprocess, parse, check, GLSL) over the Cg Toolkit
     examples cgc accepts, the lab's programs and libretro's common-shaders (both entries,
     -DPARAMETER_UNIFORM as RetroArch compiles them): median and max (targets <= 3 ms, <= 50 ms);
   * the first and the second compile in a fresh process (import included in the first);
-  * whole-process `cgpy compile` against `cgc` on the same files (target <= 2x cgc's median);
+  * whole-process `cgpy compile` against `cgc` on the same files, wall time and CPU time
+    (user + system), with `python -c pass` (and `-I -S`, without site's .pth imports) as the
+    interpreter's own floor (target <= 2x cgc's median).  cgpy runs the console script's code
+    (`cgpy.cli.main.console`) on the real interpreter (sys.executable resolved), not a
+    version manager's shim, which would add its own start-up;
   * the libretro corpus compiled in one `cgpy compile - --out-dir` process per stage against a
     loop of one `cgc` per program (target <= 1/3 of the loop's time);
   * peak memory (maximum resident set) of the processes above.
+``--startup`` runs only the fresh-process measures (first/second, whole process), interleaving
+the commands so that a change in the machine's load hits all of them alike.
 The libretro corpus is read from the bare mirror at $CGPY_LIBRETRO_MIRROR (default
 /work/.mirror/libretro+common-shaders/repo); it is skipped where the mirror is missing.
 """
@@ -27,6 +33,7 @@ import sys
 import tarfile
 import tempfile
 import time
+from collections.abc import Callable
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -99,33 +106,45 @@ def in_process(items: list[Item], repeats: int) -> tuple[list[float], int]:
     return times, failures
 
 
+#: a fresh process: the compiler's import, then two compiles of one program; wall and CPU each
 FIRST_SECOND = """
 import sys, time
-t0 = time.perf_counter()
-import cgpy
-t1 = time.perf_counter()
-cgpy.compile(sys.argv[1], entry=sys.argv[2], stage=sys.argv[3]).glsl
-t2 = time.perf_counter()
-cgpy.compile(sys.argv[1], entry=sys.argv[2], stage=sys.argv[3]).glsl
-t3 = time.perf_counter()
-print(t1 - t0, t2 - t1, t3 - t2)
+def now():
+    return time.perf_counter(), time.process_time()
+t0 = now()
+import cgpy.api
+t1 = now()
+cgpy.api.compile(sys.argv[1], entry=sys.argv[2], stage=sys.argv[3]).glsl
+t2 = now()
+cgpy.api.compile(sys.argv[1], entry=sys.argv[2], stage=sys.argv[3]).glsl
+t3 = now()
+print(*(b[i] - a[i] for a, b in ((t0, t1), (t1, t2), (t2, t3)) for i in (0, 1)))
 """
 
-#: runs a command and prints its wall time and its peak resident set (KiB)
+#: runs a command and prints its wall time, its CPU time (user + system) and its peak resident
+#: set (KiB)
 MEASURE = """
 import resource, subprocess, sys, time
 t0 = time.perf_counter()
 subprocess.run(sys.argv[2:], stdin=open(sys.argv[1]) if sys.argv[1] else None,
                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-print(time.perf_counter() - t0, resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss)
+wall = time.perf_counter() - t0
+r = resource.getrusage(resource.RUSAGE_CHILDREN)
+print(wall, r.ru_utime + r.ru_stime, r.ru_maxrss)
 """
 
+#: what the ``cgpy`` console script runs (its arguments follow)
+CONSOLE_SCRIPT = "from cgpy.cli.main import console; console()"
+#: the real interpreter: a version manager's shim (pyenv's is a shell script) would add ~100 ms
+PYTHON = os.path.realpath(sys.executable)
 
-def measure(cmd: list[str], env: dict[str, str], stdin: str = "") -> tuple[float, int]:
+
+def measure(cmd: list[str], env: dict[str, str], stdin: str = "") -> tuple[float, float, int]:
+    """Wall seconds, CPU seconds and peak KiB of one run of ``cmd``."""
     out = subprocess.run(
-        [sys.executable, "-c", MEASURE, stdin, *cmd], capture_output=True, text=True, env=env
+        [PYTHON, "-c", MEASURE, stdin, *cmd], capture_output=True, text=True, env=env
     ).stdout.split()
-    return float(out[0]), int(out[1])
+    return float(out[0]), float(out[1]), int(out[2])
 
 
 def ms(t: float) -> str:
@@ -138,6 +157,9 @@ def main() -> int:
     ap.add_argument("--process-files", type=int, default=8, help="files for the whole-process runs")
     ap.add_argument(
         "--libretro", type=int, default=-1, help="libretro files to use (-1: all, 0: none)"
+    )
+    ap.add_argument(
+        "--startup", action="store_true", help="only the fresh-process measures (no corpus runs)"
     )
     args = ap.parse_args()
     sys.path.insert(0, str(ROOT))
@@ -153,15 +175,77 @@ def main() -> int:
         shutil.rmtree(tmp, ignore_errors=True)
 
 
+def startup(
+    args: argparse.Namespace, env: dict[str, str], sample: list[Item], cgc: str | None
+) -> None:
+    """First against second compile in fresh processes; whole processes against cgc."""
+    first: list[list[float]] = []
+    for path, entry, stage, _ in sample:
+        for _ in range(max(1, args.repeats // 2)):
+            out = subprocess.run(
+                [PYTHON, "-c", FIRST_SECOND, str(path), entry, stage],
+                capture_output=True,
+                text=True,
+                env=env,
+            ).stdout.split()
+            if len(out) == 6:
+                first.append([float(x) for x in out])
+    if first:
+        m = [statistics.median(x) for x in zip(*first, strict=True)]
+        print(
+            f"in a fresh process (median, wall / CPU): import cgpy.api {ms(m[0])} / {ms(m[1])}; "
+            f"first compile {ms(m[2])} / {ms(m[3])}; second {ms(m[4])} / {ms(m[5])}  "
+            f"(first/second {m[2] / m[4]:.1f}x wall, {m[3] / m[5]:.1f}x CPU)"
+        )
+
+    def profile(stage: str) -> str:
+        return "glslv" if stage == "vertex" else "glslf"
+
+    commands: dict[str, Callable[[Path, str, str], list[str]]] = {
+        "python -c pass": lambda p, e, s: [PYTHON, "-c", "pass"],
+        "python -I -S -c pass": lambda p, e, s: [PYTHON, "-I", "-S", "-c", "pass"],
+        "cgpy compile": lambda p, e, s: [
+            PYTHON, "-c", CONSOLE_SCRIPT, "compile", str(p), "--entry", e, "--stage", s
+        ],
+    }  # fmt: skip
+    if cgc:
+        commands["cgc"] = lambda p, e, s: [cgc, "-profile", profile(s), "-entry", e, str(p)]
+    runs: dict[str, list[tuple[float, float, int]]] = {label: [] for label in commands}
+    for path, entry, stage, _ in sample:
+        for _ in range(args.repeats):
+            for label, cmd_for in commands.items():  # interleaved: load changes hit all alike
+                runs[label].append(measure(cmd_for(path, entry, stage), env))
+    print(
+        f"whole process, median of {args.repeats} runs x {len(sample)} files, interleaved"
+        " (wall / CPU user+sys / peak RSS):"
+    )
+    med: dict[str, tuple[float, float]] = {}
+    for label, got in runs.items():
+        wall = statistics.median(r[0] for r in got)
+        cpu = statistics.median(r[1] for r in got)
+        med[label] = (wall, cpu)
+        peak = max(r[2] for r in got) / 1024
+        print(f"  {label:22s} {ms(wall)} / {ms(cpu)} / {peak:5.1f} MiB")
+    if cgc:
+        ours, theirs, bare = med["cgpy compile"], med["cgc"], med["python -c pass"]
+        print(
+            f"  cgpy/cgc: wall {ours[0] / theirs[0]:.2f}x, CPU {ours[1] / theirs[1]:.2f}x"
+            f"   target <= 2x;  python -c pass alone: wall {bare[0] / theirs[0]:.2f}x, "
+            f"CPU {bare[1] / theirs[1]:.2f}x cgc"
+        )
+
+
 def run(args: argparse.Namespace, env: dict[str, str], tmp: Path) -> int:
     load = os.getloadavg()[0]
-    print(f"load average at the start: {load:.2f} on {os.cpu_count()} CPUs")
+    print(f"load average at the start: {load:.2f} on {os.cpu_count()} CPUs; python {PYTHON}")
     items = corpus()
-    retro = libretro(tmp, args.libretro)
+    retro = [] if args.startup else libretro(tmp, args.libretro)
+    cgc = shutil.which("cgc")
+    cgpy_cmd = [PYTHON, "-c", CONSOLE_SCRIPT, "compile"]
 
     # ---------------------------------------------------------------- in process
     for label, group in (("toolkit + lab", items), ("libretro", retro)):
-        if not group:
+        if not group or args.startup:
             continue
         times, failures = in_process(group, args.repeats)
         print(
@@ -174,59 +258,7 @@ def run(args: argparse.Namespace, env: dict[str, str], tmp: Path) -> int:
             )
         )
 
-    # ---------------------------------------------------------------- first vs second
-    first: list[tuple[float, float, float]] = []
-    for path, entry, stage, _ in items[: args.process_files]:
-        out = subprocess.run(
-            [sys.executable, "-c", FIRST_SECOND, str(path), entry, stage],
-            capture_output=True,
-            text=True,
-            env=env,
-        ).stdout.split()
-        if len(out) == 3:
-            first.append((float(out[0]), float(out[1]), float(out[2])))
-    if first:
-        imp, one, two = (statistics.median(x) for x in zip(*first, strict=True))
-        print(
-            f"in a fresh process: import cgpy {ms(imp)}, first compile {ms(one)}, "
-            f"second {ms(two)}  (first/second {one / two:.1f}x)"
-        )
-
-    # ---------------------------------------------------------------- whole process
-    cgc = shutil.which("cgc")
-    sample = items[: args.process_files]
-    cgpy_cmd = [sys.executable, "-m", "cgpy.cli.main", "compile"]
-
-    def whole(cmd_for) -> tuple[float, int]:  # type: ignore[no-untyped-def]
-        runs, peak = [], 0
-        for path, entry, stage, _ in sample:
-            for _ in range(args.repeats):
-                t, rss = measure(cmd_for(path, entry, stage), env)
-                runs.append(t)
-                peak = max(peak, rss)
-        return statistics.median(runs), peak
-
-    bare, _ = whole(lambda p, e, s: [sys.executable, "-c", "pass"])
-    ours, our_rss = whole(lambda p, e, s: [*cgpy_cmd, str(p), "--entry", e, "--stage", s])
-    print(f"whole process, median: python -c pass {ms(bare)}; cgpy compile {ms(ours)}", end="")
-    if cgc:
-        theirs, their_rss = whole(
-            lambda p, e, s: [
-                cgc,
-                "-profile",
-                "glslv" if s == "vertex" else "glslf",
-                "-entry",
-                e,
-                str(p),
-            ]
-        )
-        print(f"; cgc {ms(theirs)};  cgpy/cgc {ours / theirs:.2f}x   target <= 2x")
-        print(
-            f"peak memory, one compile: cgpy {our_rss / 1024:.1f} MiB, "
-            f"cgc {their_rss / 1024:.1f} MiB"
-        )
-    else:
-        print("; cgc not installed")
+    startup(args, env, items[: args.process_files], cgc)
 
     # ---------------------------------------------------------------- batch vs a cgc loop
     if retro:
@@ -237,7 +269,7 @@ def run(args: argparse.Namespace, env: dict[str, str], tmp: Path) -> int:
         for entry, stage in (("main_vertex", "vertex"), ("main_fragment", "fragment")):
             cmd = [*cgpy_cmd, "-", "--out-dir", str(tmp / "out"), "--entry", entry]
             cmd += ["--stage", stage, "-DPARAMETER_UNIFORM"]
-            t, rss = measure(cmd, env, str(listing))
+            t, _, rss = measure(cmd, env, str(listing))
             batch_t += t
             batch_rss = max(batch_rss, rss)
         line = (

@@ -10,6 +10,7 @@ line each, not with Python's source excerpt.
 from __future__ import annotations
 
 import argparse
+import gc
 import importlib
 import os
 import sys
@@ -100,5 +101,18 @@ def main(argv: list[str] | None = None) -> int:
         return 70
 
 
+def console() -> NoReturn:
+    """The ``cgpy`` command (the console script): ``main``, then the process's exit.
+
+    The interpreter's shutdown runs the cyclic collector over everything still alive (the
+    modules, their caches, the compiled program) before freeing it: ~20 ms of a ~110 ms
+    ``cgpy compile`` on the 2-core VM.  Nothing is left to collect once the process ends, so
+    the survivors are frozen (``gc.freeze``: skipped by the collector) first; atexit handlers
+    and the flushing of files still run."""
+    code = main()
+    gc.freeze()
+    sys.exit(code)
+
+
 if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())
+    console()
