@@ -1,10 +1,12 @@
 """Speed of `cgpy run` (the GPU runner), on whatever OpenGL the machine has.
 
-Run: python benchmarks/run.py [--repeats N] [--frames N] [--json FILE] [--no-cgc]
+Run: python benchmarks/run.py [--repeats N] [--frames N] [--json FILE] [--no-cgc] [--whole-only]
 
 Measures, for the lab's task-4 scene (Cook-Torrance on GLUT's teapot):
   * whole process: `python -m cgpy.cli.main run examples/lab5/task4_cook_torrance.toml -o x.png` at
-    512x512, median of N runs (and Python's own start-up for comparison);
+    512x512, median wall and CPU time of N runs, interleaved with Python's own start-up
+    (`python -c pass`) for comparison, on the real interpreter (target <= 300 ms);
+    ``--whole-only`` stops there;
   * in process: frames per second at 512x512 and 2048x2048, drawing with read-back to NumPy
     (what `render` returns) and drawing alone (GPU finished with ctx.finish());
   * GPU time per frame (GL timer queries) of cgpy's GLSL against cgc's own GLSL for the same
@@ -32,21 +34,33 @@ SCENE = ROOT / "examples" / "lab5" / "task4_cook_torrance.toml"
 
 
 def whole_process(repeats: int) -> dict[str, float]:
+    """Median wall and CPU (user + system) of `cgpy run` and of `python -c pass`, interleaved
+    (a change in the machine's load hits both alike), on the real interpreter."""
+    import os
+    import resource
+
+    python = os.path.realpath(sys.executable)  # not a version manager's shim
     with tempfile.TemporaryDirectory() as tmp:
         out = Path(tmp) / "teapot.png"
-        cmd = [sys.executable, "-m", "cgpy.cli.main", "run", str(SCENE), "-o", str(out)]
-        times = []
+        commands = {
+            "cgpy_run": [python, "-m", "cgpy.cli.main", "run", str(SCENE), "-o", str(out)],
+            "python_startup": [python, "-c", "pass"],
+        }
+        wall: dict[str, list[float]] = {k: [] for k in commands}
+        cpu: dict[str, list[float]] = {k: [] for k in commands}
         for _ in range(repeats):
-            t0 = time.perf_counter()
-            subprocess.run(cmd, check=True, capture_output=True, cwd=ROOT)
-            times.append(time.perf_counter() - t0)
-        python = []
-        for _ in range(repeats):
-            t0 = time.perf_counter()
-            subprocess.run([sys.executable, "-c", "pass"], check=True)
-            python.append(time.perf_counter() - t0)
-    return {"cgpy_run_s": statistics.median(times), "cgpy_run_min_s": min(times),
-            "python_startup_s": statistics.median(python)}  # fmt: skip
+            for name, cmd in commands.items():
+                r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
+                t0 = time.perf_counter()
+                subprocess.run(cmd, check=True, capture_output=True, cwd=ROOT)
+                wall[name].append(time.perf_counter() - t0)
+                r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+                cpu[name].append(r1.ru_utime + r1.ru_stime - r0.ru_utime - r0.ru_stime)
+    return {"cgpy_run_s": statistics.median(wall["cgpy_run"]),
+            "cgpy_run_min_s": min(wall["cgpy_run"]),
+            "cgpy_run_cpu_s": statistics.median(cpu["cgpy_run"]),
+            "python_startup_s": statistics.median(wall["python_startup"]),
+            "python_startup_cpu_s": statistics.median(cpu["python_startup"])}  # fmt: skip
 
 
 def _renderer(ctx, size, vertex=None, fragment=None, routing=None):
@@ -156,6 +170,7 @@ def main() -> int:
     ap.add_argument("--frames", type=int, default=50, help="frames per in-process figure")
     ap.add_argument("--json", metavar="FILE", help="also write the figures as JSON")
     ap.add_argument("--no-cgc", action="store_true", help="skip the comparison with cgc's GLSL")
+    ap.add_argument("--whole-only", action="store_true", help="only the whole-process figure")
     args = ap.parse_args()
 
     import numpy as np
@@ -175,8 +190,12 @@ def main() -> int:
     print(f"GL: {figures['gl_renderer']} ({figures['gl_version']}); CPU: {figures['cpu']}")
     figures.update(whole_process(args.repeats))
     print(f"whole process, task 4 at 512x512: {figures['cgpy_run_s'] * 1000:.0f} ms median "
-          f"(min {figures['cgpy_run_min_s'] * 1000:.0f} ms; python -c pass: "
-          f"{figures['python_startup_s'] * 1000:.0f} ms)")  # fmt: skip
+          f"(min {figures['cgpy_run_min_s'] * 1000:.0f} ms), CPU "
+          f"{figures['cgpy_run_cpu_s'] * 1000:.0f} ms; python -c pass: "
+          f"{figures['python_startup_s'] * 1000:.0f} ms, CPU "
+          f"{figures['python_startup_cpu_s'] * 1000:.0f} ms   target <= 300 ms")  # fmt: skip
+    if args.whole_only:
+        return 0
     for n in (512, 2048):
         f = in_process(ctx, (n, n), args.frames)
         figures[f"fps_{n}_render"] = f["fps_render"]
