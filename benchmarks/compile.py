@@ -126,24 +126,35 @@ print(*(b[i] - a[i] for a, b in ((t0, t1), (t1, t2), (t2, t3)) for i in (0, 1)))
 MEASURE = """
 import resource, subprocess, sys, time
 t0 = time.perf_counter()
-subprocess.run(sys.argv[2:], stdin=open(sys.argv[1]) if sys.argv[1] else None,
-               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+p = subprocess.run(sys.argv[2:], stdin=open(sys.argv[1]) if sys.argv[1] else None,
+                   stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
 wall = time.perf_counter() - t0
 r = resource.getrusage(resource.RUSAGE_CHILDREN)
-print(wall, r.ru_utime + r.ru_stime, r.ru_maxrss)
+print(wall, r.ru_utime + r.ru_stime, r.ru_maxrss, p.returncode)
+sys.stderr.write(p.stderr.decode(errors="replace")[-2000:])
 """
 
-#: what the ``cgpy`` console script runs (its arguments follow)
-CONSOLE_SCRIPT = "from cgpy.cli.main import console; console()"
+#: what the ``cgpy`` console script runs (its arguments follow): ``console`` where this cgpy
+#: has it, else (an older tree, for comparisons) ``sys.exit(main())``
+CONSOLE_SCRIPT = (
+    "import sys, cgpy.cli.main as m; (m.console if hasattr(m, 'console') else "
+    "lambda: sys.exit(m.main()))()"
+)
 #: the real interpreter: a version manager's shim (pyenv's is a shell script) would add ~100 ms
 PYTHON = os.path.realpath(sys.executable)
 
 
-def measure(cmd: list[str], env: dict[str, str], stdin: str = "") -> tuple[float, float, int]:
-    """Wall seconds, CPU seconds and peak KiB of one run of ``cmd``."""
-    out = subprocess.run(
+def measure(
+    cmd: list[str], env: dict[str, str], stdin: str = "", ok: tuple[int, ...] = (0,)
+) -> tuple[float, float, int]:
+    """Wall seconds, CPU seconds and peak KiB of one run of ``cmd``; a run that exits with a
+    code outside ``ok`` stops the benchmark (a failing command would time nothing)."""
+    proc = subprocess.run(
         [PYTHON, "-c", MEASURE, stdin, *cmd], capture_output=True, text=True, env=env
-    ).stdout.split()
+    )
+    out = proc.stdout.split()
+    if int(out[3]) not in ok:
+        raise SystemExit(f"benchmark: {' '.join(cmd)} exited with {out[3]}:\n{proc.stderr}")
     return float(out[0]), float(out[1]), int(out[2])
 
 
@@ -269,7 +280,7 @@ def run(args: argparse.Namespace, env: dict[str, str], tmp: Path) -> int:
         for entry, stage in (("main_vertex", "vertex"), ("main_fragment", "fragment")):
             cmd = [*cgpy_cmd, "-", "--out-dir", str(tmp / "out"), "--entry", entry]
             cmd += ["--stage", stage, "-DPARAMETER_UNIFORM"]
-            t, _, rss = measure(cmd, env, str(listing))
+            t, _, rss = measure(cmd, env, str(listing), ok=(0, 1))  # 1: some were rejected
             batch_t += t
             batch_rss = max(batch_rss, rss)
         line = (
