@@ -1509,6 +1509,27 @@ def test_what_glsl_cannot_express_is_a_user_error():
         glsl.emit(e.program())
 
 
+def test_one_sampler_read_by_a_depth_compare_and_a_plain_lookup_is_located_e2901():
+    """GLSL has no type for it (cgc's glslf: C6504; arbfp1 takes it); found by the fuzzer:
+    a float2 -> float3 swap in C3E6f_twoTextures gave glslangValidator-invalid GLSL."""
+    import cgpy
+
+    source = (
+        "float4 look(sampler2D s, float3 c) { return tex2D(s, c); }\n"
+        "float4 main(float2 uv : TEXCOORD0, float3 pc : TEXCOORD1, uniform sampler2D decal)"
+        " : COLOR\n{\n    return tex2D(decal, uv) + look(decal, pc);\n}\n"
+    )
+    compiled = cgpy.compile(source, stage="fragment", name="two.cg")
+    with pytest.raises(CgError) as err:
+        compiled.glsl
+    text = err.value.render()
+    assert "E2901" in text and "'decal'" in text and "C6504" in text
+    assert "two.cg:1:" in text  # at the depth-compare lookup, inside look()
+    # each lookup alone is fine
+    alone = source.replace("tex2D(decal, uv) + ", "")
+    assert "sampler2DShadow" in cgpy.compile(alone, stage="fragment").glsl
+
+
 @pytest.mark.gl
 def test_samplers_in_uniform_structs_and_shadow_lookups(gl):
     import cgpy

@@ -25,6 +25,7 @@ from cgpy.backends.glsl.reflection import GlslOutput, Reflection
 from cgpy.backends.glsl.targets import Target, get_target
 from cgpy.backends.glsl.types import GlslTypes, contains_sampler
 from cgpy.ir import nodes as N
+from cgpy.ir.nodes import Access
 from cgpy.ir.types import VOID, ArrayType, SamplerType, ScalarKind, ScalarType, StructType, Type
 from cgpy.ir.walk import walk
 
@@ -294,26 +295,55 @@ class ProgramWriter:
 
     def find_shadow_samplers(self, nodes: list[N.Stmt | N.Expr]) -> None:
         """Samplers that depth-compare lookups read must be ``*Shadow`` in GLSL; a sampler
-        parameter of a user function passes that on to its callers' arguments."""
+        parameter of a user function passes that on to its callers' arguments.  A sampler
+        read by both kinds of lookup has no GLSL type (cgc's glslf: C6504; arbfp1 takes it)."""
         calls = [n for n in nodes if isinstance(n, N.Call)]
         params: dict[int, tuple[N.Function, int]] = {}
         for fn in self.program.functions:
             for k, p in enumerate(fn.params):
                 params[p.var.id] = (fn, k)
-        todo: list[N.Expr] = []
-        for n in nodes:
-            if isinstance(n, N.IntrinsicCall) and I.find_overload(n).shadow:
-                todo.extend(a for a in n.args if isinstance(a.type, SamplerType))
-        shadow = self.ctx.shadow
-        while todo:
-            found = access_path(todo.pop())
-            if found is None or (found[0].id, found[1]) in shadow:
-                continue
-            var, path = found
-            shadow.add((var.id, path))
-            if var.id in params and params[var.id][0] is not self.program.entry:
-                fn, k = params[var.id]
-                todo.extend(c.args[k] for c in calls if c.function is fn)
+
+        def reached(lookups: list[N.IntrinsicCall]) -> dict[tuple[int, tuple[Access, ...]], str]:
+            """The samplers these lookups read, through the calls that pass them, by name."""
+            todo = [a for n in lookups for a in n.args if isinstance(a.type, SamplerType)]
+            found_at: dict[tuple[int, tuple[Access, ...]], str] = {}
+            while todo:
+                found = access_path(todo.pop())
+                if found is None or (found[0].id, found[1]) in found_at:
+                    continue
+                var, path = found
+                found_at[(var.id, path)] = var.name
+                if var.id in params and params[var.id][0] is not self.program.entry:
+                    fn, k = params[var.id]
+                    todo.extend(c.args[k] for c in calls if c.function is fn)
+            return found_at
+
+        lookups = [n for n in nodes if isinstance(n, N.IntrinsicCall)]
+        compares = [n for n in lookups if I.find_overload(n).shadow]
+        shadow = reached(compares)
+        self.ctx.shadow.update(shadow)
+        if not shadow:
+            return
+        plain = [n for n in lookups if not I.find_overload(n).shadow]
+        both = shadow.keys() & reached(plain).keys()
+        if both:
+            key = min(both)
+
+            def reads(n: N.IntrinsicCall) -> bool:
+                return any(
+                    (f[0].id, f[1]) == key
+                    for a in n.args
+                    if isinstance(a.type, SamplerType) and (f := access_path(a)) is not None
+                )
+
+            at = next((n for n in compares if reads(n)), compares[0])
+            raise unsupported(
+                f"sampler '{shadow[key]}' is read by a depth-compare lookup (a coordinate "
+                "with the reference depth) and by a regular lookup; GLSL needs a *Shadow "
+                "sampler for one and a plain sampler for the other (cgc's glslf: C6504)",
+                at.span,
+                self.target,
+            )
 
     def scan_out_args(self, node: N.Call | N.IntrinsicCall) -> None:
         if isinstance(node, N.Call):
