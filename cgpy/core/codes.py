@@ -294,6 +294,12 @@ TABLE = (
     Code("E1210", E, "a compile statement with more arguments than its entry has uniform "
          "parameters (the runtime's C1104)", _fx("FragmentProgram = compile arbfp1 main(1);"),
          "python"),
+    Code("E1300", E, "a sampler read that cannot be traced to one uniform (chosen at run time, "
+         "or never assigned): GLSL has no sampler variables (cgc's arbfp1/gp4fp: C5208; its "
+         "GLSL profiles write a sampler variable no GLSL compiler takes)",
+         "float4 main(float2 uv : TEXCOORD0, uniform sampler2D a, uniform sampler2D b) : COLOR\n"
+         "{\n    sampler2D t = a;\n    if (uv.x > 0.5) t = b;\n    return tex2D(t, uv);\n}",
+         stage="fragment"),
     # -- E2xxx: entry points, semantics, backends --------------------------------------------
     Code("E2001", E, "no function has the entry name (main, or -entry / --vertex-entry)",
          "float4 shade() : COLOR { return 1; }"),
@@ -365,8 +371,7 @@ TABLE = (
          "take one or the other)",
          "cgpy run v.cg f.cg --geometry g.cg --tess-control tc.cg --tess-eval te.cg", "cmd"),
     Code("E2901", E, "a valid Cg program uses something the GLSL backend cannot express",
-         "float4 main(uniform sampler2D s, float2 uv : TEXCOORD0) : COLOR\n"
-         "{\n    sampler2D t = s;\n    return tex2D(t, uv);\n}", "glsl"),
+         "float4 main(uniform float a[2][2]) : COLOR { return a[1][1]; }", "glsl"),
     # -- E3xxx: files, host parameters, OpenGL, NumPy runs, oracles -------------------------
     Code("E3001", E, "an input file (program, mesh, image, scene) does not exist or cannot be "
          "opened", 'cgpy.compile("no_such_file.cg")', "python"),

@@ -30,6 +30,7 @@ from cgpy.sema.checker import Checker
 from cgpy.sema.constant import fold
 from cgpy.sema.limits import MAX_UNIFORM_LEAVES
 from cgpy.sema.primitives import PER_PRIMITIVE, PRIMITIVE_STAGES, primitives_of, tag_stage
+from cgpy.sema.samplers import resolve_samplers
 from cgpy.sema.stage_interface import output_limit, stage_interface
 
 
@@ -63,7 +64,7 @@ def build_program(
         _invisible_reads(fn, interface, diags)
     if diags.has_errors:
         return None
-    return ir.Program(
+    program = ir.Program(
         stage=stage,
         entry=fn,
         functions=order,
@@ -73,6 +74,7 @@ def build_program(
         source_name=source_name,
         primitives=prims,
     )
+    return resolve_samplers(program, diags)
 
 
 def _find_entry(

@@ -11,7 +11,6 @@ from __future__ import annotations
 
 from cgpy.backends.glsl import helpers as H
 from cgpy.backends.glsl.analysis import call_text, is_simple
-from cgpy.backends.glsl.context import unsupported
 from cgpy.backends.glsl.helpers import SWIZZLE, GlslBackendError, Helpers
 from cgpy.backends.glsl.types import (
     GlslTypes,
@@ -168,7 +167,7 @@ class ConversionWriter:
             parts = []
             for fld, x in zip(t.fields, e.elements, strict=True):
                 if contains_sampler(fld.type):
-                    raise unsupported(f"initialiser of struct {t.name} with a sampler", e.span)
+                    continue  # GLSL's struct has no sampler member (sema traced the sampler)
                 parts.append(self.expr(x))
             return call_text(self.types.name(t), parts)
         return self.build_from(t, e.elements, e.span)

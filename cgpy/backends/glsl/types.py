@@ -75,6 +75,13 @@ def is_glsl_scalar(t: Type) -> bool:
 
 
 @lru_cache(maxsize=4096)  # asked of every struct, and again of its fields: linear, not quadratic
+def is_sampler_value(t: Type) -> bool:
+    """A sampler or an array of samplers: GLSL holds one only as a uniform or a parameter."""
+    while isinstance(t, ArrayType):
+        t = t.element
+    return isinstance(t, SamplerType)
+
+
 def contains_sampler(t: Type) -> bool:
     if isinstance(t, SamplerType):
         return True

@@ -23,7 +23,7 @@ from cgpy.backends.glsl.interface import Interface, InterfaceBuilder
 from cgpy.backends.glsl.names import Namer
 from cgpy.backends.glsl.reflection import GlslOutput, Reflection
 from cgpy.backends.glsl.targets import Target, get_target
-from cgpy.backends.glsl.types import GlslTypes, contains_sampler
+from cgpy.backends.glsl.types import GlslTypes, is_sampler_value
 from cgpy.ir import nodes as N
 from cgpy.ir.types import VOID, ArrayType, SamplerType, ScalarKind, ScalarType, StructType, Type
 from cgpy.ir.walk import walk
@@ -138,7 +138,7 @@ class StmtWriter:
 
     def var_decl_text(self, s: N.VarDecl) -> str:
         var = s.var
-        if isinstance(var.type, SamplerType) or contains_sampler(var.type):
+        if is_sampler_value(var.type):  # sema's sampler resolution leaves none
             raise unsupported(f"local variable {var.name} holding a sampler", s.span)
         init = self.expr_text(s.init) if s.init is not None else self.ctx.types.zero(var.type)
         name = self.names.user(var.unique_name)
