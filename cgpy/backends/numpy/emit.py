@@ -112,6 +112,18 @@ class ModuleEmitter:
         gused: set[str] = set()
         for gv in program.globals:
             self.global_names[gv.var] = _unique(_py_name(gv.var.unique_name), gused)
+        #: the entry's parameters that other functions read (sema's sampler resolution spells
+        #: a copied sampler as the entry's uniform): the entry keeps them on ``g`` too
+        self.entry_shared: dict[ir.Variable, str] = {}
+        entry_params = {p.var for p in program.entry.params}
+        for fn in program.functions:
+            if fn is program.entry or fn.body is None:
+                continue
+            for n in walk(fn.body):
+                if isinstance(n, ir.VarRef) and n.var in entry_params:
+                    if n.var not in self.entry_shared:
+                        name = _unique(f"entry_{_safe(n.var.unique_name)}", gused)
+                        self.entry_shared[n.var] = name
         self.discards: dict[ir.Function, bool] = {}
         for fn in program.functions:  # callees come first
             self.discards[fn] = fn.body is not None and self.discards_in(fn.body)
@@ -295,6 +307,10 @@ class FunctionEmitter(ExprEmitter):
         )
         self.line(f'"""Cg: {fn.return_type} {fn.name}({sig})"""')
         self.m = None if self.entry else "_m"
+        if self.entry:
+            for p in fn.params:
+                if p.var in self.mod.entry_shared:
+                    self.line(f"g.{self.mod.entry_shared[p.var]} = {self.names[p.var]}")
         if self.mod.trace:
             self.trace_call(fn)
         self.synced = self.entry
@@ -328,6 +344,8 @@ class FunctionEmitter(ExprEmitter):
         if var.storage in (ir.Storage.GLOBAL, ir.Storage.UNIFORM):
             return f"g.{self.mod.global_names[var]}"
         name = self.names.get(var)
+        if name is None and var in self.mod.entry_shared:
+            return f"g.{self.mod.entry_shared[var]}"
         if name is None:
             raise unsupported(f"the variable {var.name} used before its declaration", var.span)
         return name
