@@ -198,11 +198,13 @@ def _draw(gl_context, tmp_path: Path, fragment: str, picture_a: Path, picture_b:
 
     (tmp_path / "v.cg").write_text(VERTEX)
     (tmp_path / "f.cg").write_text(fragment)
+    textures = {
+        "first": TextureSpec(str(picture_a), "linear", "repeat"),
+        "second.texture": TextureSpec(str(picture_b), "linear", "repeat"),
+    }
     scene = Scene(vertex=str(tmp_path / "v.cg"), fragment=str(tmp_path / "f.cg"), mesh="quad",
                   size=(48, 48), state={"mvp": "MODELVIEW_PROJECTION"},
-                  uniforms={"second.scale": [2.0, 2.0]},
-                  textures={"first": TextureSpec(str(picture_a), "linear", "repeat"),
-                            "second.texture": TextureSpec(str(picture_b), "linear", "repeat")})  # fmt: skip
+                  uniforms={"second.scale": [2.0, 2.0]}, textures=textures)  # fmt: skip
     v, f, _ = compile_programs(scene.vertex, scene.fragment)
     gpu = GPUSceneRenderer(scene, v, f, ctx=gl_context)
     model = model_for_renderer(str(gl_context.info["GL_RENDERER"]))
