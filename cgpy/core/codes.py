@@ -300,6 +300,11 @@ TABLE = (
          "float4 main(float2 uv : TEXCOORD0, uniform sampler2D a, uniform sampler2D b) : COLOR\n"
          "{\n    sampler2D t = a;\n    if (uv.x > 0.5) t = b;\n    return tex2D(t, uv);\n}",
          stage="fragment"),
+    Code("E1301", E, "an untyped 'sampler' that cgpy cannot give a kind: a uniform of that type, "
+         "or one sampler read as two kinds (cgc: C5021 in its assembly profiles)",
+         "float4 f(sampler s, float2 uv) { return tex2D(s, uv); }\n"
+         "float4 main(float2 uv : TEXCOORD0, uniform samplerCUBE c) : COLOR { return f(c, uv); }",
+         stage="fragment"),
     # -- E2xxx: entry points, semantics, backends --------------------------------------------
     Code("E2001", E, "no function has the entry name (main, or -entry / --vertex-entry)",
          "float4 shade() : COLOR { return 1; }"),

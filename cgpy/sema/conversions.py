@@ -13,6 +13,8 @@ from cgpy.ir import nodes as ir
 from cgpy.ir.types import (
     ArrayType,
     MatrixType,
+    SamplerKind,
+    SamplerType,
     ScalarKind,
     ScalarType,
     StructType,
@@ -71,6 +73,10 @@ def implicit_cost(src: Type, dst: Type) -> int | None:
     """The cost of converting ``src`` to ``dst`` implicitly; None if Cg does not allow it."""
     if src == dst:
         return 0
+    if isinstance(src, SamplerType) and isinstance(dst, SamplerType):
+        # the untyped ``sampler`` takes any kind and passes for any (cgc: C5021 where one
+        # sampler ends up read as two kinds); no Convert: sampler resolution retypes the copy
+        return 1 if SamplerKind.ANY in (src.kind, dst.kind) else None
     if isinstance(src, (StructType, ArrayType)) or isinstance(dst, (StructType, ArrayType)):
         return None
     sk = getattr(src, "kind", None)
@@ -118,7 +124,7 @@ def explicit_allowed(src: Type, dst: Type) -> bool:
 def convert(expr: ir.Expr, dst: Type, implicit: bool = True) -> ir.Expr:
     """Wrap ``expr`` in the ``Convert`` that turns it into ``dst`` (no checks; see above)."""
     src = expr.type
-    if src == dst:
+    if src == dst or (isinstance(src, SamplerType) and isinstance(dst, SamplerType)):
         return expr
     (s, sn, sm), (d, dn, dm) = _shape(src), _shape(dst)
     span = expr.span

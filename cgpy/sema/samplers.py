@@ -34,7 +34,7 @@ from dataclasses import dataclass, field
 from cgpy.core.diagnostics import DiagnosticBag
 from cgpy.core.source import Span
 from cgpy.ir import nodes as ir
-from cgpy.ir.types import INT, VOID, ArrayType, SamplerType, StructType, Type
+from cgpy.ir.types import INT, VOID, ArrayType, SamplerKind, SamplerType, StructType, Type
 from cgpy.ir.walk import walk
 from cgpy.sema.constant import fold, fold_int
 
@@ -288,7 +288,9 @@ def _context_dependent(program: ir.Program, tracked: set[int]) -> set[ir.Functio
             touches.add(fn)
         sampler_params = [p for p in fn.params if holds_sampler(p.var.type)]
         odd_params = any(
-            not isinstance(p.var.type, SamplerType) or p.direction is not ir.Direction.IN
+            not isinstance(p.var.type, SamplerType)
+            or p.var.type.kind is SamplerKind.ANY
+            or p.direction is not ir.Direction.IN
             for p in sampler_params
         )
         if (
@@ -484,6 +486,25 @@ class _Resolver:
         return done
 
     # -- diagnostics -------------------------------------------------------------------
+
+    def check_kinds(self, args: list[ir.Expr], params: list[Type], span: Span | None) -> None:
+        """A sampler passed on as an untyped ``sampler`` must reach a read of its own kind."""
+        for a, t in zip(args, params, strict=False):
+            got = a.type
+            if (
+                isinstance(t, SamplerType)
+                and isinstance(got, SamplerType)
+                and SamplerKind.ANY not in (t.kind, got.kind)
+                and t.kind is not got.kind
+            ):
+                self.diags.error(
+                    "E1301",
+                    f"a {got.cg_name} is read here as a {t.cg_name}",
+                    a.span or span,
+                    "it reached this read through an untyped 'sampler' (cgc: C5021, one "
+                    "sampler used as two kinds)",
+                )
+                raise _Stop()
 
     def _never(self, var: ir.Variable) -> Value:
         return Unknown(f"'{var.name}' is never assigned a sampler", var.span)
@@ -703,6 +724,11 @@ class _Resolver:
             return self.select(e, env)
         if isinstance(e, ir.Call):
             return self.call(e, env)
+        if isinstance(e, ir.IntrinsicCall):
+            new = self.generic(e, env)
+            assert isinstance(new, ir.IntrinsicCall)
+            self.check_kinds(new.args, list(e.overload.params), e.span)
+            return new, None
         if isinstance(e, ir.InitList) and holds_sampler(t):
             return self.init_list(e, env)
         if holds_sampler(t) and is_sampler_value(t):
@@ -804,6 +830,7 @@ class _Resolver:
         fn = e.function
         if fn not in self.dependent:
             args = [self.expr(a, env) for a in e.args]
+            self.check_kinds(args, [p.var.type for p in fn.params], e.span)
             self.kept(fn)
             return dataclasses.replace(e, args=args), None
         values: list[Value | None] = []
@@ -913,6 +940,19 @@ def _ends(s: ir.Stmt | None) -> bool:
 def resolve_samplers(program: ir.Program, diags: DiagnosticBag) -> ir.Program | None:
     """``program`` with every sampler read traced to its uniform (itself where nothing is
     copied); None where a sampler cannot be traced (E1300 in ``diags``)."""
+    for v in program.uniforms():
+        t = v.type
+        while isinstance(t, ArrayType):
+            t = t.element
+        if isinstance(t, SamplerType) and t.kind is SamplerKind.ANY:
+            diags.error(
+                "E1301",
+                f"the uniform {v.cg_name} has the untyped type 'sampler'",
+                v.span,
+                "cgpy binds a texture by its kind: declare it sampler2D, samplerCUBE, ... (cgc "
+                "takes the kind of the lookups that read it)",
+            )
+            return None
     if not needs_resolution(program):
         return program
     try:
