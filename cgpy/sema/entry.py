@@ -45,6 +45,10 @@ def build_program(
         return None
     _uniform_outputs(fn, diags)
     _samplers_are_uniform(fn)
+    if isinstance(fn.return_type, StructType) and fn.return_semantic:
+        # cgc ignores a semantic on a function that returns a struct: the members' own
+        # semantics bind (phosphorlut-pass1's `output main_fragment(...) : COLOR`)
+        fn.return_semantic = None
     stage = _stage(fn, stage, diags)
     if stage is None:
         return None
