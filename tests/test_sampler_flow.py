@@ -238,3 +238,57 @@ def test_copied_samplers_draw_as_the_uniforms_on_both_runners(gl_context, tmp_pa
     # the two textures are told apart: swapped, the picture changes
     swapped, _ = _draw(gl_context, tmp_path, COPIED, tmp_path / "b.png", tmp_path / "a.png")
     assert not np.array_equal(gpu.image, swapped.image)
+
+
+# -- the untyped `sampler` ---------------------------------------------------------------------
+
+#: (id, source, cgc glslf accepts, arbfp1 accepts, cgpy's code where it rejects)
+UNTYPED = [
+    ("parameter-2D", "float4 f(sampler s, float2 uv) { return tex2D(s, uv); }\n"
+     "float4 main(float2 uv : TEXCOORD0, uniform sampler2D a) : COLOR { return f(a, uv); }",
+     True, True, None),
+    ("parameter-CUBE", "float4 f(sampler s, float3 d) { return texCUBE(s, d); }\n"
+     "float4 main(float2 uv : TEXCOORD0, uniform samplerCUBE c) : COLOR"
+     " { return f(c, uv.xyx); }", True, True, None),
+    ("local", "float4 main(float2 uv : TEXCOORD0, uniform sampler2D a) : COLOR"
+     " { sampler s = a; return tex2D(s, uv); }", True, True, None),
+    # cgc's glslf writes `_TMP5 = sampler2D(sampler(_TMP6))` of a samplerCube: no GLSL
+    ("read-as-another-kind", "float4 f(sampler s, float2 uv) { return tex2D(s, uv); }\n"
+     "float4 main(float2 uv : TEXCOORD0, uniform samplerCUBE c) : COLOR { return f(c, uv); }",
+     True, False, "E1301"),
+    # cgc gives the uniform the kind of its reads; cgpy asks for it
+    ("uniform", "float4 main(float2 uv : TEXCOORD0, uniform sampler s) : COLOR"
+     " { return tex2D(s, uv); }", True, True, "E1301"),
+    ("not-a-sampler", "float4 f(sampler s, float2 uv) { return tex2D(s, uv); }\n"
+     "float4 main(float2 uv : TEXCOORD0) : COLOR { return f(0, uv); }", False, False, "E1024"),
+]  # fmt: skip
+
+
+@pytest.mark.parametrize("case", UNTYPED, ids=lambda c: c[0])
+def test_untyped_sampler(case: tuple[str, str, bool, bool, str | None], tmp_path: Path) -> None:
+    _, source, _, _, code = case
+    if code is not None:
+        with pytest.raises(CgError) as e:
+            cgpy.compile(source, stage="fragment")
+        assert next(d for d in e.value.diagnostics if d.is_error).code == code
+        return
+    prog = cgpy.compile(source, stage="fragment")
+    glsl = prog.glsl
+    assert re.search(r"texture\((a|c)\b", glsl) and "sampler " not in glsl, glsl
+    tool = shutil.which("glslangValidator")
+    if tool is not None:
+        path = tmp_path / "f.frag"
+        path.write_text(glsl)
+        r = subprocess.run([tool, str(path)], capture_output=True, text=True)
+        assert r.returncode == 0, r.stdout + glsl
+    assert prog.numpy_source
+
+
+@pytest.mark.cgc
+@pytest.mark.parametrize("case", UNTYPED, ids=lambda c: c[0])
+def test_untyped_sampler_verdicts_are_cgcs(case: tuple[str, str, bool, bool, str | None]) -> None:
+    if find_cgc() is None:
+        pytest.skip("cgc (NVIDIA Cg Toolkit) is not installed")
+    _, source, glslf, arbfp1, _ = case
+    assert run_cgc_text(source, "glslf").accepted == glslf
+    assert run_cgc_text(source, "arbfp1").accepted == arbfp1
