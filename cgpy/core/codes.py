@@ -305,6 +305,9 @@ TABLE = (
          "float4 f(sampler s, float2 uv) { return tex2D(s, uv); }\n"
          "float4 main(float2 uv : TEXCOORD0, uniform samplerCUBE c) : COLOR { return f(c, uv); }",
          stage="fragment"),
+    Code("E1302", E, "an unsized array parameter (float a[]) on the entry function itself: only "
+         "a function it calls takes one, sized by each call",
+         "float4 main(uniform float4 w[]) : COLOR { return w[1]; }", cgc="C1308"),
     # -- E2xxx: entry points, semantics, backends --------------------------------------------
     Code("E2001", E, "no function has the entry name (main, or -entry / --vertex-entry)",
          "float4 shade() : COLOR { return 1; }"),

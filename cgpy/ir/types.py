@@ -89,6 +89,8 @@ class MatrixType(Type):
 
 @dataclass(frozen=True)
 class ArrayType(Type):
+    #: ``size`` 0 is an unsized parameter (``float a[]``): it takes an array of any size, and
+    #: sema gives each call a copy of the function with the argument's size (sema/unsized.py)
     element: Type
     size: int
 
@@ -97,7 +99,7 @@ class ArrayType(Type):
         dims = ""
         t: Type = self
         while isinstance(t, ArrayType):
-            dims += f"[{t.size}]"
+            dims += f"[{t.size}]" if t.size else "[]"  # size 0: an unsized parameter
             t = t.element
         return f"{t.cg_name}{dims}"
 

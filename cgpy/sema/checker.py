@@ -103,7 +103,10 @@ class Checker:
 
     # ------------------------------------------------------------------ types
 
-    def resolve_type(self, ref: ast.TypeRef, dims: list[ast.Expr | None] | None = None) -> Type:
+    def resolve_type(
+        self, ref: ast.TypeRef, dims: list[ast.Expr | None] | None = None, unsized: bool = False
+    ) -> Type:
+        """``unsized``: a parameter, whose first dimension may be left out (``float a[]``)."""
         if ref.element is not None:
             return self.array_of(self.template_type(ref), dims or [], ref.span)
         t = parse_type_name(glsl_type_alias(ref.name) or ref.name)
@@ -115,7 +118,7 @@ class Checker:
         if t is None:
             self.diags.error("E1030", f"unknown type '{ref.name}'", ref.span)
             raise Poison()
-        return self.array_of(t, dims or [], ref.span)
+        return self.array_of(t, dims or [], ref.span, unsized=unsized)
 
     def template_type(self, ref: ast.TypeRef) -> Type:
         """``AttribArray<T>`` (one T per vertex of the primitive, or per control point),
@@ -145,11 +148,18 @@ class Checker:
         raise Poison()
 
     def array_of(
-        self, t: Type, dims: list[ast.Expr | None], span: Span, init: ast.Expr | None = None
+        self,
+        t: Type,
+        dims: list[ast.Expr | None],
+        span: Span,
+        init: ast.Expr | None = None,
+        unsized: bool = False,
     ) -> Type:
         for i, d in reversed(list(enumerate(dims))):
             if d is None:
-                if i == 0 and isinstance(init, ast.InitList):
+                if i == 0 and unsized:
+                    size = 0
+                elif i == 0 and isinstance(init, ast.InitList):
                     size = len(init.elements)
                 elif i == 0 and isinstance(init, ast.ArrayConstructorExpr) and len(dims) == 1:
                     size = len(init.args)
@@ -350,7 +360,7 @@ class Checker:
         params: list[ir.Param] = []
         names = UniqueNames()
         for p in decl.params:
-            t = self.resolve_type(p.type, p.dims)
+            t = self.resolve_type(p.type, p.dims, unsized=True)
             if isinstance(t, VoidType):
                 if p.name is None and len(decl.params) == 1:
                     break

@@ -77,6 +77,13 @@ def implicit_cost(src: Type, dst: Type) -> int | None:
         # the untyped ``sampler`` takes any kind and passes for any (cgc: C5021 where one
         # sampler ends up read as two kinds); no Convert: sampler resolution retypes the copy
         return 1 if SamplerKind.ANY in (src.kind, dst.kind) else None
+    if (
+        isinstance(src, ArrayType)
+        and isinstance(dst, ArrayType)
+        and dst.size == 0
+        and src.element == dst.element
+    ):
+        return 1  # an unsized parameter takes an array of any size (sema/unsized.py)
     if isinstance(src, (StructType, ArrayType)) or isinstance(dst, (StructType, ArrayType)):
         return None
     sk = getattr(src, "kind", None)
@@ -126,6 +133,8 @@ def convert(expr: ir.Expr, dst: Type, implicit: bool = True) -> ir.Expr:
     src = expr.type
     if src == dst or (isinstance(src, SamplerType) and isinstance(dst, SamplerType)):
         return expr
+    if isinstance(src, ArrayType) and isinstance(dst, ArrayType):
+        return expr  # to an unsized parameter: the copy of the function takes this size
     (s, sn, sm), (d, dn, dm) = _shape(src), _shape(dst)
     span = expr.span
     if (s, sn, sm) == (d, dn, dm):

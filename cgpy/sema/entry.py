@@ -32,6 +32,7 @@ from cgpy.sema.limits import MAX_UNIFORM_LEAVES
 from cgpy.sema.primitives import PER_PRIMITIVE, PRIMITIVE_STAGES, primitives_of, tag_stage
 from cgpy.sema.samplers import resolve_samplers
 from cgpy.sema.stage_interface import output_limit, stage_interface
+from cgpy.sema.unsized import size_unsized
 
 
 def build_program(
@@ -43,6 +44,14 @@ def build_program(
     order = _reachable(checker, fn, diags)
     if order is None:
         return None
+    for p in fn.params:
+        if isinstance(p.var.type, ArrayType) and p.var.type.size == 0:
+            diags.error(
+                "E1302", f"the entry's parameter '{p.var.name}' needs a size", p.var.span,
+                "only a function that the entry calls may take an unsized array (cgc: C1308)",
+            )  # fmt: skip
+            return None
+    order = size_unsized(order, fn)
     _uniform_outputs(fn, diags)
     _samplers_are_uniform(fn)
     if isinstance(fn.return_type, StructType) and fn.return_semantic:

@@ -391,7 +391,7 @@ class ExpressionChecker:
             elem, size = t.row_type, t.rows
         else:
             raise self.fail("E1013", f"'{t}' cannot be indexed", node.span)
-        if isinstance(index, ir.Constant) and not 0 <= int(index.value) < size:
+        if isinstance(index, ir.Constant) and not 0 <= int(index.value) < (size or 1 << 31):
             raise self.fail(
                 "E1014", f"index {index.value} is out of range for '{t}'", node.index.span
             )
@@ -426,7 +426,10 @@ class ExpressionChecker:
                 return ir.Swizzle(rt, base, comps, node.span)
             raise self.fail("E1016", f"invalid swizzle '.{name}' on '{t}'", node.member_span)
         if isinstance(t, ArrayType) and name == "length":
-            # cgc: every array (an AttribArray too) has a constant ``length``
+            # cgc: every array (an AttribArray too) has a constant ``length``; an unsized
+            # parameter's is its copy's (sema/unsized.py turns this member into the constant)
+            if t.size == 0:
+                return ir.Member(INT, base, "length", node.span)
             return ir.Constant(INT, t.size, node.span)
         raise self.fail("E1015", f"'{t}' has no members", node.member_span)
 

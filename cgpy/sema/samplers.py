@@ -313,7 +313,7 @@ def needs_resolution(program: ir.Program) -> bool:
 # ----------------------------------------------------------------------------- cloning
 
 
-def _clone_function(fn: ir.Function, suffix: str) -> ir.Function:
+def clone_function(fn: ir.Function, suffix: str) -> ir.Function:
     """A deep copy of ``fn`` with fresh parameters and locals (callees, globals and types
     shared)."""
     vmap: dict[int, ir.Variable] = {}
@@ -449,7 +449,7 @@ class _Resolver:
             return found
         n = self.counter.get(fn, 0) + 1
         self.counter[fn] = n
-        clone = _clone_function(fn, f"_s{n}")
+        clone = clone_function(fn, f"_s{n}")
         local: Env = {k: v for k, v in env.items() if k in self.tracked}
         param_ids = [p.var.id for p in clone.params]
         for p, a in zip(clone.params, args, strict=True):
