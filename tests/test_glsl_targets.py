@@ -493,8 +493,8 @@ def test_every_intrinsic_spelling_is_valid_or_refused_on_every_target(target):
         assert {"tex2Dfetch", "tex2Dsize", "texRECT", "frexp"} <= names
         assert "float4 tex2D(sampler2D, float2)" not in refused
         assert not names & {"trunc", "modf", "fmod", "sinh", "isnan", "ldexp"}, names
-    elif target == "glsl-es":  # ES 3.00 lacks 1D textures only
-        assert {r.split()[1][:5] for r in refused} == {"tex1D"}, refused
+    elif target == "glsl-es":  # ES 3.00 lacks 1D and buffer textures only
+        assert {r.split()[1][:5] for r in refused} == {"tex1D", "texBU"}, refused
     else:
         assert not refused, refused
 

@@ -153,6 +153,8 @@ class SamplerKind(Enum):
     RECT = "RECT"
     ARRAY1D = "1DARRAY"
     ARRAY2D = "2DARRAY"
+    #: a buffer texture (``texBUF``: GLSL's samplerBuffer and texelFetch)
+    BUF = "BUF"
     #: Cg's untyped ``sampler``: a function's parameter that takes a sampler of any kind (sema's
     #: sampler resolution gives each call its own copy, with the argument's kind)
     ANY = ""

@@ -49,6 +49,7 @@ SAMPLER_TYPES: dict[tuple[SamplerKind, bool], str] = {
     (SamplerKind.RECT, False): "sampler2D",
     (SamplerKind.ARRAY1D, False): "sampler1DArray",
     (SamplerKind.ARRAY2D, False): "sampler2DArray",
+    (SamplerKind.BUF, False): "samplerBuffer",
     (SamplerKind.S1D, True): "sampler1DShadow",
     (SamplerKind.S2D, True): "sampler2DShadow",
     (SamplerKind.CUBE, True): "samplerCubeShadow",

@@ -553,6 +553,15 @@ def texture_fetch(kind: str) -> Callable[..., Array]:
     return impl
 
 
+def texture_buffer(ctx: Any, sampler: Any, i: Array) -> Array:
+    """``texBUF``: the buffer's texel ``i``.  The runners bind no buffer texture; one without
+    a buffer reads (0, 0, 0, 0) on llvmpipe (GL leaves it undefined), and so it does here."""
+    i = np.asarray(i, np.int32).reshape(-1, 1)
+    if sampler is None:
+        return np.zeros((i.shape[0], 4), ctx.float_dtype)
+    return ctx.fetch(sampler, i, np.zeros(i.shape[0], np.int32))
+
+
 def texture_size(kind: str) -> Callable[..., Array]:
     def impl(ctx: Any, sampler: Any, lod: Array) -> Array:
         lod = np.atleast_1d(np.asarray(lod, np.int32))

@@ -109,7 +109,7 @@ errors are relative to).  Reasoning per family (measured on llvmpipe, LLVM 15, 2
   own conformance tests are where texture exactness is decided.
 
 Not covered (listed in ``SKIPPED`` too): geometry/tessellation-only and buffer functions
-(texBUF, texBUFsize, texRBUF, texRBUFsize), array and multisample samplers (tex1DARRAY*,
+(texBUFsize, texRBUF, texRBUFsize; texBUF is here), array and multisample samplers (tex1DARRAY*,
 tex2DARRAY*, texCUBEARRAY*, tex2DMS*, tex2DMSARRAY*: cgpy's IR has no such sampler types),
 the integer-sampler (isampler/usampler) forms of every texture function and every ``uint``
 overload (no unsigned types in the IR), the gp5-only integer bit functions (bitCount,
@@ -474,6 +474,15 @@ for _kind, _coords in (("1DARRAY", "float2"), ("2DARRAY", "float3")):
         tol=TEXTURE_TOL,
     )
 
+_add(
+    "texBUF",
+    "float4(samplerBUF, int)",
+    "texelFetch({0}, {1})",
+    N.texture_buffer,
+    "buffer texture: the texel at an integer index (GLSL samplerBuffer, texelFetch)",
+    tol=EXACT,
+)
+
 #: functions of which only some of the manual's overloads are supported, and why
 PARTIAL: dict[str, str] = {
     "tex1DARRAY": "only the plain lookup (no offsets, derivatives or shadow compare)",
@@ -482,8 +491,9 @@ PARTIAL: dict[str, str] = {
 
 SKIPPED: dict[str, str] = {
     **{
-        n: "buffer texture (no buffer sampler in the IR)"
-        for n in ("texBUF", "texBUFsize", "texRBUF", "texRBUFsize")
+        n: "buffer texture size and the RECT-buffer lookups (cgc's own glslf fails on "
+        "texBUFsize: C5201)"
+        for n in ("texBUFsize", "texRBUF", "texRBUFsize")
     },
     **{
         f"tex{k}{v}": "array or multisample sampler (no such sampler type in the IR)"

@@ -172,7 +172,7 @@ GLSL_ES = Target(
     varying_locations=False,
     uniform_initializers=False,
     clip_distance=False,
-    samplers=ALL_SAMPLERS - {SamplerKind.S1D, SamplerKind.ARRAY1D},
+    samplers=ALL_SAMPLERS - {SamplerKind.S1D, SamplerKind.ARRAY1D, SamplerKind.BUF},
     reserved=RESERVED | _ES_RESERVED,
 )
 
@@ -281,7 +281,7 @@ GLSL_COMPAT = Target(
     attribute_locations=False,
     output_locations=False,
     clip_distance=False,
-    samplers=ALL_SAMPLERS - {SamplerKind.ARRAY1D, SamplerKind.ARRAY2D},
+    samplers=ALL_SAMPLERS - {SamplerKind.ARRAY1D, SamplerKind.ARRAY2D, SamplerKind.BUF},
     textures=_LEGACY_TEXTURES,
     spellings=_LEGACY_SPELLINGS,
     missing=_MISSING_120,

@@ -437,6 +437,15 @@ def bind_parameters(
         for var in prog.uniforms():
             if isinstance(var.type, SamplerType):
                 tex = textures.get(var.cg_name)
+                if tex is not None and var.type.kind is SamplerKind.BUF:
+                    # a buffer texture is GL buffer memory, not an image: neither runner
+                    # makes one (an unbound buffer reads (0, 0, 0, 0) on both)
+                    raise error(
+                        "E3032",
+                        f"texture for '{var.cg_name}': samplerBUF textures are not bound by "
+                        "cgpy's runners (leave it unbound: it reads (0, 0, 0, 0))",
+                        var.span,
+                    )
                 if tex is None:
                     out.warnings.append(
                         Diagnostic(
