@@ -62,86 +62,9 @@ LIBRETRO_DEFINES = ("PARAMETER_UNIFORM",)
 TIME_LIMIT = 10
 
 
-_GEOMETRY = (
-    "geometry-program syntax in the same file (TRIANGLE, AttribArray<T>: issue 11's geometry "
-    "programs, another piece of work)"
-)
-_TESSELLATION = (
-    "tessellation-program syntax in the same file (gp5tcp, PATCH, CONTROLPOINT_ID: issue 11's "
-    "tessellation programs, another piece of work)"
-)
-_SAMPLER_FLOW = (
-    "a sampler copied into a global, a local or a struct passed on (s0_global = s0): GLSL has "
-    "no sampler variables, and the GLSL backend does not yet follow such copies back to the "
-    "uniform (E2901)"
-)
 #: every disagreement with cgc still open, with its reason (tests/test_corpus_check.py holds
 #: each one to still disagree; docs/compatibility.md lists them)
 KNOWN: dict[str, str] = {
-    **{
-        f"toolkit/{d}/advanced/{f}:{e}": _GEOMETRY
-        for d in ("Direct3D10", "Direct3D11", "OpenGL")
-        for f, es in (
-            ("gs_shrinky/gs_shrinky.cg", ("vertex_passthru", "fragment_passthru")),
-            ("gs_simple/gs_simple.cg", ("vertex_passthru", "fragment_passthru")),
-        )
-        for e in es
-    },
-    **{
-        f"toolkit/OpenGL/advanced/gs_md2render/{f}:{e}": _GEOMETRY
-        for f, es in (
-            ("gs_md2bump.cg", ("md2bump_vertex", "md2bump_fragment")),
-            ("gs_md2shadowvol.cg", ("md2shadowvol_vertex", "md2shadowvol_fragment")),
-        )
-        for e in es
-    },
-    **{
-        f"toolkit/OpenGL/tessellation/{f}": _TESSELLATION
-        for f in (
-            "phong_tess/phong_tess_tcp.cg:main", "phong_tess/phong_tess_tep.cg:main",
-            "phong_tess/phong_tess_vp.cg:main", "pn_triangles/pn_triangles_tcp.cg:main",
-            "pn_triangles/pn_triangles_tep.cg:main", "pn_triangles/pn_triangles_vp.cg:main",
-            "quad_tri_bezier/quad_tri_bezier.cg:mainF",
-            "quad_tri_bezier/quad_tri_bezier.cg:mainQuadTC",
-            "quad_tri_bezier/quad_tri_bezier.cg:mainQuadTE",
-            "quad_tri_bezier/quad_tri_bezier.cg:mainTriTC",
-            "quad_tri_bezier/quad_tri_bezier.cg:mainTriTE",
-            "quad_tri_bezier/quad_tri_bezier.cg:mainV", "tess_bezier/tess_bezier.cg:mainF",
-            "tess_bezier/tess_bezier.cg:mainV", "tess_simple/tess_simple.cg:mainF",
-            "tess_simple/tess_simple.cg:mainV",
-        )
-    },
-    **{
-        f"libretro/crt/shaders/crt-lottes-multipass/{f}.cg:main_fragment": _SAMPLER_FLOW
-        for f in (
-            "crt-lottes-multipass", "horz3", "horz3minus1", "horz3plus1", "horz5",
-            "horz5minus2", "horz5plus2", "horz7", "horz7minus1", "horz7plus1",
-        )
-    },
-    **{
-        f"libretro/{f}:main_fragment": _SAMPLER_FLOW
-        for f in (
-            "crt/shaders/crt-royale/src/crt-royale-bloom-approx.cg",
-            "crt/shaders/crt-royale/src/crt-royale-mask-resize-vertical.cg",
-            "handheld/console-border/shader-files/gb-pass-1.cg",
-            "handheld/shaders/gameboy/shader-files/gb-pass-1.cg",
-            "handheld/shaders/lcd-shader/backup/lcd-pass-2.cg",
-            "handheld/shaders/lcd-shader/backup-2/lcd-pass-2.cg",
-            "handheld/shaders/lcd-shader/backup-3/lcd-pass-3.cg",
-            "handheld/shaders/lcd-shader/lcd-pass-3.cg",
-        )
-    },
-    "libretro/crt/shaders/phosphorlut-v3/phosphorlut-pass1.cg:main_fragment": (
-        "a struct returned with a semantic on the function (output main_fragment(...) : COLOR, "
-        "whose member has COLOR too): cgc takes it, cgpy's E2012 does not yet"
-    ),
-    **{
-        f"libretro/mudlord/shaders/waterpaint-mudlord.cg:{e}": (
-            "the untyped 'sampler' parameter type (cgc binds it to the argument's sampler "
-            "kind): not in cgpy (E1030)"
-        )
-        for e in ("main_vertex", "main_fragment")
-    },
     **{
         f"libretro/{f}:{e}": (
             "render smoke test: non-finite pixels in the NumPy backend's check mode (a pow of "

@@ -24,7 +24,8 @@ HAVE_CGC = find_cgc() is not None
 needs_cgc = pytest.mark.skipif(not HAVE_CGC, reason="cgc (NVIDIA Cg Toolkit) is not installed")
 
 #: the default run's slice of libretro: one program of each kind of construct the sweep found
-#: (struct casts, flat initialisers, GLSL names, struct constructors, switch-free classics)
+#: (struct casts, flat initialisers, GLSL names, struct constructors, switch-free classics,
+#: sampler copies)
 LIBRETRO_SLICE = (
     "xbr/shaders/xbr-lv1-noblend.cg",
     "xbr/shaders/xbr-lv3-multipass/xbr-lv3-pass1.cg",
@@ -37,6 +38,12 @@ LIBRETRO_SLICE = (
     "crt/shaders/crt-hyllian-glow/resolve2.cg",
     "mudlord/shaders/blur.cg",
     "dithering/shaders/mdapt/passes/mdapt-pass3.cg",
+    # samplers copied (sema/samplers.py): into a global, into a struct passed on, untyped
+    "crt/shaders/crt-lottes-multipass/horz3.cg",
+    "handheld/shaders/lcd-shader/lcd-pass-3.cg",
+    "mudlord/shaders/waterpaint-mudlord.cg",
+    # a struct returned with a semantic on the function too
+    "crt/shaders/phosphorlut-v3/phosphorlut-pass1.cg",
 )
 TOOLKIT_SLICE = tuple(f"OpenGL/basic/0{i}_" for i in range(1, 10))
 
