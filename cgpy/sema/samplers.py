@@ -708,7 +708,10 @@ class _Resolver:
             value = member_of(bv, e.base.type, e.field)
             if isinstance(value, Path) and isinstance(bv, Path) and bv.expr is e.base:
                 value = Path(e)  # the source's own node where nothing changed
-            return (None if is_sampler_value(t) else dataclasses.replace(e, base=base)), value
+            if is_sampler_value(t):
+                return None, value
+            assert base is not None  # a struct holding samplers has its value
+            return dataclasses.replace(e, base=base), value
         if isinstance(e, ir.Index) and holds_sampler(e.base.type):
             base, bv = self.eval(e.base, env)
             assert bv is not None
