@@ -55,6 +55,12 @@ CASES = [
          " return tex2D(t, uv); }", True, reads=("a",), asm=False),  # fmt: skip
     Case("global-assigned-by-main", "sampler2D g;\nfloat4 f(float2 uv) { return tex2D(g, uv); }\n"
          + HEAD + "{ g = b; return f(uv); }", True, reads=("b",)),  # fmt: skip
+    Case("struct-global-assigned", STRUCT + "S G;\nfloat4 f(float2 uv) { return tex2D(G.tex, uv"
+         " * G.size); }\nfloat4 main(float2 uv : TEXCOORD0, uniform S IN) : COLOR"
+         " { G = IN; return f(uv); }", True, reads=("IN_tex",)),  # fmt: skip
+    Case("static-struct-global", STRUCT + "static S G;\nfloat4 f(float2 uv) { return tex2D(G.tex,"
+         " uv); }\nfloat4 main(float2 uv : TEXCOORD0, uniform S IN) : COLOR"
+         " { G = IN; return f(uv); }", True, reads=("IN_tex",)),  # fmt: skip
     Case("static-global", "static sampler2D g;\n" + HEAD + "{ g = a; return tex2D(g, uv); }",
          True, reads=("a",)),  # fmt: skip
     Case("struct-parameter", STRUCT + "float4 f(S s, float2 uv) { return tex2D(s.tex, uv); }\n"

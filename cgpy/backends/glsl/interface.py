@@ -334,10 +334,9 @@ class InterfaceBuilder:
             self.out.globals.append(f"{ctx.types.decl(var.type, copy)};")
             for leaf in leaves:
                 if contains_sampler(leaf.type):
-                    if written:
-                        raise unsupported(
-                            f"writing to uniform {var.name}, which holds samplers", var.span
-                        )
+                    # a write reaches only the copy's other members: sema's sampler
+                    # resolution has turned every sampler write into the reads it feeds
+                    ctx.uniform_leaves[(var.id, leaf.path)] = reads[leaf]
                     continue
                 dest = copy + access_text(ctx, var.type, leaf.path)
                 self.out.uniform_copies.append(f"{dest} = {reads[leaf]};")
