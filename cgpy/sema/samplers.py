@@ -435,9 +435,7 @@ class _Resolver:
         self.kept_done.add(fn)  # only once done: a failed trial walk (in a loop) retries
         self.order.append(fn)
 
-    def specialise(
-        self, fn: ir.Function, args: list[Value | None], env: Env, span: Span | None
-    ) -> _Specialised:
+    def specialise(self, fn: ir.Function, args: list[Value | None], env: Env) -> _Specialised:
         """The copy of ``fn`` for these sampler arguments and tracked globals."""
         key = (
             fn,
@@ -859,7 +857,7 @@ class _Resolver:
             else:
                 values.append(None)
                 kept_args.append(self.expr(a, env))
-        done = self.specialise(fn, values, env, e.span)
+        done = self.specialise(fn, values, env)
         for k, v in done.exit_env.items():
             if k in self.tracked:
                 env[k] = v
@@ -870,17 +868,11 @@ class _Resolver:
         call = ir.Call(done.fn.return_type, done.fn, kept_args, e.span)
         if is_sampler_value(fn.return_type):
             assert done.result is not None
-            if _trivial(done.fn):
-                return None, done.result
-            self._hoist(call)
+            if not _trivial(done.fn):  # its call would have to stay, with nothing to return
+                why = Unknown("a function returning a sampler that also has other effects", e.span)
+                raise self.fail(why, e.span)
             return None, done.result
         return call, done.result
-
-    def _hoist(self, call: ir.Call) -> None:
-        raise self.fail(
-            Unknown("a function returning a sampler that also has other effects", call.span),
-            call.span,
-        )
 
 
 def _trivial(fn: ir.Function) -> bool:
