@@ -31,6 +31,14 @@ CASES = [
     ("through-another", "float first(float a[]) { return a[0] + a.length; }\n"
      "float twice(float a[]) { return 2 * first(a); }\nfloat4 main(float2 uv : TEXCOORD0,"
      " uniform float w[3]) : COLOR { return twice(w); }", True, None, 8.0),
+    ("inner-dimension", "float f(float a[][2]) { return a[0][1] + a.length; }\n"
+     "float4 main(float2 uv : TEXCOORD0) : COLOR { float b[3][2]; b[0][1] = uv.x;"
+     " return f(b); }", True, None, 3.25),
+    # a local sized by its initialiser, with a second dimension (each `[]` kept: the parser
+    # once dropped the empty one and read `float a[2]`)
+    ("local-sized-by-its-list", "float4 main(float2 uv : TEXCOORD0) : COLOR"
+     " { float a[][2] = {{1, 2}, {3, 4}, {5, 6}}; return a[2][1] + a.length; }", True, None,
+     9.0),  # cgc folds it to 9
     ("on-the-entry", "float4 main(float2 uv : TEXCOORD0, uniform float4 w[]) : COLOR"
      " { return w[1]; }", False, "E1302", None),  # C1308
     ("out-parameter", "void f(out float a[]) { a[0] = 1; }\nfloat4 main(float2 uv : TEXCOORD0)"

@@ -329,7 +329,8 @@ class _Builder:
         d = self._one(node, "array_dims")
         if d is None:
             return []
-        return [self.build(c) for c in d.children] or [None]
+        # each ``[]`` left empty is a None (``float a[][2]``: an unsized first dimension)
+        return [None if c is None else self.build(c) for c in d.children] or [None]
 
     def _semantic(self, node) -> ast.Semantic | None:
         s = self._one(node, "semantic")
