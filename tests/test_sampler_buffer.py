@@ -106,3 +106,15 @@ def test_cgc_takes_texbuf_and_fails_on_texbufsize() -> None:
     assert run_cgc_text(SOURCE, "glslf").accepted
     size = SOURCE.replace("+ float4(0.5, 0, 0, 0)", "+ texBUFsize(b, 0).x")
     assert not run_cgc_text(size, "glslf").accepted
+
+
+def test_an_unbound_buffer_warns_that_it_reads_zero(tmp_path: Path) -> None:
+    from cgpy.runtime.host.params import bind_parameters, compile_programs
+    from cgpy.runtime.host.state import GLState
+
+    (tmp_path / "v.cg").write_text(VERTEX)
+    (tmp_path / "f.cg").write_text(SOURCE)
+    v, f, _ = compile_programs(str(tmp_path / "v.cg"), str(tmp_path / "f.cg"))
+    b = bind_parameters([v, f], GLState(), state_bindings={"mvp": "MODELVIEW_PROJECTION"})
+    unbound = [str(w.message) for w in b.warnings if w.code == "W3002"]
+    assert len(unbound) == 1 and "'b'" in unbound[0] and "(0, 0, 0, 0)" in unbound[0]

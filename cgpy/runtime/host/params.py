@@ -453,7 +453,8 @@ def bind_parameters(
                             "W3002",
                             Worded(
                                 "sampler '{var}' of {label} has no texture (use {texture}); "
-                                "it reads (0, 0, 0, 1)",
+                                "it reads " + ("(0, 0, 0, 0)" if var.type.kind is SamplerKind.BUF
+                                               else "(0, 0, 0, 1)"),
                                 var=var.cg_name,
                                 label=prog.label,
                             ),
