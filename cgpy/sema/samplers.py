@@ -28,9 +28,9 @@ program without such copies is returned untouched.
 from __future__ import annotations
 
 import copy
-import dataclasses
-from dataclasses import dataclass, field
 
+from cgpy.core import dataclass as dc
+from cgpy.core.dataclass import dataclass, field
 from cgpy.core.diagnostics import DiagnosticBag
 from cgpy.core.source import Span
 from cgpy.ir import nodes as ir
@@ -323,7 +323,7 @@ def clone_function(fn: ir.Function, suffix: str) -> ir.Function:
         vmap[v.id] = new
         return new
 
-    params = [dataclasses.replace(p, var=fresh(p.var)) for p in fn.params]
+    params = [dc.replace(p, var=fresh(p.var)) for p in fn.params]
     if fn.body is not None:
         for n in walk(fn.body):
             if isinstance(n, ir.VarDecl):
@@ -339,8 +339,8 @@ def _clone_node(node: ir.Expr | ir.Stmt, vmap: dict[int, ir.Variable]) -> ir.Exp
     var = getattr(node, "var", None)
     if isinstance(var, ir.Variable) and var.id in vmap:
         object.__setattr__(new, "var", vmap[var.id])
-    if dataclasses.is_dataclass(node):
-        for f in dataclasses.fields(node):
+    if dc.is_dataclass(node):
+        for f in dc.fields(node):
             if f.name in _SKIP:
                 continue
             value = getattr(node, f.name)
@@ -417,7 +417,7 @@ class _Resolver:
             for g in self.program.globals
             if not (is_sampler_value(g.var.type) and g.var.storage is not ir.Storage.UNIFORM)
         ]
-        return dataclasses.replace(self.program, functions=self.order, globals=globals_)
+        return dc.replace(self.program, functions=self.order, globals=globals_)
 
     def kept(self, fn: ir.Function, env: Env | None = None) -> None:
         """Rewrite a function whose samplers do not depend on its callers, once, in place."""
@@ -564,7 +564,7 @@ class _Resolver:
         if isinstance(s, ir.Return):
             return self.return_(s, env)
         if isinstance(s, ir.EmitVertex):
-            return [dataclasses.replace(s, values=[self.expr(v, env) for v in s.values])]
+            return [dc.replace(s, values=[self.expr(v, env) for v in s.values])]
         return [s]  # break, continue, discard, restartStrip
 
     def var_decl(self, s: ir.VarDecl, env: Env) -> list[ir.Stmt]:
@@ -702,14 +702,14 @@ class _Resolver:
             assert bv is not None
             if not holds_sampler(t):
                 assert base is not None
-                return dataclasses.replace(e, base=base), None
+                return dc.replace(e, base=base), None
             value = member_of(bv, e.base.type, e.field)
             if isinstance(value, Path) and isinstance(bv, Path) and bv.expr is e.base:
                 value = Path(e)  # the source's own node where nothing changed
             if is_sampler_value(t):
                 return None, value
             assert base is not None  # a struct holding samplers has its value
-            return dataclasses.replace(e, base=base), value
+            return dc.replace(e, base=base), value
         if isinstance(e, ir.Index) and holds_sampler(e.base.type):
             base, bv = self.eval(e.base, env)
             assert bv is not None
@@ -718,7 +718,7 @@ class _Resolver:
             if is_sampler_value(t):
                 return None, value
             assert base is not None
-            return dataclasses.replace(e, base=base, index=index), value
+            return dc.replace(e, base=base, index=index), value
         if isinstance(e, ir.Assign) and holds_sampler(t):
             return self.assign(e, env)
         if isinstance(e, ir.Select) and holds_sampler(t):
@@ -738,8 +738,8 @@ class _Resolver:
 
     def generic(self, e: ir.Expr, env: Env) -> ir.Expr:
         new = copy.copy(e)
-        if dataclasses.is_dataclass(e):
-            for f in dataclasses.fields(e):
+        if dc.is_dataclass(e):
+            for f in dc.fields(e):
                 if f.name in _SKIP:
                     continue
                 v = getattr(e, f.name)
@@ -762,9 +762,9 @@ class _Resolver:
     def lvalue(self, target: ir.Expr, env: Env) -> ir.Expr:
         """A struct-holding target: its indices rewritten, itself kept."""
         if isinstance(target, (ir.Member, ir.Swizzle)):
-            return dataclasses.replace(target, base=self.lvalue(target.base, env))
+            return dc.replace(target, base=self.lvalue(target.base, env))
         if isinstance(target, ir.Index):
-            return dataclasses.replace(
+            return dc.replace(
                 target, base=self.lvalue(target.base, env), index=self.expr(target.index, env)
             )
         return target
@@ -833,7 +833,7 @@ class _Resolver:
             args = [self.expr(a, env) for a in e.args]
             self.check_kinds(args, [p.var.type for p in fn.params], e.span)
             self.kept(fn)
-            return dataclasses.replace(e, args=args), None
+            return dc.replace(e, args=args), None
         values: list[Value | None] = []
         kept_args: list[ir.Expr] = []
         outs: list[tuple[int, ir.Expr]] = []

@@ -10,8 +10,7 @@ a ``Member(..., "length")``; after this pass neither is left in the program.
 
 from __future__ import annotations
 
-import dataclasses
-
+from cgpy.core import dataclass as dc
 from cgpy.core.source import Span
 from cgpy.ir import nodes as ir
 from cgpy.ir.types import INT, ArrayType, Type
@@ -74,7 +73,7 @@ def _lengths(fn: ir.Function) -> None:
     """Each ``a.length`` of a (now sized) parameter becomes its constant."""
     assert fn.body is not None
     for node in walk(fn.body):
-        for f in dataclasses.fields(node):  # type: ignore[arg-type]
+        for f in dc.fields(node):  # type: ignore[arg-type]
             value = getattr(node, f.name)
             if isinstance(value, list):
                 setattr(node, f.name, [_length_of(x) for x in value])
