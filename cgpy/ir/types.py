@@ -89,6 +89,8 @@ class MatrixType(Type):
 
 @dataclass(frozen=True)
 class ArrayType(Type):
+    #: ``size`` 0 is an unsized parameter (``float a[]``): it takes an array of any size, and
+    #: sema gives each call a copy of the function with the argument's size (sema/unsized.py)
     element: Type
     size: int
 
@@ -97,7 +99,7 @@ class ArrayType(Type):
         dims = ""
         t: Type = self
         while isinstance(t, ArrayType):
-            dims += f"[{t.size}]"
+            dims += f"[{t.size}]" if t.size else "[]"  # size 0: an unsized parameter
             t = t.element
         return f"{t.cg_name}{dims}"
 
@@ -151,6 +153,11 @@ class SamplerKind(Enum):
     RECT = "RECT"
     ARRAY1D = "1DARRAY"
     ARRAY2D = "2DARRAY"
+    #: a buffer texture (``texBUF``: GLSL's samplerBuffer and texelFetch)
+    BUF = "BUF"
+    #: Cg's untyped ``sampler``: a function's parameter that takes a sampler of any kind (sema's
+    #: sampler resolution gives each call its own copy, with the argument's kind)
+    ANY = ""
 
 
 @dataclass(frozen=True)
