@@ -1521,7 +1521,7 @@ def test_one_sampler_read_by_a_depth_compare_and_a_plain_lookup_is_located_e2901
     )
     compiled = cgpy.compile(source, stage="fragment", name="two.cg")
     with pytest.raises(CgError) as err:
-        compiled.glsl
+        _ = compiled.glsl
     text = err.value.render()
     assert "E2901" in text and "'decal'" in text and "C6504" in text
     assert "two.cg:1:" in text  # at the depth-compare lookup, inside look()
