@@ -1,5 +1,6 @@
 """Replays every shrunk reproducer in regressions/: each must now compile or be a located
-diagnostic (and the hand-made ones' json names the exact code)."""
+diagnostic (and the hand-made ones' json names the exact code; a GLSL backend's reproducer,
+the verdict of every GLSL target)."""
 
 from __future__ import annotations
 
@@ -23,7 +24,11 @@ def test_regression(path: Path) -> None:
         if not folder.is_dir():
             pytest.skip(f"needs its seed's folder {folder} (common-shaders is not here)")
         include_dirs.append(str(folder))
-    v = judge(str(path), meta["entry"], include_dirs, glsl=False)
+    # "glsl": the reproducer failed in the GLSL backend (or its output was invalid GLSL); it
+    # names the verdict every target must give now
+    v = judge(str(path), meta["entry"], include_dirs, glsl=bool(meta.get("glsl")))
     assert v.verdict in meta["expect"], f"{meta['was']} -> {v.verdict} {v.detail}"
+    if meta.get("glsl"):
+        assert set(v.glsl.values()) == {meta["glsl"]}, v.glsl
     if meta.get("code"):
         assert meta["code"] in v.codes
