@@ -13,13 +13,22 @@
  * usage: cg_effect -fx FILE TECHNIQUE [options] -o OUT.ppm   (TECHNIQUE - : the first valid)
  *   -size W H  -clear R G B  -camera FOV NEAR FAR EX EY EZ ROTY ROTX  -lookat CX CY CZ UX UY UZ
  *   -param NAME N v1 .. vN     an effect parameter's value (row by row)
- *   -sampler NAME FILE.pam     a sampler parameter's 2D texture (PAM, top row first)
+ *   -statematrix NAME M X      cgGLSetStateMatrixParameter(NAME, M, X) under the lab's matrices:
+ *                              M MODELVIEW|PROJECTION|TEXTURE|MODELVIEW_PROJECTION,
+ *                              X IDENTITY|INVERSE|TRANSPOSE|INVERSE_TRANSPOSE
+ *   -sampler NAME FILE.pam FILTER WRAP
+ *                              a sampler parameter's 2D texture (PAM, top row first), its
+ *                              texture object's filter (linear, nearest, mipmap: trilinear)
+ *                              and wrap (repeat, clamp: to edge) as cgpy draws a sampler
+ *                              whose sampler_state does not say; cgGLSetupSampler then
+ *                              applies the sampler_state
  *   -mesh teapot | -stream FILE N SEMANTIC:K ... (triangles; POSITION last)
  *   -cgarg ARG                 a compiler option for the effect
  *   -depth FILE
  * SAS semantics bound here: World, View, Projection, WorldView, ViewProjection,
  * WorldViewProjection with Inverse, Transpose, InverseTranspose, and the toolkit's ModelView,
- * ModelViewProjection (and ModelViewProj, WorldViewProj, ViewProj, ...IT); names in any case.
+ * ModelViewProjection (and ModelViewProj, WorldViewProj, ViewProj, ...IT, and the toolkit's
+ * InverseModelView, InverseModelViewProjection); names in any case.
  * Exit status 0 on success, 1 on a Cg or GL failure (the listing on stderr), 2 on bad usage.
  */
 #include <stdio.h>
@@ -38,7 +47,8 @@
 #define MAX_SLOTS 16
 
 typedef struct { const char *name; int n; float v[MAX_VALUES]; } ParamArg;
-typedef struct { const char *name, *file; } SamplerArg;
+typedef struct { const char *name; CGGLenum matrix, xform; } StateMatrixArg;
+typedef struct { const char *name, *file, *filter, *wrap; } SamplerArg;
 typedef struct { char semantic[32]; int k; } Slot;
 
 static CGcontext context;
@@ -91,8 +101,9 @@ static unsigned char *read_pam(const char *file, int *w, int *h)
     return data;
 }
 
-/* A 2D texture, rows bottom-up (t = 0 first); the sampler_state sets its filter and wrap. */
-static GLuint make_texture(const char *file)
+/* A 2D texture, rows bottom-up (t = 0 first), filtered and wrapped as cgpy draws a sampler
+ * with no sampler_state; cgGLSetupSampler then applies the sampler_state on top. */
+static GLuint make_texture(const char *file, const char *filter, const char *wrap)
 {
     int w, h, row;
     unsigned char *top_down = read_pam(file, &w, &h);
@@ -106,6 +117,18 @@ static GLuint make_texture(const char *file)
     glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
     glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, w, h, 0, GL_RGBA, GL_UNSIGNED_BYTE, bottom_up);
     glGenerateMipmap(GL_TEXTURE_2D);
+    if (!strcmp(filter, "nearest")) {
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    } else {
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER,
+                        strcmp(filter, "mipmap") ? GL_LINEAR : GL_LINEAR_MIPMAP_LINEAR);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    }
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, strcmp(wrap, "clamp") ? GL_REPEAT
+                                                                          : GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, strcmp(wrap, "clamp") ? GL_REPEAT
+                                                                          : GL_CLAMP_TO_EDGE);
     free(top_down);
     free(bottom_up);
     return tex;
@@ -231,10 +254,24 @@ static const struct { const char *suffix; CGGLenum xform; } SAS_SUFFIXES[] = {
     {"", CG_GL_MATRIX_IDENTITY},
 };
 
+/* Spellings outside the base + suffix pattern (gs_quadnormal.cgfx: InverseModelView). */
+static const struct { const char *name; CGGLenum matrix, xform; } SAS_WHOLE[] = {
+    {"InverseModelView", CG_GL_MODELVIEW_MATRIX, CG_GL_MATRIX_INVERSE},
+    {"InverseModelViewProjection", CG_GL_MODELVIEW_PROJECTION_MATRIX, CG_GL_MATRIX_INVERSE},
+};
+
 /* The SAS binding of `semantic`, if it is one: 1 and the three parts, else 0. */
 static int sas_lookup(const char *semantic, int *modelview, CGGLenum *matrix, CGGLenum *xform)
 {
     size_t b, s, n = strlen(semantic);
+    for (b = 0; b < sizeof SAS_WHOLE / sizeof SAS_WHOLE[0]; b++) {
+        if (!strcasecmp(semantic, SAS_WHOLE[b].name)) {
+            *modelview = MV_FULL;
+            *matrix = SAS_WHOLE[b].matrix;
+            *xform = SAS_WHOLE[b].xform;
+            return 1;
+        }
+    }
     for (b = 0; b < sizeof SAS_BASES / sizeof SAS_BASES[0]; b++) {
         size_t len = strlen(SAS_BASES[b].name);
         if (n < len || strncasecmp(semantic, SAS_BASES[b].name, len))
@@ -251,6 +288,25 @@ static int sas_lookup(const char *semantic, int *modelview, CGGLenum *matrix, CG
     return 0;
 }
 
+static CGGLenum state_enum(const char *text, int xform)
+{
+    static const struct { const char *name; CGGLenum value; } MATRICES[] = {
+        {"MODELVIEW", CG_GL_MODELVIEW_MATRIX}, {"PROJECTION", CG_GL_PROJECTION_MATRIX},
+        {"TEXTURE", CG_GL_TEXTURE_MATRIX},
+        {"MODELVIEW_PROJECTION", CG_GL_MODELVIEW_PROJECTION_MATRIX},
+    }, XFORMS[] = {
+        {"IDENTITY", CG_GL_MATRIX_IDENTITY}, {"INVERSE", CG_GL_MATRIX_INVERSE},
+        {"TRANSPOSE", CG_GL_MATRIX_TRANSPOSE},
+        {"INVERSE_TRANSPOSE", CG_GL_MATRIX_INVERSE_TRANSPOSE},
+    };
+    size_t k;
+    for (k = 0; k < 4; k++)
+        if (!strcmp(text, (xform ? XFORMS : MATRICES)[k].name))
+            return (xform ? XFORMS : MATRICES)[k].value;
+    usage("-statematrix takes a matrix and a transform (MODELVIEW_PROJECTION INVERSE)");
+    return CG_GL_MATRIX_IDENTITY;
+}
+
 int main(int argc, char **argv)
 {
     const char *fx_file = NULL, *technique_name = "-", *out = NULL, *depth_out = NULL;
@@ -262,6 +318,8 @@ int main(int argc, char **argv)
     double fov = 45, znear = 1, zfar = 100, eye[3] = {0, 0, 4}, rot_y = 0, rot_x = 0;
     double center[3] = {0, 0, 0}, up[3] = {0, 1, 0};
     static ParamArg param[MAX_ITEMS];
+    static StateMatrixArg state_matrix[MAX_ITEMS];
+    int n_state = 0;
     static SamplerArg sampler[MAX_ITEMS];
     static Slot slots[MAX_SLOTS];
     int glut_argc = 1;
@@ -297,6 +355,13 @@ int main(int argc, char **argv)
             NEED(1);
             if (n_cgargs == MAX_ITEMS) usage("too many -cgarg options");
             compiler_args[n_cgargs++] = argv[++i];
+        } else if (!strcmp(a, "-statematrix")) {
+            NEED(3);
+            if (n_state == MAX_ITEMS) usage("too many -statematrix options");
+            state_matrix[n_state].name = argv[++i];
+            state_matrix[n_state].matrix = state_enum(argv[++i], 0);
+            state_matrix[n_state].xform = state_enum(argv[++i], 1);
+            n_state++;
         } else if (!strcmp(a, "-param")) {
             int k, n;
             NEED(2);
@@ -308,10 +373,12 @@ int main(int argc, char **argv)
             for (k = 0; k < n; k++) param[n_param].v[k] = (float)atof(argv[++i]);
             param[n_param++].n = n;
         } else if (!strcmp(a, "-sampler")) {
-            NEED(2);
+            NEED(4);
             if (n_sampler == MAX_ITEMS) usage("too many -sampler options");
             sampler[n_sampler].name = argv[++i];
-            sampler[n_sampler++].file = argv[++i];
+            sampler[n_sampler].file = argv[++i];
+            sampler[n_sampler].filter = argv[++i];
+            sampler[n_sampler++].wrap = argv[++i];
         } else if (!strcmp(a, "-stream")) {
             NEED(2);
             stream = argv[++i];
@@ -392,6 +459,12 @@ int main(int argc, char **argv)
     glRotatef((float)rot_y, 0, 1, 0);
     glRotatef((float)rot_x, 1, 0, 0);
 
+    for (i = 0; i < n_state; i++) {
+        p = cgGetNamedEffectParameter(effect, state_matrix[i].name);
+        if (!p) fail("no such effect parameter", state_matrix[i].name);
+        cgGLSetStateMatrixParameter(p, state_matrix[i].matrix, state_matrix[i].xform);
+        check_cg(state_matrix[i].name);
+    }
     for (i = 0; i < n_param; i++) {
         p = cgGetNamedEffectParameter(effect, param[i].name);
         if (!p) fail("no such effect parameter", param[i].name);
@@ -401,7 +474,7 @@ int main(int argc, char **argv)
     for (i = 0; i < n_sampler; i++) {
         p = cgGetNamedEffectParameter(effect, sampler[i].name);
         if (!p) fail("no such sampler parameter", sampler[i].name);
-        cgGLSetupSampler(p, make_texture(sampler[i].file));
+        cgGLSetupSampler(p, make_texture(sampler[i].file, sampler[i].filter, sampler[i].wrap));
         check_cg(sampler[i].name);
     }
 

@@ -34,6 +34,7 @@ from cgpy.runtime.assets.images import load_texture
 from cgpy.runtime.assets.meshes import load_mesh
 from cgpy.runtime.host.renderer import RenderResult, parse_routing
 from cgpy.runtime.host.sas import sas_entry, sas_value
+from cgpy.runtime.host.state import parse_state_binding
 
 SOURCE = Path(__file__).resolve().parent / "cg_effect.c"
 LIBS = ["-lCgGL", "-lCg", "-lglut", "-lGLU", "-lGL", "-lm"]
@@ -123,6 +124,10 @@ class CgEffectOracle:
             args += ["-cgarg", f"-I{Path(d).resolve()}"]
         values = self.plan.parameter_values(frame.uniforms, None)
         for prm in effect.parameters:
+            if prm.name in scene.state:  # --state: the host's cgGLSetStateMatrixParameter
+                which, xform = parse_state_binding(scene.state[prm.name])
+                args += ["-statematrix", prm.name, which.value, xform.value]
+                continue
             entry = sas_entry(prm.semantic)
             if entry is not None and entry.name in SENT_SEMANTICS:
                 from cgpy.runtime.host.sas import SasFrame
@@ -141,7 +146,7 @@ class CgEffectOracle:
                             f"'{prm.name}' ({prm.type})")  # fmt: skip
             pam = workdir / f"texture{k}.pam"
             write_pam(pam, load_texture(spec.paths[0]))
-            args += ["-sampler", prm.name, str(pam)]
+            args += ["-sampler", prm.name, str(pam), spec.filter, spec.wrap]
         return args + _mesh_arguments(scene, self.mesh, workdir)
 
     @staticmethod

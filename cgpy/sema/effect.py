@@ -11,6 +11,8 @@ technique validates (profiles, programs) is ``cgpy.api.compile_effect``'s part.
 
 from __future__ import annotations
 
+import re
+
 from cgpy.core.diagnostics import DiagnosticBag
 from cgpy.core.source import SourceRegistry, Span
 from cgpy.frontend import ast
@@ -83,6 +85,9 @@ class EffectBuilder:
                 default = _convert(default, decl.type.name)
             elif isinstance(default, int | float) and not isinstance(default, str):
                 default = _convert((default,), decl.type.name)[0]
+                n = _components(decl.type.name)
+                if n > 1 and not d.dims:  # `float3 c = float3(0.3);` smears, as in Cg
+                    default = (default,) * n
         return fx.EffectParameter(
             name=d.name,
             type=decl.type.name,
@@ -447,6 +452,18 @@ def resolve_profile(profile: str, stage: fx.EffectStage) -> str | None:
 
 def _program_type_stage(type_name: str) -> fx.EffectStage:
     return fx.EffectStage.FRAGMENT if type_name == "pixelshader" else fx.EffectStage.VERTEX
+
+
+_NUMERIC_TYPE = re.compile(r"(?:bool|int|half|float|fixed)([1-4])?(?:x([1-4]))?")
+
+
+def _components(type_name: str) -> int:
+    """How many numbers a numeric type name holds (``float3`` 3, ``float4x4`` 16; 0 for
+    other types)."""
+    m = _NUMERIC_TYPE.fullmatch(type_name)
+    if m is None:
+        return 0
+    return int(m.group(1) or 1) * int(m.group(2) or 1)
 
 
 def _convert(values: tuple[Number, ...], type_name: str) -> tuple[Number, ...]:

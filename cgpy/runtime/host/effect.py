@@ -53,7 +53,7 @@ from cgpy.runtime.host.render_state import (
     Winding,
 )
 from cgpy.runtime.host.sas import SasFrame, sas_entry, sas_value
-from cgpy.runtime.host.state import GLState
+from cgpy.runtime.host.state import GLState, parse_state_binding, state_matrix
 
 if TYPE_CHECKING:
     from cgpy.api import CompiledEffect
@@ -261,12 +261,18 @@ class EffectPlan:
         return Path(self.compiled.path).resolve().parent
 
     def parameter_values(
-        self, overrides: Mapping[str, tuple[float, ...]], sas: SasFrame | None
+        self,
+        overrides: Mapping[str, tuple[float, ...]],
+        sas: SasFrame | None,
+        state: Mapping[str, str] | None = None,
     ) -> dict[str, np.ndarray]:
-        """Every numeric effect parameter's value: the override, its SAS semantic, its
-        default."""
+        """Every numeric effect parameter's value: a ``--state`` matrix binding (given the
+        frame, ``sas``), the override, its SAS semantic, its default."""
         values: dict[str, np.ndarray] = {}
         for prm in self.effect.parameters:
+            if state and prm.name in state and sas is not None:
+                values[prm.name] = _state_matrix_value(prm, state[prm.name], sas)
+                continue
             if prm.name in overrides:
                 values[prm.name] = np.asarray(overrides[prm.name], dtype=np.float64)
                 continue
@@ -293,7 +299,7 @@ class EffectPlan:
         p = self.passes[index]
         width, height = scene.size
         sas = SasFrame(frame.camera, width, height, time=frame.index / scene.fps)
-        values = self.parameter_values(overrides, sas)
+        values = self.parameter_values(overrides, sas, scene.state)
         uniforms: dict[str, tuple[float, ...]] = {}
         textures: dict[str, TextureSpec] = {}
         for program, args in zip((p.vertex, p.fragment), p.args, strict=True):
@@ -321,7 +327,10 @@ class EffectPlan:
             (p.vertex, p.fragment),
             GLState.from_camera(frame.camera, width, height),
             uniforms=uniforms,
-            state_bindings={k: v for k, v in scene.state.items() if k in names},
+            # an effect parameter's binding reached the program through ``values``; a name
+            # that is neither is passed on for bind_parameters to say so (E3020)
+            state_bindings={k: v for k, v in scene.state.items()
+                            if k in names or k not in values},  # fmt: skip
             normalize=scene.normalize,
             textures=textures,
             sas=sas,
@@ -386,6 +395,24 @@ class EffectPlan:
                 )
             return TextureSpec(str(path), filt, wrap)
         return None
+
+
+def _state_matrix_value(prm: fx.EffectParameter, text: str, sas: SasFrame) -> np.ndarray:
+    """``--state NAME=MATRIX[:XFORM]`` for an effect parameter: what
+    ``cgGLSetStateMatrixParameter`` gives it under the lab's GL matrices for the frame."""
+    try:
+        which, xform = parse_state_binding(text)
+    except ValueError as e:
+        raise error("E3022", f"--state {prm.name}={text}: {e}") from None
+    if prm.type not in ("float4x4", "half4x4") or prm.dims:
+        raise error(
+            "E3022",
+            f"--state {prm.name}: cgGLSetStateMatrixParameter needs a float4x4, but effect "
+            f"parameter '{prm.name}' is {prm.type}",
+            prm.span,
+        )
+    gl = GLState.from_camera(sas.camera, sas.width, sas.height)
+    return np.ascontiguousarray(state_matrix(gl, which, xform)).ravel()
 
 
 def scene_default(spec: TextureSpec) -> bool:

@@ -147,6 +147,8 @@ SAS_ALIASES: dict[str, str] = {
     "ModelViewProjectionTranspose": "WorldViewProjectionTranspose",
     "ModelViewProjectionInverseTranspose": "WorldViewProjectionInverseTranspose",
     "ModelViewProj": "WorldViewProjection",
+    "InverseModelView": "WorldViewInverse",  # gs_quadnormal.cgfx
+    "InverseModelViewProjection": "WorldViewProjectionInverse",
 }
 
 _BY_KEY: dict[str, SasEntry] = {e.name.lower(): e for e in SAS_TABLE}
