@@ -12,12 +12,13 @@ Mesa and cgpy reads.
 
 from __future__ import annotations
 
+import sys
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 import pytest
-from project_paths import TOOLKIT_EXAMPLES
+from project_paths import ROOT as PROJECT
 
 from cgpy.api import compile_effect
 from cgpy.oracle.cg_runtime import unavailable_reason
@@ -35,6 +36,9 @@ pytestmark = [
 ]
 
 ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(PROJECT / "tests" / "cgfx"))
+from toolkit_draws import DRAWS, EXAMPLES, scene  # noqa: E402
+
 TOON = ROOT / "examples" / "effects" / "toon_outline.cgfx"
 
 PROGRAMS = """
@@ -78,14 +82,6 @@ EFFECTS = {
     }""",
 }
 
-#: toolkit effects and their technique (the runtime's verdicts: tests/cgfx/runtime_verdicts.json)
-TOOLKIT = [
-    ("advanced/cgfx_bumpdemo/bumpdemo.cgfx", "bumpdemo_glsl"),
-    ("advanced/cgfx_bumpdemo/bumpdemo2.cgfx", "nobump_GLSL"),
-    ("advanced/cgfx_latest/latest.cgfx", "bumpdemo"),
-]
-
-
 def _agree(gl_context, path: Path, technique: str | None, scene: Scene) -> None:
     from cgpy.oracle import open_oracle
 
@@ -123,24 +119,13 @@ def test_states_agree_with_the_runtime(gl_context, tmp_path, name):
     _agree(gl_context, path, None, scene)
 
 
-@pytest.mark.parametrize("effect, technique", TOOLKIT, ids=[t for _, t in TOOLKIT])
+@pytest.mark.parametrize("effect, technique", DRAWS, ids=[f"{Path(e).stem}-{t}" for e, t in DRAWS])
 def test_toolkit_effects_agree_with_the_runtime(gl_context, tmp_path, effect, technique):
-    path = TOOLKIT_EXAMPLES / effect
-    if not path.is_file():
-        pytest.skip(f"{path} is not installed (nvidia-cg-doc)")
-    # the demos' mesh: a grid of (s, t) in [0, 1]² that the vertex program wraps into a torus
-    # of radius 8, seen from z = 18
-    grid = tmp_path / "grid.obj"
-    n, m = 40, 20
-    lines = [f"v {i / n} {j / m} 0" for j in range(m + 1) for i in range(n + 1)]
-    for j in range(m):
-        for i in range(n):
-            a = j * (n + 1) + i + 1
-            lines += [f"f {a} {a + 1} {a + n + 2}", f"f {a} {a + n + 2} {a + n + 1}"]
-    grid.write_text("\n".join(lines) + "\n")
-    camera = Camera(eye=(0.0, 0.0, 18.0), rotate_y=20.0, rotate_x=30.0)
-    scene = Scene(size=(96, 96), camera=camera, mesh=str(grid), source=str(path))
-    _agree(gl_context, path, technique, scene)
+    """Every toolkit technique the runtime validates on Mesa, set up as its demo's host sets
+    it (``tests/cgfx/toolkit_draws.py``)."""
+    if not (EXAMPLES / effect).is_file():
+        pytest.skip(f"{EXAMPLES / effect} is not installed (nvidia-cg-doc)")
+    _agree(gl_context, EXAMPLES / effect, technique, scene(effect, tmp_path))
 
 
 def test_a_planted_wrong_state_is_caught(gl_context, tmp_path):
