@@ -459,6 +459,9 @@ def _technique_problems(
                     )
                 )
                 continue
+            if statement.no_program is not None:
+                problems.append(f"{where}: the option {statement.no_program} leaves no program")
+                continue
             _program_problems(result, statement, where, problems)
     return problems
 

@@ -72,6 +72,15 @@ def _fx(state: str) -> str:
     effect = f"float4 main() : COLOR {{ return 1; }}\\ntechnique T {{ pass P {{ {state} }} }}"
     return f'import cgpy.api\ncgpy.api.compile_effect("{effect}", name="e.cgfx")'
 
+#: a warning's effect example: compile_effect's diagnostics raised to be seen (``{}``: the
+#: pass's states; ``main`` a fragment entry, ``v`` a vertex entry)
+_FX_W = (
+    "from cgpy.core.diagnostics import CgError\nimport cgpy.api\n"
+    'c = cgpy.api.compile_effect("float4 main() : COLOR {{ return 1; }}\\n'
+    'float4 v(float4 p : POSITION) : POSITION {{ return p; }}\\n'
+    'technique T {{ pass P {{ {} }} }}", name="e.cgfx")\nraise CgError(c.diagnostics)'
+)
+
 TABLE = (
     # -- E0xxx: preprocessor and syntax ------------------------------------------------------
     Code("E0001", E, "the preprocessor rejects a directive (pcpp's message follows)",
@@ -459,6 +468,10 @@ TABLE = (
     Code("E3307", E, "statements nested deeper than the Python the NumPy backend writes can "
          "nest (100 levels of indentation, 20 nested loops)",
          "cgpy run v.cg f.cg --backend numpy   # f.cg: 200 nested if statements", "cmd"),
+    Code("E3400", E, "a compiler option of a CgFX compile statement that the Cg runtime's "
+         "compiler does not take (an unknown word, a missing or bad value): the runtime rejects "
+         "the effect (its C9999 Bad options)",
+         _fx('FragmentProgram = compile arbfp1 \\"-bogus\\" main();'), "python"),
     Code("E3501", E, "an oracle cannot run here (cgc or the Cg runtime is not installed, or its "
          "host does not build)", "cgpy conform scene.toml --oracle cgc-glsl   # without cgc",
          "cmd"),
@@ -621,6 +634,16 @@ TABLE = (
          "cgpy run v.cg f.cg   # v.cg reads TEXCOORD3, which the teapot does not have", "cmd"),
     Code("W3004", W, "--normalize of a vector that is not finite: it becomes NaN",
          "cgpy run v.cg f.cg --uniform lightDir=inf,0,0 --normalize lightDir", "cmd"),
+    Code("W3400", W, "a profile option of a compile statement that its profile does not know "
+         "(-po NAME, or a bare word): the Cg runtime ignores it (its C6504)",
+         _FX_W.format('FragmentProgram = compile glslf \\"-po NumTemps=4\\" main();'),
+         "python"),
+    Code("W3401", W, "a compile statement's -D or -I: it changes nothing, since the effect file "
+         "is preprocessed once, before its compile statements (as in the Cg runtime)",
+         _FX_W.format('FragmentProgram = compile arbfp1 \\"-DFOO=1\\" main();'), "python"),
+    Code("W3402", W, "-posinv (arbvp1's PosInv) is not applied: cgpy draws the position the "
+         "program writes, not GL's fixed-function transform",
+         _FX_W.format('VertexProgram = compile arbvp1 \\"-posinv\\" v();'), "python"),
     Code("W3600", W, "a preset line 'key=value' without spaces: RetroArch reads 'key=value' as "
          "the key and ignores the line",
          _PRESET_W + "'shaders = 1\\nshader0=a.cg\\nshader0 = a.cg\\n')\n" + _WARN, "python"),

@@ -355,6 +355,7 @@ class CompileValue(Expr):
     entry: str
     entry_span: Span
     args: list[Expr]
+    options_span: Span | None = None  # the first options string's, where there is one
 
 
 @dataclass

@@ -397,14 +397,16 @@ class _Builder:
             return ast.SamplerStateValue(span, [self._state(c) for c in node.children])
         if node.data == "compile_value":
             names = self._tokens(node, "NAME")
+            strings = self._tokens(node, "STRING")
             return ast.CompileValue(
                 span,
                 str(names[0]),
                 _tspan(self.pre, names[0]),
-                [str(t)[1:-1] for t in self._tokens(node, "STRING")],
+                [str(t)[1:-1] for t in strings],
                 str(names[1]),
                 _tspan(self.pre, names[1]),
                 self._args(node),
+                _tspan(self.pre, strings[0]) if strings else None,
             )
         raise AssertionError(f"unexpected initializer {node.data}")
 

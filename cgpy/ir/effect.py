@@ -68,6 +68,12 @@ class CompileStatement:
     options: list[str] = field(default_factory=list)
     #: the profile that runs on a Mesa host (``latest`` resolved), None where there is none
     resolved_profile: str | None = None
+    #: the options as the compiler reads them (``cgpy.sema.compile_options``): its words
+    option_words: tuple[str, ...] = ()
+    #: the profile options (``-po`` items, bare words; ``-posinv`` is ``PosInv``)
+    profile_options: tuple[str, ...] = ()
+    #: the option that leaves the statement without a program (``-nocode``, ``-noentry``)
+    no_program: str | None = None
 
 
 @dataclass

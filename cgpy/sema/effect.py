@@ -18,6 +18,7 @@ from cgpy.core.source import SourceRegistry, Span
 from cgpy.frontend import ast
 from cgpy.frontend.effect import PROGRAM_TYPES, EffectSyntax
 from cgpy.ir import effect as fx
+from cgpy.sema.compile_options import read_options
 from cgpy.stdlib.effect_states import PASS_STATES, PROGRAM_STATES, SAMPLER_STATES, StateInfo
 
 Number = bool | int | float
@@ -238,6 +239,8 @@ class EffectBuilder:
         by_profile = PROFILE_STAGES.get(c.profile)
         if by_profile is not None:
             stage = fx.EffectStage(by_profile)
+        resolved = resolve_profile(c.profile, stage)
+        options = read_options(c.options, resolved, c.options_span or c.span, self.diags)
         return fx.CompileStatement(
             stage,
             c.profile,
@@ -245,7 +248,10 @@ class EffectBuilder:
             args,
             c.span,
             list(c.options),
-            resolve_profile(c.profile, stage),
+            resolved,
+            options.words,
+            options.profile_options,
+            options.no_program,
         )
 
     def _check_entry(self, c: ast.CompileValue) -> None:

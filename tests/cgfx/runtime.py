@@ -49,8 +49,11 @@ def verdicts(paths: list[Path]) -> dict[str, dict]:
     """Per file (its path relative to the toolkit's examples, or ``cases/NAME``): ``effect``
     ok or fail, ``error`` the first error code of a failure (C8001), ``techniques`` name ->
     valid."""
+    # one probe process a file under one X server: the runtime keeps state across effects of
+    # a context, and after a `-noentry` program a later effect can crash it (measured)
+    script = 'for f in "$@"; do "$0" "$f" || exit 1; done'
     out = subprocess.run(
-        ["xvfb-run", "-a", str(probe_binary()), *map(str, paths)],
+        ["xvfb-run", "-a", "sh", "-c", script, str(probe_binary()), *map(str, paths)],
         capture_output=True,
         text=True,
         check=True,

@@ -74,11 +74,21 @@ def scene(effect: str, folder: Path) -> Scene:
         sizes = {"sourceWidth": (256.0,), "sourceHeight": (256.0,), "destWidth": (60.0,),
                  "destHeight": (50.0,), "windowSize": (96.0, 96.0),
                  "imageWindowOffset": (20.0, 30.0)}  # fmt: skip
-        return Scene(size=(96, 96), camera=turn, mesh=_quad(folder), source=path,
-                     uniforms=sizes, textures={"sourceImage": TextureSpec(str(KNIGHT))})
+        return Scene(
+            size=(96, 96),
+            camera=turn,
+            mesh=_quad(folder),
+            source=path,
+            uniforms=sizes,
+            textures={"sourceImage": TextureSpec(str(KNIGHT))},
+        )
     if "gs_md2render" in effect:
-        uniforms = {"keyFrameBlend": (0.3,), "scaleFactor": (1.0, 1.0),
-                    "eyePosition": (0.0, 0.0, 4.0), "lightPosition": (3.0, 4.0, 5.0)}
+        uniforms = {
+            "keyFrameBlend": (0.3,),
+            "scaleFactor": (1.0, 1.0),
+            "eyePosition": (0.0, 0.0, 4.0),
+            "lightPosition": (3.0, 4.0, 5.0),
+        }
         return Scene(size=(96, 96), camera=turn, source=path, uniforms=uniforms,
                      state={"modelViewProj": "MODELVIEW_PROJECTION"},
                      textures={"decalGlossMap": TextureSpec(str(KNIGHT))},
