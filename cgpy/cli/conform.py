@@ -179,12 +179,8 @@ def _conform(args: argparse.Namespace, scene: Any, macros: dict[str, str]) -> in
     from cgpy.runtime.gpu.gl import GPUSceneRenderer, create_context
     from cgpy.runtime.host.params import compile_programs, render_warnings
 
+    # the folder is made when the first images are written: nothing is, where anything fails
     out_dir = Path(args.output or ".")
-    try:
-        out_dir.mkdir(parents=True, exist_ok=True)
-    except OSError as e:
-        print(f"cgpy conform: error: cannot create '{out_dir}': {e.strerror}", file=sys.stderr)
-        return 1
     from cgpy.cli.run import compile_effect_plan, is_effect
 
     plan = compile_effect_plan(args) if is_effect(args) else None
@@ -271,6 +267,10 @@ def _conform_effect(
             shown = flag_diagnostics(gpu.warnings)
             print("\n".join(w.render(plan.compiled.sources) for w in shown), file=sys.stderr)
         return _compare_frames(args, scene, gpu, cpu, out_dir)
+    except CgError as e:
+        if e.sources is None:  # raised while drawing: the effect's sources give the caret
+            raise CgError(e.diagnostics, plan.compiled.sources) from None
+        raise
     finally:
         if cpu is not None:
             cpu.release()
@@ -313,6 +313,12 @@ def _compare_frames(args: argparse.Namespace, scene: Any, gpu: Any, cpu: Any,
             print(f"frame {frame.index}: {'ok' if ok else 'OVER TOLERANCE'}")
         print(format_report(m, g, c, args.tolerance, other))
         files = [out_dir / f"{name}.{kind}.png" for kind in ("gpu", other, "diff")]
+        try:
+            out_dir.mkdir(parents=True, exist_ok=True)
+        except OSError as e:
+            print(f"cgpy conform: error: cannot create '{out_dir}': {e.strerror}",
+                  file=sys.stderr)  # fmt: skip
+            return 1
         write_png(files[0], g.image)
         write_png(files[1], c.image)
         write_png(files[2], diff_image(g.image, c.image, g.coverage, c.coverage))

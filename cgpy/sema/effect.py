@@ -193,6 +193,14 @@ class EffectBuilder:
                 _enumerant_note(info),
             )
             return fx.StateValue(text)
+        if isinstance(v, ast.Name) and v.name in self.parameters:
+            prm = self.parameters[v.name]
+            m = _NUMERIC_TYPE.fullmatch(prm.type)
+            if prm.dims or m is None or m.group(2) is not None:
+                # the runtime takes a numeric scalar or vector parameter only (C1056)
+                kind = f"{prm.type}{''.join(f'[{n}]' for n in prm.dims)}"
+                self._bad_value(v, info, f"'{v.name}', a {kind} parameter")
+                return fx.StateValue(text, None, (), tuple(used_params))
         count = self._count(v, value, used_params)
         if count is not None and 1 < count < info.components:
             self._bad_value(v, info, f"{count} values")
