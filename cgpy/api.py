@@ -430,10 +430,28 @@ def _compile_effect(
             result.programs[key] = CompiledProgram(
                 program, _ordered(program_diags.items), sources, path, statement.entry, pragmas
             )
+    last = _last_statement(effect, path)
+    if last is not None:
+        # the runtime compiles the file's last compile statement while it creates the effect
+        # (measured: an undefined name there is cgCreateEffect's C1008, in any earlier one
+        # only its techniques' failure), whatever its profile
+        errors = [d for d in result.program_errors.get((last.entry, last.stage.value), [])
+                  if d.is_error and d.code[:2] in ("E0", "E1")]  # fmt: skip
+        if errors:
+            raise CgError(_ordered(diags.items + errors), sources)
     for t in effect.techniques:
         t.problems = _technique_problems(result, t, PROFILE_STAGES)
         t.valid = not t.problems
     return result
+
+
+def _last_statement(effect: fx.Effect, path: str) -> fx.CompileStatement | None:
+    """The compile statement written last in the effect file (passes and program arrays)."""
+    found = [s for t in effect.techniques for p in t.passes for st in p.states
+             if (s := st.value.program) is not None]  # fmt: skip
+    found += [s for array in effect.program_arrays.values() for s in array]
+    found = [s for s in found if s.span.file == path]
+    return max(found, key=lambda s: (s.span.line, s.span.col), default=None)
 
 
 def _technique_problems(

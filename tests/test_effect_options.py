@@ -108,10 +108,10 @@ def test_the_effect_file_is_rejected_at_the_options_string():
 
 
 def test_nocode_and_noentry_leave_their_techniques_invalid():
-    compiled = cgpy.api.compile_effect(CASES / "options_no_program.cgfx")
-    verdicts = {t.name: (t.valid, t.problems) for t in compiled.effect.techniques}
-    assert verdicts["A"][0] is False and "-nocode" in verdicts["A"][1][0]
-    assert verdicts["B"][0] is False and "-noentry" in verdicts["B"][1][0]
+    for name, option in (("options_nocode", "-nocode"), ("options_noentry", "-noentry")):
+        compiled = cgpy.api.compile_effect(CASES / f"{name}.cgfx")
+        (technique,) = compiled.effect.techniques
+        assert technique.valid is False and option in technique.problems[0]
 
 
 def test_the_model_keeps_the_options_as_read():

@@ -377,11 +377,12 @@ class SamplerStateValue(Expr):
 
 @dataclass
 class Annotation(Node):
-    """``type name = value;`` inside ``< ... >``."""
+    """``type name = value;`` inside ``< ... >`` (``string ResourceName;``: no value, None,
+    as the Cg runtime takes it)."""
 
     type: TypeRef
     name: str
-    value: Expr
+    value: Expr | None
 
 
 @dataclass

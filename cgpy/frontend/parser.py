@@ -424,7 +424,7 @@ class _Builder:
                     _span(self.pre, a.meta),
                     self._type(a),
                     str(name),
-                    self._init(self._initializer_of(a)),
+                    self._init(init) if (init := self._initializer_of(a)) is not None else None,
                 )
             )
         return found

@@ -213,7 +213,9 @@ def _impl() -> tuple[type, Any]:
                 "W0002",
                 f"cannot open include file '{_shown(includepath)}': ignored",
                 Span(str(source or "<input>"), int(line), 1),
-                "searched the including file's folder and the -I folders",
+                "searched the -I folders (an #include <...> does not look beside the file)"
+                if is_system_include
+                else "searched the including file's folder and the -I folders",
             )
             raise OutputDirective(Action.IgnoreAndRemove)
 
@@ -330,8 +332,9 @@ def preprocess(
         pp.line_directive = None
         for key, value in (defines or {}).items():
             pp.define(f"{key} {value}")
-        base = os.path.dirname(name) if name and not name.startswith("<") else "."
-        pp.add_path(base or ".")
+        # `#include "x"` searches the including file's folder (pcpp's curdir), then the -I
+        # folders; `#include <x>` the -I folders only, as cgc and the Cg runtime search
+        # (a <x> beside the file is not found: cgc then reports its names undefined)
         for d in include_dirs or []:
             pp.add_path(d)
         sources.add(SourceFile(name, text))

@@ -103,9 +103,8 @@ class EffectBuilder:
         )
 
     def _annotation(self, a: ast.Annotation) -> fx.Annotation:
-        return fx.Annotation(
-            a.name, a.type.name, self._const(a.value), a.span, self.text(a.value.span)
-        )
+        text = self.text(a.value.span) if a.value is not None else ""
+        return fx.Annotation(a.name, a.type.name, self._const(a.value), a.span, text)
 
     def _technique(self, t: ast.TechniqueDecl) -> fx.Technique:
         passes = [
