@@ -477,6 +477,8 @@ class _Shader:
         self.quads = self.quads_x * ((fb.height + 1) // 2)
 
     def __call__(self, chosen: np.ndarray) -> _Outputs:
+        if len(chosen) == 0:  # every fragment failed the depth test: nothing to shade
+            return _Outputs(np.zeros((0, 4), np.float32), None, np.zeros(0, dtype=bool))
         f = self.frags
         tri, x, y = f.triangle[chosen], f.x[chosen], f.y[chosen]
         key = tri * self.quads + (y >> 1) * self.quads_x + (x >> 1)

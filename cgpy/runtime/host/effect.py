@@ -40,6 +40,7 @@ from cgpy.core.diagnostics import CgError, Diagnostic, Severity, error
 from cgpy.ir.effect import EffectStage
 from cgpy.ir.types import ArrayType, SamplerType, component_count
 from cgpy.runtime.host.effect_args import evaluate, evaluate_in_effect
+from cgpy.runtime.host.fixed_function import fixed_function_vertex
 from cgpy.runtime.host.params import Bindings, HostProgram, TextureSpec, bind_parameters
 from cgpy.runtime.host.render_state import (
     BlendEquation,
@@ -161,7 +162,10 @@ BOTH = ("stencil_front", "stencil_back")
 
 def _polygon_mode(v: tuple[float, ...], out: Changes, cur: RenderState) -> None:
     mode = _enum(PolygonMode, v[-1])
-    if len(v) > 1 and _enum(Face, v[0]) is not Face.FRONT_AND_BACK:
+    current = out.get("polygon_mode", cur.polygon_mode)
+    # one face's mode: fine where it is the mode both faces have (`int2(Front, Fill)`, as the
+    # FX Composer-era effects reset it); core OpenGL cannot give the two faces two modes
+    if len(v) > 1 and _enum(Face, v[0]) is not Face.FRONT_AND_BACK and mode is not current:
         raise ValueError("core OpenGL sets the polygon mode of both faces together")
     out["polygon_mode"] = mode
 
@@ -542,6 +546,9 @@ def plan_effect(compiled: CompiledEffect, technique: str | None = None) -> Effec
     for k, (p, state) in enumerate(zip(chosen.passes, states, strict=True)):
         label = f"pass '{p.name}'" if p.name else f"pass {k}"
         programs = compiled.pass_programs(p)
+        if EffectStage.FRAGMENT in programs and EffectStage.VERTEX not in programs:
+            # no vertex program: OpenGL's fixed-function vertex stage, as a program
+            programs[EffectStage.VERTEX] = fixed_function_vertex(programs[EffectStage.FRAGMENT])
         missing = [s.value for s in (EffectStage.VERTEX, EffectStage.FRAGMENT)
                    if s not in programs]  # fmt: skip
         extra = [s.value for s in programs if s not in (EffectStage.VERTEX, EffectStage.FRAGMENT)]
