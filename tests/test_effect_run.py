@@ -306,3 +306,52 @@ def test_an_argument_calling_an_effect_function(tmp_path, capsys):
     code, text = _run(capsys, str(path), "--backend", "numpy", "-o", str(tmp_path / "x.png"))
     assert code == 1 and "E3722" in text and "'Width', which has no value" in text
     assert f"e.cgfx:{BODY + 5}:" in text
+
+
+def test_one_face_s_polygon_mode_is_fine_where_both_faces_have_it(tmp_path):
+    """``PolygonMode = int2(Front, Fill)``, as FX Composer-era effects reset it: the back face
+    is filled already, so both are; a front face drawn as lines alone is E3727 (above)."""
+    path = _effect(tmp_path, "technique T { pass { $PASS PolygonMode = int2(Front, Fill); } }")
+    (p,) = plan_effect(compile_effect(path)).passes
+    assert p.state.polygon_mode.name == "FILL"
+
+
+FRAGMENT_ONLY = """
+float4 tint(float2 uv : TEXCOORD0, float4 c : COLOR0, float4 t3 : TEXCOORD3) : COLOR
+{
+    return float4(frac(uv * 4), 0.25, 1) * c + t3;
+}
+technique T { pass { FragmentProgram = compile arbfp1 tint(); } }
+"""
+
+
+def test_a_pass_without_a_vertex_program_gets_the_fixed_function_stage(tmp_path, capsys):
+    """OpenGL's fixed-function vertex stage: the teapot's position through the modelview and
+    projection, its texture coordinate through the texture matrix, the current colour
+    (1, 1, 1, 1) and texture coordinate (0, 0, 0, 1) where the host sends none."""
+    path = tmp_path / "f.cgfx"
+    path.write_text(FRAGMENT_ONLY)
+    out = tmp_path / "f.png"
+    code, text = _run(capsys, str(path), "--size", "48x48", "--backend", "numpy", "-o", str(out))
+    assert code == 0, text
+    image = _image(out)
+    inside = (image[..., :3] != image[0, 0, :3]).any(axis=-1)
+    assert inside.sum() > 300  # the teapot, where the plain pass draws it
+    # colour (1, 1, 1, 1) times the pattern, plus TEXCOORD3's (0, 0, 0, 1): blue 0.25 everywhere
+    assert (image[inside][:, 2] == 64).all()
+    assert len(np.unique(image[inside][:, 0])) > 10  # uv varies over the surface
+    from cgpy.runtime.host.fixed_function import fixed_function_source
+
+    source = fixed_function_source({"TEXCOORD0", "COLOR0", "TEXCOORD3"})
+    assert "mul(mvp, position)" in source and "mul(texture0, t0)" in source
+
+
+def test_every_fragment_failing_the_depth_test_draws_nothing(tmp_path, capsys):
+    """The second pass draws where the first did, with the default LESS: no fragment passes
+    (the NumPy runner used to fail on the empty set)."""
+    path = _effect(tmp_path, "technique T { pass { $PASS } pass { $PASS } }")
+    out = tmp_path / "x.png"
+    code, text = _run(capsys, str(path), "--size", "32x32", "--backend", "numpy", "-o", str(out))
+    assert code == 0, text
+    inside = (_image(out)[..., :3] != _image(out)[0, 0, :3]).any(axis=-1)
+    assert inside.sum() > 50

@@ -7,6 +7,7 @@ for the small effects of ``cases/``."""
 from __future__ import annotations
 
 import hashlib
+import os
 import re
 import subprocess
 import tempfile
@@ -20,6 +21,9 @@ VERDICTS = HERE / "runtime_verdicts.json"
 TOOLKIT = Path("/usr/share/doc/nvidia-cg-doc/examples")
 #: small effects written for the edges the toolkit does not show (bad states, program arrays)
 CASES = HERE / "cases"
+#: the public effects benchmarks/get_effects.sh fetches (docs/cgfx.md lists their sources)
+PUBLIC = Path(os.environ.get("CGPY_EFFECTS", str(Path.home() / ".cache/cgpy/effects")))
+PUBLIC_VERDICTS = HERE / "public_verdicts.json"
 
 
 def effect_path(key: str) -> Path:
@@ -45,10 +49,10 @@ def probe_binary() -> Path:
     return binary
 
 
-def verdicts(paths: list[Path]) -> dict[str, dict]:
-    """Per file (its path relative to the toolkit's examples, or ``cases/NAME``): ``effect``
-    ok or fail, ``error`` the first error code of a failure (C8001), ``techniques`` name ->
-    valid."""
+def verdicts(paths: list[Path], base: Path | None = None) -> dict[str, dict]:
+    """Per file (its path relative to ``base``, else to the toolkit's examples, or
+    ``cases/NAME``): ``effect`` ok or fail, ``error`` the first error code of a failure
+    (C8001), ``techniques`` name -> valid."""
     # one probe process a file under one X server: the runtime keeps state across effects of
     # a context, and after a `-noentry` program a later effect can crash it (measured)
     script = 'for f in "$@"; do "$0" "$f" || exit 1; done'
@@ -64,8 +68,8 @@ def verdicts(paths: list[Path]) -> dict[str, dict]:
         fields = line.split("\t")
         if fields[0] == "FILE":
             path = Path(fields[1])
-            base = TOOLKIT if path.is_relative_to(TOOLKIT) else HERE
-            key = str(path.relative_to(base))
+            root = base or (TOOLKIT if path.is_relative_to(TOOLKIT) else HERE)
+            key = str(path.relative_to(root))
             error = re.search(r"error (C\d{4})", fields[3]) if len(fields) > 3 else None
             current = {
                 "effect": fields[2],

@@ -76,6 +76,12 @@ EFFECTS = {
                BlendFuncSeparate = int4(SrcAlpha, OneMinusSrcAlpha, One, One);
                BlendEquationSeparate = int2(FuncAdd, Max); }
     }""",
+    # no vertex program: GL's fixed-function vertex stage (the teapot's texture coordinate)
+    "fixed_function_vertex": """technique T {
+        pass { FragmentProgram = compile arbfp1 fmain(Tint); }
+        pass { FragmentProgram = compile glslf fmain(Tint); DepthFunc = LEqual;
+               BlendEnable = true; BlendFunc = int2(One, One); }
+    }""",
     "reset_between_passes": """technique T {
         pass { $PASS DepthTestEnable = true; DepthFunc = Greater; CullFaceEnable = true; }
         pass { $PASS BlendEnable = true; BlendFunc = int2(One, One); }
