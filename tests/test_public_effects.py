@@ -32,7 +32,7 @@ from runtime import PUBLIC, PUBLIC_VERDICTS  # noqa: E402
 RECORDED: dict[str, dict] = json.loads(PUBLIC_VERDICTS.read_text())
 SKIP = f"the public effects are not fetched ({PUBLIC}): run benchmarks/get_effects.sh"
 #: the runtime's codes for a rejected file and cgpy's for the same complaint
-RUNTIME_CODES = {"C0101": {"E0010"}, "C1008": {"E1001", "E1204", "E1209"}}
+RUNTIME_CODES = {"C1008": {"E1001", "E1204", "E1209"}}
 
 GAME = "callumhay+biffbamblammogame/resources/shaders/"
 #: techniques whose textures the test gives (the game's own are not in the shaders folder)
