@@ -54,8 +54,9 @@ DRAWN = [
 ]  # fmt: skip
 #: where cgpy's GPU picture is not the runtime's yet, and what is known
 RUNTIME_DIFFERS = {
-    (GAME + "Prism.cgfx", "Prism"): "a mipmapped screen-space lookup (SceneSampler): up to 91 "
-    "levels off the runtime on 3% of the pixels, the NumPy backend agrees with the GPU",
+    (GAME + "Prism.cgfx", "Prism"): "a mipmapped lookup at screen-space coordinates: at "
+    "64x64, 18 of 1171 pixels (1.5%) over 2 levels, at the test texture's sharp edges (within "
+    "tolerance at 96x96); the NumPy backend agrees with the GPU",
     (GAME + "Prism.cgfx", "PrismShine"): "as Prism",
 }
 
