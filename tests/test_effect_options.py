@@ -157,3 +157,15 @@ def test_a_define_option_changes_what_neither_draws(tmp_path, capsys, gl_context
     centre = Image.open(png).convert("RGB").getpixel((16, 16))
     assert centre == (0, 128, 255)
     assert "W3401" in capsys.readouterr().err
+
+
+def test_inspect_json_shows_the_options_as_read(capsys):
+    import json
+
+    assert main(["inspect", str(CASES / "options_accepted.cgfx"), "--json"]) == 0
+    model = json.loads(capsys.readouterr().out)
+    (technique,) = model["techniques"]
+    programs = {p["stage"]: p for p in technique["passes"][0]["programs"]}
+    assert programs["vertex"]["option_words"][:2] == ["-O3", "-fastmath"]
+    assert programs["vertex"]["profile_options"] == ["PosInv=0"]
+    assert programs["fragment"]["profile_options"] == ["NumTemps=8"]

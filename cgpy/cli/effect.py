@@ -107,6 +107,8 @@ def _program(statement) -> dict[str, Any]:
         "runtime_profile": statement.resolved_profile,
         "entry": statement.entry,
         "options": list(statement.options),
+        "option_words": list(statement.option_words),
+        "profile_options": list(statement.profile_options),
         "args": [
             {
                 "text": a.text,
