@@ -158,3 +158,16 @@ def test_public_technique_agrees_with_the_runtime(gl_context, tmp_path, name, te
         lambda scene, plan, mesh: open_oracle("cg-runtime", scene, mesh=mesh, effect=plan),
     )
     assert m.passes(0.001, 0.99, levels=2), m.summary()
+
+
+@pytest.mark.slow
+def test_recorded_public_verdicts_are_the_runtime_s():
+    from cgpy.oracle.cg_runtime import unavailable_reason
+
+    if unavailable_reason() is not None:
+        pytest.skip(f"the Cg runtime cannot run here: {unavailable_reason()}")
+    if not PUBLIC.is_dir():
+        pytest.skip(SKIP)
+    from runtime import verdicts
+
+    assert verdicts(sorted(PUBLIC.rglob("*.cgfx")), base=PUBLIC) == RECORDED
