@@ -295,6 +295,68 @@ def test_frame_count_in_the_page_is_cgpy_runs(browser, tmp_path: Path):
         page.close()
 
 
+#: pass 2 of a chain whose vertex program reads what RetroArch's Cg driver feeds by name
+#: (members without a semantic of varying struct parameters): the frame's and pass 1's texture
+#: coordinates, and PASSPREV1.texture_size, which the driver sets with cgGLSetParameter2f and
+#: so reaches a varying as a constant
+BY_NAME = """
+struct orig { float2 tex_coord; uniform sampler2D texture; };
+struct fbo { float2 tex_coord; float2 texture_size; };
+void main_vertex(float4 position : POSITION, float2 tex : TEXCOORD0,
+                 uniform float4x4 modelViewProj, orig ORIG, fbo PASS1, fbo PASSPREV1,
+                 out float4 oPos : POSITION, out float4 a : TEXCOORD1)
+{
+    oPos = mul(modelViewProj, position);
+    a = float4(ORIG.tex_coord * 8.0, PASS1.tex_coord * 8.0 + PASSPREV1.texture_size / 1024.0);
+}
+float4 main_fragment(float4 a : TEXCOORD1) : COLOR
+{
+    return float4(a.x, a.y, a.z, 1.0) + float4(0.0, 0.0, 0.0, a.w);
+}
+"""
+
+
+def _write_by_name_preset(folder: Path) -> tuple[Path, Path]:
+    (folder / "first.cg").write_text(FIRST)
+    (folder / "byname.cg").write_text(BY_NAME)
+    (folder / "p.cgp").write_text("shaders = 2\nshader0 = first.cg\nscale_type0 = source\n"
+                                  "scale0 = 2.0\nshader1 = byname.cg\n")  # fmt: skip
+    Image.fromarray(_frame(), "RGBA").save(folder / "frame.png")
+    return folder / "p.cgp", folder / "frame.png"
+
+
+def test_inputs_fed_by_name_are_in_the_document(tmp_path: Path):
+    preset, frame = _write_by_name_preset(tmp_path)
+    chain = load_preset(preset, DiagnosticBag())
+    (image,) = read_frames(frame)
+    plans = plan_chain(chain, (16, 12), (32, 24))
+    doc, _, _ = chain_document(chain, image, (32, 24), plans)
+    second = doc["passes"][1]
+    arrays = {a["array"] for a in second["attributes"] if "array" in a}
+    assert {"ORIG.tex_coord", "PASS1.tex_coord", "PASSPREV1.texture_size"} <= arrays
+    quad = second["quad"]
+    # the frame: 16x12 in its 256x256 texture; pass 1: 32x24 in a 512x512 FBO
+    assert quad["ORIG.tex_coord"] == [0.0, 0.0, 0.0625, 0.0, 0.0, 0.046875, 0.0625, 0.046875]
+    assert quad["PASS1.tex_coord"] == [0.0, 0.0, 0.0625, 0.0, 0.0, 0.046875, 0.0625, 0.046875]
+    assert quad["PASSPREV1.texture_size"] == [512.0, 512.0] * 4
+
+
+def test_inputs_fed_by_name_match_cgpy_run(browser, tmp_path: Path):
+    preset, frame = _write_by_name_preset(tmp_path)
+    _export(preset, frame, tmp_path / "p.html", "--output-size", "32x24")
+    want = _cgpy_run(preset, frame, tmp_path / "p.png", "--output-size", "32x24")
+    page = open_page(browser, tmp_path / "p.html", "?embed")
+    try:
+        assert page.evaluate("window.cgpyPage.error") is None and page.cgpy_errors == []
+        got = canvas_pixels(page)
+        assert _agreement(got, want) >= 0.99
+        # a gradient of the fed coordinates (red, green), and blue from the constant: not the
+        # (0, 0, 0, 1) an unfed input reads
+        assert got[..., 0].max() > 100 and got[..., 1].max() > 80 and got[..., 2].min() > 100
+    finally:
+        page.close()
+
+
 def test_without_webgl2_the_preset_page_says_so(browser, tmp_path: Path):
     preset, frame = _write_preset(tmp_path)
     _export(preset, frame, tmp_path / "p.html")
@@ -315,13 +377,14 @@ def test_without_webgl2_the_preset_page_says_so(browser, tmp_path: Path):
 
 
 #: a single pass with a LUT; three passes with float FBOs and a viewport scale; two xBRZ
-#: passes with a free scale.  (ScaleFX, five passes read by alias, left the list when cgpy run
-#: began to feed the inputs RetroArch feeds by name, PASSPREVn.texture_size among them: the
-#: page does not feed those yet, and draws 71 % of its pixels alike.)
+#: passes with a free scale; ScaleFX, five passes read by alias whose vertex programs read
+#: inputs RetroArch feeds by name (PASSPREVn.texture_size, ORIG.tex_coord): the page feeds them
+#: as cgpy run does (it drew 71 % of its pixels alike while it did not)
 CORPUS = (
     "handheld/gb-palette-pocket.cgp",
     "crt/gtuv50.cgp",
     "xbrz/xbrz-freescale-multipass.cgp",
+    "scalefx/scalefx.cgp",
 )
 
 

@@ -10,7 +10,9 @@ the uniform values (``pass_values`` / ``bind_pass``, the runner's) and the param
 The document (``kind: "chain"``) holds:
 
 * ``passes``: per draw, the GLSL ES 3.00 text of both programs, ``attributes`` (GLSL name,
-  location, quad array or constant), ``uniforms`` (GLSL name, Cg name, value; ``param``: the
+  location, quad array or constant; the arrays include the inputs RetroArch feeds by name,
+  ``ORIG.tex_coord``, ``PASSPREV5.texture_size`` .., as ``cgpy run`` feeds them on its first
+  frame), ``uniforms`` (GLSL name, Cg name, value; ``param``: the
   parameter whose slider sets it; ``frame_count_mod`` for ``IN.frame_count``), ``samplers``
   (GLSL name, the texture by name: ``frame``, ``fbo:K``, ``lut:NAME``), the viewport it draws
   (``output``), its target (``fbo``: index into ``fbos``, or None for the canvas) and its
@@ -41,6 +43,7 @@ import numpy as np
 
 from cgpy.core.diagnostics import CgError, Diagnostic, Severity
 from cgpy.formats.html.document import TARGET, _b64, _numbers, _read_source
+from cgpy.runtime.chain.attributes import ChainQuad, named_inputs, quad
 from cgpy.runtime.chain.plan import PassPlan, Sampling
 from cgpy.runtime.chain.programs import PassPrograms, chain_defines, compile_pass
 from cgpy.runtime.chain.runner import (
@@ -49,10 +52,11 @@ from cgpy.runtime.chain.runner import (
     TexInfo,
     bind_pass,
     chain_parameters,
+    driver_number,
     lut_image,
     lut_sampling,
+    named_feeds,
     pass_values,
-    quad_mesh,
 )
 from cgpy.runtime.chain.spec import ChainSpec
 from cgpy.runtime.host.renderer import missing_attribute
@@ -89,9 +93,11 @@ def _sampling(s: Sampling, image: tuple[int, int], texture: tuple[int, int], wha
     return {"filter": filt, "wrap": wraps}
 
 
-def _attributes(programs: PassPrograms, reflection: Any, plan: PassPlan) -> list[dict[str, Any]]:
-    """The vertex inputs of a pass: the quad's arrays by location (``ROUTING``), or the
-    constant GL gives an input nothing feeds (as the runners give it)."""
+def _attributes(programs: PassPrograms, reflection: Any, mesh: ChainQuad,
+                routing: dict[int, str]) -> list[dict[str, Any]]:  # fmt: skip
+    """The vertex inputs of a pass: the quad's arrays by location (``routing``: the semantics'
+    arrays and the inputs fed by name, as the runner routes them), or the constant GL gives
+    an input nothing feeds (as the runners give it)."""
     out: list[dict[str, Any]] = []
     seen: set[str] = set()
     for var in programs.vertex.inputs():
@@ -100,21 +106,20 @@ def _attributes(programs: PassPrograms, reflection: Any, plan: PassPlan) -> list
         if name in seen or location is None:
             continue
         seen.add(name)
-        source = ROUTING.get(location)
-        if source is not None:
+        source = routing.get(location)
+        if source is not None and mesh.attribute(source) is not None:
             out.append({"name": name, "location": location, "array": source})
         else:
-            value, _ = missing_attribute(location, name, programs.vertex.label, "quad", None)
+            value, _ = missing_attribute(location, name, programs.vertex.label, "quad", source)
             out.append({"name": name, "location": location, "constant": list(value)})
     return out
 
 
-def _quad(plan: PassPlan) -> dict[str, list[float]]:
-    """The pass's quad as the runner draws it (``runner.quad_mesh``): the arrays ``ROUTING``
-    feeds, flat, four vertices; ``indices`` its two triangles."""
-    mesh = quad_mesh(plan)
+def _quad(mesh: ChainQuad, attributes: list[dict[str, Any]]) -> dict[str, list[float]]:
+    """The pass's quad as the runner draws it (``attributes.quad``): the arrays the pass's
+    ``attributes`` read, flat, four vertices; ``indices`` its two triangles."""
     out: dict[str, list[float]] = {}
-    for name in sorted(set(ROUTING.values())):
+    for name in sorted({*ROUTING.values(), *(a["array"] for a in attributes if "array" in a)}):
         data = mesh.attribute(name)
         if data is not None:
             out[name] = [float(x) for x in np.asarray(data, dtype=np.float32).ravel()]
@@ -172,6 +177,7 @@ def chain_document(
         lut_tokens[lut.name] = f"lut:{lut.name}"
 
     passes: list[dict[str, Any]] = []
+    aliases = [p.alias for p in chain.passes]
     outputs: list[TexInfo] = []
     source = orig
     fbo_index = 0
@@ -190,6 +196,12 @@ def chain_document(
                 raise CgError([head, *e.diagnostics], e.sources) from None
         values, textures = pass_values(plan, chain, source, orig, outputs, prev, lut_tokens,
                                        values_of, frame_count)  # fmt: skip
+        # the inputs the driver feeds by name (ORIG.tex_coord, PASSPREVn.texture_size, ...),
+        # as the runner feeds them on the page's one frame
+        inputs = named_inputs(programs.vertex, driver_number(plan, chain), aliases)
+        coords, constants = named_feeds(inputs, orig, prev, outputs, values)
+        mesh = quad(plan, coords, constants)
+        attributes = _attributes(programs, outs[0].reflection, mesh, inputs.routing)
         bindings = bind_pass(programs, values, textures, source.texture)
         uniforms: dict[str, dict[str, Any]] = {}
         for b in bindings.uniforms:
@@ -222,10 +234,10 @@ def chain_document(
         passes.append({
             "name": f"pass {k}: {label}" if plan.spec is not None else f"pass {k}: stock",
             "vertex": outs[0].text, "fragment": outs[1].text,
-            "attributes": _attributes(programs, outs[0].reflection, plan),
+            "attributes": attributes,
             "uniforms": list(uniforms.values()), "samplers": samplers,
             "input": list(plan.input_size), "input_texture": list(plan.input_texture),
-            "output": list(plan.output_size), "fbo": target, "quad": _quad(plan),
+            "output": list(plan.output_size), "fbo": target, "quad": _quad(mesh, attributes),
         })  # fmt: skip
         if target is not None and plan.fbo_size is not None:
             source = TexInfo(f"fbo:{target}", plan.output_size, plan.fbo_size)

@@ -49,7 +49,8 @@ from cgpy.runtime.host.params import (
     pragma_default,
 )
 
-__all__ = ["PREV_NAMES", "ROUTING", "ChainRunner", "TexInfo", "quad_mesh"]
+__all__ = ["PREV_NAMES", "ROUTING", "ChainRunner", "TexInfo", "driver_number", "named_feeds",
+           "quad_mesh"]
 
 
 @dataclass
@@ -207,8 +208,7 @@ class ChainRunner:
     # ------------------------------------------------------------------ attributes
 
     def _number(self, plan: PassPlan) -> int:
-        """The pass's index in the driver's programs (prg[i]): the stock pass after the last."""
-        return plan.number if plan.index is not None else len(self.chain.passes) + 1
+        return driver_number(plan, self.chain)
 
     def _feed(self, p: _Pass, orig: TexInfo, outputs: list[TexInfo],
               values: Mapping[str, tuple[float, ...]]) -> None:  # fmt: skip
@@ -216,18 +216,7 @@ class ChainRunner:
         history's change over the first frames) and the values the driver sets by name; a new
         quad only where they changed."""
         assert p.inputs is not None
-        constants = {name: values[name] for name in p.inputs.constants
-                     if name in values and 1 <= len(values[name]) <= 4}  # fmt: skip
-        coords: dict[str, tuple[float, float]] = {}
-        for name, source in p.inputs.sources.items():
-            if source == "ORIG":
-                info = orig
-            elif isinstance(source, tuple) and source[0] == "PREV":
-                info = self.prev[source[1]]
-            else:
-                assert isinstance(source, tuple)
-                info = outputs[source[1]]
-            coords[name] = info.coord
+        coords, constants = named_feeds(p.inputs, orig, self.prev, outputs, values)
         key = (coords, constants)
         if key != p.fed:
             p.runner.set_mesh(quad(p.plan, coords, constants), p.inputs.routing)
@@ -238,6 +227,36 @@ class ChainRunner:
         for p in getattr(self, "passes", []):
             p.runner.release()
         self.surfaces.release()
+
+
+def driver_number(plan: PassPlan, chain: ChainSpec) -> int:
+    """The pass's index in the driver's programs (prg[i]): the stock pass after the last."""
+    return plan.number if plan.index is not None else len(chain.passes) + 1
+
+
+Coords = dict[str, tuple[float, float]]
+Constants = dict[str, tuple[float, ...]]
+
+
+def named_feeds(inputs: NamedInputs, orig: TexInfo, prev: Sequence[TexInfo],
+                outputs: Sequence[TexInfo],
+                values: Mapping[str, tuple[float, ...]]) -> tuple[Coords, Constants]:  # fmt: skip
+    """What a pass's inputs fed by name read now (``attributes.quad``'s ``coords`` and
+    ``constants``): each texture's far coordinate corner, and the values the driver sets by
+    the inputs' names (``pass_values``)."""
+    constants = {name: values[name] for name in inputs.constants
+                 if name in values and 1 <= len(values[name]) <= 4}  # fmt: skip
+    coords: dict[str, tuple[float, float]] = {}
+    for name, source in inputs.sources.items():
+        if source == "ORIG":
+            info = orig
+        elif isinstance(source, tuple) and source[0] == "PREV":
+            info = prev[source[1]]
+        else:
+            assert isinstance(source, tuple)
+            info = outputs[source[1]]
+        coords[name] = info.coord
+    return coords, constants
 
 
 def _span(file: str, line: int) -> Any:
@@ -278,7 +297,7 @@ def pass_values(
         values[f"{prefix}.texture_size"] = tuple(map(float, t.texture_size))
         textures[f"{prefix}.texture"] = t.texture
 
-    number = plan.number if plan.index is not None else len(chain.passes) + 1
+    number = driver_number(plan, chain)
     # later names win, as the driver looks each handle up only while it is unset: set the
     # ones it finds first last
     for k in range(len(prev) - 1, -1, -1):
