@@ -134,10 +134,6 @@ class Pair:
         return self.folder
 
 
-BUMP_WALL = ("3 of the wall's 1444 pixels differ by 2-3 levels (all others texel for texel): "
-             "the programs expand (2x - 1) a linearly filtered normalisation cube map and dot "
-             "it with the normal map, which turns one 8-bit filter-weight step (an ulp of the "
-             "interpolated light vector) into 2-3 levels")
 IDENTITY = (1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0)
 TUTORIAL = [
     Pair("01_vertex_program", "C2E1v_green.cg", "",
@@ -214,14 +210,16 @@ TUTORIAL = [
                    "etaRatio": (0.65, 0.67, 0.69)}),
     Pair("21_bump_map_wall", "C8E1v_bumpWall.cg", "C8E2f_bumpSurf.cg", mesh="quad", state=MVP,
          textures={"normalMap": NORMALS, "normalizeCube": "@normalizeCube"},
-         uniforms={"lightPosition": (0.4, 0.3, 0.8)}, xfail=BUMP_WALL),
+         uniforms={"lightPosition": (0.4, 0.3, 0.8)}),
+    # 21 and 22 differed in 3 of 1444 pixels (2-3 levels: one ulp of the interpolated light
+    # vector through a linearly filtered normalisation cube map) until the NumPy backend
+    # interpolated in llvmpipe's float32 order (cgpy.runtime.cpu.raster.interpolate)
     Pair("22_specular_bump_map", "C8E3v_specWall.cg", "C8E4f_specSurf.cg", mesh="quad",
          state=MVP,
          textures={"normalMap": NORMALS, "normalizeCube": "@normalizeCube",
                    "normalizeCube2": "@normalizeCube"},
          uniforms={"lightPosition": (0.4, 0.3, 0.8), "eyePosition": (0.0, 0.0, 4.0),
-                   "ambient": (0.2,), "LMd": (0.8, 0.7, 0.6, 1.0), "LMs": (0.5, 0.5, 0.5, 1.0)},
-         xfail=BUMP_WALL),
+                   "ambient": (0.2,), "LMd": (0.8, 0.7, 0.6, 1.0), "LMs": (0.5, 0.5, 0.5, 1.0)}),
     Pair("23_bump_map_floor", "C8E5v_bumpAny.cg", "C8E2f_bumpSurf.cg",
          mesh="sphere", state=MVP, attributes={"TEXCOORD1": "tangent"},
          textures={"normalMap": NORMALS, "normalizeCube": "@normalizeCube"},

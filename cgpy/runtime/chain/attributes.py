@@ -41,7 +41,13 @@ from cgpy.core.dataclass import dataclass, field
 from cgpy.ir.binding import attribute_location
 from cgpy.ir.nodes import InterfaceVar
 from cgpy.runtime.assets.meshes import MESH_ATTRIBUTES, Mesh
-from cgpy.runtime.chain.plan import FBO_VERTICES, SCREEN_VERTICES, PassPlan, tex_coords
+from cgpy.runtime.chain.plan import (
+    FBO_VERTICES,
+    SCREEN_VERTICES,
+    WINDOW_VERTICES,
+    PassPlan,
+    tex_coords,
+)
 from cgpy.runtime.host.params import HostProgram
 
 #: where the quad's attributes go by semantic (gl_cg_set_program_base_attrib): the LUT
@@ -85,10 +91,14 @@ def corners(amount: tuple[float, float]) -> np.ndarray:
 
 
 def quad(plan: PassPlan, coords: Mapping[str, tuple[float, float]],
-         constants: Mapping[str, tuple[float, ...]]) -> ChainQuad:  # fmt: skip
+         constants: Mapping[str, tuple[float, ...]], *, window: bool = False) -> ChainQuad:
     """Pass ``plan``'s quad, with ``coords`` (name -> the texture's (x, y)) and ``constants``
-    (name -> the value at every vertex) as extra arrays."""
-    vertices = SCREEN_VERTICES if plan.to_screen else FBO_VERTICES
+    (name -> the value at every vertex) as extra arrays; ``window``: the last pass's quad as a
+    window's rasteriser sees it (``plan.WINDOW_VERTICES``: the picture comes out upside down)."""
+    if plan.to_screen:
+        vertices = WINDOW_VERTICES if window else SCREEN_VERTICES
+    else:
+        vertices = FBO_VERTICES
     positions = np.array([(x, y, 0.0) for x, y in vertices], dtype=np.float32)
     lut = np.array([(0, 0, 0), (1, 0, 0), (0, 1, 0), (1, 1, 0)], dtype=np.float32)
     # the strip 0 1 2 3 as GL draws it: (0 1 2) and (2 1 3)
@@ -161,3 +171,25 @@ def named_inputs(vertex: HostProgram, number: int, aliases: Sequence[str]) -> Na
 
 def _location(v: InterfaceVar) -> int | None:
     return attribute_location(v.binding) if v.binding else None
+
+
+def reads_window_y(fragment: HostProgram) -> bool:
+    """Whether a fragment program sees which way up its framebuffer's rows go: it reads WPOS
+    or calls ``ddy``.  On a window Mesa turns both to GL's upward y; a runner drawing the
+    window's raster order (``quad(window=True)``) would hand such a program downward ones, so
+    it draws that pass upright instead."""
+    from cgpy.ir.nodes import IntrinsicCall
+    from cgpy.ir.walk import walk
+
+    if any((v.semantic or "").upper() in ("WPOS", "WPOS0", "VPOS") for v in fragment.inputs()):
+        return True
+    program = getattr(fragment.compiled, "ir", None)
+    if program is None:
+        return True  # nothing to look into: keep the upright drawing
+    for function in program.functions:
+        if function.body is None:
+            continue
+        for node in walk(function.body):
+            if isinstance(node, IntrinsicCall) and node.overload.name == "ddy":
+                return True
+    return False

@@ -55,6 +55,13 @@ MVP: tuple[float, ...] = (
 #: the quad as a triangle strip: FBO passes, and the last pass drawn upright on screen
 FBO_VERTICES = ((0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0))
 SCREEN_VERTICES = ((0.0, 1.0), (1.0, 1.0), (0.0, 0.0), (1.0, 0.0))
+#: the last pass's quad as Mesa rasterises it into a window: a window's rows are stored top
+#: first, so Mesa flips y between GL's window coordinates and the rasteriser's
+#: (``st_framebuffer`` orientation); the flipped quad reaches llvmpipe's triangle setup upright,
+#: in this vertex order.  The runners draw it so into their (bottom-up) framebuffer and turn the
+#: picture over: the same picture, and llvmpipe's interpolation rounds as on the window
+#: (``cgpy.runtime.cpu.raster.llvmpipe_coefficients``), which decides ties in nearest sampling
+WINDOW_VERTICES = FBO_VERTICES
 
 
 def next_pow2(n: int) -> int:

@@ -35,7 +35,14 @@ from cgpy.core.dataclass import dataclass, field
 from cgpy.core.diagnostics import CgError, Diagnostic, Severity, error
 from cgpy.ir.types import ArrayType, SamplerType
 from cgpy.runtime.assets.meshes import Mesh
-from cgpy.runtime.chain.attributes import PREV_NAMES, ROUTING, NamedInputs, named_inputs, quad
+from cgpy.runtime.chain.attributes import (
+    PREV_NAMES,
+    ROUTING,
+    NamedInputs,
+    named_inputs,
+    quad,
+    reads_window_y,
+)
 from cgpy.runtime.chain.plan import MVP, PassPlan, Sampling, history_depth, plan_chain, tex_coords
 from cgpy.runtime.chain.programs import PassPrograms, chain_defines, compile_pass
 from cgpy.runtime.chain.spec import ChainSpec, LutSpec
@@ -77,6 +84,8 @@ class _Pass:
     names: set[str] = field(default_factory=set)
     #: the vertex inputs fed by name, and what their quad was last given
     inputs: NamedInputs | None = None
+    #: the last pass drawn in a window's raster order (``attributes.quad(window=True)``)
+    window: bool = False
     fed: tuple[dict[str, tuple[float, float]], dict[str, tuple[float, ...]]] | None = None
 
 
@@ -143,7 +152,9 @@ class ChainRunner:
                 inputs = named_inputs(programs.vertex, self._number(plan), aliases)
                 names = {v.cg_name for p in (programs.vertex, programs.fragment)
                          for v in p.uniforms()}  # fmt: skip
-                self.passes.append(_Pass(plan, programs, runner, target, names, inputs))
+                window = plan.to_screen and not reads_window_y(programs.fragment)
+                self.passes.append(_Pass(plan, programs, runner, target, names, inputs,
+                                         window=window))  # fmt: skip
             self.luts = {lut.name: self._lut(lut) for lut in chain.luts}
         except BaseException:
             self.release()
@@ -195,7 +206,10 @@ class ChainRunner:
             if p.target is not None:
                 source = TexInfo(p.target.texture, p.plan.output_size, p.target.size)
                 outputs.append(source)
-        image = self.surfaces.screen(self.passes[-1].runner)
+        last = self.passes[-1]
+        image = self.surfaces.screen(last.runner)
+        if last.window:  # drawn as the window's rows are stored: top row first
+            image = np.ascontiguousarray(image[::-1])
         # gl_renderchain_bind_prev_texture: this frame becomes PREV
         self.prev = [orig, *self.prev[:-1]]
         self.frame_index += 1
@@ -219,7 +233,8 @@ class ChainRunner:
         coords, constants = named_feeds(p.inputs, orig, self.prev, outputs, values)
         key = (coords, constants)
         if key != p.fed:
-            p.runner.set_mesh(quad(p.plan, coords, constants), p.inputs.routing)
+            p.runner.set_mesh(quad(p.plan, coords, constants, window=p.window),
+                              p.inputs.routing)  # fmt: skip
             p.runner.warnings.clear()  # inputs the quad has no data for read GL's defaults
             p.fed = key
 

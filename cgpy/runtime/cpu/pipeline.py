@@ -126,6 +126,10 @@ class _Primitives:
     #: each varying component times 1/w — dividing the last by the first is perspective-correct
     coef: np.ndarray
     names: list[str]
+    #: (K, 3, 1 + 4V) float32: llvmpipe's own coefficients (``raster.llvmpipe_coefficients``)
+    #: of 1/w and each varying component times 1/w, which the fragments' varyings are
+    #: interpolated from (depth keeps ``coef``)
+    lp_coef: np.ndarray | None = None
 
 
 @dataclass
@@ -404,7 +408,17 @@ class Framebuffer:
         coef = np.einsum("kic,kid->kcd", raster.barycentric_planes(xw, yw), per_vertex)
         if state is not None and state.polygon_offset_fill:
             coef[:, 2, 1] += polygon_offset(coef[:, 0, 1], coef[:, 1, 1], *state.polygon_offset)
-        return _Primitives(setup=s, source=clipped.source, coef=coef, names=names)
+        lp_coef = None
+        if self.gpu_model == "llvmpipe":
+            # llvmpipe premultiplies each varying by 1/w in float32 (apply_perspective_corr)
+            inv_w32 = inv_w.astype(np.float32)
+            lp_values = np.concatenate(
+                [inv_w32[..., None], ordered(v[..., 4:]).astype(np.float32) * inv_w32[..., None]],
+                axis=2,
+            )
+            lp_coef = raster.llvmpipe_coefficients(xw, yw, lp_values)
+        return _Primitives(setup=s, source=clipped.source, coef=coef, names=names,
+                           lp_coef=lp_coef)  # fmt: skip
 
 
 def _faces(s: raster.Setup, state: RenderState) -> raster.Setup:
@@ -529,8 +543,15 @@ class _Shader:
         helper[live_lanes] = False
 
         one_over_w = vals[:, 0]
-        with np.errstate(divide="ignore", invalid="ignore"):
-            varyings = vals[:, 2:] / one_over_w[:, None]
+        if p.lp_coef is not None:
+            # llvmpipe's interpolation: its float32 coefficients at the pixel, times the
+            # reciprocal of the interpolated 1/w (lp_bld_interp.c)
+            lp = raster.interpolate(p.lp_coef[tri_q].repeat(LANES, axis=0), x, y)
+            with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+                varyings = lp[:, 1:] * (np.float32(1) / lp[:, :1])
+        else:
+            with np.errstate(divide="ignore", invalid="ignore"):
+                varyings = vals[:, 2:] / one_over_w[:, None]
         dt = self.dtype
         inputs = {name: varyings[:, 4 * i : 4 * i + 4].astype(dt) for i, name in enumerate(p.names)}
         inputs["WPOS"] = np.stack([x + 0.5, y + 0.5, vals[:, 1], one_over_w], axis=1).astype(dt)

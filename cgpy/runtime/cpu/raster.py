@@ -175,3 +175,49 @@ def barycentric_planes(xw: np.ndarray, yw: np.ndarray) -> np.ndarray:
     area = (a[:, 0] * x[:, 0] + b[:, 0] * y[:, 0] + c[:, 0])[:, None]
     area = np.where(area == 0, np.inf, area)
     return np.stack([a / area, b / area, c / area], axis=-1)
+
+
+def llvmpipe_coefficients(xw: np.ndarray, yw: np.ndarray, values: np.ndarray) -> np.ndarray:
+    """llvmpipe's attribute setup (``lp_state_setup.c``, ``init_args`` and ``calc_coef4``), in
+    float32 as it runs: (T, 3, D) of (a0, dadx, dady) per triangle and value, for ``values``
+    (T, 3, D) at the vertices in edge order (``Setup.perm`` applied) and the unsnapped window
+    coordinates ``xw``, ``yw`` (T, 3).  ``a0`` is the value at pixel (0, 0)'s centre, so a
+    fragment at pixel (X, Y) reads ``interpolate(coef, X, Y)``.
+
+    The rounding follows llvmpipe's order of operations, which makes its interpolation depend
+    on which vertex comes first: where an exact value falls on a texel edge (nearest sampling
+    of a texture drawn at a non-integer scale), the side it lands on does.
+    """
+    f = np.float32
+    x = np.asarray(xw, dtype=f)
+    y = np.asarray(yw, dtype=f)
+    a = np.asarray(values, dtype=f)
+    x0c = (x[:, 0] - f(0.5))[:, None]
+    y0c = (y[:, 0] - f(0.5))[:, None]
+    dx01, dy01 = x[:, 0] - x[:, 1], y[:, 0] - y[:, 1]
+    dx20, dy20 = x[:, 2] - x[:, 0], y[:, 2] - y[:, 0]
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        ooa = f(1) / (dx01 * dy20 - dy01 * dx20)
+        dx20o, dy20o = (dx20 * ooa)[:, None], (dy20 * ooa)[:, None]
+        dx01o, dy01o = (dx01 * ooa)[:, None], (dy01 * ooa)[:, None]
+        da01 = a[:, 0] - a[:, 1]
+        da20 = a[:, 2] - a[:, 0]
+        dadx = da01 * dy20o - da20 * dy01o
+        dady = da20 * dx01o - da01 * dx20o
+        a0 = a[:, 0] - (dadx * x0c + dady * y0c)
+    return np.stack([a0, dadx, dady], axis=1).astype(f)
+
+
+def interpolate(coef: np.ndarray, px: np.ndarray, py: np.ndarray) -> np.ndarray:
+    """Values at pixels (``px``, ``py``) from ``llvmpipe_coefficients`` rows ``coef`` (N, 3, D):
+    ``fmuladd(dady, y, fmuladd(dadx, x, a0))`` in float32, as llvmpipe's fragment shader
+    interpolates (``lp_bld_interp.c``), the multiply-adds fused as x86's FMA does them.  A
+    float32 product is exact in float64, so one float64 sum rounded to float32 is the fused
+    operation (a double rounding that differs only on exact float32 midpoints)."""
+    f64 = np.float64
+    a0, dadx, dady = (coef[:, k].astype(f64) for k in range(3))
+    x = np.asarray(px, dtype=f64)[:, None]
+    y = np.asarray(py, dtype=f64)[:, None]
+    with np.errstate(invalid="ignore", over="ignore"):
+        first = (dadx * x + a0).astype(np.float32).astype(f64)
+        return (dady * y + first).astype(np.float32)
