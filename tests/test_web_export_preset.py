@@ -166,7 +166,7 @@ def test_document_holds_the_plan_the_values_and_the_sliders(tmp_path: Path):
     assert quad["position"][:3] == [0.0, 1.0, 0.0]  # the last pass draws flipped
     samplers = {s["cg"]: s["texture"] for s in doc["passes"][1]["samplers"]}
     assert samplers == {"decal": "fbo:0", "ORIG.texture": "frame",
-                        "FIRSTPASS.texture": "fbo:0", "PREV.texture": "frame",
+                        "FIRSTPASS.texture": "fbo:0", "PREV.texture": "empty",
                         "LUT": "lut:LUT"}  # fmt: skip
     (gain,) = doc["parameters"]
     assert (gain["default"], gain["min"], gain["max"], gain["step"], gain["start"]) == (

@@ -314,8 +314,11 @@ class ConvertedChain:
                 luts[lut.name] = surfaces.texture(
                     np.ascontiguousarray(pixels), Sampling(linear, lut.wrap_mode, lut.mipmap)
                 )
-            # gl2_init_textures_data: every PREV is the frame's texture, at the texture's size
-            prev = [Frame(orig.texture, tex_size, tex_size) for _ in PREV_NAMES]
+            # gl2_init_textures_data: every PREV is texture 0, at the texture's size, which the
+            # first frame does not reach (it goes into texture 1): zero
+            empty = surfaces.texture(np.zeros((tex_size[1], tex_size[0], 4), np.uint8),
+                                     plans[0].input_sampling)  # fmt: skip
+            prev = [Frame(empty, tex_size, tex_size) for _ in PREV_NAMES]
             outputs: list[Frame] = []
             source = orig
             image = None

@@ -158,6 +158,18 @@
     return tex;
   }
 
+  // the driver's frame texture 0 before any frame reaches it (PREV .. PREV6 on the first
+  // frames): never written, zero (WebGL2 zero-fills a texture made without data)
+  function emptyTexture(texSize, sampling) {
+    const tex = gl.createTexture();
+    gl.bindTexture(gl.TEXTURE_2D, tex);
+    gl.texImage2D(gl.TEXTURE_2D, 0, gl.RGBA8, texSize[0], texSize[1], 0, gl.RGBA,
+                  gl.UNSIGNED_BYTE, null);
+    sample(tex, sampling);
+    if (sampling.filter === "mipmap") gl.generateMipmap(gl.TEXTURE_2D);
+    return tex;
+  }
+
   const notes = doc.notes.slice();
 
   function makeFbo(f) {
@@ -446,6 +458,7 @@
         const fr = doc.frame;
         textures.frame = await imageTexture(fr.png, fr.size, fr.texture_size, fr.sampling,
                                             "the input frame");
+        textures.empty = emptyTexture(fr.texture_size, fr.sampling);
         for (const l of doc.luts) {
           textures["lut:" + l.name] = await imageTexture(l.png, l.size, l.size, l.sampling,
                                                          "texture " + l.name);

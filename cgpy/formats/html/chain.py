@@ -14,7 +14,8 @@ The document (``kind: "chain"``) holds:
   ``ORIG.tex_coord``, ``PASSPREV5.texture_size`` .., as ``cgpy run`` feeds them on its first
   frame), ``uniforms`` (GLSL name, Cg name, value; ``param``: the
   parameter whose slider sets it; ``frame_count_mod`` for ``IN.frame_count``), ``samplers``
-  (GLSL name, the texture by name: ``frame``, ``fbo:K``, ``lut:NAME``), the viewport it draws
+  (GLSL name, the texture by name: ``frame``, ``fbo:K``, ``lut:NAME``, ``empty`` for the
+  history before its first frame), the viewport it draws
   (``output``), its target (``fbo``: index into ``fbos``, or None for the canvas) and its
   ``quad`` (the runner's: flat vertex arrays and the two triangles' indices);
 * ``frame``: the input frame as PNG (top row first, uploaded unflipped into the corner of a
@@ -152,7 +153,9 @@ def chain_document(
 
     # every texture a pass may read, by the name the page knows it by
     orig = TexInfo("frame", frame_size, texture_size)
-    prev = [TexInfo("frame", texture_size, texture_size) for _ in PREV_NAMES]
+    # before any frame reaches them, the history textures are the driver's texture 0,
+    # never written: zero (the page's "empty" texture), with the texture's full size
+    prev = [TexInfo("empty", texture_size, texture_size) for _ in PREV_NAMES]
     fbos: list[dict[str, Any]] = []
     for k, plan in enumerate(plans):
         if plan.fbo_size is None:
@@ -270,8 +273,9 @@ def chain_document(
                      for p in passes for u in [*p["uniforms"], *p["samplers"]])  # fmt: skip
     if reads_prev:
         history = ("PREV, PREV1 .. PREV6 (history): the page runs one frame, the first of the "
-                   "input; each PREVn is that frame's texture with the texture's full size, "
-                   "as RetroArch sets them before it has history (cgpy run's first frame)")
+                   "input; each PREVn is the driver's frame texture 0, which no frame has "
+                   "reached yet (transparent black), with the texture's full size, as "
+                   "RetroArch sets them before it has history (cgpy run's first frame)")
     else:
         history = "the page runs one frame, the first of the input (no pass reads PREV)"
     if frames_in_input > 1:

@@ -192,8 +192,14 @@ class ChainRunner:
     def render_frame(self, frame: np.ndarray, frame_count: int) -> np.ndarray:
         """One frame through the chain; the viewport, bottom row first."""
         orig = self._upload(frame)
-        if not self.prev:  # gl2_init_textures_data: every PREV is texture 0, full size
-            self.prev = [TexInfo(orig.texture, self.texture_size, self.texture_size)
+        if not self.prev:
+            # gl2_init_textures_data: every PREV is texture 0 with the texture's full size;
+            # the first frame goes into texture 1 (gl2_frame turns the ring first), so
+            # texture 0 is never written before the ring comes round: zero, transparent black
+            tw, th = self.texture_size
+            empty = self.surfaces.texture(np.zeros((th, tw, 4), np.uint8),
+                                          self.plans[0].input_sampling)  # fmt: skip
+            self.prev = [TexInfo(empty, self.texture_size, self.texture_size)
                          for _ in PREV_NAMES]  # fmt: skip
         outputs: list[TexInfo] = []
         source = orig
