@@ -180,6 +180,38 @@ def test_history_orig_passes_and_aliases(tmp_path: Path, backend: str) -> None:
     assert tuple(outs[2][5, 5]) == (20, 10, 30, 128)
 
 
+#: FEEDBACK read by a pass: its texture and sizes by uniform, its coordinates as a vertex
+#: input fed by name (a member without a semantic, as motionblur/feedback.cg declares it)
+FEEDBACK = INPUT + """
+struct fb { float2 tex_coord; uniform float2 video_size; uniform float2 texture_size;
+            uniform sampler2D texture; };
+void main_vertex(float4 position : POSITION, uniform float4x4 modelViewProj, fb FEEDBACK,
+                 out float4 oPos : POSITION, out float2 oTex : TEXCOORD0)
+{
+    oPos = mul(modelViewProj, position);
+    oTex = FEEDBACK.tex_coord;
+}
+float4 main_fragment(float2 tex : TEXCOORD0, fb FEEDBACK) : COLOR
+{
+    float4 c = tex2D(FEEDBACK.texture, tex);
+    return float4(c.rgb, (FEEDBACK.video_size.x == 16) * (FEEDBACK.texture_size.x == 256));
+}
+"""
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_feedback_is_the_frame_without_a_feedback_pass(tmp_path: Path, backend: str) -> None:
+    """gl2_frame hands the Cg driver feedback_info = the frame's tex_info (a feedback_pass,
+    which cgpy does not run, would replace it): FEEDBACK.* read as ORIG.* do (it was unset,
+    and motionblur/feedback.cgp drew 42 % of the judge's pixels)."""
+    spec = _preset(tmp_path, "shaders = 1\nshader0 = fb.cg\nfilter_linear0 = false\n",
+                   {"fb.cg": FEEDBACK})  # fmt: skip
+    frame = _frame(4)
+    (out,) = _run(spec, [frame], (16, 12), backend)
+    assert np.array_equal(out[..., :3], frame[..., :3])
+    assert (out[..., 3] == 255).all()
+
+
 @pytest.mark.parametrize("backend", BACKENDS)
 def test_luts_parameters_and_float_framebuffers(tmp_path: Path, backend: str) -> None:
     from PIL import Image

@@ -12,7 +12,8 @@ unqualified ``float2 tex_coord`` member):
 - ``IN.vertex_coord``, ``IN.tex_coord``, ``IN.color``, ``IN.lut_tex_coord``: the four base
   attributes, each only where no top-level input carries its semantic;
 - ``ORIG.tex_coord`` (else, in pass n > 1, ``PASSPREVn.tex_coord``): the frame's texture
-  coordinates, as pass 1's TEXCOORD0;
+  coordinates, as pass 1's TEXCOORD0; ``FEEDBACK.tex_coord`` those too (the driver's
+  ``feedback_info`` is the frame's where no ``feedback_pass`` replaces it);
 - ``PREV.tex_coord`` .. ``PREV6.tex_coord``: those of the frame each history slot holds; before
   the first frames (0, 0) .. (1, 1), as ``gl2_init_textures_data`` fills them;
 - ``PASSk.tex_coord`` (else ``PASSPREVm.tex_coord``, else the pass's alias): those of pass k's
@@ -150,6 +151,9 @@ def named_inputs(vertex: HostProgram, number: int, aliases: Sequence[str]) -> Na
                 return
 
     first(["ORIG", *([f"PASSPREV{number}"] if number > 1 else [])], "ORIG")
+    # FEEDBACK has a pointer of its own (cg_shader_data.feedback); without feedback_pass the
+    # driver's feedback_info is the frame's
+    first(["FEEDBACK"], "ORIG")
     for k, prefix in enumerate(PREV_NAMES):
         first([prefix], ("PREV", k))
     for j in range(number - 1):

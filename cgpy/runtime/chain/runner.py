@@ -332,6 +332,9 @@ def pass_values(
     if number > 1:
         info(f"PASSPREV{number}", orig)
     info("ORIG", orig)
+    # gl2_frame hands the Cg driver feedback_info = the frame's tex_info, replaced by the
+    # feedback FBO only with feedback_pass (which cgpy does not run): FEEDBACK is the frame
+    info("FEEDBACK", orig)
     for name, tex in luts.items():
         textures[name] = tex
     for name, value in parameters.items():
