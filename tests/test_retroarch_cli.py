@@ -134,3 +134,59 @@ def test_gpu_model_reaches_the_numpy_backend(folder: Path) -> None:
         assert np.array_equal(_pixels(folder / f"{model}.png"), _pixels(folder / "frame.png"))
     assert main(["run", "copy.cgp", "--input", "frame.png", "--backend", "gpu",
                  "--gpu-model", "nvidia"]) == 2  # fmt: skip
+
+
+#: a feedback-style pass (as motionblur/feedback.cg is written): every vertex input a member
+#: without a semantic of a varying struct, the matrix a uniform member, FEEDBACK read by name,
+#: the varyings built with a struct constructor
+FEEDBACK_MIX = """
+#pragma parameter mixfactor "mix" 0.75 0.0 1.0 0.01
+#ifdef PARAMETER_UNIFORM
+uniform float mixfactor;
+#else
+#define mixfactor 0.75
+#endif
+struct input { float2 tex_coord; float4 vertex_coord; uniform float4x4 mvp_matrix;
+               uniform sampler2D texture; };
+struct vertex_data { float2 tex; float2 feedback_tex; };
+void main_vertex(input IN, input FEEDBACK, out float4 oPosition : POSITION,
+                 out vertex_data vert)
+{
+    oPosition = mul(IN.mvp_matrix, IN.vertex_coord);
+    vert = vertex_data(IN.tex_coord, FEEDBACK.tex_coord);
+}
+float4 main_fragment(in vertex_data vert, input IN, input FEEDBACK) : COLOR
+{
+    float4 current = tex2D(IN.texture, vert.tex);
+    float4 back = tex2D(FEEDBACK.texture, vert.feedback_tex);
+    return (1.0 - mixfactor) * current + mixfactor * back;
+}
+"""
+
+
+@pytest.mark.parametrize("backend", [pytest.param("gpu", marks=pytest.mark.gl), "numpy"])
+def test_a_feedback_pass_runs_as_a_preset_and_as_a_scene(
+    folder: Path, capsys: pytest.CaptureFixture[str], backend: str
+) -> None:
+    """Issue 12: ``cgpy run`` stopped with a Python ValueError on the motion-blur and feedback
+    shaders (vertex inputs fed by name only).  As a preset it draws the frame (FEEDBACK is the
+    frame, so the mix is the frame); as a scene, whose mesh feeds none of those inputs, it is
+    drawn (nothing: the position reads (0, 0, 0, 1) through an unset matrix) with warnings,
+    neither a traceback nor a Python warning."""
+    (folder / "fb.cg").write_text(FEEDBACK_MIX)
+    (folder / "fb.cgp").write_text("shaders = 1\nshader0 = fb.cg\nscale_type0 = source\n"
+                                   "scale0 = 1.0\nfilter_linear0 = false\n")  # fmt: skip
+    for frames in ("frame.png", "."):
+        assert main(["run", "fb.cgp", "--input", frames, "-o", "fb.gif", "--backend",
+                     backend]) == 0  # fmt: skip
+    assert main(["run", "fb.cgp", "--input", "frame.png", "-o", "fb.png", "--backend",
+                 backend]) == 0  # fmt: skip
+    assert np.array_equal(_pixels(folder / "fb.png"), _pixels(folder / "frame.png"))
+    capsys.readouterr()
+    args = ["run", "fb.cg", "fb.cg", "--vertex-entry", "main_vertex", "--fragment-entry",
+            "main_fragment", "--backend", backend, "--size", "16x16", "-o", "scene.png"]
+    assert main(args) == 0
+    err = capsys.readouterr().err
+    assert "internal error" not in err and "Traceback" not in err and "Warning:" not in err
+    assert "W3002" in err  # the samplers no --texture feeds, located
+    assert (folder / "scene.png").is_file()

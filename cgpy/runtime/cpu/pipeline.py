@@ -402,9 +402,12 @@ class Framebuffer:
             return np.take_along_axis(a, perm.reshape(perm.shape + (1,) * (a.ndim - 2)), axis=1)
 
         xw, yw, zw, inv_w = (ordered(a).astype(np.float64) for a in (xw, yw, zw, inv_w))
-        per_vertex = np.concatenate(
-            [inv_w[..., None], zw[..., None], ordered(v[..., 4:]) * inv_w[..., None]], axis=2
-        )
+        # a vertex at w = 0 (a program that never sets its position) makes 1/w infinite and
+        # its products NaN; such triangles have no area and no fragment reads them
+        with np.errstate(invalid="ignore", over="ignore"):
+            per_vertex = np.concatenate(
+                [inv_w[..., None], zw[..., None], ordered(v[..., 4:]) * inv_w[..., None]], axis=2
+            )
         coef = np.einsum("kic,kid->kcd", raster.barycentric_planes(xw, yw), per_vertex)
         if state is not None and state.polygon_offset_fill:
             coef[:, 2, 1] += polygon_offset(coef[:, 0, 1], coef[:, 1, 1], *state.polygon_offset)
@@ -412,10 +415,9 @@ class Framebuffer:
         if self.gpu_model == "llvmpipe":
             # llvmpipe premultiplies each varying by 1/w in float32 (apply_perspective_corr)
             inv_w32 = inv_w.astype(np.float32)
-            lp_values = np.concatenate(
-                [inv_w32[..., None], ordered(v[..., 4:]).astype(np.float32) * inv_w32[..., None]],
-                axis=2,
-            )
+            with np.errstate(invalid="ignore", over="ignore"):
+                attrs = ordered(v[..., 4:]).astype(np.float32) * inv_w32[..., None]
+            lp_values = np.concatenate([inv_w32[..., None], attrs], axis=2)
             lp_coef = raster.llvmpipe_coefficients(xw, yw, lp_values)
         return _Primitives(setup=s, source=clipped.source, coef=coef, names=names,
                            lp_coef=lp_coef)  # fmt: skip
