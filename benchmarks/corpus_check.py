@@ -67,20 +67,16 @@ TIME_LIMIT = 10
 KNOWN: dict[str, str] = {
     **{
         f"libretro/{f}:{e}": (
-            "render smoke test: non-finite pixels in the NumPy backend's check mode (a pow of "
-            "a negative colour), not yet looked into"
+            "render smoke test: non-finite pixels in the NumPy backend's check mode: a pow of "
+            "a colour component that the shader's colour matrix makes negative; NVIDIA's Cg "
+            "runtime computes the same NaN and writes 0 there (cgpy's pictures equal the "
+            "judge's: tests/oracle/test_retroarch_sweep.py), so the smoke test's NaN check "
+            "judges the shader, not cgpy"
         )
         for f in (
             "handheld/shaders/color/gba-color.cg", "handheld/shaders/color/nds-color.cg",
             "handheld/shaders/color/palm-color.cg", "handheld/shaders/color/psp-color.cg",
             "misc/natural-vision.cg",
-        )
-        for e in ("main_vertex", "main_fragment")
-    },
-    **{
-        f"libretro/motionblur/shaders/feedback.cg:{e}": (
-            "render smoke test: the NumPy backend's check mode stops with a Python ValueError "
-            "('POSITION: expected (0, 1..4), got (4, 4)'): a runner bug, not yet looked into"
         )
         for e in ("main_vertex", "main_fragment")
     },

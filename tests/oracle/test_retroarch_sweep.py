@@ -15,6 +15,7 @@ import importlib.util
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from cgpy.oracle.cg_chain import unavailable_reason
@@ -133,3 +134,50 @@ def test_slice(name: str) -> None:
 @pytest.mark.parametrize("name", [p for p in sweep.PRESETS if p not in SLICE])
 def test_sweep(name: str) -> None:
     _check(name)
+
+
+#: single passes whose colour matrix makes a component negative before a pow: NaN on every
+#: backend and in the Cg runtime alike (the render smoke test's "NaN pairs",
+#: benchmarks/corpus_check.py KNOWN), drawn as RetroArch's last pass
+NAN_PASSES = (
+    "handheld/shaders/color/gba-color.cg",
+    "handheld/shaders/color/nds-color.cg",
+    "handheld/shaders/color/palm-color.cg",
+    "handheld/shaders/color/psp-color.cg",
+    "misc/natural-vision.cg",
+)
+
+
+def _primaries() -> np.ndarray:
+    """64x48, top row first: gradients, a checker, and blocks of pure red, green and blue
+    (where those matrices send a component below zero)."""
+    f = np.zeros((48, 64, 4), np.uint8)
+    f[..., 3] = 255
+    y, x = np.mgrid[0:48, 0:64]
+    f[..., 0] = (x * 4).clip(0, 255)
+    f[..., 1] = (y * 5).clip(0, 255)
+    f[..., 2] = ((x // 8 + y // 8) % 2) * 255
+    f[:8, :8, :3] = (255, 0, 0)
+    f[8:16, :8, :3] = (0, 255, 0)
+    f[16:24, :8, :3] = (0, 0, 255)
+    return f
+
+
+@needs_corpus
+@pytest.mark.parametrize("name", NAN_PASSES)
+def test_nan_passes_match_the_judge(name: str) -> None:
+    from cgpy.cli.conform_chain import run_cgpy_chain
+    from cgpy.oracle.cg_chain import CgChainOracle
+    from cgpy.runtime.chain.spec import ChainSpec
+    from cgpy.tools.compare import compare
+
+    chain = ChainSpec.single(str(CORPUS / name))
+    frames = [_primaries()]
+    judge = CgChainOracle(chain).render(frames, texture_size=(256, 256),
+                                        output_size=(192, 144)).frames[-1]  # fmt: skip
+    # the pure blue block: a colour component the judge writes as 0 (its NaN)
+    assert 0 in judge[48:72, :24, :3]
+    for backend in ("gpu", "numpy"):
+        image = run_cgpy_chain(chain, frames, backend, (256, 256), (192, 144))[-1]
+        m = compare(image, judge)
+        assert m.share_over(2) == 0 and m.max_delta <= 2, f"{backend}: max {m.max_delta}"
