@@ -180,6 +180,20 @@ def test_history_orig_passes_and_aliases(tmp_path: Path, backend: str) -> None:
     assert tuple(outs[2][5, 5]) == (20, 10, 30, 128)
 
 
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_an_fbos_texels_beyond_its_image_are_transparent_black(tmp_path: Path,
+                                                                backend: str) -> None:  # fmt: skip
+    """Each FBO is cleared to (0, 0, 0, 0) before its pass (the judge draws so; opaque black
+    before): pass 1 reads pass 0's 256x256 FBO beyond its 16x12 image."""
+    probe = _shader("float4 c = tex2D(s, float2(0.5, 0.5));\n"
+                    "return float4(c.rgb + 0.25, c.a * 0.5 + 0.25);")  # fmt: skip
+    spec = _preset(tmp_path, "shaders = 2\nshader0 = copy.cg\nscale_type0 = source\n"
+                   "filter_linear0 = false\nshader1 = probe.cg\nfilter_linear1 = false\n",
+                   {"copy.cg": COPY, "probe.cg": probe})  # fmt: skip
+    (out,) = _run(spec, [_frame(2)], (16, 12), backend)
+    assert {tuple(p) for p in out.reshape(-1, 4)} == {(64, 64, 64, 64)}
+
+
 #: FEEDBACK read by a pass: its texture and sizes by uniform, its coordinates as a vertex
 #: input fed by name (a member without a semantic, as motionblur/feedback.cg declares it)
 FEEDBACK = INPUT + """

@@ -49,6 +49,16 @@ PRESETS: tuple[str, ...] = (
     "motionblur/motionblur-simple.cgp", "motionblur/motionblur-blue.cgp",
     "motionblur/braid-rewind.cgp", "motionblur/feedback.cgp",
     "borders/imgborder.cgp", "borders/sgb/sgb.cgp", "borders/gameboy-player/gameboy-player.cgp",
+    "handheld/gb-palette-pocket.cgp", "handheld/lcd-grid-v2.cgp", "crt/gtuv50.cgp",
+    "xbrz/xbrz-freescale-multipass.cgp", "xbr/xbr-lv3-multipass.cgp",
+    "scalefx/scalefx-hybrid.cgp", "hqx/hq3x.cgp", "sabr/sabr-v3.0.cgp", "ddt/ddt-sharp.cgp",
+    "nedi/nedi.cgp", "reshade/bsnes-gamma-ramp.cgp", "xsai/super-2xsai.cgp",
+    "scalehq/2xScaleHQ.cgp", "mudlord/bloom.cgp",
+    # single passes drawn as RetroArch's last pass, whose colour matrices send a component
+    # below zero before a pow (NaN in every implementation)
+    "handheld/shaders/color/gba-color.cg", "handheld/shaders/color/nds-color.cg",
+    "handheld/shaders/color/palm-color.cg", "handheld/shaders/color/psp-color.cg",
+    "misc/natural-vision.cg",
     "blurs/quality-test-presets/test-blur10x10shared-mipmap-srgb.cgp",
     "blurs/large-input-quality-test-presets/"
     "test-large-input-blur10x10shared-mipmap-gamma-encode-every-fbo.cgp",
@@ -56,7 +66,8 @@ PRESETS: tuple[str, ...] = (
 
 #: the presets whose pictures go into the docs
 PICTURED = ("crt/crt-geom.cgp", "xbr/xbr-lv2.cgp", "ntsc/ntsc-320px-svideo.cgp",
-            "motionblur/motionblur-simple.cgp", "scalefx/scalefx.cgp")  # fmt: skip
+            "motionblur/motionblur-simple.cgp", "scalefx/scalefx.cgp",
+            "windowed/lanczos12.cgp")  # fmt: skip
 
 
 def sprite_frames(n: int = N_FRAMES, size: tuple[int, int] = FRAME) -> list[np.ndarray]:

@@ -286,7 +286,7 @@ class ConvertedChain:
         row first (what ``ChainRunner.render_frame`` returns)."""
         import moderngl
 
-        from cgpy.runtime.chain.plan import CLEAR_COLOR
+        from cgpy.runtime.chain.plan import CLEAR_COLOR, FBO_CLEAR_COLOR
         from cgpy.runtime.chain.surfaces import GpuSurfaces, embed
 
         ctx = self.ctx
@@ -346,7 +346,7 @@ class ConvertedChain:
                 ctx.disable(moderngl.CULL_FACE | moderngl.BLEND | moderngl.DEPTH_TEST)
                 if not plan.to_screen:
                     ctx.enable_direct(0x8DB9)  # GL_FRAMEBUFFER_SRGB: encodes into sRGB FBOs
-                fbo.clear(*CLEAR_COLOR[:3], 1.0, viewport=None)
+                fbo.clear(*(CLEAR_COLOR if plan.to_screen else FBO_CLEAR_COLOR), viewport=None)
                 vao.render(moderngl.TRIANGLE_STRIP)
                 ctx.disable_direct(0x8DB9)
                 vao.release()

@@ -250,11 +250,12 @@
     gl.disable(gl.CULL_FACE);
     gl.disable(gl.BLEND);
     gl.disable(gl.DEPTH_TEST);
-    gl.clearColor(0, 0, 0, 1);
     for (const b of built) {
       const target = b.p.fbo === null ? null : fbos[b.p.fbo];
       gl.bindFramebuffer(gl.FRAMEBUFFER, target ? target.fb : null);
-      gl.clear(gl.COLOR_BUFFER_BIT); // the whole FBO: its empty texels are the clear colour
+      // the whole FBO, transparent black (its empty texels read so); the canvas opaque black
+      if (target) gl.clearColor(0, 0, 0, 0); else gl.clearColor(0, 0, 0, 1);
+      gl.clear(gl.COLOR_BUFFER_BIT);
       gl.viewport(0, 0, b.p.output[0], b.p.output[1]);
       gl.useProgram(b.program);
       upload(b);

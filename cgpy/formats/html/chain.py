@@ -29,7 +29,8 @@ The document (``kind: "chain"``) holds:
 A sampling is ``{"filter": linear|nearest|mipmap, "wrap": [S, T]}`` with WebGL2 wrap names.
 WebGL2 has no ``CLAMP_TO_BORDER``: along an axis where the image leaves part of its texture
 empty, the page wraps with REPEAT, which reads the texture's far, empty texels where GL reads
-the border (transparent black; an FBO's empty texels are its clear colour, opaque black);
+the border (transparent black; an FBO's empty texels are its clear colour, transparent
+black too);
 along an axis the image fills, it clamps to the edge, and a note says so.
 """
 

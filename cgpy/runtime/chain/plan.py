@@ -42,8 +42,12 @@ from cgpy.runtime.chain.spec import ChainSpec, PassSpec
 
 #: RARCH_SCALE_BASE (gfx/video_driver.h)
 SCALE_BASE = 256
-#: the clear colour of every FBO and of the viewport (RGBA)
+#: the clear colour of the viewport (RGBA)
 CLEAR_COLOR = (0.0, 0.0, 0.0, 1.0)
+#: the clear colour of every FBO before its pass draws (gl2_renderchain_render): transparent
+#: black, so the texels beyond a pass's image (its FBO texture is larger) read (0, 0, 0, 0)
+#: as the judge draws them (gdapt and scalefx read them: their right edges differed)
+FBO_CLEAR_COLOR = (0.0, 0.0, 0.0, 0.0)
 
 #: ortho(0, 1, 0, 1, -1, 1), row by row (matrix_4x4_ortho of gfx/math/matrix_4x4)
 MVP: tuple[float, ...] = (

@@ -19,7 +19,7 @@ from typing import Any
 import numpy as np
 
 from cgpy.core.dataclass import dataclass
-from cgpy.runtime.chain.plan import CLEAR_COLOR, PassPlan, Sampling
+from cgpy.runtime.chain.plan import CLEAR_COLOR, FBO_CLEAR_COLOR, PassPlan, Sampling
 from cgpy.runtime.host.params import Bindings, HostProgram
 
 #: RetroArch's wrap names → the NumPy backend's
@@ -145,7 +145,7 @@ class GpuSurfaces:
             return
         self.ctx.enable_direct(_FRAMEBUFFER_SRGB)
         try:
-            runner.draw(bindings, CLEAR_COLOR[:3], target=(target.framebuffer, target.image))
+            runner.draw(bindings, FBO_CLEAR_COLOR, target=(target.framebuffer, target.image))
         finally:
             self.ctx.disable_direct(_FRAMEBUFFER_SRGB)
         if filter_name(target.sampling) == "mipmap":
@@ -195,7 +195,7 @@ class CpuSurfaces:
         fb = runner.draw(bindings, CLEAR_COLOR[:3])
         if target is None:
             return
-        clear = CLEAR_COLOR
+        clear = FBO_CLEAR_COLOR
         if target.float_fbo:
             data = embed(fb.color.astype(np.float32), target.size, clear)
             target.texture = self.texture(data, target.sampling, fmt="float")

@@ -519,7 +519,8 @@ class GLRunner:
         """Draw the mesh once under the runner's render state, without reading it back:
         into the runner's ``GLTarget``, or into ``target``, another framebuffer and the
         viewport (from its corner) to draw into (a RetroArch chain's pass: a texture larger
-        than the image it holds); ``clear_first=False`` draws over what earlier passes left."""
+        than the image it holds), cleared whole to ``clear`` (RGB, or RGBA; alpha 1 unless
+        given); ``clear_first=False`` draws over what earlier passes left."""
         import moderngl
 
         if self._vao is None:
@@ -535,7 +536,8 @@ class GLRunner:
                 self.target.clear(clear)
             else:
                 r, g, b = (float(c) for c in clear[:3])
-                fbo.clear(r, g, b, 1.0, depth=1.0, viewport=None)
+                a = float(clear[3]) if len(clear) > 3 else 1.0
+                fbo.clear(r, g, b, a, depth=1.0, viewport=None)
         fbo.use()
         self.ctx.viewport = (0, 0, w, h)
         glstate.apply(self.state)
