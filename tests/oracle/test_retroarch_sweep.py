@@ -47,30 +47,23 @@ REJECTED = {
     "blurs/quality-test-presets/test-blur10x10shared-mipmap-srgb.cgp": "ddx",
     "blurs/large-input-quality-test-presets/"
     "test-large-input-blur10x10shared-mipmap-gamma-encode-every-fbo.cgp": "ddx",
+    "crt/gtuv50.cgp": "could not be unrolled",
 }
 
 #: presets where cgpy and the judge are known to differ today, and why (docs/retroarch.md,
 #: "What the judge found"); a preset listed here that matches fails, to be taken off the list
-_GLSL_NAMES = "cgpy does not know GLSL's names that cgc accepts in Cg"
-_CONSTRUCTORS = "cgpy has no struct constructors (E1017)"
-_FBO_SIZE = ("not explained yet: the FBO-size rule now follows gl2_renderchain_init (hq2x and "
-             "hq4x match since), these still differ")  # fmt: skip
+_SAMPLER_LOCAL = "the GPU backend: a sampler held in a local or passed on (E2901)"
+_DIVISION = ("arbfp1 has no division: cgc writes x / y as x * RCP(y) (its glslf profile keeps "
+             "the division, as cgpy computes it), which moves guest(r)'s 0.999 / texture_size "
+             "tap grid by an ulp")
 KNOWN_DIFFERENCES: dict[str, str] = {
-    "crt/crt-lottes-multipass.cgp": f"{_GLSL_NAMES} (fract)",
-    "pal/pal-r57shell-nes-svideo.cgp": f"{_GLSL_NAMES} (vec3)",
-    "pal/pal-r57shell.cgp": "cgpy's parser rejects a static const double",
-    "motionblur/motionblur-simple.cgp": _CONSTRUCTORS,
-    "motionblur/feedback.cgp": _CONSTRUCTORS,
-    "handheld/lcd-cgwg.cgp": _CONSTRUCTORS,
-    "crt/crt-royale.cgp": "the GPU backend: a local variable holding a sampler (E2901)",
-    "crt/crt-royale-fake-bloom.cgp": "the GPU backend: a local variable holding a sampler "
-    "(E2901)",
-    "xbr/super-xbr-2p.cgp": _FBO_SIZE,
-    "ntsc/ntsc-320px.cgp": _FBO_SIZE,
-    "windowed/lanczos12.cgp": "not explained yet: both backends agree, the Cg runtime is up to "
-    "18 levels brighter on 1.4% of the pixels",
-    "borders/sgb/sgb.cgp": "nearest sampling ties: pixel centres exactly on texel edges where "
-    "the stock pass draws a 256x224 FBO to the viewport",
+    "crt/crt-lottes-multipass.cgp": _SAMPLER_LOCAL,
+    "crt/crt-royale.cgp": _SAMPLER_LOCAL,
+    "crt/crt-royale-fake-bloom.cgp": _SAMPLER_LOCAL,
+    "windowed/lanczos12.cgp": f"{_DIVISION}: the top tap coord0 - ps lands a hair below t = 0 "
+    "(the border) in the judge, a hair above in cgpy",
+    "xsai/super-2xsai.cgp": f"{_DIVISION}: taps at pC4 +- ps of texCoord / ps land on the other "
+    "side of a texel edge next to the image's left edge",
 }
 
 SLICE = (
