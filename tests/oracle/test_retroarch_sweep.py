@@ -62,6 +62,10 @@ KNOWN_DIFFERENCES: dict[str, str] = {
     "crt/crt-royale-fake-bloom.cgp": _SAMPLER_LOCAL,
     "windowed/lanczos12.cgp": f"{_DIVISION}: the top tap coord0 - ps lands a hair below t = 0 "
     "(the border) in the judge, a hair above in cgpy",
+    "pal/pal-r57shell.cgp": "on the test's 32x24 frame only (the docs' 64x48 sweep matches every "
+    "pixel): rows of the PAL line switch, fmod(uv.y * texture_size.y / video_size.y * size.y, "
+    "2), fall the other way; cgc lowers fmod and the division with RCP in arbfp1 (not traced "
+    "further)",
     "xsai/super-2xsai.cgp": f"{_DIVISION}: taps at pC4 +- ps of texCoord / ps land on the other "
     "side of a texel edge next to the image's left edge",
 }

@@ -416,8 +416,8 @@ class Framebuffer:
             # llvmpipe premultiplies each varying by 1/w in float32 (apply_perspective_corr)
             inv_w32 = inv_w.astype(np.float32)
             with np.errstate(invalid="ignore", over="ignore"):
-                attrs = ordered(v[..., 4:]).astype(np.float32) * inv_w32[..., None]
-            lp_values = np.concatenate([inv_w32[..., None], attrs], axis=2)
+                varying = ordered(v[..., 4:]).astype(np.float32) * inv_w32[..., None]
+            lp_values = np.concatenate([inv_w32[..., None], varying], axis=2)
             lp_coef = raster.llvmpipe_coefficients(xw, yw, lp_values)
         return _Primitives(setup=s, source=clipped.source, coef=coef, names=names,
                            lp_coef=lp_coef)  # fmt: skip
