@@ -528,7 +528,8 @@ class _Shader:
         quad = groups % self.quads
         qx = (quad % self.quads_x) * 2
         qy = (quad // self.quads_x) * 2
-        coef = p.coef[tri_q]
+        # with llvmpipe's own coefficients the varyings come from those: only 1/w and z here
+        coef = p.coef[tri_q] if p.lp_coef is None else p.coef[tri_q, :, :2]
         # the four lanes: the value at the quad's first centre, then one step in x and/or y
         vals = np.empty((len(groups), LANES, coef.shape[2]))
         vals[:, 0] = (
@@ -548,7 +549,7 @@ class _Shader:
         if p.lp_coef is not None:
             # llvmpipe's interpolation: its float32 coefficients at the pixel, times the
             # reciprocal of the interpolated 1/w (lp_bld_interp.c)
-            lp = raster.interpolate(p.lp_coef[tri_q].repeat(LANES, axis=0), x, y)
+            lp = raster.interpolate(p.lp_coef[tri], x, y)
             with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
                 varyings = lp[:, 1:] * (np.float32(1) / lp[:, :1])
         else:

@@ -215,9 +215,11 @@ def interpolate(coef: np.ndarray, px: np.ndarray, py: np.ndarray) -> np.ndarray:
     float32 product is exact in float64, so one float64 sum rounded to float32 is the fused
     operation (a double rounding that differs only on exact float32 midpoints)."""
     f64 = np.float64
-    a0, dadx, dady = (coef[:, k].astype(f64) for k in range(3))
     x = np.asarray(px, dtype=f64)[:, None]
     y = np.asarray(py, dtype=f64)[:, None]
     with np.errstate(invalid="ignore", over="ignore"):
-        first = (dadx * x + a0).astype(np.float32).astype(f64)
-        return (dady * y + first).astype(np.float32)
+        first = coef[:, 1] * x  # float32 times float64: float64, exact
+        first += coef[:, 0]
+        step = coef[:, 2] * y
+        step += first.astype(np.float32)
+        return step.astype(np.float32)
