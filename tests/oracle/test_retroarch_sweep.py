@@ -52,14 +52,10 @@ REJECTED = {
 
 #: presets where cgpy and the judge are known to differ today, and why (docs/retroarch.md,
 #: "What the judge found"); a preset listed here that matches fails, to be taken off the list
-_SAMPLER_LOCAL = "the GPU backend: a sampler held in a local or passed on (E2901)"
 _DIVISION = ("arbfp1 has no division: cgc writes x / y as x * RCP(y) (its glslf profile keeps "
              "the division, as cgpy computes it), which moves guest(r)'s 0.999 / texture_size "
              "tap grid by an ulp")
 KNOWN_DIFFERENCES: dict[str, str] = {
-    "crt/crt-lottes-multipass.cgp": _SAMPLER_LOCAL,
-    "crt/crt-royale.cgp": _SAMPLER_LOCAL,
-    "crt/crt-royale-fake-bloom.cgp": _SAMPLER_LOCAL,
     "windowed/lanczos12.cgp": f"{_DIVISION}: the top tap coord0 - ps lands a hair below t = 0 "
     "(the border) in the judge, a hair above in cgpy",
     "pal/pal-r57shell.cgp": "on the test's 32x24 frame only (the docs' 64x48 sweep matches every "
