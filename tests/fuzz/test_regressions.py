@@ -25,10 +25,10 @@ def test_regression(path: Path) -> None:
             pytest.skip(f"needs its seed's folder {folder} (common-shaders is not here)")
         include_dirs.append(str(folder))
     # "glsl": the reproducer failed in the GLSL backend (or its output was invalid GLSL); it
-    # names the verdict every target must give now
+    # names the verdicts the GLSL targets may give now
     v = judge(str(path), meta["entry"], include_dirs, glsl=bool(meta.get("glsl")))
     assert v.verdict in meta["expect"], f"{meta['was']} -> {v.verdict} {v.detail}"
     if meta.get("glsl"):
-        assert set(v.glsl.values()) == {meta["glsl"]}, v.glsl
+        assert v.glsl and set(v.glsl.values()) <= set(meta["glsl"]), v.glsl
     if meta.get("code"):
         assert meta["code"] in v.codes

@@ -190,6 +190,9 @@ def _name(t: Type) -> str:
     return vector_name(t.kind, 1 if isinstance(t, ScalarType) else t.size)
 
 
+#: the tessellation levels a control program writes, and their sizes in GLSL
+TESS_LEVELS = {"EDGETESS": ("gl_TessLevelOuter", 4), "INNERTESS": ("gl_TessLevelInner", 2)}
+
 class InterfaceBuilder:
     def __init__(self, ctx: Context, program: N.Program, referenced: set[int]) -> None:
         self.ctx = ctx
@@ -449,10 +452,13 @@ class InterfaceBuilder:
     def tess_sink(self, b: str, src: str, t: Type, k: int) -> str:
         """A tessellation control program's store of output slot ``k`` to ``b``: per control
         point (``gl_out[gl_InvocationID]``, ``cg_tc_B[gl_InvocationID]``) or a level."""
-        if b == "EDGETESS":
-            return f"gl_TessLevelOuter[{k}] = {to_float(src, t)};"
-        if b == "INNERTESS":
-            return f"gl_TessLevelInner[{k}] = {to_float(src, t)};"
+        if b in TESS_LEVELS:
+            name, size = TESS_LEVELS[b]
+            if k >= size:
+                # an output larger than the levels (``float2x2 inner[2]``): cgc warns (C7019,
+                # "too large for semantic") and stores what fits; GLSL rejects the index
+                return f"// slot {k} of {b} is past {name}[{size}]"
+            return f"{name}[{k}] = {to_float(src, t)};"
         if b == "POSITION":
             return f"gl_out[gl_InvocationID].gl_Position = {to_vec4(src, t)};"
         if b == "PSIZE":
