@@ -693,6 +693,10 @@ TABLE = (
     Code("W3721", W, "a CgFX state cgpy's runners do not apply (line width, scissor, clear "
          "values, ...): ignored, once per state",
          "cgpy run effect.cgfx   # pass { LineWidth = 2; ... }", "cmd"),
+    Code("W3820", W, "a preset's feedback_pass names a pass that draws into no FBO: RetroArch "
+         "makes no feedback texture, and FEEDBACK reads the frame",
+         "cgpy run p.cgp --input frame.png  # shaders = 1, feedback_pass = 0, no scale_type0",
+         "cmd"),
 )
 
 CODES: dict[str, Code] = {c.code: c for c in TABLE}

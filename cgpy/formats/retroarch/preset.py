@@ -346,13 +346,17 @@ def _load(path: str, diags: DiagnosticBag, texts: dict[str, str],
             diags.warning("W3605", f"shaders = {count}: RetroArch runs at most {MAX_PASSES} "
                           "passes; the rest are ignored", shaders.value_span)
             count = MAX_PASSES
+    # config_get_int(conf, "feedback_pass", ...), else -1 (video_shader_read_root_config)
+    feedback, feedback_line = r.number("feedback_pass", integer=True)
     passes = [p for p in (_pass(r, i) for i in range(count)) if p is not None]
     luts = _luts(r)
     params = _parameters(r, count)
     if r.errors:
         raise PresetError(r.errors, _sources(texts))
     return ChainSpec(tuple(passes), tuple(luts), tuple(params), source=conf.path,
-                     shaders_line=shaders.line if shaders is not None else None)
+                     shaders_line=shaders.line if shaders is not None else None,
+                     feedback_pass=-1 if feedback is None else int(feedback),
+                     feedback_line=feedback_line)  # fmt: skip
 
 
 def _referenced(conf: ConfigFile, diags: DiagnosticBag, texts: dict[str, str],
@@ -395,4 +399,5 @@ def _referenced(conf: ConfigFile, diags: DiagnosticBag, texts: dict[str, str],
     if r.errors:
         raise PresetError(r.errors, _sources(texts))
     return ChainSpec(base.passes, tuple(luts), tuple(params.values()), source=base.source,
-                     shaders_line=base.shaders_line)
+                     shaders_line=base.shaders_line, feedback_pass=base.feedback_pass,
+                     feedback_line=base.feedback_line)  # fmt: skip

@@ -12,8 +12,9 @@ unqualified ``float2 tex_coord`` member):
 - ``IN.vertex_coord``, ``IN.tex_coord``, ``IN.color``, ``IN.lut_tex_coord``: the four base
   attributes, each only where no top-level input carries its semantic;
 - ``ORIG.tex_coord`` (else, in pass n > 1, ``PASSPREVn.tex_coord``): the frame's texture
-  coordinates, as pass 1's TEXCOORD0; ``FEEDBACK.tex_coord`` those too (the driver's
-  ``feedback_info`` is the frame's where no ``feedback_pass`` replaces it);
+  coordinates, as pass 1's TEXCOORD0;
+- ``FEEDBACK.tex_coord``: those of the feedback texture (the frame's, without a
+  ``feedback_pass``);
 - ``PREV.tex_coord`` .. ``PREV6.tex_coord``: those of the frame each history slot holds; before
   the first frames (0, 0) .. (1, 1), as ``gl2_init_textures_data`` fills them;
 - ``PASSk.tex_coord`` (else ``PASSPREVm.tex_coord``, else the pass's alias): those of pass k's
@@ -121,8 +122,8 @@ class NamedInputs:
     #: the attribute locations, each to a mesh array or to the name of an input fed by name
     #: (ROUTING's entries where no such input took the location)
     routing: dict[int, str]
-    #: input name -> the texture whose coordinates it reads: "ORIG", ("PREV", k) or
-    #: ("PASS", j) (j 0-based)
+    #: input name -> the texture whose coordinates it reads: "ORIG", "FEEDBACK", ("PREV", k)
+    #: or ("PASS", j) (j 0-based)
     sources: dict[str, object]
     #: the other inputs without a semantic: each reads the value the driver sets by its name,
     #: if it sets one
@@ -151,9 +152,7 @@ def named_inputs(vertex: HostProgram, number: int, aliases: Sequence[str]) -> Na
                 return
 
     first(["ORIG", *([f"PASSPREV{number}"] if number > 1 else [])], "ORIG")
-    # FEEDBACK has a pointer of its own (cg_shader_data.feedback); without feedback_pass the
-    # driver's feedback_info is the frame's
-    first(["FEEDBACK"], "ORIG")
+    first(["FEEDBACK"], "FEEDBACK")
     for k, prefix in enumerate(PREV_NAMES):
         first([prefix], ("PREV", k))
     for j in range(number - 1):

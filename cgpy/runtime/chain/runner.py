@@ -9,7 +9,11 @@ What each pass's programs receive (``gl_cg_set_program_attributes``, ``gl_cg_set
 - ``modelViewProj`` (or ``IN.mvp_matrix``): ortho(0, 1, 0, 1, -1, 1);
 - the input texture on ``IN.texture`` and on every sampler no other name binds (``decal :
   TEXUNIT0``: the driver binds the input on unit 0, where an unset sampler reads);
-- ``ORIG.*`` (and ``PASSPREVn`` of pass n): the frame; ``PREV``, ``PREV1`` .. ``PREV6``: the
+- ``ORIG.*`` (and ``PASSPREVn`` of pass n): the frame; ``FEEDBACK.*``: the previous frame's
+  output of pass ``feedback_pass`` (an FBO pass: the driver swaps that pass's FBO with a
+  feedback FBO after each frame, ``gl2_renderchain_bind_prev_texture``; cleared before the
+  first), else the frame (``feedback_info = gl->tex_info`` in ``gl2_frame``);
+  ``PREV``, ``PREV1`` .. ``PREV6``: the
   frames before it (``texture``, ``video_size``, ``texture_size``); before the first frames
   they are the first frame's texture with its texture's size, as the driver initialises them;
 - ``PASSn.*``, ``PASSPREVk.*`` and each pass's alias: the output of pass n (1-based);
@@ -159,6 +163,7 @@ class ChainRunner:
         except BaseException:
             self.release()
             raise
+        self.feedback_target = self._feedback_target(chain)
         used = set().union(*(p.names for p in self.passes))
         self.history = history_depth(used)
         self.slots: list[Any] = [None] * (self.history + 1)
@@ -169,6 +174,29 @@ class ChainRunner:
 
     def _parameters(self, compiled: list[PassPrograms], given: Mapping[str, float]) -> dict:
         return chain_parameters(self.chain, compiled, given, self.warnings)
+
+    def _feedback_target(self, chain: ChainSpec) -> Target | None:
+        """The feedback FBO of ``feedback_pass`` (gl2_renderchain_init, gl2_create_fbo_textures:
+        the pass's size, format and sampling), cleared; None without one.  A pass that draws no
+        FBO gets none, and FEEDBACK stays the frame, as the driver warns (W3820)."""
+        k = chain.feedback_pass
+        if k < 0:
+            return None
+        if k < len(chain.passes) and self.passes[k].target is not None:
+            model = self.passes[k].target
+            assert model is not None
+            feedback = self.surfaces.target(self.passes[k].plan, model.sampling)
+            self.surfaces.blank(feedback)
+            return feedback
+        fbos = sum(p.target is not None and p.plan.index is not None for p in self.passes)
+        self.warnings.append(Diagnostic(
+            Severity.WARNING, "W3820",
+            f"feedback_pass = {k}, but the chain has {fbos} FBO pass(es) (0 to {fbos - 1}): "
+            "RetroArch makes no feedback FBO, and FEEDBACK reads the frame",
+            None if chain.source is None or chain.feedback_line is None
+            else _span(chain.source, chain.feedback_line),
+        ))  # fmt: skip
+        return None
 
     def _lut(self, lut: LutSpec) -> Any:
         return self.surfaces.texture(lut_image(lut), lut_sampling(lut))
@@ -203,10 +231,16 @@ class ChainRunner:
                          for _ in PREV_NAMES]  # fmt: skip
         outputs: list[TexInfo] = []
         source = orig
+        feedback = orig
+        if self.feedback_target is not None:
+            fb = self.feedback_target
+            feedback = TexInfo(fb.texture, self.passes[self.chain.feedback_pass].plan.output_size,
+                               fb.size)  # fmt: skip
         for p in self.passes:
             values, textures = pass_values(p.plan, self.chain, source, orig, outputs, self.prev,
-                                           self.luts, self.parameters, frame_count)  # fmt: skip
-            self._feed(p, orig, outputs, values)
+                                           self.luts, self.parameters, frame_count,
+                                           feedback=feedback)  # fmt: skip
+            self._feed(p, orig, outputs, values, feedback)
             bindings = bind_pass(p.programs, values, textures, source.texture)
             self.surfaces.draw(p.runner, bindings, p.target)
             if p.target is not None:
@@ -216,8 +250,15 @@ class ChainRunner:
         image = self.surfaces.screen(last.runner)
         if last.window:  # drawn as the window's rows are stored: top row first
             image = np.ascontiguousarray(image[::-1])
-        # gl_renderchain_bind_prev_texture: this frame becomes PREV
+        # gl_renderchain_bind_prev_texture: this frame becomes PREV, and the feedback pass's
+        # FBO changes places with the feedback FBO (what it drew is FEEDBACK next frame)
         self.prev = [orig, *self.prev[:-1]]
+        if self.feedback_target is not None:
+            drawn = self.passes[self.chain.feedback_pass].target
+            assert drawn is not None
+            fb = self.feedback_target
+            fb.texture, drawn.texture = drawn.texture, fb.texture
+            fb.framebuffer, drawn.framebuffer = drawn.framebuffer, fb.framebuffer
         self.frame_index += 1
         return image
 
@@ -231,12 +272,12 @@ class ChainRunner:
         return driver_number(plan, self.chain)
 
     def _feed(self, p: _Pass, orig: TexInfo, outputs: list[TexInfo],
-              values: Mapping[str, tuple[float, ...]]) -> None:  # fmt: skip
+              values: Mapping[str, tuple[float, ...]], feedback: TexInfo) -> None:  # fmt: skip
         """Give pass ``p``'s quad what its by-name inputs read now: texture coordinates (the
         history's change over the first frames) and the values the driver sets by name; a new
         quad only where they changed."""
         assert p.inputs is not None
-        coords, constants = named_feeds(p.inputs, orig, self.prev, outputs, values)
+        coords, constants = named_feeds(p.inputs, orig, self.prev, outputs, values, feedback)
         key = (coords, constants)
         if key != p.fed:
             p.runner.set_mesh(quad(p.plan, coords, constants, window=p.window),
@@ -260,17 +301,20 @@ Constants = dict[str, tuple[float, ...]]
 
 
 def named_feeds(inputs: NamedInputs, orig: TexInfo, prev: Sequence[TexInfo],
-                outputs: Sequence[TexInfo],
-                values: Mapping[str, tuple[float, ...]]) -> tuple[Coords, Constants]:  # fmt: skip
+                outputs: Sequence[TexInfo], values: Mapping[str, tuple[float, ...]],
+                feedback: TexInfo | None = None) -> tuple[Coords, Constants]:  # fmt: skip
     """What a pass's inputs fed by name read now (``attributes.quad``'s ``coords`` and
     ``constants``): each texture's far coordinate corner, and the values the driver sets by
-    the inputs' names (``pass_values``)."""
+    the inputs' names (``pass_values``).  ``feedback``: the feedback FBO's texture, where a
+    ``feedback_pass`` gives one (else FEEDBACK is the frame)."""
     constants = {name: values[name] for name in inputs.constants
                  if name in values and 1 <= len(values[name]) <= 4}  # fmt: skip
     coords: dict[str, tuple[float, float]] = {}
     for name, source in inputs.sources.items():
         if source == "ORIG":
             info = orig
+        elif source == "FEEDBACK":
+            info = orig if feedback is None else feedback
         elif isinstance(source, tuple) and source[0] == "PREV":
             info = prev[source[1]]
         else:
@@ -296,10 +340,13 @@ def pass_values(
     luts: Mapping[str, Any],
     parameters: Mapping[str, float],
     frame_count: int,
+    *,
+    feedback: TexInfo | None = None,
 ) -> tuple[dict[str, tuple[float, ...]], dict[str, Any]]:
     """Every uniform value and sampler texture the driver sets for the pass of ``plan``, by Cg
     name.  Textures are whatever the caller's ``TexInfo.texture`` and ``luts`` hold (a backend's
-    objects; the web page's names for them)."""
+    objects; the web page's names for them).  ``feedback`` is what FEEDBACK reads (the frame,
+    ``orig``, when None)."""
     mod = plan.spec.frame_count_mod if plan.spec is not None else 0
     count = frame_count % mod if mod else frame_count
     values: dict[str, tuple[float, ...]] = {
@@ -332,9 +379,8 @@ def pass_values(
     if number > 1:
         info(f"PASSPREV{number}", orig)
     info("ORIG", orig)
-    # gl2_frame hands the Cg driver feedback_info = the frame's tex_info, replaced by the
-    # feedback FBO only with feedback_pass (which cgpy does not run): FEEDBACK is the frame
-    info("FEEDBACK", orig)
+    # a handle of its own (cg_shader_data.prg[i].feedback), set after ORIG (gl_cg_set_params)
+    info("FEEDBACK", orig if feedback is None else feedback)
     for name, tex in luts.items():
         textures[name] = tex
     for name, value in parameters.items():

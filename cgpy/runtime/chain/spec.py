@@ -15,7 +15,8 @@ Every field keeps RetroArch's meaning and default:
 - ``filter_linear`` None is RARCH_FILTER_UNSPEC (the driver's default: the video_smooth
   setting for the pass reading the frame, linear for LUTs);
 - ``wrap_mode`` defaults to ``clamp_to_border`` (RARCH_WRAP_DEFAULT);
-- for an ``absolute`` scale, ``scale_x``/``scale_y`` hold the size in pixels (an integer).
+- for an ``absolute`` scale, ``scale_x``/``scale_y`` hold the size in pixels (an integer);
+- ``feedback_pass`` -1 is unset (``video_shader_read_root_config``).
 
 ``lines`` map a preset key without its pass number (``"scale_type"``, ``"shader"``) to the line
 it was read from, so that a problem found later (a shader that does not compile, a LUT that
@@ -124,6 +125,11 @@ class ChainSpec:
     source: str | None = None
     #: the line of ``shaders = N``
     shaders_line: int | None = None
+    #: ``feedback_pass``: the pass (0-based) whose previous frame's output ``FEEDBACK`` reads;
+    #: -1 unset (``FEEDBACK`` is then the frame, as the GL driver's ``feedback_info`` starts)
+    feedback_pass: int = -1
+    #: the line of ``feedback_pass``
+    feedback_line: int | None = None
 
     def parameter_values(self) -> dict[str, float]:
         """The preset's parameter values by name."""

@@ -133,6 +133,10 @@ class GpuSurfaces:
         self._made += [tex, t.framebuffer]
         return t
 
+    def blank(self, target: Target) -> None:
+        """Clear a target to (0, 0, 0, 0), as the driver clears its feedback FBO."""
+        target.framebuffer.clear(0.0, 0.0, 0.0, 0.0)
+
     def runner(self, vertex: HostProgram, fragment: HostProgram, size: tuple[int, int]) -> Any:
         from cgpy.runtime.gpu.gl import GLRunner
 
@@ -184,6 +188,15 @@ class CpuSurfaces:
     def target(self, plan: PassPlan, reader: Sampling) -> Target:
         assert plan.fbo_size is not None
         return Target(plan.fbo_size, plan.output_size, reader, plan.float_fbo, plan.srgb_fbo)
+
+    def blank(self, target: Target) -> None:
+        """A texture of (0, 0, 0, 0) in the target's size and format."""
+        tw, th = target.size
+        if target.float_fbo or target.srgb_fbo:
+            data = np.zeros((th, tw, 4), np.float32)
+            target.texture = self.texture(data, target.sampling, fmt="float")
+        else:
+            target.texture = self.texture(np.zeros((th, tw, 4), np.uint8), target.sampling)
 
     def runner(self, vertex: HostProgram, fragment: HostProgram, size: tuple[int, int]) -> Any:
         from cgpy.runtime.cpu.runner import CPURunner
