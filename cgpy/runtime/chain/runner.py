@@ -164,6 +164,9 @@ class ChainRunner:
             self.release()
             raise
         self.feedback_target = self._feedback_target(chain)
+        #: what a sampler on a texture unit nothing was bound to reads
+        self.unbound = self.surfaces.texture(np.array([[[0, 0, 0, 255]]], np.uint8),
+                                             Sampling(False, "clamp_to_edge", False))
         used = set().union(*(p.names for p in self.passes))
         self.history = history_depth(used)
         self.slots: list[Any] = [None] * (self.history + 1)
@@ -241,7 +244,7 @@ class ChainRunner:
                                            self.luts, self.parameters, frame_count,
                                            feedback=feedback)  # fmt: skip
             self._feed(p, orig, outputs, values, feedback)
-            bindings = bind_pass(p.programs, values, textures, source.texture)
+            bindings = bind_pass(p.programs, values, textures, source.texture, self.unbound)
             self.surfaces.draw(p.runner, bindings, p.target)
             if p.target is not None:
                 source = TexInfo(p.target.texture, p.plan.output_size, p.target.size)
@@ -388,15 +391,27 @@ def pass_values(
     return values, textures
 
 
+def unit0_sampler(samplers: Sequence[Any], named: Mapping[str, Any]) -> Any:
+    """Of a program's samplers, the one the driver's input on texture unit 0 reaches: among
+    those no name binds, the one declared ``: TEXUNIT0``, else the first (cgc gives the other
+    units to the rest in order, after the ones written with a unit)."""
+    unset = [v for v in samplers if v.cg_name not in named]
+    return next((v for v in unset if v.semantic == "TEXUNIT0"), unset[0] if unset else None)
+
+
 def bind_pass(programs: PassPrograms, values: Mapping[str, tuple[float, ...]],
-              textures: Mapping[str, Any], source: Any) -> Bindings:  # fmt: skip
+              textures: Mapping[str, Any], source: Any, unbound: Any = None) -> Bindings:
     """The bindings of one pass's two programs: ``values`` and ``textures`` (``pass_values``)
     on the uniforms they name, the rest at their defaults, and ``source`` (the pass's input)
-    on every sampler no name binds."""
+    on the sampler no name binds that reads texture unit 0 (``unit0_sampler``).  The other
+    samplers no name binds read ``unbound`` (the texture of a unit nothing was bound to:
+    (0, 0, 0, 1), as ``PASSPREV3`` in a one-pass chain reads with the Cg runtime), or
+    ``source`` too when it is None."""  # fmt: skip
     out = Bindings()
     pair: tuple[HostProgram, HostProgram] = (programs.vertex, programs.fragment)
     for index, prog in enumerate(pair):
         samplers = [v for v in prog.uniforms() if _is_sampler(v)]
+        main = unit0_sampler(samplers, textures)
         for var in prog.uniforms():
             if var in samplers:
                 continue
@@ -409,9 +424,10 @@ def bind_pass(programs: PassPrograms, values: Mapping[str, tuple[float, ...]],
                 value = found if found is not None else default_value(var)
             out.uniforms.append(BoundUniform(index, var, value, "chain"))
         for var in samplers:
-            # a sampler the driver sets by no name reads texture unit 0 (a GLSL sampler's
-            # unit is 0 until set), where the driver binds the pass's input
-            tex = textures.get(var.cg_name, source)
+            # a sampler the driver sets by no name reads its texture unit: unit 0 holds the
+            # pass's input, the others nothing
+            fallback = source if var is main or unbound is None else unbound
+            tex = textures.get(var.cg_name, fallback)
             out.samplers.append(BoundSampler(index, var, None, image=tex))
     return out
 

@@ -1,0 +1,74 @@
+"""A sampler RetroArch's Cg driver sets by no name reads the texture unit cgc gave it: unit 0
+holds the pass's input (the driver binds it there), the other units nothing, (0, 0, 0, 1).
+
+cgc gives the units written ``: TEXUNITn`` first and the other samplers the free ones in order
+(``#var sampler2D PASSPREV3.texture : : texunit 1`` beside ``decal : TEXUNIT0``), so of the
+samplers no name binds the one on ``TEXUNIT0``, else the first, reads the input.  libretro's
+crt-easymode-halation/threshold.cg, run alone, subtracts ``PASSPREV3`` (a pass it does not have
+there) from its input: NVIDIA's Cg runtime draws the input, not black."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from cgpy.runtime.chain.runner import ChainRunner
+from cgpy.runtime.chain.spec import ChainSpec
+
+BACKENDS = [pytest.param("gpu", marks=pytest.mark.gl), "numpy"]
+
+VERTEX = """
+struct tex_info { float2 video_size; float2 texture_size; sampler2D texture; };
+void main_vertex(float4 position : POSITION, float2 tex : TEXCOORD0,
+                 uniform float4x4 modelViewProj,
+                 out float4 oPos : POSITION, out float2 oTex : TEXCOORD0)
+{
+    oPos = mul(modelViewProj, position);
+    oTex = tex;
+}
+"""
+#: PASSPREV3 does not exist in a one-pass chain: its sampler is on unit 1, which holds nothing
+THRESHOLD = VERTEX + """
+uniform sampler2D decal : TEXUNIT0;
+float4 main_fragment(float2 tex : TEXCOORD0, uniform tex_info PASSPREV3) : COLOR
+{
+    return float4(saturate(tex2D(decal, tex).rgb - tex2D(PASSPREV3.texture, tex).rgb), 1);
+}
+"""
+#: two samplers no name binds, neither with a unit: the first reads the input
+TWO = VERTEX + """
+float4 main_fragment(float2 tex : TEXCOORD0, uniform sampler2D first,
+                     uniform sampler2D second) : COLOR
+{
+    return float4(tex2D(first, tex).rg, tex2D(second, tex).ba);
+}
+"""
+
+
+def _run(tmp_path: Path, text: str, backend: str) -> tuple[np.ndarray, np.ndarray]:
+    (tmp_path / "p.cg").write_text(text)
+    rng = np.random.default_rng(5)
+    frame = rng.integers(0, 256, (12, 16, 4), dtype=np.uint8)
+    frame[..., 3] = 255
+    runner = ChainRunner(ChainSpec.single(str(tmp_path / "p.cg")), (16, 12), (16, 12),
+                         backend=backend)  # fmt: skip
+    try:
+        (out,) = runner.render([frame])
+    finally:
+        runner.release()
+    return out, frame
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_a_sampler_on_another_unit_reads_nothing(tmp_path: Path, backend: str) -> None:
+    out, frame = _run(tmp_path, THRESHOLD, backend)
+    assert np.array_equal(out[..., :3], frame[..., :3])
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_the_first_unbound_sampler_reads_the_input(tmp_path: Path, backend: str) -> None:
+    out, frame = _run(tmp_path, TWO, backend)
+    assert np.array_equal(out[..., :2], frame[..., :2])
+    assert (out[..., 2] == 0).all() and (out[..., 3] == 255).all()
