@@ -3,7 +3,7 @@ shader being a one-pass chain): a RetroArch shader chain drawn as RetroArch draw
 
     cgpy run PRESET.cgp --input FRAME.png|DIR|ANIM.gif [-o OUT.png|OUT.gif|frame%03d.png]
         [--output-size WxH | --scale N] [--texture-size WxH] [--frame-count N] [--frames N]
-        [--param NAME=V ...] [--smooth] [--backend gpu|numpy]
+        [--param NAME=V ...] [--smooth] [--rotation N] [--backend gpu|numpy]
 
 A .png output holds the last frame; a .gif or a numbered pattern every frame.  Nothing is
 written unless every frame was drawn.  Exit status: 0 done, 1 a bad preset, shader or input,
@@ -23,8 +23,9 @@ from cgpy.core.diagnostics import CgError, DiagnosticBag, error
 MAX_SIDE = 16384
 
 
-def add_chain_options(p: argparse.ArgumentParser) -> None:
-    """The options of a RetroArch chain (``cgpy run PRESET.cgp``)."""
+def add_chain_options(p: argparse.ArgumentParser, rotation: bool = False) -> None:
+    """The options of a RetroArch chain (``cgpy run PRESET.cgp``; ``rotation``: and
+    ``--rotation``, which only ``cgpy run`` draws)."""
     from cgpy.cli.options import size_type
 
     g = p.add_argument_group("RetroArch presets (.cgp) and shaders (.cg with --input)")
@@ -45,6 +46,10 @@ def add_chain_options(p: argparse.ArgumentParser) -> None:
                    help="set a #pragma parameter (over the preset's value)")
     g.add_argument("--smooth", action="store_true",
                    help="RetroArch's video_smooth: passes without filter_linearN filter linearly")
+    if rotation:
+        g.add_argument("--rotation", type=int, choices=range(4), default=0, metavar="N",
+                       help="RetroArch's rotation: the picture turned N quarter turns "
+                       "counter-clockwise in the last pass (default viewport turned too)")
 
 
 def _positive_float(text: str) -> float:
@@ -92,8 +97,11 @@ def _viewport(args: argparse.Namespace, chain: Any, frame: tuple[int, int]) -> t
     if args.output_size is not None:
         return tuple(args.output_size)
     if args.scale is not None:
-        return max(1, round(frame[0] * args.scale)), max(1, round(frame[1] * args.scale))
-    return natural_viewport(chain, frame)
+        w, h = max(1, round(frame[0] * args.scale)), max(1, round(frame[1] * args.scale))
+    else:
+        w, h = natural_viewport(chain, frame)
+    # a quarter turn shows the picture on its side: the window RetroArch sizes for it is too
+    return (h, w) if getattr(args, "rotation", 0) % 2 else (w, h)
 
 
 def _check_sizes(plans: list[Any], frame: tuple[int, int], viewport: tuple[int, int]) -> None:
@@ -171,10 +179,10 @@ def run_chain(args: argparse.Namespace) -> int:
             parameters=params, video_smooth=args.smooth, include_dirs=args.include_dirs,
             precision=args.precision or "float32",
             gpu_model=model if (model := getattr(args, "gpu_model", "auto")) != "auto"
-            else "llvmpipe",
+            else "llvmpipe", rotation=getattr(args, "rotation", 0),
         )  # fmt: skip
         for w in runner.warnings:
-            if w.code.startswith("W36"):
+            if w.code.startswith(("W36", "W38")):
                 print(CgError([w], sources).render(), file=sys.stderr)
         sequence = [frames[k % len(frames)] for k in range(count)]
         images = list(runner.render(sequence, args.frame_count))

@@ -225,7 +225,7 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     add_quality_option(p)
     from cgpy.cli.retroarch import add_chain_options
 
-    add_chain_options(p)
+    add_chain_options(p, rotation=True)
     p.set_defaults(handler=run)
     return p
 

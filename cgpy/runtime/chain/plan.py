@@ -56,6 +56,26 @@ MVP: tuple[float, ...] = (
     0.0, 0.0, -1.0, 0.0,
     0.0, 0.0, 0.0, 1.0,
 )  # fmt: skip
+
+
+def rotated_mvp(rotation: int) -> tuple[float, ...]:
+    """The last pass's ``modelViewProj`` with RetroArch's rotation (``video_rotation`` plus the
+    core's, in quarter turns counter-clockwise): rotate_z(90° x rotation) · ortho, in float32
+    as ``matrix_4x4_rotate_z`` computes it (``gl2_set_projection(gl, &default_ortho, true)``);
+    the FBO passes keep ``MVP`` (``mvp_no_rot``)."""
+    import numpy as np
+
+    turn = rotation % 4
+    if turn == 0:
+        return MVP
+    angle = np.float32(np.pi * np.float32(90 * turn) / np.float32(180.0))
+    c, s = np.cos(angle, dtype=np.float32), np.sin(angle, dtype=np.float32)
+    rot = np.eye(4, dtype=np.float32)
+    rot[0, 0], rot[0, 1], rot[1, 0], rot[1, 1] = c, -s, s, c
+    out = rot @ np.asarray(MVP, np.float32).reshape(4, 4)
+    return tuple(float(v) for v in out.reshape(-1))
+
+
 #: the quad as a triangle strip: FBO passes, and the last pass drawn upright on screen
 FBO_VERTICES = ((0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0))
 SCREEN_VERTICES = ((0.0, 1.0), (1.0, 1.0), (0.0, 0.0), (1.0, 0.0))

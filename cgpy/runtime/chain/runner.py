@@ -6,7 +6,8 @@ What each pass's programs receive (``gl_cg_set_program_attributes``, ``gl_cg_set
 - ``IN.video_size``, ``IN.texture_size``: the image the pass reads and its texture;
   ``IN.output_size``: the pass's own output; ``IN.frame_count`` (modulo ``frame_count_modN``),
   ``IN.frame_direction`` (1: cgpy never rewinds); in both programs;
-- ``modelViewProj`` (or ``IN.mvp_matrix``): ortho(0, 1, 0, 1, -1, 1);
+- ``modelViewProj`` (or ``IN.mvp_matrix``): ortho(0, 1, 0, 1, -1, 1), turned by the rotation
+  in the pass to the screen;
 - the input texture on ``IN.texture`` and on every sampler no other name binds (``decal :
   TEXUNIT0``: the driver binds the input on unit 0, where an unset sampler reads);
 - ``ORIG.*`` (and ``PASSPREVn`` of pass n): the frame; ``FEEDBACK.*``: the previous frame's
@@ -47,7 +48,15 @@ from cgpy.runtime.chain.attributes import (
     quad,
     reads_window_y,
 )
-from cgpy.runtime.chain.plan import MVP, PassPlan, Sampling, history_depth, plan_chain, tex_coords
+from cgpy.runtime.chain.plan import (
+    MVP,
+    PassPlan,
+    Sampling,
+    history_depth,
+    plan_chain,
+    rotated_mvp,
+    tex_coords,
+)
 from cgpy.runtime.chain.programs import PassPrograms, chain_defines, compile_pass
 from cgpy.runtime.chain.spec import ChainSpec, LutSpec
 from cgpy.runtime.chain.surfaces import CpuSurfaces, GpuSurfaces, Target
@@ -126,8 +135,11 @@ class ChainRunner:
         include_dirs: list[str] | None = None,
         precision: str = "float32",
         gpu_model: str = "llvmpipe",
+        rotation: int = 0,
     ) -> None:
         self.chain = chain
+        #: the last pass's modelViewProj: RetroArch's rotation in quarter turns (plan.rotated_mvp)
+        self.screen_mvp = rotated_mvp(rotation)
         self.frame_size = frame_size
         self.viewport = viewport
         self.plans = plan_chain(chain, frame_size, viewport, texture_size, video_smooth)
@@ -243,6 +255,8 @@ class ChainRunner:
             values, textures = pass_values(p.plan, self.chain, source, orig, outputs, self.prev,
                                            self.luts, self.parameters, frame_count,
                                            feedback=feedback)  # fmt: skip
+            if p.plan.to_screen:  # gl2_set_viewport(..., allow_rotate = true)
+                values["modelViewProj"] = values["IN.mvp_matrix"] = self.screen_mvp
             self._feed(p, orig, outputs, values, feedback)
             bindings = bind_pass(p.programs, values, textures, source.texture, self.unbound)
             self.surfaces.draw(p.runner, bindings, p.target)

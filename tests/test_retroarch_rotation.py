@@ -1,0 +1,97 @@
+"""RetroArch's rotation (``cgpy run ... --rotation N``): the GL driver gives the pass to the screen
+``modelViewProj`` = rotate_z(90° x N) · ortho (``gl2_set_projection(gl, &default_ortho,
+true)``); the FBO passes keep the plain ortho (``mvp_no_rot``).  The picture turns N quarter
+turns counter-clockwise, filling the viewport."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from cgpy.formats.retroarch.preset import load_preset
+from cgpy.runtime.chain.plan import MVP, rotated_mvp
+from cgpy.runtime.chain.runner import ChainRunner
+from cgpy.runtime.chain.spec import ChainSpec
+
+BACKENDS = [pytest.param("gpu", marks=pytest.mark.gl), "numpy"]
+
+COPY = """
+void main_vertex(float4 position : POSITION, float2 tex : TEXCOORD0,
+                 uniform float4x4 modelViewProj,
+                 out float4 oPos : POSITION, out float2 oTex : TEXCOORD0)
+{
+    oPos = mul(modelViewProj, position);
+    oTex = tex;
+}
+float4 main_fragment(float2 tex : TEXCOORD0, uniform sampler2D s : TEXUNIT0) : COLOR
+{
+    return tex2D(s, tex);
+}
+"""
+
+
+def _frame() -> np.ndarray:
+    rng = np.random.default_rng(11)
+    img = rng.integers(0, 256, (12, 16, 4), dtype=np.uint8)
+    img[..., 3] = 255
+    return img
+
+
+def _run(spec: ChainSpec, frame: np.ndarray, viewport: tuple[int, int], backend: str,
+         rotation: int) -> np.ndarray:  # fmt: skip
+    runner = ChainRunner(spec, (16, 12), viewport, backend=backend, rotation=rotation)
+    try:
+        (out,) = runner.render([frame])
+    finally:
+        runner.release()
+    return out
+
+
+def test_the_rotated_matrix_is_retroarchs() -> None:
+    assert rotated_mvp(0) == MVP and rotated_mvp(4) == MVP
+    m = np.asarray(rotated_mvp(1)).reshape(4, 4)
+    # rotate_z(90°) · ortho: x' = -y, y' = x (cosf(pi/2) is -4.4e-8, not 0)
+    np.testing.assert_allclose(m[:2], [[0, -2, 0, 1], [2, 0, 0, -1]], atol=1e-6)
+    assert m[0, 0] != 0.0
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+@pytest.mark.parametrize("rotation", [1, 2, 3])
+def test_the_picture_turns_counter_clockwise(tmp_path: Path, backend: str, rotation: int) -> None:
+    (tmp_path / "copy.cg").write_text(COPY)
+    frame = _frame()
+    size = (12, 16) if rotation % 2 else (16, 12)
+    out = _run(ChainSpec.single(str(tmp_path / "copy.cg")), frame, size, backend, rotation)
+    upright = frame[::-1]  # the runner's frames and pictures are bottom row first
+    assert np.array_equal(out[::-1], np.rot90(upright, rotation))
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_only_the_pass_to_the_screen_turns(tmp_path: Path, backend: str) -> None:
+    (tmp_path / "copy.cg").write_text(COPY)
+    (tmp_path / "p.cgp").write_text("shaders = 2\nshader0 = copy.cg\nscale_type0 = source\n"
+                                    "shader1 = copy.cg\n")  # fmt: skip
+    frame = _frame()
+    out = _run(load_preset(tmp_path / "p.cgp"), frame, (12, 16), backend, 1)
+    # the FBO pass copies the frame unturned; turned twice it would be upside down
+    assert np.array_equal(out[::-1], np.rot90(frame[::-1], 1))
+
+
+def test_cgpy_run_turns_the_default_viewport(tmp_path: Path) -> None:
+    from PIL import Image
+
+    (tmp_path / "copy.cg").write_text(COPY)
+    Image.fromarray(_frame()[::-1], "RGBA").save(tmp_path / "f.png")
+    r = subprocess.run([sys.executable, "-m", "cgpy.cli.main", "run", str(tmp_path / "copy.cg"),
+                        "--input", str(tmp_path / "f.png"), "--rotation", "1", "--backend",
+                        "numpy", "-o", str(tmp_path / "out.png")],
+                       capture_output=True, text=True, timeout=300)  # fmt: skip
+    assert r.returncode == 0, r.stderr
+    with Image.open(tmp_path / "out.png") as im:
+        assert im.size == (12, 16)
+        picture = np.asarray(im.convert("RGBA"))
+    assert np.array_equal(picture, np.rot90(_frame()[::-1], 1))
