@@ -95,3 +95,34 @@ def test_cgpy_run_turns_the_default_viewport(tmp_path: Path) -> None:
         assert im.size == (12, 16)
         picture = np.asarray(im.convert("RGBA"))
     assert np.array_equal(picture, np.rot90(_frame()[::-1], 1))
+
+
+def test_letterbox_is_gl2_set_viewports() -> None:
+    from cgpy.runtime.chain.plan import letterbox
+
+    # 4:3 in a 64x32 window: delta = (0.667 - 1)/2 + 0.5 = 1/3: x = roundf(64 / 6) = 11,
+    # w = roundf(2 * 64 / 3) = 43
+    assert letterbox((64, 32), 4 / 3) == (11, 0, 43, 32)
+    # 4:3 in a 40x60 window: the height shrinks, y from the bottom
+    assert letterbox((40, 60), 4 / 3) == (0, 15, 40, 30)
+    assert letterbox((64, 48), 4 / 3) == (0, 0, 64, 48)
+
+
+def test_cgpy_run_keeps_an_aspect_ratio(tmp_path: Path) -> None:
+    from PIL import Image
+
+    (tmp_path / "copy.cg").write_text(COPY)
+    Image.fromarray(_frame()[::-1], "RGBA").save(tmp_path / "f.png")
+    r = subprocess.run([sys.executable, "-m", "cgpy.cli.main", "run", str(tmp_path / "copy.cg"),
+                        "--input", str(tmp_path / "f.png"), "--aspect", "4:3", "--output-size",
+                        "64x32", "--backend", "numpy", "-o", str(tmp_path / "out.png")],
+                       capture_output=True, text=True, timeout=300)  # fmt: skip
+    assert r.returncode == 0, r.stderr
+    with Image.open(tmp_path / "out.png") as im:
+        assert im.size == (64, 32)
+        picture = np.asarray(im.convert("RGB"))
+    assert (picture[:, :11] == 0).all() and (picture[:, 54:] == 0).all()
+    # the picture fills the 43x32 box: its corners are the frame's (nearest, upright)
+    upright = _frame()[::-1]
+    assert np.array_equal(picture[0, 11], upright[0, 0, :3])
+    assert np.array_equal(picture[-1, 53], upright[-1, -1, :3])

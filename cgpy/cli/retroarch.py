@@ -3,7 +3,8 @@ shader being a one-pass chain): a RetroArch shader chain drawn as RetroArch draw
 
     cgpy run PRESET.cgp --input FRAME.png|DIR|ANIM.gif [-o OUT.png|OUT.gif|frame%03d.png]
         [--output-size WxH | --scale N] [--texture-size WxH] [--frame-count N] [--frames N]
-        [--param NAME=V ...] [--smooth] [--rotation N] [--backend gpu|numpy]
+        [--param NAME=V ...] [--smooth] [--rotation N] [--aspect W:H]
+        [--backend gpu|numpy]
 
 A .png output holds the last frame; a .gif or a numbered pattern every frame.  Nothing is
 written unless every frame was drawn.  Exit status: 0 done, 1 a bad preset, shader or input,
@@ -50,6 +51,24 @@ def add_chain_options(p: argparse.ArgumentParser, rotation: bool = False) -> Non
         g.add_argument("--rotation", type=int, choices=range(4), default=0, metavar="N",
                        help="RetroArch's rotation: the picture turned N quarter turns "
                        "counter-clockwise in the last pass (default viewport turned too)")
+        g.add_argument("--aspect", type=_aspect, metavar="W:H",
+                       help="keep this aspect ratio (RetroArch's video_force_aspect): the last "
+                       "pass draws into the output letterboxed to it, black around")
+
+
+def _aspect(text: str) -> float:
+    """``4:3``, ``16:9`` or a number (1.333)."""
+    try:
+        if ":" in text:
+            a, b = text.split(":", 1)
+            value = float(a) / float(b)
+        else:
+            value = float(text)
+    except (ValueError, ZeroDivisionError):
+        raise argparse.ArgumentTypeError(f"expected W:H or a number, got '{text}'") from None
+    if not 0.01 <= value <= 100:
+        raise argparse.ArgumentTypeError(f"--aspect {text}: expected a ratio in [0.01, 100]")
+    return value
 
 
 def _positive_float(text: str) -> float:
@@ -120,6 +139,20 @@ def _check_sizes(plans: list[Any], frame: tuple[int, int], viewport: tuple[int, 
                         if plan.spec is not None else None)  # fmt: skip
 
 
+def in_window(image: Any, window: tuple[int, int], box: tuple[int, int, int, int]) -> Any:
+    """The viewport's picture (bottom row first) in the window at ``box`` (x, y from the
+    bottom, w, h), the rest the driver's clear colour: black."""
+    import numpy as np
+
+    x, y, w, h = box
+    if (x, y, w, h) == (0, 0, *window):
+        return image
+    out = np.zeros((window[1], window[0], 4), np.uint8)
+    out[..., 3] = 255
+    out[y:y + h, x:x + w] = image
+    return out
+
+
 def load_chain(path: str, bag: DiagnosticBag, sources: Any) -> Any:
     """The chain ``path`` names: a .cgp preset, or a bare shader as one pass (as RetroArch
     loads one); the preset's warnings printed, its errors raised (CgError)."""
@@ -142,7 +175,7 @@ def run_chain(args: argparse.Namespace) -> int:
     from cgpy.core.source import SourceRegistry
     from cgpy.runtime.backend import choose
     from cgpy.runtime.chain.frames import read_frames
-    from cgpy.runtime.chain.plan import plan_chain
+    from cgpy.runtime.chain.plan import letterbox, plan_chain
     from cgpy.runtime.chain.runner import ChainRunner
     from cgpy.runtime.host.animation import output_kind, write_frames
 
@@ -165,7 +198,11 @@ def run_chain(args: argparse.Namespace) -> int:
         frame = (frames[0].shape[1], frames[0].shape[0])
         output = args.output or f"{Path(path).stem}.{'gif' if count > 1 else 'png'}"
         kind = output_kind(output, 1 if output.lower().endswith(".png") else count)
-        viewport = _viewport(args, chain, frame)
+        window = _viewport(args, chain, frame)
+        box = (0, 0, *window)
+        if getattr(args, "aspect", None):
+            box = letterbox(window, args.aspect)
+        viewport = box[2], box[3]
         texture = tuple(args.texture_size) if args.texture_size else None
         _check_sizes(plan_chain(chain, frame, viewport, texture), frame, viewport)
         choice = choose(args.backend, precision=args.precision)
@@ -185,7 +222,7 @@ def run_chain(args: argparse.Namespace) -> int:
             if w.code.startswith(("W36", "W38")):
                 print(CgError([w], sources).render(), file=sys.stderr)
         sequence = [frames[k % len(frames)] for k in range(count)]
-        images = list(runner.render(sequence, args.frame_count))
+        images = [in_window(im, window, box) for im in runner.render(sequence, args.frame_count)]
         written = write_frames(output, images[-1:] if kind == "png" else images, args.fps or 25.0)
     except CgError as e:
         print(render_error(e if e.sources is not None else CgError(e.diagnostics, sources)),
@@ -196,6 +233,6 @@ def run_chain(args: argparse.Namespace) -> int:
             runner.release()
     what = written[0] if len(written) == 1 else f"{written[0]} ... {written[-1]}"
     passes = len(chain.passes)
-    print(f"wrote {what} ({viewport[0]}x{viewport[1]}, {passes} pass{'es' if passes > 1 else ''}"
+    print(f"wrote {what} ({window[0]}x{window[1]}, {passes} pass{'es' if passes > 1 else ''}"
           f", {count} frame{'s' if count != 1 else ''}, {choice.name})")
     return 0

@@ -198,6 +198,37 @@ def plan_chain(
     return plans
 
 
+def letterbox(window: tuple[int, int], aspect: float) -> tuple[int, int, int, int]:
+    """The viewport RetroArch's GL driver draws the last pass into when it keeps an aspect
+    ratio (``gl2_set_viewport`` with ``keep_aspect``): (x, y, width, height) in the window, y
+    from the bottom, in float32 arithmetic and ``roundf`` as the driver has them."""
+    import numpy as np
+
+    f = np.float32
+    w, h = window
+    device = f(w) / f(h)
+    desired = f(aspect)
+    x = y = 0
+    if abs(device - desired) < f(0.0001):
+        return 0, 0, w, h
+    if device > desired:
+        delta = (desired / device - f(1.0)) / f(2.0) + f(0.5)
+        x = int(_roundf(f(w) * (f(0.5) - delta)))
+        w = int(_roundf(f(2.0) * f(w) * delta))
+    else:
+        delta = (device / desired - f(1.0)) / f(2.0) + f(0.5)
+        y = int(_roundf(f(h) * (f(0.5) - delta)))
+        h = int(_roundf(f(2.0) * f(h) * delta))
+    return x, y, max(1, w), max(1, h)
+
+
+def _roundf(v: float) -> float:
+    """C's roundf: halves away from zero."""
+    import math
+
+    return math.copysign(math.floor(abs(float(v)) + 0.5), float(v))
+
+
 def natural_viewport(chain: ChainSpec, frame: tuple[int, int]) -> tuple[int, int]:
     """The viewport cgpy uses when none is given: the size the chain's own scales give the
     frame (a viewport scale counts the frame's size as the viewport), or the frame's size when
