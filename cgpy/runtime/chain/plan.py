@@ -222,11 +222,12 @@ def letterbox(window: tuple[int, int], aspect: float) -> tuple[int, int, int, in
     return x, y, max(1, w), max(1, h)
 
 
-def _roundf(v: float) -> float:
-    """C's roundf: halves away from zero."""
+def _roundf(v: object) -> float:
+    """C's roundf: halves away from zero (``v`` a float or a NumPy float32)."""
     import math
 
-    return math.copysign(math.floor(abs(float(v)) + 0.5), float(v))
+    x = float(v)  # type: ignore[arg-type]
+    return math.copysign(math.floor(abs(x) + 0.5), x)
 
 
 def natural_viewport(chain: ChainSpec, frame: tuple[int, int]) -> tuple[int, int]:
