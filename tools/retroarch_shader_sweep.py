@@ -274,9 +274,21 @@ def _child(corpus: Path, rel: str, conn: Any) -> None:
         conn.close()
 
 
+def _context() -> Any:
+    """Children forked from a fork server: a clean process, never one that already holds an
+    OpenGL context (a test run's), which a forked child cannot use; the server finds this
+    module through ``sys.path``."""
+    for path in (str(ROOT / "tools"), str(ROOT)):
+        if path not in sys.path:
+            sys.path.insert(0, path)
+    ctx = multiprocessing.get_context("forkserver")
+    ctx.set_forkserver_preload(["numpy", "retroarch_shader_sweep"])
+    return ctx
+
+
 def check_isolated(corpus: Path, rel: str, limit: float = TIME_LIMIT) -> Result:
     """``check_one`` in a child process, killed after ``limit`` seconds."""
-    ctx = multiprocessing.get_context("fork")
+    ctx = _context()
     parent, child = ctx.Pipe(duplex=False)
     proc = ctx.Process(target=_child, args=(corpus, rel, child), daemon=True)
     t0 = time.perf_counter()
