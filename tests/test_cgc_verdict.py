@@ -351,6 +351,60 @@ CASES = [
         "E2012",
         "fragment",
     ),
+    # cgc drops an if's branch that a literal or a static const global rules out before
+    # checking it (crt-royale's intel passes); a local const does not count
+    Case(
+        "a-statically-dead-branch-is-not-checked",
+        "static const bool yes = true;\n"
+        "float4 main(float2 t : TEXCOORD0) : COLOR { float4 c; if (yes) c = 1; "
+        "else c = undeclared.texture; if (false) c = nothing; return c; }\n",
+        True,
+        None,
+        "fragment",
+    ),
+    Case(
+        "a-local-const-does-not-rule-a-branch-out",
+        "float4 main(float2 t : TEXCOORD0) : COLOR { float4 c; const bool yes = true; "
+        "if (yes) c = 1; else c = undeclared; return c; }\n",
+        False,
+        "E1001",
+        "fragment",
+    ),
+    # a bool is as far from float, half and fixed: the other arguments choose (hqx single-pass)
+    Case(
+        "dot-of-bool3-and-half3",
+        "float4 main(float3 a : TEXCOORD0) : COLOR { bool3 p = a > 0.5; "
+        "return dot(p, half3(1, 2, 4)); }\n",
+        True,
+        None,
+        "fragment",
+    ),
+    Case(
+        "sin-of-bool3-is-ambiguous",
+        "float4 main(float3 a : TEXCOORD0) : COLOR { bool3 p = a > 0.5; "
+        "return float4(sin(p), 1); }\n",
+        False,
+        "E1025",
+        "fragment",
+    ),
+    # an output struct with a semantic of its own: members without one take it (libretro's
+    # phosphorlut-pass1: ``output main_fragment(...) : COLOR``, its member ``: COLOR`` too)
+    Case(
+        "struct-return-with-a-semantic",
+        "struct O { float4 color : COLOR; };\n"
+        "O main(float2 uv : TEXCOORD0) : COLOR { O o; o.color = uv.xyxy; return o; }\n",
+        True,
+        None,
+        "fragment",
+    ),
+    Case(
+        "struct-out-parameter-with-a-semantic",
+        "struct O { float4 a; float4 b : COLOR1; };\n"
+        "void main(float2 uv : TEXCOORD0, out O o : COLOR) { o.a = uv.xyxy; o.b = 1; }\n",
+        True,
+        None,
+        "fragment",
+    ),
     Case(
         "vertex-without-position",
         "void main(float4 p : POSITION, out float4 c : COLOR) { c = p; }\n",

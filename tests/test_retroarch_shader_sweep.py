@@ -59,6 +59,11 @@ KNOWN: dict[str, str] = {
     "handheld/shaders/lcd-shader/backup-2/lcd-pass-2.cg": _SAMPLER_FLOW,
     "handheld/shaders/lcd-shader/backup-3/lcd-pass-3.cg": _SAMPLER_FLOW,
     "handheld/shaders/lcd-shader/lcd-pass-3.cg": _SAMPLER_FLOW,
+    # pow(colour - blackLevel, gamma) of a negative colour with a uniform gamma: GLSL's pow is
+    # undefined there (NaN on Mesa and NVIDIA alike), and the Cg runtime cannot judge it: its
+    # arbfp1 has no loops for the shader's
+    "crt/shaders/GTU-famicom/scaleY.cg": "a NaN of the shader's own (pow of a negative base); "
+    "the Cg runtime on Mesa (arbfp1) rejects the shader's loop, so it is not judged",
 }  # fmt: skip
 
 #: the default run's slice
@@ -70,6 +75,8 @@ SLICE = (
     "motionblur/shaders/feedback.cg",  # FEEDBACK
     "mudlord/shaders/waterpaint-mudlord.cg",  # an untyped sampler parameter
     "misc/natural-vision.cg",  # pow of a negative colour: a NaN the Cg runtime computes too
+    "blurs/blur3fast-vertical.cg",  # main_vertex in an included header
+    "crt/shaders/crt-easymode-halation/threshold.cg",  # a sampler on texture unit 1
     "crt/shaders/crt-lottes-multipass/horz3.cg",  # still known: E2901
 )
 
@@ -102,7 +109,7 @@ def test_a_slice_of_common_shaders_runs() -> None:
 @pytest.mark.slow
 def test_every_cgc_accepted_shader_runs() -> None:
     accepted, _ = sweep.shaders(CORPUS)
-    assert len(accepted) > 400
+    assert len(accepted) > 550
     _check(sweep.sweep(CORPUS, accepted, workers=2))
 
 

@@ -483,6 +483,14 @@ class Checker:
                 continue
         return out
 
+    def static_branch(self, cond: ir.Expr) -> bool | None:
+        """An ``if`` condition's value where cgc knows it while parsing (literals and static
+        const globals, not a local ``const``); else None."""
+        if not is_constant(cond, self.static_consts):
+            return None
+        folded = fold(cond)
+        return None if folded is None or len(folded) != 1 else folded[0] != 0
+
     def nested(self, stmt: ast.Node) -> ir.Stmt:
         parent = self.scope
         self.scope = Scope(parent)
@@ -516,8 +524,17 @@ class Checker:
             return out
         if isinstance(s, ast.IfStmt):
             cond = x.condition(s.cond)
-            then = self.nested(s.then)
-            other = self.nested(s.otherwise) if s.otherwise is not None else None
+            known = self.static_branch(cond)
+            # cgc drops the branch a literal or a static const global rules out before it
+            # checks it: its names need not exist (crt-royale's intel passes read an undeclared
+            # MASK_RESIZE under `static const bool sample_orig_luts = true; if (...) ...`)
+            if known is False:
+                then: ir.Stmt = ir.Block([], s.then.span)
+            else:
+                then = self.nested(s.then)
+            other = None
+            if s.otherwise is not None and known is not True:
+                other = self.nested(s.otherwise)
             return [ir.If(cond, then, other, s.span)]
         if isinstance(s, ast.ForStmt):
             parent = self.scope

@@ -36,11 +36,13 @@ _KIND_COST = {
     (ScalarKind.FLOAT, ScalarKind.FIXED): 4,
     (ScalarKind.HALF, ScalarKind.FIXED): 3,
     (ScalarKind.BOOL, ScalarKind.INT): 3,
+    # a bool is as far from each floating kind (cgc: sin(bool3) is ambiguous among the fixed,
+    # half and float overloads, C1101), so the other arguments decide: lerp(half3, half3,
+    # bool) and dot(bool3, half3) are the half overloads (fp40's DP3H; hqx's single-pass
+    # shaders), which float would reach by converting a half argument as well
     (ScalarKind.BOOL, ScalarKind.FLOAT): 4,
-    # dearer than to float, but below the default: lerp(half3, half3, bool) is the half
-    # overload (cgc takes the call; float would convert both half3 arguments as well)
-    (ScalarKind.BOOL, ScalarKind.HALF): 5,
-    (ScalarKind.BOOL, ScalarKind.FIXED): 5,
+    (ScalarKind.BOOL, ScalarKind.HALF): 4,
+    (ScalarKind.BOOL, ScalarKind.FIXED): 4,
 }
 _DOMINANCE = [ScalarKind.BOOL, ScalarKind.INT, ScalarKind.FIXED, ScalarKind.HALF, ScalarKind.FLOAT]
 
