@@ -277,7 +277,8 @@ def _child(corpus: Path, rel: str, conn: Any) -> None:
 def _context() -> Any:
     """Children forked from a fork server: a clean process, never one that already holds an
     OpenGL context (a test run's), which a forked child cannot use; the server finds this
-    module through ``sys.path``."""
+    module through ``sys.path``.  A script that calls ``sweep`` needs the ``if __name__ ==
+    "__main__":`` guard, as for any multiprocessing start method but fork."""
     for path in (str(ROOT / "tools"), str(ROOT)):
         if path not in sys.path:
             sys.path.insert(0, path)
