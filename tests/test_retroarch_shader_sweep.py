@@ -51,7 +51,8 @@ KNOWN: dict[str, str] = {
     **{f"crt/shaders/crt-lottes-multipass/{f}.cg": _SAMPLER_FLOW
        for f in ("crt-lottes-multipass", "horz3", "horz3minus1", "horz3plus1", "horz5",
                  "horz5minus2", "horz5plus2", "horz7", "horz7minus1", "horz7plus1")},
-    "crt/shaders/crt-royale/src/crt-royale-bloom-approx.cg": _SAMPLER_FLOW,
+    **{f"crt/shaders/crt-royale/src/crt-royale-bloom-approx{v}.cg": _SAMPLER_FLOW
+       for v in ("", "-intel", "-fake-bloom", "-fake-bloom-intel")},
     "crt/shaders/crt-royale/src/crt-royale-mask-resize-vertical.cg": _SAMPLER_FLOW,
     "handheld/console-border/shader-files/gb-pass-1.cg": _SAMPLER_FLOW,
     "handheld/shaders/gameboy/shader-files/gb-pass-1.cg": _SAMPLER_FLOW,
