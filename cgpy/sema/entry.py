@@ -221,14 +221,15 @@ def _leaf_bindings(fn: ir.Function) -> tuple[set[str], set[str]]:
 
 
 def _semantics_of(t: Type, semantic: str | None) -> set[str]:
-    if semantic:
-        return {binding.canonical(semantic)}
     if isinstance(t, StructType):
+        # a struct's own semantic is its members' where they have none (cgc)
         out: set[str] = set()
         for f in t.fields:
             if not f.uniform:
-                out |= _semantics_of(f.type, f.semantic)
+                out |= _semantics_of(f.type, f.semantic or semantic)
         return out
+    if semantic:
+        return {binding.canonical(semantic)}
     return set()
 
 
@@ -682,7 +683,10 @@ def _varying_leaves(
 ) -> None:
     """``declared``: where a struct member's semantic is written (cgc reports a wrong one
     there, not at the entry)."""
-    if isinstance(t, StructType) and not semantic:
+    # an output struct with a semantic of its own (``S main(...) : COLOR``, ``out S s : COLOR``):
+    # cgc gives that semantic to each member written without one; a member's own wins
+    outer = semantic if isinstance(t, StructType) and direction is ir.Direction.OUT else None
+    if isinstance(t, StructType) and (not semantic or outer):
         for f in t.fields:
             if _member_is_uniform(f) and (f.uniform or direction is ir.Direction.IN):
                 # a uniform member is a uniform input and no output (cgc: ``inout S s`` reads
@@ -694,7 +698,7 @@ def _varying_leaves(
             _varying_leaves(
                 f"{name}.{f.name}",
                 f.type,
-                f.semantic,
+                f.semantic or outer,
                 root,
                 (*path, ir.Access(member=f.name)),
                 direction,

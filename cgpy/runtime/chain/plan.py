@@ -58,11 +58,13 @@ MVP: tuple[float, ...] = (
 )  # fmt: skip
 
 
-def rotated_mvp(rotation: int) -> tuple[float, ...]:
+def rotated_mvp(rotation: int, window: bool = False) -> tuple[float, ...]:
     """The last pass's ``modelViewProj`` with RetroArch's rotation (``video_rotation`` plus the
     core's, in quarter turns counter-clockwise): rotate_z(90° x rotation) · ortho, in float32
     as ``matrix_4x4_rotate_z`` computes it (``gl2_set_projection(gl, &default_ortho, true)``);
-    the FBO passes keep ``MVP`` (``mvp_no_rot``)."""
+    the FBO passes keep ``MVP`` (``mvp_no_rot``).  ``window``: for a last pass drawn in a
+    window's raster order (``WINDOW_VERTICES``, the picture turned over afterwards): turned over
+    twice, the rotation goes the other way, so the sines change sign."""
     import numpy as np
 
     turn = rotation % 4
@@ -70,6 +72,8 @@ def rotated_mvp(rotation: int) -> tuple[float, ...]:
         return MVP
     angle = np.float32(np.pi * np.float32(90 * turn) / np.float32(180.0))
     c, s = np.cos(angle, dtype=np.float32), np.sin(angle, dtype=np.float32)
+    if window:
+        s = -s
     rot = np.eye(4, dtype=np.float32)
     rot[0, 0], rot[0, 1], rot[1, 0], rot[1, 1] = c, -s, s, c
     out = rot @ np.asarray(MVP, np.float32).reshape(4, 4)

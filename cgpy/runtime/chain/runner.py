@@ -69,8 +69,15 @@ from cgpy.runtime.host.params import (
     pragma_default,
 )
 
-__all__ = ["PREV_NAMES", "ROUTING", "ChainRunner", "TexInfo", "driver_number", "named_feeds",
-           "quad_mesh"]
+__all__ = [
+    "PREV_NAMES",
+    "ROUTING",
+    "ChainRunner",
+    "TexInfo",
+    "driver_number",
+    "named_feeds",
+    "quad_mesh",
+]
 
 
 @dataclass
@@ -140,13 +147,15 @@ class ChainRunner:
         self.chain = chain
         #: the last pass's modelViewProj: RetroArch's rotation in quarter turns (plan.rotated_mvp)
         self.screen_mvp = rotated_mvp(rotation)
+        self.screen_mvp_window = rotated_mvp(rotation, window=True)
         self.frame_size = frame_size
         self.viewport = viewport
         self.plans = plan_chain(chain, frame_size, viewport, texture_size, video_smooth)
         self.texture_size = self.plans[0].input_texture
         self.warnings: list[Diagnostic] = []
         self.surfaces: Any = (
-            GpuSurfaces() if backend == "gpu"
+            GpuSurfaces()
+            if backend == "gpu"
             else CpuSurfaces(precision=precision, gpu_model=gpu_model)
         )
         defines = chain_defines(chain)
@@ -177,8 +186,9 @@ class ChainRunner:
             raise
         self.feedback_target = self._feedback_target(chain)
         #: what a sampler on a texture unit nothing was bound to reads
-        self.unbound = self.surfaces.texture(np.array([[[0, 0, 0, 255]]], np.uint8),
-                                             Sampling(False, "clamp_to_edge", False))
+        self.unbound = self.surfaces.texture(
+            np.array([[[0, 0, 0, 255]]], np.uint8), Sampling(False, "clamp_to_edge", False)
+        )
         used = set().union(*(p.names for p in self.passes))
         self.history = history_depth(used)
         self.slots: list[Any] = [None] * (self.history + 1)
@@ -224,8 +234,11 @@ class ChainRunner:
 
         h, w = frame.shape[:2]
         if (w, h) != self.frame_size:
-            raise error("E3611", f"frame {self.frame_index} is {w}x{h}; the first was "
-                        f"{self.frame_size[0]}x{self.frame_size[1]}")
+            raise error(
+                "E3611",
+                f"frame {self.frame_index} is {w}x{h}; the first was "
+                f"{self.frame_size[0]}x{self.frame_size[1]}",
+            )
         data = embed(np.ascontiguousarray(frame[::-1]), self.texture_size, (0, 0, 0, 0))
         slot = self.frame_index % len(self.slots)
         self.slots[slot] = self.surfaces.texture(data, self.plans[0].input_sampling,
@@ -256,7 +269,9 @@ class ChainRunner:
                                            self.luts, self.parameters, frame_count,
                                            feedback=feedback)  # fmt: skip
             if p.plan.to_screen:  # gl2_set_viewport(..., allow_rotate = true)
-                values["modelViewProj"] = values["IN.mvp_matrix"] = self.screen_mvp
+                values["modelViewProj"] = values["IN.mvp_matrix"] = (
+                    self.screen_mvp_window if p.window else self.screen_mvp
+                )
             self._feed(p, orig, outputs, values, feedback)
             bindings = bind_pass(p.programs, values, textures, source.texture, self.unbound)
             self.surfaces.draw(p.runner, bindings, p.target)
@@ -413,8 +428,13 @@ def unit0_sampler(samplers: Sequence[Any], named: Mapping[str, Any]) -> Any:
     return next((v for v in unset if v.semantic == "TEXUNIT0"), unset[0] if unset else None)
 
 
-def bind_pass(programs: PassPrograms, values: Mapping[str, tuple[float, ...]],
-              textures: Mapping[str, Any], source: Any, unbound: Any = None) -> Bindings:
+def bind_pass(
+    programs: PassPrograms,
+    values: Mapping[str, tuple[float, ...]],
+    textures: Mapping[str, Any],
+    source: Any,
+    unbound: Any = None,
+) -> Bindings:
     """The bindings of one pass's two programs: ``values`` and ``textures`` (``pass_values``)
     on the uniforms they name, the rest at their defaults, and ``source`` (the pass's input)
     on the sampler no name binds that reads texture unit 0 (``unit0_sampler``).  The other
@@ -446,8 +466,12 @@ def bind_pass(programs: PassPrograms, values: Mapping[str, tuple[float, ...]],
     return out
 
 
-def chain_parameters(chain: ChainSpec, compiled: Sequence[PassPrograms],
-                     given: Mapping[str, float], warnings: list[Diagnostic]) -> dict[str, float]:
+def chain_parameters(
+    chain: ChainSpec,
+    compiled: Sequence[PassPrograms],
+    given: Mapping[str, float],
+    warnings: list[Diagnostic],
+) -> dict[str, float]:
     """Each ``#pragma parameter``'s value: its default, the preset's, then ``given`` (E3613 for
     a name no pass declares); W3610 into ``warnings`` for a listed name no pass declares."""
     declared: dict[str, float] = {}
@@ -469,8 +493,11 @@ def chain_parameters(chain: ChainSpec, compiled: Sequence[PassPrograms],
     for name, value in given.items():
         if name not in declared:
             known = ", ".join(sorted(declared)) or "none"
-            raise error("E3613", f"--param {name}: no pass declares a parameter of that name "
-                        f"with #pragma parameter (the chain has: {known})")
+            raise error(
+                "E3613",
+                f"--param {name}: no pass declares a parameter of that name "
+                f"with #pragma parameter (the chain has: {known})",
+            )
         values[name] = float(value)
     return values
 
