@@ -44,22 +44,8 @@ needs_corpus = pytest.mark.skipif(
     f"common-shaders export in {CORPUS}",
 )
 
-_SAMPLER_FLOW = ("the GLSL backend's E2901: a sampler copied into a global, a local or a "
-                 "struct member (the 'samplers' work of issue 11); the NumPy backend runs it")
 #: the shaders still failing, and why
 KNOWN: dict[str, str] = {
-    **{f"crt/shaders/crt-lottes-multipass/{f}.cg": _SAMPLER_FLOW
-       for f in ("crt-lottes-multipass", "horz3", "horz3minus1", "horz3plus1", "horz5",
-                 "horz5minus2", "horz5plus2", "horz7", "horz7minus1", "horz7plus1")},
-    **{f"crt/shaders/crt-royale/src/crt-royale-bloom-approx{v}.cg": _SAMPLER_FLOW
-       for v in ("", "-intel", "-fake-bloom", "-fake-bloom-intel")},
-    "crt/shaders/crt-royale/src/crt-royale-mask-resize-vertical.cg": _SAMPLER_FLOW,
-    "handheld/console-border/shader-files/gb-pass-1.cg": _SAMPLER_FLOW,
-    "handheld/shaders/gameboy/shader-files/gb-pass-1.cg": _SAMPLER_FLOW,
-    "handheld/shaders/lcd-shader/backup/lcd-pass-2.cg": _SAMPLER_FLOW,
-    "handheld/shaders/lcd-shader/backup-2/lcd-pass-2.cg": _SAMPLER_FLOW,
-    "handheld/shaders/lcd-shader/backup-3/lcd-pass-3.cg": _SAMPLER_FLOW,
-    "handheld/shaders/lcd-shader/lcd-pass-3.cg": _SAMPLER_FLOW,
     # pow(colour - blackLevel, gamma) of a negative colour with a uniform gamma: GLSL's pow is
     # undefined there (NaN on Mesa and NVIDIA alike), and the Cg runtime cannot judge it: its
     # arbfp1 has no loops for the shader's
@@ -78,7 +64,7 @@ SLICE = (
     "misc/natural-vision.cg",  # pow of a negative colour: a NaN the Cg runtime computes too
     "blurs/blur3fast-vertical.cg",  # main_vertex in an included header
     "crt/shaders/crt-easymode-halation/threshold.cg",  # a sampler on texture unit 1
-    "crt/shaders/crt-lottes-multipass/horz3.cg",  # still known: E2901
+    "crt/shaders/crt-lottes-multipass/horz3.cg",  # a sampler through a global; s0 unread
 )
 
 

@@ -5,7 +5,8 @@ cgc gives the units written ``: TEXUNITn`` first and the other samplers the free
 (``#var sampler2D PASSPREV3.texture : : texunit 1`` beside ``decal : TEXUNIT0``), so of the
 samplers no name binds the one on ``TEXUNIT0``, else the first, reads the input.  libretro's
 crt-easymode-halation/threshold.cg, run alone, subtracts ``PASSPREV3`` (a pass it does not have
-there) from its input: NVIDIA's Cg runtime draws the input, not black."""
+there) from its input: NVIDIA's Cg runtime draws the input, not black.  A sampler the program
+never reads takes no unit."""
 
 from __future__ import annotations
 
@@ -72,3 +73,23 @@ def test_the_first_unbound_sampler_reads_the_input(tmp_path: Path, backend: str)
     out, frame = _run(tmp_path, TWO, backend)
     assert np.array_equal(out[..., :2], frame[..., :2])
     assert (out[..., 2] == 0).all() and (out[..., 3] == 255).all()
+
+
+#: crt-lottes-multipass's horz passes: ``s0 : TEXUNIT0`` is never read; the sampler read
+#: (through a global) is the first one that is, so cgc puts it on unit 0
+#: (``#var sampler2D PASSPREV.texture : : texunit 0``) and it reads the input
+UNREAD_UNIT0 = VERTEX + """
+sampler2D s_global;
+float4 main_fragment(float2 tex : TEXCOORD0, uniform sampler2D s0 : TEXUNIT0,
+                     uniform tex_info PASSPREV) : COLOR
+{
+    s_global = PASSPREV.texture;
+    return float4(tex2D(s_global, tex).rgb, 1);
+}
+"""
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_an_unread_texunit0_sampler_takes_no_unit(tmp_path: Path, backend: str) -> None:
+    out, frame = _run(tmp_path, UNREAD_UNIT0, backend)
+    assert np.array_equal(out[..., :3], frame[..., :3])

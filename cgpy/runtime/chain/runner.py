@@ -420,12 +420,31 @@ def pass_values(
     return values, textures
 
 
-def unit0_sampler(samplers: Sequence[Any], named: Mapping[str, Any]) -> Any:
+def unit0_sampler(samplers: Sequence[Any], named: Mapping[str, Any], prog: HostProgram) -> Any:
     """Of a program's samplers, the one the driver's input on texture unit 0 reaches: among
-    those no name binds, the one declared ``: TEXUNIT0``, else the first (cgc gives the other
-    units to the rest in order, after the ones written with a unit)."""
+    those no name binds and the program reads, the one declared ``: TEXUNIT0``, else the first
+    (cgc gives the other units to the rest in order, after the ones written with a unit; one
+    the program never reads gets none: crt-lottes-multipass's ``s0 : TEXUNIT0`` is unread, its
+    ``PASSPREV.texture`` read through a global is on unit 0)."""
     unset = [v for v in samplers if v.cg_name not in named]
+    read = _read_roots(prog)
+    if read is not None:
+        unset = [v for v in unset if v.root is None or v.root in read] or unset
     return next((v for v in unset if v.semantic == "TEXUNIT0"), unset[0] if unset else None)
+
+
+def _read_roots(prog: HostProgram) -> set[Any] | None:
+    """The entry parameters and globals the program's functions read (None: no IR here)."""
+    from cgpy.ir.walk import referenced_variables
+
+    program = getattr(prog.compiled, "ir", None)
+    if program is None:
+        return None
+    read: set[Any] = set()
+    for fn in program.functions:
+        if fn.body is not None:
+            read |= referenced_variables(fn.body)
+    return read
 
 
 def bind_pass(
@@ -445,7 +464,7 @@ def bind_pass(
     pair: tuple[HostProgram, HostProgram] = (programs.vertex, programs.fragment)
     for index, prog in enumerate(pair):
         samplers = [v for v in prog.uniforms() if _is_sampler(v)]
-        main = unit0_sampler(samplers, textures)
+        main = unit0_sampler(samplers, textures, prog)
         for var in prog.uniforms():
             if var in samplers:
                 continue
