@@ -105,14 +105,21 @@ def compile(  # noqa: A001 - the public name the API promises
     include_dirs: list[str] | None = None,
     werror: bool = False,
     name: str | None = None,
+    interfaces: dict[str, str | list[str]] | None = None,
 ) -> CompiledProgram:
     """Compile ``source`` (a path, or Cg text) for one entry point.
+
+    ``interfaces`` binds interface-typed uniforms to the struct that implements them
+    (``{"light": "SpotLight"}``, as cgCreateParameter and cgConnectParameter do at run time);
+    a name may also be bound to a global struct instance, or an array to a list of them.
 
     Raises ``CgError`` (with every diagnostic) if the program has errors; warnings are on the
     returned program's ``diagnostics``.  The passes run on a thread with a large stack
     (``core/stack.py``), so that the deepest program ``frontend/limits.py`` allows fits.
     """
-    return run_deep(_compile, source, entry, stage, defines, include_dirs, werror, name)
+    return run_deep(
+        _compile, source, entry, stage, defines, include_dirs, werror, name, interfaces
+    )
 
 
 def _compile(
@@ -123,6 +130,7 @@ def _compile(
     include_dirs: list[str] | None,
     werror: bool,
     name: str | None,
+    interfaces: dict[str, str | list[str]] | None = None,
 ) -> CompiledProgram:
     diags = DiagnosticBag(werror=werror)
     sources = SourceRegistry()
@@ -131,7 +139,7 @@ def _compile(
     unit, _, pragmas = _parse(text, path, defines, include_dirs, diags, sources)
     program = None
     if unit is not None and not diags.has_errors:
-        program = _program(unit, entry, stage, diags, path)
+        program = _program(unit, entry, stage, diags, path, interfaces)
     if diags.has_errors or program is None:
         raise CgError(_ordered(diags.items), sources)
     return CompiledProgram(program, _ordered(diags.items), sources, path, entry, pragmas)
@@ -216,13 +224,14 @@ def _program(
     stage: ir.Stage | None,
     diags: DiagnosticBag,
     path: str,
+    interfaces: dict[str, str | list[str]] | None = None,
 ) -> ir.Program | None:
     from cgpy.sema.checker import Checker
     from cgpy.sema.entry import build_program
     from cgpy.sema.primitives import attrib_array_size
     from cgpy.sema.reachability import relax_uncalled
 
-    checker = Checker(diags)
+    checker = Checker(diags, interfaces)
     checker.attrib_array_size = attrib_array_size(unit, entry, stage)
     checker.check_unit(unit)
     relax_uncalled(checker, entry)

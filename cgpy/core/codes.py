@@ -318,6 +318,32 @@ TABLE = (
          "a function it calls takes one, sized by each call",
          "float4 main(uniform float4 w[]) : COLOR { return w[1]; }", cgc="C1308"),
     # -- E2xxx: entry points, semantics, backends --------------------------------------------
+    Code("E1400", E, "a struct that does not define a member function of the interface it "
+         "implements, with the interface's parameter and return types",
+         "interface I { float f(float x); float g(); };\n"
+         "struct S : I { float a; float f(float x) { return a * x; } };\n"
+         "float4 main(uniform S s) : COLOR { return s.f(2); }", cgc="C1303"),
+    Code("E1401", E, "a member function called on a value of interface type whose struct is not "
+         "known at compile time (bind it: compile(..., interfaces={NAME: STRUCT}), "
+         "--interface NAME=STRUCT)",
+         "interface I { float f(); };\nstruct S : I { float a; float f() { return a; } };\n"
+         "float4 main(uniform I i) : COLOR { return i.f(); }", cgc="C1306"),
+    Code("E1402", E, "a call of a member function that the struct or interface does not have",
+         "struct S { float a; float f() { return a; } };\n"
+         "float4 main(uniform S s) : COLOR { return s.g(); }", cgc="C1009"),
+    Code("E1403", E, "a struct that implements something that is not an interface, or an "
+         "interface whose name is taken",
+         "struct T { float a; };\nstruct S : T { float b; };\n"
+         "float4 main(uniform S s) : COLOR { return s.b; }"),
+    Code("E1404", E, "a member function called on a value that is not a struct",
+         "float4 main(uniform float x) : COLOR { return x.f(); }"),
+    Code("E1405", E, "an interface binding that names no struct implementing the interface, or "
+         "connects a single interface variable to several instances",
+         "from cgpy import compile\n"
+         "compile('interface I { float f(); };\\n'\n"
+         "        'struct S { float a; float f() { return a; } };\\n'\n"
+         "        'float4 main(uniform I i) : COLOR { return i.f(); }',\n"
+         "        interfaces={'i': 'S'})", "python"),
     Code("E2001", E, "no function has the entry name (main, or -entry / --vertex-entry)",
          "float4 shade() : COLOR { return 1; }"),
     Code("E2002", E, "the entry function is overloaded",

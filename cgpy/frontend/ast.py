@@ -146,6 +146,16 @@ class MemberExpr(Expr):
 
 
 @dataclass
+class MethodCall(Expr):
+    """``light.illuminate(P, L)``: a member function called on a struct or interface value."""
+
+    base: Expr
+    name: str
+    name_span: Span
+    args: list[Expr]
+
+
+@dataclass
 class CommaExpr(Expr):
     exprs: list[Expr]
 
@@ -189,6 +199,18 @@ class StructDecl(Node):
     name: str
     members: list[StructMember]
     declarators: list[Declarator] = field(default_factory=list)
+    #: member functions (``float3 color() { return Clight; }``), in the order written
+    methods: list[FunctionDecl] = field(default_factory=list)
+    #: ``struct S : Light``: the interface it implements, and where that name is written
+    interface: Name | None = None
+
+
+@dataclass
+class InterfaceDecl(Node):
+    """``interface Light { float3 illuminate(float3 P, out float3 L); };``"""
+
+    name: str
+    methods: list[FunctionDecl]
 
 
 @dataclass

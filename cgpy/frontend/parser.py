@@ -27,7 +27,7 @@ from cgpy.frontend.preprocess import PreprocessedText
 _EFFECT_TYPE = re.compile(
     r"(?<![\w.])(texture(?:1D|2D|3D|CUBE|RECT)?|vertexshader|pixelshader)(?=\s+[A-Za-z_])"
 )
-_STRUCT_NAME = re.compile(r"\bstruct\s+([A-Za-z_]\w*)")
+_STRUCT_NAME = re.compile(r"\b(?:struct|interface)\s+([A-Za-z_]\w*)")
 _TYPEDEF = re.compile(r"\btypedef\b[^;{}]*?([A-Za-z_]\w*)\s*(\[[^;]*\])?\s*;")
 _COMMENTLESS_STRINGS = re.compile(r'"[^"\n]*"')
 #: the trees an initializer (``initializer`` in the grammar) becomes
@@ -482,7 +482,17 @@ class _Builder:
         dl = self._one(node, "declarator_list")
         if dl is not None:
             decls = [self._declarator(d) for d in dl.children]
-        return ast.StructDecl(span, name, members, decls)
+        methods = [self.build(f) for f in self._trees(node, "function_def")]
+        interface = None
+        implements = self._one(node, "implements")
+        if implements is not None:
+            tok = implements.children[0]
+            interface = ast.Name(_tspan(self.pre, tok), str(tok))
+        return ast.StructDecl(span, name, members, decls, methods, interface)
+
+    def b_interface_decl(self, node, span):
+        methods = [self.build(f) for f in self._trees(node, "function_decl")]
+        return ast.InterfaceDecl(span, str(node.children[0]), methods)
 
     def b_uniform_block(self, node, span):
         names = self._tokens(node, "NAME")
@@ -690,6 +700,12 @@ class _Builder:
     def b_member(self, node, span):
         base, name = node.children
         return ast.MemberExpr(span, self.build(base), str(name), _tspan(self.pre, name))
+
+    def b_method_call(self, node, span):
+        base, name = node.children[0], node.children[1]
+        return ast.MethodCall(
+            span, self.build(base), str(name), _tspan(self.pre, name), self._args(node)
+        )
 
     def b_name(self, node, span):
         return ast.Name(span, str(node.children[0]))

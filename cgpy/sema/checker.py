@@ -17,13 +17,15 @@ from cgpy.core.source import Span
 from cgpy.frontend import ast
 from cgpy.ir import nodes as ir
 from cgpy.ir.types import VOID, ArrayType, StructField, StructType, Type, VoidType, parse_type_name
-from cgpy.sema import emission, switch
+from cgpy.sema import emission, interfaces, switch
 from cgpy.sema.constant import fold
 from cgpy.sema.constness import array_size, array_size_problem, is_constant
-from cgpy.sema.expressions import ExpressionChecker, Poison
+from cgpy.sema.expressions import ExpressionChecker
+from cgpy.sema.interfaces import Binding, InterfaceType, Objects
 from cgpy.sema.limits import MAX_ARRAY_SIZE
 from cgpy.sema.scope import Scope, UniqueNames
 from cgpy.sema.switch import SwitchContext
+from cgpy.sema.values import Poison
 from cgpy.stdlib.table import Overload
 from cgpy.stdlib.table import overloads as intrinsic_overloads
 
@@ -34,8 +36,10 @@ _DIRECTIONS = {"in": ir.Direction.IN, "out": ir.Direction.OUT, "inout": ir.Direc
 
 
 class Checker:
-    def __init__(self, diags: DiagnosticBag):
+    def __init__(self, diags: DiagnosticBag, interfaces: dict[str, Binding] | None = None):
         self.diags = diags
+        #: interfaces, member functions, and what interface-typed names are bound to
+        self.objects = Objects(bindings=dict(interfaces or {}))
         self.globals_scope = Scope()
         self.scope = self.globals_scope
         self.types: dict[str, Type] = {}
@@ -204,14 +208,27 @@ class Checker:
                 elif isinstance(decl, ast.UniformBlock):
                     self.declare_uniform_block(decl)
                 elif isinstance(decl, ast.FunctionDecl):
-                    self.declare_function(decl)
+                    if interfaces.is_generic(self, decl):
+                        self.objects.generic.setdefault(decl.name, []).append(decl)
+                    else:
+                        self.declare_function(decl)
+                elif isinstance(decl, ast.InterfaceDecl):
+                    interfaces.declare_interface(self, decl)
             except Poison:
                 pass
-        for fn, decl in list(self.bodies.items()):
-            self.position = self.body_positions[fn]
-            first = len(self.diags.items)
-            self.check_body(fn, decl)
-            self.body_diagnostics[fn] = (first, len(self.diags.items))
+        # checking a body may add functions to check (a member function of an interface array
+        # picks its instance through one; a function of an interface, one per struct)
+        done: set[ir.Function] = set()
+        while len(done) < len(self.bodies):
+            for fn, decl in list(self.bodies.items()):
+                if fn in done:
+                    continue
+                done.add(fn)
+                self.position = self.body_positions[fn]
+                first = len(self.diags.items)
+                self.check_body(fn, decl)
+                self.body_diagnostics[fn] = (first, len(self.diags.items))
+                interfaces.settle_this(self, fn)
 
     def declare_struct(self, decl: ast.StructDecl) -> StructType:
         fields: list[StructField] = []
@@ -232,6 +249,8 @@ class Checker:
         st = StructType(decl.name, tuple(fields))
         self.types[decl.name] = st
         self.structs.append(st)
+        if decl.methods or decl.interface is not None:
+            interfaces.declare_methods(self, decl, st)
         if decl.declarators:
             self.declare_globals(
                 ast.VarDecl(decl.span, [], ast.TypeRef(decl.span, decl.name), decl.declarators)
@@ -293,7 +312,12 @@ class Checker:
         base = self.resolve_type(decl.type)
         for d in decl.declarators:
             try:
-                t = self.array_of(base, d.dims, d.span, d.init)
+                if isinstance(base, InterfaceType):
+                    iface = self.objects.interfaces[base.name]
+                    if interfaces.declare_instances(self, decl, d, iface):
+                        continue
+                t = interfaces.bound_type(self, d.name, base, d.span)
+                t = self.array_of(t, d.dims, d.span, d.init)
                 if _is_void(t):
                     self.diags.error("E1064", _VOID_OBJECT.format(d.name), d.span)
                     continue
@@ -360,7 +384,10 @@ class Checker:
         params: list[ir.Param] = []
         names = UniqueNames()
         for p in decl.params:
-            t = self.resolve_type(p.type, p.dims, unsized=True)
+            t = self.resolve_type(p.type)
+            if "uniform" in p.qualifiers and p.name is not None:
+                t = interfaces.bound_type(self, p.name, t, p.span)
+            t = self.array_of(t, p.dims, p.span, unsized=True)
             if isinstance(t, VoidType):
                 if p.name is None and len(decl.params) == 1:
                     break
@@ -608,7 +635,9 @@ class Checker:
         out: list[ir.Stmt] = []
         for d in decl.declarators:
             try:
-                t = self.array_of(base, d.dims, d.span, d.init)
+                t = self.array_of(
+                    interfaces.local_type(self, base, d), d.dims, d.span, d.init
+                )
                 if _is_void(t):
                     raise self.exprs.fail("E1064", _VOID_OBJECT.format(d.name), d.span)
                 try:

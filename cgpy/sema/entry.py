@@ -26,6 +26,7 @@ from cgpy.ir.types import (
     VoidType,
 )
 from cgpy.ir.walk import walk
+from cgpy.sema import interfaces
 from cgpy.sema.checker import Checker
 from cgpy.sema.constant import fold
 from cgpy.sema.limits import MAX_UNIFORM_LEAVES
@@ -41,6 +42,8 @@ def build_program(
     fn = _find_entry(checker, entry, stage, diags)
     if fn is None:
         return None
+    if checker.objects.interfaces:
+        interfaces.drop_unbound(fn)
     order = _reachable(checker, fn, diags)
     if order is None:
         return None
@@ -68,6 +71,8 @@ def build_program(
             return None
     _stage_rules(checker, fn, order, stage, diags)
     used_globals = _used_globals(checker, order)
+    if checker.objects.interfaces:
+        interfaces.unresolved(checker, order, used_globals)
     interface = _interface(fn, used_globals, stage, diags, checker.attrib_arrays)
     if prims is not None:
         interface = stage_interface(fn, order, interface, stage, diags)

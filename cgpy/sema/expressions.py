@@ -34,9 +34,14 @@ from cgpy.ir.types import (
     with_kind,
 )
 from cgpy.sema import conversions as conv
-from cgpy.sema import emission  # what is and is not an emission call
+from cgpy.sema import (
+    emission,  # what is and is not an emission call
+    interfaces,
+)
 from cgpy.sema.constant import float_to_int, wrap_int
+from cgpy.sema.interfaces import Objects
 from cgpy.sema.scope import Scope
+from cgpy.sema.values import Poison, is_literal, is_lvalue, root_variable
 from cgpy.stdlib.records import Overload
 
 _SWIZZLE_INDEX = {ch: i for letters in ("xyzw", "rgba", "stpq") for i, ch in enumerate(letters)}
@@ -50,34 +55,6 @@ C = TypeVar("C")
 Params = list[tuple[Type, bool]]
 
 
-class Poison(Exception):
-    """An expression already reported as wrong; unwinds to the enclosing statement."""
-
-
-def is_literal(e: ir.Expr) -> bool:
-    if isinstance(e, ir.Constant):
-        return True
-    return isinstance(e, ir.Unary) and e.op is ir.UnaryOp.NEG and is_literal(e.operand)
-
-
-def is_lvalue(e: ir.Expr) -> bool:
-    if isinstance(e, ir.VarRef):
-        return True
-    if isinstance(e, ir.Swizzle):
-        return len(set(e.components)) == len(e.components) and is_lvalue(e.base)
-    if isinstance(e, ir.MatrixSwizzle):
-        return len(set(e.elements)) == len(e.elements) and is_lvalue(e.base)
-    if isinstance(e, (ir.Index, ir.Member)):
-        return is_lvalue(e.base)
-    return False
-
-
-def root_variable(e: ir.Expr) -> ir.Variable | None:
-    while isinstance(e, (ir.Swizzle, ir.MatrixSwizzle, ir.Index, ir.Member)):
-        e = e.base
-    return e.var if isinstance(e, ir.VarRef) else None
-
-
 class CheckerContext(Protocol):
     """What expression checking needs of the statement checker (``cgpy.sema.checker.Checker``,
     which owns the scopes and the bookkeeping and creates the ``ExpressionChecker``)."""
@@ -86,6 +63,13 @@ class CheckerContext(Protocol):
     scope: Scope
     functions: dict[str, list[ir.Function]]
     attrib_arrays: set[ir.Variable]
+    objects: Objects
+    current: ir.Function | None
+    globals_scope: Scope
+    exprs: ExpressionChecker
+    types: dict[str, Type]
+
+    def declare_function(self, decl: ast.FunctionDecl) -> None: ...
 
     def visible(self, thing: object) -> bool: ...
 
@@ -186,6 +170,10 @@ class ExpressionChecker:
 
     def x_Name(self, node: ast.Name) -> ir.Expr:
         var = self.c.scope.lookup(node.name)
+        if self.c.objects.owner and (var is None or var.storage is not ir.Storage.LOCAL):
+            member = interfaces.implicit_member(self, node, var)
+            if member is not None:
+                return member
         if var is not None and not self.c.visible(var):
             raise self.fail(
                 "E1001",
@@ -196,6 +184,13 @@ class ExpressionChecker:
         if var is None:
             if node.name in self.c.functions:
                 raise self.fail("E1005", f"'{node.name}' is a function, not a value", node.span)
+            if node.name in self.c.objects.instance_arrays:
+                raise self.fail(
+                    "E1401",
+                    f"'{node.name}' is an array of interface instances: only its elements' "
+                    "member functions and its length can be used",
+                    node.span,
+                )
             raise self.fail("E1001", f"undeclared identifier '{node.name}'", node.span)
         self.c.note_use(var)
         return ir.VarRef(var, node.span)
@@ -397,7 +392,14 @@ class ExpressionChecker:
             )
         return ir.Index(elem, base, index, node.span)
 
+    def x_MethodCall(self, node: ast.MethodCall) -> ir.Expr:
+        return interfaces.method_call(self, node)
+
     def x_MemberExpr(self, node: ast.MemberExpr) -> ir.Expr:
+        if self.c.objects.instance_arrays:
+            n = interfaces.length(self, node)
+            if n is not None:
+                return n
         base = self.check(node.base)
         t = base.type
         name = node.member
@@ -684,7 +686,13 @@ class ExpressionChecker:
                 f"{node.name}() is a statement: call it on its own, not inside an expression",
                 node.span,
             )
+        if self.c.objects.owner:
+            sibling = interfaces.sibling_call(self, node)
+            if sibling is not None:
+                return sibling
         args = [self.check(a) for a in node.args]
+        if node.name in self.c.objects.generic:
+            interfaces.instantiate(self, node, args)
         declared = self.c.functions.get(node.name, [])
         user = [f for f in declared if self.c.visible(f)]
         if user:

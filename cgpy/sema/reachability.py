@@ -27,7 +27,8 @@ from cgpy.ir import nodes as ir
 from cgpy.ir.types import BOOL, ArrayType
 from cgpy.sema import emission
 from cgpy.sema.checker import Checker
-from cgpy.sema.expressions import ExpressionChecker, Poison
+from cgpy.sema.expressions import ExpressionChecker
+from cgpy.sema.values import Poison
 
 
 class Unknown(Poison):
