@@ -400,6 +400,7 @@ def _compile_effect(
 ) -> CompiledEffect:
     from cgpy.sema.checker import Checker
     from cgpy.sema.effect import PROFILE_STAGES, EffectBuilder
+    from cgpy.sema.interfaces import effect_connections
     from cgpy.sema.reachability import errors_without_entry
 
     diags = DiagnosticBag(werror=werror)
@@ -409,11 +410,12 @@ def _compile_effect(
     if unit is None or syntax is None:
         raise CgError(_ordered(diags.items), sources)
     effect = EffectBuilder(path, sources, diags).build(syntax)
+    connections = effect_connections(unit)
     if not diags.has_errors:
         # cgCreateEffect compiles the file as a whole first: errors cgc reports with no entry
         # (a type error in any body; not an unknown name, which only an entry's use resolves)
         # fail the effect, not only the techniques that use the function
-        checker = Checker(DiagnosticBag(werror=False))
+        checker = Checker(DiagnosticBag(werror=False), connections)
         checker.check_unit(unit)
         diags.items.extend(errors_without_entry(checker))
     if diags.has_errors:
@@ -432,7 +434,7 @@ def _compile_effect(
             result.program_errors[key] = []  # a stage cgpy does not compile yet
             continue
         program_diags = DiagnosticBag(werror=werror)
-        program = _program(unit, statement.entry, stage, program_diags, path)
+        program = _program(unit, statement.entry, stage, program_diags, path, connections)
         if program is None or program_diags.has_errors:
             result.program_errors[key] = _ordered(program_diags.items)
         else:

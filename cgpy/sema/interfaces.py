@@ -557,3 +557,45 @@ def _has_interface(t: Type) -> bool:
     if isinstance(t, StructType):
         return any(_has_interface(f.type) for f in t.fields)
     return False
+
+
+# ----------------------------------------------------------------------------- CgFX
+
+
+def effect_connections(unit: ast.TranslationUnit) -> dict[str, Binding]:
+    """The instances an effect connects to its interface parameters, as the toolkit's
+    cgfx_interfaces host does (cgSetArraySize, then cgConnectParameter per element): an
+    interface parameter with no value and a string annotation that lists effect parameters
+    of structs implementing the interface, in order (layers.cgfx's ``LayerOrderList =
+    "thickYellowLayer,checkerBoardLayer,..."``), is connected to those instances."""
+    names = {d.name for d in unit.decls if isinstance(d, ast.InterfaceDecl)}
+    if not names:
+        return {}
+    implements = {
+        d.name: d.interface.name
+        for d in unit.decls
+        if isinstance(d, ast.StructDecl) and d.interface is not None
+    }
+    instances: dict[str, str] = {}  # instance name -> its struct
+    for d in unit.decls:
+        if isinstance(d, ast.VarDecl) and d.type.name in implements:
+            for v in d.declarators:
+                if not v.dims:
+                    instances[v.name] = d.type.name
+    found: dict[str, Binding] = {}
+    for d in unit.decls:
+        if not isinstance(d, ast.VarDecl) or d.type.name not in names:
+            continue
+        for v in d.declarators:
+            if v.init is not None:
+                continue
+            for a in v.annotations:
+                if not isinstance(a.value, ast.StringValue):
+                    continue
+                listed = [n.strip() for n in a.value.value.split(",") if n.strip()]
+                if listed and all(
+                    implements.get(instances.get(n, "")) == d.type.name for n in listed
+                ):
+                    found[v.name] = listed if v.dims else listed[0]
+                    break
+    return found
