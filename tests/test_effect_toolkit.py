@@ -38,7 +38,6 @@ RUNTIME_CODES = {"C8001": {"E1200"}, "C1008": {"E1204", "E1209", "E1001"},
 
 #: files cgpy cannot read yet, for language that other work brings (issue 11)
 PENDING = {
-    "OpenGL/advanced/cgfx_interfaces/layers.cgfx": "interface declarations and parameters",
     "OpenGL/advanced/gs_interp_quad/gs_interp_quad.cgfx": "geometry programs (LINE_ADJ ...)",
     "OpenGL/advanced/gs_md2render/gs_md2shadow.cgfx": "geometry programs (AttribArray<T>)",
     "OpenGL/advanced/gs_quadnormal/gs_quadnormal.cgfx": "geometry programs (TRIANGLE ...)",

@@ -103,6 +103,8 @@ class Objects:
     methods: dict[tuple[str, str], list[ir.Function]] = field(default_factory=dict)
     #: a member function -> its struct
     owner: dict[ir.Function, StructType] = field(default_factory=dict)
+    #: a member function -> its place in its struct (a body sees only those above it)
+    ordinal: dict[ir.Function, int] = field(default_factory=dict)
     #: a struct -> the interface it implements
     implements: dict[str, str] = field(default_factory=dict)
     #: interface-typed names -> what they are bound to (from the caller)
@@ -154,6 +156,7 @@ def declare_methods(c: Checker, decl: ast.StructDecl, st: StructType) -> None:
             fn.unique_name = f"{st.name}_{m.name}" + (f"_{i}" if i else "")
             if fn not in before:
                 objects.owner[fn] = st
+                objects.ordinal[fn] = len(objects.ordinal)
         objects.methods[(st.name, m.name)] = overloads
     if decl.interface is None:
         return
@@ -243,6 +246,11 @@ def declare_instances(c: Checker, decl: ast.VarDecl, d: ast.Declarator, iface: I
     """A global of interface type bound to instances (effect parameters connected to it):
     the name becomes those instances.  False where it is not bound so."""
     binding = c.objects.bindings.get(d.name)
+    if binding is None and d.dims == [None]:
+        # an unsized array nothing connects has no element (cgc: its loops run 0 times, a
+        # call of a given element is C1306)
+        c.objects.instance_arrays[d.name] = InstanceArray(d.name, iface, [], d.span)
+        return True
     if binding is None or (isinstance(binding, str) and binding in c.types):
         return False
     names = [binding] if isinstance(binding, str) else list(binding)
@@ -310,16 +318,20 @@ def sibling_call(x: ExpressionChecker, node: ast.CallExpr) -> ir.Expr | None:
     c = x.c
     fn = c.current
     st = c.objects.owner.get(fn) if fn is not None else None
-    if st is None or (st.name, node.name) not in c.objects.methods:
+    if st is None or fn is None or (st.name, node.name) not in c.objects.methods:
         return None
-    this = fn.params[0].var if fn is not None else None
-    assert this is not None
+    # like a global function, a member function is known below its declaration only
+    here = c.objects.ordinal[fn]
+    above = [m for m in c.objects.methods[(st.name, node.name)] if c.objects.ordinal[m] < here]
+    if not above:
+        return None
+    this = fn.params[0].var
     base = ir.VarRef(this, node.span)
     args = [x.check(a) for a in node.args]
     call = ast.CallExpr(
         node.span, node.name, node.name_span, [ast.Name(node.span, THIS), *node.args]
     )
-    return _call_method(x, call, st, node.name, base, args)
+    return _call_method(x, call, st, node.name, base, args, above)
 
 
 def method_call(x: ExpressionChecker, node: ast.MethodCall) -> ir.Expr:
@@ -349,8 +361,9 @@ def _call_method(
     name: str,
     base: ir.Expr,
     args: list[ir.Expr],
+    visible: list[ir.Function] | None = None,
 ) -> ir.Expr:
-    overloads = x.c.objects.methods.get((st.name, name))
+    overloads = visible or x.c.objects.methods.get((st.name, name))
     if not overloads:
         note = [f"its members: {', '.join(f.name for f in st.fields)}"] if st.fields else []
         raise x.fail(
@@ -376,6 +389,13 @@ def _dispatch(
     folded = fold(i)
     if folded is not None and len(folded) == 1:
         k = int(folded[0])
+        if not arr.instances:
+            raise x.fail(
+                "E1401",
+                f"cannot determine the type of interface variable: nothing is connected to "
+                f"'{arr.name}' (cgc C1306)",
+                node.span,
+            )
         if not 0 <= k < len(arr.instances):
             raise x.fail(
                 "E1014",
@@ -406,9 +426,15 @@ def _make_dispatchers(c: Checker, arr: InstanceArray, node: ast.MethodCall) -> l
     for k, proto in enumerate(prototypes):
         span = node.span
         params = [p for p in proto.params if p.name is not None]
-        selector = ast.ParamDecl(span, [], ast.TypeRef(span, "int"), "cg_index", [], None, None)
+        which = "which"
+        while any(p.name == which for p in params):
+            which += "_"
+        selector = ast.ParamDecl(span, [], ast.TypeRef(span, "int"), which, [], None, None)
         body: list[ast.Node] = []
         void = proto.return_type.name == "void"
+        if not arr.instances:  # never called: what cgc's loops over no element give
+            zero = ast.CastExpr(span, proto.return_type, [], ast.IntLit(span, 0, "0"))
+            body.append(ast.ReturnStmt(span, None if void else zero))
         for n, inst in enumerate(arr.instances):
             call = ast.MethodCall(
                 span,
@@ -426,7 +452,7 @@ def _make_dispatchers(c: Checker, arr: InstanceArray, node: ast.MethodCall) -> l
                 body.append(stmt)
             else:
                 test = ast.BinaryOp(
-                    span, "==", ast.Name(span, "cg_index"), ast.IntLit(span, n, str(n))
+                    span, "==", ast.Name(span, which), ast.IntLit(span, n, str(n))
                 )
                 body.append(ast.IfStmt(span, test, stmt, None))
         decl = ast.FunctionDecl(

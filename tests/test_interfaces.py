@@ -1,0 +1,229 @@
+"""Interfaces, structs that implement them and member functions (Cg 2.0 spec; the User's
+Manual's "Interfaces"), as cgc 3.1 reads them.
+
+What each case expects comes from cgc (its output on the same program, recorded in the
+comments) or from the manual: members named bare inside member functions, writes to them that
+last, implementation checks (C1303), interface values whose struct is unknown (C1306).  The
+programs run on the NumPy backend, which checks values, not just acceptance.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import cgpy
+from cgpy.core.diagnostics import CgError
+
+LIGHTS = """
+interface Light {
+  float3 illuminate(float3 P, out float3 L);
+  float3 color(void);
+};
+struct SpotLight : Light {
+  float3 Plight, Clight;
+  float3 color(void) { return Clight; }
+  float3 illuminate(float3 P, out float3 L) { L = normalize(Plight - P); return 2 * color(); }
+};
+struct Sun : Light {
+  float3 dir;
+  float3 color(void) { return float3(1, 0.5, 0.25); }
+  float3 illuminate(float3 P, out float3 L) { L = dir; return color(); }
+};
+"""
+
+
+def _errors(src: str, **kw) -> list[tuple[str, int]]:
+    with pytest.raises(CgError) as e:
+        cgpy.compile(src, stage="fragment", **kw)
+    return [(d.code, d.span.line if d.span else 0) for d in e.value.diagnostics
+            if d.severity.value == "error"]  # fmt: skip
+
+
+def _fragment(p: cgpy.CompiledProgram, uniforms: dict, inputs: dict | None = None) -> np.ndarray:
+    """The fragment program's COLOR for one fragment, run by the NumPy backend."""
+    from cgpy.backends.numpy.backend import load
+
+    lanes = {k: np.asarray([v], dtype=np.float32) for k, v in (inputs or {}).items()}
+    out = load(p.ir).run_fragment(lanes, uniforms)
+    return np.asarray(out["COLOR0"], dtype=np.float64)[0]
+
+
+def test_member_functions_lower_to_plain_functions():
+    src = LIGHTS + """
+float4 main(float3 P : TEXCOORD0, uniform SpotLight spot, uniform Sun sun) : COLOR {
+  float3 L1, L2;
+  return float4(spot.illuminate(P, L1) + sun.illuminate(P, L2) + L1 + L2, 1);
+}"""
+    p = cgpy.compile(src, stage="fragment")
+    glsl = p.glsl
+    assert "SpotLight_illuminate(" in glsl and "Sun_color(" in glsl
+    # members of the struct are read through the hidden first parameter
+    assert "cg_this.Clight" in glsl
+    names = sorted(v.cg_name for v in p.parameters if v.variability.value == "uniform")
+    assert names == ["spot.Clight", "spot.Plight", "sun.dir"]
+
+
+def test_a_member_write_lasts_and_members_hide_globals():
+    # cgc: `this4._k1 = _a1._k1 + x; ret = vec4(this4._k1, this4._k1, _a1._k1, 1)`: the
+    # member k (not the global k = 5) is read and written, and b keeps the write
+    src = """
+float k = 5;
+struct Acc {
+  float k;
+  float bump(float x) { k = k + x; return k; }
+};
+float4 main(uniform Acc a, uniform float x) : COLOR {
+  Acc b = a;
+  float r = b.bump(x);
+  return float4(r, b.k, a.k, k);
+}"""
+    p = cgpy.compile(src, stage="fragment")
+    assert "inout Acc" in p.glsl
+    color = _fragment(p, {"a.k": 0.25, "x": 0.5, "k": 5.0})
+    assert np.allclose(color, [0.75, 0.75, 0.25, 5.0])
+
+
+def test_a_member_function_that_writes_nothing_takes_its_struct_by_value():
+    src = """
+struct S { float a; float twice() { return 2 * a; } };
+S make(float v) { S s; s.a = v; return s; }
+float4 main(uniform float v) : COLOR { return make(v).twice(); }"""
+    p = cgpy.compile(src, stage="fragment")
+    assert "float S_twice(S cg_this)" in p.glsl
+
+
+def test_a_struct_passed_for_an_interface_gets_its_own_copy_of_the_function():
+    src = LIGHTS + """
+float3 shade(Light light, float3 P) { float3 L; return light.illuminate(P, L) * L.x; }
+float4 main(float3 P : TEXCOORD0, uniform SpotLight spot, uniform Sun sun) : COLOR {
+  return float4(shade(spot, P) + shade(sun, P), 1);
+}"""
+    glsl = cgpy.compile(src, stage="fragment").glsl
+    assert "vec3 shade(SpotLight light" in glsl and "vec3 shade_Sun(Sun light" in glsl
+
+
+def test_an_interface_uniform_is_bound_to_a_struct_at_compile_time():
+    src = LIGHTS + """
+float4 main(float3 P : TEXCOORD0, uniform Light light) : COLOR {
+  float3 L;
+  return float4(light.illuminate(P, L), 1);
+}"""
+    # cgc: "error C1306: cannot determine type of interface variable" on the call's line
+    assert _errors(src) == [("E1401", 19)]
+    p = cgpy.compile(src, stage="fragment", interfaces={"light": "Sun"})
+    assert [v.cg_name for v in p.parameters if v.variability.value == "uniform"] == ["light.dir"]
+    assert _errors(src, interfaces={"light": "Light"})[0][0] == "E1405"
+
+
+def test_an_unused_unbound_interface_uniform_is_left_out():
+    # cgc compiles it and declares only the other uniform
+    src = """
+interface I { float f(); };
+struct S : I { float a; float f() { return a; } };
+I g;
+float4 main(uniform I i, uniform float k) : COLOR { return k; }"""
+    p = cgpy.compile(src, stage="fragment")
+    assert [v.cg_name for v in p.parameters if v.variability.value == "uniform"] == ["k"]
+
+
+def test_a_local_of_interface_type_takes_its_initial_value_s_struct():
+    # cgc folds it to `_s1._a + 2.0 + _k1`
+    src = """
+interface I { float f(); };
+struct S : I { float a; float f() { return a; } };
+struct T : I { float f() { return 2; } };
+float4 main(uniform S s, uniform float k) : COLOR {
+  I x = s; T t; I y = t; return x.f() + y.f() + k;
+}"""
+    glsl = cgpy.compile(src, stage="fragment").glsl
+    assert "S_f(x)" in glsl and "T_f(y)" in glsl
+
+
+@pytest.mark.parametrize(
+    "src, expected",
+    [
+        # cgc: f.cg(2) : error C1303: function "g" of interface "I" not implemented
+        ("interface I { float f(float x); float g(); };\n"
+         "struct S : I { float a; float f(float x) { return a * x; } };\n"
+         "float4 main(uniform S s) : COLOR { return s.f(2); }", [("E1400", 2)]),
+        # the same name with other parameter types does not implement it either
+        ("interface I { float f(float x); };\n"
+         "struct S : I { float f(float2 x) { return x.x; } };\n"
+         "float4 main(uniform S s) : COLOR { return s.f(2); }", [("E1400", 2)]),
+        # cgc: error C1009: "g" is not member of struct "S"
+        ("struct S { float a; float f(float x) { return a * x; } };\n"
+         "float4 main(uniform S s) : COLOR { return s.g(2); }", [("E1402", 2)]),
+        # cgc: error C1008: undefined variable "color" (a member function declared later)
+        ("struct S { float3 c;\n float3 get() { return color(); }\n"
+         " float3 color() { return c; } };\n"
+         "float4 main(uniform S s) : COLOR { return s.get().xyzz; }", [("E1023", 2)]),
+        ("struct T { float a; };\nstruct S : T { float b; };\n"
+         "float4 main(uniform S s) : COLOR { return s.b; }", [("E1403", 2)]),
+        ("float4 main(uniform float x) : COLOR { return x.f(); }", [("E1404", 1)]),
+        # a struct that does not implement the interface passed for it
+        ("interface I { float f(); };\nstruct S { float f() { return 1; } };\n"
+         "float g(I i) { return i.f(); }\n"
+         "float4 main(uniform S s) : COLOR { return g(s); }", [("E1023", 4)]),
+    ],
+    ids=["missing", "other-signature", "no-method", "declared-later", "not-interface",
+         "not-struct", "not-implementing"],
+)  # fmt: skip
+def test_errors_as_cgc_gives_them(src: str, expected: list[tuple[str, int]]):
+    assert _errors(src) == expected
+
+
+def test_interface_is_a_reserved_word():
+    # cgc: syntax error, unexpected reserved word "interface"
+    assert _errors("float interface = 1;\nfloat4 main() : COLOR { return 1; }")[0] == ("E0013", 1)
+
+
+INSTANCES = """
+interface Layer { float4 evaluate(float2 uv); };
+struct Constant : Layer { float4 c; float4 evaluate(float2 uv) { return c; } };
+struct Ramp : Layer { float s; float4 evaluate(float2 uv) { return float4(uv * s, 0, 1); } };
+Constant red = { float4(1, 0, 0, 1) };
+Ramp ramp = { 0.5 };
+Layer layers[];
+float4 main(float2 uv : TEXCOORD0) : COLOR {
+  float4 sum = 0;
+  for (int i = 0; i < layers.length; i++) sum += layers[i].evaluate(uv);
+  return sum + layers[1].evaluate(uv);
+}
+"""
+
+
+def test_an_interface_array_connected_to_instances_dispatches_by_index():
+    p = cgpy.compile(INSTANCES, stage="fragment", interfaces={"layers": ["red", "ramp", "red"]})
+    glsl = p.glsl
+    assert "vec4 layers_evaluate(int which, vec2 uv)" in glsl
+    color = _fragment(p, {"red.c": (1.0, 0.0, 0.0, 1.0), "ramp.s": 0.5}, {"TEXCOORD0": (0.5, 1.0)})
+    # red + ramp + red, then layers[1] (ramp) again: (2, 0, 0, 2) + 2 * (0.25, 0.5, 0, 1)
+    assert np.allclose(color, [2.5, 1.0, 0.0, 4.0])
+
+
+def test_an_unconnected_interface_array_has_no_element():
+    # cgc: "inst.cg(11) : error C1306" for layers[1]; without that call it compiles, the
+    # loop over no element giving float4(0)
+    assert _errors(INSTANCES) == [("E1401", 11)]
+    src = INSTANCES.replace("return sum + layers[1].evaluate(uv);", "return sum;")
+    p = cgpy.compile(src, stage="fragment")
+    assert np.allclose(_fragment(p, {}, {"TEXCOORD0": (0.5, 1.0)}), 0)
+    assert _errors(INSTANCES, interfaces={"layers": ["red", "nothing"]})[0][0] == "E1405"
+
+
+def test_layers_cgfx_connects_its_layers_from_the_annotation():
+    from pathlib import Path
+
+    path = Path("/usr/share/doc/nvidia-cg-doc/examples/OpenGL/advanced/cgfx_interfaces/layers.cgfx")
+    if not path.is_file():
+        pytest.skip(f"{path} is not installed (nvidia-cg-doc)")
+    from cgpy.api import compile_effect
+
+    effect = compile_effect(path)
+    valid = sorted(t.name for t in effect.effect.techniques if t.valid)
+    assert valid == ["RenderLayers_arb", "RenderLayers_glsl"]  # as cgValidateTechnique on Mesa
+    program = next(p for (e, _), p in effect.programs.items() if e == "RenderLayers")
+    # six layers, in the annotation's order: the first is thickYellowLayer's ConstantLayer
+    assert "ConstantLayer_evaluate(thickYellowLayer" in program.glsl
+    assert program.glsl.count("if (which == ") == 5
