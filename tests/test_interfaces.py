@@ -227,3 +227,18 @@ def test_layers_cgfx_connects_its_layers_from_the_annotation():
     # six layers, in the annotation's order: the first is thickYellowLayer's ConstantLayer
     assert "ConstantLayer_evaluate(thickYellowLayer" in program.glsl
     assert program.glsl.count("if (which == ") == 5
+
+
+def test_cli_binds_an_interface_uniform(tmp_path, capsys):
+    from cgpy.cli.main import main
+
+    path = tmp_path / "light.cg"
+    path.write_text(LIGHTS + """
+float4 main(float3 P : TEXCOORD0, uniform Light light) : COLOR {
+  float3 L;
+  return float4(light.illuminate(P, L), 1);
+}""")
+    assert main(["inspect", str(path), "--stage", "fragment", "--interface", "light=Sun"]) == 0
+    assert "light.dir" in capsys.readouterr().out
+    assert main(["compile", str(path), "--stage", "fragment"]) != 0
+    assert "E1401" in capsys.readouterr().err

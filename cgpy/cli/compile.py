@@ -16,7 +16,13 @@ from pathlib import Path
 from cgpy.backends.glsl.targets import TARGETS
 from cgpy.cli.batch import STAGE_SUFFIX, compile_batch, expand_inputs
 from cgpy.cli.effect import add_effect_options, compile_effect_program, is_effect_request
-from cgpy.cli.options import add_compiler_options, defines, render_error
+from cgpy.cli.options import (
+    add_compiler_options,
+    add_interface_option,
+    defines,
+    interfaces,
+    render_error,
+)
 from cgpy.core.files import write_atomically
 
 
@@ -59,6 +65,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--werror", action="store_true", help="treat warnings as errors")
     add_effect_options(p)
     add_compiler_options(p)
+    add_interface_option(p)
     p.set_defaults(handler=run, parser=p)
 
 
@@ -76,6 +83,7 @@ def _compile(args: argparse.Namespace, path: str) -> tuple[str, str, str]:
             defines=defines(args),
             include_dirs=args.include_dirs,
             werror=args.werror,
+            interfaces=interfaces(args),
         )
         warnings = program.render_diagnostics()
     if args.target == "numpy":

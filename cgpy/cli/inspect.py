@@ -11,7 +11,7 @@ import json
 import sys
 
 from cgpy.cli.effect import EFFECT_SUFFIXES, run_inspect
-from cgpy.cli.options import add_compiler_options, defines
+from cgpy.cli.options import add_compiler_options, add_interface_option, defines, interfaces
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -27,6 +27,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument("--json", action="store_true", help="print JSON instead of a table")
     add_compiler_options(p)
+    add_interface_option(p)
     p.set_defaults(handler=run)
 
 
@@ -73,6 +74,7 @@ def run(args: argparse.Namespace) -> int:
         stage=args.stage,
         defines=defines(args),
         include_dirs=args.include_dirs,
+        interfaces=interfaces(args),
     )
     if program.diagnostics:
         print(program.render_diagnostics(), file=sys.stderr)

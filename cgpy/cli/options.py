@@ -38,6 +38,31 @@ def add_compiler_options(p: argparse._ActionsContainer) -> None:
     )
 
 
+def add_interface_option(p: argparse._ActionsContainer) -> None:
+    """``--interface NAME=STRUCT``: what cgCreateParameter and cgConnectParameter do at run
+    time, binding an interface-typed uniform to the struct that implements it."""
+    p.add_argument(
+        "--interface",
+        dest="interfaces",
+        action="append",
+        default=[],
+        metavar="NAME=STRUCT[,STRUCT...]",
+        help="bind the interface-typed uniform NAME to a struct type (or an interface array "
+        "to global struct instances, in order)",
+    )
+
+
+def interfaces(args: argparse.Namespace) -> dict[str, str | list[str]]:
+    out: dict[str, str | list[str]] = {}
+    for item in getattr(args, "interfaces", None) or []:
+        name, _, value = item.partition("=")
+        if not name or not value:
+            raise SystemExit(f"cgpy: --interface expects NAME=STRUCT, got '{item}'")
+        parts = [v.strip() for v in value.split(",") if v.strip()]
+        out[name.strip()] = parts if len(parts) > 1 else parts[0]
+    return out
+
+
 def positive_int(text: str) -> int:
     """An argparse type: a whole number of at least 1."""
     try:
