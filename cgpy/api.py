@@ -265,6 +265,8 @@ class CompiledEffect:
     path: str
     programs: dict[tuple[str, str], CompiledProgram] = field(default_factory=dict)
     program_errors: dict[tuple[str, str], list[Diagnostic]] = field(default_factory=dict)
+    #: interface parameters and the instances connected to them (``sema.interfaces``)
+    connections: dict[str, str | list[str]] = field(default_factory=dict)
 
     def program(self, statement: fx.CompileStatement) -> CompiledProgram | None:
         """The program ``statement`` compiles (None where cgpy could not compile it)."""
@@ -421,6 +423,7 @@ def _compile_effect(
     if diags.has_errors:
         raise CgError(_ordered(diags.items), sources)
     result = CompiledEffect(effect, _ordered(diags.items), sources, path)
+    result.connections = connections
     statements = [
         s for t in effect.techniques for p in t.passes for s in pass_statements(effect, p)
     ]

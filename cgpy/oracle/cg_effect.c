@@ -24,6 +24,9 @@
  *                              applies the sampler_state
  *   -mesh teapot | -stream FILE N SEMANTIC:K ... (triangles; POSITION last)
  *   -cgarg ARG                 a compiler option for the effect
+ *   -connect NAME N I1 .. IN   connect effect parameters I1..IN (struct instances) to the
+ *                              interface parameter NAME: cgSetArraySize(NAME, N) and
+ *                              cgConnectParameter(Ik, element k), as cgfx_interfaces.c does
  *   -depth FILE
  * SAS semantics bound here: World, View, Projection, WorldView, ViewProjection,
  * WorldViewProjection with Inverse, Transpose, InverseTranspose, and the toolkit's ModelView,
@@ -322,6 +325,9 @@ int main(int argc, char **argv)
     int n_state = 0;
     static SamplerArg sampler[MAX_ITEMS];
     static Slot slots[MAX_SLOTS];
+    static const char *connect_name[MAX_ITEMS], **connect_to[MAX_ITEMS];
+    static int connect_n[MAX_ITEMS];
+    int n_connect = 0;
     int glut_argc = 1;
     char *glut_argv[] = {"cg_effect", NULL};
     CGeffect effect;
@@ -372,6 +378,17 @@ int main(int argc, char **argv)
             NEED(n);
             for (k = 0; k < n; k++) param[n_param].v[k] = (float)atof(argv[++i]);
             param[n_param++].n = n;
+        } else if (!strcmp(a, "-connect")) {
+            int n;
+            NEED(2);
+            if (n_connect == MAX_ITEMS) usage("too many -connect options");
+            connect_name[n_connect] = argv[++i];
+            n = atoi(argv[++i]);
+            if (n < 1 || n > MAX_VALUES) usage("-connect takes 1 to 256 instances");
+            NEED(n);
+            connect_to[n_connect] = (const char **)&argv[i + 1];
+            i += n;
+            connect_n[n_connect++] = n;
         } else if (!strcmp(a, "-sampler")) {
             NEED(4);
             if (n_sampler == MAX_ITEMS) usage("too many -sampler options");
@@ -417,6 +434,23 @@ int main(int argc, char **argv)
     check_cg(fx_file);
     if (!effect)
         fail("cgCreateEffectFromFile failed", fx_file);
+    for (i = 0; i < n_connect; i++) {
+        CGparameter iface = cgGetNamedEffectParameter(effect, connect_name[i]);
+        int k;
+        if (!iface)
+            fail("no such interface parameter", connect_name[i]);
+        if (cgGetParameterType(iface) == CG_ARRAY)
+            cgSetArraySize(iface, connect_n[i]);
+        check_cg(connect_name[i]);
+        for (k = 0; k < connect_n[i]; k++) {
+            CGparameter instance = cgGetNamedEffectParameter(effect, connect_to[i][k]);
+            if (!instance)
+                fail("no such instance parameter", connect_to[i][k]);
+            cgConnectParameter(instance, cgGetParameterType(iface) == CG_ARRAY
+                               ? cgGetArrayParameter(iface, k) : iface);
+            check_cg(connect_to[i][k]);
+        }
+    }
 
     for (technique = cgGetFirstTechnique(effect); technique;
          technique = cgGetNextTechnique(technique)) {

@@ -122,6 +122,9 @@ class CgEffectOracle:
             args += ["-cgarg", f"-D{name}={value}" if value != "" else f"-D{name}"]
         for d in self.include_dirs:
             args += ["-cgarg", f"-I{Path(d).resolve()}"]
+        for name, instances in self.plan.compiled.connections.items():
+            listed = [instances] if isinstance(instances, str) else list(instances)
+            args += ["-connect", name, str(len(listed)), *listed]
         values = self.plan.parameter_values(frame.uniforms, None)
         for prm in effect.parameters:
             if prm.name in scene.state:  # --state: the host's cgGLSetStateMatrixParameter

@@ -20,8 +20,7 @@ EXAMPLES = Path("/usr/share/doc/nvidia-cg-doc/examples")
 KNIGHT = EXAMPLES / "OpenGL/advanced/gs_md2render/knight_decal.tga"
 
 BUMP = ("bumpdemo", "bumpdemo_glsl", "bumpdemo_arb")
-#: (effect, technique): every technique runtime_verdicts.json holds valid, but for the
-#: cgfx_interfaces ones (``interface`` parameters: not read by cgpy's front end yet)
+#: (effect, technique): every technique runtime_verdicts.json holds valid
 DRAWS: list[tuple[str, str]] = [
     ("Direct3D11/advanced/cgfx_bumpdemo/bumpdemo.cgfx", "bumpdemo_arb"),
     ("Direct3D11/advanced/cgfx_latest/latest.cgfx", "bumpdemo"),
@@ -30,6 +29,9 @@ DRAWS: list[tuple[str, str]] = [
       for t in ("bilinear", "bilinear_glsl", "boxfilter_glsl", "boxfilter_bilinear_glsl")),
     ("OpenGL/advanced/cgfx_bumpdemo/bumpdemo.cgfx", "bumpdemo_arb"),
     ("OpenGL/advanced/cgfx_bumpdemo/bumpdemo.cgfx", "bumpdemo_glsl"),
+    # six layers connected to its `Layer layers[]` (the LayerOrderList annotation), two passes
+    ("OpenGL/advanced/cgfx_interfaces/layers.cgfx", "RenderLayers_arb"),
+    ("OpenGL/advanced/cgfx_interfaces/layers.cgfx", "RenderLayers_glsl"),
     *(("OpenGL/advanced/cgfx_bumpdemo/bumpdemo2.cgfx", t)
       for t in ("bump_selfShadow_GLSL", "bump_selfShadow_arb", "bumpdemo_GLSL", "bumpdemo_arb",
                 "bumpdemo_book_GLSL", "bumpdemo_book_arb", "nobump_GLSL", "nobump_arb")),
@@ -40,7 +42,7 @@ DRAWS: list[tuple[str, str]] = [
     ("OpenGL/advanced/gs_quadnormal/gs_quadnormal.cgfx", "LinearNormalInterpolationTorus"),
 ]  # fmt: skip
 #: techniques left out of DRAWS, and why
-NOT_DRAWN = {"OpenGL/advanced/cgfx_interfaces/layers.cgfx": "interface parameters"}
+NOT_DRAWN: dict[str, str] = {}
 
 
 def _grid(folder: Path) -> str:
@@ -66,7 +68,8 @@ def scene(effect: str, folder: Path) -> Scene:
     """The scene technique ``effect``'s demo draws, at 96x96 (``folder``: for its mesh)."""
     path = str(EXAMPLES / effect)
     turn = Camera(rotate_y=20.0, rotate_x=30.0)
-    if "bumpdemo" in effect or "latest" in effect:
+    if "bumpdemo" in effect or "latest" in effect or "cgfx_interfaces" in effect:
+        # cgfx_interfaces' host draws the same grid for its RollTorus
         camera = Camera(eye=(0.0, 0.0, 18.0), rotate_y=20.0, rotate_x=30.0)
         return Scene(size=(96, 96), camera=camera, mesh=_grid(folder), source=path)
     if "boxfilter" in effect:
