@@ -268,9 +268,16 @@ class CompiledEffect:
     #: interface parameters and the instances connected to them (``sema.interfaces``)
     connections: dict[str, str | list[str]] = field(default_factory=dict)
 
+    #: per compile statement (by id), its key in ``programs``: (entry, stage), the entry
+    #: followed by its interface bindings where its arguments bind some (``main[l=Spot]``)
+    keys: dict[int, tuple[str, str]] = field(default_factory=dict)
+
     def program(self, statement: fx.CompileStatement) -> CompiledProgram | None:
         """The program ``statement`` compiles (None where cgpy could not compile it)."""
-        return self.programs.get((statement.entry, statement.stage.value))
+        return self.programs.get(self.key(statement))
+
+    def key(self, statement: fx.CompileStatement) -> tuple[str, str]:
+        return self.keys.get(id(statement), (statement.entry, statement.stage.value))
 
     def pass_programs(self, p: fx.Pass) -> dict[fx.EffectStage, CompiledProgram]:
         """The programs of pass ``p`` by stage (program-array states resolved with the
@@ -402,7 +409,7 @@ def _compile_effect(
 ) -> CompiledEffect:
     from cgpy.sema.checker import Checker
     from cgpy.sema.effect import PROFILE_STAGES, EffectBuilder
-    from cgpy.sema.interfaces import effect_connections
+    from cgpy.sema.interfaces import argument_bindings, effect_connections
     from cgpy.sema.reachability import errors_without_entry
 
     diags = DiagnosticBag(werror=werror)
@@ -413,6 +420,12 @@ def _compile_effect(
         raise CgError(_ordered(diags.items), sources)
     effect = EffectBuilder(path, sources, diags).build(syntax)
     connections = effect_connections(unit)
+    statements = [
+        s for t in effect.techniques for p in t.passes for s in pass_statements(effect, p)
+    ]
+    # a struct passed for an interface parameter binds it (a struct that does not implement
+    # the interface fails the file: the runtime's C1102)
+    arguments = {id(s): argument_bindings(unit, s, diags) for s in statements}
     if not diags.has_errors:
         # cgCreateEffect compiles the file as a whole first: errors cgc reports with no entry
         # (a type error in any body; not an unknown name, which only an entry's use resolves)
@@ -424,11 +437,9 @@ def _compile_effect(
         raise CgError(_ordered(diags.items), sources)
     result = CompiledEffect(effect, _ordered(diags.items), sources, path)
     result.connections = connections
-    statements = [
-        s for t in effect.techniques for p in t.passes for s in pass_statements(effect, p)
-    ]
     for statement in statements:
-        key = (statement.entry, statement.stage.value)
+        key = _statement_key(statement, arguments[id(statement)])
+        result.keys[id(statement)] = key
         if key in result.programs or key in result.program_errors:
             continue
         try:
@@ -437,7 +448,8 @@ def _compile_effect(
             result.program_errors[key] = []  # a stage cgpy does not compile yet
             continue
         program_diags = DiagnosticBag(werror=werror)
-        program = _program(unit, statement.entry, stage, program_diags, path, connections)
+        bound = {**connections, **arguments[id(statement)]}
+        program = _program(unit, statement.entry, stage, program_diags, path, bound)
         if program is None or program_diags.has_errors:
             result.program_errors[key] = _ordered(program_diags.items)
         else:
@@ -466,6 +478,13 @@ def _last_statement(effect: fx.Effect, path: str) -> fx.CompileStatement | None:
     found += [s for array in effect.program_arrays.values() for s in array]
     found = [s for s in found if s.span.file == path]
     return max(found, key=lambda s: (s.span.line, s.span.col), default=None)
+
+
+def _statement_key(statement: fx.CompileStatement, bound: dict[str, str]) -> tuple[str, str]:
+    entry = statement.entry
+    if bound:
+        entry += "[" + ",".join(f"{k}={v}" for k, v in sorted(bound.items())) + "]"
+    return entry, statement.stage.value
 
 
 def _technique_problems(
@@ -514,7 +533,7 @@ def _program_problems(
     """Add what keeps ``statement``'s program from running; True if nothing does."""
     from cgpy.sema.arb_limits import ARB_PROFILES, unrollable_loop_problems
 
-    key = (statement.entry, statement.stage.value)
+    key = result.key(statement)
     compiled = result.programs.get(key)
     if compiled is None:
         errors = result.program_errors.get(key) or []

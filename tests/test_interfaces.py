@@ -9,8 +9,11 @@ programs run on the NumPy backend, which checks values, not just acceptance.
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
+from PIL import Image
 
 import cgpy
 from cgpy.core.diagnostics import CgError
@@ -213,9 +216,7 @@ def test_an_unconnected_interface_array_has_no_element():
 
 
 def test_layers_cgfx_connects_its_layers_from_the_annotation():
-    from pathlib import Path
-
-    path = Path("/usr/share/doc/nvidia-cg-doc/examples/OpenGL/advanced/cgfx_interfaces/layers.cgfx")
+    path = LAYERS
     if not path.is_file():
         pytest.skip(f"{path} is not installed (nvidia-cg-doc)")
     from cgpy.api import compile_effect
@@ -242,3 +243,55 @@ float4 main(float3 P : TEXCOORD0, uniform Light light) : COLOR {
     assert "light.dir" in capsys.readouterr().out
     assert main(["compile", str(path), "--stage", "fragment"]) != 0
     assert "E1401" in capsys.readouterr().err
+
+
+LAYERS = Path("/usr/share/doc/nvidia-cg-doc/examples/OpenGL/advanced/cgfx_interfaces/layers.cgfx")
+CASES = Path(__file__).resolve().parent / "cgfx" / "cases"
+
+
+def _grid(path: Path, n: int = 40, m: int = 20) -> Path:
+    """The cgfx_interfaces demo's mesh: (s, t) in [0, 1]², which RollTorus wraps into a torus."""
+    lines = [f"v {i / n} {j / m} 0" for j in range(m + 1) for i in range(n + 1)]
+    for j in range(m):
+        for i in range(n):
+            a = j * (n + 1) + i + 1
+            lines += [f"f {a} {a + 1} {a + n + 2}", f"f {a} {a + n + 2} {a + n + 1}"]
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
+@pytest.mark.gl
+def test_layers_cgfx_draws_alike_on_both_backends(tmp_path, capsys, gl_context):
+    if not LAYERS.is_file():
+        pytest.skip(f"{LAYERS} is not installed (nvidia-cg-doc)")
+    from cgpy.cli.main import main
+
+    grid = _grid(tmp_path / "grid.obj")
+    images = {}
+    for backend in ("gpu", "numpy"):
+        out = tmp_path / f"{backend}.png"
+        code = main(["run", str(LAYERS), "--mesh", str(grid), "--eye", "0,0,18", "--size",
+                     "96x96", "--backend", backend, "-o", str(out)])  # fmt: skip
+        assert code == 0, capsys.readouterr().err
+        images[backend] = np.asarray(Image.open(out)).astype(int)
+    gpu = images["gpu"]
+    d = np.abs(gpu - images["numpy"])[..., :3].max(axis=-1)
+    assert (d > 2).mean() <= 0.005  # edges of the checkerboard's and triangles' steps
+    # the layers are all there: the triangle layer's green and the checkerboard's red
+    assert ((gpu[..., 1] > 180) & (gpu[..., 0] < 120)).sum() > 100, "no green triangles"
+    assert (gpu[..., 0] > gpu[..., 1] + 40).sum() > 20, "no red checkers"
+
+
+def test_a_struct_argument_binds_an_interface_parameter(tmp_path, capsys):
+    from cgpy.api import compile_effect
+    from cgpy.cli.main import main
+
+    effect = compile_effect(CASES / "interface_argument.cgfx")
+    verdicts = {t.name: t.valid for t in effect.effect.techniques}
+    assert verdicts == {"Spot": True, "SpotArb": True, "Unset": False}  # the runtime's
+    out = tmp_path / "spot.png"
+    code = main(["run", str(CASES / "interface_argument.cgfx"), "--technique", "SpotArb",
+                 "--size", "32x32", "--backend", "numpy", "-o", str(out)])  # fmt: skip
+    assert code == 0, capsys.readouterr().err
+    # the teapot's middle is spot's colour: the struct's member passed on to l.c
+    assert tuple(np.asarray(Image.open(out))[16, 16][:3]) == (51, 153, 230)

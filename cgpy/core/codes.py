@@ -344,6 +344,14 @@ TABLE = (
          "        'struct S { float a; float f() { return a; } };\\n'\n"
          "        'float4 main(uniform I i) : COLOR { return i.f(); }',\n"
          "        interfaces={'i': 'S'})", "python"),
+    Code("E1406", E, "a compile statement that passes a struct for an interface parameter of "
+         "its entry, where the struct does not implement the interface (the Cg runtime's C1102)",
+         "from cgpy.api import compile_effect\n"
+         "open('e.cgfx', 'w').write('interface I { float f(); };\\n'\n"
+         "    'struct P { float a; float f() { return a; } };\\nP p = { 1 };\\n'\n"
+         "    'float4 m(uniform I i) : COLOR { return i.f(); }\\n'\n"
+         "    'technique T { pass { FragmentProgram = compile glslf m(p); } }')\n"
+         "compile_effect('e.cgfx')", "python"),
     Code("E2001", E, "no function has the entry name (main, or -entry / --vertex-entry)",
          "float4 shade() : COLOR { return 1; }"),
     Code("E2002", E, "the entry function is overloaded",

@@ -26,8 +26,10 @@ import dataclasses
 from dataclasses import dataclass, field
 from typing import Any, Protocol
 
+from cgpy.core.diagnostics import DiagnosticBag
 from cgpy.core.source import Span
 from cgpy.frontend import ast
+from cgpy.ir import effect as fx
 from cgpy.ir import nodes as ir
 from cgpy.ir import walk
 from cgpy.ir.types import INT, ArrayType, StructType, Type
@@ -624,4 +626,52 @@ def effect_connections(unit: ast.TranslationUnit) -> dict[str, Binding]:
                 ):
                     found[v.name] = listed if v.dims else listed[0]
                     break
+    return found
+
+
+def argument_bindings(
+    unit: ast.TranslationUnit, statement: fx.CompileStatement, diags: DiagnosticBag
+) -> dict[str, str]:
+    """A compile statement's arguments that resolve the entry's interface parameters: an
+    effect parameter of a struct implementing the interface passed for one
+    (``FragmentProgram = compile glslf main(spot);`` for ``main(uniform Light l)``) binds it to
+    that struct, as the runtime's compile statement does (the User's Manual, "Interfaces and
+    Unsized Arrays").  A struct that does not implement it is E1406 (the runtime's C1102)."""
+    names = {d.name for d in unit.decls if isinstance(d, ast.InterfaceDecl)}
+    fn = next(
+        (d for d in unit.decls
+         if isinstance(d, ast.FunctionDecl) and d.name == statement.entry and d.body is not None),
+        None,
+    )  # fmt: skip
+    if not names or fn is None:
+        return {}
+    implements = {
+        d.name: d.interface.name
+        for d in unit.decls
+        if isinstance(d, ast.StructDecl) and d.interface is not None
+    }
+    structs = {d.name for d in unit.decls if isinstance(d, ast.StructDecl)}
+    typed = {
+        v.name: d.type.name
+        for d in unit.decls
+        if isinstance(d, ast.VarDecl)
+        for v in d.declarators
+        if not v.dims
+    }
+    uniforms = [p for p in fn.params if "uniform" in p.qualifiers and p.name is not None]
+    found: dict[str, str] = {}
+    for k, (p, arg) in enumerate(zip(uniforms, statement.args, strict=False)):
+        struct = typed.get(arg.text.strip())
+        if p.type.name not in names or p.dims or struct is None or p.name is None:
+            continue
+        if implements.get(struct) == p.type.name:
+            found[p.name] = struct
+        elif struct in structs:
+            diags.error(
+                "E1406",
+                f"incompatible type for parameter #{k + 1} (\"{p.name}\") of "
+                f"'{statement.entry}': '{struct}' does not implement '{p.type.name}' "
+                "(the runtime's C1102)",
+                arg.span,
+            )
     return found

@@ -28,6 +28,7 @@ from cgpy.ir.types import BOOL, ArrayType
 from cgpy.sema import emission
 from cgpy.sema.checker import Checker
 from cgpy.sema.expressions import ExpressionChecker
+from cgpy.sema.interfaces import InterfaceType
 from cgpy.sema.values import Poison
 
 
@@ -73,6 +74,15 @@ class CgcLenientExpressions(ExpressionChecker):
         for a in node.args:
             self._rest(a)
         raise Unknown()
+
+    def x_MethodCall(self, node: ast.MethodCall) -> ir.Expr:
+        # a member function of an interface value that nothing binds: cgc finds that (C1306)
+        # only where it inlines the call into an entry
+        if isinstance(self.check(node.base).type, InterfaceType):
+            for a in node.args:
+                self._rest(a)
+            raise Unknown()
+        return super().x_MethodCall(node)
 
     def condition(self, node: ast.Expr) -> ir.Expr:
         try:

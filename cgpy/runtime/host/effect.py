@@ -318,8 +318,11 @@ class EffectPlan:
                     continue
                 if var.cg_name in frame.uniforms:
                     continue  # the command line names the program's uniform itself
+                member = self._member_of_argument(var, by_name, program, values)
                 if arg is not None:
                     uniforms[var.cg_name] = self._argument(arg, var, values, program.label)
+                elif member is not None:
+                    uniforms[var.cg_name] = member
                 elif var.cg_name in values:
                     uniforms[var.cg_name] = tuple(values[var.cg_name])
         names = {v.cg_name for prog in (p.vertex, p.fragment) for v in prog.uniforms()}
@@ -339,6 +342,31 @@ class EffectPlan:
             textures=textures,
             sas=sas,
         )
+
+    @staticmethod
+    def _member_of_argument(
+        var: Any, by_name: Mapping[str, fx.ProgramArg], program: Any,
+        values: Mapping[str, np.ndarray],
+    ) -> tuple[float, ...] | None:
+        """A member of a struct uniform whose compile argument is a struct effect parameter
+        (``compile glslf main(spot)`` for ``uniform Light l``: ``l.c`` is ``spot``'s ``c``):
+        its components in the parameter's value, the members laid out in order."""
+        root = var.cg_name.split(".", 1)[0].split("[", 1)[0]
+        arg = by_name.get(root) if root != var.cg_name else None
+        source = _bare_name(arg) if arg is not None else None
+        if source is None or source not in values:
+            return None
+        offset = 0
+        for leaf in program.uniforms():
+            if leaf.cg_name == var.cg_name:
+                n = component_count(leaf.type)
+                flat = values[source]
+                return tuple(float(x) for x in flat[offset : offset + n]) if (
+                    offset + n <= flat.size
+                ) else None
+            if leaf.cg_name.startswith((root + ".", root + "[")) and not _is_sampler(leaf.type):
+                offset += component_count(leaf.type)
+        return None
 
     def _argument(
         self, arg: fx.ProgramArg, var: Any, values: Mapping[str, np.ndarray], label: str
