@@ -164,16 +164,43 @@ float4 main(uniform S s, uniform float k) : COLOR {
         ("struct T { float a; };\nstruct S : T { float b; };\n"
          "float4 main(uniform S s) : COLOR { return s.b; }", [("E1403", 2)]),
         ("float4 main(uniform float x) : COLOR { return x.f(); }", [("E1404", 1)]),
-        # a struct that does not implement the interface passed for it
+        # cgc: error C1002: the name "f" is already defined
+        ("struct S { float f;\n float f() { return 1; } };\n"
+         "float4 main(uniform S s) : COLOR { return s.f; }", [("E1407", 2)]),
+        # cgc: error C1102: incompatible type for parameter #1 ("i")
+        ("interface I { float f(); };\nstruct S : I { float f() { return 1; } };\n"
+         "float g(I i) { return i.f(); }\n"
+         "float4 main() : COLOR { return g(1.0); }", [("E1024", 4)]),
+        # cgc: C1306 where the method is called before a struct is assigned (the manual)
+        ("interface I { float f(); };\nstruct S : I { float f() { return 1; } };\n"
+         "float4 main() : COLOR {\n  I x; S s;\n  float r = x.f();\n  x = s;\n  return r;\n}",
+         [("E1401", 5)]),
+        # a struct that does not implement the interface passed for it (cgc: C1102)
         ("interface I { float f(); };\nstruct S { float f() { return 1; } };\n"
          "float g(I i) { return i.f(); }\n"
-         "float4 main(uniform S s) : COLOR { return g(s); }", [("E1023", 4)]),
+         "float4 main(uniform S s) : COLOR { return g(s); }", [("E1024", 4)]),
     ],
     ids=["missing", "other-signature", "no-method", "declared-later", "not-interface",
-         "not-struct", "not-implementing"],
+         "not-struct", "member-name", "no-instance", "called-before-assigned",
+         "not-implementing"],
 )  # fmt: skip
 def test_errors_as_cgc_gives_them(src: str, expected: list[tuple[str, int]]):
     assert _errors(src) == expected
+
+
+def test_a_local_of_interface_type_holds_the_struct_assigned_to_it():
+    # the User's Manual's example; cgc compiles it to the SpotLight's colour
+    src = """
+interface Light { float3 color(void); };
+struct SpotLight : Light { float3 Clight; float3 color(void) { return Clight; } };
+float4 main(uniform SpotLight s) : COLOR {
+  Light mylight;
+  SpotLight spot = s;
+  mylight = spot;
+  return float4(mylight.color(), 1);
+}"""
+    p = cgpy.compile(src, stage="fragment")
+    assert np.allclose(_fragment(p, {"s.Clight": (0.25, 0.5, 0.75)}), [0.25, 0.5, 0.75, 1])
 
 
 def test_interface_is_a_reserved_word():
@@ -295,3 +322,19 @@ def test_a_struct_argument_binds_an_interface_parameter(tmp_path, capsys):
     assert code == 0, capsys.readouterr().err
     # the teapot's middle is spot's colour: the struct's member passed on to l.c
     assert tuple(np.asarray(Image.open(out))[16, 16][:3]) == (51, 153, 230)
+
+
+def test_inspect_shows_the_instances_connected_to_an_interface_parameter(capsys):
+    import json
+
+    from cgpy.cli.main import main
+
+    if not LAYERS.is_file():
+        pytest.skip(f"{LAYERS} is not installed (nvidia-cg-doc)")
+    assert main(["inspect", str(LAYERS), "--json"]) == 0
+    info = json.loads(capsys.readouterr().out)
+    layers = next(p for p in info["parameters"] if p["name"] == "layers")
+    assert layers["connected"] == ["thickYellowLayer", "checkerBoardLayer", "diffuseLayer",
+                                   "fresnelLayer", "specularLayer", "triangleLayer"]  # fmt: skip
+    assert main(["inspect", str(LAYERS)]) == 0
+    assert "Layer[6]" in capsys.readouterr().out

@@ -136,6 +136,9 @@ def describe(compiled) -> dict[str, Any]:
             "default": _value(p.default),
             "annotations": _annotations(p.annotations),
         }
+        connected = compiled.connections.get(p.name)
+        if connected is not None:  # an interface parameter: the instances connected to it
+            entry["connected"] = [connected] if isinstance(connected, str) else list(connected)
         if p.sampler_state is not None:
             entry["sampler_state"] = {
                 "texture": p.sampler_state.texture,
@@ -187,6 +190,9 @@ def print_effect(info: dict[str, Any]) -> None:
             states = ", ".join(f"{s['name']}={s['text']}" for s in p["sampler_state"]["states"])
             notes = "; ".join(x for x in (notes, f"sampler_state {{ {states} }}") if x)
         default = p["default"]
+        if "connected" in p:
+            notes = "; ".join(x for x in (f"connected: {', '.join(p['connected'])}", notes) if x)
+            dims = f"[{len(p['connected'])}]" if p["dims"] else dims
         rows.append(
             (
                 p["name"],

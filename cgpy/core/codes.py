@@ -352,6 +352,9 @@ TABLE = (
          "    'float4 m(uniform I i) : COLOR { return i.f(); }\\n'\n"
          "    'technique T { pass { FragmentProgram = compile glslf m(p); } }')\n"
          "compile_effect('e.cgfx')", "python"),
+    Code("E1407", E, "a member function with the name of a data member of its struct",
+         "struct S { float f; float f() { return 1; } };\n"
+         "float4 main(uniform S s) : COLOR { return s.f; }", cgc="C1002"),
     Code("E2001", E, "no function has the entry name (main, or -entry / --vertex-entry)",
          "float4 shade() : COLOR { return 1; }"),
     Code("E2002", E, "the entry function is overloaded",

@@ -338,6 +338,8 @@ class ExpressionChecker:
         value = self.check(node.value)
         if node.op != "=":
             value = self.binary(node.op[:-1], target, value, node.span)
+        elif self.c.objects.interfaces:
+            interfaces.assign_struct(self, target, value, node)
         return ir.Assign(target, self.coerce(value, target.type, node.value.span), node.span)
 
     def x_IncDec(self, node: ast.IncDec) -> ir.Expr:
@@ -694,6 +696,8 @@ class ExpressionChecker:
         if node.name in self.c.objects.generic:
             interfaces.instantiate(self, node, args)
         declared = self.c.functions.get(node.name, [])
+        if not declared and node.name in self.c.objects.generic:
+            interfaces.no_instance(self, node, args)
         user = [f for f in declared if self.c.visible(f)]
         if user:
             return self._call_user(node, user, args)

@@ -143,6 +143,14 @@ def declare_methods(c: Checker, decl: ast.StructDecl, st: StructType) -> None:
     its interface."""
     objects = c.objects
     for m in decl.methods:
+        if st.field(m.name) is not None:
+            c.diags.error(
+                "E1407",
+                f"the name '{m.name}' is already defined in '{st.name}' (cgc C1002)",
+                m.name_span,
+                "a member function cannot share a data member's name",
+            )
+            continue
         own = m.params
         if len(own) == 1 and own[0].name is None and own[0].type.name == "void" and not own[0].dims:
             own = []  # f(void)
@@ -493,6 +501,36 @@ def is_generic(c: Checker, decl: ast.FunctionDecl) -> bool:
     return any(
         p.type.name in c.objects.interfaces and "uniform" not in p.qualifiers for p in decl.params
     )
+
+
+def no_instance(x: ExpressionChecker, node: ast.CallExpr, args: list[ir.Expr]) -> None:
+    """A call of a function of an interface whose arguments fit none of its declarations
+    (cgc: C1102, incompatible type for the parameter)."""
+    decls = x.c.objects.generic[node.name]
+    sigs = "; ".join(
+        f"{node.name}({', '.join(p.type.name for p in d.params if p.name is not None)})"
+        for d in decls[:6]
+    )
+    arg_types = ", ".join(str(a.type) for a in args)
+    raise x.fail(
+        "E1024", f"no overload of '{node.name}' takes ({arg_types}) (cgc C1102)",
+        node.span, f"candidates: {sigs}; an interface parameter takes a struct implementing it",
+    )
+
+
+def assign_struct(x: ExpressionChecker, target: ir.Expr, value: ir.Expr, node: ast.Expr) -> None:
+    """``mylight = spot;`` on a local of interface type: from here on it holds a ``SpotLight``
+    (the manual's example: a method call before the assignment is an error, one after it
+    calls SpotLight's)."""
+    if not isinstance(target, ir.VarRef) or not isinstance(target.var.type, InterfaceType):
+        return
+    var = target.var
+    t = value.type
+    if var.storage is not ir.Storage.LOCAL or not isinstance(t, StructType):
+        return
+    if x.c.objects.implements.get(t.name) != var.type.name:
+        return  # the conversion reports it
+    var.type = t
 
 
 def instantiate(x: ExpressionChecker, node: ast.CallExpr, args: list[ir.Expr]) -> None:
