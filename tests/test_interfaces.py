@@ -164,6 +164,9 @@ float4 main(uniform S s, uniform float k) : COLOR {
         ("struct T { float a; };\nstruct S : T { float b; };\n"
          "float4 main(uniform S s) : COLOR { return s.b; }", [("E1403", 2)]),
         ("float4 main(uniform float x) : COLOR { return x.f(); }", [("E1404", 1)]),
+        # cgc: syntax error, unexpected reserved word "this": members are named bare
+        ("struct S { float a;\n float f() { return this.a; } };\n"
+         "float4 main(uniform S s) : COLOR { return s.f(); }", [("E1001", 2)]),
         # cgc: error C1002: the name "f" is already defined
         ("struct S { float f;\n float f() { return 1; } };\n"
          "float4 main(uniform S s) : COLOR { return s.f; }", [("E1407", 2)]),
@@ -181,7 +184,7 @@ float4 main(uniform S s, uniform float k) : COLOR {
          "float4 main(uniform S s) : COLOR { return g(s); }", [("E1024", 4)]),
     ],
     ids=["missing", "other-signature", "no-method", "declared-later", "not-interface",
-         "not-struct", "member-name", "no-instance", "called-before-assigned",
+         "not-struct", "no-this", "member-name", "no-instance", "called-before-assigned",
          "not-implementing"],
 )  # fmt: skip
 def test_errors_as_cgc_gives_them(src: str, expected: list[tuple[str, int]]):

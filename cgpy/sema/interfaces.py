@@ -54,9 +54,10 @@ class ExpressionChecker(Protocol):
     ) -> ir.Expr: ...
 
 
-#: the name of a member function's hidden first parameter (a reserved word in Cg, so no
-#: program can name it)
-THIS = "this"
+#: the name of a member function's hidden first parameter in the checker's scopes: not an
+#: identifier, so a program cannot name it (Cg has no ``this``: cgc reserves the word); the
+#: backends see it as ``this``
+THIS = "this()"
 
 #: what an interface-typed variable is bound to: a struct type's name (a uniform of that type),
 #: an instance's name (an effect parameter of a struct type connected to it), or for an array,
@@ -164,6 +165,7 @@ def declare_methods(c: Checker, decl: ast.StructDecl, st: StructType) -> None:
         overloads = c.functions.get(lowered.name, [])
         for i, fn in enumerate(overloads):
             fn.unique_name = f"{st.name}_{m.name}" + (f"_{i}" if i else "")
+            fn.params[0].var.unique_name = "this"
             if fn not in before:
                 objects.owner[fn] = st
                 objects.ordinal[fn] = len(objects.ordinal)
