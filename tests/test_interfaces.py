@@ -341,3 +341,29 @@ def test_inspect_shows_the_instances_connected_to_an_interface_parameter(capsys)
                                    "fresnelLayer", "specularLayer", "triangleLayer"]  # fmt: skip
     assert main(["inspect", str(LAYERS)]) == 0
     assert "Layer[6]" in capsys.readouterr().out
+
+
+def test_an_interface_array_parameter_takes_a_struct_array():
+    # the User's Manual's CgFX example: `uniform Light l[]` given `SpotLight spots[2]`
+    src = (CASES / "interface_array_argument.cgfx").read_text().split("technique")[0]
+    src = src.replace("SpotLight spots[2] =", "static SpotLight unused[2] =")
+    p = cgpy.compile(src, entry="fmain", stage="fragment", interfaces={"l": "SpotLight[2]"})
+    assert [v.cg_name for v in p.parameters if v.variability.value == "uniform"] == [
+        "l[0].c", "l[1].c"]  # fmt: skip
+    color = _fragment(p, {"l[0].c": (0.25, 0, 0, 0.5), "l[1].c": (0, 0.5, 0.25, 0.5)})
+    assert np.allclose(color, [0.25, 0.5, 0.25, 1.0])
+    assert _errors(src.replace("fmain", "main"), interfaces={"l": "Light[2]"})[0][0] == "E1405"
+
+
+def test_an_effect_passes_a_struct_array_for_an_interface_array(tmp_path, capsys):
+    from cgpy.api import compile_effect
+    from cgpy.cli.main import main
+
+    effect = compile_effect(CASES / "interface_array_argument.cgfx")
+    assert all(t.valid for t in effect.effect.techniques)  # the runtime: both valid
+    out = tmp_path / "spots.png"
+    code = main(["run", str(CASES / "interface_array_argument.cgfx"), "--size", "32x32",
+                 "--backend", "numpy", "-o", str(out)])  # fmt: skip
+    assert code == 0, capsys.readouterr().err
+    # spots[0].c + spots[1].c = (0.25, 0.5, 0.25, 1)
+    assert tuple(np.asarray(Image.open(out))[16, 16][:3]) == (64, 128, 64)

@@ -385,9 +385,13 @@ class Checker:
         names = UniqueNames()
         for p in decl.params:
             t = self.resolve_type(p.type)
-            if "uniform" in p.qualifiers and p.name is not None:
-                t = interfaces.bound_type(self, p.name, t, p.span)
-            t = self.array_of(t, p.dims, p.span, unsized=True)
+            bound = interfaces.bound_array(self, p) if "uniform" in p.qualifiers else None
+            if bound is not None:
+                t = bound
+            else:
+                if "uniform" in p.qualifiers and p.name is not None:
+                    t = interfaces.bound_type(self, p.name, t, p.span)
+                t = self.array_of(t, p.dims, p.span, unsized=True)
             if isinstance(t, VoidType):
                 if p.name is None and len(decl.params) == 1:
                     break

@@ -254,6 +254,34 @@ def local_type(c: Checker, t: Type, d: ast.Declarator) -> Type:
     return t
 
 
+def bound_array(c: Checker, p: ast.ParamDecl) -> Type | None:
+    """A uniform parameter declared as an array of an interface (``uniform Light l[]``) bound
+    to an array of a struct (``"SpotLight[4]"``: a compile statement passing ``spots``, an
+    effect parameter ``SpotLight spots[4]``): that array type.  None where it is not bound so."""
+    binding = c.objects.bindings.get(p.name or "")
+    iface = c.types.get(p.type.name)
+    if not isinstance(iface, InterfaceType) or len(p.dims) != 1:
+        return None
+    if binding is None and p.dims == [None]:
+        # unsized and unbound: no element (what it holds is the compile statement's to say;
+        # a call of an element's member function is C1306)
+        return ArrayType(iface, 0)
+    if not isinstance(binding, str) or not binding.endswith("]"):
+        return None
+    struct, _, size = binding[:-1].partition("[")
+    concrete = c.types.get(struct)
+    if not isinstance(concrete, StructType) or c.objects.implements.get(struct) != iface.name:
+        c.diags.error(
+            "E1405", f"'{p.name}' is bound to '{binding}', which does not implement "
+            f"'{iface.name}'", p.span,
+        )
+        raise Poison()
+    if not size.isdigit() or int(size) < 1:
+        c.diags.error("E1405", f"'{p.name}' is bound to '{binding}': no array size", p.span)
+        raise Poison()
+    return ArrayType(concrete, int(size))
+
+
 def declare_instances(c: Checker, decl: ast.VarDecl, d: ast.Declarator, iface: Interface) -> bool:
     """A global of interface type bound to instances (effect parameters connected to it):
     the name becomes those instances.  False where it is not bound so."""
@@ -691,21 +719,26 @@ def argument_bindings(
         if isinstance(d, ast.StructDecl) and d.interface is not None
     }
     structs = {d.name for d in unit.decls if isinstance(d, ast.StructDecl)}
-    typed = {
-        v.name: d.type.name
-        for d in unit.decls
-        if isinstance(d, ast.VarDecl)
-        for v in d.declarators
-        if not v.dims
-    }
+    typed: dict[str, str] = {}  # effect parameter -> its struct ("S", or "S[4]" for an array)
+    for d in unit.decls:
+        if isinstance(d, ast.VarDecl):
+            for v in d.declarators:
+                size = _array_size(v)
+                if not v.dims:
+                    typed[v.name] = d.type.name
+                elif size is not None:
+                    typed[v.name] = f"{d.type.name}[{size}]"
     uniforms = [p for p in fn.params if "uniform" in p.qualifiers and p.name is not None]
     found: dict[str, str] = {}
     for k, (p, arg) in enumerate(zip(uniforms, statement.args, strict=False)):
-        struct = typed.get(arg.text.strip())
-        if p.type.name not in names or p.dims or struct is None or p.name is None:
+        bound = typed.get(arg.text.strip())
+        if p.type.name not in names or bound is None or p.name is None:
             continue
+        struct = bound.partition("[")[0]
+        if len(p.dims) > 1 or bool(p.dims) != (struct != bound):
+            continue  # an array for a single value or the other way round: the type check's
         if implements.get(struct) == p.type.name:
-            found[p.name] = struct
+            found[p.name] = bound
         elif struct in structs:
             diags.error(
                 "E1406",
@@ -715,3 +748,15 @@ def argument_bindings(
                 arg.span,
             )
     return found
+
+
+def _array_size(v: ast.Declarator) -> int | None:
+    """The size of a one-dimensional array declarator, where it is written or counted."""
+    if len(v.dims) != 1:
+        return None
+    d = v.dims[0]
+    if isinstance(d, ast.IntLit):
+        return d.value
+    if d is None and isinstance(v.init, ast.InitList):
+        return len(v.init.elements)
+    return None

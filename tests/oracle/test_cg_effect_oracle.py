@@ -134,9 +134,13 @@ def test_toolkit_effects_agree_with_the_runtime(gl_context, tmp_path, effect, te
     _agree(gl_context, EXAMPLES / effect, technique, scene(effect, tmp_path))
 
 
-@pytest.mark.parametrize("technique", ["Spot", "SpotArb"])
-def test_a_struct_argument_for_an_interface_agrees_with_the_runtime(gl_context, technique):
-    path = ROOT / "tests" / "cgfx" / "cases" / "interface_argument.cgfx"
+@pytest.mark.parametrize(
+    "case, technique",
+    [("interface_argument", "Spot"), ("interface_argument", "SpotArb"),
+     ("interface_array_argument", "Spots"), ("interface_array_argument", "SpotsGlsl")],
+)  # fmt: skip
+def test_a_struct_argument_for_an_interface_agrees_with_the_runtime(gl_context, case, technique):
+    path = ROOT / "tests" / "cgfx" / "cases" / f"{case}.cgfx"
     scene = Scene(size=(64, 64), camera=Camera(rotate_y=30.0), source=str(path))
     _agree(gl_context, path, technique, scene)
 
