@@ -96,6 +96,21 @@ float4 main(uniform float v) : COLOR { return make(v).twice(); }"""
     assert "float S_twice(S cg_this)" in p.glsl
 
 
+def test_a_member_function_that_writes_called_on_a_value_writes_a_copy():
+    # cgc: `_ret_0 = vec4(this14._a, this9._a, this9._a, 3.0)`: make(v).bump() is v + 1,
+    # the variable t keeps its bump, make(2).bump() is 3
+    src = """
+struct S { float a; float bump() { a += 1; return a; } };
+S mk(float v) { S s; s.a = v; return s; }
+float4 main(uniform float v) : COLOR {
+  S t = mk(v);
+  float r = t.bump();
+  return float4(mk(v).bump(), r, t.a, mk(2).bump());
+}"""
+    p = cgpy.compile(src, stage="fragment")
+    assert np.allclose(_fragment(p, {"v": 0.25}), [1.25, 1.25, 1.25, 3.0])
+
+
 def test_a_struct_passed_for_an_interface_gets_its_own_copy_of_the_function():
     src = LIGHTS + """
 float3 shade(Light light, float3 P) { float3 L; return light.illuminate(P, L) * L.x; }

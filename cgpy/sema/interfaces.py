@@ -108,6 +108,8 @@ class Objects:
     owner: dict[ir.Function, StructType] = field(default_factory=dict)
     #: a member function -> its place in its struct (a body sees only those above it)
     ordinal: dict[ir.Function, int] = field(default_factory=dict)
+    #: a member function that writes its struct -> its copy called on values (``in`` this)
+    by_value: dict[ir.Function, ir.Function] = field(default_factory=dict)
     #: a struct -> the interface it implements
     implements: dict[str, str] = field(default_factory=dict)
     #: interface-typed names -> what they are bound to (from the caller)
@@ -412,12 +414,32 @@ def _call_method(
             call.name_span,
             *note,
         )
-    this_in = [fn for fn in overloads if fn.params[0].direction is ir.Direction.IN]
-    if not is_lvalue(base) and len(this_in) < len(overloads):
-        # a member function that writes its struct needs a variable to write to
-        overloads = this_in or overloads
+    if not is_lvalue(base):
+        # a member function that writes its struct, called on a value (``make().bump()``):
+        # its writes go to a copy, as cgc's do, so it is called in a copy taking ``in`` this
+        overloads = [_by_value(x.c, fn) for fn in overloads]
     shown = dataclasses.replace(call, name=name)
     return x._call_user(shown, overloads, [base, *args])
+
+
+def _by_value(c: Checker, fn: ir.Function) -> ir.Function:
+    if fn.params[0].direction is ir.Direction.IN or fn not in c.bodies:
+        return fn
+    made = c.objects.by_value.get(fn)
+    if made is None:
+        decl = c.bodies[fn]
+        this = dataclasses.replace(decl.params[0], qualifiers=["in"])
+        copy = dataclasses.replace(
+            decl, name=decl.name + " by value", params=[this, *decl.params[1:]]
+        )
+        c.declare_function(copy)
+        made = c.functions[copy.name][-1]
+        made.unique_name = fn.unique_name + "_copy"
+        made.params[0].var.unique_name = "this"
+        c.objects.owner[made] = c.objects.owner[fn]
+        c.objects.ordinal[made] = c.objects.ordinal[fn]
+        c.objects.by_value[fn] = made
+    return made
 
 
 def _dispatch(
