@@ -145,6 +145,14 @@ float4 main(uniform I i, uniform float k) : COLOR { return k; }"""
     assert [v.cg_name for v in p.parameters if v.variability.value == "uniform"] == ["k"]
 
 
+def test_an_unused_local_of_interface_type_is_left_out():
+    # cgc compiles it
+    src = """
+interface I { float f(); };
+float4 main(uniform float k) : COLOR { I x; return k; }"""
+    assert "I x" not in cgpy.compile(src, stage="fragment").glsl
+
+
 def test_a_local_of_interface_type_takes_its_initial_value_s_struct():
     # cgc folds it to `_s1._a + 2.0 + _k1`
     src = """

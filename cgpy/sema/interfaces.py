@@ -662,6 +662,16 @@ def unresolved(c: Checker, functions: list[ir.Function], globals_: list[ir.Globa
             )
         if fn.body is None:
             continue
+        used = walk.referenced_variables(fn.body)
+        for n in walk.walk(fn.body):
+            if isinstance(n, ir.Block):
+                # a local of interface type that nothing reads or assigns holds nothing (cgc
+                # accepts it): it is left out
+                n.body = [
+                    s for s in n.body
+                    if not (isinstance(s, ir.VarDecl) and _has_interface(s.var.type)
+                            and s.var not in used)
+                ]  # fmt: skip
         for n in walk.walk(fn.body):
             if isinstance(n, ir.VarDecl) and _has_interface(n.var.type):
                 report(n.var)
