@@ -390,3 +390,28 @@ def test_an_effect_passes_a_struct_array_for_an_interface_array(tmp_path, capsys
     assert code == 0, capsys.readouterr().err
     # spots[0].c + spots[1].c = (0.25, 0.5, 0.25, 1)
     assert tuple(np.asarray(Image.open(out))[16, 16][:3]) == (64, 128, 64)
+
+
+def test_the_preprocessor_s_fast_path_reads_interfaces_as_pcpp_does(monkeypatch):
+    """The fast path (``frontend/plain.py``) takes interface programs (names and punctuation
+    only) and must give pcpp's tokens for them."""
+    import cgpy.frontend.preprocess as pp
+    from cgpy.core.diagnostics import DiagnosticBag
+    from cgpy.core.source import SourceRegistry
+    from cgpy.frontend.plain import is_plain, plain_tokens
+
+    texts = [LIGHTS, INSTANCES]
+    if LAYERS.is_file():
+        texts.append(LAYERS.read_text().replace('"', ""))  # strings go to pcpp: drop them
+    for text in texts:
+        assert is_plain(text, None) and plain_tokens(text, "t.cg") is not None
+
+        def result(text: str = text) -> tuple[str, list[str]]:
+            diags = DiagnosticBag()
+            out = pp.preprocess(text, "t.cg", diags, SourceRegistry(), None, None)
+            return out.text, [d.message for d in diags.items]
+
+        fast = result()
+        with monkeypatch.context() as m:
+            m.setattr(pp, "is_plain", lambda text, defines: False)
+            assert result() == fast
