@@ -143,6 +143,8 @@ I g;
 float4 main(uniform I i, uniform float k) : COLOR { return k; }"""
     p = cgpy.compile(src, stage="fragment")
     assert [v.cg_name for v in p.parameters if v.variability.value == "uniform"] == ["k"]
+    # reflected as bound to nothing (the unused global is not the program's)
+    assert [(b.name, b.bound) for b in p.ir.interface_bindings] == [("i", None)]
 
 
 def test_an_unused_local_of_interface_type_is_left_out():
@@ -278,6 +280,11 @@ def test_layers_cgfx_connects_its_layers_from_the_annotation():
     valid = sorted(t.name for t in effect.effect.techniques if t.valid)
     assert valid == ["RenderLayers_arb", "RenderLayers_glsl"]  # as cgValidateTechnique on Mesa
     program = next(p for (e, _), p in effect.programs.items() if e == "RenderLayers")
+    [binding] = program.ir.interface_bindings
+    assert (binding.name, binding.interface, binding.bound[0]) == (
+        "layers", "Layer[]", "thickYellowLayer")  # fmt: skip
+    vertex = next(p for (e, _), p in effect.programs.items() if e == "RollTorus")
+    assert vertex.ir.interface_bindings == []  # it does not use the layers
     # six layers, in the annotation's order: the first is thickYellowLayer's ConstantLayer
     assert "ConstantLayer_evaluate(thickYellowLayer" in program.glsl
     assert program.glsl.count("if (which == ") == 5
@@ -293,7 +300,14 @@ float4 main(float3 P : TEXCOORD0, uniform Light light) : COLOR {
   return float4(light.illuminate(P, L), 1);
 }""")
     assert main(["inspect", str(path), "--stage", "fragment", "--interface", "light=Sun"]) == 0
-    assert "light.dir" in capsys.readouterr().out
+    out = capsys.readouterr().out
+    assert "light.dir" in out and "light  Light  -> Sun" in out
+    assert main(["inspect", str(path), "--stage", "fragment", "--json", "--interface",
+                 "light=Sun"]) == 0  # fmt: skip
+    import json
+
+    info = json.loads(capsys.readouterr().out)
+    assert info["interfaces"] == [{"name": "light", "interface": "Light", "bound": "Sun"}]
     assert main(["compile", str(path), "--stage", "fragment"]) != 0
     assert "E1401" in capsys.readouterr().err
 

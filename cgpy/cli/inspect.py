@@ -54,12 +54,18 @@ def describe(program) -> dict:
          "maximum": p.maximum, "step": p.step}
         for p in program.pragma_parameters
     ]  # fmt: skip
+    interfaces = [
+        {"name": b.name, "interface": b.interface,
+         "bound": list(b.bound) if isinstance(b.bound, tuple) else b.bound}
+        for b in program.ir.interface_bindings
+    ]  # fmt: skip
     return {
         "file": program.path,
         "entry": program.entry,
         "stage": program.stage.value,
         "parameters": params,
         "pragma_parameters": pragmas,
+        "interfaces": interfaces,
     }
 
 
@@ -103,6 +109,15 @@ def run(args: argparse.Namespace) -> int:
     widths = [max(len(r[i]) for r in rows) for i in range(len(head))]
     for r in rows:
         print("  ".join(c.ljust(w) for c, w in zip(r, widths, strict=True)).rstrip())
+    if info["interfaces"]:
+        # interface-typed uniforms: the struct each is bound to (its members are listed above)
+        print("interfaces:")
+        for i in info["interfaces"]:
+            bound = i["bound"]
+            text = (", ".join(bound) if isinstance(bound, list) else bound) or (
+                "nothing bound: it holds no data"
+            )
+            print(f"  {i['name']}  {i['interface']}  -> {text}")
     if info["pragma_parameters"]:
         # RetroArch's '#pragma parameter' lines: the uniform of that name starts at the default
         print("#pragma parameter (RetroArch):")

@@ -524,6 +524,17 @@ class Primitives:
     winding: str = "cw"
 
 
+@dataclass(frozen=True)
+class InterfaceBinding:
+    """A uniform or global the program declares with an interface type (``uniform Light l``),
+    and what it is bound to: a struct's name (its members are then in ``interface``), the
+    names of the instances connected to it, or None (nothing: it holds no data)."""
+
+    name: str
+    interface: str  # "Light", "Layer[]"
+    bound: str | tuple[str, ...] | None
+
+
 @dataclass(eq=False)
 class Program:
     """One entry point, checked, with everything it reaches."""
@@ -537,6 +548,8 @@ class Program:
     source_name: str = "<string>"
     #: geometry and tessellation programs' primitives; None for vertex and fragment programs
     primitives: Primitives | None = None
+    #: its uniforms and globals of interface type, and what each is bound to (reflection)
+    interface_bindings: list[InterfaceBinding] = field(default_factory=list)
 
     def inputs(self) -> list[InterfaceVar]:
         return [

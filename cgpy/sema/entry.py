@@ -42,6 +42,7 @@ def build_program(
     fn = _find_entry(checker, entry, stage, diags)
     if fn is None:
         return None
+    declared_uniforms = [p.var.name for p in fn.params if p.uniform]
     if checker.objects.interfaces:
         interfaces.drop_unbound(fn)
     order = _reachable(checker, fn, diags)
@@ -73,6 +74,11 @@ def build_program(
     used_globals = _used_globals(checker, order)
     if checker.objects.interfaces:
         interfaces.unresolved(checker, order, used_globals)
+    bindings = (
+        interfaces.reflected(checker, declared_uniforms, order, used_globals)
+        if checker.objects.interfaces
+        else []
+    )
     interface = _interface(fn, used_globals, stage, diags, checker.attrib_arrays)
     if prims is not None:
         interface = stage_interface(fn, order, interface, stage, diags)
@@ -91,6 +97,7 @@ def build_program(
         interface=interface,
         source_name=source_name,
         primitives=prims,
+        interface_bindings=bindings,
     )
     return resolve_samplers(program, diags)
 

@@ -115,6 +115,11 @@ class Objects:
     #: interface-typed names -> what they are bound to (from the caller)
     bindings: dict[str, Binding] = field(default_factory=dict)
     instance_arrays: dict[str, InstanceArray] = field(default_factory=dict)
+    #: every uniform or global declared with an interface type: (name, interface as written)
+    #: -> what it is bound to (for reflection)
+    declared: dict[str, tuple[str, str | tuple[str, ...] | None]] = field(default_factory=dict)
+    #: the instance arrays each body used
+    used_arrays: dict[str, set[ir.Function | None]] = field(default_factory=dict)
     #: a function with interface parameters -> its declaration (checked per concrete type)
     generic: dict[str, list[ast.FunctionDecl]] = field(default_factory=dict)
     #: (function declaration id, concrete types) -> the instance already made
@@ -232,6 +237,7 @@ def bound_type(c: Checker, name: str, t: Type, span: Span) -> Type:
     if not isinstance(t, InterfaceType):
         return t
     binding = c.objects.bindings.get(name)
+    c.objects.declared[name] = (t.name, binding if isinstance(binding, str) else None)
     if isinstance(binding, str) and binding in c.types:
         concrete = c.types[binding]
         if not isinstance(concrete, StructType) or c.objects.implements.get(binding) != t.name:
@@ -264,6 +270,9 @@ def bound_array(c: Checker, p: ast.ParamDecl) -> Type | None:
     iface = c.types.get(p.type.name)
     if not isinstance(iface, InterfaceType) or len(p.dims) != 1:
         return None
+    c.objects.declared[p.name or ""] = (
+        iface.name + "[]", binding if isinstance(binding, str) else None
+    )
     if binding is None and p.dims == [None]:
         # unsized and unbound: no element (what it holds is the compile statement's to say;
         # a call of an element's member function is C1306)
@@ -288,6 +297,8 @@ def declare_instances(c: Checker, decl: ast.VarDecl, d: ast.Declarator, iface: I
     """A global of interface type bound to instances (effect parameters connected to it):
     the name becomes those instances.  False where it is not bound so."""
     binding = c.objects.bindings.get(d.name)
+    connected = tuple([binding] if isinstance(binding, str) else binding or [])
+    c.objects.declared[d.name] = (iface.name + ("[]" if d.dims else ""), connected or None)
     if binding is None and d.dims == [None]:
         # an unsized array nothing connects has no element (cgc: its loops run 0 times, a
         # call of a given element is C1306)
@@ -351,6 +362,8 @@ def instance_array(x: ExpressionChecker, node: ast.Expr) -> InstanceArray | None
         var = x.c.scope.lookup(node.name)
         if var is None or var.storage is not ir.Storage.LOCAL:
             found: InstanceArray | None = x.c.objects.instance_arrays.get(node.name)
+            if found is not None:
+                x.c.objects.used_arrays.setdefault(node.name, set()).add(x.c.current)
             return found
     return None
 
@@ -622,6 +635,22 @@ def instantiate(x: ExpressionChecker, node: ast.CallExpr, args: list[ir.Expr]) -
 
 
 # ----------------------------------------------------------------------------- the program
+
+
+def reflected(
+    c: Checker, uniforms: list[str], functions: list[ir.Function], globals_: list[ir.GlobalVar]
+) -> list[ir.InterfaceBinding]:
+    """The interface-typed names a program has: the entry's uniform parameters, and the
+    globals and instance arrays its functions use, with what each is bound to."""
+    reached = set(functions)
+    names = list(uniforms) + [g.var.name for g in globals_]
+    names += sorted(n for n, users in c.objects.used_arrays.items() if users & reached)
+    out = []
+    for n in dict.fromkeys(names):
+        if n in c.objects.declared:
+            iface, bound = c.objects.declared[n]
+            out.append(ir.InterfaceBinding(n, iface, bound))
+    return out
 
 
 def drop_unbound(fn: ir.Function) -> None:
