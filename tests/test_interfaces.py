@@ -341,6 +341,8 @@ def test_layers_cgfx_draws_alike_on_both_backends(tmp_path, capsys, gl_context):
                      "96x96", "--backend", backend, "-o", str(out)])  # fmt: skip
         assert code == 0, capsys.readouterr().err
         images[backend] = np.asarray(Image.open(out)).astype(int)
+    # the layers' values are the effect parameters' own: nothing is left "never set"
+    assert "W3001" not in capsys.readouterr().err
     gpu = images["gpu"]
     d = np.abs(gpu - images["numpy"])[..., :3].max(axis=-1)
     assert (d > 2).mean() <= 0.005  # edges of the checkerboard's and triangles' steps

@@ -348,12 +348,15 @@ class EffectPlan:
         var: Any, by_name: Mapping[str, fx.ProgramArg], program: Any,
         values: Mapping[str, np.ndarray],
     ) -> tuple[float, ...] | None:
-        """A member of a struct uniform whose compile argument is a struct effect parameter
-        (``compile glslf main(spot)`` for ``uniform Light l``: ``l.c`` is ``spot``'s ``c``):
-        its components in the parameter's value, the members laid out in order."""
+        """A member of a struct uniform that is a struct effect parameter, or whose compile
+        argument is one (``compile glslf main(spot)`` for ``uniform Light l``: ``l.c`` is
+        ``spot``'s ``c``): its components in the parameter's value, the members laid out in
+        order."""
         root = var.cg_name.split(".", 1)[0].split("[", 1)[0]
-        arg = by_name.get(root) if root != var.cg_name else None
-        source = _bare_name(arg) if arg is not None else None
+        if root == var.cg_name:
+            return None
+        arg = by_name.get(root)
+        source = _bare_name(arg) if arg is not None else root
         if source is None or source not in values:
             return None
         offset = 0
