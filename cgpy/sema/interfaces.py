@@ -438,7 +438,7 @@ def _call_method(
 def _by_value(c: Checker, fn: ir.Function) -> ir.Function:
     if fn.params[0].direction is ir.Direction.IN or fn not in c.bodies:
         return fn
-    made = c.objects.by_value.get(fn)
+    made: ir.Function | None = c.objects.by_value.get(fn)
     if made is None:
         decl = c.bodies[fn]
         this = dataclasses.replace(decl.params[0], qualifiers=["in"])
@@ -589,11 +589,11 @@ def assign_struct(x: ExpressionChecker, target: ir.Expr, value: ir.Expr, node: a
     calls SpotLight's)."""
     if not isinstance(target, ir.VarRef) or not isinstance(target.var.type, InterfaceType):
         return
-    var = target.var
+    var, iface = target.var, target.var.type
     t = value.type
     if var.storage is not ir.Storage.LOCAL or not isinstance(t, StructType):
         return
-    if x.c.objects.implements.get(t.name) != var.type.name:
+    if x.c.objects.implements.get(t.name) != iface.name:
         return  # the conversion reports it
     var.type = t
 
