@@ -22,19 +22,21 @@ structs and functions.
 
 from __future__ import annotations
 
-import dataclasses
-from dataclasses import dataclass, field
-from typing import Any, Protocol
+from typing import TYPE_CHECKING, Any, Protocol
 
+from cgpy.core import dataclass as dc
+from cgpy.core.dataclass import dataclass, field
 from cgpy.core.diagnostics import DiagnosticBag
 from cgpy.core.source import Span
 from cgpy.frontend import ast
-from cgpy.ir import effect as fx
 from cgpy.ir import nodes as ir
 from cgpy.ir import walk
 from cgpy.ir.types import INT, ArrayType, StructType, Type
 from cgpy.sema.constant import fold
 from cgpy.sema.values import Poison, is_lvalue, root_variable
+
+if TYPE_CHECKING:  # the effect model is not on a plain compile's path
+    from cgpy.ir import effect as fx
 
 #: the statement checker (``sema.checker.Checker``): its types, functions, scopes, diagnostics
 Checker = Any
@@ -163,7 +165,7 @@ def declare_methods(c: Checker, decl: ast.StructDecl, st: StructType) -> None:
         if len(own) == 1 and own[0].name is None and own[0].type.name == "void" and not own[0].dims:
             own = []  # f(void)
         this = ast.ParamDecl(m.span, ["inout"], ast.TypeRef(m.span, st.name), THIS, [], None, None)
-        lowered = dataclasses.replace(m, name=method_key(st.name, m.name), params=[this, *own])
+        lowered = dc.replace(m, name=method_key(st.name, m.name), params=[this, *own])
         before = list(c.functions.get(lowered.name, []))
         try:
             c.declare_function(lowered)
@@ -431,7 +433,7 @@ def _call_method(
         # a member function that writes its struct, called on a value (``make().bump()``):
         # its writes go to a copy, as cgc's do, so it is called in a copy taking ``in`` this
         overloads = [_by_value(x.c, fn) for fn in overloads]
-    shown = dataclasses.replace(call, name=name)
+    shown = dc.replace(call, name=name)
     return x._call_user(shown, overloads, [base, *args])
 
 
@@ -441,8 +443,8 @@ def _by_value(c: Checker, fn: ir.Function) -> ir.Function:
     made: ir.Function | None = c.objects.by_value.get(fn)
     if made is None:
         decl = c.bodies[fn]
-        this = dataclasses.replace(decl.params[0], qualifiers=["in"])
-        copy = dataclasses.replace(
+        this = dc.replace(decl.params[0], qualifiers=["in"])
+        copy = dc.replace(
             decl, name=decl.name + " by value", params=[this, *decl.params[1:]]
         )
         c.declare_function(copy)
@@ -618,7 +620,7 @@ def instantiate(x: ExpressionChecker, node: ast.CallExpr, args: list[ir.Expr]) -
                     break
                 concrete.append(a.type.name)
                 new_params.append(
-                    dataclasses.replace(p, type=ast.TypeRef(p.type.span, a.type.name))
+                    dc.replace(p, type=ast.TypeRef(p.type.span, a.type.name))
                 )
             else:
                 new_params.append(p)
@@ -627,7 +629,7 @@ def instantiate(x: ExpressionChecker, node: ast.CallExpr, args: list[ir.Expr]) -
         key = (id(decl), tuple(concrete))
         if key in c.objects.instances:
             continue
-        made = dataclasses.replace(decl, params=new_params)
+        made = dc.replace(decl, params=new_params)
         c.declare_function(made)
         fn = c.functions[decl.name][-1]
         fn.unique_name = f"{decl.name}_{'_'.join(concrete)}"
