@@ -461,7 +461,7 @@ def _compile_effect(
         # the runtime compiles the file's last compile statement while it creates the effect
         # (measured: an undefined name there is cgCreateEffect's C1008, in any earlier one
         # only its techniques' failure), whatever its profile
-        errors = [d for d in result.program_errors.get((last.entry, last.stage.value), [])
+        errors = [d for d in result.program_errors.get(result.key(last), [])
                   if d.is_error and d.code[:2] in ("E0", "E1")]  # fmt: skip
         if errors:
             raise CgError(_ordered(diags.items + errors), sources)
