@@ -105,14 +105,21 @@ def compile(  # noqa: A001 - the public name the API promises
     include_dirs: list[str] | None = None,
     werror: bool = False,
     name: str | None = None,
+    interfaces: dict[str, str | list[str]] | None = None,
 ) -> CompiledProgram:
     """Compile ``source`` (a path, or Cg text) for one entry point.
+
+    ``interfaces`` binds interface-typed uniforms to the struct that implements them
+    (``{"light": "SpotLight"}``, as cgCreateParameter and cgConnectParameter do at run time);
+    a name may also be bound to a global struct instance, or an array to a list of them.
 
     Raises ``CgError`` (with every diagnostic) if the program has errors; warnings are on the
     returned program's ``diagnostics``.  The passes run on a thread with a large stack
     (``core/stack.py``), so that the deepest program ``frontend/limits.py`` allows fits.
     """
-    return run_deep(_compile, source, entry, stage, defines, include_dirs, werror, name)
+    return run_deep(
+        _compile, source, entry, stage, defines, include_dirs, werror, name, interfaces
+    )
 
 
 def _compile(
@@ -123,6 +130,7 @@ def _compile(
     include_dirs: list[str] | None,
     werror: bool,
     name: str | None,
+    interfaces: dict[str, str | list[str]] | None = None,
 ) -> CompiledProgram:
     diags = DiagnosticBag(werror=werror)
     sources = SourceRegistry()
@@ -131,7 +139,7 @@ def _compile(
     unit, _, pragmas = _parse(text, path, defines, include_dirs, diags, sources)
     program = None
     if unit is not None and not diags.has_errors:
-        program = _program(unit, entry, stage, diags, path)
+        program = _program(unit, entry, stage, diags, path, interfaces)
     if diags.has_errors or program is None:
         raise CgError(_ordered(diags.items), sources)
     return CompiledProgram(program, _ordered(diags.items), sources, path, entry, pragmas)
@@ -216,13 +224,14 @@ def _program(
     stage: ir.Stage | None,
     diags: DiagnosticBag,
     path: str,
+    interfaces: dict[str, str | list[str]] | None = None,
 ) -> ir.Program | None:
     from cgpy.sema.checker import Checker
     from cgpy.sema.entry import build_program
     from cgpy.sema.primitives import attrib_array_size
     from cgpy.sema.reachability import relax_uncalled
 
-    checker = Checker(diags)
+    checker = Checker(diags, interfaces)
     checker.attrib_array_size = attrib_array_size(unit, entry, stage)
     checker.check_unit(unit)
     relax_uncalled(checker, entry)
@@ -256,10 +265,19 @@ class CompiledEffect:
     path: str
     programs: dict[tuple[str, str], CompiledProgram] = field(default_factory=dict)
     program_errors: dict[tuple[str, str], list[Diagnostic]] = field(default_factory=dict)
+    #: interface parameters and the instances connected to them (``sema.interfaces``)
+    connections: dict[str, str | list[str]] = field(default_factory=dict)
+
+    #: per compile statement (by id), its key in ``programs``: (entry, stage), the entry
+    #: followed by its interface bindings where its arguments bind some (``main[l=Spot]``)
+    keys: dict[int, tuple[str, str]] = field(default_factory=dict)
 
     def program(self, statement: fx.CompileStatement) -> CompiledProgram | None:
         """The program ``statement`` compiles (None where cgpy could not compile it)."""
-        return self.programs.get((statement.entry, statement.stage.value))
+        return self.programs.get(self.key(statement))
+
+    def key(self, statement: fx.CompileStatement) -> tuple[str, str]:
+        return self.keys.get(id(statement), (statement.entry, statement.stage.value))
 
     def pass_programs(self, p: fx.Pass) -> dict[fx.EffectStage, CompiledProgram]:
         """The programs of pass ``p`` by stage (program-array states resolved with the
@@ -391,6 +409,7 @@ def _compile_effect(
 ) -> CompiledEffect:
     from cgpy.sema.checker import Checker
     from cgpy.sema.effect import PROFILE_STAGES, EffectBuilder
+    from cgpy.sema.interfaces import argument_bindings, effect_connections
     from cgpy.sema.reachability import errors_without_entry
 
     diags = DiagnosticBag(werror=werror)
@@ -400,21 +419,27 @@ def _compile_effect(
     if unit is None or syntax is None:
         raise CgError(_ordered(diags.items), sources)
     effect = EffectBuilder(path, sources, diags).build(syntax)
+    connections = effect_connections(unit)
+    statements = [
+        s for t in effect.techniques for p in t.passes for s in pass_statements(effect, p)
+    ]
+    # a struct passed for an interface parameter binds it (a struct that does not implement
+    # the interface fails the file: the runtime's C1102)
+    arguments = {id(s): argument_bindings(unit, s, diags) for s in statements}
     if not diags.has_errors:
         # cgCreateEffect compiles the file as a whole first: errors cgc reports with no entry
         # (a type error in any body; not an unknown name, which only an entry's use resolves)
         # fail the effect, not only the techniques that use the function
-        checker = Checker(DiagnosticBag(werror=False))
+        checker = Checker(DiagnosticBag(werror=False), connections)
         checker.check_unit(unit)
         diags.items.extend(errors_without_entry(checker))
     if diags.has_errors:
         raise CgError(_ordered(diags.items), sources)
     result = CompiledEffect(effect, _ordered(diags.items), sources, path)
-    statements = [
-        s for t in effect.techniques for p in t.passes for s in pass_statements(effect, p)
-    ]
+    result.connections = connections
     for statement in statements:
-        key = (statement.entry, statement.stage.value)
+        key = _statement_key(statement, arguments[id(statement)])
+        result.keys[id(statement)] = key
         if key in result.programs or key in result.program_errors:
             continue
         try:
@@ -423,7 +448,8 @@ def _compile_effect(
             result.program_errors[key] = []  # a stage cgpy does not compile yet
             continue
         program_diags = DiagnosticBag(werror=werror)
-        program = _program(unit, statement.entry, stage, program_diags, path)
+        bound = {**connections, **arguments[id(statement)]}
+        program = _program(unit, statement.entry, stage, program_diags, path, bound)
         if program is None or program_diags.has_errors:
             result.program_errors[key] = _ordered(program_diags.items)
         else:
@@ -435,7 +461,7 @@ def _compile_effect(
         # the runtime compiles the file's last compile statement while it creates the effect
         # (measured: an undefined name there is cgCreateEffect's C1008, in any earlier one
         # only its techniques' failure), whatever its profile
-        errors = [d for d in result.program_errors.get((last.entry, last.stage.value), [])
+        errors = [d for d in result.program_errors.get(result.key(last), [])
                   if d.is_error and d.code[:2] in ("E0", "E1")]  # fmt: skip
         if errors:
             raise CgError(_ordered(diags.items + errors), sources)
@@ -452,6 +478,13 @@ def _last_statement(effect: fx.Effect, path: str) -> fx.CompileStatement | None:
     found += [s for array in effect.program_arrays.values() for s in array]
     found = [s for s in found if s.span.file == path]
     return max(found, key=lambda s: (s.span.line, s.span.col), default=None)
+
+
+def _statement_key(statement: fx.CompileStatement, bound: dict[str, str]) -> tuple[str, str]:
+    entry = statement.entry
+    if bound:
+        entry += "[" + ",".join(f"{k}={v}" for k, v in sorted(bound.items())) + "]"
+    return entry, statement.stage.value
 
 
 def _technique_problems(
@@ -500,7 +533,7 @@ def _program_problems(
     """Add what keeps ``statement``'s program from running; True if nothing does."""
     from cgpy.sema.arb_limits import ARB_PROFILES, unrollable_loop_problems
 
-    key = (statement.entry, statement.stage.value)
+    key = result.key(statement)
     compiled = result.programs.get(key)
     if compiled is None:
         errors = result.program_errors.get(key) or []

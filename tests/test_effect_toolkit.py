@@ -34,11 +34,11 @@ TOOLKIT_EFFECTS = [k for k in EFFECTS if not k.startswith("cases/")]
 RUNTIME_CODES = {"C8001": {"E1200"}, "C1008": {"E1204", "E1209", "E1001"},
                  "C1056": {"E1201", "E1203"}, "C1068": {"E1202"}, "C5222": {"E1208"},
                  "C1060": {"E0201", "E0202", "E1002"},
-                 "C1104": {"E1210"}, "C0000": {"E0013"}, "C9999": {"E1201", "E3400"}}  # fmt: skip
+                 "C1104": {"E1210"}, "C0000": {"E0013"}, "C9999": {"E1201", "E3400"},
+                 "C1102": {"E1406"}}  # fmt: skip
 
 #: files cgpy cannot read yet, for language that other work brings (issue 11)
 PENDING = {
-    "OpenGL/advanced/cgfx_interfaces/layers.cgfx": "interface declarations and parameters",
     "OpenGL/advanced/gs_interp_quad/gs_interp_quad.cgfx": "geometry programs (LINE_ADJ ...)",
     "OpenGL/advanced/gs_md2render/gs_md2shadow.cgfx": "geometry programs (AttribArray<T>)",
     "OpenGL/advanced/gs_quadnormal/gs_quadnormal.cgfx": "geometry programs (TRIANGLE ...)",
