@@ -121,6 +121,13 @@ class Parser:
         if data.get("format") != FORMAT:
             raise ValueError("tables of another format")
         self._scanner = re.compile(data["pattern"], data["flags"])
+        self._fast = _fast_scanner(data["pattern"], data["flags"], data["ignore"])
+        groups = dict(_groups(data["pattern"]) or ())
+        blanks = [groups[n] for n in data["ignore"] if n in groups]
+        self._blank = re.compile(f"(?:{blanks[0]})" if len(blanks) == 1 else "(?!)", data["flags"])
+        #: each word's terminal (before the keyword table and ``retype``), as the combined
+        #: pattern lexes it; filled as words are met (a grammar has a few hundred at most)
+        self._words: dict[str, str] = {}
         self._ignore: frozenset[str] = frozenset(data["ignore"])
         self._keywords: dict[str, dict[str, str]] = data["keywords"]
         self._terminals: Collection[str] = data["terminals"]
@@ -137,6 +144,13 @@ class Parser:
             size == 1 and keep == ((0, False, 0),) and not tail and expand1
             for _, _, size, keep, tail, expand1 in self._rules
         ]
+        # a rule that keeps every child as it is, with no placeholder, makes a tree of them
+        self._plain: list[bool] = [
+            keep == tuple((i, False, 0) for i in range(size))
+            and not tail
+            and not (expand1 and size == 1)
+            for _, _, size, keep, tail, expand1 in self._rules
+        ]
         self._start: int = data["start"]
         self._end: int = data["end"]
         self._retype = retype
@@ -144,6 +158,65 @@ class Parser:
 
     def tokens(self, text: str) -> list[Token]:
         """The tokens of ``text`` (ignored terminals dropped); raises ``LexError``."""
+        if self._fast is not None:
+            found = self._fast_tokens(text)
+            if found is not None:
+                return found
+        return self._slow_tokens(text)
+
+    def _fast_tokens(self, text: str) -> list[Token] | None:
+        """``_slow_tokens``'s tokens through ``_fast``, or None where the text has something
+        that pattern leaves to the combined one (a character no terminal starts with: a
+        lexical error, which ``_slow_tokens`` reports)."""
+        assert self._fast is not None
+        words = self._words
+        keywords = self._keywords
+        retype = self._retype
+        # a word's terminal after the keyword table and ``retype``, for this text (``retype``
+        # answers by the text's own type names)
+        seen: dict[str, str] = {}
+        new = str.__new__
+        out: list[Token] = []
+        append = out.append
+        for m in self._fast.finditer(text):
+            kind = m.lastgroup
+            value = m.group(kind)
+            if kind == "_W":
+                type_ = seen.get(value)
+                if type_ is None:
+                    type_ = words.get(value) or self._word(text, m.start(kind), value)
+                    if type_ is None:
+                        return None
+                    kw = keywords.get(type_)
+                    if kw is not None:
+                        type_ = kw.get(value, type_)
+                    if type_ == "NAME":
+                        type_ = retype(value) or type_
+                    seen[value] = type_
+            elif kind == "_X":
+                if m.end() == len(text) and self._blank.fullmatch(text, m.start()) is not None:
+                    break  # blanks at the end
+                return None
+            else:
+                type_ = kind
+            tok = new(Token, value)
+            tok.type = type_
+            tok.end_pos = end = m.end()
+            tok.start_pos = end - len(value)
+            append(tok)
+        return out
+
+    def _word(self, text: str, pos: int, word: str) -> str | None:
+        """The terminal the combined pattern lexes ``word`` at ``pos`` as, remembered; None
+        where it does not take the whole word as one token."""
+        m = self._scanner.match(text, pos)
+        if m is None or m.end() != pos + len(word) or m.lastgroup is None:
+            return None
+        self._words[word] = m.lastgroup
+        return m.lastgroup
+
+    def _slow_tokens(self, text: str) -> list[Token]:
+        """The tokens as the combined pattern finds them, one match at each offset."""
         match = self._scanner.match
         ignore = self._ignore
         keywords = self._keywords
@@ -178,25 +251,30 @@ class Parser:
         states = self._states
         rules = self._rules
         links = self._links
+        plain = self._plain
         end_state = self._end
-        state_stack = [self._start]
+        state = self._start
+        state_stack = [state]
         value_stack: list[Any] = []
+        push_state = state_stack.append
+        push_value = value_stack.append
         for token in tokens:
-            is_end = token.type == "$END"
+            type_ = token.type
             while True:
-                row = states[state_stack[-1]]
-                action = row.get(token.type)
+                action = states[state].get(type_)
                 if action is None:
-                    expected = {s for s in row if s.isupper()}
-                    raise ParseError(token, expected)
+                    row = states[state]
+                    raise ParseError(token, {s for s in row if s.isupper()})
                 if action >= 0:
-                    state_stack.append(action)
-                    value_stack.append(token)
+                    push_state(action)
+                    push_value(token)
+                    state = action
                     break
                 rule = -action - 1
                 name, origin, size, keep, tail, expand1 = rules[rule]
                 if links[rule]:  # the value on the stack stays as it is
-                    del state_stack[-1]
+                    state = states[state_stack[-2]][origin]
+                    state_stack[-1] = state
                 else:
                     if size:
                         children = value_stack[-size:]
@@ -204,11 +282,70 @@ class Parser:
                         del value_stack[-size:]
                     else:
                         children = []
-                    value_stack.append(_reduce(name, children, keep, tail, expand1))
-                state_stack.append(states[state_stack[-1]][origin])
-                if is_end and state_stack[-1] == end_state:
+                    if plain[rule]:
+                        push_value(_tree(name, children, children))
+                    else:
+                        push_value(_reduce(name, children, keep, tail, expand1))
+                    state = states[state_stack[-1]][origin]
+                    push_state(state)
+                if state == end_state and type_ == "$END":
                     return value_stack[-1]
         raise AssertionError("the parse table never accepted")  # pragma: no cover
+
+#: the terminals that match whole words only (each followed by ``(?![A-Za-z0-9_])``, or
+#: ``NAME`` itself): ``_fast_scanner`` lexes a word once and asks the combined pattern which
+#: of them it is
+_WORD = "[A-Za-z_][A-Za-z0-9_]*"
+_WORD_END = "(?![A-Za-z0-9_])"
+
+
+def _groups(pattern: str) -> list[tuple[str, str]] | None:
+    """The combined pattern's alternatives, ``(?P<NAME>body)|...``, as (name, body); None
+    where the pattern is not of that shape."""
+    if not pattern.startswith("(?P<") or not pattern.endswith(")"):
+        return None
+    out = []
+    for part in pattern[4:-1].split(")|(?P<"):
+        name, sep, body = part.partition(">")
+        if not sep or not name.isidentifier():
+            return None
+        out.append((name, body))
+    if "|".join(f"(?P<{n}>{b})" for n, b in out) != pattern:
+        return None
+    for _, body in out:
+        try:
+            if re.compile(body).groupindex:
+                return None
+        except re.error:
+            return None
+    return out
+
+
+def _fast_scanner(pattern: str, flags: int, ignore: Collection[str]) -> re.Pattern[str] | None:
+    """A pattern that lexes as ``pattern`` does, faster: Lark's combined pattern tries the
+    keyword-like terminals (``BUILTIN_TYPE``, ``QUALIFIER``, ... each a whole word) before
+    ``NAME`` and every operator after them, so most tokens cost dozens of failed branches.
+    This one takes a word whole (``_W``; ``Parser._word`` asks the combined pattern once per
+    distinct word which terminal it is), then the other terminals in their order, each
+    after the blanks before it; a character none of them starts is ``_X`` (the text goes the
+    slow way, unless it is the blanks at the end).
+
+    It is the same lexer where no terminal but the whole-word ones and ``NAME`` can start
+    with a letter or ``_``, and no terminal but the ignored one can start with a blank;
+    ``tests/test_lalr.py`` compares the two over the corpus and generated soups of
+    terminals.  None where ``pattern`` is not of the shape Lark gives."""
+    groups = _groups(pattern)
+    if groups is None:
+        return None
+    wordy = {n for n, b in groups if n == "NAME" or b.endswith(_WORD_END) or
+             b.endswith(_WORD_END + ")")}
+    blanks = [b for n, b in groups if n in ignore]
+    if "NAME" not in wordy or len(blanks) != 1:
+        return None
+    rest = [f"(?P<{n}>{b})" for n, b in groups if n not in wordy and n not in ignore]
+    # blanks before a token are part of its match (half the matches were blanks)
+    alternatives = "|".join([f"(?P<_W>{_WORD})", *rest, r"(?P<_X>[\s\S])"])
+    return re.compile(f"(?:{blanks[0]})?(?:{alternatives})", flags)
 
 
 def _reduce(
@@ -232,31 +369,64 @@ def _reduce(
             kept.append(children[i])
     if tail:
         kept += [None] * tail
-    res = kept[0] if expand1 and len(kept) == 1 else Tree(name, kept)
-    if type(res) is Tree:
-        meta = res.meta
-        for c in children:  # the first child with a position, filtered tokens included
-            if type(c) is Token:
-                start = c.start_pos
-                break
-            if type(c) is Tree and not c.meta.empty:
-                start = c.meta.cstart
-                break
-        else:
-            return res
-        for c in reversed(children):
-            if type(c) is Token:
-                stop = c.end_pos
-                break
-            if type(c) is Tree and not c.meta.empty:
-                stop = c.meta.cend
-                break
-        if meta.start_pos is None:
-            meta.start_pos = start
-            meta.empty = False
-        if meta.end_pos is None:
-            meta.end_pos = stop
-            meta.empty = False
-        meta.cstart = start
-        meta.cend = stop
+    if not (expand1 and len(kept) == 1):
+        return _tree(name, kept, children)
+    res = kept[0]
+    if type(res) is Tree:  # an inlined tree keeps its offsets; its container's are these
+        span = _extent(children)
+        if span is not None:
+            meta = res.meta
+            if meta.start_pos is None:
+                meta.start_pos = span[0]
+                meta.empty = False
+            if meta.end_pos is None:
+                meta.end_pos = span[1]
+                meta.empty = False
+            meta.cstart, meta.cend = span
     return res
+
+
+def _tree(name: str, kept: list[Any], children: list[Any]) -> Tree:
+    """A new tree of ``kept``, placed where the first and the last of ``children`` (the
+    reduced symbols, filtered tokens included) with a position are."""
+    tree = Tree(name, kept)
+    for c in children:  # the first child with a position
+        if type(c) is Token:
+            start = c.start_pos
+            break
+        if type(c) is Tree and not c.meta.empty:
+            start = c.meta.cstart
+            break
+    else:
+        return tree
+    for c in reversed(children):
+        if type(c) is Token:
+            stop = c.end_pos
+            break
+        if type(c) is Tree and not c.meta.empty:
+            stop = c.meta.cend
+            break
+    meta = tree.meta
+    meta.empty = False
+    meta.start_pos = meta.cstart = start
+    meta.end_pos = meta.cend = stop
+    return tree
+
+
+def _extent(children: list[Any]) -> tuple[int, int] | None:
+    """Where the first and the last of ``children`` with a position start and end."""
+    for c in children:
+        if type(c) is Token:
+            start = c.start_pos
+            break
+        if type(c) is Tree and not c.meta.empty:
+            start = c.meta.cstart
+            break
+    else:
+        return None
+    for c in reversed(children):
+        if type(c) is Token:
+            return start, c.end_pos
+        if type(c) is Tree and not c.meta.empty:
+            return start, c.meta.cend
+    raise AssertionError("a child with a position has none")  # pragma: no cover

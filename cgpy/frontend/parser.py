@@ -203,9 +203,13 @@ def expected_suffix(words: list[str]) -> str:
 
 
 def _span(pre: PreprocessedText, meta) -> Span:
-    if getattr(meta, "empty", True):
+    if meta.empty:
         return Span(pre.main_file, 1, 1)
     return pre.span_at(meta.start_pos, meta.end_pos)
+
+
+#: ``_Builder._methods``' mark for a tree name not looked up yet
+_UNSET = object()
 
 
 def _tspan(pre: PreprocessedText, tok) -> Span:
@@ -236,6 +240,8 @@ class _Builder:
         self.pre = pre
         self._built: dict[int, object] = {}  # id(lark node) -> its syntax node
         self._effect_values: list[ast.Expr] = []
+        #: each tree name's ``b_`` method, or None where it has none
+        self._methods: dict[str, Any] = {}
 
     def transform(self, tree) -> ast.TranslationUnit:
         self._build_bottom_up(tree)
@@ -257,22 +263,31 @@ class _Builder:
         from cgpy.frontend.lalr import Tree
 
         built = self._built
+        pre = self.pre
+        methods = self._methods
         stack = [(tree, False, 0)]
+        pop = stack.pop
+        push = stack.append
         while stack:
-            node, children_done, level = stack.pop()
-            method = getattr(self, f"b_{node.data}", None) if node is not tree else None
+            node, children_done, level = pop()
+            data = node.data
+            method = methods.get(data, _UNSET)
+            if method is _UNSET:
+                method = methods[data] = getattr(self, f"b_{data}", None)
+            if node is tree:
+                method = None
             if children_done:
                 if method is not None:
-                    built[id(node)] = method(node, _span(self.pre, node.meta))
+                    built[id(node)] = method(node, _span(pre, node.meta))
                 continue
             if method is not None:
                 level += 1
                 if level > MAX_NESTING:
-                    raise TooDeep(_span(self.pre, node.meta))
-            stack.append((node, True, level))
+                    raise TooDeep(_span(pre, node.meta))
+            push((node, True, level))
             for child in node.children:
-                if isinstance(child, Tree):
-                    stack.append((child, False, level))
+                if type(child) is Tree:
+                    push((child, False, level))
 
     def build(self, node):
         from cgpy.frontend.lalr import Token
@@ -295,12 +310,12 @@ class _Builder:
     def _tokens(self, node, type_: str):
         from cgpy.frontend.lalr import Token
 
-        return [c for c in node.children if isinstance(c, Token) and c.type == type_]
+        return [c for c in node.children if type(c) is Token and c.type == type_]
 
     def _trees(self, node, data: str):
         from cgpy.frontend.lalr import Tree
 
-        return [c for c in node.children if isinstance(c, Tree) and c.data == data]
+        return [c for c in node.children if type(c) is Tree and c.data == data]
 
     def _one(self, node, data: str):
         found = self._trees(node, data)

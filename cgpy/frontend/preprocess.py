@@ -49,9 +49,30 @@ class PreprocessedText:
     _origins: list[tuple[str, int, int]] = field(default_factory=list)
 
     def span_at(self, offset: int, end_offset: int | None = None) -> Span:
-        file, line, col = self._origin(offset)
+        offsets = self._offsets
+        if not offsets:  # as ``_origin``
+            file, line, col = self.main_file, 1, 1
+            if end_offset is not None and end_offset > offset:
+                return Span(file, line, col, line, col + 1)
+            return Span(file, line, col)
+        i = bisect.bisect_right(offsets, offset) - 1
+        if i < 0:
+            file, line, col = self._origins[0]
+        else:
+            file, line, col = self._origins[i]
+            col += offset - offsets[i]
         if end_offset is not None and end_offset > offset:
-            efile, eline, ecol = self._origin(end_offset - 1)
+            last = end_offset - 1
+            # the end is most often in the same token as the start, or the next few
+            j = i if i >= 0 else 0
+            n = len(offsets)
+            if j + 1 < n and offsets[j + 1] <= last:
+                j = bisect.bisect_right(offsets, last, j + 1) - 1
+            if last < offsets[j]:  # before the first token (i < 0)
+                efile, eline, ecol = self._origins[0]
+            else:
+                efile, eline, ecol = self._origins[j]
+                ecol += last - offsets[j]
             if efile == file and eline >= line:
                 return Span(file, line, col, eline, ecol + 1)
         return Span(file, line, col)
