@@ -12,13 +12,30 @@ from pathlib import Path
 from cgpy.core.dataclass import dataclass, field
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, init=False)
 class Span:
     file: str
     line: int
     col: int
     end_line: int | None = None
     end_col: int | None = None
+
+    def __init__(
+        self,
+        file: str,
+        line: int,
+        col: int,
+        end_line: int | None = None,
+        end_col: int | None = None,
+    ) -> None:
+        # a frozen dataclass's own __init__ sets each field through object.__setattr__, 2-3x
+        # the time of this; a compile makes a span for every syntax node and diagnostic
+        fields = self.__dict__
+        fields["file"] = file
+        fields["line"] = line
+        fields["col"] = col
+        fields["end_line"] = end_line
+        fields["end_col"] = end_col
 
     def __str__(self) -> str:
         return f"{self.file}:{self.line}:{self.col}"

@@ -151,6 +151,10 @@ class Parser:
             and not (expand1 and size == 1)
             for _, _, size, keep, tail, expand1 in self._rules
         ]
+        #: (state under the top, top state, next terminal) -> the top state after the unit
+        #: reductions (``_links``) that follow one another there: an expression's operand
+        #: climbs the whole precedence chain one link at a time, the same way each time
+        self._chains: dict[tuple[int, int, str], int] = {}
         self._start: int = data["start"]
         self._end: int = data["end"]
         self._retype = retype
@@ -163,6 +167,19 @@ class Parser:
             if found is not None:
                 return found
         return self._slow_tokens(text)
+
+    def _chain(self, below: int, state: int, type_: str) -> int:
+        """The top state once the unit reductions ahead of ``type_`` are done, from ``state``
+        over ``below`` (a unit reduction replaces the top state by ``below``'s goto)."""
+        states = self._states
+        while True:
+            action = states[state].get(type_)
+            if action is None or action >= 0:
+                return state
+            rule = -action - 1
+            if not self._links[rule]:
+                return state
+            state = states[below][self._rules[rule][1]]
 
     def _fast_tokens(self, text: str) -> list[Token] | None:
         """``_slow_tokens``'s tokens through ``_fast``, or None where the text has something
@@ -252,6 +269,7 @@ class Parser:
         rules = self._rules
         links = self._links
         plain = self._plain
+        chains = self._chains
         end_state = self._end
         state = self._start
         state_stack = [state]
@@ -273,7 +291,15 @@ class Parser:
                 rule = -action - 1
                 name, origin, size, keep, tail, expand1 = rules[rule]
                 if links[rule]:  # the value on the stack stays as it is
-                    state = states[state_stack[-2]][origin]
+                    below = state_stack[-2]
+                    key = (below, state, type_)
+                    after = chains.get(key)
+                    if after is None:
+                        after = states[below][origin]
+                        if type_ != "$END":  # (the end is checked after each reduction)
+                            after = self._chain(below, after, type_)
+                            chains[key] = after
+                    state = after
                     state_stack[-1] = state
                 else:
                     if size:
@@ -337,8 +363,9 @@ def _fast_scanner(pattern: str, flags: int, ignore: Collection[str]) -> re.Patte
     groups = _groups(pattern)
     if groups is None:
         return None
-    wordy = {n for n, b in groups if n == "NAME" or b.endswith(_WORD_END) or
-             b.endswith(_WORD_END + ")")}
+    wordy = {
+        n for n, b in groups if n == "NAME" or b.endswith((_WORD_END, _WORD_END + ")"))
+    }
     blanks = [b for n, b in groups if n in ignore]
     if "NAME" not in wordy or len(blanks) != 1:
         return None

@@ -1,0 +1,160 @@
+"""The fast lexer of cgpy/frontend/lalr.py (``Parser._fast_tokens``) against the combined pattern.
+
+``_fast_scanner`` reorders Lark's terminals (a word whole first, typed once by the combined
+pattern; blanks folded into the next match); it must give the tokens, types and offsets that one
+match of the combined pattern at each offset gives (``_slow_tokens``), and the same lexical
+error where there is one.  Compared over the lab and a slice of the toolkit (all of the toolkit
+and of libretro's common-shaders in the slow run), fuzz mutants and generated soups of terminal
+fragments; the whole parse is compared with Lark's in tests/test_lalr.py.
+"""
+
+from __future__ import annotations
+
+import os
+import random
+import subprocess
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from cgpy.core.diagnostics import DiagnosticBag
+from cgpy.core.source import SourceRegistry
+from cgpy.frontend import lalr
+from cgpy.frontend import parser as P
+from cgpy.frontend.preprocess import preprocess
+
+ROOT = Path(__file__).resolve().parent.parent
+TOOLKIT = Path("/usr/share/doc/nvidia-cg-doc/examples")
+MIRROR = Path(os.environ.get("CGPY_LIBRETRO_MIRROR", "/work/.mirror/libretro+common-shaders/repo"))
+
+
+def _lexed(f: Any, text: str) -> Any:
+    try:
+        return [(t.type, str(t), t.start_pos, t.end_pos) for t in f(text)]
+    except lalr.LexError as e:
+        return ("LexError", e.pos_in_stream)
+
+
+def _agree(text: str) -> None:
+    parser = P._parser()
+    P._type_names.clear()
+    P._type_names.update(P.find_type_names(P._COMMENTLESS_STRINGS.sub('""', text)))
+    slow = _lexed(parser._slow_tokens, text)
+    assert parser._fast is not None
+    assert _lexed(parser.tokens, text) == slow, text[:200]
+
+
+def _preprocessed(text: str, name: str, defines: dict[str, str] | None = None) -> str:
+    diags = DiagnosticBag()
+    return preprocess(text, name, diags, SourceRegistry(), defines).text
+
+
+#: fragments of every terminal, and of what lies between them
+_SOUP = [
+    "float", "float4", "float4x4", "float5", "half3x", "sampler2D", "samplerCUBE", "sampler",
+    "int1", "bool", "true", "false", "truex", "in", "inout", "int", "out_", "uniform", "const",
+    "technique", "string", "pass", "struct", "return", "if", "else", "for", "x", "_", "S", "a1",
+    "0", "1", "12", "017", "089", "0x1F", "0Xg", "1u", "1U", "1.", ".5", "1.5", "1e3", "1E+3",
+    "1e", "1.5f", "2h", "3x", "4F", ".", "..", "e", "f", "\u0663", "\u0663.5",
+    "+", "-", "*", "/", "%", "=", "<", ">", "!", "&", "|", "^", "~", "?", ":", ",", ";",
+    "(", ")", "[", "]", "{", "}", "<<=", ">>=", "^^", "&&", "||", "++", "--", "->",
+    " ", "  ", "\t", "\n", "\r", "\x0c", "\r\n", "\u00a0", "\u2028",
+    '"', '"s"', '"a b"', "'", "@", "@@type@@", "#", "\\", "$", "`", "\u00e9", "caf\u00e9",
+]
+
+
+def test_the_fast_lexer_is_built_for_the_grammar():
+    assert P._parser()._fast is not None
+
+
+def test_generated_soups_lex_alike():
+    rng = random.Random(15)
+    for _ in range(3000):
+        parts = [rng.choice(_SOUP) for _ in range(rng.randint(0, 24))]
+        _agree("".join(parts))
+        _agree(" ".join(parts))
+
+
+def test_edge_cases_lex_alike():
+    for text in (
+        "",
+        " ",
+        " \n\t ",
+        "x",
+        "x ",
+        "x \u00a0",
+        "x\u00a0 ",
+        "x @",
+        "@",
+        '"unterminated',
+        "float4 main() : COLOR { return 1; }\n\n",
+        "struct S { float a; }; S f(S s) { return s; }",
+    ):
+        _agree(text)
+
+
+def test_a_words_type_follows_each_texts_type_names():
+    # the lexer remembers each word's terminal, not what ``retype`` made of it in one text
+    parser = P._parser()
+    for text, kind in (("struct S { float a; }; S f;", "TYPE_NAME"), ("float S;", "NAME")):
+        P._type_names.clear()
+        P._type_names.update(P.find_type_names(text))
+        assert {t.type for t in parser.tokens(text) if str(t) == "S"} == {kind}, text
+        _agree(text)
+
+
+def test_a_pattern_of_another_shape_is_lexed_the_slow_way():
+    assert lalr._groups("(?P<A>a)|b") is None
+    assert lalr._groups("(?P<A>(?P<B>a))") is None
+    assert lalr._fast_scanner("(?P<A>a)|(?P<B>b)", 0, ()) is None  # no NAME, no blanks
+    assert lalr._fast_scanner("nothing of Lark's", 0, ()) is None
+
+
+LAB = sorted((ROOT / "shaders_cg").rglob("*.cg"))
+SLICE = sorted(TOOLKIT.rglob("*.cg"))[::5] if TOOLKIT.is_dir() else []
+
+
+@pytest.mark.parametrize("path", LAB + SLICE, ids=lambda p: p.name)
+def test_corpus_files_lex_alike(path: Path):
+    text = path.read_text(errors="replace")
+    _agree(text)  # the source as written: comments, directives, strings
+    _agree(_preprocessed(text, str(path)))
+
+
+def test_fuzz_mutants_lex_alike():
+    from tests.fuzz.corpus import seeds
+    from tests.fuzz.mutate import mutant
+
+    found = seeds("toolkit")
+    if not found:
+        pytest.skip("no fuzz seeds (the Cg Toolkit examples are not installed)")
+    for i in range(300):
+        _agree(mutant(found, 15, i).data.decode("utf-8", errors="replace"))
+
+
+@pytest.mark.slow
+def test_the_whole_toolkit_lexes_alike():
+    if not TOOLKIT.is_dir():
+        pytest.skip("the Cg Toolkit examples are not installed")
+    for path in sorted(TOOLKIT.rglob("*.cg")):
+        text = path.read_text(errors="replace")
+        _agree(text)
+        _agree(_preprocessed(text, str(path)))
+
+
+@pytest.mark.slow
+def test_libretro_lexes_alike(tmp_path: Path):
+    if not MIRROR.is_dir():
+        pytest.skip(f"libretro's common-shaders mirror is not at {MIRROR}")
+    archive = subprocess.run(
+        ["git", "--git-dir", str(MIRROR), "archive", "HEAD"], capture_output=True, check=True
+    ).stdout
+    (tmp_path / "a.tar").write_bytes(archive)
+    subprocess.run(["tar", "-xf", "a.tar"], cwd=tmp_path, check=True)
+    files = sorted(tmp_path.rglob("*.cg"))
+    assert len(files) > 500
+    for path in files:
+        text = path.read_text(errors="replace")
+        _agree(text)
+        _agree(_preprocessed(text, str(path), {"PARAMETER_UNIFORM": "1"}))
