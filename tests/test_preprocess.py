@@ -190,3 +190,14 @@ def test_the_fast_path_keeps_the_token_limit(monkeypatch: pytest.MonkeyPatch):
     monkeypatch.setattr(pp, "MAX_TOKENS", 5)
     fast, slow = _both_paths("a b c d e f g h\n", "t.cg", monkeypatch)
     assert fast == slow and [c for c, _, _ in fast[3]] == ["E0006"]
+
+
+@pytest.mark.parametrize(
+    "name", ["", "t.cg", "<input>", "sub/../t.cg", "./t.cg", "/abs/t.cg", "../up.cg", "a b.cg"]
+)
+def test_the_fast_path_names_files_as_pcpp(name: str, monkeypatch: pytest.MonkeyPatch):
+    # the one-pass output (plain.plain_output) is taken only where the tokens' file is the
+    # file named; either way the result is pcpp's
+    text = "float4 main() : COLOR {\n  /* a\n b */ return 1; // c\n}  \n\tfloat x;"
+    fast, slow = _both_paths(text, name, monkeypatch)
+    assert fast == slow and fast[1], name

@@ -17,6 +17,7 @@ so ``plain_tokens`` makes those tokens itself, where it can be sure that they ar
 * no macro is defined from outside (``-D``).
 
 Anything else goes through pcpp (``plain_tokens`` returns None where it meets such a character).
+``plain_output`` is what ``preprocess`` makes of those tokens, made in the same pass.
 Each token has what ``preprocess`` reads of pcpp's: its type (blanks are told apart, the rest
 is ``CPP_TOKEN``), value, line number and ``lexpos``, which, as pcpp's, counts in the text with
 each line's trailing blanks removed.  ``tests/test_preprocess.py`` compares the two paths
@@ -110,3 +111,81 @@ def plain_tokens(text: str, source: str) -> list[PlainToken] | None:
         last = out[-1]
         out.append(PlainToken("CPP_WS", "\n", last.lineno, last.lexpos, source))
     return out
+
+
+class PlainOutput:
+    """What ``preprocess`` makes of ``plain_tokens``' tokens: the output text, each token's
+    offset in it and origin (file, line, column), how many tokens pcpp would have given
+    (blanks counted, for the token limit) and the line of the first that is not a blank."""
+
+    __slots__ = ("text", "offsets", "origins", "count", "first_line")
+
+    def __init__(
+        self,
+        text: str,
+        offsets: list[int],
+        origins: list[tuple[str, int, int]],
+        count: int,
+        first_line: int | None,
+    ):
+        self.text = text
+        self.offsets = offsets
+        self.origins = origins
+        self.count = count
+        self.first_line = first_line
+
+
+def plain_output(text: str, shown: str) -> PlainOutput | None:
+    """``plain_tokens(text, ...)`` run through ``preprocess``'s loop in one pass, without a
+    token object each (a blank becomes one space or its newline, each token keeps its place;
+    tokens are never apart without a blank between them, so no space is ever added); the
+    origins name the file ``shown``.  None where ``plain_tokens`` gives None.
+    ``tests/test_preprocess.py`` compares the result with pcpp's."""
+    lexed = "\n".join(line.rstrip() for line in text.splitlines())
+    parts: list[str] = []
+    offsets: list[int] = []
+    origins: list[tuple[str, int, int]] = []
+    pos = 0
+    lineno = 1
+    line_start = 0  # where the line of ``lineno`` starts in ``lexed``: columns count from it
+    count = 0
+    first_line: int | None = None
+    open_line = False  # as plain_tokens'
+    for m in _TOKEN.finditer(lexed):
+        kind = m.lastgroup
+        count += 1
+        open_line = True
+        if kind == "ws":
+            if m.group() == "\n":
+                parts.append("\n")
+                lineno += 1
+                line_start = m.end()
+                open_line = False
+            else:
+                parts.append(" ")
+            pos += 1
+        elif kind == "block":
+            parts.append(" ")
+            pos += 1
+            value = m.group()
+            newlines = value.count("\n")
+            if newlines:
+                lineno += newlines
+                line_start = m.start() + value.rindex("\n") + 1
+        elif kind == "line":
+            parts.append("\n")
+            pos += 1
+        elif kind == "other":
+            return None
+        else:
+            value = m.group()
+            if first_line is None:
+                first_line = lineno
+            offsets.append(pos)
+            origins.append((shown, lineno, m.start() - line_start + 1))
+            parts.append(value)
+            pos += len(value)
+    if open_line:  # pcpp ends the last line with a newline where the text does not
+        count += 1
+        parts.append("\n")
+    return PlainOutput("".join(parts), offsets, origins, count, first_line)

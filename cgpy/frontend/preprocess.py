@@ -29,7 +29,7 @@ from cgpy.core.dataclass import dataclass, field
 from cgpy.core.diagnostics import DiagnosticBag
 from cgpy.core.source import SourceFile, SourceRegistry, Span
 from cgpy.frontend.limits import MAX_INCLUDE_DEPTH, MAX_INCLUDES, MAX_SOURCE_BYTES, MAX_TOKENS
-from cgpy.frontend.plain import is_plain, pcpp_source_name, plain_tokens
+from cgpy.frontend.plain import is_plain, pcpp_source_name, plain_output, plain_tokens
 from cgpy.frontend.pragmas import PragmaParameter, is_parameter_pragma, parse_parameter
 from cgpy.frontend.reading import SourceTooLarge, read_source, strip_bom, unix_newlines
 
@@ -337,6 +337,19 @@ def preprocess(
     text = unix_newlines(strip_bom(text))
     line_directives: dict[str, list[tuple[int, int, str]]] = {}
     file_texts: dict[str, str] = {name: text, "\0main": name}
+    if is_plain(text, defines):
+        raw = pcpp_source_name(name)
+        out = plain_output(text, name) if _Names(file_texts)(raw) == name else None
+        if out is not None:  # nothing to preprocess, and the tokens' file is the one named
+            sources.add(SourceFile(name, text))
+            if out.count > MAX_TOKENS:  # as below
+                site = Span(raw, out.first_line, 1) if out.first_line else Span("<input>", 1, 1)
+                diags.error("E0006", f"a macro expands to more than {MAX_TOKENS} tokens", site)
+                return PreprocessedText("", name)
+            result = PreprocessedText(out.text, name)
+            result._offsets = out.offsets
+            result._origins = out.origins
+            return result
     plain = plain_tokens(text, pcpp_source_name(name)) if is_plain(text, defines) else None
     if plain is not None:  # nothing to preprocess: pcpp's tokens without pcpp
         sources.add(SourceFile(name, text))
@@ -369,7 +382,8 @@ def preprocess(
     pos = 0
     prev = None  # the previous emitted non-whitespace token
     lines = _Lines(file_texts)
-    column = lines.column
+    starts_of: str | None = None
+    starts: list[int] = []
     names = _Names(file_texts)
     plain_end: tuple[str, int, int] | None = None  # (source, line, end lexpos) of the last
     # token not from a macro expansion: an expansion's tokens map to the text after it
@@ -433,7 +447,10 @@ def preprocess(
             origin = _expansion_origin(source, line, plain_end, lines)
         else:
             lexpos = int(tok.lexpos)
-            origin = (source, line, column(source, lexpos))
+            if source is not starts_of:  # the line starts of the file the last token was in
+                starts_of = source
+                starts = lines.starts(source)
+            origin = (source, line, lexpos - starts[bisect.bisect_right(starts, lexpos) - 1] + 1)
             plain_end = (raw, line, lexpos + len(value))
         if line_directives:
             origin = _apply_line_directives(origin, line_directives)
@@ -598,11 +615,11 @@ def _same_file(a: str, b: str) -> bool:
 
 
 def _needs_space(prev, tok) -> bool:
-    if (
+    a, b = prev.value[-1:], tok.value[:1]
+    if not ((a in _WORD and b in _WORD) or (a in _OPS and b in _OPS)):
+        return False  # nothing to keep apart (asked first: it is the cheap question)
+    return not (
         str(prev.source) == str(tok.source)
         and int(prev.lexpos) + len(prev.value) == int(tok.lexpos)
         and bool(getattr(prev, "expanded_from", None)) == bool(getattr(tok, "expanded_from", None))
-    ):
-        return False
-    a, b = prev.value[-1:], tok.value[:1]
-    return (a in _WORD and b in _WORD) or (a in _OPS and b in _OPS)
+    )
