@@ -19,6 +19,7 @@ from typing import Any
 from cgpy.core.diagnostics import DiagnosticBag
 from cgpy.core.source import Span
 from cgpy.frontend import ast
+from cgpy.frontend.lalr import Token, Tree
 from cgpy.frontend.limits import MAX_NESTING
 from cgpy.frontend.preprocess import PreprocessedText
 
@@ -260,8 +261,6 @@ class _Builder:
         built nodes is counted on the way down; the first node past ``MAX_NESTING`` levels is
         ``TooDeep`` (so the error points where the nesting goes past the limit).
         """
-        from cgpy.frontend.lalr import Tree
-
         built = self._built
         pre = self.pre
         methods = self._methods
@@ -290,8 +289,6 @@ class _Builder:
                     push((child, False, level))
 
     def build(self, node):
-        from cgpy.frontend.lalr import Token
-
         done = self._built.get(id(node))
         if done is not None:
             return done
@@ -308,13 +305,9 @@ class _Builder:
     # --------------------------------------------------------------------- helpers
 
     def _tokens(self, node, type_: str):
-        from cgpy.frontend.lalr import Token
-
         return [c for c in node.children if type(c) is Token and c.type == type_]
 
     def _trees(self, node, data: str):
-        from cgpy.frontend.lalr import Tree
-
         return [c for c in node.children if type(c) is Tree and c.data == data]
 
     def _one(self, node, data: str):
@@ -322,8 +315,6 @@ class _Builder:
         return found[0] if found else None
 
     def _type(self, node) -> ast.TypeRef:
-        from cgpy.frontend.lalr import Tree
-
         for c in node.children:
             if isinstance(c, Tree) and c.data in ("builtin_type", "named_type"):
                 return ast.TypeRef(_span(self.pre, c.meta), str(c.children[0]))
@@ -528,8 +519,6 @@ class _Builder:
         )
 
     def _initializer_of(self, node):
-        from cgpy.frontend.lalr import Tree
-
         for c in node.children:
             if isinstance(c, Tree) and c.data in _INITIALIZERS:
                 return c
