@@ -12,7 +12,7 @@ from pathlib import Path
 from cgpy.core.dataclass import dataclass, field
 
 
-@dataclass(frozen=True, init=False)
+@dataclass(frozen=True)
 class Span:
     file: str
     line: int
@@ -28,8 +28,9 @@ class Span:
         end_line: int | None = None,
         end_col: int | None = None,
     ) -> None:
-        # a frozen dataclass's own __init__ sets each field through object.__setattr__, 2-3x
-        # the time of this; a compile makes a span for every syntax node and diagnostic
+        # written here, so the decorator keeps it: a frozen dataclass's generated __init__ sets
+        # each field through object.__setattr__, 2-3x the time of this, and a compile makes a
+        # span for every syntax node and diagnostic
         fields = self.__dict__
         fields["file"] = file
         fields["line"] = line

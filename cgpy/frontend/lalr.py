@@ -120,11 +120,18 @@ class Parser:
     ) -> None:
         if data.get("format") != FORMAT:
             raise ValueError("tables of another format")
-        self._scanner = re.compile(data["pattern"], data["flags"])
-        self._fast = _fast_scanner(data["pattern"], data["flags"], data["ignore"])
-        groups = dict(_groups(data["pattern"]) or ())
-        blanks = [groups[n] for n in data["ignore"] if n in groups]
-        self._blank = re.compile(f"(?:{blanks[0]})" if len(blanks) == 1 else "(?!)", data["flags"])
+        self._pattern: str = data["pattern"]
+        self._flags: int = data["flags"]
+        self._combined: re.Pattern[str] | None = None  # made when first needed (``_scanner``)
+        groups = _groups(self._pattern) or []
+        self._fast = _fast_scanner(self._pattern, self._flags, data["ignore"])
+        blanks = [b for n, b in groups if n in data["ignore"]]
+        self._blank = re.compile(f"(?:{blanks[0]})" if len(blanks) == 1 else "(?!)", self._flags)
+        # the whole-word terminals alone, in their order, for ``_word``: at a word's start no
+        # other terminal can match (``_fast_scanner``'s condition), so they answer as the
+        # combined pattern does, and this pattern costs a fraction of that one to compile
+        wordy = [f"(?P<{n}>{b})" for n, b in groups if n in _wordy(groups)]
+        self._words_pattern = re.compile("|".join(wordy), self._flags) if wordy else None
         #: each word's terminal (before the keyword table and ``retype``), as the combined
         #: pattern lexes it; filled as words are met (a grammar has a few hundred at most)
         self._words: dict[str, str] = {}
@@ -159,6 +166,14 @@ class Parser:
         self._end: int = data["end"]
         self._retype = retype
         self._refine = refine
+
+    @property
+    def _scanner(self) -> re.Pattern[str]:
+        """Lark's combined pattern (compiled when first asked for: a text that lexes the fast
+        way never needs it)."""
+        if self._combined is None:
+            self._combined = re.compile(self._pattern, self._flags)
+        return self._combined
 
     def tokens(self, text: str) -> list[Token]:
         """The tokens of ``text`` (ignored terminals dropped); raises ``LexError``."""
@@ -226,7 +241,8 @@ class Parser:
     def _word(self, text: str, pos: int, word: str) -> str | None:
         """The terminal the combined pattern lexes ``word`` at ``pos`` as, remembered; None
         where it does not take the whole word as one token."""
-        m = self._scanner.match(text, pos)
+        assert self._words_pattern is not None
+        m = self._words_pattern.match(text, pos)
         if m is None or m.end() != pos + len(word) or m.lastgroup is None:
             return None
         self._words[word] = m.lastgroup
@@ -319,8 +335,8 @@ class Parser:
         raise AssertionError("the parse table never accepted")  # pragma: no cover
 
 #: the terminals that match whole words only (each followed by ``(?![A-Za-z0-9_])``, or
-#: ``NAME`` itself): ``_fast_scanner`` lexes a word once and asks the combined pattern which
-#: of them it is
+#: ``NAME`` itself): ``_fast_scanner`` lexes a word whole and ``Parser._word`` asks them, in
+#: their order, which of them it is
 _WORD = "[A-Za-z_][A-Za-z0-9_]*"
 _WORD_END = "(?![A-Za-z0-9_])"
 
@@ -336,36 +352,33 @@ def _groups(pattern: str) -> list[tuple[str, str]] | None:
         if not sep or not name.isidentifier():
             return None
         out.append((name, body))
-    if "|".join(f"(?P<{n}>{b})" for n, b in out) != pattern:
+    if "|".join(f"(?P<{n}>{b})" for n, b in out) != pattern or any("(?P<" in b for _, b in out):
         return None
-    for _, body in out:
-        try:
-            if re.compile(body).groupindex:
-                return None
-        except re.error:
-            return None
     return out
+
+
+def _wordy(groups: list[tuple[str, str]]) -> set[str]:
+    """The whole-word terminals among ``groups``, and ``NAME``."""
+    return {n for n, b in groups if n == "NAME" or b.endswith((_WORD_END, _WORD_END + ")"))}
 
 
 def _fast_scanner(pattern: str, flags: int, ignore: Collection[str]) -> re.Pattern[str] | None:
     """A pattern that lexes as ``pattern`` does, faster: Lark's combined pattern tries the
     keyword-like terminals (``BUILTIN_TYPE``, ``QUALIFIER``, ... each a whole word) before
     ``NAME`` and every operator after them, so most tokens cost dozens of failed branches.
-    This one takes a word whole (``_W``; ``Parser._word`` asks the combined pattern once per
-    distinct word which terminal it is), then the other terminals in their order, each
+    This one takes a word whole (``_W``; ``Parser._word`` asks the whole-word terminals once
+    per distinct word which one it is), then the other terminals in their order, each
     after the blanks before it; a character none of them starts is ``_X`` (the text goes the
     slow way, unless it is the blanks at the end).
 
     It is the same lexer where no terminal but the whole-word ones and ``NAME`` can start
     with a letter or ``_``, and no terminal but the ignored one can start with a blank;
-    ``tests/test_lalr.py`` compares the two over the corpus and generated soups of
+    ``tests/test_fast_lexer.py`` compares the two over the corpus and generated soups of
     terminals.  None where ``pattern`` is not of the shape Lark gives."""
     groups = _groups(pattern)
     if groups is None:
         return None
-    wordy = {
-        n for n, b in groups if n == "NAME" or b.endswith((_WORD_END, _WORD_END + ")"))
-    }
+    wordy = _wordy(groups)
     blanks = [b for n, b in groups if n in ignore]
     if "NAME" not in wordy or len(blanks) != 1:
         return None
