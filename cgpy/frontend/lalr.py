@@ -211,8 +211,9 @@ class Parser:
         out: list[Token] = []
         append = out.append
         for m in self._fast.finditer(text):
-            kind = m.lastgroup
+            kind: str = m.lastgroup  # type: ignore[assignment]  # each alternative is a group
             value = m.group(kind)
+            type_: str | None
             if kind == "_W":
                 type_ = seen.get(value)
                 if type_ is None:
