@@ -20,6 +20,24 @@ class Span:
     end_line: int | None = None
     end_col: int | None = None
 
+    def __init__(
+        self,
+        file: str,
+        line: int,
+        col: int,
+        end_line: int | None = None,
+        end_col: int | None = None,
+    ) -> None:
+        # written here, so the decorator keeps it: a frozen dataclass's generated __init__ sets
+        # each field through object.__setattr__, 2-3x the time of this, and a compile makes a
+        # span for every syntax node and diagnostic
+        fields = self.__dict__
+        fields["file"] = file
+        fields["line"] = line
+        fields["col"] = col
+        fields["end_line"] = end_line
+        fields["end_col"] = end_col
+
     def __str__(self) -> str:
         return f"{self.file}:{self.line}:{self.col}"
 
