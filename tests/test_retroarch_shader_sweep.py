@@ -12,31 +12,17 @@ passes fails the test, to be taken off the list.
 
 from __future__ import annotations
 
-import importlib.util
-import sys
 from pathlib import Path
 
 import pytest
+from helpers.tool_script import load_tool
 
 from cgpy.oracle.cg_chain import unavailable_reason
 
-ROOT = Path(__file__).resolve().parents[1]
 CORPUS = Path.home() / ".cache" / "cgpy" / "common-shaders"
 
 
-def _sweep():  # noqa: ANN202 - the script's module
-    if "retroarch_shader_sweep" in sys.modules:
-        return sys.modules["retroarch_shader_sweep"]
-    script = ROOT / "tools" / "retroarch_shader_sweep.py"
-    spec = importlib.util.spec_from_file_location("retroarch_shader_sweep", script)
-    assert spec is not None and spec.loader is not None
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[spec.name] = module  # dataclasses look their module up
-    spec.loader.exec_module(module)
-    return module
-
-
-sweep = _sweep()
+sweep = load_tool("retroarch_shader_sweep")
 
 needs_corpus = pytest.mark.skipif(
     unavailable_reason() is not None or not (CORPUS / "stock.cg").is_file(),

@@ -335,6 +335,7 @@ class Parser:
                     return value_stack[-1]
         raise AssertionError("the parse table never accepted")  # pragma: no cover
 
+
 #: the terminals that match whole words only (each followed by ``(?![A-Za-z0-9_])``, or
 #: ``NAME`` itself): ``_fast_scanner`` lexes a word whole and ``Parser._word`` asks them, in
 #: their order, which of them it is
@@ -431,22 +432,10 @@ def _tree(name: str, kept: list[Any], children: list[Any]) -> Tree:
     """A new tree of ``kept``, placed where the first and the last of ``children`` (the
     reduced symbols, filtered tokens included) with a position are."""
     tree = Tree(name, kept)
-    for c in children:  # the first child with a position
-        if type(c) is Token:
-            start = c.start_pos
-            break
-        if type(c) is Tree and not c.meta.empty:
-            start = c.meta.cstart
-            break
-    else:
+    span = _extent(children)
+    if span is None:
         return tree
-    for c in reversed(children):
-        if type(c) is Token:
-            stop = c.end_pos
-            break
-        if type(c) is Tree and not c.meta.empty:
-            stop = c.meta.cend
-            break
+    start, stop = span
     meta = tree.meta
     meta.empty = False
     meta.start_pos = meta.cstart = start

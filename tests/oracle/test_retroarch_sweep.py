@@ -11,30 +11,18 @@ the pixels, except the known differences listed here with what causes them.
 
 from __future__ import annotations
 
-import importlib.util
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
+from helpers.tool_script import load_tool
 
 from cgpy.oracle.cg_chain import unavailable_reason
 
-ROOT = Path(__file__).resolve().parents[2]
 CORPUS = Path.home() / ".cache" / "cgpy" / "common-shaders"
 
 
-def _sweep():  # noqa: ANN202 - the script's module
-    script = ROOT / "tools" / "retroarch_sweep.py"
-    spec = importlib.util.spec_from_file_location("retroarch_sweep", script)
-    assert spec is not None and spec.loader is not None
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[spec.name] = module  # dataclasses look their module up
-    spec.loader.exec_module(module)
-    return module
-
-
-sweep = _sweep()
+sweep = load_tool("retroarch_sweep")
 
 needs_corpus = pytest.mark.skipif(
     unavailable_reason() is not None or not (CORPUS / "stock.cg").is_file(),
@@ -52,9 +40,11 @@ REJECTED = {
 
 #: presets where cgpy and the judge are known to differ today, and why (docs/retroarch.md,
 #: "What the judge found"); a preset listed here that matches fails, to be taken off the list
-_DIVISION = ("arbfp1 has no division: cgc writes x / y as x * RCP(y) (its glslf profile keeps "
-             "the division, as cgpy computes it), which moves guest(r)'s 0.999 / texture_size "
-             "tap grid by an ulp")
+_DIVISION = (
+    "arbfp1 has no division: cgc writes x / y as x * RCP(y) (its glslf profile keeps "
+    "the division, as cgpy computes it), which moves guest(r)'s 0.999 / texture_size "
+    "tap grid by an ulp"
+)
 KNOWN_DIFFERENCES: dict[str, str] = {
     "windowed/lanczos12.cgp": f"{_DIVISION}: the top tap coord0 - ps lands a hair below t = 0 "
     "(the border) in the judge, a hair above in cgpy",
