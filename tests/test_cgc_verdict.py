@@ -526,6 +526,14 @@ CASES = [
         False,
         "E1034",
     ),
+    # a name after a struct's colon that is declared only further down is an old connector to
+    # cgc (warning C7017), not the interface: the struct is plain
+    Case(
+        "struct-colon-name-declared-later",
+        "struct S : I { float f() { return 1; } };\ninterface I { float f(); };\n"
+        "float4 main(float4 p : POSITION) : POSITION { S s; return p * s.f(); }\n",
+        True,
+    ),
     Case(
         "loop-variable-shadows-parameter",
         "float helper(float a) { for (int a = 0; a < 2; a++) {} return a; }\n" + CALLS_HELPER,

@@ -644,6 +644,10 @@ TABLE = (
     Code("W1201", W, "a sampler_state state the Cg runtime does not register: it ignores it "
          "(a pass state of that kind is E1200)",
          "cgpy inspect e.cgfx  # sampler2D s = sampler_state { Blurriness = 3; };", "cmd"),
+    Code("W1400", W, "a struct whose name after the colon is not declared before it (an old "
+         "Cg connector: cgc C7017); it implements no interface",
+         "struct S : I { float a; };\ninterface I { float f(); };\n"
+         "float4 main(uniform S s) : COLOR { return s.a; }"),
     Code("W2006", W, "a vertex program that never writes POSITION (glslv accepts it, arbvp1 "
          "does not)",
          "void main(float4 p : POSITION, out float4 c : COLOR0) { c = p; }", stage="vertex"),

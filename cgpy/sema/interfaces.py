@@ -182,6 +182,16 @@ def declare_methods(c: Checker, decl: ast.StructDecl, st: StructType) -> None:
     if decl.interface is None:
         return
     iface = objects.interfaces.get(decl.interface.name)
+    if iface is None and decl.interface.name not in c.types:
+        # a name that is no type yet (an interface declared further down) is an old Cg
+        # "connector" to cgc: it warns (C7017) and the struct is a plain one
+        c.diags.warning(
+            "W1400",
+            f"use of connectors such as '{decl.interface.name}' is deprecated (cgc C7017); "
+            "the struct implements no interface",
+            decl.interface.span,
+        )
+        return
     if iface is None:
         c.diags.error("E1403", f"'{decl.interface.name}' is not an interface", decl.interface.span)
         return
