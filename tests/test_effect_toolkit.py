@@ -34,7 +34,8 @@ TOOLKIT_EFFECTS = [k for k in EFFECTS if not k.startswith("cases/")]
 RUNTIME_CODES = {"C8001": {"E1200"}, "C1008": {"E1204", "E1209", "E1001"},
                  "C1056": {"E1201", "E1203"}, "C1068": {"E1202"}, "C5222": {"E1208"},
                  "C1060": {"E0201", "E0202", "E1002"},
-                 "C1104": {"E1210"}, "C0000": {"E0013"}, "C9999": {"E1201", "E3400"},
+                 "C1104": {"E1210"}, "C1103": {"E1211"}, "C0000": {"E0013"},
+                 "C9999": {"E1201", "E3400"},
                  "C1102": {"E1406"}}  # fmt: skip
 
 #: files cgpy cannot read yet, for language that other work brings (issue 11)

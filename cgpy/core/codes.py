@@ -303,6 +303,11 @@ TABLE = (
     Code("E1210", E, "a compile statement with more arguments than its entry has uniform "
          "parameters (the runtime's C1104)", _fx("FragmentProgram = compile arbfp1 main(1);"),
          "python"),
+    Code("E1211", E, "a compile statement with fewer arguments than its entry has uniform "
+         "parameters: each must be given, a state-bound one too (the runtime's C1103, which "
+         "fails the whole file)",
+         _fx("FragmentProgram = compile arbfp1 main();").replace(
+             "float4 main()", "float4 main(uniform float4 c)"), "python"),
     Code("E1300", E, "a sampler read that cannot be traced to one uniform (chosen at run time, "
          "or never assigned): GLSL has no sampler variables (cgc's arbfp1/gp4fp: C5208; its "
          "GLSL profiles write a sampler variable no GLSL compiler takes)",

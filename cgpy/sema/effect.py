@@ -263,12 +263,24 @@ class EffectBuilder:
 
     def _check_entry(self, c: ast.CompileValue) -> None:
         """The entry must be a function of the effect that takes the arguments as uniforms
-        (cgCreateEffect: C1008 for an unknown name, C1104 for too many arguments)."""
+        (cgCreateEffect: C1008 for an unknown name, C1104 for too many arguments, C1103 for
+        too few: the runtime fails the whole file for either)."""
         found = [f for f in self.functions if f.name == c.entry and f.body is not None]
         if not found:
             self.diags.error("E1209", f"'{c.entry}' is not a function of the effect", c.entry_span)
             return
-        most = max(sum("uniform" in p.qualifiers for p in f.params) for f in found)
+        counts = [sum("uniform" in p.qualifiers for p in f.params) for f in found]
+        most, fewest = max(counts), min(counts)
+        if len(c.args) < fewest:
+            self.diags.error(
+                "E1211",
+                f"{len(c.args)} argument" + ("" if len(c.args) == 1 else "s")
+                + f" for '{c.entry}', which has {fewest} uniform parameter"
+                + ("" if fewest == 1 else "s") + " (the runtime's C1103)",
+                c.entry_span,
+                "each of the entry's uniform parameters takes a compile statement's argument, "
+                "in order",
+            )
         if len(c.args) > most:
             self.diags.error(
                 "E1210",
