@@ -24,6 +24,26 @@ def test_object_and_function_macros_expand():
     assert not diags.items
 
 
+@pytest.mark.parametrize(
+    "define",
+    ["#define F(,)", "#define F(,){", "#define F(a,)", "#define F(,a)", "#define F(a b)",
+     "#define F(a", "#define F(...) 1", "#define F(a, ...) a"],
+)  # fmt: skip
+def test_a_malformed_macro_parameter_list_is_a_located_error(define: str):
+    """cgc: C0105 "Syntax error in #define" for each (it has no variadic macros either); pcpp
+    indexed the empty parameter of ``F(,)`` unchecked (an IndexError, found by the fuzzer)."""
+    _, diags = run("float a;\n" + define + "\nfloat b;\n")
+    errors = [d for d in diags.items if d.code == "E0001"]
+    assert errors and errors[0].span.line == 2, diags.items
+    assert "parameter list" in errors[0].message
+
+
+def test_well_formed_macro_parameter_lists_are_kept():
+    out, diags = run("#define F(a, b) a+b\n#define G() 2\n#define K (x)\nF(1,2) G() K\n")
+    assert not diags.items
+    assert out.text.split() == ["1+2", "2", "(x)"]
+
+
 def test_conditionals_and_defined():
     src = "#define A\n#if defined(A) && !defined(B)\nyes\n#elif 1\nno1\n#else\nno2\n#endif\n"
     src += "#ifndef B\nalso\n#endif\n#undef A\n#ifdef A\nnever\n#endif\n"

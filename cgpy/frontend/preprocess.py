@@ -107,6 +107,30 @@ def _unmatched_name(msg: str) -> str:
     return word if word in ("if", "ifdef", "ifndef", "elif", "else", "endif") else "if"
 
 
+def _bad_macro_parameters(toks: list[Any]) -> bool:
+    """Whether a ``#define``'s tokens give a function-like macro whose parameter list is not
+    names between commas: an empty one (``F(,)``, ``F(a,)``), an unclosed one, or ``...``
+    (cgc has no variadic macros: C0105 for all of them)."""
+    if len(toks) < 2 or toks[0].type != "CPP_ID" or toks[1].value != "(":
+        return False  # an object-like macro (a blank before ``(`` makes it one)
+    inside: list[Any] = []
+    for t in toks[2:]:
+        if t.value == ")":
+            break
+        if not (t.type == "CPP_WS" or t.value.isspace()):
+            inside.append(t)
+    else:
+        return True  # no closing parenthesis
+    if not inside:
+        return False  # F()
+    names, commas = inside[0::2], inside[1::2]
+    return (
+        len(inside) % 2 == 0
+        or any(t.type != "CPP_ID" for t in names)
+        or any(t.value != "," for t in commas)
+    )
+
+
 def _defined_without_name(toks: list[Any]) -> bool:
     """Whether an #if expression has a ``defined`` with no macro name after it."""
     words = [t.value for t in toks if t.type != "CPP_WS"]
@@ -200,6 +224,14 @@ def _impl() -> tuple[type, Any]:
                         )
                         raise OutputDirective(Action.IgnoreAndRemove)
                 toks.extend(copy.copy(pad) for _ in range(4 - len(toks)))
+            if name == "define" and _bad_macro_parameters(toks):
+                # pcpp indexes an empty parameter (``#define F(,)``) unchecked; cgc: C0105
+                self.on_error(
+                    directive.source,
+                    directive.lineno,
+                    f"malformed parameter list in #define {toks[0].value}",
+                )
+                raise OutputDirective(Action.IgnoreAndRemove)
             if name in ("if", "elif") and _defined_without_name(toks):
                 # pcpp takes a bare `defined` as false; cgc rejects it (C0105)
                 message = f"'defined' in #{name} needs a macro name"
