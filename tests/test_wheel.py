@@ -38,6 +38,7 @@ def test_wheel_ships_the_grammar(wheel: Path):
     names = zipfile.ZipFile(wheel).namelist()
     assert "cgpy/grammar/cg.lark" in names
     assert "cgpy/oracle/cg_host.c" in names  # the Cg-runtime oracle's C host, built on demand
+    assert "cgpy/oracle/cg_gl_io.h" in names  # its GL input and output, shared with cg_effect.c
     for asset in ("template.html", "page.js", "chain.js", "page.css"):  # cgpy export's web page
         assert f"cgpy/formats/html/{asset}" in names
     assert not any(n.startswith("tests/") for n in names)

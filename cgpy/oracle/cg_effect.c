@@ -81,6 +81,8 @@ static void check_cg(const char *situation)
     }
 }
 
+#include "cg_gl_io.h"
+
 static unsigned char *read_pam(const char *file, int *w, int *h)
 {
     FILE *f = fopen(file, "rb");
@@ -137,30 +139,6 @@ static GLuint make_texture(const char *file, const char *filter, const char *wra
     return tex;
 }
 
-static void send_attribute(const char *semantic, const float *v, int k)
-{
-    float a[4] = {0, 0, 0, 1};
-    int i;
-    for (i = 0; i < k && i < 4; i++)
-        a[i] = v[i];
-    if (!strncmp(semantic, "TEXCOORD", 8))
-        glMultiTexCoord4fv(GL_TEXTURE0 + atoi(semantic + 8), a);
-    else if (!strcmp(semantic, "NORMAL"))
-        glNormal3fv(a);
-    else if (!strcmp(semantic, "COLOR0"))
-        glColor4fv(a);
-    else if (!strcmp(semantic, "COLOR1"))
-        glSecondaryColor3fv(a);
-    else if (!strcmp(semantic, "TANGENT"))
-        glVertexAttrib4fvARB(14, a);
-    else if (!strcmp(semantic, "BINORMAL"))
-        glVertexAttrib4fvARB(15, a);
-    else if (!strncmp(semantic, "ATTR", 4))
-        glVertexAttrib4fvARB(atoi(semantic + 4), a);
-    else
-        usage("attribute semantic must be NORMAL, COLOR0/1, TEXCOORDn, TANGENT, BINORMAL or ATTRn");
-}
-
 static void draw_stream(const float *data, long n, const Slot *slots, int n_slots)
 {
     int stride = 0, s, off;
@@ -197,38 +175,6 @@ static float *read_stream(const char *file, long n, const Slot *slots, int n_slo
         fail("short vertex stream", file);
     fclose(f);
     return data;
-}
-
-static void write_ppm(const char *file, int w, int h)
-{
-    unsigned char *pixels = malloc((size_t)w * h * 3);
-    FILE *f;
-    int row;
-    glPixelStorei(GL_PACK_ALIGNMENT, 1);
-    glReadBuffer(GL_BACK);
-    glReadPixels(0, 0, w, h, GL_RGB, GL_UNSIGNED_BYTE, pixels);
-    f = fopen(file, "wb");
-    if (!f)
-        fail("cannot write", file);
-    fprintf(f, "P6\n%d %d\n255\n", w, h);
-    for (row = h - 1; row >= 0; row--)
-        fwrite(pixels + (size_t)row * w * 3, 3, (size_t)w, f);
-    fclose(f);
-    free(pixels);
-}
-
-static void write_depth(const char *file, int w, int h)
-{
-    float *depth = malloc(sizeof(float) * w * h);
-    FILE *f;
-    glPixelStorei(GL_PACK_ALIGNMENT, 1);
-    glReadPixels(0, 0, w, h, GL_DEPTH_COMPONENT, GL_FLOAT, depth);
-    f = fopen(file, "wb");
-    if (!f)
-        fail("cannot write", file);
-    fwrite(depth, sizeof(float), (size_t)w * h, f);
-    fclose(f);
-    free(depth);
 }
 
 /* What the modelview holds while a SAS matrix is read: the whole lab transform, the camera

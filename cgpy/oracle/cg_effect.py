@@ -37,6 +37,7 @@ from cgpy.runtime.host.sas import sas_entry, sas_value
 from cgpy.runtime.host.state import parse_state_binding
 
 SOURCE = Path(__file__).resolve().parent / "cg_effect.c"
+HEADER = SOURCE.with_name("cg_gl_io.h")  # shared with cg_host.c
 LIBS = ["-lCgGL", "-lCg", "-lglut", "-lGLU", "-lGL", "-lm"]
 #: SAS semantics whose values cgpy sends (the host binds the matrices itself)
 SENT_SEMANTICS = ("Time", "ViewportPixelSize")
@@ -45,7 +46,8 @@ SENT_SEMANTICS = ("Time", "ViewportPixelSize")
 def host_binary() -> Path:
     """The compiled effect host, built once per version of its source."""
     require()
-    digest = hashlib.sha256(SOURCE.read_bytes()).hexdigest()[:16]
+    # the header it includes is part of what the binary is built from
+    digest = hashlib.sha256(SOURCE.read_bytes() + HEADER.read_bytes()).hexdigest()[:16]
     binary = Path(tempfile.gettempdir()) / f"cgpy-cg-effect-{digest}" / "cg_effect"
     if binary.is_file():
         return binary

@@ -87,6 +87,8 @@ static void check_cg(const char *situation)
     }
 }
 
+#include "cg_gl_io.h"
+
 static CGprogram load_program(const char *file, const char *entry, CGprofile profile)
 {
     CGprogram program = cgCreateProgramFromFile(context, CG_SOURCE, file, profile, entry,
@@ -226,30 +228,6 @@ static GLuint make_texture(const TextureArg *t)
 
 /* One vertex attribute sent where an arbvp1 program reads `semantic` (k of v's components;
  * the rest as OpenGL fills them: y, z = 0, w = 1). */
-static void send_attribute(const char *semantic, const float *v, int k)
-{
-    float a[4] = {0, 0, 0, 1};
-    int i;
-    for (i = 0; i < k && i < 4; i++)
-        a[i] = v[i];
-    if (!strncmp(semantic, "TEXCOORD", 8))
-        glMultiTexCoord4fv(GL_TEXTURE0 + atoi(semantic + 8), a);
-    else if (!strcmp(semantic, "NORMAL"))
-        glNormal3fv(a);
-    else if (!strcmp(semantic, "COLOR0"))
-        glColor4fv(a);
-    else if (!strcmp(semantic, "COLOR1"))
-        glSecondaryColor3fv(a);
-    else if (!strcmp(semantic, "TANGENT"))
-        glVertexAttrib4fvARB(14, a);
-    else if (!strcmp(semantic, "BINORMAL"))
-        glVertexAttrib4fvARB(15, a);
-    else if (!strncmp(semantic, "ATTR", 4))
-        glVertexAttrib4fvARB(atoi(semantic + 4), a);
-    else
-        usage("attribute semantic must be NORMAL, COLOR0/1, TEXCOORDn, TANGENT, BINORMAL or ATTRn");
-}
-
 /* Task 6's square, centred on the origin, as two triangles (0,1,2) and (0,2,3). */
 static void draw_quad(const AttributeArg *attributes, int n_attributes)
 {
@@ -308,38 +286,6 @@ static void draw_stream(const char *file, long n, const Slot *slots, int n_slots
     }
     glEnd();
     free(data);
-}
-
-static void write_ppm(const char *file, int w, int h)
-{
-    unsigned char *pixels = malloc((size_t)w * h * 3);
-    FILE *f;
-    int row;
-    glPixelStorei(GL_PACK_ALIGNMENT, 1);
-    glReadBuffer(GL_BACK);
-    glReadPixels(0, 0, w, h, GL_RGB, GL_UNSIGNED_BYTE, pixels);
-    f = fopen(file, "wb");
-    if (!f)
-        fail("cannot write", file);
-    fprintf(f, "P6\n%d %d\n255\n", w, h);
-    for (row = h - 1; row >= 0; row--)
-        fwrite(pixels + (size_t)row * w * 3, 3, (size_t)w, f);
-    fclose(f);
-    free(pixels);
-}
-
-static void write_depth(const char *file, int w, int h)
-{
-    float *depth = malloc(sizeof(float) * w * h);
-    FILE *f;
-    glPixelStorei(GL_PACK_ALIGNMENT, 1);
-    glReadPixels(0, 0, w, h, GL_DEPTH_COMPONENT, GL_FLOAT, depth);
-    f = fopen(file, "wb");
-    if (!f)
-        fail("cannot write", file);
-    fwrite(depth, sizeof(float), (size_t)w * h, f);
-    fclose(f);
-    free(depth);
 }
 
 int main(int argc, char **argv)

@@ -77,7 +77,9 @@ def require() -> None:
 def host_binary() -> Path:
     """The compiled host, built once per version of its source into the temp directory."""
     require()
-    digest = hashlib.sha256(b"".join(f.read_bytes() for f in SOURCES)).hexdigest()[:16]
+    digest = hashlib.sha256(
+        b"".join(f.read_bytes() for f in (*SOURCES, SOURCE.with_name("cg_gl_io.h")))
+    ).hexdigest()[:16]
     binary = Path(tempfile.gettempdir()) / f"cgpy-cg-host-{digest}" / "cg_host"
     if binary.is_file():
         return binary
