@@ -52,7 +52,7 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
 def run(args: argparse.Namespace) -> int:
     from cgpy.cli.options import flag_diagnostics, render_error
     from cgpy.cli.retroarch import is_chain
-    from cgpy.cli.run import UsageError, build_scene, compile_scene, is_effect
+    from cgpy.cli.run import compile_scene, is_effect
     from cgpy.formats.html import page_document, unsupported_input, write_page
     from cgpy.runtime.host.params import render_warnings
 
@@ -61,22 +61,15 @@ def run(args: argparse.Namespace) -> int:
     if is_effect(args):
         return export_effect(args)
     if getattr(args, "input", None) is not None:
-        print("cgpy export: error: --input is for a RetroArch preset (.cgp) or shader (.cg)",
-              file=sys.stderr)
-        return 2
+        return _input_is_for_a_chain()
     for name in args.inputs:
         problem = unsupported_input(str(name))
         if problem is not None:
             print(render_error(CgError([problem])), file=sys.stderr)
             return 1
-    try:
-        scene = build_scene(args)
-    except UsageError as e:
-        print(f"cgpy export: error: {e}", file=sys.stderr)
-        return 2
-    except CgError as e:
-        print(render_error(e), file=sys.stderr)
-        return 1
+    scene = _scene(args)
+    if isinstance(scene, int):
+        return scene
     if scene.geometry or scene.tess_control or scene.tess_eval:
         print(
             "cgpy export: error: --geometry, --tess-control and --tess-eval are for cgpy run "
@@ -101,23 +94,16 @@ def run(args: argparse.Namespace) -> int:
 def export_effect(args: argparse.Namespace) -> int:
     """``cgpy export EFFECT.cgfx --html OUT.html``: the technique as ``cgpy run`` draws it."""
     from cgpy.cli.options import flag_diagnostics, render_error
-    from cgpy.cli.run import UsageError, build_scene, compile_effect_plan
+    from cgpy.cli.run import compile_effect_plan
     from cgpy.core.diagnostics import error
     from cgpy.formats.html import write_page
     from cgpy.formats.html.effect import effect_document
 
     if getattr(args, "input", None) is not None:
-        print("cgpy export: error: --input is for a RetroArch preset (.cgp) or shader (.cg)",
-              file=sys.stderr)
-        return 2
-    try:
-        scene = build_scene(args)
-    except UsageError as e:
-        print(f"cgpy export: error: {e}", file=sys.stderr)
-        return 2
-    except CgError as e:
-        print(render_error(e), file=sys.stderr)
-        return 1
+        return _input_is_for_a_chain()
+    scene = _scene(args)
+    if isinstance(scene, int):
+        return scene
     plan = None
     try:
         if scene.frames > 1 or scene.geometry or scene.tess_control or scene.tess_eval:
@@ -209,3 +195,26 @@ def _run_options(args: argparse.Namespace, viewport: tuple[int, int]) -> list[st
     if args.smooth:
         out.append("--smooth")
     return out
+
+
+def _input_is_for_a_chain() -> int:
+    """The message and exit status of ``--input`` given for a scene or an effect."""
+    print("cgpy export: error: --input is for a RetroArch preset (.cgp) or shader (.cg)",
+          file=sys.stderr)  # fmt: skip
+    return 2
+
+
+def _scene(args: argparse.Namespace) -> Any:
+    """The scene ``cgpy run`` would draw for ``args``, or the exit status after its message
+    (2 for a usage error, 1 for a located one)."""
+    from cgpy.cli.options import render_error
+    from cgpy.cli.run import UsageError, build_scene
+
+    try:
+        return build_scene(args)
+    except UsageError as e:
+        print(f"cgpy export: error: {e}", file=sys.stderr)
+        return 2
+    except CgError as e:
+        print(render_error(e), file=sys.stderr)
+        return 1
