@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from helpers.chain_sources import INPUT, VERTEX
 
 from cgpy.core.diagnostics import CgError, DiagnosticBag
 from cgpy.formats.retroarch.preset import load_preset
@@ -21,22 +22,6 @@ BACKENDS = [pytest.param("gpu", marks=pytest.mark.gl), "numpy"]
 #: the conformance tolerance of texture filtering (tests/conformance/test_fragment.py): 2/255
 TOLERANCE = 2
 
-VERTEX = """
-void main_vertex(float4 position : POSITION, float2 tex : TEXCOORD0, float2 lut : TEXCOORD1,
-                 uniform float4x4 modelViewProj,
-                 out float4 oPos : POSITION, out float2 oTex : TEXCOORD0,
-                 out float2 oLut : TEXCOORD1)
-{
-    oPos = mul(modelViewProj, position);
-    oTex = tex;
-    oLut = lut;
-}
-"""
-INPUT = """
-struct input { float2 video_size; float2 texture_size; float2 output_size;
-               float frame_count; float frame_direction; };
-struct tex_info { float2 video_size; float2 texture_size; sampler2D texture; };
-"""
 
 
 def _shader(body: str, params: str = "") -> str:

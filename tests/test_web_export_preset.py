@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from helpers.browser import canvas_pixels, open_browser, open_page
+from helpers.chain_sources import INPUT, VERTEX
 from PIL import Image
 from project_paths import COMMON_SHADERS
 
@@ -25,22 +26,6 @@ from cgpy.formats.retroarch.preset import load_preset
 from cgpy.runtime.chain.frames import read_frames
 from cgpy.runtime.chain.plan import plan_chain
 
-VERTEX = """
-void main_vertex(float4 position : POSITION, float2 tex : TEXCOORD0, float2 lut : TEXCOORD1,
-                 uniform float4x4 modelViewProj,
-                 out float4 oPos : POSITION, out float2 oTex : TEXCOORD0,
-                 out float2 oLut : TEXCOORD1)
-{
-    oPos = mul(modelViewProj, position);
-    oTex = tex;
-    oLut = lut;
-}
-"""
-INPUT = """
-struct input { float2 video_size; float2 texture_size; float2 output_size;
-               float frame_count; float frame_direction; };
-struct tex_info { float2 video_size; float2 texture_size; sampler2D texture; };
-"""
 FIRST = """#pragma parameter GAIN "Gain" 0.8 0.0 2.0 0.05
 #ifdef PARAMETER_UNIFORM
 uniform float GAIN;
