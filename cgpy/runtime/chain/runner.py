@@ -427,24 +427,10 @@ def unit0_sampler(samplers: Sequence[Any], named: Mapping[str, Any], prog: HostP
     the program never reads gets none: crt-lottes-multipass's ``s0 : TEXUNIT0`` is unread, its
     ``PASSPREV.texture`` read through a global is on unit 0)."""
     unset = [v for v in samplers if v.cg_name not in named]
-    read = _read_roots(prog)
+    read = prog.read_roots
     if read is not None:
         unset = [v for v in unset if v.root is None or v.root in read] or unset
     return next((v for v in unset if v.semantic == "TEXUNIT0"), unset[0] if unset else None)
-
-
-def _read_roots(prog: HostProgram) -> set[Any] | None:
-    """The entry parameters and globals the program's functions read (None: no IR here)."""
-    from cgpy.ir.walk import referenced_variables
-
-    program = getattr(prog.compiled, "ir", None)
-    if program is None:
-        return None
-    read: set[Any] = set()
-    for fn in program.functions:
-        if fn.body is not None:
-            read |= referenced_variables(fn.body)
-    return read
 
 
 def bind_pass(

@@ -11,6 +11,7 @@ are warnings saying the default they keep.  Messages name the settings in the ru
 
 from __future__ import annotations
 
+import functools
 import math
 import re
 from collections.abc import Mapping, Sequence
@@ -116,6 +117,21 @@ class HostProgram:
 
     def outputs(self) -> list[InterfaceVar]:
         return [v for v in self.parameters if v.direction is Direction.OUT]
+
+    @functools.cached_property
+    def read_roots(self) -> frozenset[Any] | None:
+        """The entry parameters and globals the program's functions read (None: no compiled
+        IR here); worked out once, as runners ask for it every frame."""
+        from cgpy.ir.walk import referenced_variables
+
+        program = getattr(self.compiled, "ir", None)
+        if program is None:
+            return None
+        read: set[Any] = set()
+        for fn in program.functions:
+            if fn.body is not None:
+                read |= referenced_variables(fn.body)
+        return frozenset(read)
 
 
 @dataclass(frozen=True)
