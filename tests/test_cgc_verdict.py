@@ -534,6 +534,13 @@ CASES = [
         "float4 main(float4 p : POSITION) : POSITION { S s; return p * s.f(); }\n",
         True,
     ),
+    # ... and so is one declared nowhere, or a variable's name
+    Case(
+        "struct-colon-name-declared-nowhere",
+        "float J;\nstruct S : I { float f() { return 1; } };\nstruct T : J { float a; };\n"
+        "float4 main(float4 p : POSITION) : POSITION { S s; return p * s.f(); }\n",
+        True,
+    ),
     Case(
         "loop-variable-shadows-parameter",
         "float helper(float a) { for (int a = 0; a < 2; a++) {} return a; }\n" + CALLS_HELPER,

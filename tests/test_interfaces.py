@@ -236,6 +236,36 @@ def test_interface_is_a_reserved_word():
     assert _errors("float interface = 1;\nfloat4 main() : COLOR { return 1; }")[0] == ("E0013", 1)
 
 
+@pytest.mark.parametrize(
+    "head",
+    [
+        "struct S : I { float4 c; float4 f() { return c; } };",  # I declared nowhere
+        "float I;\nstruct S : I { float4 c; float4 f() { return c; } };",  # a variable's name
+    ],
+    ids=["declared-nowhere", "a-variable"],
+)
+def test_a_colon_name_that_is_no_type_is_an_old_connector(head: str):
+    """cgc 3.1 (glslf): ``warning C7017: use of connectors such as 'I' is deprecated`` at the
+    struct's line, and the program compiles, the struct a plain one with its member function."""
+    src = head + "\nfloat4 main(uniform S s) : COLOR { return s.f() * 2; }"
+    p = cgpy.compile(src, stage="fragment", name="conn.cg")
+    (w,) = p.diagnostics
+    line = head.count("\n") + 1
+    assert (w.code, w.span.line, w.span.col) == ("W1400", line, 12)
+    assert "'I'" in w.message and "C7017" in w.message
+    assert f"conn.cg:{line}:12: warning W1400" in p.render_diagnostics()
+    assert "^" in p.render_diagnostics()
+    assert np.allclose(_fragment(p, {"s.c": (0.25, 0.5, 0.125, 1)}), [0.5, 1, 0.25, 2])
+
+
+def test_each_struct_naming_an_old_connector_is_warned_about():
+    # cgc: C7017 twice, one per struct, and the program compiles
+    src = ("struct S : I { float4 c; };\nstruct T : I { float4 d; };\n"
+           "float4 main(uniform S s, uniform T t) : COLOR { return s.c + t.d; }")  # fmt: skip
+    p = cgpy.compile(src, stage="fragment")
+    assert [(d.code, d.span.line) for d in p.diagnostics] == [("W1400", 1), ("W1400", 2)]
+
+
 INSTANCES = """
 interface Layer { float4 evaluate(float2 uv); };
 struct Constant : Layer { float4 c; float4 evaluate(float2 uv) { return c; } };
