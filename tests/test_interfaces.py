@@ -342,6 +342,84 @@ float4 main(float3 P : TEXCOORD0, uniform Light light) : COLOR {
     assert "E1401" in capsys.readouterr().err
 
 
+SHADED_VERTEX = """
+void main(float4 p : POSITION, float3 n : NORMAL, uniform float4x4 mvp : state.matrix.mvp,
+          out float4 o : POSITION, out float3 N : TEXCOORD0) { o = mul(mvp, p); N = n; }
+"""
+SHADED_FRAGMENT = LIGHTS + """
+float4 main(float3 N : TEXCOORD0, uniform Light light) : COLOR {
+  float3 L;
+  return float4(light.illuminate(N, L), 1);
+}"""
+
+
+def _pair(tmp_path: Path) -> tuple[str, str]:
+    v, f = tmp_path / "v.cg", tmp_path / "f.cg"
+    v.write_text(SHADED_VERTEX)
+    f.write_text(SHADED_FRAGMENT)
+    return str(v), str(f)
+
+
+def test_run_binds_an_interface_uniform(tmp_path, capsys):
+    """``cgpy run V F --interface light=...``: the binding ``cgpy compile`` takes, in every
+    program of the pair; each struct draws its own colour."""
+    from cgpy.cli.main import main
+
+    v, f = _pair(tmp_path)
+    common = [v, f, "--mesh", "quad", "--backend", "numpy", "--size", "16x16"]
+    out = tmp_path / "sun.png"
+    assert main(["run", *common, "--interface", "light=Sun", "-o", str(out)]) == 0
+    # Sun's colour (1, 0.5, 0.25) at the quad's centre, rounded to 8 bits
+    assert Image.open(out).convert("RGB").getpixel((8, 8)) == (255, 128, 64)
+    out = tmp_path / "spot.png"
+    assert main(["run", *common, "--interface", "light=SpotLight", "--uniform",
+                 "light.Clight=0.25,0.125,0.5", "-o", str(out)]) == 0  # fmt: skip
+    # SpotLight: twice its Clight
+    assert Image.open(out).convert("RGB").getpixel((8, 8)) == (128, 64, 255)
+    err = capsys.readouterr().err
+    assert "W1411" not in err and "error" not in err
+    # cgpy debug and cgpy export take the scene options, --interface among them
+    assert main(["debug", *common, "--interface", "light=Sun", "--pixel", "8,8"]) == 0
+    assert "RGBA8 [255, 128, 64, 255]" in capsys.readouterr().out
+    # unbound: cgc's C1306 at the call, as cgpy compile gives it
+    assert main(["run", *common, "-o", str(tmp_path / "none.png")]) == 1
+    err = capsys.readouterr().err
+    assert "f.cg:19:17: error E1401" in err and "Traceback" not in err
+
+
+def test_an_interface_binding_that_binds_nothing_is_warned_about(tmp_path, capsys):
+    """A misspelt --interface name binds nothing: W1411, not silence (the program's own
+    binding still applies), in compile, inspect and run; --werror makes it an error."""
+    from cgpy.cli.main import main
+
+    v, f = _pair(tmp_path)
+    bad = ["--interface", "light=Sun", "--interface", "lihgt=SpotLight"]
+    assert main(["compile", f, "--stage", "fragment", *bad]) == 0
+    err = capsys.readouterr().err
+    assert "warning W1411: --interface lihgt=SpotLight binds nothing" in err
+    assert "note: the interface-typed uniforms: light" in err and "light=Sun" not in err
+    assert main(["compile", f, "--stage", "fragment", "--werror", *bad]) == 1
+    assert "error W1411" in capsys.readouterr().err
+    assert main(["inspect", f, "--stage", "fragment", *bad]) == 0
+    assert "W1411: --interface lihgt=SpotLight" in capsys.readouterr().err
+    out = tmp_path / "o.png"
+    assert main(["run", v, f, "--mesh", "quad", "--backend", "numpy", "--size", "8x8", *bad,
+                 "-o", str(out)]) == 0  # fmt: skip
+    err = capsys.readouterr().err
+    # one warning for the pair: 'light' is the fragment program's, bound there
+    assert err.count("W1411") == 1 and "lihgt" in err
+    assert Image.open(out).convert("RGB").getpixel((4, 4)) == (255, 128, 64)
+
+
+def test_an_effect_is_told_its_interface_option_is_not_applied(capsys):
+    from cgpy.cli.main import main
+
+    effect = str(CASES / "options_accepted.cgfx")
+    assert main(["compile", effect, "--stage", "fragment", "--interface", "x=S"]) == 0
+    err = capsys.readouterr().err
+    assert "W1411: --interface x=S is not applied: an effect connects its interface" in err
+
+
 LAYERS = Path("/usr/share/doc/nvidia-cg-doc/examples/OpenGL/advanced/cgfx_interfaces/layers.cgfx")
 CASES = Path(__file__).resolve().parent / "cgfx" / "cases"
 

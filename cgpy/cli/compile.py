@@ -17,12 +17,15 @@ from cgpy.backends.glsl.targets import TARGETS
 from cgpy.cli.batch import STAGE_SUFFIX, compile_batch, expand_inputs
 from cgpy.cli.effect import add_effect_options, compile_effect_program, is_effect_request
 from cgpy.cli.options import (
+    EFFECT_CONNECTS,
     add_compiler_options,
     add_interface_option,
     defines,
+    interface_warnings,
     interfaces,
     render_error,
 )
+from cgpy.core.diagnostics import CgError
 from cgpy.core.files import write_atomically
 
 
@@ -75,6 +78,7 @@ def _compile(args: argparse.Namespace, path: str) -> tuple[str, str, str]:
 
     if is_effect_request(args, path):
         program, warnings = compile_effect_program(args, path)
+        unapplied = interface_warnings(args, [], EFFECT_CONNECTS)
     else:
         program = cgpy.compile(
             path,
@@ -86,6 +90,11 @@ def _compile(args: argparse.Namespace, path: str) -> tuple[str, str, str]:
             interfaces=interfaces(args),
         )
         warnings = program.render_diagnostics()
+        unapplied = interface_warnings(args, [program])
+    if any(d.is_error for d in unapplied):  # --werror
+        raise CgError(unapplied)
+    if unapplied:
+        warnings = "\n".join(w for w in [warnings, *(d.render() for d in unapplied)] if w)
     if args.target == "numpy":
         text = program.numpy_source
     else:

@@ -50,13 +50,14 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
 
 
 def run(args: argparse.Namespace) -> int:
-    from cgpy.cli.options import flag_diagnostics, render_error
+    from cgpy.cli.options import CHAIN_BINDS_NONE, flag_diagnostics, render_error
     from cgpy.cli.retroarch import is_chain
-    from cgpy.cli.run import compile_scene, is_effect
+    from cgpy.cli.run import compile_scene, interfaces_not_applied, is_effect
     from cgpy.formats.html import page_document, unsupported_input, write_page
     from cgpy.runtime.host.params import render_warnings
 
     if is_chain(args):
+        interfaces_not_applied(args, CHAIN_BINDS_NONE)
         return export_chain(args)
     if is_effect(args):
         return export_effect(args)

@@ -11,7 +11,14 @@ import json
 import sys
 
 from cgpy.cli.effect import EFFECT_SUFFIXES, run_inspect
-from cgpy.cli.options import add_compiler_options, add_interface_option, defines, interfaces
+from cgpy.cli.options import (
+    EFFECT_CONNECTS,
+    add_compiler_options,
+    add_interface_option,
+    defines,
+    interface_warnings,
+    interfaces,
+)
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -73,6 +80,8 @@ def run(args: argparse.Namespace) -> int:
     import cgpy
 
     if args.entry is None and args.file.lower().endswith(EFFECT_SUFFIXES):
+        for w in interface_warnings(args, [], EFFECT_CONNECTS):
+            print(w.render(), file=sys.stderr)
         return run_inspect(args)
     program = cgpy.compile(
         args.file,
@@ -84,6 +93,8 @@ def run(args: argparse.Namespace) -> int:
     )
     if program.diagnostics:
         print(program.render_diagnostics(), file=sys.stderr)
+    for w in interface_warnings(args, [program]):
+        print(w.render(), file=sys.stderr)
     info = describe(program)
     if args.json:
         json.dump(info, sys.stdout, indent=2)

@@ -11,9 +11,10 @@ from __future__ import annotations
 
 import argparse
 from collections.abc import Callable, Sequence
+from typing import Any
 
 from cgpy.core.dataclass import replace
-from cgpy.core.diagnostics import CgError, Diagnostic
+from cgpy.core.diagnostics import CgError, Diagnostic, DiagnosticBag
 from cgpy.runtime.options import BACKENDS, GPU_MODELS, PRECISION_CHOICES, RenderOptions, reword
 from cgpy.runtime.quality import QUALITIES
 
@@ -61,6 +62,34 @@ def interfaces(args: argparse.Namespace) -> dict[str, str | list[str]]:
         parts = [v.strip() for v in value.split(",") if v.strip()]
         out[name.strip()] = parts if len(parts) > 1 else parts[0]
     return out
+
+
+#: why ``--interface`` is not applied to an effect, or to a RetroArch chain (W1411)
+EFFECT_CONNECTS = "an effect connects its interface parameters itself (in the file)"
+CHAIN_BINDS_NONE = "the passes of a RetroArch preset are compiled as RetroArch compiles them"
+
+
+def interface_warnings(
+    args: argparse.Namespace, programs: Sequence[Any], not_applied: str | None = None
+) -> list[Diagnostic]:
+    """W1411 for each ``--interface`` binding that changes nothing: one the command does not
+    apply (``not_applied`` says why: an effect connects its interface parameters itself), and
+    one whose name is no interface-typed uniform that a program of ``programs`` (each a
+    ``CompiledProgram``) uses, as a misspelt name is, which would otherwise pass unnoticed."""
+    bag = DiagnosticBag(werror=bool(getattr(args, "werror", False)))
+    used = {b.name for p in programs for b in p.ir.interface_bindings}
+    for name, value in interfaces(args).items():
+        given = f"--interface {name}={value if isinstance(value, str) else ','.join(value)}"
+        if not_applied is not None:
+            bag.warning("W1411", f"{given} is not applied: {not_applied}")
+        elif name not in used:
+            bag.warning(
+                "W1411",
+                f"{given} binds nothing: no program uses an interface-typed uniform '{name}'",
+                None,
+                *([f"the interface-typed uniforms: {', '.join(sorted(used))}"] if used else []),
+            )
+    return bag.items
 
 
 def positive_int(text: str) -> int:

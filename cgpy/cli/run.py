@@ -88,7 +88,12 @@ def _attribute(text: str) -> tuple[str, str]:
 def add_scene_options(p: argparse.ArgumentParser) -> None:
     """The options that describe the scene (programs, camera, parameters, geometry,
     animation): ``cgpy run``'s, and ``cgpy export``'s, which draws the same scene."""
-    from cgpy.cli.options import add_compiler_options, positive_int, size_type
+    from cgpy.cli.options import (
+        add_compiler_options,
+        add_interface_option,
+        positive_int,
+        size_type,
+    )
 
     g = p.add_argument_group("programs")
     g.add_argument("--vertex-entry", metavar="NAME", help="vertex entry function (main)")
@@ -113,6 +118,7 @@ def add_scene_options(p: argparse.ArgumentParser) -> None:
     )
     g.add_argument("--tess-eval-entry", metavar="NAME", help="its entry function (main)")
     add_compiler_options(g)
+    add_interface_option(g)
     g = p.add_argument_group("camera and image")
     g.add_argument("--size", type=size_type(1, 16384), metavar="WxH", help="image size (512x512)")
     g.add_argument("--fov", type=float, metavar="DEG", help="vertical field of view (45)")
@@ -295,6 +301,14 @@ def build_scene(args: argparse.Namespace) -> Any:
     return scene
 
 
+def interfaces_not_applied(args: argparse.Namespace, why: str) -> None:
+    """W1411 on stderr for each ``--interface`` given to a command that does not apply it."""
+    from cgpy.cli.options import interface_warnings
+
+    for w in interface_warnings(args, [], why):
+        print(w.render(), file=sys.stderr)
+
+
 def is_effect(args: argparse.Namespace) -> bool:
     inputs = [str(i) for i in args.inputs]
     return len(inputs) == 1 and inputs[0].lower().endswith(EFFECT_SUFFIXES)
@@ -304,7 +318,7 @@ def compile_effect_plan(args: argparse.Namespace) -> Any:
     """The effect's technique, ready to draw (``cgpy.runtime.host.effect.plan_effect``); the
     effect's warnings go to stderr.  Errors carry the effect's sources, for the caret."""
     from cgpy.api import compile_effect
-    from cgpy.cli.options import defines
+    from cgpy.cli.options import EFFECT_CONNECTS, defines
     from cgpy.runtime.host.effect import plan_effect
 
     compiled = compile_effect(
@@ -312,6 +326,7 @@ def compile_effect_plan(args: argparse.Namespace) -> Any:
     )
     if compiled.diagnostics:
         print(compiled.render_diagnostics(), file=sys.stderr)
+    interfaces_not_applied(args, EFFECT_CONNECTS)
     try:
         return plan_effect(compiled, args.technique)
     except CgError as e:
@@ -319,9 +334,10 @@ def compile_effect_plan(args: argparse.Namespace) -> Any:
 
 
 def compile_scene(scene: Any, args: argparse.Namespace) -> tuple[Any, Any]:
-    """The scene's vertex and fragment programs, compiled with the command line's ``-D``/``-I``;
-    their warnings go to stderr (``cgpy run``, ``debug`` and ``export`` share this)."""
-    from cgpy.cli.options import defines
+    """The scene's vertex and fragment programs, compiled with the command line's ``-D``/``-I``
+    and ``--interface``; their warnings go to stderr (``cgpy run``, ``debug`` and ``export``
+    share this)."""
+    from cgpy.cli.options import defines, interface_warnings, interfaces
     from cgpy.runtime.host.params import compile_programs
 
     vertex, fragment, warnings = compile_programs(
@@ -335,9 +351,13 @@ def compile_scene(scene: Any, args: argparse.Namespace) -> tuple[Any, Any]:
         geometry_entry=scene.geometry_entry,
         tess_paths=_tess_paths(scene),
         tess_entries=(scene.tess_control_entry, scene.tess_eval_entry),
+        interfaces=interfaces(args),
     )
     for w in warnings:
         print(w, file=sys.stderr)
+    programs = [p.compiled for p in (vertex, *vertex.between(), fragment)]
+    for d in interface_warnings(args, programs):
+        print(d.render(), file=sys.stderr)
     return vertex, fragment
 
 
@@ -376,6 +396,7 @@ def report_check(renderer: Any, output: str, inputs: list[str] | None = None) ->
 
 def run(args: argparse.Namespace) -> int:
     from cgpy.cli.options import (
+        CHAIN_BINDS_NONE,
         flag_diagnostics,
         flag_words,
         render_error,
@@ -387,6 +408,7 @@ def run(args: argparse.Namespace) -> int:
     from cgpy.runtime.host.params import render_warnings
 
     if is_chain(args):
+        interfaces_not_applied(args, CHAIN_BINDS_NONE)
         return run_chain(args)
     if getattr(args, "input", None) is not None:
         print("cgpy run: error: --input is for a RetroArch preset (.cgp) or shader (.cg)",

@@ -649,10 +649,14 @@ TABLE = (
     Code("W1201", W, "a sampler_state state the Cg runtime does not register: it ignores it "
          "(a pass state of that kind is E1200)",
          "cgpy inspect e.cgfx  # sampler2D s = sampler_state { Blurriness = 3; };", "cmd"),
-    Code("W1400", W, "a struct whose name after the colon is not declared before it (an old "
-         "Cg connector: cgc C7017); it implements no interface",
+    Code("W1400", W, "a struct whose name after the colon is no type there (declared further "
+         "down, nowhere, or a variable's: an old Cg connector); it implements no interface",
          "struct S : I { float a; };\ninterface I { float f(); };\n"
-         "float4 main(uniform S s) : COLOR { return s.a; }"),
+         "float4 main(uniform S s) : COLOR { return s.a; }", cgc="C7017"),
+    Code("W1411", W, "an --interface binding that changes nothing: no program uses an "
+         "interface-typed uniform of that name (a misspelling?), or the command does not apply "
+         "it (an effect connects its interface parameters itself)",
+         "cgpy compile f.cg --interface lihgt=SpotLight  # f.cg's uniform is 'light'", "cmd"),
     Code("W2006", W, "a vertex program that never writes POSITION (glslv accepts it, arbvp1 "
          "does not)",
          "void main(float4 p : POSITION, out float4 c : COLOR0) { c = p; }", stage="vertex"),

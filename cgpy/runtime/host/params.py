@@ -720,11 +720,13 @@ def compile_programs(
     geometry_entry: str = "main",
     tess_paths: tuple[str, str] | None = None,
     tess_entries: tuple[str, str] = ("main", "main"),
+    interfaces: Mapping[str, str | list[str]] | None = None,
 ) -> tuple[HostProgram, HostProgram, list[str]]:
     """Compile the pair with ``cgpy.compile``; returns both and their rendered warnings.
     Raises CgError for compile errors and for fragment inputs the vertex program lacks.
     With ``geometry_path``, the geometry program is compiled too and rides on the vertex
-    program (``HostProgram.geometry``); the fragment program then meets its outputs."""
+    program (``HostProgram.geometry``); the fragment program then meets its outputs.
+    ``interfaces`` binds interface-typed uniforms in every stage (as ``cgpy.compile``'s)."""
 
     progs = []
     warnings: list[str] = []
@@ -744,6 +746,7 @@ def compile_programs(
             stage=stage,
             defines=dict(defines) if defines else None,
             include_dirs=list(include_dirs) if include_dirs else None,
+            interfaces=dict(interfaces) if interfaces else None,
         )
         if compiled.diagnostics:
             warnings.append(compiled.render_diagnostics())
