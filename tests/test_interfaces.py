@@ -411,6 +411,28 @@ def test_an_interface_binding_that_binds_nothing_is_warned_about(tmp_path, capsy
     assert Image.open(out).convert("RGB").getpixel((4, 4)) == (255, 128, 64)
 
 
+def test_conform_binds_an_interface_uniform_but_gives_an_oracle_none(tmp_path, capsys):
+    from cgpy.cli.main import main
+
+    v, f = _pair(tmp_path)
+    args = [v, f, "--mesh", "quad", "--size", "8x8", "--interface", "light=Sun"]
+    # the Cg runtime host and cgc take no binding: said, not a C1306 from the oracle
+    assert main(["conform", *args, "--oracle", "cg-runtime"]) == 2
+    assert "--interface with --oracle" in capsys.readouterr().err
+
+
+@pytest.mark.gl
+def test_conform_draws_a_bound_interface_uniform_on_both_backends(tmp_path, capsys, gl_context):
+    from cgpy.cli.main import main
+
+    v, f = _pair(tmp_path)
+    out = tmp_path / "out"
+    assert main(["conform", v, f, "--mesh", "quad", "--size", "8x8", "--interface",
+                 "light=Sun", "-o", str(out)]) == 0  # fmt: skip
+    assert Image.open(out / "f.numpy.png").convert("RGB").getpixel((4, 4)) == (255, 128, 64)
+    assert Image.open(out / "f.gpu.png").convert("RGB").getpixel((4, 4)) == (255, 128, 64)
+
+
 def test_an_effect_is_told_its_interface_option_is_not_applied(capsys):
     from cgpy.cli.main import main
 

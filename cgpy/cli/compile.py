@@ -25,7 +25,7 @@ from cgpy.cli.options import (
     interfaces,
     render_error,
 )
-from cgpy.core.diagnostics import CgError
+from cgpy.core.diagnostics import CgError, Diagnostic, DiagnosticBag
 from cgpy.core.files import write_atomically
 
 
@@ -66,6 +66,14 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         "without .cg",
     )
     p.add_argument("--werror", action="store_true", help="treat warnings as errors")
+    p.add_argument(
+        "-posinv",
+        action="store_true",
+        help="cgc's position-invariant vertex program (arbvp1's PosInv): no GLSL profile has it, "
+        "so it is ignored with a warning, as cgc ignores it for glslv",
+    )
+    # cgc's language option, which argparse would read as `-o glsl` (an output file "glsl")
+    p.add_argument("-oglsl", action="store_true", help=argparse.SUPPRESS)
     add_effect_options(p)
     add_compiler_options(p)
     add_interface_option(p)
@@ -91,6 +99,7 @@ def _compile(args: argparse.Namespace, path: str) -> tuple[str, str, str]:
         )
         warnings = program.render_diagnostics()
         unapplied = interface_warnings(args, [program])
+    unapplied += _unapplied_cgc_options(args)
     if any(d.is_error for d in unapplied):  # --werror
         raise CgError(unapplied)
     if unapplied:
@@ -102,11 +111,33 @@ def _compile(args: argparse.Namespace, path: str) -> tuple[str, str, str]:
     return text, program.stage.value, warnings
 
 
+def _unapplied_cgc_options(args: argparse.Namespace) -> list[Diagnostic]:
+    """W1410 for ``-posinv``: cgc 3.1 gives glslv and glslf ``warning C6504: Unknown profile
+    option 'PosInv' ignored`` and writes the same GLSL (the position the program computes, no
+    ftransform, no ``invariant``); the NumPy target has no fixed-function transform either."""
+    bag = DiagnosticBag(werror=args.werror)
+    if args.posinv:
+        bag.warning(
+            "W1410",
+            "-posinv is not applied: it is arbvp1's option (PosInv), which cgc ignores for "
+            "glslv (C6504: unknown profile option 'PosInv'), and cgpy for every --target",
+            None,
+            "the program's POSITION is the one it computes; a CgFX effect's "
+            'compile arbvp1 "-posinv" is W3402',
+        )
+    return bag.items
+
+
 def _suffix(args: argparse.Namespace, stage: str) -> str:
     return ".py" if args.target == "numpy" else STAGE_SUFFIX[stage]
 
 
 def run(args: argparse.Namespace) -> int:
+    if args.oglsl:
+        args.parser.error(
+            "-oglsl is cgc's option to read the source as OpenGL's GLSL, which cgpy does not "
+            "take (cgpy reads Cg); for an output file named glsl, write -o glsl"
+        )
     batch = args.out_dir is not None or len(args.files) > 1 or args.files == ["-"]
     if not batch:
         text, _, warnings = _compile(args, args.files[0])

@@ -149,6 +149,10 @@ def run(args: argparse.Namespace) -> int:
         print("cgpy conform: error: --precision and --check are for the NumPy backend, which "
               "--oracle replaces", file=sys.stderr)  # fmt: skip
         return 2
+    if args.oracle and getattr(args, "interfaces", None):
+        print("cgpy conform: error: --interface with --oracle: neither the Cg runtime host nor "
+              "cgc is given bindings for interface parameters", file=sys.stderr)  # fmt: skip
+        return 2
     if args.tolerance is None:
         args.tolerance = 2 if args.oracle else 1
     if args.max_over is None:
@@ -157,6 +161,10 @@ def run(args: argparse.Namespace) -> int:
     from cgpy.cli.retroarch import is_chain
 
     if is_chain(args):
+        from cgpy.cli.options import CHAIN_BINDS_NONE
+        from cgpy.cli.run import interfaces_not_applied
+
+        interfaces_not_applied(args, CHAIN_BINDS_NONE)
         return conform_chain.run(args)
     try:
         scene = build_scene(args)
@@ -174,7 +182,7 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _conform(args: argparse.Namespace, scene: Any, macros: dict[str, str]) -> int:
-    from cgpy.cli.options import flag_diagnostics
+    from cgpy.cli.options import flag_diagnostics, interface_warnings, interfaces
     from cgpy.runtime.cpu.runner import CPUSceneRenderer
     from cgpy.runtime.gpu.gl import GPUSceneRenderer, create_context
     from cgpy.runtime.host.params import compile_programs, render_warnings
@@ -194,9 +202,13 @@ def _conform(args: argparse.Namespace, scene: Any, macros: dict[str, str]) -> in
             include_dirs=args.include_dirs,
             geometry_path=scene.geometry,
             geometry_entry=scene.geometry_entry,
+            interfaces=interfaces(args),
         )
         for w in compile_warnings:
             print(w, file=sys.stderr)
+        programs = [p.compiled for p in (vertex, *vertex.between(), fragment)]
+        for d in interface_warnings(args, programs):
+            print(d.render(), file=sys.stderr)
     ctx = create_context()
     gpu: Any = None
     cpu: Any = None  # an oracle, or the NumPy renderer: both draw render_result(frame)

@@ -104,10 +104,11 @@ def positive_int(text: str) -> int:
 
 
 def defines(args: argparse.Namespace) -> dict[str, str]:
+    """``-D`` as cgc reads it: ``-DNAME`` is ``NAME`` defined as 1, ``-DNAME=`` as nothing."""
     out: dict[str, str] = {}
     for d in args.defines:
-        name, _, value = d.partition("=")
-        out[name] = value if value else "1"
+        name, eq, value = d.partition("=")
+        out[name] = value if eq else "1"
     return out
 
 

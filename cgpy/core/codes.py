@@ -653,6 +653,9 @@ TABLE = (
          "down, nowhere, or a variable's: an old Cg connector); it implements no interface",
          "struct S : I { float a; };\ninterface I { float f(); };\n"
          "float4 main(uniform S s) : COLOR { return s.a; }", cgc="C7017"),
+    Code("W1410", W, "cgpy compile -posinv: arbvp1's position-invariant option, which no GLSL "
+         "profile has: ignored, as cgc ignores it for glslv (C6504)",
+         "cgpy compile v.cg -posinv", "cmd"),
     Code("W1411", W, "an --interface binding that changes nothing: no program uses an "
          "interface-typed uniform of that name (a misspelling?), or the command does not apply "
          "it (an effect connects its interface parameters itself)",

@@ -121,7 +121,7 @@ class CgEffectOracle:
                                      cam.rotate_x)),
                 "-lookat", *_floats((*cam.center, *cam.up))]  # fmt: skip
         for name, value in self.defines.items():
-            args += ["-cgarg", f"-D{name}={value}" if value != "" else f"-D{name}"]
+            args += ["-cgarg", f"-D{name}={value}"]  # `-DX=`: X is nothing, not 1
         for d in self.include_dirs:
             args += ["-cgarg", f"-I{Path(d).resolve()}"]
         for name, instances in self.plan.compiled.connections.items():

@@ -231,7 +231,7 @@ def host_arguments(
         *_floats((*cam.center, *cam.up)),
     ]
     for name, value in (defines or {}).items():
-        args += ["-cgarg", f"-D{name}={value}" if value != "" else f"-D{name}"]
+        args += ["-cgarg", f"-D{name}={value}"]  # `-DX=`: X is nothing, not 1
     for d in include_dirs or ():
         args += ["-cgarg", f"-I{Path(d).resolve()}"]
     for name, spec in scene.state.items():

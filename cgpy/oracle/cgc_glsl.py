@@ -197,7 +197,7 @@ def translate(
         raise error("E3001", f"'{path}' not found")
     args = [exe, "-quiet", "-profile", PROFILES[stage], "-po", "version=150", "-entry", entry]
     for name, value in (defines or {}).items():
-        args.append(f"-D{name}={value}" if value != "" else f"-D{name}")
+        args.append(f"-D{name}={value}")  # `-DX=` defines X as nothing, `-DX` as 1
     for d in include_dirs or ():
         args += ["-I", str(Path(d).resolve())]
     with tempfile.TemporaryDirectory(prefix="cgpy-cgc-") as tmp:
