@@ -138,6 +138,61 @@ def test_a_program_without_copies_is_left_as_it_was() -> None:
     assert "vec4 f(sampler2D x, vec2 uv)" in prog.glsl
 
 
+#: sampler globals that resolution replaces or keeps, with what NVIDIA's Cg runtime 3.1 reports
+#: for each (``cgCreateProgram`` in arbfp1 and glslf, then ``cgGetFirstParameter`` over
+#: CG_PROGRAM and CG_GLOBAL, ``cgIsParameterReferenced``): a global every read of which was
+#: traced to a parameter is listed like a global nothing uses (CG_GLOBAL, not referenced, no
+#: resource), and cgc's glslf declares neither; cgpy leaves both out of the program's
+#: parameters (those it reports are the referenced ones)
+REPLACED_GLOBALS = [
+    # RetroArch's `s0_global = s0` (libretro common-shaders: 11 files); runtime: s0_global
+    # referenced 0
+    ("sampler2D s0_global;\nfloat4 main(float2 uv : TEXCOORD0, uniform sampler2D s0 : "
+     "TEXUNIT0) : COLOR\n{ s0_global = s0; return tex2D(s0_global, uv); }",
+     ["uv", "s0", "return"], ["s0"]),
+    # the same, read in a function the entry calls (the global-assigned-by-main case)
+    ("sampler2D g;\nfloat4 f(float2 uv) { return tex2D(g, uv); }\nfloat4 main(float2 uv : "
+     "TEXCOORD0, uniform sampler2D b) : COLOR\n{ g = b; return f(uv); }",
+     ["uv", "b", "return"], ["b"]),
+    # a struct global the entry assigns: runtime: G, G.size and G.tex referenced 0 (cgpy keeps
+    # G.size, read through G; its sampler member goes)
+    (STRUCT + "S G;\nfloat4 f(float2 uv) { return tex2D(G.tex, uv * G.size); }\n"
+     "float4 main(float2 uv : TEXCOORD0, uniform S IN) : COLOR { G = IN; return f(uv); }",
+     ["uv", "IN.size", "IN.tex", "return", "G.size"], ["IN_tex"]),
+    # read before it is assigned: runtime: g referenced 1, on texture unit 0; cgc's glslf
+    # declares it: it stays
+    ("sampler2D g;\nfloat4 main(float2 uv : TEXCOORD0, uniform sampler2D a) : COLOR\n"
+     "{ float4 c = tex2D(g, uv); g = a; return c + tex2D(g, uv); }",
+     ["uv", "a", "return", "g"], ["a", "g"]),
+]  # fmt: skip
+
+
+@pytest.mark.parametrize(("source", "parameters", "samplers"), REPLACED_GLOBALS,
+                         ids=["s0_global", "read-in-a-callee", "struct-member", "read-first"])
+def test_a_sampler_global_resolution_replaced_is_no_parameter(
+    source: str, parameters: list[str], samplers: list[str]
+) -> None:  # fmt: skip
+    prog = cgpy.compile(source, stage="fragment")
+    assert [v.cg_name for v in prog.parameters] == parameters
+    declared = re.findall(r"^uniform sampler2D (\w+);", prog.glsl, re.M)
+    assert sorted(declared) == sorted(samplers)
+    # each sampler parameter is one the GLSL declares (reflection names its uniform)
+    reflected = [prog.reflection.slot(v) for v in prog.parameters if "sampler" in str(v.type)]
+    assert sorted(slot.glsl_name for slot in reflected) == sorted(samplers)
+
+
+@pytest.mark.cgc
+@pytest.mark.skipif(find_cgc() is None, reason="cgc (NVIDIA Cg Toolkit) is not installed")
+@pytest.mark.parametrize(("source", "parameters", "samplers"), REPLACED_GLOBALS,
+                         ids=["s0_global", "read-in-a-callee", "struct-member", "read-first"])
+def test_cgc_declares_only_the_samplers_still_read(
+    source: str, parameters: list[str], samplers: list[str]
+) -> None:  # fmt: skip
+    result = run_cgc_text(source, "glslf")
+    declared = re.findall(r"^//var sampler2D (\S+) ", result.code, re.M)
+    assert sorted(d.replace(".", "_") for d in declared) == sorted(samplers)
+
+
 def test_the_message_says_why() -> None:
     src = next(c for c in CASES if c.id == "run-time-branch").source
     with pytest.raises(CgError) as e:

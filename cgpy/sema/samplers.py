@@ -18,8 +18,10 @@ This pass does what cgc's propagation does, on the IR, for both backends:
   sampler return value, a global sampler assigned elsewhere, a sampler parameter it copies)
   gets one copy per distinct set of samplers it is called with, those parameters dropped;
 * every read of a sampler becomes the uniform's own access path; sampler locals, sampler
-  assignments and sampler globals that are not uniforms disappear.  A struct that holds a
-  sampler stays a struct (its other members; GLSL's struct drops the sampler member).
+  assignments and sampler globals that are not uniforms disappear, and so do uniform ones
+  that nothing reads any more (a global the entry assigns a parameter to, then reads).  A
+  struct that holds a sampler stays a struct (its other members; GLSL's struct drops the
+  sampler member).
 
 A sampler that cannot be traced to one uniform where it is read is an E1300 error there.  A
 program without such copies is returned untouched.
@@ -412,12 +414,37 @@ class _Resolver:
                     env[g.var.id] = self._never(g.var)
         self.global_env = dict(env)
         self.kept(self.program.entry, env)
+        # a sampler global goes where nothing reads a sampler of it any more: a static one
+        # always, a uniform one where every read was traced elsewhere (RetroArch's
+        # `s0_global = s0`), and with it its leaves of the interface, as do the sampler
+        # members of a uniform struct global read so (`G = IN`).  The Cg runtime reports
+        # those as it reports a global nothing uses (in CG_GLOBAL, cgIsParameterReferenced
+        # false, no resource), which cgpy leaves out; cgc's GLSL declares none of them
+        read = {
+            root.id
+            for fn in self.order
+            if fn.body is not None
+            for n in walk(fn.body)
+            if isinstance(n, ir.Expr)
+            and is_sampler_value(n.type)
+            and (root := _root(n)) is not None
+        }
+
+        def unread(var: ir.Variable | None) -> bool:
+            return var is not None and var.storage is ir.Storage.UNIFORM and var.id not in read
+
         globals_ = [
             g
             for g in self.program.globals
-            if not (is_sampler_value(g.var.type) and g.var.storage is not ir.Storage.UNIFORM)
+            if not is_sampler_value(g.var.type)
+            or (g.var.storage is ir.Storage.UNIFORM and not unread(g.var))
         ]
-        return dc.replace(self.program, functions=self.order, globals=globals_)
+        interface = [
+            v for v in self.program.interface if not (is_sampler_value(v.type) and unread(v.root))
+        ]
+        return dc.replace(
+            self.program, functions=self.order, globals=globals_, interface=interface
+        )
 
     def kept(self, fn: ir.Function, env: Env | None = None) -> None:
         """Rewrite a function whose samplers do not depend on its callers, once, in place."""
