@@ -433,6 +433,21 @@ def test_conform_draws_a_bound_interface_uniform_on_both_backends(tmp_path, caps
     assert Image.open(out / "f.gpu.png").convert("RGB").getpixel((4, 4)) == (255, 128, 64)
 
 
+@pytest.mark.parametrize("item", ["bad", "x=", "=S", "x=,", " =S"])
+@pytest.mark.parametrize("command", ["compile", "run"])
+def test_a_malformed_interface_option_is_a_usage_error(tmp_path, capsys, command, item):
+    # `x=,` was an internal error (IndexError), `bad` exit 1 without the usage line
+    from cgpy.cli.main import main
+
+    v, f = _pair(tmp_path)
+    files = [f] if command == "compile" else [v, f]
+    with pytest.raises(SystemExit) as e:
+        main([command, *files, "--interface", item])
+    err = capsys.readouterr().err
+    assert e.value.code == 2 and "Traceback" not in err and "internal error" not in err
+    assert f"argument --interface: expected NAME=STRUCT[,STRUCT...], got '{item}'" in err
+
+
 def test_an_effect_is_told_its_interface_option_is_not_applied(capsys):
     from cgpy.cli.main import main
 

@@ -48,17 +48,25 @@ def add_interface_option(p: argparse._ActionsContainer) -> None:
         action="append",
         default=[],
         metavar="NAME=STRUCT[,STRUCT...]",
+        type=_interface_item,
         help="bind the interface-typed uniform NAME to a struct type (or an interface array "
         "to global struct instances, in order)",
     )
 
 
+def _interface_item(text: str) -> str:
+    """An argparse type: ``NAME=STRUCT[,STRUCT...]`` (a usage error, exit 2, where not)."""
+    name, _, value = text.partition("=")
+    if not name.strip() or not any(v.strip() for v in value.split(",")):
+        raise argparse.ArgumentTypeError(f"expected NAME=STRUCT[,STRUCT...], got '{text}'")
+    return text
+
+
 def interfaces(args: argparse.Namespace) -> dict[str, str | list[str]]:
+    """The ``--interface`` bindings (each checked by ``_interface_item`` when parsed)."""
     out: dict[str, str | list[str]] = {}
     for item in getattr(args, "interfaces", None) or []:
         name, _, value = item.partition("=")
-        if not name or not value:
-            raise SystemExit(f"cgpy: --interface expects NAME=STRUCT, got '{item}'")
         parts = [v.strip() for v in value.split(",") if v.strip()]
         out[name.strip()] = parts if len(parts) > 1 else parts[0]
     return out
