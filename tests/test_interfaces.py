@@ -188,6 +188,12 @@ float4 main(uniform S s, uniform float k) : COLOR {
          "float4 main(uniform S s) : COLOR { return s.get().xyzz; }", [("E1023", 2)]),
         ("struct T { float a; };\nstruct S : T { float b; };\n"
          "float4 main(uniform S s) : COLOR { return s.b; }", [("E1403", 2)]),
+        # cgc: error C1302: struct "S" interface specification "float4" is not an interface
+        # (and so for sampler2D, half, GLSL's vec4; cgpy's parser took none of them: E0013)
+        ("struct S : float4 { float b; };\n"
+         "float4 main(uniform S s) : COLOR { return s.b; }", [("E1403", 1)]),
+        ("struct S : sampler2D { float b; };\n"
+         "float4 main(uniform S s) : COLOR { return s.b; }", [("E1403", 1)]),
         ("float4 main(uniform float x) : COLOR { return x.f(); }", [("E1404", 1)]),
         # cgc: syntax error, unexpected reserved word "this": members are named bare
         ("struct S { float a;\n float f() { return this.a; } };\n"
@@ -209,6 +215,7 @@ float4 main(uniform S s, uniform float k) : COLOR {
          "float4 main(uniform S s) : COLOR { return g(s); }", [("E1024", 4)]),
     ],
     ids=["missing", "other-signature", "no-method", "declared-later", "not-interface",
+         "builtin-type", "sampler-type",
          "not-struct", "no-this", "member-name", "no-instance", "called-before-assigned",
          "not-implementing"],
 )  # fmt: skip

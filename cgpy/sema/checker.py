@@ -113,16 +113,20 @@ class Checker:
         """``unsized``: a parameter, whose first dimension may be left out (``float a[]``)."""
         if ref.element is not None:
             return self.array_of(self.template_type(ref), dims or [], ref.span)
-        t = parse_type_name(glsl_type_alias(ref.name) or ref.name)
-        if t is None:
-            if ref.name.startswith("cfloat") or ref.name.startswith("cint"):
-                t = parse_type_name(ref.name[1:])
-            else:
-                t = self.types.get(ref.name)
+        t = self.builtin_type(ref.name) or self.types.get(ref.name)
         if t is None:
             self.diags.error("E1030", f"unknown type '{ref.name}'", ref.span)
             raise Poison()
         return self.array_of(t, dims or [], ref.span, unsized=unsized)
+
+    @staticmethod
+    def builtin_type(name: str) -> Type | None:
+        """The built-in type ``name`` spells (``float4``, ``sampler2D``, GLSL's ``vec3``,
+        ``cfloat`` as float), or None."""
+        t = parse_type_name(glsl_type_alias(name) or name)
+        if t is None and (name.startswith("cfloat") or name.startswith("cint")):
+            t = parse_type_name(name[1:])
+        return t
 
     def template_type(self, ref: ast.TypeRef) -> Type:
         """``AttribArray<T>`` (one T per vertex of the primitive, or per control point),

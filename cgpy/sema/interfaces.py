@@ -182,6 +182,11 @@ def declare_methods(c: Checker, decl: ast.StructDecl, st: StructType) -> None:
     if decl.interface is None:
         return
     iface = objects.interfaces.get(decl.interface.name)
+    if iface is None and c.builtin_type(decl.interface.name) is not None:
+        c.diags.error(
+            "E1403", f"'{decl.interface.name}' is not an interface (cgc C1302)", decl.interface.span
+        )
+        return
     if iface is None and decl.interface.name not in c.types:
         # a name that is no type yet (an interface declared further down) is an old Cg
         # "connector" to cgc: it warns (C7017) and the struct is a plain one
