@@ -206,7 +206,7 @@ def _conform(args: argparse.Namespace, scene: Any, macros: dict[str, str]) -> in
         )
         for w in compile_warnings:
             print(w, file=sys.stderr)
-        programs = [p.compiled for p in (vertex, *vertex.between(), fragment)]
+        programs = [p.compiled for p in (vertex, *vertex.between(), fragment) if p.compiled]
         for d in interface_warnings(args, programs):
             print(d.render(), file=sys.stderr)
     ctx = create_context()

@@ -84,16 +84,19 @@ def interface_warnings(
     apply (``not_applied`` says why: an effect connects its interface parameters itself), and
     one whose name is no interface-typed uniform that a program of ``programs`` (each a
     ``CompiledProgram``) uses, as a misspelt name is, which would otherwise pass unnoticed."""
+    given = interfaces(args)
+    if not given:
+        return []
     bag = DiagnosticBag(werror=bool(getattr(args, "werror", False)))
     used = {b.name for p in programs for b in p.ir.interface_bindings}
-    for name, value in interfaces(args).items():
-        given = f"--interface {name}={value if isinstance(value, str) else ','.join(value)}"
+    for name, value in given.items():
+        item = f"--interface {name}={value if isinstance(value, str) else ','.join(value)}"
         if not_applied is not None:
-            bag.warning("W1411", f"{given} is not applied: {not_applied}")
+            bag.warning("W1411", f"{item} is not applied: {not_applied}")
         elif name not in used:
             bag.warning(
                 "W1411",
-                f"{given} binds nothing: no program uses an interface-typed uniform '{name}'",
+                f"{item} binds nothing: no program uses an interface-typed uniform '{name}'",
                 None,
                 *([f"the interface-typed uniforms: {', '.join(sorted(used))}"] if used else []),
             )

@@ -355,7 +355,7 @@ def compile_scene(scene: Any, args: argparse.Namespace) -> tuple[Any, Any]:
     )
     for w in warnings:
         print(w, file=sys.stderr)
-    programs = [p.compiled for p in (vertex, *vertex.between(), fragment)]
+    programs = [p.compiled for p in (vertex, *vertex.between(), fragment) if p.compiled]
     for d in interface_warnings(args, programs):
         print(d.render(), file=sys.stderr)
     return vertex, fragment
