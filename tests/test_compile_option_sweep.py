@@ -37,6 +37,7 @@ OPTIONS = [
 
 def _clean(argv: list[str], capsys, tmp_path: Path, monkeypatch) -> None:
     monkeypatch.setenv("CGPY_DEBUG", "1")  # an unexpected exception escapes main: a failure
+    monkeypatch.chdir(tmp_path)  # what a command writes next to the working folder stays there
     argv = [a.replace("{tmp}", str(tmp_path)) for a in argv]
     try:
         code = main(argv)
