@@ -7,15 +7,21 @@ Prints, side by side in one run (the machine may be loaded: read the ratios):
     -DPARAMETER_UNIFORM as RetroArch compiles them): median and max (targets <= 3 ms, <= 50 ms);
   * the first and the second compile in a fresh process (import included in the first);
   * whole-process `cgpy compile` against `cgc` on the same files, wall time and CPU time
-    (user + system), with `python -c pass` (and `-I -S`, without site's .pth imports) as the
-    interpreter's own floor (target <= 2x cgc's median).  cgpy runs the console script's code
-    (`cgpy.cli.main.console`) on the real interpreter (sys.executable resolved), not a
-    version manager's shim, which would add its own start-up;
+    (user + system), with `python -c pass` as the interpreter's own floor (target <= 2x cgc's
+    median).  Twice: in a fresh venv (`python -m venv --without-pip`; a .pth names this tree
+    and the folders of cgpy's dependencies, so no site-packages .pth of this interpreter runs:
+    what an installed cgpy gets), and on the current interpreter (whose site may import
+    certifi and more through .pth files), with `-I -S` (no site at all) beside it.  cgpy runs
+    the console script's code (`cgpy.cli.main.console`) on the real interpreter (not a
+    version manager's shim, which would add its own start-up); its bytecode is compiled and
+    its caches are warm: a cache folder of the benchmark's own (``--user-cache``: the user's),
+    filled by one compile first, holds what an installed cgpy's holds;
   * the libretro corpus compiled in one `cgpy compile - --out-dir` process per stage against a
     loop of one `cgc` per program (target <= 1/3 of the loop's time);
   * peak memory (maximum resident set) of the processes above.
 ``--startup`` runs only the fresh-process measures (first/second, whole process), interleaving
-the commands so that a change in the machine's load hits all of them alike.
+the commands so that a change in the machine's load hits all of them alike.  ``--jobs N``
+passes ``-j N`` to the batch (default: cgpy's own choice, one worker per CPU).
 The libretro corpus is read from the bare mirror at $CGPY_LIBRETRO_MIRROR (default
 /work/.mirror/libretro+common-shaders/repo); it is skipped where the mirror is missing.
 """
@@ -142,6 +148,27 @@ CONSOLE_SCRIPT = (
 )
 #: the real interpreter: a version manager's shim (pyenv's is a shell script) would add ~100 ms
 PYTHON = os.path.realpath(sys.executable)
+#: cgpy's dependencies, whose folders the venv's .pth names (after this tree)
+DEPENDENCIES = ("lark", "pcpp", "numpy", "moderngl", "PIL")
+
+
+def make_venv(dest: Path) -> str:
+    """A fresh venv (no pip) whose site sees this tree and the folders of cgpy's
+    dependencies through one .pth of plain paths (a folder named there has its own .pth files
+    left unread, as a wheel install of cgpy would); its interpreter's path."""
+    import importlib.util
+
+    subprocess.run([PYTHON, "-m", "venv", "--without-pip", str(dest)], check=True)
+    site = next((dest / "lib").glob("python*/site-packages"))
+    folders = [str(ROOT)]
+    for name in DEPENDENCIES:
+        spec = importlib.util.find_spec(name)
+        if spec is not None and spec.origin:
+            folder = str(Path(spec.origin).resolve().parent.parent)
+            if folder not in folders:
+                folders.append(folder)
+    (site / "cgpy_tree.pth").write_text("\n".join(folders) + "\n")
+    return str(dest / "bin" / "python")  # not resolved: the link is what makes it the venv
 
 
 def measure(
@@ -172,6 +199,10 @@ def main() -> int:
     ap.add_argument(
         "--startup", action="store_true", help="only the fresh-process measures (no corpus runs)"
     )
+    ap.add_argument(
+        "--user-cache", action="store_true", help="the user's cgpy cache folder, not a fresh one"
+    )
+    ap.add_argument("--jobs", type=int, default=None, help="-j N for the batch (default: auto)")
     args = ap.parse_args()
     sys.path.insert(0, str(ROOT))
     # an installed package has its bytecode compiled; PYTHONDONTWRITEBYTECODE (set in some
@@ -180,6 +211,8 @@ def main() -> int:
     env["PYTHONPATH"] = os.pathsep.join(filter(None, [str(ROOT), env.get("PYTHONPATH")]))
     compileall.compile_dir(str(ROOT / "cgpy"), quiet=1)
     tmp = Path(tempfile.mkdtemp(prefix="cgpy-bench-"))
+    if not args.user_cache:  # what an installed cgpy's cache holds: its own classes and tables
+        env["CGPY_CACHE_DIR"] = str(tmp / "cache")
     try:
         return run(args, env, tmp)
     finally:
@@ -187,24 +220,31 @@ def main() -> int:
 
 
 def startup(
-    args: argparse.Namespace, env: dict[str, str], sample: list[Item], cgc: str | None
+    args: argparse.Namespace, env: dict[str, str], sample: list[Item], cgc: str | None, tmp: Path
 ) -> None:
     """First against second compile in fresh processes; whole processes against cgc."""
+    venv = make_venv(tmp / "venv")
+    venv_env = {k: v for k, v in env.items() if k != "PYTHONPATH"}  # the .pth names the tree
+    if sample:  # warm the caches (the parser's tables, the classes' code) for what follows
+        path, entry, stage, _ = sample[0]
+        warm = [venv, "-c", CONSOLE_SCRIPT, "compile", str(path), "--entry", entry]
+        measure([*warm, "--stage", stage], venv_env)
     first: list[list[float]] = []
     for path, entry, stage, _ in sample:
         for _ in range(max(1, args.repeats // 2)):
             out = subprocess.run(
-                [PYTHON, "-c", FIRST_SECOND, str(path), entry, stage],
+                [venv, "-c", FIRST_SECOND, str(path), entry, stage],
                 capture_output=True,
                 text=True,
-                env=env,
+                env=venv_env,
             ).stdout.split()
             if len(out) == 6:
                 first.append([float(x) for x in out])
     if first:
         m = [statistics.median(x) for x in zip(*first, strict=True)]
         print(
-            f"in a fresh process (median, wall / CPU): import cgpy.api {ms(m[0])} / {ms(m[1])}; "
+            f"in a fresh venv process (median, wall / CPU): import cgpy.api {ms(m[0])} / "
+            f"{ms(m[1])}; "
             f"first compile {ms(m[2])} / {ms(m[3])}; second {ms(m[4])} / {ms(m[5])}  "
             f"(first/second {m[2] / m[4]:.1f}x wall, {m[3] / m[5]:.1f}x CPU)"
         )
@@ -212,20 +252,26 @@ def startup(
     def profile(stage: str) -> str:
         return "glslv" if stage == "vertex" else "glslf"
 
-    commands: dict[str, Callable[[Path, str, str], list[str]]] = {
-        "python -c pass": lambda p, e, s: [PYTHON, "-c", "pass"],
-        "python -I -S -c pass": lambda p, e, s: [PYTHON, "-I", "-S", "-c", "pass"],
-        "cgpy compile": lambda p, e, s: [
-            PYTHON, "-c", CONSOLE_SCRIPT, "compile", str(p), "--entry", e, "--stage", s
-        ],
-    }  # fmt: skip
+    def compile_with(python: str) -> Callable[[Path, str, str], list[str]]:
+        return lambda p, e, s: [
+            python, "-c", CONSOLE_SCRIPT, "compile", str(p), "--entry", e, "--stage", s
+        ]  # fmt: skip
+
+    #: label: (the command for a program, its environment)
+    commands: dict[str, tuple[Callable[[Path, str, str], list[str]], dict[str, str]]] = {
+        "venv: python -c pass": (lambda p, e, s: [venv, "-c", "pass"], venv_env),
+        "venv: cgpy compile": (compile_with(venv), venv_env),
+        "python -c pass": (lambda p, e, s: [PYTHON, "-c", "pass"], env),
+        "python -I -S -c pass": (lambda p, e, s: [PYTHON, "-I", "-S", "-c", "pass"], env),
+        "cgpy compile": (compile_with(PYTHON), env),
+    }
     if cgc:
-        commands["cgc"] = lambda p, e, s: [cgc, "-profile", profile(s), "-entry", e, str(p)]
+        commands["cgc"] = (lambda p, e, s: [cgc, "-profile", profile(s), "-entry", e, str(p)], env)
     runs: dict[str, list[tuple[float, float, int]]] = {label: [] for label in commands}
     for path, entry, stage, _ in sample:
         for _ in range(args.repeats):
-            for label, cmd_for in commands.items():  # interleaved: load changes hit all alike
-                runs[label].append(measure(cmd_for(path, entry, stage), env))
+            for label, (cmd_for, cmd_env) in commands.items():  # interleaved: load hits all
+                runs[label].append(measure(cmd_for(path, entry, stage), cmd_env))
     print(
         f"whole process, median of {args.repeats} runs x {len(sample)} files, interleaved"
         " (wall / CPU user+sys / peak RSS):"
@@ -238,12 +284,15 @@ def startup(
         peak = max(r[2] for r in got) / 1024
         print(f"  {label:22s} {ms(wall)} / {ms(cpu)} / {peak:5.1f} MiB")
     if cgc:
-        ours, theirs, bare = med["cgpy compile"], med["cgc"], med["python -c pass"]
-        print(
-            f"  cgpy/cgc: wall {ours[0] / theirs[0]:.2f}x, CPU {ours[1] / theirs[1]:.2f}x"
-            f"   target <= 2x;  python -c pass alone: wall {bare[0] / theirs[0]:.2f}x, "
-            f"CPU {bare[1] / theirs[1]:.2f}x cgc"
-        )
+        theirs = med["cgc"]
+        for where, prefix in (("venv", "venv: "), ("this interpreter", "")):
+            ours, bare = med[prefix + "cgpy compile"], med[prefix + "python -c pass"]
+            print(
+                f"  {where}: cgpy/cgc wall {ours[0] / theirs[0]:.2f}x, CPU "
+                f"{ours[1] / theirs[1]:.2f}x   target <= 2x;  python -c pass alone: wall "
+                f"{bare[0] / theirs[0]:.2f}x, CPU {bare[1] / theirs[1]:.2f}x cgc;  cgpy's own "
+                f"share (above python -c pass): {ms(ours[0] - bare[0])} / {ms(ours[1] - bare[1])}"
+            )
 
 
 def run(args: argparse.Namespace, env: dict[str, str], tmp: Path) -> int:
@@ -269,7 +318,7 @@ def run(args: argparse.Namespace, env: dict[str, str], tmp: Path) -> int:
             )
         )
 
-    startup(args, env, items[: args.process_files], cgc)
+    startup(args, env, items[: args.process_files], cgc, tmp)
 
     # ---------------------------------------------------------------- batch vs a cgc loop
     if retro:
