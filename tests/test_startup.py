@@ -5,7 +5,8 @@ Structural, not timed (the speed itself is measured by benchmarks/compile.py):
 * a fresh ``cgpy compile`` of a plain program imports none of the modules it does not use
   (NumPy, moderngl, Pillow, Lark and pcpp, ``dataclasses`` and ``inspect``, OpenSSL's
   ``hashlib``, the diagnostics registry, the effect, runtime, NumPy-backend, oracle and format
-  packages), once its caches exist; with no caches it still writes the same GLSL;
+  packages, ``tempfile`` and ``shutil`` with the compression modules), once its caches exist;
+  with no caches it still writes the same GLSL;
 * ``cgpy.core.dataclass`` makes classes that behave as the standard decorator's (methods,
   errors, ``dataclasses.fields``/``replace``/``asdict``, standard subclasses);
 * its code cache, and ``cgpy.core.cache`` under it, fall back safely: an unwritable folder, a
@@ -36,7 +37,7 @@ NOT_ON_THE_COMPILE_PATH = (
     "_hashlib", "cgpy.core.codes", "cgpy.ir.effect", "cgpy.sema.effect",
     "cgpy.stdlib.effect_states", "cgpy.runtime.host", "cgpy.runtime.gpu", "cgpy.runtime.cpu",
     "cgpy.runtime.chain", "cgpy.runtime.assets", "cgpy.backends.numpy", "cgpy.oracle",
-    "cgpy.formats", "cgpy.tools",
+    "cgpy.formats", "cgpy.tools", "tempfile", "shutil", "lzma", "bz2", "random",
 )  # fmt: skip
 
 #: runs ``cgpy compile`` in this process and prints the modules it imported, as JSON
@@ -355,3 +356,60 @@ def test_cache_blobs_are_checked(tmp_path: Path) -> None:
     assert cache.read(tmp_path / "missing.bin", "k1") is None
     assert cache.read(None, "k1") is None and cache.write(None, "k1", payload) is False
     assert [p.name for p in (tmp_path / "deep").iterdir()] == ["x.bin"]  # no temporary left
+
+
+# ----------------------------------------------------------------------------- without tempfile
+
+
+def test_the_temporary_file_is_new_private_and_unique(tmp_path: Path) -> None:
+    from cgpy.core.files import make_temp
+
+    made = [make_temp(tmp_path, ".x.", ".tmp") for _ in range(20)]
+    for fd, _ in made:
+        os.close(fd)
+    names = [Path(name) for _, name in made]
+    assert len(set(names)) == 20
+    for name in names:
+        assert name.parent == tmp_path
+        assert name.name.startswith(".x.") and name.name.endswith(".tmp")
+        assert (name.stat().st_mode & 0o777) == 0o600
+
+
+def test_a_taken_temporary_name_is_never_opened(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from cgpy.core import files
+
+    monkeypatch.setattr(files.os, "urandom", lambda n: b"\0" * n)  # every try: the same name
+    fd, name = files.make_temp(tmp_path, "a", "")
+    os.write(fd, b"first")
+    os.close(fd)
+    with pytest.raises(FileExistsError):
+        files.make_temp(tmp_path, "a", "")
+    assert Path(name).read_bytes() == b"first"
+    link = tmp_path / "b000000000000"
+    link.symlink_to(tmp_path / "elsewhere")
+    with pytest.raises(FileExistsError):  # a dangling link is not followed
+        files.make_temp(tmp_path, "b", "")
+    assert not (tmp_path / "elsewhere").exists()
+
+
+def test_the_help_is_as_wide_as_argparse_makes_it(monkeypatch: pytest.MonkeyPatch) -> None:
+    import argparse
+
+    from cgpy.cli import main
+
+    def compile_help() -> str:
+        top = main.build_parser("compile")
+        sub = next(a for a in top._actions if isinstance(a, argparse._SubParsersAction))
+        return str(sub.choices["compile"].format_help())
+
+    for columns in ("60", "132"):
+        monkeypatch.setenv("COLUMNS", columns)
+        ours = compile_help()
+        with monkeypatch.context() as m:  # the standard formatter, which asks shutil
+            m.setattr(main._Parser, "_get_formatter", argparse.ArgumentParser._get_formatter)
+            assert compile_help() == ours
+        assert main._help_width() == int(columns) - 2
+    monkeypatch.delenv("COLUMNS")
+    assert main._help_width() >= 1  # the terminal's, or 80 without one

@@ -20,7 +20,28 @@ from typing import NoReturn
 COMMANDS = ("compile", "inspect", "run", "debug", "export", "conform", "bench", "convert")
 
 
+def _help_width() -> int:
+    """The width argparse's help formatter takes (``shutil.get_terminal_size``'s columns: the
+    ``COLUMNS`` variable, else the terminal's, else 80), without importing ``shutil``."""
+    try:
+        columns = int(os.environ.get("COLUMNS", "0"))
+    except ValueError:
+        columns = 0
+    if columns <= 0:
+        try:
+            columns = os.get_terminal_size(sys.__stdout__.fileno()).columns  # type: ignore[union-attr]
+        except (AttributeError, ValueError, OSError):
+            columns = 0
+    return (columns or 80) - 2  # argparse keeps two columns free
+
+
 class _Parser(argparse.ArgumentParser):
+    def _get_formatter(self) -> argparse.HelpFormatter:
+        # argparse makes a formatter for every add_argument (to check its metavar), and a
+        # formatter given no width imports shutil (with tempfile's and the compression
+        # modules' cost) for the terminal's: ~4 ms of a `cgpy compile` process
+        return self.formatter_class(prog=self.prog, width=_help_width())
+
     def error(self, message: str) -> NoReturn:
         self.print_usage(sys.stderr)
         print(f"{self.prog}: error: {message}", file=sys.stderr)

@@ -2,9 +2,12 @@
 
 Every file cgpy writes (GLSL, PNG, GIF, CSV, charts) goes to a temporary file beside the target
 and is moved into place with ``os.replace``, so a failure leaves any earlier file untouched.
-``mkstemp`` creates its file mode 0600; the file gets 0666 minus the umask instead (or the mode
-of the file it replaces, as ``open(path, "w")`` keeps it), so a PNG written into a shared folder
-is readable there.  Every OS error is an E3004 diagnostic naming the path.
+The temporary file is created as ``tempfile.mkstemp`` creates one (a random name, exclusive,
+mode 0600, not following a link) without importing ``tempfile``, which imports ``shutil``,
+``random`` and the compression modules: ~7 ms of a ``cgpy compile`` process on the 2-core VM.
+The file then gets 0666 minus the umask (or the mode of the file it replaces, as
+``open(path, "w")`` keeps it), so a PNG written into a shared folder is readable there.  Every
+OS error is an E3004 diagnostic naming the path.
 """
 
 from __future__ import annotations
@@ -12,12 +15,31 @@ from __future__ import annotations
 import errno
 import os
 import stat
-import tempfile
 from collections.abc import Callable
 from pathlib import Path
 from typing import IO
 
 from cgpy.core.diagnostics import CgError, error
+
+#: how the temporary file is opened: created here or not at all, never through a link
+_TEMP_FLAGS = (
+    os.O_RDWR | os.O_CREAT | os.O_EXCL
+    | getattr(os, "O_NOFOLLOW", 0) | getattr(os, "O_CLOEXEC", 0) | getattr(os, "O_BINARY", 0)
+)  # fmt: skip
+#: names tried before giving up (each has 48 random bits: a clash means something is wrong)
+_TEMP_TRIES = 100
+
+
+def make_temp(directory: Path, prefix: str, suffix: str) -> tuple[int, str]:
+    """A new file in ``directory``, mode 0600, under an unused random name: its descriptor and
+    path.  Raises ``OSError`` (``FileExistsError`` if every name tried was taken)."""
+    for _ in range(_TEMP_TRIES):
+        name = os.path.join(directory, f"{prefix}{os.urandom(6).hex()}{suffix}")
+        try:
+            return os.open(name, _TEMP_FLAGS, 0o600), name
+        except FileExistsError:
+            continue
+    raise FileExistsError(errno.EEXIST, "no unused temporary file name", str(directory))
 
 
 def current_umask() -> int:
@@ -72,7 +94,7 @@ def atomic_write(
         elif not directory.is_dir():
             raise FileNotFoundError(errno.ENOENT, "no such directory", str(directory))
         mode = _mode_for(target)
-        fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=directory)
+        fd, tmp = make_temp(directory, f".{target.name}.", ".tmp")
     except OSError as e:
         raise write_error(path, e) from None
     try:
