@@ -16,8 +16,9 @@ Prints, side by side in one run (the machine may be loaded: read the ratios):
     version manager's shim, which would add its own start-up); its bytecode is compiled and
     its caches are warm: a cache folder of the benchmark's own (``--user-cache``: the user's),
     filled by one compile first, holds what an installed cgpy's holds;
-  * the libretro corpus compiled in one `cgpy compile - --out-dir` process per stage against a
-    loop of one `cgc` per program (target <= 1/3 of the loop's time);
+  * the libretro corpus compiled by `cgpy compile - --out-dir`: one process per stage, one
+    process for both entries (one parse a file), and that with worker processes (`-j`),
+    against a loop of one `cgc` per program (target <= 1/3 of the loop's wall time);
   * peak memory (maximum resident set) of the processes above.
 ``--startup`` runs only the fresh-process measures (first/second, whole process), interleaving
 the commands so that a change in the machine's load hits all of them alike.  ``--jobs N``
@@ -325,31 +326,38 @@ def run(args: argparse.Namespace, env: dict[str, str], tmp: Path) -> int:
         files = sorted({str(p) for p, _, _, _ in retro})
         listing = tmp / "list.txt"
         listing.write_text("\n".join(files) + "\n")
-        batch_t, batch_rss = 0.0, 0
-        for entry, stage in (("main_vertex", "vertex"), ("main_fragment", "fragment")):
-            cmd = [*cgpy_cmd, "-", "--out-dir", str(tmp / "out"), "--entry", entry]
-            cmd += ["--stage", stage, "-DPARAMETER_UNIFORM"]
-            t, _, rss = measure(cmd, env, str(listing), ok=(0, 1))  # 1: some were rejected
-            batch_t += t
-            batch_rss = max(batch_rss, rss)
-        line = (
-            f"batch, libretro ({len(files)} files, {len(retro)} programs): one cgpy compile "
-            f"process per stage {batch_t:.2f} s (peak {batch_rss / 1024:.1f} MiB)"
-        )
+        batches: dict[str, tuple[float, float, int]] = {}
+
+        def batch(label: str, runs: list[list[str]]) -> None:
+            wall = cpu = 0.0
+            rss = 0
+            for extra in runs:
+                cmd = [*cgpy_cmd, "-", "--out-dir", str(tmp / "out"), "-DPARAMETER_UNIFORM"]
+                t, c, r = measure([*cmd, *extra], env, str(listing), ok=(0, 1))  # 1: rejects
+                wall, cpu, rss = wall + t, cpu + c, max(rss, r)
+            batches[label] = (wall, cpu, rss)
+
+        per_stage = [["--entry", "main_vertex", "--stage", "vertex"],
+                     ["--entry", "main_fragment", "--stage", "fragment"]]  # fmt: skip
+        both = ["--entry", "main_vertex", "--entry", "main_fragment"]
+        jobs = [] if args.jobs is None else ["-j", str(args.jobs)]
+        batch("one process per stage, -j 1", [[*e, "-j", "1"] for e in per_stage])
+        batch("one process, both entries, -j 1", [[*both, "-j", "1"]])
+        batch(f"one process, both entries, -j {args.jobs or 'auto'}", [[*both, *jobs]])
+        loop_t = loop_cpu = 0.0
         if cgc:
-            loop_t = 0.0
             for path, entry, stage, _ in retro:
                 profile = "glslv" if stage == "vertex" else "glslf"
-                t0 = time.perf_counter()
-                subprocess.run(
-                    [cgc, "-profile", profile, "-entry", entry, "-DPARAMETER_UNIFORM", str(path)],
-                    capture_output=True,
-                )
-                loop_t += time.perf_counter() - t0
-            line += (
-                f"; cgc loop {loop_t:.2f} s;  batch/loop {batch_t / loop_t:.2f}   target <= 0.33"
-            )
-        print(line)
+                cmd = [cgc, "-profile", profile, "-entry", entry, "-DPARAMETER_UNIFORM", str(path)]
+                t, c, _ = measure(cmd, env, ok=tuple(range(256)))  # timed, not judged
+                loop_t, loop_cpu = loop_t + t, loop_cpu + c
+        print(
+            f"batch, libretro ({len(files)} files, {len(retro)} programs), wall / CPU / peak RSS"
+            + (f"; against a cgc loop ({loop_t:.2f} s / {loop_cpu:.2f} s):" if cgc else ":")
+        )
+        for label, (wall, cpu, rss) in batches.items():
+            ratio = f"  batch/loop {wall / loop_t:.2f} wall   target <= 0.33" if cgc else ""
+            print(f"  {label:36s} {wall:6.2f} s / {cpu:6.2f} s / {rss / 1024:5.1f} MiB{ratio}")
     return 0
 
 

@@ -91,6 +91,67 @@ class CompiledProgram:
         return "\n".join(d.render(self.sources) for d in self.diagnostics)
 
 
+class ParseCache:
+    """Preprocessed and parsed files, reused by later ``compile`` calls given the same cache:
+    a batch compiles each RetroArch shader's vertex and fragment entries from one parse.
+
+    A parse is found by its file's name and text, the defines, the include folders and
+    ``werror``; it is used again only while every file it included still has the text it had
+    (each is read again and compared), so an edited include is parsed anew.  Its diagnostics
+    (the preprocessor's and the parser's warnings) are reported again by each compile that
+    uses it.  A cache lives as long as its owner keeps it (one batch); it is not thread-safe.
+    """
+
+    def __init__(self) -> None:
+        self._parses: dict[tuple[object, ...], _Parsed] = {}
+        #: how many compiles used a parse already made (for tests and benchmarks)
+        self.hits = 0
+
+    def key(
+        self,
+        path: str,
+        text: str,
+        defines: dict[str, str] | None,
+        include_dirs: list[str] | None,
+        werror: bool,
+    ) -> tuple[object, ...]:
+        return (path, text, tuple((defines or {}).items()), tuple(include_dirs or ()), werror)
+
+    def get(self, key: tuple[object, ...]) -> _Parsed | None:
+        found = self._parses.get(key)
+        if found is None or not found.still_current():
+            return None
+        self.hits += 1
+        return found
+
+    def put(self, key: tuple[object, ...], parsed: _Parsed) -> None:
+        self._parses[key] = parsed
+
+
+@dataclass
+class _Parsed:
+    """One preprocess and parse: its results, its diagnostics and the files it included."""
+
+    unit: ast.TranslationUnit | None
+    syntax: EffectSyntax | None
+    pragmas: list[PragmaParameter]
+    diagnostics: list[Diagnostic]
+    sources: SourceRegistry
+    #: (name, text) of every file read besides the main one
+    includes: list[tuple[str, str]]
+
+    def still_current(self) -> bool:
+        from cgpy.frontend.reading import read_source, unix_newlines
+
+        for name, text in self.includes:
+            try:
+                if unix_newlines(read_source(name)) != text:
+                    return False
+            except (OSError, ValueError):
+                return False
+        return True
+
+
 def _looks_like_path(text: str | Path) -> bool:
     if isinstance(text, Path):
         return True
@@ -106,20 +167,24 @@ def compile(  # noqa: A001 - the public name the API promises
     werror: bool = False,
     name: str | None = None,
     interfaces: dict[str, str | list[str]] | None = None,
+    parse_cache: ParseCache | None = None,
 ) -> CompiledProgram:
     """Compile ``source`` (a path, or Cg text) for one entry point.
 
     ``interfaces`` binds interface-typed uniforms to the struct that implements them
     (``{"light": "SpotLight"}``, as cgCreateParameter and cgConnectParameter do at run time);
     a name may also be bound to a global struct instance, or an array to a list of them.
+    ``parse_cache`` (a ``ParseCache``) reuses the preprocess and parse of an earlier compile
+    of the same text (another entry of the same file).
 
     Raises ``CgError`` (with every diagnostic) if the program has errors; warnings are on the
     returned program's ``diagnostics``.  The passes run on a thread with a large stack
     (``core/stack.py``), so that the deepest program ``frontend/limits.py`` allows fits.
     """
     return run_deep(
-        _compile, source, entry, stage, defines, include_dirs, werror, name, interfaces
-    )
+        _compile, source, entry, stage, defines, include_dirs, werror, name, interfaces,
+        parse_cache,
+    )  # fmt: skip
 
 
 def _compile(
@@ -131,12 +196,25 @@ def _compile(
     werror: bool,
     name: str | None,
     interfaces: dict[str, str | list[str]] | None = None,
+    parse_cache: ParseCache | None = None,
 ) -> CompiledProgram:
     diags = DiagnosticBag(werror=werror)
     sources = SourceRegistry()
     path, text = _read(source, name, diags, sources)
     stage = _stage_of(stage, diags, sources)
-    unit, _, pragmas = _parse(text, path, defines, include_dirs, diags, sources)
+    if parse_cache is None:
+        unit, _, pragmas = _parse(text, path, defines, include_dirs, diags, sources)
+    else:
+        key = parse_cache.key(path, text, defines, include_dirs, werror)
+        parsed = parse_cache.get(key)
+        if parsed is None:
+            unit, syntax, pragmas = _parse(text, path, defines, include_dirs, diags, sources)
+            includes = [(f.name, f.text) for f in sources.files() if f.name != path]
+            parsed = _Parsed(unit, syntax, pragmas, list(diags.items), sources, includes)
+            parse_cache.put(key, parsed)
+        else:
+            diags.items.extend(parsed.diagnostics)
+            unit, pragmas, sources = parsed.unit, list(parsed.pragmas), parsed.sources
     program = None
     if unit is not None and not diags.has_errors:
         program = _program(unit, entry, stage, diags, path, interfaces)

@@ -8,17 +8,24 @@ stem, every output keeps its input's path relative to the inputs' common folder 
 (``DIR/sub/<stem>.frag``), so that no output overwrites another.  Each output is written
 atomically and only when its program compiled; a failed program leaves any earlier output of
 the same name as it was.  One report on standard error covers the whole list.
+
+``--entry`` given more than once compiles each file for each entry (a RetroArch shader's
+``main_vertex`` and ``main_fragment``), from one preprocess and parse of the file
+(``cgpy.api.ParseCache``); two entries of one stage would share an output name, and the second
+fails with E3900.  ``-j N`` compiles the files in N worker processes (forked: they start with
+what this process imported; default one per CPU for a batch of four files or more); the report
+and the files are those of ``-j 1``, in the list's order, written by this process.
 """
 
 from __future__ import annotations
 
 import os
 import sys
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Iterable, Iterator
 from pathlib import Path
 
 from cgpy.core.dataclass import dataclass
-from cgpy.core.diagnostics import CgError
+from cgpy.core.diagnostics import CgError, error
 from cgpy.core.files import write_atomically
 
 #: the suffix of a GLSL output by stage
@@ -58,6 +65,41 @@ def output_stems(paths: list[str]) -> dict[str, Path]:
 
 
 @dataclass
+class Outcome:
+    """One program of a batch, compiled (``text`` set) or not (``report`` says why)."""
+
+    path: str
+    #: the output's text; None where the program failed
+    text: str | None
+    stage: str = ""
+    #: the rendered diagnostics: the warnings of a program that compiled, else its errors
+    report: str = ""
+    #: the failure is a bug in cgpy, not in the program
+    internal: bool = False
+
+
+def outcome_of(path: str, compile_it: Callable[[], tuple[str, str, str]],
+               describe_error: Callable[[CgError], str]) -> Outcome:  # fmt: skip
+    """``compile_it() -> (text, stage, warnings)`` as an ``Outcome``; a CgError and any other
+    exception (a bug in cgpy, which must not stop the other programs) become failures."""
+    try:
+        text, stage, warnings = compile_it()
+    except CgError as e:
+        return Outcome(path, None, report=describe_error(e))
+    except Exception as e:  # noqa: BLE001 - one program's bug must not stop the others
+        if os.environ.get("CGPY_DEBUG"):
+            raise
+        return Outcome(
+            path,
+            None,
+            report=f"{path}: cgpy: internal error: {type(e).__name__}: {e}\n"
+            "This is a bug in cgpy; please report it (set CGPY_DEBUG=1 for the traceback).",
+            internal=True,
+        )
+    return Outcome(path, text, stage, warnings)
+
+
+@dataclass
 class BatchResult:
     """What a batch did: outputs written, and the inputs that failed."""
 
@@ -72,50 +114,108 @@ class BatchResult:
         return 1 if self.failed else 0
 
 
+# ----------------------------------------------------------------------------- workers
+
+#: what a worker runs, set before the pool forks (a forked worker inherits it, so the
+#: function need not be picklable): the path list and the per-file function
+_WORK: tuple[list[str], Callable[[str], list[Outcome]]] | None = None
+
+
+def _work(index: int) -> list[Outcome]:
+    assert _WORK is not None
+    paths, compile_file = _WORK
+    return compile_file(paths[index])
+
+
+#: fewer files than this are compiled in the calling process whatever the CPUs: a worker's
+#: start (forking, its first compile's set-up) costs more than it saves there
+MIN_FILES_PER_POOL = 4
+
+
+def worker_count(jobs: int | None, files: int) -> int:
+    """How many worker processes a batch of ``files`` files uses: ``jobs`` (``-j N``), or with
+    None one per CPU for a batch of ``MIN_FILES_PER_POOL`` files or more; 1 (no pool, the
+    calling process) where fewer files than that, one CPU, or no ``fork`` start method."""
+    import multiprocessing
+
+    if "fork" not in multiprocessing.get_all_start_methods():
+        return 1
+    if jobs is None:
+        if files < MIN_FILES_PER_POOL:
+            return 1
+        jobs = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else None
+        jobs = jobs or os.cpu_count() or 1
+    return max(1, min(jobs, files))
+
+
+def _outcomes(
+    paths: list[str], compile_file: Callable[[str], list[Outcome]], workers: int
+) -> Iterator[list[Outcome]]:
+    """Each file's outcomes, in the order of ``paths``, from ``workers`` processes."""
+    if workers <= 1:
+        for path in paths:
+            yield compile_file(path)
+        return
+    import multiprocessing
+
+    global _WORK
+    _WORK = (paths, compile_file)
+    try:
+        with multiprocessing.get_context("fork").Pool(workers) as pool:
+            # imap keeps the input order: the report and the files are those of -j1
+            yield from pool.imap(_work, range(len(paths)), chunksize=1)
+    finally:
+        _WORK = None
+
+
 def compile_batch(
     paths: list[str],
     out_dir: Path,
-    compile_one: Callable[[str], tuple[str, str, str]],
+    compile_file: Callable[[str], list[Outcome]],
     report: Callable[[str], None],
     suffix_for: Callable[[str], str],
     describe_error: Callable[[CgError], str],
+    workers: int = 1,
 ) -> BatchResult:
-    """Compile each of ``paths`` with ``compile_one(path) -> (text, stage, diagnostics)`` and
-    write its output under ``out_dir``.  ``report`` receives each program's diagnostics and the
+    """Compile each of ``paths`` with ``compile_file(path) -> [Outcome, ...]`` (one outcome
+    per entry) and write each output under ``out_dir``, in the order of ``paths`` whatever
+    ``workers`` does the compiling.  ``report`` receives each program's diagnostics and the
     summary; ``suffix_for(stage)`` names the output's suffix."""
     stems = output_stems(paths)
     written: list[Path] = []
     failed: list[str] = []
     internal = 0
-    for path in paths:
-        try:
-            text, stage, warnings = compile_one(path)
-        except CgError as e:
-            failed.append(path)
-            report(describe_error(e))
-            continue
-        except Exception as e:  # noqa: BLE001 - one program's bug must not stop the others
-            if os.environ.get("CGPY_DEBUG"):
-                raise
-            failed.append(path)
-            internal += 1
-            report(
-                f"{path}: cgpy: internal error: {type(e).__name__}: {e}\n"
-                "This is a bug in cgpy; please report it (set CGPY_DEBUG=1 for the traceback)."
-            )
-            continue
-        if warnings:
-            report(warnings)
-        stem = stems[path]
-        target = out_dir / stem.parent / (stem.name + suffix_for(stage))  # a.b.cg: a.b.frag
-        try:
-            write_atomically(target, text)
-        except CgError as e:  # E3004: this output cannot be written; the others still can
-            failed.append(path)
-            report(describe_error(e))
-            continue
-        written.append(target)
+    programs = 0
+    for path, outcomes in zip(paths, _outcomes(paths, compile_file, workers), strict=True):
+        targets: dict[Path, str] = {}  # this file's outputs so far: which entry wrote each
+        for outcome in outcomes:
+            programs += 1
+            if outcome.text is None:
+                failed.append(path)
+                internal += outcome.internal
+                report(outcome.report)
+                continue
+            if outcome.report:
+                report(outcome.report)
+            stem = stems[path]
+            target = out_dir / stem.parent / (stem.name + suffix_for(outcome.stage))
+            try:
+                if target in targets:
+                    raise error(
+                        "E3900",
+                        f"{path}: two of its entries are {outcome.stage} programs; their "
+                        f"outputs would both be '{target}'",
+                        None,
+                        f"'{target}' holds the first one's; compile the other on its own",
+                    )
+                write_atomically(target, outcome.text)  # a.b.cg: a.b.frag
+            except CgError as e:  # E3004: this output cannot be written; the others still can
+                failed.append(path)
+                report(describe_error(e))
+                continue
+            targets[target] = outcome.path
+            written.append(target)
     if failed:  # success is silent, as for one program
-        n = len(paths)
-        report(f"cgpy: compiled {n - len(failed)} of {n} programs; {len(failed)} failed")
+        report(f"cgpy: compiled {programs - len(failed)} of {programs} programs; "
+               f"{len(failed)} failed")  # fmt: skip
     return BatchResult(written, failed, internal)

@@ -4,7 +4,8 @@ In a CgFX effect (``.cgfx``), ``--technique``/``--pass``/``--stage`` choose the 
 a pass compiles (``cgpy.cli.effect``); ``--entry NAME --stage S`` compiles any function of it.
 
 One file prints to standard output (or ``-o OUT``); several files, or ``-`` for a list of paths
-on standard input, are compiled in one process into ``--out-dir DIR`` (``cgpy.cli.batch``).
+on standard input, are compiled in one process into ``--out-dir DIR`` (``cgpy.cli.batch``),
+each for every ``--entry`` given, in ``-j N`` worker processes.
 """
 
 from __future__ import annotations
@@ -12,9 +13,17 @@ from __future__ import annotations
 import argparse
 import sys
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from cgpy.backends.glsl.targets import TARGETS
-from cgpy.cli.batch import STAGE_SUFFIX, compile_batch, expand_inputs
+from cgpy.cli.batch import (
+    STAGE_SUFFIX,
+    Outcome,
+    compile_batch,
+    expand_inputs,
+    outcome_of,
+    worker_count,
+)
 from cgpy.cli.effect import add_effect_options, compile_effect_program, is_effect_request
 from cgpy.cli.options import (
     EFFECT_CONNECTS,
@@ -28,6 +37,9 @@ from cgpy.cli.options import (
 from cgpy.core.diagnostics import CgError, Diagnostic, DiagnosticBag
 from cgpy.core.files import write_atomically
 
+if TYPE_CHECKING:
+    from cgpy.api import ParseCache
+
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("compile", help="compile Cg programs to GLSL (or NumPy source)")
@@ -40,8 +52,10 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument(
         "--entry",
+        action="append",
         help="entry function (default: main; in a .cgfx effect, the program that --technique "
-        "and --pass choose)",
+        "and --pass choose); given more than once, with --out-dir, each file is compiled for "
+        "each entry (main_vertex and main_fragment: FILE.vert and FILE.frag), from one parse",
     )
     p.add_argument(
         "--stage",
@@ -65,6 +79,14 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         "for every GLSL target (DIR/NAME.py for --target numpy), NAME being the file's name "
         "without .cg",
     )
+    p.add_argument(
+        "-j",
+        "--jobs",
+        type=_jobs,
+        metavar="N",
+        help="with several files: compile them in N worker processes (default: one per CPU "
+        "for four files or more; 1: in this process); the outputs and the report are the same",
+    )
     p.add_argument("--werror", action="store_true", help="treat warnings as errors")
     p.add_argument(
         "-posinv",
@@ -80,22 +102,41 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(handler=run, parser=p)
 
 
-def _compile(args: argparse.Namespace, path: str) -> tuple[str, str, str]:
-    """The output text, the stage and the rendered warnings of one program."""
-    import cgpy
+def _jobs(text: str) -> int:
+    try:
+        n = int(text)
+    except ValueError:
+        n = 0
+    if n < 1:
+        raise argparse.ArgumentTypeError(f"a number of processes, 1 or more: {text!r}")
+    return n
 
+
+def _compile(
+    args: argparse.Namespace,
+    path: str,
+    entry: str | None = None,
+    parse_cache: ParseCache | None = None,
+) -> tuple[str, str, str]:
+    """The output text, the stage and the rendered warnings of one program (``entry``: the
+    only ``--entry``, or main)."""
+    import cgpy.api
+
+    if entry is None:
+        entry = args.entry[0] if args.entry else None
     if is_effect_request(args, path):
         program, warnings = compile_effect_program(args, path)
         unapplied = interface_warnings(args, [], EFFECT_CONNECTS)
     else:
-        program = cgpy.compile(
+        program = cgpy.api.compile(
             path,
-            entry=args.entry or "main",
+            entry=entry or "main",
             stage=args.stage,
             defines=defines(args),
             include_dirs=args.include_dirs,
             werror=args.werror,
             interfaces=interfaces(args),
+            parse_cache=parse_cache,
         )
         warnings = program.render_diagnostics()
         unapplied = interface_warnings(args, [program])
@@ -132,6 +173,17 @@ def _suffix(args: argparse.Namespace, stage: str) -> str:
     return ".py" if args.target == "numpy" else STAGE_SUFFIX[stage]
 
 
+def _compile_file(args: argparse.Namespace, path: str) -> list[Outcome]:
+    """Every ``--entry`` of one file (main where none is given), from one parse."""
+    from cgpy.api import ParseCache
+
+    cache = ParseCache()  # one file's: its entries share a parse; a later file's text differs
+    return [
+        outcome_of(path, lambda e=entry: _compile(args, path, e, cache), render_error)
+        for entry in (args.entry or [None])
+    ]
+
+
 def run(args: argparse.Namespace) -> int:
     if args.oglsl:
         args.parser.error(
@@ -139,6 +191,8 @@ def run(args: argparse.Namespace) -> int:
             "take (cgpy reads Cg); for an output file named glsl, write -o glsl"
         )
     batch = args.out_dir is not None or len(args.files) > 1 or args.files == ["-"]
+    if not batch and args.entry and len(args.entry) > 1:
+        args.parser.error("several --entry names need --out-dir DIR for their outputs")
     if not batch:
         text, _, warnings = _compile(args, args.files[0])
         if warnings:
@@ -155,12 +209,19 @@ def run(args: argparse.Namespace) -> int:
     paths = expand_inputs(args.files)
     if not paths:
         args.parser.error("no files to compile (the list on standard input is empty)")
+    workers = worker_count(args.jobs, len(paths))
+    if workers > 1:  # the workers fork from here: they start with the compiler imported
+        import cgpy.api  # noqa: F401
+        import cgpy.backends.glsl.writer  # noqa: F401
+        import cgpy.frontend.parser  # noqa: F401
+        import cgpy.sema.checker  # noqa: F401
     result = compile_batch(
         paths,
         Path(args.out_dir),
-        lambda path: _compile(args, path),
+        lambda path: _compile_file(args, path),
         lambda text: print(text, file=sys.stderr),
         lambda stage: _suffix(args, stage),
         render_error,
+        workers,
     )
     return result.exit_code

@@ -618,6 +618,10 @@ TABLE = (
     Code("E3790", E, "an effect's web page cannot hold what was asked: it draws one still frame "
          "(no --frames), with no geometry or tessellation programs",
          "cgpy export toon.cgfx --html out.html --frames 30", "cmd"),
+    Code("E3900", E, "a batch compile's --entry names two programs of one stage in one file: "
+         "their outputs would share a name (the first is written, the second fails)",
+         "cgpy compile f.cg --out-dir out --entry a --entry b  # a and b: fragment programs",
+         "cmd"),
     # -- warnings ----------------------------------------------------------------------------
     Code("W0002", W, "an #include file is not found in the file's folder or the -I folders; "
          "the directive is ignored, as cgc ignores it", '#include "missing.cgh"\n'

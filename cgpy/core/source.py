@@ -73,6 +73,10 @@ class SourceRegistry:
     def add(self, source: SourceFile) -> None:
         self._files[source.name] = source
 
+    def files(self) -> list[SourceFile]:
+        """The files read so far, in the order they were added."""
+        return list(self._files.values())
+
     def get(self, name: str) -> SourceFile | None:
         src = self._files.get(name)
         if src is None:
