@@ -20,6 +20,9 @@ Prints, side by side in one run (the machine may be loaded: read the ratios):
     process for both entries (one parse a file), and that with worker processes (`-j`),
     against a loop of one `cgc` per program (target <= 1/3 of the loop's wall time);
   * peak memory (maximum resident set) of the processes above.
+``--run`` times, instead of all that, the whole process of `cgpy run` of the lab's task-4 scene
+(examples/lab5/task4_cook_torrance.toml, 512x512, on whatever OpenGL the machine has) in the
+venv and on this interpreter, interleaved with `python -c pass` (target <= 300 ms).
 ``--startup`` runs only the fresh-process measures (first/second, whole process), interleaving
 the commands so that a change in the machine's load hits all of them alike.  ``--jobs N``
 passes ``-j N`` to the batch (default: cgpy's own choice, one worker per CPU).
@@ -204,6 +207,7 @@ def main() -> int:
         "--user-cache", action="store_true", help="the user's cgpy cache folder, not a fresh one"
     )
     ap.add_argument("--jobs", type=int, default=None, help="-j N for the batch (default: auto)")
+    ap.add_argument("--run", action="store_true", help="only the whole-process `cgpy run`")
     args = ap.parse_args()
     sys.path.insert(0, str(ROOT))
     # an installed package has its bytecode compiled; PYTHONDONTWRITEBYTECODE (set in some
@@ -296,9 +300,43 @@ def startup(
             )
 
 
+SCENE = ROOT / "examples" / "lab5" / "task4_cook_torrance.toml"
+
+
+def whole_run(args: argparse.Namespace, env: dict[str, str], tmp: Path) -> None:
+    """Whole-process `cgpy run` of the task-4 scene at 512x512, in the venv and on this
+    interpreter, interleaved with their `python -c pass`."""
+    venv = make_venv(tmp / "venv")
+    venv_env = {k: v for k, v in env.items() if k != "PYTHONPATH"}
+    png = str(tmp / "teapot.png")
+    draw = ["-c", CONSOLE_SCRIPT, "run", str(SCENE), "-o", png]
+    commands = {
+        "venv: python -c pass": ([venv, "-c", "pass"], venv_env),
+        "venv: cgpy run": ([venv, *draw], venv_env),
+        "python -c pass": ([PYTHON, "-c", "pass"], env),
+        "cgpy run": ([PYTHON, *draw], env),
+    }
+    measure([venv, *draw], venv_env)  # the caches (tables, classes) warm, as for a user
+    runs: dict[str, list[tuple[float, float, int]]] = {label: [] for label in commands}
+    for _ in range(args.repeats):
+        for label, (cmd, cmd_env) in commands.items():
+            runs[label].append(measure(cmd, cmd_env))
+    print(f"cgpy run {SCENE.name} (512x512), whole process, median of {args.repeats} runs,"
+          " interleaved (wall / CPU user+sys / peak RSS):")  # fmt: skip
+    for label, got in runs.items():
+        wall = statistics.median(r[0] for r in got)
+        cpu = statistics.median(r[1] for r in got)
+        peak = max(r[2] for r in got) / 1024
+        note = "   target <= 300 ms" if label.endswith("cgpy run") else ""
+        print(f"  {label:22s} {ms(wall)} / {ms(cpu)} / {peak:5.1f} MiB{note}")
+
+
 def run(args: argparse.Namespace, env: dict[str, str], tmp: Path) -> int:
     load = os.getloadavg()[0]
     print(f"load average at the start: {load:.2f} on {os.cpu_count()} CPUs; python {PYTHON}")
+    if args.run:
+        whole_run(args, env, tmp)
+        return 0
     items = corpus()
     retro = [] if args.startup else libretro(tmp, args.libretro)
     cgc = shutil.which("cgc")
