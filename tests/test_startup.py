@@ -413,3 +413,44 @@ def test_the_help_is_as_wide_as_argparse_makes_it(monkeypatch: pytest.MonkeyPatc
         assert main._help_width() == int(columns) - 2
     monkeypatch.delenv("COLUMNS")
     assert main._help_width() >= 1  # the terminal's, or 80 without one
+
+
+# ----------------------------------------------------------------------------- code cache groups
+
+
+def test_each_package_has_its_own_code_file(tmp_path: Path) -> None:
+    done = _compile_in_fresh_process(tmp_path / "cache", tmp_path / "out.glsl")
+    assert done["code"] == 0
+    tag = sys.implementation.cache_tag
+    names = {p.name for p in (tmp_path / "cache").glob("dataclass-*.bin")}
+    for group in ("frontend", "ir", "sema", "backends-glsl", "core"):
+        assert f"dataclass-{tag}-{group}.bin" in names, names
+    # a compile makes none of the runtime's host or GPU classes, nor any outside cgpy
+    assert not any(
+        n.endswith(("-runtime-host.bin", "-runtime-gpu.bin", "-other.bin")) for n in names
+    )
+    assert dc._group("cgpy.frontend.ast") == "frontend"
+    assert dc._group("cgpy.backends.glsl.writer") == "backends-glsl"
+    assert dc._group("cgpy.api") == "cgpy" and dc._group("test_x") == "other"
+
+
+def test_what_other_versions_left_is_dropped(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.setattr(dc, "STALE_SLACK", 2)
+    old = _fresh_cache(monkeypatch, tmp_path)
+    for n in range(10):  # another cgpy version's texts
+        old.code(TEXT.replace("41", str(100 + n)))
+    old.save()
+    assert len(_fresh_cache(monkeypatch, tmp_path).read()) == 10
+    new = _fresh_cache(monkeypatch, tmp_path)
+    new.code(TEXT)
+    new.code(TEXT.replace("41", "7"))
+    new.save()  # 12 texts > 2 * 2 used + 2: only the two used are kept
+    assert sorted(_fresh_cache(monkeypatch, tmp_path).read()) == sorted(
+        [TEXT, TEXT.replace("41", "7")]
+    )
+    few = _fresh_cache(monkeypatch, tmp_path)
+    few.code(TEXT.replace("41", "8"))
+    few.save()  # 3 texts <= 2 * 1 + 2: merged
+    assert len(_fresh_cache(monkeypatch, tmp_path).read()) == 3

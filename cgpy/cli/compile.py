@@ -178,10 +178,11 @@ def _compile_file(args: argparse.Namespace, path: str) -> list[Outcome]:
     from cgpy.api import ParseCache
 
     cache = ParseCache()  # one file's: its entries share a parse; a later file's text differs
-    return [
-        outcome_of(path, lambda e=entry: _compile(args, path, e, cache), render_error)
-        for entry in (args.entry or [None])
-    ]
+
+    def one(entry: str | None) -> Outcome:
+        return outcome_of(path, lambda: _compile(args, path, entry, cache), render_error)
+
+    return [one(entry) for entry in (args.entry or [None])]
 
 
 def run(args: argparse.Namespace) -> int:

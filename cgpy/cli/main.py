@@ -15,7 +15,7 @@ import importlib
 import os
 import sys
 import warnings
-from typing import NoReturn
+from typing import Any, NoReturn
 
 COMMANDS = ("compile", "inspect", "run", "debug", "export", "conform", "bench", "convert")
 
@@ -40,7 +40,9 @@ class _Parser(argparse.ArgumentParser):
         # argparse makes a formatter for every add_argument (to check its metavar), and a
         # formatter given no width imports shutil (with tempfile's and the compression
         # modules' cost) for the terminal's: ~4 ms of a `cgpy compile` process
-        return self.formatter_class(prog=self.prog, width=_help_width())
+        make: Any = self.formatter_class  # typeshed's protocol names prog alone
+        formatter: argparse.HelpFormatter = make(prog=self.prog, width=_help_width())
+        return formatter
 
     def error(self, message: str) -> NoReturn:
         self.print_usage(sys.stderr)

@@ -12,6 +12,13 @@ code object is kept in cgpy's cache (``core/cache.py``), keyed by the text itsel
 interpreter's version, and later processes only run it.  Where the cache cannot be read or
 written, the texts are compiled in memory as the standard decorator would compile them.
 
+The codes are kept in one file per cgpy package (``frontend``, ``sema``, ``backends-glsl``,
+``runtime-host``, ...; ``other`` for classes outside cgpy, such as the tests'), read when the
+first class of the package is made: reading and checking a file costs in proportion to its
+size, and a ``cgpy compile`` then reads none of the runtime's or the tests' code.  A file that
+a process grows keeps only what that process used once it holds more than twice that (what
+other cgpy versions left behind).
+
 ``fields``, ``replace`` and ``is_dataclass`` work on these classes and on standard ones.  The
 standard library sees ordinary dataclasses too: ``__dataclass_fields__`` and
 ``__dataclass_params__`` are made (importing ``dataclasses``) the first time something asks for
@@ -42,8 +49,11 @@ from cgpy.core import cache
 
 #: the layout of the cache file's payload: {text: code object}
 FORMAT = 1
-#: past this many texts in the cache file, it keeps only those the writing process used
+#: past this many texts in a cache file, it keeps only those the writing process used
 MAX_ENTRIES = 4096
+#: ... and past twice the texts the writing process used plus this many: what other versions of
+#: cgpy (an upgrade, another checkout) left would otherwise be read by every later process
+STALE_SLACK = 32
 
 
 class _Missing:
@@ -125,10 +135,25 @@ class Field:
 # ----------------------------------------------------------------------------- compiled texts
 
 
-class _CodeCache:
-    """Code objects of method texts: loaded from the cache file once, saved at exit if grown."""
+def _group(module: str) -> str:
+    """The cache file a class's code goes to, by the class's module: its cgpy package
+    (``frontend``, ``sema``, ``backends-glsl``, ``runtime-host``, ...) or ``other`` (tests, a
+    user's code), so that a process reads the code of the packages it imports and no more (a
+    ``cgpy compile`` none of the runtime's or the tests' classes)."""
+    parts = module.split(".")
+    if parts[0] != "cgpy" or len(parts) < 3:
+        return "other" if parts[0] != "cgpy" else "cgpy"
+    if parts[1] in ("backends", "runtime") and len(parts) > 3:
+        return f"{parts[1]}-{parts[2]}"
+    return parts[1]
 
-    def __init__(self) -> None:
+
+class _CodeCache:
+    """Code objects of method texts: loaded from the cache file once, saved at exit if grown.
+    ``group`` names the file (``_group``); "" is the one file of cgpy versions before groups."""
+
+    def __init__(self, group: str = "") -> None:
+        self.group = group
         self.codes: dict[str, CodeType] | None = None
         self.used: set[str] = set()
         self.grown = False
@@ -137,17 +162,16 @@ class _CodeCache:
     def key() -> str:
         return f"{sys.implementation.cache_tag}-{sys.hexversion:x}-f{FORMAT}"
 
-    @staticmethod
-    def path() -> Path | None:
+    def path(self) -> Path | None:
         folder = cache.cache_dir()
         if folder is None:
             return None
-        return folder / f"dataclass-{sys.implementation.cache_tag}.bin"
+        tail = f"-{self.group}" if self.group else ""
+        return folder / f"dataclass-{sys.implementation.cache_tag}{tail}.bin"
 
-    @classmethod
-    def read(cls) -> dict[str, CodeType]:
+    def read(self) -> dict[str, CodeType]:
         """The texts and codes in the cache file; empty where it is missing or unusable."""
-        payload = cache.read(cls.path(), cls.key())
+        payload = cache.read(self.path(), self.key())
         if payload is None:
             return {}
         try:
@@ -179,12 +203,26 @@ class _CodeCache:
             return False
         merged = self.read()
         merged.update(self.codes)
-        if len(merged) > MAX_ENTRIES:
+        if len(merged) > min(MAX_ENTRIES, 2 * len(self.used) + STALE_SLACK):
             merged = {t: self.codes[t] for t in self.used}
         return cache.write(self.path(), self.key(), marshal.dumps(merged))
 
 
-CODES = _CodeCache()
+class _CodeCaches:
+    """One ``_CodeCache`` per group, each read when a class of its group is first made."""
+
+    def __init__(self) -> None:
+        self.groups: dict[str, _CodeCache] = {}
+
+    def code(self, text: str, module: str = "") -> CodeType:
+        group = _group(module)
+        found = self.groups.get(group)
+        if found is None:
+            found = self.groups[group] = _CodeCache(group)
+        return found.code(text)
+
+
+CODES = _CodeCaches()
 
 
 # ----------------------------------------------------------------------------- fields
@@ -459,7 +497,7 @@ def _process(cls: type, eq: bool, frozen: bool) -> type:
         cls.__doc__ = _doc(cls, fields)
     text, env, names = _methods(cls, fields, eq, frozen, implicit_hash)
     scope: dict[str, Any] = {"__builtins__": builtins}
-    exec(CODES.code(text), scope)
+    exec(CODES.code(text, cls.__module__), scope)
     for name, fn in zip(names, scope["__create_fn__"](**env), strict=True):
         fn.__qualname__ = f"{cls.__qualname__}.{name}"
         made[name] = reprlib.recursive_repr("...")(fn) if name == "__repr__" else fn
