@@ -121,6 +121,14 @@ class BatchResult:
 _WORK: tuple[list[str], Callable[[str], list[Outcome]]] | None = None
 
 
+def _ignore_interrupts() -> None:
+    """A worker leaves Ctrl-C to the batch's own process, which stops the pool and reports
+    it once (not one traceback a worker)."""
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
 def _work(index: int) -> list[Outcome]:
     assert _WORK is not None
     paths, compile_file = _WORK
@@ -161,7 +169,7 @@ def _outcomes(
     global _WORK
     _WORK = (paths, compile_file)
     try:
-        with multiprocessing.get_context("fork").Pool(workers) as pool:
+        with multiprocessing.get_context("fork").Pool(workers, _ignore_interrupts) as pool:
             # imap keeps the input order: the report and the files are those of -j1
             yield from pool.imap(_work, range(len(paths)), chunksize=1)
     finally:
