@@ -140,6 +140,10 @@ def test_two_entries_of_one_stage(tmp_path: Path) -> None:
     assert "compiled 1 of 2 programs; 1 failed" in done.stderr
     written = (tmp_path / "o" / "two.frag").read_text()
     assert "vec4 a(" in written and "vec4 b(" not in written  # the first entry's, kept
+    again = cgpy("compile", "two.cg", "--out-dir", "o2", "--entry", "b", "--entry", "b",
+                 cwd=tmp_path)  # fmt: skip
+    assert again.returncode == 0 and again.stderr == ""  # one name twice is one program
+    assert [p.name for p in (tmp_path / "o2").iterdir()] == ["two.frag"]
 
 
 def test_usage_errors(tmp_path: Path) -> None:

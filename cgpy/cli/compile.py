@@ -182,7 +182,7 @@ def _compile_file(args: argparse.Namespace, path: str) -> list[Outcome]:
     def one(entry: str | None) -> Outcome:
         return outcome_of(path, lambda: _compile(args, path, entry, cache), render_error)
 
-    return [one(entry) for entry in (args.entry or [None])]
+    return [one(entry) for entry in dict.fromkeys(args.entry or [None])]  # each name once
 
 
 def run(args: argparse.Namespace) -> int:
