@@ -143,10 +143,8 @@ MIN_FILES_PER_POOL = 4
 def worker_count(jobs: int | None, files: int) -> int:
     """How many worker processes a batch of ``files`` files uses: ``jobs`` (``-j N``), or with
     None one per CPU for a batch of ``MIN_FILES_PER_POOL`` files or more; 1 (no pool, the
-    calling process) where fewer files than that, one CPU, or no ``fork`` start method."""
-    import multiprocessing
-
-    if "fork" not in multiprocessing.get_all_start_methods():
+    calling process) where fewer files than that, one CPU, or no ``fork`` (Windows)."""
+    if not hasattr(os, "fork"):  # multiprocessing's "fork" start method needs it
         return 1
     if jobs is None:
         if files < MIN_FILES_PER_POOL:
