@@ -71,6 +71,11 @@ FIXUPS = {
     "value cgpy gives unwritten components)",
     "reserved-names": "cgc keeps a struct's Cg name in its GLSL (libretro's struct input and "
     "output), where GLSL 1.50 reserves the word: such a struct is renamed cg_oracle_NAME",
+    "struct-varyings": "cgc's GLSL drops a varying struct member that has no semantic (libretro's "
+    "out_vertex members): the vertex stage writes it into a global struct and the fragment "
+    "stage reads another, never written, so it reads zeros; each such member the two stages "
+    "share (by its Cg name) is passed as a varying of its own, cg_oracle_v_NAME, copied out of "
+    "the vertex stage's struct after its main and into the fragment stage's before its main",
     "color-clamp": "Cg's OpenGL profiles clamp vertex colours to [0, 1] before interpolation "
     "(arbvp1's result.color, GL_CLAMP_VERTEX_COLOR; cgc's older GLSL wrote gl_FrontColor, "
     "which the compatibility pipeline clamps), but GLSL 1.50's cg_FrontColor is a plain "
@@ -225,13 +230,51 @@ def translate(
 # ----------------------------------------------------------------------------- fix-ups
 
 
-def _wrap_main(glsl: str, before: Sequence[str], after: Sequence[str]) -> str:
-    """Rename cgc's ``main`` and call it from a new one between ``before`` and ``after``."""
+def _wrap_main(glsl: str, before: Sequence[str], after: Sequence[str],
+               declare: Sequence[str] = ()) -> str:  # fmt: skip
+    """Rename cgc's ``main`` and call it from a new one between ``before`` and ``after``,
+    with the lines of ``declare`` above it."""
     renamed, count = re.subn(r"\bvoid main\(\)", "void cg_oracle_main()", glsl)
     if count != 1:
         raise error("E3502", "cgc's GLSL has no single main()")
     body = "".join(f"    {s}\n" for s in (*before, "cg_oracle_main();", *after))
-    return f"{renamed}\nvoid main()\n{{\n{body}}}\n"
+    head = "".join(f"{d}\n" for d in declare)
+    return f"{renamed}\n{head}void main()\n{{\n{body}}}\n"
+
+
+#: a varying struct member cgc keeps in a struct (``$vout._ret_0._one``): no semantic
+_STRUCT_MEMBER = re.compile(r"^\$v(?:out|in)\.(_\w+(?:\[\d+\])?(?:\._\w+)+)$")
+_FLOAT_TYPES = {f"{base}{n}": ("float" if n == "" else f"vec{n}")
+                for base in ("float", "half", "fixed") for n in ("", "2", "3", "4")}  # fmt: skip
+
+
+def _struct_members(program: CgcProgram) -> dict[str, tuple[str, str]]:
+    """The program's varying struct members without a semantic: their Cg name below the
+    struct (``one`` of ``main_vertex.one`` and of ``VOUT.one``) -> (GLSL type, the member's
+    GLSL path).  Members of other types than float vectors are left out."""
+    found = {}
+    for var in program.vars:
+        m = _STRUCT_MEMBER.match(var.binding)
+        if m and "." in var.name and var.type in _FLOAT_TYPES:
+            found[var.name.split(".", 1)[1]] = (_FLOAT_TYPES[var.type], m.group(1))
+    return found
+
+
+def _struct_varyings(vertex: CgcProgram, fragment: CgcProgram) -> tuple[list[str], ...]:
+    """The declarations and copies (``FIXUPS['struct-varyings']``): (vertex declarations,
+    vertex copies after main, fragment declarations, fragment copies before main)."""
+    written = _struct_members(vertex)
+    read = _struct_members(fragment)
+    shared = [k for k in read if k in written and written[k][0] == read[k][0]]
+    vdecl, vcopy, fdecl, fcopy = [], [], [], []
+    for key in shared:
+        glsl_type = read[key][0]
+        name = "cg_oracle_v_" + re.sub(r"\W", "_", key)
+        vdecl.append(f"out {glsl_type} {name};")
+        vcopy.append(f"{name} = {written[key][1]};")
+        fdecl.append(f"in {glsl_type} {name};")
+        fcopy.append(f"{read[key][1]} = {name};")
+    return vdecl, vcopy, fdecl, fcopy
 
 
 #: words GLSL 1.50 reserves that a Cg program may name a struct with (cgc writes struct names
@@ -269,11 +312,19 @@ def fix_up(vertex: CgcProgram, fragment: CgcProgram) -> None:
         vertex.notes.append(f"varying-init ({', '.join(partial)}): " + FIXUPS["varying-init"])
     if colors:
         vertex.notes.append(f"color-clamp ({', '.join(colors)}): " + FIXUPS["color-clamp"])
-    if partial or colors:
+    vdecl, vcopy, fdecl, fcopy = _struct_varyings(vertex, fragment)
+    if vcopy:
+        names = ", ".join(d.split()[-1].rstrip(";") for d in vdecl)
+        note = f"struct-varyings ({names}): " + FIXUPS["struct-varyings"]
+        vertex.notes.append(note)
+        fragment.notes.append(note)
+        fragment.glsl = _wrap_main(fragment.glsl, fcopy, [], fdecl)
+    if partial or colors or vcopy:
         vertex.glsl = _wrap_main(
             vertex.glsl,
             [f"{n} = vec4(0.0, 0.0, 0.0, 1.0);" for n in partial],
-            [f"{n} = clamp({n}, 0.0, 1.0);" for n in colors],
+            [*vcopy, *(f"{n} = clamp({n}, 0.0, 1.0);" for n in colors)],
+            vdecl,
         )
 
 

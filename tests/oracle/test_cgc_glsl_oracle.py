@@ -290,3 +290,43 @@ def test_what_the_oracle_cannot_bind_is_an_error(
     with pytest.raises(CgError) as e:
         render_with_oracle("cgc-glsl", scene, ctx=gl_context)
     assert code in e.value.render()
+
+
+#: libretro's way: a vertex program returns a struct whose members have no semantic
+STRUCT_VARYINGS = """\
+struct out_vertex { float4 position : POSITION; float2 uv : TEXCOORD0; float2 k; float w; };
+out_vertex main_vertex(float4 position : POSITION, float2 uv : TEXCOORD0,
+                       uniform float4x4 modelViewProj)
+{
+    out_vertex OUT;
+    OUT.position = mul(modelViewProj, position);
+    OUT.uv = uv;
+    OUT.k = float2(0.25, 0.75);
+    OUT.w = 0.5;
+    return OUT;
+}
+float4 main_fragment(in out_vertex VOUT) : COLOR { return float4(VOUT.k, VOUT.w, 1.0); }
+"""
+
+
+@needs_cgc
+@pytest.mark.gl
+def test_struct_members_without_a_semantic_reach_the_fragment_stage(tmp_path: Path,
+                                                                    gl_context: object):  # fmt: skip
+    (tmp_path / "p.cg").write_text(STRUCT_VARYINGS)
+    path = str(tmp_path / "p.cg")
+    scene = Scene(vertex=path, fragment=path, vertex_entry="main_vertex",
+                  fragment_entry="main_fragment", mesh="quad", size=(32, 32),
+                  camera=Camera(eye=(0.0, 0.0, 2.0)),
+                  state={"modelViewProj": "MODELVIEW_PROJECTION"})  # fmt: skip
+    images = {}
+    for fix in (False, True):
+        oracle = cgc_glsl.CgcGlslOracle(scene, ctx=gl_context, fix_ups=fix)
+        result = oracle.render_result(cases.first_frame(scene))
+        images[fix] = result.image[_interior(result)][:, :3].astype(int)
+        notes = oracle.notes
+        oracle.release()
+    assert images[True].size > 0
+    assert (images[False] == 0).all()  # cgc's GLSL as written: the fragment stage reads zeros
+    assert (np.abs(images[True] - [64, 191, 128]).max(axis=1) <= 1).all()
+    assert any("patched struct-varyings (cg_oracle_v_k, cg_oracle_v_w)" in n for n in notes)

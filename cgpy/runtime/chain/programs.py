@@ -12,7 +12,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import cgpy
-from cgpy.core.dataclass import dataclass
+from cgpy.core.dataclass import dataclass, field
 from cgpy.core.diagnostics import CgError, Diagnostic, Severity
 from cgpy.runtime.chain.spec import ChainSpec, PassSpec
 from cgpy.runtime.host.params import HostProgram
@@ -43,6 +43,9 @@ class PassPrograms:
     fragment: HostProgram
     warnings: list[Diagnostic]
     sources: object = None
+    #: what binding the pass needs of each program's uniforms, worked out at its first frame
+    #: (``runner.bind_pass``)
+    layout: object = field(default=None, compare=False, repr=False)
 
     @property
     def pragma_parameters(self) -> list:

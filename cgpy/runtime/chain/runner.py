@@ -230,8 +230,6 @@ class ChainRunner:
 
     def _upload(self, frame: np.ndarray) -> TexInfo:
         """The frame into its history slot's texture (the frame's top row at t = 0)."""
-        from cgpy.runtime.chain.surfaces import embed
-
         h, w = frame.shape[:2]
         if (w, h) != self.frame_size:
             raise error(
@@ -239,10 +237,10 @@ class ChainRunner:
                 f"frame {self.frame_index} is {w}x{h}; the first was "
                 f"{self.frame_size[0]}x{self.frame_size[1]}",
             )
-        data = embed(np.ascontiguousarray(frame[::-1]), self.texture_size, (0, 0, 0, 0))
         slot = self.frame_index % len(self.slots)
-        self.slots[slot] = self.surfaces.texture(data, self.plans[0].input_sampling,
-                                                 self.slots[slot])  # fmt: skip
+        self.slots[slot] = self.surfaces.frame_texture(frame, self.texture_size,
+                                                       self.plans[0].input_sampling,
+                                                       self.slots[slot])  # fmt: skip
         return TexInfo(self.slots[slot], self.frame_size, self.texture_size)
 
     def render_frame(self, frame: np.ndarray, frame_count: int) -> np.ndarray:
@@ -433,6 +431,43 @@ def unit0_sampler(samplers: Sequence[Any], named: Mapping[str, Any], prog: HostP
     return next((v for v in unset if v.semantic == "TEXUNIT0"), unset[0] if unset else None)
 
 
+@dataclass
+class _Uniform:
+    """A numeric uniform of a pass's program: its size, and the value it has where the driver
+    sets none (its ``#pragma parameter`` default, else its own) or one of the wrong size."""
+
+    var: Any
+    size: int
+    unset: np.ndarray
+    wrong: np.ndarray
+
+
+def _frozen(value: np.ndarray) -> np.ndarray:
+    value = np.asarray(value, dtype=np.float64)
+    value.setflags(write=False)  # shared by every frame's bindings
+    return value
+
+
+def _layout(programs: PassPrograms) -> list[tuple[list[_Uniform], list[Any]]]:
+    """Each program's numeric uniforms and samplers, as ``bind_pass`` needs them every frame:
+    worked out once per pass."""
+    if programs.layout is None:
+        layout = []
+        for prog in (programs.vertex, programs.fragment):
+            numeric, samplers = [], []
+            for var in prog.uniforms():
+                if _is_sampler(var):
+                    samplers.append(var)
+                    continue
+                own = default_value(var)
+                found = pragma_default(prog, var)
+                unset = found if found is not None else own
+                numeric.append(_Uniform(var, own.size, _frozen(unset), _frozen(own)))
+            layout.append((numeric, samplers))
+        programs.layout = layout
+    return programs.layout  # type: ignore[return-value]
+
+
 def bind_pass(
     programs: PassPrograms,
     values: Mapping[str, tuple[float, ...]],
@@ -448,20 +483,18 @@ def bind_pass(
     ``source`` too when it is None."""  # fmt: skip
     out = Bindings()
     pair: tuple[HostProgram, HostProgram] = (programs.vertex, programs.fragment)
-    for index, prog in enumerate(pair):
-        samplers = [v for v in prog.uniforms() if _is_sampler(v)]
+    for index, (prog, (numeric, samplers)) in enumerate(zip(pair, _layout(programs),
+                                                            strict=True)):  # fmt: skip
         main = unit0_sampler(samplers, textures, prog)
-        for var in prog.uniforms():
-            if var in samplers:
-                continue
-            if var.cg_name in values:
-                value = np.asarray(values[var.cg_name], dtype=np.float64)
-                if value.size != default_value(var).size:
-                    value = default_value(var)
+        for u in numeric:
+            given = values.get(u.var.cg_name)
+            if given is None:
+                value = u.unset
             else:
-                found = pragma_default(prog, var)
-                value = found if found is not None else default_value(var)
-            out.uniforms.append(BoundUniform(index, var, value, "chain"))
+                value = np.asarray(given, dtype=np.float64)
+                if value.size != u.size:
+                    value = u.wrong
+            out.uniforms.append(BoundUniform(index, u.var, value, "chain"))
         for var in samplers:
             # a sampler the driver sets by no name reads its texture unit: unit 0 holds the
             # pass's input, the others nothing

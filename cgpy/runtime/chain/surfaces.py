@@ -117,6 +117,23 @@ class GpuSurfaces:
         self._sample(tex, s)
         return tex
 
+    def frame_texture(self, frame: np.ndarray, texture: tuple[int, int], s: Sampling,
+                      old: Any = None) -> Any:  # fmt: skip
+        """The frame (h, w, 4) uint8, bottom row first, in the corner of a texture of size
+        ``texture`` (its top row at t = 0, the other texels zero).  ``old``, a texture made so
+        before, is rewritten where it has that size: only the frame's rectangle, the rest is
+        still zero (a frame a frame's upload, not the whole texture's)."""
+        tw, th = texture
+        if old is None or old.size != (tw, th):
+            return self.texture(embed(np.ascontiguousarray(frame[::-1]), texture, (0, 0, 0, 0)),
+                                s)  # fmt: skip
+        h, w = min(frame.shape[0], th), min(frame.shape[1], tw)
+        rows = np.ascontiguousarray(frame[::-1][:h, :w], dtype=np.uint8)
+        old.write(rows.tobytes(), viewport=(0, 0, w, h), alignment=1)
+        if filter_name(s) == "mipmap":
+            old.build_mipmaps()
+        return old
+
     def target(self, plan: PassPlan, reader: Sampling) -> Target:
         assert plan.fbo_size is not None
         tw, th = plan.fbo_size
@@ -184,6 +201,11 @@ class CpuSurfaces:
         return Texture.from_image(data, filter=filter_name(s),  # type: ignore[arg-type]
                                   wrap=_CPU_WRAP[s.wrap], top_first=False,  # type: ignore[arg-type]
                                   format=fmt, model=self.gpu_model)  # type: ignore[arg-type]
+
+    def frame_texture(self, frame: np.ndarray, texture: tuple[int, int], s: Sampling,
+                      old: Any = None) -> Any:  # fmt: skip
+        """The frame in the corner of a texture of zeros, its top row at t = 0."""
+        return self.texture(embed(np.ascontiguousarray(frame[::-1]), texture, (0, 0, 0, 0)), s)
 
     def target(self, plan: PassPlan, reader: Sampling) -> Target:
         assert plan.fbo_size is not None

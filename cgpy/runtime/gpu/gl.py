@@ -256,6 +256,18 @@ class _Attribute:
     location: int
 
 
+@dataclass
+class _Slot:
+    """A uniform leaf's place in a linked program: its GLSL name, the moderngl uniform (None
+    where the GLSL compiler dropped it), the type it is written as and how many values."""
+
+    var: Any
+    name: str
+    uniform: Any
+    dtype: Any
+    want: int
+
+
 class GLTarget:
     """An offscreen RGBA8 framebuffer with a 24-bit depth buffer, and an 8-bit stencil buffer
     beside it when ``stencil`` is asked for (then a DEPTH24_STENCIL8 renderbuffer)."""
@@ -310,6 +322,9 @@ class GLRunner:
 
         self.ctx = ctx if ctx is not None else create_context()
         self.state = state if state is not None else RenderState()
+        #: the state is GL's as the runner resets it: nothing to set before the draw or to
+        #: undo after it
+        self._plain_state = self.state == RenderState()
         self.geometry = vertex.geometry
         self.tess = (vertex.tess_control, vertex.tess_eval)
         between = vertex.between()
@@ -327,6 +342,7 @@ class GLRunner:
         self.between = between
         prims = self.geometry.compiled.ir.primitives if self.geometry is not None else None
         self.primitive = prims.input if prims is not None else "TRIANGLE"
+        self._mode = getattr(moderngl, MODES[self.primitive][0])
         tc = vertex.tess_control
         #: control points per patch where tessellation programs run (else 0)
         self.patch = tc.compiled.ir.primitives.vertices if tc is not None else 0
@@ -336,6 +352,10 @@ class GLRunner:
         self._vao: Any = None
         self._buffers: list[Any] = []
         self.warnings: list[Diagnostic] = []
+        #: each uniform leaf's place (``_uniform_slot``) and the bytes each uniform was last
+        #: given (``_write``): a frame writes only what changed
+        self._slots: dict[tuple[int, int], _Slot] = {}
+        self._written: dict[str, bytes] = {}
         chain = [vertex, *between, fragment]
         unmatched = [
             e for a, b in zip(chain, chain[1:], strict=False) for e in missing_varyings(a, b)
@@ -442,16 +462,40 @@ class GLRunner:
             self._black = self.ctx.texture((1, 1), 4, bytes([0, 0, 0, 255]))
         return self._black
 
+    def _uniform_slot(self, index: int, var: Any) -> _Slot:
+        """Where a program's uniform leaf goes in the linked program, worked out once: the
+        moderngl lookups (``name in program`` walks every member) are not made per frame."""
+        key = (index, id(var))
+        slot = self._slots.get(key)
+        if slot is None or slot.var is not var:
+            programs = (self.vertex, self.fragment, *self.between)
+            name = programs[index].glsl_name(var)
+            uni = self.program[name] if name in self.program else None
+            kind = base_kind(var.type)
+            dtype = np.int32 if kind in (ScalarKind.INT, ScalarKind.BOOL) else np.float32
+            want = uni.array_length * uni.dimension if uni is not None else 0
+            slot = self._slots[key] = _Slot(var, name, uni, dtype, want)
+        return slot
+
+    def _write(self, slot: _Slot, raw: bytes) -> None:
+        """Write a uniform's bytes unless the program holds them already (a uniform keeps its
+        value in the program object, which only this runner writes)."""
+        if self._written.get(slot.name) != raw:
+            slot.uniform.write(raw)
+            self._written[slot.name] = raw
+
     def apply(self, bindings: Bindings) -> None:
-        """Write every bound uniform and put every sampler's texture on a unit."""
+        """Write every bound uniform whose value changed and put every sampler's texture on a
+        unit."""
         written: dict[str, tuple[np.ndarray, str]] = {}
         programs = (self.vertex, self.fragment, *self.between)
         for b in bindings.uniforms:
-            name = programs[b.program].glsl_name(b.var)
-            label = programs[b.program].label
+            slot = self._uniform_slot(b.program, b.var)
+            name = slot.name
             if name in written:
                 prev, prev_label = written[name]
                 if prev.shape != b.value.shape or not np.array_equal(prev, b.value):
+                    label = programs[b.program].label
                     raise error(
                         "E3031",
                         f"uniform '{b.var.cg_name}' has different values in {prev_label} and "
@@ -459,36 +503,32 @@ class GLRunner:
                         "same-named uniforms are one",
                     )
                 continue
-            written[name] = (b.value, label)
-            if name not in self.program:
+            written[name] = (b.value, programs[b.program].label)
+            if slot.uniform is None:
                 continue  # optimised away by the GLSL compiler
-            uni = self.program[name]
-            kind = base_kind(b.var.type)
-            dtype = np.int32 if kind in (ScalarKind.INT, ScalarKind.BOOL) else np.float32
-            data = np.asarray(b.value, dtype=dtype)
-            want = uni.array_length * uni.dimension
-            uni.write(data[:want].tobytes())
+            data = np.asarray(b.value, dtype=slot.dtype)
+            self._write(slot, data[: slot.want].tobytes())
         # every texture is made before any is put on a unit: making one binds it (moderngl
         # binds a new texture to a unit of its own; a 1D texture binds unit 0's 1D target)
-        placed: list[tuple[str, list[Any]]] = []
+        placed: list[tuple[_Slot, list[Any]]] = []
         for s in bindings.samplers:
-            name = programs[s.program].glsl_name(s.var)
-            if name not in self.program:
+            slot = self._uniform_slot(s.program, s.var)
+            if slot.uniform is None:
                 continue
             specs = s.elements if s.elements is not None else [s.texture]
             made = [
                 self._texture(spec, s.kind, s.var.cg_name) if spec else self._black_texture()
                 for spec in specs
             ] if s.image is None else [s.image]
-            placed.append((name, made))
+            placed.append((slot, made))
         unit = 0
-        for name, made in placed:
+        for slot, made in placed:
             units = list(range(unit, unit + len(made)))
             for u, tex in zip(units, made, strict=True):
                 tex.use(location=u)
             unit += len(made)
-            uni = self.program[name]
-            uni.write(np.array(units[: max(1, uni.array_length)], dtype=np.int32).tobytes())
+            uni = slot.uniform
+            self._write(slot, np.array(units[: max(1, uni.array_length)], np.int32).tobytes())
 
     # ------------------------------------------------------------------ drawing
 
@@ -521,7 +561,6 @@ class GLRunner:
         viewport (from its corner) to draw into (a RetroArch chain's pass: a texture larger
         than the image it holds), cleared whole to ``clear`` (RGB, or RGBA; alpha 1 unless
         given); ``clear_first=False`` draws over what earlier passes left."""
-        import moderngl
 
         if self._vao is None:
             raise RuntimeError("set_mesh() first")
@@ -538,18 +577,27 @@ class GLRunner:
                 r, g, b = (float(c) for c in clear[:3])
                 a = float(clear[3]) if len(clear) > 3 else 1.0
                 fbo.clear(r, g, b, a, depth=1.0, viewport=None)
+        elif self._plain_state:
+            glstate.reset()  # what other code left set; below, nothing changes it
         fbo.use()
         self.ctx.viewport = (0, 0, w, h)
+        if self._plain_state:
+            self._render()
+            return
         glstate.apply(self.state)
         try:
-            if self.patch:
-                self.ctx.patch_vertices = self.patch
-                self._vao.render(moderngl.PATCHES, vertices=self._vertex_count)
-            else:
-                mode = getattr(moderngl, MODES[self.primitive][0])
-                self._vao.render(mode, vertices=self._vertex_count)
+            self._render()
         finally:
             glstate.reset()
+
+    def _render(self) -> None:
+        import moderngl
+
+        if self.patch:
+            self.ctx.patch_vertices = self.patch
+            self._vao.render(moderngl.PATCHES, vertices=self._vertex_count)
+        else:
+            self._vao.render(self._mode, vertices=self._vertex_count)
 
     def release(self) -> None:
         for obj in [
