@@ -22,10 +22,10 @@ A ratio is printed only where the pictures are the same: every pixel within 2 le
 float targets scaled by 255) of cgpy's, else ``differs``.  The time of a pass is its clear and
 draw alone, the uniforms and textures put in place before the clock starts on both sides (the
 host work a frame adds is ``retroarch.py``'s column): GL timer queries, or on llvmpipe (which
-draws at the flush) the wall time from glFinish to glFinish; the median of ``--frames``,
-interleaved.  Gpix/s is the pass's output pixels over cgpy's time; ``mean`` the mean RGB level
-of cgpy's picture (it drew something); ``max Δ`` the largest difference of each other picture
-from cgpy's.
+draws at the flush) the process's CPU time from glFinish to glFinish; the median of
+``--frames``, interleaved.  Gpix/s is the pass's output pixels over cgpy's time; ``mean`` the
+mean RGB level of cgpy's picture (it drew something); ``max Δ`` the largest difference of each
+other picture from cgpy's.
 """
 
 from __future__ import annotations
@@ -312,7 +312,9 @@ def hand_pass(runner: Any, k: int, bindings: Any) -> OtherPass | None:
 
 class Timer:
     """GPU milliseconds of a call: GL timer queries, or on a software renderer (which runs the
-    draws at the flush, so that its queries read ~0) the wall time from glFinish to glFinish."""
+    draws at the flush, so that its queries read ~0) the CPU time of the process from glFinish
+    to glFinish (every thread's: llvmpipe's rasteriser threads do the drawing; unlike the wall
+    clock it leaves out what other processes take of a shared machine)."""
 
     def __init__(self, ctx: Any) -> None:
         self.ctx = ctx
@@ -322,10 +324,10 @@ class Timer:
     def ms(self, call: Callable[[], None]) -> float:
         if self.software:
             self.ctx.finish()
-            t0 = time.perf_counter()
+            t0 = time.process_time()
             call()
             self.ctx.finish()
-            return (time.perf_counter() - t0) * 1e3
+            return (time.process_time() - t0) * 1e3
         with self.query:
             call()
         return float(self.query.elapsed) / 1e6
@@ -338,6 +340,15 @@ def same(a: np.ndarray, b: np.ndarray) -> tuple[bool, float]:
         return False, float("inf")
     delta = float(np.nan_to_num(np.abs(a - b), nan=255.0, posinf=255.0).max())
     return delta <= LEVELS, delta
+
+
+def write_pictures(path: Path, pictures: list[np.ndarray]) -> None:
+    """The pictures side by side, upright, as one PNG."""
+    from PIL import Image
+
+    path.parent.mkdir(parents=True, exist_ok=True)
+    row = np.concatenate([np.clip(np.nan_to_num(p), 0, 255)[::-1] for p in pictures], axis=1)
+    Image.fromarray(row.astype(np.uint8)[..., :3]).save(path)
 
 
 def load_chain(name: str, root: Path) -> Any:
@@ -362,6 +373,8 @@ def main() -> int:
     ap.add_argument("--output", default="3840x2160")
     ap.add_argument("--frames", type=int, default=20)
     ap.add_argument("--common-shaders", default=str(Path.home() / ".cache/cgpy/common-shaders"))
+    ap.add_argument("--pictures", metavar="DIR",
+                    help="write each pass's pictures there, cgpy's | cgc's | hand-written")
     args = ap.parse_args()
     output = tuple(int(v) for v in args.output.split("x"))
     frame = pixel_art(*FRAME)
@@ -407,6 +420,7 @@ def main() -> int:
             others: list[OtherPass | None] = []
             status: list[str] = []  # per other: "", "-" (none), "differs" or why it failed
             deltas: list[str] = []
+            pictures = [mine]
             for make in (cgc_pass, hand_pass):
                 try:
                     other = make(runner, k, bindings)
@@ -423,13 +437,17 @@ def main() -> int:
                     continue
                 other.bind()
                 other.draw()
-                ok, delta = same(other.image(), mine)
+                theirs = other.image()
+                pictures.append(theirs)
+                ok, delta = same(theirs, mine)
                 deltas.append(f"{delta:.0f}")
                 if not ok:
                     other.release()
                     other = None
                 others.append(other)
                 status.append("" if ok else "differs")
+            if args.pictures:
+                write_pictures(Path(args.pictures) / f"{Path(name).stem}_{k}.png", pictures)
             ours_ms: list[float] = []
             theirs_ms: list[list[float]] = [[], []]
 

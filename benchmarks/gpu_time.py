@@ -2,19 +2,24 @@
 
 Run: python benchmarks/gpu_time.py [--size 2048] [--frames 50] [--overdraw 64] [SCENE.toml ...]
 (default: the lab's scenes).  Needs an OpenGL context (EGL) and, for the comparison, NVIDIA's
-cgc (``$CGC`` or on the PATH).  For each scene, side by side in one run, interleaved: the GPU
-time of one draw (GL timer queries around clear + draw, no read-back) with cgpy's programs and
-with cgc's translation of the same programs (``cgc -profile glslv/glslf -po version=150``),
-the ratio cgpy / cgc (target <= 1.0), and the fragment throughput of cgpy's draw in covered
-pixels per second.  A full-screen pass of the task-4 Cook-Torrance fragment program (cgpy's
-GLSL, and a hand-written GLSL version of the same formulas) gives the throughput of the
-fragment stage alone, in Gpix/s.
+cgc (``$CGC`` or on the PATH).  For each scene, side by side in one run: the GPU time of one
+draw (GL timer queries around clear + draw, no read-back; the uniforms and textures put in
+place before, untimed, on both sides) with cgpy's programs and with cgc's translation of the
+same programs (``cgc -profile glslv/glslf -po version=150``), the ratio cgpy / cgc (target
+<= 1.0; printed only where the two pictures are the same, every pixel within 2 levels, else
+``differs``), and the fragment throughput of cgpy's draw in covered pixels per second.  A
+full-screen pass of the task-4 Cook-Torrance fragment program (cgpy's GLSL, and a hand-written
+GLSL version of the same formulas) gives the throughput of the fragment stage alone, in Gpix/s.
 
 ``--overdraw N`` draws each scene's mesh N times per frame with the depth test at ``<=`` (every
 layer shaded, the framebuffer cleared once), so that the shading, not the clear and the
-framebuffer writes of one layer, is what the timer sees (issue 14).  The ``host ms`` column is
-the CPU time of one call of the runner's draw (uniforms, textures, state, clear and draw
-issued; the GPU not waited for), the runner's per-frame overhead.
+framebuffer writes of one layer, is what the timer sees (issue 14).  The last column gives the
+largest difference of cgc's picture from cgpy's, and of cgpy's picture of N layers from its
+picture of one (0: each layer shades the same fragments to the same colours again).
+
+The ``host ms`` column is the runner's per-frame work on the host (issue 14's target: <= 0.2
+ms): the calling thread's CPU time of one call of the runner's draw with its draw and clear
+calls made no-ops (uniforms, textures, state; none of a software renderer's drawing).
 """
 
 from __future__ import annotations
@@ -28,6 +33,8 @@ from pathlib import Path
 import numpy as np
 
 ROOT = Path(__file__).resolve().parent.parent
+#: the most a pixel may differ (8-bit levels) between cgpy's and cgc's pictures for a ratio
+LEVELS = 2
 DEFAULT_SCENES = [
     "task2_lambert",
     "task3_phong",
@@ -64,34 +71,59 @@ void main() { uv = pos * 0.5 + 0.5; gl_Position = vec4(pos, 0.0, 1.0); }
 
 def gpu_ms(ctx, draw, frames: int) -> float:  # type: ignore[no-untyped-def]
     """GPU time of one ``draw()`` in milliseconds, after two warm-ups: the median of timer
-    queries where the driver has them, and never less than the wall time of ``frames`` draws
-    ended by glFinish, divided by ``frames`` (software GL runs draws at the flush)."""
+    queries, or on llvmpipe (which draws at the flush, its queries reading ~0) the median of
+    the process's CPU time from glFinish to glFinish (every thread's, llvmpipe's rasteriser
+    threads included; unlike the wall clock it leaves out other processes' share of a shared
+    machine)."""
     draw()
     draw()
     ctx.finish()
     times = []
+    if "llvmpipe" in ctx.info["GL_RENDERER"]:
+        for _ in range(frames):
+            ctx.finish()
+            t0 = time.process_time()
+            draw()
+            ctx.finish()
+            times.append((time.process_time() - t0) * 1e3)
+        return statistics.median(times)
     q = ctx.query(time=True)
-    t0 = time.perf_counter()
     for _ in range(frames):
         with q:
             draw()
         times.append(q.elapsed / 1e6)
-    ctx.finish()
-    wall = (time.perf_counter() - t0) * 1e3 / frames
-    return (
-        max(statistics.median(times), wall)
-        if "llvmpipe" in ctx.info["GL_RENDERER"]
-        else (statistics.median(times))
-    )
+    return statistics.median(times)
 
 
-def host_ms(draw, frames: int) -> float:  # type: ignore[no-untyped-def]
-    """CPU time of one ``draw()`` call, the GPU not waited for: the median over ``frames``."""
+class _NoDraw:
+    """A vertex array whose draws are no-ops (``host_ms``)."""
+
+    def __init__(self, vao) -> None:  # type: ignore[no-untyped-def]
+        self.vao = vao
+
+    def render(self, *args, **kw) -> None:  # type: ignore[no-untyped-def]
+        pass
+
+
+def host_ms(runner, draw, frames: int) -> float:  # type: ignore[no-untyped-def]
+    """The calling thread's CPU time of one ``draw()`` with the runner's draw and clear calls
+    made no-ops (what is left is what the runner adds on the host: uniforms, textures, state;
+    none of a software renderer's drawing, which llvmpipe does partly on the calling thread):
+    the median over ``frames``."""
+    import moderngl
+
+    vao, clear = runner._vao, moderngl.Framebuffer.clear
+    runner._vao = _NoDraw(vao)
+    moderngl.Framebuffer.clear = lambda *a, **k: None  # type: ignore[method-assign]
     times = []
-    for _ in range(frames):
-        t0 = time.perf_counter()
-        draw()
-        times.append((time.perf_counter() - t0) * 1e3)
+    try:
+        for _ in range(frames):
+            t0 = time.thread_time()
+            draw()
+            times.append((time.thread_time() - t0) * 1e3)
+    finally:
+        runner._vao = vao
+        moderngl.Framebuffer.clear = clear  # type: ignore[method-assign]
     return statistics.median(times)
 
 
@@ -99,7 +131,7 @@ def scene_pair(name: str, size: int, frames: int, ctx, overdraw: int = 1) -> dic
     import moderngl
 
     from cgpy.oracle import cgc_glsl
-    from cgpy.runtime.host.params import compile_programs
+    from cgpy.runtime.host.params import Bindings, compile_programs
     from cgpy.runtime.host.scene import load_scene
 
     path = Path(name) if name.endswith(".toml") else ROOT / "examples" / "lab5" / f"{name}.toml"
@@ -112,30 +144,34 @@ def scene_pair(name: str, size: int, frames: int, ctx, overdraw: int = 1) -> dic
     ours = GPUSceneRenderer(scene, vertex, fragment, ctx=ctx)
     frame = next(iter(ours.frames()))
     bindings = ours.bindings(frame)
-    ours.runner.apply(bindings)
     result: dict = {"scene": path.stem}
     runner = ours.runner
+    nothing = Bindings()
 
     def draw_ours() -> None:
-        runner.draw(bindings, scene.clear)
+        runner.draw(nothing, scene.clear)  # the uniforms and textures were put in place before
         if overdraw > 1:
             ctx.depth_func = "<="
             for _ in range(overdraw - 1):
                 runner._vao.render(moderngl.TRIANGLES, vertices=runner._vertex_count)
+            ctx.depth_func = "<"
 
+    result["host_ms"] = host_ms(runner, lambda: runner.draw(bindings, scene.clear), max(frames, 50))
+    runner.apply(bindings)
     result["cgpy_ms"] = gpu_ms(ctx, draw_ours, frames)
-    result["host_ms"] = host_ms(lambda: runner.draw(bindings, scene.clear), frames)
     ctx.finish()
+    mine = runner.target.read()  # the picture of the timed draws (every layer)
     image = ours.render(frame)
     depth = np.frombuffer(ours.runner.fbo.read(attachment=-1, components=1, dtype="f4"), "f4")
     covered = int(np.count_nonzero(depth < 1.0))
     result["covered"] = covered
     result["cgpy_gpix_s"] = covered * overdraw / (result["cgpy_ms"] / 1e3) / 1e9
+    # the layers drawn over the first change no pixel (each fragment is the same again)
+    result["layers_same"] = int(np.abs(mine.astype(int) - image).max())
     if cgc_glsl.unavailable_reason() is None:
         theirs = cgc_glsl.CgcGlslOracle(scene, ctx=ctx)
 
         def draw_cgc() -> None:
-            theirs.apply(frame)
             theirs.fbo.use()
             ctx.viewport = (0, 0, size, size)
             ctx.enable(moderngl.DEPTH_TEST)
@@ -147,7 +183,12 @@ def scene_pair(name: str, size: int, frames: int, ctx, overdraw: int = 1) -> dic
                     theirs._vao.render(moderngl.TRIANGLES, vertices=theirs._count)
             ctx.depth_func = "<"
 
+        theirs.apply(frame)
         result["cgc_ms"] = gpu_ms(ctx, draw_cgc, frames)
+        ctx.finish()
+        raw = theirs.fbo.read(components=4, alignment=1)
+        cgc_image = np.frombuffer(raw, np.uint8).reshape(mine.shape)
+        result["delta"] = int(np.abs(cgc_image.astype(int) - mine).max())
         result["ratio"] = result["cgpy_ms"] / result["cgc_ms"]
         theirs.release()
     del image
@@ -216,7 +257,7 @@ def main() -> int:
     print(f"GL: {ctx.info['GL_RENDERER']} ({ctx.info['GL_VERSION']}); frames {args.size}², "
           f"overdraw {args.overdraw}")  # fmt: skip
     print(f"{'scene':28} {'cgpy ms':>9} {'cgc ms':>9} {'cgpy/cgc':>9} {'covered':>9} {'Gpix/s':>8}"
-          f" {'host ms':>8}")  # fmt: skip
+          f" {'host ms':>8}  max Δ cgc, layers")  # fmt: skip
     for name in args.scenes:
         try:
             r = scene_pair(name, args.size, args.frames, ctx, args.overdraw)
@@ -225,8 +266,11 @@ def main() -> int:
             continue
         cgc_ms = f"{r['cgc_ms']:9.3f}" if "cgc_ms" in r else f"{'-':>9}"
         ratio = f"{r['ratio']:9.2f}" if "ratio" in r else f"{'-':>9}"
+        if r.get("delta", 0) > LEVELS:
+            ratio = f"{'differs':>9}"  # not the same picture: no ratio
+        deltas = f"{r.get('delta', '-')}, {r['layers_same']}"
         print(f"{r['scene']:28} {r['cgpy_ms']:9.3f} {cgc_ms} {ratio} {r['covered']:9d} "
-              f"{r['cgpy_gpix_s']:8.2f} {r['host_ms']:8.3f}")  # fmt: skip
+              f"{r['cgpy_gpix_s']:8.2f} {r['host_ms']:8.3f}  {deltas}")  # fmt: skip
     f = fullscreen(args.size, args.frames, ctx)
     print(
         f"full-screen task-4 fragment pass at {args.size}²: cgpy {f['cgpy_ms']:.3f} ms "

@@ -6,10 +6,13 @@ Run: python benchmarks/retroarch.py [--frame 320x240] [--frames 20] [--cpu-frame
 Default presets (libretro/common-shaders, exported as files): a CRT preset drawn 4x
 (crt/crt-geom.cgp, viewport 1280x960) and an xBR preset (xbr/xbr-lv2.cgp, 4x as well), on a
 320x240 frame of pixel art.  For each preset and backend, side by side in one run: the set-up
-time (compiling every pass, making the FBOs), the time per frame and frames per second, and the
-host overhead per frame: the frame's time outside the passes' draws (binding uniforms, choosing
-textures, the upload of the frame; the GPU's draws are timed with a glFinish after each, so the
-overhead is what the CPU adds on top of the GPU's work).  The NumPy backend runs fewer frames
+time (compiling every pass, making the FBOs), the time per frame and frames per second, and, on
+the GPU, the host's work per frame (issue 14's target: <= 0.2 ms): the CPU time of the calling
+thread for one frame with the calls that make the renderer draw made no-ops (draws, clears,
+mipmap builds; and the read-back of the picture), so that what is left is what the runner adds
+(the frame's upload, every pass's uniforms, textures and state) and none of a software
+renderer's drawing (llvmpipe clears and builds mipmaps on the calling thread).  The NumPy
+backend runs fewer frames
 (``--cpu-frames``): it is meant to be exact, not fast.  Last, the NumPy backend's time per
 frame for bilinear.cgp beside a hand-written NumPy version of the same sampling.
 """
@@ -49,33 +52,63 @@ def measure(chain: object, frame: np.ndarray, viewport: tuple[int, int], backend
     t0 = time.perf_counter()
     runner = ChainRunner(chain, size, viewport, backend=backend)  # type: ignore[arg-type]
     setup = time.perf_counter() - t0
-    surfaces = runner.surfaces
-    spent: list[float] = []
-    draw = surfaces.draw
-
-    def timed_draw(*args: object) -> None:
-        t = time.perf_counter()
-        draw(*args)
-        if backend == "gpu":
-            surfaces.ctx.finish()
-        spent.append(time.perf_counter() - t)
-
-    surfaces.draw = timed_draw
     try:
         runner.render_frame(frame, 0)  # warm-up: the first draw compiles the GL programs
-        totals, overheads = [], []
+        totals = []
         for k in range(frames):
-            spent.clear()
             t = time.perf_counter()
-            runner.render_frame(frame, k + 1)
-            total = time.perf_counter() - t
-            totals.append(total)
-            overheads.append(total - sum(spent))
+            runner.render_frame(frame, k + 1)  # the picture read back: the GPU's work done
+            totals.append(time.perf_counter() - t)
     finally:
         runner.release()
     per = statistics.median(totals)
-    return {"setup": setup, "frame": per, "fps": 1.0 / per,
-            "overhead": statistics.median(overheads)}  # fmt: skip
+    return {"setup": setup, "frame": per, "fps": 1.0 / per}
+
+
+class _NoDraw:
+    """A vertex array whose draws are no-ops (``host_ms``)."""
+
+    def __init__(self, vao: object) -> None:
+        self.vao = vao
+
+    def render(self, *args: object, **kw: object) -> None:
+        pass
+
+    def release(self) -> None:
+        self.vao.release()  # type: ignore[attr-defined]
+
+
+def host_ms(chain: object, frame: np.ndarray, viewport: tuple[int, int],
+            frames: int) -> float:  # fmt: skip
+    """The calling thread's CPU milliseconds per frame of the GPU chain runner with its draws,
+    clears, mipmap builds and read-back made no-ops: the median over ``frames`` after a real
+    frame."""
+    import moderngl
+
+    from cgpy.runtime.chain.runner import ChainRunner
+
+    size = (frame.shape[1], frame.shape[0])
+    runner = ChainRunner(chain, size, viewport, backend="gpu")  # type: ignore[arg-type]
+    clear, mipmaps = moderngl.Framebuffer.clear, moderngl.Texture.build_mipmaps
+    try:
+        runner.render_frame(frame, 0)  # a real frame first: the GL programs are compiled
+        runner.surfaces.ctx.finish()
+        for p in runner.passes:
+            p.runner._vao = _NoDraw(p.runner._vao)
+        runner.surfaces.screen = lambda r: np.zeros((1, 1, 4), np.uint8)
+        moderngl.Framebuffer.clear = lambda *a, **k: None  # type: ignore[method-assign]
+        moderngl.Texture.build_mipmaps = lambda *a, **k: None  # type: ignore[method-assign]
+        times = []
+        for k in range(frames):
+            t = time.thread_time()
+            runner.render_frame(frame, k + 1)
+            times.append(time.thread_time() - t)
+        runner.surfaces.ctx.finish()
+    finally:
+        moderngl.Framebuffer.clear = clear  # type: ignore[method-assign]
+        moderngl.Texture.build_mipmaps = mipmaps  # type: ignore[method-assign]
+        runner.release()
+    return statistics.median(times) * 1e3
 
 
 def hand_bilinear(frame: np.ndarray, texture: tuple[int, int],
@@ -146,9 +179,10 @@ def main() -> int:
         chain = load_preset(path, DiagnosticBag())
         for backend, n in (("gpu", args.frames), ("numpy", args.cpu_frames)):
             r = measure(chain, frame, viewport, backend, n)
+            host = f"{host_ms(chain, frame, viewport, max(n, 50)):14.3f}" if backend == "gpu" \
+                else f"{'-':>14}"
             print(f"{name:28} {backend:7} {len(chain.passes):6d} {r['setup']:9.2f} "
-                  f"{r['frame'] * 1e3:9.1f} {r['fps']:8.2f} {r['overhead'] * 1e3:14.2f}",
-                  flush=True)  # fmt: skip
+                  f"{r['frame'] * 1e3:9.1f} {r['fps']:8.2f} {host}", flush=True)  # fmt: skip
     hand_written(frame, viewport, Path(args.common_shaders), args.cpu_frames)
     return 0
 

@@ -27,7 +27,8 @@ pytestmark = pytest.mark.gl
 
 SIZE = (64, 48)
 MVP = {"modelViewProj": "MODELVIEW_PROJECTION", "modelViewIT": "MODELVIEW:INVERSE_TRANSPOSE"}
-LIGHTS = (np.array([1.0, 2.0, 3.0]) / math.sqrt(14.0), np.array([-3.0, 0.5, 1.0]) / math.sqrt(10.25))
+LIGHTS = (np.array([1.0, 2.0, 3.0]) / math.sqrt(14.0),
+          np.array([-3.0, 0.5, 1.0]) / math.sqrt(10.25))
 
 
 def _lambert(ctx: object) -> GLRunner:
@@ -172,9 +173,12 @@ def test_bind_pass_gives_each_frame_its_values(tmp_path: Path) -> None:
     (tmp_path / "probe.cg").write_text(source)
     programs = compile_pass(PassSpec(str(tmp_path / "probe.cg")), {"PARAMETER_UNIFORM": "1"})
 
-    def fragment_values(values: dict) -> dict[str, list[float]]:
+    def arrays(values: dict) -> dict[str, object]:
         b = bind_pass(programs, values, {}, None)
-        return {u.var.cg_name: list(u.value) for u in b.uniforms if u.program == 1}
+        return {u.var.cg_name: u.value for u in b.uniforms if u.program == 1}
+
+    def fragment_values(values: dict) -> dict[str, list[float]]:
+        return {name: list(v) for name, v in arrays(values).items()}  # type: ignore[call-overload]
 
     first = fragment_values({"IN.frame_count": (3.0,)})
     second = fragment_values({"IN.frame_count": (4.0,), "gain": (0.5,)})
@@ -182,3 +186,7 @@ def test_bind_pass_gives_each_frame_its_values(tmp_path: Path) -> None:
     assert first["IN.frame_count"] == [3.0] and first["gain"] == [0.25]  # the #pragma default
     assert second["IN.frame_count"] == [4.0] and second["gain"] == [0.5]
     assert wrong["IN.frame_count"] == [0.0]  # the uniform's own default
+    # the same value again is the same read-only array (the GPU runner writes it once)
+    once, again = arrays({"gain": (0.75,)}), arrays({"gain": (0.75,)})
+    assert again["gain"] is once["gain"] and list(again["gain"]) == [0.75]  # type: ignore
+    assert not once["gain"].flags.writeable  # type: ignore[attr-defined]

@@ -311,8 +311,8 @@ float4 main_fragment(in out_vertex VOUT) : COLOR { return float4(VOUT.k, VOUT.w,
 
 @needs_cgc
 @pytest.mark.gl
-def test_struct_members_without_a_semantic_reach_the_fragment_stage(tmp_path: Path,
-                                                                    gl_context: object):  # fmt: skip
+def test_struct_members_without_a_semantic_reach_the_fragment(tmp_path: Path,
+                                                             gl_context: object) -> None:
     (tmp_path / "p.cg").write_text(STRUCT_VARYINGS)
     path = str(tmp_path / "p.cg")
     scene = Scene(vertex=path, fragment=path, vertex_entry="main_vertex",

@@ -31,6 +31,7 @@ geometry is ``cgpy.runtime.chain.plan``'s; the textures and targets ``surfaces``
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Iterator, Mapping, Sequence
 from typing import Any
 
@@ -380,9 +381,9 @@ def pass_values(
     mod = plan.spec.frame_count_mod if plan.spec is not None else 0
     count = frame_count % mod if mod else frame_count
     values: dict[str, tuple[float, ...]] = {
-        "IN.video_size": tuple(map(float, plan.input_size)),
-        "IN.texture_size": tuple(map(float, plan.input_texture)),
-        "IN.output_size": tuple(map(float, plan.output_size)),
+        "IN.video_size": _floats(plan.input_size),
+        "IN.texture_size": _floats(plan.input_texture),
+        "IN.output_size": _floats(plan.output_size),
         "IN.frame_count": (float(count),),
         "IN.frame_direction": (1.0,),
         "modelViewProj": MVP,
@@ -391,8 +392,8 @@ def pass_values(
     textures: dict[str, Any] = {"IN.texture": source.texture}
 
     def info(prefix: str, t: TexInfo) -> None:
-        values[f"{prefix}.video_size"] = tuple(map(float, t.video_size))
-        values[f"{prefix}.texture_size"] = tuple(map(float, t.texture_size))
+        values[f"{prefix}.video_size"] = _floats(t.video_size)
+        values[f"{prefix}.texture_size"] = _floats(t.texture_size)
         textures[f"{prefix}.texture"] = t.texture
 
     number = driver_number(plan, chain)
@@ -414,8 +415,24 @@ def pass_values(
     for name, tex in luts.items():
         textures[name] = tex
     for name, value in parameters.items():
-        values.setdefault(name, (float(value),))
+        values.setdefault(name, _floats((value,)))
     return values, textures
+
+
+def _floats(numbers: Sequence[float]) -> tuple[float, ...]:
+    """``numbers`` as a tuple of floats; the same tuple object for the same numbers each frame
+    (``bind_pass`` then knows the value unchanged at a glance)."""
+    if type(numbers) is tuple:
+        try:
+            return _float_tuple(numbers)
+        except TypeError:  # unhashable elements
+            pass
+    return tuple(map(float, numbers))
+
+
+@functools.lru_cache(maxsize=1024)
+def _float_tuple(numbers: tuple[float, ...]) -> tuple[float, ...]:
+    return tuple(map(float, numbers))
 
 
 def unit0_sampler(samplers: Sequence[Any], named: Mapping[str, Any], prog: HostProgram) -> Any:
@@ -440,10 +457,22 @@ class _Uniform:
     size: int
     unset: np.ndarray
     wrong: np.ndarray
+    #: the last value given (shared by the pass's programs' uniforms of one name and size)
+    last: _Given
 
 
-def _frozen(value: np.ndarray) -> np.ndarray:
-    value = np.asarray(value, dtype=np.float64)
+@dataclass
+class _Given:
+    """The last value a uniform name was given and what it became: a frame that gives the same
+    gets the same (read-only) array, which the GPU runner then need not write again, nor
+    compare between the two programs."""
+
+    given: tuple[float, ...] | None = None
+    value: np.ndarray | None = None
+
+
+def _frozen(value: Any) -> np.ndarray:
+    value = np.array(value, dtype=np.float64)
     value.setflags(write=False)  # shared by every frame's bindings
     return value
 
@@ -453,6 +482,12 @@ def _layout(programs: PassPrograms) -> list[tuple[list[_Uniform], list[Any]]]:
     worked out once per pass."""
     if programs.layout is None:
         layout = []
+        shared: dict[tuple[str, int], _Given] = {}
+        arrays: dict[tuple[float, ...], np.ndarray] = {}  # equal defaults: one array
+
+        def frozen(value: np.ndarray) -> np.ndarray:
+            return arrays.setdefault(tuple(value.tolist()), _frozen(value))
+
         for prog in (programs.vertex, programs.fragment):
             numeric, samplers = [], []
             for var in prog.uniforms():
@@ -462,7 +497,8 @@ def _layout(programs: PassPrograms) -> list[tuple[list[_Uniform], list[Any]]]:
                 own = default_value(var)
                 found = pragma_default(prog, var)
                 unset = found if found is not None else own
-                numeric.append(_Uniform(var, own.size, _frozen(unset), _frozen(own)))
+                last = shared.setdefault((var.cg_name, own.size), _Given())
+                numeric.append(_Uniform(var, own.size, frozen(unset), frozen(own), last))
             layout.append((numeric, samplers))
         programs.layout = layout
     return programs.layout  # type: ignore[return-value]
@@ -490,10 +526,15 @@ def bind_pass(
             given = values.get(u.var.cg_name)
             if given is None:
                 value = u.unset
+            elif u.last.value is not None and (given is u.last.given or (
+                    type(given) is tuple and given == u.last.given)):  # fmt: skip
+                value = u.last.value
             else:
-                value = np.asarray(given, dtype=np.float64)
+                value = _frozen(given)
                 if value.size != u.size:
                     value = u.wrong
+                if type(given) is tuple:
+                    u.last.given, u.last.value = given, value
             out.uniforms.append(BoundUniform(index, u.var, value, "chain"))
         for var in samplers:
             # a sampler the driver sets by no name reads its texture unit: unit 0 holds the

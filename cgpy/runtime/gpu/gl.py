@@ -266,6 +266,8 @@ class _Slot:
     uniform: Any
     dtype: Any
     want: int
+    #: the read-only array last written from: the same one again is the same bytes
+    source: Any = None
 
 
 class GLTarget:
@@ -494,6 +496,8 @@ class GLRunner:
             name = slot.name
             if name in written:
                 prev, prev_label = written[name]
+                if prev is b.value:
+                    continue
                 if prev.shape != b.value.shape or not np.array_equal(prev, b.value):
                     label = programs[b.program].label
                     raise error(
@@ -506,8 +510,13 @@ class GLRunner:
             written[name] = (b.value, programs[b.program].label)
             if slot.uniform is None:
                 continue  # optimised away by the GLSL compiler
-            data = np.asarray(b.value, dtype=slot.dtype)
+            value = b.value
+            if value is slot.source:
+                continue
+            data = np.asarray(value, dtype=slot.dtype)
             self._write(slot, data[: slot.want].tobytes())
+            frozen = isinstance(value, np.ndarray) and not value.flags.writeable
+            slot.source = value if frozen else None
         # every texture is made before any is put on a unit: making one binds it (moderngl
         # binds a new texture to a unit of its own; a 1D texture binds unit 0's 1D target)
         placed: list[tuple[_Slot, list[Any]]] = []

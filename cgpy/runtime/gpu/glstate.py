@@ -91,44 +91,59 @@ def gl(name: str) -> Any:
     return ctypes.CFUNCTYPE(None, *_SIGNATURES[name])(address)
 
 
-def _toggle(cap: int, on: bool) -> None:
-    gl("glEnable" if on else "glDisable")(cap)
+def _calls(state: RenderState) -> list[tuple[Any, tuple[Any, ...]]]:
+    """The GL calls that set every state of ``state``, in order: (function, arguments)."""
+
+    def toggle(cap: int, on: bool) -> tuple[Any, tuple[Any, ...]]:
+        return gl("glEnable" if on else "glDisable"), (cap,)
+
+    calls = [
+        toggle(GL_DEPTH_TEST, state.depth_test),
+        (gl("glDepthFunc"), (state.depth_func.value,)),
+        (gl("glDepthMask"), (int(state.depth_mask),)),
+        toggle(GL_CULL_FACE, state.cull_face),
+        (gl("glCullFace"), (state.cull_mode.value,)),
+        (gl("glFrontFace"), (state.front_face.value,)),
+        toggle(GL_BLEND, state.blend),
+        (gl("glBlendFuncSeparate"), (state.blend_src_rgb.value, state.blend_dst_rgb.value,
+                                     state.blend_src_alpha.value, state.blend_dst_alpha.value)),
+        (gl("glBlendEquationSeparate"), (state.blend_equation_rgb.value,
+                                         state.blend_equation_alpha.value)),
+        (gl("glBlendColor"), tuple(float(c) for c in state.blend_color)),
+        (gl("glColorMask"), tuple(int(m) for m in state.color_mask)),
+    ]  # fmt: skip
+    for cap in (GL_POLYGON_OFFSET_FILL, GL_POLYGON_OFFSET_LINE, GL_POLYGON_OFFSET_POINT):
+        calls.append(toggle(cap, state.polygon_offset_fill))
+    calls.append((gl("glPolygonOffset"), tuple(float(v) for v in state.polygon_offset)))
+    calls.append(toggle(GL_STENCIL_TEST, state.stencil_test))
+    for face, s in ((Face.FRONT, state.stencil_front), (Face.BACK, state.stencil_back)):
+        calls += [
+            (gl("glStencilFuncSeparate"), (face.value, s.func.value, s.ref, s.value_mask)),
+            (gl("glStencilOpSeparate"), (face.value, s.fail.value, s.depth_fail.value,
+                                         s.depth_pass.value)),
+            (gl("glStencilMaskSeparate"), (face.value, s.write_mask)),
+        ]  # fmt: skip
+    calls.append((gl("glPolygonMode"), (GL_FRONT_AND_BACK, state.polygon_mode.value)))
+    calls.append((gl("glPointSize"), (float(state.point_size),)))
+    return calls
 
 
 def apply(state: RenderState) -> None:
     """Set every state of ``state`` on the current context (the framebuffer bound)."""
-    _toggle(GL_DEPTH_TEST, state.depth_test)
-    gl("glDepthFunc")(state.depth_func.value)
-    gl("glDepthMask")(int(state.depth_mask))
-    _toggle(GL_CULL_FACE, state.cull_face)
-    gl("glCullFace")(state.cull_mode.value)
-    gl("glFrontFace")(state.front_face.value)
-    _toggle(GL_BLEND, state.blend)
-    gl("glBlendFuncSeparate")(
-        state.blend_src_rgb.value,
-        state.blend_dst_rgb.value,
-        state.blend_src_alpha.value,
-        state.blend_dst_alpha.value,
-    )
-    gl("glBlendEquationSeparate")(state.blend_equation_rgb.value, state.blend_equation_alpha.value)
-    gl("glBlendColor")(*(float(c) for c in state.blend_color))
-    gl("glColorMask")(*(int(m) for m in state.color_mask))
-    for cap in (GL_POLYGON_OFFSET_FILL, GL_POLYGON_OFFSET_LINE, GL_POLYGON_OFFSET_POINT):
-        _toggle(cap, state.polygon_offset_fill)
-    gl("glPolygonOffset")(*(float(v) for v in state.polygon_offset))
-    _toggle(GL_STENCIL_TEST, state.stencil_test)
-    for face, s in ((Face.FRONT, state.stencil_front), (Face.BACK, state.stencil_back)):
-        gl("glStencilFuncSeparate")(face.value, s.func.value, s.ref, s.value_mask)
-        gl("glStencilOpSeparate")(face.value, s.fail.value, s.depth_fail.value,
-                                  s.depth_pass.value)  # fmt: skip
-        gl("glStencilMaskSeparate")(face.value, s.write_mask)
-    gl("glPolygonMode")(GL_FRONT_AND_BACK, state.polygon_mode.value)
-    gl("glPointSize")(float(state.point_size))
+    for function, args in _calls(state):
+        function(*args)
+
+
+@cache
+def _reset_calls() -> tuple[tuple[Any, tuple[Any, ...]], ...]:
+    return tuple(_calls(RenderState()))
 
 
 def reset() -> None:
-    """The context as the runner has always drawn: ``RenderState()``."""
-    apply(RenderState())
+    """The context as the runner has always drawn: ``RenderState()`` (its calls made once;
+    each chain pass and lab frame resets)."""
+    for function, args in _reset_calls():
+        function(*args)
 
 
 def clear_stencil(value: int = 0) -> None:
