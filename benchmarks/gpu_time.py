@@ -131,6 +131,8 @@ def scene_pair(name: str, size: int, frames: int, ctx, overdraw: int = 1) -> dic
     import moderngl
 
     from cgpy.oracle import cgc_glsl
+    from cgpy.runtime.gpu import glstate
+    from cgpy.runtime.gpu.gl import TEXTURE_CUBE_MAP_SEAMLESS
     from cgpy.runtime.host.params import Bindings, compile_programs
     from cgpy.runtime.host.scene import load_scene
 
@@ -171,11 +173,12 @@ def scene_pair(name: str, size: int, frames: int, ctx, overdraw: int = 1) -> dic
     if cgc_glsl.unavailable_reason() is None:
         theirs = cgc_glsl.CgcGlslOracle(scene, ctx=ctx)
 
-        def draw_cgc() -> None:
+        def draw_cgc() -> None:  # the GL calls GLRunner.draw makes, with cgc's programs
+            ctx.disable_direct(TEXTURE_CUBE_MAP_SEAMLESS)
+            glstate.reset()
+            theirs.fbo.clear(0, 0, 0.3, 1.0, depth=1.0)
             theirs.fbo.use()
             ctx.viewport = (0, 0, size, size)
-            ctx.enable(moderngl.DEPTH_TEST)
-            theirs.fbo.clear(0, 0, 0.3, 1.0, depth=1.0)
             theirs._vao.render(moderngl.TRIANGLES, vertices=theirs._count)
             if overdraw > 1:
                 ctx.depth_func = "<="

@@ -1,7 +1,7 @@
 """RetroArch chains: frames per second of `cgpy run PRESET.cgp` per backend, and the host's share.
 
 Run: python benchmarks/retroarch.py [--frame 320x240] [--frames 20] [--cpu-frames 2]
-     [--common-shaders DIR] [PRESET.cgp ...]
+     [--gpu-only] [--common-shaders DIR] [PRESET.cgp ...]
 
 Default presets (libretro/common-shaders, exported as files): a CRT preset drawn 4x
 (crt/crt-geom.cgp, viewport 1280x960) and an xBR preset (xbr/xbr-lv2.cgp, 4x as well), on a
@@ -166,6 +166,7 @@ def main() -> int:
     ap.add_argument("--frames", type=int, default=20)
     ap.add_argument("--cpu-frames", type=int, default=2)
     ap.add_argument("--common-shaders", default=str(Path.home() / ".cache/cgpy/common-shaders"))
+    ap.add_argument("--gpu-only", action="store_true", help="leave out the NumPy backend")
     args = ap.parse_args()
     w, h = (int(v) for v in args.frame.split("x"))
     frame = pixel_art(w, h)
@@ -177,13 +178,15 @@ def main() -> int:
     for name in args.presets:
         path = Path(name) if Path(name).is_file() else Path(args.common_shaders) / name
         chain = load_preset(path, DiagnosticBag())
-        for backend, n in (("gpu", args.frames), ("numpy", args.cpu_frames)):
+        backends = [("gpu", args.frames)] + ([] if args.gpu_only else [("numpy", args.cpu_frames)])
+        for backend, n in backends:
             r = measure(chain, frame, viewport, backend, n)
             host = f"{host_ms(chain, frame, viewport, max(n, 50)):14.3f}" if backend == "gpu" \
                 else f"{'-':>14}"
             print(f"{name:28} {backend:7} {len(chain.passes):6d} {r['setup']:9.2f} "
                   f"{r['frame'] * 1e3:9.1f} {r['fps']:8.2f} {host}", flush=True)  # fmt: skip
-    hand_written(frame, viewport, Path(args.common_shaders), args.cpu_frames)
+    if not args.gpu_only:
+        hand_written(frame, viewport, Path(args.common_shaders), args.cpu_frames)
     return 0
 
 
