@@ -45,6 +45,8 @@ import numpy as np
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
+from cgpy.runtime.host.renderer import CURRENT_VALUES, DEFAULT_ATTRIBUTE  # noqa: E402
+
 DEFAULT = (
     "xbr/shaders/xbr-lv3.cg",
     "crt/shaders/crt-geom.cg",
@@ -182,12 +184,12 @@ def read_levels(chain_target: Any, screen: Any, size: tuple[int, int]) -> np.nda
 class OtherPass:
     """A pass drawn by another GLSL program pair from what the chain gave cgpy's: ``uniforms``
     maps each of its GLSL uniforms to (stage, Cg name), whose value (row by row, every element
-    of an array) it takes whole; ``attributes`` maps each of its inputs to the quad's array
-    (None: GL's current value, (1, 1, 1, 1) as COLOR's)."""
+    of an array) it takes whole; ``attributes`` maps each of its inputs to the quad's array, or
+    to the constant it reads where the quad has none (GL's current value)."""
 
     def __init__(self, runner: Any, k: int, bindings: Any, vertex: str, fragment: str,
                  uniforms: dict[str, tuple[int, str]],
-                 attributes: Callable[[str], str | None]) -> None:  # fmt: skip
+                 attributes: Callable[[str], str | tuple[float, ...]]) -> None:  # fmt: skip
         from cgpy.runtime.chain.attributes import quad
 
         p = runner.passes[k]
@@ -220,9 +222,10 @@ class OtherPass:
             if type(member).__name__ != "Attribute":
                 continue
             source = attributes(name)
-            data = mesh.attribute(source) if source else None
+            data = mesh.attribute(source) if isinstance(source, str) else None
             if data is None:
-                buf = ctx.buffer(np.array([1.0, 1.0, 1.0, 1.0], np.float32).tobytes())
+                constant = source if isinstance(source, tuple) else DEFAULT_ATTRIBUTE
+                buf = ctx.buffer(np.array(constant, np.float32).tobytes())
                 content.append((buf, "4f/i", name))
             else:
                 buf = ctx.buffer(np.ascontiguousarray(data, np.float32).tobytes())
@@ -294,9 +297,11 @@ def cgc_pass(runner: Any, k: int, bindings: Any) -> OtherPass:
                 uniforms.setdefault(name, (stage, cg_name))
     routing = p.inputs.routing if p.inputs is not None else {}
 
-    def attribute(name: str) -> str | None:
+    def attribute(name: str) -> str | tuple[float, ...]:
         location = attribute_location(cgc_glsl.input_semantic(name))
-        return routing.get(location) if location is not None else None
+        if location is None:
+            return DEFAULT_ATTRIBUTE
+        return routing.get(location) or CURRENT_VALUES.get(location, DEFAULT_ATTRIBUTE)
 
     return OtherPass(runner, k, bindings, vs, fs, uniforms, attribute)
 
@@ -307,7 +312,7 @@ def hand_pass(runner: Any, k: int, bindings: Any) -> OtherPass | None:
         return None
     vs, fs, names = HAND[Path(p.plan.spec.shader).name]
     return OtherPass(runner, k, bindings, vs, fs, names,
-                     {"position": "position", "texcoord": "texcoord"}.get)  # fmt: skip
+                     lambda name: name if name in ("position", "texcoord") else DEFAULT_ATTRIBUTE)
 
 
 class Timer:
@@ -338,8 +343,11 @@ def same(a: np.ndarray, b: np.ndarray) -> tuple[bool, float]:
     difference."""
     if a.shape != b.shape:
         return False, float("inf")
-    delta = float(np.nan_to_num(np.abs(a - b), nan=255.0, posinf=255.0).max())
-    return delta <= LEVELS, delta
+    with np.errstate(invalid="ignore"):
+        equal = (a == b) | (np.isnan(a) & np.isnan(b))  # the same inf or NaN: no difference
+        delta = np.where(equal, 0.0, np.abs(a - b))
+    worst = float(np.nan_to_num(delta, nan=np.inf).max()) if delta.size else 0.0
+    return worst <= LEVELS, worst
 
 
 def write_pictures(path: Path, pictures: list[np.ndarray]) -> None:

@@ -190,3 +190,23 @@ def test_bind_pass_gives_each_frame_its_values(tmp_path: Path) -> None:
     once, again = arrays({"gain": (0.75,)}), arrays({"gain": (0.75,)})
     assert again["gain"] is once["gain"] and list(again["gain"]) == [0.75]  # type: ignore
     assert not once["gain"].flags.writeable  # type: ignore[attr-defined]
+
+
+def test_read_only_values_are_written_when_another_value_came_between(gl_context: object) -> None:
+    runner = _lambert(gl_context)
+
+    def frozen_light(light: np.ndarray) -> object:
+        b = _bindings(runner, light)
+        for u in b.uniforms:  # type: ignore[attr-defined]
+            u.value = np.array(u.value)
+            u.value.setflags(write=False)  # as the chain runner's bindings are
+        return b
+
+    first, second = frozen_light(LIGHTS[0]), frozen_light(LIGHTS[1])
+    try:
+        images = [runner.render(b) for b in (first, second, first, first)]  # type: ignore[arg-type]
+    finally:
+        runner.release()
+    assert np.array_equal(images[0], _fresh(gl_context, LIGHTS[0]))
+    assert np.array_equal(images[1], _fresh(gl_context, LIGHTS[1]))
+    assert np.array_equal(images[2], images[0]) and np.array_equal(images[3], images[0])

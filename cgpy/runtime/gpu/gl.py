@@ -266,8 +266,6 @@ class _Slot:
     uniform: Any
     dtype: Any
     want: int
-    #: the read-only array last written from: the same one again is the same bytes
-    source: Any = None
 
 
 class GLTarget:
@@ -354,10 +352,12 @@ class GLRunner:
         self._vao: Any = None
         self._buffers: list[Any] = []
         self.warnings: list[Diagnostic] = []
-        #: each uniform leaf's place (``_uniform_slot``) and the bytes each uniform was last
-        #: given (``_write``): a frame writes only what changed
+        #: each uniform leaf's place (``_uniform_slot``), the bytes each uniform was last given
+        #: and the read-only array they came from, if any (``_write``): a frame writes only
+        #: what changed
         self._slots: dict[tuple[int, int], _Slot] = {}
         self._written: dict[str, bytes] = {}
+        self._sources: dict[str, Any] = {}
         chain = [vertex, *between, fragment]
         unmatched = [
             e for a, b in zip(chain, chain[1:], strict=False) for e in missing_varyings(a, b)
@@ -479,12 +479,15 @@ class GLRunner:
             slot = self._slots[key] = _Slot(var, name, uni, dtype, want)
         return slot
 
-    def _write(self, slot: _Slot, raw: bytes) -> None:
+    def _write(self, slot: _Slot, raw: bytes, source: Any = None) -> None:
         """Write a uniform's bytes unless the program holds them already (a uniform keeps its
-        value in the program object, which only this runner writes)."""
+        value in the program object, which only this runner writes); ``source``: the read-only
+        array they were made from, which the same array next time need not be made into
+        bytes again."""
         if self._written.get(slot.name) != raw:
             slot.uniform.write(raw)
             self._written[slot.name] = raw
+        self._sources[slot.name] = source
 
     def apply(self, bindings: Bindings) -> None:
         """Write every bound uniform whose value changed and put every sampler's texture on a
@@ -511,12 +514,11 @@ class GLRunner:
             if slot.uniform is None:
                 continue  # optimised away by the GLSL compiler
             value = b.value
-            if value is slot.source:
-                continue
+            if value is not None and self._sources.get(name) is value:
+                continue  # the same read-only array as the program's bytes were made from
             data = np.asarray(value, dtype=slot.dtype)
-            self._write(slot, data[: slot.want].tobytes())
             frozen = isinstance(value, np.ndarray) and not value.flags.writeable
-            slot.source = value if frozen else None
+            self._write(slot, data[: slot.want].tobytes(), value if frozen else None)
         # every texture is made before any is put on a unit: making one binds it (moderngl
         # binds a new texture to a unit of its own; a 1D texture binds unit 0's 1D target)
         placed: list[tuple[_Slot, list[Any]]] = []
