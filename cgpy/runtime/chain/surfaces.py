@@ -9,7 +9,8 @@ are the clear colour (FBOs) or zero (the frame's texture).  The last pass draws 
 into the viewport, so what is read back from it, bottom row first, is the picture upright.
 
 sRGB framebuffers encode on write and decode on read (``GL_FRAMEBUFFER_SRGB`` on while drawing
-into FBOs, as RetroArch has it); float framebuffers keep the fragment colour unclamped.
+into FBOs, as RetroArch has it), on the NumPy backend as its driver model's driver does
+(``cgpy.backends.numpy.srgb``); float framebuffers keep the fragment colour unclamped.
 """
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ from typing import Any
 
 import numpy as np
 
+from cgpy.backends.numpy import driver_models, srgb
 from cgpy.core.dataclass import dataclass
 from cgpy.runtime.chain.plan import CLEAR_COLOR, FBO_CLEAR_COLOR, PassPlan, Sampling
 from cgpy.runtime.host.params import Bindings, HostProgram
@@ -36,19 +38,6 @@ def filter_name(s: Sampling) -> str:
     if s.mipmap and s.linear:
         return "mipmap"
     return "linear" if s.linear else "nearest"
-
-
-def srgb_encode(c: np.ndarray) -> np.ndarray:
-    """Linear [0, 1] → sRGB (the GL spec's formula)."""
-    c = np.clip(np.nan_to_num(c.astype(np.float64)), 0.0, 1.0)
-    result: np.ndarray = np.where(c < 0.0031308, 12.92 * c, 1.055 * c ** (1 / 2.4) - 0.055)
-    return result
-
-
-def srgb_decode(c: np.ndarray) -> np.ndarray:
-    """sRGB [0, 1] → linear."""
-    result: np.ndarray = np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4)
-    return result
 
 
 def embed(image: np.ndarray, texture: tuple[int, int], fill: tuple[float, ...]) -> np.ndarray:
@@ -235,11 +224,13 @@ class CpuSurfaces:
             data = embed(fb.color.astype(np.float32), target.size, clear)
             target.texture = self.texture(data, target.sampling, fmt="float")
         elif target.srgb_fbo:
-            stored = np.rint(srgb_encode(fb.color) * 255.0) / 255.0
-            stored[..., 3] = fb.color8[..., 3] / 255.0  # alpha is not encoded
-            linear = srgb_decode(stored)
-            linear[..., 3] = stored[..., 3]
-            data = embed(linear.astype(np.float32), target.size, clear)
+            # stored as the driver encodes it; readers get each texel decoded, then filtered
+            # in float (kept here as the decoded floats), as llvmpipe samples sRGB8
+            rule = driver_models.get(self.gpu_model).srgb
+            linear = np.empty(fb.color.shape, np.float32)
+            linear[..., :3] = srgb.decode8(srgb.encode8(fb.color[..., :3], rule), rule)
+            linear[..., 3] = fb.color8[..., 3] / np.float32(255)  # alpha is not encoded
+            data = embed(linear, target.size, clear)
             target.texture = self.texture(data, target.sampling, fmt="float")
         else:
             fill = tuple(round(c * 255) for c in clear)
