@@ -10,6 +10,7 @@ CLAMP_TO_EDGE), every rule reproducing llvmpipe's output exactly in our probes:
 
 * **nearest**: texel ``floor(s·w)`` in float32, wrapped (REPEAT on a non-power-of-two size
   takes ``fract(s)`` first);
+* **levels → float**: the 8-bit result k is returned as ``k · float32(1/255)`` (not ``k / 255``);
 * **linear**: ``u = s·w − 0.5`` in float32, rounded to 8 fraction bits; texel ``u >> 8``,
   weight ``u & 255``; lerp ``a + (((b − a)·w + 128) >> 8)`` along s, then t (then r);
 * **mipmaps** (``glGenerateMipmap``): each level is the previous one sampled with that linear
@@ -58,6 +59,8 @@ Format = Literal["rgba8", "float"]
 
 _F32 = np.float32
 _FRACTION_BITS = 8
+#: llvmpipe's unorm8 → float factor (``_normalise``)
+_UNORM8_SCALE = _F32(1.0 / 255.0)
 
 
 class TexelReport:
@@ -442,6 +445,11 @@ class Texture:
     def _normalise(self, texels: np.ndarray) -> np.ndarray:
         if self.fixed_point and self._driver.lerp == "unorm16" and self.kind != "CUBE":
             texels = driver_models.quantize_unorm16(texels)
+        if self._aos:
+            # llvmpipe turns an 8-bit level k into k · float32(1/255), not k / 255: an ulp
+            # apart for 126 of the 256 levels (measured), which decides exact ties such as
+            # xBRZ's colour distance against 30/255
+            return (texels.astype(np.float32) * _UNORM8_SCALE).astype(np.float32)
         if self.fixed_point:
             return (texels.astype(np.float32) / _F32(255)).astype(np.float32)
         return texels.astype(np.float32)
