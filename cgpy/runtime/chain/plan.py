@@ -158,10 +158,15 @@ def _axis(kind: str, scale: float, last: int, last_max: int, viewport: int) -> t
 
 
 def _sampling(spec: PassSpec | None, video_smooth: bool) -> Sampling:
+    """How a pass reads its input (the frame texture or the FBO before it).  ``mipmap_inputN``
+    changes nothing: the driver makes those textures immutable with one level
+    (``gl_load_texture_image``: ``glTexStorage2D(target, 1, ...)``), so the mipmap filter it
+    sets samples level 0 and ``glGenerateMipmap`` has no level to fill; LUTs have real mipmaps
+    (``lut_sampling``)."""
     if spec is None:
         return Sampling(video_smooth, "clamp_to_border", False)
     linear = video_smooth if spec.filter_linear is None else spec.filter_linear
-    return Sampling(linear, spec.wrap_mode, spec.mipmap_input)
+    return Sampling(linear, spec.wrap_mode, False)
 
 
 def plan_chain(
