@@ -5,8 +5,10 @@ first (as a PNG is) and flips it, so the image's top row lands at t = 1 — what
 flips on upload gets; pass ``top_first=False`` for arrays already in GL order
 (``cgpy.runtime.assets.images.load_texture`` returns those).
 
-Measured on Mesa 22.3 llvmpipe with RGBA8 textures (its "AoS" 8-bit path, used for REPEAT and
-CLAMP_TO_EDGE), every rule reproducing llvmpipe's output exactly in our probes:
+Measured on Mesa 22.3 llvmpipe with RGBA8 textures (its "AoS" 8-bit path, used where every axis
+wraps with REPEAT or CLAMP_TO_EDGE), every rule reproducing llvmpipe's output exactly in our
+probes (with CLAMP_TO_BORDER or MIRRORED_REPEAT on an axis llvmpipe filters RGBA8 in float, as
+``format="float"`` textures are, each texel read as ``k · float32(1/255)``):
 
 * **nearest**: texel ``floor(s·w)`` in float32, wrapped (REPEAT on a non-power-of-two size
   takes ``fract(s)`` first);
@@ -243,7 +245,22 @@ class Texture:
         """Filtered in llvmpipe's 8-bit fixed point (RGBA8).  Cube maps too, when they are not
         seamless (GL's default, and the runners'): that matches llvmpipe texel for texel, where
         its float path is within 1 level on half the pixels (measured)."""
-        return self.fixed_point and self._driver.lerp == "fixed8"
+        return self.fixed_point and self._driver.lerp == "fixed8" and self._simple_wraps
+
+    @property
+    def _simple_wraps(self) -> bool:
+        """Every wrap mode of the texture's axes REPEAT or CLAMP_TO_EDGE: llvmpipe's condition
+        for its 8-bit path (``lp_is_simple_wrap_mode``); CLAMP_TO_BORDER or MIRRORED_REPEAT on
+        an axis send RGBA8 lookups to its float path (measured: the 8-bit rules are up to 1.3
+        levels off there, the float path within 6e-8)."""
+        dims = {"1D": 1, "3D": 3}.get(self.kind, 2)
+        return all(m in ("repeat", "clamp") for m in self.wrap[:dims])
+
+    @property
+    def _soa8(self) -> bool:
+        """RGBA8 filtered in llvmpipe's float path: each texel k read as k · float32(1/255),
+        float weights and lerps."""
+        return self.fixed_point and self._driver.lerp == "fixed8" and not self._simple_wraps
 
     @property
     def _driver(self) -> driver_models.DriverModel:
@@ -450,6 +467,8 @@ class Texture:
             # apart for 126 of the 256 levels (measured), which decides exact ties such as
             # xBRZ's colour distance against 30/255
             return (texels.astype(np.float32) * _UNORM8_SCALE).astype(np.float32)
+        if self._soa8:  # already k · (1/255), filtered in float
+            return texels.astype(np.float32)
         if self.fixed_point:
             return (texels.astype(np.float32) / _F32(255)).astype(np.float32)
         return texels.astype(np.float32)
@@ -522,18 +541,25 @@ class Texture:
                 shifted[axis] = (shifted[axis] + offset[:, axis] / _F32(n)).astype(np.float32)
             s, t, r = shifted
         wide = np.int64 if self._aos else np.float64
+        soa8 = self._soa8
 
         border = "border" in self.wrap
+
+        def read(f: np.ndarray, k: np.ndarray, j: np.ndarray, i: np.ndarray) -> np.ndarray:
+            texels = store[f, k, j, i]
+            if soa8:
+                texels = texels.astype(np.float32) * _UNORM8_SCALE
+            result: np.ndarray = texels.astype(wide)
+            return result
 
         def data(f: np.ndarray, k: np.ndarray, j: np.ndarray, i: np.ndarray) -> np.ndarray:
             if border:  # indices outside the texture read the border colour, (0, 0, 0, 0)
                 outside = (i < 0) | (i >= w) | (j < 0) | (j >= h) | (k < 0) | (k >= d)
                 i, j, k = np.clip(i, 0, w - 1), np.clip(j, 0, h - 1), np.clip(k, 0, d - 1)
-                picked: np.ndarray = store[f, k, j, i].astype(wide)
+                picked = read(f, k, j, i)
                 picked[outside] = 0
                 return picked
-            result: np.ndarray = store[f, k, j, i].astype(wide)
-            return result
+            return read(f, k, j, i)
 
         axes = [(s, w, self.wrap[0]), (t, h, self.wrap[1]), (r, d, self.wrap[2])]
         if not linear:
@@ -559,7 +585,7 @@ class Texture:
                 [(j0, 1 - wj), (j1, wj)],
                 [(k0, 1 - wk), (k1, wk)] if d > 1 else [(k0, np.ones(len(k0)))],
             )
-        mix = lerp8 if self._aos else _lerpf
+        mix = lerp8 if self._aos else _lerp_fma32 if self._driver.lerp == "fixed8" else _lerpf
         row0 = mix(data(face, k0, j0, i0), data(face, k0, j0, i1), fi)
         row1 = mix(data(face, k0, j1, i0), data(face, k0, j1, i1), fi)
         out = mix(row0, row1, fj)
@@ -617,6 +643,15 @@ def _level_weights(report: TexelReport, frac: np.ndarray) -> None:
 
 def _lerpf(a: np.ndarray, b: np.ndarray, w: np.ndarray) -> np.ndarray:
     result: np.ndarray = a + w * (b - a)
+    return result
+
+
+def _lerp_fma32(a: np.ndarray, b: np.ndarray, w: np.ndarray) -> np.ndarray:
+    """llvmpipe's float lerp: ``fma(w, b − a, a)`` in float32 (measured exact on RGBA8 with
+    CLAMP_TO_BORDER, whose float path it is, where float64 arithmetic is an ulp off on 3/4 of
+    the lookups); float64 arrays holding float32 values in and out."""
+    delta = (b - a).astype(np.float32).astype(np.float64)
+    result: np.ndarray = (w * delta + a).astype(np.float32).astype(np.float64)
     return result
 
 
