@@ -1,7 +1,8 @@
 """The NumPy backend's llvmpipe model of two conversions the GL spec leaves to the driver (issue
 12: crt-royale and xbrz-freescale against the judge): sRGB8 encode/decode
-(``cgpy.backends.numpy.srgb``) and an 8-bit texel level read as a float
-(``cgpy.backends.numpy.texture``).
+(``cgpy.backends.numpy.srgb``), an 8-bit texel level read as a float, and bilinear filtering in
+llvmpipe's float path (RGBA8 with CLAMP_TO_BORDER or MIRRORED_REPEAT, float textures;
+``cgpy.backends.numpy.texture``).
 
 The expected values were read back from llvmpipe (LLVM 15.0.6, Mesa 22.3.6, an Intel Xeon) with
 raw GL (``benchmarks/srgb_probe.py``), and ``rsqrtps`` from the CPU with a two-line C program;
@@ -121,4 +122,79 @@ def test_a_chain_through_srgb_framebuffers_is_the_same_on_both_backends(gl_conte
     ), parameters=(ParameterValue("SCALE", 0.37),))  # fmt: skip
     gpu, cpu = (run_cgpy_chain(chain, [frame], b, (16, 16), (16, 16))[-1]
                 for b in ("gpu", "numpy"))  # fmt: skip
+    assert np.array_equal(cpu, gpu)
+
+
+def test_rgba8_with_a_border_filters_in_float() -> None:
+    # two texels, 0 and 255, CLAMP_TO_BORDER: llvmpipe's float path, fma(w, b - a, a) with the
+    # weight in float32, not the 8-bit lerp of the REPEAT/CLAMP_TO_EDGE path
+    image = np.zeros((1, 2, 4), np.uint8)
+    image[0, 1] = 255
+    s = np.float32((0.5 + 0.3) / 2)  # 0.3 of the way from texel 0 to texel 1
+    at = np.array([[s, 0.5]], np.float32)
+    u = s * np.float32(2) - np.float32(0.5)
+    w = u - np.floor(u)
+    border = Texture.from_image(image, filter="linear", wrap=("border", "clamp"), top_first=False)
+    assert border.sample(at)[0, 0] == np.float32(np.float64(w) * 1.0)
+    edge = Texture.from_image(image, filter="linear", wrap="clamp", top_first=False)
+    assert edge.sample(at)[0, 0] == np.float32(77) * np.float32(1 / 255)  # the 8-bit lerp
+
+
+def _draw_lookups(ctx, texture, coords: np.ndarray) -> np.ndarray:  # noqa: ANN001 - moderngl
+    import moderngl
+
+    n = len(coords)
+    at = np.zeros((n, 4), np.float32)
+    at[:, :2] = coords
+    where = ctx.texture((n, 1), 4, at.tobytes(), dtype="f4")
+    where.filter = (moderngl.NEAREST, moderngl.NEAREST)
+    out = ctx.texture((n, 1), 4, dtype="f4")
+    fbo = ctx.framebuffer(color_attachments=[out])
+    prog = ctx.program(
+        vertex_shader="#version 330\nin vec2 p; void main() { gl_Position = vec4(p, 0, 1); }",
+        fragment_shader="#version 330\nuniform sampler2D t; uniform sampler2D c; out vec4 o;\n"
+        "void main() { o = texture(t, texelFetch(c, ivec2(gl_FragCoord.xy), 0).xy); }",
+    )
+    prog["t"], prog["c"] = 0, 1
+    tri = ctx.buffer(np.array([-1, -1, 3, -1, -1, 3], np.float32).tobytes())
+    vao = ctx.vertex_array(prog, [(tri, "2f", "p")])
+    fbo.use()
+    ctx.viewport = (0, 0, n, 1)
+    texture.use(0)
+    where.use(1)
+    vao.render(moderngl.TRIANGLES)
+    got = np.frombuffer(out.read(alignment=1), np.float32).reshape(n, 4).copy()
+    for obj in (vao, tri, prog, fbo, out, where):
+        obj.release()
+    return got
+
+
+@pytest.mark.parametrize("fmt", ["rgba8", "float"])
+@pytest.mark.parametrize("wrap", ["clamp_to_border", "mirrored_repeat", "clamp_to_edge"])
+def test_bilinear_lookups_equal_llvmpipes(gl_context, fmt: str, wrap: str) -> None:  # noqa: ANN001
+    import moderngl
+
+    from cgpy.runtime.gpu.gl import set_wrap
+
+    if "llvmpipe" not in gl_context.info["GL_RENDERER"]:
+        pytest.skip(f"the model is llvmpipe's; this GL is {gl_context.info['GL_RENDERER']}")
+    rng = np.random.default_rng(3)
+    if fmt == "rgba8":
+        image = rng.integers(0, 256, (32, 32, 4)).astype(np.uint8)
+        gpu_tex = gl_context.texture((32, 32), 4, image.tobytes())
+    else:
+        image = (rng.random((32, 32, 4)) * 3 - 1).astype(np.float32)
+        gpu_tex = gl_context.texture((32, 32), 4, image.tobytes(), dtype="f4")
+    gpu_tex.filter = (moderngl.LINEAR, moderngl.LINEAR)
+    set_wrap(gpu_tex, wrap)
+    # the border included; MIRRORED_REPEAT inside [0, 1] only: beyond it llvmpipe mirrors the
+    # coordinate in float, the NumPy backend the texel index (an ulp apart, not modelled)
+    span = (0.9, 0.05) if wrap == "mirrored_repeat" else (1.2, -0.1)
+    coords = (rng.random((2048, 2)) * span[0] + span[1]).astype(np.float32)
+    gpu = _draw_lookups(gl_context, gpu_tex, coords)
+    gpu_tex.release()
+    cpu_wrap = {"clamp_to_border": "border", "mirrored_repeat": "mirror",
+                "clamp_to_edge": "clamp"}[wrap]  # fmt: skip
+    cpu = Texture.from_image(image, filter="linear", wrap=cpu_wrap, top_first=False,
+                             format=fmt).sample(coords)  # type: ignore[arg-type]  # fmt: skip
     assert np.array_equal(cpu, gpu)
