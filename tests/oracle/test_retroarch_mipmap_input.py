@@ -58,3 +58,34 @@ def test_a_minified_mipmap_input_matches_the_judge(linear: bool, gl_context) -> 
     for backend in ("gpu", "numpy"):
         got = run_cgpy_chain(_chain(True, linear), frames, backend, (32, 32), (8, 8))[-1]
         assert np.array_equal(got[..., :3], judge[..., :3]), backend
+
+
+def _lut_chain(tmp_path: Path, linear: bool) -> ChainSpec:
+    from PIL import Image
+
+    from cgpy.runtime.chain.spec import LutSpec
+
+    rng = np.random.default_rng(11)
+    image = rng.integers(0, 256, (64, 64, 3), dtype=np.uint8)
+    path = tmp_path / "table.png"
+    Image.fromarray(image).save(path)
+    return ChainSpec((PassSpec(str(HERE / "lut.cg")),),
+                     luts=(LutSpec("table", str(path), linear, "repeat", True),))  # fmt: skip
+
+
+@pytest.mark.skipif(unavailable_reason() is not None,
+                    reason=f"Cg runtime oracle: {unavailable_reason()}")  # fmt: skip
+@pytest.mark.parametrize("linear", [True, False])
+def test_a_minified_mipmapped_lut_takes_one_level(tmp_path: Path, linear: bool,
+                                                  gl_context) -> None:  # noqa: ANN001  # fmt: skip
+    # gl_load_texture_data: a mipmapped LUT is GL_LINEAR_MIPMAP_NEAREST (NEAREST_MIPMAP_NEAREST
+    # unless linear), not trilinear; drawn 64 -> 12 (λ ≈ 2.4: the level rounds to 2)
+    from cgpy.cli.conform_chain import run_cgpy_chain
+
+    chain = _lut_chain(tmp_path, linear)
+    frames = [_frame()]
+    judge = CgChainOracle(chain).render(frames, texture_size=(32, 32),
+                                        output_size=(12, 12)).frames[-1]  # fmt: skip
+    for backend in ("gpu", "numpy"):
+        got = run_cgpy_chain(chain, frames, backend, (32, 32), (12, 12))[-1]
+        assert np.array_equal(got[..., :3], judge[..., :3]), backend

@@ -53,7 +53,9 @@ from cgpy.backends.numpy.quads import coarse_derivatives, per_quad
 from cgpy.core.dataclass import dataclass, field
 
 Kind = Literal["1D", "2D", "3D", "CUBE", "RECT"]
-Filter = Literal["nearest", "linear", "mipmap"]
+#: "mipmap" is LINEAR_MIPMAP_LINEAR; the two ``*_mipmap_nearest`` filters take one level each
+Filter = Literal["nearest", "linear", "mipmap", "linear_mipmap_nearest", "nearest_mipmap_nearest"]
+_MIPMAPPED = ("mipmap", "linear_mipmap_nearest", "nearest_mipmap_nearest")
 #: GL's wrap modes: REPEAT, CLAMP_TO_EDGE, CLAMP_TO_BORDER (border colour (0, 0, 0, 0), GL's
 #: default) and MIRRORED_REPEAT; the last two applied to texel indices as the GL spec says
 Wrap = Literal["repeat", "clamp", "border", "mirror"]
@@ -222,7 +224,7 @@ class Texture:
             level0 = level0.astype(np.float32) / (255 if level0.dtype == np.uint8 else 1)
         wraps = (wrap,) * 3 if isinstance(wrap, str) else tuple(wrap) + ("repeat",) * 3
         levels = [np.ascontiguousarray(level0)]
-        if filter == "mipmap" and kind != "RECT":
+        if filter in _MIPMAPPED and kind != "RECT":
             levels = mipmap_chain(levels[0], model)
         return cls(levels, kind, filter, (wraps[0], wraps[1], wraps[2]), model=model)
 
@@ -431,10 +433,12 @@ class Texture:
             else np.broadcast_to(np.asarray(offset), (n, np.shape(offset)[-1]))
         )
 
-        if self.filter != "mipmap" or len(self.levels) == 1:
-            linear = self.filter != "nearest"
+        if self.filter not in _MIPMAPPED or len(self.levels) == 1:
+            linear = self.filter not in ("nearest", "nearest_mipmap_nearest")
             out = self._sample_level(0, face, s, t, r, linear, off, rep)
             return self._normalise(out)
+        if self.filter != "mipmap":
+            return self._normalise(self._nearest_level(lam, face, s, t, r, off, rep))
 
         minify = lam > 0
         out = self._sample_level(0, face, s, t, r, True, off, rep)
@@ -458,6 +462,23 @@ class Texture:
                 level0, level1, frac, face[idx], s[idx], t[idx], r[idx], sub, subrep
             )
         return self._normalise(out)
+
+    def _nearest_level(
+        self, lam: np.ndarray, face: np.ndarray, s: np.ndarray, t: np.ndarray, r: np.ndarray,
+        offset: np.ndarray | None, report: TexelReport | None,
+    ) -> np.ndarray:
+        """LINEAR_MIPMAP_NEAREST / NEAREST_MIPMAP_NEAREST: the level λ rounds to (to nearest,
+        ties to even, as llvmpipe's ``lp_build_iround``; level 0 where magnified), filtered
+        within it."""
+        linear = self.filter == "linear_mipmap_nearest"
+        level = np.clip(np.rint(np.maximum(lam, 0.0)), 0, len(self.levels) - 1).astype(np.int64)
+        out = np.empty((len(s), 4), dtype=np.int64 if self._aos else np.float64)
+        for lv in np.unique(level):
+            m = level == lv
+            off = None if offset is None else offset[m]
+            sub = None if report is None else report.sub(m)
+            out[m] = self._sample_level(int(lv), face[m], s[m], t[m], r[m], linear, off, sub)
+        return out
 
     def _normalise(self, texels: np.ndarray) -> np.ndarray:
         if self.fixed_point and self._driver.lerp == "unorm16" and self.kind != "CUBE":

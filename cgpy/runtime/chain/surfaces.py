@@ -32,11 +32,12 @@ _SRGB8_ALPHA8 = 0x8C43
 
 
 def filter_name(s: Sampling) -> str:
-    """The runners' filter for a sampling: ``mipmap`` (trilinear) for a linear, mipmapped input;
-    a nearest, mipmapped one is sampled nearest from level 0 (the runners have no
-    NEAREST_MIPMAP_NEAREST)."""
-    if s.mipmap and s.linear:
-        return "mipmap"
+    """The runners' filter for a sampling.  Only LUTs are mipmapped (a pass's input has one
+    level, ``plan._sampling``), and ``gl_load_texture_data`` gives a mipmapped LUT
+    GL_LINEAR_MIPMAP_NEAREST, or GL_NEAREST_MIPMAP_NEAREST when ``NAME_linear = false``: one
+    level each lookup, not trilinear."""
+    if s.mipmap:
+        return "linear_mipmap_nearest" if s.linear else "nearest_mipmap_nearest"
     return "linear" if s.linear else "nearest"
 
 
@@ -82,9 +83,12 @@ class GpuSurfaces:
         from cgpy.runtime.gpu.gl import set_wrap
 
         filt = filter_name(s)
-        if filt == "mipmap":
+        if filt == "linear_mipmap_nearest":
             tex.build_mipmaps()
-            tex.filter = (moderngl.LINEAR_MIPMAP_LINEAR, moderngl.LINEAR)
+            tex.filter = (moderngl.LINEAR_MIPMAP_NEAREST, moderngl.LINEAR)
+        elif filt == "nearest_mipmap_nearest":
+            tex.build_mipmaps()
+            tex.filter = (moderngl.NEAREST_MIPMAP_NEAREST, moderngl.NEAREST)
         elif filt == "nearest":
             tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
         else:
@@ -98,7 +102,7 @@ class GpuSurfaces:
         raw = np.ascontiguousarray(data, dtype=np.uint8).tobytes()
         if old is not None and old.size == (tw, th):
             old.write(raw)
-            if filter_name(s) == "mipmap":
+            if s.mipmap:
                 old.build_mipmaps()
             return old
         tex = self.ctx.texture((tw, th), 4, raw, alignment=1)
@@ -158,7 +162,7 @@ class GpuSurfaces:
             runner.draw(bindings, FBO_CLEAR_COLOR, target=(target.framebuffer, target.image))
         finally:
             self.ctx.disable_direct(_FRAMEBUFFER_SRGB)
-        if filter_name(target.sampling) == "mipmap":
+        if target.sampling.mipmap:
             target.texture.build_mipmaps()
 
     def screen(self, runner: Any) -> np.ndarray:
