@@ -49,9 +49,10 @@ KNOWN_DIFFERENCES: dict[str, str] = {
     "windowed/lanczos12.cgp": f"{_DIVISION}: the top tap coord0 - ps lands a hair below t = 0 "
     "(the border) in the judge, a hair above in cgpy",
     "pal/pal-r57shell.cgp": "on the test's 32x24 frame only (the docs' 64x48 sweep matches every "
-    "pixel): rows of the PAL line switch, fmod(uv.y * texture_size.y / video_size.y * size.y, "
-    "2), fall the other way; cgc lowers fmod and the division with RCP in arbfp1 (not traced "
-    "further)",
+    "pixel), on both backends alike: the PAL line switch fmod(uv.y * texture_size.y / "
+    "video_size.y * size.y, 2) > 1 is 10 * row + 5 with SizeY = 240 over 24 rows, fmod exactly "
+    f"1 in real arithmetic, a tie the last bit decides; {_DIVISION.split(':')[0]}: / 24 is "
+    "* RCP(24) in the judge",
     "xsai/super-2xsai.cgp": f"{_DIVISION}: taps at pC4 +- ps of texCoord / ps land on the other "
     "side of a texel edge next to the image's left edge",
 }

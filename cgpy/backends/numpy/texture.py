@@ -34,10 +34,12 @@ In trace mode (``Texture.reporting()``, used by ``cgpy debug``) every lookup als
 lane, the texels it blended and the weights it used (``TexelReport``); the normal path does
 none of that work.
 
-Float textures (``format="float"``) are filtered in float arithmetic (llvmpipe's SoA path,
-not measured bit for bit).  CUBE (non-seamless, faces clamped to edge: the 8-bit path, exact in
-our probes; its LOD is approximate), 1D, 3D and RECT (unnormalised coordinates, level 0) are
-supported too.
+Float textures (``format="float"``) are filtered in float arithmetic, llvmpipe's SoA path: float32
+weights ``u − ⌊u⌋`` and lerps ``fma(w, b − a, a)`` in float32, bilinear lookups bit for bit in
+our probes (``tests/test_llvmpipe_conversions.py``; trilinear not measured).  The
+``*_mipmap_nearest`` filters take the level λ rounds to.  CUBE (non-seamless, faces clamped
+to edge: the 8-bit path, exact in our probes; its LOD is approximate), 1D, 3D and RECT
+(unnormalised coordinates, level 0) are supported too.
 """
 
 from __future__ import annotations
