@@ -29,6 +29,7 @@ Alpha is never converted: it is stored and read as unorm8.
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 _F32 = np.float32
 _F64 = np.float64
@@ -38,9 +39,10 @@ _RSQRT_IN_BITS = 10
 _RSQRT_OUT_BITS = 12
 
 
-def _fma(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> np.ndarray:
+def _fma(a: ArrayLike, b: ArrayLike, c: ArrayLike) -> np.ndarray:
     """float32 a·b + c rounded once (the product of two float32 is exact in float64)."""
-    result: np.ndarray = (_F64(a) * np.asarray(b, _F64) + np.asarray(c, _F64)).astype(_F32)
+    product = np.asarray(a, _F64) * np.asarray(b, _F64)
+    result: np.ndarray = (product + np.asarray(c, _F64)).astype(_F32)
     return result
 
 
