@@ -88,6 +88,21 @@ def test_llvmpipe_reads_an_8bit_level_as_k_times_the_reciprocal() -> None:
     assert np.array_equal(exact.sample(centres)[:, 0], k / np.float32(255))
 
 
+def _needs_llvmpipe_on_intel(ctx) -> None:  # noqa: ANN001 - a moderngl context
+    """Skip unless the driver is llvmpipe on an Intel CPU: the encode model takes Intel's
+    ``rsqrtps`` (other makers' tables move a few encodes)."""
+    renderer = ctx.info["GL_RENDERER"]
+    if "llvmpipe" not in renderer:
+        pytest.skip(f"the model is llvmpipe's; this GL is {renderer}")
+    try:
+        info = Path("/proc/cpuinfo").read_text()
+    except OSError:
+        info = ""
+    if "GenuineIntel" not in info:
+        pytest.skip("the sRGB encode model takes an Intel CPU's rsqrtps; this CPU is not one "
+                    "(or /proc/cpuinfo does not say)")  # fmt: skip
+
+
 def _probe() -> object:
     spec = importlib.util.spec_from_file_location("srgb_probe", ROOT / "benchmarks/srgb_probe.py")
     assert spec is not None and spec.loader is not None
@@ -97,8 +112,7 @@ def _probe() -> object:
 
 
 def test_the_model_equals_the_driver(gl_context) -> None:  # noqa: ANN001 - the fixture
-    if "llvmpipe" not in gl_context.info["GL_RENDERER"]:
-        pytest.skip(f"the model is llvmpipe's; this GL is {gl_context.info['GL_RENDERER']}")
+    _needs_llvmpipe_on_intel(gl_context)
     assert _probe().main(["--encodes", "65536"]) == 0  # type: ignore[attr-defined]
 
 
@@ -106,8 +120,7 @@ def test_a_chain_through_srgb_framebuffers_is_the_same_on_both_backends(gl_conte
     from cgpy.cli.conform_chain import run_cgpy_chain
     from cgpy.runtime.chain.spec import ChainSpec, ParameterValue, PassSpec
 
-    if "llvmpipe" not in gl_context.info["GL_RENDERER"]:
-        pytest.skip(f"the model is llvmpipe's; this GL is {gl_context.info['GL_RENDERER']}")
+    _needs_llvmpipe_on_intel(gl_context)
     # every level, scaled so that the colours fall between sRGB levels, through two sRGB FBOs
     frame = np.zeros((16, 16, 4), np.uint8)
     frame[..., 0] = np.arange(256).reshape(16, 16)
