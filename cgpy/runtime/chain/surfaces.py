@@ -123,7 +123,7 @@ class GpuSurfaces:
         h, w = min(frame.shape[0], th), min(frame.shape[1], tw)
         rows = np.ascontiguousarray(frame[::-1][:h, :w], dtype=np.uint8)
         old.write(rows.tobytes(), viewport=(0, 0, w, h), alignment=1)
-        if filter_name(s) == "mipmap":
+        if s.mipmap:
             old.build_mipmaps()
         return old
 
