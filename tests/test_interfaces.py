@@ -563,6 +563,8 @@ def test_an_effect_passes_a_struct_array_for_an_interface_array(tmp_path, capsys
 def test_the_preprocessor_s_fast_path_reads_interfaces_as_pcpp_does(monkeypatch):
     """The fast path (``frontend/plain.py``) takes interface programs (names and punctuation
     only) and must give pcpp's tokens for them."""
+    from helpers import pcpp_preprocess as reference
+
     import cgpy.frontend.preprocess as pp
     from cgpy.core.diagnostics import DiagnosticBag
     from cgpy.core.source import SourceRegistry
@@ -580,6 +582,7 @@ def test_the_preprocessor_s_fast_path_reads_interfaces_as_pcpp_does(monkeypatch)
             return out.text, [d.message for d in diags.items]
 
         fast = result()
-        with monkeypatch.context() as m:
-            m.setattr(pp, "is_plain", lambda text, defines: False)
+        with monkeypatch.context() as m:  # pcpp, the reference the tests keep
+            m.setattr(reference, "is_plain", lambda text, defines: False)
+            m.setattr(pp, "preprocess", reference.preprocess)
             assert result() == fast

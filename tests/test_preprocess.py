@@ -136,18 +136,20 @@ _SOUP = list("abcxyz019_ \t\n+-*/%<>=!&|^~?()[]{}.,;:") + [
 
 
 def _both_paths(text: str, name: str, monkeypatch: pytest.MonkeyPatch):
-    """(fast path, pcpp) results: text, offsets, origins and diagnostics."""
-    import cgpy.frontend.preprocess as pp
+    """(fast path, pcpp) results: text, offsets, origins and diagnostics (pcpp: the reference
+    preprocessor the tests keep, ``tests/helpers/pcpp_preprocess.py``)."""
+    from helpers import pcpp_preprocess as reference
 
-    def result():
-        out, diags = run(text, name)
+    def result(preprocess):
+        diags = DiagnosticBag()
+        out = preprocess(text, name, diags, SourceRegistry())
         seen = [(d.code, d.message, d.span) for d in diags.items]
         return out.text, out._offsets, out._origins, seen
 
-    fast = result()
+    fast = result(preprocess)
     with monkeypatch.context() as m:
-        m.setattr(pp, "is_plain", lambda text, defines: False)
-        slow = result()
+        m.setattr(reference, "is_plain", lambda text, defines: False)
+        slow = result(reference.preprocess)
     return fast, slow
 
 
@@ -205,9 +207,12 @@ def test_what_the_fast_path_leaves_to_pcpp():
 
 
 def test_the_fast_path_keeps_the_token_limit(monkeypatch: pytest.MonkeyPatch):
+    from helpers import pcpp_preprocess as reference
+
     import cgpy.frontend.preprocess as pp
 
     monkeypatch.setattr(pp, "MAX_TOKENS", 5)
+    monkeypatch.setattr(reference, "MAX_TOKENS", 5)
     fast, slow = _both_paths("a b c d e f g h\n", "t.cg", monkeypatch)
     assert fast == slow and [c for c, _, _ in fast[3]] == ["E0006"]
 

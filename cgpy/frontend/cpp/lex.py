@@ -1,0 +1,55 @@
+"""The preprocessor's tokens: one regular expression, tokens as plain tuples.
+
+A token is ``(kind, value, at, hide)``: ``at`` is a number unique to where the token was read
+(a file's or a definition's base plus the offset), so that two tokens that were next to each
+other in the source can be told from two that only end up next to each other (``-`` from one
+macro and ``-1`` from another must not become ``--1``); ``-1`` for a token made by ``#`` or
+``##``.  ``hide`` is the set of macro names the token came out of (C99's hide set).
+"""
+
+from __future__ import annotations
+
+import re
+
+# token kinds
+ID, NUM, STR, PUNCT, WS, NL, OTHER, PLACEMARKER = range(8)
+
+Token = tuple[int, str, int, frozenset[str]]
+NO_HIDE: frozenset[str] = frozenset()
+
+#: the preprocessing tokens as cgc reads them: a number is digits with an optional fraction
+#: and nothing more (cgc's ``-E`` turns ``1.0f`` into ``1.02`` where ``f`` is a macro for 2,
+#: ``0x1F`` into ``06`` where ``x1F`` is one: a letter after the digits starts a name, C's
+#: pp-numbers are not cgc's), strings and character literals whole; a block comment or a line
+#: splice is a blank
+TOKEN = re.compile(
+    r"(?P<ws>[ \t\f\v]+|/\*[\s\S]*?(?:\*/|\Z)|//[^\n]*|\\\n)"
+    r"|(?P<nl>\n)"
+    r"|(?P<id>[A-Za-z_]\w*)"
+    r"|(?P<num>[0-9]+(?:\.[0-9]*)?|\.[0-9]+)"
+    r"|(?P<str>\"(?:[^\"\\\n]|\\[\s\S])*\"|'(?:[^'\\\n]|\\[\s\S])*')"
+    r"|(?P<punct>##|<<=|>>=|\.\.\.|->|\+\+|--|<<|>>|&&|\|\||\^\^|[-+*/%&|^<>=!]=|[-+*/%&|^~!<>=?:;,.()\[\]{}#])"
+    r"|(?P<other>[\s\S])"
+)
+
+_KINDS = {"ws": WS, "nl": NL, "id": ID, "num": NUM, "str": STR, "punct": PUNCT, "other": OTHER}
+
+#: characters that glue into one token when two tokens meet without a blank (the classes
+#: pcpp's output used: a word or number, an operator)
+WORD_CHARS = frozenset("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_.")
+OP_CHARS = frozenset("+-*/%<>=!&|^~#")
+
+
+def tokens(text: str, base: int, start: int = 0, end: int | None = None) -> list[Token]:
+    """The tokens of ``text[start:end]``, blanks included (a run of blanks or a comment one
+    ``WS`` token; a newline ``NL``)."""
+    out: list[Token] = []
+    kinds = _KINDS
+    for m in TOKEN.finditer(text, start, len(text) if end is None else end):
+        out.append((kinds[m.lastgroup], m.group(), base + m.start(), NO_HIDE))  # type: ignore[index]
+    return out
+
+
+def clash(a: str, b: str) -> bool:
+    """Whether text ending in ``a`` and text starting with ``b`` would lex as one token."""
+    return (a in WORD_CHARS and b in WORD_CHARS) or (a in OP_CHARS and b in OP_CHARS)

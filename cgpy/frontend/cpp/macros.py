@@ -1,0 +1,351 @@
+"""Macro definitions and their expansion, by C99's rules.
+
+A macro's replacement is rescanned together with the text after it (so a function-like macro
+at its end takes its arguments from there), each token carries the names of the macros it
+came out of (its hide set: a macro is not expanded again inside its own expansion, the
+"painted blue" rule), arguments are expanded before they are substituted except next to ``#``
+or ``##``, ``#`` makes a string of an argument as written (blanks collapsed), ``##`` pastes
+two tokens (an empty argument is a placemarker), and a function-like macro name that is not
+followed by ``(`` is an ordinary name.  cgc has no variadic macros (``...`` in a parameter
+list is its C0105), so neither has this.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+from cgpy.frontend.cpp.lex import ID, NL, NO_HIDE, NUM, PLACEMARKER, PUNCT, STR, WS, Token, tokens
+
+#: the kind of a ``##`` of a replacement list (one that comes from an argument is not an operator)
+PASTE = 8
+
+# the steps of a function-like macro's replacement
+_LITERAL, _EXPANDED, _RAW, _STRING = range(4)
+
+
+class MacroError(Exception):
+    """A use of a macro the preprocessor cannot expand (its message says why)."""
+
+
+class TooMany(Exception):
+    """An expansion past the token limit (``frontend/limits.MAX_TOKENS``)."""
+
+
+class Macro:
+    """One ``#define``: ``params`` is None for an object-like macro."""
+
+    __slots__ = ("name", "params", "body", "plan", "paste", "special")
+
+    def __init__(self, name: str, params: list[str] | None, body: list[Token], special: str = ""):
+        self.name = name
+        self.params = params
+        self.special = special  # "__LINE__" / "__FILE__": made by the preprocessor
+        self.paste = any(t[0] == PASTE for t in body)
+        self.body = body
+        self.plan: list[tuple[int, object]] = []
+        if params is not None:
+            self._prepare(params, body)
+
+    def _prepare(self, params: list[str], body: list[Token]) -> None:
+        index = {p: i for i, p in enumerate(params)}
+        plan = self.plan
+        n = len(body)
+        i = 0
+        while i < n:
+            t = body[i]
+            if t[0] == PUNCT and t[1] == "#":
+                j = i + 1
+                while j < n and body[j][0] == WS:
+                    j += 1
+                if j < n and body[j][0] == ID and body[j][1] in index:
+                    plan.append((_STRING, index[body[j][1]]))
+                    i = j + 1
+                    continue
+                raise MacroError(f"'#' in #define {self.name} is not followed by a parameter")
+            if t[0] == ID and t[1] in index:
+                pasted = (i > 0 and body[i - 1][0] == PASTE) or (
+                    i + 1 < n and body[i + 1][0] == PASTE
+                )
+                plan.append((_RAW if pasted else _EXPANDED, index[t[1]]))
+            else:
+                plan.append((_LITERAL, t))
+            i += 1
+
+
+def parse_define(toks: list[Token]) -> Macro:
+    """The macro a ``#define``'s tokens (after the directive's name) define; MacroError where
+    they are not a definition cgc takes."""
+    if not toks or toks[0][0] != ID:
+        raise MacroError("#define needs a macro name")
+    name = toks[0][1]
+    rest = toks[1:]
+    params: list[str] | None = None
+    if rest and rest[0][0] == PUNCT and rest[0][1] == "(":  # no blank before it: function-like
+        params = []
+        inside: list[Token] = []
+        for k, t in enumerate(rest[1:], 1):
+            if t[0] == PUNCT and t[1] == ")":
+                rest = rest[k + 1 :]
+                break
+            if t[0] != WS:
+                inside.append(t)
+        else:
+            raise MacroError(f"malformed parameter list in #define {name}")
+        if inside:
+            names, commas = inside[0::2], inside[1::2]
+            if (
+                len(inside) % 2 == 0
+                or any(t[0] != ID for t in names)
+                or any(t[1] != "," for t in commas)
+            ):
+                raise MacroError(f"malformed parameter list in #define {name}")
+            params = [t[1] for t in names]
+            if len(set(params)) != len(params):
+                raise MacroError(f"a parameter named twice in #define {name}")
+    body = _body(rest)
+    return Macro(name, params, body)
+
+
+def _body(toks: list[Token]) -> list[Token]:
+    """A replacement list: blanks at the ends dropped, runs of blanks one, none around ``##``,
+    a ``##`` at either end dropped (pcpp's reading; C makes both an error)."""
+    out: list[Token] = []
+    for t in toks:
+        kind = t[0]
+        if kind == WS or kind == NL:
+            if out and out[-1][0] != WS and out[-1][0] != PASTE:
+                out.append((WS, " ", t[2], NO_HIDE))
+            continue
+        if kind == PUNCT and t[1] == "##":
+            if out and out[-1][0] == WS:
+                out.pop()
+            t = (PASTE, "##", t[2], NO_HIDE)
+        out.append(t)
+    while out and out[-1][0] in (WS, PASTE):
+        out.pop()
+    while out and out[0][0] == PASTE:
+        out.pop(0)
+        while out and out[0][0] == WS:
+            out.pop(0)
+    return out
+
+
+class Source:
+    """Where an expansion takes more tokens from after its own: the text after the macro's
+    use (``TextSource``), or nothing (an argument, an ``#if`` line)."""
+
+    def next(self) -> Token | None:
+        return None
+
+    def lparen(self) -> bool:
+        """Whether the next token that is not a blank is ``(``; if so it is taken."""
+        return False
+
+
+class Expander:
+    """Expands macros of ``macros`` (a name -> Macro table the preprocessor keeps)."""
+
+    def __init__(self, macros: dict[str, Macro], limit: int):
+        self.macros = macros
+        self.limit = limit
+        self.produced = 0  # tokens made by replacements since the last reset (the limit)
+        self.line = 1  # the line of the use being expanded: __LINE__
+        self.file = ""  # the file of the use: __FILE__
+        self.depth = 0
+        self.errors: list[str] = []
+        self.in_if = False  # expanding an #if line: the name after ``defined`` stays
+        self._protect = False
+
+    # -- the rescanning loop
+
+    def run(self, pending: list[Token], src: Source, out: Callable[[Token], object]) -> None:
+        """Expand ``pending`` (a stack: the next token last) until it is empty; ``src`` gives
+        what a function-like macro's arguments need beyond it."""
+        macros = self.macros
+        while pending:
+            tok = pending.pop()
+            if tok[0] == ID:
+                if self.in_if:
+                    if tok[1] == "defined":
+                        self._protect = True
+                        out(tok)
+                        continue
+                    if self._protect:
+                        self._protect = False
+                        out(tok)
+                        continue
+                m = macros.get(tok[1])
+                if m is not None and tok[1] not in tok[3]:
+                    if m.special:
+                        out(self._special(m, tok))
+                        continue
+                    if m.params is None:
+                        pending.extend(reversed(self._replace(m, None, tok[3])))
+                        continue
+                    if self._lparen(pending, src):
+                        got = self._arguments(m, pending, src)
+                        if got is None:
+                            out(tok)  # an error was recorded; the name stays
+                            continue
+                        args, rparen_hide, raw = got
+                        if args is None:
+                            out(tok)
+                            for t in raw:
+                                out(t)
+                            continue
+                        hide = tok[3] & rparen_hide if tok[3] and rparen_hide else NO_HIDE
+                        pending.extend(reversed(self._replace(m, args, hide)))
+                        continue
+            out(tok)
+
+    def expand(self, toks: list[Token]) -> list[Token]:
+        """``toks`` fully expanded on their own (an argument, an ``#if`` line)."""
+        self.depth += 1
+        if self.depth > 200:
+            self.depth = 0
+            raise TooMany("macro arguments nested more than 200 deep")
+        result: list[Token] = []
+        self.run(list(reversed(toks)), _NOTHING, result.append)
+        self.depth -= 1
+        return result
+
+    def _special(self, m: Macro, tok: Token) -> Token:
+        if m.special == "__LINE__":
+            return (NUM, str(self.line), tok[2], tok[3])
+        return (STR, '"' + self.file + '"', tok[2], tok[3])
+
+    @staticmethod
+    def _lparen(pending: list[Token], src: Source) -> bool:
+        k = len(pending) - 1
+        while k >= 0 and (pending[k][0] == WS or pending[k][0] == NL):
+            k -= 1
+        if k >= 0:
+            t = pending[k]
+            if t[0] == PUNCT and t[1] == "(":
+                del pending[k:]
+                return True
+            return False
+        if src.lparen():
+            pending.clear()
+            return True
+        return False
+
+    def _arguments(
+        self, m: Macro, pending: list[Token], src: Source
+    ) -> tuple[list[list[Token]] | None, frozenset[str], list[Token]] | None:
+        """The arguments after ``(`` up to its ``)``: (arguments, the hide set of ``)``, the
+        tokens read); arguments None where their number is wrong (an error is recorded)."""
+        args: list[list[Token]] = []
+        current: list[Token] = []
+        raw: list[Token] = [(PUNCT, "(", -1, NO_HIDE)]
+        depth = 1
+        while True:
+            t = pending.pop() if pending else src.next()
+            if t is None:
+                self.errors.append(f"the file ends inside the arguments of macro {m.name}")
+                return None
+            raw.append(t)
+            if t[0] == PUNCT:
+                v = t[1]
+                if v == "(":
+                    depth += 1
+                elif v == ")":
+                    depth -= 1
+                    if depth == 0:
+                        args.append(_strip(current))
+                        break
+                elif v == "," and depth == 1:
+                    args.append(_strip(current))
+                    current = []
+                    continue
+            current.append(t)
+        params = m.params or []
+        if len(params) == 0 and args == [[]]:
+            args = []
+        if len(args) != len(params):
+            self.errors.append(
+                f"macro {m.name} takes {len(params)} argument{'s' * (len(params) != 1)}, "
+                f"given {len(args)}"
+            )
+            return None, NO_HIDE, raw
+        return args, t[3], raw
+
+    def _replace(
+        self, m: Macro, args: list[list[Token]] | None, hide: frozenset[str]
+    ) -> list[Token]:
+        """The replacement of one use, its tokens' hide sets grown by ``hide`` and the name."""
+        if args is None:
+            result = m.body
+        else:
+            result = []
+            expanded: dict[int, list[Token]] = {}
+            for step, what in m.plan:
+                if step == _LITERAL:
+                    result.append(what)  # type: ignore[arg-type]
+                elif step == _EXPANDED:
+                    got = expanded.get(what)  # type: ignore[call-overload]
+                    if got is None:
+                        got = expanded[what] = self.expand(args[what])  # type: ignore[index]
+                    result.extend(got)
+                elif step == _RAW:
+                    arg = args[what]  # type: ignore[index]
+                    result.extend(arg if arg else _PLACEMARKERS)
+                else:
+                    result.append(_stringify(args[what]))  # type: ignore[index]
+        if m.paste:
+            result = _paste(result)
+        self.produced += len(result)
+        if self.produced > self.limit:
+            raise TooMany(f"a macro expands to more than {self.limit} tokens")
+        grown = hide | {m.name}
+        return [(t[0], t[1], t[2], t[3] | grown if t[3] else grown) for t in result]
+
+
+_NOTHING = Source()
+_PLACEMARKERS: list[Token] = [(PLACEMARKER, "", -1, NO_HIDE)]
+
+
+def _strip(toks: list[Token]) -> list[Token]:
+    a, b = 0, len(toks)
+    while a < b and (toks[a][0] == WS or toks[a][0] == NL):
+        a += 1
+    while b > a and (toks[b - 1][0] == WS or toks[b - 1][0] == NL):
+        b -= 1
+    return toks[a:b]
+
+
+def _stringify(arg: list[Token]) -> Token:
+    parts: list[str] = []
+    for t in arg:
+        if t[0] == WS or t[0] == NL:
+            if parts and parts[-1] != " ":
+                parts.append(" ")
+        elif t[0] == STR:
+            parts.append(t[1].replace("\\", "\\\\").replace('"', '\\"'))
+        elif t[0] != PLACEMARKER:
+            parts.append(t[1])
+    return (STR, '"' + "".join(parts).strip() + '"', -1, NO_HIDE)
+
+
+def _paste(toks: list[Token]) -> list[Token]:
+    out: list[Token] = []
+    n = len(toks)
+    i = 0
+    while i < n:
+        t = toks[i]
+        i += 1
+        while i < n and toks[i][0] == PASTE:
+            right = toks[i + 1] if i + 1 < n else _PLACEMARKERS[0]
+            i += 2
+            if right[0] == PLACEMARKER:
+                continue
+            if t[0] == PLACEMARKER:
+                t = right
+                continue
+            value = t[1] + right[1]
+            lexed = tokens(value, -1)
+            kind = lexed[0][0] if len(lexed) == 1 else 99  # not one token: text only
+            t = (kind, value, -1, NO_HIDE)
+        if t[0] != PLACEMARKER:
+            out.append(t)
+    return out

@@ -1,0 +1,694 @@
+"""The preprocessor's driver: directives, conditionals, includes, and the output with its map.
+
+Each file is read in one pass: a regular expression finds the next directive, comment, string
+or line splice, and the text between directives is copied to the output as it is (comments
+become a blank), with one origin entry per line; only where a name of a defined macro occurs
+is the text read as tokens, from that name to the end of its expansion, whose tokens all map to
+the macro's use.  Conditionals follow cgc: in a skipped group only the nesting of conditional
+directives counts (a malformed ``#define`` there is no error).  ``#include "x"`` searches the
+folders of the including files (innermost first) then the ``-I`` folders; ``#include <x>`` the
+``-I`` folders only (the working folder when there are none).  A file that ``#pragma once``
+names is read once.
+"""
+
+from __future__ import annotations
+
+import bisect
+import os
+import re
+
+from cgpy.core.diagnostics import DiagnosticBag
+from cgpy.core.source import SourceFile, SourceRegistry, Span
+from cgpy.frontend.cpp.expr import ExprError, evaluate
+from cgpy.frontend.cpp.lex import (
+    ID,
+    NL,
+    NO_HIDE,
+    NUM,
+    PUNCT,
+    STR,
+    TOKEN,
+    WS,
+    Token,
+    clash,
+    tokens,
+)
+from cgpy.frontend.cpp.macros import Expander, Macro, MacroError, Source, TooMany, parse_define
+from cgpy.frontend.limits import MAX_INCLUDE_DEPTH, MAX_INCLUDES, MAX_SOURCE_BYTES, MAX_TOKENS
+from cgpy.frontend.plain import pcpp_source_name
+from cgpy.frontend.pragmas import PragmaParameter, is_parameter_pragma, parse_parameter
+from cgpy.frontend.reading import SourceTooLarge, read_source, unix_newlines
+
+#: what ends the plain text between two places of interest: a directive (``#`` first on its
+#: line), a comment, a string or character literal, a line splice
+_STRUCT = re.compile(r"^[ \t]*#|/\*|//|\"|'|\\\n", re.M)
+_STRING = re.compile(r"\"(?:[^\"\\\n]|\\[\s\S])*\"|'(?:[^'\\\n]|\\[\s\S])*'")
+#: the parts of a directive's line: plain text, comments, literals, splices
+_DIRPART = re.compile(
+    r"[^\n/\"'\\]+|/\*[\s\S]*?(?:\*/|\Z)|//[^\n]*|\"(?:[^\"\\\n]|\\[\s\S])*\""
+    r"|'(?:[^'\\\n]|\\[\s\S])*'|\\\n|[/\"'\\]"
+)
+#: a name that can be a macro's; searched from the start of a text, a name is never found
+#: inside another, and one after digits is one (``u`` of ``1u``: see ``lex.TOKEN``)
+_NAME = re.compile(r"[A-Za-z_]\w*")
+#: blanks (comments and splices included) before a function-like macro's ``(``
+_BLANKS = re.compile(r"(?:[ \t\f\v\n]+|/\*[\s\S]*?(?:\*/|\Z)|//[^\n]*|\\\n)*")
+#: one output token, for the program's token limit
+_OUT_TOKEN = re.compile(r"[A-Za-z_]\w*|[0-9][\w.]*|\"(?:[^\"\\\n]|\\.)*\"|\S")
+
+_KIND = {"ws": WS, "nl": NL, "id": ID, "num": NUM, "str": STR, "punct": PUNCT}
+
+
+class Stop(Exception):
+    """A limit was reached (its diagnostic is in the bag): preprocessing ends here."""
+
+
+class Output:
+    """The preprocessed text and its offset -> origin map, as it is written."""
+
+    __slots__ = ("parts", "offsets", "origins", "pos", "last", "after_expansion", "at_end",
+                 "space", "count")
+
+    def __init__(self) -> None:
+        self.parts: list[str] = []
+        self.offsets: list[int] = []
+        self.origins: list[tuple[str, int, int]] = []
+        self.pos = 0
+        self.last = "\n"  # the last character written
+        self.after_expansion = False  # whether it ended an expansion's token
+        self.at_end = -2  # where that token ended in its source (``at`` + length)
+        self.space = False  # a blank of an expansion is due before its next token
+        self.count = 0  # tokens written by expansions
+
+
+class File:
+    """One file being read: its text, names and a forward line counter."""
+
+    __slots__ = ("text", "shown", "raw", "base", "folder", "_pos", "_line")
+
+    def __init__(self, text: str, shown: str, raw: str, base: int, folder: str):
+        self.text = text
+        self.shown = shown  # the name origins and diagnostics use
+        self.raw = raw  # the name as found (``__FILE__``)
+        self.base = base  # added to offsets for tokens' ``at``
+        self.folder = folder
+        self._pos = 0
+        self._line = 1
+
+    def line(self, pos: int) -> int:
+        if pos >= self._pos:
+            self._line += self.text.count("\n", self._pos, pos)
+        else:
+            self._line -= self.text.count("\n", pos, self._pos)
+        self._pos = pos
+        return self._line
+
+    def col(self, pos: int) -> int:
+        return pos - self.text.rfind("\n", 0, pos)
+
+
+class TextSource(Source):
+    """The tokens after a macro's use, read from the file as the expansion asks for them."""
+
+    __slots__ = ("text", "pos", "end", "base")
+
+    def __init__(self, text: str, pos: int, end: int, base: int):
+        self.text = text
+        self.pos = pos
+        self.end = end
+        self.base = base
+
+    def next(self) -> Token | None:
+        m = TOKEN.match(self.text, self.pos, self.end)
+        if m is None:
+            return None
+        self.pos = m.end()
+        kind = m.lastgroup
+        return (_KIND.get(kind, 6), m.group(), self.base + m.start(), NO_HIDE)  # type: ignore[arg-type]
+
+    def lparen(self) -> bool:
+        p = _BLANKS.match(self.text, self.pos, self.end).end()  # type: ignore[union-attr]
+        if p < self.end and self.text[p] == "(":
+            self.pos = p + 1
+            return True
+        return False
+
+
+class Preprocessor:
+    """One compile's preprocessing: ``run`` the main text, then read ``out``."""
+
+    def __init__(
+        self,
+        diags: DiagnosticBag,
+        sources: SourceRegistry,
+        defines: dict[str, str] | None,
+        include_dirs: list[str] | None,
+    ):
+        self.diags = diags
+        self.sources = sources
+        self.include_dirs = list(include_dirs or [])
+        self.macros: dict[str, Macro] = {
+            "__LINE__": Macro("__LINE__", None, [], "__LINE__"),
+            "__FILE__": Macro("__FILE__", None, [], "__FILE__"),
+        }
+        self.expander = Expander(self.macros, MAX_TOKENS)
+        self.out = Output()
+        self.parameters: list[PragmaParameter] = []
+        self.line_directives: dict[str, list[tuple[int, int, str]]] = {}
+        self.folders: list[str] = []  # of the files being read, innermost first
+        self.depth = 0
+        self.includes = 0
+        self.once: set[str] = set()
+        self.next_base = 0
+        self.main = ""
+        for key, value in (defines or {}).items():
+            self._define_text(f"{key} {value}")
+
+    # -- the whole
+
+    def run(self, text: str, name: str) -> None:
+        self.main = name
+        self.sources.add(SourceFile(name, text))
+        try:
+            self._file(text, name, pcpp_source_name(name), os.path.dirname(name))
+        except Stop:
+            pass
+        self._token_limit()
+
+    def _base(self, length: int) -> int:
+        base = self.next_base
+        self.next_base += length + 2
+        return base
+
+    def _file(self, text: str, shown: str, raw: str, folder: str, path: str = "") -> None:
+        f = File(text, shown, raw, self._base(len(text)), folder)
+        self.folders.insert(0, folder)
+        self.depth += 1
+        conds: list[list] = []  # [outer enabled, a branch taken, directive, line]
+        enabled = True
+        opaque: list[tuple[int, int, str | None]] = []  # comments, splices, literals of the text
+        n = len(text)
+        pos = chunk = 0
+        search = _STRUCT.search
+        while True:
+            m = search(text, pos)
+            if m is None:
+                break
+            s = m.start()
+            g = m.group()
+            c = g[-1]
+            if c == "#":
+                if enabled and chunk < s:
+                    self._text(f, chunk, s, opaque)
+                opaque = []
+                end, body = _directive_line(text, m.end())
+                line = f.line(s)
+                enabled = self._directive(f, body, line, s, m.end() - 1, conds, enabled, path)
+                pos = chunk = end
+            elif g == "/*":
+                e = text.find("*/", m.end())
+                pos = n if e < 0 else e + 2
+                opaque.append((s, pos, " "))
+            elif g == "//":
+                e = text.find("\n", s)
+                pos = n if e < 0 else e
+                opaque.append((s, pos, ""))
+            elif c == "\n":  # a line splice
+                pos = s + 2
+                opaque.append((s, pos, " "))
+            else:
+                lit = _STRING.match(text, s)
+                pos = lit.end() if lit is not None else s + 1
+                opaque.append((s, pos, None))
+        if enabled and chunk < n:
+            self._text(f, chunk, n, opaque)
+        for entry in conds:
+            self.diags.warning("W0006", f"unmatched #{entry[2]}", Span(shown, entry[3], 1))
+        self.depth -= 1
+        del self.folders[0]
+
+    # -- text between directives
+
+    def _text(self, f: File, a: int, b: int, opaque: list[tuple[int, int, str | None]]) -> None:
+        macros = self.macros
+        text = f.text
+        cur = a
+        k = 0
+        nop = len(opaque)
+        for m in _NAME.finditer(text, a, b):
+            if m.group() not in macros:
+                continue
+            s = m.start()
+            if s < cur:
+                continue
+            while k < nop and opaque[k][1] <= s:
+                k += 1
+            if k < nop and opaque[k][0] <= s:
+                continue  # in a comment or a literal
+            self._verbatim(f, cur, s, opaque)
+            cur = self._invoke(f, m.group(), s, m.end(), b)
+        self._verbatim(f, cur, b, opaque)
+
+    def _verbatim(self, f: File, a: int, b: int, opaque: list[tuple[int, int, str | None]]) -> None:
+        """Copy ``f.text[a:b]``, its comments and splices as blanks."""
+        if a >= b:
+            return
+        k = bisect.bisect_left(opaque, (a,))
+        if k > 0 and opaque[k - 1][1] > a:
+            k -= 1
+        while k < len(opaque) and opaque[k][0] < b:
+            s, e, repl = opaque[k]
+            k += 1
+            if repl is None:
+                continue  # a literal: copied as it is
+            if s > a:
+                self._piece(f, a, s)
+            if repl:
+                self._put_blank()
+            a = max(a, e)
+        if a < b:
+            self._piece(f, a, b)
+
+    def _put_blank(self) -> None:
+        out = self.out
+        if out.last not in " \n":
+            out.parts.append(" ")
+            out.pos += 1
+            out.last = " "
+            out.after_expansion = False
+
+    def _piece(self, f: File, a: int, b: int) -> None:
+        out = self.out
+        text = f.text
+        piece = text[a:b]
+        if out.after_expansion and clash(out.last, piece[0]):
+            out.parts.append(" ")
+            out.pos += 1
+        pos = out.pos
+        line = f.line(a)
+        offsets, origins, shown = out.offsets, out.origins, f.shown
+        offsets.append(pos)
+        origins.append((shown, line, a - text.rfind("\n", 0, a)))
+        j = piece.find("\n")
+        last = len(piece) - 1
+        while j >= 0:
+            line += 1
+            if j < last and piece[j + 1] != "\n":
+                offsets.append(pos + j + 1)
+                origins.append((shown, line, 1))
+            j = piece.find("\n", j + 1)
+        out.parts.append(piece)
+        out.pos = pos + len(piece)
+        out.last = piece[-1]
+        out.after_expansion = False
+
+    def _invoke(self, f: File, name: str, s: int, e: int, b: int) -> int:
+        """Expand the macro used at ``s`` (its name ends at ``e``); the text after the use."""
+        site = (f.shown, f.line(s), s - f.text.rfind("\n", 0, s))
+        src = TextSource(f.text, e, b, f.base)
+        out = self.out
+        parts, offsets, origins = out.parts, out.offsets, out.origins
+        expander = self.expander
+        expander.line, expander.file = self._logical(f, site[1])
+        expander.produced = 0
+        expander.errors = []
+
+        def emit(tok: Token) -> None:
+            kind = tok[0]
+            if kind == WS or kind == NL:
+                out.space = True
+                return
+            value = tok[1]
+            if not value:
+                return
+            if out.space:
+                out.space = False
+                if out.last not in " \n":
+                    parts.append(" ")
+                    out.pos += 1
+                    out.last = " "
+            elif clash(out.last, value[0]) and not (
+                out.after_expansion and tok[2] >= 0 and tok[2] == out.at_end
+            ):
+                parts.append(" ")
+                out.pos += 1
+            offsets.append(out.pos)
+            origins.append(site)
+            parts.append(value)
+            out.pos += len(value)
+            out.last = value[-1]
+            out.after_expansion = True
+            out.at_end = tok[2] + len(value) if tok[2] >= 0 else -2
+            out.count += 1
+
+        try:
+            expander.run([(ID, name, f.base + s, NO_HIDE)], src, emit)
+        except TooMany as e_:
+            self.diags.error("E0006", str(e_), Span(f.shown, site[1], 1))
+            raise Stop from None
+        out.space = False
+        for message in expander.errors:
+            self.diags.error("E0001", message, Span(f.shown, site[1], 1))
+        return src.pos
+
+    def _logical(self, f: File, line: int) -> tuple[int, str]:
+        """``__LINE__`` and ``__FILE__`` at ``line`` of ``f``, after its ``#line`` directives
+        (as cgc: ``#line 10 "x.cg"`` makes the next line's ``__FILE__`` "x.cg")."""
+        entries = self.line_directives.get(f.shown)
+        if entries:
+            k = bisect.bisect_left(entries, (line,)) - 1
+            if k >= 0:
+                at, number, name = entries[k]
+                return number + (line - at - 1), name or f.raw
+        return line, f.raw
+
+    # -- directives
+
+    def _directive(
+        self,
+        f: File,
+        body: str,
+        line: int,
+        start: int,
+        hash_at: int,
+        conds: list[list],
+        enabled: bool,
+        path: str,
+    ) -> bool:
+        """Handle one directive; whether the text after it is kept."""
+        toks = tokens(body, self._base(len(body)))
+        i = 0
+        while i < len(toks) and toks[i][0] == WS:
+            i += 1
+        if i == len(toks):
+            return enabled  # the null directive
+        name = toks[i][1]
+        args = toks[i + 1 :]
+        while args and args[0][0] == WS:
+            args = args[1:]
+        while args and args[-1][0] == WS:
+            args = args[:-1]
+        where = Span(f.shown, line, 1)
+        diags = self.diags
+        if name in ("if", "ifdef", "ifndef"):
+            if not enabled:
+                conds.append([False, True, name, line])
+                return False
+            if name == "if":
+                value = self._condition(f, args, line, where)
+            elif not args or args[0][0] != ID:
+                diags.error("E0001", f"#{name} needs a macro name", where)
+                value = True  # as cgc: the group is kept
+            else:
+                value = (args[0][1] in self.macros) == (name == "ifdef")
+            conds.append([True, value, name, line])
+            return value
+        if name == "elif":
+            if not conds:
+                diags.warning("W0006", "unmatched #elif", where)
+                return enabled
+            top = conds[-1]
+            if not top[0] or top[1]:
+                return False
+            value = self._condition(f, args, line, where)
+            top[1] = value
+            return value
+        if name == "else":
+            if not conds:
+                diags.warning("W0006", "unmatched #else", where)
+                return enabled
+            top = conds[-1]
+            value = top[0] and not top[1]
+            top[1] = True
+            return value
+        if name == "endif":
+            if not conds:
+                diags.warning("W0006", "unmatched #endif", where)
+                return enabled
+            return conds.pop()[0]
+        if not enabled:
+            return False
+        if name == "define":
+            try:
+                m = parse_define(args)
+            except MacroError as e:
+                diags.error("E0001", str(e), where)
+            else:
+                if m.name == "defined":
+                    diags.error("E0001", "'defined' cannot be a macro's name", where)
+                else:
+                    self.macros[m.name] = m
+        elif name == "undef":
+            if not args or args[0][0] != ID:
+                diags.error("E0001", "#undef needs a macro name", where)
+            else:
+                self.macros.pop(args[0][1], None)
+        elif name == "include":
+            self._include(f, args, where)
+        elif name == "line":
+            if args and args[0][0] == NUM and args[0][1].isascii() and args[0][1].isdigit():
+                words = [t[1] for t in args if t[0] != WS]
+                file = words[1].strip('"') if len(words) > 1 else ""
+                bisect.insort(
+                    self.line_directives.setdefault(f.shown, []), (line, int(args[0][1]), file)
+                )
+            # cgc drops a #line it cannot read without a word
+        elif name == "error":
+            diags.error("E0007", f"#error {_text_of(args)}".rstrip(), where)
+        elif name == "warning":
+            diags.warning("W0005", f"#warning {_text_of(args)}".rstrip(), where)
+        elif name == "pragma":
+            self._pragma(f, toks[i:], line, hash_at, path)
+        else:
+            diags.error("E0004", f"unknown preprocessor directive '#{name}'", where)
+        return True
+
+    def _condition(self, f: File, args: list[Token], line: int, where: Span) -> bool:
+        diags = self.diags
+        try:
+            toks = self._defined(args)
+            expander = self.expander
+            expander.line, expander.file, expander.produced = line, f.raw, 0
+            expander.errors = []
+            expander.line, expander.file = self._logical(f, line)
+            expander.in_if = True
+            try:
+                toks = expander.expand(toks)
+            except TooMany as e:
+                diags.error("E0006", str(e), where)
+                raise Stop from None
+            finally:
+                expander.in_if = False
+            for message in expander.errors:
+                diags.error("E0001", message, where)
+            return evaluate(self._defined(toks)) != 0
+        except ExprError as e:
+            diags.error("E0001", str(e), where)
+            return False
+
+    def _defined(self, toks: list[Token]) -> list[Token]:
+        """``defined X`` and ``defined(X)`` as 1 or 0."""
+        if not any(t[0] == ID and t[1] == "defined" for t in toks):
+            return toks
+        out: list[Token] = []
+        i = 0
+        n = len(toks)
+        while i < n:
+            t = toks[i]
+            i += 1
+            if not (t[0] == ID and t[1] == "defined"):
+                out.append(t)
+                continue
+            while i < n and toks[i][0] == WS:
+                i += 1
+            paren = i < n and toks[i][1] == "("
+            if paren:
+                i += 1
+                while i < n and toks[i][0] == WS:
+                    i += 1
+            if i >= n or toks[i][0] != ID:
+                raise ExprError("'defined' needs a macro name")
+            value = toks[i][1] in self.macros
+            i += 1
+            if paren:
+                while i < n and toks[i][0] == WS:
+                    i += 1
+                if i >= n or toks[i][1] != ")":
+                    raise ExprError("')' is missing after 'defined ('")
+                i += 1
+            out.append((NUM, "1" if value else "0", -1, NO_HIDE))
+        return out
+
+    def _define_text(self, text: str) -> None:
+        """A ``-D`` define: ``NAME VALUE`` as a ``#define`` line."""
+        try:
+            m = parse_define(tokens(text, self._base(len(text))))
+        except MacroError as e:
+            where = Span("<command line>", 1, 1)
+            self.diags.error("E0001", f"-D{text.split(' ', 1)[0]}: {e}", where)
+        else:
+            self.macros[m.name] = m
+
+    def _pragma(self, f: File, toks: list[Token], line: int, hash_at: int, path: str) -> None:
+        words = [t[1] for t in toks if t[0] != WS and t[0] != NL]
+        if words[1:2] == ["once"]:
+            self.once.add(path or os.path.abspath(f.shown))
+            return
+        span = Span(f.shown, line, f.col(hash_at))
+        text = " ".join(words)
+        start = f.text.rfind("\n", 0, hash_at) + 1
+        end = f.text.find("\n", hash_at)
+        written = f.text[start : end if end >= 0 else len(f.text)].strip() or f"#{text}"
+        body = written.split("pragma", 1)[1] if "pragma" in written else text
+        diags = self.diags
+        if text.count('"') % 2:  # cgc: C0101 EOF/EOL inside preprocessor string
+            diags.error("E0008", "the line ends inside the #pragma's string", span)
+        elif is_parameter_pragma(body):
+            param = parse_parameter(body, span)
+            if param is None:
+                diags.warning(
+                    "W3609",
+                    f"'{written}' is not a parameter RetroArch can read (#pragma "
+                    'parameter NAME "label" default minimum maximum [step]); ignored',
+                    span,
+                )
+            else:
+                self.parameters.append(param)
+        else:
+            diags.warning("W0004", f"'{written}' ignored: cgpy has no use for pragmas", span)
+
+    # -- includes
+
+    def _include(self, f: File, args: list[Token], where: Span) -> None:
+        diags = self.diags
+        if self.depth >= MAX_INCLUDE_DEPTH:
+            diags.error(
+                "E0003",
+                f"#include nested more than {MAX_INCLUDE_DEPTH} files deep",
+                where,
+                "does a file include itself, or two files each other?",
+            )
+            raise Stop
+        self.includes += 1
+        if self.includes > MAX_INCLUDES:
+            diags.error("E0003", f"more than {MAX_INCLUDES} #include directives", where)
+            raise Stop
+        if args and args[0][1] != "<" and args[0][0] != STR:
+            expander = self.expander
+            expander.line, expander.file, expander.produced = where.line, f.raw, 0
+            expander.errors = []
+            try:
+                args = [t for t in expander.expand(args) if t[0] != WS]
+            except TooMany as e:
+                diags.error("E0006", str(e), where)
+                raise Stop from None
+        if not args:
+            diags.error("E0001", "#include needs a file name", where)
+            return
+        system = args[0][1] == "<"
+        if system:
+            close = next((k for k, t in enumerate(args) if t[1] == ">"), None)
+            if close is None:
+                diags.error("E0001", "#include <...> has no closing '>'", where)
+                return
+            filename = "".join(t[1] for t in args[1:close])
+            folders = self.include_dirs or [""]
+        elif args[0][0] == STR and args[0][1][0] == '"':
+            filename = args[0][1][1:-1]
+            folders = self.folders + self.include_dirs
+        else:
+            first = args[0][1]
+            if first.startswith('"'):
+                diags.error("E0008", "the line ends inside the #include's string", where)
+            else:
+                self._not_found(first, False, where)
+            return
+        for folder in folders:
+            full = os.path.abspath(os.path.join(folder, filename))
+            if full in self.once:
+                return
+            if "\0" in full or os.path.isdir(full):
+                continue
+            try:
+                text = read_source(full)
+            except SourceTooLarge:
+                diags.error(
+                    "E0005",
+                    f"include file '{full}' is too large (more than {MAX_SOURCE_BYTES} bytes)",
+                    where,
+                )
+                raise Stop from None
+            except (OSError, ValueError):
+                continue
+            text = unix_newlines(text)
+            raw = pcpp_source_name(full)
+            shown = self.main if os.path.abspath(self.main) == full else raw
+            self.sources.add(SourceFile(shown, text))
+            self._file(text, shown, raw, os.path.dirname(full), full)
+            return
+        self._not_found(filename, system, where)
+
+    def _not_found(self, filename: str, system: bool, where: Span) -> None:
+        shown = filename if filename.isprintable() else filename.encode(
+            "unicode_escape").decode("ascii")
+        # cgc skips an #include it cannot open without a word; cgpy follows its verdict
+        # but says so, since the names it would have declared are then missing
+        self.diags.warning(
+            "W0002",
+            f"cannot open include file '{shown}': ignored",
+            where,
+            "searched the -I folders (an #include <...> does not look beside the file)"
+            if system
+            else "searched the including file's folder and the -I folders",
+        )
+
+    # -- the limit on the whole output
+
+    def _token_limit(self) -> None:
+        out = self.out
+        total = out.pos
+        if total <= MAX_TOKENS:
+            return  # fewer characters than the limit: fewer tokens too
+        text = "".join(out.parts)
+        out.parts = [text]
+        count = 0
+        for m in _OUT_TOKEN.finditer(text):
+            count += 1
+            if count > MAX_TOKENS:
+                cut = m.start()
+                k = bisect.bisect_right(out.offsets, cut) - 1
+                file, line, _ = out.origins[max(k, 0)] if out.origins else (self.main, 1, 1)
+                self.diags.error(
+                    "E0006",
+                    f"the program is more than {MAX_TOKENS} tokens long after macro expansion",
+                    Span(file, line, 1),
+                )
+                out.parts = [text[:cut]]
+                out.pos = cut
+                del out.offsets[k + 1 :]
+                del out.origins[k + 1 :]
+                return
+
+
+def _directive_line(text: str, p: int) -> tuple[int, str]:
+    """Where the directive whose name starts at ``p`` ends (after its newline), and its text
+    there: comments a blank, line splices removed."""
+    parts: list[str] = []
+    n = len(text)
+    match = _DIRPART.match
+    while p < n and text[p] != "\n":
+        m = match(text, p)
+        g = m.group()  # type: ignore[union-attr]
+        c = g[0]
+        if c == "/" and len(g) > 1:
+            parts.append(" ")
+        elif c == "\\" and g == "\\\n":
+            pass
+        else:
+            parts.append(g)
+        p = m.end()  # type: ignore[union-attr]
+    return min(p + 1, n), "".join(parts)
+
+
+def _text_of(args: list[Token]) -> str:
+    return "".join(t[1] for t in args).strip()

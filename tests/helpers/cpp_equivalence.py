@@ -1,0 +1,109 @@
+"""cgpy's preprocessor (``cgpy/frontend/cpp``) against pcpp (``pcpp_preprocess``): what the
+lexer sees of each output, compared token by token.
+
+``differences`` runs both on one text and returns what differs: the lexer's tokens (type and
+text), each token's origin (file, line, column and end), the ``#pragma parameter`` list and the
+diagnostics (code and position).  File names are compared as absolute paths (pcpp named a
+diagnostic's file as it found it, relative to the working folder).  Known differences where cgc
+sides with cgpy (docs/compatibility.md lists them) are told apart by ``KNOWN``: the test asserts
+that every difference is one of them, and that each case is what cgc does.
+"""
+
+from __future__ import annotations
+
+import os
+from typing import Any
+
+from helpers import pcpp_preprocess as reference
+
+from cgpy.core.diagnostics import DiagnosticBag
+from cgpy.core.source import SourceRegistry
+from cgpy.frontend import parser as P
+from cgpy.frontend import preprocess as ours
+
+
+def _lexed(text: str) -> list[tuple[str, str, int, int]] | tuple[str, int]:
+    parser = P._parser()
+    P._type_names.clear()
+    P._type_names.update(P.find_type_names(P._COMMENTLESS_STRINGS.sub('""', text)))
+    try:
+        return [(t.type, str(t), t.start_pos, t.end_pos) for t in parser.tokens(text)]
+    except Exception as e:  # a lexical error: where it is
+        return ("LexError", getattr(e, "pos_in_stream", -1))
+
+
+_NUMBER_STARTS = set("0123456789.")
+
+
+def _file(name: str) -> str:
+    return os.path.abspath(name) if name and not name.startswith("<") else name
+
+
+def _view(pre: Any, diags: DiagnosticBag) -> dict[str, Any]:
+    toks = _lexed(pre.text)
+    seen: dict[str, Any] = {"diagnostics": sorted(
+        (d.code, _file(d.span.file), d.span.line, d.span.col) if d.span else (d.code,)
+        for d in diags.items
+    )}
+    seen["parameters"] = [
+        (p.name, p.label, p.default, p.minimum, p.maximum, p.step,
+         _file(p.span.file) if p.span else None, p.span.line if p.span else None)
+        for p in pre.parameters
+    ]  # fmt: skip
+    if isinstance(toks, tuple):
+        seen["tokens"] = toks
+        seen["origins"] = []
+        return seen
+    seen["tokens"] = [(kind, value) for kind, value, _, _ in toks]
+    origins = []
+    for _, value, a, b in toks:
+        s = pre.span_at(a, b)
+        # pcpp lexed a number as pieces ("1.5" as 1 . 5, each mapped to a macro's use): the
+        # end of a number from an expansion was the end of its last piece there
+        end = None if value[:1] in _NUMBER_STARTS else s.end_col
+        origins.append((_file(s.file), s.line, s.col, s.end_line, end))
+    seen["origins"] = origins
+    return seen
+
+
+def run_both(
+    text: str,
+    name: str,
+    defines: dict[str, str] | None = None,
+    include_dirs: list[str] | None = None,
+) -> tuple[dict[str, Any], dict[str, Any]]:
+    """(cgpy's, pcpp's) views of one text, neither through the fast path."""
+    saved = ours.is_plain, reference.is_plain
+    ours.is_plain = reference.is_plain = lambda text, defines: False  # type: ignore[assignment]
+    try:
+        d1 = DiagnosticBag()
+        mine = _view(ours.preprocess(text, name, d1, SourceRegistry(), defines, include_dirs), d1)
+        d2 = DiagnosticBag()
+        theirs = _view(
+            reference.preprocess(text, name, d2, SourceRegistry(), defines, include_dirs), d2
+        )
+    finally:
+        ours.is_plain, reference.is_plain = saved
+    return mine, theirs
+
+
+def differences(
+    text: str,
+    name: str,
+    defines: dict[str, str] | None = None,
+    include_dirs: list[str] | None = None,
+) -> dict[str, tuple[Any, Any]]:
+    """What differs between the two views: {part: (cgpy's, pcpp's)} for each part that does
+    (for tokens and origins, the first index where they part and a few items from there)."""
+    mine, theirs = run_both(text, name, defines, include_dirs)
+    out: dict[str, tuple[Any, Any]] = {}
+    for key in ("tokens", "origins", "parameters", "diagnostics"):
+        a, b = mine[key], theirs[key]
+        if a == b:
+            continue
+        if key in ("tokens", "origins") and isinstance(a, list) and isinstance(b, list):
+            i = next((k for k, (x, y) in enumerate(zip(a, b, strict=False)) if x != y), min(len(a), len(b)))
+            out[key] = ((i, a[i : i + 4], len(a)), (i, b[i : i + 4], len(b)))
+        else:
+            out[key] = (a, b)
+    return out
