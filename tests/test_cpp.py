@@ -58,11 +58,12 @@ def words(text: str, **kw) -> list[str]:
         ("#define X defined(Y)\n#define Y\n#if X\nyes\n#endif\n", "yes"),
         ("#if defined A || !defined(B) && 2 * 3 == 6 && (-1) < 0 && 7 / 2 == 3\nyes\n#endif\n",
          "yes"),
-        ("#if 0x10 == 16 && 010 == 8 && 1u == 1 && (-7) % 3 == -1 && 1 << 4 == 16\nyes\n#endif\n", "yes"),
+        ("#if 0x10 == 16 && 010 == 8 && 1u == 1 && (-7) % 3 == -1 && 1 << 4 == 16\nyes\n#endif\n",
+         "yes"),
         ("#if 0 && 1 / 0\nno\n#else\nyes\n#endif\n", "yes"),
         # a skipped group: only its conditionals count
-        ("#if 0\n#define F(,)\n#ifdef\n#foo\n#endif\n#if 1/0\n#endif\n#include <nothere.h>\ndon't\n#endif\nx\n",
-         "x"),
+        ("#if 0\n#define F(,)\n#ifdef\n#foo\n#endif\n#if 1/0\n#endif\n#include <nothere.h>\n"
+         "don't\n#endif\nx\n", "x"),
         ("#ifdef A\na\n#elif defined B\nb\n#elif 1\nc\n#else\nd\n#endif\n", "c"),
         # a comment or splice in a directive
         ("#define K /* one\n two */ 3 \\\n + 4\nK\n", "3 + 4"),

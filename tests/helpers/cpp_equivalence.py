@@ -102,7 +102,8 @@ def differences(
         if a == b:
             continue
         if key in ("tokens", "origins") and isinstance(a, list) and isinstance(b, list):
-            i = next((k for k, (x, y) in enumerate(zip(a, b, strict=False)) if x != y), min(len(a), len(b)))
+            pairs = enumerate(zip(a, b, strict=False))
+            i = next((k for k, (x, y) in pairs if x != y), min(len(a), len(b)))
             out[key] = ((i, a[i : i + 4], len(a)), (i, b[i : i + 4], len(b)))
         else:
             out[key] = (a, b)
