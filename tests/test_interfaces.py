@@ -561,28 +561,13 @@ def test_an_effect_passes_a_struct_array_for_an_interface_array(tmp_path, capsys
 
 
 def test_the_preprocessor_s_fast_path_reads_interfaces_as_pcpp_does(monkeypatch):
-    """The fast path (``frontend/plain.py``) takes interface programs (names and punctuation
-    only) and must give pcpp's tokens for them."""
-    from helpers import pcpp_preprocess as reference
-
-    import cgpy.frontend.preprocess as pp
-    from cgpy.core.diagnostics import DiagnosticBag
-    from cgpy.core.source import SourceRegistry
-    from cgpy.frontend.plain import is_plain, plain_tokens
+    """Interface programs (names and punctuation only), which the old fast path took: cgpy's
+    preprocessor gives pcpp's tokens for them (tests/helpers/cpp_equivalence.py)."""
+    from helpers.cpp_equivalence import run_both
 
     texts = [LIGHTS, INSTANCES]
     if LAYERS.is_file():
-        texts.append(LAYERS.read_text().replace('"', ""))  # strings go to pcpp: drop them
+        texts.append(LAYERS.read_text())
     for text in texts:
-        assert is_plain(text, None) and plain_tokens(text, "t.cg") is not None
-
-        def result(text: str = text) -> tuple[str, list[str]]:
-            diags = DiagnosticBag()
-            out = pp.preprocess(text, "t.cg", diags, SourceRegistry(), None, None)
-            return out.text, [d.message for d in diags.items]
-
-        fast = result()
-        with monkeypatch.context() as m:  # pcpp, the reference the tests keep
-            m.setattr(reference, "is_plain", lambda text, defines: False)
-            m.setattr(pp, "preprocess", reference.preprocess)
-            assert result() == fast
+        ours, pcpp = run_both(text, "t.cg")
+        assert ours == pcpp and ours["tokens"]

@@ -112,7 +112,9 @@ def test_columns_after_lines_with_trailing_whitespace(blank):
         cgpy.compile(f"float x;{blank}\n{blank}\nfloat4 main() : COLOR {{ return nope; }}\n")
     d = e.value.diagnostics[0]
     assert (d.span.line, d.span.col) == (3, 32)
-# ---------------------------------------------------------------- the fast path (frontend/plain)
+# ------------------------------------------ texts the old fast path (frontend/plain) took, against pcpp
+# (it is gone: cgpy's own preprocessor is faster on them; these compare that with pcpp, the tests'
+# reference, token for token: tests/helpers/cpp_equivalence.py)
 
 _SOUP = list("abcxyz019_ \t\n+-*/%<>=!&|^~?()[]{}.,;:") + [
     "/*",
@@ -136,27 +138,14 @@ _SOUP = list("abcxyz019_ \t\n+-*/%<>=!&|^~?()[]{}.,;:") + [
 
 
 def _both_paths(text: str, name: str, monkeypatch: pytest.MonkeyPatch):
-    """(fast path, pcpp) results: text, offsets, origins and diagnostics (pcpp: the reference
-    preprocessor the tests keep, ``tests/helpers/pcpp_preprocess.py``)."""
-    from helpers import pcpp_preprocess as reference
+    """(cgpy, pcpp) views: the lexer's tokens, their origins, parameters and diagnostics."""
+    from helpers.cpp_equivalence import run_both
 
-    def result(preprocess):
-        diags = DiagnosticBag()
-        out = preprocess(text, name, diags, SourceRegistry())
-        seen = [(d.code, d.message, d.span) for d in diags.items]
-        return out.text, out._offsets, out._origins, seen
-
-    fast = result(preprocess)
-    with monkeypatch.context() as m:
-        m.setattr(reference, "is_plain", lambda text, defines: False)
-        slow = result(reference.preprocess)
-    return fast, slow
+    return run_both(text, name)
 
 
 def _plain_texts() -> list[tuple[str, str]]:
     import random
-
-    from cgpy.frontend.plain import is_plain, plain_tokens
 
     root = Path(__file__).resolve().parent.parent
     texts = [(str(p), p.read_text()) for p in sorted((root / "shaders_cg").rglob("*.cg"))]
@@ -166,63 +155,66 @@ def _plain_texts() -> list[tuple[str, str]]:
     for i in range(400):
         soup = "".join(rng.choice(_SOUP) for _ in range(rng.randint(0, 80)))
         texts.append((f"soup{i}.cg", soup))
-    return [
-        (name, text)
-        for name, text in texts
-        if is_plain(text, None) and plain_tokens(text, name) is not None
-    ]
+    return texts
 
 
 def test_the_fast_path_gives_pcpps_tokens(monkeypatch: pytest.MonkeyPatch):
+    from helpers.cpp_equivalence import quirks
+
     texts = _plain_texts()
     assert len([n for n, _ in texts if n.endswith(".cg") and "soup" not in n]) >= 18
     for name, text in texts:
+        if quirks(text):
+            continue  # where pcpp read otherwise than cgc: test_what_pcpp_read_otherwise
         fast, slow = _both_paths(text, name, monkeypatch)
         assert fast == slow, name
 
 
-def test_what_the_fast_path_leaves_to_pcpp():
-    from cgpy.frontend.plain import is_plain, plain_tokens
-
-    def fast(text: str) -> bool:
-        return is_plain(text, None) and plain_tokens(text, "t.cg") is not None
-
-    assert fast("float4 main() : COLOR { return 1; } // it's 'quoted' # \\ caf\u00e9\n")
-    assert fast('/* "a" #define X */ float x;')
+def test_what_the_fast_path_leaves_to_pcpp(monkeypatch: pytest.MonkeyPatch):
+    # what the old fast path sent to pcpp: the same tokens from both
     for text in (
+        "float4 main() : COLOR { return 1; } // it's 'quoted' # \\ caf\u00e9\n",
+        '/* "a" #define X */ float x;',
         "#define A\n",
         "a \\\nb",
         'string s = "x";',
         "char c = 'x';",
-        "a ??= b",
-        "// ??/\n",
         "__LINE__",
         "a @ b",
         "caf\u00e9",
         "a\rb",
-        "a\x0cb",
     ):
-        assert not fast(text), text
-    assert not is_plain("float x;", {"N": "1"})
+        fast, slow = _both_paths(text, "t.cg", monkeypatch)
+        assert fast == slow, text
+
+
+def test_what_pcpp_read_otherwise(monkeypatch: pytest.MonkeyPatch):
+    """pcpp replaced trigraphs and took a form feed for a line end; cgc does neither
+    (docs/compatibility.md, "The preprocessor")."""
+    out, diags = run("a ??= b\n// ??/\nc\n")
+    assert out.text.split() == ["a", "??=", "b", "c"] and not diags.items
+    out, _ = run("a\x0cb\nc")
+    assert out.span_at(out.text.index("c")).line == 2
+    assert out.span_at(out.text.index("b")).line == 1
+    out, _ = run("#define A 1 \\  \n + 2\nA\n")  # cgc: the #define ends at its line
+    assert out.text.split() == ["+", "2", "1", "\\"]
 
 
 def test_the_fast_path_keeps_the_token_limit(monkeypatch: pytest.MonkeyPatch):
+    import cgpy.frontend.cpp.scan as scan
     from helpers import pcpp_preprocess as reference
 
-    import cgpy.frontend.preprocess as pp
-
-    monkeypatch.setattr(pp, "MAX_TOKENS", 5)
+    monkeypatch.setattr(scan, "MAX_TOKENS", 5)
     monkeypatch.setattr(reference, "MAX_TOKENS", 5)
     fast, slow = _both_paths("a b c d e f g h\n", "t.cg", monkeypatch)
-    assert fast == slow and [c for c, _, _ in fast[3]] == ["E0006"]
+    assert fast["diagnostics"] == slow["diagnostics"]
+    assert [d[0] for d in fast["diagnostics"]] == ["E0006"]
 
 
 @pytest.mark.parametrize(
     "name", ["", "t.cg", "<input>", "sub/../t.cg", "./t.cg", "/abs/t.cg", "../up.cg", "a b.cg"]
 )
 def test_the_fast_path_names_files_as_pcpp(name: str, monkeypatch: pytest.MonkeyPatch):
-    # the one-pass output (plain.plain_output) is taken only where the tokens' file is the
-    # file named; either way the result is pcpp's
     text = "float4 main() : COLOR {\n  /* a\n b */ return 1; // c\n}  \n\tfloat x;"
     fast, slow = _both_paths(text, name, monkeypatch)
-    assert fast == slow and fast[1], name
+    assert fast == slow and fast["origins"], name

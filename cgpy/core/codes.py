@@ -83,7 +83,7 @@ _FX_W = (
 
 TABLE = (
     # -- E0xxx: preprocessor and syntax ------------------------------------------------------
-    Code("E0001", E, "the preprocessor rejects a directive (pcpp's message follows)",
+    Code("E0001", E, "the preprocessor rejects a directive or a macro's use (the message says why)",
          "#if 1 +\n#endif\nfloat4 main() : COLOR { return 1; }"),
     Code("E0003", E, "#include nested more than 64 files deep (a file that includes itself, an "
          "include cycle) or more than 10,000 #include directives",
@@ -100,6 +100,8 @@ TABLE = (
          "#error not for this profile\nfloat4 main() : COLOR { return 1; }", cgc="C0000"),
     Code("E0008", E, "a directive's line ends inside a string (an #include or #pragma)",
          '#pragma parameter X "blur\nfloat4 main() : COLOR { return 1; }', cgc="C0101"),
+    Code("E0060", E, "the file ends inside a /* comment",
+         "float4 main() : COLOR { return 1; }\n/* never closed", cgc="C0121"),
     Code("E0010", E, "a character that no Cg token starts with",
          "float4 main() : COLOR { return 1 @ 2; }"),
     Code("E0011", E, "the file ends inside a declaration or a block",

@@ -6,8 +6,7 @@ The work is ``frontend/cpp``'s (``#define`` object- and function-like, ``#undef`
 the including file and ``-I`` dirs, ``#line``, ``#error``, ``#warning``, ``#pragma``); a token
 produced by a macro expansion maps to the place where the macro was used.  ``#pragma
 parameter`` lines are read (``frontend/pragmas.py``), other ``#pragma`` lines dropped with a
-warning (cgc's profile pragmas have no meaning for cgpy).  A text with nothing to preprocess (no
-directive, nothing ``frontend/plain.py`` cannot vouch for) takes that module's one-pass path.
+warning (cgc's profile pragmas have no meaning for cgpy).
 
 Limits (``frontend/limits.py``): an include nested deeper than ``MAX_INCLUDE_DEPTH`` (a file that
 includes itself, an include cycle) or more than ``MAX_INCLUDES`` includes is E0003, a file over
@@ -21,9 +20,8 @@ import bisect
 
 from cgpy.core.dataclass import dataclass, field
 from cgpy.core.diagnostics import DiagnosticBag
-from cgpy.core.source import SourceFile, SourceRegistry, Span
-from cgpy.frontend.limits import MAX_TOKENS
-from cgpy.frontend.plain import is_plain, plain_output
+from cgpy.core.source import SourceRegistry, Span
+from cgpy.frontend.cpp.scan import Preprocessor
 from cgpy.frontend.pragmas import PragmaParameter
 from cgpy.frontend.reading import strip_bom, unix_newlines
 
@@ -87,20 +85,6 @@ def preprocess(
     include_dirs: list[str] | None = None,
 ) -> PreprocessedText:
     text = unix_newlines(strip_bom(text))
-    if is_plain(text, defines):
-        out = plain_output(text, name)
-        if out is not None:  # nothing to preprocess, and the tokens' file is the one named
-            sources.add(SourceFile(name, text))
-            if out.count > MAX_TOKENS:  # as pcpp counted them (blanks included)
-                site = Span(name, out.first_line, 1) if out.first_line else Span("<input>", 1, 1)
-                diags.error("E0006", f"a macro expands to more than {MAX_TOKENS} tokens", site)
-                return PreprocessedText("", name)
-            result = PreprocessedText(out.text, name)
-            result._offsets = out.offsets
-            result._origins = out.origins
-            return result
-    from cgpy.frontend.cpp.scan import Preprocessor  # lazy: most programs have no directive
-
     pp = Preprocessor(diags, sources, defines, include_dirs)
     pp.run(text, name)
     origins = pp.out.origins

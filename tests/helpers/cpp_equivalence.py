@@ -12,6 +12,8 @@ that every difference is one of them, and that each case is what cgc does.
 from __future__ import annotations
 
 import os
+import re
+from collections.abc import Callable
 from typing import Any
 
 from helpers import pcpp_preprocess as reference
@@ -34,6 +36,32 @@ def _lexed(text: str) -> list[tuple[str, str, int, int]] | tuple[str, int]:
 
 _NUMBER_STARTS = set("0123456789.")
 
+#: what pcpp read otherwise than cgc, each with the pattern of the texts it shows in; cgc's
+#: reading is the one cgpy follows (docs/compatibility.md, "The preprocessor"), and
+#: tests/test_cpp.py has a case of each
+PCPP_QUIRKS: dict[str, Callable[[str], object]] = {
+    # pcpp replaced trigraphs (comments included); cgc has none
+    "trigraph": re.compile(r"\?\?[=/'()!<>-]").search,
+    # pcpp split lines where str.splitlines does (a form feed, a vertical tab, ...); for cgc
+    # they are blanks
+    "line end": re.compile("[\x0b\x0c\x1c\x1d\x1e\x85\u2028\u2029]").search,
+    # pcpp stripped each line's trailing blanks before it lexed, so a backslash followed by
+    # blanks spliced the lines; for cgc the backslash is a character of its own
+    "backslash, blanks, line end": re.compile(r"\\[ \t]+(?:\n|\Z)").search,
+    # a directive over several lines (a comment across a line end, a splice): pcpp placed its
+    # diagnostics at the line of the token they were about, cgpy at the directive's #
+    "directive over lines": re.compile(
+        r"(?m)^[ \t]*#(?:[^\n]*\\\n|(?:[^\n/]|/(?!\*))*/\*(?:(?!\*/)[^\n])*\n)"
+    ).search,
+    # pcpp read a /* that is never closed as the characters / and *; cgc: C0121, E0060 here
+    "open comment": lambda text: "/*" in text and text.find("*/", text.rfind("/*") + 2) < 0,
+}
+
+
+def quirks(text: str) -> list[str]:
+    """The pcpp quirks ``text`` may show (where the two may differ for a known reason)."""
+    return [name for name, found in PCPP_QUIRKS.items() if found(text)]
+
 
 def _file(name: str) -> str:
     return os.path.abspath(name) if name and not name.startswith("<") else name
@@ -50,8 +78,9 @@ def _view(pre: Any, diags: DiagnosticBag) -> dict[str, Any]:
          _file(p.span.file) if p.span else None, p.span.line if p.span else None)
         for p in pre.parameters
     ]  # fmt: skip
-    if isinstance(toks, tuple):
-        seen["tokens"] = toks
+    if isinstance(toks, tuple):  # a lexical error: where it is in the source
+        s = pre.span_at(toks[1])
+        seen["tokens"] = (toks[0], _file(s.file), s.line, s.col)
         seen["origins"] = []
         return seen
     seen["tokens"] = [(kind, value) for kind, value, _, _ in toks]
@@ -72,18 +101,13 @@ def run_both(
     defines: dict[str, str] | None = None,
     include_dirs: list[str] | None = None,
 ) -> tuple[dict[str, Any], dict[str, Any]]:
-    """(cgpy's, pcpp's) views of one text, neither through the fast path."""
-    saved = ours.is_plain, reference.is_plain
-    ours.is_plain = reference.is_plain = lambda text, defines: False  # type: ignore[assignment]
-    try:
-        d1 = DiagnosticBag()
-        mine = _view(ours.preprocess(text, name, d1, SourceRegistry(), defines, include_dirs), d1)
-        d2 = DiagnosticBag()
-        theirs = _view(
-            reference.preprocess(text, name, d2, SourceRegistry(), defines, include_dirs), d2
-        )
-    finally:
-        ours.is_plain, reference.is_plain = saved
+    """(cgpy's, pcpp's) views of one text."""
+    d1 = DiagnosticBag()
+    mine = _view(ours.preprocess(text, name, d1, SourceRegistry(), defines, include_dirs), d1)
+    d2 = DiagnosticBag()
+    theirs = _view(
+        reference.preprocess(text, name, d2, SourceRegistry(), defines, include_dirs), d2
+    )
     return mine, theirs
 
 

@@ -1,14 +1,14 @@
 """The preprocessor cgpy had before its own (``cgpy/frontend/cpp``): pcpp, with a map from every
 output character back to the source.  Kept for the tests only, as the reference that
 ``tests/test_cpp_equivalence.py`` compares the new one with (pcpp is a test dependency now).
+Its fast path for texts without directives (``frontend/plain.py``) is gone with it.
 
 pcpp does the work (``#define`` object- and function-like, ``#undef``, ``#if``/``#elif``/
 ``#ifdef``/``#ifndef``, ``defined``, ``#include`` relative to the including file and ``-I`` dirs,
 ``#line``).  This module rebuilds the output text from pcpp's tokens and records, for each token,
 the original file, line and column; a token produced by a macro expansion maps to the place
 where the macro was used.  ``#pragma`` lines are dropped with a warning (cgc's profile pragmas
-have no meaning for cgpy).  A text with nothing to preprocess (no directive, nothing
-``frontend/plain.py`` cannot vouch for) skips pcpp: that module gives the tokens pcpp would.
+have no meaning for cgpy).
 
 Limits (``frontend/limits.py``): an include nested deeper than ``MAX_INCLUDE_DEPTH`` (a file that
 includes itself, an include cycle) or more than ``MAX_INCLUDES`` includes is E0003, a file over
@@ -30,7 +30,6 @@ from typing import Any
 from cgpy.core.diagnostics import DiagnosticBag
 from cgpy.core.source import SourceFile, SourceRegistry, Span
 from cgpy.frontend.limits import MAX_INCLUDE_DEPTH, MAX_INCLUDES, MAX_SOURCE_BYTES, MAX_TOKENS
-from cgpy.frontend.plain import is_plain, pcpp_source_name, plain_output, plain_tokens
 from cgpy.frontend.pragmas import PragmaParameter, is_parameter_pragma, parse_parameter
 from cgpy.frontend.preprocess import PreprocessedText
 from cgpy.frontend.reading import SourceTooLarge, read_source, strip_bom, unix_newlines
@@ -324,43 +323,19 @@ def preprocess(
     text = unix_newlines(strip_bom(text))
     line_directives: dict[str, list[tuple[int, int, str]]] = {}
     file_texts: dict[str, str] = {name: text, "\0main": name}
-    if is_plain(text, defines):
-        raw = pcpp_source_name(name)
-        out = plain_output(text, name) if _Names(file_texts)(raw) == name else None
-        if out is not None:  # nothing to preprocess, and the tokens' file is the one named
-            sources.add(SourceFile(name, text))
-            if out.count > MAX_TOKENS:  # as below
-                site = Span(raw, out.first_line, 1) if out.first_line else Span("<input>", 1, 1)
-                diags.error("E0006", f"a macro expands to more than {MAX_TOKENS} tokens", site)
-                return PreprocessedText("", name)
-            result = PreprocessedText(out.text, name)
-            result._offsets = out.offsets
-            result._origins = out.origins
-            return result
-    plain = plain_tokens(text, pcpp_source_name(name)) if is_plain(text, defines) else None
-    if plain is not None:  # nothing to preprocess: pcpp's tokens without pcpp
-        sources.add(SourceFile(name, text))
-        tokens = plain
-        if len(tokens) > MAX_TOKENS:
-            # pcpp expands a text without directives as one piece, blanks counted, and
-            # stops at its cap on an expansion (Impl.expand_macros) before any output
-            first = next((t for t in tokens if t.type != "CPP_WS"), None)
-            site = Span(first.source, first.lineno, 1) if first else Span("<input>", 1, 1)
-            diags.error("E0006", f"a macro expands to more than {MAX_TOKENS} tokens", site)
-            tokens = []
-    else:
-        pp = _Preprocessor(diags, sources, line_directives, file_texts)
-        pp.line_directive = None
-        for key, value in (defines or {}).items():
-            pp.define(f"{key} {value}")
-        # `#include "x"` searches the including file's folder (pcpp's curdir), then the -I
-        # folders; `#include <x>` the -I folders only, as cgc and the Cg runtime search
-        # (a <x> beside the file is not found: cgc then reports its names undefined)
-        for d in include_dirs or []:
-            pp.add_path(d)
-        sources.add(SourceFile(name, text))
-        pp.parse(text, name)
-        tokens = _tokens(iter(pp.token, None), diags)
+    pp = _Preprocessor(diags, sources, line_directives, file_texts)
+    pp.line_directive = None
+    for key, value in (defines or {}).items():
+        pp.define(f"{key} {value}")
+    # `#include "x"` searches the including file's folder (pcpp's curdir), then the -I
+    # folders; `#include <x>` the -I folders only, as cgc and the Cg runtime search
+    # (a <x> beside the file is not found: cgc then reports its names undefined)
+    for d in include_dirs or []:
+        pp.add_path(d)
+    sources.add(SourceFile(name, text))
+    pp.parse(text, name)
+    tokens = _tokens(iter(pp.token, None), diags)
+
 
     parts: list[str] = []
     parameters: list[PragmaParameter] = []
@@ -475,6 +450,21 @@ def _apply_line_directives(
         return origin
     at, number, name = entries[k]
     return (name or file, number + (line - at - 1), col)
+
+
+def pcpp_source_name(name: str) -> str:
+    """The name pcpp gives its tokens' ``source`` for the main file ``name``: its absolute
+    path, made relative to the working folder where it lies under it."""
+    if not name:
+        return ""
+    absolute = os.path.abspath(name)
+    here = os.path.abspath("") + os.sep
+    return absolute[len(here) :] if absolute.startswith(here) else absolute
+
+
+def is_plain(text: str, defines: dict[str, str] | None) -> bool:
+    """Kept for the tests that switched the old fast path off: there is none now."""
+    return False
 
 
 def _tokens(stream: Iterable[Any], diags: DiagnosticBag) -> list[Any]:

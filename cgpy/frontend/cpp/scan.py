@@ -35,7 +35,6 @@ from cgpy.frontend.cpp.lex import (
 )
 from cgpy.frontend.cpp.macros import Expander, Macro, MacroError, Source, TooMany, parse_define
 from cgpy.frontend.limits import MAX_INCLUDE_DEPTH, MAX_INCLUDES, MAX_SOURCE_BYTES, MAX_TOKENS
-from cgpy.frontend.plain import pcpp_source_name
 from cgpy.frontend.pragmas import PragmaParameter, is_parameter_pragma, parse_parameter
 from cgpy.frontend.reading import SourceTooLarge, read_source, unix_newlines
 
@@ -57,6 +56,16 @@ _BLANKS = re.compile(r"(?:[ \t\f\v\n]+|/\*[\s\S]*?(?:\*/|\Z)|//[^\n]*|\\\n)*")
 _OUT_TOKEN = re.compile(r"[A-Za-z_]\w*|[0-9][\w.]*|\"(?:[^\"\\\n]|\\.)*\"|\S")
 
 _KIND = {"ws": WS, "nl": NL, "id": ID, "num": NUM, "str": STR, "punct": PUNCT}
+
+
+def found_name(name: str) -> str:
+    """A file's name as found (``__FILE__``, and an include's name in origins): its absolute
+    path, relative to the working folder where it lies under it (pcpp's naming, kept)."""
+    if not name:
+        return ""
+    absolute = os.path.abspath(name)
+    here = os.path.abspath("") + os.sep
+    return absolute[len(here) :] if absolute.startswith(here) else absolute
 
 
 class Stop(Exception):
@@ -170,7 +179,7 @@ class Preprocessor:
         self.main = name
         self.sources.add(SourceFile(name, text))
         try:
-            self._file(text, name, pcpp_source_name(name), os.path.dirname(name))
+            self._file(text, name, found_name(name), os.path.dirname(name))
         except Stop:
             pass
         self._token_limit()
@@ -201,12 +210,16 @@ class Preprocessor:
                 if enabled and chunk < s:
                     self._text(f, chunk, s, opaque)
                 opaque = []
-                end, body = _directive_line(text, m.end())
+                end, body, open_at = _directive_line(text, m.end())
+                if open_at >= 0:
+                    self._open_comment(f, open_at)
                 line = f.line(s)
                 enabled = self._directive(f, body, line, s, m.end() - 1, conds, enabled, path)
                 pos = chunk = end
             elif g == "/*":
                 e = text.find("*/", m.end())
+                if e < 0:
+                    self._open_comment(f, s)
                 pos = n if e < 0 else e + 2
                 opaque.append((s, pos, " "))
             elif g == "//":
@@ -226,6 +239,10 @@ class Preprocessor:
             self.diags.warning("W0006", f"unmatched #{entry[2]}", Span(shown, entry[3], 1))
         self.depth -= 1
         del self.folders[0]
+
+    def _open_comment(self, f: File, at: int) -> None:
+        where = Span(f.shown, f.line(at), f.col(at))
+        self.diags.error("E0060", "the file ends inside this comment", where)  # cgc: C0121
 
     # -- text between directives
 
@@ -621,7 +638,7 @@ class Preprocessor:
             except (OSError, ValueError):
                 continue
             text = unix_newlines(text)
-            raw = pcpp_source_name(full)
+            raw = found_name(full)
             shown = self.main if os.path.abspath(self.main) == full else raw
             self.sources.add(SourceFile(shown, text))
             self._file(text, shown, raw, os.path.dirname(full), full)
@@ -670,9 +687,11 @@ class Preprocessor:
                 return
 
 
-def _directive_line(text: str, p: int) -> tuple[int, str]:
-    """Where the directive whose name starts at ``p`` ends (after its newline), and its text
-    there: comments a blank, line splices removed."""
+def _directive_line(text: str, p: int) -> tuple[int, str, int]:
+    """Where the directive whose name starts at ``p`` ends (after its newline), its text
+    there (comments a blank, line splices removed), and where a comment that the file ends
+    inside starts (-1: none)."""
+    open_at = -1
     parts: list[str] = []
     n = len(text)
     match = _DIRPART.match
@@ -682,12 +701,14 @@ def _directive_line(text: str, p: int) -> tuple[int, str]:
         c = g[0]
         if c == "/" and len(g) > 1:
             parts.append(" ")
+            if g[1] == "*" and not g.endswith("*/"):
+                open_at = p
         elif c == "\\" and g == "\\\n":
             pass
         else:
             parts.append(g)
         p = m.end()  # type: ignore[union-attr]
-    return min(p + 1, n), "".join(parts)
+    return min(p + 1, n), "".join(parts), open_at
 
 
 def _text_of(args: list[Token]) -> str:

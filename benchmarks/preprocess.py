@@ -1,0 +1,140 @@
+"""Preprocessing speed: this tree against another (an older cgpy unpacked with ``git archive``),
+side by side in one run, in CPU time (the machine may be loaded: read the ratios).
+
+Run: python benchmarks/preprocess.py --against DIR [--libretro N] [--repeats N]
+Two worker processes, one per tree, are handed the same programs in turn (the order of the two
+alternating from program to program), and each reports the best of ``--repeats`` CPU times
+(``time.process_time``) of
+  * preprocessing alone (``cgpy.frontend.preprocess.preprocess``, as ``cgpy.compile`` calls it);
+  * the whole in-process compile (``cgpy.compile(...).glsl``: preprocess, parse, check, GLSL);
+over the toolkit and lab corpus of benchmarks/compile.py and the first N libretro files (both
+entries, ``-DPARAMETER_UNIFORM``), then preprocessing the 1 MB file of
+``tests/fuzz/pathological._big_file`` as it is (no directive: the fast path) and with one
+``#define`` at its top (the general path).  Prints medians and maxima per tree, and the median
+of the per-program ratios.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from compile import PYTHON, ROOT, corpus, libretro  # noqa: E402
+
+#: one tree's worker: reads one JSON request per line, answers the CPU seconds of each part
+WORKER = r"""
+import json, sys, time
+import cgpy
+from cgpy.core.diagnostics import CgError, DiagnosticBag
+from cgpy.core.source import SourceRegistry
+from cgpy.frontend.preprocess import preprocess
+from cgpy.frontend.reading import read_source
+
+def best(f, repeats):
+    out = float("inf")
+    for _ in range(repeats):
+        t0 = time.process_time()
+        try:
+            f()
+        except CgError:
+            return None
+        out = min(out, time.process_time() - t0)
+    return out
+
+for line in sys.stdin:
+    job = json.loads(line)
+    path, defines, repeats = job["path"], job["defines"] or None, job["repeats"]
+    text = read_source(path)
+    pre = best(lambda: preprocess(text, path, DiagnosticBag(), SourceRegistry(), defines), repeats)
+    whole = None
+    if job["entry"]:
+        whole = best(lambda: cgpy.compile(path, entry=job["entry"], stage=job["stage"],
+                                          defines=defines).glsl, repeats)
+    print(json.dumps([pre, whole]), flush=True)
+"""
+
+
+class Worker:
+    def __init__(self, tree: Path):
+        env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+        env["PYTHONPATH"] = str(tree)
+        self.proc = subprocess.Popen(
+            [PYTHON, "-c", WORKER], stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True,
+            env=env, cwd=str(tree),
+        )  # fmt: skip
+
+    def ask(self, job: dict) -> list[float | None]:
+        assert self.proc.stdin and self.proc.stdout
+        self.proc.stdin.write(json.dumps(job) + "\n")
+        self.proc.stdin.flush()
+        return json.loads(self.proc.stdout.readline())
+
+    def close(self) -> None:
+        assert self.proc.stdin
+        self.proc.stdin.close()
+        self.proc.wait()
+
+
+def _ms(t: float) -> str:
+    return f"{t * 1e3:8.2f} ms"
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--against", type=Path, required=True, help="the other tree's root")
+    ap.add_argument("--libretro", type=int, default=60)
+    ap.add_argument("--repeats", type=int, default=3)
+    args = ap.parse_args()
+    tmp = Path(tempfile.mkdtemp(prefix="cgpy-pp-bench-"))
+    trees = {"this": ROOT, "other": args.against.resolve()}
+    workers = {name: Worker(tree) for name, tree in trees.items()}
+    print(f"load average at the start: {os.getloadavg()[0]:.2f} on {os.cpu_count()} CPUs")
+    print(f"this tree: {ROOT}; other: {trees['other']}")
+    groups = {"toolkit + lab": corpus(), "libretro": libretro(tmp, args.libretro)}
+    for label, items in groups.items():
+        got: dict[str, list[list[float | None]]] = {name: [] for name in workers}
+        for k, (path, entry, stage, defines) in enumerate(items):
+            job = {"path": str(path), "entry": entry, "stage": stage, "defines": defines,
+                   "repeats": args.repeats}  # fmt: skip
+            order = list(workers) if k % 2 == 0 else list(reversed(workers))
+            for name in order:
+                got[name].append(workers[name].ask(job))
+        for part, index in (("preprocess", 0), ("whole compile", 1)):
+            pairs = [
+                (a[index], b[index])
+                for a, b in zip(got["this"], got["other"], strict=True)
+                if a[index] is not None and b[index] is not None
+            ]
+            if not pairs:
+                continue
+            line = f"{label:14s} {part:14s} ({len(pairs)} programs):"
+            for name, i in (("this", 0), ("other", 1)):
+                times = [p[i] for p in pairs]
+                line += f"  {name} median {_ms(statistics.median(times))} max {_ms(max(times))};"
+            ratio = statistics.median(a / b for a, b in pairs if b > 0)
+            print(line + f"  this/other median {ratio:.2f}")
+    sys.path.insert(0, str(ROOT / "tests"))
+    from fuzz.pathological import _big_file
+
+    big = _big_file(tmp)
+    directive = tmp / "big_define.cg"
+    directive.write_text("#define UNUSED 1\n" + big.read_text())
+    for label, path in (("1 MB, no directive", big), ("1 MB + a #define", directive)):
+        job = {"path": str(path), "entry": "", "stage": "", "defines": {}, "repeats": 1}
+        times = {name: w.ask(job)[0] for name, w in workers.items()}
+        print(f"{label:20s} preprocess: this {_ms(times['this'] or 0)}, "
+              f"other {_ms(times['other'] or 0)}")  # fmt: skip
+    for w in workers.values():
+        w.close()
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
