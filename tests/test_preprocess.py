@@ -112,7 +112,7 @@ def test_columns_after_lines_with_trailing_whitespace(blank):
         cgpy.compile(f"float x;{blank}\n{blank}\nfloat4 main() : COLOR {{ return nope; }}\n")
     d = e.value.diagnostics[0]
     assert (d.span.line, d.span.col) == (3, 32)
-# ------------------------------------------ texts the old fast path (frontend/plain) took, against pcpp
+# ------------------------------- texts the old fast path (frontend/plain) took, against pcpp
 # (it is gone: cgpy's own preprocessor is faster on them; these compare that with pcpp, the tests'
 # reference, token for token: tests/helpers/cpp_equivalence.py)
 
@@ -201,8 +201,9 @@ def test_what_pcpp_read_otherwise(monkeypatch: pytest.MonkeyPatch):
 
 
 def test_the_fast_path_keeps_the_token_limit(monkeypatch: pytest.MonkeyPatch):
-    import cgpy.frontend.cpp.scan as scan
     from helpers import pcpp_preprocess as reference
+
+    import cgpy.frontend.cpp.scan as scan
 
     monkeypatch.setattr(scan, "MAX_TOKENS", 5)
     monkeypatch.setattr(reference, "MAX_TOKENS", 5)
