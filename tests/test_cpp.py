@@ -47,6 +47,8 @@ def words(text: str, **kw) -> list[str]:
         ('#define S(x) #x\nS( a  +  "b\\n" )\n', '"a + \\"b\\\\n\\""'),
         ("#define P(a,b) a##b\nP(1,2) P(,x) P(x,)\n", "12 x x"),
         ("#define A(x) x ## __LINE__\nA(v)\n", "v__LINE__"),
+        # pcpp gave 11: it pasted after expanding the argument
+        ("#define F(x) x\n#define G(x, y) x ## 1\nG(F(1), B)\n", "1 1"),
         # __LINE__ and __FILE__, after #line too
         ("\n__LINE__ __FILE__\n", '2 "t.cg"'),
         ('#line 10 "foo.cg"\nint a = __LINE__ __FILE__;\n', 'int a = 10 "foo.cg";'),

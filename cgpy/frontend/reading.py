@@ -29,8 +29,7 @@ def decode(data: bytes) -> str:
 
 
 def unix_newlines(text: str) -> str:
-    """CRLF and lone CR line ends as LF: pcpp counts positions in text it normalises so, and
-    the origin map counts lines by LF."""
+    """CRLF and lone CR line ends as LF: the preprocessor and the origin map count lines by LF."""
     if "\r" not in text:
         return text
     return text.replace("\r\n", "\n").replace("\r", "\n")

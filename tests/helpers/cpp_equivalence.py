@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import os
 import re
+from pathlib import Path
 from collections.abc import Callable
 from typing import Any
 
@@ -53,6 +54,8 @@ PCPP_QUIRKS: dict[str, Callable[[str], object]] = {
     "directive over lines": re.compile(
         r"(?m)^[ \t]*#(?:[^\n]*\\\n|(?:[^\n/]|/(?!\*))*/\*(?:(?!\*/)[^\n])*\n)"
     ).search,
+    # pcpp pasted with ## only in function-like macros; cgc (and C) in object-like ones too
+    "## in an object-like macro": re.compile(r"(?m)^[ \t]*#[ \t]*define[ \t]+\w+(?![\w(])[^\n]*##").search,
     # pcpp read a /* that is never closed as the characters / and *; cgc: C0121, E0060 here
     "open comment": lambda text: "/*" in text and text.find("*/", text.rfind("/*") + 2) < 0,
 }
@@ -73,6 +76,11 @@ def _view(pre: Any, diags: DiagnosticBag) -> dict[str, Any]:
         (d.code, _file(d.span.file), d.span.line, d.span.col) if d.span else (d.code,)
         for d in diags.items
     )}
+    seen["unclosed"] = [
+        (d.code, _file(d.span.file), d.span.line, d.span.col)
+        for d in diags.items
+        if d.span and "ends inside the arguments" in d.message
+    ]
     seen["parameters"] = [
         (p.name, p.label, p.default, p.minimum, p.maximum, p.step,
          _file(p.span.file) if p.span else None, p.span.line if p.span else None)
@@ -95,6 +103,40 @@ def _view(pre: Any, diags: DiagnosticBag) -> dict[str, Any]:
     return seen
 
 
+class PcppFailed(Exception):
+    """pcpp itself failed on the text (there is nothing to compare with)."""
+
+
+class _Lines:
+    """The source lines of the main text and of the files it includes (read when asked)."""
+
+    def __init__(self, text: str, name: str):
+        self.texts = {_file(name): text}
+
+    def line(self, file: str, number: int) -> str:
+        if file not in self.texts:
+            try:
+                self.texts[file] = Path(file).read_text(errors="replace")
+            except OSError:
+                self.texts[file] = ""
+        lines = self.texts[file].split("\n")
+        return lines[number - 1] if 0 < number <= len(lines) else ""
+
+
+_NAME = re.compile(r"[A-Za-z_]\w*")
+
+
+def _pcpp_mapped_to_an_earlier_use(ours: tuple, pcpp: tuple, lines: _Lines) -> bool:
+    """pcpp mapped a macro's expansion to the first blank after the last token that was not
+    from an expansion: the second of two uses with nothing else between them (``K K``,
+    ``F(a) G(b)``) mapped to the first, a use after a comment to the comment, a use on the line
+    where an earlier use's arguments end to the line's start.  cgpy maps each to its own use:
+    where ours is at a name and pcpp's earlier on the same line, ours is the right one."""
+    if ours[:2] != pcpp[:2] or pcpp[2] >= ours[2]:
+        return False
+    return bool(_NAME.match(lines.line(ours[0], ours[1]), ours[2] - 1))
+
+
 def run_both(
     text: str,
     name: str,
@@ -105,9 +147,12 @@ def run_both(
     d1 = DiagnosticBag()
     mine = _view(ours.preprocess(text, name, d1, SourceRegistry(), defines, include_dirs), d1)
     d2 = DiagnosticBag()
-    theirs = _view(
-        reference.preprocess(text, name, d2, SourceRegistry(), defines, include_dirs), d2
-    )
+    try:
+        theirs = _view(
+            reference.preprocess(text, name, d2, SourceRegistry(), defines, include_dirs), d2
+        )
+    except RecursionError as e:  # pcpp recursed once per token of some expansions
+        raise PcppFailed(str(e)) from None
     return mine, theirs
 
 
@@ -121,6 +166,17 @@ def differences(
     (for tokens and origins, the first index where they part and a few items from there)."""
     mine, theirs = run_both(text, name, defines, include_dirs)
     out: dict[str, tuple[Any, Any]] = {}
+    if len(mine["origins"]) == len(theirs["origins"]):
+        lines = _Lines(text, name)
+        theirs["origins"] = [
+            a if a != b and _pcpp_mapped_to_an_earlier_use(a, b, lines) else b
+            for a, b in zip(mine["origins"], theirs["origins"], strict=True)
+        ]
+    for unclosed in mine["unclosed"]:
+        # pcpp gave up without a word where the text ends inside a macro's arguments; cgc
+        # reports it (C0106), as cgpy does
+        if mine["diagnostics"].count(unclosed) > theirs["diagnostics"].count(unclosed):
+            mine["diagnostics"].remove(unclosed)
     for key in ("tokens", "origins", "parameters", "diagnostics"):
         a, b = mine[key], theirs[key]
         if a == b:

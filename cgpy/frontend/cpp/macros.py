@@ -141,6 +141,13 @@ class Source:
         """Whether the next token that is not a blank is ``(``; if so it is taken."""
         return False
 
+    def mark(self) -> int:
+        """Where it is, for ``keep``."""
+        return 0
+
+    def keep(self, mark: int) -> None:
+        """What was read since ``mark`` is to be written as it is, unexpanded."""
+
 
 class Expander:
     """Expands macros of ``macros`` (a name -> Macro table the preprocessor keeps)."""
@@ -182,17 +189,20 @@ class Expander:
                     if m.params is None:
                         pending.extend(reversed(self._replace(m, None, tok[3])))
                         continue
+                    mark = None if pending else src.mark()
                     if self._lparen(pending, src):
                         got = self._arguments(m, pending, src)
-                        if got is None:
-                            out(tok)  # an error was recorded; the name stays
+                        if got is None or got[0] is None:
+                            # an error was recorded; the name stays, and what it read is
+                            # kept as it was (from the text, where it came from there)
+                            out(tok)
+                            if mark is not None:
+                                src.keep(mark)
+                            elif got is not None:
+                                for t in got[2]:
+                                    out(t)
                             continue
                         args, rparen_hide, raw = got
-                        if args is None:
-                            out(tok)
-                            for t in raw:
-                                out(t)
-                            continue
                         hide = tok[3] & rparen_hide if tok[3] and rparen_hide else NO_HIDE
                         pending.extend(reversed(self._replace(m, args, hide)))
                         continue
@@ -327,6 +337,11 @@ def _stringify(arg: list[Token]) -> Token:
     return (STR, '"' + "".join(parts).strip() + '"', -1, NO_HIDE)
 
 
+#: where the tokens of a paste that is not one token are read: far above any file's offsets, so
+#: that their ``at`` only ever meets each other's
+_PASTE_BASE = [1 << 60]
+
+
 def _paste(toks: list[Token]) -> list[Token]:
     out: list[Token] = []
     n = len(toks)
@@ -343,9 +358,14 @@ def _paste(toks: list[Token]) -> list[Token]:
                 t = right
                 continue
             value = t[1] + right[1]
-            lexed = tokens(value, -1)
-            kind = lexed[0][0] if len(lexed) == 1 else 99  # not one token: text only
-            t = (kind, value, -1, NO_HIDE)
+            base = _PASTE_BASE[0]
+            _PASTE_BASE[0] += len(value) + 2
+            lexed = tokens(value, base)
+            if len(lexed) == 1:
+                t = (lexed[0][0], value, -1, NO_HIDE)
+            else:  # not one token (C leaves it undefined): its tokens, as pcpp made them
+                out.extend(lexed[:-1])
+                t = lexed[-1]
         if t[0] != PLACEMARKER:
             out.append(t)
     return out

@@ -119,13 +119,14 @@ class File:
 class TextSource(Source):
     """The tokens after a macro's use, read from the file as the expansion asks for them."""
 
-    __slots__ = ("text", "pos", "end", "base")
+    __slots__ = ("text", "pos", "end", "base", "kept")
 
     def __init__(self, text: str, pos: int, end: int, base: int):
         self.text = text
         self.pos = pos
         self.end = end
         self.base = base
+        self.kept: tuple[int, int] | None = None  # a stretch to copy as it is (``keep``)
 
     def next(self) -> Token | None:
         m = TOKEN.match(self.text, self.pos, self.end)
@@ -134,6 +135,12 @@ class TextSource(Source):
         self.pos = m.end()
         kind = m.lastgroup
         return (_KIND.get(kind, 6), m.group(), self.base + m.start(), NO_HIDE)  # type: ignore[arg-type]
+
+    def mark(self) -> int:
+        return self.pos
+
+    def keep(self, mark: int) -> None:
+        self.kept = (mark, self.pos)
 
     def lparen(self) -> bool:
         p = _BLANKS.match(self.text, self.pos, self.end).end()  # type: ignore[union-attr]
@@ -263,7 +270,7 @@ class Preprocessor:
             if k < nop and opaque[k][0] <= s:
                 continue  # in a comment or a literal
             self._verbatim(f, cur, s, opaque)
-            cur = self._invoke(f, m.group(), s, m.end(), b)
+            cur = self._invoke(f, m.group(), s, m.end(), b, opaque)
         self._verbatim(f, cur, b, opaque)
 
     def _verbatim(self, f: File, a: int, b: int, opaque: list[tuple[int, int, str | None]]) -> None:
@@ -319,7 +326,9 @@ class Preprocessor:
         out.last = piece[-1]
         out.after_expansion = False
 
-    def _invoke(self, f: File, name: str, s: int, e: int, b: int) -> int:
+    def _invoke(
+        self, f: File, name: str, s: int, e: int, b: int, opaque: list[tuple[int, int, str | None]]
+    ) -> int:
         """Expand the macro used at ``s`` (its name ends at ``e``); the text after the use."""
         site = (f.shown, f.line(s), s - f.text.rfind("\n", 0, s))
         src = TextSource(f.text, e, b, f.base)
@@ -366,6 +375,8 @@ class Preprocessor:
         out.space = False
         for message in expander.errors:
             self.diags.error("E0001", message, Span(f.shown, site[1], 1))
+        if src.kept is not None:  # a use with the wrong arguments: they stay as written
+            self._verbatim(f, src.kept[0], src.kept[1], opaque)
         return src.pos
 
     def _logical(self, f: File, line: int) -> tuple[int, str]:
