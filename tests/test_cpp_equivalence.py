@@ -16,13 +16,13 @@ import random
 from pathlib import Path
 
 import pytest
+from helpers.cpp_equivalence import PcppFailed, differences, quirks
+from project_paths import COMMON_SHADERS, ROOT
 
 from cgpy.core.diagnostics import DiagnosticBag
 from cgpy.core.source import SourceRegistry
 from cgpy.frontend.preprocess import preprocess
 from cgpy.frontend.reading import decode
-from helpers.cpp_equivalence import PcppFailed, differences, quirks
-from project_paths import COMMON_SHADERS, ROOT
 
 TOOLKIT = Path("/usr/share/doc/nvidia-cg-doc/examples")
 RETROARCH = {"PARAMETER_UNIFORM": "1"}
