@@ -55,7 +55,9 @@ PCPP_QUIRKS: dict[str, Callable[[str], object]] = {
         r"(?m)^[ \t]*#(?:[^\n]*\\\n|(?:[^\n/]|/(?!\*))*/\*(?:(?!\*/)[^\n])*\n)"
     ).search,
     # pcpp pasted with ## only in function-like macros; cgc (and C) in object-like ones too
-    "## in an object-like macro": re.compile(r"(?m)^[ \t]*#[ \t]*define[ \t]+\w+(?![\w(])[^\n]*##").search,
+    "## in an object-like macro": re.compile(
+        r"(?m)^[ \t]*#[ \t]*define[ \t]+\w+(?![\w(])[^\n]*##"
+    ).search,
     # pcpp read a /* that is never closed as the characters / and *; cgc: C0121, E0060 here
     "open comment": lambda text: "/*" in text and text.find("*/", text.rfind("/*") + 2) < 0,
 }
