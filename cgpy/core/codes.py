@@ -100,8 +100,6 @@ TABLE = (
          "#error not for this profile\nfloat4 main() : COLOR { return 1; }", cgc="C0000"),
     Code("E0008", E, "a directive's line ends inside a string (an #include or #pragma)",
          '#pragma parameter X "blur\nfloat4 main() : COLOR { return 1; }', cgc="C0101"),
-    Code("E0060", E, "the file ends inside a /* comment",
-         "float4 main() : COLOR { return 1; }\n/* never closed", cgc="C0121"),
     Code("E0010", E, "a character that no Cg token starts with",
          "float4 main() : COLOR { return 1 @ 2; }"),
     Code("E0011", E, "the file ends inside a declaration or a block",
@@ -116,6 +114,8 @@ TABLE = (
          "(frontend/limits.py)",
          'cgpy.compile("float4 main() : COLOR {" + "{" * 1000 + "}" * 1000 + "return 1; }")',
          "python"),
+    Code("E0060", E, "the file ends inside a /* comment",
+         "float4 main() : COLOR { return 1; }\n/* never closed", cgc="C0121"),
     Code("E0100", E, "a CgFX effect (technique, pass, sampler_state): cgpy compiles only .cg "
          "programs", "(retired: cgpy reads CgFX effects now; the number is not reused)", "text",
          raised_by="nothing since CgFX support (E0200-E1249 say what is wrong in an effect)"),
