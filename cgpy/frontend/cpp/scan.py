@@ -14,6 +14,7 @@ names is read once.
 from __future__ import annotations
 
 import bisect
+import functools
 import os
 import re
 
@@ -254,17 +255,26 @@ class Preprocessor:
     # -- text between directives
 
     def _text(self, f: File, a: int, b: int, opaque: list[tuple[int, int, str | None]]) -> None:
-        macros = self.macros
         text = f.text
         cur = a
         k = 0
         nop = len(opaque)
-        for m in _NAME.finditer(text, a, b):
-            if m.group() not in macros:
-                continue
+        used = self.macros.keys() & set(_NAME.findall(text, a, b))
+        if not used:
+            self._verbatim(f, a, b, opaque)
+            return
+        uses = _uses_pattern(frozenset(used))
+        for m in uses.finditer(text, a, b):
             s = m.start()
             if s < cur:
                 continue
+            if s > 0 and (text[s - 1].isalnum() or text[s - 1] == "_"):
+                # after digits (``1.0f``) a name starts (lex.TOKEN); inside a name it does not
+                k0 = s - 1
+                while k0 > a and (text[k0 - 1].isalnum() or text[k0 - 1] == "_"):
+                    k0 -= 1
+                if not text[k0:s].isdigit():
+                    continue
             while k < nop and opaque[k][1] <= s:
                 k += 1
             if k < nop and opaque[k][0] <= s:
@@ -696,6 +706,13 @@ class Preprocessor:
                 del out.offsets[k + 1 :]
                 del out.origins[k + 1 :]
                 return
+
+
+@functools.lru_cache(maxsize=256)
+def _uses_pattern(names: frozenset[str]) -> re.Pattern[str]:
+    """Where any of ``names`` occurs as a whole name (or after digits: ``_text`` checks)."""
+    alternatives = "|".join(sorted(names, key=len, reverse=True))
+    return re.compile(rf"(?<![A-Za-z_])(?:{alternatives})(?!\w)")
 
 
 def _directive_line(text: str, p: int) -> tuple[int, str, int]:
