@@ -18,8 +18,8 @@ MAX_INCLUDE_DEPTH = 64
 #: ``#include`` directives followed in one compilation; more is E0003
 MAX_INCLUDES = 10_000
 
-#: tokens the preprocessor may produce (after macro expansion), and the length of one line's
-#: expansion (blanks included); more is E0006
+#: tokens the preprocessor may produce (after macro expansion), and the tokens the
+#: replacements of one macro use may make (blanks included); more is E0006
 MAX_TOKENS = 1_000_000
 
 #: levels of nested statements and expressions in the syntax tree; deeper is E0020
