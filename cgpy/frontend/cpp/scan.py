@@ -1,4 +1,4 @@
-"""The preprocessor's driver: directives, conditionals, includes, and the output with its map.
+"""The preprocessor's driver: directives, conditionals, includes, macro uses in the text.
 
 Each file is read in one pass: a regular expression finds the next directive, comment, string
 or line splice, and the text between directives is copied to the output as it is (comments
@@ -21,134 +21,32 @@ import re
 from cgpy.core.diagnostics import DiagnosticBag
 from cgpy.core.source import SourceFile, SourceRegistry, Span
 from cgpy.frontend.cpp.expr import ExprError, evaluate
+from cgpy.frontend.cpp.files import STRING, STRUCT, File, TextSource, directive_line, found_name
 from cgpy.frontend.cpp.lex import (
     ID,
     NL,
     NO_HIDE,
     NUM,
-    PUNCT,
     STR,
-    TOKEN,
     WS,
     Token,
-    clash,
     tokens,
 )
-from cgpy.frontend.cpp.macros import Expander, Macro, MacroError, Source, TooMany, parse_define
+from cgpy.frontend.cpp.macros import Expander, Macro, MacroError, TooMany, parse_define
+from cgpy.frontend.cpp.output import Output
 from cgpy.frontend.limits import MAX_INCLUDE_DEPTH, MAX_INCLUDES, MAX_SOURCE_BYTES, MAX_TOKENS
 from cgpy.frontend.pragmas import PragmaParameter, is_parameter_pragma, parse_parameter
 from cgpy.frontend.reading import SourceTooLarge, read_source, unix_newlines
 
-#: what ends the plain text between two places of interest: a directive (``#`` first on its
-#: line), a comment, a string or character literal, a line splice
-_STRUCT = re.compile(r"^[ \t]*#|/\*|//|\"|'|\\\n", re.M)
-_STRING = re.compile(r"\"(?:[^\"\\\n]|\\[\s\S])*\"|'(?:[^'\\\n]|\\[\s\S])*'")
-#: the parts of a directive's line: plain text, comments, literals, splices
-_DIRPART = re.compile(
-    r"[^\n/\"'\\]+|/\*[\s\S]*?(?:\*/|\Z)|//[^\n]*|\"(?:[^\"\\\n]|\\[\s\S])*\""
-    r"|'(?:[^'\\\n]|\\[\s\S])*'|\\\n|[/\"'\\]"
-)
 #: a name that can be a macro's; searched from the start of a text, a name is never found
 #: inside another, and one after digits is one (``u`` of ``1u``: see ``lex.TOKEN``)
 _NAME = re.compile(r"[A-Za-z_]\w*")
-#: blanks (comments and splices included) before a function-like macro's ``(``
-_BLANKS = re.compile(r"(?:[ \t\f\v\n]+|/\*[\s\S]*?(?:\*/|\Z)|//[^\n]*|\\\n)*")
 #: one output token, for the program's token limit
 _OUT_TOKEN = re.compile(r"[A-Za-z_]\w*|[0-9][\w.]*|\"(?:[^\"\\\n]|\\.)*\"|\S")
-
-_KIND = {"ws": WS, "nl": NL, "id": ID, "num": NUM, "str": STR, "punct": PUNCT}
-
-
-def found_name(name: str) -> str:
-    """A file's name as found (``__FILE__``, and an include's name in origins): its absolute
-    path, relative to the working folder where it lies under it (pcpp's naming, kept)."""
-    if not name:
-        return ""
-    absolute = os.path.abspath(name)
-    here = os.path.abspath("") + os.sep
-    return absolute[len(here) :] if absolute.startswith(here) else absolute
 
 
 class Stop(Exception):
     """A limit was reached (its diagnostic is in the bag): preprocessing ends here."""
-
-
-class Output:
-    """The preprocessed text and its offset -> origin map, as it is written."""
-
-    __slots__ = ("parts", "offsets", "origins", "pos", "last", "after_expansion", "at_end",
-                 "space", "count")
-
-    def __init__(self) -> None:
-        self.parts: list[str] = []
-        self.offsets: list[int] = []
-        self.origins: list[tuple[str, int, int]] = []
-        self.pos = 0
-        self.last = "\n"  # the last character written
-        self.after_expansion = False  # whether it ended an expansion's token
-        self.at_end = -2  # where that token ended in its source (``at`` + length)
-        self.space = False  # a blank of an expansion is due before its next token
-        self.count = 0  # tokens written by expansions
-
-
-class File:
-    """One file being read: its text, names and a forward line counter."""
-
-    __slots__ = ("text", "shown", "raw", "base", "folder", "_pos", "_line")
-
-    def __init__(self, text: str, shown: str, raw: str, base: int, folder: str):
-        self.text = text
-        self.shown = shown  # the name origins and diagnostics use
-        self.raw = raw  # the name as found (``__FILE__``)
-        self.base = base  # added to offsets for tokens' ``at``
-        self.folder = folder
-        self._pos = 0
-        self._line = 1
-
-    def line(self, pos: int) -> int:
-        if pos >= self._pos:
-            self._line += self.text.count("\n", self._pos, pos)
-        else:
-            self._line -= self.text.count("\n", pos, self._pos)
-        self._pos = pos
-        return self._line
-
-    def col(self, pos: int) -> int:
-        return pos - self.text.rfind("\n", 0, pos)
-
-
-class TextSource(Source):
-    """The tokens after a macro's use, read from the file as the expansion asks for them."""
-
-    __slots__ = ("text", "pos", "end", "base", "kept")
-
-    def __init__(self, text: str, pos: int, end: int, base: int):
-        self.text = text
-        self.pos = pos
-        self.end = end
-        self.base = base
-        self.kept: tuple[int, int] | None = None  # a stretch to copy as it is (``keep``)
-
-    def next(self) -> Token | None:
-        m = TOKEN.match(self.text, self.pos, self.end)
-        if m is None:
-            return None
-        self.pos = m.end()
-        kind = m.lastgroup
-        return (_KIND.get(kind, 6), m.group(), self.base + m.start(), NO_HIDE)  # type: ignore[arg-type]
-
-    def mark(self) -> int:
-        return self.pos
-
-    def keep(self, mark: int) -> None:
-        self.kept = (mark, self.pos)
-
-    def lparen(self) -> bool:
-        p = _BLANKS.match(self.text, self.pos, self.end).end()  # type: ignore[union-attr]
-        if p < self.end and self.text[p] == "(":
-            self.pos = p + 1
-            return True
-        return False
 
 
 class Preprocessor:
@@ -206,7 +104,7 @@ class Preprocessor:
         opaque: list[tuple[int, int, str | None]] = []  # comments, splices, literals of the text
         n = len(text)
         pos = chunk = 0
-        search = _STRUCT.search
+        search = STRUCT.search
         while True:
             m = search(text, pos)
             if m is None:
@@ -218,7 +116,7 @@ class Preprocessor:
                 if enabled and chunk < s:
                     self._text(f, chunk, s, opaque)
                 opaque = []
-                end, body, open_at = _directive_line(text, m.end())
+                end, body, open_at = directive_line(text, m.end())
                 if open_at >= 0:
                     self._open_comment(f, open_at)
                 line = f.line(s)
@@ -238,7 +136,7 @@ class Preprocessor:
                 pos = s + 2
                 opaque.append((s, pos, " "))
             else:
-                lit = _STRING.match(text, s)
+                lit = STRING.match(text, s)
                 pos = lit.end() if lit is not None else s + 1
                 opaque.append((s, pos, None))
         if enabled and chunk < n:
@@ -261,7 +159,7 @@ class Preprocessor:
         nop = len(opaque)
         used = self.macros.keys() & set(_NAME.findall(text, a, b))
         if not used:
-            self._verbatim(f, a, b, opaque)
+            self.out.verbatim(f, a, b, opaque)
             return
         uses = _uses_pattern(frozenset(used))
         for m in uses.finditer(text, a, b):
@@ -279,62 +177,9 @@ class Preprocessor:
                 k += 1
             if k < nop and opaque[k][0] <= s:
                 continue  # in a comment or a literal
-            self._verbatim(f, cur, s, opaque)
+            self.out.verbatim(f, cur, s, opaque)
             cur = self._invoke(f, m.group(), s, m.end(), b, opaque)
-        self._verbatim(f, cur, b, opaque)
-
-    def _verbatim(self, f: File, a: int, b: int, opaque: list[tuple[int, int, str | None]]) -> None:
-        """Copy ``f.text[a:b]``, its comments and splices as blanks."""
-        if a >= b:
-            return
-        k = bisect.bisect_left(opaque, (a,))
-        if k > 0 and opaque[k - 1][1] > a:
-            k -= 1
-        while k < len(opaque) and opaque[k][0] < b:
-            s, e, repl = opaque[k]
-            k += 1
-            if repl is None:
-                continue  # a literal: copied as it is
-            if s > a:
-                self._piece(f, a, s)
-            if repl:
-                self._put_blank()
-            a = max(a, e)
-        if a < b:
-            self._piece(f, a, b)
-
-    def _put_blank(self) -> None:
-        out = self.out
-        if out.last not in " \n":
-            out.parts.append(" ")
-            out.pos += 1
-            out.last = " "
-            out.after_expansion = False
-
-    def _piece(self, f: File, a: int, b: int) -> None:
-        out = self.out
-        text = f.text
-        piece = text[a:b]
-        if out.after_expansion and clash(out.last, piece[0]):
-            out.parts.append(" ")
-            out.pos += 1
-        pos = out.pos
-        line = f.line(a)
-        offsets, origins, shown = out.offsets, out.origins, f.shown
-        offsets.append(pos)
-        origins.append((shown, line, a - text.rfind("\n", 0, a)))
-        j = piece.find("\n")
-        last = len(piece) - 1
-        while j >= 0:
-            line += 1
-            if j < last and piece[j + 1] != "\n":
-                offsets.append(pos + j + 1)
-                origins.append((shown, line, 1))
-            j = piece.find("\n", j + 1)
-        out.parts.append(piece)
-        out.pos = pos + len(piece)
-        out.last = piece[-1]
-        out.after_expansion = False
+        self.out.verbatim(f, cur, b, opaque)
 
     def _invoke(
         self, f: File, name: str, s: int, e: int, b: int, opaque: list[tuple[int, int, str | None]]
@@ -343,39 +188,13 @@ class Preprocessor:
         site = (f.shown, f.line(s), s - f.text.rfind("\n", 0, s))
         src = TextSource(f.text, e, b, f.base)
         out = self.out
-        parts, offsets, origins = out.parts, out.offsets, out.origins
         expander = self.expander
         expander.line, expander.file = self._logical(f, site[1])
         expander.produced = 0
         expander.errors = []
 
         def emit(tok: Token) -> None:
-            kind = tok[0]
-            if kind == WS or kind == NL:
-                out.space = True
-                return
-            value = tok[1]
-            if not value:
-                return
-            if out.space:
-                out.space = False
-                if out.last not in " \n":
-                    parts.append(" ")
-                    out.pos += 1
-                    out.last = " "
-            elif clash(out.last, value[0]) and not (
-                out.after_expansion and tok[2] >= 0 and tok[2] == out.at_end
-            ):
-                parts.append(" ")
-                out.pos += 1
-            offsets.append(out.pos)
-            origins.append(site)
-            parts.append(value)
-            out.pos += len(value)
-            out.last = value[-1]
-            out.after_expansion = True
-            out.at_end = tok[2] + len(value) if tok[2] >= 0 else -2
-            out.count += 1
+            out.token(tok, site)
 
         try:
             expander.run([(ID, name, f.base + s, NO_HIDE)], src, emit)
@@ -386,7 +205,7 @@ class Preprocessor:
         for message in expander.errors:
             self.diags.error("E0001", message, Span(f.shown, site[1], 1))
         if src.kept is not None:  # a use with the wrong arguments: they stay as written
-            self._verbatim(f, src.kept[0], src.kept[1], opaque)
+            self.out.verbatim(f, src.kept[0], src.kept[1], opaque)
         return src.pos
 
     def _logical(self, f: File, line: int) -> tuple[int, str]:
@@ -713,30 +532,6 @@ def _uses_pattern(names: frozenset[str]) -> re.Pattern[str]:
     """Where any of ``names`` occurs as a whole name (or after digits: ``_text`` checks)."""
     alternatives = "|".join(sorted(names, key=len, reverse=True))
     return re.compile(rf"(?<![A-Za-z_])(?:{alternatives})(?!\w)")
-
-
-def _directive_line(text: str, p: int) -> tuple[int, str, int]:
-    """Where the directive whose name starts at ``p`` ends (after its newline), its text
-    there (comments a blank, line splices removed), and where a comment that the file ends
-    inside starts (-1: none)."""
-    open_at = -1
-    parts: list[str] = []
-    n = len(text)
-    match = _DIRPART.match
-    while p < n and text[p] != "\n":
-        m = match(text, p)
-        g = m.group()  # type: ignore[union-attr]
-        c = g[0]
-        if c == "/" and len(g) > 1:
-            parts.append(" ")
-            if g[1] == "*" and not g.endswith("*/"):
-                open_at = p
-        elif c == "\\" and g == "\\\n":
-            pass
-        else:
-            parts.append(g)
-        p = m.end()  # type: ignore[union-attr]
-    return min(p + 1, n), "".join(parts), open_at
 
 
 def _text_of(args: list[Token]) -> str:

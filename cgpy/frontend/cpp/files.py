@@ -1,0 +1,118 @@
+"""A file as the preprocessor reads it, and the text after a macro's use as its expansion
+reads it: names, a forward line counter, the patterns that find a file's structure."""
+
+from __future__ import annotations
+
+import os
+import re
+
+from cgpy.frontend.cpp.lex import ID, NL, NO_HIDE, NUM, PUNCT, STR, TOKEN, WS, Token
+from cgpy.frontend.cpp.macros import Source
+
+#: what ends the plain text between two places of interest: a directive (``#`` first on its
+#: line), a comment, a string or character literal, a line splice
+STRUCT = re.compile(r"^[ \t]*#|/\*|//|\"|'|\\\n", re.M)
+STRING = re.compile(r"\"(?:[^\"\\\n]|\\[\s\S])*\"|'(?:[^'\\\n]|\\[\s\S])*'")
+#: the parts of a directive's line: plain text, comments, literals, splices
+_DIRPART = re.compile(
+    r"[^\n/\"'\\]+|/\*[\s\S]*?(?:\*/|\Z)|//[^\n]*|\"(?:[^\"\\\n]|\\[\s\S])*\""
+    r"|'(?:[^'\\\n]|\\[\s\S])*'|\\\n|[/\"'\\]"
+)
+#: blanks (comments and splices included) before a function-like macro's ``(``
+_BLANKS = re.compile(r"(?:[ \t\f\v\n]+|/\*[\s\S]*?(?:\*/|\Z)|//[^\n]*|\\\n)*")
+
+_KIND = {"ws": WS, "nl": NL, "id": ID, "num": NUM, "str": STR, "punct": PUNCT}
+
+
+def found_name(name: str) -> str:
+    """A file's name as found (``__FILE__``, and an include's name in origins): its absolute
+    path, relative to the working folder where it lies under it (pcpp's naming, kept)."""
+    if not name:
+        return ""
+    absolute = os.path.abspath(name)
+    here = os.path.abspath("") + os.sep
+    return absolute[len(here) :] if absolute.startswith(here) else absolute
+
+
+class File:
+    """One file being read: its text, names and a forward line counter."""
+
+    __slots__ = ("text", "shown", "raw", "base", "folder", "_pos", "_line")
+
+    def __init__(self, text: str, shown: str, raw: str, base: int, folder: str):
+        self.text = text
+        self.shown = shown  # the name origins and diagnostics use
+        self.raw = raw  # the name as found (``__FILE__``)
+        self.base = base  # added to offsets for tokens' ``at``
+        self.folder = folder
+        self._pos = 0
+        self._line = 1
+
+    def line(self, pos: int) -> int:
+        if pos >= self._pos:
+            self._line += self.text.count("\n", self._pos, pos)
+        else:
+            self._line -= self.text.count("\n", pos, self._pos)
+        self._pos = pos
+        return self._line
+
+    def col(self, pos: int) -> int:
+        return pos - self.text.rfind("\n", 0, pos)
+
+
+class TextSource(Source):
+    """The tokens after a macro's use, read from the file as the expansion asks for them."""
+
+    __slots__ = ("text", "pos", "end", "base", "kept")
+
+    def __init__(self, text: str, pos: int, end: int, base: int):
+        self.text = text
+        self.pos = pos
+        self.end = end
+        self.base = base
+        self.kept: tuple[int, int] | None = None  # a stretch to copy as it is (``keep``)
+
+    def next(self) -> Token | None:
+        m = TOKEN.match(self.text, self.pos, self.end)
+        if m is None:
+            return None
+        self.pos = m.end()
+        kind = m.lastgroup
+        return (_KIND.get(kind, 6), m.group(), self.base + m.start(), NO_HIDE)  # type: ignore[arg-type]
+
+    def mark(self) -> int:
+        return self.pos
+
+    def keep(self, mark: int) -> None:
+        self.kept = (mark, self.pos)
+
+    def lparen(self) -> bool:
+        p = _BLANKS.match(self.text, self.pos, self.end).end()  # type: ignore[union-attr]
+        if p < self.end and self.text[p] == "(":
+            self.pos = p + 1
+            return True
+        return False
+
+
+def directive_line(text: str, p: int) -> tuple[int, str, int]:
+    """Where the directive whose name starts at ``p`` ends (after its newline), its text
+    there (comments a blank, line splices removed), and where a comment that the file ends
+    inside starts (-1: none)."""
+    open_at = -1
+    parts: list[str] = []
+    n = len(text)
+    match = _DIRPART.match
+    while p < n and text[p] != "\n":
+        m = match(text, p)
+        g = m.group()  # type: ignore[union-attr]
+        c = g[0]
+        if c == "/" and len(g) > 1:
+            parts.append(" ")
+            if g[1] == "*" and not g.endswith("*/"):
+                open_at = p
+        elif c == "\\" and g == "\\\n":
+            pass
+        else:
+            parts.append(g)
+        p = m.end()  # type: ignore[union-attr]
+    return min(p + 1, n), "".join(parts), open_at

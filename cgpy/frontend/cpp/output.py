@@ -1,0 +1,113 @@
+"""The preprocessed text as it is written, with its offset -> origin map: text copied from a
+file (one origin entry per line), and the tokens of expansions (one each, mapped to the use)."""
+
+from __future__ import annotations
+
+import bisect
+
+from cgpy.frontend.cpp.files import File
+from cgpy.frontend.cpp.lex import NL, WS, Token, clash
+
+
+class Output:
+    """The preprocessed text and its offset -> origin map, as it is written."""
+
+    __slots__ = ("parts", "offsets", "origins", "pos", "last", "after_expansion", "at_end",
+                 "space", "count")
+
+    def __init__(self) -> None:
+        self.parts: list[str] = []
+        self.offsets: list[int] = []
+        self.origins: list[tuple[str, int, int]] = []
+        self.pos = 0
+        self.last = "\n"  # the last character written
+        self.after_expansion = False  # whether it ended an expansion's token
+        self.at_end = -2  # where that token ended in its source (``at`` + length)
+        self.space = False  # a blank of an expansion is due before its next token
+        self.count = 0  # tokens written by expansions
+
+    def verbatim(
+        self, f: File, a: int, b: int, opaque: list[tuple[int, int, str | None]]
+    ) -> None:
+        """Copy ``f.text[a:b]``, its comments and splices as blanks."""
+        if a >= b:
+            return
+        k = bisect.bisect_left(opaque, (a,))
+        if k > 0 and opaque[k - 1][1] > a:
+            k -= 1
+        while k < len(opaque) and opaque[k][0] < b:
+            s, e, repl = opaque[k]
+            k += 1
+            if repl is None:
+                continue  # a literal: copied as it is
+            if s > a:
+                self.piece(f, a, s)
+            if repl:
+                self.blank()
+            a = max(a, e)
+        if a < b:
+            self.piece(f, a, b)
+
+    def blank(self) -> None:
+        out = self
+        if out.last not in " \n":
+            out.parts.append(" ")
+            out.pos += 1
+            out.last = " "
+            out.after_expansion = False
+
+    def piece(self, f: File, a: int, b: int) -> None:
+        out = self
+        text = f.text
+        piece = text[a:b]
+        if out.after_expansion and clash(out.last, piece[0]):
+            out.parts.append(" ")
+            out.pos += 1
+        pos = out.pos
+        line = f.line(a)
+        offsets, origins, shown = out.offsets, out.origins, f.shown
+        offsets.append(pos)
+        origins.append((shown, line, a - text.rfind("\n", 0, a)))
+        j = piece.find("\n")
+        last = len(piece) - 1
+        while j >= 0:
+            line += 1
+            if j < last and piece[j + 1] != "\n":
+                offsets.append(pos + j + 1)
+                origins.append((shown, line, 1))
+            j = piece.find("\n", j + 1)
+        out.parts.append(piece)
+        out.pos = pos + len(piece)
+        out.last = piece[-1]
+        out.after_expansion = False
+
+    def token(self, tok: Token, site: tuple[str, int, int]) -> None:
+        """Write a token of an expansion, mapped to ``site`` (the macro's use); a blank as one
+        space before the next token, and a space where two tokens would otherwise lex as one."""
+        kind = tok[0]
+        if kind == WS or kind == NL:
+            self.space = True
+            return
+        value = tok[1]
+        if not value:
+            return
+        parts = self.parts
+        if self.space:
+            self.space = False
+            if self.last not in " \n":
+                parts.append(" ")
+                self.pos += 1
+                self.last = " "
+        elif clash(self.last, value[0]) and not (
+            self.after_expansion and tok[2] >= 0 and tok[2] == self.at_end
+        ):
+            parts.append(" ")
+            self.pos += 1
+        self.offsets.append(self.pos)
+        self.origins.append(site)
+        parts.append(value)
+        self.pos += len(value)
+        self.last = value[-1]
+        self.after_expansion = True
+        self.at_end = tok[2] + len(value) if tok[2] >= 0 else -2
+        self.count += 1
