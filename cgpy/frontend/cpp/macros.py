@@ -42,7 +42,8 @@ class Macro:
         self.special = special  # "__LINE__" / "__FILE__": made by the preprocessor
         self.paste = any(t[0] == PASTE for t in body)
         self.body = body
-        self.plan: list[tuple[int, object]] = []
+        #: (step, parameter index, literal token) for a function-like macro's replacement
+        self.plan: list[tuple[int, int, Token | None]] = []
         if params is not None:
             self._prepare(params, body)
 
@@ -58,7 +59,7 @@ class Macro:
                 while j < n and body[j][0] == WS:
                     j += 1
                 if j < n and body[j][0] == ID and body[j][1] in index:
-                    plan.append((_STRING, index[body[j][1]]))
+                    plan.append((_STRING, index[body[j][1]], None))
                     i = j + 1
                     continue
                 raise MacroError(f"'#' in #define {self.name} is not followed by a parameter")
@@ -66,9 +67,9 @@ class Macro:
                 pasted = (i > 0 and body[i - 1][0] == PASTE) or (
                     i + 1 < n and body[i + 1][0] == PASTE
                 )
-                plan.append((_RAW if pasted else _EXPANDED, index[t[1]]))
+                plan.append((_RAW if pasted else _EXPANDED, index[t[1]], None))
             else:
-                plan.append((_LITERAL, t))
+                plan.append((_LITERAL, -1, t))
             i += 1
 
 
@@ -289,19 +290,19 @@ class Expander:
         else:
             result = []
             expanded: dict[int, list[Token]] = {}
-            for step, what in m.plan:
-                if step == _LITERAL:
-                    result.append(what)  # type: ignore[arg-type]
+            for step, i, literal in m.plan:
+                if literal is not None:
+                    result.append(literal)
                 elif step == _EXPANDED:
-                    got = expanded.get(what)  # type: ignore[call-overload]
+                    got = expanded.get(i)
                     if got is None:
-                        got = expanded[what] = self.expand(args[what])  # type: ignore[index]
+                        got = expanded[i] = self.expand(args[i])
                     result.extend(got)
                 elif step == _RAW:
-                    arg = args[what]  # type: ignore[index]
+                    arg = args[i]
                     result.extend(arg if arg else _PLACEMARKERS)
                 else:
-                    result.append(_stringify(args[what]))  # type: ignore[index]
+                    result.append(_stringify(args[i]))
         if m.paste:
             result = _paste(result)
         self.produced += len(result)
