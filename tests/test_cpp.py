@@ -170,4 +170,4 @@ def test_the_expansion_limit_stops_a_doubling_macro() -> None:
 def test_deeply_nested_arguments_are_an_error_not_a_crash() -> None:
     src = "#define F(x) x\n" + "F(" * 300 + "1" + ")" * 300 + "\n"
     _, diags = run(src)
-    assert [d.code for d in diags.items] == ["E0006"]
+    assert [d.code for d in diags.items] == ["E0061"]

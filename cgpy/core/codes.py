@@ -116,6 +116,9 @@ TABLE = (
          "python"),
     Code("E0060", E, "the file ends inside a /* comment",
          "float4 main() : COLOR { return 1; }\n/* never closed", cgc="C0121"),
+    Code("E0061", E, "macro uses nested more than 200 deep in one another's arguments "
+         "(frontend/limits.py)",
+         'cgpy.compile("#define F(x) x\\n" + "F(" * 300 + "1" + ")" * 300)', "python"),
     Code("E0100", E, "a CgFX effect (technique, pass, sampler_state): cgpy compiles only .cg "
          "programs", "(retired: cgpy reads CgFX effects now; the number is not reused)", "text",
          raised_by="nothing since CgFX support (E0200-E1249 say what is wrong in an effect)"),

@@ -22,5 +22,9 @@ MAX_INCLUDES = 10_000
 #: replacements of one macro use may make (blanks included); more is E0006
 MAX_TOKENS = 1_000_000
 
+#: macro uses nested in one another's arguments (``F(F(F(...)))``: each level expands its
+#: arguments first); deeper is E0061
+MAX_MACRO_NESTING = 200
+
 #: levels of nested statements and expressions in the syntax tree; deeper is E0020
 MAX_NESTING = 1_000

@@ -15,6 +15,7 @@ from __future__ import annotations
 from collections.abc import Callable
 
 from cgpy.frontend.cpp.lex import ID, NL, NO_HIDE, NUM, PLACEMARKER, PUNCT, STR, WS, Token, tokens
+from cgpy.frontend.limits import MAX_MACRO_NESTING
 
 #: the kind of a ``##`` of a replacement list (one that comes from an argument is not an operator)
 PASTE = 8
@@ -28,7 +29,12 @@ class MacroError(Exception):
 
 
 class TooMany(Exception):
-    """An expansion past the token limit (``frontend/limits.MAX_TOKENS``)."""
+    """An expansion past a limit: the token limit (``frontend/limits.MAX_TOKENS``, E0006) or
+    the nesting of macro arguments (``MAX_MACRO_NESTING``, E0061)."""
+
+    def __init__(self, message: str, nesting: bool = False):
+        super().__init__(message)
+        self.nesting = nesting
 
 
 class Macro:
@@ -212,9 +218,11 @@ class Expander:
     def expand(self, toks: list[Token]) -> list[Token]:
         """``toks`` fully expanded on their own (an argument, an ``#if`` line)."""
         self.depth += 1
-        if self.depth > 200:
+        if self.depth > MAX_MACRO_NESTING:
             self.depth = 0
-            raise TooMany("macro arguments nested more than 200 deep")
+            raise TooMany(
+                f"macro uses nested more than {MAX_MACRO_NESTING} deep in arguments", True
+            )
         result: list[Token] = []
         self.run(list(reversed(toks)), _NOTHING, result.append)
         self.depth -= 1

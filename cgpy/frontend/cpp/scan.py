@@ -199,7 +199,7 @@ class Preprocessor:
         try:
             expander.run([(ID, name, f.base + s, NO_HIDE)], src, emit)
         except TooMany as e_:
-            self.diags.error("E0006", str(e_), Span(f.shown, site[1], 1))
+            self._too_many(e_, Span(f.shown, site[1], 1))
             raise Stop from None
         out.space = False
         for message in expander.errors:
@@ -207,6 +207,12 @@ class Preprocessor:
         if src.kept is not None:  # a use with the wrong arguments: they stay as written
             self.out.verbatim(f, src.kept[0], src.kept[1], opaque)
         return src.pos
+
+    def _too_many(self, e: TooMany, where: Span) -> None:
+        if e.nesting:
+            self.diags.error("E0061", str(e), where)
+        else:
+            self.diags.error("E0006", str(e), where)
 
     def _logical(self, f: File, line: int) -> tuple[int, str]:
         """``__LINE__`` and ``__FILE__`` at ``line`` of ``f``, after its ``#line`` directives
@@ -332,7 +338,7 @@ class Preprocessor:
             try:
                 toks = expander.expand(toks)
             except TooMany as e:
-                diags.error("E0006", str(e), where)
+                self._too_many(e, where)
                 raise Stop from None
             finally:
                 expander.in_if = False
@@ -437,7 +443,7 @@ class Preprocessor:
             try:
                 args = [t for t in expander.expand(args) if t[0] != WS]
             except TooMany as e:
-                diags.error("E0006", str(e), where)
+                self._too_many(e, where)
                 raise Stop from None
         if not args:
             diags.error("E0001", "#include needs a file name", where)
