@@ -96,6 +96,7 @@ def test_what_cgc_prints(source: str, expected: str) -> None:
         ("#define G(x) x\nG(1\nint a;\n", 2),  # C0106 end of file in the arguments
         ("#define V(...) __VA_ARGS__\n", 1),  # cgc has no variadic macros
         ("#define S(x) #y\n", 1),
+        ("int a;\n#include", 2),  # cgc: C0105 Syntax error in #include
     ],
 )
 def test_what_cgc_rejects_is_a_located_e0001(source: str, line: int) -> None:

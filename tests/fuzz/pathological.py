@@ -190,7 +190,9 @@ def cases() -> list[Case]:
         ],
         Case("#elif cut short at the end", _text("cut_elif.cg", MAIN + "#elif"), "ok"),
         Case("#pragma alone at the end", _text("cut_pragma.cg", MAIN + "#pragma"), "ok"),
-        Case("#include alone at the end", _text("cut_include.cg", MAIN + "#include"), "ok"),
+        # cgc: C0105 "Syntax error in #include" (pcpp, the preprocessor before, ignored it)
+        Case("#include alone at the end", _text("cut_include.cg", MAIN + "#include"),
+             "diagnostic", "E0001"),
         Case("#line alone", _text("cut_line.cg", MAIN + "#line"), "ok"),
         Case("#line with a non-ASCII digit", _text("line_digit.cg", "#line ²\n" + MAIN), "ok"),
         Case(
