@@ -105,6 +105,11 @@ def test_what_cgc_rejects_is_a_located_e0001(source: str, line: int) -> None:
     assert d.code == "E0001" and d.span.file == "t.cg" and (d.span.line, d.span.col) == (line, 1)
 
 
+def test_an_open_indented_ifdef_is_a_warning_as_cgc() -> None:
+    _, diags = run("int a;\n    #ifdef X\nint b;\n")
+    assert [(d.code, d.span.line) for d in diags.items] == [("W0006", 2)]
+
+
 def test_the_ifdef_without_a_name_keeps_its_group_as_cgc() -> None:
     out, _ = run("#ifdef\nint b;\n#endif\nint a;\n")
     assert out.text.split() == ["int", "b;", "int", "a;"]

@@ -126,6 +126,7 @@ class _Lines:
 
 
 _NAME = re.compile(r"[A-Za-z_]\w*")
+_INDENTED_IF = re.compile(r"[ \t]+#[ \t]*if")
 
 
 def _pcpp_mapped_to_an_earlier_use(ours: tuple, pcpp: tuple, lines: _Lines) -> bool:
@@ -169,11 +170,19 @@ def differences(
     mine, theirs = run_both(text, name, defines, include_dirs)
     out: dict[str, tuple[Any, Any]] = {}
     if len(mine["origins"]) == len(theirs["origins"]):
-        lines = _Lines(text, name)
         theirs["origins"] = [
             a if a != b and _pcpp_mapped_to_an_earlier_use(a, b, lines) else b
             for a, b in zip(mine["origins"], theirs["origins"], strict=True)
         ]
+    lines = _Lines(text, name)
+    for k, d in enumerate(theirs["diagnostics"]):
+        # an indented #if left open: the old path missed pcpp's "Unterminated    #if" message
+        # (it looked for "Unterminated #") and made it an error; cgc warns (C7102): W0006
+        warned = ("W0006", *d[1:])
+        if d[0] == "E0001" and len(d) == 4 and warned in mine["diagnostics"]:
+            if _INDENTED_IF.match(lines.line(d[1], d[2])):
+                theirs["diagnostics"][k] = warned
+    theirs["diagnostics"].sort()
     for unclosed in mine["unclosed"]:
         # pcpp gave up without a word where the text ends inside a macro's arguments; cgc
         # reports it (C0106), as cgpy does
