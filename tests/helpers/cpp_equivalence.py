@@ -169,12 +169,12 @@ def differences(
     (for tokens and origins, the first index where they part and a few items from there)."""
     mine, theirs = run_both(text, name, defines, include_dirs)
     out: dict[str, tuple[Any, Any]] = {}
+    lines = _Lines(text, name)
     if len(mine["origins"]) == len(theirs["origins"]):
         theirs["origins"] = [
             a if a != b and _pcpp_mapped_to_an_earlier_use(a, b, lines) else b
             for a, b in zip(mine["origins"], theirs["origins"], strict=True)
         ]
-    lines = _Lines(text, name)
     for k, d in enumerate(theirs["diagnostics"]):
         # an indented #if left open: the old path missed pcpp's "Unterminated    #if" message
         # (it looked for "Unterminated #") and made it an error; cgc warns (C7102): W0006
