@@ -125,6 +125,19 @@ def test_each_expansion_maps_to_its_own_use() -> None:
                     line.rindex("F") + 1]  # fmt: skip
 
 
+def test_a_number_from_a_macro_spans_its_length_at_the_use() -> None:
+    out, _ = run("#define H 0.5\nfloat h = H;\n")
+    at = out.text.index("0.5")
+    span = out.span_at(at, at + 3)
+    assert (span.line, span.col, span.end_col) == (2, 11, 14)
+
+
+def test_a_macro_whose_body_passes_its_name_to_another_expands_once() -> None:
+    # pcpp recursed until Python's stack ran out; cgc -E prints <A>
+    out, diags = run("#define F(x) <x>\n#define A F(A)\nA\n")
+    assert not diags.items and out.text.split() == ["<A>"]
+
+
 def test_expansions_do_not_glue_to_their_neighbours() -> None:
     out, _ = run("#define M -1\n#define P +\n#define J(a, b) a b\nx = -M; y = a P+b; J(-,-)z\n")
     assert out.text.split(";")[0].replace(" ", "") == "x=--1"
