@@ -58,6 +58,9 @@ PCPP_QUIRKS: dict[str, Callable[[str], object]] = {
     "## in an object-like macro": re.compile(
         r"(?m)^[ \t]*#[ \t]*define[ \t]+\w+(?![\w(])[^\n]*##"
     ).search,
+    # an #ifdef or #ifndef with no name: both report it (E0001), pcpp then dropped the
+    # directive (its #endif unmatched, W0006); cgc keeps the group, as cgpy does
+    "#ifdef with no name": re.compile(r"(?m)^[ \t]*#[ \t]*ifn?def[ \t]*(?:/[/*].*)?$").search,
     # pcpp read a /* that is never closed as the characters / and *; cgc: C0121, E0060 here
     "open comment": lambda text: "/*" in text and text.find("*/", text.rfind("/*") + 2) < 0,
 }
