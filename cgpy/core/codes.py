@@ -83,7 +83,7 @@ _FX_W = (
 
 TABLE = (
     # -- E0xxx: preprocessor and syntax ------------------------------------------------------
-    Code("E0001", E, "the preprocessor rejects a directive (pcpp's message follows)",
+    Code("E0001", E, "the preprocessor rejects a directive or a macro's use (the message says why)",
          "#if 1 +\n#endif\nfloat4 main() : COLOR { return 1; }"),
     Code("E0003", E, "#include nested more than 64 files deep (a file that includes itself, an "
          "include cycle) or more than 10,000 #include directives",
@@ -114,6 +114,11 @@ TABLE = (
          "(frontend/limits.py)",
          'cgpy.compile("float4 main() : COLOR {" + "{" * 1000 + "}" * 1000 + "return 1; }")',
          "python"),
+    Code("E0060", E, "the file ends inside a /* comment",
+         "float4 main() : COLOR { return 1; }\n/* never closed", cgc="C0121"),
+    Code("E0061", E, "macro uses nested more than 200 deep in one another's arguments "
+         "(frontend/limits.py)",
+         'cgpy.compile("#define F(x) x\\n" + "F(" * 300 + "1" + ")" * 300)', "python"),
     Code("E0100", E, "a CgFX effect (technique, pass, sampler_state): cgpy compiles only .cg "
          "programs", "(retired: cgpy reads CgFX effects now; the number is not reused)", "text",
          raised_by="nothing since CgFX support (E0200-E1249 say what is wrong in an effect)"),
