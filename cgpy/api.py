@@ -168,6 +168,7 @@ def compile(  # noqa: A001 - the public name the API promises
     name: str | None = None,
     interfaces: dict[str, str | list[str]] | None = None,
     parse_cache: ParseCache | None = None,
+    arithmetic: str = "glsl",
 ) -> CompiledProgram:
     """Compile ``source`` (a path, or Cg text) for one entry point.
 
@@ -177,6 +178,11 @@ def compile(  # noqa: A001 - the public name the API promises
     ``parse_cache`` (a ``ParseCache``) reuses the preprocess and parse of an earlier compile
     of the same text (another entry of the same file).
 
+    ``arithmetic`` says whose arithmetic both backends compute: ``glsl`` (cgc's GLSL profiles:
+    ``x / y`` is a division), ``arbfp1`` (the ARB assembly profiles, as NVIDIA's Cg runtime
+    runs them on Mesa: ``x * (1 / y)``, the square root of ``|x|``) or ``gp5`` (the gp4/gp5
+    profiles: the same, but a scalar by a scalar is a division); ``cgpy/sema/arithmetic.py``.
+
     Raises ``CgError`` (with every diagnostic) if the program has errors; warnings are on the
     returned program's ``diagnostics``.  The passes run on a thread with a large stack
     (``core/stack.py``), so that the deepest program ``frontend/limits.py`` allows fits.
@@ -184,6 +190,7 @@ def compile(  # noqa: A001 - the public name the API promises
     return run_deep(
         _compile, source, entry, stage, defines, include_dirs, werror, name, interfaces,
         parse_cache,
+        arithmetic,
     )  # fmt: skip
 
 
@@ -197,9 +204,16 @@ def _compile(
     name: str | None,
     interfaces: dict[str, str | list[str]] | None = None,
     parse_cache: ParseCache | None = None,
+    arithmetic: str = "glsl",
 ) -> CompiledProgram:
+    from cgpy.sema.arithmetic import ARITHMETICS, lower_arithmetic
+
     diags = DiagnosticBag(werror=werror)
     sources = SourceRegistry()
+    if arithmetic not in ARITHMETICS:
+        diags.error("E3830", f"unknown arithmetic '{arithmetic}' (one of "
+                    f"{', '.join(ARITHMETICS)})")  # fmt: skip
+        raise CgError(diags.items, sources)
     path, text = _read(source, name, diags, sources)
     stage = _stage_of(stage, diags, sources)
     if parse_cache is None:
@@ -220,6 +234,7 @@ def _compile(
         program = _program(unit, entry, stage, diags, path, interfaces)
     if diags.has_errors or program is None:
         raise CgError(_ordered(diags.items), sources)
+    lower_arithmetic(program, arithmetic)
     return CompiledProgram(program, _ordered(diags.items), sources, path, entry, pragmas)
 
 

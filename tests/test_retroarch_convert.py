@@ -294,11 +294,13 @@ def test_every_common_shader_cgpy_compiles_converts_and_validates(
     if not COMMON_SHADERS.is_dir():
         pytest.skip(f"libretro/common-shaders not exported at {COMMON_SHADERS}")
     compiled = functools.lru_cache(maxsize=4)(
-        lambda spec, entry, items: convert_module.cgpy_compile(spec, entry, dict(items))
+        lambda spec, entry, items, *rest: convert_module.cgpy_compile(spec, entry, dict(items),
+                                                                      *rest)
     )
     monkeypatch.setattr(
-        convert_module, "_compile", lambda spec, entry, d: compiled(spec, entry, tuple(d.items()))
-    )
+        convert_module, "_compile",
+        lambda spec, entry, d, *rest: compiled(spec, entry, tuple(d.items()), *rest),
+    )  # fmt: skip
     converted, failures = dict.fromkeys(TARGETS, 0), []
     for path in sorted(COMMON_SHADERS.rglob("*.cg")):
         for to in TARGETS:

@@ -197,10 +197,11 @@ def _share_compiles() -> None:
     memo: dict[tuple, Any] = {}
 
     def compile_pass(spec: Any, defines: dict[str, str], include_dirs: Any = None,
-                     number: int = 0) -> Any:  # fmt: skip
-        key = (spec, tuple(sorted(defines.items())), tuple(include_dirs or ()), number)
+                     number: int = 0, arithmetic: str = "arbfp1") -> Any:  # fmt: skip
+        key = (spec, tuple(sorted(defines.items())), tuple(include_dirs or ()), number,
+               arithmetic)  # fmt: skip
         if key not in memo:
-            memo[key] = original(spec, defines, include_dirs, number)
+            memo[key] = original(spec, defines, include_dirs, number, arithmetic)
         return memo[key]
 
     compile_pass.shared = True  # type: ignore[attr-defined]

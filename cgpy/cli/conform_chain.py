@@ -6,8 +6,8 @@ cg-runtime`` both backends are compared with NVIDIA's Cg runtime driven as Retro
 (``cgpy.oracle.cg_chain``).  A bare ``SHADER.cg`` with ``--input`` is one pass, as RetroArch
 loads it.  The options are ``cgpy run``'s for presets (``cgpy.cli.retroarch``: ``--input``,
 ``--output-size`` or ``--scale``, ``--texture-size``, ``--frame-count``, ``--frames``,
-``--param``, ``--smooth``); the pictures compared are the last frame's.  This module is the
-glue between the preset reader (``cgpy.formats.retroarch``), the runner
+``--param``, ``--smooth``, ``--arithmetic``); the pictures compared are the last frame's.
+This module is the glue between the preset reader (``cgpy.formats.retroarch``), the runner
 (``cgpy.runtime.chain``) and the oracle, which do not import each other.
 """
 
@@ -35,6 +35,7 @@ def run_cgpy_chain(
     parameters: dict[str, float] | None = None,
     smooth: bool = False,
     precision: str = "float32",
+    arithmetic: str = "arbfp1",
 ) -> list[np.ndarray]:
     """cgpy's chain runner on ``backend`` ("gpu" or "numpy"): one picture per frame, (h, w, 4)
     uint8, top row first, like the frames."""
@@ -43,7 +44,7 @@ def run_cgpy_chain(
     h, w = frames[0].shape[:2]
     runner = ChainRunner(chain, (w, h), viewport, backend=backend, texture_size=texture_size,
                          parameters=parameters, video_smooth=smooth,
-                         precision=precision)  # fmt: skip
+                         precision=precision, arithmetic=arithmetic)  # fmt: skip
     try:
         bottom_up = [np.ascontiguousarray(f[::-1]) for f in frames]
         return [np.ascontiguousarray(np.asarray(im)[::-1]) for im in
@@ -121,7 +122,9 @@ def _conform(args: argparse.Namespace) -> int:
         pictures[backend] = run_cgpy_chain(chain, frames, backend, texture, viewport,
                                            frame_count=args.frame_count, parameters=given,
                                            smooth=smooth,
-                                           precision=args.precision or "float32")[-1]  # fmt: skip
+                                           precision=args.precision or "float32",
+                                           arithmetic=getattr(args, "arithmetic", "arbfp1"),
+                                           )[-1]  # fmt: skip
     pairs = [("gpu", "numpy")]
     if args.oracle:
         from cgpy.oracle.cg_chain import CgChainOracle, resolve_parameters

@@ -166,7 +166,7 @@ def export_chain(args: argparse.Namespace) -> int:
         document, warnings, notes = chain_document(
             chain, frames[0], viewport, plans, parameters=params,
             frame_count=args.frame_count, include_dirs=args.include_dirs, title=args.title,
-            frames_in_input=len(frames),
+            frames_in_input=len(frames), arithmetic=args.arithmetic,
         )  # fmt: skip
         document["run"] = _run_options(args, viewport)
         for w in warnings:

@@ -47,6 +47,10 @@ def add_chain_options(p: argparse.ArgumentParser, rotation: bool = False) -> Non
                    help="set a #pragma parameter (over the preset's value)")
     g.add_argument("--smooth", action="store_true",
                    help="RetroArch's video_smooth: passes without filter_linearN filter linearly")
+    g.add_argument("--arithmetic", choices=("arbfp1", "gp5", "glsl"), default="arbfp1",
+                   help="whose division and square root the passes compute: arbfp1 (default: "
+                   "the ARB profiles NVIDIA's Cg runtime picks on Mesa, x * (1/y)), gp5 (NVIDIA "
+                   "GPUs' profiles: the same, a scalar by a scalar divided) or glsl (x / y)")
     if rotation:
         g.add_argument("--rotation", type=int, choices=range(4), default=0, metavar="N",
                        help="RetroArch's rotation: the picture turned N quarter turns "
@@ -217,6 +221,7 @@ def run_chain(args: argparse.Namespace) -> int:
             precision=args.precision or "float32",
             gpu_model=model if (model := getattr(args, "gpu_model", "auto")) != "auto"
             else "llvmpipe", rotation=getattr(args, "rotation", 0),
+            arithmetic=getattr(args, "arithmetic", "arbfp1"),
         )  # fmt: skip
         for w in runner.warnings:
             if w.code.startswith(("W36", "W38")):

@@ -140,6 +140,7 @@ def chain_document(
     include_dirs: list[str] | None = None,
     title: str | None = None,
     frames_in_input: int = 1,
+    arithmetic: str = "arbfp1",
 ) -> tuple[dict[str, Any], list[Diagnostic], list[str]]:
     """The page's data for ``chain`` run on ``frame`` ((h, w, 4) uint8, bottom row first, as
     ``read_frames`` gives it) into ``viewport``; the compiler's warnings; and the notes on
@@ -147,7 +148,8 @@ def chain_document(
     frame_size = (int(frame.shape[1]), int(frame.shape[0]))
     texture_size = plans[0].input_texture
     defines = chain_defines(chain)
-    compiled = [compile_pass(p.spec, defines, include_dirs, p.number - 1) for p in plans]
+    compiled = [compile_pass(p.spec, defines, include_dirs, p.number - 1, arithmetic)
+                for p in plans]  # fmt: skip
     warnings: list[Diagnostic] = [w for c in compiled for w in c.warnings]
     values_of = chain_parameters(chain, compiled, parameters or {}, warnings)
     notes: list[str] = []

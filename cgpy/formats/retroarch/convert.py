@@ -62,11 +62,14 @@ def _pass_file(stem: str, suffix: str, taken: set[str], preset: bool) -> str:
     return name
 
 
-def cgpy_compile(spec: PassSpec, entry: str, defines: dict[str, str]) -> CompiledProgram:
-    """One entry of a pass's shader, compiled as RetroArch's Cg driver compiles it."""
+def cgpy_compile(
+    spec: PassSpec, entry: str, defines: dict[str, str], arithmetic: str = "arbfp1"
+) -> CompiledProgram:
+    """One entry of a pass's shader, compiled as RetroArch's Cg driver compiles it (its
+    division and square root as ``arithmetic``'s profiles compute them, as ``cgpy run``)."""
     import cgpy
 
-    return cgpy.compile(spec.shader, entry=entry, defines=defines)
+    return cgpy.compile(spec.shader, entry=entry, defines=defines, arithmetic=arithmetic)
 
 
 #: how ``convert_pass`` compiles (a sweep over many targets may share the programs)
@@ -159,7 +162,12 @@ def _located(index: int, spec: PassSpec, entry: str, to: str, e: CgError,
 
 
 def convert_pass(
-    chain: ChainSpec, index: int, to: str, diags: DiagnosticBag, sources: SourceRegistry
+    chain: ChainSpec,
+    index: int,
+    to: str,
+    diags: DiagnosticBag,
+    sources: SourceRegistry,
+    arithmetic: str = "arbfp1",
 ) -> str:
     """The converted file of pass ``index``.  Raises CgError (E3650 at the preset line, then
     cgpy's own errors) where the pass does not compile or convert."""
@@ -173,7 +181,7 @@ def convert_pass(
     programs: list[CompiledProgram] = []
     for entry, _ in entries:
         try:
-            programs.append(_compile(spec, entry, defines))
+            programs.append(_compile(spec, entry, defines, arithmetic))
         except CgError as e:
             raise _located(index, spec, entry, to, e, sources) from None
     # the #pragma parameter lines, as the compiler read them (vertex first, a name once)
@@ -206,9 +214,17 @@ def convert_pass(
     return _glsl_file(v, f, lines, header)
 
 
-def convert(path: str | Path, to: str, diags: DiagnosticBag, sources: SourceRegistry) -> Conversion:
+def convert(
+    path: str | Path,
+    to: str,
+    diags: DiagnosticBag,
+    sources: SourceRegistry,
+    arithmetic: str = "arbfp1",
+) -> Conversion:
     """Convert the preset (``.cgp``) or shader (``.cg``) at ``path`` to ``to``
-    (``glsl-retroarch`` or ``slang``).  Raises CgError listing what fails; writes nothing."""
+    (``glsl-retroarch`` or ``slang``), its arithmetic ``arithmetic``'s (``cgpy.sema.
+    arithmetic``: by default what RetroArch's Cg driver computed on Mesa, as ``cgpy run``).
+    Raises CgError listing what fails; writes nothing."""
     from cgpy.formats.retroarch.preset import load_preset
 
     if to not in SUFFIXES:
@@ -230,7 +246,7 @@ def convert(path: str | Path, to: str, diags: DiagnosticBag, sources: SourceRegi
     failures: list[CgError] = []
     for i, spec in enumerate(chain.passes):
         try:
-            text = convert_pass(chain, i, to, diags, sources)
+            text = convert_pass(chain, i, to, diags, sources, arithmetic)
         except CgError as e:
             failures.append(e)
             continue

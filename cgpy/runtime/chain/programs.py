@@ -70,8 +70,11 @@ def compile_pass(
     defines: dict[str, str],
     include_dirs: list[str] | None = None,
     number: int = 0,
+    arithmetic: str = "arbfp1",
 ) -> PassPrograms:
-    """The programs of one pass (``spec`` None: the stock pass-through)."""
+    """The programs of one pass (``spec`` None: the stock pass-through), computing
+    ``arithmetic``'s division and square root (``cgpy/sema/arithmetic.py``; RetroArch's Cg
+    driver runs the profiles ``cgGLGetLatestProfile`` gives: arbvp1/arbfp1 on Mesa)."""
     source: str | Path = STOCK if spec is None else spec.shader
     name = "<stock pass>" if spec is None else None
     out = []
@@ -79,7 +82,8 @@ def compile_pass(
     for entry, stage in (("main_vertex", "vertex"), ("main_fragment", "fragment")):
         try:
             prog = cgpy.compile(source, entry=entry, stage=stage, defines=defines,
-                                include_dirs=include_dirs, name=name)  # fmt: skip
+                                include_dirs=include_dirs, name=name,
+                                arithmetic=arithmetic)  # fmt: skip
         except CgError as e:
             if spec is None:
                 raise

@@ -144,8 +144,11 @@ class ChainRunner:
         precision: str = "float32",
         gpu_model: str = "llvmpipe",
         rotation: int = 0,
+        arithmetic: str = "arbfp1",
     ) -> None:
         self.chain = chain
+        #: whose division and square root the passes compute (``cgpy.sema.arithmetic``)
+        self.arithmetic = arithmetic
         #: the last pass's modelViewProj: RetroArch's rotation in quarter turns (plan.rotated_mvp)
         self.screen_mvp = rotated_mvp(rotation)
         self.screen_mvp_window = rotated_mvp(rotation, window=True)
@@ -162,7 +165,8 @@ class ChainRunner:
         defines = chain_defines(chain)
         compiled: list[PassPrograms] = []
         for plan in self.plans:
-            programs = compile_pass(plan.spec, defines, include_dirs, plan.number - 1)
+            programs = compile_pass(plan.spec, defines, include_dirs, plan.number - 1,
+                                    arithmetic)  # fmt: skip
             compiled.append(programs)
             self.warnings.extend(programs.warnings)
         self.parameters = self._parameters(compiled, parameters or {})
