@@ -31,6 +31,7 @@ from cgpy.core import dataclass as dc
 from cgpy.core.source import Span
 from cgpy.ir import nodes as ir
 from cgpy.ir.types import MatrixType, ScalarKind, ScalarType, Type, VectorType
+from cgpy.ir.walk import walk
 from cgpy.stdlib.table import find_overload
 
 #: the arithmetics a compile may ask for, the default first
@@ -38,6 +39,8 @@ ARITHMETICS = ("glsl", "arbfp1", "gp5")
 #: e as cgc writes it into its programs (``exp(x)`` is ``POW 2.718282, x``): 7 digits, read
 #: back as float32 by the GL driver
 _E_CGC = 2.718282
+#: the most nodes an argument may have that a lowering evaluates twice
+_CHEAP_NODES = 16
 #: fields that never hold a child node (as ``ir.walk`` skips them)
 _SKIP = {"type", "span", "var", "function", "overload"}
 
@@ -162,13 +165,16 @@ def _rcp(y: ir.Expr) -> ir.Expr:
 
 
 def _cheap(e: ir.Expr) -> bool:
-    """``e`` may be evaluated twice: a variable, a constant, or parts of them."""
-    while isinstance(e, (ir.Swizzle, ir.Member, ir.Convert, ir.MatrixSwizzle, ir.Index,
-                         ir.Unary)):  # fmt: skip
-        if isinstance(e, ir.Index) and not isinstance(e.index, (ir.Constant, ir.VarRef)):
+    """``e`` may be evaluated twice: nothing in it writes (no assignment, no user call, no
+    library call with an ``out`` parameter), and it is small (cgc computes it once)."""
+    count = 0
+    for n in walk(e):
+        count += 1
+        if count > _CHEAP_NODES or isinstance(n, (ir.Assign, ir.IncDec, ir.Call)):
             return False
-        e = e.operand if isinstance(e, (ir.Convert, ir.Unary)) else e.base
-    return isinstance(e, (ir.VarRef, ir.Constant))
+        if isinstance(n, ir.IntrinsicCall) and n.overload.out_params:
+            return False
+    return True
 
 
 def _floating(t: Type) -> bool:
