@@ -620,12 +620,12 @@ TABLE = (
          "web page (WebGL2 has no 1D textures, for one); at the preset line that names the "
          "pass, the backend's diagnostics follow",
          "cgpy export p.cgp --html out.html --input frame.png  # shader0: a sampler1D", "cmd"),
-    Code("E3830", E, "an unknown arithmetic (glsl, arbfp1, gp5): whose division and square "
-         "root the compiled program computes",
-         'cgpy.compile("float4 main() : COLOR { return 1; }", arithmetic="fp40")', "python"),
     Code("E3790", E, "an effect's web page cannot hold what was asked: it draws one still frame "
          "(no --frames), with no geometry or tessellation programs",
          "cgpy export toon.cgfx --html out.html --frames 30", "cmd"),
+    Code("E3830", E, "an unknown arithmetic (glsl, arbfp1, gp5): whose division and square "
+         "root the compiled program computes",
+         'cgpy.compile("float4 main() : COLOR { return 1; }", arithmetic="fp40")', "python"),
     Code("E3900", E, "a batch compile's --entry names two programs of one stage in one file: "
          "their outputs would share a name (the first is written, the second fails)",
          "cgpy compile f.cg --out-dir out --entry a --entry b  # a and b: fragment programs",

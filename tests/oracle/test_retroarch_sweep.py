@@ -39,23 +39,15 @@ REJECTED = {
 }
 
 #: presets where cgpy and the judge are known to differ today, and why (docs/retroarch.md,
-#: "What the judge found"); a preset listed here that matches fails, to be taken off the list
-_DIVISION = (
-    "arbfp1 has no division: cgc writes x / y as x * RCP(y) (its glslf profile keeps "
-    "the division, as cgpy computes it), which moves guest(r)'s 0.999 / texture_size "
-    "tap grid by an ulp"
-)
-KNOWN_DIFFERENCES: dict[str, str] = {
-    "windowed/lanczos12.cgp": f"{_DIVISION}: the top tap coord0 - ps lands a hair below t = 0 "
-    "(the border) in the judge, a hair above in cgpy",
-    "pal/pal-r57shell.cgp": "on the test's 32x24 frame only (the docs' 64x48 sweep matches every "
-    "pixel), on both backends alike: the PAL line switch fmod(uv.y * texture_size.y / "
-    "video_size.y * size.y, 2) > 1 is 10 * row + 5 with SizeY = 240 over 24 rows, fmod exactly "
-    f"1 in real arithmetic, a tie the last bit decides; {_DIVISION.split(':')[0]}: / 24 is "
-    "* RCP(24) in the judge",
-    "xsai/super-2xsai.cgp": f"{_DIVISION}: taps at pC4 +- ps of texCoord / ps land on the other "
-    "side of a texel edge next to the image's left edge",
-}
+#: "What the judge found"); a preset listed here that matches fails, to be taken off the list.
+#: lanczos12, super-2xsai and pal-r57shell (on this 32x24 frame) were here until the chain
+#: runner computed arbfp1's division, x * RCP(y), and fmod (cgpy/sema/arithmetic.py)
+KNOWN_DIFFERENCES: dict[str, str] = {}
+
+#: presets that match the judge only with arbfp1's arithmetic: guest(r)'s taps on a grid of
+#: 0.999 / texture_size, placed with texCoord / ps, land an ulp to the other side of a texel
+#: edge (or of the border) with cgc's GLSL arithmetic, x / y
+DIVISION_PRESETS = ("windowed/lanczos12.cgp", "xsai/super-2xsai.cgp")
 
 SLICE = (
     "nearest.cgp",
@@ -66,6 +58,7 @@ SLICE = (
     "motionblur/braid-rewind.cgp",
     "crt/crt-hyllian-multipass.cgp",
     "pal/pal-r57shell.cgp",
+    *DIVISION_PRESETS,
 )
 
 
@@ -87,6 +80,26 @@ def _check(name: str) -> None:
             pytest.xfail(f"{KNOWN_DIFFERENCES[name]} ({'; '.join(wrong)})")
         pytest.fail(f"{name} now matches the judge: take it off KNOWN_DIFFERENCES")
     assert not wrong, f"{name} against the Cg runtime: {'; '.join(wrong)}"
+
+
+@needs_corpus
+@pytest.mark.parametrize("name", DIVISION_PRESETS)
+def test_without_arbfp1s_division_the_division_presets_differ(name: str) -> None:
+    """The mutation of test_slice for them: the same run with ``--arithmetic glsl`` (x / y,
+    as cgc's GLSL profiles and cgpy before the lowering computed it) is off the judge."""
+    from cgpy.cli.conform_chain import run_cgpy_chain
+    from cgpy.oracle.cg_chain import CgChainOracle
+    from cgpy.tools.compare import compare
+
+    frames = sweep.sprite_frames(size=(32, 24))
+    chain = sweep.load_chain(CORPUS / name)
+    texture, viewport = sweep.retroarch_texture_size((32, 24)), (96, 72)
+    judge = CgChainOracle(chain).render(frames, texture_size=texture,
+                                        output_size=viewport).frames[-1]  # fmt: skip
+    for backend in ("gpu", "numpy"):
+        image = run_cgpy_chain(chain, frames, backend, texture, viewport, arithmetic="glsl")[-1]
+        m = compare(image, judge)
+        assert m.share_over(2) > 0.01 and m.max_delta > 2, f"{backend}: {m.max_delta}"
 
 
 def test_the_slice_covers_every_kind_of_chain() -> None:
