@@ -156,8 +156,15 @@ class _Lowering:
 
 
 def _rcp(y: ir.Expr) -> ir.Expr:
-    """``1 / y``; of a smeared scalar, the scalar's (one RCP), smeared."""
-    if isinstance(y, ir.Convert) and y.kind is ir.ConvertKind.SMEAR:
+    """``1 / y``; of a smeared scalar of the same kind, the scalar's (one RCP), smeared (a
+    smear may also convert: ``v / 16`` smears the int 16, whose own ``1 / 16`` would be 0)."""
+    if (
+        isinstance(y, ir.Convert)
+        and y.kind is ir.ConvertKind.SMEAR
+        and isinstance(y.operand.type, ScalarType)
+        and isinstance(y.type, (VectorType, MatrixType))
+        and y.operand.type.kind is y.type.kind
+    ):
         inner = y.operand
         rcp = ir.Binary(inner.type, ir.BinaryOp.DIV, _one(inner.type, y.span), inner, y.span)
         return ir.Convert(y.type, rcp, ir.ConvertKind.SMEAR, y.implicit, y.span)

@@ -95,6 +95,19 @@ def test_a_division_by_a_smeared_scalar_takes_one_reciprocal() -> None:
     assert div.type == div.right.type and not hasattr(div.type, "size")  # a scalar RCP
 
 
+@pytest.mark.parametrize("divisor", ["16", "a", "int2(16, 16)"])
+def test_a_division_by_an_integer_is_by_its_float(divisor: str) -> None:
+    """``v / 16`` smears (and converts) the int 16: its reciprocal is 1/16, not the integer
+    1 / 16 (adaptive-sharpen's blur was black)."""
+    src = f"float4 main(uniform float2 v, uniform int a) : COLOR {{ return (v / {divisor}).xyxy; }}"
+    compiled = cgpy.compile(src, stage="fragment", arithmetic="arbfp1")
+    out = numpy_backend.load(compiled.ir).run_fragment(
+        {"WPOS": wpos_lanes(2, 2)}, {"v": np.array([8.0, 4.0], F), "a": np.array(16, np.int32)}
+    )
+    got = np.asarray(out["COLOR0"], np.float32).reshape(-1, 4)[0]
+    assert got.tolist() == [0.5, 0.25, 0.5, 0.25]
+
+
 def test_integer_division_is_left_alone() -> None:
     src = "float4 main(uniform int a, uniform int b) : COLOR { return a / b; }"
     (div,) = divisions(src, "arbfp1")
