@@ -11,13 +11,22 @@ cgpy by default (``arithmetic="glsl"``).  The assembly profiles have neither (as
   value of its operand (ARB_vertex_program, ARB_fragment_program; Mesa's ``prog_to_nir``
   writes ``frsq(fabs(x))``): the square root of a number a hair below zero is a number, not
   NaN.  ``length``, ``distance`` and ``normalize`` take RSQ of a dot product, never negative.
+* the library functions whose expansion divides divide with RCP: ``fmod(x, y)`` is
+  ``sign(x) * FRC(|x * RCP(y)|) * |y|``, written ``fmod(x * (1 / y), 1) * y`` (the same
+  roundings); ``mod(x, y)`` is ``x - y * FLR(x * RCP(y))``; ``smoothstep(a, b, x)`` takes
+  ``t = saturate((x - a) * RCP(b - a))``, written ``smoothstep(0, 1, t)``; ``tan(x)`` is
+  ``SIN(x) * RCP(COS(x))``.  These read an argument twice, so they are made only where it has
+  no effects and is small; elsewhere the library's function (with ``/``) stays.
+* ``exp(x)`` is ``POW(2.718282, x)``, the constant as cgc prints it.
 
 Measured with NVIDIA's Cg runtime on Mesa llvmpipe (arbvp1/arbfp1, the judge of RetroArch's
 chains; ``tests/oracle/test_arithmetic_oracle.py``): ``RCP`` is the float32 quotient ``1 / y``
 and the product is not folded back into a quotient; ``RCP(RSQ(x))`` is folded by Mesa into
-``sqrt(|x|)``, exactly.  So the pass writes ``x * (1 / y)``, ``sqrt(abs(x))`` and
-``rsqrt(abs(x))``, which both backends then compute as written (the GLSL one, on Mesa,
-without folding the product back: measured too).  What NVIDIA's hardware makes of RCP and RSQ
+``sqrt(|x|)``, exactly; MAD is not fused.  So the pass writes ``x * (1 / y)``,
+``sqrt(abs(x))`` and ``rsqrt(abs(x))``, which both backends then compute as written (the GLSL
+one, on Mesa, without folding the product back: measured too).  Left alone (an ulp or a few
+from the judge): cgc's polynomial ``atan``/``asin``/``acos``, ``sinh``/``cosh``/``tanh``,
+``radians``; integer division.  What NVIDIA's hardware makes of RCP and RSQ
 (its own approximations) cannot be measured here.
 
 ``arithmetic`` is one of ``ARITHMETICS``: ``glsl`` (nothing changes), ``arbfp1`` (the ARB
