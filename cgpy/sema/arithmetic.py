@@ -6,7 +6,8 @@ cgpy by default (``arithmetic="glsl"``).  The assembly profiles have neither (as
 
 * a division ``x / y`` is ``RCP`` of each component of ``y``, then ``MUL``; only the gp4 and gp5
   profiles have ``DIV``, which cgc uses where both operands are scalars.  A division by a
-  constant is a multiplication by its reciprocal, folded.  ``1 / y`` is ``RCP`` alone.
+  constant is a multiplication by its reciprocal, folded; a quotient of two constants is
+  folded (``x * (4.0 * PI / 15.0)`` multiplies by it).  ``1 / y`` is ``RCP`` alone.
 * ``sqrt(x)`` is ``RCP(RSQ(x))``, ``rsqrt(x)`` is ``RSQ(x)``, and ``RSQ`` takes the absolute
   value of its operand (ARB_vertex_program, ARB_fragment_program; Mesa's ``prog_to_nir``
   writes ``frsq(fabs(x))``): the square root of a number a hair below zero is a number, not
@@ -41,6 +42,7 @@ from cgpy.core.source import Span
 from cgpy.ir import nodes as ir
 from cgpy.ir.types import MatrixType, ScalarKind, ScalarType, Type, VectorType
 from cgpy.ir.walk import walk
+from cgpy.sema.constant import fold
 from cgpy.stdlib.table import find_overload
 
 #: the arithmetics a compile may ask for, the default first
@@ -108,6 +110,8 @@ class _Lowering:
     def rewrite(self, e: ir.Expr) -> ir.Expr:
         """``e`` (its children already rewritten) as the profile computes it."""
         if isinstance(e, ir.Binary) and e.op is ir.BinaryOp.DIV and _floating(e.type):
+            if fold(e.left) is not None and fold(e.right) is not None:
+                return e  # cgc folds a constant quotient when it compiles (4.0 * PI / 15.0)
             if _is_one(e.left):
                 if isinstance(e.right, ir.IntrinsicCall) and e.right.name == "rsqrt":
                     # RCP(RSQ(x)): pow(x, 0.5) as cgc lowers it; Mesa folds it into sqrt

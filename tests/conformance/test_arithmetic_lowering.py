@@ -108,6 +108,15 @@ def test_a_division_by_an_integer_is_by_its_float(divisor: str) -> None:
     assert got.tolist() == [0.5, 0.25, 0.5, 0.25]
 
 
+def test_a_quotient_of_constants_is_left_to_fold() -> None:
+    """cgc folds ``4.0 * PI / 15.0`` when it compiles: a division, not ``* RCP`` (ntsc's
+    chroma frequency moved a level with it)."""
+    src = """#define PI 3.14159265
+    float4 main(uniform float x) : COLOR { return x * (4.0 * PI / 15.0); }"""
+    divs = divisions(src, "arbfp1")
+    assert divs and not any(is_one(d.left) for d in divs)
+
+
 def test_integer_division_is_left_alone() -> None:
     src = "float4 main(uniform int a, uniform int b) : COLOR { return a / b; }"
     (div,) = divisions(src, "arbfp1")
