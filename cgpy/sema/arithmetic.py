@@ -93,7 +93,7 @@ class _Lowering:
         if hit is not None and hit[0] is n:
             return hit[1]
         if dc.is_dataclass(n):
-            for f in dc.fields(n):  # type: ignore[arg-type]
+            for f in dc.fields(n):
                 if f.name in _SKIP:
                     continue
                 value = getattr(n, f.name)
