@@ -47,12 +47,16 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 DOC = ROOT / "docs" / "retroarch.md"
 START, END = "<!-- shader-sweep:start -->", "<!-- shader-sweep:end -->"
+JUDGE_START, JUDGE_END = "<!-- shader-judge:start -->", "<!-- shader-judge:end -->"
 PRESET_START, PRESET_END = "<!-- preset-sweep:start -->", "<!-- preset-sweep:end -->"
 DEFAULT_CORPUS = Path.home() / ".cache" / "cgpy" / "common-shaders"
 N_FRAMES = 2
 #: wall seconds one shader may take on both backends together (the VM is shared: generous)
 TIME_LIMIT = 300.0
 BACKENDS = ("gpu", "numpy")
+#: the viewports the pictures are judged at, times the shader's own: 1 (``cgpy run
+#: SHADER.cg``'s default) and 2 (``--scale 2``; RetroArch draws a bare shader to the viewport)
+SCALES = (1, 2)
 
 
 def _module(name: str, path: Path) -> Any:
@@ -86,6 +90,11 @@ class Result:
     seconds: float = 0.0
     #: per backend: "ok", "black", "error CODE", "internal NAME"
     backends: dict[str, str] | None = None
+    #: against the Cg runtime: match | differ | unjudged ("" where a backend did not draw, or
+    #: the sweep ran without the judge)
+    pixels: str = ""
+    #: the figures behind ``pixels`` (``_pixels``)
+    figures: dict[str, str] | None = None
 
 
 def shaders(corpus: Path, cache_path: Path | None = None) -> tuple[list[str], list[str]]:
@@ -113,17 +122,18 @@ def frames(n: int = N_FRAMES) -> list[np.ndarray]:
     return list(preset_sweep().sprite_frames(n))
 
 
-def _draw(path: Path, backend: str, pictures: list[np.ndarray]) -> tuple[np.ndarray, Any]:
-    """The chain runner's last picture (top row first) and its last pass's runner."""
-    from cgpy.runtime.chain.plan import natural_viewport
+def _draw(path: Path, backend: str, pictures: list[np.ndarray],
+          scale: int = 1) -> tuple[np.ndarray, Any]:  # fmt: skip
+    """The chain runner's last picture (top row first) and, on the NumPy backend, its last
+    pass's float colour; to the shader's own viewport times ``scale``."""
     from cgpy.runtime.chain.runner import ChainRunner
     from cgpy.runtime.chain.spec import ChainSpec
 
     chain = ChainSpec.single(str(path))
     h, w = pictures[0].shape[:2]
     texture = preset_sweep().retroarch_texture_size((w, h))
-    viewport = natural_viewport(chain, (w, h))
-    runner = ChainRunner(chain, (w, h), viewport, backend=backend, texture_size=texture)
+    runner = ChainRunner(chain, (w, h), _viewport(chain, (w, h), scale), backend=backend,
+                         texture_size=texture)  # fmt: skip
     try:
         bottom_up = [np.ascontiguousarray(f[::-1]) for f in pictures]
         last = None
@@ -139,25 +149,35 @@ def _draw(path: Path, backend: str, pictures: list[np.ndarray]) -> tuple[np.ndar
         runner.release()
 
 
-def _judge_draws(path: Path, pictures: list[np.ndarray]) -> bool | None:
-    """Whether NVIDIA's Cg runtime, as RetroArch drives it, draws anything but black; None when
-    it cannot tell (no runtime here, or the runtime rejects the shader)."""
+def _viewport(chain: Any, frame: tuple[int, int], scale: int) -> tuple[int, int]:
+    """The shader's own viewport (``cgpy run``'s default: the frame's size for a bare shader),
+    ``scale`` times over, as ``--scale`` gives it."""
+    from cgpy.runtime.chain.plan import natural_viewport
+
+    w, h = natural_viewport(chain, frame)
+    return w * scale, h * scale
+
+
+def _judge(path: Path, pictures: list[np.ndarray], scale: int = 1) -> tuple[Any, str]:
+    """NVIDIA's Cg runtime's last picture of the shader drawn as RetroArch's last pass (into
+    the window, at the viewport ``_draw`` draws to), and "" ; or None and why it has none (no
+    runtime here, or the runtime rejects the shader: E3700 with cgc's complaint)."""
     from cgpy.core.diagnostics import CgError
     from cgpy.oracle.cg_chain import CgChainOracle, unavailable_reason
-    from cgpy.runtime.chain.plan import natural_viewport
     from cgpy.runtime.chain.spec import ChainSpec
 
-    if unavailable_reason() is not None:
-        return None
+    why = unavailable_reason()
+    if why is not None:
+        return None, f"no judge: {why}"
     chain = ChainSpec.single(str(path))
     h, w = pictures[0].shape[:2]
     texture = preset_sweep().retroarch_texture_size((w, h))
     try:
         run = CgChainOracle(chain).render(pictures, texture_size=texture,
-                                          output_size=natural_viewport(chain, (w, h)))  # fmt: skip
-    except CgError:
-        return None
-    return bool(run.frames[-1][..., :3].max() > 0)
+                                          output_size=_viewport(chain, (w, h), scale))  # fmt: skip
+    except CgError as e:
+        return None, preset_sweep().rejection(e)
+    return run.frames[-1], ""
 
 
 def _judge_nonfinite(path: Path, pictures: list[np.ndarray]) -> int | None:
@@ -207,8 +227,9 @@ def _share_compiles() -> None:
     runner_module.compile_pass = compile_pass  # type: ignore[assignment]
 
 
-def check_one(corpus: Path, rel: str) -> Result:
-    """One shader on both backends (in this process)."""
+def check_one(corpus: Path, rel: str, judge: bool = True) -> Result:
+    """One shader on both backends (in this process); with ``judge``, their pictures compared
+    with the Cg runtime's at every viewport of ``SCALES``."""
     from cgpy.core.diagnostics import CgError
 
     _share_compiles()
@@ -219,6 +240,7 @@ def check_one(corpus: Path, rel: str) -> Result:
     per: dict[str, str] = {}
     problems: list[tuple[str, str]] = []
     black: list[str] = []
+    drawn: dict[str, np.ndarray] = {}  # the backends that drew, their pictures at scale 1
     for backend in BACKENDS:
         try:
             image, color = _draw(path, backend, pictures)
@@ -234,6 +256,7 @@ def check_one(corpus: Path, rel: str) -> Result:
             problems.append(("internal", f"{backend}: {type(e).__name__}: {str(e)[:200]} "
                              f"({Path(tb.filename).name}:{tb.lineno})"))  # fmt: skip
             continue
+        drawn[backend] = image
         if color is not None and not np.isfinite(color).all():
             bad = int((~np.isfinite(color)).any(axis=-1).sum())
             theirs = _judge_nonfinite(path, pictures)
@@ -242,32 +265,67 @@ def check_one(corpus: Path, rel: str) -> Result:
                 per[backend] = f"ok ({what}; the Cg runtime: {theirs})"
                 continue
             per[backend] = "nan"
-            judge = "the Cg runtime: none" if theirs == 0 else "unjudged"
-            problems.append(("nan", f"{backend}: {what} ({judge})"))
+            judge_says = "the Cg runtime: none" if theirs == 0 else "unjudged"
+            problems.append(("nan", f"{backend}: {what} ({judge_says})"))
             continue
         if image[..., :3].max() == 0:
             black.append(backend)
             per[backend] = "black"
             continue
         per[backend] = "ok"
+    theirs_1x, why = _judge(path, pictures) if drawn and judge else (None, "")
     if black and not problems:
-        draws = _judge_draws(path, pictures)
-        if draws:
+        if theirs_1x is not None and theirs_1x[..., :3].max() > 0:
             problems.append(("black", f"{', '.join(black)}: all black where the Cg runtime "
                              "draws"))  # fmt: skip
-        elif draws is None:
+        elif theirs_1x is None:
             per = {b: (v + " (unjudged)" if v == "black" else v) for b, v in per.items()}
+    pixels, figures = "", None
+    if drawn and judge:
+        pixels, figures = _pixels(path, pictures, drawn, theirs_1x, why)
     seconds = time.perf_counter() - t0
     if not problems:
-        return Result(rel, "ok", "", seconds, per)
+        return Result(rel, "ok", "", seconds, per, pixels, figures)
     order = ("internal", "error", "nan", "black")
     kind = min((k for k, _ in problems), key=order.index)
-    return Result(rel, kind, "; ".join(d for _, d in problems), seconds, per)
+    return Result(rel, kind, "; ".join(d for _, d in problems), seconds, per, pixels, figures)
 
 
-def _child(corpus: Path, rel: str, conn: Any) -> None:
+def _pixels(path: Path, pictures: list[np.ndarray], drawn: dict[str, np.ndarray],
+            theirs_1x: Any, why: str) -> tuple[str, dict[str, str]]:  # fmt: skip
+    """The pixel verdict (``match``, ``differ``, ``unjudged``) and the figures behind it: each
+    backend that drew against the Cg runtime at every scale of ``SCALES`` ("x% ≤2, max d", as
+    the preset sweep compares; key "gpu", "numpy", "gpu 2x", ...), or why there is no judge
+    (key "judge").  Where a backend did not draw (the row's error says why) the verdict is ""
+    and the figures are those of the other."""
+    ps = preset_sweep()
+    if theirs_1x is None:
+        return "unjudged", {"judge": why}
+    figures: dict[str, str] = {}
+    for scale in SCALES:
+        theirs, why = (theirs_1x, "") if scale == 1 else _judge(path, pictures, scale)
+        suffix = "" if scale == 1 else f" {scale}x"
+        if theirs is None:  # drawn at 1x but not at this size: say so, as a difference
+            figures["judge" + suffix] = why
+            continue
+        for backend in BACKENDS:
+            if backend not in drawn:
+                continue
+            try:
+                image = drawn[backend] if scale == 1 else _draw(path, backend, pictures, scale)[0]
+            except Exception as e:  # noqa: BLE001 - drew at 1x: anything here is a row too
+                figures[backend + suffix] = f"{type(e).__name__}: {str(e)[:100]}"
+                continue
+            figures[backend + suffix] = ps.figure(image, theirs)
+    if len(drawn) < len(BACKENDS):
+        return "", figures
+    ok = all(ps.figure_matches(f) for f in figures.values())
+    return ("match" if ok else "differ"), figures
+
+
+def _child(corpus: Path, rel: str, conn: Any, judge: bool = True) -> None:
     try:
-        conn.send(asdict(check_one(corpus, rel)))
+        conn.send(asdict(check_one(corpus, rel, judge)))
     except BaseException as e:  # noqa: BLE001 - whatever happens comes back as a row
         conn.send(asdict(Result(rel, "internal", f"{type(e).__name__}: {e}"[:300])))
     finally:
@@ -287,11 +345,12 @@ def _context() -> Any:
     return ctx
 
 
-def check_isolated(corpus: Path, rel: str, limit: float = TIME_LIMIT) -> Result:
+def check_isolated(corpus: Path, rel: str, limit: float = TIME_LIMIT,
+                   judge: bool = True) -> Result:  # fmt: skip
     """``check_one`` in a child process, killed after ``limit`` seconds."""
     ctx = _context()
     parent, child = ctx.Pipe(duplex=False)
-    proc = ctx.Process(target=_child, args=(corpus, rel, child), daemon=True)
+    proc = ctx.Process(target=_child, args=(corpus, rel, child, judge), daemon=True)
     t0 = time.perf_counter()
     proc.start()
     child.close()
@@ -314,15 +373,17 @@ def check_isolated(corpus: Path, rel: str, limit: float = TIME_LIMIT) -> Result:
 
 
 def sweep(corpus: Path, rels: list[str], workers: int = 1, progress: bool = False,
-          limit: float = TIME_LIMIT) -> list[Result]:  # fmt: skip
+          limit: float = TIME_LIMIT, judge: bool = True) -> list[Result]:  # fmt: skip
     from concurrent.futures import ThreadPoolExecutor
 
     out: list[Result] = []
     with ThreadPoolExecutor(max(1, workers)) as pool:
-        for r in pool.map(lambda rel: check_isolated(corpus, rel, limit), rels):
+        for r in pool.map(lambda rel: check_isolated(corpus, rel, limit, judge), rels):
             out.append(r)
             if progress:
-                print(f"{r.seconds:6.1f} s {r.verdict:8s} {r.shader} {r.detail}", flush=True)
+                figures = "; ".join(f"{k}: {v}" for k, v in (r.figures or {}).items())
+                print(f"{r.seconds:6.1f} s {r.verdict:8s} {r.pixels or '-':8s} {r.shader} "
+                      f"{r.detail} {figures}", flush=True)  # fmt: skip
     return out
 
 
@@ -478,6 +539,88 @@ def summary(results: list[Result], rejected: int) -> str:
     return "\n".join(lines)
 
 
+#: why cgpy's picture of a shader differs from the Cg runtime's, by cause: the shaders below
+#: name one of these (docs/retroarch.md, "What the judge found")
+CAUSES: dict[str, str] = {
+    "arbfp1 division": "cgc's arbfp1 and arbvp1 (the Cg runtime's profiles on Mesa) compute "
+    "`x / y` as `x * RCP(y)` and `sqrt` through `RSQ`, cgpy as GLSL does (the division); a tap "
+    "or a comparison on an edge falls the other way (the \"rcp\" work: an arithmetic lowering "
+    "of the chain runner)",
+}
+
+#: the shaders whose pictures are known to differ from the judge's (at either scale), and the
+#: cause (a key of ``CAUSES``); tests/test_retroarch_shader_sweep.py fails when one listed
+#: matches, or one not listed differs
+PIXEL_DIFFERENCES: dict[str, str] = {
+    "windowed/shaders/lanczos12.cg": "arbfp1 division",
+}
+
+
+def _scale_keys(scale: int) -> tuple[str, ...]:
+    suffix = "" if scale == 1 else f" {scale}x"
+    return tuple(b + suffix for b in BACKENDS)
+
+
+def matches_at(r: Result, scale: int) -> bool:
+    """Both backends drew the shader and match the judge at this scale of ``SCALES``."""
+    figures = r.figures or {}
+    return r.pixels in ("match", "differ") and all(
+        k in figures and preset_sweep().figure_matches(figures[k]) for k in _scale_keys(scale)
+    )
+
+
+def judge_summary(results: list[Result]) -> str:
+    """The pixel comparison's counts and its rows that differ (docs/retroarch.md, between the
+    ``shader-judge`` markers)."""
+    ps = preset_sweep()
+    h, w = frames(1)[0].shape[:2]
+    judged = [r for r in results if r.pixels in ("match", "differ")]
+    unjudged = [r for r in results if r.pixels == "unjudged"]
+    undrawn = [r for r in results if not r.pixels]
+    sizes = " and ".join(f"{w * k}x{h * k}" for k in SCALES)
+    lines = [
+        f"Of the {len(results)} shaders of the sweep, cgpy draws {len(results) - len(undrawn)} "
+        f"on both backends (the {len(undrawn)} others are the errors above); the Cg "
+        f"runtime, driven as RetroArch drives a bare shader (the last pass, into the window), "
+        f"rejects {len(unjudged)} of those on this machine (arbvp1/arbfp1 on Mesa) and draws "
+        f"{len(judged)}. Each is compared at {sizes} (the shader's own viewport, and twice it "
+        f"as `--scale 2` gives it), as the preset sweep compares (a match: "
+        f"{ps.MATCH_SHARE:.0f}% of the pixels within 2 levels, on both backends):",
+        "",
+        "| viewport | both backends match | GPU matches | NumPy matches |",
+        "|---|---:|---:|---:|",
+    ]
+    for k in SCALES:
+        gpu, cpu = _scale_keys(k)
+
+        def ok(r: Result, key: str) -> bool:
+            f = (r.figures or {}).get(key)
+            return f is not None and ps.figure_matches(f)
+
+        lines.append(f"| {w * k}x{h * k} | {sum(matches_at(r, k) for r in judged)} | "
+                     f"{sum(ok(r, gpu) for r in judged)} | {sum(ok(r, cpu) for r in judged)} |")
+    both = sum(r.pixels == "match" for r in judged)
+    lines += ["", f"At both viewports, on both backends: {both} of {len(judged)}."]
+    differ = [r for r in judged if r.pixels == "differ"]
+    if differ:
+        keys = [k for s in SCALES for k in _scale_keys(s)]
+        lines += ["", "| shader | cause | " + " | ".join(keys) + " |",
+                  "|---|---|" + "---|" * len(keys)]  # fmt: skip
+        for r in sorted(differ, key=lambda r: (PIXEL_DIFFERENCES.get(r.shader, "~"), r.shader)):
+            cells = [(r.figures or {}).get(k, (r.backends or {}).get(k, "—")) for k in keys]
+            cells = [c.replace("|", "\\|") for c in cells]
+            cause = PIXEL_DIFFERENCES.get(r.shader, "not traced")
+            lines.append(f"| `{r.shader}` | {cause} | " + " | ".join(cells) + " |")
+        named = Counter(PIXEL_DIFFERENCES.get(r.shader, "not traced") for r in differ)
+        lines += [""] + [f"- **{c}** ({n}): {CAUSES.get(c, 'not looked into yet')}"
+                         for c, n in named.most_common()]  # fmt: skip
+    if unjudged:
+        why = Counter(re.sub(r"\s+", " ", (r.figures or {}).get("judge", "?")) for r in unjudged)
+        lines += ["", "| the Cg runtime does not draw it | shaders |", "|---|---:|"]
+        lines += [f"| {k.replace('|', '/')} | {n} |" for k, n in why.most_common()]
+    return "\n".join(lines)
+
+
 def write_doc(text: str, start: str = START, end: str = END) -> None:
     doc = DOC.read_text()
     block = f"{start}\n{text}\n{end}"
@@ -499,6 +642,10 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--no-docs", action="store_true", help="print the summary only")
     ap.add_argument("--presets", action="store_true",
                     help="load every preset and compile its passes instead")
+    ap.add_argument("--no-judge", action="store_true",
+                    help="only whether each shader runs: no pixels against the Cg runtime")
+    ap.add_argument("--from-json", type=Path,
+                    help="write the docs from a --json of an earlier run instead of running")
     ap.add_argument("--known", type=Path,
                     help="with --presets: a --json of the shader sweep, whose passing shaders "
                     "need no compiling again")  # fmt: skip
@@ -522,17 +669,25 @@ def main(argv: list[str] | None = None) -> int:
         return 0
     accepted, others = shaders(args.corpus)
     rels = [r for r in accepted if not args.match or any(re.search(m, r) for m in args.match)]
-    t0 = time.perf_counter()
-    results = sweep(args.corpus, rels, args.workers, progress=True, limit=args.limit)
-    print(f"{len(results)} shaders in {time.perf_counter() - t0:.0f} s: "
-          f"{dict(Counter(r.verdict for r in results))}")  # fmt: skip
+    if args.from_json:
+        results = [Result(**r) for r in json.loads(args.from_json.read_text())]
+    else:
+        t0 = time.perf_counter()
+        results = sweep(args.corpus, rels, args.workers, progress=True, limit=args.limit,
+                        judge=not args.no_judge)  # fmt: skip
+        print(f"{len(results)} shaders in {time.perf_counter() - t0:.0f} s: "
+              f"{dict(Counter(r.verdict for r in results))}, pixels: "
+              f"{dict(Counter(r.pixels for r in results))}")  # fmt: skip
     if args.json:
         args.json.write_text(json.dumps([asdict(r) for r in results], indent=1))
     text = summary(results, len(others))
+    judged = None if args.no_judge else judge_summary(results)
     if args.no_docs or args.match:
-        print(text)
+        print(text if judged is None else f"{text}\n\n{judged}")
     else:
         write_doc(text)
+        if judged is not None:
+            write_doc(judged, JUDGE_START, JUDGE_END)
     return 0
 
 

@@ -18,6 +18,7 @@ import sys
 import time
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -173,9 +174,7 @@ def sweep_one(corpus: Path, name: str, frames: list[np.ndarray]) -> Row:
     try:
         run = CgChainOracle(chain).render(frames, texture_size=texture, output_size=viewport)
     except CgError as e:
-        d = e.diagnostics[0]
-        why = next((n for n in d.notes if "error C" in n), d.message)
-        row.verdict = f"{d.code}: {why.split(': ', 1)[-1][:90]}"
+        row.verdict = rejection(e)
     else:
         row.image = run.frames[-1]
         row.verdict = "drawn"
@@ -183,6 +182,14 @@ def sweep_one(corpus: Path, name: str, frames: list[np.ndarray]) -> Row:
     row.cgpy_images = {}
     row.cgpy = compare_with_cgpy(chain, frames, row.image, texture, viewport, row.cgpy_images)
     return row
+
+
+def rejection(e: Any) -> str:
+    """Why the Cg runtime did not draw a chain (a CgError of the oracle): its code and cgc's
+    first complaint, as the table shows it."""
+    d = e.diagnostics[0]
+    why = next((n for n in d.notes if "error C" in n), d.message)
+    return f"{d.code}: {why.split(': ', 1)[-1][:90]}"
 
 
 def compare_with_cgpy(chain, frames, oracle_image, texture, viewport,  # noqa: ANN001
@@ -196,7 +203,6 @@ def compare_with_cgpy(chain, frames, oracle_image, texture, viewport,  # noqa: A
         return None
     from cgpy.cli.conform_chain import run_cgpy_chain
     from cgpy.core.diagnostics import CgError
-    from cgpy.tools.compare import compare
 
     out: dict[str, str] = {}
     for backend in ("gpu", "numpy"):
@@ -212,15 +218,31 @@ def compare_with_cgpy(chain, frames, oracle_image, texture, viewport,  # noqa: A
         if oracle_image is None:
             out[backend] = "ran"
             continue
-        m = compare(image, oracle_image)
-        out[backend] = f"{100 * (1 - m.share_over(2)):.1f}% ≤2, max {m.max_delta}"
+        out[backend] = figure(image, oracle_image)
     return out
+
+
+#: the criterion of a match: this share of the pixels within 2 levels of the judge's
+MATCH_SHARE = 99.0
+
+
+def figure(image: np.ndarray, judge: np.ndarray) -> str:
+    """How close cgpy's picture is to the judge's: "x% ≤2, max d" (the share of pixels within 2
+    levels on every channel, and the largest difference)."""
+    from cgpy.tools.compare import compare
+
+    m = compare(image, judge)
+    return f"{100 * (1 - m.share_over(2)):.1f}% ≤2, max {m.max_delta}"
+
+
+def figure_matches(text: str) -> bool:
+    """Whether a ``figure`` is a match (``MATCH_SHARE`` % of the pixels within 2 levels)."""
+    return "≤2" in text and float(text.split("%")[0]) >= MATCH_SHARE
 
 
 def _matches(r: Row) -> bool:
     figures = list((r.cgpy or {}).values())
-    return len(figures) == 2 and all("≤2" in f and float(f.split("%")[0]) >= 99.0
-                                     for f in figures)  # fmt: skip
+    return len(figures) == 2 and all(figure_matches(f) for f in figures)
 
 
 def table(rows: list[Row]) -> str:
