@@ -216,11 +216,14 @@ def _share_compiles() -> None:
         return
     memo: dict[tuple, Any] = {}
 
-    def compile_pass(spec: Any, defines: dict[str, str], include_dirs: Any = None,
-                     number: int = 0) -> Any:  # fmt: skip
-        key = (spec, tuple(sorted(defines.items())), tuple(include_dirs or ()), number)
+    def compile_pass(spec: Any, defines: dict[str, str], *rest: Any, **options: Any) -> Any:
+        # ``rest``: the include folders, the pass's number and whatever else compile_pass
+        # takes, all hashable but the folders
+        key = (spec, tuple(sorted(defines.items())),
+               tuple(tuple(r) if isinstance(r, list) else r for r in rest),
+               tuple(sorted(options.items())))  # fmt: skip
         if key not in memo:
-            memo[key] = original(spec, defines, include_dirs, number)
+            memo[key] = original(spec, defines, *rest, **options)
         return memo[key]
 
     compile_pass.shared = True  # type: ignore[attr-defined]

@@ -11,6 +11,8 @@ their per-node dispatch and use these helpers for the generic parts.
                              branches, a ``for``'s init and body, a loop's body)
 ``expressions(stmt)``        the expressions directly in ``stmt`` (not in nested statements)
 ``referenced_variables``, ``called_functions``  what a tree reads and calls
+``sampler_lookup_order(entry)``  the samplers an entry's texture lookups read, in the order it
+                             makes them (cgc's assembly profiles give out texture units so)
 """
 
 from __future__ import annotations
@@ -19,6 +21,7 @@ from collections.abc import Iterator
 
 from cgpy.core import dataclass as dc
 from cgpy.ir import nodes as ir
+from cgpy.ir.types import SamplerType
 
 #: fields that never hold a child node (types, spans, variables, callees, overload records)
 _SKIP = {"type", "span", "var", "function", "overload"}
@@ -75,3 +78,64 @@ def referenced_variables(node: ir.Expr | ir.Stmt) -> set[ir.Variable]:
 
 def called_functions(node: ir.Expr | ir.Stmt) -> list[ir.Function]:
     return [n.function for n in walk(node) if isinstance(n, ir.Call)]
+
+
+def _sampler_path(
+    expr: ir.Expr, env: dict[ir.Variable, tuple[ir.Variable, tuple[ir.Access, ...]] | None]
+) -> tuple[ir.Variable, tuple[ir.Access, ...]] | None:
+    """(root, path) of a sampler expression that names one uniform leaf (``IN.texture``,
+    ``maps[1]``, a called function's sampler parameter as its caller passed it); None for
+    anything else (an index not constant)."""
+    if isinstance(expr, ir.VarRef):
+        return env[expr.var] if expr.var in env else (expr.var, ())
+    if isinstance(expr, ir.Member):
+        base = _sampler_path(expr.base, env)
+        return None if base is None else (base[0], (*base[1], ir.Access(member=expr.field)))
+    if isinstance(expr, ir.Index) and isinstance(expr.index, ir.Constant):
+        base = _sampler_path(expr.base, env)
+        index = int(expr.index.value)
+        return None if base is None else (base[0], (*base[1], ir.Access(index=index)))
+    return None
+
+
+def sampler_lookup_order(entry: ir.Function) -> list[tuple[ir.Variable, tuple[ir.Access, ...]]]:
+    """The samplers the entry's standard-library calls read (texture lookups and queries), each
+    once, in the order the program makes those calls: operands before the call that takes
+    them, a called function's body at its call (its sampler parameters as the caller's
+    samplers), statements in order, a loop's body before its step.  cgc's assembly profiles
+    give texture units in this order (``uniform sampler2D a, b`` read ``tex2D(b, ...)``
+    first: b is unit 0), after the samplers written with a ``TEXUNITn`` of their own; what
+    no call reaches gets none.  A lookup whose value is then unused still counts here (cgc
+    drops it first)."""
+    order: list[tuple[ir.Variable, tuple[ir.Access, ...]]] = []
+    seen: set[tuple[ir.Variable, tuple[ir.Access, ...]]] = set()
+    Env = dict[ir.Variable, tuple[ir.Variable, tuple[ir.Access, ...]] | None]
+
+    def visit(node: ir.Expr | ir.Stmt, env: Env, depth: int) -> None:
+        if isinstance(node, ir.For):
+            parts: list[ir.Expr | ir.Stmt] = [*node.init]
+            parts += [node.cond] if node.cond is not None else []
+            parts += [node.body, *node.step]
+            for part in parts:
+                visit(part, env, depth)
+            return
+        for child in children(node):
+            visit(child, env, depth)
+        if isinstance(node, ir.IntrinsicCall):
+            for arg in node.args:
+                if isinstance(arg.type, SamplerType):
+                    found = _sampler_path(arg, env)
+                    if found is not None and found not in seen:
+                        seen.add(found)
+                        order.append(found)
+        elif isinstance(node, ir.Call) and node.function.body is not None and depth < 64:
+            inner: Env = {}
+            for param, arg in zip(node.function.params, node.args, strict=False):
+                if isinstance(param.var.type, SamplerType):
+                    inner[param.var] = _sampler_path(arg, env)
+            visit(node.function.body, inner, depth + 1)
+
+    if entry.body is not None:
+        visit(entry.body, {}, 0)
+    return order
+

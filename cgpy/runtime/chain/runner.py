@@ -32,6 +32,8 @@ geometry is ``cgpy.runtime.chain.plan``'s; the textures and targets ``surfaces``
 from __future__ import annotations
 
 import functools
+import itertools
+import re
 from collections.abc import Iterator, Mapping, Sequence
 from typing import Any
 
@@ -435,12 +437,39 @@ def _float_tuple(numbers: tuple[float, ...]) -> tuple[float, ...]:
     return tuple(map(float, numbers))
 
 
+def texture_units(prog: HostProgram) -> dict[Any, int] | None:
+    """The texture unit of each sampler the program reads, as cgc's assembly profiles (the Cg
+    runtime's arbfp1 here, RetroArch's Cg driver everywhere) give them out: one written
+    ``: TEXUNITn`` keeps n, the others take the lowest units still free in the order the
+    program first looks them up (``HostProgram.sampler_order``); a sampler no lookup reads
+    gets none, its ``TEXUNITn`` included.  None: no compiled IR to tell."""
+    order = prog.sampler_order
+    if order is None:
+        return None
+    units: dict[Any, int] = {}
+    for v in order:
+        m = re.fullmatch(r"TEXUNIT(\d+)", v.semantic or "")
+        if m:
+            units.setdefault(v, int(m.group(1)))
+    taken = set(units.values())
+    free = (u for u in itertools.count() if u not in taken)
+    for v in order:
+        if v not in units:
+            units[v] = next(free)
+    return units
+
+
 def unit0_sampler(samplers: Sequence[Any], named: Mapping[str, Any], prog: HostProgram) -> Any:
-    """Of a program's samplers, the one the driver's input on texture unit 0 reaches: among
-    those no name binds and the program reads, the one declared ``: TEXUNIT0``, else the first
-    (cgc gives the other units to the rest in order, after the ones written with a unit; one
-    the program never reads gets none: crt-lottes-multipass's ``s0 : TEXUNIT0`` is unread, its
-    ``PASSPREV.texture`` read through a global is on unit 0)."""
+    """Of a program's samplers, the one the driver's input on texture unit 0 reaches: the one
+    cgc puts on unit 0 (``texture_units``: crt-lottes-multipass's ``s0 : TEXUNIT0`` is unread
+    and takes no unit, its ``PASSPREV8.texture``, looked up first, is on unit 0), unless a name
+    binds it: the driver binds the pass's input on unit 0 before it sets the named textures,
+    so the named one wins.  Without IR to tell: among those no name binds and the program
+    reads, the one declared ``: TEXUNIT0``, else the first."""
+    units = texture_units(prog)
+    if units is not None:
+        on0 = next((v for v, u in units.items() if u == 0), None)
+        return None if on0 is None or on0.cg_name in named else on0
     unset = [v for v in samplers if v.cg_name not in named]
     read = prog.read_roots
     if read is not None:

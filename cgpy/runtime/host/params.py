@@ -133,6 +133,20 @@ class HostProgram:
                 read |= referenced_variables(fn.body)
         return frozenset(read)
 
+    @functools.cached_property
+    def sampler_order(self) -> list[InterfaceVar] | None:
+        """The sampler uniforms the program's texture lookups read, in the order it makes
+        them (``cgpy.ir.walk.sampler_lookup_order``: the order cgc gives them texture units
+        in); None: no compiled IR here."""
+        from cgpy.ir.walk import sampler_lookup_order
+
+        program = getattr(self.compiled, "ir", None)
+        if program is None:
+            return None
+        leaves = {(v.root, v.path): v for v in self.uniforms() if v.root is not None}
+        found = (leaves.get(key) for key in sampler_lookup_order(program.entry))
+        return [v for v in found if v is not None]
+
 
 @dataclass(frozen=True)
 class TextureSpec:
