@@ -56,6 +56,8 @@ SLICE = (
     "crt/shaders/crt-easymode-halation/threshold.cg",  # a sampler on texture unit 1
     "crt/shaders/crt-lottes-multipass/horz3.cg",  # a sampler through a global; s0 unread
     "windowed/shaders/lanczos12.cg",  # a known difference: arbfp1's division
+    # texture units in the order of the lookups: PASSPREV8, looked up first, reads the input
+    "crt/shaders/crt-lottes-multipass/crt-lottes-multipass.cg",
 )
 
 

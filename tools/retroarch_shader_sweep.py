@@ -549,6 +549,12 @@ CAUSES: dict[str, str] = {
     "`x / y` as `x * RCP(y)` and `sqrt` through `RSQ`, cgpy as GLSL does (the division); a tap "
     "or a comparison on an edge falls the other way (the \"rcp\" work: an arithmetic lowering "
     "of the chain runner)",
+    "arbvp1 flattens branches": "arbvp1 has no branches: cgc computes both arms of an `if` and "
+    "picks with `SLT` and `MAD` (cond * (a - b) + b), so an infinity or NaN in the arm not "
+    "taken makes the result NaN; GLSL (and cgpy) computes only the arm taken.  crt-royale's "
+    "`get_resized_mask_tile_size` divides by its parameters, which stay 0 in a pass run alone "
+    "(its `#pragma parameter` lines are in its first pass): the judge's vertex outputs are NaN, "
+    "cgpy's finite.  Not changed: it needs a pass run without its parameters",
 }
 
 #: the shaders whose pictures are known to differ from the judge's (at either scale), and the
@@ -556,6 +562,9 @@ CAUSES: dict[str, str] = {
 #: matches, or one not listed differs
 PIXEL_DIFFERENCES: dict[str, str] = {
     "windowed/shaders/lanczos12.cg": "arbfp1 division",
+    "crt/shaders/crt-royale/src/crt-royale-bloom-vertical.cg": "arbvp1 flattens branches",
+    "crt/shaders/crt-royale/src/crt-royale-mask-resize-horizontal.cg": "arbvp1 flattens branches",
+    "crt/shaders/crt-royale/src/crt-royale-mask-resize-vertical.cg": "arbvp1 flattens branches",
 }
 
 
