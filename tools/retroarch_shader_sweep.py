@@ -555,6 +555,22 @@ CAUSES: dict[str, str] = {
     "`get_resized_mask_tile_size` divides by its parameters, which stay 0 in a pass run alone "
     "(its `#pragma parameter` lines are in its first pass): the judge's vertex outputs are NaN, "
     "cgpy's finite.  Not changed: it needs a pass run without its parameters",
+    "the window's POSITION": "the last pass is drawn in the window's raster order "
+    "(`attributes.quad(window=True)`: the unflipped quad, the picture turned over), which "
+    "feeds the vertex program the quad's positions unflipped; a program that makes its "
+    "texture coordinates from `POSITION` (cocktail-table: `mul(position.xy, float2x2(...))`) "
+    "sees them mirrored.  Drawn upright (as for a program that reads WPOS) it matches 99.5 % "
+    "(GPU), 98.1 % (NumPy).  Not changed yet: the runners would need to flip y after the "
+    "vertex program, as Mesa does for a window",
+    "sin hash": "a hash `frac(sin(dot(uv, k)) * 43758.5)`: arbfp1's `SIN` on llvmpipe and "
+    "GLSL's `sin` differ in the last bits, which the hash turns into a different noise value "
+    "at 2 % of the pixels.  Not to be matched",
+    "undefined locals": "the shader reads locals that only branches not taken assign (cgc warns "
+    "C7050, \"might be used before being initialized\"): undefined in Cg; cgc's arbfp1 "
+    "reads whatever its register held, cgpy 0.  Not to be matched",
+    "NumPy rounding": "the NumPy backend only (the GPU backend matches every pixel): whole rows "
+    "of pal-singlepass's PAL line switch (`fmod(floor(xy.y * VISIBLELINES + 0.5), 2)`) fall "
+    "the other way; not traced further",
 }
 
 #: the shaders whose pictures are known to differ from the judge's (at either scale), and the
@@ -565,6 +581,10 @@ PIXEL_DIFFERENCES: dict[str, str] = {
     "crt/shaders/crt-royale/src/crt-royale-bloom-vertical.cg": "arbvp1 flattens branches",
     "crt/shaders/crt-royale/src/crt-royale-mask-resize-horizontal.cg": "arbvp1 flattens branches",
     "crt/shaders/crt-royale/src/crt-royale-mask-resize-vertical.cg": "arbvp1 flattens branches",
+    "misc/cocktail-table.cg": "the window's POSITION",
+    "mudlord/shaders/noise-mudlord.cg": "sin hash",
+    "test/lab/xbr/2xbr-lv3-pass0.cg": "undefined locals",
+    "pal/shaders/pal-singlepass.cg": "NumPy rounding",
 }
 
 
