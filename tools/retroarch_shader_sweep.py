@@ -568,6 +568,12 @@ CAUSES: dict[str, str] = {
     "undefined locals": "the shader reads locals that only branches not taken assign (cgc warns "
     "C7050, \"might be used before being initialized\"): undefined in Cg; cgc's arbfp1 "
     "reads whatever its register held, cgpy 0.  Not to be matched",
+    "a varying without a semantic": "xbr-lv2-small-details passes `float scale;` (no semantic) "
+    "in its vertex-to-fragment struct, whose eight TEXCOORDs are all taken: cgc's arbvp1 and "
+    "arbfp1 pack it into TEX0.z beside `texCoord` (TEX0.xy; with a TEXCOORD free it takes the "
+    "next one), and the judge reads 5 there; cgpy's fragment program reads 0, so at 2x (where "
+    "the blend weights matter) 3.6 % of the pixels differ.  Not changed yet: cgpy would need "
+    "cgc's placement of such members in both programs",
     "NumPy rounding": "the NumPy backend only (the GPU backend matches every pixel): whole rows "
     "of pal-singlepass's PAL line switch (`fmod(floor(xy.y * VISIBLELINES + 0.5), 2)`) fall "
     "the other way; not traced further",
@@ -585,6 +591,8 @@ PIXEL_DIFFERENCES: dict[str, str] = {
     "mudlord/shaders/noise-mudlord.cg": "sin hash",
     "test/lab/xbr/2xbr-lv3-pass0.cg": "undefined locals",
     "pal/shaders/pal-singlepass.cg": "NumPy rounding",
+    "xbr/shaders/xbr-lv2-small-details.cg": "a varying without a semantic",
+    "xbr/shaders/xbr-lv3-multipass/xbr-lv3-pass0.cg": "undefined locals",
 }
 
 
