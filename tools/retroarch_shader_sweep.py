@@ -646,18 +646,23 @@ def judge_summary(results: list[Result]) -> str:
         keys = [k for s in SCALES for k in _scale_keys(s)]
         lines += ["", "| shader | cause | " + " | ".join(keys) + " |",
                   "|---|---|" + "---|" * len(keys)]  # fmt: skip
-        for r in sorted(differ, key=lambda r: (PIXEL_DIFFERENCES.get(r.shader, "~"), r.shader)):
+        named = Counter(PIXEL_DIFFERENCES.get(r.shader, "not traced") for r in differ)
+
+        def group(r: Result) -> tuple[int, str, str]:  # biggest groups first
+            cause = PIXEL_DIFFERENCES.get(r.shader, "not traced")
+            return (-named[cause], cause, r.shader)
+
+        for r in sorted(differ, key=group):
             cells = [(r.figures or {}).get(k, (r.backends or {}).get(k, "—")) for k in keys]
             cells = [c.replace("|", "\\|") for c in cells]
             cause = PIXEL_DIFFERENCES.get(r.shader, "not traced")
             lines.append(f"| `{r.shader}` | {cause} | " + " | ".join(cells) + " |")
-        named = Counter(PIXEL_DIFFERENCES.get(r.shader, "not traced") for r in differ)
         lines += [""] + [f"- **{c}** ({n}): {CAUSES.get(c, 'not looked into yet')}"
                          for c, n in named.most_common()]  # fmt: skip
     if unjudged:
         why = Counter(re.sub(r"\s+", " ", (r.figures or {}).get("judge", "?")) for r in unjudged)
         lines += ["", "| the Cg runtime does not draw it | shaders |", "|---|---:|"]
-        lines += [f"| {k.replace('|', '/')} | {n} |" for k, n in why.most_common()]
+        lines += [f"| {k.replace('|', chr(92) + '|')} | {n} |" for k, n in why.most_common()]
     return "\n".join(lines)
 
 
