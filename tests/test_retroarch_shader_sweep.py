@@ -55,7 +55,8 @@ SLICE = (
     "blurs/blur3fast-vertical.cg",  # main_vertex in an included header
     "crt/shaders/crt-easymode-halation/threshold.cg",  # a sampler on texture unit 1
     "crt/shaders/crt-lottes-multipass/horz3.cg",  # a sampler through a global; s0 unread
-    "windowed/shaders/lanczos12.cg",  # a known difference: arbfp1's division
+    "windowed/shaders/lanczos12.cg",  # arbfp1's division: matched by the arithmetic lowering
+    "misc/cocktail-table.cg",  # a known difference: the window's POSITION
     # texture units in the order of the lookups: PASSPREV8, looked up first, reads the input
     "crt/shaders/crt-lottes-multipass/crt-lottes-multipass.cg",
 )

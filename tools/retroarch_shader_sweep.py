@@ -545,10 +545,6 @@ def summary(results: list[Result], rejected: int) -> str:
 #: why cgpy's picture of a shader differs from the Cg runtime's, by cause: the shaders below
 #: name one of these (docs/retroarch.md, "What the judge found")
 CAUSES: dict[str, str] = {
-    "arbfp1 division": "cgc's arbfp1 and arbvp1 (the Cg runtime's profiles on Mesa) compute "
-    "`x / y` as `x * RCP(y)` and `sqrt` through `RSQ`, cgpy as GLSL does (the division); a tap "
-    "or a comparison on an edge falls the other way (the \"rcp\" work: an arithmetic lowering "
-    "of the chain runner)",
     "arbvp1 flattens branches": "arbvp1 has no branches: cgc computes both arms of an `if` and "
     "picks with `SLT` and `MAD` (cond * (a - b) + b), so an infinity or NaN in the arm not "
     "taken makes the result NaN; GLSL (and cgpy) computes only the arm taken.  crt-royale's "
@@ -583,7 +579,6 @@ CAUSES: dict[str, str] = {
 #: cause (a key of ``CAUSES``); tests/test_retroarch_shader_sweep.py fails when one listed
 #: matches, or one not listed differs
 PIXEL_DIFFERENCES: dict[str, str] = {
-    "windowed/shaders/lanczos12.cg": "arbfp1 division",
     "crt/shaders/crt-royale/src/crt-royale-bloom-vertical.cg": "arbvp1 flattens branches",
     "crt/shaders/crt-royale/src/crt-royale-mask-resize-horizontal.cg": "arbvp1 flattens branches",
     "crt/shaders/crt-royale/src/crt-royale-mask-resize-vertical.cg": "arbvp1 flattens branches",

@@ -19,6 +19,9 @@ cgpy by default (``arithmetic="glsl"``).  The assembly profiles have neither (as
   ``SIN(x) * RCP(COS(x))``.  These read an argument twice, so they are made only where it has
   no effects and is small; elsewhere the library's function (with ``/``) stays.
 * ``exp(x)`` is ``POW(2.718282, x)``, the constant as cgc prints it.
+* the constants of a chain of products are multiplied when cgc compiles:
+  ``(x * c1) * c2``, ``(x * c1) / c2`` and ``(x / c1) * c2`` are ``x`` times one constant
+  (float32 ``c1 * c2``, ``c1 * RCP(c2)``), as in a hash's ``sin(...) * 481344.0 / 11.0``.
 
 Measured with NVIDIA's Cg runtime on Mesa llvmpipe (arbvp1/arbfp1, the judge of RetroArch's
 chains; ``tests/oracle/test_arithmetic_oracle.py``): ``RCP`` is the float32 quotient ``1 / y``
@@ -119,7 +122,10 @@ class _Lowering:
                 return e  # RCP
             if self.scalar_div and isinstance(e.type, ScalarType):
                 return e  # DIV.F
-            return ir.Binary(e.type, ir.BinaryOp.MUL, e.left, _rcp(e.right), e.span)
+            return _merge_constants(
+                ir.Binary(e.type, ir.BinaryOp.MUL, e.left, _rcp(e.right), e.span))
+        if isinstance(e, ir.Binary) and e.op is ir.BinaryOp.MUL and _floating(e.type):
+            return _merge_constants(e)
         if not isinstance(e, ir.IntrinsicCall) or not _floating(e.type):
             return e
         args, t, span = e.args, e.type, e.span
@@ -182,6 +188,25 @@ def _rcp(y: ir.Expr) -> ir.Expr:
         rcp = ir.Binary(inner.type, ir.BinaryOp.DIV, _one(inner.type, y.span), inner, y.span)
         return ir.Convert(y.type, rcp, ir.ConvertKind.SMEAR, y.implicit, y.span)
     return ir.Binary(y.type, ir.BinaryOp.DIV, _one(y.type, y.span), y, y.span)
+
+
+def _merge_constants(e: ir.Binary) -> ir.Binary:
+    """``(x * c1) * c2`` as ``x * (c1 * c2)``, either operand of either product a constant:
+    cgc multiplies the constants of a chain of products when it compiles (in float32, a
+    quotient's constant as ``c1 * RCP(c2)``): ``x * 481344.0 / 11.0`` is ``MUL x, 43758.547``
+    and ``3.0 / x / 7.0`` is ``MUL RCP(x), 0.42857146``, one rounding instead of two."""
+    for const, inner in ((e.right, e.left), (e.left, e.right)):
+        if (
+            isinstance(inner, ir.Binary)
+            and inner.op is ir.BinaryOp.MUL
+            and const.type == e.type == inner.type
+            and fold(const) is not None
+        ):
+            for c1, x in ((inner.right, inner.left), (inner.left, inner.right)):
+                if c1.type == e.type and fold(c1) is not None and fold(x) is None:
+                    product = ir.Binary(e.type, ir.BinaryOp.MUL, c1, const, e.span)
+                    return ir.Binary(e.type, ir.BinaryOp.MUL, x, product, e.span)
+    return e
 
 
 def _cheap(e: ir.Expr) -> bool:

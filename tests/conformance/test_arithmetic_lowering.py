@@ -214,3 +214,19 @@ def test_the_gpu_computes_the_lowered_arithmetic(gl_context, arithmetic: str, ex
     runner = GlFragmentRunner(gl_context, SIZE)
     compiled = cgpy.compile(VALUES.replace("EXPR", expr), stage="fragment", arithmetic=arithmetic)
     check(runner.run(compiled, {}), expr, arithmetic)
+
+
+@pytest.mark.parametrize(
+    "expr, factor",
+    [("(x * 3.1) * 7.3", F(3.1) * F(7.3)), ("3.1 * (x * 7.3)", F(7.3) * F(3.1)),
+     ("x * 481344.0 / 11.0", F(481344) * (F(1) / F(11))), ("x / 7.0 * 3.0", (F(1) / F(7)) * F(3))],
+)  # fmt: skip
+def test_the_constants_of_a_product_are_multiplied_first(expr: str, factor: np.float32) -> None:
+    """cgc's arbfp1 listing of each is ``MUL x, c`` with c the constants' float32 product
+    (22.629999, 43758.547, 0.42857146): one rounding of ``x``, not two."""
+    src = VALUES.replace("EXPR", f"{expr}, 0")
+    lanes = numpy_lanes(cgpy.compile(src, stage="fragment", arithmetic="arbfp1"))
+    x = lanes[:, 0]
+    assert (lanes[:, 2] == x * factor).all()
+    glsl = numpy_lanes(cgpy.compile(src, stage="fragment", arithmetic="glsl"))
+    assert (glsl[:, 2] != x * factor).any()  # the lanes tell the two orders apart
