@@ -87,6 +87,14 @@ class LexError(UnexpectedInput):
         self.pos_in_stream = pos
 
 
+class TooDeepError(Exception):
+    """``Parser.reduce_with`` met a rule nested past its limit (at token ``lo``)."""
+
+    def __init__(self, lo: int) -> None:
+        super().__init__(f"nested too deep at token {lo}")
+        self.lo = lo
+
+
 class ParseError(UnexpectedInput):
     """``token`` cannot follow what came before; ``expected`` names the terminals that could."""
 
@@ -166,6 +174,11 @@ class Parser:
         self._end: int = data["end"]
         self._retype = retype
         self._refine = refine
+
+    @property
+    def rules(self) -> list[Rule]:
+        """The grammar's rules, by number (a reduction's action names its rule's number)."""
+        return self._rules
 
     @property
     def _scanner(self) -> re.Pattern[str]:
@@ -275,18 +288,22 @@ class Parser:
             pos = stop
         return out
 
-    def parse(self, text: str) -> Any:
-        """The tree of ``text``; raises ``LexError`` or ``ParseError``."""
+    def prepared(self, text: str) -> list[Token]:
+        """The tokens of ``text`` as the parse reads them: refined, with ``$END`` at the end."""
         tokens = self.tokens(text)
         if self._refine is not None:
             self._refine(tokens)
         at = (tokens[-1].start_pos, tokens[-1].end_pos) if tokens else (0, 0)
         tokens.append(Token("$END", "", *at))  # where the last token is, as Lark's
+        return tokens
+
+    def parse(self, text: str) -> Any:
+        """The tree of ``text``; raises ``LexError`` or ``ParseError``."""
+        tokens = self.prepared(text)
         states = self._states
         rules = self._rules
         links = self._links
         plain = self._plain
-        chains = self._chains
         end_state = self._end
         state = self._start
         state_stack = [state]
@@ -308,16 +325,7 @@ class Parser:
                 rule = -action - 1
                 name, origin, size, keep, tail, expand1 = rules[rule]
                 if links[rule]:  # the value on the stack stays as it is
-                    below = state_stack[-2]
-                    key = (below, state, type_)
-                    after = chains.get(key)
-                    if after is None:
-                        after = states[below][origin]
-                        if type_ != "$END":  # (the end is checked after each reduction)
-                            after = self._chain(below, after, type_)
-                            chains[key] = after
-                    state = after
-                    state_stack[-1] = state
+                    state = self._after_link(state_stack, state, type_, origin)
                 else:
                     if size:
                         children = value_stack[-size:]
@@ -335,6 +343,94 @@ class Parser:
                     return value_stack[-1]
         raise AssertionError("the parse table never accepted")  # pragma: no cover
 
+    def _after_link(self, state_stack: list[int], state: int, type_: str, origin: str) -> int:
+        """The top state after a unit reduction (``_links``) ahead of ``type_``, and after the
+        ones that follow it there, remembered by (state below, state, terminal); it replaces
+        the top of ``state_stack``."""
+        below = state_stack[-2]
+        key = (below, state, type_)
+        after = self._chains.get(key)
+        if after is None:
+            after = self._states[below][origin]
+            if type_ != "$END":  # (the end is checked after each reduction)
+                after = self._chain(below, after, type_)
+                self._chains[key] = after
+        state_stack[-1] = after
+        return after
+
+    def reduce_with(
+        self,
+        tokens: list[Token],
+        actions: list[Callable[[Any, list[Any], int, int], Any]],
+        deep: list[int],
+        limit: int,
+        context: Any = None,
+    ) -> Any:
+        """Parse ``tokens`` (from ``prepared``) reducing each rule by its action instead of
+        making a tree: ``actions[rule](context, children, lo, hi)`` gets the values of the rule's
+        symbols and the range of tokens they cover (``tokens[lo:hi]``), and its result stands
+        for the rule's symbol from then on.  A unit link (``_links``) keeps its one value, as
+        ``parse`` does.  ``deep[rule]`` (0 or 1) is how much the rule adds to the nesting of
+        what it reduces; past ``limit`` levels the parse stops with ``TooDeepError``.
+        Raises ``ParseError`` where ``parse`` does."""
+        states = self._states
+        rules = self._rules
+        links = self._links
+        end_state = self._end
+        state = self._start
+        state_stack = [state]
+        value_stack: list[Any] = []
+        #: the first token of each value on the stack (a value that covers none: where the
+        #: next one starts), and the nesting of each
+        starts: list[int] = []
+        heights: list[int] = []
+        push_state = state_stack.append
+        push_value = value_stack.append
+        push_start = starts.append
+        push_height = heights.append
+        index = 0
+        for token in tokens:
+            type_ = token.type
+            while True:
+                action = states[state].get(type_)
+                if action is None:
+                    row = states[state]
+                    raise ParseError(token, {s for s in row if s.isupper()})
+                if action >= 0:
+                    push_state(action)
+                    push_value(token)
+                    push_start(index)
+                    push_height(0)
+                    state = action
+                    break
+                rule = -action - 1
+                if links[rule]:  # the value on the stack stays as it is
+                    state = self._after_link(state_stack, state, type_, rules[rule][1])
+                else:
+                    size = rules[rule][2]
+                    if size:
+                        children = value_stack[-size:]
+                        lo = starts[-size]
+                        height = max(heights[-size:]) + deep[rule]
+                        del state_stack[-size:]
+                        del value_stack[-size:]
+                        del starts[-size:]
+                        del heights[-size:]
+                    else:
+                        children = []
+                        lo = index
+                        height = deep[rule]
+                    if height > limit:
+                        raise TooDeepError(lo)
+                    push_value(actions[rule](context, children, lo, index))
+                    push_start(lo)
+                    push_height(height)
+                    state = states[state_stack[-1]][rules[rule][1]]
+                    push_state(state)
+                if state == end_state and type_ == "$END":
+                    return value_stack[-1]
+            index += 1
+        raise AssertionError("the parse table never accepted")  # pragma: no cover
 
 #: the terminals that match whole words only (each followed by ``(?![A-Za-z0-9_])``, or
 #: ``NAME`` itself): ``_fast_scanner`` lexes a word whole and ``Parser._word`` asks them, in
