@@ -43,6 +43,13 @@ class DirectBuilder(TreeBuilder):
         self.tokens = tokens
         #: for each CgFX value, the key that puts it where the tree path lists it
         self._effect_keys: list[tuple[int, int]] = []
+        # the preprocessor's piece (``PreprocessedText._origin``) each token starts at, where
+        # it starts at one (nearly always: the pieces are its output tokens); None elsewhere
+        offsets = pre._offsets
+        self._offsets = [*offsets, len(pre.text) + 1]  # (one after the last piece)
+        self._origins = pre._origins
+        at = dict(zip(offsets, range(len(offsets)), strict=True))
+        self._pieces: list[int | None] = list(map(at.get, [t.start_pos for t in tokens]))
 
     def run(self, parser: Parser) -> ast.TranslationUnit:
         """Parse the tokens into the translation unit; raises what ``reduce_with`` raises, and
@@ -59,17 +66,31 @@ class DirectBuilder(TreeBuilder):
         """The span of ``tokens[lo:hi]``, as ``_span`` gives it for a tree there."""
         if lo >= hi:
             return Span(self.pre.main_file, 1, 1)
+        i = self._pieces[lo]
+        j = self._pieces[hi - 1]
+        if i is not None and j is not None:
+            last = self.tokens[hi - 1]
+            if self._offsets[j + 1] >= last.end_pos:  # the last token is all in its piece
+                # ``span_at(start, end)``: the origin of the start, and where the end's last
+                # character comes from the same file at or after that line, the column after it
+                file, line, col = self._origins[i]
+                efile, eline, ecol = self._origins[j]
+                if efile == file and eline >= line:
+                    return Span(file, line, col, eline, ecol + len(last))
+                return Span(file, line, col)
         tokens = self.tokens
         return self.pre.span_at(tokens[lo].start_pos, tokens[hi - 1].end_pos)
 
+    def _span_of(self, tree) -> Span:
+        return self.span(*tree.meta)
+
     def tree(self, name: str, kept: list[Any], lo: int, hi: int) -> Tree:
-        """A tree the ``b_`` methods read, with the positions Lark gives it."""
-        tree = Tree(name, kept)
-        if lo < hi:
-            meta = tree.meta
-            meta.empty = False
-            meta.start_pos = meta.cstart = self.tokens[lo].start_pos
-            meta.end_pos = meta.cend = self.tokens[hi - 1].end_pos
+        """A tree the ``b_`` methods read; its ``meta`` is the range of tokens it covers
+        (``_span_of`` reads it)."""
+        tree = _new(Tree)
+        tree.data = name
+        tree.children = kept
+        tree.meta = (lo, hi)
         return tree
 
     def call(self, method: Callable[..., Any], name: str, kept: list[Any], lo: int, hi: int):
@@ -89,9 +110,27 @@ class DirectBuilder(TreeBuilder):
             raise AssertionError(f"a tree left unbuilt: {node.data}")
         return node
 
+    def _type(self, node) -> ast.TypeRef:
+        # a type name is a ``TypeRef`` already (``_type_ref``); a template is still a tree
+        for c in node.children:
+            if type(c) is ast.TypeRef:
+                return c
+            if type(c) is Tree and c.data == "template_type":
+                return super()._type(node)
+        raise AssertionError("no type")
+
+    def _declarator(self, d) -> ast.Declarator:
+        return d if type(d) is ast.Declarator else super()._declarator(d)
+
+    def _param(self, param) -> ast.ParamDecl:
+        return param if type(param) is ast.ParamDecl else super()._param(param)
+
     def _built_children(self, node, data: str) -> list:
         kind = _BUILT[data]
         return [c for c in node.children if type(c) is kind]
+
+
+_new = object.__new__
 
 
 def _first(pair: tuple[tuple[int, int], Any]) -> tuple[int, int]:
@@ -150,6 +189,12 @@ def _action(rule: tuple[str, str, int, tuple[tuple[int, bool, int], ...], int, b
         if plain:
             return _children
         return lambda b, children, lo, hi: _filter(children, keep, tail)
+    fast = _FAST.get(name)
+    if fast is not None:
+        _check_fast(rule)
+        if plain:
+            return fast
+        return lambda b, children, lo, hi: fast(b, _filter(children, keep, tail), lo, hi)
     method = getattr(DirectBuilder, f"b_{name}", None)
     if method is not None:
         if plain:
@@ -160,6 +205,206 @@ def _action(rule: tuple[str, str, int, tuple[tuple[int, bool, int], ...], int, b
     if plain:
         return lambda b, children, lo, hi: b.tree(name, children, lo, hi)
     return lambda b, children, lo, hi: b.tree(name, _filter(children, keep, tail), lo, hi)
+
+
+# The most frequent syntax nodes, made from the kept children without a tree (each as its
+# ``b_`` method in ``TreeBuilder`` makes it; the spans of the tokens they name from the range).
+
+
+def _name(b: DirectBuilder, kept: list[Any], lo: int, hi: int) -> Any:
+    return ast.Name(b.span(lo, hi), str(kept[0]))
+
+
+def _int_lit(b: DirectBuilder, kept: list[Any], lo: int, hi: int) -> Any:
+    return b._int(kept[0], b.span(lo, hi))
+
+
+def _float_lit(b: DirectBuilder, kept: list[Any], lo: int, hi: int) -> Any:
+    return b._float(kept[0], b.span(lo, hi))
+
+
+def _binary(b: DirectBuilder, kept: list[Any], lo: int, hi: int) -> Any:
+    left, op, right = kept
+    return ast.BinaryOp(b.span(lo, hi), str(op), left, right)
+
+
+def _assignment(b: DirectBuilder, kept: list[Any], lo: int, hi: int) -> Any:
+    target, op, value = kept
+    return ast.Assignment(b.span(lo, hi), str(op), target, value)
+
+
+def _unary_op(b: DirectBuilder, kept: list[Any], lo: int, hi: int) -> Any:
+    op, operand = kept
+    return ast.UnaryOp(b.span(lo, hi), str(op), operand)
+
+
+def _index(b: DirectBuilder, kept: list[Any], lo: int, hi: int) -> Any:
+    base, index = kept
+    return ast.IndexExpr(b.span(lo, hi), base, index)
+
+
+def _member(b: DirectBuilder, kept: list[Any], lo: int, hi: int) -> Any:
+    base, name = kept  # (`postfix "." NAME`: the name is the last token)
+    return ast.MemberExpr(b.span(lo, hi), base, str(name), b.span(hi - 1, hi))
+
+
+def _call(b: DirectBuilder, kept: list[Any], lo: int, hi: int) -> Any:
+    # `NAME "(" args? ")"`: the name is the first token; args, where given, is a tree
+    args = kept[1].children if len(kept) > 1 else []
+    return ast.CallExpr(b.span(lo, hi), str(kept[0]), b.span(lo, lo + 1), list(args))
+
+
+def _expr_stmt(b: DirectBuilder, kept: list[Any], lo: int, hi: int) -> Any:
+    return ast.ExprStmt(b.span(lo, hi), kept[0] if kept else None)
+
+
+def _return_stmt(b: DirectBuilder, kept: list[Any], lo: int, hi: int) -> Any:
+    return ast.ReturnStmt(b.span(lo, hi), kept[0] if kept else None)
+
+
+def _type_ref(b: DirectBuilder, kept: list[Any], lo: int, hi: int) -> Any:
+    return ast.TypeRef(b.span(lo, hi), str(kept[0]))
+
+
+def _declarator(b: DirectBuilder, kept: list[Any], lo: int, hi: int) -> Any:
+    # `NAME array_dims? semantic? annotations? (EQUAL initializer)?`; with annotations or a
+    # CgFX value (whose place in the list of values is the declaration's) the declaration's
+    # ``b_`` method builds it from the tree, as ``TreeBuilder`` does
+    dims: Any = None
+    semantic: Any = None
+    init: Any = None
+    for c in kept[1:]:
+        if type(c) is Tree:
+            data = c.data
+            if data == "array_dims":
+                dims = c
+            elif data == "initializer":
+                init = c.children[0]
+            elif data == "semantic" or data == "register_binding":
+                semantic = c
+            else:  # annotations, an effect value
+                return b.tree("declarator", kept, lo, hi)
+    return ast.Declarator(
+        b.span(lo, hi),
+        str(kept[0]),
+        [] if dims is None else b._dims_of(dims),
+        None if semantic is None else b._semantic(b.tree("declarator", kept, lo, hi)),
+        init,
+        [],
+    )
+
+
+def _param(b: DirectBuilder, kept: list[Any], lo: int, hi: int) -> Any:
+    # `qualifier* (type_spec | template_type) NAME? array_dims? semantic? (EQUAL initializer)?`;
+    # a template type or a CgFX value: the function's ``b_`` method builds it from the tree
+    qualifiers = []
+    type_ref = None
+    name = None
+    dims: Any = None
+    semantic: Any = None
+    init: Any = None
+    for c in kept:
+        kind = type(c)
+        if kind is Tree:
+            data = c.data
+            if data == "qualifier":
+                qualifiers.append(str(c.children[0]))
+            elif data == "array_dims":
+                dims = c
+            elif data == "initializer":
+                init = c.children[0]
+            elif data == "semantic" or data == "register_binding":
+                semantic = c
+            else:  # a template type, an effect value
+                return b.tree("param", kept, lo, hi)
+        elif kind is ast.TypeRef:
+            type_ref = c
+        elif kind is Token and c.type == "NAME" and name is None:
+            name = str(c)
+    if type_ref is None:
+        return b.tree("param", kept, lo, hi)
+    return ast.ParamDecl(
+        b.span(lo, hi),
+        qualifiers,
+        type_ref,
+        name,
+        [] if dims is None else b._dims_of(dims),
+        None if semantic is None else b._semantic(b.tree("param", kept, lo, hi)),
+        init,
+    )
+
+
+_DECLS = (ast.VarDecl, ast.StructDecl, ast.TypedefDecl)
+
+
+def _block(b: DirectBuilder, kept: list[Any], lo: int, hi: int) -> Any:
+    body = [ast.DeclStmt(c.span, c) if isinstance(c, _DECLS) else c for c in kept]
+    return ast.Block(b.span(lo, hi), body)
+
+
+#: the syntax nodes made without a tree, by tree name; the rules of each name must keep
+#: the children these read (``_FAST_SHAPES``, checked in ``_action``)
+_FAST: dict[str, Callable[[DirectBuilder, list[Any], int, int], Any]] = {
+    "name": _name,
+    "int_lit": _int_lit,
+    "float_lit": _float_lit,
+    "binary": _binary,
+    "assignment": _assignment,
+    "unary_op": _unary_op,
+    "index": _index,
+    "member": _member,
+    "call": _call,
+    "expr_stmt": _expr_stmt,
+    "return_stmt": _return_stmt,
+    "block": _block,
+    "builtin_type": _type_ref,
+    "named_type": _type_ref,
+    "declarator": _declarator,
+    "param": _param,
+}
+
+#: for each of ``_FAST``'s names, how many children its rules keep (None: any number), and
+#: whether the first of its tokens is its first kept child (``_call``'s name)
+_FAST_SHAPES: dict[str, tuple[int | None, ...]] = {
+    "name": (1,),
+    "int_lit": (1,),
+    "float_lit": (1,),
+    "binary": (3,),
+    "assignment": (3,),
+    "unary_op": (2,),
+    "index": (2,),
+    "member": (2,),
+    "call": (1, 2),
+    "expr_stmt": (0, 1),
+    "return_stmt": (0, 1),
+    "block": (None,),
+    "builtin_type": (1,),
+    "named_type": (1,),
+    "declarator": (None,),
+    "param": (None,),
+}
+
+
+def _check_fast(rule: tuple[str, str, int, tuple[tuple[int, bool, int], ...], int, bool]) -> None:
+    """``ValueError`` where a rule of one of ``_FAST``'s names keeps other children than its
+    function reads (the grammar changed: the function must change with it)."""
+    name, _, _, keep, tail, _ = rule
+    shapes = _FAST_SHAPES[name]
+    spliced = any(splice for _, splice, _ in keep)
+    if None in shapes:
+        return
+    if tail or any(nones for _, _, nones in keep):
+        raise ValueError(f"{name}: placeholders where none were expected: {rule}")
+    if name == "assignment":  # `unary _assign_op assign`: the operator's list is spliced
+        if [s for _, s, _ in keep] != [False, True, False]:
+            raise ValueError(f"assignment of another shape: {rule}")
+        return
+    if spliced or len(keep) not in shapes:
+        raise ValueError(f"{name} of another shape: {rule}")
+    if name == "call" and keep[0][0] != 0:
+        raise ValueError(f"a call whose name is not its first symbol: {rule}")
+    if name == "member" and keep[-1][0] != rule[2] - 1:
+        raise ValueError(f"a member whose name is not its last symbol: {rule}")
 
 
 def _children(b: DirectBuilder, children: list[Any], lo: int, hi: int) -> list[Any]:

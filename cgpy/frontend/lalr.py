@@ -170,6 +170,9 @@ class Parser:
         #: reductions (``_links``) that follow one another there: an expression's operand
         #: climbs the whole precedence chain one link at a time, the same way each time
         self._chains: dict[tuple[int, int, str], int] = {}
+        #: each rule's length and its own name (``reduce_with`` reads them by rule number)
+        self._sizes = [size for _, _, size, _, _, _ in self._rules]
+        self._origins = [origin for _, origin, _, _, _, _ in self._rules]
         self._start: int = data["start"]
         self._end: int = data["end"]
         self._retype = retype
@@ -374,20 +377,24 @@ class Parser:
         what it reduces; past ``limit`` levels the parse stops with ``TooDeepError``.
         Raises ``ParseError`` where ``parse`` does."""
         states = self._states
-        rules = self._rules
         links = self._links
+        sizes = self._sizes
+        origins = self._origins
+        chains = self._chains
         end_state = self._end
         state = self._start
         state_stack = [state]
         value_stack: list[Any] = []
-        #: the first token of each value on the stack (a value that covers none: where the
-        #: next one starts), and the nesting of each
-        starts: list[int] = []
-        heights: list[int] = []
+        # for each value on the stack, its nesting (in the bits from ``_HEIGHT`` up) and the
+        # first token it covers (below them; a value that covers none: where the next one
+        # starts): the largest mark of a rule's values has the largest nesting
+        marks: list[int] = []
         push_state = state_stack.append
         push_value = value_stack.append
-        push_start = starts.append
-        push_height = heights.append
+        push_mark = marks.append
+        low = _HEIGHT - 1
+        too_deep = (limit + 1) << _SHIFT
+        steps = [d << _SHIFT for d in deep]
         index = 0
         for token in tokens:
             type_ = token.type
@@ -399,38 +406,53 @@ class Parser:
                 if action >= 0:
                     push_state(action)
                     push_value(token)
-                    push_start(index)
-                    push_height(0)
+                    push_mark(index)
                     state = action
                     break
                 rule = -action - 1
-                if links[rule]:  # the value on the stack stays as it is
-                    state = self._after_link(state_stack, state, type_, rules[rule][1])
+                if links[rule]:  # the value on the stack stays as it is (as in ``parse``)
+                    below = state_stack[-2]
+                    after = chains.get((below, state, type_))
+                    if after is None:
+                        after = self._after_link(state_stack, state, type_, origins[rule])
+                    state_stack[-1] = state = after
                 else:
-                    size = rules[rule][2]
-                    if size:
-                        children = value_stack[-size:]
-                        lo = starts[-size]
-                        height = max(heights[-size:]) + deep[rule]
-                        del state_stack[-size:]
-                        del value_stack[-size:]
-                        del starts[-size:]
-                        del heights[-size:]
+                    size = sizes[rule]
+                    if size == 1:  # (a third of the reductions) the top is replaced
+                        mark = marks[-1] + steps[rule]
+                        if mark >= too_deep:
+                            raise TooDeepError(mark & low)
+                        marks[-1] = mark
+                        value_stack[-1] = actions[rule](
+                            context, [value_stack[-1]], mark & low, index
+                        )
+                        state_stack[-1] = state = states[state_stack[-2]][origins[rule]]
                     else:
-                        children = []
-                        lo = index
-                        height = deep[rule]
-                    if height > limit:
-                        raise TooDeepError(lo)
-                    push_value(actions[rule](context, children, lo, index))
-                    push_start(lo)
-                    push_height(height)
-                    state = states[state_stack[-1]][rules[rule][1]]
-                    push_state(state)
+                        if size:
+                            children = value_stack[-size:]
+                            mark = (max(marks[-size:]) & ~low | marks[-size] & low) + steps[rule]
+                            del state_stack[-size:]
+                            del value_stack[-size:]
+                            del marks[-size:]
+                        else:
+                            children = []
+                            mark = index + steps[rule]
+                        if mark >= too_deep:
+                            raise TooDeepError(mark & low)
+                        push_value(actions[rule](context, children, mark & low, index))
+                        push_mark(mark)
+                        state = states[state_stack[-1]][origins[rule]]
+                        push_state(state)
                 if state == end_state and type_ == "$END":
                     return value_stack[-1]
             index += 1
         raise AssertionError("the parse table never accepted")  # pragma: no cover
+
+
+#: ``Parser.reduce_with``'s marks: the nesting from this bit up, the token's index below
+_SHIFT = 40
+_HEIGHT = 1 << _SHIFT
+
 
 #: the terminals that match whole words only (each followed by ``(?![A-Za-z0-9_])``, or
 #: ``NAME`` itself): ``_fast_scanner`` lexes a word whole and ``Parser._word`` asks them, in

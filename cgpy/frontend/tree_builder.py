@@ -124,7 +124,7 @@ class TreeBuilder:
             if node.type == "FLOAT":
                 return self._float(node)
             raise AssertionError(f"unexpected token {node.type}")
-        return getattr(self, f"b_{node.data}")(node, _span(self.pre, node.meta))
+        return getattr(self, f"b_{node.data}")(node, self._span_of(node))
 
     # --------------------------------------------------------------------- helpers
 
@@ -138,6 +138,10 @@ class TreeBuilder:
         found = self._trees(node, data)
         return found[0] if found else None
 
+    def _span_of(self, tree) -> Span:
+        """Where ``tree``'s text is."""
+        return _span(self.pre, tree.meta)
+
     def _built_children(self, node, data: str) -> list:
         """The syntax nodes of ``node``'s children named ``data`` (each with a ``b_`` method)."""
         return [self.build(c) for c in self._trees(node, data)]
@@ -145,11 +149,11 @@ class TreeBuilder:
     def _type(self, node) -> ast.TypeRef:
         for c in node.children:
             if isinstance(c, Tree) and c.data in ("builtin_type", "named_type"):
-                return ast.TypeRef(_span(self.pre, c.meta), str(c.children[0]))
+                return ast.TypeRef(self._span_of(c), str(c.children[0]))
             if isinstance(c, Tree) and c.data == "template_type":
                 ints = self._tokens(c, "INT")
                 return ast.TypeRef(
-                    _span(self.pre, c.meta),
+                    self._span_of(c),
                     str(c.children[0]),
                     element=self._type(c),
                     size=self._int(ints[0]).value if ints else None,
@@ -163,8 +167,12 @@ class TreeBuilder:
         d = self._one(node, "array_dims")
         if d is None:
             return []
+        return self._dims_of(d)
+
+    def _dims_of(self, dims) -> list[ast.Expr | None]:
+        """The sizes of an ``array_dims`` tree."""
         # each ``[]`` left empty is a None (``float a[][2]``: an unsized first dimension)
-        return [None if c is None else self.build(c) for c in d.children] or [None]
+        return [None if c is None else self.build(c) for c in dims.children] or [None]
 
     def _semantic(self, node) -> ast.Semantic | None:
         s = self._one(node, "semantic")
@@ -180,13 +188,15 @@ class TreeBuilder:
                 if len(part.children) > 1:
                     p += f"[{part.children[1]}]"
                 parts.append(p)
-            return ast.Semantic(_span(self.pre, s.meta), ".".join(parts))
+            return ast.Semantic(self._span_of(s), ".".join(parts))
         r = self._one(node, "register_binding")
         if r is not None:
-            return ast.Semantic(_span(self.pre, r.meta), f"register({r.children[0]})", True)
+            return ast.Semantic(self._span_of(r), f"register({r.children[0]})", True)
         return None
 
-    def _int(self, tok) -> ast.IntLit:
+    def _int(self, tok, span: Span | None = None) -> ast.IntLit:
+        """The literal of ``tok`` (``span``: where it is, where the caller knows it)."""
+        span = span if span is not None else _tspan(self.pre, tok)
         text = str(tok).rstrip("uU")
         if text.lower().startswith("0x"):
             value = int(text, 16)
@@ -194,7 +204,7 @@ class TreeBuilder:
             # C's rule, and cgc's: a leading zero makes the constant octal (017 is 15)
             bad = next((c for c in text if c in "89"), None)
             if bad is not None:
-                raise BadLiteral(_tspan(self.pre, tok), f"invalid digit '{bad}' in octal constant")
+                raise BadLiteral(span, f"invalid digit '{bad}' in octal constant")
             value = int(text, 8) if len(text) <= _INT_DIGITS else 10**_INT_DIGITS
         elif len(text) > _INT_DIGITS:
             # Python refuses to convert more than 4,300 digits; any such number overflows
@@ -202,18 +212,19 @@ class TreeBuilder:
             value = 10**_INT_DIGITS
         else:
             value = int(text)
-        return ast.IntLit(_tspan(self.pre, tok), value, str(tok))
+        return ast.IntLit(span, value, str(tok))
 
-    def _float(self, tok) -> ast.FloatLit:
+    def _float(self, tok, span: Span | None = None) -> ast.FloatLit:
         text = str(tok)
         suffix = ""
         if text[-1] in "fFhHxX":
             suffix = text[-1].lower()
             text = text[:-1]
-        return ast.FloatLit(_tspan(self.pre, tok), float(text), str(tok), suffix)
+        span = span if span is not None else _tspan(self.pre, tok)
+        return ast.FloatLit(span, float(text), str(tok), suffix)
 
     def _init(self, node):
-        span = _span(self.pre, node.meta)
+        span = self._span_of(node)
         if node.data == "init_list":
             return ast.InitList(span, [self._init(c) for c in node.children])
         if node.data == "initializer":
@@ -255,7 +266,7 @@ class TreeBuilder:
             name = self._tokens(a, "NAME")[0]
             found.append(
                 ast.Annotation(
-                    _span(self.pre, a.meta),
+                    self._span_of(a),
                     self._type(a),
                     str(name),
                     self._init(init) if (init := self._initializer_of(a)) is not None else None,
@@ -268,7 +279,7 @@ class TreeBuilder:
         name = node.children[0]
         index = self.build(node.children[1]) if len(node.children) == 4 else None
         return ast.StateAssignment(
-            _span(self.pre, node.meta),
+            self._span_of(node),
             str(name),
             _tspan(self.pre, name),
             index,
@@ -287,7 +298,7 @@ class TreeBuilder:
     def _pass(self, node) -> ast.PassDecl:
         names = self._tokens(node, "NAME")
         return ast.PassDecl(
-            _span(self.pre, node.meta),
+            self._span_of(node),
             str(names[0]) if names else None,
             self._annotations(node),
             [self._state(s) for s in self._trees(node, "state_assignment")],
@@ -304,7 +315,7 @@ class TreeBuilder:
             for d in self._trees(m, "member_declarator"):
                 members.append(
                     ast.StructMember(
-                        _span(self.pre, d.meta),
+                        self._span_of(d),
                         t,
                         str(d.children[0]),
                         self._dims(d),
@@ -348,7 +359,7 @@ class TreeBuilder:
     def _declarator(self, d) -> ast.Declarator:
         init = self._initializer_of(d)
         return ast.Declarator(
-            _span(self.pre, d.meta),
+            self._span_of(d),
             str(d.children[0]),
             self._dims(d),
             self._semantic(d),
@@ -376,20 +387,7 @@ class TreeBuilder:
         params = []
         p = self._one(node, "params")
         if p is not None:
-            for param in p.children:
-                names = self._tokens(param, "NAME")
-                init = self._initializer_of(param)
-                params.append(
-                    ast.ParamDecl(
-                        _span(self.pre, param.meta),
-                        self._qualifiers(param),
-                        self._type(param),
-                        str(names[0]) if names else None,
-                        self._dims(param),
-                        self._semantic(param),
-                        self._init(init) if init is not None else None,
-                    )
-                )
+            params = [self._param(param) for param in p.children]
         tags = [
             ast.Name(_tspan(self.pre, t.children[0]), str(t.children[0]))
             for t in self._trees(node, "fn_tag")
@@ -406,6 +404,19 @@ class TreeBuilder:
             tags,
         )
 
+    def _param(self, param) -> ast.ParamDecl:
+        names = self._tokens(param, "NAME")
+        init = self._initializer_of(param)
+        return ast.ParamDecl(
+            self._span_of(param),
+            self._qualifiers(param),
+            self._type(param),
+            str(names[0]) if names else None,
+            self._dims(param),
+            self._semantic(param),
+            self._init(init) if init is not None else None,
+        )
+
     def b_function_decl(self, node, span):
         return self._function(node, span, None)
 
@@ -415,7 +426,7 @@ class TreeBuilder:
     # --------------------------------------------------------------------- statements
 
     def b_block(self, node, span):
-        return ast.Block(_span(self.pre, node.meta), [self._stmt(c) for c in node.children])
+        return ast.Block(self._span_of(node), [self._stmt(c) for c in node.children])
 
     def _stmt(self, node):
         built = self.build(node)
@@ -483,13 +494,13 @@ class TreeBuilder:
             kind = getattr(child, "data", None)
             if kind == "case_label":
                 labels.append(self.build(child.children[0]))
-                spans.append(_span(self.pre, child.meta))
+                spans.append(self._span_of(child))
             elif kind == "default_label":
                 labels.append(None)
-                spans.append(_span(self.pre, child.meta))
+                spans.append(self._span_of(child))
             else:
                 body.append(self._stmt(child))
-        return ast.SwitchGroup(_span(self.pre, node.meta), labels, spans, body)
+        return ast.SwitchGroup(self._span_of(node), labels, spans, body)
 
     # --------------------------------------------------------------------- expressions
 
@@ -565,7 +576,7 @@ class TreeBuilder:
         rest = sem.children[1:]
         if rest and getattr(rest[0], "type", None) == "INT":
             parts[0] += f"[{rest[0]}]"
-        semantic = ast.Semantic(_span(self.pre, sem.meta), "".join(parts))
+        semantic = ast.Semantic(self._span_of(sem), "".join(parts))
         return ast.SemanticArg(span, self.build(value), semantic)
 
     def b_array_constructor(self, node, span):
