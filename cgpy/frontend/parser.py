@@ -227,5 +227,3 @@ def expected_suffix(words: list[str]) -> str:
     if "';'" in words:
         return ": expected ';'"
     return f": expected {', '.join(words[:4])}"
-
-
