@@ -4,17 +4,18 @@
 (``frontend/tree_builder.py``) walks it again to make the AST.  Here ``Parser.reduce_with``
 calls, for each rule, an action made once per process from the rule's shape (which children
 it keeps, which it splices, whether it inlines): a rule with a ``b_`` method builds its syntax
-node from children that are syntax nodes already; a rule without one makes the small tree the
-``b_`` methods read (``semantic``, ``array_dims``, ``builtin_type``, ...), with the positions
-Lark gives it; a ``_rule`` that its parent splices is a plain list.  So there is no
-intermediate tree of the whole text and no second walk.
+node from children that are syntax nodes already (the most frequent ones, ``_FAST``, without
+a tree at all); a rule without one makes the small tree the ``b_`` methods read (``semantic``,
+``array_dims``, ``args``, ...), whose ``meta`` is the range of tokens it covers; a ``_rule``
+that its parent splices is a plain list.  So there is no tree of the whole text and no second
+walk over one.
 
 The positions are the same by construction: a tree's positions are those of the first and the
 last token its symbols cover (Lark's ``propagate_positions``), which the parse knows as the
 range of tokens each stack value covers.  What this path does not do itself it leaves to the
 tree path, which reports it as before: nesting past ``MAX_NESTING`` (the parse counts the
 levels and stops) and a literal that is an error (``BadLiteral``).  CgFX values are listed in
-the order the tree path finds them (``_effect_order``).  ``tests/test_direct_parse.py``
+the order the tree path finds them (see the note above ``_filter``).  ``tests/test_direct_parse.py``
 compares the two paths, AST (``repr``, spans included) and diagnostics, over the corpus.
 """
 
@@ -29,7 +30,7 @@ from cgpy.frontend import ast
 from cgpy.frontend.lalr import Parser, Token, Tree
 from cgpy.frontend.limits import MAX_NESTING
 from cgpy.frontend.preprocess import PreprocessedText
-from cgpy.frontend.tree_builder import TreeBuilder
+from cgpy.frontend.tree_builder import TreeBuilder, _tspan
 
 #: an action: (builder, the values of the rule's symbols, first token, end token) -> value
 Action = Callable[["DirectBuilder", list[Any], int, int], Any]
@@ -119,6 +120,45 @@ class DirectBuilder(TreeBuilder):
                 return super()._type(node)
         raise AssertionError("no type")
 
+    def _function(self, node, span, body):
+        # ``TreeBuilder._function`` in one pass over the children: `fn_tag* qualifier*
+        # type_spec NAME "(" params? ")" semantic? (block | ";")`
+        name = None
+        params: list[Any] = []
+        tags = []
+        qualifiers = []
+        type_ref = None
+        semantic = False
+        for c in node.children:
+            kind = type(c)
+            if kind is Tree:
+                data = c.data
+                if data == "params":
+                    params = [self._param(p) for p in c.children]
+                elif data == "qualifier":
+                    qualifiers.append(str(c.children[0]))
+                elif data == "fn_tag":
+                    tag = c.children[0]
+                    tags.append(ast.Name(_tspan(self.pre, tag), str(tag)))
+                else:  # a semantic, a register binding
+                    semantic = True
+            elif kind is ast.TypeRef:
+                type_ref = c
+            elif kind is Token and c.type == "NAME" and name is None:
+                name = c
+        assert name is not None and type_ref is not None
+        return ast.FunctionDecl(
+            span,
+            qualifiers,
+            type_ref,
+            str(name),
+            _tspan(self.pre, name),
+            params,
+            self._semantic(node) if semantic else None,
+            body,
+            tags,
+        )
+
     def _declarator(self, d) -> ast.Declarator:
         return d if type(d) is ast.Declarator else super()._declarator(d)
 
@@ -144,7 +184,7 @@ _BUILT: dict[str, type] = {
     "block": ast.Block,
 }
 
-# The CgFX values' order (``_effect_order``): the tree path builds the nodes children first,
+# The CgFX values' order: the tree path builds the nodes children first,
 # the last child first (its explicit stack), so it meets the values in the reverse of the
 # tree's preorder: a node that starts later first, and of nested nodes that start at the same
 # token the inner one first.  The reductions make the inner one first, so the key is (minus
@@ -363,8 +403,8 @@ _FAST: dict[str, Callable[[DirectBuilder, list[Any], int, int], Any]] = {
     "param": _param,
 }
 
-#: for each of ``_FAST``'s names, how many children its rules keep (None: any number), and
-#: whether the first of its tokens is its first kept child (``_call``'s name)
+#: for each of ``_FAST``'s names, how many children its rules keep (None: any number, the
+#: function looks at what each is)
 _FAST_SHAPES: dict[str, tuple[int | None, ...]] = {
     "name": (1,),
     "int_lit": (1,),
