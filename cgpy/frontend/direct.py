@@ -91,7 +91,7 @@ class DirectBuilder(TreeBuilder):
         tree = _new(Tree)
         tree.data = name
         tree.children = kept
-        tree.meta = (lo, hi)
+        tree.meta = (lo, hi)  # type: ignore[assignment]  # (read by ``_span_of`` only)
         return tree
 
     def call(self, method: Callable[..., Any], name: str, kept: list[Any], lo: int, hi: int):
