@@ -87,6 +87,14 @@ class LexError(UnexpectedInput):
         self.pos_in_stream = pos
 
 
+class TooDeepError(Exception):
+    """``Parser.reduce_with`` met a rule nested past its limit (at token ``lo``)."""
+
+    def __init__(self, lo: int) -> None:
+        super().__init__(f"nested too deep at token {lo}")
+        self.lo = lo
+
+
 class ParseError(UnexpectedInput):
     """``token`` cannot follow what came before; ``expected`` names the terminals that could."""
 
@@ -162,10 +170,18 @@ class Parser:
         #: reductions (``_links``) that follow one another there: an expression's operand
         #: climbs the whole precedence chain one link at a time, the same way each time
         self._chains: dict[tuple[int, int, str], int] = {}
+        #: each rule's length and its own name (``reduce_with`` reads them by rule number)
+        self._sizes = [size for _, _, size, _, _, _ in self._rules]
+        self._origins = [origin for _, origin, _, _, _, _ in self._rules]
         self._start: int = data["start"]
         self._end: int = data["end"]
         self._retype = retype
         self._refine = refine
+
+    @property
+    def rules(self) -> list[Rule]:
+        """The grammar's rules, by number (a reduction's action names its rule's number)."""
+        return self._rules
 
     @property
     def _scanner(self) -> re.Pattern[str]:
@@ -275,18 +291,22 @@ class Parser:
             pos = stop
         return out
 
-    def parse(self, text: str) -> Any:
-        """The tree of ``text``; raises ``LexError`` or ``ParseError``."""
+    def prepared(self, text: str) -> list[Token]:
+        """The tokens of ``text`` as the parse reads them: refined, with ``$END`` at the end."""
         tokens = self.tokens(text)
         if self._refine is not None:
             self._refine(tokens)
         at = (tokens[-1].start_pos, tokens[-1].end_pos) if tokens else (0, 0)
         tokens.append(Token("$END", "", *at))  # where the last token is, as Lark's
+        return tokens
+
+    def parse(self, text: str) -> Any:
+        """The tree of ``text``; raises ``LexError`` or ``ParseError``."""
+        tokens = self.prepared(text)
         states = self._states
         rules = self._rules
         links = self._links
         plain = self._plain
-        chains = self._chains
         end_state = self._end
         state = self._start
         state_stack = [state]
@@ -308,16 +328,7 @@ class Parser:
                 rule = -action - 1
                 name, origin, size, keep, tail, expand1 = rules[rule]
                 if links[rule]:  # the value on the stack stays as it is
-                    below = state_stack[-2]
-                    key = (below, state, type_)
-                    after = chains.get(key)
-                    if after is None:
-                        after = states[below][origin]
-                        if type_ != "$END":  # (the end is checked after each reduction)
-                            after = self._chain(below, after, type_)
-                            chains[key] = after
-                    state = after
-                    state_stack[-1] = state
+                    state = self._after_link(state_stack, state, type_, origin)
                 else:
                     if size:
                         children = value_stack[-size:]
@@ -334,6 +345,113 @@ class Parser:
                 if state == end_state and type_ == "$END":
                     return value_stack[-1]
         raise AssertionError("the parse table never accepted")  # pragma: no cover
+
+    def _after_link(self, state_stack: list[int], state: int, type_: str, origin: str) -> int:
+        """The top state after a unit reduction (``_links``) ahead of ``type_``, and after the
+        ones that follow it there, remembered by (state below, state, terminal); it replaces
+        the top of ``state_stack``."""
+        below = state_stack[-2]
+        key = (below, state, type_)
+        after = self._chains.get(key)
+        if after is None:
+            after = self._states[below][origin]
+            if type_ != "$END":  # (the end is checked after each reduction)
+                after = self._chain(below, after, type_)
+                self._chains[key] = after
+        state_stack[-1] = after
+        return after
+
+    def reduce_with(
+        self,
+        tokens: list[Token],
+        actions: list[Callable[[Any, list[Any], int, int], Any]],
+        deep: list[int],
+        limit: int,
+        context: Any = None,
+    ) -> Any:
+        """Parse ``tokens`` (from ``prepared``) reducing each rule by its action instead of
+        making a tree: ``actions[rule](context, children, lo, hi)`` gets the values of the rule's
+        symbols and the range of tokens they cover (``tokens[lo:hi]``), and its result stands
+        for the rule's symbol from then on.  A unit link (``_links``) keeps its one value, as
+        ``parse`` does.  ``deep[rule]`` (0 or 1) is how much the rule adds to the nesting of
+        what it reduces; past ``limit`` levels the parse stops with ``TooDeepError``.
+        Raises ``ParseError`` where ``parse`` does."""
+        states = self._states
+        links = self._links
+        sizes = self._sizes
+        origins = self._origins
+        chains = self._chains
+        end_state = self._end
+        state = self._start
+        state_stack = [state]
+        value_stack: list[Any] = []
+        # for each value on the stack, its nesting (in the bits from ``_HEIGHT`` up) and the
+        # first token it covers (below them; a value that covers none: where the next one
+        # starts): the largest mark of a rule's values has the largest nesting
+        marks: list[int] = []
+        push_state = state_stack.append
+        push_value = value_stack.append
+        push_mark = marks.append
+        low = _HEIGHT - 1
+        too_deep = (limit + 1) << _SHIFT
+        steps = [d << _SHIFT for d in deep]
+        index = 0
+        for token in tokens:
+            type_ = token.type
+            while True:
+                action = states[state].get(type_)
+                if action is None:
+                    row = states[state]
+                    raise ParseError(token, {s for s in row if s.isupper()})
+                if action >= 0:
+                    push_state(action)
+                    push_value(token)
+                    push_mark(index)
+                    state = action
+                    break
+                rule = -action - 1
+                if links[rule]:  # the value on the stack stays as it is (as in ``parse``)
+                    below = state_stack[-2]
+                    after = chains.get((below, state, type_))
+                    if after is None:
+                        after = self._after_link(state_stack, state, type_, origins[rule])
+                    state_stack[-1] = state = after
+                else:
+                    size = sizes[rule]
+                    if size == 1:  # (a third of the reductions) the top is replaced
+                        mark = marks[-1] + steps[rule]
+                        if mark >= too_deep:
+                            raise TooDeepError(mark & low)
+                        marks[-1] = mark
+                        value_stack[-1] = actions[rule](
+                            context, [value_stack[-1]], mark & low, index
+                        )
+                        state_stack[-1] = state = states[state_stack[-2]][origins[rule]]
+                    else:
+                        if size:
+                            children = value_stack[-size:]
+                            mark = (max(marks[-size:]) & ~low | marks[-size] & low) + steps[rule]
+                            del state_stack[-size:]
+                            del value_stack[-size:]
+                            del marks[-size:]
+                        else:
+                            children = []
+                            mark = index + steps[rule]
+                        if mark >= too_deep:
+                            raise TooDeepError(mark & low)
+                        push_value(actions[rule](context, children, mark & low, index))
+                        push_mark(mark)
+                        state = states[state_stack[-1]][origins[rule]]
+                        push_state(state)
+                if state == end_state and type_ == "$END":
+                    return value_stack[-1]
+            index += 1
+        raise AssertionError("the parse table never accepted")  # pragma: no cover
+
+
+#: ``Parser.reduce_with``'s marks: the nesting from this bit up, the token's index below
+_SHIFT = 40
+_HEIGHT = 1 << _SHIFT
 
 
 #: the terminals that match whole words only (each followed by ``(?![A-Za-z0-9_])``, or
