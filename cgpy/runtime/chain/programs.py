@@ -12,6 +12,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import cgpy
+from cgpy.api import ParseCache
 from cgpy.core.dataclass import dataclass, field
 from cgpy.core.diagnostics import CgError, Diagnostic, Severity
 from cgpy.runtime.chain.spec import ChainSpec, PassSpec
@@ -71,10 +72,14 @@ def compile_pass(
     include_dirs: list[str] | None = None,
     number: int = 0,
     arithmetic: str = "arbfp1",
+    parse_cache: ParseCache | None = None,
 ) -> PassPrograms:
     """The programs of one pass (``spec`` None: the stock pass-through), computing
     ``arithmetic``'s division and square root (``cgpy/sema/arithmetic.py``; RetroArch's Cg
-    driver runs the profiles ``cgGLGetLatestProfile`` gives: arbvp1/arbfp1 on Mesa)."""
+    driver runs the profiles ``cgGLGetLatestProfile`` gives: arbvp1/arbfp1 on Mesa).  Both
+    entries come from one preprocess and parse of the file (``parse_cache``, else one of the
+    pass's own)."""
+    cache = ParseCache() if parse_cache is None else parse_cache
     source: str | Path = STOCK if spec is None else spec.shader
     name = "<stock pass>" if spec is None else None
     out = []
@@ -83,7 +88,7 @@ def compile_pass(
         try:
             prog = cgpy.compile(source, entry=entry, stage=stage, defines=defines,
                                 include_dirs=include_dirs, name=name,
-                                arithmetic=arithmetic)  # fmt: skip
+                                arithmetic=arithmetic, parse_cache=cache)  # fmt: skip
         except CgError as e:
             if spec is None:
                 raise
