@@ -86,13 +86,42 @@ def to_pil(image: np.ndarray):  # -> PIL.Image.Image
     return Image.fromarray(np.ascontiguousarray(image[::-1]), "RGBA")
 
 
+def png_bytes(image: np.ndarray, *, alpha: bool = False) -> bytes:
+    """One (h, w, 4) uint8 bottom-row-first frame as the bytes of a PNG file (8-bit RGB, or RGBA
+    with ``alpha``), top row first, each row filtered with PNG's "Up" filter and deflated at
+    zlib's level 6, as Pillow's default is.  Written here, not by Pillow, so that writing a
+    frame imports no imaging library (``cgpy run``'s start-up)."""
+    import struct
+    import zlib
+
+    h, w = image.shape[:2]
+    rows = np.ascontiguousarray(image[::-1, :, : 4 if alpha else 3], dtype=np.uint8)
+    rows = rows.reshape(h, w * (4 if alpha else 3))
+    # "Up" (filter 2): each byte minus the one above it (mod 256); the first row as it is
+    filtered = np.empty((h, rows.shape[1] + 1), dtype=np.uint8)
+    filtered[:, 0] = 2
+    filtered[0, 1:] = rows[0]
+    np.subtract(rows[1:], rows[:-1], out=filtered[1:, 1:])
+
+    def chunk(kind: bytes, data: bytes) -> bytes:
+        crc = zlib.crc32(data, zlib.crc32(kind))
+        return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", crc)
+
+    colour = 6 if alpha else 2  # truecolour with alpha / truecolour
+    header = struct.pack(">IIBBBBB", w, h, 8, colour, 0, 0, 0)
+    return b"".join((
+        b"\x89PNG\r\n\x1a\n",
+        chunk(b"IHDR", header),
+        chunk(b"IDAT", zlib.compress(filtered.tobytes(), 6)),
+        chunk(b"IEND", b""),
+    ))  # fmt: skip
+
+
 def write_png(path: str | Path, image: np.ndarray, *, alpha: bool = False) -> None:
     """Write one (h, w, 4) bottom-row-first frame as a PNG, atomically.  Without ``alpha`` the
     file is RGB, as the lab's window showed the framebuffer."""
-    pil = to_pil(image)
-    if not alpha:
-        pil = pil.convert("RGB")
-    atomic_write(path, lambda f: pil.save(f, format="PNG"))
+    data = png_bytes(image, alpha=alpha)
+    atomic_write(path, lambda f: f.write(data))
 
 
 def write_gif(path: str | Path, frames: Sequence[np.ndarray], fps: float = 25.0) -> None:

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import os
 import re
+import sys
 import time
 from collections.abc import Mapping, Sequence
 from typing import Any
@@ -62,6 +63,12 @@ def create_context() -> Any:
     return _shared_context
 
 
+#: EGL's and GL's libraries by their Linux sonames (libglvnd's, Mesa's and NVIDIA's all use
+#: these), tried first: without them glcontext finds both with ``ctypes.util.find_library``,
+#: which runs ``ldconfig -p`` in a subprocess for each (~5 ms CPU, ~20 ms wall on the 2-core VM)
+_SONAMES = {"libegl": "libEGL.so.1", "libgl": "libGL.so.1"}
+
+
 def _new_context() -> Any:
     try:
         import moderngl
@@ -74,6 +81,12 @@ def _new_context() -> Any:
         ) from None
     backend = os.environ.get("CGPY_GL_BACKEND", "egl")
     reasons = []
+    if backend == "egl" and sys.platform.startswith("linux"):
+        try:
+            # moderngl's stub types each **settings value as a dict; these are strings
+            return moderngl.create_standalone_context(require=330, backend=backend, **_SONAMES)  # type: ignore[arg-type]
+        except Exception:  # not these names: glcontext's own search below says why
+            pass
     try:
         # moderngl's stub types each **settings value as a dict; backend is a string
         return moderngl.create_standalone_context(require=330, backend=backend)  # type: ignore[arg-type]
