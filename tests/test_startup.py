@@ -454,3 +454,69 @@ def test_what_other_versions_left_is_dropped(
     few.code(TEXT.replace("41", "8"))
     few.save()  # 3 texts <= 2 * 1 + 2: merged
     assert len(_fresh_cache(monkeypatch, tmp_path).read()) == 3
+
+
+SCENE = ROOT / "examples" / "lab5" / "task4_cook_torrance.toml"
+
+#: runs ``cgpy run`` in this process, counting ctypes.util.find_library's calls (each runs
+#: ``ldconfig -p`` in a subprocess), and prints the modules it imported and those calls as JSON
+_RUN_AND_LIST = """
+import json, sys
+import ctypes.util
+found = []
+_find = ctypes.util.find_library
+ctypes.util.find_library = lambda name: (found.append(name), _find(name))[1]
+before = set(sys.modules)
+from cgpy.cli.main import main
+code = main(["run", *sys.argv[1:]])
+print(json.dumps({"code": code, "modules": sorted(set(sys.modules) - before), "found": found}))
+"""
+
+
+def _run_in_fresh_process(tmp_path: Path, *args: str) -> dict[str, Any]:
+    env = {k: v for k, v in os.environ.items() if not k.startswith("CGPY_")}
+    env["CGPY_CACHE_DIR"] = str(tmp_path / "cache")
+    env["PYTHONPATH"] = os.pathsep.join(filter(None, [str(ROOT), env.get("PYTHONPATH")]))
+    proc = subprocess.run(
+        [sys.executable, "-c", _RUN_AND_LIST, *args],
+        capture_output=True,
+        text=True,
+        env=env,
+        cwd=tmp_path,
+        timeout=300,
+    )
+    assert proc.returncode == 0, proc.stderr
+    result: dict[str, Any] = json.loads(proc.stdout.splitlines()[-1])
+    return result
+
+
+def _imported(modules: list[str], package: str) -> list[str]:
+    return [m for m in modules if m == package or m.startswith(package + ".")]
+
+
+def test_cgpy_run_writes_its_png_without_pillow(tmp_path: Path) -> None:
+    # the NumPy backend, so that this runs without OpenGL; a small picture, the same path
+    out = tmp_path / "cpu.png"
+    ran = _run_in_fresh_process(tmp_path, str(SCENE), "--backend", "numpy", "--size", "48x32",
+                                "-o", str(out))  # fmt: skip
+    assert ran["code"] == 0
+    assert _imported(ran["modules"], "PIL") == []
+    assert "cgpy.runtime.assets.images" in ran["modules"]  # the check itself sees imports
+    assert out.read_bytes().startswith(b"\x89PNG\r\n\x1a\n")
+
+
+def test_cgpy_run_on_the_gpu_neither_imports_pillow_nor_searches_for_egl(
+    tmp_path: Path, gl_context: Any
+) -> None:
+    # gl_context: skips where no headless OpenGL context can be made
+    out = tmp_path / "gpu.png"
+    ran = _run_in_fresh_process(tmp_path, str(SCENE), "--backend", "gpu", "--size", "64x64",
+                                "-o", str(out))  # fmt: skip
+    assert ran["code"] == 0
+    assert "moderngl" in ran["modules"]
+    assert _imported(ran["modules"], "PIL") == []
+    assert ran["found"] == [], "libEGL/libGL were looked up with find_library (ldconfig)"
+    from PIL import Image
+
+    with Image.open(out) as im:
+        assert (im.format, im.size, im.mode) == ("PNG", (64, 64), "RGB")
