@@ -347,3 +347,26 @@ def test_an_unset_filter_is_video_smooth(tmp_path: Path, backend: str) -> None:
     assert np.array_equal(sharp[::2, ::2], frame) and np.array_equal(sharp[1::2, 1::2], frame)
     (smooth,) = _run(spec, [frame], (8, 8), backend, video_smooth=True)
     assert not np.array_equal(smooth[1::2, 1::2], frame)  # bilinear between texels
+
+
+def test_a_passs_two_entries_come_from_one_parse(tmp_path: Path) -> None:
+    import cgpy
+    from cgpy.api import ParseCache
+    from cgpy.runtime.chain.programs import chain_defines, compile_pass
+
+    spec = _preset(tmp_path, 'shaders = 2\nshader0 = "a.cg"\nshader1 = "a.cg"\n',
+                   {"a.cg": VERTEX + "float4 main_fragment(float2 tex : TEXCOORD0, "
+                            "uniform sampler2D s : TEXUNIT0) : COLOR { return tex2D(s, tex); }"})
+    defines = chain_defines(spec)
+    cache = ParseCache()
+    first = compile_pass(spec.passes[0], defines, parse_cache=cache)
+    assert cache.hits == 1  # main_fragment reused main_vertex's parse
+    compile_pass(spec.passes[1], defines, parse_cache=cache)
+    assert cache.hits == 3  # the second pass's file is the first's: no parse at all
+    # the same programs as compiles of their own
+    for prog, entry in ((first.vertex, "main_vertex"), (first.fragment, "main_fragment")):
+        alone = cgpy.compile(tmp_path / "a.cg", entry=entry, defines=defines)
+        assert prog.compiled.glsl == alone.glsl
+    # without a cache given (one of the pass's own), the same programs
+    again = compile_pass(spec.passes[0], defines)
+    assert again.fragment.compiled.glsl == first.fragment.compiled.glsl
