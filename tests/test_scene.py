@@ -321,11 +321,11 @@ def test_outputs_are_written_atomically(tmp_path, monkeypatch):
         assert im.mode == "RGB" and im.getpixel((0, 3)) == (255, 0, 0)  # the bottom row
     before = target.read_bytes()
 
-    def broken(self, fp, *args, **kwargs):
-        fp.write(b"half a PNG")
+    def broken(image, alpha=False):  # the disk fills after the first piece
+        yield b"half a PNG"
         raise OSError(28, "No space left on device")
 
-    monkeypatch.setattr(Image.Image, "save", broken)
+    monkeypatch.setattr(images, "png_chunks", broken)
     with pytest.raises(CgError, match="No space left"):
         images.write_png(target, np.ones((4, 6, 4), np.uint8))
     assert target.read_bytes() == before and sorted(tmp_path.iterdir()) == [target]

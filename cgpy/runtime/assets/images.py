@@ -9,7 +9,7 @@ Files are top row first, so both directions flip.  Every file is written atomica
 from __future__ import annotations
 
 import os
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from pathlib import Path
 from typing import IO
 
@@ -86,11 +86,12 @@ def to_pil(image: np.ndarray):  # -> PIL.Image.Image
     return Image.fromarray(np.ascontiguousarray(image[::-1]), "RGBA")
 
 
-def png_bytes(image: np.ndarray, *, alpha: bool = False) -> bytes:
-    """One (h, w, 4) uint8 bottom-row-first frame as the bytes of a PNG file (8-bit RGB, or RGBA
-    with ``alpha``), top row first, each row filtered with PNG's "Up" filter and deflated at
-    zlib's level 6, as Pillow's default is.  Written here, not by Pillow, so that writing a
-    frame imports no imaging library (``cgpy run``'s start-up)."""
+def png_chunks(image: np.ndarray, *, alpha: bool = False) -> Iterator[bytes]:
+    """One (h, w, 4) uint8 bottom-row-first frame as a PNG file (8-bit RGB, or RGBA with
+    ``alpha``), top row first, in pieces: the signature and the IHDR, IDAT and IEND chunks.
+    Each row is filtered with PNG's "Up" filter and deflated at zlib's level 6 (Pillow's
+    default).  Written here, not by Pillow, so that writing a frame imports no imaging library
+    (``cgpy run``'s start-up); the pixels are what Pillow wrote, the bytes need not be."""
     import struct
     import zlib
 
@@ -108,20 +109,26 @@ def png_bytes(image: np.ndarray, *, alpha: bool = False) -> bytes:
         return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", crc)
 
     colour = 6 if alpha else 2  # truecolour with alpha / truecolour
-    header = struct.pack(">IIBBBBB", w, h, 8, colour, 0, 0, 0)
-    return b"".join((
-        b"\x89PNG\r\n\x1a\n",
-        chunk(b"IHDR", header),
-        chunk(b"IDAT", zlib.compress(filtered.tobytes(), 6)),
-        chunk(b"IEND", b""),
-    ))  # fmt: skip
+    yield b"\x89PNG\r\n\x1a\n"
+    yield chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, colour, 0, 0, 0))
+    yield chunk(b"IDAT", zlib.compress(filtered.tobytes(), 6))
+    yield chunk(b"IEND", b"")
+
+
+def png_bytes(image: np.ndarray, *, alpha: bool = False) -> bytes:
+    """The whole PNG file of ``png_chunks``."""
+    return b"".join(png_chunks(image, alpha=alpha))
 
 
 def write_png(path: str | Path, image: np.ndarray, *, alpha: bool = False) -> None:
     """Write one (h, w, 4) bottom-row-first frame as a PNG, atomically.  Without ``alpha`` the
     file is RGB, as the lab's window showed the framebuffer."""
-    data = png_bytes(image, alpha=alpha)
-    atomic_write(path, lambda f: f.write(data))
+
+    def write(f: IO[bytes]) -> None:
+        for piece in png_chunks(image, alpha=alpha):
+            f.write(piece)
+
+    atomic_write(path, write)
 
 
 def write_gif(path: str | Path, frames: Sequence[np.ndarray], fps: float = 25.0) -> None:

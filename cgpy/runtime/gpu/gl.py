@@ -17,7 +17,7 @@ import re
 import sys
 import time
 from collections.abc import Mapping, Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -30,7 +30,6 @@ from cgpy.runtime.assets.meshes import Mesh
 from cgpy.runtime.assets.textures import load_for_sampler
 from cgpy.runtime.gpu import glstate
 from cgpy.runtime.gpu.texture1d import Texture1D, clamp_cube_map
-from cgpy.runtime.host.effect import EffectPass, EffectPlan
 from cgpy.runtime.host.effect_renderer import EffectRenderer
 from cgpy.runtime.host.params import Bindings, HostProgram, TextureSpec, base_kind, missing_varyings
 from cgpy.runtime.host.primitives import MODES, patch_indices, primitive_indices, stages_problem
@@ -41,6 +40,9 @@ from cgpy.runtime.host.renderer import (
     missing_attribute,
     parse_routing,
 )
+
+if TYPE_CHECKING:  # a scene's run needs no effect module (~4 ms CPU to import)
+    from cgpy.runtime.host.effect import EffectPass, EffectPlan
 
 INSTALL_HINT = (
     "cgpy draws offscreen through EGL: install Mesa's EGL and OpenGL drivers "
