@@ -39,7 +39,6 @@ from typing import Any
 
 import numpy as np
 
-from cgpy.api import ParseCache
 from cgpy.core.dataclass import dataclass, field
 from cgpy.core.diagnostics import CgError, Diagnostic, Severity, error
 from cgpy.ir.types import ArrayType, SamplerType
@@ -167,10 +166,9 @@ class ChainRunner:
         )
         defines = chain_defines(chain)
         compiled: list[PassPrograms] = []
-        parses = ParseCache()  # a file used by several passes is parsed once
         for plan in self.plans:
             programs = compile_pass(plan.spec, defines, include_dirs, plan.number - 1,
-                                    arithmetic, parses)  # fmt: skip
+                                    arithmetic)  # fmt: skip
             compiled.append(programs)
             self.warnings.extend(programs.warnings)
         self.parameters = self._parameters(compiled, parameters or {})
