@@ -365,7 +365,7 @@ def test_a_passs_two_entries_come_from_one_parse(tmp_path: Path) -> None:
     assert cache.hits == 3  # the second pass's file is the first's: no parse at all
     # the same programs as compiles of their own
     for prog, entry in ((first.vertex, "main_vertex"), (first.fragment, "main_fragment")):
-        alone = cgpy.compile(tmp_path / "a.cg", entry=entry, defines=defines)
+        alone = cgpy.compile(tmp_path / "a.cg", entry=entry, defines=defines, arithmetic="arbfp1")
         assert prog.compiled.glsl == alone.glsl
     # without a cache given (one of the pass's own), the same programs
     again = compile_pass(spec.passes[0], defines)
