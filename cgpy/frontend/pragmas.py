@@ -15,6 +15,7 @@ from __future__ import annotations
 import re
 
 from cgpy.core.dataclass import dataclass
+from cgpy.core.diagnostics import DiagnosticBag
 from cgpy.core.source import Span
 
 #: the sscanf of RetroArch: a name (up to 63 non-space characters), a quoted label (up to 63),
@@ -53,3 +54,27 @@ def parse_parameter(text: str, span: Span | None = None) -> PragmaParameter | No
 
 def is_parameter_pragma(text: str) -> bool:
     return text.split(None, 1)[:1] == ["parameter"]
+
+
+def read_pragma(
+    written: str, text: str, span: Span, diags: DiagnosticBag, parameters: list[PragmaParameter]
+) -> None:
+    """A ``#pragma`` line: ``written`` as the file has it, ``text`` its words joined.  A
+    ``#pragma parameter`` goes into ``parameters``; any other pragma is W0004 (cgc's profile
+    pragmas mean nothing to cgpy)."""
+    body = written.split("pragma", 1)[1] if "pragma" in written else text
+    if text.count('"') % 2:  # cgc: C0101 EOF/EOL inside preprocessor string
+        diags.error("E0008", "the line ends inside the #pragma's string", span)
+    elif is_parameter_pragma(body):
+        param = parse_parameter(body, span)
+        if param is None:
+            diags.warning(
+                "W3609",
+                f"'{written}' is not a parameter RetroArch can read (#pragma "
+                'parameter NAME "label" default minimum maximum [step]); ignored',
+                span,
+            )
+        else:
+            parameters.append(param)
+    else:
+        diags.warning("W0004", f"'{written}' ignored: cgpy has no use for pragmas", span)

@@ -30,8 +30,8 @@ from typing import Any
 from cgpy.core.diagnostics import DiagnosticBag
 from cgpy.core.source import SourceFile, SourceRegistry, Span
 from cgpy.frontend.limits import MAX_INCLUDE_DEPTH, MAX_INCLUDES, MAX_SOURCE_BYTES, MAX_TOKENS
-from cgpy.frontend.pragmas import PragmaParameter, is_parameter_pragma, parse_parameter
-from cgpy.frontend.preprocess import PreprocessedText
+from cgpy.frontend.pragmas import PragmaParameter, read_pragma
+from cgpy.frontend.preprocess import PreprocessedText, _apply_line_directives
 from cgpy.frontend.reading import SourceTooLarge, read_source, strip_bom, unix_newlines
 
 _WORD = set("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_.")
@@ -382,23 +382,7 @@ def preprocess(
                 # the line as written, for the message (the tokens lose its spacing: 4.0 1.0
                 # came out as '4 . 0 1 . 0')
                 written = (lines.line_text(span.file, span.line) or "").strip() or f"#{text}"
-                body = written.split("pragma", 1)[1] if "pragma" in written else text
-                if text.count('"') % 2:  # cgc: C0101 EOF/EOL inside preprocessor string
-                    diags.error("E0008", "the line ends inside the #pragma's string", span)
-                elif is_parameter_pragma(body):
-                    param = parse_parameter(body, span)
-                    if param is None:
-                        diags.warning(
-                            "W3609",
-                            f"'{written}' is not a parameter RetroArch can read (#pragma "
-                            'parameter NAME "label" default minimum maximum [step]); ignored',
-                            span,
-                        )
-                    else:
-                        parameters.append(param)
-                else:
-                    diags.warning("W0004", f"'{written}' ignored: cgpy has no use for pragmas",
-                                  span)
+                read_pragma(written, text, span, diags, parameters)
                 i = k
                 continue
         at_line_start = False
@@ -434,22 +418,6 @@ def preprocess(
 
 #: pcpp's token types that the output keeps only as a blank or its newlines
 _BLANKS = frozenset(("CPP_WS", "CPP_LINECONT", "CPP_COMMENT1", "CPP_COMMENT2"))
-
-
-def _apply_line_directives(
-    origin: tuple[str, int, int], directives: dict[str, list[tuple[int, int, str]]]
-) -> tuple[str, int, int]:
-    """``#line N "file"`` renames and renumbers the lines after it."""
-    file, line, col = origin
-    entries = directives.get(file)
-    if not entries:
-        return origin
-    # entries are in file order: the last one before this line applies
-    k = bisect.bisect_left(entries, (line,)) - 1
-    if k < 0:
-        return origin
-    at, number, name = entries[k]
-    return (name or file, number + (line - at - 1), col)
 
 
 def pcpp_source_name(name: str) -> str:

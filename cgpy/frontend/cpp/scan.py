@@ -35,7 +35,7 @@ from cgpy.frontend.cpp.lex import (
 from cgpy.frontend.cpp.macros import Expander, Macro, MacroError, TooMany, parse_define
 from cgpy.frontend.cpp.output import Output
 from cgpy.frontend.limits import MAX_INCLUDE_DEPTH, MAX_INCLUDES, MAX_SOURCE_BYTES, MAX_TOKENS
-from cgpy.frontend.pragmas import PragmaParameter, is_parameter_pragma, parse_parameter
+from cgpy.frontend.pragmas import PragmaParameter, read_pragma
 from cgpy.frontend.reading import SourceTooLarge, read_source, unix_newlines
 
 #: a name that can be a macro's; searched from the start of a text, a name is never found
@@ -402,23 +402,7 @@ class Preprocessor:
         start = f.text.rfind("\n", 0, hash_at) + 1
         end = f.text.find("\n", hash_at)
         written = f.text[start : end if end >= 0 else len(f.text)].strip() or f"#{text}"
-        body = written.split("pragma", 1)[1] if "pragma" in written else text
-        diags = self.diags
-        if text.count('"') % 2:  # cgc: C0101 EOF/EOL inside preprocessor string
-            diags.error("E0008", "the line ends inside the #pragma's string", span)
-        elif is_parameter_pragma(body):
-            param = parse_parameter(body, span)
-            if param is None:
-                diags.warning(
-                    "W3609",
-                    f"'{written}' is not a parameter RetroArch can read (#pragma "
-                    'parameter NAME "label" default minimum maximum [step]); ignored',
-                    span,
-                )
-            else:
-                self.parameters.append(param)
-        else:
-            diags.warning("W0004", f"'{written}' ignored: cgpy has no use for pragmas", span)
+        read_pragma(written, text, span, self.diags, self.parameters)
 
     # -- includes
 
