@@ -16,12 +16,11 @@ them) and more mutants in the slow run.
 
 from __future__ import annotations
 
-import os
-import subprocess
 from pathlib import Path
 from typing import Any
 
 import pytest
+from project_paths import COMMON_SHADERS
 
 from cgpy.core.diagnostics import DiagnosticBag
 from cgpy.core.source import SourceRegistry
@@ -33,7 +32,6 @@ from tests.fuzz import pathological
 
 ROOT = Path(__file__).resolve().parent.parent
 TOOLKIT = Path("/usr/share/doc/nvidia-cg-doc/examples")
-MIRROR = Path(os.environ.get("CGPY_LIBRETRO_MIRROR", "/work/.mirror/libretro+common-shaders/repo"))
 RETROARCH = {"PARAMETER_UNIFORM": "1"}
 #: the syntax errors (a character no token starts, the end of the file, a token out of place)
 SYNTAX = ("E0010", "E0011", "E0013")
@@ -186,15 +184,10 @@ def test_many_fuzz_mutants_parse_alike():
 
 
 @pytest.mark.slow
-def test_libretro_parses_alike(tmp_path: Path):
-    if not MIRROR.is_dir():
-        pytest.skip(f"libretro's common-shaders mirror is not at {MIRROR}")
-    archive = subprocess.run(
-        ["git", "--git-dir", str(MIRROR), "archive", "HEAD"], capture_output=True, check=True
-    ).stdout
-    (tmp_path / "a.tar").write_bytes(archive)
-    subprocess.run(["tar", "-xf", "a.tar"], cwd=tmp_path, check=True)
-    files = _files(tmp_path, "*.cg")
+def test_libretro_parses_alike():
+    if not COMMON_SHADERS.is_dir():
+        pytest.skip(f"no libretro common-shaders at {COMMON_SHADERS} (benchmarks/get_corpus.sh)")
+    files = _files(COMMON_SHADERS, "*.cg")
     assert len(files) > 500
     verdicts = [agree(p.read_text(errors="replace"), str(p), RETROARCH) for p in files]
     assert verdicts.count("ok") > 400

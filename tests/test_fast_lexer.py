@@ -10,13 +10,12 @@ fragments; the whole parse is compared with Lark's in tests/test_lalr.py.
 
 from __future__ import annotations
 
-import os
 import random
-import subprocess
 from pathlib import Path
 from typing import Any
 
 import pytest
+from project_paths import COMMON_SHADERS
 
 from cgpy.core.diagnostics import DiagnosticBag
 from cgpy.core.source import SourceRegistry
@@ -26,7 +25,6 @@ from cgpy.frontend.preprocess import preprocess
 
 ROOT = Path(__file__).resolve().parent.parent
 TOOLKIT = Path("/usr/share/doc/nvidia-cg-doc/examples")
-MIRROR = Path(os.environ.get("CGPY_LIBRETRO_MIRROR", "/work/.mirror/libretro+common-shaders/repo"))
 
 
 def _lexed(f: Any, text: str) -> Any:
@@ -144,15 +142,10 @@ def test_the_whole_toolkit_lexes_alike():
 
 
 @pytest.mark.slow
-def test_libretro_lexes_alike(tmp_path: Path):
-    if not MIRROR.is_dir():
-        pytest.skip(f"libretro's common-shaders mirror is not at {MIRROR}")
-    archive = subprocess.run(
-        ["git", "--git-dir", str(MIRROR), "archive", "HEAD"], capture_output=True, check=True
-    ).stdout
-    (tmp_path / "a.tar").write_bytes(archive)
-    subprocess.run(["tar", "-xf", "a.tar"], cwd=tmp_path, check=True)
-    files = sorted(tmp_path.rglob("*.cg"))
+def test_libretro_lexes_alike():
+    if not COMMON_SHADERS.is_dir():
+        pytest.skip(f"no libretro common-shaders at {COMMON_SHADERS} (benchmarks/get_corpus.sh)")
+    files = sorted(COMMON_SHADERS.rglob("*.cg"))
     assert len(files) > 500
     for path in files:
         text = path.read_text(errors="replace")
