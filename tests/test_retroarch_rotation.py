@@ -11,6 +11,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from helpers.chain_sources import COPY
 
 from cgpy.formats.retroarch.preset import load_preset
 from cgpy.runtime.chain.plan import MVP, rotated_mvp
@@ -19,19 +20,6 @@ from cgpy.runtime.chain.spec import ChainSpec
 
 BACKENDS = [pytest.param("gpu", marks=pytest.mark.gl), "numpy"]
 
-COPY = """
-void main_vertex(float4 position : POSITION, float2 tex : TEXCOORD0,
-                 uniform float4x4 modelViewProj,
-                 out float4 oPos : POSITION, out float2 oTex : TEXCOORD0)
-{
-    oPos = mul(modelViewProj, position);
-    oTex = tex;
-}
-float4 main_fragment(float2 tex : TEXCOORD0, uniform sampler2D s : TEXUNIT0) : COLOR
-{
-    return tex2D(s, tex);
-}
-"""
 
 
 def _frame() -> np.ndarray:
