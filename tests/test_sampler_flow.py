@@ -20,6 +20,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from helpers.scene_pair import first_frames
 
 import cgpy
 from cgpy.core.diagnostics import CgError
@@ -251,10 +252,7 @@ float4 main(float2 uv : TEXCOORD0, uniform sampler2D first, uniform pass_t secon
 
 
 def _draw(gl_context, tmp_path: Path, fragment: str, picture_a: Path, picture_b: Path):
-    from cgpy.backends.numpy.driver_models import model_for_renderer
-    from cgpy.runtime.cpu.runner import CPUSceneRenderer
-    from cgpy.runtime.gpu.gl import GPUSceneRenderer
-    from cgpy.runtime.host.params import TextureSpec, compile_programs
+    from cgpy.runtime.host.params import TextureSpec
     from cgpy.runtime.host.scene import Scene
 
     (tmp_path / "v.cg").write_text(VERTEX)
@@ -266,16 +264,7 @@ def _draw(gl_context, tmp_path: Path, fragment: str, picture_a: Path, picture_b:
     scene = Scene(vertex=str(tmp_path / "v.cg"), fragment=str(tmp_path / "f.cg"), mesh="quad",
                   size=(48, 48), state={"mvp": "MODELVIEW_PROJECTION"},
                   uniforms={"second.scale": [2.0, 2.0]}, textures=textures)  # fmt: skip
-    v, f, _ = compile_programs(scene.vertex, scene.fragment)
-    gpu = GPUSceneRenderer(scene, v, f, ctx=gl_context)
-    model = model_for_renderer(str(gl_context.info["GL_RENDERER"]))
-    cpu = CPUSceneRenderer(scene, v, f, mesh=gpu.mesh, gpu_model=model)
-    try:
-        frame = next(iter(gpu.frames()))
-        return gpu.render_result(frame), cpu.render_result(frame)
-    finally:
-        cpu.release()
-        gpu.release()
+    return first_frames(gl_context, scene)
 
 
 @pytest.mark.gl

@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from helpers.scene_pair import first_frames
 from texture_assets import CROSS_CELLS, cube_faces, make_all, write_image
 
 from cgpy.core.diagnostics import CgError
@@ -196,27 +197,12 @@ CASES = [
 
 def draw_both(gl_context, tmp_path: Path, fragment: str, textures: dict[str, TextureSpec],
               mesh: str = "sphere", size: int = 96):  # fmt: skip
-    from cgpy.runtime.cpu.runner import CPUSceneRenderer
-    from cgpy.runtime.gpu.gl import GPUSceneRenderer
-
     (tmp_path / "v.cg").write_text(VERTEX)
     (tmp_path / "f.cg").write_text(fragment)
     scene = Scene(vertex=str(tmp_path / "v.cg"), fragment=str(tmp_path / "f.cg"), mesh=mesh,
                   size=(size, size), state={"mvp": "MODELVIEW_PROJECTION"},
                   textures=textures)  # fmt: skip
-    v, f, _ = compile_programs(scene.vertex, scene.fragment)
-    from cgpy.backends.numpy.driver_models import model_for_renderer
-
-    gpu = GPUSceneRenderer(scene, v, f, ctx=gl_context)
-    # the NumPy backend filters as the driver it is compared with (llvmpipe in CI)
-    model = model_for_renderer(str(gl_context.info["GL_RENDERER"]))
-    cpu = CPUSceneRenderer(scene, v, f, mesh=gpu.mesh, gpu_model=model)
-    try:
-        frame = next(iter(gpu.frames()))
-        return gpu.render_result(frame), cpu.render_result(frame)
-    finally:
-        cpu.release()
-        gpu.release()
+    return first_frames(gl_context, scene)
 
 
 @pytest.mark.gl
