@@ -17,7 +17,8 @@ their per-node dispatch and use these helpers for the generic parts.
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+import copy
+from collections.abc import Callable, Iterator
 
 from cgpy.core import dataclass as dc
 from cgpy.ir import nodes as ir
@@ -51,6 +52,22 @@ def children(node: ir.Expr | ir.Stmt) -> Iterator[ir.Expr | ir.Stmt]:
         for item in items:
             if isinstance(item, (ir.Expr, ir.Stmt)):
                 yield item
+
+
+Node = ir.Expr | ir.Stmt
+
+
+def map_children(node: Node, fn: Callable[[Node], Node], *, in_place: bool = False) -> Node:
+    """``node`` with each node directly beneath it replaced by ``fn`` of it (a list field item by
+    item): a shallow copy of ``node``, or ``node`` itself changed where ``in_place``."""
+    new = node if in_place else copy.copy(node)
+    for name in _child_fields(type(node)):
+        value = getattr(node, name)
+        if isinstance(value, list):
+            setattr(new, name, [fn(x) if isinstance(x, (ir.Expr, ir.Stmt)) else x for x in value])
+        elif isinstance(value, (ir.Expr, ir.Stmt)):
+            setattr(new, name, fn(value))
+    return new
 
 
 def walk(node: ir.Expr | ir.Stmt) -> Iterator[ir.Expr | ir.Stmt]:

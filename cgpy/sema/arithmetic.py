@@ -40,11 +40,10 @@ scalar stays a division).
 
 from __future__ import annotations
 
-from cgpy.core import dataclass as dc
 from cgpy.core.source import Span
 from cgpy.ir import nodes as ir
 from cgpy.ir.types import MatrixType, ScalarKind, ScalarType, Type, VectorType
-from cgpy.ir.walk import walk
+from cgpy.ir.walk import map_children, walk
 from cgpy.sema.constant import fold
 from cgpy.stdlib.table import find_overload
 
@@ -56,7 +55,6 @@ _E_CGC = 2.718282
 #: the most nodes an argument may have that a lowering evaluates twice
 _CHEAP_NODES = 16
 #: fields that never hold a child node (as ``ir.walk`` skips them)
-_SKIP = {"type", "span", "var", "function", "overload"}
 
 
 def lower_arithmetic(program: ir.Program, arithmetic: str) -> None:
@@ -95,16 +93,7 @@ class _Lowering:
         hit = self.done.get(id(n))
         if hit is not None and hit[0] is n:
             return hit[1]
-        if dc.is_dataclass(n):
-            for f in dc.fields(n):
-                if f.name in _SKIP:
-                    continue
-                value = getattr(n, f.name)
-                if isinstance(value, list):
-                    setattr(n, f.name, [self.node(x) if isinstance(x, (ir.Expr, ir.Stmt)) else x
-                                        for x in value])  # fmt: skip
-                elif isinstance(value, (ir.Expr, ir.Stmt)):
-                    setattr(n, f.name, self.node(value))
+        map_children(n, self.node, in_place=True)
         out = self.rewrite(n) if isinstance(n, ir.Expr) else n
         self.done[id(n)] = (n, out)
         self.done[id(out)] = (out, out)

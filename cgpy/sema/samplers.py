@@ -37,11 +37,10 @@ from cgpy.core.diagnostics import DiagnosticBag
 from cgpy.core.source import Span
 from cgpy.ir import nodes as ir
 from cgpy.ir.types import INT, VOID, ArrayType, SamplerKind, SamplerType, StructType, Type
-from cgpy.ir.walk import walk
+from cgpy.ir.walk import map_children, walk
 from cgpy.sema.constant import fold, fold_int
 
 #: fields of IR nodes that never hold a child node
-_SKIP = {"type", "span", "var", "function", "overload"}
 
 
 def holds_sampler(t: Type) -> bool:
@@ -341,21 +340,7 @@ def _clone_node(node: ir.Expr | ir.Stmt, vmap: dict[int, ir.Variable]) -> ir.Exp
     var = getattr(node, "var", None)
     if isinstance(var, ir.Variable) and var.id in vmap:
         object.__setattr__(new, "var", vmap[var.id])
-    if dc.is_dataclass(node):
-        for f in dc.fields(node):
-            if f.name in _SKIP:
-                continue
-            value = getattr(node, f.name)
-            if isinstance(value, list):
-                setattr(
-                    new,
-                    f.name,
-                    [_clone_node(x, vmap) if isinstance(x, (ir.Expr, ir.Stmt)) else x
-                     for x in value],
-                )  # fmt: skip
-            elif isinstance(value, (ir.Expr, ir.Stmt)):
-                setattr(new, f.name, _clone_node(value, vmap))
-    return new
+    return map_children(new, lambda x: _clone_node(x, vmap), in_place=True)
 
 
 # ----------------------------------------------------------------------------- the resolver
@@ -764,17 +749,8 @@ class _Resolver:
         return self.generic(e, env), None
 
     def generic(self, e: ir.Expr, env: Env) -> ir.Expr:
-        new = copy.copy(e)
-        if dc.is_dataclass(e):
-            for f in dc.fields(e):
-                if f.name in _SKIP:
-                    continue
-                v = getattr(e, f.name)
-                if isinstance(v, list):
-                    setattr(new, f.name, [self.expr(x, env) if isinstance(x, ir.Expr) else x
-                                          for x in v])  # fmt: skip
-                elif isinstance(v, ir.Expr):
-                    setattr(new, f.name, self.expr(v, env))
+        new = map_children(e, lambda x: self.expr(x, env) if isinstance(x, ir.Expr) else x)
+        assert isinstance(new, ir.Expr)
         return new
 
     def assign(self, e: ir.Assign, env: Env) -> tuple[ir.Expr | None, Value | None]:
