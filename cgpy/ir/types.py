@@ -191,6 +191,17 @@ def mat(kind: ScalarKind, rows: int, cols: int) -> MatrixType:
     return MatrixType(kind, rows, cols)
 
 
+def holds_sampler(t: Type) -> bool:
+    """A sampler, or an array or struct with one inside."""
+    if isinstance(t, SamplerType):
+        return True
+    if isinstance(t, ArrayType):
+        return holds_sampler(t.element)
+    if isinstance(t, StructType):
+        return any(holds_sampler(f.type) for f in t.fields)
+    return False
+
+
 def scalar_kind(t: Type) -> ScalarKind | None:
     """The base kind of a scalar, vector or matrix type; None for anything else."""
     if isinstance(t, (ScalarType, VectorType, MatrixType)):

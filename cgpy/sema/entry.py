@@ -24,6 +24,7 @@ from cgpy.ir.types import (
     StructType,
     Type,
     VoidType,
+    holds_sampler,
 )
 from cgpy.ir.walk import walk
 from cgpy.sema import interfaces
@@ -184,20 +185,12 @@ def _samplers_are_uniform(fn: ir.Function) -> None:
             not p.uniform
             and p.direction is ir.Direction.IN
             and (p.semantic or isinstance(p.var.type, ArrayType))
-            and _holds_sampler(p.var.type)
+            and holds_sampler(p.var.type)
         ):
             # cgc spreads a struct parameter's semantic over its varying members (``orig ORIG
             # : TEXCOORD2`` gives TEX2, TEX3, ...: hqx's pass 2), which cgpy does not do yet,
             # nor varying arrays of structs; such a parameter stays wholly uniform, as it was
             p.uniform = True
-
-
-def _holds_sampler(t: Type) -> bool:
-    while isinstance(t, ArrayType):
-        t = t.element
-    if isinstance(t, StructType):
-        return any(_holds_sampler(f.type) for f in t.fields)
-    return isinstance(t, SamplerType)
 
 
 def _all_uniform(t: Type) -> bool:

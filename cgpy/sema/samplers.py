@@ -36,22 +36,20 @@ from cgpy.core.dataclass import dataclass, field
 from cgpy.core.diagnostics import DiagnosticBag
 from cgpy.core.source import Span
 from cgpy.ir import nodes as ir
-from cgpy.ir.types import INT, VOID, ArrayType, SamplerKind, SamplerType, StructType, Type
+from cgpy.ir.types import (
+    INT,
+    VOID,
+    ArrayType,
+    SamplerKind,
+    SamplerType,
+    StructType,
+    Type,
+    holds_sampler,
+)
 from cgpy.ir.walk import map_children, walk
 from cgpy.sema.constant import fold, fold_int
 
 #: fields of IR nodes that never hold a child node
-
-
-def holds_sampler(t: Type) -> bool:
-    """A sampler, or an array or struct with one inside."""
-    if isinstance(t, SamplerType):
-        return True
-    if isinstance(t, ArrayType):
-        return holds_sampler(t.element)
-    if isinstance(t, StructType):
-        return any(holds_sampler(f.type) for f in t.fields)
-    return False
 
 
 def is_sampler_value(t: Type) -> bool:

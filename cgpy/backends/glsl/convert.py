@@ -14,7 +14,6 @@ from cgpy.backends.glsl.analysis import call_text, is_simple
 from cgpy.backends.glsl.helpers import SWIZZLE, GlslBackendError, Helpers
 from cgpy.backends.glsl.types import (
     GlslTypes,
-    contains_sampler,
     glsl_kind,
     is_glsl_scalar,
     is_native_matrix,
@@ -29,6 +28,7 @@ from cgpy.ir.types import (
     Type,
     VectorType,
     component_count,
+    holds_sampler,
     numeric_kind,
 )
 
@@ -166,7 +166,7 @@ class ConversionWriter:
         if isinstance(t, StructType):
             parts = []
             for fld, x in zip(t.fields, e.elements, strict=True):
-                if contains_sampler(fld.type):
+                if holds_sampler(fld.type):
                     continue  # GLSL's struct has no sampler member (sema traced the sampler)
                 parts.append(self.expr(x))
             return call_text(self.types.name(t), parts)

@@ -25,7 +25,6 @@ from cgpy.backends.glsl.convert import ConversionWriter
 from cgpy.backends.glsl.helpers import SWIZZLE, GlslBackendError
 from cgpy.backends.glsl.intrinsics import intrinsic_call, is_pure
 from cgpy.backends.glsl.types import (
-    contains_sampler,
     glsl_kind,
     is_array_matrix,
     is_glsl_scalar,
@@ -46,6 +45,7 @@ from cgpy.ir.types import (
     Type,
     VectorType,
     component_count,
+    holds_sampler,
     numeric_kind,
     with_kind,
 )
@@ -139,7 +139,7 @@ class ExprWriter(ConversionWriter, AssignmentWriter):
         struct = e.base.type
         if not isinstance(struct, StructType):
             raise GlslBackendError(f"member .{e.field} of non-struct {struct}")
-        if contains_sampler(e.type):
+        if holds_sampler(e.type):
             raise unsupported(
                 f"sampler member '{e.field}' reached other than as a uniform with constant indices",
                 e.span,

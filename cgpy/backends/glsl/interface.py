@@ -32,7 +32,6 @@ from cgpy.backends.glsl.hostnames import HostValue
 from cgpy.backends.glsl.reflection import Slot
 from cgpy.backends.glsl.targets import varying_location
 from cgpy.backends.glsl.types import (
-    contains_sampler,
     glsl_kind,
     is_array_like,
     is_glsl_scalar,
@@ -52,6 +51,7 @@ from cgpy.ir.types import (
     Type,
     VectorType,
     component_count,
+    holds_sampler,
     numeric_kind,
 )
 
@@ -311,11 +311,11 @@ class InterfaceBuilder:
                 shadow = (var.id, leaf.path) in ctx.shadow
                 self.check_sampler(leaf)
                 decl = ctx.types.decl(leaf.type, name, shadow)
-                if target.uniform_block and not contains_sampler(leaf.type):
+                if target.uniform_block and not holds_sampler(leaf.type):
                     block.append(f"    {decl};")
                     self.slots[leaf] = Slot(name, set=0, binding=0, block=target.uniform_block)
                     continue
-                if target.sampler_bindings and contains_sampler(leaf.type):
+                if target.sampler_bindings and holds_sampler(leaf.type):
                     self.slots[leaf] = Slot(name, set=0, binding=samplers)
                     layout = f"layout(set = 0, binding = {samplers}) "
                     samplers += _slots(leaf.type)
@@ -324,7 +324,7 @@ class InterfaceBuilder:
                 init = None
                 if (
                     leaf.default is not None
-                    and not contains_sampler(leaf.type)
+                    and not holds_sampler(leaf.type)
                     and target.uniform_initializers
                 ):
                     init = default_value(ctx, leaf.type, leaf.default)
@@ -336,7 +336,7 @@ class InterfaceBuilder:
             ctx.globals[var.id] = copy
             self.out.globals.append(f"{ctx.types.decl(var.type, copy)};")
             for leaf in leaves:
-                if contains_sampler(leaf.type):
+                if holds_sampler(leaf.type):
                     # a write reaches only the copy's other members: sema's sampler
                     # resolution has turned every sampler write into the reads it feeds
                     ctx.uniform_leaves[(var.id, leaf.path)] = reads[leaf]
@@ -556,7 +556,7 @@ class InterfaceBuilder:
         for k, p in enumerate(entry.params):
             if p.var.id in uniform_ids:
                 continue
-            if contains_sampler(p.var.type):
+            if holds_sampler(p.var.type):
                 raise unsupported(f"varying parameter {p.var.name} holds a sampler", p.var.span)
             name = ctx.namer.reserve(f"cg_arg_{k}")
             self.out.param_locals[p.var.id] = name

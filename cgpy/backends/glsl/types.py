@@ -28,6 +28,7 @@ from cgpy.ir.types import (
     Type,
     VectorType,
     VoidType,
+    holds_sampler,
 )
 from cgpy.stdlib.glsl_spelling import glsl_sampler_type
 
@@ -80,16 +81,6 @@ def is_sampler_value(t: Type) -> bool:
     while isinstance(t, ArrayType):
         t = t.element
     return isinstance(t, SamplerType)
-
-
-def contains_sampler(t: Type) -> bool:
-    if isinstance(t, SamplerType):
-        return True
-    if isinstance(t, ArrayType):
-        return contains_sampler(t.element)
-    if isinstance(t, StructType):
-        return any(contains_sampler(f.type) for f in t.fields)
-    return False
 
 
 def tag(t: Type, struct_name: Callable[[StructType], str]) -> str:
@@ -222,7 +213,7 @@ class GlslTypes:
 
 def glsl_fields(t: StructType) -> list[StructField]:
     """The fields a GLSL struct keeps: samplers cannot live in a non-uniform struct."""
-    return [f for f in t.fields if not contains_sampler(f.type)]
+    return [f for f in t.fields if not holds_sampler(f.type)]
 
 
 def _float32(value: float) -> float:
