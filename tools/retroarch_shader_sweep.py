@@ -45,7 +45,6 @@ from typing import Any
 import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
-DOC = ROOT / "docs" / "retroarch.md"
 START, END = "<!-- shader-sweep:start -->", "<!-- shader-sweep:end -->"
 JUDGE_START, JUDGE_END = "<!-- shader-judge:start -->", "<!-- shader-judge:end -->"
 PRESET_START, PRESET_END = "<!-- preset-sweep:start -->", "<!-- preset-sweep:end -->"
@@ -662,14 +661,8 @@ def judge_summary(results: list[Result]) -> str:
 
 
 def write_doc(text: str, start: str = START, end: str = END) -> None:
-    doc = DOC.read_text()
-    block = f"{start}\n{text}\n{end}"
-    if start in doc and end in doc:
-        head, rest = doc.split(start, 1)
-        doc = head + block + rest.split(end, 1)[1]
-    else:
-        doc = doc.rstrip("\n") + "\n\n" + block + "\n"
-    DOC.write_text(doc)
+    """``text`` into docs/retroarch.md between ``start`` and ``end`` (the preset sweep's writer)."""
+    preset_sweep().write_doc(text, start, end)
 
 
 def main(argv: list[str] | None = None) -> int:
