@@ -54,7 +54,6 @@ ARITHMETICS = ("glsl", "arbfp1", "gp5")
 _E_CGC = 2.718282
 #: the most nodes an argument may have that a lowering evaluates twice
 _CHEAP_NODES = 16
-#: fields that never hold a child node (as ``ir.walk`` skips them)
 
 
 def lower_arithmetic(program: ir.Program, arithmetic: str) -> None:

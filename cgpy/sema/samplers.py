@@ -49,8 +49,6 @@ from cgpy.ir.types import (
 from cgpy.ir.walk import map_children, walk
 from cgpy.sema.constant import fold, fold_int
 
-#: fields of IR nodes that never hold a child node
-
 
 def is_sampler_value(t: Type) -> bool:
     """A sampler or an array of samplers: a value GLSL holds only as a uniform or parameter."""
