@@ -405,3 +405,70 @@ def test_corpus_preset_matches_cgpy_run(browser, tmp_path: Path, name: str):
         assert got[..., :3].max() > 0
     finally:
         page.close()
+
+
+# ------------------------------------------------------------------ a mipmapped LUT
+
+MIPMAP_FRAGMENT = INPUT + VERTEX + """
+float4 main_fragment(float2 tex : TEXCOORD0, float2 lut : TEXCOORD1,
+                     uniform sampler2D decal : TEXUNIT0, uniform sampler2D NOISE) : COLOR
+{
+    // 64 LUT texels over 13 pixels each way: 4.9 texels a pixel, a level of detail of 2.3, where
+    // trilinear filtering would blend levels 2 and 3; the offset keeps level 2's texel edges
+    // (16 texels over 13 pixels) off the pixel centres, where rounding would decide a texel
+    return float4(tex2D(NOISE, lut + 0.013).rgb, 1.0);
+}
+"""
+MIPMAP_PRESET = """shaders = 1
+shader0 = noise.cg
+textures = NOISE
+NOISE = noise.png
+NOISE_linear = {linear}
+NOISE_mipmap = true
+NOISE_wrap_mode = repeat
+"""
+
+
+def _write_mipmap_preset(folder: Path, linear: bool) -> tuple[Path, Path]:
+    (folder / "noise.cg").write_text(MIPMAP_FRAGMENT)
+    rng = np.random.default_rng(7)
+    lut = rng.integers(0, 256, (64, 64, 4), dtype=np.uint8)
+    lut[..., 3] = 255
+    Image.fromarray(lut, "RGBA").save(folder / "noise.png")
+    (folder / "p.cgp").write_text(MIPMAP_PRESET.format(linear=str(linear).lower()))
+    Image.fromarray(_frame(), "RGBA").save(folder / "frame.png")
+    return folder / "p.cgp", folder / "frame.png"
+
+
+@pytest.mark.parametrize("linear", [True, False])
+def test_a_mipmapped_lut_samples_as_the_gl_driver_does(tmp_path: Path, linear: bool):
+    """``gl_load_texture_data`` gives a mipmapped LUT one level a lookup: LINEAR_MIPMAP_NEAREST,
+    or NEAREST_MIPMAP_NEAREST when ``NAME_linear = false``; the page names the runners' filter."""
+    preset, frame = _write_mipmap_preset(tmp_path, linear)
+    chain = load_preset(preset, DiagnosticBag())
+    (image,) = read_frames(frame)
+    plans = plan_chain(chain, (16, 12), (13, 13))
+    doc, _, _ = chain_document(chain, image, (13, 13), plans)
+    (lut,) = doc["luts"]
+    want = "linear_mipmap_nearest" if linear else "nearest_mipmap_nearest"
+    assert lut["sampling"]["filter"] == want
+
+
+@pytest.mark.parametrize("linear", [True, False])
+def test_a_mipmapped_lut_matches_cgpy_run(browser, tmp_path: Path, linear: bool):
+    preset, frame = _write_mipmap_preset(tmp_path, linear)
+    _export(preset, frame, tmp_path / "p.html", "--output-size", "13x13")
+    want = _cgpy_run(preset, frame, tmp_path / "p.png", "--output-size", "13x13")
+    page = open_page(browser, tmp_path / "p.html", "?embed")
+    try:
+        assert page.evaluate("window.cgpyPage.error") is None and page.cgpy_errors == []
+        got = canvas_pixels(page)
+        # glGenerateMipmap's box filter rounds as each implementation likes (the GL spec leaves
+        # it open): level 2, two halvings below the image, differs from Mesa's by a level or
+        # two, a bilinear lookup of it by up to 3.  Trilinear filtering, or none, misses by far
+        # more (no pixel within 2 levels before the page filtered as the driver does).
+        d = np.abs(got[..., :3].astype(int) - want[..., :3].astype(int)).max(axis=2)
+        assert d.max() <= 4 and float(np.mean(d <= 2)) >= 0.95, (d.max(), np.mean(d <= 2))
+        assert got[..., :3].std() > 10  # noise, not one flat level
+    finally:
+        page.close()

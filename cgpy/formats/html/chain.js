@@ -125,9 +125,10 @@
     gl.bindTexture(gl.TEXTURE_2D, tex);
     gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_S, gl[s.wrap[0]]);
     gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_T, gl[s.wrap[1]]);
-    let min = gl.LINEAR, mag = gl.LINEAR;
-    if (s.filter === "nearest") min = mag = gl.NEAREST;
-    else if (s.filter === "mipmap") min = gl.LINEAR_MIPMAP_LINEAR;
+    // the runners' filters: a mipmapped texture reads one level a lookup, as RetroArch's GL
+    // driver sets it (LINEAR_MIPMAP_NEAREST, or NEAREST_MIPMAP_NEAREST), never trilinear
+    const min = gl[s.filter.toUpperCase()];
+    const mag = s.filter.startsWith("nearest") ? gl.NEAREST : gl.LINEAR;
     gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MIN_FILTER, min);
     gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MAG_FILTER, mag);
   }
@@ -154,7 +155,7 @@
                   gl.UNSIGNED_BYTE, null);
     gl.texSubImage2D(gl.TEXTURE_2D, 0, 0, 0, size[0], size[1], gl.RGBA, gl.UNSIGNED_BYTE, image);
     sample(tex, sampling);
-    if (sampling.filter === "mipmap") gl.generateMipmap(gl.TEXTURE_2D);
+    if (sampling.filter.includes("mipmap")) gl.generateMipmap(gl.TEXTURE_2D);
     return tex;
   }
 
@@ -166,7 +167,7 @@
     gl.texImage2D(gl.TEXTURE_2D, 0, gl.RGBA8, texSize[0], texSize[1], 0, gl.RGBA,
                   gl.UNSIGNED_BYTE, null);
     sample(tex, sampling);
-    if (sampling.filter === "mipmap") gl.generateMipmap(gl.TEXTURE_2D);
+    if (sampling.filter.includes("mipmap")) gl.generateMipmap(gl.TEXTURE_2D);
     return tex;
   }
 
@@ -266,7 +267,7 @@
       gl.bindVertexArray(b.vao);
       gl.drawElements(gl.TRIANGLES, b.p.quad.indices.length, gl.UNSIGNED_SHORT, 0);
       gl.bindVertexArray(null);
-      if (target && target.f.sampling.filter === "mipmap") {
+      if (target && target.f.sampling.filter.includes("mipmap")) {
         gl.bindTexture(gl.TEXTURE_2D, target.tex);
         gl.generateMipmap(gl.TEXTURE_2D);
       }

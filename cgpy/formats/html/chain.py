@@ -26,7 +26,8 @@ The document (``kind: "chain"``) holds:
   parameter``, and the value exported);
 * ``notes``: what the page does differently from the GL driver because WebGL2 cannot.
 
-A sampling is ``{"filter": linear|nearest|mipmap, "wrap": [S, T]}`` with WebGL2 wrap names.
+A sampling is ``{"filter": F, "wrap": [S, T]}``: F the runners' filter (``filter_name``:
+linear, nearest, linear_mipmap_nearest, nearest_mipmap_nearest), S and T WebGL2 wrap names.
 WebGL2 has no ``CLAMP_TO_BORDER``: along an axis where the image leaves part of its texture
 empty, the page wraps with REPEAT, which reads the texture's far, empty texels where GL reads
 the border (transparent black; an FBO's empty texels are its clear colour, transparent
@@ -61,6 +62,7 @@ from cgpy.runtime.chain.runner import (
     pass_values,
 )
 from cgpy.runtime.chain.spec import ChainSpec
+from cgpy.runtime.chain.surfaces import filter_name
 from cgpy.runtime.host.renderer import missing_attribute
 
 _WRAP = {"clamp_to_edge": "CLAMP_TO_EDGE", "repeat": "REPEAT",
@@ -91,8 +93,7 @@ def _sampling(s: Sampling, image: tuple[int, int], texture: tuple[int, int], wha
             edge.append("xy"[axis])
     if edge:
         notes.append(f"{what} ({' and '.join(edge)})")
-    filt = "mipmap" if s.mipmap and s.linear else "linear" if s.linear else "nearest"
-    return {"filter": filt, "wrap": wraps}
+    return {"filter": filter_name(s), "wrap": wraps}
 
 
 def _attributes(programs: PassPrograms, reflection: Any, mesh: ChainQuad,
