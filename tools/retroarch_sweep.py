@@ -3,12 +3,14 @@ cgpy's chain runner, and write the table of docs/retroarch.md ("The oracle", bet
 ``oracle-sweep`` markers) with a few pictures in docs/images/retroarch/.
 
     PYTHONPATH=. python3 tools/retroarch_sweep.py [--corpus DIR] [--only SUBSTRING ...]
-                                                  [--no-docs] [--pictures]
+                                                  [--names FILE] [--no-docs] [--pictures]
 
 Each preset draws three frames of a small generated picture (a 64x48 sprite scene whose sprite
 moves, so that history passes see motion), frame counts 0..2, in RetroArch's default 256x256
 frame texture, to a 192x144 viewport; the last frame is compared.  The corpus is the export of
 the mirror (~/.cache/cgpy/common-shaders by default); the files stay out of the repository.
+``--names FILE`` sweeps the presets FILE lists (one path under the corpus a line) instead of
+the sweep's own list, to look for what the list does not hold.
 """
 
 from __future__ import annotations
@@ -307,9 +309,13 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--only", nargs="*", default=None, help="presets whose name contains these")
     ap.add_argument("--no-docs", action="store_true", help="print the table only")
     ap.add_argument("--pictures", action="store_true", help="write docs/images/retroarch/")
+    ap.add_argument("--names", type=Path, default=None,
+                    help="sweep the presets this file lists (a path under the corpus a line)")
     args = ap.parse_args(argv)
     frames = sprite_frames()
-    names = [p for p in PRESETS if not args.only or any(s in p for s in args.only)]
+    listed = PRESETS if args.names is None else tuple(
+        line.strip() for line in args.names.read_text().splitlines() if line.strip())
+    names = [p for p in listed if not args.only or any(s in p for s in args.only)]
     rows = []
     for name in names:
         row = sweep_one(args.corpus, name, frames)
