@@ -10,7 +10,8 @@ moves, so that history passes see motion), frame counts 0..2, in RetroArch's def
 frame texture, to a 192x144 viewport; the last frame is compared.  The corpus is the export of
 the mirror (~/.cache/cgpy/common-shaders by default); the files stay out of the repository.
 ``--names FILE`` sweeps the presets FILE lists (one path under the corpus a line) instead of
-the sweep's own list, to look for what the list does not hold.
+the sweep's own list, to look for what the list does not hold; its docs are a summary (the
+``oracle-sweep-wide`` markers): the counts and the presets cgpy does not match.
 """
 
 from __future__ import annotations
@@ -28,6 +29,8 @@ ROOT = Path(__file__).resolve().parents[1]
 DOC = ROOT / "docs" / "retroarch.md"
 PICTURES = ROOT / "docs" / "images" / "retroarch"
 START, END = "<!-- oracle-sweep:start -->", "<!-- oracle-sweep:end -->"
+#: where ``--names`` writes its summary: the presets beyond the sweep's own list
+WIDE_START, WIDE_END = "<!-- oracle-sweep-wide:start -->", "<!-- oracle-sweep-wide:end -->"
 FRAME = (64, 48)
 VIEWPORT = (192, 144)
 N_FRAMES = 3
@@ -266,6 +269,32 @@ def table(rows: list[Row]) -> str:
     return "\n".join(lines)
 
 
+def wide_table(rows: list[Row], listed: str) -> str:
+    """A sweep of many presets, told short: the counts, the reasons the Cg runtime gave for the
+    presets it does not draw, and a row for each drawn preset cgpy does not match."""
+    drawn = [r for r in rows if r.verdict == "drawn"]
+    missed = [r for r in drawn if not _matches(r)]
+    rejected: dict[str, int] = {}
+    for r in rows:
+        if r.verdict != "drawn":
+            rejected[r.verdict[:100]] = rejected.get(r.verdict[:100], 0) + 1
+    lines = [f"{len(rows)} presets ({listed}); the Cg runtime draws {len(drawn)}. Of those, cgpy "
+             f"matches it (99% of the pixels within 2 levels) on both backends for "
+             f"{len(drawn) - len(missed)}.", ""]  # fmt: skip
+    if missed:
+        lines += ["| preset | passes | features | cgpy GPU vs oracle | cgpy NumPy vs oracle |",
+                  "|---|---:|---|---|---|"]  # fmt: skip
+        for r in missed:
+            c = r.cgpy or {}
+            lines.append(f"| `{r.preset}` | {r.passes} | {', '.join(r.features) or '—'} | "
+                         f"{c.get('gpu', '—')} | {c.get('numpy', '—')} |")  # fmt: skip
+        lines.append("")
+    lines += ["| the Cg runtime does not draw it | presets |", "|---|---:|"]
+    lines += [f"| {why.replace('|', chr(92) + '|')} | {n} |"
+              for why, n in sorted(rejected.items(), key=lambda kv: -kv[1])]
+    return "\n".join(lines)
+
+
 def write_doc(text: str, start: str = START, end: str = END) -> None:
     """``text`` into docs/retroarch.md between the ``start`` and ``end`` markers (appended with
     them where they are not there yet)."""
@@ -321,11 +350,13 @@ def main(argv: list[str] | None = None) -> int:
         row = sweep_one(args.corpus, name, frames)
         print(f"{row.seconds:6.2f} s  {name}: {row.verdict}  {row.cgpy or ''}", flush=True)
         rows.append(row)
-    text = table(rows)
+    text = table(rows) if args.names is None else wide_table(rows, f"listed in {args.names.name}")
     if args.no_docs:
         print(text)
-    else:
+    elif args.names is None:
         write_doc(text)
+    else:
+        write_doc(text, WIDE_START, WIDE_END)
     if args.pictures:
         save_pictures(rows, frames)
     return 0

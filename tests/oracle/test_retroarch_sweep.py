@@ -178,3 +178,23 @@ def test_nan_passes_match_the_judge(name: str) -> None:
         image = run_cgpy_chain(chain, frames, backend, (256, 256), (192, 144))[-1]
         m = compare(image, judge)
         assert m.share_over(2) == 0 and m.max_delta <= 2, f"{backend}: max {m.max_delta}"
+
+
+def test_the_wide_summary_lists_what_does_not_match() -> None:
+    """``--names``'s summary: the counts, a row for each drawn preset cgpy misses (one backend is
+    enough to miss), and the runtime's reasons for the others, counted."""
+    good = {"gpu": "100.0% ≤2, max 0", "numpy": "99.5% ≤2, max 3"}
+    rows = [
+        sweep.Row("a.cgp", 1, [], "drawn", 0.1, cgpy=good),
+        sweep.Row("b.cgp", 2, ["lut"], "drawn", 0.1,
+                  cgpy={"gpu": "100.0% ≤2, max 1", "numpy": "86.2% ≤2, max 112"}),
+        sweep.Row("c.cgp", 1, [], "E3700: ddx | not supported", 0.1),
+        sweep.Row("d.cgp", 1, [], "E3700: ddx | not supported", 0.1),
+    ]  # fmt: skip
+    text = sweep.wide_table(rows, "listed in all.txt")
+    assert text.startswith("4 presets (listed in all.txt); the Cg runtime draws 2. Of those, "
+                           "cgpy matches it (99% of the pixels within 2 levels) on both backends "
+                           "for 1.")  # fmt: skip
+    assert "| `b.cgp` | 2 | lut | 100.0% ≤2, max 1 | 86.2% ≤2, max 112 |" in text
+    assert "`a.cgp`" not in text
+    assert "| E3700: ddx \\| not supported | 2 |" in text
