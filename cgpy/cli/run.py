@@ -375,6 +375,8 @@ def default_output(args: argparse.Namespace, scene: Any) -> str:
 def report_check(renderer: Any, output: str, inputs: list[str] | None = None) -> Any:
     """After ``cgpy run --check``: print the report and write the mask beside ``output``;
     with the run's ``inputs``, the ``cgpy debug`` command that traces the first NaN pixel."""
+    if not renderer.reports:  # not in check mode (the GPU never is): no NumPy to import
+        return None
     from cgpy.runtime.assets.images import write_png
     from cgpy.runtime.nonfinite import first_pixel, mask_path, merge
 
@@ -453,8 +455,8 @@ def run(args: argparse.Namespace) -> int:
                 assert vertex is not None and fragment is not None
                 shown = render_warnings((vertex, fragment), warnings)
             print(shown, file=sys.stderr)
-        images = [
-            renderer.render(frame)
+        images = [  # Pixels: the GPU's read-back needs no NumPy
+            renderer.render_pixels(frame)
             for frame in progress(renderer.frames(), scene.frames, "rendering", True)
         ]
         written = write_frames(output, images, scene.fps)

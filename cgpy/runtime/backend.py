@@ -200,7 +200,9 @@ def open_renderer(
     if options.backend == "auto":
         say(choice.describe())
     model = options.gpu_model
-    if model == "auto" and choice.ctx is not None:
+    # the driver model shapes only the NumPy backend's arithmetic: where the GPU draws it is
+    # unused, and its module imports NumPy
+    if model == "auto" and choice.ctx is not None and choice.name != "gpu":
         from cgpy.backends.numpy.driver_models import model_for_renderer
 
         model = model_for_renderer(renderer_name(choice.ctx))

@@ -20,6 +20,7 @@ import numpy as np
 from cgpy.runtime.assets.meshes import load_mesh
 
 if TYPE_CHECKING:
+    from cgpy.runtime.assets.images import Pixels
     from cgpy.runtime.assets.meshes import Mesh
     from cgpy.runtime.host.animation import Frame
     from cgpy.runtime.host.params import Bindings
@@ -72,6 +73,12 @@ class Supersampled:
 
     def bindings(self, frame: Frame) -> Bindings:
         return self.inner.bindings(frame)
+
+    def render_pixels(self, frame: Frame) -> Pixels:
+        """One frame as ``Pixels``, box-filtered as ``render``'s."""
+        from cgpy.runtime.assets.images import Pixels
+
+        return Pixels.from_array(self.render(frame))
 
     def render(self, frame: Frame) -> np.ndarray:
         return supersample(self.inner.render(frame), self.k)

@@ -13,12 +13,14 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-
-import numpy as np
+from typing import TYPE_CHECKING
 
 from cgpy.core.dataclass import dataclass, field
 from cgpy.core.diagnostics import error
 from cgpy.runtime.assets import teapot_data
+
+if TYPE_CHECKING:
+    import numpy as np
 
 MESH_ATTRIBUTES = ("position", "normal", "texcoord", "tangent", "bitangent", "color")
 BUILTIN_MESHES = ("teapot", "quad", "sphere", "torus")
@@ -60,12 +62,125 @@ class Mesh:
             "color": self.colors,
         }[name]
 
+    def attribute_bytes(self, name: str) -> tuple[bytes, int] | None:
+        """One of ``MESH_ATTRIBUTES`` as packed float32 bytes and its components per vertex
+        (None when the mesh has none): what the GPU runner uploads."""
+        data = self.attribute(name)
+        if data is None:
+            return None
+        import numpy as np  # the arrays are NumPy's: it is loaded already
+
+        data = np.ascontiguousarray(data, dtype=np.float32)
+        return data.tobytes(), int(data.shape[1])
+
+    def index_bytes(self) -> bytes:
+        """The triangles' indices as packed uint32 bytes."""
+        import numpy as np
+
+        return np.ascontiguousarray(self.indices, dtype=np.uint32).tobytes()
+
+    def pack(self) -> PackedMesh:
+        """The mesh as bytes (``PackedMesh``)."""
+        attributes = {}
+        for name in MESH_ATTRIBUTES:
+            packed = self.attribute_bytes(name)
+            if packed is not None:
+                attributes[name] = packed
+        return PackedMesh(
+            self.name, self.vertex_count, self.triangle_count, attributes, self.index_bytes(),
+            list(self.notes),
+        )  # fmt: skip
+
+
+class PackedMesh:
+    """A mesh as packed bytes: float32 attributes, uint32 triangle indices, which the GPU
+    runner uploads as they are (``attribute_bytes``, ``index_bytes``), without NumPy; the
+    teapot's are cached on disk (``cgpy.runtime.assets.mesh_cache``).  The arrays of a
+    ``Mesh`` (``positions``, ``normals``, ..., ``attribute(name)``) are made on first use."""
+
+    def __init__(
+        self,
+        name: str,
+        vertex_count: int,
+        triangle_count: int,
+        attributes: dict[str, tuple[bytes, int]],
+        indices: bytes,
+        notes: list[str] | None = None,
+    ) -> None:
+        self.name = name
+        self.vertex_count = vertex_count
+        self.triangle_count = triangle_count
+        self.attributes = attributes
+        self.indices_data = indices
+        self.notes = notes if notes is not None else []
+        self._mesh: Mesh | None = None
+
+    def attribute_bytes(self, name: str) -> tuple[bytes, int] | None:
+        return self.attributes.get(name)
+
+    def index_bytes(self) -> bytes:
+        return self.indices_data
+
+    def unpack(self) -> Mesh:
+        """The same mesh with NumPy arrays (made once)."""
+        if self._mesh is None:
+            import numpy as np
+
+            def array(name: str) -> np.ndarray | None:
+                packed = self.attributes.get(name)
+                if packed is None:
+                    return None
+                data, n = packed
+                return np.frombuffer(data, np.float32).reshape(-1, n).copy()
+
+            indices = np.frombuffer(self.indices_data, np.uint32).reshape(-1, 3).copy()
+            self._mesh = Mesh(
+                self.name, array("position"), indices, array("normal"), array("texcoord"),
+                array("tangent"), array("bitangent"), array("color"), self.notes,
+            )  # type: ignore[arg-type]  # fmt: skip
+        return self._mesh
+
+    def attribute(self, name: str) -> np.ndarray | None:
+        return self.unpack().attribute(name)
+
+    @property
+    def positions(self) -> np.ndarray:
+        return self.unpack().positions
+
+    @property
+    def indices(self) -> np.ndarray:
+        return self.unpack().indices
+
+    @property
+    def normals(self) -> np.ndarray | None:
+        return self.unpack().normals
+
+    @property
+    def texcoords(self) -> np.ndarray | None:
+        return self.unpack().texcoords
+
+    @property
+    def tangents(self) -> np.ndarray | None:
+        return self.unpack().tangents
+
+    @property
+    def bitangents(self) -> np.ndarray | None:
+        return self.unpack().bitangents
+
+    @property
+    def colors(self) -> np.ndarray | None:
+        return self.unpack().colors
+
 
 def _f32(a: np.ndarray) -> np.ndarray:
+    import numpy as np
+
     return np.ascontiguousarray(a, dtype=np.float32)
 
 
 def _normalize_rows(v: np.ndarray) -> np.ndarray:
+    import numpy as np
+
     n = np.linalg.norm(v, axis=-1, keepdims=True)
     return np.divide(v, n, out=np.zeros_like(v), where=n > 0)
 
@@ -73,6 +188,8 @@ def _normalize_rows(v: np.ndarray) -> np.ndarray:
 def _grid_indices(rows: int, cols: int, base: int = 0) -> np.ndarray:
     """Two triangles per grid cell as freeglut orders them: (a, a+cols, a+cols+1), (a, a+cols+1,
     a+1) with a = base + r·cols + c."""
+    import numpy as np
+
     r, c = np.meshgrid(np.arange(rows - 1), np.arange(cols - 1), indexing="ij")
     a = (base + r * cols + c).ravel()
     tri = np.stack([a, a + cols, a + cols + 1, a, a + cols + 1, a + 1], axis=1)
@@ -83,6 +200,8 @@ def _tangent_frame(
     normals: np.ndarray, ds: np.ndarray, dt: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray]:
     """T = ds made orthogonal to N; B = ±N×T pointing along dt (see the module docstring)."""
+    import numpy as np
+
     n = _normalize_rows(normals.astype(np.float64))
     t = ds - n * np.sum(ds * n, axis=1, keepdims=True)
     t = _normalize_rows(t)
@@ -96,6 +215,8 @@ def _tangent_frame(
 
 def _bernstein(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """The cubic Bernstein polynomials and their derivatives at x: two (len(x), 4) arrays."""
+    import numpy as np
+
     y = 1.0 - x
     b0 = np.stack([y**3, 3 * x * y**2, 3 * x**2 * y, x**3], axis=1)
     b1 = np.stack([-3 * y**2, 3 * y**2 - 6 * x * y, 6 * x * y - 3 * x**2, 3 * x**2], axis=1)
@@ -104,6 +225,8 @@ def _bernstein(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 def _quadrant_copies(v: np.ndarray) -> list[np.ndarray]:
     """freeglut's four copies of a patch: as is, then rotated 90°, 180°, 270° about y."""
+    import numpy as np
+
     x, y, z = v[..., 0], v[..., 1], v[..., 2]
     return [
         v,
@@ -115,6 +238,7 @@ def _quadrant_copies(v: np.ndarray) -> list[np.ndarray]:
 
 def _mirror_copy(v: np.ndarray) -> np.ndarray:
     """freeglut's second copy of a handle or spout patch: rows reversed, z negated."""
+
     out = v[::-1].copy()
     out[..., 2] = -out[..., 2]
     return out
@@ -129,6 +253,8 @@ def teapot(subdivisions: int = 8, size: float = 1.0) -> Mesh:
     texture coordinates are (u, v) of the patch, the same on every patch.  The teapot stands
     upright (spout towards +x, lid towards +y), centred on the origin, 1.5·size tall.
     """
+    import numpy as np
+
     n = subdivisions
     if n < 2:
         raise ValueError("a teapot needs at least 2 subdivisions per patch")
@@ -218,6 +344,8 @@ def quad() -> Mesh:
     default camera looks at its middle.  Texture coordinates (0,0) … (1,1); N = (0,0,1),
     T = (1,0,0), B = (0,1,0) at every vertex, as the handout gives them.
     """
+    import numpy as np
+
     corners = np.array([(0, 0), (1, 0), (1, 1), (0, 1)], dtype=np.float64)
     positions = np.column_stack([corners - 0.5, np.zeros(4)])
     return Mesh(
@@ -238,6 +366,8 @@ def sphere(radius: float = 1.0, slices: int = 64, stacks: int = 32) -> Mesh:
     pole (1).  Normals, tangents (∂P/∂s) and bitangents are analytic, so they are exact at
     every vertex, the poles included.
     """
+    import numpy as np
+
     s = np.arange(slices + 1, dtype=np.float64) / slices
     t = np.arange(stacks + 1, dtype=np.float64) / stacks
     tt, ss = np.meshgrid(t, s, indexing="ij")  # rows: stacks (t), columns: slices (s)
@@ -263,6 +393,8 @@ def torus(major: float = 0.7, minor: float = 0.3, rings: int = 64, sides: int = 
     s runs around the ring (from +x towards +y), t around the tube (from the outside towards
     +z).  Normals, tangents and bitangents are analytic.
     """
+    import numpy as np
+
     s = np.arange(rings + 1, dtype=np.float64) / rings
     t = np.arange(sides + 1, dtype=np.float64) / sides
     tt, ss = np.meshgrid(t, s, indexing="ij")
@@ -290,6 +422,8 @@ def torus(major: float = 0.7, minor: float = 0.3, rings: int = 64, sides: int = 
 
 def vertex_normals(positions: np.ndarray, indices: np.ndarray) -> np.ndarray:
     """Smooth normals: the area-weighted sum of the face normals around each vertex."""
+    import numpy as np
+
     p = positions.astype(np.float64)
     a, b, c = p[indices[:, 0]], p[indices[:, 1]], p[indices[:, 2]]
     face = np.cross(b - a, c - a)
@@ -304,6 +438,8 @@ def uv_tangents(
 ) -> tuple[np.ndarray, np.ndarray]:
     """Per-vertex tangent frames from texture coordinates (the usual per-triangle ∂P/∂s,
     ∂P/∂t solve, accumulated at the vertices, then made orthonormal as the module says)."""
+    import numpy as np
+
     p = positions.astype(np.float64)
     uv = texcoords.astype(np.float64)
     i0, i1, i2 = indices[:, 0], indices[:, 1], indices[:, 2]
@@ -348,6 +484,8 @@ def load_obj(path: str | Path) -> Mesh:
     """A Wavefront OBJ file: ``v`` (optionally with r g b), ``vt``, ``vn`` and ``f`` (polygons
     are fanned into triangles; negative indices count from the end).  Missing normals are
     computed smoothly; tangents always come from the texture coordinates."""
+    import numpy as np
+
     p = Path(path)
     try:
         text = p.read_text(encoding="utf-8", errors="replace")

@@ -12,26 +12,34 @@ points at the Cg line the failing GLSL line came from where the GLSL says so (``
 
 from __future__ import annotations
 
+import math
 import os
 import re
 import sys
 import time
+from array import array
 from collections.abc import Mapping, Sequence
 from typing import TYPE_CHECKING, Any
-
-import numpy as np
 
 from cgpy.backends.glsl.targets import feeding_geometry, get_target
 from cgpy.core.dataclass import dataclass
 from cgpy.core.diagnostics import CgError, Diagnostic, Severity, error
 from cgpy.core.source import Span
 from cgpy.ir.types import SamplerKind, ScalarKind
+from cgpy.runtime.assets.images import Pixels
+from cgpy.runtime.assets.mesh_cache import load_packed_mesh
 from cgpy.runtime.assets.meshes import Mesh
-from cgpy.runtime.assets.textures import load_for_sampler
 from cgpy.runtime.gpu import glstate
 from cgpy.runtime.gpu.texture1d import Texture1D, clamp_cube_map
 from cgpy.runtime.host.effect_renderer import EffectRenderer
-from cgpy.runtime.host.params import Bindings, HostProgram, TextureSpec, base_kind, missing_varyings
+from cgpy.runtime.host.params import (
+    Bindings,
+    BoundUniform,
+    HostProgram,
+    TextureSpec,
+    base_kind,
+    missing_varyings,
+)
 from cgpy.runtime.host.primitives import MODES, patch_indices, primitive_indices, stages_problem
 from cgpy.runtime.host.render_state import RenderState
 from cgpy.runtime.host.renderer import (
@@ -41,7 +49,9 @@ from cgpy.runtime.host.renderer import (
     parse_routing,
 )
 
-if TYPE_CHECKING:  # a scene's run needs no effect module (~4 ms CPU to import)
+if TYPE_CHECKING:  # a scene's run needs no effect module (~4 ms CPU to import), nor NumPy
+    import numpy as np
+
     from cgpy.runtime.host.effect import EffectPass, EffectPlan
 
 INSTALL_HINT = (
@@ -207,6 +217,8 @@ def upload_texture(
     are 2D textures that the GLSL addresses with ``texCoord / textureSize`` (the GLSL backend
     writes it), clamped and never mipmapped; cube maps are clamped to each face's edge, not
     seamless (``GLRunner.draw``)."""
+    from cgpy.runtime.assets.textures import load_for_sampler
+
     data = load_for_sampler(spec.paths, kind, name or "sampler")
     if data.kind == "1D":
         return Texture1D(data.texels.reshape(-1, 4), spec.filter, spec.wrap == "clamp")
@@ -260,6 +272,8 @@ def set_wrap(tex: Any, mode: str) -> None:
 
 def read_depth(fbo: Any, size: tuple[int, int]) -> np.ndarray:
     """The framebuffer's depth attachment as (h, w) float64 window z, bottom row first."""
+    import numpy as np
+
     w, h = size
     raw = fbo.read(attachment=-1, components=1, dtype="f4", alignment=1)
     return np.frombuffer(raw, dtype=np.float32).reshape(h, w).astype(np.float64)
@@ -279,7 +293,7 @@ class _Slot:
     var: Any
     name: str
     uniform: Any
-    dtype: Any
+    integer: bool  # written as int32 (int and bool kinds), else float32
     want: int
 
 
@@ -307,10 +321,14 @@ class GLTarget:
             self.fbo.use()
             glstate.clear_stencil(0)
 
-    def read(self) -> np.ndarray:
+    def read_pixels(self) -> Pixels:
+        """The colour attachment: RGBA8, bottom row first, as bytes."""
         w, h = self.size
-        data = self.fbo.read(components=4, alignment=1)
-        return np.frombuffer(data, dtype=np.uint8).reshape(h, w, 4).copy()
+        return Pixels(w, h, self.fbo.read(components=4, alignment=1))
+
+    def read(self) -> np.ndarray:
+        """The colour attachment as an (h, w, 4) uint8 array, bottom row first."""
+        return self.read_pixels().to_array()
 
     def release(self) -> None:
         if self._depth_stencil:
@@ -438,30 +456,36 @@ class GLRunner:
         content = []
         for attr in self.attributes:
             source = route.get(attr.location)
-            data = mesh.attribute(source) if source else None
-            if data is not None:
-                data = np.ascontiguousarray(data, dtype=np.float32)
-                buf = self.ctx.buffer(data.tobytes())
-                content.append((buf, f"{data.shape[1]}f", attr.name))
+            packed = mesh.attribute_bytes(source) if source else None
+            if packed is not None:
+                data, components = packed
+                buf = self.ctx.buffer(data)
+                content.append((buf, f"{components}f", attr.name))
             else:
                 value, warning = missing_attribute(
                     attr.location, attr.name, self.vertex.label, mesh.name, source
                 )
-                buf = self.ctx.buffer(np.asarray(value, dtype=np.float32).tobytes())
+                buf = self.ctx.buffer(array("f", value).tobytes())
                 content.append((buf, "4f/i", attr.name))
                 warnings.append(warning)
             self._buffers.append(buf)
-        order = (
-            patch_indices(mesh.indices, self.patch)
-            if self.patch
-            else primitive_indices(mesh.indices, self.primitive)
-        )
-        index = self.ctx.buffer(np.ascontiguousarray(order, dtype=np.uint32).tobytes())
+        if self.patch or self.primitive != "TRIANGLE":
+            import numpy as np
+
+            order = (
+                patch_indices(mesh.indices, self.patch)
+                if self.patch
+                else primitive_indices(mesh.indices, self.primitive)
+            )
+            indices = np.ascontiguousarray(order, dtype=np.uint32).tobytes()
+        else:  # the mesh's triangles as they are
+            indices = mesh.index_bytes()
+        index = self.ctx.buffer(indices)
         self._buffers.append(index)
         self._vao = self.ctx.vertex_array(
             self.program, content, index_buffer=index, index_element_size=4
         )
-        self._vertex_count = int(order.size)
+        self._vertex_count = len(indices) // 4
         self.warnings.extend(warnings)
         return warnings
 
@@ -488,10 +512,9 @@ class GLRunner:
             programs = (self.vertex, self.fragment, *self.between)
             name = programs[index].glsl_name(var)
             uni = self.program[name] if name in self.program else None
-            kind = base_kind(var.type)
-            dtype = np.int32 if kind in (ScalarKind.INT, ScalarKind.BOOL) else np.float32
+            integer = base_kind(var.type) in (ScalarKind.INT, ScalarKind.BOOL)
             want = uni.array_length * uni.dimension if uni is not None else 0
-            slot = self._slots[key] = _Slot(var, name, uni, dtype, want)
+            slot = self._slots[key] = _Slot(var, name, uni, integer, want)
         return slot
 
     def _write(self, slot: _Slot, raw: bytes, source: Any = None) -> None:
@@ -507,16 +530,16 @@ class GLRunner:
     def apply(self, bindings: Bindings) -> None:
         """Write every bound uniform whose value changed and put every sampler's texture on a
         unit."""
-        written: dict[str, tuple[np.ndarray, str]] = {}
+        written: dict[str, tuple[BoundUniform, str]] = {}
         programs = (self.vertex, self.fragment, *self.between)
         for b in bindings.uniforms:
             slot = self._uniform_slot(b.program, b.var)
             name = slot.name
             if name in written:
                 prev, prev_label = written[name]
-                if prev is b.value:
+                if prev.given is not None and prev.given is b.given:
                     continue
-                if prev.shape != b.value.shape or not np.array_equal(prev, b.value):
+                if not _same_values(prev.values, b.values):
                     label = programs[b.program].label
                     raise error(
                         "E3031",
@@ -525,15 +548,15 @@ class GLRunner:
                         "same-named uniforms are one",
                     )
                 continue
-            written[name] = (b.value, programs[b.program].label)
+            written[name] = (b, programs[b.program].label)
             if slot.uniform is None:
                 continue  # optimised away by the GLSL compiler
-            value = b.value
-            if value is not None and self._sources.get(name) is value:
+            given = b.given
+            if given is not None and self._sources.get(name) is given:
                 continue  # the same read-only array as the program's bytes were made from
-            data = np.asarray(value, dtype=slot.dtype)
-            frozen = isinstance(value, np.ndarray) and not value.flags.writeable
-            self._write(slot, data[: slot.want].tobytes(), value if frozen else None)
+            flags = getattr(given, "flags", None)  # an array's: read-only ones are kept
+            frozen = flags is not None and not flags.writeable
+            self._write(slot, _pack(b.values[: slot.want], slot.integer), given if frozen else None)
         # every texture is made before any is put on a unit: making one binds it (moderngl
         # binds a new texture to a unit of its own; a 1D texture binds unit 0's 1D target)
         placed: list[tuple[_Slot, list[Any]]] = []
@@ -554,14 +577,20 @@ class GLRunner:
                 tex.use(location=u)
             unit += len(made)
             uni = slot.uniform
-            self._write(slot, np.array(units[: max(1, uni.array_length)], np.int32).tobytes())
+            self._write(slot, array("i", units[: max(1, uni.array_length)]).tobytes())
 
     # ------------------------------------------------------------------ drawing
 
     def render(self, bindings: Bindings, clear: Sequence[float] = (0.0, 0.0, 0.3)) -> np.ndarray:
         """Draw the mesh once; (h, w, 4) uint8 RGBA, bottom row first."""
+        return self.render_pixels(bindings, clear).to_array()
+
+    def render_pixels(
+        self, bindings: Bindings, clear: Sequence[float] = (0.0, 0.0, 0.3)
+    ) -> Pixels:
+        """Draw the mesh once; the read-back as ``Pixels`` (no NumPy)."""
         self.draw(bindings, clear)
-        return self.target.read()
+        return self.target.read_pixels()
 
     def render_result(
         self, bindings: Bindings, clear: Sequence[float] = (0.0, 0.0, 0.3)
@@ -640,6 +669,30 @@ class GLRunner:
         self._buffers, self._textures = [], {}
 
 
+def _same_values(a: tuple[Any, ...], b: tuple[Any, ...]) -> bool:
+    """Equal value by value (NaN equal to nothing, as NumPy's ``array_equal`` has it)."""
+    return len(a) == len(b) and all(x == y for x, y in zip(a, b, strict=True))
+
+
+def _int32(v: Any) -> int:
+    """``v`` as NumPy's cast to int32 gives it: an integer wraps; a float is truncated, and
+    one that is not finite or lies outside int32's range is INT_MIN (what x86's conversion
+    leaves)."""
+    if isinstance(v, int):
+        return ((v + (1 << 31)) & 0xFFFFFFFF) - (1 << 31)
+    if not math.isfinite(v) or not -(2.0**31) <= v < 2.0**31:
+        return -(1 << 31)
+    return int(v)
+
+
+def _pack(values: tuple[Any, ...], integer: bool) -> bytes:
+    """A uniform's values as the program takes them: int32 (``_int32``) or float32 (rounded
+    to nearest; beyond float32's range, infinite: C's conversion, as NumPy's)."""
+    if integer:
+        return array("i", [_int32(v) for v in values]).tobytes()
+    return array("f", values).tobytes()
+
+
 def _with_state(fragment: HostProgram, state: RenderState) -> str:
     """The fragment GLSL to link: the program's, with the alpha test where ``state`` asks."""
     if not state.alpha_test_active:
@@ -672,6 +725,9 @@ class GPUSceneRenderer(SceneRenderer):
 
     def make_runner(self, vertex: HostProgram, fragment: HostProgram, size: Sequence[int]) -> Any:
         return GLRunner(vertex, fragment, (size[0], size[1]), self.ctx, state=self.state)
+
+    def load_mesh(self, spec: str) -> Mesh:
+        return load_packed_mesh(spec)  # type: ignore[return-value]  # uploaded as bytes
 
 
 class GPUEffectRenderer(EffectRenderer):

@@ -8,11 +8,12 @@ It offers what the runner uses of a moderngl texture: ``use(location)`` and ``re
 from __future__ import annotations
 
 import ctypes
-from typing import Any
-
-import numpy as np
+from typing import TYPE_CHECKING, Any
 
 from cgpy.core.diagnostics import error
+
+if TYPE_CHECKING:
+    import numpy as np
 
 _TEXTURE_1D = 0x0DE0
 _TEXTURE_BINDING_1D = 0x8068
@@ -47,6 +48,8 @@ class Texture1D:
     and wrapped (``clamp`` or repeat) as GL's texture parameters say."""
 
     def __init__(self, texels: np.ndarray, filter: str, clamp: bool) -> None:
+        import numpy as np
+
         gl = _library()
         data = np.ascontiguousarray(texels, dtype=np.uint8)
         name = ctypes.c_uint(0)

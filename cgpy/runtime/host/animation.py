@@ -16,8 +16,6 @@ from collections.abc import Iterable, Iterator, Sequence
 from pathlib import Path
 from typing import Any, TypeVar
 
-import numpy as np
-
 from cgpy.core.dataclass import dataclass
 from cgpy.core.diagnostics import error
 from cgpy.runtime.assets.images import write_gif, write_png
@@ -107,8 +105,9 @@ def _numbered(path: str, k: int) -> str:
     return _PATTERN.sub(lambda m: m.group(0) % k, path, count=1)
 
 
-def write_frames(path: str, images: Sequence[np.ndarray], fps: float) -> list[str]:
-    """Write the frames where ``path`` says; returns the files written."""
+def write_frames(path: str, images: Sequence[Any], fps: float) -> list[str]:
+    """Write the frames (arrays or ``cgpy.runtime.assets.images.Pixels``) where ``path``
+    says; returns the files written."""
     kind = output_kind(path, len(images))
     if kind == "png":
         write_png(path, images[0])

@@ -20,6 +20,7 @@ from cgpy.runtime.host.renderer import parse_routing
 if TYPE_CHECKING:
     import numpy as np
 
+    from cgpy.runtime.assets.images import Pixels
     from cgpy.runtime.assets.meshes import Mesh
     from cgpy.runtime.host.animation import Frame
     from cgpy.runtime.host.effect import EffectPass, EffectPlan
@@ -84,6 +85,12 @@ class EffectRenderer:
     def render(self, frame: Frame) -> np.ndarray:
         """One frame, every pass: (h, w, 4) uint8 RGBA, bottom row first."""
         return self.render_result(frame).image
+
+    def render_pixels(self, frame: Frame) -> Pixels:
+        """One frame as ``Pixels`` (bytes, bottom row first)."""
+        from cgpy.runtime.assets.images import Pixels
+
+        return Pixels.from_array(self.render(frame))
 
     def render_result(self, frame: Frame) -> RenderResult:
         raise NotImplementedError

@@ -15,9 +15,7 @@ import functools
 import math
 import re
 from collections.abc import Mapping, Sequence
-from typing import Any
-
-import numpy as np
+from typing import TYPE_CHECKING, Any
 
 import cgpy
 from cgpy.backends.glsl.reflection import Reflection
@@ -38,15 +36,21 @@ from cgpy.ir.types import (
     component_count,
     scalar_kind,
 )
-from cgpy.runtime.host.sas import SasEntry, SasFrame, sas_entry, sas_value
+from cgpy.runtime.host.sas import SasEntry, SasFrame, sas_entry
 from cgpy.runtime.host.state import (
     GLState,
     parse_state_binding,
     parse_state_semantic,
-    state_matrix,
-    state_semantic_value,
+    state_matrix4,
+    state_semantic_rows,
 )
 from cgpy.runtime.options import Worded
+
+if TYPE_CHECKING:
+    import numpy as np
+
+#: a uniform's value, flat and row by row: Python ints for int and bool kinds, else floats
+Flat = tuple[Any, ...]
 
 
 @dataclass
@@ -172,14 +176,53 @@ FILTERS = ("linear", "nearest", "mipmap")
 WRAPS = ("repeat", "clamp")
 
 
-@dataclass
 class BoundUniform:
-    """One numeric uniform leaf of one program and the value it gets (flat, row by row)."""
+    """One numeric uniform leaf of one program and the value it gets (flat, row by row).
 
-    program: int  # index into the programs passed to bind_parameters
-    var: InterfaceVar
-    value: np.ndarray  # float64 for floating kinds, int64 for int and bool
-    source: str  # "user", "state", "semantic" or "default"
+    ``values`` is the value as a tuple (ints for int and bool kinds, else floats), which the
+    GPU runner packs without NumPy; ``value`` is the same as a NumPy array (float64 for
+    floating kinds, int64 for int and bool), made on first use.  Either may be given (a
+    tuple or an array) or assigned; an array given is the one ``value`` returns
+    (``given``: the GPU runner skips a read-only one it has written already)."""
+
+    __slots__ = ("program", "var", "source", "_values", "_array", "given")
+
+    def __init__(self, program: int, var: InterfaceVar, value: Any, source: str) -> None:
+        self.program = program  # index into the programs passed to bind_parameters
+        self.var = var
+        self.source = source  # "user", "state", "semantic", "pragma", "default" or "chain"
+        self.value = value
+
+    @property
+    def value(self) -> np.ndarray:
+        if self._array is None:
+            import numpy as np
+
+            self._array = np.array(self._values, dtype=None if self._values else np.float64)
+        return self._array
+
+    @value.setter
+    def value(self, value: Any) -> None:
+        if isinstance(value, tuple):
+            self._values: Flat | None = value
+            self._array: Any = None
+            self.given: Any = None
+        else:  # an array (or a list): kept as given
+            self._values, self._array, self.given = None, value, value
+
+    @property
+    def values(self) -> Flat:
+        if self._values is None:
+            self._values = tuple(self._array.tolist()) if hasattr(self._array, "tolist") else (
+                tuple(self._array)
+            )
+        return self._values
+
+    def __repr__(self) -> str:
+        return (
+            f"BoundUniform(program={self.program}, var={self.var.cg_name!r}, "
+            f"value={self.values!r}, source={self.source!r})"
+        )
 
 
 @dataclass
@@ -299,20 +342,35 @@ def _split_element(name: str) -> tuple[str, int | None]:
 
 def default_value(var: InterfaceVar) -> np.ndarray:
     """The value a uniform nobody sets has: its initialiser, else zeros (flat, row by row)."""
-    return _default_of(var)
+    import numpy as np
+
+    return np.asarray(_default_of(var), dtype=np.float64)
 
 
-def _default_of(var: InterfaceVar) -> np.ndarray:
+def _default_of(var: InterfaceVar) -> Flat:
     n = _leaf_count(var.type)
     if var.default is not None and len(var.default) == n:
-        return np.asarray(var.default, dtype=np.float64)
-    return np.zeros(n)
+        return tuple(float(x) for x in var.default)
+    return (0.0,) * n
 
 
-def _check_kind(values: np.ndarray, var: InterfaceVar, where: str) -> np.ndarray:
+def flat_values(value: Any) -> Flat:
+    """A uniform value as given (a number, a sequence, nested sequences, an array) as flat
+    floats, row by row."""
+    if hasattr(value, "ravel"):  # an array: NumPy is loaded already
+        return tuple(float(x) for x in value.ravel().tolist())
+    if isinstance(value, (list, tuple)):
+        out: list[float] = []
+        for v in value:
+            out.extend(flat_values(v))
+        return tuple(out)
+    return (float(value),)
+
+
+def _check_kind(values: Flat, var: InterfaceVar, where: str) -> Flat:
     kind = base_kind(var.type)
     if kind in (ScalarKind.INT, ScalarKind.BOOL):
-        if not np.all(np.isfinite(values)) or np.any(values != np.round(values)):
+        if not all(math.isfinite(v) and v == round(v) for v in values):
             raise error(
                 "E3021",
                 Worded(
@@ -323,12 +381,12 @@ def _check_kind(values: np.ndarray, var: InterfaceVar, where: str) -> np.ndarray
                 ),
             )
         if kind is ScalarKind.BOOL:
-            return (values != 0).astype(np.int64)
-        return values.astype(np.int64)
-    return values.astype(np.float64)
+            return tuple(int(v != 0) for v in values)
+        return tuple(int(v) for v in values)
+    return tuple(float(v) for v in values)
 
 
-def _normalized(values: np.ndarray, var: InterfaceVar) -> tuple[np.ndarray, Diagnostic | None]:
+def _normalized(values: Flat, var: InterfaceVar) -> tuple[Flat, Diagnostic | None]:
     if not isinstance(var.type, VectorType) or not var.type.kind.is_floating:
         raise error(
             "E3023",
@@ -338,7 +396,7 @@ def _normalized(values: np.ndarray, var: InterfaceVar) -> tuple[np.ndarray, Diag
                 type=var.type.cg_name,
             ),
         )
-    if not np.all(np.isfinite(values)):
+    if not all(math.isfinite(v) for v in values):
         # as the C host's normalisation gives it: inf/inf and nan are NaN; said once, not by
         # NumPy's RuntimeWarning
         shown = ", ".join(f"{x:g}" for x in values)
@@ -352,20 +410,27 @@ def _normalized(values: np.ndarray, var: InterfaceVar) -> tuple[np.ndarray, Diag
             ),
             var.span,
         )
-        return np.full_like(values, np.nan), warning
-    with np.errstate(over="ignore", under="ignore"):
-        length = math.sqrt(float(np.dot(values, values)))
-    if length == 0.0 and np.any(values):  # squares too small for float64: scale up first
+        return (math.nan,) * len(values), warning
+    length = math.sqrt(_dot(values))  # float products overflow to inf, underflow to 0
+    if length == 0.0 and any(values):  # squares too small for float64: scale up first
         length = math.inf
     if length == 0.0:
         raise error("E3023", Worded("{normalize} {var}: the vector is zero", var=var.cg_name))
     if not math.isfinite(length):  # finite components whose squares overflow: scale first
-        values = values / np.max(np.abs(values))
-        length = math.sqrt(float(np.dot(values, values)))
-    return values / length, None
+        biggest = max(abs(v) for v in values)
+        values = tuple(v / biggest for v in values)
+        length = math.sqrt(_dot(values))
+    return tuple(v / length for v in values), None
 
 
-def _state_value(state: GLState, var: InterfaceVar, text: str, label: str) -> np.ndarray:
+def _dot(values: Flat) -> float:
+    total = 0.0
+    for v in values:
+        total += v * v
+    return total
+
+
+def _state_value(state: GLState, var: InterfaceVar, text: str, label: str) -> Flat:
     try:
         which, xform = parse_state_binding(text)
     except ValueError as e:
@@ -384,21 +449,21 @@ def _state_value(state: GLState, var: InterfaceVar, text: str, label: str) -> np
                 type=t.cg_name,
             ),
         )
-    return state_matrix(state, which, xform).ravel()
+    return state_matrix4(state, which, xform)
 
 
-def _semantic_value(state: GLState, var: InterfaceVar) -> np.ndarray:
+def _semantic_value(state: GLState, var: InterfaceVar) -> Flat:
     ref = parse_state_semantic(var.semantic or "")
-    rows = state_semantic_value(state, ref)
+    rows = state_semantic_rows(state, ref)
     t = var.type
-    if isinstance(t, MatrixType) and t.rows <= rows.shape[0]:
-        return rows[: t.rows, : t.cols].ravel()
-    if isinstance(t, VectorType) and rows.shape[0] == 1:
-        return rows[0, : t.size].copy()
+    if isinstance(t, MatrixType) and t.rows <= len(rows):
+        return tuple(x for row in rows[: t.rows] for x in row[: t.cols])
+    if isinstance(t, VectorType) and len(rows) == 1:
+        return rows[0][: t.size]
     if isinstance(t, ArrayType) and isinstance(t.element, VectorType):
-        if t.size <= rows.shape[0]:
-            return rows[: t.size, : t.element.size].ravel()
-    raise ValueError(f"{rows.shape[0]} row(s) of 4 do not fit {t.cg_name}")
+        if t.size <= len(rows):
+            return tuple(x for row in rows[: t.size] for x in row[: t.element.size])
+    raise ValueError(f"{len(rows)} row(s) of 4 do not fit {t.cg_name}")
 
 
 def bind_parameters(
@@ -503,11 +568,11 @@ def bind_parameters(
             )
             if var.cg_name in normalize:
                 bound = out.uniforms[-1]
-                bound.value, warning = _normalized(bound.value, var)
+                bound.value, warning = _normalized(bound.values, var)
                 if warning is not None:
                     out.warnings.append(warning)
             if out.uniforms[-1].source == "default":
-                value = out.uniforms[-1].value
+                value = out.uniforms[-1].values
                 shown = ", ".join(f"{x:g}" for x in value[:16])
                 has_default = var.default is not None
                 out.warnings.append(
@@ -578,13 +643,13 @@ def _value_for(
     uniforms: Mapping[str, Sequence[float]],
     state_bindings: Mapping[str, str],
     sas: SasFrame | None = None,
-) -> tuple[np.ndarray, str]:
+) -> tuple[Flat, str]:
     n = _leaf_count(var.type)
     if var.cg_name in state_bindings:
         return _state_value(state, var, state_bindings[var.cg_name], prog.label), "state"
     if var.cg_name in uniforms:
-        vals = np.asarray(uniforms[var.cg_name], dtype=np.float64)
-        if vals.size != n:
+        vals = flat_values(uniforms[var.cg_name])
+        if len(vals) != n:
             raise error(
                 "E3021",
                 Worded(
@@ -594,7 +659,7 @@ def _value_for(
                     label=prog.label,
                     n=n,
                     s="s" if n != 1 else "",
-                    got=vals.size,
+                    got=len(vals),
                 ),
             )
         return _check_kind(vals, var, Worded("{uniform}")), "user"
@@ -605,10 +670,10 @@ def _value_for(
         if root == var.cg_name and idx is not None
     }
     if elements and isinstance(var.type, ArrayType):
-        base = _default_of(var)
+        base = list(_default_of(var))
         per = _leaf_count(var.type.element)
         for idx, element_vals in elements.items():
-            arr = np.asarray(element_vals, dtype=np.float64)
+            arr = flat_values(element_vals)
             if idx >= var.type.size:
                 raise error(
                     "E3021",
@@ -619,7 +684,7 @@ def _value_for(
                         size=var.type.size,
                     ),
                 )
-            if arr.size != per:
+            if len(arr) != per:
                 raise error(
                     "E3021",
                     Worded(
@@ -629,11 +694,11 @@ def _value_for(
                         type=var.type.element.cg_name,
                         n=per,
                         s="s" if per != 1 else "",
-                        got=arr.size,
+                        got=len(arr),
                     ),
                 )
             base[idx * per : (idx + 1) * per] = arr
-        return _check_kind(base, var, Worded("{uniform}")), "user"
+        return _check_kind(tuple(base), var, Worded("{uniform}")), "user"
     if var.semantic and is_state_semantic(var.semantic):
         try:
             return _semantic_value(state, var), "semantic"
@@ -644,7 +709,7 @@ def _value_for(
     entry = sas_entry(var.semantic) if sas is not None else None
     if entry is not None and sas is not None:
         return _sas_value(prog, var, entry, sas), "semantic"
-    pragma = pragma_default(prog, var)
+    pragma = _pragma_value(prog, var)
     if pragma is not None:
         return pragma, "pragma"
     return _check_kind(_default_of(var), var, "default"), "default"
@@ -653,13 +718,22 @@ def _value_for(
 def pragma_default(prog: HostProgram, var: InterfaceVar) -> np.ndarray | None:
     """The default of a ``#pragma parameter`` of ``var``'s name (RetroArch's convention), for a
     float uniform of one component; None where there is none."""
+    value = _pragma_value(prog, var)
+    if value is None:
+        return None
+    import numpy as np
+
+    return np.asarray(value, dtype=np.float64)
+
+
+def _pragma_value(prog: HostProgram, var: InterfaceVar) -> Flat | None:
     if _leaf_count(var.type) != 1 or base_kind(var.type) not in (
         ScalarKind.FLOAT, ScalarKind.HALF, ScalarKind.FIXED,
     ):  # fmt: skip
         return None
     for param in getattr(prog.compiled, "pragma_parameters", None) or ():
         if param.name == var.cg_name:
-            return np.asarray([param.default], dtype=np.float64)
+            return (float(param.default),)
     return None
 
 
@@ -667,7 +741,7 @@ def pragma_default(prog: HostProgram, var: InterfaceVar) -> np.ndarray | None:
 _SAS_SHAPES = {"float4x4": (4, 4), "float": (0, 1), "float2": (1, 2)}
 
 
-def _sas_value(prog: HostProgram, var: InterfaceVar, entry: SasEntry, sas: SasFrame) -> np.ndarray:
+def _sas_value(prog: HostProgram, var: InterfaceVar, entry: SasEntry, sas: SasFrame) -> Flat:
     t = var.type
     if isinstance(t, MatrixType):
         shape = (t.rows, t.cols)
@@ -685,7 +759,7 @@ def _sas_value(prog: HostProgram, var: InterfaceVar, entry: SasEntry, sas: SasFr
             f"{entry.name} is a {entry.cg_type}, but '{var.cg_name}' is {t.cg_name}",
             var.span,
         )
-    return sas_value(entry, sas)
+    return tuple(float(x) for x in entry.value(sas))
 
 
 #: inputs the pipeline itself provides, not the program before

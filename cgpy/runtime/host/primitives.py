@@ -15,11 +15,12 @@ both runners assemble the same ones from the mesh's triangles (GL's vertex order
 
 from __future__ import annotations
 
-from typing import Any
-
-import numpy as np
+from typing import TYPE_CHECKING, Any
 
 from cgpy.core.diagnostics import error
+
+if TYPE_CHECKING:
+    import numpy as np
 
 #: input primitive → (moderngl mode name, vertices per primitive)
 MODES: dict[str, tuple[str, int]] = {
@@ -33,6 +34,8 @@ MODES: dict[str, tuple[str, int]] = {
 
 def primitive_indices(indices: np.ndarray, primitive: str) -> np.ndarray:
     """(n_primitives, vertices) int64 indices into the mesh's vertices for ``primitive``."""
+    import numpy as np
+
     tris = np.asarray(indices, dtype=np.int64).reshape(-1, 3)
     a, b, c = tris[:, 0], tris[:, 1], tris[:, 2]
     if primitive == "POINT":
@@ -51,6 +54,8 @@ def primitive_indices(indices: np.ndarray, primitive: str) -> np.ndarray:
 def patch_indices(indices: np.ndarray, size: int) -> np.ndarray:
     """Patches of ``size`` control points: consecutive indices of the triangle list (PATCH_3
     patches are the mesh's triangles), the incomplete last patch dropped."""
+    import numpy as np
+
     flat = np.asarray(indices, dtype=np.int64).reshape(-1)
     return flat[: len(flat) - len(flat) % size].reshape(-1, size)
 
@@ -73,6 +78,8 @@ def stages_problem(vertex: Any) -> None:
 
 
 def _adjacency(tris: np.ndarray) -> np.ndarray:
+    import numpy as np
+
     far: dict[tuple[int, int], int] = {}
     for t in tris.tolist():
         for k in range(3):

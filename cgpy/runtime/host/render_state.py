@@ -18,11 +18,12 @@ effect's pass (or any other caller) starts from it and replaces what it sets
 from __future__ import annotations
 
 from enum import Enum
-from typing import TypeVar
-
-import numpy as np
+from typing import TYPE_CHECKING, TypeVar
 
 from cgpy.core.dataclass import dataclass, field
+
+if TYPE_CHECKING:
+    import numpy as np
 
 
 class CompareFunc(Enum):
@@ -188,11 +189,15 @@ class RenderState:
     @property
     def alpha_ref_f32(self) -> float:
         """The reference value as GL keeps it: clamped to [0, 1], rounded to float32."""
+        import numpy as np
+
         return float(np.float32(min(max(float(self.alpha_ref), 0.0), 1.0)))
 
     @property
     def alpha_ref_unorm8(self) -> int:
         """The reference as the alpha test compares it on an RGBA8 buffer: ``rint(ref·255)``."""
+        import numpy as np
+
         return int(np.rint(np.float32(self.alpha_ref_f32) * np.float32(255)))
 
     def problems(self) -> list[str]:
@@ -212,6 +217,8 @@ def compare(
 ) -> np.ndarray:
     """GL's comparison ``incoming FUNC stored``, elementwise (False for NaN except NOTEQUAL
     and ALWAYS, as IEEE comparisons give it)."""
+    import numpy as np
+
     a = np.asarray(incoming)
     if func is CompareFunc.NEVER:
         return np.zeros(a.shape, dtype=bool)
@@ -236,6 +243,8 @@ def alpha_passes(state: RenderState, alpha: np.ndarray) -> np.ndarray:
     (``rint(x·255)`` in float32), compared.  (Compared in float instead, 14 of 914 pixels of
     an alpha-tested teapot differ from the Cg runtime's on Mesa: those with alpha in
     (0.5, 0.502) against a reference of 0.5.)"""
+    import numpy as np
+
     a = np.asarray(alpha, dtype=np.float32)
     a = np.fmin(np.fmax(a, np.float32(0)), np.float32(1))
     if not state.alpha_test:

@@ -6,7 +6,8 @@ top: ``parse_routing``), the frames and their parameter bindings, and the warnin
 frame.  A subclass names its runner (``make_runner``): ``cgpy.runtime.gpu.gl.GPUSceneRenderer``
 draws with ``GLRunner``, ``cgpy.runtime.cpu.runner.CPUSceneRenderer`` with ``CPURunner``.  Both
 runners offer ``set_mesh(mesh, routing)``, ``render(bindings, clear)`` (h, w, 4 uint8 RGBA,
-bottom row first), ``render_result(bindings, clear)`` (a ``RenderResult``) and ``release()``.
+bottom row first), ``render_result(bindings, clear)`` (a ``RenderResult``) and ``release()``;
+the GPU's also ``render_pixels(bindings, clear)`` (``Pixels``: the read-back's bytes).
 
 ``SceneBackend`` is the protocol every renderer keeps, supersampled ones included
 (``cgpy.runtime.refine``).
@@ -20,6 +21,7 @@ from typing import TYPE_CHECKING, Any, Protocol
 from cgpy.core.dataclass import dataclass
 from cgpy.core.diagnostics import Diagnostic, Severity, error
 from cgpy.ir.binding import ATTRIBUTE_ALIASES, attribute_location, canonical
+from cgpy.runtime.assets.images import Pixels
 from cgpy.runtime.assets.meshes import MESH_ATTRIBUTES, load_mesh
 from cgpy.runtime.host.animation import scene_frames
 from cgpy.runtime.host.params import scene_bindings
@@ -130,6 +132,7 @@ class SceneBackend(Protocol):
     def frames(self) -> Iterator[Frame]: ...
     def bindings(self, frame: Frame) -> Bindings: ...
     def render(self, frame: Frame) -> np.ndarray: ...
+    def render_pixels(self, frame: Frame) -> Pixels: ...
     def render_result(self, frame: Frame) -> RenderResult: ...
     def release(self) -> None: ...
 
@@ -155,7 +158,7 @@ class SceneRenderer:
         # geometry and tessellation programs' uniforms bind as further programs'
         # (Bindings.program 2, 3, ...: HostProgram.between's order)
         self.programs = (vertex, fragment, *vertex.between())
-        self.mesh = mesh if mesh is not None else load_mesh(scene.mesh)
+        self.mesh = mesh if mesh is not None else self.load_mesh(scene.mesh)
         routing = parse_routing(scene.attributes)
         self.runner = self.make_runner(vertex, fragment, scene.size)
         self.warnings: list[Diagnostic] = list(self.runner.set_mesh(self.mesh, routing))
@@ -167,6 +170,10 @@ class SceneRenderer:
     def make_runner(self, vertex: HostProgram, fragment: HostProgram, size: Sequence[int]) -> Any:
         raise NotImplementedError
 
+    def load_mesh(self, spec: str) -> Mesh:
+        """The scene's mesh as the runner takes it (the GPU's: packed bytes)."""
+        return load_mesh(spec)
+
     def frames(self) -> Iterator[Frame]:
         return scene_frames(self.scene)
 
@@ -176,6 +183,15 @@ class SceneRenderer:
     def render(self, frame: Frame) -> np.ndarray:
         """One frame: (h, w, 4) uint8 RGBA, bottom row first."""
         return self.runner.render(self.bindings(frame), self.scene.clear)
+
+    def render_pixels(self, frame: Frame) -> Pixels:
+        """One frame as ``Pixels`` (bytes, bottom row first): the GPU runner's read-back as it
+        is, without NumPy; from the array elsewhere."""
+        runner_pixels = getattr(self.runner, "render_pixels", None)
+        if runner_pixels is not None:
+            pixels: Pixels = runner_pixels(self.bindings(frame), self.scene.clear)
+            return pixels
+        return Pixels.from_array(self.render(frame))
 
     def render_result(self, frame: Frame) -> RenderResult:
         """One frame with its coverage and depth (and, in check mode, its report)."""

@@ -23,18 +23,15 @@ names (``ModelView``, ``ModelViewProjection`` and their Inverse/Transpose/Invers
 from __future__ import annotations
 
 from collections.abc import Callable
-
-import numpy as np
+from typing import TYPE_CHECKING
 
 from cgpy.core.dataclass import dataclass
-from cgpy.runtime.host.state import (
-    Camera,
-    Matrix,
-    StateTransform,
-    look_at,
-    perspective,
-    rotate,
-)
+from cgpy.runtime.host import mat4
+from cgpy.runtime.host.mat4 import Mat4
+from cgpy.runtime.host.state import Camera, Matrix, StateTransform
+
+if TYPE_CHECKING:
+    import numpy as np
 
 
 @dataclass(frozen=True)
@@ -47,29 +44,43 @@ class SasFrame:
     time: float = 0.0
 
     @property
-    def world(self) -> Matrix:
+    def world4(self) -> Mat4:
         c = self.camera
-        return rotate(c.rotate_y, 0.0, 1.0, 0.0) @ rotate(c.rotate_x, 1.0, 0.0, 0.0)
+        return mat4.mul(
+            mat4.rotate(c.rotate_y, 0.0, 1.0, 0.0), mat4.rotate(c.rotate_x, 1.0, 0.0, 0.0)
+        )
+
+    @property
+    def view4(self) -> Mat4:
+        c = self.camera
+        return mat4.look_at(c.eye, c.center, c.up)
+
+    @property
+    def projection4(self) -> Mat4:
+        c = self.camera
+        return mat4.perspective(c.fov, self.width / self.height, c.near, c.far)
+
+    @property
+    def world(self) -> Matrix:
+        return mat4.to_array(self.world4)
 
     @property
     def view(self) -> Matrix:
-        c = self.camera
-        return look_at(c.eye, c.center, c.up)
+        return mat4.to_array(self.view4)
 
     @property
     def projection(self) -> Matrix:
-        c = self.camera
-        return perspective(c.fov, self.width / self.height, c.near, c.far)
+        return mat4.to_array(self.projection4)
 
 
 #: the base matrices by SAS name, as products of World, View and Projection
-_BASES: dict[str, Callable[[SasFrame], Matrix]] = {
-    "World": lambda f: f.world,
-    "View": lambda f: f.view,
-    "Projection": lambda f: f.projection,
-    "WorldView": lambda f: f.view @ f.world,
-    "ViewProjection": lambda f: f.projection @ f.view,
-    "WorldViewProjection": lambda f: f.projection @ f.view @ f.world,
+_BASES: dict[str, Callable[[SasFrame], Mat4]] = {
+    "World": lambda f: f.world4,
+    "View": lambda f: f.view4,
+    "Projection": lambda f: f.projection4,
+    "WorldView": lambda f: mat4.mul(f.view4, f.world4),
+    "ViewProjection": lambda f: mat4.mul(f.projection4, f.view4),
+    "WorldViewProjection": lambda f: mat4.product(f.projection4, f.view4, f.world4),
 }
 _SUFFIXES: dict[str, StateTransform] = {
     "": StateTransform.IDENTITY,
@@ -86,20 +97,21 @@ class SasEntry:
 
     name: str
     cg_type: str
-    value: Callable[[SasFrame], np.ndarray]
+    #: the value for a frame: flat, row by row
+    value: Callable[[SasFrame], tuple[float, ...]]
     how: str
 
 
-def _matrix(base: str, xform: StateTransform) -> Callable[[SasFrame], np.ndarray]:
-    def value(frame: SasFrame) -> np.ndarray:
+def _matrix(base: str, xform: StateTransform) -> Callable[[SasFrame], tuple[float, ...]]:
+    def value(frame: SasFrame) -> tuple[float, ...]:
         m = _BASES[base](frame)
         if xform is StateTransform.INVERSE:
-            m = np.linalg.inv(m)
+            m = mat4.inverse(m)
         elif xform is StateTransform.TRANSPOSE:
-            m = m.T
+            m = mat4.transpose(m)
         elif xform is StateTransform.INVERSE_TRANSPOSE:
-            m = np.linalg.inv(m).T
-        return np.ascontiguousarray(m).ravel()
+            m = mat4.transpose(mat4.inverse(m))
+        return m
 
     return value
 
@@ -120,9 +132,9 @@ SAS_TABLE: tuple[SasEntry, ...] = (
         for base in _BASES
         for suffix, xform in _SUFFIXES.items()
     ),
-    SasEntry("Time", "float", lambda f: np.array([f.time]),
+    SasEntry("Time", "float", lambda f: (float(f.time),),
              "seconds since the first frame: frame index / fps"),
-    SasEntry("ViewportPixelSize", "float2", lambda f: np.array([float(f.width), float(f.height)]),
+    SasEntry("ViewportPixelSize", "float2", lambda f: (float(f.width), float(f.height)),
              "the image's width and height in pixels"),
 )  # fmt: skip
 
@@ -164,6 +176,8 @@ def sas_entry(semantic: str | None) -> SasEntry | None:
 
 def sas_value(entry: SasEntry, frame: SasFrame) -> np.ndarray:
     """The semantic's value for ``frame``: flat float64, row by row."""
+    import numpy as np
+
     return np.asarray(entry.value(frame), dtype=np.float64)
 
 

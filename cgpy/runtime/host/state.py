@@ -1,7 +1,9 @@
 """OpenGL's fixed-function matrix state and what the Cg runtime makes of it.
 
-Matrices here are NumPy (4, 4) float64 arrays in mathematical order: ``M @ v`` transforms a
-column vector, ``M[i]`` is row i.  (OpenGL stores the same matrix column by column; the Cg
+Matrices here are in mathematical order: ``M @ v`` transforms a column vector, ``M[i]`` is row
+i.  The maths is ``cgpy.runtime.host.mat4``'s, on tuples (what ``cgpy run`` on the GPU uploads,
+without NumPy); the functions below give it as NumPy (4, 4) float64 arrays, for the NumPy
+backend and the tools.  (OpenGL stores the same matrix column by column; the Cg
 runtime reads it back and hands the program the matrix such that ``mul(M, v)`` works, so a Cg
 uniform's row i is row i here.)
 
@@ -19,69 +21,45 @@ from __future__ import annotations
 import math
 import re
 from enum import Enum
+from typing import TYPE_CHECKING, Any
 
-import numpy as np
+from cgpy.core.dataclass import dataclass, replace
+from cgpy.runtime.host import mat4
+from cgpy.runtime.host.mat4 import Mat4
 
-from cgpy.core.dataclass import dataclass, field, replace
+if TYPE_CHECKING:
+    import numpy as np
 
-Matrix = np.ndarray
+    Matrix = np.ndarray
+else:
+    Matrix = Any
 
 
 def identity() -> Matrix:
-    return np.eye(4)
+    return mat4.to_array(mat4.IDENTITY)
 
 
 def perspective(fovy: float, aspect: float, near: float, far: float) -> Matrix:
     """``gluPerspective(fovy, aspect, near, far)``; fovy in degrees."""
-    f = 1.0 / math.tan(math.radians(fovy) / 2.0)
-    m = np.zeros((4, 4))
-    m[0, 0] = f / aspect
-    m[1, 1] = f
-    m[2, 2] = (far + near) / (near - far)
-    m[2, 3] = 2.0 * far * near / (near - far)
-    m[3, 2] = -1.0
-    return m
+    return mat4.to_array(mat4.perspective(fovy, aspect, near, far))
 
 
 def look_at(eye: tuple[float, ...], center: tuple[float, ...], up: tuple[float, ...]) -> Matrix:
     """``gluLookAt``: the camera at ``eye`` looking at ``center``, ``up`` roughly up."""
-    e = np.asarray(eye, dtype=np.float64)
-    f = np.asarray(center, dtype=np.float64) - e
-    f /= np.linalg.norm(f)
-    s = np.cross(f, np.asarray(up, dtype=np.float64))
-    s /= np.linalg.norm(s)
-    u = np.cross(s, f)
-    m = np.eye(4)
-    m[0, :3], m[1, :3], m[2, :3] = s, u, -f
-    return m @ translate(-e[0], -e[1], -e[2])
+    return mat4.to_array(mat4.look_at(eye, center, up))
 
 
 def rotate(angle: float, x: float, y: float, z: float) -> Matrix:
     """``glRotatef(angle, x, y, z)``: angle in degrees, counter-clockwise about the axis."""
-    axis = np.array([x, y, z], dtype=np.float64)
-    n = np.linalg.norm(axis)
-    if n == 0.0:
-        return np.eye(4)
-    x, y, z = axis / n
-    c, s = math.cos(math.radians(angle)), math.sin(math.radians(angle))
-    k = 1.0 - c
-    m = np.eye(4)
-    m[:3, :3] = [
-        [x * x * k + c, x * y * k - z * s, x * z * k + y * s],
-        [y * x * k + z * s, y * y * k + c, y * z * k - x * s],
-        [x * z * k - y * s, y * z * k + x * s, z * z * k + c],
-    ]
-    return m
+    return mat4.to_array(mat4.rotate(angle, x, y, z))
 
 
 def translate(x: float, y: float, z: float) -> Matrix:
-    m = np.eye(4)
-    m[:3, 3] = (x, y, z)
-    return m
+    return mat4.to_array(mat4.translate(x, y, z))
 
 
 def scale(x: float, y: float, z: float) -> Matrix:
-    return np.diag([x, y, z, 1.0])
+    return mat4.to_array(mat4.scale(x, y, z))
 
 
 @dataclass(frozen=True)
@@ -128,10 +106,10 @@ class Camera:
                 "far", f"{self.far:g}",
                 f"the far plane must be farther than the near plane ({self.near:g})",
             ))  # fmt: skip
-        view = np.subtract(self.center, self.eye)
-        if not np.any(view):
+        view = mat4.sub(self.center, self.eye)
+        if not any(view):
             out.append(("eye", _fmt(self.eye), "the eye is on the centre: it looks nowhere"))
-        elif not np.any(np.cross(view, self.up)):
+        elif not any(mat4.cross(view, self.up)):
             out.append(("up", _fmt(self.up), "up points along the view direction"))
         return out
 
@@ -144,27 +122,59 @@ def _fmt(vec: tuple[float, ...]) -> str:
     return ",".join(f"{v:g}" for v in vec)
 
 
-@dataclass(frozen=True)
 class GLState:
-    """The matrices a fixed-function OpenGL context holds when the program is drawn."""
+    """The matrices a fixed-function OpenGL context holds when the program is drawn.
 
-    modelview: Matrix = field(default_factory=identity)
-    projection: Matrix = field(default_factory=identity)
-    texture: tuple[Matrix, ...] = field(default_factory=lambda: tuple(identity() for _ in range(8)))
+    Kept as ``Mat4`` tuples (``modelview4``, ``projection4``, ``texture4``); ``modelview``,
+    ``projection``, ``texture`` and ``modelview_projection`` give them as NumPy arrays.  The
+    constructor takes either form (or nested lists)."""
+
+    __slots__ = ("modelview4", "projection4", "texture4")
+
+    def __init__(
+        self, modelview: Any = None, projection: Any = None, texture: Any = None
+    ) -> None:
+        self.modelview4: Mat4 = mat4.IDENTITY if modelview is None else mat4.from_rows(modelview)
+        self.projection4: Mat4 = (
+            mat4.IDENTITY if projection is None else mat4.from_rows(projection)
+        )
+        self.texture4: tuple[Mat4, ...] = (
+            (mat4.IDENTITY,) * 8 if texture is None else tuple(mat4.from_rows(t) for t in texture)
+        )
 
     @classmethod
     def from_camera(cls, camera: Camera, width: int, height: int) -> GLState:
-        projection = perspective(camera.fov, width / height, camera.near, camera.far)
-        modelview = (
-            look_at(camera.eye, camera.center, camera.up)
-            @ rotate(camera.rotate_y, 0.0, 1.0, 0.0)
-            @ rotate(camera.rotate_x, 1.0, 0.0, 0.0)
+        state = cls()
+        state.projection4 = mat4.perspective(camera.fov, width / height, camera.near, camera.far)
+        state.modelview4 = mat4.product(
+            mat4.look_at(camera.eye, camera.center, camera.up),
+            mat4.rotate(camera.rotate_y, 0.0, 1.0, 0.0),
+            mat4.rotate(camera.rotate_x, 1.0, 0.0, 0.0),
         )
-        return cls(modelview=modelview, projection=projection)
+        return state
+
+    @property
+    def modelview(self) -> Matrix:
+        return mat4.to_array(self.modelview4)
+
+    @property
+    def projection(self) -> Matrix:
+        return mat4.to_array(self.projection4)
+
+    @property
+    def texture(self) -> tuple[Matrix, ...]:
+        return tuple(mat4.to_array(t) for t in self.texture4)
+
+    @property
+    def modelview_projection4(self) -> Mat4:
+        return mat4.mul(self.projection4, self.modelview4)
 
     @property
     def modelview_projection(self) -> Matrix:
-        return self.projection @ self.modelview
+        return mat4.to_array(self.modelview_projection4)
+
+    def __repr__(self) -> str:
+        return f"GLState(modelview={self.modelview4}, projection={self.projection4})"
 
 
 class StateMatrix(Enum):
@@ -185,30 +195,36 @@ class StateTransform(Enum):
     INVERSE_TRANSPOSE = "INVERSE_TRANSPOSE"
 
 
-def _base_matrix(state: GLState, which: StateMatrix, unit: int = 0) -> Matrix:
+def _base_matrix(state: GLState, which: StateMatrix, unit: int = 0) -> Mat4:
     if which is StateMatrix.MODELVIEW:
-        return state.modelview
+        return state.modelview4
     if which is StateMatrix.PROJECTION:
-        return state.projection
+        return state.projection4
     if which is StateMatrix.TEXTURE:
-        return state.texture[unit]
-    return state.modelview_projection
+        return state.texture4[unit]
+    return state.modelview_projection4
 
 
-def _apply(m: Matrix, xform: StateTransform) -> Matrix:
+def _apply(m: Mat4, xform: StateTransform) -> Mat4:
     if xform is StateTransform.TRANSPOSE:
-        return m.T.copy()
+        return mat4.transpose(m)
     if xform is StateTransform.INVERSE:
-        return np.linalg.inv(m)
+        return mat4.inverse(m)  # ValueError when singular, as NumPy's LinAlgError is one
     if xform is StateTransform.INVERSE_TRANSPOSE:
-        return np.linalg.inv(m).T.copy()
-    return m.copy()
+        return mat4.transpose(mat4.inverse(m))
+    return m
+
+
+def state_matrix4(state: GLState, which: StateMatrix, xform: StateTransform) -> Mat4:
+    """What ``cgGLSetStateMatrixParameter(p, which, xform)`` gives a ``float4x4`` uniform,
+    row by row (``state_matrix`` as a ``Mat4``)."""
+    return _apply(_base_matrix(state, which), xform)
 
 
 def state_matrix(state: GLState, which: StateMatrix, xform: StateTransform) -> Matrix:
     """What ``cgGLSetStateMatrixParameter(p, which, xform)`` gives a ``float4x4`` uniform, row
     i of the result being the uniform's row ``M[i]``."""
-    return _apply(_base_matrix(state, which), xform)
+    return mat4.to_array(state_matrix4(state, which, xform))
 
 
 def parse_state_binding(text: str) -> tuple[StateMatrix, StateTransform]:
@@ -298,7 +314,14 @@ def parse_state_semantic(semantic: str) -> StateReference:
     return StateReference(matrix, unit, xform, rows)
 
 
+def state_semantic_rows(state: GLState, ref: StateReference) -> tuple[tuple[float, ...], ...]:
+    """The rows ``ref`` selects, row i of the matrix first, each of 4 numbers."""
+    full = mat4.rows(_apply(_base_matrix(state, ref.matrix, ref.unit), ref.xform))
+    return full[ref.rows[0] : ref.rows[1] + 1]
+
+
 def state_semantic_value(state: GLState, ref: StateReference) -> Matrix:
     """The rows ``ref`` selects, as a (rows, 4) array (row i of the matrix first)."""
-    full = _apply(_base_matrix(state, ref.matrix, ref.unit), ref.xform)
-    return full[ref.rows[0] : ref.rows[1] + 1]
+    import numpy as np
+
+    return np.array(state_semantic_rows(state, ref), dtype=np.float64).reshape(-1, 4)
