@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 from helpers import glsl_programs as progs
@@ -212,3 +214,33 @@ def test_worded_messages_keep_their_template():
     assert flag_words("a plain --message") == "a plain --message"
     again = pickle.loads(pickle.dumps(w))
     assert again == w and flag_words(again) == flag_words(w)
+
+
+def test_stages_of_one_file_share_one_parse(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import cgpy.api
+    from cgpy.runtime.host.params import compile_programs
+
+    made: list[cgpy.api.ParseCache] = []
+
+    class Recording(cgpy.api.ParseCache):
+        def __init__(self) -> None:
+            super().__init__()
+            made.append(self)
+
+    monkeypatch.setattr(cgpy.api, "ParseCache", Recording)
+    both = tmp_path / "both.cg"
+    both.write_text(
+        "float4 mainV(float4 p : POSITION, uniform float4x4 mvp) : POSITION\n"
+        "{ return mul(mvp, p); }\n"
+        "float4 mainF(uniform float4 tint) : COLOR { return tint; }\n"
+    )
+    vertex, fragment, _ = compile_programs(str(both), str(both), "mainV", "mainF")
+    assert [v.cg_name for v in vertex.uniforms()] == ["mvp"]
+    assert [v.cg_name for v in fragment.uniforms()] == ["tint"]
+    assert len(made) == 1 and made[0].hits == 1  # the fragment entry reused the vertex's parse
+    other = tmp_path / "other.cg"
+    other.write_text(both.read_text())
+    compile_programs(str(both), str(other), "mainV", "mainF")
+    assert made[1].hits == 0  # two files: two parses

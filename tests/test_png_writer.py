@@ -11,7 +11,7 @@ import pytest
 from PIL import Image
 
 from cgpy.core.diagnostics import CgError
-from cgpy.runtime.assets.images import load_texture, png_bytes, to_pil, write_png
+from cgpy.runtime.assets.images import Pixels, load_texture, png_bytes, to_pil, write_png
 
 SIZES = [(1, 1), (2, 3), (7, 5), (64, 33)]
 
@@ -73,3 +73,49 @@ def test_an_unwritable_target_is_a_diagnostic(tmp_path: Path) -> None:
     with pytest.raises(CgError) as e:
         write_png(tmp_path / "missing" / "x.png", _frame(2, 2, seed=1))
     assert e.value.diagnostics[0].code == "E3004"
+
+
+def _numpy_up_png(image: np.ndarray, alpha: bool) -> bytes:
+    """The writer as it was with NumPy: rows flipped, "Up"-filtered by np.subtract (mod 256),
+    deflated at level 6 (the reference for the big-integer filter that replaced it)."""
+    import struct
+    import zlib
+
+    h, w = image.shape[:2]
+    c = 4 if alpha else 3
+    rows = np.ascontiguousarray(image[::-1, :, :c], dtype=np.uint8).reshape(h, w * c)
+    filtered = np.empty((h, w * c + 1), dtype=np.uint8)
+    filtered[:, 0] = 2
+    filtered[0, 1:] = rows[0]
+    np.subtract(rows[1:], rows[:-1], out=filtered[1:, 1:])
+
+    def chunk(kind: bytes, data: bytes) -> bytes:
+        crc = zlib.crc32(data, zlib.crc32(kind))
+        return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", crc)
+
+    return (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, 6 if alpha
+            else 2, 0, 0, 0)) + chunk(b"IDAT", zlib.compress(filtered.tobytes(), 6))
+            + chunk(b"IEND", b""))  # fmt: skip
+
+
+@pytest.mark.parametrize("alpha", [False, True])
+@pytest.mark.parametrize(("h", "w"), [*SIZES, (512, 512)])
+def test_pixels_and_arrays_make_the_numpy_writers_bytes(h: int, w: int, alpha: bool) -> None:
+    # the GPU's read-back (Pixels: bytes, no NumPy) and an array of the same frame give the
+    # same file, byte for byte, as the NumPy writer of before
+    img = _frame(h, w, seed=h + 7 * w)
+    pixels = Pixels(w, h, img.tobytes())
+    want = _numpy_up_png(img, alpha)
+    assert png_bytes(pixels, alpha=alpha) == want
+    assert png_bytes(img, alpha=alpha) == want
+    assert np.array_equal(pixels.to_array(), img) and np.array_equal(np.asarray(pixels), img)
+    assert Pixels.from_array(img).data == pixels.data
+
+
+def test_pixels_from_an_rgb_array_get_opaque_alpha() -> None:
+    rgb = _frame(3, 4, seed=1)[..., :3]
+    pixels = Pixels.from_array(rgb)
+    assert np.array_equal(pixels.to_array()[..., :3], rgb)
+    assert (pixels.to_array()[..., 3] == 255).all()
+    with pytest.raises(ValueError, match="needs 48 bytes"):
+        Pixels(4, 3, b"\x00" * 47)

@@ -520,3 +520,28 @@ def test_cgpy_run_on_the_gpu_neither_imports_pillow_nor_searches_for_egl(
 
     with Image.open(out) as im:
         assert (im.format, im.size, im.mode) == ("PNG", (64, 64), "RGB")
+
+
+def test_cgpy_run_on_the_gpu_imports_no_numpy(tmp_path: Path, gl_context: Any) -> None:
+    # gl_context: skips where no headless OpenGL context can be made.  The first run in a
+    # fresh cache folder builds the teapot with NumPy and caches its bytes; the runs after it
+    # (the scene file, and the two-file form) need no NumPy at all
+    first = _run_in_fresh_process(tmp_path, str(SCENE), "--backend", "gpu", "--size", "64x48",
+                                  "-o", str(tmp_path / "first.png"))  # fmt: skip
+    assert first["code"] == 0
+    assert "numpy" in first["modules"]  # the check sees NumPy where it is imported
+    assert list((tmp_path / "cache").glob("teapot-*.bin"))
+    again = _run_in_fresh_process(tmp_path, str(SCENE), "--backend", "gpu", "--size", "64x48",
+                                  "-o", str(tmp_path / "again.png"))  # fmt: skip
+    assert again["code"] == 0
+    assert _imported(again["modules"], "numpy") == []
+    lab5 = ROOT / "shaders_cg" / "lab5"
+    pair = _run_in_fresh_process(tmp_path, str(lab5 / "task4_vertex.cg"),
+                                 str(lab5 / "task4_fragment.cg"), "--backend", "gpu",
+                                 "--size", "32x32", "--uniform", "lightDir=1,1,1",
+                                 "--state", "modelViewProj=MODELVIEW_PROJECTION",
+                                 "-o", str(tmp_path / "pair.png"))  # fmt: skip
+    assert pair["code"] == 0
+    assert _imported(pair["modules"], "numpy") == []
+    # the same pixels as the run that built the teapot with NumPy
+    assert (tmp_path / "again.png").read_bytes() == (tmp_path / "first.png").read_bytes()

@@ -17,7 +17,6 @@ from typing import TYPE_CHECKING
 
 from cgpy.core.dataclass import dataclass, field
 from cgpy.core.diagnostics import error
-from cgpy.runtime.assets import teapot_data
 
 if TYPE_CHECKING:
     import numpy as np
@@ -134,10 +133,12 @@ class PackedMesh:
                 return np.frombuffer(data, np.float32).reshape(-1, n).copy()
 
             indices = np.frombuffer(self.indices_data, np.uint32).reshape(-1, 3).copy()
+            positions = array("position")
+            assert positions is not None  # every mesh has positions
             self._mesh = Mesh(
-                self.name, array("position"), indices, array("normal"), array("texcoord"),
+                self.name, positions, indices, array("normal"), array("texcoord"),
                 array("tangent"), array("bitangent"), array("color"), self.notes,
-            )  # type: ignore[arg-type]  # fmt: skip
+            )  # fmt: skip
         return self._mesh
 
     def attribute(self, name: str) -> np.ndarray | None:
@@ -254,6 +255,8 @@ def teapot(subdivisions: int = 8, size: float = 1.0) -> Mesh:
     upright (spout towards +x, lid towards +y), centred on the origin, 1.5·size tall.
     """
     import numpy as np
+
+    from cgpy.runtime.assets import teapot_data  # not needed where the cache has the teapot
 
     n = subdivisions
     if n < 2:

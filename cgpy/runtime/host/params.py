@@ -191,6 +191,9 @@ class BoundUniform:
         self.program = program  # index into the programs passed to bind_parameters
         self.var = var
         self.source = source  # "user", "state", "semantic", "pragma", "default" or "chain"
+        self._values: Flat | None = None
+        self._array: Any = None
+        self.given: Any = None
         self.value = value
 
     @property
@@ -204,9 +207,7 @@ class BoundUniform:
     @value.setter
     def value(self, value: Any) -> None:
         if isinstance(value, tuple):
-            self._values: Flat | None = value
-            self._array: Any = None
-            self.given: Any = None
+            self._values, self._array, self.given = value, None, None
         else:  # an array (or a list): kept as given
             self._values, self._array, self.given = None, value, value
 
@@ -814,7 +815,8 @@ def compile_programs(
     Raises CgError for compile errors and for fragment inputs the vertex program lacks.
     With ``geometry_path``, the geometry program is compiled too and rides on the vertex
     program (``HostProgram.geometry``); the fragment program then meets its outputs.
-    ``interfaces`` binds interface-typed uniforms in every stage (as ``cgpy.compile``'s)."""
+    Stages of one file share one preprocess and parse.  ``interfaces`` binds interface-typed
+    uniforms in every stage (as ``cgpy.compile``'s)."""
 
     progs = []
     warnings: list[str] = []
@@ -827,6 +829,11 @@ def compile_programs(
     if tess_paths is not None:
         stages.append((tess_paths[0], tess_entries[0], Stage.TESS_CONTROL))
         stages.append((tess_paths[1], tess_entries[1], Stage.TESS_EVAL))
+    # stages written in one file (``cgpy run shader.cg shader.cg --vertex-entry ...``) are
+    # preprocessed and parsed once
+    from cgpy.api import ParseCache
+
+    parses = ParseCache()
     for path, entry, stage in stages:
         compiled = cgpy.compile(
             path,
@@ -835,6 +842,7 @@ def compile_programs(
             defines=dict(defines) if defines else None,
             include_dirs=list(include_dirs) if include_dirs else None,
             interfaces=dict(interfaces) if interfaces else None,
+            parse_cache=parses,
         )
         if compiled.diagnostics:
             warnings.append(compiled.render_diagnostics())
