@@ -8,8 +8,8 @@ NaN the Cg runtime does not compute too, and not all black where the Cg runtime 
 something.  Its pictures, at the shader's own viewport and at twice it, must match the Cg
 runtime's as the preset sweep matches (99% of the pixels within 2 levels, both backends).  By
 default a slice runs (one shader of each kind the sweep found: plain, history, FEEDBACK,
-generic samplers, a NaN that is the shader's own, GLSL names, a known difference); ``-m slow``
-runs every shader.  The ones still failing are listed in ``KNOWN`` with the reason, those whose
+generic samplers, a NaN that is the shader's own, GLSL names, a known difference, an early
+return flattened); ``-m slow`` runs every shader.  The ones still failing are listed in ``KNOWN`` with the reason, those whose
 pictures differ in the tool's ``PIXEL_DIFFERENCES`` with the cause; a listed shader that
 passes fails the test, to be taken off the list, and so does an unlisted one that fails.
 """
@@ -57,6 +57,8 @@ SLICE = (
     "crt/shaders/crt-lottes-multipass/horz3.cg",  # a sampler through a global; s0 unread
     "windowed/shaders/lanczos12.cg",  # arbfp1's division: matched by the arithmetic lowering
     "misc/cocktail-table.cg",  # a known difference: the window's POSITION
+    # a vertex program's early return, flattened as arbvp1 does (its parameters 0: NaN)
+    "crt/shaders/crt-royale/src/crt-royale-mask-resize-vertical.cg",
     # texture units in the order of the lookups: PASSPREV8, looked up first, reads the input
     "crt/shaders/crt-lottes-multipass/crt-lottes-multipass.cg",
 )

@@ -544,12 +544,6 @@ def summary(results: list[Result], rejected: int) -> str:
 #: why cgpy's picture of a shader differs from the Cg runtime's, by cause: the shaders below
 #: name one of these (docs/retroarch.md, "What the judge found")
 CAUSES: dict[str, str] = {
-    "arbvp1 flattens branches": "arbvp1 has no branches: cgc computes both arms of an `if` and "
-    "picks with `SLT` and `MAD` (cond * (a - b) + b), so an infinity or NaN in the arm not "
-    "taken makes the result NaN; GLSL (and cgpy) computes only the arm taken.  crt-royale's "
-    "`get_resized_mask_tile_size` divides by its parameters, which stay 0 in a pass run alone "
-    "(its `#pragma parameter` lines are in its first pass): the judge's vertex outputs are NaN, "
-    "cgpy's finite.  Not changed: it needs a pass run without its parameters",
     "the window's POSITION": "the last pass is drawn in the window's raster order "
     "(`attributes.quad(window=True)`: the unflipped quad, the picture turned over), which "
     "feeds the vertex program the quad's positions unflipped; a program that makes its "
@@ -578,9 +572,6 @@ CAUSES: dict[str, str] = {
 #: cause (a key of ``CAUSES``); tests/test_retroarch_shader_sweep.py fails when one listed
 #: matches, or one not listed differs
 PIXEL_DIFFERENCES: dict[str, str] = {
-    "crt/shaders/crt-royale/src/crt-royale-bloom-vertical.cg": "arbvp1 flattens branches",
-    "crt/shaders/crt-royale/src/crt-royale-mask-resize-horizontal.cg": "arbvp1 flattens branches",
-    "crt/shaders/crt-royale/src/crt-royale-mask-resize-vertical.cg": "arbvp1 flattens branches",
     "misc/cocktail-table.cg": "the window's POSITION",
     "mudlord/shaders/noise-mudlord.cg": "sin hash",
     "test/lab/xbr/2xbr-lv3-pass0.cg": "undefined locals",

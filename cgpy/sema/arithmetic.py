@@ -45,6 +45,7 @@ from cgpy.ir import nodes as ir
 from cgpy.ir.types import MatrixType, ScalarKind, ScalarType, Type, VectorType
 from cgpy.ir.walk import map_children, walk
 from cgpy.sema.constant import fold
+from cgpy.sema.flatten import flatten_returns
 from cgpy.stdlib.table import find_overload
 
 #: the arithmetics a compile may ask for, the default first
@@ -70,6 +71,8 @@ def lower_arithmetic(program: ir.Program, arithmetic: str) -> None:
     for fn in program.functions:
         if fn.body is not None:
             pass_.node(fn.body)
+    if arithmetic == "arbfp1":  # arbvp1 has no branches (gp4vp and gp5vp have)
+        flatten_returns(program)
 
 
 class _Lowering:
