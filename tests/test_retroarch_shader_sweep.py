@@ -9,9 +9,10 @@ something.  Its pictures, at the shader's own viewport and at twice it, must mat
 runtime's as the preset sweep matches (99% of the pixels within 2 levels, both backends).  By
 default a slice runs (one shader of each kind the sweep found: plain, history, FEEDBACK,
 generic samplers, a NaN that is the shader's own, GLSL names, a known difference, an early
-return flattened); ``-m slow`` runs every shader.  The ones still failing are listed in ``KNOWN`` with the reason, those whose
-pictures differ in the tool's ``PIXEL_DIFFERENCES`` with the cause; a listed shader that
-passes fails the test, to be taken off the list, and so does an unlisted one that fails.
+return flattened); ``-m slow`` runs every shader.  The ones still failing are listed in
+``KNOWN`` with the reason, those whose pictures differ in the tool's ``PIXEL_DIFFERENCES``
+with the cause; a listed shader that passes fails the test, to be taken off the list, and so
+does an unlisted one that fails.
 """
 
 from __future__ import annotations

@@ -34,8 +34,9 @@ from the judge): cgc's polynomial ``atan``/``asin``/``acos``, ``sinh``/``cosh``/
 (its own approximations) cannot be measured here.
 
 ``arithmetic`` is one of ``ARITHMETICS``: ``glsl`` (nothing changes), ``arbfp1`` (the ARB
-profiles, also fp30/fp40: every floating division) or ``gp5`` (gp4 and gp5: a scalar by a
-scalar stays a division).
+profiles, also fp30/fp40: every floating division; and, in a vertex program, an early
+``return`` as arbvp1's flattened branches compute it: ``cgpy/sema/flatten.py``) or ``gp5``
+(gp4 and gp5: a scalar by a scalar stays a division; their vertex profiles branch).
 """
 
 from __future__ import annotations
