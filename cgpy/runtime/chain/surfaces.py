@@ -220,10 +220,12 @@ class CpuSurfaces:
                          gpu_model=self.gpu_model)  # fmt: skip
 
     def draw(self, runner: Any, bindings: Bindings, target: Target | None) -> None:
-        fb = runner.draw(bindings, CLEAR_COLOR[:3])
+        # an FBO is cleared to transparent black before its pass draws, as on the GPU: what the
+        # quad leaves uncovered reads alpha 0 in later passes (the window keeps alpha 1)
+        clear = FBO_CLEAR_COLOR
+        fb = runner.draw(bindings, CLEAR_COLOR[:3] if target is None else clear)
         if target is None:
             return
-        clear = FBO_CLEAR_COLOR
         if target.float_fbo:
             data = embed(fb.color.astype(np.float32), target.size, clear)
             target.texture = self.texture(data, target.sampling, fmt="float")

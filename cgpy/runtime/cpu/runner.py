@@ -261,10 +261,12 @@ class CPURunner:
         return fb
 
     def new_framebuffer(self, clear: Sequence[float]) -> cpu.Framebuffer:
-        """A framebuffer of the runner's size cleared to ``clear`` (depth 1, stencil 0)."""
+        """A framebuffer of the runner's size cleared to ``clear`` (RGB, or RGBA; alpha 1 unless
+        given, as the GL runner clears; depth 1, stencil 0)."""
         w, h = self.size
         r, g, b = (float(c) for c in clear[:3])
-        return cpu.Framebuffer(w, h, clear_color=(r, g, b, 1.0), gpu_model=self.gpu_model)
+        a = float(clear[3]) if len(clear) > 3 else 1.0
+        return cpu.Framebuffer(w, h, clear_color=(r, g, b, a), gpu_model=self.gpu_model)
 
     def geometry_stage(
         self, outputs: dict[str, np.ndarray]
