@@ -9,7 +9,12 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, Any
 
+from cgpy.core import regex as _regex
+
 __version__ = "0.1.0"
+
+# before any cgpy module compiles its patterns: re finds those earlier processes compiled made
+_regex.prime()
 
 if TYPE_CHECKING:
     from cgpy.api import CompiledProgram, compile

@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
+import os
 from functools import cached_property
-from pathlib import Path
 from typing import TYPE_CHECKING
 
 from cgpy.core.dataclass import dataclass, field
@@ -14,6 +14,8 @@ from cgpy.ir import nodes as ir
 from cgpy.ir.nodes import InterfaceVar, Stage  # the field `ir` hides the module in the class
 
 if TYPE_CHECKING:
+    from pathlib import Path
+
     from cgpy.backends.glsl.reflection import GlslOutput, Reflection
     from cgpy.backends.glsl.targets import Target
     from cgpy.frontend import ast
@@ -153,7 +155,7 @@ class _Parsed:
 
 
 def _looks_like_path(text: str | Path) -> bool:
-    if isinstance(text, Path):
+    if isinstance(text, os.PathLike):  # a Path (not imported here: pathlib costs ~3.5 ms)
         return True
     return "\n" not in text and "{" not in text and len(text) < 4096
 
@@ -261,7 +263,7 @@ def _read(
     if _looks_like_path(source):
         path = str(source)
         try:
-            if Path(path).is_dir():
+            if os.path.isdir(path or "."):  # as Path(path).is_dir(): Path("") is "."
                 raise IsADirectoryError(21, "it is a folder, not a file")
             text = read_source(path)
         except FileNotFoundError:

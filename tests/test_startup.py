@@ -38,6 +38,7 @@ NOT_ON_THE_COMPILE_PATH = (
     "cgpy.stdlib.effect_states", "cgpy.runtime.host", "cgpy.runtime.gpu", "cgpy.runtime.cpu",
     "cgpy.runtime.chain", "cgpy.runtime.assets", "cgpy.backends.numpy", "cgpy.oracle",
     "cgpy.formats", "cgpy.tools", "tempfile", "shutil", "lzma", "bz2", "random",
+    "pathlib", "urllib", "ipaddress", "cgpy.runtime", "cgpy.cli.batch",
 )  # fmt: skip
 
 #: runs ``cgpy compile`` in this process and prints the modules it imported, as JSON
@@ -45,17 +46,23 @@ _COMPILE_AND_LIST = """
 import json, sys
 before = set(sys.modules)
 from cgpy.cli.main import main
-code = main(["compile", sys.argv[1], "-o", sys.argv[2]])
+code = main(["compile", sys.argv[1], *(["-o", sys.argv[2]] if sys.argv[2] != "-" else [])])
 print(json.dumps({"code": code, "modules": sorted(set(sys.modules) - before)}))
 """
 
 
-def _compile_in_fresh_process(cache_dir: Path, out: Path) -> dict[str, Any]:
+def _compile_in_fresh_process(
+    cache_dir: Path, out: Path | str, no_site: bool = False
+) -> dict[str, Any]:
+    """``cgpy compile PROGRAM -o out`` (``-``: to standard output) in a fresh process, and the
+    modules it imported.  ``no_site``: without the interpreter's site (``-S``), whose ``.pth``
+    files may import modules first (this one's certifi imports pathlib), hiding them."""
     env = {k: v for k, v in os.environ.items() if not k.startswith("CGPY_")}
     env["CGPY_CACHE_DIR"] = str(cache_dir)
     env["PYTHONPATH"] = os.pathsep.join(filter(None, [str(ROOT), env.get("PYTHONPATH")]))
+    flags = ["-S"] if no_site else []
     proc = subprocess.run(
-        [sys.executable, "-c", _COMPILE_AND_LIST, str(PROGRAM), str(out)],
+        [sys.executable, *flags, "-c", _COMPILE_AND_LIST, str(PROGRAM), str(out)],
         capture_output=True,
         text=True,
         env=env,
@@ -95,6 +102,13 @@ def test_a_compile_imports_only_what_it_uses(tmp_path: Path) -> None:
     assert "cgpy.frontend.parser" in warm["modules"]  # the check itself sees imports
     assert (tmp_path / "warm.glsl").read_text() == (tmp_path / "cold.glsl").read_text()
     assert "void main()" in (tmp_path / "warm.glsl").read_text()
+    # without site's .pth imports (as in a venv), to a file and to standard output: no pathlib
+    for out in (tmp_path / "bare.glsl", "-"):
+        bare = _compile_in_fresh_process(tmp_path / "cache", out, no_site=True)
+        assert bare["code"] == 0
+        assert _unwanted(bare["modules"]) == []
+        assert "pathlib" not in bare["modules"] and "cgpy.api" in bare["modules"]
+    assert (tmp_path / "bare.glsl").read_text() == (tmp_path / "cold.glsl").read_text()
 
 
 def test_an_unwritable_cache_folder_still_compiles(tmp_path: Path) -> None:

@@ -12,18 +12,9 @@ from __future__ import annotations
 
 import argparse
 import sys
-from pathlib import Path
 from typing import TYPE_CHECKING
 
 from cgpy.backends.glsl.targets import TARGETS
-from cgpy.cli.batch import (
-    STAGE_SUFFIX,
-    Outcome,
-    compile_batch,
-    expand_inputs,
-    outcome_of,
-    worker_count,
-)
 from cgpy.cli.effect import add_effect_options, compile_effect_program, is_effect_request
 from cgpy.cli.options import (
     EFFECT_CONNECTS,
@@ -39,6 +30,9 @@ from cgpy.core.files import write_atomically
 
 if TYPE_CHECKING:
     from cgpy.api import ParseCache
+    from cgpy.cli.batch import Outcome
+
+# cgpy.cli.batch (with pathlib) is imported by the batch alone: one file's compile needs neither
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -170,12 +164,15 @@ def _unapplied_cgc_options(args: argparse.Namespace) -> list[Diagnostic]:
 
 
 def _suffix(args: argparse.Namespace, stage: str) -> str:
+    from cgpy.cli.batch import STAGE_SUFFIX
+
     return ".py" if args.target == "numpy" else STAGE_SUFFIX[stage]
 
 
 def _compile_file(args: argparse.Namespace, path: str) -> list[Outcome]:
     """Every ``--entry`` of one file (main where none is given), from one parse."""
     from cgpy.api import ParseCache
+    from cgpy.cli.batch import outcome_of
 
     cache = ParseCache()  # one file's: its entries share a parse; a later file's text differs
 
@@ -207,6 +204,10 @@ def run(args: argparse.Namespace) -> int:
         args.parser.error("-o names one output; with several files use --out-dir DIR")
     if args.out_dir is None:
         args.parser.error("several files need --out-dir DIR for their outputs")
+    from pathlib import Path
+
+    from cgpy.cli.batch import compile_batch, expand_inputs, worker_count
+
     paths = expand_inputs(args.files)
     if not paths:
         args.parser.error("no files to compile (the list on standard input is empty)")

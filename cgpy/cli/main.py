@@ -133,6 +133,9 @@ def console() -> NoReturn:
     the survivors are frozen (``gc.freeze``: skipped by the collector) first; atexit handlers
     and the flushing of files still run."""
     code = main()
+    from cgpy.core import regex
+
+    regex.save()  # the patterns this process compiled, for the next one (nothing if none)
     gc.freeze()
     sys.exit(code)
 

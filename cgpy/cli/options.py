@@ -11,12 +11,16 @@ from __future__ import annotations
 
 import argparse
 from collections.abc import Callable, Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from cgpy.core.dataclass import replace
 from cgpy.core.diagnostics import CgError, Diagnostic, DiagnosticBag
-from cgpy.runtime.options import BACKENDS, GPU_MODELS, PRECISION_CHOICES, RenderOptions, reword
-from cgpy.runtime.quality import QUALITIES
+
+if TYPE_CHECKING:
+    from cgpy.runtime.options import RenderOptions
+
+# the runtime's settings (cgpy.runtime.options, .quality) are imported by the functions that use
+# them: `cgpy compile` uses none, and would import the runtime package for nothing
 
 
 def add_compiler_options(p: argparse._ActionsContainer) -> None:
@@ -144,6 +148,8 @@ def size_type(lo: int, hi: int) -> Callable[[str], tuple[int, int]]:
 
 def add_backend_options(p: argparse.ArgumentParser) -> None:
     """``--backend``, ``--precision`` and ``--check`` (``cgpy run``)."""
+    from cgpy.runtime.options import BACKENDS, GPU_MODELS, PRECISION_CHOICES
+
     g = p.add_argument_group("backend")
     g.add_argument(
         "--backend",
@@ -177,6 +183,8 @@ def add_backend_options(p: argparse.ArgumentParser) -> None:
 
 def add_quality_option(p: argparse.ArgumentParser) -> None:
     """``--quality draft|default|reference`` (``cgpy.runtime.quality``)."""
+    from cgpy.runtime.quality import QUALITIES
+
     p.add_argument(
         "--quality",
         choices=QUALITIES,
@@ -189,6 +197,8 @@ def add_quality_option(p: argparse.ArgumentParser) -> None:
 
 def render_options(args: argparse.Namespace) -> RenderOptions:
     """The drawing options the flags ask for (absent flags: the defaults)."""
+    from cgpy.runtime.options import RenderOptions
+
     return RenderOptions(
         backend=getattr(args, "backend", None) or "auto",
         precision=getattr(args, "precision", None),
@@ -219,6 +229,8 @@ FLAG_NAMES: dict[str, str] = {
 
 def flag_words(text: str) -> str:
     """A runtime message with its settings named as the command line's flags."""
+    from cgpy.runtime.options import reword
+
     return reword(text, FLAG_NAMES)
 
 

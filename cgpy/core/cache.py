@@ -7,13 +7,19 @@ payload, so a file for another key (another Python, an older cgpy), cut short or
 noticed and ignored; the caller then builds what it needs and writes the blob again.  Where the
 folder cannot be made or written (a read-only home, a sandbox) nothing is written, and every
 process builds in memory: a cache never decides whether cgpy works, only how fast it starts.
+
+Paths are strings here (``folder()``; ``read`` and ``write`` take any path): ``pathlib`` imports
+``urllib.parse`` and ``ipaddress``, ~3.5 ms of a ``cgpy compile`` process on the 2-core VM that
+uses no ``Path``.  ``cache_dir()`` gives the same folder as a ``Path``, for callers that want one.
 """
 
 from __future__ import annotations
 
 import os
-from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from pathlib import Path
 
 MAGIC = b"cgpy-cache\n"
 
@@ -35,16 +41,26 @@ def _sha256_type() -> Any:
 sha256 = _sha256_type()
 
 
-def cache_dir() -> Path | None:
-    """The folder for cached data, or None if no candidate is set."""
+def folder() -> str | None:
+    """The folder for cached data (as a string), or None if no candidate is set."""
     explicit = os.environ.get("CGPY_CACHE_DIR")
     if explicit:
-        return Path(explicit)
+        return explicit
     xdg = os.environ.get("XDG_CACHE_HOME")
     if xdg:
-        return Path(xdg) / "cgpy"
+        return os.path.join(xdg, "cgpy")
     home = os.environ.get("HOME")
-    return Path(home) / ".cache" / "cgpy" if home else None
+    return os.path.join(home, ".cache", "cgpy") if home else None
+
+
+def cache_dir() -> Path | None:
+    """``folder()`` as a ``Path``."""
+    found = folder()
+    if found is None:
+        return None
+    from pathlib import Path
+
+    return Path(found)
 
 
 def encode(key: str, payload: bytes) -> bytes:
@@ -65,18 +81,19 @@ def decode(key: str, blob: bytes) -> bytes | None:
     return payload
 
 
-def read(path: Path | None, key: str) -> bytes | None:
+def read(path: str | os.PathLike[str] | None, key: str) -> bytes | None:
     """The payload cached at ``path`` for ``key``, or None (no file, unreadable, stale, damaged)."""
     if path is None:
         return None
     try:
-        blob = path.read_bytes()
+        with open(path, "rb") as f:
+            blob = f.read()
     except OSError:
         return None
     return decode(key, blob)
 
 
-def write(path: Path | None, key: str, payload: bytes) -> bool:
+def write(path: str | os.PathLike[str] | None, key: str, payload: bytes) -> bool:
     """Store ``payload`` for ``key`` at ``path``; False where that cannot be done.
 
     The blob goes to a temporary file beside ``path`` and is moved into place, so a reader in
@@ -87,8 +104,10 @@ def write(path: Path | None, key: str, payload: bytes) -> bool:
 
     tmp = None
     try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+        parent, name = os.path.split(os.fspath(path))
+        if parent:
+            os.makedirs(parent, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(prefix=f".{name}.", suffix=".tmp", dir=parent or ".")
         with os.fdopen(fd, "wb") as f:
             f.write(encode(key, payload))
         os.replace(tmp, path)

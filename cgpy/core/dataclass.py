@@ -37,15 +37,18 @@ import abc
 import atexit
 import builtins
 import marshal
+import os
 import reprlib
 import sys
 import types
 import typing
-from pathlib import Path
 from types import CodeType
 from typing import TYPE_CHECKING, Any
 
 from cgpy.core import cache
+
+if TYPE_CHECKING:
+    from pathlib import Path
 
 #: the layout of the cache file's payload: {text: code object}
 FORMAT = 1
@@ -162,16 +165,26 @@ class _CodeCache:
     def key() -> str:
         return f"{sys.implementation.cache_tag}-{sys.hexversion:x}-f{FORMAT}"
 
-    def path(self) -> Path | None:
-        folder = cache.cache_dir()
+    def file(self) -> str | None:
+        """The cache file's path (a string: no ``pathlib`` on the compile path)."""
+        folder = cache.folder()
         if folder is None:
             return None
         tail = f"-{self.group}" if self.group else ""
-        return folder / f"dataclass-{sys.implementation.cache_tag}{tail}.bin"
+        return os.path.join(folder, f"dataclass-{sys.implementation.cache_tag}{tail}.bin")
+
+    def path(self) -> Path | None:
+        """``file()`` as a ``Path``."""
+        found = self.file()
+        if found is None:
+            return None
+        from pathlib import Path
+
+        return Path(found)
 
     def read(self) -> dict[str, CodeType]:
         """The texts and codes in the cache file; empty where it is missing or unusable."""
-        payload = cache.read(self.path(), self.key())
+        payload = cache.read(self.file(), self.key())
         if payload is None:
             return {}
         try:
@@ -205,7 +218,7 @@ class _CodeCache:
         merged.update(self.codes)
         if len(merged) > min(MAX_ENTRIES, 2 * len(self.used) + STALE_SLACK):
             merged = {t: self.codes[t] for t in self.used}
-        return cache.write(self.path(), self.key(), marshal.dumps(merged))
+        return cache.write(self.file(), self.key(), marshal.dumps(merged))
 
 
 class _CodeCaches:

@@ -7,7 +7,9 @@ mode 0600, not following a link) without importing ``tempfile``, which imports `
 ``random`` and the compression modules: ~7 ms of a ``cgpy compile`` process on the 2-core VM.
 The file then gets 0666 minus the umask (or the mode of the file it replaces, as
 ``open(path, "w")`` keeps it), so a PNG written into a shared folder is readable there.  Every
-OS error is an E3004 diagnostic naming the path.
+OS error is an E3004 diagnostic naming the path.  Paths are read as ``pathlib`` reads them
+(``_split``) without importing it on a write that succeeds: ``pathlib`` imports ``urllib.parse``
+and ``ipaddress`` (~3.5 ms of a ``cgpy compile -o`` process on the 2-core VM).
 """
 
 from __future__ import annotations
@@ -16,10 +18,12 @@ import errno
 import os
 import stat
 from collections.abc import Callable
-from pathlib import Path
-from typing import IO
+from typing import IO, TYPE_CHECKING
 
 from cgpy.core.diagnostics import CgError, error
+
+if TYPE_CHECKING:
+    from pathlib import Path
 
 #: how the temporary file is opened: created here or not at all, never through a link
 _TEMP_FLAGS = (
@@ -30,7 +34,7 @@ _TEMP_FLAGS = (
 _TEMP_TRIES = 100
 
 
-def make_temp(directory: Path, prefix: str, suffix: str) -> tuple[int, str]:
+def make_temp(directory: str | Path, prefix: str, suffix: str) -> tuple[int, str]:
     """A new file in ``directory``, mode 0600, under an unused random name: its descriptor and
     path.  Raises ``OSError`` (``FileExistsError`` if every name tried was taken)."""
     for _ in range(_TEMP_TRIES):
@@ -49,9 +53,28 @@ def current_umask() -> int:
     return mask
 
 
-def _mode_for(target: Path) -> int:
+def _split(path: str | Path) -> tuple[str, str, str]:
+    """``path`` as ``pathlib`` reads it: the path itself (no empty or ``.`` parts, no trailing
+    separator), its parent (``.`` for a bare name) and its name, as strings."""
+    text = os.fspath(path)
+    if os.sep != "/" or os.altsep:  # Windows' drives and separators: pathlib's own reading
+        from pathlib import Path
+
+        p = Path(text)
+        return str(p), str(p.parent), p.name
+    root = ""
+    if text.startswith("/"):  # POSIX keeps exactly two leading slashes, and folds three or more
+        root = "//" if text.startswith("//") and not text.startswith("///") else "/"
+    parts = [part for part in text.split("/") if part and part != "."]
+    if not parts:
+        return root or ".", root or ".", ""
+    parent = root + "/".join(parts[:-1])
+    return root + "/".join(parts), parent or ".", parts[-1]
+
+
+def _mode_for(target: str) -> int:
     try:
-        st = target.stat()
+        st = os.stat(target)
     except OSError:
         return 0o666 & ~current_umask()
     if stat.S_ISREG(st.st_mode):
@@ -61,6 +84,8 @@ def _mode_for(target: Path) -> int:
 
 def write_error(path: str | Path, e: OSError) -> CgError:
     """An E3004 for ``e`` raised while writing ``path``, in words a user can act on."""
+    from pathlib import Path  # a failed write only
+
     target = Path(path)
     if e.errno == errno.EISDIR or target.is_dir():
         reason = "it is a directory"
@@ -84,17 +109,16 @@ def atomic_write(
     ``make_parents`` creates missing parent directories (``cgpy compile -o out/x.glsl``).
     Raises CgError E3004 for any OS error; the target is untouched then.
     """
-    target = Path(path)
-    directory = target.parent if str(target.parent) else Path(".")
-    if target.is_dir():
+    target, directory, name = _split(path)
+    if os.path.isdir(target):
         raise error("E3004", f"cannot write '{path}': it is a directory")
     try:
         if make_parents:
-            directory.mkdir(parents=True, exist_ok=True)
-        elif not directory.is_dir():
-            raise FileNotFoundError(errno.ENOENT, "no such directory", str(directory))
+            os.makedirs(directory, exist_ok=True)
+        elif not os.path.isdir(directory):
+            raise FileNotFoundError(errno.ENOENT, "no such directory", directory)
         mode = _mode_for(target)
-        fd, tmp = make_temp(directory, f".{target.name}.", ".tmp")
+        fd, tmp = make_temp(directory, f".{name}.", ".tmp")
     except OSError as e:
         raise write_error(path, e) from None
     try:

@@ -7,9 +7,13 @@ user wrote.  Lines and columns are 1-based, as editors and cgc print them.
 
 from __future__ import annotations
 
-from pathlib import Path
+import os
+from typing import TYPE_CHECKING
 
 from cgpy.core.dataclass import dataclass, field
+
+if TYPE_CHECKING:
+    from pathlib import Path
 
 
 @dataclass(frozen=True)
@@ -60,8 +64,8 @@ class SourceFile:
 
     @classmethod
     def read(cls, path: str | Path) -> SourceFile:
-        p = Path(path)
-        return cls(str(path), p.read_text(encoding="utf-8", errors="replace"))
+        with open(path, encoding="utf-8", errors="replace") as f:  # Path.read_text's reading
+            return cls(str(path), f.read())
 
 
 class SourceRegistry:
@@ -80,10 +84,9 @@ class SourceRegistry:
     def get(self, name: str) -> SourceFile | None:
         src = self._files.get(name)
         if src is None:
-            p = Path(name)
-            if p.is_file():
+            if os.path.isfile(name):
                 try:
-                    src = SourceFile.read(p)
+                    src = SourceFile.read(name)
                 except OSError:
                     return None
                 self._files[name] = src

@@ -11,16 +11,19 @@ the grammar; ``frontend/effect.py`` separates it from the program declarations.
 
 from __future__ import annotations
 
+import os
 import re
 from functools import cache
-from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from cgpy.core.diagnostics import DiagnosticBag
 from cgpy.frontend import ast
 from cgpy.frontend.limits import MAX_NESTING
 from cgpy.frontend.preprocess import PreprocessedText
 from cgpy.frontend.tree_builder import BadLiteral, TooDeep, TreeBuilder
+
+if TYPE_CHECKING:
+    from pathlib import Path
 
 #: CgFX's type names, lexed as types where a declaration uses one (``texture t``) and as names
 #: elsewhere: cgc reserves none of them (``uniform sampler2D texture`` is a sampler's name)
@@ -32,12 +35,20 @@ _TYPEDEF = re.compile(r"\btypedef\b[^;{}]*?([A-Za-z_]\w*)\s*(\[[^;]*\])?\s*;")
 _COMMENTLESS_STRINGS = re.compile(r'"[^"\n]*"')
 
 
-def grammar_path() -> Path:
-    here = Path(__file__).resolve().parent.parent
-    installed = here / "grammar" / "cg.lark"
-    if installed.is_file():
+def grammar_file() -> str:
+    """The grammar's path: cgpy/grammar/cg.lark where installed, else the tree's grammar/."""
+    here = os.path.dirname(os.path.dirname(os.path.realpath(__file__)))
+    installed = os.path.join(here, "grammar", "cg.lark")
+    if os.path.isfile(installed):
         return installed
-    return here.parent / "grammar" / "cg.lark"
+    return os.path.join(os.path.dirname(here), "grammar", "cg.lark")
+
+
+def grammar_path() -> Path:
+    """``grammar_file()`` as a ``Path``."""
+    from pathlib import Path
+
+    return Path(grammar_file())
 
 
 #: user type names of the text being parsed (parsing is not re-entrant; see ``parse``)
@@ -81,7 +92,9 @@ def _names_in_name_places(tokens: list[Any]) -> None:
 def _parser():
     from cgpy.frontend import lalr, tables
 
-    return lalr.Parser(tables.load(grammar_path().read_text()), _user_type, _names_in_name_places)
+    with open(grammar_file()) as f:  # as Path.read_text() reads it: the locale's encoding
+        grammar = f.read()
+    return lalr.Parser(tables.load(grammar), _user_type, _names_in_name_places)
 
 
 _TYPEDEF_STRUCT = re.compile(r"\btypedef\s+struct\b[^{;]*\{")

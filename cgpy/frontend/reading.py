@@ -9,9 +9,12 @@ as LF (``unix_newlines``).  A file is read with a size cap, so that a device
 
 from __future__ import annotations
 
-from pathlib import Path
+from typing import TYPE_CHECKING
 
 from cgpy.frontend.limits import MAX_SOURCE_BYTES
+
+if TYPE_CHECKING:
+    from pathlib import Path
 
 
 class SourceTooLarge(OSError):

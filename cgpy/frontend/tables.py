@@ -12,15 +12,19 @@ process and nothing is written.  Building imports Lark; loading a good cache doe
 from __future__ import annotations
 
 import marshal
+import os
 import sys
-from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from cgpy.core.cache import cache_dir as cache_dir
+from cgpy.core.cache import folder as cache_folder
 from cgpy.core.cache import sha256
 from cgpy.core.diagnostics import CgError
 from cgpy.core.files import write_atomically
 from cgpy.frontend.lalr import FORMAT
+
+if TYPE_CHECKING:
+    from pathlib import Path
 
 MAGIC = b"cgpy-lalr\n"
 
@@ -31,13 +35,24 @@ def grammar_key(grammar_text: str) -> str:
     return f"{digest}-f{FORMAT}"
 
 
-def cache_file(grammar_text: str, folder: Path | None = None) -> Path | None:
-    folder = folder if folder is not None else cache_dir()
-    if folder is None:
+def _file(grammar_text: str, folder: str | os.PathLike[str] | None = None) -> str | None:
+    """``cache_file`` as a string (no ``pathlib`` on the compile path)."""
+    where = os.fspath(folder) if folder is not None else cache_folder()
+    if where is None:
         return None
     # the format in the name too: cgpy versions that read other formats keep their own files
     # (sharing one, each would rebuild it whenever the other had written it)
-    return folder / f"cg-lalr-{grammar_key(grammar_text)[:16]}-f{FORMAT}.bin"
+    return os.path.join(where, f"cg-lalr-{grammar_key(grammar_text)[:16]}-f{FORMAT}.bin")
+
+
+def cache_file(grammar_text: str, folder: Path | None = None) -> Path | None:
+    """The cache file for ``grammar_text`` in ``folder`` (default: cgpy's cache folder)."""
+    found = _file(grammar_text, folder)
+    if found is None:
+        return None
+    from pathlib import Path
+
+    return Path(found)
 
 
 def encode(key: str, data: dict[str, Any]) -> bytes:
@@ -69,10 +84,11 @@ def load(grammar_text: str, folder: Path | None = None) -> dict[str, Any]:
     """The tables for ``grammar_text``: from the cache when it is good, else built (and cached
     where the cache folder can be written)."""
     key = grammar_key(grammar_text)
-    path = cache_file(grammar_text, folder)
+    path = _file(grammar_text, folder)
     if path is not None:
         try:
-            data = decode(key, path.read_bytes())
+            with open(path, "rb") as f:
+                data = decode(key, f.read())
         except OSError:
             data = None
         if data is not None:
