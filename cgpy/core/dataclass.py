@@ -42,6 +42,7 @@ import reprlib
 import sys
 import types
 import typing
+from collections.abc import Collection
 from types import CodeType
 from typing import TYPE_CHECKING, Any
 
@@ -357,13 +358,50 @@ def _doc(cls: type, fields: tuple[Field, ...]) -> str:
     return f"{cls.__name__}({', '.join(words)})"
 
 
-def _methods(
+def _method_names(
     cls: type, fields: tuple[Field, ...], eq: bool, frozen: bool, implicit_hash: bool
-) -> tuple[str, dict[str, Any], list[str]]:
-    """The text of ``__create_fn__``, which returns the methods ``cls`` lacks; the values of its
-    parameters; the methods' names.  The text names fields, never values, so classes of one
-    shape share it."""
+) -> tuple[str, ...]:
+    """The methods the decorator writes for ``cls`` (those its body lacks), after the checks the
+    standard decorator makes when it writes them (so a mistake is an error at the class)."""
     own = cls.__dict__
+    names: list[str] = []
+    if "__init__" not in own:
+        seen_default = False
+        for f in fields:
+            if not f.init:
+                continue
+            if f.default is not MISSING or f.default_factory is not MISSING:
+                seen_default = True
+            elif seen_default:
+                raise TypeError(f"non-default argument {f.name!r} follows default argument")
+        names.append("__init__")
+    if "__repr__" not in own:
+        names.append("__repr__")
+    if eq and "__eq__" not in own:
+        names.append("__eq__")
+    if frozen:
+        for method in ("__setattr__", "__delattr__"):
+            if method in own:
+                raise TypeError(f"Cannot overwrite attribute {method} in class {cls.__name__}")
+            names.append(method)
+    if eq and frozen and implicit_hash:
+        names.append("__hash__")
+    return tuple(names)
+
+
+def _methods(
+    cls: type,
+    fields: tuple[Field, ...],
+    eq: bool,
+    frozen: bool,
+    implicit_hash: bool,
+    own: Collection[str] = (),
+    post_init: bool = False,
+) -> tuple[str, dict[str, Any], list[str]]:
+    """The text of ``__create_fn__``, which returns the methods ``cls`` lacks (``own``: the
+    methods its body wrote); the values of its parameters; the methods' names.  The text names
+    fields, never values, so classes of one shape share it.  ``post_init``: whether ``cls``
+    has a ``__post_init__`` for ``__init__`` to call."""
     names: list[str] = []
     env: dict[str, Any] = {"__dataclass_cls__": cls, "__dataclass_object__": object}
     body: list[str] = []
@@ -401,7 +439,7 @@ def _methods(
                 lines.append(f"__dataclass_object__.__setattr__({self_name}, {name!r}, {value})")
             else:
                 lines.append(f"{self_name}.{name} = {value}")
-        if hasattr(cls, "__post_init__"):
+        if post_init:
             lines.append(f"{self_name}.__post_init__()")
         body.append(f"def __init__({', '.join(params)}):")
         body.extend(f"    {line}" for line in lines or ["pass"])
@@ -498,9 +536,50 @@ def _frozen_error(message: str) -> AttributeError:
 # ----------------------------------------------------------------------------- the decorator
 
 
+class _Unmade:
+    """A method of a class made here, not written yet: the first look-up of any of the class's
+    methods (``Point(...)`` looks up ``__init__``, ``hash(p)`` ``__hash__``) writes them all
+    (``_make_methods``) in place of these and gives the real one.  A ``cgpy compile`` creates
+    ~140 classes and calls the methods of ~60 (few ever compare, hash or print an instance), so
+    most classes never pay for their methods: ~5 ms of its start-up on the 2-core VM."""
+
+    __slots__ = ("owner", "name")
+
+    def __init__(self, owner: type, name: str) -> None:
+        self.owner = owner
+        self.name = name
+
+    def __get__(self, obj: object, objtype: type | None = None) -> Any:
+        _make_methods(self.owner)
+        return self.owner.__dict__[self.name].__get__(obj, objtype)
+
+
+#: a class whose methods are not written yet: what writing them needs (``_make_methods``)
+_Pending = tuple[tuple[Field, ...], bool, bool, bool, frozenset[str], bool]
+
+
+def _make_methods(cls: type) -> None:
+    """Write the methods ``_process`` left unmade on ``cls`` (nothing if they are written)."""
+    pending: _Pending | None = cls.__dict__.get("__cgpy_pending__")
+    if pending is None:
+        return
+    fields, eq, frozen, implicit_hash, own, post_init = pending
+    text, env, names = _methods(cls, fields, eq, frozen, implicit_hash, own, post_init)
+    scope: dict[str, Any] = {"__builtins__": builtins}
+    exec(CODES.code(text, cls.__module__), scope)
+    for name, fn in zip(names, scope["__create_fn__"](**env), strict=True):
+        fn.__qualname__ = f"{cls.__qualname__}.{name}"
+        type.__setattr__(cls, name, reprlib.recursive_repr("...")(fn) if name == "__repr__" else fn)
+    if "__cgpy_pending__" in cls.__dict__:  # another thread may have written them meanwhile
+        type.__delattr__(cls, "__cgpy_pending__")
+
+
 def _process(cls: type, eq: bool, frozen: bool) -> type:
     implicit_hash = _hash_is_implicit(cls)
     fields = tuple(_collect(cls, frozen).values())
+    names = _method_names(cls, fields, eq, frozen, implicit_hash)
+    own = frozenset(n for n in ("__init__", "__repr__", "__eq__") if n in cls.__dict__)
+    pending: _Pending = (fields, eq, frozen, implicit_hash, own, hasattr(cls, "__post_init__"))
     made: dict[str, Any] = {"__cgpy_fields__": fields, "__cgpy_frozen__": frozen, "__cgpy_eq__": eq}
     for which in ("__dataclass_fields__", "__dataclass_params__"):
         made[which] = _StandardView(cls, which)
@@ -508,12 +587,9 @@ def _process(cls: type, eq: bool, frozen: bool) -> type:
         made["__match_args__"] = tuple(f.name for f in fields if f.init)
     if not cls.__doc__:
         cls.__doc__ = _doc(cls, fields)
-    text, env, names = _methods(cls, fields, eq, frozen, implicit_hash)
-    scope: dict[str, Any] = {"__builtins__": builtins}
-    exec(CODES.code(text, cls.__module__), scope)
-    for name, fn in zip(names, scope["__create_fn__"](**env), strict=True):
-        fn.__qualname__ = f"{cls.__qualname__}.{name}"
-        made[name] = reprlib.recursive_repr("...")(fn) if name == "__repr__" else fn
+    made["__cgpy_pending__"] = pending
+    for name in names:
+        made[name] = _Unmade(cls, name)
     if eq and not frozen and implicit_hash:
         made["__hash__"] = None
     for name, value in made.items():
