@@ -93,7 +93,17 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     add_effect_options(p)
     add_compiler_options(p)
     add_interface_option(p)
-    p.set_defaults(handler=run, parser=p)
+    p.set_defaults(handler=run, parser=p, short_lived=_one_file)
+
+
+def _is_batch(args: argparse.Namespace) -> bool:
+    return args.out_dir is not None or len(args.files) > 1 or args.files == ["-"]
+
+
+def _one_file(args: argparse.Namespace) -> bool:
+    """One program's compile: a short job, which ``cgpy`` runs with the collector paused
+    (``cli.main.console``); a batch runs with it, as it compiles file after file."""
+    return not _is_batch(args)
 
 
 def _jobs(text: str) -> int:
@@ -188,7 +198,7 @@ def run(args: argparse.Namespace) -> int:
             "-oglsl is cgc's option to read the source as OpenGL's GLSL, which cgpy does not "
             "take (cgpy reads Cg); for an output file named glsl, write -o glsl"
         )
-    batch = args.out_dir is not None or len(args.files) > 1 or args.files == ["-"]
+    batch = _is_batch(args)
     if not batch and args.entry and len(args.entry) > 1:
         args.parser.error("several --entry names need --out-dir DIR for their outputs")
     if not batch:

@@ -89,7 +89,10 @@ def _show_warning(
     )
 
 
-def main(argv: list[str] | None = None) -> int:
+def main(argv: list[str] | None = None, *, resume_gc: bool = False) -> int:
+    """Run the command ``argv`` (default: ``sys.argv[1:]``); its exit code.  ``resume_gc``: the
+    cyclic collector was paused for the start-up (``console``) and is started again before
+    the command runs, unless the command is one short job (``args.short_lived(args)``)."""
     from cgpy.cli.options import render_error
     from cgpy.core.diagnostics import CgError
 
@@ -103,6 +106,9 @@ def main(argv: list[str] | None = None) -> int:
     if not getattr(args, "command", None):
         parser.print_help(sys.stderr)
         return 2
+    short_lived = getattr(args, "short_lived", None)
+    if resume_gc and not (short_lived is not None and short_lived(args)):
+        gc.enable()
     try:
         return int(args.handler(args) or 0)
     except CgError as e:
@@ -127,12 +133,21 @@ def main(argv: list[str] | None = None) -> int:
 def console() -> NoReturn:
     """The ``cgpy`` command (the console script): ``main``, then the process's exit.
 
+    The cyclic collector is paused while the command's modules are imported: the imports make
+    ~10^5 objects (functions, classes, tables) that live until the process ends, and the
+    collector's passes over them found nothing to free (~5 ms of a ``cgpy compile``).  It is
+    started again before a command runs, except for one short job (one ``cgpy compile`` of
+    one file, whose compile runs with it paused anyway: ``core.stack.run_deep``), which then
+    keeps what it made until it exits (~10 ms more on the 2-core VM, where the collector's
+    pass after the compile walked everything the compile had left).
+
     The interpreter's shutdown runs the cyclic collector over everything still alive (the
     modules, their caches, the compiled program) before freeing it: ~20 ms of a ~110 ms
     ``cgpy compile`` on the 2-core VM.  Nothing is left to collect once the process ends, so
     the survivors are frozen (``gc.freeze``: skipped by the collector) first; atexit handlers
     and the flushing of files still run."""
-    code = main()
+    gc.disable()
+    code = main(resume_gc=True)
     from cgpy.core import regex
 
     regex.save()  # the patterns this process compiled, for the next one (nothing if none)

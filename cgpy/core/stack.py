@@ -10,13 +10,17 @@ The cyclic garbage collector is paused for the same time: a compile allocates mi
 objects that live until it ends, and the collector's full passes over them made a 1 MB source
 four to five times slower (50 s against 11 s CPU on the 2-core VM); reference counting still
 frees everything that is not in a cycle.
+
+The thread is started with ``_thread``, the module under ``threading``: importing ``threading``
+(with ``_weakrefset``) was ~0.7 ms of every ``cgpy compile`` process on the 2-core VM, for one
+thread that is started and joined here and nowhere else.
 """
 
 from __future__ import annotations
 
+import _thread
 import gc
 import sys
-import threading
 from collections.abc import Callable
 from typing import TypeVar
 
@@ -27,8 +31,8 @@ STACK_BYTES = 256 * 1024 * 1024
 #: the recursion limit while a deep call runs: ample for MAX_NESTING levels of every pass
 RECURSION_LIMIT = 60_000
 
-_local = threading.local()
-_lock = threading.Lock()
+_local = _thread._local()
+_lock = _thread.allocate_lock()
 _active = 0
 _saved_limit = 0
 _gc_was_enabled = False
@@ -62,25 +66,28 @@ def run_deep(fn: Callable[..., T], *args: object, **kwargs: object) -> T:
     if getattr(_local, "deep", False):
         return fn(*args, **kwargs)
     outcome: dict[str, object] = {}
+    done = _thread.allocate_lock()  # held while the worker runs: acquiring it again is a join
+    done.acquire()
 
     def work() -> None:
-        _local.deep = True
         try:
+            _local.deep = True
             outcome["value"] = fn(*args, **kwargs)
         except BaseException as e:  # handed to the caller's thread below
             outcome["error"] = e
+        finally:
+            done.release()
 
     _raise_limit()
     try:
         with _lock:
-            old = threading.stack_size()
-            threading.stack_size(STACK_BYTES)
+            old = _thread.stack_size()
+            _thread.stack_size(STACK_BYTES)
             try:  # the size applies to threads started while it is set
-                thread = threading.Thread(target=work, name="cgpy-deep", daemon=True)
-                thread.start()
+                _thread.start_new_thread(work, ())
             finally:
-                threading.stack_size(old)
-        thread.join()
+                _thread.stack_size(old)
+        done.acquire()  # the worker's end (Ctrl-C interrupts the wait, as a join's)
     finally:
         _restore_limit()
     if "error" in outcome:
