@@ -38,7 +38,7 @@ NOT_ON_THE_COMPILE_PATH = (
     "cgpy.stdlib.effect_states", "cgpy.runtime.host", "cgpy.runtime.gpu", "cgpy.runtime.cpu",
     "cgpy.runtime.chain", "cgpy.runtime.assets", "cgpy.backends.numpy", "cgpy.oracle",
     "cgpy.formats", "cgpy.tools", "tempfile", "shutil", "lzma", "bz2", "random",
-    "pathlib", "urllib", "ipaddress", "cgpy.runtime", "cgpy.cli.batch",
+    "pathlib", "urllib", "ipaddress", "threading", "cgpy.runtime", "cgpy.cli.batch",
 )  # fmt: skip
 
 #: runs ``cgpy compile`` in this process and prints the modules it imported, as JSON
@@ -270,6 +270,48 @@ def test_every_compile_path_class_agrees_with_the_standard_view() -> None:
                 assert mine == std, value
                 checked += 1
     assert checked > 80
+
+
+def test_methods_are_written_at_their_first_look_up() -> None:
+    @dc.dataclass(frozen=True)
+    class Point:
+        x: int
+        y: int = 2
+
+    class Plain(Point):  # no decorator: it inherits Point's methods, unwritten
+        pass
+
+    assert type(Point.__dict__["__init__"]).__name__ == "_Unmade"
+    assert "__cgpy_pending__" in Point.__dict__
+    assert Plain(1) == Plain(1) != Point(1)  # the subclass's look-up writes Point's methods
+    assert "__cgpy_pending__" not in Point.__dict__
+    made = {n: Point.__dict__[n] for n in ("__init__", "__eq__", "__hash__", "__setattr__")}
+    assert all(type(f).__name__ == "function" for f in made.values()), made
+    assert made["__init__"].__qualname__.endswith("Point.__init__")
+    assert hash(Point(1)) == hash((1, 2)) and repr(Point(3)).endswith("Point(x=3, y=2)")
+
+    @dc.dataclass
+    class Fresh:
+        x: int
+        y: int = 2
+
+    import inspect
+
+    # introspection before any instance sees the written method, not a stand-in
+    assert str(inspect.signature(Fresh)) == "(x, y=2)"
+    for first in (hash, repr, lambda c: c == c, lambda c: setattr(c, "x", 5)):
+
+        @dc.dataclass(frozen=True)
+        class Each:
+            x: int
+
+        instance = object.__new__(Each)  # no __init__: another method is the first look-up
+        object.__setattr__(instance, "x", 1)
+        try:
+            first(instance)
+        except dataclasses.FrozenInstanceError:
+            pass
+        assert "__cgpy_pending__" not in Each.__dict__
 
 
 # ----------------------------------------------------------------------------- the code cache
@@ -559,3 +601,49 @@ def test_cgpy_run_on_the_gpu_imports_no_numpy(tmp_path: Path, gl_context: Any) -
     assert _imported(pair["modules"], "numpy") == []
     # the same pixels as the run that built the teapot with NumPy
     assert (tmp_path / "again.png").read_bytes() == (tmp_path / "first.png").read_bytes()
+
+
+# ----------------------------------------------------------------------------- the collector
+
+
+#: the collector's state when ``cgpy compile`` starts its work, seen from inside the command
+_GC_AT_RUN = """
+import gc, sys
+import cgpy.cli.compile as c
+real = c.run
+def run(args):
+    print("gc enabled:", gc.isenabled(), file=sys.stderr)
+    return real(args)
+c.run = run
+import cgpy.cli.main as m
+if sys.argv[1] == "main":
+    sys.exit(m.main(sys.argv[2:]))
+sys.argv[1:2] = []
+m.console()
+"""
+
+
+@pytest.mark.parametrize(
+    "how, batch, enabled",
+    [("console", False, False), ("console", True, True), ("main", False, True)],
+    ids=["one file", "batch", "main() in a process"],
+)
+def test_the_collector_is_paused_for_one_files_compile(
+    tmp_path: Path, how: str, batch: bool, enabled: bool
+) -> None:
+    env = {k: v for k, v in os.environ.items() if not k.startswith("CGPY_")}
+    env["CGPY_CACHE_DIR"] = str(tmp_path / "cache")
+    env["PYTHONPATH"] = os.pathsep.join(filter(None, [str(ROOT), env.get("PYTHONPATH")]))
+    out = ["--out-dir", str(tmp_path / "out"), "-j", "1"] if batch else ["-o", str(tmp_path / "x")]
+    proc = subprocess.run(
+        [sys.executable, "-c", _GC_AT_RUN, how, "compile", str(PROGRAM), *out],
+        capture_output=True,
+        text=True,
+        env=env,
+        cwd=ROOT,
+        timeout=300,
+    )
+    assert proc.returncode == 0, proc.stderr
+    assert f"gc enabled: {enabled}" in proc.stderr
+    written = tmp_path / "out" / "task4_fragment.frag" if batch else tmp_path / "x"
+    assert "void main()" in written.read_text()
