@@ -79,6 +79,10 @@ class _Factory:
 _HAS_FACTORY = _Factory()
 
 
+#: the metadata of a field given none (one read-only empty mapping, as the standard library's)
+_NO_METADATA: Any = types.MappingProxyType({})
+
+
 class Field:
     """One field: what ``dataclasses.Field`` records, for the options taken over here."""
 
@@ -108,7 +112,7 @@ class Field:
         self.repr = repr
         self.hash = hash
         self.compare = compare
-        self.metadata = types.MappingProxyType(metadata if metadata is not None else {})
+        self.metadata = _NO_METADATA if metadata is None else types.MappingProxyType(metadata)
         self.kw_only = kw_only
 
     def options(self) -> dict[str, Any]:
@@ -259,11 +263,14 @@ def _is_classvar(cls: type, annotation: object) -> bool:
 
 def _needs_standard(cls: type) -> bool:
     """Whether the class uses what only the standard decorator does (InitVar, KW_ONLY)."""
-    notes = cls.__dict__.get("__annotations__", {})
-    return any(
-        "InitVar" in text or "KW_ONLY" in text
-        for text in (n if isinstance(n, str) else repr(n) for n in notes.values())
-    ) or any(isinstance(v, Field) and v.kw_only is not MISSING for v in cls.__dict__.values())
+    for note in cls.__dict__.get("__annotations__", {}).values():
+        text = note if type(note) is str else repr(note)
+        if "InitVar" in text or "KW_ONLY" in text:
+            return True
+    for value in cls.__dict__.values():
+        if type(value) is Field and value.kw_only is not MISSING:
+            return True
+    return False
 
 
 def _collect(cls: type, frozen: bool) -> dict[str, Field]:
