@@ -15,7 +15,8 @@ Prints, side by side in one run (the machine may be loaded: read the ratios):
     the console script's code (`cgpy.cli.main.console`) on the real interpreter (not a
     version manager's shim, which would add its own start-up); its bytecode is compiled and
     its caches are warm: a cache folder of the benchmark's own (``--user-cache``: the user's),
-    filled by one compile first, holds what an installed cgpy's holds;
+    filled by two compiles first (the first builds the parser's tables with Lark, the second
+    saves the regular expressions a compile uses), holds what an installed cgpy's holds;
   * the libretro corpus compiled by `cgpy compile - --out-dir`: one process per stage, one
     process for both entries (one parse a file), and that with worker processes (`-j`),
     against a loop of one `cgc` per program (target <= 1/3 of the loop's wall time);
@@ -233,7 +234,8 @@ def startup(
     if sample:  # warm the caches (the parser's tables, the classes' code) for what follows
         path, entry, stage, _ = sample[0]
         warm = [venv, "-c", CONSOLE_SCRIPT, "compile", str(path), "--entry", entry]
-        measure([*warm, "--stage", stage], venv_env)
+        for _ in range(2):  # the tables (with Lark), then the regular expressions (without)
+            measure([*warm, "--stage", stage], venv_env)
     first: list[list[float]] = []
     for path, entry, stage, _ in sample:
         for _ in range(max(1, args.repeats // 2)):
@@ -316,7 +318,8 @@ def whole_run(args: argparse.Namespace, env: dict[str, str], tmp: Path) -> None:
         "python -c pass": ([PYTHON, "-c", "pass"], env),
         "cgpy run": ([PYTHON, *draw], env),
     }
-    measure([venv, *draw], venv_env)  # the caches (tables, classes) warm, as for a user
+    for _ in range(2):  # the caches (tables, classes, patterns) warm, as for a user
+        measure([venv, *draw], venv_env)
     runs: dict[str, list[tuple[float, float, int]]] = {label: [] for label in commands}
     for _ in range(args.repeats):
         for label, (cmd, cmd_env) in commands.items():
