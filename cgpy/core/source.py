@@ -7,7 +7,6 @@ user wrote.  Lines and columns are 1-based, as editors and cgc print them.
 
 from __future__ import annotations
 
-import os
 from typing import TYPE_CHECKING
 
 from cgpy.core.dataclass import dataclass, field
@@ -83,10 +82,13 @@ class SourceRegistry:
 
     def get(self, name: str) -> SourceFile | None:
         src = self._files.get(name)
-        if src is None:
-            if os.path.isfile(name):
+        if src is None:  # a file no compile added (rare): pathlib's reading of the name
+            from pathlib import Path
+
+            p = Path(name)
+            if p.is_file():
                 try:
-                    src = SourceFile.read(name)
+                    src = SourceFile.read(p)
                 except OSError:
                     return None
                 self._files[name] = src
