@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import sys
 from functools import cached_property
 from typing import TYPE_CHECKING
 
@@ -155,7 +156,10 @@ class _Parsed:
 
 
 def _looks_like_path(text: str | Path) -> bool:
-    if isinstance(text, os.PathLike):  # a Path (not imported here: pathlib costs ~3.5 ms)
+    # a Path: pathlib is not imported here (~3.5 ms), and where it was never imported, no
+    # argument can be one
+    pathlib = sys.modules.get("pathlib")
+    if pathlib is not None and isinstance(text, pathlib.Path):
         return True
     return "\n" not in text and "{" not in text and len(text) < 4096
 
