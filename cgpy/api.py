@@ -5,7 +5,7 @@ from __future__ import annotations
 import os
 import sys
 from functools import cached_property
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from cgpy.core.dataclass import dataclass, field
 from cgpy.core.diagnostics import CgError, Diagnostic, DiagnosticBag, error
@@ -161,7 +161,8 @@ def _looks_like_path(text: str | Path) -> bool:
     pathlib = sys.modules.get("pathlib")
     if pathlib is not None and isinstance(text, pathlib.Path):
         return True
-    return "\n" not in text and "{" not in text and len(text) < 4096
+    plain: Any = text  # text (anything else fails here, as it did)
+    return "\n" not in plain and "{" not in plain and len(plain) < 4096
 
 
 def compile(  # noqa: A001 - the public name the API promises
