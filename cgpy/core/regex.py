@@ -26,7 +26,6 @@ version, another implementation) nothing is read or written and ``re`` compiles 
 
 from __future__ import annotations
 
-import _sre  # type: ignore[import-not-found]  # re's engine, loaded with re
 import marshal
 import os
 import re
@@ -34,6 +33,12 @@ import sys
 from typing import Any
 
 from cgpy.core import cache
+
+_sre: Any
+try:
+    import _sre  # type: ignore[import-not-found, no-redef]  # re's engine, loaded with re
+except ImportError:  # another implementation's re: nothing is cached
+    _sre = None
 
 #: the layout of the cache file's payload: {(pattern, flags): (flags, code, groups, groupindex,
 #: indexgroup)}, the arguments of ``_sre.compile`` after the pattern
@@ -56,6 +61,7 @@ def supported() -> bool:
     """Whether this interpreter's ``re`` is one this module knows how to fill."""
     return (
         sys.implementation.name == "cpython"
+        and _sre is not None
         and sys.version_info[:2] in VERSIONS
         and isinstance(getattr(re, "_cache", None), dict)
     )
