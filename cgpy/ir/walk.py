@@ -44,14 +44,54 @@ def _child_fields(cls: type) -> tuple[str, ...]:
     return fields
 
 
+#: per node class, a function giving the list of the nodes directly beneath one (made on first
+#: use: ``walk`` is the compiler's most called helper, and a generator with a ``getattr`` and an
+#: ``isinstance`` per field and item cost a third of the sampler analysis)
+_KIDS: dict[type, Callable[[object], list[ir.Expr | ir.Stmt]]] = {}
+_NODE = (ir.Expr, ir.Stmt)
+
+
+def _make_kids(cls: type) -> Callable[[object], list[ir.Expr | ir.Stmt]]:
+    fields = _child_fields(cls)
+
+    def kids(node: object) -> list[ir.Expr | ir.Stmt]:
+        out: list[ir.Expr | ir.Stmt] = []
+        for name in fields:
+            value = getattr(node, name)
+            if isinstance(value, list):
+                out.extend(item for item in value if isinstance(item, _NODE))
+            elif isinstance(value, _NODE):
+                out.append(value)
+        return out
+
+    name = fields[0] if fields else ""
+
+    def one(node: object) -> list[ir.Expr | ir.Stmt]:
+        value = getattr(node, name)
+        if isinstance(value, list):
+            return [item for item in value if isinstance(item, _NODE)]
+        return [value] if isinstance(value, _NODE) else []
+
+    def none(node: object) -> list[ir.Expr | ir.Stmt]:
+        return []
+
+    if not fields:
+        return none
+    if len(fields) == 1:
+        return one
+    return kids
+
+
+def _kids(node: object) -> list[ir.Expr | ir.Stmt]:
+    fn = _KIDS.get(node.__class__)
+    if fn is None:
+        fn = _KIDS[node.__class__] = _make_kids(node.__class__)
+    return fn(node)
+
+
 def children(node: ir.Expr | ir.Stmt) -> Iterator[ir.Expr | ir.Stmt]:
     """The nodes directly beneath ``node``, in source order."""
-    for name in _child_fields(type(node)):
-        value = getattr(node, name)
-        items = value if isinstance(value, list) else [value]
-        for item in items:
-            if isinstance(item, (ir.Expr, ir.Stmt)):
-                yield item
+    return iter(_kids(node))
 
 
 Node = ir.Expr | ir.Stmt
@@ -73,20 +113,28 @@ def map_children(node: Node, fn: Callable[[Node], Node], *, in_place: bool = Fal
 def walk(node: ir.Expr | ir.Stmt) -> Iterator[ir.Expr | ir.Stmt]:
     """``node`` and everything beneath it, parents before children."""
     stack = [node]
+    pop, push = stack.pop, stack.extend
+    kids_of, make = _KIDS.get, _make_kids
     while stack:
-        n = stack.pop()
+        n = pop()
         yield n
-        stack.extend(reversed(list(children(n))))
+        fn = kids_of(n.__class__)
+        if fn is None:
+            fn = _KIDS[n.__class__] = make(n.__class__)
+        kids = fn(n)
+        if kids:
+            kids.reverse()
+            push(kids)
 
 
 def statements(stmt: ir.Stmt) -> list[ir.Stmt]:
     """The statements directly inside ``stmt``, in source order."""
-    return [c for c in children(stmt) if isinstance(c, ir.Stmt)]
+    return [c for c in _kids(stmt) if isinstance(c, ir.Stmt)]
 
 
 def expressions(stmt: ir.Stmt) -> list[ir.Expr]:
     """The expressions directly in ``stmt`` (not those of nested statements)."""
-    return [c for c in children(stmt) if isinstance(c, ir.Expr)]
+    return [c for c in _kids(stmt) if isinstance(c, ir.Expr)]
 
 
 def referenced_variables(node: ir.Expr | ir.Stmt) -> set[ir.Variable]:

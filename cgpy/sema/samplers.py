@@ -221,7 +221,55 @@ def _replace_part(whole: Value, t: Type, steps: list[tuple[str | int | None, Typ
 # ----------------------------------------------------------------------------- which functions
 
 
-def _tracked_globals(program: ir.Program) -> set[int]:
+class _Facts:
+    """What the sampler analysis asks of one function's body, found in one walk of it."""
+
+    __slots__ = ("assigned_roots", "refs", "calls", "flow")
+
+    def __init__(self, body: ir.Block) -> None:
+        #: ids of the variables under a sampler-holding assignment's target or ``out`` argument
+        self.assigned_roots: set[int] = set()
+        #: ids of every variable the body reads or writes by name
+        self.refs: set[int] = set()
+        #: the functions called, in walk order
+        self.calls: list[ir.Function] = []
+        #: whether the body copies a sampler anywhere (a local, an assignment, a ``?:``, a call)
+        self.flow = False
+        VarRef, Call, Assign, Select, VarDecl = ir.VarRef, ir.Call, ir.Assign, ir.Select, ir.VarDecl
+        IN = ir.Direction.IN
+        for n in walk(body):
+            if isinstance(n, VarRef):
+                self.refs.add(n.var.id)
+            elif isinstance(n, Call):
+                self.calls.append(n.function)
+                if not self.flow and holds_sampler(n.type):
+                    self.flow = True
+                for p, a in zip(n.function.params, n.args, strict=False):
+                    if p.direction is not IN and holds_sampler(p.var.type):
+                        root = _root(a)
+                        if root is not None:
+                            self.assigned_roots.add(root.id)
+            elif isinstance(n, Assign):
+                if holds_sampler(n.target.type):
+                    root = _root(n.target)
+                    if root is not None:
+                        self.assigned_roots.add(root.id)
+                if not self.flow and holds_sampler(n.type):
+                    self.flow = True
+            elif isinstance(n, Select):
+                if not self.flow and holds_sampler(n.type):
+                    self.flow = True
+            elif isinstance(n, VarDecl):
+                if not self.flow and holds_sampler(n.var.type):
+                    self.flow = True
+
+
+def _facts(program: ir.Program) -> dict[ir.Function, _Facts]:
+    """Each function's ``_Facts`` (those with a body)."""
+    return {fn: _Facts(fn.body) for fn in program.functions if fn.body is not None}
+
+
+def _tracked_globals(program: ir.Program, facts: dict[ir.Function, _Facts]) -> set[int]:
     """Sampler-holding globals whose value is not simply the uniform: static ones, and
     uniforms that some reachable function assigns."""
     tracked = {
@@ -230,23 +278,8 @@ def _tracked_globals(program: ir.Program) -> set[int]:
         if holds_sampler(g.var.type) and g.var.storage is not ir.Storage.UNIFORM
     }
     ids = {g.var.id for g in program.globals if holds_sampler(g.var.type)}
-    for fn in program.functions:
-        if fn.body is None:
-            continue
-        for n in walk(fn.body):
-            target = None
-            if isinstance(n, ir.Assign):
-                target = n.target
-            if target is not None and holds_sampler(target.type):
-                root = _root(target)
-                if root is not None and root.id in ids:
-                    tracked.add(root.id)
-        for call in (n for n in walk(fn.body) if isinstance(n, ir.Call)):
-            for p, a in zip(call.function.params, call.args, strict=False):
-                if p.direction is not ir.Direction.IN and holds_sampler(p.var.type):
-                    root = _root(a)
-                    if root is not None and root.id in ids:
-                        tracked.add(root.id)
+    for f in facts.values():
+        tracked |= f.assigned_roots & ids
     return tracked
 
 
@@ -256,32 +289,18 @@ def _root(e: ir.Expr) -> ir.Variable | None:
     return e.var if isinstance(e, ir.VarRef) else None
 
 
-def _has_flow(fn: ir.Function) -> bool:
-    """Whether the body copies a sampler anywhere (a local, an assignment, a ``?:``)."""
-    if fn.body is None:
-        return False
-    for n in walk(fn.body):
-        if isinstance(n, ir.VarDecl) and holds_sampler(n.var.type):
-            return True
-        if isinstance(n, (ir.Assign, ir.Select)) and holds_sampler(n.type):
-            return True
-        if isinstance(n, ir.Call) and holds_sampler(n.type):
-            return True
-    return False
-
-
-def _context_dependent(program: ir.Program, tracked: set[int]) -> set[ir.Function]:
+def _context_dependent(
+    program: ir.Program, tracked: set[int], facts: dict[ir.Function, _Facts]
+) -> set[ir.Function]:
     """The functions whose samplers depend on their caller: each call gets its own copy."""
     out: set[ir.Function] = set()
     touches: set[ir.Function] = set()  # reads or writes a tracked global, maybe by a callee
     for fn in program.functions:  # callees before callers
         if fn is program.entry or fn.body is None:
             continue
-        nodes = list(walk(fn.body))
-        calls = [n.function for n in nodes if isinstance(n, ir.Call)]
-        if any(isinstance(n, ir.VarRef) and n.var.id in tracked for n in nodes) or any(
-            c in touches for c in calls
-        ):
+        f = facts[fn]
+        calls = f.calls
+        if not f.refs.isdisjoint(tracked) or any(c in touches for c in calls):
             touches.add(fn)
         sampler_params = [p for p in fn.params if holds_sampler(p.var.type)]
         odd_params = any(
@@ -294,17 +313,18 @@ def _context_dependent(program: ir.Program, tracked: set[int]) -> set[ir.Functio
             holds_sampler(fn.return_type)
             or odd_params
             or fn in touches
-            or (sampler_params and (_has_flow(fn) or any(c in out for c in calls)))
+            or (sampler_params and (f.flow or any(c in out for c in calls)))
         ):
             out.add(fn)
     return out
 
 
 def needs_resolution(program: ir.Program) -> bool:
-    tracked = _tracked_globals(program)
-    if tracked or _context_dependent(program, tracked):
+    facts = _facts(program)
+    tracked = _tracked_globals(program, facts)
+    if tracked or _context_dependent(program, tracked, facts):
         return True
-    return any(_has_flow(fn) for fn in program.functions)
+    return any(f.flow for f in facts.values())
 
 
 # ----------------------------------------------------------------------------- cloning
@@ -373,8 +393,9 @@ class _Resolver:
     def __init__(self, program: ir.Program, diags: DiagnosticBag) -> None:
         self.program = program
         self.diags = diags
-        self.tracked = _tracked_globals(program)
-        self.dependent = _context_dependent(program, self.tracked)
+        facts = _facts(program)
+        self.tracked = _tracked_globals(program, facts)
+        self.dependent = _context_dependent(program, self.tracked, facts)
         self.order: list[ir.Function] = []
         self.kept_done: set[ir.Function] = set()
         self.clones: dict[tuple[object, ...], _Specialised] = {}
