@@ -228,12 +228,20 @@ def component_count(t: Type) -> int:
     return 0
 
 
+_SCALARS = {k: ScalarType(k) for k in ScalarKind}
+_VECTORS = {(k, n): VectorType(k, n) for k in ScalarKind for n in (1, 2, 3, 4)}
+
+
 def with_kind(t: Type, kind: ScalarKind) -> Type:
     """The same shape with another base kind (float3 → bool3)."""
+    # the checker asks this of nearly every operand: the common shapes are made once (types
+    # are values, so one shared object serves every use)
+    if t.__class__ is ScalarType:
+        return _SCALARS[kind]
+    if isinstance(t, VectorType):
+        return _VECTORS.get((kind, t.size)) or VectorType(kind, t.size)
     if isinstance(t, ScalarType):
         return ScalarType(kind)
-    if isinstance(t, VectorType):
-        return VectorType(kind, t.size)
     if isinstance(t, MatrixType):
         return MatrixType(kind, t.rows, t.cols)
     raise TypeError(f"{t} has no scalar kind")

@@ -35,6 +35,11 @@ _NO_INITIAL_VALUE = "const '{}' has no initial value: reading it gives an undefi
 _DIRECTIONS = {"in": ir.Direction.IN, "out": ir.Direction.OUT, "inout": ir.Direction.INOUT}
 
 
+#: type name -> the built-in type it spells, or None (``Checker.builtin_type``)
+_BUILTIN_TYPES: dict[str, Type | None] = {}
+_BUILTIN_CACHE_SIZE = 4096
+
+
 class Checker:
     def __init__(self, diags: DiagnosticBag, interfaces: dict[str, Binding] | None = None):
         self.diags = diags
@@ -123,9 +128,18 @@ class Checker:
     def builtin_type(name: str) -> Type | None:
         """The built-in type ``name`` spells (``float4``, ``sampler2D``, GLSL's ``vec3``,
         ``cfloat`` as float), or None."""
+        # asked for every type written in the source; the answer depends on the name alone
+        # (types are values, so one shared object serves every use)
+        try:
+            return _BUILTIN_TYPES[name]
+        except KeyError:
+            pass
         t = parse_type_name(glsl_type_alias(name) or name)
         if t is None and (name.startswith("cfloat") or name.startswith("cint")):
             t = parse_type_name(name[1:])
+        if len(_BUILTIN_TYPES) >= _BUILTIN_CACHE_SIZE:  # a process checking many programs
+            _BUILTIN_TYPES.clear()
+        _BUILTIN_TYPES[name] = t
         return t
 
     def template_type(self, ref: ast.TypeRef) -> Type:

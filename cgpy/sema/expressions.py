@@ -8,7 +8,7 @@ and calls are resolved against user overloads first and the standard library sec
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import Protocol, TypeVar
 
 from cgpy.core.diagnostics import DiagnosticBag
@@ -98,6 +98,10 @@ INT_LITERAL_MAX = 0xFFFFFFFF
 FLOAT32_OVERFLOW = 2.0**128 - 2.0**103
 
 
+#: (checker class, syntax node class) -> the checker's ``x_`` function for it
+_METHODS: dict[tuple[type, type], Callable[..., ir.Expr]] = {}
+
+
 class ExpressionChecker:
     def __init__(self, checker: CheckerContext):
         self.c = checker
@@ -162,10 +166,18 @@ class ExpressionChecker:
     # ------------------------------------------------------------------ dispatch
 
     def check(self, node: ast.Expr) -> ir.Expr:
-        method = getattr(self, f"x_{type(node).__name__}", None)
+        # the method for (this checker's class, the node's class), found once per process:
+        # building the name and looking it up was a tenth of the checker's own time
+        key = (self.__class__, node.__class__)
+        method = _METHODS.get(key)
         if method is None:
-            raise self.fail("E1099", f"unsupported expression {type(node).__name__}", node.span)
-        result: ir.Expr = method(node)
+            method = getattr(self.__class__, f"x_{type(node).__name__}", None)
+            if method is None:
+                raise self.fail(
+                    "E1099", f"unsupported expression {type(node).__name__}", node.span
+                )
+            _METHODS[key] = method
+        result: ir.Expr = method(self, node)
         return result
 
     def x_Name(self, node: ast.Name) -> ir.Expr:
