@@ -18,6 +18,7 @@ their per-node dispatch and use these helpers for the generic parts.
 from __future__ import annotations
 
 import copy
+import re
 from collections.abc import Callable, Iterator
 
 from cgpy.core import dataclass as dc
@@ -26,6 +27,23 @@ from cgpy.ir.types import SamplerType
 
 #: fields that never hold a child node (types, spans, variables, callees, overload records)
 _SKIP = {"type", "span", "var", "function", "overload"}
+
+
+#: the words of a field's annotation that name no node: a field annotated with these alone
+#: (``op: BinaryOp``, ``components: tuple[int, ...]``, ``value: bool | int | float``) holds
+#: none, and the walker does not look there
+_PLAIN_WORDS = frozenset(
+    {"bool", "int", "float", "str", "tuple", "None", "BinaryOp", "UnaryOp", "ConvertKind"}
+)
+_WORD = re.compile(r"\w+")
+
+
+def _may_hold_node(annotation: object) -> bool:
+    """Whether a field with this annotation may hold a node (any annotation that is not a
+    string of plain words may)."""
+    if not isinstance(annotation, str):
+        return True
+    return not set(_WORD.findall(annotation)) <= _PLAIN_WORDS
 
 
 #: per node class, the fields that may hold child nodes (filled on first use)
@@ -39,7 +57,9 @@ def _child_fields(cls: type) -> tuple[str, ...]:
     if fields is None:
         fields = ()
         if dc.is_dataclass(cls):
-            fields = tuple(f.name for f in dc.fields(cls) if f.name not in _SKIP)
+            fields = tuple(
+                f.name for f in dc.fields(cls) if f.name not in _SKIP and _may_hold_node(f.type)
+            )
         _CHILD_FIELDS[cls] = fields
     return fields
 
@@ -92,6 +112,11 @@ def _kids(node: object) -> list[ir.Expr | ir.Stmt]:
 def children(node: ir.Expr | ir.Stmt) -> Iterator[ir.Expr | ir.Stmt]:
     """The nodes directly beneath ``node``, in source order."""
     return iter(_kids(node))
+
+
+def child_list(node: ir.Expr | ir.Stmt) -> list[ir.Expr | ir.Stmt]:
+    """``children(node)`` as a new list (for the passes that ask it of every node)."""
+    return _kids(node)
 
 
 Node = ir.Expr | ir.Stmt

@@ -14,24 +14,29 @@ _IDENT = re.compile(r"^[A-Za-z_]\w*$")
 _NUMBER = re.compile(r"^[0-9][0-9.eE+\-]*u?$")
 
 
+_CALL_HEAD = re.compile(r"^[A-Za-z_][\w\[\]]*\s*\(")
+_PAREN = re.compile(r"[()]")
+
+
 def is_atomic(text: str) -> bool:
     """Whether GLSL text needs no parentheses as an operand: a name, literal, call or (...)."""
     text = text.strip()
     if _IDENT.match(text) or _NUMBER.match(text) or text in ("true", "false"):
         return True
-    m = re.match(r"^[A-Za-z_][\w\[\]]*\s*\(", text)
+    m = _CALL_HEAD.match(text)
     start = m.end() - 1 if m else (0 if text.startswith("(") else -1)
     if start < 0:
         return False
+    # the parenthesis that closes the first one must be the last character (the regular
+    # expression skips the text between parentheses, which is most of it, in C)
     depth = 0
-    for i in range(start, len(text)):
-        ch = text[i]
-        if ch == "(":
+    for p in _PAREN.finditer(text, start):
+        if p.group() == "(":
             depth += 1
-        elif ch == ")":
+        else:
             depth -= 1
             if depth == 0:
-                return i == len(text) - 1
+                return p.start() == len(text) - 1
     return False
 
 
@@ -59,16 +64,27 @@ def call_text(name: str, args: list[str]) -> str:
     return f"{name}({', '.join(bare(a) for a in args)})"
 
 
+_NOT_CONSTANT = (N.VarRef, N.Call, N.Assign, N.IncDec, N.IntrinsicCall)
+
+
 def is_constant(e: N.Expr) -> bool:
     """Built from literals only (no variable, call or assignment inside)."""
-    return not any(
-        isinstance(n, (N.VarRef, N.Call, N.Assign, N.IncDec, N.IntrinsicCall)) for n in walk.walk(e)
-    )
+    # asked of every argument of every standard-library call, mostly of a variable: the node
+    # itself first, its children only where it could be constant
+    if isinstance(e, _NOT_CONSTANT):
+        return False
+    stack = walk.child_list(e)
+    while stack:
+        n = stack.pop()
+        if isinstance(n, _NOT_CONSTANT):
+            return False
+        stack.extend(walk.child_list(n))
+    return True
 
 
 def children(e: N.Expr) -> list[N.Expr]:
     """The expressions directly beneath ``e`` (from the IR's one walker)."""
-    return [c for c in walk.children(e) if isinstance(c, N.Expr)]
+    return [c for c in walk.child_list(e) if isinstance(c, N.Expr)]
 
 
 def is_simple(e: N.Expr) -> bool:

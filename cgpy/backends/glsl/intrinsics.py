@@ -87,7 +87,11 @@ def is_pure(e: N.Expr, memo: dict[int, tuple[object, bool]] | None = None) -> bo
     elif isinstance(e, N.IntrinsicCall) and find_overload(e).out_params:
         pure = False
     else:
-        pure = all(is_pure(c, memo) for c in children(e))
+        pure = True
+        for c in children(e):
+            if not is_pure(c, memo):
+                pure = False
+                break
     if memo is not None:
         memo[id(e)] = (e, pure)
     return pure

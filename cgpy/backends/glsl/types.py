@@ -41,24 +41,33 @@ def sampler_name(kind: SamplerKind, shadow: bool = False) -> str:
 
 def glsl_kind(kind: ScalarKind) -> str:
     """``f``, ``i`` or ``b``: the GLSL base a Cg scalar kind becomes."""
-    if kind.is_floating:
-        return "f"
-    return "i" if kind is ScalarKind.INT else "b"
+    # identity tests: asked of nearly every operand, and an enum's hash or property is a
+    # Python call
+    if kind is _INT:
+        return "i"
+    return "b" if kind is _BOOL else "f"
+
+
+_INT, _BOOL = ScalarKind.INT, ScalarKind.BOOL
 
 
 def same_glsl_kind(a: ScalarKind, b: ScalarKind) -> bool:
     return glsl_kind(a) == glsl_kind(b)
 
 
+_SCALAR_NAMES = {"f": "float", "i": "int", "b": "bool"}
+_VECTOR_NAMES = {"f": "vec", "i": "ivec", "b": "bvec"}
+
+
 def scalar_name(kind: ScalarKind) -> str:
-    return {"f": "float", "i": "int", "b": "bool"}[glsl_kind(kind)]
+    return _SCALAR_NAMES[glsl_kind(kind)]
 
 
 def vector_name(kind: ScalarKind, size: int) -> str:
     """GLSL type of a Cg vector (size 1 is a scalar)."""
     if size == 1:
         return scalar_name(kind)
-    return {"f": "vec", "i": "ivec", "b": "bvec"}[glsl_kind(kind)] + str(size)
+    return _VECTOR_NAMES[glsl_kind(kind)] + str(size)
 
 
 def is_native_matrix(t: Type) -> TypeGuard[MatrixType]:
@@ -242,6 +251,23 @@ def _shortest_float32(f: float) -> str:
 
 def float_literal(value: float) -> str:
     """A GLSL float literal that rounds to the same float32 (inf/nan via bit patterns)."""
+    # a program writes few distinct constants, each often (finding the shortest digits
+    # takes up to nine formattings); zero is left out of the memo (-0.0 == 0.0), and so is
+    # anything not finite
+    text = _FLOAT_TEXT.get(value) if value else None
+    if text is None:
+        text = _float_literal(value)
+        if value and math.isfinite(value):
+            if len(_FLOAT_TEXT) >= 4096:
+                _FLOAT_TEXT.clear()
+            _FLOAT_TEXT[value] = text
+    return text
+
+
+_FLOAT_TEXT: dict[float, str] = {}
+
+
+def _float_literal(value: float) -> str:
     f = _float32(value)
     if math.isnan(f):
         return "uintBitsToFloat(0x7FC00000u)"
