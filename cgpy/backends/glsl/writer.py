@@ -12,6 +12,7 @@ varying arguments, calls it and stores its outputs.
 from __future__ import annotations
 
 from collections.abc import Callable, Iterator
+from typing import Any, cast
 
 from cgpy.backends.glsl import intrinsics as I
 from cgpy.backends.glsl.analysis import bare, normalize_target
@@ -80,6 +81,30 @@ def access_path(e: N.Expr) -> tuple[N.Variable, tuple[N.Access, ...]] | None:
     if not isinstance(e, N.VarRef):
         return None
     return e.var, tuple(reversed(path))
+
+
+#: what ``ProgramWriter.scan`` does with a node: nothing (0), or one of these
+_REF, _DECL, _WRITE, _CALL, _INTRINSIC = 1, 2, 3, 4, 5
+#: node class -> its kind for the scan (found once per class, with the isinstance tests the
+#: scan made per node)
+_SCAN_KIND: dict[type, int] = {}
+
+
+def _scan_kind(cls: type) -> int:
+    if issubclass(cls, N.VarDecl):
+        kind = _DECL
+    elif issubclass(cls, N.VarRef):
+        kind = _REF
+    elif issubclass(cls, (N.Assign, N.IncDec)):
+        kind = _WRITE
+    elif issubclass(cls, N.Call):
+        kind = _CALL
+    elif issubclass(cls, N.IntrinsicCall):
+        kind = _INTRINSIC
+    else:
+        kind = 0
+    _SCAN_KIND[cls] = kind
+    return kind
 
 
 def struct_deps(t: Type, seen: dict[StructType, None]) -> None:
@@ -268,36 +293,56 @@ class ProgramWriter:
         structs: dict[StructType, None] = {}
         for t in self.program.structs:
             struct_deps(t, structs)
-        nodes: list[N.Stmt | N.Expr] = []
+        # the nodes this scan looks at, in walk order, with what each is (one walk, and one
+        # class test per node: the walk meets every node of the program)
+        nodes: list[tuple[int, Any]] = []
+        calls: list[N.Call] = []
+        lookups: list[N.IntrinsicCall] = []
+        kind_of, classify = _SCAN_KIND.get, _scan_kind
+        for body in self._scanned_trees(structs):
+            for node in walk(body):
+                kind = kind_of(node.__class__)
+                if kind is None:
+                    kind = classify(node.__class__)
+                if kind:
+                    nodes.append((kind, node))
+                    if kind == _CALL:
+                        calls.append(cast(N.Call, node))
+                    elif kind == _INTRINSIC:
+                        lookups.append(cast(N.IntrinsicCall, node))
+        self.find_shadow_samplers(calls, lookups)
+        referenced, written = self.referenced, self.ctx.written
+        for kind, node in nodes:
+            if kind == _REF:
+                referenced.add(node.var.id)
+            elif kind == _DECL:
+                struct_deps(node.var.type, structs)
+            elif kind == _WRITE:
+                v = root_var(node.target)
+                if v is not None:
+                    written.add(v.id)
+            else:
+                self.scan_out_args(node)
+        return list(structs)
+
+    def _scanned_trees(self, structs: dict[StructType, None]) -> Iterator[N.Stmt | N.Expr]:
+        """The function bodies and global initialisers, in program order, with the structs of
+        the signatures and globals put in ``structs`` on the way."""
         for fn in self.program.functions:
             for p in fn.params:
                 struct_deps(p.var.type, structs)
             struct_deps(fn.return_type, structs)
             if fn.body is not None:
-                nodes.extend(walk_stmt(fn.body))
+                yield fn.body
         for g in self.program.globals:
             struct_deps(g.var.type, structs)
             if g.init is not None:
-                nodes.extend(walk_expr(g.init))
-        self.find_shadow_samplers(nodes)
-        for node in nodes:
-            if isinstance(node, N.VarDecl):
-                struct_deps(node.var.type, structs)
-            elif isinstance(node, N.VarRef):
-                self.referenced.add(node.var.id)
-            elif isinstance(node, (N.Assign, N.IncDec)):
-                v = root_var(node.target)
-                if v is not None:
-                    self.ctx.written.add(v.id)
-            elif isinstance(node, (N.Call, N.IntrinsicCall)):
-                self.scan_out_args(node)
-        return list(structs)
+                yield g.init
 
-    def find_shadow_samplers(self, nodes: list[N.Stmt | N.Expr]) -> None:
+    def find_shadow_samplers(self, calls: list[N.Call], lookups: list[N.IntrinsicCall]) -> None:
         """Samplers that depth-compare lookups read must be ``*Shadow`` in GLSL; a sampler
         parameter of a user function passes that on to its callers' arguments.  A sampler
         read by both kinds of lookup has no GLSL type (cgc's glslf: C6504; arbfp1 takes it)."""
-        calls = [n for n in nodes if isinstance(n, N.Call)]
         params: dict[int, tuple[N.Function, int]] = {}
         for fn in self.program.functions:
             for k, p in enumerate(fn.params):
@@ -318,7 +363,6 @@ class ProgramWriter:
                     todo.extend(c.args[k] for c in calls if c.function is fn)
             return found_at
 
-        lookups = [n for n in nodes if isinstance(n, N.IntrinsicCall)]
         compares = [n for n in lookups if I.find_overload(n).shadow]
         shadow = reached(compares)
         self.ctx.shadow.update(shadow)
