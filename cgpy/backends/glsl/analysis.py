@@ -4,6 +4,7 @@ whether a GLSL text needs parentheses."""
 from __future__ import annotations
 
 import re
+from itertools import accumulate
 
 from cgpy.backends.glsl.types import is_glsl_scalar
 from cgpy.ir import nodes as N
@@ -16,6 +17,8 @@ _NUMBER = re.compile(r"^[0-9][0-9.eE+\-]*u?$")
 
 _CALL_HEAD = re.compile(r"^[A-Za-z_][\w\[\]]*\s*\(")
 _PAREN = re.compile(r"[()]")
+_DEPTH_STEP = {"(": 1, ")": -1}
+_BRACKET_OR_COMMA = re.compile(r"[()\[\],]")
 
 
 def is_atomic(text: str) -> bool:
@@ -27,17 +30,18 @@ def is_atomic(text: str) -> bool:
     start = m.end() - 1 if m else (0 if text.startswith("(") else -1)
     if start < 0:
         return False
-    # the parenthesis that closes the first one must be the last character (the regular
-    # expression skips the text between parentheses, which is most of it, in C)
-    depth = 0
-    for p in _PAREN.finditer(text, start):
-        if p.group() == "(":
-            depth += 1
-        else:
-            depth -= 1
-            if depth == 0:
-                return p.start() == len(text) - 1
-    return False
+    # the parenthesis that closes the first one must be the last character.  Asked of every
+    # operand's text at every level of an expression, so done in C: the depth after each
+    # parenthesis, the first return to 0 (the closing one), and whether that is the text's
+    # last parenthesis and its last character
+    if not text.endswith(")"):
+        return False
+    depths = list(accumulate(map(_DEPTH_STEP.__getitem__, _PAREN.findall(text, start))))
+    try:
+        closing = depths.index(0)
+    except ValueError:
+        return False
+    return closing == len(depths) - 1
 
 
 def atomic(text: str) -> str:
@@ -48,15 +52,19 @@ def bare(text: str) -> str:
     """``(a + b)`` → ``a + b`` where the text stands alone (an argument, a statement)."""
     if not (text.startswith("(") and is_atomic(text)):
         return text
+    inner = text[1:-1]
+    if "," not in inner:
+        return inner
     depth = 0
-    for ch in text[1:-1]:
+    for m in _BRACKET_OR_COMMA.finditer(inner):
+        ch = m.group()
         if ch in "([":
             depth += 1
         elif ch in ")]":
             depth -= 1
-        elif ch == "," and depth == 0:
+        elif depth == 0:
             return text  # a comma expression keeps its parentheses
-    return text[1:-1]
+    return inner
 
 
 def call_text(name: str, args: list[str]) -> str:

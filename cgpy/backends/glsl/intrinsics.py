@@ -78,6 +78,8 @@ def is_pure(e: N.Expr, memo: dict[int, tuple[object, bool]] | None = None) -> bo
 
     With ``memo`` (``Context.pure``) each node is looked at once per program, so that asking
     at every level of a deep tree stays linear."""
+    if e.__class__ is N.VarRef or e.__class__ is N.Constant:
+        return True  # a leaf (most operands)
     if memo is not None:
         known = memo.get(id(e))
         if known is not None:
