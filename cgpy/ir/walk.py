@@ -64,49 +64,51 @@ def _child_fields(cls: type) -> tuple[str, ...]:
     return fields
 
 
-#: per node class, a function giving the list of the nodes directly beneath one (made on first
-#: use: ``walk`` is the compiler's most called helper, and a generator with a ``getattr`` and an
-#: ``isinstance`` per field and item cost a third of the sampler analysis)
-_KIDS: dict[type, Callable[[object], list[ir.Expr | ir.Stmt]]] = {}
+#: per node class, a function giving the list of the nodes directly beneath one, or None for a
+#: class without child fields (a leaf: a variable, a constant); made on first use.  ``walk`` is
+#: the compiler's most called helper, and a generator with a ``getattr`` and an ``isinstance``
+#: per field and item cost a third of the sampler analysis
+_KIDS: dict[type, Callable[[object], list[ir.Expr | ir.Stmt]] | None] = {}
 _NODE = (ir.Expr, ir.Stmt)
+_UNSEEN = object()
 
 
-def _make_kids(cls: type) -> Callable[[object], list[ir.Expr | ir.Stmt]]:
+def _make_kids(cls: type) -> Callable[[object], list[ir.Expr | ir.Stmt]] | None:
     fields = _child_fields(cls)
+    if not fields:
+        fn = None
+    elif len(fields) == 1:
+        name = fields[0]
 
-    def kids(node: object) -> list[ir.Expr | ir.Stmt]:
-        out: list[ir.Expr | ir.Stmt] = []
-        for name in fields:
+        def one(node: object) -> list[ir.Expr | ir.Stmt]:
             value = getattr(node, name)
             if isinstance(value, list):
-                out.extend(item for item in value if isinstance(item, _NODE))
-            elif isinstance(value, _NODE):
-                out.append(value)
-        return out
+                return [item for item in value if isinstance(item, _NODE)]
+            return [value] if isinstance(value, _NODE) else []
 
-    name = fields[0] if fields else ""
+        fn = one
+    else:
 
-    def one(node: object) -> list[ir.Expr | ir.Stmt]:
-        value = getattr(node, name)
-        if isinstance(value, list):
-            return [item for item in value if isinstance(item, _NODE)]
-        return [value] if isinstance(value, _NODE) else []
+        def kids(node: object) -> list[ir.Expr | ir.Stmt]:
+            out: list[ir.Expr | ir.Stmt] = []
+            for name in fields:
+                value = getattr(node, name)
+                if isinstance(value, list):
+                    out.extend(item for item in value if isinstance(item, _NODE))
+                elif isinstance(value, _NODE):
+                    out.append(value)
+            return out
 
-    def none(node: object) -> list[ir.Expr | ir.Stmt]:
-        return []
-
-    if not fields:
-        return none
-    if len(fields) == 1:
-        return one
-    return kids
+        fn = kids
+    _KIDS[cls] = fn
+    return fn
 
 
 def _kids(node: object) -> list[ir.Expr | ir.Stmt]:
-    fn = _KIDS.get(node.__class__)
-    if fn is None:
-        fn = _KIDS[node.__class__] = _make_kids(node.__class__)
-    return fn(node)
+    fn = _KIDS.get(node.__class__, _UNSEEN)
+    if fn is _UNSEEN:
+        fn = _make_kids(node.__class__)
+    return fn(node) if fn is not None else []  # type: ignore[operator]
 
 
 def children(node: ir.Expr | ir.Stmt) -> Iterator[ir.Expr | ir.Stmt]:
@@ -139,14 +141,18 @@ def walk(node: ir.Expr | ir.Stmt) -> Iterator[ir.Expr | ir.Stmt]:
     """``node`` and everything beneath it, parents before children."""
     stack = [node]
     pop, push = stack.pop, stack.extend
-    kids_of, make = _KIDS.get, _make_kids
+    kids_of, make, unseen = _KIDS.get, _make_kids, _UNSEEN
     while stack:
         n = pop()
         yield n
-        fn = kids_of(n.__class__)
+        fn = kids_of(n.__class__, unseen)
         if fn is None:
-            fn = _KIDS[n.__class__] = make(n.__class__)
-        kids = fn(n)
+            continue  # a leaf
+        if fn is unseen:
+            fn = make(n.__class__)
+            if fn is None:
+                continue
+        kids = fn(n)  # type: ignore[operator]
         if kids:
             kids.reverse()
             push(kids)

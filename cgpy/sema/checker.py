@@ -90,7 +90,10 @@ class Checker:
     # ------------------------------------------------------------------ bookkeeping
 
     def note_use(self, var: ir.Variable) -> None:
-        self.uses.setdefault(self.current, set()).add(var)
+        used = self.uses.get(self.current)
+        if used is None:  # (setdefault made a new set at every use of a name)
+            used = self.uses[self.current] = set()
+        used.add(var)
 
     def note_call(self, fn: ir.Function, span: Span) -> None:
         self.calls.setdefault(self.current, []).append((fn, span))

@@ -118,7 +118,8 @@ class ExpressionChecker:
 
     def coerce(self, e: ir.Expr, dst: Type, span: Span | None, what: str = "assignment") -> ir.Expr:
         """Implicit conversion of ``e`` to ``dst`` with cgc's warnings and errors."""
-        if e.type == dst:
+        t = e.type
+        if t is dst or t == dst:  # (types are values; many are shared objects)
             return e
         cost = conv.implicit_cost(e.type, dst)
         if cost is None:
