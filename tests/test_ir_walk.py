@@ -101,3 +101,29 @@ def test_a_node_class_without_fields_has_no_children():
         span = None
 
     assert list(W.children(Odd())) == []
+
+
+def test_fields_skipped_for_their_annotation_hold_no_nodes():
+    """``children`` also leaves out fields whose annotation names only plain values
+    (``op: BinaryOp``, ``components: tuple[int, ...]``); every field whose type hint mentions a
+    node is still looked at."""
+    for cls in _node_classes():
+        hints = typing.get_type_hints(cls, vars(ir))
+        kept = set(W._child_fields(cls))
+        for f in dataclasses.fields(cls):
+            if f.name in W._SKIP:
+                continue
+            assert (f.name in kept) == _mentions_node(hints[f.name]), (cls.__name__, f.name)
+
+
+def test_walk_meets_leaves_and_lists_alike():
+    x, y = _var("x"), _var("y")
+    ref_x, ref_y = ir.VarRef(x), ir.VarRef(y)
+    one = ir.Constant(FLOAT, 1.0)
+    call = ir.Construct(FLOAT, [ref_x, one])
+    body = ir.Block([ir.ExprStmt(ir.Assign(ref_y, call)), ir.Return(None), ir.Break()])
+    assert list(W.walk(ref_x)) == [ref_x]
+    assert list(W.walk(body)) == [
+        body, body.body[0], body.body[0].expr, ref_y, call, ref_x, one, body.body[1], body.body[2]
+    ]
+    assert W.child_list(call) == [ref_x, one] and W.child_list(one) == []

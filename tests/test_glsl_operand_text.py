@@ -1,0 +1,93 @@
+"""The GLSL writer's questions about operand texts (``backends/glsl/analysis``): whether a
+text needs parentheses as an operand (``is_atomic``), and its outer parentheses dropped where
+it stands alone (``bare``).  Both scan only the brackets, in C; here they are checked against
+the plain character-by-character definitions, on fixed cases and on generated texts."""
+
+from __future__ import annotations
+
+import random
+import re
+
+import pytest
+
+from cgpy.backends.glsl.analysis import bare, is_atomic
+from cgpy.backends.glsl.types import float_literal
+
+
+def _closes_at_end(text: str, start: int) -> bool:
+    depth = 0
+    for i in range(start, len(text)):
+        if text[i] == "(":
+            depth += 1
+        elif text[i] == ")":
+            depth -= 1
+            if depth == 0:
+                return i == len(text) - 1
+    return False
+
+
+def reference_is_atomic(text: str) -> bool:
+    text = text.strip()
+    if re.match(r"^[A-Za-z_]\w*$", text) or re.match(r"^[0-9][0-9.eE+\-]*u?$", text):
+        return True
+    if text in ("true", "false"):
+        return True
+    m = re.match(r"^[A-Za-z_][\w\[\]]*\s*\(", text)
+    start = m.end() - 1 if m else (0 if text.startswith("(") else -1)
+    return start >= 0 and _closes_at_end(text, start)
+
+
+def reference_bare(text: str) -> str:
+    if not (text.startswith("(") and reference_is_atomic(text)):
+        return text
+    depth = 0
+    for ch in text[1:-1]:
+        if ch in "([":
+            depth += 1
+        elif ch in ")]":
+            depth -= 1
+        elif ch == "," and depth == 0:
+            return text
+    return text[1:-1]
+
+
+@pytest.mark.parametrize(
+    "text, atomic, alone",
+    [
+        ("a", True, "a"),
+        ("1.5", True, "1.5"),
+        ("(a + b)", True, "a + b"),
+        ("(a) + (b)", False, "(a) + (b)"),
+        ("f(a, b)", True, "f(a, b)"),
+        ("f(a)(b)", False, "f(a)(b)"),
+        ("(f(a, b) + c)", True, "f(a, b) + c"),
+        ("(a, b)", True, "(a, b)"),
+        ("(v[i, j])", True, "v[i, j]"),
+        ("((a)", False, "((a)"),
+        ("vec3(1.0)[0]", False, "vec3(1.0)[0]"),
+        ("  (x)  ", True, "  (x)  "),
+        ("a[1](b)", True, "a[1](b)"),
+    ],
+)
+def test_fixed_cases(text: str, atomic: bool, alone: str):
+    assert is_atomic(text) is atomic
+    assert bare(text) == alone
+
+
+def test_generated_texts_agree_with_the_definitions():
+    rng = random.Random(15)
+    pieces = ["(", ")", "[", "]", ",", "a", "b1", " ", "f(", "1.0", "+", "x.y", "true", "_"]
+    for _ in range(20_000):
+        t = "".join(rng.choice(pieces) for _ in range(rng.randint(0, 24)))
+        for text in (t, f"({t})", f"f({t})"):
+            assert is_atomic(text) == reference_is_atomic(text), text
+            assert bare(text) == reference_bare(text), text
+
+
+def test_float_literals_keep_zero_signs_and_repeat():
+    # the literal texts are remembered per value: -0.0 equals 0.0 but is written apart
+    assert [float_literal(v) for v in (0.0, -0.0, 0.0, -0.0)] == ["0.0", "(-0.0)"] * 2
+    assert float_literal(0.1) == float_literal(0.1) == "0.1"
+    assert float_literal(-2.5) == "(-2.5)"
+    assert float_literal(float("inf")) == "uintBitsToFloat(0x7F800000u)"
+    assert float_literal(float("nan")) == "uintBitsToFloat(0x7FC00000u)"
