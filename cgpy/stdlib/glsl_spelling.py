@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import re
 from collections.abc import Callable
+from typing import Any
 
 from cgpy.core.dataclass import dataclass
 from cgpy.ir.types import (
@@ -178,6 +179,19 @@ def _no_constants(ov: Overload) -> frozenset[int]:
     return frozenset()
 
 
+#: (id of an ``Expr`` spelling, id of an overload) -> (the two, its template's text / whether
+#: it is written inline); ``Expr.text`` and ``Expr.inline``
+_TEXTS: dict[tuple[int, int], tuple[object, object, str]] = {}
+_INLINE: dict[tuple[int, int], tuple[object, object, bool]] = {}
+_MEMO_SIZE = 8192
+
+
+def _remember(memo: dict[tuple[int, int], Any], key: tuple[int, int], value: Any) -> None:
+    if len(memo) >= _MEMO_SIZE:
+        memo.clear()
+    memo[key] = value
+
+
 @dataclass(frozen=True)
 class Expr(Spelling):
     """An expression template, inline when no argument repeats (samplers may).
@@ -192,9 +206,29 @@ class Expr(Spelling):
     constant: Callable[[Overload], frozenset[int]] = _no_constants
 
     def text(self, ov: Overload) -> str:
-        return self.template if isinstance(self.template, str) else self.template(ov)
+        if isinstance(self.template, str):
+            return self.template
+        # a template is a function of the overload alone, asked for at every call (a texture
+        # lookup's builds its text anew): made once per (spelling, overload), both kept alive
+        # with it so that their ids stay theirs
+        key = (id(self), id(ov))
+        hit = _TEXTS.get(key)
+        if hit is not None and hit[0] is self and hit[1] is ov:
+            return hit[2]
+        text = self.template(ov)
+        _remember(_TEXTS, key, (self, ov, text))
+        return text
 
     def inline(self, ov: Overload) -> bool:
+        key = (id(self), id(ov))
+        hit = _INLINE.get(key)
+        if hit is not None and hit[0] is self and hit[1] is ov:
+            return hit[2]
+        answer = self._inline(ov)
+        _remember(_INLINE, key, (self, ov, answer))
+        return answer
+
+    def _inline(self, ov: Overload) -> bool:
         fixed = self.constant(ov)
         counts: dict[int, int] = {}
         for m in _PLACEHOLDER.finditer(self.text(ov)):
