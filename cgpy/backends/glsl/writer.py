@@ -51,14 +51,6 @@ def emit(
 # ----------------------------------------------------------------------------- IR walking
 
 
-def walk_stmt(s: N.Stmt) -> Iterator[N.Stmt | N.Expr]:
-    return walk(s)  # the IR's one walker
-
-
-def walk_expr(e: N.Expr) -> Iterator[N.Stmt | N.Expr]:
-    return walk(e)
-
-
 def root_var(e: N.Expr) -> N.Variable | None:
     e = normalize_target(e)
     while isinstance(e, (N.Member, N.Index, N.Swizzle, N.MatrixSwizzle)):
