@@ -18,6 +18,7 @@ their per-node dispatch and use these helpers for the generic parts.
 from __future__ import annotations
 
 import copy
+import re
 from collections.abc import Callable, Iterator
 
 from cgpy.core import dataclass as dc
@@ -26,6 +27,23 @@ from cgpy.ir.types import SamplerType
 
 #: fields that never hold a child node (types, spans, variables, callees, overload records)
 _SKIP = {"type", "span", "var", "function", "overload"}
+
+
+#: the words of a field's annotation that name no node: a field annotated with these alone
+#: (``op: BinaryOp``, ``components: tuple[int, ...]``, ``value: bool | int | float``) holds
+#: none, and the walker does not look there
+_PLAIN_WORDS = frozenset(
+    {"bool", "int", "float", "str", "tuple", "None", "BinaryOp", "UnaryOp", "ConvertKind"}
+)
+_WORD = re.compile(r"\w+")
+
+
+def _may_hold_node(annotation: object) -> bool:
+    """Whether a field with this annotation may hold a node (any annotation that is not a
+    string of plain words may)."""
+    if not isinstance(annotation, str):
+        return True
+    return not set(_WORD.findall(annotation)) <= _PLAIN_WORDS
 
 
 #: per node class, the fields that may hold child nodes (filled on first use)
@@ -39,19 +57,68 @@ def _child_fields(cls: type) -> tuple[str, ...]:
     if fields is None:
         fields = ()
         if dc.is_dataclass(cls):
-            fields = tuple(f.name for f in dc.fields(cls) if f.name not in _SKIP)
+            fields = tuple(
+                f.name for f in dc.fields(cls) if f.name not in _SKIP and _may_hold_node(f.type)
+            )
         _CHILD_FIELDS[cls] = fields
     return fields
 
 
+#: per node class, a function giving the list of the nodes directly beneath one, or None for a
+#: class without child fields (a leaf: a variable, a constant); made on first use.  ``walk`` is
+#: the compiler's most called helper, and a generator with a ``getattr`` and an ``isinstance``
+#: per field and item cost a third of the sampler analysis
+_KIDS: dict[type, Callable[[object], list[ir.Expr | ir.Stmt]] | None] = {}
+_NODE = (ir.Expr, ir.Stmt)
+_UNSEEN = object()
+
+
+def _make_kids(cls: type) -> Callable[[object], list[ir.Expr | ir.Stmt]] | None:
+    fields = _child_fields(cls)
+    if not fields:
+        fn = None
+    elif len(fields) == 1:
+        name = fields[0]
+
+        def one(node: object) -> list[ir.Expr | ir.Stmt]:
+            value = getattr(node, name)
+            if isinstance(value, list):
+                return [item for item in value if isinstance(item, _NODE)]
+            return [value] if isinstance(value, _NODE) else []
+
+        fn = one
+    else:
+
+        def kids(node: object) -> list[ir.Expr | ir.Stmt]:
+            out: list[ir.Expr | ir.Stmt] = []
+            for name in fields:
+                value = getattr(node, name)
+                if isinstance(value, list):
+                    out.extend(item for item in value if isinstance(item, _NODE))
+                elif isinstance(value, _NODE):
+                    out.append(value)
+            return out
+
+        fn = kids
+    _KIDS[cls] = fn
+    return fn
+
+
+def _kids(node: object) -> list[ir.Expr | ir.Stmt]:
+    fn = _KIDS.get(node.__class__, _UNSEEN)
+    if fn is _UNSEEN:
+        fn = _make_kids(node.__class__)
+    return fn(node) if fn is not None else []  # type: ignore[operator]
+
+
 def children(node: ir.Expr | ir.Stmt) -> Iterator[ir.Expr | ir.Stmt]:
     """The nodes directly beneath ``node``, in source order."""
-    for name in _child_fields(type(node)):
-        value = getattr(node, name)
-        items = value if isinstance(value, list) else [value]
-        for item in items:
-            if isinstance(item, (ir.Expr, ir.Stmt)):
-                yield item
+    return iter(_kids(node))
+
+
+def child_list(node: ir.Expr | ir.Stmt) -> list[ir.Expr | ir.Stmt]:
+    """``children(node)`` as a new list (for the passes that ask it of every node)."""
+    return _kids(node)
 
 
 Node = ir.Expr | ir.Stmt
@@ -73,20 +140,32 @@ def map_children(node: Node, fn: Callable[[Node], Node], *, in_place: bool = Fal
 def walk(node: ir.Expr | ir.Stmt) -> Iterator[ir.Expr | ir.Stmt]:
     """``node`` and everything beneath it, parents before children."""
     stack = [node]
+    pop, push = stack.pop, stack.extend
+    kids_of, make, unseen = _KIDS.get, _make_kids, _UNSEEN
     while stack:
-        n = stack.pop()
+        n = pop()
         yield n
-        stack.extend(reversed(list(children(n))))
+        fn = kids_of(n.__class__, unseen)
+        if fn is None:
+            continue  # a leaf
+        if fn is unseen:
+            fn = make(n.__class__)
+            if fn is None:
+                continue
+        kids = fn(n)  # type: ignore[operator]
+        if kids:
+            kids.reverse()
+            push(kids)
 
 
 def statements(stmt: ir.Stmt) -> list[ir.Stmt]:
     """The statements directly inside ``stmt``, in source order."""
-    return [c for c in children(stmt) if isinstance(c, ir.Stmt)]
+    return [c for c in _kids(stmt) if isinstance(c, ir.Stmt)]
 
 
 def expressions(stmt: ir.Stmt) -> list[ir.Expr]:
     """The expressions directly in ``stmt`` (not those of nested statements)."""
-    return [c for c in children(stmt) if isinstance(c, ir.Expr)]
+    return [c for c in _kids(stmt) if isinstance(c, ir.Expr)]
 
 
 def referenced_variables(node: ir.Expr | ir.Stmt) -> set[ir.Variable]:

@@ -4,6 +4,7 @@ whether a GLSL text needs parentheses."""
 from __future__ import annotations
 
 import re
+from itertools import accumulate
 
 from cgpy.backends.glsl.types import is_glsl_scalar
 from cgpy.ir import nodes as N
@@ -14,25 +15,33 @@ _IDENT = re.compile(r"^[A-Za-z_]\w*$")
 _NUMBER = re.compile(r"^[0-9][0-9.eE+\-]*u?$")
 
 
+_CALL_HEAD = re.compile(r"^[A-Za-z_][\w\[\]]*\s*\(")
+_PAREN = re.compile(r"[()]")
+_DEPTH_STEP = {"(": 1, ")": -1}
+_BRACKET_OR_COMMA = re.compile(r"[()\[\],]")
+
+
 def is_atomic(text: str) -> bool:
     """Whether GLSL text needs no parentheses as an operand: a name, literal, call or (...)."""
     text = text.strip()
     if _IDENT.match(text) or _NUMBER.match(text) or text in ("true", "false"):
         return True
-    m = re.match(r"^[A-Za-z_][\w\[\]]*\s*\(", text)
+    m = _CALL_HEAD.match(text)
     start = m.end() - 1 if m else (0 if text.startswith("(") else -1)
     if start < 0:
         return False
-    depth = 0
-    for i in range(start, len(text)):
-        ch = text[i]
-        if ch == "(":
-            depth += 1
-        elif ch == ")":
-            depth -= 1
-            if depth == 0:
-                return i == len(text) - 1
-    return False
+    # the parenthesis that closes the first one must be the last character.  Asked of every
+    # operand's text at every level of an expression, so done in C: the depth after each
+    # parenthesis, the first return to 0 (the closing one), and whether that is the text's
+    # last parenthesis and its last character
+    if not text.endswith(")"):
+        return False
+    depths = list(accumulate(map(_DEPTH_STEP.__getitem__, _PAREN.findall(text, start))))
+    try:
+        closing = depths.index(0)
+    except ValueError:
+        return False
+    return closing == len(depths) - 1
 
 
 def atomic(text: str) -> str:
@@ -43,15 +52,19 @@ def bare(text: str) -> str:
     """``(a + b)`` → ``a + b`` where the text stands alone (an argument, a statement)."""
     if not (text.startswith("(") and is_atomic(text)):
         return text
+    inner = text[1:-1]
+    if "," not in inner:
+        return inner
     depth = 0
-    for ch in text[1:-1]:
+    for m in _BRACKET_OR_COMMA.finditer(inner):
+        ch = m.group()
         if ch in "([":
             depth += 1
         elif ch in ")]":
             depth -= 1
-        elif ch == "," and depth == 0:
+        elif depth == 0:
             return text  # a comma expression keeps its parentheses
-    return text[1:-1]
+    return inner
 
 
 def call_text(name: str, args: list[str]) -> str:
@@ -59,16 +72,27 @@ def call_text(name: str, args: list[str]) -> str:
     return f"{name}({', '.join(bare(a) for a in args)})"
 
 
+_NOT_CONSTANT = (N.VarRef, N.Call, N.Assign, N.IncDec, N.IntrinsicCall)
+
+
 def is_constant(e: N.Expr) -> bool:
     """Built from literals only (no variable, call or assignment inside)."""
-    return not any(
-        isinstance(n, (N.VarRef, N.Call, N.Assign, N.IncDec, N.IntrinsicCall)) for n in walk.walk(e)
-    )
+    # asked of every argument of every standard-library call, mostly of a variable: the node
+    # itself first, its children only where it could be constant
+    if isinstance(e, _NOT_CONSTANT):
+        return False
+    stack = walk.child_list(e)
+    while stack:
+        n = stack.pop()
+        if isinstance(n, _NOT_CONSTANT):
+            return False
+        stack.extend(walk.child_list(n))
+    return True
 
 
 def children(e: N.Expr) -> list[N.Expr]:
     """The expressions directly beneath ``e`` (from the IR's one walker)."""
-    return [c for c in walk.children(e) if isinstance(c, N.Expr)]
+    return [c for c in walk.child_list(e) if isinstance(c, N.Expr)]
 
 
 def is_simple(e: N.Expr) -> bool:

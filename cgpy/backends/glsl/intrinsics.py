@@ -78,6 +78,8 @@ def is_pure(e: N.Expr, memo: dict[int, tuple[object, bool]] | None = None) -> bo
 
     With ``memo`` (``Context.pure``) each node is looked at once per program, so that asking
     at every level of a deep tree stays linear."""
+    if e.__class__ is N.VarRef or e.__class__ is N.Constant:
+        return True  # a leaf (most operands)
     if memo is not None:
         known = memo.get(id(e))
         if known is not None:
@@ -87,7 +89,11 @@ def is_pure(e: N.Expr, memo: dict[int, tuple[object, bool]] | None = None) -> bo
     elif isinstance(e, N.IntrinsicCall) and find_overload(e).out_params:
         pure = False
     else:
-        pure = all(is_pure(c, memo) for c in children(e))
+        pure = True
+        for c in children(e):
+            if not is_pure(c, memo):
+                pure = False
+                break
     if memo is not None:
         memo[id(e)] = (e, pure)
     return pure
