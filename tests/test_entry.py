@@ -91,9 +91,13 @@ def test_varying_without_semantic_gets_a_free_slot_as_in_cgc():
 
 
 def test_varying_without_semantic_and_no_slot_left():
-    # cgc (glslf) accepts it and leaves it uninitialised; cgpy warns and reads (0, 0, 0, 1)
+    # cgc (glslf) accepts it and leaves it uninitialised; cgpy warns and reads (0, 0, 0, 1).
+    # Changed on purpose (issue 12): every TEXCOORD is read here; where only t0 was, arbfp1
+    # gives extra the register of an unread one ('#var float4 extra : $vin.TEX1'), and so
+    # does cgpy now
     params = ", ".join(f"float4 t{i} : TEXCOORD{i}" for i in range(8))
-    src = f"float4 main({params}, float4 extra) : COLOR {{ return t0 + extra; }}"
+    reads = " + ".join(f"t{i}" for i in range(8))
+    src = f"float4 main({params}, float4 extra) : COLOR {{ return {reads} + extra; }}"
     prog = cgpy.compile(src, name="t.cg")
     (w,) = prog.diagnostics
     assert w.code == "W2013" and "'extra'" in w.message and "TEXCOORD" in w.message

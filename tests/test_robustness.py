@@ -147,8 +147,12 @@ def test_matrix_vertex_input_on_color_runs_out_of_colors():
 
 
 def test_no_slot_left_for_a_varying_without_semantic():
-    # libretro's bicubic-fast: TEXCOORD0-7 taken and one more member without a semantic; cgc's
-    # glslv drops it as an output, glslf leaves it uninitialised as an input (W2013 for both)
+    # TEXCOORD0-7 taken by float4s and one more member without a semantic (libretro's
+    # bicubic-fast, but its texCoord is a float2, so its t8 goes to TEX0.zw: see
+    # test_packed_varyings); cgc's arbvp1/arbfp1 reject it (C5041), glslv drops it as an
+    # output, glslf leaves it uninitialised as an input (W2013 for both).  Changed on purpose
+    # (issue 12): the fragment program reads every TEXCOORD; where it read only t0, arbfp1
+    # would give t8 an unread one's register (TEX1), as cgpy now does
     members = "".join(f"float4 t{i} : TEXCOORD{i}; " for i in range(8))
     src = f"struct V {{ float4 p : POSITION; {members}float2 t8; }};\n"
     writes = "".join(f"o.t{i} = q; " for i in range(8))
@@ -156,11 +160,13 @@ def test_no_slot_left_for_a_varying_without_semantic():
                     " return o; }", stage="vertex")  # fmt: skip
     assert [d.code for d in vert.diagnostics] == ["W2013"]
     assert varyings(vert)[("return.t8", "out")] is None
-    frag_src = src + "float4 main(V i) : COLOR { return i.t0 + i.t8.xyxy; }"
+    reads = " + ".join(f"i.t{i}" for i in range(8))
+    frag_src = src + f"float4 main(V i) : COLOR {{ return {reads} + i.t8.xyxy; }}"
     prog = compiled(frag_src, stage="fragment")
     assert [d.code for d in prog.diagnostics] == ["W2013"]
     t0 = np.array([[0.25, 0.25, 0.25, 0.25]], np.float32)
-    assert frag(prog, {"TEXCOORD0": t0}).tolist() == [[0.25, 0.25, 0.25, 0.25]]
+    # the TEXCOORDs not given read (0, 0, 0, 1)
+    assert frag(prog, {"TEXCOORD0": t0}).tolist() == [[0.25, 0.25, 0.25, 7.25]]
 
 
 # ----------------------------------------------------------------------------- ?: on a matrix

@@ -499,6 +499,9 @@ class InterfaceVar:
     #: a geometry or tessellation input declared ``AttribArray<T>``: one value of ``type``
     #: per vertex of the primitive (the root holds an array of this many); 0 otherwise
     per_vertex: int = 0
+    #: the first component of ``binding``'s vec4 the leaf lives in: 0, or where cgc packs a
+    #: varying without a semantic beside another one (``TEX0.z`` after a float2 in TEX0.xy)
+    component: int = 0
 
 
 @dataclass(frozen=True)

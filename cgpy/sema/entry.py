@@ -24,6 +24,7 @@ from cgpy.ir.types import (
     StructType,
     Type,
     VoidType,
+    component_count,
     holds_sampler,
 )
 from cgpy.ir.walk import walk
@@ -412,11 +413,11 @@ def _interface(
     _check_slots(leaves, stage, diags)
     # two inputs may read one semantic (cgc's profiles all take it); two outputs may not
     # (arbvp1 and arbfp1 reject it; glslv/glslf let the last write win)
-    seen: dict[tuple[str, ir.Direction], ir.InterfaceVar] = {}
+    seen: dict[tuple[str, ir.Direction, int], ir.InterfaceVar] = {}
     for leaf in leaves:
         outgoing = leaf.direction is ir.Direction.OUT
         if leaf.variability is ir.Variability.VARYING and leaf.binding and outgoing:
-            key = (leaf.binding, leaf.direction)
+            key = (leaf.binding, leaf.direction, leaf.component)
             if key in seen:
                 diags.error(
                     "E2011",
@@ -442,19 +443,29 @@ _FREE_SLOTS = {
 }
 
 
+#: where cgc's arbvp1 and arbfp1 pack a varying without a semantic into a register another
+#: varying holds part of, when no register is free (issue 12: xbr-lv2-small-details)
+_PACKED = {(ir.Stage.VERTEX, ir.Direction.OUT), (ir.Stage.FRAGMENT, ir.Direction.IN)}
+
+
 def _assign_free_slots(
     fn: ir.Function, leaves: list[ir.InterfaceVar], stage: ir.Stage, diags: DiagnosticBag
 ) -> None:
     """Bind varyings declared without a semantic the way cgc's ARB profiles do.
 
-    cgc (arbvp1/arbfp1) gives each such leaf the first free slot of its kind once the explicit
-    semantics are placed, in declaration order: ATTRn for vertex inputs (after NVIDIA's
-    aliasing: POSITION is ATTR0, NORMAL ATTR2, ...), TEXCOORDn for vertex outputs and fragment
-    inputs, COLORn for fragment outputs.  An input the entry never reads gets no slot (cgc's
-    ``#var bool v.dummy :  :  : 0 : 0``); outputs always get one where one is free (W2013
-    where none is).  (cgc's GLSL profiles instead
-    leave such inputs uninitialised and drop such outputs, so the ARB reading is the one that
-    carries values from stage to stage.)
+    cgc (arbvp1/arbfp1) places the explicit semantics first, then gives each leaf without one,
+    in declaration order, the first free register of its kind: ATTRn for vertex inputs (after
+    NVIDIA's aliasing: POSITION is ATTR0, NORMAL ATTR2, ...), TEXCOORDn for vertex outputs and
+    fragment inputs, COLORn for fragment outputs.  Where no register is free, a vertex output
+    or fragment input (a scalar or vector) goes into the first TEXCOORD register with room
+    left after the components already in it: a float after a float2 in TEX0 is TEX0.z, a
+    float2 after a float3 does not fit (cgc C5041), the next float after the first TEX0.w
+    (``component``).  Only what the program uses takes a register: an input the entry never
+    reads gets none, and in a fragment program the explicit semantics it never reads leave
+    their registers free too (cgc: ``#var float4 i.t2 : $vin.TEXCOORD2 :  : 0 : 0``), so a
+    member without one may land there.  Outputs always take theirs (W2013 where none fits).
+    (cgc's GLSL profiles instead leave such inputs uninitialised and drop such outputs, so
+    the ARB reading is the one that carries values from stage to stage.)
     """
     for direction in (ir.Direction.IN, ir.Direction.OUT):
         group = [
@@ -465,12 +476,17 @@ def _assign_free_slots(
         if all(v.semantic is not None for v in group):
             continue
         family, count = _FREE_SLOTS[(stage, direction)]
-        taken: set[int] = set()
+        packs = (stage, direction) in _PACKED
+        reads = _read_paths(fn) if direction is ir.Direction.IN else None
+        #: register number -> components in use (4: a whole register, or one of several)
+        used: dict[int, int] = {}
         for v in group:
             first = _slot_number(v.binding, family) if v.binding else None
-            if first is not None:
-                taken.update(range(first, first + _slot_count(v.type)))
-        reads = _read_paths(fn) if direction is ir.Direction.IN else None
+            if first is None or (packs and reads is not None and not _is_read(v, reads)):
+                continue
+            width = _row_width(v.type)
+            for n in range(first, first + _slot_count(v.type)):
+                used[n] = max(used.get(n, 0), width)
         for v in group:
             if v.semantic is not None:
                 continue
@@ -478,12 +494,22 @@ def _assign_free_slots(
                 continue
             need = _slot_count(v.type)
             first = next(
-                (n for n in range(count - need + 1) if not taken.intersection(range(n, n + need))),
+                (
+                    n
+                    for n in range(count - need + 1)
+                    if not any(used.get(k, 0) for k in range(n, n + need))
+                ),
                 None,
             )
+            component = 0
+            if first is None and packs and need == 1:
+                width = _row_width(v.type)
+                first = next((n for n in range(count) if used.get(n, 0) + width <= 4), None)
+                component = used.get(first, 0) if first is not None else 0
             if first is None:
                 # cgc's GLSL profiles accept it: an input stays uninitialised, an output is
-                # dropped (arbvp1 even reuses TEX0); cgpy reads (0, 0, 0, 1) and drops
+                # dropped (arbvp1 and arbfp1 reject it, C5041); cgpy reads (0, 0, 0, 1) and
+                # drops
                 what = (
                     "it reads (0, 0, 0, 1)"
                     if direction is ir.Direction.IN
@@ -497,8 +523,21 @@ def _assign_free_slots(
                     f"give it a semantic, e.g. ': {family}0', or make it uniform",
                 )
                 continue
-            taken.update(range(first, first + need))
+            width = _row_width(v.type)
+            for n in range(first, first + need):
+                used[n] = component + width if need == 1 else 4
             v.binding = f"{family}{first}"
+            v.component = component
+
+
+def _row_width(t: Type) -> int:
+    """The components of one register a varying of type ``t`` fills (a row of a matrix, an
+    element of an array)."""
+    while isinstance(t, ArrayType):
+        t = t.element
+    if isinstance(t, MatrixType):
+        return t.cols
+    return max(1, min(4, component_count(t)))
 
 
 def _check_slots(leaves: list[ir.InterfaceVar], stage: ir.Stage, diags: DiagnosticBag) -> None:

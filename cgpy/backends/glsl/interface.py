@@ -171,6 +171,27 @@ def from_vec4(src: str, t: Type) -> str:
     return f"{_name(t)}({comps})"
 
 
+def from_vec4_at(src: str, t: Type, component: int) -> str:
+    """Components ``component``.. of a vec4 as Cg type ``t`` (a varying cgc packed beside
+    another one: TEX0.z)."""
+    if component == 0:
+        return from_vec4(src, t)
+    n = component_count(t)
+    comps = f"{src}.{SWIZZLE[component : component + n]}"
+    if glsl_kind(numeric_kind(t)) == "f":
+        return comps
+    return f"{_name(t)}({comps})"
+
+
+def packed_store(dest: str, src: str, t: Type, component: int) -> str:
+    """The statement storing a scalar/vector into components ``component``.. of vec4
+    ``dest``: after the store of the varying that holds the register's first components."""
+    n = component_count(t)
+    if glsl_kind(numeric_kind(t)) != "f":
+        src = f"{'float' if n == 1 else f'vec{n}'}({src})"
+    return f"{dest}.{SWIZZLE[component : component + n]} = {src};"
+
+
 def to_vec4(src: str, t: Type) -> str:
     """A scalar/vector padded to vec4 with (0, 0, 0, 1)."""
     n = component_count(t)
@@ -565,6 +586,7 @@ class InterfaceBuilder:
         # attribute or a fragment output would meet one, that one gives way
         first = N.Direction.OUT if ctx.stage is N.Stage.VERTEX else N.Direction.IN
         varyings.sort(key=lambda v: v.direction is not first)
+        packed: list[str] = []
         for leaf in varyings:
             self._span = leaf.span
             hv = self._host_of.get(leaf)
@@ -604,10 +626,19 @@ class InterfaceBuilder:
                 continue
             root = self.root_text(leaf)
             is_in = leaf.direction is N.Direction.IN
+            if leaf.component and not is_in:
+                # cgc packed it beside another varying: its store follows that one's
+                ((suffix, ut),) = units(leaf.type)
+                dest = self.varying(leaf.binding, "out")
+                packed.append(packed_store(dest, root + suffix, ut, leaf.component))
+                name, location = self.glsl_name_of(leaf.binding, leaf.direction)
+                self.slots[leaf] = Slot(name, location)
+                continue
             for k, (suffix, ut) in enumerate(units(leaf.type)):
                 b = binding_at(leaf.binding, k, ctx.stage, leaf.direction)
                 if is_in:
-                    stmt = f"{root}{suffix} = {from_vec4(self.source(b), ut)};"
+                    src = from_vec4_at(self.source(b), ut, leaf.component)
+                    stmt = f"{root}{suffix} = {src};"
                     into_global = (
                         leaf.root is not None and leaf.root.id not in self.out.param_locals
                     )
@@ -616,6 +647,7 @@ class InterfaceBuilder:
                     self.out.output_writes.append(self.sink(b, root + suffix, ut))
             name, location = self.glsl_name_of(leaf.binding, leaf.direction)
             self.slots[leaf] = Slot(name, location)
+        self.out.output_writes.extend(packed)
 
     def plan_geometry_leaf(self, leaf: N.InterfaceVar) -> None:
         """A geometry program's leaf: an input read once per vertex of the primitive (an

@@ -250,11 +250,19 @@ class NumpyProgram:
         else:
             roots[None] = result
         out: dict[str, np.ndarray] = {}
-        for iv in p.outputs():
+        # a leaf cgc packed beside another (TEX0.z) fills its components after that one
+        for iv in sorted(p.outputs(), key=lambda iv: iv.component > 0):
             v = _follow(roots.get(iv.root), iv.path)
             if v is None:
                 continue
             key = iv.binding or iv.cg_name
+            if iv.component and key in out:
+                part = rt.pad4(np.broadcast_to(v, (n,) + np.shape(v)[1:]), n, self.float_dtype)
+                width = component_count(iv.type)
+                whole = out[key].copy()
+                whole[:, iv.component : iv.component + width] = part[:, :width]
+                out[key] = whole
+                continue
             if key == "DEPTH":
                 flat = np.asarray(v).reshape(np.shape(v)[0], -1)[:, 0]
                 out[key] = np.broadcast_to(flat, (n,)).astype(self.float_dtype)
@@ -407,7 +415,7 @@ class _Binder:
             a = np.stack(rows, axis=1)
         else:
             width = component_count(t)
-            a = self._read(binding, width)
+            a = self._read(binding, iv.component + width)[:, iv.component :]
             if value_shape(t) == ():
                 a = a[:, 0]
         if kind is ScalarKind.BOOL:
