@@ -101,6 +101,10 @@ class Target:
     #: a vertex program written for a geometry program to read (``feeding_geometry``): its
     #: varyings are named ``cg_gs_<SEMANTIC>``, the geometry program's inputs
     feeds_geometry: bool = False
+    #: a vertex program whose clip-space y is turned over after it (``window_flipped``), as
+    #: Mesa draws into a window, whose rows are stored top first: main ends with
+    #: ``gl_Position.y = -gl_Position.y``
+    flip_y: bool = False
     #: the names a host binds uniforms and attributes by (``hostnames``); None: the contract's
     names: HostNames | None = field(default=None, compare=False)
     #: where host-named uniforms live: plain ``uniform``s, or (slang) a ``UBO`` and a ``Push``
@@ -378,6 +382,20 @@ def feeding_geometry(target: Target) -> Target:
     return replace(
         target, name=f"{target.name}+gs", title=f"{target.title}, before a geometry stage",
         feeds_geometry=True,
+    )
+
+
+def window_flipped(target: Target) -> Target:
+    """``target`` for a vertex program whose picture is drawn as Mesa draws into a window
+    (RetroArch's last pass): its position turned over in y after the program, so that what
+    the program computes from ``POSITION`` is what it computes there."""
+    if target.flip_y:
+        return target
+    from cgpy.core.dataclass import replace
+
+    return replace(
+        target, name=f"{target.name}+flip-y", title=f"{target.title}, y turned over",
+        flip_y=True,
     )
 
 

@@ -509,4 +509,7 @@ class ProgramWriter:
             ctx.namer.reserve("cg_ret")
             lines.append(f"{ctx.types.decl(entry.return_type, 'cg_ret')} = {call};")
         lines.extend(iface.output_writes)
+        if ctx.target.flip_y and self.program.stage is N.Stage.VERTEX:
+            # after every store to it: the window's y goes down (Mesa's window viewport)
+            lines.append("gl_Position.y = -gl_Position.y;")
         return "void main()\n{\n" + "\n".join(INDENT + line for line in lines) + "\n}"

@@ -46,7 +46,6 @@ from cgpy.runtime.assets.meshes import MESH_ATTRIBUTES, Mesh
 from cgpy.runtime.chain.plan import (
     FBO_VERTICES,
     SCREEN_VERTICES,
-    WINDOW_VERTICES,
     PassPlan,
     tex_coords,
 )
@@ -93,14 +92,12 @@ def corners(amount: tuple[float, float]) -> np.ndarray:
 
 
 def quad(plan: PassPlan, coords: Mapping[str, tuple[float, float]],
-         constants: Mapping[str, tuple[float, ...]], *, window: bool = False) -> ChainQuad:
+         constants: Mapping[str, tuple[float, ...]]) -> ChainQuad:
     """Pass ``plan``'s quad, with ``coords`` (name -> the texture's (x, y)) and ``constants``
-    (name -> the value at every vertex) as extra arrays; ``window``: the last pass's quad as a
-    window's rasteriser sees it (``plan.WINDOW_VERTICES``: the picture comes out upside down)."""
-    if plan.to_screen:
-        vertices = WINDOW_VERTICES if window else SCREEN_VERTICES
-    else:
-        vertices = FBO_VERTICES
+    (name -> the value at every vertex) as extra arrays.  The last pass's is the one RetroArch
+    feeds it, also where the runner draws it as into a window (turned over in y after the
+    vertex program, ``plan.WINDOW_VERTICES``)."""
+    vertices = SCREEN_VERTICES if plan.to_screen else FBO_VERTICES
     positions = np.array([(x, y, 0.0) for x, y in vertices], dtype=np.float32)
     lut = np.array([(0, 0, 0), (1, 0, 0), (0, 1, 0), (1, 1, 0)], dtype=np.float32)
     # the strip 0 1 2 3 as GL draws it: (0 1 2) and (2 1 3)
@@ -179,7 +176,7 @@ def _location(v: InterfaceVar) -> int | None:
 def reads_window_y(fragment: HostProgram) -> bool:
     """Whether a fragment program sees which way up its framebuffer's rows go: it reads WPOS
     or calls ``ddy``.  On a window Mesa turns both to GL's upward y; a runner drawing the
-    window's raster order (``quad(window=True)``) would hand such a program downward ones, so
+    window's raster order (the runners' ``flip_y``) would hand such a program downward ones, so
     it draws that pass upright instead."""
     from cgpy.ir.nodes import IntrinsicCall
     from cgpy.ir.walk import walk

@@ -58,13 +58,11 @@ MVP: tuple[float, ...] = (
 )  # fmt: skip
 
 
-def rotated_mvp(rotation: int, window: bool = False) -> tuple[float, ...]:
+def rotated_mvp(rotation: int) -> tuple[float, ...]:
     """The last pass's ``modelViewProj`` with RetroArch's rotation (``video_rotation`` plus the
     core's, in quarter turns counter-clockwise): rotate_z(90° x rotation) · ortho, in float32
     as ``matrix_4x4_rotate_z`` computes it (``gl2_set_projection(gl, &default_ortho, true)``);
-    the FBO passes keep ``MVP`` (``mvp_no_rot``).  ``window``: for a last pass drawn in a
-    window's raster order (``WINDOW_VERTICES``, the picture turned over afterwards): turned over
-    twice, the rotation goes the other way, so the sines change sign."""
+    the FBO passes keep ``MVP`` (``mvp_no_rot``)."""
     import numpy as np
 
     turn = rotation % 4
@@ -72,8 +70,6 @@ def rotated_mvp(rotation: int, window: bool = False) -> tuple[float, ...]:
         return MVP
     angle = np.float32(np.pi * np.float32(90 * turn) / np.float32(180.0))
     c, s = np.cos(angle, dtype=np.float32), np.sin(angle, dtype=np.float32)
-    if window:
-        s = -s
     rot = np.eye(4, dtype=np.float32)
     rot[0, 0], rot[0, 1], rot[1, 0], rot[1, 1] = c, -s, s, c
     out = rot @ np.asarray(MVP, np.float32).reshape(4, 4)
@@ -84,10 +80,12 @@ def rotated_mvp(rotation: int, window: bool = False) -> tuple[float, ...]:
 FBO_VERTICES = ((0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0))
 SCREEN_VERTICES = ((0.0, 1.0), (1.0, 1.0), (0.0, 0.0), (1.0, 0.0))
 #: the last pass's quad as Mesa rasterises it into a window: a window's rows are stored top
-#: first, so Mesa flips y between GL's window coordinates and the rasteriser's
-#: (``st_framebuffer`` orientation); the flipped quad reaches llvmpipe's triangle setup upright,
-#: in this vertex order.  The runners draw it so into their (bottom-up) framebuffer and turn the
-#: picture over: the same picture, and llvmpipe's interpolation rounds as on the window
+#: first, so Mesa flips y between GL's clip coordinates and the rasteriser's after the vertex
+#: program (``st_framebuffer`` orientation); SCREEN_VERTICES reach llvmpipe's triangle setup
+#: as these, in this order.  The runners draw the last pass so (``flip_y``: the vertex
+#: program's position turned over in y, into their bottom-up framebuffer) and turn the picture
+#: over: the same picture, what the vertex program computes from POSITION is what it computes
+#: on the window, and llvmpipe's interpolation rounds as there
 #: (``cgpy.runtime.cpu.raster.llvmpipe_coefficients``), which decides ties in nearest sampling
 WINDOW_VERTICES = FBO_VERTICES
 

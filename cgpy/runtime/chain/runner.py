@@ -107,7 +107,8 @@ class _Pass:
     names: set[str] = field(default_factory=set)
     #: the vertex inputs fed by name, and what their quad was last given
     inputs: NamedInputs | None = None
-    #: the last pass drawn in a window's raster order (``attributes.quad(window=True)``)
+    #: the last pass drawn as Mesa draws into a window: its position turned over in y after
+    #: the vertex program (the runner's ``flip_y``), the picture read back turned over
     window: bool = False
     fed: tuple[dict[str, tuple[float, float]], dict[str, tuple[float, ...]]] | None = None
 
@@ -153,7 +154,6 @@ class ChainRunner:
         self.arithmetic = arithmetic
         #: the last pass's modelViewProj: RetroArch's rotation in quarter turns (plan.rotated_mvp)
         self.screen_mvp = rotated_mvp(rotation)
-        self.screen_mvp_window = rotated_mvp(rotation, window=True)
         self.frame_size = frame_size
         self.viewport = viewport
         self.plans = plan_chain(chain, frame_size, viewport, texture_size, video_smooth)
@@ -179,12 +179,12 @@ class ChainRunner:
                 reader = (self.plans[k + 1].input_sampling if k + 1 < len(self.plans)
                           else plan.input_sampling)  # fmt: skip
                 target = None if plan.to_screen else self.surfaces.target(plan, reader)
+                window = plan.to_screen and not reads_window_y(programs.fragment)
                 runner = self.surfaces.runner(programs.vertex, programs.fragment,
-                                              plan.output_size)  # fmt: skip
+                                              plan.output_size, flip_y=window)  # fmt: skip
                 inputs = named_inputs(programs.vertex, self._number(plan), aliases)
                 names = {v.cg_name for p in (programs.vertex, programs.fragment)
                          for v in p.uniforms()}  # fmt: skip
-                window = plan.to_screen and not reads_window_y(programs.fragment)
                 self.passes.append(_Pass(plan, programs, runner, target, names, inputs,
                                          window=window))  # fmt: skip
             self.luts = {lut.name: self._lut(lut) for lut in chain.luts}
@@ -274,9 +274,7 @@ class ChainRunner:
                                            self.luts, self.parameters, frame_count,
                                            feedback=feedback)  # fmt: skip
             if p.plan.to_screen:  # gl2_set_viewport(..., allow_rotate = true)
-                values["modelViewProj"] = values["IN.mvp_matrix"] = (
-                    self.screen_mvp_window if p.window else self.screen_mvp
-                )
+                values["modelViewProj"] = values["IN.mvp_matrix"] = self.screen_mvp
             self._feed(p, orig, outputs, values, feedback)
             bindings = bind_pass(p.programs, values, textures, source.texture, self.unbound)
             self.surfaces.draw(p.runner, bindings, p.target)
@@ -317,8 +315,7 @@ class ChainRunner:
         coords, constants = named_feeds(p.inputs, orig, self.prev, outputs, values, feedback)
         key = (coords, constants)
         if key != p.fed:
-            p.runner.set_mesh(quad(p.plan, coords, constants, window=p.window),
-                              p.inputs.routing)  # fmt: skip
+            p.runner.set_mesh(quad(p.plan, coords, constants), p.inputs.routing)
             p.runner.warnings.clear()  # inputs the quad has no data for read GL's defaults
             p.fed = key
 

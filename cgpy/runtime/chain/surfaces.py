@@ -147,10 +147,11 @@ class GpuSurfaces:
         """Clear a target to (0, 0, 0, 0), as the driver clears its feedback FBO."""
         target.framebuffer.clear(0.0, 0.0, 0.0, 0.0)
 
-    def runner(self, vertex: HostProgram, fragment: HostProgram, size: tuple[int, int]) -> Any:
+    def runner(self, vertex: HostProgram, fragment: HostProgram, size: tuple[int, int],
+               flip_y: bool = False) -> Any:  # fmt: skip
         from cgpy.runtime.gpu.gl import GLRunner
 
-        return GLRunner(vertex, fragment, size, self.ctx)
+        return GLRunner(vertex, fragment, size, self.ctx, flip_y=flip_y)
 
     def draw(self, runner: Any, bindings: Bindings, target: Target | None) -> None:
         if target is None:
@@ -213,11 +214,12 @@ class CpuSurfaces:
         else:
             target.texture = self.texture(np.zeros((th, tw, 4), np.uint8), target.sampling)
 
-    def runner(self, vertex: HostProgram, fragment: HostProgram, size: tuple[int, int]) -> Any:
+    def runner(self, vertex: HostProgram, fragment: HostProgram, size: tuple[int, int],
+               flip_y: bool = False) -> Any:  # fmt: skip
         from cgpy.runtime.cpu.runner import CPURunner
 
         return CPURunner(vertex, fragment, size, precision=self.precision,
-                         gpu_model=self.gpu_model)  # fmt: skip
+                         gpu_model=self.gpu_model, flip_y=flip_y)  # fmt: skip
 
     def draw(self, runner: Any, bindings: Bindings, target: Target | None) -> None:
         # an FBO is cleared to transparent black before its pass draws, as on the GPU: what the

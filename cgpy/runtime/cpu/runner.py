@@ -97,8 +97,12 @@ class CPURunner:
         max_lanes: int = 1 << 16,
         gpu_model: str = "llvmpipe",
         state: RenderState | None = None,
+        flip_y: bool = False,
     ) -> None:
+        """``flip_y``: the vertex program's position turned over in y after it, as Mesa draws
+        into a window (RetroArch's last pass; the GLSL backend's ``window_flipped``)."""
         self.state = state if state is not None else RenderState()
+        self.flip_y = flip_y
         if self.state.polygon_mode is not PolygonMode.FILL:
             raise error(
                 "E3720",
@@ -318,6 +322,10 @@ class CPURunner:
             out = vp.run_vertex(attrs, vu, textures=vt, count=count)
             if recorder is not None:
                 recorder.vertex(out)
+            if self.flip_y and self.geometry is None and "POSITION" in out:
+                position = np.array(out["POSITION"], copy=True)
+                position[:, 1] = -position[:, 1]
+                out = {**out, "POSITION": position}
             return clamp_vertex_colors(out)
 
         def fragment_stage(batch: cpu.FragmentBatch) -> dict[str, np.ndarray]:

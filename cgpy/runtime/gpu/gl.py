@@ -21,7 +21,7 @@ from array import array
 from collections.abc import Mapping, Sequence
 from typing import TYPE_CHECKING, Any
 
-from cgpy.backends.glsl.targets import feeding_geometry, get_target
+from cgpy.backends.glsl.targets import feeding_geometry, get_target, window_flipped
 from cgpy.core.dataclass import dataclass
 from cgpy.core.diagnostics import CgError, Diagnostic, Severity, error
 from cgpy.core.source import Span
@@ -350,7 +350,10 @@ class GLRunner:
         *,
         state: RenderState | None = None,
         target: GLTarget | None = None,
+        flip_y: bool = False,
     ) -> None:
+        """``flip_y``: the vertex program's position turned over in y after it, as Mesa draws
+        into a window (``targets.window_flipped``; RetroArch's last pass)."""
         import moderngl
 
         self.ctx = ctx if ctx is not None else create_context()
@@ -367,6 +370,8 @@ class GLRunner:
             vertex.gpu(feeding_geometry(get_target(None)))  # type: ignore[arg-type]
             for p in between:
                 p.gpu()
+        elif flip_y:
+            vertex.gpu(window_flipped(get_target(None)))  # type: ignore[arg-type]
         else:
             vertex.gpu()
         fragment.gpu()
