@@ -30,6 +30,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+from cgpy.backends.numpy import factoring
 from cgpy.backends.numpy.expr import ExprEmitter, intrinsic_discards
 from cgpy.backends.numpy.trace import TraceSite
 from cgpy.backends.numpy.values import unsupported, zero_code
@@ -103,6 +104,7 @@ class ModuleEmitter:
         self.const_lines: list[str] = []
         self.sites: list[Span | None] = []
         self.intrinsics: dict[str, Callable[..., Any] | None] = {}
+        self.factored = factoring.plan(program)
         self.fn_names: dict[ir.Function, str] = {}
         self.global_names: dict[ir.Variable, str] = {}
         self.sources = sources if sources is not None else SourceRegistry()

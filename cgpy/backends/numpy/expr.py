@@ -13,6 +13,7 @@ import math
 from collections.abc import Callable
 from typing import Any, Protocol
 
+from cgpy.backends.numpy.factoring import Factored
 from cgpy.backends.numpy.values import (
     DT,
     const_index,
@@ -80,6 +81,8 @@ class ModuleState(Protocol):
     #: the NumPy implementations the source calls as ``cg.<name>`` (None: the overload sema
     #: chose belongs to no table entry, an internal error the program reports)
     intrinsics: dict[str, Callable[..., Any] | None]
+    #: the sums and dot products the GPU's compiler factors (``factoring.plan``), by node id
+    factored: dict[int, Factored]
 
     def const(self, code: str, comment: str = "") -> str: ...
 
@@ -283,7 +286,29 @@ class ExprEmitter:
             return f"(-{o})"
         return f"(~{o})"
 
+    def factored(self, x: ir.Expr) -> str | None:
+        """``x`` as the GPU's compiler computes it where it factors a shared operand out
+        (``factoring``); None where it does not."""
+        f = self.mod.factored.get(id(x))
+        if f is None or self.const_mode:
+            return None
+        if f.component:  # a dot of a vector whose components are one value
+            ((other, _),) = f.terms
+            return self.checked(f"rt.dot_factored({self.e(f.shared)}, {self.e(other)})", x)
+        return self.checked(f"({self.e(f.shared)} * {self.factored_sum(f)})", x)
+
+    def factored_sum(self, f: Factored) -> str:
+        """The other factors of a factored sum, added (subtracted) as the source has them."""
+        parts = []
+        for k, (term, negative) in enumerate(f.terms):
+            code = self.factored_sum(term) if isinstance(term, Factored) else self.e(term)
+            parts.append(code if k == 0 else f"{'-' if negative else '+'} {code}")
+        return f"({' '.join(parts)})"
+
     def x_Binary(self, x: ir.Binary) -> str:
+        done = self.factored(x)
+        if done is not None:
+            return done
         a, b = self.e(x.left), self.e(x.right)
         op = x.op
         kind = scalar_kind(x.left.type)
@@ -395,6 +420,9 @@ class ExprEmitter:
         return f"{t}[0]"
 
     def x_IntrinsicCall(self, x: ir.IntrinsicCall) -> str:
+        done = self.factored(x)
+        if done is not None:
+            return done
         ov = overload_of(x)  # as sema chose it: the table entry comes with it
         self.mod.intrinsics[x.name] = ov.intrinsic.numpy if ov.intrinsic is not None else None
         out_params = ov.out_params

@@ -429,6 +429,17 @@ def to_bool(x: np.ndarray) -> np.ndarray:
     return result
 
 
+def dot_factored(u: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """``dot(u, v)`` where every component of ``u`` is one value, as Mesa's compiler computes
+    it: ``u.x * (v summed from its last component down)`` (``factoring``)."""
+    u, v = np.asarray(u), np.asarray(v)
+    with np.errstate(all="ignore"):
+        s = v[..., -1]
+        for k in range(v.shape[-1] - 2, -1, -1):
+            s = s + v[..., k]
+        return u[..., 0] * s
+
+
 def smear(x: np.ndarray, shape: tuple[int, ...]) -> np.ndarray:
     """A scalar ``(L,)`` or one-vector ``(L, 1)`` as every component of ``(L, *shape)``."""
     n = x.shape[0]
