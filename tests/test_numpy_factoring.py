@@ -71,6 +71,17 @@ def test_products_of_two_values_are_not_factored() -> None:
     assert _run(prog, TEXCOORD0=[float(v), float(v)])[0] == F(F(v * A) + F(v * B))
 
 
+def test_a_difference_of_products_is_not_factored() -> None:
+    # NIR's a - b is a + (-b), and -(v*b) no product: v*a - v*b rounds both products; a sum
+    # before it is factored still
+    prog = _fragment("float v = t.y; return float4(v * 12.9898 - v * 78.233,"
+                     " v * 12.9898 + v * 78.233 - v * 3.7, 0, 0);")  # fmt: skip
+    v = F(0.0546875)
+    got = _run(prog, TEXCOORD0=[0.5, float(v)])
+    assert got[0] == F(F(v * A) - F(v * B))
+    assert got[1] == F(F(v * F(A + B)) - F(v * C))
+
+
 def test_a_value_written_between_is_another_value() -> None:
     prog = _fragment("float v = t.y; float p = v * 12.9898; v = v * 1.0; "
                      "float q = p + v * 78.233; return q;")  # fmt: skip
@@ -94,9 +105,31 @@ def test_a_parameter_is_one_value_where_every_call_makes_it_so(arg: str, factore
     assert _run(prog, TEXCOORD0=[float(v), float(v)])[0] == want
 
 
-#: the probe drawn on both backends into a float framebuffer: a dot of equal components, of
-#: three and four, and a sum written out, at 48 rows of texture coordinates
-PROBE = """
+#: the probes drawn on both backends into a float framebuffer, at 48 rows of texture
+#: coordinates: a dot of equal components, of three and four, and a sum written out; sums and
+#: differences of products of one value, of one constant
+PROBES = [
+    """
+float4 main_fragment(in out_vertex VOUT) : COLOR
+{
+    float v = VOUT.texCoord.y * 2.0;
+    float d2 = dot(VOUT.texCoord.yy * 2.0, float2(12.9898, 78.233));
+    float d3 = dot(VOUT.texCoord.yyy * 2.0, float3(12.9898, 78.233, 3.7));
+    float d4 = dot(VOUT.texCoord.yyyy * 2.0, float4(12.9898, 78.233, 3.7, 5.1));
+    return float4(d2, d3, d4, v * 12.9898 + v * 78.233);
+}
+""",
+    """
+float4 main_fragment(in out_vertex VOUT) : COLOR
+{
+    float v = VOUT.texCoord.y * 2.0;
+    float w = VOUT.texCoord.y * 3.0 + 0.1;
+    return float4(v * 12.9898 - v * 78.233, 0.37 * v + 0.37 * w,
+                  v * 12.9898 + v * 78.233 - v * 3.7, v * 0.5 + w * 0.5);
+}
+""",
+]
+VERTEX = """
 struct out_vertex { float4 position : POSITION; float2 texCoord : TEXCOORD0; };
 out_vertex main_vertex(float4 position : POSITION, float2 tex : TEXCOORD0,
                        uniform float4x4 modelViewProj)
@@ -106,22 +139,14 @@ out_vertex main_vertex(float4 position : POSITION, float2 tex : TEXCOORD0,
     OUT.texCoord = tex;
     return OUT;
 }
-float4 main_fragment(in out_vertex VOUT) : COLOR
-{
-    float v = VOUT.texCoord.y * 2.0;
-    float d2 = dot(VOUT.texCoord.yy * 2.0, float2(12.9898, 78.233));
-    float d3 = dot(VOUT.texCoord.yyy * 2.0, float3(12.9898, 78.233, 3.7));
-    float d4 = dot(VOUT.texCoord.yyyy * 2.0, float4(12.9898, 78.233, 3.7, 5.1));
-    return float4(d2, d3, d4, v * 12.9898 + v * 78.233);
-}
 """
 
 
-def _draw(tmp_path: Path, backend: str) -> np.ndarray:
+def _draw(tmp_path: Path, backend: str, probe: str) -> np.ndarray:
     from cgpy.runtime.chain.runner import ChainRunner
     from cgpy.runtime.chain.spec import ChainSpec, PassSpec
 
-    (tmp_path / "probe.cg").write_text(PROBE)
+    (tmp_path / "probe.cg").write_text(VERTEX + probe)
     one = PassSpec(shader=str(tmp_path / "probe.cg"), scale_type_x="source",
                    scale_type_y="source", float_framebuffer=True)  # fmt: skip
     runner = ChainRunner(ChainSpec(passes=(one,)), (8, 48), (8, 48), backend=backend,
@@ -142,6 +167,7 @@ def _draw(tmp_path: Path, backend: str) -> np.ndarray:
 
 
 @pytest.mark.gl
-def test_both_backends_compute_the_probe_bit_for_bit(tmp_path: Path) -> None:
-    gpu, cpu = _draw(tmp_path, "gpu"), _draw(tmp_path, "numpy")
+@pytest.mark.parametrize("k", range(len(PROBES)))
+def test_both_backends_compute_the_probes_bit_for_bit(tmp_path: Path, k: int) -> None:
+    gpu, cpu = _draw(tmp_path, "gpu", PROBES[k]), _draw(tmp_path, "numpy", PROBES[k])
     assert np.array_equal(gpu, cpu)

@@ -1,22 +1,24 @@
 """Where the GPU's shader compiler factors a shared operand out of a sum of products.
 
 Mesa's NIR (llvmpipe's compiler, for GLSL and ARB programs alike) rewrites ``a*b + a*c`` as
-``a*(b + c)`` wherever both products read the same value (one SSA value: the same variable
-read with no write between, or two components made equal by a swizzle such as ``xy.yy``), and
-lowers ``dot`` to such products first: ``(x0*y0 + x1*y1)`` for two components, ``(x0*y0 +
-x1*y1) + x2*y2`` for three, ``(x0*y0 + x1*y1) + (x2*y2 + x3*y3)`` for four.  Rounded in float32,
-``x*(a + b)`` is not ``x*a + x*b``: libretro's pal-singlepass hashes ``dot(xy.yy * frame_count,
-float2(12.9898, 78.233))`` through ``fract(sin(...) * 43758.5453)``, and on whole rows of its
-picture the NumPy backend's unfactored products gave another noise value than llvmpipe and
-NVIDIA's Cg runtime (issue 12; measured on llvmpipe: ``dot`` of a vector of equal components
-with a constant is ``x*((a + b) + c)`` for three, ``x*((a + b) + (c + d))`` for four, and
-``v*a + v*b`` written out is ``v*(a + b)``, every value of the probe).
+``a*(b + c)`` wherever both products read one SSA value: the same variable read with no write
+between, one constant, or two components made equal by a swizzle such as ``xy.yy``.  It lowers
+``dot`` to products added from the last component down (``stdlib.numpy_impl._sum_last``'s
+order) and factors those too.  Rounded in float32, ``x*(a + b)`` is not ``x*a + x*b``:
+libretro's pal-singlepass hashes ``dot(xy.yy * frame_count, float2(12.9898, 78.233))`` through
+``fract(sin(...) * 43758.5453)``, and on whole rows of its picture the NumPy backend's
+unfactored products gave another noise value than llvmpipe and NVIDIA's Cg runtime (issue 12).
+Measured on llvmpipe, every value of the probe (tests/test_numpy_factoring.py): a ``dot`` of a
+vector of one value with a constant is ``x*((c + b) + a)`` for three components and ``x*(((d +
+c) + b) + a)`` for four; ``v*a + v*b`` written out is ``v*(a + b)``, and ``v*a + v*b - v*c``
+is ``v*(a + b) - v*c``: a ``-`` is ``a + -b`` to NIR, and ``-(v*c)`` no product, so ``v*a -
+v*b`` stays as written.
 
 ``plan(program)`` finds those sums: value numbers for every float expression's components
 (versions of variables bumped at each write and where control flow joins, a parameter's
-components equal where they are at every call), and for each ``+``/``-`` of two products,
-or of a product and a sum already factored, and each ``dot``, how to compute it factored.
-The NumPy emitter (``expr.ExprEmitter``) emits those nodes so.
+components equal where they are at every call), and for each ``+`` of two products, or of a
+product and a sum already factored, and each ``dot``, how to compute it factored.  The NumPy
+emitter (``expr.ExprEmitter``) emits those nodes so.
 """
 
 from __future__ import annotations
@@ -341,14 +343,14 @@ class _Numbering:
         return []
 
     def _note_sum(self, e: ir.Binary) -> None:
-        if e.op not in (ir.BinaryOp.ADD, ir.BinaryOp.SUB) or not (_pure(e.left) and _pure(e.right)):
+        # a - b is a + (-b) to NIR, and -(x*c) no product: ``x*a - x*b`` stays as written
+        # (measured: its two products rounded, then subtracted)
+        if e.op is not ir.BinaryOp.ADD or not (_pure(e.left) and _pure(e.right)):
             return
         for a in self._terms(e.left):
             for b in self._terms(e.right):
                 if _same(a.keys, b.keys, _width(e.type)) and a.factor.type == b.factor.type:
-                    self.out[id(e)] = Factored(
-                        a.factor, ((a.rest, False), (b.rest, e.op is ir.BinaryOp.SUB))
-                    )
+                    self.out[id(e)] = Factored(a.factor, ((a.rest, False), (b.rest, False)))
                     return
 
     def _note_dot(self, e: ir.IntrinsicCall) -> None:
