@@ -57,9 +57,11 @@ SLICE = (
     "crt/shaders/crt-easymode-halation/threshold.cg",  # a sampler on texture unit 1
     "crt/shaders/crt-lottes-multipass/horz3.cg",  # a sampler through a global; s0 unread
     "windowed/shaders/lanczos12.cg",  # arbfp1's division: matched by the arithmetic lowering
-    "misc/cocktail-table.cg",  # a known difference: the window's POSITION
+    "misc/cocktail-table.cg",  # a known difference: a clipped quad (its POSITION as RetroArch's)
     # a vertex program's early return, flattened as arbvp1 does (its parameters 0: NaN)
     "crt/shaders/crt-royale/src/crt-royale-mask-resize-vertical.cg",
+    "xbr/shaders/xbr-lv2-small-details.cg",  # a varying without a semantic, packed in TEX0.z
+    "pal/shaders/pal-singlepass.cg",  # a hash of dot(xy.yy * k, c): the NumPy backend factors
     # texture units in the order of the lookups: PASSPREV8, looked up first, reads the input
     "crt/shaders/crt-lottes-multipass/crt-lottes-multipass.cg",
 )

@@ -679,11 +679,12 @@ TABLE = (
          "void main(float4 c : COLOR0) { }", stage="fragment"),
     Code("W2013", W, "a varying without a semantic and no free slot left for it: an input "
          "reads (0, 0, 0, 1), an output is dropped (cgc binds such a varying to the first free "
-         "TEXCOORD, ATTR or COLOR)",
+         "TEXCOORD, ATTR or COLOR, or beside another in a TEXCOORD with room; arbvp1 and arbfp1 "
+         "reject what fits nowhere, C5041)",
          "float4 main(float4 t0 : TEXCOORD0, float4 t1 : TEXCOORD1, float4 t2 : TEXCOORD2,\n"
          "            float4 t3 : TEXCOORD3, float4 t4 : TEXCOORD4, float4 t5 : TEXCOORD5,\n"
          "            float4 t6 : TEXCOORD6, float4 t7 : TEXCOORD7, float4 extra) : COLOR\n"
-         "{ return t0 + extra; }"),
+         "{ return t0 + t1 + t2 + t3 + t4 + t5 + t6 + t7 + extra; }"),
     Code("W2100", W, "an unknown word before a function's return type (cgc ignores it)",
          "FOO TRIANGLE void main(AttribArray<float4> p : POSITION) { emitVertex(p[0]); }",
          stage="geometry", cgc="C7022"),

@@ -294,6 +294,7 @@ class ExprEmitter:
             return None
         if f.component:  # a dot of a vector whose components are one value
             ((other, _),) = f.terms
+            assert not isinstance(other, Factored)
             return self.checked(f"rt.dot_factored({self.e(f.shared)}, {self.e(other)})", x)
         return self.checked(f"({self.e(f.shared)} * {self.factored_sum(f)})", x)
 

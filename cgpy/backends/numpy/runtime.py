@@ -437,7 +437,8 @@ def dot_factored(u: np.ndarray, v: np.ndarray) -> np.ndarray:
         s = v[..., -1]
         for k in range(v.shape[-1] - 2, -1, -1):
             s = s + v[..., k]
-        return u[..., 0] * s
+        out: np.ndarray = u[..., 0] * s
+        return out
 
 
 def smear(x: np.ndarray, shape: tuple[int, ...]) -> np.ndarray:
