@@ -544,39 +544,29 @@ def summary(results: list[Result], rejected: int) -> str:
 #: why cgpy's picture of a shader differs from the Cg runtime's, by cause: the shaders below
 #: name one of these (docs/retroarch.md, "What the judge found")
 CAUSES: dict[str, str] = {
-    "the window's POSITION": "the last pass is drawn in the window's raster order "
-    "(`attributes.quad(window=True)`: the unflipped quad, the picture turned over), which "
-    "feeds the vertex program the quad's positions unflipped; a program that makes its "
-    "texture coordinates from `POSITION` (cocktail-table: `mul(position.xy, float2x2(...))`) "
-    "sees them mirrored.  Drawn upright (as for a program that reads WPOS) it matches 99.5 % "
-    "(GPU), 98.1 % (NumPy).  Not changed yet: the runners would need to flip y after the "
-    "vertex program, as Mesa does for a window",
+    "a clipped quad": "cocktail-table scales its clip-space position (x by -1.145, y by 2), "
+    "so llvmpipe clips the quad it draws; on the rows where its nearest lookups land exactly "
+    "on a texel edge, the judge's clipped texture coordinates round otherwise than cgpy's, on "
+    "both backends alike (1.2 % of the pixels at 1x, 0.4 % at 2x).  The same program scaled "
+    "inside the view volume matches every pixel, and drawn into an FBO pass (no window) it "
+    "differs the same way, so it is the clipping of the ARB program's quad, not the window.  "
+    "Its `POSITION` is RetroArch's quad now (the runners turn y over after the vertex "
+    "program, as Mesa does for a window; 56 % before).  Not traced further",
     "sin hash": "a hash `frac(sin(dot(uv, k)) * 43758.5)`: arbfp1's `SIN` on llvmpipe and "
     "GLSL's `sin` differ in the last bits, which the hash turns into a different noise value "
     "at 2 % of the pixels.  Not to be matched",
     "undefined locals": "the shader reads locals that only branches not taken assign (cgc warns "
     "C7050, \"might be used before being initialized\"): undefined in Cg; cgc's arbfp1 "
     "reads whatever its register held, cgpy 0.  Not to be matched",
-    "a varying without a semantic": "xbr-lv2-small-details passes `float scale;` (no semantic) "
-    "in its vertex-to-fragment struct, whose eight TEXCOORDs are all taken: cgc's arbvp1 and "
-    "arbfp1 pack it into TEX0.z beside `texCoord` (TEX0.xy; with a TEXCOORD free it takes the "
-    "next one), and the judge reads 5 there; cgpy's fragment program reads 0, so at 2x (where "
-    "the blend weights matter) 3.6 % of the pixels differ.  Not changed yet: cgpy would need "
-    "cgc's placement of such members in both programs",
-    "NumPy rounding": "the NumPy backend only (the GPU backend matches every pixel): whole rows "
-    "of pal-singlepass's PAL line switch (`fmod(floor(xy.y * VISIBLELINES + 0.5), 2)`) fall "
-    "the other way; not traced further",
 }
 
 #: the shaders whose pictures are known to differ from the judge's (at either scale), and the
 #: cause (a key of ``CAUSES``); tests/test_retroarch_shader_sweep.py fails when one listed
 #: matches, or one not listed differs
 PIXEL_DIFFERENCES: dict[str, str] = {
-    "misc/cocktail-table.cg": "the window's POSITION",
+    "misc/cocktail-table.cg": "a clipped quad",
     "mudlord/shaders/noise-mudlord.cg": "sin hash",
     "test/lab/xbr/2xbr-lv3-pass0.cg": "undefined locals",
-    "pal/shaders/pal-singlepass.cg": "NumPy rounding",
-    "xbr/shaders/xbr-lv2-small-details.cg": "a varying without a semantic",
     "xbr/shaders/xbr-lv3-multipass/xbr-lv3-pass0.cg": "undefined locals",
 }
 
