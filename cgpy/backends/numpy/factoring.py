@@ -107,6 +107,8 @@ class _Numbering:
         #: variable id -> the value numbers of its components now (where known)
         self.env: dict[int, Keys] = {}
         self.fresh = itertools.count()
+        #: composite values (an operation and its operands' keys) -> their number
+        self.numbers: dict[tuple[object, ...], int] = {}
         #: calls so far (a global read after one is a new value) and the globals bound
         self._calls = 0
         self._globals: set[int] = set()
@@ -259,7 +261,7 @@ class _Numbering:
                 return inner * n
             if len(inner) >= n and str(_kind(e.operand.type)) == str(_kind(e.type)):
                 return inner[:n]
-            return tuple(("cvt", str(e.type), k) + inner[k % len(inner)] for k in range(n))
+            return tuple(self._number("cvt", str(e.type), inner[k % len(inner)]) for k in range(n))
         if isinstance(e, ir.Construct):
             parts: list[Key] = []
             for a in e.args:
@@ -272,7 +274,7 @@ class _Numbering:
             inner = self.keys(e.operand, record)
             if inner is None or e.op is not ir.UnaryOp.NEG:
                 return self._opaque(e, n)
-            return tuple(("neg",) + k for k in inner)
+            return tuple(self._number("neg", k) for k in inner)
         if isinstance(e, ir.Binary):
             left = self.keys(e.left, record)
             right = self.keys(e.right, record)
@@ -284,7 +286,7 @@ class _Numbering:
                 left = left * n
             if len(right) == 1 and n > 1:
                 right = right * n
-            return tuple((e.op.name,) + left[k] + ("|",) + right[k] for k in range(n))
+            return tuple(self._number(e.op.name, left[k], right[k]) for k in range(n))
         if isinstance(e, ir.IntrinsicCall):
             args = [self.keys(a, record) for a in e.args]
             if record and e.name == "dot":
@@ -303,6 +305,11 @@ class _Numbering:
         """A variable's version; a global's also counts the calls (a callee may write it)."""
         local = var.storage in (ir.Storage.LOCAL, ir.Storage.PARAM)
         return self.version.get(var.id, 0), 0 if local else self._calls
+
+    def _number(self, *parts: object) -> Key:
+        """One small key for a composite value (its parts' keys stay out of it: no key grows
+        with the expression)."""
+        return ("n", self.numbers.setdefault(parts, len(self.numbers)))
 
     def _children(self, e: ir.Expr, record: bool) -> None:
         for c in children(e):
