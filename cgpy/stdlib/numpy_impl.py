@@ -169,6 +169,7 @@ def fma(ctx: Any, a: Array, b: Array, c: Array) -> Array:
     return a * b + c
 
 
+@_quiet
 def lerp(ctx: Any, a: Array, b: Array, w: Array) -> Array:
     a, b, w = _bc(a, b, w)
     return a + w * (b - a)
