@@ -21,8 +21,9 @@ compares the two paths, AST (``repr``, spans included) and diagnostics, over the
 
 from __future__ import annotations
 
+from bisect import bisect_right
 from collections.abc import Callable
-from functools import cache
+from functools import cache, partial
 from typing import Any
 
 from cgpy.core.source import Span
@@ -44,13 +45,17 @@ class DirectBuilder(TreeBuilder):
         self.tokens = tokens
         #: for each CgFX value, the key that puts it where the tree path lists it
         self._effect_keys: list[tuple[int, int]] = []
-        # the preprocessor's piece (``PreprocessedText._origin``) each token starts at, where
-        # it starts at one (nearly always: the pieces are its output tokens); None elsewhere
+        # for each token, the preprocessor's piece (``PreprocessedText._origin``) its first
+        # and its last character are in, plus one (``bisect_right``): the spans of nodes are
+        # read from them (``span``) without a search each
         offsets = pre._offsets
-        self._offsets = [*offsets, len(pre.text) + 1]  # (one after the last piece)
+        self._offsets = offsets
         self._origins = pre._origins
-        at = dict(zip(offsets, range(len(offsets)), strict=True))
-        self._pieces: list[int | None] = list(map(at.get, [t.start_pos for t in tokens]))
+        self._starts = [t.start_pos for t in tokens]
+        self._lasts = [t.end_pos - 1 for t in tokens]
+        find = partial(bisect_right, offsets)
+        self._first = list(map(find, self._starts))
+        self._last = list(map(find, self._lasts))
 
     def run(self, parser: Parser) -> ast.TranslationUnit:
         """Parse the tokens into the translation unit; raises what ``reduce_with`` raises, and
@@ -64,23 +69,22 @@ class DirectBuilder(TreeBuilder):
         return ast.TranslationUnit(Span(self.pre.main_file, 1, 1), root.children, values)
 
     def span(self, lo: int, hi: int) -> Span:
-        """The span of ``tokens[lo:hi]``, as ``_span`` gives it for a tree there."""
-        if lo >= hi:
-            return Span(self.pre.main_file, 1, 1)
-        i = self._pieces[lo]
-        j = self._pieces[hi - 1]
-        if i is not None and j is not None:
-            last = self.tokens[hi - 1]
-            if self._offsets[j + 1] >= last.end_pos:  # the last token is all in its piece
-                # ``span_at(start, end)``: the origin of the start, and where the end's last
-                # character comes from the same file at or after that line, the column after it
+        """The span of ``tokens[lo:hi]``, as ``span_at`` gives it for the range of text they
+        cover (``span_at``'s computation, with the pieces found beforehand)."""
+        if lo < hi:
+            i = self._first[lo] - 1
+            if i >= 0:
+                j = self._last[hi - 1] - 1
+                offsets = self._offsets
                 file, line, col = self._origins[i]
                 efile, eline, ecol = self._origins[j]
+                col += self._starts[lo] - offsets[i]
                 if efile == file and eline >= line:
-                    return Span(file, line, col, eline, ecol + len(last))
+                    return Span(file, line, col, eline, ecol + self._lasts[hi - 1] - offsets[j] + 1)
                 return Span(file, line, col)
-        tokens = self.tokens
-        return self.pre.span_at(tokens[lo].start_pos, tokens[hi - 1].end_pos)
+            tokens = self.tokens
+            return self.pre.span_at(tokens[lo].start_pos, tokens[hi - 1].end_pos)
+        return Span(self.pre.main_file, 1, 1)
 
     def _span_of(self, tree) -> Span:
         return self.span(*tree.meta)

@@ -41,6 +41,8 @@ from cgpy.frontend.reading import SourceTooLarge, read_source, unix_newlines
 #: a name that can be a macro's; searched from the start of a text, a name is never found
 #: inside another, and one after digits is one (``u`` of ``1u``: see ``lex.TOKEN``)
 _NAME = re.compile(r"[A-Za-z_]\w*")
+#: a directive's name, where it is a name (what a skipped group reads of its directives)
+_DIRECTIVE_NAME = re.compile(r"[ \t\f\v]*([A-Za-z_]\w*)")
 #: one output token, for the program's token limit
 _OUT_TOKEN = re.compile(r"[A-Za-z_]\w*|[0-9][\w.]*|\"(?:[^\"\\\n]|\\.)*\"|\S")
 
@@ -239,6 +241,17 @@ class Preprocessor:
         path: str,
     ) -> bool:
         """Handle one directive; whether the text after it is kept."""
+        if not enabled:
+            # in a skipped group only the conditional directives count, and of them only
+            # their name: the line is not read as tokens (a third of a libretro compile's
+            # directives are skipped, most in the include-guarded second reads of a header)
+            m = _DIRECTIVE_NAME.match(body)
+            name = m.group(1) if m is not None else ""
+            if name in ("if", "ifdef", "ifndef"):
+                conds.append([False, True, name, line])
+                return False
+            if name not in ("elif", "else", "endif"):
+                return False
         toks = tokens(body, self._base(len(body)))
         i = 0
         while i < len(toks) and toks[i][0] == WS:
