@@ -216,38 +216,40 @@ class Parser:
         """``_slow_tokens``'s tokens through ``_fast``, or None where the text has something
         that pattern leaves to the combined one (a character no terminal starts with: a
         lexical error, which ``_slow_tokens`` reports)."""
-        assert self._fast is not None
+        fast = self._fast
+        assert fast is not None
+        kinds = fast.kinds
+        other = fast.other
         words = self._words
         keywords = self._keywords
         retype = self._retype
-        # a word's terminal after the keyword table and ``retype``, for this text (``retype``
-        # answers by the text's own type names)
-        seen: dict[str, str] = {}
+        # each word's terminal after the keyword table and ``retype``, for this text (``retype``
+        # answers by the text's own type names), and each literal terminal's
+        seen: dict[str, str] = dict(fast.literals)
+        get = seen.get
         new = str.__new__
         out: list[Token] = []
         append = out.append
-        for m in self._fast.finditer(text):
-            kind: str = m.lastgroup  # type: ignore[assignment]  # each alternative is a group
-            value = m.group(kind)
-            type_: str | None
-            if kind == "_W":
-                type_ = seen.get(value)
+        for m in fast.pattern.finditer(text):
+            group = m.lastindex
+            value = m.group(group)
+            type_ = kinds[group]  # type: ignore[index]  # (each alternative is a group)
+            if type_ is None:  # a word, a literal terminal, or a character none starts
+                type_ = get(value)
                 if type_ is None:
-                    type_ = words.get(value) or self._word(text, m.start(kind), value)
-                    if type_ is None:
+                    if group == other:
+                        if m.end() == len(text) and self._blank.fullmatch(text, m.start()):
+                            break  # blanks at the end
                         return None
-                    kw = keywords.get(type_)
+                    found = words.get(value) or self._word(text, m.start(group), value)
+                    if found is None:
+                        return None
+                    kw = keywords.get(found)
                     if kw is not None:
-                        type_ = kw.get(value, type_)
-                    if type_ == "NAME":
-                        type_ = retype(value) or type_
-                    seen[value] = type_
-            elif kind == "_X":
-                if m.end() == len(text) and self._blank.fullmatch(text, m.start()) is not None:
-                    break  # blanks at the end
-                return None
-            else:
-                type_ = kind
+                        found = kw.get(value, found)
+                    if found == "NAME":
+                        found = retype(value) or found
+                    seen[value] = type_ = found
             tok = new(Token, value)
             tok.type = type_
             tok.end_pos = end = m.end()
@@ -482,17 +484,39 @@ def _wordy(groups: list[tuple[str, str]]) -> set[str]:
     return {n for n, b in groups if n == "NAME" or b.endswith((_WORD_END, _WORD_END + ")"))}
 
 
-def _fast_scanner(pattern: str, flags: int, ignore: Collection[str]) -> re.Pattern[str] | None:
-    """A pattern that lexes as ``pattern`` does, faster: Lark's combined pattern tries the
-    keyword-like terminals (``BUILTIN_TYPE``, ``QUALIFIER``, ... each a whole word) before
-    ``NAME`` and every operator after them, so most tokens cost dozens of failed branches.
-    This one takes a word whole (``_W``; ``Parser._word`` asks the whole-word terminals once
-    per distinct word which one it is), then the other terminals in their order, each
-    after the blanks before it; a character none of them starts is ``_X`` (the text goes the
-    slow way, unless it is the blanks at the end).
+class Scanner:
+    """``_fast_scanner``'s lexer: its pattern, each group's terminal (None for a word, a
+    literal terminal and the character no terminal starts), the literal terminals' names by
+    their text, and the group of that character."""
 
-    It is the same lexer where no terminal but the whole-word ones and ``NAME`` can start
-    with a letter or ``_``, and no terminal but the ignored one can start with a blank;
+    __slots__ = ("pattern", "kinds", "literals", "other")
+
+    def __init__(
+        self, pattern: re.Pattern[str], kinds: list[str | None], literals: dict[str, str]
+    ) -> None:
+        self.pattern = pattern
+        self.kinds = kinds
+        self.literals = literals
+        self.other = pattern.groupindex["_X"]
+
+
+def _fast_scanner(pattern: str, flags: int, ignore: Collection[str]) -> Scanner | None:
+    """A lexer that lexes as ``pattern`` does, faster.  Lark's combined pattern tries the
+    keyword-like terminals (``BUILTIN_TYPE``, ``QUALIFIER``, ... each a whole word) before
+    ``NAME``, and each of some 45 operators in turn after them, each alternative a group, so
+    most tokens cost dozens of failed branches.  This one takes a word whole (``_W``;
+    ``Parser._word`` asks the whole-word terminals once per distinct word which one it is),
+    the literal terminals (operators, punctuation) in one or two groups ordered as a trie
+    (``_literal_group``: the longest literal there, which is the one Lark's order picks where
+    a literal that extends another comes before it), the other terminals in their order with
+    their inner groups made non-capturing, each after the blanks before it; a character none
+    of them starts is ``_X`` (the text goes the slow way, unless it is the blanks at the end).
+    The group that matched is ``lastindex``.
+
+    The literals whose first character no other terminal can start with (``_can_start``)
+    come before those terminals, the rest after them, where Lark has them.  It is the same
+    lexer where no terminal but the whole-word ones and ``NAME`` can start with a letter or
+    ``_``, and no terminal but the ignored one can start with a blank;
     ``tests/test_fast_lexer.py`` compares the two over the corpus and generated soups of
     terminals.  None where ``pattern`` is not of the shape Lark gives."""
     groups = _groups(pattern)
@@ -502,10 +526,212 @@ def _fast_scanner(pattern: str, flags: int, ignore: Collection[str]) -> re.Patte
     blanks = [b for n, b in groups if n in ignore]
     if "NAME" not in wordy or len(blanks) != 1:
         return None
-    rest = [f"(?P<{n}>{b})" for n, b in groups if n not in wordy and n not in ignore]
-    # blanks before a token are part of its match (half the matches were blanks)
-    alternatives = "|".join([f"(?P<_W>{_WORD})", *rest, r"(?P<_X>[\s\S])"])
-    return re.compile(f"(?:{blanks[0]})?(?:{alternatives})", flags)
+    rest = [(n, b) for n, b in groups if n not in wordy and n not in ignore]
+    literal = {n: _literal(b, flags) for n, b in rest}
+    others = [(n, b) for n, b in rest if literal[n] is None]
+    first: list[tuple[str, str]] = []  # literals before the other terminals
+    last: list[tuple[str, str]] = []  # and after them
+    for k, (n, _) in enumerate(rest):
+        text = literal[n]
+        if text is None:
+            continue
+        if not any(_can_start(body, text[0], flags) for _, body in others):
+            first.append((n, text))  # (the decision is its first character's)
+        elif all(literal[m] is not None for m, _ in rest[k:]):
+            last.append((n, text))  # where Lark has it: after every other terminal
+        else:
+            return None
+    parts = [f"(?P<_W>{_WORD})"]
+    if first:
+        parts.append(f"(?P<_L>{_literal_group([t for _, t in first])})")
+    parts += [f"(?P<{n}>{_uncaptured(b, flags)})" for n, b in others]
+    if last:
+        parts.append(f"(?P<_M>{_literal_group([t for _, t in last])})")
+    parts.append(r"(?P<_X>[\s\S])")
+    compiled = re.compile(f"(?:{blanks[0]})?(?:{'|'.join(parts)})", flags)
+    kinds: list[str | None] = [None] * (compiled.groups + 1)
+    for n, _ in others:
+        kinds[compiled.groupindex[n]] = n
+    literals = {t: n for n, t in first + last}
+    return Scanner(compiled, kinds, literals)
+
+
+def _literal(body: str, flags: int) -> str | None:
+    """The text a terminal's pattern matches where it matches that one text only (an
+    operator, written as ``re.escape`` writes it); None otherwise."""
+    text = re.sub(r"\\(.)", r"\1", body, flags=re.S)
+    if not text or re.escape(text) != body:
+        return None
+    if flags & re.I and text.lower() != text.upper():
+        return None
+    return text
+
+
+def _literal_group(texts: list[str]) -> str:
+    """A pattern that matches the longest of ``texts`` (given in Lark's order) at a place,
+    as a trie: one branch per first character, the one-character literals in a set.  That is
+    the first of them in Lark's order wherever a literal that extends another comes before
+    it; where one does not, the literals are tried in Lark's order instead."""
+    for i, a in enumerate(texts):
+        for b in texts[i + 1 :]:
+            if b.startswith(a):  # a longer literal after a shorter one it extends
+                return "|".join(re.escape(t) for t in texts)
+    trie: dict[str, Any] = {}
+    for t in texts:
+        node = trie
+        for ch in t:
+            node = node.setdefault(ch, {})
+        node[""] = {}
+
+    def branches(node: dict[str, Any]) -> str:
+        singles = [ch for ch in node if ch and list(node[ch]) == [""]]
+        alts = [re.escape(ch) + after(node[ch]) for ch in node if ch and ch not in singles]
+        if len(singles) == 1:
+            alts.insert(0, re.escape(singles[0]))
+        elif singles:
+            alts.insert(0, "[" + "".join(_in_set(ch) for ch in singles) + "]")
+        return "|".join(alts)
+
+    def after(node: dict[str, Any]) -> str:
+        if list(node) == [""]:
+            return ""
+        if len(node) == 1:  # one way on: no group
+            (ch,) = node
+            return re.escape(ch) + after(node[ch])
+        return f"(?:{branches(node)})" + ("?" if "" in node else "")
+
+    return branches(trie)
+
+
+def _in_set(ch: str) -> str:
+    return "\\" + ch if ch in "\\]^-[" else ch
+
+
+def _uncaptured(body: str, flags: int) -> str:
+    """``body`` with its groups made non-capturing (each costs the matcher its marks), where
+    it has no back-reference; else ``body``."""
+    if re.search(r"\\[1-9]|\(\?P=", body):
+        return body
+    out = []
+    i, n = 0, len(body)
+    in_set = False
+    while i < n:
+        c = body[i]
+        if c == "\\":
+            out.append(body[i : i + 2])
+            i += 2
+            continue
+        if in_set:
+            if c == "]":
+                in_set = False
+        elif c == "[":
+            in_set = True
+            out.append(c)
+            i += 1
+            if i < n and body[i] == "^":
+                out.append("^")
+                i += 1
+            if i < n and body[i] == "]":  # a ']' first in a set is itself
+                out.append("]")
+                i += 1
+            continue
+        elif c == "(" and not body.startswith("(?", i):
+            out.append("(?:")
+            i += 1
+            continue
+        out.append(c)
+        i += 1
+    made = "".join(out)
+    try:
+        if re.compile(made, flags).groups:
+            return body
+    except re.error:
+        return body
+    return made
+
+
+def _can_start(body: str, c: str, flags: int) -> bool:
+    """Whether a match of ``body`` can start with ``c``: False only where the parsed pattern
+    shows it cannot (``re``'s parser; True wherever it is not sure)."""
+    try:
+        from re import _parser  # type: ignore[attr-defined]
+
+        return _starts(list(_parser.parse(body, flags)), c, flags)
+    except Exception:  # noqa: BLE001 - unsure: it can
+        return True
+
+
+def _starts(items: list[Any], c: str, flags: int) -> bool:
+    """``_can_start`` over a parsed sequence: whether its first item that must match a
+    character can be ``c`` (items that may match nothing let the next one start it too)."""
+    from re import _constants as k  # type: ignore[attr-defined]
+
+    for op, av in items:
+        if op is k.LITERAL:
+            if chr(av) == c:
+                return True
+            if flags & re.I and chr(av).lower() == c.lower():
+                return True
+            return False
+        if op is k.IN:
+            if any(o is k.NEGATE for o, _ in av):
+                return True
+            for o, a in av:
+                if o is k.LITERAL and (chr(a) == c or flags & re.I):
+                    return True
+                if o is k.RANGE and (a[0] <= ord(c) <= a[1] or flags & re.I):
+                    return True
+                if o is k.CATEGORY:
+                    probe = {
+                        k.CATEGORY_DIGIT: r"\d",
+                        k.CATEGORY_SPACE: r"\s",
+                        k.CATEGORY_WORD: r"\w",
+                    }.get(a)
+                    if probe is None or re.match(probe, c, flags):
+                        return True
+                elif o not in (k.LITERAL, k.RANGE, k.CATEGORY):
+                    return True
+            return False
+        if op is k.BRANCH:
+            subs = [list(sub) for sub in av[1]]
+            if any(_starts(sub, c, flags) for sub in subs):
+                return True
+            if not all(_nonempty(sub) for sub in subs):
+                continue
+            return False
+        if op is k.SUBPATTERN:
+            sub = list(av[3])
+            if _starts(sub, c, flags):
+                return True
+            if _nonempty(sub):
+                return False
+            continue
+        if op in (k.MAX_REPEAT, k.MIN_REPEAT, k.POSSESSIVE_REPEAT):
+            low, _, sub = av
+            if _starts(list(sub), c, flags):
+                return True
+            if low >= 1 and _nonempty(list(sub)):
+                return False
+            continue
+        return True  # anything else (anchors, look-arounds, ANY, ...): unsure
+    return True  # it may match nothing: then what follows it starts
+
+
+def _nonempty(items: list[Any]) -> bool:
+    """Whether a parsed sequence surely matches at least one character."""
+    from re import _constants as k  # type: ignore[attr-defined]
+
+    for op, av in items:
+        if op in (k.LITERAL, k.IN, k.NOT_LITERAL, k.ANY):
+            return True
+        if op is k.BRANCH and all(_nonempty(list(sub)) for sub in av[1]):
+            return True
+        if op is k.SUBPATTERN and _nonempty(list(av[3])):
+            return True
+        if op in (k.MAX_REPEAT, k.MIN_REPEAT, k.POSSESSIVE_REPEAT) and av[0] >= 1:
+            if _nonempty(list(av[2])):
+                return True
+    return False
 
 
 def _reduce(
