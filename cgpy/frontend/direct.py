@@ -23,7 +23,7 @@ from __future__ import annotations
 
 from bisect import bisect_right
 from collections.abc import Callable
-from functools import cache, partial
+from functools import cache
 from typing import Any
 
 from cgpy.core.source import Span
@@ -45,17 +45,10 @@ class DirectBuilder(TreeBuilder):
         self.tokens = tokens
         #: for each CgFX value, the key that puts it where the tree path lists it
         self._effect_keys: list[tuple[int, int]] = []
-        # for each token, the preprocessor's piece (``PreprocessedText._origin``) its first
-        # and its last character are in, plus one (``bisect_right``): the spans of nodes are
-        # read from them (``span``) without a search each
-        offsets = pre._offsets
-        self._offsets = offsets
+        # the preprocessor's pieces (``PreprocessedText._origin``): ``span`` finds where a
+        # node's first and last characters are in them
+        self._offsets = pre._offsets
         self._origins = pre._origins
-        self._starts = [t.start_pos for t in tokens]
-        self._lasts = [t.end_pos - 1 for t in tokens]
-        find = partial(bisect_right, offsets)
-        self._first = list(map(find, self._starts))
-        self._last = list(map(find, self._lasts))
 
     def run(self, parser: Parser) -> ast.TranslationUnit:
         """Parse the tokens into the translation unit; raises what ``reduce_with`` raises, and
@@ -69,21 +62,22 @@ class DirectBuilder(TreeBuilder):
         return ast.TranslationUnit(Span(self.pre.main_file, 1, 1), root.children, values)
 
     def span(self, lo: int, hi: int) -> Span:
-        """The span of ``tokens[lo:hi]``, as ``span_at`` gives it for the range of text they
-        cover (``span_at``'s computation, with the pieces found beforehand)."""
+        """The span of ``tokens[lo:hi]``: ``span_at`` of the text they cover."""
         if lo < hi:
-            i = self._first[lo] - 1
+            tokens = self.tokens
+            offsets = self._offsets
+            start = tokens[lo].start_pos
+            i = bisect_right(offsets, start) - 1
             if i >= 0:
-                j = self._last[hi - 1] - 1
-                offsets = self._offsets
+                last = tokens[hi - 1].end_pos - 1
+                j = bisect_right(offsets, last, i) - 1
                 file, line, col = self._origins[i]
                 efile, eline, ecol = self._origins[j]
-                col += self._starts[lo] - offsets[i]
+                col += start - offsets[i]
                 if efile == file and eline >= line:
-                    return Span(file, line, col, eline, ecol + self._lasts[hi - 1] - offsets[j] + 1)
+                    return Span(file, line, col, eline, ecol + last - offsets[j] + 1)
                 return Span(file, line, col)
-            tokens = self.tokens
-            return self.pre.span_at(tokens[lo].start_pos, tokens[hi - 1].end_pos)
+            return self.pre.span_at(start, tokens[hi - 1].end_pos)
         return Span(self.pre.main_file, 1, 1)
 
     def _span_of(self, tree) -> Span:

@@ -14,6 +14,7 @@ from __future__ import annotations
 import os
 import re
 from functools import cache
+from operator import attrgetter
 from typing import TYPE_CHECKING, Any
 
 from cgpy.core.diagnostics import DiagnosticBag
@@ -27,11 +28,16 @@ if TYPE_CHECKING:
 
 #: CgFX's type names, lexed as types where a declaration uses one (``texture t``) and as names
 #: elsewhere: cgc reserves none of them (``uniform sampler2D texture`` is a sampler's name)
+#: (each of these patterns starts with the keyword's first letter and looks behind it for the
+#: word boundary, ``\b`` or ``(?<![\w.])``, rather than starting with the boundary: a pattern
+#: that starts with a letter is searched for that letter, one that starts with a boundary is
+#: tried at every offset, 4 times the time; tests/test_type_scan.py compares the two forms)
 _EFFECT_TYPE = re.compile(
-    r"(?<![\w.])(texture(?:1D|2D|3D|CUBE|RECT)?|vertexshader|pixelshader)(?=\s+[A-Za-z_])"
+    r"(t(?<![\w.]t)exture(?:1D|2D|3D|CUBE|RECT)?|v(?<![\w.]v)ertexshader|p(?<![\w.]p)ixelshader)"
+    r"(?=\s+[A-Za-z_])"
 )
-_STRUCT_NAME = re.compile(r"\b(?:struct|interface)\s+([A-Za-z_]\w*)")
-_TYPEDEF = re.compile(r"\btypedef\b[^;{}]*?([A-Za-z_]\w*)\s*(\[[^;]*\])?\s*;")
+_STRUCT_NAME = re.compile(r"(?:s(?<!\ws)truct|i(?<!\wi)nterface)\s+([A-Za-z_]\w*)")
+_TYPEDEF = re.compile(r"t(?<!\wt)ypedef\b[^;{}]*?([A-Za-z_]\w*)\s*(\[[^;]*\])?\s*;")
 _COMMENTLESS_STRINGS = re.compile(r'"[^"\n]*"')
 
 
@@ -59,6 +65,7 @@ def _user_type(name: str) -> str | None:
     return "TYPE_NAME" if name in _type_names else None
 
 
+_TYPE_OF = attrgetter("type")
 #: after a type name's token, the tokens that show it is used as a type: a declared name
 #: (``prev PREV``), a constructor's parenthesis, a struct body
 _TYPE_FOLLOWERS = {"NAME", "TYPE_NAME"}
@@ -72,9 +79,14 @@ def _names_in_name_places(tokens: list[Any]) -> None:
     ``struct input``): a type name's token becomes a ``NAME`` unless what is around it says it
     is used as a type (a declared name or ``(`` after it, ``struct`` before it, or ``(T)`` as
     a cast)."""
-    for i, t in enumerate(tokens):
-        if t.type != "TYPE_NAME":
-            continue
+    types = list(map(_TYPE_OF, tokens))
+    i = -1
+    while True:
+        try:  # the next type name (most tokens are not: found without a loop of Python's)
+            i = types.index("TYPE_NAME", i + 1)
+        except ValueError:
+            return
+        t = tokens[i]
         after = tokens[i + 1] if i + 1 < len(tokens) else None
         before = tokens[i - 1] if i else None
         if after is None or after.type in _TYPE_FOLLOWERS or after.value in ("(", "{", "<"):
@@ -97,7 +109,7 @@ def _parser():
     return lalr.Parser(tables.load(grammar), _user_type, _names_in_name_places)
 
 
-_TYPEDEF_STRUCT = re.compile(r"\btypedef\s+struct\b[^{;]*\{")
+_TYPEDEF_STRUCT = re.compile(r"t(?<!\wt)ypedef\s+struct\b[^{;]*\{")
 
 
 def find_type_names(text: str) -> set[str]:
