@@ -397,14 +397,14 @@ class Parser:
         low = _HEIGHT - 1
         too_deep = (limit + 1) << _SHIFT
         steps = [d << _SHIFT for d in deep]
-        index = 0
-        for token in tokens:
+        for index, token in enumerate(tokens):
             type_ = token.type
             while True:
-                action = states[state].get(type_)
-                if action is None:
+                try:  # (a missing action is a syntax error; free where there is none)
+                    action = states[state][type_]
+                except KeyError:
                     row = states[state]
-                    raise ParseError(token, {s for s in row if s.isupper()})
+                    raise ParseError(token, {s for s in row if s.isupper()}) from None
                 if action >= 0:
                     push_state(action)
                     push_value(token)
@@ -413,8 +413,7 @@ class Parser:
                     break
                 rule = -action - 1
                 if links[rule]:  # the value on the stack stays as it is (as in ``parse``)
-                    below = state_stack[-2]
-                    after = chains.get((below, state, type_))
+                    after = chains.get((state_stack[-2], state, type_))
                     if after is None:
                         after = self._after_link(state_stack, state, type_, origins[rule])
                     state_stack[-1] = state = after
@@ -447,7 +446,6 @@ class Parser:
                         push_state(state)
                 if state == end_state and type_ == "$END":
                     return value_stack[-1]
-            index += 1
         raise AssertionError("the parse table never accepted")  # pragma: no cover
 
 

@@ -18,6 +18,8 @@ _DIRPART = re.compile(
     r"[^\n/\"'\\]+|/\*[\s\S]*?(?:\*/|\Z)|//[^\n]*|\"(?:[^\"\\\n]|\\[\s\S])*\""
     r"|'(?:[^'\\\n]|\\[\s\S])*'|\\\n|[/\"'\\]"
 )
+#: what makes a directive's line more than its text: a comment, a literal, a splice
+_SPECIAL = re.compile(r"[/\"'\\]")
 #: blanks (comments and splices included) before a function-like macro's ``(``
 _BLANKS = re.compile(r"(?:[ \t\f\v\n]+|/\*[\s\S]*?(?:\*/|\Z)|//[^\n]*|\\\n)*")
 
@@ -98,9 +100,14 @@ def directive_line(text: str, p: int) -> tuple[int, str, int]:
     """Where the directive whose name starts at ``p`` ends (after its newline), its text
     there (comments a blank, line splices removed), and where a comment that the file ends
     inside starts (-1: none)."""
+    n = len(text)
+    e = text.find("\n", p)
+    if e < 0:
+        e = n
+    if _SPECIAL.search(text, p, e) is None:  # (most lines) no comment, literal or splice
+        return min(e + 1, n), text[p:e], -1
     open_at = -1
     parts: list[str] = []
-    n = len(text)
     match = _DIRPART.match
     while p < n and text[p] != "\n":
         m = match(text, p)

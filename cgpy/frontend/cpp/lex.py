@@ -33,6 +33,11 @@ TOKEN = re.compile(
 )
 
 _KINDS = {"ws": WS, "nl": NL, "id": ID, "num": NUM, "str": STR, "punct": PUNCT, "other": OTHER}
+#: the kinds by group number (``lastindex``: the groups above are TOKEN's only groups)
+_BY_GROUP = [-1] * (TOKEN.groups + 1)
+for _name, _number in TOKEN.groupindex.items():
+    _BY_GROUP[_number] = _KINDS[_name]
+assert TOKEN.groups == len(_KINDS)
 
 #: characters that glue into one token when two tokens meet without a blank (the classes
 #: pcpp's output used: a word or number, an operator)
@@ -43,11 +48,11 @@ OP_CHARS = frozenset("+-*/%<>=!&|^~#")
 def tokens(text: str, base: int, start: int = 0, end: int | None = None) -> list[Token]:
     """The tokens of ``text[start:end]``, blanks included (a run of blanks or a comment one
     ``WS`` token; a newline ``NL``)."""
-    out: list[Token] = []
-    kinds = _KINDS
-    for m in TOKEN.finditer(text, start, len(text) if end is None else end):
-        out.append((kinds[m.lastgroup], m.group(), base + m.start(), NO_HIDE))  # type: ignore[index]
-    return out
+    kinds = _BY_GROUP
+    return [
+        (kinds[m.lastindex], m.group(), base + m.start(), NO_HIDE)  # type: ignore[index]
+        for m in TOKEN.finditer(text, start, len(text) if end is None else end)
+    ]
 
 
 def clash(a: str, b: str) -> bool:
