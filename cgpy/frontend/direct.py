@@ -24,6 +24,7 @@ from __future__ import annotations
 from bisect import bisect_right
 from collections.abc import Callable
 from functools import cache
+from operator import itemgetter
 from typing import Any
 
 from cgpy.core.source import Span
@@ -207,6 +208,66 @@ def _filter(children: list[Any], keep: tuple[tuple[int, bool, int], ...], tail: 
     return kept
 
 
+def _filter_of(
+    keep: tuple[tuple[int, bool, int], ...], tail: int
+) -> Callable[[list[Any]], list[Any]]:
+    """``_filter`` for one rule's ``keep`` and ``tail``, made for its shape: the frequent
+    shapes (no placeholder; a spliced list first, or at most one, with kept children around
+    it) without ``_filter``'s loop, the same lists made the same way (a spliced list first
+    is taken over, as there)."""
+    if tail or any(nones for _, _, nones in keep):
+        return lambda children: _filter(children, keep, tail)
+    at = [i for i, _, _ in keep]
+    spliced = [splice for _, splice, _ in keep]
+    if not any(spliced):
+        if len(at) == 1:
+            (i,) = at
+            return lambda children: [children[i]]
+        if not at:
+            return lambda children: []
+        get = itemgetter(*at)
+        return lambda children: list(get(children))
+    if spliced[0] and not any(spliced[1:]):
+        first = at[0]
+        if len(at) == 1:
+            return lambda children: children[first]
+        if len(at) == 2:
+            second = at[1]
+
+            def splice_one(children: list[Any]) -> list[Any]:
+                kept = children[first]
+                kept.append(children[second])
+                return kept
+
+            return splice_one
+        rest = itemgetter(*at[1:])
+
+        def splice_rest(children: list[Any]) -> list[Any]:
+            kept = children[first]
+            kept += rest(children)
+            return kept
+
+        return splice_rest
+    if spliced == [True, True]:
+        first, second = at
+
+        def splice_two(children: list[Any]) -> list[Any]:
+            kept = children[first]
+            if kept:
+                kept += children[second]
+                return kept
+            return children[second]
+
+        return splice_two
+    if spliced == [False, True]:
+        first, second = at
+        return lambda children: [children[first], *children[second]]
+    if spliced == [False, True, False]:
+        first, second, third = at
+        return lambda children: [children[first], *children[second], children[third]]
+    return lambda children: _filter(children, keep, tail)
+
+
 def _action(rule: tuple[str, str, int, tuple[tuple[int, bool, int], ...], int, bool]) -> Action:
     """The action of one rule (see the module's docstring)."""
     name, _, size, keep, tail, expand1 = rule
@@ -223,26 +284,25 @@ def _action(rule: tuple[str, str, int, tuple[tuple[int, bool, int], ...], int, b
             return value
 
         return inline
+    kept = _filter_of(keep, tail)
     if name.startswith("_"):  # spliced into its parent: a list is enough
         if plain:
             return _children
-        return lambda b, children, lo, hi: _filter(children, keep, tail)
+        return lambda b, children, lo, hi: kept(children)
     fast = _FAST.get(name)
     if fast is not None:
         _check_fast(rule)
         if plain:
             return fast
-        return lambda b, children, lo, hi: fast(b, _filter(children, keep, tail), lo, hi)
+        return lambda b, children, lo, hi: fast(b, kept(children), lo, hi)
     method = getattr(DirectBuilder, f"b_{name}", None)
     if method is not None:
         if plain:
             return lambda b, children, lo, hi: b.call(method, name, children, lo, hi)
-        return lambda b, children, lo, hi: b.call(
-            method, name, _filter(children, keep, tail), lo, hi
-        )
+        return lambda b, children, lo, hi: b.call(method, name, kept(children), lo, hi)
     if plain:
         return lambda b, children, lo, hi: b.tree(name, children, lo, hi)
-    return lambda b, children, lo, hi: b.tree(name, _filter(children, keep, tail), lo, hi)
+    return lambda b, children, lo, hi: b.tree(name, kept(children), lo, hi)
 
 
 # The most frequent syntax nodes, made from the kept children without a tree (each as its
