@@ -396,7 +396,11 @@ class Parser:
         push_mark = marks.append
         low = _HEIGHT - 1
         too_deep = (limit + 1) << _SHIFT
-        steps = [d << _SHIFT for d in deep]
+        # by ``-action`` (a reduction's action is ``-rule - 1``): whether the rule is a unit
+        # link, its length, its own name, its action and the nesting it adds (one tuple, one
+        # look-up per reduction)
+        plan: list[tuple[bool, int, str, Any, int]] = [(False, 0, "", None, 0)]
+        plan += zip(links, sizes, origins, actions, [d << _SHIFT for d in deep], strict=True)
         for index, token in enumerate(tokens):
             type_ = token.type
             while True:
@@ -411,39 +415,35 @@ class Parser:
                     push_mark(index)
                     state = action
                     break
-                rule = -action - 1
-                if links[rule]:  # the value on the stack stays as it is (as in ``parse``)
+                link, size, origin, act, step = plan[-action]
+                if link:  # the value on the stack stays as it is (as in ``parse``)
                     after = chains.get((state_stack[-2], state, type_))
                     if after is None:
-                        after = self._after_link(state_stack, state, type_, origins[rule])
+                        after = self._after_link(state_stack, state, type_, origin)
                     state_stack[-1] = state = after
+                elif size == 1:  # (half the other reductions) the top is replaced
+                    mark = marks[-1] + step
+                    if mark >= too_deep:
+                        raise TooDeepError(mark & low)
+                    marks[-1] = mark
+                    value_stack[-1] = act(context, [value_stack[-1]], mark & low, index)
+                    state_stack[-1] = state = states[state_stack[-2]][origin]
                 else:
-                    size = sizes[rule]
-                    if size == 1:  # (a third of the reductions) the top is replaced
-                        mark = marks[-1] + steps[rule]
-                        if mark >= too_deep:
-                            raise TooDeepError(mark & low)
-                        marks[-1] = mark
-                        value_stack[-1] = actions[rule](
-                            context, [value_stack[-1]], mark & low, index
-                        )
-                        state_stack[-1] = state = states[state_stack[-2]][origins[rule]]
+                    if size:
+                        children = value_stack[-size:]
+                        mark = (max(marks[-size:]) & ~low | marks[-size] & low) + step
+                        del state_stack[-size:]
+                        del value_stack[-size:]
+                        del marks[-size:]
                     else:
-                        if size:
-                            children = value_stack[-size:]
-                            mark = (max(marks[-size:]) & ~low | marks[-size] & low) + steps[rule]
-                            del state_stack[-size:]
-                            del value_stack[-size:]
-                            del marks[-size:]
-                        else:
-                            children = []
-                            mark = index + steps[rule]
-                        if mark >= too_deep:
-                            raise TooDeepError(mark & low)
-                        push_value(actions[rule](context, children, mark & low, index))
-                        push_mark(mark)
-                        state = states[state_stack[-1]][origins[rule]]
-                        push_state(state)
+                        children = []
+                        mark = index + step
+                    if mark >= too_deep:
+                        raise TooDeepError(mark & low)
+                    push_value(act(context, children, mark & low, index))
+                    push_mark(mark)
+                    state = states[state_stack[-1]][origin]
+                    push_state(state)
                 if state == end_state and type_ == "$END":
                     return value_stack[-1]
         raise AssertionError("the parse table never accepted")  # pragma: no cover
