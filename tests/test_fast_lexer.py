@@ -5,12 +5,16 @@ pattern; blanks folded into the next match); it must give the tokens, types and 
 match of the combined pattern at each offset gives (``_slow_tokens``), and the same lexical
 error where there is one.  Compared over the lab and a slice of the toolkit (all of the toolkit
 and of libretro's common-shaders in the slow run), fuzz mutants and generated soups of terminal
-fragments; the whole parse is compared with Lark's in tests/test_lalr.py.
+fragments; the whole parse is compared with Lark's in tests/test_lalr.py.  The pieces the fast
+pattern is made of are checked on their own: the literal terminals' trie against Lark's order,
+what a terminal can start with (never "no" where a match says yes), the inner groups made
+non-capturing, and a grammar whose literals cannot be moved left to the slow lexer.
 """
 
 from __future__ import annotations
 
 import random
+import re
 from pathlib import Path
 from typing import Any
 
@@ -151,3 +155,98 @@ def test_libretro_lexes_alike():
         text = path.read_text(errors="replace")
         _agree(text)
         _agree(_preprocessed(text, str(path), {"PARAMETER_UNIFORM": "1"}))
+
+
+# -- the pieces of the fast pattern
+
+#: the grammar's terminals, as Lark's combined pattern lists them
+_GROUPS = lalr._groups(P._parser()._pattern) or []
+
+
+def _literal_texts() -> list[str]:
+    return [t for _, b in _GROUPS if (t := lalr._literal(b, 0)) is not None]
+
+
+def _same_match(a: re.Pattern[str], b: re.Pattern[str], text: str) -> None:
+    ma, mb = a.match(text), b.match(text)
+    assert (ma and ma.group()) == (mb and mb.group()), (a.pattern, text)
+
+
+def test_the_literal_group_matches_what_lark_order_matches():
+    # every string of up to three of the literals' characters (and one other), the grammar's
+    # literals: the trie's match is the first literal in Lark's order that matches
+    texts = _literal_texts()
+    assert {"<<=", "<<", "<", ";", "."} <= set(texts)
+    trie = re.compile(lalr._literal_group(texts))
+    ordered = re.compile("|".join(re.escape(t) for t in texts))
+    chars = sorted({c for t in texts for c in t if not c.isalpha()} | {"x"})
+    for a in chars:
+        _same_match(trie, ordered, a)
+        for b in chars:
+            _same_match(trie, ordered, a + b)
+            for c in "<>=&|+-x":
+                _same_match(trie, ordered, a + b + c)
+
+
+def test_random_literal_sets_match_as_in_their_order():
+    rng = random.Random(15)
+    for _ in range(400):
+        texts = list(dict.fromkeys("".join(rng.choice("ab=") for _ in range(rng.randint(1, 3)))
+                                   for _ in range(rng.randint(1, 6))))
+        group = re.compile(lalr._literal_group(texts))
+        ordered = re.compile("|".join(re.escape(t) for t in texts))
+        for n in range(5):
+            for _ in range(8):
+                _same_match(group, ordered, "".join(rng.choice("ab=") for _ in range(n)))
+
+
+def test_a_literal_is_one_text_only():
+    assert lalr._literal(r"\&\&", 0) == "&&"
+    assert lalr._literal("<<=", 0) == "<<="
+    assert lalr._literal(r"\d+", 0) is None
+    assert lalr._literal(".", 0) is None  # any character, not a dot
+    assert lalr._literal("a|b", 0) is None
+    assert lalr._literal("ab", re.I) is None  # ab, AB, aB, Ab
+
+
+def test_what_a_terminal_can_start_with():
+    others = [b for n, b in _GROUPS if lalr._literal(b, 0) is None]
+    probes = [chr(c) for c in range(32, 127)] + ["\u0663", "\u00e9", "\t", "\n"]
+    tails = ["", "0", "5", "e3", "x", '"', ".", "1.5"]
+    for body in others + [r"a?b", r"(?:ab)*c", r"(x|)y", r"[^a]", r"\s+", r"\w"]:
+        pattern = re.compile(body)
+        for c in probes:
+            if any(pattern.match(c + t) for t in tails):
+                assert lalr._can_start(body, c, 0), (body, c)
+    assert not lalr._can_start(r"\d+", ";", 0)
+    assert not lalr._can_start(r'"[^"\n]*"', "a", 0)
+    assert not lalr._can_start(r"(?:a|b)c", "c", 0)
+    assert lalr._can_start(r"a*", "z", 0)  # it can match nothing: then anything follows
+    assert lalr._can_start(r"(?=a)", "z", 0)  # a look-ahead: not sure, so it can
+    assert lalr._can_start(r"\d", "\u0663", 0)
+
+
+def test_inner_groups_are_made_non_capturing():
+    for _, body in _GROUPS:
+        made = lalr._uncaptured(body, 0)
+        assert re.compile(made).groups == 0, body
+        for text in _SOUP:
+            _same_match(re.compile(made), re.compile(body), text)
+    assert lalr._uncaptured(r"[(]a(b)", 0) == r"[(]a(?:b)"
+    assert lalr._uncaptured(r"[]()]", 0) == r"[]()]"
+    assert lalr._uncaptured(r"(a)\1", 0) == r"(a)\1"  # a back-reference needs its group
+
+
+def test_a_literal_before_a_terminal_that_starts_alike_is_left_to_the_slow_lexer():
+    # DOT before FLOAT (which can start with a dot), and FLOAT not at the end: no reordering
+    # keeps Lark's choice, so there is no fast pattern
+    pattern = r"(?P<NAME>[A-Za-z_]\w*)|(?P<DOT>\.)|(?P<FLOAT>\.\d+)|(?P<WS>[ ]+)"
+    assert lalr._fast_scanner(pattern, 0, ["WS"]) is None
+    # FLOAT first: the dot is tried after it, as Lark has it
+    pattern = r"(?P<NAME>[A-Za-z_]\w*)|(?P<FLOAT>\.\d+)|(?P<DOT>\.)|(?P<WS>[ ]+)"
+    scanner = lalr._fast_scanner(pattern, 0, ["WS"])
+    assert scanner is not None
+    m = scanner.pattern.match(".5")
+    assert m is not None and scanner.kinds[m.lastindex or 0] == "FLOAT"
+    m = scanner.pattern.match(".x")
+    assert m is not None and scanner.literals[m.group(m.lastindex or 0)] == "DOT"
