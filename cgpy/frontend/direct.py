@@ -50,6 +50,7 @@ class DirectBuilder(TreeBuilder):
         # node's first and last characters are in them
         self._offsets = pre._offsets
         self._origins = pre._origins
+        self._count = len(pre._offsets)
 
     def run(self, parser: Parser) -> ast.TranslationUnit:
         """Parse the tokens into the translation unit; raises what ``reduce_with`` raises, and
@@ -71,13 +72,17 @@ class DirectBuilder(TreeBuilder):
             i = bisect_right(offsets, start) - 1
             if i >= 0:
                 last = tokens[hi - 1].end_pos - 1
-                j = bisect_right(offsets, last, i) - 1
                 file, line, col = self._origins[i]
-                efile, eline, ecol = self._origins[j]
-                col += start - offsets[i]
-                if efile == file and eline >= line:
-                    return Span(file, line, col, eline, ecol + last - offsets[j] + 1)
-                return Span(file, line, col)
+                at = offsets[i]
+                k = i + 1
+                if k < self._count and offsets[k] <= last:  # the end is in a later piece
+                    j = bisect_right(offsets, last, k) - 1
+                    efile, eline, ecol = self._origins[j]
+                    col += start - at
+                    if efile == file and eline >= line:
+                        return Span(file, line, col, eline, ecol + last - offsets[j] + 1)
+                    return Span(file, line, col)
+                return Span(file, line, col + start - at, line, col + last - at + 1)
             return self.pre.span_at(start, tokens[hi - 1].end_pos)
         return Span(self.pre.main_file, 1, 1)
 
