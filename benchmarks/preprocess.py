@@ -6,6 +6,8 @@ Two worker processes, one per tree, are handed the same programs in turn (the or
 alternating from program to program), and each reports the best of ``--repeats`` CPU times
 (``time.process_time``) of
   * preprocessing alone (``cgpy.frontend.preprocess.preprocess``, as ``cgpy.compile`` calls it);
+  * parsing alone (``cgpy.frontend.parser.parse`` of that preprocessed text: the type-name scan,
+    the lexer, the LALR parse and the syntax tree);
   * the whole in-process compile (``cgpy.compile(...).glsl``: preprocess, parse, check, GLSL);
 over the toolkit and lab corpus of benchmarks/compile.py and the first N libretro files (both
 entries, ``-DPARAMETER_UNIFORM``), then preprocessing the 1 MB file of
@@ -34,6 +36,7 @@ import json, sys, time
 import cgpy
 from cgpy.core.diagnostics import CgError, DiagnosticBag
 from cgpy.core.source import SourceRegistry
+from cgpy.frontend.parser import parse
 from cgpy.frontend.preprocess import preprocess
 from cgpy.frontend.reading import read_source
 
@@ -53,11 +56,17 @@ for line in sys.stdin:
     path, defines, repeats = job["path"], job["defines"] or None, job["repeats"]
     text = read_source(path)
     pre = best(lambda: preprocess(text, path, DiagnosticBag(), SourceRegistry(), defines), repeats)
+    parsed = None
+    if job["entry"]:
+        bag = DiagnosticBag()
+        done = preprocess(text, path, bag, SourceRegistry(), defines)
+        if not bag.has_errors:
+            parsed = best(lambda: parse(done, DiagnosticBag()), repeats)
     whole = None
     if job["entry"]:
         whole = best(lambda: cgpy.compile(path, entry=job["entry"], stage=job["stage"],
                                           defines=defines).glsl, repeats)
-    print(json.dumps([pre, whole]), flush=True)
+    print(json.dumps([pre, whole, parsed]), flush=True)
 """
 
 
@@ -106,7 +115,7 @@ def main() -> int:
             order = list(workers) if k % 2 == 0 else list(reversed(workers))
             for name in order:
                 got[name].append(workers[name].ask(job))
-        for part, index in (("preprocess", 0), ("whole compile", 1)):
+        for part, index in (("preprocess", 0), ("parse", 2), ("whole compile", 1)):
             pairs = [
                 (a[index], b[index])
                 for a, b in zip(got["this"], got["other"], strict=True)
