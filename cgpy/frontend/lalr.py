@@ -529,11 +529,15 @@ def _fast_scanner(pattern: str, flags: int, ignore: Collection[str]) -> Scanner 
     others = [(n, b) for n, b in rest if literal[n] is None]
     first: list[tuple[str, str]] = []  # literals before the other terminals
     last: list[tuple[str, str]] = []  # and after them
+    # the literals' first characters that one of the other terminals can start with
+    parsed = [_parsed(body, flags) for _, body in others]
+    firsts = {t[0] for t in literal.values() if t is not None}
+    shared = {c for c in firsts if any(_starts_with(p, c, flags) for p in parsed)}
     for k, (n, _) in enumerate(rest):
         text = literal[n]
         if text is None:
             continue
-        if not any(_can_start(body, text[0], flags) for _, body in others):
+        if text[0] not in shared:
             first.append((n, text))  # (the decision is its first character's)
         elif all(literal[m] is not None for m, _ in rest[k:]):
             last.append((n, text))  # where Lark has it: after every other terminal
@@ -651,10 +655,25 @@ def _uncaptured(body: str, flags: int) -> str:
 def _can_start(body: str, c: str, flags: int) -> bool:
     """Whether a match of ``body`` can start with ``c``: False only where the parsed pattern
     shows it cannot (``re``'s parser; True wherever it is not sure)."""
+    return _starts_with(_parsed(body, flags), c, flags)
+
+
+def _parsed(body: str, flags: int) -> list[Any] | None:
+    """``body`` as ``re``'s parser reads it (its private module: None where that fails)."""
     try:
         from re import _parser  # type: ignore[attr-defined]
 
-        return _starts(list(_parser.parse(body, flags)), c, flags)
+        return list(_parser.parse(body, flags))
+    except Exception:  # noqa: BLE001 - unknown: any character can start it
+        return None
+
+
+def _starts_with(items: list[Any] | None, c: str, flags: int) -> bool:
+    """``_can_start`` of a parsed pattern (None: not known, so it can)."""
+    if items is None:
+        return True
+    try:
+        return _starts(items, c, flags)
     except Exception:  # noqa: BLE001 - unsure: it can
         return True
 
