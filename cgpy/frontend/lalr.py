@@ -231,9 +231,9 @@ class Parser:
         out: list[Token] = []
         append = out.append
         for m in fast.pattern.finditer(text):
-            group = m.lastindex
+            group: int = m.lastindex  # type: ignore[assignment]  # (each alternative is a group)
             value = m.group(group)
-            type_ = kinds[group]  # type: ignore[index]  # (each alternative is a group)
+            type_ = kinds[group]
             if type_ is None:  # a word, a literal terminal, or a character none starts
                 type_ = get(value)
                 if type_ is None:
@@ -661,7 +661,7 @@ def _can_start(body: str, c: str, flags: int) -> bool:
 def _parsed(body: str, flags: int) -> list[Any] | None:
     """``body`` as ``re``'s parser reads it (its private module: None where that fails)."""
     try:
-        from re import _parser  # type: ignore[attr-defined]
+        from re import _parser
 
         return list(_parser.parse(body, flags))
     except Exception:  # noqa: BLE001 - unknown: any character can start it
@@ -681,7 +681,7 @@ def _starts_with(items: list[Any] | None, c: str, flags: int) -> bool:
 def _starts(items: list[Any], c: str, flags: int) -> bool:
     """``_can_start`` over a parsed sequence: whether its first item that must match a
     character can be ``c`` (items that may match nothing let the next one start it too)."""
-    from re import _constants as k  # type: ignore[attr-defined]
+    from re import _constants as k
 
     for op, av in items:
         if op is k.LITERAL:
@@ -736,7 +736,7 @@ def _starts(items: list[Any], c: str, flags: int) -> bool:
 
 def _nonempty(items: list[Any]) -> bool:
     """Whether a parsed sequence surely matches at least one character."""
-    from re import _constants as k  # type: ignore[attr-defined]
+    from re import _constants as k
 
     for op, av in items:
         if op in (k.LITERAL, k.IN, k.NOT_LITERAL, k.ANY):

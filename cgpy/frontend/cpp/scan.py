@@ -245,8 +245,8 @@ class Preprocessor:
             # in a skipped group only the conditional directives count, and of them only
             # their name: the line is not read as tokens (a third of a libretro compile's
             # directives are skipped, most in the include-guarded second reads of a header)
-            m = _DIRECTIVE_NAME.match(body)
-            name = m.group(1) if m is not None else ""
+            named = _DIRECTIVE_NAME.match(body)
+            name = named.group(1) if named is not None else ""
             if name in ("if", "ifdef", "ifndef"):
                 conds.append([False, True, name, line])
                 return False
