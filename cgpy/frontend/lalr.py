@@ -555,6 +555,8 @@ def _fast_scanner(pattern: str, flags: int, ignore: Collection[str]) -> Scanner 
     for n, _ in others:
         kinds[compiled.groupindex[n]] = n
     literals = {t: n for n, t in first + last}
+    if len(literals) != len(first) + len(last):  # two terminals of one text: Lark's first
+        return None
     return Scanner(compiled, kinds, literals)
 
 
