@@ -654,6 +654,10 @@ def _uncaptured(body: str, flags: int) -> str:
     return made
 
 
+#: ``re``'s opcodes (its private module, loaded with ``re``; None where there is none)
+_RE_CONSTANTS: Any = getattr(re, "_constants", None)
+
+
 def _can_start(body: str, c: str, flags: int) -> bool:
     """Whether a match of ``body`` can start with ``c``: False only where the parsed pattern
     shows it cannot (``re``'s parser; True wherever it is not sure)."""
@@ -662,6 +666,8 @@ def _can_start(body: str, c: str, flags: int) -> bool:
 
 def _parsed(body: str, flags: int) -> list[Any] | None:
     """``body`` as ``re``'s parser reads it (its private module: None where that fails)."""
+    if _RE_CONSTANTS is None:
+        return None
     try:
         from re import _parser
 
@@ -683,8 +689,7 @@ def _starts_with(items: list[Any] | None, c: str, flags: int) -> bool:
 def _starts(items: list[Any], c: str, flags: int) -> bool:
     """``_can_start`` over a parsed sequence: whether its first item that must match a
     character can be ``c`` (items that may match nothing let the next one start it too)."""
-    from re import _constants as k
-
+    k: Any = _RE_CONSTANTS
     for op, av in items:
         if op is k.LITERAL:
             if chr(av) == c:
@@ -738,8 +743,7 @@ def _starts(items: list[Any], c: str, flags: int) -> bool:
 
 def _nonempty(items: list[Any]) -> bool:
     """Whether a parsed sequence surely matches at least one character."""
-    from re import _constants as k
-
+    k: Any = _RE_CONSTANTS
     for op, av in items:
         if op in (k.LITERAL, k.IN, k.NOT_LITERAL, k.ANY):
             return True
