@@ -15,12 +15,12 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from helpers.single_pass import draw_single_pass
 
 import cgpy
 from cgpy.backends.numpy.backend import load
 from cgpy.ir.nodes import Variability
 from cgpy.oracle.cg_chain import unavailable_reason
-from cgpy.runtime.chain.runner import ChainRunner
 from cgpy.runtime.chain.spec import ChainSpec
 
 BACKENDS = [pytest.param("gpu", marks=pytest.mark.gl), "numpy"]
@@ -206,17 +206,7 @@ float4 main_fragment(in out_vertex VAR, uniform sampler2D decal : TEXUNIT0) : CO
 
 
 def _run(tmp_path: Path, backend: str) -> tuple[np.ndarray, np.ndarray]:
-    (tmp_path / "p.cg").write_text(SHADER)
-    rng = np.random.default_rng(7)
-    frame = rng.integers(0, 256, (12, 16, 4), dtype=np.uint8)
-    frame[..., 3] = 255
-    runner = ChainRunner(ChainSpec.single(str(tmp_path / "p.cg")), (16, 12), (16, 12),
-                         backend=backend)  # fmt: skip
-    try:
-        (out,) = runner.render([frame])
-    finally:
-        runner.release()
-    return out, frame
+    return draw_single_pass(tmp_path, SHADER, backend, seed=7)
 
 
 @pytest.mark.parametrize("backend", BACKENDS)

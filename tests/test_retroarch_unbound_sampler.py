@@ -16,9 +16,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from helpers.single_pass import draw_single_pass
 
 from cgpy.oracle.cg_chain import unavailable_reason
-from cgpy.runtime.chain.runner import ChainRunner
 from cgpy.runtime.chain.spec import ChainSpec
 
 BACKENDS = [pytest.param("gpu", marks=pytest.mark.gl), "numpy"]
@@ -52,17 +52,7 @@ float4 main_fragment(float2 tex : TEXCOORD0, uniform sampler2D first,
 
 
 def _run(tmp_path: Path, text: str, backend: str) -> tuple[np.ndarray, np.ndarray]:
-    (tmp_path / "p.cg").write_text(text)
-    rng = np.random.default_rng(5)
-    frame = rng.integers(0, 256, (12, 16, 4), dtype=np.uint8)
-    frame[..., 3] = 255
-    runner = ChainRunner(ChainSpec.single(str(tmp_path / "p.cg")), (16, 12), (16, 12),
-                         backend=backend)  # fmt: skip
-    try:
-        (out,) = runner.render([frame])
-    finally:
-        runner.release()
-    return out, frame
+    return draw_single_pass(tmp_path, text, backend, seed=5)
 
 
 @pytest.mark.parametrize("backend", BACKENDS)

@@ -93,6 +93,21 @@ def read(path: str | os.PathLike[str] | None, key: str) -> bytes | None:
     return decode(key, blob)
 
 
+def read_dict(path: str | os.PathLike[str] | None, key: str) -> dict[Any, Any]:
+    """The dict marshalled at ``path`` for ``key``, or an empty one (no file, stale, damaged, or
+    not a marshalled dict): what the caller finds inside it is the caller's to check."""
+    import marshal
+
+    payload = read(path, key)
+    if payload is None:
+        return {}
+    try:
+        data = marshal.loads(payload)
+    except (ValueError, EOFError, TypeError):
+        return {}
+    return data if isinstance(data, dict) else {}
+
+
 def write(path: str | os.PathLike[str] | None, key: str, payload: bytes) -> bool:
     """Store ``payload`` for ``key`` at ``path``; False where that cannot be done.
 

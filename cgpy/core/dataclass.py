@@ -189,15 +189,7 @@ class _CodeCache:
 
     def read(self) -> dict[str, CodeType]:
         """The texts and codes in the cache file; empty where it is missing or unusable."""
-        payload = cache.read(self.file(), self.key())
-        if payload is None:
-            return {}
-        try:
-            data = marshal.loads(payload)
-        except (ValueError, EOFError, TypeError):
-            return {}
-        if not isinstance(data, dict):
-            return {}
+        data = cache.read_dict(self.file(), self.key())
         if not all(type(k) is str and type(v) is CodeType for k, v in data.items()):
             return {}
         return data

@@ -82,15 +82,7 @@ def path() -> str | None:
 
 def _read() -> dict[tuple[str | bytes, int], Arguments]:
     """The file's patterns, or nothing where it is missing, stale, damaged or not this layout."""
-    payload = cache.read(path(), _key())
-    if payload is None:
-        return {}
-    try:
-        data = marshal.loads(payload)
-    except (ValueError, EOFError, TypeError):
-        return {}
-    if not isinstance(data, dict):
-        return {}
+    data = cache.read_dict(path(), _key())
     for key, args in data.items():
         if not (
             type(key) is tuple
