@@ -15,7 +15,6 @@ from __future__ import annotations
 import _sre  # type: ignore[import-not-found]
 import json
 import marshal
-import os
 import re
 import subprocess
 import sys
@@ -23,6 +22,7 @@ from pathlib import Path
 from typing import Any
 
 import pytest
+from helpers.fresh_env import fresh_env
 from project_paths import ROOT
 
 from cgpy.core import cache, regex
@@ -81,13 +81,6 @@ def test_cgpys_patterns_are_copied_exactly() -> None:
         assert _sre.compile(held.pattern, *args) == held, held.pattern[:60]
 
 
-def _env(cache_dir: Path) -> dict[str, str]:
-    env = {k: v for k, v in os.environ.items() if not k.startswith("CGPY_")}
-    env["CGPY_CACHE_DIR"] = str(cache_dir)
-    env["PYTHONPATH"] = os.pathsep.join(filter(None, [str(ROOT), env.get("PYTHONPATH")]))
-    return env
-
-
 #: a fresh process: counts re's compiles, imports cgpy, compiles PATTERN, reports, saves
 _PROCESS = """
 import json, re, sys
@@ -113,7 +106,7 @@ def _run(cache_dir: Path, pattern: str) -> dict[str, Any]:
         [sys.executable, "-c", _PROCESS, pattern],
         capture_output=True,
         text=True,
-        env=_env(cache_dir),
+        env=fresh_env(cache_dir),
         cwd=ROOT,
         timeout=120,
     )
@@ -221,7 +214,7 @@ def test_a_warm_cgpy_compile_runs_no_regex_compiler(tmp_path: Path) -> None:
             [sys.executable, "-c", script, "compile", str(PROGRAM), "-o", str(out)],
             capture_output=True,
             text=True,
-            env=_env(tmp_path / "cache"),
+            env=fresh_env(tmp_path / "cache"),
             cwd=ROOT,
             timeout=300,
         )

@@ -24,6 +24,7 @@ from pathlib import Path
 from typing import Any, ClassVar
 
 import pytest
+from helpers.fresh_env import fresh_env
 from project_paths import ROOT
 
 from cgpy.core import cache
@@ -57,9 +58,7 @@ def _compile_in_fresh_process(
     """``cgpy compile PROGRAM -o out`` (``-``: to standard output) in a fresh process, and the
     modules it imported.  ``no_site``: without the interpreter's site (``-S``), whose ``.pth``
     files may import modules first (this one's certifi imports pathlib), hiding them."""
-    env = {k: v for k, v in os.environ.items() if not k.startswith("CGPY_")}
-    env["CGPY_CACHE_DIR"] = str(cache_dir)
-    env["PYTHONPATH"] = os.pathsep.join(filter(None, [str(ROOT), env.get("PYTHONPATH")]))
+    env = fresh_env(cache_dir)
     flags = ["-S"] if no_site else []
     proc = subprocess.run(
         [sys.executable, *flags, "-c", _COMPILE_AND_LIST, str(PROGRAM), str(out)],
@@ -530,9 +529,7 @@ print(json.dumps({"code": code, "modules": sorted(set(sys.modules) - before), "f
 
 
 def _run_in_fresh_process(tmp_path: Path, *args: str) -> dict[str, Any]:
-    env = {k: v for k, v in os.environ.items() if not k.startswith("CGPY_")}
-    env["CGPY_CACHE_DIR"] = str(tmp_path / "cache")
-    env["PYTHONPATH"] = os.pathsep.join(filter(None, [str(ROOT), env.get("PYTHONPATH")]))
+    env = fresh_env(tmp_path / "cache")
     proc = subprocess.run(
         [sys.executable, "-c", _RUN_AND_LIST, *args],
         capture_output=True,
@@ -631,9 +628,7 @@ m.console()
 def test_the_collector_is_paused_for_one_files_compile(
     tmp_path: Path, how: str, batch: bool, enabled: bool
 ) -> None:
-    env = {k: v for k, v in os.environ.items() if not k.startswith("CGPY_")}
-    env["CGPY_CACHE_DIR"] = str(tmp_path / "cache")
-    env["PYTHONPATH"] = os.pathsep.join(filter(None, [str(ROOT), env.get("PYTHONPATH")]))
+    env = fresh_env(tmp_path / "cache")
     out = ["--out-dir", str(tmp_path / "out"), "-j", "1"] if batch else ["-o", str(tmp_path / "x")]
     proc = subprocess.run(
         [sys.executable, "-c", _GC_AT_RUN, how, "compile", str(PROGRAM), *out],
