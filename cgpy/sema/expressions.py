@@ -98,6 +98,16 @@ INT_LITERAL_MAX = 0xFFFFFFFF
 FLOAT32_OVERFLOW = 2.0**128 - 2.0**103
 
 
+#: (operator, the identity of each operand's type, whether each is a literal) -> (the two
+#: types, the operands' common type), for the arithmetic and comparison operators that were
+#: checked without an error: ``_operand_kind`` and ``_unify`` find it from these alone, and
+#: most programs ask it for the same few pairs (``float4 * float``) thousands of times.  Kept
+#: across compiles (it depends on the types only); keyed by identity because a type's hash and
+#: equality are Python calls; each entry holds its types, so that a reused id cannot match
+_OPERAND_SHAPES: dict[tuple[str, int, int, bool, bool], tuple[Type, Type, Type]] = {}
+_OPERAND_SHAPES_MAX = 4096
+
+
 #: (checker class, syntax node class) -> the checker's ``x_`` function for it
 _METHODS: dict[tuple[type, type], Callable[..., ir.Expr]] = {}
 
@@ -265,14 +275,31 @@ class ExpressionChecker:
     def _unify(
         self, a: ir.Expr, b: ir.Expr, kind: ScalarKind, span: Span
     ) -> tuple[ir.Expr, ir.Expr]:
-        shape = conv.unify_operands(with_kind(a.type, kind), with_kind(b.type, kind))
-        if shape is None:
-            raise self.fail("E1008", f"incompatible operand types '{a.type}' and '{b.type}'", span)
+        shape = self._common_type(a, b, kind, span)
         return self.coerce(a, shape, span, "an expression"), self.coerce(
             b, shape, span, "an expression"
         )
 
+    def _common_type(self, a: ir.Expr, b: ir.Expr, kind: ScalarKind, span: Span) -> Type:
+        shape = conv.unify_operands(with_kind(a.type, kind), with_kind(b.type, kind))
+        if shape is None:
+            raise self.fail("E1008", f"incompatible operand types '{a.type}' and '{b.type}'", span)
+        return shape
+
     def binary(self, op: str, a: ir.Expr, b: ir.Expr, span: Span) -> ir.Expr:
+        ta, tb = a.type, b.type
+        la, lb = is_literal(a), is_literal(b)
+        key = (op, id(ta), id(tb), la, lb)
+        known = _OPERAND_SHAPES.get(key)
+        if known is not None and known[0] is ta and known[1] is tb:
+            # an arithmetic or comparison operator on these types, checked before: only the
+            # coercions (their warnings, their conversion nodes) are made again
+            shape = known[2]
+            a = self.coerce(a, shape, span, "an expression")
+            b = self.coerce(b, shape, span, "an expression")
+            if op in _COMPARE:
+                return ir.Binary(with_kind(a.type, ScalarKind.BOOL), _BINARY[op], a, b, span)
+            return ir.Binary(a.type, _BINARY[op], a, b, span)
         for e in (a, b):
             if not is_numeric(e.type):
                 raise self.fail("E1006", f"operator '{op}' cannot take '{e.type}'", span)
@@ -297,7 +324,12 @@ class ExpressionChecker:
         kind = self._operand_kind(a, b)
         if op in _ARITH and kind is ScalarKind.BOOL:
             kind = ScalarKind.INT
-        a, b = self._unify(a, b, kind, span)
+        shape = self._common_type(a, b, kind, span)
+        if len(_OPERAND_SHAPES) >= _OPERAND_SHAPES_MAX:
+            _OPERAND_SHAPES.clear()
+        _OPERAND_SHAPES[key] = (ta, tb, shape)
+        a = self.coerce(a, shape, span, "an expression")
+        b = self.coerce(b, shape, span, "an expression")
         if op in _COMPARE:
             return ir.Binary(with_kind(a.type, ScalarKind.BOOL), _BINARY[op], a, b, span)
         return ir.Binary(a.type, _BINARY[op], a, b, span)
