@@ -179,16 +179,34 @@ BOOL = ScalarType(ScalarKind.BOOL)
 NumericType = ScalarType | VectorType | MatrixType
 
 
+# One object per scalar, vector and matrix type, which the checker, the standard library's
+# table and the type-name parser hand out: types are values (an equal new object would do as
+# well), but the caches keyed by a type's identity (the checker's operand types, whose hash and
+# equality are Python calls) find a shared one at once.
+_SCALARS: dict[ScalarKind, ScalarType] = {t.kind: t for t in (FLOAT, HALF, FIXED, INT, BOOL)}
+_VECTORS = {(k, n): VectorType(k, n) for k in ScalarKind for n in (1, 2, 3, 4)}
+_MATRICES = {
+    (k, r, c): MatrixType(k, r, c) for k in ScalarKind for r in (1, 2, 3, 4) for c in (1, 2, 3, 4)
+}
+
+
+def scalar(kind: ScalarKind) -> ScalarType:
+    """The scalar type of ``kind`` (the shared object)."""
+    return _SCALARS[kind]
+
+
 def vec(kind: ScalarKind, size: int) -> VectorType:
-    return VectorType(kind, size)
+    """The vector type (the shared object for sizes 1 to 4)."""
+    return _VECTORS.get((kind, size)) or VectorType(kind, size)
 
 
 def float_vec(size: int) -> VectorType:
-    return VectorType(ScalarKind.FLOAT, size)
+    return vec(ScalarKind.FLOAT, size)
 
 
 def mat(kind: ScalarKind, rows: int, cols: int) -> MatrixType:
-    return MatrixType(kind, rows, cols)
+    """The matrix type (the shared object for 1 to 4 rows and columns)."""
+    return _MATRICES.get((kind, rows, cols)) or MatrixType(kind, rows, cols)
 
 
 def holds_sampler(t: Type) -> bool:
@@ -228,10 +246,6 @@ def component_count(t: Type) -> int:
     return 0
 
 
-_SCALARS = {k: ScalarType(k) for k in ScalarKind}
-_VECTORS = {(k, n): VectorType(k, n) for k in ScalarKind for n in (1, 2, 3, 4)}
-
-
 def with_kind(t: Type, kind: ScalarKind) -> Type:
     """The same shape with another base kind (float3 → bool3)."""
     # the checker asks this of nearly every operand: the common shapes are made once (types
@@ -241,9 +255,9 @@ def with_kind(t: Type, kind: ScalarKind) -> Type:
     if isinstance(t, VectorType):
         return _VECTORS.get((kind, t.size)) or VectorType(kind, t.size)
     if isinstance(t, ScalarType):
-        return ScalarType(kind)
+        return _SCALARS[kind]
     if isinstance(t, MatrixType):
-        return MatrixType(kind, t.rows, t.cols)
+        return _MATRICES.get((kind, t.rows, t.cols)) or MatrixType(kind, t.rows, t.cols)
     raise TypeError(f"{t} has no scalar kind")
 
 
@@ -273,9 +287,9 @@ def parse_type_name(name: str) -> Type | None:
             continue
         rest = name[len(base) :]
         if rest == "":
-            return ScalarType(kind)
+            return _SCALARS[kind]
         if len(rest) == 1 and rest in "1234":
-            return VectorType(kind, int(rest))
+            return _VECTORS[(kind, int(rest))]
         if len(rest) == 3 and rest[0] in "1234" and rest[1] == "x" and rest[2] in "1234":
-            return MatrixType(kind, int(rest[0]), int(rest[2]))
+            return _MATRICES[(kind, int(rest[0]), int(rest[2]))]
     return None

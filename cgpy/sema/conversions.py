@@ -21,6 +21,7 @@ from cgpy.ir.types import (
     Type,
     VectorType,
     numeric_kind,
+    vec,
     with_kind,
 )
 
@@ -176,7 +177,7 @@ def unify_operands(a: Type, b: Type) -> Type | None:
     if s2 == "s":
         return a
     if s1 == "v" and s2 == "v":
-        return VectorType(kind, min(n1, n2))
+        return vec(kind, min(n1, n2))
     if s1 == "m" and s2 == "m" and (n1, m1) == (n2, m2):
         return a
     return None

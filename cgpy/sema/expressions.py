@@ -31,6 +31,8 @@ from cgpy.ir.types import (
     component_count,
     is_numeric,
     numeric_kind,
+    scalar,
+    vec,
     with_kind,
 )
 from cgpy.sema import conversions as conv
@@ -471,7 +473,7 @@ class ExpressionChecker:
                     raise self.fail(
                         "E1016", f"swizzle '.{name}' reaches past '{t}'", node.member_span
                     )
-                rt: Type = ScalarType(t.kind) if len(comps) == 1 else VectorType(t.kind, len(comps))
+                rt: Type = scalar(t.kind) if len(comps) == 1 else vec(t.kind, len(comps))
                 return ir.Swizzle(rt, base, comps, node.span)
             raise self.fail("E1016", f"invalid swizzle '.{name}' on '{t}'", node.member_span)
         if isinstance(t, ArrayType) and name == "length":
@@ -508,7 +510,7 @@ class ExpressionChecker:
                 raise self.fail(
                     "E1016", f"matrix swizzle '.{name}' reaches past '{t}'", node.member_span
                 )
-        rt: Type = ScalarType(t.kind) if len(elements) == 1 else VectorType(t.kind, len(elements))
+        rt: Type = scalar(t.kind) if len(elements) == 1 else vec(t.kind, len(elements))
         return ir.MatrixSwizzle(rt, base, tuple(elements), node.span)
 
     # ------------------------------------------------------------------ constructors and casts
@@ -900,7 +902,7 @@ def _fit_last(t: Type, args: list[ir.Expr]) -> list[ir.Expr]:
         return args
     keep = want - before
     kind = last.type.kind
-    typ: Type = ScalarType(kind) if keep == 1 else VectorType(kind, keep)
+    typ: Type = scalar(kind) if keep == 1 else vec(kind, keep)
     return [*args[:-1], ir.Swizzle(typ, last, tuple(range(keep)), last.span)]
 
 

@@ -35,7 +35,7 @@ import itertools
 import re
 
 from cgpy.core.dataclass import dataclass
-from cgpy.ir.types import MatrixType, ScalarKind, ScalarType, Type, VectorType, parse_type_name
+from cgpy.ir.types import ScalarKind, Type, mat, parse_type_name, scalar, vec
 from cgpy.stdlib.records import Overload
 
 FLOAT_KINDS = (ScalarKind.FLOAT, ScalarKind.HALF, ScalarKind.FIXED)
@@ -85,15 +85,15 @@ class _TypeTerm:
             assert isinstance(kind, ScalarKind)
             shape = env["F"]
             assert isinstance(shape, int)
-            return ScalarType(kind) if shape == 0 else VectorType(kind, shape)
+            return scalar(kind) if shape == 0 else vec(kind, shape)
         kind = self.kind if self.kind is not None else env["T"]
         assert isinstance(kind, ScalarKind)
         sizes = [int(d) if d.isdigit() else _size(env, d) for d in self.dims]
         if not sizes:
-            return ScalarType(kind)
+            return scalar(kind)
         if len(sizes) == 1:
-            return VectorType(kind, sizes[0])
-        return MatrixType(kind, sizes[0], sizes[1])
+            return vec(kind, sizes[0])
+        return mat(kind, sizes[0], sizes[1])
 
 
 def _size(env: dict[str, object], var: str) -> int:
