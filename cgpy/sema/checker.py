@@ -180,6 +180,8 @@ class Checker:
         init: ast.Expr | None = None,
         unsized: bool = False,
     ) -> Type:
+        if not dims:
+            return t  # (asked of every declaration and parameter, nearly all without)
         for i, d in reversed(list(enumerate(dims))):
             if d is None:
                 if i == 0 and unsized:

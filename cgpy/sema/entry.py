@@ -33,7 +33,7 @@ from cgpy.sema.checker import Checker
 from cgpy.sema.constant import fold
 from cgpy.sema.limits import MAX_UNIFORM_LEAVES
 from cgpy.sema.primitives import PER_PRIMITIVE, PRIMITIVE_STAGES, primitives_of, tag_stage
-from cgpy.sema.samplers import resolve_samplers
+from cgpy.sema.samplers import Facts, function_facts, resolve_samplers
 from cgpy.sema.stage_interface import output_limit, stage_interface
 from cgpy.sema.unsized import size_unsized
 
@@ -73,7 +73,10 @@ def build_program(
         if prims is None:
             return None
     _stage_rules(checker, fn, order, stage, diags)
-    used_globals = _used_globals(checker, order)
+    # one walk of each body finds both the globals it names and what the sampler analysis
+    # asks (each walked every body of the program on its own)
+    facts = function_facts(order)
+    used_globals = _used_globals(checker, order, facts)
     if checker.objects.interfaces:
         interfaces.unresolved(checker, order, used_globals)
     bindings = (
@@ -101,7 +104,8 @@ def build_program(
         primitives=prims,
         interface_bindings=bindings,
     )
-    return resolve_samplers(program, diags)
+    # (with interfaces, binding them may have changed the bodies since: walk them again)
+    return resolve_samplers(program, diags, None if checker.objects.interfaces else facts)
 
 
 def _find_entry(
@@ -326,16 +330,18 @@ def _stage_rules(
                 diags.error("E2009", f"'{name}' is not available in {stage.value} programs", span)
 
 
-def _used_globals(checker: Checker, order: list[ir.Function]) -> list[ir.GlobalVar]:
-    used: set[ir.Variable] = set()
+def _used_globals(
+    checker: Checker, order: list[ir.Function], facts: dict[ir.Function, Facts]
+) -> list[ir.GlobalVar]:
+    named: set[int] = set()  # the ids of the variables the bodies name
     for fn in order:
         assert fn.body is not None
-        for n in walk(fn.body):
-            if isinstance(n, ir.VarRef) and n.var.storage in (
-                ir.Storage.GLOBAL,
-                ir.Storage.UNIFORM,
-            ):
-                used.add(n.var)
+        named |= facts[fn].refs
+    used: set[ir.Variable] = {
+        g.var
+        for g in checker.globals
+        if g.var.id in named and g.var.storage in (ir.Storage.GLOBAL, ir.Storage.UNIFORM)
+    }
     # initialisers of used globals may use further globals
     changed = True
     while changed:

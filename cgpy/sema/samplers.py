@@ -221,8 +221,9 @@ def _replace_part(whole: Value, t: Type, steps: list[tuple[str | int | None, Typ
 # ----------------------------------------------------------------------------- which functions
 
 
-class _Facts:
-    """What the sampler analysis asks of one function's body, found in one walk of it."""
+class Facts:
+    """What the sampler analysis asks of one function's body, found in one walk of it (and the
+    variables it names, which ``build_program`` reads for the globals a program uses)."""
 
     __slots__ = ("assigned_roots", "refs", "calls", "flow")
 
@@ -264,12 +265,13 @@ class _Facts:
                     self.flow = True
 
 
-def _facts(program: ir.Program) -> dict[ir.Function, _Facts]:
-    """Each function's ``_Facts`` (those with a body)."""
-    return {fn: _Facts(fn.body) for fn in program.functions if fn.body is not None}
+def function_facts(functions: list[ir.Function]) -> dict[ir.Function, Facts]:
+    """Each function's ``Facts`` (those with a body), from one walk of each: what the sampler
+    analysis asks, and the variables each names (``build_program``'s used globals)."""
+    return {fn: Facts(fn.body) for fn in functions if fn.body is not None}
 
 
-def _tracked_globals(program: ir.Program, facts: dict[ir.Function, _Facts]) -> set[int]:
+def _tracked_globals(program: ir.Program, facts: dict[ir.Function, Facts]) -> set[int]:
     """Sampler-holding globals whose value is not simply the uniform: static ones, and
     uniforms that some reachable function assigns."""
     tracked = {
@@ -290,7 +292,7 @@ def _root(e: ir.Expr) -> ir.Variable | None:
 
 
 def _context_dependent(
-    program: ir.Program, tracked: set[int], facts: dict[ir.Function, _Facts]
+    program: ir.Program, tracked: set[int], facts: dict[ir.Function, Facts]
 ) -> set[ir.Function]:
     """The functions whose samplers depend on their caller: each call gets its own copy."""
     out: set[ir.Function] = set()
@@ -319,8 +321,11 @@ def _context_dependent(
     return out
 
 
-def needs_resolution(program: ir.Program) -> bool:
-    facts = _facts(program)
+def needs_resolution(program: ir.Program, facts: dict[ir.Function, Facts] | None = None) -> bool:
+    """Whether any sampler read needs tracing.  ``facts``: ``function_facts`` of the program's
+    functions, where the caller has them and has not changed a body since."""
+    if facts is None:
+        facts = function_facts(program.functions)
     tracked = _tracked_globals(program, facts)
     if tracked or _context_dependent(program, tracked, facts):
         return True
@@ -393,7 +398,7 @@ class _Resolver:
     def __init__(self, program: ir.Program, diags: DiagnosticBag) -> None:
         self.program = program
         self.diags = diags
-        facts = _facts(program)
+        facts = function_facts(program.functions)
         self.tracked = _tracked_globals(program, facts)
         self.dependent = _context_dependent(program, self.tracked, facts)
         self.order: list[ir.Function] = []
@@ -952,9 +957,12 @@ def _ends(s: ir.Stmt | None) -> bool:
     return False
 
 
-def resolve_samplers(program: ir.Program, diags: DiagnosticBag) -> ir.Program | None:
+def resolve_samplers(
+    program: ir.Program, diags: DiagnosticBag, facts: dict[ir.Function, Facts] | None = None
+) -> ir.Program | None:
     """``program`` with every sampler read traced to its uniform (itself where nothing is
-    copied); None where a sampler cannot be traced (E1300 in ``diags``)."""
+    copied); None where a sampler cannot be traced (E1300 in ``diags``).  ``facts``: as for
+    ``needs_resolution``."""
     for v in program.uniforms():
         t = v.type
         while isinstance(t, ArrayType):
@@ -968,7 +976,7 @@ def resolve_samplers(program: ir.Program, diags: DiagnosticBag) -> ir.Program | 
                 "takes the kind of the lookups that read it)",
             )
             return None
-    if not needs_resolution(program):
+    if not needs_resolution(program, facts):
         return program
     try:
         return _Resolver(program, diags).run()
