@@ -100,6 +100,9 @@ INT_LITERAL_MAX = 0xFFFFFFFF
 FLOAT32_OVERFLOW = 2.0**128 - 2.0**103
 
 
+#: a float literal's suffix -> its type (none or ``f``: float)
+_SUFFIX_TYPES = {"h": HALF, "x": FIXED}
+
 #: (operator, the identity of each operand's type, whether each is a literal) -> (the two
 #: types, the operands' common type), for the arithmetic and comparison operators that were
 #: checked without an error: ``_operand_kind`` and ``_unify`` find it from these alone, and
@@ -231,7 +234,7 @@ class ExpressionChecker:
         return ir.Constant(INT, value, node.span)
 
     def x_FloatLit(self, node: ast.FloatLit) -> ir.Expr:
-        t = {"h": HALF, "x": FIXED}.get(node.suffix, FLOAT)
+        t = _SUFFIX_TYPES.get(node.suffix, FLOAT)
         value = node.value
         if not abs(value) < FLOAT32_OVERFLOW:
             # the literal rounds to infinity as a float32; cgc rejects it (1e400, 3.5e38)

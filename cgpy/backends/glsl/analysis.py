@@ -21,8 +21,32 @@ _DEPTH_STEP = {"(": 1, ")": -1}
 _BRACKET_OR_COMMA = re.compile(r"[()\[\],]")
 
 
+#: texts the writer made as ``(`` + operands and an operator + ``)`` (``wrapped``) for the
+#: program being written: atomic, and without a comma at the top level inside.  ``is_atomic``
+#: and ``bare``, asked of every operand's text at every level of an expression, would read each
+#: of them whole again (``forget_texts`` empties it as a program's writing starts)
+_WRAPPED: set[str] = set()
+_WRAPPED_MAX = 1 << 16
+
+
+def wrapped(text: str) -> str:
+    """``text``, a parenthesised operation the writer made (``(a + b)``, ``(-a)``,
+    ``(c ? a : b)``: operands that are expression texts themselves), noted as such."""
+    if len(_WRAPPED) >= _WRAPPED_MAX:
+        _WRAPPED.clear()
+    _WRAPPED.add(text)
+    return text
+
+
+def forget_texts() -> None:
+    """A program's writing starts: the texts ``wrapped`` noted are let go."""
+    _WRAPPED.clear()
+
+
 def is_atomic(text: str) -> bool:
     """Whether GLSL text needs no parentheses as an operand: a name, literal, call or (...)."""
+    if text in _WRAPPED:
+        return True
     text = text.strip()
     if _IDENT.match(text) or _NUMBER.match(text) or text in ("true", "false"):
         return True
@@ -50,6 +74,8 @@ def atomic(text: str) -> str:
 
 def bare(text: str) -> str:
     """``(a + b)`` → ``a + b`` where the text stands alone (an argument, a statement)."""
+    if text in _WRAPPED:
+        return text[1:-1]
     if not (text.startswith("(") and is_atomic(text)):
         return text
     inner = text[1:-1]

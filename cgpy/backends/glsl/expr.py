@@ -18,6 +18,7 @@ from cgpy.backends.glsl.analysis import (
     elements_tag,
     is_simple,
     row_or_self,
+    wrapped,
 )
 from cgpy.backends.glsl.assign import AssignmentWriter
 from cgpy.backends.glsl.context import Context, unsupported
@@ -246,7 +247,7 @@ class ExprWriter(ConversionWriter, AssignmentWriter):
             return call_text(name, [a])
         g = glsl_kind(t.kind) if isinstance(t, (ScalarType, VectorType, MatrixType)) else "f"
         if op is N.UnaryOp.NEG:
-            return f"(-{a})"
+            return wrapped(f"(-{a})")
         if op is N.UnaryOp.BITNOT and g == "i":
             return f"(~{a})"
         # logical not (and ~ on bools)
@@ -301,7 +302,7 @@ class ExprWriter(ConversionWriter, AssignmentWriter):
         g = glsl_kind(lt.kind)
         scalar = is_glsl_scalar(lt)
         if op in _ARITH:
-            return f"({a} {op.value} {b})"
+            return wrapped(f"({a} {op.value} {b})")
         if op is N.BinaryOp.MOD:
             # C's remainder takes the dividend's sign; GLSL leaves % of negatives undefined
             if g == "i":
@@ -324,7 +325,7 @@ class ExprWriter(ConversionWriter, AssignmentWriter):
                 as_int = self.types.name(with_kind(lt, ScalarKind.INT))
                 a, b = f"{as_int}({a})", f"{as_int}({b})"
             if scalar:
-                return f"({a} {op.value} {b})"
+                return wrapped(f"({a} {op.value} {b})")
             return f"{_VECTOR_COMPARE[op]}({a}, {b})"
         if g == "b" and op in (N.BinaryOp.BITAND, N.BinaryOp.BITOR):
             op = N.BinaryOp.AND if op is N.BinaryOp.BITAND else N.BinaryOp.OR
@@ -365,7 +366,7 @@ class ExprWriter(ConversionWriter, AssignmentWriter):
         if is_glsl_scalar(e.cond.type):
             arms_pure = is_pure(e.if_true, self.ctx.pure) and is_pure(e.if_false, self.ctx.pure)
             if arms_pure and not isinstance(t, ArrayType):
-                return f"({c} ? {a} : {b})"
+                return wrapped(f"({c} ? {a} : {b})")
             name = H.simple_function(
                 self.types,
                 self.helpers,

@@ -15,7 +15,7 @@ from collections.abc import Callable, Iterator
 from typing import Any, cast
 
 from cgpy.backends.glsl import intrinsics as I
-from cgpy.backends.glsl.analysis import bare, normalize_target
+from cgpy.backends.glsl.analysis import bare, forget_texts, normalize_target
 from cgpy.backends.glsl.context import Context, unsupported
 from cgpy.backends.glsl.expr import ExprWriter
 from cgpy.backends.glsl.geometry import emit_lines, layout_lines
@@ -45,6 +45,7 @@ def emit(
 
     ``standalone`` False writes a stage for a file of two (``combined``): no ``#version`` line,
     and a target with ``host_blocks`` leaves its host's blocks and samplers to the file."""
+    forget_texts()
     return ProgramWriter(program, get_target(target), standalone).write()
 
 
