@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import random
 import re
+from pathlib import Path
 
 import pytest
 
@@ -91,3 +92,29 @@ def test_float_literals_keep_zero_signs_and_repeat():
     assert float_literal(-2.5) == "(-2.5)"
     assert float_literal(float("inf")) == "uintBitsToFloat(0x7F800000u)"
     assert float_literal(float("nan")) == "uintBitsToFloat(0x7FC00000u)"
+
+
+def test_the_texts_the_writer_notes_as_wrapped_are_what_the_definitions_say(monkeypatch):
+    # ``wrapped`` lets is_atomic and bare answer without reading the text: that is right only
+    # for a parenthesised text whose inside has no comma at its top level
+    import cgpy
+    from cgpy.backends.glsl import analysis, expr
+
+    noted: list[str] = []
+
+    def noting(text: str) -> str:
+        noted.append(text)
+        return analysis.wrapped(text)
+
+    monkeypatch.setattr(expr, "wrapped", noting)
+    lab = Path(__file__).resolve().parent.parent / "shaders_cg" / "lab5"
+    for path in sorted(lab.glob("*.cg")):
+        stage = "vertex" if "vertex" in path.name else "fragment"
+        program = cgpy.compile(path, stage=stage)
+        for target in ("glsl", "glsl-es"):
+            program.glsl_output(target)
+    assert len(noted) > 100
+    for text in noted:
+        assert reference_is_atomic(text), text
+        assert reference_bare(text) == text[1:-1], text
+        assert is_atomic(text) and bare(text) == text[1:-1]
