@@ -17,6 +17,8 @@ import sys
 import warnings
 from typing import Any, NoReturn
 
+from cgpy.cli import finish
+
 COMMANDS = ("compile", "inspect", "run", "debug", "export", "conform", "bench", "convert")
 
 
@@ -152,7 +154,7 @@ def console() -> NoReturn:
 
     regex.save()  # the patterns this process compiled, for the next one (nothing if none)
     gc.freeze()
-    sys.exit(code)
+    finish.exit_process(code)  # after one short job: without the interpreter's teardown
 
 
 if __name__ == "__main__":  # pragma: no cover
