@@ -5,7 +5,6 @@ from __future__ import annotations
 import os
 import sys
 from functools import cached_property
-from typing import TYPE_CHECKING, Any
 
 from cgpy.core.dataclass import dataclass, field
 from cgpy.core.diagnostics import CgError, Diagnostic, DiagnosticBag, error
@@ -14,8 +13,10 @@ from cgpy.core.stack import run_deep
 from cgpy.ir import nodes as ir
 from cgpy.ir.nodes import InterfaceVar, Stage  # the field `ir` hides the module in the class
 
+TYPE_CHECKING = False  # typing's name, which mypy reads so: no typing at run time
 if TYPE_CHECKING:
     from pathlib import Path
+    from typing import Any
 
     from cgpy.backends.glsl.reflection import GlslOutput, Reflection
     from cgpy.backends.glsl.targets import Target

@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import argparse
 import sys
-from typing import TYPE_CHECKING
 
 from cgpy.backends.glsl.targets import TARGETS
 from cgpy.cli.effect import add_effect_options, compile_effect_program, is_effect_request
@@ -27,6 +26,8 @@ from cgpy.cli.options import (
 )
 from cgpy.core.diagnostics import CgError, Diagnostic, DiagnosticBag
 from cgpy.core.files import write_atomically
+
+TYPE_CHECKING = False  # typing's name, which mypy reads so: no typing at run time
 
 if TYPE_CHECKING:
     from cgpy.api import ParseCache

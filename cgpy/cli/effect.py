@@ -9,10 +9,13 @@ from __future__ import annotations
 
 import argparse
 import sys
-from typing import Any
 
 from cgpy.cli.options import defines
 from cgpy.core.diagnostics import CgError, DiagnosticBag
+
+TYPE_CHECKING = False  # typing's name, which mypy reads so: no typing at run time
+if TYPE_CHECKING:
+    from typing import Any
 
 EFFECT_SUFFIXES = (".cgfx", ".fx")
 

@@ -15,9 +15,12 @@ import importlib
 import os
 import sys
 import warnings
-from typing import Any, NoReturn
 
 from cgpy.cli import finish
+
+TYPE_CHECKING = False  # typing's name, which mypy reads so: no typing at run time
+if TYPE_CHECKING:
+    from typing import Any, NoReturn
 
 COMMANDS = ("compile", "inspect", "run", "debug", "export", "conform", "bench", "convert")
 

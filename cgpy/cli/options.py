@@ -11,12 +11,14 @@ from __future__ import annotations
 
 import argparse
 from collections.abc import Callable, Sequence
-from typing import TYPE_CHECKING, Any
 
 from cgpy.core.dataclass import replace
 from cgpy.core.diagnostics import CgError, Diagnostic, DiagnosticBag
 
+TYPE_CHECKING = False  # typing's name, which mypy reads so: no typing at run time
 if TYPE_CHECKING:
+    from typing import Any
+
     from cgpy.runtime.options import RenderOptions
 
 # the runtime's settings (cgpy.runtime.options, .quality) are imported by the functions that use

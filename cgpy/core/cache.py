@@ -16,10 +16,11 @@ uses no ``Path``.  ``cache_dir()`` gives the same folder as a ``Path``, for call
 from __future__ import annotations
 
 import os
-from typing import TYPE_CHECKING, Any
 
+TYPE_CHECKING = False  # typing's name, which mypy reads so: no typing at run time
 if TYPE_CHECKING:
     from pathlib import Path
+    from typing import Any
 
 MAGIC = b"cgpy-cache\n"
 

@@ -41,15 +41,15 @@ import os
 import reprlib
 import sys
 import types
-import typing
 from collections.abc import Collection
 from types import CodeType
-from typing import TYPE_CHECKING, Any
 
 from cgpy.core import cache
 
+TYPE_CHECKING = False  # typing's name, which mypy reads so: no typing at run time
 if TYPE_CHECKING:
     from pathlib import Path
+    from typing import Any
 
 #: the layout of the cache file's payload: {text: code object}
 FORMAT = 1
@@ -240,6 +240,11 @@ CODES = _CodeCaches()
 
 def _is_classvar(cls: type, annotation: object) -> bool:
     """Whether a class's annotation is ``ClassVar[...]`` (written as text, or an object)."""
+    # typing as the class's module sees it: an annotation can only name its ClassVar where
+    # typing is imported (and cgpy's compile path does not import it)
+    typing: Any = sys.modules.get("typing")
+    if typing is None:
+        return False
     if not isinstance(annotation, str):
         return annotation is typing.ClassVar or typing.get_origin(annotation) is typing.ClassVar
     if "ClassVar" not in annotation:

@@ -18,12 +18,13 @@ import errno
 import os
 import stat
 from collections.abc import Callable
-from typing import IO, TYPE_CHECKING
 
 from cgpy.core.diagnostics import CgError, error
 
+TYPE_CHECKING = False  # typing's name, which mypy reads so: no typing at run time
 if TYPE_CHECKING:
     from pathlib import Path
+    from typing import IO
 
 #: how the temporary file is opened: created here or not at all, never through a link
 _TEMP_FLAGS = (

@@ -30,9 +30,12 @@ import marshal
 import os
 import re
 import sys
-from typing import Any
 
 from cgpy.core import cache
+
+TYPE_CHECKING = False  # typing's name, which mypy reads so: no typing at run time
+if TYPE_CHECKING:
+    from typing import Any
 
 _sre: Any
 try:
@@ -54,7 +57,8 @@ _from_file: set[tuple[str | bytes, int]] = set()
 _primed = False
 
 #: the arguments of ``_sre.compile`` after the pattern
-Arguments = tuple[int, list[int], int, dict[Any, int], tuple[Any, ...]]
+if TYPE_CHECKING:  # a type for the checker alone (no typing at run time)
+    Arguments = tuple[int, list[int], int, dict[Any, int], tuple[Any, ...]]
 
 
 def supported() -> bool:

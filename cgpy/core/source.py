@@ -7,9 +7,9 @@ user wrote.  Lines and columns are 1-based, as editors and cgc print them.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 from cgpy.core.dataclass import dataclass, field
+
+TYPE_CHECKING = False  # typing's name, which mypy reads so: no typing at run time
 
 if TYPE_CHECKING:
     from pathlib import Path

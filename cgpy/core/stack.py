@@ -22,9 +22,13 @@ import _thread
 import gc
 import sys
 from collections.abc import Callable
-from typing import TypeVar
 
-T = TypeVar("T")
+TYPE_CHECKING = False  # typing's name, which mypy reads so: no typing at run time
+if TYPE_CHECKING:
+    from typing import TypeVar
+
+if TYPE_CHECKING:  # a type for the checker alone (no typing at run time)
+    T = TypeVar("T")
 
 #: the worker thread's stack (reserved address space, mostly never touched)
 STACK_BYTES = 256 * 1024 * 1024

@@ -25,7 +25,6 @@ from bisect import bisect_right
 from collections.abc import Callable
 from functools import cache
 from operator import itemgetter
-from typing import Any
 
 from cgpy.core.source import Span
 from cgpy.frontend import ast
@@ -34,8 +33,13 @@ from cgpy.frontend.limits import MAX_NESTING
 from cgpy.frontend.preprocess import PreprocessedText
 from cgpy.frontend.tree_builder import TreeBuilder, _tspan
 
+TYPE_CHECKING = False  # typing's name, which mypy reads so: no typing at run time
+if TYPE_CHECKING:
+    from typing import Any
+
 #: an action: (builder, the values of the rule's symbols, first token, end token) -> value
-Action = Callable[["DirectBuilder", list[Any], int, int], Any]
+if TYPE_CHECKING:  # a type for the checker alone (no typing at run time)
+    Action = Callable[["DirectBuilder", list[Any], int, int], Any]
 
 
 class DirectBuilder(TreeBuilder):

@@ -17,7 +17,10 @@ from __future__ import annotations
 
 import re
 from collections.abc import Callable, Collection
-from typing import Any
+
+TYPE_CHECKING = False  # typing's name, which mypy reads so: no typing at run time
+if TYPE_CHECKING:
+    from typing import Any
 
 #: the format of the tables this runtime reads; ``tables.FORMAT`` writes the same number
 FORMAT = 2

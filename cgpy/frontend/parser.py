@@ -15,7 +15,6 @@ import os
 import re
 from functools import cache
 from operator import attrgetter
-from typing import TYPE_CHECKING, Any
 
 from cgpy.core.diagnostics import DiagnosticBag
 from cgpy.frontend import ast
@@ -23,8 +22,10 @@ from cgpy.frontend.limits import MAX_NESTING
 from cgpy.frontend.preprocess import PreprocessedText
 from cgpy.frontend.tree_builder import BadLiteral, TooDeep, TreeBuilder
 
+TYPE_CHECKING = False  # typing's name, which mypy reads so: no typing at run time
 if TYPE_CHECKING:
     from pathlib import Path
+    from typing import Any
 
 #: CgFX's type names, lexed as types where a declaration uses one (``texture t``) and as names
 #: elsewhere: cgc reserves none of them (``uniform sampler2D texture`` is a sampler's name)

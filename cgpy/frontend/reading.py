@@ -9,9 +9,9 @@ as LF (``unix_newlines``).  A file is read with a size cap, so that a device
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 from cgpy.frontend.limits import MAX_SOURCE_BYTES
+
+TYPE_CHECKING = False  # typing's name, which mypy reads so: no typing at run time
 
 if TYPE_CHECKING:
     from pathlib import Path

@@ -14,7 +14,6 @@ from __future__ import annotations
 import marshal
 import os
 import sys
-from typing import TYPE_CHECKING, Any
 
 from cgpy.core.cache import cache_dir as cache_dir
 from cgpy.core.cache import folder as cache_folder
@@ -23,8 +22,10 @@ from cgpy.core.diagnostics import CgError
 from cgpy.core.files import write_atomically
 from cgpy.frontend.lalr import FORMAT
 
+TYPE_CHECKING = False  # typing's name, which mypy reads so: no typing at run time
 if TYPE_CHECKING:
     from pathlib import Path
+    from typing import Any
 
 MAGIC = b"cgpy-lalr\n"
 

@@ -11,13 +11,15 @@ it with.
 
 from __future__ import annotations
 
-from typing import Any
-
 from cgpy.core.source import Span
 from cgpy.frontend import ast
 from cgpy.frontend.lalr import Token, Tree
 from cgpy.frontend.limits import MAX_NESTING
 from cgpy.frontend.preprocess import PreprocessedText
+
+TYPE_CHECKING = False  # typing's name, which mypy reads so: no typing at run time
+if TYPE_CHECKING:
+    from typing import Any
 
 #: the trees an initializer (``initializer`` in the grammar) becomes
 _INITIALIZERS = frozenset(

@@ -22,11 +22,16 @@ Invariants the checker guarantees (backends may rely on them and need not re-che
 from __future__ import annotations
 
 from enum import Enum
-from typing import Protocol
 
 from cgpy.core.dataclass import dataclass, field
 from cgpy.core.source import Span
 from cgpy.ir.types import BOOL, VOID, Type
+
+TYPE_CHECKING = False  # typing's name, which mypy reads so: no typing at run time
+if TYPE_CHECKING:
+    from typing import Protocol
+else:
+    Protocol = object  # a protocol is a plain base class at run time
 
 
 class Stage(Enum):

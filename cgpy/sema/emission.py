@@ -10,13 +10,17 @@ E1101 here; a semantic a geometry program cannot output is C6027, E1102.
 
 from __future__ import annotations
 
-from typing import Any, Protocol
-
 from cgpy.core.source import Span
 from cgpy.frontend import ast
 from cgpy.ir import binding
 from cgpy.ir import nodes as ir
 from cgpy.ir.types import ArrayType, ScalarKind, ScalarType, VectorType
+
+TYPE_CHECKING = False  # typing's name, which mypy reads so: no typing at run time
+if TYPE_CHECKING:
+    from typing import Any, Protocol
+else:
+    Protocol = object  # a protocol is a plain base class at run time
 
 
 class ExpressionChecker(Protocol):
@@ -27,6 +31,7 @@ class ExpressionChecker(Protocol):
     def check(self, node: ast.Expr) -> ir.Expr: ...
 
     def fail(self, code: str, message: str, span: Span | None, *notes: str) -> Exception: ...
+
 
 #: what one emitted vertex may carry (gp4gp's output semantics)
 GEOMETRY_OUTPUTS = frozenset(

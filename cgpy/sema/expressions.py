@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Sequence
-from typing import Protocol, TypeVar
 
 from cgpy.core.diagnostics import DiagnosticBag
 from cgpy.core.source import Span
@@ -46,6 +45,12 @@ from cgpy.sema.scope import Scope
 from cgpy.sema.values import Poison, is_literal, is_lvalue, root_variable
 from cgpy.stdlib.records import Overload
 
+TYPE_CHECKING = False  # typing's name, which mypy reads so: no typing at run time
+if TYPE_CHECKING:
+    from typing import Protocol, TypeVar
+else:
+    Protocol = object  # a protocol is a plain base class at run time
+
 _SWIZZLE_INDEX = {ch: i for letters in ("xyzw", "rgba", "stpq") for i, ch in enumerate(letters)}
 _BINARY = {op.value: op for op in ir.BinaryOp}
 _ARITH = {"+", "-", "*", "/", "%"}
@@ -53,7 +58,8 @@ _COMPARE = {"<", "<=", ">", ">=", "==", "!="}
 _BITWISE = {"&", "|", "^", "<<", ">>"}
 
 #: a call's candidate (a user function or a stdlib overload) and its parameters (type, is out)
-C = TypeVar("C")
+if TYPE_CHECKING:  # a type for the checker alone (no typing at run time)
+    C = TypeVar("C")
 Params = list[tuple[Type, bool]]
 
 

@@ -22,8 +22,6 @@ structs and functions.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any, Protocol
-
 from cgpy.core import dataclass as dc
 from cgpy.core.dataclass import dataclass, field
 from cgpy.core.diagnostics import DiagnosticBag
@@ -35,11 +33,18 @@ from cgpy.ir.types import INT, ArrayType, StructType, Type
 from cgpy.sema.constant import fold
 from cgpy.sema.values import Poison, is_lvalue, root_variable
 
+TYPE_CHECKING = False  # typing's name, which mypy reads so: no typing at run time
+if TYPE_CHECKING:
+    from typing import Any, Protocol
+else:
+    Protocol = object  # a protocol is a plain base class at run time
+
 if TYPE_CHECKING:  # the effect model is not on a plain compile's path
     from cgpy.ir import effect as fx
 
 #: the statement checker (``sema.checker.Checker``): its types, functions, scopes, diagnostics
-Checker = Any
+if TYPE_CHECKING:  # a type for the checker alone (no typing at run time)
+    Checker = Any
 
 
 class ExpressionChecker(Protocol):

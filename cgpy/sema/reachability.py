@@ -19,8 +19,6 @@ code, so the stricter check stays visible.
 
 from __future__ import annotations
 
-from typing import TypeVar
-
 from cgpy.core.diagnostics import Diagnostic, DiagnosticBag
 from cgpy.frontend import ast
 from cgpy.ir import nodes as ir
@@ -30,6 +28,10 @@ from cgpy.sema.checker import Checker
 from cgpy.sema.expressions import ExpressionChecker
 from cgpy.sema.interfaces import InterfaceType
 from cgpy.sema.values import Poison
+
+TYPE_CHECKING = False  # typing's name, which mypy reads so: no typing at run time
+if TYPE_CHECKING:
+    from typing import TypeVar
 
 
 class Unknown(Poison):
@@ -200,9 +202,10 @@ def _lenient_errors(checker: Checker, fn: ir.Function) -> list[Diagnostic]:
         _restore(checker.discards, fn, discards)
 
 
-_T = TypeVar("_T")
-_K = TypeVar("_K")
-_V = TypeVar("_V")
+if TYPE_CHECKING:  # types for the checker alone (no typing at run time)
+    _T = TypeVar("_T")
+    _K = TypeVar("_K")
+    _V = TypeVar("_V")
 
 
 def _copied(items: list[_T] | None) -> list[_T] | None:

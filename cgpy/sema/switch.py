@@ -25,8 +25,6 @@ they were declared, which keeps the one scope.
 
 from __future__ import annotations
 
-from typing import Any
-
 from cgpy.core.dataclass import dataclass, field
 from cgpy.core.source import Span
 from cgpy.frontend import ast
@@ -35,8 +33,13 @@ from cgpy.ir.types import BOOL, INT, ScalarType, VectorType
 from cgpy.sema.constant import float_to_int, fold
 from cgpy.sema.scope import Scope
 
+TYPE_CHECKING = False  # typing's name, which mypy reads so: no typing at run time
+if TYPE_CHECKING:
+    from typing import Any
+
 #: the checker (``cgpy.sema.checker.Checker``), which imports this module: not imported here
-Checker = Any
+if TYPE_CHECKING:  # a type for the checker alone (no typing at run time)
+    Checker = Any
 
 
 @dataclass

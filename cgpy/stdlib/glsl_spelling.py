@@ -27,7 +27,6 @@ from __future__ import annotations
 
 import re
 from collections.abc import Callable
-from typing import Any
 
 from cgpy.core.dataclass import dataclass
 from cgpy.ir.types import (
@@ -41,6 +40,10 @@ from cgpy.ir.types import (
     VoidType,
 )
 from cgpy.stdlib.records import Overload
+
+TYPE_CHECKING = False  # typing's name, which mypy reads so: no typing at run time
+if TYPE_CHECKING:
+    from typing import Any
 
 SAMPLER_TYPES: dict[tuple[SamplerKind, bool], str] = {
     (SamplerKind.S1D, False): "sampler1D",

@@ -29,11 +29,17 @@ from __future__ import annotations
 import functools
 import math
 from collections.abc import Callable
-from typing import Any
 
 from cgpy.core.lazy import numpy as np
 
-Array = Any  # numpy.ndarray; numpy is imported on first use so `cgpy compile` needs none
+TYPE_CHECKING = False  # typing's name, which mypy reads so: no typing at run time
+if TYPE_CHECKING:
+    from typing import Any
+
+if TYPE_CHECKING:
+    Array = Any  # numpy.ndarray; numpy is imported on first use so `cgpy compile` needs none
+else:
+    Array = object  # (no typing at run time)
 
 NAN_BITS = 0x7FC00000
 

@@ -10,14 +10,20 @@ implementation, tolerance, ``discards``) and never looks a function up by name a
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import Any
 
 from cgpy.core.dataclass import dataclass, field
 from cgpy.ir.nodes import IntrinsicCall, Stage
 from cgpy.ir.types import Type
 
+TYPE_CHECKING = False  # typing's name, which mypy reads so: no typing at run time
+if TYPE_CHECKING:
+    from typing import Any
+
 GlslSpelling = str | Callable[[list[str], "Overload"], str]
-ErrorScale = Callable[..., Any]  # (args, ref) -> the magnitude errors are relative to
+if TYPE_CHECKING:
+    ErrorScale = Callable[..., Any]  # (args, ref) -> the magnitude errors are relative to
+else:
+    ErrorScale = Callable[..., object]  # the same at run time, without typing's Any
 
 #: every stage (the name is from when there were two); geometry and tessellation programs
 #: take what vertex programs take

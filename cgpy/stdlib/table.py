@@ -122,7 +122,6 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from functools import cache
-from typing import Any
 
 from cgpy.core.dataclass import replace
 from cgpy.core.lazy import numpy as np
@@ -141,6 +140,10 @@ from cgpy.stdlib.records import (
     Intrinsic,
     Overload,
 )
+
+TYPE_CHECKING = False  # typing's name, which mypy reads so: no typing at run time
+if TYPE_CHECKING:
+    from typing import Any
 
 __all__ = [
     "INTRINSICS",

@@ -7,7 +7,6 @@ below it call back into (``intrinsics``), so that none of them imports the write
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import Protocol
 
 from cgpy.backends.glsl.helpers import GlslBackendError, Helpers
 from cgpy.backends.glsl.names import Namer
@@ -19,6 +18,12 @@ from cgpy.core.source import Span
 from cgpy.ir import nodes as N
 from cgpy.ir.nodes import Access, Function, Stage, Variable
 from cgpy.ir.types import StructType, Type
+
+TYPE_CHECKING = False  # typing's name, which mypy reads so: no typing at run time
+if TYPE_CHECKING:
+    from typing import Protocol
+else:
+    Protocol = object  # a protocol is a plain base class at run time
 
 #: code of the error raised where a valid Cg program uses something the target cannot express
 UNSUPPORTED = "E2901"

@@ -13,10 +13,14 @@ leaf through the expression; the IR is not changed.
 
 from __future__ import annotations
 
-from typing import Protocol
-
 from cgpy.core.dataclass import dataclass
 from cgpy.ir.nodes import InterfaceVar, Program
+
+TYPE_CHECKING = False  # typing's name, which mypy reads so: no typing at run time
+if TYPE_CHECKING:
+    from typing import Protocol
+else:
+    Protocol = object  # a protocol is a plain base class at run time
 
 
 @dataclass(frozen=True)

@@ -9,12 +9,16 @@ the backend's; hosts (the GPU runner, the cgc oracle, ``cgpy inspect``) read nam
 
 from __future__ import annotations
 
+from collections import namedtuple
 from collections.abc import Iterator
-from typing import NamedTuple
 
 from cgpy.backends.glsl.hostnames import HostValue
 from cgpy.core.dataclass import dataclass, field
 from cgpy.ir.nodes import InterfaceVar
+
+TYPE_CHECKING = False  # typing's name, which mypy reads so: no typing at run time
+if TYPE_CHECKING:
+    from typing import NamedTuple
 
 
 @dataclass(frozen=True)
@@ -66,8 +70,16 @@ class Reflection:
         return {v.cg_name: s for v, s in self.slots.items()}
 
 
-class GlslOutput(NamedTuple):
-    """``emit``'s result: the GLSL text and its reflection (unpacks as ``text, reflection``)."""
+if TYPE_CHECKING:
 
-    text: str
-    reflection: Reflection
+    class GlslOutput(NamedTuple):
+        """``emit``'s result: the GLSL text and its reflection (unpacks as ``text, reflection``)."""
+
+        text: str
+        reflection: Reflection
+
+else:  # the same named tuple without typing (whose NamedTuple compiles each annotation)
+    GlslOutput = namedtuple("GlslOutput", ["text", "reflection"])
+    GlslOutput.__doc__ = (
+        "``emit``'s result: the GLSL text and its reflection (unpacks as ``text, reflection``)."
+    )

@@ -13,7 +13,6 @@ import math
 import struct
 from collections.abc import Callable
 from functools import lru_cache
-from typing import TypeGuard
 
 from cgpy.backends.glsl.names import Namer
 from cgpy.ir.types import (
@@ -31,6 +30,10 @@ from cgpy.ir.types import (
     holds_sampler,
 )
 from cgpy.stdlib.glsl_spelling import glsl_sampler_type
+
+TYPE_CHECKING = False  # typing's name, which mypy reads so: no typing at run time
+if TYPE_CHECKING:
+    from typing import TypeGuard
 
 
 def sampler_name(kind: SamplerKind, shadow: bool = False) -> str:

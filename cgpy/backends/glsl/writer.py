@@ -12,7 +12,6 @@ varying arguments, calls it and stores its outputs.
 from __future__ import annotations
 
 from collections.abc import Callable, Iterator
-from typing import Any, cast
 
 from cgpy.backends.glsl import intrinsics as I
 from cgpy.backends.glsl.analysis import bare, forget_texts, normalize_target
@@ -29,6 +28,16 @@ from cgpy.ir import nodes as N
 from cgpy.ir.nodes import Access
 from cgpy.ir.types import VOID, ArrayType, SamplerType, ScalarKind, ScalarType, StructType, Type
 from cgpy.ir.walk import walk
+
+TYPE_CHECKING = False  # typing's name, which mypy reads so: no typing at run time
+if TYPE_CHECKING:
+    from typing import Any, cast
+else:
+
+    def cast(_type: object, value: object) -> object:
+        """``typing.cast`` (the value itself), without importing typing."""
+        return value
+
 
 INDENT = "    "
 #: statement depth past which lines are not indented further (keeps the output linear in size)
