@@ -642,3 +642,39 @@ def test_the_collector_is_paused_for_one_files_compile(
     assert f"gc enabled: {enabled}" in proc.stderr
     written = tmp_path / "out" / "task4_fragment.frag" if batch else tmp_path / "x"
     assert "void main()" in written.read_text()
+
+
+# ----------------------------------------------------------------------------- no typing
+
+#: ``cgpy compile`` with ``typing`` made unimportable once the ``cgpy`` package is imported
+#: (its ``__init__`` still imports it: another helper's file this round), so that any module of
+#: the compile path importing it at run time fails the compile (argv[1] "block"; "free": as
+#: ever); prints the exit code and whether typing came back
+_COMPILE_WITHOUT_TYPING = """
+import sys
+import cgpy
+if sys.argv.pop(1) == "block":
+    for name in [n for n in sys.modules if n == "typing" or n.startswith("typing.")]:
+        del sys.modules[name]
+    sys.modules["typing"] = None  # a later `import typing` raises ImportError
+from cgpy.cli.main import main
+code = main(["compile", sys.argv[1], "-o", sys.argv[2], *sys.argv[3:]])
+print(code, "typing" in sys.modules and sys.modules["typing"] is not None)
+"""
+
+
+@pytest.mark.parametrize("target", ["glsl", "glsl-compat", "glsl-vulkan"])
+def test_a_compile_imports_no_typing(tmp_path: Path, target: str) -> None:
+    env = fresh_env(tmp_path / "cache")
+    outputs = []
+    for how in ("free", "block"):  # the first run builds the caches (Lark imports typing)
+        out = tmp_path / f"{how}.glsl"
+        proc = subprocess.run(
+            [sys.executable, "-c", _COMPILE_WITHOUT_TYPING, how, str(PROGRAM), str(out),
+             "--target", target],
+            capture_output=True, text=True, env=env, cwd=ROOT, timeout=300,
+        )  # fmt: skip
+        assert proc.returncode == 0, proc.stderr
+        outputs.append(out.read_text())
+    assert proc.stdout.split() == ["0", "False"], proc.stderr
+    assert "void main()" in outputs[1] and outputs[1] == outputs[0]
