@@ -38,20 +38,49 @@ class TooMany(Exception):
 
 
 class Macro:
-    """One ``#define``: ``params`` is None for an object-like macro."""
+    """One ``#define``: ``params`` is None for an object-like macro.
 
-    __slots__ = ("name", "params", "body", "plan", "paste", "special")
+    A definition read by ``lazy`` keeps its replacement as text (``source``) until its first
+    use (``ready``): most of a libretro program's definitions (the compat headers' dozens) are
+    never used.  Only a replacement that cannot be an error is kept so.
+    """
+
+    __slots__ = ("name", "params", "body", "plan", "paste", "special", "source")
 
     def __init__(self, name: str, params: list[str] | None, body: list[Token], special: str = ""):
         self.name = name
         self.params = params
         self.special = special  # "__LINE__" / "__FILE__": made by the preprocessor
+        #: the replacement's text, where it is not yet read: (text, start, base of ``at``)
+        self.source: tuple[str, int, int] | None = None
+        self._read(body)
+
+    @classmethod
+    def lazy(cls, name: str, params: list[str] | None, text: str, start: int, base: int) -> Macro:
+        """The macro whose replacement is ``text[start:]`` (its tokens' ``at`` from ``base``),
+        read at its first use; the caller has made sure that reading it is no error (a
+        function-like macro's replacement without ``#``)."""
+        m = cls.__new__(cls)
+        m.name = name
+        m.params = params
+        m.special = ""
+        m.source = (text, start, base)
+        return m
+
+    def ready(self) -> None:
+        """Read a lazy replacement (``lazy``)."""
+        if self.source is not None:
+            text, start, base = self.source
+            self.source = None
+            self._read(_body(tokens(text, base, start)))
+
+    def _read(self, body: list[Token]) -> None:
         self.paste = any(t[0] == PASTE for t in body)
         self.body = body
         #: (step, parameter index, literal token) for a function-like macro's replacement
         self.plan: list[tuple[int, int, Token | None]] = []
-        if params is not None:
-            self._prepare(params, body)
+        if self.params is not None:
+            self._prepare(self.params, body)
 
     def _prepare(self, params: list[str], body: list[Token]) -> None:
         index = {p: i for i, p in enumerate(params)}
@@ -293,6 +322,8 @@ class Expander:
         self, m: Macro, args: list[list[Token]] | None, hide: frozenset[str]
     ) -> list[Token]:
         """The replacement of one use, its tokens' hide sets grown by ``hide`` and the name."""
+        if m.source is not None:
+            m.ready()
         if args is None:
             result = m.body
         else:

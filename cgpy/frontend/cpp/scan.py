@@ -43,6 +43,22 @@ from cgpy.frontend.reading import SourceTooLarge, read_source, unix_newlines
 _NAME = re.compile(r"[A-Za-z_]\w*")
 #: a directive's name, where it is a name (what a skipped group reads of its directives)
 _DIRECTIVE_NAME = re.compile(r"[ \t\f\v]*([A-Za-z_]\w*)")
+#: the directives ``_quick`` reads in their common forms
+_QUICK = frozenset(("define", "undef", "ifdef", "ifndef", "if", "elif", "else", "endif"))
+_BLANK = r"[ \t\f\v]"
+_ID = r"[A-Za-z_]\w*"
+#: a name after a directive's name (``#ifdef``, ``#ifndef``, ``#undef``)
+_NAME_AFTER = re.compile(rf"{_BLANK}*({_ID})")
+#: a ``#define``'s name and its parameter list (the text inside the parentheses), where the
+#: list is well formed
+_DEFINE = re.compile(
+    rf"{_BLANK}*({_ID})(?:\(((?:{_BLANK}*{_ID}{_BLANK}*(?:,{_BLANK}*{_ID}{_BLANK}*)*)|{_BLANK}*)\))?"
+)
+#: an ``#if`` or ``#elif`` of one ``defined`` (``!`` before it or not) and nothing more
+_IF_DEFINED = re.compile(
+    rf"{_BLANK}*(!?){_BLANK}*defined(?!\w){_BLANK}*"
+    rf"(?:\({_BLANK}*({_ID}){_BLANK}*\)|({_ID})){_BLANK}*\Z"
+)
 #: one output token, for the program's token limit
 _OUT_TOKEN = re.compile(r"[A-Za-z_]\w*|[0-9][\w.]*|\"(?:[^\"\\\n]|\\.)*\"|\S")
 
@@ -241,17 +257,22 @@ class Preprocessor:
         path: str,
     ) -> bool:
         """Handle one directive; whether the text after it is kept."""
+        named = _DIRECTIVE_NAME.match(body)
+        name = named.group(1) if named is not None else ""
         if not enabled:
             # in a skipped group only the conditional directives count, and of them only
             # their name: the line is not read as tokens (a third of a libretro compile's
             # directives are skipped, most in the include-guarded second reads of a header)
-            named = _DIRECTIVE_NAME.match(body)
-            name = named.group(1) if named is not None else ""
             if name in ("if", "ifdef", "ifndef"):
                 conds.append([False, True, name, line])
                 return False
             if name not in ("elif", "else", "endif"):
                 return False
+        if name in _QUICK:
+            # the common forms, read without tokens (as the general reading below would)
+            kept = self._quick(name, body, named.end(), line, conds)  # type: ignore[union-attr]
+            if kept is not None:
+                return kept
         toks = tokens(body, self._base(len(body)))
         i = 0
         while i < len(toks) and toks[i][0] == WS:
@@ -338,6 +359,68 @@ class Preprocessor:
         else:
             diags.error("E0004", f"unknown preprocessor directive '#{name}'", where)
         return True
+
+    def _quick(self, name: str, body: str, at: int, line: int, conds: list[list]) -> bool | None:
+        """An enabled directive of a common form, without its tokens: whether the text after
+        it is kept; None where it is not of such a form (nor an error: those take the general
+        reading)."""
+        if name == "define":
+            m = _DEFINE.match(body, at)
+            if m is None:
+                return None
+            macro, params, end = m.group(1), m.group(2), m.end()
+            if params is None:
+                if body.startswith("(", end):
+                    return None  # a parameter list the pattern does not read: perhaps an error
+                names = None
+            else:
+                names = [p.strip(" \t\f\v") for p in params.split(",")] if params.strip(
+                    " \t\f\v") else []
+                if len(set(names)) != len(names) or "#" in body[end:]:
+                    return None  # an error, or ``#`` to check: read now
+            if macro == "defined":
+                return None
+            self.macros[macro] = Macro.lazy(macro, names, body, end, self._base(len(body)))
+            return True
+        if name == "endif" or name == "else":
+            if not conds:
+                return None  # the warning
+            if name == "endif":
+                return conds.pop()[0]
+            top = conds[-1]
+            value = top[0] and not top[1]
+            top[1] = True
+            return value
+        if name == "ifdef" or name == "ifndef":
+            m = _NAME_AFTER.match(body, at)
+            if m is None:
+                return None
+            value = (m.group(1) in self.macros) == (name == "ifdef")
+            conds.append([True, value, name, line])
+            return value
+        if name == "undef":
+            m = _NAME_AFTER.match(body, at)
+            if m is None:
+                return None
+            self.macros.pop(m.group(1), None)
+            return True
+        # ``#if`` and ``#elif`` of one ``defined`` (their most common forms)
+        top = None
+        if name == "elif":
+            if not conds:
+                return None  # the warning
+            top = conds[-1]
+            if not top[0] or top[1]:
+                return False
+        m = _IF_DEFINED.match(body, at)
+        if m is None:
+            return None
+        value = ((m.group(2) or m.group(3)) in self.macros) != bool(m.group(1))
+        if top is None:
+            conds.append([True, value, name, line])
+        else:
+            top[1] = value
+        return value
 
     def _condition(self, f: File, args: list[Token], line: int, where: Span) -> bool:
         diags = self.diags
