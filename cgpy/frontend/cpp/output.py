@@ -6,7 +6,7 @@ from __future__ import annotations
 import bisect
 
 from cgpy.frontend.cpp.files import File
-from cgpy.frontend.cpp.lex import NL, WS, Token, clash
+from cgpy.frontend.cpp.lex import NL, OP_CHARS, WORD_CHARS, WS, Token, clash
 
 
 class Output:
@@ -80,6 +80,43 @@ class Output:
         out.pos = pos + len(piece)
         out.last = piece[-1]
         out.after_expansion = False
+
+    def tokens(self, toks: list[Token], site: tuple[str, int, int]) -> None:
+        """``token`` of each of ``toks`` in turn (an expansion's, all mapped to ``site``), in
+        one loop."""
+        parts, offsets, origins = self.parts, self.offsets, self.origins
+        pos, last, space = self.pos, self.last, self.space
+        after, at_end, count = self.after_expansion, self.at_end, self.count
+        words, ops = WORD_CHARS, OP_CHARS
+        for kind, value, at, _ in toks:
+            if kind == WS or kind == NL:
+                space = True
+                continue
+            if not value:
+                continue
+            if space:
+                space = False
+                if last not in " \n":
+                    parts.append(" ")
+                    pos += 1
+                    last = " "
+            else:
+                first = value[0]
+                if ((last in words and first in words) or (last in ops and first in ops)) and not (
+                    after and at >= 0 and at == at_end
+                ):
+                    parts.append(" ")
+                    pos += 1
+            offsets.append(pos)
+            origins.append(site)
+            parts.append(value)
+            pos += len(value)
+            last = value[-1]
+            after = True
+            at_end = at + len(value) if at >= 0 else -2
+            count += 1
+        self.pos, self.last, self.space = pos, last, space
+        self.after_expansion, self.at_end, self.count = after, at_end, count
 
     def token(self, tok: Token, site: tuple[str, int, int]) -> None:
         """Write a token of an expansion, mapped to ``site`` (the macro's use); a blank as one

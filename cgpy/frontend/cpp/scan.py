@@ -210,15 +210,14 @@ class Preprocessor:
         expander.line, expander.file = self._logical(f, site[1])
         expander.produced = 0
         expander.errors = []
-
-        def emit(tok: Token) -> None:
-            out.token(tok, site)
-
+        written: list[Token] = []
         try:
-            expander.run([(ID, name, f.base + s, NO_HIDE)], src, emit)
+            expander.run([(ID, name, f.base + s, NO_HIDE)], src, written.append)
         except TooMany as e_:
             self._too_many(e_, Span(f.shown, site[1], 1))
             raise Stop from None
+        finally:
+            out.tokens(written, site)
         out.space = False
         for message in expander.errors:
             self.diags.error("E0001", message, Span(f.shown, site[1], 1))
