@@ -14,7 +14,6 @@ names is read once.
 from __future__ import annotations
 
 import bisect
-import functools
 import os
 import re
 
@@ -179,9 +178,7 @@ class Preprocessor:
         if not used:
             self.out.verbatim(f, a, b, opaque)
             return
-        uses = _uses_pattern(frozenset(used))
-        for m in uses.finditer(text, a, b):
-            s = m.start()
+        for s, e, name in _uses(text, a, b, used):
             if s < cur:
                 continue
             if s > 0 and (text[s - 1].isalnum() or text[s - 1] == "_"):
@@ -196,7 +193,7 @@ class Preprocessor:
             if k < nop and opaque[k][0] <= s:
                 continue  # in a comment or a literal
             self.out.verbatim(f, cur, s, opaque)
-            cur = self._invoke(f, m.group(), s, m.end(), b, opaque)
+            cur = self._invoke(f, name, s, e, b, opaque)
         self.out.verbatim(f, cur, b, opaque)
 
     def _invoke(
@@ -549,8 +546,8 @@ class Preprocessor:
             full = os.path.abspath(os.path.join(folder, filename))
             if full in self.once:
                 return
-            if "\0" in full or os.path.isdir(full):
-                continue
+            if "\0" in full:
+                continue  # (a folder is skipped by ``read_source``'s IsADirectoryError)
             try:
                 text = read_source(full)
             except SourceTooLarge:
@@ -612,11 +609,27 @@ class Preprocessor:
                 return
 
 
-@functools.lru_cache(maxsize=256)
-def _uses_pattern(names: frozenset[str]) -> re.Pattern[str]:
-    """Where any of ``names`` occurs as a whole name (or after digits: ``_text`` checks)."""
-    alternatives = "|".join(sorted(names, key=len, reverse=True))
-    return re.compile(rf"(?<![A-Za-z_])(?:{alternatives})(?!\w)")
+def _uses(text: str, a: int, b: int, names: set[str]) -> list[tuple[int, int, str]]:
+    """Where any of ``names`` occurs in ``text[a:b]`` not followed by a word character, in
+    order: (start, end, name).  ``_text`` then drops those inside a name (after digits a name
+    starts); an occurrence of one name inside another's is always dropped so (the other starts
+    with a letter).  Found with ``str.find``, not a pattern of the names: a pattern takes
+    0.1-0.3 ms to compile, and most programs' text uses a set of names of its own."""
+    found: list[tuple[int, int, str]] = []
+    find = text.find
+    for name in names:
+        k = len(name)
+        s = find(name, a, b)
+        while s >= 0:
+            e = s + k
+            if e < b and (text[e].isalnum() or text[e] == "_"):
+                s = find(name, s + 1, b)
+                continue
+            found.append((s, e, name))
+            s = find(name, e, b)
+    if len(names) > 1:
+        found.sort()
+    return found
 
 
 def _text_of(args: list[Token]) -> str:
