@@ -19,7 +19,7 @@ _DIRPART = re.compile(
     r"|'(?:[^'\\\n]|\\[\s\S])*'|\\\n|[/\"'\\]"
 )
 #: what makes a directive's line more than its text: a comment, a literal, a splice
-_SPECIAL = re.compile(r"[/\"'\\]")
+SPECIAL = re.compile(r"[/\"'\\]")
 #: blanks (comments and splices included) before a function-like macro's ``(``
 _BLANKS = re.compile(r"(?:[ \t\f\v\n]+|/\*[\s\S]*?(?:\*/|\Z)|//[^\n]*|\\\n)*")
 
@@ -104,7 +104,7 @@ def directive_line(text: str, p: int) -> tuple[int, str, int]:
     e = text.find("\n", p)
     if e < 0:
         e = n
-    if _SPECIAL.search(text, p, e) is None:  # (most lines) no comment, literal or splice
+    if SPECIAL.search(text, p, e) is None:  # (most lines) no comment, literal or splice
         return min(e + 1, n), text[p:e], -1
     open_at = -1
     parts: list[str] = []

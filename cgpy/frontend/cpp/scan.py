@@ -20,7 +20,15 @@ import re
 from cgpy.core.diagnostics import DiagnosticBag
 from cgpy.core.source import SourceFile, SourceRegistry, Span
 from cgpy.frontend.cpp.expr import ExprError, evaluate
-from cgpy.frontend.cpp.files import STRING, STRUCT, File, TextSource, directive_line, found_name
+from cgpy.frontend.cpp.files import (
+    SPECIAL,
+    STRING,
+    STRUCT,
+    File,
+    TextSource,
+    directive_line,
+    found_name,
+)
 from cgpy.frontend.cpp.lex import (
     ID,
     NL,
@@ -42,6 +50,8 @@ from cgpy.frontend.reading import SourceTooLarge, read_source, unix_newlines
 _NAME = re.compile(r"[A-Za-z_]\w*")
 #: a directive's name, where it is a name (what a skipped group reads of its directives)
 _DIRECTIVE_NAME = re.compile(r"[ \t\f\v]*([A-Za-z_]\w*)")
+#: the directives a skipped group reads
+_CONDITIONALS = frozenset(("if", "ifdef", "ifndef", "elif", "else", "endif"))
 #: the directives ``_quick`` reads in their common forms
 _QUICK = frozenset(("define", "undef", "ifdef", "ifndef", "if", "elif", "else", "endif"))
 _BLANK = r"[ \t\f\v]"
@@ -130,8 +140,22 @@ class Preprocessor:
             g = m.group()
             c = g[-1]
             if c == "#":
-                if enabled and chunk < s:
-                    self._text(f, chunk, s, opaque)
+                if enabled:
+                    if chunk < s:
+                        self._text(f, chunk, s, opaque)
+                else:
+                    # in a skipped group, a line that is plainly not a conditional directive
+                    # is passed over without reading it (a third of libretro's directives)
+                    p = m.end()
+                    e = text.find("\n", p)
+                    if e < 0:
+                        e = n
+                    if SPECIAL.search(text, p, e) is None:
+                        named = _DIRECTIVE_NAME.match(text, p, e)
+                        if named is None or named.group(1) not in _CONDITIONALS:
+                            opaque = []
+                            pos = chunk = min(e + 1, n)
+                            continue
                 opaque = []
                 end, body, open_at = directive_line(text, m.end())
                 if open_at >= 0:
