@@ -4,7 +4,8 @@ side by side in one run, in CPU time (the machine may be loaded: read the ratios
 Run: python benchmarks/preprocess.py --against DIR [--libretro N] [--repeats N]
 Two worker processes, one per tree, are handed the same programs in turn (the order of the two
 alternating from program to program), and each reports the best of ``--repeats`` CPU times
-(``time.process_time``) of
+(``time.process_time``), and the first of them (the program's first compile in the process: no
+cache of its own warm, those of the programs before it may be), of
   * preprocessing alone (``cgpy.frontend.preprocess.preprocess``, as ``cgpy.compile`` calls it);
   * parsing alone (``cgpy.frontend.parser.parse`` of that preprocessed text: the type-name scan,
     the lexer, the LALR parse and the syntax tree);
@@ -40,21 +41,28 @@ from cgpy.frontend.parser import parse
 from cgpy.frontend.preprocess import preprocess
 from cgpy.frontend.reading import read_source
 
+FIRSTS = []
+
 def best(f, repeats):
     out = float("inf")
-    for _ in range(repeats):
+    for k in range(repeats):
         t0 = time.process_time()
         try:
             f()
         except CgError:
+            FIRSTS.append(None)
             return None
-        out = min(out, time.process_time() - t0)
+        t = time.process_time() - t0
+        if k == 0:
+            FIRSTS.append(t)
+        out = min(out, t)
     return out
 
 for line in sys.stdin:
     job = json.loads(line)
     path, defines, repeats = job["path"], job["defines"] or None, job["repeats"]
     text = read_source(path)
+    FIRSTS.clear()
     pre = best(lambda: preprocess(text, path, DiagnosticBag(), SourceRegistry(), defines), repeats)
     parsed = None
     if job["entry"]:
@@ -66,7 +74,8 @@ for line in sys.stdin:
     if job["entry"]:
         whole = best(lambda: cgpy.compile(path, entry=job["entry"], stage=job["stage"],
                                           defines=defines).glsl, repeats)
-    print(json.dumps([pre, whole, parsed]), flush=True)
+    firsts = FIRSTS[:1] + ([FIRSTS[-1]] if whole is not None else [None])
+    print(json.dumps([pre, whole, parsed] + firsts), flush=True)
 """
 
 
@@ -115,7 +124,8 @@ def main() -> int:
             order = list(workers) if k % 2 == 0 else list(reversed(workers))
             for name in order:
                 got[name].append(workers[name].ask(job))
-        for part, index in (("preprocess", 0), ("parse", 2), ("whole compile", 1)):
+        for part, index in (("preprocess", 0), ("  its first", 3), ("parse", 2),
+                            ("whole compile", 1), ("  its first", 4)):  # fmt: skip
             pairs = [
                 (a[index], b[index])
                 for a, b in zip(got["this"], got["other"], strict=True)

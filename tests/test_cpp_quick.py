@@ -1,0 +1,183 @@
+"""The preprocessor's short cuts (``cgpy/frontend/cpp``) against its general reading: the common
+directives read without tokens (``scan.Preprocessor._quick``), a ``#define``'s replacement kept
+as text until its first use (``macros.Macro.lazy``), the uses of macros found with ``str.find``
+(``scan._uses``) and the lines of a skipped group passed over unread.  Each program is
+preprocessed twice, once with the short cuts switched off (every directive tokenised, every
+definition read at once, the uses found by a pattern of the names as before), and the two must
+agree in everything: the text, the origin map, the ``#pragma parameter`` list and the
+diagnostics as the user reads them (file:line:col, caret)."""
+
+from __future__ import annotations
+
+import random
+import re
+from collections.abc import Iterator
+from contextlib import contextmanager
+from pathlib import Path
+
+import pytest
+
+import cgpy.frontend.cpp.scan as scan
+from cgpy.core.diagnostics import DiagnosticBag
+from cgpy.core.source import SourceRegistry
+from cgpy.frontend.preprocess import preprocess
+
+
+def _uses_by_pattern(text: str, a: int, b: int, names: set[str]) -> list[tuple[int, int, str]]:
+    """The uses as the preprocessor found them before ``_uses``: one pattern of the names."""
+    alternatives = "|".join(sorted(names, key=len, reverse=True))
+    pattern = re.compile(rf"(?<![A-Za-z_])(?:{alternatives})(?!\w)")
+    return [(m.start(), m.end(), m.group()) for m in pattern.finditer(text, a, b)]
+
+
+@contextmanager
+def general_reading() -> Iterator[None]:
+    """The short cuts off: ``_quick`` declines every directive (so no definition is lazy),
+    every skipped line looks special (so it is read), uses are found by a pattern."""
+    saved = scan.Preprocessor._quick, scan._uses, scan.SPECIAL
+    scan.Preprocessor._quick = lambda *args: None  # type: ignore[method-assign]
+    scan._uses = _uses_by_pattern
+    scan.SPECIAL = re.compile("")  # type: ignore[misc]
+    try:
+        yield
+    finally:
+        scan.Preprocessor._quick, scan._uses, scan.SPECIAL = saved  # type: ignore[misc]
+
+
+def _seen(text: str, name: str, include_dirs: list[str] | None) -> tuple[object, ...]:
+    diags = DiagnosticBag()
+    sources = SourceRegistry()
+    out = preprocess(text, name, diags, sources, {"PARAMETER_UNIFORM": "1"}, include_dirs)
+    return (out.text, out._offsets, out._origins, repr(out.parameters), diags.render(sources))
+
+
+def agree(text: str, name: str = "t.cg", include_dirs: list[str] | None = None) -> tuple:
+    quick = _seen(text, name, include_dirs)
+    with general_reading():
+        general = _seen(text, name, include_dirs)
+    assert quick == general, text
+    return quick
+
+
+def test_the_switch_reaches_the_general_reading() -> None:
+    """The comparison means something only if switching changes the path taken."""
+    calls: list[str] = []
+    saved = scan.tokens
+    scan.tokens = lambda text, *a: calls.append(text) or saved(text, *a)  # type: ignore[misc]
+    try:
+        src = "#define A 1\n#if 0\n#define B 2\n#endif\nA\n"
+        _seen(src, "t.cg", None)
+        quick = len(calls)
+        with general_reading():
+            _seen(src, "t.cg", None)
+    finally:
+        scan.tokens = saved  # type: ignore[misc]
+    assert quick == 2  # the -D define, ``#if 0`` (no quick form)
+    assert len(calls) - quick == 4  # and ``#define A 1``, ``#endif``
+
+
+CASES = [
+    # definitions the quick reading takes, and those it leaves to the general one
+    "#define A 1\n#define F(a, b) a + b\n#define G() 2\n#define H( ) 3\nA F(1, 2) G() H()\n",
+    "#define F( a ,b ) a*b\nF(2,3)\n#define E\nE E\n",
+    "#define F(a, a) a\nF(1, 2)\n",  # a parameter named twice
+    "#define F(a b) a\n#define G(a,) a\n#define H(1) 1\n#define K( x\nF G H K\n",
+    "#define defined 1\n#define\n#define 1x\n#define \"s\" 2\n",
+    "#define F(x) #y\n#define G(x) #x\n#define H(x, y) x ## y\nG(a b) H(c, d) F(1)\n",
+    "#define O # x ## y #\nO\n#define P a ## ## b\nP\n",
+    "#define A(x) x\n#define B (1)\nA (2) B A\n(3)\n",
+    "#define A 1\n#define A 2\nA\n#undef A\nA\n#define A(x) [x]\nA(3) A\n",
+    "#define X /* a comment */ 1 // and another\nX\n#define Y 2 \\\n + 3\nY\n",
+    "#define S \"a /* b\" 'c'\nS\n#define T(s) #s\nT(\"q\\\"\")\n",
+    "#  define   SPACED\t\t1\nSPACED\n#\tdefine TAB 2\nTAB\n",
+    "#define CAT(a, b) a ## b\n#define XY 7\nCAT(X, Y) CAT(, Y) CAT(X, )\n",
+    "#define f(x) x+f\nf(f)(1)\n#define M(x) x\n#define N M(\nN 1)\n",
+    "#define R R + 1\nR\n#define L __LINE__\nL\n#define __LINE__ 5\n__LINE__\n",
+    # conditionals
+    "#ifdef A\na\n#else\nb\n#endif\n#define A\n#ifdef A\nc\n#endif\n#ifndef A\nd\n#endif\n",
+    "#if defined(A)\n1\n#elif defined B\n2\n#elif !defined(C)\n3\n#else\n4\n#endif\n",
+    "#define B\n#if defined(A)\n1\n#elif defined B\n2\n#elif !defined(C)\n3\n#endif\n",
+    "#if !defined A\nx\n#endif\n#if ! defined ( A )\ny\n#endif\n#if defined A && 1\nz\n#endif\n",
+    "#if defined(A) || defined(B)\n1\n#endif\n#if definedA\n2\n#endif\n#if defined\n3\n#endif\n",
+    "#if defined(defined)\n1\n#endif\n#if defined()\n2\n#endif\n",
+    "#ifdef\nx\n#endif\n#ifndef 1\ny\n#endif\n#ifdef A B\nz\n#endif\n",
+    "#else\n#endif\n#elif 1\n#endif junk\n#else junk\n",
+    "#if 1\na\n#else junk\nb\n#endif junk\n",
+    "#if 0\n#if defined(A)\n#elif 1\n#else\n#endif\n#define X 1\n#error no\n#elif 1\nX\n#endif\n",
+    "#if 0\n# /* c */ endif\nhidden\n#endif\nshown\n",
+    "#if 0\n#\\\nendif\nhidden\n#endif\nshown\n",
+    "#if 0\n#define A /* a comment\nacross lines */ 2\n#endif\nafter\n",
+    "#if 0\n#error \"unterminated\n#endif\nafter\n",
+    "#if 0\n#endifx\n#else\nelse\n#endif\n",
+    "#if 0\n#include \"nowhere.h\"\n#pragma parameter P \"p\" 0.0 0.0 1.0 0.1\n#endif\n",
+    "#undef\n#undef 1\n#undef A B\n#define A 1\n#undef  A\nA\n",
+    "#if 1\n#ifdef A\n#endif\n",  # unmatched: W0006
+    # the uses of macros in the text
+    "#define f 2\n1.0f 1f 0x1f x1f f1 f_ _f f\n",
+    "#define B 1\n#define AB 2\nAB B A B BB xB 1B _B\n",
+    "#define Y 1\n#define X1Y 2\nX1Y 1Y Y\n",
+    "#define A 1\nA\u00e9 \u00e9A A A\u00b2 \u00b2A\n",
+    "#define a 1\naaa a aa a a\n",
+    "#define A 1\n// A\n/* A */ \"A\" 'A' A\n",
+    "#define F(x) x\nF(1\n#define G 2\nG)\n",
+    "#define F(x) x\nF\n",
+    "#define F(x) x\nF(1, 2) F(\n",
+    "#define A 1\n#pragma parameter A \"A\" 0.5 0.0 1.0 0.1\nA\n",
+    "#define A B\n#define B A\nA B\n",
+]
+
+
+@pytest.mark.parametrize("source", CASES)
+def test_the_short_cuts_agree_with_the_general_reading(source: str) -> None:
+    agree(source)
+
+
+def test_lazy_definitions_are_read_where_used() -> None:
+    out, _, _, _, diags = agree("#define A B C\n#define B 1\nA\n#define C 2\nA\n")
+    assert out.split() == ["1", "C", "1", "2"] and not diags
+
+
+def test_an_include_that_names_a_folder_is_looked_for_further(tmp_path: Path) -> None:
+    (tmp_path / "a").mkdir()
+    (tmp_path / "a" / "x.h").mkdir()  # a folder where the first search finds the name
+    (tmp_path / "b").mkdir()
+    (tmp_path / "b" / "x.h").write_text("#define FROM_B 1\nint b = FROM_B;\n")
+    text, _, origins, _, diags = agree(
+        '#include "x.h"\n#include "a"\n', str(tmp_path / "a" / "m.cg"), [str(tmp_path / "b")]
+    )
+    assert text.split() == ["int", "b", "=", "1;"]
+    assert origins[0][0].endswith("x.h")
+    assert "W0002" in diags and "'a'" in diags  # the folder ``a`` itself is no file
+
+
+def test_generated_directive_soups_agree_with_the_general_reading() -> None:
+    rng = random.Random(15)
+    names = ["A", "B", "F", "f", "x", "A1", "_A", "defined"]
+    params = ["", "(a)", "(a, b)", "( a , b )", "()", "( )", "(a, a)", "(a b)", "(a,)", "(1)"]
+    bodies = ["", "1", "a + b", "#a", "a ## b", "# a", "/* c */ 1", '"s"', "1.0f", "F(x)",
+              "A B", "a // c", "x \\\n y", "__LINE__"]  # fmt: skip
+    conditions = ["defined({n})", "!defined {n}", "defined {n} && 1", "0", "1", "{n}",
+                  "defined ( {n} )", "! defined({n})", "defined", "{n} + 1"]  # fmt: skip
+    texts = ["{n} {n}({n}) 1{n} x{n} {n}_y F({n}, 2)", "// {n}", "/* {n} */ {n}", '"{n}"',
+             "{n}(", ")", "1.0{n}", "float4({n});"]  # fmt: skip
+    for _ in range(300):
+        lines = []
+        for _ in range(rng.randint(1, 14)):
+            n = rng.choice(names)
+            r = rng.random()
+            if r < 0.3:
+                lines.append(f"#define {n}{rng.choice(params)} {rng.choice(bodies)}")
+            elif r < 0.35:
+                lines.append(f"#undef {n}")
+            elif r < 0.45:
+                lines.append(f"#{rng.choice(['ifdef', 'ifndef'])} {n}")
+            elif r < 0.55:
+                cond = rng.choice(conditions).format(n=n)
+                lines.append(f"#{rng.choice(['if', 'elif'])} {cond}")
+            elif r < 0.65:
+                lines.append(rng.choice(["#else", "#endif", "# endif", "#endif // c"]))
+            elif r < 0.7:
+                lines.append(rng.choice(["#error e", "#", "#foo", "#  /* c */ define Q 1"]))
+            else:
+                lines.append(rng.choice(texts).format(n=n))
+        agree("\n".join(lines) + "\n")
