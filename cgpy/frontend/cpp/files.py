@@ -10,8 +10,13 @@ from cgpy.frontend.cpp.lex import ID, NL, NO_HIDE, NUM, PUNCT, STR, TOKEN, WS, T
 from cgpy.frontend.cpp.macros import Source
 
 #: what ends the plain text between two places of interest: a directive (``#`` first on its
-#: line), a comment, a string or character literal, a line splice
-STRUCT = re.compile(r"^[ \t]*#|/\*|//|\"|'|\\\n", re.M)
+#: line, the newline before it included), a comment, a string or character literal, a line
+#: splice
+STRUCT = re.compile(r"\n[ \t]*#|/\*|//|\"|'|\\\n")
+#: a directive on a text's first line (``STRUCT`` finds one after a newline: a pattern whose
+#: every branch starts with a character is searched for by the engine's fast scan, where
+#: ``^[ \t]*#`` with ``re.M`` is tried at every place, 40 % of a large include tree's time)
+FIRST_DIRECTIVE = re.compile(r"[ \t]*#")
 STRING = re.compile(r"\"(?:[^\"\\\n]|\\[\s\S])*\"|'(?:[^'\\\n]|\\[\s\S])*'")
 #: the parts of a directive's line: plain text, comments, literals, splices
 _DIRPART = re.compile(

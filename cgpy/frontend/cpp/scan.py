@@ -21,6 +21,7 @@ from cgpy.core.diagnostics import DiagnosticBag
 from cgpy.core.source import SourceFile, SourceRegistry, Span
 from cgpy.frontend.cpp.expr import ExprError, evaluate
 from cgpy.frontend.cpp.files import (
+    FIRST_DIRECTIVE,
     SPECIAL,
     STRING,
     STRUCT,
@@ -132,13 +133,19 @@ class Preprocessor:
         n = len(text)
         pos = chunk = 0
         search = STRUCT.search
+        m = FIRST_DIRECTIVE.match(text)
         while True:
-            m = search(text, pos)
             if m is None:
-                break
-            s = m.start()
-            g = m.group()
+                # a directive's match starts at the newline before it: one just before ``pos``
+                # (after a directive, after a splice) is searched from there
+                m = search(text, pos - 1 if pos and text[pos - 1] == "\n" else pos)
+                if m is None:
+                    break
+            s, me, g = m.start(), m.end(), m.group()
+            m = None
             c = g[-1]
+            if c == "#" and g[0] == "\n":
+                s += 1
             if c == "#":
                 if enabled:
                     if chunk < s:
@@ -146,7 +153,7 @@ class Preprocessor:
                 else:
                     # in a skipped group, a line that is plainly not a conditional directive
                     # is passed over without reading it (a third of libretro's directives)
-                    p = m.end()
+                    p = me
                     e = text.find("\n", p)
                     if e < 0:
                         e = n
@@ -157,14 +164,14 @@ class Preprocessor:
                             pos = chunk = min(e + 1, n)
                             continue
                 opaque = []
-                end, body, open_at = directive_line(text, m.end())
+                end, body, open_at = directive_line(text, me)
                 if open_at >= 0:
                     self._open_comment(f, open_at)
                 line = f.line(s)
-                enabled = self._directive(f, body, line, s, m.end() - 1, conds, enabled, path)
+                enabled = self._directive(f, body, line, s, me - 1, conds, enabled, path)
                 pos = chunk = end
             elif g == "/*":
-                e = text.find("*/", m.end())
+                e = text.find("*/", me)
                 if e < 0:
                     self._open_comment(f, s)
                 pos = n if e < 0 else e + 2
