@@ -9,6 +9,8 @@ as LF (``unix_newlines``).  A file is read with a size cap, so that a device
 
 from __future__ import annotations
 
+import os
+
 from cgpy.frontend.limits import MAX_SOURCE_BYTES
 
 TYPE_CHECKING = False  # typing's name, which mypy reads so: no typing at run time
@@ -43,9 +45,26 @@ def strip_bom(text: str) -> str:
 
 
 def read_source(path: str | Path, limit: int = MAX_SOURCE_BYTES) -> str:
-    """The decoded text of ``path``; ``SourceTooLarge`` past ``limit`` bytes (read no further)."""
-    with open(path, "rb") as f:
-        data = f.read(limit + 1)
+    """The decoded text of ``path``; ``SourceTooLarge`` past ``limit`` bytes (read no further).
+
+    Read with ``os.read`` of the size the file says it has, and on to its end or the limit (a
+    device or a pipe says 0): ``open(path, "rb").read(limit + 1)`` made a buffer of the limit's
+    4 MB for every file, 35 us of the 40 us it took to read a small include."""
+    fd = os.open(path, os.O_RDONLY | getattr(os, "O_BINARY", 0))
+    try:
+        chunks: list[bytes] = []
+        total = 0
+        want = min(os.fstat(fd).st_size, limit) + 1  # a regular file: all of it, then its end
+        while total <= limit:
+            chunk = os.read(fd, min(want, limit + 1 - total))
+            if not chunk:
+                break
+            chunks.append(chunk)
+            total += len(chunk)
+            want = 1 << 16  # a file that grows, a device, a pipe: read on in blocks
+        data = b"".join(chunks)
+    finally:
+        os.close(fd)
     if len(data) > limit:
         raise SourceTooLarge(f"more than {limit} bytes")
     return decode(data)
