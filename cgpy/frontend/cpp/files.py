@@ -44,10 +44,11 @@ def found_name(name: str) -> str:
 class File:
     """One file being read: its text, names and a forward line counter."""
 
-    __slots__ = ("text", "shown", "raw", "base", "folder", "_pos", "_line")
+    __slots__ = ("text", "ascii", "shown", "raw", "base", "folder", "_pos", "_line")
 
     def __init__(self, text: str, shown: str, raw: str, base: int, folder: str):
         self.text = text
+        self.ascii = text.isascii()  # (most are: names are then found by an ASCII pattern)
         self.shown = shown  # the name origins and diagnostics use
         self.raw = raw  # the name as found (``__FILE__``)
         self.base = base  # added to offsets for tokens' ``at``

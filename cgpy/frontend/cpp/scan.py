@@ -49,6 +49,8 @@ from cgpy.frontend.reading import SourceTooLarge, read_source, unix_newlines
 #: a name that can be a macro's; searched from the start of a text, a name is never found
 #: inside another, and one after digits is one (``u`` of ``1u``: see ``lex.TOKEN``)
 _NAME = re.compile(r"[A-Za-z_]\w*")
+#: the same in a text of ASCII only, where it is a third faster (no Unicode classes)
+_ASCII_NAME = re.compile(r"[A-Za-z_]\w*", re.ASCII)
 #: a directive's name, where it is a name (what a skipped group reads of its directives)
 _DIRECTIVE_NAME = re.compile(r"[ \t\f\v]*([A-Za-z_]\w*)")
 #: the directives a skipped group reads
@@ -205,7 +207,7 @@ class Preprocessor:
         cur = a
         k = 0
         nop = len(opaque)
-        used = self.macros.keys() & set(_NAME.findall(text, a, b))
+        used = self.macros.keys() & set((_ASCII_NAME if f.ascii else _NAME).findall(text, a, b))
         if not used:
             self.out.verbatim(f, a, b, opaque)
             return
