@@ -1,7 +1,8 @@
 """The preprocessor's short cuts (``cgpy/frontend/cpp``) against its general reading: the common
-directives read without tokens (``scan.Preprocessor._quick``), a ``#define``'s replacement kept
-as text until its first use (``macros.Macro.lazy``), the uses of macros found with ``str.find``
-(``scan._uses``) and the lines of a skipped group passed over unread.  Each program is
+directives read without tokens (``scan.Preprocessor._quick`` and ``_quick_pragma``), a
+``#define``'s replacement kept as text until its first use (``macros.Macro.lazy``), the uses of
+macros found with ``str.find`` (``scan._uses``) and the lines of a skipped group passed over
+unread.  Each program is
 preprocessed twice, once with the short cuts switched off (every directive tokenised, every
 definition read at once, the uses found by a pattern of the names as before), and the two must
 agree in everything: the text, the origin map, the ``#pragma parameter`` list and the
@@ -32,16 +33,19 @@ def _uses_by_pattern(text: str, a: int, b: int, names: set[str]) -> list[tuple[i
 
 @contextmanager
 def general_reading() -> Iterator[None]:
-    """The short cuts off: ``_quick`` declines every directive (so no definition is lazy),
-    every skipped line looks special (so it is read), uses are found by a pattern."""
-    saved = scan.Preprocessor._quick, scan._uses, scan.SPECIAL
-    scan.Preprocessor._quick = lambda *args: None  # type: ignore[method-assign]
+    """The short cuts off: ``_quick`` and ``_quick_pragma`` decline every directive (so no
+    definition is lazy), every skipped line looks special (so it is read), uses are found by
+    a pattern."""
+    pp = scan.Preprocessor
+    saved = pp._quick, pp._quick_pragma, scan._uses, scan.SPECIAL
+    pp._quick = lambda *args: None  # type: ignore[method-assign]
+    pp._quick_pragma = lambda *args: False  # type: ignore[method-assign]
     scan._uses = _uses_by_pattern
     scan.SPECIAL = re.compile("")  # type: ignore[misc]
     try:
         yield
     finally:
-        scan.Preprocessor._quick, scan._uses, scan.SPECIAL = saved  # type: ignore[misc]
+        pp._quick, pp._quick_pragma, scan._uses, scan.SPECIAL = saved  # type: ignore[misc]
 
 
 def _seen(text: str, name: str, include_dirs: list[str] | None) -> tuple[object, ...]:
@@ -123,6 +127,12 @@ CASES = [
     "#define F(x) x\nF\n",
     "#define F(x) x\nF(1, 2) F(\n",
     "#define A 1\n#pragma parameter A \"A\" 0.5 0.0 1.0 0.1\nA\n",
+    # pragmas (read from the line as written, of the words only their quotes)
+    '#pragma parameter P "a \\"q\\" b" 0.0 0.0 1.0 0.1\n#pragma parameter Q "1/2" 0 0 1 1\n',
+    '#pragma parameter R "unclosed 0 0 1\n#pragma foo "a" "b\n#pragma\n#  pragma  x\n',
+    "#pragma parameter S \"s\" 0.5 /* c \" */ 0.0 1.0 0.1\n#pragma x /\\\n* \" */\n",
+    "#pra\\\ngma parameter T \"t\" 0 0 1 1\n#pragma once\n#pragma  once x\n#pragma onc\n",
+    "#pragma parameter U \"u\" -0.5 -1.0 1.0 0.05 // c\n#pragma parameter\n",
     "#define A B\n#define B A\nA B\n",
 ]
 
@@ -177,7 +187,9 @@ def test_generated_directive_soups_agree_with_the_general_reading() -> None:
             elif r < 0.65:
                 lines.append(rng.choice(["#else", "#endif", "# endif", "#endif // c"]))
             elif r < 0.7:
-                lines.append(rng.choice(["#error e", "#", "#foo", "#  /* c */ define Q 1"]))
+                lines.append(rng.choice(["#error e", "#", "#foo", "#  /* c */ define Q 1",
+                                         f'#pragma parameter {n} "{n}" 0.5 0 1 0.1',
+                                         "#pragma once", f"#pragma {n}"]))  # fmt: skip
             else:
                 lines.append(rng.choice(texts).format(n=n))
         agree("\n".join(lines) + "\n")

@@ -302,6 +302,10 @@ class Preprocessor:
             kept = self._quick(name, body, named.end(), line, conds)  # type: ignore[union-attr]
             if kept is not None:
                 return kept
+        elif name == "pragma":
+            at = named.end()  # type: ignore[union-attr]
+            if self._quick_pragma(f, body, at, line, hash_at, path):
+                return True
         toks = tokens(body, self._base(len(body)))
         i = 0
         while i < len(toks) and toks[i][0] == WS:
@@ -403,8 +407,8 @@ class Preprocessor:
                     return None  # a parameter list the pattern does not read: perhaps an error
                 names = None
             else:
-                names = [p.strip(" \t\f\v") for p in params.split(",")] if params.strip(
-                    " \t\f\v") else []
+                blanks = " \t\f\v"
+                names = [p.strip(blanks) for p in params.split(",")] if params.strip(blanks) else []
                 if len(set(names)) != len(names) or "#" in body[end:]:
                     return None  # an error, or ``#`` to check: read now
             if macro == "defined":
@@ -519,14 +523,37 @@ class Preprocessor:
 
     def _pragma(self, f: File, toks: list[Token], line: int, hash_at: int, path: str) -> None:
         words = [t[1] for t in toks if t[0] != WS and t[0] != NL]
-        if words[1:2] == ["once"]:
+        self._pragma_words(f, " ".join(words), words[1:2] == ["once"], line, hash_at, path)
+
+    def _quick_pragma(
+        self, f: File, body: str, at: int, line: int, hash_at: int, path: str
+    ) -> bool:
+        """``_pragma`` without the line's tokens, where the line as written names ``pragma``
+        (``read_pragma`` then reads the written line, and of the words only their quotes,
+        which are the body's where it has no ``/``: its comments were made blanks, but a
+        splice can make one of ``/`` and ``*``); False where it cannot."""
+        if "/" in body or "pragma" not in self._written(f, hash_at):
+            return False
+        second = _NAME_AFTER.match(body, at)
+        once = second is not None and second.group(1) == "once"
+        self._pragma_words(f, body, once, line, hash_at, path)
+        return True
+
+    @staticmethod
+    def _written(f: File, hash_at: int) -> str:
+        """The line of the ``#`` at ``hash_at`` as the file has it."""
+        start = f.text.rfind("\n", 0, hash_at) + 1
+        end = f.text.find("\n", hash_at)
+        return f.text[start : end if end >= 0 else len(f.text)].strip()
+
+    def _pragma_words(
+        self, f: File, text: str, once: bool, line: int, hash_at: int, path: str
+    ) -> None:
+        if once:
             self.once.add(path or os.path.abspath(f.shown))
             return
         span = Span(f.shown, line, f.col(hash_at))
-        text = " ".join(words)
-        start = f.text.rfind("\n", 0, hash_at) + 1
-        end = f.text.find("\n", hash_at)
-        written = f.text[start : end if end >= 0 else len(f.text)].strip() or f"#{text}"
+        written = self._written(f, hash_at) or f"#{text}"
         read_pragma(written, text, span, self.diags, self.parameters)
 
     # -- includes
