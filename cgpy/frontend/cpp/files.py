@@ -6,7 +6,7 @@ from __future__ import annotations
 import os
 import re
 
-from cgpy.frontend.cpp.lex import ID, NL, NO_HIDE, NUM, PUNCT, STR, TOKEN, WS, Token
+from cgpy.frontend.cpp.lex import BY_GROUP, NO_HIDE, TOKEN, Token
 from cgpy.frontend.cpp.macros import Source
 
 #: what ends the plain text between two places of interest: a directive (``#`` first on its
@@ -28,7 +28,6 @@ SPECIAL = re.compile(r"[/\"'\\]")
 #: blanks (comments and splices included) before a function-like macro's ``(``
 _BLANKS = re.compile(r"(?:[ \t\f\v\n]+|/\*[\s\S]*?(?:\*/|\Z)|//[^\n]*|\\\n)*")
 
-_KIND = {"ws": WS, "nl": NL, "id": ID, "num": NUM, "str": STR, "punct": PUNCT}
 
 
 def found_name(name: str) -> str:
@@ -85,8 +84,7 @@ class TextSource(Source):
         if m is None:
             return None
         self.pos = m.end()
-        kind = m.lastgroup
-        return (_KIND.get(kind, 6), m.group(), self.base + m.start(), NO_HIDE)  # type: ignore[arg-type]
+        return (BY_GROUP[m.lastindex], m.group(), self.base + m.start(), NO_HIDE)  # type: ignore[index]
 
     def mark(self) -> int:
         return self.pos

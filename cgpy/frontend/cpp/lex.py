@@ -34,9 +34,9 @@ TOKEN = re.compile(
 
 _KINDS = {"ws": WS, "nl": NL, "id": ID, "num": NUM, "str": STR, "punct": PUNCT, "other": OTHER}
 #: the kinds by group number (``lastindex``: the groups above are TOKEN's only groups)
-_BY_GROUP = [-1] * (TOKEN.groups + 1)
+BY_GROUP = [-1] * (TOKEN.groups + 1)
 for _name, _number in TOKEN.groupindex.items():
-    _BY_GROUP[_number] = _KINDS[_name]
+    BY_GROUP[_number] = _KINDS[_name]
 assert TOKEN.groups == len(_KINDS)
 
 #: characters that glue into one token when two tokens meet without a blank (the classes
@@ -48,7 +48,7 @@ OP_CHARS = frozenset("+-*/%<>=!&|^~#")
 def tokens(text: str, base: int, start: int = 0, end: int | None = None) -> list[Token]:
     """The tokens of ``text[start:end]``, blanks included (a run of blanks or a comment one
     ``WS`` token; a newline ``NL``)."""
-    kinds = _BY_GROUP
+    kinds = BY_GROUP
     return [
         (kinds[m.lastindex], m.group(), base + m.start(), NO_HIDE)  # type: ignore[index]
         for m in TOKEN.finditer(text, start, len(text) if end is None else end)

@@ -348,7 +348,7 @@ class Expander:
         if self.produced > self.limit:
             raise TooMany(f"a macro expands to more than {self.limit} tokens")
         grown = hide | {m.name}
-        return [(t[0], t[1], t[2], t[3] | grown if t[3] else grown) for t in result]
+        return [(k, v, at, h | grown if h else grown) for k, v, at, h in result]
 
 
 _NOTHING = Source()
