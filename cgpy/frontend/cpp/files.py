@@ -15,7 +15,7 @@ from cgpy.frontend.cpp.macros import Source
 STRUCT = re.compile(r"\n[ \t]*#|/\*|//|\"|'|\\\n")
 #: a directive on a text's first line (``STRUCT`` finds one after a newline: a pattern whose
 #: every branch starts with a character is searched for by the engine's fast scan, where
-#: ``^[ \t]*#`` with ``re.M`` is tried at every place, 40 % of a large include tree's time)
+#: ``^[ \t]*#`` with ``re.M`` is tried at every place, a fifth of a large include tree's time)
 FIRST_DIRECTIVE = re.compile(r"[ \t]*#")
 STRING = re.compile(r"\"(?:[^\"\\\n]|\\[\s\S])*\"|'(?:[^'\\\n]|\\[\s\S])*'")
 #: the parts of a directive's line: plain text, comments, literals, splices

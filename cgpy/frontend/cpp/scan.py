@@ -4,7 +4,10 @@ Each file is read in one pass: a regular expression finds the next directive, co
 or line splice, and the text between directives is copied to the output as it is (comments
 become a blank), with one origin entry per line; only where a name of a defined macro occurs
 is the text read as tokens, from that name to the end of its expansion, whose tokens all map to
-the macro's use.  Conditionals follow cgc: in a skipped group only the nesting of conditional
+the macro's use.  The common directives (``#define``, ``#ifdef``, ``#if defined(X)``,
+``#endif``, ``#pragma`` ...) are read by a pattern each, the others (and every form that may be
+an error) as tokens; a definition's replacement is read at its first use.  Conditionals follow
+cgc: in a skipped group only the nesting of conditional
 directives counts (a malformed ``#define`` there is no error).  ``#include "x"`` searches the
 folders of the including files (innermost first) then the ``-I`` folders; ``#include <x>`` the
 ``-I`` folders only (the working folder when there are none).  A file that ``#pragma once``
