@@ -441,21 +441,21 @@ class Preprocessor:
             self.macros.pop(m.group(1), None)
             return True
         # ``#if`` and ``#elif`` of one ``defined`` (their most common forms)
-        top = None
+        group: list | None = None  # the #elif's group
         if name == "elif":
             if not conds:
                 return None  # the warning
-            top = conds[-1]
-            if not top[0] or top[1]:
+            group = conds[-1]
+            if not group[0] or group[1]:
                 return False
         m = _IF_DEFINED.match(body, at)
         if m is None:
             return None
         value = ((m.group(2) or m.group(3)) in self.macros) != bool(m.group(1))
-        if top is None:
+        if group is None:
             conds.append([True, value, name, line])
         else:
-            top[1] = value
+            group[1] = value
         return value
 
     def _condition(self, f: File, args: list[Token], line: int, where: Span) -> bool:
