@@ -7,16 +7,17 @@ Imports are lazy so that ``cgpy`` on the command line starts quickly.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any
-
-from cgpy.core import regex as _regex
-
 __version__ = "0.1.0"
 
-# before any cgpy module compiles its patterns: re finds those earlier processes compiled made
-_regex.prime()
+# Importing the package does nothing more (no typing, no regex cache): ``cgpy compile``
+# answered by a compile server imports it and must cost little more than the interpreter's
+# start.  The regular expressions' cache (``core/regex.py``) is primed where a compile begins:
+# ``cgpy.api`` (``cgpy.compile``) and ``cli.main.main``.
 
+TYPE_CHECKING = False  # typing's, without importing typing (mypy reads it as typing's)
 if TYPE_CHECKING:
+    from typing import Any
+
     from cgpy.api import CompiledProgram, compile
 
 __all__ = ["compile", "CompiledProgram", "__version__"]

@@ -6,12 +6,17 @@ import os
 import sys
 from functools import cached_property
 
+from cgpy.core import regex as _regex
 from cgpy.core.dataclass import dataclass, field
 from cgpy.core.diagnostics import CgError, Diagnostic, DiagnosticBag, error
 from cgpy.core.source import SourceRegistry
 from cgpy.core.stack import run_deep
 from cgpy.ir import nodes as ir
 from cgpy.ir.nodes import InterfaceVar, Stage  # the field `ir` hides the module in the class
+
+# re's cache filled from cgpy's before a compile's modules (imported by ``compile``) make their
+# patterns; the modules above make none
+_regex.prime()
 
 TYPE_CHECKING = False  # typing's name, which mypy reads so: no typing at run time
 if TYPE_CHECKING:

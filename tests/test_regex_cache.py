@@ -91,7 +91,7 @@ def counting(p, flags=0):
     compiled.append(p if isinstance(p, (str, bytes)) else "<parsed>")
     return real(p, flags)
 _compiler.compile = counting
-import cgpy
+import cgpy.api
 from cgpy.core import regex
 primed = (str, sys.argv[1], 0) in re._cache
 pattern = re.compile(sys.argv[1])

@@ -9,20 +9,20 @@ line each, not with Python's source excerpt.
 
 from __future__ import annotations
 
-import argparse
-import gc
-import importlib
 import os
 import sys
-import warnings
 
-from cgpy.cli import finish
-
-TYPE_CHECKING = False  # typing's name, which mypy reads so: no typing at run time
+# this module is on the path of `cgpy compile` handed to a compile server (``console``), which
+# must cost little more than the interpreter's start: argparse, typing and the rest are
+# imported where they are used
+TYPE_CHECKING = False  # typing's, without importing typing
 if TYPE_CHECKING:
+    import argparse
     from typing import Any, NoReturn
 
-COMMANDS = ("compile", "inspect", "run", "debug", "export", "conform", "bench", "convert")
+COMMANDS = (
+    "compile", "inspect", "run", "debug", "export", "conform", "bench", "convert", "server",
+)  # fmt: skip
 
 
 def _help_width() -> int:
@@ -40,32 +40,55 @@ def _help_width() -> int:
     return (columns or 80) - 2  # argparse keeps two columns free
 
 
-class _Parser(argparse.ArgumentParser):
-    def _get_formatter(self) -> argparse.HelpFormatter:
-        # argparse makes a formatter for every add_argument (to check its metavar), and a
-        # formatter given no width imports shutil (with tempfile's and the compression
-        # modules' cost) for the terminal's: ~4 ms of a `cgpy compile` process
-        make: Any = self.formatter_class  # typeshed's protocol names prog alone
-        formatter: argparse.HelpFormatter = make(prog=self.prog, width=_help_width())
-        return formatter
+_parser_class: type[argparse.ArgumentParser] | None = None
 
-    def error(self, message: str) -> NoReturn:
-        self.print_usage(sys.stderr)
-        print(f"{self.prog}: error: {message}", file=sys.stderr)
-        raise SystemExit(2)
+
+def _make_parser_class() -> type[argparse.ArgumentParser]:
+    """cgpy's ``ArgumentParser`` (``_Parser``), defined at its first use: argparse is not
+    imported by a ``cgpy compile`` that a server answers."""
+    global _parser_class
+    if _parser_class is not None:
+        return _parser_class
+    import argparse
+
+    class _Parser(argparse.ArgumentParser):
+        def _get_formatter(self) -> argparse.HelpFormatter:
+            # argparse makes a formatter for every add_argument (to check its metavar), and a
+            # formatter given no width imports shutil (with tempfile's and the compression
+            # modules' cost) for the terminal's: ~4 ms of a `cgpy compile` process
+            make: Any = self.formatter_class  # typeshed's protocol names prog alone
+            formatter: argparse.HelpFormatter = make(prog=self.prog, width=_help_width())
+            return formatter
+
+        def error(self, message: str) -> NoReturn:
+            self.print_usage(sys.stderr)
+            print(f"{self.prog}: error: {message}", file=sys.stderr)
+            raise SystemExit(2)
+
+    _parser_class = _Parser
+    return _Parser
+
+
+def __getattr__(name: str) -> Any:
+    if name == "_Parser":
+        return _make_parser_class()
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def build_parser(only: str | None = None) -> argparse.ArgumentParser:
     """The parser of every subcommand, or of ``only`` (the others are not imported)."""
+    import importlib
+
     from cgpy import __version__
 
-    parser = _Parser(
+    parser_class = _make_parser_class()
+    parser = parser_class(
         prog="cgpy",
         description="Run NVIDIA Cg shaders: compile to GLSL, run on "
         "the GPU (moderngl) or the CPU (NumPy).",
     )
     parser.add_argument("--version", action="version", version=f"cgpy {__version__}")
-    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=parser_class)
     for name in (only,) if only in COMMANDS else COMMANDS:
         try:
             module = importlib.import_module(f"cgpy.cli.{name}")
@@ -98,6 +121,12 @@ def main(argv: list[str] | None = None, *, resume_gc: bool = False) -> int:
     """Run the command ``argv`` (default: ``sys.argv[1:]``); its exit code.  ``resume_gc``: the
     cyclic collector was paused for the start-up (``console``) and is started again before
     the command runs, unless the command is one short job (``args.short_lived(args)``)."""
+    import gc
+    import warnings
+
+    from cgpy.core import regex
+
+    regex.prime()  # before the command's modules compile their patterns (nothing if done)
     from cgpy.cli.options import render_error
     from cgpy.core.diagnostics import CgError
 
@@ -150,14 +179,26 @@ def console() -> NoReturn:
     modules, their caches, the compiled program) before freeing it: ~20 ms of a ~110 ms
     ``cgpy compile`` on the 2-core VM.  Nothing is left to collect once the process ends, so
     the survivors are frozen (``gc.freeze``: skipped by the collector) first; atexit handlers
-    and the flushing of files still run."""
+    and the flushing of files still run.
+
+    ``cgpy compile ...`` first asks this installation's compile server (``cli/serve``, started
+    by ``cgpy server start``) to run it, and exits with its status; it runs in process where
+    none listens, one refuses as stale, or ``CGPY_NO_SERVER`` is set."""
+    if len(sys.argv) > 1 and sys.argv[1] == "compile" and not os.environ.get("CGPY_NO_SERVER"):
+        from cgpy.cli.serve.client import handoff
+
+        served = handoff(sys.argv)
+        if served is not None:
+            sys.exit(served)
+    import gc
+
     gc.disable()
     code = main(resume_gc=True)
     from cgpy.core import regex
 
     regex.save()  # the patterns this process compiled, for the next one (nothing if none)
     gc.freeze()
-    finish.exit_process(code)  # after one short job: without the interpreter's teardown
+    sys.exit(code)
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -1,0 +1,161 @@
+"""The client side of the compile server: hand ``cgpy compile ...`` to a warm server.
+
+``handoff(argv)`` connects to the server of this installation (``key``), sends the request
+(argv, the current folder, the umask, the environment) with the process's fds 0, 1 and 2
+(``SCM_RIGHTS``: the worker writes straight to the user's terminal, pipe or file, and reads
+``-`` lists from its stdin), forwards SIGINT/SIGTERM/SIGHUP to the worker, and returns the
+worker's exit status.  It returns None, and the command runs in process, where no server
+listens (no socket, a refused connection), the folder is unsafe, the server says it is stale
+(its code or settings differ from this process's) or breaks off before a worker took the
+request.  A worker that took it and ended without a status is reported as an internal error
+(70): the compile is not run a second time, as it may have written files.
+
+This is the first thing ``cgpy compile`` runs, before argparse or any compile module: it imports
+``_socket`` (not ``socket``, whose enum conversions cost more than the rest), ``_signal``,
+``marshal`` and this package's ``key``; nothing else.
+"""
+
+from __future__ import annotations
+
+import marshal
+import os
+import sys
+
+from cgpy.cli.serve import key
+
+TYPE_CHECKING = False  # typing's, without importing typing
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+
+#: the request's first bytes: magic and the payload's length (4 bytes, big-endian)
+MAGIC = b"CGPY"
+#: exit status of an internal error (as ``cli.main.main``'s)
+INTERNAL_ERROR = 70
+#: the signals a client passes on to the worker that runs its command
+FORWARDED = ("SIGINT", "SIGTERM", "SIGHUP")
+
+
+def socket_path(environ: dict[str, str] | None = None) -> tuple[str, str] | None:
+    """(the socket's path, the key text) of this installation's server, or None where there is
+    no runtime folder or it is unsafe (``key.folder_refusal``)."""
+    folder = key.runtime_folder(environ)
+    if folder is None or key.folder_refusal(folder) is not None:
+        return None
+    text = key.key_text(environ)
+    return os.path.join(folder, key.name(text) + ".sock"), text
+
+
+def encode(fields: tuple[object, ...]) -> bytes:
+    """A request or control message: MAGIC, the length, the marshalled fields."""
+    payload = marshal.dumps(fields)
+    return MAGIC + len(payload).to_bytes(4, "big") + payload
+
+
+def connect(path: str) -> object | None:
+    """A connected stream socket to ``path``, or None where nothing listens there."""
+    import _socket
+
+    sock = _socket.socket(_socket.AF_UNIX, _socket.SOCK_STREAM)
+    try:
+        sock.connect(path)
+    except OSError:  # ENOENT, ECONNREFUSED (a dead server's socket file), EACCES...
+        sock.close()
+        return None
+    return sock
+
+
+def read_line(sock: object, pending: bytearray) -> bytes | None:
+    """The next reply line (without its newline), or None at the end of the connection."""
+    while b"\n" not in pending:
+        chunk = sock.recv(4096)  # type: ignore[attr-defined]
+        if not chunk:
+            return None
+        pending += chunk
+    line, _, rest = bytes(pending).partition(b"\n")
+    pending[:] = rest
+    return line
+
+
+def handoff(argv: Sequence[str]) -> int | None:
+    """Run ``argv`` (``sys.argv``: the program's name, then its words) in this installation's
+    server; its exit status, or None where the command must run in this process."""
+    if not hasattr(os, "fork") or sys.platform != "linux":
+        return None
+    found = socket_path()
+    if found is None:
+        return None
+    path, text = found
+    sock = connect(path)
+    if sock is None:
+        return None
+    try:
+        return _converse(sock, text, list(argv))
+    finally:
+        sock.close()  # type: ignore[attr-defined]
+
+
+def _converse(sock: object, text: str, argv: list[str]) -> int | None:
+    import _socket
+
+    try:
+        cwd = os.getcwd()
+    except OSError:  # a removed current folder: the in-process command reports it
+        return None
+    mask = os.umask(0)
+    os.umask(mask)
+    request = encode((key.PROTOCOL, "compile", text, argv, cwd, mask, dict(os.environb)))
+    fds = b"".join(fd.to_bytes(4, sys.byteorder) for fd in (0, 1, 2))
+    try:
+        sent = sock.sendmsg(  # type: ignore[attr-defined]
+            [request], [(_socket.SOL_SOCKET, _socket.SCM_RIGHTS, fds)]
+        )
+        if sent < len(request):
+            sock.sendall(request[sent:])  # type: ignore[attr-defined]
+        pending = bytearray()
+        first = read_line(sock, pending)
+    except OSError:  # a closed fd 0-2 (EBADF), a server that went away: run in process
+        return None
+    if first is None or not first.startswith(b"pid "):
+        return None  # "stale ...", or a server that broke off before a worker took it
+    pid = int(first[4:])
+    forwarded = _forward_signals(pid)
+    try:
+        last = read_line(sock, pending)
+    except OSError:
+        last = None
+    if last is not None and last.startswith(b"exit "):
+        return int(last[5:])
+    if forwarded:  # the worker died of the signal passed on: so does this process
+        _die_of(forwarded[-1])
+    sys.stderr.write(
+        f"cgpy: internal error: the compile server's worker (pid {pid}) ended without an "
+        "exit status\nThis is a bug in cgpy; please report it (CGPY_NO_SERVER=1 compiles "
+        "without the server).\n"
+    )
+    return INTERNAL_ERROR
+
+
+def _forward_signals(pid: int) -> list[int]:
+    """Pass SIGINT, SIGTERM and SIGHUP on to the worker ``pid``; the list of those passed."""
+    import _signal
+
+    forwarded: list[int] = []
+
+    def forward(signum: int, frame: object) -> None:
+        forwarded.append(signum)
+        try:
+            os.kill(pid, signum)
+        except OSError:  # it has already ended
+            pass
+
+    for signame in FORWARDED:
+        _signal.signal(getattr(_signal, signame), forward)
+    return forwarded
+
+
+def _die_of(signum: int) -> None:
+    import _signal
+
+    sys.stderr.flush()
+    _signal.signal(signum, _signal.SIG_DFL)
+    os.kill(os.getpid(), signum)

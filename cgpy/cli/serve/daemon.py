@@ -1,0 +1,530 @@
+"""The compile server's process: warm once, then fork a worker per request.
+
+``start`` detaches a daemon (two forks and ``setsid``; stdin and stdout on /dev/null, stderr
+on a log file beside the socket) and returns once it listens.  The daemon imports the compile
+path and warms it (compiles of small vertex and fragment programs through ``cli.main.main``,
+so the parser tables, the dataclass methods, the intrinsics' overloads and every lazy import
+of a compile are done), records the (mtime_ns, size) of every file of the cgpy package and of
+the grammar, freezes what it made (``gc.freeze``: the workers' forks then share it), binds
+the socket under a temporary name and renames it into place (replacing a dead server's file).
+
+It keeps one **spare** worker forked in advance, waiting on the socket, so no fork is on a
+request's latency.  The spare that accepts a connection checks the peer's uid
+(``SO_PEERCRED``), the request's key and the recorded files; on a change it answers ``stale``
+and tells the server, which exits (the client compiles in process).  Otherwise it tells the
+server (which forks the next spare), takes the client's fds 0-2, folder, umask, environment
+and argv, answers with its pid, runs ``cli.main.main`` as the ``cgpy`` command would, sends
+``exit N`` and ends with ``os._exit``.  The server reaps its children, exits after
+``idle_timeout`` seconds without a compile or on ``stop``, and removes its socket (if it is
+still its own) and lock on the way out.
+
+Messages from a worker to the server, one byte each on a pipe: ``t`` (took a compile), ``s``
+(stale), ``q`` (asked to stop).
+"""
+
+from __future__ import annotations
+
+import errno
+import gc
+import io
+import marshal
+import os
+import select
+import signal
+import socket
+import struct
+import sys
+import time
+from typing import NoReturn
+
+from cgpy.cli.serve import client, key
+
+#: a small program of each stage, compiled with its GLSL to warm the compile path
+_WARM_FRAGMENT = """
+uniform sampler2D tex;
+struct Light { float3 dir; float4 color; };
+float4 main(float2 uv : TEXCOORD0, float3 n : TEXCOORD1, uniform Light light,
+            uniform float4x4 m, uniform float k) : COLOR
+{
+    float4 c = tex2D(tex, uv) * light.color;
+    float d = saturate(dot(normalize(n), -light.dir));
+    for (int i = 0; i < 2; i++) { c.rgb += pow(d, k) * 0.5; }
+    return lerp(c, mul(m, float4(n, 1)), step(0.5, uv.x)) + float4(sin(uv.x), cos(uv.y), 0, 1);
+}
+"""
+_WARM_VERTEX = """
+void main(float4 position : POSITION, float3 normal : NORMAL, float2 uv : TEXCOORD0,
+          uniform float4x4 modelViewProj,
+          out float4 oPosition : POSITION, out float2 oUv : TEXCOORD0, out float3 oN : TEXCOORD1)
+{
+    oPosition = mul(modelViewProj, position);
+    oUv = uv;
+    oN = normalize(normal);
+}
+"""
+
+
+class Paths:
+    """The socket, lock and log files of the server for one key."""
+
+    def __init__(self, folder: str, text: str) -> None:
+        base = os.path.join(folder, key.name(text))
+        self.folder = folder
+        self.socket = base + ".sock"
+        self.lock = base + ".lock"
+        self.log = base + ".log"
+
+
+# ------------------------------------------------------------------------------------ start
+
+
+def start(folder: str, text: str, idle_timeout: float) -> tuple[int | None, str]:
+    """Start a server for ``text`` in ``folder`` (made and checked by the caller); (its pid,
+    "") once it listens, or (None, why it did not start)."""
+    paths = Paths(folder, text)
+    ready_r, ready_w = os.pipe()
+    sys.stdout.flush()
+    sys.stderr.flush()
+    pid = os.fork()
+    if pid == 0:  # the first child: a new session, then the daemon as its child
+        os.close(ready_r)
+        try:
+            os.setsid()
+            if os.fork() == 0:
+                _daemon(paths, text, idle_timeout, ready_w)  # never returns
+        finally:
+            os._exit(0)
+    os.close(ready_w)
+    os.waitpid(pid, 0)
+    answer = b""
+    while chunk := os.read(ready_r, 4096):
+        answer += chunk
+    os.close(ready_r)
+    words = answer.decode(errors="replace").split(maxsplit=1)
+    if words and words[0] == "ready":
+        return int(words[1]), ""
+    if words and words[0] == "busy":
+        return None, "another compile server of this installation is starting or running"
+    return None, _log_tail(paths.log) or "the server ended before it listened"
+
+
+def _log_tail(path: str) -> str:
+    try:
+        with open(path, encoding="utf-8", errors="replace") as f:
+            lines = f.read().splitlines()
+    except OSError:
+        return ""
+    return "; ".join(line for line in lines[-3:] if line.strip())
+
+
+def _daemon(paths: Paths, text: str, idle_timeout: float, ready_w: int) -> NoReturn:
+    code = 1
+    try:
+        _detach(paths, keep=ready_w)
+        lock = _lock(paths)
+        if lock is None:
+            os.write(ready_w, b"busy\n")
+            os._exit(0)
+        server = Server(paths, text, idle_timeout)
+        server.warm()
+        server.listen()
+        os.write(ready_w, f"ready {os.getpid()}\n".encode())
+        os.close(ready_w)
+        server.loop()
+        code = 0
+    except BaseException as e:  # noqa: BLE001 - the daemon's last word goes to its log
+        print(f"cgpy server {os.getpid()}: {type(e).__name__}: {e}", file=sys.stderr)
+    finally:
+        sys.stderr.flush()
+        os._exit(code)
+
+
+def _detach(paths: Paths, keep: int) -> None:
+    # a fork keeps every fd of the `start` process: one left open (a caller's pipe) would
+    # keep that caller waiting for its end as long as the server lives
+    for name in os.listdir("/proc/self/fd") if os.path.isdir("/proc/self/fd") else ():
+        fd = int(name)
+        if fd > 2 and fd != keep:
+            try:
+                os.close(fd)
+            except OSError:  # the listing's own fd, already closed
+                pass
+    null = os.open(os.devnull, os.O_RDWR)
+    log = os.open(paths.log, os.O_WRONLY | os.O_CREAT | os.O_APPEND, 0o600)
+    os.dup2(null, 0)
+    os.dup2(null, 1)
+    os.dup2(log, 2)
+    os.close(null)
+    os.close(log)
+    os.chdir("/")
+    os.umask(0o077)
+
+
+def _lock(paths: Paths) -> int | None:
+    """The server's lock (held until it exits), or None where another server holds it."""
+    import fcntl
+
+    fd = os.open(paths.lock, os.O_RDWR | os.O_CREAT, 0o600)
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except OSError:
+        os.close(fd)
+        return None
+    return fd
+
+
+# ----------------------------------------------------------------------------------- server
+
+
+def package_files() -> list[str]:
+    """The files whose change makes a server stale: every file of the cgpy package (its
+    modules, loaded or not, and its data) and the grammar.  Not the folders: their times
+    change when ``__pycache__`` is made; a module added without a change to any existing one
+    is not noticed."""
+    from cgpy.frontend.parser import grammar_file
+
+    found = []
+    for where, folders, files in os.walk(key.package_folder()):
+        folders[:] = [f for f in folders if f != "__pycache__"]
+        found.extend(os.path.join(where, f) for f in files)
+    found.append(grammar_file())
+    return found
+
+
+def signature(paths: list[str]) -> list[tuple[int, int] | None]:
+    """(mtime_ns, size) of each path; None for one that is missing."""
+    out: list[tuple[int, int] | None] = []
+    for path in paths:
+        try:
+            st = os.stat(path)
+        except OSError:
+            out.append(None)
+            continue
+        out.append((st.st_mtime_ns, st.st_size))
+    return out
+
+
+def first_change(paths: list[str], recorded: list[tuple[int, int] | None]) -> str | None:
+    """The first of ``paths`` whose signature is not the recorded one, or None."""
+    for path, was, now in zip(paths, recorded, signature(paths), strict=True):
+        if was != now:
+            return path
+    return None
+
+
+class Server:
+    """The daemon's state: its socket, its spare worker, its counts."""
+
+    def __init__(self, paths: Paths, text: str, idle_timeout: float) -> None:
+        self.paths = paths
+        self.text = text
+        self.idle_timeout = idle_timeout
+        self.started = time.time()
+        self.requests = 0
+        self.files: list[str] = []
+        self.recorded: list[tuple[int, int] | None] = []
+        self.listener: socket.socket | None = None
+        self.inode = 0
+        self.spare = 0
+
+    def warm(self) -> None:
+        """Import and run the compile path twice for each stage, then freeze the survivors."""
+        from cgpy.cli import batch  # noqa: F401 - a batch's module, imported once here
+        from cgpy.cli.main import main
+        from cgpy.core import regex
+
+        scratch = os.path.join(self.paths.folder, f"warm-{os.getpid()}")
+        os.makedirs(scratch, exist_ok=True)
+        try:
+            for stage, text in (("fragment", _WARM_FRAGMENT), ("vertex", _WARM_VERTEX)):
+                source = os.path.join(scratch, f"{stage}.cg")
+                with open(source, "w", encoding="utf-8") as f:
+                    f.write(text)
+                for _ in range(2):
+                    code = main(["compile", source, "-o", source + ".glsl"])
+                    if code != 0:
+                        raise RuntimeError(f"the warming compile of a {stage} program failed")
+        finally:
+            for name in os.listdir(scratch):
+                os.unlink(os.path.join(scratch, name))
+            os.rmdir(scratch)
+        regex.save()  # what a `cgpy compile` process would leave for the next one
+        self.files = package_files()
+        self.recorded = signature(self.files)
+        gc.collect()
+        gc.freeze()
+
+    def listen(self) -> None:
+        """Bind under a temporary name, then rename over the socket's (a dead server's file
+        is replaced; a live one's lock kept this process from getting here)."""
+        listener = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
+        temporary = f"{self.paths.socket}.{os.getpid()}"
+        listener.bind(temporary)
+        listener.listen(64)
+        listener.setblocking(False)
+        os.rename(temporary, self.paths.socket)
+        self.inode = os.stat(self.paths.socket).st_ino
+        self.listener = listener
+
+    def loop(self) -> None:
+        """Fork spares, count and reap workers, until idle, stale or stopped."""
+        notify_r, notify_w = os.pipe()
+        quit_r, quit_w = os.pipe()
+        wake_r, wake_w = os.pipe()
+        os.set_blocking(wake_w, False)
+        signal.set_wakeup_fd(wake_w)
+        signal.signal(signal.SIGCHLD, lambda signum, frame: None)
+        signal.signal(signal.SIGTERM, lambda signum, frame: None)  # `stop`'s fallback: wakes
+        pipes = (notify_r, notify_w, quit_r, quit_w, wake_r, wake_w)
+        self.spare = self._fork_spare(pipes)
+        last = time.monotonic()
+        stopping = False
+        while not stopping:
+            left = self.idle_timeout - (time.monotonic() - last)
+            if left <= 0:
+                break
+            ready, _, _ = select.select([notify_r, wake_r], [], [], left)
+            if wake_r in ready:
+                woke = os.read(wake_r, 64)
+                stopping = signal.SIGTERM in woke
+            if notify_r in ready:
+                for message in os.read(notify_r, 64):
+                    if message == ord("t"):
+                        self.requests += 1
+                        last = time.monotonic()
+                        self.spare = 0
+                    else:  # stale, or asked to stop
+                        stopping = True
+            if self._reap() and not stopping:
+                self.spare = 0  # the spare ended without a request (killed): fork another
+            if not self.spare and not stopping:
+                self.spare = self._fork_spare(pipes)
+        self._shut_down(quit_w)
+
+    def _fork_spare(self, pipes: tuple[int, ...]) -> int:
+        pid = os.fork()
+        if pid:
+            return pid
+        notify_r, notify_w, quit_r, quit_w, wake_r, wake_w = pipes
+        signal.set_wakeup_fd(-1)
+        for signum in (signal.SIGCHLD, signal.SIGTERM):
+            signal.signal(signum, signal.SIG_DFL)
+        for fd in (notify_r, quit_w, wake_r, wake_w):
+            os.close(fd)
+        try:
+            Worker(self, notify_w, quit_r).wait()
+        except BaseException as e:  # noqa: BLE001
+            print(f"cgpy server worker {os.getpid()}: {type(e).__name__}: {e}", file=sys.stderr)
+        os._exit(0)
+
+    def _reap(self) -> bool:
+        """Reap ended children; whether the spare was one of them."""
+        spare_ended = False
+        while True:
+            try:
+                pid, _ = os.waitpid(-1, os.WNOHANG)
+            except ChildProcessError:
+                return spare_ended
+            if pid == 0:
+                return spare_ended
+            spare_ended = spare_ended or pid == self.spare
+
+    def _shut_down(self, quit_w: int) -> None:
+        try:
+            if os.stat(self.paths.socket).st_ino == self.inode:
+                os.unlink(self.paths.socket)
+        except OSError:
+            pass
+        os.close(quit_w)  # the spare takes what is queued, then sees the end and exits
+        while True:  # wait for the workers still compiling
+            try:
+                os.waitpid(-1, 0)
+            except ChildProcessError:
+                break
+            except InterruptedError:
+                continue
+        os.unlink(self.paths.lock)
+
+
+# ----------------------------------------------------------------------------------- worker
+
+
+class Worker:
+    """A forked spare: waits for one connection and serves it."""
+
+    def __init__(self, server: Server, notify_w: int, quit_r: int) -> None:
+        self.server = server
+        self.notify_w = notify_w
+        self.quit_r = quit_r
+        assert server.listener is not None
+        self.listener = server.listener
+
+    def wait(self) -> None:
+        """Serve control requests until a compile (which ends the process) or the end."""
+        while True:
+            ready, _, _ = select.select([self.listener, self.quit_r], [], [])
+            if self.listener in ready:
+                try:
+                    conn, _ = self.listener.accept()
+                except BlockingIOError:
+                    continue
+                self.serve(conn)  # returns only for a request that was not a compile
+            elif self.quit_r in ready:
+                return
+
+    def serve(self, conn: socket.socket) -> None:
+        conn.setblocking(True)
+        fds: list[int] = []
+        try:
+            creds = conn.getsockopt(socket.SOL_SOCKET, socket.SO_PEERCRED, struct.calcsize("3i"))
+            if struct.unpack("3i", creds)[1] != os.getuid():
+                return  # another user's process: no answer
+            fields, fds = _receive(conn)
+            if fields is None:
+                return
+            if fields[0] != key.PROTOCOL or fields[2] != self.server.text:
+                conn.sendall(b"stale settings or version\n")
+                return
+            kind = fields[1]
+            if kind == "status":
+                s = self.server
+                conn.sendall(
+                    f"status {os.getppid()} {s.started:.0f} {s.requests} "
+                    f"{s.idle_timeout:g}\n".encode()
+                )
+            elif kind == "stop":
+                os.write(self.notify_w, b"q")
+                conn.sendall(f"stopping {os.getppid()}\n".encode())
+                os._exit(0)
+            elif kind == "compile" and len(fds) == 3:
+                changed = first_change(self.server.files, self.server.recorded)
+                if changed is not None:
+                    os.write(self.notify_w, b"s")
+                    conn.sendall(f"stale {changed}\n".encode())
+                    os._exit(0)
+                self.compile(conn, fds, *fields[3:7])  # never returns
+        except OSError as e:
+            print(f"cgpy server worker {os.getpid()}: {e}", file=sys.stderr)
+        finally:
+            for fd in fds:
+                os.close(fd)
+            conn.close()
+
+    def compile(
+        self,
+        conn: socket.socket,
+        fds: list[int],
+        argv: list[str],
+        cwd: str,
+        umask: int,
+        environ: dict[bytes, bytes],
+    ) -> NoReturn:
+        """Become the client's process, run its command, report the status, end."""
+        try:
+            os.chdir(cwd)
+        except OSError:
+            conn.sendall(b"stale cannot enter the current folder\n")
+            os._exit(0)
+        os.write(self.notify_w, b"t")
+        for fd in (self.notify_w, self.quit_r):
+            os.close(fd)
+        self.listener.close()
+        for target, fd in enumerate(fds):
+            os.dup2(fd, target)
+            os.close(fd)
+        fds.clear()
+        os.umask(umask)
+        os.environ.clear()
+        os.environb.update(environ)
+        sys.argv = list(argv)
+        _new_stdio()
+        signal.signal(signal.SIGINT, signal.default_int_handler)
+        signal.signal(signal.SIGHUP, signal.SIG_DFL)
+        conn.sendall(f"pid {os.getpid()}\n".encode())
+        code = _run_command(argv[1:])
+        try:
+            conn.sendall(f"exit {code}\n".encode())
+        finally:
+            os._exit(0)
+
+
+def _receive(conn: socket.socket) -> tuple[tuple | None, list[int]]:  # type: ignore[type-arg]
+    """The request's fields and the fds that came with it; (None, fds) for a bad request."""
+    fds: list[int] = []
+    head = b""
+    space = socket.CMSG_SPACE(3 * struct.calcsize("i"))
+    while len(head) < 8:
+        data, ancillary, _, _ = conn.recvmsg(8 - len(head), space)
+        for level, kind, blob in ancillary:
+            if level == socket.SOL_SOCKET and kind == socket.SCM_RIGHTS:
+                usable = len(blob) - len(blob) % 4
+                fds.extend(struct.unpack(f"{usable // 4}i", blob[:usable]))
+        if not data:
+            return None, fds
+        head += data
+    if head[:4] != client.MAGIC:
+        return None, fds
+    size = int.from_bytes(head[4:8], "big")
+    payload = bytearray()
+    while len(payload) < size:
+        chunk = conn.recv(min(size - len(payload), 1 << 20))
+        if not chunk:
+            return None, fds
+        payload += chunk
+    try:
+        fields = marshal.loads(bytes(payload))
+    except (EOFError, ValueError, TypeError):
+        return None, fds
+    if not isinstance(fields, tuple) or len(fields) < 3:
+        return None, fds
+    return fields, fds
+
+
+def _new_stdio() -> None:
+    """sys.stdin/stdout/stderr over the client's fds, made as the interpreter makes them (the
+    encoding and errors are the key's locale's; stdout is line-buffered on a terminal)."""
+    for fd, name in ((0, "stdin"), (1, "stdout"), (2, "stderr")):
+        old = getattr(sys, name)
+        encoding = getattr(old, "encoding", None) or "utf-8"
+        errors = getattr(old, "errors", None) or "strict"
+        raw = io.FileIO(fd, "r" if fd == 0 else "w", closefd=False)
+        buffered: io.BufferedIOBase = io.BufferedReader(raw) if fd == 0 else io.BufferedWriter(raw)
+        stream = io.TextIOWrapper(
+            buffered,
+            encoding=encoding,
+            errors=errors,
+            line_buffering=fd == 2 or (fd == 1 and raw.isatty()),
+        )
+        setattr(sys, name, stream)
+        setattr(sys, f"__{name}__", stream)
+
+
+def _run_command(words: list[str]) -> int:
+    """What ``cli.main.console`` does with ``words``: its exit status."""
+    from cgpy.cli.main import main
+    from cgpy.core import regex
+
+    gc.disable()
+    try:
+        code = _exit_status(main(words, resume_gc=True))
+    except SystemExit as e:  # argparse's --help, --version and usage errors
+        code = _exit_status(e.code)
+    regex.save()
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()
+        except OSError as e:
+            if e.errno != errno.EPIPE:
+                raise
+            code = 120  # the interpreter's status when flushing at exit fails
+    return code
+
+
+def _exit_status(code: object) -> int:
+    """The process status ``sys.exit(code)`` gives (a text is printed, as Python does)."""
+    if code is None:
+        return 0
+    if isinstance(code, int):
+        return code & 0xFF
+    print(code, file=sys.stderr)
+    return 1

@@ -1,0 +1,450 @@
+"""The compile server (``cgpy server``, ``cli/serve``): byte-identical results, refusals, life.
+
+A ``cgpy compile`` answered by a server must give what the in-process command gives: the same
+stdout, stderr, exit code and files, for programs, batches, ``-`` lists and errors.  Each test
+module's server runs in a temporary runtime folder and is stopped (killed if need be) by the
+fixture's finaliser.  Every comparison checks that the server did answer (its count of
+compiles grew), so a silently broken client that ran everything in process would fail.
+Structural, not timed: the speed is measured by ``benchmarks/compile.py --server``.
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import signal
+import site
+import subprocess
+import sys
+import time
+from collections.abc import Iterator
+from pathlib import Path
+
+import pytest
+from helpers.fresh_env import fresh_env
+from project_paths import ROOT, TOOLKIT_EXAMPLES
+
+pytestmark = pytest.mark.skipif(
+    sys.platform != "linux", reason="the compile server is Linux only (AF_UNIX, SCM_RIGHTS)"
+)
+
+LAB = ROOT / "shaders_cg" / "lab5"
+TIMEOUT = 120
+
+
+class Server:
+    """A server in its own runtime folder, and ways to run ``cgpy`` beside it."""
+
+    def __init__(self, root: Path, python: list[str] | None = None) -> None:
+        self.root = root
+        self.python = python or [sys.executable]
+        self.env = fresh_env(root / "cache")
+        self.env["CGPY_RUNTIME_DIR"] = str(root / "run")
+
+    def cgpy(
+        self,
+        *args: str,
+        served: bool = True,
+        cwd: Path | None = None,
+        stdin: bytes | None = None,
+        env: dict[str, str] | None = None,
+    ) -> subprocess.CompletedProcess[bytes]:
+        """``cgpy ARGS`` as the console script runs it; ``served=False``: in process."""
+        run_env = dict(self.env if env is None else env)
+        if not served:
+            run_env["CGPY_NO_SERVER"] = "1"
+        return subprocess.run(
+            [*self.python, "-m", "cgpy.cli.main", *args],
+            input=stdin,
+            capture_output=True,
+            env=run_env,
+            cwd=cwd or self.root,
+            timeout=TIMEOUT,
+        )
+
+    def control(self, action: str, *more: str) -> subprocess.CompletedProcess[bytes]:
+        return self.cgpy("server", action, *more)
+
+    def compiles(self) -> int | None:
+        """The server's count of compiles, or None where none runs."""
+        proc = self.control("status")
+        if proc.returncode != 0:
+            return None
+        words = proc.stdout.decode().replace(",", " ").split()
+        return int(words[words.index("compiles") - 1])
+
+    def pid(self) -> int | None:
+        proc = self.control("status")
+        if proc.returncode != 0:
+            return None
+        return int(proc.stdout.decode().split("pid ")[1].split(",")[0])
+
+    def start(self, *more: str) -> None:
+        proc = self.control("start", *more)
+        assert proc.returncode == 0, proc.stderr.decode()
+        assert b"compile server started" in proc.stdout, proc.stdout
+
+    def stop(self) -> None:
+        pid = self.pid()
+        self.control("stop")
+        if pid is not None and _alive(pid):
+            time.sleep(0.5)
+            if _alive(pid):
+                os.kill(pid, signal.SIGKILL)
+
+
+def _alive(pid: int) -> bool:
+    try:
+        with open(f"/proc/{pid}/stat") as f:
+            return f.read().split(")")[-1].split()[0] != "Z"
+    except OSError:
+        return False
+
+
+def _children(pid: int) -> list[int]:
+    out = []
+    for task in os.listdir(f"/proc/{pid}/task"):
+        with open(f"/proc/{pid}/task/{task}/children") as f:
+            out.extend(int(x) for x in f.read().split())
+    return out
+
+
+@pytest.fixture(scope="module")
+def server(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Server]:
+    srv = Server(tmp_path_factory.mktemp("server"))
+    srv.start("--idle-timeout", "600")
+    try:
+        yield srv
+    finally:
+        srv.stop()
+
+
+def both_ways(
+    srv: Server, args: list[str], stdin: bytes | None = None, outputs: list[str] = ()
+) -> tuple[subprocess.CompletedProcess[bytes], dict[str, bytes]]:
+    """Run ``args`` through the server and in process, each in a fresh folder (so relative
+    paths and written files compare); assert the same status, output and files written."""
+    results = []
+    for served in (True, False):
+        work = srv.root / ("work-served" if served else "work-inproc")
+        shutil.rmtree(work, ignore_errors=True)
+        work.mkdir()
+        (work / "out").mkdir()
+        before = srv.compiles()
+        proc = srv.cgpy(*args, served=served, cwd=work, stdin=stdin)
+        after = srv.compiles()
+        assert after == (before + 1 if served else before), (served, before, after)
+        files = {
+            str(p.relative_to(work)): p.read_bytes() for p in sorted(work.rglob("*")) if p.is_file()
+        }
+        results.append((proc, files))
+    (served_proc, served_files), (own, own_files) = results
+    assert served_proc.returncode == own.returncode
+    assert served_proc.stdout == own.stdout
+    assert served_proc.stderr == own.stderr
+    assert served_files == own_files
+    for name in outputs:
+        assert name in served_files, sorted(served_files)
+    return own, own_files
+
+
+PROGRAMS = [
+    LAB / "task4_fragment.cg",
+    LAB / "task4_vertex.cg",
+    LAB / "task5_wood_fragment.cg",
+    LAB / "extra_b_vertex.cg",
+]
+
+
+@pytest.mark.parametrize("program", PROGRAMS, ids=lambda p: p.name)
+def test_a_program_compiles_the_same_to_stdout(server: Server, program: Path) -> None:
+    own, _ = both_ways(server, ["compile", str(program)])
+    assert own.returncode == 0 and b"void main()" in own.stdout
+
+
+def test_a_toolkit_example_compiles_the_same(server: Server) -> None:
+    examples = sorted(TOOLKIT_EXAMPLES.glob("basic/*/C*E*f_*.cg"))[:2]
+    if not examples:
+        pytest.skip(f"the Cg Toolkit examples are not installed ({TOOLKIT_EXAMPLES})")
+    for example in examples:
+        own, _ = both_ways(server, ["compile", str(example), "--entry", example.stem])
+        assert own.returncode == 0
+
+
+def test_an_output_file_and_relative_paths(server: Server) -> None:
+    shutil.copy(LAB / "task4_fragment.cg", server.root / "t4.cg")
+    own, files = both_ways(
+        server, ["compile", "../t4.cg", "-o", "out/t4.glsl"], outputs=["out/t4.glsl"]
+    )
+    assert own.returncode == 0 and files["out/t4.glsl"].startswith(b"#version")
+
+
+def test_a_batch_with_an_out_dir(server: Server) -> None:
+    args = ["compile", *(str(p) for p in PROGRAMS[:3]), "--out-dir", "out", "-j", "1"]
+    own, files = both_ways(server, args)
+    assert own.returncode == 0 and len([n for n in files if n.startswith("out/")]) == 3
+
+
+def test_a_list_on_stdin(server: Server) -> None:
+    listing = "\n".join(str(p) for p in PROGRAMS[:2]).encode() + b"\n"
+    own, files = both_ways(server, ["compile", "-", "--out-dir", "out"], stdin=listing)
+    assert own.returncode == 0 and len([n for n in files if n.startswith("out/")]) == 2
+
+
+def test_an_error_with_its_caret(server: Server) -> None:
+    bad = server.root / "bad.cg"
+    bad.write_text("float4 main() : COLOR\n{\n    return undeclared;\n}\n")
+    own, _ = both_ways(server, ["compile", str(bad)])
+    assert own.returncode == 1
+    assert f"{bad}:3:12: error".encode() in own.stderr and b"^" in own.stderr
+
+
+def test_a_batch_with_one_failure(server: Server) -> None:
+    bad = server.root / "bad2.cg"
+    bad.write_text("float4 main() : COLOR { return 1 +; }\n")
+    own, files = both_ways(server, ["compile", str(PROGRAMS[0]), str(bad), "--out-dir", "out"])
+    assert own.returncode == 1 and "out/task4_fragment.frag" in files
+
+
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["compile", "no/such/file.cg"],
+        ["compile", str(PROGRAMS[0]), "-o", "out"],  # a folder
+        ["compile", "--help"],
+        ["compile", "--bogus-option", str(PROGRAMS[0])],
+        ["compile"],
+        ["compile", str(PROGRAMS[0]), "--stage", "nope"],
+        ["compile", "--version"],
+    ],
+    ids=["missing", "unwritable", "help", "bad-option", "no-file", "bad-choice", "version"],
+)
+def test_failures_and_usage_are_the_same(server: Server, args: list[str]) -> None:
+    own, _ = both_ways(server, args)
+    assert own.returncode != 0 or args[1] == "--help"
+    assert b"Traceback" not in own.stderr
+
+
+def test_the_help_follows_the_clients_columns(server: Server) -> None:
+    narrow = server.cgpy("compile", "--help", env={**server.env, "COLUMNS": "52"})
+    wide = server.cgpy("compile", "--help", env={**server.env, "COLUMNS": "200"})
+    own = server.cgpy("compile", "--help", env={**server.env, "COLUMNS": "52"}, served=False)
+    assert narrow.stdout == own.stdout and narrow.stdout != wide.stdout
+
+
+def test_other_settings_are_not_served(server: Server, tmp_path: Path) -> None:
+    """A keyed variable (here the cache folder) that differs: the client finds no server."""
+    env = {**server.env, "CGPY_CACHE_DIR": str(tmp_path / "other-cache")}
+    before = server.compiles()
+    proc = server.cgpy("compile", str(PROGRAMS[0]), env=env)
+    assert proc.returncode == 0 and server.compiles() == before
+
+
+def test_no_zombies_and_one_spare(server: Server) -> None:
+    for _ in range(3):
+        assert server.cgpy("compile", str(PROGRAMS[1])).returncode == 0
+    pid = server.pid()
+    assert pid is not None
+    deadline = time.monotonic() + 10
+    while time.monotonic() < deadline:
+        children = _children(pid)
+        if len(children) == 1 and _alive(children[0]):
+            break
+        time.sleep(0.1)
+    assert len(children) == 1 and _alive(children[0]), children
+
+
+def _busy_worker(srv: Server) -> tuple[subprocess.Popen[bytes], int]:
+    """A served ``cgpy compile - ...`` waiting on its stdin, and its worker's pid."""
+    pid = srv.pid()
+    assert pid is not None
+    spares = set(_children(pid))
+    client = subprocess.Popen(
+        [*srv.python, "-m", "cgpy.cli.main", "compile", "-", "--out-dir", str(srv.root / "o")],
+        stdin=subprocess.PIPE,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        env=srv.env,
+        cwd=srv.root,
+    )
+    deadline = time.monotonic() + 30
+    while time.monotonic() < deadline:  # the spare that took it, once a new spare is there
+        for child in set(_children(pid)) & spares:
+            if os.readlink(f"/proc/{child}/fd/0") != os.devnull:
+                return client, child
+        time.sleep(0.05)
+    client.kill()
+    raise AssertionError("no worker took the request")
+
+
+def test_a_killed_worker_is_an_internal_error(server: Server) -> None:
+    client, worker = _busy_worker(server)
+    os.kill(worker, signal.SIGKILL)
+    out, err = client.communicate(timeout=TIMEOUT)
+    assert client.returncode == 70
+    assert err.startswith(b"cgpy: internal error: the compile server's worker") and out == b""
+    assert b"Traceback" not in err
+
+
+def test_ctrl_c_reaches_the_worker(server: Server) -> None:
+    client, worker = _busy_worker(server)
+    client.send_signal(signal.SIGINT)
+    out, err = client.communicate(timeout=TIMEOUT)
+    own = subprocess.Popen(
+        [*server.python, "-m", "cgpy.cli.main", "compile", "-", "--out-dir", "o"],
+        stdin=subprocess.PIPE,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        env={**server.env, "CGPY_NO_SERVER": "1"},
+        cwd=server.root,
+    )
+    time.sleep(2)  # its imports done, it waits on stdin
+    own.send_signal(signal.SIGINT)
+    own_out, own_err = own.communicate(timeout=TIMEOUT)
+    assert (client.returncode, out, err) == (own.returncode, own_out, own_err)
+    assert client.returncode == 130 and err == b"cgpy: interrupted\n"
+    assert not _alive(worker)
+
+
+def test_status_stop_and_start_again(tmp_path: Path) -> None:
+    srv = Server(tmp_path)
+    try:
+        assert srv.control("status").returncode == 1
+        assert srv.control("stop").returncode == 0  # nothing to stop: a no-op
+        srv.start()
+        again = srv.control("start")
+        assert again.returncode == 0 and b"already runs" in again.stdout
+        status = srv.control("status")
+        assert status.returncode == 0 and b"0 compiles" in status.stdout
+        pid = srv.pid()
+        stopped = srv.control("stop")
+        assert stopped.returncode == 0 and f"stopped (pid {pid})".encode() in stopped.stdout
+        assert srv.control("status").returncode == 1
+        assert not list((tmp_path / "run").glob("*.sock"))
+        srv.start()
+        assert srv.cgpy("compile", str(PROGRAMS[0])).returncode == 0 and srv.compiles() == 1
+    finally:
+        srv.stop()
+
+
+def test_a_killed_server_leaves_a_socket_the_next_start_replaces(tmp_path: Path) -> None:
+    srv = Server(tmp_path)
+    try:
+        srv.start()
+        pid = srv.pid()
+        assert pid is not None
+        for child in _children(pid):
+            os.kill(child, signal.SIGKILL)
+        os.kill(pid, signal.SIGKILL)
+        deadline = time.monotonic() + 10
+        while _alive(pid) and time.monotonic() < deadline:
+            time.sleep(0.05)
+        assert list((tmp_path / "run").glob("*.sock"))  # left behind, refusing connections
+        proc = srv.cgpy("compile", str(PROGRAMS[0]))  # in process: the connection is refused
+        assert proc.returncode == 0 and b"void main()" in proc.stdout
+        srv.start()
+        assert srv.cgpy("compile", str(PROGRAMS[0])).stdout == proc.stdout
+        assert srv.compiles() == 1
+    finally:
+        srv.stop()
+
+
+def test_the_idle_timeout_ends_the_server(tmp_path: Path) -> None:
+    srv = Server(tmp_path)
+    try:
+        srv.start("--idle-timeout", "1")
+        pid = srv.pid()
+        assert pid is not None
+        deadline = time.monotonic() + 30
+        while _alive(pid) and time.monotonic() < deadline:
+            time.sleep(0.1)
+        assert not _alive(pid)
+        assert not list((tmp_path / "run").glob("*.sock"))
+        assert not list((tmp_path / "run").glob("*.lock"))
+    finally:
+        srv.stop()
+
+
+def test_a_folder_open_to_others_is_refused(tmp_path: Path) -> None:
+    srv = Server(tmp_path)
+    (tmp_path / "run").mkdir(mode=0o755)
+    os.chmod(tmp_path / "run", 0o755)
+    proc = srv.control("start")
+    assert proc.returncode == 1
+    assert (
+        b"cgpy: error: refusing the runtime folder" in proc.stderr
+        and b"open to other" in proc.stderr
+    )
+    assert not list((tmp_path / "run").glob("*.sock"))
+    compiled = srv.cgpy("compile", str(PROGRAMS[0]))  # the client too: it runs in process
+    assert compiled.returncode == 0 and b"void main()" in compiled.stdout
+
+
+def test_a_changed_module_makes_the_server_stale(tmp_path: Path) -> None:
+    """A copy of the package: after a module of it changes, the server answers "stale" and
+    exits; the client compiles in process, with the changed code."""
+    tree = tmp_path / "tree"
+    shutil.copytree(ROOT / "cgpy", tree / "cgpy", ignore=shutil.ignore_patterns("__pycache__"))
+    shutil.copytree(ROOT / "grammar", tree / "grammar")
+    srv = Server(tmp_path)
+    srv.env["PYTHONPATH"] = os.pathsep.join(
+        [str(tree), *srv.env["PYTHONPATH"].split(os.pathsep)[1:]]
+    )
+    try:
+        srv.start()
+        first = srv.cgpy("compile", str(PROGRAMS[0]))
+        assert first.returncode == 0 and srv.compiles() == 1
+        pid = srv.pid()
+        assert pid is not None
+        writer = tree / "cgpy" / "backends" / "glsl" / "writer.py"
+        writer.write_text(writer.read_text() + "\n# changed\n")
+        again = srv.cgpy("compile", str(PROGRAMS[0]))
+        assert (again.returncode, again.stdout, again.stderr) == (0, first.stdout, first.stderr)
+        deadline = time.monotonic() + 10
+        while _alive(pid) and time.monotonic() < deadline:
+            time.sleep(0.05)
+        assert not _alive(pid) and srv.pid() is None
+    finally:
+        srv.stop()
+
+
+_CLIENT_MODULES = """
+import sys
+before = set(sys.modules)
+out = sys.argv[2]
+sys.argv = ["cgpy", "compile", sys.argv[1], "-o", out]
+from cgpy.cli.main import console
+try:
+    console()
+finally:
+    with open(out + ".modules", "w") as f:
+        f.write("\\n".join(sorted(set(sys.modules) - before)))
+"""
+
+
+def test_the_clients_imports(tmp_path: Path) -> None:
+    """A served compile imports none of typing, argparse, lark, the compiler (without site,
+    whose .pth files may import typing first: the server is started the same way)."""
+    srv = Server(tmp_path, python=[sys.executable, "-S"])
+    paths = [p for p in site.getsitepackages() if os.path.isdir(p)]
+    srv.env["PYTHONPATH"] = os.pathsep.join([srv.env["PYTHONPATH"], *paths])
+    try:
+        srv.start()
+        out = tmp_path / "t4.glsl"
+        proc = subprocess.run(
+            [*srv.python, "-c", _CLIENT_MODULES, str(PROGRAMS[0]), str(out)],
+            capture_output=True,
+            env=srv.env,
+            cwd=tmp_path,
+            timeout=TIMEOUT,
+        )
+        assert proc.returncode == 0, proc.stderr
+        assert srv.compiles() == 1 and out.read_bytes().startswith(b"#version")
+        modules = (tmp_path / "t4.glsl.modules").read_text().split()
+        banned = ("typing", "argparse", "lark", "cgpy.frontend", "cgpy.api", "re", "socket")
+        assert [
+            m for m in modules if m in banned or m.startswith(tuple(b + "." for b in banned))
+        ] == []
+        assert "cgpy.cli.serve.client" in modules
+    finally:
+        srv.stop()
