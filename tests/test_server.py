@@ -102,7 +102,7 @@ def _alive(pid: int) -> bool:
 
 
 def _children(pid: int) -> list[int]:
-    out = []
+    out: list[int] = []
     for task in os.listdir(f"/proc/{pid}/task"):
         with open(f"/proc/{pid}/task/{task}/children") as f:
             out.extend(int(x) for x in f.read().split())
@@ -120,7 +120,7 @@ def server(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Server]:
 
 
 def both_ways(
-    srv: Server, args: list[str], stdin: bytes | None = None, outputs: list[str] = ()
+    srv: Server, args: list[str], stdin: bytes | None = None, outputs: tuple[str, ...] = ()
 ) -> tuple[subprocess.CompletedProcess[bytes], dict[str, bytes]]:
     """Run ``args`` through the server and in process, each in a fresh folder (so relative
     paths and written files compare); assert the same status, output and files written."""
@@ -133,6 +133,7 @@ def both_ways(
         before = srv.compiles()
         proc = srv.cgpy(*args, served=served, cwd=work, stdin=stdin)
         after = srv.compiles()
+        assert before is not None, "the server is not running"
         assert after == (before + 1 if served else before), (served, before, after)
         files = {
             str(p.relative_to(work)): p.read_bytes() for p in sorted(work.rglob("*")) if p.is_file()
@@ -174,7 +175,7 @@ def test_a_toolkit_example_compiles_the_same(server: Server) -> None:
 def test_an_output_file_and_relative_paths(server: Server) -> None:
     shutil.copy(LAB / "task4_fragment.cg", server.root / "t4.cg")
     own, files = both_ways(
-        server, ["compile", "../t4.cg", "-o", "out/t4.glsl"], outputs=["out/t4.glsl"]
+        server, ["compile", "../t4.cg", "-o", "out/t4.glsl"], outputs=("out/t4.glsl",)
     )
     assert own.returncode == 0 and files["out/t4.glsl"].startswith(b"#version")
 

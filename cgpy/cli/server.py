@@ -99,10 +99,10 @@ def run(args: argparse.Namespace) -> int:
         return _fail("--idle-timeout must be more than 0 seconds")
     from cgpy.cli.serve import daemon
 
-    pid, why = daemon.start(folder, text, args.idle_timeout)
-    if pid is None:
+    daemon_pid, why = daemon.start(folder, text, args.idle_timeout)
+    if daemon_pid is None:
         return _fail(f"the compile server did not start: {why}")
-    _say(f"compile server started (pid {pid}, socket {path})")
+    _say(f"compile server started (pid {daemon_pid}, socket {path})")
     return 0
 
 
@@ -113,10 +113,10 @@ def query(path: str, text: str, kind: str) -> list[str] | None:
     if sock is None:
         return None
     try:
-        sock.sendall(client.encode((key.PROTOCOL, kind, text)))  # type: ignore[attr-defined]
+        sock.sendall(client.encode((key.PROTOCOL, kind, text)))
         line = client.read_line(sock, bytearray())
     except OSError:
         return None
     finally:
-        sock.close()  # type: ignore[attr-defined]
+        sock.close()
     return line.decode(errors="replace").split() if line else None

@@ -25,7 +25,9 @@ from cgpy.cli.serve import key
 
 TYPE_CHECKING = False  # typing's, without importing typing
 if TYPE_CHECKING:
+    from _socket import socket
     from collections.abc import Sequence
+    from typing import Any
 
 #: the request's first bytes: magic and the payload's length (4 bytes, big-endian)
 MAGIC = b"CGPY"
@@ -45,13 +47,13 @@ def socket_path(environ: dict[str, str] | None = None) -> tuple[str, str] | None
     return os.path.join(folder, key.name(text) + ".sock"), text
 
 
-def encode(fields: tuple[object, ...]) -> bytes:
+def encode(fields: tuple[Any, ...]) -> bytes:
     """A request or control message: MAGIC, the length, the marshalled fields."""
     payload = marshal.dumps(fields)
     return MAGIC + len(payload).to_bytes(4, "big") + payload
 
 
-def connect(path: str) -> object | None:
+def connect(path: str) -> socket | None:
     """A connected stream socket to ``path``, or None where nothing listens there."""
     import _socket
 
@@ -64,10 +66,10 @@ def connect(path: str) -> object | None:
     return sock
 
 
-def read_line(sock: object, pending: bytearray) -> bytes | None:
+def read_line(sock: socket, pending: bytearray) -> bytes | None:
     """The next reply line (without its newline), or None at the end of the connection."""
     while b"\n" not in pending:
-        chunk = sock.recv(4096)  # type: ignore[attr-defined]
+        chunk = sock.recv(4096)
         if not chunk:
             return None
         pending += chunk
@@ -91,10 +93,10 @@ def handoff(argv: Sequence[str]) -> int | None:
     try:
         return _converse(sock, text, list(argv))
     finally:
-        sock.close()  # type: ignore[attr-defined]
+        sock.close()
 
 
-def _converse(sock: object, text: str, argv: list[str]) -> int | None:
+def _converse(sock: socket, text: str, argv: list[str]) -> int | None:
     import _socket
 
     try:
@@ -106,11 +108,9 @@ def _converse(sock: object, text: str, argv: list[str]) -> int | None:
     request = encode((key.PROTOCOL, "compile", text, argv, cwd, mask, dict(os.environb)))
     fds = b"".join(fd.to_bytes(4, sys.byteorder) for fd in (0, 1, 2))
     try:
-        sent = sock.sendmsg(  # type: ignore[attr-defined]
-            [request], [(_socket.SOL_SOCKET, _socket.SCM_RIGHTS, fds)]
-        )
+        sent = sock.sendmsg([request], [(_socket.SOL_SOCKET, _socket.SCM_RIGHTS, fds)])
         if sent < len(request):
-            sock.sendall(request[sent:])  # type: ignore[attr-defined]
+            sock.sendall(request[sent:])
         pending = bytearray()
         first = read_line(sock, pending)
     except OSError:  # a closed fd 0-2 (EBADF), a server that went away: run in process
@@ -137,7 +137,7 @@ def _converse(sock: object, text: str, argv: list[str]) -> int | None:
 
 def _forward_signals(pid: int) -> list[int]:
     """Pass SIGINT, SIGTERM and SIGHUP on to the worker ``pid``; the list of those passed."""
-    import _signal
+    import _signal  # type: ignore[import-not-found]  # signal's core, without its enums
 
     forwarded: list[int] = []
 

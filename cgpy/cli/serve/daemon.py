@@ -35,7 +35,7 @@ import socket
 import struct
 import sys
 import time
-from typing import NoReturn
+from typing import Any, NoReturn
 
 from cgpy.cli.serve import client, key
 
@@ -183,7 +183,7 @@ def package_files() -> list[str]:
     is not noticed."""
     from cgpy.frontend.parser import grammar_file
 
-    found = []
+    found: list[str] = []
     for where, folders, files in os.walk(key.package_folder()):
         folders[:] = [f for f in folders if f != "__pycache__"]
         found.extend(os.path.join(where, f) for f in files)
@@ -362,8 +362,8 @@ class Worker:
     def wait(self) -> None:
         """Serve control requests until a compile (which ends the process) or the end."""
         while True:
-            ready, _, _ = select.select([self.listener, self.quit_r], [], [])
-            if self.listener in ready:
+            ready, _, _ = select.select([self.listener.fileno(), self.quit_r], [], [])
+            if self.listener.fileno() in ready:
                 try:
                     conn, _ = self.listener.accept()
                 except BlockingIOError:
@@ -448,7 +448,7 @@ class Worker:
             os._exit(0)
 
 
-def _receive(conn: socket.socket) -> tuple[tuple | None, list[int]]:  # type: ignore[type-arg]
+def _receive(conn: socket.socket) -> tuple[tuple[Any, ...] | None, list[int]]:
     """The request's fields and the fds that came with it; (None, fds) for a bad request."""
     fds: list[int] = []
     head = b""
@@ -488,7 +488,9 @@ def _new_stdio() -> None:
         encoding = getattr(old, "encoding", None) or "utf-8"
         errors = getattr(old, "errors", None) or "strict"
         raw = io.FileIO(fd, "r" if fd == 0 else "w", closefd=False)
-        buffered: io.BufferedIOBase = io.BufferedReader(raw) if fd == 0 else io.BufferedWriter(raw)
+        buffered: io.BufferedReader | io.BufferedWriter = (
+            io.BufferedReader(raw) if fd == 0 else io.BufferedWriter(raw)
+        )
         stream = io.TextIOWrapper(
             buffered,
             encoding=encoding,
