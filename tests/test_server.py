@@ -278,19 +278,40 @@ def _busy_worker(srv: Server) -> tuple[subprocess.Popen[bytes], int]:
     raise AssertionError("no worker took the request")
 
 
+def _finish(proc: subprocess.Popen[bytes]) -> tuple[bytes, bytes]:
+    """Its output once it has ended (its stdin kept open until then: ``communicate`` would
+    close it first, and an empty list would end the command before a signal reached it)."""
+    proc.wait(timeout=TIMEOUT)
+    assert proc.stdout is not None and proc.stderr is not None and proc.stdin is not None
+    out, err = proc.stdout.read(), proc.stderr.read()
+    for stream in (proc.stdin, proc.stdout, proc.stderr):
+        stream.close()
+    return out, err
+
+
 def test_a_killed_worker_is_an_internal_error(server: Server) -> None:
     client, worker = _busy_worker(server)
     os.kill(worker, signal.SIGKILL)
-    out, err = client.communicate(timeout=TIMEOUT)
+    out, err = _finish(client)
     assert client.returncode == 70
     assert err.startswith(b"cgpy: internal error: the compile server's worker") and out == b""
     assert b"Traceback" not in err
 
 
+def _wait_reading_a_pipe(pid: int) -> None:
+    deadline = time.monotonic() + 30
+    while time.monotonic() < deadline:
+        with open(f"/proc/{pid}/wchan") as f:
+            if "pipe_read" in f.read():
+                return
+        time.sleep(0.05)
+    raise AssertionError(f"process {pid} never waited on its stdin")
+
+
 def test_ctrl_c_reaches_the_worker(server: Server) -> None:
     client, worker = _busy_worker(server)
     client.send_signal(signal.SIGINT)
-    out, err = client.communicate(timeout=TIMEOUT)
+    out, err = _finish(client)
     own = subprocess.Popen(
         [*server.python, "-m", "cgpy.cli.main", "compile", "-", "--out-dir", "o"],
         stdin=subprocess.PIPE,
@@ -299,9 +320,9 @@ def test_ctrl_c_reaches_the_worker(server: Server) -> None:
         env={**server.env, "CGPY_NO_SERVER": "1"},
         cwd=server.root,
     )
-    time.sleep(2)  # its imports done, it waits on stdin
+    _wait_reading_a_pipe(own.pid)  # its imports done (a Ctrl-C in them is a traceback)
     own.send_signal(signal.SIGINT)
-    own_out, own_err = own.communicate(timeout=TIMEOUT)
+    own_out, own_err = _finish(own)
     assert (client.returncode, out, err) == (own.returncode, own_out, own_err)
     assert client.returncode == 130 and err == b"cgpy: interrupted\n"
     assert not _alive(worker)

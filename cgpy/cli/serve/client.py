@@ -107,6 +107,8 @@ def _converse(sock: socket, text: str, argv: list[str]) -> int | None:
     os.umask(mask)
     request = encode((key.PROTOCOL, "compile", text, argv, cwd, mask, dict(os.environb)))
     fds = b"".join(fd.to_bytes(4, sys.byteorder) for fd in (0, 1, 2))
+    # from here on a Ctrl-C is held until the worker's pid is known, then passed on to it
+    signals = Forwarder()
     try:
         sent = sock.sendmsg([request], [(_socket.SOL_SOCKET, _socket.SCM_RIGHTS, fds)])
         if sent < len(request):
@@ -114,19 +116,20 @@ def _converse(sock: socket, text: str, argv: list[str]) -> int | None:
         pending = bytearray()
         first = read_line(sock, pending)
     except OSError:  # a closed fd 0-2 (EBADF), a server that went away: run in process
-        return None
+        first = None
     if first is None or not first.startswith(b"pid "):
-        return None  # "stale ...", or a server that broke off before a worker took it
+        signals.give_back()  # "stale ...", or a server that broke off before a worker took it
+        return None
     pid = int(first[4:])
-    forwarded = _forward_signals(pid)
+    signals.to(pid)
     try:
         last = read_line(sock, pending)
     except OSError:
         last = None
     if last is not None and last.startswith(b"exit "):
         return int(last[5:])
-    if forwarded:  # the worker died of the signal passed on: so does this process
-        _die_of(forwarded[-1])
+    if signals.passed:  # the worker died of the signal passed on: so does this process
+        _die_of(signals.passed[-1])
     sys.stderr.write(
         f"cgpy: internal error: the compile server's worker (pid {pid}) ended without an "
         "exit status\nThis is a bug in cgpy; please report it (CGPY_NO_SERVER=1 compiles "
@@ -135,22 +138,44 @@ def _converse(sock: socket, text: str, argv: list[str]) -> int | None:
     return INTERNAL_ERROR
 
 
-def _forward_signals(pid: int) -> list[int]:
-    """Pass SIGINT, SIGTERM and SIGHUP on to the worker ``pid``; the list of those passed."""
-    import _signal  # type: ignore[import-not-found]  # signal's core, without its enums
+class Forwarder:
+    """Holds SIGINT, SIGTERM and SIGHUP until the worker's pid is known, then passes them (and
+    later ones) on to it; ``give_back`` restores the handlers and re-raises held ones here."""
 
-    forwarded: list[int] = []
+    def __init__(self) -> None:
+        import _signal  # type: ignore[import-not-found]  # signal's core, without its enums
 
-    def forward(signum: int, frame: object) -> None:
-        forwarded.append(signum)
+        self.pid = 0
+        self.passed: list[int] = []
+        self.held: list[int] = []
+        self.before = {}
+        for signame in FORWARDED:
+            signum = getattr(_signal, signame)
+            self.before[signum] = _signal.signal(signum, self._handle)
+
+    def _handle(self, signum: int, frame: object) -> None:
+        if not self.pid:
+            self.held.append(signum)
+            return
+        self.passed.append(signum)
         try:
-            os.kill(pid, signum)
+            os.kill(self.pid, signum)
         except OSError:  # it has already ended
             pass
 
-    for signame in FORWARDED:
-        _signal.signal(getattr(_signal, signame), forward)
-    return forwarded
+    def to(self, pid: int) -> None:
+        self.pid = pid
+        for signum in self.held:
+            self._handle(signum, None)
+        self.held.clear()
+
+    def give_back(self) -> None:
+        import _signal
+
+        for signum, handler in self.before.items():
+            _signal.signal(signum, handler)
+        for signum in self.held:
+            os.kill(os.getpid(), signum)
 
 
 def _die_of(signum: int) -> None:
