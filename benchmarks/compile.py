@@ -24,6 +24,12 @@ Prints, side by side in one run (the machine may be loaded: read the ratios):
 ``--run`` times, instead of all that, the whole process of `cgpy run` of the lab's task-4 scene
 (examples/lab5/task4_cook_torrance.toml, 512x512, on whatever OpenGL the machine has) in the
 venv and on this interpreter, interleaved with `python -c pass` (target <= 300 ms).
+``--server`` times, instead, whole-process `cgpy compile` answered by a compile server
+(`cgpy server start`, in the venv and on this interpreter) against the same command in process
+(`CGPY_NO_SERVER=1`), `cgc` and `python -c pass`, interleaved, with the servers' own CPU per
+request (their and their workers' user + system time, from /proc, over the requests they
+answered), the client's latency split, the cost of a fork of a warm server, and of the
+staleness check.  Every other measure runs with `CGPY_NO_SERVER=1`: in process.
 ``--startup`` runs only the fresh-process measures (first/second, whole process), interleaving
 the commands so that a change in the machine's load hits all of them alike.  ``--jobs N``
 passes ``-j N`` to the batch (default: cgpy's own choice, one worker per CPU).
@@ -209,11 +215,15 @@ def main() -> int:
     )
     ap.add_argument("--jobs", type=int, default=None, help="-j N for the batch (default: auto)")
     ap.add_argument("--run", action="store_true", help="only the whole-process `cgpy run`")
+    ap.add_argument(
+        "--server", action="store_true", help="only `cgpy compile` through a compile server"
+    )
     args = ap.parse_args()
     sys.path.insert(0, str(ROOT))
     # an installed package has its bytecode compiled; PYTHONDONTWRITEBYTECODE (set in some
     # sandboxes) would make every run recompile cgpy's sources, so compile them once here
     env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+    env["CGPY_NO_SERVER"] = "1"  # in process, whatever server the user runs (--server: not)
     env["PYTHONPATH"] = os.pathsep.join(filter(None, [str(ROOT), env.get("PYTHONPATH")]))
     compileall.compile_dir(str(ROOT / "cgpy"), quiet=1)
     tmp = Path(tempfile.mkdtemp(prefix="cgpy-bench-"))
@@ -302,6 +312,191 @@ def startup(
             )
 
 
+#: a client's request with timestamps: finding the socket (the key), connecting, the reply
+#: with the worker's pid (the worker's checks and set-up), the exit status (the command)
+SPLIT = """
+import os, sys, time
+t = [time.perf_counter()]
+from cgpy.cli.serve import client
+t.append(time.perf_counter())
+for name in ("socket_path", "connect", "read_line"):
+    def timed(*a, _real=getattr(client, name)):
+        r = _real(*a)
+        t.append(time.perf_counter())
+        return r
+    setattr(client, name, timed)
+code = client.handoff(["cgpy", "compile", sys.argv[1], "--entry", sys.argv[2], "--stage",
+                       sys.argv[3], "-o", os.devnull])
+assert code == 0 and len(t) == 6, (code, len(t))
+print(*(b - a for a, b in zip(t, t[1:])))
+"""
+
+#: in a process warmed as a server is: a fork (to the child's exit, reaped) and the
+#: staleness check over the package's files, median of N each
+FORK_AND_STAT = """
+import gc, os, statistics, sys, time
+from cgpy.cli.main import main
+from cgpy.cli.serve import daemon
+for _ in range(2):
+    main(["compile", sys.argv[1], "--entry", sys.argv[2], "--stage", sys.argv[3],
+          "-o", os.devnull])
+gc.collect(); gc.freeze()
+forks, stats = [], []
+for _ in range(20):
+    t0 = time.perf_counter()
+    pid = os.fork()
+    if pid == 0:
+        os._exit(0)
+    t1 = time.perf_counter()
+    os.waitpid(pid, 0)
+    forks.append((t1 - t0, time.perf_counter() - t0))
+files = daemon.package_files()
+recorded = daemon.signature(files)
+for _ in range(20):
+    t0 = time.perf_counter()
+    assert daemon.first_change(files, recorded) is None
+    stats.append(time.perf_counter() - t0)
+print(statistics.median(f[0] for f in forks), statistics.median(f[1] for f in forks),
+      statistics.median(stats), len(files))
+"""
+
+
+def _cpu_of(pid: int) -> float:
+    """User + system seconds of ``pid`` and its reaped children (/proc/PID/stat)."""
+    with open(f"/proc/{pid}/stat") as f:
+        fields = f.read().rsplit(")", 1)[1].split()
+    return sum(int(x) for x in fields[11:15]) / os.sysconf("SC_CLK_TCK")
+
+
+def served(
+    args: argparse.Namespace, env: dict[str, str], sample: list[Item], cgc: str | None, tmp: Path
+) -> None:
+    """Whole-process `cgpy compile` through a compile server against in process and cgc."""
+    venv = make_venv(tmp / "venv")
+    run_dir = str(tmp / "run")
+    own = {**env, "CGPY_RUNTIME_DIR": run_dir}
+    own_venv = {k: v for k, v in own.items() if k != "PYTHONPATH"}  # the .pth names the tree
+    env_of = {"venv": own_venv, "this interpreter": own}
+    python_of = {"venv": venv, "this interpreter": PYTHON}
+    servers: dict[str, int] = {}
+    try:
+        for where, python in python_of.items():
+            in_process = env_of[where]
+            if sample:  # warm the caches as `startup` does, in process
+                path, entry, stage, _ = sample[0]
+                for _ in range(2):
+                    measure(
+                        [python, "-c", CONSOLE_SCRIPT, "compile", str(path), "--entry", entry,
+                         "--stage", stage], in_process)  # fmt: skip
+            with_server = {k: v for k, v in in_process.items() if k != "CGPY_NO_SERVER"}
+            env_of[f"{where} served"] = with_server
+            started = subprocess.run(
+                [python, "-c", CONSOLE_SCRIPT, "server", "start", "--idle-timeout", "3600"],
+                capture_output=True, text=True, env=with_server, check=True,
+            )  # fmt: skip
+            servers[where] = int(started.stdout.split("pid ")[1].split(",")[0])
+
+        def compile_with(where: str, served: bool) -> tuple[Callable[..., list[str]], dict]:
+            python = python_of[where]
+            run_env = env_of[f"{where} served" if served else where]
+            return (
+                lambda p, e, s: [python, "-c", CONSOLE_SCRIPT, "compile", str(p), "--entry",
+                                 e, "--stage", s],
+                run_env,
+            )  # fmt: skip
+
+        commands: dict[str, tuple[Callable[..., list[str]], dict[str, str]]] = {
+            "venv: python -c pass": (lambda p, e, s: [venv, "-c", "pass"], own_venv),
+            "venv: compile, server": compile_with("venv", True),
+            "venv: compile, in process": compile_with("venv", False),
+            "python -c pass": (lambda p, e, s: [PYTHON, "-c", "pass"], own),
+            "compile, server": compile_with("this interpreter", True),
+            "compile, in process": compile_with("this interpreter", False),
+        }
+        if cgc:
+            commands["cgc"] = (
+                lambda p, e, s: [cgc, "-profile", "glslv" if s == "vertex" else "glslf",
+                                 "-entry", e, str(p)],
+                own,
+            )  # fmt: skip
+        runs: dict[str, list[tuple[float, float, int]]] = {label: [] for label in commands}
+        server_cpu = {where: 0.0 for where in servers}
+        requests = dict.fromkeys(servers, 0)
+        for path, entry, stage, _ in sample:
+            for _ in range(args.repeats):
+                for label, (cmd_for, cmd_env) in commands.items():  # interleaved
+                    where = next((w for w in servers if label == _served_label(w)), None)
+                    before = _cpu_of(servers[where]) if where else 0.0
+                    runs[label].append(measure(cmd_for(path, entry, stage), cmd_env))
+                    if where:
+                        time.sleep(0.02)  # the worker reaped (its CPU counted)
+                        server_cpu[where] += _cpu_of(servers[where]) - before
+                        requests[where] += 1
+        print(
+            f"whole process through a compile server, median of {args.repeats} runs x "
+            f"{len(sample)} files, interleaved (wall / CPU user+sys of the client / peak RSS):"
+        )
+        med: dict[str, tuple[float, float]] = {}
+        for label, got in runs.items():
+            med[label] = (
+                statistics.median(r[0] for r in got), statistics.median(r[1] for r in got)
+            )  # fmt: skip
+            peak = max(r[2] for r in got) / 1024
+            print(f"  {label:26s} {ms(med[label][0])} / {ms(med[label][1])} / {peak:5.1f} MiB")
+        for where in servers:
+            print(
+                f"  {where}: the server's CPU per request (its and its workers' user+sys, "
+                f"mean of {requests[where]}): {ms(server_cpu[where] / max(1, requests[where]))}"
+            )
+        if cgc:
+            theirs = med["cgc"]
+            for where, prefix in (("venv", "venv: "), ("this interpreter", "")):
+                client, alone = med[prefix + "compile, server"], med[prefix + "compile, in process"]
+                bare = med[prefix + "python -c pass"]
+                print(
+                    f"  {where}: served/cgc wall {client[0] / theirs[0]:.2f}x, client CPU "
+                    f"{client[1] / theirs[1]:.2f}x (target <= 2x); in process/cgc wall "
+                    f"{alone[0] / theirs[0]:.2f}x, CPU {alone[1] / theirs[1]:.2f}x; "
+                    f"python -c pass/cgc wall {bare[0] / theirs[0]:.2f}x, CPU "
+                    f"{bare[1] / theirs[1]:.2f}x"
+                )
+        if sample:
+            path, entry, stage, _ = sample[0]
+            splits = []
+            for _ in range(max(5, args.repeats)):
+                out = subprocess.run(
+                    [venv, "-c", SPLIT, str(path), entry, stage], capture_output=True,
+                    text=True, env=env_of["venv served"], check=True,
+                ).stdout.split()  # fmt: skip
+                splits.append([float(x) for x in out])
+            m = [statistics.median(x) for x in zip(*splits, strict=True)]
+            print(
+                f"  a served request in the venv (median of {len(splits)}, wall): import the "
+                f"client {ms(m[0])}; the key and socket {ms(m[1])}; connect {ms(m[2])}; "
+                f"until the worker's pid {ms(m[3])}; the command {ms(m[4])}"
+            )
+            out = subprocess.run(
+                [venv, "-c", FORK_AND_STAT, str(path), entry, stage], capture_output=True,
+                text=True, env=own_venv, check=True,
+            ).stdout.split()  # fmt: skip
+            print(
+                f"  a warm server's fork (median of 20, wall): {ms(float(out[0]))} until it "
+                f"returns, {ms(float(out[1]))} to the child's exit reaped; the staleness check "
+                f"over {out[3]} files: {ms(float(out[2]))}"
+            )
+    finally:
+        for where, python in python_of.items():
+            if where in servers:
+                subprocess.run(
+                    [python, "-c", CONSOLE_SCRIPT, "server", "stop"],
+                    capture_output=True, env=env_of[f"{where} served"],
+                )  # fmt: skip
+
+
+def _served_label(where: str) -> str:
+    return "venv: compile, server" if where == "venv" else "compile, server"
+
+
 SCENE = ROOT / "examples" / "lab5" / "task4_cook_torrance.toml"
 
 
@@ -341,6 +536,9 @@ def run(args: argparse.Namespace, env: dict[str, str], tmp: Path) -> int:
         whole_run(args, env, tmp)
         return 0
     items = corpus()
+    if args.server:
+        served(args, env, items[: args.process_files], shutil.which("cgc"), tmp)
+        return 0
     retro = [] if args.startup else libretro(tmp, args.libretro)
     cgc = shutil.which("cgc")
     cgpy_cmd = [PYTHON, "-c", CONSOLE_SCRIPT, "compile"]

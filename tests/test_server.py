@@ -24,6 +24,8 @@ import pytest
 from helpers.fresh_env import fresh_env
 from project_paths import ROOT, TOOLKIT_EXAMPLES
 
+from cgpy.cli.serve import daemon
+
 pytestmark = pytest.mark.skipif(
     sys.platform != "linux", reason="the compile server is Linux only (AF_UNIX, SCM_RIGHTS)"
 )
@@ -241,7 +243,7 @@ def test_other_settings_are_not_served(server: Server, tmp_path: Path) -> None:
     assert proc.returncode == 0 and server.compiles() == before
 
 
-def test_no_zombies_and_one_spare(server: Server) -> None:
+def test_no_zombies_and_the_spares(server: Server) -> None:
     for _ in range(3):
         assert server.cgpy("compile", str(PROGRAMS[1])).returncode == 0
     pid = server.pid()
@@ -249,10 +251,10 @@ def test_no_zombies_and_one_spare(server: Server) -> None:
     deadline = time.monotonic() + 10
     while time.monotonic() < deadline:
         children = _children(pid)
-        if len(children) == 1 and _alive(children[0]):
+        if len(children) == daemon.SPARES and all(map(_alive, children)):
             break
         time.sleep(0.1)
-    assert len(children) == 1 and _alive(children[0]), children
+    assert len(children) == daemon.SPARES and all(map(_alive, children)), children
 
 
 def _busy_worker(srv: Server) -> tuple[subprocess.Popen[bytes], int]:

@@ -8,18 +8,20 @@ of a compile are done), records the (mtime_ns, size) of every file of the cgpy p
 the grammar, freezes what it made (``gc.freeze``: the workers' forks then share it), binds
 the socket under a temporary name and renames it into place (replacing a dead server's file).
 
-It keeps one **spare** worker forked in advance, waiting on the socket, so no fork is on a
-request's latency.  The spare that accepts a connection checks the peer's uid
+It keeps two **spare** workers forked in advance, waiting on the socket, so no fork is on a
+request's latency; each warms its copy of the server's pages with one more compile of each
+warming program while no request is being served (``Worker.wait``), and while one warms the
+other is there to accept.  The spare that accepts a connection checks the peer's uid
 (``SO_PEERCRED``), the request's key and the recorded files; on a change it answers ``stale``
 and tells the server, which exits (the client compiles in process).  Otherwise it tells the
-server (which forks the next spare), takes the client's fds 0-2, folder, umask, environment
+server (which forks another spare), takes the client's fds 0-2, folder, umask, environment
 and argv, answers with its pid, runs ``cli.main.main`` as the ``cgpy`` command would, sends
 ``exit N`` and ends with ``os._exit``.  The server reaps its children, exits after
 ``idle_timeout`` seconds without a compile or on ``stop``, and removes its socket (if it is
 still its own) and lock on the way out.
 
-Messages from a worker to the server, one byte each on a pipe: ``t`` (took a compile), ``s``
-(stale), ``q`` (asked to stop).
+Notes from a worker to the server, on a pipe: ``t`` (took a compile), ``s`` (stale), ``q``
+(asked to stop), each with the worker's pid.
 """
 
 from __future__ import annotations
@@ -28,6 +30,7 @@ import errno
 import gc
 import io
 import marshal
+import mmap
 import os
 import select
 import signal
@@ -62,6 +65,7 @@ void main(float4 position : POSITION, float3 normal : NORMAL, float2 uv : TEXCOO
     oN = normalize(normal);
 }
 """
+_WARM = (("fragment", _WARM_FRAGMENT), ("vertex", _WARM_VERTEX))
 
 
 class Paths:
@@ -126,11 +130,14 @@ def _daemon(paths: Paths, text: str, idle_timeout: float, ready_w: int) -> NoRet
             os.write(ready_w, b"busy\n")
             os._exit(0)
         server = Server(paths, text, idle_timeout)
-        server.warm()
-        server.listen()
-        os.write(ready_w, f"ready {os.getpid()}\n".encode())
-        os.close(ready_w)
-        server.loop()
+        try:
+            server.warm()
+            server.listen()
+            os.write(ready_w, f"ready {os.getpid()}\n".encode())
+            os.close(ready_w)
+            server.loop()
+        finally:
+            server.remove_scratch()
         code = 0
     except BaseException as e:  # noqa: BLE001 - the daemon's last word goes to its log
         print(f"cgpy server {os.getpid()}: {type(e).__name__}: {e}", file=sys.stderr)
@@ -212,47 +219,68 @@ def first_change(paths: list[str], recorded: list[tuple[int, int] | None]) -> st
     return None
 
 
+#: the spares kept waiting: one warmed while the next warms
+SPARES = 2
+#: a worker's note to the server: what (``t`` took a compile, ``s`` stale, ``q`` stop), its pid
+_NOTE = struct.Struct("=ci")
+
+
+def _forget(spares: dict[int, int], pid: int) -> None:
+    go_w = spares.pop(pid, -1)
+    if go_w >= 0:
+        os.close(go_w)
+
+
 class Server:
-    """The daemon's state: its socket, its spare worker, its counts."""
+    """The daemon's state: its socket, its files' signatures, its count of compiles."""
 
     def __init__(self, paths: Paths, text: str, idle_timeout: float) -> None:
         self.paths = paths
         self.text = text
         self.idle_timeout = idle_timeout
         self.started = time.time()
-        self.requests = 0
+        # the count of compiles taken, in memory the spares share (they answer `status`)
+        self.count = memoryview(mmap.mmap(-1, 8)).cast("q")
         self.files: list[str] = []
         self.recorded: list[tuple[int, int] | None] = []
         self.listener: socket.socket | None = None
         self.inode = 0
-        self.spare = 0
+        self.scratch = os.path.join(paths.folder, f"warm-{os.getpid()}")
 
     def warm(self) -> None:
         """Import and run the compile path twice for each stage, then freeze the survivors."""
         from cgpy.cli import batch  # noqa: F401 - a batch's module, imported once here
-        from cgpy.cli.main import main
         from cgpy.core import regex
 
-        scratch = os.path.join(self.paths.folder, f"warm-{os.getpid()}")
-        os.makedirs(scratch, exist_ok=True)
-        try:
-            for stage, text in (("fragment", _WARM_FRAGMENT), ("vertex", _WARM_VERTEX)):
-                source = os.path.join(scratch, f"{stage}.cg")
-                with open(source, "w", encoding="utf-8") as f:
-                    f.write(text)
-                for _ in range(2):
-                    code = main(["compile", source, "-o", source + ".glsl"])
-                    if code != 0:
-                        raise RuntimeError(f"the warming compile of a {stage} program failed")
-        finally:
-            for name in os.listdir(scratch):
-                os.unlink(os.path.join(scratch, name))
-            os.rmdir(scratch)
+        os.makedirs(self.scratch, exist_ok=True)
+        for stage, text in _WARM:
+            with open(os.path.join(self.scratch, f"{stage}.cg"), "w", encoding="utf-8") as f:
+                f.write(text)
+        for _ in range(2):
+            self.warm_compiles()
         regex.save()  # what a `cgpy compile` process would leave for the next one
         self.files = package_files()
         self.recorded = signature(self.files)
         gc.collect()
         gc.freeze()
+
+    def warm_compiles(self) -> None:
+        """``cgpy compile`` of each warming program (its output written, then removed)."""
+        from cgpy.cli.main import main
+
+        for stage, _ in _WARM:
+            source = os.path.join(self.scratch, f"{stage}.cg")
+            out = os.path.join(self.scratch, f"{stage}-{os.getpid()}.glsl")
+            code = main(["compile", source, "-o", out])
+            os.unlink(out)
+            if code != 0:
+                raise RuntimeError(f"the warming compile of a {stage} program failed")
+
+    def remove_scratch(self) -> None:
+        if os.path.isdir(self.scratch):
+            for name in os.listdir(self.scratch):
+                os.unlink(os.path.join(self.scratch, name))
+            os.rmdir(self.scratch)
 
     def listen(self) -> None:
         """Bind under a temporary name, then rename over the socket's (a dead server's file
@@ -267,7 +295,12 @@ class Server:
         self.listener = listener
 
     def loop(self) -> None:
-        """Fork spares, count and reap workers, until idle, stale or stopped."""
+        """Fork spares, count and reap workers, until idle, stale or stopped.
+
+        ``SPARES`` spares wait, so that one warmed is there while the next warms.  A new spare
+        is told to warm its pages (``Worker.wait``) only once no worker is compiling: its
+        warming compiles would otherwise take the CPU from the request being served (2 cores:
+        a served compile took 10-20 ms more while the next spare warmed)."""
         notify_r, notify_w = os.pipe()
         quit_r, quit_w = os.pipe()
         wake_r, wake_w = os.pipe()
@@ -276,10 +309,21 @@ class Server:
         signal.signal(signal.SIGCHLD, lambda signum, frame: None)
         signal.signal(signal.SIGTERM, lambda signum, frame: None)  # `stop`'s fallback: wakes
         pipes = (notify_r, notify_w, quit_r, quit_w, wake_r, wake_w)
-        self.spare = self._fork_spare(pipes)
+        spares: dict[int, int] = {}  # pid: the fd of its "warm now" pipe (-1 once told)
+        busy = 0  # workers compiling
         last = time.monotonic()
         stopping = False
+        pending = b""
         while not stopping:
+            while len(spares) < SPARES:
+                pid, go_w = self._fork_spare(pipes, [fd for fd in spares.values() if fd >= 0])
+                spares[pid] = go_w
+            if not busy:
+                for pid, go_w in spares.items():
+                    if go_w >= 0:
+                        os.write(go_w, b"g")
+                        os.close(go_w)
+                        spares[pid] = -1
             left = self.idle_timeout - (time.monotonic() - last)
             if left <= 0:
                 break
@@ -288,46 +332,55 @@ class Server:
                 woke = os.read(wake_r, 64)
                 stopping = signal.SIGTERM in woke
             if notify_r in ready:
-                for message in os.read(notify_r, 64):
-                    if message == ord("t"):
-                        self.requests += 1
+                pending += os.read(notify_r, 4096)
+                while len(pending) >= _NOTE.size:
+                    kind, pid = _NOTE.unpack(pending[: _NOTE.size])
+                    pending = pending[_NOTE.size :]
+                    if kind == b"t":  # took a compile: a worker now
+                        self.count[0] += 1
+                        busy += 1
                         last = time.monotonic()
-                        self.spare = 0
+                        _forget(spares, pid)
                     else:  # stale, or asked to stop
                         stopping = True
-            if self._reap() and not stopping:
-                self.spare = 0  # the spare ended without a request (killed): fork another
-            if not self.spare and not stopping:
-                self.spare = self._fork_spare(pipes)
+            for pid in self._reap():
+                if pid in spares:  # it ended without a request (killed): fork another
+                    _forget(spares, pid)
+                else:
+                    busy = max(0, busy - 1)
         self._shut_down(quit_w)
 
-    def _fork_spare(self, pipes: tuple[int, ...]) -> int:
+    def _fork_spare(self, pipes: tuple[int, ...], others: list[int]) -> tuple[int, int]:
+        """A new spare's pid and the pipe that tells it to warm (``others``: the other
+        spares' pipes, which it closes)."""
+        go_r, go_w = os.pipe()
         pid = os.fork()
         if pid:
-            return pid
+            os.close(go_r)
+            return pid, go_w
         notify_r, notify_w, quit_r, quit_w, wake_r, wake_w = pipes
         signal.set_wakeup_fd(-1)
         for signum in (signal.SIGCHLD, signal.SIGTERM):
             signal.signal(signum, signal.SIG_DFL)
-        for fd in (notify_r, quit_w, wake_r, wake_w):
+        for fd in (notify_r, quit_w, wake_r, wake_w, go_w, *others):
             os.close(fd)
         try:
-            Worker(self, notify_w, quit_r).wait()
+            Worker(self, notify_w, quit_r, go_r).wait()
         except BaseException as e:  # noqa: BLE001
             print(f"cgpy server worker {os.getpid()}: {type(e).__name__}: {e}", file=sys.stderr)
         os._exit(0)
 
-    def _reap(self) -> bool:
-        """Reap ended children; whether the spare was one of them."""
-        spare_ended = False
+    def _reap(self) -> list[int]:
+        """Reap ended children; their pids."""
+        ended: list[int] = []
         while True:
             try:
                 pid, _ = os.waitpid(-1, os.WNOHANG)
             except ChildProcessError:
-                return spare_ended
+                return ended
             if pid == 0:
-                return spare_ended
-            spare_ended = spare_ended or pid == self.spare
+                return ended
+            ended.append(pid)
 
     def _shut_down(self, quit_w: int) -> None:
         try:
@@ -352,17 +405,25 @@ class Server:
 class Worker:
     """A forked spare: waits for one connection and serves it."""
 
-    def __init__(self, server: Server, notify_w: int, quit_r: int) -> None:
+    def __init__(self, server: Server, notify_w: int, quit_r: int, go_r: int) -> None:
         self.server = server
         self.notify_w = notify_w
         self.quit_r = quit_r
+        self.go_r = go_r
         assert server.listener is not None
         self.listener = server.listener
 
     def wait(self) -> None:
-        """Serve control requests until a compile (which ends the process) or the end."""
+        """Serve control requests until a compile (which ends the process) or the end.
+
+        Told by the server that no worker is compiling, the spare compiles the warming
+        programs once more: a fork shares the server's memory until a page is written, and a
+        compile writes to most of what it touches (reference counts), so the first compile in
+        a fresh fork spent ~20 ms copying pages (30 against 6 ms on the 2-core VM); this one
+        copies them (and the staleness check's) before a request is there."""
+        waiting = [self.listener.fileno(), self.quit_r, self.go_r]
         while True:
-            ready, _, _ = select.select([self.listener.fileno(), self.quit_r], [], [])
+            ready, _, _ = select.select(waiting, [], [])
             if self.listener.fileno() in ready:
                 try:
                     conn, _ = self.listener.accept()
@@ -371,6 +432,14 @@ class Worker:
                 self.serve(conn)  # returns only for a request that was not a compile
             elif self.quit_r in ready:
                 return
+            elif self.go_r in ready:
+                waiting.remove(self.go_r)  # once (or the server is gone: its end)
+                if os.read(self.go_r, 1):
+                    self.server.warm_compiles()
+                    first_change(self.server.files, self.server.recorded)
+
+    def note(self, kind: bytes) -> None:
+        os.write(self.notify_w, _NOTE.pack(kind, os.getpid()))
 
     def serve(self, conn: socket.socket) -> None:
         conn.setblocking(True)
@@ -389,17 +458,17 @@ class Worker:
             if kind == "status":
                 s = self.server
                 conn.sendall(
-                    f"status {os.getppid()} {s.started:.0f} {s.requests} "
+                    f"status {os.getppid()} {s.started:.0f} {s.count[0]} "
                     f"{s.idle_timeout:g}\n".encode()
                 )
             elif kind == "stop":
-                os.write(self.notify_w, b"q")
+                self.note(b"q")
                 conn.sendall(f"stopping {os.getppid()}\n".encode())
                 os._exit(0)
             elif kind == "compile" and len(fds) == 3:
                 changed = first_change(self.server.files, self.server.recorded)
                 if changed is not None:
-                    os.write(self.notify_w, b"s")
+                    self.note(b"s")
                     conn.sendall(f"stale {changed}\n".encode())
                     os._exit(0)
                 self.compile(conn, fds, *fields[3:7])  # never returns
@@ -425,8 +494,8 @@ class Worker:
         except OSError:
             conn.sendall(b"stale cannot enter the current folder\n")
             os._exit(0)
-        os.write(self.notify_w, b"t")
-        for fd in (self.notify_w, self.quit_r):
+        self.note(b"t")
+        for fd in (self.notify_w, self.quit_r, self.go_r):
             os.close(fd)
         self.listener.close()
         for target, fd in enumerate(fds):
@@ -502,16 +571,16 @@ def _new_stdio() -> None:
 
 
 def _run_command(words: list[str]) -> int:
-    """What ``cli.main.console`` does with ``words``: its exit status."""
+    """What ``cli.main.console`` does with ``words``: its exit status.  Not ``regex.save``:
+    the server saved what the warming compiles made, and a worker's save re-read, re-made
+    and re-wrote the file for patterns it had from the server (~6 ms a request)."""
     from cgpy.cli.main import main
-    from cgpy.core import regex
 
     gc.disable()
     try:
         code = _exit_status(main(words, resume_gc=True))
     except SystemExit as e:  # argparse's --help, --version and usage errors
         code = _exit_status(e.code)
-    regex.save()
     for stream in (sys.stdout, sys.stderr):
         try:
             stream.flush()
