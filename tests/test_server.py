@@ -389,6 +389,23 @@ def test_the_idle_timeout_ends_the_server(tmp_path: Path) -> None:
         srv.stop()
 
 
+def test_auto_starts_a_server_after_a_compile(tmp_path: Path) -> None:
+    srv = Server(tmp_path)
+    srv.env["CGPY_SERVER"] = "auto"
+    try:
+        first = srv.cgpy("compile", str(PROGRAMS[0]))
+        assert first.returncode == 0 and b"void main()" in first.stdout and first.stderr == b""
+        deadline = time.monotonic() + 60
+        while srv.compiles() is None and time.monotonic() < deadline:
+            time.sleep(0.2)
+        assert srv.compiles() == 0
+        second = srv.cgpy("compile", str(PROGRAMS[0]))
+        assert (second.returncode, second.stdout, second.stderr) == (0, first.stdout, b"")
+        assert srv.compiles() == 1
+    finally:
+        srv.stop()
+
+
 def test_a_folder_open_to_others_is_refused(tmp_path: Path) -> None:
     srv = Server(tmp_path)
     (tmp_path / "run").mkdir(mode=0o755)

@@ -183,17 +183,24 @@ def console() -> NoReturn:
 
     ``cgpy compile ...`` first asks this installation's compile server (``cli/serve``, started
     by ``cgpy server start``) to run it, and exits with its status; it runs in process where
-    none listens, one refuses as stale, or ``CGPY_NO_SERVER`` is set."""
+    none listens, one refuses as stale, or ``CGPY_NO_SERVER`` is set; then, with
+    ``CGPY_SERVER=auto``, it starts one in the background once its own compile is done."""
+    auto = False
     if len(sys.argv) > 1 and sys.argv[1] == "compile" and not os.environ.get("CGPY_NO_SERVER"):
         from cgpy.cli.serve.client import handoff
 
         served = handoff(sys.argv)
         if served is not None:
             sys.exit(served)
+        auto = os.environ.get("CGPY_SERVER") == "auto"
     import gc
 
     gc.disable()
     code = main(resume_gc=True)
+    if auto:  # none answered: one starts in the background for the next compile
+        from cgpy.cli.server import start_in_background
+
+        start_in_background()
     from cgpy.core import regex
 
     regex.save()  # the patterns this process compiled, for the next one (nothing if none)

@@ -5,6 +5,7 @@ work to (``cli/serve``).
 ``stop`` asks it to end and waits until its socket is gone; ``status`` says whether one runs
 (exit 0) or not (exit 1).  Each acts on the server of this installation and settings only
 (``serve/key.py``); a runtime folder that is not this user's alone is refused (exit 1).
+``start_in_background`` is ``CGPY_SERVER=auto``'s start, after a compile that found none.
 """
 
 from __future__ import annotations
@@ -21,6 +22,8 @@ if TYPE_CHECKING:
 
 #: how long ``stop`` waits for the server to remove its socket
 STOP_WAIT_S = 10.0
+#: how long a server waits for a compile before it exits
+DEFAULT_IDLE_TIMEOUT_S = 900.0
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -35,7 +38,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--idle-timeout",
         type=float,
-        default=900.0,
+        default=DEFAULT_IDLE_TIMEOUT_S,
         metavar="SECONDS",
         help="with start: exit after this long without a compile (default: 900)",
     )
@@ -120,3 +123,34 @@ def query(path: str, text: str, kind: str) -> list[str] | None:
     finally:
         sock.close()
     return line.decode(errors="replace").split() if line else None
+
+
+def start_in_background() -> None:
+    """Start this installation's server without waiting for it (``CGPY_SERVER=auto``): a
+    forked child, its stdio on /dev/null at once (a caller reading this process's output
+    sees its end when this process exits), runs ``daemon.start``.  Nothing where the folder
+    is unsafe; the server's lock makes concurrent tries start one."""
+    if sys.platform != "linux" or not hasattr(os, "fork"):
+        return
+    folder = key.runtime_folder()
+    if folder is None:
+        return
+    try:
+        os.makedirs(folder, mode=0o700, exist_ok=True)
+    except OSError:
+        return
+    if key.folder_refusal(folder) is not None:
+        return
+    sys.stdout.flush()
+    sys.stderr.flush()
+    if os.fork():
+        return
+    try:
+        null = os.open(os.devnull, os.O_RDWR)
+        for fd in (0, 1, 2):
+            os.dup2(null, fd)
+        from cgpy.cli.serve import daemon
+
+        daemon.start(folder, key.key_text(), DEFAULT_IDLE_TIMEOUT_S)
+    finally:
+        os._exit(0)

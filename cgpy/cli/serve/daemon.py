@@ -123,6 +123,7 @@ def _log_tail(path: str) -> str:
 
 def _daemon(paths: Paths, text: str, idle_timeout: float, ready_w: int) -> NoReturn:
     code = 1
+    gc.enable()  # started by CGPY_SERVER=auto from a compile that paused it
     try:
         _detach(paths, keep=ready_w)
         lock = _lock(paths)
