@@ -489,3 +489,41 @@ def test_the_clients_imports(tmp_path: Path) -> None:
         assert "cgpy.cli.serve.client" in modules
     finally:
         srv.stop()
+
+
+def test_the_key_holds_what_changes_a_compile_and_nothing_per_request() -> None:
+    from cgpy.cli.serve import key
+
+    base = {"HOME": "/home/u", "CGPY_CACHE_DIR": "/c", "PATH": "/bin", "LANG": "C.UTF-8"}
+    same = key.key_text(base)
+    for name, value in (("CGPY_DEBUG", "1"), ("COLUMNS", "40"), ("PATH", "/usr/bin"),
+                        ("CGPY_NO_SERVER", ""), ("CGPY_SERVER", "auto")):  # fmt: skip
+        assert key.key_text({**base, name: value}) == same, name
+    changed = (("CGPY_CACHE_DIR", "/d"), ("LANG", "C"), ("PYTHONHASHSEED", "0"), ("LC_ALL", "C"),
+               ("XDG_CACHE_HOME", "/x"), ("CGPY_MAX_IMAGE_PIXELS", "1"))  # fmt: skip
+    for name, value in changed:
+        other = key.key_text({**base, name: value})
+        assert other != same and key.name(other) != key.name(same), name
+    # the same name in another process (no per-process hash seed in it)
+    script = "import sys; from cgpy.cli.serve import key; print(key.name(sys.stdin.read()))"
+    proc = subprocess.run(
+        [sys.executable, "-c", script], input=same,
+        capture_output=True, text=True, env=fresh_env(ROOT / "unused-cache"), check=True,
+    )  # fmt: skip
+    assert proc.stdout.strip() == key.name(same)
+
+
+def test_the_folder_checks(tmp_path: Path) -> None:
+    from cgpy.cli.serve import key
+
+    good = tmp_path / "good"
+    good.mkdir(mode=0o700)
+    os.chmod(good, 0o700)
+    assert key.folder_refusal(str(good)) is None
+    os.chmod(good, 0o770)
+    assert "open to other users" in (key.folder_refusal(str(good)) or "")
+    (tmp_path / "file").write_text("")
+    assert "not a folder" in (key.folder_refusal(str(tmp_path / "file")) or "")
+    assert key.folder_refusal(str(tmp_path / "missing")) is not None
+    assert key.runtime_folder({"CGPY_RUNTIME_DIR": "/r", "XDG_RUNTIME_DIR": "/x"}) == "/r"
+    assert key.runtime_folder({"XDG_RUNTIME_DIR": "/x"}) == "/x/cgpy"

@@ -5,19 +5,19 @@ interpreter (path, version, flags, import path), cgpy's package folder and versi
 environment variables read while cgpy's modules are imported or warmed (``CGPY_*`` but the
 per-request ones, ``PYTHON*``, the locale's, the cache and runtime folders).  Variables read
 while a command runs (``CGPY_DEBUG``, ``COLUMNS``) need no key: the worker runs with the
-client's whole environment.  The socket's name carries the key's CRC-32; the client sends the
-whole text and the server compares it, so a collision is refused, not served.
+client's whole environment.  The socket's name carries a checksum of the key (its bytes as one
+integer modulo the prime 2^61 - 1: one big-integer operation); the client sends the whole
+text and the server compares it, so a collision is refused, not served.
 
 This module is on the client's path: it imports only what the interpreter has already loaded
-(``os``, ``sys``) and ``zlib`` (built in), so that a ``cgpy compile`` answered by a server costs
-little more than the interpreter's start.
+(``os``, ``sys``; not even ``zlib``, an extension module of ~0.4 ms here), so that a
+``cgpy compile`` answered by a server costs little more than the interpreter's start.
 """
 
 from __future__ import annotations
 
 import os
 import sys
-import zlib
 
 TYPE_CHECKING = False  # typing's, without importing typing (mypy reads this name as it)
 if TYPE_CHECKING:
@@ -28,6 +28,8 @@ PROTOCOL = 1
 #: per-request variables: the worker gets them with the client's environment
 _NOT_KEYED = frozenset({"CGPY_DEBUG", "CGPY_NO_SERVER", "CGPY_SERVER"})
 _KEYED_PREFIXES = ("CGPY_", "PYTHON", "LC_")
+#: the checksum's modulus, a Mersenne prime
+_PRIME = (1 << 61) - 1
 _KEYED_NAMES = frozenset({"LANG", "LANGUAGE", "HOME", "XDG_CACHE_HOME", "XDG_RUNTIME_DIR"})
 
 
@@ -77,7 +79,8 @@ def runtime_folder(environ: Mapping[str, str] | None = None) -> str | None:
 
 def name(key: str) -> str:
     """The file name (without suffix) of the server for ``key``."""
-    return f"compile-{zlib.crc32(key.encode('utf-8', 'surrogatepass')):08x}"
+    number = int.from_bytes(key.encode("utf-8", "surrogatepass"), "little")
+    return f"compile-{number % _PRIME:016x}"
 
 
 def folder_refusal(folder: str) -> str | None:
