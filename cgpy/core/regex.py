@@ -6,10 +6,11 @@ patterns, the preprocessor's, the writer's), ~7 ms of every process's start-up. 
 makes of a pattern is a list of integers for its C engine, handed to ``_sre.compile`` with the
 pattern's flags and groups.  Those arguments do not change between processes, so:
 
-* ``prime()`` (run when the ``cgpy`` package is imported, before any of its modules compiles a
-  pattern) reads them from cgpy's cache folder (``core/cache.py``: key and checksum checked),
-  makes each pattern with ``_sre.compile`` (which checks the list as it does for ``re``'s own)
-  and puts it into ``re``'s cache under the key ``re._compile`` looks for, so ``re.compile``,
+* ``prime()`` (run where a compile begins, before the compile's modules compile a pattern:
+  ``cgpy.api``'s import and ``cli.main.main``) reads them from cgpy's cache folder
+  (``core/cache.py``: key and checksum checked), makes each pattern with ``_sre.compile``
+  (which checks the list as it does for ``re``'s own) and puts it into ``re``'s cache under
+  the key ``re._compile`` looks for, so ``re.compile``,
   ``re.match``, ``re.sub`` ... anywhere in the process find it made;
 * ``save()``, which the ``cgpy`` command runs before it exits (``cli/main.console``), adds the
   patterns the process compiled that the file lacks: their arguments are made again with

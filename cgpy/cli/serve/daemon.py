@@ -499,6 +499,8 @@ class Worker:
         for fd in (self.notify_w, self.quit_r, self.go_r):
             os.close(fd)
         self.listener.close()
+        for stream in (sys.stdout, sys.stderr):  # what the server left buffered stays its own
+            stream.flush()
         for target, fd in enumerate(fds):
             os.dup2(fd, target)
             os.close(fd)
