@@ -198,9 +198,9 @@ def console() -> NoReturn:
     gc.disable()
     code = main(resume_gc=True)
     if auto:  # none answered: one starts in the background for the next compile
-        from cgpy.cli.server import start_in_background
+        from cgpy.cli.serve.daemon import start_in_background
 
-        start_in_background()
+        start_in_background(main)
     from cgpy.core import regex
 
     regex.save()  # the patterns this process compiled, for the next one (nothing if none)

@@ -5,7 +5,6 @@ work to (``cli/serve``).
 ``stop`` asks it to end and waits until its socket is gone; ``status`` says whether one runs
 (exit 0) or not (exit 1).  Each acts on the server of this installation and settings only
 (``serve/key.py``); a runtime folder that is not this user's alone is refused (exit 1).
-``start_in_background`` is ``CGPY_SERVER=auto``'s start, after a compile that found none.
 """
 
 from __future__ import annotations
@@ -15,15 +14,13 @@ import sys
 import time
 from typing import TYPE_CHECKING
 
-from cgpy.cli.serve import client, key
+from cgpy.cli.serve import client, daemon, key
 
 if TYPE_CHECKING:
     import argparse
 
 #: how long ``stop`` waits for the server to remove its socket
 STOP_WAIT_S = 10.0
-#: how long a server waits for a compile before it exits
-DEFAULT_IDLE_TIMEOUT_S = 900.0
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -38,7 +35,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--idle-timeout",
         type=float,
-        default=DEFAULT_IDLE_TIMEOUT_S,
+        default=daemon.DEFAULT_IDLE_TIMEOUT_S,
         metavar="SECONDS",
         help="with start: exit after this long without a compile (default: 900)",
     )
@@ -100,9 +97,9 @@ def run(args: argparse.Namespace) -> int:
         return 0
     if args.idle_timeout <= 0:
         return _fail("--idle-timeout must be more than 0 seconds")
-    from cgpy.cli.serve import daemon
+    from cgpy.cli.main import main
 
-    daemon_pid, why = daemon.start(folder, text, args.idle_timeout)
+    daemon_pid, why = daemon.start(folder, text, args.idle_timeout, main)
     if daemon_pid is None:
         return _fail(f"the compile server did not start: {why}")
     _say(f"compile server started (pid {daemon_pid}, socket {path})")
@@ -123,34 +120,3 @@ def query(path: str, text: str, kind: str) -> list[str] | None:
     finally:
         sock.close()
     return line.decode(errors="replace").split() if line else None
-
-
-def start_in_background() -> None:
-    """Start this installation's server without waiting for it (``CGPY_SERVER=auto``): a
-    forked child, its stdio on /dev/null at once (a caller reading this process's output
-    sees its end when this process exits), runs ``daemon.start``.  Nothing where the folder
-    is unsafe; the server's lock makes concurrent tries start one."""
-    if sys.platform != "linux" or not hasattr(os, "fork"):
-        return
-    folder = key.runtime_folder()
-    if folder is None:
-        return
-    try:
-        os.makedirs(folder, mode=0o700, exist_ok=True)
-    except OSError:
-        return
-    if key.folder_refusal(folder) is not None:
-        return
-    sys.stdout.flush()
-    sys.stderr.flush()
-    if os.fork():
-        return
-    try:
-        null = os.open(os.devnull, os.O_RDWR)
-        for fd in (0, 1, 2):
-            os.dup2(null, fd)
-        from cgpy.cli.serve import daemon
-
-        daemon.start(folder, key.key_text(), DEFAULT_IDLE_TIMEOUT_S)
-    finally:
-        os._exit(0)

@@ -38,9 +38,20 @@ import socket
 import struct
 import sys
 import time
-from typing import Any, NoReturn
+from typing import Any, NoReturn, Protocol
 
 from cgpy.cli.serve import client, key
+
+
+class Command(Protocol):
+    """``cli.main.main``, which the server runs for each request (handed in: this module is
+    imported by the command line's modules, so it does not import them)."""
+
+    def __call__(self, argv: list[str] | None = ..., *, resume_gc: bool = ...) -> int: ...
+
+
+#: the idle timeout of a server started by ``CGPY_SERVER=auto``, and ``start``'s default
+DEFAULT_IDLE_TIMEOUT_S = 900.0
 
 #: a small program of each stage, compiled with its GLSL to warm the compile path
 _WARM_FRAGMENT = """
@@ -82,9 +93,10 @@ class Paths:
 # ------------------------------------------------------------------------------------ start
 
 
-def start(folder: str, text: str, idle_timeout: float) -> tuple[int | None, str]:
-    """Start a server for ``text`` in ``folder`` (made and checked by the caller); (its pid,
-    "") once it listens, or (None, why it did not start)."""
+def start(folder: str, text: str, idle_timeout: float, command: Command) -> tuple[int | None, str]:
+    """Start a server for ``text`` in ``folder`` (made and checked by the caller) that runs
+    ``command`` (``cli.main.main``) for each request; (its pid, "") once it listens, or (None,
+    why it did not start)."""
     paths = Paths(folder, text)
     ready_r, ready_w = os.pipe()
     sys.stdout.flush()
@@ -95,7 +107,7 @@ def start(folder: str, text: str, idle_timeout: float) -> tuple[int | None, str]
         try:
             os.setsid()
             if os.fork() == 0:
-                _daemon(paths, text, idle_timeout, ready_w)  # never returns
+                _daemon(paths, text, idle_timeout, command, ready_w)  # never returns
         finally:
             os._exit(0)
     os.close(ready_w)
@@ -121,7 +133,9 @@ def _log_tail(path: str) -> str:
     return "; ".join(line for line in lines[-3:] if line.strip())
 
 
-def _daemon(paths: Paths, text: str, idle_timeout: float, ready_w: int) -> NoReturn:
+def _daemon(
+    paths: Paths, text: str, idle_timeout: float, command: Command, ready_w: int
+) -> NoReturn:
     code = 1
     gc.enable()  # started by CGPY_SERVER=auto from a compile that paused it
     try:
@@ -130,7 +144,7 @@ def _daemon(paths: Paths, text: str, idle_timeout: float, ready_w: int) -> NoRet
         if lock is None:
             os.write(ready_w, b"busy\n")
             os._exit(0)
-        server = Server(paths, text, idle_timeout)
+        server = Server(paths, text, idle_timeout, command)
         try:
             server.warm()
             server.listen()
@@ -235,7 +249,8 @@ def _forget(spares: dict[int, int], pid: int) -> None:
 class Server:
     """The daemon's state: its socket, its files' signatures, its count of compiles."""
 
-    def __init__(self, paths: Paths, text: str, idle_timeout: float) -> None:
+    def __init__(self, paths: Paths, text: str, idle_timeout: float, command: Command) -> None:
+        self.command = command
         self.paths = paths
         self.text = text
         self.idle_timeout = idle_timeout
@@ -267,12 +282,10 @@ class Server:
 
     def warm_compiles(self) -> None:
         """``cgpy compile`` of each warming program (its output written, then removed)."""
-        from cgpy.cli.main import main
-
         for stage, _ in _WARM:
             source = os.path.join(self.scratch, f"{stage}.cg")
             out = os.path.join(self.scratch, f"{stage}-{os.getpid()}.glsl")
-            code = main(["compile", source, "-o", out])
+            code = self.command(["compile", source, "-o", out])
             os.unlink(out)
             if code != 0:
                 raise RuntimeError(f"the warming compile of a {stage} program failed")
@@ -513,7 +526,7 @@ class Worker:
         signal.signal(signal.SIGINT, signal.default_int_handler)
         signal.signal(signal.SIGHUP, signal.SIG_DFL)
         conn.sendall(f"pid {os.getpid()}\n".encode())
-        code = _run_command(argv[1:])
+        code = _run_command(self.server.command, argv[1:])
         try:
             conn.sendall(f"exit {code}\n".encode())
         finally:
@@ -573,15 +586,13 @@ def _new_stdio() -> None:
         setattr(sys, f"__{name}__", stream)
 
 
-def _run_command(words: list[str]) -> int:
+def _run_command(command: Command, words: list[str]) -> int:
     """What ``cli.main.console`` does with ``words``: its exit status.  Not ``regex.save``:
     the server saved what the warming compiles made, and a worker's save re-read, re-made
     and re-wrote the file for patterns it had from the server (~6 ms a request)."""
-    from cgpy.cli.main import main
-
     gc.disable()
     try:
-        code = _exit_status(main(words, resume_gc=True))
+        code = _exit_status(command(words, resume_gc=True))
     except SystemExit as e:  # argparse's --help, --version and usage errors
         code = _exit_status(e.code)
     for stream in (sys.stdout, sys.stderr):
@@ -602,3 +613,32 @@ def _exit_status(code: object) -> int:
         return code & 0xFF
     print(code, file=sys.stderr)
     return 1
+
+
+def start_in_background(command: Command) -> None:
+    """Start this installation's server without waiting for it (``CGPY_SERVER=auto``): a
+    forked child, its stdio on /dev/null at once (a caller reading this process's output
+    sees its end when this process exits), runs ``start``.  Nothing where the folder is
+    unsafe; the server's lock makes concurrent tries start one."""
+    if sys.platform != "linux" or not hasattr(os, "fork"):
+        return
+    folder = key.runtime_folder()
+    if folder is None:
+        return
+    try:
+        os.makedirs(folder, mode=0o700, exist_ok=True)
+    except OSError:
+        return
+    if key.folder_refusal(folder) is not None:
+        return
+    sys.stdout.flush()
+    sys.stderr.flush()
+    if os.fork():
+        return
+    try:
+        null = os.open(os.devnull, os.O_RDWR)
+        for fd in (0, 1, 2):
+            os.dup2(null, fd)
+        start(folder, key.key_text(), DEFAULT_IDLE_TIMEOUT_S, command)
+    finally:
+        os._exit(0)
