@@ -194,6 +194,36 @@ def test_a_list_on_stdin(server: Server) -> None:
     assert own.returncode == 0 and len([n for n in files if n.startswith("out/")]) == 2
 
 
+_STDIO = """
+import sys
+if sys.argv[1] == "remade":
+    from cgpy.cli.serve import daemon
+    daemon._new_stdio()
+streams = (sys.stdin, sys.stdout, sys.stderr)
+described = [(s.encoding, s.errors, s.line_buffering, s.write_through) for s in streams]
+print(repr(sys.stdin.read()), described)
+"""
+
+
+@pytest.mark.parametrize("unbuffered", [False, True])
+def test_the_workers_stdio_is_made_as_the_interpreters(tmp_path: Path, unbuffered: bool) -> None:
+    env = fresh_env(tmp_path)
+    env.pop("PYTHONUNBUFFERED", None)
+    if unbuffered:
+        env["PYTHONUNBUFFERED"] = "1"
+    got = [
+        subprocess.run(
+            [sys.executable, "-c", _STDIO, how],
+            input=b"a\r\nb\xc3\xa9\n",
+            capture_output=True,
+            env=env,
+            check=True,
+        ).stdout  # fmt: skip
+        for how in ("native", "remade")
+    ]
+    assert got[0] == got[1] and b"\\r\\n" in got[0]
+
+
 def test_an_error_with_its_caret(server: Server) -> None:
     bad = server.root / "bad.cg"
     bad.write_text("float4 main() : COLOR\n{\n    return undeclared;\n}\n")

@@ -566,24 +566,32 @@ def _receive(conn: socket.socket) -> tuple[tuple[Any, ...] | None, list[int]]:
 
 
 def _new_stdio() -> None:
-    """sys.stdin/stdout/stderr over the client's fds, made as the interpreter makes them (the
-    encoding and errors are the key's locale's; stdout is line-buffered on a terminal)."""
+    """sys.stdin/stdout/stderr over the client's fds, made as the interpreter makes them on
+    POSIX (``create_stdio``): the server's encoding and errors (the key's locale), no newline
+    translation (``newline="\\n"``: a CRLF list on stdin keeps its CRs, as in process); with
+    buffered stdio, line buffering for a terminal and for stderr; without (PYTHONUNBUFFERED,
+    keyed: the server's streams tell), write-through and no buffer for stdout and stderr."""
+    buffered_stdio = not getattr(sys.stdout, "write_through", False)
     for fd, name in ((0, "stdin"), (1, "stdout"), (2, "stderr")):
         old = getattr(sys, name)
         encoding = getattr(old, "encoding", None) or "utf-8"
         errors = getattr(old, "errors", None) or "strict"
         raw = io.FileIO(fd, "r" if fd == 0 else "w", closefd=False)
-        buffered: io.BufferedReader | io.BufferedWriter = (
-            io.BufferedReader(raw) if fd == 0 else io.BufferedWriter(raw)
-        )
+        binary: io.FileIO | io.BufferedReader | io.BufferedWriter = raw
+        if fd == 0:
+            binary = io.BufferedReader(raw)
+        elif buffered_stdio:
+            binary = io.BufferedWriter(raw)
         stream = io.TextIOWrapper(
-            buffered,
+            binary,  # a FileIO is what CPython wraps unbuffered
             encoding=encoding,
             errors=errors,
-            line_buffering=fd == 2 or (fd == 1 and raw.isatty()),
+            newline="\n",
+            line_buffering=buffered_stdio and (fd == 2 or raw.isatty()),
+            write_through=not buffered_stdio,
         )
         setattr(sys, name, stream)
-        setattr(sys, f"__{name}__", stream)
+        setattr(sys, f"__{name}__", stream)  # typeshed marks them final; here they are not
 
 
 def _run_command(command: Command, words: list[str]) -> int:
