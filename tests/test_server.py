@@ -182,10 +182,11 @@ def test_an_output_file_and_relative_paths(server: Server) -> None:
     assert own.returncode == 0 and files["out/t4.glsl"].startswith(b"#version")
 
 
-def test_a_batch_with_an_out_dir(server: Server) -> None:
-    args = ["compile", *(str(p) for p in PROGRAMS[:3]), "--out-dir", "out", "-j", "1"]
+@pytest.mark.parametrize("jobs", ["1", "2"])  # in the worker, and in processes it forks
+def test_a_batch_with_an_out_dir(server: Server, jobs: str) -> None:
+    args = ["compile", *(str(p) for p in PROGRAMS), "--out-dir", "out", "-j", jobs]
     own, files = both_ways(server, args)
-    assert own.returncode == 0 and len([n for n in files if n.startswith("out/")]) == 3
+    assert own.returncode == 0 and len([n for n in files if n.startswith("out/")]) == 4
 
 
 def test_a_list_on_stdin(server: Server) -> None:
