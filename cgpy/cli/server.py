@@ -31,7 +31,12 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         "compile costs about the interpreter's start (Linux). `cgpy compile` uses it when "
         "one of this installation runs, unless CGPY_NO_SERVER=1 is set.",
     )
-    p.add_argument("action", choices=["start", "stop", "status"])
+    p.add_argument(
+        "action",
+        choices=["start", "stop", "status"],
+        help="start (returns once it listens), stop (waits until it has ended), or status "
+        "(exit 1 where none runs)",
+    )
     p.add_argument(
         "--idle-timeout",
         type=float,
@@ -39,7 +44,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         metavar="SECONDS",
         help="with start: exit after this long without a compile (default: 900)",
     )
-    p.set_defaults(handler=run)
+    p.set_defaults(handler=run, parser=p)
 
 
 def _say(message: str) -> None:
@@ -96,7 +101,7 @@ def run(args: argparse.Namespace) -> int:
         _say(f"a compile server already runs (pid {running[1]}, socket {path})")
         return 0
     if args.idle_timeout <= 0:
-        return _fail("--idle-timeout must be more than 0 seconds")
+        args.parser.error("--idle-timeout must be more than 0 seconds")  # exit 2
     from cgpy.cli.main import main
 
     daemon_pid, why = daemon.start(folder, text, args.idle_timeout, main)
