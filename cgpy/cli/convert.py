@@ -23,14 +23,10 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--to", required=True, choices=["glsl-retroarch", "slang"])
     p.add_argument("-o", "--output", required=True, metavar="DIR", help="the output folder")
     p.add_argument("--werror", action="store_true", help="treat warnings as errors")
-    p.add_argument(
-        "--arithmetic",
-        choices=("arbfp1", "gp5", "glsl"),
-        default="arbfp1",
-        help="whose division and square root the converted passes compute: arbfp1 "
-        "(default: as RetroArch's Cg driver on Mesa and cgpy run), gp5, or glsl "
-        "(x / y, as cgc's GLSL profiles write it)",
-    )
+    p.add_argument("--arithmetic", choices=("arbfp1", "gp5", "glsl"), default="arbfp1",
+                   help="whose division and square root the converted passes compute: arbfp1 "
+                   "(default: as RetroArch's Cg driver on Mesa and cgpy run), gp5, or glsl "
+                   "(x / y, as cgc's GLSL profiles write it)")
     p.set_defaults(handler=run, parser=p)
 
 

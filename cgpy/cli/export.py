@@ -35,19 +35,12 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         "per uniform, the Cg sources beside it; or a RetroArch preset (.cgp, with --input) "
         "as a page that runs its pass chain.  OUT.html?embed shows the canvas alone.",
     )
-    p.add_argument(
-        "inputs",
-        nargs="+",
-        metavar="FILE",
-        help="SCENE.toml, VERTEX.cg FRAGMENT.cg, or PRESET.cgp (with --input)",
-    )
+    p.add_argument("inputs", nargs="+", metavar="FILE",
+                   help="SCENE.toml, VERTEX.cg FRAGMENT.cg, or PRESET.cgp (with --input)")
     p.add_argument("--html", required=True, metavar="OUT.html", help="the page to write")
     p.add_argument("--title", metavar="TEXT", help="the page's title (the scene's name)")
-    p.add_argument(
-        "--technique",
-        metavar="NAME",
-        help="an effect's technique to draw (default: the first that validates)",
-    )
+    p.add_argument("--technique", metavar="NAME",
+                   help="an effect's technique to draw (default: the first that validates)")
     add_scene_options(p)
     from cgpy.cli.retroarch import add_chain_options
 
@@ -133,10 +126,8 @@ def export_effect(args: argparse.Namespace) -> int:
         print(f"note: {note}", file=sys.stderr)
     w, h = scene.size
     n = len(plan.passes)
-    print(
-        f"wrote {args.html} ({size / 1e6:.1f} MB, {w}x{h}, {n} pass{'es' if n > 1 else ''}; "
-        f"{args.html}?embed: the canvas alone)"
-    )
+    print(f"wrote {args.html} ({size / 1e6:.1f} MB, {w}x{h}, {n} pass{'es' if n > 1 else ''}; "
+          f"{args.html}?embed: the canvas alone)")
     return 0
 
 
@@ -154,11 +145,8 @@ def export_chain(args: argparse.Namespace) -> int:
 
     path = str(args.inputs[0])
     if args.input is None:
-        print(
-            f"cgpy export: error: {path} is a RetroArch preset: give the frame with --input "
-            "FRAME.png",
-            file=sys.stderr,
-        )
+        print(f"cgpy export: error: {path} is a RetroArch preset: give the frame with --input "
+              "FRAME.png", file=sys.stderr)
         return 2
     bag = DiagnosticBag()
     sources = SourceRegistry()
@@ -194,10 +182,8 @@ def export_chain(args: argparse.Namespace) -> int:
     if len(frames) > 1:
         print(f"note: --input has {len(frames)} frames; the page runs the first", file=sys.stderr)
     n = len(chain.passes)
-    print(
-        f"wrote {args.html} ({size / 1e6:.1f} MB, {viewport[0]}x{viewport[1]}, {n} "
-        f"pass{'es' if n > 1 else ''}; {args.html}?embed: the canvas alone)"
-    )
+    print(f"wrote {args.html} ({size / 1e6:.1f} MB, {viewport[0]}x{viewport[1]}, {n} "
+          f"pass{'es' if n > 1 else ''}; {args.html}?embed: the canvas alone)")
     return 0
 
 

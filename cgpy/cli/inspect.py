@@ -134,11 +134,8 @@ def run(args: argparse.Namespace) -> int:
         print("#pragma parameter (RetroArch):")
         pragma_head = ("name", "label", "default", "min", "max", "step")
         pragma_rows: list[tuple[str, ...]] = [pragma_head] + [
-            (
-                p["name"],
-                p["label"],
-                *(f"{p[k]:g}" for k in ("default", "minimum", "maximum", "step")),
-            )
+            (p["name"], p["label"], *(f"{p[k]:g}" for k in ("default", "minimum", "maximum",
+                                                            "step")))
             for p in info["pragma_parameters"]
         ]
         widths = [max(len(r[i]) for r in pragma_rows) for i in range(len(pragma_head))]

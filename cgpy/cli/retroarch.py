@@ -34,63 +34,30 @@ def add_chain_options(p: argparse.ArgumentParser, rotation: bool = False) -> Non
                    help="the frame(s) a preset runs on: an image, a folder of images (name "
                    "order) or an animated GIF")  # fmt: skip
     size = g.add_mutually_exclusive_group()
-    size.add_argument(
-        "--output-size",
-        type=size_type(1, MAX_SIDE),
-        metavar="WxH",
-        help="the viewport (default: the size the chain's scales give the frame)",
-    )
-    size.add_argument(
-        "--scale", type=_positive_float, metavar="N", help="the viewport as N times the frame"
-    )
+    size.add_argument("--output-size", type=size_type(1, MAX_SIDE), metavar="WxH",
+                      help="the viewport (default: the size the chain's scales give the frame)")
+    size.add_argument("--scale", type=_positive_float, metavar="N",
+                      help="the viewport as N times the frame")
     g.add_argument("--texture-size", type=size_type(1, MAX_SIDE), metavar="WxH",
                    help="the texture the frame is uploaded into (default: RetroArch's GL "
                    "driver's, 256 x 2^k square)")  # fmt: skip
-    g.add_argument(
-        "--frame-count",
-        type=_count,
-        default=0,
-        metavar="N",
-        help="IN.frame_count of the first frame (0)",
-    )
-    g.add_argument(
-        "--param",
-        action="append",
-        type=_param,
-        default=[],
-        metavar="NAME=V",
-        help="set a #pragma parameter (over the preset's value)",
-    )
-    g.add_argument(
-        "--smooth",
-        action="store_true",
-        help="RetroArch's video_smooth: passes without filter_linearN filter linearly",
-    )
-    g.add_argument(
-        "--arithmetic",
-        choices=("arbfp1", "gp5", "glsl"),
-        default="arbfp1",
-        help="whose division and square root the passes compute: arbfp1 (default: "
-        "the ARB profiles NVIDIA's Cg runtime picks on Mesa, x * (1/y)), gp5 (NVIDIA "
-        "GPUs' profiles: the same, a scalar by a scalar divided) or glsl (x / y)",
-    )
+    g.add_argument("--frame-count", type=_count, default=0, metavar="N",
+                   help="IN.frame_count of the first frame (0)")
+    g.add_argument("--param", action="append", type=_param, default=[], metavar="NAME=V",
+                   help="set a #pragma parameter (over the preset's value)")
+    g.add_argument("--smooth", action="store_true",
+                   help="RetroArch's video_smooth: passes without filter_linearN filter linearly")
+    g.add_argument("--arithmetic", choices=("arbfp1", "gp5", "glsl"), default="arbfp1",
+                   help="whose division and square root the passes compute: arbfp1 (default: "
+                   "the ARB profiles NVIDIA's Cg runtime picks on Mesa, x * (1/y)), gp5 (NVIDIA "
+                   "GPUs' profiles: the same, a scalar by a scalar divided) or glsl (x / y)")
     if rotation:
-        g.add_argument(
-            "--rotation",
-            type=int,
-            choices=range(4),
-            default=0,
-            metavar="N",
-            help="RetroArch's rotation: the picture turned N quarter turns "
-            "counter-clockwise in the last pass (default viewport turned too)",
-        )
-        g.add_argument(
-            "--aspect",
-            type=_aspect,
-            metavar="W:H",
-            help="keep this aspect ratio (RetroArch's video_force_aspect): the last "
-            "pass draws into the output letterboxed to it, black around",
-        )
+        g.add_argument("--rotation", type=int, choices=range(4), default=0, metavar="N",
+                       help="RetroArch's rotation: the picture turned N quarter turns "
+                       "counter-clockwise in the last pass (default viewport turned too)")
+        g.add_argument("--aspect", type=_aspect, metavar="W:H",
+                       help="keep this aspect ratio (RetroArch's video_force_aspect): the last "
+                       "pass draws into the output letterboxed to it, black around")
 
 
 def _aspect(text: str) -> float:
@@ -163,14 +130,11 @@ def _viewport(args: argparse.Namespace, chain: Any, frame: tuple[int, int]) -> t
 def _check_sizes(plans: list[Any], frame: tuple[int, int], viewport: tuple[int, int]) -> None:
     tex = plans[0].input_texture
     if tex[0] < frame[0] or tex[1] < frame[1]:
-        raise error(
-            "E3614",
-            f"--texture-size {tex[0]}x{tex[1]} is smaller than the frame ({frame[0]}x{frame[1]})",
-        )
+        raise error("E3614", f"--texture-size {tex[0]}x{tex[1]} is smaller than the frame "
+                    f"({frame[0]}x{frame[1]})")
     if max(viewport) > MAX_SIDE:
-        raise error(
-            "E3614", f"the viewport {viewport[0]}x{viewport[1]} is over {MAX_SIDE} pixels a side"
-        )
+        raise error("E3614", f"the viewport {viewport[0]}x{viewport[1]} is over {MAX_SIDE} "
+                    "pixels a side")
     for plan in plans:
         if plan.fbo_size is not None and max(plan.fbo_size) > MAX_SIDE:
             w, h = plan.fbo_size
@@ -189,7 +153,7 @@ def in_window(image: Any, window: tuple[int, int], box: tuple[int, int, int, int
         return image
     out = np.zeros((window[1], window[0], 4), np.uint8)
     out[..., 3] = 255
-    out[y : y + h, x : x + w] = image
+    out[y:y + h, x:x + w] = image
     return out
 
 
@@ -225,11 +189,8 @@ def run_chain(args: argparse.Namespace) -> int:
         print(f"cgpy run: error: {flag_words(problem)}", file=sys.stderr)
         return 2
     if args.input is None:
-        print(
-            f"cgpy run: error: {path} is a RetroArch preset: give the frame with --input "
-            "FRAME.png (or a folder, or a GIF)",
-            file=sys.stderr,
-        )
+        print(f"cgpy run: error: {path} is a RetroArch preset: give the frame with --input "
+              "FRAME.png (or a folder, or a GIF)", file=sys.stderr)
         return 2
     bag = DiagnosticBag()
     sources = SourceRegistry()
@@ -277,8 +238,6 @@ def run_chain(args: argparse.Namespace) -> int:
             runner.release()
     what = written[0] if len(written) == 1 else f"{written[0]} ... {written[-1]}"
     passes = len(chain.passes)
-    print(
-        f"wrote {what} ({window[0]}x{window[1]}, {passes} pass{'es' if passes > 1 else ''}"
-        f", {count} frame{'s' if count != 1 else ''}, {choice.name})"
-    )
+    print(f"wrote {what} ({window[0]}x{window[1]}, {passes} pass{'es' if passes > 1 else ''}"
+          f", {count} frame{'s' if count != 1 else ''}, {choice.name})")
     return 0

@@ -413,10 +413,8 @@ def run(args: argparse.Namespace) -> int:
         interfaces_not_applied(args, CHAIN_BINDS_NONE)
         return run_chain(args)
     if getattr(args, "input", None) is not None:
-        print(
-            "cgpy run: error: --input is for a RetroArch preset (.cgp) or shader (.cg)",
-            file=sys.stderr,
-        )
+        print("cgpy run: error: --input is for a RetroArch preset (.cgp) or shader (.cg)",
+              file=sys.stderr)
         return 2
     try:
         scene = build_scene(args)
