@@ -12,6 +12,8 @@ from __future__ import annotations
 import os
 import sys
 
+from cgpy.cli import finish
+
 # this module is on the path of `cgpy compile` handed to a compile server (``console``), which
 # must cost little more than the interpreter's start: argparse, typing and the rest are
 # imported where they are used
@@ -205,7 +207,7 @@ def console() -> NoReturn:
 
     regex.save()  # the patterns this process compiled, for the next one (nothing if none)
     gc.freeze()
-    sys.exit(code)
+    finish.exit_process(code)  # after one short job: without the interpreter's teardown
 
 
 if __name__ == "__main__":  # pragma: no cover

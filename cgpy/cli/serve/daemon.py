@@ -26,6 +26,7 @@ Notes from a worker to the server, on a pipe: ``t`` (took a compile), ``s`` (sta
 
 from __future__ import annotations
 
+import atexit
 import errno
 import gc
 import io
@@ -275,6 +276,7 @@ class Server:
         for _ in range(2):
             self.warm_compiles()
         regex.save()  # what a `cgpy compile` process would leave for the next one
+        atexit._run_exitfuncs()  # and what its exit runs (the code cache's save): it never exits so
         self.files = package_files()
         self.recorded = signature(self.files)
         gc.collect()
@@ -603,6 +605,7 @@ def _run_command(command: Command, words: list[str]) -> int:
         code = _exit_status(command(words, resume_gc=True))
     except SystemExit as e:  # argparse's --help, --version and usage errors
         code = _exit_status(e.code)
+    atexit._run_exitfuncs()  # what the process's end runs (``cli/finish``), then the flushes
     for stream in (sys.stdout, sys.stderr):
         try:
             stream.flush()
