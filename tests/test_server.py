@@ -481,16 +481,16 @@ def test_a_changed_module_makes_the_server_stale(tmp_path: Path) -> None:
 
 
 _CLIENT_MODULES = """
-import sys
+import atexit, sys
 before = set(sys.modules)
 out = sys.argv[2]
 sys.argv = ["cgpy", "compile", sys.argv[1], "-o", out]
-from cgpy.cli.main import console
-try:
-    console()
-finally:
+def listed():
     with open(out + ".modules", "w") as f:
         f.write("\\n".join(sorted(set(sys.modules) - before)))
+atexit.register(listed)  # the process ends with os._exit, after its atexit handlers
+from cgpy.cli.main import console
+console()
 """
 
 

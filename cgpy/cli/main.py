@@ -187,17 +187,17 @@ def console() -> NoReturn:
     by ``cgpy server start``) to run it, and exits with its status; it runs in process where
     none listens, one refuses as stale, or ``CGPY_NO_SERVER`` is set; then, with
     ``CGPY_SERVER=auto``, it starts one in the background once its own compile is done."""
+    import gc
+
+    gc.disable()
     auto = False
     if len(sys.argv) > 1 and sys.argv[1] == "compile" and not os.environ.get("CGPY_NO_SERVER"):
         from cgpy.cli.serve.client import handoff
 
         served = handoff(sys.argv)
-        if served is not None:
-            sys.exit(served)
+        if served is not None:  # a short job too: no teardown (~1-2 ms of the client's wall)
+            finish.exit_process(served)
         auto = os.environ.get("CGPY_SERVER") == "auto"
-    import gc
-
-    gc.disable()
     code = main(resume_gc=True)
     if auto:  # none answered: one starts in the background for the next compile
         from cgpy.cli.serve.daemon import start_in_background
