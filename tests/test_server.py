@@ -289,10 +289,10 @@ def test_no_zombies_and_the_spares(server: Server) -> None:
 
 
 def _busy_worker(srv: Server) -> tuple[subprocess.Popen[bytes], int]:
-    """A served ``cgpy compile - ...`` waiting on its stdin, and its worker's pid."""
+    """A served ``cgpy compile - ...`` waiting on its stdin, and its worker's pid (the child of
+    the server whose stdin is the client's pipe)."""
     pid = srv.pid()
     assert pid is not None
-    spares = set(_children(pid))
     client = subprocess.Popen(
         [*srv.python, "-m", "cgpy.cli.main", "compile", "-", "--out-dir", str(srv.root / "o")],
         stdin=subprocess.PIPE,
@@ -301,11 +301,15 @@ def _busy_worker(srv: Server) -> tuple[subprocess.Popen[bytes], int]:
         env=srv.env,
         cwd=srv.root,
     )
+    pipe = os.readlink(f"/proc/{client.pid}/fd/0")
     deadline = time.monotonic() + 30
-    while time.monotonic() < deadline:  # the spare that took it, once a new spare is there
-        for child in set(_children(pid)) & spares:
-            if os.readlink(f"/proc/{child}/fd/0") != os.devnull:
-                return client, child
+    while time.monotonic() < deadline:
+        for child in _children(pid):
+            try:
+                if os.readlink(f"/proc/{child}/fd/0") == pipe:
+                    return client, child
+            except OSError:  # it ended meanwhile
+                continue
         time.sleep(0.05)
     client.kill()
     raise AssertionError("no worker took the request")
