@@ -39,7 +39,7 @@ NOT_ON_THE_COMPILE_PATH = (
     "cgpy.stdlib.effect_states", "cgpy.runtime.host", "cgpy.runtime.gpu", "cgpy.runtime.cpu",
     "cgpy.runtime.chain", "cgpy.runtime.assets", "cgpy.backends.numpy", "cgpy.oracle",
     "cgpy.formats", "cgpy.tools", "tempfile", "shutil", "lzma", "bz2", "random",
-    "pathlib", "urllib", "ipaddress", "threading", "cgpy.runtime", "cgpy.cli.batch",
+    "pathlib", "urllib", "ipaddress", "threading", "cgpy.runtime", "cgpy.cli.batch", "typing",
 )  # fmt: skip
 
 #: runs ``cgpy compile`` in this process and prints the modules it imported, as JSON
