@@ -1,7 +1,7 @@
 """The end of a ``cgpy`` process (``cgpy.cli.finish``): after one short job the interpreter's
 teardown is skipped, and nothing a user can see changes: the exit status, ``atexit`` handlers,
 non-daemon threads, buffered standard output, and a failing flush of it (a closed pipe, a full
-disk) reported as the interpreter reports it, with its status."""
+disk) reported as cgpy's error (``cli/stdout_errors``), a reader that left as nothing."""
 
 from __future__ import annotations
 
@@ -91,18 +91,23 @@ def _failing_flush(tmp_path: Path, mode: str, target: str) -> subprocess.Complet
 
 
 @pytest.mark.parametrize("target", ["full", "pipe"])
-def test_a_failing_flush_is_reported_as_the_interpreter_reports_it(
-    tmp_path: Path, target: str
-) -> None:
+def test_a_failing_flush_is_cgpys_error_either_way(tmp_path: Path, target: str) -> None:
     if target == "full" and not os.path.exists("/dev/full"):
         pytest.skip("no /dev/full on this system to fill")
     short = _failing_flush(tmp_path, "short", target)
     normal = _failing_flush(tmp_path, "long", target)
-    assert short.returncode == normal.returncode == 120  # the interpreter's status for it
-    expected = "No space left on device" if target == "full" else "Broken pipe"
-    assert expected in short.stderr
-    # the same report: a failed flush hands the end to the interpreter (its teardown included)
-    assert short.stderr == normal.stderr
+    assert "Exception ignored" not in short.stderr + normal.stderr
+    if target == "full":  # cli/stdout_errors: cgpy's line, status 1
+        assert short.returncode == normal.returncode == 1
+        assert "cgpy: error: cannot write to standard output: No space left on device\n" in (
+            short.stderr
+        )
+    else:  # the reader left: nothing said, the command's status kept
+        assert short.returncode == normal.returncode == 0
+        assert "Broken pipe" not in short.stderr
+    assert short.stderr.replace("atexit ran\n", "") == (
+        normal.stderr.replace("atexit ran\n", "").replace("torn down\n", "")
+    )
 
 
 def _cgpy_compile(tmp_path: Path, stdout: int) -> subprocess.CompletedProcess[str]:
@@ -121,8 +126,8 @@ def test_cgpy_compile_to_a_full_disk_fails_with_the_message(tmp_path: Path) -> N
         pytest.skip("no /dev/full on this system to fill")
     with open("/dev/full", "w") as full:
         proc = _cgpy_compile(tmp_path, full.fileno())
-    assert proc.returncode == 120
-    assert "OSError: [Errno 28] No space left on device" in proc.stderr
+    assert proc.returncode == 1
+    assert proc.stderr == "cgpy: error: cannot write to standard output: No space left on device\n"
 
 
 def test_cgpy_compile_to_standard_output_writes_it_all(tmp_path: Path) -> None:

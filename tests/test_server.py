@@ -562,3 +562,28 @@ def test_the_folder_checks(tmp_path: Path) -> None:
     assert key.folder_refusal(str(tmp_path / "missing")) is not None
     assert key.runtime_folder({"CGPY_RUNTIME_DIR": "/r", "XDG_RUNTIME_DIR": "/x"}) == "/r"
     assert key.runtime_folder({"XDG_RUNTIME_DIR": "/x"}) == "/x/cgpy"
+
+
+@pytest.mark.parametrize("where", ["full", "closed"])
+def test_an_unwritable_standard_output_is_the_same_error(server: Server, where: str) -> None:
+    if where == "full" and not os.path.exists("/dev/full"):
+        pytest.skip("no /dev/full on this system to fill")
+    results = []
+    for served in (True, False):
+        env = dict(server.env)
+        if not served:
+            env["CGPY_NO_SERVER"] = "1"
+        before = server.compiles()
+        with open("/dev/full" if where == "full" else os.devnull, "w") as sink:
+            proc = subprocess.run(
+                [*server.python, "-m", "cgpy.cli.main", "compile", str(PROGRAMS[0])],
+                stdout=sink, stderr=subprocess.PIPE, env=env, cwd=server.root, timeout=TIMEOUT,
+                preexec_fn=(lambda: os.close(1)) if where == "closed" else None,
+            )  # fmt: skip
+        # a closed descriptor is not handed over (the client's socket would take its number)
+        assert server.compiles() == (before or 0) + (served and where == "full")
+        results.append((proc.returncode, proc.stderr))
+    reason = "No space left on device" if where == "full" else "it is closed"
+    assert results[0] == results[1] == (
+        1, f"cgpy: error: cannot write to standard output: {reason}\n".encode()
+    )

@@ -14,11 +14,11 @@ user can see, in the interpreter's order, and then ends the process with ``os._e
 
 It takes this path only after one short job (``cli.main.main`` leaves the cyclic collector
 paused only for one: a one-file ``cgpy compile``); every other command ends as ever, through
-``sys.exit``, which also closes and flushes the files a long command may leave open.  Where a
-step cannot be done (a flush that fails: a closed pipe, a full disk; a ``threading`` without
-its shutdown hook), it ends through ``sys.exit`` too: the interpreter then flushes again and
-reports the failure as it always has (``Exception ignored ... OSError: [Errno 28] No space
-left on device``, exit status 120), since the failed flush left the data in the buffer.
+``sys.exit``, which also closes and flushes the files a long command may leave open.  Either
+way standard output is flushed first, and a flush that fails (a full disk, a closed
+descriptor) is cgpy's error with status 1, a reader that left is nothing
+(``cli/stdout_errors``).  Where a step cannot be done (a flush of standard error that fails; a
+``threading`` without its shutdown hook), it ends through ``sys.exit`` too.
 """
 
 from __future__ import annotations
@@ -26,6 +26,8 @@ from __future__ import annotations
 import gc
 import os
 import sys
+
+from cgpy.cli import stdout_errors
 
 TYPE_CHECKING = False
 if TYPE_CHECKING:
@@ -63,7 +65,9 @@ def _shut_threads_down() -> bool:
 
 def exit_process(code: int) -> NoReturn:
     """End the process with exit status ``code`` (see the module's doc: after one short job
-    without the interpreter's teardown, else through ``sys.exit``)."""
+    without the interpreter's teardown, else through ``sys.exit``).  Standard output is
+    flushed first: where that fails, cgpy's message and status (``cli/stdout_errors``)."""
+    code = stdout_errors.settle(code)
     if gc.isenabled() or not _shut_threads_down():
         sys.exit(code)
     import atexit

@@ -12,7 +12,7 @@ from __future__ import annotations
 import os
 import sys
 
-from cgpy.cli import finish
+from cgpy.cli import finish, stdout_errors
 
 # this module is on the path of `cgpy compile` handed to a compile server (``console``), which
 # must cost little more than the interpreter's start: argparse, typing and the rest are
@@ -135,6 +135,7 @@ def main(argv: list[str] | None = None, *, resume_gc: bool = False) -> int:
     if not os.environ.get("CGPY_DEBUG"):
         warnings.showwarning = _show_warning
     words = sys.argv[1:] if argv is None else argv
+    stdout_errors.guard()
     # `cgpy compile ...` imports the compile subcommand alone: the others' modules (the
     # runtime, the oracles) would cost a compile their start-up for nothing
     parser = build_parser(words[0] if words else None)
@@ -153,6 +154,8 @@ def main(argv: list[str] | None = None, *, resume_gc: bool = False) -> int:
     except KeyboardInterrupt:
         print("cgpy: interrupted", file=sys.stderr)
         return 130
+    except stdout_errors.UnwritableOutput as e:  # a full disk, a closed descriptor: not a bug
+        return stdout_errors.report(e)
     except BrokenPipeError:
         return 0
     except Exception as e:  # noqa: BLE001 - the last line of defence against tracebacks

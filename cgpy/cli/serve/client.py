@@ -83,6 +83,11 @@ def handoff(argv: Sequence[str]) -> int | None:
     server; its exit status, or None where the command must run in this process."""
     if not hasattr(os, "fork") or sys.platform != "linux":
         return None
+    for fd in (0, 1, 2):  # a closed one: the socket would take its number, and be sent as it
+        try:
+            os.fstat(fd)
+        except OSError:
+            return None  # in process, which reports a closed standard output as such
     found = socket_path()
     if found is None:
         return None
@@ -115,7 +120,7 @@ def _converse(sock: socket, text: str, argv: list[str]) -> int | None:
             sock.sendall(request[sent:])
         pending = bytearray()
         first = read_line(sock, pending)
-    except OSError:  # a closed fd 0-2 (EBADF), a server that went away: run in process
+    except OSError:  # a server that went away: run in process
         first = None
     if first is None or not first.startswith(b"pid "):
         signals.give_back()  # "stale ...", or a server that broke off before a worker took it

@@ -27,7 +27,6 @@ Notes from a worker to the server, on a pipe: ``t`` (took a compile), ``s`` (sta
 from __future__ import annotations
 
 import atexit
-import errno
 import gc
 import io
 import marshal
@@ -41,6 +40,7 @@ import sys
 import time
 from typing import Any, NoReturn, Protocol
 
+from cgpy.cli import stdout_errors
 from cgpy.cli.serve import client, key
 
 
@@ -605,14 +605,12 @@ def _run_command(command: Command, words: list[str]) -> int:
         code = _exit_status(command(words, resume_gc=True))
     except SystemExit as e:  # argparse's --help, --version and usage errors
         code = _exit_status(e.code)
-    atexit._run_exitfuncs()  # what the process's end runs (``cli/finish``), then the flushes
-    for stream in (sys.stdout, sys.stderr):
-        try:
-            stream.flush()
-        except OSError as e:
-            if e.errno != errno.EPIPE:
-                raise
-            code = 120  # the interpreter's status when flushing at exit fails
+    code = stdout_errors.settle(code)  # as ``cli/finish`` ends a process: then its atexit
+    atexit._run_exitfuncs()
+    try:
+        sys.stderr.flush()
+    except OSError:
+        pass  # nowhere left to say it
     return code
 
 
