@@ -173,6 +173,11 @@ class Parser:
         #: reductions (``_links``) that follow one another there: an expression's operand
         #: climbs the whole precedence chain one link at a time, the same way each time
         self._chains: dict[tuple[int, int, str], int] = {}
+        #: a rule's own name -> state below -> next terminal -> the top state after the goto
+        #: and the unit links that follow it there (``_goto``): every chain starts after a
+        #: reduction, so ``reduce_with`` takes it in the reduction's own step (nested dicts: no
+        #: tuple to make for a key)
+        self._gotos: dict[str, dict[int, dict[str, int]]] = {}
         #: each rule's length and its own name (``reduce_with`` reads them by rule number)
         self._sizes = [size for _, _, size, _, _, _ in self._rules]
         self._origins = [origin for _, origin, _, _, _, _ in self._rules]
@@ -235,7 +240,7 @@ class Parser:
         append = out.append
         for m in fast.pattern.finditer(text):
             group: int = m.lastindex  # type: ignore[assignment]  # (each alternative is a group)
-            value = m.group(group)
+            value = m[group]  # (a subscript: cheaper than the ``group`` method's call)
             type_ = kinds[group]
             if type_ is None:  # a word, a literal terminal, or a character none starts
                 type_ = get(value)
@@ -400,10 +405,16 @@ class Parser:
         low = _HEIGHT - 1
         too_deep = (limit + 1) << _SHIFT
         # by ``-action`` (a reduction's action is ``-rule - 1``): whether the rule is a unit
-        # link, its length, its own name, its action and the nesting it adds (one tuple, one
-        # look-up per reduction)
-        plan: list[tuple[bool, int, str, Any, int]] = [(False, 0, "", None, 0)]
-        plan += zip(links, sizes, origins, actions, [d << _SHIFT for d in deep], strict=True)
+        # link, its length, its own name, its action, the nesting it adds and its name's part
+        # of ``_gotos`` (one tuple, one look-up per reduction)
+        gotos = self._gotos
+        to_of = [gotos.setdefault(origin, {}) for origin in origins]
+        plan: list[tuple[bool, int, str, Any, int, dict[int, dict[str, int]]]] = [
+            (False, 0, "", None, 0, {})
+        ]
+        plan += zip(
+            links, sizes, origins, actions, [d << _SHIFT for d in deep], to_of, strict=True
+        )
         for index, token in enumerate(tokens):
             type_ = token.type
             while True:
@@ -418,7 +429,7 @@ class Parser:
                     push_mark(index)
                     state = action
                     break
-                link, size, origin, act, step = plan[-action]
+                link, size, origin, act, step, to = plan[-action]
                 if link:  # the value on the stack stays as it is (as in ``parse``)
                     after = chains.get((state_stack[-2], state, type_))
                     if after is None:
@@ -430,26 +441,60 @@ class Parser:
                         raise TooDeepError(mark & low)
                     marks[-1] = mark
                     value_stack[-1] = act(context, [value_stack[-1]], mark & low, index)
-                    state_stack[-1] = state = states[state_stack[-2]][origin]
-                else:
-                    if size:
-                        children = value_stack[-size:]
-                        mark = (max(marks[-size:]) & ~low | marks[-size] & low) + step
-                        del state_stack[-size:]
-                        del value_stack[-size:]
-                        del marks[-size:]
+                    below = state_stack[-2]
+                    try:
+                        state = to[below][type_]
+                    except KeyError:
+                        state = self._goto(to, below, origin, type_)
+                    state_stack[-1] = state
+                elif size:  # the rule's values give way to one: its first's place is kept
+                    children = value_stack[-size:]
+                    first = marks[-size]
+                    if size == 2:  # (a third of them) the larger of two marks without ``max``
+                        second = marks[-1]
+                        mark = (first if first >= second else second & ~low | first & low) + step
                     else:
-                        children = []
-                        mark = index + step
+                        mark = (max(marks[-size:]) & ~low | first & low) + step
                     if mark >= too_deep:
                         raise TooDeepError(mark & low)
-                    push_value(act(context, children, mark & low, index))
+                    keep = 1 - size
+                    del state_stack[keep:]
+                    del value_stack[keep:]
+                    del marks[keep:]
+                    marks[-1] = mark
+                    value_stack[-1] = act(context, children, mark & low, index)
+                    below = state_stack[-2]
+                    try:
+                        state = to[below][type_]
+                    except KeyError:
+                        state = self._goto(to, below, origin, type_)
+                    state_stack[-1] = state
+                else:  # an empty rule: a value that covers no token, placed at the next one
+                    mark = index + step
+                    if mark >= too_deep:
+                        raise TooDeepError(index)
+                    push_value(act(context, [], index, index))
                     push_mark(mark)
-                    state = states[state_stack[-1]][origin]
+                    below = state_stack[-1]
+                    try:
+                        state = to[below][type_]
+                    except KeyError:
+                        state = self._goto(to, below, origin, type_)
                     push_state(state)
                 if state == end_state and type_ == "$END":
                     return value_stack[-1]
         raise AssertionError("the parse table never accepted")  # pragma: no cover
+
+    def _goto(self, to: dict[int, dict[str, int]], below: int, origin: str, type_: str) -> int:
+        """The top state after a reduction to ``origin`` over ``below`` ahead of ``type_``: its
+        goto, then the unit links that follow there (``_chain``), remembered in ``to`` (the
+        origin's part of ``_gotos``) by state below and terminal.  Ahead of ``$END`` there is no
+        chain: the end is checked after each reduction."""
+        state = self._states[below][origin]
+        if type_ != "$END":
+            state = self._chain(below, state, type_)
+        to.setdefault(below, {})[type_] = state
+        return state
 
 
 #: ``Parser.reduce_with``'s marks: the nesting from this bit up, the token's index below
