@@ -141,6 +141,41 @@ def test_edge_cases_parse_alike(text: str, verdict: str):
     assert agree(text, "edge.cg") == verdict
 
 
+
+def _fresh_parser() -> Any:
+    """A parser as ``parser._parser`` makes it, with nothing remembered yet (``_chains``,
+    ``_gotos``, ``_words`` empty)."""
+    from cgpy.frontend import tables
+
+    with open(P.grammar_file()) as f:
+        grammar = f.read()
+    return lalr.Parser(tables.load(grammar), P._user_type, P._names_in_name_places)
+
+
+def test_what_the_parser_remembers_does_not_change_a_tree():
+    # ``reduce_with`` takes the states it reaches after a reduction and its unit links from
+    # ``_gotos`` (by rule name, state below and next terminal) once they are known: the same
+    # trees with every such state found afresh (a new parser for each file) as with those a
+    # long-lived parser remembers from the files before (in another order: the cases each one
+    # meets first differ)
+    paths = (LAB + TOOLKIT_FILES[::9])[:24]
+    assert len(paths) > 10
+    warm = _fresh_parser()
+    pres = []
+    for path in reversed(paths):
+        pre = preprocess(path.read_text(errors="replace"), str(path), DiagnosticBag(),
+                         SourceRegistry(), None, [str(path.parent)])
+        P.parse(pre, DiagnosticBag())  # (finds the text's type names, as ``parse`` does)
+        pres.append((path, pre, set(P._type_names), repr(P.parse_direct(pre, warm))))
+    assert warm._gotos and not warm._chains  # every chain was taken after its reduction
+    for path, pre, names, seen in reversed(pres):
+        P._type_names.clear()
+        P._type_names.update(names)
+        cold = _fresh_parser()
+        assert repr(P.parse_direct(pre, cold)) == seen, path
+        assert repr(P.parse_direct(pre, warm)) == seen, path
+
+
 EFFECT = """
 texture t1 <string ResourceName = "a.png"; float k = 2;>;
 sampler2D s1 = sampler_state { Texture = <t1>; MinFilter = Linear; };
