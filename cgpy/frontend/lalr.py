@@ -178,6 +178,8 @@ class Parser:
         #: reduction, so ``reduce_with`` takes it in the reduction's own step (nested dicts: no
         #: tuple to make for a key)
         self._gotos: dict[str, dict[int, dict[str, int]]] = {}
+        #: the actions and nesting steps ``reduce_with`` was last given, and its plan of them
+        self._made: tuple[list[Any], list[int], list[tuple[Any, ...]]] | None = None
         #: each rule's length and its own name (``reduce_with`` reads them by rule number)
         self._sizes = [size for _, _, size, _, _, _ in self._rules]
         self._origins = [origin for _, origin, _, _, _, _ in self._rules]
@@ -387,9 +389,6 @@ class Parser:
         what it reduces; past ``limit`` levels the parse stops with ``TooDeepError``.
         Raises ``ParseError`` where ``parse`` does."""
         states = self._states
-        links = self._links
-        sizes = self._sizes
-        origins = self._origins
         chains = self._chains
         end_state = self._end
         state = self._start
@@ -404,17 +403,7 @@ class Parser:
         push_mark = marks.append
         low = _HEIGHT - 1
         too_deep = (limit + 1) << _SHIFT
-        # by ``-action`` (a reduction's action is ``-rule - 1``): whether the rule is a unit
-        # link, its length, its own name, its action, the nesting it adds and its name's part
-        # of ``_gotos`` (one tuple, one look-up per reduction)
-        gotos = self._gotos
-        to_of = [gotos.setdefault(origin, {}) for origin in origins]
-        plan: list[tuple[bool, int, str, Any, int, dict[int, dict[str, int]]]] = [
-            (False, 0, "", None, 0, {})
-        ]
-        plan += zip(
-            links, sizes, origins, actions, [d << _SHIFT for d in deep], to_of, strict=True
-        )
+        plan = self._plan(actions, deep)
         for index, token in enumerate(tokens):
             type_ = token.type
             while True:
@@ -484,6 +473,25 @@ class Parser:
                 if state == end_state and type_ == "$END":
                     return value_stack[-1]
         raise AssertionError("the parse table never accepted")  # pragma: no cover
+
+    def _plan(self, actions: list[Any], deep: list[int]) -> list[tuple[Any, ...]]:
+        """``reduce_with``'s rules by ``-action`` (a reduction's action is ``-rule - 1``):
+        whether the rule is a unit link, its length, its own name, its action, the nesting it
+        adds and its name's part of ``_gotos`` (one tuple, one look-up per reduction); made once
+        for the last ``actions`` and ``deep`` given (a small file's parse would spend a tenth of
+        its loop making it again)."""
+        made = self._made
+        if made is not None and made[0] is actions and made[1] is deep:
+            return made[2]
+        gotos = self._gotos
+        to_of = [gotos.setdefault(origin, {}) for origin in self._origins]
+        plan: list[tuple[Any, ...]] = [(False, 0, "", None, 0, {})]
+        plan += zip(
+            self._links, self._sizes, self._origins, actions, [d << _SHIFT for d in deep], to_of,
+            strict=True,
+        )  # fmt: skip
+        self._made = (actions, deep, plan)
+        return plan
 
     def _goto(self, to: dict[int, dict[str, int]], below: int, origin: str, type_: str) -> int:
         """The top state after a reduction to ``origin`` over ``below`` ahead of ``type_``: its
