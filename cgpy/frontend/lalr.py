@@ -478,8 +478,8 @@ class Parser:
         """``reduce_with``'s rules by ``-action`` (a reduction's action is ``-rule - 1``):
         whether the rule is a unit link, its length, its own name, its action, the nesting it
         adds and its name's part of ``_gotos`` (one tuple, one look-up per reduction); made once
-        for the last ``actions`` and ``deep`` given (a small file's parse would spend a tenth of
-        its loop making it again)."""
+        for the last ``actions`` and ``deep`` given (making it for 451 rules, ~35 µs, was a
+        third of a small file's loop)."""
         made = self._made
         if made is not None and made[0] is actions and made[1] is deep:
             return made[2]
