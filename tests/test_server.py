@@ -17,7 +17,7 @@ import site
 import subprocess
 import sys
 import time
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from pathlib import Path
 
 import pytest
@@ -288,7 +288,15 @@ def test_no_zombies_and_the_spares(server: Server) -> None:
     assert len(children) == daemon.SPARES and all(map(_alive, children)), children
 
 
-def _busy_worker(srv: Server) -> tuple[subprocess.Popen[bytes], int]:
+def _interruptible() -> None:
+    """SIGINT at its default in a child, as a terminal's foreground command has it (a shell's
+    background job, which may run this suite, starts its commands with SIGINT ignored)."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
+def _busy_worker(
+    srv: Server, preexec: Callable[[], None] = _interruptible
+) -> tuple[subprocess.Popen[bytes], int]:
     """A served ``cgpy compile - ...`` waiting on its stdin, and its worker's pid (the child of
     the server whose stdin is the client's pipe)."""
     pid = srv.pid()
@@ -300,6 +308,7 @@ def _busy_worker(srv: Server) -> tuple[subprocess.Popen[bytes], int]:
         stderr=subprocess.PIPE,
         env=srv.env,
         cwd=srv.root,
+        preexec_fn=preexec,
     )
     pipe = os.readlink(f"/proc/{client.pid}/fd/0")
     deadline = time.monotonic() + 30
@@ -356,6 +365,7 @@ def test_ctrl_c_reaches_the_worker(server: Server) -> None:
         stderr=subprocess.PIPE,
         env={**server.env, "CGPY_NO_SERVER": "1"},
         cwd=server.root,
+        preexec_fn=_interruptible,
     )
     _wait_reading_a_pipe(own.pid)  # its imports done (a Ctrl-C in them is a traceback)
     own.send_signal(signal.SIGINT)
@@ -587,3 +597,43 @@ def test_an_unwritable_standard_output_is_the_same_error(server: Server, where: 
     assert results[0] == results[1] == (
         1, f"cgpy: error: cannot write to standard output: {reason}\n".encode()
     )
+
+
+def test_an_ignored_ctrl_c_stays_ignored(server: Server) -> None:
+    """Started with SIGINT ignored (``nohup``, a background job), the command ignores a
+    Ctrl-C through the server as in process: it ends when its list ends, as if none came."""
+    def ignore() -> None:
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+    results = []
+    for served in (True, False):
+        if served:
+            proc, reader = _busy_worker(server, ignore)
+        else:
+            proc = subprocess.Popen(
+                [*server.python, "-m", "cgpy.cli.main", "compile", "-", "--out-dir",
+                 str(server.root / "o")],
+                stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                env={**server.env, "CGPY_NO_SERVER": "1"}, cwd=server.root, preexec_fn=ignore,
+            )  # fmt: skip
+            reader = proc.pid
+        _wait_reading_a_pipe(reader)
+        proc.send_signal(signal.SIGINT)
+        time.sleep(0.3)
+        assert proc.poll() is None, "the ignored Ctrl-C ended it"
+        assert proc.stdin is not None
+        proc.stdin.write(str(PROGRAMS[0]).encode() + b"\n")
+        proc.stdin.close()
+        out, err = _finish_closed(proc)
+        results.append((proc.returncode, out, err))
+    assert results[0] == results[1]
+    assert results[0][0] == 0, results[0]
+
+
+def _finish_closed(proc: subprocess.Popen[bytes]) -> tuple[bytes, bytes]:
+    proc.wait(timeout=TIMEOUT)
+    assert proc.stdout is not None and proc.stderr is not None
+    out, err = proc.stdout.read(), proc.stderr.read()
+    proc.stdout.close()
+    proc.stderr.close()
+    return out, err

@@ -145,7 +145,8 @@ def _converse(sock: socket, text: str, argv: list[str]) -> int | None:
 
 class Forwarder:
     """Holds SIGINT, SIGTERM and SIGHUP until the worker's pid is known, then passes them (and
-    later ones) on to it; ``give_back`` restores the handlers and re-raises held ones here."""
+    later ones) on to it; ``give_back`` restores the handlers and re-raises held ones here.
+    A signal this process ignores is left ignored, as the in-process command leaves it."""
 
     def __init__(self) -> None:
         import _signal  # type: ignore[import-not-found]  # signal's core, without its enums
@@ -156,6 +157,10 @@ class Forwarder:
         self.before = {}
         for signame in FORWARDED:
             signum = getattr(_signal, signame)
+            if _signal.getsignal(signum) == _signal.SIG_IGN:
+                # ignored (nohup, a shell's background job): the in-process command would
+                # ignore it too, so it is not passed on
+                continue
             self.before[signum] = _signal.signal(signum, self._handle)
 
     def _handle(self, signum: int, frame: object) -> None:
