@@ -22,16 +22,15 @@ round.
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import statistics
-import subprocess
 import sys
 import tempfile
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from compile import PYTHON, ROOT, corpus, libretro  # noqa: E402
+from compile import ROOT, corpus, libretro  # noqa: E402
+from tree_worker import TreeWorker  # noqa: E402
 
 PHASES = ("scan", "lex", "tokens", "LALR", "LALR+AST", "parse")
 
@@ -89,27 +88,6 @@ for line in sys.stdin:
 """
 
 
-class Worker:
-    def __init__(self, tree: Path):
-        env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
-        env["PYTHONPATH"] = str(tree)
-        self.proc = subprocess.Popen(
-            [PYTHON, "-c", WORKER], stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True,
-            env=env, cwd=str(tree),
-        )  # fmt: skip
-
-    def ask(self, job: dict) -> list | None:
-        assert self.proc.stdin and self.proc.stdout
-        self.proc.stdin.write(json.dumps(job) + "\n")
-        self.proc.stdin.flush()
-        return json.loads(self.proc.stdout.readline())
-
-    def close(self) -> None:
-        assert self.proc.stdin
-        self.proc.stdin.close()
-        self.proc.wait()
-
-
 def _ms(t: float) -> str:
     return f"{t * 1e3:7.3f}"
 
@@ -128,7 +106,7 @@ def main() -> int:
     }
     defines = {"toolkit + lab": {}, "libretro": {"PARAMETER_UNIFORM": "1"}}
     trees = [ROOT] + ([args.against.resolve()] if args.against else [])
-    workers = [Worker(t) for t in trees]
+    workers = [TreeWorker(t, WORKER) for t in trees]
     print(f"load average at the start: {os.getloadavg()[0]:.2f} on {os.cpu_count()} CPUs")
     names = ["this", "other"]
     print("trees: " + "; ".join(f"{names[i]} {t}" for i, t in enumerate(trees)))

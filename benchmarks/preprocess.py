@@ -20,16 +20,15 @@ of the per-program ratios.
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import statistics
-import subprocess
 import sys
 import tempfile
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from compile import PYTHON, ROOT, corpus, libretro  # noqa: E402
+from compile import ROOT, corpus, libretro  # noqa: E402
+from tree_worker import TreeWorker  # noqa: E402
 
 #: one tree's worker: reads one JSON request per line, answers the CPU seconds of each part
 WORKER = r"""
@@ -79,27 +78,6 @@ for line in sys.stdin:
 """
 
 
-class Worker:
-    def __init__(self, tree: Path):
-        env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
-        env["PYTHONPATH"] = str(tree)
-        self.proc = subprocess.Popen(
-            [PYTHON, "-c", WORKER], stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True,
-            env=env, cwd=str(tree),
-        )  # fmt: skip
-
-    def ask(self, job: dict) -> list[float | None]:
-        assert self.proc.stdin and self.proc.stdout
-        self.proc.stdin.write(json.dumps(job) + "\n")
-        self.proc.stdin.flush()
-        return json.loads(self.proc.stdout.readline())
-
-    def close(self) -> None:
-        assert self.proc.stdin
-        self.proc.stdin.close()
-        self.proc.wait()
-
-
 def _ms(t: float) -> str:
     return f"{t * 1e3:8.2f} ms"
 
@@ -112,7 +90,7 @@ def main() -> int:
     args = ap.parse_args()
     tmp = Path(tempfile.mkdtemp(prefix="cgpy-pp-bench-"))
     trees = {"this": ROOT, "other": args.against.resolve()}
-    workers = {name: Worker(tree) for name, tree in trees.items()}
+    workers = {name: TreeWorker(tree, WORKER) for name, tree in trees.items()}
     print(f"load average at the start: {os.getloadavg()[0]:.2f} on {os.cpu_count()} CPUs")
     print(f"this tree: {ROOT}; other: {trees['other']}")
     groups = {"toolkit + lab": corpus(), "libretro": libretro(tmp, args.libretro)}
