@@ -336,7 +336,7 @@ print(*(b - a for a, b in zip(t, t[1:])))
 FORK_AND_STAT = """
 import gc, os, statistics, sys, time
 from cgpy.cli.main import main
-from cgpy.cli.serve import daemon
+from cgpy.cli.serve import freshness
 for _ in range(2):
     main(["compile", sys.argv[1], "--entry", sys.argv[2], "--stage", sys.argv[3],
           "-o", os.devnull])
@@ -350,11 +350,11 @@ for _ in range(20):
     t1 = time.perf_counter()
     os.waitpid(pid, 0)
     forks.append((t1 - t0, time.perf_counter() - t0))
-files = daemon.package_files()
-recorded = daemon.signature(files)
+files = freshness.package_files()
+recorded = freshness.signature(files)
 for _ in range(20):
     t0 = time.perf_counter()
-    assert daemon.first_change(files, recorded) is None
+    assert freshness.first_change(files, recorded) is None
     stats.append(time.perf_counter() - t0)
 print(statistics.median(f[0] for f in forks), statistics.median(f[1] for f in forks),
       statistics.median(stats), len(files))
