@@ -88,3 +88,19 @@ def test_the_whole_text_still_reaches_a_pipe(tmp_path: Path) -> None:
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout.startswith("#version") and proc.stdout.endswith("}\n")
     assert "weight_599" in proc.stdout and len(proc.stdout) > 16384  # past one buffer
+
+
+@pytest.mark.parametrize("words", [["compile", "--help"], ["--version"], ["--help"]])
+@pytest.mark.parametrize("where", ["full", "closed"])
+def test_help_and_version_that_cannot_be_written(
+    tmp_path: Path, words: list[str], where: str
+) -> None:
+    """argparse prints them while it parses, before the command runs."""
+    if where == "full":
+        if not os.path.exists("/dev/full"):
+            pytest.skip("no /dev/full on this system to fill")
+        with open("/dev/full", "w") as full:
+            proc = _cgpy(tmp_path, *words, stdout=full)
+    else:
+        proc = _cgpy(tmp_path, *words, preexec_fn=lambda: os.close(1))
+    assert (proc.returncode, proc.stderr) == (1, FULL if where == "full" else CLOSED)

@@ -139,7 +139,15 @@ def main(argv: list[str] | None = None, *, resume_gc: bool = False) -> int:
     # `cgpy compile ...` imports the compile subcommand alone: the others' modules (the
     # runtime, the oracles) would cost a compile their start-up for nothing
     parser = build_parser(words[0] if words else None)
-    args = parser.parse_args(words)
+    try:
+        args = parser.parse_args(words)
+    except stdout_errors.UnwritableOutput as e:  # --help or --version to a full disk
+        return stdout_errors.report(e)
+    except SystemExit as e:  # after --help or --version: what stayed buffered must go too
+        code = e.code or 0
+        if isinstance(code, int) and (settled := stdout_errors.settle(code)) != code:
+            return settled
+        raise
     if not getattr(args, "command", None):
         parser.print_help(sys.stderr)
         return 2
