@@ -22,6 +22,7 @@ from pathlib import Path
 from typing import Any
 
 import pytest
+from helpers.cache_damage import DAMAGES, damaged
 from helpers.fresh_env import fresh_env
 from project_paths import ROOT
 
@@ -131,25 +132,16 @@ def test_a_saved_pattern_is_made_from_the_file_in_the_next_process(tmp_path: Pat
     assert second == {**first, "primed": True, "compiled": False, "saved": False}
 
 
-@pytest.mark.parametrize("damage", ["garbage", "cut", "flipped", "foreign", "not a dict", "bad"])
+@pytest.mark.parametrize("damage", [*DAMAGES, "bad"])
 def test_a_damaged_file_is_ignored(tmp_path: Path, damage: str) -> None:
     _run(tmp_path, PATTERN)
     path = tmp_path / f"regex-{sys.implementation.cache_tag}.bin"
-    blob = bytearray(path.read_bytes())
-    if damage == "garbage":
-        blob = bytearray(b"\x00\xff" * 50)
-    elif damage == "cut":
-        blob = blob[: len(blob) // 2]
-    elif damage == "flipped":
-        blob[-20] ^= 0x40
-    elif damage == "foreign":  # another interpreter's key
-        blob = bytearray(cache.encode("cpython-399-0-0-4-f1", bytes(blob).split(b"\n", 3)[3]))
-    elif damage == "not a dict":
-        blob = bytearray(cache.encode(regex._key(), marshal.dumps([1, 2, 3])))
-    else:  # the right layout, but code _sre refuses
+    if damage == "bad":  # the right layout, but code _sre refuses
         entry = {(PATTERN, 0): (32, [1, 2, 3], 2, {"name": 1, "value": 2}, (None, "name", "value"))}
-        blob = bytearray(cache.encode(regex._key(), marshal.dumps(entry)))
-    path.write_bytes(bytes(blob))
+        blob = cache.encode(regex._key(), marshal.dumps(entry))
+    else:
+        blob = damaged(path.read_bytes(), damage, regex._key())
+    path.write_bytes(blob)
     again = _run(tmp_path, PATTERN)
     assert again["primed"] is False and again["compiled"] is True
     assert again["groups"] == {"name": 1, "value": 2} and again["match"] == [0, 8]

@@ -24,6 +24,7 @@ from pathlib import Path
 from typing import Any, ClassVar
 
 import pytest
+from helpers.cache_damage import DAMAGES, damaged
 from helpers.fresh_env import fresh_env
 from project_paths import ROOT
 
@@ -52,6 +53,17 @@ print(json.dumps({"code": code, "modules": sorted(set(sys.modules) - before)}))
 """
 
 
+def _python(
+    args: list[str], env: dict[str, str], cwd: Path = ROOT
+) -> subprocess.CompletedProcess[str]:
+    """``python ARGS`` in a fresh process (its output as text), which must succeed."""
+    proc = subprocess.run(
+        [sys.executable, *args], capture_output=True, text=True, env=env, cwd=cwd, timeout=300
+    )
+    assert proc.returncode == 0, proc.stderr
+    return proc
+
+
 def _compile_in_fresh_process(
     cache_dir: Path, out: Path | str, no_site: bool = False
 ) -> dict[str, Any]:
@@ -60,15 +72,7 @@ def _compile_in_fresh_process(
     files may import modules first (this one's certifi imports pathlib), hiding them."""
     env = fresh_env(cache_dir)
     flags = ["-S"] if no_site else []
-    proc = subprocess.run(
-        [sys.executable, *flags, "-c", _COMPILE_AND_LIST, str(PROGRAM), str(out)],
-        capture_output=True,
-        text=True,
-        env=env,
-        cwd=ROOT,
-        timeout=300,
-    )
-    assert proc.returncode == 0, proc.stderr
+    proc = _python([*flags, "-c", _COMPILE_AND_LIST, str(PROGRAM), str(out)], env)
     result: dict[str, Any] = json.loads(proc.stdout.splitlines()[-1])
     return result
 
@@ -336,28 +340,16 @@ def test_the_code_cache_round_trips(tmp_path: Path, monkeypatch: pytest.MonkeyPa
     assert not again.grown  # nothing new to write
 
 
-@pytest.mark.parametrize("damage", ["garbage", "cut", "flipped", "foreign", "not a dict"])
+@pytest.mark.parametrize("damage", DAMAGES)
 def test_a_damaged_code_cache_is_ignored(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch, damage: str
 ) -> None:
-    import marshal
-
     codes = _fresh_cache(monkeypatch, tmp_path)
     codes.code(TEXT)
     codes.save()
     path = codes.path()
-    blob = bytearray(path.read_bytes())
-    if damage == "garbage":
-        blob = bytearray(b"\x00\xff" * 50)
-    elif damage == "cut":
-        blob = blob[: len(blob) // 2]
-    elif damage == "flipped":
-        blob[-20] ^= 0x40
-    elif damage == "foreign":  # another interpreter's key
-        blob = bytearray(cache.encode("cpython-399-0-f1", bytes(blob).split(b"\n", 3)[3]))
-    else:
-        blob = bytearray(cache.encode(codes.key(), marshal.dumps([1, 2, 3])))
-    path.write_bytes(bytes(blob))
+    blob = damaged(path.read_bytes(), damage, codes.key())
+    path.write_bytes(blob)
     again = _fresh_cache(monkeypatch, tmp_path)
     assert again.read() == {}
     again.code(TEXT)  # compiled in memory
@@ -530,15 +522,7 @@ print(json.dumps({"code": code, "modules": sorted(set(sys.modules) - before), "f
 
 def _run_in_fresh_process(tmp_path: Path, *args: str) -> dict[str, Any]:
     env = fresh_env(tmp_path / "cache")
-    proc = subprocess.run(
-        [sys.executable, "-c", _RUN_AND_LIST, *args],
-        capture_output=True,
-        text=True,
-        env=env,
-        cwd=tmp_path,
-        timeout=300,
-    )
-    assert proc.returncode == 0, proc.stderr
+    proc = _python(["-c", _RUN_AND_LIST, *args], env, cwd=tmp_path)
     result: dict[str, Any] = json.loads(proc.stdout.splitlines()[-1])
     return result
 
@@ -630,15 +614,7 @@ def test_the_collector_is_paused_for_one_files_compile(
 ) -> None:
     env = fresh_env(tmp_path / "cache")
     out = ["--out-dir", str(tmp_path / "out"), "-j", "1"] if batch else ["-o", str(tmp_path / "x")]
-    proc = subprocess.run(
-        [sys.executable, "-c", _GC_AT_RUN, how, "compile", str(PROGRAM), *out],
-        capture_output=True,
-        text=True,
-        env=env,
-        cwd=ROOT,
-        timeout=300,
-    )
-    assert proc.returncode == 0, proc.stderr
+    proc = _python(["-c", _GC_AT_RUN, how, "compile", str(PROGRAM), *out], env)
     assert f"gc enabled: {enabled}" in proc.stderr
     written = tmp_path / "out" / "task4_fragment.frag" if batch else tmp_path / "x"
     assert "void main()" in written.read_text()
@@ -669,12 +645,9 @@ def test_a_compile_imports_no_typing(tmp_path: Path, target: str) -> None:
     outputs = []
     for how in ("free", "block"):  # the first run builds the caches (Lark imports typing)
         out = tmp_path / f"{how}.glsl"
-        proc = subprocess.run(
-            [sys.executable, "-c", _COMPILE_WITHOUT_TYPING, how, str(PROGRAM), str(out),
-             "--target", target],
-            capture_output=True, text=True, env=env, cwd=ROOT, timeout=300,
-        )  # fmt: skip
-        assert proc.returncode == 0, proc.stderr
+        proc = _python(
+            ["-c", _COMPILE_WITHOUT_TYPING, how, str(PROGRAM), str(out), "--target", target], env
+        )
         outputs.append(out.read_text())
     assert proc.stdout.split() == ["0", "False"], proc.stderr
     assert "void main()" in outputs[1] and outputs[1] == outputs[0]
