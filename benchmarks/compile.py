@@ -98,14 +98,18 @@ def libretro(dest: Path, limit: int) -> list[Item]:
     return items
 
 
-def in_process(items: list[Item], repeats: int) -> tuple[list[float], int]:
-    """The best of ``repeats`` compile times of each program that compiles, and the failures."""
+def in_process(
+    items: list[Item], repeats: int, slowest: list[tuple[float, Item]] | None = None
+) -> tuple[list[float], int]:
+    """The best of ``repeats`` compile times of each program that compiles, and the failures;
+    each time with its program is added to ``slowest`` where one is given."""
     import cgpy
     from cgpy.core.diagnostics import CgError
 
     times: list[float] = []
     failures = 0
-    for path, entry, stage, defines in items:
+    for item in items:
+        path, entry, stage, defines = item
         best = float("inf")
         for _ in range(repeats):
             t0 = time.perf_counter()
@@ -120,7 +124,33 @@ def in_process(items: list[Item], repeats: int) -> tuple[list[float], int]:
             best = min(best, time.perf_counter() - t0)
         if best < float("inf"):
             times.append(best)
+            if slowest is not None:
+                slowest.append((best, item))
     return times, failures
+
+
+#: how many of the slowest programs are named, with cgc's time on each beside them
+SLOWEST = 6
+
+
+def show_slowest(
+    timed: list[tuple[float, Item]], root: Path, cgc: str | None, env: dict[str, str]
+) -> None:
+    """The programs over the 50 ms target, and the slowest ones named, each against one whole
+    `cgc` process on it (the best of three: cgc has no in-process mode, so its time includes
+    its ~10-15 ms start; a ratio below 1 is cgpy faster than all of cgc)."""
+    over = sum(1 for t, _ in timed if t > 0.050)
+    print(f"  {over} of {len(timed)} over 50 ms; the slowest, in process, against a whole cgc:")
+    for t, (path, entry, stage, defines) in sorted(timed, key=lambda r: r[0])[-SLOWEST:][::-1]:
+        against = ""
+        if cgc:
+            profile = "glslv" if stage == "vertex" else "glslf"
+            flags = [f"-D{k}={v}" for k, v in defines.items()]
+            cmd = [cgc, "-profile", profile, "-entry", entry, *flags, str(path)]
+            best = min(measure(cmd, env, ok=tuple(range(256)))[0] for _ in range(3))
+            against = f"  cgc {ms(best)}  ratio {t / best:5.2f}"
+        name = path.relative_to(root) if path.is_relative_to(root) else path
+        print(f"    {ms(t)}  {name} {entry}{against}")
 
 
 #: a fresh process: the compiler's import, then two compiles of one program; wall and CPU each
@@ -544,10 +574,13 @@ def run(args: argparse.Namespace, env: dict[str, str], tmp: Path) -> int:
     cgpy_cmd = [PYTHON, "-c", CONSOLE_SCRIPT, "compile"]
 
     # ---------------------------------------------------------------- in process
+    every: list[float] = []  # the target's median is over both corpora together
     for label, group in (("toolkit + lab", items), ("libretro", retro)):
         if not group or args.startup:
             continue
-        times, failures = in_process(group, args.repeats)
+        timed: list[tuple[float, Item]] = []
+        times, failures = in_process(group, args.repeats, timed)
+        every += times
         print(
             f"in-process, {label}: {len(group)} programs, {failures} rejected; "
             + (
@@ -556,6 +589,15 @@ def run(args: argparse.Namespace, env: dict[str, str], tmp: Path) -> int:
                 if times
                 else "none compiled"
             )
+        )
+        if times:
+            show_slowest(
+                timed, tmp / "libretro" if group is retro else ROOT, shutil.which("cgc"), env
+            )
+    if every and retro:
+        print(
+            f"in-process, both together: {len(every)} programs; median "
+            f"{statistics.median(every) * 1e3:.2f} ms, max {max(every) * 1e3:.1f} ms"
         )
 
     startup(args, env, items[: args.process_files], cgc, tmp)
