@@ -362,7 +362,7 @@ print(*(b - a for a, b in zip(t, t[1:])))
 """
 
 #: in a process warmed as a server is: a fork (to the child's exit, reaped) and the
-#: staleness check over the package's files, median of N each
+#: staleness check (``freshness.Snapshot``: files + folders), median of N each
 FORK_AND_STAT = """
 import gc, os, statistics, sys, time
 from cgpy.cli.main import main
@@ -380,14 +380,13 @@ for _ in range(20):
     t1 = time.perf_counter()
     os.waitpid(pid, 0)
     forks.append((t1 - t0, time.perf_counter() - t0))
-files = freshness.package_files()
-recorded = freshness.signature(files)
+code = freshness.Snapshot.record()
 for _ in range(20):
     t0 = time.perf_counter()
-    assert freshness.first_change(files, recorded) is None
+    assert code.first_change() is None
     stats.append(time.perf_counter() - t0)
 print(statistics.median(f[0] for f in forks), statistics.median(f[1] for f in forks),
-      statistics.median(stats), len(files))
+      statistics.median(stats), f"{len(code.files)}+{len(code.folders)}")
 """
 
 
@@ -512,7 +511,7 @@ def served(
             print(
                 f"  a warm server's fork (median of 20, wall): {ms(float(out[0]))} until it "
                 f"returns, {ms(float(out[1]))} to the child's exit reaped; the staleness check "
-                f"over {out[3]} files: {ms(float(out[2]))}"
+                f"over {out[3]} files+folders: {ms(float(out[2]))}"
             )
     finally:
         for where, python in python_of.items():

@@ -21,6 +21,7 @@ from collections.abc import Callable, Iterator
 from pathlib import Path
 
 import pytest
+from helpers.compile_server import TIMEOUT, Server, alive, children
 from helpers.fresh_env import fresh_env
 from project_paths import ROOT, TOOLKIT_EXAMPLES
 
@@ -31,84 +32,6 @@ pytestmark = pytest.mark.skipif(
 )
 
 LAB = ROOT / "shaders_cg" / "lab5"
-TIMEOUT = 120
-
-
-class Server:
-    """A server in its own runtime folder, and ways to run ``cgpy`` beside it."""
-
-    def __init__(self, root: Path, python: list[str] | None = None) -> None:
-        self.root = root
-        self.python = python or [sys.executable]
-        self.env = fresh_env(root / "cache")
-        self.env["CGPY_RUNTIME_DIR"] = str(root / "run")
-
-    def cgpy(
-        self,
-        *args: str,
-        served: bool = True,
-        cwd: Path | None = None,
-        stdin: bytes | None = None,
-        env: dict[str, str] | None = None,
-    ) -> subprocess.CompletedProcess[bytes]:
-        """``cgpy ARGS`` as the console script runs it; ``served=False``: in process."""
-        run_env = dict(self.env if env is None else env)
-        if not served:
-            run_env["CGPY_NO_SERVER"] = "1"
-        return subprocess.run(
-            [*self.python, "-m", "cgpy.cli.main", *args],
-            input=stdin,
-            capture_output=True,
-            env=run_env,
-            cwd=cwd or self.root,
-            timeout=TIMEOUT,
-        )
-
-    def control(self, action: str, *more: str) -> subprocess.CompletedProcess[bytes]:
-        return self.cgpy("server", action, *more)
-
-    def compiles(self) -> int | None:
-        """The server's count of compiles, or None where none runs."""
-        proc = self.control("status")
-        if proc.returncode != 0:
-            return None
-        words = proc.stdout.decode().replace(",", " ").split()
-        return int(words[words.index("compiles") - 1])
-
-    def pid(self) -> int | None:
-        proc = self.control("status")
-        if proc.returncode != 0:
-            return None
-        return int(proc.stdout.decode().split("pid ")[1].split(",")[0])
-
-    def start(self, *more: str) -> None:
-        proc = self.control("start", *more)
-        assert proc.returncode == 0, proc.stderr.decode()
-        assert b"compile server started" in proc.stdout, proc.stdout
-
-    def stop(self) -> None:
-        pid = self.pid()
-        self.control("stop")
-        if pid is not None and _alive(pid):
-            time.sleep(0.5)
-            if _alive(pid):
-                os.kill(pid, signal.SIGKILL)
-
-
-def _alive(pid: int) -> bool:
-    try:
-        with open(f"/proc/{pid}/stat") as f:
-            return f.read().split(")")[-1].split()[0] != "Z"
-    except OSError:
-        return False
-
-
-def _children(pid: int) -> list[int]:
-    out: list[int] = []
-    for task in os.listdir(f"/proc/{pid}/task"):
-        with open(f"/proc/{pid}/task/{task}/children") as f:
-            out.extend(int(x) for x in f.read().split())
-    return out
 
 
 @pytest.fixture(scope="module")
@@ -281,11 +204,11 @@ def test_no_zombies_and_the_spares(server: Server) -> None:
     assert pid is not None
     deadline = time.monotonic() + 10
     while time.monotonic() < deadline:
-        children = _children(pid)
-        if len(children) == daemon.SPARES and all(map(_alive, children)):
+        kids = children(pid)
+        if len(kids) == daemon.SPARES and all(map(alive, kids)):
             break
         time.sleep(0.1)
-    assert len(children) == daemon.SPARES and all(map(_alive, children)), children
+    assert len(kids) == daemon.SPARES and all(map(alive, kids)), kids
 
 
 def _interruptible() -> None:
@@ -313,7 +236,7 @@ def _busy_worker(
     pipe = os.readlink(f"/proc/{client.pid}/fd/0")
     deadline = time.monotonic() + 30
     while time.monotonic() < deadline:
-        for child in _children(pid):
+        for child in children(pid):
             try:
                 if os.readlink(f"/proc/{child}/fd/0") == pipe:
                     return client, child
@@ -372,7 +295,7 @@ def test_ctrl_c_reaches_the_worker(server: Server) -> None:
     own_out, own_err = _finish(own)
     assert (client.returncode, out, err) == (own.returncode, own_out, own_err)
     assert client.returncode == 130 and err == b"cgpy: interrupted\n"
-    assert not _alive(worker)
+    assert not alive(worker)
 
 
 def test_status_stop_and_start_again(tmp_path: Path) -> None:
@@ -402,11 +325,11 @@ def test_a_killed_server_leaves_a_socket_the_next_start_replaces(tmp_path: Path)
         srv.start()
         pid = srv.pid()
         assert pid is not None
-        for child in _children(pid):
+        for child in children(pid):
             os.kill(child, signal.SIGKILL)
         os.kill(pid, signal.SIGKILL)
         deadline = time.monotonic() + 10
-        while _alive(pid) and time.monotonic() < deadline:
+        while alive(pid) and time.monotonic() < deadline:
             time.sleep(0.05)
         assert list((tmp_path / "run").glob("*.sock"))  # left behind, refusing connections
         proc = srv.cgpy("compile", str(PROGRAMS[0]))  # in process: the connection is refused
@@ -425,9 +348,9 @@ def test_the_idle_timeout_ends_the_server(tmp_path: Path) -> None:
         pid = srv.pid()
         assert pid is not None
         deadline = time.monotonic() + 30
-        while _alive(pid) and time.monotonic() < deadline:
+        while alive(pid) and time.monotonic() < deadline:
             time.sleep(0.1)
-        assert not _alive(pid)
+        assert not alive(pid)
         assert not list((tmp_path / "run").glob("*.sock"))
         assert not list((tmp_path / "run").glob("*.lock"))
     finally:
@@ -487,9 +410,9 @@ def test_a_changed_module_makes_the_server_stale(tmp_path: Path) -> None:
         again = srv.cgpy("compile", str(PROGRAMS[0]))
         assert (again.returncode, again.stdout, again.stderr) == (0, first.stdout, first.stderr)
         deadline = time.monotonic() + 10
-        while _alive(pid) and time.monotonic() < deadline:
+        while alive(pid) and time.monotonic() < deadline:
             time.sleep(0.05)
-        assert not _alive(pid) and srv.pid() is None
+        assert not alive(pid) and srv.pid() is None
     finally:
         srv.stop()
 

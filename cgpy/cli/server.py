@@ -4,11 +4,13 @@ work to (``cli/serve``).
 ``start`` returns once the server listens (a no-op with a message where one already runs);
 ``stop`` asks it to end and waits until its socket is gone; ``status`` says whether one runs
 (exit 0) or not (exit 1).  Each acts on the server of this installation and settings only
-(``serve/key.py``); a runtime folder that is not this user's alone is refused (exit 1).
+(``serve/key.py``); a runtime folder that is not this user's alone is refused (exit 1), and
+a server that does not answer within ``client.first_answer_wait()`` is reported (exit 1).
 """
 
 from __future__ import annotations
 
+import _socket
 import os
 import sys
 import time
@@ -76,6 +78,12 @@ def run(args: argparse.Namespace) -> int:
     text = key.key_text()
     path = os.path.join(folder, key.name(text) + ".sock")
     running = query(path, text, "status")
+    if running is not None and running[0] == "silent":
+        return _fail(
+            f"the compile server (pid {running[1]}, socket {path}) does not answer: stopped, "
+            f"wedged or swamped; `cgpy compile` runs in process meanwhile (`kill -KILL "
+            f"{running[1]}` ends it)"
+        )
     if args.action == "status":
         if running is None or running[0] != "status":
             _say(f"no compile server runs (socket {path})")
@@ -112,14 +120,21 @@ def run(args: argparse.Namespace) -> int:
 
 
 def query(path: str, text: str, kind: str) -> list[str] | None:
-    """The words of the server's answer to the control request ``kind``, or None where no
+    """The words of the server's answer to the control request ``kind``; ``["silent", PID]``
+    where one listens but gives no answer within ``client.first_answer_wait()`` (stopped,
+    wedged or swamped; PID: the process that listens, from ``SO_PEERCRED``); None where no
     server listens at ``path``."""
-    sock = client.connect(path)
+    import struct
+
+    sock = client.connect(path, client.first_answer_wait())
     if sock is None:
         return None
     try:
         sock.sendall(client.encode((key.PROTOCOL, kind, text)))
         line = client.read_line(sock, bytearray())
+    except TimeoutError:
+        creds = sock.getsockopt(_socket.SOL_SOCKET, _socket.SO_PEERCRED, struct.calcsize("3i"))
+        return ["silent", str(struct.unpack("3i", creds)[0])]
     except OSError:
         return None
     finally:

@@ -1,14 +1,18 @@
 """The client side of the compile server: hand ``cgpy compile ...`` to a warm server.
 
 ``handoff(argv)`` connects to the server of this installation (``key``), sends the request
-(argv, the current folder, the umask, the environment) with the process's fds 0, 1 and 2
-(``SCM_RIGHTS``: the worker writes straight to the user's terminal, pipe or file, and reads
-``-`` lists from its stdin), forwards SIGINT/SIGTERM/SIGHUP to the worker, and returns the
-worker's exit status.  It returns None, and the command runs in process, where no server
-listens (no socket, a refused connection), the folder is unsafe, the server says it is stale
-(its code or settings differ from this process's) or breaks off before a worker took the
-request.  A worker that took it and ended without a status is reported as an internal error
-(70): the compile is not run a second time, as it may have written files.
+(argv, the current folder, the umask, the environment) and, once a worker has answered with
+its pid, the go with the process's fds 0, 1 and 2 (``SCM_RIGHTS``: the worker writes straight
+to the user's terminal, pipe or file, and reads ``-`` lists from its stdin), forwards
+SIGINT/SIGTERM/SIGHUP to the worker, and returns the worker's exit status.  It returns None,
+and the command runs in process, where no server listens (no socket, a refused connection, a
+full queue of connections), the folder is unsafe, the server says it is stale (its code or
+settings differ from this process's), breaks off before a worker took the request, or gives
+no first answer within ``first_answer_wait()`` (2 s: a stopped, wedged or swamped server).  A
+worker runs the command only with the go, which the client sends only for a pid it got in
+time, so exactly one of them runs it, and an unanswered request holds none of the client's
+fds.  A worker that took it and ended without a status is reported as an internal error (70):
+the compile is not run a second time, as it may have written files.
 
 This is the first thing ``cgpy compile`` runs, before argparse or any compile module: it imports
 ``_socket`` (not ``socket``, whose enum conversions cost more than the rest), ``_signal``,
@@ -35,6 +39,22 @@ MAGIC = b"CGPY"
 INTERNAL_ERROR = 70
 #: the signals a client passes on to the worker that runs its command
 FORWARDED = ("SIGINT", "SIGTERM", "SIGHUP")
+#: how long a client waits for the server's first answer (the worker's pid, or "stale") from
+#: its connect, before it compiles in process; ``CGPY_SERVER_WAIT`` (seconds) sets another.
+#: Not the compile's time: the wait ends with the pid.  A healthy server answers in ~1 ms
+FIRST_ANSWER_WAIT_S = 2.0
+#: the client's word to the worker that it got the pid in time (with fds 0-2): run the command
+GO = b"g"
+
+
+def first_answer_wait(environ: dict[str, str] | None = None) -> float:
+    """``CGPY_SERVER_WAIT`` where it is a positive number of seconds, else the default."""
+    text = (os.environ if environ is None else environ).get("CGPY_SERVER_WAIT", "")
+    try:
+        wait = float(text)
+    except ValueError:
+        return FIRST_ANSWER_WAIT_S
+    return wait if 0 < wait < 1e9 else FIRST_ANSWER_WAIT_S
 
 
 def socket_path(environ: dict[str, str] | None = None) -> tuple[str, str] | None:
@@ -53,14 +73,18 @@ def encode(fields: tuple[Any, ...]) -> bytes:
     return MAGIC + len(payload).to_bytes(4, "big") + payload
 
 
-def connect(path: str) -> socket | None:
-    """A connected stream socket to ``path``, or None where nothing listens there."""
+def connect(path: str, wait: float) -> socket | None:
+    """A stream socket connected to ``path``, its operations bounded by ``wait`` seconds
+    each; None where nothing listens there or its queue of connections is full."""
     import _socket
 
     sock = _socket.socket(_socket.AF_UNIX, _socket.SOCK_STREAM)
+    sock.settimeout(wait)
     try:
         sock.connect(path)
-    except OSError:  # ENOENT, ECONNREFUSED (a dead server's socket file), EACCES...
+    # ENOENT, ECONNREFUSED (a dead server's socket file), EACCES, EAGAIN (a full backlog: a
+    # Unix socket's connect does not wait for room once it has a timeout)...
+    except OSError:
         sock.close()
         return None
     return sock
@@ -92,17 +116,19 @@ def handoff(argv: Sequence[str]) -> int | None:
     if found is None:
         return None
     path, text = found
-    sock = connect(path)
+    wait = first_answer_wait()
+    sock = connect(path, wait)
     if sock is None:
         return None
     try:
-        return _converse(sock, text, list(argv))
+        return _converse(sock, text, list(argv), wait)
     finally:
         sock.close()
 
 
-def _converse(sock: socket, text: str, argv: list[str]) -> int | None:
+def _converse(sock: socket, text: str, argv: list[str], wait: float) -> int | None:
     import _socket
+    import time  # built in: no file to find
 
     try:
         cwd = os.getcwd()
@@ -114,13 +140,23 @@ def _converse(sock: socket, text: str, argv: list[str]) -> int | None:
     fds = b"".join(fd.to_bytes(4, sys.byteorder) for fd in (0, 1, 2))
     # from here on a Ctrl-C is held until the worker's pid is known, then passed on to it
     signals = Forwarder()
+    # the request and the first answer within ``wait`` of now: a stopped, wedged or swamped
+    # server's kernel queues the connection, and no worker ever takes it
+    deadline = time.monotonic() + wait
+    pending = bytearray()
     try:
-        sent = sock.sendmsg([request], [(_socket.SOL_SOCKET, _socket.SCM_RIGHTS, fds)])
-        if sent < len(request):
-            sock.sendall(request[sent:])
-        pending = bytearray()
+        sock.sendall(request)
+        sock.settimeout(max(deadline - time.monotonic(), 1e-3))
         first = read_line(sock, pending)
-    except OSError:  # a server that went away: run in process
+        if first is not None and first.startswith(b"pid "):
+            # in time: the go, with fds 0-2, commits the worker to the command and this
+            # process to wait for its end, however long it compiles.  A request left
+            # unanswered holds no fd of this process (a pipe it writes to would stay open
+            # while the request is queued) and its worker, whenever it reads it, finds the
+            # connection closed without a go and runs nothing
+            sock.settimeout(None)
+            sock.sendmsg([GO], [(_socket.SOL_SOCKET, _socket.SCM_RIGHTS, fds)])
+    except OSError:  # no answer in time (TimeoutError), or a server that went away
         first = None
     if first is None or not first.startswith(b"pid "):
         signals.give_back()  # "stale ...", or a server that broke off before a worker took it

@@ -1,27 +1,32 @@
 """The compile server's process: warm once, then fork a worker per request.
 
-``start`` detaches a daemon (two forks and ``setsid``; stdin and stdout on /dev/null, stderr
-on a log file beside the socket) and returns once it listens.  The daemon imports the compile
-path and warms it (compiles of small vertex and fragment programs through ``cli.main.main``,
-so the parser tables, the dataclass methods, the intrinsics' overloads and every lazy import
-of a compile are done), records the (mtime_ns, size) of every file of the cgpy package and of
-the grammar, freezes what it made (``gc.freeze``: the workers' forks then share it), binds
-the socket under a temporary name and renames it into place (replacing a dead server's file).
+``start`` detaches a daemon (two forks and ``setsid``; stdin and stdout on /dev/null, stderr on
+a log file beside the socket) and returns once it listens.  The daemon imports the compile path
+and warms it (compiles of small vertex and fragment programs through ``cli.main.main``, so the
+parser tables, the dataclass methods, the intrinsics' overloads and every lazy import of a
+compile are done), records its code (``freshness.Snapshot``: the files and folders of the cgpy
+package, the grammar, the other modules it loaded), freezes what it made (``gc.freeze``: the
+workers' forks then share it), binds the socket under a temporary name and renames it into
+place (replacing a dead server's file).
 
 It keeps two **spare** workers forked in advance, waiting on the socket, so no fork is on a
 request's latency; each warms its copy of the server's pages with one more compile of each
 warming program while no request is being served (``Worker.wait``), and while one warms the
 other is there to accept.  The spare that accepts a connection checks the peer's uid
-(``SO_PEERCRED``), the request's key and the recorded files; on a change it answers ``stale``
+(``SO_PEERCRED``), the request's key and the recorded code; on a change it answers ``stale``
 and tells the server, which exits (the client compiles in process).  Otherwise it tells the
-server (which forks another spare), takes the client's fds 0-2, folder, umask, environment
-and argv, answers with its pid, runs ``cli.main.main`` as the ``cgpy`` command would, sends
-``exit N`` and ends with ``os._exit``.  The server reaps its children, exits after
-``idle_timeout`` seconds without a compile or on ``stop``, and removes its socket (if it is
-still its own) and lock on the way out.
+server (which forks another spare), answers with its pid, takes the client's folder, umask,
+environment and argv, and waits for the client's go, which brings its fds 0-2: a client that
+got no answer in time (a stopped or swamped server) has closed the connection instead and
+compiles in process, and the worker then ends without running or writing anything.  With the
+go it runs ``cli.main.main`` as the ``cgpy`` command would, sends ``exit N`` and ends with
+``os._exit``.
+The server reaps its children, exits after ``idle_timeout`` seconds without a compile or on
+``stop``, and removes its socket (if it is still its own) and lock on the way out.
 
-Notes from a worker to the server, on a pipe: ``t`` (took a compile), ``s`` (stale), ``q``
-(asked to stop), each with the worker's pid.
+Notes from a worker to the server, on a pipe: ``t`` (took a compile), ``u`` (its client gave
+up waiting before the go: no compile), ``s`` (stale), ``q`` (asked to stop), each with the
+worker's pid.
 """
 
 from __future__ import annotations
@@ -42,7 +47,7 @@ from typing import Any, NoReturn, Protocol
 
 from cgpy.cli import stdout_errors
 from cgpy.cli.serve import client, key
-from cgpy.cli.serve.freshness import first_change, package_files, signature
+from cgpy.cli.serve.freshness import Snapshot
 
 
 class Command(Protocol):
@@ -202,7 +207,8 @@ def _lock(paths: Paths) -> int | None:
 
 #: the spares kept waiting: one warmed while the next warms
 SPARES = 2
-#: a worker's note to the server: what (``t`` took a compile, ``s`` stale, ``q`` stop), its pid
+#: a worker's note to the server: what (``t`` took a compile, ``u`` untaken after all, ``s``
+#: stale, ``q`` stop), its pid
 _NOTE = struct.Struct("=ci")
 
 
@@ -223,8 +229,7 @@ class Server:
         self.started = time.time()
         # the count of compiles taken, in memory the spares share (they answer `status`)
         self.count = memoryview(mmap.mmap(-1, 8)).cast("q")
-        self.files: list[str] = []
-        self.recorded: list[tuple[int, int] | None] = []
+        self.code: Snapshot | None = None  # recorded once warm
         self.listener: socket.socket | None = None
         self.inode = 0
         self.scratch = os.path.join(paths.folder, f"warm-{os.getpid()}")
@@ -242,8 +247,7 @@ class Server:
             self.warm_compiles()
         regex.save()  # what a `cgpy compile` process would leave for the next one
         atexit._run_exitfuncs()  # and what its exit runs (the code cache's save): it never exits so
-        self.files = package_files()
-        self.recorded = signature(self.files)
+        self.code = Snapshot.record()
         gc.collect()
         gc.freeze()
 
@@ -322,6 +326,8 @@ class Server:
                         busy += 1
                         last = time.monotonic()
                         _forget(spares, pid)
+                    elif kind == b"u":  # its client gave up before the go: not a compile
+                        self.count[0] -= 1
                     else:  # stale, or asked to stop
                         stopping = True
             for pid in self._reap():
@@ -417,7 +423,12 @@ class Worker:
                 waiting.remove(self.go_r)  # once (or the server is gone: its end)
                 if os.read(self.go_r, 1):
                     self.server.warm_compiles()
-                    first_change(self.server.files, self.server.recorded)
+                    self.stale()
+
+    def stale(self) -> str | None:
+        """The first file or folder of the server's code that changed since it warmed."""
+        code = self.server.code
+        return None if code is None else code.first_change()
 
     def note(self, kind: bytes) -> None:
         os.write(self.notify_w, _NOTE.pack(kind, os.getpid()))
@@ -446,13 +457,15 @@ class Worker:
                 self.note(b"q")
                 conn.sendall(f"stopping {os.getppid()}\n".encode())
                 os._exit(0)
-            elif kind == "compile" and len(fds) == 3:
-                changed = first_change(self.server.files, self.server.recorded)
+            elif kind == "compile" and not fds:  # they come with the go
+                changed = self.stale()
                 if changed is not None:
                     self.note(b"s")
                     conn.sendall(f"stale {changed}\n".encode())
                     os._exit(0)
-                self.compile(conn, fds, *fields[3:7])  # never returns
+                self.compile(conn, *fields[3:7])  # never returns
+        except (BrokenPipeError, ConnectionResetError):
+            pass  # a client that gave up waiting (``client.first_answer_wait``): not an error
         except OSError as e:
             print(f"cgpy server worker {os.getpid()}: {e}", file=sys.stderr)
         finally:
@@ -463,7 +476,6 @@ class Worker:
     def compile(
         self,
         conn: socket.socket,
-        fds: list[int],
         argv: list[str],
         cwd: str,
         umask: int,
@@ -476,45 +488,72 @@ class Worker:
             conn.sendall(b"stale cannot enter the current folder\n")
             os._exit(0)
         self.note(b"t")
-        for fd in (self.notify_w, self.quit_r, self.go_r):
+        signal.signal(signal.SIGINT, signal.default_int_handler)
+        signal.signal(signal.SIGHUP, signal.SIG_DFL)
+        try:
+            conn.sendall(f"pid {os.getpid()}\n".encode())
+        except OSError:  # the client gave up waiting (``client.first_answer_wait``)
+            self.abandon()
+        for fd in (self.quit_r, self.go_r):
             os.close(fd)
         self.listener.close()
         for stream in (sys.stdout, sys.stderr):  # what the server left buffered stays its own
             stream.flush()
-        for target, fd in enumerate(fds):
-            os.dup2(fd, target)
-            os.close(fd)
-        fds.clear()
         os.umask(umask)
         os.environ.clear()
         os.environb.update(environ)
         sys.argv = list(argv)
+        # the client's go, with its fds 0-2: it got the pid in time and runs nothing itself.
+        # Without it (it gave up waiting and compiles in process) this worker ends, having
+        # run and written nothing
+        try:
+            go, fds = _receive_fds(conn, len(client.GO))
+        except OSError:
+            go, fds = b"", []
+        if go != client.GO or len(fds) != 3:
+            for fd in fds:
+                os.close(fd)
+            self.abandon()
+        for target, fd in enumerate(fds):
+            os.dup2(fd, target)
+            os.close(fd)
+        os.close(self.notify_w)
         _new_stdio()
-        signal.signal(signal.SIGINT, signal.default_int_handler)
-        signal.signal(signal.SIGHUP, signal.SIG_DFL)
-        conn.sendall(f"pid {os.getpid()}\n".encode())
         code = _run_command(self.server.command, argv[1:])
         try:
             conn.sendall(f"exit {code}\n".encode())
         finally:
             os._exit(0)
 
+    def abandon(self) -> NoReturn:
+        """End a request whose client stopped waiting before its go: nothing was run or
+        written; the server takes it off its count of compiles."""
+        self.note(b"u")
+        os._exit(0)
 
-def _receive(conn: socket.socket) -> tuple[tuple[Any, ...] | None, list[int]]:
-    """The request's fields and the fds that came with it; (None, fds) for a bad request."""
+
+def _receive_fds(conn: socket.socket, size: int) -> tuple[bytes, list[int]]:
+    """``size`` bytes (fewer at the connection's end) and the fds that came with them."""
     fds: list[int] = []
-    head = b""
+    got = b""
     space = socket.CMSG_SPACE(3 * struct.calcsize("i"))
-    while len(head) < 8:
-        data, ancillary, _, _ = conn.recvmsg(8 - len(head), space)
+    while len(got) < size:
+        data, ancillary, _, _ = conn.recvmsg(size - len(got), space)
         for level, kind, blob in ancillary:
             if level == socket.SOL_SOCKET and kind == socket.SCM_RIGHTS:
                 usable = len(blob) - len(blob) % 4
                 fds.extend(struct.unpack(f"{usable // 4}i", blob[:usable]))
         if not data:
-            return None, fds
-        head += data
-    if head[:4] != client.MAGIC:
+            break
+        got += data
+    return got, fds
+
+
+def _receive(conn: socket.socket) -> tuple[tuple[Any, ...] | None, list[int]]:
+    """The request's fields and any fds that came with it (none should: they come with the
+    go); (None, fds) for a bad request."""
+    head, fds = _receive_fds(conn, 8)
+    if head[:4] != client.MAGIC or len(head) < 8:
         return None, fds
     size = int.from_bytes(head[4:8], "big")
     payload = bytearray()

@@ -24,9 +24,9 @@ if TYPE_CHECKING:
     from collections.abc import Mapping
 
 #: the version of the request and reply format (a server of another one refuses the request)
-PROTOCOL = 1
+PROTOCOL = 2
 #: per-request variables: the worker gets them with the client's environment
-_NOT_KEYED = frozenset({"CGPY_DEBUG", "CGPY_NO_SERVER", "CGPY_SERVER"})
+_NOT_KEYED = frozenset({"CGPY_DEBUG", "CGPY_NO_SERVER", "CGPY_SERVER", "CGPY_SERVER_WAIT"})
 _KEYED_PREFIXES = ("CGPY_", "PYTHON", "LC_")
 #: the checksum's modulus, a Mersenne prime
 _PRIME = (1 << 61) - 1

@@ -1,0 +1,329 @@
+"""The compile server's reliability (``cli/serve``): old code noticed, silence bounded.
+
+* A server whose code changed in a way no file's (mtime, size) shows (a module or folder
+  added, a file replaced keeping its time and size, a dependency it loaded) answers "stale"
+  and exits; the command compiles in process, with the new code.  Editors' leftovers and
+  ``__pycache__`` do not make it stale.
+* A server that accepts connections but never answers (stopped: SIGSTOP) costs the command a
+  bounded wait (``CGPY_SERVER_WAIT``), after which it runs in process with the same output;
+  the request it left queued never runs or writes anything, even once the server goes on;
+  ``cgpy server status`` says it does not answer.
+
+Real processes, each server in a temporary runtime folder (``helpers/compile_server``).
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from collections.abc import Callable, Iterator
+from pathlib import Path
+
+import pytest
+from helpers.compile_server import Server, alive, children
+from project_paths import ROOT
+
+from cgpy.cli.serve import client, daemon, freshness
+
+pytestmark = pytest.mark.skipif(
+    sys.platform != "linux", reason="the compile server is Linux only (AF_UNIX, SCM_RIGHTS)"
+)
+
+PROGRAM = ROOT / "shaders_cg" / "lab5" / "task4_fragment.cg"
+#: the bounded wait the tests give a client (seconds), short to keep them quick
+WAIT = "0.5"
+#: at most this long for a command that must not wait for a silent server (not a timing
+#: check: today's main waited forever, and subprocess's timeout turns that into a failure)
+NO_HANG_S = 60
+
+
+# ------------------------------------------------------------------------------ staleness
+
+
+def _tree(root: Path) -> Path:
+    """A copy of the package and the grammar, to change under a running server."""
+    tree = root / "tree"
+    shutil.copytree(ROOT / "cgpy", tree / "cgpy", ignore=shutil.ignore_patterns("__pycache__"))
+    shutil.copytree(ROOT / "grammar", tree / "grammar")
+    return tree
+
+
+def _server_of(root: Path, *first: Path, cache: Path | None = None) -> Server:
+    """A server whose import path starts with ``first`` (in place of this checkout)."""
+    srv = Server(root, cache=cache)
+    rest = srv.env["PYTHONPATH"].split(os.pathsep)[1:]
+    srv.env["PYTHONPATH"] = os.pathsep.join([*map(str, first), *rest])
+    return srv
+
+
+def _served_then(srv: Server, change: Callable[[], None]) -> tuple[bool, bytes]:
+    """Start ``srv``, compile once through it, make ``change``, compile again: whether the
+    server was left running and serving (False: it answered "stale" and ended), and the
+    second compile's output (asserted equal to the first's)."""
+    srv.start()
+    first = srv.cgpy("compile", str(PROGRAM))
+    assert first.returncode == 0 and srv.compiles() == 1, first.stderr
+    pid = srv.pid()
+    assert pid is not None
+    change()
+    again = srv.cgpy("compile", str(PROGRAM))
+    assert (again.returncode, again.stdout, again.stderr) == (0, first.stdout, first.stderr)
+    deadline = time.monotonic() + 10
+    while alive(pid) and time.monotonic() < deadline:
+        time.sleep(0.05)
+    if alive(pid):
+        assert srv.compiles() == 2, "a live server that did not serve the second compile"
+        return True, again.stdout
+    assert srv.pid() is None
+    return False, again.stdout
+
+
+@pytest.fixture(scope="module")
+def shared_cache(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """One cache folder for the servers of the trees (its parse tables built once)."""
+    return tmp_path_factory.mktemp("cache")
+
+
+def _add_module(tree: Path) -> None:
+    (tree / "cgpy" / "backends" / "glsl" / "added.py").write_text('"""New."""\n')
+
+
+def _add_folder(tree: Path) -> None:
+    (tree / "cgpy" / "backends" / "added").mkdir()  # a namespace package, importable
+
+
+def _replace_keeping_time_and_size(tree: Path) -> None:
+    """What ``cp -p`` or ``tar`` of another version can leave: the same mtime and size."""
+    path = tree / "cgpy" / "backends" / "glsl" / "writer.py"
+    before = path.stat()
+    text = path.read_text()
+    at = text.index('"""') + 3
+    path.write_text(text[:at] + text[at].swapcase() + text[at + 1 :])
+    os.utime(path, ns=(before.st_atime_ns, before.st_mtime_ns))
+    after = path.stat()
+    assert (after.st_mtime_ns, after.st_size) == (before.st_mtime_ns, before.st_size)
+
+
+@pytest.mark.parametrize(
+    "change",
+    [_add_module, _add_folder, _replace_keeping_time_and_size],
+    ids=["module-added", "folder-added", "replaced-same-time-and-size"],
+)
+def test_a_change_no_files_time_and_size_show_makes_the_server_stale(
+    tmp_path: Path, shared_cache: Path, change: Callable[[Path], None]
+) -> None:
+    tree = _tree(tmp_path)
+    srv = _server_of(tmp_path, tree, cache=shared_cache)
+    try:
+        running, _ = _served_then(srv, lambda: change(tree))
+        assert not running, "the server answered with the code it had before the change"
+    finally:
+        srv.stop()
+
+
+def test_editor_leftovers_and_pycache_leave_the_server_fresh(
+    tmp_path: Path, shared_cache: Path
+) -> None:
+    tree = _tree(tmp_path)
+    glsl = tree / "cgpy" / "backends" / "glsl"
+
+    def leftovers() -> None:
+        (glsl / ".writer.py.swp").write_text("")
+        (glsl / "writer.py~").write_text("")
+        (tree / "cgpy" / "tools" / "bench" / "probes" / "__pycache__").mkdir()
+
+    srv = _server_of(tmp_path, tree, cache=shared_cache)
+    try:
+        running, _ = _served_then(srv, leftovers)
+        assert running
+    finally:
+        srv.stop()
+
+
+def test_a_dependency_the_server_loaded_changing_makes_it_stale(tmp_path: Path) -> None:
+    """Lark, copied before the installed one on the import path: a server of an empty cache
+    builds its parse tables with it (so holds it in memory); rewriting a module of it, as an
+    upgrade does, makes the server stale."""
+    import lark
+
+    deps = tmp_path / "deps"
+    shutil.copytree(
+        Path(lark.__file__).parent, deps / "lark", ignore=shutil.ignore_patterns("__pycache__")
+    )
+    srv = _server_of(tmp_path, ROOT, deps)  # its own, empty cache: the tables are built
+    probe = "import lark; print(lark.__file__)"
+    where = subprocess.run(
+        [sys.executable, "-c", probe], env=srv.env, capture_output=True, text=True, check=True
+    ).stdout
+    assert where.startswith(str(deps)), where
+
+    def upgrade() -> None:
+        init = deps / "lark" / "__init__.py"
+        init.write_text(init.read_text() + "\n# another version\n")
+
+    try:
+        running, _ = _served_then(srv, upgrade)
+        assert not running, "the server answered with the Lark it had loaded before"
+    finally:
+        srv.stop()
+
+
+def test_the_snapshot_sees_names_and_replacements(tmp_path: Path) -> None:
+    """``freshness.Snapshot`` itself: an added or removed name, a replaced file, not noise."""
+    folder = tmp_path / "pkg"
+    folder.mkdir()
+    module = folder / "a.py"
+    module.write_text("A = 1\n")
+    old = time.time_ns() - 60 * 10**9  # not recent: the folder's mtime shortcut is used
+    os.utime(folder, ns=(old, old))
+
+    def snap() -> freshness.Snapshot:
+        return freshness.Snapshot([str(module)], [str(folder)])
+
+    shot = snap()
+    assert shot.folder_times[0] == old and shot.first_change() is None
+    (folder / ".a.py.swp").write_text("")
+    (folder / "a.py~").write_text("")
+    (folder / "__pycache__").mkdir()
+    assert shot.first_change() is None  # the folder's mtime moved, its names did not
+    (folder / "b.py").write_text("")
+    assert shot.first_change() == str(folder)
+    (folder / "b.py").unlink()
+    assert shot.first_change() is None
+    recent = snap()
+    assert recent.folder_times == [None]  # changed just now: listed at every check
+    (folder / "c").mkdir()
+    assert recent.first_change() == str(folder)
+    shot = snap()
+    st = module.stat()
+    module.write_text("B = 1\n")
+    os.utime(module, ns=(st.st_atime_ns, st.st_mtime_ns))
+    assert shot.first_change() == str(module)
+    shot = snap()
+    module.unlink()
+    assert shot.first_change() == str(module)
+
+
+def test_the_loaded_files_are_the_dependencies_and_the_interpreter(tmp_path: Path) -> None:
+    import json
+
+    (tmp_path / "serve4_probe_module.py").write_text("X = 1\n")
+    sys.path.insert(0, str(tmp_path))
+    try:
+        import serve4_probe_module  # type: ignore[import-not-found]
+
+        found = freshness.loaded_files()
+    finally:
+        sys.path.remove(str(tmp_path))
+        sys.modules.pop("serve4_probe_module", None)
+    assert os.path.abspath(serve4_probe_module.__file__) in found
+    assert os.path.realpath(sys.executable) in found
+    assert json.__file__ not in found  # the standard library: the interpreter's key and stamp
+    assert not [f for f in found if f.startswith(os.path.join(str(ROOT / "cgpy"), ""))]
+
+
+# ------------------------------------------------------------------------------- silence
+
+
+@pytest.fixture
+def stopped() -> Iterator[Callable[[Server], list[int]]]:
+    """Stop (SIGSTOP) a server and its spares; they go on (SIGCONT) at the test's end."""
+    held: list[int] = []
+
+    def stop(srv: Server) -> list[int]:
+        pid = srv.pid()
+        assert pid is not None
+        pids = [pid, *children(pid)]
+        assert len(pids) == 1 + daemon.SPARES, pids
+        for p in pids:
+            os.kill(p, signal.SIGSTOP)
+        held.extend(pids)
+        return pids
+
+    yield stop
+    for p in held:
+        try:
+            os.kill(p, signal.SIGCONT)
+        except ProcessLookupError:
+            pass
+
+
+def _go_on(pids: list[int]) -> None:
+    for p in pids:
+        os.kill(p, signal.SIGCONT)
+
+
+def _settled(srv: Server, pid: int) -> None:
+    """Until the server answers again and only its spares are left (the workers that found
+    their client gone have ended)."""
+    deadline = time.monotonic() + 30
+    while time.monotonic() < deadline:
+        if srv.compiles() is not None:
+            kids = children(pid)
+            if len(kids) == daemon.SPARES and all(map(alive, kids)):
+                return
+        time.sleep(0.1)
+    raise AssertionError("the server did not settle after it went on")
+
+
+def test_a_stopped_server_costs_a_bounded_wait_then_runs_in_process(
+    tmp_path: Path, stopped: Callable[[Server], list[int]]
+) -> None:
+    srv = Server(tmp_path)
+    srv.env["CGPY_SERVER_WAIT"] = WAIT
+    own = srv.cgpy("compile", str(PROGRAM), served=False)
+    assert own.returncode == 0 and b"void main()" in own.stdout
+    try:
+        srv.start()
+        assert srv.cgpy("compile", str(PROGRAM)).stdout == own.stdout and srv.compiles() == 1
+        pids = stopped(srv)
+        # to stdout (a pipe: it must see its end once the command has ended) and to a file
+        piped = srv.cgpy("compile", str(PROGRAM), timeout=NO_HANG_S)
+        assert (piped.returncode, piped.stdout, piped.stderr) == (0, own.stdout, b"")
+        out = tmp_path / "t4.glsl"
+        filed = srv.cgpy("compile", str(PROGRAM), "-o", str(out), timeout=NO_HANG_S)
+        assert (filed.returncode, filed.stdout, filed.stderr) == (0, b"", b"")
+        assert out.read_bytes() == own.stdout
+        out.unlink()
+        _go_on(pids)  # the queued requests are accepted now, their clients long gone
+        _settled(srv, pids[0])
+        assert not out.exists(), "the unanswered request ran after all"
+        assert srv.compiles() == 1  # not counted as compiles
+        log = (tmp_path / "run").glob("*.log")
+        assert [p.read_text() for p in log] == [""]
+        again = srv.cgpy("compile", str(PROGRAM))  # and it serves as before
+        assert again.stdout == own.stdout and srv.compiles() == 2
+    finally:
+        srv.stop()
+
+
+def test_a_stopped_server_is_reported_by_status(
+    tmp_path: Path, stopped: Callable[[Server], list[int]]
+) -> None:
+    srv = Server(tmp_path)
+    srv.env["CGPY_SERVER_WAIT"] = WAIT
+    try:
+        srv.start()
+        pids = stopped(srv)
+        for action in ("status", "start", "stop"):
+            proc = srv.cgpy("server", action, timeout=NO_HANG_S)
+            assert proc.returncode == 1, (action, proc)
+            said = f"cgpy: error: the compile server (pid {pids[0]}, socket ".encode()
+            assert proc.stderr.startswith(said), proc.stderr
+            assert b"does not answer" in proc.stderr, proc.stderr
+        _go_on(pids)
+        _settled(srv, pids[0])
+        assert srv.control("status").returncode == 0
+    finally:
+        srv.stop()
+
+
+def test_the_first_answers_wait() -> None:
+    assert client.first_answer_wait({}) == client.FIRST_ANSWER_WAIT_S
+    assert client.first_answer_wait({"CGPY_SERVER_WAIT": "0.25"}) == 0.25
+    for bad in ("", "soon", "0", "-1", "nan", "inf"):
+        assert client.first_answer_wait({"CGPY_SERVER_WAIT": bad}) == client.FIRST_ANSWER_WAIT_S
