@@ -465,7 +465,8 @@ def test_the_key_holds_what_changes_a_compile_and_nothing_per_request() -> None:
     base = {"HOME": "/home/u", "CGPY_CACHE_DIR": "/c", "PATH": "/bin", "LANG": "C.UTF-8"}
     same = key.key_text(base)
     for name, value in (("CGPY_DEBUG", "1"), ("COLUMNS", "40"), ("PATH", "/usr/bin"),
-                        ("CGPY_NO_SERVER", ""), ("CGPY_SERVER", "auto")):  # fmt: skip
+                        ("CGPY_NO_SERVER", ""), ("CGPY_SERVER", "auto"),
+                        ("CGPY_SERVER_WAIT", "9")):  # fmt: skip
         assert key.key_text({**base, name: value}) == same, name
     changed = (("CGPY_CACHE_DIR", "/d"), ("LANG", "C"), ("PYTHONHASHSEED", "0"), ("LC_ALL", "C"),
                ("XDG_CACHE_HOME", "/x"), ("CGPY_MAX_IMAGE_PIXELS", "1"))  # fmt: skip

@@ -15,6 +15,7 @@ Real processes, each server in a temporary runtime folder (``helpers/compile_ser
 from __future__ import annotations
 
 import os
+import select
 import shutil
 import signal
 import subprocess
@@ -230,11 +231,14 @@ def test_the_loaded_files_are_the_dependencies_and_the_interpreter(tmp_path: Pat
 
 
 @pytest.fixture
-def stopped() -> Iterator[Callable[[Server], list[int]]]:
-    """Stop (SIGSTOP) a server and its spares; they go on (SIGCONT) at the test's end."""
+def silenced(tmp_path: Path) -> Iterator[tuple[Server, Callable[[], list[int]]]]:
+    """A server whose clients wait ``WAIT`` s, and a way to stop it and its spares (SIGSTOP):
+    their pids.  They go on (SIGCONT) and the server is stopped at the test's end."""
+    srv = Server(tmp_path)
+    srv.env["CGPY_SERVER_WAIT"] = WAIT
     held: list[int] = []
 
-    def stop(srv: Server) -> list[int]:
+    def silence() -> list[int]:
         pid = srv.pid()
         assert pid is not None
         pids = [pid, *children(pid)]
@@ -244,12 +248,49 @@ def stopped() -> Iterator[Callable[[Server], list[int]]]:
         held.extend(pids)
         return pids
 
-    yield stop
-    for p in held:
-        try:
-            os.kill(p, signal.SIGCONT)
-        except ProcessLookupError:
-            pass
+    try:
+        yield srv, silence
+    finally:
+        for p in held:
+            try:
+                os.kill(p, signal.SIGCONT)
+            except ProcessLookupError:
+                pass
+        srv.stop()
+
+
+def _bounded(srv: Server, *args: str) -> tuple[int, bytes, bytes]:
+    """``cgpy ARGS`` with its stdout and stderr on pipes: its status and output, failing (not
+    hanging) where it does not end, or its pipes stay open after it has, within NO_HANG_S (a
+    request left queued with the command's fds would hold them open)."""
+    proc = subprocess.Popen(
+        [*srv.python, "-m", "cgpy.cli.main", *args],
+        stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+        env=srv.env, cwd=srv.root,
+    )  # fmt: skip
+    assert proc.stdout is not None and proc.stderr is not None
+    deadline = time.monotonic() + NO_HANG_S
+    try:
+        code = proc.wait(timeout=NO_HANG_S)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        proc.wait()
+        raise AssertionError(f"cgpy {' '.join(args)} waited on a silent server") from None
+    out_fd, err_fd = proc.stdout.fileno(), proc.stderr.fileno()
+    got = {out_fd: b"", err_fd: b""}
+    open_fds = [out_fd, err_fd]
+    while open_fds:
+        ready, _, _ = select.select(open_fds, [], [], max(0.0, deadline - time.monotonic()))
+        if not ready:
+            raise AssertionError(f"cgpy {' '.join(args)} ended, and its pipes stayed open")
+        for fd in ready:
+            chunk = os.read(fd, 65536)
+            got[fd] += chunk
+            if not chunk:
+                open_fds.remove(fd)
+    proc.stdout.close()
+    proc.stderr.close()
+    return code, got[out_fd], got[err_fd]
 
 
 def _go_on(pids: list[int]) -> None:
@@ -271,55 +312,44 @@ def _settled(srv: Server, pid: int) -> None:
 
 
 def test_a_stopped_server_costs_a_bounded_wait_then_runs_in_process(
-    tmp_path: Path, stopped: Callable[[Server], list[int]]
+    silenced: tuple[Server, Callable[[], list[int]]],
 ) -> None:
-    srv = Server(tmp_path)
-    srv.env["CGPY_SERVER_WAIT"] = WAIT
+    srv, silence = silenced
     own = srv.cgpy("compile", str(PROGRAM), served=False)
     assert own.returncode == 0 and b"void main()" in own.stdout
-    try:
-        srv.start()
-        assert srv.cgpy("compile", str(PROGRAM)).stdout == own.stdout and srv.compiles() == 1
-        pids = stopped(srv)
-        # to stdout (a pipe: it must see its end once the command has ended) and to a file
-        piped = srv.cgpy("compile", str(PROGRAM), timeout=NO_HANG_S)
-        assert (piped.returncode, piped.stdout, piped.stderr) == (0, own.stdout, b"")
-        out = tmp_path / "t4.glsl"
-        filed = srv.cgpy("compile", str(PROGRAM), "-o", str(out), timeout=NO_HANG_S)
-        assert (filed.returncode, filed.stdout, filed.stderr) == (0, b"", b"")
-        assert out.read_bytes() == own.stdout
-        out.unlink()
-        _go_on(pids)  # the queued requests are accepted now, their clients long gone
-        _settled(srv, pids[0])
-        assert not out.exists(), "the unanswered request ran after all"
-        assert srv.compiles() == 1  # not counted as compiles
-        log = (tmp_path / "run").glob("*.log")
-        assert [p.read_text() for p in log] == [""]
-        again = srv.cgpy("compile", str(PROGRAM))  # and it serves as before
-        assert again.stdout == own.stdout and srv.compiles() == 2
-    finally:
-        srv.stop()
+    srv.start()
+    assert srv.cgpy("compile", str(PROGRAM)).stdout == own.stdout and srv.compiles() == 1
+    pids = silence()
+    # to stdout (a pipe: it must see its end once the command has ended) and to a file
+    assert _bounded(srv, "compile", str(PROGRAM)) == (0, own.stdout, b"")
+    out = srv.root / "t4.glsl"
+    assert _bounded(srv, "compile", str(PROGRAM), "-o", str(out)) == (0, b"", b"")
+    assert out.read_bytes() == own.stdout
+    out.unlink()
+    _go_on(pids)  # the queued requests are accepted now, their clients long gone
+    _settled(srv, pids[0])
+    assert not out.exists(), "the unanswered request ran after all"
+    assert srv.compiles() == 1  # not counted as compiles
+    log = (srv.root / "run").glob("*.log")
+    assert [p.read_text() for p in log] == [""]
+    again = srv.cgpy("compile", str(PROGRAM))  # and it serves as before
+    assert again.stdout == own.stdout and srv.compiles() == 2
 
 
 def test_a_stopped_server_is_reported_by_status(
-    tmp_path: Path, stopped: Callable[[Server], list[int]]
+    silenced: tuple[Server, Callable[[], list[int]]],
 ) -> None:
-    srv = Server(tmp_path)
-    srv.env["CGPY_SERVER_WAIT"] = WAIT
-    try:
-        srv.start()
-        pids = stopped(srv)
-        for action in ("status", "start", "stop"):
-            proc = srv.cgpy("server", action, timeout=NO_HANG_S)
-            assert proc.returncode == 1, (action, proc)
-            said = f"cgpy: error: the compile server (pid {pids[0]}, socket ".encode()
-            assert proc.stderr.startswith(said), proc.stderr
-            assert b"does not answer" in proc.stderr, proc.stderr
-        _go_on(pids)
-        _settled(srv, pids[0])
-        assert srv.control("status").returncode == 0
-    finally:
-        srv.stop()
+    srv, silence = silenced
+    srv.start()
+    pids = silence()
+    for action in ("status", "start", "stop"):
+        code, _, err = _bounded(srv, "server", action)
+        assert code == 1, (action, code, err)
+        said = f"cgpy: error: the compile server (pid {pids[0]}, socket ".encode()
+        assert err.startswith(said) and b"does not answer" in err, err
+    _go_on(pids)
+    _settled(srv, pids[0])
+    assert srv.control("status").returncode == 0
 
 
 def test_the_first_answers_wait() -> None:
