@@ -352,6 +352,36 @@ def test_a_stopped_server_is_reported_by_status(
     assert srv.control("status").returncode == 0
 
 
+def test_a_ctrl_c_in_the_wait_interrupts_the_command(
+    silenced: tuple[Server, Callable[[], list[int]]],
+) -> None:
+    """Ctrl-C while the command waits for a silent server: ``cgpy: interrupted``, 130, as a
+    Ctrl-C of the in-process command (not a traceback, not the rest of the wait)."""
+    srv, silence = silenced
+    srv.start()
+    silence()
+    proc = subprocess.Popen(
+        [*srv.python, "-m", "cgpy.cli.main", "compile", str(PROGRAM)],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, cwd=srv.root,
+        env={**srv.env, "CGPY_SERVER_WAIT": "600"},
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
+    )  # fmt: skip
+    deadline = time.monotonic() + NO_HANG_S
+    while time.monotonic() < deadline:  # until it waits on its socket (poll)
+        with open(f"/proc/{proc.pid}/wchan") as f:
+            if "poll" in f.read():
+                break
+        time.sleep(0.02)
+    proc.send_signal(signal.SIGINT)
+    try:
+        out, err = proc.communicate(timeout=NO_HANG_S)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        proc.communicate()
+        raise AssertionError("the Ctrl-C did not end the wait") from None
+    assert (proc.returncode, out, err) == (130, b"", b"cgpy: interrupted\n")
+
+
 def test_the_first_answers_wait() -> None:
     assert client.first_answer_wait({}) == client.FIRST_ANSWER_WAIT_S
     assert client.first_answer_wait({"CGPY_SERVER_WAIT": "0.25"}) == 0.25

@@ -144,22 +144,35 @@ def _converse(sock: socket, text: str, argv: list[str], wait: float) -> int | No
     # server's kernel queues the connection, and no worker ever takes it
     deadline = time.monotonic() + wait
     pending = bytearray()
+    first = None
     try:
-        sock.sendall(request)
-        sock.settimeout(max(deadline - time.monotonic(), 1e-3))
-        first = read_line(sock, pending)
-        if first is not None and first.startswith(b"pid "):
-            # in time: the go, with fds 0-2, commits the worker to the command and this
-            # process to wait for its end, however long it compiles.  A request left
-            # unanswered holds no fd of this process (a pipe it writes to would stay open
-            # while the request is queued) and its worker, whenever it reads it, finds the
-            # connection closed without a go and runs nothing
-            sock.settimeout(None)
-            sock.sendmsg([GO], [(_socket.SOL_SOCKET, _socket.SCM_RIGHTS, fds)])
-    except OSError:  # no answer in time (TimeoutError), or a server that went away
+        try:
+            signals.armed = True  # a signal now ends the wait (``Interrupted``)
+            sock.sendall(request)
+            sock.settimeout(max(deadline - time.monotonic(), 1e-3))
+            first = read_line(sock, pending)
+            signals.armed = False  # from here on signals are held until the pid is known
+            if first is not None and first.startswith(b"pid "):
+                # in time: the go, with fds 0-2, commits the worker to the command and this
+                # process to wait for its end, however long it compiles.  A request left
+                # unanswered holds no fd of this process (a pipe it writes to would stay
+                # open while the request is queued) and its worker, whenever it reads it,
+                # finds the connection closed without a go and runs nothing
+                sock.settimeout(None)
+                sock.sendmsg([GO], [(_socket.SOL_SOCKET, _socket.SCM_RIGHTS, fds)])
+        finally:
+            signals.armed = False
+    # no answer in time (TimeoutError), a server that went away, a Ctrl-C in the wait
+    except (OSError, Interrupted):
         first = None
     if first is None or not first.startswith(b"pid "):
-        signals.give_back()  # "stale ...", or a server that broke off before a worker took it
+        # "stale ...", no answer in time, or a server that broke off before a worker took it
+        held = signals.give_back()
+        if held == signals.interrupt:  # a Ctrl-C in the wait: as the in-process command's
+            sys.stderr.write("cgpy: interrupted\n")
+            return 130
+        if held:
+            _die_of(held)
         return None
     pid = int(first[4:])
     signals.to(pid)
@@ -179,15 +192,23 @@ def _converse(sock: socket, text: str, argv: list[str], wait: float) -> int | No
     return INTERNAL_ERROR
 
 
+class Interrupted(Exception):
+    """A forwarded signal came while the client waited for the server's first answer."""
+
+
 class Forwarder:
     """Holds SIGINT, SIGTERM and SIGHUP until the worker's pid is known, then passes them (and
-    later ones) on to it; ``give_back`` restores the handlers and re-raises held ones here.
+    later ones) on to it; ``give_back`` restores the handlers and says which one came
+    meanwhile, for the command to end as it would have in process.  While ``armed`` (the
+    wait for the first answer, before any go) a signal also ends the wait (``Interrupted``).
     A signal this process ignores is left ignored, as the in-process command leaves it."""
 
     def __init__(self) -> None:
         import _signal  # type: ignore[import-not-found]  # signal's core, without its enums
 
         self.pid = 0
+        self.armed = False
+        self.interrupt = _signal.SIGINT
         self.passed: list[int] = []
         self.held: list[int] = []
         self.before = {}
@@ -202,6 +223,9 @@ class Forwarder:
     def _handle(self, signum: int, frame: object) -> None:
         if not self.pid:
             self.held.append(signum)
+            if self.armed:  # waiting for the server's first answer: that wait ends
+                self.armed = False
+                raise Interrupted
             return
         self.passed.append(signum)
         try:
@@ -215,13 +239,13 @@ class Forwarder:
             self._handle(signum, None)
         self.held.clear()
 
-    def give_back(self) -> None:
+    def give_back(self) -> int:
+        """Restore the handlers; the first signal held meanwhile (0 for none)."""
         import _signal
 
         for signum, handler in self.before.items():
             _signal.signal(signum, handler)
-        for signum in self.held:
-            os.kill(os.getpid(), signum)
+        return self.held[0] if self.held else 0
 
 
 def _die_of(signum: int) -> None:
