@@ -352,6 +352,18 @@ def test_a_stopped_server_is_reported_by_status(
     assert srv.control("status").returncode == 0
 
 
+def _waits_on_a_socket(pid: int) -> bool:
+    """Whether ``pid`` has a socket open and sleeps in poll (a socket's timed wait)."""
+    try:
+        with open(f"/proc/{pid}/wchan") as f:
+            if "poll" not in f.read():
+                return False
+        fds = os.listdir(f"/proc/{pid}/fd")
+        return any(os.readlink(f"/proc/{pid}/fd/{fd}").startswith("socket:") for fd in fds)
+    except OSError:
+        return False
+
+
 def test_a_ctrl_c_in_the_wait_interrupts_the_command(
     silenced: tuple[Server, Callable[[], list[int]]],
 ) -> None:
@@ -367,10 +379,11 @@ def test_a_ctrl_c_in_the_wait_interrupts_the_command(
         preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
     )  # fmt: skip
     deadline = time.monotonic() + NO_HANG_S
-    while time.monotonic() < deadline:  # until it waits on its socket (poll)
-        with open(f"/proc/{proc.pid}/wchan") as f:
-            if "poll" in f.read():
-                break
+    while not _waits_on_a_socket(proc.pid):
+        if time.monotonic() > deadline or proc.poll() is not None:
+            proc.kill()
+            proc.communicate()
+            raise AssertionError("the command never waited for the server's answer")
         time.sleep(0.02)
     proc.send_signal(signal.SIGINT)
     try:
