@@ -395,6 +395,35 @@ def test_a_ctrl_c_in_the_wait_interrupts_the_command(
     assert (proc.returncode, out, err) == (130, b"", b"cgpy: interrupted\n")
 
 
+_BACK_TO_BACK = """
+import os, sys
+from cgpy.cli.serve import client
+argv = ["cgpy", "compile", sys.argv[1], "-o", os.devnull]
+print(*(client.handoff(argv) for _ in range(int(sys.argv[2]))))
+"""
+
+
+def test_back_to_back_compiles_keep_the_server(tmp_path: Path) -> None:
+    """Requests one after another as fast as a client can send them (a build's sequence of
+    compiles, without the interpreter's start between): each served, the server alive after
+    them.  The server used to end with a BrokenPipeError when it told a spare to warm just
+    as the spare took a request."""
+    srv = Server(tmp_path)
+    count = 40
+    try:
+        srv.start()
+        proc = subprocess.run(
+            [*srv.python, "-c", _BACK_TO_BACK, str(PROGRAM), str(count)],
+            capture_output=True, text=True, env=srv.env, cwd=srv.root, timeout=NO_HANG_S,
+        )  # fmt: skip
+        assert proc.returncode == 0, proc.stderr
+        assert proc.stdout.split() == ["0"] * count
+        assert srv.compiles() == count
+        assert [p.read_text() for p in (tmp_path / "run").glob("*.log")] == [""]
+    finally:
+        srv.stop()
+
+
 def test_the_first_answers_wait() -> None:
     assert client.first_answer_wait({}) == client.FIRST_ANSWER_WAIT_S
     assert client.first_answer_wait({"CGPY_SERVER_WAIT": "0.25"}) == 0.25

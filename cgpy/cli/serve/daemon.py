@@ -306,7 +306,13 @@ class Server:
             if not busy:
                 for pid, go_w in spares.items():
                     if go_w >= 0:
-                        os.write(go_w, b"g")
+                        try:
+                            os.write(go_w, b"g")
+                        except BrokenPipeError:
+                            # it took a request (and closed its end) since the last notes
+                            # were read: its "t" is on the way.  Uncaught, this ended the
+                            # server within a few back-to-back compiles
+                            pass
                         os.close(go_w)
                         spares[pid] = -1
             left = self.idle_timeout - (time.monotonic() - last)
