@@ -1,20 +1,22 @@
 """The parse's phases one by one, in CPU time, this tree alone or against another side by side.
 
-Run: python benchmarks/parse_phases.py [--against DIR] [--libretro N] [--repeats N]
+Run: python benchmarks/parse_phases.py [--against DIR] [--libretro N] [--repeats N] [--file F]...
 Each tree gets a worker process (the order of the two alternating from file to file) that
 preprocesses each file once (as ``cgpy.compile`` does: libretro's with ``-DPARAMETER_UNIFORM``)
 and then times, in its main thread (no ``cgpy.core.stack`` thread, so a profiler sees it), the
 best of ``--repeats`` CPU times (``time.process_time``, the cyclic GC paused as in a compile) of
   * ``scan``: the type-name scan ``parser.parse`` starts with (struct, typedef, CgFX names);
-  * ``lex``: the Cg lexer over the preprocessed text (``Parser.tokens``);
-  * ``tokens``: what the LALR parse reads (``Parser.prepared``: the lexer, then the type names in
-    name places, then ``$END``);
+  * ``lex``: the Cg lexer over the preprocessed text (``Parser.lex``, the token lists; a tree
+    before issue 15's ninth round: ``Parser.tokens``, its ``Token`` list);
+  * ``tokens``: what the LALR parse reads (``Parser.ready``; before the ninth round
+    ``Parser.prepared``: the lexer, then the type names in name places, then ``$END``);
   * ``LALR``: the LALR loop alone (``Parser.reduce_with`` with actions that do nothing);
   * ``LALR+AST``: the loop with the syntax tree's actions and spans (``DirectBuilder.run``);
   * ``parse``: the whole ``cgpy.frontend.parser.parse`` (all of the above, as a compile runs it);
-over the toolkit and lab files of benchmarks/compile.py and the first N libretro files.  Prints
-each phase's median and sum per tree and, against another tree, the median of the per-file
-ratios (this / other).  The other tree must have the same internals (``parser._parser``,
+over the toolkit and lab files of benchmarks/compile.py, the first N libretro files and each
+``--file`` (libretro's defines; e.g. crt-royale's brightpass pass, the corpus's largest text).
+Prints each phase's median and sum per tree, the sum per token in µs, and, against another
+tree, the median of the per-file ratios (this / other).  The other tree must have the same internals (``parser._parser``,
 ``direct.DirectBuilder``, ``direct._plan``, ``Parser.reduce_with``): main after issue 15's fifth
 round.
 """
@@ -46,6 +48,8 @@ from cgpy.frontend.preprocess import preprocess
 from cgpy.frontend.reading import read_source
 
 parser = P._parser()
+lex = getattr(parser, "lex", parser.tokens)  # (the lists, where the tree has them)
+ready = getattr(parser, "ready", parser.prepared)
 actions, deep = _plan(parser)
 noop = [lambda b, c, lo, hi: None] * len(actions)
 
@@ -78,13 +82,13 @@ for line in sys.stdin:
     text = pre.text
     times = [best(lambda: scan(text), repeats)]
     scan(text)
-    times.append(best(lambda: parser.tokens(text), repeats))
-    times.append(best(lambda: parser.prepared(text), repeats))
-    tokens = parser.prepared(text)
+    times.append(best(lambda: lex(text), repeats))
+    times.append(best(lambda: ready(text), repeats))
+    tokens = ready(text)
     times.append(best(lambda: parser.reduce_with(tokens, noop, deep, MAX_NESTING, None), repeats))
     times.append(best(lambda: DirectBuilder(pre, tokens).run(parser), repeats))
     times.append(best(lambda: P.parse(pre, DiagnosticBag()), repeats))
-    print(json.dumps([times, len(tokens)]), flush=True)
+    print(json.dumps([times, len(getattr(tokens, "types", tokens))]), flush=True)
 """
 
 
@@ -97,6 +101,9 @@ def main() -> int:
     ap.add_argument("--against", type=Path, help="the other tree's root")
     ap.add_argument("--libretro", type=int, default=60, help="libretro files (0: none)")
     ap.add_argument("--repeats", type=int, default=5)
+    ap.add_argument(
+        "--file", type=Path, action="append", default=[], help="a file timed on its own"
+    )
     args = ap.parse_args()
     tmp = Path(tempfile.mkdtemp(prefix="cgpy-parse-phases-"))
     # (one parse a file: the two entries of a libretro file parse the same text)
@@ -105,6 +112,9 @@ def main() -> int:
         "libretro": sorted({p for p, *_ in libretro(tmp, args.libretro)}),
     }
     defines = {"toolkit + lab": {}, "libretro": {"PARAMETER_UNIFORM": "1"}}
+    for f in args.file:
+        groups[f.name] = [f.resolve()]
+        defines[f.name] = defines["libretro"]
     trees = [ROOT] + ([args.against.resolve()] if args.against else [])
     workers = [TreeWorker(t, WORKER) for t in trees]
     print(f"load average at the start: {os.getloadavg()[0]:.2f} on {os.cpu_count()} CPUs")
@@ -134,10 +144,12 @@ def main() -> int:
                 for i in range(len(trees)):
                     col = [t[p] for t in got[i]]
                     cells.append(f"{_ms(statistics.median(col))} / {_ms(sum(col))}")
-                row = f"  {phase:9s} this {cells[0]}"
+                per = [sum(t[p] for t in got[i]) / max(tokens, 1) * 1e6 for i in range(len(trees))]
+                row = f"  {phase:9s} this {cells[0]} ({per[0]:.3f} µs/token)"
                 if len(trees) > 1:
                     ratios = [a[p] / b[p] for a, b in zip(got[0], got[1], strict=True) if b[p]]
-                    row += f";  other {cells[1]};  this/other {statistics.median(ratios):.3f}"
+                    row += f";  other {cells[1]} ({per[1]:.3f});"
+                    row += f"  this/other {statistics.median(ratios):.3f}"
                 print(row)
     finally:
         for w in workers:

@@ -28,7 +28,7 @@ from operator import itemgetter
 
 from cgpy.core.source import Span
 from cgpy.frontend import ast
-from cgpy.frontend.lalr import Parser, Token, Tree
+from cgpy.frontend.lalr import Lexed, Parser, Token, Tree
 from cgpy.frontend.limits import MAX_NESTING
 from cgpy.frontend.preprocess import PreprocessedText
 from cgpy.frontend.tree_builder import TreeBuilder, _tspan
@@ -45,9 +45,16 @@ if TYPE_CHECKING:  # a type for the checker alone (no typing at run time)
 class DirectBuilder(TreeBuilder):
     """Syntax nodes made as the parser reduces (``build`` finds its children made)."""
 
-    def __init__(self, pre: PreprocessedText, tokens: list[Token]) -> None:
+    def __init__(self, pre: PreprocessedText, tokens: Lexed) -> None:
         super().__init__(pre)
         self.tokens = tokens
+        #: the tokens' terminals and texts and where each ends (a token stands for itself on
+        #: the parser's stack by its index in these; ``tree`` makes ``Token``s of the ones a
+        #: tree the ``b_`` methods read keeps)
+        self.types = tokens.types
+        self.values = tokens.values
+        self.ends = tokens.ends
+        self.token = tokens.token
         #: for each CgFX value, the key that puts it where the tree path lists it
         self._effect_keys: list[tuple[int, int]] = []
         # the preprocessor's pieces (``PreprocessedText._origin``): ``span`` finds where a
@@ -70,12 +77,12 @@ class DirectBuilder(TreeBuilder):
     def span(self, lo: int, hi: int) -> Span:
         """The span of ``tokens[lo:hi]``: ``span_at`` of the text they cover."""
         if lo < hi:
-            tokens = self.tokens
+            ends = self.ends
             offsets = self._offsets
-            start = tokens[lo].start_pos
+            start = ends[lo] - len(self.values[lo])
             i = bisect_right(offsets, start) - 1
             if i >= 0:
-                last = tokens[hi - 1].end_pos - 1
+                last = ends[hi - 1] - 1
                 file, line, col = self._origins[i]
                 at = offsets[i]
                 k = i + 1
@@ -87,18 +94,19 @@ class DirectBuilder(TreeBuilder):
                         return Span(file, line, col, eline, ecol + last - offsets[j] + 1)
                     return Span(file, line, col)
                 return Span(file, line, col + start - at, line, col + last - at + 1)
-            return self.pre.span_at(start, tokens[hi - 1].end_pos)
+            return self.pre.span_at(start, ends[hi - 1])
         return Span(self.pre.main_file, 1, 1)
 
     def _span_of(self, tree) -> Span:
         return self.span(*tree.meta)
 
     def tree(self, name: str, kept: list[Any], lo: int, hi: int) -> Tree:
-        """A tree the ``b_`` methods read; its ``meta`` is the range of tokens it covers
-        (``_span_of`` reads it)."""
+        """A tree the ``b_`` methods read, its tokens ``Token``s; its ``meta`` is the range of
+        tokens it covers (``_span_of`` reads it)."""
         tree = _new(Tree)
         tree.data = name
-        tree.children = kept
+        token = self.token
+        tree.children = [token(c) if type(c) is int else c for c in kept]
         tree.meta = (lo, hi)  # type: ignore[assignment]  # (read by ``_span_of`` only)
         return tree
 
@@ -319,30 +327,30 @@ def _action(rule: tuple[str, str, int, tuple[tuple[int, bool, int], ...], int, b
 
 
 def _name(b: DirectBuilder, kept: list[Any], lo: int, hi: int) -> Any:
-    return ast.Name(b.span(lo, hi), str(kept[0]))
+    return ast.Name(b.span(lo, hi), b.values[kept[0]])
 
 
 def _int_lit(b: DirectBuilder, kept: list[Any], lo: int, hi: int) -> Any:
-    return b._int(kept[0], b.span(lo, hi))
+    return b._int(b.values[kept[0]], b.span(lo, hi))
 
 
 def _float_lit(b: DirectBuilder, kept: list[Any], lo: int, hi: int) -> Any:
-    return b._float(kept[0], b.span(lo, hi))
+    return b._float(b.values[kept[0]], b.span(lo, hi))
 
 
 def _binary(b: DirectBuilder, kept: list[Any], lo: int, hi: int) -> Any:
     left, op, right = kept
-    return ast.BinaryOp(b.span(lo, hi), str(op), left, right)
+    return ast.BinaryOp(b.span(lo, hi), b.values[op], left, right)
 
 
 def _assignment(b: DirectBuilder, kept: list[Any], lo: int, hi: int) -> Any:
     target, op, value = kept
-    return ast.Assignment(b.span(lo, hi), str(op), target, value)
+    return ast.Assignment(b.span(lo, hi), b.values[op], target, value)
 
 
 def _unary_op(b: DirectBuilder, kept: list[Any], lo: int, hi: int) -> Any:
     op, operand = kept
-    return ast.UnaryOp(b.span(lo, hi), str(op), operand)
+    return ast.UnaryOp(b.span(lo, hi), b.values[op], operand)
 
 
 def _index(b: DirectBuilder, kept: list[Any], lo: int, hi: int) -> Any:
@@ -352,13 +360,13 @@ def _index(b: DirectBuilder, kept: list[Any], lo: int, hi: int) -> Any:
 
 def _member(b: DirectBuilder, kept: list[Any], lo: int, hi: int) -> Any:
     base, name = kept  # (`postfix "." NAME`: the name is the last token)
-    return ast.MemberExpr(b.span(lo, hi), base, str(name), b.span(hi - 1, hi))
+    return ast.MemberExpr(b.span(lo, hi), base, b.values[name], b.span(hi - 1, hi))
 
 
 def _call(b: DirectBuilder, kept: list[Any], lo: int, hi: int) -> Any:
     # `NAME "(" args? ")"`: the name is the first token; args, where given, is a tree
     args = kept[1].children if len(kept) > 1 else []
-    return ast.CallExpr(b.span(lo, hi), str(kept[0]), b.span(lo, lo + 1), list(args))
+    return ast.CallExpr(b.span(lo, hi), b.values[kept[0]], b.span(lo, lo + 1), list(args))
 
 
 def _expr_stmt(b: DirectBuilder, kept: list[Any], lo: int, hi: int) -> Any:
@@ -370,7 +378,7 @@ def _return_stmt(b: DirectBuilder, kept: list[Any], lo: int, hi: int) -> Any:
 
 
 def _type_ref(b: DirectBuilder, kept: list[Any], lo: int, hi: int) -> Any:
-    return ast.TypeRef(b.span(lo, hi), str(kept[0]))
+    return ast.TypeRef(b.span(lo, hi), b.values[kept[0]])
 
 
 def _declarator(b: DirectBuilder, kept: list[Any], lo: int, hi: int) -> Any:
@@ -393,7 +401,7 @@ def _declarator(b: DirectBuilder, kept: list[Any], lo: int, hi: int) -> Any:
                 return b.tree("declarator", kept, lo, hi)
     return ast.Declarator(
         b.span(lo, hi),
-        str(kept[0]),
+        b.values[kept[0]],
         [] if dims is None else b._dims_of(dims),
         None if semantic is None else b._semantic(b.tree("declarator", kept, lo, hi)),
         init,
@@ -426,8 +434,8 @@ def _param(b: DirectBuilder, kept: list[Any], lo: int, hi: int) -> Any:
                 return b.tree("param", kept, lo, hi)
         elif kind is ast.TypeRef:
             type_ref = c
-        elif kind is Token and c.type == "NAME" and name is None:
-            name = str(c)
+        elif kind is int and b.types[c] == "NAME" and name is None:
+            name = b.values[c]
     if type_ref is None:
         return b.tree("param", kept, lo, hi)
     return ast.ParamDecl(

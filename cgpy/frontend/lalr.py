@@ -48,6 +48,36 @@ class Token(str):
         return f"Token({self.type!r}, {str(self)!r})"
 
 
+class Lexed:
+    """A text's tokens as parallel lists: each one's terminal (``types``), text (``values``) and
+    end offset (``ends``; it starts its text's length before that).  A ``Token`` is made only
+    where one is asked for (``token``): the direct parse reads the lists and makes syntax nodes
+    of the few tokens a rule keeps, and most tokens are punctuation that no rule keeps (a
+    ``Token`` a token, a ``str`` with three attributes in its ``__dict__``, was half the
+    lexer's time).  ``end`` is the ``$END`` token where ``Parser.ready`` added one."""
+
+    __slots__ = ("types", "values", "ends", "end")
+
+    def __init__(self, types: list[str], values: list[str], ends: list[int]) -> None:
+        self.types = types
+        self.values = values
+        self.ends = ends
+        self.end: Token | None = None
+
+    def token(self, i: int) -> Token:
+        """The ``i``th token as a ``Token`` (a new one each time)."""
+        end = self.end
+        if end is not None and i == len(self.types) - 1:
+            return end
+        value = self.values[i]
+        stop = self.ends[i]
+        return Token(self.types[i], value, stop - len(value), stop)
+
+    def tokens(self) -> list[Token]:
+        """All of them as ``Token``s."""
+        return [self.token(i) for i in range(len(self.types))]
+
+
 class Meta:
     """Where a tree's text starts and ends (``empty`` until a child with a position is seen);
     ``cstart``/``cend`` are its container's offsets, as Lark's ``container_start_pos``."""
@@ -119,15 +149,16 @@ class Parser:
     """An LALR(1) parser over tables from ``cgpy.frontend.tables``.
 
     ``retype(value)`` may rename a ``NAME`` token (returning the new terminal name or None):
-    cgpy's lexer hack for user type names; ``refine(tokens)``, where given, may then rename
-    tokens by their neighbours (a type name used as a variable's name).
+    cgpy's lexer hack for user type names; ``refine(types, values)``, where given, may then
+    rename tokens by their neighbours (a type name used as a variable's name) in the list of
+    the tokens' terminals, reading their texts in the other.
     """
 
     def __init__(
         self,
         data: dict[str, Any],
         retype: Callable[[str], str | None],
-        refine: Callable[[list[Token]], None] | None = None,
+        refine: Callable[[list[str], list[str]], None] | None = None,
     ) -> None:
         if data.get("format") != FORMAT:
             raise ValueError("tables of another format")
@@ -203,11 +234,16 @@ class Parser:
 
     def tokens(self, text: str) -> list[Token]:
         """The tokens of ``text`` (ignored terminals dropped); raises ``LexError``."""
+        return self.lex(text).tokens()
+
+    def lex(self, text: str) -> Lexed:
+        """``tokens`` as lists; raises ``LexError``."""
         if self._fast is not None:
             found = self._fast_tokens(text)
             if found is not None:
                 return found
-        return self._slow_tokens(text)
+        slow = self._slow_tokens(text)
+        return Lexed([t.type for t in slow], [str(t) for t in slow], [t.end_pos for t in slow])
 
     def _chain(self, below: int, state: int, type_: str) -> int:
         """The top state once the unit reductions ahead of ``type_`` are done, from ``state``
@@ -222,7 +258,7 @@ class Parser:
                 return state
             state = states[below][self._rules[rule][1]]
 
-    def _fast_tokens(self, text: str) -> list[Token] | None:
+    def _fast_tokens(self, text: str) -> Lexed | None:
         """``_slow_tokens``'s tokens through ``_fast``, or None where the text has something
         that pattern leaves to the combined one (a character no terminal starts with: a
         lexical error, which ``_slow_tokens`` reports)."""
@@ -237,9 +273,12 @@ class Parser:
         # answers by the text's own type names), and each literal terminal's
         seen: dict[str, str] = dict(fast.literals)
         get = seen.get
-        new = str.__new__
-        out: list[Token] = []
-        append = out.append
+        types: list[str] = []
+        values: list[str] = []
+        ends: list[int] = []
+        add_type = types.append
+        add_value = values.append
+        add_end = ends.append
         for m in fast.pattern.finditer(text):
             group: int = m.lastindex  # type: ignore[assignment]  # (each alternative is a group)
             value = m[group]  # (a subscript: cheaper than the ``group`` method's call)
@@ -260,12 +299,10 @@ class Parser:
                     if found == "NAME":
                         found = retype(value) or found
                     seen[value] = type_ = found
-            tok = new(Token, value)
-            tok.type = type_
-            tok.end_pos = end = m.end()
-            tok.start_pos = end - len(value)
-            append(tok)
-        return out
+            add_type(type_)
+            add_value(value)
+            add_end(m.end())
+        return Lexed(types, values, ends)
 
     def _word(self, text: str, pos: int, word: str) -> str | None:
         """The terminal the combined pattern lexes ``word`` at ``pos`` as, remembered; None
@@ -305,12 +342,21 @@ class Parser:
 
     def prepared(self, text: str) -> list[Token]:
         """The tokens of ``text`` as the parse reads them: refined, with ``$END`` at the end."""
-        tokens = self.tokens(text)
+        return self.ready(text).tokens()
+
+    def ready(self, text: str) -> Lexed:
+        """``prepared`` as lists (``reduce_with`` reads them)."""
+        lexed = self.lex(text)
+        types = lexed.types
         if self._refine is not None:
-            self._refine(tokens)
-        at = (tokens[-1].start_pos, tokens[-1].end_pos) if tokens else (0, 0)
-        tokens.append(Token("$END", "", *at))  # where the last token is, as Lark's
-        return tokens
+            self._refine(types, lexed.values)
+        last = lexed.token(len(types) - 1) if types else None
+        at = (last.start_pos, last.end_pos) if last is not None else (0, 0)
+        lexed.end = Token("$END", "", *at)  # where the last token is, as Lark's
+        types.append("$END")
+        lexed.values.append("")
+        lexed.ends.append(at[1])
+        return lexed
 
     def parse(self, text: str) -> Any:
         """The tree of ``text``; raises ``LexError`` or ``ParseError``."""
@@ -375,16 +421,16 @@ class Parser:
 
     def reduce_with(
         self,
-        tokens: list[Token],
+        tokens: Lexed,
         actions: list[Callable[[Any, list[Any], int, int], Any]],
         deep: list[int],
         limit: int,
         context: Any = None,
     ) -> Any:
-        """Parse ``tokens`` (from ``prepared``) reducing each rule by its action instead of
+        """Parse ``tokens`` (from ``ready``) reducing each rule by its action instead of
         making a tree: ``actions[rule](context, children, lo, hi)`` gets the values of the rule's
-        symbols and the range of tokens they cover (``tokens[lo:hi]``), and its result stands
-        for the rule's symbol from then on.  A unit link (``_links``) keeps its one value, as
+        symbols (a token's is its index in ``tokens``) and the range of tokens they cover
+        (``lo`` to ``hi``), and its result stands for the rule's symbol from then on.  A unit link (``_links``) keeps its one value, as
         ``parse`` does.  ``deep[rule]`` (0 or 1) is how much the rule adds to the nesting of
         what it reduces; past ``limit`` levels the parse stops with ``TooDeepError``.
         Raises ``ParseError`` where ``parse`` does."""
@@ -404,17 +450,17 @@ class Parser:
         low = _HEIGHT - 1
         too_deep = (limit + 1) << _SHIFT
         plan = self._plan(actions, deep)
-        for index, token in enumerate(tokens):
-            type_ = token.type
+        for index, type_ in enumerate(tokens.types):
             while True:
                 try:  # (a missing action is a syntax error; free where there is none)
                     action = states[state][type_]
                 except KeyError:
                     row = states[state]
-                    raise ParseError(token, {s for s in row if s.isupper()}) from None
+                    expected = {s for s in row if s.isupper()}
+                    raise ParseError(tokens.token(index), expected) from None
                 if action >= 0:
                     push_state(action)
-                    push_value(token)
+                    push_value(index)
                     push_mark(index)
                     state = action
                     break

@@ -14,7 +14,6 @@ from __future__ import annotations
 import os
 import re
 from functools import cache
-from operator import attrgetter
 
 from cgpy.core.diagnostics import DiagnosticBag
 from cgpy.frontend import ast
@@ -66,7 +65,6 @@ def _user_type(name: str) -> str | None:
     return "TYPE_NAME" if name in _type_names else None
 
 
-_TYPE_OF = attrgetter("type")
 #: after a type name's token, the tokens that show it is used as a type: a declared name
 #: (``prev PREV``), a constructor's parenthesis, a struct body
 _TYPE_FOLLOWERS = {"NAME", "TYPE_NAME"}
@@ -74,31 +72,28 @@ _TYPE_FOLLOWERS = {"NAME", "TYPE_NAME"}
 _CALLERS = {"NAME", "TYPE_NAME", "BUILTIN_TYPE"}
 
 
-def _names_in_name_places(tokens: list[Any]) -> None:
+def _names_in_name_places(types: list[str], values: list[str]) -> None:
     """cgc lets a struct or typedef name also name a variable, a member or a parameter
     (``struct prev {...}; struct tex { float2 prev; };``, ``float3 input`` next to libretro's
     ``struct input``): a type name's token becomes a ``NAME`` unless what is around it says it
     is used as a type (a declared name or ``(`` after it, ``struct`` before it, or ``(T)`` as
-    a cast)."""
-    types = list(map(_TYPE_OF, tokens))
+    a cast).  ``types`` and ``values`` are the tokens' terminals and texts (``lalr.Lexed``)."""
+    n = len(types)
     i = -1
     while True:
         try:  # the next type name (most tokens are not: found without a loop of Python's)
             i = types.index("TYPE_NAME", i + 1)
         except ValueError:
             return
-        t = tokens[i]
-        after = tokens[i + 1] if i + 1 < len(tokens) else None
-        before = tokens[i - 1] if i else None
-        if after is None or after.type in _TYPE_FOLLOWERS or after.value in ("(", "{", "<"):
+        if i + 1 == n or types[i + 1] in _TYPE_FOLLOWERS or values[i + 1] in ("(", "{", "<"):
             continue
-        if before is not None and before.value in ("struct", "typedef"):
+        before = values[i - 1] if i else None
+        if before in ("struct", "typedef"):
             continue
-        if after.value == ")" and before is not None and before.value == "(":
-            callee = tokens[i - 2] if i >= 2 else None
-            if callee is None or callee.type not in _CALLERS:
+        if values[i + 1] == ")" and before == "(":
+            if i < 2 or types[i - 2] not in _CALLERS:
                 continue  # (T)x: a cast
-        t.type = "NAME"
+        types[i] = "NAME"
 
 
 @cache
@@ -214,7 +209,7 @@ def parse_direct(pre: PreprocessedText, parser: Any = None) -> ast.TranslationUn
     from cgpy.frontend.direct import DirectBuilder
 
     parser = parser if parser is not None else _parser()
-    return DirectBuilder(pre, parser.prepared(pre.text)).run(parser)
+    return DirectBuilder(pre, parser.ready(pre.text)).run(parser)
 
 
 def _previous_token_end(text: str, pos: int) -> int | None:
