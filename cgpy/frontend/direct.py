@@ -101,20 +101,26 @@ class DirectBuilder(TreeBuilder):
         return self.span(*tree.meta)
 
     def tree(self, name: str, kept: list[Any], lo: int, hi: int) -> Tree:
-        """A tree the ``b_`` methods read, its tokens ``Token``s; its ``meta`` is the range of
-        tokens it covers (``_span_of`` reads it)."""
+        """A tree the ``b_`` methods read, its tokens ``Token``s (a token is its index on the
+        parser's stack); its ``meta`` is the range of tokens it covers (``_span_of`` reads
+        it)."""
+        token = self.token
+        return self.bare(name, [token(c) if type(c) is int else c for c in kept], lo, hi)
+
+    def bare(self, name: str, kept: list[Any], lo: int, hi: int) -> Tree:
+        """``tree`` of children none of which is a token (``_plan`` knows which rules' are)."""
         tree = _new(Tree)
         tree.data = name
-        token = self.token
-        tree.children = [token(c) if type(c) is int else c for c in kept]
+        tree.children = kept
         tree.meta = (lo, hi)  # type: ignore[assignment]  # (read by ``_span_of`` only)
         return tree
 
-    def call(self, method: Callable[..., Any], name: str, kept: list[Any], lo: int, hi: int):
-        """``method``'s syntax node for the tree of ``kept``."""
+    def call(self, method: Callable[..., Any], tree: Tree) -> Any:
+        """``method``'s syntax node for ``tree``."""
         values = self._effect_values
         before = len(values)
-        node = method(self, self.tree(name, kept, lo, hi), self.span(lo, hi))
+        lo, hi = tree.meta  # type: ignore[misc]
+        node = method(self, tree, self.span(lo, hi))
         if len(values) > before:
             key = (-lo, len(self._effect_keys))
             self._effect_keys += [key] * (len(values) - before)
@@ -285,8 +291,11 @@ def _filter_of(
     return lambda children: _filter(children, keep, tail)
 
 
-def _action(rule: tuple[str, str, int, tuple[tuple[int, bool, int], ...], int, bool]) -> Action:
-    """The action of one rule (see the module's docstring)."""
+def _action(
+    rule: tuple[str, str, int, tuple[tuple[int, bool, int], ...], int, bool], tokens: bool = True
+) -> Action:
+    """The action of one rule (see the module's docstring); ``tokens``: whether the children
+    it keeps may be tokens (``_token_keepers``; where not, its tree needs no ``Token``)."""
     name, _, size, keep, tail, expand1 = rule
     plain = keep == tuple((i, False, 0) for i in range(size)) and not tail
     if expand1:  # `?rule: "(" expr ")"`: the one kept child stands for the rule
@@ -313,13 +322,14 @@ def _action(rule: tuple[str, str, int, tuple[tuple[int, bool, int], ...], int, b
             return fast
         return lambda b, children, lo, hi: fast(b, kept(children), lo, hi)
     method = getattr(DirectBuilder, f"b_{name}", None)
+    make = DirectBuilder.tree if tokens else DirectBuilder.bare
     if method is not None:
         if plain:
-            return lambda b, children, lo, hi: b.call(method, name, children, lo, hi)
-        return lambda b, children, lo, hi: b.call(method, name, kept(children), lo, hi)
+            return lambda b, children, lo, hi: b.call(method, make(b, name, children, lo, hi))
+        return lambda b, children, lo, hi: b.call(method, make(b, name, kept(children), lo, hi))
     if plain:
-        return lambda b, children, lo, hi: b.tree(name, children, lo, hi)
-    return lambda b, children, lo, hi: b.tree(name, kept(children), lo, hi)
+        return lambda b, children, lo, hi: make(b, name, children, lo, hi)
+    return lambda b, children, lo, hi: make(b, name, kept(children), lo, hi)
 
 
 # The most frequent syntax nodes, made from the kept children without a tree (each as its
@@ -526,11 +536,38 @@ def _children(b: DirectBuilder, children: list[Any], lo: int, hi: int) -> list[A
     return children
 
 
+def _token_keepers(parser: Parser) -> list[bool]:
+    """For each rule, whether the children it keeps may hold a token (a token's value is its
+    index on the parser's stack, which ``DirectBuilder.tree`` turns into a ``Token``): where it
+    keeps a terminal, a symbol whose value may be a token (an inlining rule's, a unit link's,
+    of such a symbol) or splices a list that may hold one (a ``_rule``'s that keeps one)."""
+    rules, expansions = parser.rules, parser.expansions
+    tokens = set(parser.terminals)  # the symbols whose value may be a token
+    lists: set[str] = set()  # those whose value is a list that may hold one
+
+    def keeps(rule: Any, symbols: list[str]) -> bool:
+        return any(
+            symbols[i] in (lists if splice else tokens) for i, splice, _ in rule[3]
+        )
+
+    changed = True
+    while changed:  # (until no symbol is added: a few rounds)
+        changed = False
+        for rule, symbols in zip(rules, expansions, strict=True):
+            name, origin, _, _, _, expand1 = rule
+            into = tokens if expand1 else lists if name.startswith("_") else None
+            if into is not None and origin not in into and keeps(rule, symbols):
+                into.add(origin)
+                changed = True
+    return [keeps(rule, symbols) for rule, symbols in zip(rules, expansions, strict=True)]
+
+
 @cache
 def _plan(parser: Parser) -> tuple[list[Action], list[int]]:
     """Each rule's action, and the nesting level it adds (1 where the tree path counts one:
     a tree with a ``b_`` method)."""
-    actions = [_action(rule) for rule in parser.rules]
+    keepers = _token_keepers(parser)
+    actions = [_action(rule, k) for rule, k in zip(parser.rules, keepers, strict=True)]
     deep = [
         int(not expand1 and getattr(TreeBuilder, f"b_{name}", None) is not None)
         for name, _, _, _, _, expand1 in parser.rules

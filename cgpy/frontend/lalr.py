@@ -23,7 +23,8 @@ if TYPE_CHECKING:
     from typing import Any
 
 #: the format of the tables this runtime reads; ``tables.FORMAT`` writes the same number
-FORMAT = 2
+#: (3: with each rule's symbols, ``expansions``)
+FORMAT = 3
 
 
 class Token(str):
@@ -180,6 +181,7 @@ class Parser:
         self._ignore: frozenset[str] = frozenset(data["ignore"])
         self._keywords: dict[str, dict[str, str]] = data["keywords"]
         self._terminals: Collection[str] = data["terminals"]
+        self._expansions: list[list[str]] = data["expansions"]
         # actions: state -> {symbol: n}; n >= 0 shifts to state n, n < 0 reduces rule -n - 1
         self._states: list[dict[str, int]] = data["states"]
         self._rules: list[Rule] = [
@@ -223,6 +225,16 @@ class Parser:
     def rules(self) -> list[Rule]:
         """The grammar's rules, by number (a reduction's action names its rule's number)."""
         return self._rules
+
+    @property
+    def expansions(self) -> list[list[str]]:
+        """Each rule's symbols, by name, by rule number."""
+        return self._expansions
+
+    @property
+    def terminals(self) -> Collection[str]:
+        """The terminals' names (``$END`` too)."""
+        return self._terminals
 
     @property
     def _scanner(self) -> re.Pattern[str]:

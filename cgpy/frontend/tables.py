@@ -152,6 +152,7 @@ def build(grammar_text: str) -> dict[str, Any]:
     index: dict[str, int] = {}
     rule_index: dict[Any, int] = {}
     rules: list[tuple[str, str, int, list[tuple[int, int, int]], int, int]] = []
+    expansions: list[list[str]] = []  # each rule's symbols, by name
 
     def sym(name: str) -> int:
         name = sys.intern(str(name))  # Lark's names are Tokens; marshal takes plain types
@@ -164,6 +165,7 @@ def build(grammar_text: str) -> dict[str, Any]:
         if rule not in rule_index:
             rule_index[rule] = len(rules)
             rules.append(_shape(rule, callbacks[rule]))
+            expansions.append([symbols[sym(s.name)] for s in rule.expansion])
         return rule_index[rule]
 
     def _shape(rule: Any, f: Any) -> tuple[str, str, int, list[tuple[int, int, int]], int, int]:
@@ -210,6 +212,7 @@ def build(grammar_text: str) -> dict[str, Any]:
         "symbols": symbols,
         "states": states,
         "rules": rules,
+        "expansions": expansions,
         "start": table.start_states["start"],
         "end": table.end_states["start"],
     }
