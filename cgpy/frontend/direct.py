@@ -105,7 +105,11 @@ class DirectBuilder(TreeBuilder):
         parser's stack); its ``meta`` is the range of tokens it covers (``_span_of`` reads
         it)."""
         token = self.token
-        return self.bare(name, [token(c) if type(c) is int else c for c in kept], lo, hi)
+        tree = _new(Tree)
+        tree.data = name
+        tree.children = [token(c) if type(c) is int else c for c in kept]
+        tree.meta = (lo, hi)  # type: ignore[assignment]
+        return tree
 
     def bare(self, name: str, kept: list[Any], lo: int, hi: int) -> Tree:
         """``tree`` of children none of which is a token (``_plan`` knows which rules' are)."""
@@ -459,6 +463,29 @@ def _param(b: DirectBuilder, kept: list[Any], lo: int, hi: int) -> Any:
     )
 
 
+def _constructor(b: DirectBuilder, kept: list[Any], lo: int, hi: int) -> Any:
+    # `type_spec "(" args? ")"`: the type is a ``TypeRef`` already; args, where given, a tree
+    args = kept[1].children if len(kept) > 1 else []
+    return ast.ConstructorExpr(b.span(lo, hi), kept[0], list(args))
+
+
+def _var_decl(b: DirectBuilder, kept: list[Any], lo: int, hi: int) -> Any:
+    # `qualifier* type_spec declarator_list ";"`; a declarator left a tree (annotations, a CgFX
+    # value, whose place in the list of values is the declaration's): the ``b_`` method's way
+    *qualifiers, type_ref, declarators = kept
+    for d in declarators.children:
+        if type(d) is not ast.Declarator:
+            return b.call(_B_VAR_DECL, b.bare("var_decl", kept, lo, hi))
+    return ast.VarDecl(
+        b.span(lo, hi),
+        [str(q.children[0]) for q in qualifiers],
+        type_ref,
+        list(declarators.children),
+    )
+
+
+_B_VAR_DECL = DirectBuilder.b_var_decl
+
 _DECLS = (ast.VarDecl, ast.StructDecl, ast.TypedefDecl)
 
 
@@ -479,6 +506,8 @@ _FAST: dict[str, Callable[[DirectBuilder, list[Any], int, int], Any]] = {
     "index": _index,
     "member": _member,
     "call": _call,
+    "constructor": _constructor,
+    "var_decl": _var_decl,
     "expr_stmt": _expr_stmt,
     "return_stmt": _return_stmt,
     "block": _block,
@@ -500,6 +529,8 @@ _FAST_SHAPES: dict[str, tuple[int | None, ...]] = {
     "index": (2,),
     "member": (2,),
     "call": (1, 2),
+    "constructor": (1, 2),
+    "var_decl": (None,),
     "expr_stmt": (0, 1),
     "return_stmt": (0, 1),
     "block": (None,),

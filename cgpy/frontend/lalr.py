@@ -49,6 +49,9 @@ class Token(str):
         return f"Token({self.type!r}, {str(self)!r})"
 
 
+_new_str = str.__new__
+
+
 class Lexed:
     """A text's tokens as parallel lists: each one's terminal (``types``), text (``values``) and
     end offset (``ends``; it starts its text's length before that).  A ``Token`` is made only
@@ -71,8 +74,11 @@ class Lexed:
         if end is not None and i == len(self.types) - 1:
             return end
         value = self.values[i]
-        stop = self.ends[i]
-        return Token(self.types[i], value, stop - len(value), stop)
+        tok = _new_str(Token, value)  # (``Token``'s own ``__new__`` is a call more)
+        tok.type = self.types[i]
+        tok.end_pos = stop = self.ends[i]
+        tok.start_pos = stop - len(value)
+        return tok
 
     def tokens(self) -> list[Token]:
         """All of them as ``Token``s."""
