@@ -16,9 +16,9 @@ best of ``--repeats`` CPU times (``time.process_time``, the cyclic GC paused as 
 over the toolkit and lab files of benchmarks/compile.py, the first N libretro files and each
 ``--file`` (libretro's defines; e.g. crt-royale's brightpass pass, the corpus's largest text).
 Prints each phase's median and sum per tree, the sum per token in µs, and, against another
-tree, the median of the per-file ratios (this / other).  The other tree must have the same internals (``parser._parser``,
-``direct.DirectBuilder``, ``direct._plan``, ``Parser.reduce_with``): main after issue 15's fifth
-round.
+tree, the median of the per-file ratios (this / other).  The other tree must have the same
+internals (``parser._parser``, ``direct.DirectBuilder``, ``direct._plan``,
+``Parser.reduce_with``): main after issue 15's fifth round.
 """
 
 from __future__ import annotations

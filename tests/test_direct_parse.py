@@ -176,6 +176,55 @@ def test_what_the_parser_remembers_does_not_change_a_tree():
         assert repr(P.parse_direct(pre, warm)) == seen, path
 
 
+def test_a_token_reaches_a_tree_only_as_a_token(monkeypatch: pytest.MonkeyPatch):
+    # a token stands on the parser's stack by its index; the rules ``_token_keepers`` says keep
+    # none make their trees as they are (``bare``), the others turn the indices into ``Token``s
+    # (``tree``): a rule wrongly said to keep none would give a ``b_`` method an int
+    from cgpy.frontend import direct
+
+    bare, tree = direct.DirectBuilder.bare, direct.DirectBuilder.tree
+    met: dict[str, int] = {}
+
+    def checked_bare(b: Any, name: str, kept: list[Any], lo: int, hi: int) -> Any:
+        assert not any(type(c) is int for c in kept), name
+        return bare(b, name, kept, lo, hi)
+
+    def counted_tree(b: Any, name: str, kept: list[Any], lo: int, hi: int) -> Any:
+        made = tree(b, name, kept, lo, hi)
+        tokens = [c for c in made.children if type(c) is lalr.Token]
+        indices = [c for c in kept if type(c) is int]
+        assert [str(t) for t in tokens] == [b.values[i] for i in indices], name
+        assert [t.end_pos for t in tokens] == [b.ends[i] for i in indices], name
+        met[name] = met.get(name, 0) + len(tokens)
+        return made
+
+    monkeypatch.setattr(direct.DirectBuilder, "bare", checked_bare)
+    monkeypatch.setattr(direct.DirectBuilder, "tree", counted_tree)
+    monkeypatch.setattr(direct, "_plan", direct._plan.__wrapped__)  # (actions of the patched)
+    for path in (LAB + TOOLKIT_FILES[::9])[:30] + [None]:
+        text = EFFECT if path is None else path.read_text(errors="replace")
+        name = "effect.cgfx" if path is None else str(path)
+        pre = preprocess(text, name, DiagnosticBag(), SourceRegistry(), None)
+        P.parse(pre, DiagnosticBag(), direct=False)  # (the text's type names)
+        P.parse_direct(pre)
+    assert met.get("qualifier") and met.get("semantic_value") and met.get("annotation")
+
+
+def test_the_rules_that_keep_tokens():
+    from cgpy.frontend.direct import _token_keepers
+
+    parser = P._parser()
+    keepers = _token_keepers(parser)
+    names = {True: set(), False: set()}
+    for rule, keeps in zip(parser.rules, keepers, strict=True):
+        names[keeps].add(rule[0])
+    # a terminal kept; a spliced list with one (`_assign_op`); CgFX strings (a spliced list)
+    assert {"qualifier", "semantic_value", "fn_tag", "binary", "assignment"} <= names[True]
+    assert "string_value" in names[True]
+    assert not {"args", "var_decl", "block", "declarator_list", "initializer"} & names[True]
+    assert all(len(e) == rule[2] for rule, e in zip(parser.rules, parser.expansions, strict=True))
+
+
 EFFECT = """
 texture t1 <string ResourceName = "a.png"; float k = 2;>;
 sampler2D s1 = sampler_state { Texture = <t1>; MinFilter = Linear; };

@@ -577,9 +577,7 @@ def _token_keepers(parser: Parser) -> list[bool]:
     lists: set[str] = set()  # those whose value is a list that may hold one
 
     def keeps(rule: Any, symbols: list[str]) -> bool:
-        return any(
-            symbols[i] in (lists if splice else tokens) for i, splice, _ in rule[3]
-        )
+        return any(symbols[i] in (lists if splice else tokens) for i, splice, _ in rule[3])
 
     changed = True
     while changed:  # (until no symbol is added: a few rounds)

@@ -71,6 +71,8 @@ class Lexed:
     def token(self, i: int) -> Token:
         """The ``i``th token as a ``Token`` (a new one each time)."""
         end = self.end
+        if i < 0:
+            i += len(self.types)
         if end is not None and i == len(self.types) - 1:
             return end
         value = self.values[i]
@@ -448,10 +450,10 @@ class Parser:
         """Parse ``tokens`` (from ``ready``) reducing each rule by its action instead of
         making a tree: ``actions[rule](context, children, lo, hi)`` gets the values of the rule's
         symbols (a token's is its index in ``tokens``) and the range of tokens they cover
-        (``lo`` to ``hi``), and its result stands for the rule's symbol from then on.  A unit link (``_links``) keeps its one value, as
-        ``parse`` does.  ``deep[rule]`` (0 or 1) is how much the rule adds to the nesting of
-        what it reduces; past ``limit`` levels the parse stops with ``TooDeepError``.
-        Raises ``ParseError`` where ``parse`` does."""
+        (``lo`` to ``hi``), and its result stands for the rule's symbol from then on.  A unit
+        link (``_links``) keeps its one value, as ``parse`` does.  ``deep[rule]`` (0 or 1) is
+        how much the rule adds to the nesting of what it reduces; past ``limit`` levels the
+        parse stops with ``TooDeepError``.  Raises ``ParseError`` where ``parse`` does."""
         states = self._states
         chains = self._chains
         end_state = self._end
@@ -506,6 +508,12 @@ class Parser:
                     if size == 2:  # (a third of them) the larger of two marks without ``max``
                         second = marks[-1]
                         mark = (first if first >= second else second & ~low | first & low) + step
+                    elif size == 3:  # (most of the rest: operators, members) the same
+                        top = marks[-2]
+                        third = marks[-1]
+                        if third > top:
+                            top = third
+                        mark = (first if first >= top else top & ~low | first & low) + step
                     else:
                         mark = (max(marks[-size:]) & ~low | first & low) + step
                     if mark >= too_deep:
