@@ -8,7 +8,10 @@ node from children that are syntax nodes already (the most frequent ones, ``_FAS
 a tree at all); a rule without one makes the small tree the ``b_`` methods read (``semantic``,
 ``array_dims``, ``args``, ...), whose ``meta`` is the range of tokens it covers; a ``_rule``
 that its parent splices is a plain list.  So there is no tree of the whole text and no second
-walk over one.
+walk over one.  Nor is there a ``Token`` for each token: the lexer gives lists (``lalr.Lexed``),
+a token stands on the parser's stack by its index in them, the frequent nodes read its text
+there, and a tree the ``b_`` methods read gets ``Token``s made for the tokens it keeps (only the
+rules that can keep one look, ``_token_keepers``).
 
 The positions are the same by construction: a tree's positions are those of the first and the
 last token its symbols cover (Lark's ``propagate_positions``), which the parse knows as the

@@ -10,7 +10,9 @@ The trees it builds have the shape and the positions of Lark's (``Tree.data``, `
 ``.start_pos`` and ``.end_pos``), with ``maybe_placeholders``, ``?rule`` inlining, ``_rule``
 splicing, filtered anonymous tokens and ``propagate_positions`` as Lark has them, so the tree
 builder in ``cgpy.frontend.parser`` reads either.  ``tests/test_lalr.py`` checks that the two
-agree, tree for tree and position for position, over the corpus.
+agree, tree for tree and position for position, over the corpus.  The lexer's tokens are lists
+(``Lexed``: terminals, texts, end offsets), which ``Parser.reduce_with`` (the direct parse of
+``frontend/direct.py``) reads as they are; ``Token``s are made where a tree or an error needs one.
 """
 
 from __future__ import annotations
@@ -83,8 +85,18 @@ class Lexed:
         return tok
 
     def tokens(self) -> list[Token]:
-        """All of them as ``Token``s."""
-        return [self.token(i) for i in range(len(self.types))]
+        """All of them as ``Token``s (the tree path's, ``Parser.parse``)."""
+        out: list[Token] = []
+        append = out.append
+        for type_, value, stop in zip(self.types, self.values, self.ends, strict=True):
+            tok = _new_str(Token, value)
+            tok.type = type_
+            tok.end_pos = stop
+            tok.start_pos = stop - len(value)
+            append(tok)
+        if self.end is not None:
+            out[-1] = self.end
+        return out
 
 
 class Meta:
