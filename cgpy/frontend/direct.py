@@ -111,7 +111,7 @@ class DirectBuilder(TreeBuilder):
         tree = _new(Tree)
         tree.data = name
         tree.children = [token(c) if type(c) is int else c for c in kept]
-        tree.meta = (lo, hi)  # type: ignore[assignment]
+        tree.meta = (lo, hi)  # type: ignore[assignment]  # (as ``bare``'s)
         return tree
 
     def bare(self, name: str, kept: list[Any], lo: int, hi: int) -> Tree:
@@ -126,7 +126,8 @@ class DirectBuilder(TreeBuilder):
         """``method``'s syntax node for ``tree``."""
         values = self._effect_values
         before = len(values)
-        lo, hi = tree.meta  # type: ignore[misc]
+        where: tuple[int, int] = tree.meta  # type: ignore[assignment]  # (``tree``'s range)
+        lo, hi = where
         node = method(self, tree, self.span(lo, hi))
         if len(values) > before:
             key = (-lo, len(self._effect_keys))
