@@ -8,7 +8,10 @@ node from children that are syntax nodes already (the most frequent ones, ``_FAS
 a tree at all); a rule without one makes the small tree the ``b_`` methods read (``semantic``,
 ``array_dims``, ``args``, ...), whose ``meta`` is the range of tokens it covers; a ``_rule``
 that its parent splices is a plain list.  So there is no tree of the whole text and no second
-walk over one.
+walk over one.  Nor is there a ``Token`` for each token: the lexer gives lists (``lalr.Lexed``),
+a token stands on the parser's stack by its index in them, the frequent nodes read its text
+there, and a tree the ``b_`` methods read gets ``Token``s made for the tokens it keeps (only the
+rules that can keep one look, ``_token_keepers``).
 
 The positions are the same by construction: a tree's positions are those of the first and the
 last token its symbols cover (Lark's ``propagate_positions``), which the parse knows as the
@@ -28,7 +31,7 @@ from operator import itemgetter
 
 from cgpy.core.source import Span
 from cgpy.frontend import ast
-from cgpy.frontend.lalr import Parser, Token, Tree
+from cgpy.frontend.lalr import Lexed, Parser, Token, Tree
 from cgpy.frontend.limits import MAX_NESTING
 from cgpy.frontend.preprocess import PreprocessedText
 from cgpy.frontend.tree_builder import TreeBuilder, _tspan
@@ -45,9 +48,16 @@ if TYPE_CHECKING:  # a type for the checker alone (no typing at run time)
 class DirectBuilder(TreeBuilder):
     """Syntax nodes made as the parser reduces (``build`` finds its children made)."""
 
-    def __init__(self, pre: PreprocessedText, tokens: list[Token]) -> None:
+    def __init__(self, pre: PreprocessedText, tokens: Lexed) -> None:
         super().__init__(pre)
         self.tokens = tokens
+        #: the tokens' terminals and texts and where each ends (a token stands for itself on
+        #: the parser's stack by its index in these; ``tree`` makes ``Token``s of the ones a
+        #: tree the ``b_`` methods read keeps)
+        self.types = tokens.types
+        self.values = tokens.values
+        self.ends = tokens.ends
+        self.token = tokens.token
         #: for each CgFX value, the key that puts it where the tree path lists it
         self._effect_keys: list[tuple[int, int]] = []
         # the preprocessor's pieces (``PreprocessedText._origin``): ``span`` finds where a
@@ -70,12 +80,12 @@ class DirectBuilder(TreeBuilder):
     def span(self, lo: int, hi: int) -> Span:
         """The span of ``tokens[lo:hi]``: ``span_at`` of the text they cover."""
         if lo < hi:
-            tokens = self.tokens
+            ends = self.ends
             offsets = self._offsets
-            start = tokens[lo].start_pos
+            start = ends[lo] - len(self.values[lo])
             i = bisect_right(offsets, start) - 1
             if i >= 0:
-                last = tokens[hi - 1].end_pos - 1
+                last = ends[hi - 1] - 1
                 file, line, col = self._origins[i]
                 at = offsets[i]
                 k = i + 1
@@ -87,26 +97,38 @@ class DirectBuilder(TreeBuilder):
                         return Span(file, line, col, eline, ecol + last - offsets[j] + 1)
                     return Span(file, line, col)
                 return Span(file, line, col + start - at, line, col + last - at + 1)
-            return self.pre.span_at(start, tokens[hi - 1].end_pos)
+            return self.pre.span_at(start, ends[hi - 1])
         return Span(self.pre.main_file, 1, 1)
 
     def _span_of(self, tree) -> Span:
         return self.span(*tree.meta)
 
     def tree(self, name: str, kept: list[Any], lo: int, hi: int) -> Tree:
-        """A tree the ``b_`` methods read; its ``meta`` is the range of tokens it covers
-        (``_span_of`` reads it)."""
+        """A tree the ``b_`` methods read, its tokens ``Token``s (a token is its index on the
+        parser's stack); its ``meta`` is the range of tokens it covers (``_span_of`` reads
+        it)."""
+        token = self.token
+        tree = _new(Tree)
+        tree.data = name
+        tree.children = [token(c) if type(c) is int else c for c in kept]
+        tree.meta = (lo, hi)  # type: ignore[assignment]  # (as ``bare``'s)
+        return tree
+
+    def bare(self, name: str, kept: list[Any], lo: int, hi: int) -> Tree:
+        """``tree`` of children none of which is a token (``_plan`` knows which rules' are)."""
         tree = _new(Tree)
         tree.data = name
         tree.children = kept
         tree.meta = (lo, hi)  # type: ignore[assignment]  # (read by ``_span_of`` only)
         return tree
 
-    def call(self, method: Callable[..., Any], name: str, kept: list[Any], lo: int, hi: int):
-        """``method``'s syntax node for the tree of ``kept``."""
+    def call(self, method: Callable[..., Any], tree: Tree) -> Any:
+        """``method``'s syntax node for ``tree``."""
         values = self._effect_values
         before = len(values)
-        node = method(self, self.tree(name, kept, lo, hi), self.span(lo, hi))
+        where: tuple[int, int] = tree.meta  # type: ignore[assignment]  # (``tree``'s range)
+        lo, hi = where
+        node = method(self, tree, self.span(lo, hi))
         if len(values) > before:
             key = (-lo, len(self._effect_keys))
             self._effect_keys += [key] * (len(values) - before)
@@ -277,8 +299,11 @@ def _filter_of(
     return lambda children: _filter(children, keep, tail)
 
 
-def _action(rule: tuple[str, str, int, tuple[tuple[int, bool, int], ...], int, bool]) -> Action:
-    """The action of one rule (see the module's docstring)."""
+def _action(
+    rule: tuple[str, str, int, tuple[tuple[int, bool, int], ...], int, bool], tokens: bool = True
+) -> Action:
+    """The action of one rule (see the module's docstring); ``tokens``: whether the children
+    it keeps may be tokens (``_token_keepers``; where not, its tree needs no ``Token``)."""
     name, _, size, keep, tail, expand1 = rule
     plain = keep == tuple((i, False, 0) for i in range(size)) and not tail
     if expand1:  # `?rule: "(" expr ")"`: the one kept child stands for the rule
@@ -305,13 +330,14 @@ def _action(rule: tuple[str, str, int, tuple[tuple[int, bool, int], ...], int, b
             return fast
         return lambda b, children, lo, hi: fast(b, kept(children), lo, hi)
     method = getattr(DirectBuilder, f"b_{name}", None)
+    make = DirectBuilder.tree if tokens else DirectBuilder.bare
     if method is not None:
         if plain:
-            return lambda b, children, lo, hi: b.call(method, name, children, lo, hi)
-        return lambda b, children, lo, hi: b.call(method, name, kept(children), lo, hi)
+            return lambda b, children, lo, hi: b.call(method, make(b, name, children, lo, hi))
+        return lambda b, children, lo, hi: b.call(method, make(b, name, kept(children), lo, hi))
     if plain:
-        return lambda b, children, lo, hi: b.tree(name, children, lo, hi)
-    return lambda b, children, lo, hi: b.tree(name, kept(children), lo, hi)
+        return lambda b, children, lo, hi: make(b, name, children, lo, hi)
+    return lambda b, children, lo, hi: make(b, name, kept(children), lo, hi)
 
 
 # The most frequent syntax nodes, made from the kept children without a tree (each as its
@@ -319,30 +345,30 @@ def _action(rule: tuple[str, str, int, tuple[tuple[int, bool, int], ...], int, b
 
 
 def _name(b: DirectBuilder, kept: list[Any], lo: int, hi: int) -> Any:
-    return ast.Name(b.span(lo, hi), str(kept[0]))
+    return ast.Name(b.span(lo, hi), b.values[kept[0]])
 
 
 def _int_lit(b: DirectBuilder, kept: list[Any], lo: int, hi: int) -> Any:
-    return b._int(kept[0], b.span(lo, hi))
+    return b._int(b.values[kept[0]], b.span(lo, hi))
 
 
 def _float_lit(b: DirectBuilder, kept: list[Any], lo: int, hi: int) -> Any:
-    return b._float(kept[0], b.span(lo, hi))
+    return b._float(b.values[kept[0]], b.span(lo, hi))
 
 
 def _binary(b: DirectBuilder, kept: list[Any], lo: int, hi: int) -> Any:
     left, op, right = kept
-    return ast.BinaryOp(b.span(lo, hi), str(op), left, right)
+    return ast.BinaryOp(b.span(lo, hi), b.values[op], left, right)
 
 
 def _assignment(b: DirectBuilder, kept: list[Any], lo: int, hi: int) -> Any:
     target, op, value = kept
-    return ast.Assignment(b.span(lo, hi), str(op), target, value)
+    return ast.Assignment(b.span(lo, hi), b.values[op], target, value)
 
 
 def _unary_op(b: DirectBuilder, kept: list[Any], lo: int, hi: int) -> Any:
     op, operand = kept
-    return ast.UnaryOp(b.span(lo, hi), str(op), operand)
+    return ast.UnaryOp(b.span(lo, hi), b.values[op], operand)
 
 
 def _index(b: DirectBuilder, kept: list[Any], lo: int, hi: int) -> Any:
@@ -352,13 +378,13 @@ def _index(b: DirectBuilder, kept: list[Any], lo: int, hi: int) -> Any:
 
 def _member(b: DirectBuilder, kept: list[Any], lo: int, hi: int) -> Any:
     base, name = kept  # (`postfix "." NAME`: the name is the last token)
-    return ast.MemberExpr(b.span(lo, hi), base, str(name), b.span(hi - 1, hi))
+    return ast.MemberExpr(b.span(lo, hi), base, b.values[name], b.span(hi - 1, hi))
 
 
 def _call(b: DirectBuilder, kept: list[Any], lo: int, hi: int) -> Any:
     # `NAME "(" args? ")"`: the name is the first token; args, where given, is a tree
     args = kept[1].children if len(kept) > 1 else []
-    return ast.CallExpr(b.span(lo, hi), str(kept[0]), b.span(lo, lo + 1), list(args))
+    return ast.CallExpr(b.span(lo, hi), b.values[kept[0]], b.span(lo, lo + 1), list(args))
 
 
 def _expr_stmt(b: DirectBuilder, kept: list[Any], lo: int, hi: int) -> Any:
@@ -370,7 +396,7 @@ def _return_stmt(b: DirectBuilder, kept: list[Any], lo: int, hi: int) -> Any:
 
 
 def _type_ref(b: DirectBuilder, kept: list[Any], lo: int, hi: int) -> Any:
-    return ast.TypeRef(b.span(lo, hi), str(kept[0]))
+    return ast.TypeRef(b.span(lo, hi), b.values[kept[0]])
 
 
 def _declarator(b: DirectBuilder, kept: list[Any], lo: int, hi: int) -> Any:
@@ -393,7 +419,7 @@ def _declarator(b: DirectBuilder, kept: list[Any], lo: int, hi: int) -> Any:
                 return b.tree("declarator", kept, lo, hi)
     return ast.Declarator(
         b.span(lo, hi),
-        str(kept[0]),
+        b.values[kept[0]],
         [] if dims is None else b._dims_of(dims),
         None if semantic is None else b._semantic(b.tree("declarator", kept, lo, hi)),
         init,
@@ -426,8 +452,8 @@ def _param(b: DirectBuilder, kept: list[Any], lo: int, hi: int) -> Any:
                 return b.tree("param", kept, lo, hi)
         elif kind is ast.TypeRef:
             type_ref = c
-        elif kind is Token and c.type == "NAME" and name is None:
-            name = str(c)
+        elif kind is int and b.types[c] == "NAME" and name is None:
+            name = b.values[c]
     if type_ref is None:
         return b.tree("param", kept, lo, hi)
     return ast.ParamDecl(
@@ -440,6 +466,29 @@ def _param(b: DirectBuilder, kept: list[Any], lo: int, hi: int) -> Any:
         init,
     )
 
+
+def _constructor(b: DirectBuilder, kept: list[Any], lo: int, hi: int) -> Any:
+    # `type_spec "(" args? ")"`: the type is a ``TypeRef`` already; args, where given, a tree
+    args = kept[1].children if len(kept) > 1 else []
+    return ast.ConstructorExpr(b.span(lo, hi), kept[0], list(args))
+
+
+def _var_decl(b: DirectBuilder, kept: list[Any], lo: int, hi: int) -> Any:
+    # `qualifier* type_spec declarator_list ";"`; a declarator left a tree (annotations, a CgFX
+    # value, whose place in the list of values is the declaration's): the ``b_`` method's way
+    *qualifiers, type_ref, declarators = kept
+    for d in declarators.children:
+        if type(d) is not ast.Declarator:
+            return b.call(_B_VAR_DECL, b.bare("var_decl", kept, lo, hi))
+    return ast.VarDecl(
+        b.span(lo, hi),
+        [str(q.children[0]) for q in qualifiers],
+        type_ref,
+        list(declarators.children),
+    )
+
+
+_B_VAR_DECL = DirectBuilder.b_var_decl
 
 _DECLS = (ast.VarDecl, ast.StructDecl, ast.TypedefDecl)
 
@@ -461,6 +510,8 @@ _FAST: dict[str, Callable[[DirectBuilder, list[Any], int, int], Any]] = {
     "index": _index,
     "member": _member,
     "call": _call,
+    "constructor": _constructor,
+    "var_decl": _var_decl,
     "expr_stmt": _expr_stmt,
     "return_stmt": _return_stmt,
     "block": _block,
@@ -482,6 +533,8 @@ _FAST_SHAPES: dict[str, tuple[int | None, ...]] = {
     "index": (2,),
     "member": (2,),
     "call": (1, 2),
+    "constructor": (1, 2),
+    "var_decl": (None,),
     "expr_stmt": (0, 1),
     "return_stmt": (0, 1),
     "block": (None,),
@@ -518,11 +571,36 @@ def _children(b: DirectBuilder, children: list[Any], lo: int, hi: int) -> list[A
     return children
 
 
+def _token_keepers(parser: Parser) -> list[bool]:
+    """For each rule, whether the children it keeps may hold a token (a token's value is its
+    index on the parser's stack, which ``DirectBuilder.tree`` turns into a ``Token``): where it
+    keeps a terminal, a symbol whose value may be a token (an inlining rule's, a unit link's,
+    of such a symbol) or splices a list that may hold one (a ``_rule``'s that keeps one)."""
+    rules, expansions = parser.rules, parser.expansions
+    tokens = set(parser.terminals)  # the symbols whose value may be a token
+    lists: set[str] = set()  # those whose value is a list that may hold one
+
+    def keeps(rule: Any, symbols: list[str]) -> bool:
+        return any(symbols[i] in (lists if splice else tokens) for i, splice, _ in rule[3])
+
+    changed = True
+    while changed:  # (until no symbol is added: a few rounds)
+        changed = False
+        for rule, symbols in zip(rules, expansions, strict=True):
+            name, origin, _, _, _, expand1 = rule
+            into = tokens if expand1 else lists if name.startswith("_") else None
+            if into is not None and origin not in into and keeps(rule, symbols):
+                into.add(origin)
+                changed = True
+    return [keeps(rule, symbols) for rule, symbols in zip(rules, expansions, strict=True)]
+
+
 @cache
 def _plan(parser: Parser) -> tuple[list[Action], list[int]]:
     """Each rule's action, and the nesting level it adds (1 where the tree path counts one:
     a tree with a ``b_`` method)."""
-    actions = [_action(rule) for rule in parser.rules]
+    keepers = _token_keepers(parser)
+    actions = [_action(rule, k) for rule, k in zip(parser.rules, keepers, strict=True)]
     deep = [
         int(not expand1 and getattr(TreeBuilder, f"b_{name}", None) is not None)
         for name, _, _, _, _, expand1 in parser.rules
