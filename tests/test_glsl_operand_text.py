@@ -94,11 +94,31 @@ def test_float_literals_keep_zero_signs_and_repeat():
     assert float_literal(float("nan")) == "uintBitsToFloat(0x7FC00000u)"
 
 
+_OPERATORS = """
+uniform int n;
+uniform float4x4 M;
+uniform float2x2 A;
+float4 main(float4 p : TEXCOORD0, float4 q : TEXCOORD1) : COLOR
+{
+    int i = n, j = 3;
+    float x = p.x;
+    bool b = p.y > 0.5;
+    int k = (i & j) | (i ^ 5) | (i << 1) | (j >> 1) | ~i;
+    bool c = !b && (x > 1.0) || (b ^ (x < 0.0));
+    float y = (x = q.z) + (i++) + (--j) + (++i);
+    float4x4 m = (M + M) - M * 2.0;
+    float2x2 a = A / 2.0;
+    bool2 bv = !(p.xy > q.xy);
+    return float4(y, k, c ? 1 : 0, m[0][0] + a[1][1] + bv.x) + mul(M, p);
+}
+"""
+
+
 def test_the_texts_the_writer_notes_as_wrapped_are_what_the_definitions_say(monkeypatch):
     # ``wrapped`` lets is_atomic and bare answer without reading the text: that is right only
     # for a parenthesised text whose inside has no comma at its top level
     import cgpy
-    from cgpy.backends.glsl import analysis, expr
+    from cgpy.backends.glsl import analysis, assign, expr
 
     noted: list[str] = []
 
@@ -107,13 +127,21 @@ def test_the_texts_the_writer_notes_as_wrapped_are_what_the_definitions_say(monk
         return analysis.wrapped(text)
 
     monkeypatch.setattr(expr, "wrapped", noting)
+    monkeypatch.setattr(assign, "wrapped", noting)
     lab = Path(__file__).resolve().parent.parent / "shaders_cg" / "lab5"
+    programs = []
     for path in sorted(lab.glob("*.cg")):
         stage = "vertex" if "vertex" in path.name else "fragment"
-        program = cgpy.compile(path, stage=stage)
+        programs.append(cgpy.compile(path, stage=stage))
+    # the operators the lab does not write: integer and logical ones, a not, assignments and
+    # ++/-- inside expressions, matrix arithmetic
+    programs.append(cgpy.compile(_OPERATORS, stage="fragment"))
+    for program in programs:
         for target in ("glsl", "glsl-es"):
             program.glsl_output(target)
     assert len(noted) > 100
+    for start in ("(x = ", "(i++)", "(--j)", "(~i)", "(!b)", "((!b) && ", "(i & j)", "(M + M)"):
+        assert any(text.startswith(start) for text in noted), start
     for text in noted:
         assert reference_is_atomic(text), text
         assert reference_bare(text) == text[1:-1], text

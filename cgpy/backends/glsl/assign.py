@@ -17,6 +17,7 @@ from cgpy.backends.glsl.analysis import (
     elements_tag,
     is_constant,
     normalize_target,
+    wrapped,
 )
 from cgpy.backends.glsl.context import Context
 from cgpy.backends.glsl.helpers import SWIZZLE, GlslBackendError, Helpers
@@ -142,7 +143,7 @@ class AssignmentWriter:
                 text = H.function(self.types, target.type, name, params, [*lines, "return v;"])
                 self.helpers.add(name, text)
             return call_text(name, [self.lvalue(target.base), value])
-        return f"({self.lvalue(target)} = {bare(value)})"
+        return wrapped(f"({self.lvalue(target)} = {bare(value)})")
 
     def inc_dec(self, e: N.IncDec) -> str:
         target = normalize_target(e.target)
@@ -151,7 +152,7 @@ class AssignmentWriter:
         swz = target if isinstance(target, N.MatrixSwizzle) and len(target.elements) > 1 else None
         if swz is None and not is_array_matrix(t):
             lv = self.lvalue(target)
-            return f"({op}{lv})" if e.prefix else f"({lv}{op})"
+            return wrapped(f"({op}{lv})" if e.prefix else f"({lv}{op})")
         base = swz.base if swz is not None else target
         bt = base.type
         assert isinstance(bt, MatrixType)  # a swizzled matrix, or a matrix kept as rows

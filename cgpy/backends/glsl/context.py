@@ -52,6 +52,8 @@ class Context:
     locals: dict[int, str] = field(default_factory=dict)
     #: (uniform root id, path) → GLSL uniform, for roots read straight from their leaves
     uniform_leaves: dict[tuple[int, tuple[Access, ...]], str] = field(default_factory=dict)
+    #: the root ids of ``uniform_leaves`` (``read_from_leaf`` fills both)
+    uniform_roots: set[int] = field(default_factory=set)
     #: struct → {Cg field name: GLSL field name}
     fields: dict[StructType, dict[str, str]] = field(default_factory=dict)
     #: variables some expression writes (assignment, ++/--, out argument)
@@ -67,6 +69,11 @@ class Context:
     #: ``intrinsics.is_pure``'s answers by node id (the node is kept so that its id stays its):
     #: a nested ``?:`` or sum asks again of every subtree, which is quadratic unremembered
     pure: dict[int, tuple[object, bool]] = field(default_factory=dict)
+    #: ``intrinsics.probe_args``'s texts by (call node id, stand-in): the scan, the call and
+    #: its helper each spell a call with stand-ins (the node kept, as in ``pure``)
+    probes: dict[tuple[int, str], tuple[object, list[str]]] = field(default_factory=dict)
+    #: ``intrinsics.repeated``'s answers by the text a call spells with ``cg_ph`` stand-ins
+    repeats: dict[tuple[str, int], list[int]] = field(default_factory=dict)
 
     def var_name(self, var: Variable) -> str:
         name = self.locals.get(var.id) or self.globals.get(var.id)
@@ -88,6 +95,11 @@ class Context:
 
     def uniform_leaf(self, var: Variable, path: tuple[Access, ...]) -> str | None:
         return self.uniform_leaves.get((var.id, path))
+
+    def read_from_leaf(self, var: Variable, path: tuple[Access, ...], name: str) -> None:
+        """``var``'s leaf at ``path`` is read straight from the GLSL uniform ``name``."""
+        self.uniform_leaves[(var.id, path)] = name
+        self.uniform_roots.add(var.id)
 
 
 class ExprWriting(Protocol):

@@ -11,6 +11,8 @@ operand has side effects.
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 from cgpy.backends.glsl import helpers as H
 from cgpy.backends.glsl.analysis import (
     call_text,
@@ -88,15 +90,18 @@ class ExprWriter(ConversionWriter, AssignmentWriter):
         self.ctx = ctx
         self.types = ctx.types
         self.helpers = ctx.helpers
+        #: node class -> this writer's bound handler (``expr`` runs once per node written)
+        self.handlers: dict[type, Callable[[N.Expr], str]] = {
+            cls: getattr(self, name) for cls, name in HANDLERS.items()
+        }
 
     # ------------------------------------------------------------------ dispatch
 
     def expr(self, e: N.Expr) -> str:
-        method = HANDLERS.get(type(e))
-        if method is None:
+        handler = self.handlers.get(e.__class__)
+        if handler is None:
             raise GlslBackendError(f"GLSL backend has no handler for IR node {type(e).__name__}")
-        result: str = getattr(self, method)(e)
-        return result
+        return handler(e)
 
     def tag(self, t: Type) -> str:
         return tag(t, self.types.struct_name)
@@ -117,6 +122,13 @@ class ExprWriter(ConversionWriter, AssignmentWriter):
 
     def static_uniform(self, e: N.Expr) -> str | None:
         """The uniform leaf a constant access path from a uniform root names, if any."""
+        # asked at every level of every member and index chain: the root first, and a path
+        # only for a root read from its leaves (few), not an Access per level of every chain
+        node = e
+        while node.__class__ is N.Member or node.__class__ is N.Index:
+            node = node.base
+        if node.__class__ is not N.VarRef or node.var.id not in self.ctx.uniform_roots:
+            return None
         path: list[N.Access] = []
         node = e
         while isinstance(node, (N.Member, N.Index)):
@@ -249,11 +261,11 @@ class ExprWriter(ConversionWriter, AssignmentWriter):
         if op is N.UnaryOp.NEG:
             return wrapped(f"(-{a})")
         if op is N.UnaryOp.BITNOT and g == "i":
-            return f"(~{a})"
+            return wrapped(f"(~{a})")
         # logical not (and ~ on bools)
         if g != "b":
             a = f"{self.types.name(with_kind(t, ScalarKind.BOOL))}({a})"
-        return f"(!{a})" if is_glsl_scalar(t) else f"not({a})"
+        return wrapped(f"(!{a})") if is_glsl_scalar(t) else f"not({a})"
 
     def binary(self, e: N.Binary) -> str:
         left, right = e.left, e.right
@@ -272,14 +284,14 @@ class ExprWriter(ConversionWriter, AssignmentWriter):
                         s = f"float({s})"
                     m = self.expr(mat_side)
                     a, b = (m, s) if mat_side is left else (s, m)
-                    return f"({a} {e.op.value} {b})"
+                    return wrapped(f"({a} {e.op.value} {b})")
         impure = not (is_pure(left, self.ctx.pure) and is_pure(right, self.ctx.pure))
         return self.binop(e.op, left.type, right.type, self.expr(left), self.expr(right), impure)
 
     def binop(self, op: N.BinaryOp, lt: Type, rt: Type, a: str, b: str, impure: bool) -> str:
         if isinstance(lt, MatrixType):
             if is_native_matrix(lt) and op in (N.BinaryOp.ADD, N.BinaryOp.SUB, N.BinaryOp.DIV):
-                return f"({a} {op.value} {b})"
+                return wrapped(f"({a} {op.value} {b})")
             if is_native_matrix(lt) and op is N.BinaryOp.MUL:
                 return f"matrixCompMult({a}, {b})"
             kind = ScalarKind.BOOL if (op.is_comparison or op.is_logical) else lt.kind
@@ -334,7 +346,7 @@ class ExprWriter(ConversionWriter, AssignmentWriter):
                 bt = self.types.name(with_kind(lt, ScalarKind.BOOL))
                 a, b = f"{bt}({a})", f"{bt}({b})"
             if scalar and not impure:
-                return f"({a} {op.value} {b})"
+                return wrapped(f"({a} {op.value} {b})")
             bool_t = with_kind(lt, ScalarKind.BOOL)
             n = 1 if scalar else component_count(lt)
             gl_op = op.value
@@ -355,9 +367,9 @@ class ExprWriter(ConversionWriter, AssignmentWriter):
             )
             return call_text(name, [a, b])
         if op is N.BinaryOp.BITXOR and g == "b":
-            return f"({a} != {b})" if scalar else f"notEqual({a}, {b})"
+            return wrapped(f"({a} != {b})") if scalar else f"notEqual({a}, {b})"
         if op in _BITWISE:
-            return f"({a} {op.value} {b})"
+            return wrapped(f"({a} {op.value} {b})")
         raise GlslBackendError(f"operator {op.value} on {lt}")
 
     def select(self, e: N.Select) -> str:

@@ -360,13 +360,13 @@ class InterfaceBuilder:
                 if holds_sampler(leaf.type):
                     # a write reaches only the copy's other members: sema's sampler
                     # resolution has turned every sampler write into the reads it feeds
-                    ctx.uniform_leaves[(var.id, leaf.path)] = reads[leaf]
+                    ctx.read_from_leaf(var, leaf.path, reads[leaf])
                     continue
                 dest = copy + access_text(ctx, var.type, leaf.path)
                 self.out.uniform_copies.append(f"{dest} = {reads[leaf]};")
             if not written:
                 for leaf in leaves:
-                    ctx.uniform_leaves[(var.id, leaf.path)] = reads[leaf]
+                    ctx.read_from_leaf(var, leaf.path, reads[leaf])
         if block:
             head = f"layout(std140, set = 0, binding = 0) uniform {target.uniform_block}"
             self.out.uniforms.insert(0, "\n".join([head, "{", *block, "};"]))

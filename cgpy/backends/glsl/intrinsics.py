@@ -15,11 +15,12 @@ from __future__ import annotations
 import re
 
 from cgpy.backends.glsl import helpers as H
-from cgpy.backends.glsl.analysis import atomic, call_text, children, is_constant, is_simple
+from cgpy.backends.glsl.analysis import atomic, call_text, is_constant, is_simple
 from cgpy.backends.glsl.context import ExprWriting, unsupported
 from cgpy.backends.glsl.helpers import GlslBackendError
 from cgpy.backends.glsl.targets import DEFAULT, Target
 from cgpy.ir import nodes as N
+from cgpy.ir import walk
 from cgpy.ir.types import VOID
 from cgpy.stdlib.records import Intrinsic, Overload, overload_of
 
@@ -78,20 +79,24 @@ def is_pure(e: N.Expr, memo: dict[int, tuple[object, bool]] | None = None) -> bo
 
     With ``memo`` (``Context.pure``) each node is looked at once per program, so that asking
     at every level of a deep tree stays linear."""
-    if e.__class__ is N.VarRef or e.__class__ is N.Constant:
+    cls = e.__class__
+    if cls is N.VarRef or cls is N.Constant:
         return True  # a leaf (most operands)
     if memo is not None:
         known = memo.get(id(e))
         if known is not None:
             return known[1]
-    if isinstance(e, (N.Assign, N.IncDec, N.Call)):
+    if cls is N.Assign or cls is N.IncDec or cls is N.Call:
         pure = False
-    elif isinstance(e, N.IntrinsicCall) and find_overload(e).out_params:
+    elif cls is N.IntrinsicCall and find_overload(e).out_params:  # type: ignore[arg-type]
         pure = False
     else:
         pure = True
-        for c in children(e):
-            if not is_pure(c, memo):
+        # an expression's children are expressions; the leaves are answered here, without a
+        # call (most operands of most nodes)
+        for c in walk.child_list(e):
+            k = c.__class__
+            if k is not N.VarRef and k is not N.Constant and not is_pure(c, memo):  # type: ignore[arg-type]
                 pure = False
                 break
     if memo is not None:
@@ -100,8 +105,30 @@ def is_pure(e: N.Expr, memo: dict[int, tuple[object, bool]] | None = None) -> bo
 
 
 def probe_args(w: ExprWriting, e: N.IntrinsicCall, stand_in: str) -> list[str]:
-    """Argument texts with ``stand_in.format(i)`` for every non-constant argument."""
-    return [w.expr(a) if is_constant(a) else stand_in.format(i) for i, a in enumerate(e.args)]
+    """Argument texts with ``stand_in.format(i)`` for every non-constant argument (made once
+    per call and stand-in in a program: a constant argument's text is the same each time)."""
+    key = (id(e), stand_in)
+    known = w.ctx.probes.get(key)
+    if known is None:
+        texts = [w.expr(a) if is_constant(a) else stand_in.format(i) for i, a in enumerate(e.args)]
+        known = w.ctx.probes[key] = (e, texts)
+    return list(known[1])
+
+
+_STAND_IN = re.compile(r"\bcg_ph(\d+)_\b")
+
+
+def repeated(w: ExprWriting, probe: str, count: int) -> list[int]:
+    """The arguments (of the first ``count``) that ``probe``, a call spelt with ``cg_ph{i}_``
+    stand-ins, uses more than once (one reading of the text, remembered per text)."""
+    key = (probe, count)
+    known = w.ctx.repeats.get(key)
+    if known is None:
+        uses: dict[str, int] = {}
+        for m in _STAND_IN.finditer(probe):
+            uses[m.group(1)] = uses.get(m.group(1), 0) + 1
+        known = w.ctx.repeats[key] = [i for i in range(count) if uses.get(str(i), 0) > 1]
+    return known
 
 
 def intrinsic_call(w: ExprWriting, e: N.IntrinsicCall) -> str:
@@ -124,8 +151,7 @@ def intrinsic_call(w: ExprWriting, e: N.IntrinsicCall) -> str:
         return w.write_back_call(directions, list(e.param_types), e.type, e.args, spell_inner)
     args = [w.out_arg(a) if i in outs else w.expr(a) for i, a in enumerate(e.args)]
     probe = spell(ov, probe_args(w, e, "cg_ph{}_"), target)
-    repeated = [i for i in range(len(args)) if len(re.findall(rf"\bcg_ph{i}_\b", probe)) > 1]
-    if all(is_simple(e.args[i]) for i in repeated):
+    if all(is_simple(e.args[i]) for i in repeated(w, probe, len(args))):
         for key, text in helper_texts(ov, args, target).items():
             w.helpers.add_keyed(key, text)
         return atomic(spell(ov, args, target))

@@ -289,6 +289,8 @@ class ProgramWriter:
         )
         self.exprs = ExprWriter(self.ctx)
         self.referenced: set[int] = set()
+        #: (overload id, argument texts) of the calls whose helper names are reserved
+        self.reserved_for: dict[tuple[object, ...], object] = {}
 
     def scan(self) -> list[StructType]:
         """Find written and referenced variables, intrinsic helper names and every struct."""
@@ -399,11 +401,15 @@ class ProgramWriter:
         else:
             ov = I.find_overload(node)
             outs = sorted(ov.out_params)
-            # reserve the table's helper names before any user name is given out
+            # reserve the table's helper names before any user name is given out (once per
+            # overload and argument texts: the names are the same for each such call)
             stand_ins = I.probe_args(self.exprs, node, "cg_ph{}_")
-            for text in I.helper_texts(ov, stand_ins, self.target).values():
-                for name in defined_functions(text):
-                    self.ctx.namer.reserve(name)
+            key = (id(ov), *stand_ins)
+            if key not in self.reserved_for:
+                self.reserved_for[key] = ov
+                for text in I.helper_texts(ov, stand_ins, self.target).values():
+                    for name in defined_functions(text):
+                        self.ctx.namer.reserve(name)
         for i in outs:
             v = root_var(node.args[i])
             if v is not None:
