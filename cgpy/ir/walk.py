@@ -7,6 +7,7 @@ statement" goes through here; code emitters, which handle each node kind in thei
 their per-node dispatch and use these helpers for the generic parts.
 
 ``walk(node)``               ``node`` and everything beneath it, parents before children
+``tagged(roots, tags, tag)`` the nodes of those walks whose class has a tag, with it
 ``statements(stmt)``         the statements directly inside ``stmt`` (a block's body, an ``if``'s
                              branches, a ``for``'s init and body, a loop's body)
 ``expressions(stmt)``        the expressions directly in ``stmt`` (not in nested statements)
@@ -19,7 +20,7 @@ from __future__ import annotations
 
 import copy
 import re
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterable, Iterator
 
 from cgpy.core import dataclass as dc
 from cgpy.ir import nodes as ir
@@ -156,6 +157,41 @@ def walk(node: ir.Expr | ir.Stmt) -> Iterator[ir.Expr | ir.Stmt]:
         if kids:
             kids.reverse()
             push(kids)
+
+
+def tagged(
+    roots: Iterable[ir.Expr | ir.Stmt], tags: dict[type, int], tag: Callable[[type], int]
+) -> list[tuple[int, ir.Expr | ir.Stmt]]:
+    """The nodes of ``walk(root)`` for each root in turn, in that order, that have a tag: a
+    class's tag is ``tags[cls]``, which ``tag(cls)`` gives (and should put there) where it is
+    not there yet; 0 means untagged.  The same visit as ``walk``, in one loop without a
+    generator, for a pass that looks at a few kinds of node among all of a program's."""
+    out: list[tuple[int, ir.Expr | ir.Stmt]] = []
+    append, tag_of = out.append, tags.get
+    kids_of, make, unseen = _KIDS.get, _make_kids, _UNSEEN
+    for root in roots:
+        stack = [root]
+        pop, push = stack.pop, stack.extend
+        while stack:
+            n = pop()
+            cls = n.__class__
+            t = tag_of(cls)
+            if t is None:
+                t = tag(cls)
+            if t:
+                append((t, n))
+            fn = kids_of(cls, unseen)
+            if fn is None:
+                continue  # a leaf
+            if fn is unseen:
+                fn = make(cls)
+                if fn is None:
+                    continue
+            kids = fn(n)  # type: ignore[operator]
+            if kids:
+                kids.reverse()
+                push(kids)
+    return out
 
 
 def statements(stmt: ir.Stmt) -> list[ir.Stmt]:

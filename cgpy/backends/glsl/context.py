@@ -72,8 +72,6 @@ class Context:
     #: ``intrinsics.probe_args``'s texts by (call node id, stand-in): the scan, the call and
     #: its helper each spell a call with stand-ins (the node kept, as in ``pure``)
     probes: dict[tuple[int, str], tuple[object, list[str]]] = field(default_factory=dict)
-    #: ``intrinsics.repeated``'s answers by the text a call spells with ``cg_ph`` stand-ins
-    repeats: dict[tuple[str, int], list[int]] = field(default_factory=dict)
 
     def var_name(self, var: Variable) -> str:
         name = self.locals.get(var.id) or self.globals.get(var.id)

@@ -13,6 +13,7 @@ calls a GLSL function the target lacks is an E2901 error at the call.
 from __future__ import annotations
 
 import re
+import string
 
 from cgpy.backends.glsl import helpers as H
 from cgpy.backends.glsl.analysis import atomic, call_text, is_constant, is_simple
@@ -54,6 +55,57 @@ def helper_texts(
         return own.helpers(ov, args)
     helpers = entry_of(ov).glsl_helpers
     return helpers(ov, args) if helpers is not None else {}
+
+
+_HEAD = re.compile(r"[A-Za-z_]\w*\(")
+#: per spelling template, whether it is call-shaped (``_call_shaped``)
+_SHAPED: dict[str, bool] = {}
+
+
+def _call_shaped(template: str) -> bool:
+    """Whether ``template.format(*args)`` is atomic (``analysis.is_atomic``) for any argument
+    texts whose parentheses balance, as every text the writer makes does: a call
+    ``name(...)`` whose first parenthesis closes at its end, each argument inside it.  Then
+    the call's text need not be read again to know (it holds its arguments' whole texts)."""
+    known = _SHAPED.get(template)
+    if known is None:
+        known = False
+        try:
+            parts = list(string.Formatter().parse(template))
+        except ValueError:
+            parts = []
+        marked = []  # the template with a NUL for each argument
+        plain = True
+        for text, field, spec, conversion in parts:
+            marked.append(text)
+            if field is not None:
+                plain = plain and (field == "" or field.isdigit()) and not spec and not conversion
+                marked.append("\0")
+        shape = "".join(marked)
+        if plain and parts and _HEAD.match(shape) and shape.endswith(")"):
+            depth, closed_at, inside = 0, -1, True
+            for i, ch in enumerate(shape):
+                if ch == "(":
+                    depth += 1
+                elif ch == ")":
+                    depth -= 1
+                    if depth == 0 and closed_at < 0:
+                        closed_at = i
+                elif ch == "\0" and (depth < 1 or closed_at >= 0):
+                    inside = False
+            known = inside and closed_at == len(shape) - 1 and "\0" not in template
+        _SHAPED[template] = known
+    return known
+
+
+def spelt_atomic(ov: Overload, args: list[str], target: Target = DEFAULT) -> str:
+    """``spell``'s text, parenthesised unless it is atomic."""
+    text = spell(ov, args, target)
+    if target.spelling(ov.name) is None:
+        glsl = entry_of(ov).glsl
+        if isinstance(glsl, str) and _call_shaped(glsl):
+            return text
+    return atomic(text)
 
 
 def check_target(w: ExprWriting, e: N.IntrinsicCall, texts: list[str]) -> None:
@@ -118,16 +170,24 @@ def probe_args(w: ExprWriting, e: N.IntrinsicCall, stand_in: str) -> list[str]:
 _STAND_IN = re.compile(r"\bcg_ph(\d+)_\b")
 
 
-def repeated(w: ExprWriting, probe: str, count: int) -> list[int]:
+#: ``repeated``'s answers by (probe text, argument count): a function of the text alone, and
+#: the same calls recur from program to program (cleared past 4,096 entries)
+_REPEATS: dict[tuple[str, int], list[int]] = {}
+
+
+def repeated(probe: str, count: int) -> list[int]:
     """The arguments (of the first ``count``) that ``probe``, a call spelt with ``cg_ph{i}_``
-    stand-ins, uses more than once (one reading of the text, remembered per text)."""
+    stand-ins, uses more than once (one reading of the text)."""
     key = (probe, count)
-    known = w.ctx.repeats.get(key)
+    known = _REPEATS.get(key)
     if known is None:
         uses: dict[str, int] = {}
         for m in _STAND_IN.finditer(probe):
             uses[m.group(1)] = uses.get(m.group(1), 0) + 1
-        known = w.ctx.repeats[key] = [i for i in range(count) if uses.get(str(i), 0) > 1]
+        known = [i for i in range(count) if uses.get(str(i), 0) > 1]
+        if len(_REPEATS) >= 4096:
+            _REPEATS.clear()
+        _REPEATS[key] = known
     return known
 
 
@@ -151,10 +211,10 @@ def intrinsic_call(w: ExprWriting, e: N.IntrinsicCall) -> str:
         return w.write_back_call(directions, list(e.param_types), e.type, e.args, spell_inner)
     args = [w.out_arg(a) if i in outs else w.expr(a) for i, a in enumerate(e.args)]
     probe = spell(ov, probe_args(w, e, "cg_ph{}_"), target)
-    if all(is_simple(e.args[i]) for i in repeated(w, probe, len(args))):
+    if all(is_simple(e.args[i]) for i in repeated(probe, len(args))):
         for key, text in helper_texts(ov, args, target).items():
             w.helpers.add_keyed(key, text)
-        return atomic(spell(ov, args, target))
+        return spelt_atomic(ov, args, target)
     tags = "_".join(w.tag(t) for t in e.param_types)
     name = f"cg_intr_{e.name}_{tags}"
     inner_args = probe_args(w, e, "a{}")

@@ -27,7 +27,7 @@ from cgpy.backends.glsl.types import GlslTypes, is_sampler_value
 from cgpy.ir import nodes as N
 from cgpy.ir.nodes import Access
 from cgpy.ir.types import VOID, ArrayType, SamplerType, ScalarKind, ScalarType, StructType, Type
-from cgpy.ir.walk import walk
+from cgpy.ir.walk import tagged
 
 TYPE_CHECKING = False  # typing's name, which mypy reads so: no typing at run time
 if TYPE_CHECKING:
@@ -297,23 +297,12 @@ class ProgramWriter:
         structs: dict[StructType, None] = {}
         for t in self.program.structs:
             struct_deps(t, structs)
-        # the nodes this scan looks at, in walk order, with what each is (one walk, and one
-        # class test per node: the walk meets every node of the program)
-        nodes: list[tuple[int, Any]] = []
-        calls: list[N.Call] = []
-        lookups: list[N.IntrinsicCall] = []
-        kind_of, classify = _SCAN_KIND.get, _scan_kind
-        for body in self._scanned_trees(structs):
-            for node in walk(body):
-                kind = kind_of(node.__class__)
-                if kind is None:
-                    kind = classify(node.__class__)
-                if kind:
-                    nodes.append((kind, node))
-                    if kind == _CALL:
-                        calls.append(cast(N.Call, node))
-                    elif kind == _INTRINSIC:
-                        lookups.append(cast(N.IntrinsicCall, node))
+        # the nodes this scan looks at, in walk order, with what each is (one walk, one class
+        # lookup per node: the walk meets every node of the program)
+        trees = self._scanned_trees(structs)
+        nodes: list[tuple[int, Any]] = tagged(trees, _SCAN_KIND, _scan_kind)
+        calls = [cast(N.Call, node) for kind, node in nodes if kind == _CALL]
+        lookups = [cast(N.IntrinsicCall, node) for kind, node in nodes if kind == _INTRINSIC]
         self.find_shadow_samplers(calls, lookups)
         referenced, written = self.referenced, self.ctx.written
         for kind, node in nodes:
