@@ -146,3 +146,45 @@ def test_the_texts_the_writer_notes_as_wrapped_are_what_the_definitions_say(monk
         assert reference_is_atomic(text), text
         assert reference_bare(text) == text[1:-1], text
         assert is_atomic(text) and bare(text) == text[1:-1]
+
+
+#: argument texts as the writer makes them: each balanced, some parenthesised or with commas
+_BALANCED = ["a", "(a + b)", "f(x, (y))", "v.xy", "m[1][2]", "(-0.5)", "(i, b)", "g()", "t[int(i)]"]
+
+
+def test_a_call_shaped_spelling_is_atomic_whatever_balanced_arguments_it_is_given():
+    # intrinsic_call takes such a spelling's text as atomic without reading it again: right
+    # only if no argument text (each balanced) can close the call's parenthesis early
+    from cgpy.backends.glsl.intrinsics import _call_shaped
+    from cgpy.stdlib.table import INTRINSICS
+
+    templates = sorted({e.glsl for e in INTRINSICS.values() if isinstance(e.glsl, str)})
+    assert sum(map(_call_shaped, templates)) > 20
+    rng = random.Random(7)
+    for template in templates:
+        for _ in range(30):
+            text = template.format(*(rng.choice(_BALANCED) for _ in range(8)))
+            if _call_shaped(template):
+                assert reference_is_atomic(text), (template, text)
+    assert _call_shaped("dot({0}, {1})") and _call_shaped("f(({0}), g({1}))")
+    for template in ("{0}", "{0}.x", "f({0})[1]", "f({0}) * g({1})", "({0} * {1})",
+                     "texture({0}, {1}).xyz", "f({0:>4})", "f({0!r})", "f(a) + {0}"):
+        assert not _call_shaped(template), template
+
+
+def test_repeated_arguments_are_the_stand_ins_a_probe_uses_twice():
+    from cgpy.backends.glsl.intrinsics import repeated
+
+    def by_pattern(probe: str, count: int) -> list[int]:  # one search per argument
+        return [i for i in range(count) if len(re.findall(rf"\bcg_ph{i}_\b", probe)) > 1]
+
+    probes = [
+        "f(cg_ph0_, cg_ph1_)",
+        "(cg_ph0_ * cg_ph0_) + cg_ph1_",
+        "g(cg_ph1_, cg_ph12_, cg_ph1_, cg_ph12_, xcg_ph2_, cg_ph2_x, cg_ph2_)",
+        "mix(cg_ph0_, cg_ph1_, cg_ph2_) + cg_ph2_ + cg_ph02_ + cg_ph02_",
+    ]
+    for probe in probes:
+        for count in (1, 3, 13):
+            assert repeated(probe, count) == by_pattern(probe, count), (probe, count)
+    assert repeated(probes[2], 13) == [1, 12]

@@ -127,3 +127,28 @@ def test_walk_meets_leaves_and_lists_alike():
         body, body.body[0], body.body[0].expr, ref_y, call, ref_x, one, body.body[1], body.body[2]
     ]
     assert W.child_list(call) == [ref_x, one] and W.child_list(one) == []
+
+
+def test_tagged_gives_the_walks_nodes_of_the_tagged_classes_in_walk_order():
+    i, x = _var("i", INT), _var("x")
+    cond = ir.Binary(BOOL, ir.BinaryOp.LT, ir.VarRef(i), ir.Constant(INT, 3))
+    body = ir.Block([ir.ExprStmt(ir.Assign(ir.VarRef(x), ir.Constant(FLOAT, 1.0)))])
+    step = ir.IncDec(ir.VarRef(i), 1, prefix=False)
+    loop = ir.For([ir.VarDecl(i, ir.Constant(INT, 0))], cond, [step], body)
+    other = ir.Return(ir.VarRef(x))
+    asked: list[type] = []
+
+    def tag(cls: type) -> int:
+        asked.append(cls)
+        tags[cls] = {ir.VarRef: 1, ir.Assign: 2, ir.VarDecl: 3}.get(cls, 0)
+        return tags[cls]
+
+    tags: dict[type, int] = {}
+    got = W.tagged(iter([loop, other]), tags, tag)
+    want = [
+        (tags[type(n)], n) for root in (loop, other) for n in W.walk(root) if tags[type(n)]
+    ]
+    assert got == want
+    assert [t for t, _ in got] == [3, 1, 1, 2, 1, 1]  # decl, i < 3, i++, x = 1, return x
+    assert len(asked) == len(set(asked))  # each class tagged once, then looked up
+    assert W.tagged([], tags, tag) == []
