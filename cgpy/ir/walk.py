@@ -21,6 +21,7 @@ from __future__ import annotations
 import copy
 import re
 from collections.abc import Callable, Iterable, Iterator
+from operator import attrgetter
 
 from cgpy.core import dataclass as dc
 from cgpy.ir import nodes as ir
@@ -74,6 +75,17 @@ _NODE = (ir.Expr, ir.Stmt)
 _UNSEEN = object()
 
 
+def _nodes_of(values: tuple[object, ...]) -> list[ir.Expr | ir.Stmt]:
+    """The nodes among field values (a node, a list of nodes and others, anything else)."""
+    out: list[ir.Expr | ir.Stmt] = []
+    for value in values:
+        if isinstance(value, list):
+            out.extend(item for item in value if isinstance(item, _NODE))
+        elif isinstance(value, _NODE):
+            out.append(value)
+    return out
+
+
 def _make_kids(cls: type) -> Callable[[object], list[ir.Expr | ir.Stmt]] | None:
     fields = _child_fields(cls)
     if not fields:
@@ -88,17 +100,22 @@ def _make_kids(cls: type) -> Callable[[object], list[ir.Expr | ir.Stmt]] | None:
             return [value] if isinstance(value, _NODE) else []
 
         fn = one
+    elif len(fields) == 2:
+        get_two = attrgetter(*fields)
+
+        def two(node: object) -> list[ir.Expr | ir.Stmt]:
+            # most such nodes hold two nodes (an operator's operands, an index and its base)
+            a, b = get_two(node)
+            if isinstance(a, _NODE) and isinstance(b, _NODE):
+                return [a, b]
+            return _nodes_of((a, b))
+
+        fn = two
     else:
+        get = attrgetter(*fields)
 
         def kids(node: object) -> list[ir.Expr | ir.Stmt]:
-            out: list[ir.Expr | ir.Stmt] = []
-            for name in fields:
-                value = getattr(node, name)
-                if isinstance(value, list):
-                    out.extend(item for item in value if isinstance(item, _NODE))
-                elif isinstance(value, _NODE):
-                    out.append(value)
-            return out
+            return _nodes_of(get(node))
 
         fn = kids
     _KIDS[cls] = fn

@@ -196,12 +196,13 @@ def intrinsic_call(w: ExprWriting, e: N.IntrinsicCall) -> str:
     entry_of(ov)
     target = w.ctx.target
     outs = ov.out_params
-    directions = [N.Direction.OUT if i in outs else N.Direction.IN for i in range(len(e.args))]
     if target is not DEFAULT:
         stand_ins = probe_args(w, e, "a{}")
         texts = [spell(ov, stand_ins, target), *helper_texts(ov, stand_ins, target).values()]
         check_target(w, e, texts)
-    if w.needs_write_back(directions, e.args):
+    # only a call with out parameters may need writing back (most have none)
+    directions = [N.Direction.OUT if i in outs else N.Direction.IN for i in range(len(e.args))]
+    if outs and w.needs_write_back(directions, e.args):
 
         def spell_inner(xs: list[str]) -> str:
             for key, text in helper_texts(ov, xs, target).items():

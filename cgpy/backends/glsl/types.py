@@ -60,6 +60,11 @@ def same_glsl_kind(a: ScalarKind, b: ScalarKind) -> bool:
 
 _SCALAR_NAMES = {"f": "float", "i": "int", "b": "bool"}
 _VECTOR_NAMES = {"f": "vec", "i": "ivec", "b": "bvec"}
+#: per GLSL base, the names of sizes 1 to 4 (index 0 unused)
+_SIZED_NAMES = {
+    g: ("", _SCALAR_NAMES[g], *(_VECTOR_NAMES[g] + str(n) for n in (2, 3, 4)))
+    for g in _SCALAR_NAMES
+}
 
 
 def scalar_name(kind: ScalarKind) -> str:
@@ -68,6 +73,9 @@ def scalar_name(kind: ScalarKind) -> str:
 
 def vector_name(kind: ScalarKind, size: int) -> str:
     """GLSL type of a Cg vector (size 1 is a scalar)."""
+    names = _SIZED_NAMES[glsl_kind(kind)]  # asked of nearly every expression's type
+    if 0 < size < len(names):
+        return names[size]
     if size == 1:
         return scalar_name(kind)
     return _VECTOR_NAMES[glsl_kind(kind)] + str(size)
