@@ -188,3 +188,18 @@ def test_repeated_arguments_are_the_stand_ins_a_probe_uses_twice():
         for count in (1, 3, 13):
             assert repeated(probe, count) == by_pattern(probe, count), (probe, count)
     assert repeated(probes[2], 13) == [1, 12]
+
+
+def test_texts_are_noted_by_identity_and_an_equal_text_made_elsewhere_is_read():
+    from cgpy.backends.glsl.analysis import forget_texts, wrapped
+
+    forget_texts()
+    # a text the writer would never note (its parentheses close early): noted anyway, it is
+    # trusted as it is, and an equal text made elsewhere is read character by character
+    noted = wrapped("".join(["(a) + ", "(b)"]))
+    equal = "".join(["(a) ", "+ (b)"])
+    assert equal == noted and equal is not noted
+    assert is_atomic(noted) and bare(noted) == "a) + (b"
+    assert not is_atomic(equal) and bare(equal) == equal
+    forget_texts()
+    assert not is_atomic(noted) and bare(noted) == noted

@@ -22,10 +22,13 @@ _BRACKET_OR_COMMA = re.compile(r"[()\[\],]")
 
 
 #: texts the writer made as ``(`` + operands and an operator + ``)`` (``wrapped``) for the
-#: program being written: atomic, and without a comma at the top level inside.  ``is_atomic``
-#: and ``bare``, asked of every operand's text at every level of an expression, would read each
-#: of them whole again (``forget_texts`` empties it as a program's writing starts)
-_WRAPPED: set[str] = set()
+#: program being written, by identity: atomic, and without a comma at the top level inside.
+#: ``is_atomic`` and ``bare``, asked of every operand's text at every level of an expression,
+#: would read each of them whole again.  Kept by ``id`` (the text held, so that its id stays
+#: its own), not by value: hashing each level's text of a 1,000-term sum would read it all
+#: again; an equal text made elsewhere is read, and gets the same answer (``forget_texts``
+#: empties it as a program's writing starts)
+_WRAPPED: dict[int, str] = {}
 _WRAPPED_MAX = 1 << 16
 
 
@@ -34,7 +37,7 @@ def wrapped(text: str) -> str:
     ``(c ? a : b)``: operands that are expression texts themselves), noted as such."""
     if len(_WRAPPED) >= _WRAPPED_MAX:
         _WRAPPED.clear()
-    _WRAPPED.add(text)
+    _WRAPPED[id(text)] = text
     return text
 
 
@@ -45,7 +48,7 @@ def forget_texts() -> None:
 
 def is_atomic(text: str) -> bool:
     """Whether GLSL text needs no parentheses as an operand: a name, literal, call or (...)."""
-    if text in _WRAPPED:
+    if _WRAPPED.get(id(text)) is text:
         return True
     text = text.strip()
     if _IDENT.match(text) or _NUMBER.match(text) or text in ("true", "false"):
@@ -74,7 +77,7 @@ def atomic(text: str) -> str:
 
 def bare(text: str) -> str:
     """``(a + b)`` → ``a + b`` where the text stands alone (an argument, a statement)."""
-    if text in _WRAPPED:
+    if _WRAPPED.get(id(text)) is text:
         return text[1:-1]
     if not (text.startswith("(") and is_atomic(text)):
         return text
