@@ -203,3 +203,36 @@ def test_texts_are_noted_by_identity_and_an_equal_text_made_elsewhere_is_read():
     assert not is_atomic(equal) and bare(equal) == equal
     forget_texts()
     assert not is_atomic(noted) and bare(noted) == noted
+
+
+@pytest.mark.parametrize(
+    "call, glsl",
+    [
+        ("sin({})", "sin("),
+        ("max(p.y, {})", "max("),
+        ("lerp(p.y, p.z, {})", "mix("),
+        ("-({})", "(-"),
+    ],
+)
+def test_a_deeply_nested_expression_is_not_read_again_at_every_level(monkeypatch, call, glsl):
+    # the writer once asked is_atomic of every nested standard-library call's whole text,
+    # which is quadratic in the depth; what it reads now is a few times the output
+    import cgpy
+    from cgpy.backends.glsl import analysis
+
+    read: list[int] = []
+    real = analysis.is_atomic
+
+    def counting(text: str) -> bool:
+        read.append(len(text))
+        return real(text)
+
+    monkeypatch.setattr(analysis, "is_atomic", counting)
+    depth = 300
+    value = "p.x"
+    for _ in range(depth):
+        value = call.format(value)
+    source = f"float4 main(float4 p : TEXCOORD0) : COLOR {{ float s = {value}; return s; }}"
+    text = cgpy.compile(source, stage="fragment").glsl
+    assert text.count(glsl) >= depth - 1  # (the outermost negation stands bare)
+    assert sum(read) < 4 * len(text), (sum(read), len(text))
