@@ -83,6 +83,11 @@ _VECTOR_COMPARE = {
 }
 _ARITH = (N.BinaryOp.ADD, N.BinaryOp.SUB, N.BinaryOp.MUL, N.BinaryOp.DIV)
 _BITWISE = (N.BinaryOp.BITAND, N.BinaryOp.BITOR, N.BinaryOp.BITXOR, N.BinaryOp.SHL, N.BinaryOp.SHR)
+#: ``BinaryOp.is_comparison`` and ``is_logical`` as tuples (an identity test each in C, where
+#: the properties are a Python call per operator written)
+_COMPARISONS = tuple(op for op in N.BinaryOp if op.is_comparison)
+_LOGICAL = tuple(op for op in N.BinaryOp if op.is_logical)
+_MAY_SHORT_CIRCUIT = (*_LOGICAL, N.BinaryOp.BITAND, N.BinaryOp.BITOR)
 
 
 class ExprWriter(ConversionWriter, AssignmentWriter):
@@ -285,8 +290,13 @@ class ExprWriter(ConversionWriter, AssignmentWriter):
                     m = self.expr(mat_side)
                     a, b = (m, s) if mat_side is left else (s, m)
                     return wrapped(f"({a} {e.op.value} {b})")
-        impure = not (is_pure(left, self.ctx.pure) and is_pure(right, self.ctx.pure))
-        return self.binop(e.op, left.type, right.type, self.expr(left), self.expr(right), impure)
+        # only && and || (and & and | of bools, which become them) ask whether an operand has
+        # side effects: GLSL's short-circuit would skip the right one
+        op = e.op
+        impure = op in _MAY_SHORT_CIRCUIT and not (
+            is_pure(left, self.ctx.pure) and is_pure(right, self.ctx.pure)
+        )
+        return self.binop(op, left.type, right.type, self.expr(left), self.expr(right), impure)
 
     def binop(self, op: N.BinaryOp, lt: Type, rt: Type, a: str, b: str, impure: bool) -> str:
         if isinstance(lt, MatrixType):
@@ -294,7 +304,7 @@ class ExprWriter(ConversionWriter, AssignmentWriter):
                 return wrapped(f"({a} {op.value} {b})")
             if is_native_matrix(lt) and op is N.BinaryOp.MUL:
                 return f"matrixCompMult({a}, {b})"
-            kind = ScalarKind.BOOL if (op.is_comparison or op.is_logical) else lt.kind
+            kind = ScalarKind.BOOL if (op in _COMPARISONS or op in _LOGICAL) else lt.kind
             result = MatrixType(kind, lt.rows, lt.cols)
             name = f"cg_{_OP_NAMES[op]}_{self.tag(lt)}"
             if rt != lt:
@@ -332,7 +342,7 @@ class ExprWriter(ConversionWriter, AssignmentWriter):
                 lambda x: spell.format(*x),
             )
             return call_text(name, [a, b])
-        if op.is_comparison:
+        if op in _COMPARISONS:
             if g == "b" and op not in (N.BinaryOp.EQ, N.BinaryOp.NE):
                 as_int = self.types.name(with_kind(lt, ScalarKind.INT))
                 a, b = f"{as_int}({a})", f"{as_int}({b})"
@@ -341,7 +351,7 @@ class ExprWriter(ConversionWriter, AssignmentWriter):
             return f"{_VECTOR_COMPARE[op]}({a}, {b})"
         if g == "b" and op in (N.BinaryOp.BITAND, N.BinaryOp.BITOR):
             op = N.BinaryOp.AND if op is N.BinaryOp.BITAND else N.BinaryOp.OR
-        if op.is_logical:
+        if op in _LOGICAL:
             if g != "b":
                 bt = self.types.name(with_kind(lt, ScalarKind.BOOL))
                 a, b = f"{bt}({a})", f"{bt}({b})"

@@ -26,7 +26,14 @@ from cgpy.backends.glsl.targets import Target, get_target
 from cgpy.backends.glsl.types import GlslTypes, is_sampler_value
 from cgpy.ir import nodes as N
 from cgpy.ir.nodes import Access
-from cgpy.ir.types import VOID, ArrayType, SamplerType, ScalarKind, ScalarType, StructType, Type
+from cgpy.ir.types import (
+    BOOL,
+    VOID,
+    ArrayType,
+    SamplerType,
+    StructType,
+    Type,
+)
 from cgpy.ir.walk import tagged
 
 TYPE_CHECKING = False  # typing's name, which mypy reads so: no typing at run time
@@ -157,7 +164,7 @@ class StmtWriter:
 
     def cond(self, e: N.Expr) -> str:
         text = self.expr_text(e)
-        if e.type != ScalarType(ScalarKind.BOOL):
+        if e.type is not BOOL and e.type != BOOL:  # (one shared bool type: mostly that)
             text = f"bool({text})"
         return text
 
