@@ -153,4 +153,16 @@ class Namer:
 
     def user(self, cg_name: str) -> str:
         """A unique GLSL name for a Cg identifier."""
-        return self.fresh(safe(cg_name, self.reserved))
+        key = (cg_name, self.reserved)
+        spelt = _SAFE.get(key)
+        if spelt is None:
+            spelt = safe(cg_name, self.reserved)
+            if len(_SAFE) >= 4096:
+                _SAFE.clear()
+            _SAFE[key] = spelt
+        return self.fresh(spelt)
+
+
+#: ``safe``'s answers by (Cg name, reserved words): a program names every struct field, local
+#: and parameter, mostly the same few names from program to program
+_SAFE: dict[tuple[str, frozenset[str]], str] = {}

@@ -197,11 +197,20 @@ class GlslTypes:
 
     def name(self, t: Type) -> str:
         """The type as a constructor or return type: ``vec3``, ``float[3]``, ``ivec2[2]``."""
+        # vectors and scalars first (most names asked: every conversion asks two)
+        cls = t.__class__
+        if cls is VectorType:
+            return vector_name(t.kind, t.size)  # type: ignore[attr-defined]
+        if cls is ScalarType:
+            return scalar_name(t.kind)  # type: ignore[attr-defined]
         base, dims = self.base_and_dims(t)
         return base + "".join(f"[{d}]" for d in dims)
 
     def decl(self, t: Type, name: str, shadow: bool = False) -> str:
         """A declarator: ``vec4 colors[4]`` (``shadow``: samplers of depth-compare lookups)."""
+        cls = t.__class__
+        if cls is VectorType or cls is ScalarType:
+            return f"{self.name(t)} {name}"
         base, dims = self.base_and_dims(t, shadow)
         return f"{base} {name}" + "".join(f"[{d}]" for d in dims)
 
@@ -263,9 +272,11 @@ def _shortest_float32(f: float) -> str:
 def float_literal(value: float) -> str:
     """A GLSL float literal that rounds to the same float32 (inf/nan via bit patterns)."""
     # a program writes few distinct constants, each often (finding the shortest digits
-    # takes up to nine formattings); zero is left out of the memo (-0.0 == 0.0), and so is
-    # anything not finite
-    text = _FLOAT_TEXT.get(value) if value else None
+    # takes up to nine formattings); the zeros are answered first (-0.0 == 0.0, so they
+    # cannot share a memo), and nothing not finite is remembered
+    if not value:  # both zeros, apart (what _float_literal gives them)
+        return "(-0.0)" if math.copysign(1.0, value) < 0 else "0.0"
+    text = _FLOAT_TEXT.get(value)
     if text is None:
         text = _float_literal(value)
         if value and math.isfinite(value):
