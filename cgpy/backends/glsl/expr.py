@@ -83,6 +83,10 @@ _VECTOR_COMPARE = {
 }
 _ARITH = (N.BinaryOp.ADD, N.BinaryOp.SUB, N.BinaryOp.MUL, N.BinaryOp.DIV)
 _BITWISE = (N.BinaryOp.BITAND, N.BinaryOp.BITOR, N.BinaryOp.BITXOR, N.BinaryOp.SHL, N.BinaryOp.SHR)
+#: a vector's components in order, by its size (a swizzle of them all is the vector itself)
+_IN_ORDER = {n: tuple(range(n)) for n in range(1, 5)}
+#: a swizzle's letters by its components (few orders recur, each written often)
+_LETTERS: dict[tuple[int, ...], str] = {}
 #: ``BinaryOp.is_comparison`` and ``is_logical`` as tuples (an identity test each in C, where
 #: the properties are a Python call per operator written)
 _COMPARISONS = tuple(op for op in N.BinaryOp if op.is_comparison)
@@ -190,9 +194,14 @@ class ExprWriter(ConversionWriter, AssignmentWriter):
             return f"{self.types.name(e.type)}({base})"
         if not isinstance(base_t, VectorType):
             raise GlslBackendError(f"swizzle of {base_t}")
-        if list(e.components) == list(range(base_t.size)):
+        components = tuple(e.components)
+        in_order = _IN_ORDER.get(base_t.size)
+        if components == (in_order if in_order is not None else tuple(range(base_t.size))):
             return base
-        return f"{base}.{''.join(SWIZZLE[c] for c in e.components)}"
+        letters = _LETTERS.get(components)
+        if letters is None:
+            letters = _LETTERS[components] = "".join(SWIZZLE[c] for c in components)
+        return f"{base}.{letters}"
 
     def matrix_swizzle(self, e: N.MatrixSwizzle) -> str:
         if len(e.elements) == 1:
