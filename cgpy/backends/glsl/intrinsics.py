@@ -13,7 +13,10 @@ calls a GLSL function the target lacks is an E2901 error at the call.
 from __future__ import annotations
 
 import re
-import string
+
+# str.format's own template parser (what string.Formatter.parse calls): importing string
+# would cost the first compile ~0.9 ms
+from _string import formatter_parser
 
 from cgpy.backends.glsl import helpers as H
 from cgpy.backends.glsl.analysis import atomic, call_text, is_constant, is_simple
@@ -21,8 +24,8 @@ from cgpy.backends.glsl.context import ExprWriting, unsupported
 from cgpy.backends.glsl.helpers import GlslBackendError
 from cgpy.backends.glsl.targets import DEFAULT, Target
 from cgpy.ir import nodes as N
-from cgpy.ir import walk
 from cgpy.ir.types import VOID
+from cgpy.ir.walk import child_list as children
 from cgpy.stdlib.records import Intrinsic, Overload, overload_of
 
 _CALLED = re.compile(r"\b([A-Za-z_]\w*)\s*\(")
@@ -71,7 +74,7 @@ def _call_shaped(template: str) -> bool:
     if known is None:
         known = False
         try:
-            parts = list(string.Formatter().parse(template))
+            parts = list(formatter_parser(template))
         except ValueError:
             parts = []
         marked = []  # the template with a NUL for each argument
@@ -146,7 +149,7 @@ def is_pure(e: N.Expr, memo: dict[int, tuple[object, bool]] | None = None) -> bo
         pure = True
         # an expression's children are expressions; the leaves are answered here, without a
         # call (most operands of most nodes)
-        for c in walk.child_list(e):
+        for c in children(e):
             k = c.__class__
             if k is not N.VarRef and k is not N.Constant and not is_pure(c, memo):  # type: ignore[arg-type]
                 pure = False
