@@ -152,14 +152,34 @@ def test_the_texts_the_writer_notes_as_wrapped_are_what_the_definitions_say(monk
 _BALANCED = ["a", "(a + b)", "f(x, (y))", "v.xy", "m[1][2]", "(-0.5)", "(i, b)", "g()", "t[int(i)]"]
 
 
+def _reference_marked(template: str) -> str | None:
+    """The template as str.format's own parser reads it, a NUL for each plain field."""
+    import string
+
+    try:
+        parts = list(string.Formatter().parse(template))
+    except ValueError:
+        return None
+    out = []
+    for text, field, spec, conversion in parts:
+        out.append(text)
+        if field is not None:
+            if not (field == "" or field.isdigit()) or spec or conversion:
+                return None
+            out.append("\0")
+    return "".join(out)
+
+
 def test_a_call_shaped_spelling_is_atomic_whatever_balanced_arguments_it_is_given():
     # intrinsic_call takes such a spelling's text as atomic without reading it again: right
     # only if no argument text (each balanced) can close the call's parenthesis early
-    from cgpy.backends.glsl.intrinsics import _call_shaped
+    from cgpy.backends.glsl.intrinsics import _call_shaped, _marked
     from cgpy.stdlib.table import INTRINSICS
 
     templates = sorted({e.glsl for e in INTRINSICS.values() if isinstance(e.glsl, str)})
     assert sum(map(_call_shaped, templates)) > 20
+    for template in [*templates, "f({{}}, {0})", "f({{{0}}})", "f({0:>4})", "f({", "f(})"]:
+        assert _marked(template) == _reference_marked(template), template
     rng = random.Random(7)
     for template in templates:
         for _ in range(30):

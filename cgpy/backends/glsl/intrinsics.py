@@ -14,10 +14,6 @@ from __future__ import annotations
 
 import re
 
-# str.format's own template parser (what string.Formatter.parse calls): importing string
-# would cost the first compile ~0.9 ms
-from _string import formatter_parser
-
 from cgpy.backends.glsl import helpers as H
 from cgpy.backends.glsl.analysis import atomic, call_text, is_constant, is_simple
 from cgpy.backends.glsl.context import ExprWriting, unsupported
@@ -65,6 +61,31 @@ _HEAD = re.compile(r"[A-Za-z_]\w*\(")
 _SHAPED: dict[str, bool] = {}
 
 
+#: a ``str.format`` template's pieces: an escaped brace, a field, a lone brace
+_TEMPLATE_PIECE = re.compile(r"\{\{|\}\}|\{([^{}]*)\}|[{}]")
+
+
+def _marked(template: str) -> str | None:
+    """``template`` as ``str.format`` reads it, with a NUL for each argument; None for a
+    template with a field other than a plain one (``{}``, ``{0}``) or a lone brace."""
+    if "\0" in template:
+        return None
+    out: list[str] = []
+    pos = 0
+    for m in _TEMPLATE_PIECE.finditer(template):
+        out.append(template[pos : m.start()])
+        piece, field = m.group(), m.group(1)
+        if piece in ("{{", "}}"):
+            out.append(piece[0])
+        elif field is not None and (field == "" or field.isdigit()):
+            out.append("\0")
+        else:
+            return None  # a conversion, a format spec, an attribute, a lone brace
+        pos = m.end()
+    out.append(template[pos:])
+    return "".join(out)
+
+
 def _call_shaped(template: str) -> bool:
     """Whether ``template.format(*args)`` is atomic (``analysis.is_atomic``) for any argument
     texts whose parentheses balance, as every text the writer makes does: a call
@@ -73,19 +94,8 @@ def _call_shaped(template: str) -> bool:
     known = _SHAPED.get(template)
     if known is None:
         known = False
-        try:
-            parts = list(formatter_parser(template))
-        except ValueError:
-            parts = []
-        marked = []  # the template with a NUL for each argument
-        plain = True
-        for text, field, spec, conversion in parts:
-            marked.append(text)
-            if field is not None:
-                plain = plain and (field == "" or field.isdigit()) and not spec and not conversion
-                marked.append("\0")
-        shape = "".join(marked)
-        if plain and parts and _HEAD.match(shape) and shape.endswith(")"):
+        shape = _marked(template)
+        if shape is not None and _HEAD.match(shape) and shape.endswith(")"):
             depth, closed_at, inside = 0, -1, True
             for i, ch in enumerate(shape):
                 if ch == "(":
@@ -96,7 +106,7 @@ def _call_shaped(template: str) -> bool:
                         closed_at = i
                 elif ch == "\0" and (depth < 1 or closed_at >= 0):
                     inside = False
-            known = inside and closed_at == len(shape) - 1 and "\0" not in template
+            known = inside and closed_at == len(shape) - 1
         _SHAPED[template] = known
     return known
 

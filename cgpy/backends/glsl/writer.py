@@ -26,14 +26,7 @@ from cgpy.backends.glsl.targets import Target, get_target
 from cgpy.backends.glsl.types import GlslTypes, is_sampler_value
 from cgpy.ir import nodes as N
 from cgpy.ir.nodes import Access
-from cgpy.ir.types import (
-    BOOL,
-    VOID,
-    ArrayType,
-    SamplerType,
-    StructType,
-    Type,
-)
+from cgpy.ir.types import BOOL, VOID, ArrayType, SamplerType, StructType, Type
 from cgpy.ir.walk import tagged
 
 TYPE_CHECKING = False  # typing's name, which mypy reads so: no typing at run time
