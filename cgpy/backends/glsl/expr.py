@@ -11,6 +11,8 @@ operand has side effects.
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 from cgpy.backends.glsl import helpers as H
 from cgpy.backends.glsl.analysis import (
     call_text,
@@ -81,6 +83,15 @@ _VECTOR_COMPARE = {
 }
 _ARITH = (N.BinaryOp.ADD, N.BinaryOp.SUB, N.BinaryOp.MUL, N.BinaryOp.DIV)
 _BITWISE = (N.BinaryOp.BITAND, N.BinaryOp.BITOR, N.BinaryOp.BITXOR, N.BinaryOp.SHL, N.BinaryOp.SHR)
+#: a vector's components in order, by its size (a swizzle of them all is the vector itself)
+_IN_ORDER = {n: tuple(range(n)) for n in range(1, 5)}
+#: a swizzle's letters by its components (few orders recur, each written often)
+_LETTERS: dict[tuple[int, ...], str] = {}
+#: ``BinaryOp.is_comparison`` and ``is_logical`` as tuples (an identity test each in C, where
+#: the properties are a Python call per operator written)
+_COMPARISONS = tuple(op for op in N.BinaryOp if op.is_comparison)
+_LOGICAL = tuple(op for op in N.BinaryOp if op.is_logical)
+_MAY_SHORT_CIRCUIT = (*_LOGICAL, N.BinaryOp.BITAND, N.BinaryOp.BITOR)
 
 
 class ExprWriter(ConversionWriter, AssignmentWriter):
@@ -88,15 +99,18 @@ class ExprWriter(ConversionWriter, AssignmentWriter):
         self.ctx = ctx
         self.types = ctx.types
         self.helpers = ctx.helpers
+        #: node class -> this writer's bound handler (``expr`` runs once per node written)
+        self.handlers: dict[type, Callable[[N.Expr], str]] = {
+            cls: getattr(self, name) for cls, name in HANDLERS.items()
+        }
 
     # ------------------------------------------------------------------ dispatch
 
     def expr(self, e: N.Expr) -> str:
-        method = HANDLERS.get(type(e))
-        if method is None:
+        handler = self.handlers.get(e.__class__)
+        if handler is None:
             raise GlslBackendError(f"GLSL backend has no handler for IR node {type(e).__name__}")
-        result: str = getattr(self, method)(e)
-        return result
+        return handler(e)
 
     def tag(self, t: Type) -> str:
         return tag(t, self.types.struct_name)
@@ -117,6 +131,13 @@ class ExprWriter(ConversionWriter, AssignmentWriter):
 
     def static_uniform(self, e: N.Expr) -> str | None:
         """The uniform leaf a constant access path from a uniform root names, if any."""
+        # asked at every level of every member and index chain: the root first, and a path
+        # only for a root read from its leaves (few), not an Access per level of every chain
+        node = e
+        while node.__class__ is N.Member or node.__class__ is N.Index:
+            node = node.base
+        if node.__class__ is not N.VarRef or node.var.id not in self.ctx.uniform_roots:
+            return None
         path: list[N.Access] = []
         node = e
         while isinstance(node, (N.Member, N.Index)):
@@ -173,9 +194,14 @@ class ExprWriter(ConversionWriter, AssignmentWriter):
             return f"{self.types.name(e.type)}({base})"
         if not isinstance(base_t, VectorType):
             raise GlslBackendError(f"swizzle of {base_t}")
-        if list(e.components) == list(range(base_t.size)):
+        components = tuple(e.components)
+        in_order = _IN_ORDER.get(base_t.size)
+        if components == (in_order if in_order is not None else tuple(range(base_t.size))):
             return base
-        return f"{base}.{''.join(SWIZZLE[c] for c in e.components)}"
+        letters = _LETTERS.get(components)
+        if letters is None:
+            letters = _LETTERS[components] = "".join(SWIZZLE[c] for c in components)
+        return f"{base}.{letters}"
 
     def matrix_swizzle(self, e: N.MatrixSwizzle) -> str:
         if len(e.elements) == 1:
@@ -249,11 +275,11 @@ class ExprWriter(ConversionWriter, AssignmentWriter):
         if op is N.UnaryOp.NEG:
             return wrapped(f"(-{a})")
         if op is N.UnaryOp.BITNOT and g == "i":
-            return f"(~{a})"
+            return wrapped(f"(~{a})")
         # logical not (and ~ on bools)
         if g != "b":
             a = f"{self.types.name(with_kind(t, ScalarKind.BOOL))}({a})"
-        return f"(!{a})" if is_glsl_scalar(t) else f"not({a})"
+        return wrapped(f"(!{a})") if is_glsl_scalar(t) else f"not({a})"
 
     def binary(self, e: N.Binary) -> str:
         left, right = e.left, e.right
@@ -272,17 +298,22 @@ class ExprWriter(ConversionWriter, AssignmentWriter):
                         s = f"float({s})"
                     m = self.expr(mat_side)
                     a, b = (m, s) if mat_side is left else (s, m)
-                    return f"({a} {e.op.value} {b})"
-        impure = not (is_pure(left, self.ctx.pure) and is_pure(right, self.ctx.pure))
-        return self.binop(e.op, left.type, right.type, self.expr(left), self.expr(right), impure)
+                    return wrapped(f"({a} {e.op.value} {b})")
+        # only && and || (and & and | of bools, which become them) ask whether an operand has
+        # side effects: GLSL's short-circuit would skip the right one
+        op = e.op
+        impure = op in _MAY_SHORT_CIRCUIT and not (
+            is_pure(left, self.ctx.pure) and is_pure(right, self.ctx.pure)
+        )
+        return self.binop(op, left.type, right.type, self.expr(left), self.expr(right), impure)
 
     def binop(self, op: N.BinaryOp, lt: Type, rt: Type, a: str, b: str, impure: bool) -> str:
         if isinstance(lt, MatrixType):
             if is_native_matrix(lt) and op in (N.BinaryOp.ADD, N.BinaryOp.SUB, N.BinaryOp.DIV):
-                return f"({a} {op.value} {b})"
+                return wrapped(f"({a} {op.value} {b})")
             if is_native_matrix(lt) and op is N.BinaryOp.MUL:
                 return f"matrixCompMult({a}, {b})"
-            kind = ScalarKind.BOOL if (op.is_comparison or op.is_logical) else lt.kind
+            kind = ScalarKind.BOOL if (op in _COMPARISONS or op in _LOGICAL) else lt.kind
             result = MatrixType(kind, lt.rows, lt.cols)
             name = f"cg_{_OP_NAMES[op]}_{self.tag(lt)}"
             if rt != lt:
@@ -320,7 +351,7 @@ class ExprWriter(ConversionWriter, AssignmentWriter):
                 lambda x: spell.format(*x),
             )
             return call_text(name, [a, b])
-        if op.is_comparison:
+        if op in _COMPARISONS:
             if g == "b" and op not in (N.BinaryOp.EQ, N.BinaryOp.NE):
                 as_int = self.types.name(with_kind(lt, ScalarKind.INT))
                 a, b = f"{as_int}({a})", f"{as_int}({b})"
@@ -329,12 +360,12 @@ class ExprWriter(ConversionWriter, AssignmentWriter):
             return f"{_VECTOR_COMPARE[op]}({a}, {b})"
         if g == "b" and op in (N.BinaryOp.BITAND, N.BinaryOp.BITOR):
             op = N.BinaryOp.AND if op is N.BinaryOp.BITAND else N.BinaryOp.OR
-        if op.is_logical:
+        if op in _LOGICAL:
             if g != "b":
                 bt = self.types.name(with_kind(lt, ScalarKind.BOOL))
                 a, b = f"{bt}({a})", f"{bt}({b})"
             if scalar and not impure:
-                return f"({a} {op.value} {b})"
+                return wrapped(f"({a} {op.value} {b})")
             bool_t = with_kind(lt, ScalarKind.BOOL)
             n = 1 if scalar else component_count(lt)
             gl_op = op.value
@@ -355,9 +386,9 @@ class ExprWriter(ConversionWriter, AssignmentWriter):
             )
             return call_text(name, [a, b])
         if op is N.BinaryOp.BITXOR and g == "b":
-            return f"({a} != {b})" if scalar else f"notEqual({a}, {b})"
+            return wrapped(f"({a} != {b})") if scalar else f"notEqual({a}, {b})"
         if op in _BITWISE:
-            return f"({a} {op.value} {b})"
+            return wrapped(f"({a} {op.value} {b})")
         raise GlslBackendError(f"operator {op.value} on {lt}")
 
     def select(self, e: N.Select) -> str:

@@ -26,8 +26,8 @@ from cgpy.backends.glsl.targets import Target, get_target
 from cgpy.backends.glsl.types import GlslTypes, is_sampler_value
 from cgpy.ir import nodes as N
 from cgpy.ir.nodes import Access
-from cgpy.ir.types import VOID, ArrayType, SamplerType, ScalarKind, ScalarType, StructType, Type
-from cgpy.ir.walk import walk
+from cgpy.ir.types import BOOL, VOID, ArrayType, SamplerType, StructType, Type
+from cgpy.ir.walk import tagged
 
 TYPE_CHECKING = False  # typing's name, which mypy reads so: no typing at run time
 if TYPE_CHECKING:
@@ -157,7 +157,7 @@ class StmtWriter:
 
     def cond(self, e: N.Expr) -> str:
         text = self.expr_text(e)
-        if e.type != ScalarType(ScalarKind.BOOL):
+        if e.type is not BOOL and e.type != BOOL:  # (one shared bool type: mostly that)
             text = f"bool({text})"
         return text
 
@@ -289,29 +289,20 @@ class ProgramWriter:
         )
         self.exprs = ExprWriter(self.ctx)
         self.referenced: set[int] = set()
+        #: (overload id, argument texts) of the calls whose helper names are reserved
+        self.reserved_for: dict[tuple[object, ...], object] = {}
 
     def scan(self) -> list[StructType]:
         """Find written and referenced variables, intrinsic helper names and every struct."""
         structs: dict[StructType, None] = {}
         for t in self.program.structs:
             struct_deps(t, structs)
-        # the nodes this scan looks at, in walk order, with what each is (one walk, and one
-        # class test per node: the walk meets every node of the program)
-        nodes: list[tuple[int, Any]] = []
-        calls: list[N.Call] = []
-        lookups: list[N.IntrinsicCall] = []
-        kind_of, classify = _SCAN_KIND.get, _scan_kind
-        for body in self._scanned_trees(structs):
-            for node in walk(body):
-                kind = kind_of(node.__class__)
-                if kind is None:
-                    kind = classify(node.__class__)
-                if kind:
-                    nodes.append((kind, node))
-                    if kind == _CALL:
-                        calls.append(cast(N.Call, node))
-                    elif kind == _INTRINSIC:
-                        lookups.append(cast(N.IntrinsicCall, node))
+        # the nodes this scan looks at, in walk order, with what each is (one walk, one class
+        # lookup per node: the walk meets every node of the program)
+        trees = self._scanned_trees(structs)
+        nodes: list[tuple[int, Any]] = tagged(trees, _SCAN_KIND, _scan_kind)
+        calls = [cast(N.Call, node) for kind, node in nodes if kind == _CALL]
+        lookups = [cast(N.IntrinsicCall, node) for kind, node in nodes if kind == _INTRINSIC]
         self.find_shadow_samplers(calls, lookups)
         referenced, written = self.referenced, self.ctx.written
         for kind, node in nodes:
@@ -399,11 +390,15 @@ class ProgramWriter:
         else:
             ov = I.find_overload(node)
             outs = sorted(ov.out_params)
-            # reserve the table's helper names before any user name is given out
+            # reserve the table's helper names before any user name is given out (once per
+            # overload and argument texts: the names are the same for each such call)
             stand_ins = I.probe_args(self.exprs, node, "cg_ph{}_")
-            for text in I.helper_texts(ov, stand_ins, self.target).values():
-                for name in defined_functions(text):
-                    self.ctx.namer.reserve(name)
+            key = (id(ov), *stand_ins)
+            if key not in self.reserved_for:
+                self.reserved_for[key] = ov
+                for text in I.helper_texts(ov, stand_ins, self.target).values():
+                    for name in defined_functions(text):
+                        self.ctx.namer.reserve(name)
         for i in outs:
             v = root_var(node.args[i])
             if v is not None:
