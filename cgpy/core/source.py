@@ -12,6 +12,7 @@ from cgpy.core.dataclass import dataclass, field
 TYPE_CHECKING = False  # typing's name, which mypy reads so: no typing at run time
 
 if TYPE_CHECKING:
+    from collections.abc import Callable
     from pathlib import Path
 
 
@@ -43,6 +44,41 @@ class Span:
 
     def __str__(self) -> str:
         return f"{self.file}:{self.line}:{self.col}"
+
+    if not TYPE_CHECKING:  # (for mypy, a class with __getattr__ has every attribute)
+
+        def __getattr__(self, name: str) -> object:
+            # called only for an attribute the span lacks: the fields of a span made by
+            # ``later``, worked out now from what it was given
+            fields = self.__dict__
+            pending = fields.pop("_later", None)
+            if pending is None:
+                raise AttributeError(name)
+            where, start, last = pending
+            file, line, col, end_line, end_col = where(start, last)
+            fields["file"] = file
+            fields["line"] = line
+            fields["col"] = col
+            fields["end_line"] = end_line
+            fields["end_col"] = end_col
+            return getattr(self, name)
+
+
+_new = object.__new__
+
+
+def later(
+    where: Callable[[int, int], tuple[str, int, int, int | None, int | None]], start: int, last: int
+) -> Span:
+    """A span whose fields are ``where(start, last)``, worked out when one is first read.
+
+    A compile makes a span for every syntax node, but reads few of them: those of the nodes a
+    diagnostic names, the GLSL writer's few.  Finding a span's file, line and column in the
+    preprocessor's pieces was ~0.5 us of each span's ~0.8 us; it is done for the ones read.
+    The span is a ``Span`` (equal to, and hashed as, the one ``where``'s fields make)."""
+    span = _new(Span)
+    span.__dict__["_later"] = (where, start, last)
+    return span
 
 
 @dataclass

@@ -29,7 +29,7 @@ from collections.abc import Callable
 from functools import cache
 from operator import itemgetter
 
-from cgpy.core.source import Span
+from cgpy.core.source import Span, later
 from cgpy.frontend import ast
 from cgpy.frontend.lalr import Lexed, Parser, Token, Tree
 from cgpy.frontend.limits import MAX_NESTING
@@ -43,6 +43,36 @@ if TYPE_CHECKING:
 #: an action: (builder, the values of the rule's symbols, first token, end token) -> value
 if TYPE_CHECKING:  # a type for the checker alone (no typing at run time)
     Action = Callable[["DirectBuilder", list[Any], int, int], Any]
+
+
+class _SpanFields:
+    """The fields of the span of a text's characters ``start`` to ``last`` (both included),
+    from the preprocessor's pieces (``PreprocessedText._origin``): ``span_at``'s, in fewer
+    steps where both ends are in one piece."""
+
+    def __init__(self, pre: PreprocessedText) -> None:
+        self.pre = pre
+        self.offsets = pre._offsets
+        self.origins = pre._origins
+        self.count = len(pre._offsets)
+
+    def fields(self, start: int, last: int) -> tuple[str, int, int, int | None, int | None]:
+        offsets = self.offsets
+        i = bisect_right(offsets, start) - 1
+        if i >= 0:
+            file, line, col = self.origins[i]
+            at = offsets[i]
+            k = i + 1
+            if k < self.count and offsets[k] <= last:  # the end is in a later piece
+                j = bisect_right(offsets, last, k) - 1
+                efile, eline, ecol = self.origins[j]
+                col += start - at
+                if efile == file and eline >= line:
+                    return file, line, col, eline, ecol + last - offsets[j] + 1
+                return file, line, col, None, None
+            return file, line, col + start - at, line, col + last - at + 1
+        s = self.pre.span_at(start, last + 1)
+        return s.file, s.line, s.col, s.end_line, s.end_col
 
 
 class DirectBuilder(TreeBuilder):
@@ -60,11 +90,9 @@ class DirectBuilder(TreeBuilder):
         self.token = tokens.token
         #: for each CgFX value, the key that puts it where the tree path lists it
         self._effect_keys: list[tuple[int, int]] = []
-        # the preprocessor's pieces (``PreprocessedText._origin``): ``span`` finds where a
-        # node's first and last characters are in them
-        self._offsets = pre._offsets
-        self._origins = pre._origins
-        self._count = len(pre._offsets)
+        # where a node's first and last characters are in the preprocessor's pieces (a span
+        # holds this, not the builder, whose tokens it would keep)
+        self._where = _SpanFields(pre).fields
 
     def run(self, parser: Parser) -> ast.TranslationUnit:
         """Parse the tokens into the translation unit; raises what ``reduce_with`` raises, and
@@ -78,26 +106,11 @@ class DirectBuilder(TreeBuilder):
         return ast.TranslationUnit(Span(self.pre.main_file, 1, 1), root.children, values)
 
     def span(self, lo: int, hi: int) -> Span:
-        """The span of ``tokens[lo:hi]``: ``span_at`` of the text they cover."""
+        """The span of ``tokens[lo:hi]``: ``span_at`` of the text they cover (worked out when
+        it is first read: ``core.source.later``)."""
         if lo < hi:
             ends = self.ends
-            offsets = self._offsets
-            start = ends[lo] - len(self.values[lo])
-            i = bisect_right(offsets, start) - 1
-            if i >= 0:
-                last = ends[hi - 1] - 1
-                file, line, col = self._origins[i]
-                at = offsets[i]
-                k = i + 1
-                if k < self._count and offsets[k] <= last:  # the end is in a later piece
-                    j = bisect_right(offsets, last, k) - 1
-                    efile, eline, ecol = self._origins[j]
-                    col += start - at
-                    if efile == file and eline >= line:
-                        return Span(file, line, col, eline, ecol + last - offsets[j] + 1)
-                    return Span(file, line, col)
-                return Span(file, line, col + start - at, line, col + last - at + 1)
-            return self.pre.span_at(start, ends[hi - 1])
+            return later(self._where, ends[lo] - len(self.values[lo]), ends[hi - 1] - 1)
         return Span(self.pre.main_file, 1, 1)
 
     def _span_of(self, tree) -> Span:
