@@ -19,6 +19,7 @@ def _counting(fields: tuple[str, int, int, int | None, int | None], calls: list[
     def where(start: int, last: int) -> tuple[str, int, int, int | None, int | None]:
         calls.append(start)
         return fields
+
     return where
 
 
