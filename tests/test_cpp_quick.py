@@ -1,10 +1,12 @@
 """The preprocessor's short cuts (``cgpy/frontend/cpp``) against its general reading: the common
 directives read without tokens (``scan.Preprocessor._quick`` and ``_quick_pragma``), a
 ``#define``'s replacement kept as text until its first use (``macros.Macro.lazy``), the uses of
-macros found with ``str.find`` (``scan._uses``) and the lines of a skipped group passed over
-unread.  Each program is
+macros found with ``str.find`` (``scan._uses``, and of each name where a text is long for the
+number of macros), the lines of a skipped group passed over unread, and a skipped group's text
+passed over to its next directive where no ``/*`` or ``\\`` lies before it.  Each program is
 preprocessed twice, once with the short cuts switched off (every directive tokenised, every
-definition read at once, the uses found by a pattern of the names as before), and the two must
+definition read at once, the uses found by a pattern of the names as before after the text's
+names are listed, every comment and literal of a skipped group found), and the two must
 agree in everything: the text, the origin map, the ``#pragma parameter`` list and the
 diagnostics as the user reads them (file:line:col, caret)."""
 
@@ -37,15 +39,19 @@ def general_reading() -> Iterator[None]:
     definition is lazy), every skipped line looks special (so it is read), uses are found by
     a pattern."""
     pp = scan.Preprocessor
-    saved = pp._quick, pp._quick_pragma, scan._uses, scan.SPECIAL
+    saved = (pp._quick, pp._quick_pragma, scan._uses, scan.SPECIAL, scan._FINDALL_PER_FIND,
+             scan.SKIP_AHEAD)
     pp._quick = lambda *args: None  # type: ignore[method-assign]
     pp._quick_pragma = lambda *args: False  # type: ignore[method-assign]
     scan._uses = _uses_by_pattern
     scan.SPECIAL = re.compile("")  # type: ignore[misc]
+    scan._FINDALL_PER_FIND = 0  # a text's names always listed before its uses are looked for
+    scan.SKIP_AHEAD = False  # a skipped group's comments and literals each found
     try:
         yield
     finally:
-        pp._quick, pp._quick_pragma, scan._uses, scan.SPECIAL = saved  # type: ignore[misc]
+        (pp._quick, pp._quick_pragma, scan._uses, scan.SPECIAL,
+         scan._FINDALL_PER_FIND, scan.SKIP_AHEAD) = saved  # type: ignore[misc]
 
 
 def _seen(text: str, name: str, include_dirs: list[str] | None) -> tuple[object, ...]:
@@ -134,6 +140,18 @@ CASES = [
     "#pra\\\ngma parameter T \"t\" 0 0 1 1\n#pragma once\n#pragma  once x\n#pragma onc\n",
     "#pragma parameter U \"u\" -0.5 -1.0 1.0 0.05 // c\n#pragma parameter\n",
     "#define A B\n#define B A\nA B\n",
+    # more uses: digits that are not ASCII, a text long enough for one ``find`` a name, many
+    # macros for a short text (each name of the text listed first)
+    "#define A 1\n\u0661A 1\u0661A A\u0661 \u00e9\u0661A _1A\n",
+    "#define AB 1\n#define B 2\n" + "xAB AB1 1AB AB B_ /* AB */ 'B' B\n" * 40,
+    "".join(f"#define M{k} {k}\n" for k in range(60)) + "M1 M12 xM3 M4y 2M5\n",
+    # a skipped group passed over to its next directive, and where it cannot be
+    "#if 0\n// don't\n\"//\" x\n// /*\n#endif\nshown\n#if 0\n/*\n#endif\n*/\n#endif\nafter\n",
+    "#if 0\n'a \\\n#endif' x\n#endif\nshown\n#if 0\nx \\\n#endif\n#endif\nafter\n",
+    "#if 0\n\"/*\" x\n#else\n// c */\nelse\n#endif\n#ifdef Q\n#ifdef R // '\n#else\n#endif\n",
+    "#if 0\n  // c\n\t# else // c\nshown\n#endif\n#if 0\n#if 1\n// a\n#endif\n#endif\nz\n",
+    "#if 0\n// c\n// d",
+    "#if 0\nx /* y */\n// z\n#elif 1 // w\n/* a\n#else */ b\n#else\nc\n#endif\n",
 ]
 
 

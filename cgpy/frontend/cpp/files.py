@@ -17,6 +17,12 @@ STRUCT = re.compile(r"\n[ \t]*#|/\*|//|\"|'|\\\n")
 #: every branch starts with a character is searched for by the engine's fast scan, where
 #: ``^[ \t]*#`` with ``re.M`` is tried at every place, a fifth of a large include tree's time)
 FIRST_DIRECTIVE = re.compile(r"[ \t]*#")
+#: ``STRUCT``'s directive alone: a skipped group's next place of interest, where no ``/*`` and
+#: no ``\\`` lies before it.  Those are what can hide a line's ``#`` from ``STRUCT`` or make
+#: one where the line has none (a block comment; a splice, also one inside a literal, the only
+#: way a literal reaches past its line); without them ``//`` comments and literals end on their
+#: own line, and a literal's ``//`` or a comment's quote changes nothing before the ``#``
+DIRECTIVE_AHEAD = re.compile(r"\n[ \t]*#")
 STRING = re.compile(r"\"(?:[^\"\\\n]|\\[\s\S])*\"|'(?:[^'\\\n]|\\[\s\S])*'")
 #: the parts of a directive's line: plain text, comments, literals, splices
 _DIRPART = re.compile(

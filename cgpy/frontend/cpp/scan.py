@@ -24,6 +24,7 @@ from cgpy.core.diagnostics import DiagnosticBag
 from cgpy.core.source import SourceFile, SourceRegistry, Span
 from cgpy.frontend.cpp.expr import ExprError, evaluate
 from cgpy.frontend.cpp.files import (
+    DIRECTIVE_AHEAD,
     FIRST_DIRECTIVE,
     SPECIAL,
     STRING,
@@ -74,6 +75,15 @@ _IF_DEFINED = re.compile(
     rf"{_BLANK}*(!?){_BLANK}*defined(?!\w){_BLANK}*"
     rf"(?:\({_BLANK}*({_ID}){_BLANK}*\)|({_ID})){_BLANK}*\Z"
 )
+#: whether a skipped group's text is passed over to its next line that starts with ``#`` where
+#: it can (``_file``; tests/test_cpp_quick.py switches it off)
+SKIP_AHEAD = True
+#: when ``_text`` looks for each macro's name with ``str.find`` instead of listing the text's
+#: names first (``findall``): when macros x (length + ``_FIND_CALL``) < ``_FINDALL_PER_FIND`` x
+#: length (measured: a ``findall`` of names costs ~18 ns a character, a ``find`` of one name
+#: ~0.15 ns a character and ~0.1 us a call)
+_FIND_CALL = 700
+_FINDALL_PER_FIND = 110
 #: one output token, for the program's token limit
 _OUT_TOKEN = re.compile(r"[A-Za-z_]\w*|[0-9][\w.]*|\"(?:[^\"\\\n]|\\.)*\"|\S")
 
@@ -138,12 +148,37 @@ class Preprocessor:
         n = len(text)
         pos = chunk = 0
         search = STRUCT.search
+        ahead = DIRECTIVE_AHEAD.search
+        skip_ahead = SKIP_AHEAD
+        dm = None  # a skipped group's next line that starts with ``#`` (at ``dpos``), and the
+        dpos = cpos = spos = -1  # next ``/*`` and ``\\`` (see below)
         m = FIRST_DIRECTIVE.match(text)
         while True:
             if m is None:
                 # a directive's match starts at the newline before it: one just before ``pos``
                 # (after a directive, after a splice) is searched from there
-                m = search(text, pos - 1 if pos and text[pos - 1] == "\n" else pos)
+                at = pos - 1 if pos and text[pos - 1] == "\n" else pos
+                if not enabled and skip_ahead:
+                    # a skipped group: where no block comment and no splice (the only ways a
+                    # line's ``#`` is hidden or made: ``files.DIRECTIVE_AHEAD``) lies before
+                    # the next line that starts with ``#``, that line is the next place of
+                    # interest, whatever ``//`` comments and literals lie before it.  Each
+                    # search's answer holds until ``at`` passes it (the text is searched once,
+                    # not once a comment)
+                    if dpos < at:
+                        dm = ahead(text, at)
+                        dpos = n if dm is None else dm.start()
+                    if cpos < at:
+                        cpos = text.find("/*", at)
+                        if cpos < 0:
+                            cpos = n
+                    if spos < at:
+                        spos = text.find("\\", at)
+                        if spos < 0:
+                            spos = n
+                    m = dm if cpos >= dpos and spos >= dpos else search(text, at)
+                else:
+                    m = search(text, at)
                 if m is None:
                     break
             s, me, g = m.start(), m.end(), m.group()
@@ -210,7 +245,14 @@ class Preprocessor:
         cur = a
         k = 0
         nop = len(opaque)
-        used = self.macros.keys() & set((_ASCII_NAME if f.ascii else _NAME).findall(text, a, b))
+        macros = self.macros
+        if len(macros) * (b - a + _FIND_CALL) < _FINDALL_PER_FIND * (b - a):
+            # few macros for the text's length: one ``str.find`` of each name is cheaper than
+            # listing the text's names (``_uses`` over names the text lacks finds nothing
+            # that ``_text`` keeps: see ``_uses``)
+            used = macros.keys()
+        else:
+            used = macros.keys() & set((_ASCII_NAME if f.ascii else _NAME).findall(text, a, b))
         if not used:
             self.out.verbatim(f, a, b, opaque)
             return
@@ -676,8 +718,10 @@ def _uses(text: str, a: int, b: int, names: set[str]) -> list[tuple[int, int, st
     """Where any of ``names`` occurs in ``text[a:b]`` not followed by a word character, in
     order: (start, end, name).  ``_text`` then drops those inside a name (after digits a name
     starts); an occurrence of one name inside another's is always dropped so (the other starts
-    with a letter).  Found with ``str.find``, not a pattern of the names: a pattern takes
-    0.1-0.3 ms to compile, and most programs' text uses a set of names of its own."""
+    with a letter).  What ``_text`` keeps of a name's occurrences is where the name is one of
+    the text's names (``_NAME.findall``), so ``names`` may hold names the text lacks.  Found
+    with ``str.find``, not a pattern of the names: a pattern takes 0.1-0.3 ms to compile, and
+    most programs' text uses a set of names of its own."""
     found: list[tuple[int, int, str]] = []
     find = text.find
     for name in names:
