@@ -36,14 +36,24 @@ _BLANKS = re.compile(r"(?:[ \t\f\v\n]+|/\*[\s\S]*?(?:\*/|\Z)|//[^\n]*|\\\n)*")
 
 
 
-def found_name(name: str) -> str:
+def found_name(name: str, cwd: str | None = None) -> str:
     """A file's name as found (``__FILE__``, and an include's name in origins): its absolute
-    path, relative to the working folder where it lies under it (pcpp's naming, kept)."""
+    path, relative to the working folder where it lies under it (pcpp's naming, kept);
+    ``cwd``: the working folder, where the caller has read it (``absolute``)."""
     if not name:
         return ""
-    absolute = os.path.abspath(name)
-    here = os.path.abspath("") + os.sep
-    return absolute[len(here) :] if absolute.startswith(here) else absolute
+    full = absolute(name, cwd)
+    here = absolute("", cwd) + os.sep
+    return full[len(here) :] if full.startswith(here) else full
+
+
+def absolute(path: str, cwd: str | None = None) -> str:
+    """``os.path.abspath(path)``; on POSIX with ``cwd`` the working folder as the caller read
+    it with ``os.getcwd()`` (abspath's own reading, one system call each, was a few percent of
+    a libretro program's preprocessing: an include takes ~4)."""
+    if cwd is None or os.name != "posix":
+        return os.path.abspath(path)
+    return os.path.normpath(path if path.startswith("/") else os.path.join(cwd, path))
 
 
 class File:

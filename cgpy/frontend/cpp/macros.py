@@ -45,7 +45,7 @@ class Macro:
     never used.  Only a replacement that cannot be an error is kept so.
     """
 
-    __slots__ = ("name", "params", "body", "plan", "paste", "special", "source")
+    __slots__ = ("name", "params", "body", "plan", "paste", "special", "source", "named")
 
     def __init__(self, name: str, params: list[str] | None, body: list[Token], special: str = ""):
         self.name = name
@@ -77,6 +77,9 @@ class Macro:
     def _read(self, body: list[Token]) -> None:
         self.paste = any(t[0] == PASTE for t in body)
         self.body = body
+        #: an object-like replacement's tokens with the hide set of a use outside any other
+        #: expansion (its name alone), made at that first use (``Expander._replace``)
+        self.named: list[Token] | None = None
         #: (step, parameter index, literal token) for a function-like macro's replacement
         self.plan: list[tuple[int, int, Token | None]] = []
         if self.params is not None:
@@ -205,10 +208,11 @@ class Expander:
         """Expand ``pending`` (a stack: the next token last) until it is empty; ``src`` gives
         what a function-like macro's arguments need beyond it."""
         macros = self.macros
+        in_if = self.in_if  # (set for a whole ``#if`` line's expansion)
         while pending:
             tok = pending.pop()
             if tok[0] == ID:
-                if self.in_if:
+                if in_if:
                     if tok[1] == "defined":
                         self._protect = True
                         out(tok)
@@ -326,6 +330,15 @@ class Expander:
             m.ready()
         if args is None:
             result = m.body
+            if not hide and not m.paste:  # (a use in the text: most are)
+                named = m.named
+                if named is None:
+                    grown = frozenset((m.name,))
+                    named = m.named = [(k, v, at, grown) for k, v, at, _ in result]
+                self.produced += len(named)
+                if self.produced > self.limit:
+                    raise TooMany(f"a macro expands to more than {self.limit} tokens")
+                return named
         else:
             result = []
             expanded: dict[int, list[Token]] = {}
@@ -348,7 +361,12 @@ class Expander:
         if self.produced > self.limit:
             raise TooMany(f"a macro expands to more than {self.limit} tokens")
         grown = hide | {m.name}
-        return [(k, v, at, h | grown if h else grown) for k, v, at, h in result]
+        # the tokens of an argument's expansion mostly share a hide set: each union made once
+        unions: dict[frozenset[str], frozenset[str]] = {}
+        return [
+            (k, v, at, (unions.get(h) or unions.setdefault(h, h | grown)) if h else grown)
+            for k, v, at, h in result
+        ]
 
 
 _NOTHING = Source()

@@ -31,6 +31,7 @@ from cgpy.frontend.cpp.files import (
     STRUCT,
     File,
     TextSource,
+    absolute,
     directive_line,
     found_name,
 )
@@ -119,6 +120,10 @@ class Preprocessor:
         self.once: set[str] = set()
         self.next_base = 0
         self.main = ""
+        try:
+            self.cwd: str | None = os.getcwd()  # (read once: ``files.absolute``)
+        except OSError:  # (a folder removed: each use then fails as ``os.path.abspath`` does)
+            self.cwd = None
         for key, value in (defines or {}).items():
             self._define_text(f"{key} {value}")
 
@@ -128,7 +133,7 @@ class Preprocessor:
         self.main = name
         self.sources.add(SourceFile(name, text))
         try:
-            self._file(text, name, found_name(name), os.path.dirname(name))
+            self._file(text, name, found_name(name, self.cwd), os.path.dirname(name))
         except Stop:
             pass
         self._token_limit()
@@ -595,7 +600,7 @@ class Preprocessor:
         self, f: File, text: str, once: bool, line: int, hash_at: int, path: str
     ) -> None:
         if once:
-            self.once.add(path or os.path.abspath(f.shown))
+            self.once.add(path or absolute(f.shown, self.cwd))
             return
         span = Span(f.shown, line, f.col(hash_at))
         written = self._written(f, hash_at) or f"#{text}"
@@ -647,8 +652,9 @@ class Preprocessor:
             else:
                 self._not_found(first, False, where)
             return
+        cwd = self.cwd
         for folder in folders:
-            full = os.path.abspath(os.path.join(folder, filename))
+            full = absolute(os.path.join(folder, filename), cwd)
             if full in self.once:
                 return
             if "\0" in full:
@@ -665,8 +671,8 @@ class Preprocessor:
             except (OSError, ValueError):
                 continue
             text = unix_newlines(text)
-            raw = found_name(full)
-            shown = self.main if os.path.abspath(self.main) == full else raw
+            raw = found_name(full, cwd)
+            shown = self.main if absolute(self.main, cwd) == full else raw
             self.sources.add(SourceFile(shown, text))
             self._file(text, shown, raw, os.path.dirname(full), full)
             return
