@@ -23,6 +23,8 @@ import pytest
 import cgpy.frontend.cpp.scan as scan
 from cgpy.core.diagnostics import DiagnosticBag
 from cgpy.core.source import SourceRegistry
+from cgpy.frontend.cpp.files import File
+from cgpy.frontend.cpp.output import Output
 from cgpy.frontend.preprocess import preprocess
 
 
@@ -40,18 +42,19 @@ def general_reading() -> Iterator[None]:
     a pattern."""
     pp = scan.Preprocessor
     saved = (pp._quick, pp._quick_pragma, scan._uses, scan.SPECIAL, scan._FINDALL_PER_FIND,
-             scan.SKIP_AHEAD)
+             scan.SKIP_AHEAD, scan.COMMENT_LINES)
     pp._quick = lambda *args: None  # type: ignore[method-assign]
     pp._quick_pragma = lambda *args: False  # type: ignore[method-assign]
     scan._uses = _uses_by_pattern
     scan.SPECIAL = re.compile("")  # type: ignore[misc]
     scan._FINDALL_PER_FIND = 0  # a text's names always listed before its uses are looked for
     scan.SKIP_AHEAD = False  # a skipped group's comments and literals each found
+    scan.COMMENT_LINES = re.compile(r"//[^\n]*")  # type: ignore[misc]  # one comment an entry
     try:
         yield
     finally:
         (pp._quick, pp._quick_pragma, scan._uses, scan.SPECIAL,
-         scan._FINDALL_PER_FIND, scan.SKIP_AHEAD) = saved  # type: ignore[misc]
+         scan._FINDALL_PER_FIND, scan.SKIP_AHEAD, scan.COMMENT_LINES) = saved  # type: ignore[misc]
 
 
 def _seen(text: str, name: str, include_dirs: list[str] | None) -> tuple[object, ...]:
@@ -152,6 +155,12 @@ CASES = [
     "#if 0\n  // c\n\t# else // c\nshown\n#endif\n#if 0\n#if 1\n// a\n#endif\n#endif\nz\n",
     "#if 0\n// c\n// d",
     "#if 0\nx /* y */\n// z\n#elif 1 // w\n/* a\n#else */ b\n#else\nc\n#endif\n",
+    # runs of ``//`` comment lines (one opaque entry each run)
+    "int a; // x\n  // y\n\t//\n//z\n \t // w\nint b;\n  // q\n#define A 1\n// r\n  // s",
+    "#define A 1\nA // c A\n // d\nA\n\n// e\n  \n// f\n\f// g\n  //h\nA//i\n//j\n",
+    "#define F(x, y) x y\nF(1, // a\n  // b\n 2) F(1, // a\n // b\n 2, 3) F // c\n // d\n(4, 5)\n",
+    "// a \\\n  // b\nx // c /* d\n// e */ f\n/* g */ // h\n  // i \"\n j\n",
+    "#define A(x) x\nA(//\n//\n)+A\n//\n//\n#if 0\n// x\n  // y\n#endif\n//\n",
 ]
 
 
@@ -211,3 +220,24 @@ def test_generated_directive_soups_agree_with_the_general_reading() -> None:
             else:
                 lines.append(rng.choice(texts).format(n=n))
         agree("\n".join(lines) + "\n")
+
+
+def test_a_run_of_comment_lines_is_copied_as_its_comments_one_by_one() -> None:
+    """``Output.verbatim`` of every stretch of a text whose ``//`` comments are listed a run of
+    lines an entry writes what it writes of the same stretch with one entry a comment (the
+    general path where a stretch starts or ends inside a run included)."""
+    text = "x // a\n  // b\n\t//\n//c\n y // d\n // e\n"
+    runs, ones = [], []
+    for m in scan.COMMENT_LINES.finditer(text):
+        runs.append((m.start(), m.end(), "\n" if "\n" in m.group() else ""))
+    for m in re.finditer(r"//[^\n]*", text):
+        ones.append((m.start(), m.end(), ""))
+    assert len(runs) == 2 and len(ones) == 6
+    for a in range(len(text)):
+        for b in range(a + 1, len(text) + 1):
+            seen = []
+            for opaque in (runs, ones):
+                out = Output()
+                out.verbatim(File(text, "t.cg", "t.cg", 0, ""), a, b, opaque)
+                seen.append(("".join(out.parts), out.offsets, out.origins, out.last, out.pos))
+            assert seen[0] == seen[1], (a, b)

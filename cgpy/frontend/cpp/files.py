@@ -13,6 +13,9 @@ from cgpy.frontend.cpp.macros import Source
 #: line, the newline before it included), a comment, a string or character literal, a line
 #: splice
 STRUCT = re.compile(r"\n[ \t]*#|/\*|//|\"|'|\\\n")
+#: a ``//`` comment, and those of the lines after it that hold only blanks before a ``//``
+#: comment (crt-royale's headers are a third comments, most in such runs of lines)
+COMMENT_LINES = re.compile(r"//[^\n]*(?:\n[ \t]*//[^\n]*)*")
 #: a directive on a text's first line (``STRUCT`` finds one after a newline: a pattern whose
 #: every branch starts with a character is searched for by the engine's fast scan, where
 #: ``^[ \t]*#`` with ``re.M`` is tried at every place, a fifth of a large include tree's time)

@@ -29,7 +29,8 @@ class Output:
     def verbatim(
         self, f: File, a: int, b: int, opaque: list[tuple[int, int, str | None]]
     ) -> None:
-        """Copy ``f.text[a:b]``, its comments and splices as blanks."""
+        """Copy ``f.text[a:b]``, its comments and splices as blanks (a ``//`` comment as
+        nothing; ``opaque``: the text's, as ``scan.Preprocessor._file`` lists them)."""
         if a >= b:
             return
         k = bisect.bisect_left(opaque, (a,))
@@ -42,11 +43,46 @@ class Output:
                 continue  # a literal: copied as it is
             if s > a:
                 self.piece(f, a, s)
-            if repl:
+            if repl == "\n":
+                self._between_comments(f, s, e, a, b)
+            elif repl:
                 self.blank()
             a = max(a, e)
         if a < b:
             self.piece(f, a, b)
+
+    def _between_comments(self, f: File, s: int, e: int, a: int, b: int) -> None:
+        """The text between the ``//`` comments of ``f.text[s:e]`` (lines of blanks and a
+        comment: ``files.COMMENT_LINES``) that lies in ``[a, b)``: each line's newline and
+        blanks, as ``piece`` would copy each (one loop, for crt-royale's runs of comment
+        lines)."""
+        text = f.text
+        j = text.find("\n", s, e)
+        if a > s or e > b:  # (not met: a use or a directive never starts inside a run)
+            while j >= 0:
+                k = text.find("//", j)
+                if max(j, a) < min(k, b):
+                    self.piece(f, max(j, a), min(k, b))
+                j = text.find("\n", k, e)
+            return
+        parts, offsets, origins, shown = self.parts, self.offsets, self.origins, f.shown
+        pos = self.pos
+        line = f.line(j)
+        k = j
+        while j >= 0:
+            k = text.find("//", j)
+            offsets.append(pos)
+            origins.append((shown, line, j - text.rfind("\n", 0, j)))
+            line += 1
+            if k > j + 1:  # blanks before the comment: the line starts there
+                offsets.append(pos + 1)
+                origins.append((shown, line, 1))
+            parts.append(text[j:k])
+            pos += k - j
+            j = text.find("\n", k, e)
+        self.pos = pos
+        self.last = text[k - 1]
+        self.after_expansion = False
 
     def blank(self) -> None:
         out = self

@@ -24,6 +24,7 @@ from cgpy.core.diagnostics import DiagnosticBag
 from cgpy.core.source import SourceFile, SourceRegistry, Span
 from cgpy.frontend.cpp.expr import ExprError, evaluate
 from cgpy.frontend.cpp.files import (
+    COMMENT_LINES,
     DIRECTIVE_AHEAD,
     FIRST_DIRECTIVE,
     SPECIAL,
@@ -149,10 +150,13 @@ class Preprocessor:
         self.depth += 1
         conds: list[list] = []  # [outer enabled, a branch taken, directive, line]
         enabled = True
-        opaque: list[tuple[int, int, str | None]] = []  # comments, splices, literals of the text
+        # the text's comments, splices and literals: (start, end, what is written for it: None
+        # for a literal, written as it is; "\n" for ``//`` comments on lines that follow)
+        opaque: list[tuple[int, int, str | None]] = []
         n = len(text)
         pos = chunk = 0
         search = STRUCT.search
+        comments = COMMENT_LINES.match
         ahead = DIRECTIVE_AHEAD.search
         skip_ahead = SKIP_AHEAD
         dm = None  # a skipped group's next line that starts with ``#`` (at ``dpos``), and the
@@ -192,28 +196,35 @@ class Preprocessor:
             if c == "#" and g[0] == "\n":
                 s += 1
             if c == "#":
-                if enabled:
-                    if chunk < s:
-                        self._text(f, chunk, s, opaque)
-                else:
-                    # in a skipped group, a line that is plainly not a conditional directive
-                    # is passed over without reading it (a third of libretro's directives)
-                    p = me
-                    e = text.find("\n", p)
-                    if e < 0:
-                        e = n
-                    if SPECIAL.search(text, p, e) is None:
-                        named = _DIRECTIVE_NAME.match(text, p, e)
-                        if named is None or named.group(1) not in _CONDITIONALS:
-                            opaque = []
-                            pos = chunk = min(e + 1, n)
-                            continue
+                if enabled and chunk < s:
+                    self._text(f, chunk, s, opaque)
                 opaque = []
-                end, body, open_at = directive_line(text, me)
-                if open_at >= 0:
-                    self._open_comment(f, open_at)
+                e = text.find("\n", me)
+                if e < 0:
+                    e = n
+                if SPECIAL.search(text, me, e) is None:
+                    # (most lines) no comment, literal or splice: the line is its text
+                    # (``directive_line``), and its name is read here
+                    named = _DIRECTIVE_NAME.match(text, me, e)
+                    if named is None:
+                        name, name_end = "", 0
+                    else:
+                        name, name_end = named.group(1), named.end() - me
+                    if not enabled and name not in _CONDITIONALS:
+                        # in a skipped group, a line that is plainly not a conditional
+                        # directive is passed over (a third of libretro's directives)
+                        pos = chunk = min(e + 1, n)
+                        continue
+                    body, end = text[me:e], min(e + 1, n)
+                else:
+                    name, name_end = None, 0
+                    end, body, open_at = directive_line(text, me)
+                    if open_at >= 0:
+                        self._open_comment(f, open_at)
                 line = f.line(s)
-                enabled = self._directive(f, body, line, s, me - 1, conds, enabled, path)
+                enabled = self._directive(
+                    f, body, line, s, me - 1, conds, enabled, path, name, name_end
+                )
                 pos = chunk = end
             elif g == "/*":
                 e = text.find("*/", me)
@@ -222,9 +233,10 @@ class Preprocessor:
                 pos = n if e < 0 else e + 2
                 opaque.append((s, pos, " "))
             elif g == "//":
-                e = text.find("\n", s)
-                pos = n if e < 0 else e
-                opaque.append((s, pos, ""))
+                # the comment, and those that fill the lines after it (one entry: see
+                # ``Output.verbatim``)
+                pos = comments(text, s).end()  # type: ignore[union-attr]
+                opaque.append((s, pos, "\n" if text.find("\n", s, pos) >= 0 else ""))
             elif c == "\n":  # a line splice
                 pos = s + 2
                 opaque.append((s, pos, " "))
@@ -334,10 +346,14 @@ class Preprocessor:
         conds: list[list],
         enabled: bool,
         path: str,
+        name: str | None = None,
+        at: int = 0,
     ) -> bool:
-        """Handle one directive; whether the text after it is kept."""
-        named = _DIRECTIVE_NAME.match(body)
-        name = named.group(1) if named is not None else ""
+        """Handle one directive; whether the text after it is kept.  ``name`` and ``at``
+        (where in ``body`` the name ends) where the caller has read them, else None."""
+        if name is None:
+            named = _DIRECTIVE_NAME.match(body)
+            name, at = (named.group(1), named.end()) if named is not None else ("", 0)
         if not enabled:
             # in a skipped group only the conditional directives count, and of them only
             # their name: the line is not read as tokens (a third of a libretro compile's
@@ -349,11 +365,10 @@ class Preprocessor:
                 return False
         if name in _QUICK:
             # the common forms, read without tokens (as the general reading below would)
-            kept = self._quick(name, body, named.end(), line, conds)  # type: ignore[union-attr]
+            kept = self._quick(name, body, at, line, conds)
             if kept is not None:
                 return kept
         elif name == "pragma":
-            at = named.end()  # type: ignore[union-attr]
             if self._quick_pragma(f, body, at, line, hash_at, path):
                 return True
         toks = tokens(body, self._base(len(body)))
