@@ -12,8 +12,6 @@ list is its C0105), so neither has this.
 
 from __future__ import annotations
 
-from collections.abc import Callable
-
 from cgpy.frontend.cpp.lex import ID, NL, NO_HIDE, NUM, PLACEMARKER, PUNCT, STR, WS, Token, tokens
 from cgpy.frontend.limits import MAX_MACRO_NESTING
 
@@ -204,11 +202,12 @@ class Expander:
 
     # -- the rescanning loop
 
-    def run(self, pending: list[Token], src: Source, out: Callable[[Token], object]) -> None:
-        """Expand ``pending`` (a stack: the next token last) until it is empty; ``src`` gives
-        what a function-like macro's arguments need beyond it."""
+    def run(self, pending: list[Token], src: Source, written: list[Token]) -> None:
+        """Expand ``pending`` (a stack: the next token last) onto ``written`` until it is
+        empty; ``src`` gives what a function-like macro's arguments need beyond it."""
         macros = self.macros
         in_if = self.in_if  # (set for a whole ``#if`` line's expansion)
+        out = written.append
         while pending:
             tok = pending.pop()
             if tok[0] == ID:
@@ -227,7 +226,10 @@ class Expander:
                         out(self._special(m, tok))
                         continue
                     if m.params is None:
-                        pending.extend(reversed(self._replace(m, None, tok[3])))
+                        rep = self._replace(m, None, tok[3])
+                        if not in_if:
+                            rep = _written_at_once(rep, macros, written)
+                        pending.extend(reversed(rep))
                         continue
                     mark = None if pending else src.mark()
                     if self._lparen(pending, src):
@@ -244,7 +246,10 @@ class Expander:
                             continue
                         args, rparen_hide, raw = got
                         hide = tok[3] & rparen_hide if tok[3] and rparen_hide else NO_HIDE
-                        pending.extend(reversed(self._replace(m, args, hide)))
+                        rep = self._replace(m, args, hide)
+                        if not in_if:
+                            rep = _written_at_once(rep, macros, written)
+                        pending.extend(reversed(rep))
                         continue
             out(tok)
 
@@ -257,9 +262,23 @@ class Expander:
                 f"macro uses nested more than {MAX_MACRO_NESTING} deep in arguments", True
             )
         result: list[Token] = []
-        self.run(list(reversed(toks)), _NOTHING, result.append)
+        self.run(list(reversed(toks)), _NOTHING, result)
         self.depth -= 1
         return result
+
+    def _expanded(self, arg: list[Token]) -> list[Token]:
+        """``expand`` of a macro's argument; the argument itself where no token of it names a
+        macro (most: ``expand`` would write each token as it is), outside an ``#if`` line
+        (whose ``defined`` is state that ``expand`` carries on) and short of the nesting
+        limit (which ``expand`` would report)."""
+        if not self.in_if and self.depth < MAX_MACRO_NESTING:
+            macros = self.macros
+            for t in arg:
+                if t[0] == ID and t[1] in macros:
+                    break
+            else:
+                return arg
+        return self.expand(arg)
 
     def _special(self, m: Macro, tok: Token) -> Token:
         if m.special == "__LINE__":
@@ -348,7 +367,7 @@ class Expander:
                 elif step == _EXPANDED:
                     got = expanded.get(i)
                     if got is None:
-                        got = expanded[i] = self.expand(args[i])
+                        got = expanded[i] = self._expanded(args[i])
                     result.extend(got)
                 elif step == _RAW:
                     arg = args[i]
@@ -367,6 +386,26 @@ class Expander:
             (k, v, at, (unions.get(h) or unions.setdefault(h, h | grown)) if h else grown)
             for k, v, at, h in result
         ]
+
+
+def _written_at_once(
+    rep: list[Token], macros: dict[str, Macro], written: list[Token]
+) -> list[Token]:
+    """The tokens of a replacement up to its first macro's name, written (the rescanning loop
+    would take each from ``pending`` and write it as it is: none of them is expanded, and none
+    looks at what follows it); the rest, to rescan."""
+    i = 0
+    for t in rep:
+        if t[0] == ID and t[1] in macros:
+            break
+        i += 1
+    if i == len(rep):
+        written.extend(rep)
+        return []
+    if i:
+        written.extend(rep[:i])
+        return rep[i:]
+    return rep
 
 
 _NOTHING = Source()

@@ -304,7 +304,7 @@ class Preprocessor:
         expander.errors = []
         written: list[Token] = []
         try:
-            expander.run([(ID, name, f.base + s, NO_HIDE)], src, written.append)
+            expander.run([(ID, name, f.base + s, NO_HIDE)], src, written)
         except TooMany as e_:
             self._too_many(e_, Span(f.shown, site[1], 1))
             raise Stop from None
