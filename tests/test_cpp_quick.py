@@ -20,6 +20,7 @@ from pathlib import Path
 
 import pytest
 
+import cgpy.frontend.cpp.macros as macros
 import cgpy.frontend.cpp.scan as scan
 from cgpy.core.diagnostics import DiagnosticBag
 from cgpy.core.source import SourceRegistry
@@ -42,7 +43,8 @@ def general_reading() -> Iterator[None]:
     a pattern."""
     pp = scan.Preprocessor
     saved = (pp._quick, pp._quick_pragma, scan._uses, scan.SPECIAL, scan._FINDALL_PER_FIND,
-             scan.SKIP_AHEAD, scan.COMMENT_LINES)
+             scan.SKIP_AHEAD, scan.COMMENT_LINES, macros._written_at_once,
+             macros.Expander._expanded)
     pp._quick = lambda *args: None  # type: ignore[method-assign]
     pp._quick_pragma = lambda *args: False  # type: ignore[method-assign]
     scan._uses = _uses_by_pattern
@@ -50,11 +52,14 @@ def general_reading() -> Iterator[None]:
     scan._FINDALL_PER_FIND = 0  # a text's names always listed before its uses are looked for
     scan.SKIP_AHEAD = False  # a skipped group's comments and literals each found
     scan.COMMENT_LINES = re.compile(r"//[^\n]*")  # type: ignore[misc]  # one comment an entry
+    macros._written_at_once = lambda rep, table, written: rep  # every token rescanned
+    macros.Expander._expanded = macros.Expander.expand  # type: ignore[method-assign]
     try:
         yield
     finally:
-        (pp._quick, pp._quick_pragma, scan._uses, scan.SPECIAL,
-         scan._FINDALL_PER_FIND, scan.SKIP_AHEAD, scan.COMMENT_LINES) = saved  # type: ignore[misc]
+        (pp._quick, pp._quick_pragma, scan._uses, scan.SPECIAL, scan._FINDALL_PER_FIND,
+         scan.SKIP_AHEAD, scan.COMMENT_LINES, macros._written_at_once,
+         macros.Expander._expanded) = saved  # type: ignore[misc]
 
 
 def _seen(text: str, name: str, include_dirs: list[str] | None) -> tuple[object, ...]:
@@ -161,6 +166,19 @@ CASES = [
     "#define F(x, y) x y\nF(1, // a\n  // b\n 2) F(1, // a\n // b\n 2, 3) F // c\n // d\n(4, 5)\n",
     "// a \\\n  // b\nx // c /* d\n// e */ f\n/* g */ // h\n  // i \"\n j\n",
     "#define A(x) x\nA(//\n//\n)+A\n//\n//\n#if 0\n// x\n  // y\n#endif\n//\n",
+    # replacements written at once up to a macro's name, arguments without one not expanded
+    "#define F(x) (x)\n#define G(x) F(x) + x\n#define H G\nG(1) H(2) G(F(3)) F(G)(4) H\n(5)\n",
+    "#define f(a) a*g\n#define g(a) f(a)\nf(2)(9) g(g)(1)\n#define O x-\nO-1 O O-\n",
+    "#define D(x) defined(x)\n#if D(A) || D(D)\nyes\n#endif\n"
+    "#define E(x) x defined\n#if E(1) D\n#endif\n",
+    "#define A 1\n#define D(x) defined(x)\n#if D(A)\nyes\n#endif\n"
+    "#define Z D(A)\n#if Z\nz\n#endif\n",
+    "#define B 1\n#define E(x) B x\n#define F E(defined)\n#if F B\nyes\n#endif\n",
+    "#define B 1\n#define E(x) B && x(B)\n#define F E(defined)\n#if F\nyes\n#else\nno\n#endif\n",
+    "#define N(x) x\n" + "N(" * 199 + "1" + ")" * 199 + "\n",  # MAX_MACRO_NESTING: not over
+    "#define N(x) x\n" + "N(" * 200 + "1" + ")" * 200 + "\n",  # over: E0061
+    "#define N(x) x\n" + "N(" * 201 + "1" + ")" * 201 + "\n",
+    "#define L(x) x __LINE__\nL(a)\nL(\n__LINE__)\n#define P(a, b) a ## b\nP(L, (1)) P(x, y)\n",
 ]
 
 
