@@ -259,3 +259,20 @@ def test_a_run_of_comment_lines_is_copied_as_its_comments_one_by_one() -> None:
                 out.verbatim(File(text, "t.cg", "t.cg", 0, ""), a, b, opaque)
                 seen.append(("".join(out.parts), out.offsets, out.origins, out.last, out.pos))
             assert seen[0] == seen[1], (a, b)
+
+
+def test_the_lexer_tells_each_kind_as_the_token_pattern_groups_do() -> None:
+    """``lex.tokens`` (``findall`` of the texts, each kind told by its first characters)
+    against ``TOKEN``'s groups, over generated texts of the characters that make the kinds
+    ambiguous and over the libretro-like text of the cases above."""
+    from cgpy.frontend.cpp.lex import tokens, tokens_by_groups
+
+    rng = random.Random(7)
+    pieces = list("ab_1.9/*\\\n\"' \t\f\v#+-=<>x\u00e9\u0661\u00b2\r$@`") + [
+        "//", "/*", "*/", "\\\n", "...", ".5", "0.", "'a'", '"s"', "##", "<<=", "->"]  # fmt: skip
+    for _ in range(5000):
+        text = "".join(rng.choice(pieces) for _ in range(rng.randint(0, 14)))
+        start = rng.randint(0, len(text))
+        assert tokens(text, 5, start) == tokens_by_groups(text, 5, start), repr(text)
+    for text in CASES:
+        assert tokens(text, 0) == tokens_by_groups(text, 0)

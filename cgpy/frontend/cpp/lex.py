@@ -10,6 +10,7 @@ macro and ``-1`` from another must not become ``--1``); ``-1`` for a token made 
 from __future__ import annotations
 
 import re
+from itertools import accumulate
 
 # token kinds
 ID, NUM, STR, PUNCT, WS, NL, OTHER, PLACEMARKER = range(8)
@@ -45,9 +46,48 @@ WORD_CHARS = frozenset("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123
 OP_CHARS = frozenset("+-*/%<>=!&|^~#")
 
 
+#: ``TOKEN`` without its groups: ``findall`` then gives the tokens' texts alone, a quarter of
+#: the cost of a match object each (the tokens tile the text: every branch takes at least one
+#: character, and ``other`` any)
+_TEXTS = re.compile(re.sub(r"\(\?P<\w+>", "(?:", TOKEN.pattern))
+assert _TEXTS.groups == 0
+#: a token's kind by its first character, where that alone tells it (-1: it does not)
+_BY_FIRST: dict[str, int] = {c: ID for c in "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ_"}
+_BY_FIRST.update({c: NUM for c in "0123456789"})
+_BY_FIRST.update({c: WS for c in " \t\f\v"})
+_BY_FIRST.update({c: PUNCT for c in "-+*%&|^~!<>=?:;,()[]{}#"})
+_BY_FIRST.update({"\n": NL, "/": -1, ".": -1, "\\": -1, '"': -1, "'": -1})
+
+
+def _kind(value: str) -> int:
+    """The kind of a token whose first character does not tell it (``_BY_FIRST``)."""
+    c = value[0]
+    if c == "/":
+        return WS if value[1:2] in ("/", "*") else PUNCT  # a comment, or ``/``, ``/=``
+    if c == ".":
+        return NUM if value[1:2].isdigit() else PUNCT  # ``.5``, or ``.``, ``...``
+    if c == "\\":
+        return WS if value == "\\\n" else OTHER  # a splice, or a lone backslash
+    return STR if len(value) > 1 else OTHER  # a literal, or a quote without its end
+
+
 def tokens(text: str, base: int, start: int = 0, end: int | None = None) -> list[Token]:
     """The tokens of ``text[start:end]``, blanks included (a run of blanks or a comment one
-    ``WS`` token; a newline ``NL``)."""
+    ``WS`` token; a newline ``NL``): ``TOKEN``'s, each kind told by its text."""
+    values = _TEXTS.findall(text, start, len(text) if end is None else end)
+    kinds = _BY_FIRST
+    ats = accumulate(map(len, values), initial=base + start)  # (one more: the end)
+    return [
+        (k if (k := kinds.get(v[0], OTHER)) >= 0 else _kind(v), v, at, NO_HIDE)
+        for v, at in zip(values, ats, strict=False)
+    ]
+
+
+def tokens_by_groups(
+    text: str, base: int, start: int = 0, end: int | None = None
+) -> list[Token]:
+    """``tokens`` as ``TOKEN``'s groups tell them (what tests/test_cpp_quick.py checks it
+    against)."""
     kinds = BY_GROUP
     return [
         (kinds[m.lastindex], m.group(), base + m.start(), NO_HIDE)  # type: ignore[index]

@@ -120,10 +120,11 @@ class Output:
     def tokens(self, toks: list[Token], site: tuple[str, int, int]) -> None:
         """``token`` of each of ``toks`` in turn (an expansion's, all mapped to ``site``), in
         one loop."""
-        parts, offsets, origins = self.parts, self.offsets, self.origins
+        parts, offsets = self.parts, self.offsets
         pos, last, space = self.pos, self.last, self.space
-        after, at_end, count = self.after_expansion, self.at_end, self.count
+        after, at_end = self.after_expansion, self.at_end
         words, ops = WORD_CHARS, OP_CHARS
+        first_entry = len(offsets)
         for kind, value, at, _ in toks:
             if kind == WS or kind == NL:
                 space = True
@@ -144,15 +145,16 @@ class Output:
                     parts.append(" ")
                     pos += 1
             offsets.append(pos)
-            origins.append(site)
             parts.append(value)
             pos += len(value)
             last = value[-1]
             after = True
             at_end = at + len(value) if at >= 0 else -2
-            count += 1
+        written = len(offsets) - first_entry
+        self.origins.extend([site] * written)  # (every token maps to the use)
+        self.count += written
         self.pos, self.last, self.space = pos, last, space
-        self.after_expansion, self.at_end, self.count = after, at_end, count
+        self.after_expansion, self.at_end = after, at_end
 
     def token(self, tok: Token, site: tuple[str, int, int]) -> None:
         """Write a token of an expansion, mapped to ``site`` (the macro's use); a blank as one
