@@ -160,6 +160,10 @@ CASES = [
     "#if 0\n  // c\n\t# else // c\nshown\n#endif\n#if 0\n#if 1\n// a\n#endif\n#endif\nz\n",
     "#if 0\n// c\n// d",
     "#if 0\nx /* y */\n// z\n#elif 1 // w\n/* a\n#else */ b\n#else\nc\n#endif\n",
+    "#if 0\n#define A \"x\" // c\n#//endif\n#\"endif\"\n#  endif\"\n#endif\nshown\n",
+    "#if 0\n#endifx\n#ifdefA\n# \f\vifndef B\n#elif\n#endif\n#else\n#include \"x\"\n#endif\nin\n",
+    "#ifdef Q\n#if 1\n#error x\n#else\n#endif\n#elif 0\n#elif 1\ny\n#endif\n#ifndef Q\nq\n#endif\n",
+    "#if 0\n#define L \\\n#endif\n#endif\nz\n#if 0\n#pragma x /*\n#endif */\n#endif\nw\n",
     # runs of ``//`` comment lines (one opaque entry each run)
     "int a; // x\n  // y\n\t//\n//z\n \t // w\nint b;\n  // q\n#define A 1\n// r\n  // s",
     "#define A 1\nA // c A\n // d\nA\n\n// e\n  \n// f\n\f// g\n  //h\nA//i\n//j\n",

@@ -20,12 +20,17 @@ COMMENT_LINES = re.compile(r"//[^\n]*(?:\n[ \t]*//[^\n]*)*")
 #: every branch starts with a character is searched for by the engine's fast scan, where
 #: ``^[ \t]*#`` with ``re.M`` is tried at every place, a fifth of a large include tree's time)
 FIRST_DIRECTIVE = re.compile(r"[ \t]*#")
-#: ``STRUCT``'s directive alone: a skipped group's next place of interest, where no ``/*`` and
-#: no ``\\`` lies before it.  Those are what can hide a line's ``#`` from ``STRUCT`` or make
-#: one where the line has none (a block comment; a splice, also one inside a literal, the only
-#: way a literal reaches past its line); without them ``//`` comments and literals end on their
-#: own line, and a literal's ``//`` or a comment's quote changes nothing before the ``#``
-DIRECTIVE_AHEAD = re.compile(r"\n[ \t]*#")
+#: a conditional directive's line as ``STRUCT`` finds a directive and ``scan``'s skipped group
+#: reads its name (``[ \t\f\v]*`` and a whole name): a skipped group's next place of interest,
+#: where no ``/*`` and no ``\\`` lies before it.  Those are what can hide a line's ``#`` from
+#: ``STRUCT``, make one where the line has none, or make a name of two lines' text (a block
+#: comment; a splice, also one inside a literal, the only way a literal reaches past its line);
+#: without them ``//`` comments and literals end on their own line, a literal's ``//`` or a
+#: comment's quote changes nothing before the ``#``, and the other directives' lines are passed
+#: over whatever they hold (a ``//`` or a quote right after the ``#`` makes no name)
+CONDITIONAL_AHEAD = re.compile(
+    r"\n[ \t]*#[ \t\f\v]*(?:if|ifdef|ifndef|elif|else|endif)(?!\w)"
+)
 STRING = re.compile(r"\"(?:[^\"\\\n]|\\[\s\S])*\"|'(?:[^'\\\n]|\\[\s\S])*'")
 #: the parts of a directive's line: plain text, comments, literals, splices
 _DIRPART = re.compile(

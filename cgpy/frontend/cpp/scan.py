@@ -25,7 +25,7 @@ from cgpy.core.source import SourceFile, SourceRegistry, Span
 from cgpy.frontend.cpp.expr import ExprError, evaluate
 from cgpy.frontend.cpp.files import (
     COMMENT_LINES,
-    DIRECTIVE_AHEAD,
+    CONDITIONAL_AHEAD,
     FIRST_DIRECTIVE,
     SPECIAL,
     STRING,
@@ -77,8 +77,8 @@ _IF_DEFINED = re.compile(
     rf"{_BLANK}*(!?){_BLANK}*defined(?!\w){_BLANK}*"
     rf"(?:\({_BLANK}*({_ID}){_BLANK}*\)|({_ID})){_BLANK}*\Z"
 )
-#: whether a skipped group's text is passed over to its next line that starts with ``#`` where
-#: it can (``_file``; tests/test_cpp_quick.py switches it off)
+#: whether a skipped group's text is passed over to its next conditional directive where it
+#: can (``_file``; tests/test_cpp_quick.py switches it off)
 SKIP_AHEAD = True
 #: when ``_text`` looks for each macro's name with ``str.find`` instead of listing the text's
 #: names first (``findall``): when macros x (length + ``_FIND_CALL``) < ``_FINDALL_PER_FIND`` x
@@ -157,9 +157,9 @@ class Preprocessor:
         pos = chunk = 0
         search = STRUCT.search
         comments = COMMENT_LINES.match
-        ahead = DIRECTIVE_AHEAD.search
+        ahead, directive_at = CONDITIONAL_AHEAD.search, STRUCT.match
         skip_ahead = SKIP_AHEAD
-        dm = None  # a skipped group's next line that starts with ``#`` (at ``dpos``), and the
+        dm = None  # a skipped group's next conditional directive (at ``dpos``), and the
         dpos = cpos = spos = -1  # next ``/*`` and ``\\`` (see below)
         m = FIRST_DIRECTIVE.match(text)
         while True:
@@ -169,14 +169,16 @@ class Preprocessor:
                 at = pos - 1 if pos and text[pos - 1] == "\n" else pos
                 if not enabled and skip_ahead:
                     # a skipped group: where no block comment and no splice (the only ways a
-                    # line's ``#`` is hidden or made: ``files.DIRECTIVE_AHEAD``) lies before
-                    # the next line that starts with ``#``, that line is the next place of
-                    # interest, whatever ``//`` comments and literals lie before it.  Each
-                    # search's answer holds until ``at`` passes it (the text is searched once,
-                    # not once a comment)
+                    # line's ``#`` is hidden or made: ``files.CONDITIONAL_AHEAD``) lies before
+                    # the next conditional directive, that line is the next place of interest,
+                    # whatever ``//`` comments, literals and other directives (which a skipped
+                    # group passes over) lie before it.  Each search's answer holds until
+                    # ``at`` passes it (the text is searched once, not once a line)
                     if dpos < at:
                         dm = ahead(text, at)
                         dpos = n if dm is None else dm.start()
+                        if dm is not None:
+                            dm = directive_at(text, dpos)
                     if cpos < at:
                         cpos = text.find("/*", at)
                         if cpos < 0:
