@@ -38,28 +38,32 @@ def _uses_by_pattern(text: str, a: int, b: int, names: set[str]) -> list[tuple[i
 
 @contextmanager
 def general_reading() -> Iterator[None]:
-    """The short cuts off: ``_quick`` and ``_quick_pragma`` decline every directive (so no
-    definition is lazy), every skipped line looks special (so it is read), uses are found by
-    a pattern."""
+    """The short cuts off: ``_quick``, ``_quick_pragma`` and ``_quick_include`` decline every
+    directive (so no definition is lazy), every directive's line looks special (so it is read
+    part by part, and a skipped one is read), a skipped group's comments and literals are each
+    found, a run of comment lines is one entry a comment, a text's names are listed before its
+    uses are looked for, the uses are found by a pattern, every token of a replacement is
+    rescanned and every argument expanded."""
     pp = scan.Preprocessor
-    saved = (pp._quick, pp._quick_pragma, scan._uses, scan.SPECIAL, scan._FINDALL_PER_FIND,
-             scan.SKIP_AHEAD, scan.COMMENT_LINES, macros._written_at_once,
-             macros.Expander._expanded)
+    saved = (pp._quick, pp._quick_pragma, pp._quick_include, scan._uses, scan.SPECIAL,
+             scan._FINDALL_PER_FIND, scan.SKIP_AHEAD, scan.COMMENT_LINES,
+             macros._written_at_once, macros.Expander._expanded)  # fmt: skip
     pp._quick = lambda *args: None  # type: ignore[method-assign]
     pp._quick_pragma = lambda *args: False  # type: ignore[method-assign]
+    pp._quick_include = lambda *args: False  # type: ignore[method-assign]
     scan._uses = _uses_by_pattern
     scan.SPECIAL = re.compile("")  # type: ignore[misc]
-    scan._FINDALL_PER_FIND = 0  # a text's names always listed before its uses are looked for
-    scan.SKIP_AHEAD = False  # a skipped group's comments and literals each found
-    scan.COMMENT_LINES = re.compile(r"//[^\n]*")  # type: ignore[misc]  # one comment an entry
-    macros._written_at_once = lambda rep, table, written: rep  # every token rescanned
+    scan._FINDALL_PER_FIND = 0
+    scan.SKIP_AHEAD = False
+    scan.COMMENT_LINES = re.compile(r"//[^\n]*")  # type: ignore[misc]
+    macros._written_at_once = lambda rep, table, written: rep
     macros.Expander._expanded = macros.Expander.expand  # type: ignore[method-assign]
     try:
         yield
     finally:
-        (pp._quick, pp._quick_pragma, scan._uses, scan.SPECIAL, scan._FINDALL_PER_FIND,
-         scan.SKIP_AHEAD, scan.COMMENT_LINES, macros._written_at_once,
-         macros.Expander._expanded) = saved  # type: ignore[misc]
+        (pp._quick, pp._quick_pragma, pp._quick_include, scan._uses, scan.SPECIAL,
+         scan._FINDALL_PER_FIND, scan.SKIP_AHEAD, scan.COMMENT_LINES,
+         macros._written_at_once, macros.Expander._expanded) = saved  # type: ignore[misc]
 
 
 def _seen(text: str, name: str, include_dirs: list[str] | None) -> tuple[object, ...]:
@@ -209,6 +213,27 @@ def test_an_include_that_names_a_folder_is_looked_for_further(tmp_path: Path) ->
     assert "W0002" in diags and "'a'" in diags  # the folder ``a`` itself is no file
 
 
+def test_includes_read_without_tokens_agree_with_the_general_reading(tmp_path: Path) -> None:
+    (tmp_path / "x.h").write_text("#pragma once\nint x; // x\n")
+    (tmp_path / "y.h").write_text('#define Y 1\n#include "x.h"\nint y = Y;\n')
+    (tmp_path / "it's.h").write_text("int q;\n")
+    forms = ['#include "y.h"', '#include"x.h"', '#include "y.h" // c', '#include "y.h" junk',
+             "#include <x.h>", '#include "missing.h"', '#include "a\\b.h"', '#include "x.h',
+             "#define H \"y.h\"\n#include H", '#  include\t"it\'s.h"\t', "#include",
+             '#include "y.h" /* c */', '#if 0\n#include "nowhere.h"\n#endif',
+             '#include ""', '#include "a\\"b.h"', '#include "z.h"']  # fmt: skip
+    (tmp_path / "sub").mkdir()
+    (tmp_path / "sub" / "z.h").write_text("int beside;\n")
+    (tmp_path / "z.h").write_text("int in_dir;\n")
+    for form in forms:
+        agree(form + "\nint after;\n", str(tmp_path / "m.cg"), [str(tmp_path)])
+        agree(form + "\nint after;\n", str(tmp_path / "sub" / "m.cg"), [str(tmp_path)])
+    assert "beside" in agree('#include "z.h"\n', str(tmp_path / "sub" / "m.cg"), [str(tmp_path)])[0]
+    text, _, origins, _, diags = agree('#include "y.h"\n#include "y.h"\n', str(tmp_path / "m.cg"))
+    assert text.split() == ["int", "x;", "int", "y", "=", "1;", "int", "y", "=", "1;"]
+    assert not diags
+
+
 def test_generated_directive_soups_agree_with_the_general_reading() -> None:
     rng = random.Random(15)
     names = ["A", "B", "F", "f", "x", "A1", "_A", "defined"]
@@ -280,3 +305,24 @@ def test_the_lexer_tells_each_kind_as_the_token_pattern_groups_do() -> None:
         assert tokens(text, 5, start) == tokens_by_groups(text, 5, start), repr(text)
     for text in CASES:
         assert tokens(text, 0) == tokens_by_groups(text, 0)
+
+
+def test_a_directive_line_without_a_slash_or_backslash_is_its_text() -> None:
+    """``files.directive_line``'s short cut (no ``/``, no ``\\``: literals and all, the line
+    is its text) against its general reading of every line."""
+    import cgpy.frontend.cpp.files as files
+
+    rng = random.Random(3)
+    pieces = list("ab \"'#/\\*\n\t") + ["//", "/*", "*/", "\\\n", '"x"', "'y'", '"/"', "'\\'"]
+    narrow = files.SPECIAL
+    for _ in range(20000):
+        text = "".join(rng.choice(pieces) for _ in range(rng.randint(0, 12)))
+        p = rng.randint(0, len(text))
+        files.SPECIAL = narrow
+        quick = files.directive_line(text, p)
+        files.SPECIAL = re.compile("")  # type: ignore[misc]
+        try:
+            general = files.directive_line(text, p)
+        finally:
+            files.SPECIAL = narrow  # type: ignore[misc]
+        assert quick == general, (text, p)

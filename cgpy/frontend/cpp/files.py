@@ -37,8 +37,10 @@ _DIRPART = re.compile(
     r"[^\n/\"'\\]+|/\*[\s\S]*?(?:\*/|\Z)|//[^\n]*|\"(?:[^\"\\\n]|\\[\s\S])*\""
     r"|'(?:[^'\\\n]|\\[\s\S])*'|\\\n|[/\"'\\]"
 )
-#: what makes a directive's line more than its text: a comment, a literal, a splice
-SPECIAL = re.compile(r"[/\"'\\]")
+#: what makes a directive's line more than its text: a comment, a splice (a literal is
+#: copied as it is: only a ``/`` or a ``\\`` inside one makes it count, for the comment it
+#: hides or the splice it holds)
+SPECIAL = re.compile(r"[/\\]")
 #: blanks (comments and splices included) before a function-like macro's ``(``
 _BLANKS = re.compile(r"(?:[ \t\f\v\n]+|/\*[\s\S]*?(?:\*/|\Z)|//[^\n]*|\\\n)*")
 
@@ -132,7 +134,7 @@ def directive_line(text: str, p: int) -> tuple[int, str, int]:
     e = text.find("\n", p)
     if e < 0:
         e = n
-    if SPECIAL.search(text, p, e) is None:  # (most lines) no comment, literal or splice
+    if SPECIAL.search(text, p, e) is None:  # (most lines) no comment or splice
         return min(e + 1, n), text[p:e], -1
     open_at = -1
     parts: list[str] = []

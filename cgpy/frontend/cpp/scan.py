@@ -61,7 +61,7 @@ _ASCII_NAME = re.compile(r"[A-Za-z_]\w*", re.ASCII)
 _DIRECTIVE_NAME = re.compile(r"[ \t\f\v]*([A-Za-z_]\w*)")
 #: the directives a skipped group reads
 _CONDITIONALS = frozenset(("if", "ifdef", "ifndef", "elif", "else", "endif"))
-#: the directives ``_quick`` reads in their common forms
+#: the directives ``_quick`` reads in their common forms (``#include`` and ``#pragma``: their own)
 _QUICK = frozenset(("define", "undef", "ifdef", "ifndef", "if", "elif", "else", "endif"))
 _BLANK = r"[ \t\f\v]"
 _ID = r"[A-Za-z_]\w*"
@@ -86,6 +86,8 @@ SKIP_AHEAD = True
 #: ~0.15 ns a character and ~0.1 us a call)
 _FIND_CALL = 700
 _FINDALL_PER_FIND = 110
+#: ``#include "name"`` and nothing more (a name without ``\\``: its token's text is the name)
+_INCLUDE_QUOTED = re.compile(rf'{_BLANK}*"([^"\\\n]*)"{_BLANK}*\Z')
 #: one output token, for the program's token limit
 _OUT_TOKEN = re.compile(r"[A-Za-z_]\w*|[0-9][\w.]*|\"(?:[^\"\\\n]|\\.)*\"|\S")
 
@@ -205,7 +207,7 @@ class Preprocessor:
                 if e < 0:
                     e = n
                 if SPECIAL.search(text, me, e) is None:
-                    # (most lines) no comment, literal or splice: the line is its text
+                    # (most lines) no comment or splice: the line is its text
                     # (``directive_line``), and its name is read here
                     named = _DIRECTIVE_NAME.match(text, me, e)
                     if named is None:
@@ -370,6 +372,9 @@ class Preprocessor:
             kept = self._quick(name, body, at, line, conds)
             if kept is not None:
                 return kept
+        elif name == "include":
+            if self._quick_include(f, body, at, line):
+                return True
         elif name == "pragma":
             if self._quick_pragma(f, body, at, line, hash_at, path):
                 return True
@@ -522,6 +527,14 @@ class Preprocessor:
             group[1] = value
         return value
 
+    def _quick_include(self, f: File, body: str, at: int, line: int) -> bool:
+        """``#include "name"`` without the line's tokens; False where the line is not so."""
+        quoted = _INCLUDE_QUOTED.match(body, at)
+        if quoted is None:
+            return False
+        self._include(f, [], Span(f.shown, line, 1), quoted.group(1))
+        return True
+
     def _condition(self, f: File, args: list[Token], line: int, where: Span) -> bool:
         diags = self.diags
         try:
@@ -625,7 +638,11 @@ class Preprocessor:
 
     # -- includes
 
-    def _include(self, f: File, args: list[Token], where: Span) -> None:
+    def _include(
+        self, f: File, args: list[Token], where: Span, quoted: str | None = None
+    ) -> None:
+        """``#include`` of ``args`` (its tokens), or of the name ``quoted`` (``#include "x"``,
+        read without tokens)."""
         diags = self.diags
         if self.depth >= MAX_INCLUDE_DEPTH:
             diags.error(
@@ -639,6 +656,9 @@ class Preprocessor:
         if self.includes > MAX_INCLUDES:
             diags.error("E0003", f"more than {MAX_INCLUDES} #include directives", where)
             raise Stop
+        if quoted is not None:
+            self._search(quoted, False, self.folders + self.include_dirs, where)
+            return
         if args and args[0][1] != "<" and args[0][0] != STR:
             expander = self.expander
             expander.line, expander.file, expander.produced = where.line, f.raw, 0
@@ -669,6 +689,11 @@ class Preprocessor:
             else:
                 self._not_found(first, False, where)
             return
+        self._search(filename, system, folders, where)
+
+    def _search(self, filename: str, system: bool, folders: list[str], where: Span) -> None:
+        """Read the first of ``folders``' ``filename`` that opens (a warning where none does)."""
+        diags = self.diags
         cwd = self.cwd
         for folder in folders:
             full = absolute(os.path.join(folder, filename), cwd)
