@@ -12,6 +12,8 @@ list is its C0105), so neither has this.
 
 from __future__ import annotations
 
+from operator import itemgetter
+
 from cgpy.frontend.cpp.lex import ID, NL, NO_HIDE, NUM, PLACEMARKER, PUNCT, STR, WS, Token, tokens
 from cgpy.frontend.limits import MAX_MACRO_NESTING
 
@@ -73,7 +75,7 @@ class Macro:
             self._read(_body(tokens(text, base, start)))
 
     def _read(self, body: list[Token]) -> None:
-        self.paste = any(t[0] == PASTE for t in body)
+        self.paste = PASTE in map(itemgetter(0), body)
         self.body = body
         #: an object-like replacement's tokens with the hide set of a use outside any other
         #: expansion (its name alone), made at that first use (``Expander._replace``)

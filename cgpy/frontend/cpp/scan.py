@@ -19,6 +19,7 @@ from __future__ import annotations
 import bisect
 import os
 import re
+from operator import itemgetter
 
 from cgpy.core.diagnostics import DiagnosticBag
 from cgpy.core.source import SourceFile, SourceRegistry, Span
@@ -560,7 +561,7 @@ class Preprocessor:
 
     def _defined(self, toks: list[Token]) -> list[Token]:
         """``defined X`` and ``defined(X)`` as 1 or 0."""
-        if not any(t[0] == ID and t[1] == "defined" for t in toks):
+        if "defined" not in map(itemgetter(1), toks):  # (as a name: no other token is so)
             return toks
         out: list[Token] = []
         i = 0
