@@ -11,7 +11,8 @@ cache of its own warm, those of the programs before it may be), of
     the lexer, the LALR parse and the syntax tree);
   * the whole in-process compile (``cgpy.compile(...).glsl``: preprocess, parse, check, GLSL);
 over the toolkit and lab corpus of benchmarks/compile.py and the first N libretro files (both
-entries, ``-DPARAMETER_UNIFORM``), then preprocessing the 1 MB file of
+entries, ``-DPARAMETER_UNIFORM``), crt-royale's brightpass (both entries) and all crt-royale's
+passes (preprocessing alone: the largest include trees), then preprocessing the 1 MB file of
 ``tests/fuzz/pathological._big_file`` as it is (no directive: the fast path) and with one
 ``#define`` at its top (the general path).  Prints medians and maxima per tree, and the median
 of the per-program ratios.
@@ -78,6 +79,26 @@ for line in sys.stdin:
 """
 
 
+#: crt-royale's passes: the largest include trees of libretro's corpus (~25 files, 225 KB of
+#: headers in, up to 157 KB out, each), under the extracted tree's root
+ROYALE = "crt/shaders/crt-royale/src"
+BRIGHTPASS = ROYALE + "/crt-royale-brightpass.cg"
+
+
+def royale(root: Path) -> dict[str, list[tuple[Path, str, str, dict[str, str]]]]:
+    """crt-royale's brightpass (both entries, whole compiles too) and all its passes
+    (preprocessing alone), where ``libretro`` extracted the corpus."""
+    if not (root / BRIGHTPASS).is_file():
+        return {}
+    defines = {"PARAMETER_UNIFORM": "1"}
+    bright = root / BRIGHTPASS
+    return {
+        "brightpass": [(bright, "main_vertex", "vertex", defines),
+                       (bright, "main_fragment", "fragment", defines)],
+        "crt-royale": [(p, "", "", defines) for p in sorted((root / ROYALE).glob("*.cg"))],
+    }  # fmt: skip
+
+
 def _ms(t: float) -> str:
     return f"{t * 1e3:8.2f} ms"
 
@@ -94,6 +115,7 @@ def main() -> int:
     print(f"load average at the start: {os.getloadavg()[0]:.2f} on {os.cpu_count()} CPUs")
     print(f"this tree: {ROOT}; other: {trees['other']}")
     groups = {"toolkit + lab": corpus(), "libretro": libretro(tmp, args.libretro)}
+    groups.update(royale(tmp / "libretro"))
     for label, items in groups.items():
         got: dict[str, list[list[float | None]]] = {name: [] for name in workers}
         for k, (path, entry, stage, defines) in enumerate(items):
