@@ -1,14 +1,16 @@
 """The preprocessor's driver: directives, conditionals, includes, macro uses in the text.
 
 Each file is read in one pass: a regular expression finds the next directive, comment, string
-or line splice, and the text between directives is copied to the output as it is (comments
-become a blank), with one origin entry per line; only where a name of a defined macro occurs
-is the text read as tokens, from that name to the end of its expansion, whose tokens all map to
-the macro's use.  The common directives (``#define``, ``#ifdef``, ``#if defined(X)``,
-``#endif``, ``#pragma`` ...) are read by a pattern each, the others (and every form that may be
-an error) as tokens; a definition's replacement is read at its first use.  Conditionals follow
-cgc: in a skipped group only the nesting of conditional
-directives counts (a malformed ``#define`` there is no error).  ``#include "x"`` searches the
+or line splice (a run of ``//`` comment lines at once), and the text between directives is
+copied to the output as it is (comments become a blank), with one origin entry per line; only
+where a name of a defined macro occurs is the text read as tokens, from that name to the end
+of its expansion, whose tokens all map to the macro's use.  The common directives
+(``#define``, ``#ifdef``, ``#if defined(X)``, ``#endif``, ``#include "x"``, ``#pragma`` ...) are
+read by a pattern each, the others (and every form that may be an error) as tokens; a
+definition's replacement is read at its first use.  Conditionals follow cgc: in a skipped group
+only the nesting of conditional directives counts (a malformed ``#define`` there is no error),
+and where no block comment or splice lies before the next conditional directive the group's
+text is passed over to it in one search.  ``#include "x"`` searches the
 folders of the including files (innermost first) then the ``-I`` folders; ``#include <x>`` the
 ``-I`` folders only (the working folder when there are none).  A file that ``#pragma once``
 names is read once.
