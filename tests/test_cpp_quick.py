@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import random
 import re
-from collections.abc import Iterator
+from collections.abc import Collection, Iterator
 from contextlib import contextmanager
 from pathlib import Path
 
@@ -29,7 +29,9 @@ from cgpy.frontend.cpp.output import Output
 from cgpy.frontend.preprocess import preprocess
 
 
-def _uses_by_pattern(text: str, a: int, b: int, names: set[str]) -> list[tuple[int, int, str]]:
+def _uses_by_pattern(
+    text: str, a: int, b: int, names: Collection[str]
+) -> list[tuple[int, int, str]]:
     """The uses as the preprocessor found them before ``_uses``: one pattern of the names."""
     alternatives = "|".join(sorted(names, key=len, reverse=True))
     pattern = re.compile(rf"(?<![A-Za-z_])(?:{alternatives})(?!\w)")
@@ -52,18 +54,19 @@ def general_reading() -> Iterator[None]:
     pp._quick_pragma = lambda *args: False  # type: ignore[method-assign]
     pp._quick_include = lambda *args: False  # type: ignore[method-assign]
     scan._uses = _uses_by_pattern
-    scan.SPECIAL = re.compile("")  # type: ignore[misc]
+    scan.SPECIAL = re.compile("")
     scan._FINDALL_PER_FIND = 0
     scan.SKIP_AHEAD = False
-    scan.COMMENT_LINES = re.compile(r"//[^\n]*")  # type: ignore[misc]
-    macros._written_at_once = lambda rep, table, written: rep
-    macros.Expander._expanded = macros.Expander.expand  # type: ignore[method-assign]
+    scan.COMMENT_LINES = re.compile(r"//[^\n]*")
+    macros._written_at_once = lambda rep, macros, written: rep
+    macros.Expander._expanded = macros.Expander.expand  # type: ignore[method-assign, assignment]
     try:
         yield
     finally:
-        (pp._quick, pp._quick_pragma, pp._quick_include, scan._uses, scan.SPECIAL,
-         scan._FINDALL_PER_FIND, scan.SKIP_AHEAD, scan.COMMENT_LINES,
-         macros._written_at_once, macros.Expander._expanded) = saved  # type: ignore[misc]
+        (pp._quick, pp._quick_pragma, pp._quick_include,
+         scan._uses, scan.SPECIAL, scan._FINDALL_PER_FIND, scan.SKIP_AHEAD, scan.COMMENT_LINES,
+         macros._written_at_once,
+         macros.Expander._expanded) = saved  # type: ignore[method-assign]  # fmt: skip
 
 
 def _seen(text: str, name: str, include_dirs: list[str] | None) -> tuple[object, ...]:
@@ -274,7 +277,8 @@ def test_a_run_of_comment_lines_is_copied_as_its_comments_one_by_one() -> None:
     lines an entry writes what it writes of the same stretch with one entry a comment (the
     general path where a stretch starts or ends inside a run included)."""
     text = "x // a\n  // b\n\t//\n//c\n y // d\n // e\n"
-    runs, ones = [], []
+    runs: list[tuple[int, int, str | None]] = []
+    ones: list[tuple[int, int, str | None]] = []
     for m in scan.COMMENT_LINES.finditer(text):
         runs.append((m.start(), m.end(), "\n" if "\n" in m.group() else ""))
     for m in re.finditer(r"//[^\n]*", text):
@@ -320,9 +324,9 @@ def test_a_directive_line_without_a_slash_or_backslash_is_its_text() -> None:
         p = rng.randint(0, len(text))
         files.SPECIAL = narrow
         quick = files.directive_line(text, p)
-        files.SPECIAL = re.compile("")  # type: ignore[misc]
+        files.SPECIAL = re.compile("")
         try:
             general = files.directive_line(text, p)
         finally:
-            files.SPECIAL = narrow  # type: ignore[misc]
+            files.SPECIAL = narrow
         assert quick == general, (text, p)

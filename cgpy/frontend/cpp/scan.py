@@ -21,6 +21,7 @@ from __future__ import annotations
 import bisect
 import os
 import re
+from collections.abc import Collection
 from operator import itemgetter
 
 from cgpy.core.diagnostics import DiagnosticBag
@@ -274,7 +275,7 @@ class Preprocessor:
             # few macros for the text's length: one ``str.find`` of each name is cheaper than
             # listing the text's names (``_uses`` over names the text lacks finds nothing
             # that ``_text`` keeps: see ``_uses``)
-            used = macros.keys()
+            used: Collection[str] = macros.keys()
         else:
             used = macros.keys() & set((_ASCII_NAME if f.ascii else _NAME).findall(text, a, b))
         if not used:
@@ -765,7 +766,7 @@ class Preprocessor:
                 return
 
 
-def _uses(text: str, a: int, b: int, names: set[str]) -> list[tuple[int, int, str]]:
+def _uses(text: str, a: int, b: int, names: Collection[str]) -> list[tuple[int, int, str]]:
     """Where any of ``names`` occurs in ``text[a:b]`` not followed by a word character, in
     order: (start, end, name).  ``_text`` then drops those inside a name (after digits a name
     starts); an occurrence of one name inside another's is always dropped so (the other starts
