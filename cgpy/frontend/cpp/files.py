@@ -13,31 +13,57 @@ from cgpy.frontend.cpp.macros import Source
 #: line, the newline before it included), a comment, a string or character literal, a line
 #: splice
 STRUCT = re.compile(r"\n[ \t]*#|/\*|//|\"|'|\\\n")
+#: a ``//`` comment, and those of the lines after it that hold only blanks before a ``//``
+#: comment (crt-royale's headers are a third comments, most in such runs of lines)
+COMMENT_LINES = re.compile(r"//[^\n]*(?:\n[ \t]*//[^\n]*)*")
 #: a directive on a text's first line (``STRUCT`` finds one after a newline: a pattern whose
 #: every branch starts with a character is searched for by the engine's fast scan, where
 #: ``^[ \t]*#`` with ``re.M`` is tried at every place, a fifth of a large include tree's time)
 FIRST_DIRECTIVE = re.compile(r"[ \t]*#")
+#: a conditional directive's line as ``STRUCT`` finds a directive and ``scan``'s skipped group
+#: reads its name (``[ \t\f\v]*`` and a whole name): a skipped group's next place of interest,
+#: where no ``/*`` and no ``\\`` lies before it.  Those are what can hide a line's ``#`` from
+#: ``STRUCT``, make one where the line has none, or make a name of two lines' text (a block
+#: comment; a splice, also one inside a literal, the only way a literal reaches past its line);
+#: without them ``//`` comments and literals end on their own line, a literal's ``//`` or a
+#: comment's quote changes nothing before the ``#``, and the other directives' lines are passed
+#: over whatever they hold (a ``//`` or a quote right after the ``#`` makes no name)
+CONDITIONAL_AHEAD = re.compile(
+    r"\n[ \t]*#[ \t\f\v]*(?:if|ifdef|ifndef|elif|else|endif)(?!\w)"
+)
 STRING = re.compile(r"\"(?:[^\"\\\n]|\\[\s\S])*\"|'(?:[^'\\\n]|\\[\s\S])*'")
 #: the parts of a directive's line: plain text, comments, literals, splices
 _DIRPART = re.compile(
     r"[^\n/\"'\\]+|/\*[\s\S]*?(?:\*/|\Z)|//[^\n]*|\"(?:[^\"\\\n]|\\[\s\S])*\""
     r"|'(?:[^'\\\n]|\\[\s\S])*'|\\\n|[/\"'\\]"
 )
-#: what makes a directive's line more than its text: a comment, a literal, a splice
-SPECIAL = re.compile(r"[/\"'\\]")
+#: what makes a directive's line more than its text: a comment, a splice (a literal is
+#: copied as it is: only a ``/`` or a ``\\`` inside one makes it count, for the comment it
+#: hides or the splice it holds)
+SPECIAL = re.compile(r"[/\\]")
 #: blanks (comments and splices included) before a function-like macro's ``(``
 _BLANKS = re.compile(r"(?:[ \t\f\v\n]+|/\*[\s\S]*?(?:\*/|\Z)|//[^\n]*|\\\n)*")
 
 
 
-def found_name(name: str) -> str:
+def found_name(name: str, cwd: str | None = None) -> str:
     """A file's name as found (``__FILE__``, and an include's name in origins): its absolute
-    path, relative to the working folder where it lies under it (pcpp's naming, kept)."""
+    path, relative to the working folder where it lies under it (pcpp's naming, kept);
+    ``cwd``: the working folder, where the caller has read it (``absolute``)."""
     if not name:
         return ""
-    absolute = os.path.abspath(name)
-    here = os.path.abspath("") + os.sep
-    return absolute[len(here) :] if absolute.startswith(here) else absolute
+    full = absolute(name, cwd)
+    here = absolute("", cwd) + os.sep
+    return full[len(here) :] if full.startswith(here) else full
+
+
+def absolute(path: str, cwd: str | None = None) -> str:
+    """``os.path.abspath(path)``; on POSIX with ``cwd`` the working folder as the caller read
+    it with ``os.getcwd()`` (abspath's own reading, one system call each, was a few percent of
+    a libretro program's preprocessing: an include takes ~4)."""
+    if cwd is None or os.name != "posix":
+        return os.path.abspath(path)
+    return os.path.normpath(path if path.startswith("/") else os.path.join(cwd, path))
 
 
 class File:
@@ -108,7 +134,7 @@ def directive_line(text: str, p: int) -> tuple[int, str, int]:
     e = text.find("\n", p)
     if e < 0:
         e = n
-    if SPECIAL.search(text, p, e) is None:  # (most lines) no comment, literal or splice
+    if SPECIAL.search(text, p, e) is None:  # (most lines) no comment or splice
         return min(e + 1, n), text[p:e], -1
     open_at = -1
     parts: list[str] = []

@@ -1,14 +1,16 @@
 """The preprocessor's driver: directives, conditionals, includes, macro uses in the text.
 
 Each file is read in one pass: a regular expression finds the next directive, comment, string
-or line splice, and the text between directives is copied to the output as it is (comments
-become a blank), with one origin entry per line; only where a name of a defined macro occurs
-is the text read as tokens, from that name to the end of its expansion, whose tokens all map to
-the macro's use.  The common directives (``#define``, ``#ifdef``, ``#if defined(X)``,
-``#endif``, ``#pragma`` ...) are read by a pattern each, the others (and every form that may be
-an error) as tokens; a definition's replacement is read at its first use.  Conditionals follow
-cgc: in a skipped group only the nesting of conditional
-directives counts (a malformed ``#define`` there is no error).  ``#include "x"`` searches the
+or line splice (a run of ``//`` comment lines at once), and the text between directives is
+copied to the output as it is (comments become a blank), with one origin entry per line; only
+where a name of a defined macro occurs is the text read as tokens, from that name to the end
+of its expansion, whose tokens all map to the macro's use.  The common directives
+(``#define``, ``#ifdef``, ``#if defined(X)``, ``#endif``, ``#include "x"``, ``#pragma`` ...) are
+read by a pattern each, the others (and every form that may be an error) as tokens; a
+definition's replacement is read at its first use.  Conditionals follow cgc: in a skipped group
+only the nesting of conditional directives counts (a malformed ``#define`` there is no error),
+and where no block comment or splice lies before the next conditional directive the group's
+text is passed over to it in one search.  ``#include "x"`` searches the
 folders of the including files (innermost first) then the ``-I`` folders; ``#include <x>`` the
 ``-I`` folders only (the working folder when there are none).  A file that ``#pragma once``
 names is read once.
@@ -19,17 +21,22 @@ from __future__ import annotations
 import bisect
 import os
 import re
+from collections.abc import Collection
+from operator import itemgetter
 
 from cgpy.core.diagnostics import DiagnosticBag
 from cgpy.core.source import SourceFile, SourceRegistry, Span
 from cgpy.frontend.cpp.expr import ExprError, evaluate
 from cgpy.frontend.cpp.files import (
+    COMMENT_LINES,
+    CONDITIONAL_AHEAD,
     FIRST_DIRECTIVE,
     SPECIAL,
     STRING,
     STRUCT,
     File,
     TextSource,
+    absolute,
     directive_line,
     found_name,
 )
@@ -58,7 +65,7 @@ _ASCII_NAME = re.compile(r"[A-Za-z_]\w*", re.ASCII)
 _DIRECTIVE_NAME = re.compile(r"[ \t\f\v]*([A-Za-z_]\w*)")
 #: the directives a skipped group reads
 _CONDITIONALS = frozenset(("if", "ifdef", "ifndef", "elif", "else", "endif"))
-#: the directives ``_quick`` reads in their common forms
+#: the directives ``_quick`` reads in their common forms (``#include`` and ``#pragma``: their own)
 _QUICK = frozenset(("define", "undef", "ifdef", "ifndef", "if", "elif", "else", "endif"))
 _BLANK = r"[ \t\f\v]"
 _ID = r"[A-Za-z_]\w*"
@@ -74,6 +81,17 @@ _IF_DEFINED = re.compile(
     rf"{_BLANK}*(!?){_BLANK}*defined(?!\w){_BLANK}*"
     rf"(?:\({_BLANK}*({_ID}){_BLANK}*\)|({_ID})){_BLANK}*\Z"
 )
+#: whether a skipped group's text is passed over to its next conditional directive where it
+#: can (``_file``; tests/test_cpp_quick.py switches it off)
+SKIP_AHEAD = True
+#: when ``_text`` looks for each macro's name with ``str.find`` instead of listing the text's
+#: names first (``findall``): when macros x (length + ``_FIND_CALL``) < ``_FINDALL_PER_FIND`` x
+#: length (measured: a ``findall`` of names costs ~18 ns a character, a ``find`` of one name
+#: ~0.15 ns a character and ~0.1 us a call)
+_FIND_CALL = 700
+_FINDALL_PER_FIND = 110
+#: ``#include "name"`` and nothing more (a name without ``\\``: its token's text is the name)
+_INCLUDE_QUOTED = re.compile(rf'{_BLANK}*"([^"\\\n]*)"{_BLANK}*\Z')
 #: one output token, for the program's token limit
 _OUT_TOKEN = re.compile(r"[A-Za-z_]\w*|[0-9][\w.]*|\"(?:[^\"\\\n]|\\.)*\"|\S")
 
@@ -109,6 +127,10 @@ class Preprocessor:
         self.once: set[str] = set()
         self.next_base = 0
         self.main = ""
+        try:
+            self.cwd: str | None = os.getcwd()  # (read once: ``files.absolute``)
+        except OSError:  # (a folder removed: each use then fails as ``os.path.abspath`` does)
+            self.cwd = None
         for key, value in (defines or {}).items():
             self._define_text(f"{key} {value}")
 
@@ -118,7 +140,7 @@ class Preprocessor:
         self.main = name
         self.sources.add(SourceFile(name, text))
         try:
-            self._file(text, name, found_name(name), os.path.dirname(name))
+            self._file(text, name, found_name(name, self.cwd), os.path.dirname(name))
         except Stop:
             pass
         self._token_limit()
@@ -134,16 +156,46 @@ class Preprocessor:
         self.depth += 1
         conds: list[list] = []  # [outer enabled, a branch taken, directive, line]
         enabled = True
-        opaque: list[tuple[int, int, str | None]] = []  # comments, splices, literals of the text
+        # the text's comments, splices and literals: (start, end, what is written for it: None
+        # for a literal, written as it is; "\n" for ``//`` comments on lines that follow)
+        opaque: list[tuple[int, int, str | None]] = []
         n = len(text)
         pos = chunk = 0
         search = STRUCT.search
+        comments = COMMENT_LINES.match
+        ahead, directive_at = CONDITIONAL_AHEAD.search, STRUCT.match
+        skip_ahead = SKIP_AHEAD
+        dm = None  # a skipped group's next conditional directive (at ``dpos``), and the
+        dpos = cpos = spos = -1  # next ``/*`` and ``\\`` (see below)
         m = FIRST_DIRECTIVE.match(text)
         while True:
             if m is None:
                 # a directive's match starts at the newline before it: one just before ``pos``
                 # (after a directive, after a splice) is searched from there
-                m = search(text, pos - 1 if pos and text[pos - 1] == "\n" else pos)
+                at = pos - 1 if pos and text[pos - 1] == "\n" else pos
+                if not enabled and skip_ahead:
+                    # a skipped group: where no block comment and no splice (the only ways a
+                    # line's ``#`` is hidden or made: ``files.CONDITIONAL_AHEAD``) lies before
+                    # the next conditional directive, that line is the next place of interest,
+                    # whatever ``//`` comments, literals and other directives (which a skipped
+                    # group passes over) lie before it.  Each search's answer holds until
+                    # ``at`` passes it (the text is searched once, not once a line)
+                    if dpos < at:
+                        dm = ahead(text, at)
+                        dpos = n if dm is None else dm.start()
+                        if dm is not None:
+                            dm = directive_at(text, dpos)
+                    if cpos < at:
+                        cpos = text.find("/*", at)
+                        if cpos < 0:
+                            cpos = n
+                    if spos < at:
+                        spos = text.find("\\", at)
+                        if spos < 0:
+                            spos = n
+                    m = dm if cpos >= dpos and spos >= dpos else search(text, at)
+                else:
+                    m = search(text, at)
                 if m is None:
                     break
             s, me, g = m.start(), m.end(), m.group()
@@ -152,28 +204,35 @@ class Preprocessor:
             if c == "#" and g[0] == "\n":
                 s += 1
             if c == "#":
-                if enabled:
-                    if chunk < s:
-                        self._text(f, chunk, s, opaque)
-                else:
-                    # in a skipped group, a line that is plainly not a conditional directive
-                    # is passed over without reading it (a third of libretro's directives)
-                    p = me
-                    e = text.find("\n", p)
-                    if e < 0:
-                        e = n
-                    if SPECIAL.search(text, p, e) is None:
-                        named = _DIRECTIVE_NAME.match(text, p, e)
-                        if named is None or named.group(1) not in _CONDITIONALS:
-                            opaque = []
-                            pos = chunk = min(e + 1, n)
-                            continue
+                if enabled and chunk < s:
+                    self._text(f, chunk, s, opaque)
                 opaque = []
-                end, body, open_at = directive_line(text, me)
-                if open_at >= 0:
-                    self._open_comment(f, open_at)
+                e = text.find("\n", me)
+                if e < 0:
+                    e = n
+                if SPECIAL.search(text, me, e) is None:
+                    # (most lines) no comment or splice: the line is its text
+                    # (``directive_line``), and its name is read here
+                    named = _DIRECTIVE_NAME.match(text, me, e)
+                    if named is None:
+                        name, name_end = "", 0
+                    else:
+                        name, name_end = named.group(1), named.end() - me
+                    if not enabled and name not in _CONDITIONALS:
+                        # in a skipped group, a line that is plainly not a conditional
+                        # directive is passed over (a third of libretro's directives)
+                        pos = chunk = min(e + 1, n)
+                        continue
+                    body, end = text[me:e], min(e + 1, n)
+                else:
+                    name, name_end = None, 0
+                    end, body, open_at = directive_line(text, me)
+                    if open_at >= 0:
+                        self._open_comment(f, open_at)
                 line = f.line(s)
-                enabled = self._directive(f, body, line, s, me - 1, conds, enabled, path)
+                enabled = self._directive(
+                    f, body, line, s, me - 1, conds, enabled, path, name, name_end
+                )
                 pos = chunk = end
             elif g == "/*":
                 e = text.find("*/", me)
@@ -182,9 +241,10 @@ class Preprocessor:
                 pos = n if e < 0 else e + 2
                 opaque.append((s, pos, " "))
             elif g == "//":
-                e = text.find("\n", s)
-                pos = n if e < 0 else e
-                opaque.append((s, pos, ""))
+                # the comment, and those that fill the lines after it (one entry: see
+                # ``Output.verbatim``)
+                pos = comments(text, s).end()  # type: ignore[union-attr]
+                opaque.append((s, pos, "\n" if text.find("\n", s, pos) >= 0 else ""))
             elif c == "\n":  # a line splice
                 pos = s + 2
                 opaque.append((s, pos, " "))
@@ -210,7 +270,14 @@ class Preprocessor:
         cur = a
         k = 0
         nop = len(opaque)
-        used = self.macros.keys() & set((_ASCII_NAME if f.ascii else _NAME).findall(text, a, b))
+        macros = self.macros
+        if len(macros) * (b - a + _FIND_CALL) < _FINDALL_PER_FIND * (b - a):
+            # few macros for the text's length: one ``str.find`` of each name is cheaper than
+            # listing the text's names (``_uses`` over names the text lacks finds nothing
+            # that ``_text`` keeps: see ``_uses``)
+            used: Collection[str] = macros.keys()
+        else:
+            used = macros.keys() & set((_ASCII_NAME if f.ascii else _NAME).findall(text, a, b))
         if not used:
             self.out.verbatim(f, a, b, opaque)
             return
@@ -245,7 +312,7 @@ class Preprocessor:
         expander.errors = []
         written: list[Token] = []
         try:
-            expander.run([(ID, name, f.base + s, NO_HIDE)], src, written.append)
+            expander.run([(ID, name, f.base + s, NO_HIDE)], src, written)
         except TooMany as e_:
             self._too_many(e_, Span(f.shown, site[1], 1))
             raise Stop from None
@@ -287,10 +354,14 @@ class Preprocessor:
         conds: list[list],
         enabled: bool,
         path: str,
+        name: str | None = None,
+        at: int = 0,
     ) -> bool:
-        """Handle one directive; whether the text after it is kept."""
-        named = _DIRECTIVE_NAME.match(body)
-        name = named.group(1) if named is not None else ""
+        """Handle one directive; whether the text after it is kept.  ``name`` and ``at``
+        (where in ``body`` the name ends) where the caller has read them, else None."""
+        if name is None:
+            named = _DIRECTIVE_NAME.match(body)
+            name, at = (named.group(1), named.end()) if named is not None else ("", 0)
         if not enabled:
             # in a skipped group only the conditional directives count, and of them only
             # their name: the line is not read as tokens (a third of a libretro compile's
@@ -302,11 +373,13 @@ class Preprocessor:
                 return False
         if name in _QUICK:
             # the common forms, read without tokens (as the general reading below would)
-            kept = self._quick(name, body, named.end(), line, conds)  # type: ignore[union-attr]
+            kept = self._quick(name, body, at, line, conds)
             if kept is not None:
                 return kept
+        elif name == "include":
+            if self._quick_include(f, body, at, line):
+                return True
         elif name == "pragma":
-            at = named.end()  # type: ignore[union-attr]
             if self._quick_pragma(f, body, at, line, hash_at, path):
                 return True
         toks = tokens(body, self._base(len(body)))
@@ -458,6 +531,14 @@ class Preprocessor:
             group[1] = value
         return value
 
+    def _quick_include(self, f: File, body: str, at: int, line: int) -> bool:
+        """``#include "name"`` without the line's tokens; False where the line is not so."""
+        quoted = _INCLUDE_QUOTED.match(body, at)
+        if quoted is None:
+            return False
+        self._include(f, [], Span(f.shown, line, 1), quoted.group(1))
+        return True
+
     def _condition(self, f: File, args: list[Token], line: int, where: Span) -> bool:
         diags = self.diags
         try:
@@ -483,7 +564,7 @@ class Preprocessor:
 
     def _defined(self, toks: list[Token]) -> list[Token]:
         """``defined X`` and ``defined(X)`` as 1 or 0."""
-        if not any(t[0] == ID and t[1] == "defined" for t in toks):
+        if "defined" not in map(itemgetter(1), toks):  # (as a name: no other token is so)
             return toks
         out: list[Token] = []
         i = 0
@@ -553,7 +634,7 @@ class Preprocessor:
         self, f: File, text: str, once: bool, line: int, hash_at: int, path: str
     ) -> None:
         if once:
-            self.once.add(path or os.path.abspath(f.shown))
+            self.once.add(path or absolute(f.shown, self.cwd))
             return
         span = Span(f.shown, line, f.col(hash_at))
         written = self._written(f, hash_at) or f"#{text}"
@@ -561,7 +642,11 @@ class Preprocessor:
 
     # -- includes
 
-    def _include(self, f: File, args: list[Token], where: Span) -> None:
+    def _include(
+        self, f: File, args: list[Token], where: Span, quoted: str | None = None
+    ) -> None:
+        """``#include`` of ``args`` (its tokens), or of the name ``quoted`` (``#include "x"``,
+        read without tokens)."""
         diags = self.diags
         if self.depth >= MAX_INCLUDE_DEPTH:
             diags.error(
@@ -575,6 +660,9 @@ class Preprocessor:
         if self.includes > MAX_INCLUDES:
             diags.error("E0003", f"more than {MAX_INCLUDES} #include directives", where)
             raise Stop
+        if quoted is not None:
+            self._search(quoted, False, self.folders + self.include_dirs, where)
+            return
         if args and args[0][1] != "<" and args[0][0] != STR:
             expander = self.expander
             expander.line, expander.file, expander.produced = where.line, f.raw, 0
@@ -605,8 +693,14 @@ class Preprocessor:
             else:
                 self._not_found(first, False, where)
             return
+        self._search(filename, system, folders, where)
+
+    def _search(self, filename: str, system: bool, folders: list[str], where: Span) -> None:
+        """Read the first of ``folders``' ``filename`` that opens (a warning where none does)."""
+        diags = self.diags
+        cwd = self.cwd
         for folder in folders:
-            full = os.path.abspath(os.path.join(folder, filename))
+            full = absolute(os.path.join(folder, filename), cwd)
             if full in self.once:
                 return
             if "\0" in full:
@@ -623,8 +717,8 @@ class Preprocessor:
             except (OSError, ValueError):
                 continue
             text = unix_newlines(text)
-            raw = found_name(full)
-            shown = self.main if os.path.abspath(self.main) == full else raw
+            raw = found_name(full, cwd)
+            shown = self.main if absolute(self.main, cwd) == full else raw
             self.sources.add(SourceFile(shown, text))
             self._file(text, shown, raw, os.path.dirname(full), full)
             return
@@ -672,12 +766,14 @@ class Preprocessor:
                 return
 
 
-def _uses(text: str, a: int, b: int, names: set[str]) -> list[tuple[int, int, str]]:
+def _uses(text: str, a: int, b: int, names: Collection[str]) -> list[tuple[int, int, str]]:
     """Where any of ``names`` occurs in ``text[a:b]`` not followed by a word character, in
     order: (start, end, name).  ``_text`` then drops those inside a name (after digits a name
     starts); an occurrence of one name inside another's is always dropped so (the other starts
-    with a letter).  Found with ``str.find``, not a pattern of the names: a pattern takes
-    0.1-0.3 ms to compile, and most programs' text uses a set of names of its own."""
+    with a letter).  What ``_text`` keeps of a name's occurrences is where the name is one of
+    the text's names (``_NAME.findall``), so ``names`` may hold names the text lacks.  Found
+    with ``str.find``, not a pattern of the names: a pattern takes 0.1-0.3 ms to compile, and
+    most programs' text uses a set of names of its own."""
     found: list[tuple[int, int, str]] = []
     find = text.find
     for name in names:
