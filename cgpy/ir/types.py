@@ -65,7 +65,7 @@ class VectorType(Type):
 
     @property
     def element(self) -> ScalarType:
-        return ScalarType(self.kind)
+        return _SCALARS[self.kind]  # (the shared object: see ``scalar``)
 
 
 @dataclass(frozen=True)
@@ -80,11 +80,11 @@ class MatrixType(Type):
 
     @property
     def row_type(self) -> VectorType:
-        return VectorType(self.kind, self.cols)
+        return vec(self.kind, self.cols)  # (the shared objects: see ``scalar``)
 
     @property
     def element(self) -> ScalarType:
-        return ScalarType(self.kind)
+        return _SCALARS[self.kind]
 
 
 @dataclass(frozen=True)

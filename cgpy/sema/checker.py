@@ -29,8 +29,15 @@ from cgpy.sema.values import Poison
 from cgpy.stdlib.table import Overload
 from cgpy.stdlib.table import overloads as intrinsic_overloads
 
+TYPE_CHECKING = False  # typing's name, which mypy reads so: no typing at run time
+if TYPE_CHECKING:
+    from collections.abc import Callable
+    from typing import Any
+
 #: cgc takes a const without a value, and warns where it is read (C7050)
 _NO_INITIAL_VALUE = "const '{}' has no initial value: reading it gives an undefined value"
+
+_NO_QUALIFIERS: frozenset[str] = frozenset()
 
 _DIRECTIONS = {"in": ir.Direction.IN, "out": ir.Direction.OUT, "inout": ir.Direction.INOUT}
 
@@ -58,11 +65,10 @@ class Checker:
         #: the innermost switch being checked (a continue inside it needs its flag)
         self.switch_context: SwitchContext | None = None
         self.local_names = UniqueNames()
-        #: per function: the functions and globals it uses, intrinsics it calls, and whether
-        #: it discards (for reachability and the stage rules); calls made by global
-        #: initialisers are under None
+        #: per function: the functions it calls, intrinsics it calls, and whether it discards
+        #: (for reachability and the stage rules); calls made by global initialisers are under
+        #: None.  (The globals a body names are found from its IR: ``samplers.function_facts``.)
         self.calls: dict[ir.Function | None, list[tuple[ir.Function, Span]]] = {}
-        self.uses: dict[ir.Function | None, set[ir.Variable]] = {}
         self.intrinsic_uses: dict[ir.Function | None, list[tuple[Overload, Span]]] = {}
         self.discards: dict[ir.Function, list[Span]] = {}
         self.bodies: dict[ir.Function, ast.FunctionDecl] = {}
@@ -88,12 +94,6 @@ class Checker:
         self.emissions: dict[ir.Function | None, list[Span]] = {}
 
     # ------------------------------------------------------------------ bookkeeping
-
-    def note_use(self, var: ir.Variable) -> None:
-        used = self.uses.get(self.current)
-        if used is None:  # (setdefault made a new set at every use of a name)
-            used = self.uses[self.current] = set()
-        used.add(var)
 
     def note_call(self, fn: ir.Function, span: Span) -> None:
         self.calls.setdefault(self.current, []).append((fn, span))
@@ -555,97 +555,118 @@ class Checker:
         return body[0] if len(body) == 1 else ir.Block(body, stmt.span)
 
     def statement(self, s: ast.Node) -> list[ir.Stmt]:
-        x = self.exprs
-        if isinstance(s, ast.Block):
-            parent = self.scope
-            self.scope = Scope(parent)
-            try:
-                return [ir.Block(self.block_body(s.body), s.span)]
-            finally:
-                self.scope = parent
-        if isinstance(s, ast.DeclStmt):
-            return self.local_declaration(s.decl)
-        if isinstance(s, ast.ExprStmt):
-            if s.expr is None:
-                return []
-            parts = s.expr.exprs if isinstance(s.expr, ast.CommaExpr) else [s.expr]
-            out: list[ir.Stmt] = []
-            for p in parts:
-                if isinstance(p, ast.CallExpr) and emission.is_emit_call(x, p):
-                    out.append(emission.check(x, p))  # a statement of its own
-                else:
-                    out.append(ir.ExprStmt(self.statement_expr(p), p.span))
-            return out
-        if isinstance(s, ast.IfStmt):
-            cond = x.condition(s.cond)
-            known = self.static_branch(cond)
-            # cgc drops the branch a literal or a static const global rules out before it
-            # checks it: its names need not exist (crt-royale's intel passes read an undeclared
-            # MASK_RESIZE under `static const bool sample_orig_luts = true; if (...) ...`)
-            if known is False:
-                then: ir.Stmt = ir.Block([], s.then.span)
-            else:
-                then = self.nested(s.then)
-            other = None
-            if s.otherwise is not None and known is not True:
-                other = self.nested(s.otherwise)
-            return [ir.If(cond, then, other, s.span)]
-        if isinstance(s, ast.ForStmt):
-            parent = self.scope
-            self.scope = Scope(parent)
-            try:
-                init = self.statement(s.init) if s.init is not None else []
-                test = x.condition(s.cond) if s.cond is not None else None
-                step = [self.statement_expr(e) for e in s.step]
-                self.loop_depth += 1
-                try:
-                    body = self.nested(s.body)
-                finally:
-                    self.loop_depth -= 1
-            finally:
-                self.scope = parent
-            return [ir.For(init, test, step, body, s.span)]
-        if isinstance(s, ast.WhileStmt):
-            cond = x.condition(s.cond)
-            self.loop_depth += 1
-            try:
-                body = self.nested(s.body)
-            finally:
-                self.loop_depth -= 1
-            return [ir.While(cond, body, s.span)]
-        if isinstance(s, ast.DoStmt):
-            self.loop_depth += 1
-            try:
-                body = self.nested(s.body)
-            finally:
-                self.loop_depth -= 1
-            return [ir.DoWhile(body, x.condition(s.cond), s.span)]
-        if isinstance(s, ast.BreakStmt):
-            if not self.loop_depth:
-                raise x.fail("E1040", "'break' outside a loop", s.span)
-            return [ir.Break(s.span)]
-        if isinstance(s, ast.ContinueStmt):
-            return self.continue_statement(s.span)
-        if isinstance(s, ast.SwitchStmt):
-            return switch.lower(self, s)
-        if isinstance(s, ast.ReturnStmt):
-            assert self.current is not None
-            rt = self.current.return_type
-            if s.value is None:
-                if rt != VOID:
-                    raise x.fail("E1042", f"'{self.current.name}' must return a '{rt}'", s.span)
-                return [ir.Return(None, s.span)]
-            if rt == VOID:
-                raise x.fail(
-                    "E1043", f"void function '{self.current.name}' returns a value", s.span
+        # the handler for the node's class, by one dict read (a chain of isinstance tests
+        # came to a return statement after ten of them)
+        handler = _STATEMENTS.get(s.__class__)
+        if handler is None:
+            handler = next((h for cls, h in _STATEMENTS.items() if isinstance(s, cls)), None)
+            if handler is None:
+                raise self.exprs.fail(
+                    "E1099", f"unsupported statement {type(s).__name__}", s.span
                 )
-            value = x.coerce(x.check(s.value), rt, s.value.span, "return")
-            return [ir.Return(value, s.span)]
-        if isinstance(s, ast.DiscardStmt):
-            assert self.current is not None
-            self.discards.setdefault(self.current, []).append(s.span)
-            return [ir.Discard(s.span)]
-        raise x.fail("E1099", f"unsupported statement {type(s).__name__}", s.span)
+        return handler(self, s)
+
+    def _block_statement(self, s: ast.Block) -> list[ir.Stmt]:
+        parent = self.scope
+        self.scope = Scope(parent)
+        try:
+            return [ir.Block(self.block_body(s.body), s.span)]
+        finally:
+            self.scope = parent
+
+    def _decl_statement(self, s: ast.DeclStmt) -> list[ir.Stmt]:
+        return self.local_declaration(s.decl)
+
+    def _expr_statement(self, s: ast.ExprStmt) -> list[ir.Stmt]:
+        if s.expr is None:
+            return []
+        x = self.exprs
+        parts = s.expr.exprs if isinstance(s.expr, ast.CommaExpr) else [s.expr]
+        out: list[ir.Stmt] = []
+        for p in parts:
+            if isinstance(p, ast.CallExpr) and emission.is_emit_call(x, p):
+                out.append(emission.check(x, p))  # a statement of its own
+            else:
+                out.append(ir.ExprStmt(self.statement_expr(p), p.span))
+        return out
+
+    def _if_statement(self, s: ast.IfStmt) -> list[ir.Stmt]:
+        cond = self.exprs.condition(s.cond)
+        known = self.static_branch(cond)
+        # cgc drops the branch a literal or a static const global rules out before it
+        # checks it: its names need not exist (crt-royale's intel passes read an undeclared
+        # MASK_RESIZE under `static const bool sample_orig_luts = true; if (...) ...`)
+        if known is False:
+            then: ir.Stmt = ir.Block([], s.then.span)
+        else:
+            then = self.nested(s.then)
+        other = None
+        if s.otherwise is not None and known is not True:
+            other = self.nested(s.otherwise)
+        return [ir.If(cond, then, other, s.span)]
+
+    def _for_statement(self, s: ast.ForStmt) -> list[ir.Stmt]:
+        x = self.exprs
+        parent = self.scope
+        self.scope = Scope(parent)
+        try:
+            init = self.statement(s.init) if s.init is not None else []
+            test = x.condition(s.cond) if s.cond is not None else None
+            step = [self.statement_expr(e) for e in s.step]
+            self.loop_depth += 1
+            try:
+                body = self.nested(s.body)
+            finally:
+                self.loop_depth -= 1
+        finally:
+            self.scope = parent
+        return [ir.For(init, test, step, body, s.span)]
+
+    def _while_statement(self, s: ast.WhileStmt) -> list[ir.Stmt]:
+        cond = self.exprs.condition(s.cond)
+        self.loop_depth += 1
+        try:
+            body = self.nested(s.body)
+        finally:
+            self.loop_depth -= 1
+        return [ir.While(cond, body, s.span)]
+
+    def _do_statement(self, s: ast.DoStmt) -> list[ir.Stmt]:
+        self.loop_depth += 1
+        try:
+            body = self.nested(s.body)
+        finally:
+            self.loop_depth -= 1
+        return [ir.DoWhile(body, self.exprs.condition(s.cond), s.span)]
+
+    def _break_statement(self, s: ast.BreakStmt) -> list[ir.Stmt]:
+        if not self.loop_depth:
+            raise self.exprs.fail("E1040", "'break' outside a loop", s.span)
+        return [ir.Break(s.span)]
+
+    def _continue_statement(self, s: ast.ContinueStmt) -> list[ir.Stmt]:
+        return self.continue_statement(s.span)
+
+    def _switch_statement(self, s: ast.SwitchStmt) -> list[ir.Stmt]:
+        return switch.lower(self, s)
+
+    def _return_statement(self, s: ast.ReturnStmt) -> list[ir.Stmt]:
+        x = self.exprs
+        assert self.current is not None
+        rt = self.current.return_type
+        if s.value is None:
+            if rt != VOID:
+                raise x.fail("E1042", f"'{self.current.name}' must return a '{rt}'", s.span)
+            return [ir.Return(None, s.span)]
+        if rt == VOID:
+            raise x.fail("E1043", f"void function '{self.current.name}' returns a value", s.span)
+        value = x.coerce(x.check(s.value), rt, s.value.span, "return")
+        return [ir.Return(value, s.span)]
+
+    def _discard_statement(self, s: ast.DiscardStmt) -> list[ir.Stmt]:
+        assert self.current is not None
+        self.discards.setdefault(self.current, []).append(s.span)
+        return [ir.Discard(s.span)]
 
     def continue_statement(self, span: Span) -> list[ir.Stmt]:
         if not self.loop_depth:
@@ -667,14 +688,18 @@ class Checker:
             self.declare_typedef(decl)
             return []
         assert isinstance(decl, ast.VarDecl)
-        self.storage_classes(decl)
-        quals = set(decl.qualifiers)
-        if "uniform" in quals:
-            raise self.exprs.fail("E1044", "a local variable cannot be uniform", decl.span)
-        if quals & {"in", "out", "inout"}:
-            raise self.exprs.fail(
-                "E1046", "'in' and 'out' cannot be used on a local variable (cgc C1004)", decl.span
-            )
+        quals: frozenset[str] | set[str] = _NO_QUALIFIERS
+        if decl.qualifiers:  # (most locals have none, and then none of these rules applies)
+            self.storage_classes(decl)
+            quals = set(decl.qualifiers)
+            if "uniform" in quals:
+                raise self.exprs.fail("E1044", "a local variable cannot be uniform", decl.span)
+            if quals & {"in", "out", "inout"}:
+                raise self.exprs.fail(
+                    "E1046",
+                    "'in' and 'out' cannot be used on a local variable (cgc C1004)",
+                    decl.span,
+                )
         base = self.resolve_type(decl.type)
         out: list[ir.Stmt] = []
         for d in decl.declarators:
@@ -732,6 +757,22 @@ class Checker:
                 f"first declared at {clash.span}",
             )
 
+
+#: statement syntax class -> the ``Checker`` method that checks it
+_STATEMENTS: dict[type, Callable[[Checker, Any], list[ir.Stmt]]] = {
+    ast.Block: Checker._block_statement,
+    ast.DeclStmt: Checker._decl_statement,
+    ast.ExprStmt: Checker._expr_statement,
+    ast.IfStmt: Checker._if_statement,
+    ast.ForStmt: Checker._for_statement,
+    ast.WhileStmt: Checker._while_statement,
+    ast.DoStmt: Checker._do_statement,
+    ast.BreakStmt: Checker._break_statement,
+    ast.ContinueStmt: Checker._continue_statement,
+    ast.SwitchStmt: Checker._switch_statement,
+    ast.ReturnStmt: Checker._return_statement,
+    ast.DiscardStmt: Checker._discard_statement,
+}
 
 _GLSL_TYPE = re.compile(r"([bid]?)vec([2-4])|d?mat([2-4])(?:x([2-4]))?|double(.*)")
 _GLSL_KIND = {"": "float", "b": "bool", "i": "int", "d": "float"}

@@ -80,17 +80,22 @@ def fold(e: ir.Expr) -> list[float] | None:
         integral = getattr(e.type, "kind", None) is ScalarKind.INT
         if integral and all(math.isfinite(v) and v == int(v) for v in (x, y)):
             return _fold_int_binary(e.op, int(x), int(y))
-        ops: dict[ir.BinaryOp, Callable[[], float | None]] = {
-            ir.BinaryOp.ADD: lambda: x + y,
-            ir.BinaryOp.SUB: lambda: x - y,
-            ir.BinaryOp.MUL: lambda: x * y,
-            ir.BinaryOp.DIV: lambda: (math.trunc(x / y) if integral else x / y) if y else None,
-            ir.BinaryOp.MOD: lambda: math.fmod(x, y) if y else None,
-        }
-        op = ops.get(e.op)
-        r = op() if op else None
+        op = _FLOAT_BINARY.get(e.op)
+        r = op(x, y, integral) if op else None
         return None if r is None else [float(r)]
     return None
+
+
+#: the operators ``fold`` evaluates in doubles: (x, y, whether the type is int) -> the value
+_FLOAT_BINARY: dict[ir.BinaryOp, Callable[[float, float, bool], float | None]] = {
+    ir.BinaryOp.ADD: lambda x, y, integral: x + y,
+    ir.BinaryOp.SUB: lambda x, y, integral: x - y,
+    ir.BinaryOp.MUL: lambda x, y, integral: x * y,
+    ir.BinaryOp.DIV: lambda x, y, integral: (
+        (math.trunc(x / y) if integral else x / y) if y else None
+    ),
+    ir.BinaryOp.MOD: lambda x, y, integral: math.fmod(x, y) if y else None,
+}
 
 
 def _fold_int_binary(op: ir.BinaryOp, x: int, y: int) -> list[float] | None:

@@ -21,6 +21,7 @@ from cgpy.ir.types import (
     Type,
     VectorType,
     numeric_kind,
+    scalar,
     vec,
     with_kind,
 )
@@ -148,7 +149,7 @@ def convert(expr: ir.Expr, dst: Type, implicit: bool = True) -> ir.Expr:
         else:
             if s == "v":  # a float1 smears through its one component
                 expr = ir.Convert(
-                    ScalarType(numeric_kind(src)),
+                    scalar(numeric_kind(src)),
                     expr,
                     ir.ConvertKind.RESHAPE,
                     implicit,

@@ -29,6 +29,7 @@ from cgpy.ir.types import (
     VectorType,
     component_count,
     is_numeric,
+    mat,
     numeric_kind,
     scalar,
     vec,
@@ -51,6 +52,7 @@ if TYPE_CHECKING:
 else:
     Protocol = object  # a protocol is a plain base class at run time
 
+_LOCAL_STORAGE = (ir.Storage.LOCAL, ir.Storage.PARAM)
 _SWIZZLE_INDEX = {ch: i for letters in ("xyzw", "rgba", "stpq") for i, ch in enumerate(letters)}
 _BINARY = {op.value: op for op in ir.BinaryOp}
 _ARITH = {"+", "-", "*", "/", "%"}
@@ -80,8 +82,6 @@ class CheckerContext(Protocol):
     def declare_function(self, decl: ast.FunctionDecl) -> None: ...
 
     def visible(self, thing: object) -> bool: ...
-
-    def note_use(self, var: ir.Variable) -> None: ...
 
     def note_call(self, fn: ir.Function, span: Span) -> None: ...
 
@@ -119,13 +119,29 @@ _OPERAND_SHAPES: dict[tuple[str, int, int, bool, bool], tuple[Type, Type, Type]]
 _OPERAND_SHAPES_MAX = 4096
 
 
-#: (checker class, syntax node class) -> the checker's ``x_`` function for it
-_METHODS: dict[tuple[type, type], Callable[..., ir.Expr]] = {}
+#: checker class -> {syntax node class -> the checker's ``x_`` function for it}
+_METHODS: dict[type, dict[type, Callable[..., ir.Expr]]] = {}
+
+#: (identity of the source type, of the destination type) -> (the two types, whether the
+#: implicit conversion is allowed, whether it truncates): ``coerce``'s questions, asked of
+#: nearly every operand and argument, depend on the two types alone.  Keyed and checked by
+#: identity as ``_OPERAND_SHAPES`` is
+_COERCIONS: dict[tuple[int, int], tuple[Type, Type, bool, bool]] = {}
+_COERCIONS_MAX = 4096
+
+#: a member name -> its swizzle's component indices, or None where it is not a swizzle
+_SWIZZLES: dict[str, tuple[int, ...] | None] = {}
+_SWIZZLES_MAX = 4096
 
 
 class ExpressionChecker:
     def __init__(self, checker: CheckerContext):
         self.c = checker
+        methods = _METHODS.get(self.__class__)
+        if methods is None:
+            methods = _METHODS[self.__class__] = {}
+        #: this class's ``x_`` functions by syntax node class (shared by its instances)
+        self._methods = methods
 
     @property
     def diags(self) -> DiagnosticBag:
@@ -140,22 +156,29 @@ class ExpressionChecker:
     def coerce(self, e: ir.Expr, dst: Type, span: Span | None, what: str = "assignment") -> ir.Expr:
         """Implicit conversion of ``e`` to ``dst`` with cgc's warnings and errors."""
         t = e.type
-        if t is dst or t == dst:  # (types are values; many are shared objects)
+        if t is dst:  # (types are values; most are shared objects)
             return e
-        cost = conv.implicit_cost(e.type, dst)
-        if cost is None:
+        known = _COERCIONS.get((id(t), id(dst)))
+        if known is None or known[0] is not t or known[1] is not dst:
+            if t == dst:
+                return e
+            known = (t, dst, conv.implicit_cost(t, dst) is not None, conv.is_truncation(t, dst))
+            if len(_COERCIONS) >= _COERCIONS_MAX:
+                _COERCIONS.clear()
+            _COERCIONS[(id(t), id(dst))] = known  # (only for types that differ)
+        if not known[2]:
             raise self.fail(
                 "E1002",
-                f"cannot convert '{e.type}' to '{dst}' in {what}",
+                f"cannot convert '{t}' to '{dst}' in {what}",
                 span or e.span,
             )
-        if conv.is_truncation(e.type, dst):
+        if known[3]:
             self.diags.warning(
                 "W1011",
-                f"implicit cast from '{e.type}' to '{dst}' drops components (cgc C7011)",
+                f"implicit cast from '{t}' to '{dst}' drops components (cgc C7011)",
                 span or e.span,
             )
-        if is_literal(e) and isinstance(dst, ScalarType) and isinstance(e, ir.Constant):
+        if isinstance(e, ir.Constant) and isinstance(dst, ScalarType):  # a literal
             return self.constant(dst, e.value, e.span)
         return conv.convert(e, dst)
 
@@ -190,20 +213,25 @@ class ExpressionChecker:
     def check(self, node: ast.Expr) -> ir.Expr:
         # the method for (this checker's class, the node's class), found once per process:
         # building the name and looking it up was a tenth of the checker's own time
-        key = (self.__class__, node.__class__)
-        method = _METHODS.get(key)
-        if method is None:
-            method = getattr(self.__class__, f"x_{type(node).__name__}", None)
-            if method is None:
+        # (now one dict read per node: the dict is this class's own, no key to build)
+        try:
+            method = self._methods[node.__class__]
+        except KeyError:
+            found = getattr(self.__class__, f"x_{type(node).__name__}", None)
+            if found is None:
                 raise self.fail(
                     "E1099", f"unsupported expression {type(node).__name__}", node.span
-                )
-            _METHODS[key] = method
+                ) from None
+            method = self._methods[node.__class__] = found
         result: ir.Expr = method(self, node)
         return result
 
     def x_Name(self, node: ast.Name) -> ir.Expr:
         var = self.c.scope.lookup(node.name)
+        if var is not None and var.storage in _LOCAL_STORAGE:
+            # a local or a parameter: always visible (only globals and functions are declared
+            # at a position), never a member of ``this``; most names are these
+            return ir.VarRef(var, node.span)
         if self.c.objects.owner and (var is None or var.storage is not ir.Storage.LOCAL):
             member = interfaces.implicit_member(self, node, var)
             if member is not None:
@@ -226,7 +254,6 @@ class ExpressionChecker:
                     node.span,
                 )
             raise self.fail("E1001", f"undeclared identifier '{node.name}'", node.span)
-        self.c.note_use(var)
         return ir.VarRef(var, node.span)
 
     def x_IntLit(self, node: ast.IntLit) -> ir.Expr:
@@ -306,8 +333,10 @@ class ExpressionChecker:
             # an arithmetic or comparison operator on these types, checked before: only the
             # coercions (their warnings, their conversion nodes) are made again
             shape = known[2]
-            a = self.coerce(a, shape, span, "an expression")
-            b = self.coerce(b, shape, span, "an expression")
+            if ta is not shape:
+                a = self.coerce(a, shape, span, "an expression")
+            if tb is not shape:
+                b = self.coerce(b, shape, span, "an expression")
             if op in _COMPARE:
                 return ir.Binary(with_kind(a.type, ScalarKind.BOOL), _BINARY[op], a, b, span)
             return ir.Binary(a.type, _BINARY[op], a, b, span)
@@ -366,17 +395,17 @@ class ExpressionChecker:
                 node.cond.span,
             )
             row = ir.Index(cond.type.row_type, cond, ir.Constant(INT, 0), cond.span)
-            cond = ir.Index(ScalarType(cond.type.kind), row, ir.Constant(INT, 0), cond.span)
+            cond = ir.Index(scalar(cond.type.kind), row, ir.Constant(INT, 0), cond.span)
         if isinstance(cond.type, VectorType) and cond.type.size > 1:
             t = a.type
             if isinstance(t, ScalarType):
-                t = VectorType(t.kind, cond.type.size)
+                t = vec(t.kind, cond.type.size)
             if not isinstance(t, VectorType):
                 raise self.fail("E1008", "a vector condition needs vector arms", node.span)
             n = min(t.size, cond.type.size)
-            t = VectorType(t.kind, n)
+            t = vec(t.kind, n)
             a, b = self.coerce(a, t, node.span), self.coerce(b, t, node.span)
-            c = self.coerce(cond, VectorType(ScalarKind.BOOL, n), node.cond.span)
+            c = self.coerce(cond, vec(ScalarKind.BOOL, n), node.cond.span)
             return ir.Select(t, c, a, b, node.span)
         return ir.Select(a.type, self.to_bool(cond, node.cond.span), a, b, node.span)
 
@@ -406,7 +435,7 @@ class ExpressionChecker:
 
     def lower_incdec(self, e: ir.IncDec) -> ir.Assign:
         """``x++`` whose value is unused: ``x = x + 1``."""
-        one = self.constant(ScalarType(numeric_kind(e.target.type)), e.delta, e.span)
+        one = self.constant(scalar(numeric_kind(e.target.type)), e.delta, e.span)
         step = conv.convert(ir.Constant(one.type, abs(e.delta), e.span), e.target.type)
         op = ir.BinaryOp.ADD if e.delta > 0 else ir.BinaryOp.SUB
         return ir.Assign(e.target, ir.Binary(e.target.type, op, e.target, step, e.span), e.span)
@@ -475,9 +504,11 @@ class ExpressionChecker:
             return self._matrix_swizzle(base, t, name, node)
         if isinstance(t, (ScalarType, VectorType)):
             size = 1 if isinstance(t, ScalarType) else t.size
-            if 1 <= len(name) <= 4 and all(ch in _SWIZZLE_INDEX for ch in name):
-                # cgc accepts mixing the two sets (.xgb)
-                comps = tuple(_SWIZZLE_INDEX[ch] for ch in name)
+            try:
+                comps = _SWIZZLES[name]
+            except KeyError:
+                comps = _swizzle(name)
+            if comps is not None:
                 if max(comps) >= size:
                     raise self.fail(
                         "E1016", f"swizzle '.{name}' reaches past '{t}'", node.member_span
@@ -577,7 +608,7 @@ class ExpressionChecker:
             if isinstance(a, ir.Constant):
                 return self.constant(t, a.value, span)
             if not isinstance(a.type, ScalarType):
-                a = conv.convert(a, ScalarType(numeric_kind(a.type)), implicit=False)
+                a = conv.convert(a, scalar(numeric_kind(a.type)), implicit=False)
             return conv.convert(a, t, implicit=False)
         if not isinstance(t, (VectorType, MatrixType)):
             raise self.fail("E1017", f"'{t}' has no constructor", span)
@@ -589,10 +620,10 @@ class ExpressionChecker:
         if len(args) == 1 and isinstance(t, MatrixType) and isinstance(args[0].type, MatrixType):
             src = args[0].type
             if src.rows >= t.rows and src.cols >= t.cols:  # float3x3(M): the upper-left block
-                a = conv.convert(args[0], MatrixType(t.kind, src.rows, src.cols), implicit=False)
+                a = conv.convert(args[0], mat(t.kind, src.rows, src.cols), implicit=False)
                 return conv.convert(a, t, implicit=False)
         if len(args) == 1 and component_count(args[0].type) == 1:
-            return conv.convert(self.coerce(args[0], ScalarType(t.kind), span), t, implicit=False)
+            return conv.convert(self.coerce(args[0], scalar(t.kind), span), t, implicit=False)
         if total != want:
             raise self.fail(
                 "E1018",
@@ -604,7 +635,7 @@ class ExpressionChecker:
             if isinstance(a.type, MatrixType):
                 for r in range(a.type.rows):
                     row = ir.Index(a.type.row_type, a, ir.Constant(INT, r), a.span)
-                    parts.append(conv.convert(row, VectorType(t.kind, a.type.cols), implicit=False))
+                    parts.append(conv.convert(row, vec(t.kind, a.type.cols), implicit=False))
             else:
                 parts.append(conv.convert(a, with_kind(a.type, t.kind), implicit=False))
         return ir.Construct(t, parts, span)
@@ -720,7 +751,7 @@ class ExpressionChecker:
                     return None
                 elements.append(inner)
             elif isinstance(ft, (ScalarType, VectorType, MatrixType)):
-                zero: ir.Expr = self.constant(ScalarType(numeric_kind(ft)), 0, span)
+                zero: ir.Expr = self.constant(scalar(numeric_kind(ft)), 0, span)
                 if not isinstance(ft, ScalarType):
                     zero = self.construct(ft, [zero], span)
                 elements.append(zero)
@@ -861,25 +892,22 @@ class ExpressionChecker:
         # program calls few distinct signatures, so each is ranked once per process (ranking
         # every overload was a sixth of a compile); a call with no winner is never cached,
         # it takes the full path for its diagnostic
-        key = (node.name, id(overloads), tuple(a.type for a in args))
-        cacheable = True
-        try:
-            hit = _INTRINSIC_CHOICE.get(key)
-            if hit is not None and hit[0] is not overloads:  # an id used again
-                hit = None
-        except TypeError:  # a type that cannot be hashed: rank it every time
-            hit, cacheable = None, False
-        if hit is None:
+        # keyed by the types' identity (a type's hash is a Python call, its kind's another);
+        # the entry holds the types, compared with ``==``, which is an identity test for the
+        # shared ones and a value test for another object that took a freed id
+        types = tuple([a.type for a in args])
+        key = (node.name, id(overloads), *map(id, types))
+        hit = _INTRINSIC_CHOICE.get(key)
+        if hit is None or hit[0] is not overloads or hit[1] != types:
             candidates = [
                 (ov, [(t, i in ov.out_params) for i, t in enumerate(ov.params)])
                 for ov in overloads
             ]
-            hit = (overloads, *self._choose(node, candidates, args))
-            if cacheable:
-                if len(_INTRINSIC_CHOICE) >= _CHOICE_CACHE_SIZE:
-                    _INTRINSIC_CHOICE.clear()
-                _INTRINSIC_CHOICE[key] = hit
-        _, ov, params = hit
+            hit = (overloads, types, *self._choose(node, candidates, args))
+            if len(_INTRINSIC_CHOICE) >= _CHOICE_CACHE_SIZE:
+                _INTRINSIC_CHOICE.clear()
+            _INTRINSIC_CHOICE[key] = hit
+        _, _, ov, params = hit
         self.c.note_intrinsic(ov, node.span)
         call = ir.IntrinsicCall(ov.result, ov, self._convert_args(node, params, args), node.span)
         if ov.name == "pow":
@@ -889,12 +917,26 @@ class ExpressionChecker:
         return call
 
 
-#: (name, id of its overloads, argument types) -> those overloads (the id is trusted only while
-#: they are the same object), the chosen one and its parameters
+#: (name, id of its overloads, the id of each argument's type) -> those overloads and types
+#: (the ids are trusted only while they are the same overloads and equal types), the chosen
+#: overload and its parameters
 _INTRINSIC_CHOICE: dict[
-    tuple[object, ...], tuple[Sequence[Overload], Overload, list[tuple[Type, bool]]]
+    tuple[object, ...],
+    tuple[Sequence[Overload], tuple[Type, ...], Overload, list[tuple[Type, bool]]],
 ] = {}
 _CHOICE_CACHE_SIZE = 4096
+
+
+def _swizzle(name: str) -> tuple[int, ...] | None:
+    """The component indices a member name spells as a swizzle (``.xgb``: cgc accepts mixing
+    the two sets), or None; remembered per name in ``_SWIZZLES``."""
+    comps = None
+    if 1 <= len(name) <= 4 and all(ch in _SWIZZLE_INDEX for ch in name):
+        comps = tuple(_SWIZZLE_INDEX[ch] for ch in name)
+    if len(_SWIZZLES) >= _SWIZZLES_MAX:
+        _SWIZZLES.clear()
+    _SWIZZLES[name] = comps
+    return comps
 
 
 def _fit_last(t: Type, args: list[ir.Expr]) -> list[ir.Expr]:

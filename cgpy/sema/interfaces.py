@@ -375,7 +375,6 @@ def implicit_member(
     if f is None:
         return None
     this = fn.params[0].var
-    c.note_use(this)
     return ir.Member(f.type, ir.VarRef(this, node.span), node.name, node.span)
 
 

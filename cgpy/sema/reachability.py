@@ -179,7 +179,6 @@ def _lenient_errors(checker: Checker, fn: ir.Function) -> list[Diagnostic]:
     (the body, the structs it declares, what it calls) is left as the strict check made it."""
     body, structs, types = fn.body, list(checker.structs), dict(checker.types)
     calls = _copied(checker.calls.get(fn))
-    uses = set(checker.uses[fn]) if fn in checker.uses else None
     intrinsics = _copied(checker.intrinsic_uses.get(fn))
     discards = _copied(checker.discards.get(fn))
     diags, exprs, position = checker.diags, checker.exprs, checker.position
@@ -197,7 +196,6 @@ def _lenient_errors(checker: Checker, fn: ir.Function) -> list[Diagnostic]:
         checker.diags, checker.exprs, checker.position = diags, exprs, position
         fn.body, checker.structs, checker.types = body, structs, types
         _restore(checker.calls, fn, calls)
-        _restore(checker.uses, fn, uses)
         _restore(checker.intrinsic_uses, fn, intrinsics)
         _restore(checker.discards, fn, discards)
 
