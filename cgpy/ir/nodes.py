@@ -77,7 +77,7 @@ class Variable:
     unique_name: str = ""
     #: the components of a const variable's initial value, where it is a constant expression
     const_value: tuple[float, ...] | None = None
-    id: int = field(default_factory=lambda: next(_ids))
+    id: int = field(default_factory=_ids.__next__)
 
     def __post_init__(self) -> None:
         if not self.unique_name:

@@ -122,12 +122,13 @@ _OPERAND_SHAPES_MAX = 4096
 #: checker class -> {syntax node class -> the checker's ``x_`` function for it}
 _METHODS: dict[type, dict[type, Callable[..., ir.Expr]]] = {}
 
-#: (identity of the source type, of the destination type) -> (the two types, whether the
-#: implicit conversion is allowed, whether it truncates): ``coerce``'s questions, asked of
-#: nearly every operand and argument, depend on the two types alone.  Keyed and checked by
-#: identity as ``_OPERAND_SHAPES`` is
-_COERCIONS: dict[tuple[int, int], tuple[Type, Type, bool, bool]] = {}
-_COERCIONS_MAX = 4096
+#: (identity of the source type, of the destination type) -> (the two types, whether they are
+#: equal, the implicit conversion's cost or None where there is none, whether it truncates):
+#: what ``coerce`` and overload ranking ask of nearly every operand and argument depends on
+#: the two types alone (``_conversion``).  Keyed and checked by identity as
+#: ``_OPERAND_SHAPES`` is
+_CONVERSIONS: dict[tuple[int, int], tuple[Type, Type, bool, int | None, bool]] = {}
+_CONVERSIONS_MAX = 4096
 
 #: a member name -> its swizzle's component indices, or None where it is not a swizzle
 _SWIZZLES: dict[str, tuple[int, ...] | None] = {}
@@ -158,21 +159,16 @@ class ExpressionChecker:
         t = e.type
         if t is dst:  # (types are values; most are shared objects)
             return e
-        known = _COERCIONS.get((id(t), id(dst)))
-        if known is None or known[0] is not t or known[1] is not dst:
-            if t == dst:
-                return e
-            known = (t, dst, conv.implicit_cost(t, dst) is not None, conv.is_truncation(t, dst))
-            if len(_COERCIONS) >= _COERCIONS_MAX:
-                _COERCIONS.clear()
-            _COERCIONS[(id(t), id(dst))] = known  # (only for types that differ)
-        if not known[2]:
+        _, _, equal, cost, truncates = _conversion(t, dst)
+        if equal:
+            return e
+        if cost is None:
             raise self.fail(
                 "E1002",
                 f"cannot convert '{t}' to '{dst}' in {what}",
                 span or e.span,
             )
-        if known[3]:
+        if truncates:
             self.diags.warning(
                 "W1011",
                 f"implicit cast from '{t}' to '{dst}' drops components (cgc C7011)",
@@ -326,7 +322,9 @@ class ExpressionChecker:
 
     def binary(self, op: str, a: ir.Expr, b: ir.Expr, span: Span) -> ir.Expr:
         ta, tb = a.type, b.type
-        la, lb = is_literal(a), is_literal(b)
+        # ``is_literal``, its first test inline (most operands are not literals)
+        la = isinstance(a, ir.Constant) or (isinstance(a, ir.Unary) and is_literal(a))
+        lb = isinstance(b, ir.Constant) or (isinstance(b, ir.Unary) and is_literal(b))
         key = (op, id(ta), id(tb), la, lb)
         known = _OPERAND_SHAPES.get(key)
         if known is not None and known[0] is ta and known[1] is tb:
@@ -811,13 +809,15 @@ class ExpressionChecker:
             return None
         total = 0
         for (pt, is_out), a in zip(params, args, strict=True):
+            at = a.type
+            if at is pt:
+                continue  # (cost 0; an out argument of the parameter's own type)
+            _, _, equal, cost, truncates = _conversion(at, pt)
             if is_out:
-                if a.type != pt or not is_lvalue(a):
-                    if a.type != pt:
-                        return None
+                if not equal:
+                    return None
                 continue
-            cost = conv.implicit_cost(a.type, pt)
-            if cost is None or (not single and conv.is_truncation(a.type, pt)):
+            if cost is None or (not single and truncates):
                 return None
             total += cost
         return total
@@ -837,8 +837,8 @@ class ExpressionChecker:
             cost = self._rank(params, args, truncates or len(candidates) == 1)
             if cost is not None:
                 ranked.append((cost, cand, params))
-        arg_types = ", ".join(str(a.type) for a in args)
         if not ranked:
+            arg_types = ", ".join(str(a.type) for a in args)
             sigs = sorted(
                 {f"{node.name}({', '.join(str(t) for t, _ in p)})" for _, p in candidates}
             )
@@ -851,6 +851,7 @@ class ExpressionChecker:
             )
         ranked.sort(key=lambda r: r[0])
         if len(ranked) > 1 and ranked[0][0] == ranked[1][0] and ranked[0][2] != ranked[1][2]:
+            arg_types = ", ".join(str(a.type) for a in args)
             raise self.fail(
                 "E1025", f"ambiguous call to '{node.name}' with ({arg_types})", node.span
             )
@@ -870,6 +871,8 @@ class ExpressionChecker:
                         "E1011", f"'{var.name}' is const and cannot be assigned to", src.span
                     )
                 out.append(a)
+            elif a.type is pt:
+                out.append(a)  # (what ``coerce`` gives)
             else:
                 out.append(self.coerce(a, pt, src.span, "a call"))
         return out
@@ -925,6 +928,20 @@ _INTRINSIC_CHOICE: dict[
     tuple[Sequence[Overload], tuple[Type, ...], Overload, list[tuple[Type, bool]]],
 ] = {}
 _CHOICE_CACHE_SIZE = 4096
+
+
+def _conversion(t: Type, dst: Type) -> tuple[Type, Type, bool, int | None, bool]:
+    """The two types, whether they are equal, the cost of converting ``t`` to ``dst``
+    implicitly (None: not allowed) and whether that truncates; remembered in ``_CONVERSIONS``."""
+    known = _CONVERSIONS.get((id(t), id(dst)))
+    if known is None or known[0] is not t or known[1] is not dst:
+        equal = t == dst
+        cost = 0 if equal else conv.implicit_cost(t, dst)
+        known = (t, dst, equal, cost, not equal and conv.is_truncation(t, dst))
+        if len(_CONVERSIONS) >= _CONVERSIONS_MAX:
+            _CONVERSIONS.clear()
+        _CONVERSIONS[(id(t), id(dst))] = known
+    return known
 
 
 def _swizzle(name: str) -> tuple[int, ...] | None:
