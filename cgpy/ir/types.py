@@ -26,6 +26,12 @@ class ScalarKind(Enum):
     def is_floating(self) -> bool:
         return self in (ScalarKind.FLOAT, ScalarKind.HALF, ScalarKind.FIXED)
 
+    # the identity's hash, in C, as equality is identity: ``Enum``'s hashes the member's name
+    # in Python, a call at every use of a kind in a key (the shared vector and matrix types'
+    # tables, the conversion costs).  A name's hash changes from process to process, so no
+    # order could rest on the old one
+    __hash__ = object.__hash__
+
 
 class Type:
     """Base of all types.  Concrete types are frozen dataclasses, so they compare by value."""

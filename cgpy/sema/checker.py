@@ -802,8 +802,15 @@ def _has_return(body: ast.Node) -> bool:
         if isinstance(n, list):
             stack.extend(n)
         elif isinstance(n, ast.Stmt):
-            stack.extend(getattr(n, f.name) for f in dc.fields(n))
+            names = _STMT_FIELDS.get(n.__class__)
+            if names is None:
+                names = _STMT_FIELDS[n.__class__] = tuple(f.name for f in dc.fields(n))
+            stack.extend([getattr(n, name) for name in names])
     return False
+
+
+#: a statement class -> its fields' names (``_has_return``)
+_STMT_FIELDS: dict[type, tuple[str, ...]] = {}
 
 
 _VOID_OBJECT = "'{}' cannot be void: only a function returns nothing (cgc C1003)"

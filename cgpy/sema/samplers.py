@@ -238,10 +238,16 @@ class Facts:
         self.flow = False
         VarRef, Call, Assign, Select, VarDecl = ir.VarRef, ir.Call, ir.Assign, ir.Select, ir.VarDecl
         IN = ir.Direction.IN
+        refs, others = self.refs, _FACT_CLASSES
         for n in walk(body):
-            if isinstance(n, VarRef):
-                self.refs.add(n.var.id)
-            elif isinstance(n, Call):
+            # by exact class (these have no subclasses): most nodes are none of the five
+            cls = n.__class__
+            if cls is VarRef:
+                refs.add(n.var.id)  # type: ignore[union-attr]
+                continue
+            if cls not in others:
+                continue
+            if isinstance(n, Call):
                 self.calls.append(n.function)
                 if not self.flow and holds_sampler(n.type):
                     self.flow = True
@@ -263,6 +269,10 @@ class Facts:
             elif isinstance(n, VarDecl):
                 if not self.flow and holds_sampler(n.var.type):
                     self.flow = True
+
+
+#: the node classes ``Facts`` looks at besides ``VarRef``
+_FACT_CLASSES = frozenset({ir.Call, ir.Assign, ir.Select, ir.VarDecl})
 
 
 def function_facts(functions: list[ir.Function]) -> dict[ir.Function, Facts]:
