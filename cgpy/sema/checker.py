@@ -47,6 +47,15 @@ _BUILTIN_TYPES: dict[str, Type | None] = {}
 _BUILTIN_CACHE_SIZE = 4096
 
 
+# Enum members read from module globals in the hot paths: CPython 3.11 reads a member off
+# its class through ``EnumType.__getattr__`` (~90 ns, ten times a global)
+_LOCAL = ir.Storage.LOCAL
+_PARAM = ir.Storage.PARAM
+_GLOBAL = ir.Storage.GLOBAL
+_UNIFORM = ir.Storage.UNIFORM
+_IN = ir.Direction.IN
+
+
 class Checker:
     def __init__(self, diags: DiagnosticBag, interfaces: dict[str, Binding] | None = None):
         self.diags = diags
@@ -346,15 +355,15 @@ class Checker:
                     continue
                 const = "const" in quals
                 if "static" in quals or (const and "uniform" not in quals):
-                    storage = ir.Storage.GLOBAL
+                    storage = _GLOBAL
                 else:
-                    storage = ir.Storage.UNIFORM  # Cg: non-static globals are uniforms
+                    storage = _UNIFORM  # Cg: non-static globals are uniforms
                 var = ir.Variable(
                     d.name,
                     t,
                     storage,
                     d.span,
-                    const=const and storage is ir.Storage.GLOBAL,
+                    const=const and storage is _GLOBAL,
                     unique_name=self.global_names.claim(d.name),
                 )
                 init = self.exprs.initializer(d.init, t) if d.init is not None else None
@@ -372,7 +381,7 @@ class Checker:
                     var.const_value = tuple(folded) if folded is not None else None
                 if var.const and "static" in quals:
                     self.static_consts.add(var)
-                if storage is ir.Storage.GLOBAL and const and init is None:
+                if storage is _GLOBAL and const and init is None:
                     self.diags.warning("W1033", _NO_INITIAL_VALUE.format(d.name), d.span)
                 self.declared_at[var] = self.position
                 clash = self.globals_scope.declare(var)
@@ -424,7 +433,7 @@ class Checker:
                 self.diags.error("E1036", "a parameter needs a name", p.span)
                 raise Poison()
             quals = set(p.qualifiers)
-            direction = ir.Direction.IN
+            direction = _IN
             for q in ("inout", "out", "in"):
                 if q in quals:
                     direction = _DIRECTIONS[q]
@@ -432,7 +441,7 @@ class Checker:
             var = ir.Variable(
                 p.name,
                 t,
-                ir.Storage.PARAM,
+                _PARAM,
                 p.span,
                 const="const" in quals,
                 unique_name=names.claim(p.name),
@@ -714,7 +723,7 @@ class Checker:
                 except Poison:
                     # declare it anyway, so that its uses do not report it again as undeclared
                     # (a name declared twice is still an error, as cgc's C1038)
-                    self.declare_local(ir.Variable(d.name, t, ir.Storage.LOCAL, d.span), d)
+                    self.declare_local(ir.Variable(d.name, t, _LOCAL, d.span), d)
                     raise
                 const = "const" in quals
                 if const and init is None:
@@ -722,7 +731,7 @@ class Checker:
                 var = ir.Variable(
                     d.name,
                     t,
-                    ir.Storage.LOCAL,
+                    _LOCAL,
                     d.span,
                     const=const,
                     unique_name=self.local_names.claim(d.name),
@@ -747,7 +756,7 @@ class Checker:
         if clash is not None:
             what = (
                 "redeclares a parameter of this function"
-                if clash.storage is ir.Storage.PARAM
+                if clash.storage is _PARAM
                 else "is already declared in this scope"
             )
             self.diags.error(

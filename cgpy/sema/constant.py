@@ -11,6 +11,17 @@ from cgpy.ir.types import MatrixType, ScalarKind, VectorType, component_count
 INT_MIN = -(1 << 31)
 
 
+# Enum members read from module globals in the hot paths: CPython 3.11 reads a member off
+# its class through ``EnumType.__getattr__`` (~90 ns, ten times a global)
+_K_INT = ScalarKind.INT
+_K_BOOL = ScalarKind.BOOL
+_NEG = ir.UnaryOp.NEG
+_NOT = ir.UnaryOp.NOT
+_SMEAR = ir.ConvertKind.SMEAR
+_TRUNCATE = ir.ConvertKind.TRUNCATE
+_MATRIX_BLOCK = ir.ConvertKind.MATRIX_BLOCK
+
+
 def wrap_int(value: int) -> int:
     """An integer wrapped to Cg's 32-bit two's-complement int (cgc: 2147483647 * 2 is -2)."""
     return ((value - INT_MIN) % (1 << 32)) + INT_MIN
@@ -27,7 +38,7 @@ def float_to_int(x: float) -> int:
 def fold(e: ir.Expr) -> list[float] | None:
     """The components of a constant expression (row by row for matrices), or None."""
     if isinstance(e, ir.Constant):
-        if isinstance(e.value, int) and getattr(e.type, "kind", None) is ScalarKind.INT:
+        if isinstance(e.value, int) and getattr(e.type, "kind", None) is _K_INT:
             return [float(wrap_int(e.value))]  # 4294967295 is -1 as an int (cgc C1043 on a[-1])
         return [float(e.value)]
     if isinstance(e, ir.VarRef):
@@ -37,9 +48,9 @@ def fold(e: ir.Expr) -> list[float] | None:
         inner = fold(e.operand)
         if inner is None:
             return None
-        if e.op is ir.UnaryOp.NEG:
+        if e.op is _NEG:
             return [-x for x in inner]
-        if e.op is ir.UnaryOp.NOT:
+        if e.op is _NOT:
             return [float(not x) for x in inner]
         return None
     if isinstance(e, ir.Convert):
@@ -47,20 +58,20 @@ def fold(e: ir.Expr) -> list[float] | None:
         if inner is None:
             return None
         n = component_count(e.type)
-        if e.kind is ir.ConvertKind.SMEAR:
+        if e.kind is _SMEAR:
             inner = inner[:1] * n
-        elif e.kind is ir.ConvertKind.TRUNCATE:
+        elif e.kind is _TRUNCATE:
             inner = inner[:n]
-        elif e.kind is ir.ConvertKind.MATRIX_BLOCK:
+        elif e.kind is _MATRIX_BLOCK:
             src = e.operand.type
             assert isinstance(src, MatrixType) and isinstance(e.type, MatrixType)
             inner = [
                 inner[r * src.cols + c] for r in range(e.type.rows) for c in range(e.type.cols)
             ]
         kind = getattr(e.type, "kind", None)
-        if kind is ScalarKind.INT:
+        if kind is _K_INT:
             inner = [float(float_to_int(x)) for x in inner]
-        elif kind is ScalarKind.BOOL:
+        elif kind is _K_BOOL:
             inner = [float(x != 0) for x in inner]
         return inner
     if isinstance(e, (ir.Construct, ir.InitList)):
@@ -77,7 +88,7 @@ def fold(e: ir.Expr) -> list[float] | None:
         if left is None or right is None or len(left) != 1 or len(right) != 1:
             return None
         x, y = left[0], right[0]
-        integral = getattr(e.type, "kind", None) is ScalarKind.INT
+        integral = getattr(e.type, "kind", None) is _K_INT
         if integral and all(math.isfinite(v) and v == int(v) for v in (x, y)):
             return _fold_int_binary(e.op, int(x), int(y))
         op = _FLOAT_BINARY.get(e.op)

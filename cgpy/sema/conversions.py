@@ -53,6 +53,15 @@ TRUNCATE_COST = 40
 NOT_CONVERTIBLE = None
 
 
+# Enum members read from module globals in the hot paths: CPython 3.11 reads a member off
+# its class through ``EnumType.__getattr__`` (~90 ns, ten times a global)
+_KIND = ir.ConvertKind.KIND
+_RESHAPE = ir.ConvertKind.RESHAPE
+_SMEAR = ir.ConvertKind.SMEAR
+_TRUNCATE = ir.ConvertKind.TRUNCATE
+_MATRIX_BLOCK = ir.ConvertKind.MATRIX_BLOCK
+
+
 def kind_cost(src: ScalarKind, dst: ScalarKind) -> int:
     if src is dst:
         return 0
@@ -142,28 +151,28 @@ def convert(expr: ir.Expr, dst: Type, implicit: bool = True) -> ir.Expr:
     (s, sn, sm), (d, dn, dm) = _shape(src), _shape(dst)
     span = expr.span
     if (s, sn, sm) == (d, dn, dm):
-        kind = ir.ConvertKind.KIND
+        kind = _KIND
     elif s == "s" or (s == "v" and sn == 1 and d != "s"):
         if s == "v" and d == "v" and dn == 1:
-            kind = ir.ConvertKind.KIND
+            kind = _KIND
         else:
             if s == "v":  # a float1 smears through its one component
                 expr = ir.Convert(
                     scalar(numeric_kind(src)),
                     expr,
-                    ir.ConvertKind.RESHAPE,
+                    _RESHAPE,
                     implicit,
                     span,
                 )
-            kind = ir.ConvertKind.SMEAR
+            kind = _SMEAR
     elif s == "v" and d == "s" and sn == 1:
-        kind = ir.ConvertKind.RESHAPE
+        kind = _RESHAPE
     elif s == "v" and d in ("v", "s") and dn < sn:
-        kind = ir.ConvertKind.TRUNCATE
+        kind = _TRUNCATE
     elif s == "m" and d == "m" and dn <= sn and dm <= sm:
-        kind = ir.ConvertKind.MATRIX_BLOCK
+        kind = _MATRIX_BLOCK
     else:
-        kind = ir.ConvertKind.RESHAPE
+        kind = _RESHAPE
     return ir.Convert(dst, expr, kind, implicit, span)
 
 

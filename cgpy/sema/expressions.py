@@ -52,7 +52,23 @@ if TYPE_CHECKING:
 else:
     Protocol = object  # a protocol is a plain base class at run time
 
-_LOCAL_STORAGE = (ir.Storage.LOCAL, ir.Storage.PARAM)
+# Enum members read from module globals in the hot paths: CPython 3.11 reads a member off
+# its class through ``EnumType.__getattr__`` (~90 ns, ten times a global), at nearly every
+# node the checker makes
+_K_BOOL = ScalarKind.BOOL
+_K_INT = ScalarKind.INT
+_K_FLOAT = ScalarKind.FLOAT
+_NEG = ir.UnaryOp.NEG
+_NOT = ir.UnaryOp.NOT
+_BITNOT = ir.UnaryOp.BITNOT
+_NE = ir.BinaryOp.NE
+_ADD = ir.BinaryOp.ADD
+_SUB = ir.BinaryOp.SUB
+_IN = ir.Direction.IN
+_LOCAL = ir.Storage.LOCAL
+_PARAM = ir.Storage.PARAM
+
+_LOCAL_STORAGE = (_LOCAL, _PARAM)
 _SWIZZLE_INDEX = {ch: i for letters in ("xyzw", "rgba", "stpq") for i, ch in enumerate(letters)}
 _BINARY = {op.value: op for op in ir.BinaryOp}
 _ARITH = {"+", "-", "*", "/", "%"}
@@ -179,9 +195,9 @@ class ExpressionChecker:
         return conv.convert(e, dst)
 
     def constant(self, t: ScalarType, value: bool | int | float, span: Span | None) -> ir.Constant:
-        if t.kind is ScalarKind.BOOL:
+        if t.kind is _K_BOOL:
             return ir.Constant(t, bool(value), span)
-        if t.kind is ScalarKind.INT:
+        if t.kind is _K_INT:
             if isinstance(value, float):
                 return ir.Constant(t, float_to_int(value), span)
             return ir.Constant(t, wrap_int(int(value)), span)
@@ -190,7 +206,7 @@ class ExpressionChecker:
     def to_bool(self, e: ir.Expr, span: Span | None) -> ir.Expr:
         if not is_numeric(e.type):
             raise self.fail("E1003", f"'{e.type}' cannot be used as a condition", span)
-        return self.coerce(e, with_kind(e.type, ScalarKind.BOOL), span)
+        return self.coerce(e, with_kind(e.type, _K_BOOL), span)
 
     def condition(self, node: ast.Expr) -> ir.Expr:
         e = self.check(node)
@@ -228,7 +244,7 @@ class ExpressionChecker:
             # a local or a parameter: always visible (only globals and functions are declared
             # at a position), never a member of ``this``; most names are these
             return ir.VarRef(var, node.span)
-        if self.c.objects.owner and (var is None or var.storage is not ir.Storage.LOCAL):
+        if self.c.objects.owner and (var is None or var.storage is not _LOCAL):
             member = interfaces.implicit_member(self, node, var)
             if member is not None:
                 return member
@@ -286,24 +302,24 @@ class ExpressionChecker:
             return e
         if node.op == "-":
             t = e.type
-            if numeric_kind(t) is ScalarKind.BOOL:
-                e = self.coerce(e, with_kind(t, ScalarKind.INT), node.span)
+            if numeric_kind(t) is _K_BOOL:
+                e = self.coerce(e, with_kind(t, _K_INT), node.span)
             if isinstance(e, ir.Constant) and not isinstance(e.value, bool):
                 return ir.Constant(e.type, -e.value, node.span)
-            return ir.Unary(e.type, ir.UnaryOp.NEG, e, node.span)
+            return ir.Unary(e.type, _NEG, e, node.span)
         if node.op == "!":
-            b = self.coerce(e, with_kind(e.type, ScalarKind.BOOL), node.span)
-            return ir.Unary(b.type, ir.UnaryOp.NOT, b, node.span)
-        if numeric_kind(e.type) is not ScalarKind.INT:
+            b = self.coerce(e, with_kind(e.type, _K_BOOL), node.span)
+            return ir.Unary(b.type, _NOT, b, node.span)
+        if numeric_kind(e.type) is not _K_INT:
             raise self.fail("E1007", f"operator '~' needs an integer, not '{e.type}'", node.span)
-        return ir.Unary(e.type, ir.UnaryOp.BITNOT, e, node.span)
+        return ir.Unary(e.type, _BITNOT, e, node.span)
 
     def _operand_kind(self, a: ir.Expr, b: ir.Expr) -> ScalarKind:
         ka, kb = numeric_kind(a.type), numeric_kind(b.type)
-        if is_literal(a) and not is_literal(b) and (kb.is_floating or ka is not ScalarKind.FLOAT):
-            return kb if kb is not ScalarKind.BOOL else ka
-        if is_literal(b) and not is_literal(a) and (ka.is_floating or kb is not ScalarKind.FLOAT):
-            return ka if ka is not ScalarKind.BOOL else kb
+        if is_literal(a) and not is_literal(b) and (kb.is_floating or ka is not _K_FLOAT):
+            return kb if kb is not _K_BOOL else ka
+        if is_literal(b) and not is_literal(a) and (ka.is_floating or kb is not _K_FLOAT):
+            return ka if ka is not _K_BOOL else kb
         return conv.dominant(ka, kb)
 
     def _unify(
@@ -336,32 +352,32 @@ class ExpressionChecker:
             if tb is not shape:
                 b = self.coerce(b, shape, span, "an expression")
             if op in _COMPARE:
-                return ir.Binary(with_kind(a.type, ScalarKind.BOOL), _BINARY[op], a, b, span)
+                return ir.Binary(with_kind(a.type, _K_BOOL), _BINARY[op], a, b, span)
             return ir.Binary(a.type, _BINARY[op], a, b, span)
         for e in (a, b):
             if not is_numeric(e.type):
                 raise self.fail("E1006", f"operator '{op}' cannot take '{e.type}'", span)
         if op in ("&&", "||", "^^"):
-            a, b = self._unify(a, b, ScalarKind.BOOL, span)
+            a, b = self._unify(a, b, _K_BOOL, span)
             # Cg's logical xor: both sides are evaluated, so it is != on the bools (as cgc
             # writes it)
-            logical = ir.BinaryOp.NE if op == "^^" else _BINARY[op]
+            logical = _NE if op == "^^" else _BINARY[op]
             return ir.Binary(a.type, logical, a, b, span)
         if op in _BITWISE or op == "%":
             for e in (a, b):
-                if numeric_kind(e.type) not in (ScalarKind.INT, ScalarKind.BOOL):
+                if numeric_kind(e.type) not in (_K_INT, _K_BOOL):
                     raise self.fail("E1009", f"operands to '{op}' must be integral", span)
             if op in ("<<", ">>"):
-                a = self.coerce(a, with_kind(a.type, ScalarKind.INT), span)
-                b = self.coerce(b, with_kind(b.type, ScalarKind.INT), span)
+                a = self.coerce(a, with_kind(a.type, _K_INT), span)
+                b = self.coerce(b, with_kind(b.type, _K_INT), span)
                 if not isinstance(b.type, ScalarType):
-                    a, b = self._unify(a, b, ScalarKind.INT, span)
+                    a, b = self._unify(a, b, _K_INT, span)
                 return ir.Binary(a.type, _BINARY[op], a, b, span)
-            a, b = self._unify(a, b, ScalarKind.INT, span)
+            a, b = self._unify(a, b, _K_INT, span)
             return ir.Binary(a.type, _BINARY[op], a, b, span)
         kind = self._operand_kind(a, b)
-        if op in _ARITH and kind is ScalarKind.BOOL:
-            kind = ScalarKind.INT
+        if op in _ARITH and kind is _K_BOOL:
+            kind = _K_INT
         shape = self._common_type(a, b, kind, span)
         if len(_OPERAND_SHAPES) >= _OPERAND_SHAPES_MAX:
             _OPERAND_SHAPES.clear()
@@ -369,7 +385,7 @@ class ExpressionChecker:
         a = self.coerce(a, shape, span, "an expression")
         b = self.coerce(b, shape, span, "an expression")
         if op in _COMPARE:
-            return ir.Binary(with_kind(a.type, ScalarKind.BOOL), _BINARY[op], a, b, span)
+            return ir.Binary(with_kind(a.type, _K_BOOL), _BINARY[op], a, b, span)
         return ir.Binary(a.type, _BINARY[op], a, b, span)
 
     def x_BinaryOp(self, node: ast.BinaryOp) -> ir.Expr:
@@ -403,7 +419,7 @@ class ExpressionChecker:
             n = min(t.size, cond.type.size)
             t = vec(t.kind, n)
             a, b = self.coerce(a, t, node.span), self.coerce(b, t, node.span)
-            c = self.coerce(cond, vec(ScalarKind.BOOL, n), node.cond.span)
+            c = self.coerce(cond, vec(_K_BOOL, n), node.cond.span)
             return ir.Select(t, c, a, b, node.span)
         return ir.Select(a.type, self.to_bool(cond, node.cond.span), a, b, node.span)
 
@@ -435,7 +451,7 @@ class ExpressionChecker:
         """``x++`` whose value is unused: ``x = x + 1``."""
         one = self.constant(scalar(numeric_kind(e.target.type)), e.delta, e.span)
         step = conv.convert(ir.Constant(one.type, abs(e.delta), e.span), e.target.type)
-        op = ir.BinaryOp.ADD if e.delta > 0 else ir.BinaryOp.SUB
+        op = _ADD if e.delta > 0 else _SUB
         return ir.Assign(e.target, ir.Binary(e.target.type, op, e.target, step, e.span), e.span)
 
     def x_CommaExpr(self, node: ast.CommaExpr) -> ir.Expr:
@@ -881,7 +897,7 @@ class ExpressionChecker:
         self, node: ast.CallExpr, overloads: list[ir.Function], args: list[ir.Expr]
     ) -> ir.Expr:
         candidates = [
-            (fn, [(p.var.type, p.direction is not ir.Direction.IN) for p in fn.params])
+            (fn, [(p.var.type, p.direction is not _IN) for p in fn.params])
             for fn in overloads
         ]
         fn, params = self._choose(node, candidates, args, truncates=True)

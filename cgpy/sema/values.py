@@ -5,6 +5,10 @@ from __future__ import annotations
 
 from cgpy.ir import nodes as ir
 
+# Enum members read from module globals in the hot paths: CPython 3.11 reads a member off
+# its class through ``EnumType.__getattr__`` (~90 ns, ten times a global)
+_NEG = ir.UnaryOp.NEG
+
 
 class Poison(Exception):
     """An expression already reported as wrong; unwinds to the enclosing statement."""
@@ -13,7 +17,7 @@ class Poison(Exception):
 def is_literal(e: ir.Expr) -> bool:
     if isinstance(e, ir.Constant):
         return True
-    return isinstance(e, ir.Unary) and e.op is ir.UnaryOp.NEG and is_literal(e.operand)
+    return isinstance(e, ir.Unary) and e.op is _NEG and is_literal(e.operand)
 
 
 def is_lvalue(e: ir.Expr) -> bool:
