@@ -130,7 +130,10 @@ class Checker:
         """``unsized``: a parameter, whose first dimension may be left out (``float a[]``)."""
         if ref.element is not None:
             return self.array_of(self.template_type(ref), dims or [], ref.span)
-        t = self.builtin_type(ref.name) or self.types.get(ref.name)
+        try:  # (``builtin_type``'s table read here: a call less for every type written)
+            t = _BUILTIN_TYPES[ref.name] or self.types.get(ref.name)
+        except KeyError:
+            t = self.builtin_type(ref.name) or self.types.get(ref.name)
         if t is None:
             self.diags.error("E1030", f"unknown type '{ref.name}'", ref.span)
             raise Poison()
@@ -593,7 +596,11 @@ class Checker:
         parts = s.expr.exprs if isinstance(s.expr, ast.CommaExpr) else [s.expr]
         out: list[ir.Stmt] = []
         for p in parts:
-            if isinstance(p, ast.CallExpr) and emission.is_emit_call(x, p):
+            if (
+                isinstance(p, ast.CallExpr)
+                and p.name in emission.EMIT_NAMES
+                and emission.is_emit_call(x, p)
+            ):
                 out.append(emission.check(x, p))  # a statement of its own
             else:
                 out.append(ir.ExprStmt(self.statement_expr(p), p.span))

@@ -33,6 +33,8 @@ def array_size(e: ir.Expr, static_consts: set[ir.Variable]) -> int | None:
 
 def is_constant(e: ir.Expr, static_consts: set[ir.Variable]) -> bool:
     """Whether ``e`` is a constant expression in cgc's sense (see the module doc)."""
+    if e.__class__ is ir.Constant:
+        return True  # (most initial values of globals: no walk to start)
     for n in walk(e):
         if isinstance(n, ir.VarRef) and n.var not in static_consts:
             return False

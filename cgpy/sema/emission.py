@@ -42,9 +42,13 @@ GEOMETRY_OUTPUTS = frozenset(
 )
 
 
+#: the geometry built-ins' names (what ``is_emit_call`` may answer yes for)
+EMIT_NAMES = frozenset({"emitVertex", "restartStrip"})
+
+
 def is_emit_call(x: ExpressionChecker, node: ast.CallExpr) -> bool:
     """Whether ``node`` calls the geometry built-ins (a user function of the name wins)."""
-    return node.name in ("emitVertex", "restartStrip") and not x.c.functions.get(node.name)
+    return node.name in EMIT_NAMES and not x.c.functions.get(node.name)
 
 
 def check(x: ExpressionChecker, node: ast.CallExpr) -> ir.Stmt:

@@ -783,7 +783,8 @@ class ExpressionChecker:
         )
 
     def x_CallExpr(self, node: ast.CallExpr) -> ir.Expr:
-        if emission.is_emit_call(self, node):  # the statement checker takes them
+        if node.name in emission.EMIT_NAMES and emission.is_emit_call(self, node):
+            # the statement checker takes them
             raise self.fail(
                 "E1104",
                 f"{node.name}() is a statement: call it on its own, not inside an expression",
