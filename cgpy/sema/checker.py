@@ -108,7 +108,10 @@ class Checker:
         self.calls.setdefault(self.current, []).append((fn, span))
 
     def note_intrinsic(self, overload: Overload, span: Span) -> None:
-        self.intrinsic_uses.setdefault(self.current, []).append((overload, span))
+        uses = self.intrinsic_uses.get(self.current)
+        if uses is None:  # (setdefault made a new list at every call)
+            uses = self.intrinsic_uses[self.current] = []
+        uses.append((overload, span))
 
     def note_emission(self, span: Span) -> None:
         self.emissions.setdefault(self.current, []).append(span)

@@ -626,10 +626,12 @@ class ExpressionChecker:
             return conv.convert(a, t, implicit=False)
         if not isinstance(t, (VectorType, MatrixType)):
             raise self.fail("E1017", f"'{t}' has no constructor", span)
+        total = 0
         for a in args:
-            if not is_numeric(a.type):
-                raise self.fail("E1017", f"cannot build '{t}' from '{a.type}'", a.span or span)
-        total = sum(component_count(a.type) for a in args)
+            at = a.type
+            if not is_numeric(at):
+                raise self.fail("E1017", f"cannot build '{t}' from '{at}'", a.span or span)
+            total += component_count(at)
         want = component_count(t)
         if len(args) == 1 and isinstance(t, MatrixType) and isinstance(args[0].type, MatrixType):
             src = args[0].type
@@ -651,7 +653,10 @@ class ExpressionChecker:
                     row = ir.Index(a.type.row_type, a, ir.Constant(INT, r), a.span)
                     parts.append(conv.convert(row, vec(t.kind, a.type.cols), implicit=False))
             else:
-                parts.append(conv.convert(a, with_kind(a.type, t.kind), implicit=False))
+                at = a.type
+                same = with_kind(at, t.kind)
+                # (``convert`` gives an operand of its own type back as it is)
+                parts.append(a if same is at else conv.convert(a, same, implicit=False))
         return ir.Construct(t, parts, span)
 
     def x_CastExpr(self, node: ast.CastExpr) -> ir.Expr:
@@ -790,27 +795,32 @@ class ExpressionChecker:
                 f"{node.name}() is a statement: call it on its own, not inside an expression",
                 node.span,
             )
-        if self.c.objects.owner:
+        c, name = self.c, node.name
+        objects = c.objects
+        if objects.owner:
             sibling = interfaces.sibling_call(self, node)
             if sibling is not None:
                 return sibling
-        args = [self.check(a) for a in node.args]
-        if node.name in self.c.objects.generic:
+        check = self.check
+        args = [check(a) for a in node.args]
+        generic = objects.generic
+        if name in generic:
             interfaces.instantiate(self, node, args)
-        declared = self.c.functions.get(node.name, [])
-        if not declared and node.name in self.c.objects.generic:
-            interfaces.no_instance(self, node, args)
-        user = [f for f in declared if self.c.visible(f)]
-        if user:
-            return self._call_user(node, user, args)
+        declared = c.functions.get(name)
         if declared:
+            visible = c.visible
+            user = [f for f in declared if visible(f)]
+            if user:
+                return self._call_user(node, user, args)
             raise self.fail(
                 "E1023",
-                f"'{node.name}' is called before its declaration",
+                f"'{name}' is called before its declaration",
                 node.name_span,
                 f"declared at {declared[0].span}",
             )
-        overloads = self.c.intrinsic_overloads(node.name)
+        if name in generic:
+            interfaces.no_instance(self, node, args)
+        overloads = c.intrinsic_overloads(name)
         if overloads:
             return self._call_intrinsic(node, overloads, args)
         if self.c.scope.lookup(node.name) is not None:
@@ -979,8 +989,8 @@ def _fit_last(t: Type, args: list[ir.Expr]) -> list[ir.Expr]:
     if len(args) < 2 or not isinstance(t, (VectorType, MatrixType)):
         return args
     last = args[-1]
-    if not all(is_numeric(a.type) for a in args) or not isinstance(last.type, VectorType):
-        return args
+    if not isinstance(last.type, VectorType) or not all(is_numeric(a.type) for a in args):
+        return args  # (the cheaper test first: most last arguments are scalars)
     want = component_count(t)
     before = sum(component_count(a.type) for a in args[:-1])
     if not before < want < before + last.type.size:
