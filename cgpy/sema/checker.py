@@ -321,7 +321,10 @@ class Checker:
         """cgc's rules on a variable's storage class: one of ``static``/``extern``, once
         (C1062/C1063), an ``extern`` without a value (C1061), ``inline`` only on functions
         (C1005).  Other repeated qualifiers are only warnings there (C7001/C7002)."""
-        storage = [q for q in decl.qualifiers if q in ("static", "extern")]
+        quals = decl.qualifiers
+        if "static" not in quals and "extern" not in quals and "inline" not in quals:
+            return  # (most declarations: ``const``, ``uniform`` or nothing)
+        storage = [q for q in quals if q in ("static", "extern")]
         if len(storage) > 1:
             twice = storage[0] == storage[1]
             self.diags.error(
@@ -405,11 +408,13 @@ class Checker:
                 continue
 
     def declare_function(self, decl: ast.FunctionDecl) -> None:
-        from cgpy.sema.primitives import size_of
-
         # a geometry or tessellation function's AttribArrays are its own primitive's size;
         # a helper's are the entry's
-        own = size_of(tuple(t.name for t in decl.tags)) if decl.tags else None
+        own = None
+        if decl.tags:  # (the import only then: most functions have no tags)
+            from cgpy.sema.primitives import size_of
+
+            own = size_of(tuple(t.name for t in decl.tags))
         shared = self.attrib_array_size
         self.attrib_array_size = own or shared
         try:
@@ -513,6 +518,8 @@ class Checker:
 
     def function_tags(self, decl: ast.FunctionDecl) -> tuple[str, ...]:
         """The words before the return type; cgc warns of one it does not know (C7022)."""
+        if not decl.tags:
+            return ()  # (most functions; no import to run)
         from cgpy.sema.primitives import is_known
 
         for t in decl.tags:
