@@ -30,6 +30,7 @@ from cgpy.sema.checker import Checker
 from cgpy.sema.constness import is_constant
 from cgpy.sema.reachability import CgcLenientExpressions
 from cgpy.sema.values import Poison
+from cgpy.stdlib.table import overloads as intrinsic_overloads
 
 F3, F4 = vec(ScalarKind.FLOAT, 3), vec(ScalarKind.FLOAT, 4)
 
@@ -193,3 +194,37 @@ def test_scalar_kinds_hash_by_identity_and_stay_enum_members():
     assert {ScalarKind.INT: 1}[ScalarKind("int")] == 1
     assert pickle.loads(pickle.dumps(ScalarKind.BOOL)) is ScalarKind.BOOL
     assert vec(ScalarKind.HALF, 2) == vec(ScalarKind("half"), 2)
+
+
+def test_a_glsl_alias_has_one_overload_tuple_and_its_choice_is_remembered():
+    assert intrinsic_overloads("mix") is intrinsic_overloads("mix")
+    assert [ov.name for ov in intrinsic_overloads("mix")] == [
+        ov.name for ov in intrinsic_overloads("lerp")
+    ]
+    expressions._INTRINSIC_CHOICE.clear()
+    src = "float4 main(uniform float4 a, uniform float4 b) : COLOR { return mix(a, b, 0.5); }"
+    p = _fragment(src)
+    keys = [k for k in expressions._INTRINSIC_CHOICE if k[0] == "mix"]
+    assert len(keys) == 1 and keys[0][1] == id(intrinsic_overloads("mix"))
+    call = next(n for n in walk(p.ir.entry.body) if isinstance(n, ir.IntrinsicCall))
+    assert call.overload.name == "lerp" and str(call.type) == "float4"
+
+
+@pytest.mark.parametrize(
+    "decl",
+    ["static extern float x;", "extern float x = 1;", "inline float x = 1;",
+     "static static float x = 1;"],
+)  # fmt: skip
+def test_storage_class_rules_still_apply_where_a_storage_class_is_written(decl: str):
+    for where in ("global", "local"):
+        src = f"float4 main(uniform float4 v) : COLOR {{ {decl} return v * x; }}"
+        if where == "global":
+            src = f"{decl}\nfloat4 main(uniform float4 v) : COLOR {{ return v * x; }}"
+        with pytest.raises(CgError) as e:
+            _fragment(src)
+        assert [d.code for d in e.value.diagnostics if d.is_error] == ["E1048"], (where, decl)
+
+
+def test_const_and_plain_locals_have_no_storage_class_errors():
+    src = "float4 main(uniform float4 v) : COLOR { const float a = 1; float b = 2; return v*a*b; }"
+    assert [d.code for d in _fragment(src).diagnostics] == []
