@@ -26,6 +26,12 @@ class ScalarKind(Enum):
     def is_floating(self) -> bool:
         return self in (ScalarKind.FLOAT, ScalarKind.HALF, ScalarKind.FIXED)
 
+    # the identity's hash, in C, as equality is identity: ``Enum``'s hashes the member's name
+    # in Python, a call at every use of a kind in a key (the shared vector and matrix types'
+    # tables, the conversion costs).  A name's hash changes from process to process, so no
+    # order could rest on the old one
+    __hash__ = object.__hash__
+
 
 class Type:
     """Base of all types.  Concrete types are frozen dataclasses, so they compare by value."""
@@ -65,7 +71,7 @@ class VectorType(Type):
 
     @property
     def element(self) -> ScalarType:
-        return ScalarType(self.kind)
+        return _SCALARS[self.kind]  # (the shared object: see ``scalar``)
 
 
 @dataclass(frozen=True)
@@ -80,11 +86,11 @@ class MatrixType(Type):
 
     @property
     def row_type(self) -> VectorType:
-        return VectorType(self.kind, self.cols)
+        return vec(self.kind, self.cols)  # (the shared objects: see ``scalar``)
 
     @property
     def element(self) -> ScalarType:
-        return ScalarType(self.kind)
+        return _SCALARS[self.kind]
 
 
 @dataclass(frozen=True)

@@ -29,8 +29,15 @@ from cgpy.sema.values import Poison
 from cgpy.stdlib.table import Overload
 from cgpy.stdlib.table import overloads as intrinsic_overloads
 
+TYPE_CHECKING = False  # typing's name, which mypy reads so: no typing at run time
+if TYPE_CHECKING:
+    from collections.abc import Callable
+    from typing import Any
+
 #: cgc takes a const without a value, and warns where it is read (C7050)
 _NO_INITIAL_VALUE = "const '{}' has no initial value: reading it gives an undefined value"
+
+_NO_QUALIFIERS: frozenset[str] = frozenset()
 
 _DIRECTIONS = {"in": ir.Direction.IN, "out": ir.Direction.OUT, "inout": ir.Direction.INOUT}
 
@@ -38,6 +45,15 @@ _DIRECTIONS = {"in": ir.Direction.IN, "out": ir.Direction.OUT, "inout": ir.Direc
 #: type name -> the built-in type it spells, or None (``Checker.builtin_type``)
 _BUILTIN_TYPES: dict[str, Type | None] = {}
 _BUILTIN_CACHE_SIZE = 4096
+
+
+# Enum members read from module globals in the hot paths: CPython 3.11 reads a member off
+# its class through ``EnumType.__getattr__`` (~90 ns, ten times a global)
+_LOCAL = ir.Storage.LOCAL
+_PARAM = ir.Storage.PARAM
+_GLOBAL = ir.Storage.GLOBAL
+_UNIFORM = ir.Storage.UNIFORM
+_IN = ir.Direction.IN
 
 
 class Checker:
@@ -58,11 +74,10 @@ class Checker:
         #: the innermost switch being checked (a continue inside it needs its flag)
         self.switch_context: SwitchContext | None = None
         self.local_names = UniqueNames()
-        #: per function: the functions and globals it uses, intrinsics it calls, and whether
-        #: it discards (for reachability and the stage rules); calls made by global
-        #: initialisers are under None
+        #: per function: the functions it calls, intrinsics it calls, and whether it discards
+        #: (for reachability and the stage rules); calls made by global initialisers are under
+        #: None.  (The globals a body names are found from its IR: ``samplers.function_facts``.)
         self.calls: dict[ir.Function | None, list[tuple[ir.Function, Span]]] = {}
-        self.uses: dict[ir.Function | None, set[ir.Variable]] = {}
         self.intrinsic_uses: dict[ir.Function | None, list[tuple[Overload, Span]]] = {}
         self.discards: dict[ir.Function, list[Span]] = {}
         self.bodies: dict[ir.Function, ast.FunctionDecl] = {}
@@ -89,17 +104,14 @@ class Checker:
 
     # ------------------------------------------------------------------ bookkeeping
 
-    def note_use(self, var: ir.Variable) -> None:
-        used = self.uses.get(self.current)
-        if used is None:  # (setdefault made a new set at every use of a name)
-            used = self.uses[self.current] = set()
-        used.add(var)
-
     def note_call(self, fn: ir.Function, span: Span) -> None:
         self.calls.setdefault(self.current, []).append((fn, span))
 
     def note_intrinsic(self, overload: Overload, span: Span) -> None:
-        self.intrinsic_uses.setdefault(self.current, []).append((overload, span))
+        uses = self.intrinsic_uses.get(self.current)
+        if uses is None:  # (setdefault made a new list at every call)
+            uses = self.intrinsic_uses[self.current] = []
+        uses.append((overload, span))
 
     def note_emission(self, span: Span) -> None:
         self.emissions.setdefault(self.current, []).append(span)
@@ -121,7 +133,10 @@ class Checker:
         """``unsized``: a parameter, whose first dimension may be left out (``float a[]``)."""
         if ref.element is not None:
             return self.array_of(self.template_type(ref), dims or [], ref.span)
-        t = self.builtin_type(ref.name) or self.types.get(ref.name)
+        try:  # (``builtin_type``'s table read here: a call less for every type written)
+            t = _BUILTIN_TYPES[ref.name] or self.types.get(ref.name)
+        except KeyError:
+            t = self.builtin_type(ref.name) or self.types.get(ref.name)
         if t is None:
             self.diags.error("E1030", f"unknown type '{ref.name}'", ref.span)
             raise Poison()
@@ -306,7 +321,10 @@ class Checker:
         """cgc's rules on a variable's storage class: one of ``static``/``extern``, once
         (C1062/C1063), an ``extern`` without a value (C1061), ``inline`` only on functions
         (C1005).  Other repeated qualifiers are only warnings there (C7001/C7002)."""
-        storage = [q for q in decl.qualifiers if q in ("static", "extern")]
+        quals = decl.qualifiers
+        if "static" not in quals and "extern" not in quals and "inline" not in quals:
+            return  # (most declarations: ``const``, ``uniform`` or nothing)
+        storage = [q for q in quals if q in ("static", "extern")]
         if len(storage) > 1:
             twice = storage[0] == storage[1]
             self.diags.error(
@@ -346,15 +364,15 @@ class Checker:
                     continue
                 const = "const" in quals
                 if "static" in quals or (const and "uniform" not in quals):
-                    storage = ir.Storage.GLOBAL
+                    storage = _GLOBAL
                 else:
-                    storage = ir.Storage.UNIFORM  # Cg: non-static globals are uniforms
+                    storage = _UNIFORM  # Cg: non-static globals are uniforms
                 var = ir.Variable(
                     d.name,
                     t,
                     storage,
                     d.span,
-                    const=const and storage is ir.Storage.GLOBAL,
+                    const=const and storage is _GLOBAL,
                     unique_name=self.global_names.claim(d.name),
                 )
                 init = self.exprs.initializer(d.init, t) if d.init is not None else None
@@ -372,7 +390,7 @@ class Checker:
                     var.const_value = tuple(folded) if folded is not None else None
                 if var.const and "static" in quals:
                     self.static_consts.add(var)
-                if storage is ir.Storage.GLOBAL and const and init is None:
+                if storage is _GLOBAL and const and init is None:
                     self.diags.warning("W1033", _NO_INITIAL_VALUE.format(d.name), d.span)
                 self.declared_at[var] = self.position
                 clash = self.globals_scope.declare(var)
@@ -390,11 +408,13 @@ class Checker:
                 continue
 
     def declare_function(self, decl: ast.FunctionDecl) -> None:
-        from cgpy.sema.primitives import size_of
-
         # a geometry or tessellation function's AttribArrays are its own primitive's size;
         # a helper's are the entry's
-        own = size_of(tuple(t.name for t in decl.tags)) if decl.tags else None
+        own = None
+        if decl.tags:  # (the import only then: most functions have no tags)
+            from cgpy.sema.primitives import size_of
+
+            own = size_of(tuple(t.name for t in decl.tags))
         shared = self.attrib_array_size
         self.attrib_array_size = own or shared
         try:
@@ -424,7 +444,7 @@ class Checker:
                 self.diags.error("E1036", "a parameter needs a name", p.span)
                 raise Poison()
             quals = set(p.qualifiers)
-            direction = ir.Direction.IN
+            direction = _IN
             for q in ("inout", "out", "in"):
                 if q in quals:
                     direction = _DIRECTIONS[q]
@@ -432,7 +452,7 @@ class Checker:
             var = ir.Variable(
                 p.name,
                 t,
-                ir.Storage.PARAM,
+                _PARAM,
                 p.span,
                 const="const" in quals,
                 unique_name=names.claim(p.name),
@@ -498,6 +518,8 @@ class Checker:
 
     def function_tags(self, decl: ast.FunctionDecl) -> tuple[str, ...]:
         """The words before the return type; cgc warns of one it does not know (C7022)."""
+        if not decl.tags:
+            return ()  # (most functions; no import to run)
         from cgpy.sema.primitives import is_known
 
         for t in decl.tags:
@@ -555,97 +577,122 @@ class Checker:
         return body[0] if len(body) == 1 else ir.Block(body, stmt.span)
 
     def statement(self, s: ast.Node) -> list[ir.Stmt]:
-        x = self.exprs
-        if isinstance(s, ast.Block):
-            parent = self.scope
-            self.scope = Scope(parent)
-            try:
-                return [ir.Block(self.block_body(s.body), s.span)]
-            finally:
-                self.scope = parent
-        if isinstance(s, ast.DeclStmt):
-            return self.local_declaration(s.decl)
-        if isinstance(s, ast.ExprStmt):
-            if s.expr is None:
-                return []
-            parts = s.expr.exprs if isinstance(s.expr, ast.CommaExpr) else [s.expr]
-            out: list[ir.Stmt] = []
-            for p in parts:
-                if isinstance(p, ast.CallExpr) and emission.is_emit_call(x, p):
-                    out.append(emission.check(x, p))  # a statement of its own
-                else:
-                    out.append(ir.ExprStmt(self.statement_expr(p), p.span))
-            return out
-        if isinstance(s, ast.IfStmt):
-            cond = x.condition(s.cond)
-            known = self.static_branch(cond)
-            # cgc drops the branch a literal or a static const global rules out before it
-            # checks it: its names need not exist (crt-royale's intel passes read an undeclared
-            # MASK_RESIZE under `static const bool sample_orig_luts = true; if (...) ...`)
-            if known is False:
-                then: ir.Stmt = ir.Block([], s.then.span)
-            else:
-                then = self.nested(s.then)
-            other = None
-            if s.otherwise is not None and known is not True:
-                other = self.nested(s.otherwise)
-            return [ir.If(cond, then, other, s.span)]
-        if isinstance(s, ast.ForStmt):
-            parent = self.scope
-            self.scope = Scope(parent)
-            try:
-                init = self.statement(s.init) if s.init is not None else []
-                test = x.condition(s.cond) if s.cond is not None else None
-                step = [self.statement_expr(e) for e in s.step]
-                self.loop_depth += 1
-                try:
-                    body = self.nested(s.body)
-                finally:
-                    self.loop_depth -= 1
-            finally:
-                self.scope = parent
-            return [ir.For(init, test, step, body, s.span)]
-        if isinstance(s, ast.WhileStmt):
-            cond = x.condition(s.cond)
-            self.loop_depth += 1
-            try:
-                body = self.nested(s.body)
-            finally:
-                self.loop_depth -= 1
-            return [ir.While(cond, body, s.span)]
-        if isinstance(s, ast.DoStmt):
-            self.loop_depth += 1
-            try:
-                body = self.nested(s.body)
-            finally:
-                self.loop_depth -= 1
-            return [ir.DoWhile(body, x.condition(s.cond), s.span)]
-        if isinstance(s, ast.BreakStmt):
-            if not self.loop_depth:
-                raise x.fail("E1040", "'break' outside a loop", s.span)
-            return [ir.Break(s.span)]
-        if isinstance(s, ast.ContinueStmt):
-            return self.continue_statement(s.span)
-        if isinstance(s, ast.SwitchStmt):
-            return switch.lower(self, s)
-        if isinstance(s, ast.ReturnStmt):
-            assert self.current is not None
-            rt = self.current.return_type
-            if s.value is None:
-                if rt != VOID:
-                    raise x.fail("E1042", f"'{self.current.name}' must return a '{rt}'", s.span)
-                return [ir.Return(None, s.span)]
-            if rt == VOID:
-                raise x.fail(
-                    "E1043", f"void function '{self.current.name}' returns a value", s.span
+        # the handler for the node's class, by one dict read (a chain of isinstance tests
+        # came to a return statement after ten of them)
+        handler = _STATEMENTS.get(s.__class__)
+        if handler is None:
+            handler = next((h for cls, h in _STATEMENTS.items() if isinstance(s, cls)), None)
+            if handler is None:
+                raise self.exprs.fail(
+                    "E1099", f"unsupported statement {type(s).__name__}", s.span
                 )
-            value = x.coerce(x.check(s.value), rt, s.value.span, "return")
-            return [ir.Return(value, s.span)]
-        if isinstance(s, ast.DiscardStmt):
-            assert self.current is not None
-            self.discards.setdefault(self.current, []).append(s.span)
-            return [ir.Discard(s.span)]
-        raise x.fail("E1099", f"unsupported statement {type(s).__name__}", s.span)
+        return handler(self, s)
+
+    def _block_statement(self, s: ast.Block) -> list[ir.Stmt]:
+        parent = self.scope
+        self.scope = Scope(parent)
+        try:
+            return [ir.Block(self.block_body(s.body), s.span)]
+        finally:
+            self.scope = parent
+
+    def _decl_statement(self, s: ast.DeclStmt) -> list[ir.Stmt]:
+        return self.local_declaration(s.decl)
+
+    def _expr_statement(self, s: ast.ExprStmt) -> list[ir.Stmt]:
+        if s.expr is None:
+            return []
+        x = self.exprs
+        parts = s.expr.exprs if isinstance(s.expr, ast.CommaExpr) else [s.expr]
+        out: list[ir.Stmt] = []
+        for p in parts:
+            if (
+                isinstance(p, ast.CallExpr)
+                and p.name in emission.EMIT_NAMES
+                and emission.is_emit_call(x, p)
+            ):
+                out.append(emission.check(x, p))  # a statement of its own
+            else:
+                out.append(ir.ExprStmt(self.statement_expr(p), p.span))
+        return out
+
+    def _if_statement(self, s: ast.IfStmt) -> list[ir.Stmt]:
+        cond = self.exprs.condition(s.cond)
+        known = self.static_branch(cond)
+        # cgc drops the branch a literal or a static const global rules out before it
+        # checks it: its names need not exist (crt-royale's intel passes read an undeclared
+        # MASK_RESIZE under `static const bool sample_orig_luts = true; if (...) ...`)
+        if known is False:
+            then: ir.Stmt = ir.Block([], s.then.span)
+        else:
+            then = self.nested(s.then)
+        other = None
+        if s.otherwise is not None and known is not True:
+            other = self.nested(s.otherwise)
+        return [ir.If(cond, then, other, s.span)]
+
+    def _for_statement(self, s: ast.ForStmt) -> list[ir.Stmt]:
+        x = self.exprs
+        parent = self.scope
+        self.scope = Scope(parent)
+        try:
+            init = self.statement(s.init) if s.init is not None else []
+            test = x.condition(s.cond) if s.cond is not None else None
+            step = [self.statement_expr(e) for e in s.step]
+            self.loop_depth += 1
+            try:
+                body = self.nested(s.body)
+            finally:
+                self.loop_depth -= 1
+        finally:
+            self.scope = parent
+        return [ir.For(init, test, step, body, s.span)]
+
+    def _while_statement(self, s: ast.WhileStmt) -> list[ir.Stmt]:
+        cond = self.exprs.condition(s.cond)
+        self.loop_depth += 1
+        try:
+            body = self.nested(s.body)
+        finally:
+            self.loop_depth -= 1
+        return [ir.While(cond, body, s.span)]
+
+    def _do_statement(self, s: ast.DoStmt) -> list[ir.Stmt]:
+        self.loop_depth += 1
+        try:
+            body = self.nested(s.body)
+        finally:
+            self.loop_depth -= 1
+        return [ir.DoWhile(body, self.exprs.condition(s.cond), s.span)]
+
+    def _break_statement(self, s: ast.BreakStmt) -> list[ir.Stmt]:
+        if not self.loop_depth:
+            raise self.exprs.fail("E1040", "'break' outside a loop", s.span)
+        return [ir.Break(s.span)]
+
+    def _continue_statement(self, s: ast.ContinueStmt) -> list[ir.Stmt]:
+        return self.continue_statement(s.span)
+
+    def _switch_statement(self, s: ast.SwitchStmt) -> list[ir.Stmt]:
+        return switch.lower(self, s)
+
+    def _return_statement(self, s: ast.ReturnStmt) -> list[ir.Stmt]:
+        x = self.exprs
+        assert self.current is not None
+        rt = self.current.return_type
+        if s.value is None:
+            if rt != VOID:
+                raise x.fail("E1042", f"'{self.current.name}' must return a '{rt}'", s.span)
+            return [ir.Return(None, s.span)]
+        if rt == VOID:
+            raise x.fail("E1043", f"void function '{self.current.name}' returns a value", s.span)
+        value = x.coerce(x.check(s.value), rt, s.value.span, "return")
+        return [ir.Return(value, s.span)]
+
+    def _discard_statement(self, s: ast.DiscardStmt) -> list[ir.Stmt]:
+        assert self.current is not None
+        self.discards.setdefault(self.current, []).append(s.span)
+        return [ir.Discard(s.span)]
 
     def continue_statement(self, span: Span) -> list[ir.Stmt]:
         if not self.loop_depth:
@@ -667,14 +714,18 @@ class Checker:
             self.declare_typedef(decl)
             return []
         assert isinstance(decl, ast.VarDecl)
-        self.storage_classes(decl)
-        quals = set(decl.qualifiers)
-        if "uniform" in quals:
-            raise self.exprs.fail("E1044", "a local variable cannot be uniform", decl.span)
-        if quals & {"in", "out", "inout"}:
-            raise self.exprs.fail(
-                "E1046", "'in' and 'out' cannot be used on a local variable (cgc C1004)", decl.span
-            )
+        quals: frozenset[str] | set[str] = _NO_QUALIFIERS
+        if decl.qualifiers:  # (most locals have none, and then none of these rules applies)
+            self.storage_classes(decl)
+            quals = set(decl.qualifiers)
+            if "uniform" in quals:
+                raise self.exprs.fail("E1044", "a local variable cannot be uniform", decl.span)
+            if quals & {"in", "out", "inout"}:
+                raise self.exprs.fail(
+                    "E1046",
+                    "'in' and 'out' cannot be used on a local variable (cgc C1004)",
+                    decl.span,
+                )
         base = self.resolve_type(decl.type)
         out: list[ir.Stmt] = []
         for d in decl.declarators:
@@ -689,7 +740,7 @@ class Checker:
                 except Poison:
                     # declare it anyway, so that its uses do not report it again as undeclared
                     # (a name declared twice is still an error, as cgc's C1038)
-                    self.declare_local(ir.Variable(d.name, t, ir.Storage.LOCAL, d.span), d)
+                    self.declare_local(ir.Variable(d.name, t, _LOCAL, d.span), d)
                     raise
                 const = "const" in quals
                 if const and init is None:
@@ -697,7 +748,7 @@ class Checker:
                 var = ir.Variable(
                     d.name,
                     t,
-                    ir.Storage.LOCAL,
+                    _LOCAL,
                     d.span,
                     const=const,
                     unique_name=self.local_names.claim(d.name),
@@ -722,7 +773,7 @@ class Checker:
         if clash is not None:
             what = (
                 "redeclares a parameter of this function"
-                if clash.storage is ir.Storage.PARAM
+                if clash.storage is _PARAM
                 else "is already declared in this scope"
             )
             self.diags.error(
@@ -732,6 +783,22 @@ class Checker:
                 f"first declared at {clash.span}",
             )
 
+
+#: statement syntax class -> the ``Checker`` method that checks it
+_STATEMENTS: dict[type, Callable[[Checker, Any], list[ir.Stmt]]] = {
+    ast.Block: Checker._block_statement,
+    ast.DeclStmt: Checker._decl_statement,
+    ast.ExprStmt: Checker._expr_statement,
+    ast.IfStmt: Checker._if_statement,
+    ast.ForStmt: Checker._for_statement,
+    ast.WhileStmt: Checker._while_statement,
+    ast.DoStmt: Checker._do_statement,
+    ast.BreakStmt: Checker._break_statement,
+    ast.ContinueStmt: Checker._continue_statement,
+    ast.SwitchStmt: Checker._switch_statement,
+    ast.ReturnStmt: Checker._return_statement,
+    ast.DiscardStmt: Checker._discard_statement,
+}
 
 _GLSL_TYPE = re.compile(r"([bid]?)vec([2-4])|d?mat([2-4])(?:x([2-4]))?|double(.*)")
 _GLSL_KIND = {"": "float", "b": "bool", "i": "int", "d": "float"}
@@ -761,8 +828,15 @@ def _has_return(body: ast.Node) -> bool:
         if isinstance(n, list):
             stack.extend(n)
         elif isinstance(n, ast.Stmt):
-            stack.extend(getattr(n, f.name) for f in dc.fields(n))
+            names = _STMT_FIELDS.get(n.__class__)
+            if names is None:
+                names = _STMT_FIELDS[n.__class__] = tuple(f.name for f in dc.fields(n))
+            stack.extend([getattr(n, name) for name in names])
     return False
+
+
+#: a statement class -> its fields' names (``_has_return``)
+_STMT_FIELDS: dict[type, tuple[str, ...]] = {}
 
 
 _VOID_OBJECT = "'{}' cannot be void: only a function returns nothing (cgc C1003)"

@@ -29,6 +29,7 @@ from cgpy.ir.types import (
     VectorType,
     component_count,
     is_numeric,
+    mat,
     numeric_kind,
     scalar,
     vec,
@@ -51,6 +52,23 @@ if TYPE_CHECKING:
 else:
     Protocol = object  # a protocol is a plain base class at run time
 
+# Enum members read from module globals in the hot paths: CPython 3.11 reads a member off
+# its class through ``EnumType.__getattr__`` (~90 ns, ten times a global), at nearly every
+# node the checker makes
+_K_BOOL = ScalarKind.BOOL
+_K_INT = ScalarKind.INT
+_K_FLOAT = ScalarKind.FLOAT
+_NEG = ir.UnaryOp.NEG
+_NOT = ir.UnaryOp.NOT
+_BITNOT = ir.UnaryOp.BITNOT
+_NE = ir.BinaryOp.NE
+_ADD = ir.BinaryOp.ADD
+_SUB = ir.BinaryOp.SUB
+_IN = ir.Direction.IN
+_LOCAL = ir.Storage.LOCAL
+_PARAM = ir.Storage.PARAM
+
+_LOCAL_STORAGE = (_LOCAL, _PARAM)
 _SWIZZLE_INDEX = {ch: i for letters in ("xyzw", "rgba", "stpq") for i, ch in enumerate(letters)}
 _BINARY = {op.value: op for op in ir.BinaryOp}
 _ARITH = {"+", "-", "*", "/", "%"}
@@ -80,8 +98,6 @@ class CheckerContext(Protocol):
     def declare_function(self, decl: ast.FunctionDecl) -> None: ...
 
     def visible(self, thing: object) -> bool: ...
-
-    def note_use(self, var: ir.Variable) -> None: ...
 
     def note_call(self, fn: ir.Function, span: Span) -> None: ...
 
@@ -119,13 +135,30 @@ _OPERAND_SHAPES: dict[tuple[str, int, int, bool, bool], tuple[Type, Type, Type]]
 _OPERAND_SHAPES_MAX = 4096
 
 
-#: (checker class, syntax node class) -> the checker's ``x_`` function for it
-_METHODS: dict[tuple[type, type], Callable[..., ir.Expr]] = {}
+#: checker class -> {syntax node class -> the checker's ``x_`` function for it}
+_METHODS: dict[type, dict[type, Callable[..., ir.Expr]]] = {}
+
+#: (identity of the source type, of the destination type) -> (the two types, whether they are
+#: equal, the implicit conversion's cost or None where there is none, whether it truncates):
+#: what ``coerce`` and overload ranking ask of nearly every operand and argument depends on
+#: the two types alone (``_conversion``).  Keyed and checked by identity as
+#: ``_OPERAND_SHAPES`` is
+_CONVERSIONS: dict[tuple[int, int], tuple[Type, Type, bool, int | None, bool]] = {}
+_CONVERSIONS_MAX = 4096
+
+#: a member name -> its swizzle's component indices, or None where it is not a swizzle
+_SWIZZLES: dict[str, tuple[int, ...] | None] = {}
+_SWIZZLES_MAX = 4096
 
 
 class ExpressionChecker:
     def __init__(self, checker: CheckerContext):
         self.c = checker
+        methods = _METHODS.get(self.__class__)
+        if methods is None:
+            methods = _METHODS[self.__class__] = {}
+        #: this class's ``x_`` functions by syntax node class (shared by its instances)
+        self._methods = methods
 
     @property
     def diags(self) -> DiagnosticBag:
@@ -140,29 +173,31 @@ class ExpressionChecker:
     def coerce(self, e: ir.Expr, dst: Type, span: Span | None, what: str = "assignment") -> ir.Expr:
         """Implicit conversion of ``e`` to ``dst`` with cgc's warnings and errors."""
         t = e.type
-        if t is dst or t == dst:  # (types are values; many are shared objects)
+        if t is dst:  # (types are values; most are shared objects)
             return e
-        cost = conv.implicit_cost(e.type, dst)
+        _, _, equal, cost, truncates = _conversion(t, dst)
+        if equal:
+            return e
         if cost is None:
             raise self.fail(
                 "E1002",
-                f"cannot convert '{e.type}' to '{dst}' in {what}",
+                f"cannot convert '{t}' to '{dst}' in {what}",
                 span or e.span,
             )
-        if conv.is_truncation(e.type, dst):
+        if truncates:
             self.diags.warning(
                 "W1011",
-                f"implicit cast from '{e.type}' to '{dst}' drops components (cgc C7011)",
+                f"implicit cast from '{t}' to '{dst}' drops components (cgc C7011)",
                 span or e.span,
             )
-        if is_literal(e) and isinstance(dst, ScalarType) and isinstance(e, ir.Constant):
+        if isinstance(e, ir.Constant) and isinstance(dst, ScalarType):  # a literal
             return self.constant(dst, e.value, e.span)
         return conv.convert(e, dst)
 
     def constant(self, t: ScalarType, value: bool | int | float, span: Span | None) -> ir.Constant:
-        if t.kind is ScalarKind.BOOL:
+        if t.kind is _K_BOOL:
             return ir.Constant(t, bool(value), span)
-        if t.kind is ScalarKind.INT:
+        if t.kind is _K_INT:
             if isinstance(value, float):
                 return ir.Constant(t, float_to_int(value), span)
             return ir.Constant(t, wrap_int(int(value)), span)
@@ -171,7 +206,7 @@ class ExpressionChecker:
     def to_bool(self, e: ir.Expr, span: Span | None) -> ir.Expr:
         if not is_numeric(e.type):
             raise self.fail("E1003", f"'{e.type}' cannot be used as a condition", span)
-        return self.coerce(e, with_kind(e.type, ScalarKind.BOOL), span)
+        return self.coerce(e, with_kind(e.type, _K_BOOL), span)
 
     def condition(self, node: ast.Expr) -> ir.Expr:
         e = self.check(node)
@@ -190,21 +225,26 @@ class ExpressionChecker:
     def check(self, node: ast.Expr) -> ir.Expr:
         # the method for (this checker's class, the node's class), found once per process:
         # building the name and looking it up was a tenth of the checker's own time
-        key = (self.__class__, node.__class__)
-        method = _METHODS.get(key)
-        if method is None:
-            method = getattr(self.__class__, f"x_{type(node).__name__}", None)
-            if method is None:
+        # (now one dict read per node: the dict is this class's own, no key to build)
+        try:
+            method = self._methods[node.__class__]
+        except KeyError:
+            found = getattr(self.__class__, f"x_{type(node).__name__}", None)
+            if found is None:
                 raise self.fail(
                     "E1099", f"unsupported expression {type(node).__name__}", node.span
-                )
-            _METHODS[key] = method
+                ) from None
+            method = self._methods[node.__class__] = found
         result: ir.Expr = method(self, node)
         return result
 
     def x_Name(self, node: ast.Name) -> ir.Expr:
         var = self.c.scope.lookup(node.name)
-        if self.c.objects.owner and (var is None or var.storage is not ir.Storage.LOCAL):
+        if var is not None and var.storage in _LOCAL_STORAGE:
+            # a local or a parameter: always visible (only globals and functions are declared
+            # at a position), never a member of ``this``; most names are these
+            return ir.VarRef(var, node.span)
+        if self.c.objects.owner and (var is None or var.storage is not _LOCAL):
             member = interfaces.implicit_member(self, node, var)
             if member is not None:
                 return member
@@ -226,7 +266,6 @@ class ExpressionChecker:
                     node.span,
                 )
             raise self.fail("E1001", f"undeclared identifier '{node.name}'", node.span)
-        self.c.note_use(var)
         return ir.VarRef(var, node.span)
 
     def x_IntLit(self, node: ast.IntLit) -> ir.Expr:
@@ -263,24 +302,24 @@ class ExpressionChecker:
             return e
         if node.op == "-":
             t = e.type
-            if numeric_kind(t) is ScalarKind.BOOL:
-                e = self.coerce(e, with_kind(t, ScalarKind.INT), node.span)
+            if numeric_kind(t) is _K_BOOL:
+                e = self.coerce(e, with_kind(t, _K_INT), node.span)
             if isinstance(e, ir.Constant) and not isinstance(e.value, bool):
                 return ir.Constant(e.type, -e.value, node.span)
-            return ir.Unary(e.type, ir.UnaryOp.NEG, e, node.span)
+            return ir.Unary(e.type, _NEG, e, node.span)
         if node.op == "!":
-            b = self.coerce(e, with_kind(e.type, ScalarKind.BOOL), node.span)
-            return ir.Unary(b.type, ir.UnaryOp.NOT, b, node.span)
-        if numeric_kind(e.type) is not ScalarKind.INT:
+            b = self.coerce(e, with_kind(e.type, _K_BOOL), node.span)
+            return ir.Unary(b.type, _NOT, b, node.span)
+        if numeric_kind(e.type) is not _K_INT:
             raise self.fail("E1007", f"operator '~' needs an integer, not '{e.type}'", node.span)
-        return ir.Unary(e.type, ir.UnaryOp.BITNOT, e, node.span)
+        return ir.Unary(e.type, _BITNOT, e, node.span)
 
     def _operand_kind(self, a: ir.Expr, b: ir.Expr) -> ScalarKind:
         ka, kb = numeric_kind(a.type), numeric_kind(b.type)
-        if is_literal(a) and not is_literal(b) and (kb.is_floating or ka is not ScalarKind.FLOAT):
-            return kb if kb is not ScalarKind.BOOL else ka
-        if is_literal(b) and not is_literal(a) and (ka.is_floating or kb is not ScalarKind.FLOAT):
-            return ka if ka is not ScalarKind.BOOL else kb
+        if is_literal(a) and not is_literal(b) and (kb.is_floating or ka is not _K_FLOAT):
+            return kb if kb is not _K_BOOL else ka
+        if is_literal(b) and not is_literal(a) and (ka.is_floating or kb is not _K_FLOAT):
+            return ka if ka is not _K_BOOL else kb
         return conv.dominant(ka, kb)
 
     def _unify(
@@ -299,42 +338,46 @@ class ExpressionChecker:
 
     def binary(self, op: str, a: ir.Expr, b: ir.Expr, span: Span) -> ir.Expr:
         ta, tb = a.type, b.type
-        la, lb = is_literal(a), is_literal(b)
+        # ``is_literal``, its first test inline (most operands are not literals)
+        la = isinstance(a, ir.Constant) or (isinstance(a, ir.Unary) and is_literal(a))
+        lb = isinstance(b, ir.Constant) or (isinstance(b, ir.Unary) and is_literal(b))
         key = (op, id(ta), id(tb), la, lb)
         known = _OPERAND_SHAPES.get(key)
         if known is not None and known[0] is ta and known[1] is tb:
             # an arithmetic or comparison operator on these types, checked before: only the
             # coercions (their warnings, their conversion nodes) are made again
             shape = known[2]
-            a = self.coerce(a, shape, span, "an expression")
-            b = self.coerce(b, shape, span, "an expression")
+            if ta is not shape:
+                a = self.coerce(a, shape, span, "an expression")
+            if tb is not shape:
+                b = self.coerce(b, shape, span, "an expression")
             if op in _COMPARE:
-                return ir.Binary(with_kind(a.type, ScalarKind.BOOL), _BINARY[op], a, b, span)
+                return ir.Binary(with_kind(a.type, _K_BOOL), _BINARY[op], a, b, span)
             return ir.Binary(a.type, _BINARY[op], a, b, span)
         for e in (a, b):
             if not is_numeric(e.type):
                 raise self.fail("E1006", f"operator '{op}' cannot take '{e.type}'", span)
         if op in ("&&", "||", "^^"):
-            a, b = self._unify(a, b, ScalarKind.BOOL, span)
+            a, b = self._unify(a, b, _K_BOOL, span)
             # Cg's logical xor: both sides are evaluated, so it is != on the bools (as cgc
             # writes it)
-            logical = ir.BinaryOp.NE if op == "^^" else _BINARY[op]
+            logical = _NE if op == "^^" else _BINARY[op]
             return ir.Binary(a.type, logical, a, b, span)
         if op in _BITWISE or op == "%":
             for e in (a, b):
-                if numeric_kind(e.type) not in (ScalarKind.INT, ScalarKind.BOOL):
+                if numeric_kind(e.type) not in (_K_INT, _K_BOOL):
                     raise self.fail("E1009", f"operands to '{op}' must be integral", span)
             if op in ("<<", ">>"):
-                a = self.coerce(a, with_kind(a.type, ScalarKind.INT), span)
-                b = self.coerce(b, with_kind(b.type, ScalarKind.INT), span)
+                a = self.coerce(a, with_kind(a.type, _K_INT), span)
+                b = self.coerce(b, with_kind(b.type, _K_INT), span)
                 if not isinstance(b.type, ScalarType):
-                    a, b = self._unify(a, b, ScalarKind.INT, span)
+                    a, b = self._unify(a, b, _K_INT, span)
                 return ir.Binary(a.type, _BINARY[op], a, b, span)
-            a, b = self._unify(a, b, ScalarKind.INT, span)
+            a, b = self._unify(a, b, _K_INT, span)
             return ir.Binary(a.type, _BINARY[op], a, b, span)
         kind = self._operand_kind(a, b)
-        if op in _ARITH and kind is ScalarKind.BOOL:
-            kind = ScalarKind.INT
+        if op in _ARITH and kind is _K_BOOL:
+            kind = _K_INT
         shape = self._common_type(a, b, kind, span)
         if len(_OPERAND_SHAPES) >= _OPERAND_SHAPES_MAX:
             _OPERAND_SHAPES.clear()
@@ -342,7 +385,7 @@ class ExpressionChecker:
         a = self.coerce(a, shape, span, "an expression")
         b = self.coerce(b, shape, span, "an expression")
         if op in _COMPARE:
-            return ir.Binary(with_kind(a.type, ScalarKind.BOOL), _BINARY[op], a, b, span)
+            return ir.Binary(with_kind(a.type, _K_BOOL), _BINARY[op], a, b, span)
         return ir.Binary(a.type, _BINARY[op], a, b, span)
 
     def x_BinaryOp(self, node: ast.BinaryOp) -> ir.Expr:
@@ -366,17 +409,17 @@ class ExpressionChecker:
                 node.cond.span,
             )
             row = ir.Index(cond.type.row_type, cond, ir.Constant(INT, 0), cond.span)
-            cond = ir.Index(ScalarType(cond.type.kind), row, ir.Constant(INT, 0), cond.span)
+            cond = ir.Index(scalar(cond.type.kind), row, ir.Constant(INT, 0), cond.span)
         if isinstance(cond.type, VectorType) and cond.type.size > 1:
             t = a.type
             if isinstance(t, ScalarType):
-                t = VectorType(t.kind, cond.type.size)
+                t = vec(t.kind, cond.type.size)
             if not isinstance(t, VectorType):
                 raise self.fail("E1008", "a vector condition needs vector arms", node.span)
             n = min(t.size, cond.type.size)
-            t = VectorType(t.kind, n)
+            t = vec(t.kind, n)
             a, b = self.coerce(a, t, node.span), self.coerce(b, t, node.span)
-            c = self.coerce(cond, VectorType(ScalarKind.BOOL, n), node.cond.span)
+            c = self.coerce(cond, vec(_K_BOOL, n), node.cond.span)
             return ir.Select(t, c, a, b, node.span)
         return ir.Select(a.type, self.to_bool(cond, node.cond.span), a, b, node.span)
 
@@ -406,9 +449,9 @@ class ExpressionChecker:
 
     def lower_incdec(self, e: ir.IncDec) -> ir.Assign:
         """``x++`` whose value is unused: ``x = x + 1``."""
-        one = self.constant(ScalarType(numeric_kind(e.target.type)), e.delta, e.span)
+        one = self.constant(scalar(numeric_kind(e.target.type)), e.delta, e.span)
         step = conv.convert(ir.Constant(one.type, abs(e.delta), e.span), e.target.type)
-        op = ir.BinaryOp.ADD if e.delta > 0 else ir.BinaryOp.SUB
+        op = _ADD if e.delta > 0 else _SUB
         return ir.Assign(e.target, ir.Binary(e.target.type, op, e.target, step, e.span), e.span)
 
     def x_CommaExpr(self, node: ast.CommaExpr) -> ir.Expr:
@@ -475,9 +518,11 @@ class ExpressionChecker:
             return self._matrix_swizzle(base, t, name, node)
         if isinstance(t, (ScalarType, VectorType)):
             size = 1 if isinstance(t, ScalarType) else t.size
-            if 1 <= len(name) <= 4 and all(ch in _SWIZZLE_INDEX for ch in name):
-                # cgc accepts mixing the two sets (.xgb)
-                comps = tuple(_SWIZZLE_INDEX[ch] for ch in name)
+            try:
+                comps = _SWIZZLES[name]
+            except KeyError:
+                comps = _swizzle(name)
+            if comps is not None:
                 if max(comps) >= size:
                     raise self.fail(
                         "E1016", f"swizzle '.{name}' reaches past '{t}'", node.member_span
@@ -577,22 +622,24 @@ class ExpressionChecker:
             if isinstance(a, ir.Constant):
                 return self.constant(t, a.value, span)
             if not isinstance(a.type, ScalarType):
-                a = conv.convert(a, ScalarType(numeric_kind(a.type)), implicit=False)
+                a = conv.convert(a, scalar(numeric_kind(a.type)), implicit=False)
             return conv.convert(a, t, implicit=False)
         if not isinstance(t, (VectorType, MatrixType)):
             raise self.fail("E1017", f"'{t}' has no constructor", span)
+        total = 0
         for a in args:
-            if not is_numeric(a.type):
-                raise self.fail("E1017", f"cannot build '{t}' from '{a.type}'", a.span or span)
-        total = sum(component_count(a.type) for a in args)
+            at = a.type
+            if not is_numeric(at):
+                raise self.fail("E1017", f"cannot build '{t}' from '{at}'", a.span or span)
+            total += component_count(at)
         want = component_count(t)
         if len(args) == 1 and isinstance(t, MatrixType) and isinstance(args[0].type, MatrixType):
             src = args[0].type
             if src.rows >= t.rows and src.cols >= t.cols:  # float3x3(M): the upper-left block
-                a = conv.convert(args[0], MatrixType(t.kind, src.rows, src.cols), implicit=False)
+                a = conv.convert(args[0], mat(t.kind, src.rows, src.cols), implicit=False)
                 return conv.convert(a, t, implicit=False)
         if len(args) == 1 and component_count(args[0].type) == 1:
-            return conv.convert(self.coerce(args[0], ScalarType(t.kind), span), t, implicit=False)
+            return conv.convert(self.coerce(args[0], scalar(t.kind), span), t, implicit=False)
         if total != want:
             raise self.fail(
                 "E1018",
@@ -604,9 +651,12 @@ class ExpressionChecker:
             if isinstance(a.type, MatrixType):
                 for r in range(a.type.rows):
                     row = ir.Index(a.type.row_type, a, ir.Constant(INT, r), a.span)
-                    parts.append(conv.convert(row, VectorType(t.kind, a.type.cols), implicit=False))
+                    parts.append(conv.convert(row, vec(t.kind, a.type.cols), implicit=False))
             else:
-                parts.append(conv.convert(a, with_kind(a.type, t.kind), implicit=False))
+                at = a.type
+                same = with_kind(at, t.kind)
+                # (``convert`` gives an operand of its own type back as it is)
+                parts.append(a if same is at else conv.convert(a, same, implicit=False))
         return ir.Construct(t, parts, span)
 
     def x_CastExpr(self, node: ast.CastExpr) -> ir.Expr:
@@ -720,7 +770,7 @@ class ExpressionChecker:
                     return None
                 elements.append(inner)
             elif isinstance(ft, (ScalarType, VectorType, MatrixType)):
-                zero: ir.Expr = self.constant(ScalarType(numeric_kind(ft)), 0, span)
+                zero: ir.Expr = self.constant(scalar(numeric_kind(ft)), 0, span)
                 if not isinstance(ft, ScalarType):
                     zero = self.construct(ft, [zero], span)
                 elements.append(zero)
@@ -738,33 +788,39 @@ class ExpressionChecker:
         )
 
     def x_CallExpr(self, node: ast.CallExpr) -> ir.Expr:
-        if emission.is_emit_call(self, node):  # the statement checker takes them
+        if node.name in emission.EMIT_NAMES and emission.is_emit_call(self, node):
+            # the statement checker takes them
             raise self.fail(
                 "E1104",
                 f"{node.name}() is a statement: call it on its own, not inside an expression",
                 node.span,
             )
-        if self.c.objects.owner:
+        c, name = self.c, node.name
+        objects = c.objects
+        if objects.owner:
             sibling = interfaces.sibling_call(self, node)
             if sibling is not None:
                 return sibling
-        args = [self.check(a) for a in node.args]
-        if node.name in self.c.objects.generic:
+        check = self.check
+        args = [check(a) for a in node.args]
+        generic = objects.generic
+        if name in generic:
             interfaces.instantiate(self, node, args)
-        declared = self.c.functions.get(node.name, [])
-        if not declared and node.name in self.c.objects.generic:
-            interfaces.no_instance(self, node, args)
-        user = [f for f in declared if self.c.visible(f)]
-        if user:
-            return self._call_user(node, user, args)
+        declared = c.functions.get(name)
         if declared:
+            visible = c.visible
+            user = [f for f in declared if visible(f)]
+            if user:
+                return self._call_user(node, user, args)
             raise self.fail(
                 "E1023",
-                f"'{node.name}' is called before its declaration",
+                f"'{name}' is called before its declaration",
                 node.name_span,
                 f"declared at {declared[0].span}",
             )
-        overloads = self.c.intrinsic_overloads(node.name)
+        if name in generic:
+            interfaces.no_instance(self, node, args)
+        overloads = c.intrinsic_overloads(name)
         if overloads:
             return self._call_intrinsic(node, overloads, args)
         if self.c.scope.lookup(node.name) is not None:
@@ -780,13 +836,15 @@ class ExpressionChecker:
             return None
         total = 0
         for (pt, is_out), a in zip(params, args, strict=True):
+            at = a.type
+            if at is pt:
+                continue  # (cost 0; an out argument of the parameter's own type)
+            _, _, equal, cost, truncates = _conversion(at, pt)
             if is_out:
-                if a.type != pt or not is_lvalue(a):
-                    if a.type != pt:
-                        return None
+                if not equal:
+                    return None
                 continue
-            cost = conv.implicit_cost(a.type, pt)
-            if cost is None or (not single and conv.is_truncation(a.type, pt)):
+            if cost is None or (not single and truncates):
                 return None
             total += cost
         return total
@@ -806,8 +864,8 @@ class ExpressionChecker:
             cost = self._rank(params, args, truncates or len(candidates) == 1)
             if cost is not None:
                 ranked.append((cost, cand, params))
-        arg_types = ", ".join(str(a.type) for a in args)
         if not ranked:
+            arg_types = ", ".join(str(a.type) for a in args)
             sigs = sorted(
                 {f"{node.name}({', '.join(str(t) for t, _ in p)})" for _, p in candidates}
             )
@@ -820,6 +878,7 @@ class ExpressionChecker:
             )
         ranked.sort(key=lambda r: r[0])
         if len(ranked) > 1 and ranked[0][0] == ranked[1][0] and ranked[0][2] != ranked[1][2]:
+            arg_types = ", ".join(str(a.type) for a in args)
             raise self.fail(
                 "E1025", f"ambiguous call to '{node.name}' with ({arg_types})", node.span
             )
@@ -839,6 +898,8 @@ class ExpressionChecker:
                         "E1011", f"'{var.name}' is const and cannot be assigned to", src.span
                     )
                 out.append(a)
+            elif a.type is pt:
+                out.append(a)  # (what ``coerce`` gives)
             else:
                 out.append(self.coerce(a, pt, src.span, "a call"))
         return out
@@ -847,7 +908,7 @@ class ExpressionChecker:
         self, node: ast.CallExpr, overloads: list[ir.Function], args: list[ir.Expr]
     ) -> ir.Expr:
         candidates = [
-            (fn, [(p.var.type, p.direction is not ir.Direction.IN) for p in fn.params])
+            (fn, [(p.var.type, p.direction is not _IN) for p in fn.params])
             for fn in overloads
         ]
         fn, params = self._choose(node, candidates, args, truncates=True)
@@ -861,25 +922,22 @@ class ExpressionChecker:
         # program calls few distinct signatures, so each is ranked once per process (ranking
         # every overload was a sixth of a compile); a call with no winner is never cached,
         # it takes the full path for its diagnostic
-        key = (node.name, id(overloads), tuple(a.type for a in args))
-        cacheable = True
-        try:
-            hit = _INTRINSIC_CHOICE.get(key)
-            if hit is not None and hit[0] is not overloads:  # an id used again
-                hit = None
-        except TypeError:  # a type that cannot be hashed: rank it every time
-            hit, cacheable = None, False
-        if hit is None:
+        # keyed by the types' identity (a type's hash is a Python call, its kind's another);
+        # the entry holds the types, compared with ``==``, which is an identity test for the
+        # shared ones and a value test for another object that took a freed id
+        types = tuple([a.type for a in args])
+        key = (node.name, id(overloads), *map(id, types))
+        hit = _INTRINSIC_CHOICE.get(key)
+        if hit is None or hit[0] is not overloads or hit[1] != types:
             candidates = [
                 (ov, [(t, i in ov.out_params) for i, t in enumerate(ov.params)])
                 for ov in overloads
             ]
-            hit = (overloads, *self._choose(node, candidates, args))
-            if cacheable:
-                if len(_INTRINSIC_CHOICE) >= _CHOICE_CACHE_SIZE:
-                    _INTRINSIC_CHOICE.clear()
-                _INTRINSIC_CHOICE[key] = hit
-        _, ov, params = hit
+            hit = (overloads, types, *self._choose(node, candidates, args))
+            if len(_INTRINSIC_CHOICE) >= _CHOICE_CACHE_SIZE:
+                _INTRINSIC_CHOICE.clear()
+            _INTRINSIC_CHOICE[key] = hit
+        _, _, ov, params = hit
         self.c.note_intrinsic(ov, node.span)
         call = ir.IntrinsicCall(ov.result, ov, self._convert_args(node, params, args), node.span)
         if ov.name == "pow":
@@ -889,12 +947,40 @@ class ExpressionChecker:
         return call
 
 
-#: (name, id of its overloads, argument types) -> those overloads (the id is trusted only while
-#: they are the same object), the chosen one and its parameters
+#: (name, id of its overloads, the id of each argument's type) -> those overloads and types
+#: (the ids are trusted only while they are the same overloads and equal types), the chosen
+#: overload and its parameters
 _INTRINSIC_CHOICE: dict[
-    tuple[object, ...], tuple[Sequence[Overload], Overload, list[tuple[Type, bool]]]
+    tuple[object, ...],
+    tuple[Sequence[Overload], tuple[Type, ...], Overload, list[tuple[Type, bool]]],
 ] = {}
 _CHOICE_CACHE_SIZE = 4096
+
+
+def _conversion(t: Type, dst: Type) -> tuple[Type, Type, bool, int | None, bool]:
+    """The two types, whether they are equal, the cost of converting ``t`` to ``dst``
+    implicitly (None: not allowed) and whether that truncates; remembered in ``_CONVERSIONS``."""
+    known = _CONVERSIONS.get((id(t), id(dst)))
+    if known is None or known[0] is not t or known[1] is not dst:
+        equal = t == dst
+        cost = 0 if equal else conv.implicit_cost(t, dst)
+        known = (t, dst, equal, cost, not equal and conv.is_truncation(t, dst))
+        if len(_CONVERSIONS) >= _CONVERSIONS_MAX:
+            _CONVERSIONS.clear()
+        _CONVERSIONS[(id(t), id(dst))] = known
+    return known
+
+
+def _swizzle(name: str) -> tuple[int, ...] | None:
+    """The component indices a member name spells as a swizzle (``.xgb``: cgc accepts mixing
+    the two sets), or None; remembered per name in ``_SWIZZLES``."""
+    comps = None
+    if 1 <= len(name) <= 4 and all(ch in _SWIZZLE_INDEX for ch in name):
+        comps = tuple(_SWIZZLE_INDEX[ch] for ch in name)
+    if len(_SWIZZLES) >= _SWIZZLES_MAX:
+        _SWIZZLES.clear()
+    _SWIZZLES[name] = comps
+    return comps
 
 
 def _fit_last(t: Type, args: list[ir.Expr]) -> list[ir.Expr]:
@@ -903,8 +989,8 @@ def _fit_last(t: Type, args: list[ir.Expr]) -> list[ir.Expr]:
     if len(args) < 2 or not isinstance(t, (VectorType, MatrixType)):
         return args
     last = args[-1]
-    if not all(is_numeric(a.type) for a in args) or not isinstance(last.type, VectorType):
-        return args
+    if not isinstance(last.type, VectorType) or not all(is_numeric(a.type) for a in args):
+        return args  # (the cheaper test first: most last arguments are scalars)
     want = component_count(t)
     before = sum(component_count(a.type) for a in args[:-1])
     if not before < want < before + last.type.size:
