@@ -36,6 +36,15 @@ def test_a_later_span_is_equal_to_and_hashed_as_the_span_of_its_fields() -> None
     assert span != Span("a.cg", 3, 5, 3, 9)
 
 
+@pytest.mark.parametrize("first", ["file", "line", "col", "end_line", "end_col"])
+def test_each_field_of_a_later_span_read_first_is_its_own(first: str) -> None:
+    fields = ("d.cg", 2, 3, 4, 5)
+    span = later(_counting(fields, []), 0, 0)
+    names = ["file", "line", "col", "end_line", "end_col"]
+    assert getattr(span, first) == fields[names.index(first)]
+    assert [getattr(span, n) for n in names] == list(fields)
+
+
 def test_a_later_span_copied_before_it_is_read_gives_the_same_fields() -> None:
     calls: list[int] = []
     span = later(_counting(("b.cg", 1, 2, None, None), calls), 0, 0)

@@ -64,6 +64,10 @@ class Span:
             return getattr(self, name)
 
 
+# A field with a default is also a class attribute, which a read of a ``later`` span's field
+# would find before ``__getattr__`` is asked; ``__init__`` (written above) sets every field.
+del Span.end_line, Span.end_col
+
 _new = object.__new__
 
 
