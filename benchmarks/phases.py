@@ -18,16 +18,12 @@ sums and the median of the per-program ratios.
 
 from __future__ import annotations
 
-import argparse
-import os
 import statistics
 import sys
-import tempfile
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from compile import ROOT, corpus, libretro  # noqa: E402
-from tree_worker import TreeWorker  # noqa: E402
+from tree_worker import ask_in_turn, side_by_side  # noqa: E402
 
 PHASES = ("parse", "check", "build", "GLSL", "all four")
 
@@ -96,25 +92,14 @@ for line in sys.stdin:
 
 
 def main() -> int:
-    ap = argparse.ArgumentParser(description=__doc__)
-    ap.add_argument("--against", type=Path, required=True, help="the other tree's root")
-    ap.add_argument("--libretro", type=int, default=60)
-    ap.add_argument("--repeats", type=int, default=3)
-    args = ap.parse_args()
-    tmp = Path(tempfile.mkdtemp(prefix="cgpy-phases-bench-"))
-    trees = {"this": ROOT, "other": args.against.resolve()}
-    workers = {name: TreeWorker(tree, WORKER) for name, tree in trees.items()}
-    print(f"load average at the start: {os.getloadavg()[0]:.2f} on {os.cpu_count()} CPUs")
-    print(f"this tree: {ROOT}; other: {trees['other']}")
-    groups = {"toolkit + lab": corpus(), "libretro": libretro(tmp, args.libretro)}
+    args, _, workers, groups = side_by_side(__doc__, WORKER, "cgpy-phases-bench-")
     try:
         for label, items in groups.items():
             pairs: list[tuple[list[float], list[float]]] = []
             for k, (path, entry, stage, defines) in enumerate(items):
                 job = {"path": str(path), "entry": entry, "stage": stage, "defines": defines,
                        "repeats": args.repeats}  # fmt: skip
-                order = list(workers) if k % 2 == 0 else list(reversed(workers))
-                got = {name: workers[name].ask(job) for name in order}
+                got = ask_in_turn(workers, job, k)
                 this, other = got["this"], got["other"]
                 if this is not None and other is not None:
                     pairs.append((this, other))

@@ -20,16 +20,13 @@ of the per-program ratios.
 
 from __future__ import annotations
 
-import argparse
-import os
 import statistics
 import sys
-import tempfile
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from compile import ROOT, corpus, libretro  # noqa: E402
-from tree_worker import TreeWorker  # noqa: E402
+from compile import ROOT  # noqa: E402
+from tree_worker import ask_in_turn, side_by_side  # noqa: E402
 
 #: one tree's worker: reads one JSON request per line, answers the CPU seconds of each part
 WORKER = r"""
@@ -104,26 +101,15 @@ def _ms(t: float) -> str:
 
 
 def main() -> int:
-    ap = argparse.ArgumentParser(description=__doc__)
-    ap.add_argument("--against", type=Path, required=True, help="the other tree's root")
-    ap.add_argument("--libretro", type=int, default=60)
-    ap.add_argument("--repeats", type=int, default=3)
-    args = ap.parse_args()
-    tmp = Path(tempfile.mkdtemp(prefix="cgpy-pp-bench-"))
-    trees = {"this": ROOT, "other": args.against.resolve()}
-    workers = {name: TreeWorker(tree, WORKER) for name, tree in trees.items()}
-    print(f"load average at the start: {os.getloadavg()[0]:.2f} on {os.cpu_count()} CPUs")
-    print(f"this tree: {ROOT}; other: {trees['other']}")
-    groups = {"toolkit + lab": corpus(), "libretro": libretro(tmp, args.libretro)}
+    args, tmp, workers, groups = side_by_side(__doc__, WORKER, "cgpy-pp-bench-")
     groups.update(royale(tmp / "libretro"))
     for label, items in groups.items():
         got: dict[str, list[list[float | None]]] = {name: [] for name in workers}
         for k, (path, entry, stage, defines) in enumerate(items):
             job = {"path": str(path), "entry": entry, "stage": stage, "defines": defines,
                    "repeats": args.repeats}  # fmt: skip
-            order = list(workers) if k % 2 == 0 else list(reversed(workers))
-            for name in order:
-                got[name].append(workers[name].ask(job))
+            for name, answer in ask_in_turn(workers, job, k).items():
+                got[name].append(answer)
         for part, index in (("preprocess", 0), ("  its first", 3), ("parse", 2),
                             ("whole compile", 1), ("  its first", 4)):  # fmt: skip
             pairs = [
