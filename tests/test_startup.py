@@ -444,7 +444,7 @@ def test_a_taken_temporary_name_is_never_opened(
 def test_the_help_is_as_wide_as_argparse_makes_it(monkeypatch: pytest.MonkeyPatch) -> None:
     import argparse
 
-    from cgpy.cli import main
+    from cgpy.cli import main, options
 
     def compile_help() -> str:
         top = main.build_parser("compile")
@@ -455,11 +455,12 @@ def test_the_help_is_as_wide_as_argparse_makes_it(monkeypatch: pytest.MonkeyPatc
         monkeypatch.setenv("COLUMNS", columns)
         ours = compile_help()
         with monkeypatch.context() as m:  # the standard formatter, which asks shutil
-            m.setattr(main._Parser, "_get_formatter", argparse.ArgumentParser._get_formatter)
+            standard = argparse.ArgumentParser._get_formatter
+            m.setattr(options.CommandParser, "_get_formatter", standard)
             assert compile_help() == ours
-        assert main._help_width() == int(columns) - 2
+        assert options.help_width() == int(columns) - 2
     monkeypatch.delenv("COLUMNS")
-    assert main._help_width() >= 1  # the terminal's, or 80 without one
+    assert options.help_width() >= 1  # the terminal's, or 80 without one
 
 
 # ----------------------------------------------------------------------------- code cache groups

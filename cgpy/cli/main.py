@@ -20,61 +20,11 @@ from cgpy.cli import finish, stdout_errors
 TYPE_CHECKING = False  # typing's, without importing typing
 if TYPE_CHECKING:
     import argparse
-    from typing import Any, NoReturn
+    from typing import NoReturn
 
 COMMANDS = (
     "compile", "inspect", "run", "debug", "export", "conform", "bench", "convert", "server",
 )  # fmt: skip
-
-
-def _help_width() -> int:
-    """The width argparse's help formatter takes (``shutil.get_terminal_size``'s columns: the
-    ``COLUMNS`` variable, else the terminal's, else 80), without importing ``shutil``."""
-    try:
-        columns = int(os.environ.get("COLUMNS", "0"))
-    except ValueError:
-        columns = 0
-    if columns <= 0:
-        try:
-            columns = os.get_terminal_size(sys.__stdout__.fileno()).columns  # type: ignore[union-attr]
-        except (AttributeError, ValueError, OSError):
-            columns = 0
-    return (columns or 80) - 2  # argparse keeps two columns free
-
-
-_parser_class: type[argparse.ArgumentParser] | None = None
-
-
-def _make_parser_class() -> type[argparse.ArgumentParser]:
-    """cgpy's ``ArgumentParser`` (``_Parser``), defined at its first use: argparse is not
-    imported by a ``cgpy compile`` that a server answers."""
-    global _parser_class
-    if _parser_class is not None:
-        return _parser_class
-    import argparse
-
-    class _Parser(argparse.ArgumentParser):
-        def _get_formatter(self) -> argparse.HelpFormatter:
-            # argparse makes a formatter for every add_argument (to check its metavar), and a
-            # formatter given no width imports shutil (with tempfile's and the compression
-            # modules' cost) for the terminal's: ~4 ms of a `cgpy compile` process
-            make: Any = self.formatter_class  # typeshed's protocol names prog alone
-            formatter: argparse.HelpFormatter = make(prog=self.prog, width=_help_width())
-            return formatter
-
-        def error(self, message: str) -> NoReturn:
-            self.print_usage(sys.stderr)
-            print(f"{self.prog}: error: {message}", file=sys.stderr)
-            raise SystemExit(2)
-
-    _parser_class = _Parser
-    return _Parser
-
-
-def __getattr__(name: str) -> Any:
-    if name == "_Parser":
-        return _make_parser_class()
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def build_parser(only: str | None = None) -> argparse.ArgumentParser:
@@ -82,8 +32,8 @@ def build_parser(only: str | None = None) -> argparse.ArgumentParser:
     import importlib
 
     from cgpy import __version__
+    from cgpy.cli.options import CommandParser as parser_class
 
-    parser_class = _make_parser_class()
     parser = parser_class(
         prog="cgpy",
         description="Run NVIDIA Cg shaders: compile to GLSL, run on "

@@ -10,6 +10,8 @@ flags (``FLAG_NAMES``), as every subcommand prints them.
 from __future__ import annotations
 
 import argparse
+import os
+import sys
 from collections.abc import Callable, Sequence
 
 from cgpy.core.dataclass import replace
@@ -17,12 +19,46 @@ from cgpy.core.diagnostics import CgError, Diagnostic, DiagnosticBag
 
 TYPE_CHECKING = False  # typing's name, which mypy reads so: no typing at run time
 if TYPE_CHECKING:
-    from typing import Any
+    from typing import Any, NoReturn
 
     from cgpy.runtime.options import RenderOptions
 
 # the runtime's settings (cgpy.runtime.options, .quality) are imported by the functions that use
 # them: `cgpy compile` uses none, and would import the runtime package for nothing
+
+
+def help_width() -> int:
+    """The width argparse's help formatter takes (``shutil.get_terminal_size``'s columns: the
+    ``COLUMNS`` variable, else the terminal's, else 80), without importing ``shutil``."""
+    try:
+        columns = int(os.environ.get("COLUMNS", "0"))
+    except ValueError:
+        columns = 0
+    if columns <= 0:
+        try:
+            columns = os.get_terminal_size(sys.__stdout__.fileno()).columns  # type: ignore[union-attr]
+        except (AttributeError, ValueError, OSError):
+            columns = 0
+    return (columns or 80) - 2  # argparse keeps two columns free
+
+
+class CommandParser(argparse.ArgumentParser):
+    """cgpy's ``ArgumentParser``: the help as wide as argparse's own, and a usage error in one
+    line after the usage.  (Here, not in ``cli.main``: a ``cgpy compile`` that a server
+    answers imports ``cli.main`` but not argparse.)"""
+
+    def _get_formatter(self) -> argparse.HelpFormatter:
+        # argparse makes a formatter for every add_argument (to check its metavar), and a
+        # formatter given no width imports shutil (with tempfile's and the compression
+        # modules' cost) for the terminal's: ~4 ms of a `cgpy compile` process
+        make: Any = self.formatter_class  # typeshed's protocol names prog alone
+        formatter: argparse.HelpFormatter = make(prog=self.prog, width=help_width())
+        return formatter
+
+    def error(self, message: str) -> NoReturn:
+        self.print_usage(sys.stderr)
+        print(f"{self.prog}: error: {message}", file=sys.stderr)
+        raise SystemExit(2)
 
 
 def add_compiler_options(p: argparse._ActionsContainer) -> None:
