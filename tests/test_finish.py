@@ -121,15 +121,6 @@ def _cgpy_compile(tmp_path: Path, stdout: int) -> subprocess.CompletedProcess[st
     )  # fmt: skip
 
 
-def test_cgpy_compile_to_a_full_disk_fails_with_the_message(tmp_path: Path) -> None:
-    if not os.path.exists("/dev/full"):
-        pytest.skip("no /dev/full on this system to fill")
-    with open("/dev/full", "w") as full:
-        proc = _cgpy_compile(tmp_path, full.fileno())
-    assert proc.returncode == 1
-    assert proc.stderr == "cgpy: error: cannot write to standard output: No space left on device\n"
-
-
 def test_cgpy_compile_to_standard_output_writes_it_all(tmp_path: Path) -> None:
     proc = _cgpy_compile(tmp_path, subprocess.PIPE)
     assert proc.returncode == 0, proc.stderr

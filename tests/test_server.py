@@ -21,7 +21,14 @@ from collections.abc import Callable, Iterator
 from pathlib import Path
 
 import pytest
-from helpers.compile_server import TIMEOUT, Server, alive, children
+from helpers.compile_server import (
+    TIMEOUT,
+    Server,
+    alive,
+    children,
+    package_copy,
+    server_importing,
+)
 from helpers.fresh_env import fresh_env
 from project_paths import ROOT, TOOLKIT_EXAMPLES
 
@@ -392,13 +399,8 @@ def test_a_folder_open_to_others_is_refused(tmp_path: Path) -> None:
 def test_a_changed_module_makes_the_server_stale(tmp_path: Path) -> None:
     """A copy of the package: after a module of it changes, the server answers "stale" and
     exits; the client compiles in process, with the changed code."""
-    tree = tmp_path / "tree"
-    shutil.copytree(ROOT / "cgpy", tree / "cgpy", ignore=shutil.ignore_patterns("__pycache__"))
-    shutil.copytree(ROOT / "grammar", tree / "grammar")
-    srv = Server(tmp_path)
-    srv.env["PYTHONPATH"] = os.pathsep.join(
-        [str(tree), *srv.env["PYTHONPATH"].split(os.pathsep)[1:]]
-    )
+    tree = package_copy(tmp_path)
+    srv = server_importing(tmp_path, tree)
     try:
         srv.start()
         first = srv.cgpy("compile", str(PROGRAMS[0]))
@@ -518,14 +520,17 @@ def test_an_unwritable_standard_output_is_the_same_error(server: Server, where: 
         assert server.compiles() == (before or 0) + (served and where == "full")
         results.append((proc.returncode, proc.stderr))
     reason = "No space left on device" if where == "full" else "it is closed"
-    assert results[0] == results[1] == (
-        1, f"cgpy: error: cannot write to standard output: {reason}\n".encode()
+    assert (
+        results[0]
+        == results[1]
+        == (1, f"cgpy: error: cannot write to standard output: {reason}\n".encode())
     )
 
 
 def test_an_ignored_ctrl_c_stays_ignored(server: Server) -> None:
     """Started with SIGINT ignored (``nohup``, a background job), the command ignores a
     Ctrl-C through the server as in process: it ends when its list ends, as if none came."""
+
     def ignore() -> None:
         signal.signal(signal.SIGINT, signal.SIG_IGN)
 
@@ -548,16 +553,7 @@ def test_an_ignored_ctrl_c_stays_ignored(server: Server) -> None:
         assert proc.stdin is not None
         proc.stdin.write(str(PROGRAMS[0]).encode() + b"\n")
         proc.stdin.close()
-        out, err = _finish_closed(proc)
+        out, err = _finish(proc)
         results.append((proc.returncode, out, err))
     assert results[0] == results[1]
     assert results[0][0] == 0, results[0]
-
-
-def _finish_closed(proc: subprocess.Popen[bytes]) -> tuple[bytes, bytes]:
-    proc.wait(timeout=TIMEOUT)
-    assert proc.stdout is not None and proc.stderr is not None
-    out, err = proc.stdout.read(), proc.stderr.read()
-    proc.stdout.close()
-    proc.stderr.close()
-    return out, err

@@ -25,7 +25,7 @@ from collections.abc import Callable, Iterator
 from pathlib import Path
 
 import pytest
-from helpers.compile_server import Server, alive, children
+from helpers.compile_server import Server, alive, children, package_copy, server_importing
 from project_paths import ROOT
 
 from cgpy.cli.serve import client, daemon, freshness
@@ -45,26 +45,10 @@ NO_HANG_S = 60
 # ------------------------------------------------------------------------------ staleness
 
 
-def _tree(root: Path) -> Path:
-    """A copy of the package and the grammar, to change under a running server."""
-    tree = root / "tree"
-    shutil.copytree(ROOT / "cgpy", tree / "cgpy", ignore=shutil.ignore_patterns("__pycache__"))
-    shutil.copytree(ROOT / "grammar", tree / "grammar")
-    return tree
-
-
-def _server_of(root: Path, *first: Path, cache: Path | None = None) -> Server:
-    """A server whose import path starts with ``first`` (in place of this checkout)."""
-    srv = Server(root, cache=cache)
-    rest = srv.env["PYTHONPATH"].split(os.pathsep)[1:]
-    srv.env["PYTHONPATH"] = os.pathsep.join([*map(str, first), *rest])
-    return srv
-
-
-def _served_then(srv: Server, change: Callable[[], None]) -> tuple[bool, bytes]:
-    """Start ``srv``, compile once through it, make ``change``, compile again: whether the
-    server was left running and serving (False: it answered "stale" and ended), and the
-    second compile's output (asserted equal to the first's)."""
+def _served_then(srv: Server, change: Callable[[], None]) -> bool:
+    """Start ``srv``, compile once through it, make ``change``, compile again (its output
+    asserted equal to the first's): whether the server was left running and serving (False:
+    it answered "stale" and ended)."""
     srv.start()
     first = srv.cgpy("compile", str(PROGRAM))
     assert first.returncode == 0 and srv.compiles() == 1, first.stderr
@@ -78,9 +62,9 @@ def _served_then(srv: Server, change: Callable[[], None]) -> tuple[bool, bytes]:
         time.sleep(0.05)
     if alive(pid):
         assert srv.compiles() == 2, "a live server that did not serve the second compile"
-        return True, again.stdout
+        return True
     assert srv.pid() is None
-    return False, again.stdout
+    return False
 
 
 @pytest.fixture(scope="module")
@@ -117,10 +101,10 @@ def _replace_keeping_time_and_size(tree: Path) -> None:
 def test_a_change_no_files_time_and_size_show_makes_the_server_stale(
     tmp_path: Path, shared_cache: Path, change: Callable[[Path], None]
 ) -> None:
-    tree = _tree(tmp_path)
-    srv = _server_of(tmp_path, tree, cache=shared_cache)
+    tree = package_copy(tmp_path)
+    srv = server_importing(tmp_path, tree, cache=shared_cache)
     try:
-        running, _ = _served_then(srv, lambda: change(tree))
+        running = _served_then(srv, lambda: change(tree))
         assert not running, "the server answered with the code it had before the change"
     finally:
         srv.stop()
@@ -129,7 +113,7 @@ def test_a_change_no_files_time_and_size_show_makes_the_server_stale(
 def test_editor_leftovers_and_pycache_leave_the_server_fresh(
     tmp_path: Path, shared_cache: Path
 ) -> None:
-    tree = _tree(tmp_path)
+    tree = package_copy(tmp_path)
     glsl = tree / "cgpy" / "backends" / "glsl"
 
     def leftovers() -> None:
@@ -137,9 +121,9 @@ def test_editor_leftovers_and_pycache_leave_the_server_fresh(
         (glsl / "writer.py~").write_text("")
         (tree / "cgpy" / "tools" / "bench" / "probes" / "__pycache__").mkdir()
 
-    srv = _server_of(tmp_path, tree, cache=shared_cache)
+    srv = server_importing(tmp_path, tree, cache=shared_cache)
     try:
-        running, _ = _served_then(srv, leftovers)
+        running = _served_then(srv, leftovers)
         assert running
     finally:
         srv.stop()
@@ -155,7 +139,7 @@ def test_a_dependency_the_server_loaded_changing_makes_it_stale(tmp_path: Path) 
     shutil.copytree(
         Path(lark.__file__).parent, deps / "lark", ignore=shutil.ignore_patterns("__pycache__")
     )
-    srv = _server_of(tmp_path, ROOT, deps)  # its own, empty cache: the tables are built
+    srv = server_importing(tmp_path, ROOT, deps)  # its own, empty cache: the tables are built
     probe = "import lark; print(lark.__file__)"
     where = subprocess.run(
         [sys.executable, "-c", probe], env=srv.env, capture_output=True, text=True, check=True
@@ -167,7 +151,7 @@ def test_a_dependency_the_server_loaded_changing_makes_it_stale(tmp_path: Path) 
         init.write_text(init.read_text() + "\n# another version\n")
 
     try:
-        running, _ = _served_then(srv, upgrade)
+        running = _served_then(srv, upgrade)
         assert not running, "the server answered with the Lark it had loaded before"
     finally:
         srv.stop()

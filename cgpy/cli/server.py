@@ -44,7 +44,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         type=float,
         default=daemon.DEFAULT_IDLE_TIMEOUT_S,
         metavar="SECONDS",
-        help="with start: exit after this long without a compile (default: 900)",
+        help="with start: exit after this long without a compile "
+        f"(default: {daemon.DEFAULT_IDLE_TIMEOUT_S:g})",
     )
     p.set_defaults(handler=run, parser=p)
 
@@ -76,7 +77,7 @@ def run(args: argparse.Namespace) -> int:
     if refusal is not None:
         return _fail(f"refusing the runtime folder: {refusal}")
     text = key.key_text()
-    path = os.path.join(folder, key.name(text) + ".sock")
+    path = key.socket_file(folder, text)
     running = query(path, text, "status")
     if running is not None and running[0] == "silent":
         return _fail(

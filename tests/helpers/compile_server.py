@@ -4,6 +4,7 @@ beside it and to look at its processes (``/proc``)."""
 from __future__ import annotations
 
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -11,6 +12,7 @@ import time
 from pathlib import Path
 
 from helpers.fresh_env import fresh_env
+from project_paths import ROOT
 
 #: seconds a ``cgpy`` command of a test may take
 TIMEOUT = 120
@@ -94,3 +96,20 @@ def children(pid: int) -> list[int]:
         with open(f"/proc/{pid}/task/{task}/children") as f:
             out.extend(int(x) for x in f.read().split())
     return out
+
+
+def package_copy(root: Path) -> Path:
+    """A copy of the package and the grammar under ``root``, to change under a running
+    server (its folder, for an import path)."""
+    tree = root / "tree"
+    shutil.copytree(ROOT / "cgpy", tree / "cgpy", ignore=shutil.ignore_patterns("__pycache__"))
+    shutil.copytree(ROOT / "grammar", tree / "grammar")
+    return tree
+
+
+def server_importing(root: Path, *first: Path, cache: Path | None = None) -> Server:
+    """A server whose import path starts with ``first`` (in place of this checkout)."""
+    srv = Server(root, cache=cache)
+    rest = srv.env["PYTHONPATH"].split(os.pathsep)[1:]
+    srv.env["PYTHONPATH"] = os.pathsep.join([*map(str, first), *rest])
+    return srv

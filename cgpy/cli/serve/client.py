@@ -64,7 +64,7 @@ def socket_path(environ: dict[str, str] | None = None) -> tuple[str, str] | None
     if folder is None or key.folder_refusal(folder) is not None:
         return None
     text = key.key_text(environ)
-    return os.path.join(folder, key.name(text) + ".sock"), text
+    return key.socket_file(folder, text), text
 
 
 def encode(fields: tuple[Any, ...]) -> bytes:

@@ -92,7 +92,7 @@ class Paths:
     def __init__(self, folder: str, text: str) -> None:
         base = os.path.join(folder, key.name(text))
         self.folder = folder
-        self.socket = base + ".sock"
+        self.socket = key.socket_file(folder, text)
         self.lock = base + ".lock"
         self.log = base + ".log"
 

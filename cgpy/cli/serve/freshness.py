@@ -39,29 +39,19 @@ _RECENT_NS = 2_000_000_000
 Stamp = tuple[int, int, int, int]
 
 
-def package_files() -> list[str]:
+def package_code() -> tuple[list[str], list[str]]:
     """Every file of the cgpy package (its modules, loaded or not, and its data) and the
-    grammar."""
+    grammar; and the package's folder and every folder under it, but ``__pycache__``."""
     from cgpy.frontend.parser import grammar_file
 
-    found: list[str] = []
-    for where, _, files in package_walk():
-        found.extend(os.path.join(where, f) for f in files)
-    found.append(grammar_file())
-    return found
-
-
-def package_folders() -> list[str]:
-    """The package's folder and every folder under it, but ``__pycache__``."""
-    return [where for where, _, _ in package_walk()]
-
-
-def package_walk() -> list[tuple[str, list[str], list[str]]]:
-    out = []
-    for where, folders, files in os.walk(key.package_folder()):
-        folders[:] = sorted(f for f in folders if f != "__pycache__")
-        out.append((where, folders, sorted(files)))
-    return out
+    files: list[str] = []
+    folders: list[str] = []
+    for where, subfolders, names in os.walk(key.package_folder()):
+        subfolders[:] = sorted(f for f in subfolders if f != "__pycache__")
+        folders.append(where)
+        files.extend(os.path.join(where, n) for n in sorted(names))
+    files.append(grammar_file())
+    return files, folders
 
 
 def loaded_files() -> list[str]:
@@ -132,7 +122,8 @@ class Snapshot:
     @classmethod
     def record(cls) -> Snapshot:
         """This process's code: the package's files and folders, the other loaded modules."""
-        return cls(package_files() + loaded_files(), package_folders())
+        files, folders = package_code()
+        return cls(files + loaded_files(), folders)
 
     def first_change(self) -> str | None:
         """The first file or folder that is not as recorded, or None."""

@@ -83,6 +83,12 @@ def name(key: str) -> str:
     return f"compile-{number % _PRIME:016x}"
 
 
+def socket_file(folder: str, key: str) -> str:
+    """The socket of the server for ``key`` in ``folder`` (the client's, ``cgpy server``'s and
+    the server's own: one name)."""
+    return os.path.join(folder, name(key) + ".sock")
+
+
 def folder_refusal(folder: str) -> str | None:
     """Why ``folder`` must not hold a server's socket (not this user's, open to others, not a
     folder), or None where it is safe."""
