@@ -337,11 +337,8 @@ def _used_globals(
     for fn in order:
         assert fn.body is not None
         named |= facts[fn].refs
-    used: set[ir.Variable] = {
-        g.var
-        for g in checker.globals
-        if g.var.id in named and g.var.storage in (ir.Storage.GLOBAL, ir.Storage.UNIFORM)
-    }
+    # (the checker's globals are its GLOBAL and UNIFORM variables)
+    used: set[ir.Variable] = {g.var for g in checker.globals if g.var.id in named}
     # initialisers of used globals may use further globals
     changed = True
     while changed:

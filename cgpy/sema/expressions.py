@@ -244,7 +244,7 @@ class ExpressionChecker:
             # a local or a parameter: always visible (only globals and functions are declared
             # at a position), never a member of ``this``; most names are these
             return ir.VarRef(var, node.span)
-        if self.c.objects.owner and (var is None or var.storage is not _LOCAL):
+        if self.c.objects.owner:  # (a local or a parameter returned above)
             member = interfaces.implicit_member(self, node, var)
             if member is not None:
                 return member

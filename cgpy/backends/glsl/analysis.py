@@ -1,4 +1,4 @@
-"""Facts about IR expressions the GLSL writers need: purity, cheapness, children, and
+"""Facts about IR expressions the GLSL writers need: purity, cheapness, and
 whether a GLSL text needs parentheses."""
 
 from __future__ import annotations
@@ -117,11 +117,6 @@ def is_constant(e: N.Expr) -> bool:
             return False
         stack.extend(walk.child_list(n))
     return True
-
-
-def children(e: N.Expr) -> list[N.Expr]:
-    """The expressions directly beneath ``e`` (from the IR's one walker)."""
-    return [c for c in walk.child_list(e) if isinstance(c, N.Expr)]
 
 
 def is_simple(e: N.Expr) -> bool:

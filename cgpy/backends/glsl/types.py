@@ -74,10 +74,8 @@ def scalar_name(kind: ScalarKind) -> str:
 def vector_name(kind: ScalarKind, size: int) -> str:
     """GLSL type of a Cg vector (size 1 is a scalar)."""
     names = _SIZED_NAMES[glsl_kind(kind)]  # asked of nearly every expression's type
-    if 0 < size < len(names):
+    if 0 < size < len(names):  # (size 1: the scalar's name)
         return names[size]
-    if size == 1:
-        return scalar_name(kind)
     return _VECTOR_NAMES[glsl_kind(kind)] + str(size)
 
 
