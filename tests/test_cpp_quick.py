@@ -107,13 +107,13 @@ CASES = [
     "#define F( a ,b ) a*b\nF(2,3)\n#define E\nE E\n",
     "#define F(a, a) a\nF(1, 2)\n",  # a parameter named twice
     "#define F(a b) a\n#define G(a,) a\n#define H(1) 1\n#define K( x\nF G H K\n",
-    "#define defined 1\n#define\n#define 1x\n#define \"s\" 2\n",
+    '#define defined 1\n#define\n#define 1x\n#define "s" 2\n',
     "#define F(x) #y\n#define G(x) #x\n#define H(x, y) x ## y\nG(a b) H(c, d) F(1)\n",
     "#define O # x ## y #\nO\n#define P a ## ## b\nP\n",
     "#define A(x) x\n#define B (1)\nA (2) B A\n(3)\n",
     "#define A 1\n#define A 2\nA\n#undef A\nA\n#define A(x) [x]\nA(3) A\n",
     "#define X /* a comment */ 1 // and another\nX\n#define Y 2 \\\n + 3\nY\n",
-    "#define S \"a /* b\" 'c'\nS\n#define T(s) #s\nT(\"q\\\"\")\n",
+    '#define S "a /* b" \'c\'\nS\n#define T(s) #s\nT("q\\"")\n',
     "#  define   SPACED\t\t1\nSPACED\n#\tdefine TAB 2\nTAB\n",
     "#define CAT(a, b) a ## b\n#define XY 7\nCAT(X, Y) CAT(, Y) CAT(X, )\n",
     "#define f(x) x+f\nf(f)(1)\n#define M(x) x\n#define N M(\nN 1)\n",
@@ -132,9 +132,9 @@ CASES = [
     "#if 0\n# /* c */ endif\nhidden\n#endif\nshown\n",
     "#if 0\n#\\\nendif\nhidden\n#endif\nshown\n",
     "#if 0\n#define A /* a comment\nacross lines */ 2\n#endif\nafter\n",
-    "#if 0\n#error \"unterminated\n#endif\nafter\n",
+    '#if 0\n#error "unterminated\n#endif\nafter\n',
     "#if 0\n#endifx\n#else\nelse\n#endif\n",
-    "#if 0\n#include \"nowhere.h\"\n#pragma parameter P \"p\" 0.0 0.0 1.0 0.1\n#endif\n",
+    '#if 0\n#include "nowhere.h"\n#pragma parameter P "p" 0.0 0.0 1.0 0.1\n#endif\n',
     "#undef\n#undef 1\n#undef A B\n#define A 1\n#undef  A\nA\n",
     "#if 1\n#ifdef A\n#endif\n",  # unmatched: W0006
     # the uses of macros in the text
@@ -147,13 +147,13 @@ CASES = [
     "#define F(x) x\nF(1\n#define G 2\nG)\n",
     "#define F(x) x\nF\n",
     "#define F(x) x\nF(1, 2) F(\n",
-    "#define A 1\n#pragma parameter A \"A\" 0.5 0.0 1.0 0.1\nA\n",
+    '#define A 1\n#pragma parameter A "A" 0.5 0.0 1.0 0.1\nA\n',
     # pragmas (read from the line as written, of the words only their quotes)
     '#pragma parameter P "a \\"q\\" b" 0.0 0.0 1.0 0.1\n#pragma parameter Q "1/2" 0 0 1 1\n',
     '#pragma parameter R "unclosed 0 0 1\n#pragma foo "a" "b\n#pragma\n#  pragma  x\n',
-    "#pragma parameter S \"s\" 0.5 /* c \" */ 0.0 1.0 0.1\n#pragma x /\\\n* \" */\n",
-    "#pra\\\ngma parameter T \"t\" 0 0 1 1\n#pragma once\n#pragma  once x\n#pragma onc\n",
-    "#pragma parameter U \"u\" -0.5 -1.0 1.0 0.05 // c\n#pragma parameter\n",
+    '#pragma parameter S "s" 0.5 /* c " */ 0.0 1.0 0.1\n#pragma x /\\\n* " */\n',
+    '#pra\\\ngma parameter T "t" 0 0 1 1\n#pragma once\n#pragma  once x\n#pragma onc\n',
+    '#pragma parameter U "u" -0.5 -1.0 1.0 0.05 // c\n#pragma parameter\n',
     "#define A B\n#define B A\nA B\n",
     # more uses: digits that are not ASCII, a text long enough for one ``find`` a name, many
     # macros for a short text (each name of the text listed first)
@@ -161,21 +161,21 @@ CASES = [
     "#define AB 1\n#define B 2\n" + "xAB AB1 1AB AB B_ /* AB */ 'B' B\n" * 40,
     "".join(f"#define M{k} {k}\n" for k in range(60)) + "M1 M12 xM3 M4y 2M5\n",
     # a skipped group passed over to its next directive, and where it cannot be
-    "#if 0\n// don't\n\"//\" x\n// /*\n#endif\nshown\n#if 0\n/*\n#endif\n*/\n#endif\nafter\n",
+    '#if 0\n// don\'t\n"//" x\n// /*\n#endif\nshown\n#if 0\n/*\n#endif\n*/\n#endif\nafter\n',
     "#if 0\n'a \\\n#endif' x\n#endif\nshown\n#if 0\nx \\\n#endif\n#endif\nafter\n",
-    "#if 0\n\"/*\" x\n#else\n// c */\nelse\n#endif\n#ifdef Q\n#ifdef R // '\n#else\n#endif\n",
+    '#if 0\n"/*" x\n#else\n// c */\nelse\n#endif\n#ifdef Q\n#ifdef R // \'\n#else\n#endif\n',
     "#if 0\n  // c\n\t# else // c\nshown\n#endif\n#if 0\n#if 1\n// a\n#endif\n#endif\nz\n",
     "#if 0\n// c\n// d",
     "#if 0\nx /* y */\n// z\n#elif 1 // w\n/* a\n#else */ b\n#else\nc\n#endif\n",
-    "#if 0\n#define A \"x\" // c\n#//endif\n#\"endif\"\n#  endif\"\n#endif\nshown\n",
-    "#if 0\n#endifx\n#ifdefA\n# \f\vifndef B\n#elif\n#endif\n#else\n#include \"x\"\n#endif\nin\n",
+    '#if 0\n#define A "x" // c\n#//endif\n#"endif"\n#  endif"\n#endif\nshown\n',
+    '#if 0\n#endifx\n#ifdefA\n# \f\vifndef B\n#elif\n#endif\n#else\n#include "x"\n#endif\nin\n',
     "#ifdef Q\n#if 1\n#error x\n#else\n#endif\n#elif 0\n#elif 1\ny\n#endif\n#ifndef Q\nq\n#endif\n",
     "#if 0\n#define L \\\n#endif\n#endif\nz\n#if 0\n#pragma x /*\n#endif */\n#endif\nw\n",
     # runs of ``//`` comment lines (one opaque entry each run)
     "int a; // x\n  // y\n\t//\n//z\n \t // w\nint b;\n  // q\n#define A 1\n// r\n  // s",
     "#define A 1\nA // c A\n // d\nA\n\n// e\n  \n// f\n\f// g\n  //h\nA//i\n//j\n",
     "#define F(x, y) x y\nF(1, // a\n  // b\n 2) F(1, // a\n // b\n 2, 3) F // c\n // d\n(4, 5)\n",
-    "// a \\\n  // b\nx // c /* d\n// e */ f\n/* g */ // h\n  // i \"\n j\n",
+    '// a \\\n  // b\nx // c /* d\n// e */ f\n/* g */ // h\n  // i "\n j\n',
     "#define A(x) x\nA(//\n//\n)+A\n//\n//\n#if 0\n// x\n  // y\n#endif\n//\n",
     # replacements written at once up to a macro's name, arguments without one not expanded
     "#define F(x) (x)\n#define G(x) F(x) + x\n#define H G\nG(1) H(2) G(F(3)) F(G)(4) H\n(5)\n",
@@ -294,11 +294,21 @@ def test_a_run_of_comment_lines_is_copied_as_its_comments_one_by_one() -> None:
             assert seen[0] == seen[1], (a, b)
 
 
+def _tokens_by_groups(text: str, base: int, start: int = 0) -> list[tuple[int, str, int, object]]:
+    """``lex.tokens`` as ``TOKEN``'s groups tell the kinds (how the lexer read them before)."""
+    from cgpy.frontend.cpp.lex import BY_GROUP, NO_HIDE, TOKEN
+
+    return [
+        (BY_GROUP[m.lastindex], m.group(), base + m.start(), NO_HIDE)  # type: ignore[index]
+        for m in TOKEN.finditer(text, start)
+    ]
+
+
 def test_the_lexer_tells_each_kind_as_the_token_pattern_groups_do() -> None:
     """``lex.tokens`` (``findall`` of the texts, each kind told by its first characters)
     against ``TOKEN``'s groups, over generated texts of the characters that make the kinds
     ambiguous and over the libretro-like text of the cases above."""
-    from cgpy.frontend.cpp.lex import tokens, tokens_by_groups
+    from cgpy.frontend.cpp.lex import tokens
 
     rng = random.Random(7)
     pieces = list("ab_1.9/*\\\n\"' \t\f\v#+-=<>x\u00e9\u0661\u00b2\r$@`") + [
@@ -306,27 +316,26 @@ def test_the_lexer_tells_each_kind_as_the_token_pattern_groups_do() -> None:
     for _ in range(5000):
         text = "".join(rng.choice(pieces) for _ in range(rng.randint(0, 14)))
         start = rng.randint(0, len(text))
-        assert tokens(text, 5, start) == tokens_by_groups(text, 5, start), repr(text)
+        assert tokens(text, 5, start) == _tokens_by_groups(text, 5, start), repr(text)
     for text in CASES:
-        assert tokens(text, 0) == tokens_by_groups(text, 0)
+        assert tokens(text, 0) == _tokens_by_groups(text, 0)
 
 
 def test_a_directive_line_without_a_slash_or_backslash_is_its_text() -> None:
-    """``files.directive_line``'s short cut (no ``/``, no ``\\``: literals and all, the line
-    is its text) against its general reading of every line."""
+    """The scanner's short cut for a directive's line (no ``/``, no ``\\``: literals and all,
+    the line is its text) against ``files.directive_line``'s reading of every line."""
     import cgpy.frontend.cpp.files as files
 
     rng = random.Random(3)
     pieces = list("ab \"'#/\\*\n\t") + ["//", "/*", "*/", "\\\n", '"x"', "'y'", '"/"', "'\\'"]
-    narrow = files.SPECIAL
     for _ in range(20000):
         text = "".join(rng.choice(pieces) for _ in range(rng.randint(0, 12)))
         p = rng.randint(0, len(text))
-        files.SPECIAL = narrow
-        quick = files.directive_line(text, p)
-        files.SPECIAL = re.compile("")
-        try:
-            general = files.directive_line(text, p)
-        finally:
-            files.SPECIAL = narrow
+        e = text.find("\n", p)
+        e = len(text) if e < 0 else e
+        if files.SPECIAL.search(text, p, e) is None:  # as ``Preprocessor._file`` reads it
+            quick = (min(e + 1, len(text)), text[p:e], -1)
+        else:
+            quick = files.directive_line(text, p)
+        general = files.directive_line(text, p)
         assert quick == general, (text, p)

@@ -73,8 +73,6 @@ class Lexed:
     def token(self, i: int) -> Token:
         """The ``i``th token as a ``Token`` (a new one each time)."""
         end = self.end
-        if i < 0:
-            i += len(self.types)
         if end is not None and i == len(self.types) - 1:
             return end
         value = self.values[i]
@@ -382,12 +380,12 @@ class Parser:
         types = lexed.types
         if self._refine is not None:
             self._refine(types, lexed.values)
-        last = lexed.token(len(types) - 1) if types else None
-        at = (last.start_pos, last.end_pos) if last is not None else (0, 0)
+        ends = lexed.ends
+        at = (ends[-1] - len(lexed.values[-1]), ends[-1]) if types else (0, 0)
         lexed.end = Token("$END", "", *at)  # where the last token is, as Lark's
         types.append("$END")
         lexed.values.append("")
-        lexed.ends.append(at[1])
+        ends.append(at[1])
         return lexed
 
     def parse(self, text: str) -> Any:
@@ -467,7 +465,6 @@ class Parser:
         how much the rule adds to the nesting of what it reduces; past ``limit`` levels the
         parse stops with ``TooDeepError``.  Raises ``ParseError`` where ``parse`` does."""
         states = self._states
-        chains = self._chains
         end_state = self._end
         state = self._start
         state_stack = [state]
@@ -497,11 +494,9 @@ class Parser:
                     state = action
                     break
                 link, size, origin, act, step, to = plan[-action]
-                if link:  # the value on the stack stays as it is (as in ``parse``)
-                    after = chains.get((state_stack[-2], state, type_))
-                    if after is None:
-                        after = self._after_link(state_stack, state, type_, origin)
-                    state_stack[-1] = state = after
+                if link:  # the value on the stack stays as it is (as in ``parse``); only
+                    # ahead of $END: ``_goto`` folds the chains of the other unit links
+                    state = self._after_link(state_stack, state, type_, origin)
                 elif size == 1:  # (half the other reductions) the top is replaced
                     mark = marks[-1] + step
                     if mark >= too_deep:

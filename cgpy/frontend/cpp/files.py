@@ -129,13 +129,9 @@ class TextSource(Source):
 def directive_line(text: str, p: int) -> tuple[int, str, int]:
     """Where the directive whose name starts at ``p`` ends (after its newline), its text
     there (comments a blank, line splices removed), and where a comment that the file ends
-    inside starts (-1: none)."""
+    inside starts (-1: none).  Asked of a line with a ``/`` or a backslash (``SPECIAL``):
+    the scanner takes any other line as it is, which is what this gives for it."""
     n = len(text)
-    e = text.find("\n", p)
-    if e < 0:
-        e = n
-    if SPECIAL.search(text, p, e) is None:  # (most lines) no comment or splice
-        return min(e + 1, n), text[p:e], -1
     open_at = -1
     parts: list[str] = []
     match = _DIRPART.match

@@ -83,18 +83,6 @@ def tokens(text: str, base: int, start: int = 0, end: int | None = None) -> list
     ]
 
 
-def tokens_by_groups(
-    text: str, base: int, start: int = 0, end: int | None = None
-) -> list[Token]:
-    """``tokens`` as ``TOKEN``'s groups tell them (what tests/test_cpp_quick.py checks it
-    against)."""
-    kinds = BY_GROUP
-    return [
-        (kinds[m.lastindex], m.group(), base + m.start(), NO_HIDE)  # type: ignore[index]
-        for m in TOKEN.finditer(text, start, len(text) if end is None else end)
-    ]
-
-
 def clash(a: str, b: str) -> bool:
     """Whether text ending in ``a`` and text starting with ``b`` would lex as one token."""
     return (a in WORD_CHARS and b in WORD_CHARS) or (a in OP_CHARS and b in OP_CHARS)

@@ -118,8 +118,9 @@ class Output:
         out.after_expansion = False
 
     def tokens(self, toks: list[Token], site: tuple[str, int, int]) -> None:
-        """``token`` of each of ``toks`` in turn (an expansion's, all mapped to ``site``), in
-        one loop."""
+        """Write the tokens of an expansion, each mapped to ``site`` (the macro's use): a blank
+        as one space before the next token, and a space where two tokens would otherwise lex
+        as one (``clash``, inlined)."""
         parts, offsets = self.parts, self.offsets
         pos, last, space = self.pos, self.last, self.space
         after, at_end = self.after_expansion, self.at_end
@@ -155,34 +156,3 @@ class Output:
         self.count += written
         self.pos, self.last, self.space = pos, last, space
         self.after_expansion, self.at_end = after, at_end
-
-    def token(self, tok: Token, site: tuple[str, int, int]) -> None:
-        """Write a token of an expansion, mapped to ``site`` (the macro's use); a blank as one
-        space before the next token, and a space where two tokens would otherwise lex as one."""
-        kind = tok[0]
-        if kind == WS or kind == NL:
-            self.space = True
-            return
-        value = tok[1]
-        if not value:
-            return
-        parts = self.parts
-        if self.space:
-            self.space = False
-            if self.last not in " \n":
-                parts.append(" ")
-                self.pos += 1
-                self.last = " "
-        elif clash(self.last, value[0]) and not (
-            self.after_expansion and tok[2] >= 0 and tok[2] == self.at_end
-        ):
-            parts.append(" ")
-            self.pos += 1
-        self.offsets.append(self.pos)
-        self.origins.append(site)
-        parts.append(value)
-        self.pos += len(value)
-        self.last = value[-1]
-        self.after_expansion = True
-        self.at_end = tok[2] + len(value) if tok[2] >= 0 else -2
-        self.count += 1

@@ -369,7 +369,7 @@ class Preprocessor:
             if name in ("if", "ifdef", "ifndef"):
                 conds.append([False, True, name, line])
                 return False
-            if name not in ("elif", "else", "endif"):
+            if name not in _CONDITIONALS:
                 return False
         if name in _QUICK:
             # the common forms, read without tokens (as the general reading below would)
@@ -616,11 +616,14 @@ class Preprocessor:
         (``read_pragma`` then reads the written line, and of the words only their quotes,
         which are the body's where it has no ``/``: its comments were made blanks, but a
         splice can make one of ``/`` and ``*``); False where it cannot."""
-        if "/" in body or "pragma" not in self._written(f, hash_at):
+        if "/" in body:
+            return False
+        written = self._written(f, hash_at)
+        if "pragma" not in written:
             return False
         second = _NAME_AFTER.match(body, at)
         once = second is not None and second.group(1) == "once"
-        self._pragma_words(f, body, once, line, hash_at, path)
+        self._pragma_words(f, body, once, line, hash_at, path, written)
         return True
 
     @staticmethod
@@ -631,13 +634,24 @@ class Preprocessor:
         return f.text[start : end if end >= 0 else len(f.text)].strip()
 
     def _pragma_words(
-        self, f: File, text: str, once: bool, line: int, hash_at: int, path: str
+        self,
+        f: File,
+        text: str,
+        once: bool,
+        line: int,
+        hash_at: int,
+        path: str,
+        written: str | None = None,
     ) -> None:
+        """``#pragma once``, or the pragma read (``read_pragma``) from its line as written
+        (``_written``, where the caller has not read it already)."""
         if once:
             self.once.add(path or absolute(f.shown, self.cwd))
             return
         span = Span(f.shown, line, f.col(hash_at))
-        written = self._written(f, hash_at) or f"#{text}"
+        if written is None:
+            written = self._written(f, hash_at)
+        written = written or f"#{text}"
         read_pragma(written, text, span, self.diags, self.parameters)
 
     # -- includes
